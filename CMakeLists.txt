@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.18)
+project(fisheyetri VERSION 0.1.0 LANGUAGES CXX)
+
+# Standalone build of the fisheyetri module (OpenCV-contrib style layout).
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FISHEYETRI_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(FISHEYETRI_BUILD_SAMPLES "Build the sample programs" ON)
+option(FISHEYETRI_BUILD_BENCH "Build the benchmark programs" ON)
+option(FISHEYETRI_BUILD_PYTHON "Build the pybind11 extension" OFF)
+
+find_package(OpenCV REQUIRED COMPONENTS core calib3d ccalib)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(NLopt REQUIRED)
+
+add_subdirectory(modules/fisheyetri)
+
+if(FISHEYETRI_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+if(FISHEYETRI_BUILD_SAMPLES)
+  add_subdirectory(samples)
+endif()
+if(FISHEYETRI_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(FISHEYETRI_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

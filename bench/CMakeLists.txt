@@ -1,0 +1,1 @@
+# Benchmark programs: they print figures, they do not pass or fail.

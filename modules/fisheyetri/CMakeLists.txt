@@ -1,0 +1,21 @@
+# The embedded SDP solver: its own target (Eigen only), see src/sdp/CMakeLists.txt.
+add_subdirectory(src/sdp)
+
+# The fisheyetri library. Sources are listed explicitly, one concept per file.
+set(FISHEYETRI_SOURCES
+  src/camera.cpp
+  src/triangulation.cpp
+  src/algebraic.cpp
+  src/local_refine.cpp
+  src/synthetic.cpp
+)
+
+add_library(fisheyetri ${FISHEYETRI_SOURCES})
+add_library(fisheyetri::fisheyetri ALIAS fisheyetri)
+target_include_directories(fisheyetri
+  PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(fisheyetri
+  PUBLIC  ${OpenCV_LIBS} Eigen3::Eigen
+  PRIVATE NLopt::nlopt fisheyetri_sdp)
+target_compile_options(fisheyetri PRIVATE -Wall -Wextra)

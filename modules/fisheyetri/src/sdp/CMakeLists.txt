@@ -1,0 +1,10 @@
+# Embedded dense SDP solver (primal-dual interior point on Eigen).
+add_library(fisheyetri_sdp STATIC
+  solver.cpp
+)
+target_include_directories(fisheyetri_sdp
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../../include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fisheyetri_sdp PUBLIC Eigen3::Eigen)
+set_target_properties(fisheyetri_sdp PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(fisheyetri_sdp PRIVATE -Wall -Wextra)

@@ -1,0 +1,2 @@
+add_executable(paper_tables paper_tables.cpp)
+target_link_libraries(paper_tables PRIVATE fisheyetri)

@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(FISHEYETRI_TEST_SOURCES
+  test_main.cpp
+  test_camera.cpp
+  test_triangulation.cpp
+  test_bad_input.cpp
+)
+add_executable(fisheyetri_test ${FISHEYETRI_TEST_SOURCES})
+target_link_libraries(fisheyetri_test PRIVATE fisheyetri GTest::gtest)
+target_include_directories(fisheyetri_test PRIVATE ${PROJECT_SOURCE_DIR}/modules/fisheyetri/src)
+gtest_discover_tests(fisheyetri_test DISCOVERY_TIMEOUT 60)
+
+add_subdirectory(sdp)

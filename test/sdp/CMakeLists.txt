@@ -1,0 +1,1 @@
+# Tests of the embedded SDP solver (owned by the solver work).
