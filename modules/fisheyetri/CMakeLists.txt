@@ -1,11 +1,11 @@
-# The embedded SDP solver: its own target (Eigen only), see src/sdp/CMakeLists.txt.
-add_subdirectory(src/sdp)
-
 # The fisheyetri library. Sources are listed explicitly, one concept per file.
 set(FISHEYETRI_SOURCES
   src/camera.cpp
+  src/input.cpp
+  src/unified_model.cpp
   src/triangulation.cpp
   src/algebraic.cpp
+  src/rays.cpp
   src/local_refine.cpp
   src/synthetic.cpp
 )
@@ -17,5 +17,5 @@ target_include_directories(fisheyetri
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fisheyetri
   PUBLIC  ${OpenCV_LIBS} Eigen3::Eigen
-  PRIVATE NLopt::nlopt fisheyetri_sdp)
+  PRIVATE NLopt::nlopt)
 target_compile_options(fisheyetri PRIVATE -Wall -Wextra)

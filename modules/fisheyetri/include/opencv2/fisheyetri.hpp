@@ -1,0 +1,18 @@
+// This file is part of fisheyetri, an OpenCV-contrib-style module.
+#ifndef OPENCV_FISHEYETRI_HPP
+#define OPENCV_FISHEYETRI_HPP
+
+/** @defgroup fisheyetri Certified triangulation in generalized (unified-model) cameras
+
+Recovers scene points from their images in calibrated generalized cameras: perspective,
+fisheye and catadioptric lenses described by the unified (Mei) model of cv::omnidir, with
+fields of view beyond 180 degrees. The criterion is the mean cosine between measured and
+predicted bearings @cite Chesi2013; the SOS/LMI relaxation of @cite Chesi2014 bounds it and
+certifies global optimality per point.
+*/
+
+#include "opencv2/fisheyetri/camera.hpp"
+#include "opencv2/fisheyetri/synthetic.hpp"
+#include "opencv2/fisheyetri/triangulation.hpp"
+
+#endif

@@ -1,0 +1,75 @@
+// This file is part of fisheyetri, an OpenCV-contrib-style module.
+#ifndef OPENCV_FISHEYETRI_SYNTHETIC_HPP
+#define OPENCV_FISHEYETRI_SYNTHETIC_HPP
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "opencv2/fisheyetri/camera.hpp"
+
+namespace cv {
+namespace fisheyetri {
+
+//! @addtogroup fisheyetri
+//! @{
+
+/** @brief How calibration errors perturb a camera's orientation. */
+enum RotationPerturbation {
+    /** TAC 2014: every entry of O_i multiplied by a factor in [1 - e, 1 + e], then projected
+     * back to the nearest rotation (SVD polar factor), since the camera model needs a rotation. */
+    ROTATION_ENTRIES_REORTHONORMALIZED = 0,
+    /** MVA 2013: "the angles of the rotation matrices" multiplied: each component of the
+     * rotation vector (axis * angle) of O_i multiplied by its own factor in [1 - e, 1 + e]. */
+    ROTATION_ANGLES = 1
+};
+
+/** @brief The synthetic protocol of @cite Chesi2014 Sec. IV-A (and @cite Chesi2013 Sec. 3.1).
+ *
+ * A vision system is a scene point and n cameras, point and centres uniform in a ball of
+ * radius sceneRadius about the origin, orientations uniformly random under the constraint
+ * that the point lies within maxRayAngleDeg of the optical axis (90 = a 180-degree field of
+ * view), all cameras sharing xi and K. Corruption: image noise uniform in [-eta, eta] px per
+ * coordinate; calibration errors multiply xi, fx, fy, cx, cy, the entries of every centre and
+ * the orientation (see RotationPerturbation) by independent factors uniform in
+ * [1 - eta_CE/100, 1 + eta_CE/100].
+ */
+struct CV_EXPORTS SyntheticSettings {
+    int numCameras = 4;                   //!< n (>= 2). Default 4.
+    double imageNoise = 0.0;              //!< eta_IN, pixels. Default 0.
+    double calibrationError = 0.0;        //!< eta_CE, percent. Default 0.
+    /** One camera (index 0) gets image noise outlierNoise instead (TAC Tables V-VI). Default false. */
+    bool outlier = false;
+    double outlierNoise = 100.0;          //!< eta_IN of the outlier camera, pixels. Default 100.
+    double sceneRadius = 100.0;           //!< radius of the ball of points and centres. Default 100.
+    double xi = 0.5;                      //!< shared xi. Default 0.5.
+    Matx33d K = Matx33d(300, 0, 600, 0, 200, 400, 0, 0, 1);  //!< shared K. Default the papers'.
+    double maxRayAngleDeg = 90.0;         //!< field of view half-angle. Default 90.
+    int rotationPerturbation = ROTATION_ENTRIES_REORTHONORMALIZED;  //!< a RotationPerturbation.
+    uint64_t seed = 2014;                 //!< base seed; instance k uses (seed, k). Default 2014.
+};
+
+/** @brief One vision system: the truth and what an estimator is given. */
+struct CV_EXPORTS SyntheticInstance {
+    Vec3d point;                          //!< true scene point (world)
+    std::vector<Camera> trueCameras;      //!< true cameras
+    std::vector<Camera> cameras;          //!< estimated (calibration-corrupted) cameras
+    std::vector<Vec2d> trueImagePoints;   //!< exact projections through the true cameras
+    std::vector<Vec2d> imagePoints;       //!< noisy pixels given to the estimator
+};
+
+/** @brief Instance number `index` of the protocol: deterministic in (settings, index), the same
+ * on every platform (own uniform generator on std::mt19937_64 bits). Throws on bad settings. */
+CV_EXPORTS SyntheticInstance makeSyntheticInstance(const SyntheticSettings& settings, uint64_t index);
+
+/** @brief Instances 0..count-1 (the papers use count = 500). */
+CV_EXPORTS std::vector<SyntheticInstance> makeSyntheticProtocol(const SyntheticSettings& settings,
+                                                                int count = 500);
+
+//! @}
+
+}  // namespace fisheyetri
+}  // namespace cv
+
+#endif

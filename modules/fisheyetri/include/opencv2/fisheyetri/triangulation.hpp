@@ -1,0 +1,124 @@
+// This file is part of fisheyetri, an OpenCV-contrib-style module.
+#ifndef OPENCV_FISHEYETRI_TRIANGULATION_HPP
+#define OPENCV_FISHEYETRI_TRIANGULATION_HPP
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "opencv2/fisheyetri/camera.hpp"
+
+namespace cv {
+namespace fisheyetri {
+
+//! @addtogroup fisheyetri
+//! @{
+
+/** @brief How triangulate() estimates the point. */
+enum TriangulationMethod {
+    /** Linear least squares on world-frame bearings, the papers' "algebraic" baseline:
+     * \f$\min_x \sum_i \|(I - w_i w_i^T)(x - c_i)\|^2\f$ (equivalently the cross-product DLT). */
+    METHOD_ALGEBRAIC = 0,
+    /** Constrained local maximization of the mean cosine g (NLopt SLSQP, analytic gradients),
+     * started at the algebraic estimate. The cross-check of every other method. */
+    METHOD_LOCAL = 1,
+    /** The SOS/LMI relaxation of @cite Chesi2014 with the exactness test of its Theorem 2. */
+    METHOD_SDP = 2
+};
+
+/** @brief Per-point outcome of a triangulation (a numerical outcome, never an exception). */
+enum TriangulationStatus {
+    STATUS_OK = 0,                    //!< the point was estimated (and certified where the method certifies)
+    STATUS_DEGENERATE = 1,            //!< parallel rays or zero baseline: depth not determined
+    STATUS_BEHIND_CAMERA = 2,         //!< no point in front of every camera fits: the rays diverge
+    STATUS_OUTSIDE_VALID_REGION = 3,  //!< a pixel lies outside its camera's valid region (see viewStatus)
+    STATUS_NOT_CERTIFIED = 4,         //!< a certifying method could not prove global optimality
+    STATUS_NOT_CONVERGED = 5          //!< the local solver failed; the point is the best one known
+};
+
+/** @brief Name of a TriangulationStatus ("OK", "DEGENERATE", ...). */
+CV_EXPORTS const char* statusToString(int status);
+/** @brief Name of a TriangulationMethod ("ALGEBRAIC", "LOCAL", "SDP"). */
+CV_EXPORTS const char* methodToString(int method);
+
+/** @brief Settings of triangulate(). Every field documents its default. */
+struct CV_EXPORTS TriangulationParams {
+    /** Method, a TriangulationMethod. Default METHOD_LOCAL. */
+    int method = METHOD_LOCAL;
+    /** The papers' eps: the point keeps a distance >= minDistanceRel * scale from every centre,
+     * scale being the largest distance of a centre from the centres' mean. Default 1e-6. */
+    double minDistanceRel = 1e-6;
+    /** The papers' rho: the point stays within maxDistanceRel * scale of the centres' mean
+     * (the papers bound ||x||; we bound the distance from the rig, which is origin-free).
+     * A local optimum on this sphere is reported as STATUS_DEGENERATE. Default 1e6. */
+    double maxDistanceRel = 1e6;
+    /** Rays whose normal matrix sum_i (I - w_i w_i^T) has lambda_min / lambda_max below this are
+     * reported as STATUS_DEGENERATE (parallel rays). Default 1e-12. */
+    double degenerateTol = 1e-12;
+    /** Local solver: relative tolerance on x (normalized frame). Default 1e-13. */
+    double localXtolRel = 1e-13;
+    /** Local solver: iteration (evaluation) cap. Default 500. */
+    int localMaxIterations = 500;
+};
+
+/** @brief Everything triangulate() knows about one point. */
+struct CV_EXPORTS TriangulationResult {
+    Vec3d point = Vec3d::all(std::numeric_limits<double>::quiet_NaN());  //!< world point
+    int status = STATUS_NOT_CONVERGED;  //!< a TriangulationStatus
+    int method = METHOD_LOCAL;          //!< the TriangulationMethod that produced the point
+    /** The papers' cost g(x) = mean_i cos(theta_i) (maximized). NaN when no point is known. */
+    double cost = std::numeric_limits<double>::quiet_NaN();
+    /** The residual f(x) = 1 - g(x) = mean_i ||u_i(x) - b_i||^2 / 2, computed without cancellation. */
+    double residual = std::numeric_limits<double>::quiet_NaN();
+    /** Certified upper bound q* >= g* (METHOD_SDP); NaN when the method gives none. */
+    double bound = std::numeric_limits<double>::quiet_NaN();
+    /** Certified lower bound on f, f_lower = 1 - q*; NaN when the method gives none. */
+    double residualLowerBound = std::numeric_limits<double>::quiet_NaN();
+    /** residual - residualLowerBound (>= 0 up to round-off); NaN when no bound. */
+    double gap = std::numeric_limits<double>::quiet_NaN();
+    bool exact = false;                 //!< true when the point is proven globally optimal
+    int iterations = 0;                 //!< solver iterations (0 for ALGEBRAIC)
+    std::vector<double> angularErrors;       //!< (n) theta_i in radians
+    std::vector<double> reprojectionErrors;  //!< (n) pixels; NaN where the point cannot be imaged
+    std::vector<int> viewStatus;             //!< (n) LiftStatus of each view's pixel
+};
+
+/** @brief Triangulates one scene point from its images in n >= 2 generalized cameras.
+ *
+ * Each pixel is lifted to a unit bearing b_i (camera frame) and rotated to the world frame,
+ * w_i = R_i^T b_i. The estimate maximizes the mean cosine @cite Chesi2013 @cite Chesi2014
+ * \f[ g(x) = \frac{1}{n}\sum_i w_i^T \frac{x - c_i}{\|x - c_i\|} \f]
+ * subject to cheirality \f$ w_i^T (x - c_i) \ge 0 \f$ (the point on the observed ray's side of
+ * every centre; unlike the papers' \f$ e_3^T O_i^T (x - c_i) \ge 0 \f$ it holds for any field of
+ * view, also beyond 180 degrees), \f$ \|x - c_i\| \ge \varepsilon \f$ and a finite-distance bound.
+ *
+ * @param cameras n >= 2 valid cameras.
+ * @param imagePoints n pixels, (n, 2) or (n, 1, 2) CV_64F/CV_32F, or std::vector<Point2d>; finite.
+ * @param params settings.
+ * @return the result; its status says what happened. Throws cv::Exception (StsBadArg) on misuse:
+ * fewer than two views, a count mismatch, wrong shapes, non-finite pixels, invalid cameras or params.
+ */
+CV_EXPORTS TriangulationResult triangulate(const std::vector<Camera>& cameras, InputArray imagePoints,
+                                           const TriangulationParams& params = TriangulationParams());
+
+/** @brief Triangulates many tracks: a loop over triangulate() that never throws per track.
+ *
+ * @param cameras V valid cameras.
+ * @param imagePoints (P, V, 2) as a CV_64F Mat of P rows and V*2 columns (u0, v0, u1, v1, ...),
+ * or P x V CV_64FC2; NaN marks a view that does not see the point.
+ * @param params settings.
+ * @return P results in input order; a track seen in fewer than two views has status
+ * STATUS_DEGENERATE and NaN point.
+ */
+CV_EXPORTS std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& cameras,
+                                                              InputArray imagePoints,
+                                                              const TriangulationParams& params = TriangulationParams());
+
+//! @}
+
+}  // namespace fisheyetri
+}  // namespace cv
+
+#endif

@@ -1,0 +1,157 @@
+// Camera: construction, validation, and the batch project / lift functions.
+#include "opencv2/fisheyetri/camera.hpp"
+
+#include <cmath>
+
+#include <opencv2/calib3d.hpp>
+
+#include "input.hpp"
+#include "unified_model.hpp"
+
+namespace cv {
+namespace fisheyetri {
+
+namespace {
+
+Mat asDoubleMat(InputArray a) {
+    Mat m = a.getMat(), d;
+    if (m.depth() != CV_32F && m.depth() != CV_64F)
+        CV_Error(Error::StsBadArg, "Camera: K, D, R and t must be CV_32F or CV_64F");
+    m.convertTo(d, CV_64F);
+    return d.reshape(1, static_cast<int>(d.total()));  // a column of all entries, row-major
+}
+
+bool allFinite(const double* p, int n) {
+    for (int i = 0; i < n; ++i)
+        if (!std::isfinite(p[i])) return false;
+    return true;
+}
+
+}  // namespace
+
+Camera::Camera()
+    : K(Matx33d::eye()), D(0, 0, 0, 0), xi(0.0), R_cam_from_world(Matx33d::eye()),
+      t_cam_from_world(0, 0, 0), imageSize() {}
+
+Camera::Camera(InputArray K_, InputArray D_, double xi_, InputArray R_, InputArray t_, Size imageSize_)
+    : Camera() {
+    if (K_.empty() || K_.total() != 9) CV_Error(Error::StsBadArg, "Camera: K must be a 3x3 matrix");
+    Mat k = asDoubleMat(K_);
+    for (int i = 0; i < 9; ++i) K.val[i] = k.at<double>(i);
+    if (!D_.empty()) {
+        if (D_.total() * D_.channels() != 4)
+            CV_Error(Error::StsBadArg, "Camera: D must hold 4 coefficients (k1, k2, p1, p2) or be empty");
+        Mat d = asDoubleMat(D_);
+        for (int i = 0; i < 4; ++i) D[i] = d.at<double>(i);
+    }
+    xi = xi_;
+    if (!R_.empty()) {
+        const size_t count = R_.total() * R_.channels();
+        Mat r = asDoubleMat(R_);
+        if (count == 9) {
+            for (int i = 0; i < 9; ++i) R_cam_from_world.val[i] = r.at<double>(i);
+        } else if (count == 3) {
+            if (!allFinite(r.ptr<double>(), 3)) CV_Error(Error::StsBadArg, "Camera: R has non-finite entries");
+            Mat Rm;
+            Rodrigues(r.reshape(1, 3), Rm);
+            for (int i = 0; i < 9; ++i) R_cam_from_world.val[i] = Rm.at<double>(i);
+        } else {
+            CV_Error(Error::StsBadArg, "Camera: R must be a 3x3 rotation matrix or a 3-element Rodrigues vector");
+        }
+    }
+    if (!t_.empty()) {
+        if (t_.total() * t_.channels() != 3) CV_Error(Error::StsBadArg, "Camera: t must hold 3 elements");
+        Mat t = asDoubleMat(t_);
+        for (int i = 0; i < 3; ++i) t_cam_from_world[i] = t.at<double>(i);
+    }
+    imageSize = imageSize_;
+    validate("Camera");
+}
+
+void Camera::validate(const char* where) const {
+    if (!allFinite(K.val, 9)) CV_Error(Error::StsBadArg, format("%s: K has non-finite entries", where));
+    if (!(K(0, 0) > 0.0) || !(K(1, 1) > 0.0))
+        CV_Error(Error::StsBadArg, format("%s: K has fx = %g, fy = %g; both must be > 0", where, K(0, 0), K(1, 1)));
+    if (K(1, 0) != 0.0 || K(2, 0) != 0.0 || K(2, 1) != 0.0 || K(2, 2) != 1.0)
+        CV_Error(Error::StsBadArg, format("%s: K must be upper triangular with K(2,2) = 1", where));
+    if (!allFinite(D.val, 4)) CV_Error(Error::StsBadArg, format("%s: D has non-finite entries", where));
+    if (!std::isfinite(xi) || xi < 0.0)
+        CV_Error(Error::StsBadArg, format("%s: xi = %g; xi must be finite and >= 0", where, xi));
+    if (!allFinite(R_cam_from_world.val, 9) || !allFinite(t_cam_from_world.val, 3))
+        CV_Error(Error::StsBadArg, format("%s: the pose has non-finite entries", where));
+    const Matx33d E = R_cam_from_world.t() * R_cam_from_world - Matx33d::eye();
+    if (norm(E, NORM_INF) > 1e-6 || determinant(R_cam_from_world) < 0.0)
+        CV_Error(Error::StsBadArg, format("%s: R is not a rotation (R^T R != I or det R < 0)", where));
+    if (imageSize.width < 0 || imageSize.height < 0)
+        CV_Error(Error::StsBadArg, format("%s: imageSize must be non-negative", where));
+}
+
+Vec3d Camera::center() const { return -(R_cam_from_world.t() * t_cam_from_world); }
+
+Matx33d Camera::R_world_from_cam() const { return R_cam_from_world.t(); }
+
+Vec3d Camera::rvec() const {
+    Vec3d r;
+    Rodrigues(R_cam_from_world, r);
+    return r;
+}
+
+double Camera::maxRayAngle() const { return xi <= 1.0 ? std::acos(-xi) : std::acos(-1.0 / xi); }
+
+int Camera::projectCam(const Vec3d& X_cam, Vec2d& pixel) const {
+    Eigen::Vector2d p;
+    const int status = detail::projectCamPoint(detail::intrinsicsOf(*this), Eigen::Vector3d(X_cam[0], X_cam[1], X_cam[2]), &p);
+    if (status == LIFT_OK) pixel = Vec2d(p.x(), p.y());
+    return status;
+}
+
+int Camera::liftPixel(const Vec2d& pixel, Vec3d& bearing_cam) const {
+    if (!std::isfinite(pixel[0]) || !std::isfinite(pixel[1])) return LIFT_NOT_FINITE;
+    if (imageSize.area() > 0 &&
+        (pixel[0] < -0.5 || pixel[1] < -0.5 || pixel[0] > imageSize.width - 0.5 || pixel[1] > imageSize.height - 0.5))
+        return LIFT_OUTSIDE_IMAGE;
+    Eigen::Vector3d b;
+    const int status = detail::liftPixel(detail::intrinsicsOf(*this), Eigen::Vector2d(pixel[0], pixel[1]), &b);
+    if (status == LIFT_OK) bearing_cam = Vec3d(b.x(), b.y(), b.z());
+    return status;
+}
+
+void projectPoints(InputArray objectPoints, OutputArray imagePoints, const Camera& camera, OutputArray status) {
+    camera.validate("projectPoints");
+    const std::vector<double> X = detail::readPoints(objectPoints, 3, "projectPoints", "objectPoints");
+    const int n = static_cast<int>(X.size() / 3);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    Mat out(n, 1, CV_64FC2), st(n, 1, CV_32S);
+    for (int i = 0; i < n; ++i) {
+        const Vec3d Xw(X[3 * i], X[3 * i + 1], X[3 * i + 2]);
+        Vec2d p(nan, nan);
+        int s = LIFT_NOT_FINITE;
+        if (std::isfinite(Xw[0]) && std::isfinite(Xw[1]) && std::isfinite(Xw[2]))
+            s = camera.projectCam(camera.R_cam_from_world * Xw + camera.t_cam_from_world, p);
+        if (s != LIFT_OK) p = Vec2d(nan, nan);
+        out.at<Vec2d>(i) = p;
+        st.at<int>(i) = s;
+    }
+    out.copyTo(imagePoints);
+    if (status.needed()) st.copyTo(status);
+}
+
+void liftPoints(InputArray imagePoints, const Camera& camera, OutputArray bearings, OutputArray status) {
+    camera.validate("liftPoints");
+    const std::vector<double> uv = detail::readPoints(imagePoints, 2, "liftPoints", "imagePoints");
+    const int n = static_cast<int>(uv.size() / 2);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    Mat out(n, 1, CV_64FC3), st(n, 1, CV_32S);
+    for (int i = 0; i < n; ++i) {
+        Vec3d b(nan, nan, nan);
+        const int s = camera.liftPixel(Vec2d(uv[2 * i], uv[2 * i + 1]), b);
+        if (s != LIFT_OK) b = Vec3d(nan, nan, nan);
+        out.at<Vec3d>(i) = b;
+        st.at<int>(i) = s;
+    }
+    out.copyTo(bearings);
+    if (status.needed()) st.copyTo(status);
+}
+
+}  // namespace fisheyetri
+}  // namespace cv

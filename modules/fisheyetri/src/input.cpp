@@ -1,0 +1,44 @@
+// Boundary checks shared by the public functions.
+#include "input.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+std::vector<double> readPoints(InputArray array, int dims, const char* where, const char* name) {
+    std::vector<double> out;
+    if (array.empty()) return out;
+    Mat m = array.getMat();
+    const int depth = m.depth();
+    if (depth != CV_32F && depth != CV_64F)
+        CV_Error(Error::StsBadArg, format("%s: %s must be CV_32F or CV_64F (got depth %d)", where, name, depth));
+    Mat flat;
+    if (m.channels() == dims && (m.rows == 1 || m.cols == 1) && m.dims <= 2) {
+        flat = m.reshape(1, static_cast<int>(m.total()));
+    } else if (m.channels() == 1 && m.dims == 2 && m.cols == dims) {
+        flat = m;
+    } else if (m.channels() == 1 && m.dims == 3 && (m.size[1] == 1 || m.size[0] == 1) && m.size[2] == dims) {
+        flat = m.reshape(1, static_cast<int>(m.total() / dims));
+    } else {
+        CV_Error(Error::StsBadArg,
+                 format("%s: %s must hold N points of %d coordinates, as (N, %d), (N, 1, %d) or a "
+                        "%d-channel vector (got %d x %d with %d channels)",
+                        where, name, dims, dims, dims, dims, m.rows, m.cols, m.channels()));
+    }
+    Mat asDouble;
+    flat.convertTo(asDouble, CV_64F);
+    out.resize(asDouble.total());
+    for (int r = 0; r < asDouble.rows; ++r)
+        for (int c = 0; c < dims; ++c) out[static_cast<size_t>(r) * dims + c] = asDouble.at<double>(r, c);
+    return out;
+}
+
+Intrinsics intrinsicsOf(const Camera& camera) {
+    const Matx33d& K = camera.K;
+    return Intrinsics{K(0, 0), K(1, 1), K(0, 1), K(0, 2), K(1, 2),
+                      camera.D[0], camera.D[1], camera.D[2], camera.D[3], camera.xi};
+}
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv

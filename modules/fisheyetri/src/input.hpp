@@ -1,0 +1,28 @@
+// Boundary checks: InputArray -> plain vectors, with errors that name the argument.
+#ifndef FISHEYETRI_SRC_INPUT_HPP
+#define FISHEYETRI_SRC_INPUT_HPP
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "opencv2/fisheyetri/camera.hpp"
+#include "unified_model.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+/** N points of `dims` coordinates from (N, dims), (N, 1, dims), (1, N, dims) or a dims-channel
+ * vector/Mat of CV_32F or CV_64F; throws StsBadArg naming `where` and `name` otherwise. */
+std::vector<double> readPoints(InputArray array, int dims, const char* where, const char* name);
+
+/** The camera's intrinsics as a plain struct. */
+Intrinsics intrinsicsOf(const Camera& camera);
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
+
+#endif

@@ -1,0 +1,80 @@
+// The criterion of Chesi (MVA 2013 eq. 11, TAC 2014 eq. 9) written as a residual.
+#include "rays.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Geometry>
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+Normalization normalizationOf(const Rays& rays) {
+    Normalization nrm;
+    const int n = rays.size();
+    for (const auto& c : rays.centers) nrm.origin += c;
+    nrm.origin /= std::max(n, 1);
+    double scale = 0.0;
+    for (const auto& c : rays.centers) scale = std::max(scale, (c - nrm.origin).norm());
+    nrm.scale = scale;
+    return nrm;
+}
+
+Rays normalized(const Rays& rays, const Normalization& nrm) {
+    Rays out = rays;
+    for (auto& c : out.centers) c = (c - nrm.origin) / nrm.scale;
+    return out;
+}
+
+double residual(const Rays& rays, const Eigen::Vector3d& x, Eigen::Vector3d* gradient) {
+    const int n = rays.size();
+    double f = 0.0;
+    if (gradient) gradient->setZero();
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d d = x - rays.centers[i];
+        const double r = d.norm();
+        if (!(r > 0.0)) return std::numeric_limits<double>::infinity();
+        const Eigen::Vector3d u = d / r;
+        const Eigen::Vector3d& w = rays.bearings[i];
+        f += 0.5 * (u - w).squaredNorm();
+        if (gradient) *gradient -= (w - u.dot(w) * u) / r;
+    }
+    if (gradient) *gradient /= n;
+    return f / n;
+}
+
+Eigen::Matrix3d residualHessian(const Rays& rays, const Eigen::Vector3d& x) {
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < rays.size(); ++i) {
+        const Eigen::Vector3d d = x - rays.centers[i];
+        const double r2 = d.squaredNorm();
+        const Eigen::Vector3d u = d / std::sqrt(r2);
+        const Eigen::Vector3d& w = rays.bearings[i];
+        const double a = u.dot(w);
+        const Eigen::Vector3d v = w - a * u;
+        const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - u * u.transpose();
+        H += (u * v.transpose() + v * u.transpose() + a * P) / r2;
+    }
+    return H / rays.size();
+}
+
+double minCosine(const Rays& rays, const Eigen::Vector3d& x) {
+    double m = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < rays.size(); ++i) {
+        const Eigen::Vector3d d = x - rays.centers[i];
+        const double r = d.norm();
+        m = std::min(m, r > 0.0 ? rays.bearings[i].dot(d) / r : -1.0);
+    }
+    return m;
+}
+
+double angularError(const Eigen::Vector3d& center, const Eigen::Vector3d& bearing, const Eigen::Vector3d& x) {
+    const Eigen::Vector3d d = x - center;
+    return std::atan2(d.cross(bearing).norm(), d.dot(bearing));
+}
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv

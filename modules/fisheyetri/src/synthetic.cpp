@@ -1,0 +1,127 @@
+// The synthetic protocol of Chesi (TAC 2014 Sec. IV-A; MVA 2013 Sec. 3.1), seeded and portable.
+#include "opencv2/fisheyetri/synthetic.hpp"
+
+#include <cmath>
+#include <random>
+
+#include <opencv2/calib3d.hpp>
+
+namespace cv {
+namespace fisheyetri {
+
+namespace {
+
+// Uniform doubles from raw mt19937_64 bits (std distributions differ across standard libraries).
+class Uniform {
+public:
+    Uniform(uint64_t seed, uint64_t index) {
+        std::seed_seq seq{static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32),
+                          static_cast<uint32_t>(index), static_cast<uint32_t>(index >> 32), 0x5eedu};
+        gen_.seed(seq);
+    }
+    double operator()() { return static_cast<double>(gen_() >> 11) * 0x1.0p-53; }
+    double in(double lo, double hi) { return lo + (hi - lo) * (*this)(); }
+    double factor(double percent) { return 1.0 + percent / 100.0 * (2.0 * (*this)() - 1.0); }
+
+private:
+    std::mt19937_64 gen_;
+};
+
+Vec3d uniformInBall(Uniform& u, double radius) {
+    for (;;) {
+        const Vec3d p(u.in(-1, 1), u.in(-1, 1), u.in(-1, 1));
+        if (p.dot(p) <= 1.0) return radius * p;
+    }
+}
+
+// Uniform random rotation (Shoemake 1992, from a uniform unit quaternion).
+Matx33d uniformRotation(Uniform& u) {
+    const double u1 = u(), u2 = 2.0 * CV_PI * u(), u3 = 2.0 * CV_PI * u();
+    const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
+    const double x = a * std::sin(u2), y = a * std::cos(u2), z = b * std::sin(u3), w = b * std::cos(u3);
+    return Matx33d(1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
+                   2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+                   2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y));
+}
+
+// Nearest rotation in the Frobenius norm (polar factor by SVD).
+Matx33d nearestRotation(const Matx33d& M) {
+    SVD svd(Mat(M), SVD::FULL_UV);
+    Mat R = svd.u * svd.vt;
+    if (determinant(R) < 0) {
+        Mat D = Mat::eye(3, 3, CV_64F);
+        D.at<double>(2, 2) = -1;
+        R = svd.u * D * svd.vt;
+    }
+    return Matx33d(reinterpret_cast<const double*>(R.data));
+}
+
+Camera makeCamera(const Matx33d& K, double xi, const Matx33d& O_world_from_cam, const Vec3d& center) {
+    const Matx33d R = O_world_from_cam.t();
+    return Camera(K, noArray(), xi, R, -(R * center));
+}
+
+}  // namespace
+
+SyntheticInstance makeSyntheticInstance(const SyntheticSettings& s, uint64_t index) {
+    if (s.numCameras < 2) CV_Error(Error::StsBadArg, "makeSyntheticInstance: numCameras must be >= 2");
+    if (!(s.imageNoise >= 0) || !(s.calibrationError >= 0) || !(s.calibrationError < 100) || !(s.outlierNoise >= 0))
+        CV_Error(Error::StsBadArg, "makeSyntheticInstance: need imageNoise >= 0, outlierNoise >= 0, 0 <= calibrationError < 100");
+    if (!(s.sceneRadius > 0) || !(s.maxRayAngleDeg > 0) || !(s.maxRayAngleDeg <= 180) || !(s.xi >= 0))
+        CV_Error(Error::StsBadArg, "makeSyntheticInstance: need sceneRadius > 0, 0 < maxRayAngleDeg <= 180, xi >= 0");
+    if (s.rotationPerturbation != ROTATION_ENTRIES_REORTHONORMALIZED && s.rotationPerturbation != ROTATION_ANGLES)
+        CV_Error(Error::StsBadArg, "makeSyntheticInstance: unknown rotationPerturbation");
+
+    Uniform u(s.seed, index);
+    SyntheticInstance inst;
+    inst.point = uniformInBall(u, s.sceneRadius);
+    const double cosMax = std::cos(s.maxRayAngleDeg * CV_PI / 180.0);
+    const double e = s.calibrationError;
+    for (int i = 0; i < s.numCameras; ++i) {
+        const Vec3d c = uniformInBall(u, s.sceneRadius);
+        const Vec3d ray = normalize(inst.point - c);
+        Matx33d O;
+        do {
+            O = uniformRotation(u);
+        } while (!(Vec3d(O(0, 2), O(1, 2), O(2, 2)).dot(ray) > cosMax));
+        const Camera truth = makeCamera(s.K, s.xi, O, c);
+        Vec2d pixel;
+        truth.projectCam(truth.R_cam_from_world * inst.point + truth.t_cam_from_world, pixel);
+        inst.trueCameras.push_back(truth);
+        inst.trueImagePoints.push_back(pixel);
+
+        const double eta = (s.outlier && i == 0) ? s.outlierNoise : s.imageNoise;
+        inst.imagePoints.push_back(pixel + Vec2d(u.in(-eta, eta), u.in(-eta, eta)));
+
+        Matx33d K = s.K;
+        K(0, 0) *= u.factor(e);
+        K(1, 1) *= u.factor(e);
+        K(0, 2) *= u.factor(e);
+        K(1, 2) *= u.factor(e);
+        const double xi = s.xi * u.factor(e);
+        const Vec3d cHat(c[0] * u.factor(e), c[1] * u.factor(e), c[2] * u.factor(e));
+        Matx33d OHat;
+        if (s.rotationPerturbation == ROTATION_ENTRIES_REORTHONORMALIZED) {
+            for (int k = 0; k < 9; ++k) OHat.val[k] = O.val[k] * u.factor(e);
+            OHat = nearestRotation(OHat);
+        } else {
+            Vec3d r;
+            Rodrigues(O, r);
+            for (int k = 0; k < 3; ++k) r[k] *= u.factor(e);
+            Rodrigues(r, OHat);
+        }
+        inst.cameras.push_back(makeCamera(K, xi, OHat, cHat));
+    }
+    return inst;
+}
+
+std::vector<SyntheticInstance> makeSyntheticProtocol(const SyntheticSettings& settings, int count) {
+    if (count < 0) CV_Error(Error::StsBadArg, "makeSyntheticProtocol: count must be >= 0");
+    std::vector<SyntheticInstance> out;
+    out.reserve(static_cast<size_t>(count));
+    for (int k = 0; k < count; ++k) out.push_back(makeSyntheticInstance(settings, static_cast<uint64_t>(k)));
+    return out;
+}
+
+}  // namespace fisheyetri
+}  // namespace cv

@@ -1,0 +1,207 @@
+// triangulate(): boundary checks, lifting, the method dispatch and the per-view errors.
+#include "opencv2/fisheyetri/triangulation.hpp"
+
+#include <cmath>
+
+#include "algebraic.hpp"
+#include "input.hpp"
+#include "local_refine.hpp"
+#include "rays.hpp"
+
+namespace cv {
+namespace fisheyetri {
+
+const char* statusToString(int status) {
+    switch (status) {
+        case STATUS_OK: return "OK";
+        case STATUS_DEGENERATE: return "DEGENERATE";
+        case STATUS_BEHIND_CAMERA: return "BEHIND_CAMERA";
+        case STATUS_OUTSIDE_VALID_REGION: return "OUTSIDE_VALID_REGION";
+        case STATUS_NOT_CERTIFIED: return "NOT_CERTIFIED";
+        case STATUS_NOT_CONVERGED: return "NOT_CONVERGED";
+        default: return "UNKNOWN";
+    }
+}
+
+const char* methodToString(int method) {
+    switch (method) {
+        case METHOD_ALGEBRAIC: return "ALGEBRAIC";
+        case METHOD_LOCAL: return "LOCAL";
+        case METHOD_SDP: return "SDP";
+        default: return "UNKNOWN";
+    }
+}
+
+namespace {
+
+void checkParams(const TriangulationParams& p, const char* where) {
+    if (p.method != METHOD_ALGEBRAIC && p.method != METHOD_LOCAL)
+        CV_Error(Error::StsBadArg, format("%s: method %d is not available (use METHOD_ALGEBRAIC or METHOD_LOCAL)",
+                                          where, p.method));
+    if (!(p.minDistanceRel >= 0.0) || !(p.maxDistanceRel > p.minDistanceRel) || !std::isfinite(p.maxDistanceRel))
+        CV_Error(Error::StsBadArg, format("%s: need 0 <= minDistanceRel < maxDistanceRel < inf", where));
+    if (!(p.degenerateTol >= 0.0) || !(p.localXtolRel > 0.0) || p.localMaxIterations < 1)
+        CV_Error(Error::StsBadArg, format("%s: degenerateTol >= 0, localXtolRel > 0 and localMaxIterations >= 1 required", where));
+}
+
+// Fills the per-view errors, g and f of `point` (world frame).
+void describePoint(const std::vector<Camera>& cameras, const std::vector<Vec2d>& pixels,
+                   const detail::Rays& rays, const Eigen::Vector3d& point, TriangulationResult* r) {
+    const int n = rays.size();
+    r->point = Vec3d(point.x(), point.y(), point.z());
+    r->residual = detail::residual(rays, point);
+    r->cost = 1.0 - r->residual;
+    r->angularErrors.assign(n, 0.0);
+    r->reprojectionErrors.assign(n, std::numeric_limits<double>::quiet_NaN());
+    for (int i = 0; i < n; ++i) {
+        r->angularErrors[i] = detail::angularError(rays.centers[i], rays.bearings[i], point);
+        Vec2d p;
+        const Camera& cam = cameras[i];
+        if (cam.projectCam(cam.R_cam_from_world * r->point + cam.t_cam_from_world, p) == LIFT_OK)
+            r->reprojectionErrors[i] = norm(p - pixels[i]);
+    }
+}
+
+// The triangulation of already-checked input: the core shared by triangulate and triangulatePoints.
+TriangulationResult triangulateChecked(const std::vector<Camera>& cameras, const std::vector<Vec2d>& pixels,
+                                       const TriangulationParams& params) {
+    const int n = static_cast<int>(cameras.size());
+    TriangulationResult result;
+    result.method = params.method;
+    result.viewStatus.assign(n, LIFT_OK);
+    detail::Rays rays;
+    bool allLifted = true;
+    for (int i = 0; i < n; ++i) {
+        Vec3d b;
+        result.viewStatus[i] = cameras[i].liftPixel(pixels[i], b);
+        if (result.viewStatus[i] != LIFT_OK) {
+            allLifted = false;
+            continue;
+        }
+        const Vec3d w = cameras[i].R_world_from_cam() * b;
+        const Vec3d c = cameras[i].center();
+        rays.bearings.emplace_back(w[0], w[1], w[2]);
+        rays.centers.emplace_back(c[0], c[1], c[2]);
+    }
+    if (!allLifted) {
+        result.status = STATUS_OUTSIDE_VALID_REGION;
+        return result;
+    }
+    const detail::Normalization nrm = detail::normalizationOf(rays);
+    if (!(nrm.scale > 1e-12 * (1.0 + nrm.origin.norm()))) {
+        result.status = STATUS_DEGENERATE;  // zero baseline: depth is not observable
+        return result;
+    }
+    const detail::Rays unit = detail::normalized(rays, nrm);
+    const detail::AlgebraicSolution alg = detail::solveAlgebraic(unit, params.degenerateTol);
+    if (alg.degenerate) {
+        result.status = STATUS_DEGENERATE;
+        return result;
+    }
+    Eigen::Vector3d xn = alg.point;
+    result.status = STATUS_OK;
+    if (params.method == METHOD_LOCAL) {
+        detail::LocalOptions options;
+        options.minDistance = params.minDistanceRel;
+        options.maxDistance = params.maxDistanceRel;
+        options.xtolRel = params.localXtolRel;
+        options.maxIterations = params.localMaxIterations;
+        const detail::LocalSolution local = detail::refineLocal(unit, alg.point, options);
+        xn = local.point;
+        result.iterations = local.iterations;
+        if (!local.converged && !local.feasible) result.status = STATUS_NOT_CONVERGED;
+        if (xn.norm() > 0.99 * options.maxDistance) result.status = STATUS_DEGENERATE;
+        if (result.status == STATUS_OK && detail::minCosine(unit, xn) <= 1e-9) result.status = STATUS_BEHIND_CAMERA;
+    } else if (detail::minCosine(unit, xn) < 0.0) {
+        result.status = STATUS_BEHIND_CAMERA;
+    }
+    describePoint(cameras, pixels, rays, nrm.origin + nrm.scale * xn, &result);
+    return result;
+}
+
+void checkCameras(const std::vector<Camera>& cameras, const char* where) {
+    for (size_t i = 0; i < cameras.size(); ++i) cameras[i].validate(format("%s: camera %d", where, static_cast<int>(i)).c_str());
+}
+
+}  // namespace
+
+TriangulationResult triangulate(const std::vector<Camera>& cameras, InputArray imagePoints,
+                                const TriangulationParams& params) {
+    const char* where = "triangulate";
+    checkParams(params, where);
+    if (cameras.size() < 2)
+        CV_Error(Error::StsBadArg, format("%s: need at least two views (got %d cameras)", where, static_cast<int>(cameras.size())));
+    checkCameras(cameras, where);
+    const std::vector<double> uv = detail::readPoints(imagePoints, 2, where, "imagePoints");
+    if (uv.size() != 2 * cameras.size())
+        CV_Error(Error::StsBadArg, format("%s: imagePoints has %d points for %d cameras; need one per camera",
+                                          where, static_cast<int>(uv.size() / 2), static_cast<int>(cameras.size())));
+    std::vector<Vec2d> pixels(cameras.size());
+    for (size_t i = 0; i < cameras.size(); ++i) {
+        pixels[i] = Vec2d(uv[2 * i], uv[2 * i + 1]);
+        if (!std::isfinite(pixels[i][0]) || !std::isfinite(pixels[i][1]))
+            CV_Error(Error::StsBadArg, format("%s: imagePoints[%d] is not finite", where, static_cast<int>(i)));
+    }
+    return triangulateChecked(cameras, pixels, params);
+}
+
+std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& cameras, InputArray imagePoints,
+                                                   const TriangulationParams& params) {
+    const char* where = "triangulatePoints";
+    checkParams(params, where);
+    checkCameras(cameras, where);
+    const int V = static_cast<int>(cameras.size());
+    if (V < 2) CV_Error(Error::StsBadArg, format("%s: need at least two cameras (got %d)", where, V));
+    Mat m = imagePoints.getMat();
+    if (m.depth() != CV_64F && m.depth() != CV_32F)
+        CV_Error(Error::StsBadArg, format("%s: imagePoints must be CV_32F or CV_64F", where));
+    int P = 0;
+    if (m.dims == 2 && m.channels() == 1 && m.cols == 2 * V) P = m.rows;
+    else if (m.dims == 2 && m.channels() == 2 && m.cols == V) P = m.rows;
+    else if (m.dims == 3 && m.channels() == 1 && m.size[1] == V && m.size[2] == 2) P = m.size[0];
+    else
+        CV_Error(Error::StsBadArg, format("%s: imagePoints must be (P, V, 2), (P, 2V) or P x V 2-channel with V = %d cameras",
+                                          where, V));
+    Mat flat;
+    m.reshape(1, P).convertTo(flat, CV_64F);
+    std::vector<TriangulationResult> results(static_cast<size_t>(P));
+    std::vector<Camera> seenCams;
+    std::vector<Vec2d> seenPixels;
+    std::vector<int> seenIndex;
+    for (int p = 0; p < P; ++p) {
+        seenCams.clear();
+        seenPixels.clear();
+        seenIndex.clear();
+        const double* row = flat.ptr<double>(p);
+        for (int v = 0; v < V; ++v) {
+            if (std::isnan(row[2 * v]) || std::isnan(row[2 * v + 1])) continue;
+            seenCams.push_back(cameras[v]);
+            seenPixels.emplace_back(row[2 * v], row[2 * v + 1]);
+            seenIndex.push_back(v);
+        }
+        TriangulationResult& r = results[p];
+        if (seenCams.size() < 2) {
+            r.method = params.method;
+            r.status = STATUS_DEGENERATE;
+            r.viewStatus.assign(V, LIFT_NOT_FINITE);
+            for (size_t k = 0; k < seenIndex.size(); ++k) r.viewStatus[seenIndex[k]] = LIFT_OK;
+            continue;
+        }
+        const TriangulationResult seen = triangulateChecked(seenCams, seenPixels, params);
+        r = seen;  // per-view arrays are re-laid over all V cameras, NaN where not seen
+        r.angularErrors.assign(V, std::numeric_limits<double>::quiet_NaN());
+        r.reprojectionErrors.assign(V, std::numeric_limits<double>::quiet_NaN());
+        r.viewStatus.assign(V, LIFT_NOT_FINITE);
+        for (size_t k = 0; k < seenIndex.size(); ++k) {
+            r.viewStatus[seenIndex[k]] = seen.viewStatus[k];
+            if (!seen.angularErrors.empty()) {
+                r.angularErrors[seenIndex[k]] = seen.angularErrors[k];
+                r.reprojectionErrors[seenIndex[k]] = seen.reprojectionErrors[k];
+            }
+        }
+    }
+    return results;
+}
+
+}  // namespace fisheyetri
+}  // namespace cv
