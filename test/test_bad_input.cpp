@@ -1,1 +1,119 @@
+// Misuse throws cv::Exception with a message naming the argument; numerical outcomes are statuses.
+#include <cmath>
+#include <string>
+
 #include <gtest/gtest.h>
+
+#include "opencv2/fisheyetri.hpp"
+
+namespace ft = cv::fisheyetri;
+
+namespace {
+
+const cv::Matx33d kK(300, 0, 600, 0, 200, 400, 0, 0, 1);
+
+std::vector<ft::Camera> twoCameras() {
+    return {ft::Camera(kK, cv::noArray(), 0.5, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0)),
+            ft::Camera(kK, cv::noArray(), 0.5, cv::Vec3d(0, 0, 0), cv::Vec3d(-1, 0, 0))};
+}
+
+const std::vector<cv::Vec2d> kPixels{{610, 400}, {580, 400}};
+
+// Runs f, expects a cv::Exception whose message contains `needle`.
+template <class F>
+void expectThrowMentioning(F f, const std::string& needle) {
+    try {
+        f();
+        ADD_FAILURE() << "no exception; expected one mentioning '" << needle << "'";
+    } catch (const cv::Exception& e) {
+        EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+
+TEST(BadInput, FewerThanTwoViewsThrows) {
+    auto cams = twoCameras();
+    cams.resize(1);
+    expectThrowMentioning([&] { ft::triangulate(cams, std::vector<cv::Vec2d>{kPixels[0]}); }, "two views");
+}
+
+TEST(BadInput, MismatchedCountsThrow) {
+    std::vector<cv::Vec2d> three{kPixels[0], kPixels[1], kPixels[1]};
+    expectThrowMentioning([&] { ft::triangulate(twoCameras(), three); }, "imagePoints");
+}
+
+TEST(BadInput, WrongShapeThrows) {
+    cv::Mat wrong(2, 3, CV_64F, cv::Scalar(1.0));
+    expectThrowMentioning([&] { ft::triangulate(twoCameras(), wrong); }, "imagePoints");
+    cv::Mat ints(2, 2, CV_32S, cv::Scalar(1));
+    expectThrowMentioning([&] { ft::triangulate(twoCameras(), ints); }, "imagePoints");
+}
+
+TEST(BadInput, NanPixelThrows) {
+    std::vector<cv::Vec2d> uv = kPixels;
+    uv[1][0] = std::numeric_limits<double>::quiet_NaN();
+    expectThrowMentioning([&] { ft::triangulate(twoCameras(), uv); }, "imagePoints[1]");
+}
+
+TEST(BadInput, NegativeXiThrows) {
+    expectThrowMentioning([] { ft::Camera(kK, cv::noArray(), -0.2); }, "xi = -0.2");
+    auto cams = twoCameras();
+    cams[1].xi = -0.2;
+    expectThrowMentioning([&] { ft::triangulate(cams, kPixels); }, "camera 1");
+}
+
+TEST(BadInput, NonFiniteXiOrKThrows) {
+    expectThrowMentioning([] { ft::Camera(kK, cv::noArray(), std::nan("")); }, "xi");
+    cv::Matx33d K = kK;
+    K(0, 2) = std::numeric_limits<double>::infinity();
+    expectThrowMentioning([&] { ft::Camera(K, cv::noArray(), 0.5); }, "K");
+    K = kK;
+    K(0, 0) = 0.0;
+    expectThrowMentioning([&] { ft::Camera(K, cv::noArray(), 0.5); }, "fx");
+}
+
+TEST(BadInput, NonRotationThrows) {
+    cv::Matx33d R = cv::Matx33d::eye() * 2.0;
+    expectThrowMentioning([&] { ft::Camera(kK, cv::noArray(), 0.5, R, cv::Vec3d(0, 0, 0)); }, "rotation");
+    expectThrowMentioning([&] { ft::Camera(kK, cv::Mat::zeros(1, 3, CV_64F), 0.5); }, "D");
+}
+
+TEST(BadInput, UnknownMethodOrBadParamsThrow) {
+    ft::TriangulationParams p;
+    p.method = 42;
+    expectThrowMentioning([&] { ft::triangulate(twoCameras(), kPixels, p); }, "method");
+    p = ft::TriangulationParams();
+    p.maxDistanceRel = -1.0;
+    expectThrowMentioning([&] { ft::triangulate(twoCameras(), kPixels, p); }, "maxDistanceRel");
+}
+
+TEST(BadInput, PointsBehindCamerasAreAStatusNotAnError) {
+    // Both rays point away from each other: no finite point in front of both cameras fits.
+    auto cams = twoCameras();
+    std::vector<cv::Vec2d> uv(2);
+    cams[0].projectCam(cv::Vec3d(-0.5, 0, 1), uv[0]);
+    cams[1].projectCam(cv::Vec3d(0.5, 0, 1), uv[1]);
+    const ft::TriangulationResult r = ft::triangulate(cams, uv);
+    EXPECT_EQ(ft::STATUS_BEHIND_CAMERA, r.status);
+}
+
+TEST(BadInput, BatchWithBadShapeThrowsButNanTracksGetStatus) {
+    cv::Mat wrong(3, 5, CV_64F, cv::Scalar(0.0));
+    expectThrowMentioning([&] { ft::triangulatePoints(twoCameras(), wrong); }, "imagePoints");
+    cv::Mat tracks(2, 4, CV_64F, cv::Scalar(std::numeric_limits<double>::quiet_NaN()));
+    tracks.at<double>(0, 0) = 610;
+    tracks.at<double>(0, 1) = 400;
+    tracks.at<double>(0, 2) = 580;
+    tracks.at<double>(0, 3) = 400;
+    const auto results = ft::triangulatePoints(twoCameras(), tracks);
+    ASSERT_EQ(2u, results.size());
+    EXPECT_EQ(ft::STATUS_OK, results[0].status);
+    EXPECT_EQ(ft::STATUS_DEGENERATE, results[1].status);
+}
+
+TEST(BadInput, BadSyntheticSettingsThrow) {
+    ft::SyntheticSettings s;
+    s.numCameras = 1;
+    expectThrowMentioning([&] { ft::makeSyntheticInstance(s, 0); }, "numCameras");
+}

@@ -1,1 +1,190 @@
+// Camera model: parity with cv::omnidir, lift round trips, valid region.
+#include <cmath>
+#include <random>
+
 #include <gtest/gtest.h>
+#include <opencv2/ccalib/omnidir.hpp>
+
+#include "opencv2/fisheyetri.hpp"
+
+namespace ft = cv::fisheyetri;
+
+namespace {
+
+const cv::Matx33d kK(410.0, 1.5, 640.0, 0.0, 395.0, 480.0, 0.0, 0.0, 1.0);
+const cv::Vec4d kD(-0.04, 0.008, 6e-4, -4e-4);
+
+// A unit ray at angle theta from the optical axis, azimuth phi.
+cv::Vec3d rayAt(double theta, double phi) {
+    return cv::Vec3d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+}
+
+// Largest ray angle whose undistorted normalized radius stays within mMax (monotone lens part).
+double angleForRadius(double xi, double mMax) {
+    double lo = 0.0, hi = 0.999 * (xi <= 1.0 ? std::acos(-xi) : std::acos(-1.0 / xi));
+    for (int it = 0; it < 100; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        const double m = std::sin(mid) / (std::cos(mid) + xi);
+        (m <= mMax ? lo : hi) = mid;
+    }
+    return lo;
+}
+
+}  // namespace
+
+TEST(Camera, ProjectionMatchesOmnidirForXiZeroToTwo) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    for (double xi : {0.0, 0.3, 0.5, 1.0, 1.5, 2.0}) {
+        const cv::Vec3d rvec(0.3, -0.2, 0.1), tvec(0.5, -0.3, 2.0);
+        ft::Camera cam(kK, kD, xi, rvec, tvec);
+        const double thetaMax = angleForRadius(xi, 1.2);
+        std::vector<cv::Vec3d> X;
+        for (int k = 0; k < 200; ++k) {
+            const cv::Vec3d ray = rayAt(thetaMax * std::abs(U(rng)), CV_PI * U(rng));
+            const cv::Vec3d Xc = (1.0 + 5.0 * std::abs(U(rng))) * ray;
+            X.push_back(cam.R_world_from_cam() * (Xc - cam.t_cam_from_world));
+        }
+        cv::Mat ours, theirs;
+        ft::projectPoints(X, ours, cam);
+        cv::Mat Xmat(static_cast<int>(X.size()), 1, CV_64FC3, X.data());
+        cv::omnidir::projectPoints(Xmat, theirs, cv::Mat(rvec), cv::Mat(tvec), cv::Mat(kK), xi, cv::Mat(kD));
+        ASSERT_EQ(theirs.total(), ours.total());
+        for (int i = 0; i < ours.rows; ++i) {
+            const cv::Vec2d a = ours.at<cv::Vec2d>(i), b = theirs.at<cv::Vec2d>(i);
+            EXPECT_NEAR(a[0], b[0], 1e-9) << "xi " << xi << " point " << i;
+            EXPECT_NEAR(a[1], b[1], 1e-9) << "xi " << xi << " point " << i;
+        }
+    }
+}
+
+TEST(Lift, ProjectThenLiftRoundTripsWithDistortion) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    for (double xi : {0.0, 0.5, 1.0, 1.5, 2.0}) {
+        ft::Camera cam(kK, kD, xi);
+        const double thetaMax = angleForRadius(xi, 1.2);
+        for (int k = 0; k < 500; ++k) {
+            const cv::Vec3d ray = rayAt(thetaMax * U(rng), 2.0 * CV_PI * U(rng));
+            cv::Vec2d px;
+            ASSERT_EQ(ft::LIFT_OK, cam.projectCam(ray, px));
+            cv::Vec3d b;
+            ASSERT_EQ(ft::LIFT_OK, cam.liftPixel(px, b));
+            EXPECT_LT(cv::norm(b - ray), 1e-9) << "xi " << xi;
+        }
+    }
+}
+
+TEST(Lift, ProjectThenLiftRoundTripsToTheEdgeWithoutDistortion) {
+    for (double xi : {0.0, 0.5, 1.0, 1.5, 2.0}) {
+        ft::Camera cam(kK, cv::noArray(), xi);
+        const double thetaMax = 0.98 * cam.maxRayAngle();
+        for (int k = 0; k <= 200; ++k) {
+            const cv::Vec3d ray = rayAt(thetaMax * k / 200.0, 0.37 * k);
+            cv::Vec2d px;
+            ASSERT_EQ(ft::LIFT_OK, cam.projectCam(ray, px));
+            cv::Vec3d b;
+            ASSERT_EQ(ft::LIFT_OK, cam.liftPixel(px, b));
+            EXPECT_LT(cv::norm(b - ray), 1e-9) << "xi " << xi << " theta " << thetaMax * k / 200.0;
+        }
+    }
+}
+
+TEST(Lift, BackHemisphereRoundTripsForXiAboveOne) {
+    for (double xi : {1.2, 1.5, 2.0}) {
+        ft::Camera cam(kK, kD, xi);
+        ASSERT_GT(cam.maxRayAngle(), CV_PI / 2);
+        // Rays behind the image plane (z < 0), as far as the distortion stays monotone.
+        const double thetaEnd = angleForRadius(xi, 1.2);
+        ASSERT_GT(thetaEnd, CV_PI / 2);
+        for (int k = 1; k <= 50; ++k) {
+            const double theta = CV_PI / 2 + (thetaEnd - CV_PI / 2) * k / 50.0;
+            const cv::Vec3d ray = rayAt(theta, 0.9 * k);
+            cv::Vec2d px;
+            ASSERT_EQ(ft::LIFT_OK, cam.projectCam(ray, px));
+            cv::Vec3d b;
+            ASSERT_EQ(ft::LIFT_OK, cam.liftPixel(px, b));
+            EXPECT_LT(b[2], 0.0);
+            EXPECT_LT(cv::norm(b - ray), 1e-9);
+        }
+    }
+}
+
+TEST(Lift, LiftThenProjectRoundTripsOnPixels) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    for (double xi : {0.0, 0.5, 1.0, 1.5, 2.0}) {
+        ft::Camera cam(kK, kD, xi);
+        // Pixels within the model's image: normalized radius below 1/sqrt(xi^2 - 1) for xi > 1.
+        const double rLim = xi > 1.0 ? 0.95 / std::sqrt(xi * xi - 1.0) : 1.0;
+        int lifted = 0;
+        for (int k = 0; k < 500; ++k) {
+            double a = U(rng), c = U(rng);
+            while (a * a + c * c > 1.0) a = U(rng), c = U(rng);
+            const cv::Vec2d px(640.0 + 410.0 * rLim * a, 480.0 + 395.0 * rLim * c);
+            cv::Vec3d b;
+            if (cam.liftPixel(px, b) != ft::LIFT_OK) continue;
+            ++lifted;
+            EXPECT_NEAR(cv::norm(b), 1.0, 1e-14);
+            cv::Vec2d back;
+            ASSERT_EQ(ft::LIFT_OK, cam.projectCam(b, back));
+            EXPECT_LT(cv::norm(back - px), 1e-9) << "xi " << xi;
+        }
+        EXPECT_GT(lifted, 450) << "xi " << xi;
+    }
+}
+
+TEST(Lift, PixelBeyondModelRadiusIsReportedForXiAboveOne) {
+    const double xi = 1.5;
+    ft::Camera cam(kK, cv::noArray(), xi);
+    const double rMax = 1.0 / std::sqrt(xi * xi - 1.0);
+    cv::Vec3d b;
+    const cv::Vec2d inside(640.0 + 0.99 * rMax * 410.0, 480.0), outside(640.0 + 1.01 * rMax * 410.0, 480.0);
+    EXPECT_EQ(ft::LIFT_OK, cam.liftPixel(inside, b));
+    EXPECT_EQ(ft::LIFT_OUTSIDE_MODEL, cam.liftPixel(outside, b));
+    cv::Mat bearings, status;
+    ft::liftPoints(std::vector<cv::Point2d>{{inside[0], inside[1]}, {outside[0], outside[1]}}, cam, bearings, status);
+    EXPECT_EQ(ft::LIFT_OK, status.at<int>(0));
+    EXPECT_EQ(ft::LIFT_OUTSIDE_MODEL, status.at<int>(1));
+    EXPECT_TRUE(std::isnan(bearings.at<cv::Vec3d>(1)[0]));
+}
+
+TEST(Lift, FoldingDistortionIsReportedNotLifted) {
+    // k1 < 0 large: r (1 + k1 r^2) peaks at r = 1/sqrt(-3 k1); pixels beyond the peak's image cannot be undistorted.
+    ft::Camera cam(kK, cv::Vec4d(-0.3, 0.0, 0.0, 0.0), 0.0);
+    const double rPeak = 1.0 / std::sqrt(0.9), mdPeak = rPeak * (1.0 - 0.3 * rPeak * rPeak);
+    cv::Vec3d b;
+    EXPECT_EQ(ft::LIFT_OK, cam.liftPixel(cv::Vec2d(640.0 + 0.9 * mdPeak * 410.0, 480.0), b));
+    EXPECT_EQ(ft::LIFT_NOT_CONVERGED, cam.liftPixel(cv::Vec2d(640.0 + 1.2 * mdPeak * 410.0, 480.0), b));
+}
+
+TEST(Lift, PixelOutsideImageSizeIsReported) {
+    ft::Camera cam(kK, kD, 0.8, cv::noArray(), cv::noArray(), cv::Size(1280, 960));
+    cv::Vec3d b;
+    EXPECT_EQ(ft::LIFT_OK, cam.liftPixel(cv::Vec2d(10.0, 10.0), b));
+    EXPECT_EQ(ft::LIFT_OUTSIDE_IMAGE, cam.liftPixel(cv::Vec2d(-3.0, 10.0), b));
+    EXPECT_EQ(ft::LIFT_OUTSIDE_IMAGE, cam.liftPixel(cv::Vec2d(100.0, 960.0), b));
+}
+
+TEST(Project, RayBeyondFieldOfViewIsReported) {
+    ft::Camera cam(kK, cv::noArray(), 0.5);  // images rays up to arccos(-0.5) = 120 degrees
+    cv::Vec2d px;
+    EXPECT_EQ(ft::LIFT_OK, cam.projectCam(rayAt(CV_PI * 110.0 / 180.0, 0.0), px));
+    EXPECT_EQ(ft::LIFT_OUTSIDE_MODEL, cam.projectCam(rayAt(CV_PI * 130.0 / 180.0, 0.0), px));
+    ft::Camera wide(kK, cv::noArray(), 2.0);  // arccos(-1/2) = 120 degrees before the fold
+    EXPECT_EQ(ft::LIFT_OUTSIDE_MODEL, wide.projectCam(rayAt(CV_PI * 125.0 / 180.0, 0.0), px));
+    cv::Mat uv, status;
+    ft::projectPoints(std::vector<cv::Point3d>{{0, 0, 1}, {0, 0, -1}}, uv, cam, status);
+    EXPECT_EQ(ft::LIFT_OK, status.at<int>(0));
+    EXPECT_EQ(ft::LIFT_OUTSIDE_MODEL, status.at<int>(1));
+    EXPECT_TRUE(std::isnan(uv.at<cv::Vec2d>(1)[0]));
+}
+
+TEST(Camera, PoseAccessorsAreConsistent) {
+    const cv::Vec3d rvec(0.2, 0.4, -0.1), tvec(1.0, 2.0, 3.0);
+    ft::Camera cam(kK, kD, 0.7, rvec, tvec);
+    const cv::Vec3d c = cam.center();
+    EXPECT_LT(cv::norm(cam.R_cam_from_world * c + cam.t_cam_from_world), 1e-12);
+    EXPECT_LT(cv::norm(cam.rvec() - rvec), 1e-12);
+    EXPECT_LT(cv::norm(cam.R_world_from_cam() * cam.R_cam_from_world, cv::Matx33d::eye(), cv::NORM_INF), 1e-12);
+}

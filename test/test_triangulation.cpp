@@ -1,1 +1,248 @@
+// triangulate(): exactness on clean data, accuracy on the papers' protocol, degeneracies.
+#include <cmath>
+#include <numeric>
+
 #include <gtest/gtest.h>
+
+#include "opencv2/fisheyetri.hpp"
+
+namespace ft = cv::fisheyetri;
+
+namespace {
+
+ft::TriangulationResult run(const ft::SyntheticInstance& inst, int method) {
+    ft::TriangulationParams params;
+    params.method = method;
+    return ft::triangulate(inst.cameras, inst.imagePoints, params);
+}
+
+double meanDistanceToCenters(const ft::SyntheticInstance& inst) {
+    double d = 0.0;
+    for (const auto& c : inst.cameras) d += cv::norm(inst.point - c.center());
+    return d / inst.cameras.size();
+}
+
+const cv::Matx33d kK(300, 0, 600, 0, 200, 400, 0, 0, 1);
+
+}  // namespace
+
+TEST(Triangulate, NoiseFreeRecoversPointForTwoToEightViews) {
+    for (int n = 2; n <= 8; ++n) {
+        ft::SyntheticSettings s;
+        s.numCameras = n;
+        for (uint64_t k = 0; k < 100; ++k) {
+            const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+            const double scale = meanDistanceToCenters(inst);
+            for (int method : {ft::METHOD_ALGEBRAIC, ft::METHOD_LOCAL}) {
+                const ft::TriangulationResult r = run(inst, method);
+                ASSERT_EQ(ft::STATUS_OK, r.status) << "n " << n << " instance " << k;
+                EXPECT_LT(cv::norm(r.point - inst.point), 1e-9 * scale)
+                    << ft::methodToString(method) << " n " << n << " instance " << k;
+                EXPECT_LT(r.residual, 1e-20);
+            }
+        }
+    }
+}
+
+TEST(Triangulate, LocalCostIsNeverBelowAlgebraicOnNoisyProtocol) {
+    for (int n : {2, 3, 4}) {
+        for (double eta : {0.5, 1.0, 1.5, 2.0}) {
+            ft::SyntheticSettings s;
+            s.numCameras = n;
+            s.imageNoise = eta;
+            for (uint64_t k = 0; k < 500; ++k) {
+                const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+                const ft::TriangulationResult alg = run(inst, ft::METHOD_ALGEBRAIC);
+                const ft::TriangulationResult loc = run(inst, ft::METHOD_LOCAL);
+                ASSERT_EQ(ft::STATUS_OK, loc.status) << "n " << n << " eta " << eta << " instance " << k;
+                // On residuals (f = 1 - g) so that the comparison is not lost in round-off of g ~ 1.
+                EXPECT_LE(loc.residual, alg.residual) << "n " << n << " eta " << eta << " instance " << k;
+            }
+        }
+    }
+}
+
+TEST(Triangulate, LocalIsMoreAccurateThanAlgebraicForThreeAndFourViews) {
+    for (int n : {3, 4}) {
+        for (double eta : {0.5, 2.0}) {
+            ft::SyntheticSettings s;
+            s.numCameras = n;
+            s.imageNoise = eta;
+            s.calibrationError = 0.5;
+            double errAlg = 0.0, errLoc = 0.0;
+            for (uint64_t k = 0; k < 500; ++k) {
+                const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+                errAlg += cv::norm(run(inst, ft::METHOD_ALGEBRAIC).point - inst.point);
+                errLoc += cv::norm(run(inst, ft::METHOD_LOCAL).point - inst.point);
+            }
+            EXPECT_LT(errLoc, errAlg) << "n " << n << " eta " << eta;
+        }
+    }
+}
+
+TEST(Triangulate, LocalGradientVanishesAtInteriorOptimum) {
+    ft::SyntheticSettings s;
+    s.numCameras = 4;
+    s.imageNoise = 2.0;
+    for (uint64_t k = 0; k < 50; ++k) {
+        const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+        const ft::TriangulationResult r = run(inst, ft::METHOD_LOCAL);
+        // Central differences of f along each axis, relative to f's curvature scale.
+        const double h = 1e-4 * meanDistanceToCenters(inst);
+        for (int a = 0; a < 3; ++a) {
+            cv::Vec3d e(0, 0, 0);
+            e[a] = h;
+            ft::TriangulationParams p;
+            p.method = ft::METHOD_LOCAL;
+            auto f = [&](const cv::Vec3d& x) {
+                double sum = 0.0;
+                for (size_t i = 0; i < inst.cameras.size(); ++i) {
+                    cv::Vec3d b;
+                    inst.cameras[i].liftPixel(inst.imagePoints[i], b);
+                    const cv::Vec3d w = inst.cameras[i].R_world_from_cam() * b;
+                    const cv::Vec3d u = cv::normalize(x - inst.cameras[i].center());
+                    sum += 0.5 * (u - w).dot(u - w);
+                }
+                return sum / inst.cameras.size();
+            };
+            const double fp = f(r.point + e), fm = f(r.point - e), f0 = f(r.point);
+            EXPECT_GE(fp - f0, -1e-15);
+            EXPECT_GE(fm - f0, -1e-15);
+        }
+    }
+}
+
+TEST(Triangulate, PointBehindImagePlaneIsRecoveredForXiAboveOne) {
+    // Two 220-degree lenses (xi = 1.6) both looking along +z; the point is behind both image planes.
+    const cv::Vec4d D(0, 0, 0, 0);
+    ft::Camera a(kK, D, 1.6, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0));
+    ft::Camera b(kK, D, 1.6, cv::Vec3d(0, 0, 0), cv::Vec3d(-2, 0, 0));
+    const cv::Vec3d X(1.0, 3.0, -1.0);  // 107 degrees off both axes (the lenses see 129)
+    std::vector<cv::Vec2d> uv(2);
+    ASSERT_EQ(ft::LIFT_OK, a.projectCam(a.R_cam_from_world * X + a.t_cam_from_world, uv[0]));
+    ASSERT_EQ(ft::LIFT_OK, b.projectCam(b.R_cam_from_world * X + b.t_cam_from_world, uv[1]));
+    for (int method : {ft::METHOD_ALGEBRAIC, ft::METHOD_LOCAL}) {
+        ft::TriangulationParams p;
+        p.method = method;
+        const ft::TriangulationResult r = ft::triangulate({a, b}, uv, p);
+        EXPECT_EQ(ft::STATUS_OK, r.status);
+        EXPECT_LT(cv::norm(r.point - X), 1e-9);
+    }
+}
+
+TEST(Triangulate, ParallelRaysReportDegenerate) {
+    ft::Camera a(kK, cv::noArray(), 0.5, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0));
+    ft::Camera b(kK, cv::noArray(), 0.5, cv::Vec3d(0, 0, 0), cv::Vec3d(-1, 0, 0));
+    const std::vector<cv::Vec2d> uv{{600, 400}, {600, 400}};  // both on the optical axis
+    for (int method : {ft::METHOD_ALGEBRAIC, ft::METHOD_LOCAL}) {
+        ft::TriangulationParams p;
+        p.method = method;
+        EXPECT_EQ(ft::STATUS_DEGENERATE, ft::triangulate({a, b}, uv, p).status);
+    }
+}
+
+TEST(Triangulate, ZeroBaselineReportsDegenerate) {
+    ft::Camera a(kK, cv::noArray(), 0.5, cv::Vec3d(0, 0, 0), cv::Vec3d(1, 2, 3));
+    ft::Camera b(kK, cv::noArray(), 0.5, cv::Vec3d(0, 0.3, 0), cv::Vec3d(0, 0, 0));
+    b.t_cam_from_world = -(b.R_cam_from_world * a.center());  // same centre, other orientation
+    const std::vector<cv::Vec2d> uv{{620, 410}, {500, 380}};
+    EXPECT_EQ(ft::STATUS_DEGENERATE, ft::triangulate({a, b}, uv).status);
+}
+
+TEST(Triangulate, DivergingRaysReportBehindCamera) {
+    // Camera b at x = 1 looks along +z; the rays meet only behind a (at z < 0 along a's ray).
+    ft::Camera a(kK, cv::noArray(), 0.5, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0));
+    ft::Camera b(kK, cv::noArray(), 0.5, cv::Vec3d(0, 0, 0), cv::Vec3d(-1, 0, 0));
+    // a sees a ray tilted towards +x; b a ray tilted further to +x: they diverge in front.
+    std::vector<cv::Vec2d> uv(2);
+    a.projectCam(cv::Vec3d(0.2, 0, 1), uv[0]);
+    b.projectCam(cv::Vec3d(0.6, 0, 1), uv[1]);
+    for (int method : {ft::METHOD_ALGEBRAIC, ft::METHOD_LOCAL}) {
+        ft::TriangulationParams p;
+        p.method = method;
+        const ft::TriangulationResult r = ft::triangulate({a, b}, uv, p);
+        EXPECT_EQ(ft::STATUS_BEHIND_CAMERA, r.status) << ft::methodToString(method);
+        EXPECT_TRUE(std::isfinite(r.point[0]));
+    }
+}
+
+TEST(Triangulate, PixelOutsideValidRegionReportsStatus) {
+    ft::Camera a(kK, cv::noArray(), 1.5, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0));
+    ft::Camera b(kK, cv::noArray(), 1.5, cv::Vec3d(0, 0, 0), cv::Vec3d(-1, 0, 0));
+    const std::vector<cv::Vec2d> uv{{600, 400}, {600 + 300 * 2.0, 400}};  // radius 2 > 1/sqrt(1.25)
+    const ft::TriangulationResult r = ft::triangulate({a, b}, uv);
+    EXPECT_EQ(ft::STATUS_OUTSIDE_VALID_REGION, r.status);
+    ASSERT_EQ(2u, r.viewStatus.size());
+    EXPECT_EQ(ft::LIFT_OK, r.viewStatus[0]);
+    EXPECT_EQ(ft::LIFT_OUTSIDE_MODEL, r.viewStatus[1]);
+}
+
+TEST(Triangulate, ResultCarriesPerViewErrors) {
+    ft::SyntheticSettings s;
+    s.numCameras = 3;
+    s.imageNoise = 1.0;
+    const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, 3);
+    const ft::TriangulationResult r = run(inst, ft::METHOD_LOCAL);
+    ASSERT_EQ(3u, r.angularErrors.size());
+    ASSERT_EQ(3u, r.reprojectionErrors.size());
+    double f = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_GE(r.angularErrors[i], 0.0);
+        EXPECT_TRUE(std::isfinite(r.reprojectionErrors[i]));
+        f += 1.0 - std::cos(r.angularErrors[i]);
+    }
+    EXPECT_NEAR(f / 3.0, r.residual, 1e-15);
+    EXPECT_NEAR(1.0 - r.residual, r.cost, 1e-15);
+}
+
+TEST(TriangulatePoints, BatchMatchesSinglePointAndKeepsEveryTrack) {
+    ft::SyntheticSettings s;
+    s.numCameras = 4;
+    s.imageNoise = 1.0;
+    const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, 0);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    // Three tracks over the same 4 cameras: all seen; views 1 and 3 seen; one view only.
+    cv::Mat tracks(3, 8, CV_64F, cv::Scalar(nan));
+    for (int v = 0; v < 4; ++v) {
+        tracks.at<double>(0, 2 * v) = inst.imagePoints[v][0];
+        tracks.at<double>(0, 2 * v + 1) = inst.imagePoints[v][1];
+    }
+    for (int v : {1, 3}) {
+        tracks.at<double>(1, 2 * v) = inst.imagePoints[v][0];
+        tracks.at<double>(1, 2 * v + 1) = inst.imagePoints[v][1];
+    }
+    tracks.at<double>(2, 0) = inst.imagePoints[0][0];
+    tracks.at<double>(2, 1) = inst.imagePoints[0][1];
+    const std::vector<ft::TriangulationResult> batch = ft::triangulatePoints(inst.cameras, tracks);
+    ASSERT_EQ(3u, batch.size());
+    const ft::TriangulationResult all = ft::triangulate(inst.cameras, inst.imagePoints);
+    EXPECT_EQ(all.point, batch[0].point);
+    EXPECT_EQ(all.residual, batch[0].residual);
+    const ft::TriangulationResult pair =
+        ft::triangulate({inst.cameras[1], inst.cameras[3]}, std::vector<cv::Vec2d>{inst.imagePoints[1], inst.imagePoints[3]});
+    EXPECT_EQ(pair.point, batch[1].point);
+    ASSERT_EQ(4u, batch[1].angularErrors.size());
+    EXPECT_TRUE(std::isnan(batch[1].angularErrors[0]));
+    EXPECT_EQ(pair.angularErrors[1], batch[1].angularErrors[3]);
+    EXPECT_EQ(ft::STATUS_DEGENERATE, batch[2].status);
+    EXPECT_TRUE(std::isnan(batch[2].point[0]));
+}
+
+TEST(Synthetic, InstancesAreDeterministicAndRespectTheFieldOfView) {
+    ft::SyntheticSettings s;
+    s.numCameras = 5;
+    s.imageNoise = 1.0;
+    s.calibrationError = 1.0;
+    const ft::SyntheticInstance a = ft::makeSyntheticInstance(s, 42), b = ft::makeSyntheticInstance(s, 42);
+    EXPECT_EQ(a.point, b.point);
+    EXPECT_EQ(a.imagePoints[4], b.imagePoints[4]);
+    EXPECT_LE(cv::norm(a.point), 100.0);
+    for (int i = 0; i < 5; ++i) {
+        const ft::Camera& cam = a.trueCameras[i];
+        EXPECT_LE(cv::norm(cam.center()), 100.0);
+        const cv::Vec3d Xc = cam.R_cam_from_world * a.point + cam.t_cam_from_world;
+        EXPECT_GT(Xc[2], 0.0);  // within the 180-degree field of view
+        EXPECT_LE(std::abs(a.imagePoints[i][0] - a.trueImagePoints[i][0]), 1.0);
+        EXPECT_NE(a.cameras[i].K(0, 0), cam.K(0, 0));  // calibration error applied
+    }
+}

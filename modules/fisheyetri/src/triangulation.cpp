@@ -110,7 +110,11 @@ TriangulationResult triangulateChecked(const std::vector<Camera>& cameras, const
         xn = local.point;
         result.iterations = local.iterations;
         if (!local.converged && !local.feasible) result.status = STATUS_NOT_CONVERGED;
-        if (xn.norm() > 0.99 * options.maxDistance) result.status = STATUS_DEGENERATE;
+        // An optimum on the cheirality boundary, or at infinity when the rays meet only behind
+        // a camera, means the rays diverge; at infinity otherwise, they are (nearly) parallel.
+        const bool atInfinity = xn.norm() > 0.99 * options.maxDistance;
+        const bool raysMeetBehind = detail::minCosine(unit, alg.point) < 0.0;
+        if (atInfinity) result.status = raysMeetBehind ? STATUS_BEHIND_CAMERA : STATUS_DEGENERATE;
         if (result.status == STATUS_OK && detail::minCosine(unit, xn) <= 1e-9) result.status = STATUS_BEHIND_CAMERA;
     } else if (detail::minCosine(unit, xn) < 0.0) {
         result.status = STATUS_BEHIND_CAMERA;

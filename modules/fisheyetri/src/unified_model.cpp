@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include <Eigen/LU>
+
 #include "opencv2/fisheyetri/camera.hpp"
 
 namespace cv {

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# One entry point for a fresh Debian 12 clone (run as root, or with sudo available):
+#   bash scripts/quickstart.sh main   installs what is missing, builds, runs the main job
+#   bash scripts/quickstart.sh test   installs what is missing, builds, runs every test
+set -euo pipefail
+cd "$(dirname "$0")/.."
+mode="${1:-main}"
+build_dir="${FISHEYETRI_BUILD_DIR:-build}"
+jobs="${FISHEYETRI_JOBS:-2}"
+
+apt_packages=(build-essential cmake ninja-build pkg-config
+              libopencv-dev libopencv-contrib-dev libeigen3-dev libnlopt-cxx-dev
+              pybind11-dev libgtest-dev python3 python3-venv python3-dev)
+
+install_system_packages() {
+    local missing=()
+    for p in "${apt_packages[@]}"; do
+        dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
+    done
+    if [ ${#missing[@]} -gt 0 ]; then
+        echo "quickstart: installing ${missing[*]}"
+        local sudo=""
+        [ "$(id -u)" -ne 0 ] && sudo="sudo"
+        $sudo apt-get update -qq
+        DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+    fi
+}
+
+build() {
+    cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release
+    cmake --build "$build_dir" -j "$jobs"
+}
+
+install_system_packages
+build
+case "$mode" in
+    main)
+        "$build_dir/samples/paper_tables" --csv="$build_dir/paper_tables.csv" --json="$build_dir/paper_tables.json"
+        ;;
+    test)
+        ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
+        ;;
+    *)
+        echo "usage: bash scripts/quickstart.sh main|test" >&2
+        exit 2
+        ;;
+esac
