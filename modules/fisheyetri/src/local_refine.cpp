@@ -62,12 +62,7 @@ double finite(unsigned, const double* x, double* grad, void* data) {
 }
 
 bool feasible(const Rays& rays, const Eigen::Vector3d& x, const LocalOptions& o) {
-    if (!x.allFinite() || x.norm() > o.maxDistance) return false;
-    for (int i = 0; i < rays.size(); ++i) {
-        const Eigen::Vector3d d = x - rays.centers[i];
-        if (d.norm() < o.minDistance || rays.bearings[i].dot(d) < 0.0) return false;
-    }
-    return true;
+    return isFeasible(rays, x, o.minDistance, o.maxDistance);
 }
 
 // A start for an infeasible x0: the candidate with the largest smallest cosine among x0, the

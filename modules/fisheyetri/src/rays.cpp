@@ -70,6 +70,15 @@ double minCosine(const Rays& rays, const Eigen::Vector3d& x) {
     return m;
 }
 
+bool isFeasible(const Rays& rays, const Eigen::Vector3d& x, double minDistance, double maxDistance) {
+    if (!x.allFinite() || x.norm() > maxDistance) return false;
+    for (int i = 0; i < rays.size(); ++i) {
+        const Eigen::Vector3d d = x - rays.centers[i];
+        if (d.norm() < minDistance || rays.bearings[i].dot(d) < 0.0) return false;
+    }
+    return true;
+}
+
 double angularError(const Eigen::Vector3d& center, const Eigen::Vector3d& bearing, const Eigen::Vector3d& x) {
     const Eigen::Vector3d d = x - center;
     return std::atan2(d.cross(bearing).norm(), d.dot(bearing));

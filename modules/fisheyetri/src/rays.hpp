@@ -41,6 +41,10 @@ Eigen::Matrix3d residualHessian(const Rays& rays, const Eigen::Vector3d& x);
  * of every centre (the cheirality used throughout; valid for any field of view). */
 double minCosine(const Rays& rays, const Eigen::Vector3d& x);
 
+/** The constraints of the criterion: cheirality w_i.(x - c_i) >= 0, ||x - c_i|| >= minDistance
+ * and ||x|| <= maxDistance (normalized frame, origin at the centres' mean). */
+bool isFeasible(const Rays& rays, const Eigen::Vector3d& x, double minDistance, double maxDistance);
+
 /** Angle theta_i (radians) between u_i(x) and w_i, by atan2 (accurate near 0). */
 double angularError(const Eigen::Vector3d& center, const Eigen::Vector3d& bearing, const Eigen::Vector3d& x);
 

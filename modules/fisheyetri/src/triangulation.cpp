@@ -7,6 +7,7 @@
 #include "input.hpp"
 #include "local_refine.hpp"
 #include "rays.hpp"
+#include "sdp_method.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -35,9 +36,11 @@ const char* methodToString(int method) {
 namespace {
 
 void checkParams(const TriangulationParams& p, const char* where) {
-    if (p.method != METHOD_ALGEBRAIC && p.method != METHOD_LOCAL)
-        CV_Error(Error::StsBadArg, format("%s: method %d is not available (use METHOD_ALGEBRAIC or METHOD_LOCAL)",
+    if (p.method != METHOD_ALGEBRAIC && p.method != METHOD_LOCAL && p.method != METHOD_SDP)
+        CV_Error(Error::StsBadArg, format("%s: method %d is not available (use METHOD_ALGEBRAIC, METHOD_LOCAL or METHOD_SDP)",
                                           where, p.method));
+    if (!(p.certRelTol >= 0.0) || !(p.certAbsTol >= 0.0) || p.sdpMaxIterations < 1)
+        CV_Error(Error::StsBadArg, format("%s: certRelTol >= 0, certAbsTol >= 0 and sdpMaxIterations >= 1 required", where));
     if (!(p.minDistanceRel >= 0.0) || !(p.maxDistanceRel > p.minDistanceRel) || !std::isfinite(p.maxDistanceRel))
         CV_Error(Error::StsBadArg, format("%s: need 0 <= minDistanceRel < maxDistanceRel < inf", where));
     if (!(p.degenerateTol >= 0.0) || !(p.localXtolRel > 0.0) || p.localMaxIterations < 1)
@@ -100,7 +103,7 @@ TriangulationResult triangulateChecked(const std::vector<Camera>& cameras, const
     }
     Eigen::Vector3d xn = alg.point;
     result.status = STATUS_OK;
-    if (params.method == METHOD_LOCAL) {
+    if (params.method == METHOD_LOCAL || params.method == METHOD_SDP) {
         detail::LocalOptions options;
         options.minDistance = params.minDistanceRel;
         options.maxDistance = params.maxDistanceRel;
@@ -119,7 +122,38 @@ TriangulationResult triangulateChecked(const std::vector<Camera>& cameras, const
     } else if (detail::minCosine(unit, xn) < 0.0) {
         result.status = STATUS_BEHIND_CAMERA;
     }
+    if (params.method == METHOD_SDP && result.status == STATUS_OK) {
+        // The relaxation, re-centred at the local optimum (TAC 2014 Theorems 1-2).
+        thread_local detail::SdpTriangulator triangulator;
+        detail::SdpOptions options;
+        options.sparse = params.sdpSparse;
+        options.minDistance = params.minDistanceRel;
+        options.maxDistance = params.maxDistanceRel;
+        options.certRelTol = params.certRelTol;
+        options.certAbsTol = params.certAbsTol;
+        options.settings.maxIterations = params.sdpMaxIterations;
+        const detail::SdpOutcome sdp = triangulator.solve(unit, xn, options);
+        xn = sdp.point;
+        result.exact = sdp.exact;
+        if (std::isfinite(sdp.residualLowerBound)) {
+            result.residualLowerBound = sdp.residualLowerBound;
+            result.bound = 1.0 - sdp.residualLowerBound;
+        }
+        result.status = sdp.exact ? STATUS_OK : STATUS_NOT_CERTIFIED;
+        result.iterations += sdp.info.iterations;
+        SolverInfo& si = result.solver;
+        si.status = static_cast<int>(sdp.info.status);
+        si.statusName = sdp::toString(sdp.info.status);
+        si.iterations = sdp.info.iterations;
+        si.primalObjective = sdp.info.primalObjective;
+        si.dualObjective = sdp.info.dualObjective;
+        si.primalResidual = sdp.info.primalResidual;
+        si.dualResidual = sdp.info.dualResidual;
+        si.gap = sdp.info.gap;
+        si.solveTime = sdp.info.solveTime;
+    }
     describePoint(cameras, pixels, rays, nrm.origin + nrm.scale * xn, &result);
+    if (std::isfinite(result.residualLowerBound)) result.gap = result.residual - result.residualLowerBound;
     return result;
 }
 

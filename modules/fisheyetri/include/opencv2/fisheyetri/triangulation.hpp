@@ -61,6 +61,29 @@ struct CV_EXPORTS TriangulationParams {
     double localXtolRel = 1e-13;
     /** Local solver: iteration (evaluation) cap. Default 500. */
     int localMaxIterations = 500;
+    /** METHOD_SDP: use the correlatively sparse relaxation (cliques {x, y_i}) instead of the
+     * dense one. Default false. */
+    bool sdpSparse = false;
+    /** METHOD_SDP, Theorem 2 test on the residual f = 1 - g: certified ("exact") when the point
+     * is feasible and f - f_lower <= max(certRelTol * f, certAbsTol). Default 1e-6. */
+    double certRelTol = 1e-6;
+    /** See certRelTol. Default 1e-14. */
+    double certAbsTol = 1e-14;
+    /** METHOD_SDP: interior-point iteration cap. Default 100. */
+    int sdpMaxIterations = 100;
+};
+
+/** @brief What the embedded SDP solver reported (METHOD_SDP); status -1 when it did not run. */
+struct CV_EXPORTS SolverInfo {
+    int status = -1;               //!< cv::fisheyetri::sdp::Status as int; -1 = not run
+    std::string statusName = "NOT_RUN";
+    int iterations = 0;
+    double primalObjective = 0.0;  //!< scaled units of the relaxation
+    double dualObjective = 0.0;
+    double primalResidual = 0.0;
+    double dualResidual = 0.0;
+    double gap = 0.0;
+    double solveTime = 0.0;        //!< seconds
 };
 
 /** @brief Everything triangulate() knows about one point. */
@@ -83,6 +106,7 @@ struct CV_EXPORTS TriangulationResult {
     std::vector<double> angularErrors;       //!< (n) theta_i in radians
     std::vector<double> reprojectionErrors;  //!< (n) pixels; NaN where the point cannot be imaged
     std::vector<int> viewStatus;             //!< (n) LiftStatus of each view's pixel
+    SolverInfo solver;                       //!< the SDP solver's report (METHOD_SDP)
 };
 
 /** @brief Triangulates one scene point from its images in n >= 2 generalized cameras.

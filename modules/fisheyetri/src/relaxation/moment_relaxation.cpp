@@ -1,0 +1,316 @@
+// Building the moment relaxation (TAC 2014 eqs. 16-22) in the solver's (D) form.
+#include "moment_relaxation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+RelaxationFrame makeFrame(const Rays& rays, const Eigen::Vector3d& x0, double minDistance, double maxDistance) {
+    RelaxationFrame frame;
+    frame.x0 = x0;
+    const double f0 = residual(rays, x0);
+    frame.tau = std::min(0.3, std::max(1e-8, std::sqrt(std::max(f0, 0.0))));
+    double s = std::numeric_limits<double>::infinity();
+    for (const auto& c : rays.centers) s = std::min(s, (x0 - c).norm());
+    frame.sigma = frame.tau * s;
+    frame.minDistance = minDistance;
+    frame.maxDistance = maxDistance;
+    return frame;
+}
+
+namespace {
+
+std::string keyString(const std::vector<std::pair<int, int>>& monomial) {
+    std::string key;
+    for (const auto& ve : monomial) key += std::to_string(ve.first) + "^" + std::to_string(ve.second) + ",";
+    return key;
+}
+
+void normalizeMaxAbs(Polynomial& p) {
+    double m = 0.0;
+    for (double c : p.coef) m = std::max(m, std::abs(c));
+    if (m > 0.0)
+        for (double& c : p.coef) c /= m;
+}
+
+}  // namespace
+
+int MomentRelaxation::addMoment(const std::vector<std::pair<int, int>>& monomial) {
+    const std::string key = keyString(monomial);
+    const auto it = momentId_.find(key);
+    if (it != momentId_.end()) return it->second;
+    const int id = numMoments_++;
+    momentId_[key] = id;
+    return id;
+}
+
+MomentRelaxation::MomentRelaxation(int numViews, bool sparse) : n_(numViews), sparse_(sparse) {
+    if (numViews < 2) throw std::invalid_argument("MomentRelaxation: need at least two views");
+    const int N = 3 + n_;
+    if (!sparse_ && N > 24) throw std::invalid_argument("MomentRelaxation: the dense relaxation supports up to 21 views");
+    addMoment({});  // moment 0: the constant monomial
+    const int numCliques = sparse_ ? n_ : 1;
+    for (int c = 0; c < numCliques; ++c) {
+        std::vector<int> vars;
+        if (sparse_) vars = {0, 1, 2, 3 + c};
+        else
+            for (int v = 0; v < N; ++v) vars.push_back(v);
+        Clique clique{vars, MonomialBasis(static_cast<int>(vars.size()), 4), {}, 0, 0};
+        clique.order1 = clique.basis.sizeUpToDegree(1);
+        clique.order2 = clique.basis.sizeUpToDegree(2);
+        for (int m = 0; m < clique.basis.size(); ++m) {
+            std::vector<std::pair<int, int>> mono;
+            for (int k = 0; k < static_cast<int>(vars.size()); ++k) {
+                const int e = clique.basis.exponent(m, k);
+                if (e > 0) mono.emplace_back(vars[k], e);
+            }
+            std::sort(mono.begin(), mono.end());
+            clique.moment.push_back(addMoment(mono));
+        }
+        cliques_.push_back(std::move(clique));
+    }
+    for (int i = 0; i < n_; ++i) {
+        const int c = sparse_ ? i : 0;
+        equalityClique_.push_back(c);
+        etaMoment_.push_back(addMoment({{3 + i, 1}}));
+    }
+    int block = numCliques;
+    for (int i = 0; i < n_; ++i)
+        for (int kind = 0; kind < 3; ++kind) localizers_.push_back({sparse_ ? i : 0, block++});
+    localizers_.push_back({0, block++});
+    for (int k = 0; k < 3; ++k) firstMoment_.push_back(addMoment({{k, 1}}));
+    for (int i = 0; i < n_; ++i) firstMoment_.push_back(etaMoment_[i]);
+
+    kOfMoment_.assign(numMoments_, -1);
+    for (int id = 1; id < numMoments_; ++id) {
+        if (std::find(etaMoment_.begin(), etaMoment_.end(), id) != etaMoment_.end()) continue;
+        kOfMoment_[id] = static_cast<int>(varOfMoment_.size());
+        varOfMoment_.push_back(id);
+    }
+    recordStructure();
+}
+
+void MomentRelaxation::recordStructure() {
+    // Generic random data gives every structurally possible coefficient a non-zero value, so the
+    // layout recorded here holds every entry any later point can produce.
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    Rays rays;
+    for (int i = 0; i < n_; ++i) {
+        rays.centers.emplace_back(U(rng), U(rng), U(rng));
+        rays.bearings.push_back(Eigen::Vector3d(U(rng), U(rng), U(rng)).normalized());
+    }
+    RelaxationFrame frame;
+    frame.x0 = Eigen::Vector3d(U(rng), U(rng), U(rng)) * 3.0;
+    frame.tau = 0.37;
+    frame.sigma = 0.61;
+    frame.minDistance = 0.013;
+    frame.maxDistance = 7.0;
+    sdp::Problem problem;
+    recorded_ = false;
+    build(rays, frame, &problem);
+    recorded_ = true;
+}
+
+double MomentRelaxation::build(const Rays& rays, const RelaxationFrame& frame, sdp::Problem* problem) {
+    if (rays.size() != n_) throw std::invalid_argument("MomentRelaxation::build: wrong number of views");
+    const double tau = frame.tau, sigma = frame.sigma;
+    objective_.assign(cliques_.size(), Polynomial());
+    for (size_t c = 0; c < cliques_.size(); ++c) objective_[c] = Polynomial::constant(cliques_[c].basis, 0.0);
+    equality_.assign(n_, Polynomial());
+    inequality_.assign(localizers_.size(), Polynomial());
+
+    for (int i = 0; i < n_; ++i) {
+        const int c = equalityClique_[i];
+        const MonomialBasis& B = cliques_[c].basis;
+        const int etaLocal = sparse_ ? 3 : 3 + i;
+        const Eigen::Vector3d d0 = frame.x0 - rays.centers[i];
+        const double r0 = d0.norm();
+        const Eigen::Vector3d u0 = d0 / r0, &w = rays.bearings[i];
+        const double a = sigma / r0;
+        // q(z) = u0 + a delta (3 polynomials), s(z) = 1 + tau eta_i.
+        std::vector<Polynomial> q(3);
+        for (int k = 0; k < 3; ++k) {
+            q[k] = Polynomial::constant(B, u0[k]);
+            addScaled(q[k], Polynomial::variable(B, k), a);
+        }
+        Polynomial s = Polynomial::constant(B, 1.0);
+        addScaled(s, Polynomial::variable(B, etaLocal), tau);
+        // Objective (1/2n) ||w - s q||^2 / tau^2: the papers' criterion as an SOS residual.
+        for (int k = 0; k < 3; ++k) {
+            Polynomial e = Polynomial::constant(B, w[k]);
+            addScaled(e, multiply(B, s, q[k]), -1.0);
+            addScaled(objective_[c], multiply(B, e, e), 0.5 / (n_ * tau * tau));
+        }
+        // l_i = s^2 ||q||^2 - 1 = 0 (y_i ||x - c_i|| = 1), divided by tau.
+        Polynomial qq = Polynomial::constant(B, 0.0);
+        for (int k = 0; k < 3; ++k) addScaled(qq, multiply(B, q[k], q[k]), 1.0);
+        Polynomial l = multiply(B, multiply(B, s, s), qq);
+        l.coef[0] -= 1.0;
+        for (double& v : l.coef) v /= tau;
+        equality_[i] = l;
+        // m: y_i >= 0; cheirality w.(x - c_i) >= 0; ||x - c_i||^2 >= eps^2 (each scaled by r0).
+        Polynomial wq = Polynomial::constant(B, 0.0);
+        for (int k = 0; k < 3; ++k) addScaled(wq, q[k], w[k]);
+        Polynomial away = qq;
+        away.coef[0] -= (frame.minDistance / r0) * (frame.minDistance / r0);
+        inequality_[3 * i] = s;
+        inequality_[3 * i + 1] = wq;
+        inequality_[3 * i + 2] = away;
+    }
+    {
+        // rho^2 - ||x||^2 >= 0, divided by rho^2, in clique 0.
+        const MonomialBasis& B = cliques_[0].basis;
+        Polynomial m = Polynomial::constant(B, 1.0);
+        for (int k = 0; k < 3; ++k) {
+            Polynomial xk = Polynomial::constant(B, frame.x0[k] / frame.maxDistance);
+            addScaled(xk, Polynomial::variable(B, k), sigma / frame.maxDistance);
+            addScaled(m, multiply(B, xk, xk), -1.0);
+        }
+        inequality_.back() = m;
+    }
+    for (auto& m : inequality_) normalizeMaxAbs(m);
+
+    // Elimination of the moment of eta_i through L(l_i) = 0.
+    elimination_.assign(n_, std::vector<double>());
+    for (int i = 0; i < n_; ++i) {
+        const Clique& cl = cliques_[equalityClique_[i]];
+        const int etaLocal = sparse_ ? 3 : 3 + i;
+        const int etaIndex = cl.basis.variable(etaLocal);
+        const double pivot = equality_[i].coef[etaIndex];
+        std::vector<double>& E = elimination_[i];
+        E.assign(numMoments_, 0.0);
+        for (int m = 0; m < cl.basis.size(); ++m)
+            if (m != etaIndex) E[cl.moment[m]] += -equality_[i].coef[m] / pivot;
+    }
+    emit(problem, !recorded_);
+    return objectiveConstant_;
+}
+
+int MomentRelaxation::slot(int k, int block, int row, int col) const {
+    const unsigned long long key = ((static_cast<unsigned long long>(k) * 4096ull + block) * 4096ull + row) * 4096ull + col;
+    const auto it = slotOf_.find(key);
+    return it == slotOf_.end() ? -1 : it->second;
+}
+
+void MomentRelaxation::emit(sdp::Problem* problem, bool record) {
+    const int K = numVariables();
+    const int numBlocks = static_cast<int>(cliques_.size() + localizers_.size());
+    if (record) {
+        slotOf_.clear();
+        problem->psdBlockSizes.clear();
+        for (const auto& c : cliques_) problem->psdBlockSizes.push_back(c.order2);
+        for (const auto& l : localizers_) problem->psdBlockSizes.push_back(cliques_[l.clique].order1);
+        problem->lpSize = 0;
+        problem->A.assign(K, {});
+    } else {
+        for (auto& Ak : problem->A)
+            for (auto& e : Ak) e.value = 0.0;
+    }
+    problem->C.clear();
+    problem->b.setZero(K);
+    (void)numBlocks;
+
+    // Affine accumulator over the solver variables, with elimination of the eta moments.
+    std::vector<double> acc(K, 0.0);
+    std::vector<int> touched;
+    double constant = 0.0;
+    std::vector<int> etaOwner(numMoments_, -1);
+    for (int i = 0; i < n_; ++i) etaOwner[etaMoment_[i]] = i;
+    auto addK = [&](int k, double v) {
+        if (acc[k] == 0.0) touched.push_back(k);
+        acc[k] += v;
+        if (acc[k] == 0.0) acc[k] = 1e-300;  // keep it in the touched set (structure must not depend on cancellation)
+    };
+    auto accumulate = [&](int id, double coef) {
+        if (id == 0) {
+            constant += coef;
+        } else if (etaOwner[id] >= 0) {
+            const std::vector<double>& E = elimination_[etaOwner[id]];
+            constant += coef * E[0];
+            for (int beta = 1; beta < numMoments_; ++beta)
+                if (E[beta] != 0.0) addK(kOfMoment_[beta], coef * E[beta]);
+        } else {
+            addK(kOfMoment_[id], coef);
+        }
+    };
+    auto flush = [&](int block, int row, int col) {
+        if (constant != 0.0) problem->C.push_back({block, row, col, constant});
+        for (int k : touched) {
+            const double value = acc[k] == 1e-300 ? 0.0 : acc[k];
+            if (record) {
+                const unsigned long long key = ((static_cast<unsigned long long>(k) * 4096ull + block) * 4096ull + row) * 4096ull + col;
+                slotOf_[key] = static_cast<int>(problem->A[k].size());
+                problem->A[k].push_back({block, row, col, -value});
+            } else {
+                const int s = slot(k, block, row, col);
+                if (s < 0) throw std::logic_error("MomentRelaxation: entry outside the recorded structure");
+                problem->A[k][s].value = -value;
+            }
+            acc[k] = 0.0;
+        }
+        touched.clear();
+        constant = 0.0;
+    };
+
+    // Moment matrices: M[a][b] = v_{a b}.
+    for (size_t c = 0; c < cliques_.size(); ++c) {
+        const Clique& cl = cliques_[c];
+        for (int a = 0; a < cl.order2; ++a)
+            for (int b = a; b < cl.order2; ++b) {
+                accumulate(cl.moment[cl.basis.product(a, b)], 1.0);
+                flush(static_cast<int>(c), a, b);
+            }
+    }
+    // Localizing matrices: L[a][b] = sum_g m_g v_{g a b}.
+    for (size_t j = 0; j < localizers_.size(); ++j) {
+        const Clique& cl = cliques_[localizers_[j].clique];
+        const Polynomial& m = inequality_[j];
+        for (int a = 0; a < cl.order1; ++a)
+            for (int b = a; b < cl.order1; ++b) {
+                const int ab = cl.basis.product(a, b);
+                for (int g = 0; g < cl.basis.size(); ++g) {
+                    if (m.coef[g] == 0.0) continue;
+                    accumulate(cl.moment[cl.basis.product(g, ab)], m.coef[g]);
+                }
+                flush(localizers_[j].block, a, b);
+            }
+    }
+    // Objective: minimize sum_a o_a v_a  <=>  (D) maximize b^T y with b = -o.
+    for (size_t c = 0; c < cliques_.size(); ++c) {
+        const Clique& cl = cliques_[c];
+        for (int m = 0; m < cl.basis.size(); ++m)
+            if (objective_[c].coef[m] != 0.0) accumulate(cl.moment[m], objective_[c].coef[m]);
+    }
+    objectiveConstant_ = constant;
+    for (int k : touched) {
+        problem->b[k] = -(acc[k] == 1e-300 ? 0.0 : acc[k]);
+        acc[k] = 0.0;
+    }
+    touched.clear();
+    constant = 0.0;
+}
+
+Eigen::VectorXd MomentRelaxation::firstMoments(const Eigen::VectorXd& y) const {
+    auto value = [&](int id) { return id == 0 ? 1.0 : y[kOfMoment_[id]]; };
+    Eigen::VectorXd z(3 + n_);
+    for (int k = 0; k < 3; ++k) z[k] = value(firstMoment_[k]);
+    for (int i = 0; i < n_; ++i) {
+        const std::vector<double>& E = elimination_[i];
+        double v = E[0];
+        for (int beta = 1; beta < numMoments_; ++beta)
+            if (E[beta] != 0.0) v += E[beta] * value(beta);
+        z[3 + i] = v;
+    }
+    return z;
+}
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv

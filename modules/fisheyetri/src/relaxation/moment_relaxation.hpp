@@ -1,0 +1,116 @@
+// The SOS / moment relaxation of Chesi (TAC 2014, eqs. 16-22) for the embedded SDP solver.
+#ifndef FISHEYETRI_SRC_RELAXATION_MOMENT_RELAXATION_HPP
+#define FISHEYETRI_SRC_RELAXATION_MOMENT_RELAXATION_HPP
+
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "opencv2/fisheyetri/sdp.hpp"
+#include "monomials.hpp"
+#include "../rays.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+/** The data of one point in the frame the relaxation is solved in.
+ *
+ * Rays are normalized (rig in a unit ball about the origin). The variables are re-centred at the
+ * best local estimate x0 and scaled: z = (delta, eta) with
+ *   x = x0 + sigma delta,   y_i = (1 + tau eta_i) / r0_i,   r0_i = ||x0 - c_i||,   sigma = tau s,
+ * tau = sqrt(f(x0)) (clamped) and s = min_i r0_i, so that the optimum sits at |z| ~ 1 and the
+ * objective f / tau^2 is ~ 1: the same SDP as the papers', far better conditioned. */
+struct RelaxationFrame {
+    Eigen::Vector3d x0 = Eigen::Vector3d::Zero();
+    double tau = 1.0;
+    double sigma = 1.0;
+    double minDistance = 1e-6;  //!< eps (normalized frame)
+    double maxDistance = 1e6;   //!< rho: ||x|| <= rho (normalized frame)
+};
+
+/** The frame for rays and a local estimate x0 (tau from f(x0), clamped to [1e-8, 0.3]). */
+RelaxationFrame makeFrame(const Rays& rays, const Eigen::Vector3d& x0, double minDistance, double maxDistance);
+
+/** Structure of the relaxation for n views, built once per (n, sparse) and reused.
+ *
+ * Moment (dual) form, which is the (D) side of the solver: y = the moments of degree <= 4 of z,
+ * free; Z = the moment matrix (monomials of degree <= 2) and one localizing matrix per inequality
+ * m_j (multiplier monomials of degree <= 1: the lowest-degree multipliers s_j that keep p of
+ * degree 4, as in the paper); the equalities L(l_i) = 0 (multipliers r_i of degree 0) are used to
+ * eliminate the first moment of eta_i. The (P) side is then the SOS / Gram form of eq. (22): its
+ * X blocks are the Gram matrices of p and of the s_j, and f_lower = f(0)-constant - <C, X>.
+ *
+ * Dense: one clique with all 3 + n variables. Sparse (correlative sparsity): cliques
+ * {delta, eta_i}, one moment matrix of size 15 per clique. */
+class MomentRelaxation {
+public:
+    MomentRelaxation(int numViews, bool sparse);
+
+    int numViews() const { return n_; }
+    bool sparse() const { return sparse_; }
+    int numMoments() const { return numMoments_; }  //!< including the constant moment 0
+    int numVariables() const { return static_cast<int>(varOfMoment_.size()); }
+
+    /** Fills `problem` for the point (values change, structure is fixed per relaxation); returns
+     * the objective constant o_0 (scaled units: f / tau^2). */
+    double build(const Rays& rays, const RelaxationFrame& frame, sdp::Problem* problem);
+
+    /** Moments of the first-order monomials (delta_0..2, eta_0..n-1) from the solver's y. */
+    Eigen::VectorXd firstMoments(const Eigen::VectorXd& y) const;
+
+    /** Block of the moment matrix of clique 0 and its local monomial -> variable index (-1 for
+     * the constant): used to extract a point from the Gram matrix (eigenvector method). */
+    int momentBlockSize() const { return static_cast<int>(cliques_[0].order2); }
+    /** Global variable (0..2 delta, 3 + i eta_i) of local degree-1 monomial k of clique 0. */
+    int cliqueVariable(int clique, int k) const { return cliques_[clique].vars[k]; }
+    int cliqueSize(int clique) const { return static_cast<int>(cliques_[clique].vars.size()); }
+
+private:
+    struct Clique {
+        std::vector<int> vars;          // global variables, local order
+        MonomialBasis basis;            // local monomials of degree <= 4
+        std::vector<int> moment;        // local monomial -> global moment id (0 = constant)
+        int order1 = 0, order2 = 0;     // number of local monomials of degree <= 1, <= 2
+    };
+    struct Localizer {                  // one inequality m_j >= 0 and its localizing block
+        int clique = 0;
+        int block = 0;
+    };
+    // An affine expression in the moments, accumulated per block entry.
+    int addMoment(const std::vector<std::pair<int, int>>& monomial);
+    void recordStructure();
+    void emit(sdp::Problem* problem, bool record);
+    int slot(int k, int block, int row, int col) const;
+
+    int n_;
+    bool sparse_;
+    std::vector<Clique> cliques_;
+    std::vector<int> equalityClique_;               // l_i lives in clique equalityClique_[i]
+    std::vector<Localizer> localizers_;             // 3n + 1 inequalities
+    std::vector<int> etaMoment_;                    // global moment id of eta_i (eliminated)
+    std::vector<int> firstMoment_;                  // global moment ids of delta_0..2, eta_i
+    int numMoments_ = 0;
+    std::vector<int> varOfMoment_;                  // solver variable k -> moment id
+    std::vector<int> kOfMoment_;                    // moment id -> solver variable (-1: constant or eliminated)
+    std::vector<std::vector<int>> momentKey_;       // moment id -> sorted (var, exp) flattened
+    std::unordered_map<std::string, int> momentId_;
+
+    // Per-point polynomials (local bases), filled by build().
+    std::vector<Polynomial> objective_;             // per clique, f / tau^2
+    std::vector<Polynomial> equality_;              // l_i (in its clique)
+    std::vector<Polynomial> inequality_;            // m_j (in its clique)
+    std::vector<std::vector<double>> elimination_;  // per i: moment id -> coefficient (dense over moments), [0] = constant
+    double objectiveConstant_ = 0.0;
+
+    // Fixed emission layout: position -> slot in problem->A[k].
+    std::unordered_map<unsigned long long, int> slotOf_;
+    bool recorded_ = false;
+};
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
+
+#endif

@@ -1,0 +1,106 @@
+// METHOD_SDP pipeline (Chesi TAC 2014 Theorems 1-2) on the embedded solver.
+#include "sdp_method.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+
+#include "local_refine.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+namespace {
+
+Candidate describe(const Rays& rays, const Eigen::Vector3d& point, const SdpOptions& options) {
+    Candidate c;
+    c.point = point;
+    c.valid = point.allFinite();
+    if (!c.valid) return c;
+    c.residual = residual(rays, point);
+    c.feasible = isFeasible(rays, point, options.minDistance, options.maxDistance);
+    return c;
+}
+
+}  // namespace
+
+double lowerBoundFromSolution(const RelaxationFrame& frame, double objectiveConstant, const sdp::Info& info) {
+    const double best = std::max(info.primalObjective, info.dualObjective);
+    return frame.tau * frame.tau * (objectiveConstant - best);
+}
+
+Candidate candidateFromMoments(const Rays& rays, const RelaxationFrame& frame, const MomentRelaxation& relaxation,
+                               const sdp::Solution& solution, const SdpOptions& options) {
+    const Eigen::VectorXd z = relaxation.firstMoments(solution.y);
+    return describe(rays, frame.x0 + frame.sigma * z.head<3>(), options);
+}
+
+Candidate candidateFromEigenvector(const Rays& rays, const RelaxationFrame& frame, const MomentRelaxation& relaxation,
+                                   const sdp::Solution& solution, const SdpOptions& options) {
+    if (solution.X.empty()) return Candidate();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(solution.X[0]);
+    if (eig.info() != Eigen::Success) return Candidate();
+    const Eigen::VectorXd v = eig.eigenvectors().col(0);
+    // Local monomials of degree 1 of clique 0 sit at indices 1..cliqueSize; the first three are delta.
+    Eigen::Vector3d delta;
+    for (int k = 0; k < 3; ++k) delta[k] = v[1 + k] / v[0];
+    (void)relaxation;
+    return describe(rays, frame.x0 + frame.sigma * delta, options);
+}
+
+bool certifies(double residual, bool feasible, double residualLowerBound, const SdpOptions& options) {
+    if (!feasible || !std::isfinite(residual) || !std::isfinite(residualLowerBound)) return false;
+    return residual - residualLowerBound <= std::max(options.certRelTol * residual, options.certAbsTol);
+}
+
+SdpOutcome SdpTriangulator::solve(const Rays& rays, const Eigen::Vector3d& x0, const SdpOptions& options) {
+    const int n = rays.size();
+    std::unique_ptr<Shape>& shape = shapes_[{n, options.sparse}];
+    if (!shape) {
+        shape.reset(new Shape());
+        shape->relaxation.reset(new MomentRelaxation(n, options.sparse));
+    }
+    SdpOutcome out;
+    out.point = x0;
+    out.residual = residual(rays, x0);
+
+    const RelaxationFrame frame = makeFrame(rays, x0, options.minDistance, options.maxDistance);
+    const double constant = shape->relaxation->build(rays, frame, &shape->problem);
+    out.info = sdp::solve(shape->problem, options.settings, shape->workspace, &shape->solution);
+    const bool solved = out.info.status == sdp::SOLVED || out.info.status == sdp::SOLVED_INACCURATE;
+    if (!solved) return out;
+    out.residualLowerBound = lowerBoundFromSolution(frame, constant, out.info);
+
+    out.fromMoments = candidateFromMoments(rays, frame, *shape->relaxation, shape->solution, options);
+    out.fromEigenvector = candidateFromEigenvector(rays, frame, *shape->relaxation, shape->solution, options);
+    {
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(shape->solution.Z[0], Eigen::EigenvaluesOnly);
+        const Eigen::VectorXd ev = eig.eigenvalues();
+        const double top = std::max(ev.maxCoeff(), 1e-300);
+        out.momentRank = static_cast<int>((ev.array() > 1e-6 * top).count());
+    }
+    // Best feasible point: the local estimate, or the polished moment candidate if better.
+    Candidate best = describe(rays, x0, options);
+    for (const Candidate* c : {&out.fromMoments, &out.fromEigenvector}) {
+        if (!c->valid) continue;
+        Candidate polished = *c;
+        if (options.polish && c->feasible) {
+            LocalOptions lo;
+            lo.minDistance = options.minDistance;
+            lo.maxDistance = options.maxDistance;
+            const LocalSolution ls = refineLocal(rays, c->point, lo);
+            polished = describe(rays, ls.point, options);
+        }
+        if (polished.feasible && (!best.feasible || polished.residual < best.residual)) best = polished;
+    }
+    out.point = best.point;
+    out.residual = best.residual;
+    out.exact = (out.info.status == sdp::SOLVED) && certifies(best.residual, best.feasible, out.residualLowerBound, options);
+    return out;
+}
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv

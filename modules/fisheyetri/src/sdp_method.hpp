@@ -1,0 +1,81 @@
+// METHOD_SDP: relaxation -> embedded SDP solve -> candidate extraction -> Theorem 2 test.
+#ifndef FISHEYETRI_SRC_SDP_METHOD_HPP
+#define FISHEYETRI_SRC_SDP_METHOD_HPP
+
+#include <map>
+#include <memory>
+
+#include "opencv2/fisheyetri/sdp.hpp"
+#include "rays.hpp"
+#include "relaxation/moment_relaxation.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+struct SdpOptions {
+    bool sparse = false;          //!< correlatively sparse relaxation (cliques {x, y_i})
+    double minDistance = 1e-6;    //!< eps (normalized frame)
+    double maxDistance = 1e6;     //!< rho (normalized frame)
+    /** Theorem 2 test: f(x) - f_lower <= max(certRelTol f(x), certAbsTol). */
+    double certRelTol = 1e-6;
+    double certAbsTol = 1e-14;
+    bool polish = true;           //!< local polish of the extracted candidate before the test
+    sdp::Settings settings;
+};
+
+/** A candidate point from the relaxation and how good it is. */
+struct Candidate {
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();  //!< normalized frame
+    double residual = std::numeric_limits<double>::infinity();
+    bool feasible = false;
+    bool valid = false;           //!< extraction produced a finite point
+};
+
+struct SdpOutcome {
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();  //!< best feasible point known (normalized frame)
+    double residual = std::numeric_limits<double>::infinity();  //!< f at point
+    double residualLowerBound = -std::numeric_limits<double>::infinity();  //!< f_lower from the SOS side
+    bool exact = false;           //!< Theorem 2 holds within the stated tolerance
+    sdp::Info info;
+    Candidate fromMoments;        //!< first-order moments, before polish
+    Candidate fromEigenvector;    //!< smallest eigenvector of the Gram matrix (the papers' way)
+    int momentRank = 0;           //!< numerical rank of the (clique 0) moment matrix
+};
+
+/** f_lower from a solved relaxation: tau^2 (o_0 - max(<C, X>, b^T y)) -- the SOS side bound. */
+double lowerBoundFromSolution(const RelaxationFrame& frame, double objectiveConstant, const sdp::Info& info);
+
+/** Candidate from the first-order moments y_delta: x = x0 + sigma delta. */
+Candidate candidateFromMoments(const Rays& rays, const RelaxationFrame& frame, const MomentRelaxation& relaxation,
+                               const sdp::Solution& solution, const SdpOptions& options);
+
+/** Candidate from the Gram matrix of p (primal block 0): its smallest eigenvector ~ t(z*), the
+ * extraction of TAC 2014 Sec. III; delta = v[1..3] / v[0]. */
+Candidate candidateFromEigenvector(const Rays& rays, const RelaxationFrame& frame, const MomentRelaxation& relaxation,
+                                   const sdp::Solution& solution, const SdpOptions& options);
+
+/** Theorem 2 test relative to f: candidate feasible and f - f_lower <= max(rel f, abs). */
+bool certifies(double residual, bool feasible, double residualLowerBound, const SdpOptions& options);
+
+/** Holds one relaxation structure, solver workspace and solution per (n, sparse): one per thread. */
+class SdpTriangulator {
+public:
+    /** Runs the pipeline on normalized rays, re-centred at the local estimate x0 (feasible). */
+    SdpOutcome solve(const Rays& rays, const Eigen::Vector3d& x0, const SdpOptions& options);
+
+private:
+    struct Shape {
+        std::unique_ptr<MomentRelaxation> relaxation;
+        sdp::Problem problem;
+        sdp::Workspace workspace;
+        sdp::Solution solution;
+    };
+    std::map<std::pair<int, bool>, std::unique_ptr<Shape>> shapes_;
+};
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
+
+#endif
