@@ -1,6 +1,11 @@
 # Embedded dense SDP solver (primal-dual interior point on Eigen).
 add_library(fisheyetri_sdp STATIC
+  problem.cpp
+  workspace.cpp
+  kernels.cpp
+  direction.cpp
   solver.cpp
+  settings.cpp
 )
 target_include_directories(fisheyetri_sdp
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../../include

@@ -1,0 +1,77 @@
+// This file is part of the fisheyetri module.
+// Sizing of the solver workspace: every buffer a solve touches is allocated here.
+#include "workspace.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace sdp {
+namespace detail {
+
+void PsdBlockWork::resize(int size) {
+    n = size;
+    for (Mat* m : {&C, &X, &Z, &Xprev, &Zprev, &Zinv, &P, &Q, &Rd, &PRdQ, &dX, &dZ, &dXa, &dZa,
+                   &K, &T1, &T2, &T3, &G, &Ak, &Gnt, &GntInv})
+        m->setZero(size, size);
+    sigma.setZero(size);
+    cholX = Eigen::LLT<Mat>(size);
+    cholZ = Eigen::LLT<Mat>(size);
+    eig = Eigen::SelfAdjointEigenSolver<Mat>(size);
+    tri = Eigen::Tridiagonalization<Mat>(size);
+    triDiag.setZero(size);
+    triSub.setZero(size > 1 ? size - 1 : 0);
+    hhWork.setZero(size);
+    // Run each factorization once so that all their internal buffers exist.
+    Mat id = Mat::Identity(size, size);
+    cholX.compute(id);
+    cholZ.compute(id);
+    eig.compute(id, Eigen::ComputeEigenvectors);
+    eig.compute(id, Eigen::EigenvaluesOnly);
+    tri.compute(id);
+}
+
+void LpWork::resize(int size) {
+    n = size;
+    for (Vec* v : {&c, &x, &z, &xprev, &zprev, &rd, &prdq, &dx, &dz, &dxa, &dza, &k, &d})
+        v->setZero(size);
+}
+
+}  // namespace detail
+
+void Workspace::Impl::setup(const Problem& pb) {
+    s.build(pb);
+    values.assign(s.numSlots, 0.0);
+    blocks.resize(s.psdSizes.size());
+    totalDim = s.lpSize;
+    for (size_t j = 0; j < blocks.size(); ++j) {
+        blocks[j].resize(s.psdSizes[j]);
+        totalDim += s.psdSizes[j];
+    }
+    lp.resize(s.lpSize);
+    lp.colVal.setZero(static_cast<Eigen::Index>(s.lp.colCon.size()));
+    const int m = s.m;
+    for (detail::Vec* v : {&b, &rowScale, &y, &y_prev, &dy, &dya, &rp, &rhs, &tmp}) v->setZero(m);
+    M.setZero(m, m);
+    cholM = Eigen::LLT<detail::Mat>(m);
+    cholM.compute(detail::Mat::Identity(m, m));
+}
+
+Workspace::Workspace() = default;
+Workspace::~Workspace() = default;
+Workspace::Workspace(Workspace&&) noexcept = default;
+Workspace& Workspace::operator=(Workspace&&) noexcept = default;
+
+void Workspace::setup(const Problem& problem) {
+    auto impl = std::make_unique<Impl>();
+    impl->setup(problem);
+    impl_ = std::move(impl);
+}
+
+bool Workspace::matches(const Problem& problem) const {
+    return impl_ && impl_->s.matches(problem);
+}
+
+bool Workspace::isSetUp() const { return static_cast<bool>(impl_); }
+
+}  // namespace sdp
+}  // namespace fisheyetri
+}  // namespace cv
