@@ -1,3 +1,6 @@
+# The embedded SDP solver: its own target (Eigen only), see src/sdp/CMakeLists.txt.
+add_subdirectory(src/sdp)
+
 # The fisheyetri library. Sources are listed explicitly, one concept per file.
 set(FISHEYETRI_SOURCES
   src/camera.cpp
@@ -8,6 +11,9 @@ set(FISHEYETRI_SOURCES
   src/rays.cpp
   src/local_refine.cpp
   src/synthetic.cpp
+  src/sdp_method.cpp
+  src/relaxation/monomials.cpp
+  src/relaxation/moment_relaxation.cpp
 )
 
 add_library(fisheyetri ${FISHEYETRI_SOURCES})
@@ -17,5 +23,5 @@ target_include_directories(fisheyetri
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fisheyetri
   PUBLIC  ${OpenCV_LIBS} Eigen3::Eigen
-  PRIVATE NLopt::nlopt)
+  PRIVATE NLopt::nlopt fisheyetri_sdp)
 target_compile_options(fisheyetri PRIVATE -Wall -Wextra)

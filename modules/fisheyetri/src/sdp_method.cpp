@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include "local_refine.hpp"
@@ -26,9 +28,33 @@ Candidate describe(const Rays& rays, const Eigen::Vector3d& point, const SdpOpti
 
 }  // namespace
 
-double lowerBoundFromSolution(const RelaxationFrame& frame, double objectiveConstant, const sdp::Info& info) {
-    const double best = std::max(info.primalObjective, info.dualObjective);
-    return frame.tau * frame.tau * (objectiveConstant - best);
+double lowerBoundFromSolution(const RelaxationFrame& frame, double objectiveConstant, const sdp::Problem& problem,
+                              const sdp::Solution& solution) {
+    const double minusInf = -std::numeric_limits<double>::infinity();
+    const int B = problem.lpBlock();
+    for (int j = 0; j < B; ++j) {
+        // psd up to round-off: the Gram blocks sit on the boundary of the cone at the optimum.
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(solution.X[j], Eigen::EigenvaluesOnly);
+        if (eig.info() != Eigen::Success) return minusInf;
+        if (eig.eigenvalues()[0] < -1e-9 * std::max(1.0, eig.eigenvalues().maxCoeff())) return minusInf;
+    }
+    if (problem.lpSize > 0 && !(solution.xLp.minCoeff() >= -1e-12)) return minusInf;
+    auto inner = [&](const std::vector<sdp::Entry>& entries) {
+        double sum = 0.0;
+        for (const sdp::Entry& e : entries) {
+            if (e.block == B) sum += e.value * solution.xLp[e.row];
+            else sum += e.value * solution.X[e.block](e.row, e.col) * (e.row == e.col ? 1.0 : 2.0);
+        }
+        return sum;
+    };
+    double safety = 0.0;  // 10 sum_k |y_k r_k|: the moments stand in for y*, with a tenfold margin
+    for (int k = 0; k < problem.numConstraints(); ++k) {
+        const double r = inner(problem.A[k]) - problem.b[k];
+        safety += 10.0 * std::abs(solution.y[k] * r);
+    }
+    const double primal = inner(problem.C);
+    const double bound = frame.tau * frame.tau * (objectiveConstant - std::max(primal, solution.y.dot(problem.b)) - safety);
+    return std::isfinite(bound) ? bound : minusInf;
 }
 
 Candidate candidateFromMoments(const Rays& rays, const RelaxationFrame& frame, const MomentRelaxation& relaxation,
@@ -71,7 +97,8 @@ SdpOutcome SdpTriangulator::solve(const Rays& rays, const Eigen::Vector3d& x0, c
     out.info = sdp::solve(shape->problem, options.settings, shape->workspace, &shape->solution);
     const bool solved = out.info.status == sdp::SOLVED || out.info.status == sdp::SOLVED_INACCURATE;
     if (!solved) return out;
-    out.residualLowerBound = lowerBoundFromSolution(frame, constant, out.info);
+
+    out.residualLowerBound = lowerBoundFromSolution(frame, constant, shape->problem, shape->solution);
 
     out.fromMoments = candidateFromMoments(rays, frame, *shape->relaxation, shape->solution, options);
     out.fromEigenvector = candidateFromEigenvector(rays, frame, *shape->relaxation, shape->solution, options);
@@ -97,7 +124,7 @@ SdpOutcome SdpTriangulator::solve(const Rays& rays, const Eigen::Vector3d& x0, c
     }
     out.point = best.point;
     out.residual = best.residual;
-    out.exact = (out.info.status == sdp::SOLVED) && certifies(best.residual, best.feasible, out.residualLowerBound, options);
+    out.exact = certifies(best.residual, best.feasible, out.residualLowerBound, options);
     return out;
 }
 

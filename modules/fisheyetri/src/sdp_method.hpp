@@ -43,8 +43,16 @@ struct SdpOutcome {
     int momentRank = 0;           //!< numerical rank of the (clique 0) moment matrix
 };
 
-/** f_lower from a solved relaxation: tau^2 (o_0 - max(<C, X>, b^T y)) -- the SOS side bound. */
-double lowerBoundFromSolution(const RelaxationFrame& frame, double objectiveConstant, const sdp::Info& info);
+/** f_lower from the SOS (P) side of a solved relaxation, safeguarded against its inexactness.
+ *
+ * Weak duality with an inexact X: for X psd and a dual-feasible y*, b^T y* = <C, X> - <Z*, X> -
+ * y*^T (A(X) - b) <= <C, X> + sum_k |y*_k r_k|, r = A(X) - b. The relaxation's value is
+ * o_0 - b^T y*, so f_lower = tau^2 (o_0 - max(<C, X>, b^T y) - 10 sum_k |y_k r_k|), the computed
+ * moments y standing in for y* (with a tenfold margin). -inf when X is not psd to round-off.
+ * (An exact repair of X, projecting onto A(X) = b, fails here: at the optimum the Gram matrix
+ * has a kernel of dimension ~ 3n, its rows for the products eta_i delta_k vanish.) */
+double lowerBoundFromSolution(const RelaxationFrame& frame, double objectiveConstant, const sdp::Problem& problem,
+                              const sdp::Solution& solution);
 
 /** Candidate from the first-order moments y_delta: x = x0 + sigma delta. */
 Candidate candidateFromMoments(const Rays& rays, const RelaxationFrame& frame, const MomentRelaxation& relaxation,

@@ -132,6 +132,7 @@ TriangulationResult triangulateChecked(const std::vector<Camera>& cameras, const
         options.certRelTol = params.certRelTol;
         options.certAbsTol = params.certAbsTol;
         options.settings.maxIterations = params.sdpMaxIterations;
+        options.settings.tolerance = params.sdpTolerance;
         const detail::SdpOutcome sdp = triangulator.solve(unit, xn, options);
         xn = sdp.point;
         result.exact = sdp.exact;

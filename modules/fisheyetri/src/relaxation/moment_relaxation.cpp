@@ -61,30 +61,45 @@ MomentRelaxation::MomentRelaxation(int numViews, bool sparse) : n_(numViews), sp
         if (sparse_) vars = {0, 1, 2, 3 + c};
         else
             for (int v = 0; v < N; ++v) vars.push_back(v);
-        Clique clique{vars, MonomialBasis(static_cast<int>(vars.size()), 4), {}, 0, 0};
-        clique.order1 = clique.basis.sizeUpToDegree(1);
-        clique.order2 = clique.basis.sizeUpToDegree(2);
-        for (int m = 0; m < clique.basis.size(); ++m) {
+        const int nv = static_cast<int>(vars.size());
+        Clique clique{vars, MonomialBasis(nv, 4), {}, {}};
+        // Gram basis: 1, delta, eta, and the products eta_i delta_k. No monomial of p has a pure
+        // fourth power (delta_k^4, eta_i^4) or delta^3, so by the Newton-polytope argument
+        // (Reznick 1978) delta_k delta_l and eta_i eta_j cannot occur in any SOS decomposition
+        // of p: dropping them loses nothing and gives the Gram side a strictly feasible point.
+        for (int k = 0; k < nv; ++k) clique.gram.push_back(clique.basis.variable(k));
+        clique.gram.insert(clique.gram.begin(), 0);
+        for (int e = 3; e < nv; ++e)
+            for (int k = 0; k < 3; ++k)
+                clique.gram.push_back(clique.basis.product(clique.basis.variable(e), clique.basis.variable(k)));
+        clique.moment.assign(clique.basis.size(), -1);
+        auto globalMonomial = [&](int m) {
             std::vector<std::pair<int, int>> mono;
-            for (int k = 0; k < static_cast<int>(vars.size()); ++k) {
+            for (int k = 0; k < nv; ++k) {
                 const int e = clique.basis.exponent(m, k);
                 if (e > 0) mono.emplace_back(vars[k], e);
             }
             std::sort(mono.begin(), mono.end());
-            clique.moment.push_back(addMoment(mono));
-        }
+            return mono;
+        };
+        for (size_t a = 0; a < clique.gram.size(); ++a)
+            for (size_t b = a; b < clique.gram.size(); ++b) {
+                const int m = clique.basis.product(clique.gram[a], clique.gram[b]);
+                if (clique.moment[m] < 0) clique.moment[m] = addMoment(globalMonomial(m));
+            }
         cliques_.push_back(std::move(clique));
     }
     for (int i = 0; i < n_; ++i) {
         const int c = sparse_ ? i : 0;
         equalityClique_.push_back(c);
-        etaMoment_.push_back(addMoment({{3 + i, 1}}));
+        etaMoment_.push_back(cliques_[c].moment[cliques_[c].basis.variable(sparse_ ? 3 : 3 + i)]);
     }
-    int block = numCliques;
+    // Constant multipliers s_j >= 0 (the lowest degree, as in the paper): one scalar L(m_j) >= 0
+    // per inequality, the solver's LP block.
     for (int i = 0; i < n_; ++i)
-        for (int kind = 0; kind < 3; ++kind) localizers_.push_back({sparse_ ? i : 0, block++});
-    localizers_.push_back({0, block++});
-    for (int k = 0; k < 3; ++k) firstMoment_.push_back(addMoment({{k, 1}}));
+        for (int kind = 0; kind < 3; ++kind) localizers_.push_back({sparse_ ? i : 0, static_cast<int>(localizers_.size())});
+    localizers_.push_back({0, static_cast<int>(localizers_.size())});
+    for (int k = 0; k < 3; ++k) firstMoment_.push_back(cliques_[0].moment[cliques_[0].basis.variable(k)]);
     for (int i = 0; i < n_; ++i) firstMoment_.push_back(etaMoment_[i]);
 
     kOfMoment_.assign(numMoments_, -1);
@@ -112,9 +127,8 @@ void MomentRelaxation::recordStructure() {
     frame.sigma = 0.61;
     frame.minDistance = 0.013;
     frame.maxDistance = 7.0;
-    sdp::Problem problem;
     recorded_ = false;
-    build(rays, frame, &problem);
+    build(rays, frame, &layout_);
     recorded_ = true;
 }
 
@@ -189,7 +203,7 @@ double MomentRelaxation::build(const Rays& rays, const RelaxationFrame& frame, s
         for (int m = 0; m < cl.basis.size(); ++m)
             if (m != etaIndex) E[cl.moment[m]] += -equality_[i].coef[m] / pivot;
     }
-    emit(problem, !recorded_);
+    emit(problem, !recorded_, frame.tau);
     return objectiveConstant_;
 }
 
@@ -199,23 +213,21 @@ int MomentRelaxation::slot(int k, int block, int row, int col) const {
     return it == slotOf_.end() ? -1 : it->second;
 }
 
-void MomentRelaxation::emit(sdp::Problem* problem, bool record) {
+void MomentRelaxation::emit(sdp::Problem* problem, bool record, double tau) {
     const int K = numVariables();
-    const int numBlocks = static_cast<int>(cliques_.size() + localizers_.size());
     if (record) {
         slotOf_.clear();
         problem->psdBlockSizes.clear();
-        for (const auto& c : cliques_) problem->psdBlockSizes.push_back(c.order2);
-        for (const auto& l : localizers_) problem->psdBlockSizes.push_back(cliques_[l.clique].order1);
-        problem->lpSize = 0;
+        for (const auto& c : cliques_) problem->psdBlockSizes.push_back(static_cast<int>(c.gram.size()));
+        problem->lpSize = static_cast<int>(localizers_.size());
         problem->A.assign(K, {});
     } else {
+        if (problem->A.size() != layout_.A.size() || problem->psdBlockSizes != layout_.psdBlockSizes) *problem = layout_;
         for (auto& Ak : problem->A)
             for (auto& e : Ak) e.value = 0.0;
     }
     problem->C.clear();
     problem->b.setZero(K);
-    (void)numBlocks;
 
     // Affine accumulator over the solver variables, with elimination of the eta moments.
     std::vector<double> acc(K, 0.0);
@@ -229,6 +241,7 @@ void MomentRelaxation::emit(sdp::Problem* problem, bool record) {
         if (acc[k] == 0.0) acc[k] = 1e-300;  // keep it in the touched set (structure must not depend on cancellation)
     };
     auto accumulate = [&](int id, double coef) {
+        if (id < 0) throw std::logic_error("MomentRelaxation: a monomial outside the relaxation's moments");
         if (id == 0) {
             constant += coef;
         } else if (etaOwner[id] >= 0) {
@@ -262,25 +275,25 @@ void MomentRelaxation::emit(sdp::Problem* problem, bool record) {
     // Moment matrices: M[a][b] = v_{a b}.
     for (size_t c = 0; c < cliques_.size(); ++c) {
         const Clique& cl = cliques_[c];
-        for (int a = 0; a < cl.order2; ++a)
-            for (int b = a; b < cl.order2; ++b) {
-                accumulate(cl.moment[cl.basis.product(a, b)], 1.0);
+        const int size = static_cast<int>(cl.gram.size());
+        // Congruence scaling D M D of the moment matrix (the same psd cone): the products
+        // eta_i delta_k enter p with O(tau^2) coefficients, so their rows are scaled by tau to
+        // keep the Gram and moment matrices balanced.
+        auto scaleOf = [&](int a) { return cl.basis.degree(cl.gram[a]) == 2 ? tau : 1.0; };
+        for (int a = 0; a < size; ++a)
+            for (int b = a; b < size; ++b) {
+                accumulate(cl.moment[cl.basis.product(cl.gram[a], cl.gram[b])], scaleOf(a) * scaleOf(b));
                 flush(static_cast<int>(c), a, b);
             }
     }
-    // Localizing matrices: L[a][b] = sum_g m_g v_{g a b}.
+    // Inequalities with constant multipliers: L(m_j) = sum_g m_g v_g >= 0 (LP block).
+    const int lpBlock = static_cast<int>(cliques_.size());
     for (size_t j = 0; j < localizers_.size(); ++j) {
         const Clique& cl = cliques_[localizers_[j].clique];
         const Polynomial& m = inequality_[j];
-        for (int a = 0; a < cl.order1; ++a)
-            for (int b = a; b < cl.order1; ++b) {
-                const int ab = cl.basis.product(a, b);
-                for (int g = 0; g < cl.basis.size(); ++g) {
-                    if (m.coef[g] == 0.0) continue;
-                    accumulate(cl.moment[cl.basis.product(g, ab)], m.coef[g]);
-                }
-                flush(localizers_[j].block, a, b);
-            }
+        for (int g = 0; g < cl.basis.size(); ++g)
+            if (m.coef[g] != 0.0) accumulate(cl.moment[g], m.coef[g]);
+        flush(lpBlock, localizers_[j].row, localizers_[j].row);
     }
     // Objective: minimize sum_a o_a v_a  <=>  (D) maximize b^T y with b = -o.
     for (size_t c = 0; c < cliques_.size(); ++c) {

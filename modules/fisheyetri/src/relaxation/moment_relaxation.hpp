@@ -36,11 +36,12 @@ RelaxationFrame makeFrame(const Rays& rays, const Eigen::Vector3d& x0, double mi
 /** Structure of the relaxation for n views, built once per (n, sparse) and reused.
  *
  * Moment (dual) form, which is the (D) side of the solver: y = the moments of degree <= 4 of z,
- * free; Z = the moment matrix (monomials of degree <= 2) and one localizing matrix per inequality
- * m_j (multiplier monomials of degree <= 1: the lowest-degree multipliers s_j that keep p of
- * degree 4, as in the paper); the equalities L(l_i) = 0 (multipliers r_i of degree 0) are used to
- * eliminate the first moment of eta_i. The (P) side is then the SOS / Gram form of eq. (22): its
- * X blocks are the Gram matrices of p and of the s_j, and f_lower = f(0)-constant - <C, X>.
+ * free; Z = the moment matrix over the Gram basis {1, delta, eta, eta_i delta_k} (the monomials of
+ * degree <= 2 that the Newton polytope of p allows) and the scalars L(m_j) >= 0 of the 3n + 1
+ * inequalities (constant multipliers s_j, the lowest degree, as in the paper); the equalities
+ * L(l_i) = 0 (constant multipliers r_i) eliminate the first moment of eta_i. The (P) side is the
+ * SOS / Gram form of eq. (22): X block 0 is the Gram matrix of p, the LP block the s_j, and
+ * f_lower = tau^2 (o_0 - <C, X>).
  *
  * Dense: one clique with all 3 + n variables. Sparse (correlative sparsity): cliques
  * {delta, eta_i}, one moment matrix of size 15 per clique. */
@@ -62,7 +63,7 @@ public:
 
     /** Block of the moment matrix of clique 0 and its local monomial -> variable index (-1 for
      * the constant): used to extract a point from the Gram matrix (eigenvector method). */
-    int momentBlockSize() const { return static_cast<int>(cliques_[0].order2); }
+    int momentBlockSize() const { return static_cast<int>(cliques_[0].gram.size()); }
     /** Global variable (0..2 delta, 3 + i eta_i) of local degree-1 monomial k of clique 0. */
     int cliqueVariable(int clique, int k) const { return cliques_[clique].vars[k]; }
     int cliqueSize(int clique) const { return static_cast<int>(cliques_[clique].vars.size()); }
@@ -71,17 +72,17 @@ private:
     struct Clique {
         std::vector<int> vars;          // global variables, local order
         MonomialBasis basis;            // local monomials of degree <= 4
-        std::vector<int> moment;        // local monomial -> global moment id (0 = constant)
-        int order1 = 0, order2 = 0;     // number of local monomials of degree <= 1, <= 2
+        std::vector<int> moment;        // local monomial -> global moment id (0 = constant, -1 = unused)
+        std::vector<int> gram;          // local monomials of the moment (Gram) matrix
     };
-    struct Localizer {                  // one inequality m_j >= 0 and its localizing block
+    struct Localizer {                  // one inequality m_j >= 0 (constant multiplier)
         int clique = 0;
-        int block = 0;
+        int row = 0;                    // its row in the LP block
     };
     // An affine expression in the moments, accumulated per block entry.
     int addMoment(const std::vector<std::pair<int, int>>& monomial);
     void recordStructure();
-    void emit(sdp::Problem* problem, bool record);
+    void emit(sdp::Problem* problem, bool record, double tau);
     int slot(int k, int block, int row, int col) const;
 
     int n_;
@@ -106,6 +107,7 @@ private:
 
     // Fixed emission layout: position -> slot in problem->A[k].
     std::unordered_map<unsigned long long, int> slotOf_;
+    sdp::Problem layout_;                           // the recorded structure, copied into fresh problems
     bool recorded_ = false;
 };
 

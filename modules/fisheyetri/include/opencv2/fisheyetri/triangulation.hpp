@@ -71,6 +71,9 @@ struct CV_EXPORTS TriangulationParams {
     double certAbsTol = 1e-14;
     /** METHOD_SDP: interior-point iteration cap. Default 100. */
     int sdpMaxIterations = 100;
+    /** METHOD_SDP: the solver's relative gap / infeasibility tolerance. The relaxation is scaled
+     * so that its optimum is ~1 (f / f(x0)), so 1e-8 means f_lower to ~1e-8 f. Default 1e-8. */
+    double sdpTolerance = 1e-8;
 };
 
 /** @brief What the embedded SDP solver reported (METHOD_SDP); status -1 when it did not run. */
