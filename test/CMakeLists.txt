@@ -6,6 +6,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_camera.cpp
   test_triangulation.cpp
   test_bad_input.cpp
+  test_sdp_method.cpp
 )
 add_executable(fisheyetri_test ${FISHEYETRI_TEST_SOURCES})
 target_link_libraries(fisheyetri_test PRIVATE fisheyetri GTest::gtest)

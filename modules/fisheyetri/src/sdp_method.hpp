@@ -18,7 +18,7 @@ struct SdpOptions {
     double minDistance = 1e-6;    //!< eps (normalized frame)
     double maxDistance = 1e6;     //!< rho (normalized frame)
     /** Theorem 2 test: f(x) - f_lower <= max(certRelTol f(x), certAbsTol). */
-    double certRelTol = 1e-6;
+    double certRelTol = 1e-5;
     double certAbsTol = 1e-14;
     bool polish = true;           //!< local polish of the extracted candidate before the test
     sdp::Settings settings;

@@ -200,8 +200,11 @@ double MomentRelaxation::build(const Rays& rays, const RelaxationFrame& frame, s
         const double pivot = equality_[i].coef[etaIndex];
         std::vector<double>& E = elimination_[i];
         E.assign(numMoments_, 0.0);
-        for (int m = 0; m < cl.basis.size(); ++m)
-            if (m != etaIndex) E[cl.moment[m]] += -equality_[i].coef[m] / pivot;
+        for (int m = 0; m < cl.basis.size(); ++m) {
+            if (m == etaIndex || equality_[i].coef[m] == 0.0) continue;
+            if (cl.moment[m] < 0) throw std::logic_error("MomentRelaxation: l_i has a monomial outside the moments");
+            E[cl.moment[m]] += -equality_[i].coef[m] / pivot;
+        }
     }
     emit(problem, !recorded_, frame.tau);
     return objectiveConstant_;
