@@ -9,7 +9,7 @@ build_dir="${FISHEYETRI_BUILD_DIR:-build}"
 jobs="${FISHEYETRI_JOBS:-2}"
 
 apt_packages=(build-essential cmake ninja-build pkg-config
-              libopencv-dev libopencv-contrib-dev libeigen3-dev libnlopt-cxx-dev
+              libopencv-dev libopencv-contrib-dev libeigen3-dev libnlopt-cxx-dev libyaml-cpp-dev nlohmann-json3-dev
               pybind11-dev libgtest-dev python3 python3-venv python3-dev)
 
 install_system_packages() {

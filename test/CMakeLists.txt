@@ -6,10 +6,13 @@ set(FISHEYETRI_TEST_SOURCES
   test_camera.cpp
   test_triangulation.cpp
   test_bad_input.cpp
+  test_calibration_io.cpp
 )
 add_executable(fisheyetri_test ${FISHEYETRI_TEST_SOURCES})
 target_link_libraries(fisheyetri_test PRIVATE fisheyetri GTest::gtest)
 target_include_directories(fisheyetri_test PRIVATE ${PROJECT_SOURCE_DIR}/modules/fisheyetri/src)
+# Fixtures of test_calibration_io.cpp.
+target_compile_definitions(fisheyetri_test PRIVATE FISHEYETRI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(fisheyetri_test DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(sdp)

@@ -8,7 +8,12 @@ set(FISHEYETRI_SOURCES
   src/rays.cpp
   src/local_refine.cpp
   src/synthetic.cpp
+  src/calibration_io.cpp
 )
+
+# Calibration file readers (src/calibration_io.cpp): Kalibr YAML and basalt JSON.
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 add_library(fisheyetri ${FISHEYETRI_SOURCES})
 add_library(fisheyetri::fisheyetri ALIAS fisheyetri)
@@ -17,5 +22,5 @@ target_include_directories(fisheyetri
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fisheyetri
   PUBLIC  ${OpenCV_LIBS} Eigen3::Eigen
-  PRIVATE NLopt::nlopt)
+  PRIVATE NLopt::nlopt yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(fisheyetri PRIVATE -Wall -Wextra)

@@ -1,0 +1,403 @@
+// Calibration file readers: cv::omnidir FileStorage, Kalibr camchain (yaml-cpp), basalt (nlohmann-json).
+#include "opencv2/fisheyetri/calibration_io.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/calib3d.hpp>
+#include <yaml-cpp/yaml.h>
+
+namespace cv {
+namespace fisheyetri {
+
+namespace {
+
+[[noreturn]] void fail(const char* where, const std::string& path, const std::string& what,
+                       int code = Error::StsParseError) {
+    CV_Error(code, format("%s: %s: %s", where, path.c_str(), what.c_str()));
+}
+
+void requireReadable(const char* where, const std::string& path) {
+    std::ifstream f(path);
+    if (!f.good()) fail(where, path, "cannot open the file", Error::StsObjectNotFound);
+}
+
+// Nearest rotation (SVD polar factor); throws when M is far from a rotation.
+Matx33d checkedRotation(const Matx33d& M, const char* where, const std::string& path, const std::string& key) {
+    SVD svd(Mat(M), SVD::FULL_UV);
+    Mat R = svd.u * svd.vt;
+    const Matx33d Rm(reinterpret_cast<const double*>(R.data));
+    if (determinant(Rm) < 0.0 || norm(Rm - M, NORM_INF) > 1e-4)
+        fail(where, path, key + " is not a rotation (R^T R != I or det R < 0)");
+    return Rm;
+}
+
+// ---------------------------------------------------------------- cv::omnidir FileStorage
+
+Mat readMatKey(const FileStorage& fs, const char* key, const std::string& path, bool required) {
+    const FileNode node = fs[key];
+    if (node.empty() || node.isNone()) {
+        if (required) fail("readOmnidirCalibration", path, format("missing key '%s'", key));
+        return Mat();
+    }
+    Mat m;
+    if (node.isReal() || node.isInt()) {
+        m = (Mat_<double>(1, 1) << static_cast<double>(node));
+    } else if (node.isSeq()) {  // a plain list of numbers
+        std::vector<double> v;
+        for (const FileNode& e : node) {
+            if (!e.isReal() && !e.isInt()) fail("readOmnidirCalibration", path, format("key '%s' is not numeric", key));
+            v.push_back(static_cast<double>(e));
+        }
+        m = Mat(v, true).reshape(1, 1);
+    } else {
+        try {
+            node >> m;
+        } catch (const cv::Exception&) {
+            fail("readOmnidirCalibration", path, format("key '%s' is not a matrix", key));
+        }
+        if (m.empty()) fail("readOmnidirCalibration", path, format("key '%s' is not a matrix", key));
+    }
+    Mat d;
+    m.convertTo(d, CV_64F);
+    d = d.reshape(1);
+    for (auto it = d.begin<double>(); it != d.end<double>(); ++it)
+        if (!std::isfinite(*it)) fail("readOmnidirCalibration", path, format("key '%s' has non-finite entries", key));
+    return d;
+}
+
+// N x 3 (or N x 1 three-channel, or 3 x 1 for a single view) -> N rows of 3.
+Mat asRows3(Mat m, const char* key, const std::string& path) {
+    if (m.total() % 3 != 0) fail("readOmnidirCalibration", path, format("key '%s' must hold 3 values per view", key));
+    return m.reshape(1, static_cast<int>(m.total() / 3));
+}
+
+}  // namespace
+
+std::vector<Camera> readOmnidirCalibration(const std::string& path) {
+    const char* where = "readOmnidirCalibration";
+    requireReadable(where, path);
+    FileStorage fs;
+    try {
+        fs.open(path, FileStorage::READ);
+    } catch (const cv::Exception& e) {
+        fail(where, path, std::string("not a FileStorage file: ") + e.err);
+    }
+    if (!fs.isOpened()) fail(where, path, "not a FileStorage file");
+
+    const Mat K = readMatKey(fs, "camera_matrix", path, true);
+    if (K.total() != 9) fail(where, path, "key 'camera_matrix' must be 3x3");
+    const Mat D = readMatKey(fs, "distortion_coefficients", path, true);
+    if (D.total() != 4) fail(where, path, "key 'distortion_coefficients' must hold 4 values (k1, k2, p1, p2)");
+    const Mat xiM = readMatKey(fs, "xi", path, true);
+    if (xiM.total() != 1) fail(where, path, "key 'xi' must be a single value");
+    Size imageSize;
+    const FileNode w = fs["image_width"], h = fs["image_height"];
+    if (!w.empty() && !h.empty()) imageSize = Size(static_cast<int>(w), static_cast<int>(h));
+
+    Mat rvecs, tvecs;
+    const Mat ext = readMatKey(fs, "extrinsic_parameters", path, false);
+    if (!ext.empty()) {
+        if (ext.total() % 6 != 0) fail(where, path, "key 'extrinsic_parameters' must be N x 6 (rvec, tvec per view)");
+        const Mat e = ext.reshape(1, static_cast<int>(ext.total() / 6));
+        rvecs = e.colRange(0, 3).clone();
+        tvecs = e.colRange(3, 6).clone();
+    } else {
+        const Mat r = readMatKey(fs, "rvecs", path, false), t = readMatKey(fs, "tvecs", path, false);
+        if (r.empty() != t.empty())
+            fail(where, path, format("key '%s' is missing (rvecs and tvecs go together)", r.empty() ? "rvecs" : "tvecs"));
+        if (!r.empty()) {
+            rvecs = asRows3(r, "rvecs", path);
+            tvecs = asRows3(t, "tvecs", path);
+            if (rvecs.rows != tvecs.rows) fail(where, path, "keys 'rvecs' and 'tvecs' have different view counts");
+        }
+    }
+
+    const double xi = xiM.at<double>(0);
+    std::vector<Camera> cams;
+    try {
+        if (rvecs.empty()) {
+            cams.emplace_back(K.reshape(1, 3), D, xi, noArray(), noArray(), imageSize);
+        } else {
+            for (int i = 0; i < rvecs.rows; ++i)
+                cams.emplace_back(K.reshape(1, 3), D, xi, rvecs.row(i).t(), tvecs.row(i).t(), imageSize);
+        }
+    } catch (const cv::Exception& e) {
+        fail(where, path, std::string("invalid camera: ") + e.err, Error::StsBadArg);
+    }
+    return cams;
+}
+
+void writeOmnidirCalibration(const std::string& path, const std::vector<Camera>& cameras) {
+    const char* where = "writeOmnidirCalibration";
+    if (cameras.empty()) CV_Error(Error::StsBadArg, format("%s: %s: no cameras to write", where, path.c_str()));
+    const Camera& c0 = cameras[0];
+    for (size_t i = 0; i < cameras.size(); ++i) {
+        const Camera& c = cameras[i];
+        c.validate(where);
+        if (norm(c.K - c0.K, NORM_INF) != 0.0 || norm(c.D - c0.D, NORM_INF) != 0.0 || c.xi != c0.xi ||
+            c.imageSize != c0.imageSize)
+            CV_Error(Error::StsBadArg, format("%s: %s: camera %d does not share camera 0's K, D, xi and image size "
+                                              "(one omnidir calibration holds one set of intrinsics)",
+                                              where, path.c_str(), static_cast<int>(i)));
+    }
+    FileStorage fs;
+    try {
+        fs.open(path, FileStorage::WRITE);
+    } catch (const cv::Exception& e) {
+        fail(where, path, std::string("cannot write: ") + e.err, Error::StsError);
+    }
+    if (!fs.isOpened()) fail(where, path, "cannot write the file", Error::StsError);
+    fs << "nFrames" << static_cast<int>(cameras.size());
+    if (c0.imageSize.area() > 0) fs << "image_width" << c0.imageSize.width << "image_height" << c0.imageSize.height;
+    fs << "camera_matrix" << Mat(c0.K);
+    fs << "distortion_coefficients" << Mat(c0.D).reshape(1, 1);
+    fs << "xi" << c0.xi;
+    Mat ext(static_cast<int>(cameras.size()), 6, CV_64F);
+    for (size_t i = 0; i < cameras.size(); ++i) {
+        const Vec3d r = cameras[i].rvec(), t = cameras[i].t_cam_from_world;
+        for (int k = 0; k < 3; ++k) {
+            ext.at<double>(static_cast<int>(i), k) = r[k];
+            ext.at<double>(static_cast<int>(i), 3 + k) = t[k];
+        }
+    }
+    fs.writeComment("a set of 6-tuples (rotation vector + translation vector) for each view");
+    fs << "extrinsic_parameters" << ext;
+    fs.release();
+}
+
+// ---------------------------------------------------------------- Kalibr camchain (yaml-cpp)
+
+namespace {
+
+YAML::Node loadYaml(const char* where, const std::string& path) {
+    requireReadable(where, path);
+    try {
+        return YAML::LoadFile(path);
+    } catch (const YAML::Exception& e) {
+        fail(where, path, std::string("YAML error: ") + e.what());
+    }
+}
+
+std::vector<double> yamlNumbers(const YAML::Node& node, const char* where, const std::string& path,
+                                const std::string& key) {
+    if (!node.IsSequence()) fail(where, path, key + " must be a list of numbers");
+    std::vector<double> v;
+    try {
+        for (const YAML::Node& e : node) v.push_back(e.as<double>());
+    } catch (const YAML::Exception&) {
+        fail(where, path, key + " must be a list of numbers");
+    }
+    for (double x : v)
+        if (!std::isfinite(x)) fail(where, path, key + " has non-finite entries");
+    return v;
+}
+
+YAML::Node yamlRequire(const YAML::Node& cam, const char* where, const std::string& path, const std::string& camKey,
+                       const char* key) {
+    const YAML::Node n = cam[key];
+    if (!n) fail(where, path, format("%s: missing key '%s'", camKey.c_str(), key));
+    return n;
+}
+
+Camera kalibrIntrinsics(const YAML::Node& cam, const char* where, const std::string& path, const std::string& key) {
+    if (!cam || !cam.IsMap()) fail(where, path, format("missing key '%s' (or it is not a map)", key.c_str()));
+    const std::string model = yamlRequire(cam, where, path, key, "camera_model").as<std::string>();
+    const std::vector<double> in =
+        yamlNumbers(yamlRequire(cam, where, path, key, "intrinsics"), where, path, key + ".intrinsics");
+    double xi = 0.0, fu, fv, pu, pv;
+    if (model == "omni") {
+        if (in.size() != 5) fail(where, path, key + ".intrinsics: the 'omni' model needs [xi, fu, fv, pu, pv]");
+        xi = in[0], fu = in[1], fv = in[2], pu = in[3], pv = in[4];
+    } else if (model == "pinhole") {
+        if (in.size() != 4) fail(where, path, key + ".intrinsics: the 'pinhole' model needs [fu, fv, pu, pv]");
+        fu = in[0], fv = in[1], pu = in[2], pv = in[3];
+    } else {
+        fail(where, path, format("%s: camera_model '%s' is not supported; only 'omni' (the unified model) and "
+                                 "'pinhole' (xi = 0) map exactly to cv::omnidir's model",
+                                 key.c_str(), model.c_str()),
+             Error::StsNotImplemented);
+    }
+    const std::string dist = yamlRequire(cam, where, path, key, "distortion_model").as<std::string>();
+    Vec4d D(0, 0, 0, 0);
+    if (dist == "radtan") {
+        const std::vector<double> d =
+            yamlNumbers(yamlRequire(cam, where, path, key, "distortion_coeffs"), where, path, key + ".distortion_coeffs");
+        if (d.size() != 4) fail(where, path, key + ".distortion_coeffs: radtan needs [k1, k2, r1, r2]");
+        D = Vec4d(d[0], d[1], d[2], d[3]);
+    } else if (dist != "none") {
+        fail(where, path, format("%s: distortion_model '%s' is not supported; only 'radtan' (= cv::omnidir's k1, k2, "
+                                 "p1, p2) and 'none' map exactly",
+                                 key.c_str(), dist.c_str()),
+             Error::StsNotImplemented);
+    }
+    Size size;
+    if (const YAML::Node res = cam["resolution"]) {
+        const std::vector<double> r = yamlNumbers(res, where, path, key + ".resolution");
+        if (r.size() != 2 || r[0] < 0 || r[1] < 0) fail(where, path, key + ".resolution must be [width, height]");
+        size = Size(static_cast<int>(r[0]), static_cast<int>(r[1]));
+    }
+    try {
+        return Camera(Matx33d(fu, 0, pu, 0, fv, pv, 0, 0, 1), D, xi, noArray(), noArray(), size);
+    } catch (const cv::Exception& e) {
+        fail(where, path, key + ": invalid camera: " + e.err, Error::StsBadArg);
+    }
+}
+
+}  // namespace
+
+Camera readKalibrCamera(const std::string& path, const std::string& key) {
+    const YAML::Node root = loadYaml("readKalibrCamera", path);
+    return kalibrIntrinsics(root[key], "readKalibrCamera", path, key);
+}
+
+std::vector<Camera> readKalibrCamchain(const std::string& path) {
+    const char* where = "readKalibrCamchain";
+    const YAML::Node root = loadYaml(where, path);
+    if (!root.IsMap()) fail(where, path, "not a camchain (the top level is not a map)");
+    if (!root["cam0"]) fail(where, path, "missing key 'cam0' (a camchain starts with cam0)");
+    std::vector<Camera> cams;
+    Matx33d R = Matx33d::eye();  // camera n-1 from world
+    Vec3d t(0, 0, 0);
+    for (int n = 0;; ++n) {
+        const std::string key = format("cam%d", n);
+        const YAML::Node cam = root[key];
+        if (!cam) break;
+        Camera c = kalibrIntrinsics(cam, where, path, key);
+        if (n > 0) {
+            const YAML::Node T = yamlRequire(cam, where, path, key, "T_cn_cnm1");
+            if (!T.IsSequence() || T.size() != 4) fail(where, path, key + ".T_cn_cnm1 must be a 4x4 matrix");
+            Matx44d M;
+            for (int i = 0; i < 4; ++i) {
+                const std::vector<double> row = yamlNumbers(T[i], where, path, key + ".T_cn_cnm1");
+                if (row.size() != 4) fail(where, path, key + ".T_cn_cnm1 must be a 4x4 matrix");
+                for (int j = 0; j < 4; ++j) M(i, j) = row[j];
+            }
+            if (std::abs(M(3, 0)) + std::abs(M(3, 1)) + std::abs(M(3, 2)) + std::abs(M(3, 3) - 1.0) > 1e-9)
+                fail(where, path, key + ".T_cn_cnm1: the last row must be [0, 0, 0, 1]");
+            const Matx33d Rn = checkedRotation(M.get_minor<3, 3>(0, 0), where, path, key + ".T_cn_cnm1");
+            const Vec3d tn(M(0, 3), M(1, 3), M(2, 3));
+            // X_cn = Rn X_cnm1 + tn, X_cnm1 = R X_w + t  =>  X_cn = (Rn R) X_w + (Rn t + tn)
+            t = Rn * t + tn;
+            R = Rn * R;
+        }
+        c.R_cam_from_world = R;
+        c.t_cam_from_world = t;
+        cams.push_back(c);
+    }
+    return cams;
+}
+
+// ---------------------------------------------------------------- basalt (nlohmann-json)
+
+namespace {
+
+double jsonNumber(const nlohmann::json& obj, const char* key, const std::string& path, const std::string& where) {
+    if (!obj.is_object() || !obj.contains(key))
+        fail("readBasaltCalibration", path, format("%s: missing key '%s'", where.c_str(), key));
+    const nlohmann::json& v = obj.at(key);
+    if (!v.is_number()) fail("readBasaltCalibration", path, format("%s.%s is not a number", where.c_str(), key));
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) fail("readBasaltCalibration", path, format("%s.%s is not finite", where.c_str(), key));
+    return x;
+}
+
+}  // namespace
+
+std::vector<Camera> readBasaltCalibration(const std::string& path) {
+    const char* where = "readBasaltCalibration";
+    requireReadable(where, path);
+    nlohmann::json root;
+    try {
+        std::ifstream f(path);
+        root = nlohmann::json::parse(f);
+    } catch (const nlohmann::json::exception& e) {
+        fail(where, path, std::string("JSON error: ") + e.what());
+    }
+    if (!root.is_object() || !root.contains("value0")) fail(where, path, "missing key 'value0'");
+    const nlohmann::json& v0 = root["value0"];
+    if (!v0.contains("intrinsics") || !v0["intrinsics"].is_array()) fail(where, path, "missing key 'value0.intrinsics' (an array)");
+    if (!v0.contains("T_imu_cam") || !v0["T_imu_cam"].is_array()) fail(where, path, "missing key 'value0.T_imu_cam' (an array)");
+    const nlohmann::json& intr = v0["intrinsics"];
+    const nlohmann::json& poses = v0["T_imu_cam"];
+    if (intr.size() != poses.size())
+        fail(where, path, format("value0.intrinsics has %d cameras but value0.T_imu_cam has %d",
+                                 static_cast<int>(intr.size()), static_cast<int>(poses.size())));
+    const bool hasRes = v0.contains("resolution") && v0["resolution"].is_array();
+    std::vector<Camera> cams;
+    for (size_t k = 0; k < intr.size(); ++k) {
+        const std::string ck = format("value0.intrinsics[%d]", static_cast<int>(k));
+        const nlohmann::json& cj = intr[k];
+        if (!cj.is_object() || !cj.contains("camera_type") || !cj["camera_type"].is_string())
+            fail(where, path, ck + ": missing key 'camera_type'");
+        if (!cj.contains("intrinsics")) fail(where, path, ck + ": missing key 'intrinsics'");
+        const std::string type = cj["camera_type"].get<std::string>();
+        const nlohmann::json& p = cj["intrinsics"];
+        const std::string pk = ck + ".intrinsics";
+        double fx = jsonNumber(p, "fx", path, pk), fy = jsonNumber(p, "fy", path, pk);
+        const double cx = jsonNumber(p, "cx", path, pk), cy = jsonNumber(p, "cy", path, pk);
+        double xi = 0.0;
+        const int ki = static_cast<int>(k);
+        if (type == "ucm" || type == "eucm") {
+            const double alpha = jsonNumber(p, "alpha", path, pk);
+            if (type == "eucm") {
+                const double beta = jsonNumber(p, "beta", path, pk);
+                if (beta != 1.0)
+                    fail(where, path, format("camera %d is 'eucm' with beta = %g; only beta = 1 maps exactly to the "
+                                             "unified model", ki, beta), Error::StsNotImplemented);
+            }
+            if (!(alpha >= 0.0 && alpha < 1.0))
+                fail(where, path, format("camera %d is '%s' with alpha = %g; need 0 <= alpha < 1", ki, type.c_str(), alpha),
+                     Error::StsNotImplemented);
+            // f x / (alpha d + (1 - alpha) z) = f/(1-alpha) * x / (z + alpha/(1-alpha) d)
+            xi = alpha / (1.0 - alpha);
+            fx /= (1.0 - alpha);
+            fy /= (1.0 - alpha);
+        } else if (type == "ds") {
+            const double alpha = jsonNumber(p, "alpha", path, pk), dsXi = jsonNumber(p, "xi", path, pk);
+            if (alpha != 0.0)
+                fail(where, path, format("camera %d is 'ds' with alpha = %g; only alpha = 0 maps exactly to the "
+                                         "unified model", ki, alpha), Error::StsNotImplemented);
+            if (dsXi < 0.0)
+                fail(where, path, format("camera %d is 'ds' with alpha = 0 and xi = %g; the unified model needs xi >= 0",
+                                         ki, dsXi), Error::StsNotImplemented);
+            // alpha = 0: f x / (xi d1 + z), the unified model with the same xi and f
+            xi = dsXi;
+        } else if (type != "pinhole") {
+            fail(where, path, format("camera %d is '%s'; only 'ucm', 'eucm' (beta = 1), 'ds' (alpha = 0) and 'pinhole' "
+                                     "map exactly to the unified model", ki, type.c_str()),
+                 Error::StsNotImplemented);
+        }
+        const nlohmann::json& T = poses[k];
+        const std::string tk = format("value0.T_imu_cam[%d]", ki);
+        const Vec3d pos(jsonNumber(T, "px", path, tk), jsonNumber(T, "py", path, tk), jsonNumber(T, "pz", path, tk));
+        double qx = jsonNumber(T, "qx", path, tk), qy = jsonNumber(T, "qy", path, tk), qz = jsonNumber(T, "qz", path, tk),
+               qw = jsonNumber(T, "qw", path, tk);
+        const double qn = std::sqrt(qx * qx + qy * qy + qz * qz + qw * qw);
+        if (!(std::abs(qn - 1.0) < 1e-3)) fail(where, path, tk + ": the quaternion is not unit");
+        qx /= qn, qy /= qn, qz /= qn, qw /= qn;
+        const Matx33d R_imu_cam(1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qz * qw), 2 * (qx * qz + qy * qw),
+                                2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw),
+                                2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy));
+        Size size;
+        if (hasRes && k < v0["resolution"].size()) {
+            const nlohmann::json& r = v0["resolution"][k];
+            if (!r.is_array() || r.size() != 2 || !r[0].is_number_integer() || !r[1].is_number_integer())
+                fail(where, path, format("value0.resolution[%d] must be [width, height]", ki));
+            size = Size(r[0].get<int>(), r[1].get<int>());
+        }
+        // p_imu = R p_cam + pos  =>  p_cam = R^T p_imu - R^T pos
+        const Matx33d R = R_imu_cam.t();
+        try {
+            cams.emplace_back(Matx33d(fx, 0, cx, 0, fy, cy, 0, 0, 1), noArray(), xi, R, -(R * pos), size);
+        } catch (const cv::Exception& e) {
+            fail(where, path, format("camera %d: invalid camera: ", ki) + e.err, Error::StsBadArg);
+        }
+    }
+    return cams;
+}
+
+}  // namespace fisheyetri
+}  // namespace cv
