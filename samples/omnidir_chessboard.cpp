@@ -72,7 +72,11 @@ std::vector<std::pair<std::string, int>> parseMethods(const std::string& arg) {
         std::transform(name.begin(), name.end(), name.begin(), ::toupper);
         bool found = false;
         for (const auto& m : kMethods)
-            if (m.first == name) out.push_back(m), found = true;
+            if (m.first == name) {
+                if (!methodAvailable(m.second))
+                    CV_Error(cv::Error::StsBadArg, "method '" + name + "' is not available in this build");
+                out.push_back(m), found = true;
+            }
         if (!found) CV_Error(cv::Error::StsBadArg, "unknown method '" + name + "'");
     }
     return out;

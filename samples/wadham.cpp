@@ -77,7 +77,11 @@ std::vector<std::pair<std::string, int>> parseMethods(const std::string& arg) {
         std::transform(name.begin(), name.end(), name.begin(), ::toupper);
         bool found = false;
         for (const auto& m : kMethods)
-            if (m.first == name) out.push_back(m), found = true;
+            if (m.first == name) {
+                if (!methodAvailable(m.second))
+                    CV_Error(cv::Error::StsBadArg, "method '" + name + "' is not available in this build");
+                out.push_back(m), found = true;
+            }
         if (!found) CV_Error(cv::Error::StsBadArg, "unknown method '" + name + "'");
     }
     return out;
@@ -239,7 +243,10 @@ int main(int argc, char** argv) {
     const cv::String keys =
         "{help h    |        | print this help}"
         "{data      | " FISHEYETRI_DATA_DIR "/vgg-wadham-college | folder with 00N.P, 00N.corners, nview-corners, p3d}"
-        "{protocols | TAC,MVA | TAC (eta_IN = eta_CE = 0.2, rotation entries) and/or MVA (eta = 1, rotation vector)}"
+        "{protocols | TAC,MVA | TAC (eta_IN = eta_CE = 0.2, rotation entries), MVA (eta = 1, rotation vector), CUSTOM (--eta-in, --eta-ce)}"
+        "{eta-in    | 0.2    | CUSTOM protocol: image noise eta_IN (px)}"
+        "{eta-ce    | 0.0    | CUSTOM protocol: calibration error eta_CE (percent)}"
+        "{rotation  | entries | CUSTOM protocol: rotation perturbation, entries (TAC) or angles (MVA)}"
         "{methods   | auto   | comma-separated methods (LOCAL, ALGEBRAIC, SDP); auto = those available}"
         "{seed      | 2014   | seed of the corruption (trial t uses stream (seed, t))}"
         "{trials    | 1      | corruption draws; > 1 prints the mean and spread over draws}"
@@ -262,10 +269,14 @@ int main(int argc, char** argv) {
     const std::string truthMode = cli.get<std::string>("truth"), csvPath = cli.get<std::string>("csv"),
                       jsonPath = cli.get<std::string>("json");
     const std::string methodsArg = cli.get<std::string>("methods");
-    if (!cli.check() || trials < 1 || !(xi >= 0) || !(kScale > 0) ||
+    const double etaIn = cli.get<double>("eta-in"), etaCe = cli.get<double>("eta-ce");
+    const std::string rotationArg = cli.get<std::string>("rotation");
+    if (!cli.check() || trials < 1 || !(etaIn >= 0) || !(etaCe >= 0 && etaCe < 100) ||
+        (rotationArg != "entries" && rotationArg != "angles") || !(xi >= 0) || !(kScale > 0) ||
         (truthMode != "dlt" && truthMode != "local" && truthMode != "p3d")) {
         cli.printErrors();
-        std::fprintf(stderr, "wadham: need --trials >= 1, --xi >= 0, --k-scale > 0, --truth=dlt|local|p3d\n");
+        std::fprintf(stderr, "wadham: need --trials >= 1, --xi >= 0, --k-scale > 0, --truth=dlt|local|p3d, --eta-in >= 0, "
+                             "0 <= --eta-ce < 100, --rotation=entries|angles\n");
         return 2;
     }
     std::vector<std::pair<std::string, int>> methods;
@@ -435,6 +446,8 @@ int main(int argc, char** argv) {
          0.446, 0.476, 0.480},
         {"MVA", "MVA 2013 Sec. 3.2: eta = 1 (noise and calibration error; rotation vector)", 1.0, 1.0, true, 3.3579, 5.1525,
          kNaN, kNaN},
+        {"CUSTOM", cv::format("Custom: eta_IN = %g px, eta_CE = %g%% (rotation %s)", etaIn, etaCe, rotationArg.c_str()), etaIn,
+         etaCe, rotationArg == "angles", kNaN, kNaN, kNaN, kNaN},
     };
     std::printf("methods:");
     for (const auto& m : methods) std::printf(" %s", m.first.c_str());
