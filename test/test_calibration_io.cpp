@@ -313,3 +313,13 @@ TEST(CalibrationIO, BasaltMissingFileAndMissingKeyNameTheFileAndKey) {
     expectThrowMentioning([&] { ft::readBasaltCalibration(notJson); }, {notJson, "JSON error"});
     std::remove(notJson.c_str());
 }
+
+TEST(CalibrationIO, KalibrMalformedValuesRaiseCvExceptionNamingTheFile) {
+    const std::string path = writeTemp(".yaml", "cam0:\n  camera_model: [omni]\n  intrinsics: [0.8, 800, 800, 376, 240]\n");
+    expectThrowMentioning([&] { ft::readKalibrCamchain(path); }, {"readKalibrCamchain", path, "YAML error"});
+    expectThrowMentioning([&] { ft::readKalibrCamera(path, "cam0"); }, {"readKalibrCamera", path, "YAML error"});
+    const std::string bad = writeTemp(".yaml", "cam0: [unclosed\n");
+    expectThrowMentioning([&] { ft::readKalibrCamchain(bad); }, {bad, "YAML error"});
+    std::remove(path.c_str());
+    std::remove(bad.c_str());
+}

@@ -250,10 +250,27 @@ Camera kalibrIntrinsics(const YAML::Node& cam, const char* where, const std::str
 
 Camera readKalibrCamera(const std::string& path, const std::string& key) {
     const YAML::Node root = loadYaml("readKalibrCamera", path);
-    return kalibrIntrinsics(root[key], "readKalibrCamera", path, key);
+    try {
+        return kalibrIntrinsics(root[key], "readKalibrCamera", path, key);
+    } catch (const YAML::Exception& e) {  // e.g. a list where a string is expected
+        fail("readKalibrCamera", path, std::string("YAML error: ") + e.what());
+    }
+}
+
+namespace {
+std::vector<Camera> readKalibrCamchainImpl(const std::string& path);
 }
 
 std::vector<Camera> readKalibrCamchain(const std::string& path) {
+    try {
+        return readKalibrCamchainImpl(path);
+    } catch (const YAML::Exception& e) {  // e.g. a list where a string is expected
+        fail("readKalibrCamchain", path, std::string("YAML error: ") + e.what());
+    }
+}
+
+namespace {
+std::vector<Camera> readKalibrCamchainImpl(const std::string& path) {
     const char* where = "readKalibrCamchain";
     const YAML::Node root = loadYaml(where, path);
     if (!root.IsMap()) fail(where, path, "not a camchain (the top level is not a map)");
@@ -289,6 +306,7 @@ std::vector<Camera> readKalibrCamchain(const std::string& path) {
     }
     return cams;
 }
+}  // namespace
 
 // ---------------------------------------------------------------- basalt (nlohmann-json)
 
