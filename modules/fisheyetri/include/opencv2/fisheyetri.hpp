@@ -11,6 +11,7 @@ predicted bearings @cite Chesi2013; the SOS/LMI relaxation of @cite Chesi2014 bo
 certifies global optimality per point.
 */
 
+#include "opencv2/fisheyetri/calibration_io.hpp"
 #include "opencv2/fisheyetri/camera.hpp"
 #include "opencv2/fisheyetri/synthetic.hpp"
 #include "opencv2/fisheyetri/triangulation.hpp"
