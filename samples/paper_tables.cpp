@@ -2,7 +2,7 @@
 // for each cell, our mean 3-D and reprojection errors beside the papers' numbers.
 //
 //   paper_tables [--systems=500] [--seed=2014] [--tables=I,III,V,MVA] [--table1-ce=1.0]
-//                [--csv=out.csv] [--json=out.json]
+//                [--sdp=true] [--csv=out.csv] [--json=out.json]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -33,7 +33,7 @@ struct Protocol {
 
 struct Cell {
     double err3d = 0, reproj = 0, reprojTrue = 0, medianUs = 0;
-    int count = 0, failures = 0;
+    int count = 0, failures = 0, exact = 0;
 };
 
 std::vector<Protocol> paperProtocols() {
@@ -98,6 +98,7 @@ Cell evaluate(const ft::SyntheticSettings& s, int systems, int method) {
         const ft::TriangulationResult r = ft::triangulate(inst.cameras, inst.imagePoints, params);
         times.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
         if (r.status != ft::STATUS_OK) ++cell.failures;
+        if (r.exact) ++cell.exact;
         if (!std::isfinite(r.point[0])) continue;
         cell.err3d += cv::norm(r.point - inst.point);
         double reproj = 0.0;
@@ -147,6 +148,7 @@ int main(int argc, char** argv) {
         "{table1-ce | 1.0     | calibration error eta_CE (percent) present in Tables I, II, V, VI}"
         "{outlier-px | 100    | image noise (px) of the outlier camera in Tables V-VI}"
         "{outlier-per-eta | false | outlier noise = outlier-px * eta_IN instead of outlier-px}"
+        "{sdp       | true    | run METHOD_SDP as 'this' (false: METHOD_LOCAL, much faster)}"
         "{csv       |         | write every cell as CSV to this file}"
         "{json      |         | write every cell as JSON to this file}";
     cv::CommandLineParser cli(argc, argv, keys);
@@ -164,6 +166,7 @@ int main(int argc, char** argv) {
     opts.seed = seed;
     opts.outlierPx = cli.get<double>("outlier-px");
     opts.outlierPerEta = cli.get<bool>("outlier-per-eta");
+    const bool useSdp = cli.get<bool>("sdp");
     const std::string csvPath = cli.get<std::string>("csv"), jsonPath = cli.get<std::string>("json");
     if (!cli.check() || systems < 1) {
         cli.printErrors();
@@ -171,17 +174,20 @@ int main(int argc, char** argv) {
         return 2;
     }
 
-    const std::vector<std::pair<int, const char*>> methods{{ft::METHOD_LOCAL, "LOCAL"}, {ft::METHOD_ALGEBRAIC, "ALGEBRAIC"}};
+    std::vector<std::pair<int, const char*>> methods{{ft::METHOD_LOCAL, "LOCAL"}, {ft::METHOD_ALGEBRAIC, "ALGEBRAIC"}};
+    if (useSdp) methods.insert(methods.begin(), {ft::METHOD_SDP, "SDP"});
+    const int thisMethod = useSdp ? ft::METHOD_SDP : ft::METHOD_LOCAL;
     std::ostringstream csv;
-    csv << "table,n,level,method,mean_3d_error,mean_reprojection_error_px,mean_reprojection_vs_truth_px,paper_3d,paper_reprojection,"
-           "median_time_us,not_ok,systems\n";
+    csv << "table,n,level,method,mean_3d_error,mean_reprojection_error_px,mean_reprojection_vs_truth_px,paper_3d,"
+           "paper_reprojection,exact_rate,median_time_us,not_ok,systems\n";
     cv::FileStorage json;
     if (!jsonPath.empty()) json.open(jsonPath, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
     if (json.isOpened()) json << "cells" << "[";
 
     std::printf("fisheyetri paper tables: %d systems per cell, seed %llu, eta_CE in Tables I/II/V/VI = %g%%\n",
                 systems, static_cast<unsigned long long>(seed), table1Ce);
-    std::printf("'this' is METHOD_LOCAL (the criterion's constrained optimum); 'paper' columns are Chesi's.\n");
+    std::printf("'this' is %s; 'paper' rows are Chesi's numbers. Reprojection errors: against the given cameras and\n"
+                "pixels, and 'vs truth' against the true cameras and noise-free pixels.\n", useSdp ? "METHOD_SDP" : "METHOD_LOCAL");
     for (const Protocol& p : paperProtocols()) {
         if (tables.find("," + p.name + ",") == std::string::npos) continue;
         std::printf("\n%s\n", p.title.c_str());
@@ -191,40 +197,51 @@ int main(int argc, char** argv) {
             for (const auto& m : methods)
                 for (double level : kLevels)
                     cells[m.first].push_back(evaluate(settingsFor(p, n, level, opts), systems, m.first));
-            auto column = [&](int method, int what) {  // 0: 3-D, 1: reprojection, 2: reprojection vs truth
+            auto column = [&](int method, int what) {  // 0: 3-D, 1: reprojection, 2: vs truth, 3: exact %, 4: median ms
                 std::vector<double> v;
-                for (const Cell& c : cells[method]) v.push_back(what == 0 ? c.err3d : what == 1 ? c.reproj : c.reprojTrue);
+                for (const Cell& c : cells[method])
+                    v.push_back(what == 0 ? c.err3d : what == 1 ? c.reproj : what == 2 ? c.reprojTrue
+                                : what == 3 ? 100.0 * c.exact / systems : c.medianUs / 1000.0);
                 return v;
             };
+            auto print = [&](const char* label, const std::vector<double>& v) { std::printf("%s\n", fmtRow(label, v).c_str()); };
             std::printf(" n = %d            eta =     0.5      1.0      1.5      2.0\n", n);
-            std::printf(" 3-D error\n%s\n%s\n", fmtRow("this (ours)", column(ft::METHOD_LOCAL, 0)).c_str(),
-                        fmtRow("this (paper)", p.paper3dThis[vi]).c_str());
-            std::printf("%s\n%s\n", fmtRow("algebraic (ours)", column(ft::METHOD_ALGEBRAIC, 0)).c_str(),
-                        fmtRow("algebraic (paper)", p.paper3dAlg[vi]).c_str());
-            std::printf(" reprojection error (px): given cameras and pixels; 'vs truth': true cameras, noise-free pixels\n%s\n",
-                        fmtRow("this (ours)", column(ft::METHOD_LOCAL, 1)).c_str());
-            std::printf("%s\n", fmtRow("this vs truth", column(ft::METHOD_LOCAL, 2)).c_str());
-            if (!p.paperReprojThis.empty()) std::printf("%s\n", fmtRow("this (paper)", p.paperReprojThis[vi]).c_str());
-            std::printf("%s\n", fmtRow("algebraic (ours)", column(ft::METHOD_ALGEBRAIC, 1)).c_str());
-            std::printf("%s\n", fmtRow("algebraic vs truth", column(ft::METHOD_ALGEBRAIC, 2)).c_str());
-            if (!p.paperReprojAlg.empty()) std::printf("%s\n", fmtRow("algebraic (paper)", p.paperReprojAlg[vi]).c_str());
-            std::vector<double> times;
-            for (const Cell& c : cells[ft::METHOD_LOCAL]) times.push_back(c.medianUs);
-            std::printf("%s\n", fmtRow("LOCAL median us", times).c_str());
+            std::printf(" 3-D error\n");
+            print("this (ours)", column(thisMethod, 0));
+            print("this (paper)", p.paper3dThis[vi]);
+            if (useSdp) print("LOCAL (ours)", column(ft::METHOD_LOCAL, 0));
+            print("algebraic (ours)", column(ft::METHOD_ALGEBRAIC, 0));
+            print("algebraic (paper)", p.paper3dAlg[vi]);
+            std::printf(" reprojection error (px)\n");
+            print("this (ours)", column(thisMethod, 1));
+            print("this vs truth", column(thisMethod, 2));
+            if (!p.paperReprojThis.empty()) print("this (paper)", p.paperReprojThis[vi]);
+            print("algebraic (ours)", column(ft::METHOD_ALGEBRAIC, 1));
+            print("algebraic vs truth", column(ft::METHOD_ALGEBRAIC, 2));
+            if (!p.paperReprojAlg.empty()) print("algebraic (paper)", p.paperReprojAlg[vi]);
+            if (useSdp) {
+                print("SDP exact (%)", column(ft::METHOD_SDP, 3));
+                print("SDP median ms", column(ft::METHOD_SDP, 4));
+            }
+            print("LOCAL median ms", column(ft::METHOD_LOCAL, 4));
             for (const auto& m : methods) {
                 for (int l = 0; l < 4; ++l) {
                     const Cell& c = cells[m.first][l];
-                    const bool isThis = m.first == ft::METHOD_LOCAL;
-                    const double paper3d = isThis ? p.paper3dThis[vi][l] : p.paper3dAlg[vi][l];
+                    const bool isThis = m.first == thisMethod, isAlg = m.first == ft::METHOD_ALGEBRAIC;
+                    const double nan = std::nan("");
+                    const double paper3d = isThis ? p.paper3dThis[vi][l] : isAlg ? p.paper3dAlg[vi][l] : nan;
                     const auto& reprojTable = isThis ? p.paperReprojThis : p.paperReprojAlg;
-                    const double paperReproj = reprojTable.empty() ? std::nan("") : reprojTable[vi][l];
+                    const double paperReproj = (reprojTable.empty() || !(isThis || isAlg)) ? nan : reprojTable[vi][l];
+                    const double exactRate = static_cast<double>(c.exact) / systems;
                     csv << p.name << ',' << n << ',' << kLevels[l] << ',' << m.second << ',' << c.err3d << ','
-                        << c.reproj << ',' << c.reprojTrue << ',' << paper3d << ',' << paperReproj << ',' << c.medianUs << ','
-                        << c.failures << ',' << systems << '\n';
+                        << c.reproj << ',' << c.reprojTrue << ',' << paper3d << ',' << paperReproj << ',' << exactRate << ','
+                        << c.medianUs << ',' << c.failures << ',' << systems << '\n';
                     if (json.isOpened()) {
                         json << "{" << "table" << p.name << "n" << n << "level" << kLevels[l] << "method" << m.second
-                             << "mean_3d_error" << c.err3d << "mean_reprojection_error_px" << c.reproj << "mean_reprojection_vs_truth_px" << c.reprojTrue
-                             << "paper_3d" << paper3d << "median_time_us" << c.medianUs << "not_ok" << c.failures << "}";
+                             << "mean_3d_error" << c.err3d << "mean_reprojection_error_px" << c.reproj
+                             << "mean_reprojection_vs_truth_px" << c.reprojTrue << "paper_3d" << paper3d
+                             << "paper_reprojection" << paperReproj << "exact_rate" << exactRate
+                             << "median_time_us" << c.medianUs << "not_ok" << c.failures << "}";
                     }
                 }
             }
