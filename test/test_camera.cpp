@@ -188,3 +188,14 @@ TEST(Camera, PoseAccessorsAreConsistent) {
     EXPECT_LT(cv::norm(cam.rvec() - rvec), 1e-12);
     EXPECT_LT(cv::norm(cam.R_world_from_cam() * cam.R_cam_from_world, cv::Matx33d::eye(), cv::NORM_INF), 1e-12);
 }
+
+TEST(Camera, RoundOffBelowTheDiagonalOfKIsCleanedButRealEntriesAreRejected) {
+    cv::Matx33d K = kK;
+    K(1, 0) = 1e-13;
+    K(2, 2) = 1.0 + 1e-14;
+    ft::Camera cam(K, kD, 0.5);
+    EXPECT_EQ(0.0, cam.K(1, 0));
+    EXPECT_EQ(1.0, cam.K(2, 2));
+    K(1, 0) = 0.5;
+    EXPECT_THROW(ft::Camera(K, kD, 0.5), cv::Exception);
+}

@@ -223,6 +223,7 @@ TEST(TriangulatePoints, BatchMatchesSinglePointAndKeepsEveryTrack) {
     EXPECT_EQ(pair.point, batch[1].point);
     ASSERT_EQ(4u, batch[1].angularErrors.size());
     EXPECT_TRUE(std::isnan(batch[1].angularErrors[0]));
+    EXPECT_EQ(ft::LIFT_NOT_OBSERVED, batch[1].viewStatus[0]);
     EXPECT_EQ(pair.angularErrors[1], batch[1].angularErrors[3]);
     EXPECT_EQ(ft::STATUS_DEGENERATE, batch[2].status);
     EXPECT_TRUE(std::isnan(batch[2].point[0]));

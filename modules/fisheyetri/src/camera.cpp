@@ -1,6 +1,7 @@
 // Camera: construction, validation, and the batch project / lift functions.
 #include "opencv2/fisheyetri/camera.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <opencv2/calib3d.hpp>
@@ -65,6 +66,12 @@ Camera::Camera(InputArray K_, InputArray D_, double xi_, InputArray R_, InputArr
         for (int i = 0; i < 3; ++i) t_cam_from_world[i] = t.at<double>(i);
     }
     imageSize = imageSize_;
+    // Clean the round-off a decomposition leaves below the diagonal (validate() still rejects
+    // anything larger than 1e-9 relative).
+    const double scale = std::max(std::abs(K(0, 0)), std::abs(K(1, 1)));
+    for (int idx : {3, 6, 7})
+        if (std::abs(K.val[idx]) <= 1e-9 * scale) K.val[idx] = 0.0;
+    if (std::abs(K(2, 2) - 1.0) <= 1e-9) K(2, 2) = 1.0;
     validate("Camera");
 }
 

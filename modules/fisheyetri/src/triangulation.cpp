@@ -222,7 +222,7 @@ std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& ca
         if (seenCams.size() < 2) {
             r.method = params.method;
             r.status = STATUS_DEGENERATE;
-            r.viewStatus.assign(V, LIFT_NOT_FINITE);
+            r.viewStatus.assign(V, LIFT_NOT_OBSERVED);
             for (size_t k = 0; k < seenIndex.size(); ++k) r.viewStatus[seenIndex[k]] = LIFT_OK;
             continue;
         }
@@ -230,7 +230,7 @@ std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& ca
         r = seen;  // per-view arrays are re-laid over all V cameras, NaN where not seen
         r.angularErrors.assign(V, std::numeric_limits<double>::quiet_NaN());
         r.reprojectionErrors.assign(V, std::numeric_limits<double>::quiet_NaN());
-        r.viewStatus.assign(V, LIFT_NOT_FINITE);
+        r.viewStatus.assign(V, LIFT_NOT_OBSERVED);
         for (size_t k = 0; k < seenIndex.size(); ++k) {
             r.viewStatus[seenIndex[k]] = seen.viewStatus[k];
             if (!seen.angularErrors.empty()) {

@@ -19,7 +19,8 @@ enum LiftStatus {
     LIFT_OUTSIDE_MODEL = 1,    //!< beyond the unified model's image: for xi > 1 a normalized radius > 1/sqrt(xi^2-1)
     LIFT_NOT_CONVERGED = 2,    //!< iterative undistortion did not converge, or the distortion folds there
     LIFT_OUTSIDE_IMAGE = 3,    //!< outside [0, width) x [0, height) when the camera carries an image size
-    LIFT_NOT_FINITE = 4        //!< a non-finite coordinate (NaN or Inf)
+    LIFT_NOT_FINITE = 4,       //!< a non-finite coordinate (NaN or Inf)
+    LIFT_NOT_OBSERVED = 5      //!< triangulatePoints: the view does not see the point (NaN pixel)
 };
 
 /** @brief A calibrated generalized camera: the unified (Mei) model of cv::omnidir plus its pose.
@@ -50,7 +51,8 @@ public:
      * @param t translation world -> camera, 3 elements; empty for zero.
      * @param imageSize optional image size; pixels outside it are reported as LIFT_OUTSIDE_IMAGE.
      * Throws cv::Exception (StsBadArg) on wrong shapes, non-finite values, xi < 0, fx or fy <= 0,
-     * K(2,:) != (0, 0, 1), or a non-orthonormal R.
+     * K(2,:) != (0, 0, 1) or K(1,0) != 0 (beyond 1e-9 relative; smaller round-off, as left by
+     * cv::decomposeProjectionMatrix, is cleaned to exact zeros), or a non-orthonormal R.
      */
     Camera(InputArray K, InputArray D, double xi, InputArray R = noArray(), InputArray t = noArray(),
            Size imageSize = Size());

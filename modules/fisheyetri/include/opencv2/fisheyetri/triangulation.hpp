@@ -138,8 +138,9 @@ CV_EXPORTS TriangulationResult triangulate(const std::vector<Camera>& cameras, I
  * @param imagePoints (P, V, 2) as a CV_64F Mat of P rows and V*2 columns (u0, v0, u1, v1, ...),
  * or P x V CV_64FC2; NaN marks a view that does not see the point.
  * @param params settings.
- * @return P results in input order; a track seen in fewer than two views has status
- * STATUS_DEGENERATE and NaN point.
+ * @return P results in input order, per-view arrays over all V cameras (NaN errors and
+ * LIFT_NOT_OBSERVED where a view does not see the point); a track seen in fewer than two views
+ * has status STATUS_DEGENERATE and NaN point.
  */
 CV_EXPORTS std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& cameras,
                                                               InputArray imagePoints,
