@@ -1,0 +1,236 @@
+// Bindings of camera.hpp: Camera, projectPoints, liftPoints.
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "convert.hpp"
+
+namespace fisheyetri_py {
+
+namespace ft = cv::fisheyetri;
+using ft::Camera;
+
+namespace {
+
+std::string fmt(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.6g", v);
+    return buf;
+}
+
+template <int N>
+std::string listOf(const double* v) {
+    std::string s = "[";
+    for (int i = 0; i < N; ++i) s += (i ? ", " : "") + fmt(v[i]);
+    return s + "]";
+}
+
+Camera makeCamera(py::handle K, py::handle D, py::handle xi, py::handle R, py::handle t, py::handle imageSize) {
+    const char* where = "Camera";
+    cv::Mat Km = cv::Mat::eye(3, 3, CV_64F);
+    if (!K.is_none()) {
+        DoubleArray a = asDoubleArray(K, where, "K");
+        if (a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3)
+            fail(where, "K must be a 3x3 matrix, got shape " + shapeString(a));
+        std::memcpy(Km.ptr<double>(), a.data(), 9 * sizeof(double));
+    }
+    cv::Mat Dm;
+    if (!D.is_none()) {
+        DoubleArray a = asDoubleArray(D, where, "D");
+        if (a.size() != 0) {
+            const std::vector<double> d = vectorOf(a, 4, where, "D (k1, k2, p1, p2)");
+            Dm = cv::Mat(d, true);
+        }
+    }
+    const double xiValue = asDouble(xi, where, "xi");
+    cv::Mat Rm;
+    if (!R.is_none()) {
+        DoubleArray a = asDoubleArray(R, where, "R");
+        if (a.ndim() == 2 && a.shape(0) == 3 && a.shape(1) == 3) {
+            Rm = cv::Mat(3, 3, CV_64F);
+            std::memcpy(Rm.ptr<double>(), a.data(), 9 * sizeof(double));
+        } else {
+            Rm = cv::Mat(vectorOf(a, 3, where, "R (a 3x3 rotation or a Rodrigues vector)"), true);
+        }
+    }
+    cv::Mat tm;
+    if (!t.is_none()) tm = cv::Mat(vectorOf(t, 3, where, "t"), true);
+    cv::Size size;
+    if (!imageSize.is_none()) {
+        if (!py::isinstance<py::sequence>(imageSize) || PyUnicode_Check(imageSize.ptr()) || py::len(imageSize) != 2)
+            fail(where, "imageSize must be (width, height)");
+        py::sequence s = py::reinterpret_borrow<py::sequence>(imageSize);
+        size = cv::Size(asInt(s[0], where, "imageSize[0] (width)"), asInt(s[1], where, "imageSize[1] (height)"));
+    }
+    return Camera(Km, Dm, xiValue, Rm, tm, size);
+}
+
+py::tuple cameraState(const Camera& c) {
+    return py::make_tuple(py::make_tuple(c.K(0, 0), c.K(0, 1), c.K(0, 2), c.K(1, 0), c.K(1, 1), c.K(1, 2), c.K(2, 0),
+                                         c.K(2, 1), c.K(2, 2)),
+                          py::make_tuple(c.D[0], c.D[1], c.D[2], c.D[3]), c.xi,
+                          py::make_tuple(c.R_cam_from_world(0, 0), c.R_cam_from_world(0, 1), c.R_cam_from_world(0, 2),
+                                         c.R_cam_from_world(1, 0), c.R_cam_from_world(1, 1), c.R_cam_from_world(1, 2),
+                                         c.R_cam_from_world(2, 0), c.R_cam_from_world(2, 1), c.R_cam_from_world(2, 2)),
+                          py::make_tuple(c.t_cam_from_world[0], c.t_cam_from_world[1], c.t_cam_from_world[2]),
+                          py::make_tuple(c.imageSize.width, c.imageSize.height));
+}
+
+// The fields are restored bit for bit (no Rodrigues round trip), then validated.
+Camera cameraFromState(const py::tuple& s) {
+    const char* where = "Camera.__setstate__";
+    if (s.size() != 6) fail(where, "state must be a 6-tuple");
+    Camera c;
+    const std::vector<double> K = vectorOf(s[0], 9, where, "K");
+    const std::vector<double> D = vectorOf(s[1], 4, where, "D");
+    const std::vector<double> R = vectorOf(s[3], 9, where, "R");
+    const std::vector<double> t = vectorOf(s[4], 3, where, "t");
+    for (int i = 0; i < 9; ++i) c.K.val[i] = K[i], c.R_cam_from_world.val[i] = R[i];
+    for (int i = 0; i < 4; ++i) c.D[i] = D[i];
+    for (int i = 0; i < 3; ++i) c.t_cam_from_world[i] = t[i];
+    c.xi = asDouble(s[2], where, "xi");
+    py::tuple size = s[5].cast<py::tuple>();
+    if (size.size() != 2) fail(where, "imageSize must be a pair");
+    c.imageSize = cv::Size(asInt(size[0], where, "imageSize"), asInt(size[1], where, "imageSize"));
+    c.validate(where);
+    return c;
+}
+
+bool sameCamera(const Camera& a, const Camera& b) {
+    return a.K == b.K && a.D == b.D && a.xi == b.xi && a.R_cam_from_world == b.R_cam_from_world &&
+           a.t_cam_from_world == b.t_cam_from_world && a.imageSize == b.imageSize;
+}
+
+std::string cameraRepr(const Camera& c) {
+    const cv::Vec3d center = c.center();
+    std::string s = "fisheyetri.Camera(fx=" + fmt(c.K(0, 0)) + ", fy=" + fmt(c.K(1, 1)) + ", skew=" + fmt(c.K(0, 1)) +
+                    ", cx=" + fmt(c.K(0, 2)) + ", cy=" + fmt(c.K(1, 2)) + ", D=" + listOf<4>(c.D.val) +
+                    ", xi=" + fmt(c.xi) + ", rvec=" + listOf<3>(c.rvec().val) + ", t=" + listOf<3>(c.t_cam_from_world.val) +
+                    ", center=" + listOf<3>(center.val);
+    if (c.imageSize.area() > 0)
+        s += ", imageSize=(" + std::to_string(c.imageSize.width) + ", " + std::to_string(c.imageSize.height) + ")";
+    return s + ")";
+}
+
+// (N, 2) pixels (or (N, 3) bearings) from the (N, 1) 2- or 3-channel Mat the C++ functions return.
+py::array_t<double> rowsOf(const cv::Mat& m, py::ssize_t n, int dims) {
+    CV_Assert(m.empty() || (m.isContinuous() && m.depth() == CV_64F && static_cast<py::ssize_t>(m.total()) == n));
+    return doubleArray({n, dims}, n > 0 ? m.ptr<double>() : nullptr);
+}
+
+py::object pointsOut(const cv::Mat& values, const cv::Mat& status, py::ssize_t n, int dims, bool returnStatus) {
+    py::array_t<double> out = rowsOf(values, n, dims);
+    if (!returnStatus) return std::move(out);
+    return py::make_tuple(out, intArray({n}, n > 0 ? status.ptr<int>() : nullptr));
+}
+
+}  // namespace
+
+void bindCamera(py::module_& m) {
+    py::class_<Camera> cls(m, "Camera",
+                       "A calibrated generalized camera: the unified (Mei) model of cv::omnidir plus its pose.\n\n"
+                       "A world point X goes to the camera frame, X_cam = R @ X + t, to the unit sphere, to the\n"
+                       "normalized plane from a centre shifted by xi along the axis, through radial (k1, k2) and\n"
+                       "tangential (p1, p2) distortion, and to pixels by K = [[fx, s, cx], [0, fy, cy], [0, 0, 1]].\n"
+                       "xi = 0 is a perspective camera; xi > 1 sees rays beyond 90 degrees off axis.\n\n"
+                       "Cameras are immutable value objects: the attributes return fresh numpy copies.\n"
+                       "They compare equal field by field, pickle and copy.");
+    cls.def(py::init(&makeCamera), py::arg("K") = py::none(), py::arg("D") = py::none(), py::arg("xi") = 0.0,
+             py::arg("R") = py::none(), py::arg("t") = py::none(), py::arg("imageSize") = py::none(),
+             "Camera(K=None, D=None, xi=0.0, R=None, t=None, imageSize=None)\n\n"
+             "Builds and validates a camera (argument order K, D, xi as in the C++ API).\n\n"
+             "K: 3x3 camera matrix [[fx, s, cx], [0, fy, cy], [0, 0, 1]] with fx, fy > 0; None for identity.\n"
+             "D: distortion (k1, k2, p1, p2), 4 numbers; None or empty for none.\n"
+             "xi: the unified-model mirror parameter, finite and >= 0 (0: perspective).\n"
+             "R: rotation world -> camera, a 3x3 rotation matrix or a Rodrigues vector (3,); None for identity.\n"
+             "t: translation world -> camera (3,), X_cam = R @ X + t; None for zero.\n"
+             "imageSize: (width, height); pixels outside it lift to LIFT_OUTSIDE_IMAGE. None: unknown.\n\n"
+             "Raises fisheyetri.error on wrong shapes, non-finite values, xi < 0, fx or fy <= 0, a bottom\n"
+             "row of K other than (0, 0, 1), or an R that is not a rotation.")
+        .def_property_readonly("K", [](const Camera& c) { return matx33Array(c.K); },
+                               "K -> ndarray (3, 3) float64: the camera matrix (a copy).")
+        .def_property_readonly("D", [](const Camera& c) { return doubleArray({4}, c.D.val); },
+                               "D -> ndarray (4,) float64: distortion (k1, k2, p1, p2) (a copy).")
+        .def_property_readonly("xi", [](const Camera& c) { return c.xi; }, "xi -> float: the mirror parameter.")
+        .def_property_readonly("R", [](const Camera& c) { return matx33Array(c.R_cam_from_world); },
+                               "R -> ndarray (3, 3) float64: rotation world -> camera (a copy).")
+        .def_property_readonly("t", [](const Camera& c) { return vec3Array(c.t_cam_from_world); },
+                               "t -> ndarray (3,) float64: translation world -> camera (a copy).")
+        .def_property_readonly("rvec", [](const Camera& c) { return vec3Array(c.rvec()); },
+                               "rvec -> ndarray (3,) float64: R as a Rodrigues vector.")
+        .def_property_readonly("center", [](const Camera& c) { return vec3Array(c.center()); },
+                               "center -> ndarray (3,) float64: optical centre in world coordinates, -R.T @ t.")
+        .def_property_readonly(
+            "imageSize", [](const Camera& c) { return py::make_tuple(c.imageSize.width, c.imageSize.height); },
+            "imageSize -> (int, int): (width, height), (0, 0) when unknown.")
+        .def("maxRayAngle", &Camera::maxRayAngle,
+             "maxRayAngle() -> float\n\n"
+             "Largest angle (radians) between the optical axis and a ray the model can image:\n"
+             "arccos(-xi) for xi <= 1, arccos(-1/xi) for xi > 1.")
+        .def("__repr__", &cameraRepr)
+        .def(
+            "__eq__",
+            [](const Camera& a, py::handle b) {
+                return py::isinstance<Camera>(b) && sameCamera(a, b.cast<const Camera&>());
+            },
+            py::is_operator())
+        .def("__ne__",
+             [](const Camera& a, py::handle b) {
+                 return !(py::isinstance<Camera>(b) && sameCamera(a, b.cast<const Camera&>()));
+             },
+             py::is_operator())
+        .def(py::pickle(&cameraState, &cameraFromState));
+    cls.attr("__hash__") = py::none();
+
+    m.def(
+        "projectPoints",
+        [](py::handle objectPoints, py::handle camera, py::handle returnStatus) {
+            const char* where = "projectPoints";
+            if (!py::isinstance<Camera>(camera)) fail(where, "camera must be a fisheyetri.Camera");
+            const Camera cam = camera.cast<Camera>();
+            const cv::Mat X = pointsMat(objectPoints, 3, where, "objectPoints");
+            const bool wantStatus = asBool(returnStatus, where, "return_status");
+            cv::Mat uv, status;
+            {
+                py::gil_scoped_release release;
+                ft::projectPoints(X, uv, cam, status);
+            }
+            return pointsOut(uv, status, X.rows, 2, wantStatus);
+        },
+        py::arg("objectPoints"), py::arg("camera"), py::arg("return_status") = false,
+        "projectPoints(objectPoints, camera, return_status=False) -> uv | (uv, status)\n\n"
+        "Projects world points to pixels; agrees with cv2.omnidir.projectPoints wherever the model can\n"
+        "image the point.\n\n"
+        "objectPoints: (N, 3) or (N, 1, 3) world points, float32 or float64, any memory order.\n"
+        "camera: a fisheyetri.Camera.\n"
+        "return_status: also return the per-point LIFT_* status (LIFT_OK, LIFT_OUTSIDE_MODEL, LIFT_NOT_FINITE).\n\n"
+        "Returns uv, an (N, 2) float64 array with NaN rows where the point cannot be imaged, and with\n"
+        "return_status=True also status, an (N,) int32 array.");
+
+    m.def(
+        "liftPoints",
+        [](py::handle imagePoints, py::handle camera, py::handle returnStatus) {
+            const char* where = "liftPoints";
+            if (!py::isinstance<Camera>(camera)) fail(where, "camera must be a fisheyetri.Camera");
+            const Camera cam = camera.cast<Camera>();
+            const cv::Mat uv = pointsMat(imagePoints, 2, where, "imagePoints");
+            const bool wantStatus = asBool(returnStatus, where, "return_status");
+            cv::Mat bearings, status;
+            {
+                py::gil_scoped_release release;
+                ft::liftPoints(uv, cam, bearings, status);
+            }
+            return pointsOut(bearings, status, uv.rows, 3, wantStatus);
+        },
+        py::arg("imagePoints"), py::arg("camera"), py::arg("return_status") = false,
+        "liftPoints(imagePoints, camera, return_status=False) -> bearings | (bearings, status)\n\n"
+        "Lifts pixels to unit bearings in the camera frame: the exact inverse of projectPoints, including\n"
+        "the back hemisphere for xi > 1.\n\n"
+        "imagePoints: (N, 2) or (N, 1, 2) pixels, float32 or float64, any memory order.\n"
+        "camera: a fisheyetri.Camera.\n"
+        "return_status: also return the per-pixel LIFT_* status.\n\n"
+        "Returns bearings, an (N, 3) float64 array of unit vectors with NaN rows where a pixel lies outside\n"
+        "the valid region (never an exception), and with return_status=True also status, (N,) int32.");
+}
+
+}  // namespace fisheyetri_py

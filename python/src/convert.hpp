@@ -1,0 +1,62 @@
+// Python <-> C++ conversions at the binding boundary: numpy arrays and scalars in, checked
+// once, with errors raised as cv::Exception (fisheyetri.error) naming the function and argument.
+#ifndef FISHEYETRI_PYTHON_CONVERT_HPP
+#define FISHEYETRI_PYTHON_CONVERT_HPP
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <opencv2/core.hpp>
+
+#include "opencv2/fisheyetri.hpp"
+
+namespace fisheyetri_py {
+
+namespace py = pybind11;
+using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+/** Throws cv::Exception(StsBadArg) with message "<where>: <what>" (the module's only error path). */
+[[noreturn]] void fail(const char* where, const std::string& what);
+
+/** A C-contiguous float64 copy (or view) of a real numeric array-like: float, int or uint dtypes,
+ * any order, read-only allowed; anything else (bool, complex, object, ragged lists) fails. */
+DoubleArray asDoubleArray(py::handle obj, const char* where, const char* name);
+
+/** "(3, 1, 2)" for error messages. */
+std::string shapeString(const py::array& a);
+
+/** N points of `dims` coordinates from (N, dims) or (N, 1, dims) as an owned N x dims CV_64F Mat. */
+cv::Mat pointsMat(py::handle obj, int dims, const char* where, const char* name);
+
+/** Exactly `count` numbers from a vector-like array (any shape with at most one dimension != 1);
+ * an empty vector when obj is None and allowNone. */
+std::vector<double> vectorOf(py::handle obj, size_t count, const char* where, const char* name);
+
+/** Scalars: a real number, an integer (no floats), a non-negative 64-bit integer, a truth value. */
+double asDouble(py::handle obj, const char* where, const char* name);
+int asInt(py::handle obj, const char* where, const char* name);
+uint64_t asUInt64(py::handle obj, const char* where, const char* name);
+bool asBool(py::handle obj, const char* where, const char* name);
+
+/** The cameras of a sequence (list, tuple, any iterable) of fisheyetri.Camera, copied. */
+std::vector<cv::fisheyetri::Camera> camerasOf(py::handle obj, const char* where, const char* name);
+
+/** New numpy arrays from C++ data. */
+py::array_t<double> doubleArray(const std::vector<py::ssize_t>& shape, const double* data);
+py::array_t<int32_t> intArray(const std::vector<py::ssize_t>& shape, const int* data);
+py::array_t<double> vec3Array(const cv::Vec3d& v);
+py::array_t<double> matx33Array(const cv::Matx33d& m);
+
+/** The bindings of each header, called by the module definition. */
+void bindCamera(py::module_& m);
+void bindTriangulation(py::module_& m);
+void bindSynthetic(py::module_& m);
+
+}  // namespace fisheyetri_py
+
+#endif

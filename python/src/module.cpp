@@ -1,0 +1,95 @@
+// fisheyetri._core: the module, its exception class (fisheyetri.error) and constants.
+#include "convert.hpp"
+
+#ifndef FISHEYETRI_VERSION_STRING
+#define FISHEYETRI_VERSION_STRING "0.0.0"
+#endif
+
+namespace py = pybind11;
+namespace ft = cv::fisheyetri;
+
+namespace {
+
+// Owned by the module (as its attribute "error"); also kept here for the translator.
+PyObject* g_error = nullptr;
+
+// cv::Exception -> fisheyetri.error, like cv2.error: str(e) is e.what(); the attributes
+// code, err, func, file, line and msg carry the C++ fields.
+void raiseError(const cv::Exception& e) {
+    py::object cls = py::reinterpret_borrow<py::object>(g_error);
+    py::object instance = cls(py::str(e.what()));
+    instance.attr("code") = e.code;
+    instance.attr("err") = py::str(e.err);
+    instance.attr("func") = py::str(e.func);
+    instance.attr("file") = py::str(e.file);
+    instance.attr("line") = e.line;
+    instance.attr("msg") = py::str(e.msg);
+    PyErr_SetObject(g_error, instance.ptr());
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+    // Every docstring starts with its own typed signature (as in cv2); see _core.pyi.
+    py::options options;
+    options.disable_function_signatures();
+    m.doc() =
+        "fisheyetri._core: certified triangulation in generalized (unified-model) cameras.\n\n"
+        "Use the package `fisheyetri`, which re-exports everything here.";
+
+    g_error = PyErr_NewExceptionWithDoc(
+        "fisheyetri.error",
+        "Raised on misuse of a fisheyetri function (the C++ cv::Exception).\n\n"
+        "str(e) is the full C++ message; e.err is the message alone (it names the function and the\n"
+        "argument at fault), e.code the cv::Error code, e.func, e.file and e.line where it was raised.",
+        PyExc_Exception, nullptr);
+    if (!g_error) throw py::error_already_set();
+    m.attr("error") = py::reinterpret_borrow<py::object>(g_error);
+    py::register_exception_translator([](std::exception_ptr p) {
+        try {
+            if (p) std::rethrow_exception(p);
+        } catch (const cv::Exception& e) {
+            raiseError(e);
+        }
+    });
+
+    m.attr("__version__") = FISHEYETRI_VERSION_STRING;
+
+    m.attr("LIFT_OK") = static_cast<int>(ft::LIFT_OK);
+    m.attr("LIFT_OUTSIDE_MODEL") = static_cast<int>(ft::LIFT_OUTSIDE_MODEL);
+    m.attr("LIFT_NOT_CONVERGED") = static_cast<int>(ft::LIFT_NOT_CONVERGED);
+    m.attr("LIFT_OUTSIDE_IMAGE") = static_cast<int>(ft::LIFT_OUTSIDE_IMAGE);
+    m.attr("LIFT_NOT_FINITE") = static_cast<int>(ft::LIFT_NOT_FINITE);
+
+    m.attr("METHOD_ALGEBRAIC") = static_cast<int>(ft::METHOD_ALGEBRAIC);
+    m.attr("METHOD_LOCAL") = static_cast<int>(ft::METHOD_LOCAL);
+    m.attr("METHOD_SDP") = static_cast<int>(ft::METHOD_SDP);
+
+    m.attr("STATUS_OK") = static_cast<int>(ft::STATUS_OK);
+    m.attr("STATUS_DEGENERATE") = static_cast<int>(ft::STATUS_DEGENERATE);
+    m.attr("STATUS_BEHIND_CAMERA") = static_cast<int>(ft::STATUS_BEHIND_CAMERA);
+    m.attr("STATUS_OUTSIDE_VALID_REGION") = static_cast<int>(ft::STATUS_OUTSIDE_VALID_REGION);
+    m.attr("STATUS_NOT_CERTIFIED") = static_cast<int>(ft::STATUS_NOT_CERTIFIED);
+    m.attr("STATUS_NOT_CONVERGED") = static_cast<int>(ft::STATUS_NOT_CONVERGED);
+
+    m.attr("ROTATION_ENTRIES_REORTHONORMALIZED") = static_cast<int>(ft::ROTATION_ENTRIES_REORTHONORMALIZED);
+    m.attr("ROTATION_ANGLES") = static_cast<int>(ft::ROTATION_ANGLES);
+
+    m.def(
+        "statusToString",
+        [](py::handle status) { return std::string(ft::statusToString(fisheyetri_py::asInt(status, "statusToString", "status"))); },
+        py::arg("status"),
+        "statusToString(status: int) -> str\n\n"
+        "Name of a STATUS_* code: 'OK', 'DEGENERATE', 'BEHIND_CAMERA', 'OUTSIDE_VALID_REGION',\n"
+        "'NOT_CERTIFIED', 'NOT_CONVERGED'; 'UNKNOWN' for any other integer.");
+    m.def(
+        "methodToString",
+        [](py::handle method) { return std::string(ft::methodToString(fisheyetri_py::asInt(method, "methodToString", "method"))); },
+        py::arg("method"),
+        "methodToString(method: int) -> str\n\n"
+        "Name of a METHOD_* code: 'ALGEBRAIC', 'LOCAL', 'SDP'; 'UNKNOWN' for any other integer.");
+
+    fisheyetri_py::bindCamera(m);
+    fisheyetri_py::bindTriangulation(m);
+    fisheyetri_py::bindSynthetic(m);
+}
