@@ -247,6 +247,7 @@ void bindTriangulation(py::module_& m) {
         .def_property_readonly("results", [](const TriangulationBatch& b) { return py::cast(b.results); },
                                "results -> list[TriangulationResult]: one per track.")
         .def("__len__", [](const TriangulationBatch& b) { return b.results.size(); })
+        .def("__iter__", [](const TriangulationBatch& b) { return py::iter(py::cast(b.results)); })
         .def("__getitem__",
              [](const TriangulationBatch& b, py::handle index) {
                  const long long P = static_cast<long long>(b.results.size());
