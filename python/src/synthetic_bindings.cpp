@@ -90,7 +90,9 @@ void bindSynthetic(py::module_& m) {
                 if (a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3)
                     fail(where, "K must be a 3x3 matrix, got shape " + shapeString(a));
                 std::memcpy(s.K.val, a.data(), 9 * sizeof(double));
-                ft::Camera(s.K, cv::noArray(), 0.0).validate(where);  // the same checks as a Camera's K
+                ft::Camera withK;  // the same checks as a Camera's K
+                withK.K = s.K;
+                withK.validate(where);
             }
             s.maxRayAngleDeg = asDouble(maxRayAngleDeg, where, "maxRayAngleDeg");
             s.rotationPerturbation = asInt(rotationPerturbation, where, "rotationPerturbation");

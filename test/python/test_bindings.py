@@ -258,13 +258,11 @@ def test_input_layouts_give_identical_results(fisheye, rng):
     b = ft.liftPoints(uv, fisheye)
     uv_ro = np.asfortranarray(uv)
     uv_ro.setflags(write=False)
-    for variant in (uv_ro, uv.reshape(-1, 1, 2), uv.astype(np.float32).astype(np.float64)):
-        got = ft.liftPoints(variant, fisheye)
-        if variant.dtype == np.float64 and variant.size and np.array_equal(variant.reshape(-1, 2), uv):
-            np.testing.assert_array_equal(got, b)
-    np.testing.assert_array_equal(
-        ft.liftPoints(uv.astype(np.float32), fisheye), ft.liftPoints(uv.astype(np.float32).astype(np.float64), fisheye)
-    )
+    for variant in (uv_ro, uv.reshape(-1, 1, 2), uv.tolist()):
+        np.testing.assert_array_equal(ft.liftPoints(variant, fisheye), b)
+    uv32 = uv.astype(np.float32)
+    np.testing.assert_array_equal(ft.liftPoints(uv32, fisheye), ft.liftPoints(uv32.astype(np.float64), fisheye))
+    np.testing.assert_array_equal(ft.liftPoints(np.asfortranarray(uv32), fisheye), ft.liftPoints(uv32, fisheye))
     assert ft.projectPoints(X, fisheye).flags.c_contiguous
 
 
@@ -404,10 +402,9 @@ def test_batch_equals_single_point_results(method, rng):
 def test_batch_layouts_pickle_and_empty(rng):
     cams, tracks = make_tracks(rng, P=10)
     ref = ft.triangulatePoints(cams, tracks)
-    for variant in (np.asfortranarray(tracks), tracks.astype(np.float32).astype(np.float64)):
-        got = ft.triangulatePoints(cams, variant)
-        if variant.dtype == np.float64 and np.array_equal(variant, tracks, equal_nan=True):
-            np.testing.assert_array_equal(got.points, ref.points)
+    ro = np.asfortranarray(tracks)
+    ro.setflags(write=False)
+    np.testing.assert_array_equal(ft.triangulatePoints(cams, ro).points, ref.points)
     np.testing.assert_array_equal(
         ft.triangulatePoints(cams, tracks.astype(np.float32)).points,
         ft.triangulatePoints(cams, tracks.astype(np.float32).astype(np.float64)).points,
@@ -450,6 +447,7 @@ def test_gil_is_released_during_computation(rng):
         sys.setswitchinterval(old)
     if elapsed < 0.05:
         pytest.skip("the batch ran too fast to observe")
+    print(f"GIL: the other thread ran {during} times during a {elapsed:.3f} s batch")
     assert during > 1000, f"the other thread ran {during} times in {elapsed:.3f} s"
 
 
@@ -562,6 +560,26 @@ def test_bad_input_raises_error_naming_the_argument(case):
     assert e.err in str(e) and isinstance(e.code, int) and e.code == -5  # cv::Error::StsBadArg
 
 
+def test_error_carries_the_cpp_fields():
+    with pytest.raises(ft.error) as info:
+        ft.triangulate([C1, C2], np.zeros((3, 2)))
+    e = info.value
+    assert str(e).startswith("OpenCV(") and "Bad argument" in str(e)
+    assert e.err in e.msg and e.msg == str(e)
+    assert e.func and e.file.endswith(".cpp") and e.line > 0
+
+
+def test_concurrent_calls_agree(rng):
+    from concurrent.futures import ThreadPoolExecutor
+
+    cams, tracks = make_tracks(rng, P=30)
+    ref = ft.triangulatePoints(cams, tracks)
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        outs = list(pool.map(lambda _: ft.triangulatePoints(cams, tracks), range(8)))
+    for out in outs:
+        np.testing.assert_array_equal(out.points, ref.points)
+
+
 def test_error_is_catchable_as_exception_and_pickles():
     with pytest.raises(Exception) as info:
         ft.Camera(K=K0, xi=-1.0)
@@ -614,6 +632,17 @@ def test_stub_rejects_misuse():
     expected = [i + 1 for i, line in enumerate((HERE / "typed_misuse.py").read_text().splitlines()) if "# E:" in line]
     flagged = {int(line.split(":")[1]) for line in out.stdout.splitlines() if ": error:" in line}
     assert out.returncode == 1 and set(expected) <= flagged, out.stdout
+
+
+def test_stubtest_agrees_with_the_runtime():
+    pytest.importorskip("mypy")
+    env = dict(os.environ)
+    env["MYPYPATH"] = str(Path(ft.__file__).resolve().parent.parent)
+    out = subprocess.run(
+        [sys.executable, "-m", "mypy.stubtest", "fisheyetri._core", "--allowlist", str(HERE / "stubtest_allowlist.txt")],
+        capture_output=True, text=True, env=env, timeout=600,
+    )
+    assert out.returncode == 0, out.stdout + out.stderr
 
 
 def test_stub_lists_the_runtime_names():
