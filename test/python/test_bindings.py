@@ -11,6 +11,7 @@ import os
 import pickle
 import subprocess
 import sys
+import sysconfig
 import threading
 import time
 from pathlib import Path
@@ -609,12 +610,21 @@ def test_bad_inputs_do_not_crash_the_interpreter():
 # type stubs
 
 
+def mypy_env():
+    """The environment for mypy: an installed package is found in site-packages (PEP 561); one on
+    PYTHONPATH (a plain CMake build) through MYPYPATH, which must not name site-packages."""
+    env = dict(os.environ)
+    where = Path(ft.__file__).resolve().parent.parent
+    installed = {Path(sysconfig.get_paths()[k]).resolve() for k in ("purelib", "platlib")}
+    if where not in installed:
+        env["MYPYPATH"] = str(where)
+    return env
+
+
 def run_mypy(path):
     pytest.importorskip("mypy")
     pytest.importorskip("typing_extensions")
-    env = dict(os.environ)
-    # A package on PYTHONPATH (a plain CMake build) is found through MYPYPATH; an installed one directly.
-    env["MYPYPATH"] = str(Path(ft.__file__).resolve().parent.parent)
+    env = mypy_env()
     return subprocess.run(
         [sys.executable, "-m", "mypy", "--strict", "--no-incremental", "--cache-dir", os.devnull,
          "--python-executable", sys.executable, str(path)],
@@ -636,8 +646,7 @@ def test_stub_rejects_misuse():
 
 def test_stubtest_agrees_with_the_runtime():
     pytest.importorskip("mypy")
-    env = dict(os.environ)
-    env["MYPYPATH"] = str(Path(ft.__file__).resolve().parent.parent)
+    env = mypy_env()
     out = subprocess.run(
         [sys.executable, "-m", "mypy.stubtest", "fisheyetri._core", "--allowlist", str(HERE / "stubtest_allowlist.txt")],
         capture_output=True, text=True, env=env, timeout=600,
