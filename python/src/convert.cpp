@@ -39,13 +39,13 @@ std::string shapeString(const py::array& a) {
 cv::Mat pointsMat(py::handle obj, int dims, const char* where, const char* name) {
     DoubleArray a = asDoubleArray(obj, where, name);
     const bool flat = a.ndim() == 2 && a.shape(1) == dims;
-    const bool nested = a.ndim() == 3 && a.shape(1) == 1 && a.shape(2) == dims;
+    const bool nested = a.ndim() == 3 && (a.shape(1) == 1 || a.shape(0) == 1) && a.shape(2) == dims;
     if (!flat && !nested) {
         std::ostringstream s;
         s << name << " must have shape (N, " << dims << ") or (N, 1, " << dims << "), got shape " << shapeString(a);
         fail(where, s.str());
     }
-    const py::ssize_t n = a.shape(0);
+    const py::ssize_t n = a.size() / dims;
     if (n > INT_MAX) fail(where, std::string(name) + " has too many points");
     cv::Mat m(static_cast<int>(n), dims, CV_64F);
     if (n > 0) std::memcpy(m.ptr<double>(), a.data(), sizeof(double) * static_cast<size_t>(n) * dims);

@@ -30,11 +30,11 @@ DoubleArray asDoubleArray(py::handle obj, const char* where, const char* name);
 /** "(3, 1, 2)" for error messages. */
 std::string shapeString(const py::array& a);
 
-/** N points of `dims` coordinates from (N, dims) or (N, 1, dims) as an owned N x dims CV_64F Mat. */
+/** N points of `dims` coordinates from (N, dims), (N, 1, dims) or (1, N, dims) (the cv2 layouts) as an
+ * owned N x dims CV_64F Mat. */
 cv::Mat pointsMat(py::handle obj, int dims, const char* where, const char* name);
 
-/** Exactly `count` numbers from a vector-like array (any shape with at most one dimension != 1);
- * an empty vector when obj is None and allowNone. */
+/** Exactly `count` numbers from a vector-like array (any shape with at most one dimension != 1). */
 std::vector<double> vectorOf(py::handle obj, size_t count, const char* where, const char* name);
 
 /** Scalars: a real number, an integer (no floats), a non-negative 64-bit integer, a truth value. */

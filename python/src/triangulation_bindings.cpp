@@ -333,9 +333,19 @@ void bindTriangulation(py::module_& m) {
             if (P > 0) std::memcpy(flat.ptr<double>(), tracks.data(), sizeof(double) * static_cast<size_t>(P) * 2 * V);
             TriangulationBatch b;
             b.numViews = V;
-            {
-                py::gil_scoped_release release;
-                b.results = ft::triangulatePoints(cams, flat, params);  // P == 0: one all-NaN row, dropped
+            b.results.reserve(static_cast<size_t>(P));
+            // Chunks of tracks without the GIL, Ctrl-C checked between them (tracks are independent,
+            // so the results are those of one call). P == 0 still runs the C++ checks on one NaN row.
+            const int chunk = 256;
+            for (int first = 0; first < std::max(P, 1); first += chunk) {
+                const cv::Mat rows = flat.rowRange(first, std::min(first + chunk, std::max(P, 1)));
+                std::vector<TriangulationResult> part;
+                {
+                    py::gil_scoped_release release;
+                    part = ft::triangulatePoints(cams, rows, params);
+                }
+                b.results.insert(b.results.end(), part.begin(), part.end());
+                if (PyErr_CheckSignals() != 0) throw py::error_already_set();
             }
             b.results.resize(static_cast<size_t>(P));
             return b;

@@ -124,6 +124,12 @@ def test_constants_and_names():
     assert set(ft.__all__) <= set(dir(ft))
 
 
+def test_package_docstring_example_runs():
+    import doctest
+
+    assert doctest.testmod(ft, raise_on_error=True).attempted > 0
+
+
 def test_every_public_callable_has_a_docstring():
     for name in ft.__all__:
         obj = getattr(ft, name)
@@ -251,7 +257,7 @@ def test_input_layouts_give_identical_results(fisheye, rng):
     ref = ft.projectPoints(X, fisheye)
     ro = X.copy()
     ro.setflags(write=False)
-    for variant in (np.asfortranarray(X), ro, X.reshape(-1, 1, 3), X.tolist(), np.ascontiguousarray(X[::-1])[::-1]):
+    for variant in (np.asfortranarray(X), ro, X.reshape(-1, 1, 3), X.reshape(1, -1, 3), X.tolist(), X[::-1][::-1]):
         np.testing.assert_array_equal(ft.projectPoints(variant, fisheye), ref)
     X32 = X.astype(np.float32)
     np.testing.assert_array_equal(ft.projectPoints(X32, fisheye), ft.projectPoints(X32.astype(np.float64), fisheye))
@@ -401,8 +407,9 @@ def test_batch_equals_single_point_results(method, rng):
 
 
 def test_batch_layouts_pickle_and_empty(rng):
-    cams, tracks = make_tracks(rng, P=10)
+    cams, tracks = make_tracks(rng, P=600)  # more than one chunk of 256 tracks
     ref = ft.triangulatePoints(cams, tracks)
+    np.testing.assert_array_equal(ft.triangulatePoints(cams, tracks[300:]).points, ref.points[300:])
     ro = np.asfortranarray(tracks)
     ro.setflags(write=False)
     np.testing.assert_array_equal(ft.triangulatePoints(cams, ro).points, ref.points)
@@ -413,11 +420,11 @@ def test_batch_layouts_pickle_and_empty(rng):
     back = pickle.loads(pickle.dumps(ref))
     for name in ("points", "status", "cost", "residual", "bound", "gap", "exact", "viewStatus", "angularErrors"):
         np.testing.assert_array_equal(getattr(back, name), getattr(ref, name), err_msg=name)
-    assert repr(back) == repr(ref) and repr(ref).startswith("fisheyetri.TriangulationBatch(tracks=10, views=5")
+    assert repr(back) == repr(ref) and repr(ref).startswith("fisheyetri.TriangulationBatch(tracks=600, views=5")
     empty = ft.triangulatePoints(cams, np.zeros((0, len(cams), 2)))
     assert len(empty) == 0 and empty.points.shape == (0, 3) and empty.viewStatus.shape == (0, len(cams))
     with pytest.raises(IndexError):
-        ref[10]
+        ref[600]
     np.testing.assert_array_equal(ref[-1].point, ref.points[-1])
 
 
@@ -568,6 +575,22 @@ def test_error_carries_the_cpp_fields():
     assert str(e).startswith("OpenCV(") and "Bad argument" in str(e)
     assert e.err in e.msg and e.msg == str(e)
     assert e.func and e.file.endswith(".cpp") and e.line > 0
+
+
+def test_long_batch_is_interruptible(rng):
+    import _thread
+
+    cams, tracks = make_tracks(rng, P=40)
+    tracks = np.concatenate([tracks] * 2500)  # 100000 tracks: seconds of work
+    timer = threading.Timer(0.2, _thread.interrupt_main)
+    timer.start()
+    start = time.perf_counter()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            ft.triangulatePoints(cams, tracks)
+    finally:
+        timer.cancel()
+    assert time.perf_counter() - start < 2.0
 
 
 def test_concurrent_calls_agree(rng):
