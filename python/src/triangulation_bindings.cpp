@@ -273,6 +273,7 @@ void bindTriangulation(py::module_& m) {
                 if (s.size() != 2) fail("TriangulationBatch.__setstate__", "state must be a 2-tuple");
                 TriangulationBatch b;
                 b.numViews = asInt(s[0], "TriangulationBatch.__setstate__", "numViews");
+                if (b.numViews < 0) fail("TriangulationBatch.__setstate__", "numViews must be >= 0");
                 for (py::handle r : s[1]) b.results.push_back(resultFromState(r.cast<py::tuple>()));
                 return b;
             }));
