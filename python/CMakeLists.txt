@@ -18,6 +18,7 @@ pybind11_add_module(_core
   src/module.cpp
   src/convert.cpp
   src/camera_bindings.cpp
+  src/params.cpp
   src/triangulation_bindings.cpp
   src/synthetic_bindings.cpp
 )

@@ -112,12 +112,23 @@ uint64_t asUInt64(py::handle obj, const char* where, const char* name) {
 }
 
 bool asBool(py::handle obj, const char* where, const char* name) {
-    const int v = PyObject_IsTrue(obj.ptr());
-    if (v < 0) {
+    // True/False, numpy.bool_, or the integers 0 and 1: a string or an array is a mistake, not a flag.
+    if (PyBool_Check(obj.ptr())) return obj.ptr() == Py_True;
+    const std::string type = py::str(py::type::of(obj).attr("__name__"));
+    if (type == "bool_" || type == "bool") {
+        const int v = PyObject_IsTrue(obj.ptr());
+        if (v >= 0) return v != 0;
         PyErr_Clear();
-        fail(where, std::string(name) + " must be a truth value");
     }
-    return v != 0;
+    if (!PyFloat_Check(obj.ptr())) {
+        if (PyObject* index = PyNumber_Index(obj.ptr())) {
+            const long long v = PyLong_AsLongLong(index);
+            Py_DECREF(index);
+            if (v == 0 || v == 1) return v == 1;
+        }
+        PyErr_Clear();
+    }
+    fail(where, std::string(name) + " must be True or False, got " + std::string(py::str(py::repr(obj))).substr(0, 40));
 }
 
 std::vector<cv::fisheyetri::Camera> camerasOf(py::handle obj, const char* where, const char* name) {

@@ -37,7 +37,7 @@ cv::Mat pointsMat(py::handle obj, int dims, const char* where, const char* name)
 /** Exactly `count` numbers from a vector-like array (any shape with at most one dimension != 1). */
 std::vector<double> vectorOf(py::handle obj, size_t count, const char* where, const char* name);
 
-/** Scalars: a real number, an integer (no floats), a non-negative 64-bit integer, a truth value. */
+/** Scalars: a real number, an integer (no floats), a non-negative 64-bit integer, a flag (bool or 0/1). */
 double asDouble(py::handle obj, const char* where, const char* name);
 int asInt(py::handle obj, const char* where, const char* name);
 uint64_t asUInt64(py::handle obj, const char* where, const char* name);

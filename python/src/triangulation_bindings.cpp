@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "convert.hpp"
+#include "params.hpp"
 
 namespace fisheyetri_py {
 
@@ -41,7 +42,7 @@ std::string resultRepr(const TriangulationResult& r) {
 py::tuple resultState(const TriangulationResult& r) {
     return py::make_tuple(py::make_tuple(r.point[0], r.point[1], r.point[2]), r.status, r.method, r.cost, r.residual,
                           r.bound, r.residualLowerBound, r.gap, r.exact, r.iterations, py::cast(r.angularErrors),
-                          py::cast(r.reprojectionErrors), py::cast(r.viewStatus));
+                          py::cast(r.reprojectionErrors), py::cast(r.viewStatus), solverState(r));
 }
 
 std::vector<double> doublesOf(py::handle seq) {
@@ -52,7 +53,7 @@ std::vector<double> doublesOf(py::handle seq) {
 
 TriangulationResult resultFromState(const py::tuple& s) {
     const char* where = "TriangulationResult.__setstate__";
-    if (s.size() != 13) fail(where, "state must be a 13-tuple");
+    if (s.size() != 13 && s.size() != 14) fail(where, "state must be a 13- or 14-tuple");
     TriangulationResult r;
     const std::vector<double> p = vectorOf(s[0], 3, where, "point");
     r.point = cv::Vec3d(p[0], p[1], p[2]);
@@ -68,21 +69,8 @@ TriangulationResult resultFromState(const py::tuple& s) {
     r.angularErrors = doublesOf(s[10]);
     r.reprojectionErrors = doublesOf(s[11]);
     for (py::handle v : s[12]) r.viewStatus.push_back(asInt(v, where, "viewStatus"));
+    if (s.size() == 14) restoreSolver(r, s[13]);
     return r;
-}
-
-// Keyword arguments -> TriangulationParams (defaults come from the C++ struct).
-TriangulationParams paramsOf(py::handle method, py::handle minDistanceRel, py::handle maxDistanceRel,
-                             py::handle degenerateTol, py::handle localXtolRel, py::handle localMaxIterations,
-                             const char* where) {
-    TriangulationParams p;
-    p.method = asInt(method, where, "method");
-    p.minDistanceRel = asDouble(minDistanceRel, where, "minDistanceRel");
-    p.maxDistanceRel = asDouble(maxDistanceRel, where, "maxDistanceRel");
-    p.degenerateTol = asDouble(degenerateTol, where, "degenerateTol");
-    p.localXtolRel = asDouble(localXtolRel, where, "localXtolRel");
-    p.localMaxIterations = asInt(localMaxIterations, where, "localMaxIterations");
-    return p;
 }
 
 template <typename F>
@@ -112,14 +100,6 @@ std::vector<T> perView(const TriangulationBatch& b, F field, T missing) {
     }
     return v;
 }
-
-const char* kParamsDoc =
-    "method: METHOD_ALGEBRAIC, METHOD_LOCAL (default) or METHOD_SDP (when the library provides it).\n"
-    "minDistanceRel: the papers' eps, minimal distance from every centre relative to the rig's size (1e-6).\n"
-    "maxDistanceRel: the papers' rho, maximal distance from the rig relative to its size (1e6).\n"
-    "degenerateTol: lambda_min / lambda_max of the normal matrix below which rays count as parallel (1e-12).\n"
-    "localXtolRel: relative x tolerance of the local solver (1e-13).\n"
-    "localMaxIterations: evaluation cap of the local solver (500).\n";
 
 }  // namespace
 
@@ -167,6 +147,7 @@ void bindTriangulation(py::module_& m) {
             "viewStatus -> ndarray (n,) int32: the LIFT_* status of each view's pixel.")
         .def("__repr__", &resultRepr)
         .def(py::pickle(&resultState, &resultFromState));
+    bindSolverInfo(m, result);
 
     py::class_<TriangulationBatch> batch(
         m, "TriangulationBatch",
@@ -278,16 +259,14 @@ void bindTriangulation(py::module_& m) {
                 return b;
             }));
 
-    const TriangulationParams defaults;
+    const std::string keywords = paramsSignature();
     m.def(
         "triangulate",
-        [](py::handle cameras, py::handle imagePoints, py::handle method, py::handle minDistanceRel,
-           py::handle maxDistanceRel, py::handle degenerateTol, py::handle localXtolRel, py::handle localMaxIterations) {
+        [](py::handle cameras, py::handle imagePoints, const py::kwargs& kwargs) {
             const char* where = "triangulate";
             const std::vector<ft::Camera> cams = camerasOf(cameras, where, "cameras");
             const cv::Mat uv = pointsMat(imagePoints, 2, where, "imagePoints");
-            const TriangulationParams params = paramsOf(method, minDistanceRel, maxDistanceRel, degenerateTol,
-                                                        localXtolRel, localMaxIterations, where);
+            const TriangulationParams params = paramsOf(kwargs, where);
             TriangulationResult r;
             {
                 py::gil_scoped_release release;
@@ -295,27 +274,22 @@ void bindTriangulation(py::module_& m) {
             }
             return r;
         },
-        py::arg("cameras"), py::arg("imagePoints"), py::kw_only(), py::arg("method") = defaults.method,
-        py::arg("minDistanceRel") = defaults.minDistanceRel, py::arg("maxDistanceRel") = defaults.maxDistanceRel,
-        py::arg("degenerateTol") = defaults.degenerateTol, py::arg("localXtolRel") = defaults.localXtolRel,
-        py::arg("localMaxIterations") = defaults.localMaxIterations,
-        (std::string("triangulate(cameras, imagePoints, *, method=METHOD_LOCAL, minDistanceRel=1e-06, "
-                     "maxDistanceRel=1000000.0, degenerateTol=1e-12, localXtolRel=1e-13, localMaxIterations=500)"
-                     " -> TriangulationResult\n\n"
-                     "Triangulates one scene point from its images in n >= 2 cameras, maximizing the mean cosine\n"
-                     "between measured and predicted bearings (Chesi 2013, 2014) under cheirality.\n\n"
-                     "cameras: a sequence of n >= 2 fisheyetri.Camera.\n"
-                     "imagePoints: (n, 2) or (n, 1, 2) finite pixels, one per camera, float32 or float64.\n") +
-         kParamsDoc +
+        py::arg("cameras"), py::arg("imagePoints"),
+        ("triangulate(cameras, imagePoints, *, " + keywords + ") -> TriangulationResult\n\n"
+         "Triangulates one scene point from its images in n >= 2 cameras, maximizing the mean cosine\n"
+         "between measured and predicted bearings (Chesi 2013, 2014) under cheirality.\n\n"
+         "cameras: a sequence of n >= 2 fisheyetri.Camera.\n"
+         "imagePoints: (n, 2) or (n, 1, 2) finite pixels, one per camera, float32 or float64.\n"
+         "Keywords: the fields of the C++ TriangulationParams:\n" +
+         paramsDoc() +
          "\nReturns a TriangulationResult; numerical outcomes (degenerate rays, a pixel outside its camera's\n"
          "valid region, ...) are its status. Raises fisheyetri.error on misuse: fewer than two cameras, a\n"
-         "count mismatch, wrong shapes, non-finite pixels, bad parameters.")
+         "count mismatch, wrong shapes, non-finite pixels, bad or unknown settings.")
             .c_str());
 
     m.def(
         "triangulatePoints",
-        [](py::handle cameras, py::handle imagePoints, py::handle method, py::handle minDistanceRel,
-           py::handle maxDistanceRel, py::handle degenerateTol, py::handle localXtolRel, py::handle localMaxIterations) {
+        [](py::handle cameras, py::handle imagePoints, const py::kwargs& kwargs) {
             const char* where = "triangulatePoints";
             const std::vector<ft::Camera> cams = camerasOf(cameras, where, "cameras");
             const int V = static_cast<int>(cams.size());
@@ -328,8 +302,7 @@ void bindTriangulation(py::module_& m) {
                                 std::to_string(V) + " cameras; need shape (P, " + std::to_string(V) + ", 2)");
             if (tracks.shape(0) > INT_MAX) fail(where, "imagePoints has too many tracks");
             const int P = static_cast<int>(tracks.shape(0));
-            const TriangulationParams params = paramsOf(method, minDistanceRel, maxDistanceRel, degenerateTol,
-                                                        localXtolRel, localMaxIterations, where);
+            const TriangulationParams params = paramsOf(kwargs, where);
             cv::Mat flat(std::max(P, 1), 2 * V, CV_64F, cv::Scalar(std::numeric_limits<double>::quiet_NaN()));
             if (P > 0) std::memcpy(flat.ptr<double>(), tracks.data(), sizeof(double) * static_cast<size_t>(P) * 2 * V);
             TriangulationBatch b;
@@ -351,20 +324,15 @@ void bindTriangulation(py::module_& m) {
             b.results.resize(static_cast<size_t>(P));
             return b;
         },
-        py::arg("cameras"), py::arg("imagePoints"), py::kw_only(), py::arg("method") = defaults.method,
-        py::arg("minDistanceRel") = defaults.minDistanceRel, py::arg("maxDistanceRel") = defaults.maxDistanceRel,
-        py::arg("degenerateTol") = defaults.degenerateTol, py::arg("localXtolRel") = defaults.localXtolRel,
-        py::arg("localMaxIterations") = defaults.localMaxIterations,
-        (std::string("triangulatePoints(cameras, imagePoints, *, method=METHOD_LOCAL, minDistanceRel=1e-06, "
-                     "maxDistanceRel=1000000.0, degenerateTol=1e-12, localXtolRel=1e-13, localMaxIterations=500)"
-                     " -> TriangulationBatch\n\n"
+        py::arg("cameras"), py::arg("imagePoints"),
+        (std::string("triangulatePoints(cameras, imagePoints, *, ") + keywords + ") -> TriangulationBatch\n\n" +
                      "Triangulates P tracks seen by V cameras; per track the same as triangulate() on the views\n"
                      "that see it, and never an exception per track.\n\n"
                      "cameras: a sequence of V >= 2 fisheyetri.Camera.\n"
-                     "imagePoints: (P, V, 2) pixels, NaN where a camera does not see the track.\n") +
-         kParamsDoc +
+                     "imagePoints: (P, V, 2) pixels, NaN where a camera does not see the track.\n"
+                     "Keywords: the settings of triangulate().\n" +
          "\nReturns a TriangulationBatch; a track seen in fewer than two views has STATUS_DEGENERATE and a NaN\n"
-         "point. Raises fisheyetri.error on misuse (shapes, fewer than two cameras, bad parameters).")
+         "point. Raises fisheyetri.error on misuse (shapes, fewer than two cameras, bad or unknown settings).")
             .c_str());
 }
 
