@@ -75,3 +75,10 @@ __all__ = [
     "triangulate",
     "triangulatePoints",
 ]
+
+try:  # the SDP solver's report, present when the C++ library provides METHOD_SDP's SolverInfo
+    from ._core import SolverInfo
+except ImportError:  # pragma: no cover - depends on the C++ library's version
+    pass
+else:
+    __all__.append("SolverInfo")

@@ -75,6 +75,28 @@ class Camera:
     def __setstate__(self, state: Tuple[Any, ...]) -> None: ...
     __hash__: None  # type: ignore[assignment]
 
+class SolverInfo:
+    """The embedded SDP solver's report (METHOD_SDP). Present when the library provides it."""
+
+    @property
+    def status(self) -> int: ...
+    @property
+    def statusName(self) -> str: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def primalObjective(self) -> float: ...
+    @property
+    def dualObjective(self) -> float: ...
+    @property
+    def primalResidual(self) -> float: ...
+    @property
+    def dualResidual(self) -> float: ...
+    @property
+    def gap(self) -> float: ...
+    @property
+    def solveTime(self) -> float: ...
+
 class TriangulationResult:
     @property
     def point(self) -> _F64: ...
@@ -102,6 +124,8 @@ class TriangulationResult:
     def reprojectionErrors(self) -> _F64: ...
     @property
     def viewStatus(self) -> _I32: ...
+    @property
+    def solver(self) -> SolverInfo: ...  # when the library provides METHOD_SDP's solver report
     def __getstate__(self) -> Tuple[Any, ...]: ...
     def __setstate__(self, state: Tuple[Any, ...]) -> None: ...
 
@@ -178,6 +202,11 @@ def triangulate(
     degenerateTol: float = ...,
     localXtolRel: float = ...,
     localMaxIterations: int = ...,
+    # METHOD_SDP's settings, accepted when the library provides them:
+    sdpSparse: bool = ...,
+    certRelTol: float = ...,
+    certAbsTol: float = ...,
+    sdpMaxIterations: int = ...,
 ) -> TriangulationResult: ...
 def triangulatePoints(
     cameras: Sequence[Camera],
@@ -189,6 +218,10 @@ def triangulatePoints(
     degenerateTol: float = ...,
     localXtolRel: float = ...,
     localMaxIterations: int = ...,
+    sdpSparse: bool = ...,
+    certRelTol: float = ...,
+    certAbsTol: float = ...,
+    sdpMaxIterations: int = ...,
 ) -> TriangulationBatch: ...
 def makeSyntheticInstance(
     *,

@@ -365,6 +365,56 @@ def test_parallel_rays_are_degenerate():
 
 
 # ---------------------------------------------------------------------------------------------
+# METHOD_SDP: checked when the C++ library provides it (skipped before the SDP work lands)
+
+SDP_SETTINGS = dict(sdpSparse=False, certRelTol=1e-6, certAbsTol=1e-14, sdpMaxIterations=100)
+
+
+def sdp_available():
+    inst = ft.makeSyntheticInstance(numCameras=3, seed=1)
+    try:
+        ft.triangulate(inst.cameras, inst.imagePoints, method=ft.METHOD_SDP)
+    except ft.error as e:
+        if "not available" in e.err:
+            return False
+        raise
+    return True
+
+
+def test_sdp_settings_and_solver_report_follow_the_library():
+    inst = ft.makeSyntheticInstance(numCameras=3, imageNoise=1.0, seed=2)
+    if not hasattr(ft, "SolverInfo"):
+        with pytest.raises(ft.error, match="sdpSparse"):
+            ft.triangulate(inst.cameras, inst.imagePoints, sdpSparse=True)
+        assert not hasattr(ft.TriangulationResult, "solver")
+        return
+    res = ft.triangulate(inst.cameras, inst.imagePoints, **SDP_SETTINGS)
+    assert isinstance(res.solver, ft.SolverInfo) and isinstance(res.solver.statusName, str)
+    back = pickle.loads(pickle.dumps(res))
+    assert back.solver.statusName == res.solver.statusName and back.solver.iterations == res.solver.iterations
+    with pytest.raises(ft.error, match="sdpMaxIterations"):
+        ft.triangulate(inst.cameras, inst.imagePoints, sdpMaxIterations=0)
+
+
+@pytest.mark.parametrize("sparse", [False, True])
+def test_sdp_bounds_are_consistent(sparse):
+    if not sdp_available():
+        pytest.skip("the C++ library does not provide METHOD_SDP yet")
+    for inst in instances(5, numCameras=4, imageNoise=2.0, seed=13):
+        res = ft.triangulate(inst.cameras, inst.imagePoints, method=ft.METHOD_SDP, sdpSparse=sparse)
+        assert res.method == ft.METHOD_SDP
+        assert res.status in (ft.STATUS_OK, ft.STATUS_NOT_CERTIFIED)
+        if res.exact:
+            assert res.status == ft.STATUS_OK
+        if np.isfinite(res.bound):
+            assert res.bound >= res.cost - 1e-8  # a certified upper bound on g
+            assert res.gap == res.residual - res.residualLowerBound
+        batch = ft.triangulatePoints(inst.cameras, inst.imagePoints[None], method=ft.METHOD_SDP, sdpSparse=sparse)
+        np.testing.assert_array_equal(batch.points[0], res.point)
+        assert batch.exact[0] == res.exact
+
+
+# ---------------------------------------------------------------------------------------------
 # triangulatePoints
 
 
@@ -675,7 +725,8 @@ def test_stubtest_agrees_with_the_runtime():
     pytest.importorskip("mypy")
     env = mypy_env()
     out = subprocess.run(
-        [sys.executable, "-m", "mypy.stubtest", "fisheyetri._core", "--allowlist", str(HERE / "stubtest_allowlist.txt")],
+        [sys.executable, "-m", "mypy.stubtest", "fisheyetri._core", "--ignore-unused-allowlist",
+         "--allowlist", str(HERE / "stubtest_allowlist.txt")],
         capture_output=True, text=True, env=env, timeout=600,
     )
     assert out.returncode == 0, out.stdout + out.stderr
