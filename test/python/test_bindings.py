@@ -257,7 +257,7 @@ def test_input_layouts_give_identical_results(fisheye, rng):
     ref = ft.projectPoints(X, fisheye)
     ro = X.copy()
     ro.setflags(write=False)
-    for variant in (np.asfortranarray(X), ro, X.reshape(-1, 1, 3), X.reshape(1, -1, 3), X.tolist(), X[::-1][::-1]):
+    for variant in (np.asfortranarray(X), ro, X.reshape(-1, 1, 3), X.reshape(1, -1, 3), X.tolist(), np.repeat(X, 2, axis=0)[::2]):
         np.testing.assert_array_equal(ft.projectPoints(variant, fisheye), ref)
     X32 = X.astype(np.float32)
     np.testing.assert_array_equal(ft.projectPoints(X32, fisheye), ft.projectPoints(X32.astype(np.float64), fisheye))
