@@ -31,6 +31,7 @@ if(SKBUILD)
 else()
   # A plain CMake build lays out the package in the build tree: PYTHONPATH=<build>/python works.
   set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/fisheyetri")
-  file(GLOB _fisheyetri_py_files "${CMAKE_CURRENT_SOURCE_DIR}/fisheyetri/*")
-  file(COPY ${_fisheyetri_py_files} DESTINATION "${CMAKE_CURRENT_BINARY_DIR}/fisheyetri")
+  foreach(_file __init__.py _core.pyi py.typed)  # configure_file: copied again when edited
+    configure_file("fisheyetri/${_file}" "${CMAKE_CURRENT_BINARY_DIR}/fisheyetri/${_file}" COPYONLY)
+  endforeach()
 endif()
