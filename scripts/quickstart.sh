@@ -39,6 +39,13 @@ case "$mode" in
         ;;
     test)
         ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
+        # Python: the package built by pip from this tree (scikit-build-core), in a venv.
+        venv="$build_dir/venv"
+        [ -x "$venv/bin/python" ] || /usr/bin/python3 -m venv "$venv"
+        "$venv/bin/pip" install -q --upgrade pip
+        "$venv/bin/pip" install -q --config-settings=build-dir="$build_dir/python-wheel" '.[test]'
+        FISHEYETRI_SDP_HARNESS="$build_dir/test/sdp/fisheyetri_sdp_solve_file" \
+            "$venv/bin/python" -m pytest test/python -q
         ;;
     *)
         echo "usage: bash scripts/quickstart.sh main|test" >&2

@@ -117,3 +117,24 @@ TEST(BadInput, BadSyntheticSettingsThrow) {
     s.numCameras = 1;
     expectThrowMentioning([&] { ft::makeSyntheticInstance(s, 0); }, "numCameras");
 }
+
+TEST(BadInput, SyntheticFieldOfViewBeyondTheModelThrows) {
+    ft::SyntheticSettings s;
+    s.xi = 0.0;  // a perspective camera images rays below 90 degrees only
+    s.maxRayAngleDeg = 150.0;
+    expectThrowMentioning([&] { ft::makeSyntheticInstance(s, 0); }, "maxRayAngleDeg");
+    s.maxRayAngleDeg = 1e-4;  // would make the rejection sampling of orientations hang
+    expectThrowMentioning([&] { ft::makeSyntheticInstance(s, 0); }, "maxRayAngleDeg");
+}
+
+TEST(BadInput, TrackSeenOnceReportsTheLiftStatusOfItsView) {
+    auto cams = twoCameras();
+    cams[0].imageSize = cv::Size(1200, 800);
+    cv::Mat tracks(1, 4, CV_64F, cv::Scalar(std::numeric_limits<double>::quiet_NaN()));
+    tracks.at<double>(0, 0) = -50.0;  // outside the image of camera 0
+    tracks.at<double>(0, 1) = 400.0;
+    const auto results = ft::triangulatePoints(cams, tracks);
+    EXPECT_EQ(ft::STATUS_DEGENERATE, results[0].status);
+    EXPECT_EQ(ft::LIFT_OUTSIDE_IMAGE, results[0].viewStatus[0]);
+    EXPECT_EQ(ft::LIFT_NOT_OBSERVED, results[0].viewStatus[1]);
+}

@@ -14,10 +14,10 @@ namespace fisheyetri {
 
 namespace {
 
-Mat asDoubleMat(InputArray a) {
+Mat asDoubleMat(InputArray a, const char* name) {
     Mat m = a.getMat(), d;
     if (m.depth() != CV_32F && m.depth() != CV_64F)
-        CV_Error(Error::StsBadArg, "Camera: K, D, R and t must be CV_32F or CV_64F");
+        CV_Error(Error::StsBadArg, format("Camera: %s must be CV_32F or CV_64F", name));
     m.convertTo(d, CV_64F);
     return d.reshape(1, static_cast<int>(d.total()));  // a column of all entries, row-major
 }
@@ -37,18 +37,18 @@ Camera::Camera()
 Camera::Camera(InputArray K_, InputArray D_, double xi_, InputArray R_, InputArray t_, Size imageSize_)
     : Camera() {
     if (K_.empty() || K_.total() != 9) CV_Error(Error::StsBadArg, "Camera: K must be a 3x3 matrix");
-    Mat k = asDoubleMat(K_);
+    Mat k = asDoubleMat(K_, "K");
     for (int i = 0; i < 9; ++i) K.val[i] = k.at<double>(i);
     if (!D_.empty()) {
         if (D_.total() * D_.channels() != 4)
             CV_Error(Error::StsBadArg, "Camera: D must hold 4 coefficients (k1, k2, p1, p2) or be empty");
-        Mat d = asDoubleMat(D_);
+        Mat d = asDoubleMat(D_, "D");
         for (int i = 0; i < 4; ++i) D[i] = d.at<double>(i);
     }
     xi = xi_;
     if (!R_.empty()) {
         const size_t count = R_.total() * R_.channels();
-        Mat r = asDoubleMat(R_);
+        Mat r = asDoubleMat(R_, "R");
         if (count == 9) {
             for (int i = 0; i < 9; ++i) R_cam_from_world.val[i] = r.at<double>(i);
         } else if (count == 3) {
@@ -62,7 +62,7 @@ Camera::Camera(InputArray K_, InputArray D_, double xi_, InputArray R_, InputArr
     }
     if (!t_.empty()) {
         if (t_.total() * t_.channels() != 3) CV_Error(Error::StsBadArg, "Camera: t must hold 3 elements");
-        Mat t = asDoubleMat(t_);
+        Mat t = asDoubleMat(t_, "t");
         for (int i = 0; i < 3; ++i) t_cam_from_world[i] = t.at<double>(i);
     }
     imageSize = imageSize_;

@@ -69,6 +69,12 @@ SyntheticInstance makeSyntheticInstance(const SyntheticSettings& s, uint64_t ind
         CV_Error(Error::StsBadArg, "makeSyntheticInstance: need imageNoise >= 0, outlierNoise >= 0, 0 <= calibrationError < 100");
     if (!(s.sceneRadius > 0) || !(s.maxRayAngleDeg > 0) || !(s.maxRayAngleDeg <= 180) || !(s.xi >= 0))
         CV_Error(Error::StsBadArg, "makeSyntheticInstance: need sceneRadius > 0, 0 < maxRayAngleDeg <= 180, xi >= 0");
+    const double limitDeg = (s.xi <= 1.0 ? std::acos(-s.xi) : std::acos(-1.0 / s.xi)) * 180.0 / CV_PI;
+    if (!(s.maxRayAngleDeg < limitDeg))
+        CV_Error(Error::StsBadArg, format("makeSyntheticInstance: maxRayAngleDeg = %g is beyond what a camera with xi = %g "
+                                          "images (%g degrees)", s.maxRayAngleDeg, s.xi, limitDeg));
+    if (!(s.maxRayAngleDeg >= 5.0))
+        CV_Error(Error::StsBadArg, "makeSyntheticInstance: maxRayAngleDeg must be >= 5 (orientations are drawn by rejection)");
     if (s.rotationPerturbation != ROTATION_ENTRIES_REORTHONORMALIZED && s.rotationPerturbation != ROTATION_ANGLES)
         CV_Error(Error::StsBadArg, "makeSyntheticInstance: unknown rotationPerturbation");
 
@@ -86,7 +92,8 @@ SyntheticInstance makeSyntheticInstance(const SyntheticSettings& s, uint64_t ind
         } while (!(Vec3d(O(0, 2), O(1, 2), O(2, 2)).dot(ray) > cosMax));
         const Camera truth = makeCamera(s.K, s.xi, O, c);
         Vec2d pixel;
-        truth.projectCam(truth.R_cam_from_world * inst.point + truth.t_cam_from_world, pixel);
+        if (truth.projectCam(truth.R_cam_from_world * inst.point + truth.t_cam_from_world, pixel) != LIFT_OK)
+            CV_Error(Error::StsInternal, "makeSyntheticInstance: a true point could not be projected");
         inst.trueCameras.push_back(truth);
         inst.trueImagePoints.push_back(pixel);
 

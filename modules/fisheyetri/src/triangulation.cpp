@@ -223,7 +223,12 @@ std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& ca
             r.method = params.method;
             r.status = STATUS_DEGENERATE;
             r.viewStatus.assign(V, LIFT_NOT_OBSERVED);
-            for (size_t k = 0; k < seenIndex.size(); ++k) r.viewStatus[seenIndex[k]] = LIFT_OK;
+            r.angularErrors.assign(V, std::numeric_limits<double>::quiet_NaN());
+            r.reprojectionErrors.assign(V, std::numeric_limits<double>::quiet_NaN());
+            for (size_t k = 0; k < seenIndex.size(); ++k) {
+                Vec3d b;
+                r.viewStatus[seenIndex[k]] = seenCams[k].liftPixel(seenPixels[k], b);
+            }
             continue;
         }
         const TriangulationResult seen = triangulateChecked(seenCams, seenPixels, params);

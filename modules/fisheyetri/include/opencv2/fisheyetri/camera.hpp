@@ -18,7 +18,7 @@ enum LiftStatus {
     LIFT_OK = 0,               //!< lifted (or projected) exactly
     LIFT_OUTSIDE_MODEL = 1,    //!< beyond the unified model's image: for xi > 1 a normalized radius > 1/sqrt(xi^2-1)
     LIFT_NOT_CONVERGED = 2,    //!< iterative undistortion did not converge, or the distortion folds there
-    LIFT_OUTSIDE_IMAGE = 3,    //!< outside [0, width) x [0, height) when the camera carries an image size
+    LIFT_OUTSIDE_IMAGE = 3,    //!< outside [-0.5, width - 0.5] x [-0.5, height - 0.5] (pixel centres at integers) when the camera carries an image size
     LIFT_NOT_FINITE = 4,       //!< a non-finite coordinate (NaN or Inf)
     LIFT_NOT_OBSERVED = 5      //!< triangulatePoints: the view does not see the point (NaN pixel)
 };
