@@ -15,6 +15,7 @@ Python bindings of the C++ module cv::fisheyetri, with cv2-like conventions: the
 from ._core import (
     LIFT_NOT_CONVERGED,
     LIFT_NOT_FINITE,
+    LIFT_NOT_OBSERVED,
     LIFT_OK,
     LIFT_OUTSIDE_IMAGE,
     LIFT_OUTSIDE_MODEL,
@@ -48,6 +49,7 @@ __all__ = [
     "Camera",
     "LIFT_NOT_CONVERGED",
     "LIFT_NOT_FINITE",
+    "LIFT_NOT_OBSERVED",
     "LIFT_OK",
     "LIFT_OUTSIDE_IMAGE",
     "LIFT_OUTSIDE_MODEL",

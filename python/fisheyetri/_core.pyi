@@ -17,6 +17,7 @@ LIFT_OUTSIDE_MODEL: Final[int]
 LIFT_NOT_CONVERGED: Final[int]
 LIFT_OUTSIDE_IMAGE: Final[int]
 LIFT_NOT_FINITE: Final[int]
+LIFT_NOT_OBSERVED: Final[int]
 
 METHOD_ALGEBRAIC: Final[int]
 METHOD_LOCAL: Final[int]

@@ -60,6 +60,7 @@ PYBIND11_MODULE(_core, m) {
     m.attr("LIFT_NOT_CONVERGED") = static_cast<int>(ft::LIFT_NOT_CONVERGED);
     m.attr("LIFT_OUTSIDE_IMAGE") = static_cast<int>(ft::LIFT_OUTSIDE_IMAGE);
     m.attr("LIFT_NOT_FINITE") = static_cast<int>(ft::LIFT_NOT_FINITE);
+    m.attr("LIFT_NOT_OBSERVED") = static_cast<int>(ft::LIFT_NOT_OBSERVED);
 
     m.attr("METHOD_ALGEBRAIC") = static_cast<int>(ft::METHOD_ALGEBRAIC);
     m.attr("METHOD_LOCAL") = static_cast<int>(ft::METHOD_LOCAL);

@@ -89,7 +89,7 @@ py::array_t<int32_t> perTrackInt(const TriangulationBatch& b, F field) {
     return intArray({static_cast<py::ssize_t>(v.size())}, v.data());
 }
 
-// (P, V) from a per-view vector of every result (NaN / LIFT_NOT_FINITE where a result has none).
+// (P, V) from a per-view vector of every result (NaN / LIFT_NOT_OBSERVED where a result has none).
 template <typename T, typename F>
 std::vector<T> perView(const TriangulationBatch& b, F field, T missing) {
     const size_t V = static_cast<size_t>(b.numViews);
@@ -154,7 +154,7 @@ void bindTriangulation(py::module_& m) {
         "The results of triangulatePoints() for P tracks over V cameras, as arrays (read-only; picklable).\n\n"
         "points (P, 3), status, method, iterations (P,) int32, cost, residual, bound, residualLowerBound,\n"
         "gap (P,) float64, exact (P,) bool; angularErrors, reprojectionErrors (P, V) float64 and\n"
-        "viewStatus (P, V) int32 (NaN / LIFT_NOT_FINITE for views that do not see the track).\n"
+        "viewStatus (P, V) int32 (NaN / LIFT_NOT_OBSERVED for views that do not see the track).\n"
         "len(batch) is P; batch[i] is the TriangulationResult of track i (per-view arrays of length V).");
     batch
         .def_property_readonly(
@@ -221,7 +221,7 @@ void bindTriangulation(py::module_& m) {
             "viewStatus",
             [](const TriangulationBatch& b) {
                 const auto v = perView<int>(b, [](const TriangulationResult& r) -> const std::vector<int>& { return r.viewStatus; },
-                                            static_cast<int>(ft::LIFT_NOT_FINITE));
+                                            static_cast<int>(ft::LIFT_NOT_OBSERVED));
                 return intArray({static_cast<py::ssize_t>(b.results.size()), b.numViews}, v.data());
             },
             "viewStatus -> ndarray (P, V) int32: LIFT_* per view.")

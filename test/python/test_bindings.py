@@ -119,7 +119,7 @@ def test_constants_and_names():
         assert ft.statusToString(code) == name
     assert ft.statusToString(99) == "UNKNOWN"
     assert [ft.methodToString(m) for m in (0, 1, 2, 7)] == ["ALGEBRAIC", "LOCAL", "SDP", "UNKNOWN"]
-    assert len({ft.LIFT_OK, ft.LIFT_OUTSIDE_MODEL, ft.LIFT_NOT_CONVERGED, ft.LIFT_OUTSIDE_IMAGE, ft.LIFT_NOT_FINITE}) == 5
+    assert len({ft.LIFT_OK, ft.LIFT_OUTSIDE_MODEL, ft.LIFT_NOT_CONVERGED, ft.LIFT_OUTSIDE_IMAGE, ft.LIFT_NOT_FINITE, ft.LIFT_NOT_OBSERVED}) == 6
     assert issubclass(ft.error, Exception) and ft.error.__name__ == "error"
     assert set(ft.__all__) <= set(dir(ft))
 
@@ -450,7 +450,7 @@ def test_batch_equals_single_point_results(method, rng):
         np.testing.assert_array_equal(batch.residual[p], single.residual)
         np.testing.assert_array_equal(batch.angularErrors[p][seen], single.angularErrors)
         assert np.isnan(batch.angularErrors[p][~seen]).all()
-        assert np.all(batch.viewStatus[p][~seen] == ft.LIFT_NOT_FINITE)
+        assert np.all(batch.viewStatus[p][~seen] == ft.LIFT_NOT_OBSERVED)
         np.testing.assert_array_equal(batch[p].point, single.point)
     assert [r.status for r in batch] == list(batch.status)
     assert np.isnan(batch.bound).all() and np.isnan(batch.gap).all() and not batch.exact.any()

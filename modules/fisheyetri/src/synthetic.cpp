@@ -70,7 +70,7 @@ SyntheticInstance makeSyntheticInstance(const SyntheticSettings& s, uint64_t ind
     if (!(s.sceneRadius > 0) || !(s.maxRayAngleDeg > 0) || !(s.maxRayAngleDeg <= 180) || !(s.xi >= 0))
         CV_Error(Error::StsBadArg, "makeSyntheticInstance: need sceneRadius > 0, 0 < maxRayAngleDeg <= 180, xi >= 0");
     const double limitDeg = (s.xi <= 1.0 ? std::acos(-s.xi) : std::acos(-1.0 / s.xi)) * 180.0 / CV_PI;
-    if (!(s.maxRayAngleDeg < limitDeg))
+    if (!(s.maxRayAngleDeg <= limitDeg))  // orientations are drawn with the ray strictly inside
         CV_Error(Error::StsBadArg, format("makeSyntheticInstance: maxRayAngleDeg = %g is beyond what a camera with xi = %g "
                                           "images (%g degrees)", s.maxRayAngleDeg, s.xi, limitDeg));
     if (!(s.maxRayAngleDeg >= 5.0))
