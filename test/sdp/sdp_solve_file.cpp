@@ -1,12 +1,13 @@
 // This file is part of the fisheyetri module.
 // Harness: solve SDPs given as text files (sdp_text_format.hpp) and print one JSON object per
-// file on its own line. Usage: fisheyetri_sdp_solve_file [--nt] [--repeat N] FILE...
+// file on its own line. Usage: fisheyetri_sdp_solve_file [--nt] [--verbose] [--step-fraction F] [--tolerance T] [--repeat N] FILE...
 // With --repeat N each problem is solved N times through one workspace and "median_time" is the
 // median wall time of those solves in seconds.
 #include "sdp_text_format.hpp"
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <string>
@@ -20,11 +21,14 @@ int main(int argc, char** argv) {
     std::vector<std::string> files;
     for (int i = 1; i < argc; ++i) {
         if (std::strcmp(argv[i], "--nt") == 0) settings.direction = sdp::Direction::NT;
+        else if (std::strcmp(argv[i], "--verbose") == 0) settings.verbose = true;
+        else if (std::strcmp(argv[i], "--step-fraction") == 0 && i + 1 < argc) settings.stepFraction = std::atof(argv[++i]);
+        else if (std::strcmp(argv[i], "--tolerance") == 0 && i + 1 < argc) settings.tolerance = std::atof(argv[++i]);
         else if (std::strcmp(argv[i], "--repeat") == 0 && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
         else files.push_back(argv[i]);
     }
     if (files.empty()) {
-        std::fprintf(stderr, "usage: %s [--nt] [--repeat N] FILE...\n", argv[0]);
+        std::fprintf(stderr, "usage: %s [--nt] [--verbose] [--step-fraction F] [--tolerance T] [--repeat N] FILE...\n", argv[0]);
         return 2;
     }
     int failures = 0;

@@ -106,12 +106,6 @@ void solveNewton(Impl& w, BlockMember dX, BlockMember dZ, Vec& dy, LpMember dx, 
     w.rhs = w.rp - w.rhs;
     dy = w.rhs;
     w.cholM.solveInPlace(dy);
-    // One step of iterative refinement against the unregularized Schur complement.
-    w.tmp.noalias() = w.M.selfadjointView<Eigen::Lower>() * dy;
-    w.tmp = w.rhs - w.tmp;
-    w.cholM.solveInPlace(w.tmp);
-    dy += w.tmp;
-
     applyAT(w, dy, dZ, dz);
     for (PsdBlockWork& bw : w.blocks) {
         Mat& DZ = bw.*dZ;
@@ -122,6 +116,24 @@ void solveNewton(Impl& w, BlockMember dX, BlockMember dZ, Vec& dy, LpMember dx, 
     }
     w.lp.*dz = w.lp.rd - w.lp.*dz;
     w.lp.*dx = w.lp.k - w.lp.d.cwiseProduct(w.lp.*dz);
+
+    // One step of iterative refinement on the whole Newton system: the explicitly formed Schur
+    // complement carries rounding errors of order eps ||P|| ||Q|| that grow as mu -> 0, so the
+    // residual e = rp - A(dX) is measured with the operator itself and removed by
+    // dy += M^{-1} e, dZ -= A^T(M^{-1} e), dX += sym(P A^T(M^{-1} e) Q).
+    applyA(w, dX, dx, w.tmp);
+    w.tmp = w.rp - w.tmp;
+    w.cholM.solveInPlace(w.tmp);
+    dy += w.tmp;
+    applyAT(w, w.tmp, &PsdBlockWork::T1, &LpWork::prdqCorr);
+    for (PsdBlockWork& bw : w.blocks) {
+        bw.*dZ -= bw.T1;
+        bw.T2.noalias() = bw.T1 * bw.Q;
+        bw.T3.noalias() = bw.P * bw.T2;
+        bw.*dX += 0.5 * (bw.T3 + bw.T3.transpose());
+    }
+    w.lp.*dz -= w.lp.prdqCorr;
+    w.lp.*dx += w.lp.d.cwiseProduct(w.lp.prdqCorr);
 }
 
 }  // namespace detail

@@ -28,7 +28,8 @@ void setPredictorRhs(Impl& w);
 void setCorrectorRhs(Impl& w, Direction dir, double sigmaMu);
 
 /// Solve the Newton system  A(dX) = rp, A^T dy + dZ = Rd, dX + sym(P dZ Q) = K  by the Schur
-/// complement M dy = rp - A(K - P Rd Q) (factor in w.cholM, one refinement step against w.M),
+/// complement M dy = rp - A(K - P Rd Q) (factor in w.cholM), dX projected onto A(dX) = rp with
+/// the Gram factor w.cholAAt,
 /// then dZ = Rd - A^T dy, dX = K - sym(P dZ Q). Results go to the given members.
 void solveNewton(Impl& w, BlockMember dX, BlockMember dZ, Vec& dy, LpMember dx, LpMember dz);
 

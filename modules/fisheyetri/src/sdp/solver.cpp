@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -167,6 +168,28 @@ void saveIterate(Impl& w) {
     w.y_prev = w.y;
 }
 
+// Keep (save) or bring back (restore) the best iterate.
+void copyBest(Impl& w, bool save) {
+    for (PsdBlockWork& bw : w.blocks) {
+        if (save) {
+            bw.Xbest = bw.X;
+            bw.Zbest = bw.Z;
+        } else {
+            bw.X = bw.Xbest;
+            bw.Z = bw.Zbest;
+        }
+    }
+    if (save) {
+        w.lp.xbest = w.lp.x;
+        w.lp.zbest = w.lp.z;
+        w.y_best = w.y;
+    } else {
+        w.lp.x = w.lp.xbest;
+        w.lp.z = w.lp.zbest;
+        w.y = w.y_best;
+    }
+}
+
 // X = Xprev + ap dX, Z = Zprev + ad dZ, y = y_prev + ad dy.
 void takeStep(Impl& w, double ap, double ad) {
     for (PsdBlockWork& bw : w.blocks) {
@@ -208,10 +231,15 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
     Info info;
     initialPoint(w);
     saveIterate(w);
+    copyBest(w, true);
     bool breakdown = !factorIterate(w);
     bool stalled = false;
     Status status = NOT_RUN;
     Measures ms;
+    double bestScore = std::numeric_limits<double>::infinity();
+    int bestIter = 0;
+    // Stop once an acceptable iterate exists and this many iterations brought no improvement.
+    const int kStallIterations = 8;
     const double nu = static_cast<double>(w.totalDim);
     const Direction dir = st.direction;
     int iter = 0;
@@ -221,8 +249,20 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
             breakdown = true;
             break;
         }
+        if (st.verbose)
+            std::fprintf(stderr, "sdp %3d  p %+.10e  d %+.10e  pres %.2e  dres %.2e  gap %.2e\n",
+                         iter, ms.pobj, ms.dobj, ms.pres, ms.dres, ms.gap);
         if (ms.pres <= st.tolerance && ms.dres <= st.tolerance && ms.gap <= st.tolerance) {
             status = SOLVED;
+            break;
+        }
+        const double score = std::max({ms.pres, ms.dres, ms.gap});
+        if (score < bestScore) {
+            bestScore = score;
+            bestIter = iter;
+            copyBest(w, true);
+        } else if (bestScore <= st.inaccurateTolerance && iter - bestIter >= kStallIterations) {
+            stalled = true;
             break;
         }
         status = certificate(ms, st.infeasibilityTolerance);
@@ -245,6 +285,9 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
         ap = std::min(1.0, ap);
         ad = std::min(1.0, ad);
         const double muAff = std::max(predictedXZ(w, ap, ad), 0.0) / nu;
+        // Fraction to the boundary, adaptive as in SDPT3 (Toh-Todd-Tutuncu 1999): close to the
+        // boundary only when the predictor could go far.
+        const double tau = std::min(st.stepFraction, 0.9 + 0.09 * std::min(ap, ad));
         double sigma = std::pow(muAff / mu, st.centeringExponent);
         if (!std::isfinite(sigma)) sigma = 1.0;
         sigma = std::min(1.0, std::max(0.0, sigma));
@@ -253,8 +296,11 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
         setCorrectorRhs(w, dir, sigma * mu);
         solveNewton(w, &PsdBlockWork::dX, &PsdBlockWork::dZ, w.dy, &LpWork::dx, &LpWork::dz);
         maxSteps(w, &PsdBlockWork::dX, &PsdBlockWork::dZ, &LpWork::dx, &LpWork::dz, &ap, &ad);
-        ap = std::min(1.0, st.stepFraction * ap);
-        ad = std::min(1.0, st.stepFraction * ad);
+        ap = std::min(1.0, tau * ap);
+        ad = std::min(1.0, tau * ad);
+        if (st.verbose)
+            std::fprintf(stderr, "         mu %.2e  sigma %.2e  alpha p %.3f  d %.3f\n", mu, sigma,
+                         ap, ad);
         if (!(ap >= st.minStep || ad >= st.minStep)) {
             stalled = true;
             break;
@@ -278,21 +324,25 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
     }
 
     if (status == NOT_RUN) {
-        const double worst = std::max({ms.pres, ms.dres, ms.gap});
-        if (ms.finite && worst <= st.inaccurateTolerance) status = SOLVED_INACCURATE;
-        else if (ms.finite && certificate(ms, std::sqrt(st.infeasibilityTolerance)) != NOT_RUN)
-            status = certificate(ms, std::sqrt(st.infeasibilityTolerance));
-        else if (breakdown || stalled || !ms.finite) status = NUMERICAL_ERROR;
-        else status = MAX_ITERATIONS;
+        // Infeasibility is judged on the last iterate (certificates grow along the iterations);
+        // anything else returns the best iterate.
+        const double looseTol = std::sqrt(st.infeasibilityTolerance);
+        const Status cert = ms.finite ? certificate(ms, looseTol) : NOT_RUN;
+        if (bestScore <= st.inaccurateTolerance || cert == NOT_RUN) {
+            copyBest(w, false);
+            ms = computeResiduals(w);
+            const double worst = std::max({ms.pres, ms.dres, ms.gap});
+            if (ms.finite && worst <= st.tolerance) status = SOLVED;
+            else if (ms.finite && worst <= st.inaccurateTolerance) status = SOLVED_INACCURATE;
+            else if (breakdown || stalled || !ms.finite) status = NUMERICAL_ERROR;
+            else status = MAX_ITERATIONS;
+        } else {
+            status = cert;
+        }
     }
     if (!ms.finite) {
-        // Fall back to the last accepted iterate, which is finite.
-        takeStep(w, 0.0, 0.0);
+        initialPoint(w);
         ms = computeResiduals(w);
-        if (!ms.finite) {
-            initialPoint(w);
-            ms = computeResiduals(w);
-        }
     }
     info.status = status;
     info.iterations = iter;

@@ -9,7 +9,7 @@ namespace detail {
 
 void PsdBlockWork::resize(int size) {
     n = size;
-    for (Mat* m : {&C, &X, &Z, &Xprev, &Zprev, &Zinv, &P, &Q, &Rd, &PRdQ, &dX, &dZ, &dXa, &dZa,
+    for (Mat* m : {&C, &X, &Z, &Xprev, &Zprev, &Xbest, &Zbest, &Zinv, &P, &Q, &Rd, &PRdQ, &dX, &dZ, &dXa, &dZa,
                    &K, &T1, &T2, &T3, &G, &Ak, &Gnt, &GntInv})
         m->setZero(size, size);
     sigma.setZero(size);
@@ -31,7 +31,7 @@ void PsdBlockWork::resize(int size) {
 
 void LpWork::resize(int size) {
     n = size;
-    for (Vec* v : {&c, &x, &z, &xprev, &zprev, &rd, &prdq, &dx, &dz, &dxa, &dza, &k, &d})
+    for (Vec* v : {&c, &x, &z, &xprev, &zprev, &xbest, &zbest, &rd, &prdq, &prdqCorr, &dx, &dz, &dxa, &dza, &k, &d})
         v->setZero(size);
 }
 
@@ -49,7 +49,7 @@ void Workspace::Impl::setup(const Problem& pb) {
     lp.resize(s.lpSize);
     lp.colVal.setZero(static_cast<Eigen::Index>(s.lp.colCon.size()));
     const int m = s.m;
-    for (detail::Vec* v : {&b, &rowScale, &y, &y_prev, &dy, &dya, &rp, &rhs, &tmp}) v->setZero(m);
+    for (detail::Vec* v : {&b, &rowScale, &y, &y_prev, &y_best, &dy, &dya, &rp, &rhs, &tmp}) v->setZero(m);
     M.setZero(m, m);
     cholM = Eigen::LLT<detail::Mat>(m);
     cholM.compute(detail::Mat::Identity(m, m));

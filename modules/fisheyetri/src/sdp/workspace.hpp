@@ -24,6 +24,7 @@ struct PsdBlockWork {
     Mat C;                   ///< scaled objective block
     Mat X, Z;                ///< current iterate
     Mat Xprev, Zprev;        ///< last accepted iterate (fallback on breakdown)
+    Mat Xbest, Zbest;        ///< iterate with the smallest max(pres, dres, gap) so far
     Mat Zinv;                ///< Z^{-1}
     Mat P, Q;                ///< Schur operator factors: G = P A Q (HKM: X, Z^{-1}; NT: W, W)
     Mat Rd;                  ///< dual residual C - Z - A^T y
@@ -46,7 +47,7 @@ struct PsdBlockWork {
 /// Dense state and scratch of the LP block.
 struct LpWork {
     int n = 0;
-    Vec c, x, z, xprev, zprev, rd, prdq, dx, dz, dxa, dza, k, d;
+    Vec c, x, z, xprev, zprev, xbest, zbest, rd, prdq, prdqCorr, dx, dz, dxa, dza, k, d;
     Vec colVal;  ///< constraint values in column order (LP Schur step)
     void resize(int size);
 };
@@ -61,7 +62,7 @@ struct Workspace::Impl {
     detail::LpWork lp;
     detail::Vec b;                         ///< scaled right-hand side
     detail::Vec rowScale;                  ///< A_k(user) = rowScale[k] * A_k(scaled)
-    detail::Vec y, y_prev, dy, dya, rp, rhs, tmp;
+    detail::Vec y, y_prev, y_best, dy, dya, rp, rhs, tmp;
     detail::Mat M;                         ///< Schur complement (lower triangle)
     Eigen::LLT<detail::Mat> cholM;
     double scaleB = 1.0, scaleC = 1.0;     ///< X(user) = scaleB X, (y, Z)(user) = scaleC (y, Z)

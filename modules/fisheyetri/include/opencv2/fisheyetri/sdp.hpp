@@ -119,8 +119,9 @@ struct Settings {
     double infeasibilityTolerance = 1e-8;
     /** Search direction. Default Direction::HKM. */
     Direction direction = Direction::HKM;
-    /** Fraction-to-boundary factor applied to the maximal step lengths, in (0, 1). Default 0.98. */
-    double stepFraction = 0.98;
+    /** Largest fraction-to-boundary factor, in (0, 1): each step is tau times the maximal step,
+     *  tau = min(stepFraction, 0.9 + 0.09 min(predictor step lengths)). Default 0.99. */
+    double stepFraction = 0.99;
     /** Exponent of the Mehrotra centering heuristic sigma = (mu_aff / mu)^e, in [1, 4]. Default 3. */
     double centeringExponent = 3.0;
     /** Row-scale A/b and scale b and C before solving (results are unscaled). Default true. */
@@ -130,6 +131,8 @@ struct Settings {
     double schurRegularization = 1e-14;
     /** Stop as stalled when both step lengths stay below this. Default 1e-9. */
     double minStep = 1e-9;
+    /** Print one line per iteration to stderr (for diagnosis). Default false. */
+    bool verbose = false;
 
     /**
      * @brief Check the settings.
