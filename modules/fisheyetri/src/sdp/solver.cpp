@@ -128,7 +128,7 @@ bool factorSchur(Impl& w, double regularization) {
         w.cholM.compute(w.M + (delta * maxDiag) * Mat::Identity(w.s.m, w.s.m));
         if (w.cholM.info() == Eigen::Success) return true;
         if (delta >= 1e-4) return false;
-        delta = delta > 0.0 ? delta * 100.0 : 1e-14;
+        delta = delta > 0.0 ? delta * 10.0 : 1e-16;
     }
 }
 
@@ -241,8 +241,23 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
     // Stop once an acceptable iterate exists and this many iterations brought no improvement.
     const int kStallIterations = 8;
     const double nu = static_cast<double>(w.totalDim);
-    const Direction dir = st.direction;
     int iter = 0;
+    Direction dir = st.direction;
+    bool mayFallBack = st.direction == Direction::HKM && st.ntFallback;
+    // Best score of the current run (HKM, then possibly NT), for the stall test.
+    double runBestScore = std::numeric_limits<double>::infinity();
+    // HKM stalled short of the tolerance: solve again from the start with the NT direction
+    // (once); the best iterate over both runs is kept.
+    auto fallBackToNt = [&]() {
+        if (!mayFallBack) return false;
+        mayFallBack = false;
+        dir = Direction::NT;
+        initialPoint(w);
+        saveIterate(w);
+        runBestScore = std::numeric_limits<double>::infinity();
+        bestIter = iter;
+        return factorIterate(w);
+    };
     while (!breakdown) {
         ms = computeResiduals(w);
         if (!ms.finite) {
@@ -259,9 +274,13 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
         const double score = std::max({ms.pres, ms.dres, ms.gap});
         if (score < bestScore) {
             bestScore = score;
-            bestIter = iter;
             copyBest(w, true);
-        } else if (bestScore <= st.inaccurateTolerance && iter - bestIter >= kStallIterations) {
+        }
+        if (score < runBestScore) {
+            runBestScore = score;
+            bestIter = iter;
+        } else if (runBestScore <= st.inaccurateTolerance && iter - bestIter >= kStallIterations) {
+            if (fallBackToNt()) continue;
             stalled = true;
             break;
         }
@@ -302,6 +321,7 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
             std::fprintf(stderr, "         mu %.2e  sigma %.2e  alpha p %.3f  d %.3f\n", mu, sigma,
                          ap, ad);
         if (!(ap >= st.minStep || ad >= st.minStep)) {
+            if (fallBackToNt()) continue;
             stalled = true;
             break;
         }

@@ -119,6 +119,10 @@ struct Settings {
     double infeasibilityTolerance = 1e-8;
     /** Search direction. Default Direction::HKM. */
     Direction direction = Direction::HKM;
+    /** With Direction::HKM: when progress stalls short of the tolerance, solve again from the
+     *  start with the NT direction (once, within the same iteration cap) and keep the best
+     *  iterate of both runs; NT is often more accurate near ill-conditioned optima. Default true. */
+    bool ntFallback = true;
     /** Largest fraction-to-boundary factor, in (0, 1): each step is tau times the maximal step,
      *  tau = min(stepFraction, 0.9 + 0.09 min(predictor step lengths)). Default 0.99. */
     double stepFraction = 0.99;
@@ -127,8 +131,9 @@ struct Settings {
     /** Row-scale A/b and scale b and C before solving (results are unscaled). Default true. */
     bool scaling = true;
     /** Relative ridge delta * max(diag) added to the Schur complement before its Cholesky
-     *  factorization; raised x100 (up to 1e-4) when the factorization fails. Default 1e-14. */
-    double schurRegularization = 1e-14;
+     *  factorization; raised x10 (up to 1e-4) when the factorization fails. Larger values cost
+     *  accuracy near the optimum (the Schur complement grows like 1/mu). Default 1e-15. */
+    double schurRegularization = 1e-15;
     /** Stop as stalled when both step lengths stay below this. Default 1e-9. */
     double minStep = 1e-9;
     /** Print one line per iteration to stderr (for diagnosis). Default false. */
