@@ -1,1 +1,217 @@
-int main() { return 0; }
+// This file is part of the fisheyetri module.
+// Benchmark of the embedded SDP solver on triangulation-shaped moment relaxations (n = 2, 3, 4
+// cameras), compared with Clarabel's own solve time on the same problems in the same run.
+//
+// Usage: fisheyetri_bench_sdp [--problems N] [--repeats R] [--nt] [--tolerance T]
+//                             [--no-nt-fallback] [--no-clarabel]
+//                             [--python PATH] [--clarabel-script PATH] [--json PATH]
+// --python defaults to $FISHEYETRI_SDP_PYTHON, else "python3" (it needs numpy, scipy, clarabel).
+#include "moment_problem.hpp"
+#include "sdp_text_format.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace sdp = cv::fisheyetri::sdp;
+
+namespace {
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Value of "key" in a flat JSON line (number or string).
+std::string jsonField(const std::string& line, const std::string& key) {
+    const std::string pat = "\"" + key + "\": ";
+    const size_t p = line.find(pat);
+    if (p == std::string::npos) return "";
+    size_t s = p + pat.size();
+    if (line[s] == '"') {
+        const size_t e = line.find('"', s + 1);
+        return line.substr(s + 1, e - s - 1);
+    }
+    const size_t e = line.find_first_of(",}", s);
+    return line.substr(s, e - s);
+}
+
+struct ClarabelResult {
+    std::string status;
+    double objective = 0.0;
+    double solveTime = 0.0;
+};
+
+std::vector<ClarabelResult> runClarabel(const std::string& python, const std::string& script,
+                                        const std::vector<std::string>& files, int repeats) {
+    std::string cmd = python + " " + script + " --repeat " + std::to_string(repeats);
+    for (const std::string& f : files) cmd += " " + f;
+    std::vector<ClarabelResult> out;
+    FILE* pipe = popen(cmd.c_str(), "r");
+    if (!pipe) return out;
+    char buf[4096];
+    while (std::fgets(buf, sizeof(buf), pipe)) {
+        const std::string line(buf);
+        ClarabelResult r;
+        r.status = jsonField(line, "status");
+        r.objective = std::atof(jsonField(line, "dual_objective").c_str());
+        r.solveTime = std::atof(jsonField(line, "solve_time").c_str());
+        out.push_back(r);
+    }
+    pclose(pipe);
+    return out;
+}
+
+struct Row {
+    int cameras = 0, moments = 0, m = 0, momentBlock = 0, localizingBlocks = 0, problems = 0;
+    double medianTime = 0.0, p90Time = 0.0, medianIterations = 0.0;
+    int solved = 0, inaccurate = 0, other = 0;
+    double clarabelMedian = 0.0, ratio = 0.0, maxRelDiff = 0.0;
+    int clarabelSolved = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    int problems = 20, repeats = 5;
+    bool useClarabel = true;
+    sdp::Settings settings;
+    const char* envPython = std::getenv("FISHEYETRI_SDP_PYTHON");
+    std::string python = envPython ? envPython : "python3";
+    std::string script = FISHEYETRI_SDP_CLARABEL_SCRIPT;
+    std::string jsonPath;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--problems" && i + 1 < argc) problems = std::max(1, std::atoi(argv[++i]));
+        else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+        else if (a == "--nt") settings.direction = sdp::Direction::NT;
+        else if (a == "--tolerance" && i + 1 < argc) settings.tolerance = std::atof(argv[++i]);
+        else if (a == "--no-nt-fallback") settings.ntFallback = false;
+        else if (a == "--no-clarabel") useClarabel = false;
+        else if (a == "--python" && i + 1 < argc) python = argv[++i];
+        else if (a == "--clarabel-script" && i + 1 < argc) script = argv[++i];
+        else if (a == "--json" && i + 1 < argc) jsonPath = argv[++i];
+        else {
+            std::fprintf(stderr, "unknown argument %s (see the header of bench_sdp.cpp)\n", argv[i]);
+            return 2;
+        }
+    }
+    char dirTemplate[] = "/tmp/fisheyetri_bench_sdp_XXXXXX";
+    const char* dir = mkdtemp(dirTemplate);
+    if (!dir) {
+        std::perror("mkdtemp");
+        return 1;
+    }
+
+    std::vector<Row> rows;
+    for (int cameras = 2; cameras <= 4; ++cameras) {
+        Row row;
+        row.cameras = cameras;
+        row.problems = problems;
+        std::vector<double> times, iterations;
+        std::vector<double> ours;
+        std::vector<std::string> files;
+        sdp::Workspace ws;
+        sdp::Solution sol;
+        for (int p = 0; p < problems; ++p) {
+            const sdpbench::MomentProblem mp = sdpbench::makeMomentProblem(cameras, 1000u * cameras + p);
+            row.moments = mp.numMoments;
+            row.m = mp.problem.numConstraints();
+            row.momentBlock = mp.problem.psdBlockSizes[0];
+            row.localizingBlocks = static_cast<int>(mp.problem.psdBlockSizes.size()) - 1;
+            sdp::solve(mp.problem, settings, ws, &sol);  // warm-up: sizes the workspace
+            std::vector<double> t;
+            sdp::Info info;
+            for (int r = 0; r < repeats; ++r) {
+                info = sdp::solve(mp.problem, settings, ws, &sol);
+                t.push_back(info.solveTime);
+            }
+            times.push_back(median(t));
+            iterations.push_back(info.iterations);
+            ours.push_back(info.dualObjective);
+            if (info.status == sdp::SOLVED) ++row.solved;
+            else if (info.status == sdp::SOLVED_INACCURATE) ++row.inaccurate;
+            else ++row.other;
+            const std::string file = std::string(dir) + "/moment_n" + std::to_string(cameras) + "_" +
+                                     std::to_string(p) + ".txt";
+            std::ofstream(file) << [&] {
+                std::ostringstream os;
+                sdptext::write(os, mp.problem);
+                return os.str();
+            }();
+            files.push_back(file);
+        }
+        row.medianTime = median(times);
+        std::vector<double> sorted = times;
+        std::sort(sorted.begin(), sorted.end());
+        row.p90Time = sorted[std::min(sorted.size() - 1, static_cast<size_t>(0.9 * sorted.size()))];
+        row.medianIterations = median(iterations);
+        if (useClarabel) {
+            const std::vector<ClarabelResult> cl = runClarabel(python, script, files, repeats);
+            if (cl.size() == files.size()) {
+                std::vector<double> ct;
+                for (size_t p = 0; p < cl.size(); ++p) {
+                    ct.push_back(cl[p].solveTime);
+                    if (cl[p].status == "Solved") ++row.clarabelSolved;
+                    const double diff = std::abs(ours[p] - cl[p].objective) /
+                                        std::max(1.0, std::abs(cl[p].objective));
+                    row.maxRelDiff = std::max(row.maxRelDiff, diff);
+                }
+                row.clarabelMedian = median(ct);
+                row.ratio = row.clarabelMedian / row.medianTime;
+            } else {
+                std::fprintf(stderr, "Clarabel run failed (%s %s); use --python or --no-clarabel\n",
+                             python.c_str(), script.c_str());
+                useClarabel = false;
+            }
+        }
+        rows.push_back(row);
+    }
+
+    std::printf("Moment relaxations (Chesi 2014 shape), %d problems per size, median of %d solves "
+                "each, one thread, direction %s, tolerance %g, NT fallback %s\n",
+                problems, repeats, settings.direction == sdp::Direction::NT ? "NT" : "HKM",
+                settings.tolerance, settings.ntFallback ? "on" : "off");
+    std::printf("%-3s %-8s %-4s %-6s %-10s %-10s %-10s %-6s %-12s %-14s %-9s %-10s\n", "n",
+                "moments", "m", "blocks", "median ms", "p90 ms", "solves/s", "iters",
+                "solved/inacc", "Clarabel ms", "speedup", "max|dobj|");
+    for (const Row& r : rows) {
+        char blocks[32];
+        std::snprintf(blocks, sizeof(blocks), "%d+%dx%d", r.momentBlock, r.localizingBlocks,
+                      r.cameras + 4);
+        std::printf("%-3d %-8d %-4d %-6s %-10.3f %-10.3f %-10.0f %-6.0f %3d/%-8d %-14.3f %-9.1f %-10.1e\n",
+                    r.cameras, r.moments, r.m, blocks, r.medianTime * 1e3, r.p90Time * 1e3,
+                    1.0 / r.medianTime, r.medianIterations, r.solved, r.inaccurate,
+                    r.clarabelMedian * 1e3, r.ratio, r.maxRelDiff);
+    }
+    std::ostringstream js;
+    js << "{\"benchmark\": \"sdp_moment_relaxation\", \"direction\": \""
+       << (settings.direction == sdp::Direction::NT ? "NT" : "HKM") << "\", \"tolerance\": "
+       << settings.tolerance << ", \"nt_fallback\": " << (settings.ntFallback ? "true" : "false")
+       << ", \"rows\": [";
+    for (size_t i = 0; i < rows.size(); ++i) {
+        const Row& r = rows[i];
+        js << (i ? ", " : "") << "{\"cameras\": " << r.cameras << ", \"moments\": " << r.moments
+           << ", \"m\": " << r.m << ", \"moment_block\": " << r.momentBlock
+           << ", \"localizing_blocks\": " << r.localizingBlocks << ", \"problems\": " << r.problems
+           << ", \"median_time_s\": " << r.medianTime << ", \"p90_time_s\": " << r.p90Time
+           << ", \"median_iterations\": " << r.medianIterations << ", \"solved\": " << r.solved
+           << ", \"solved_inaccurate\": " << r.inaccurate << ", \"other\": " << r.other
+           << ", \"clarabel_median_solve_time_s\": " << r.clarabelMedian
+           << ", \"clarabel_solved\": " << r.clarabelSolved << ", \"speedup_vs_clarabel\": " << r.ratio
+           << ", \"max_rel_dual_objective_diff\": " << r.maxRelDiff << "}";
+    }
+    js << "]}";
+    std::printf("%s\n", js.str().c_str());
+    if (!jsonPath.empty()) std::ofstream(jsonPath) << js.str() << "\n";
+    std::printf("problem files: %s\n", dir);
+    return 0;
+}

@@ -153,15 +153,24 @@ void assembleSchur(Impl& w) {
                 bw.T1.noalias() = bw.Ak * Q;
                 G.noalias() = P * bw.T1;
             } else {
+                // Rank-one updates G += v P e_r e_c^T Q (+ the transposed pair), on raw columns.
                 G.setZero();
+                double* g = G.data();
+                const double* pd = P.data();
                 for (int e = bp.start[p]; e < bp.start[p + 1]; ++e) {
                     const int r = bp.row[e], c = bp.col[e];
                     const double v = val[e];
-                    if (r == c) {
-                        for (int q = 0; q < n; ++q) G.col(q) += (v * Q(c, q)) * P.col(r);
-                    } else {
-                        for (int q = 0; q < n; ++q)
-                            G.col(q) += (v * Q(c, q)) * P.col(r) + (v * Q(r, q)) * P.col(c);
+                    const double* pr = pd + static_cast<Eigen::Index>(r) * n;
+                    const double* pc = pd + static_cast<Eigen::Index>(c) * n;
+                    for (int q = 0; q < n; ++q) {
+                        double* gq = g + static_cast<Eigen::Index>(q) * n;
+                        const double s1 = v * Q(c, q);
+                        if (r == c) {
+                            for (int i = 0; i < n; ++i) gq[i] += s1 * pr[i];
+                        } else {
+                            const double s2 = v * Q(r, q);
+                            for (int i = 0; i < n; ++i) gq[i] += s1 * pr[i] + s2 * pc[i];
+                        }
                     }
                 }
             }
@@ -187,14 +196,54 @@ void assembleSchur(Impl& w) {
     }
 }
 
-double maxStepPsd(PsdBlockWork& bw, const Mat& D, const Eigen::LLT<Mat>& chol) {
+namespace {
+
+// Number of eigenvalues below x of the symmetric tridiagonal matrix (diag a, off-diagonal e), by
+// the Sturm sequence of its LDL^T pivots (Golub-Van Loan 8.4.1; LAPACK dstebz).
+int eigenvaluesBelow(const Vec& a, const Vec& e, double x) {
+    int count = 0;
+    double q = a[0] - x;
+    for (Eigen::Index i = 0;;) {
+        if (q < 0.0) ++count;
+        if (++i == a.size()) break;
+        if (q == 0.0) q = 1e-300;
+        q = a[i] - x - e[i - 1] * e[i - 1] / q;
+    }
+    return count;
+}
+
+}  // namespace
+
+double maxStepPsd(PsdBlockWork& bw, const Mat& D, const Eigen::LLT<Mat>& chol, double cap) {
     bw.T3 = D;
     chol.matrixL().solveInPlace(bw.T3);
     bw.T3.transposeInPlace();
     chol.matrixL().solveInPlace(bw.T3);
-    bw.eig.compute(bw.T3, Eigen::EigenvaluesOnly);
-    const double lmin = bw.eig.eigenvalues()[0];
-    return lmin < 0.0 ? -1.0 / lmin : std::numeric_limits<double>::infinity();
+    double lo, hi;
+    if (bw.n == 1) {
+        lo = hi = bw.T3(0, 0);
+    } else {
+        bw.tri.compute(bw.T3);
+        bw.triDiag = bw.tri.diagonal();
+        bw.triSub = bw.tri.subDiagonal();
+        // alpha_max = -1 / lambda_min; it reaches the cap iff no eigenvalue lies below -1/cap.
+        if (eigenvaluesBelow(bw.triDiag, bw.triSub, -1.0 / cap) == 0) return cap;
+        // Gershgorin lower bound, then bisection on the Sturm count to relative accuracy 1e-12.
+        lo = 0.0;
+        for (int i = 0; i < bw.n; ++i) {
+            const double r = (i > 0 ? std::abs(bw.triSub[i - 1]) : 0.0) +
+                             (i + 1 < bw.n ? std::abs(bw.triSub[i]) : 0.0);
+            lo = std::min(lo, bw.triDiag[i] - r);
+        }
+        hi = -1.0 / cap;
+        for (int it = 0; it < 200 && hi - lo > 1e-12 * std::abs(lo); ++it) {
+            const double mid = 0.5 * (lo + hi);
+            if (eigenvaluesBelow(bw.triDiag, bw.triSub, mid) > 0) hi = mid;
+            else lo = mid;
+        }
+    }
+    const double lmin = 0.5 * (lo + hi);
+    return lmin < 0.0 ? std::min(cap, -1.0 / lmin) : cap;
 }
 
 double maxStepLp(const Vec& x, const Vec& dx) {

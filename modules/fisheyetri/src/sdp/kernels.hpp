@@ -31,9 +31,11 @@ void applyAT(Impl& w, const Vec& y, BlockMember s, LpMember slp);
 /// the element-wise formulas of Fujisawa-Kojima-Nakata 1997).
 void assembleSchur(Impl& w);
 
-/// Largest alpha (infinity if unbounded) with L L^T + alpha D psd, from the smallest eigenvalue
-/// of L^{-1} D L^{-T}; @p chol holds L. Uses bw.T3 and bw.eig as scratch.
-double maxStepPsd(PsdBlockWork& bw, const Mat& D, const Eigen::LLT<Mat>& chol);
+/// min(cap, largest alpha with L L^T + alpha D psd), from the smallest eigenvalue of
+/// S = L^{-1} D L^{-T}: Householder tridiagonalization of S, then Sturm-sequence bisection for
+/// lambda_min (skipped when no eigenvalue lies below -1/cap); @p chol holds L. Scratch: bw.T3,
+/// bw.tri, bw.triDiag, bw.triSub.
+double maxStepPsd(PsdBlockWork& bw, const Mat& D, const Eigen::LLT<Mat>& chol, double cap);
 
 /// Largest alpha (infinity if unbounded) with x + alpha dx >= 0.
 double maxStepLp(const Vec& x, const Vec& dx);

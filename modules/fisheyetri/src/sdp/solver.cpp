@@ -132,13 +132,14 @@ bool factorSchur(Impl& w, double regularization) {
     }
 }
 
-// Maximal primal and dual step lengths along the given directions (infinity if unbounded).
-void maxSteps(Impl& w, BlockMember dX, BlockMember dZ, LpMember dx, LpMember dz, double* ap,
-              double* ad) {
-    double a = maxStepLp(w.lp.x, w.lp.*dx), b = maxStepLp(w.lp.z, w.lp.*dz);
+// Maximal primal and dual step lengths along the given directions, capped at @p cap.
+void maxSteps(Impl& w, BlockMember dX, BlockMember dZ, LpMember dx, LpMember dz, double cap,
+              double* ap, double* ad) {
+    double a = std::min(cap, maxStepLp(w.lp.x, w.lp.*dx));
+    double b = std::min(cap, maxStepLp(w.lp.z, w.lp.*dz));
     for (PsdBlockWork& bw : w.blocks) {
-        a = std::min(a, maxStepPsd(bw, bw.*dX, bw.cholX));
-        b = std::min(b, maxStepPsd(bw, bw.*dZ, bw.cholZ));
+        a = std::min(a, maxStepPsd(bw, bw.*dX, bw.cholX, cap));
+        b = std::min(b, maxStepPsd(bw, bw.*dZ, bw.cholZ, cap));
     }
     *ap = a;
     *ad = b;
@@ -300,9 +301,8 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
         setPredictorRhs(w);
         solveNewton(w, &PsdBlockWork::dXa, &PsdBlockWork::dZa, w.dya, &LpWork::dxa, &LpWork::dza);
         double ap, ad;
-        maxSteps(w, &PsdBlockWork::dXa, &PsdBlockWork::dZa, &LpWork::dxa, &LpWork::dza, &ap, &ad);
-        ap = std::min(1.0, ap);
-        ad = std::min(1.0, ad);
+        maxSteps(w, &PsdBlockWork::dXa, &PsdBlockWork::dZa, &LpWork::dxa, &LpWork::dza, 1.0, &ap,
+                 &ad);
         const double muAff = std::max(predictedXZ(w, ap, ad), 0.0) / nu;
         // Fraction to the boundary, adaptive as in SDPT3 (Toh-Todd-Tutuncu 1999): close to the
         // boundary only when the predictor could go far.
@@ -314,7 +314,8 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
         // Corrector direction with the same factorization.
         setCorrectorRhs(w, dir, sigma * mu);
         solveNewton(w, &PsdBlockWork::dX, &PsdBlockWork::dZ, w.dy, &LpWork::dx, &LpWork::dz);
-        maxSteps(w, &PsdBlockWork::dX, &PsdBlockWork::dZ, &LpWork::dx, &LpWork::dz, &ap, &ad);
+        maxSteps(w, &PsdBlockWork::dX, &PsdBlockWork::dZ, &LpWork::dx, &LpWork::dz, 1.0 / tau, &ap,
+                 &ad);
         ap = std::min(1.0, tau * ap);
         ad = std::min(1.0, tau * ad);
         if (st.verbose)
