@@ -74,6 +74,11 @@ void loadScaledData(const Problem& pb, bool scaling, Impl& w) {
     for (PsdBlockWork& bw : w.blocks) bw.C /= w.scaleC;
     w.lp.c /= w.scaleC;
 
+    for (const PsdBlockPattern& bp : s.blocks)
+        for (size_t e = 0; e < bp.row.size(); ++e)
+            w.schurValues[bp.slotOffset + e] =
+                (bp.row[e] == bp.col[e] ? 0.5 : 1.0) * w.values[bp.slotOffset + e];
+
     // Column-ordered copy of the LP values for the Schur step.
     for (size_t i = 0; i < s.lp.colSlot.size(); ++i)
         w.lp.colVal[i] = w.values[s.lp.slotOffset + s.lp.colSlot[i]];
@@ -153,34 +158,30 @@ void assembleSchur(Impl& w) {
                 bw.T1.noalias() = bw.Ak * Q;
                 G.noalias() = P * bw.T1;
             } else {
-                // Rank-one updates G += v P e_r e_c^T Q (+ the transposed pair), on raw columns.
-                G.setZero();
-                double* g = G.data();
-                const double* pd = P.data();
+                // Rank-one updates G += v P e_r e_c^T Q (+ the transposed pair), column by column
+                // through maps (explicitly vectorized, no temporaries).
+                // The first entry assigns (no separate zeroing pass).
                 for (int e = bp.start[p]; e < bp.start[p + 1]; ++e) {
                     const int r = bp.row[e], c = bp.col[e];
                     const double v = val[e];
-                    const double* pr = pd + static_cast<Eigen::Index>(r) * n;
-                    const double* pc = pd + static_cast<Eigen::Index>(c) * n;
+                    const auto pr = P.col(r), pc = P.col(c);
+                    const bool first = e == bp.start[p];
                     for (int q = 0; q < n; ++q) {
-                        double* gq = g + static_cast<Eigen::Index>(q) * n;
-                        const double s1 = v * Q(c, q);
-                        if (r == c) {
-                            for (int i = 0; i < n; ++i) gq[i] += s1 * pr[i];
-                        } else {
-                            const double s2 = v * Q(r, q);
-                            for (int i = 0; i < n; ++i) gq[i] += s1 * pr[i] + s2 * pc[i];
-                        }
+                        const double s1 = v * Q(c, q), s2 = r == c ? 0.0 : v * Q(r, q);
+                        if (first) G.col(q) = s1 * pr + s2 * pc;
+                        else G.col(q) += s1 * pr + s2 * pc;
                     }
                 }
             }
-            // M_lk += <A_l, G> for the constraints l >= k of this block.
+            // M_lk += <A_l, G> = sum over the upper entries of A_l of (v/2 on the diagonal) *
+            // (G + G^T)_rc, for the constraints l >= k of this block: one gather per entry.
+            bw.T2 = G + G.transpose();
+            const double* h = bw.T2.data();
+            const double* sv = w.schurValues.data() + bp.slotOffset;
+            const int* pos = bp.pos.data();
             for (int p2 = p; p2 < nc; ++p2) {
                 double acc = 0.0;
-                for (int e = bp.start[p2]; e < bp.start[p2 + 1]; ++e) {
-                    const int r = bp.row[e], c = bp.col[e];
-                    acc += val[e] * (r == c ? G(r, r) : G(r, c) + G(c, r));
-                }
+                for (int e = bp.start[p2]; e < bp.start[p2 + 1]; ++e) acc += sv[e] * h[pos[e]];
                 w.M(bp.cons[p2], k) += acc;
             }
         }

@@ -139,6 +139,8 @@ void Structure::build(const Problem& pb) {
         bp.start.push_back(static_cast<int>(bp.row.size()));
         bp.slotOffset = offset;
         offset += static_cast<int>(bp.row.size());
+        bp.pos.resize(bp.row.size());
+        for (size_t e = 0; e < bp.row.size(); ++e) bp.pos[e] = bp.row[e] + bp.col[e] * bp.n;
         bp.dense.resize(bp.cons.size());
         for (size_t p = 0; p < bp.cons.size(); ++p)
             bp.dense[p] = (bp.start[p + 1] - bp.start[p]) > bp.n ? 1 : 0;

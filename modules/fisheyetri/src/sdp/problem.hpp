@@ -19,6 +19,7 @@ struct PsdBlockPattern {
     std::vector<int> cons;     ///< constraints touching the block, increasing
     std::vector<int> start;    ///< cons.size() + 1 offsets into row/col/slot
     std::vector<int> row, col; ///< entry positions, row <= col
+    std::vector<int> pos;      ///< row + col * n (column-major index of the entry)
     int slotOffset = 0;        ///< value of entry e is values[slotOffset + e]
     std::vector<char> dense;   ///< per constraint in cons: use the dense product in the Schur step
 };

@@ -40,6 +40,7 @@ void LpWork::resize(int size) {
 void Workspace::Impl::setup(const Problem& pb) {
     s.build(pb);
     values.assign(s.numSlots, 0.0);
+    schurValues.assign(s.numSlots, 0.0);
     blocks.resize(s.psdSizes.size());
     totalDim = s.lpSize;
     for (size_t j = 0; j < blocks.size(); ++j) {

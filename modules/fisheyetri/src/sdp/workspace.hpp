@@ -58,6 +58,7 @@ struct LpWork {
 struct Workspace::Impl {
     detail::Structure s;
     std::vector<double> values;            ///< scaled constraint values by slot
+    std::vector<double> schurValues;       ///< values, halved on diagonals (for <A, G + G^T>)
     std::vector<detail::PsdBlockWork> blocks;
     detail::LpWork lp;
     detail::Vec b;                         ///< scaled right-hand side
