@@ -239,8 +239,8 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
     Measures ms;
     double bestScore = std::numeric_limits<double>::infinity();
     int bestIter = 0;
-    // Stop once an acceptable iterate exists and this many iterations brought no improvement.
-    const int kStallIterations = 8;
+    // Iterations without improvement of max(pres, dres, gap) that count as a stall.
+    const int kStallIterations = 5;
     const double nu = static_cast<double>(w.totalDim);
     int iter = 0;
     Direction dir = st.direction;
@@ -280,7 +280,12 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
         if (score < runBestScore) {
             runBestScore = score;
             bestIter = iter;
-        } else if (runBestScore <= st.inaccurateTolerance && iter - bestIter >= kStallIterations) {
+        } else if (iter - bestIter >= kStallIterations &&
+                   (runBestScore <= st.inaccurateTolerance ||
+                    innerXZ(w) <= st.tolerance * (1.0 + std::abs(ms.pobjScaled) +
+                                                  std::abs(ms.dobjScaled)))) {
+            // No progress although either an acceptable iterate exists or complementarity has
+            // collapsed while a residual is stuck (degenerate problems): stop or fall back.
             if (fallBackToNt()) continue;
             stalled = true;
             break;
