@@ -93,11 +93,11 @@ enum class Direction {
 /** @brief Outcome of a solve. */
 enum Status {
     SOLVED,             ///< gap and infeasibilities below Settings::tolerance
-    SOLVED_INACCURATE,  ///< progress stalled (or the cap was hit) with all measures below Settings::inaccurateTolerance
+    SOLVED_INACCURATE,  ///< progress stalled (or the cap was hit) with all measures of the best iterate below Settings::inaccurateTolerance
     PRIMAL_INFEASIBLE,  ///< (P) infeasible: Solution holds a certificate (y, Z) with A^T y + Z ~ 0, Z psd, b^T y = 1
     DUAL_INFEASIBLE,    ///< (D) infeasible: Solution holds a certificate X with A(X) ~ 0, X psd, <C, X> = -1
-    MAX_ITERATIONS,     ///< Settings::maxIterations reached without meeting any tolerance
-    NUMERICAL_ERROR,    ///< breakdown (no progress, failed factorization, non-finite values); Solution holds the last finite iterate
+    MAX_ITERATIONS,     ///< Settings::maxIterations reached without meeting any tolerance; Solution holds the best iterate
+    NUMERICAL_ERROR,    ///< breakdown (stall above inaccurateTolerance, failed factorization, non-finite values); Solution holds the best finite iterate
     NOT_RUN             ///< solve() has not been run
 };
 
