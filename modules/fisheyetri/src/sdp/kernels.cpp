@@ -74,6 +74,11 @@ void loadScaledData(const Problem& pb, bool scaling, Impl& w) {
     for (PsdBlockWork& bw : w.blocks) bw.C /= w.scaleC;
     w.lp.c /= w.scaleC;
 
+    for (const PsdBlockPattern& bp : s.blocks)
+        for (size_t e = 0; e < bp.row.size(); ++e)
+            w.schurValues[bp.slotOffset + e] =
+                (bp.row[e] == bp.col[e] ? 0.5 : 1.0) * w.values[bp.slotOffset + e];
+
     // Column-ordered copy of the LP values for the Schur step.
     for (size_t i = 0; i < s.lp.colSlot.size(); ++i)
         w.lp.colVal[i] = w.values[s.lp.slotOffset + s.lp.colSlot[i]];
@@ -153,25 +158,30 @@ void assembleSchur(Impl& w) {
                 bw.T1.noalias() = bw.Ak * Q;
                 G.noalias() = P * bw.T1;
             } else {
-                G.setZero();
+                // Rank-one updates G += v P e_r e_c^T Q (+ the transposed pair), column by column
+                // through maps (explicitly vectorized, no temporaries).
+                // The first entry assigns (no separate zeroing pass).
                 for (int e = bp.start[p]; e < bp.start[p + 1]; ++e) {
                     const int r = bp.row[e], c = bp.col[e];
                     const double v = val[e];
-                    if (r == c) {
-                        for (int q = 0; q < n; ++q) G.col(q) += (v * Q(c, q)) * P.col(r);
-                    } else {
-                        for (int q = 0; q < n; ++q)
-                            G.col(q) += (v * Q(c, q)) * P.col(r) + (v * Q(r, q)) * P.col(c);
+                    const auto pr = P.col(r), pc = P.col(c);
+                    const bool first = e == bp.start[p];
+                    for (int q = 0; q < n; ++q) {
+                        const double s1 = v * Q(c, q), s2 = r == c ? 0.0 : v * Q(r, q);
+                        if (first) G.col(q) = s1 * pr + s2 * pc;
+                        else G.col(q) += s1 * pr + s2 * pc;
                     }
                 }
             }
-            // M_lk += <A_l, G> for the constraints l >= k of this block.
+            // M_lk += <A_l, G> = sum over the upper entries of A_l of (v/2 on the diagonal) *
+            // (G + G^T)_rc, for the constraints l >= k of this block: one gather per entry.
+            bw.T2 = G + G.transpose();
+            const double* h = bw.T2.data();
+            const double* sv = w.schurValues.data() + bp.slotOffset;
+            const int* pos = bp.pos.data();
             for (int p2 = p; p2 < nc; ++p2) {
                 double acc = 0.0;
-                for (int e = bp.start[p2]; e < bp.start[p2 + 1]; ++e) {
-                    const int r = bp.row[e], c = bp.col[e];
-                    acc += val[e] * (r == c ? G(r, r) : G(r, c) + G(c, r));
-                }
+                for (int e = bp.start[p2]; e < bp.start[p2 + 1]; ++e) acc += sv[e] * h[pos[e]];
                 w.M(bp.cons[p2], k) += acc;
             }
         }
@@ -187,14 +197,54 @@ void assembleSchur(Impl& w) {
     }
 }
 
-double maxStepPsd(PsdBlockWork& bw, const Mat& D, const Eigen::LLT<Mat>& chol) {
+namespace {
+
+// Number of eigenvalues below x of the symmetric tridiagonal matrix (diag a, off-diagonal e), by
+// the Sturm sequence of its LDL^T pivots (Golub-Van Loan 8.4.1; LAPACK dstebz).
+int eigenvaluesBelow(const Vec& a, const Vec& e, double x) {
+    int count = 0;
+    double q = a[0] - x;
+    for (Eigen::Index i = 0;;) {
+        if (q < 0.0) ++count;
+        if (++i == a.size()) break;
+        if (q == 0.0) q = 1e-300;
+        q = a[i] - x - e[i - 1] * e[i - 1] / q;
+    }
+    return count;
+}
+
+}  // namespace
+
+double maxStepPsd(PsdBlockWork& bw, const Mat& D, const Eigen::LLT<Mat>& chol, double cap) {
     bw.T3 = D;
     chol.matrixL().solveInPlace(bw.T3);
     bw.T3.transposeInPlace();
     chol.matrixL().solveInPlace(bw.T3);
-    bw.eig.compute(bw.T3, Eigen::EigenvaluesOnly);
-    const double lmin = bw.eig.eigenvalues()[0];
-    return lmin < 0.0 ? -1.0 / lmin : std::numeric_limits<double>::infinity();
+    double lo, hi;
+    if (bw.n == 1) {
+        lo = hi = bw.T3(0, 0);
+    } else {
+        bw.tri.compute(bw.T3);
+        bw.triDiag = bw.tri.diagonal();
+        bw.triSub = bw.tri.subDiagonal();
+        // alpha_max = -1 / lambda_min; it reaches the cap iff no eigenvalue lies below -1/cap.
+        if (eigenvaluesBelow(bw.triDiag, bw.triSub, -1.0 / cap) == 0) return cap;
+        // Gershgorin lower bound, then bisection on the Sturm count to relative accuracy 1e-12.
+        lo = 0.0;
+        for (int i = 0; i < bw.n; ++i) {
+            const double r = (i > 0 ? std::abs(bw.triSub[i - 1]) : 0.0) +
+                             (i + 1 < bw.n ? std::abs(bw.triSub[i]) : 0.0);
+            lo = std::min(lo, bw.triDiag[i] - r);
+        }
+        hi = -1.0 / cap;
+        for (int it = 0; it < 200 && hi - lo > 1e-12 * std::abs(lo); ++it) {
+            const double mid = 0.5 * (lo + hi);
+            if (eigenvaluesBelow(bw.triDiag, bw.triSub, mid) > 0) hi = mid;
+            else lo = mid;
+        }
+    }
+    const double lmin = 0.5 * (lo + hi);
+    return lmin < 0.0 ? std::min(cap, -1.0 / lmin) : cap;
 }
 
 double maxStepLp(const Vec& x, const Vec& dx) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -127,17 +128,18 @@ bool factorSchur(Impl& w, double regularization) {
         w.cholM.compute(w.M + (delta * maxDiag) * Mat::Identity(w.s.m, w.s.m));
         if (w.cholM.info() == Eigen::Success) return true;
         if (delta >= 1e-4) return false;
-        delta = delta > 0.0 ? delta * 100.0 : 1e-14;
+        delta = delta > 0.0 ? delta * 10.0 : 1e-16;
     }
 }
 
-// Maximal primal and dual step lengths along the given directions (infinity if unbounded).
-void maxSteps(Impl& w, BlockMember dX, BlockMember dZ, LpMember dx, LpMember dz, double* ap,
-              double* ad) {
-    double a = maxStepLp(w.lp.x, w.lp.*dx), b = maxStepLp(w.lp.z, w.lp.*dz);
+// Maximal primal and dual step lengths along the given directions, capped at @p cap.
+void maxSteps(Impl& w, BlockMember dX, BlockMember dZ, LpMember dx, LpMember dz, double cap,
+              double* ap, double* ad) {
+    double a = std::min(cap, maxStepLp(w.lp.x, w.lp.*dx));
+    double b = std::min(cap, maxStepLp(w.lp.z, w.lp.*dz));
     for (PsdBlockWork& bw : w.blocks) {
-        a = std::min(a, maxStepPsd(bw, bw.*dX, bw.cholX));
-        b = std::min(b, maxStepPsd(bw, bw.*dZ, bw.cholZ));
+        a = std::min(a, maxStepPsd(bw, bw.*dX, bw.cholX, cap));
+        b = std::min(b, maxStepPsd(bw, bw.*dZ, bw.cholZ, cap));
     }
     *ap = a;
     *ad = b;
@@ -165,6 +167,28 @@ void saveIterate(Impl& w) {
     w.lp.xprev = w.lp.x;
     w.lp.zprev = w.lp.z;
     w.y_prev = w.y;
+}
+
+// Keep (save) or bring back (restore) the best iterate.
+void copyBest(Impl& w, bool save) {
+    for (PsdBlockWork& bw : w.blocks) {
+        if (save) {
+            bw.Xbest = bw.X;
+            bw.Zbest = bw.Z;
+        } else {
+            bw.X = bw.Xbest;
+            bw.Z = bw.Zbest;
+        }
+    }
+    if (save) {
+        w.lp.xbest = w.lp.x;
+        w.lp.zbest = w.lp.z;
+        w.y_best = w.y;
+    } else {
+        w.lp.x = w.lp.xbest;
+        w.lp.z = w.lp.zbest;
+        w.y = w.y_best;
+    }
 }
 
 // X = Xprev + ap dX, Z = Zprev + ad dZ, y = y_prev + ad dy.
@@ -208,21 +232,62 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
     Info info;
     initialPoint(w);
     saveIterate(w);
+    copyBest(w, true);
     bool breakdown = !factorIterate(w);
     bool stalled = false;
     Status status = NOT_RUN;
     Measures ms;
+    double bestScore = std::numeric_limits<double>::infinity();
+    int bestIter = 0;
+    // Iterations without improvement of max(pres, dres, gap) that count as a stall.
+    const int kStallIterations = 5;
     const double nu = static_cast<double>(w.totalDim);
-    const Direction dir = st.direction;
     int iter = 0;
+    Direction dir = st.direction;
+    bool mayFallBack = st.direction == Direction::HKM && st.ntFallback;
+    // Best score of the current run (HKM, then possibly NT), for the stall test.
+    double runBestScore = std::numeric_limits<double>::infinity();
+    // HKM stalled short of the tolerance: solve again from the start with the NT direction
+    // (once); the best iterate over both runs is kept.
+    auto fallBackToNt = [&]() {
+        if (!mayFallBack) return false;
+        mayFallBack = false;
+        dir = Direction::NT;
+        initialPoint(w);
+        saveIterate(w);
+        runBestScore = std::numeric_limits<double>::infinity();
+        bestIter = iter;
+        return factorIterate(w);
+    };
     while (!breakdown) {
         ms = computeResiduals(w);
         if (!ms.finite) {
             breakdown = true;
             break;
         }
+        if (st.verbose)
+            std::fprintf(stderr, "sdp %3d  p %+.10e  d %+.10e  pres %.2e  dres %.2e  gap %.2e\n",
+                         iter, ms.pobj, ms.dobj, ms.pres, ms.dres, ms.gap);
         if (ms.pres <= st.tolerance && ms.dres <= st.tolerance && ms.gap <= st.tolerance) {
             status = SOLVED;
+            break;
+        }
+        const double score = std::max({ms.pres, ms.dres, ms.gap});
+        if (score < bestScore) {
+            bestScore = score;
+            copyBest(w, true);
+        }
+        if (score < runBestScore) {
+            runBestScore = score;
+            bestIter = iter;
+        } else if (iter - bestIter >= kStallIterations &&
+                   (runBestScore <= st.inaccurateTolerance ||
+                    innerXZ(w) <= st.tolerance * (1.0 + std::abs(ms.pobjScaled) +
+                                                  std::abs(ms.dobjScaled)))) {
+            // No progress although either an acceptable iterate exists or complementarity has
+            // collapsed while a residual is stuck (degenerate problems): stop or fall back.
+            if (fallBackToNt()) continue;
+            stalled = true;
             break;
         }
         status = certificate(ms, st.infeasibilityTolerance);
@@ -241,10 +306,12 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
         setPredictorRhs(w);
         solveNewton(w, &PsdBlockWork::dXa, &PsdBlockWork::dZa, w.dya, &LpWork::dxa, &LpWork::dza);
         double ap, ad;
-        maxSteps(w, &PsdBlockWork::dXa, &PsdBlockWork::dZa, &LpWork::dxa, &LpWork::dza, &ap, &ad);
-        ap = std::min(1.0, ap);
-        ad = std::min(1.0, ad);
+        maxSteps(w, &PsdBlockWork::dXa, &PsdBlockWork::dZa, &LpWork::dxa, &LpWork::dza, 1.0, &ap,
+                 &ad);
         const double muAff = std::max(predictedXZ(w, ap, ad), 0.0) / nu;
+        // Fraction to the boundary, adaptive as in SDPT3 (Toh-Todd-Tutuncu 1999): close to the
+        // boundary only when the predictor could go far.
+        const double tau = std::min(st.stepFraction, 0.9 + 0.09 * std::min(ap, ad));
         double sigma = std::pow(muAff / mu, st.centeringExponent);
         if (!std::isfinite(sigma)) sigma = 1.0;
         sigma = std::min(1.0, std::max(0.0, sigma));
@@ -252,10 +319,15 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
         // Corrector direction with the same factorization.
         setCorrectorRhs(w, dir, sigma * mu);
         solveNewton(w, &PsdBlockWork::dX, &PsdBlockWork::dZ, w.dy, &LpWork::dx, &LpWork::dz);
-        maxSteps(w, &PsdBlockWork::dX, &PsdBlockWork::dZ, &LpWork::dx, &LpWork::dz, &ap, &ad);
-        ap = std::min(1.0, st.stepFraction * ap);
-        ad = std::min(1.0, st.stepFraction * ad);
+        maxSteps(w, &PsdBlockWork::dX, &PsdBlockWork::dZ, &LpWork::dx, &LpWork::dz, 1.0 / tau, &ap,
+                 &ad);
+        ap = std::min(1.0, tau * ap);
+        ad = std::min(1.0, tau * ad);
+        if (st.verbose)
+            std::fprintf(stderr, "         mu %.2e  sigma %.2e  alpha p %.3f  d %.3f\n", mu, sigma,
+                         ap, ad);
         if (!(ap >= st.minStep || ad >= st.minStep)) {
+            if (fallBackToNt()) continue;
             stalled = true;
             break;
         }
@@ -278,21 +350,25 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
     }
 
     if (status == NOT_RUN) {
-        const double worst = std::max({ms.pres, ms.dres, ms.gap});
-        if (ms.finite && worst <= st.inaccurateTolerance) status = SOLVED_INACCURATE;
-        else if (ms.finite && certificate(ms, std::sqrt(st.infeasibilityTolerance)) != NOT_RUN)
-            status = certificate(ms, std::sqrt(st.infeasibilityTolerance));
-        else if (breakdown || stalled || !ms.finite) status = NUMERICAL_ERROR;
-        else status = MAX_ITERATIONS;
+        // Infeasibility is judged on the last iterate (certificates grow along the iterations);
+        // anything else returns the best iterate.
+        const double looseTol = std::sqrt(st.infeasibilityTolerance);
+        const Status cert = ms.finite ? certificate(ms, looseTol) : NOT_RUN;
+        if (bestScore <= st.inaccurateTolerance || cert == NOT_RUN) {
+            copyBest(w, false);
+            ms = computeResiduals(w);
+            const double worst = std::max({ms.pres, ms.dres, ms.gap});
+            if (ms.finite && worst <= st.tolerance) status = SOLVED;
+            else if (ms.finite && worst <= st.inaccurateTolerance) status = SOLVED_INACCURATE;
+            else if (breakdown || stalled || !ms.finite) status = NUMERICAL_ERROR;
+            else status = MAX_ITERATIONS;
+        } else {
+            status = cert;
+        }
     }
     if (!ms.finite) {
-        // Fall back to the last accepted iterate, which is finite.
-        takeStep(w, 0.0, 0.0);
+        initialPoint(w);
         ms = computeResiduals(w);
-        if (!ms.finite) {
-            initialPoint(w);
-            ms = computeResiduals(w);
-        }
     }
     info.status = status;
     info.iterations = iter;

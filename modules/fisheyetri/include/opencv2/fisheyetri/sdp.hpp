@@ -93,11 +93,11 @@ enum class Direction {
 /** @brief Outcome of a solve. */
 enum Status {
     SOLVED,             ///< gap and infeasibilities below Settings::tolerance
-    SOLVED_INACCURATE,  ///< progress stalled (or the cap was hit) with all measures below Settings::inaccurateTolerance
+    SOLVED_INACCURATE,  ///< progress stalled (or the cap was hit) with all measures of the best iterate below Settings::inaccurateTolerance
     PRIMAL_INFEASIBLE,  ///< (P) infeasible: Solution holds a certificate (y, Z) with A^T y + Z ~ 0, Z psd, b^T y = 1
     DUAL_INFEASIBLE,    ///< (D) infeasible: Solution holds a certificate X with A(X) ~ 0, X psd, <C, X> = -1
-    MAX_ITERATIONS,     ///< Settings::maxIterations reached without meeting any tolerance
-    NUMERICAL_ERROR,    ///< breakdown (no progress, failed factorization, non-finite values); Solution holds the last finite iterate
+    MAX_ITERATIONS,     ///< Settings::maxIterations reached without meeting any tolerance; Solution holds the best iterate
+    NUMERICAL_ERROR,    ///< breakdown (stall above inaccurateTolerance, failed factorization, non-finite values); Solution holds the best finite iterate
     NOT_RUN             ///< solve() has not been run
 };
 
@@ -119,17 +119,25 @@ struct Settings {
     double infeasibilityTolerance = 1e-8;
     /** Search direction. Default Direction::HKM. */
     Direction direction = Direction::HKM;
-    /** Fraction-to-boundary factor applied to the maximal step lengths, in (0, 1). Default 0.98. */
-    double stepFraction = 0.98;
+    /** With Direction::HKM: when progress stalls short of the tolerance, solve again from the
+     *  start with the NT direction (once, within the same iteration cap) and keep the best
+     *  iterate of both runs; NT is often more accurate near ill-conditioned optima. Default true. */
+    bool ntFallback = true;
+    /** Largest fraction-to-boundary factor, in (0, 1): each step is tau times the maximal step,
+     *  tau = min(stepFraction, 0.9 + 0.09 min(predictor step lengths)). Default 0.99. */
+    double stepFraction = 0.99;
     /** Exponent of the Mehrotra centering heuristic sigma = (mu_aff / mu)^e, in [1, 4]. Default 3. */
     double centeringExponent = 3.0;
     /** Row-scale A/b and scale b and C before solving (results are unscaled). Default true. */
     bool scaling = true;
     /** Relative ridge delta * max(diag) added to the Schur complement before its Cholesky
-     *  factorization; raised x100 (up to 1e-4) when the factorization fails. Default 1e-14. */
-    double schurRegularization = 1e-14;
+     *  factorization; raised x10 (up to 1e-4) when the factorization fails. Larger values cost
+     *  accuracy near the optimum (the Schur complement grows like 1/mu). Default 1e-15. */
+    double schurRegularization = 1e-15;
     /** Stop as stalled when both step lengths stay below this. Default 1e-9. */
     double minStep = 1e-9;
+    /** Print one line per iteration to stderr (for diagnosis). Default false. */
+    bool verbose = false;
 
     /**
      * @brief Check the settings.
