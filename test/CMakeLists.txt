@@ -7,6 +7,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_triangulation.cpp
   test_bad_input.cpp
   test_sdp_method.cpp
+  test_certificate.cpp
   test_calibration_io.cpp
 )
 add_executable(fisheyetri_test ${FISHEYETRI_TEST_SOURCES})

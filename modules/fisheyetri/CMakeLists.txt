@@ -10,6 +10,8 @@ set(FISHEYETRI_SOURCES
   src/algebraic.cpp
   src/rays.cpp
   src/local_refine.cpp
+  src/gauss_newton.cpp
+  src/certificate.cpp
   src/synthetic.cpp
   src/sdp_method.cpp
   src/relaxation/monomials.cpp

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "algebraic.hpp"
+#include "certificate.hpp"
 #include "input.hpp"
 #include "local_refine.hpp"
 #include "rays.hpp"
@@ -29,6 +30,7 @@ const char* methodToString(int method) {
         case METHOD_ALGEBRAIC: return "ALGEBRAIC";
         case METHOD_LOCAL: return "LOCAL";
         case METHOD_SDP: return "SDP";
+        case METHOD_AUTO: return "AUTO";
         default: return "UNKNOWN";
     }
 }
@@ -36,8 +38,8 @@ const char* methodToString(int method) {
 namespace {
 
 void checkParams(const TriangulationParams& p, const char* where) {
-    if (p.method != METHOD_ALGEBRAIC && p.method != METHOD_LOCAL && p.method != METHOD_SDP)
-        CV_Error(Error::StsBadArg, format("%s: method %d is not available (use METHOD_ALGEBRAIC, METHOD_LOCAL or METHOD_SDP)",
+    if (p.method != METHOD_ALGEBRAIC && p.method != METHOD_LOCAL && p.method != METHOD_SDP && p.method != METHOD_AUTO)
+        CV_Error(Error::StsBadArg, format("%s: method %d is not available (use METHOD_ALGEBRAIC, METHOD_LOCAL, METHOD_SDP or METHOD_AUTO)",
                                           where, p.method));
     if (!(p.certRelTol >= 0.0) || !(p.certAbsTol >= 0.0) || p.sdpMaxIterations < 1)
         CV_Error(Error::StsBadArg, format("%s: certRelTol >= 0, certAbsTol >= 0 and sdpMaxIterations >= 1 required", where));
@@ -62,6 +64,51 @@ void describePoint(const std::vector<Camera>& cameras, const std::vector<Vec2d>&
         const Camera& cam = cameras[i];
         if (cam.projectCam(cam.R_cam_from_world * r->point + cam.t_cam_from_world, p) == LIFT_OK)
             r->reprojectionErrors[i] = norm(p - pixels[i]);
+    }
+}
+
+// METHOD_AUTO on the normalized rays (see certificate.hpp); the statuses follow METHOD_LOCAL's.
+void runAuto(const detail::Rays& unit, const Eigen::Vector3d& x0, const TriangulationParams& params,
+             TriangulationResult* result, Eigen::Vector3d* xn) {
+    thread_local detail::SdpTriangulator triangulator;
+    detail::AutoOptions o;
+    o.local.minDistance = o.sdp.minDistance = params.minDistanceRel;
+    o.local.maxDistance = o.sdp.maxDistance = params.maxDistanceRel;
+    o.local.nloptXtolRel = params.localXtolRel;
+    o.local.nloptMaxIterations = params.localMaxIterations;
+    o.sdp.sparse = params.sdpSparse;
+    o.sdp.certRelTol = params.certRelTol;
+    o.sdp.certAbsTol = params.certAbsTol;
+    o.sdp.settings.maxIterations = params.sdpMaxIterations;
+    o.sdp.settings.tolerance = params.sdpTolerance;
+    const detail::AutoOutcome a = detail::solveAuto(unit, x0, o, &triangulator);
+    *xn = a.point;
+    result->iterations = a.local.iterations;
+    result->status = STATUS_OK;
+    if (!a.local.feasible) result->status = STATUS_NOT_CONVERGED;
+    if (a.point.norm() > 0.99 * o.local.maxDistance)
+        result->status = detail::minCosine(unit, x0) < 0.0 ? STATUS_BEHIND_CAMERA : STATUS_DEGENERATE;
+    else if (result->status == STATUS_OK && detail::minCosine(unit, a.point) <= 1e-9)
+        result->status = STATUS_BEHIND_CAMERA;
+    if (result->status == STATUS_OK && !a.exact) result->status = STATUS_NOT_CERTIFIED;
+    result->exact = a.exact && result->status == STATUS_OK;
+    result->certifiedBy = result->exact ? a.certifiedBy : 0;
+    if (std::isfinite(a.residualLowerBound)) {
+        result->residualLowerBound = a.residualLowerBound;
+        result->bound = 1.0 - a.residualLowerBound;
+    }
+    if (a.sdpRan) {
+        result->iterations += a.sdpInfo.iterations;
+        SolverInfo& si = result->solver;
+        si.status = static_cast<int>(a.sdpInfo.status);
+        si.statusName = sdp::toString(a.sdpInfo.status);
+        si.iterations = a.sdpInfo.iterations;
+        si.primalObjective = a.sdpInfo.primalObjective;
+        si.dualObjective = a.sdpInfo.dualObjective;
+        si.primalResidual = a.sdpInfo.primalResidual;
+        si.dualResidual = a.sdpInfo.dualResidual;
+        si.gap = a.sdpInfo.gap;
+        si.solveTime = a.sdpInfo.solveTime;
     }
 }
 
@@ -103,6 +150,12 @@ TriangulationResult triangulateChecked(const std::vector<Camera>& cameras, const
     }
     Eigen::Vector3d xn = alg.point;
     result.status = STATUS_OK;
+    if (params.method == METHOD_AUTO) {
+        runAuto(unit, alg.point, params, &result, &xn);
+        describePoint(cameras, pixels, rays, nrm.origin + nrm.scale * xn, &result);
+        if (std::isfinite(result.residualLowerBound)) result.gap = result.residual - result.residualLowerBound;
+        return result;
+    }
     if (params.method == METHOD_LOCAL || params.method == METHOD_SDP) {
         detail::LocalOptions options;
         options.minDistance = params.minDistanceRel;

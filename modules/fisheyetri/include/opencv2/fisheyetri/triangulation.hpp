@@ -25,7 +25,13 @@ enum TriangulationMethod {
      * started at the algebraic estimate. The cross-check of every other method. */
     METHOD_LOCAL = 1,
     /** The SOS/LMI relaxation of @cite Chesi2014 with the exactness test of its Theorem 2. */
-    METHOD_SDP = 2
+    METHOD_SDP = 2,
+    /** Certified optimum at close to the algebraic method's speed: algebraic estimate -> a
+     * safeguarded Newton / Gauss-Newton local solve (NLopt as the fallback on the constraint
+     * boundary) -> certificate 1 (Lagrangian dual of the bearing formulation) -> certificate 2
+     * (convexity region) -> METHOD_SDP re-centred at the local point -> STATUS_NOT_CERTIFIED.
+     * TriangulationResult::certifiedBy says which step proved the point optimal. */
+    METHOD_AUTO = 3
 };
 
 /** @brief Per-point outcome of a triangulation (a numerical outcome, never an exception). */
@@ -40,7 +46,7 @@ enum TriangulationStatus {
 
 /** @brief Name of a TriangulationStatus ("OK", "DEGENERATE", ...). */
 CV_EXPORTS const char* statusToString(int status);
-/** @brief Name of a TriangulationMethod ("ALGEBRAIC", "LOCAL", "SDP"). */
+/** @brief Name of a TriangulationMethod ("ALGEBRAIC", "LOCAL", "SDP", "AUTO"). */
 CV_EXPORTS const char* methodToString(int method);
 
 /** @brief Settings of triangulate(). Every field documents its default. */
@@ -107,6 +113,9 @@ struct CV_EXPORTS TriangulationResult {
     /** residual - residualLowerBound (>= 0 up to round-off); NaN when no bound. */
     double gap = std::numeric_limits<double>::quiet_NaN();
     bool exact = false;                 //!< true when the point is proven globally optimal
+    /** METHOD_AUTO: the step that proved optimality, 0 none, 1 Lagrangian certificate,
+     * 2 convexity region, 3 SDP relaxation; 0 for the other methods. */
+    int certifiedBy = 0;
     int iterations = 0;                 //!< solver iterations (0 for ALGEBRAIC)
     std::vector<double> angularErrors;       //!< (n) theta_i in radians
     std::vector<double> reprojectionErrors;  //!< (n) pixels; NaN where the point cannot be imaged

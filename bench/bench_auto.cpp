@@ -1,0 +1,140 @@
+// METHOD_AUTO throughput: points/s of ALGEBRAIC, AUTO and SDP through triangulate() and on the core
+// path (detail::Rays, normalized), the AUTO/ALGEBRAIC time ratio in the same run, and which step
+// certified. Prints a table and a JSON line. Usage: bench_auto [points=2000] [min_seconds=0.3]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "algebraic.hpp"
+#include "certificate.hpp"
+#include "gauss_newton.hpp"
+#include "opencv2/fisheyetri.hpp"
+#include "rays.hpp"
+
+namespace ft = cv::fisheyetri;
+namespace detail = cv::fisheyetri::detail;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+detail::Rays raysOf(const ft::SyntheticInstance& inst) {
+    detail::Rays rays;
+    for (size_t i = 0; i < inst.cameras.size(); ++i) {
+        cv::Vec3d b;
+        inst.cameras[i].liftPixel(inst.imagePoints[i], b);
+        const cv::Vec3d w = inst.cameras[i].R_world_from_cam() * b, c = inst.cameras[i].center();
+        rays.bearings.emplace_back(w[0], w[1], w[2]);
+        rays.centers.emplace_back(c[0], c[1], c[2]);
+    }
+    return rays;
+}
+
+// Seconds per call of body(i) over i = 0..count-1, repeated until minSeconds have passed.
+template <class F>
+double perPoint(int count, double minSeconds, F body) {
+    long calls = 0;
+    const auto t0 = Clock::now();
+    double elapsed = 0.0;
+    do {
+        for (int i = 0; i < count; ++i) body(i);
+        calls += count;
+        elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    } while (elapsed < minSeconds);
+    return elapsed / calls;
+}
+
+volatile double sink = 0.0;
+
+struct Row {
+    int n = 0;
+    double alg = 0, autoApi = 0, sdp = 0, algCore = 0, autoCore = 0, gnCore = 0, cert1Core = 0;
+    int total = 0, by[4] = {0, 0, 0, 0}, nlopt = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const int points = argc > 1 ? std::atoi(argv[1]) : 2000;
+    const double minSeconds = argc > 2 ? std::atof(argv[2]) : 0.3;
+    std::vector<Row> rows;
+    for (int n : {2, 4, 8, 16}) {
+        ft::SyntheticSettings s;
+        s.numCameras = n;
+        s.imageNoise = 1.0;
+        s.calibrationError = 0.5;
+        s.seed = 99;
+        std::vector<ft::SyntheticInstance> inst;
+        std::vector<detail::Rays> unit;
+        std::vector<Eigen::Vector3d> x0;
+        for (int k = 0; k < points; ++k) {
+            inst.push_back(ft::makeSyntheticInstance(s, k));
+            const detail::Rays rays = raysOf(inst.back());
+            unit.push_back(detail::normalized(rays, detail::normalizationOf(rays)));
+            x0.push_back(detail::solveAlgebraic(unit.back(), 1e-12).point);
+        }
+        Row row;
+        row.n = n;
+        ft::TriangulationParams pa, pu, ps;
+        pa.method = ft::METHOD_ALGEBRAIC;
+        pu.method = ft::METHOD_AUTO;
+        ps.method = ft::METHOD_SDP;
+        row.alg = perPoint(points, minSeconds, [&](int i) { sink = sink + ft::triangulate(inst[i].cameras, inst[i].imagePoints, pa).residual; });
+        row.autoApi = perPoint(points, minSeconds, [&](int i) { sink = sink + ft::triangulate(inst[i].cameras, inst[i].imagePoints, pu).residual; });
+        if (n <= 4) {
+            const int few = std::min(points, 100);
+            row.sdp = perPoint(few, minSeconds, [&](int i) { sink = sink + ft::triangulate(inst[i].cameras, inst[i].imagePoints, ps).residual; });
+        }
+        // Core path: normalized rays in memory; the same steps as triangulateChecked minus lifting,
+        // normalization and the per-view errors.
+        detail::AutoOptions ao;
+        detail::SdpTriangulator sdp;
+        row.algCore = perPoint(points, minSeconds, [&](int i) { sink = sink + detail::solveAlgebraic(unit[i], 1e-12).point.x(); });
+        row.autoCore = perPoint(points, minSeconds, [&](int i) {
+            const detail::AlgebraicSolution a = detail::solveAlgebraic(unit[i], 1e-12);
+            sink = sink + detail::solveAuto(unit[i], a.point, ao, &sdp).residual;
+        });
+        row.gnCore = perPoint(points, minSeconds, [&](int i) { sink = sink + detail::solveGaussNewton(unit[i], x0[i], ao.local).residual; });
+        std::vector<Eigen::Vector3d> xs;
+        for (int i = 0; i < points; ++i) xs.push_back(detail::solveGaussNewton(unit[i], x0[i], ao.local).point);
+        row.cert1Core = perPoint(points, minSeconds, [&](int i) { sink = sink + detail::lagrangianCertificate(unit[i], xs[i], ao.certificate).residualLowerBound; });
+        for (int i = 0; i < points; ++i) {
+            const detail::AutoOutcome a = detail::solveAuto(unit[i], x0[i], ao, &sdp);
+            ++row.total;
+            ++row.by[a.certifiedBy];
+            row.nlopt += a.local.usedNlopt;
+        }
+        rows.push_back(row);
+    }
+    std::printf("bench_auto: %d protocol points per n (eta_IN 1 px, eta_CE 0.5%%), one thread, times in us/point\n", points);
+    std::printf("%4s | %9s %9s %9s %9s | %9s %9s %9s %9s %9s | %9s %11s | %7s %7s %7s %7s %6s\n", "n", "ALG", "AUTO",
+                "SDP", "AUTO/ALG", "ALGcore", "AUTOcore", "GNcore", "cert1", "core/ALG", "AUTO pt/s", "AUTOcore pt/s",
+                "cert1%", "cert2%", "SDP%", "none%", "nlopt");
+    std::string json = "{\"bench\":\"bench_auto\",\"points\":" + std::to_string(points) + ",\"rows\":[";
+    for (size_t k = 0; k < rows.size(); ++k) {
+        const Row& r = rows[k];
+        const double us = 1e6;
+        auto pct = [&](int c) { return 100.0 * c / r.total; };
+        std::printf("%4d | %9.3f %9.3f %9.1f %9.1f | %9.3f %9.3f %9.3f %9.3f %9.1f | %9.0f %11.0f | %7.2f %7.2f %7.2f %7.2f %6d\n",
+                    r.n, r.alg * us, r.autoApi * us, r.sdp * us, r.autoApi / r.alg, r.algCore * us, r.autoCore * us,
+                    r.gnCore * us, r.cert1Core * us, r.autoCore / r.algCore, pct(r.by[1] + r.by[2] + r.by[3]) / 100.0 / r.autoApi,
+                    pct(r.by[1] + r.by[2] + r.by[3]) / 100.0 / r.autoCore, pct(r.by[1]), pct(r.by[2]), pct(r.by[3]),
+                    pct(r.by[0]), r.nlopt);
+        char buf[700];
+        std::snprintf(buf, sizeof buf,
+                      "%s{\"n\":%d,\"us_algebraic\":%.4f,\"us_auto\":%.4f,\"us_sdp\":%.2f,\"ratio_auto_algebraic\":%.2f,"
+                      "\"us_algebraic_core\":%.4f,\"us_auto_core\":%.4f,\"us_gauss_newton_core\":%.4f,\"us_certificate1_core\":%.4f,"
+                      "\"ratio_auto_algebraic_core\":%.2f,\"certified_points_per_s\":%.0f,\"certified_points_per_s_core\":%.0f,"
+                      "\"share_lagrangian\":%.5f,\"share_convexity\":%.5f,\"share_sdp\":%.5f,\"share_none\":%.5f,\"nlopt_fallbacks\":%d}",
+                      k ? "," : "", r.n, r.alg * us, r.autoApi * us, r.sdp * us, r.autoApi / r.alg, r.algCore * us,
+                      r.autoCore * us, r.gnCore * us, r.cert1Core * us, r.autoCore / r.algCore,
+                      pct(r.by[1] + r.by[2] + r.by[3]) / 100.0 / r.autoApi, pct(r.by[1] + r.by[2] + r.by[3]) / 100.0 / r.autoCore,
+                      pct(r.by[1]) / 100, pct(r.by[2]) / 100, pct(r.by[3]) / 100, pct(r.by[0]) / 100, r.nlopt);
+        json += buf;
+    }
+    json += "]}";
+    std::printf("%s\n", json.c_str());
+    return sink == 12345.678 ? 1 : 0;
+}

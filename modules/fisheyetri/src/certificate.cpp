@@ -1,0 +1,304 @@
+// Certificates 1 (Lagrangian dual) and 2 (convexity region), and the METHOD_AUTO pipeline.
+#include "certificate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr double kPi = 3.14159265358979323846;
+
+/** Per-thread buffers of certificate 1: they grow to the largest n seen and are then reused, so
+ * no allocation happens per point. */
+struct Workspace {
+    std::vector<Eigen::Vector3d> u, q, v;
+    std::vector<double> r, cosine, l, A;
+    void reserve(int n) {
+        if (static_cast<int>(u.size()) >= n) return;
+        u.resize(n);
+        q.resize(n);
+        v.resize(n);
+        r.resize(n);
+        cosine.resize(n);
+        l.resize(static_cast<size_t>(n) * n);
+        A.resize(static_cast<size_t>(9) * n * n);
+    }
+};
+
+Workspace& workspace(int n) {
+    thread_local Workspace ws;
+    ws.reserve(std::max(n, 8));
+    return ws;
+}
+
+/** In-place Cholesky A = R R^T of the m x m row-major symmetric matrix (lower triangle used).
+ * Returns false when a pivot is not positive, i.e. A is not (numerically) positive definite. */
+bool cholesky(double* A, int m) {
+    for (int j = 0; j < m; ++j) {
+        double* rj = A + static_cast<size_t>(j) * m;
+        double s = rj[j];
+        for (int k = 0; k < j; ++k) s -= rj[k] * rj[k];
+        if (!(s > 0.0)) return false;
+        const double d = std::sqrt(s), inv = 1.0 / d;
+        rj[j] = d;
+        for (int i = j + 1; i < m; ++i) {
+            double* ri = A + static_cast<size_t>(i) * m;
+            double t = ri[j];
+            for (int k = 0; k < j; ++k) t -= ri[k] * rj[k];
+            ri[j] = t * inv;
+        }
+    }
+    return true;
+}
+
+/** Lower triangle of L - tau I (row-major, m = 3n): diagonal blocks cos_i I, block (j, i) for
+ * j > i equal to L_ij^T = l_ij [d_ij]_x, d_ij = c_j - c_i. Returns max |entry|. */
+double fillL(const Rays& rays, const Workspace& ws, int n, double tau, double* A) {
+    const int m = 3 * n;
+    std::fill(A, A + static_cast<size_t>(m) * m, 0.0);
+    double amax = 0.0;
+    for (int i = 0; i < n; ++i) {
+        for (int k = 0; k < 3; ++k) A[static_cast<size_t>(3 * i + k) * m + 3 * i + k] = ws.cosine[i] - tau;
+        amax = std::max(amax, std::abs(ws.cosine[i]));
+        for (int j = i + 1; j < n; ++j) {
+            const double lij = ws.l[static_cast<size_t>(i) * n + j];
+            const Eigen::Vector3d d = (rays.centers[j] - rays.centers[i]) * lij;
+            // l [d]_x = [[0, -d3, d2], [d3, 0, -d1], [-d2, d1, 0]] as block (j, i).
+            double* b0 = A + static_cast<size_t>(3 * j) * m + 3 * i;
+            double* b1 = b0 + m;
+            double* b2 = b1 + m;
+            b0[1] = -d.z(); b0[2] = d.y();
+            b1[0] = d.z();  b1[2] = -d.x();
+            b2[0] = -d.y(); b2[1] = d.x();
+            amax = std::max(amax, d.cwiseAbs().maxCoeff());
+        }
+    }
+    return amax;
+}
+
+double angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
+
+/** min of sin over [lo, hi]: 0 unless the interval lies inside (0, pi) (sin is concave there). */
+double sinMin(double lo, double hi) {
+    if (!(lo > 0.0) || !(hi < kPi)) return 0.0;
+    return std::min(std::sin(lo), std::sin(hi));
+}
+
+/** max of sin over [lo, hi] clipped to [0, pi]. */
+double sinMax(double lo, double hi) {
+    lo = std::max(lo, 0.0);
+    hi = std::min(hi, kPi);
+    if (lo <= 0.5 * kPi && hi >= 0.5 * kPi) return 1.0;
+    return std::max(std::sin(lo), std::sin(hi));
+}
+
+}  // namespace
+
+Certificate lagrangianCertificate(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options) {
+    Certificate out;
+    const int n = rays.size();
+    if (n < 2 || !x.allFinite()) return out;
+    Workspace& ws = workspace(n);
+    // u_i, r_i, cos(theta_i), q_i = (u_i x w_i) / r_i and F(u*) = (1/2n) sum ||u_i - w_i||^2.
+    double F = 0.0, cmin = 1.0;
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d d = x - rays.centers[i];
+        const double r = d.norm();
+        if (!(r > 0.0)) return out;
+        const Eigen::Vector3d u = d / r;
+        const Eigen::Vector3d& w = rays.bearings[i];
+        ws.u[i] = u;
+        ws.r[i] = r;
+        ws.cosine[i] = u.dot(w);
+        ws.q[i] = u.cross(w) / r;
+        F += 0.5 * (u - w).squaredNorm();
+        cmin = std::min(cmin, ws.cosine[i]);
+    }
+    F /= n;
+    if (!(cmin > 0.0)) return out;  // a ray at 90 degrees or more: L_ii <= 0
+
+    // Coplanarity multipliers l_ij (symmetric, stored in the upper triangle of ws.l).
+    if (n == 2) {
+        const Eigen::Vector3d a = ws.u[0].cross(ws.u[1]);
+        const double s = a.squaredNorm();
+        if (!(s > 1e-300)) return out;
+        ws.l[1] = (a.dot(ws.u[0].cross(ws.q[0])) - a.dot(ws.u[1].cross(ws.q[1]))) / (2.0 * s);
+    } else {
+        Eigen::Matrix3d M = Eigen::Matrix3d::Zero(), N = Eigen::Matrix3d::Zero();
+        for (int i = 0; i < n; ++i) {
+            M.noalias() += ws.u[i] * ws.u[i].transpose();  // U^T U
+            N.noalias() += ws.u[i] * ws.q[i].transpose();  // U^T Q
+        }
+        Eigen::LLT<Eigen::Matrix3d> llt(M);
+        if (llt.info() != Eigen::Success) return out;
+        const Eigen::Matrix3d G = llt.solve(Eigen::Matrix3d::Identity());
+        if (!G.allFinite()) return out;
+        const Eigen::Matrix3d Ns = 0.5 * (N + N.transpose());
+        // K0_ij = q_i.v_j + v_i.q_j - v_i^T (U^T Q) v_j, v_i = G u_i (the rows of U G).
+        Eigen::Vector3d* v = ws.v.data();
+        for (int i = 0; i < n; ++i) v[i] = G * ws.u[i];
+        for (int i = 0; i < n; ++i) {
+            const Eigen::Vector3d Nv = Ns * v[i];
+            for (int j = i + 1; j < n; ++j)
+                ws.l[static_cast<size_t>(i) * n + j] = ws.q[i].dot(v[j]) + v[i].dot(ws.q[j]) - Nv.dot(v[j]);
+        }
+    }
+    auto lij = [&](int i, int j) { return i < j ? ws.l[static_cast<size_t>(i) * n + j] : ws.l[static_cast<size_t>(j) * n + i]; };
+
+    // KKT residual r_i = cos_i u_i - w_i - sum_{j != i} l_ij (d_ij x u_j), its round-off, and the
+    // feasibility error e of u* (norms and coplanarity, zero in exact arithmetic).
+    double r2 = 0.0, coupling = 0.0, e = 0.0, eScale = 0.0;
+    for (int i = 0; i < n; ++i) {
+        Eigen::Vector3d ri = ws.cosine[i] * ws.u[i] - rays.bearings[i];
+        double ci = 1.0;
+        for (int j = 0; j < n; ++j) {
+            if (j == i) continue;
+            const Eigen::Vector3d dij = rays.centers[j] - rays.centers[i];
+            const double l = lij(i, j);
+            ri -= l * dij.cross(ws.u[j]);
+            ci += std::abs(l) * dij.norm();
+            if (j > i) {
+                e += l * ws.u[i].dot(ws.u[j].cross(dij));
+                eScale += std::abs(l) * dij.norm();
+            }
+        }
+        e += 0.5 * (ws.cosine[i] - 1.0) * (ws.u[i].squaredNorm() - 1.0);
+        eScale += std::abs(ws.cosine[i] - 1.0);
+        r2 += ri.squaredNorm();
+        coupling = std::max(coupling, ci);
+    }
+    const double rnorm = std::sqrt(r2) + 16.0 * n * kEps * coupling;  // |r| plus its round-off
+    const double eAbs = std::abs(e) + 8.0 * kEps * eScale;  // |e| plus its round-off
+    out.kktResidual = rnorm;
+
+    // tau: first a comfortable 1/4 of min cos, then the smallest tau the slack budget allows.
+    const double budget = options.relTol * F + options.absTol - eAbs / n;
+    const int m = 3 * n;
+    double* A = ws.A.data();
+    double tauLb = 0.0;
+    const double tauReq = budget > 0.0 ? rnorm * rnorm / (2.0 * n * budget) : std::numeric_limits<double>::infinity();
+    for (double tau : {0.25 * cmin, std::max(4.0 * tauReq, 1e-9)}) {
+        if (!(tau < cmin)) continue;
+        const double amax = fillL(rays, ws, n, tau, A);
+        // Cholesky's backward error: the factor is exact for L - tau I + E, ||E|| <~ 3 m eps max|L|.
+        const double floor = 3.0 * m * m * kEps * std::max(1.0, amax);
+        if (tau > floor && cholesky(A, m)) {
+            tauLb = tau - floor;
+            break;
+        }
+    }
+    if (!(tauLb > 0.0)) return out;
+    out.lambdaLowerBound = tauLb;
+    const double slack = eAbs / n + rnorm * rnorm / (2.0 * n * tauLb);
+    out.residualLowerBound = F - slack;
+    out.certified = slack <= options.relTol * F + options.absTol;
+    return out;
+}
+
+Certificate convexityCertificate(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options) {
+    Certificate out;
+    const int n = rays.size();
+    if (n < 2 || !x.allFinite()) return out;
+    Eigen::Vector3d g;
+    const double f = residual(rays, x, &g);
+    // cos(alpha) = 1 - n f*; sin(alpha) = sqrt(n f (2 - n f)).
+    const double nf = n * f * (1.0 + 4.0 * n * kEps);  // rounded up
+    if (!(nf < 0.5)) return out;
+    const double cosA = 1.0 - nf, sinA = std::sqrt(nf * (2.0 - nf)), alpha = std::atan2(sinA, cosA);
+    Eigen::Matrix3d Hlb = Eigen::Matrix3d::Zero();
+    double D = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+        double rhi = std::numeric_limits<double>::infinity(), rlo = 0.0;
+        for (int j = 0; j < n; ++j) {
+            if (j == i) continue;
+            const Eigen::Vector3d cij = rays.centers[i] - rays.centers[j];
+            const double dist = cij.norm();
+            const double beta = angle(rays.bearings[i], rays.bearings[j]);
+            const double delta = angle(cij, rays.bearings[j]);
+            const double sy_min = sinMin(beta - 2.0 * alpha, beta + 2.0 * alpha);
+            const double sy_max = sinMax(beta - 2.0 * alpha, beta + 2.0 * alpha);
+            const double sj_min = sinMin(delta - alpha, delta + alpha);
+            const double sj_max = sinMax(delta - alpha, delta + alpha);
+            if (sy_min > 0.0) rhi = std::min(rhi, dist * sj_max / sy_min);
+            if (sy_max > 0.0) rlo = std::max(rlo, dist * sj_min / sy_max);
+        }
+        if (!std::isfinite(rhi) || !(rlo > 0.0)) return out;
+        // round-off margin on the radii
+        rhi *= 1.0 + 1e-12;
+        rlo *= 1.0 - 1e-12;
+        const Eigen::Vector3d& w = rays.bearings[i];
+        const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+        const Eigen::Matrix3d P = I - w * w.transpose();
+        Hlb += (0.5 * cosA) * (P - sinA * I) / (rhi * rhi) -
+               (2.0 * sinA * sinA / cosA) * (w * w.transpose() + sinA * I) / (rlo * rlo);
+        D = std::min(D, rhi - rlo + 2.0 * rhi * sinA);
+    }
+    Hlb /= n;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(Hlb, Eigen::EigenvaluesOnly);
+    const double lmin = eig.eigenvalues()(0);
+    // Require a margin above the eigenvalue round-off.
+    if (!(lmin > 1e-12 * Hlb.norm())) return out;
+    out.lambdaLowerBound = lmin;
+    const double slack = g.norm() * D * (1.0 + 1e-12) + 4.0 * n * kEps * f;
+    out.residualLowerBound = f - slack;
+    out.kktResidual = g.norm();
+    out.certified = slack <= options.relTol * f + options.absTol;
+    return out;
+}
+
+AutoOutcome solveAuto(const Rays& rays, const Eigen::Vector3d& x0, const AutoOptions& o, SdpTriangulator* sdp) {
+    AutoOutcome out;
+    out.local = solveGaussNewton(rays, x0, o.local);
+    out.point = out.local.point;
+    out.residual = out.local.residual;
+    if (!out.local.feasible) return out;
+    out.onBoundary = minCosine(rays, out.point) <= 1e-9 || out.point.norm() > 0.99 * o.local.maxDistance;
+    if (out.onBoundary) return out;
+
+    const Certificate c1 = lagrangianCertificate(rays, out.point, o.certificate);
+    out.residualLowerBound = c1.residualLowerBound;
+    if (c1.certified) {
+        out.exact = true;
+        out.certifiedBy = CERTIFIED_LAGRANGIAN;
+        return out;
+    }
+    if (o.useConvexity) {
+        const Certificate c2 = convexityCertificate(rays, out.point, o.certificate);
+        out.residualLowerBound = std::max(out.residualLowerBound, c2.residualLowerBound);
+        if (c2.certified) {
+            out.exact = true;
+            out.certifiedBy = CERTIFIED_CONVEXITY;
+            return out;
+        }
+    }
+    if (o.useSdp && sdp) {
+        const SdpOutcome s = sdp->solve(rays, out.point, o.sdp);
+        out.sdpRan = true;
+        out.sdpInfo = s.info;
+        if (std::isfinite(s.residual) && s.residual < out.residual && isFeasible(rays, s.point, o.local.minDistance, o.local.maxDistance)) {
+            out.point = s.point;
+            out.residual = s.residual;
+        }
+        if (std::isfinite(s.residualLowerBound)) out.residualLowerBound = std::max(out.residualLowerBound, s.residualLowerBound);
+        if (s.exact) {
+            out.exact = true;
+            out.certifiedBy = CERTIFIED_SDP;
+        }
+    }
+    return out;
+}
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv

@@ -1,0 +1,121 @@
+// Cheap global-optimality certificates for a local optimum of f, and the METHOD_AUTO pipeline.
+#ifndef FISHEYETRI_SRC_CERTIFICATE_HPP
+#define FISHEYETRI_SRC_CERTIFICATE_HPP
+
+#include <limits>
+
+#include "gauss_newton.hpp"
+#include "rays.hpp"
+#include "sdp_method.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+/** Which step of METHOD_AUTO proved the point optimal (TriangulationResult::certifiedBy). */
+enum CertifiedBy { CERTIFIED_NONE = 0, CERTIFIED_LAGRANGIAN = 1, CERTIFIED_CONVEXITY = 2, CERTIFIED_SDP = 3 };
+
+struct CertificateOptions {
+    /** Certified when f* - f_lower <= relTol f* + absTol: the bound's slack (from the KKT
+     * residual, round-off and the stationarity error) is negligible. Default 1e-9, 1e-15. */
+    double relTol = 1e-9;
+    double absTol = 1e-15;
+};
+
+/** What a certificate proved. residualLowerBound is valid (f(x) >= it for every x in front of
+ * the cameras, and for certificate 1 for every x at all) whenever finite, certified or not. */
+struct Certificate {
+    bool certified = false;
+    double residualLowerBound = -std::numeric_limits<double>::infinity();
+    double lambdaLowerBound = 0.0;  //!< 1: tau with L - tau I > 0; 2: lambda_min of the Hessian bound
+    double kktResidual = std::numeric_limits<double>::infinity();  //!< 1: ||L u* - w|| (+ round-off)
+};
+
+/** Certificate 1: the Lagrangian dual of the bearing formulation.
+ *
+ * Relaxation: minimize n F(u) = (1/2) sum_i ||u_i - w_i||^2 over u = (u_1..u_n) in R^{3n} subject
+ * to ||u_i||^2 = 1 and det[u_i, u_j, d_ij] = 0, d_ij = c_j - c_i (i < j). Every x != c_i gives a
+ * feasible u_i(x) = (x - c_i)/||x - c_i|| with F(u(x)) = f(x), so a lower bound of the relaxation
+ * bounds f everywhere (also behind the cameras). With det[a, b, d] = a.(b x d) = -a^T [d]_x b,
+ * the Lagrangian with multipliers mu_i (norms) and l_ij (coplanarity) is the quadratic
+ *   Lag(u) = (1/2) u^T L u - w^T u + (1/2) sum_i (1 - mu_i),
+ *   L_ii = (1 + mu_i) I_3,  L_ij = -l_ij [d_ij]_x (i != j, l symmetric; [d_ji]_x = -[d_ij]_x makes
+ *   L_ji = L_ij^T automatically),
+ * and Lag(u) = n F(u) on the feasible set. If L >= tau I, tau > 0, then for feasible u
+ *   n F(u) = Lag(u) >= Lag(u*) + r^T (u - u*) + (tau/2) ||u - u*||^2 >= Lag(u*) - ||r||^2 / (2 tau),
+ * r = grad Lag(u*) = L u* - w; Lag(u*) = n F(u*) + e, e = sum_i (mu_i/2)(||u_i||^2 - 1) +
+ * sum_{i<j} l_ij det[u_i, u_j, d_ij] (zero up to round-off at u* = u(x*)). Hence for every x
+ *   f(x) >= f* + e/n - ||r||^2 / (2 n tau).
+ * Multipliers at x*: u_i^T (grad_i Lag) = 0 gives 1 + mu_i = u_i.w_i = cos(theta_i) (the
+ * coplanarity terms vanish at u*); with d_ij x u_j = r_i u_i x u_j (since d_ij = r_i u_i - r_j u_j)
+ * the rest of grad_i Lag = 0 reads sum_j l_ij u_i x u_j = -P_i w_i / r_i = u_i x q_i,
+ * q_i = (u_i x w_i) / r_i, i.e. u_i x ((K U)_i - q_i) = 0 for the symmetric K with off-diagonal
+ * l_ij (its diagonal is free since u_i x u_i = 0): K U = Q + diag(alpha) U, equivalently (absorbing
+ * alpha into the free diagonal) K U = Q. A symmetric solution exists iff U^T Q is symmetric; its
+ * antisymmetric part is sum_i u_i x q_i = -sum_i P_i w_i / r_i = n grad f(x*), so iff x* is
+ * stationary (U of rank 3). All solutions: K0 + Pi S Pi, Pi = I - U G U^T, S symmetric, G =
+ * (U^T U)^{-1}, with the minimum-Frobenius one (checked: K0 U = Q when U^T Q is symmetric, and
+ * Pi K0 Pi = 0)
+ *   K0 = Q G U^T + U G Q^T - U G (U^T Q) G U^T    (U^T Q symmetrized).
+ * n = 2: the single l_12 by least squares of the two 3-vector equations.
+ * Decision: Cholesky of L - tau I with tau from the required slack; certified when it succeeds
+ * and the slack e/n + ||r||^2/(2 n tau) (r inflated by its round-off) is <= relTol f* + absTol.
+ * An active cheirality constraint makes cos(theta_k) = 0, so L_kk = 0 and L is never positive
+ * definite: such points are not certified here (left to the SDP). No heap allocation for
+ * n <= 8 (fixed buffers); larger n use a per-thread buffer. `rays` normalized. */
+Certificate lagrangianCertificate(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options);
+
+/** Certificate 2: a convexity region (in the spirit of Hartley-Seo's L-infinity bounds).
+ *
+ * Let f* = f(x*). Every term of f is (1 - cos theta_i)/n >= 0, so a point y with f(y) < f* has
+ * cos theta_i(y) > 1 - n f* =: cos(alpha) for every i: y lies in S = intersection of the cones
+ * C_i = {y : angle(y - c_i, w_i) <= alpha}, convex for alpha < pi/2 (and so does x*). On S:
+ * - r_i(y) = ||y - c_i|| lies in [Rlo_i, Rhi_i]: in the triangle (c_i, c_j, y) the law of sines
+ *   gives r_i = |d_ij| sin(gamma_j) / sin(gamma_y), gamma_y = angle(u_i, u_j) within 2 alpha of
+ *   beta_ij = angle(w_i, w_j), gamma_j = angle(c_i - c_j, u_j) within alpha of
+ *   angle(c_i - c_j, w_j); sin over an interval in (0, pi) is bounded by its ends (and by 1 at
+ *   pi/2). Best over j.
+ * - The i-th Hessian term r^2 H_i = cos(theta) P + u v^T + v u^T, v = P w, |v| = sin(theta), obeys
+ *   (with 2ab >= -(a^2/k + k b^2), k = cos/(2 sin)) r^2 H_i >= (cos/2) P - (2 sin^2 / cos) u u^T;
+ *   and ||u u^T - w w^T||_2 = sin angle(u, w) <= sin(alpha), so P(u) >= P(w) - sin(alpha) I.
+ * Hence for all y in S
+ *   H(y) >= Hlb = (1/n) sum_i [ (cos a / 2)(P(w_i) - sin a I) / Rhi_i^2
+ *                               - (2 sin^2 a / cos a)(w_i w_i^T + sin a I) / Rlo_i^2 ].
+ * If Hlb > 0, f is convex on S, so f(y) >= f* + grad f(x*).(y - x*) >= f* - ||grad f(x*)|| D for
+ * all y in S, D = min_i (Rhi_i - Rlo_i + 2 Rhi_i sin a) >= ||y - x*||: this is the bound (for points
+ * in front of the cameras; outside S, f >= f* anyway). Certified when additionally its slack
+ * ||grad|| D <= relTol f* + absTol. Sound but conservative; for small residuals. */
+Certificate convexityCertificate(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options);
+
+struct AutoOptions {
+    GaussNewtonOptions local;
+    CertificateOptions certificate;
+    SdpOptions sdp;
+    bool useConvexity = true;  //!< run certificate 2 when certificate 1 fails
+    bool useSdp = true;        //!< run METHOD_SDP when both fail
+};
+
+struct AutoOutcome {
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();  //!< best feasible point (normalized frame)
+    double residual = std::numeric_limits<double>::infinity();
+    double residualLowerBound = -std::numeric_limits<double>::infinity();
+    bool exact = false;
+    int certifiedBy = CERTIFIED_NONE;
+    GaussNewtonSolution local;   //!< the local solve
+    bool sdpRan = false;
+    sdp::Info sdpInfo;           //!< when sdpRan
+    /** The local optimum is on the cheirality boundary or at rho: no certificate is attempted
+     * (the caller maps this to BEHIND_CAMERA / DEGENERATE as METHOD_LOCAL does). */
+    bool onBoundary = false;
+};
+
+/** METHOD_AUTO on normalized rays from the algebraic estimate x0: local solve -> certificate 1 ->
+ * certificate 2 -> METHOD_SDP re-centred at the local point (via `sdp`, may be null to skip) ->
+ * not certified. */
+AutoOutcome solveAuto(const Rays& rays, const Eigen::Vector3d& x0, const AutoOptions& options, SdpTriangulator* sdp);
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
+
+#endif

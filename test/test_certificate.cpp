@@ -1,0 +1,327 @@
+// METHOD_AUTO: the local solver, certificates 1 (Lagrangian) and 2 (convexity region), the pipeline.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "algebraic.hpp"
+#include "certificate.hpp"
+#include "gauss_newton.hpp"
+#include "local_refine.hpp"
+#include "opencv2/fisheyetri.hpp"
+#include "rays.hpp"
+
+namespace ft = cv::fisheyetri;
+namespace detail = cv::fisheyetri::detail;
+
+namespace {
+
+detail::Rays raysOf(const ft::SyntheticInstance& inst) {
+    detail::Rays rays;
+    for (size_t i = 0; i < inst.cameras.size(); ++i) {
+        cv::Vec3d b;
+        inst.cameras[i].liftPixel(inst.imagePoints[i], b);
+        const cv::Vec3d w = inst.cameras[i].R_world_from_cam() * b, c = inst.cameras[i].center();
+        rays.bearings.emplace_back(w[0], w[1], w[2]);
+        rays.centers.emplace_back(c[0], c[1], c[2]);
+    }
+    return rays;
+}
+
+// A unit vector uniform on the sphere.
+Eigen::Vector3d randomUnit(std::mt19937_64& rng) {
+    std::normal_distribution<double> N(0.0, 1.0);
+    for (;;) {
+        const Eigen::Vector3d v(N(rng), N(rng), N(rng));
+        if (v.norm() > 1e-6) return v.normalized();
+    }
+}
+
+// v rotated about a random axis orthogonal to it by `angle`.
+Eigen::Vector3d tilt(const Eigen::Vector3d& v, double angle, std::mt19937_64& rng) {
+    const Eigen::Vector3d axis = v.cross(randomUnit(rng)).normalized();
+    return (std::cos(angle) * v + std::sin(angle) * axis.cross(v)).normalized();
+}
+
+/** Stress instances on raw rays. kind 0: narrow baseline (centres in a ball of radius 10^-U(1,3)
+ * about the origin, point at distance U(1, 20)), angular noise up to 0.3 rad. kind 1: wide
+ * baseline with angular noise up to 0.3 rad. kind 2: several local minima: the cameras split in
+ * two groups looking at two different points, plus noise. */
+detail::Rays stressRays(int kind, int n, uint64_t seed) {
+    std::mt19937_64 rng(seed * 7919 + static_cast<uint64_t>(kind) * 104729 + n);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    detail::Rays rays;
+    const double baseline = kind == 0 ? std::pow(10.0, -1.0 - 2.0 * U(rng)) : 1.0;
+    const Eigen::Vector3d X = randomUnit(rng) * (kind == 0 ? 1.0 + 19.0 * U(rng) : 0.5 + 2.0 * U(rng));
+    const Eigen::Vector3d X2 = X + randomUnit(rng) * (0.3 + U(rng));
+    const double noise = 0.3 * U(rng);
+    for (int i = 0; i < n; ++i) {
+        Eigen::Vector3d c;
+        do c = Eigen::Vector3d(2 * U(rng) - 1, 2 * U(rng) - 1, 2 * U(rng) - 1);
+        while (c.norm() > 1.0);
+        c *= baseline;
+        const Eigen::Vector3d target = (kind == 2 && i % 2 == 1) ? X2 : X;
+        const Eigen::Vector3d w = tilt((target - c).normalized(), noise * U(rng), rng);
+        rays.centers.push_back(c);
+        rays.bearings.push_back(w);
+    }
+    return rays;
+}
+
+// The best feasible local optimum over `starts` NLopt runs (normalized frame): along every ray at
+// random depths and uniformly in a ball around the rig.
+double multiStart(const detail::Rays& unit, int starts, uint32_t seed, Eigen::Vector3d* point = nullptr) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    detail::LocalOptions options;
+    double best = std::numeric_limits<double>::infinity();
+    for (int s = 0; s < starts; ++s) {
+        Eigen::Vector3d x0;
+        if (s % 2 == 0) {
+            const int i = s / 2 % unit.size();
+            x0 = unit.centers[i] + std::pow(10.0, 1.5 * U(rng) + 0.5) * unit.bearings[i];
+        } else {
+            x0 = 3.0 * Eigen::Vector3d(U(rng), U(rng), U(rng));
+        }
+        const detail::LocalSolution sol = detail::refineLocal(unit, x0, options);
+        if (sol.feasible && sol.residual < best) {
+            best = sol.residual;
+            if (point) *point = sol.point;
+        }
+    }
+    return best;
+}
+
+bool prepare(const detail::Rays& rays, detail::Rays* unit, Eigen::Vector3d* x0) {
+    const detail::Normalization nrm = detail::normalizationOf(rays);
+    if (!(nrm.scale > 0.0)) return false;
+    *unit = detail::normalized(rays, nrm);
+    const detail::AlgebraicSolution alg = detail::solveAlgebraic(*unit, 1e-12);
+    if (alg.degenerate) return false;
+    *x0 = alg.point;
+    return true;
+}
+
+bool falselyCertified(double f, double fBest) { return f > fBest * (1.0 + 1e-9) + 1e-15; }
+
+struct Tally {
+    int total = 0, certified = 0, falseCert = 0, boundViolations = 0, byStep[4] = {0, 0, 0, 0};
+};
+
+// Runs AUTO's core on one instance and checks it against a multi-start.
+void check(const detail::Rays& rays, int starts, uint32_t seed, detail::SdpTriangulator* sdp, Tally* t,
+           const char* what) {
+    detail::Rays unit;
+    Eigen::Vector3d x0;
+    if (!prepare(rays, &unit, &x0)) return;
+    detail::AutoOptions o;
+    const detail::AutoOutcome a = detail::solveAuto(unit, x0, o, sdp);
+    if (a.onBoundary || !a.local.feasible) return;  // BEHIND_CAMERA / DEGENERATE: not a certification case
+    ++t->total;
+    const double fBest = std::min(multiStart(unit, starts, seed), a.residual);
+    // Certificate 1's bound holds whether or not it certifies.
+    const detail::Certificate c1 = detail::lagrangianCertificate(unit, a.local.point, o.certificate);
+    if (std::isfinite(c1.residualLowerBound) && c1.residualLowerBound > fBest * (1.0 + 1e-12) + 1e-18) {
+        ++t->boundViolations;
+        ADD_FAILURE() << what << ": certificate-1 bound " << c1.residualLowerBound << " above f_best " << fBest;
+    }
+    if (!a.exact) return;
+    ++t->certified;
+    ++t->byStep[a.certifiedBy];
+    if (falselyCertified(a.residual, fBest)) {
+        ++t->falseCert;
+        ADD_FAILURE() << what << ": false certificate by step " << a.certifiedBy << ": f " << a.residual << " f_best "
+                      << fBest;
+    }
+}
+
+}  // namespace
+
+TEST(GaussNewton, ReachesTheSameOptimumAsRefineLocalOnTheProtocol) {
+    int total = 0, same = 0, better = 0, nlopt = 0;
+    for (int n = 2; n <= 8; ++n) {
+        for (double eta : {0.5, 2.0}) {
+            ft::SyntheticSettings s;
+            s.numCameras = n;
+            s.imageNoise = eta;
+            s.calibrationError = 1.0;
+            for (uint64_t k = 0; k < 100; ++k) {
+                detail::Rays unit;
+                Eigen::Vector3d x0;
+                if (!prepare(raysOf(ft::makeSyntheticInstance(s, k)), &unit, &x0)) continue;
+                const detail::GaussNewtonSolution gn = detail::solveGaussNewton(unit, x0, detail::GaussNewtonOptions());
+                const detail::LocalSolution ref = detail::refineLocal(unit, x0, detail::LocalOptions());
+                ++total;
+                nlopt += gn.usedNlopt;
+                ASSERT_TRUE(gn.feasible);
+                const double scale = 1.0 + ref.point.norm();
+                if ((gn.point - ref.point).norm() <= 1e-9 * scale &&
+                    std::abs(gn.residual - ref.residual) <= 1e-9 * ref.residual + 1e-18)
+                    ++same;
+                else if (gn.residual < ref.residual)
+                    ++better;  // another (better) local optimum from the same start
+                else
+                    ADD_FAILURE() << "n " << n << " eta " << eta << " k " << k << ": GN f " << gn.residual << " NLopt f "
+                                  << ref.residual << " |dx| " << (gn.point - ref.point).norm() / scale;
+            }
+        }
+    }
+    EXPECT_GE(same, 0.99 * total) << "better " << better;
+    std::printf("[gauss-newton] %d instances: %d same optimum as refineLocal (1e-9), %d better, NLopt fallback %d\n",
+                total, same, better, nlopt);
+}
+
+TEST(GaussNewton, StartBehindACameraFallsBackAndStaysFeasible) {
+    ft::SyntheticSettings s;
+    s.numCameras = 3;
+    s.imageNoise = 1.0;
+    detail::Rays unit;
+    Eigen::Vector3d x0;
+    ASSERT_TRUE(prepare(raysOf(ft::makeSyntheticInstance(s, 3)), &unit, &x0));
+    const Eigen::Vector3d behind = unit.centers[0] - 2.0 * unit.bearings[0];
+    const detail::GaussNewtonSolution gn = detail::solveGaussNewton(unit, behind, detail::GaussNewtonOptions());
+    EXPECT_TRUE(gn.usedNlopt);
+    EXPECT_TRUE(gn.feasible);
+}
+
+TEST(Certificate, NoiseFreeInstanceIsCertifiedWithZeroGap) {
+    for (int n = 2; n <= 8; ++n) {
+        ft::SyntheticSettings s;
+        s.numCameras = n;
+        for (uint64_t k = 0; k < 20; ++k) {
+            const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+            ft::TriangulationParams p;
+            p.method = ft::METHOD_AUTO;
+            const ft::TriangulationResult r = ft::triangulate(inst.cameras, inst.imagePoints, p);
+            ASSERT_EQ(ft::STATUS_OK, r.status) << "n " << n << " k " << k;
+            EXPECT_TRUE(r.exact);
+            EXPECT_EQ(1, r.certifiedBy) << "n " << n << " k " << k;
+            EXPECT_LE(std::abs(r.gap), 1e-14);
+            EXPECT_NEAR(r.bound, 1.0 - r.residualLowerBound, 1e-16);
+            EXPECT_LT(cv::norm(r.point - inst.point), 1e-7 * 100.0);
+        }
+    }
+}
+
+TEST(Certificate, NonStationaryPointsAreNotCertified) {
+    int tried = 0;
+    for (int n = 2; n <= 8; ++n) {
+        ft::SyntheticSettings s;
+        s.numCameras = n;
+        s.imageNoise = 1.0;
+        for (uint64_t k = 0; k < 30; ++k) {
+            detail::Rays unit;
+            Eigen::Vector3d x0;
+            if (!prepare(raysOf(ft::makeSyntheticInstance(s, k)), &unit, &x0)) continue;
+            const detail::GaussNewtonSolution gn = detail::solveGaussNewton(unit, x0, detail::GaussNewtonOptions());
+            const detail::CertificateOptions o;
+            if (!detail::lagrangianCertificate(unit, gn.point, o).certified) continue;
+            std::mt19937_64 rng(k);
+            for (double h : {1e-3, 1e-5, 1e-7}) {
+                const Eigen::Vector3d x = gn.point + h * (1.0 + gn.point.norm()) * randomUnit(rng);
+                ++tried;
+                EXPECT_FALSE(detail::lagrangianCertificate(unit, x, o).certified) << "n " << n << " k " << k << " h " << h;
+                EXPECT_FALSE(detail::convexityCertificate(unit, x, o).certified) << "n " << n << " k " << k << " h " << h;
+                // The bound stays a bound at any point: below the optimum.
+                const double lb = detail::lagrangianCertificate(unit, x, o).residualLowerBound;
+                if (std::isfinite(lb)) EXPECT_LE(lb, gn.residual * (1 + 1e-12));
+            }
+        }
+    }
+    EXPECT_GT(tried, 300);
+}
+
+// The protocol, n = 2..8 x eta_IN {0.5, 1, 2} px x eta_CE {0, 0.5, 1} %: no false certificate
+// against a 6-start NLopt multi-start, certificate 1's bound below every feasible point found, and
+// the AUTO rate per cell.
+TEST(Certificate, ProtocolHasNoFalseCertificateAndAutoCertifiesEveryCell) {
+    detail::SdpTriangulator sdp;
+    Tally all;
+    double worstRate = 1.0;
+    int count = 160;
+    for (int n = 2; n <= 8; ++n) {
+        for (double eta : {0.5, 1.0, 2.0}) {
+            for (double ce : {0.0, 0.5, 1.0}) {
+                ft::SyntheticSettings s;
+                s.numCameras = n;
+                s.imageNoise = eta;
+                s.calibrationError = ce;
+                s.seed = 4242;
+                Tally cell;
+                for (int k = 0; k < count; ++k) {
+                    char what[96];
+                    std::snprintf(what, sizeof what, "n %d eta %g ce %g k %d", n, eta, ce, k);
+                    check(raysOf(ft::makeSyntheticInstance(s, k)), 6, k, &sdp, &cell, what);
+                }
+                const double rate = cell.total ? double(cell.certified) / cell.total : 1.0;
+                worstRate = std::min(worstRate, rate);
+                EXPECT_GE(rate, 0.995) << "n " << n << " eta " << eta << " ce " << ce << ": " << cell.certified << "/"
+                                       << cell.total;
+                all.total += cell.total;
+                all.certified += cell.certified;
+                all.falseCert += cell.falseCert;
+                all.boundViolations += cell.boundViolations;
+                for (int b = 0; b < 4; ++b) all.byStep[b] += cell.byStep[b];
+            }
+        }
+    }
+    std::printf("[protocol] %d instances, certified %d (Lagrangian %d, convexity %d, SDP %d), worst cell %.4f, "
+                "false %d, bound violations %d\n",
+                all.total, all.certified, all.byStep[1], all.byStep[2], all.byStep[3], worstRate, all.falseCert,
+                all.boundViolations);
+    EXPECT_GE(all.total, 10000);
+    EXPECT_EQ(0, all.falseCert);
+    EXPECT_EQ(0, all.boundViolations);
+}
+
+// Narrow baselines, angular noise up to 0.3 rad, two-cluster configurations with several local
+// minima: a 24-start multi-start; certificates only need to be right, not frequent.
+TEST(Certificate, StressSetHasNoFalseCertificate) {
+    detail::SdpTriangulator sdp;
+    Tally all;
+    Tally kinds[3];
+    for (int kind = 0; kind < 3; ++kind) {
+        for (int n = 2; n <= 8; ++n) {
+            for (uint64_t k = 0; k < 60; ++k) {
+                char what[96];
+                std::snprintf(what, sizeof what, "stress kind %d n %d k %d", kind, n, static_cast<int>(k));
+                check(stressRays(kind, n, k), 24, static_cast<uint32_t>(k), &sdp, &kinds[kind], what);
+            }
+        }
+        all.total += kinds[kind].total;
+        all.certified += kinds[kind].certified;
+        all.falseCert += kinds[kind].falseCert;
+        all.boundViolations += kinds[kind].boundViolations;
+        std::printf("[stress kind %d] %d instances, certified %d (Lagrangian %d, convexity %d, SDP %d)\n", kind,
+                    kinds[kind].total, kinds[kind].certified, kinds[kind].byStep[1], kinds[kind].byStep[2],
+                    kinds[kind].byStep[3]);
+    }
+    EXPECT_GE(all.total, 1000);
+    EXPECT_EQ(0, all.falseCert);
+    EXPECT_EQ(0, all.boundViolations);
+}
+
+TEST(MethodAuto, PublicApiReportsTheCertifyingStepAndTheBound) {
+    ft::SyntheticSettings s;
+    s.numCameras = 4;
+    s.imageNoise = 1.0;
+    const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, 11);
+    ft::TriangulationParams p;
+    p.method = ft::METHOD_AUTO;
+    const ft::TriangulationResult r = ft::triangulate(inst.cameras, inst.imagePoints, p);
+    ASSERT_EQ(ft::STATUS_OK, r.status);
+    EXPECT_EQ(ft::METHOD_AUTO, r.method);
+    EXPECT_TRUE(r.exact);
+    EXPECT_GE(r.certifiedBy, 1);
+    EXPECT_NEAR(r.gap, r.residual - r.residualLowerBound, 1e-18);
+    EXPECT_LE(r.gap, 1e-9 * r.residual + 1e-15);
+    EXPECT_STREQ("AUTO", ft::methodToString(ft::METHOD_AUTO));
+    ft::TriangulationParams local;
+    const ft::TriangulationResult l = ft::triangulate(inst.cameras, inst.imagePoints, local);
+    EXPECT_LT(cv::norm(r.point - l.point), 1e-9 * 100.0);
+    EXPECT_EQ(0, l.certifiedBy);
+    EXPECT_EQ(ft::METHOD_LOCAL, ft::TriangulationParams().method);  // AUTO is not the default
+}
