@@ -1,6 +1,6 @@
 // METHOD_AUTO throughput: points/s of ALGEBRAIC, AUTO and SDP through triangulate() and on the core
 // path (detail::Rays, normalized), the AUTO/ALGEBRAIC time ratio in the same run, and which step
-// certified. Prints a table and a JSON line. Usage: bench_auto [points=2000] [min_seconds=0.3]
+// certified. Prints a table and a JSON line. Usage: bench_auto [points=2000] [min_seconds=0.3] [only_n]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -59,8 +59,10 @@ struct Row {
 int main(int argc, char** argv) {
     const int points = argc > 1 ? std::atoi(argv[1]) : 2000;
     const double minSeconds = argc > 2 ? std::atof(argv[2]) : 0.3;
+    const int only = argc > 3 ? std::atoi(argv[3]) : 0;  // run only this n (for profiling)
     std::vector<Row> rows;
     for (int n : {2, 4, 8, 16}) {
+        if (only && n != only) continue;
         ft::SyntheticSettings s;
         s.numCameras = n;
         s.imageNoise = 1.0;

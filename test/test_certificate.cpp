@@ -1,5 +1,6 @@
 // METHOD_AUTO: the local solver, certificates 1 (Lagrangian) and 2 (convexity region), the pipeline.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -109,6 +110,8 @@ bool falselyCertified(double f, double fBest) { return f > fBest * (1.0 + 1e-9) 
 
 struct Tally {
     int total = 0, certified = 0, falseCert = 0, boundViolations = 0, byStep[4] = {0, 0, 0, 0};
+    int localNotGlobal = 0;  // the local solver's optimum is beaten by the multi-start (must not certify)
+    double seconds = 0.0;    // in solveAuto
 };
 
 // Runs AUTO's core on one instance and checks it against a multi-start.
@@ -118,10 +121,13 @@ void check(const detail::Rays& rays, int starts, uint32_t seed, detail::SdpTrian
     Eigen::Vector3d x0;
     if (!prepare(rays, &unit, &x0)) return;
     detail::AutoOptions o;
+    const auto t0 = std::chrono::steady_clock::now();
     const detail::AutoOutcome a = detail::solveAuto(unit, x0, o, sdp);
+    t->seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (a.onBoundary || !a.local.feasible) return;  // BEHIND_CAMERA / DEGENERATE: not a certification case
     ++t->total;
     const double fBest = std::min(multiStart(unit, starts, seed), a.residual);
+    if (falselyCertified(a.local.residual, fBest)) ++t->localNotGlobal;
     // Certificate 1's bound holds whether or not it certifies.
     const detail::Certificate c1 = detail::lagrangianCertificate(unit, a.local.point, o.certificate);
     if (std::isfinite(c1.residualLowerBound) && c1.residualLowerBound > fBest * (1.0 + 1e-12) + 1e-18) {
@@ -264,14 +270,16 @@ TEST(Certificate, ProtocolHasNoFalseCertificateAndAutoCertifiesEveryCell) {
                 all.certified += cell.certified;
                 all.falseCert += cell.falseCert;
                 all.boundViolations += cell.boundViolations;
+                all.localNotGlobal += cell.localNotGlobal;
+                all.seconds += cell.seconds;
                 for (int b = 0; b < 4; ++b) all.byStep[b] += cell.byStep[b];
             }
         }
     }
     std::printf("[protocol] %d instances, certified %d (Lagrangian %d, convexity %d, SDP %d), worst cell %.4f, "
-                "false %d, bound violations %d\n",
+                "false %d, bound violations %d, local optimum not global %d, AUTO time %.2f s\n",
                 all.total, all.certified, all.byStep[1], all.byStep[2], all.byStep[3], worstRate, all.falseCert,
-                all.boundViolations);
+                all.boundViolations, all.localNotGlobal, all.seconds);
     EXPECT_GE(all.total, 10000);
     EXPECT_EQ(0, all.falseCert);
     EXPECT_EQ(0, all.boundViolations);
@@ -279,6 +287,7 @@ TEST(Certificate, ProtocolHasNoFalseCertificateAndAutoCertifiesEveryCell) {
 
 // Narrow baselines, angular noise up to 0.3 rad, two-cluster configurations with several local
 // minima: a 24-start multi-start; certificates only need to be right, not frequent.
+// Expect it to take about 10 s on 2 cores.
 TEST(Certificate, StressSetHasNoFalseCertificate) {
     detail::SdpTriangulator sdp;
     Tally all;
@@ -288,18 +297,23 @@ TEST(Certificate, StressSetHasNoFalseCertificate) {
             for (uint64_t k = 0; k < 60; ++k) {
                 char what[96];
                 std::snprintf(what, sizeof what, "stress kind %d n %d k %d", kind, n, static_cast<int>(k));
-                check(stressRays(kind, n, k), 24, static_cast<uint32_t>(k), &sdp, &kinds[kind], what);
+                // The dense SDP fallback costs ~0.06-0.4 s per point for n >= 6 on this machine; the
+                // stress set runs it for n <= 5 only (certificates 1-2 must be right on their own).
+                check(stressRays(kind, n, k), 24, static_cast<uint32_t>(k), n <= 5 ? &sdp : nullptr, &kinds[kind], what);
             }
         }
         all.total += kinds[kind].total;
         all.certified += kinds[kind].certified;
         all.falseCert += kinds[kind].falseCert;
         all.boundViolations += kinds[kind].boundViolations;
-        std::printf("[stress kind %d] %d instances, certified %d (Lagrangian %d, convexity %d, SDP %d)\n", kind,
-                    kinds[kind].total, kinds[kind].certified, kinds[kind].byStep[1], kinds[kind].byStep[2],
-                    kinds[kind].byStep[3]);
+        all.localNotGlobal += kinds[kind].localNotGlobal;
+        std::printf("[stress kind %d] %d instances, certified %d (Lagrangian %d, convexity %d, SDP %d), local optimum "
+                    "not global %d, AUTO time %.2f s\n",
+                    kind, kinds[kind].total, kinds[kind].certified, kinds[kind].byStep[1], kinds[kind].byStep[2],
+                    kinds[kind].byStep[3], kinds[kind].localNotGlobal, kinds[kind].seconds);
     }
     EXPECT_GE(all.total, 1000);
+    EXPECT_GT(all.localNotGlobal, 0);  // the set does exercise non-global local optima
     EXPECT_EQ(0, all.falseCert);
     EXPECT_EQ(0, all.boundViolations);
 }

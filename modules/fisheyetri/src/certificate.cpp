@@ -139,14 +139,15 @@ Certificate lagrangianCertificate(const Rays& rays, const Eigen::Vector3d& x, co
             M.noalias() += ws.u[i] * ws.u[i].transpose();  // U^T U
             N.noalias() += ws.u[i] * ws.q[i].transpose();  // U^T Q
         }
-        Eigen::LLT<Eigen::Matrix3d> llt(M);
-        if (llt.info() != Eigen::Success) return out;
-        const Eigen::Matrix3d G = llt.solve(Eigen::Matrix3d::Identity());
-        if (!G.allFinite()) return out;
+        const Chol3 chol(M);  // G = (U^T U)^{-1} applied through its Cholesky factor
+        if (!chol.ok) return out;
         const Eigen::Matrix3d Ns = 0.5 * (N + N.transpose());
         // K0_ij = q_i.v_j + v_i.q_j - v_i^T (U^T Q) v_j, v_i = G u_i (the rows of U G).
         Eigen::Vector3d* v = ws.v.data();
-        for (int i = 0; i < n; ++i) v[i] = G * ws.u[i];
+        for (int i = 0; i < n; ++i) {
+            v[i] = chol.solve(ws.u[i]);
+            if (!v[i].allFinite()) return out;
+        }
         for (int i = 0; i < n; ++i) {
             const Eigen::Vector3d Nv = Ns * v[i];
             for (int j = i + 1; j < n; ++j)
@@ -263,7 +264,7 @@ AutoOutcome solveAuto(const Rays& rays, const Eigen::Vector3d& x0, const AutoOpt
     out.point = out.local.point;
     out.residual = out.local.residual;
     if (!out.local.feasible) return out;
-    out.onBoundary = minCosine(rays, out.point) <= 1e-9 || out.point.norm() > 0.99 * o.local.maxDistance;
+    out.onBoundary = out.local.minCosine <= 1e-9 || out.point.norm() > 0.99 * o.local.maxDistance;
     if (out.onBoundary) return out;
 
     const Certificate c1 = lagrangianCertificate(rays, out.point, o.certificate);

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Cholesky>
+#include <algorithm>
 
 #include "local_refine.hpp"
 
@@ -14,66 +14,62 @@ namespace detail {
 
 namespace {
 
-/** f, grad f, the Hessian H and the Gauss-Newton matrix J^T J at x, all times n (the 1/n factor
- * does not change the steps). Returns false when x hits a centre. */
+/** n f, n grad f, n H (upper triangle mirrored) and min cos(theta_i) at x: the 1/n factor does
+ * not change the steps. */
 struct Model {
-    double f = 0.0;  // n f
-    Eigen::Vector3d g;
-    Eigen::Matrix3d H, JtJ;
+    double f = 0.0;
+    double minCos = 1.0;
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
 };
 
-bool evaluate(const Rays& rays, const Eigen::Vector3d& x, Model* m) {
+/** The model at x, or false when x violates a constraint (cheirality w_i.(x - c_i) >= 0,
+ * ||x - c_i|| >= eps, ||x|| <= rho): one pass over the rays. */
+bool evaluate(const Rays& rays, const Eigen::Vector3d& x, const GaussNewtonOptions& o, Model* m) {
+    if (!(x.squaredNorm() <= o.maxDistance * o.maxDistance)) return false;
+    const double eps2 = o.minDistance * o.minDistance;
     const int n = rays.size();
-    double f = 0.0;
+    double f = 0.0, minCos = 1.0;
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d H = Eigen::Matrix3d::Zero(), JtJ = Eigen::Matrix3d::Zero();
+    double h00 = 0, h01 = 0, h02 = 0, h11 = 0, h12 = 0, h22 = 0;
     for (int i = 0; i < n; ++i) {
         const Eigen::Vector3d d = x - rays.centers[i];
+        const Eigen::Vector3d& w = rays.bearings[i];
         const double r2 = d.squaredNorm();
-        if (!(r2 > 0.0)) return false;
+        if (!(r2 >= eps2) || !(r2 > 0.0) || w.dot(d) < 0.0) return false;
         const double inv_r = 1.0 / std::sqrt(r2), inv_r2 = inv_r * inv_r;
         const Eigen::Vector3d u = d * inv_r;
-        const Eigen::Vector3d& w = rays.bearings[i];
         const double a = u.dot(w);
         const Eigen::Vector3d v = w - a * u;  // P w
+        minCos = std::min(minCos, a);
         f += 0.5 * (u - w).squaredNorm();
         g -= v * inv_r;
-        // P / r^2 = (I - u u^T) / r^2
-        const Eigen::Matrix3d Pr = (Eigen::Matrix3d::Identity() - u * u.transpose()) * inv_r2;
-        JtJ += Pr;
-        H += a * Pr + (u * v.transpose() + v * u.transpose()) * inv_r2;
+        // r^2 H_i = a (I - u u^T) + u v^T + v u^T
+        const Eigen::Vector3d p = u * inv_r2, q = v * inv_r2;
+        const double ar = a * inv_r2;
+        h00 += ar - a * u(0) * p(0) + 2.0 * u(0) * q(0);
+        h11 += ar - a * u(1) * p(1) + 2.0 * u(1) * q(1);
+        h22 += ar - a * u(2) * p(2) + 2.0 * u(2) * q(2);
+        h01 += -a * u(0) * p(1) + u(0) * q(1) + q(0) * u(1);
+        h02 += -a * u(0) * p(2) + u(0) * q(2) + q(0) * u(2);
+        h12 += -a * u(1) * p(2) + u(1) * q(2) + q(1) * u(2);
     }
     m->f = f;
+    m->minCos = minCos;
     m->g = g;
-    m->H = H;
-    m->JtJ = JtJ;
+    m->H << h00, h01, h02, h01, h11, h12, h02, h12, h22;
     return true;
 }
 
-/** n f(x), or +inf when x violates a constraint (strictly inside the feasible set required). */
-double feasibleValue(const Rays& rays, const Eigen::Vector3d& x, const GaussNewtonOptions& o) {
-    if (!(x.squaredNorm() <= o.maxDistance * o.maxDistance)) return std::numeric_limits<double>::infinity();
-    const double eps2 = o.minDistance * o.minDistance;
-    double f = 0.0;
+/** The Gauss-Newton matrix n J^T J = sum_i P_i / r_i^2 of the residuals u_i - w_i at x. */
+Eigen::Matrix3d gaussNewtonMatrix(const Rays& rays, const Eigen::Vector3d& x) {
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
     for (int i = 0; i < rays.size(); ++i) {
         const Eigen::Vector3d d = x - rays.centers[i];
         const double r2 = d.squaredNorm();
-        const Eigen::Vector3d& w = rays.bearings[i];
-        if (!(r2 >= eps2) || !(r2 > 0.0) || w.dot(d) < 0.0) return std::numeric_limits<double>::infinity();
-        f += 0.5 * (d / std::sqrt(r2) - w).squaredNorm();
+        A += (Eigen::Matrix3d::Identity() * r2 - d * d.transpose()) / (r2 * r2);
     }
-    return f;
-}
-
-GaussNewtonSolution finish(const Rays& rays, const Eigen::Vector3d& x, int iterations, bool converged,
-                           const GaussNewtonOptions& o) {
-    GaussNewtonSolution out;
-    out.point = x;
-    out.residual = residual(rays, x, &out.gradient);
-    out.iterations = iterations;
-    out.converged = converged;
-    out.feasible = isFeasible(rays, x, o.minDistance, o.maxDistance);
-    return out;
+    return A;
 }
 
 GaussNewtonSolution nloptFrom(const Rays& rays, const Eigen::Vector3d& x, int iterations, const GaussNewtonOptions& o) {
@@ -83,39 +79,49 @@ GaussNewtonSolution nloptFrom(const Rays& rays, const Eigen::Vector3d& x, int it
     lo.xtolRel = o.nloptXtolRel;
     lo.maxIterations = o.nloptMaxIterations;
     const LocalSolution s = refineLocal(rays, x, lo);
-    GaussNewtonSolution out = finish(rays, s.point, iterations + s.iterations, s.converged, o);
+    GaussNewtonSolution out;
+    out.point = s.point;
+    out.residual = residual(rays, s.point, &out.gradient);
+    out.iterations = iterations + s.iterations;
+    out.converged = s.converged;
     out.feasible = s.feasible;
     out.usedNlopt = true;
+    out.minCosine = minCosine(rays, s.point);
     return out;
 }
 
 }  // namespace
 
 GaussNewtonSolution solveGaussNewton(const Rays& rays, const Eigen::Vector3d& x0, const GaussNewtonOptions& o) {
-    const bool startFeasible = x0.allFinite() && std::isfinite(feasibleValue(rays, x0, o));
-    if (!startFeasible) {
+    Model m;
+    if (!x0.allFinite() || !evaluate(rays, x0, o, &m)) {
         if (o.fallbackToNlopt) return nloptFrom(rays, x0, 0, o);
-        return finish(rays, x0, 0, false, o);
+        GaussNewtonSolution out;
+        out.point = x0;
+        out.residual = residual(rays, x0, &out.gradient);
+        out.minCosine = minCosine(rays, x0);
+        return out;
     }
     Eigen::Vector3d x = x0;
-    Model m;
-    evaluate(rays, x, &m);
+    Model trial;
     int it = 0;
     bool converged = false, stalled = false;
     for (; it < o.maxIterations; ++it) {
         const double scale = 1.0 + x.norm();
         Eigen::Vector3d s;
-        Eigen::LLT<Eigen::Matrix3d> llt(m.H);
-        bool newton = llt.info() == Eigen::Success;
+        const Chol3 chol(m.H);
+        bool newton = chol.ok;
         if (newton) {
-            s = -llt.solve(m.g);
+            s = -chol.solve(m.g);
             newton = s.allFinite() && m.g.dot(s) < 0.0;
         }
         if (!newton) {
             // Gauss-Newton with a Levenberg-Marquardt damping of 1e-10 of the trace.
-            const Eigen::Matrix3d A = m.JtJ + (1e-10 * m.JtJ.trace()) * Eigen::Matrix3d::Identity();
-            s = -A.llt().solve(m.g);
-            if (!s.allFinite()) {
+            Eigen::Matrix3d A = gaussNewtonMatrix(rays, x);
+            A.diagonal().array() += 1e-10 * A.trace();
+            const Chol3 gn(A);
+            if (gn.ok) s = -gn.solve(m.g);
+            if (!gn.ok || !s.allFinite()) {
                 stalled = true;
                 break;
             }
@@ -131,10 +137,10 @@ GaussNewtonSolution solveGaussNewton(const Rays& rays, const Eigen::Vector3d& x0
         bool accepted = false;
         for (double t = 1.0; t >= 1e-12; t *= 0.5) {
             const Eigen::Vector3d xt = x + t * s;
-            const double ft = feasibleValue(rays, xt, o);
-            if (!std::isfinite(ft)) continue;
-            if ((local && t == 1.0) || ft <= m.f + 1e-4 * t * slope) {
+            if (!evaluate(rays, xt, o, &trial)) continue;
+            if ((local && t == 1.0) || trial.f <= m.f + 1e-4 * t * slope) {
                 x = xt;
+                m = trial;
                 accepted = true;
                 break;
             }
@@ -145,7 +151,6 @@ GaussNewtonSolution solveGaussNewton(const Rays& rays, const Eigen::Vector3d& x0
             stalled = !converged;
             break;
         }
-        evaluate(rays, x, &m);
         if (local && sn <= 1e-9 * scale) {
             // After a Newton step of 1e-9, the error is ~1e-18: at round-off.
             converged = true;
@@ -153,8 +158,16 @@ GaussNewtonSolution solveGaussNewton(const Rays& rays, const Eigen::Vector3d& x0
             break;
         }
     }
-    GaussNewtonSolution out = finish(rays, x, it, converged, o);
-    const bool onBoundary = minCosine(rays, x) <= 1e-9 || x.norm() > 0.99 * o.maxDistance;
+    const int n = rays.size();
+    GaussNewtonSolution out;
+    out.point = x;
+    out.residual = m.f / n;
+    out.gradient = m.g / n;
+    out.iterations = it;
+    out.converged = converged;
+    out.feasible = true;  // every iterate passed evaluate()'s constraint test
+    out.minCosine = m.minCos;
+    const bool onBoundary = m.minCos <= 1e-9 || x.norm() > 0.99 * o.maxDistance;
     if (o.fallbackToNlopt && (stalled || !converged || onBoundary)) {
         GaussNewtonSolution alt = nloptFrom(rays, x, it, o);
         if (alt.feasible && alt.residual <= out.residual) return alt;

@@ -2,6 +2,8 @@
 #ifndef FISHEYETRI_SRC_GAUSS_NEWTON_HPP
 #define FISHEYETRI_SRC_GAUSS_NEWTON_HPP
 
+#include <cmath>
+
 #include "rays.hpp"
 
 namespace cv {
@@ -28,6 +30,35 @@ struct GaussNewtonSolution {
     bool converged = false;      //!< the step fell to round-off (or NLopt converged)
     bool feasible = false;       //!< every constraint holds at point
     bool usedNlopt = false;      //!< the NLopt fallback produced the point
+    double minCosine = -1.0;     //!< min_i cos(theta_i) at point (minCosine())
+};
+
+/** Cholesky factor of a symmetric 3x3 matrix A = R R^T (R lower), unrolled: Eigen's generic LLT
+ * path costs several times more for 3x3. ok is false when a pivot is not positive. */
+struct Chol3 {
+    double l00 = 0, l10 = 0, l20 = 0, l11 = 0, l21 = 0, l22 = 0;
+    bool ok = false;
+    explicit Chol3(const Eigen::Matrix3d& A) {
+        const double a00 = A(0, 0);
+        if (!(a00 > 0.0)) return;
+        l00 = std::sqrt(a00);
+        l10 = A(1, 0) / l00;
+        l20 = A(2, 0) / l00;
+        const double d1 = A(1, 1) - l10 * l10;
+        if (!(d1 > 0.0)) return;
+        l11 = std::sqrt(d1);
+        l21 = (A(2, 1) - l20 * l10) / l11;
+        const double d2 = A(2, 2) - l20 * l20 - l21 * l21;
+        if (!(d2 > 0.0)) return;
+        l22 = std::sqrt(d2);
+        ok = true;
+    }
+    /** A^{-1} b (valid when ok). */
+    Eigen::Vector3d solve(const Eigen::Vector3d& b) const {
+        const double y0 = b(0) / l00, y1 = (b(1) - l10 * y0) / l11, y2 = (b(2) - l20 * y0 - l21 * y1) / l22;
+        const double x2 = y2 / l22, x1 = (y1 - l21 * x2) / l11, x0 = (y0 - l10 * x1 - l20 * x2) / l00;
+        return Eigen::Vector3d(x0, x1, x2);
+    }
 };
 
 /** Minimizes f(x) = (1/2n) sum_i ||u_i(x) - w_i||^2, u_i = (x - c_i)/||x - c_i||, subject to the
