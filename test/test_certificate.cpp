@@ -226,14 +226,18 @@ TEST(Certificate, NonStationaryPointsAreNotCertified) {
             const detail::CertificateOptions o;
             if (!detail::lagrangianCertificate(unit, gn.point, o).certified) continue;
             std::mt19937_64 rng(k);
-            for (double h : {1e-3, 1e-5, 1e-7}) {
+            for (double h : {1e-3, 1e-5, 1e-6, 1e-7}) {
                 const Eigen::Vector3d x = gn.point + h * (1.0 + gn.point.norm()) * randomUnit(rng);
-                ++tried;
-                EXPECT_FALSE(detail::lagrangianCertificate(unit, x, o).certified) << "n " << n << " k " << k << " h " << h;
-                EXPECT_FALSE(detail::convexityCertificate(unit, x, o).certified) << "n " << n << " k " << k << " h " << h;
+                const double fx = detail::residual(unit, x);
+                const detail::Certificate c1 = detail::lagrangianCertificate(unit, x, o);
                 // The bound stays a bound at any point: below the optimum.
-                const double lb = detail::lagrangianCertificate(unit, x, o).residualLowerBound;
-                if (std::isfinite(lb)) EXPECT_LE(lb, gn.residual * (1 + 1e-12));
+                if (std::isfinite(c1.residualLowerBound)) EXPECT_LE(c1.residualLowerBound, gn.residual * (1 + 1e-12));
+                // A point within the tolerance of the optimum may be certified (truthfully); a
+                // suboptimal one must not be.
+                if (!falselyCertified(fx, gn.residual)) continue;
+                ++tried;
+                EXPECT_FALSE(c1.certified) << "n " << n << " k " << k << " h " << h;
+                EXPECT_FALSE(detail::convexityCertificate(unit, x, o).certified) << "n " << n << " k " << k << " h " << h;
             }
         }
     }

@@ -158,44 +158,53 @@ Certificate lagrangianCertificate(const Rays& rays, const Eigen::Vector3d& x, co
 
     // KKT residual r_i = cos_i u_i - w_i - sum_{j != i} l_ij (d_ij x u_j), its round-off, and the
     // feasibility error e of u* (norms and coplanarity, zero in exact arithmetic).
-    double r2 = 0.0, coupling = 0.0, e = 0.0, eScale = 0.0;
+    // Also the block-Gershgorin radii R_i = sum_{j != i} ||L_ij||_2 = sum_j |l_ij| |d_ij|.
+    double r2 = 0.0, coupling = 0.0, e = 0.0, eScale = 0.0, gershgorin = std::numeric_limits<double>::infinity();
     for (int i = 0; i < n; ++i) {
         Eigen::Vector3d ri = ws.cosine[i] * ws.u[i] - rays.bearings[i];
-        double ci = 1.0;
+        double Ri = 0.0;
         for (int j = 0; j < n; ++j) {
             if (j == i) continue;
             const Eigen::Vector3d dij = rays.centers[j] - rays.centers[i];
             const double l = lij(i, j);
             ri -= l * dij.cross(ws.u[j]);
-            ci += std::abs(l) * dij.norm();
+            const double lr = std::abs(l) * dij.norm();
+            Ri += lr;
             if (j > i) {
                 e += l * ws.u[i].dot(ws.u[j].cross(dij));
-                eScale += std::abs(l) * dij.norm();
+                eScale += lr;
             }
         }
         e += 0.5 * (ws.cosine[i] - 1.0) * (ws.u[i].squaredNorm() - 1.0);
         eScale += std::abs(ws.cosine[i] - 1.0);
         r2 += ri.squaredNorm();
-        coupling = std::max(coupling, ci);
+        coupling = std::max(coupling, 1.0 + Ri);
+        gershgorin = std::min(gershgorin, ws.cosine[i] - Ri);
     }
     const double rnorm = std::sqrt(r2) + 16.0 * n * kEps * coupling;  // |r| plus its round-off
     const double eAbs = std::abs(e) + 8.0 * kEps * eScale;  // |e| plus its round-off
     out.kktResidual = rnorm;
 
-    // tau: first a comfortable 1/4 of min cos, then the smallest tau the slack budget allows.
+    // lambda_min(L) >= min_i (cos_i - R_i) (block Gershgorin, Feingold-Varga: every eigenvalue
+    // satisfies |cos_i - lambda| <= R_i for some i, the diagonal blocks being cos_i I). When that
+    // is not enough, tau from Cholesky of L - tau I: first a comfortable 1/4 of min cos, then the
+    // smallest tau the slack budget allows.
     const double budget = options.relTol * F + options.absTol - eAbs / n;
-    const int m = 3 * n;
-    double* A = ws.A.data();
-    double tauLb = 0.0;
     const double tauReq = budget > 0.0 ? rnorm * rnorm / (2.0 * n * budget) : std::numeric_limits<double>::infinity();
-    for (double tau : {0.25 * cmin, std::max(4.0 * tauReq, 1e-9)}) {
-        if (!(tau < cmin)) continue;
-        const double amax = fillL(rays, ws, n, tau, A);
-        // Cholesky's backward error: the factor is exact for L - tau I + E, ||E|| <~ 3 m eps max|L|.
-        const double floor = 3.0 * m * m * kEps * std::max(1.0, amax);
-        if (tau > floor && cholesky(A, m)) {
-            tauLb = tau - floor;
-            break;
+    double tauLb = gershgorin - 8.0 * n * kEps * coupling;
+    if (!(tauLb > std::max(1e-9, tauReq))) {
+        tauLb = 0.0;
+        const int m = 3 * n;
+        double* A = ws.A.data();
+        for (double tau : {0.25 * cmin, std::max(4.0 * tauReq, 1e-9)}) {
+            if (!(tau < cmin)) continue;
+            const double amax = fillL(rays, ws, n, tau, A);
+            // Cholesky's backward error: the factor is exact for L - tau I + E, ||E|| <~ 3 m eps max|L|.
+            const double floor = 3.0 * m * m * kEps * std::max(1.0, amax);
+            if (tau > floor && cholesky(A, m)) {
+                tauLb = tau - floor;
+                break;
+            }
         }
     }
     if (!(tauLb > 0.0)) return out;

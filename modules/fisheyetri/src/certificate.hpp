@@ -58,8 +58,9 @@ struct Certificate {
  * Pi K0 Pi = 0)
  *   K0 = Q G U^T + U G Q^T - U G (U^T Q) G U^T    (U^T Q symmetrized).
  * n = 2: the single l_12 by least squares of the two 3-vector equations.
- * Decision: Cholesky of L - tau I with tau from the required slack; certified when it succeeds
- * and the slack e/n + ||r||^2/(2 n tau) (r inflated by its round-off) is <= relTol f* + absTol.
+ * Decision: tau = min_i (cos_i - sum_j |l_ij| |d_ij|) (block Gershgorin, ||l [d]_x||_2 = |l||d|)
+ * when positive, else Cholesky of L - tau I with tau from the required slack; certified when tau
+ * > 0 and the slack e/n + ||r||^2/(2 n tau) (r inflated by its round-off) is <= relTol f* + absTol.
  * An active cheirality constraint makes cos(theta_k) = 0, so L_kk = 0 and L is never positive
  * definite: such points are not certified here (left to the SDP). No heap allocation for
  * n <= 8 (fixed buffers); larger n use a per-thread buffer. `rays` normalized. */
