@@ -343,3 +343,64 @@ TEST(MethodAuto, PublicApiReportsTheCertifyingStepAndTheBound) {
     EXPECT_EQ(0, l.certifiedBy);
     EXPECT_EQ(ft::METHOD_LOCAL, ft::TriangulationParams().method);  // AUTO is not the default
 }
+
+// Every local optimum a multi-start finds (stress kinds and a noisy protocol), certified or not:
+// those that are not global must never be certified by certificate 1 or 2.
+TEST(Certificate, LocalOptimaThatAreNotGlobalAreNeverCertified) {
+    int nonGlobal = 0, checked = 0, certifiedGlobal = 0;
+    auto run = [&](const detail::Rays& rays, uint32_t seed, const char* what) {
+        detail::Rays unit;
+        Eigen::Vector3d x0;
+        if (!prepare(rays, &unit, &x0)) return;
+        std::mt19937 rng(seed);
+        std::uniform_real_distribution<double> U(-1.0, 1.0);
+        std::vector<Eigen::Vector3d> optima;
+        std::vector<double> values;
+        double best = std::numeric_limits<double>::infinity();
+        for (int s = 0; s < 16; ++s) {
+            const int i = s / 2 % unit.size();
+            const Eigen::Vector3d start = s % 2 == 0 ? Eigen::Vector3d(unit.centers[i] + std::pow(10.0, 1.5 * U(rng) + 0.5) * unit.bearings[i])
+                                                     : Eigen::Vector3d(3.0 * Eigen::Vector3d(U(rng), U(rng), U(rng)));
+            const detail::LocalSolution sol = detail::refineLocal(unit, start, detail::LocalOptions());
+            if (!sol.feasible) continue;
+            best = std::min(best, sol.residual);
+            if (detail::minCosine(unit, sol.point) <= 1e-9 || sol.point.norm() > 1e5) continue;  // boundary
+            optima.push_back(sol.point);
+            values.push_back(sol.residual);
+        }
+        const detail::CertificateOptions o;
+        for (size_t k = 0; k < optima.size(); ++k) {
+            ++checked;
+            const bool c1 = detail::lagrangianCertificate(unit, optima[k], o).certified;
+            const bool c2 = detail::convexityCertificate(unit, optima[k], o).certified;
+            if (falselyCertified(values[k], best)) {
+                ++nonGlobal;
+                EXPECT_FALSE(c1) << what << " f " << values[k] << " best " << best;
+                EXPECT_FALSE(c2) << what << " f " << values[k] << " best " << best;
+            } else if (c1 || c2) {
+                ++certifiedGlobal;
+            }
+        }
+    };
+    for (int kind = 0; kind < 3; ++kind)
+        for (int n = 2; n <= 5; ++n)
+            for (uint64_t k = 0; k < 40; ++k) {
+                char what[64];
+                std::snprintf(what, sizeof what, "stress kind %d n %d k %d", kind, n, static_cast<int>(k));
+                run(stressRays(kind, n, 1000 + k), static_cast<uint32_t>(k), what);
+            }
+    for (int n = 2; n <= 4; ++n) {
+        ft::SyntheticSettings s;
+        s.numCameras = n;
+        s.imageNoise = 2.0;
+        s.outlier = true;  // one camera with 100 px noise: the classic source of extra local minima
+        for (uint64_t k = 0; k < 60; ++k) {
+            char what[64];
+            std::snprintf(what, sizeof what, "outlier protocol n %d k %d", n, static_cast<int>(k));
+            run(raysOf(ft::makeSyntheticInstance(s, k)), static_cast<uint32_t>(k), what);
+        }
+    }
+    std::printf("[local optima] %d interior local optima checked, %d not global (none may be certified), %d global ones "
+                "certified\n", checked, nonGlobal, certifiedGlobal);
+    EXPECT_GT(nonGlobal, 50);
+}
