@@ -1,7 +1,7 @@
 // METHOD_AUTO throughput: points/s of ALGEBRAIC, AUTO and SDP through triangulate() and on the core
 // path (detail::Rays, normalized), the AUTO/ALGEBRAIC time ratio in the same run, and which step
 // certified. Prints a table and a JSON line. Usage: bench_auto [points=2000] [min_seconds=0.3] [only_n]
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -18,7 +18,12 @@ namespace detail = cv::fisheyetri::detail;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+// Thread CPU time: the machine may be shared, and descheduled time is not ours.
+double cpuSeconds() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 
 detail::Rays raysOf(const ft::SyntheticInstance& inst) {
     detail::Rays rays;
@@ -36,12 +41,12 @@ detail::Rays raysOf(const ft::SyntheticInstance& inst) {
 template <class F>
 double perPoint(int count, double minSeconds, F body) {
     long calls = 0;
-    const auto t0 = Clock::now();
+    const double t0 = cpuSeconds();
     double elapsed = 0.0;
     do {
         for (int i = 0; i < count; ++i) body(i);
         calls += count;
-        elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+        elapsed = cpuSeconds() - t0;
     } while (elapsed < minSeconds);
     return elapsed / calls;
 }
@@ -110,7 +115,7 @@ int main(int argc, char** argv) {
         }
         rows.push_back(row);
     }
-    std::printf("bench_auto: %d protocol points per n (eta_IN 1 px, eta_CE 0.5%%), one thread, times in us/point\n", points);
+    std::printf("bench_auto: %d protocol points per n (eta_IN 1 px, eta_CE 0.5%%), one thread, CPU time in us/point\n", points);
     std::printf("%4s | %9s %9s %9s %9s | %9s %9s %9s %9s %9s | %9s %11s | %7s %7s %7s %7s %6s\n", "n", "ALG", "AUTO",
                 "SDP", "AUTO/ALG", "ALGcore", "AUTOcore", "GNcore", "cert1", "core/ALG", "AUTO pt/s", "AUTOcore pt/s",
                 "cert1%", "cert2%", "SDP%", "none%", "nlopt");
