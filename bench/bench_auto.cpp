@@ -1,6 +1,6 @@
 // METHOD_AUTO throughput: points/s of ALGEBRAIC, AUTO and SDP through triangulate() and on the core
 // path (detail::Rays, normalized), the AUTO/ALGEBRAIC time ratio in the same run, and which step
-// certified. Prints a table and a JSON line. Usage: bench_auto [points=2000] [min_seconds=0.3] [only_n]
+// certified. Prints a table and a JSON line. Usage: bench_auto [points=2000] [min_seconds=0.3] [only_n] [nosdp]
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
     const int points = argc > 1 ? std::atoi(argv[1]) : 2000;
     const double minSeconds = argc > 2 ? std::atof(argv[2]) : 0.3;
     const int only = argc > 3 ? std::atoi(argv[3]) : 0;  // run only this n (for profiling)
+    const bool withSdp = !(argc > 4 && std::string(argv[4]) == "nosdp");
     std::vector<Row> rows;
     for (int n : {2, 4, 8, 16}) {
         if (only && n != only) continue;
@@ -90,7 +91,7 @@ int main(int argc, char** argv) {
         ps.method = ft::METHOD_SDP;
         row.alg = perPoint(points, minSeconds, [&](int i) { sink = sink + ft::triangulate(inst[i].cameras, inst[i].imagePoints, pa).residual; });
         row.autoApi = perPoint(points, minSeconds, [&](int i) { sink = sink + ft::triangulate(inst[i].cameras, inst[i].imagePoints, pu).residual; });
-        if (n <= 4) {
+        if (n <= 4 && withSdp) {
             const int few = std::min(points, 100);
             row.sdp = perPoint(few, minSeconds, [&](int i) { sink = sink + ft::triangulate(inst[i].cameras, inst[i].imagePoints, ps).residual; });
         }

@@ -404,3 +404,64 @@ TEST(Certificate, LocalOptimaThatAreNotGlobalAreNeverCertified) {
                 "certified\n", checked, nonGlobal, certifiedGlobal);
     EXPECT_GT(nonGlobal, 50);
 }
+
+// AUTO's statuses follow METHOD_LOCAL's (BEHIND_CAMERA / DEGENERATE on the boundary or at rho),
+// and where LOCAL succeeds AUTO reaches a point at least as good, certified or NOT_CERTIFIED.
+TEST(MethodAuto, StatusesAndPointsAgreeWithMethodLocal) {
+    int agree = 0, total = 0, localNotOk = 0, autoCertified = 0;
+    for (int n = 2; n <= 6; ++n) {
+        ft::SyntheticSettings s;
+        s.numCameras = n;
+        s.imageNoise = 2.0;
+        s.calibrationError = 1.0;
+        s.outlier = n >= 3;
+        for (uint64_t k = 0; k < 40; ++k) {
+            const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+            ft::TriangulationParams pa, pl;
+            pa.method = ft::METHOD_AUTO;
+            const ft::TriangulationResult a = ft::triangulate(inst.cameras, inst.imagePoints, pa);
+            const ft::TriangulationResult l = ft::triangulate(inst.cameras, inst.imagePoints, pl);
+            ++total;
+            autoCertified += a.exact;
+            if (l.status != ft::STATUS_OK) {
+                ++localNotOk;
+                agree += a.status == l.status;
+                EXPECT_FALSE(a.exact);
+                EXPECT_EQ(0, a.certifiedBy);
+                continue;
+            }
+            EXPECT_TRUE(a.status == ft::STATUS_OK || a.status == ft::STATUS_NOT_CERTIFIED) << ft::statusToString(a.status);
+            EXPECT_EQ(a.exact, a.status == ft::STATUS_OK);
+            EXPECT_LE(a.residual, l.residual * (1 + 1e-9) + 1e-15) << "n " << n << " k " << k;
+            ++agree;
+        }
+    }
+    // Rays that meet behind camera 0: camera 1 images the reflection of the point through c_0.
+    ft::SyntheticSettings s2;
+    s2.numCameras = 2;
+    for (uint64_t k = 0; k < 1500 && localNotOk < 10; ++k) {
+        ft::SyntheticInstance inst = ft::makeSyntheticInstance(s2, k);
+        const cv::Vec3d c0 = inst.cameras[0].center();
+        const cv::Vec3d behind = c0 - 2.0 * (inst.point - c0);
+        const ft::Camera& cam = inst.cameras[1];
+        cv::Vec2d px;
+        if (cam.projectCam(cam.R_cam_from_world * behind + cam.t_cam_from_world, px) != ft::LIFT_OK) continue;
+        inst.imagePoints[1] = px;
+        ft::TriangulationParams pa, pl;
+        pa.method = ft::METHOD_AUTO;
+        const ft::TriangulationResult a = ft::triangulate(inst.cameras, inst.imagePoints, pa);
+        const ft::TriangulationResult l = ft::triangulate(inst.cameras, inst.imagePoints, pl);
+        ++total;
+        if (l.status == ft::STATUS_OK) {
+            ++agree;
+            continue;
+        }
+        ++localNotOk;
+        agree += a.status == l.status;
+        EXPECT_EQ(l.status, a.status) << ft::statusToString(l.status) << " vs " << ft::statusToString(a.status);
+        EXPECT_FALSE(a.exact);
+    }
+    EXPECT_GE(localNotOk, 5);
+    std::printf("[auto vs local] %d instances, %d not OK under LOCAL, AUTO certified %d\n", total, localNotOk, autoCertified);
+    EXPECT_GE(agree, total - 2);
+}
