@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
     const int only = argc > 3 ? std::atoi(argv[3]) : 0;  // run only this n (for profiling)
     const bool withSdp = !(argc > 4 && std::string(argv[4]) == "nosdp");
     std::vector<Row> rows;
-    for (int n : {2, 4, 8, 16}) {
+    for (int n : {2, 4, 8, 16, 32, 64}) {
         if (only && n != only) continue;
         ft::SyntheticSettings s;
         s.numCameras = n;

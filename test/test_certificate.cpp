@@ -212,6 +212,29 @@ TEST(Certificate, NoiseFreeInstanceIsCertifiedWithZeroGap) {
     }
 }
 
+// The multipliers (K0 for n >= 3, the explicit l_12 for n = 2) solve the stationarity equations of
+// the Lagrangian at a stationary point: the KKT residual is at round-off, for every n.
+TEST(Certificate, MultipliersSolveTheStationarityEquations) {
+    for (int n = 2; n <= 12; ++n) {
+        ft::SyntheticSettings s;
+        s.numCameras = n;
+        s.imageNoise = 2.0;
+        s.calibrationError = 1.0;
+        for (uint64_t k = 0; k < 20; ++k) {
+            detail::Rays unit;
+            Eigen::Vector3d x0;
+            if (!prepare(raysOf(ft::makeSyntheticInstance(s, k)), &unit, &x0)) continue;
+            const detail::GaussNewtonSolution gn = detail::solveGaussNewton(unit, x0, detail::GaussNewtonOptions());
+            const detail::Certificate c = detail::lagrangianCertificate(unit, gn.point, detail::CertificateOptions());
+            EXPECT_LT(c.kktResidual, 1e-12) << "n " << n << " k " << k;
+            EXPECT_GT(c.lambdaLowerBound, 0.1) << "n " << n << " k " << k;
+            EXPECT_TRUE(c.certified) << "n " << n << " k " << k;
+            EXPECT_LE(c.residualLowerBound, gn.residual);
+            EXPECT_GE(c.residualLowerBound, gn.residual * (1 - 1e-9) - 1e-15);
+        }
+    }
+}
+
 TEST(Certificate, NonStationaryPointsAreNotCertified) {
     int tried = 0;
     for (int n = 2; n <= 8; ++n) {

@@ -22,8 +22,8 @@ struct CertificateOptions {
     double absTol = 1e-15;
 };
 
-/** What a certificate proved. residualLowerBound is valid (f(x) >= it for every x in front of
- * the cameras, and for certificate 1 for every x at all) whenever finite, certified or not. */
+/** What a certificate proved. residualLowerBound is valid (f(x) >= it for every x, also behind
+ * the cameras) whenever finite, certified or not. */
 struct Certificate {
     bool certified = false;
     double residualLowerBound = -std::numeric_limits<double>::infinity();
@@ -62,8 +62,10 @@ struct Certificate {
  * when positive, else Cholesky of L - tau I with tau from the required slack; certified when tau
  * > 0 and the slack e/n + ||r||^2/(2 n tau) (r inflated by its round-off) is <= relTol f* + absTol.
  * An active cheirality constraint makes cos(theta_k) = 0, so L_kk = 0 and L is never positive
- * definite: such points are not certified here (left to the SDP). No heap allocation for
- * n <= 8 (fixed buffers); larger n use a per-thread buffer. `rays` normalized. */
+ * definite: such points are not certified here (METHOD_AUTO reports them BEHIND_CAMERA, as
+ * METHOD_LOCAL does). Buffers are per thread and grow to the largest n seen (at least 8), so no
+ * allocation happens per point. Cost O(n^2) on the Gershgorin path, O(n^3) when the Cholesky of
+ * the 3n x 3n L runs. `rays` normalized. */
 Certificate lagrangianCertificate(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options);
 
 /** Certificate 2: a convexity region (in the spirit of Hartley-Seo's L-infinity bounds).
@@ -83,8 +85,8 @@ Certificate lagrangianCertificate(const Rays& rays, const Eigen::Vector3d& x, co
  *   H(y) >= Hlb = (1/n) sum_i [ (cos a / 2)(P(w_i) - sin a I) / Rhi_i^2
  *                               - (2 sin^2 a / cos a)(w_i w_i^T + sin a I) / Rlo_i^2 ].
  * If Hlb > 0, f is convex on S, so f(y) >= f* + grad f(x*).(y - x*) >= f* - ||grad f(x*)|| D for
- * all y in S, D = min_i (Rhi_i - Rlo_i + 2 Rhi_i sin a) >= ||y - x*||: this is the bound (for points
- * in front of the cameras; outside S, f >= f* anyway). Certified when additionally its slack
+ * all y in S, D = min_i (Rhi_i - Rlo_i + 2 Rhi_i sin a) >= ||y - x*||; outside S, f >= f*; so
+ * f(x) >= f* - ||grad|| D for every x. Certified when additionally its slack
  * ||grad|| D <= relTol f* + absTol. Sound but conservative; for small residuals. */
 Certificate convexityCertificate(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options);
 
