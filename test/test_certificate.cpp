@@ -488,3 +488,30 @@ TEST(MethodAuto, StatusesAndPointsAgreeWithMethodLocal) {
     std::printf("[auto vs local] %d instances, %d not OK under LOCAL, AUTO certified %d\n", total, localNotOk, autoCertified);
     EXPECT_GE(agree, total - 2);
 }
+
+// Where METHOD_SDP and AUTO's certificates both run: their decisions agree, AUTO's bound and the
+// SDP's are both below both points, and the certified points coincide.
+TEST(MethodAuto, CertificatesAgreeWithTheSdpBound) {
+    int both = 0;
+    for (int n = 2; n <= 4; ++n) {
+        ft::SyntheticSettings s;
+        s.numCameras = n;
+        s.imageNoise = 1.0;
+        s.calibrationError = 0.5;
+        for (uint64_t k = 0; k < 25; ++k) {
+            const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+            ft::TriangulationParams pa, ps;
+            pa.method = ft::METHOD_AUTO;
+            ps.method = ft::METHOD_SDP;
+            const ft::TriangulationResult a = ft::triangulate(inst.cameras, inst.imagePoints, pa);
+            const ft::TriangulationResult d = ft::triangulate(inst.cameras, inst.imagePoints, ps);
+            if (std::isfinite(a.residualLowerBound)) EXPECT_LE(a.residualLowerBound, d.residual * (1 + 1e-9) + 1e-15);
+            if (std::isfinite(d.residualLowerBound)) EXPECT_LE(d.residualLowerBound, a.residual * (1 + 1e-9) + 1e-15);
+            if (!(a.exact && d.exact)) continue;
+            ++both;
+            EXPECT_LT(cv::norm(a.point - d.point), 1e-6 * 100.0) << "n " << n << " k " << k;
+            EXPECT_LE(a.gap, d.gap + 1e-15);  // the Lagrangian bound is the tighter one here
+        }
+    }
+    EXPECT_GE(both, 70);
+}

@@ -292,7 +292,7 @@ AutoOutcome solveAuto(const Rays& rays, const Eigen::Vector3d& x0, const AutoOpt
             return out;
         }
     }
-    if (o.useSdp && sdp) {
+    if (o.useSdp && sdp && rays.size() <= o.maxSdpViews) {
         const SdpOutcome s = sdp->solve(rays, out.point, o.sdp);
         out.sdpRan = true;
         out.sdpInfo = s.info;

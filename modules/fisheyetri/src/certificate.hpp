@@ -96,6 +96,10 @@ struct AutoOptions {
     SdpOptions sdp;
     bool useConvexity = true;  //!< run certificate 2 when certificate 1 fails
     bool useSdp = true;        //!< run METHOD_SDP when both fail
+    /** The dense relaxation costs ~8 ms at n = 2, ~0.4 s at n = 8 and grows steeply (the sparse
+     * one does not certify on the protocol): beyond this many views a point that neither
+     * certificate proves stays NOT_CERTIFIED. Default 8. */
+    int maxSdpViews = 8;
 };
 
 struct AutoOutcome {
