@@ -1,0 +1,182 @@
+// Safeguarded Newton / Gauss-Newton for the residual f (METHOD_AUTO's local step).
+#include "gauss_newton.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <algorithm>
+
+#include "local_refine.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+namespace {
+
+/** n f, n grad f, n H (upper triangle mirrored) and min cos(theta_i) at x: the 1/n factor does
+ * not change the steps. */
+struct Model {
+    double f = 0.0;
+    double minCos = 1.0;
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+};
+
+/** The model at x, or false when x violates a constraint (cheirality w_i.(x - c_i) >= 0,
+ * ||x - c_i|| >= eps, ||x|| <= rho): one pass over the rays. */
+bool evaluate(const Rays& rays, const Eigen::Vector3d& x, const GaussNewtonOptions& o, Model* m) {
+    if (!(x.squaredNorm() <= o.maxDistance * o.maxDistance)) return false;
+    const double eps2 = o.minDistance * o.minDistance;
+    const int n = rays.size();
+    double f = 0.0, minCos = 1.0;
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    double h00 = 0, h01 = 0, h02 = 0, h11 = 0, h12 = 0, h22 = 0;
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d d = x - rays.centers[i];
+        const Eigen::Vector3d& w = rays.bearings[i];
+        const double r2 = d.squaredNorm();
+        if (!(r2 >= eps2) || !(r2 > 0.0) || w.dot(d) < 0.0) return false;
+        const double inv_r = 1.0 / std::sqrt(r2), inv_r2 = inv_r * inv_r;
+        const Eigen::Vector3d u = d * inv_r;
+        const double a = u.dot(w);
+        const Eigen::Vector3d v = w - a * u;  // P w
+        minCos = std::min(minCos, a);
+        f += 0.5 * (u - w).squaredNorm();
+        g -= v * inv_r;
+        // r^2 H_i = a (I - u u^T) + u v^T + v u^T
+        const Eigen::Vector3d p = u * inv_r2, q = v * inv_r2;
+        const double ar = a * inv_r2;
+        h00 += ar - a * u(0) * p(0) + 2.0 * u(0) * q(0);
+        h11 += ar - a * u(1) * p(1) + 2.0 * u(1) * q(1);
+        h22 += ar - a * u(2) * p(2) + 2.0 * u(2) * q(2);
+        h01 += -a * u(0) * p(1) + u(0) * q(1) + q(0) * u(1);
+        h02 += -a * u(0) * p(2) + u(0) * q(2) + q(0) * u(2);
+        h12 += -a * u(1) * p(2) + u(1) * q(2) + q(1) * u(2);
+    }
+    m->f = f;
+    m->minCos = minCos;
+    m->g = g;
+    m->H << h00, h01, h02, h01, h11, h12, h02, h12, h22;
+    return true;
+}
+
+/** The Gauss-Newton matrix n J^T J = sum_i P_i / r_i^2 of the residuals u_i - w_i at x. */
+Eigen::Matrix3d gaussNewtonMatrix(const Rays& rays, const Eigen::Vector3d& x) {
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < rays.size(); ++i) {
+        const Eigen::Vector3d d = x - rays.centers[i];
+        const double r2 = d.squaredNorm();
+        A += (Eigen::Matrix3d::Identity() * r2 - d * d.transpose()) / (r2 * r2);
+    }
+    return A;
+}
+
+GaussNewtonSolution nloptFrom(const Rays& rays, const Eigen::Vector3d& x, int iterations, const GaussNewtonOptions& o) {
+    LocalOptions lo;
+    lo.minDistance = o.minDistance;
+    lo.maxDistance = o.maxDistance;
+    lo.xtolRel = o.nloptXtolRel;
+    lo.maxIterations = o.nloptMaxIterations;
+    const LocalSolution s = refineLocal(rays, x, lo);
+    GaussNewtonSolution out;
+    out.point = s.point;
+    out.residual = residual(rays, s.point, &out.gradient);
+    out.iterations = iterations + s.iterations;
+    out.converged = s.converged;
+    out.feasible = s.feasible;
+    out.usedNlopt = true;
+    out.minCosine = minCosine(rays, s.point);
+    return out;
+}
+
+}  // namespace
+
+GaussNewtonSolution solveGaussNewton(const Rays& rays, const Eigen::Vector3d& x0, const GaussNewtonOptions& o) {
+    Model m;
+    if (!x0.allFinite() || !evaluate(rays, x0, o, &m)) {
+        if (o.fallbackToNlopt) return nloptFrom(rays, x0, 0, o);
+        GaussNewtonSolution out;
+        out.point = x0;
+        out.residual = residual(rays, x0, &out.gradient);
+        out.minCosine = minCosine(rays, x0);
+        return out;
+    }
+    Eigen::Vector3d x = x0;
+    Model trial;
+    int it = 0;
+    bool converged = false, stalled = false;
+    for (; it < o.maxIterations; ++it) {
+        const double scale = 1.0 + x.norm();
+        Eigen::Vector3d s;
+        const Chol3 chol(m.H);
+        bool newton = chol.ok;
+        if (newton) {
+            s = -chol.solve(m.g);
+            newton = s.allFinite() && m.g.dot(s) < 0.0;
+        }
+        if (!newton) {
+            // Gauss-Newton with a Levenberg-Marquardt damping of 1e-10 of the trace.
+            Eigen::Matrix3d A = gaussNewtonMatrix(rays, x);
+            A.diagonal().array() += 1e-10 * A.trace();
+            const Chol3 gn(A);
+            if (gn.ok) s = -gn.solve(m.g);
+            if (!gn.ok || !s.allFinite()) {
+                stalled = true;
+                break;
+            }
+        }
+        const double sn = s.norm();
+        if (sn <= 1e-13 * scale) {
+            converged = true;
+            break;
+        }
+        // Quadratic regime: f varies below its round-off, trust the Newton step.
+        const bool local = newton && sn <= 1e-6 * scale;
+        const double slope = m.g.dot(s);
+        bool accepted = false;
+        for (double t = 1.0; t >= 1e-12; t *= 0.5) {
+            const Eigen::Vector3d xt = x + t * s;
+            if (!evaluate(rays, xt, o, &trial)) continue;
+            if ((local && t == 1.0) || trial.f <= m.f + 1e-4 * t * slope) {
+                x = xt;
+                m = trial;
+                accepted = true;
+                break;
+            }
+        }
+        if (!accepted) {
+            // No descent possible: round-off at the optimum, or a constraint blocks the step.
+            converged = sn <= 1e-8 * scale && newton;
+            stalled = !converged;
+            break;
+        }
+        if (local && sn <= 1e-9 * scale) {
+            // After a Newton step of 1e-9, the error is ~1e-18: at round-off.
+            converged = true;
+            ++it;
+            break;
+        }
+    }
+    const int n = rays.size();
+    GaussNewtonSolution out;
+    out.point = x;
+    out.residual = m.f / n;
+    out.gradient = m.g / n;
+    out.iterations = it;
+    out.converged = converged;
+    out.feasible = true;  // every iterate passed evaluate()'s constraint test
+    out.minCosine = m.minCos;
+    const bool onBoundary = m.minCos <= 1e-9 || x.norm() > 0.99 * o.maxDistance;
+    if (o.fallbackToNlopt && (stalled || !converged || onBoundary)) {
+        GaussNewtonSolution alt = nloptFrom(rays, x, it, o);
+        if (alt.feasible && alt.residual <= out.residual) return alt;
+        out.usedNlopt = true;
+        out.iterations = alt.iterations;
+    }
+    return out;
+}
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
