@@ -22,6 +22,7 @@ LIFT_NOT_OBSERVED: Final[int]
 METHOD_ALGEBRAIC: Final[int]
 METHOD_LOCAL: Final[int]
 METHOD_SDP: Final[int]
+METHOD_AUTO: Final[int]
 
 STATUS_OK: Final[int]
 STATUS_DEGENERATE: Final[int]
@@ -119,6 +120,8 @@ class TriangulationResult:
     def exact(self) -> bool: ...
     @property
     def iterations(self) -> int: ...
+    @property
+    def certifiedBy(self) -> int: ...
     @property
     def angularErrors(self) -> _F64: ...
     @property

@@ -65,6 +65,7 @@ PYBIND11_MODULE(_core, m) {
     m.attr("METHOD_ALGEBRAIC") = static_cast<int>(ft::METHOD_ALGEBRAIC);
     m.attr("METHOD_LOCAL") = static_cast<int>(ft::METHOD_LOCAL);
     m.attr("METHOD_SDP") = static_cast<int>(ft::METHOD_SDP);
+    m.attr("METHOD_AUTO") = static_cast<int>(ft::METHOD_AUTO);
 
     m.attr("STATUS_OK") = static_cast<int>(ft::STATUS_OK);
     m.attr("STATUS_DEGENERATE") = static_cast<int>(ft::STATUS_DEGENERATE);

@@ -42,7 +42,7 @@ std::string resultRepr(const TriangulationResult& r) {
 py::tuple resultState(const TriangulationResult& r) {
     return py::make_tuple(py::make_tuple(r.point[0], r.point[1], r.point[2]), r.status, r.method, r.cost, r.residual,
                           r.bound, r.residualLowerBound, r.gap, r.exact, r.iterations, py::cast(r.angularErrors),
-                          py::cast(r.reprojectionErrors), py::cast(r.viewStatus), solverState(r));
+                          py::cast(r.reprojectionErrors), py::cast(r.viewStatus), solverState(r), r.certifiedBy);
 }
 
 std::vector<double> doublesOf(py::handle seq) {
@@ -53,7 +53,7 @@ std::vector<double> doublesOf(py::handle seq) {
 
 TriangulationResult resultFromState(const py::tuple& s) {
     const char* where = "TriangulationResult.__setstate__";
-    if (s.size() != 13 && s.size() != 14) fail(where, "state must be a 13- or 14-tuple");
+    if (s.size() < 13 || s.size() > 15) fail(where, "state must be a 13- to 15-tuple");
     TriangulationResult r;
     const std::vector<double> p = vectorOf(s[0], 3, where, "point");
     r.point = cv::Vec3d(p[0], p[1], p[2]);
@@ -69,7 +69,8 @@ TriangulationResult resultFromState(const py::tuple& s) {
     r.angularErrors = doublesOf(s[10]);
     r.reprojectionErrors = doublesOf(s[11]);
     for (py::handle v : s[12]) r.viewStatus.push_back(asInt(v, where, "viewStatus"));
-    if (s.size() == 14) restoreSolver(r, s[13]);
+    if (s.size() >= 14) restoreSolver(r, s[13]);
+    if (s.size() == 15) r.certifiedBy = asInt(s[14], where, "certifiedBy");
     return r;
 }
 
@@ -127,6 +128,9 @@ void bindTriangulation(py::module_& m) {
         .def_readonly("exact", &TriangulationResult::exact, "exact -> bool: the point is proven globally optimal.")
         .def_readonly("iterations", &TriangulationResult::iterations,
                       "iterations -> int: solver iterations (0 for METHOD_ALGEBRAIC).")
+        .def_readonly("certifiedBy", &TriangulationResult::certifiedBy,
+                      "certifiedBy -> int: METHOD_AUTO's certifying step: 0 none, 1 Lagrangian certificate, "
+                      "2 convexity region, 3 SDP.")
         .def_property_readonly(
             "angularErrors",
             [](const TriangulationResult& r) {

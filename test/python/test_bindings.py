@@ -323,7 +323,7 @@ def test_result_shapes_repr_and_pickle():
     for arr, dtype in ((res.angularErrors, np.float64), (res.reprojectionErrors, np.float64), (res.viewStatus, np.int32)):
         assert arr.shape == (4,) and arr.dtype == dtype
     text = repr(res)
-    assert text.startswith("fisheyetri.TriangulationResult(status=OK, method=LOCAL, point=[")
+    assert text.startswith("fisheyetri.TriangulationResult(status=OK, method=AUTO, point=[")
     back = pickle.loads(pickle.dumps(res))
     for name in ("point", "status", "method", "cost", "residual", "bound", "residualLowerBound", "gap", "exact",
                  "iterations", "angularErrors", "reprojectionErrors", "viewStatus"):
@@ -740,3 +740,15 @@ def test_stub_lists_the_runtime_names():
 
     public = {n for n in dir(core) if not n.startswith("_")}
     assert public == {n for n in ft.__all__ if not n.startswith("_")}
+
+
+def test_auto_is_the_default_and_reports_its_certificate():
+    inst = ft.makeSyntheticInstance(numCameras=4, imageNoise=1.0, seed=7, index=3)
+    res = ft.triangulate(inst.cameras, inst.imagePoints)
+    assert res.method == ft.METHOD_AUTO and res.exact and res.certifiedBy >= 1
+    assert res.gap >= 0.0 and res.gap <= 1e-9 * res.residual + 1e-15
+    local = ft.triangulate(inst.cameras, inst.imagePoints, method=ft.METHOD_LOCAL)
+    assert local.certifiedBy == 0 and not local.exact
+    np.testing.assert_allclose(res.point, local.point, rtol=0, atol=1e-7)
+    again = pickle.loads(pickle.dumps(res))
+    assert again.certifiedBy == res.certifiedBy
