@@ -1,5 +1,6 @@
 // triangulate(): exactness on clean data, accuracy on the papers' protocol, degeneracies.
 #include <cmath>
+#include <cstring>
 #include <numeric>
 
 #include <gtest/gtest.h>
@@ -245,5 +246,40 @@ TEST(Synthetic, InstancesAreDeterministicAndRespectTheFieldOfView) {
         EXPECT_GT(Xc[2], 0.0);  // within the 180-degree field of view
         EXPECT_LE(std::abs(a.imagePoints[i][0] - a.trueImagePoints[i][0]), 1.0);
         EXPECT_NE(a.cameras[i].K(0, 0), cam.K(0, 0));  // calibration error applied
+    }
+}
+
+TEST(TriangulatePoints, OneAndTwoThreadsGiveIdenticalResults) {
+    ft::SyntheticSettings s;
+    s.numCameras = 5;
+    s.imageNoise = 1.0;
+    s.calibrationError = 0.5;
+    const int P = 400;
+    // Tracks over 5 cameras of instance 0's rig: each track's own point, some views dropped.
+    const ft::SyntheticInstance rig = ft::makeSyntheticInstance(s, 0);
+    cv::Mat tracks(P, 10, CV_64F, cv::Scalar(std::numeric_limits<double>::quiet_NaN()));
+    for (int p = 0; p < P; ++p) {
+        const cv::Vec3d X = rig.point + cv::Vec3d(0.01 * p, -0.02 * (p % 7), 0.03 * (p % 5));
+        for (int v = 0; v < 5; ++v) {
+            if ((p + v) % 4 == 0) continue;
+            cv::Vec2d px;
+            const ft::Camera& c = rig.cameras[v];
+            if (c.projectCam(c.R_cam_from_world * X + c.t_cam_from_world, px) != ft::LIFT_OK) continue;
+            tracks.at<double>(p, 2 * v) = px[0] + 0.3 * std::sin(p + v);
+            tracks.at<double>(p, 2 * v + 1) = px[1] + 0.3 * std::cos(p * v);
+        }
+    }
+    ft::setNumThreads(1);
+    const auto one = ft::triangulatePoints(rig.cameras, tracks);
+    ft::setNumThreads(2);
+    EXPECT_EQ(2, ft::getNumThreads());
+    const auto two = ft::triangulatePoints(rig.cameras, tracks);
+    ft::setNumThreads(1);
+    ASSERT_EQ(one.size(), two.size());
+    for (int p = 0; p < P; ++p) {
+        EXPECT_EQ(one[p].status, two[p].status);
+        EXPECT_EQ(0, std::memcmp(one[p].point.val, two[p].point.val, sizeof(one[p].point.val)));
+        EXPECT_EQ(one[p].exact, two[p].exact);
+        EXPECT_EQ(0, std::memcmp(&one[p].residual, &two[p].residual, sizeof(double)));
     }
 }

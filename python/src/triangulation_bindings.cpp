@@ -291,6 +291,11 @@ void bindTriangulation(py::module_& m) {
          "count mismatch, wrong shapes, non-finite pixels, bad or unknown settings.")
             .c_str());
 
+    m.def("setNumThreads", [](int n) { ft::setNumThreads(n); }, py::arg("numThreads"),
+          "setNumThreads(numThreads: int) -> None\n\nThreads used by triangulatePoints (< 1: one per CPU). "
+          "Results do not depend on it.");
+    m.def("getNumThreads", []() { return ft::getNumThreads(); }, "getNumThreads() -> int\n\nThe value set by setNumThreads (default 1).");
+
     m.def(
         "triangulatePoints",
         [](py::handle cameras, py::handle imagePoints, const py::kwargs& kwargs) {
@@ -314,7 +319,7 @@ void bindTriangulation(py::module_& m) {
             b.results.reserve(static_cast<size_t>(P));
             // Chunks of tracks without the GIL, Ctrl-C checked between them (tracks are independent,
             // so the results are those of one call). P == 0 still runs the C++ checks on one NaN row.
-            const int chunk = 256;
+            const int chunk = 4096;  // Ctrl-C is checked between chunks; threads work inside one
             for (int first = 0; first < std::max(P, 1); first += chunk) {
                 const cv::Mat rows = flat.rowRange(first, std::min(first + chunk, std::max(P, 1)));
                 std::vector<TriangulationResult> part;

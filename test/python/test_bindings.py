@@ -752,3 +752,21 @@ def test_auto_is_the_default_and_reports_its_certificate():
     np.testing.assert_allclose(res.point, local.point, rtol=0, atol=1e-7)
     again = pickle.loads(pickle.dumps(res))
     assert again.certifiedBy == res.certifiedBy
+
+
+def test_batch_with_one_and_two_threads_is_identical():
+    inst = ft.makeSyntheticInstance(numCameras=4, imageNoise=1.0, seed=3, index=0)
+    rng = np.random.default_rng(0)
+    P = 300
+    X = inst.point + rng.normal(scale=2.0, size=(P, 3))
+    tracks = np.stack([ft.projectPoints(X, c) for c in inst.cameras], axis=1) + rng.uniform(-0.5, 0.5, (P, 4, 2))
+    tracks[rng.random((P, 4)) < 0.2] = np.nan
+    ft.setNumThreads(1)
+    one = ft.triangulatePoints(inst.cameras, tracks)
+    ft.setNumThreads(2)
+    assert ft.getNumThreads() == 2
+    two = ft.triangulatePoints(inst.cameras, tracks)
+    ft.setNumThreads(1)
+    np.testing.assert_array_equal(one.points, two.points)
+    np.testing.assert_array_equal(one.status, two.status)
+    np.testing.assert_array_equal(one.exact, two.exact)

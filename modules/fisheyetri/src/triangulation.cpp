@@ -1,6 +1,10 @@
 // triangulate(): boundary checks, lifting, the method dispatch and the per-view errors.
 #include "opencv2/fisheyetri/triangulation.hpp"
 
+#include <opencv2/core/utility.hpp>
+
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "algebraic.hpp"
@@ -12,6 +16,17 @@
 
 namespace cv {
 namespace fisheyetri {
+
+namespace {
+std::atomic<int> gNumThreads{1};
+}  // namespace
+
+void setNumThreads(int numThreads) {
+    if (numThreads < 1) numThreads = std::max(1, cv::getNumberOfCPUs());
+    gNumThreads.store(numThreads);
+}
+
+int getNumThreads() { return gNumThreads.load(); }
 
 const char* statusToString(int status) {
     switch (status) {
@@ -264,10 +279,8 @@ std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& ca
     Mat flat;
     m.reshape(1, P).convertTo(flat, CV_64F);
     std::vector<TriangulationResult> results(static_cast<size_t>(P));
-    std::vector<Camera> seenCams;
-    std::vector<Vec2d> seenPixels;
-    std::vector<int> seenIndex;
-    for (int p = 0; p < P; ++p) {
+    // One track: independent of every other, so any thread count gives identical results.
+    auto track = [&](int p, std::vector<Camera>& seenCams, std::vector<Vec2d>& seenPixels, std::vector<int>& seenIndex) {
         seenCams.clear();
         seenPixels.clear();
         seenIndex.clear();
@@ -289,7 +302,7 @@ std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& ca
                 Vec3d b;
                 r.viewStatus[seenIndex[k]] = seenCams[k].liftPixel(seenPixels[k], b);
             }
-            continue;
+            return;
         }
         const TriangulationResult seen = triangulateChecked(seenCams, seenPixels, params);
         r = seen;  // per-view arrays are re-laid over all V cameras, NaN where not seen
@@ -303,7 +316,17 @@ std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& ca
                 r.reprojectionErrors[seenIndex[k]] = seen.reprojectionErrors[k];
             }
         }
-    }
+    };
+    const int threads = getNumThreads();
+    auto range = [&](const Range& rg) {
+        std::vector<Camera> seenCams;
+        std::vector<Vec2d> seenPixels;
+        std::vector<int> seenIndex;
+        seenCams.reserve(V), seenPixels.reserve(V), seenIndex.reserve(V);
+        for (int p = rg.start; p < rg.end; ++p) track(p, seenCams, seenPixels, seenIndex);
+    };
+    if (threads <= 1 || P < 64) range(Range(0, P));
+    else parallel_for_(Range(0, P), range, static_cast<double>(threads) * 4.0);
     return results;
 }
 

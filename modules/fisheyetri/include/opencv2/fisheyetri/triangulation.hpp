@@ -141,6 +141,13 @@ struct CV_EXPORTS TriangulationResult {
 CV_EXPORTS TriangulationResult triangulate(const std::vector<Camera>& cameras, InputArray imagePoints,
                                            const TriangulationParams& params = TriangulationParams());
 
+/** @brief Threads used by triangulatePoints (cv::parallel_for_ over tracks, at most this many
+ * stripes in flight per thread). Default 1. numThreads < 1 means one per CPU. Results do not
+ * depend on it: every track is computed independently. */
+CV_EXPORTS void setNumThreads(int numThreads);
+/** @brief The value set by setNumThreads (default 1). */
+CV_EXPORTS int getNumThreads();
+
 /** @brief Triangulates many tracks: a loop over triangulate() that never throws per track.
  *
  * @param cameras V valid cameras.
