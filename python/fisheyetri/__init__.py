@@ -40,9 +40,14 @@ from ._core import (
     makeSyntheticInstance,
     methodToString,
     projectPoints,
+    readBasaltCalibration,
+    readKalibrCamchain,
+    readKalibrCamera,
+    readOmnidirCalibration,
     statusToString,
     triangulate,
     triangulatePoints,
+    writeOmnidirCalibration,
 )
 
 __all__ = [
@@ -73,9 +78,14 @@ __all__ = [
     "makeSyntheticInstance",
     "methodToString",
     "projectPoints",
+    "readBasaltCalibration",
+    "readKalibrCamchain",
+    "readKalibrCamera",
+    "readOmnidirCalibration",
     "statusToString",
     "triangulate",
     "triangulatePoints",
+    "writeOmnidirCalibration",
 ]
 
 try:  # the SDP solver's report, present when the C++ library provides METHOD_SDP's SolverInfo

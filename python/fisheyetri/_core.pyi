@@ -1,5 +1,6 @@
 """Type stubs of fisheyetri._core (the pybind11 extension); checked by mypy in the test suite."""
 
+import os
 from typing import Any, Final, Iterator, Literal, Sequence, Tuple, Union, overload
 
 import numpy as np
@@ -239,3 +240,13 @@ def makeSyntheticInstance(
     seed: int = 2014,
     index: int = 0,
 ) -> SyntheticInstance: ...
+
+# calibration_io.hpp: calibration files -> cameras (fisheyetri.error on a missing file, a missing
+# key or a camera model that does not map exactly to the unified model).
+_Path = Union[str, bytes, "os.PathLike[str]", "os.PathLike[bytes]"]
+
+def readOmnidirCalibration(path: _Path) -> list[Camera]: ...
+def writeOmnidirCalibration(path: _Path, cameras: Sequence[Camera]) -> None: ...
+def readKalibrCamchain(path: _Path) -> list[Camera]: ...
+def readKalibrCamera(path: _Path, key: str) -> Camera: ...
+def readBasaltCalibration(path: _Path) -> list[Camera]: ...

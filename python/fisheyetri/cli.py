@@ -1,0 +1,371 @@
+"""The ``fisheyetri`` command line.
+
+::
+
+    fisheyetri triangulate --cameras rig.yaml --observations obs.csv --out points.ply
+        [--format ply|csv|colmap] [--csv per_point.csv] [--method auto|sdp|local|algebraic]
+        [--threads N] [--camera-format auto|omnidir|kalibr|basalt] [--progress|--no-progress] [--quiet]
+    fisheyetri cameras rig.yaml [--camera-format ...]
+
+``--cameras``: a cv::omnidir FileStorage calibration (.xml/.yml/.yaml/.json with camera_matrix,
+distortion_coefficients, xi and per-view extrinsics), a Kalibr camchain YAML (cam0, cam1, ...) or
+a basalt calibration JSON (value0); detected from the extension and the content unless
+``--camera-format`` says. ``--observations``: CSV with header ``point_id,camera_id,u,v`` where
+camera_id is the 0-based index of the camera in the rig.
+
+Exit codes: 0 success, 1 bad input (a one-line message on stderr, no output written), 2 usage
+errors (argparse), 130 interrupted. Outputs are written to temporary files in the target folder
+and renamed into place only when all of them are complete.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+import fisheyetri as ft
+
+from . import io as ftio
+from .io import InputError
+
+PROG = "fisheyetri"
+CAMERA_FORMATS = ("auto", "omnidir", "kalibr", "basalt")
+OUTPUT_FORMATS = ("ply", "csv", "colmap")
+METHODS = ("auto", "sdp", "local", "algebraic")
+CHUNK = 64  # tracks per triangulatePoints() call: the progress granularity and the unit of work per thread
+
+
+# ------------------------------------------------------------------------------------ cameras
+
+
+def detect_camera_format(path: str) -> str:
+    """'omnidir', 'kalibr' or 'basalt' from the extension and the first bytes of the file."""
+    ext = os.path.splitext(path)[1].lower()
+    try:
+        with open(path, "rb") as f:
+            head = f.read(65536).decode("utf-8", errors="replace")
+    except OSError as e:
+        raise InputError(f"{path}: cannot open: {e.strerror}") from None
+    if ext in (".xml", ".gz") or head.lstrip().startswith("<?xml") or "<opencv_storage>" in head:
+        return "omnidir"
+    if ext == ".json" or head.lstrip().startswith("{"):
+        try:
+            with open(path, encoding="utf-8") as f:
+                doc = json.load(f)
+        except ValueError as e:
+            raise InputError(f"{path}: not valid JSON ({e})") from None
+        if isinstance(doc, dict) and "value0" in doc:
+            return "basalt"
+        if isinstance(doc, dict) and "camera_matrix" in doc:
+            return "omnidir"
+        raise InputError(f"{path}: JSON without 'value0' (basalt) or 'camera_matrix' (cv::omnidir); use --camera-format")
+    if head.startswith("%YAML") or re.search(r"^camera_matrix\s*:", head, re.M):
+        return "omnidir"
+    if re.search(r"^cam\d+\s*:", head, re.M):
+        return "kalibr"
+    raise InputError(
+        f"{path}: cannot tell the calibration format (no camera_matrix, cam0 or value0); use --camera-format"
+    )
+
+
+def read_cameras(path: str, fmt: str = "auto") -> Tuple[List[ft.Camera], str]:
+    """The rig of a calibration file and the format it was read as; InputError on any problem."""
+    if not os.path.exists(path):
+        raise InputError(f"{path}: no such file")
+    if not os.path.isfile(path):
+        raise InputError(f"{path}: not a regular file")
+    if fmt == "auto":
+        fmt = detect_camera_format(path)
+    readers: Dict[str, Callable[[str], List[ft.Camera]]] = {
+        "omnidir": ft.readOmnidirCalibration,
+        "kalibr": ft.readKalibrCamchain,
+        "basalt": ft.readBasaltCalibration,
+    }
+    try:
+        cams = readers[fmt](path)
+    except ft.error as e:
+        msg = (getattr(e, "err", "") or str(e)).strip().replace("\n", " ")
+        raise InputError(f"{path}: cannot read the {fmt} calibration: {msg}") from None
+    except (RuntimeError, ValueError) as e:  # e.g. a YAML/JSON parser error that is not a cv::Exception
+        raise InputError(f"{path}: cannot read the {fmt} calibration: {e}") from None
+    if not cams:
+        raise InputError(f"{path}: the {fmt} calibration has no cameras")
+    return list(cams), fmt
+
+
+# ------------------------------------------------------------------------------------ methods
+
+
+def method_code(name: str) -> Tuple[int, str]:
+    """METHOD_* for a --method name; 'auto' is METHOD_AUTO when the library has it, else METHOD_SDP."""
+    name = name.lower()
+    if name == "auto":
+        if hasattr(ft, "METHOD_AUTO"):
+            return int(getattr(ft, "METHOD_AUTO")), "AUTO"
+        return int(ft.METHOD_SDP), "SDP"
+    code = int(getattr(ft, "METHOD_" + name.upper()))
+    return code, ft.methodToString(code)
+
+
+def triangulate_tracks(
+    cameras: Sequence[ft.Camera],
+    tracks: np.ndarray,
+    method: int,
+    threads: int = 1,
+    progress: Optional[bool] = None,
+    chunk: int = CHUNK,
+) -> Any:
+    """triangulatePoints() over chunks of tracks on `threads` threads (the bindings release the
+    GIL), with a tqdm progress bar on stderr. Returns the TriangulationBatch of a single chunk, or
+    a BatchArrays with the same array fields for several (tracks are independent: the values are
+    those of one call)."""
+    P = tracks.shape[0]
+    chunks = list(ftio.iter_chunks(P, chunk))
+    bar = None
+    if progress is not False and P > 0:
+        try:
+            from tqdm import tqdm
+        except ImportError:  # pragma: no cover - tqdm is a dependency
+            tqdm = None
+        if tqdm is not None:
+            # progress=None: only on a terminal, and only once the run takes longer than a second.
+            bar = tqdm(
+                total=P,
+                unit="pt",
+                desc="triangulating",
+                file=sys.stderr,
+                disable=None if progress is None else False,
+                delay=0.0 if progress else 1.0,
+                leave=False,
+                dynamic_ncols=True,
+            )
+
+    def run(span: Tuple[int, int]) -> Any:
+        part = ft.triangulatePoints(cameras, tracks[span[0] : span[1]], method=method)
+        return part
+
+    parts: List[Any] = [None] * len(chunks)
+    try:
+        if threads <= 1 or len(chunks) <= 1:
+            for k, span in enumerate(chunks):
+                parts[k] = run(span)
+                if bar is not None:
+                    bar.update(span[1] - span[0])
+        else:
+            with ThreadPoolExecutor(max_workers=threads) as pool:
+                futures = [pool.submit(run, span) for span in chunks]
+                try:
+                    for k, fut in enumerate(futures):
+                        parts[k] = fut.result()
+                        if bar is not None:
+                            bar.update(chunks[k][1] - chunks[k][0])
+                except BaseException:
+                    for fut in futures:
+                        fut.cancel()
+                    raise
+    finally:
+        if bar is not None:
+            bar.close()
+    if P == 0:
+        return ft.triangulatePoints(cameras, tracks, method=method)
+    if len(parts) == 1:
+        return parts[0]
+    return BatchArrays(parts)
+
+
+class BatchArrays:
+    """The array fields of several TriangulationBatch chunks, concatenated in order (the fields
+    per_point_table reads; per-view arrays stay (P, V))."""
+
+    FIELDS = ("points", "status", "method", "iterations", "cost", "residual", "bound", "residualLowerBound", "gap",
+              "exact", "angularErrors", "reprojectionErrors", "viewStatus")
+
+    def __init__(self, parts: Sequence[Any]) -> None:
+        for name in self.FIELDS:
+            setattr(self, name, np.concatenate([getattr(p, name) for p in parts], axis=0))
+
+    def __len__(self) -> int:
+        return len(self.status)
+
+
+# ------------------------------------------------------------------------------------ summary
+
+
+def summary_lines(table: Dict[str, np.ndarray], elapsed: float, method_name: str, threads: int) -> List[str]:
+    """The end-of-run table: counts per status, exact rate, mean errors, time."""
+    status = table["status"]
+    P = len(status)
+    lines = []
+    lines.append(f"{'status':<22}{'points':>10}{'share':>9}")
+    codes = sorted(set(int(s) for s in status)) or [int(ft.STATUS_OK)]
+    for c in codes:
+        n = int(np.sum(status == c))
+        lines.append(f"{ft.statusToString(c):<22}{n:>10}{(100.0 * n / P if P else 0.0):>8.1f}%")
+    lines.append(f"{'total':<22}{P:>10}")
+    exact = int(np.sum(table["exact"]))
+    finite = np.all(np.isfinite(table["points"]), axis=1)
+
+    def mean(a: np.ndarray) -> str:
+        a = a[np.isfinite(a)]
+        return f"{float(np.mean(a)):.4g}" if a.size else "-"
+
+    lines.append(f"exact (certified globally optimal): {exact} of {P} ({(100.0 * exact / P if P else 0.0):.1f}%)")
+    lines.append(
+        f"with a 3-D point: {int(finite.sum())}; mean reprojection error {mean(table['mean_reprojection_px'][finite])} px, "
+        f"mean angular error {mean(table['mean_angular_deg'][finite])} deg, mean residual 1 - g "
+        f"{mean(table['residual'][finite])}"
+    )
+    rate = P / elapsed if elapsed > 0 else float("inf")
+    lines.append(f"method {method_name}, {threads} thread(s), {elapsed:.2f} s ({rate:.0f} points/s)")
+    return lines
+
+
+# ------------------------------------------------------------------------------------ commands
+
+
+def _default_threads() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))  # type: ignore[attr-defined]
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def output_format(args: argparse.Namespace) -> str:
+    if args.format:
+        return args.format
+    ext = os.path.splitext(args.out)[1].lower()
+    return {".csv": "csv", ".txt": "colmap"}.get(ext, "ply")
+
+
+def cmd_triangulate(args: argparse.Namespace) -> int:
+    t0 = time.perf_counter()
+    say = (lambda *a: None) if args.quiet else (lambda *a: print(*a))
+    fmt = output_format(args)
+    outputs = [args.out] + ([args.csv] if args.csv else [])
+    if args.csv and os.path.abspath(args.csv) == os.path.abspath(args.out):
+        raise InputError(f"{args.csv}: --csv and --out are the same file")
+    for path in outputs:  # before any work: a bad target fails fast
+        ftio.AtomicOutputs.check_target(path)
+    method, method_name = method_code(args.method)
+    if args.threads < 1:
+        raise InputError(f"--threads must be >= 1 (got {args.threads})")
+    cameras, cam_fmt = read_cameras(args.cameras, args.camera_format)
+    if len(cameras) < 2:
+        raise InputError(f"{args.cameras}: the rig has {len(cameras)} camera; triangulation needs at least two")
+    obs = ftio.read_observations(args.observations, len(cameras))
+    say(
+        f"{PROG}: {len(cameras)} cameras ({cam_fmt}, {args.cameras}); {len(obs.point_ids)} points, "
+        f"{obs.num_observations} observations ({args.observations}); method {method_name}"
+    )
+    try:
+        batch = triangulate_tracks(cameras, obs.tracks, method, args.threads, args.progress)
+    except ft.error as e:
+        raise InputError(f"triangulation failed: {(getattr(e, 'err', '') or str(e)).strip()}") from None
+    table = ftio.per_point_table(batch, obs.tracks)
+    elapsed = time.perf_counter() - t0
+    comments = [
+        f"fisheyetri {ft.__version__} triangulate, method {method_name}",
+        f"cameras {os.path.basename(args.cameras)}, observations {os.path.basename(args.observations)}",
+        "status: 0 OK 1 DEGENERATE 2 BEHIND_CAMERA 3 OUTSIDE_VALID_REGION 4 NOT_CERTIFIED 5 NOT_CONVERGED",
+    ]
+    with ftio.AtomicOutputs() as out:
+        f = out.open(args.out)
+        if fmt == "ply":
+            written = ftio.write_ply(f, table, comments)
+        elif fmt == "csv":
+            written = ftio.write_points_csv(f, obs.point_ids, table)
+        else:
+            written = ftio.write_colmap_points3d(f, obs.point_ids, table, obs.point2d_index, obs.tracks)
+        if args.csv:
+            ftio.write_points_csv(out.open(args.csv), obs.point_ids, table)
+        out.commit()
+    for line in summary_lines(table, elapsed, method_name, args.threads):
+        say(line)
+    say(f"wrote {args.out} ({fmt}, {written} points)" + (f" and {args.csv} (csv, {len(obs.point_ids)} points)" if args.csv else ""))
+    return 0
+
+
+def cmd_cameras(args: argparse.Namespace) -> int:
+    cameras, fmt = read_cameras(args.path, args.camera_format)
+    print(f"{args.path}: {len(cameras)} camera(s), read as {fmt}")
+    for i, c in enumerate(cameras):
+        K = c.K
+        print(
+            f"  {i}: fx {K[0, 0]:.6g} fy {K[1, 1]:.6g} skew {K[0, 1]:.4g} cx {K[0, 2]:.6g} cy {K[1, 2]:.6g} "
+            f"xi {c.xi:.6g} D [{', '.join(f'{d:.4g}' for d in c.D)}] size {c.imageSize[0]}x{c.imageSize[1]} "
+            f"centre [{', '.join(f'{x:.6g}' for x in c.center)}] max ray angle {np.degrees(c.maxRayAngle()):.1f} deg"
+        )
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog=PROG,
+        description="Certified triangulation in calibrated unified-model (fisheye, catadioptric) camera rigs.",
+    )
+    p.add_argument("--version", action="version", version=f"{PROG} {ft.__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+
+    t = sub.add_parser(
+        "triangulate",
+        help="triangulate the tracks of an observations CSV in a calibrated rig",
+        description="Triangulates every point of an observations CSV (point_id,camera_id,u,v) in the rig "
+        "of a calibration file, and writes the points (PLY, CSV or COLMAP points3D.txt).",
+    )
+    t.add_argument("--cameras", required=True, metavar="FILE",
+                   help="calibration: cv::omnidir FileStorage (.xml/.yml/.json), Kalibr camchain (.yaml) or basalt (.json)")
+    t.add_argument("--camera-format", choices=CAMERA_FORMATS, default="auto",
+                   help="format of --cameras (default: detected from the extension and content)")
+    t.add_argument("--observations", required=True, metavar="CSV",
+                   help="CSV with header point_id,camera_id,u,v (camera_id: 0-based index in the rig)")
+    t.add_argument("--out", required=True, metavar="FILE", help="output file")
+    t.add_argument("--format", choices=OUTPUT_FORMATS, default=None,
+                   help="output format (default: from the extension of --out: .csv csv, .txt colmap, else ply)")
+    t.add_argument("--csv", metavar="FILE", default=None,
+                   help="also write the per-point CSV (status, cost, bound, exact, residual, gap, errors) here")
+    t.add_argument("--method", choices=METHODS, default="auto",
+                   help="auto (METHOD_AUTO if the library has it, else sdp), sdp (certified), local, algebraic")
+    t.add_argument("--threads", type=int, default=_default_threads(), metavar="N",
+                   help="worker threads (default: the available cores)")
+    g = t.add_mutually_exclusive_group()
+    g.add_argument("--progress", dest="progress", action="store_true", default=None,
+                   help="always show the progress bar (default: on a terminal, for runs over a second)")
+    g.add_argument("--no-progress", dest="progress", action="store_false", help="never show the progress bar")
+    t.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    t.set_defaults(func=cmd_triangulate)
+
+    c = sub.add_parser("cameras", help="print the cameras of a calibration file",
+                       description="Reads a calibration file as triangulate does and prints its cameras.")
+    c.add_argument("path", metavar="FILE")
+    c.add_argument("--camera-format", choices=CAMERA_FORMATS, default="auto")
+    c.set_defaults(func=cmd_cameras)
+    return p
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except InputError as e:
+        print(f"{PROG}: error: {e}", file=sys.stderr)
+        return 1
+    except OSError as e:  # writing the outputs (disk full, permissions)
+        print(f"{PROG}: error: {e.filename or ''}: {e.strerror or e}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,451 @@
+"""Readers and writers around triangulatePoints(): observations CSV in, PLY / CSV / COLMAP out.
+
+Everything here is plain Python (numpy and the standard library). The writers never leave a
+partial file behind: :class:`AtomicOutputs` writes each output to a temporary file in the target
+directory and renames all of them into place only when every one was written (``os.replace``).
+
+Observations CSV::
+
+    point_id,camera_id,u,v
+    0,0,612.25,401.5
+    0,1,598.0,388.75
+
+``point_id`` is any label (kept as text, output in order of first appearance), ``camera_id`` the
+index of the camera in the rig (0-based), ``u, v`` the pixel. Extra columns are ignored.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+import tempfile
+from dataclasses import dataclass, field
+from typing import IO, Any, Dict, Iterator, List, Optional, Sequence, TextIO, Tuple
+
+import numpy as np
+
+__all__ = [
+    "OBSERVATION_COLUMNS",
+    "InputError",
+    "Observations",
+    "read_observations",
+    "write_observations",
+    "AtomicOutputs",
+    "write_ply",
+    "write_points_csv",
+    "write_colmap_points3d",
+    "read_ply",
+    "POINT_CSV_COLUMNS",
+]
+
+OBSERVATION_COLUMNS = ("point_id", "camera_id", "u", "v")
+
+
+class InputError(ValueError):
+    """Bad user input (a file that is missing or malformed); the message is one line."""
+
+
+@dataclass
+class Observations:
+    """Tracks as the (P, V, 2) NaN-padded array triangulatePoints() takes.
+
+    point_ids: the P labels in order of first appearance; tracks: (P, V, 2) float64 with NaN where
+    camera v does not see point p; rows: for every (p, v) seen, the 0-based index of that
+    observation among camera v's observations in file order (COLMAP's POINT2D_IDX), else -1.
+    """
+
+    point_ids: List[str]
+    tracks: np.ndarray
+    point2d_index: np.ndarray
+    num_observations: int = 0
+    per_camera: List[int] = field(default_factory=list)
+
+
+def _line_error(path: str, line: int, what: str) -> InputError:
+    return InputError(f"{path}:{line}: {what}")
+
+
+def read_observations(path: str, num_cameras: int) -> Observations:
+    """Reads an observations CSV (header ``point_id,camera_id,u,v``) for a rig of num_cameras.
+
+    Raises InputError (one line naming the file and line) on a missing file, a bad header, a row
+    with missing or non-numeric fields, a camera id outside [0, num_cameras), a non-finite pixel,
+    or the same (point_id, camera_id) twice.
+    """
+    if not os.path.isfile(path):
+        raise InputError(f"{path}: no such file" if not os.path.exists(path) else f"{path}: not a regular file")
+    try:
+        f = open(path, newline="", encoding="utf-8-sig")
+    except OSError as e:
+        raise InputError(f"{path}: cannot open: {e.strerror}") from None
+    index_of: Dict[str, int] = {}
+    labels: List[str] = []
+    obs: List[Tuple[int, int, float, float]] = []
+    seen: set = set()
+    with f:
+        reader = csv.reader(f)
+        try:
+            header = next(reader)
+        except StopIteration:
+            raise InputError(f"{path}: empty file; expected the header {','.join(OBSERVATION_COLUMNS)}") from None
+        except (csv.Error, UnicodeDecodeError) as e:
+            raise InputError(f"{path}:1: not a CSV file ({e})") from None
+        names = [h.strip().lower() for h in header]
+        missing = [c for c in OBSERVATION_COLUMNS if c not in names]
+        if missing:
+            raise InputError(
+                f"{path}:1: bad header {','.join(h.strip() for h in header)!r}: expected columns "
+                f"{','.join(OBSERVATION_COLUMNS)} (missing {', '.join(missing)})"
+            )
+        col = [names.index(c) for c in OBSERVATION_COLUMNS]
+        need = max(col) + 1
+        try:
+            for row in reader:
+                line = reader.line_num
+                if not row or all(not x.strip() for x in row):
+                    continue
+                if len(row) < need:
+                    raise _line_error(path, line, f"expected {len(header)} fields, got {len(row)}")
+                label = row[col[0]].strip()
+                if not label:
+                    raise _line_error(path, line, "empty point_id")
+                cam_text = row[col[1]].strip()
+                try:
+                    cam = int(cam_text)
+                except ValueError:
+                    raise _line_error(path, line, f"camera_id {cam_text!r} is not an integer") from None
+                if not 0 <= cam < num_cameras:
+                    raise _line_error(
+                        path, line, f"unknown camera id {cam} (the rig has {num_cameras} cameras: ids 0..{num_cameras - 1})"
+                    )
+                try:
+                    u = float(row[col[2]])
+                    v = float(row[col[3]])
+                except ValueError:
+                    raise _line_error(path, line, f"pixel ({row[col[2]].strip()!r}, {row[col[3]].strip()!r}) is not numeric") from None
+                if not (math.isfinite(u) and math.isfinite(v)):
+                    raise _line_error(path, line, f"pixel ({u}, {v}) is not finite")
+                p = index_of.get(label)
+                if p is None:
+                    p = index_of[label] = len(labels)
+                    labels.append(label)
+                if (p, cam) in seen:
+                    raise _line_error(path, line, f"point {label!r} observed twice by camera {cam}")
+                seen.add((p, cam))
+                obs.append((p, cam, u, v))
+        except (csv.Error, UnicodeDecodeError) as e:
+            raise InputError(f"{path}:{reader.line_num}: not a valid CSV row ({e})") from None
+    if not obs:
+        raise InputError(f"{path}: no observations after the header")
+    P = len(labels)
+    tracks = np.full((P, num_cameras, 2), np.nan)
+    point2d = np.full((P, num_cameras), -1, dtype=np.int64)
+    per_camera = [0] * num_cameras
+    for p, cam, u, v in obs:
+        tracks[p, cam] = (u, v)
+        point2d[p, cam] = per_camera[cam]
+        per_camera[cam] += 1
+    return Observations(labels, tracks, point2d, len(obs), per_camera)
+
+
+def write_observations(f: TextIO, tracks: np.ndarray, point_ids: Optional[Sequence[Any]] = None) -> int:
+    """Writes a (P, V, 2) NaN-padded array as an observations CSV; returns the rows written."""
+    tracks = np.asarray(tracks, dtype=float)
+    w = csv.writer(f, lineterminator="\n")
+    w.writerow(OBSERVATION_COLUMNS)
+    n = 0
+    for p in range(tracks.shape[0]):
+        label = p if point_ids is None else point_ids[p]
+        for v in range(tracks.shape[1]):
+            u, vv = tracks[p, v]
+            if np.isfinite(u) and np.isfinite(vv):
+                w.writerow([label, v, repr(float(u)), repr(float(vv))])
+                n += 1
+    return n
+
+
+class AtomicOutputs:
+    """Several output files written all-or-nothing.
+
+    ``open(path)`` returns a text file that is a temporary in path's directory; ``commit()``
+    renames every temporary to its target (os.replace); leaving the ``with`` block by an exception
+    (or calling ``discard()``) removes every temporary, so no partial output is ever left behind.
+    """
+
+    def __init__(self) -> None:
+        self._files: List[Tuple[IO[str], str, str]] = []
+        self._done = False
+
+    @staticmethod
+    def check_target(path: str) -> None:
+        """Raises InputError when path cannot be an output file (a directory, no such folder)."""
+        folder = os.path.dirname(os.path.abspath(path))
+        if os.path.isdir(path):
+            raise InputError(f"{path}: is a directory; give an output file name")
+        if not os.path.isdir(folder):
+            raise InputError(f"{path}: output folder {folder} does not exist")
+        if not os.access(folder, os.W_OK):
+            raise InputError(f"{path}: output folder {folder} is not writable")
+
+    def open(self, path: str) -> TextIO:
+        self.check_target(path)
+        folder = os.path.dirname(os.path.abspath(path))
+        fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp", dir=folder)
+        f = os.fdopen(fd, "w", newline="", encoding="utf-8")
+        self._files.append((f, tmp, path))
+        return f
+
+    def commit(self) -> None:
+        for f, _, _ in self._files:
+            f.flush()
+            os.fsync(f.fileno())
+            f.close()
+        for _, tmp, path in self._files:
+            # mkstemp creates 0600 files; give the outputs the usual permissions (umask applied).
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)
+            os.replace(tmp, path)
+        self._done = True
+
+    def discard(self) -> None:
+        for f, tmp, _ in self._files:
+            try:
+                f.close()
+            finally:
+                if os.path.exists(tmp):
+                    os.unlink(tmp)
+        self._files = []
+
+    def __enter__(self) -> "AtomicOutputs":
+        return self
+
+    def __exit__(self, exc_type: Any, exc: Any, tb: Any) -> None:
+        if not self._done:
+            self.discard()
+
+
+def _num(x: float) -> str:
+    """Shortest round-trip text of a float ('nan', 'inf' as such)."""
+    return repr(float(x)) if math.isfinite(x) else ("nan" if math.isnan(x) else ("inf" if x > 0 else "-inf"))
+
+
+def _mean_finite(a: np.ndarray) -> np.ndarray:
+    """Row means over the finite entries (NaN where a row has none), without warnings."""
+    a = np.asarray(a, dtype=float)
+    ok = np.isfinite(a)
+    n = ok.sum(axis=1)
+    s = np.where(ok, a, 0.0).sum(axis=1)
+    out = np.full(a.shape[0], np.nan)
+    np.divide(s, n, out=out, where=n > 0)
+    return out
+
+
+def _max_finite(a: np.ndarray) -> np.ndarray:
+    a = np.asarray(a, dtype=float)
+    ok = np.isfinite(a)
+    out = np.where(ok, a, -np.inf).max(axis=1, initial=-np.inf)
+    return np.where(ok.any(axis=1), out, np.nan)
+
+
+def per_point_table(batch: Any, tracks: np.ndarray) -> Dict[str, np.ndarray]:
+    """The per-point arrays the writers use, from a TriangulationBatch and its (P, V, 2) input."""
+    seen = np.isfinite(np.asarray(tracks)[..., 0])
+    return {
+        "points": np.asarray(batch.points, dtype=float),
+        "status": np.asarray(batch.status, dtype=np.int64),
+        "method": np.asarray(batch.method, dtype=np.int64),
+        "exact": np.asarray(batch.exact, dtype=bool),
+        "cost": np.asarray(batch.cost, dtype=float),
+        "residual": np.asarray(batch.residual, dtype=float),
+        "bound": np.asarray(batch.bound, dtype=float),
+        "residual_lower_bound": np.asarray(batch.residualLowerBound, dtype=float),
+        "gap": np.asarray(batch.gap, dtype=float),
+        "iterations": np.asarray(batch.iterations, dtype=np.int64),
+        "views": seen.sum(axis=1),
+        "mean_reprojection_px": _mean_finite(batch.reprojectionErrors),
+        "max_reprojection_px": _max_finite(batch.reprojectionErrors),
+        "mean_angular_deg": np.degrees(_mean_finite(batch.angularErrors)),
+        "max_angular_deg": np.degrees(_max_finite(batch.angularErrors)),
+    }
+
+
+POINT_CSV_COLUMNS = (
+    "point_id",
+    "x",
+    "y",
+    "z",
+    "status",
+    "status_code",
+    "method",
+    "exact",
+    "cost",
+    "residual",
+    "bound",
+    "residual_lower_bound",
+    "gap",
+    "iterations",
+    "views",
+    "mean_reprojection_px",
+    "max_reprojection_px",
+    "mean_angular_deg",
+    "max_angular_deg",
+)
+
+
+def write_points_csv(f: TextIO, point_ids: Sequence[Any], table: Dict[str, np.ndarray]) -> int:
+    """One row per point (every point, NaN coordinates where none is known); returns the rows."""
+    from . import methodToString, statusToString
+
+    w = csv.writer(f, lineterminator="\n")
+    w.writerow(POINT_CSV_COLUMNS)
+    X = table["points"]
+    for i, label in enumerate(point_ids):
+        st = int(table["status"][i])
+        w.writerow(
+            [
+                label,
+                _num(X[i, 0]),
+                _num(X[i, 1]),
+                _num(X[i, 2]),
+                statusToString(st),
+                st,
+                methodToString(int(table["method"][i])),
+                int(bool(table["exact"][i])),
+                _num(table["cost"][i]),
+                _num(table["residual"][i]),
+                _num(table["bound"][i]),
+                _num(table["residual_lower_bound"][i]),
+                _num(table["gap"][i]),
+                int(table["iterations"][i]),
+                int(table["views"][i]),
+                _num(table["mean_reprojection_px"][i]),
+                _num(table["max_reprojection_px"][i]),
+                _num(table["mean_angular_deg"][i]),
+                _num(table["max_angular_deg"][i]),
+            ]
+        )
+    return len(point_ids)
+
+
+PLY_PROPERTIES = (
+    ("double", "x"),
+    ("double", "y"),
+    ("double", "z"),
+    ("int", "point_index"),
+    ("uchar", "status"),
+    ("uchar", "exact"),
+    ("double", "cost"),
+    ("double", "bound"),
+    ("double", "gap"),
+    ("uchar", "views"),
+    ("double", "mean_reprojection_px"),
+    ("double", "mean_angular_deg"),
+)
+
+
+def write_ply(f: TextIO, table: Dict[str, np.ndarray], comments: Sequence[str] = ()) -> int:
+    """ASCII PLY of the points with finite coordinates: x y z and, per vertex, point_index (the
+    row in the CSV / order of first appearance), status (STATUS_*), exact (0/1), cost, bound (nan
+    without one), gap, views, mean reprojection (px) and angular (deg) errors. Returns the vertex count."""
+    X = table["points"]
+    keep = np.flatnonzero(np.all(np.isfinite(X), axis=1))
+    f.write("ply\nformat ascii 1.0\n")
+    for c in comments:
+        f.write(f"comment {c}\n")
+    f.write(f"element vertex {len(keep)}\n")
+    for t, name in PLY_PROPERTIES:
+        f.write(f"property {t} {name}\n")
+    f.write("end_header\n")
+    for i in keep:
+        f.write(
+            " ".join(
+                [
+                    _num(X[i, 0]),
+                    _num(X[i, 1]),
+                    _num(X[i, 2]),
+                    str(int(i)),
+                    str(int(table["status"][i])),
+                    str(int(bool(table["exact"][i]))),
+                    _num(table["cost"][i]),
+                    _num(table["bound"][i]),
+                    _num(table["gap"][i]),
+                    str(min(int(table["views"][i]), 255)),
+                    _num(table["mean_reprojection_px"][i]),
+                    _num(table["mean_angular_deg"][i]),
+                ]
+            )
+            + "\n"
+        )
+    return len(keep)
+
+
+def read_ply(path: str) -> Dict[str, np.ndarray]:
+    """Reads back an ASCII PLY with one vertex element (as write_ply writes): name -> column."""
+    with open(path, encoding="utf-8") as f:
+        if f.readline().strip() != "ply":
+            raise InputError(f"{path}: not a PLY file")
+        if f.readline().strip() != "format ascii 1.0":
+            raise InputError(f"{path}: only ASCII PLY is read")
+        count, names, types = 0, [], []
+        for line in f:
+            parts = line.split()
+            if not parts or parts[0] == "comment":
+                continue
+            if parts[0] == "element":
+                if parts[1] != "vertex":
+                    raise InputError(f"{path}: unexpected element {parts[1]}")
+                count = int(parts[2])
+            elif parts[0] == "property":
+                types.append(parts[1])
+                names.append(parts[2])
+            elif parts[0] == "end_header":
+                break
+        rows = [next(f).split() for _ in range(count)]
+    out: Dict[str, np.ndarray] = {}
+    for k, (name, t) in enumerate(zip(names, types)):
+        col = [r[k] for r in rows]
+        out[name] = np.array(col, dtype=float if t in ("float", "double") else np.int64)
+    return out
+
+
+def write_colmap_points3d(
+    f: TextIO, point_ids: Sequence[Any], table: Dict[str, np.ndarray], point2d_index: np.ndarray, tracks: np.ndarray
+) -> int:
+    """COLMAP ``points3D.txt`` of the points with finite coordinates and status OK.
+
+    POINT3D_ID is the point_id when every label is a positive integer, else the 1-based row;
+    IMAGE_ID is camera_id + 1; POINT2D_IDX the observation's index among that camera's
+    observations in file order; ERROR the mean reprojection error in pixels; colour grey.
+    """
+    from . import STATUS_OK
+
+    X = table["points"]
+    numeric = all(str(p).isdigit() and int(str(p)) > 0 for p in point_ids)
+    keep = [
+        i for i in range(len(point_ids)) if int(table["status"][i]) == STATUS_OK and np.all(np.isfinite(X[i]))
+    ]
+    seen = np.isfinite(np.asarray(tracks)[..., 0])
+    mean_track = float(np.mean([seen[i].sum() for i in keep])) if keep else 0.0
+    f.write("# 3D point list with one line of data per point:\n")
+    f.write("#   POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[] as (IMAGE_ID, POINT2D_IDX)\n")
+    f.write(f"# Number of points: {len(keep)}, mean track length: {mean_track}\n")
+    for i in keep:
+        pid = int(str(point_ids[i])) if numeric else i + 1
+        err = table["mean_reprojection_px"][i]
+        track = []
+        for v in np.flatnonzero(seen[i]):
+            track += [str(int(v) + 1), str(int(point2d_index[i, v]))]
+        f.write(
+            " ".join([str(pid), _num(X[i, 0]), _num(X[i, 1]), _num(X[i, 2]), "128", "128", "128",
+                      _num(err if np.isfinite(err) else 0.0)] + track)
+            + "\n"
+        )
+    return len(keep)
+
+
+def iter_chunks(n: int, size: int) -> Iterator[Tuple[int, int]]:
+    """(start, stop) of consecutive chunks of at most size covering range(n)."""
+    for start in range(0, n, size):
+        yield start, min(n, start + size)
