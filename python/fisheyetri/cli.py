@@ -57,15 +57,16 @@ def detect_camera_format(path: str) -> str:
     if ext in (".xml", ".gz") or head.lstrip().startswith("<?xml") or "<opencv_storage>" in head:
         return "omnidir"
     if ext == ".json" or head.lstrip().startswith("{"):
+        # By key, not by parsing: cv::FileStorage's JSON may carry // comments (not strict JSON).
+        if re.search(r'"value0"\s*:', head):
+            return "basalt"
+        if re.search(r'"camera_matrix"\s*:', head):
+            return "omnidir"
         try:
             with open(path, encoding="utf-8") as f:
-                doc = json.load(f)
+                json.load(f)
         except ValueError as e:
             raise InputError(f"{path}: not valid JSON ({e})") from None
-        if isinstance(doc, dict) and "value0" in doc:
-            return "basalt"
-        if isinstance(doc, dict) and "camera_matrix" in doc:
-            return "omnidir"
         raise InputError(f"{path}: JSON without 'value0' (basalt) or 'camera_matrix' (cv::omnidir); use --camera-format")
     if head.startswith("%YAML") or re.search(r"^camera_matrix\s*:", head, re.M):
         return "omnidir"

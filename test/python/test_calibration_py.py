@@ -314,7 +314,8 @@ def omnidir_tutorial_calibration():
     obj = [n.at(i).mat().reshape(-1, 1, 3).astype(np.float64) for i in range(n.size())]
     n = fs.getNode("imagePoints")
     img = [n.at(i).mat().reshape(-1, 1, 2).astype(np.float64) for i in range(n.size())]
-    size = tuple(int(v) for v in fs.getNode("imageSize").mat().ravel())
+    node = fs.getNode("imageSize")  # a sequence "1280 960"
+    size = (int(node.at(0).real()), int(node.at(1).real()))
     fs.release()
     criteria = (cv2.TERM_CRITERIA_COUNT + cv2.TERM_CRITERIA_EPS, 200, 1e-8)
     rms, K, xi, D, rvecs, tvecs, idx = cv2.omnidir.calibrate(obj, img, size, None, None, None, 0, criteria)
