@@ -313,62 +313,95 @@ def wadham_experiment(data_dir: str, methods: Sequence[str] = ("SDP", "LOCAL", "
     return res
 
 
-def _set_equal_3d(ax: Any, pts: np.ndarray) -> None:
-    lo, hi = np.nanmin(pts, axis=0), np.nanmax(pts, axis=0)
-    mid, half = (lo + hi) / 2, float(np.max(hi - lo)) / 2
+def _display_frame(cams: Sequence[ft.Camera]) -> np.ndarray:
+    """Rows: the mean camera's right, forward (optical axis) and up (-y of the image) directions,
+    orthonormalized: plotting in this frame shows the scene upright, as the cameras see it."""
+    right = np.mean([c.R[0] for c in cams], axis=0)
+    fwd = np.mean([c.R[2] for c in cams], axis=0)
+    fwd /= np.linalg.norm(fwd)
+    right -= fwd * (right @ fwd)
+    right /= np.linalg.norm(right)
+    up = np.cross(right, fwd)  # = -y: x cross z = -y
+    return np.vstack([right, fwd, up])
+
+
+def _box(pts: np.ndarray, lo_q: float = 0.005, hi_q: float = 0.995, margin: float = 0.08) -> Tuple[np.ndarray, float]:
+    """Centre and half side of a cube holding the central quantiles of pts (robust to outliers)."""
+    lo, hi = np.nanquantile(pts, lo_q, axis=0), np.nanquantile(pts, hi_q, axis=0)
+    return (lo + hi) / 2, float(np.max(hi - lo)) / 2 * (1 + margin)
+
+
+def _inside(pts: np.ndarray, mid: np.ndarray, half: float) -> np.ndarray:
+    return np.all(np.isfinite(pts), axis=1) & np.all(np.abs(pts - mid) <= half, axis=1)
+
+
+def _cube(ax: Any, mid: np.ndarray, half: float) -> None:
     ax.set_xlim(mid[0] - half, mid[0] + half)
     ax.set_ylim(mid[1] - half, mid[1] + half)
     ax.set_zlim(mid[2] - half, mid[2] + half)
     ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel("right", fontsize=7, labelpad=-6)
+    ax.set_ylabel("depth", fontsize=7, labelpad=-6)
+    ax.set_zlabel("up", fontsize=7, labelpad=-6)
+    ax.tick_params(labelsize=6, pad=-2)
 
 
 def figure_wadham(path: str, result: WadhamResult) -> str:
-    """Fig. 2: Wadham College. Left: VGG's p3d and the camera centres (perspective: black,
-    generalized after the shift: red). Then, per method, the triangulated points coloured by their
-    3-D error (the same colour scale for every method)."""
+    """Fig. 2: Wadham College, drawn in the mean camera's frame (right, depth, up). Left: VGG's
+    p3d and the camera centres (perspective: black, generalized after the shift: red). Then, per
+    method, the triangulated points coloured by their 3-D error (one colour scale for all). The
+    box holds the central 99% of the points; the few outside it are counted, not drawn."""
     methods = list(result.estimates)
     cols = 1 + len(methods)
-    fig = _figure(4.3 * cols, 4.9)
-    scene = np.vstack([result.p3d] + [c.center[None] for c in result.perspective + result.generalized])
-    # A view from the cameras' side, roughly along the mean optical axis.
-    axis = np.mean([c.R[2] for c in result.perspective], axis=0)
-    azim = math.degrees(math.atan2(-axis[1], -axis[0]))
-    elev = 20.0
+    fig = _figure(4.4 * cols + 0.8, 5.2)
+    F = _display_frame(result.perspective)
+    to = lambda X: np.asarray(X, dtype=float) @ F.T  # noqa: E731 - world -> display coordinates
+    p3d = to(result.p3d)
+    centres = to([c.center for c in result.perspective])
+    gcentres = to([g.center for g in result.generalized])
+    view = dict(elev=18.0, azim=-62.0)
+    # Left panel: the scene and the cameras; the methods' panels: the scene's box only.
+    mid_s, half_s = _box(np.vstack([p3d, centres, gcentres]), 0.0, 1.0, 0.05)
+    keep = _inside(p3d, mid_s, half_s)
     ax = fig.add_subplot(1, cols, 1, projection="3d")
-    ax.scatter(*result.p3d.T, s=1.5, c="0.35", depthshade=False, label="VGG p3d")
-    for i, (c, g) in enumerate(zip(result.perspective, result.generalized)):
-        ax.scatter(*c.center, color="black", s=16, depthshade=False, label="perspective centres" if i == 0 else None)
-        ax.scatter(*g.center, color="red", s=16, depthshade=False, label="generalized centres" if i == 0 else None)
-        ax.plot(*zip(c.center, g.center), color="red", lw=0.7)
-    _set_equal_3d(ax, scene)
-    ax.view_init(elev=elev, azim=azim)
-    ax.set_title(f"Wadham College: {len(result.p3d)} points (VGG p3d), 5 views", fontsize=9)
+    ax.scatter(*p3d[keep].T, s=1.5, c="0.35", depthshade=False, label=f"VGG p3d ({len(p3d)} points)")
+    for i in range(len(centres)):
+        ax.plot(*zip(centres[i], gcentres[i]), color="red", lw=0.8)
+    ax.scatter(*centres.T, color="black", s=18, depthshade=False, label="perspective centres")
+    ax.scatter(*gcentres.T, color="red", s=18, depthshade=False, label="generalized centres (shifted)")
+    _cube(ax, mid_s, half_s)
+    ax.view_init(**view)
+    ax.set_title("Wadham College, 5 views: scene and cameras", fontsize=9)
     ax.legend(fontsize=7, loc="upper left")
-    ax.tick_params(labelsize=6)
+    mid, half = _box(p3d)
     all_err = np.concatenate([e[np.isfinite(e)] for e in result.errors.values()]) if methods else np.array([1.0])
     vmax = float(np.quantile(all_err, 0.98)) if all_err.size else 1.0
     sc = None
     for k, name in enumerate(methods):
         ax = fig.add_subplot(1, cols, k + 2, projection="3d")
-        est, err = result.estimates[name], result.errors[name]
-        ok = np.all(np.isfinite(est), axis=1)
-        sc = ax.scatter(*est[ok].T, s=1.5, c=err[ok], cmap="viridis", vmin=0.0, vmax=vmax, depthshade=False)
-        _set_equal_3d(ax, result.p3d)
-        ax.view_init(elev=elev, azim=azim)
+        est, err = to(result.estimates[name]), result.errors[name]
+        inside = _inside(est, mid, half)
+        sc = ax.scatter(*est[inside].T, s=2.0, c=err[inside], cmap="viridis", vmin=0.0, vmax=vmax, depthshade=False)
+        _cube(ax, mid, half)
+        ax.view_init(**view)
         exact = result.exact[name]
-        extra = f", exact {100.0 * exact.mean():.1f}%" if name in ("SDP", "AUTO") else ""
-        ax.set_title(f"{name} ({result.protocol} corruption): mean 3-D error {np.nanmean(err):.3f}{extra}", fontsize=9)
-        ax.tick_params(labelsize=6)
+        ok = result.status[name] == ft.STATUS_OK
+        line2 = f"OK {100.0 * ok.mean():.1f}%" + (f", exact {100.0 * exact.mean():.1f}%" if name in ("SDP", "AUTO") else "")
+        hidden = int(np.sum(np.all(np.isfinite(est), axis=1) & ~inside))
+        ax.set_title(f"{name}: mean 3-D error {np.nanmean(err):.3f}\n{line2}; {hidden} points outside the box",
+                     fontsize=9)
     if sc is not None:
-        cb = fig.colorbar(sc, ax=fig.axes[1:], shrink=0.6, pad=0.02)
+        cax = fig.add_axes((0.93, 0.2, 0.012, 0.55))
+        cb = fig.colorbar(sc, cax=cax)
         cb.set_label("3-D error (p3d units)", fontsize=8)
         cb.ax.tick_params(labelsize=7)
     fig.suptitle(
-        "Chesi TAC 2014 Sec. IV-B: generalized cameras with the perspective orientation and K, xi = 0.5, centres "
-        "moved toward the scene by 0.25 x median depth; points triangulated from every view that sees them",
+        f"Chesi TAC 2014 Sec. IV-B, {result.protocol} corruption: generalized cameras with the perspective K and "
+        "orientation, xi = 0.5,\ncentres moved toward the scene by 0.25 x median depth; every point triangulated from "
+        "all the views that see it (truth: perspective DLT)",
         fontsize=9,
     )
-    fig.subplots_adjust(left=0.0, right=0.92, bottom=0.02, top=0.88, wspace=0.02)
+    fig.subplots_adjust(left=0.0, right=0.92, bottom=0.02, top=0.84, wspace=0.02)
     return _save(fig, path)
 
 
@@ -402,24 +435,38 @@ def synthetic_errors(methods: Sequence[str] = ("SDP", "LOCAL", "ALGEBRAIC"), cou
 
 def figure_error_histograms(path: str, errors: Dict[str, Dict[str, np.ndarray]], title: str = "") -> str:
     """Histograms (log-spaced bins, outlines) of the 3-D and reprojection errors per method,
-    with each method's mean and median in the legend."""
+    with each method's mean and median in the legend. SDP (wide, light) and LOCAL (dashed) reach
+    the same optimum on almost every system, so their outlines coincide."""
     fig = _figure(11.0, 4.2)
-    for j, (key, label) in enumerate((("3d", "3-D error"), ("reproj", "mean reprojection error vs truth (px)"))):
+    for j, (key, label_x) in enumerate((("3d", "3-D error (scene units; points and centres in a ball of radius 100)"),
+                                         ("reproj", "mean reprojection error vs truth (px)"))):
         ax = fig.add_subplot(1, 2, j + 1)
         vals = [v[key][np.isfinite(v[key]) & (v[key] > 0)] for v in errors.values()]
         allv = np.concatenate(vals) if vals else np.array([1.0])
         lo, hi = (np.quantile(allv, 0.001), allv.max()) if allv.size else (1e-3, 1.0)
         bins = np.logspace(math.log10(max(lo, 1e-12)), math.log10(max(hi, lo * 10)), 40)
+        styles = {"SDP": dict(lw=3.2, alpha=0.45, ls="-"), "LOCAL": dict(lw=1.4, ls="--"), "ALGEBRAIC": dict(lw=1.4, ls="-")}
         for (name, v), data in zip(errors.items(), vals):
             color = METHOD_COLORS.get(name, None)
-            ax.hist(data, bins=bins, histtype="step", lw=1.6, color=color,
-                    label=f"{name}: mean {np.mean(data):.3g}, median {np.median(data):.3g}" if data.size else name)
+            label = f"{name}: mean {np.mean(data):.3g}, median {np.median(data):.3g}" if data.size else name
+            if "exact" in v and np.any(v["exact"]):
+                label += f", exact {100.0 * np.mean(v['exact']):.0f}%"
+            ax.hist(data, bins=bins, histtype="step", color=color, label=label, **styles.get(name, dict(lw=1.4)))
         ax.set_xscale("log")
-        ax.set_xlabel(label)
+        from matplotlib.ticker import FixedLocator, LogLocator, NullFormatter, StrMethodFormatter
+
+        # Labels at 1, 2, 5 x 10^k inside the data range (log axes otherwise label only 10^k).
+        ticks = [m * 10.0**e for e in range(-12, 13) for m in (1, 2, 5) if bins[0] <= m * 10.0**e <= bins[-1]]
+        ax.xaxis.set_major_locator(FixedLocator(ticks))
+        ax.xaxis.set_major_formatter(StrMethodFormatter("{x:g}"))
+        ax.xaxis.set_minor_locator(LogLocator(base=10.0, subs=tuple(range(2, 10))))
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.set_xlabel(label_x)
         ax.set_ylabel("systems")
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, loc="upper left")
         ax.grid(alpha=0.3, which="both")
     if title:
-        fig.suptitle(title, fontsize=10)
-    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.13, top=0.88, wspace=0.22)
+        fig.suptitle(title + "\nSDP (wide) and LOCAL (dashed) find the same optimum, so their outlines coincide",
+                     fontsize=10)
+    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.13, top=0.85, wspace=0.22)
     return _save(fig, path)
