@@ -192,9 +192,10 @@ class BatchArrays:
     def __init__(self, parts: Sequence[Any]) -> None:
         for name in self.FIELDS:
             setattr(self, name, np.concatenate([getattr(p, name) for p in parts], axis=0))
+        self._count = sum(len(p) for p in parts)
 
     def __len__(self) -> int:
-        return len(self.status)
+        return self._count
 
 
 # ------------------------------------------------------------------------------------ summary
@@ -234,21 +235,24 @@ def summary_lines(table: Dict[str, np.ndarray], elapsed: float, method_name: str
 
 def _default_threads() -> int:
     try:
-        return max(1, len(os.sched_getaffinity(0)))  # type: ignore[attr-defined]
+        return max(1, len(getattr(os, "sched_getaffinity")(0)))
     except AttributeError:  # pragma: no cover - not Linux
         return max(1, os.cpu_count() or 1)
 
 
 def output_format(args: argparse.Namespace) -> str:
     if args.format:
-        return args.format
+        return str(args.format)
     ext = os.path.splitext(args.out)[1].lower()
     return {".csv": "csv", ".txt": "colmap"}.get(ext, "ply")
 
 
 def cmd_triangulate(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
-    say = (lambda *a: None) if args.quiet else (lambda *a: print(*a))
+    def say(*a: Any) -> None:
+        if not args.quiet:
+            print(*a)
+
     fmt = output_format(args)
     outputs = [args.out] + ([args.csv] if args.csv else [])
     if args.csv and os.path.abspath(args.csv) == os.path.abspath(args.out):

@@ -82,7 +82,7 @@ def read_observations(path: str, num_cameras: int) -> Observations:
     index_of: Dict[str, int] = {}
     labels: List[str] = []
     obs: List[Tuple[int, int, float, float]] = []
-    seen: set = set()
+    seen: set[Tuple[int, int]] = set()
     with f:
         reader = csv.reader(f)
         try:
