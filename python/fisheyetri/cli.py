@@ -94,6 +94,9 @@ def read_cameras(path: str, fmt: str = "auto") -> Tuple[List[ft.Camera], str]:
         cams = readers[fmt](path)
     except ft.error as e:
         msg = (getattr(e, "err", "") or str(e)).strip().replace("\n", " ")
+        # The C++ readers name the file themselves ("readX: <path>: what"); keep that, once.
+        if path in msg:
+            raise InputError(f"cannot read the {fmt} calibration: {msg}") from None
         raise InputError(f"{path}: cannot read the {fmt} calibration: {msg}") from None
     except (RuntimeError, ValueError) as e:  # e.g. a YAML/JSON parser error that is not a cv::Exception
         raise InputError(f"{path}: cannot read the {fmt} calibration: {e}") from None
@@ -129,6 +132,8 @@ def triangulate_tracks(
     a BatchArrays with the same array fields for several (tracks are independent: the values are
     those of one call)."""
     P = tracks.shape[0]
+    # Enough chunks to keep every thread busy (and the bar moving) on small inputs too.
+    chunk = max(1, min(chunk, -(-P // (4 * max(1, threads)))))
     chunks = list(ftio.iter_chunks(P, chunk))
     bar = None
     if progress is not False and P > 0:
@@ -226,7 +231,7 @@ def summary_lines(table: Dict[str, np.ndarray], elapsed: float, method_name: str
         f"{mean(table['residual'][finite])}"
     )
     rate = P / elapsed if elapsed > 0 else float("inf")
-    lines.append(f"method {method_name}, {threads} thread(s), {elapsed:.2f} s ({rate:.0f} points/s)")
+    lines.append(f"method {method_name}, {threads} thread(s), {elapsed:.2f} s ({rate:.3g} points/s)")
     return lines
 
 
