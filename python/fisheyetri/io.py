@@ -415,7 +415,7 @@ def write_colmap_points3d(
 ) -> int:
     """COLMAP ``points3D.txt`` of the points with finite coordinates and status OK.
 
-    POINT3D_ID is the point_id when every label is a positive integer, else the 1-based row;
+    POINT3D_ID is the point_id when the labels are distinct positive integers, else the 1-based row;
     IMAGE_ID is camera_id + 1; POINT2D_IDX the observation's index among that camera's
     observations in file order; ERROR the mean reprojection error in pixels; colour grey.
     """
@@ -423,6 +423,7 @@ def write_colmap_points3d(
 
     X = table["points"]
     numeric = all(str(p).isdigit() and int(str(p)) > 0 for p in point_ids)
+    numeric = numeric and len({int(str(p)) for p in point_ids}) == len(point_ids)  # "7" and "007" collide
     keep = [
         i for i in range(len(point_ids)) if int(table["status"][i]) == STATUS_OK and np.all(np.isfinite(X[i]))
     ]

@@ -163,6 +163,15 @@ def test_csv_and_colmap_output_formats(rig_files, tmp_path, capsys):
         assert len(track) == 2 * int(np.sum(np.isfinite(tracks[pid - 1, :, 0])))
         for image_id, p2d in zip(track[::2], track[1::2]):
             assert per_camera[image_id - 1][p2d] == pid - 1
+    # Distinct positive integer labels are COLMAP's POINT3D_IDs.
+    ids = [str(100 + k) for k in range(len(X))]
+    obs_ids = write_obs(tmp_path / "obs_ids.csv", tracks, ids)
+    out_ids = tmp_path / "ids.txt"
+    rc, _, err = run(["triangulate", "--cameras", rig, "--observations", obs_ids, "--out", out_ids, "--format", "colmap",
+                      "--method", "local", "--no-progress", "-q"], capsys)
+    assert rc == 0, err
+    got = sorted(int(l.split()[0]) for l in out_ids.read_text().splitlines() if not l.startswith("#"))
+    assert got == [100 + k for k in range(len(X))]
     out_csv = tmp_path / "only.dat"
     rc, _, err = run(["triangulate", "--cameras", rig, "--observations", obs, "--out", out_csv, "--format", "csv",
                       "--method", "algebraic", "--no-progress", "-q"], capsys)
