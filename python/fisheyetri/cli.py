@@ -24,6 +24,7 @@ import argparse
 import json
 import os
 import re
+import shutil
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -151,7 +152,8 @@ def triangulate_tracks(
                 disable=None if progress is None else False,
                 delay=0.0 if progress else 1.0,
                 leave=False,
-                dynamic_ncols=True,
+                # A terminal that reports no size (a bare pty) would give tqdm a width <= 0: no bar.
+                ncols=max(20, shutil.get_terminal_size((80, 24)).columns),
             )
 
     def run(span: Tuple[int, int]) -> Any:
