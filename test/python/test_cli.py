@@ -260,6 +260,7 @@ def test_threads_give_the_same_results_as_one_thread(tmp_path, capsys):
         rc, _, err = run(["triangulate", "--cameras", rig, "--observations", obs, "--out", out, "--method", "local",
                           "--threads", threads, "--progress"], capsys)
         assert rc == 0, err
+        assert "triangulating" in err and "/300" in err  # the forced tqdm bar, on stderr
         outs.append(out.read_text())
     assert outs[0] == outs[1]
 
