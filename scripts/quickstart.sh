@@ -43,7 +43,7 @@ case "$mode" in
         venv="$build_dir/venv"
         [ -x "$venv/bin/python" ] || /usr/bin/python3 -m venv "$venv"
         "$venv/bin/pip" install -q --upgrade pip
-        "$venv/bin/pip" install -q --config-settings=build-dir="$build_dir/python-wheel" '.[test]'
+        CMAKE_BUILD_PARALLEL_LEVEL="$jobs" "$venv/bin/pip" install -q --config-settings=build-dir="$build_dir/python-wheel" '.[test]'
         FISHEYETRI_SDP_HARNESS="$build_dir/test/sdp/fisheyetri_sdp_solve_file" \
             "$venv/bin/python" -m pytest test/python -q
         ;;
