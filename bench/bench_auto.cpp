@@ -11,6 +11,7 @@
 #include "certificate.hpp"
 #include "gauss_newton.hpp"
 #include "opencv2/fisheyetri.hpp"
+#include "observations.hpp"
 #include "rays.hpp"
 
 namespace ft = cv::fisheyetri;
@@ -27,13 +28,7 @@ double cpuSeconds() {
 
 detail::Rays raysOf(const ft::SyntheticInstance& inst) {
     detail::Rays rays;
-    for (size_t i = 0; i < inst.cameras.size(); ++i) {
-        cv::Vec3d b;
-        inst.cameras[i].liftPixel(inst.imagePoints[i], b);
-        const cv::Vec3d w = inst.cameras[i].R_world_from_cam() * b, c = inst.cameras[i].center();
-        rays.bearings.emplace_back(w[0], w[1], w[2]);
-        rays.centers.emplace_back(c[0], c[1], c[2]);
-    }
+    detail::liftToRays(inst.cameras, inst.imagePoints, &rays);
     return rays;
 }
 

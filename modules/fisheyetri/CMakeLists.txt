@@ -9,6 +9,7 @@ set(FISHEYETRI_SOURCES
   src/triangulation.cpp
   src/algebraic.cpp
   src/rays.cpp
+  src/observations.cpp
   src/local_refine.cpp
   src/gauss_newton.cpp
   src/certificate.cpp

@@ -11,6 +11,7 @@
 #include "certificate.hpp"
 #include "input.hpp"
 #include "local_refine.hpp"
+#include "observations.hpp"
 #include "rays.hpp"
 #include "sdp_method.hpp"
 
@@ -130,25 +131,10 @@ void runAuto(const detail::Rays& unit, const Eigen::Vector3d& x0, const Triangul
 // The triangulation of already-checked input: the core shared by triangulate and triangulatePoints.
 TriangulationResult triangulateChecked(const std::vector<Camera>& cameras, const std::vector<Vec2d>& pixels,
                                        const TriangulationParams& params) {
-    const int n = static_cast<int>(cameras.size());
     TriangulationResult result;
     result.method = params.method;
-    result.viewStatus.assign(n, LIFT_OK);
     detail::Rays rays;
-    bool allLifted = true;
-    for (int i = 0; i < n; ++i) {
-        Vec3d b;
-        result.viewStatus[i] = cameras[i].liftPixel(pixels[i], b);
-        if (result.viewStatus[i] != LIFT_OK) {
-            allLifted = false;
-            continue;
-        }
-        const Vec3d w = cameras[i].R_world_from_cam() * b;
-        const Vec3d c = cameras[i].center();
-        rays.bearings.emplace_back(w[0], w[1], w[2]);
-        rays.centers.emplace_back(c[0], c[1], c[2]);
-    }
-    if (!allLifted) {
+    if (!detail::liftToRays(cameras, pixels, &rays, &result.viewStatus)) {
         result.status = STATUS_OUTSIDE_VALID_REGION;
         return result;
     }
