@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -322,4 +323,15 @@ TEST(CalibrationIO, KalibrMalformedValuesRaiseCvExceptionNamingTheFile) {
     expectThrowMentioning([&] { ft::readKalibrCamchain(bad); }, {bad, "YAML error"});
     std::remove(path.c_str());
     std::remove(bad.c_str());
+}
+
+TEST(CalibrationIO, OmnidirJsonWriterWritesStrictJsonWithoutComments) {
+    const std::string path = ::testing::TempDir() + "fisheyetri_strict.json";
+    std::vector<cv::fisheyetri::Camera> cams{
+        cv::fisheyetri::Camera(cv::Matx33d(300, 0, 600, 0, 200, 400, 0, 0, 1), cv::noArray(), 0.5)};
+    cv::fisheyetri::writeOmnidirCalibration(path, cams);
+    std::ifstream in(path);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(std::string::npos, text.find("//"));
+    EXPECT_EQ(1u, cv::fisheyetri::readOmnidirCalibration(path).size());
 }

@@ -163,7 +163,9 @@ void writeOmnidirCalibration(const std::string& path, const std::vector<Camera>&
             ext.at<double>(static_cast<int>(i), 3 + k) = t[k];
         }
     }
-    fs.writeComment("a set of 6-tuples (rotation vector + translation vector) for each view");
+    // JSON has no comments: write the explanation only in YAML / XML, so a .json stays strict JSON.
+    if (!(fs.getFormat() == FileStorage::FORMAT_JSON))
+        fs.writeComment("a set of 6-tuples (rotation vector + translation vector) for each view");
     fs << "extrinsic_parameters" << ext;
     fs.release();
 }

@@ -25,7 +25,7 @@ enum LiftStatus {
 
 /** @brief A calibrated generalized camera: the unified (Mei) model of cv::omnidir plus its pose.
  *
- * Intrinsics follow cv::omnidir exactly @cite Mei2007 @cite Chesi2014: a world point X is moved to
+ * Intrinsics follow cv::omnidir exactly @cite Mei2007 @cite Chesi2014 : a world point X is moved to
  * the camera frame, \f$X_c = R X + t\f$, projected to the unit sphere \f$X_s = X_c/\|X_c\|\f$,
  * then to the normalized plane from a centre shifted by xi along the axis,
  * \f$m = (X_{s,1}, X_{s,2}) / (X_{s,3} + \xi)\f$, distorted by radial (k1, k2) and tangential
