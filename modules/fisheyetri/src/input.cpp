@@ -1,6 +1,8 @@
 // Boundary checks shared by the public functions.
 #include "input.hpp"
 
+#include <algorithm>
+
 namespace cv {
 namespace fisheyetri {
 namespace detail {
@@ -25,9 +27,14 @@ std::vector<double> readPoints(InputArray array, int dims, const char* where, co
                         "%d-channel vector (got %d x %d with %d channels)",
                         where, name, dims, dims, dims, dims, m.rows, m.cols, m.channels()));
     }
+    out.resize(flat.total());
+    if (flat.depth() == CV_64F && flat.isContinuous()) {  // the common case: no conversion, no copy
+        const double* p = flat.ptr<double>();
+        std::copy(p, p + out.size(), out.begin());
+        return out;
+    }
     Mat asDouble;
     flat.convertTo(asDouble, CV_64F);
-    out.resize(asDouble.total());
     for (int r = 0; r < asDouble.rows; ++r)
         for (int c = 0; c < dims; ++c) out[static_cast<size_t>(r) * dims + c] = asDouble.at<double>(r, c);
     return out;

@@ -10,6 +10,8 @@ bool liftToRays(const std::vector<Camera>& cameras, const std::vector<Vec2d>& pi
     const int n = static_cast<int>(cameras.size());
     rays->centers.clear();
     rays->bearings.clear();
+    rays->centers.reserve(n);
+    rays->bearings.reserve(n);
     if (viewStatus) viewStatus->assign(n, LIFT_OK);
     bool allLifted = true;
     for (int i = 0; i < n; ++i) {
