@@ -69,7 +69,7 @@ Candidate candidateFromEigenvector(const Rays& rays, const RelaxationFrame& fram
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(solution.X[0]);
     if (eig.info() != Eigen::Success) return Candidate();
     const Eigen::VectorXd v = eig.eigenvectors().col(0);
-    // Local monomials of degree 1 of clique 0 sit at indices 1..cliqueSize; the first three are delta.
+    // Gram basis of clique 0: 1, then the variables (delta first), so t(z) = (1, delta, ...).
     Eigen::Vector3d delta;
     for (int k = 0; k < 3; ++k) delta[k] = v[1 + k] / v[0];
     (void)relaxation;

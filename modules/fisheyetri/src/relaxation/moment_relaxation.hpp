@@ -61,13 +61,6 @@ public:
     /** Moments of the first-order monomials (delta_0..2, eta_0..n-1) from the solver's y. */
     Eigen::VectorXd firstMoments(const Eigen::VectorXd& y) const;
 
-    /** Block of the moment matrix of clique 0 and its local monomial -> variable index (-1 for
-     * the constant): used to extract a point from the Gram matrix (eigenvector method). */
-    int momentBlockSize() const { return static_cast<int>(cliques_[0].gram.size()); }
-    /** Global variable (0..2 delta, 3 + i eta_i) of local degree-1 monomial k of clique 0. */
-    int cliqueVariable(int clique, int k) const { return cliques_[clique].vars[k]; }
-    int cliqueSize(int clique) const { return static_cast<int>(cliques_[clique].vars.size()); }
-
 private:
     struct Clique {
         std::vector<int> vars;          // global variables, local order
@@ -95,7 +88,6 @@ private:
     int numMoments_ = 0;
     std::vector<int> varOfMoment_;                  // solver variable k -> moment id
     std::vector<int> kOfMoment_;                    // moment id -> solver variable (-1: constant or eliminated)
-    std::vector<std::vector<int>> momentKey_;       // moment id -> sorted (var, exp) flattened
     std::unordered_map<std::string, int> momentId_;
 
     // Per-point polynomials (local bases), filled by build().
