@@ -1,6 +1,7 @@
 // METHOD_AUTO throughput: points/s of ALGEBRAIC, AUTO and SDP through triangulate() and on the core
 // path (detail::Rays, normalized), the AUTO/ALGEBRAIC time ratio in the same run, and which step
-// certified. Prints a table and a JSON line. Usage: bench_auto [points=2000] [min_seconds=0.3] [only_n] [nosdp]
+// certified, and the same through the batch call triangulatePoints. Prints a table and a JSON line. Usage: bench_auto [points=2000] [min_seconds=0.3] [only_n] [nosdp]
+#include <cmath>
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
@@ -50,8 +51,8 @@ volatile double sink = 0.0;
 
 struct Row {
     int n = 0;
-    double alg = 0, autoApi = 0, sdp = 0, algCore = 0, autoCore = 0, gnCore = 0, cert1Core = 0;
-    int total = 0, by[4] = {0, 0, 0, 0}, nlopt = 0;
+    double alg = 0, autoApi = 0, algBatch = 0, autoBatch = 0, sdp = 0, algCore = 0, autoCore = 0, gnCore = 0, cert1Core = 0;
+    int total = 0, by[4] = {0, 0, 0, 0}, nlopt = 0, batchExact = 0;
 };
 
 }  // namespace
@@ -90,6 +91,38 @@ int main(int argc, char** argv) {
             const int few = std::min(points, 100);
             row.sdp = perPoint(few, minSeconds, [&](int i) { sink = sink + ft::triangulate(inst[i].cameras, inst[i].imagePoints, ps).residual; });
         }
+        // Batch path: triangulatePoints on one rig (instance 0's cameras) and every instance's true
+        // point projected into it with the same pixel noise; one thread. Checks happen once per
+        // call, not per point.
+        {
+            cv::RNG noise(7);
+            cv::Mat tracks(points, 2 * n, CV_64F);
+            for (int k = 0; k < points; ++k)
+                for (int v = 0; v < n; ++v) {
+                    const ft::Camera& c = inst[0].trueCameras[v];
+                    cv::Vec2d px(std::nan(""), std::nan(""));
+                    c.projectCam(c.R_cam_from_world * inst[k].point + c.t_cam_from_world, px);
+                    tracks.at<double>(k, 2 * v) = px[0] + noise.gaussian(s.imageNoise);
+                    tracks.at<double>(k, 2 * v + 1) = px[1] + noise.gaussian(s.imageNoise);
+                }
+            ft::setNumThreads(1);
+            const auto batch = [&](const ft::TriangulationParams& p) {
+                long calls = 0;
+                const double t0 = cpuSeconds();
+                double elapsed = 0.0;
+                do {
+                    const std::vector<ft::TriangulationResult> out = ft::triangulatePoints(inst[0].cameras, tracks, p);
+                    sink = sink + out.back().residual;
+                    calls += points;
+                    elapsed = cpuSeconds() - t0;
+                } while (elapsed < minSeconds);
+                return elapsed / calls;
+            };
+            row.algBatch = batch(pa);
+            row.autoBatch = batch(pu);
+            const std::vector<ft::TriangulationResult> out = ft::triangulatePoints(inst[0].cameras, tracks, pu);
+            for (const auto& r : out) row.batchExact += r.exact;
+        }
         // Core path: normalized rays in memory; the same steps as triangulateChecked minus lifting,
         // normalization and the per-view errors.
         detail::AutoOptions ao;
@@ -112,26 +145,29 @@ int main(int argc, char** argv) {
         rows.push_back(row);
     }
     std::printf("bench_auto: %d protocol points per n (eta_IN 1 px, eta_CE 0.5%%), one thread, CPU time in us/point\n", points);
-    std::printf("%4s | %9s %9s %9s %9s | %9s %9s %9s %9s %9s | %9s %11s | %7s %7s %7s %7s %6s\n", "n", "ALG", "AUTO",
-                "SDP", "AUTO/ALG", "ALGcore", "AUTOcore", "GNcore", "cert1", "core/ALG", "AUTO pt/s", "AUTOcore pt/s",
+    std::printf("%4s | %9s %9s %9s %9s | %9s %9s %9s %11s | %9s %9s %9s %9s %9s | %9s %11s | %7s %7s %7s %7s %6s\n", "n", "ALG", "AUTO",
+                "SDP", "AUTO/ALG", "ALGbatch", "AUTObatch", "batch/ALG", "batch pt/s", "ALGcore", "AUTOcore", "GNcore", "cert1", "core/ALG", "AUTO pt/s", "AUTOcore pt/s",
                 "cert1%", "cert2%", "SDP%", "none%", "nlopt");
     std::string json = "{\"bench\":\"bench_auto\",\"points\":" + std::to_string(points) + ",\"rows\":[";
     for (size_t k = 0; k < rows.size(); ++k) {
         const Row& r = rows[k];
         const double us = 1e6;
         auto pct = [&](int c) { return 100.0 * c / r.total; };
-        std::printf("%4d | %9.3f %9.3f %9.1f %9.1f | %9.3f %9.3f %9.3f %9.3f %9.1f | %9.0f %11.0f | %7.2f %7.2f %7.2f %7.2f %6d\n",
-                    r.n, r.alg * us, r.autoApi * us, r.sdp * us, r.autoApi / r.alg, r.algCore * us, r.autoCore * us,
+        std::printf("%4d | %9.3f %9.3f %9.1f %9.1f | %9.3f %9.3f %9.1f %11.0f | %9.3f %9.3f %9.3f %9.3f %9.1f | %9.0f %11.0f | %7.2f %7.2f %7.2f %7.2f %6d\n",
+                    r.n, r.alg * us, r.autoApi * us, r.sdp * us, r.autoApi / r.alg, r.algBatch * us, r.autoBatch * us,
+                    r.autoBatch / r.algBatch, static_cast<double>(r.batchExact) / r.total / r.autoBatch, r.algCore * us, r.autoCore * us,
                     r.gnCore * us, r.cert1Core * us, r.autoCore / r.algCore, pct(r.by[1] + r.by[2] + r.by[3]) / 100.0 / r.autoApi,
                     pct(r.by[1] + r.by[2] + r.by[3]) / 100.0 / r.autoCore, pct(r.by[1]), pct(r.by[2]), pct(r.by[3]),
                     pct(r.by[0]), r.nlopt);
-        char buf[700];
+        char buf[900];
         std::snprintf(buf, sizeof buf,
-                      "%s{\"n\":%d,\"us_algebraic\":%.4f,\"us_auto\":%.4f,\"us_sdp\":%.2f,\"ratio_auto_algebraic\":%.2f,"
+                      "%s{\"n\":%d,\"us_algebraic\":%.4f,\"us_auto\":%.4f,\"us_algebraic_batch\":%.4f,\"us_auto_batch\":%.4f,"
+                      "\"certified_points_per_s_batch\":%.0f,\"us_sdp\":%.2f,\"ratio_auto_algebraic\":%.2f,"
                       "\"us_algebraic_core\":%.4f,\"us_auto_core\":%.4f,\"us_gauss_newton_core\":%.4f,\"us_certificate1_core\":%.4f,"
                       "\"ratio_auto_algebraic_core\":%.2f,\"certified_points_per_s\":%.0f,\"certified_points_per_s_core\":%.0f,"
                       "\"share_lagrangian\":%.5f,\"share_convexity\":%.5f,\"share_sdp\":%.5f,\"share_none\":%.5f,\"nlopt_fallbacks\":%d}",
-                      k ? "," : "", r.n, r.alg * us, r.autoApi * us, r.sdp * us, r.autoApi / r.alg, r.algCore * us,
+                      k ? "," : "", r.n, r.alg * us, r.autoApi * us, r.algBatch * us, r.autoBatch * us,
+                      static_cast<double>(r.batchExact) / r.total / r.autoBatch, r.sdp * us, r.autoApi / r.alg, r.algCore * us,
                       r.autoCore * us, r.gnCore * us, r.cert1Core * us, r.autoCore / r.algCore,
                       pct(r.by[1] + r.by[2] + r.by[3]) / 100.0 / r.autoApi, pct(r.by[1] + r.by[2] + r.by[3]) / 100.0 / r.autoCore,
                       pct(r.by[1]) / 100, pct(r.by[2]) / 100, pct(r.by[3]) / 100, pct(r.by[0]) / 100, r.nlopt);

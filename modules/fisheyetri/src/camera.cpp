@@ -86,8 +86,18 @@ void Camera::validate(const char* where) const {
         CV_Error(Error::StsBadArg, format("%s: xi = %g; xi must be finite and >= 0", where, xi));
     if (!allFinite(R_cam_from_world.val, 9) || !allFinite(t_cam_from_world.val, 3))
         CV_Error(Error::StsBadArg, format("%s: the pose has non-finite entries", where));
-    const Matx33d E = R_cam_from_world.t() * R_cam_from_world - Matx33d::eye();
-    if (norm(E, NORM_INF) > 1e-6 || determinant(R_cam_from_world) < 0.0)
+    // max |(R^T R - I)_jk| by hand (cv::norm's generic path costs more than the rest of the checks).
+    const Matx33d& R = R_cam_from_world;
+    double orthoError = 0.0;
+    for (int j = 0; j < 3; ++j)
+        for (int k = j; k < 3; ++k) {
+            const double dot = R(0, j) * R(0, k) + R(1, j) * R(1, k) + R(2, j) * R(2, k);
+            orthoError = std::max(orthoError, std::abs(dot - (j == k ? 1.0 : 0.0)));
+        }
+    const double det = R(0, 0) * (R(1, 1) * R(2, 2) - R(1, 2) * R(2, 1)) -
+                       R(0, 1) * (R(1, 0) * R(2, 2) - R(1, 2) * R(2, 0)) +
+                       R(0, 2) * (R(1, 0) * R(2, 1) - R(1, 1) * R(2, 0));
+    if (!(orthoError <= 1e-6) || det < 0.0)
         CV_Error(Error::StsBadArg, format("%s: R is not a rotation (R^T R != I or det R < 0)", where));
     if (imageSize.width < 0 || imageSize.height < 0)
         CV_Error(Error::StsBadArg, format("%s: imageSize must be non-negative", where));

@@ -9,7 +9,14 @@ namespace detail {
 
 std::vector<double> readPoints(InputArray array, int dims, const char* where, const char* name) {
     std::vector<double> out;
-    if (array.empty()) return out;
+    readPoints(array, dims, where, name, &out);
+    return out;
+}
+
+void readPoints(InputArray array, int dims, const char* where, const char* name, std::vector<double>* result) {
+    std::vector<double>& out = *result;
+    out.clear();
+    if (array.empty()) return;
     Mat m = array.getMat();
     const int depth = m.depth();
     if (depth != CV_32F && depth != CV_64F)
@@ -31,13 +38,12 @@ std::vector<double> readPoints(InputArray array, int dims, const char* where, co
     if (flat.depth() == CV_64F && flat.isContinuous()) {  // the common case: no conversion, no copy
         const double* p = flat.ptr<double>();
         std::copy(p, p + out.size(), out.begin());
-        return out;
+        return;
     }
     Mat asDouble;
     flat.convertTo(asDouble, CV_64F);
     for (int r = 0; r < asDouble.rows; ++r)
         for (int c = 0; c < dims; ++c) out[static_cast<size_t>(r) * dims + c] = asDouble.at<double>(r, c);
-    return out;
 }
 
 Intrinsics intrinsicsOf(const Camera& camera) {

@@ -18,6 +18,9 @@ namespace detail {
  * vector/Mat of CV_32F or CV_64F; throws StsBadArg naming `where` and `name` otherwise. */
 std::vector<double> readPoints(InputArray array, int dims, const char* where, const char* name);
 
+/** The same into *out (its capacity is reused: no allocation once it is large enough). */
+void readPoints(InputArray array, int dims, const char* where, const char* name, std::vector<double>* out);
+
 /** The camera's intrinsics as a plain struct. */
 Intrinsics intrinsicsOf(const Camera& camera);
 

@@ -28,6 +28,10 @@ Rays normalized(const Rays& rays, const Normalization& nrm) {
     return out;
 }
 
+void normalizeInPlace(Rays* rays, const Normalization& nrm) {
+    for (auto& c : rays->centers) c = (c - nrm.origin) / nrm.scale;
+}
+
 double residual(const Rays& rays, const Eigen::Vector3d& x, Eigen::Vector3d* gradient) {
     const int n = rays.size();
     double f = 0.0;

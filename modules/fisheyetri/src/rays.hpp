@@ -29,6 +29,9 @@ Normalization normalizationOf(const Rays& rays);
 /** The rays in the normalized frame (bearings unchanged). */
 Rays normalized(const Rays& rays, const Normalization& nrm);
 
+/** The same, in place (no allocation). */
+void normalizeInPlace(Rays* rays, const Normalization& nrm);
+
 /** f(x) = (1/n) sum_i ||u_i(x) - w_i||^2 / 2 = 1 - g(x), u_i(x) = (x - c_i)/||x - c_i||:
  * the papers' criterion as a residual, free of the cancellation in 1 - cos. Gradient when
  * non-null: -(1/n) sum_i (I - u_i u_i^T) w_i / r_i. */

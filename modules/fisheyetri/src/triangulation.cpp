@@ -65,21 +65,24 @@ void checkParams(const TriangulationParams& p, const char* where) {
         CV_Error(Error::StsBadArg, format("%s: degenerateTol >= 0, localXtolRel > 0 and localMaxIterations >= 1 required", where));
 }
 
-// Fills the per-view errors, g and f of `point` (world frame).
-void describePoint(const std::vector<Camera>& cameras, const std::vector<Vec2d>& pixels,
-                   const detail::Rays& rays, const Eigen::Vector3d& point, TriangulationResult* r) {
-    const int n = rays.size();
+// Fills the per-view errors, g and f of the point xn of the normalized frame (world point
+// origin + scale * xn). The criterion and the angles are invariant under the normalization.
+void describePoint(const std::vector<Camera>& cameras, const std::vector<Vec2d>& pixels, const detail::Rays& unit,
+                   const detail::Normalization& nrm, const Eigen::Vector3d& xn, TriangulationResult* r) {
+    const int n = unit.size();
+    const Eigen::Vector3d point = nrm.origin + nrm.scale * xn;
     r->point = Vec3d(point.x(), point.y(), point.z());
-    r->residual = detail::residual(rays, point);
+    r->residual = detail::residual(unit, xn);
     r->cost = 1.0 - r->residual;
-    r->angularErrors.assign(n, 0.0);
-    r->reprojectionErrors.assign(n, std::numeric_limits<double>::quiet_NaN());
+    r->angularErrors.resize(n);
+    r->reprojectionErrors.resize(n);
     for (int i = 0; i < n; ++i) {
-        r->angularErrors[i] = detail::angularError(rays.centers[i], rays.bearings[i], point);
+        r->angularErrors[i] = detail::angularError(unit.centers[i], unit.bearings[i], xn);
         Vec2d p;
         const Camera& cam = cameras[i];
-        if (cam.projectCam(cam.R_cam_from_world * r->point + cam.t_cam_from_world, p) == LIFT_OK)
-            r->reprojectionErrors[i] = norm(p - pixels[i]);
+        r->reprojectionErrors[i] = cam.projectCam(cam.R_cam_from_world * r->point + cam.t_cam_from_world, p) == LIFT_OK
+                                       ? norm(p - pixels[i])
+                                       : std::numeric_limits<double>::quiet_NaN();
     }
 }
 
@@ -128,34 +131,49 @@ void runAuto(const detail::Rays& unit, const Eigen::Vector3d& x0, const Triangul
     }
 }
 
-// The triangulation of already-checked input: the core shared by triangulate and triangulatePoints.
-TriangulationResult triangulateChecked(const std::vector<Camera>& cameras, const std::vector<Vec2d>& pixels,
-                                       const TriangulationParams& params) {
-    TriangulationResult result;
+// Resets every field of *r to its default, keeping the capacity of its per-view vectors.
+void resetResult(TriangulationResult* r) {
+    std::vector<double> angular = std::move(r->angularErrors), reprojection = std::move(r->reprojectionErrors);
+    std::vector<int> views = std::move(r->viewStatus);
+    *r = TriangulationResult();
+    angular.clear(), reprojection.clear(), views.clear();
+    r->angularErrors = std::move(angular);
+    r->reprojectionErrors = std::move(reprojection);
+    r->viewStatus = std::move(views);
+}
+
+// The triangulation of already-checked input: the core shared by triangulate and
+// triangulatePoints. Writes every field of *out; allocates only when a per-view vector of *out
+// (or the thread's ray buffer) has to grow.
+void triangulateChecked(const std::vector<Camera>& cameras, const std::vector<Vec2d>& pixels,
+                        const TriangulationParams& params, TriangulationResult* out) {
+    thread_local detail::Rays unitBuffer;
+    resetResult(out);
+    TriangulationResult& result = *out;
     result.method = params.method;
-    detail::Rays rays;
-    if (!detail::liftToRays(cameras, pixels, &rays, &result.viewStatus)) {
+    detail::Rays& unit = unitBuffer;
+    if (!detail::liftToRays(cameras, pixels, &unit, &result.viewStatus)) {
         result.status = STATUS_OUTSIDE_VALID_REGION;
-        return result;
+        return;
     }
-    const detail::Normalization nrm = detail::normalizationOf(rays);
+    const detail::Normalization nrm = detail::normalizationOf(unit);
     if (!(nrm.scale > 1e-12 * (1.0 + nrm.origin.norm()))) {
         result.status = STATUS_DEGENERATE;  // zero baseline: depth is not observable
-        return result;
+        return;
     }
-    const detail::Rays unit = detail::normalized(rays, nrm);
+    detail::normalizeInPlace(&unit, nrm);
     const detail::AlgebraicSolution alg = detail::solveAlgebraic(unit, params.degenerateTol);
     if (alg.degenerate) {
         result.status = STATUS_DEGENERATE;
-        return result;
+        return;
     }
     Eigen::Vector3d xn = alg.point;
     result.status = STATUS_OK;
     if (params.method == METHOD_AUTO) {
         runAuto(unit, alg.point, params, &result, &xn);
-        describePoint(cameras, pixels, rays, nrm.origin + nrm.scale * xn, &result);
+        describePoint(cameras, pixels, unit, nrm, xn, &result);
         if (std::isfinite(result.residualLowerBound)) result.gap = result.residual - result.residualLowerBound;
-        return result;
+        return;
     }
     if (params.method == METHOD_LOCAL || params.method == METHOD_SDP) {
         detail::LocalOptions options;
@@ -207,9 +225,8 @@ TriangulationResult triangulateChecked(const std::vector<Camera>& cameras, const
         si.gap = sdp.info.gap;
         si.solveTime = sdp.info.solveTime;
     }
-    describePoint(cameras, pixels, rays, nrm.origin + nrm.scale * xn, &result);
+    describePoint(cameras, pixels, unit, nrm, xn, &result);
     if (std::isfinite(result.residualLowerBound)) result.gap = result.residual - result.residualLowerBound;
-    return result;
 }
 
 void checkCameras(const std::vector<Camera>& cameras, const char* where) {
@@ -232,17 +249,21 @@ TriangulationResult triangulate(const std::vector<Camera>& cameras, InputArray i
     if (cameras.size() < 2)
         CV_Error(Error::StsBadArg, format("%s: need at least two views (got %d cameras)", where, static_cast<int>(cameras.size())));
     checkCameras(cameras, where);
-    const std::vector<double> uv = detail::readPoints(imagePoints, 2, where, "imagePoints");
+    thread_local std::vector<double> uv;  // reused: no allocation per call
+    thread_local std::vector<Vec2d> pixels;
+    detail::readPoints(imagePoints, 2, where, "imagePoints", &uv);
     if (uv.size() != 2 * cameras.size())
         CV_Error(Error::StsBadArg, format("%s: imagePoints has %d points for %d cameras; need one per camera",
                                           where, static_cast<int>(uv.size() / 2), static_cast<int>(cameras.size())));
-    std::vector<Vec2d> pixels(cameras.size());
+    pixels.resize(cameras.size());
     for (size_t i = 0; i < cameras.size(); ++i) {
         pixels[i] = Vec2d(uv[2 * i], uv[2 * i + 1]);
         if (!std::isfinite(pixels[i][0]) || !std::isfinite(pixels[i][1]))
             CV_Error(Error::StsBadArg, format("%s: imagePoints[%d] is not finite", where, static_cast<int>(i)));
     }
-    return triangulateChecked(cameras, pixels, params);
+    TriangulationResult result;
+    triangulateChecked(cameras, pixels, params, &result);
+    return result;
 }
 
 std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& cameras, InputArray imagePoints,
@@ -262,8 +283,13 @@ std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& ca
     else
         CV_Error(Error::StsBadArg, format("%s: imagePoints must be (P, V, 2), (P, 2V) or P x V 2-channel with V = %d cameras",
                                           where, V));
-    Mat flat;
-    m.reshape(1, P).convertTo(flat, CV_64F);
+    Mat flat;  // (P, 2V) doubles: a view of the input when it is already CV_64F and continuous
+    if (m.depth() == CV_64F && m.isContinuous()) flat = m.reshape(1, P);
+    else {
+        Mat converted;  // continuous, whatever the input's strides
+        m.convertTo(converted, CV_64F);
+        flat = converted.reshape(1, P);
+    }
     std::vector<TriangulationResult> results(static_cast<size_t>(P));
     // One track: independent of every other, so any thread count gives identical results.
     auto track = [&](int p, std::vector<Camera>& seenCams, std::vector<Vec2d>& seenPixels, std::vector<int>& seenIndex) {
@@ -290,18 +316,30 @@ std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& ca
             }
             return;
         }
-        const TriangulationResult seen = triangulateChecked(seenCams, seenPixels, params);
-        r = seen;  // per-view arrays are re-laid over all V cameras, NaN where not seen
+        if (static_cast<int>(seenCams.size()) == V) {  // every view seen: no re-indexing
+            triangulateChecked(seenCams, seenPixels, params, &r);
+            return;
+        }
+        thread_local TriangulationResult seen;  // its per-view vectors are reused across tracks
+        triangulateChecked(seenCams, seenPixels, params, &seen);
+        // The per-view arrays are re-laid over all V cameras, NaN where not seen. They are moved
+        // out of `seen` around the copy of its scalar fields, and back after, for reuse.
+        std::vector<double> angular = std::move(seen.angularErrors), reprojection = std::move(seen.reprojectionErrors);
+        std::vector<int> views = std::move(seen.viewStatus);
+        r = seen;
         r.angularErrors.assign(V, std::numeric_limits<double>::quiet_NaN());
         r.reprojectionErrors.assign(V, std::numeric_limits<double>::quiet_NaN());
         r.viewStatus.assign(V, LIFT_NOT_OBSERVED);
         for (size_t k = 0; k < seenIndex.size(); ++k) {
-            r.viewStatus[seenIndex[k]] = seen.viewStatus[k];
-            if (!seen.angularErrors.empty()) {
-                r.angularErrors[seenIndex[k]] = seen.angularErrors[k];
-                r.reprojectionErrors[seenIndex[k]] = seen.reprojectionErrors[k];
+            r.viewStatus[seenIndex[k]] = views[k];
+            if (!angular.empty()) {
+                r.angularErrors[seenIndex[k]] = angular[k];
+                r.reprojectionErrors[seenIndex[k]] = reprojection[k];
             }
         }
+        seen.angularErrors = std::move(angular);
+        seen.reprojectionErrors = std::move(reprojection);
+        seen.viewStatus = std::move(views);
     };
     const int threads = getNumThreads();
     auto range = [&](const Range& rg) {
