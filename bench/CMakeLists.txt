@@ -8,3 +8,6 @@ target_include_directories(bench_auto PRIVATE ${PROJECT_SOURCE_DIR}/modules/fish
 add_subdirectory(sdp)
 add_executable(bench_batch bench_batch.cpp)
 target_link_libraries(bench_batch PRIVATE fisheyetri)
+add_executable(auto_limits_study auto_limits_study.cpp)
+target_link_libraries(auto_limits_study PRIVATE fisheyetri)
+target_include_directories(auto_limits_study PRIVATE ${PROJECT_SOURCE_DIR}/modules/fisheyetri/src)

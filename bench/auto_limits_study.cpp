@@ -1,0 +1,106 @@
+// Where METHOD_AUTO stops certifying (prints figures; not a test):
+//  1. optima on the cheirality boundary (one ray turned 95..130 degrees away from the point):
+//     how many local optima end there, and what the dense SDP fallback does with them;
+//  2. the correlatively sparse SDP as a fallback for many views: exact share and time per point
+//     for n = 8..64 on the protocol (eta_IN 1 px, eta_CE 0.5 %).
+//
+//   auto_limits_study [--boundary=400] [--sparse=10] [--max-views=64]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include <Eigen/Geometry>
+#include <opencv2/core/utility.hpp>
+
+#include "algebraic.hpp"
+#include "certificate.hpp"
+#include "observations.hpp"
+#include "opencv2/fisheyetri.hpp"
+#include "rays.hpp"
+#include "sdp_method.hpp"
+
+namespace ft = cv::fisheyetri;
+namespace detail = cv::fisheyetri::detail;
+
+int main(int argc, char** argv) {
+    cv::CommandLineParser cli(argc, argv,
+                              "{boundary | 400 | random diverging-ray scenes}"
+                              "{sparse | 10 | instances per n for the sparse SDP}"
+                              "{max-views | 64 | largest n for the sparse SDP}");
+    const int scenes = cli.get<int>("boundary"), perN = cli.get<int>("sparse"), maxViews = cli.get<int>("max-views");
+
+    std::mt19937 rng(3);
+    std::normal_distribution<double> N;
+    std::uniform_real_distribution<double> U;
+    int onBoundary = 0, atInfinity = 0, interior = 0, sdpExact = 0, sdpBoundValid = 0, sdpSolved = 0;
+    for (int k = 0; k < scenes; ++k) {
+        const int n = 2 + k % 3;
+        detail::Rays rays;
+        const Eigen::Vector3d X(N(rng), N(rng), 5.0 + N(rng));
+        for (int i = 0; i < n; ++i) {
+            const Eigen::Vector3d c(2.0 * N(rng), 2.0 * N(rng), 0.3 * N(rng));
+            Eigen::Vector3d w = (X - c).normalized();
+            if (i == 0) {
+                const Eigen::Vector3d axis = w.cross(Eigen::Vector3d(N(rng), N(rng), N(rng))).normalized();
+                w = Eigen::AngleAxisd((95.0 + 35.0 * U(rng)) * M_PI / 180.0, axis) * w;
+            } else {
+                w = (w + 0.01 * Eigen::Vector3d(N(rng), N(rng), N(rng))).normalized();
+            }
+            rays.centers.push_back(c);
+            rays.bearings.push_back(w);
+        }
+        const detail::Rays unit = detail::normalized(rays, detail::normalizationOf(rays));
+        const detail::AlgebraicSolution alg = detail::solveAlgebraic(unit, 1e-12);
+        if (alg.degenerate) continue;
+        detail::AutoOptions o;
+        detail::SdpTriangulator sdp;
+        const detail::AutoOutcome a = detail::solveAuto(unit, alg.point, o, &sdp);
+        if (!a.onBoundary) {
+            ++interior;
+            continue;
+        }
+        if (a.point.norm() > 0.99 * o.local.maxDistance) {
+            ++atInfinity;
+            continue;
+        }
+        ++onBoundary;
+        const detail::SdpOutcome s = sdp.solve(unit, a.point, o.sdp);
+        sdpExact += s.exact;
+        sdpSolved += s.info.status == ft::sdp::Status::SOLVED || s.info.status == ft::sdp::Status::SOLVED_INACCURATE;
+        sdpBoundValid += std::isfinite(s.residualLowerBound) && s.residualLowerBound <= a.residual * (1.0 + 1e-9);
+    }
+    std::printf("1. diverging rays, %d scenes (n = 2..4): interior optimum %d, at infinity %d, on the cheirality boundary %d\n",
+                scenes, interior, atInfinity, onBoundary);
+    std::printf("   dense SDP on the boundary optima: solved %d, finite bound <= f %d, exact %d (of %d)\n", sdpSolved,
+                sdpBoundValid, sdpExact, onBoundary);
+
+    std::printf("2. sparse SDP fallback on the protocol (eta_IN 1 px, eta_CE 0.5%%), %d instances per n\n", perN);
+    std::printf("%5s %8s %12s\n", "n", "exact", "ms/point");
+    for (int n = 8; n <= maxViews; n *= 2) {
+        ft::SyntheticSettings s;
+        s.numCameras = n;
+        s.imageNoise = 1.0;
+        s.calibrationError = 0.5;
+        int exact = 0;
+        double ms = 0.0;
+        for (int k = 0; k < perN; ++k) {
+            const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+            detail::Rays rays;
+            detail::liftToRays(inst.cameras, inst.imagePoints, &rays);
+            const detail::Rays unit = detail::normalized(rays, detail::normalizationOf(rays));
+            const detail::AlgebraicSolution alg = detail::solveAlgebraic(unit, 1e-12);
+            detail::AutoOptions o;
+            const detail::AutoOutcome a = detail::solveAuto(unit, alg.point, o, nullptr);
+            detail::SdpOptions so = o.sdp;
+            so.sparse = true;
+            detail::SdpTriangulator sdp;
+            const auto t0 = std::chrono::steady_clock::now();
+            exact += sdp.solve(unit, a.point, so).exact;
+            ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        }
+        std::printf("%5d %5d/%-3d %12.1f\n", n, exact, perN, ms / perN);
+        std::fflush(stdout);
+    }
+    return 0;
+}
