@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 #include <limits>
 
 #include "convert.hpp"
@@ -327,7 +328,7 @@ void bindTriangulation(py::module_& m) {
                     py::gil_scoped_release release;
                     part = ft::triangulatePoints(cams, rows, params);
                 }
-                b.results.insert(b.results.end(), part.begin(), part.end());
+                b.results.insert(b.results.end(), std::make_move_iterator(part.begin()), std::make_move_iterator(part.end()));
                 if (PyErr_CheckSignals() != 0) throw py::error_already_set();
             }
             b.results.resize(static_cast<size_t>(P));

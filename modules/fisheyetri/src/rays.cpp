@@ -85,7 +85,18 @@ bool isFeasible(const Rays& rays, const Eigen::Vector3d& x, double minDistance, 
 
 double angularError(const Eigen::Vector3d& center, const Eigen::Vector3d& bearing, const Eigen::Vector3d& x) {
     const Eigen::Vector3d d = x - center;
-    return std::atan2(d.cross(bearing).norm(), d.dot(bearing));
+    const double s = d.cross(bearing).norm(), c = d.dot(bearing);
+    // Small angles (the common case): the Taylor series of atan(t), t = tan(theta) <= 0.1, to
+    // t^17; the first omitted term is below 6e-20 of the result. About ten times cheaper than
+    // libm's correctly rounded atan2, which handles everything else.
+    if (c > 0.0 && s <= 0.1 * c) {
+        const double t = s / c, t2 = t * t;
+        const double series =
+            1.0 - t2 * (1.0 / 3 - t2 * (1.0 / 5 - t2 * (1.0 / 7 - t2 * (1.0 / 9 - t2 * (1.0 / 11 - t2 * (1.0 / 13 -
+            t2 * (1.0 / 15 - t2 * (1.0 / 17))))))));
+        return t * series;
+    }
+    return std::atan2(s, c);
 }
 
 }  // namespace detail
