@@ -86,6 +86,19 @@ void describePoint(const std::vector<Camera>& cameras, const std::vector<Vec2d>&
     }
 }
 
+// The embedded solver's report as the public SolverInfo.
+void describeSolver(const sdp::Info& info, SolverInfo* si) {
+    si->status = static_cast<int>(info.status);
+    si->statusName = sdp::toString(info.status);
+    si->iterations = info.iterations;
+    si->primalObjective = info.primalObjective;
+    si->dualObjective = info.dualObjective;
+    si->primalResidual = info.primalResidual;
+    si->dualResidual = info.dualResidual;
+    si->gap = info.gap;
+    si->solveTime = info.solveTime;
+}
+
 // METHOD_AUTO on the normalized rays (see certificate.hpp); the statuses follow METHOD_LOCAL's.
 void runAuto(const detail::Rays& unit, const Eigen::Vector3d& x0, const TriangulationParams& params,
              TriangulationResult* result, Eigen::Vector3d* xn) {
@@ -118,16 +131,7 @@ void runAuto(const detail::Rays& unit, const Eigen::Vector3d& x0, const Triangul
     }
     if (a.sdpRan) {
         result->iterations += a.sdpInfo.iterations;
-        SolverInfo& si = result->solver;
-        si.status = static_cast<int>(a.sdpInfo.status);
-        si.statusName = sdp::toString(a.sdpInfo.status);
-        si.iterations = a.sdpInfo.iterations;
-        si.primalObjective = a.sdpInfo.primalObjective;
-        si.dualObjective = a.sdpInfo.dualObjective;
-        si.primalResidual = a.sdpInfo.primalResidual;
-        si.dualResidual = a.sdpInfo.dualResidual;
-        si.gap = a.sdpInfo.gap;
-        si.solveTime = a.sdpInfo.solveTime;
+        describeSolver(a.sdpInfo, &result->solver);
     }
 }
 
@@ -214,16 +218,7 @@ void triangulateChecked(const std::vector<Camera>& cameras, const std::vector<Ve
         }
         result.status = sdp.exact ? STATUS_OK : STATUS_NOT_CERTIFIED;
         result.iterations += sdp.info.iterations;
-        SolverInfo& si = result.solver;
-        si.status = static_cast<int>(sdp.info.status);
-        si.statusName = sdp::toString(sdp.info.status);
-        si.iterations = sdp.info.iterations;
-        si.primalObjective = sdp.info.primalObjective;
-        si.dualObjective = sdp.info.dualObjective;
-        si.primalResidual = sdp.info.primalResidual;
-        si.dualResidual = sdp.info.dualResidual;
-        si.gap = sdp.info.gap;
-        si.solveTime = sdp.info.solveTime;
+        describeSolver(sdp.info, &result.solver);
     }
     describePoint(cameras, pixels, unit, nrm, xn, &result);
     if (std::isfinite(result.residualLowerBound)) result.gap = result.residual - result.residualLowerBound;
