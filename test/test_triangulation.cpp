@@ -167,6 +167,21 @@ TEST(Triangulate, DivergingRaysReportBehindCamera) {
     }
 }
 
+TEST(Triangulate, AutoReportsAnOptimumOnACameraCentreAsDegenerate) {
+    // a's ray passes through b's centre; b's ray leaves it away from a's ray. The criterion then
+    // tends to 0 as the point approaches b's centre along b's ray: the optimum sits on the eps
+    // constraint, where depth along b's ray is not observable. It must not come back certified.
+    ft::Camera a(kK, cv::noArray(), 0.5, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0));
+    ft::Camera b(kK, cv::noArray(), 0.5, cv::Vec3d(0, 0, 0), cv::Vec3d(-1, 0, -2));  // centre (1, 0, 2)
+    std::vector<cv::Vec2d> uv(2);
+    ASSERT_EQ(ft::LIFT_OK, a.projectCam(cv::Vec3d(1, 0, 2), uv[0]));
+    ASSERT_EQ(ft::LIFT_OK, b.projectCam(cv::Vec3d(0.3, 0.2, 1), uv[1]));
+    const ft::TriangulationResult r = ft::triangulate({a, b}, uv);
+    EXPECT_EQ(ft::STATUS_DEGENERATE, r.status) << ft::statusToString(r.status) << " point " << r.point << " f " << r.residual << " it " << r.iterations;
+    EXPECT_FALSE(r.exact);
+    EXPECT_LT(cv::norm(r.point - b.center()), 1e-3);  // the best point known is still returned
+}
+
 TEST(Triangulate, PixelOutsideValidRegionReportsStatus) {
     ft::Camera a(kK, cv::noArray(), 1.5, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0));
     ft::Camera b(kK, cv::noArray(), 1.5, cv::Vec3d(0, 0, 0), cv::Vec3d(-1, 0, 0));

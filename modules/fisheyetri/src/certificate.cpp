@@ -267,13 +267,23 @@ Certificate convexityCertificate(const Rays& rays, const Eigen::Vector3d& x, con
     return out;
 }
 
+bool atCentre(const Rays& rays, const Eigen::Vector3d& x, double minDistance) {
+    for (int i = 0; i < rays.size(); ++i)
+        if ((x - rays.centers[i]).norm() <= kAtCentreFactor * minDistance) return true;
+    return false;
+}
+
 AutoOutcome solveAuto(const Rays& rays, const Eigen::Vector3d& x0, const AutoOptions& o, SdpTriangulator* sdp) {
     AutoOutcome out;
     out.local = solveGaussNewton(rays, x0, o.local);
     out.point = out.local.point;
     out.residual = out.local.residual;
     if (!out.local.feasible) return out;
-    out.onBoundary = out.local.minCosine <= 1e-9 || out.point.norm() > 0.99 * o.local.maxDistance;
+    // An optimum against a constraint (cheirality, the distance eps from a centre, or rho) is
+    // not certified: the multipliers of certificate 1 do not exist there (an active cheirality
+    // zeroes a diagonal block of L) and the SDP's tolerance is not AUTO's.
+    out.onBoundary = out.local.minCosine <= 1e-9 || out.point.norm() > 0.99 * o.local.maxDistance ||
+                     atCentre(rays, out.point, o.local.minDistance);
     if (out.onBoundary) return out;
 
     const Certificate c1 = lagrangianCertificate(rays, out.point, o.certificate);

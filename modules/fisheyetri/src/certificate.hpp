@@ -111,10 +111,17 @@ struct AutoOutcome {
     GaussNewtonSolution local;   //!< the local solve
     bool sdpRan = false;
     sdp::Info sdpInfo;           //!< when sdpRan
-    /** The local optimum is on the cheirality boundary or at rho: no certificate is attempted
-     * (the caller maps this to BEHIND_CAMERA / DEGENERATE as METHOD_LOCAL does). */
+    /** The local optimum is on the cheirality boundary, at eps from a centre or at rho: no
+     * certificate is attempted (the caller maps this to BEHIND_CAMERA / DEGENERATE). */
     bool onBoundary = false;
 };
+
+/** A point within this many times eps of a camera centre is on the eps constraint (the optimum
+ * collapsed onto a centre, where depth is not observable). */
+constexpr double kAtCentreFactor = 10.0;
+
+/** True when x is within kAtCentreFactor * minDistance of some centre. */
+bool atCentre(const Rays& rays, const Eigen::Vector3d& x, double minDistance);
 
 /** METHOD_AUTO on normalized rays from the algebraic estimate x0: local solve -> certificate 1 ->
  * certificate 2 -> METHOD_SDP re-centred at the local point (via `sdp`, may be null to skip) ->

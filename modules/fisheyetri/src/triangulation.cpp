@@ -120,6 +120,8 @@ void runAuto(const detail::Rays& unit, const Eigen::Vector3d& x0, const Triangul
     if (!a.local.feasible) result->status = STATUS_NOT_CONVERGED;
     if (a.point.norm() > 0.99 * o.local.maxDistance)
         result->status = detail::minCosine(unit, x0) < 0.0 ? STATUS_BEHIND_CAMERA : STATUS_DEGENERATE;
+    else if (detail::atCentre(unit, a.point, o.local.minDistance))
+        result->status = STATUS_DEGENERATE;  // the optimum collapsed onto a camera centre
     else if (result->status == STATUS_OK && detail::minCosine(unit, a.point) <= 1e-9)
         result->status = STATUS_BEHIND_CAMERA;
     if (result->status == STATUS_OK && !a.exact) result->status = STATUS_NOT_CERTIFIED;

@@ -37,7 +37,7 @@ enum TriangulationMethod {
 /** @brief Per-point outcome of a triangulation (a numerical outcome, never an exception). */
 enum TriangulationStatus {
     STATUS_OK = 0,                    //!< the point was estimated (and certified where the method certifies)
-    STATUS_DEGENERATE = 1,            //!< parallel rays or zero baseline: depth not determined
+    STATUS_DEGENERATE = 1,            //!< parallel rays, zero baseline, or (METHOD_AUTO) an optimum on a camera centre: depth not determined
     STATUS_BEHIND_CAMERA = 2,         //!< no point in front of every camera fits: the rays diverge
     STATUS_OUTSIDE_VALID_REGION = 3,  //!< a pixel lies outside its camera's valid region (see viewStatus)
     STATUS_NOT_CERTIFIED = 4,         //!< a certifying method could not prove global optimality
@@ -54,7 +54,8 @@ struct CV_EXPORTS TriangulationParams {
     /** Method, a TriangulationMethod. Default METHOD_AUTO (certified at close to LOCAL's speed). */
     int method = METHOD_AUTO;
     /** The papers' eps: the point keeps a distance >= minDistanceRel * scale from every centre,
-     * scale being the largest distance of a centre from the centres' mean. Default 1e-6. */
+     * scale being the largest distance of a centre from the centres' mean. METHOD_AUTO reports a
+     * local optimum within 10 * minDistanceRel * scale of a centre as STATUS_DEGENERATE. Default 1e-6. */
     double minDistanceRel = 1e-6;
     /** The papers' rho: the point stays within maxDistanceRel * scale of the centres' mean
      * (the papers bound ||x||; we bound the distance from the rig, which is origin-free).
