@@ -2,10 +2,21 @@
 // exact rate, how often each extraction certifies by itself (before any polish), dense vs sparse
 // tightness, and the median time per point.
 //
-//   sdp_method_study [--systems=500] [--seed=2014]
+//   sdp_method_study [--systems=500] [--seed=2014] [--cells=study|test] [--relax=dense,sparse]
+//                    [--dump=failing.txt] [--starts=20]
+//
+// --cells=test runs the cells of test/test_sdp_method.cpp (seed 77, 250 systems: pass
+// --seed=77 --systems=250 for the same instances) as the test does (the SDP only where
+// triangulate(METHOD_SDP) runs it); 'exact%' is then the test's count. With --starts > 0 every non-exact instance is compared
+// with a multi-start of LOCAL ('ms-better': the multi-start found a strictly better feasible
+// point, so the local estimate was not the global optimum) and the false certificates and bound
+// violations are counted over all instances. --dump writes each non-exact instance (normalized
+// rays, local estimate, f, bound) for study.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <random>
+#include <string>
 #include <vector>
 
 #include <opencv2/core/utility.hpp>
@@ -23,7 +34,8 @@ namespace detail = cv::fisheyetri::detail;
 namespace {
 
 struct Tally {
-    int systems = 0, exact = 0, momentsAlone = 0, eigenvectorAlone = 0, solved = 0;
+    int systems = 0, exact = 0, twoStages = 0, momentsAlone = 0, eigenvectorAlone = 0, solved = 0, msBetter = 0, falseCert = 0,
+        boundViolations = 0, notRun = 0;
     std::vector<double> ms;
 };
 
@@ -39,56 +51,149 @@ double median(std::vector<double> v) {
     return v[v.size() / 2];
 }
 
+// The best feasible local optimum over `starts` starts in the normalized frame (as the test's).
+double multiStart(const detail::Rays& unit, int starts, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    double best = std::numeric_limits<double>::infinity();
+    for (int s = 0; s < starts; ++s) {
+        Eigen::Vector3d x0;
+        if (s % 2 == 0) {
+            const int i = s / 2 % unit.size();
+            x0 = unit.centers[i] + std::pow(10.0, 1.5 * U(rng) + 0.5) * unit.bearings[i];
+        } else {
+            x0 = 3.0 * Eigen::Vector3d(U(rng), U(rng), U(rng));
+        }
+        const detail::LocalSolution sol = detail::refineLocal(unit, x0, detail::LocalOptions());
+        if (sol.feasible && sol.residual < best) best = sol.residual;
+    }
+    return best;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-    cv::CommandLineParser cli(argc, argv, "{systems | 500 | systems per cell}{seed | 2014 | generator seed}");
+    cv::CommandLineParser cli(argc, argv,
+                              "{systems | 500 | systems per cell}{seed | 2014 | generator seed}"
+                              "{cells | study | study or test}{relax | dense,sparse | relaxations}"
+                              "{cheirality | 0 | tightened stage: cheirality multipliers 0 constant, 1 SOS over (1, eta), 2 SOS over (1, delta, eta)}"
+                              "{box | true | tightened stage: box localizers}{tighten | true | second, tightened stage when the first fails}"
+                              "{verbose | 0 | print the solver report of the first N instances per cell}{sdpverbose | false | solver iterations}"
+                              "{tol | 1e-8 | solver tolerance (triangulate's default sdpTolerance)}{ntfallback | true | NT fallback}"
+                              "{dump | | file for the non-exact instances}{starts | 0 | multi-start of LOCAL per instance}");
     const int systems = cli.get<int>("systems");
     const uint64_t seed = static_cast<uint64_t>(cli.get<double>("seed"));
+    const bool testCells = cli.get<std::string>("cells") == "test";
+    const std::string relax = cli.get<std::string>("relax");
+    const std::string dumpPath = cli.get<std::string>("dump");
+    const int starts = cli.get<int>("starts");
+    const int cheirality = cli.get<int>("cheirality");
+    const int verbose = cli.get<int>("verbose");
+    const bool sdpVerbose = cli.get<bool>("sdpverbose");
+    FILE* dump = dumpPath.empty() ? nullptr : std::fopen(dumpPath.c_str(), "w");
+    const bool box = cli.get<bool>("box"), tighten = cli.get<bool>("tighten");
+    std::printf("tightened stage %s: cheirality multipliers %d, box localizers %d\n", tighten ? "on" : "off", cheirality, box ? 1 : 0);
     std::printf("METHOD_SDP study, %d systems per cell, seed %llu; 'alone' = the raw extracted point passes the\n"
                 "Theorem 2 test without polish (moments: first-order moments; eigvec: smallest Gram eigenvector)\n\n",
                 systems, static_cast<unsigned long long>(seed));
-    std::printf("%-6s %2s %-22s %8s %10s %10s %8s %10s\n", "relax", "n", "cell", "exact%", "moments%", "eigvec%", "solved%", "median ms");
+    std::printf("%-6s %2s %-22s %8s %10s %10s %8s %10s %9s %9s %6s %6s %8s\n", "relax", "n", "cell", "exact%", "moments%",
+                "eigvec%", "solved%", "median ms", "not-run", "ms-better", "false", "bound>", "2-stage%");
     struct CellSpec {
-        const char* name;
+        std::string name;
+        int n;
         double eta, ce;
         bool outlier;
     };
-    const CellSpec cells[] = {{"eta_IN=1", 1.0, 0.0, false}, {"eta_CE=1", 0.0, 1.0, false},
-                              {"eta_IN=1,eta_CE=1", 1.0, 1.0, false}, {"outlier,eta_IN=1", 1.0, 0.0, true}};
-    detail::SdpTriangulator triangulator;
-    for (bool sparse : {false, true}) {
+    std::vector<CellSpec> cells;
+    if (testCells) {
         for (int n : {2, 3, 4}) {
-            for (const CellSpec& cell : cells) {
-                if (cell.outlier && n != 4) continue;
-                ft::SyntheticSettings s;
-                s.numCameras = n;
-                s.imageNoise = cell.eta;
-                s.calibrationError = cell.ce;
-                s.outlier = cell.outlier;
-                s.seed = seed;
-                Tally t;
-                detail::SdpOptions options;
-                options.sparse = sparse;
-                for (int k = 0; k < systems; ++k) {
-                    const detail::Rays rays = unitRays(ft::makeSyntheticInstance(s, static_cast<uint64_t>(k)));
-                    const detail::AlgebraicSolution alg = detail::solveAlgebraic(rays, 1e-12);
-                    const detail::LocalSolution local = detail::refineLocal(rays, alg.point, detail::LocalOptions());
-                    const auto t0 = std::chrono::steady_clock::now();
-                    const detail::SdpOutcome out = triangulator.solve(rays, local.point, options);
-                    t.ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-                    ++t.systems;
-                    t.exact += out.exact;
-                    t.solved += out.info.status == cv::fisheyetri::sdp::SOLVED;
-                    t.momentsAlone += detail::certifies(out.fromMoments.residual, out.fromMoments.feasible, out.residualLowerBound, options);
-                    t.eigenvectorAlone += detail::certifies(out.fromEigenvector.residual, out.fromEigenvector.feasible, out.residualLowerBound, options);
-                }
-                std::printf("%-6s %2d %-22s %8.1f %10.1f %10.1f %8.1f %10.3f\n", sparse ? "sparse" : "dense", n, cell.name,
-                            100.0 * t.exact / t.systems, 100.0 * t.momentsAlone / t.systems,
-                            100.0 * t.eigenvectorAlone / t.systems, 100.0 * t.solved / t.systems, median(t.ms));
-                std::fflush(stdout);
-            }
+            cells.push_back({"eta_IN=0.5", n, 0.5, 0.0, false});
+            cells.push_back({"eta_IN=2", n, 2.0, 0.0, false});
+            cells.push_back({"eta_CE=0.5", n, 0.0, 0.5, false});
+            cells.push_back({"eta_CE=2", n, 0.0, 2.0, false});
+        }
+        cells.push_back({"outlier,IN=1,CE=1", 4, 1.0, 1.0, true});
+        cells.push_back({"outlier,IN=2,CE=1", 4, 2.0, 1.0, true});
+    } else {
+        for (int n : {2, 3, 4}) {
+            cells.push_back({"eta_IN=1", n, 1.0, 0.0, false});
+            cells.push_back({"eta_CE=1", n, 0.0, 1.0, false});
+            cells.push_back({"eta_IN=1,eta_CE=1", n, 1.0, 1.0, false});
+            if (n == 4) cells.push_back({"outlier,eta_IN=1", n, 1.0, 0.0, true});
         }
     }
+    detail::SdpTriangulator triangulator;
+    for (bool sparse : {false, true}) {
+        if (relax.find(sparse ? "sparse" : "dense") == std::string::npos) continue;
+        for (const CellSpec& cell : cells) {
+            ft::SyntheticSettings s;
+            s.numCameras = cell.n;
+            s.imageNoise = cell.eta;
+            s.calibrationError = cell.ce;
+            s.outlier = cell.outlier;
+            s.seed = seed;
+            Tally t;
+            detail::SdpOptions options;
+            options.sparse = sparse;
+            options.tighten = tighten;
+            options.tightened.cheirality = static_cast<detail::CheiralityMultiplier>(cheirality);
+            options.tightened.boxLocalizers = box;
+            options.settings.verbose = sdpVerbose;
+            options.settings.tolerance = cli.get<double>("tol");
+            options.settings.ntFallback = cli.get<bool>("ntfallback");
+            for (int k = 0; k < systems; ++k) {
+                const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, static_cast<uint64_t>(k));
+                const detail::Rays rays = unitRays(inst);
+                const detail::AlgebraicSolution alg = detail::solveAlgebraic(rays, 1e-12);
+                const detail::LocalSolution local = detail::refineLocal(rays, alg.point, detail::LocalOptions());
+                const auto t0 = std::chrono::steady_clock::now();
+                const detail::SdpOutcome out = triangulator.solve(rays, local.point, options);
+                t.ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+                ++t.systems;
+                if (k < verbose)
+                    std::printf("  k %d f %.6e lower %.6e exact %d %s\n", k, out.residual, out.residualLowerBound, out.exact ? 1 : 0,
+                                out.info.report().c_str());
+                bool exact = out.exact;
+                double lower = out.residualLowerBound, fBest = out.residual;
+                if (testCells) {
+                    ft::TriangulationParams params;
+                    params.method = ft::METHOD_SDP;
+                    params.sdpSparse = sparse;
+                    const ft::TriangulationResult r = ft::triangulate(inst.cameras, inst.imagePoints, params);
+                    // The SDP runs only where triangulate runs it (status OK after LOCAL).
+                    if (r.solver.status < 0) {
+                        ++t.notRun;
+                        exact = false;
+                    }
+                }
+                t.exact += exact;
+                t.twoStages += out.stages > 1;
+                t.solved += out.info.status == cv::fisheyetri::sdp::SOLVED;
+                t.momentsAlone += detail::certifies(out.fromMoments.residual, out.fromMoments.feasible, out.residualLowerBound, options);
+                t.eigenvectorAlone += detail::certifies(out.fromEigenvector.residual, out.fromEigenvector.feasible, out.residualLowerBound, options);
+                double msf = std::numeric_limits<double>::quiet_NaN();
+                if (starts > 0) {
+                    msf = multiStart(rays, starts, static_cast<uint32_t>(k));
+                    if (std::isfinite(lower) && lower > msf * (1.0 + 1e-9) + 1e-15) ++t.boundViolations;
+                    if (out.exact && msf < fBest * (1.0 - 1e-9) - 1e-15) ++t.falseCert;
+                    if (!exact && msf < fBest * (1.0 - 1e-9) - 1e-15) ++t.msBetter;
+                }
+                if (dump && !exact) {
+                    std::fprintf(dump, "cell %s n %d k %d sparse %d status %d f %.17g lower %.17g ms %.17g\n", cell.name.c_str(),
+                                 cell.n, k, sparse ? 1 : 0, static_cast<int>(out.info.status), fBest, lower, msf);
+                    std::fprintf(dump, "x0 %.17g %.17g %.17g\n", local.point.x(), local.point.y(), local.point.z());
+                    for (int i = 0; i < rays.size(); ++i)
+                        std::fprintf(dump, "ray %.17g %.17g %.17g %.17g %.17g %.17g\n", rays.centers[i].x(), rays.centers[i].y(),
+                                     rays.centers[i].z(), rays.bearings[i].x(), rays.bearings[i].y(), rays.bearings[i].z());
+                }
+            }
+            std::printf("%-6s %2d %-22s %8.1f %10.1f %10.1f %8.1f %10.3f %9d %9d %6d %6d %8.1f\n", sparse ? "sparse" : "dense", cell.n,
+                        cell.name.c_str(), 100.0 * t.exact / t.systems, 100.0 * t.momentsAlone / t.systems,
+                        100.0 * t.eigenvectorAlone / t.systems, 100.0 * t.solved / t.systems, median(t.ms), t.notRun,
+                        t.msBetter, t.falseCert, t.boundViolations, 100.0 * t.twoStages / t.systems);
+            std::fflush(stdout);
+        }
+    }
+    if (dump) std::fclose(dump);
     return 0;
 }

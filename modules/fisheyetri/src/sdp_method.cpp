@@ -81,36 +81,40 @@ bool certifies(double residual, bool feasible, double residualLowerBound, const 
     return residual - residualLowerBound <= std::max(options.certRelTol * residual, options.certAbsTol);
 }
 
-SdpOutcome SdpTriangulator::solve(const Rays& rays, const Eigen::Vector3d& x0, const SdpOptions& options) {
-    const int n = rays.size();
-    std::unique_ptr<Shape>& shape = shapes_[{n, options.sparse}];
+SdpTriangulator::Shape& SdpTriangulator::shapeFor(int n, bool sparse, const RelaxationOptions& relaxation) {
+    std::unique_ptr<Shape>& shape =
+        shapes_[std::make_tuple(n, sparse, static_cast<int>(relaxation.cheirality), relaxation.boxLocalizers)];
     if (!shape) {
         shape.reset(new Shape());
-        shape->relaxation.reset(new MomentRelaxation(n, options.sparse));
+        shape->relaxation.reset(new MomentRelaxation(n, sparse, relaxation));
     }
-    SdpOutcome out;
-    out.point = x0;
-    out.residual = residual(rays, x0);
+    return *shape;
+}
 
-    const RelaxationFrame frame = makeFrame(rays, x0, options.minDistance, options.maxDistance);
-    const double constant = shape->relaxation->build(rays, frame, &shape->problem);
-    out.info = sdp::solve(shape->problem, options.settings, shape->workspace, &shape->solution);
-    const bool solved = out.info.status == sdp::SOLVED || out.info.status == sdp::SOLVED_INACCURATE;
-    if (!solved) return out;
+void SdpTriangulator::solveStage(const Rays& rays, const RelaxationFrame& frame, const RelaxationOptions& relaxation,
+                                 const SdpOptions& options, SdpOutcome* out) {
+    Shape& shape = shapeFor(rays.size(), options.sparse, relaxation);
+    const double constant = shape.relaxation->build(rays, frame, &shape.problem);
+    out->info = sdp::solve(shape.problem, options.settings, shape.workspace, &shape.solution);
+    ++out->stages;
+    const bool solved = out->info.status == sdp::SOLVED || out->info.status == sdp::SOLVED_INACCURATE;
+    if (!solved) return;
 
-    out.residualLowerBound = lowerBoundFromSolution(frame, constant, shape->problem, shape->solution);
+    // Every stage's bound is valid: keep the largest.
+    out->residualLowerBound =
+        std::max(out->residualLowerBound, lowerBoundFromSolution(frame, constant, shape.problem, shape.solution));
 
-    out.fromMoments = candidateFromMoments(rays, frame, *shape->relaxation, shape->solution, options);
-    out.fromEigenvector = candidateFromEigenvector(rays, frame, *shape->relaxation, shape->solution, options);
+    out->fromMoments = candidateFromMoments(rays, frame, *shape.relaxation, shape.solution, options);
+    out->fromEigenvector = candidateFromEigenvector(rays, frame, *shape.relaxation, shape.solution, options);
     {
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(shape->solution.Z[0], Eigen::EigenvaluesOnly);
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(shape.solution.Z[0], Eigen::EigenvaluesOnly);
         const Eigen::VectorXd ev = eig.eigenvalues();
         const double top = std::max(ev.maxCoeff(), 1e-300);
-        out.momentRank = static_cast<int>((ev.array() > 1e-6 * top).count());
+        out->momentRank = static_cast<int>((ev.array() > 1e-6 * top).count());
     }
-    // Best feasible point: the local estimate, or the polished moment candidate if better.
-    Candidate best = describe(rays, x0, options);
-    for (const Candidate* c : {&out.fromMoments, &out.fromEigenvector}) {
+    // Best feasible point: the one so far, or a polished candidate if better.
+    Candidate best = describe(rays, out->point, options);
+    for (const Candidate* c : {&out->fromMoments, &out->fromEigenvector}) {
         if (!c->valid) continue;
         Candidate polished = *c;
         if (options.polish && c->feasible) {
@@ -122,9 +126,19 @@ SdpOutcome SdpTriangulator::solve(const Rays& rays, const Eigen::Vector3d& x0, c
         }
         if (polished.feasible && (!best.feasible || polished.residual < best.residual)) best = polished;
     }
-    out.point = best.point;
-    out.residual = best.residual;
-    out.exact = certifies(best.residual, best.feasible, out.residualLowerBound, options);
+    out->point = best.point;
+    out->residual = best.residual;
+    out->exact = certifies(best.residual, best.feasible, out->residualLowerBound, options);
+}
+
+SdpOutcome SdpTriangulator::solve(const Rays& rays, const Eigen::Vector3d& x0, const SdpOptions& options) {
+    SdpOutcome out;
+    out.point = x0;
+    out.residual = residual(rays, x0);
+    // One frame for both stages: the box localizers' bounds hold on the sublevel set of f(x0).
+    const RelaxationFrame frame = makeFrame(rays, x0, options.minDistance, options.maxDistance);
+    solveStage(rays, frame, options.relaxation, options, &out);
+    if (!out.exact && options.tighten) solveStage(rays, frame, options.tightened, options, &out);
     return out;
 }
 

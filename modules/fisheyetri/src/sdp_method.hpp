@@ -4,6 +4,7 @@
 
 #include <map>
 #include <memory>
+#include <tuple>
 
 #include "opencv2/fisheyetri/sdp.hpp"
 #include "rays.hpp"
@@ -15,6 +16,17 @@ namespace detail {
 
 struct SdpOptions {
     bool sparse = false;          //!< correlatively sparse relaxation (cliques {x, y_i})
+    /** The relaxation solved first (default: the papers' lowest-degree multipliers). */
+    RelaxationOptions relaxation;
+    /** When the first relaxation does not certify, solve `tightened` too (same frame) and keep
+     * the larger of the two bounds (both are valid). */
+    bool tighten = true;
+    RelaxationOptions tightened = tightenedDefault();
+    static RelaxationOptions tightenedDefault() {
+        RelaxationOptions o;
+        o.boxLocalizers = true;
+        return o;
+    }
     double minDistance = 1e-6;    //!< eps (normalized frame)
     double maxDistance = 1e6;     //!< rho (normalized frame)
     /** Theorem 2 test: f(x) - f_lower <= max(certRelTol f(x), certAbsTol). */
@@ -37,7 +49,8 @@ struct SdpOutcome {
     double residual = std::numeric_limits<double>::infinity();  //!< f at point
     double residualLowerBound = -std::numeric_limits<double>::infinity();  //!< f_lower from the SOS side
     bool exact = false;           //!< Theorem 2 holds within the stated tolerance
-    sdp::Info info;
+    sdp::Info info;               //!< the last relaxation solved
+    int stages = 0;               //!< relaxations solved (2: the tightened one was needed)
     Candidate fromMoments;        //!< first-order moments, before polish
     Candidate fromEigenvector;    //!< smallest eigenvector of the Gram matrix (the papers' way)
     int momentRank = 0;           //!< numerical rank of the (clique 0) moment matrix
@@ -79,7 +92,11 @@ private:
         sdp::Workspace workspace;
         sdp::Solution solution;
     };
-    std::map<std::pair<int, bool>, std::unique_ptr<Shape>> shapes_;
+    Shape& shapeFor(int n, bool sparse, const RelaxationOptions& relaxation);
+    /** One relaxation: build, solve, bound, candidates; updates `out` (best point, max bound). */
+    void solveStage(const Rays& rays, const RelaxationFrame& frame, const RelaxationOptions& relaxation,
+                    const SdpOptions& options, SdpOutcome* out);
+    std::map<std::tuple<int, bool, int, bool>, std::unique_ptr<Shape>> shapes_;
 };
 
 }  // namespace detail

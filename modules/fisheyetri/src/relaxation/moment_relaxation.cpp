@@ -11,6 +11,33 @@ namespace cv {
 namespace fisheyetri {
 namespace detail {
 
+void distanceBounds(const Rays& rays, double f0, double minDistance, double maxDistance, std::vector<double>* dLow,
+                    std::vector<double>* dHigh) {
+    const int n = rays.size();
+    const double pi = 3.14159265358979323846;
+    dLow->assign(n, minDistance);
+    dHigh->resize(n);
+    for (int i = 0; i < n; ++i) (*dHigh)[i] = maxDistance + rays.centers[i].norm();
+    const double cmin = 1.0 - n * std::max(f0, 0.0) * (1.0 + 1e-9) - 1e-15;
+    if (!(cmin > 0.0) || !std::isfinite(cmin)) return;
+    const double theta = std::acos(std::min(1.0, cmin));
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            if (i == j) continue;
+            const Eigen::Vector3d base = rays.centers[j] - rays.centers[i];
+            const double b = base.norm();
+            if (!(b > 0.0)) continue;
+            const double phi = std::acos(std::max(-1.0, std::min(1.0, rays.bearings[i].dot(rays.bearings[j]))));
+            if (phi - 2.0 * theta > 0.0) {
+                const double gamma = std::min(phi - 2.0 * theta, pi / 2);
+                (*dHigh)[i] = std::min((*dHigh)[i], b / std::sin(gamma) * (1.0 + 1e-6));
+            }
+            const double angleJ = std::acos(std::max(-1.0, std::min(1.0, -base.dot(rays.bearings[j]) / b)));
+            const double lo = angleJ - theta, hi = angleJ + theta;
+            if (lo > 0.0 && hi < pi) (*dLow)[i] = std::max((*dLow)[i], b * std::min(std::sin(lo), std::sin(hi)) * (1.0 - 1e-6));
+        }
+}
+
 RelaxationFrame makeFrame(const Rays& rays, const Eigen::Vector3d& x0, double minDistance, double maxDistance) {
     RelaxationFrame frame;
     frame.x0 = x0;
@@ -21,6 +48,7 @@ RelaxationFrame makeFrame(const Rays& rays, const Eigen::Vector3d& x0, double mi
     frame.sigma = frame.tau * s;
     frame.minDistance = minDistance;
     frame.maxDistance = maxDistance;
+    distanceBounds(rays, f0, minDistance, maxDistance, &frame.dLow, &frame.dHigh);
     return frame;
 }
 
@@ -50,7 +78,8 @@ int MomentRelaxation::addMoment(const std::vector<std::pair<int, int>>& monomial
     return id;
 }
 
-MomentRelaxation::MomentRelaxation(int numViews, bool sparse) : n_(numViews), sparse_(sparse) {
+MomentRelaxation::MomentRelaxation(int numViews, bool sparse, const RelaxationOptions& options)
+    : n_(numViews), sparse_(sparse), options_(options) {
     if (numViews < 2) throw std::invalid_argument("MomentRelaxation: need at least two views");
     const int N = 3 + n_;
     if (!sparse_ && N > 24) throw std::invalid_argument("MomentRelaxation: the dense relaxation supports up to 21 views");
@@ -95,10 +124,44 @@ MomentRelaxation::MomentRelaxation(int numViews, bool sparse) : n_(numViews), sp
         etaMoment_.push_back(cliques_[c].moment[cliques_[c].basis.variable(sparse_ ? 3 : 3 + i)]);
     }
     // Constant multipliers s_j >= 0 (the lowest degree, as in the paper): one scalar L(m_j) >= 0
-    // per inequality, the solver's LP block.
+    // per inequality, the solver's LP block. With CheiralityMultiplier ETA / FULL the cheirality
+    // constraints get SOS multipliers of degree 2 instead: the localizing matrix L(m_j v v^T) >= 0
+    // over v = (1, eta) or (1, delta, eta) of the clique (its (0, 0) entry is L(m_j)).
+    int lpRows = 0, psdBlocks = static_cast<int>(cliques_.size());
     for (int i = 0; i < n_; ++i)
-        for (int kind = 0; kind < 3; ++kind) localizers_.push_back({sparse_ ? i : 0, static_cast<int>(localizers_.size())});
-    localizers_.push_back({0, static_cast<int>(localizers_.size())});
+        for (int kind = 0; kind < 3; ++kind) {
+            Localizer loc;
+            loc.clique = sparse_ ? i : 0;
+            if (kind == 1 && options_.cheirality != CheiralityMultiplier::CONSTANT) {
+                Clique& cl = cliques_[loc.clique];
+                const int nv = static_cast<int>(cl.vars.size());
+                loc.block = psdBlocks++;
+                loc.basis.push_back(0);
+                for (int k = options_.cheirality == CheiralityMultiplier::FULL ? 0 : 3; k < nv; ++k) loc.basis.push_back(cl.basis.variable(k));
+                loc.support = {0, cl.basis.variable(0), cl.basis.variable(1), cl.basis.variable(2)};  // w.q is affine in delta
+                registerLocalizer(loc);
+            } else {
+                loc.row = lpRows++;
+            }
+            localizers_.push_back(loc);
+        }
+    {
+        Localizer loc;
+        loc.row = lpRows++;
+        localizers_.push_back(loc);
+    }
+    if (options_.boxLocalizers)
+        for (int i = 0; i < n_; ++i) {
+            Localizer loc;
+            loc.clique = sparse_ ? i : 0;
+            const Clique& cl = cliques_[loc.clique];
+            const int eta = cl.basis.variable(sparse_ ? 3 : 3 + i);
+            loc.block = psdBlocks++;
+            loc.basis = {0, cl.basis.variable(0), cl.basis.variable(1), cl.basis.variable(2)};
+            loc.support = {0, eta, cl.basis.product(eta, eta)};
+            registerLocalizer(loc);
+            localizers_.push_back(loc);
+        }
     for (int k = 0; k < 3; ++k) firstMoment_.push_back(cliques_[0].moment[cliques_[0].basis.variable(k)]);
     for (int i = 0; i < n_; ++i) firstMoment_.push_back(etaMoment_[i]);
 
@@ -109,6 +172,27 @@ MomentRelaxation::MomentRelaxation(int numViews, bool sparse) : n_(numViews), sp
         varOfMoment_.push_back(id);
     }
     recordStructure();
+}
+
+void MomentRelaxation::registerLocalizer(const Localizer& loc) {
+    Clique& cl = cliques_[loc.clique];
+    const int nv = static_cast<int>(cl.vars.size());
+    auto globalMonomial = [&](int m) {
+        std::vector<std::pair<int, int>> mono;
+        for (int k = 0; k < nv; ++k) {
+            const int e = cl.basis.exponent(m, k);
+            if (e > 0) mono.emplace_back(cl.vars[k], e);
+        }
+        std::sort(mono.begin(), mono.end());
+        return mono;
+    };
+    for (size_t a = 0; a < loc.basis.size(); ++a)
+        for (size_t b = a; b < loc.basis.size(); ++b)
+            for (int g : loc.support) {
+                const int m = cl.basis.product(g, cl.basis.product(loc.basis[a], loc.basis[b]));
+                if (m < 0) throw std::logic_error("MomentRelaxation: a localizer of degree > 4");
+                if (cl.moment[m] < 0) cl.moment[m] = addMoment(globalMonomial(m));
+            }
 }
 
 void MomentRelaxation::recordStructure() {
@@ -127,6 +211,8 @@ void MomentRelaxation::recordStructure() {
     frame.sigma = 0.61;
     frame.minDistance = 0.013;
     frame.maxDistance = 7.0;
+    frame.dLow.assign(n_, 0.011);
+    frame.dHigh.assign(n_, 13.0);
     recorded_ = false;
     build(rays, frame, &layout_);
     recorded_ = true;
@@ -187,7 +273,21 @@ double MomentRelaxation::build(const Rays& rays, const RelaxationFrame& frame, s
             addScaled(xk, Polynomial::variable(B, k), sigma / frame.maxDistance);
             addScaled(m, multiply(B, xk, xk), -1.0);
         }
-        inequality_.back() = m;
+        inequality_[3 * n_] = m;
+    }
+    for (size_t j = 3 * n_ + 1; j < localizers_.size(); ++j) {
+        // Box localizer of view i: (s - lo)(hi - s) / tau^2 = (eta + L)(H - eta), s = 1 + tau eta,
+        // lo = r0 / dHigh = 1 - tau L, hi = r0 / dLow = 1 + tau H.
+        const int i = static_cast<int>(j) - (3 * n_ + 1);
+        const MonomialBasis& B = cliques_[localizers_[j].clique].basis;
+        const int etaLocal = sparse_ ? 3 : 3 + i;
+        const double r0 = (frame.x0 - rays.centers[i]).norm();
+        // Clamped at 0: x0 itself (eta = 0) stays feasible whatever the round-off.
+        const double L = std::max(0.0, (1.0 - r0 / frame.dHigh[i]) / tau), H = std::max(0.0, (r0 / frame.dLow[i] - 1.0) / tau);
+        Polynomial lower = Polynomial::constant(B, L), upper = Polynomial::constant(B, H);
+        addScaled(lower, Polynomial::variable(B, etaLocal), 1.0);
+        addScaled(upper, Polynomial::variable(B, etaLocal), -1.0);
+        inequality_[j] = multiply(B, lower, upper);
     }
     for (auto& m : inequality_) normalizeMaxAbs(m);
 
@@ -222,7 +322,12 @@ void MomentRelaxation::emit(sdp::Problem* problem, bool record, double tau) {
         slotOf_.clear();
         problem->psdBlockSizes.clear();
         for (const auto& c : cliques_) problem->psdBlockSizes.push_back(static_cast<int>(c.gram.size()));
-        problem->lpSize = static_cast<int>(localizers_.size());
+        int lpRows = 0;
+        for (const auto& loc : localizers_) {
+            if (loc.block >= 0) problem->psdBlockSizes.push_back(static_cast<int>(loc.basis.size()));
+            else ++lpRows;
+        }
+        problem->lpSize = lpRows;
         problem->A.assign(K, {});
     } else {
         if (problem->A.size() != layout_.A.size() || problem->psdBlockSizes != layout_.psdBlockSizes) *problem = layout_;
@@ -289,14 +394,32 @@ void MomentRelaxation::emit(sdp::Problem* problem, bool record, double tau) {
                 flush(static_cast<int>(c), a, b);
             }
     }
-    // Inequalities with constant multipliers: L(m_j) = sum_g m_g v_g >= 0 (LP block).
-    const int lpBlock = static_cast<int>(cliques_.size());
+    // Inequalities with constant multipliers: L(m_j) = sum_g m_g v_g >= 0 (LP block); with SOS
+    // multipliers, the localizing matrices L(m_j v_a v_b) (PSD blocks after the cliques').
+    int lpBlock = static_cast<int>(cliques_.size());
+    for (const auto& loc : localizers_)
+        if (loc.block >= 0) ++lpBlock;
     for (size_t j = 0; j < localizers_.size(); ++j) {
-        const Clique& cl = cliques_[localizers_[j].clique];
+        const Localizer& loc = localizers_[j];
+        const Clique& cl = cliques_[loc.clique];
         const Polynomial& m = inequality_[j];
+        if (loc.block >= 0) {
+            const int size = static_cast<int>(loc.basis.size());
+            for (int a = 0; a < size; ++a)
+                for (int b = a; b < size; ++b) {
+                    const int ab = cl.basis.product(loc.basis[a], loc.basis[b]);
+                    for (int g : loc.support)
+                        if (m.coef[g] != 0.0) accumulate(cl.moment[cl.basis.product(g, ab)], m.coef[g]);
+                    for (int g = 0; g < cl.basis.size(); ++g)
+                        if (m.coef[g] != 0.0 && std::find(loc.support.begin(), loc.support.end(), g) == loc.support.end())
+                            throw std::logic_error("MomentRelaxation: an inequality outside its localizer's support");
+                    flush(loc.block, a, b);
+                }
+            continue;
+        }
         for (int g = 0; g < cl.basis.size(); ++g)
             if (m.coef[g] != 0.0) accumulate(cl.moment[g], m.coef[g]);
-        flush(lpBlock, localizers_[j].row, localizers_[j].row);
+        flush(lpBlock, loc.row, loc.row);
     }
     // Objective: minimize sum_a o_a v_a  <=>  (D) maximize b^T y with b = -o.
     for (size_t c = 0; c < cliques_.size(); ++c) {

@@ -28,12 +28,46 @@ struct RelaxationFrame {
     double sigma = 1.0;
     double minDistance = 1e-6;  //!< eps (normalized frame)
     double maxDistance = 1e6;   //!< rho: ||x|| <= rho (normalized frame)
+    /** Bounds dLow_i <= ||x - c_i|| <= dHigh_i valid on the sublevel set {f <= f(x0)} of the
+     * feasible set (distanceBounds()); used by the box localizers. */
+    std::vector<double> dLow, dHigh;
 };
+
+/** Bounds on ||x - c_i|| over the feasible points with f(x) <= f0 (the only ones that matter for
+ * the minimum when a feasible point with f = f0 is known).
+ *
+ * On that set every view's cosine is >= 1 - n f0 (the n terms 1 - cos_j >= 0 sum to n f <= n f0),
+ * so x - c_i lies in the cone of half-angle theta = acos(1 - n f0) about w_i. For two views i, j
+ * with baseline b = ||c_j - c_i||, the sine rule in the triangle (c_i, c_j, x) gives
+ * ||x - c_i|| = b sin(beta) / sin(gamma), beta the angle at c_j, gamma the angle at x, with
+ * gamma in [phi - 2 theta, phi + 2 theta] (phi = angle(w_i, w_j)) and beta within theta of the
+ * angle between c_i - c_j and w_j; hence ||x - c_i|| <= b / sin(min(phi - 2 theta, pi/2)) when
+ * phi > 2 theta, and ||x - c_i|| >= b min(sin(beta_lo), sin(beta_hi)) when that interval lies in
+ * (0, pi). Falls back to eps and rho + ||c_i||; a relative margin of 1e-6 covers round-off. */
+void distanceBounds(const Rays& rays, double f0, double minDistance, double maxDistance, std::vector<double>* dLow,
+                    std::vector<double>* dHigh);
 
 /** The frame for rays and a local estimate x0 (tau from f(x0), clamped to [1e-8, 0.3]). */
 RelaxationFrame makeFrame(const Rays& rays, const Eigen::Vector3d& x0, double minDistance, double maxDistance);
 
-/** Structure of the relaxation for n views, built once per (n, sparse) and reused.
+/** Degree of the SOS multipliers s_j of the cheirality constraints w_i.(x - c_i) >= 0. */
+enum class CheiralityMultiplier {
+    CONSTANT = 0,  //!< s_j >= 0 a scalar (the papers' lowest degree): one LP entry L(m_j) >= 0
+    ETA = 1,       //!< s_j SOS over {1, eta}: localizing matrix L(m_j v v^T), v = (1, eta), no new moments
+    FULL = 2       //!< s_j SOS over {1, delta, eta}: localizing matrix over (1, delta, eta), adds delta^3 moments
+};
+
+/** What the relaxation contains beyond the papers' lowest-degree one. */
+struct RelaxationOptions {
+    CheiralityMultiplier cheirality = CheiralityMultiplier::CONSTANT;
+    /** Box localizers: the valid bound (y_i - 1/dHigh_i)(1/dLow_i - y_i) >= 0 (distanceBounds())
+     * with an SOS multiplier over (1, delta): the localizing matrix L(b_i(z) v v^T), v = (1, delta),
+     * uses only moments the moment matrix already has (eta_i^2 delta_k delta_l). It bounds the
+     * moments eta_i^2 delta^2 that the lowest-degree relaxation leaves free, which is where it fails. */
+    bool boxLocalizers = false;
+};
+
+/** Structure of the relaxation for n views, built once per (n, sparse, options) and reused.
  *
  * Moment (dual) form, which is the (D) side of the solver: y = the moments of degree <= 4 of z,
  * free; Z = the moment matrix over the Gram basis {1, delta, eta, eta_i delta_k} (the monomials of
@@ -47,10 +81,11 @@ RelaxationFrame makeFrame(const Rays& rays, const Eigen::Vector3d& x0, double mi
  * {delta, eta_i}, one moment matrix of size 15 per clique. */
 class MomentRelaxation {
 public:
-    MomentRelaxation(int numViews, bool sparse);
+    MomentRelaxation(int numViews, bool sparse, const RelaxationOptions& options = RelaxationOptions());
 
     int numViews() const { return n_; }
     bool sparse() const { return sparse_; }
+    const RelaxationOptions& options() const { return options_; }
     int numMoments() const { return numMoments_; }  //!< including the constant moment 0
     int numVariables() const { return static_cast<int>(varOfMoment_.size()); }
 
@@ -68,18 +103,23 @@ private:
         std::vector<int> moment;        // local monomial -> global moment id (0 = constant, -1 = unused)
         std::vector<int> gram;          // local monomials of the moment (Gram) matrix
     };
-    struct Localizer {                  // one inequality m_j >= 0 (constant multiplier)
+    struct Localizer {                  // one inequality m_j >= 0
         int clique = 0;
-        int row = 0;                    // its row in the LP block
+        int row = -1;                   // constant multiplier: its row in the LP block
+        int block = -1;                 // SOS multiplier: its PSD block (localizing matrix)
+        std::vector<int> basis;         // SOS multiplier: local monomials of the localizing matrix
+        std::vector<int> support;       // SOS multiplier: local monomials m_j may have
     };
     // An affine expression in the moments, accumulated per block entry.
     int addMoment(const std::vector<std::pair<int, int>>& monomial);
+    void registerLocalizer(const Localizer& loc);  // adds the moments of its localizing matrix
     void recordStructure();
     void emit(sdp::Problem* problem, bool record, double tau);
     int slot(int k, int block, int row, int col) const;
 
     int n_;
     bool sparse_;
+    RelaxationOptions options_;
     std::vector<Clique> cliques_;
     std::vector<int> equalityClique_;               // l_i lives in clique equalityClique_[i]
     std::vector<Localizer> localizers_;             // 3n + 1 inequalities
