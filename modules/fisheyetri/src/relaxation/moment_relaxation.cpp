@@ -159,6 +159,7 @@ MomentRelaxation::MomentRelaxation(int numViews, bool sparse, const RelaxationOp
             loc.block = psdBlocks++;
             loc.basis = {0, cl.basis.variable(0), cl.basis.variable(1), cl.basis.variable(2)};
             loc.support = {0, eta, cl.basis.product(eta, eta)};
+            loc.box = true;
             registerLocalizer(loc);
             localizers_.push_back(loc);
         }
@@ -405,11 +406,16 @@ void MomentRelaxation::emit(sdp::Problem* problem, bool record, double tau) {
         const Polynomial& m = inequality_[j];
         if (loc.block >= 0) {
             const int size = static_cast<int>(loc.basis.size());
+            // Box localizers: the delta rows are scaled by tau (a congruence, as for the Gram rows
+            // eta_i delta_k): unscaled, the solver's primal residual at the end is ~1e-9 and the
+            // bound's safety term reaches 1e-5 relative on some outlier instances.
+            auto rowScale = [&](int a) { return a > 0 && loc.box ? tau : 1.0; };
             for (int a = 0; a < size; ++a)
                 for (int b = a; b < size; ++b) {
                     const int ab = cl.basis.product(loc.basis[a], loc.basis[b]);
+                    const double sab = rowScale(a) * rowScale(b);
                     for (int g : loc.support)
-                        if (m.coef[g] != 0.0) accumulate(cl.moment[cl.basis.product(g, ab)], m.coef[g]);
+                        if (m.coef[g] != 0.0) accumulate(cl.moment[cl.basis.product(g, ab)], m.coef[g] * sab);
                     for (int g = 0; g < cl.basis.size(); ++g)
                         if (m.coef[g] != 0.0 && std::find(loc.support.begin(), loc.support.end(), g) == loc.support.end())
                             throw std::logic_error("MomentRelaxation: an inequality outside its localizer's support");

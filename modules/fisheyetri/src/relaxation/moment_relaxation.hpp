@@ -109,6 +109,7 @@ private:
         int block = -1;                 // SOS multiplier: its PSD block (localizing matrix)
         std::vector<int> basis;         // SOS multiplier: local monomials of the localizing matrix
         std::vector<int> support;       // SOS multiplier: local monomials m_j may have
+        bool box = false;               // a box localizer (its delta rows are scaled by tau)
     };
     // An affine expression in the moments, accumulated per block entry.
     int addMoment(const std::vector<std::pair<int, int>>& monomial);
