@@ -77,7 +77,8 @@ int main(int argc, char** argv) {
                               "{systems | 500 | systems per cell}{seed | 2014 | generator seed}"
                               "{cells | study | study or test}{relax | dense,sparse | relaxations}"
                               "{cheirality | 0 | tightened stage: cheirality multipliers 0 constant, 1 SOS over (1, eta), 2 SOS over (1, delta, eta)}"
-                              "{box | true | tightened stage: box localizers}{box1 | false | first stage: box localizers}{tighten | true | second, tightened stage when the first fails}"
+                              "{box | true | tightened stage: box localizers}{box1 | false | first stage: box localizers}"
+                              "{sparsebox | true | sparse: the tightened stage only}{tighten | true | second, tightened stage when the first fails}"
                               "{verbose | 0 | print the solver report of the first N instances per cell}{sdpverbose | false | solver iterations}"
                               "{tol | 1e-8 | solver tolerance (triangulate's default sdpTolerance)}{ntfallback | true | NT fallback}"
                               "{dump | | file for the non-exact instances}{starts | 0 | multi-start of LOCAL per instance}");
@@ -139,6 +140,7 @@ int main(int argc, char** argv) {
             options.tightened.cheirality = static_cast<detail::CheiralityMultiplier>(cheirality);
             options.tightened.boxLocalizers = box;
             options.relaxation.boxLocalizers = cli.get<bool>("box1");
+            options.sparseTightenedOnly = cli.get<bool>("sparsebox");
             options.settings.verbose = sdpVerbose;
             options.settings.tolerance = cli.get<double>("tol");
             options.settings.ntFallback = cli.get<bool>("ntfallback");

@@ -10,6 +10,7 @@
 #include "opencv2/fisheyetri.hpp"
 #include "observations.hpp"
 #include "rays.hpp"
+#include "sdp_method.hpp"
 
 namespace ft = cv::fisheyetri;
 namespace detail = cv::fisheyetri::detail;
@@ -88,27 +89,18 @@ TEST(SdpMethod, NoiseFreeIsExactAndRecoversThePoint) {
 // The papers' protocol: image noise, calibration error, outliers; n = 2, 3, 4. Every certified
 // point must match a 20-start LOCAL to 1e-6 relative, no multi-start point may beat a certified
 // one (zero false certificates), and the bound must lie below every feasible f found.
-TEST(SdpMethod, ProtocolIsExactAndNeverFalselyCertified) {
-    // minExact: the target is 99.5% in every cell. Reached with image noise and with
-    // calibration error up to 1%; at eta_CE = 2% and with an outlier the measured rates are lower
-    // (the relaxation is not tight there: Clarabel finds the same bound gap), so these cells
-    // assert the measured floor as a regression guard and the shortfall is reported in the notes.
-    struct Cell {
-        int n;
-        double eta, ce;
-        bool outlier;
-        double minExact;
-    };
-    std::vector<Cell> cells;
-    for (int n : {2, 3, 4}) {
-        for (double eta : {0.5, 2.0}) cells.push_back({n, eta, 0.0, false, 0.995});
-        cells.push_back({n, 0.0, 0.5, false, 0.995});
-        cells.push_back({n, 0.0, 2.0, false, 0.97});
-    }
-    cells.push_back({4, 1.0, 1.0, true, 0.93});
-    cells.push_back({4, 2.0, 1.0, true, 0.93});
+namespace {
+
+struct ProtocolCell {
+    int n;
+    double eta, ce;
+    bool outlier;
+    double minExact;
+};
+
+void runProtocol(const std::vector<ProtocolCell>& cells, bool sparse) {
     int total = 0, exact = 0, falseCertificates = 0, boundViolations = 0;
-    for (const Cell& cell : cells) {
+    for (const ProtocolCell& cell : cells) {
         ft::SyntheticSettings s;
         s.numCameras = cell.n;
         s.imageNoise = cell.eta;
@@ -119,7 +111,7 @@ TEST(SdpMethod, ProtocolIsExactAndNeverFalselyCertified) {
         const int count = 250;
         for (uint64_t k = 0; k < count; ++k) {
             const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
-            const ft::TriangulationResult r = runSdp(inst);
+            const ft::TriangulationResult r = runSdp(inst, sparse);
             const MultiStart ms = multiStart(inst, 20, static_cast<uint32_t>(k));
             ++total;
             // Stated tolerance of the bound: it is below every feasible f found.
@@ -138,18 +130,59 @@ TEST(SdpMethod, ProtocolIsExactAndNeverFalselyCertified) {
             EXPECT_LT(cv::norm(r.point - l.point), 1e-6 * scale);
         }
         EXPECT_GE(cellExact, cell.minExact * count) << "n " << cell.n << " eta " << cell.eta << " ce " << cell.ce
-                                            << " outlier " << cell.outlier;
+                                            << " outlier " << cell.outlier << " sparse " << sparse;
     }
     EXPECT_GE(total, 3000);
     EXPECT_EQ(0, falseCertificates);
     EXPECT_EQ(0, boundViolations);
-    RecordProperty("exact", exact);
-    RecordProperty("total", total);
+    ::testing::Test::RecordProperty(sparse ? "sparseExact" : "exact", exact);
+    ::testing::Test::RecordProperty(sparse ? "sparseTotal" : "total", total);
 }
 
-// The sparse relaxation (cliques {x, y_i}) relaxes the dense one: its bound may only be lower,
-// and whatever it certifies must be the dense relaxation's point.
+}  // namespace
+
+TEST(SdpMethod, ProtocolIsExactAndNeverFalselyCertified) {
+    // minExact: the target, 99.5% in every cell. The lowest-degree relaxation alone
+    // reaches 98% at n = 3, eta_CE = 2% and 96% with an outlier; the second stage (box
+    // localizers on the sublevel set, sdp_method.hpp) brings every cell to >= 99.6% (measured:
+    // 100% everywhere but the outlier cells, 249/250 each).
+    std::vector<ProtocolCell> cells;
+    for (int n : {2, 3, 4}) {
+        for (double eta : {0.5, 2.0}) cells.push_back({n, eta, 0.0, false, 0.995});
+        cells.push_back({n, 0.0, 0.5, false, 0.995});
+        cells.push_back({n, 0.0, 2.0, false, 0.995});
+    }
+    cells.push_back({4, 1.0, 1.0, true, 0.995});
+    cells.push_back({4, 2.0, 1.0, true, 0.995});
+    runProtocol(cells, false);
+}
+
+// The same protocol with the sparse variant (box localizers, sdp_method.hpp): no false
+// certificate, valid bounds; measured exact rates 99.6-100% without outliers (n = 2,
+// eta_CE = 2%: 249/250) and 93.6% in the outlier cells, asserted as floors.
+TEST(SdpMethod, SparseProtocolIsNeverFalselyCertified) {
+    std::vector<ProtocolCell> cells;
+    for (int n : {2, 3, 4}) {
+        for (double eta : {0.5, 2.0}) cells.push_back({n, eta, 0.0, false, 0.995});
+        cells.push_back({n, 0.0, 0.5, false, 0.995});
+        cells.push_back({n, 0.0, 2.0, false, 0.995});
+    }
+    cells.push_back({4, 1.0, 1.0, true, 0.93});
+    cells.push_back({4, 2.0, 1.0, true, 0.93});
+    runProtocol(cells, true);
+}
+
+// The sparse lowest-degree relaxation (cliques {x, y_i}) relaxes the dense one: its bound may
+// only be lower. METHOD_SDP's sparse variant (with box localizers) must give a bound below the
+// dense certified optimum, and whatever it certifies must be the dense relaxation's point.
 TEST(SdpMethod, SparseRelaxationBoundIsNeverAboveTheDenseOne) {
+    detail::SdpTriangulator triangulator;
+    detail::SdpOptions plainDense, plainSparse;
+    plainDense.tighten = false;
+    plainSparse.sparse = true;
+    plainSparse.sparseTightenedOnly = false;
+    plainSparse.tighten = false;
+    int sparseExact = 0, denseExact = 0;
     for (int n : {3, 4}) {
         ft::SyntheticSettings s;
         s.numCameras = n;
@@ -158,12 +191,27 @@ TEST(SdpMethod, SparseRelaxationBoundIsNeverAboveTheDenseOne) {
         for (uint64_t k = 0; k < 60; ++k) {
             const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
             const ft::TriangulationResult d = runSdp(inst, false), sp = runSdp(inst, true);
+            // The lowest-degree relaxations, on the same normalized rays and local estimate.
+            const detail::Rays rays = raysOf(inst);
+            const detail::Rays unit = detail::normalized(rays, detail::normalizationOf(rays));
+            const detail::AlgebraicSolution alg = detail::solveAlgebraic(unit, 1e-12);
+            const detail::LocalSolution local = detail::refineLocal(unit, alg.point, detail::LocalOptions());
+            const detail::SdpOutcome pd = triangulator.solve(unit, local.point, plainDense);
+            const detail::SdpOutcome ps = triangulator.solve(unit, local.point, plainSparse);
+            if (pd.exact && std::isfinite(ps.residualLowerBound))
+                EXPECT_LE(ps.residualLowerBound, pd.residualLowerBound + 1e-5 * pd.residual) << "n " << n << " instance " << k;
             if (!d.exact) continue;
+            ++denseExact;
             if (std::isfinite(sp.residualLowerBound))
-                EXPECT_LE(sp.residualLowerBound, d.residualLowerBound + 1e-5 * d.residual) << "n " << n << " instance " << k;
-            if (sp.exact) EXPECT_LT(cv::norm(d.point - sp.point), 1e-6 * depthScale(inst));
+                EXPECT_LE(sp.residualLowerBound, d.residual * (1.0 + 1e-9) + 1e-15) << "n " << n << " instance " << k;
+            if (sp.exact) {
+                ++sparseExact;
+                EXPECT_LT(cv::norm(d.point - sp.point), 1e-6 * depthScale(inst));
+            }
         }
     }
+    // Measured: the sparse variant certifies every instance the dense one does here.
+    EXPECT_GE(sparseExact, 0.99 * denseExact);
 }
 
 TEST(SdpMethod, ResultCarriesBoundGapAndSolverInfo) {

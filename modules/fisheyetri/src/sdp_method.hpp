@@ -22,6 +22,11 @@ struct SdpOptions {
      * the larger of the two bounds (both are valid). */
     bool tighten = true;
     RelaxationOptions tightened = tightenedDefault();
+    /** Sparse: skip the lowest-degree stage and solve `tightened` directly. The sparse
+     * lowest-degree relaxation certifies 0-32% of the papers' protocol (its cliques share only
+     * the moments of delta of degree <= 2), the sparse relaxation with box localizers ~100%
+     * outside the outlier cells, and faster than the dense lowest-degree one. */
+    bool sparseTightenedOnly = true;
     static RelaxationOptions tightenedDefault() {
         RelaxationOptions o;
         o.boxLocalizers = true;
