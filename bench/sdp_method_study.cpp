@@ -77,7 +77,8 @@ int main(int argc, char** argv) {
                               "{systems | 500 | systems per cell}{seed | 2014 | generator seed}"
                               "{cells | study | study or test}{relax | dense,sparse | relaxations}"
                               "{cheirality | 0 | tightened stage: cheirality multipliers 0 constant, 1 SOS over (1, eta), 2 SOS over (1, delta, eta)}"
-                              "{box | true | tightened stage: box localizers}{box1 | false | first stage: box localizers}"
+                              "{box | true | tightened stage: box localizers}{box1 | false | first stage: box localizers}{ball | false | tightened stage: ball rows}"
+                              "{further | 1 | third stage: box + cheirality multipliers 1 (1, eta) or 2 (1, delta, eta); 0: none}"
                               "{sparsebox | true | sparse: the tightened stage only}{tighten | true | second, tightened stage when the first fails}"
                               "{verbose | 0 | print the solver report of the first N instances per cell}{sdpverbose | false | solver iterations}"
                               "{tol | 1e-8 | solver tolerance (triangulate's default sdpTolerance)}{ntfallback | true | NT fallback}"
@@ -98,7 +99,7 @@ int main(int argc, char** argv) {
                 "Theorem 2 test without polish (moments: first-order moments; eigvec: smallest Gram eigenvector)\n\n",
                 systems, static_cast<unsigned long long>(seed));
     std::printf("%-6s %2s %-22s %8s %10s %10s %8s %10s %9s %9s %6s %6s %8s\n", "relax", "n", "cell", "exact%", "moments%",
-                "eigvec%", "solved%", "median ms", "not-run", "ms-better", "false", "bound>", "2-stage%");
+                "eigvec%", "solved%", "median ms", "not-run", "ms-better", "false", "bound>", "staged%");
     struct CellSpec {
         std::string name;
         int n;
@@ -139,6 +140,10 @@ int main(int argc, char** argv) {
             options.tighten = tighten;
             options.tightened.cheirality = static_cast<detail::CheiralityMultiplier>(cheirality);
             options.tightened.boxLocalizers = box;
+            options.tightened.ballRows = cli.get<bool>("ball");
+            options.tightenFurther = cli.get<int>("further") > 0;
+            if (options.tightenFurther)
+                options.further.cheirality = static_cast<detail::CheiralityMultiplier>(cli.get<int>("further"));
             options.relaxation.boxLocalizers = cli.get<bool>("box1");
             options.sparseTightenedOnly = cli.get<bool>("sparsebox");
             options.settings.verbose = sdpVerbose;

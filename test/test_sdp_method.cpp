@@ -143,9 +143,9 @@ void runProtocol(const std::vector<ProtocolCell>& cells, bool sparse) {
 
 TEST(SdpMethod, ProtocolIsExactAndNeverFalselyCertified) {
     // minExact: the target, 99.5% in every cell. The lowest-degree relaxation alone
-    // reaches 98% at n = 3, eta_CE = 2% and 96% with an outlier; the second stage (box
-    // localizers on the sublevel set, sdp_method.hpp) brings every cell to >= 99.6% (measured:
-    // 100% everywhere but the outlier cells, 249/250 each).
+    // reaches 98% at n = 3, eta_CE = 2% and 96% with an outlier; the tightened stages (box
+    // localizers on the sublevel set, then cheirality localizers; sdp_method.hpp) bring every
+    // cell to >= 99.6% (measured: 100% everywhere but the outlier cells, 249/250 each).
     std::vector<ProtocolCell> cells;
     for (int n : {2, 3, 4}) {
         for (double eta : {0.5, 2.0}) cells.push_back({n, eta, 0.0, false, 0.995});
@@ -159,7 +159,7 @@ TEST(SdpMethod, ProtocolIsExactAndNeverFalselyCertified) {
 
 // The same protocol with the sparse variant (box localizers, sdp_method.hpp): no false
 // certificate, valid bounds; measured exact rates 99.6-100% without outliers (n = 2,
-// eta_CE = 2%: 249/250) and 93.6% in the outlier cells, asserted as floors.
+// eta_CE = 2%: 249/250) and 98.0% (245/250) in the outlier cells, asserted as floors.
 TEST(SdpMethod, SparseProtocolIsNeverFalselyCertified) {
     std::vector<ProtocolCell> cells;
     for (int n : {2, 3, 4}) {
@@ -167,8 +167,8 @@ TEST(SdpMethod, SparseProtocolIsNeverFalselyCertified) {
         cells.push_back({n, 0.0, 0.5, false, 0.995});
         cells.push_back({n, 0.0, 2.0, false, 0.995});
     }
-    cells.push_back({4, 1.0, 1.0, true, 0.93});
-    cells.push_back({4, 2.0, 1.0, true, 0.93});
+    cells.push_back({4, 1.0, 1.0, true, 0.98});
+    cells.push_back({4, 2.0, 1.0, true, 0.98});
     runProtocol(cells, true);
 }
 
@@ -178,10 +178,10 @@ TEST(SdpMethod, SparseProtocolIsNeverFalselyCertified) {
 TEST(SdpMethod, SparseRelaxationBoundIsNeverAboveTheDenseOne) {
     detail::SdpTriangulator triangulator;
     detail::SdpOptions plainDense, plainSparse;
-    plainDense.tighten = false;
+    plainDense.tighten = plainDense.tightenFurther = false;
     plainSparse.sparse = true;
     plainSparse.sparseTightenedOnly = false;
-    plainSparse.tighten = false;
+    plainSparse.tighten = plainSparse.tightenFurther = false;
     int sparseExact = 0, denseExact = 0;
     for (int n : {3, 4}) {
         ft::SyntheticSettings s;

@@ -83,7 +83,7 @@ bool certifies(double residual, bool feasible, double residualLowerBound, const 
 
 SdpTriangulator::Shape& SdpTriangulator::shapeFor(int n, bool sparse, const RelaxationOptions& relaxation) {
     std::unique_ptr<Shape>& shape =
-        shapes_[std::make_tuple(n, sparse, static_cast<int>(relaxation.cheirality), relaxation.boxLocalizers)];
+        shapes_[std::make_tuple(n, sparse, static_cast<int>(relaxation.cheirality), relaxation.boxLocalizers, relaxation.ballRows)];
     if (!shape) {
         shape.reset(new Shape());
         shape->relaxation.reset(new MomentRelaxation(n, sparse, relaxation));
@@ -137,12 +137,10 @@ SdpOutcome SdpTriangulator::solve(const Rays& rays, const Eigen::Vector3d& x0, c
     out.residual = residual(rays, x0);
     // One frame for both stages: the box localizers' bounds hold on the sublevel set of f(x0).
     const RelaxationFrame frame = makeFrame(rays, x0, options.minDistance, options.maxDistance);
-    if (options.sparse && options.sparseTightenedOnly) {
+    if (!(options.sparse && options.sparseTightenedOnly)) solveStage(rays, frame, options.relaxation, options, &out);
+    if (!out.exact && (options.tighten || (options.sparse && options.sparseTightenedOnly)))
         solveStage(rays, frame, options.tightened, options, &out);
-        return out;
-    }
-    solveStage(rays, frame, options.relaxation, options, &out);
-    if (!out.exact && options.tighten) solveStage(rays, frame, options.tightened, options, &out);
+    if (!out.exact && options.tightenFurther) solveStage(rays, frame, options.further, options, &out);
     return out;
 }
 

@@ -14,22 +14,31 @@ namespace cv {
 namespace fisheyetri {
 namespace detail {
 
+/** How a point is solved: up to three relaxations in the same frame, each only when the previous
+ * ones did not certify; every stage's bound is valid, the largest is kept.
+ *  1. `relaxation`: the papers' lowest-degree relaxation (skipped for sparse, see below);
+ *  2. `tightened` (if `tighten`): + box localizers on the sublevel set {f <= f(x0)};
+ *  3. `further` (if `tightenFurther`): + SOS multipliers over (1, eta) for the cheirality
+ *     constraints.
+ * Stages 2 and 3 use only moments the moment matrix already has. On the papers' protocol
+ * (bench/sdp_method_study --cells=test) stage 1 certifies 96-100% per cell, stage 2 is solved for
+ * 0-4% of the points and brings every cell to >= 99.2%, stage 3 to >= 99.6%. */
 struct SdpOptions {
     bool sparse = false;          //!< correlatively sparse relaxation (cliques {x, y_i})
-    /** The relaxation solved first (default: the papers' lowest-degree multipliers). */
-    RelaxationOptions relaxation;
-    /** When the first relaxation does not certify, solve `tightened` too (same frame) and keep
-     * the larger of the two bounds (both are valid). */
-    bool tighten = true;
-    RelaxationOptions tightened = tightenedDefault();
-    /** Sparse: skip the lowest-degree stage and solve `tightened` directly. The sparse
-     * lowest-degree relaxation certifies 0-32% of the papers' protocol (its cliques share only
-     * the moments of delta of degree <= 2), the sparse relaxation with box localizers ~100%
-     * outside the outlier cells, and faster than the dense lowest-degree one. */
+    RelaxationOptions relaxation;  //!< stage 1 (default: the papers' lowest-degree multipliers)
+    bool tighten = true;           //!< stage 2
+    RelaxationOptions tightened = withBox(CheiralityMultiplier::CONSTANT);
+    bool tightenFurther = true;    //!< stage 3
+    RelaxationOptions further = withBox(CheiralityMultiplier::ETA);
+    /** Sparse: skip stage 1 and start with `tightened`. The sparse lowest-degree relaxation
+     * certifies 0-32% of the papers' protocol (its cliques share only the moments of delta of
+     * degree <= 2); with box localizers it certifies 99.6-100% outside the outlier cells, in less
+     * time than the dense lowest-degree relaxation. */
     bool sparseTightenedOnly = true;
-    static RelaxationOptions tightenedDefault() {
+    static RelaxationOptions withBox(CheiralityMultiplier cheirality) {
         RelaxationOptions o;
         o.boxLocalizers = true;
+        o.cheirality = cheirality;
         return o;
     }
     double minDistance = 1e-6;    //!< eps (normalized frame)
@@ -101,7 +110,7 @@ private:
     /** One relaxation: build, solve, bound, candidates; updates `out` (best point, max bound). */
     void solveStage(const Rays& rays, const RelaxationFrame& frame, const RelaxationOptions& relaxation,
                     const SdpOptions& options, SdpOutcome* out);
-    std::map<std::tuple<int, bool, int, bool>, std::unique_ptr<Shape>> shapes_;
+    std::map<std::tuple<int, bool, int, bool, bool>, std::unique_ptr<Shape>> shapes_;
 };
 
 }  // namespace detail

@@ -21,6 +21,9 @@ void distanceBounds(const Rays& rays, double f0, double minDistance, double maxD
     const double cmin = 1.0 - n * std::max(f0, 0.0) * (1.0 + 1e-9) - 1e-15;
     if (!(cmin > 0.0) || !std::isfinite(cmin)) return;
     const double theta = std::acos(std::min(1.0, cmin));
+    // Two views together: (1 - cos a_i) + (1 - cos a_j) <= n f0, and 1 - cos is convex and
+    // increasing on [0, pi/2] (cheirality), so (a_i + a_j) / 2 <= acos(1 - n f0 / 2) (Jensen).
+    const double thetaPair = std::acos(std::min(1.0, 0.5 * (1.0 + cmin)));
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) {
             if (i == j) continue;
@@ -28,8 +31,8 @@ void distanceBounds(const Rays& rays, double f0, double minDistance, double maxD
             const double b = base.norm();
             if (!(b > 0.0)) continue;
             const double phi = std::acos(std::max(-1.0, std::min(1.0, rays.bearings[i].dot(rays.bearings[j]))));
-            if (phi - 2.0 * theta > 0.0) {
-                const double gamma = std::min(phi - 2.0 * theta, pi / 2);
+            if (phi - 2.0 * thetaPair > 0.0) {
+                const double gamma = std::min(phi - 2.0 * thetaPair, pi / 2);
                 (*dHigh)[i] = std::min((*dHigh)[i], b / std::sin(gamma) * (1.0 + 1e-6));
             }
             const double angleJ = std::acos(std::max(-1.0, std::min(1.0, -base.dot(rays.bearings[j]) / b)));
@@ -150,6 +153,15 @@ MomentRelaxation::MomentRelaxation(int numViews, bool sparse, const RelaxationOp
         loc.row = lpRows++;
         localizers_.push_back(loc);
     }
+    if (options_.ballRows)
+        for (int i = 0; i < n_; ++i) {
+            Localizer loc;
+            loc.clique = sparse_ ? i : 0;
+            loc.row = lpRows++;
+            loc.ball = true;
+            loc.view = i;
+            localizers_.push_back(loc);
+        }
     if (options_.boxLocalizers)
         for (int i = 0; i < n_; ++i) {
             Localizer loc;
@@ -160,6 +172,7 @@ MomentRelaxation::MomentRelaxation(int numViews, bool sparse, const RelaxationOp
             loc.basis = {0, cl.basis.variable(0), cl.basis.variable(1), cl.basis.variable(2)};
             loc.support = {0, eta, cl.basis.product(eta, eta)};
             loc.box = true;
+            loc.view = i;
             registerLocalizer(loc);
             localizers_.push_back(loc);
         }
@@ -279,10 +292,23 @@ double MomentRelaxation::build(const Rays& rays, const RelaxationFrame& frame, s
     for (size_t j = 3 * n_ + 1; j < localizers_.size(); ++j) {
         // Box localizer of view i: (s - lo)(hi - s) / tau^2 = (eta + L)(H - eta), s = 1 + tau eta,
         // lo = r0 / dHigh = 1 - tau L, hi = r0 / dLow = 1 + tau H.
-        const int i = static_cast<int>(j) - (3 * n_ + 1);
+        const int i = localizers_[j].view;
         const MonomialBasis& B = cliques_[localizers_[j].clique].basis;
         const int etaLocal = sparse_ ? 3 : 3 + i;
         const double r0 = (frame.x0 - rays.centers[i]).norm();
+        if (localizers_[j].ball) {
+            // (dHigh / r0)^2 - ||q||^2 >= 0, q = u0 + a delta = (x - c_i) / r0; clamped so that x0 stays feasible.
+            const Eigen::Vector3d u0 = (frame.x0 - rays.centers[i]) / r0;
+            const double a = sigma / r0, R = std::max(1.0, frame.dHigh[i] / r0);
+            Polynomial m = Polynomial::constant(B, R * R);
+            for (int k = 0; k < 3; ++k) {
+                Polynomial qk = Polynomial::constant(B, u0[k]);
+                addScaled(qk, Polynomial::variable(B, k), a);
+                addScaled(m, multiply(B, qk, qk), -1.0);
+            }
+            inequality_[j] = m;
+            continue;
+        }
         // Clamped at 0: x0 itself (eta = 0) stays feasible whatever the round-off.
         const double L = std::max(0.0, (1.0 - r0 / frame.dHigh[i]) / tau), H = std::max(0.0, (r0 / frame.dLow[i] - 1.0) / tau);
         Polynomial lower = Polynomial::constant(B, L), upper = Polynomial::constant(B, H);

@@ -41,8 +41,9 @@ struct RelaxationFrame {
  * with baseline b = ||c_j - c_i||, the sine rule in the triangle (c_i, c_j, x) gives
  * ||x - c_i|| = b sin(beta) / sin(gamma), beta the angle at c_j, gamma the angle at x, with
  * gamma in [phi - 2 theta, phi + 2 theta] (phi = angle(w_i, w_j)) and beta within theta of the
- * angle between c_i - c_j and w_j; hence ||x - c_i|| <= b / sin(min(phi - 2 theta, pi/2)) when
- * phi > 2 theta, and ||x - c_i|| >= b min(sin(beta_lo), sin(beta_hi)) when that interval lies in
+ * angle between c_i - c_j and w_j; hence ||x - c_i|| <= b / sin(min(phi - 2 theta2, pi/2)) when
+ * phi > 2 theta2, theta2 = acos(1 - n f0 / 2) >= (a_i + a_j) / 2 for the two views' angular errors
+ * (1 - cos a_i + 1 - cos a_j <= n f0, 1 - cos convex on [0, pi/2]), and ||x - c_i|| >= b min(sin(beta_lo), sin(beta_hi)) when that interval lies in
  * (0, pi). Falls back to eps and rho + ||c_i||; a relative margin of 1e-6 covers round-off. */
 void distanceBounds(const Rays& rays, double f0, double minDistance, double maxDistance, std::vector<double>* dLow,
                     std::vector<double>* dHigh);
@@ -65,6 +66,9 @@ struct RelaxationOptions {
      * uses only moments the moment matrix already has (eta_i^2 delta_k delta_l). It bounds the
      * moments eta_i^2 delta^2 that the lowest-degree relaxation leaves free, which is where it fails. */
     bool boxLocalizers = false;
+    /** Ball rows: ||x - c_i||^2 <= dHigh_i^2 with constant multipliers (LP), which bound the
+     * second moments of delta that the box localizers multiply. */
+    bool ballRows = false;
 };
 
 /** Structure of the relaxation for n views, built once per (n, sparse, options) and reused.
@@ -110,6 +114,8 @@ private:
         std::vector<int> basis;         // SOS multiplier: local monomials of the localizing matrix
         std::vector<int> support;       // SOS multiplier: local monomials m_j may have
         bool box = false;               // a box localizer (its delta rows are scaled by tau)
+        bool ball = false;              // a ball row: ||x - c_i|| <= dHigh_i (LP)
+        int view = -1;                  // box / ball: its view
     };
     // An affine expression in the moments, accumulated per block entry.
     int addMoment(const std::vector<std::pair<int, int>>& monomial);
