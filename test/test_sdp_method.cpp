@@ -240,3 +240,53 @@ TEST(SdpMethod, BadSdpParamsThrow) {
     p.certRelTol = -1.0;
     EXPECT_THROW(ft::triangulate(inst.cameras, inst.imagePoints, p), cv::Exception);
 }
+
+// The box localizers' distance bounds hold on the sublevel set: every feasible point with
+// f <= f0 found by sampling lies within [dLow_i, dHigh_i] of every centre, and the bounds are
+// informative (finite dHigh) on the papers' protocol at the local optimum.
+TEST(SdpMethod, DistanceBoundsHoldOnTheSublevelSet) {
+    std::mt19937 rng(5);
+    std::normal_distribution<double> N(0.0, 1.0);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    int checked = 0, finite = 0, cases = 0;
+    for (int n : {2, 3, 4}) {
+        for (bool outlier : {false, true}) {
+            if (outlier && n != 4) continue;
+            ft::SyntheticSettings s;
+            s.numCameras = n;
+            s.imageNoise = 2.0;
+            s.calibrationError = 1.0;
+            s.outlier = outlier;
+            for (uint64_t k = 0; k < 40; ++k) {
+                const detail::Rays rays = raysOf(ft::makeSyntheticInstance(s, k));
+                const detail::Rays unit = detail::normalized(rays, detail::normalizationOf(rays));
+                const detail::AlgebraicSolution alg = detail::solveAlgebraic(unit, 1e-12);
+                const detail::LocalSolution local = detail::refineLocal(unit, alg.point, detail::LocalOptions());
+                for (double factor : {1.0, 3.0, 30.0}) {
+                    const double f0 = factor * local.residual;
+                    std::vector<double> lo, hi;
+                    detail::distanceBounds(unit, f0, 1e-6, 1e6, &lo, &hi);
+                    ++cases;
+                    if (factor == 1.0) finite += std::isfinite(hi[0]) && hi[0] < 1e3;
+                    const double r = (local.point - unit.centers[0]).norm();
+                    for (int t = 0; t < 4000; ++t) {
+                        const Eigen::Vector3d d(N(rng), N(rng), N(rng));
+                        const Eigen::Vector3d x = local.point + std::pow(U(rng), 3.0) * r * d.normalized();
+                        if (!detail::isFeasible(unit, x, 1e-6, 1e6) || detail::residual(unit, x) > f0) continue;
+                        ++checked;
+                        for (int i = 0; i < n; ++i) {
+                            const double di = (x - unit.centers[i]).norm();
+                            EXPECT_GE(di, lo[i]) << "n " << n << " instance " << k << " view " << i;
+                            EXPECT_LE(di, hi[i]) << "n " << n << " instance " << k << " view " << i;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    EXPECT_GT(checked, 10000);
+    EXPECT_GT(finite, 0.9 * cases / 3);
+    RecordProperty("checked", checked);
+    RecordProperty("finiteAtTheOptimum", finite);
+    RecordProperty("cases", cases);
+}

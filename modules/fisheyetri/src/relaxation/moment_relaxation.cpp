@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -18,7 +19,7 @@ void distanceBounds(const Rays& rays, double f0, double minDistance, double maxD
     dLow->assign(n, minDistance);
     dHigh->resize(n);
     for (int i = 0; i < n; ++i) (*dHigh)[i] = maxDistance + rays.centers[i].norm();
-    const double cmin = 1.0 - n * std::max(f0, 0.0) * (1.0 + 1e-9) - 1e-15;
+    const double cmin = 1.0 - n * std::max(f0, 0.0) * (1.0 + 1e-9) - 1e-15;  // -inf for f0 = inf
     if (!(cmin > 0.0) || !std::isfinite(cmin)) return;
     const double theta = std::acos(std::min(1.0, cmin));
     // Two views together: (1 - cos a_i) + (1 - cos a_j) <= n f0, and 1 - cos is convex and
@@ -51,7 +52,11 @@ RelaxationFrame makeFrame(const Rays& rays, const Eigen::Vector3d& x0, double mi
     frame.sigma = frame.tau * s;
     frame.minDistance = minDistance;
     frame.maxDistance = maxDistance;
-    distanceBounds(rays, f0, minDistance, maxDistance, &frame.dLow, &frame.dHigh);
+    // The sublevel-set bounds need a feasible x0 (else that set may be empty and the bound vacuous):
+    // otherwise only the bounds every feasible point satisfies (eps, rho).
+    const bool feasible = isFeasible(rays, x0, minDistance, maxDistance);
+    distanceBounds(rays, feasible ? f0 : std::numeric_limits<double>::infinity(), minDistance, maxDistance, &frame.dLow,
+                   &frame.dHigh);
     return frame;
 }
 

@@ -48,7 +48,8 @@ struct RelaxationFrame {
 void distanceBounds(const Rays& rays, double f0, double minDistance, double maxDistance, std::vector<double>* dLow,
                     std::vector<double>* dHigh);
 
-/** The frame for rays and a local estimate x0 (tau from f(x0), clamped to [1e-8, 0.3]). */
+/** The frame for rays and a local estimate x0 (tau from f(x0), clamped to [1e-8, 0.3]); the
+ * distance bounds from distanceBounds() with f0 = f(x0) if x0 is feasible, else eps and rho's. */
 RelaxationFrame makeFrame(const Rays& rays, const Eigen::Vector3d& x0, double minDistance, double maxDistance);
 
 /** Degree of the SOS multipliers s_j of the cheirality constraints w_i.(x - c_i) >= 0. */
