@@ -3,11 +3,13 @@
 // tightness, and the median time per point.
 //
 //   sdp_method_study [--systems=500] [--seed=2014] [--cells=study|test] [--relax=dense,sparse]
-//                    [--dump=failing.txt] [--starts=20]
+//                    [--dump=failing.txt] [--starts=20] [--compare] (see --help for the relaxation switches)
 //
 // --cells=test runs the cells of test/test_sdp_method.cpp (seed 77, 250 systems: pass
 // --seed=77 --systems=250 for the same instances) as the test does (the SDP only where
-// triangulate(METHOD_SDP) runs it); 'exact%' is then the test's count. With --starts > 0 every non-exact instance is compared
+// triangulate(METHOD_SDP) runs it); 'exact%' is then the test's count. --compare also solves
+// every instance with the lowest-degree relaxation alone ('plain', the behaviour before the
+// staged default), in the same loop. With --starts > 0 every non-exact instance is compared
 // with a multi-start of LOCAL ('ms-better': the multi-start found a strictly better feasible
 // point, so the local estimate was not the global optimum) and the false certificates and bound
 // violations are counted over all instances. --dump writes each non-exact instance (normalized
@@ -45,6 +47,12 @@ detail::Rays unitRays(const ft::SyntheticInstance& inst) {
     return detail::normalized(rays, detail::normalizationOf(rays));
 }
 
+double mean(const std::vector<double>& v) {
+    double sum = 0.0;
+    for (double x : v) sum += x;
+    return v.empty() ? 0.0 : sum / v.size();
+}
+
 double median(std::vector<double> v) {
     if (v.empty()) return 0.0;
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -78,6 +86,7 @@ int main(int argc, char** argv) {
                               "{cells | study | study or test}{relax | dense,sparse | relaxations}"
                               "{cheirality | 0 | tightened stage: cheirality multipliers 0 constant, 1 SOS over (1, eta), 2 SOS over (1, delta, eta)}"
                               "{box | true | tightened stage: box localizers}{box1 | false | first stage: box localizers}{ball | false | tightened stage: ball rows}"
+                              "{compare | false | also the lowest-degree relaxation alone (before the staged default), same loop}"
                               "{further | 1 | third stage: box + cheirality multipliers 1 (1, eta) or 2 (1, delta, eta); 0: none}"
                               "{sparsebox | true | sparse: the tightened stage only}{tighten | true | second, tightened stage when the first fails}"
                               "{verbose | 0 | print the solver report of the first N instances per cell}{sdpverbose | false | solver iterations}"
@@ -91,6 +100,7 @@ int main(int argc, char** argv) {
     const int starts = cli.get<int>("starts");
     const int cheirality = cli.get<int>("cheirality");
     const int verbose = cli.get<int>("verbose");
+    const bool compare = cli.get<bool>("compare");
     const bool sdpVerbose = cli.get<bool>("sdpverbose");
     FILE* dump = dumpPath.empty() ? nullptr : std::fopen(dumpPath.c_str(), "w");
     const bool box = cli.get<bool>("box"), tighten = cli.get<bool>("tighten");
@@ -98,8 +108,8 @@ int main(int argc, char** argv) {
     std::printf("METHOD_SDP study, %d systems per cell, seed %llu; 'alone' = the raw extracted point passes the\n"
                 "Theorem 2 test without polish (moments: first-order moments; eigvec: smallest Gram eigenvector)\n\n",
                 systems, static_cast<unsigned long long>(seed));
-    std::printf("%-6s %2s %-22s %8s %10s %10s %8s %10s %9s %9s %6s %6s %8s\n", "relax", "n", "cell", "exact%", "moments%",
-                "eigvec%", "solved%", "median ms", "not-run", "ms-better", "false", "bound>", "staged%");
+    std::printf("%-13s %2s %-22s %8s %10s %10s %8s %10s %8s %9s %9s %6s %6s %8s\n", "relax", "n", "cell", "exact%", "moments%",
+                "eigvec%", "solved%", "median ms", "mean ms", "not-run", "ms-better", "false", "bound>", "staged%");
     struct CellSpec {
         std::string name;
         int n;
@@ -134,7 +144,6 @@ int main(int argc, char** argv) {
             s.calibrationError = cell.ce;
             s.outlier = cell.outlier;
             s.seed = seed;
-            Tally t;
             detail::SdpOptions options;
             options.sparse = sparse;
             options.tighten = tighten;
@@ -149,11 +158,36 @@ int main(int argc, char** argv) {
             options.settings.verbose = sdpVerbose;
             options.settings.tolerance = cli.get<double>("tol");
             options.settings.ntFallback = cli.get<bool>("ntfallback");
+            // --compare: the lowest-degree relaxation alone (the behaviour before the tightened
+            // stages), solved on the same instances in the same loop, timed alternately.
+            std::vector<detail::SdpOptions> configs{options};
+            std::vector<std::string> labels{compare ? "staged" : ""};
+            if (compare) {
+                detail::SdpOptions before = options;
+                before.tighten = before.tightenFurther = before.sparseTightenedOnly = false;
+                configs.insert(configs.begin(), before);
+                labels.insert(labels.begin(), "plain");
+            }
+            std::vector<Tally> tallies(configs.size());
             for (int k = 0; k < systems; ++k) {
                 const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, static_cast<uint64_t>(k));
                 const detail::Rays rays = unitRays(inst);
                 const detail::AlgebraicSolution alg = detail::solveAlgebraic(rays, 1e-12);
                 const detail::LocalSolution local = detail::refineLocal(rays, alg.point, detail::LocalOptions());
+                double msf = std::numeric_limits<double>::quiet_NaN();
+                if (starts > 0) msf = multiStart(rays, starts, static_cast<uint32_t>(k));
+                int notRun = 0;
+                if (testCells) {
+                    ft::TriangulationParams params;
+                    params.method = ft::METHOD_SDP;
+                    params.sdpSparse = sparse;
+                    const ft::TriangulationResult r = ft::triangulate(inst.cameras, inst.imagePoints, params);
+                    // The SDP runs only where triangulate runs it (status OK after LOCAL).
+                    if (r.solver.status < 0) notRun = 1;
+                }
+                for (size_t c = 0; c < configs.size(); ++c) {
+                const detail::SdpOptions& options = configs[c];
+                Tally& t = tallies[c];
                 const auto t0 = std::chrono::steady_clock::now();
                 const detail::SdpOutcome out = triangulator.solve(rays, local.point, options);
                 t.ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
@@ -161,27 +195,15 @@ int main(int argc, char** argv) {
                 if (k < verbose)
                     std::printf("  k %d f %.6e lower %.6e exact %d %s\n", k, out.residual, out.residualLowerBound, out.exact ? 1 : 0,
                                 out.info.report().c_str());
-                bool exact = out.exact;
+                bool exact = out.exact && !notRun;
+                t.notRun += notRun;
                 double lower = out.residualLowerBound, fBest = out.residual;
-                if (testCells) {
-                    ft::TriangulationParams params;
-                    params.method = ft::METHOD_SDP;
-                    params.sdpSparse = sparse;
-                    const ft::TriangulationResult r = ft::triangulate(inst.cameras, inst.imagePoints, params);
-                    // The SDP runs only where triangulate runs it (status OK after LOCAL).
-                    if (r.solver.status < 0) {
-                        ++t.notRun;
-                        exact = false;
-                    }
-                }
                 t.exact += exact;
                 t.twoStages += out.stages > 1;
                 t.solved += out.info.status == cv::fisheyetri::sdp::SOLVED;
                 t.momentsAlone += detail::certifies(out.fromMoments.residual, out.fromMoments.feasible, out.residualLowerBound, options);
                 t.eigenvectorAlone += detail::certifies(out.fromEigenvector.residual, out.fromEigenvector.feasible, out.residualLowerBound, options);
-                double msf = std::numeric_limits<double>::quiet_NaN();
                 if (starts > 0) {
-                    msf = multiStart(rays, starts, static_cast<uint32_t>(k));
                     if (std::isfinite(lower) && lower > msf * (1.0 + 1e-9) + 1e-15) ++t.boundViolations;
                     if (out.exact && msf < fBest * (1.0 - 1e-9) - 1e-15) ++t.falseCert;
                     if (!exact && msf < fBest * (1.0 - 1e-9) - 1e-15) ++t.msBetter;
@@ -194,11 +216,16 @@ int main(int argc, char** argv) {
                         std::fprintf(dump, "ray %.17g %.17g %.17g %.17g %.17g %.17g\n", rays.centers[i].x(), rays.centers[i].y(),
                                      rays.centers[i].z(), rays.bearings[i].x(), rays.bearings[i].y(), rays.bearings[i].z());
                 }
+                }
             }
-            std::printf("%-6s %2d %-22s %8.1f %10.1f %10.1f %8.1f %10.3f %9d %9d %6d %6d %8.1f\n", sparse ? "sparse" : "dense", cell.n,
+            for (size_t c = 0; c < configs.size(); ++c) {
+            const Tally& t = tallies[c];
+            const std::string relaxName = std::string(sparse ? "sparse" : "dense") + (labels[c].empty() ? "" : "/" + labels[c]);
+            std::printf("%-13s %2d %-22s %8.1f %10.1f %10.1f %8.1f %10.3f %8.3f %9d %9d %6d %6d %8.1f\n", relaxName.c_str(), cell.n,
                         cell.name.c_str(), 100.0 * t.exact / t.systems, 100.0 * t.momentsAlone / t.systems,
-                        100.0 * t.eigenvectorAlone / t.systems, 100.0 * t.solved / t.systems, median(t.ms), t.notRun,
+                        100.0 * t.eigenvectorAlone / t.systems, 100.0 * t.solved / t.systems, median(t.ms), mean(t.ms), t.notRun,
                         t.msBetter, t.falseCert, t.boundViolations, 100.0 * t.twoStages / t.systems);
+            }
             std::fflush(stdout);
         }
     }
