@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
                               "{further | 1 | third stage: box + cheirality multipliers 1 (1, eta) or 2 (1, delta, eta); 0: none}"
                               "{sparsebox | true | sparse: the tightened stage only}{tighten | true | second, tightened stage when the first fails}"
                               "{verbose | 0 | print the solver report of the first N instances per cell}{sdpverbose | false | solver iterations}"
-                              "{tol | 1e-8 | solver tolerance (triangulate's default sdpTolerance)}{ntfallback | true | NT fallback}"
+                              "{tol | 1e-8 | solver tolerance (triangulate's default sdpTolerance)}{ntfallback | true | NT fallback}{nt | false | NT direction}"
                               "{dump | | file for the non-exact instances}{starts | 0 | multi-start of LOCAL per instance}");
     const int systems = cli.get<int>("systems");
     const uint64_t seed = static_cast<uint64_t>(cli.get<double>("seed"));
@@ -158,6 +158,7 @@ int main(int argc, char** argv) {
             options.settings.verbose = sdpVerbose;
             options.settings.tolerance = cli.get<double>("tol");
             options.settings.ntFallback = cli.get<bool>("ntfallback");
+            if (cli.get<bool>("nt")) options.settings.direction = cv::fisheyetri::sdp::Direction::NT;
             // --compare: the lowest-degree relaxation alone (the behaviour before the tightened
             // stages), solved on the same instances in the same loop, timed alternately.
             std::vector<detail::SdpOptions> configs{options};

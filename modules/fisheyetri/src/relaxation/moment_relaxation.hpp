@@ -42,9 +42,12 @@ struct RelaxationFrame {
  * ||x - c_i|| = b sin(beta) / sin(gamma), beta the angle at c_j, gamma the angle at x, with
  * gamma in [phi - 2 theta, phi + 2 theta] (phi = angle(w_i, w_j)) and beta within theta of the
  * angle between c_i - c_j and w_j; hence ||x - c_i|| <= b / sin(min(phi - 2 theta2, pi/2)) when
- * phi > 2 theta2, theta2 = acos(1 - n f0 / 2) >= (a_i + a_j) / 2 for the two views' angular errors
- * (1 - cos a_i + 1 - cos a_j <= n f0, 1 - cos convex on [0, pi/2]), and ||x - c_i|| >= b min(sin(beta_lo), sin(beta_hi)) when that interval lies in
- * (0, pi). Falls back to eps and rho + ||c_i||; a relative margin of 1e-6 covers round-off. */
+ * phi > 2 theta2, theta2 = acos(1 - n f0 / 2) >= (a_i + a_j) / 2 for the two views' angular
+ * errors (1 - cos a_i + 1 - cos a_j <= n f0, 1 - cos convex on [0, pi/2]), and
+ * ||x - c_i|| >= b min(sin(beta_lo), sin(beta_hi)) when that interval lies in (0, pi). Falls
+ * back to eps and rho + ||c_i||; a relative margin of 1e-6 covers round-off. A relaxation with
+ * these bounds bounds min f over the sublevel set, which is min f over the feasible set as long
+ * as a feasible point with f = f0 exists. */
 void distanceBounds(const Rays& rays, double f0, double minDistance, double maxDistance, std::vector<double>* dLow,
                     std::vector<double>* dHigh);
 
@@ -81,6 +84,12 @@ struct RelaxationOptions {
  * L(l_i) = 0 (constant multipliers r_i) eliminate the first moment of eta_i. The (P) side is the
  * SOS / Gram form of eq. (22): X block 0 is the Gram matrix of p, the LP block the s_j, and
  * f_lower = tau^2 (o_0 - <C, X>).
+ *
+ * RelaxationOptions add localizing matrices (PSD blocks after the cliques' moment matrices, in
+ * the order: cheirality localizers, box localizers), i.e. SOS multipliers of degree 2 for the
+ * cheirality constraints and for the box constraints on y_i. Every localizer's moments are
+ * registered at construction; with CheiralityMultiplier::CONSTANT / ETA and box localizers
+ * there are no moments beyond those of the moment matrix.
  *
  * Dense: one clique with all 3 + n variables. Sparse (correlative sparsity): cliques
  * {delta, eta_i}, one moment matrix of size 15 per clique. */
