@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
                               "{cells | study | study or test}{relax | dense,sparse | relaxations}"
                               "{cheirality | 0 | tightened stage: cheirality multipliers 0 constant, 1 SOS over (1, eta), 2 SOS over (1, delta, eta)}"
                               "{box | true | tightened stage: box localizers}{box1 | false | first stage: box localizers}{ball | false | tightened stage: ball rows}"
-                              "{compare | false | also the lowest-degree relaxation alone (before the staged default), same loop}"
+                              "{views | 2,3,4 | numbers of views (study cells; test cells use 2,3,4)}{compare | false | also the lowest-degree relaxation alone (before the staged default), same loop}"
                               "{further | 1 | third stage: box + cheirality multipliers 1 (1, eta) or 2 (1, delta, eta); 0: none}"
                               "{sparsebox | true | sparse: the tightened stage only}{tighten | true | second, tightened stage when the first fails}"
                               "{verbose | 0 | print the solver report of the first N instances per cell}{sdpverbose | false | solver iterations}"
@@ -127,7 +127,18 @@ int main(int argc, char** argv) {
         cells.push_back({"outlier,IN=1,CE=1", 4, 1.0, 1.0, true});
         cells.push_back({"outlier,IN=2,CE=1", 4, 2.0, 1.0, true});
     } else {
-        for (int n : {2, 3, 4}) {
+        std::vector<int> views;
+        {
+            const std::string list = cli.get<std::string>("views");
+            size_t at = 0;
+            while (at < list.size()) {
+                const size_t comma = list.find(',', at);
+                views.push_back(std::stoi(list.substr(at, comma == std::string::npos ? std::string::npos : comma - at)));
+                if (comma == std::string::npos) break;
+                at = comma + 1;
+            }
+        }
+        for (int n : views) {
             cells.push_back({"eta_IN=1", n, 1.0, 0.0, false});
             cells.push_back({"eta_CE=1", n, 0.0, 1.0, false});
             cells.push_back({"eta_IN=1,eta_CE=1", n, 1.0, 1.0, false});
