@@ -104,7 +104,10 @@ int main(int argc, char** argv) {
     const bool sdpVerbose = cli.get<bool>("sdpverbose");
     FILE* dump = dumpPath.empty() ? nullptr : std::fopen(dumpPath.c_str(), "w");
     const bool box = cli.get<bool>("box"), tighten = cli.get<bool>("tighten");
-    std::printf("tightened stage %s: cheirality multipliers %d, box localizers %d\n", tighten ? "on" : "off", cheirality, box ? 1 : 0);
+    std::printf("stages: 1 lowest-degree (dense%s); 2 %s (cheirality multipliers %d, box localizers %d); 3 %s (cheirality multipliers %d)%s\n",
+                cli.get<bool>("sparsebox") ? ", sparse skips it" : " and sparse", tighten ? "on" : "off", cheirality, box ? 1 : 0,
+                cli.get<int>("further") > 0 ? "on" : "off", cli.get<int>("further"),
+                cli.get<bool>("compare") ? "; 'plain' rows: stage 1 alone" : "");
     std::printf("METHOD_SDP study, %d systems per cell, seed %llu; 'alone' = the raw extracted point passes the\n"
                 "Theorem 2 test without polish (moments: first-order moments; eigvec: smallest Gram eigenvector)\n\n",
                 systems, static_cast<unsigned long long>(seed));
