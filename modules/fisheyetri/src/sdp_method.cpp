@@ -135,7 +135,7 @@ SdpOutcome SdpTriangulator::solve(const Rays& rays, const Eigen::Vector3d& x0, c
     SdpOutcome out;
     out.point = x0;
     out.residual = residual(rays, x0);
-    // One frame for both stages: the box localizers' bounds hold on the sublevel set of f(x0).
+    // One frame for all stages: the box localizers' bounds hold on the sublevel set of f(x0).
     const RelaxationFrame frame = makeFrame(rays, x0, options.minDistance, options.maxDistance);
     if (!(options.sparse && options.sparseTightenedOnly)) solveStage(rays, frame, options.relaxation, options, &out);
     if (!out.exact && (options.tighten || (options.sparse && options.sparseTightenedOnly)))

@@ -64,7 +64,7 @@ struct SdpOutcome {
     double residualLowerBound = -std::numeric_limits<double>::infinity();  //!< f_lower from the SOS side
     bool exact = false;           //!< Theorem 2 holds within the stated tolerance
     sdp::Info info;               //!< the last relaxation solved
-    int stages = 0;               //!< relaxations solved (2: the tightened one was needed)
+    int stages = 0;               //!< relaxations solved (> 1: a tightened one was needed)
     Candidate fromMoments;        //!< first-order moments, before polish
     Candidate fromEigenvector;    //!< smallest eigenvector of the Gram matrix (the papers' way)
     int momentRank = 0;           //!< numerical rank of the (clique 0) moment matrix
