@@ -4,6 +4,7 @@
 
 #include <map>
 #include <memory>
+#include <tuple>
 
 #include "opencv2/fisheyetri/sdp.hpp"
 #include "rays.hpp"
@@ -13,8 +14,33 @@ namespace cv {
 namespace fisheyetri {
 namespace detail {
 
+/** How a point is solved: up to three relaxations in the same frame, each only when the previous
+ * ones did not certify; every stage's bound is valid, the largest is kept.
+ *  1. `relaxation`: the papers' lowest-degree relaxation (skipped for sparse, see below);
+ *  2. `tightened` (if `tighten`): + box localizers on the sublevel set {f <= f(x0)};
+ *  3. `further` (if `tightenFurther`): + SOS multipliers over (1, eta) for the cheirality
+ *     constraints.
+ * Stages 2 and 3 use only moments the moment matrix already has. On the papers' protocol
+ * (bench/sdp_method_study --cells=test) stage 1 certifies 96-100% per cell, stage 2 is solved for
+ * 0-4% of the points and brings every cell to >= 99.2%, stage 3 to >= 99.6%. */
 struct SdpOptions {
     bool sparse = false;          //!< correlatively sparse relaxation (cliques {x, y_i})
+    RelaxationOptions relaxation;  //!< stage 1 (default: the papers' lowest-degree multipliers)
+    bool tighten = true;           //!< stage 2
+    RelaxationOptions tightened = withBox(CheiralityMultiplier::CONSTANT);
+    bool tightenFurther = true;    //!< stage 3
+    RelaxationOptions further = withBox(CheiralityMultiplier::ETA);
+    /** Sparse: skip stage 1 and start with `tightened`. The sparse lowest-degree relaxation
+     * certifies 0-32% of the papers' protocol (its cliques share only the moments of delta of
+     * degree <= 2); with box localizers it certifies 99.6-100% outside the outlier cells, in less
+     * time than the dense lowest-degree relaxation. */
+    bool sparseTightenedOnly = true;
+    static RelaxationOptions withBox(CheiralityMultiplier cheirality) {
+        RelaxationOptions o;
+        o.boxLocalizers = true;
+        o.cheirality = cheirality;
+        return o;
+    }
     double minDistance = 1e-6;    //!< eps (normalized frame)
     double maxDistance = 1e6;     //!< rho (normalized frame)
     /** Theorem 2 test: f(x) - f_lower <= max(certRelTol f(x), certAbsTol). */
@@ -37,7 +63,8 @@ struct SdpOutcome {
     double residual = std::numeric_limits<double>::infinity();  //!< f at point
     double residualLowerBound = -std::numeric_limits<double>::infinity();  //!< f_lower from the SOS side
     bool exact = false;           //!< Theorem 2 holds within the stated tolerance
-    sdp::Info info;
+    sdp::Info info;               //!< the last relaxation solved
+    int stages = 0;               //!< relaxations solved (> 1: a tightened one was needed)
     Candidate fromMoments;        //!< first-order moments, before polish
     Candidate fromEigenvector;    //!< smallest eigenvector of the Gram matrix (the papers' way)
     int momentRank = 0;           //!< numerical rank of the (clique 0) moment matrix
@@ -79,7 +106,11 @@ private:
         sdp::Workspace workspace;
         sdp::Solution solution;
     };
-    std::map<std::pair<int, bool>, std::unique_ptr<Shape>> shapes_;
+    Shape& shapeFor(int n, bool sparse, const RelaxationOptions& relaxation);
+    /** One relaxation: build, solve, bound, candidates; updates `out` (best point, max bound). */
+    void solveStage(const Rays& rays, const RelaxationFrame& frame, const RelaxationOptions& relaxation,
+                    const SdpOptions& options, SdpOutcome* out);
+    std::map<std::tuple<int, bool, int, bool, bool>, std::unique_ptr<Shape>> shapes_;
 };
 
 }  // namespace detail
