@@ -1,6 +1,7 @@
 // Where METHOD_AUTO stops certifying (prints figures; not a test):
 //  1. optima on the cheirality boundary (one ray turned 95..130 degrees away from the point):
-//     how many local optima end there, and what the dense SDP fallback does with them;
+//     how many local optima end there (or on a centre, or at infinity), and how often AUTO's SDP
+//     step proves them;
 //  2. the correlatively sparse SDP as a fallback for many views: exact share and time per point
 //     for n = 8..64 on the protocol (eta_IN 1 px, eta_CE 0.5 %).
 //
@@ -33,7 +34,7 @@ int main(int argc, char** argv) {
     std::mt19937 rng(3);
     std::normal_distribution<double> N;
     std::uniform_real_distribution<double> U;
-    int onBoundary = 0, atInfinity = 0, interior = 0, sdpExact = 0, sdpBoundValid = 0, sdpSolved = 0;
+    int onBoundary = 0, atInfinity = 0, atCentre = 0, interior = 0, autoExact = 0, sdpBoundValid = 0, sdpSolved = 0;
     for (int k = 0; k < scenes; ++k) {
         const int n = 2 + k % 3;
         detail::Rays rays;
@@ -58,22 +59,22 @@ int main(int argc, char** argv) {
         const detail::AutoOutcome a = detail::solveAuto(unit, alg.point, o, &sdp);
         if (!a.onBoundary) {
             ++interior;
-            continue;
-        }
-        if (a.point.norm() > 0.99 * o.local.maxDistance) {
+        } else if (a.point.norm() > 0.99 * o.local.maxDistance) {
             ++atInfinity;
-            continue;
+        } else if (detail::atCentre(unit, a.point, o.local.minDistance)) {
+            ++atCentre;
+        } else {
+            ++onBoundary;  // cheirality active: AUTO went to its SDP step
+            autoExact += a.exact;
+            sdpSolved += a.sdpRan && (a.sdpInfo.status == ft::sdp::Status::SOLVED ||
+                                      a.sdpInfo.status == ft::sdp::Status::SOLVED_INACCURATE);
+            sdpBoundValid += std::isfinite(a.residualLowerBound) && a.residualLowerBound <= a.residual * (1.0 + 1e-9);
         }
-        ++onBoundary;
-        const detail::SdpOutcome s = sdp.solve(unit, a.point, o.sdp);
-        sdpExact += s.exact;
-        sdpSolved += s.info.status == ft::sdp::Status::SOLVED || s.info.status == ft::sdp::Status::SOLVED_INACCURATE;
-        sdpBoundValid += std::isfinite(s.residualLowerBound) && s.residualLowerBound <= a.residual * (1.0 + 1e-9);
     }
-    std::printf("1. diverging rays, %d scenes (n = 2..4): interior optimum %d, at infinity %d, on the cheirality boundary %d\n",
-                scenes, interior, atInfinity, onBoundary);
-    std::printf("   dense SDP on the boundary optima: solved %d, finite bound <= f %d, exact %d (of %d)\n", sdpSolved,
-                sdpBoundValid, sdpExact, onBoundary);
+    std::printf("1. diverging rays, %d scenes (n = 2..4): interior optimum %d, at infinity %d, on a camera centre %d, "
+                "on the cheirality boundary %d\n", scenes, interior, atInfinity, atCentre, onBoundary);
+    std::printf("   AUTO's SDP step on the cheirality-boundary optima: last stage solved %d, finite bound <= f %d, "
+                "certified %d (of %d)\n", sdpSolved, sdpBoundValid, autoExact, onBoundary);
 
     std::printf("2. sparse SDP fallback on the protocol (eta_IN 1 px, eta_CE 0.5%%), %d instances per n\n", perN);
     std::printf("%5s %8s %12s\n", "n", "exact", "ms/point");

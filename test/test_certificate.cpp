@@ -485,6 +485,39 @@ TEST(MethodAuto, StatusesAndPointsAgreeWithMethodLocal) {
     EXPECT_GE(agree, total - 2);
 }
 
+// Beyond 8 views the SDP step is the correlatively sparse relaxation. With certificates 1 and 2
+// switched off it alone must prove the protocol points, at the point certificate 1 proves.
+TEST(MethodAuto, ManyViewsFallBackToTheSparseSdp) {
+    detail::SdpTriangulator sdp;
+    int certified = 0;
+    for (uint64_t k = 0; k < 4; ++k) {
+        ft::SyntheticSettings s;
+        s.numCameras = 10;
+        s.imageNoise = 1.0;
+        s.calibrationError = 0.5;
+        const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+        detail::Rays rays;
+        detail::liftToRays(inst.cameras, inst.imagePoints, &rays);
+        detail::Rays unit;
+        Eigen::Vector3d x0;
+        ASSERT_TRUE(prepare(rays, &unit, &x0));
+        const detail::AutoOptions full;
+        detail::AutoOptions sdpOnly;
+        sdpOnly.useLagrangian = sdpOnly.useConvexity = false;
+        const detail::AutoOutcome a = detail::solveAuto(unit, x0, full, &sdp);
+        const detail::AutoOutcome b = detail::solveAuto(unit, x0, sdpOnly, &sdp);
+        ASSERT_TRUE(a.exact);
+        EXPECT_EQ(detail::CERTIFIED_LAGRANGIAN, a.certifiedBy);
+        EXPECT_TRUE(b.sdpRan);
+        EXPECT_LE(b.residualLowerBound, a.residual * (1.0 + 1e-9) + 1e-15);
+        if (!b.exact) continue;
+        ++certified;
+        EXPECT_EQ(detail::CERTIFIED_SDP, b.certifiedBy);
+        EXPECT_LE(std::abs(b.residual - a.residual), 1e-9 * a.residual + 1e-15);
+    }
+    EXPECT_EQ(4, certified);
+}
+
 // Where METHOD_SDP and AUTO's certificates both run: their decisions agree, AUTO's bound and the
 // SDP's are both below both points, and the certified points coincide.
 TEST(MethodAuto, CertificatesAgreeWithTheSdpBound) {

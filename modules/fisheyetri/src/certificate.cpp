@@ -279,19 +279,22 @@ AutoOutcome solveAuto(const Rays& rays, const Eigen::Vector3d& x0, const AutoOpt
     out.point = out.local.point;
     out.residual = out.local.residual;
     if (!out.local.feasible) return out;
-    // An optimum against a constraint (cheirality, the distance eps from a centre, or rho) is
-    // not certified: the multipliers of certificate 1 do not exist there (an active cheirality
-    // zeroes a diagonal block of L) and the SDP's tolerance is not AUTO's.
+    // An optimum against a constraint is not certified. At rho or within ~eps of a centre depth
+    // is not observable. On the cheirality boundary certificate 1 does not exist (an active
+    // cheirality zeroes a diagonal block of L), certificate 2 has no region (f >= 1/n there) and
+    // the staged SDP proved none of 31 such optima in bench/auto_limits_study, at tens of ms each.
     out.onBoundary = out.local.minCosine <= 1e-9 || out.point.norm() > 0.99 * o.local.maxDistance ||
                      atCentre(rays, out.point, o.local.minDistance);
     if (out.onBoundary) return out;
 
-    const Certificate c1 = lagrangianCertificate(rays, out.point, o.certificate);
-    out.residualLowerBound = c1.residualLowerBound;
-    if (c1.certified) {
-        out.exact = true;
-        out.certifiedBy = CERTIFIED_LAGRANGIAN;
-        return out;
+    if (o.useLagrangian) {
+        const Certificate c1 = lagrangianCertificate(rays, out.point, o.certificate);
+        out.residualLowerBound = c1.residualLowerBound;
+        if (c1.certified) {
+            out.exact = true;
+            out.certifiedBy = CERTIFIED_LAGRANGIAN;
+            return out;
+        }
     }
     if (o.useConvexity) {
         const Certificate c2 = convexityCertificate(rays, out.point, o.certificate);
@@ -302,8 +305,12 @@ AutoOutcome solveAuto(const Rays& rays, const Eigen::Vector3d& x0, const AutoOpt
             return out;
         }
     }
-    if (o.useSdp && sdp && rays.size() <= o.maxSdpViews) {
-        const SdpOutcome s = sdp->solve(rays, out.point, o.sdp);
+    const int n = rays.size();
+    const bool dense = n <= o.maxSdpViews, sparse = !dense && n <= o.maxSparseSdpViews;
+    if (o.useSdp && sdp && (dense || sparse)) {
+        SdpOptions so = o.sdp;
+        so.sparse = so.sparse || sparse;
+        const SdpOutcome s = sdp->solve(rays, out.point, so);
         out.sdpRan = true;
         out.sdpInfo = s.info;
         if (std::isfinite(s.residual) && s.residual < out.residual && isFeasible(rays, s.point, o.local.minDistance, o.local.maxDistance)) {

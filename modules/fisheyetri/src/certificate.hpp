@@ -94,12 +94,17 @@ struct AutoOptions {
     GaussNewtonOptions local;
     CertificateOptions certificate;
     SdpOptions sdp;
+    bool useLagrangian = true; //!< run certificate 1 (off only to exercise the later steps)
     bool useConvexity = true;  //!< run certificate 2 when certificate 1 fails
     bool useSdp = true;        //!< run METHOD_SDP when both fail
-    /** The dense relaxation costs ~8 ms at n = 2, ~0.4 s at n = 8 and grows steeply (the sparse
-     * one does not certify on the protocol): beyond this many views a point that neither
-     * certificate proves stays NOT_CERTIFIED. Default 8. */
+    /** Up to this many views the fallback is the dense relaxation (~1 ms at n = 2, ~60-70 ms
+     * at n = 8, steeply growing). Default 8. */
     int maxSdpViews = 8;
+    /** Beyond maxSdpViews and up to this many, the correlatively sparse (staged, box-localized)
+     * relaxation: ~20 ms at n = 8, ~90 ms at 16, ~0.6 s at 32, ~3 s at 64 per point that
+     * neither certificate proves (bench/auto_limits_study). Beyond it the point stays
+     * NOT_CERTIFIED. Default 64. */
+    int maxSparseSdpViews = 64;
 };
 
 struct AutoOutcome {

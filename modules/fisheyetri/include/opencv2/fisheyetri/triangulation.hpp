@@ -29,7 +29,8 @@ enum TriangulationMethod {
     /** Certified optimum at close to the algebraic method's speed: algebraic estimate -> a
      * safeguarded Newton / Gauss-Newton local solve (NLopt as the fallback on the constraint
      * boundary) -> certificate 1 (Lagrangian dual of the bearing formulation) -> certificate 2
-     * (convexity region) -> METHOD_SDP re-centred at the local point -> STATUS_NOT_CERTIFIED.
+     * (convexity region) -> METHOD_SDP re-centred at the local point (dense up to 8 views, the
+     * correlatively sparse relaxation up to 64) -> STATUS_NOT_CERTIFIED.
      * TriangulationResult::certifiedBy says which step proved the point optimal. */
     METHOD_AUTO = 3
 };
