@@ -3,8 +3,11 @@
 // cameras), compared with Clarabel's own solve time on the same problems in the same run.
 //
 // Usage: fisheyetri_bench_sdp [--problems N] [--repeats R] [--nt] [--tolerance T]
-//                             [--no-nt-fallback] [--no-clarabel]
+//                             [--no-nt-fallback] [--no-clarabel] [--variants LIST]
 //                             [--python PATH] [--clarabel-script PATH] [--json PATH]
+// --variants: comma-separated from "conditioned" (default rows: the relaxation as the product
+// poses it, normalized frame, variables re-centred at a noisy estimate and scaled) and "raw"
+// (the same SDP shape in the paper's raw coordinates, badly conditioned); default both.
 // --python defaults to $FISHEYETRI_SDP_PYTHON, else "python3" (it needs numpy, scipy, clarabel).
 #include "moment_problem.hpp"
 #include "sdp_text_format.hpp"
@@ -48,6 +51,7 @@ struct ClarabelResult {
     std::string status;
     double objective = 0.0;
     double solveTime = 0.0;
+    double iterations = 0.0;
 };
 
 std::vector<ClarabelResult> runClarabel(const std::string& python, const std::string& script,
@@ -64,6 +68,7 @@ std::vector<ClarabelResult> runClarabel(const std::string& python, const std::st
         r.status = jsonField(line, "status");
         r.objective = std::atof(jsonField(line, "dual_objective").c_str());
         r.solveTime = std::atof(jsonField(line, "solve_time").c_str());
+        r.iterations = std::atof(jsonField(line, "iterations").c_str());
         out.push_back(r);
     }
     pclose(pipe);
@@ -71,11 +76,14 @@ std::vector<ClarabelResult> runClarabel(const std::string& python, const std::st
 }
 
 struct Row {
+    std::string variant;
     int cameras = 0, moments = 0, m = 0, momentBlock = 0, localizingBlocks = 0, problems = 0;
     double medianTime = 0.0, p90Time = 0.0, medianIterations = 0.0;
     int solved = 0, inaccurate = 0, other = 0;
     double clarabelMedian = 0.0, ratio = 0.0, maxRelDiff = 0.0;
     int clarabelSolved = 0;
+    double clarabelIterations = 0.0;
+    int belowTruePoint = 0;  ///< our bound below the objective at the true point (must be 0)
 };
 
 }  // namespace
@@ -88,6 +96,7 @@ int main(int argc, char** argv) {
     std::string python = envPython ? envPython : "python3";
     std::string script = FISHEYETRI_SDP_CLARABEL_SCRIPT;
     std::string jsonPath;
+    std::vector<std::string> variants{"conditioned", "raw"};
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--problems" && i + 1 < argc) problems = std::max(1, std::atoi(argv[++i]));
@@ -95,10 +104,22 @@ int main(int argc, char** argv) {
         else if (a == "--nt") settings.direction = sdp::Direction::NT;
         else if (a == "--tolerance" && i + 1 < argc) settings.tolerance = std::atof(argv[++i]);
         else if (a == "--no-nt-fallback") settings.ntFallback = false;
+        else if (a == "--verbose") settings.verbose = true;
         else if (a == "--no-clarabel") useClarabel = false;
         else if (a == "--python" && i + 1 < argc) python = argv[++i];
         else if (a == "--clarabel-script" && i + 1 < argc) script = argv[++i];
         else if (a == "--json" && i + 1 < argc) jsonPath = argv[++i];
+        else if (a == "--variants" && i + 1 < argc) {
+            variants.clear();
+            std::stringstream ss(argv[++i]);
+            std::string v;
+            while (std::getline(ss, v, ','))
+                if (v == "conditioned" || v == "raw") variants.push_back(v);
+                else {
+                    std::fprintf(stderr, "unknown variant %s (conditioned, raw)\n", v.c_str());
+                    return 2;
+                }
+        }
         else {
             std::fprintf(stderr, "unknown argument %s (see the header of bench_sdp.cpp)\n", argv[i]);
             return 2;
@@ -112,8 +133,12 @@ int main(int argc, char** argv) {
     }
 
     std::vector<Row> rows;
+    for (const std::string& variant : variants)
     for (int cameras = 2; cameras <= 4; ++cameras) {
+        const sdpbench::Conditioning cond = variant == "raw" ? sdpbench::Conditioning::Raw
+                                                             : sdpbench::Conditioning::Normalized;
         Row row;
+        row.variant = variant;
         row.cameras = cameras;
         row.problems = problems;
         std::vector<double> times, iterations;
@@ -122,7 +147,7 @@ int main(int argc, char** argv) {
         sdp::Workspace ws;
         sdp::Solution sol;
         for (int p = 0; p < problems; ++p) {
-            const sdpbench::MomentProblem mp = sdpbench::makeMomentProblem(cameras, 1000u * cameras + p);
+            const sdpbench::MomentProblem mp = sdpbench::makeMomentProblem(cameras, 1000u * cameras + p, cond);
             row.moments = mp.numMoments;
             row.m = mp.problem.numConstraints();
             row.momentBlock = mp.problem.psdBlockSizes[0];
@@ -137,10 +162,14 @@ int main(int argc, char** argv) {
             times.push_back(median(t));
             iterations.push_back(info.iterations);
             ours.push_back(info.dualObjective);
+            // The relaxation bounds h from above: its value must not be below h(true point).
+            if (info.dualObjective + mp.objectiveConstant <
+                mp.valueAtTruePoint - 1e-6 * (1.0 + std::abs(mp.valueAtTruePoint)))
+                ++row.belowTruePoint;
             if (info.status == sdp::SOLVED) ++row.solved;
             else if (info.status == sdp::SOLVED_INACCURATE) ++row.inaccurate;
             else ++row.other;
-            const std::string file = std::string(dir) + "/moment_n" + std::to_string(cameras) + "_" +
+            const std::string file = std::string(dir) + "/moment_" + variant + "_n" + std::to_string(cameras) + "_" +
                                      std::to_string(p) + ".txt";
             std::ofstream(file) << [&] {
                 std::ostringstream os;
@@ -157,15 +186,17 @@ int main(int argc, char** argv) {
         if (useClarabel) {
             const std::vector<ClarabelResult> cl = runClarabel(python, script, files, repeats);
             if (cl.size() == files.size()) {
-                std::vector<double> ct;
+                std::vector<double> ct, ci;
                 for (size_t p = 0; p < cl.size(); ++p) {
                     ct.push_back(cl[p].solveTime);
+                    ci.push_back(cl[p].iterations);
                     if (cl[p].status == "Solved") ++row.clarabelSolved;
                     const double diff = std::abs(ours[p] - cl[p].objective) /
                                         std::max(1.0, std::abs(cl[p].objective));
                     row.maxRelDiff = std::max(row.maxRelDiff, diff);
                 }
                 row.clarabelMedian = median(ct);
+                row.clarabelIterations = median(ci);
                 row.ratio = row.clarabelMedian / row.medianTime;
             } else {
                 std::fprintf(stderr, "Clarabel run failed (%s %s); use --python or --no-clarabel\n",
@@ -180,17 +211,26 @@ int main(int argc, char** argv) {
                 "each, one thread, direction %s, tolerance %g, NT fallback %s\n",
                 problems, repeats, settings.direction == sdp::Direction::NT ? "NT" : "HKM",
                 settings.tolerance, settings.ntFallback ? "on" : "off");
-    std::printf("%-3s %-8s %-4s %-6s %-10s %-10s %-10s %-6s %-12s %-14s %-9s %-10s\n", "n",
-                "moments", "m", "blocks", "median ms", "p90 ms", "solves/s", "iters",
-                "solved/inacc", "Clarabel ms", "speedup", "max|dobj|");
+    std::printf("variant conditioned: the relaxation as the product poses it (normalized frame, "
+                "re-centred and scaled); raw: the same shape in raw coordinates (ill-conditioned "
+                "stress test)\n");
+    std::printf("%-12s %-3s %-8s %-4s %-8s %-10s %-10s %-9s %-6s %-13s %-12s %-7s %-9s %-10s\n",
+                "variant", "n", "moments", "m", "blocks", "median ms", "p90 ms", "solves/s",
+                "iters", "solved/inacc", "Clarabel ms", "Cl.it", "speedup", "max|dobj|");
     for (const Row& r : rows) {
         char blocks[32];
         std::snprintf(blocks, sizeof(blocks), "%d+%dx%d", r.momentBlock, r.localizingBlocks,
                       r.cameras + 4);
-        std::printf("%-3d %-8d %-4d %-6s %-10.3f %-10.3f %-10.0f %-6.0f %3d/%-8d %-14.3f %-9.1f %-10.1e\n",
-                    r.cameras, r.moments, r.m, blocks, r.medianTime * 1e3, r.p90Time * 1e3,
-                    1.0 / r.medianTime, r.medianIterations, r.solved, r.inaccurate,
-                    r.clarabelMedian * 1e3, r.ratio, r.maxRelDiff);
+        char solved[32];
+        std::snprintf(solved, sizeof(solved), "%d/%d%s", r.solved, r.inaccurate,
+                      r.other ? ("/" + std::to_string(r.other) + "!").c_str() : "");
+        std::printf("%-12s %-3d %-8d %-4d %-8s %-10.3f %-10.3f %-9.0f %-6.0f %-13s %-12.3f %-7.0f %-9.1f %-10.1e\n",
+                    r.variant.c_str(), r.cameras, r.moments, r.m, blocks, r.medianTime * 1e3,
+                    r.p90Time * 1e3, 1.0 / r.medianTime, r.medianIterations, solved,
+                    r.clarabelMedian * 1e3, r.clarabelIterations, r.ratio, r.maxRelDiff);
+        if (r.belowTruePoint)
+            std::printf("  WARNING: %d bound(s) below the objective at the true point\n",
+                        r.belowTruePoint);
     }
     std::ostringstream js;
     js << "{\"benchmark\": \"sdp_moment_relaxation\", \"direction\": \""
@@ -199,14 +239,16 @@ int main(int argc, char** argv) {
        << ", \"rows\": [";
     for (size_t i = 0; i < rows.size(); ++i) {
         const Row& r = rows[i];
-        js << (i ? ", " : "") << "{\"cameras\": " << r.cameras << ", \"moments\": " << r.moments
+        js << (i ? ", " : "") << "{\"variant\": \"" << r.variant << "\", \"cameras\": " << r.cameras << ", \"moments\": " << r.moments
            << ", \"m\": " << r.m << ", \"moment_block\": " << r.momentBlock
            << ", \"localizing_blocks\": " << r.localizingBlocks << ", \"problems\": " << r.problems
            << ", \"median_time_s\": " << r.medianTime << ", \"p90_time_s\": " << r.p90Time
            << ", \"median_iterations\": " << r.medianIterations << ", \"solved\": " << r.solved
            << ", \"solved_inaccurate\": " << r.inaccurate << ", \"other\": " << r.other
            << ", \"clarabel_median_solve_time_s\": " << r.clarabelMedian
-           << ", \"clarabel_solved\": " << r.clarabelSolved << ", \"speedup_vs_clarabel\": " << r.ratio
+           << ", \"clarabel_solved\": " << r.clarabelSolved
+           << ", \"clarabel_median_iterations\": " << r.clarabelIterations
+           << ", \"bounds_below_true_point\": " << r.belowTruePoint << ", \"speedup_vs_clarabel\": " << r.ratio
            << ", \"max_rel_dual_objective_diff\": " << r.maxRelDiff << "}";
     }
     js << "]}";

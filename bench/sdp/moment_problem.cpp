@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <map>
 #include <random>
 #include <tuple>
@@ -91,14 +93,14 @@ Eigen::Matrix3d randomRotation(std::mt19937& rng) {
 
 }  // namespace
 
-MomentProblem makeMomentProblem(int nCameras, unsigned seed) {
+MomentProblem makeMomentProblem(int nCameras, unsigned seed, Conditioning conditioning) {
     const int n = nCameras, d = n + 3;
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> unif(-1.0, 1.0);
     std::normal_distribution<double> normal;
 
     // Scene: a point near the origin, cameras on a sphere of radius ~4 looking roughly at it.
-    const Eigen::Vector3d x0(unif(rng), unif(rng), unif(rng));
+    Eigen::Vector3d x0(unif(rng), unif(rng), unif(rng));
     std::vector<Eigen::Vector3d> c(n), a(n);
     std::vector<Eigen::Matrix3d> O(n);
     for (int i = 0; i < n; ++i) {
@@ -114,11 +116,59 @@ MomentProblem makeMomentProblem(int nCameras, unsigned seed) {
         const Eigen::Vector3d bearing = (O[i].transpose() * (x0 - c[i])).normalized();
         a[i] = (bearing + 0.01 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng))).normalized();
     }
-    const double eps = 0.1, rho = 10.0;
-
+    double eps = 0.1, rho = 10.0;
+    // Polynomials x_k(w), y_i(w) in the solver's variables w (the relaxation's variables).
     std::vector<Poly> x(3), y(n);
-    for (int k = 0; k < 3; ++k) x[k] = variable(k);
-    for (int i = 0; i < n; ++i) y[i] = variable(3 + i);
+    // The objective actually posed is (h - objectiveOffset) / objectiveScale.
+    double hOffset = 0.0, hScale = 1.0;
+    // The moments of w at the true point (to evaluate h there).
+    std::array<double, 8> wTrue{};
+    // Centre of the rho ball (the origin of the world frame).
+    Eigen::Vector3d rhoCentre = Eigen::Vector3d::Zero();
+    if (conditioning == Conditioning::Raw) {
+        for (int k = 0; k < 3; ++k) x[k] = variable(k);
+        for (int i = 0; i < n; ++i) y[i] = variable(3 + i);
+        for (int k = 0; k < 3; ++k) wTrue[k] = x0[k];
+        for (int i = 0; i < n; ++i) wTrue[3 + i] = 1.0 / (x0 - c[i]).norm();
+    } else {
+        // Normalized frame: centres in the unit ball (centroid at the origin, radius 1). All of
+        // eps, rho, the centres and the point change with the frame; the bearings do not, and
+        // y_i becomes S y_i, so the constraints keep their form.
+        Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+        for (const auto& ci : c) centroid += ci / n;
+        double S = 0.0;
+        for (const auto& ci : c) S = std::max(S, (ci - centroid).norm());
+        for (auto& ci : c) ci = (ci - centroid) / S;
+        x0 = (x0 - centroid) / S;
+        eps /= S;
+        // rho^2 - |x_world|^2 = S^2 (rho'^2 - |x + centroid / S|^2): the ball stays a ball, its
+        // centre moves. Expressed below with rhoCentre.
+        rho /= S;
+        rhoCentre = -centroid / S;
+        // A noisy point estimate (as the algebraic or local estimate of the product would be).
+        const Eigen::Vector3d xhat = x0 + 0.005 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+        // Residual of the estimate, f = (1/2n) sum |w_i - u_i|^2 with w_i = O_i a_i the world
+        // bearings and u_i the unit direction to the estimate; tau = sqrt(f) and the step
+        // sigma = tau min_i |xhat - c_i| as in the product (issue 4, moment_relaxation.cpp).
+        double f = 0.0, rmin = std::numeric_limits<double>::infinity();
+        for (int i = 0; i < n; ++i) {
+            const Eigen::Vector3d dvec = xhat - c[i];
+            f += (O[i] * a[i] - dvec.normalized()).squaredNorm() / (2.0 * n);
+            rmin = std::min(rmin, dvec.norm());
+        }
+        const double tau = std::min(0.3, std::max(1e-8, std::sqrt(f)));
+        const double sigma = tau * rmin;
+        // x = xhat + sigma delta, y_i = (1 + tau eta_i) / |xhat - c_i|.
+        for (int k = 0; k < 3; ++k) x[k] = constant(xhat[k]) + sigma * variable(k);
+        for (int i = 0; i < n; ++i) {
+            const double r0 = (xhat - c[i]).norm();
+            y[i] = constant(1.0 / r0) + (tau / r0) * variable(3 + i);
+            wTrue[3 + i] = (r0 / (x0 - c[i]).norm() - 1.0) / tau;
+        }
+        for (int k = 0; k < 3; ++k) wTrue[k] = (x0[k] - xhat[k]) / sigma;
+        hScale = tau * tau;
+        // The rho constraint about its (moved) centre: shift x by it.
+    }
     auto dist2 = [&](int i) {
         Poly r;
         for (int k = 0; k < 3; ++k) {
@@ -140,7 +190,10 @@ MomentProblem makeMomentProblem(int nCameras, unsigned seed) {
     for (int i = 0; i < n; ++i) ineq.push_back(dist2(i) + constant(-eps * eps));
     {
         Poly g = constant(rho * rho);
-        for (int k = 0; k < 3; ++k) g = g + (-1.0) * (x[k] * x[k]);
+        for (int k = 0; k < 3; ++k) {
+            const Poly t = x[k] + constant(-rhoCentre[k]);
+            g = g + (-1.0) * (t * t);
+        }
         ineq.push_back(g);
         Poly gy = constant(n / (eps * eps));
         for (int i = 0; i < n; ++i) gy = gy + (-1.0) * (y[i] * y[i]);
@@ -151,6 +204,21 @@ MomentProblem makeMomentProblem(int nCameras, unsigned seed) {
     Poly h;
     for (int i = 0; i < n; ++i)
         for (int r = 0; r < 3; ++r) h = h + (a[i][r] / n) * (y[i] * camCoord(i, r));
+    if (conditioning == Conditioning::Normalized) {
+        // Scale each constraint to a largest coefficient of 1, and pose (h - h(xhat)) / tau^2
+        // (the optimum is then O(1), so the solver's relative tolerances apply to it).
+        auto normalize = [](Poly& p) {
+            double mx = 0.0;
+            for (const auto& t : p) mx = std::max(mx, std::abs(t.second));
+            if (mx > 0.0)
+                for (auto& t : p) t.second /= mx;
+        };
+        for (Poly& g : ineq) normalize(g);
+        for (Poly& l : eq) normalize(l);
+        hOffset = h[Exp{}];
+        h.erase(Exp{});
+        for (auto& t : h) t.second /= hScale;
+    }
 
     const std::vector<Exp> mons = monomials(d, 4);
     std::map<Exp, int> index;
@@ -158,7 +226,10 @@ MomentProblem makeMomentProblem(int nCameras, unsigned seed) {
     const int nm = static_cast<int>(mons.size());
     const int n2 = static_cast<int>(monomials(d, 2).size()), n1 = d + 1;
 
-    // Moments as affine forms; the equalities eliminate one degree-4 moment each.
+    // Moments as affine forms; the equalities eliminate one moment each: in raw coordinates the
+    // degree-4 moment with the largest coefficient, in the conditioned ones the moment with the
+    // largest coefficient (that of eta_i, as in the product), which keeps the substitution
+    // well-conditioned (the degree-4 coefficients there are O(tau^2 sigma^2)).
     std::vector<Affine> expr(nm);
     for (int k = 0; k < nm; ++k) expr[k] = Affine{{k, 1.0}};
     std::vector<char> eliminated(nm, 0);
@@ -168,7 +239,8 @@ MomentProblem makeMomentProblem(int nCameras, unsigned seed) {
             for (const auto& u : expr[index.at(t.first)]) f[u.first] += t.second * u.second;
         int e = -1;
         for (const auto& t : f)
-            if (t.first != 0 && degree(mons[t.first]) == 4 &&
+            if (t.first != 0 && !eliminated[t.first] &&
+                (conditioning == Conditioning::Normalized || degree(mons[t.first]) == 4) &&
                 (e < 0 || std::abs(t.second) > std::abs(f[e])))
                 e = t.first;
         const double ce = f[e];
@@ -226,15 +298,14 @@ MomentProblem makeMomentProblem(int nCameras, unsigned seed) {
             else pb.b[freeIndex[u.first]] += t.second * u.second;
         }
 
-    // h at the true point.
-    std::array<double, 8> z0{};
-    for (int k = 0; k < 3; ++k) z0[k] = x0[k];
-    for (int i = 0; i < n; ++i) z0[3 + i] = 1.0 / (x0 - c[i]).norm();
+    // The posed objective at the true point.
     for (const auto& t : h) {
         double v = t.second;
-        for (int k = 0; k < d; ++k) v *= std::pow(z0[k], t.first[k]);
+        for (int k = 0; k < d; ++k) v *= std::pow(wTrue[k], t.first[k]);
         out.valueAtTruePoint += v;
     }
+    out.objectiveOffset = hOffset;
+    out.objectiveScale = hScale;
     return out;
 }
 
