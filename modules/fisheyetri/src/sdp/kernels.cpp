@@ -136,6 +136,7 @@ void applyAT(Impl& w, const Vec& y, BlockMember sm, LpMember slp) {
 
 void assembleSchur(Impl& w) {
     const Structure& s = w.s;
+    constexpr int B = kSchurBatch;
     w.M.setZero();
     for (size_t j = 0; j < s.blocks.size(); ++j) {
         const PsdBlockPattern& bp = s.blocks[j];
@@ -145,44 +146,86 @@ void assembleSchur(Impl& w) {
         Mat& G = bw.G;
         const int n = bp.n;
         const double* val = w.values.data() + bp.slotOffset;
+        const double* sv = w.schurValues.data() + bp.slotOffset;
+        const int* pos = bp.pos.data();
+        const int* posT = bp.posT.data();
+        const int* row = bp.row.data();
+        const int* col = bp.col.data();
+        const int* start = bp.start.data();
+        const double* pd = P.data();
+        const double* qd = Q.data();
+        double* gd = G.data();
+        double* H = w.schurH.data();
         const int nc = static_cast<int>(bp.cons.size());
-        for (int p = 0; p < nc; ++p) {
-            const int k = bp.cons[p];
-            // G = P A_k Q.
-            if (bp.dense[p]) {
-                bw.Ak.setZero();
-                for (int e = bp.start[p]; e < bp.start[p + 1]; ++e) {
-                    bw.Ak(bp.row[e], bp.col[e]) += val[e];
-                    if (bp.row[e] != bp.col[e]) bw.Ak(bp.col[e], bp.row[e]) += val[e];
-                }
-                bw.T1.noalias() = bw.Ak * Q;
-                G.noalias() = P * bw.T1;
-            } else {
-                // Rank-one updates G += v P e_r e_c^T Q (+ the transposed pair), column by column
-                // through maps (explicitly vectorized, no temporaries).
-                // The first entry assigns (no separate zeroing pass).
-                for (int e = bp.start[p]; e < bp.start[p + 1]; ++e) {
-                    const int r = bp.row[e], c = bp.col[e];
-                    const double v = val[e];
-                    const auto pr = P.col(r), pc = P.col(c);
-                    const bool first = e == bp.start[p];
-                    for (int q = 0; q < n; ++q) {
-                        const double s1 = v * Q(c, q), s2 = r == c ? 0.0 : v * Q(r, q);
-                        if (first) G.col(q) = s1 * pr + s2 * pc;
-                        else G.col(q) += s1 * pr + s2 * pc;
+        const int eEnd = start[nc];
+        // Constraints in batches of B: for each k of the batch, G = P A_k Q and the gathered
+        // values H(e, k) = (G + G^T)(r_e, c_e) for the entries e of the constraints from the
+        // batch on (stored by k, contiguous in e); then M_lk = sum_{e in A_l} (v_e/2 on the diagonal) H(e, k) for the B
+        // columns at once (a short vector loop per entry instead of a scalar one per pair).
+        for (int p0 = 0; p0 < nc; p0 += B) {
+            const int nb = std::min(B, nc - p0);
+            // G is needed on rows and columns >= lo (the entries of the constraints >= p0).
+            const int lo = bp.lo[p0];
+            const int len = n - lo;
+            const int eStart = start[p0];
+            for (int kk = 0; kk < nb; ++kk) {
+                const int p = p0 + kk;
+                if (bp.dense[p]) {
+                    bw.Ak.setZero();
+                    for (int e = start[p]; e < start[p + 1]; ++e) {
+                        bw.Ak(row[e], col[e]) += val[e];
+                        if (row[e] != col[e]) bw.Ak(col[e], row[e]) += val[e];
+                    }
+                    bw.T1.noalias() = bw.Ak * Q;
+                    G.noalias() = P * bw.T1;
+                } else {
+                    // Column q of G: sum over the entries (r, c, v) of A_k of
+                    // v (Q(c, q) P(:, r) + Q(r, q) P(:, c)) (one term when r == c), rows lo..n-1
+                    // (plain loops: the compiler vectorizes them).
+                    const int e0 = start[p], e1 = start[p + 1];
+                    for (int q = lo; q < n; ++q) {
+                        double* g = gd + static_cast<Eigen::Index>(q) * n + lo;
+                        const double* qc = qd + static_cast<Eigen::Index>(q) * n;  // Q(:, q) = Q(q, :)^T
+                        for (int e = e0; e < e1; ++e) {
+                            const int r = row[e], c = col[e];
+                            const double* pr = pd + static_cast<Eigen::Index>(r) * n + lo;
+                            const double s1 = val[e] * qc[c];
+                            if (r == c) {
+                                if (e == e0)
+                                    for (int i = 0; i < len; ++i) g[i] = s1 * pr[i];
+                                else
+                                    for (int i = 0; i < len; ++i) g[i] += s1 * pr[i];
+                            } else {
+                                const double* pc = pd + static_cast<Eigen::Index>(c) * n + lo;
+                                const double s2 = val[e] * qc[r];
+                                if (e == e0)
+                                    for (int i = 0; i < len; ++i) g[i] = s1 * pr[i] + s2 * pc[i];
+                                else
+                                    for (int i = 0; i < len; ++i) g[i] += s1 * pr[i] + s2 * pc[i];
+                            }
+                        }
                     }
                 }
+                double* hk = H + static_cast<Eigen::Index>(kk) * (eEnd - eStart) - eStart;
+                for (int e = eStart; e < eEnd; ++e) hk[e] = gd[pos[e]] + gd[posT[e]];
             }
-            // M_lk += <A_l, G> = sum over the upper entries of A_l of (v/2 on the diagonal) *
-            // (G + G^T)_rc, for the constraints l >= k of this block: one gather per entry.
-            bw.T2 = G + G.transpose();
-            const double* h = bw.T2.data();
-            const double* sv = w.schurValues.data() + bp.slotOffset;
-            const int* pos = bp.pos.data();
-            for (int p2 = p; p2 < nc; ++p2) {
-                double acc = 0.0;
-                for (int e = bp.start[p2]; e < bp.start[p2 + 1]; ++e) acc += sv[e] * h[pos[e]];
-                w.M(bp.cons[p2], k) += acc;
+            for (int kk = nb; kk < B; ++kk) {
+                double* hk = H + static_cast<Eigen::Index>(kk) * (eEnd - eStart) - eStart;
+                for (int e = eStart; e < eEnd; ++e) hk[e] = 0.0;
+            }
+            const Eigen::Index stride = eEnd - eStart;
+            for (int p2 = p0; p2 < nc; ++p2) {
+                double acc[B] = {};
+                for (int e = start[p2]; e < start[p2 + 1]; ++e) {
+                    const double v = sv[e];
+                    const double* h = H + (e - eStart);
+                    for (int kk = 0; kk < B; ++kk) acc[kk] += v * h[kk * stride];
+                }
+                // M(l, k) for k = cons[p0 + kk]; where l < k (inside the batch) this writes the
+                // strict upper triangle, which the factorization does not read.
+                double* ml = w.M.data() + bp.cons[p2];
+                for (int kk = 0; kk < nb; ++kk)
+                    ml[static_cast<Eigen::Index>(bp.cons[p0 + kk]) * s.m] += acc[kk];
             }
         }
     }

@@ -31,6 +31,9 @@ void applyAT(Impl& w, const Vec& y, BlockMember s, LpMember slp);
 /// the element-wise formulas of Fujisawa-Kojima-Nakata 1997).
 void assembleSchur(Impl& w);
 
+/// Number of constraints whose Schur columns assembleSchur() builds together.
+constexpr int kSchurBatch = 8;
+
 /// min(cap, largest alpha with L L^T + alpha D psd), from the smallest eigenvalue of
 /// S = L^{-1} D L^{-T}: Householder tridiagonalization of S, then Sturm-sequence bisection for
 /// lambda_min (skipped when no eigenvalue lies below -1/cap); @p chol holds L. Scratch: bw.T3,

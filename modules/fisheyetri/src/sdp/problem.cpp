@@ -140,7 +140,17 @@ void Structure::build(const Problem& pb) {
         bp.slotOffset = offset;
         offset += static_cast<int>(bp.row.size());
         bp.pos.resize(bp.row.size());
-        for (size_t e = 0; e < bp.row.size(); ++e) bp.pos[e] = bp.row[e] + bp.col[e] * bp.n;
+        bp.posT.resize(bp.row.size());
+        for (size_t e = 0; e < bp.row.size(); ++e) {
+            bp.pos[e] = bp.row[e] + bp.col[e] * bp.n;
+            bp.posT[e] = bp.col[e] + bp.row[e] * bp.n;
+        }
+        bp.lo.assign(bp.cons.size(), bp.n);
+        for (int p = static_cast<int>(bp.cons.size()) - 1; p >= 0; --p) {
+            int lo = p + 1 < static_cast<int>(bp.cons.size()) ? bp.lo[p + 1] : bp.n;
+            for (int e = bp.start[p]; e < bp.start[p + 1]; ++e) lo = std::min(lo, bp.row[e]);  // row <= col
+            bp.lo[p] = lo;
+        }
         bp.dense.resize(bp.cons.size());
         for (size_t p = 0; p < bp.cons.size(); ++p)
             bp.dense[p] = (bp.start[p + 1] - bp.start[p]) > bp.n ? 1 : 0;

@@ -20,6 +20,10 @@ struct PsdBlockPattern {
     std::vector<int> start;    ///< cons.size() + 1 offsets into row/col/slot
     std::vector<int> row, col; ///< entry positions, row <= col
     std::vector<int> pos;      ///< row + col * n (column-major index of the entry)
+    std::vector<int> posT;     ///< col + row * n (index of the transposed entry)
+    /// Per constraint p in cons: the smallest row or column index of the entries of the
+    /// constraints p..end (the Schur step needs P A_k Q only on rows and columns >= lo[p]).
+    std::vector<int> lo;
     int slotOffset = 0;        ///< value of entry e is values[slotOffset + e]
     std::vector<char> dense;   ///< per constraint in cons: use the dense product in the Schur step
 };

@@ -9,6 +9,9 @@
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+#ifdef FISHEYETRI_SDP_PROFILE
+#include <time.h>
+#endif
 
 namespace cv {
 namespace fisheyetri {
@@ -16,6 +19,38 @@ namespace sdp {
 namespace detail {
 
 namespace {
+
+// Build with -DFISHEYETRI_SDP_PROFILE to print, at exit, the time spent in each phase of the
+// iteration (for the benchmark's profile; off in normal builds, where PROF is a no-op).
+#ifdef FISHEYETRI_SDP_PROFILE
+struct PhaseTimes {
+    const char* names[8] = {"residuals", "operators", "schur", "cholesky", "newton", "steps", "factor-iterate", "other"};
+    double t[8] = {};
+    ~PhaseTimes() {
+        double total = 0.0;
+        for (double v : t) total += v;
+        for (int i = 0; i < 8; ++i)
+            if (t[i] > 0.0)
+                std::fprintf(stderr, "sdp profile %-15s %9.3f ms %5.1f%%\n", names[i], t[i] * 1e3,
+                             100.0 * t[i] / total);
+    }
+} g_phaseTimes;
+// Thread CPU time (the machine may be shared: wall time would count other processes' slices).
+double threadSeconds() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+struct PhaseTimer {
+    int phase;
+    double t0 = threadSeconds();
+    explicit PhaseTimer(int p) : phase(p) {}
+    ~PhaseTimer() { g_phaseTimes.t[phase] += threadSeconds() - t0; }
+};
+#define PROF(phase, stmt) do { PhaseTimer _pt(phase); stmt; } while (0)
+#else
+#define PROF(phase, stmt) do { stmt; } while (0)
+#endif
 
 /// Objectives, relative residuals and gap of the current iterate in the user's units, plus the
 /// scaled quantities of the infeasibility tests.
@@ -120,12 +155,18 @@ void initialPoint(Impl& w) {
     w.y.setZero();
 }
 
-// Factor the Schur complement with a relative ridge, raised x100 on failure (up to 1e-4).
+// Factor the Schur complement with a ridge relative to each diagonal entry, M_ii (1 + delta),
+// raised x10 on failure (up to 1e-4). A ridge delta * max_i M_ii (as before) is far larger than
+// the small diagonal entries of the badly scaled Schur complements near the optimum, and one
+// step of iterative refinement does not remove it: it left a primal residual floor of ~4e-9 on
+// the moment relaxations of bench/sdp (every problem SOLVED_INACCURATE after ~60 iterations, now
+// SOLVED in ~25). M is overwritten (only its factor is used afterwards).
 bool factorSchur(Impl& w, double regularization) {
-    const double maxDiag = std::max(w.M.diagonal().maxCoeff(), 1e-300);
+    w.schurDiag = w.M.diagonal();
     double delta = regularization;
     for (;;) {
-        w.cholM.compute(w.M + (delta * maxDiag) * Mat::Identity(w.s.m, w.s.m));
+        w.M.diagonal() = w.schurDiag * (1.0 + delta);
+        w.cholM.compute(w.M);
         if (w.cholM.info() == Eigen::Success) return true;
         if (delta >= 1e-4) return false;
         delta = delta > 0.0 ? delta * 10.0 : 1e-16;
@@ -260,7 +301,7 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
         return factorIterate(w);
     };
     while (!breakdown) {
-        ms = computeResiduals(w);
+        PROF(0, ms = computeResiduals(w));
         if (!ms.finite) {
             breakdown = true;
             break;
@@ -295,19 +336,21 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
         ++iter;
 
         const double mu = innerXZ(w) / nu;
-        setOperators(w, dir);
-        assembleSchur(w);
-        if (!w.M.allFinite() || !factorSchur(w, st.schurRegularization)) {
+        PROF(1, setOperators(w, dir));
+        PROF(2, assembleSchur(w));
+        bool factored = false;
+        PROF(3, factored = w.M.allFinite() && factorSchur(w, st.schurRegularization));
+        if (!factored) {
             breakdown = true;
             break;
         }
 
         // Predictor (affine scaling) direction.
         setPredictorRhs(w);
-        solveNewton(w, &PsdBlockWork::dXa, &PsdBlockWork::dZa, w.dya, &LpWork::dxa, &LpWork::dza);
+        PROF(4, solveNewton(w, &PsdBlockWork::dXa, &PsdBlockWork::dZa, w.dya, &LpWork::dxa, &LpWork::dza));
         double ap, ad;
-        maxSteps(w, &PsdBlockWork::dXa, &PsdBlockWork::dZa, &LpWork::dxa, &LpWork::dza, 1.0, &ap,
-                 &ad);
+        PROF(5, maxSteps(w, &PsdBlockWork::dXa, &PsdBlockWork::dZa, &LpWork::dxa, &LpWork::dza, 1.0,
+                         &ap, &ad));
         const double muAff = std::max(predictedXZ(w, ap, ad), 0.0) / nu;
         // Fraction to the boundary, adaptive as in SDPT3 (Toh-Todd-Tutuncu 1999): close to the
         // boundary only when the predictor could go far.
@@ -317,10 +360,10 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
         sigma = std::min(1.0, std::max(0.0, sigma));
 
         // Corrector direction with the same factorization.
-        setCorrectorRhs(w, dir, sigma * mu);
-        solveNewton(w, &PsdBlockWork::dX, &PsdBlockWork::dZ, w.dy, &LpWork::dx, &LpWork::dz);
-        maxSteps(w, &PsdBlockWork::dX, &PsdBlockWork::dZ, &LpWork::dx, &LpWork::dz, 1.0 / tau, &ap,
-                 &ad);
+        PROF(4, setCorrectorRhs(w, dir, sigma * mu));
+        PROF(4, solveNewton(w, &PsdBlockWork::dX, &PsdBlockWork::dZ, w.dy, &LpWork::dx, &LpWork::dz));
+        PROF(5, maxSteps(w, &PsdBlockWork::dX, &PsdBlockWork::dZ, &LpWork::dx, &LpWork::dz,
+                         1.0 / tau, &ap, &ad));
         ap = std::min(1.0, tau * ap);
         ad = std::min(1.0, tau * ad);
         if (st.verbose)
@@ -335,8 +378,7 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
         saveIterate(w);
         bool ok = false;
         for (int tries = 0; tries < 8 && !ok; ++tries) {
-            takeStep(w, ap, ad);
-            ok = factorIterate(w);
+            PROF(6, takeStep(w, ap, ad); ok = factorIterate(w));
             ap *= 0.5;
             ad *= 0.5;
         }

@@ -1,6 +1,9 @@
 // This file is part of the fisheyetri module.
 // Sizing of the solver workspace: every buffer a solve touches is allocated here.
 #include "workspace.hpp"
+#include "kernels.hpp"
+
+#include <algorithm>
 
 namespace cv {
 namespace fisheyetri {
@@ -50,8 +53,11 @@ void Workspace::Impl::setup(const Problem& pb) {
     lp.resize(s.lpSize);
     lp.colVal.setZero(static_cast<Eigen::Index>(s.lp.colCon.size()));
     const int m = s.m;
-    for (detail::Vec* v : {&b, &rowScale, &y, &y_prev, &y_best, &dy, &dya, &rp, &rhs, &tmp}) v->setZero(m);
+    for (detail::Vec* v : {&b, &rowScale, &y, &y_prev, &y_best, &dy, &dya, &rp, &rhs, &tmp, &schurDiag}) v->setZero(m);
     M.setZero(m, m);
+    size_t maxEntries = 0;
+    for (const detail::PsdBlockPattern& bp : s.blocks) maxEntries = std::max(maxEntries, bp.row.size());
+    schurH.assign(maxEntries * detail::kSchurBatch, 0.0);
     cholM = Eigen::LLT<detail::Mat>(m);
     cholM.compute(detail::Mat::Identity(m, m));
 }

@@ -65,6 +65,8 @@ struct Workspace::Impl {
     detail::Vec rowScale;                  ///< A_k(user) = rowScale[k] * A_k(scaled)
     detail::Vec y, y_prev, y_best, dy, dya, rp, rhs, tmp;
     detail::Mat M;                         ///< Schur complement (lower triangle)
+    detail::Vec schurDiag;                 ///< diagonal of the Schur complement before the ridge
+    std::vector<double> schurH;            ///< Schur scratch: gathered (G + G^T) values, kSchurBatch per entry
     Eigen::LLT<detail::Mat> cholM;
     double scaleB = 1.0, scaleC = 1.0;     ///< X(user) = scaleB X, (y, Z)(user) = scaleC (y, Z)
     double normB = 0.0, normC = 0.0;       ///< norms of the user's b and C

@@ -130,9 +130,12 @@ struct Settings {
     double centeringExponent = 3.0;
     /** Row-scale A/b and scale b and C before solving (results are unscaled). Default true. */
     bool scaling = true;
-    /** Relative ridge delta * max(diag) added to the Schur complement before its Cholesky
-     *  factorization; raised x10 (up to 1e-4) when the factorization fails. Larger values cost
-     *  accuracy near the optimum (the Schur complement grows like 1/mu). Default 1e-15. */
+    /** Relative ridge added to the Schur complement before its Cholesky factorization: each
+     *  diagonal entry M_ii becomes M_ii (1 + delta); raised x10 (from 1e-16 if 0, up to 1e-4)
+     *  when the factorization fails. Relative to each entry, not to max_i M_ii: the Schur
+     *  complement's diagonal spans many orders of magnitude near the optimum (it grows like
+     *  1/mu), and a ridge above its small entries is not removed by the iterative refinement.
+     *  Default 1e-15. */
     double schurRegularization = 1e-15;
     /** Stop as stalled when both step lengths stay below this. Default 1e-9. */
     double minStep = 1e-9;
