@@ -14,6 +14,15 @@ option(FISHEYETRI_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FISHEYETRI_BUILD_SAMPLES "Build the sample programs" ON)
 option(FISHEYETRI_BUILD_BENCH "Build the benchmark programs" ON)
 option(FISHEYETRI_BUILD_PYTHON "Build the pybind11 extension" OFF)
+# -march=native for every target (Eigen's vectorization then uses AVX2/AVX-512 where the build
+# machine has them: about 2x on the SDP solver's Cholesky). Off by default: the binaries would
+# not run on older CPUs. Applied to the whole build, never to one target: Eigen's alignment
+# (EIGEN_MAX_ALIGN_BYTES) depends on the instruction set, and objects passed between libraries
+# built with different settings would be allocated and freed with different alignments.
+option(FISHEYETRI_NATIVE "Compile for the build machine's CPU (-march=native); not portable" OFF)
+if(FISHEYETRI_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 find_package(OpenCV REQUIRED COMPONENTS core calib3d ccalib)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
