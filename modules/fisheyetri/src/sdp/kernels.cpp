@@ -134,6 +134,76 @@ void applyAT(Impl& w, const Vec& y, BlockMember sm, LpMember slp) {
             out[s.lp.rowIndex[e]] += y[k] * val[e];
 }
 
+namespace {
+
+// Schur part of a small block (n <= kSmallSchurBlock, N = n(n+1)/2 packed upper positions u):
+// with H_v = (P S_v Q) + (P S_v Q)^T for the unit symmetric matrix S_v of position v = (r, c),
+// the position kernel K(u, v) = H_v(a, b) at u = (a, b) (the same for every constraint), then
+// T = K A (T(:, k) = sum over the entries f of A_k of v_f K(:, u_f)) and
+// M_lk = sum over the entries e of A_l of (v_e/2 on the diagonal) T(u_e, k): dense vector
+// loops over positions and constraints instead of one product per constraint and scalar
+// gathers.
+void assembleSchurSmall(Impl& w, const PsdBlockPattern& bp, PsdBlockWork& bw) {
+    const int n = bp.n;
+    const int nc = static_cast<int>(bp.cons.size());
+    const Mat& P = bw.P;
+    const Mat& Q = bw.Q;
+    Mat& K = bw.Kpos;
+    // K(:, v) for v = (r, c), r <= c: column b holds, for a = 0..b,
+    // H(a, b) = Q(c, b) P(a, r) + P(b, r) Q(a, c) + [r != c] (Q(r, b) P(a, c) + P(b, c) Q(a, r)).
+    for (int c = 0; c < n; ++c)
+        for (int r = 0; r <= c; ++r) {
+            double* kv = K.data() + static_cast<Eigen::Index>(r + c * (c + 1) / 2) * K.rows();
+            const double* Pr = P.data() + static_cast<Eigen::Index>(r) * n;
+            const double* Pc = P.data() + static_cast<Eigen::Index>(c) * n;
+            const double* Qr = Q.data() + static_cast<Eigen::Index>(r) * n;
+            const double* Qc = Q.data() + static_cast<Eigen::Index>(c) * n;
+            for (int b = 0; b < n; ++b) {
+                double* kb = kv + b * (b + 1) / 2;
+                const double s1 = Qc[b], s2 = Pr[b];
+                if (r == c) {
+                    for (int a = 0; a <= b; ++a) kb[a] = s1 * Pr[a] + s2 * Qc[a];
+                } else {
+                    const double s3 = Qr[b], s4 = Pc[b];
+                    for (int a = 0; a <= b; ++a) kb[a] = s1 * Pr[a] + s2 * Qc[a] + s3 * Pc[a] + s4 * Qr[a];
+                }
+            }
+        }
+    const double* val = w.values.data() + bp.slotOffset;
+    const double* sv = w.schurValues.data() + bp.slotOffset;
+    const int N = static_cast<int>(K.rows());
+    for (int p = 0; p < nc; ++p) {
+        double* t = bw.Tpos.data() + static_cast<Eigen::Index>(p) * N;
+        for (int i = 0; i < N; ++i) t[i] = 0.0;
+        for (int f = bp.start[p]; f < bp.start[p + 1]; ++f) {
+            const double* kf = K.data() + static_cast<Eigen::Index>(bp.upos[f]) * N;
+            const double v = val[f];
+            for (int i = 0; i < N; ++i) t[i] += v * kf[i];
+        }
+    }
+    bw.TposT = bw.Tpos.transpose();
+    // Row l of the block's part, k <= l, into column l of the scratch S (contiguous stores);
+    // then S^T is added to M column by column (M is large: its columns are the cache-friendly
+    // direction).
+    double* S = w.schurSmall.data();
+    for (int p2 = 0; p2 < nc; ++p2) {
+        double* row = S + static_cast<Eigen::Index>(p2) * nc;
+        const int len = p2 + 1;  // k <= l only
+        for (int i = 0; i < len; ++i) row[i] = 0.0;
+        for (int e = bp.start[p2]; e < bp.start[p2 + 1]; ++e) {
+            const double* te = bw.TposT.data() + static_cast<Eigen::Index>(bp.upos[e]) * nc;
+            const double v = sv[e];
+            for (int i = 0; i < len; ++i) row[i] += v * te[i];
+        }
+    }
+    for (int p = 0; p < nc; ++p) {
+        double* mk = w.M.data() + static_cast<Eigen::Index>(bp.cons[p]) * w.s.m;
+        for (int p2 = p; p2 < nc; ++p2) mk[bp.cons[p2]] += S[p + static_cast<Eigen::Index>(p2) * nc];
+    }
+}
+
+}  // namespace
+
 void assembleSchur(Impl& w) {
     const Structure& s = w.s;
     constexpr int B = kSchurBatch;
@@ -141,6 +211,10 @@ void assembleSchur(Impl& w) {
     for (size_t j = 0; j < s.blocks.size(); ++j) {
         const PsdBlockPattern& bp = s.blocks[j];
         PsdBlockWork& bw = w.blocks[j];
+        if (bp.small) {
+            assembleSchurSmall(w, bp, bw);
+            continue;
+        }
         const Mat& P = bw.P;
         const Mat& Q = bw.Q;
         Mat& G = bw.G;

@@ -145,6 +145,9 @@ void Structure::build(const Problem& pb) {
             bp.pos[e] = bp.row[e] + bp.col[e] * bp.n;
             bp.posT[e] = bp.col[e] + bp.row[e] * bp.n;
         }
+        bp.upos.resize(bp.row.size());
+        for (size_t e = 0; e < bp.row.size(); ++e) bp.upos[e] = bp.row[e] + bp.col[e] * (bp.col[e] + 1) / 2;
+        bp.small = bp.n <= kSmallSchurBlock;
         bp.lo.assign(bp.cons.size(), bp.n);
         for (int p = static_cast<int>(bp.cons.size()) - 1; p >= 0; --p) {
             int lo = p + 1 < static_cast<int>(bp.cons.size()) ? bp.lo[p + 1] : bp.n;

@@ -12,6 +12,9 @@ namespace fisheyetri {
 namespace sdp {
 namespace detail {
 
+/// Blocks up to this size take the small-block path of the Schur complement assembly.
+constexpr int kSmallSchurBlock = 12;
+
 /// Constraint entries falling in one PSD block, grouped by constraint (CSR over the constraints
 /// that touch the block). Entries are upper-triangle (row <= col), duplicates merged.
 struct PsdBlockPattern {
@@ -24,6 +27,11 @@ struct PsdBlockPattern {
     /// Per constraint p in cons: the smallest row or column index of the entries of the
     /// constraints p..end (the Schur step needs P A_k Q only on rows and columns >= lo[p]).
     std::vector<int> lo;
+    /// Packed upper index row + col (col + 1) / 2 of each entry (small-block Schur path).
+    std::vector<int> upos;
+    /// Small block (n <= kSmallSchurBlock): the Schur step uses the position kernel (see
+    /// assembleSchur) instead of P A_k Q per constraint.
+    bool small = false;
     int slotOffset = 0;        ///< value of entry e is values[slotOffset + e]
     std::vector<char> dense;   ///< per constraint in cons: use the dense product in the Schur step
 };

@@ -58,6 +58,17 @@ void Workspace::Impl::setup(const Problem& pb) {
     size_t maxEntries = 0;
     for (const detail::PsdBlockPattern& bp : s.blocks) maxEntries = std::max(maxEntries, bp.row.size());
     schurH.assign(maxEntries * detail::kSchurBatch, 0.0);
+    size_t schurSmallSize = 0;
+    for (size_t j = 0; j < blocks.size(); ++j) {
+        const detail::PsdBlockPattern& bp = s.blocks[j];
+        const int N = bp.small ? bp.n * (bp.n + 1) / 2 : 0;
+        const int nc = bp.small ? static_cast<int>(bp.cons.size()) : 0;
+        blocks[j].Kpos.setZero(N, N);
+        blocks[j].Tpos.setZero(N, nc);
+        blocks[j].TposT.setZero(nc, N);
+        schurSmallSize = std::max(schurSmallSize, static_cast<size_t>(nc) * nc);
+    }
+    schurSmall.assign(schurSmallSize, 0.0);
     cholM = Eigen::LLT<detail::Mat>(m);
     cholM.compute(detail::Mat::Identity(m, m));
 }

@@ -34,6 +34,8 @@ struct PsdBlockWork {
     Mat T1, T2, T3;          ///< scratch
     Mat G;                   ///< Schur scratch G = P A_k Q
     Mat Ak;                  ///< dense scratch copy of one A_k (dense Schur path)
+    Mat Kpos;                ///< small-block Schur path: position kernel (N x N, N = n(n+1)/2)
+    Mat Tpos, TposT;         ///< small-block Schur path: Kpos A (N x nc) and its transpose
     Mat Gnt, GntInv;         ///< NT scaling G and G^{-1} (W = G G^T)
     Vec sigma;               ///< NT scaled eigenvalues (G^{-1} X G^{-T} = diag(sigma))
     Eigen::LLT<Mat> cholX, cholZ;
@@ -66,6 +68,7 @@ struct Workspace::Impl {
     detail::Vec y, y_prev, y_best, dy, dya, rp, rhs, tmp;
     detail::Mat M;                         ///< Schur complement (lower triangle)
     detail::Vec schurDiag;                 ///< diagonal of the Schur complement before the ridge
+    std::vector<double> schurSmall;        ///< Schur scratch of the small-block path (nc x nc)
     std::vector<double> schurH;            ///< Schur scratch: gathered (G + G^T) values, kSchurBatch per entry
     Eigen::LLT<detail::Mat> cholM;
     double scaleB = 1.0, scaleC = 1.0;     ///< X(user) = scaleB X, (y, Z)(user) = scaleC (y, Z)
