@@ -332,7 +332,14 @@ int eigenvaluesBelow(const Vec& a, const Vec& e, double x) {
 
 }  // namespace
 
-double maxStepPsd(PsdBlockWork& bw, const Mat& D, const Eigen::LLT<Mat>& chol, double cap) {
+double maxStepPsd(PsdBlockWork& bw, const Mat& base, const Mat& D, const Eigen::LLT<Mat>& chol,
+                  double cap) {
+    // Cheap exit first: if base + cap D is positive definite, so is base + alpha D for every
+    // alpha in [0, cap] (convexity): the step reaches the cap. One n^3/3 Cholesky instead of
+    // the n^3-scale solves and tridiagonalization below, for the blocks that do not limit it.
+    bw.T3 = base + cap * D;
+    bw.cholStep.compute(bw.T3);
+    if (bw.cholStep.info() == Eigen::Success) return cap;
     bw.T3 = D;
     chol.matrixL().solveInPlace(bw.T3);
     bw.T3.transposeInPlace();

@@ -38,7 +38,10 @@ constexpr int kSchurBatch = 8;
 /// S = L^{-1} D L^{-T}: Householder tridiagonalization of S, then Sturm-sequence bisection for
 /// lambda_min (skipped when no eigenvalue lies below -1/cap); @p chol holds L. Scratch: bw.T3,
 /// bw.tri, bw.triDiag, bw.triSub.
-double maxStepPsd(PsdBlockWork& bw, const Mat& D, const Eigen::LLT<Mat>& chol, double cap);
+/// @p base = L L^T is the matrix the step starts from (X or Z); if base + cap D is positive
+/// definite the cap is returned at once. Scratch also bw.cholStep.
+double maxStepPsd(PsdBlockWork& bw, const Mat& base, const Mat& D, const Eigen::LLT<Mat>& chol,
+                  double cap);
 
 /// Largest alpha (infinity if unbounded) with x + alpha dx >= 0.
 double maxStepLp(const Vec& x, const Vec& dx);

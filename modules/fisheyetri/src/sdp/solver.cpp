@@ -179,8 +179,9 @@ void maxSteps(Impl& w, BlockMember dX, BlockMember dZ, LpMember dx, LpMember dz,
     double a = std::min(cap, maxStepLp(w.lp.x, w.lp.*dx));
     double b = std::min(cap, maxStepLp(w.lp.z, w.lp.*dz));
     for (PsdBlockWork& bw : w.blocks) {
-        a = std::min(a, maxStepPsd(bw, bw.*dX, bw.cholX, cap));
-        b = std::min(b, maxStepPsd(bw, bw.*dZ, bw.cholZ, cap));
+        // The running minimum as the cap: a block that does not limit it costs one Cholesky.
+        a = std::min(a, maxStepPsd(bw, bw.X, bw.*dX, bw.cholX, a));
+        b = std::min(b, maxStepPsd(bw, bw.Z, bw.*dZ, bw.cholZ, b));
     }
     *ap = a;
     *ad = b;

@@ -18,6 +18,7 @@ void PsdBlockWork::resize(int size) {
     sigma.setZero(size);
     cholX = Eigen::LLT<Mat>(size);
     cholZ = Eigen::LLT<Mat>(size);
+    cholStep = Eigen::LLT<Mat>(size);
     eig = Eigen::SelfAdjointEigenSolver<Mat>(size);
     tri = Eigen::Tridiagonalization<Mat>(size);
     triDiag.setZero(size);
@@ -27,6 +28,7 @@ void PsdBlockWork::resize(int size) {
     Mat id = Mat::Identity(size, size);
     cholX.compute(id);
     cholZ.compute(id);
+    cholStep.compute(id);
     eig.compute(id, Eigen::ComputeEigenvectors);
     eig.compute(id, Eigen::EigenvaluesOnly);
     tri.compute(id);

@@ -39,6 +39,7 @@ struct PsdBlockWork {
     Mat Gnt, GntInv;         ///< NT scaling G and G^{-1} (W = G G^T)
     Vec sigma;               ///< NT scaled eigenvalues (G^{-1} X G^{-T} = diag(sigma))
     Eigen::LLT<Mat> cholX, cholZ;
+    Eigen::LLT<Mat> cholStep;  ///< scratch of maxStepPsd (positive definiteness at the cap)
     Eigen::SelfAdjointEigenSolver<Mat> eig;
     Eigen::Tridiagonalization<Mat> tri;  ///< NT: eigenvectors without Eigen's internal temporary
     Vec triDiag, triSub, hhWork;
