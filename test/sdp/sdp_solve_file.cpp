@@ -1,6 +1,6 @@
 // This file is part of the fisheyetri module.
 // Harness: solve SDPs given as text files (sdp_text_format.hpp) and print one JSON object per
-// file on its own line. Usage: fisheyetri_sdp_solve_file [--nt] [--verbose] [--step-fraction F] [--tolerance T] [--regularization R] [--repeat N] FILE...
+// file on its own line. Usage: fisheyetri_sdp_solve_file [--nt] [--verbose] [--step-fraction F] [--tolerance T] [--regularization R] [--centering E] [--repeat N] FILE...
 // With --repeat N each problem is solved N times through one workspace and "median_time" is the
 // median wall time of those solves in seconds.
 #include "sdp_text_format.hpp"
@@ -25,11 +25,12 @@ int main(int argc, char** argv) {
         else if (std::strcmp(argv[i], "--step-fraction") == 0 && i + 1 < argc) settings.stepFraction = std::atof(argv[++i]);
         else if (std::strcmp(argv[i], "--tolerance") == 0 && i + 1 < argc) settings.tolerance = std::atof(argv[++i]);
         else if (std::strcmp(argv[i], "--regularization") == 0 && i + 1 < argc) settings.schurRegularization = std::atof(argv[++i]);
+        else if (std::strcmp(argv[i], "--centering") == 0 && i + 1 < argc) settings.centeringExponent = std::atof(argv[++i]);
         else if (std::strcmp(argv[i], "--repeat") == 0 && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
         else files.push_back(argv[i]);
     }
     if (files.empty()) {
-        std::fprintf(stderr, "usage: %s [--nt] [--verbose] [--step-fraction F] [--tolerance T] [--regularization R] [--repeat N] FILE...\n", argv[0]);
+        std::fprintf(stderr, "usage: %s [--nt] [--verbose] [--step-fraction F] [--tolerance T] [--regularization R] [--centering E] [--repeat N] FILE...\n", argv[0]);
         return 2;
     }
     int failures = 0;
