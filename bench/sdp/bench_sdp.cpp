@@ -13,6 +13,7 @@
 #include "sdp_text_format.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -22,9 +23,19 @@
 #include <string>
 #include <vector>
 
+#include <time.h>
+
 namespace sdp = cv::fisheyetri::sdp;
 
 namespace {
+
+// CPU time of the calling thread: on a shared machine wall time also counts other processes'
+// time slices.
+double threadSeconds() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 
 double median(std::vector<double> v) {
     if (v.empty()) return 0.0;
@@ -52,6 +63,7 @@ struct ClarabelResult {
     double objective = 0.0;
     double solveTime = 0.0;
     double iterations = 0.0;
+    double cpuTime = 0.0;
 };
 
 std::vector<ClarabelResult> runClarabel(const std::string& python, const std::string& script,
@@ -69,6 +81,7 @@ std::vector<ClarabelResult> runClarabel(const std::string& python, const std::st
         r.objective = std::atof(jsonField(line, "dual_objective").c_str());
         r.solveTime = std::atof(jsonField(line, "solve_time").c_str());
         r.iterations = std::atof(jsonField(line, "iterations").c_str());
+        r.cpuTime = std::atof(jsonField(line, "cpu_time").c_str());
         out.push_back(r);
     }
     pclose(pipe);
@@ -81,6 +94,8 @@ struct Row {
     double medianTime = 0.0, p90Time = 0.0, medianIterations = 0.0;
     int solved = 0, inaccurate = 0, other = 0;
     double clarabelMedian = 0.0, ratio = 0.0, maxRelDiff = 0.0;
+    double medianCpu = 0.0, clarabelCpuMedian = 0.0, cpuRatio = 0.0;
+    double maxRelDiffSolved = 0.0;  ///< over the problems Clarabel reports "Solved"
     int clarabelSolved = 0;
     double clarabelIterations = 0.0;
     int belowTruePoint = 0;  ///< our bound below the objective at the true point (must be 0)
@@ -141,7 +156,7 @@ int main(int argc, char** argv) {
         row.variant = variant;
         row.cameras = cameras;
         row.problems = problems;
-        std::vector<double> times, iterations;
+        std::vector<double> times, cpuTimes, iterations;
         std::vector<double> ours;
         std::vector<std::string> files;
         sdp::Workspace ws;
@@ -153,13 +168,16 @@ int main(int argc, char** argv) {
             row.momentBlock = mp.problem.psdBlockSizes[0];
             row.localizingBlocks = static_cast<int>(mp.problem.psdBlockSizes.size()) - 1;
             sdp::solve(mp.problem, settings, ws, &sol);  // warm-up: sizes the workspace
-            std::vector<double> t;
+            std::vector<double> t, tc;
             sdp::Info info;
             for (int r = 0; r < repeats; ++r) {
+                const double c0 = threadSeconds();
                 info = sdp::solve(mp.problem, settings, ws, &sol);
+                tc.push_back(threadSeconds() - c0);
                 t.push_back(info.solveTime);
             }
             times.push_back(median(t));
+            cpuTimes.push_back(median(tc));
             iterations.push_back(info.iterations);
             ours.push_back(info.dualObjective);
             // The relaxation bounds h from above: its value must not be below h(true point).
@@ -179,6 +197,7 @@ int main(int argc, char** argv) {
             files.push_back(file);
         }
         row.medianTime = median(times);
+        row.medianCpu = median(cpuTimes);
         std::vector<double> sorted = times;
         std::sort(sorted.begin(), sorted.end());
         row.p90Time = sorted[std::min(sorted.size() - 1, static_cast<size_t>(0.9 * sorted.size()))];
@@ -186,18 +205,22 @@ int main(int argc, char** argv) {
         if (useClarabel) {
             const std::vector<ClarabelResult> cl = runClarabel(python, script, files, repeats);
             if (cl.size() == files.size()) {
-                std::vector<double> ct, ci;
+                std::vector<double> ct, ci, cc;
                 for (size_t p = 0; p < cl.size(); ++p) {
                     ct.push_back(cl[p].solveTime);
+                    cc.push_back(cl[p].cpuTime);
                     ci.push_back(cl[p].iterations);
                     if (cl[p].status == "Solved") ++row.clarabelSolved;
                     const double diff = std::abs(ours[p] - cl[p].objective) /
                                         std::max(1.0, std::abs(cl[p].objective));
                     row.maxRelDiff = std::max(row.maxRelDiff, diff);
+                    if (cl[p].status == "Solved") row.maxRelDiffSolved = std::max(row.maxRelDiffSolved, diff);
                 }
                 row.clarabelMedian = median(ct);
                 row.clarabelIterations = median(ci);
                 row.ratio = row.clarabelMedian / row.medianTime;
+                row.clarabelCpuMedian = median(cc);
+                row.cpuRatio = row.clarabelCpuMedian / row.medianCpu;
             } else {
                 std::fprintf(stderr, "Clarabel run failed (%s %s); use --python or --no-clarabel\n",
                              python.c_str(), script.c_str());
@@ -214,9 +237,13 @@ int main(int argc, char** argv) {
     std::printf("variant conditioned: the relaxation as the product poses it (normalized frame, "
                 "re-centred and scaled); raw: the same shape in raw coordinates (ill-conditioned "
                 "stress test)\n");
-    std::printf("%-12s %-3s %-8s %-4s %-8s %-10s %-10s %-9s %-6s %-13s %-12s %-7s %-9s %-10s\n",
-                "variant", "n", "moments", "m", "blocks", "median ms", "p90 ms", "solves/s",
-                "iters", "solved/inacc", "Clarabel ms", "Cl.it", "speedup", "max|dobj|");
+    std::printf("times: wall (median ms) and thread CPU (cpu ms) per solve; Clarabel: its reported solve "
+                "time and its solve() CPU time; speedup = Clarabel / ours, wall and CPU; max|dobj| = "
+                "largest relative difference of the optimal values, all problems / those Clarabel "
+                "reports Solved (Cl.ok)\n");
+    std::printf("%-12s %-2s %-4s %-8s %-9s %-9s %-9s %-5s %-7s %-10s %-10s %-5s %-5s %-8s %-8s %-8s %-8s\n",
+                "variant", "n", "m", "blocks", "median ms", "p90 ms", "cpu ms", "iters",
+                "ok/inac", "Clar. ms", "Clar. cpu", "Cl.it", "Cl.ok", "speedup", "cpu x", "max|dobj|", "(Cl.ok)");
     for (const Row& r : rows) {
         char blocks[32];
         std::snprintf(blocks, sizeof(blocks), "%d+%dx%d", r.momentBlock, r.localizingBlocks,
@@ -224,10 +251,13 @@ int main(int argc, char** argv) {
         char solved[32];
         std::snprintf(solved, sizeof(solved), "%d/%d%s", r.solved, r.inaccurate,
                       r.other ? ("/" + std::to_string(r.other) + "!").c_str() : "");
-        std::printf("%-12s %-3d %-8d %-4d %-8s %-10.3f %-10.3f %-9.0f %-6.0f %-13s %-12.3f %-7.0f %-9.1f %-10.1e\n",
-                    r.variant.c_str(), r.cameras, r.moments, r.m, blocks, r.medianTime * 1e3,
-                    r.p90Time * 1e3, 1.0 / r.medianTime, r.medianIterations, solved,
-                    r.clarabelMedian * 1e3, r.clarabelIterations, r.ratio, r.maxRelDiff);
+        char okDiff[32] = "-";
+        if (r.clarabelSolved > 0) std::snprintf(okDiff, sizeof(okDiff), "%.1e", r.maxRelDiffSolved);
+        std::printf("%-12s %-2d %-4d %-8s %-9.3f %-9.3f %-9.3f %-5.0f %-7s %-10.2f %-10.2f %-5.0f %-5d %-8.1f %-8.1f %-9.1e %-8s\n",
+                    r.variant.c_str(), r.cameras, r.m, blocks, r.medianTime * 1e3,
+                    r.p90Time * 1e3, r.medianCpu * 1e3, r.medianIterations, solved,
+                    r.clarabelMedian * 1e3, r.clarabelCpuMedian * 1e3, r.clarabelIterations,
+                    r.clarabelSolved, r.ratio, r.cpuRatio, r.maxRelDiff, okDiff);
         if (r.belowTruePoint)
             std::printf("  WARNING: %d bound(s) below the objective at the true point\n",
                         r.belowTruePoint);
@@ -242,10 +272,13 @@ int main(int argc, char** argv) {
         js << (i ? ", " : "") << "{\"variant\": \"" << r.variant << "\", \"cameras\": " << r.cameras << ", \"moments\": " << r.moments
            << ", \"m\": " << r.m << ", \"moment_block\": " << r.momentBlock
            << ", \"localizing_blocks\": " << r.localizingBlocks << ", \"problems\": " << r.problems
-           << ", \"median_time_s\": " << r.medianTime << ", \"p90_time_s\": " << r.p90Time
+           << ", \"median_time_s\": " << r.medianTime << ", \"median_cpu_time_s\": " << r.medianCpu << ", \"p90_time_s\": " << r.p90Time
            << ", \"median_iterations\": " << r.medianIterations << ", \"solved\": " << r.solved
            << ", \"solved_inaccurate\": " << r.inaccurate << ", \"other\": " << r.other
            << ", \"clarabel_median_solve_time_s\": " << r.clarabelMedian
+           << ", \"clarabel_median_cpu_time_s\": " << r.clarabelCpuMedian
+           << ", \"speedup_vs_clarabel_cpu\": " << r.cpuRatio
+           << ", \"max_rel_dual_objective_diff_clarabel_solved\": " << r.maxRelDiffSolved
            << ", \"clarabel_solved\": " << r.clarabelSolved
            << ", \"clarabel_median_iterations\": " << r.clarabelIterations
            << ", \"bounds_below_true_point\": " << r.belowTruePoint << ", \"speedup_vs_clarabel\": " << r.ratio

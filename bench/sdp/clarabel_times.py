@@ -5,11 +5,14 @@ Usage: python clarabel_times.py [--repeat N] FILE...
 The dual form  max b^T y  s.t.  C - sum_k y_k A_k in PSD x R^n_+  is given to Clarabel with the
 PSD cone in its scaled svec convention (upper triangle column by column, off-diagonal entries
 times sqrt(2)). Clarabel runs with its default settings; "solve_time" is Clarabel's own reported
-solve time (median over the repeats), which excludes Python-side problem construction.
+solve time (median over the repeats), which excludes Python-side problem construction;
+"cpu_time" is the process CPU time of the solve() call (median), which does not count the time
+slices of other processes on a shared machine.
 """
 
 import json
 import statistics
+import time
 import sys
 
 import numpy as np
@@ -97,15 +100,18 @@ def main(argv):
             i += 1
     for path in files:
         P, q, G, h, cones = build(*read_problem(path))
-        times = []
+        times, cpu = [], []
         for _ in range(repeat):
             settings = clarabel.DefaultSettings()
             settings.verbose = False
             solver = clarabel.DefaultSolver(P, q, G, h, cones, settings)
+            t0 = time.process_time()
             sol = solver.solve()
+            cpu.append(time.process_time() - t0)
             times.append(sol.solve_time)
         print(json.dumps({"file": path, "status": str(sol.status), "dual_objective": -sol.obj_val,
-                          "iterations": sol.iterations, "solve_time": statistics.median(times)}),
+                          "iterations": sol.iterations, "solve_time": statistics.median(times),
+                          "cpu_time": statistics.median(cpu)}),
               flush=True)
 
 
