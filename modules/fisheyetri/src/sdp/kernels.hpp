@@ -31,11 +31,17 @@ void applyAT(Impl& w, const Vec& y, BlockMember s, LpMember slp);
 /// the element-wise formulas of Fujisawa-Kojima-Nakata 1997).
 void assembleSchur(Impl& w);
 
+/// Number of constraints whose Schur columns assembleSchur() builds together.
+constexpr int kSchurBatch = 8;
+
 /// min(cap, largest alpha with L L^T + alpha D psd), from the smallest eigenvalue of
 /// S = L^{-1} D L^{-T}: Householder tridiagonalization of S, then Sturm-sequence bisection for
 /// lambda_min (skipped when no eigenvalue lies below -1/cap); @p chol holds L. Scratch: bw.T3,
 /// bw.tri, bw.triDiag, bw.triSub.
-double maxStepPsd(PsdBlockWork& bw, const Mat& D, const Eigen::LLT<Mat>& chol, double cap);
+/// @p base = L L^T is the matrix the step starts from (X or Z); if base + cap D is positive
+/// definite the cap is returned at once. Scratch also bw.cholStep.
+double maxStepPsd(PsdBlockWork& bw, const Mat& base, const Mat& D, const Eigen::LLT<Mat>& chol,
+                  double cap);
 
 /// Largest alpha (infinity if unbounded) with x + alpha dx >= 0.
 double maxStepLp(const Vec& x, const Vec& dx);

@@ -1,6 +1,9 @@
 // This file is part of the fisheyetri module.
 // Sizing of the solver workspace: every buffer a solve touches is allocated here.
 #include "workspace.hpp"
+#include "kernels.hpp"
+
+#include <algorithm>
 
 namespace cv {
 namespace fisheyetri {
@@ -15,6 +18,7 @@ void PsdBlockWork::resize(int size) {
     sigma.setZero(size);
     cholX = Eigen::LLT<Mat>(size);
     cholZ = Eigen::LLT<Mat>(size);
+    cholStep = Eigen::LLT<Mat>(size);
     eig = Eigen::SelfAdjointEigenSolver<Mat>(size);
     tri = Eigen::Tridiagonalization<Mat>(size);
     triDiag.setZero(size);
@@ -24,6 +28,7 @@ void PsdBlockWork::resize(int size) {
     Mat id = Mat::Identity(size, size);
     cholX.compute(id);
     cholZ.compute(id);
+    cholStep.compute(id);
     eig.compute(id, Eigen::ComputeEigenvectors);
     eig.compute(id, Eigen::EigenvaluesOnly);
     tri.compute(id);
@@ -50,8 +55,22 @@ void Workspace::Impl::setup(const Problem& pb) {
     lp.resize(s.lpSize);
     lp.colVal.setZero(static_cast<Eigen::Index>(s.lp.colCon.size()));
     const int m = s.m;
-    for (detail::Vec* v : {&b, &rowScale, &y, &y_prev, &y_best, &dy, &dya, &rp, &rhs, &tmp}) v->setZero(m);
+    for (detail::Vec* v : {&b, &rowScale, &y, &y_prev, &y_best, &dy, &dya, &rp, &rhs, &tmp, &schurDiag}) v->setZero(m);
     M.setZero(m, m);
+    size_t maxEntries = 0;
+    for (const detail::PsdBlockPattern& bp : s.blocks) maxEntries = std::max(maxEntries, bp.row.size());
+    schurH.assign(maxEntries * detail::kSchurBatch, 0.0);
+    size_t schurSmallSize = 0;
+    for (size_t j = 0; j < blocks.size(); ++j) {
+        const detail::PsdBlockPattern& bp = s.blocks[j];
+        const int N = bp.small ? bp.n * (bp.n + 1) / 2 : 0;
+        const int nc = bp.small ? static_cast<int>(bp.cons.size()) : 0;
+        blocks[j].Kpos.setZero(N, N);
+        blocks[j].Tpos.setZero(N, nc);
+        blocks[j].TposT.setZero(nc, N);
+        schurSmallSize = std::max(schurSmallSize, static_cast<size_t>(nc) * nc);
+    }
+    schurSmall.assign(schurSmallSize, 0.0);
     cholM = Eigen::LLT<detail::Mat>(m);
     cholM.compute(detail::Mat::Identity(m, m));
 }
