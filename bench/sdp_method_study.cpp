@@ -61,21 +61,7 @@ double median(std::vector<double> v) {
 
 // The best feasible local optimum over `starts` starts in the normalized frame (as the test's).
 double multiStart(const detail::Rays& unit, int starts, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> U(-1.0, 1.0);
-    double best = std::numeric_limits<double>::infinity();
-    for (int s = 0; s < starts; ++s) {
-        Eigen::Vector3d x0;
-        if (s % 2 == 0) {
-            const int i = s / 2 % unit.size();
-            x0 = unit.centers[i] + std::pow(10.0, 1.5 * U(rng) + 0.5) * unit.bearings[i];
-        } else {
-            x0 = 3.0 * Eigen::Vector3d(U(rng), U(rng), U(rng));
-        }
-        const detail::LocalSolution sol = detail::refineLocal(unit, x0, detail::LocalOptions());
-        if (sol.feasible && sol.residual < best) best = sol.residual;
-    }
-    return best;
+    return detail::multiStartLocal(unit, starts, seed, detail::LocalOptions());
 }
 
 }  // namespace

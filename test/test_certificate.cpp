@@ -67,28 +67,9 @@ detail::Rays stressRays(int kind, int n, uint64_t seed) {
     return rays;
 }
 
-// The best feasible local optimum over `starts` NLopt runs (normalized frame): along every ray at
-// random depths and uniformly in a ball around the rig.
+// The multi-start reference (normalized frame).
 double multiStart(const detail::Rays& unit, int starts, uint32_t seed, Eigen::Vector3d* point = nullptr) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> U(-1.0, 1.0);
-    detail::LocalOptions options;
-    double best = std::numeric_limits<double>::infinity();
-    for (int s = 0; s < starts; ++s) {
-        Eigen::Vector3d x0;
-        if (s % 2 == 0) {
-            const int i = s / 2 % unit.size();
-            x0 = unit.centers[i] + std::pow(10.0, 1.5 * U(rng) + 0.5) * unit.bearings[i];
-        } else {
-            x0 = 3.0 * Eigen::Vector3d(U(rng), U(rng), U(rng));
-        }
-        const detail::LocalSolution sol = detail::refineLocal(unit, x0, options);
-        if (sol.feasible && sol.residual < best) {
-            best = sol.residual;
-            if (point) *point = sol.point;
-        }
-    }
-    return best;
+    return detail::multiStartLocal(unit, starts, seed, detail::LocalOptions(), point);
 }
 
 bool prepare(const detail::Rays& rays, detail::Rays* unit, Eigen::Vector3d* x0) {

@@ -40,25 +40,10 @@ struct MultiStart {
 MultiStart multiStart(const ft::SyntheticInstance& inst, int starts, uint32_t seed) {
     const detail::Rays rays = raysOf(inst);
     const detail::Normalization nrm = detail::normalizationOf(rays);
-    const detail::Rays unit = detail::normalized(rays, nrm);
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> U(-1.0, 1.0);
-    detail::LocalOptions options;
     MultiStart best;
-    for (int s = 0; s < starts; ++s) {
-        Eigen::Vector3d x0;
-        if (s % 2 == 0) {
-            const int i = s / 2 % unit.size();
-            x0 = unit.centers[i] + std::pow(10.0, 1.5 * U(rng) + 0.5) * unit.bearings[i];
-        } else {
-            x0 = 3.0 * Eigen::Vector3d(U(rng), U(rng), U(rng));
-        }
-        const detail::LocalSolution sol = detail::refineLocal(unit, x0, options);
-        if (sol.feasible && sol.residual < best.residual) {
-            best.residual = sol.residual;
-            best.point = nrm.origin + nrm.scale * sol.point;
-        }
-    }
+    Eigen::Vector3d xn;
+    best.residual = detail::multiStartLocal(detail::normalized(rays, nrm), starts, seed, detail::LocalOptions(), &xn);
+    if (std::isfinite(best.residual)) best.point = nrm.origin + nrm.scale * xn;
     return best;
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -156,6 +157,28 @@ LocalSolution refineLocal(const Rays& rays, const Eigen::Vector3d& x0, const Loc
     if (out.feasible && minCosine(rays, out.point) > 1e-9)
         out.iterations += newtonPolish(rays, options, &out.point, &out.residual);
     return out;
+}
+
+double multiStartLocal(const Rays& rays, int starts, uint32_t seed, const LocalOptions& options,
+                       Eigen::Vector3d* point) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    double best = std::numeric_limits<double>::infinity();
+    for (int s = 0; s < starts; ++s) {
+        Eigen::Vector3d x0;
+        if (s % 2 == 0) {
+            const int i = s / 2 % rays.size();
+            x0 = rays.centers[i] + std::pow(10.0, 1.5 * U(rng) + 0.5) * rays.bearings[i];
+        } else {
+            x0 = 3.0 * Eigen::Vector3d(U(rng), U(rng), U(rng));
+        }
+        const LocalSolution sol = refineLocal(rays, x0, options);
+        if (sol.feasible && sol.residual < best) {
+            best = sol.residual;
+            if (point) *point = sol.point;
+        }
+    }
+    return best;
 }
 
 }  // namespace detail

@@ -2,6 +2,8 @@
 #ifndef FISHEYETRI_SRC_LOCAL_REFINE_HPP
 #define FISHEYETRI_SRC_LOCAL_REFINE_HPP
 
+#include <cstdint>
+
 #include "rays.hpp"
 
 namespace cv {
@@ -29,6 +31,13 @@ struct LocalSolution {
  * constraint is active. `rays` must be normalized (rig in a unit ball). Never returns a worse
  * feasible point than a feasible x0. */
 LocalSolution refineLocal(const Rays& rays, const Eigen::Vector3d& x0, const LocalOptions& options);
+
+/** The best feasible local optimum over `starts` refineLocal runs, seeded: even starts along ray
+ * (s/2 mod n) at depth 10^U(-1, 2), odd starts uniform in the cube [-3, 3]^3 (normalized frame).
+ * The reference the tests and studies check certificates against. `point` (if not null) gets
+ * the best point; returns +inf when no run ends feasible. */
+double multiStartLocal(const Rays& rays, int starts, uint32_t seed, const LocalOptions& options,
+                       Eigen::Vector3d* point = nullptr);
 
 }  // namespace detail
 }  // namespace fisheyetri
