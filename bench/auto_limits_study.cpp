@@ -15,7 +15,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "algebraic.hpp"
-#include "certificate.hpp"
+#include "auto_method.hpp"
 #include "observations.hpp"
 #include "opencv2/fisheyetri.hpp"
 #include "rays.hpp"
@@ -51,23 +51,26 @@ int main(int argc, char** argv) {
             rays.centers.push_back(c);
             rays.bearings.push_back(w);
         }
-        const detail::Rays unit = detail::normalized(rays, detail::normalizationOf(rays));
-        const detail::AlgebraicSolution alg = detail::solveAlgebraic(unit, 1e-12);
-        if (alg.degenerate) continue;
+        detail::PointProblem unit;
+        if (!detail::makeProblem(rays, 1e-6, 1e6, &unit)) continue;
+        detail::AlgebraicStats algStats;
+        const detail::Estimate alg = detail::solveAlgebraic(unit, 1e-12, &algStats);
+        if (algStats.degenerate) continue;
         detail::AutoOptions o;
         detail::SdpTriangulator sdp;
-        const detail::AutoOutcome a = detail::solveAuto(unit, alg.point, o, &sdp);
-        if (!a.onBoundary) {
+        detail::AutoStats st;
+        const detail::Estimate a = detail::solveAuto(unit, alg.point, o, &sdp, &st);
+        if (!st.onBoundary) {
             ++interior;
-        } else if (a.point.norm() > 0.99 * o.local.maxDistance) {
+        } else if (unit.atInfinity(a.point)) {
             ++atInfinity;
-        } else if (detail::atCentre(unit, a.point, o.local.minDistance)) {
+        } else if (unit.atCentre(a.point)) {
             ++atCentre;
         } else {
             ++onBoundary;  // cheirality active: AUTO went to its SDP step
             autoExact += a.exact;
-            sdpSolved += a.sdpRan && (a.sdpInfo.status == ft::sdp::Status::SOLVED ||
-                                      a.sdpInfo.status == ft::sdp::Status::SOLVED_INACCURATE);
+            sdpSolved += st.sdpRan && (st.sdpInfo.status == ft::sdp::Status::SOLVED ||
+                                       st.sdpInfo.status == ft::sdp::Status::SOLVED_INACCURATE);
             sdpBoundValid += std::isfinite(a.residualLowerBound) && a.residualLowerBound <= a.residual * (1.0 + 1e-9);
         }
     }
@@ -89,10 +92,11 @@ int main(int argc, char** argv) {
             const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
             detail::Rays rays;
             detail::liftToRays(inst.cameras, inst.imagePoints, &rays);
-            const detail::Rays unit = detail::normalized(rays, detail::normalizationOf(rays));
-            const detail::AlgebraicSolution alg = detail::solveAlgebraic(unit, 1e-12);
+            detail::PointProblem unit;
+            detail::makeProblem(rays, 1e-6, 1e6, &unit);
+            const detail::Estimate alg = detail::solveAlgebraic(unit, 1e-12);
             detail::AutoOptions o;
-            const detail::AutoOutcome a = detail::solveAuto(unit, alg.point, o, nullptr);
+            const detail::Estimate a = detail::solveAuto(unit, alg.point, o, nullptr);
             detail::SdpOptions so = o.sdp;
             so.sparse = true;
             detail::SdpTriangulator sdp;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "algebraic.hpp"
+#include "auto_method.hpp"
 #include "certificate.hpp"
 #include "gauss_newton.hpp"
 #include "opencv2/fisheyetri.hpp"
@@ -71,12 +72,12 @@ int main(int argc, char** argv) {
         s.calibrationError = 0.5;
         s.seed = 99;
         std::vector<ft::SyntheticInstance> inst;
-        std::vector<detail::Rays> unit;
+        std::vector<detail::PointProblem> unit;
         std::vector<Eigen::Vector3d> x0;
         for (int k = 0; k < points; ++k) {
             inst.push_back(ft::makeSyntheticInstance(s, k));
-            const detail::Rays rays = raysOf(inst.back());
-            unit.push_back(detail::normalized(rays, detail::normalizationOf(rays)));
+            unit.emplace_back();
+            detail::makeProblem(raysOf(inst.back()), 1e-6, 1e6, &unit.back());
             x0.push_back(detail::solveAlgebraic(unit.back(), 1e-12).point);
         }
         Row row;
@@ -129,7 +130,7 @@ int main(int argc, char** argv) {
         detail::SdpTriangulator sdp;
         row.algCore = perPoint(points, minSeconds, [&](int i) { sink = sink + detail::solveAlgebraic(unit[i], 1e-12).point.x(); });
         row.autoCore = perPoint(points, minSeconds, [&](int i) {
-            const detail::AlgebraicSolution a = detail::solveAlgebraic(unit[i], 1e-12);
+            const detail::Estimate a = detail::solveAlgebraic(unit[i], 1e-12);
             sink = sink + detail::solveAuto(unit[i], a.point, ao, &sdp).residual;
         });
         row.gnCore = perPoint(points, minSeconds, [&](int i) { sink = sink + detail::solveGaussNewton(unit[i], x0[i], ao.local).residual; });
@@ -137,10 +138,11 @@ int main(int argc, char** argv) {
         for (int i = 0; i < points; ++i) xs.push_back(detail::solveGaussNewton(unit[i], x0[i], ao.local).point);
         row.cert1Core = perPoint(points, minSeconds, [&](int i) { sink = sink + detail::lagrangianCertificate(unit[i], xs[i], ao.certificate).residualLowerBound; });
         for (int i = 0; i < points; ++i) {
-            const detail::AutoOutcome a = detail::solveAuto(unit[i], x0[i], ao, &sdp);
+            detail::AutoStats a;
+            detail::solveAuto(unit[i], x0[i], ao, &sdp, &a);
             ++row.total;
             ++row.by[a.certifiedBy];
-            row.nlopt += a.local.usedNlopt;
+            row.nlopt += a.localStats.usedNlopt;
         }
         rows.push_back(row);
     }

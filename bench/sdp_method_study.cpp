@@ -41,10 +41,13 @@ struct Tally {
     std::vector<double> ms;
 };
 
-detail::Rays unitRays(const ft::SyntheticInstance& inst) {
+// The instance's problem (normalized frame, default eps and rho).
+detail::PointProblem problemOf(const ft::SyntheticInstance& inst) {
     detail::Rays rays;
     detail::liftToRays(inst.cameras, inst.imagePoints, &rays);
-    return detail::normalized(rays, detail::normalizationOf(rays));
+    detail::PointProblem problem;
+    detail::makeProblem(rays, 1e-6, 1e6, &problem);
+    return problem;
 }
 
 double mean(const std::vector<double>& v) {
@@ -60,7 +63,7 @@ double median(std::vector<double> v) {
 }
 
 // The best feasible local optimum over `starts` starts in the normalized frame (as the test's).
-double multiStart(const detail::Rays& unit, int starts, uint32_t seed) {
+double multiStart(const detail::PointProblem& unit, int starts, uint32_t seed) {
     return detail::multiStartLocal(unit, starts, seed, detail::LocalOptions());
 }
 
@@ -172,11 +175,12 @@ int main(int argc, char** argv) {
             std::vector<Tally> tallies(configs.size());
             for (int k = 0; k < systems; ++k) {
                 const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, static_cast<uint64_t>(k));
-                const detail::Rays rays = unitRays(inst);
-                const detail::AlgebraicSolution alg = detail::solveAlgebraic(rays, 1e-12);
-                const detail::LocalSolution local = detail::refineLocal(rays, alg.point, detail::LocalOptions());
+                const detail::PointProblem problem = problemOf(inst);
+                const detail::Rays& rays = problem.rays;
+                const detail::Estimate alg = detail::solveAlgebraic(problem, 1e-12);
+                const detail::Estimate local = detail::refineLocal(problem, alg.point, detail::LocalOptions());
                 double msf = std::numeric_limits<double>::quiet_NaN();
-                if (starts > 0) msf = multiStart(rays, starts, static_cast<uint32_t>(k));
+                if (starts > 0) msf = multiStart(problem, starts, static_cast<uint32_t>(k));
                 int notRun = 0;
                 if (testCells) {
                     ft::TriangulationParams params;
@@ -190,20 +194,21 @@ int main(int argc, char** argv) {
                 const detail::SdpOptions& options = configs[c];
                 Tally& t = tallies[c];
                 const auto t0 = std::chrono::steady_clock::now();
-                const detail::SdpOutcome out = triangulator.solve(rays, local.point, options);
+                detail::SdpStats stats;
+                const detail::Estimate out = triangulator.solve(problem, local.point, options, &stats);
                 t.ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
                 ++t.systems;
                 if (k < verbose)
                     std::printf("  k %d f %.6e lower %.6e exact %d %s\n", k, out.residual, out.residualLowerBound, out.exact ? 1 : 0,
-                                out.info.report().c_str());
+                                stats.info.report().c_str());
                 bool exact = out.exact && !notRun;
                 t.notRun += notRun;
                 double lower = out.residualLowerBound, fBest = out.residual;
                 t.exact += exact;
-                t.twoStages += out.stages > 1;
-                t.solved += out.info.status == cv::fisheyetri::sdp::SOLVED;
-                t.momentsAlone += detail::certifies(out.fromMoments.residual, out.fromMoments.feasible, out.residualLowerBound, options);
-                t.eigenvectorAlone += detail::certifies(out.fromEigenvector.residual, out.fromEigenvector.feasible, out.residualLowerBound, options);
+                t.twoStages += stats.stages > 1;
+                t.solved += stats.info.status == cv::fisheyetri::sdp::SOLVED;
+                t.momentsAlone += detail::certifies(stats.fromMoments.residual, stats.fromMoments.feasible, out.residualLowerBound, options);
+                t.eigenvectorAlone += detail::certifies(stats.fromEigenvector.residual, stats.fromEigenvector.feasible, out.residualLowerBound, options);
                 if (starts > 0) {
                     if (std::isfinite(lower) && lower > msf * (1.0 + 1e-9) + 1e-15) ++t.boundViolations;
                     if (out.exact && msf < fBest * (1.0 - 1e-9) - 1e-15) ++t.falseCert;
@@ -211,7 +216,7 @@ int main(int argc, char** argv) {
                 }
                 if (dump && !exact) {
                     std::fprintf(dump, "cell %s n %d k %d sparse %d status %d f %.17g lower %.17g ms %.17g\n", cell.name.c_str(),
-                                 cell.n, k, sparse ? 1 : 0, static_cast<int>(out.info.status), fBest, lower, msf);
+                                 cell.n, k, sparse ? 1 : 0, static_cast<int>(stats.info.status), fBest, lower, msf);
                     std::fprintf(dump, "x0 %.17g %.17g %.17g\n", local.point.x(), local.point.y(), local.point.z());
                     for (int i = 0; i < rays.size(); ++i)
                         std::fprintf(dump, "ray %.17g %.17g %.17g %.17g %.17g %.17g\n", rays.centers[i].x(), rays.centers[i].y(),

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "algebraic.hpp"
+#include "auto_method.hpp"
 #include "certificate.hpp"
 #include "gauss_newton.hpp"
 #include "local_refine.hpp"
@@ -68,18 +69,16 @@ detail::Rays stressRays(int kind, int n, uint64_t seed) {
 }
 
 // The multi-start reference (normalized frame).
-double multiStart(const detail::Rays& unit, int starts, uint32_t seed, Eigen::Vector3d* point = nullptr) {
+double multiStart(const detail::PointProblem& unit, int starts, uint32_t seed, Eigen::Vector3d* point = nullptr) {
     return detail::multiStartLocal(unit, starts, seed, detail::LocalOptions(), point);
 }
 
-bool prepare(const detail::Rays& rays, detail::Rays* unit, Eigen::Vector3d* x0) {
-    const detail::Normalization nrm = detail::normalizationOf(rays);
-    if (!(nrm.scale > 0.0)) return false;
-    *unit = detail::normalized(rays, nrm);
-    const detail::AlgebraicSolution alg = detail::solveAlgebraic(*unit, 1e-12);
-    if (alg.degenerate) return false;
-    *x0 = alg.point;
-    return true;
+// The problem of world-frame rays with the default eps and rho, and its algebraic estimate.
+bool prepare(const detail::Rays& rays, detail::PointProblem* unit, Eigen::Vector3d* x0) {
+    if (!detail::makeProblem(rays, 1e-6, 1e6, unit)) return false;
+    detail::AlgebraicStats alg;
+    *x0 = detail::solveAlgebraic(*unit, 1e-12, &alg).point;
+    return !alg.degenerate;
 }
 
 bool falselyCertified(double f, double fBest) { return f > fBest * (1.0 + 1e-9) + 1e-15; }
@@ -93,29 +92,30 @@ struct Tally {
 // Runs AUTO's core on one instance and checks it against a multi-start.
 void check(const detail::Rays& rays, int starts, uint32_t seed, detail::SdpTriangulator* sdp, Tally* t,
            const char* what) {
-    detail::Rays unit;
+    detail::PointProblem unit;
     Eigen::Vector3d x0;
     if (!prepare(rays, &unit, &x0)) return;
     detail::AutoOptions o;
+    detail::AutoStats st;
     const auto t0 = std::chrono::steady_clock::now();
-    const detail::AutoOutcome a = detail::solveAuto(unit, x0, o, sdp);
+    const detail::Estimate a = detail::solveAuto(unit, x0, o, sdp, &st);
     t->seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (a.onBoundary || !a.local.feasible) return;  // BEHIND_CAMERA / DEGENERATE: not a certification case
+    if (st.onBoundary || !st.local.feasible) return;  // BEHIND_CAMERA / DEGENERATE: not a certification case
     ++t->total;
     const double fBest = std::min(multiStart(unit, starts, seed), a.residual);
-    if (falselyCertified(a.local.residual, fBest)) ++t->localNotGlobal;
+    if (falselyCertified(st.local.residual, fBest)) ++t->localNotGlobal;
     // Certificate 1's bound holds whether or not it certifies.
-    const detail::Certificate c1 = detail::lagrangianCertificate(unit, a.local.point, o.certificate);
+    const detail::Estimate c1 = detail::lagrangianCertificate(unit, st.local.point, o.certificate);
     if (std::isfinite(c1.residualLowerBound) && c1.residualLowerBound > fBest * (1.0 + 1e-12) + 1e-18) {
         ++t->boundViolations;
         ADD_FAILURE() << what << ": certificate-1 bound " << c1.residualLowerBound << " above f_best " << fBest;
     }
     if (!a.exact) return;
     ++t->certified;
-    ++t->byStep[a.certifiedBy];
+    ++t->byStep[st.certifiedBy];
     if (falselyCertified(a.residual, fBest)) {
         ++t->falseCert;
-        ADD_FAILURE() << what << ": false certificate by step " << a.certifiedBy << ": f " << a.residual << " f_best "
+        ADD_FAILURE() << what << ": false certificate by step " << st.certifiedBy << ": f " << a.residual << " f_best "
                       << fBest;
     }
 }
@@ -131,13 +131,14 @@ TEST(GaussNewton, ReachesTheSameOptimumAsRefineLocalOnTheProtocol) {
             s.imageNoise = eta;
             s.calibrationError = 1.0;
             for (uint64_t k = 0; k < 100; ++k) {
-                detail::Rays unit;
+                detail::PointProblem unit;
                 Eigen::Vector3d x0;
                 if (!prepare(raysOf(ft::makeSyntheticInstance(s, k)), &unit, &x0)) continue;
-                const detail::GaussNewtonSolution gn = detail::solveGaussNewton(unit, x0, detail::GaussNewtonOptions());
-                const detail::LocalSolution ref = detail::refineLocal(unit, x0, detail::LocalOptions());
+                detail::GaussNewtonStats gnStats;
+                const detail::Estimate gn = detail::solveGaussNewton(unit, x0, detail::GaussNewtonOptions(), &gnStats);
+                const detail::Estimate ref = detail::refineLocal(unit, x0, detail::LocalOptions());
                 ++total;
-                nlopt += gn.usedNlopt;
+                nlopt += gnStats.usedNlopt;
                 ASSERT_TRUE(gn.feasible);
                 const double scale = 1.0 + ref.point.norm();
                 if ((gn.point - ref.point).norm() <= 1e-9 * scale &&
@@ -160,12 +161,13 @@ TEST(GaussNewton, StartBehindACameraFallsBackAndStaysFeasible) {
     ft::SyntheticSettings s;
     s.numCameras = 3;
     s.imageNoise = 1.0;
-    detail::Rays unit;
+    detail::PointProblem unit;
     Eigen::Vector3d x0;
     ASSERT_TRUE(prepare(raysOf(ft::makeSyntheticInstance(s, 3)), &unit, &x0));
-    const Eigen::Vector3d behind = unit.centers[0] - 2.0 * unit.bearings[0];
-    const detail::GaussNewtonSolution gn = detail::solveGaussNewton(unit, behind, detail::GaussNewtonOptions());
-    EXPECT_TRUE(gn.usedNlopt);
+    const Eigen::Vector3d behind = unit.rays.centers[0] - 2.0 * unit.rays.bearings[0];
+    detail::GaussNewtonStats gnStats;
+    const detail::Estimate gn = detail::solveGaussNewton(unit, behind, detail::GaussNewtonOptions(), &gnStats);
+    EXPECT_TRUE(gnStats.usedNlopt);
     EXPECT_TRUE(gn.feasible);
 }
 
@@ -197,14 +199,15 @@ TEST(Certificate, MultipliersSolveTheStationarityEquations) {
         s.imageNoise = 2.0;
         s.calibrationError = 1.0;
         for (uint64_t k = 0; k < 20; ++k) {
-            detail::Rays unit;
+            detail::PointProblem unit;
             Eigen::Vector3d x0;
             if (!prepare(raysOf(ft::makeSyntheticInstance(s, k)), &unit, &x0)) continue;
-            const detail::GaussNewtonSolution gn = detail::solveGaussNewton(unit, x0, detail::GaussNewtonOptions());
-            const detail::Certificate c = detail::lagrangianCertificate(unit, gn.point, detail::CertificateOptions());
-            EXPECT_LT(c.kktResidual, 1e-12) << "n " << n << " k " << k;
-            EXPECT_GT(c.lambdaLowerBound, 0.1) << "n " << n << " k " << k;
-            EXPECT_TRUE(c.certified) << "n " << n << " k " << k;
+            const detail::Estimate gn = detail::solveGaussNewton(unit, x0, detail::GaussNewtonOptions());
+            detail::CertificateStats cs;
+            const detail::Estimate c = detail::lagrangianCertificate(unit, gn.point, detail::CertificateOptions(), &cs);
+            EXPECT_LT(cs.kktResidual, 1e-12) << "n " << n << " k " << k;
+            EXPECT_GT(cs.lambdaLowerBound, 0.1) << "n " << n << " k " << k;
+            EXPECT_TRUE(c.exact) << "n " << n << " k " << k;
             EXPECT_LE(c.residualLowerBound, gn.residual);
             EXPECT_GE(c.residualLowerBound, gn.residual * (1 - 1e-9) - 1e-15);
         }
@@ -218,25 +221,25 @@ TEST(Certificate, NonStationaryPointsAreNotCertified) {
         s.numCameras = n;
         s.imageNoise = 1.0;
         for (uint64_t k = 0; k < 30; ++k) {
-            detail::Rays unit;
+            detail::PointProblem unit;
             Eigen::Vector3d x0;
             if (!prepare(raysOf(ft::makeSyntheticInstance(s, k)), &unit, &x0)) continue;
-            const detail::GaussNewtonSolution gn = detail::solveGaussNewton(unit, x0, detail::GaussNewtonOptions());
+            const detail::Estimate gn = detail::solveGaussNewton(unit, x0, detail::GaussNewtonOptions());
             const detail::CertificateOptions o;
-            if (!detail::lagrangianCertificate(unit, gn.point, o).certified) continue;
+            if (!detail::lagrangianCertificate(unit, gn.point, o).exact) continue;
             std::mt19937_64 rng(k);
             for (double h : {1e-3, 1e-5, 1e-6, 1e-7}) {
                 const Eigen::Vector3d x = gn.point + h * (1.0 + gn.point.norm()) * randomUnit(rng);
-                const double fx = detail::residual(unit, x);
-                const detail::Certificate c1 = detail::lagrangianCertificate(unit, x, o);
+                const double fx = detail::residual(unit.rays, x);
+                const detail::Estimate c1 = detail::lagrangianCertificate(unit, x, o);
                 // The bound stays a bound at any point: below the optimum.
                 if (std::isfinite(c1.residualLowerBound)) EXPECT_LE(c1.residualLowerBound, gn.residual * (1 + 1e-12));
                 // A point within the tolerance of the optimum may be certified (truthfully); a
                 // suboptimal one must not be.
                 if (!falselyCertified(fx, gn.residual)) continue;
                 ++tried;
-                EXPECT_FALSE(c1.certified) << "n " << n << " k " << k << " h " << h;
-                EXPECT_FALSE(detail::convexityCertificate(unit, x, o).certified) << "n " << n << " k " << k << " h " << h;
+                EXPECT_FALSE(c1.exact) << "n " << n << " k " << k << " h " << h;
+                EXPECT_FALSE(detail::convexityCertificate(unit, x, o).exact) << "n " << n << " k " << k << " h " << h;
             }
         }
     }
@@ -349,7 +352,7 @@ TEST(MethodAuto, PublicApiReportsTheCertifyingStepAndTheBound) {
 TEST(Certificate, LocalOptimaThatAreNotGlobalAreNeverCertified) {
     int nonGlobal = 0, checked = 0, certifiedGlobal = 0;
     auto run = [&](const detail::Rays& rays, uint32_t seed, const char* what) {
-        detail::Rays unit;
+        detail::PointProblem unit;
         Eigen::Vector3d x0;
         if (!prepare(rays, &unit, &x0)) return;
         std::mt19937 rng(seed);
@@ -359,20 +362,20 @@ TEST(Certificate, LocalOptimaThatAreNotGlobalAreNeverCertified) {
         double best = std::numeric_limits<double>::infinity();
         for (int s = 0; s < 16; ++s) {
             const int i = s / 2 % unit.size();
-            const Eigen::Vector3d start = s % 2 == 0 ? Eigen::Vector3d(unit.centers[i] + std::pow(10.0, 1.5 * U(rng) + 0.5) * unit.bearings[i])
+            const Eigen::Vector3d start = s % 2 == 0 ? Eigen::Vector3d(unit.rays.centers[i] + std::pow(10.0, 1.5 * U(rng) + 0.5) * unit.rays.bearings[i])
                                                      : Eigen::Vector3d(3.0 * Eigen::Vector3d(U(rng), U(rng), U(rng)));
-            const detail::LocalSolution sol = detail::refineLocal(unit, start, detail::LocalOptions());
+            const detail::Estimate sol = detail::refineLocal(unit, start, detail::LocalOptions());
             if (!sol.feasible) continue;
             best = std::min(best, sol.residual);
-            if (detail::minCosine(unit, sol.point) <= 1e-9 || sol.point.norm() > 1e5) continue;  // boundary
+            if (detail::minCosine(unit.rays, sol.point) <= 1e-9 || sol.point.norm() > 1e5) continue;  // boundary
             optima.push_back(sol.point);
             values.push_back(sol.residual);
         }
         const detail::CertificateOptions o;
         for (size_t k = 0; k < optima.size(); ++k) {
             ++checked;
-            const bool c1 = detail::lagrangianCertificate(unit, optima[k], o).certified;
-            const bool c2 = detail::convexityCertificate(unit, optima[k], o).certified;
+            const bool c1 = detail::lagrangianCertificate(unit, optima[k], o).exact;
+            const bool c2 = detail::convexityCertificate(unit, optima[k], o).exact;
             if (falselyCertified(values[k], best)) {
                 ++nonGlobal;
                 EXPECT_FALSE(c1) << what << " f " << values[k] << " best " << best;
@@ -479,21 +482,22 @@ TEST(MethodAuto, ManyViewsFallBackToTheSparseSdp) {
         const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
         detail::Rays rays;
         detail::liftToRays(inst.cameras, inst.imagePoints, &rays);
-        detail::Rays unit;
+        detail::PointProblem unit;
         Eigen::Vector3d x0;
         ASSERT_TRUE(prepare(rays, &unit, &x0));
         const detail::AutoOptions full;
         detail::AutoOptions sdpOnly;
         sdpOnly.useLagrangian = sdpOnly.useConvexity = false;
-        const detail::AutoOutcome a = detail::solveAuto(unit, x0, full, &sdp);
-        const detail::AutoOutcome b = detail::solveAuto(unit, x0, sdpOnly, &sdp);
+        detail::AutoStats as, bs;
+        const detail::Estimate a = detail::solveAuto(unit, x0, full, &sdp, &as);
+        const detail::Estimate b = detail::solveAuto(unit, x0, sdpOnly, &sdp, &bs);
         ASSERT_TRUE(a.exact);
-        EXPECT_EQ(detail::CERTIFIED_LAGRANGIAN, a.certifiedBy);
-        EXPECT_TRUE(b.sdpRan);
+        EXPECT_EQ(detail::CERTIFIED_LAGRANGIAN, as.certifiedBy);
+        EXPECT_TRUE(bs.sdpRan);
         EXPECT_LE(b.residualLowerBound, a.residual * (1.0 + 1e-9) + 1e-15);
         if (!b.exact) continue;
         ++certified;
-        EXPECT_EQ(detail::CERTIFIED_SDP, b.certifiedBy);
+        EXPECT_EQ(detail::CERTIFIED_SDP, bs.certifiedBy);
         EXPECT_LE(std::abs(b.residual - a.residual), 1e-9 * a.residual + 1e-15);
     }
     EXPECT_EQ(4, certified);

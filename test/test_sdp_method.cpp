@@ -38,12 +38,12 @@ struct MultiStart {
 };
 
 MultiStart multiStart(const ft::SyntheticInstance& inst, int starts, uint32_t seed) {
-    const detail::Rays rays = raysOf(inst);
-    const detail::Normalization nrm = detail::normalizationOf(rays);
+    detail::PointProblem problem;
     MultiStart best;
+    if (!detail::makeProblem(raysOf(inst), 1e-6, 1e6, &problem)) return best;
     Eigen::Vector3d xn;
-    best.residual = detail::multiStartLocal(detail::normalized(rays, nrm), starts, seed, detail::LocalOptions(), &xn);
-    if (std::isfinite(best.residual)) best.point = nrm.origin + nrm.scale * xn;
+    best.residual = detail::multiStartLocal(problem, starts, seed, detail::LocalOptions(), &xn);
+    if (std::isfinite(best.residual)) best.point = problem.toWorld(xn);
     return best;
 }
 
@@ -178,12 +178,12 @@ TEST(SdpMethod, SparseRelaxationBoundIsNeverAboveTheDenseOne) {
             const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
             const ft::TriangulationResult d = runSdp(inst, false), sp = runSdp(inst, true);
             // The lowest-degree relaxations, on the same normalized rays and local estimate.
-            const detail::Rays rays = raysOf(inst);
-            const detail::Rays unit = detail::normalized(rays, detail::normalizationOf(rays));
-            const detail::AlgebraicSolution alg = detail::solveAlgebraic(unit, 1e-12);
-            const detail::LocalSolution local = detail::refineLocal(unit, alg.point, detail::LocalOptions());
-            const detail::SdpOutcome pd = triangulator.solve(unit, local.point, plainDense);
-            const detail::SdpOutcome ps = triangulator.solve(unit, local.point, plainSparse);
+            detail::PointProblem unit;
+            ASSERT_TRUE(detail::makeProblem(raysOf(inst), 1e-6, 1e6, &unit));
+            const detail::Estimate alg = detail::solveAlgebraic(unit, 1e-12);
+            const detail::Estimate local = detail::refineLocal(unit, alg.point, detail::LocalOptions());
+            const detail::Estimate pd = triangulator.solve(unit, local.point, plainDense);
+            const detail::Estimate ps = triangulator.solve(unit, local.point, plainSparse);
             if (pd.exact && std::isfinite(ps.residualLowerBound))
                 EXPECT_LE(ps.residualLowerBound, pd.residualLowerBound + 1e-5 * pd.residual) << "n " << n << " instance " << k;
             if (!d.exact) continue;
@@ -244,10 +244,11 @@ TEST(SdpMethod, DistanceBoundsHoldOnTheSublevelSet) {
             s.calibrationError = 1.0;
             s.outlier = outlier;
             for (uint64_t k = 0; k < 40; ++k) {
-                const detail::Rays rays = raysOf(ft::makeSyntheticInstance(s, k));
-                const detail::Rays unit = detail::normalized(rays, detail::normalizationOf(rays));
-                const detail::AlgebraicSolution alg = detail::solveAlgebraic(unit, 1e-12);
-                const detail::LocalSolution local = detail::refineLocal(unit, alg.point, detail::LocalOptions());
+                detail::PointProblem problem;
+                ASSERT_TRUE(detail::makeProblem(raysOf(ft::makeSyntheticInstance(s, k)), 1e-6, 1e6, &problem));
+                const detail::Rays& unit = problem.rays;
+                const detail::Estimate alg = detail::solveAlgebraic(problem, 1e-12);
+                const detail::Estimate local = detail::refineLocal(problem, alg.point, detail::LocalOptions());
                 for (double factor : {1.0, 3.0, 30.0}) {
                     const double f0 = factor * local.residual;
                     std::vector<double> lo, hi;

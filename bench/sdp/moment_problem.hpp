@@ -4,7 +4,7 @@
 #ifndef FISHEYETRI_BENCH_SDP_MOMENT_PROBLEM_HPP
 #define FISHEYETRI_BENCH_SDP_MOMENT_PROBLEM_HPP
 
-#include "opencv2/fisheyetri/sdp.hpp"
+#include "sdp/sdp.hpp"
 
 namespace sdpbench {
 

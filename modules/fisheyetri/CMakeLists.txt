@@ -7,6 +7,10 @@ set(FISHEYETRI_SOURCES
   src/input.cpp
   src/unified_model.cpp
   src/triangulation.cpp
+  src/params.cpp
+  src/problem.cpp
+  src/solve_point.cpp
+  src/auto_method.cpp
   src/algebraic.cpp
   src/rays.cpp
   src/observations.cpp

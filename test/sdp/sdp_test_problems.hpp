@@ -3,7 +3,7 @@
 #ifndef FISHEYETRI_TEST_SDP_TEST_PROBLEMS_HPP
 #define FISHEYETRI_TEST_SDP_TEST_PROBLEMS_HPP
 
-#include "opencv2/fisheyetri/sdp.hpp"
+#include "sdp/sdp.hpp"
 
 #include <Eigen/Dense>
 

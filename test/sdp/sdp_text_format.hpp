@@ -13,7 +13,7 @@
 #ifndef FISHEYETRI_TEST_SDP_TEXT_FORMAT_HPP
 #define FISHEYETRI_TEST_SDP_TEXT_FORMAT_HPP
 
-#include "opencv2/fisheyetri/sdp.hpp"
+#include "sdp/sdp.hpp"
 
 #include <iosfwd>
 #include <string>

@@ -2,6 +2,7 @@
 #include "algebraic.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -10,7 +11,8 @@ namespace cv {
 namespace fisheyetri {
 namespace detail {
 
-AlgebraicSolution solveAlgebraic(const Rays& rays, double degenerateTol) {
+Estimate solveAlgebraic(const PointProblem& problem, double degenerateTol, AlgebraicStats* stats) {
+    const Rays& rays = problem.rays;
     Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
     Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
     for (int i = 0; i < rays.size(); ++i) {
@@ -19,21 +21,27 @@ AlgebraicSolution solveAlgebraic(const Rays& rays, double degenerateTol) {
         A += P;
         rhs += P * rays.centers[i];
     }
-    AlgebraicSolution out;
     // The conditioning from the closed-form 3x3 eigenvalues (a few hundred instructions instead of
     // the iterative solver's thousands); the point from a Cholesky solve of the normal equations,
     // which is backward stable for any conditioning that passes the test.
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
     eig.computeDirect(A, Eigen::EigenvaluesOnly);
     const Eigen::Vector3d lambda = eig.eigenvalues();
-    out.conditioning = lambda(2) > 0.0 ? std::max(lambda(0), 0.0) / lambda(2) : 0.0;
-    out.degenerate = !(out.conditioning > degenerateTol);
-    if (!out.degenerate) {
+    AlgebraicStats s;
+    s.conditioning = lambda(2) > 0.0 ? std::max(lambda(0), 0.0) / lambda(2) : 0.0;
+    s.degenerate = !(s.conditioning > degenerateTol);
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();
+    if (!s.degenerate) {
         const Eigen::LLT<Eigen::Matrix3d> llt(A);
-        if (llt.info() == Eigen::Success) out.point = llt.solve(rhs);
-        else out.degenerate = true;
+        if (llt.info() == Eigen::Success) x = llt.solve(rhs);
+        else s.degenerate = true;
     }
-    return out;
+    if (stats) *stats = s;
+    Estimate e;
+    e.point = x;
+    e.residual = std::numeric_limits<double>::quiet_NaN();
+    e.converged = !s.degenerate;
+    return e;
 }
 
 }  // namespace detail

@@ -1,13 +1,14 @@
-// Certificates 1 (Lagrangian dual) and 2 (convexity region), and the METHOD_AUTO pipeline.
+// Certificates 1 (Lagrangian dual) and 2 (convexity region).
 #include "certificate.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+
+#include "linalg.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -39,26 +40,6 @@ Workspace& workspace(int n) {
     thread_local Workspace ws;
     ws.reserve(std::max(n, 8));
     return ws;
-}
-
-/** In-place Cholesky A = R R^T of the m x m row-major symmetric matrix (lower triangle used).
- * Returns false when a pivot is not positive, i.e. A is not (numerically) positive definite. */
-bool cholesky(double* A, int m) {
-    for (int j = 0; j < m; ++j) {
-        double* rj = A + static_cast<size_t>(j) * m;
-        double s = rj[j];
-        for (int k = 0; k < j; ++k) s -= rj[k] * rj[k];
-        if (!(s > 0.0)) return false;
-        const double d = std::sqrt(s), inv = 1.0 / d;
-        rj[j] = d;
-        for (int i = j + 1; i < m; ++i) {
-            double* ri = A + static_cast<size_t>(i) * m;
-            double t = ri[j];
-            for (int k = 0; k < j; ++k) t -= ri[k] * rj[k];
-            ri[j] = t * inv;
-        }
-    }
-    return true;
 }
 
 /** Lower triangle of L - tau I (row-major, m = 3n): diagonal blocks cos_i I, block (j, i) for
@@ -102,10 +83,27 @@ double sinMax(double lo, double hi) {
     return std::max(std::sin(lo), std::sin(hi));
 }
 
-}  // namespace
+/** What a certificate proved: its bound and its decision, with its stats. */
+struct Outcome {
+    bool certified = false;
+    double residualLowerBound = -std::numeric_limits<double>::infinity();
+    double lambdaLowerBound = 0.0;
+    double kktResidual = std::numeric_limits<double>::infinity();
+};
 
-Certificate lagrangianCertificate(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options) {
-    Certificate out;
+Estimate withOutcome(const PointProblem& problem, const Eigen::Vector3d& x, const Outcome& o, CertificateStats* stats) {
+    Estimate e = estimateAt(problem, x);
+    e.residualLowerBound = o.residualLowerBound;
+    e.exact = o.certified && e.feasible;
+    if (stats) {
+        stats->lambdaLowerBound = o.lambdaLowerBound;
+        stats->kktResidual = o.kktResidual;
+    }
+    return e;
+}
+
+Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options) {
+    Outcome out;
     const int n = rays.size();
     if (n < 2 || !x.allFinite()) return out;
     Workspace& ws = workspace(n);
@@ -201,7 +199,7 @@ Certificate lagrangianCertificate(const Rays& rays, const Eigen::Vector3d& x, co
             const double amax = fillL(rays, ws, n, tau, A);
             // Cholesky's backward error: the factor is exact for L - tau I + E, ||E|| <~ 3 m eps max|L|.
             const double floor = 3.0 * m * m * kEps * std::max(1.0, amax);
-            if (tau > floor && cholesky(A, m)) {
+            if (tau > floor && choleskyInPlace(A, m)) {
                 tauLb = tau - floor;
                 break;
             }
@@ -215,8 +213,8 @@ Certificate lagrangianCertificate(const Rays& rays, const Eigen::Vector3d& x, co
     return out;
 }
 
-Certificate convexityCertificate(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options) {
-    Certificate out;
+Outcome convexityBound(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options) {
+    Outcome out;
     const int n = rays.size();
     if (n < 2 || !x.allFinite()) return out;
     Eigen::Vector3d g;
@@ -267,63 +265,16 @@ Certificate convexityCertificate(const Rays& rays, const Eigen::Vector3d& x, con
     return out;
 }
 
-bool atCentre(const Rays& rays, const Eigen::Vector3d& x, double minDistance) {
-    for (int i = 0; i < rays.size(); ++i)
-        if ((x - rays.centers[i]).norm() <= kAtCentreFactor * minDistance) return true;
-    return false;
+}  // namespace
+
+Estimate lagrangianCertificate(const PointProblem& problem, const Eigen::Vector3d& x, const CertificateOptions& options,
+                               CertificateStats* stats) {
+    return withOutcome(problem, x, lagrangianBound(problem.rays, x, options), stats);
 }
 
-AutoOutcome solveAuto(const Rays& rays, const Eigen::Vector3d& x0, const AutoOptions& o, SdpTriangulator* sdp) {
-    AutoOutcome out;
-    out.local = solveGaussNewton(rays, x0, o.local);
-    out.point = out.local.point;
-    out.residual = out.local.residual;
-    if (!out.local.feasible) return out;
-    // An optimum against a constraint is not certified. At rho or within ~eps of a centre depth
-    // is not observable. On the cheirality boundary certificate 1 does not exist (an active
-    // cheirality zeroes a diagonal block of L), certificate 2 has no region (f >= 1/n there) and
-    // the staged SDP proved none of 31 such optima in bench/auto_limits_study, at tens of ms each.
-    out.onBoundary = out.local.minCosine <= 1e-9 || out.point.norm() > 0.99 * o.local.maxDistance ||
-                     atCentre(rays, out.point, o.local.minDistance);
-    if (out.onBoundary) return out;
-
-    if (o.useLagrangian) {
-        const Certificate c1 = lagrangianCertificate(rays, out.point, o.certificate);
-        out.residualLowerBound = c1.residualLowerBound;
-        if (c1.certified) {
-            out.exact = true;
-            out.certifiedBy = CERTIFIED_LAGRANGIAN;
-            return out;
-        }
-    }
-    if (o.useConvexity) {
-        const Certificate c2 = convexityCertificate(rays, out.point, o.certificate);
-        out.residualLowerBound = std::max(out.residualLowerBound, c2.residualLowerBound);
-        if (c2.certified) {
-            out.exact = true;
-            out.certifiedBy = CERTIFIED_CONVEXITY;
-            return out;
-        }
-    }
-    const int n = rays.size();
-    const bool dense = n <= o.maxSdpViews, sparse = !dense && n <= o.maxSparseSdpViews;
-    if (o.useSdp && sdp && (dense || sparse)) {
-        SdpOptions so = o.sdp;
-        so.sparse = so.sparse || sparse;
-        const SdpOutcome s = sdp->solve(rays, out.point, so);
-        out.sdpRan = true;
-        out.sdpInfo = s.info;
-        if (std::isfinite(s.residual) && s.residual < out.residual && isFeasible(rays, s.point, o.local.minDistance, o.local.maxDistance)) {
-            out.point = s.point;
-            out.residual = s.residual;
-        }
-        if (std::isfinite(s.residualLowerBound)) out.residualLowerBound = std::max(out.residualLowerBound, s.residualLowerBound);
-        if (s.exact) {
-            out.exact = true;
-            out.certifiedBy = CERTIFIED_SDP;
-        }
-    }
-    return out;
+Estimate convexityCertificate(const PointProblem& problem, const Eigen::Vector3d& x, const CertificateOptions& options,
+                              CertificateStats* stats) {
+    return withOutcome(problem, x, convexityBound(problem.rays, x, options), stats);
 }
 
 }  // namespace detail

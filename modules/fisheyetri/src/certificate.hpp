@@ -1,19 +1,14 @@
-// Cheap global-optimality certificates for a local optimum of f, and the METHOD_AUTO pipeline.
+// Cheap global-optimality certificates for a local optimum of f (the criterion alone, no SDP).
 #ifndef FISHEYETRI_SRC_CERTIFICATE_HPP
 #define FISHEYETRI_SRC_CERTIFICATE_HPP
 
 #include <limits>
 
-#include "gauss_newton.hpp"
-#include "rays.hpp"
-#include "sdp_method.hpp"
+#include "problem.hpp"
 
 namespace cv {
 namespace fisheyetri {
 namespace detail {
-
-/** Which step of METHOD_AUTO proved the point optimal (TriangulationResult::certifiedBy). */
-enum CertifiedBy { CERTIFIED_NONE = 0, CERTIFIED_LAGRANGIAN = 1, CERTIFIED_CONVEXITY = 2, CERTIFIED_SDP = 3 };
 
 struct CertificateOptions {
     /** Certified when f* - f_lower <= relTol f* + absTol: the bound's slack (from the KKT
@@ -22,13 +17,10 @@ struct CertificateOptions {
     double absTol = 1e-15;
 };
 
-/** What a certificate proved. residualLowerBound is valid (f(x) >= it for every x, also behind
- * the cameras) whenever finite, certified or not. */
-struct Certificate {
-    bool certified = false;
-    double residualLowerBound = -std::numeric_limits<double>::infinity();
+/** What a certificate computed besides its bound. */
+struct CertificateStats {
     double lambdaLowerBound = 0.0;  //!< 1: tau with L - tau I > 0; 2: lambda_min of the Hessian bound
-    double kktResidual = std::numeric_limits<double>::infinity();  //!< 1: ||L u* - w|| (+ round-off)
+    double kktResidual = std::numeric_limits<double>::infinity();  //!< 1: ||L u* - w|| (+ round-off); 2: ||grad f||
 };
 
 /** Certificate 1: the Lagrangian dual of the bearing formulation.
@@ -65,8 +57,13 @@ struct Certificate {
  * definite: such points are not certified here (METHOD_AUTO reports them BEHIND_CAMERA, as
  * METHOD_LOCAL does). Buffers are per thread and grow to the largest n seen (at least 8), so no
  * allocation happens per point. Cost O(n^2) on the Gershgorin path, O(n^3) when the Cholesky of
- * the 3n x 3n L runs. `rays` normalized. */
-Certificate lagrangianCertificate(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options);
+ * the 3n x 3n L runs.
+ *
+ * Both certificates return the estimate at x (estimateAt()) with residualLowerBound set (valid:
+ * f(y) >= it for every y, also behind the cameras, whenever finite, certified or not), and exact
+ * when x is feasible and the slack is within the tolerance. */
+Estimate lagrangianCertificate(const PointProblem& problem, const Eigen::Vector3d& x, const CertificateOptions& options,
+                               CertificateStats* stats = nullptr);
 
 /** Certificate 2: a convexity region (in the spirit of Hartley-Seo's L-infinity bounds).
  *
@@ -88,50 +85,8 @@ Certificate lagrangianCertificate(const Rays& rays, const Eigen::Vector3d& x, co
  * all y in S, D = min_i (Rhi_i - Rlo_i + 2 Rhi_i sin a) >= ||y - x*||; outside S, f >= f*; so
  * f(x) >= f* - ||grad|| D for every x. Certified when additionally its slack
  * ||grad|| D <= relTol f* + absTol. Sound but conservative; for small residuals. */
-Certificate convexityCertificate(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options);
-
-struct AutoOptions {
-    GaussNewtonOptions local;
-    CertificateOptions certificate;
-    SdpOptions sdp;
-    bool useLagrangian = true; //!< run certificate 1 (off only to exercise the later steps)
-    bool useConvexity = true;  //!< run certificate 2 when certificate 1 fails
-    bool useSdp = true;        //!< run METHOD_SDP when both fail
-    /** Up to this many views the fallback is the dense relaxation (~1 ms at n = 2, ~60-70 ms
-     * at n = 8, steeply growing). Default 8. */
-    int maxSdpViews = 8;
-    /** Beyond maxSdpViews and up to this many, the correlatively sparse (staged, box-localized)
-     * relaxation: ~20 ms at n = 8, ~90 ms at 16, ~0.6 s at 32, ~3 s at 64 per point that
-     * neither certificate proves (bench/auto_limits_study). Beyond it the point stays
-     * NOT_CERTIFIED. Default 64. */
-    int maxSparseSdpViews = 64;
-};
-
-struct AutoOutcome {
-    Eigen::Vector3d point = Eigen::Vector3d::Zero();  //!< best feasible point (normalized frame)
-    double residual = std::numeric_limits<double>::infinity();
-    double residualLowerBound = -std::numeric_limits<double>::infinity();
-    bool exact = false;
-    int certifiedBy = CERTIFIED_NONE;
-    GaussNewtonSolution local;   //!< the local solve
-    bool sdpRan = false;
-    sdp::Info sdpInfo;           //!< when sdpRan
-    /** The local optimum is on the cheirality boundary, at eps from a centre or at rho: no
-     * certificate is attempted (the caller maps this to BEHIND_CAMERA / DEGENERATE). */
-    bool onBoundary = false;
-};
-
-/** A point within this many times eps of a camera centre is on the eps constraint (the optimum
- * collapsed onto a centre, where depth is not observable). */
-constexpr double kAtCentreFactor = 10.0;
-
-/** True when x is within kAtCentreFactor * minDistance of some centre. */
-bool atCentre(const Rays& rays, const Eigen::Vector3d& x, double minDistance);
-
-/** METHOD_AUTO on normalized rays from the algebraic estimate x0: local solve -> certificate 1 ->
- * certificate 2 -> METHOD_SDP re-centred at the local point (via `sdp`, may be null to skip) ->
- * not certified. */
-AutoOutcome solveAuto(const Rays& rays, const Eigen::Vector3d& x0, const AutoOptions& options, SdpTriangulator* sdp);
+Estimate convexityCertificate(const PointProblem& problem, const Eigen::Vector3d& x, const CertificateOptions& options,
+                              CertificateStats* stats = nullptr);
 
 }  // namespace detail
 }  // namespace fisheyetri

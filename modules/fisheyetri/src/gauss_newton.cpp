@@ -6,7 +6,7 @@
 
 #include <algorithm>
 
-#include "local_refine.hpp"
+#include "linalg.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -25,9 +25,10 @@ struct Model {
 
 /** The model at x, or false when x violates a constraint (cheirality w_i.(x - c_i) >= 0,
  * ||x - c_i|| >= eps, ||x|| <= rho): one pass over the rays. */
-bool evaluate(const Rays& rays, const Eigen::Vector3d& x, const GaussNewtonOptions& o, Model* m) {
-    if (!(x.squaredNorm() <= o.maxDistance * o.maxDistance)) return false;
-    const double eps2 = o.minDistance * o.minDistance;
+bool evaluate(const PointProblem& problem, const Eigen::Vector3d& x, Model* m) {
+    const Rays& rays = problem.rays;
+    if (!(x.squaredNorm() <= problem.maxDistance * problem.maxDistance)) return false;
+    const double eps2 = problem.minDistance * problem.minDistance;
     const int n = rays.size();
     double f = 0.0, minCos = 1.0;
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
@@ -72,34 +73,33 @@ Eigen::Matrix3d gaussNewtonMatrix(const Rays& rays, const Eigen::Vector3d& x) {
     return A;
 }
 
-GaussNewtonSolution nloptFrom(const Rays& rays, const Eigen::Vector3d& x, int iterations, const GaussNewtonOptions& o) {
-    LocalOptions lo;
-    lo.minDistance = o.minDistance;
-    lo.maxDistance = o.maxDistance;
-    lo.xtolRel = o.nloptXtolRel;
-    lo.maxIterations = o.nloptMaxIterations;
-    const LocalSolution s = refineLocal(rays, x, lo);
-    GaussNewtonSolution out;
-    out.point = s.point;
-    out.residual = residual(rays, s.point, &out.gradient);
-    out.iterations = iterations + s.iterations;
-    out.converged = s.converged;
-    out.feasible = s.feasible;
-    out.usedNlopt = true;
-    out.minCosine = minCosine(rays, s.point);
+/** The NLopt fallback from x, after `steps` Newton / Gauss-Newton steps. */
+Estimate nloptFrom(const PointProblem& problem, const Eigen::Vector3d& x, int steps, const GaussNewtonOptions& o,
+                   GaussNewtonStats* stats) {
+    Estimate out = refineLocal(problem, x, o.nlopt);
+    residual(problem.rays, out.point, &stats->gradient);
+    out.iterations += steps;
+    stats->steps = steps;
+    stats->usedNlopt = true;
+    stats->minCosine = minCosine(problem.rays, out.point);
     return out;
 }
 
 }  // namespace
 
-GaussNewtonSolution solveGaussNewton(const Rays& rays, const Eigen::Vector3d& x0, const GaussNewtonOptions& o) {
+Estimate solveGaussNewton(const PointProblem& problem, const Eigen::Vector3d& x0, const GaussNewtonOptions& o,
+                          GaussNewtonStats* stats) {
+    GaussNewtonStats localStats;
+    GaussNewtonStats& st = stats ? *stats : localStats;
+    st = GaussNewtonStats();
+    const Rays& rays = problem.rays;
     Model m;
-    if (!x0.allFinite() || !evaluate(rays, x0, o, &m)) {
-        if (o.fallbackToNlopt) return nloptFrom(rays, x0, 0, o);
-        GaussNewtonSolution out;
+    if (!x0.allFinite() || !evaluate(problem, x0, &m)) {
+        if (o.fallbackToNlopt) return nloptFrom(problem, x0, 0, o, &st);
+        Estimate out;
         out.point = x0;
-        out.residual = residual(rays, x0, &out.gradient);
-        out.minCosine = minCosine(rays, x0);
+        out.residual = residual(rays, x0, &st.gradient);
+        st.minCosine = minCosine(rays, x0);
         return out;
     }
     Eigen::Vector3d x = x0;
@@ -137,7 +137,7 @@ GaussNewtonSolution solveGaussNewton(const Rays& rays, const Eigen::Vector3d& x0
         bool accepted = false;
         for (double t = 1.0; t >= 1e-12; t *= 0.5) {
             const Eigen::Vector3d xt = x + t * s;
-            if (!evaluate(rays, xt, o, &trial)) continue;
+            if (!evaluate(problem, xt, &trial)) continue;
             if ((local && t == 1.0) || trial.f <= m.f + 1e-4 * t * slope) {
                 x = xt;
                 m = trial;
@@ -159,20 +159,24 @@ GaussNewtonSolution solveGaussNewton(const Rays& rays, const Eigen::Vector3d& x0
         }
     }
     const int n = rays.size();
-    GaussNewtonSolution out;
+    Estimate out;
     out.point = x;
     out.residual = m.f / n;
-    out.gradient = m.g / n;
     out.iterations = it;
     out.converged = converged;
     out.feasible = true;  // every iterate passed evaluate()'s constraint test
-    out.minCosine = m.minCos;
-    const bool onBoundary = m.minCos <= 1e-9 || x.norm() > 0.99 * o.maxDistance;
+    st.gradient = m.g / n;
+    st.steps = it;
+    st.minCosine = m.minCos;
+    const bool onBoundary = m.minCos <= kCheiralityBoundary || problem.atInfinity(x);
     if (o.fallbackToNlopt && (stalled || !converged || onBoundary)) {
-        GaussNewtonSolution alt = nloptFrom(rays, x, it, o);
+        const GaussNewtonStats mine = st;
+        Estimate alt = nloptFrom(problem, x, it, o, &st);
         if (alt.feasible && alt.residual <= out.residual) return alt;
-        out.usedNlopt = true;
-        out.iterations = alt.iterations;
+        const int iterations = alt.iterations;
+        st = mine;
+        st.usedNlopt = true;
+        out.iterations = iterations;
     }
     return out;
 }

@@ -18,7 +18,8 @@ namespace {
 
 struct Problem {
     const Rays* rays;
-    LocalOptions options;
+    double minDistance;
+    double maxDistance;
     int evaluations = 0;
 };
 
@@ -50,7 +51,7 @@ double awayFromCenter(unsigned, const double* x, double* grad, void* data) {
     const auto* c = static_cast<ConstraintData*>(data);
     const Eigen::Vector3d d = Eigen::Vector3d(x[0], x[1], x[2]) - c->problem->rays->centers[c->index];
     if (grad) for (int k = 0; k < 3; ++k) grad[k] = -2.0 * d[k];
-    const double eps = c->problem->options.minDistance;
+    const double eps = c->problem->minDistance;
     return eps * eps - d.squaredNorm();
 }
 
@@ -58,12 +59,8 @@ double awayFromCenter(unsigned, const double* x, double* grad, void* data) {
 double finite(unsigned, const double* x, double* grad, void* data) {
     const auto* p = static_cast<Problem*>(data);
     if (grad) for (int k = 0; k < 3; ++k) grad[k] = 2.0 * x[k];
-    const double rho = p->options.maxDistance;
+    const double rho = p->maxDistance;
     return x[0] * x[0] + x[1] * x[1] + x[2] * x[2] - rho * rho;
-}
-
-bool feasible(const Rays& rays, const Eigen::Vector3d& x, const LocalOptions& o) {
-    return isFeasible(rays, x, o.minDistance, o.maxDistance);
 }
 
 // A start for an infeasible x0: the candidate with the largest smallest cosine among x0, the
@@ -86,7 +83,8 @@ Eigen::Vector3d feasibleStart(const Rays& rays, const Eigen::Vector3d& x0) {
 
 // Newton steps on f with a backtracking line search, kept strictly inside the constraints.
 // SLSQP stops at ~1e-8 relative in x on flat optima; this brings the gradient to round-off.
-int newtonPolish(const Rays& rays, const LocalOptions& o, Eigen::Vector3d* x, double* f) {
+int newtonPolish(const PointProblem& problem, Eigen::Vector3d* x, double* f) {
+    const Rays& rays = problem.rays;
     int steps = 0;
     for (; steps < 20; ++steps) {
         Eigen::Vector3d g;
@@ -99,7 +97,7 @@ int newtonPolish(const Rays& rays, const LocalOptions& o, Eigen::Vector3d* x, do
         bool accepted = false;
         for (double t = 1.0; t > 1e-4; t *= 0.5) {
             const Eigen::Vector3d xt = *x + t * step;
-            if (!feasible(rays, xt, o)) continue;
+            if (!problem.isFeasible(xt)) continue;
             const double ft = residual(rays, xt);
             if (ft <= *f) {
                 accepted = ft < *f || t == 1.0;
@@ -115,9 +113,10 @@ int newtonPolish(const Rays& rays, const LocalOptions& o, Eigen::Vector3d* x, do
 
 }  // namespace
 
-LocalSolution refineLocal(const Rays& rays, const Eigen::Vector3d& x0, const LocalOptions& options) {
+Estimate refineLocal(const PointProblem& pb, const Eigen::Vector3d& x0, const LocalOptions& options, LocalStats* stats) {
+    const Rays& rays = pb.rays;
     const int n = rays.size();
-    Problem problem{&rays, options, 0};
+    Problem problem{&rays, pb.minDistance, pb.maxDistance, 0};
     std::vector<ConstraintData> constraints(static_cast<size_t>(n));
     nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, 3);
     nlopt_set_min_objective(opt, objective, &problem);
@@ -131,14 +130,16 @@ LocalSolution refineLocal(const Rays& rays, const Eigen::Vector3d& x0, const Loc
     nlopt_set_ftol_rel(opt, 1e-15);
     nlopt_set_maxeval(opt, options.maxIterations);
 
-    const bool startFeasible = feasible(rays, x0, options);
+    const bool startFeasible = pb.isFeasible(x0);
     const Eigen::Vector3d start = startFeasible ? x0 : feasibleStart(rays, x0);
     double x[3] = {start.x(), start.y(), start.z()};
     double fmin = 0.0;
     const nlopt_result code = nlopt_optimize(opt, x, &fmin);
     nlopt_destroy(opt);
 
-    LocalSolution out;
+    LocalStats st;
+    st.nloptResult = static_cast<int>(code);
+    Estimate out;
     out.point = Eigen::Vector3d(x[0], x[1], x[2]);
     out.converged = code > 0 || code == NLOPT_ROUNDOFF_LIMITED;
     if (!out.point.allFinite()) {
@@ -146,21 +147,25 @@ LocalSolution refineLocal(const Rays& rays, const Eigen::Vector3d& x0, const Loc
         out.converged = false;
     }
     out.residual = residual(rays, out.point);
-    out.feasible = feasible(rays, out.point, options);
+    out.feasible = pb.isFeasible(out.point);
     // Keep the better of the start and the end: SLSQP may end on round-off a hair above x0.
     if (startFeasible && (!out.feasible || !(out.residual <= residual(rays, x0)))) {
         out.point = x0;
         out.residual = residual(rays, x0);
         out.feasible = true;
+        st.keptStart = true;
     }
-    out.iterations = problem.evaluations;
-    if (out.feasible && minCosine(rays, out.point) > 1e-9)
-        out.iterations += newtonPolish(rays, options, &out.point, &out.residual);
+    st.evaluations = problem.evaluations;
+    if (out.feasible && minCosine(rays, out.point) > kCheiralityBoundary)
+        st.polishSteps = newtonPolish(pb, &out.point, &out.residual);
+    out.iterations = st.evaluations + st.polishSteps;
+    if (stats) *stats = st;
     return out;
 }
 
-double multiStartLocal(const Rays& rays, int starts, uint32_t seed, const LocalOptions& options,
+double multiStartLocal(const PointProblem& problem, int starts, uint32_t seed, const LocalOptions& options,
                        Eigen::Vector3d* point) {
+    const Rays& rays = problem.rays;
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> U(-1.0, 1.0);
     double best = std::numeric_limits<double>::infinity();
@@ -172,7 +177,7 @@ double multiStartLocal(const Rays& rays, int starts, uint32_t seed, const LocalO
         } else {
             x0 = 3.0 * Eigen::Vector3d(U(rng), U(rng), U(rng));
         }
-        const LocalSolution sol = refineLocal(rays, x0, options);
+        const Estimate sol = refineLocal(problem, x0, options);
         if (sol.feasible && sol.residual < best) {
             best = sol.residual;
             if (point) *point = sol.point;

@@ -16,13 +16,13 @@ namespace detail {
 
 namespace {
 
-Candidate describe(const Rays& rays, const Eigen::Vector3d& point, const SdpOptions& options) {
+Candidate describe(const PointProblem& problem, const Eigen::Vector3d& point) {
     Candidate c;
     c.point = point;
     c.valid = point.allFinite();
     if (!c.valid) return c;
-    c.residual = residual(rays, point);
-    c.feasible = isFeasible(rays, point, options.minDistance, options.maxDistance);
+    c.residual = residual(problem.rays, point);
+    c.feasible = problem.isFeasible(point);
     return c;
 }
 
@@ -57,14 +57,14 @@ double lowerBoundFromSolution(const RelaxationFrame& frame, double objectiveCons
     return std::isfinite(bound) ? bound : minusInf;
 }
 
-Candidate candidateFromMoments(const Rays& rays, const RelaxationFrame& frame, const MomentRelaxation& relaxation,
-                               const sdp::Solution& solution, const SdpOptions& options) {
+Candidate candidateFromMoments(const PointProblem& problem, const RelaxationFrame& frame,
+                               const MomentRelaxation& relaxation, const sdp::Solution& solution) {
     const Eigen::VectorXd z = relaxation.firstMoments(solution.y);
-    return describe(rays, frame.x0 + frame.sigma * z.head<3>(), options);
+    return describe(problem, frame.x0 + frame.sigma * z.head<3>());
 }
 
-Candidate candidateFromEigenvector(const Rays& rays, const RelaxationFrame& frame, const MomentRelaxation& relaxation,
-                                   const sdp::Solution& solution, const SdpOptions& options) {
+Candidate candidateFromEigenvector(const PointProblem& problem, const RelaxationFrame& frame,
+                                   const sdp::Solution& solution) {
     if (solution.X.empty()) return Candidate();
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(solution.X[0]);
     if (eig.info() != Eigen::Success) return Candidate();
@@ -72,8 +72,7 @@ Candidate candidateFromEigenvector(const Rays& rays, const RelaxationFrame& fram
     // Gram basis of clique 0: 1, then the variables (delta first), so t(z) = (1, delta, ...).
     Eigen::Vector3d delta;
     for (int k = 0; k < 3; ++k) delta[k] = v[1 + k] / v[0];
-    (void)relaxation;
-    return describe(rays, frame.x0 + frame.sigma * delta, options);
+    return describe(problem, frame.x0 + frame.sigma * delta);
 }
 
 bool certifies(double residual, bool feasible, double residualLowerBound, const SdpOptions& options) {
@@ -91,56 +90,58 @@ SdpTriangulator::Shape& SdpTriangulator::shapeFor(int n, bool sparse, const Rela
     return *shape;
 }
 
-void SdpTriangulator::solveStage(const Rays& rays, const RelaxationFrame& frame, const RelaxationOptions& relaxation,
-                                 const SdpOptions& options, SdpOutcome* out) {
+void SdpTriangulator::solveStage(const PointProblem& problem, const RelaxationFrame& frame,
+                                 const RelaxationOptions& relaxation, const SdpOptions& options, Estimate* out,
+                                 SdpStats* stats) {
+    const Rays& rays = problem.rays;
     Shape& shape = shapeFor(rays.size(), options.sparse, relaxation);
     const double constant = shape.relaxation->build(rays, frame, &shape.problem);
-    out->info = sdp::solve(shape.problem, options.settings, shape.workspace, &shape.solution);
-    ++out->stages;
-    const bool solved = out->info.status == sdp::SOLVED || out->info.status == sdp::SOLVED_INACCURATE;
-    if (!solved) return;
+    stats->info = sdp::solve(shape.problem, options.settings, shape.workspace, &shape.solution);
+    ++stats->stages;
+    out->iterations = stats->info.iterations;
+    out->converged = stats->info.status == sdp::SOLVED || stats->info.status == sdp::SOLVED_INACCURATE;
+    if (!out->converged) return;
 
     // Every stage's bound is valid: keep the largest.
     out->residualLowerBound =
         std::max(out->residualLowerBound, lowerBoundFromSolution(frame, constant, shape.problem, shape.solution));
 
-    out->fromMoments = candidateFromMoments(rays, frame, *shape.relaxation, shape.solution, options);
-    out->fromEigenvector = candidateFromEigenvector(rays, frame, *shape.relaxation, shape.solution, options);
+    stats->fromMoments = candidateFromMoments(problem, frame, *shape.relaxation, shape.solution);
+    stats->fromEigenvector = candidateFromEigenvector(problem, frame, shape.solution);
     {
         Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(shape.solution.Z[0], Eigen::EigenvaluesOnly);
         const Eigen::VectorXd ev = eig.eigenvalues();
         const double top = std::max(ev.maxCoeff(), 1e-300);
-        out->momentRank = static_cast<int>((ev.array() > 1e-6 * top).count());
+        stats->momentRank = static_cast<int>((ev.array() > 1e-6 * top).count());
     }
     // Best feasible point: the one so far, or a polished candidate if better.
-    Candidate best = describe(rays, out->point, options);
-    for (const Candidate* c : {&out->fromMoments, &out->fromEigenvector}) {
+    Candidate best = describe(problem, out->point);
+    for (const Candidate* c : {&stats->fromMoments, &stats->fromEigenvector}) {
         if (!c->valid) continue;
         Candidate polished = *c;
-        if (options.polish && c->feasible) {
-            LocalOptions lo;
-            lo.minDistance = options.minDistance;
-            lo.maxDistance = options.maxDistance;
-            const LocalSolution ls = refineLocal(rays, c->point, lo);
-            polished = describe(rays, ls.point, options);
-        }
+        if (options.polish && c->feasible)
+            polished = describe(problem, refineLocal(problem, c->point, options.polishOptions).point);
         if (polished.feasible && (!best.feasible || polished.residual < best.residual)) best = polished;
     }
     out->point = best.point;
     out->residual = best.residual;
+    out->feasible = best.feasible;
     out->exact = certifies(best.residual, best.feasible, out->residualLowerBound, options);
 }
 
-SdpOutcome SdpTriangulator::solve(const Rays& rays, const Eigen::Vector3d& x0, const SdpOptions& options) {
-    SdpOutcome out;
-    out.point = x0;
-    out.residual = residual(rays, x0);
+Estimate SdpTriangulator::solve(const PointProblem& problem, const Eigen::Vector3d& x0, const SdpOptions& options,
+                                SdpStats* stats) {
+    SdpStats localStats;
+    SdpStats& st = stats ? *stats : localStats;
+    st = SdpStats();
+    Estimate out = estimateAt(problem, x0);
+    out.converged = false;
     // One frame for all stages: the box localizers' bounds hold on the sublevel set of f(x0).
-    const RelaxationFrame frame = makeFrame(rays, x0, options.minDistance, options.maxDistance);
-    if (!(options.sparse && options.sparseTightenedOnly)) solveStage(rays, frame, options.relaxation, options, &out);
+    const RelaxationFrame frame = makeFrame(problem.rays, x0, problem.minDistance, problem.maxDistance);
+    if (!(options.sparse && options.sparseTightenedOnly)) solveStage(problem, frame, options.relaxation, options, &out, &st);
     if (!out.exact && (options.tighten || (options.sparse && options.sparseTightenedOnly)))
-        solveStage(rays, frame, options.tightened, options, &out);
-    if (!out.exact && options.tightenFurther) solveStage(rays, frame, options.further, options, &out);
+        solveStage(problem, frame, options.tightened, options, &out, &st);
+    if (!out.exact && options.tightenFurther) solveStage(problem, frame, options.further, options, &out, &st);
     return out;
 }
 

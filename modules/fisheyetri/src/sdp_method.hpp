@@ -6,9 +6,10 @@
 #include <memory>
 #include <tuple>
 
-#include "opencv2/fisheyetri/sdp.hpp"
-#include "rays.hpp"
+#include "local_refine.hpp"
+#include "problem.hpp"
 #include "relaxation/moment_relaxation.hpp"
+#include "sdp/sdp.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -41,12 +42,11 @@ struct SdpOptions {
         o.cheirality = cheirality;
         return o;
     }
-    double minDistance = 1e-6;    //!< eps (normalized frame)
-    double maxDistance = 1e6;     //!< rho (normalized frame)
     /** Theorem 2 test: f(x) - f_lower <= max(certRelTol f(x), certAbsTol). */
     double certRelTol = 1e-5;
     double certAbsTol = 1e-14;
     bool polish = true;           //!< local polish of the extracted candidate before the test
+    LocalOptions polishOptions;   //!< the polish's settings (the caller's local settings)
     sdp::Settings settings;
 };
 
@@ -58,11 +58,8 @@ struct Candidate {
     bool valid = false;           //!< extraction produced a finite point
 };
 
-struct SdpOutcome {
-    Eigen::Vector3d point = Eigen::Vector3d::Zero();  //!< best feasible point known (normalized frame)
-    double residual = std::numeric_limits<double>::infinity();  //!< f at point
-    double residualLowerBound = -std::numeric_limits<double>::infinity();  //!< f_lower from the SOS side
-    bool exact = false;           //!< Theorem 2 holds within the stated tolerance
+/** What the SDP method computed besides its estimate. */
+struct SdpStats {
     sdp::Info info;               //!< the last relaxation solved
     int stages = 0;               //!< relaxations solved (> 1: a tightened one was needed)
     Candidate fromMoments;        //!< first-order moments, before polish
@@ -82,13 +79,13 @@ double lowerBoundFromSolution(const RelaxationFrame& frame, double objectiveCons
                               const sdp::Solution& solution);
 
 /** Candidate from the first-order moments y_delta: x = x0 + sigma delta. */
-Candidate candidateFromMoments(const Rays& rays, const RelaxationFrame& frame, const MomentRelaxation& relaxation,
-                               const sdp::Solution& solution, const SdpOptions& options);
+Candidate candidateFromMoments(const PointProblem& problem, const RelaxationFrame& frame,
+                               const MomentRelaxation& relaxation, const sdp::Solution& solution);
 
 /** Candidate from the Gram matrix of p (primal block 0): its smallest eigenvector ~ t(z*), the
  * extraction of TAC 2014 Sec. III; delta = v[1..3] / v[0]. */
-Candidate candidateFromEigenvector(const Rays& rays, const RelaxationFrame& frame, const MomentRelaxation& relaxation,
-                                   const sdp::Solution& solution, const SdpOptions& options);
+Candidate candidateFromEigenvector(const PointProblem& problem, const RelaxationFrame& frame,
+                                   const sdp::Solution& solution);
 
 /** Theorem 2 test relative to f: candidate feasible and f - f_lower <= max(rel f, abs). */
 bool certifies(double residual, bool feasible, double residualLowerBound, const SdpOptions& options);
@@ -96,8 +93,13 @@ bool certifies(double residual, bool feasible, double residualLowerBound, const 
 /** Holds one relaxation structure, solver workspace and solution per (n, sparse): one per thread. */
 class SdpTriangulator {
 public:
-    /** Runs the pipeline on normalized rays, re-centred at the local estimate x0 (feasible). */
-    SdpOutcome solve(const Rays& rays, const Eigen::Vector3d& x0, const SdpOptions& options);
+    /** Runs the pipeline re-centred at the local estimate x0 (feasible). The estimate is the best
+     * feasible point known (x0 or a polished candidate), the largest bound of the stages solved,
+     * exact when Theorem 2 holds within the stated tolerance; iterations and converged are the
+     * last stage's (converged: SOLVED or SOLVED_INACCURATE). Throws std::invalid_argument on
+     * invalid solver settings (TriangulationParams::check() keeps them valid). */
+    Estimate solve(const PointProblem& problem, const Eigen::Vector3d& x0, const SdpOptions& options,
+                   SdpStats* stats = nullptr);
 
 private:
     struct Shape {
@@ -108,8 +110,8 @@ private:
     };
     Shape& shapeFor(int n, bool sparse, const RelaxationOptions& relaxation);
     /** One relaxation: build, solve, bound, candidates; updates `out` (best point, max bound). */
-    void solveStage(const Rays& rays, const RelaxationFrame& frame, const RelaxationOptions& relaxation,
-                    const SdpOptions& options, SdpOutcome* out);
+    void solveStage(const PointProblem& problem, const RelaxationFrame& frame, const RelaxationOptions& relaxation,
+                    const SdpOptions& options, Estimate* out, SdpStats* stats);
     std::map<std::tuple<int, bool, int, bool, bool>, std::unique_ptr<Shape>> shapes_;
 };
 

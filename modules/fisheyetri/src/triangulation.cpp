@@ -1,4 +1,4 @@
-// triangulate(): boundary checks, lifting, the method dispatch and the per-view errors.
+// The public entry points: boundary checks, lifting, per-view errors, the batch loop.
 #include "opencv2/fisheyetri/triangulation.hpp"
 
 #include <opencv2/core/utility.hpp>
@@ -7,13 +7,11 @@
 #include <atomic>
 #include <cmath>
 
-#include "algebraic.hpp"
-#include "certificate.hpp"
 #include "input.hpp"
-#include "local_refine.hpp"
 #include "observations.hpp"
+#include "params.hpp"
 #include "rays.hpp"
-#include "sdp_method.hpp"
+#include "solve_point.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -53,31 +51,11 @@ const char* methodToString(int method) {
 
 namespace {
 
-void checkParams(const TriangulationParams& p, const char* where) {
-    if (p.method != METHOD_ALGEBRAIC && p.method != METHOD_LOCAL && p.method != METHOD_SDP && p.method != METHOD_AUTO)
-        CV_Error(Error::StsBadArg, format("%s: method %d is not available (use METHOD_ALGEBRAIC, METHOD_LOCAL, METHOD_SDP or METHOD_AUTO)",
-                                          where, p.method));
-    if (!(p.certRelTol >= 0.0) || !(p.certAbsTol >= 0.0) || p.sdpMaxIterations < 1)
-        CV_Error(Error::StsBadArg, format("%s: certRelTol >= 0, certAbsTol >= 0 and sdpMaxIterations >= 1 required", where));
-    if (!(p.minDistanceRel >= 0.0) || !(p.maxDistanceRel > p.minDistanceRel) || !std::isfinite(p.maxDistanceRel))
-        CV_Error(Error::StsBadArg, format("%s: need 0 <= minDistanceRel < maxDistanceRel < inf", where));
-    if (!(p.degenerateTol >= 0.0) || !(p.localXtolRel > 0.0) || p.localMaxIterations < 1)
-        CV_Error(Error::StsBadArg, format("%s: degenerateTol >= 0, localXtolRel > 0 and localMaxIterations >= 1 required", where));
-}
-
-// Fills the per-view errors, g and f of the point xn of the normalized frame (world point
-// origin + scale * xn). The criterion and the angles are invariant under the normalization.
-void describePoint(const std::vector<Camera>& cameras, const std::vector<Vec2d>& pixels, const detail::Rays& unit,
-                   const detail::Normalization& nrm, const Eigen::Vector3d& xn, TriangulationResult* r) {
-    const int n = unit.size();
-    const Eigen::Vector3d point = nrm.origin + nrm.scale * xn;
-    r->point = Vec3d(point.x(), point.y(), point.z());
-    r->residual = detail::residual(unit, xn);
-    r->cost = 1.0 - r->residual;
-    r->angularErrors.resize(n);
+// The reprojection error of the result's point in every camera (NaN where it cannot be imaged).
+void describeViews(const std::vector<Camera>& cameras, const std::vector<Vec2d>& pixels, TriangulationResult* r) {
+    const int n = static_cast<int>(cameras.size());
     r->reprojectionErrors.resize(n);
     for (int i = 0; i < n; ++i) {
-        r->angularErrors[i] = detail::angularError(unit.centers[i], unit.bearings[i], xn);
         Vec2d p;
         const Camera& cam = cameras[i];
         r->reprojectionErrors[i] = cam.projectCam(cam.R_cam_from_world * r->point + cam.t_cam_from_world, p) == LIFT_OK
@@ -86,144 +64,22 @@ void describePoint(const std::vector<Camera>& cameras, const std::vector<Vec2d>&
     }
 }
 
-// The embedded solver's report as the public SolverInfo.
-void describeSolver(const sdp::Info& info, SolverInfo* si) {
-    si->status = static_cast<int>(info.status);
-    si->statusName = sdp::toString(info.status);
-    si->iterations = info.iterations;
-    si->primalObjective = info.primalObjective;
-    si->dualObjective = info.dualObjective;
-    si->primalResidual = info.primalResidual;
-    si->dualResidual = info.dualResidual;
-    si->gap = info.gap;
-    si->solveTime = info.solveTime;
-}
-
-// METHOD_AUTO on the normalized rays (see certificate.hpp); the statuses follow METHOD_LOCAL's.
-void runAuto(const detail::Rays& unit, const Eigen::Vector3d& x0, const TriangulationParams& params,
-             TriangulationResult* result, Eigen::Vector3d* xn) {
-    thread_local detail::SdpTriangulator triangulator;
-    detail::AutoOptions o;
-    o.local.minDistance = o.sdp.minDistance = params.minDistanceRel;
-    o.local.maxDistance = o.sdp.maxDistance = params.maxDistanceRel;
-    o.local.nloptXtolRel = params.localXtolRel;
-    o.local.nloptMaxIterations = params.localMaxIterations;
-    o.sdp.sparse = params.sdpSparse;
-    o.sdp.certRelTol = params.certRelTol;
-    o.sdp.certAbsTol = params.certAbsTol;
-    o.sdp.settings.maxIterations = params.sdpMaxIterations;
-    o.sdp.settings.tolerance = params.sdpTolerance;
-    const detail::AutoOutcome a = detail::solveAuto(unit, x0, o, &triangulator);
-    *xn = a.point;
-    result->iterations = a.local.iterations;
-    result->status = STATUS_OK;
-    if (!a.local.feasible) result->status = STATUS_NOT_CONVERGED;
-    if (a.point.norm() > 0.99 * o.local.maxDistance)
-        result->status = detail::minCosine(unit, x0) < 0.0 ? STATUS_BEHIND_CAMERA : STATUS_DEGENERATE;
-    else if (detail::atCentre(unit, a.point, o.local.minDistance))
-        result->status = STATUS_DEGENERATE;  // the optimum collapsed onto a camera centre
-    else if (result->status == STATUS_OK && detail::minCosine(unit, a.point) <= 1e-9)
-        result->status = STATUS_BEHIND_CAMERA;
-    if (result->status == STATUS_OK && !a.exact) result->status = STATUS_NOT_CERTIFIED;
-    result->exact = a.exact && result->status == STATUS_OK;
-    result->certifiedBy = result->exact ? a.certifiedBy : 0;
-    if (std::isfinite(a.residualLowerBound)) {
-        result->residualLowerBound = a.residualLowerBound;
-        result->bound = 1.0 - a.residualLowerBound;
-    }
-    if (a.sdpRan) {
-        result->iterations += a.sdpInfo.iterations;
-        describeSolver(a.sdpInfo, &result->solver);
-    }
-}
-
-// Resets every field of *r to its default, keeping the capacity of its per-view vectors.
-void resetResult(TriangulationResult* r) {
-    std::vector<double> angular = std::move(r->angularErrors), reprojection = std::move(r->reprojectionErrors);
-    std::vector<int> views = std::move(r->viewStatus);
-    *r = TriangulationResult();
-    angular.clear(), reprojection.clear(), views.clear();
-    r->angularErrors = std::move(angular);
-    r->reprojectionErrors = std::move(reprojection);
-    r->viewStatus = std::move(views);
-}
-
-// The triangulation of already-checked input: the core shared by triangulate and
-// triangulatePoints. Writes every field of *out; allocates only when a per-view vector of *out
-// (or the thread's ray buffer) has to grow.
+// The triangulation of already-checked input: lift, then the ray-level core. The core shared by
+// triangulate and triangulatePoints. Writes every field of *out; allocates only when a per-view
+// vector of *out (or the thread's ray buffer) has to grow.
 void triangulateChecked(const std::vector<Camera>& cameras, const std::vector<Vec2d>& pixels,
-                        const TriangulationParams& params, TriangulationResult* out) {
-    thread_local detail::Rays unitBuffer;
-    resetResult(out);
-    TriangulationResult& result = *out;
-    result.method = params.method;
-    detail::Rays& unit = unitBuffer;
-    if (!detail::liftToRays(cameras, pixels, &unit, &result.viewStatus)) {
-        result.status = STATUS_OUTSIDE_VALID_REGION;
+                        const TriangulationParams& params, const detail::SolverOptions& options, const char* where,
+                        TriangulationResult* out) {
+    thread_local detail::Rays rays;
+    detail::resetResult(out);
+    out->method = params.method;
+    if (!detail::liftToRays(cameras, pixels, &rays, &out->viewStatus)) {
+        out->status = STATUS_OUTSIDE_VALID_REGION;
         return;
     }
-    const detail::Normalization nrm = detail::normalizationOf(unit);
-    if (!(nrm.scale > 1e-12 * (1.0 + nrm.origin.norm()))) {
-        result.status = STATUS_DEGENERATE;  // zero baseline: depth is not observable
-        return;
-    }
-    detail::normalizeInPlace(&unit, nrm);
-    const detail::AlgebraicSolution alg = detail::solveAlgebraic(unit, params.degenerateTol);
-    if (alg.degenerate) {
-        result.status = STATUS_DEGENERATE;
-        return;
-    }
-    Eigen::Vector3d xn = alg.point;
-    result.status = STATUS_OK;
-    if (params.method == METHOD_AUTO) {
-        runAuto(unit, alg.point, params, &result, &xn);
-        describePoint(cameras, pixels, unit, nrm, xn, &result);
-        if (std::isfinite(result.residualLowerBound)) result.gap = result.residual - result.residualLowerBound;
-        return;
-    }
-    if (params.method == METHOD_LOCAL || params.method == METHOD_SDP) {
-        detail::LocalOptions options;
-        options.minDistance = params.minDistanceRel;
-        options.maxDistance = params.maxDistanceRel;
-        options.xtolRel = params.localXtolRel;
-        options.maxIterations = params.localMaxIterations;
-        const detail::LocalSolution local = detail::refineLocal(unit, alg.point, options);
-        xn = local.point;
-        result.iterations = local.iterations;
-        if (!local.converged && !local.feasible) result.status = STATUS_NOT_CONVERGED;
-        // An optimum on the cheirality boundary, or at infinity when the rays meet only behind
-        // a camera, means the rays diverge; at infinity otherwise, they are (nearly) parallel.
-        const bool atInfinity = xn.norm() > 0.99 * options.maxDistance;
-        const bool raysMeetBehind = detail::minCosine(unit, alg.point) < 0.0;
-        if (atInfinity) result.status = raysMeetBehind ? STATUS_BEHIND_CAMERA : STATUS_DEGENERATE;
-        if (result.status == STATUS_OK && detail::minCosine(unit, xn) <= 1e-9) result.status = STATUS_BEHIND_CAMERA;
-    } else if (detail::minCosine(unit, xn) < 0.0) {
-        result.status = STATUS_BEHIND_CAMERA;
-    }
-    if (params.method == METHOD_SDP && result.status == STATUS_OK) {
-        // The relaxation, re-centred at the local optimum (TAC 2014 Theorems 1-2).
-        thread_local detail::SdpTriangulator triangulator;
-        detail::SdpOptions options;
-        options.sparse = params.sdpSparse;
-        options.minDistance = params.minDistanceRel;
-        options.maxDistance = params.maxDistanceRel;
-        options.certRelTol = params.certRelTol;
-        options.certAbsTol = params.certAbsTol;
-        options.settings.maxIterations = params.sdpMaxIterations;
-        options.settings.tolerance = params.sdpTolerance;
-        const detail::SdpOutcome sdp = triangulator.solve(unit, xn, options);
-        xn = sdp.point;
-        result.exact = sdp.exact;
-        if (std::isfinite(sdp.residualLowerBound)) {
-            result.residualLowerBound = sdp.residualLowerBound;
-            result.bound = 1.0 - sdp.residualLowerBound;
-        }
-        result.status = sdp.exact ? STATUS_OK : STATUS_NOT_CERTIFIED;
-        result.iterations += sdp.info.iterations;
-        describeSolver(sdp.info, &result.solver);
-    }
-    describePoint(cameras, pixels, unit, nrm, xn, &result);
-    if (std::isfinite(result.residualLowerBound)) result.gap = result.residual - result.residualLowerBound;
+    detail::solvePoint(rays, params, options, where, out);
+    if (out->angularErrors.empty()) return;  // no point (degenerate)
+    describeViews(cameras, pixels, out);
 }
 
 void checkCameras(const std::vector<Camera>& cameras, const char* where) {
@@ -242,7 +98,7 @@ void checkCameras(const std::vector<Camera>& cameras, const char* where) {
 TriangulationResult triangulate(const std::vector<Camera>& cameras, InputArray imagePoints,
                                 const TriangulationParams& params) {
     const char* where = "triangulate";
-    checkParams(params, where);
+    params.check(where);
     if (cameras.size() < 2)
         CV_Error(Error::StsBadArg, format("%s: need at least two views (got %d cameras)", where, static_cast<int>(cameras.size())));
     checkCameras(cameras, where);
@@ -259,14 +115,48 @@ TriangulationResult triangulate(const std::vector<Camera>& cameras, InputArray i
             CV_Error(Error::StsBadArg, format("%s: imagePoints[%d] is not finite", where, static_cast<int>(i)));
     }
     TriangulationResult result;
-    triangulateChecked(cameras, pixels, params, &result);
+    triangulateChecked(cameras, pixels, params, detail::solverOptionsOf(params), where, &result);
+    return result;
+}
+
+TriangulationResult triangulateRays(InputArray centers, InputArray bearings, const TriangulationParams& params) {
+    const char* where = "triangulateRays";
+    params.check(where);
+    thread_local std::vector<double> c, w;  // reused: no allocation per call
+    detail::readPoints(centers, 3, where, "centers", &c);
+    detail::readPoints(bearings, 3, where, "bearings", &w);
+    const int n = static_cast<int>(c.size() / 3);
+    if (w.size() != c.size())
+        CV_Error(Error::StsBadArg, format("%s: centers has %d rays and bearings %d; need one bearing per centre", where, n,
+                                          static_cast<int>(w.size() / 3)));
+    if (n < 2) CV_Error(Error::StsBadArg, format("%s: need at least two rays (got %d)", where, n));
+    thread_local detail::Rays rays;
+    rays.centers.resize(n);
+    rays.bearings.resize(n);
+    for (int i = 0; i < n; ++i) {
+        rays.centers[i] = Eigen::Vector3d(c[3 * i], c[3 * i + 1], c[3 * i + 2]);
+        rays.bearings[i] = Eigen::Vector3d(w[3 * i], w[3 * i + 1], w[3 * i + 2]);
+        if (!rays.centers[i].allFinite())
+            CV_Error(Error::StsBadArg, format("%s: centers[%d] is not finite", where, i));
+        if (!rays.bearings[i].allFinite())
+            CV_Error(Error::StsBadArg, format("%s: bearings[%d] is not finite", where, i));
+        // A direction must survive normalization: its norm squared may neither vanish nor overflow.
+        const double norm2 = rays.bearings[i].squaredNorm();
+        if (!(norm2 > 1e-200) || !std::isfinite(norm2))
+            CV_Error(Error::StsBadArg, format("%s: bearings[%d] has no direction (norm %g)", where, i, std::sqrt(norm2)));
+    }
+    TriangulationResult result;
+    result.viewStatus.assign(n, LIFT_OK);
+    detail::solvePoint(rays, params, detail::solverOptionsOf(params), where, &result);
+    result.reprojectionErrors.assign(n, std::numeric_limits<double>::quiet_NaN());
     return result;
 }
 
 std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& cameras, InputArray imagePoints,
                                                    const TriangulationParams& params) {
     const char* where = "triangulatePoints";
-    checkParams(params, where);
+    params.check(where);
+    const detail::SolverOptions options = detail::solverOptionsOf(params);
     checkCameras(cameras, where);
     const int V = static_cast<int>(cameras.size());
     if (V < 2) CV_Error(Error::StsBadArg, format("%s: need at least two cameras (got %d)", where, V));
@@ -314,11 +204,11 @@ std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& ca
             return;
         }
         if (static_cast<int>(seenCams.size()) == V) {  // every view seen: no re-indexing
-            triangulateChecked(seenCams, seenPixels, params, &r);
+            triangulateChecked(seenCams, seenPixels, params, options, where, &r);
             return;
         }
         thread_local TriangulationResult seen;  // its per-view vectors are reused across tracks
-        triangulateChecked(seenCams, seenPixels, params, &seen);
+        triangulateChecked(seenCams, seenPixels, params, options, where, &seen);
         // The per-view arrays are re-laid over all V cameras, NaN where not seen. They are moved
         // out of `seen` around the copy of its scalar fields, and back after, for reuse.
         std::vector<double> angular = std::move(seen.angularErrors), reprojection = std::move(seen.reprojectionErrors);

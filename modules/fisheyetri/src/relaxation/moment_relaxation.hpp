@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "opencv2/fisheyetri/sdp.hpp"
+#include "sdp/sdp.hpp"
 #include "monomials.hpp"
 #include "../rays.hpp"
 

@@ -8,7 +8,7 @@ add_library(fisheyetri_sdp STATIC
   settings.cpp
 )
 target_include_directories(fisheyetri_sdp
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../../include
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fisheyetri_sdp PUBLIC Eigen3::Eigen)
 set_target_properties(fisheyetri_sdp PROPERTIES POSITION_INDEPENDENT_CODE ON)

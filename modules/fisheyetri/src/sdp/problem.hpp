@@ -3,7 +3,7 @@
 #ifndef FISHEYETRI_SDP_PROBLEM_HPP
 #define FISHEYETRI_SDP_PROBLEM_HPP
 
-#include "opencv2/fisheyetri/sdp.hpp"
+#include "sdp/sdp.hpp"
 
 #include <vector>
 

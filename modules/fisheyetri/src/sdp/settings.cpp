@@ -1,6 +1,6 @@
 // This file is part of the fisheyetri module.
 // Settings validation, status names and the one-line report.
-#include "opencv2/fisheyetri/sdp.hpp"
+#include "sdp/sdp.hpp"
 
 #include <cmath>
 #include <cstdio>

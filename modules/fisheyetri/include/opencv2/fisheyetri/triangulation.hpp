@@ -81,9 +81,16 @@ struct CV_EXPORTS TriangulationParams {
     double certAbsTol = 1e-14;
     /** METHOD_SDP: interior-point iteration cap. Default 100. */
     int sdpMaxIterations = 100;
-    /** METHOD_SDP: the solver's relative gap / infeasibility tolerance. The relaxation is scaled
-     * so that its optimum is ~1 (f / f(x0)), so 1e-8 means f_lower to ~1e-8 f. Default 1e-8. */
+    /** METHOD_SDP: the solver's relative gap / infeasibility tolerance, in [1e-12, 1e-3]. The
+     * relaxation is scaled so that its optimum is ~1 (f / f(x0)), so 1e-8 means f_lower to ~1e-8 f.
+     * A looser tolerance still gives a valid bound (it is safeguarded against the solver's
+     * residuals), only a weaker one. Default 1e-8. */
     double sdpTolerance = 1e-8;
+
+    /** @brief Checks every field; throws cv::Exception (StsBadArg) naming the first invalid one
+     * and its valid range, prefixed by `where` (the calling function's name). Every public entry
+     * point calls it, so a misuse never reaches a solver. */
+    void check(const char* where = "TriangulationParams") const;
 };
 
 /** @brief What the embedded SDP solver reported (METHOD_SDP); status -1 when it did not run. */
@@ -142,6 +149,25 @@ struct CV_EXPORTS TriangulationResult {
  */
 CV_EXPORTS TriangulationResult triangulate(const std::vector<Camera>& cameras, InputArray imagePoints,
                                            const TriangulationParams& params = TriangulationParams());
+
+/** @brief Triangulates one scene point from n >= 2 world-frame rays: the ray-level core of
+ * triangulate(), for callers who lift pixels with their own camera model.
+ *
+ * Ray i starts at the centre c_i and has the direction w_i (unit or not; it is normalized). The
+ * estimate, the constraints, the certificates and the statuses are those of triangulate();
+ * triangulate(cameras, pixels) is "lift every pixel, then triangulateRays" and gives the same
+ * result bit for bit.
+ *
+ * @param centers (n, 3) (or (n, 1, 3), or a 3-channel vector) CV_64F/CV_32F: the centres c_i,
+ * world frame; finite.
+ * @param bearings (n, 3) likewise: the directions w_i, world frame; finite and non-zero.
+ * @param params settings.
+ * @return the result. viewStatus is LIFT_OK for every ray and reprojectionErrors are NaN (there
+ * are no cameras). Throws cv::Exception (StsBadArg) on misuse: fewer than two rays, a count
+ * mismatch, wrong shapes, non-finite or zero vectors, invalid params.
+ */
+CV_EXPORTS TriangulationResult triangulateRays(InputArray centers, InputArray bearings,
+                                               const TriangulationParams& params = TriangulationParams());
 
 /** @brief Threads used by triangulatePoints (cv::parallel_for_ over tracks, at most this many
  * stripes in flight per thread). Default 1. numThreads < 1 means one per CPU. Results do not

@@ -1,0 +1,70 @@
+// METHOD_AUTO: the cheapest step that proves the local optimum global.
+#include "auto_method.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const AutoOptions& o, SdpTriangulator* sdp,
+                   AutoStats* stats) {
+    AutoStats localStats;
+    AutoStats& st = stats ? *stats : localStats;
+    st = AutoStats();
+    st.local = solveGaussNewton(problem, x0, o.local, &st.localStats);
+    Estimate out = st.local;
+    if (!out.feasible) return out;
+    // An optimum against a constraint is not certified. At rho or within ~eps of a centre depth
+    // is not observable. On the cheirality boundary certificate 1 does not exist (an active
+    // cheirality zeroes a diagonal block of L), certificate 2 has no region (f >= 1/n there) and
+    // the staged SDP proved none of 31 such optima in bench/auto_limits_study, at tens of ms each.
+    st.onBoundary = st.localStats.minCosine <= kCheiralityBoundary || problem.atInfinity(out.point) ||
+                    problem.atCentre(out.point);
+    if (st.onBoundary) return out;
+
+    if (o.useLagrangian) {
+        const Estimate c1 = lagrangianCertificate(problem, out.point, o.certificate);
+        out.residualLowerBound = c1.residualLowerBound;
+        if (c1.exact) {
+            out.exact = true;
+            st.certifiedBy = CERTIFIED_LAGRANGIAN;
+            return out;
+        }
+    }
+    if (o.useConvexity) {
+        const Estimate c2 = convexityCertificate(problem, out.point, o.certificate);
+        out.residualLowerBound = std::max(out.residualLowerBound, c2.residualLowerBound);
+        if (c2.exact) {
+            out.exact = true;
+            st.certifiedBy = CERTIFIED_CONVEXITY;
+            return out;
+        }
+    }
+    const int n = problem.size();
+    const bool dense = n <= o.maxSdpViews, sparse = !dense && n <= o.maxSparseSdpViews;
+    if (o.useSdp && sdp && (dense || sparse)) {
+        SdpOptions so = o.sdp;
+        so.sparse = so.sparse || sparse;
+        SdpStats sdpStats;
+        const Estimate s = sdp->solve(problem, out.point, so, &sdpStats);
+        st.sdpRan = true;
+        st.sdpInfo = sdpStats.info;
+        out.iterations += s.iterations;
+        if (std::isfinite(s.residual) && s.residual < out.residual && problem.isFeasible(s.point)) {
+            out.point = s.point;
+            out.residual = s.residual;
+        }
+        if (std::isfinite(s.residualLowerBound)) out.residualLowerBound = std::max(out.residualLowerBound, s.residualLowerBound);
+        if (s.exact) {
+            out.exact = true;
+            st.certifiedBy = CERTIFIED_SDP;
+        }
+    }
+    return out;
+}
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv

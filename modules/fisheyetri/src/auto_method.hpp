@@ -1,0 +1,58 @@
+// METHOD_AUTO: local solve -> certificate 1 -> certificate 2 -> METHOD_SDP -> not certified.
+#ifndef FISHEYETRI_SRC_AUTO_METHOD_HPP
+#define FISHEYETRI_SRC_AUTO_METHOD_HPP
+
+#include "certificate.hpp"
+#include "gauss_newton.hpp"
+#include "problem.hpp"
+#include "sdp_method.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+/** Which step of METHOD_AUTO proved the point optimal (TriangulationResult::certifiedBy). */
+enum CertifiedBy { CERTIFIED_NONE = 0, CERTIFIED_LAGRANGIAN = 1, CERTIFIED_CONVEXITY = 2, CERTIFIED_SDP = 3 };
+
+struct AutoOptions {
+    GaussNewtonOptions local;
+    CertificateOptions certificate;
+    SdpOptions sdp;
+    bool useLagrangian = true; //!< run certificate 1 (off only to exercise the later steps)
+    bool useConvexity = true;  //!< run certificate 2 when certificate 1 fails
+    bool useSdp = true;        //!< run METHOD_SDP when both fail
+    /** Up to this many views the fallback is the dense relaxation (~1 ms at n = 2, ~60-70 ms
+     * at n = 8, steeply growing). Default 8. */
+    int maxSdpViews = 8;
+    /** Beyond maxSdpViews and up to this many, the correlatively sparse (staged, box-localized)
+     * relaxation: ~20 ms at n = 8, ~90 ms at 16, ~0.6 s at 32, ~3 s at 64 per point that
+     * neither certificate proves (bench/auto_limits_study). Beyond it the point stays
+     * NOT_CERTIFIED. Default 64. */
+    int maxSparseSdpViews = 64;
+};
+
+struct AutoStats {
+    Estimate local;              //!< the local solve's estimate
+    GaussNewtonStats localStats; //!< and its stats
+    int certifiedBy = CERTIFIED_NONE;
+    bool sdpRan = false;
+    sdp::Info sdpInfo;           //!< when sdpRan
+    /** The local optimum is on the cheirality boundary, at eps from a centre or at rho
+     * (PointProblem::onBoundary): no certificate is attempted (classify() then reports
+     * BEHIND_CAMERA or DEGENERATE). */
+    bool onBoundary = false;
+};
+
+/** METHOD_AUTO from the algebraic estimate x0: the local solve, then the first step that proves
+ * the point optimal: certificate 1 (Lagrangian), certificate 2 (convexity region), METHOD_SDP
+ * re-centred at the local point (via `sdp`, may be null to skip; dense up to maxSdpViews,
+ * sparse up to maxSparseSdpViews). The estimate is the best feasible point known, with the
+ * largest valid bound; iterations count the local solve's and the SDP's. */
+Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const AutoOptions& options,
+                   SdpTriangulator* sdp, AutoStats* stats = nullptr);
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
+
+#endif

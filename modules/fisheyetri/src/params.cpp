@@ -1,0 +1,66 @@
+// TriangulationParams::check() and the mapping of the settings to the solvers' options.
+#include "params.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cv {
+namespace fisheyetri {
+
+namespace {
+
+void fail(const char* where, const char* field, double value, const char* range) {
+    CV_Error(Error::StsBadArg, format("%s: %s = %.17g is out of range; it must be %s", where, field, value, range));
+}
+
+bool finite(double v) { return std::isfinite(v); }
+
+}  // namespace
+
+void TriangulationParams::check(const char* where) const {
+    if (method != METHOD_ALGEBRAIC && method != METHOD_LOCAL && method != METHOD_SDP && method != METHOD_AUTO)
+        CV_Error(Error::StsBadArg,
+                 format("%s: method %d is not available (use METHOD_ALGEBRAIC, METHOD_LOCAL, METHOD_SDP or METHOD_AUTO)",
+                        where, method));
+    if (!(finite(minDistanceRel) && minDistanceRel >= 0.0 && minDistanceRel < 1e-2))
+        fail(where, "minDistanceRel", minDistanceRel, "in [0, 1e-2)");
+    if (!(finite(maxDistanceRel) && maxDistanceRel >= 10.0 && maxDistanceRel <= 1e12))
+        fail(where, "maxDistanceRel", maxDistanceRel, "in [10, 1e12]");
+    if (!(finite(degenerateTol) && degenerateTol >= 0.0 && degenerateTol < 1.0))
+        fail(where, "degenerateTol", degenerateTol, "in [0, 1)");
+    if (!(finite(localXtolRel) && localXtolRel >= 1e-16 && localXtolRel <= 1e-2))
+        fail(where, "localXtolRel", localXtolRel, "in [1e-16, 1e-2]");
+    if (!(localMaxIterations >= 1 && localMaxIterations <= 100000))
+        fail(where, "localMaxIterations", localMaxIterations, "in [1, 100000]");
+    if (!(finite(certRelTol) && certRelTol >= 0.0 && certRelTol <= 1.0))
+        fail(where, "certRelTol", certRelTol, "in [0, 1]");
+    if (!(finite(certAbsTol) && certAbsTol >= 0.0 && certAbsTol <= 1.0))
+        fail(where, "certAbsTol", certAbsTol, "in [0, 1]");
+    if (!(sdpMaxIterations >= 1 && sdpMaxIterations <= 1000))
+        fail(where, "sdpMaxIterations", sdpMaxIterations, "in [1, 1000]");
+    if (!(finite(sdpTolerance) && sdpTolerance >= 1e-12 && sdpTolerance <= 1e-3))
+        fail(where, "sdpTolerance", sdpTolerance, "in [1e-12, 1e-3]");
+}
+
+namespace detail {
+
+SolverOptions solverOptionsOf(const TriangulationParams& p) {
+    SolverOptions o;
+    o.local.xtolRel = p.localXtolRel;
+    o.local.maxIterations = p.localMaxIterations;
+    o.sdp.sparse = p.sdpSparse;
+    o.sdp.certRelTol = p.certRelTol;
+    o.sdp.certAbsTol = p.certAbsTol;
+    o.sdp.polishOptions = o.local;
+    o.sdp.settings.maxIterations = p.sdpMaxIterations;
+    o.sdp.settings.tolerance = p.sdpTolerance;
+    // A loose tolerance (above the solver's default inaccurate level) is also the inaccurate one.
+    o.sdp.settings.inaccurateTolerance = std::max(o.sdp.settings.inaccurateTolerance, p.sdpTolerance);
+    o.automatic.local.nlopt = o.local;
+    o.automatic.sdp = o.sdp;
+    return o;
+}
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv

@@ -1,0 +1,28 @@
+// TriangulationParams -> the solvers' options: the one place where the public settings meet them.
+#ifndef FISHEYETRI_SRC_PARAMS_HPP
+#define FISHEYETRI_SRC_PARAMS_HPP
+
+#include "opencv2/fisheyetri/triangulation.hpp"
+
+#include "auto_method.hpp"
+#include "local_refine.hpp"
+#include "sdp_method.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+/** Every solver's options as the settings ask (checked settings: TriangulationParams::check()). */
+struct SolverOptions {
+    LocalOptions local;  //!< METHOD_LOCAL, the polish of SDP candidates, METHOD_AUTO's NLopt fallback
+    SdpOptions sdp;      //!< METHOD_SDP
+    AutoOptions automatic;  //!< METHOD_AUTO (its sdp and local parts as above)
+};
+
+SolverOptions solverOptionsOf(const TriangulationParams& params);
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
+
+#endif
