@@ -10,6 +10,8 @@ set(FISHEYETRI_TEST_SOURCES
   test_certificate.cpp
   test_calibration_io.cpp
   test_rays.cpp
+  test_params.cpp
+  test_triangulate_rays.cpp
 )
 add_executable(fisheyetri_test ${FISHEYETRI_TEST_SOURCES})
 target_link_libraries(fisheyetri_test PRIVATE fisheyetri GTest::gtest)

@@ -86,13 +86,18 @@ double sinMax(double lo, double hi) {
 /** What a certificate proved: its bound and its decision, with its stats. */
 struct Outcome {
     bool certified = false;
+    double residual = std::numeric_limits<double>::quiet_NaN();  //!< f at x, when computed
     double residualLowerBound = -std::numeric_limits<double>::infinity();
     double lambdaLowerBound = 0.0;
     double kktResidual = std::numeric_limits<double>::infinity();
 };
 
 Estimate withOutcome(const PointProblem& problem, const Eigen::Vector3d& x, const Outcome& o, CertificateStats* stats) {
-    Estimate e = estimateAt(problem, x);
+    Estimate e;
+    e.point = x;
+    e.residual = std::isnan(o.residual) ? residual(problem.rays, x) : o.residual;
+    e.feasible = problem.isFeasible(x);
+    e.converged = true;
     e.residualLowerBound = o.residualLowerBound;
     e.exact = o.certified && e.feasible;
     if (stats) {
@@ -123,6 +128,7 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
         cmin = std::min(cmin, ws.cosine[i]);
     }
     F /= n;
+    out.residual = F;
     if (!(cmin > 0.0)) return out;  // a ray at 90 degrees or more: L_ii <= 0
 
     // Coplanarity multipliers l_ij (symmetric, stored in the upper triangle of ws.l).
@@ -219,6 +225,7 @@ Outcome convexityBound(const Rays& rays, const Eigen::Vector3d& x, const Certifi
     if (n < 2 || !x.allFinite()) return out;
     Eigen::Vector3d g;
     const double f = residual(rays, x, &g);
+    out.residual = f;
     // cos(alpha) = 1 - n f*; sin(alpha) = sqrt(n f (2 - n f)).
     const double nf = n * f * (1.0 + 4.0 * n * kEps);  // rounded up
     if (!(nf < 0.5)) return out;

@@ -22,22 +22,20 @@ void TriangulationParams::check(const char* where) const {
         CV_Error(Error::StsBadArg,
                  format("%s: method %d is not available (use METHOD_ALGEBRAIC, METHOD_LOCAL, METHOD_SDP or METHOD_AUTO)",
                         where, method));
-    if (!(finite(minDistanceRel) && minDistanceRel >= 0.0 && minDistanceRel < 1e-2))
-        fail(where, "minDistanceRel", minDistanceRel, "in [0, 1e-2)");
-    if (!(finite(maxDistanceRel) && maxDistanceRel >= 10.0 && maxDistanceRel <= 1e12))
-        fail(where, "maxDistanceRel", maxDistanceRel, "in [10, 1e12]");
+    if (!(finite(minDistanceRel) && minDistanceRel >= 0.0))
+        fail(where, "minDistanceRel", minDistanceRel, "finite and >= 0");
+    if (!(finite(maxDistanceRel) && maxDistanceRel > minDistanceRel))
+        fail(where, "maxDistanceRel", maxDistanceRel, "finite and > minDistanceRel");
     if (!(finite(degenerateTol) && degenerateTol >= 0.0 && degenerateTol < 1.0))
         fail(where, "degenerateTol", degenerateTol, "in [0, 1)");
-    if (!(finite(localXtolRel) && localXtolRel >= 1e-16 && localXtolRel <= 1e-2))
-        fail(where, "localXtolRel", localXtolRel, "in [1e-16, 1e-2]");
-    if (!(localMaxIterations >= 1 && localMaxIterations <= 100000))
-        fail(where, "localMaxIterations", localMaxIterations, "in [1, 100000]");
-    if (!(finite(certRelTol) && certRelTol >= 0.0 && certRelTol <= 1.0))
-        fail(where, "certRelTol", certRelTol, "in [0, 1]");
-    if (!(finite(certAbsTol) && certAbsTol >= 0.0 && certAbsTol <= 1.0))
-        fail(where, "certAbsTol", certAbsTol, "in [0, 1]");
-    if (!(sdpMaxIterations >= 1 && sdpMaxIterations <= 1000))
-        fail(where, "sdpMaxIterations", sdpMaxIterations, "in [1, 1000]");
+    if (!(finite(localXtolRel) && localXtolRel > 0.0 && localXtolRel < 1.0))
+        fail(where, "localXtolRel", localXtolRel, "in (0, 1)");
+    if (!(localMaxIterations >= 1)) fail(where, "localMaxIterations", localMaxIterations, ">= 1");
+    if (!(finite(certRelTol) && certRelTol >= 0.0 && certRelTol < 1.0))
+        fail(where, "certRelTol", certRelTol, "in [0, 1)");
+    if (!(finite(certAbsTol) && certAbsTol >= 0.0 && certAbsTol < 1.0))
+        fail(where, "certAbsTol", certAbsTol, "in [0, 1)");
+    if (!(sdpMaxIterations >= 1)) fail(where, "sdpMaxIterations", sdpMaxIterations, ">= 1");
     if (!(finite(sdpTolerance) && sdpTolerance >= 1e-12 && sdpTolerance <= 1e-3))
         fail(where, "sdpTolerance", sdpTolerance, "in [1e-12, 1e-3]");
 }
