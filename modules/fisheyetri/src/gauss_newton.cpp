@@ -73,6 +73,23 @@ Eigen::Matrix3d gaussNewtonMatrix(const Rays& rays, const Eigen::Vector3d& x) {
     return A;
 }
 
+/** Backtracking from *x along s, every trial point strictly feasible, with Armijo descent (or the
+ * full step when `local`, the quadratic regime): true and *x, *m updated when a step is taken. */
+bool lineSearch(const PointProblem& problem, const Eigen::Vector3d& s, bool local, Eigen::Vector3d* x, Model* m) {
+    const double slope = m->g.dot(s);
+    Model trial;
+    for (double t = 1.0; t >= 1e-12; t *= 0.5) {
+        const Eigen::Vector3d xt = *x + t * s;
+        if (!evaluate(problem, xt, &trial)) continue;
+        if ((local && t == 1.0) || trial.f <= m->f + 1e-4 * t * slope) {
+            *x = xt;
+            *m = trial;
+            return true;
+        }
+    }
+    return false;
+}
+
 /** The NLopt fallback from x, after `steps` Newton / Gauss-Newton steps. */
 Estimate nloptFrom(const PointProblem& problem, const Eigen::Vector3d& x, int steps, const GaussNewtonOptions& o,
                    GaussNewtonStats* stats) {
@@ -103,7 +120,6 @@ Estimate solveGaussNewton(const PointProblem& problem, const Eigen::Vector3d& x0
         return out;
     }
     Eigen::Vector3d x = x0;
-    Model trial;
     int it = 0;
     bool converged = false, stalled = false;
     for (; it < o.maxIterations; ++it) {
@@ -133,19 +149,7 @@ Estimate solveGaussNewton(const PointProblem& problem, const Eigen::Vector3d& x0
         }
         // Quadratic regime: f varies below its round-off, trust the Newton step.
         const bool local = newton && sn <= 1e-6 * scale;
-        const double slope = m.g.dot(s);
-        bool accepted = false;
-        for (double t = 1.0; t >= 1e-12; t *= 0.5) {
-            const Eigen::Vector3d xt = x + t * s;
-            if (!evaluate(problem, xt, &trial)) continue;
-            if ((local && t == 1.0) || trial.f <= m.f + 1e-4 * t * slope) {
-                x = xt;
-                m = trial;
-                accepted = true;
-                break;
-            }
-        }
-        if (!accepted) {
+        if (!lineSearch(problem, s, local, &x, &m)) {
             // No descent possible: round-off at the optimum, or a constraint blocks the step.
             converged = sn <= 1e-8 * scale && newton;
             stalled = !converged;

@@ -93,6 +93,67 @@ void checkCameras(const std::vector<Camera>& cameras, const char* where) {
     }
 }
 
+// The views of one track that see it (per thread, reused across tracks).
+struct TrackBuffers {
+    std::vector<Camera> cameras;
+    std::vector<Vec2d> pixels;
+    std::vector<int> index;  //!< the camera index of each seen view
+    TriangulationResult seen;  //!< the result over the seen views; its vectors are reused
+    void reserve(int V) { cameras.reserve(V), pixels.reserve(V), index.reserve(V); }
+};
+
+// One track (row of 2V doubles, NaN where a view does not see it) into *r, with per-view arrays
+// over all V cameras. Independent of every other track, so any thread count gives identical
+// results.
+void triangulateTrack(const std::vector<Camera>& cameras, const double* row, const TriangulationParams& params,
+                      const detail::SolverOptions& options, const char* where, TrackBuffers* b, TriangulationResult* r) {
+    const int V = static_cast<int>(cameras.size());
+    b->cameras.clear(), b->pixels.clear(), b->index.clear();
+    for (int v = 0; v < V; ++v) {
+        if (std::isnan(row[2 * v]) || std::isnan(row[2 * v + 1])) continue;
+        b->cameras.push_back(cameras[v]);
+        b->pixels.emplace_back(row[2 * v], row[2 * v + 1]);
+        b->index.push_back(v);
+    }
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    if (b->cameras.size() < 2) {
+        r->method = params.method;
+        r->status = STATUS_DEGENERATE;
+        r->viewStatus.assign(V, LIFT_NOT_OBSERVED);
+        r->angularErrors.assign(V, nan);
+        r->reprojectionErrors.assign(V, nan);
+        for (size_t k = 0; k < b->index.size(); ++k) {
+            Vec3d bearing;
+            r->viewStatus[b->index[k]] = b->cameras[k].liftPixel(b->pixels[k], bearing);
+        }
+        return;
+    }
+    if (static_cast<int>(b->cameras.size()) == V) {  // every view seen: no re-indexing
+        triangulateChecked(b->cameras, b->pixels, params, options, where, r);
+        return;
+    }
+    TriangulationResult& seen = b->seen;
+    triangulateChecked(b->cameras, b->pixels, params, options, where, &seen);
+    // The per-view arrays are re-laid over all V cameras, NaN where not seen. They are moved out
+    // of `seen` around the copy of its scalar fields, and back after, for reuse.
+    std::vector<double> angular = std::move(seen.angularErrors), reprojection = std::move(seen.reprojectionErrors);
+    std::vector<int> views = std::move(seen.viewStatus);
+    *r = seen;
+    r->angularErrors.assign(V, nan);
+    r->reprojectionErrors.assign(V, nan);
+    r->viewStatus.assign(V, LIFT_NOT_OBSERVED);
+    for (size_t k = 0; k < b->index.size(); ++k) {
+        r->viewStatus[b->index[k]] = views[k];
+        if (!angular.empty()) {
+            r->angularErrors[b->index[k]] = angular[k];
+            r->reprojectionErrors[b->index[k]] = reprojection[k];
+        }
+    }
+    seen.angularErrors = std::move(angular);
+    seen.reprojectionErrors = std::move(reprojection);
+    seen.viewStatus = std::move(views);
+}
+
 }  // namespace
 
 TriangulationResult triangulate(const std::vector<Camera>& cameras, InputArray imagePoints,
@@ -156,7 +217,6 @@ std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& ca
                                                    const TriangulationParams& params) {
     const char* where = "triangulatePoints";
     params.check(where);
-    const detail::SolverOptions options = detail::solverOptionsOf(params);
     checkCameras(cameras, where);
     const int V = static_cast<int>(cameras.size());
     if (V < 2) CV_Error(Error::StsBadArg, format("%s: need at least two cameras (got %d)", where, V));
@@ -178,64 +238,14 @@ std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& ca
         flat = converted.reshape(1, P);
     }
     std::vector<TriangulationResult> results(static_cast<size_t>(P));
-    // One track: independent of every other, so any thread count gives identical results.
-    auto track = [&](int p, std::vector<Camera>& seenCams, std::vector<Vec2d>& seenPixels, std::vector<int>& seenIndex) {
-        seenCams.clear();
-        seenPixels.clear();
-        seenIndex.clear();
-        const double* row = flat.ptr<double>(p);
-        for (int v = 0; v < V; ++v) {
-            if (std::isnan(row[2 * v]) || std::isnan(row[2 * v + 1])) continue;
-            seenCams.push_back(cameras[v]);
-            seenPixels.emplace_back(row[2 * v], row[2 * v + 1]);
-            seenIndex.push_back(v);
-        }
-        TriangulationResult& r = results[p];
-        if (seenCams.size() < 2) {
-            r.method = params.method;
-            r.status = STATUS_DEGENERATE;
-            r.viewStatus.assign(V, LIFT_NOT_OBSERVED);
-            r.angularErrors.assign(V, std::numeric_limits<double>::quiet_NaN());
-            r.reprojectionErrors.assign(V, std::numeric_limits<double>::quiet_NaN());
-            for (size_t k = 0; k < seenIndex.size(); ++k) {
-                Vec3d b;
-                r.viewStatus[seenIndex[k]] = seenCams[k].liftPixel(seenPixels[k], b);
-            }
-            return;
-        }
-        if (static_cast<int>(seenCams.size()) == V) {  // every view seen: no re-indexing
-            triangulateChecked(seenCams, seenPixels, params, options, where, &r);
-            return;
-        }
-        thread_local TriangulationResult seen;  // its per-view vectors are reused across tracks
-        triangulateChecked(seenCams, seenPixels, params, options, where, &seen);
-        // The per-view arrays are re-laid over all V cameras, NaN where not seen. They are moved
-        // out of `seen` around the copy of its scalar fields, and back after, for reuse.
-        std::vector<double> angular = std::move(seen.angularErrors), reprojection = std::move(seen.reprojectionErrors);
-        std::vector<int> views = std::move(seen.viewStatus);
-        r = seen;
-        r.angularErrors.assign(V, std::numeric_limits<double>::quiet_NaN());
-        r.reprojectionErrors.assign(V, std::numeric_limits<double>::quiet_NaN());
-        r.viewStatus.assign(V, LIFT_NOT_OBSERVED);
-        for (size_t k = 0; k < seenIndex.size(); ++k) {
-            r.viewStatus[seenIndex[k]] = views[k];
-            if (!angular.empty()) {
-                r.angularErrors[seenIndex[k]] = angular[k];
-                r.reprojectionErrors[seenIndex[k]] = reprojection[k];
-            }
-        }
-        seen.angularErrors = std::move(angular);
-        seen.reprojectionErrors = std::move(reprojection);
-        seen.viewStatus = std::move(views);
+    const detail::SolverOptions options = detail::solverOptionsOf(params);
+    auto range = [&](const Range& rg) {
+        TrackBuffers buffers;
+        buffers.reserve(V);
+        for (int p = rg.start; p < rg.end; ++p)
+            triangulateTrack(cameras, flat.ptr<double>(p), params, options, where, &buffers, &results[p]);
     };
     const int threads = getNumThreads();
-    auto range = [&](const Range& rg) {
-        std::vector<Camera> seenCams;
-        std::vector<Vec2d> seenPixels;
-        std::vector<int> seenIndex;
-        seenCams.reserve(V), seenPixels.reserve(V), seenIndex.reserve(V);
-        for (int p = rg.start; p < rg.end; ++p) track(p, seenCams, seenPixels, seenIndex);
-    };
     if (threads <= 1 || P < 64) range(Range(0, P));
     else parallel_for_(Range(0, P), range, static_cast<double>(threads) * 4.0);
     return results;

@@ -9,6 +9,13 @@ fisheye and catadioptric lenses described by the unified (Mei) model of cv::omni
 fields of view beyond 180 degrees. The criterion is the mean cosine between measured and
 predicted bearings @cite Chesi2013; the SOS/LMI relaxation of @cite Chesi2014 bounds it and
 certifies global optimality per point.
+
+Entry points: triangulate() (cameras and pixels), triangulateRays() (world-frame rays, for a
+camera model of the caller's own), triangulatePoints() (many tracks, threaded). Methods
+(TriangulationMethod): METHOD_ALGEBRAIC (the papers' linear baseline), METHOD_LOCAL (NLopt on
+the criterion with its constraints), METHOD_SDP (the relaxation and its Theorem 2 certificate)
+and METHOD_AUTO, the default (a local solve, then the cheapest step that proves it optimal:
+a Lagrangian-dual certificate, a convexity region, or METHOD_SDP).
 */
 
 #include "opencv2/fisheyetri/calibration_io.hpp"
