@@ -149,7 +149,7 @@ MomentProblem makeMomentProblem(int nCameras, unsigned seed, Conditioning condit
         const Eigen::Vector3d xhat = x0 + 0.005 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
         // Residual of the estimate, f = (1/2n) sum |w_i - u_i|^2 with w_i = O_i a_i the world
         // bearings and u_i the unit direction to the estimate; tau = sqrt(f) and the step
-        // sigma = tau min_i |xhat - c_i| as in the product (issue 4, moment_relaxation.cpp).
+        // sigma = tau min_i |xhat - c_i| as in the product (relaxation/moment_relaxation.cpp).
         double f = 0.0, rmin = std::numeric_limits<double>::infinity();
         for (int i = 0; i < n; ++i) {
             const Eigen::Vector3d dvec = xhat - c[i];

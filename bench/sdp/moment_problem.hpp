@@ -13,7 +13,7 @@ enum class Conditioning {
     /// The paper's raw coordinates z = (x, y_1..y_n): cameras on a radius-4 sphere, eps = 0.1,
     /// rho = 10, y bound n / eps^2. Badly conditioned and degenerate (an IPM stress test).
     Raw,
-    /// As the product solves it (issue 4, relaxation/moment_relaxation.cpp): normalized frame
+    /// As the product solves it (relaxation/moment_relaxation.cpp): normalized frame
     /// (centres in the unit ball), variables re-centred at a noisy estimate xhat and scaled,
     /// x = xhat + sigma delta, y_i = (1 + tau eta_i) / |xhat - c_i|, tau = sqrt(f(xhat)),
     /// sigma = tau min_i |xhat - c_i|; every g_j and l_i scaled to a largest coefficient of 1,

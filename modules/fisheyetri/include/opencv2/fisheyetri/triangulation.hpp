@@ -75,7 +75,7 @@ struct CV_EXPORTS TriangulationParams {
     /** METHOD_SDP, Theorem 2 test on the residual f = 1 - g: certified ("exact") when the point
      * is feasible and f - f_lower <= max(certRelTol * f, certAbsTol). Default 1e-5: the
      * relaxation is solved to ~1e-8 of f, and the bound carries a safeguard for the solver's
-     * residual (see doc), so 1e-5 leaves a margin while staying far below the issue's 1e-3. */
+     * residual (see doc), so 1e-5 leaves a margin above the solver's accuracy. */
     double certRelTol = 1e-5;
     /** See certRelTol. Default 1e-14. */
     double certAbsTol = 1e-14;
