@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include <Eigen/Geometry>
@@ -406,9 +407,31 @@ TEST(Certificate, LocalOptimaThatAreNotGlobalAreNeverCertified) {
 }
 
 // AUTO's statuses follow METHOD_LOCAL's (BEHIND_CAMERA / DEGENERATE on the boundary or at rho),
-// and where LOCAL succeeds AUTO reaches a point at least as good, certified or NOT_CERTIFIED.
+// and where LOCAL succeeds AUTO reaches a point at least as good, certified or NOT_CERTIFIED. The
+// one documented difference (TriangulationParams::minDistanceRel): an optimum within
+// 10 minDistanceRel scale of a camera centre is STATUS_DEGENERATE under AUTO, and OK under LOCAL;
+// rays that meet behind camera 0 mostly end there. Guard: every pair compared really is (AUTO,
+// LOCAL), as each result reports, and LOCAL never certifies; the test was once vacuous (the LOCAL
+// side took the default method, which became AUTO).
 TEST(MethodAuto, StatusesAndPointsAgreeWithMethodLocal) {
-    int agree = 0, total = 0, localNotOk = 0, autoCertified = 0;
+    int agree = 0, total = 0, localNotOk = 0, autoCertified = 0, comparedPairs = 0, degenerateAtCentre = 0;
+    // AUTO's DEGENERATE at a centre where LOCAL says OK: the same point, within 10 eps of a centre.
+    const auto degenerateAtACentre = [](const ft::SyntheticInstance& inst, const ft::TriangulationResult& a,
+                                        const ft::TriangulationResult& l) {
+        cv::Vec3d mean(0, 0, 0);
+        for (const ft::Camera& c : inst.cameras) mean += c.center() / static_cast<double>(inst.cameras.size());
+        double scale = 0.0, nearest = std::numeric_limits<double>::infinity();
+        for (const ft::Camera& c : inst.cameras) {
+            scale = std::max(scale, cv::norm(c.center() - mean));
+            nearest = std::min(nearest, cv::norm(a.point - c.center()));
+        }
+        const double eps = ft::TriangulationParams().minDistanceRel * scale;
+        return a.status == ft::STATUS_DEGENERATE && !a.exact && nearest <= 10.0 * eps * (1.0 + 1e-6) &&
+               cv::norm(a.point - l.point) <= 20.0 * eps;
+    };
+    const auto isAutoVsLocal = [](const ft::TriangulationResult& a, const ft::TriangulationResult& l) {
+        return a.method == ft::METHOD_AUTO && l.method == ft::METHOD_LOCAL && !l.exact && l.certifiedBy == 0;
+    };
     for (int n = 2; n <= 6; ++n) {
         ft::SyntheticSettings s;
         s.numCameras = n;
@@ -419,9 +442,11 @@ TEST(MethodAuto, StatusesAndPointsAgreeWithMethodLocal) {
             const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
             ft::TriangulationParams pa, pl;
             pa.method = ft::METHOD_AUTO;
+            pl.method = ft::METHOD_LOCAL;
             const ft::TriangulationResult a = ft::triangulate(inst.cameras, inst.imagePoints, pa);
             const ft::TriangulationResult l = ft::triangulate(inst.cameras, inst.imagePoints, pl);
             ++total;
+            comparedPairs += isAutoVsLocal(a, l);
             autoCertified += a.exact;
             if (l.status != ft::STATUS_OK) {
                 ++localNotOk;
@@ -449,11 +474,21 @@ TEST(MethodAuto, StatusesAndPointsAgreeWithMethodLocal) {
         inst.imagePoints[1] = px;
         ft::TriangulationParams pa, pl;
         pa.method = ft::METHOD_AUTO;
+        pl.method = ft::METHOD_LOCAL;
         const ft::TriangulationResult a = ft::triangulate(inst.cameras, inst.imagePoints, pa);
         const ft::TriangulationResult l = ft::triangulate(inst.cameras, inst.imagePoints, pl);
         ++total;
+        comparedPairs += isAutoVsLocal(a, l);
         if (l.status == ft::STATUS_OK) {
-            ++agree;
+            if (a.status == ft::STATUS_OK || a.status == ft::STATUS_NOT_CERTIFIED) {
+                EXPECT_LE(a.residual, l.residual * (1 + 1e-9) + 1e-15) << "behind k " << k;
+                ++agree;
+            } else if (degenerateAtACentre(inst, a, l)) {
+                ++degenerateAtCentre;
+            } else {  // counted against the final margin of 2
+                std::printf("[auto vs local] behind k %d: LOCAL OK (f %.3e), AUTO %s (f %.3e)\n", static_cast<int>(k),
+                            l.residual, ft::statusToString(a.status), a.residual);
+            }
             continue;
         }
         ++localNotOk;
@@ -462,8 +497,12 @@ TEST(MethodAuto, StatusesAndPointsAgreeWithMethodLocal) {
         EXPECT_FALSE(a.exact);
     }
     EXPECT_GE(localNotOk, 5);
-    std::printf("[auto vs local] %d instances, %d not OK under LOCAL, AUTO certified %d\n", total, localNotOk, autoCertified);
-    EXPECT_GE(agree, total - 2);
+    std::printf("[auto vs local] %d instances (%d AUTO-vs-LOCAL pairs), %d not OK under LOCAL, AUTO certified %d, "
+                "DEGENERATE at a centre under AUTO only %d\n",
+                total, comparedPairs, localNotOk, autoCertified, degenerateAtCentre);
+    EXPECT_EQ(total, comparedPairs) << "a pair did not compare METHOD_AUTO with METHOD_LOCAL";
+    EXPECT_GT(autoCertified, 0);  // the two sides differ: only AUTO certifies
+    EXPECT_GE(agree, total - degenerateAtCentre - 2);
 }
 
 // Beyond 8 views the SDP step is the correlatively sparse relaxation. With certificates 1 and 2

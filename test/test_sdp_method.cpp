@@ -1,6 +1,8 @@
 // METHOD_SDP: exactness (Theorem 2), agreement with a multi-start of LOCAL, no false certificate.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -158,44 +160,82 @@ TEST(SdpMethod, SparseProtocolIsNeverFalselyCertified) {
     runProtocol(cells, true);
 }
 
-// The sparse lowest-degree relaxation (cliques {x, y_i}) relaxes the dense one: its bound may
-// only be lower. METHOD_SDP's sparse variant (with box localizers) must give a bound below the
-// dense certified optimum, and whatever it certifies must be the dense relaxation's point.
+// The correlatively sparse relaxation (cliques {x, y_i}) relaxes the dense one with the same
+// constraints: each clique's moment matrix is a principal submatrix of the dense one, so its bound
+// may only be lower. Checked on the pair with box localizers (stage 2 alone, same frame), to 1e-7 f:
+// far inside certRelTol (1e-5 f), so it does not follow from the bounds' validity when both certify.
+// The pair without them (the papers' lowest degree) is compared wherever both bounds are finite,
+// which is nowhere today: the embedded solver stalls on the plain sparse relaxation (HKM steps
+// collapse to ~0.01 after ~5 iterations at relative gap 1e-4..2e-3 and primal residual 1e-6..7e-6,
+// and MAX_ITERATIONS discards the iterate), where its optimal moments reach 1e9-6e9 (Clarabel:
+// "Solved" in 30-66 iterations, against 10-12 and 5e4-4e5 for the dense one) and it is loose
+// (bound ~0.7 f). METHOD_SDP's sparse variant must give a bound below the dense certified
+// optimum, and whatever it certifies must be the dense relaxation's point.
 TEST(SdpMethod, SparseRelaxationBoundIsNeverAboveTheDenseOne) {
     detail::SdpTriangulator triangulator;
-    detail::SdpOptions plainDense, plainSparse;
+    detail::SdpOptions plainDense, plainSparse, boxDense, boxSparse;
     plainDense.tighten = plainDense.tightenFurther = false;
     plainSparse.sparse = true;
     plainSparse.sparseTightenedOnly = false;
     plainSparse.tighten = plainSparse.tightenFurther = false;
-    int sparseExact = 0, denseExact = 0;
+    boxDense.relaxation = detail::SdpOptions::withBox(detail::CheiralityMultiplier::CONSTANT);
+    boxDense.tighten = boxDense.tightenFurther = false;
+    boxSparse = boxDense;
+    boxSparse.sparse = true;
+    boxSparse.sparseTightenedOnly = false;
+    const double slack = 1e-7;  // relative to f; the solver's tolerance is 1e-9 on f / tau^2 ~ 1
+    int sparseExact = 0, denseExact = 0, plainCompared = 0, boxCompared = 0, boxStrictlyLower = 0, instances = 0;
+    double worstExcess = -std::numeric_limits<double>::infinity();  // max (sparse - dense) / f
+    const auto compare = [&](const detail::SdpOutcome& dense, const detail::SdpOutcome& sparse, int* counter,
+                             const char* pair, int n, uint64_t k) {
+        if (!std::isfinite(dense.residualLowerBound) || !std::isfinite(sparse.residualLowerBound)) return;
+        ++*counter;
+        const double f = dense.residual;
+        EXPECT_LE(sparse.residualLowerBound, dense.residualLowerBound + slack * f)
+            << pair << " n " << n << " instance " << k << ": sparse " << sparse.residualLowerBound << " dense "
+            << dense.residualLowerBound << " f " << f;
+    };
     for (int n : {3, 4}) {
-        ft::SyntheticSettings s;
-        s.numCameras = n;
-        s.imageNoise = 1.0;
-        s.calibrationError = 0.5;
-        for (uint64_t k = 0; k < 60; ++k) {
-            const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
-            const ft::TriangulationResult d = runSdp(inst, false), sp = runSdp(inst, true);
-            // The lowest-degree relaxations, on the same normalized rays and local estimate.
-            const detail::Rays rays = raysOf(inst);
-            const detail::Rays unit = detail::normalized(rays, detail::normalizationOf(rays));
-            const detail::AlgebraicSolution alg = detail::solveAlgebraic(unit, 1e-12);
-            const detail::LocalSolution local = detail::refineLocal(unit, alg.point, detail::LocalOptions());
-            const detail::SdpOutcome pd = triangulator.solve(unit, local.point, plainDense);
-            const detail::SdpOutcome ps = triangulator.solve(unit, local.point, plainSparse);
-            if (pd.exact && std::isfinite(ps.residualLowerBound))
-                EXPECT_LE(ps.residualLowerBound, pd.residualLowerBound + 1e-5 * pd.residual) << "n " << n << " instance " << k;
-            if (!d.exact) continue;
-            ++denseExact;
-            if (std::isfinite(sp.residualLowerBound))
-                EXPECT_LE(sp.residualLowerBound, d.residual * (1.0 + 1e-9) + 1e-15) << "n " << n << " instance " << k;
-            if (sp.exact) {
-                ++sparseExact;
-                EXPECT_LT(cv::norm(d.point - sp.point), 1e-6 * depthScale(inst));
+        for (bool outlier : {false, true}) {
+            ft::SyntheticSettings s;
+            s.numCameras = n;
+            s.imageNoise = 1.0;
+            s.calibrationError = 0.5;
+            s.outlier = outlier;
+            for (uint64_t k = 0; k < 60; ++k) {
+                const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+                ++instances;
+                // The relaxations on the same normalized rays and local estimate.
+                const detail::Rays rays = raysOf(inst);
+                const detail::Rays unit = detail::normalized(rays, detail::normalizationOf(rays));
+                const detail::AlgebraicSolution alg = detail::solveAlgebraic(unit, 1e-12);
+                const detail::LocalSolution local = detail::refineLocal(unit, alg.point, detail::LocalOptions());
+                compare(triangulator.solve(unit, local.point, plainDense), triangulator.solve(unit, local.point, plainSparse),
+                        &plainCompared, "lowest degree", n, k);
+                const detail::SdpOutcome bd = triangulator.solve(unit, local.point, boxDense);
+                const detail::SdpOutcome bs = triangulator.solve(unit, local.point, boxSparse);
+                compare(bd, bs, &boxCompared, "box localizers", n, k);
+                if (std::isfinite(bd.residualLowerBound) && std::isfinite(bs.residualLowerBound)) {
+                    worstExcess = std::max(worstExcess, (bs.residualLowerBound - bd.residualLowerBound) / bd.residual);
+                    boxStrictlyLower += bs.residualLowerBound < bd.residualLowerBound - slack * bd.residual;
+                }
+                if (outlier) continue;  // METHOD_SDP's own variants: the cells without an outlier
+                const ft::TriangulationResult d = runSdp(inst, false), sp = runSdp(inst, true);
+                if (!d.exact) continue;
+                ++denseExact;
+                if (std::isfinite(sp.residualLowerBound))
+                    EXPECT_LE(sp.residualLowerBound, d.residual * (1.0 + 1e-9) + 1e-15) << "n " << n << " instance " << k;
+                if (sp.exact) {
+                    ++sparseExact;
+                    EXPECT_LT(cv::norm(d.point - sp.point), 1e-6 * depthScale(inst));
+                }
             }
         }
     }
+    std::printf("[sparse vs dense] %d instances: box-localizer pair compared on %d (sparse strictly lower on %d, worst "
+                "(sparse - dense) / f %.2e), lowest-degree pair on %d\n",
+                instances, boxCompared, boxStrictlyLower, worstExcess, plainCompared);
+    EXPECT_GE(boxCompared, 0.95 * instances);  // the check runs: both bounds finite
     // Measured: the sparse variant certifies every instance the dense one does here.
     EXPECT_GE(sparseExact, 0.99 * denseExact);
 }

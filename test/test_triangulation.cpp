@@ -1,13 +1,19 @@
 // triangulate(): exactness on clean data, accuracy on the papers' protocol, degeneracies.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <numeric>
 
 #include <gtest/gtest.h>
 
+#include "local_refine.hpp"
+#include "observations.hpp"
 #include "opencv2/fisheyetri.hpp"
+#include "rays.hpp"
 
 namespace ft = cv::fisheyetri;
+namespace detail = cv::fisheyetri::detail;
 
 namespace {
 
@@ -45,6 +51,9 @@ TEST(Triangulate, NoiseFreeRecoversPointForTwoToEightViews) {
     }
 }
 
+// Holds by construction: METHOD_LOCAL starts at the algebraic estimate and refineLocal returns its
+// start point when it would end worse (local_refine.hpp). It guards that contract, not accuracy;
+// LocalReachesTheMultiStartOptimum below tests what can fail.
 TEST(Triangulate, LocalCostIsNeverBelowAlgebraicOnNoisyProtocol) {
     for (int n : {2, 3, 4}) {
         for (double eta : {0.5, 1.0, 1.5, 2.0}) {
@@ -61,6 +70,47 @@ TEST(Triangulate, LocalCostIsNeverBelowAlgebraicOnNoisyProtocol) {
             }
         }
     }
+}
+
+// METHOD_LOCAL ends at the global optimum (the best of a 20-start multi-start of the same local
+// solver, normalized frame) on the papers' protocol with outliers and calibration error, where
+// local minima exist. Measured: 999 of 1000 (200/200 per cell but n = 3 with an outlier, 199/200);
+// the floor, 98% per cell, keeps three instances of margin. ALGEBRAIC's point (what refineLocal
+// would return if it never moved) reaches the optimum on none, so the check can fail.
+TEST(Triangulate, LocalReachesTheMultiStartOptimumOnAStatedShare) {
+    int total = 0, reached = 0, beaten = 0;
+    for (int n : {2, 3, 4}) {
+        for (bool outlier : {false, true}) {
+            if (outlier && n < 3) continue;
+            ft::SyntheticSettings s;
+            s.numCameras = n;
+            s.imageNoise = 2.0;
+            s.calibrationError = 1.0;
+            s.outlier = outlier;
+            int cellTotal = 0, cellReached = 0;
+            for (uint64_t k = 0; k < 200; ++k) {
+                const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+                const ft::TriangulationResult loc = run(inst, ft::METHOD_LOCAL);
+                if (loc.status != ft::STATUS_OK) continue;
+                detail::Rays rays;
+                detail::liftToRays(inst.cameras, inst.imagePoints, &rays);
+                const detail::Rays unit = detail::normalized(rays, detail::normalizationOf(rays));
+                const double fBest = std::min(detail::multiStartLocal(unit, 20, static_cast<uint32_t>(k), detail::LocalOptions()),
+                                              loc.residual);
+                ++cellTotal;
+                // f is invariant under the normalizing similarity, so the two residuals compare.
+                if (loc.residual <= fBest * (1.0 + 1e-9) + 1e-15) ++cellReached;
+                else ++beaten;
+            }
+            std::printf("[local vs multi-start] n %d outlier %d: %d/%d reach the optimum\n", n, outlier ? 1 : 0, cellReached,
+                        cellTotal);
+            EXPECT_GE(cellTotal, 190) << "n " << n << " outlier " << outlier;
+            EXPECT_GE(cellReached, 0.98 * cellTotal) << "n " << n << " outlier " << outlier;
+            total += cellTotal;
+            reached += cellReached;
+        }
+    }
+    std::printf("[local vs multi-start] %d instances, %d reach the optimum, %d beaten\n", total, reached, beaten);
 }
 
 TEST(Triangulate, LocalIsMoreAccurateThanAlgebraicForThreeAndFourViews) {
