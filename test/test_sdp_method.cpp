@@ -83,6 +83,7 @@ struct ProtocolCell {
     double eta, ce;
     bool outlier;
     double minExact;
+    std::vector<uint64_t> knownMisses = {};  //!< if not empty: the only instances allowed to miss
 };
 
 void runProtocol(const std::vector<ProtocolCell>& cells, bool sparse) {
@@ -104,7 +105,13 @@ void runProtocol(const std::vector<ProtocolCell>& cells, bool sparse) {
             // Stated tolerance of the bound: it is below every feasible f found.
             if (std::isfinite(r.residualLowerBound) && r.residualLowerBound > ms.residual * (1.0 + 1e-9) + 1e-15)
                 ++boundViolations;
-            if (!r.exact) continue;
+            if (!r.exact) {
+                if (!cell.knownMisses.empty())
+                    EXPECT_NE(cell.knownMisses.end(), std::find(cell.knownMisses.begin(), cell.knownMisses.end(), k))
+                        << "n " << cell.n << " eta " << cell.eta << " ce " << cell.ce << " instance " << k
+                        << " is not certified and not a known miss: f " << r.residual << " bound " << r.residualLowerBound;
+                continue;
+            }
             ++exact;
             ++cellExact;
             if (ms.residual < r.residual * (1.0 - 1e-9) - 1e-15) ++falseCertificates;
@@ -132,7 +139,7 @@ TEST(SdpMethod, ProtocolIsExactAndNeverFalselyCertified) {
     // minExact: the target, 99.5% in every cell. The lowest-degree relaxation alone
     // reaches 98% at n = 3, eta_CE = 2% and 96% with an outlier; the tightened stages (box
     // localizers on the sublevel set, then cheirality localizers; sdp_method.hpp) bring every
-    // cell to >= 99.6% (measured: 100% everywhere but the outlier cells, 249/250 each).
+    // cell to >= 99.6% (measured: 3500/3500, every cell 250/250).
     std::vector<ProtocolCell> cells;
     for (int n : {2, 3, 4}) {
         for (double eta : {0.5, 2.0}) cells.push_back({n, eta, 0.0, false, 0.995});
@@ -145,9 +152,16 @@ TEST(SdpMethod, ProtocolIsExactAndNeverFalselyCertified) {
 }
 
 // The same protocol with the sparse variant (box localizers, sdp_method.hpp): no false
-// certificate, valid bounds; measured exact rates 99.6-100% without outliers (n = 2,
-// eta_CE = 2%: 249/250) and 98.0% (245/250) in the outlier cells; the outlier floors keep one
-// instance of margin (97.6% with main's later input-conditioning changes merged).
+// certificate, valid bounds; measured exact rates 99.6-100% without outliers (n = 2, eta_IN =
+// 0.5 px and eta_CE = 2%: 249/250 each, instance 196); 3488/3500 in all.
+// In the two outlier cells the sparse relaxation's known limit is 98% (245/250), below the 99.5%
+// target: the same five instances miss in both, and each is a loose relaxation, not a wrong local
+// optimum (a 20-start multi-start finds no better point). Measured relaxation gaps (f - f_lower) / f,
+// IN = 1 px | IN = 2 px: k 118 6.5e-4 | 1.1e-3; k 125 0.89 | solver NUMERICAL_ERROR, no bound;
+// k 179 0.156 | 0.153; k 187 0.241 | 0.238; k 218 0.384 | 0.384. Every certified instance of those
+// cells has a gap <= 2.8e-7 f (certRelTol 1e-5), so no certificate sits near the threshold. The
+// floor is that limit (245/250) and any other miss fails. (An earlier floor of 97.6% followed one
+// measurement of 244/250 after a merge; it is not reproduced.)
 TEST(SdpMethod, SparseProtocolIsNeverFalselyCertified) {
     std::vector<ProtocolCell> cells;
     for (int n : {2, 3, 4}) {
@@ -155,8 +169,9 @@ TEST(SdpMethod, SparseProtocolIsNeverFalselyCertified) {
         cells.push_back({n, 0.0, 0.5, false, 0.995});
         cells.push_back({n, 0.0, 2.0, false, 0.995});
     }
-    cells.push_back({4, 1.0, 1.0, true, 0.976});
-    cells.push_back({4, 2.0, 1.0, true, 0.976});
+    const std::vector<uint64_t> knownMisses{118, 125, 179, 187, 218};
+    cells.push_back({4, 1.0, 1.0, true, 0.98, knownMisses});
+    cells.push_back({4, 2.0, 1.0, true, 0.98, knownMisses});
     runProtocol(cells, true);
 }
 
