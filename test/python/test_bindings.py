@@ -2,7 +2,7 @@
 
 Reference values come from independent sources: a numpy re-implementation of the unified model
 and of the algebraic method, cv2.omnidir.projectPoints, and the documented invariants (a
-noise-free instance is recovered exactly; METHOD_LOCAL never ends below the algebraic cost).
+noise-free instance is recovered exactly; METHOD_LOCAL reaches the optimum METHOD_AUTO certifies).
 """
 
 import copy
@@ -302,11 +302,19 @@ def test_algebraic_matches_numpy_reference():
 
 
 def test_local_cost_is_at_least_algebraic_and_matches_numpy():
+    # loc.cost >= alg.cost holds by construction (LOCAL starts at the algebraic point and never
+    # returns a worse one); what can fail: LOCAL reaches the optimum that AUTO certifies global.
+    reached = certified = 0
     for inst in instances(30, numCameras=4, imageNoise=3.0, calibrationError=2.0, seed=5):
         alg = ft.triangulate(inst.cameras, inst.imagePoints, method=ft.METHOD_ALGEBRAIC)
         loc = ft.triangulate(inst.cameras, inst.imagePoints, method=ft.METHOD_LOCAL)
         assert loc.status == ft.STATUS_OK and loc.method == ft.METHOD_LOCAL and loc.iterations > 0
         assert loc.cost >= alg.cost - 1e-15
+        auto = ft.triangulate(inst.cameras, inst.imagePoints, method=ft.METHOD_AUTO)
+        if auto.exact:
+            certified += 1
+            reached += loc.residual <= auto.residual * (1 + 1e-9) + 1e-15
+            assert alg.residual > auto.residual * (1 + 1e-6)  # so reaching it takes LOCAL's work
         g, theta = cost_reference(inst.cameras, inst.imagePoints, loc.point)
         assert loc.cost == pytest.approx(g, abs=1e-12)
         assert loc.residual == pytest.approx(1.0 - g, abs=1e-12)
@@ -314,6 +322,7 @@ def test_local_cost_is_at_least_algebraic_and_matches_numpy():
         uv = np.array([ft.projectPoints(loc.point[None], c)[0] for c in inst.cameras])
         np.testing.assert_allclose(loc.reprojectionErrors, np.linalg.norm(uv - inst.imagePoints, axis=1), atol=1e-9)
         assert np.isnan(loc.bound) and np.isnan(loc.gap) and not loc.exact
+    assert certified >= 29 and reached == certified, f"LOCAL reached {reached} of {certified} certified optima"
 
 
 def test_result_shapes_repr_and_pickle():
@@ -365,53 +374,64 @@ def test_parallel_rays_are_degenerate():
 
 
 # ---------------------------------------------------------------------------------------------
-# METHOD_SDP: checked when the C++ library provides it (skipped before the SDP work lands)
+# METHOD_SDP
 
 SDP_SETTINGS = dict(sdpSparse=False, certRelTol=1e-6, certAbsTol=1e-14, sdpMaxIterations=100)
 
 
-def sdp_available():
-    inst = ft.makeSyntheticInstance(numCameras=3, seed=1)
-    try:
-        ft.triangulate(inst.cameras, inst.imagePoints, method=ft.METHOD_SDP)
-    except ft.error as e:
-        if "not available" in e.err:
-            return False
-        raise
-    return True
-
-
-def test_sdp_settings_and_solver_report_follow_the_library():
+def test_sdp_settings_reach_the_solver_and_its_report_is_complete():
+    """METHOD_SDP with explicit settings runs the embedded solver, which reports a solved relaxation.
+    (Without a method, AUTO certifies this point by its Lagrangian certificate and the solver's
+    status is NOT_RUN: the report would say nothing about the settings.)"""
     inst = ft.makeSyntheticInstance(numCameras=3, imageNoise=1.0, seed=2)
-    if not hasattr(ft, "SolverInfo"):
-        with pytest.raises(ft.error, match="sdpSparse"):
-            ft.triangulate(inst.cameras, inst.imagePoints, sdpSparse=True)
-        assert not hasattr(ft.TriangulationResult, "solver")
-        return
-    res = ft.triangulate(inst.cameras, inst.imagePoints, **SDP_SETTINGS)
-    assert isinstance(res.solver, ft.SolverInfo) and isinstance(res.solver.statusName, str)
+    res = ft.triangulate(inst.cameras, inst.imagePoints, method=ft.METHOD_SDP, **SDP_SETTINGS)
+    assert res.method == ft.METHOD_SDP and res.status == ft.STATUS_OK and res.exact
+    info = res.solver
+    assert isinstance(info, ft.SolverInfo)
+    assert info.statusName in ("SOLVED", "SOLVED_INACCURATE"), info.statusName
+    assert 0 < info.iterations <= SDP_SETTINGS["sdpMaxIterations"]
+    assert info.solveTime > 0.0
+    # Solved to triangulate's solver tolerance (1e-8) or the inaccurate level (1e-6) at worst.
+    assert max(info.primalResidual, info.dualResidual, info.gap) <= 1e-6
+    p, d = info.primalObjective, info.dualObjective
+    assert abs(p - d) <= 1e-6 * (1.0 + abs(p) + abs(d))  # the solver's relative gap (sdp.hpp)
+    # The Theorem 2 test used certRelTol = 1e-6 (tighter than the default 1e-5).
+    assert 0.0 <= res.gap <= max(SDP_SETTINGS["certRelTol"] * res.residual, SDP_SETTINGS["certAbsTol"])
     back = pickle.loads(pickle.dumps(res))
-    assert back.solver.statusName == res.solver.statusName and back.solver.iterations == res.solver.iterations
+    for name in ("status", "statusName", "iterations", "primalObjective", "dualObjective", "primalResidual",
+                 "dualResidual", "gap", "solveTime"):
+        assert getattr(back.solver, name) == getattr(info, name), name
+    # The iteration cap reaches the solver: one iteration cannot solve the relaxation.
+    capped = ft.triangulate(inst.cameras, inst.imagePoints, method=ft.METHOD_SDP, **{**SDP_SETTINGS, "sdpMaxIterations": 1})
+    assert capped.solver.iterations <= 1 and capped.solver.statusName != "SOLVED" and not capped.exact
+    auto = ft.triangulate(inst.cameras, inst.imagePoints)
+    assert auto.method == ft.METHOD_AUTO and auto.certifiedBy == 1 and auto.solver.statusName == "NOT_RUN"
     with pytest.raises(ft.error, match="sdpMaxIterations"):
-        ft.triangulate(inst.cameras, inst.imagePoints, sdpMaxIterations=0)
+        ft.triangulate(inst.cameras, inst.imagePoints, method=ft.METHOD_SDP, sdpMaxIterations=0)
 
 
 @pytest.mark.parametrize("sparse", [False, True])
-def test_sdp_bounds_are_consistent(sparse):
-    if not sdp_available():
-        pytest.skip("the C++ library does not provide METHOD_SDP yet")
-    for inst in instances(5, numCameras=4, imageNoise=2.0, seed=13):
+def test_sdp_bounds_are_consistent_and_certify_the_noisy_protocol(sparse):
+    certified = 0
+    count = 20
+    for inst in instances(count, numCameras=4, imageNoise=2.0, seed=13):
         res = ft.triangulate(inst.cameras, inst.imagePoints, method=ft.METHOD_SDP, sdpSparse=sparse)
         assert res.method == ft.METHOD_SDP
         assert res.status in (ft.STATUS_OK, ft.STATUS_NOT_CERTIFIED)
+        assert res.exact == (res.status == ft.STATUS_OK)
+        certified += res.exact
         if res.exact:
-            assert res.status == ft.STATUS_OK
+            assert np.isfinite(res.bound)
+            assert 0.0 <= res.gap <= max(1e-5 * res.residual, 1e-14)  # the default certRelTol, certAbsTol
         if np.isfinite(res.bound):
             assert res.bound >= res.cost - 1e-8  # a certified upper bound on g
             assert res.gap == res.residual - res.residualLowerBound
         batch = ft.triangulatePoints(inst.cameras, inst.imagePoints[None], method=ft.METHOD_SDP, sdpSparse=sparse)
         np.testing.assert_array_equal(batch.points[0], res.point)
         assert batch.exact[0] == res.exact
+    # Measured 20/20 for both (seeded). The C++ protocol test's floor for this cell (n = 4,
+    # eta_IN = 2 px) is 99.5%: one miss in 20 is allowed, two would be a 0.5% event at that rate.
+    assert certified >= count - 1, f"{certified}/{count} certified"
 
 
 # ---------------------------------------------------------------------------------------------
@@ -725,8 +745,8 @@ def test_stubtest_agrees_with_the_runtime():
     pytest.importorskip("mypy")
     env = mypy_env()
     out = subprocess.run(
-        [sys.executable, "-m", "mypy.stubtest", "fisheyetri._core", "--ignore-unused-allowlist",
-         "--allowlist", str(HERE / "stubtest_allowlist.txt")],
+        [sys.executable, "-m", "mypy.stubtest", "fisheyetri._core",
+         "--allowlist", str(HERE / "stubtest_allowlist.txt")],  # an unused allowlist line is an error
         capture_output=True, text=True, env=env, timeout=600,
     )
     assert out.returncode == 0, out.stdout + out.stderr

@@ -131,11 +131,16 @@ def test_round_trip_ply_and_csv_recover_the_points(rig_files, tmp_path, capsys, 
         assert int(r["views"]) == int(np.sum(np.isfinite(tracks[k, :, 0])))
         assert float(r["mean_reprojection_px"]) < 1e-5
         assert float(r["mean_angular_deg"]) < 1e-6
-    if method in ("sdp",) or (method == "auto" and not hasattr(ft, "METHOD_AUTO")):
-        assert all(r["method"] == "SDP" for r in rows)
+    if method in ("sdp", "auto"):
+        # Noise-free tracks: every point is certified, with a finite bound at the optimum (the
+        # residual is ~0, so the gap is below certAbsTol = 1e-14 plus round-off).
+        assert all(r["method"] == method.upper() for r in rows)
+        assert all(r["exact"] == "1" for r in rows)
+        assert np.all(ply["exact"] == 1)
         assert all(math.isfinite(float(r["bound"])) for r in rows)
-        assert sum(r["exact"] == "1" for r in rows) >= 0.9 * len(rows)
         assert np.all(np.isfinite(ply["bound"]))
+        assert all(float(r["bound"]) >= float(r["cost"]) - 1e-12 for r in rows)  # q* >= g
+        assert all(abs(float(r["gap"])) <= 1e-12 for r in rows)
     if method in ("local", "algebraic"):
         assert all(r["bound"] == "nan" and r["exact"] == "0" for r in rows)
     assert no_temporaries(tmp_path) == []
