@@ -5,6 +5,10 @@
 //  2. the correlatively sparse SDP as a fallback for many views: exact share and time per point
 //     for n = 8..64 on the protocol (eta_IN 1 px, eta_CE 0.5 %).
 //
+// One SdpTriangulator per part (per n in part 2) is reused across points, as triangulate's
+// per-thread one is: a fresh one per point would rebuild the relaxation's structure and the
+// solver's workspace each time (7-15% of the time per point).
+//
 //   auto_limits_study [--boundary=400] [--sparse=10] [--max-views=64]
 #include <chrono>
 #include <cmath>
@@ -35,6 +39,7 @@ int main(int argc, char** argv) {
     std::normal_distribution<double> N;
     std::uniform_real_distribution<double> U;
     int onBoundary = 0, atInfinity = 0, atCentre = 0, interior = 0, autoExact = 0, sdpBoundValid = 0, sdpSolved = 0;
+    detail::SdpTriangulator boundarySdp;
     for (int k = 0; k < scenes; ++k) {
         const int n = 2 + k % 3;
         detail::Rays rays;
@@ -55,8 +60,7 @@ int main(int argc, char** argv) {
         const detail::AlgebraicSolution alg = detail::solveAlgebraic(unit, 1e-12);
         if (alg.degenerate) continue;
         detail::AutoOptions o;
-        detail::SdpTriangulator sdp;
-        const detail::AutoOutcome a = detail::solveAuto(unit, alg.point, o, &sdp);
+        const detail::AutoOutcome a = detail::solveAuto(unit, alg.point, o, &boundarySdp);
         if (!a.onBoundary) {
             ++interior;
         } else if (a.point.norm() > 0.99 * o.local.maxDistance) {
@@ -85,6 +89,7 @@ int main(int argc, char** argv) {
         s.calibrationError = 0.5;
         int exact = 0;
         double ms = 0.0;
+        detail::SdpTriangulator sdp;  // the first solve builds the structure; it is timed, as in triangulate
         for (int k = 0; k < perN; ++k) {
             const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
             detail::Rays rays;
@@ -95,7 +100,6 @@ int main(int argc, char** argv) {
             const detail::AutoOutcome a = detail::solveAuto(unit, alg.point, o, nullptr);
             detail::SdpOptions so = o.sdp;
             so.sparse = true;
-            detail::SdpTriangulator sdp;
             const auto t0 = std::chrono::steady_clock::now();
             exact += sdp.solve(unit, a.point, so).exact;
             ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -1,6 +1,17 @@
 // METHOD_AUTO throughput: points/s of ALGEBRAIC, AUTO and SDP through triangulate() and on the core
 // path (detail::Rays, normalized), the AUTO/ALGEBRAIC time ratio in the same run, and which step
-// certified, and the same through the batch call triangulatePoints. Prints a table and a JSON line. Usage: bench_auto [points=2000] [min_seconds=0.3] [only_n] [nosdp]
+// certified, and the same through the batch call triangulatePoints. Prints a table and a JSON line.
+//
+// Two track sets per n: the protocol's (every point in its own rig, n views; the triangulate()
+// and core columns) and the batch set (one rig, instance 0's, for triangulatePoints and for
+// triangulate() on the same tracks, "AUTOcall1"). A protocol point seen by that rig lands up to
+// 120 degrees off some axes; a view is kept where the unified model images it. Points seen by
+// fewer than two views are skipped (and the next instance's point drawn), so no track is a free
+// DEGENERATE result; the batch tracks have fewer views than n on average ("views" column), so
+// compare the batch column with AUTOcall1, not with the protocol's AUTO. Certified points per
+// second count certified points only (certified / time for all tracks).
+//
+// Usage: bench_auto [points=2000] [min_seconds=0.3] [only_n] [nosdp]
 #include <cmath>
 #include <ctime>
 #include <cstdio>
@@ -52,7 +63,9 @@ volatile double sink = 0.0;
 struct Row {
     int n = 0;
     double alg = 0, autoApi = 0, algBatch = 0, autoBatch = 0, sdp = 0, algCore = 0, autoCore = 0, gnCore = 0, cert1Core = 0;
-    int total = 0, by[4] = {0, 0, 0, 0}, nlopt = 0, batchExact = 0;
+    double autoBatchCall = 0;  // triangulate() per point on the batch tracks
+    int total = 0, by[4] = {0, 0, 0, 0}, nlopt = 0, batchExact = 0, batchTracks = 0, batchSkipped = 0;
+    double batchViews = 0;  // mean views per batch track
 };
 
 }  // namespace
@@ -91,20 +104,43 @@ int main(int argc, char** argv) {
             const int few = std::min(points, 100);
             row.sdp = perPoint(few, minSeconds, [&](int i) { sink = sink + ft::triangulate(inst[i].cameras, inst[i].imagePoints, ps).residual; });
         }
-        // Batch path: triangulatePoints on one rig (instance 0's cameras) and every instance's true
-        // point projected into it with the same pixel noise; one thread. Checks happen once per
-        // call, not per point.
+        // Batch path: triangulatePoints on one rig (instance 0's cameras), the protocol's points
+        // projected into its true cameras with the same pixel noise, NaN where a view does not
+        // image the point; one thread. Checks happen once per call, not per point.
         {
             cv::RNG noise(7);
-            cv::Mat tracks(points, 2 * n, CV_64F);
-            for (int k = 0; k < points; ++k)
+            cv::Mat tracks(points, 2 * n, CV_64F, cv::Scalar(std::nan("")));
+            std::vector<std::vector<ft::Camera>> trackCameras;  // the same tracks for triangulate()
+            std::vector<std::vector<cv::Vec2d>> trackPixels;
+            long views = 0;
+            for (uint64_t k = 0; static_cast<int>(trackPixels.size()) < points; ++k) {
+                const cv::Vec3d X = k < inst.size() ? inst[k].point : ft::makeSyntheticInstance(s, k).point;
+                std::vector<ft::Camera> cams;
+                std::vector<cv::Vec2d> pixels;
+                std::vector<int> seenBy;
                 for (int v = 0; v < n; ++v) {
                     const ft::Camera& c = inst[0].trueCameras[v];
-                    cv::Vec2d px(std::nan(""), std::nan(""));
-                    c.projectCam(c.R_cam_from_world * inst[k].point + c.t_cam_from_world, px);
-                    tracks.at<double>(k, 2 * v) = px[0] + noise.gaussian(s.imageNoise);
-                    tracks.at<double>(k, 2 * v + 1) = px[1] + noise.gaussian(s.imageNoise);
+                    cv::Vec2d px;
+                    if (c.projectCam(c.R_cam_from_world * X + c.t_cam_from_world, px) != ft::LIFT_OK) continue;
+                    seenBy.push_back(v);
+                    cams.push_back(inst[0].cameras[v]);
+                    pixels.push_back(px + cv::Vec2d(noise.gaussian(s.imageNoise), noise.gaussian(s.imageNoise)));
                 }
+                if (seenBy.size() < 2) {
+                    ++row.batchSkipped;
+                    continue;
+                }
+                const int t = static_cast<int>(trackPixels.size());
+                for (size_t j = 0; j < seenBy.size(); ++j) {
+                    tracks.at<double>(t, 2 * seenBy[j]) = pixels[j][0];
+                    tracks.at<double>(t, 2 * seenBy[j] + 1) = pixels[j][1];
+                }
+                views += static_cast<long>(seenBy.size());
+                trackCameras.push_back(cams);
+                trackPixels.push_back(pixels);
+            }
+            row.batchTracks = points;
+            row.batchViews = static_cast<double>(views) / points;
             ft::setNumThreads(1);
             const auto batch = [&](const ft::TriangulationParams& p) {
                 long calls = 0;
@@ -120,6 +156,9 @@ int main(int argc, char** argv) {
             };
             row.algBatch = batch(pa);
             row.autoBatch = batch(pu);
+            row.autoBatchCall = perPoint(points, minSeconds, [&](int i) {
+                sink = sink + ft::triangulate(trackCameras[i], trackPixels[i], pu).residual;
+            });
             const std::vector<ft::TriangulationResult> out = ft::triangulatePoints(inst[0].cameras, tracks, pu);
             for (const auto& r : out) row.batchExact += r.exact;
         }
@@ -144,30 +183,38 @@ int main(int argc, char** argv) {
         }
         rows.push_back(row);
     }
-    std::printf("bench_auto: %d protocol points per n (eta_IN 1 px, eta_CE 0.5%%), one thread, CPU time in us/point\n", points);
-    std::printf("%4s | %9s %9s %9s %9s | %9s %9s %9s %11s | %9s %9s %9s %9s %9s | %9s %11s | %7s %7s %7s %7s %6s\n", "n", "ALG", "AUTO",
-                "SDP", "AUTO/ALG", "ALGbatch", "AUTObatch", "batch/ALG", "batch pt/s", "ALGcore", "AUTOcore", "GNcore", "cert1", "core/ALG", "AUTO pt/s", "AUTOcore pt/s",
-                "cert1%", "cert2%", "SDP%", "none%", "nlopt");
+    std::printf("bench_auto: %d protocol points per n (eta_IN 1 px, eta_CE 0.5%%), one thread, CPU time in us/point\n"
+                "  ALG, AUTO, SDP, core: the protocol's tracks (a rig per point, n views); ALGbatch, AUTObatch\n"
+                "  (triangulatePoints) and AUTOcall1 (triangulate): the batch tracks (instance 0's rig, the views that\n"
+                "  image the point, mean 'views', >= 2; 'skipped' points seen by fewer); pt/s: certified points per second\n",
+                points);
+    std::printf("%4s | %9s %9s %9s %9s | %9s %9s %9s %9s %9s %11s %6s %7s | %9s %9s %9s %9s %9s | %9s %11s | %7s %7s %7s %7s %6s\n", "n", "ALG", "AUTO",
+                "SDP", "AUTO/ALG", "ALGbatch", "AUTObatch", "AUTOcall1", "batch/ALG", "batch/call", "batch pt/s", "views", "skipped", "ALGcore",
+                "AUTOcore", "GNcore", "cert1", "core/ALG", "AUTO pt/s", "AUTOcore pt/s", "cert1%", "cert2%", "SDP%", "none%", "nlopt");
     std::string json = "{\"bench\":\"bench_auto\",\"points\":" + std::to_string(points) + ",\"rows\":[";
     for (size_t k = 0; k < rows.size(); ++k) {
         const Row& r = rows[k];
         const double us = 1e6;
         auto pct = [&](int c) { return 100.0 * c / r.total; };
-        std::printf("%4d | %9.3f %9.3f %9.1f %9.1f | %9.3f %9.3f %9.1f %11.0f | %9.3f %9.3f %9.3f %9.3f %9.1f | %9.0f %11.0f | %7.2f %7.2f %7.2f %7.2f %6d\n",
-                    r.n, r.alg * us, r.autoApi * us, r.sdp * us, r.autoApi / r.alg, r.algBatch * us, r.autoBatch * us,
-                    r.autoBatch / r.algBatch, static_cast<double>(r.batchExact) / r.total / r.autoBatch, r.algCore * us, r.autoCore * us,
+        const double batchCertifiedPerSecond = static_cast<double>(r.batchExact) / r.batchTracks / r.autoBatch;
+        char sdpUs[32] = "n/a";  // SDP runs for n <= 4 only
+        if (r.sdp > 0) std::snprintf(sdpUs, sizeof sdpUs, "%.1f", r.sdp * us);
+        std::printf("%4d | %9.3f %9.3f %9s %9.1f | %9.3f %9.3f %9.3f %9.1f %9.2f %11.0f %6.2f %7d | %9.3f %9.3f %9.3f %9.3f %9.1f | %9.0f %11.0f | %7.2f %7.2f %7.2f %7.2f %6d\n",
+                    r.n, r.alg * us, r.autoApi * us, sdpUs, r.autoApi / r.alg, r.algBatch * us, r.autoBatch * us, r.autoBatchCall * us,
+                    r.autoBatch / r.algBatch, r.autoBatch / r.autoBatchCall, batchCertifiedPerSecond, r.batchViews, r.batchSkipped, r.algCore * us, r.autoCore * us,
                     r.gnCore * us, r.cert1Core * us, r.autoCore / r.algCore, pct(r.by[1] + r.by[2] + r.by[3]) / 100.0 / r.autoApi,
                     pct(r.by[1] + r.by[2] + r.by[3]) / 100.0 / r.autoCore, pct(r.by[1]), pct(r.by[2]), pct(r.by[3]),
                     pct(r.by[0]), r.nlopt);
-        char buf[900];
+        char buf[1200];
         std::snprintf(buf, sizeof buf,
                       "%s{\"n\":%d,\"us_algebraic\":%.4f,\"us_auto\":%.4f,\"us_algebraic_batch\":%.4f,\"us_auto_batch\":%.4f,"
+                      "\"us_auto_call_batch_tracks\":%.4f,\"batch_tracks\":%d,\"batch_mean_views\":%.3f,\"batch_skipped\":%d,\"batch_certified\":%d,"
                       "\"certified_points_per_s_batch\":%.0f,\"us_sdp\":%.2f,\"ratio_auto_algebraic\":%.2f,"
                       "\"us_algebraic_core\":%.4f,\"us_auto_core\":%.4f,\"us_gauss_newton_core\":%.4f,\"us_certificate1_core\":%.4f,"
                       "\"ratio_auto_algebraic_core\":%.2f,\"certified_points_per_s\":%.0f,\"certified_points_per_s_core\":%.0f,"
                       "\"share_lagrangian\":%.5f,\"share_convexity\":%.5f,\"share_sdp\":%.5f,\"share_none\":%.5f,\"nlopt_fallbacks\":%d}",
-                      k ? "," : "", r.n, r.alg * us, r.autoApi * us, r.algBatch * us, r.autoBatch * us,
-                      static_cast<double>(r.batchExact) / r.total / r.autoBatch, r.sdp * us, r.autoApi / r.alg, r.algCore * us,
+                      k ? "," : "", r.n, r.alg * us, r.autoApi * us, r.algBatch * us, r.autoBatch * us, r.autoBatchCall * us,
+                      r.batchTracks, r.batchViews, r.batchSkipped, r.batchExact, batchCertifiedPerSecond, r.sdp * us, r.autoApi / r.alg, r.algCore * us,
                       r.autoCore * us, r.gnCore * us, r.cert1Core * us, r.autoCore / r.algCore,
                       pct(r.by[1] + r.by[2] + r.by[3]) / 100.0 / r.autoApi, pct(r.by[1] + r.by[2] + r.by[3]) / 100.0 / r.autoCore,
                       pct(r.by[1]) / 100, pct(r.by[2]) / 100, pct(r.by[3]) / 100, pct(r.by[0]) / 100, r.nlopt);

@@ -12,8 +12,9 @@
 // staged default), in the same loop. With --starts > 0 every non-exact instance is compared
 // with a multi-start of LOCAL ('ms-better': the multi-start found a strictly better feasible
 // point, so the local estimate was not the global optimum) and the false certificates and bound
-// violations are counted over all instances. --dump writes each non-exact instance (normalized
-// rays, local estimate, f, bound) for study.
+// violations are counted over all instances; without it those three columns print n/a (not
+// measured). --dump writes each non-exact instance (normalized rays, local estimate, f, bound)
+// for study.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -222,10 +223,13 @@ int main(int argc, char** argv) {
             for (size_t c = 0; c < configs.size(); ++c) {
             const Tally& t = tallies[c];
             const std::string relaxName = std::string(sparse ? "sparse" : "dense") + (labels[c].empty() ? "" : "/" + labels[c]);
-            std::printf("%-13s %2d %-22s %8.1f %10.1f %10.1f %8.1f %10.3f %8.3f %9d %9d %6d %6d %8.1f\n", relaxName.c_str(), cell.n,
+            // Counts that need the multi-start print n/a unless it ran.
+            const auto measured = [&](int count) { return starts > 0 ? std::to_string(count) : std::string("n/a"); };
+            std::printf("%-13s %2d %-22s %8.1f %10.1f %10.1f %8.1f %10.3f %8.3f %9d %9s %6s %6s %8.1f\n", relaxName.c_str(), cell.n,
                         cell.name.c_str(), 100.0 * t.exact / t.systems, 100.0 * t.momentsAlone / t.systems,
                         100.0 * t.eigenvectorAlone / t.systems, 100.0 * t.solved / t.systems, median(t.ms), mean(t.ms), t.notRun,
-                        t.msBetter, t.falseCert, t.boundViolations, 100.0 * t.twoStages / t.systems);
+                        measured(t.msBetter).c_str(), measured(t.falseCert).c_str(), measured(t.boundViolations).c_str(),
+                        100.0 * t.twoStages / t.systems);
             }
             std::fflush(stdout);
         }

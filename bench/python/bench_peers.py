@@ -8,11 +8,20 @@ The same tracks go through fisheyetri and through pycolmap's multi-view triangul
 * ``pycolmap.estimate_triangulation`` (COLMAP's LO-RANSAC + refinement, angular residuals), once per point.
 
 Protocol: a rig of n cameras from ``makeSyntheticInstance`` (eta_IN = 1 px, eta_CE = 0.5 %, the
-calibrated cameras are the perturbed ones); P scene points from the same generator, projected into
-the true cameras with 1 px Gaussian noise. Rays are limited to 60 degrees off axis so that
-COLMAP's perspective camera (PINHOLE on the lifted bearings) sees every observation. pycolmap has
-no unified (Mei) model, so it receives the bearings our calibrated cameras lift, which is the
-input its multi-view routine is designed for.
+calibrated cameras are the perturbed ones, rays within 60 degrees of the axis for instance 0's
+point); P scene points from the same generator, projected into the true cameras with 1 px
+Gaussian noise. The 60-degree limit holds only for instance 0's own point: the other points land
+up to 120 degrees off axis in rig 0 (the unified model with xi = 0.5 images them), and at n = 4
+about 16 % of the views lie behind the image plane (the share is printed per n).
+
+Every method receives the same observations as bearings, the rays our calibrated cameras lift:
+``triangulate_multi_view_point`` takes bearings directly. ``estimate_triangulation`` takes pixels
+and cameras, and a perspective camera cannot carry a ray behind its image plane (f xy / z would
+flip it to the antipodal ray). So each of its observations gets its own virtual camera, the
+calibrated camera rotated so that the bearing is its optical axis, with the pixel at the
+principal point of a PINHOLE camera: the ray COLMAP recovers is the bearing, exactly, and its
+cheirality test (positive depth in that frame) is ours, w_i.(x - c_i) > 0. (An earlier version
+gave it f xy / z on the calibrated cameras, which biased its figures against it.)
 
 Reported per n: microseconds per point (process CPU time), the ratios to fisheyetri's batch
 AUTO, the mean 3-D error against the true point, the share of points where each method's f (the
@@ -59,6 +68,16 @@ def residual_f(points: np.ndarray, centers: np.ndarray, bearings: np.ndarray) ->
     return 0.5 * np.mean(np.sum((u - bearings) ** 2, axis=2), axis=1)
 
 
+def bearing_axis_rotations(bearings: np.ndarray) -> np.ndarray:
+    """Rotations Q (..., 3, 3) with Q w = e_z for unit bearings w (..., 3): rows a, b, w with
+    a = normalize(h x w) for a helper axis h not near w, b = w x a (so a x b = w)."""
+    helper = np.where(np.abs(bearings[..., :1]) < 0.9, [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
+    a = np.cross(helper, bearings)
+    a /= np.linalg.norm(a, axis=-1, keepdims=True)
+    b = np.cross(bearings, a)
+    return np.stack([a, b, bearings], axis=-2)
+
+
 def run(n: int, points: int, min_seconds: float, seed: int) -> dict:
     settings = dict(numCameras=n, imageNoise=1.0, calibrationError=0.5, maxRayAngleDeg=60.0, seed=seed)
     rig = ft.makeSyntheticInstance(index=0, **settings)
@@ -77,11 +96,17 @@ def run(n: int, points: int, min_seconds: float, seed: int) -> dict:
     world_rays = np.einsum("vji,pvj->pvi", np.array([cam.R for cam in cams]), cam_rays)
     centers = np.array([cam.center.ravel() for cam in cams])
     cams_from_world = [np.hstack([cam.R, cam.t.reshape(3, 1)]) for cam in cams]
-    rigids = [pycolmap.Rigid3d(matrix=m) for m in cams_from_world]
-    f_px = float(cams[0].K[0, 0])
-    pinholes = [pycolmap.Camera(model="PINHOLE", width=100000, height=100000, params=[f_px, f_px, 0.0, 0.0])
-                for _ in cams]
-    pin_points = f_px * cam_rays[:, :, :2] / cam_rays[:, :, 2:3]
+    behind_plane = cam_rays[:, :, 2] <= 0.0
+    # estimate_triangulation: per observation, the calibrated camera turned so that its bearing is
+    # the optical axis, observed at the principal point of a unit PINHOLE camera.
+    axis_cams = bearing_axis_rotations(cam_rays)  # (P, n, 3, 3): Q w = e_z
+    R_all = np.array([cam.R for cam in cams])
+    t_all = np.array([cam.t.ravel() for cam in cams])
+    rigids = [[pycolmap.Rigid3d(matrix=np.hstack([axis_cams[k, v] @ R_all[v], (axis_cams[k, v] @ t_all[v])[:, None]]))
+               for v in range(n)] for k in range(points)]
+    unit_pinhole = pycolmap.Camera(model="PINHOLE", width=2, height=2, params=[1.0, 1.0, 0.0, 0.0])
+    pinholes = [unit_pinhole] * n
+    axis_points = np.zeros((n, 2))
     options = pycolmap.EstimateTriangulationOptions()
     options.ransac.random_seed = 0
     options.ransac.max_error = np.deg2rad(5.0)
@@ -106,7 +131,7 @@ def run(n: int, points: int, min_seconds: float, seed: int) -> dict:
     def colmap_ransac(count: int) -> np.ndarray:
         res = np.full((count, 3), np.nan)
         for k in range(count):
-            r = pycolmap.estimate_triangulation(pin_points[k], rigids, pinholes, options)
+            r = pycolmap.estimate_triangulation(axis_points, rigids[k], pinholes, options)
             if r is not None:
                 res[k] = np.asarray(r["xyz"]).ravel()
         return res
@@ -135,6 +160,8 @@ def run(n: int, points: int, min_seconds: float, seed: int) -> dict:
     describe("pycolmap_triangulate_multi_view_point", x_dlt, t_dlt)
     describe("pycolmap_estimate_triangulation", x_ransac, t_ransac)
     out["auto_certified_share"] = float(np.mean(batch.exact))
+    out["share_views_behind_image_plane"] = float(behind_plane.mean())
+    out["share_tracks_with_a_view_behind"] = float(np.any(behind_plane, axis=1).mean())
     out["scene_scale"] = float(scale)
     return out
 
@@ -153,6 +180,9 @@ def main() -> None:
     short = ["ft ALG batch", "ft AUTO batch", "ft AUTO call", "colmap DLT", "colmap RANSAC"]
     print(f"pycolmap {pycolmap.__version__}; fisheyetri AUTO certified share per n: "
           + ", ".join(f"n={r['n']}: {100 * r['auto_certified_share']:.2f}%" for r in rows))
+    print("views behind the image plane (every method gets them as bearings): "
+          + ", ".join(f"n={r['n']}: {100 * r['share_views_behind_image_plane']:.1f}% of views, "
+                      f"{100 * r['share_tracks_with_a_view_behind']:.1f}% of tracks" for r in rows))
     print(f"{'n':>3} | {'method':<14} {'us/point':>10} {'x AUTO batch':>13} {'3-D error':>10} {'f <= AUTO':>10} {'returned':>9}")
     for r in rows:
         for name, label in zip(names, short):
