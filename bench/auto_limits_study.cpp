@@ -7,7 +7,7 @@
 //
 // One SdpTriangulator per part (per n in part 2) is reused across points, as triangulate's
 // per-thread one is: a fresh one per point would rebuild the relaxation's structure and the
-// solver's workspace each time (7-15% of the time per point).
+// solver's workspace each time (issue 16 measured 7-15% of the time per point).
 //
 //   auto_limits_study [--boundary=400] [--sparse=10] [--max-views=64]
 #include <chrono>
