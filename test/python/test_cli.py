@@ -146,6 +146,32 @@ def test_round_trip_ply_and_csv_recover_the_points(rig_files, tmp_path, capsys, 
     assert no_temporaries(tmp_path) == []
 
 
+def test_auto_certifies_noisy_tracks_with_bounds_below_their_optima(tmp_path, capsys):
+    """With 0.5 px of noise the residuals are not ~0: the certificate and its bound mean something.
+    Measured: AUTO certifies all 60 points (certificate 1), as on the C++ protocol."""
+    cams = ring_rig()
+    rig = tmp_path / "rig.yml"
+    ft.writeOmnidirCalibration(rig, cams)
+    X, tracks = synthetic_tracks(cams, noise=0.5, seed=11)
+    obs = write_obs(tmp_path / "obs.csv", tracks)
+    table = tmp_path / "points.csv"
+    rc, _, err = run(["triangulate", "--cameras", rig, "--observations", obs, "--out", tmp_path / "points.ply",
+                      "--csv", table, "--method", "auto", "--threads", "1", "--no-progress", "-q"], capsys)
+    assert rc == 0, err
+    with open(table, newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == len(X)
+    residuals = np.array([float(r["residual"]) for r in rows])
+    assert np.all(residuals > 1e-12)  # the noise is visible in f
+    assert all(r["method"] == "AUTO" and r["status"] == "OK" and r["exact"] == "1" for r in rows)
+    for r in rows:
+        f, lower = float(r["residual"]), float(r["residual_lower_bound"])
+        assert math.isfinite(lower) and lower <= f
+        assert float(r["gap"]) == pytest.approx(f - lower, abs=1e-15)
+        assert float(r["gap"]) <= 1e-9 * f + 1e-15  # AUTO's certificate tolerance
+        assert float(r["bound"]) >= float(r["cost"]) - 1e-15
+
+
 def test_csv_and_colmap_output_formats(rig_files, tmp_path, capsys):
     cams, rig, obs, X, tracks = rig_files
     out = tmp_path / "points3D.txt"
