@@ -180,12 +180,15 @@ TEST(SdpMethod, SparseProtocolIsNeverFalselyCertified) {
 // may only be lower. Checked on the pair with box localizers (stage 2 alone, same frame), to 1e-7 f:
 // far inside certRelTol (1e-5 f), so it does not follow from the bounds' validity when both certify.
 // The pair without them (the papers' lowest degree) is compared wherever both bounds are finite,
-// which is nowhere today: the embedded solver stalls on the plain sparse relaxation (HKM steps
-// collapse to ~0.01 after ~5 iterations at relative gap 1e-4..2e-3 and primal residual 1e-6..7e-6,
-// and MAX_ITERATIONS discards the iterate), where its optimal moments reach 1e9-6e9 (Clarabel:
-// "Solved" in 30-66 iterations, against 10-12 and 5e4-4e5 for the dense one) and it is loose
-// (bound ~0.7 f). METHOD_SDP's sparse variant must give a bound below the dense certified
-// optimum, and whatever it certifies must be the dense relaxation's point.
+// which is nowhere today: the embedded solver stalls on the plain sparse relaxation (n = 3, 4,
+// k < 20: 37 MAX_ITERATIONS, 3 NUMERICAL_ERROR, with NT or other step settings too). Its steps
+// collapse to 0.01-0.1 after ~5 iterations, at relative gap 1e-4..2e-3 and primal residual
+// 1e-6..7e-6 (above inaccurateTolerance), and a stage that is not SOLVED(_INACCURATE) gives no
+// bound; more iterations return the same best iterate. Clarabel on the same SDPs (k < 3): 5 of 6
+// are loose, bound 0.66-0.72 f, with optimal moments L(delta_k^2 eta_i^2) of 1.5e9-5.8e9, solved
+// in 30-66 iterations (the dense ones: tight, moments <= 4e5, 10-12 iterations); the one tight
+// sparse instance (moments 6e5) takes Clarabel 8. METHOD_SDP's sparse variant must give a bound
+// below the dense certified optimum, and whatever it certifies must be the dense one's point.
 TEST(SdpMethod, SparseRelaxationBoundIsNeverAboveTheDenseOne) {
     detail::SdpTriangulator triangulator;
     detail::SdpOptions plainDense, plainSparse, boxDense, boxSparse;
