@@ -1,6 +1,8 @@
 // METHOD_SDP: exactness (Theorem 2), agreement with a multi-start of LOCAL, no false certificate.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -81,6 +83,7 @@ struct ProtocolCell {
     double eta, ce;
     bool outlier;
     double minExact;
+    std::vector<uint64_t> knownMisses = {};  //!< if not empty: the only instances allowed to miss
 };
 
 void runProtocol(const std::vector<ProtocolCell>& cells, bool sparse) {
@@ -102,7 +105,13 @@ void runProtocol(const std::vector<ProtocolCell>& cells, bool sparse) {
             // Stated tolerance of the bound: it is below every feasible f found.
             if (std::isfinite(r.residualLowerBound) && r.residualLowerBound > ms.residual * (1.0 + 1e-9) + 1e-15)
                 ++boundViolations;
-            if (!r.exact) continue;
+            if (!r.exact) {
+                if (!cell.knownMisses.empty())
+                    EXPECT_NE(cell.knownMisses.end(), std::find(cell.knownMisses.begin(), cell.knownMisses.end(), k))
+                        << "n " << cell.n << " eta " << cell.eta << " ce " << cell.ce << " instance " << k
+                        << " is not certified and not a known miss: f " << r.residual << " bound " << r.residualLowerBound;
+                continue;
+            }
             ++exact;
             ++cellExact;
             if (ms.residual < r.residual * (1.0 - 1e-9) - 1e-15) ++falseCertificates;
@@ -127,10 +136,10 @@ void runProtocol(const std::vector<ProtocolCell>& cells, bool sparse) {
 }  // namespace
 
 TEST(SdpMethod, ProtocolIsExactAndNeverFalselyCertified) {
-    // minExact: the target, 99.5% in every cell. The lowest-degree relaxation alone
+    // minExact: the target, 99.5% in every cell. The lowest-degree relaxation alone
     // reaches 98% at n = 3, eta_CE = 2% and 96% with an outlier; the tightened stages (box
     // localizers on the sublevel set, then cheirality localizers; sdp_method.hpp) bring every
-    // cell to >= 99.6% (measured: 100% everywhere but the outlier cells, 249/250 each).
+    // cell to >= 99.6% (measured: 3500/3500, every cell 250/250).
     std::vector<ProtocolCell> cells;
     for (int n : {2, 3, 4}) {
         for (double eta : {0.5, 2.0}) cells.push_back({n, eta, 0.0, false, 0.995});
@@ -143,9 +152,16 @@ TEST(SdpMethod, ProtocolIsExactAndNeverFalselyCertified) {
 }
 
 // The same protocol with the sparse variant (box localizers, sdp_method.hpp): no false
-// certificate, valid bounds; measured exact rates 99.6-100% without outliers (n = 2,
-// eta_CE = 2%: 249/250) and 98.0% (245/250) in the outlier cells; the outlier floors keep one
-// instance of margin (97.6% with main's later input-conditioning changes merged).
+// certificate, valid bounds; measured exact rates 99.6-100% without outliers (n = 2, eta_IN =
+// 0.5 px and eta_CE = 2%: 249/250 each, instance 196); 3488/3500 in all.
+// In the two outlier cells the sparse relaxation's known limit is 98% (245/250), below the 99.5%
+// target: the same five instances miss in both, and each is a loose relaxation, not a wrong local
+// optimum (a 20-start multi-start finds no better point). Measured relaxation gaps (f - f_lower) / f,
+// IN = 1 px | IN = 2 px: k 118 6.5e-4 | 1.1e-3; k 125 0.89 | solver NUMERICAL_ERROR, no bound;
+// k 179 0.156 | 0.153; k 187 0.241 | 0.238; k 218 0.384 | 0.384. Every certified instance of those
+// cells has a gap <= 2.8e-7 f (certRelTol 1e-5), so no certificate sits near the threshold. The
+// floor is that limit (245/250) and any other miss fails. (An earlier floor of 97.6% followed one
+// measurement of 244/250 after a merge; it is not reproduced.)
 TEST(SdpMethod, SparseProtocolIsNeverFalselyCertified) {
     std::vector<ProtocolCell> cells;
     for (int n : {2, 3, 4}) {
@@ -153,49 +169,91 @@ TEST(SdpMethod, SparseProtocolIsNeverFalselyCertified) {
         cells.push_back({n, 0.0, 0.5, false, 0.995});
         cells.push_back({n, 0.0, 2.0, false, 0.995});
     }
-    cells.push_back({4, 1.0, 1.0, true, 0.976});
-    cells.push_back({4, 2.0, 1.0, true, 0.976});
+    const std::vector<uint64_t> knownMisses{118, 125, 179, 187, 218};
+    cells.push_back({4, 1.0, 1.0, true, 0.98, knownMisses});
+    cells.push_back({4, 2.0, 1.0, true, 0.98, knownMisses});
     runProtocol(cells, true);
 }
 
-// The sparse lowest-degree relaxation (cliques {x, y_i}) relaxes the dense one: its bound may
-// only be lower. METHOD_SDP's sparse variant (with box localizers) must give a bound below the
-// dense certified optimum, and whatever it certifies must be the dense relaxation's point.
+// The correlatively sparse relaxation (cliques {x, y_i}) relaxes the dense one with the same
+// constraints: each clique's moment matrix is a principal submatrix of the dense one, so its bound
+// may only be lower. Checked on the pair with box localizers (stage 2 alone, same frame), to 1e-7 f:
+// far inside certRelTol (1e-5 f), so it does not follow from the bounds' validity when both certify.
+// The pair without them (the papers' lowest degree) is compared wherever both bounds are finite,
+// which is nowhere today: the embedded solver stalls on the plain sparse relaxation (n = 3, 4,
+// k < 20: 37 MAX_ITERATIONS, 3 NUMERICAL_ERROR, with NT or other step settings too). Its steps
+// collapse to 0.01-0.1 after ~5 iterations, at relative gap 1e-4..2e-3 and primal residual
+// 1e-6..7e-6 (above inaccurateTolerance), and a stage that is not SOLVED(_INACCURATE) gives no
+// bound; more iterations return the same best iterate. Clarabel on the same SDPs (k < 3): 5 of 6
+// are loose, bound 0.66-0.72 f, with optimal moments L(delta_k^2 eta_i^2) of 1.5e9-5.8e9, solved
+// in 30-66 iterations (the dense ones: tight, moments <= 4e5, 10-12 iterations); the one tight
+// sparse instance (moments 6e5) takes Clarabel 8. METHOD_SDP's sparse variant must give a bound
+// below the dense certified optimum, and whatever it certifies must be the dense one's point.
 TEST(SdpMethod, SparseRelaxationBoundIsNeverAboveTheDenseOne) {
     detail::SdpTriangulator triangulator;
-    detail::SdpOptions plainDense, plainSparse;
+    detail::SdpOptions plainDense, plainSparse, boxDense, boxSparse;
     plainDense.tighten = plainDense.tightenFurther = false;
     plainSparse.sparse = true;
     plainSparse.sparseTightenedOnly = false;
     plainSparse.tighten = plainSparse.tightenFurther = false;
-    int sparseExact = 0, denseExact = 0;
+    boxDense.relaxation = detail::SdpOptions::withBox(detail::CheiralityMultiplier::CONSTANT);
+    boxDense.tighten = boxDense.tightenFurther = false;
+    boxSparse = boxDense;
+    boxSparse.sparse = true;
+    boxSparse.sparseTightenedOnly = false;
+    const double slack = 1e-7;  // relative to f; the solver's tolerance is 1e-9 on f / tau^2 ~ 1
+    int sparseExact = 0, denseExact = 0, plainCompared = 0, boxCompared = 0, boxStrictlyLower = 0, instances = 0;
+    double worstExcess = -std::numeric_limits<double>::infinity();  // max (sparse - dense) / f
+    const auto compare = [&](const detail::Estimate& dense, const detail::Estimate& sparse, int* counter,
+                             const char* pair, int n, uint64_t k) {
+        if (!std::isfinite(dense.residualLowerBound) || !std::isfinite(sparse.residualLowerBound)) return;
+        ++*counter;
+        const double f = dense.residual;
+        EXPECT_LE(sparse.residualLowerBound, dense.residualLowerBound + slack * f)
+            << pair << " n " << n << " instance " << k << ": sparse " << sparse.residualLowerBound << " dense "
+            << dense.residualLowerBound << " f " << f;
+    };
     for (int n : {3, 4}) {
-        ft::SyntheticSettings s;
-        s.numCameras = n;
-        s.imageNoise = 1.0;
-        s.calibrationError = 0.5;
-        for (uint64_t k = 0; k < 60; ++k) {
-            const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
-            const ft::TriangulationResult d = runSdp(inst, false), sp = runSdp(inst, true);
-            // The lowest-degree relaxations, on the same normalized rays and local estimate.
-            detail::PointProblem unit;
-            ASSERT_TRUE(detail::makeProblem(raysOf(inst), 1e-6, 1e6, &unit));
-            const detail::Estimate alg = detail::solveAlgebraic(unit, 1e-12);
-            const detail::Estimate local = detail::refineLocal(unit, alg.point, detail::LocalOptions());
-            const detail::Estimate pd = triangulator.solve(unit, local.point, plainDense);
-            const detail::Estimate ps = triangulator.solve(unit, local.point, plainSparse);
-            if (pd.exact && std::isfinite(ps.residualLowerBound))
-                EXPECT_LE(ps.residualLowerBound, pd.residualLowerBound + 1e-5 * pd.residual) << "n " << n << " instance " << k;
-            if (!d.exact) continue;
-            ++denseExact;
-            if (std::isfinite(sp.residualLowerBound))
-                EXPECT_LE(sp.residualLowerBound, d.residual * (1.0 + 1e-9) + 1e-15) << "n " << n << " instance " << k;
-            if (sp.exact) {
-                ++sparseExact;
-                EXPECT_LT(cv::norm(d.point - sp.point), 1e-6 * depthScale(inst));
+        for (bool outlier : {false, true}) {
+            ft::SyntheticSettings s;
+            s.numCameras = n;
+            s.imageNoise = 1.0;
+            s.calibrationError = 0.5;
+            s.outlier = outlier;
+            for (uint64_t k = 0; k < 60; ++k) {
+                const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+                ++instances;
+                // The relaxations on the same normalized rays and local estimate.
+                detail::PointProblem unit;
+                ASSERT_TRUE(detail::makeProblem(raysOf(inst), 1e-6, 1e6, &unit));
+                const detail::Estimate alg = detail::solveAlgebraic(unit, 1e-12);
+                const detail::Estimate local = detail::refineLocal(unit, alg.point, detail::LocalOptions());
+                compare(triangulator.solve(unit, local.point, plainDense), triangulator.solve(unit, local.point, plainSparse),
+                        &plainCompared, "lowest degree", n, k);
+                const detail::Estimate bd = triangulator.solve(unit, local.point, boxDense);
+                const detail::Estimate bs = triangulator.solve(unit, local.point, boxSparse);
+                compare(bd, bs, &boxCompared, "box localizers", n, k);
+                if (std::isfinite(bd.residualLowerBound) && std::isfinite(bs.residualLowerBound)) {
+                    worstExcess = std::max(worstExcess, (bs.residualLowerBound - bd.residualLowerBound) / bd.residual);
+                    boxStrictlyLower += bs.residualLowerBound < bd.residualLowerBound - slack * bd.residual;
+                }
+                if (outlier) continue;  // METHOD_SDP's own variants: the cells without an outlier
+                const ft::TriangulationResult d = runSdp(inst, false), sp = runSdp(inst, true);
+                if (!d.exact) continue;
+                ++denseExact;
+                if (std::isfinite(sp.residualLowerBound))
+                    EXPECT_LE(sp.residualLowerBound, d.residual * (1.0 + 1e-9) + 1e-15) << "n " << n << " instance " << k;
+                if (sp.exact) {
+                    ++sparseExact;
+                    EXPECT_LT(cv::norm(d.point - sp.point), 1e-6 * depthScale(inst));
+                }
             }
         }
     }
+    std::printf("[sparse vs dense] %d instances: box-localizer pair compared on %d (sparse strictly lower on %d, worst "
+                "(sparse - dense) / f %.2e), lowest-degree pair on %d\n",
+                instances, boxCompared, boxStrictlyLower, worstExcess, plainCompared);
+    EXPECT_GE(boxCompared, 0.95 * instances);  // the check runs: both bounds finite
     // Measured: the sparse variant certifies every instance the dense one does here.
     EXPECT_GE(sparseExact, 0.99 * denseExact);
 }

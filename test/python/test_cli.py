@@ -131,14 +131,45 @@ def test_round_trip_ply_and_csv_recover_the_points(rig_files, tmp_path, capsys, 
         assert int(r["views"]) == int(np.sum(np.isfinite(tracks[k, :, 0])))
         assert float(r["mean_reprojection_px"]) < 1e-5
         assert float(r["mean_angular_deg"]) < 1e-6
-    if method in ("sdp",) or (method == "auto" and not hasattr(ft, "METHOD_AUTO")):
-        assert all(r["method"] == "SDP" for r in rows)
+    if method in ("sdp", "auto"):
+        # Noise-free tracks: every point is certified, with a finite bound at the optimum (the
+        # residual is ~0, so the gap is below certAbsTol = 1e-14 plus round-off).
+        assert all(r["method"] == method.upper() for r in rows)
+        assert all(r["exact"] == "1" for r in rows)
+        assert np.all(ply["exact"] == 1)
         assert all(math.isfinite(float(r["bound"])) for r in rows)
-        assert sum(r["exact"] == "1" for r in rows) >= 0.9 * len(rows)
         assert np.all(np.isfinite(ply["bound"]))
+        assert all(float(r["bound"]) >= float(r["cost"]) - 1e-12 for r in rows)  # q* >= g
+        assert all(abs(float(r["gap"])) <= 1e-12 for r in rows)
     if method in ("local", "algebraic"):
         assert all(r["bound"] == "nan" and r["exact"] == "0" for r in rows)
     assert no_temporaries(tmp_path) == []
+
+
+def test_auto_certifies_noisy_tracks_with_bounds_below_their_optima(tmp_path, capsys):
+    """With 0.5 px of noise the residuals are not ~0: the certificate and its bound mean something.
+    Measured: AUTO certifies all 60 points (certificate 1), as on the C++ protocol."""
+    cams = ring_rig()
+    rig = tmp_path / "rig.yml"
+    ft.writeOmnidirCalibration(rig, cams)
+    X, tracks = synthetic_tracks(cams, noise=0.5, seed=11)
+    obs = write_obs(tmp_path / "obs.csv", tracks)
+    table = tmp_path / "points.csv"
+    rc, _, err = run(["triangulate", "--cameras", rig, "--observations", obs, "--out", tmp_path / "points.ply",
+                      "--csv", table, "--method", "auto", "--threads", "1", "--no-progress", "-q"], capsys)
+    assert rc == 0, err
+    with open(table, newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == len(X)
+    residuals = np.array([float(r["residual"]) for r in rows])
+    assert np.all(residuals > 1e-12)  # the noise is visible in f
+    assert all(r["method"] == "AUTO" and r["status"] == "OK" and r["exact"] == "1" for r in rows)
+    for r in rows:
+        f, lower = float(r["residual"]), float(r["residual_lower_bound"])
+        assert math.isfinite(lower) and lower <= f
+        assert float(r["gap"]) == pytest.approx(f - lower, abs=1e-15)
+        assert float(r["gap"]) <= 1e-9 * f + 1e-15  # AUTO's certificate tolerance
+        assert float(r["bound"]) >= float(r["cost"]) - 1e-15
 
 
 def test_csv_and_colmap_output_formats(rig_files, tmp_path, capsys):
