@@ -10,6 +10,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_certificate.cpp
   test_calibration_io.cpp
   test_rays.cpp
+  test_synthetic.cpp
 )
 add_executable(fisheyetri_test ${FISHEYETRI_TEST_SOURCES})
 target_link_libraries(fisheyetri_test PRIVATE fisheyetri GTest::gtest)

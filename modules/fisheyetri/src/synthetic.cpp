@@ -3,40 +3,39 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 
 #include <opencv2/calib3d.hpp>
 
 namespace cv {
 namespace fisheyetri {
 
+SyntheticRandom::SyntheticRandom(uint64_t seed, uint64_t index) {
+    std::seed_seq seq{static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32),
+                      static_cast<uint32_t>(index), static_cast<uint32_t>(index >> 32), 0x5eedu};
+    gen_.seed(seq);
+}
+
+double SyntheticRandom::uniform() { return static_cast<double>(gen_() >> 11) * 0x1.0p-53; }
+
+double SyntheticRandom::uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+
+double SyntheticRandom::factor(double percent) { return 1.0 + percent / 100.0 * (2.0 * uniform() - 1.0); }
+
 namespace {
 
-// Uniform doubles from raw mt19937_64 bits (std distributions differ across standard libraries).
-class Uniform {
-public:
-    Uniform(uint64_t seed, uint64_t index) {
-        std::seed_seq seq{static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32),
-                          static_cast<uint32_t>(index), static_cast<uint32_t>(index >> 32), 0x5eedu};
-        gen_.seed(seq);
-    }
-    double operator()() { return static_cast<double>(gen_() >> 11) * 0x1.0p-53; }
-    double in(double lo, double hi) { return lo + (hi - lo) * (*this)(); }
-    double factor(double percent) { return 1.0 + percent / 100.0 * (2.0 * (*this)() - 1.0); }
-
-private:
-    std::mt19937_64 gen_;
-};
-
-Vec3d uniformInBall(Uniform& u, double radius) {
+Vec3d uniformInBall(SyntheticRandom& u, double radius) {
     for (;;) {
-        const Vec3d p(u.in(-1, 1), u.in(-1, 1), u.in(-1, 1));
+        // Each vector below is drawn last entry first: one fixed order on every compiler.
+        const double z = u.uniform(-1, 1), y = u.uniform(-1, 1), x = u.uniform(-1, 1);
+        const Vec3d p(x, y, z);
         if (p.dot(p) <= 1.0) return radius * p;
     }
 }
 
 // Uniform random rotation (Shoemake 1992, from a uniform unit quaternion).
-Matx33d uniformRotation(Uniform& u) {
-    const double u1 = u(), u2 = 2.0 * CV_PI * u(), u3 = 2.0 * CV_PI * u();
+Matx33d uniformRotation(SyntheticRandom& u) {
+    const double u1 = u.uniform(), u2 = 2.0 * CV_PI * u.uniform(), u3 = 2.0 * CV_PI * u.uniform();
     const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
     const double x = a * std::sin(u2), y = a * std::cos(u2), z = b * std::sin(u3), w = b * std::cos(u3);
     return Matx33d(1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
@@ -56,9 +55,44 @@ Matx33d nearestRotation(const Matx33d& M) {
     return Matx33d(reinterpret_cast<const double*>(R.data));
 }
 
-Camera makeCamera(const Matx33d& K, double xi, const Matx33d& O_world_from_cam, const Vec3d& center) {
+Camera makeCamera(const Matx33d& K, const Vec4d& D, double xi, const Matx33d& O_world_from_cam, const Vec3d& center,
+                  Size imageSize) {
     const Matx33d R = O_world_from_cam.t();
-    return Camera(K, noArray(), xi, R, -(R * center));
+    return Camera(K, D, xi, R, -(R * center), imageSize);
+}
+
+void checkPerturbation(const char* where, double calibrationError, int rotationPerturbation) {
+    if (!(calibrationError >= 0) || !(calibrationError < 100))
+        CV_Error(Error::StsBadArg, format("%s: calibrationError = %g; it must be in [0, 100) (percent)", where,
+                                          calibrationError));
+    if (rotationPerturbation != ROTATION_ENTRIES_REORTHONORMALIZED && rotationPerturbation != ROTATION_ANGLES)
+        CV_Error(Error::StsBadArg, format("%s: rotationPerturbation = %d; it must be ROTATION_ENTRIES_REORTHONORMALIZED "
+                                          "or ROTATION_ANGLES", where, rotationPerturbation));
+}
+
+// The calibration error of the protocol (TAC 2014 Sec. IV-A; MVA 2013 Sec. 3.1) on one camera given
+// by its parts; the draw order is the one documented at perturbCalibration.
+Camera perturbParts(Matx33d K, const Vec4d& D, double xi, const Matx33d& O_world_from_cam, const Vec3d& center,
+                    Size imageSize, double e, int rotationPerturbation, bool perturbSkew, SyntheticRandom& u) {
+    K(0, 0) *= u.factor(e);
+    K(1, 1) *= u.factor(e);
+    K(0, 2) *= u.factor(e);
+    K(1, 2) *= u.factor(e);
+    if (perturbSkew) K(0, 1) *= u.factor(e);
+    const double xiHat = xi * u.factor(e);
+    const double fz = u.factor(e), fy = u.factor(e), fx = u.factor(e);
+    const Vec3d cHat(center[0] * fx, center[1] * fy, center[2] * fz);
+    Matx33d OHat;
+    if (rotationPerturbation == ROTATION_ENTRIES_REORTHONORMALIZED) {
+        for (int k = 0; k < 9; ++k) OHat.val[k] = O_world_from_cam.val[k] * u.factor(e);
+        OHat = nearestRotation(OHat);
+    } else {
+        Vec3d r;
+        Rodrigues(O_world_from_cam, r);
+        for (int k = 0; k < 3; ++k) r[k] *= u.factor(e);
+        Rodrigues(r, OHat);
+    }
+    return makeCamera(K, D, xiHat, OHat, cHat, imageSize);
 }
 
 }  // namespace
@@ -75,10 +109,9 @@ SyntheticInstance makeSyntheticInstance(const SyntheticSettings& s, uint64_t ind
                                           "images (%g degrees)", s.maxRayAngleDeg, s.xi, limitDeg));
     if (!(s.maxRayAngleDeg >= 5.0))
         CV_Error(Error::StsBadArg, "makeSyntheticInstance: maxRayAngleDeg must be >= 5 (orientations are drawn by rejection)");
-    if (s.rotationPerturbation != ROTATION_ENTRIES_REORTHONORMALIZED && s.rotationPerturbation != ROTATION_ANGLES)
-        CV_Error(Error::StsBadArg, "makeSyntheticInstance: unknown rotationPerturbation");
+    checkPerturbation("makeSyntheticInstance", s.calibrationError, s.rotationPerturbation);
 
-    Uniform u(s.seed, index);
+    SyntheticRandom u(s.seed, index);
     SyntheticInstance inst;
     inst.point = uniformInBall(u, s.sceneRadius);
     const double cosMax = std::cos(s.maxRayAngleDeg * CV_PI / 180.0);
@@ -90,7 +123,7 @@ SyntheticInstance makeSyntheticInstance(const SyntheticSettings& s, uint64_t ind
         do {
             O = uniformRotation(u);
         } while (!(Vec3d(O(0, 2), O(1, 2), O(2, 2)).dot(ray) > cosMax));
-        const Camera truth = makeCamera(s.K, s.xi, O, c);
+        const Camera truth = makeCamera(s.K, Vec4d(), s.xi, O, c, Size());
         Vec2d pixel;
         if (truth.projectCam(truth.R_cam_from_world * inst.point + truth.t_cam_from_world, pixel) != LIFT_OK)
             CV_Error(Error::StsInternal, "makeSyntheticInstance: a true point could not be projected");
@@ -98,28 +131,33 @@ SyntheticInstance makeSyntheticInstance(const SyntheticSettings& s, uint64_t ind
         inst.trueImagePoints.push_back(pixel);
 
         const double eta = (s.outlier && i == 0) ? s.outlierNoise : s.imageNoise;
-        inst.imagePoints.push_back(pixel + Vec2d(u.in(-eta, eta), u.in(-eta, eta)));
+        const double dv = u.uniform(-eta, eta), du = u.uniform(-eta, eta);
+        inst.imagePoints.push_back(pixel + Vec2d(du, dv));
 
-        Matx33d K = s.K;
-        K(0, 0) *= u.factor(e);
-        K(1, 1) *= u.factor(e);
-        K(0, 2) *= u.factor(e);
-        K(1, 2) *= u.factor(e);
-        const double xi = s.xi * u.factor(e);
-        const Vec3d cHat(c[0] * u.factor(e), c[1] * u.factor(e), c[2] * u.factor(e));
-        Matx33d OHat;
-        if (s.rotationPerturbation == ROTATION_ENTRIES_REORTHONORMALIZED) {
-            for (int k = 0; k < 9; ++k) OHat.val[k] = O.val[k] * u.factor(e);
-            OHat = nearestRotation(OHat);
-        } else {
-            Vec3d r;
-            Rodrigues(O, r);
-            for (int k = 0; k < 3; ++k) r[k] *= u.factor(e);
-            Rodrigues(r, OHat);
-        }
-        inst.cameras.push_back(makeCamera(K, xi, OHat, cHat));
+        inst.cameras.push_back(perturbParts(s.K, Vec4d(), s.xi, O, c, Size(), e, s.rotationPerturbation, false, u));
     }
     return inst;
+}
+
+Camera perturbCalibration(const Camera& camera, double calibrationError, int rotationPerturbation, SyntheticRandom& rng,
+                          bool perturbSkew) {
+    checkPerturbation("perturbCalibration", calibrationError, rotationPerturbation);
+    camera.validate("perturbCalibration");
+    return perturbParts(camera.K, camera.D, camera.xi, camera.R_world_from_cam(), camera.center(), camera.imageSize,
+                        calibrationError, rotationPerturbation, perturbSkew, rng);
+}
+
+std::vector<Camera> perturbCalibration(const std::vector<Camera>& cameras, double calibrationError,
+                                       int rotationPerturbation, uint64_t seed, uint64_t index, bool perturbSkew) {
+    if (cameras.empty()) CV_Error(Error::StsBadArg, "perturbCalibration: cameras is empty; pass at least one camera");
+    checkPerturbation("perturbCalibration", calibrationError, rotationPerturbation);
+    for (size_t i = 0; i < cameras.size(); ++i)
+        cameras[i].validate(format("perturbCalibration: camera %d", static_cast<int>(i)).c_str());
+    SyntheticRandom rng(seed, index);
+    std::vector<Camera> out;
+    out.reserve(cameras.size());
+    for (const Camera& c : cameras) out.push_back(perturbCalibration(c, calibrationError, rotationPerturbation, rng, perturbSkew));
+    return out;
 }
 
 std::vector<SyntheticInstance> makeSyntheticProtocol(const SyntheticSettings& settings, int count) {

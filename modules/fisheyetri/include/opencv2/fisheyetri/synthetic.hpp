@@ -3,6 +3,7 @@
 #define OPENCV_FISHEYETRI_SYNTHETIC_HPP
 
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -59,8 +60,62 @@ struct CV_EXPORTS SyntheticInstance {
     std::vector<Vec2d> imagePoints;       //!< noisy pixels given to the estimator
 };
 
+/** @brief The protocol's seeded uniform stream: doubles from raw std::mt19937_64 bits, the same on
+ * every platform (the std distributions differ across standard libraries).
+ *
+ * Stream (seed, index) is the one makeSyntheticInstance(settings, index) draws from when
+ * settings.seed = seed; a sample or test that corrupts its own cameras uses its own stream.
+ */
+class CV_EXPORTS SyntheticRandom {
+public:
+    SyntheticRandom(uint64_t seed, uint64_t index);
+    double uniform();                             //!< uniform in [0, 1), 53 random bits
+    double uniform(double lo, double hi);         //!< uniform in [lo, hi)
+    /** A calibration-error factor: uniform in [1 - percent/100, 1 + percent/100). */
+    double factor(double percent);
+
+private:
+    std::mt19937_64 gen_;
+};
+
+/** @brief The protocol's calibration error applied to one camera, drawing from `rng`.
+ *
+ * Multiplies, by independent factors rng.factor(calibrationError) drawn in this order: fx, fy,
+ * cx, cy, the skew K(0, 1) when perturbSkew, xi, the entries z, y, x of the centre (world frame),
+ * then the orientation O = R_world_from_cam as rotationPerturbation says (9 factors for
+ * ROTATION_ENTRIES_REORTHONORMALIZED, 3 for ROTATION_ANGLES). D and imageSize are kept.
+ *
+ * @param camera the true camera.
+ * @param calibrationError eta_CE in percent, in [0, 100).
+ * @param rotationPerturbation a RotationPerturbation.
+ * @param rng the stream to draw from; it advances by 4 + perturbSkew + 1 + 3 + (9 or 3) draws.
+ * @param perturbSkew also multiply the skew (the papers perturb fx, fy, cx, cy only).
+ * @return the estimated (calibration-corrupted) camera.
+ *
+ * Throws cv::Exception when calibrationError is out of range or not finite, when
+ * rotationPerturbation is unknown, or when the camera does not validate.
+ */
+CV_EXPORTS Camera perturbCalibration(const Camera& camera, double calibrationError, int rotationPerturbation,
+                                     SyntheticRandom& rng, bool perturbSkew = false);
+
+/** @brief The protocol's calibration error applied to a rig, seeded.
+ *
+ * @param cameras n >= 1 true cameras.
+ * @param calibrationError eta_CE in percent, in [0, 100).
+ * @param rotationPerturbation a RotationPerturbation.
+ * @param seed, index the stream SyntheticRandom(seed, index); camera i is perturbed after cameras
+ *        0..i-1, so the result is deterministic in (cameras, settings, seed, index).
+ * @param perturbSkew also multiply each camera's skew K(0, 1).
+ * @return n perturbed cameras, in the order of `cameras`.
+ *
+ * Throws cv::Exception on an empty rig and as the one-camera overload does, naming the camera.
+ */
+CV_EXPORTS std::vector<Camera> perturbCalibration(const std::vector<Camera>& cameras, double calibrationError,
+                                                  int rotationPerturbation = ROTATION_ENTRIES_REORTHONORMALIZED,
+                                                  uint64_t seed = 2014, uint64_t index = 0, bool perturbSkew = false);
+
 /** @brief Instance number `index` of the protocol: deterministic in (settings, index), the same
- * on every platform (own uniform generator on std::mt19937_64 bits). Throws on bad settings. */
+ * on every platform (drawn from SyntheticRandom(settings.seed, index)). Throws on bad settings. */
 CV_EXPORTS SyntheticInstance makeSyntheticInstance(const SyntheticSettings& settings, uint64_t index);
 
 /** @brief Instances 0..count-1 (the papers use count = 500). */
