@@ -11,15 +11,12 @@
 // The poses come from the same detections (an in-sample test): the errors measure how well the
 // triangulation inverts the calibrated model, not an independent ground truth.
 //
-//   omnidir_chessboard [--data=FILE] [--methods=auto] [--samples=200] [--seed=2015] [--flags=0]
+//   omnidir_chessboard [--data=FILE] [--methods=all] [--samples=200] [--seed=2015] [--flags=0]
 //                      [--csv=out.csv] [--json=out.json] [--save-calibration=calib.yml]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <map>
 #include <random>
-#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -30,88 +27,16 @@
 
 #include "opencv2/fisheyetri.hpp"
 #include "opencv2/fisheyetri/calibration_io.hpp"
+#include "sample_util.hpp"
 
 namespace ft = cv::fisheyetri;
-
-#ifndef FISHEYETRI_DATA_DIR
-#define FISHEYETRI_DATA_DIR "data"
-#endif
-
-namespace {
-
-// Every method the library may offer; --methods=auto runs those available in this build.
-const std::vector<std::pair<std::string, int>> kMethods{
-    {"LOCAL", ft::METHOD_LOCAL},
-    {"ALGEBRAIC", ft::METHOD_ALGEBRAIC},
-    {"SDP", ft::METHOD_SDP},
-};
-
-bool methodAvailable(int method) {
-    ft::TriangulationParams p;
-    p.method = method;
-    try {
-        const ft::Camera a(cv::Matx33d::eye(), cv::noArray(), 0.5), b(cv::Matx33d::eye(), cv::noArray(), 0.5,
-                                                                      cv::Vec3d(0, 0, 0), cv::Vec3d(-1, 0, 0));
-        ft::triangulate({a, b}, std::vector<cv::Point2d>{{0.1, 0.0}, {-0.1, 0.0}}, p);
-        return true;
-    } catch (const cv::Exception&) {
-        return false;
-    }
-}
-
-std::vector<std::pair<std::string, int>> parseMethods(const std::string& arg) {
-    std::vector<std::pair<std::string, int>> out;
-    if (arg == "auto" || arg.empty()) {
-        for (const auto& m : kMethods)
-            if (methodAvailable(m.second)) out.push_back(m);
-        return out;
-    }
-    std::stringstream ss(arg);
-    std::string name;
-    while (std::getline(ss, name, ',')) {
-        std::transform(name.begin(), name.end(), name.begin(), ::toupper);
-        bool found = false;
-        for (const auto& m : kMethods)
-            if (m.first == name) {
-                if (!methodAvailable(m.second))
-                    CV_Error(cv::Error::StsBadArg, "method '" + name + "' is not available in this build");
-                out.push_back(m), found = true;
-            }
-        if (!found) CV_Error(cv::Error::StsBadArg, "unknown method '" + name + "'");
-    }
-    return out;
-}
-
-struct Summary {
-    std::vector<double> errors;
-    std::map<int, int> statuses;
-    int tried = 0;
-    double mean() const {
-        double s = 0;
-        for (double e : errors) s += e;
-        return errors.empty() ? std::nan("") : s / errors.size();
-    }
-    double quantile(double q) const {
-        if (errors.empty()) return std::nan("");
-        std::vector<double> e = errors;
-        const size_t k = std::min(e.size() - 1, static_cast<size_t>(q * (e.size() - 1) + 0.5));
-        std::nth_element(e.begin(), e.begin() + k, e.end());
-        return e[k];
-    }
-    std::string statusText() const {
-        std::string s;
-        for (const auto& kv : statuses) s += cv::format("%s%s %d", s.empty() ? "" : ", ", ft::statusToString(kv.first), kv.second);
-        return s;
-    }
-};
-
-}  // namespace
+namespace fs = fisheyetri_samples;
 
 int main(int argc, char** argv) {
     const cv::String keys =
-        "{help h    |       | print this help}"
-        "{data      | " FISHEYETRI_DATA_DIR "/omnidir-tutorial/omni_calib_data.xml | FileStorage with objectPoints, imagePoints, imageSize}"
-        "{methods   | auto  | comma-separated methods (LOCAL, ALGEBRAIC, SDP); auto = those available}"
+        std::string("{help h    |       | print this help}"
+        "{data      | " FISHEYETRI_DATA_DIR "/omnidir-tutorial/omni_calib_data.xml | FileStorage with objectPoints, imagePoints, imageSize}")
+        + fs::methodsKey() +
         "{samples   | 200   | random pairs and random triples of views per corner}"
         "{seed      | 2015  | seed of the random view subsets}"
         "{flags     | 0     | cv::omnidir::calibrate flags}"
@@ -134,13 +59,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "omnidir_chessboard: --samples must be >= 0\n");
         return 2;
     }
-    std::vector<std::pair<std::string, int>> methods;
-    try {
-        methods = parseMethods(methodsArg);
-    } catch (const cv::Exception& e) {
-        std::fprintf(stderr, "omnidir_chessboard: %s (known: LOCAL, ALGEBRAIC, SDP)\n", e.err.c_str());
-        return 2;
-    }
+    std::vector<fs::NamedMethod> methods;
+    if (!fs::parseMethodsArg("omnidir_chessboard", methodsArg, methods)) return 2;
 
     // ---- read the detections (object and image points to CV_64F, as calibrate needs one depth)
     std::vector<cv::Mat> objRaw, imgRaw;
@@ -232,11 +152,11 @@ int main(int argc, char** argv) {
     }
     const char* subsetNames[3] = {"all views", "random pairs", "random triples"};
     std::ostringstream csv;
-    csv << "subset,method,triangulations,with_estimate,mean_3d_error,median_3d_error,p90_3d_error,max_3d_error,ok,degenerate,"
-           "behind_camera,outside_valid_region,not_certified,not_converged\n";
+    csv << "subset,method,triangulations,with_estimate,mean_3d_error,median_3d_error,p90_3d_error,max_3d_error,"
+        << fs::statusCsvColumns() << '\n';
     cv::FileStorage json;
-    if (!jsonPath.empty()) {
-        json.open(jsonPath, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
+    fs::openJson(json, jsonPath);
+    if (json.isOpened()) {
         json << "rms" << rms << "xi" << xi << "views_kept" << V << "samples" << samples << "seed" << static_cast<double>(seed)
              << "results" << "[";
     }
@@ -245,8 +165,8 @@ int main(int argc, char** argv) {
     for (int si = 0; si < 3; ++si) {
         for (const auto& m : methods) {
             ft::TriangulationParams params;
-            params.method = m.second;
-            Summary sum;
+            params.method = m.code;
+            fs::ErrorSummary sum;
             for (size_t k = 0; k < subsets[si].size(); ++k) {
                 const int j = si == 0 ? static_cast<int>(k) : static_cast<int>(k) / std::max(samples, 1);
                 std::vector<ft::Camera> sc;
@@ -257,34 +177,23 @@ int main(int argc, char** argv) {
                 ++sum.statuses[r.status];
                 if (std::isfinite(r.point[0])) sum.errors.push_back(cv::norm(r.point - obj[0].at<cv::Vec3d>(j)));
             }
-            std::printf("  %-15s %-10s %7d %11.6f %11.6f %11.6f %11.6f  %s\n", subsetNames[si], m.first.c_str(), sum.tried,
-                        sum.mean(), sum.quantile(0.5), sum.quantile(0.9), sum.quantile(1.0), sum.statusText().c_str());
-            auto sc = [&](int code) { return sum.statuses.count(code) ? sum.statuses.at(code) : 0; };
-            csv << subsetNames[si] << ',' << m.first << ',' << sum.tried << ',' << sum.errors.size() << ',' << sum.mean() << ','
-                << sum.quantile(0.5) << ',' << sum.quantile(0.9) << ',' << sum.quantile(1.0) << ',' << sc(ft::STATUS_OK) << ','
-                << sc(ft::STATUS_DEGENERATE) << ',' << sc(ft::STATUS_BEHIND_CAMERA) << ','
-                << sc(ft::STATUS_OUTSIDE_VALID_REGION) << ',' << sc(ft::STATUS_NOT_CERTIFIED) << ','
-                << sc(ft::STATUS_NOT_CONVERGED) << '\n';
+            std::printf("  %-15s %-10s %7d %11.6f %11.6f %11.6f %11.6f  %s\n", subsetNames[si], m.name.c_str(), sum.tried,
+                        sum.mean(), sum.quantile(0.5), sum.quantile(0.9), sum.quantile(1.0),
+                        fs::statusText(sum.statuses).c_str());
+            csv << subsetNames[si] << ',' << m.name << ',' << sum.tried << ',' << sum.errors.size() << ',' << sum.mean() << ','
+                << sum.quantile(0.5) << ',' << sum.quantile(0.9) << ',' << sum.quantile(1.0) << ',';
+            fs::writeStatusColumns(csv, sum.statuses);
+            csv << '\n';
             if (json.isOpened()) {
-                json << "{" << "subset" << subsetNames[si] << "method" << m.first << "triangulations" << sum.tried
+                json << "{" << "subset" << subsetNames[si] << "method" << m.name << "triangulations" << sum.tried
                      << "mean_3d_error" << sum.mean() << "median_3d_error" << sum.quantile(0.5) << "max_3d_error"
-                     << sum.quantile(1.0) << "status_counts" << "{";
-                for (const auto& kv : sum.statuses) json << ft::statusToString(kv.first) << kv.second;
-                json << "}" << "}";
+                     << sum.quantile(1.0);
+                fs::writeStatusJson(json, sum.statuses);
+                json << "}";
             }
         }
     }
-    if (json.isOpened()) {
-        json << "]";
-        json.release();
-    }
-    if (!csvPath.empty()) {
-        std::ofstream f(csvPath);
-        if (!f) {
-            std::fprintf(stderr, "omnidir_chessboard: cannot write %s\n", csvPath.c_str());
-            return 1;
-        }
-        f << csv.str();
-    }
+    fs::closeJsonList(json);
+    if (!fs::writeTextFile("omnidir_chessboard", csvPath, csv.str())) return 1;
     return 0;
 }

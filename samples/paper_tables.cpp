@@ -15,8 +15,10 @@
 #include <opencv2/core/utility.hpp>
 
 #include "opencv2/fisheyetri.hpp"
+#include "sample_util.hpp"
 
 namespace ft = cv::fisheyetri;
+namespace fs = fisheyetri_samples;
 
 namespace {
 
@@ -63,6 +65,10 @@ struct Options {
     bool outlierPerEta = false;
     uint64_t seed = 2014;
 };
+
+// Tables I-II and V-VI add the calibration error --table1-ce to every cell: a value we fitted (with
+// eta_CE = 0 the errors are ten times below the papers' rows), not one the papers give.
+bool usesTable1Ce(const Protocol& p) { return p.name == "I" || p.name == "V"; }
 
 ft::SyntheticSettings settingsFor(const Protocol& p, int n, double level, const Options& o) {
     const double table1Ce = o.table1Ce;
@@ -179,18 +185,21 @@ int main(int argc, char** argv) {
     const int thisMethod = useSdp ? ft::METHOD_SDP : ft::METHOD_LOCAL;
     std::ostringstream csv;
     csv << "table,n,level,method,mean_3d_error,mean_reprojection_error_px,mean_reprojection_vs_truth_px,paper_3d,"
-           "paper_reprojection,exact_rate,median_time_us,not_ok,systems\n";
+           "paper_reprojection,exact_rate,median_time_us,not_ok,systems,calibration_error\n";
     cv::FileStorage json;
-    if (!jsonPath.empty()) json.open(jsonPath, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
+    fs::openJson(json, jsonPath);
     if (json.isOpened()) json << "cells" << "[";
 
-    std::printf("fisheyetri paper tables: %d systems per cell, seed %llu, eta_CE in Tables I/II/V/VI = %g%%\n",
+    std::printf("fisheyetri paper tables: %d systems per cell, seed %llu, eta_CE in Tables I/II/V/VI = %g%% (fitted)\n",
                 systems, static_cast<unsigned long long>(seed), table1Ce);
     std::printf("'this' is %s; 'paper' rows are Chesi's numbers. Reprojection errors: against the given cameras and\n"
                 "pixels, and 'vs truth' against the true cameras and noise-free pixels.\n", useSdp ? "METHOD_SDP" : "METHOD_LOCAL");
     for (const Protocol& p : paperProtocols()) {
         if (tables.find("," + p.name + ",") == std::string::npos) continue;
         std::printf("\n%s\n", p.title.c_str());
+        if (usesTable1Ce(p))
+            std::printf("  with calibration error eta_CE = %g%% in every cell (--table1-ce: a fitted parameter, not "
+                        "given by the paper)\n", table1Ce);
         for (size_t vi = 0; vi < p.views.size(); ++vi) {
             const int n = p.views[vi];
             std::map<int, std::vector<Cell>> cells;
@@ -233,32 +242,23 @@ int main(int argc, char** argv) {
                     const auto& reprojTable = isThis ? p.paperReprojThis : p.paperReprojAlg;
                     const double paperReproj = (reprojTable.empty() || !(isThis || isAlg)) ? nan : reprojTable[vi][l];
                     const double exactRate = static_cast<double>(c.exact) / systems;
+                    const double etaCe = settingsFor(p, n, kLevels[l], opts).calibrationError;
                     csv << p.name << ',' << n << ',' << kLevels[l] << ',' << m.second << ',' << c.err3d << ','
                         << c.reproj << ',' << c.reprojTrue << ',' << paper3d << ',' << paperReproj << ',' << exactRate << ','
-                        << c.medianUs << ',' << c.failures << ',' << systems << '\n';
+                        << c.medianUs << ',' << c.failures << ',' << systems << ',' << etaCe << '\n';
                     if (json.isOpened()) {
                         json << "{" << "table" << p.name << "n" << n << "level" << kLevels[l] << "method" << m.second
                              << "mean_3d_error" << c.err3d << "mean_reprojection_error_px" << c.reproj
                              << "mean_reprojection_vs_truth_px" << c.reprojTrue << "paper_3d" << paper3d
                              << "paper_reprojection" << paperReproj << "exact_rate" << exactRate
-                             << "median_time_us" << c.medianUs << "not_ok" << c.failures << "}";
+                             << "median_time_us" << c.medianUs << "not_ok" << c.failures << "calibration_error"
+                             << etaCe << "}";
                     }
                 }
             }
         }
     }
-    if (json.isOpened()) {
-        json << "]";
-        json.release();
-    }
-    if (!csvPath.empty()) {
-        FILE* f = std::fopen(csvPath.c_str(), "w");
-        if (!f) {
-            std::fprintf(stderr, "paper_tables: cannot write %s\n", csvPath.c_str());
-            return 1;
-        }
-        std::fputs(csv.str().c_str(), f);
-        std::fclose(f);
-    }
+    fs::closeJsonList(json);
+    if (!fs::writeTextFile("paper_tables", csvPath, csv.str())) return 1;
     return 0;
 }

@@ -15,14 +15,13 @@
 //     eta = 1 for both, the rotation perturbed through its rotation vector.
 //  5. Each point triangulated from every view that sees it (triangulatePoints, NaN where unseen).
 //
-//   wadham [--data=DIR] [--protocols=TAC,MVA] [--methods=auto] [--seed=2014] [--trials=1]
+//   wadham [--data=DIR] [--protocols=TAC,MVA] [--methods=all] [--seed=2014] [--trials=1]
 //          [--shift=0.25] [--xi=0.5] [--k-scale=1] [--truth=dlt] [--csv=out.csv] [--json=out.json]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -32,113 +31,22 @@
 #include <opencv2/core/utility.hpp>
 
 #include "opencv2/fisheyetri.hpp"
+#include "sample_util.hpp"
 
 namespace ft = cv::fisheyetri;
-
-#ifndef FISHEYETRI_DATA_DIR
-#define FISHEYETRI_DATA_DIR "data"
-#endif
+namespace fs = fisheyetri_samples;
 
 namespace {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Every method the library may offer. The default (--methods=auto) runs those available in this
-// build (a probe call succeeds); a new method is one line here.
-const std::vector<std::pair<std::string, int>> kMethods{
-    {"LOCAL", ft::METHOD_LOCAL},
-    {"ALGEBRAIC", ft::METHOD_ALGEBRAIC},
-    {"SDP", ft::METHOD_SDP},
-};
-
-bool methodAvailable(int method) {
-    ft::TriangulationParams p;
-    p.method = method;
-    try {
-        const ft::Camera a(cv::Matx33d::eye(), cv::noArray(), 0.5), b(cv::Matx33d::eye(), cv::noArray(), 0.5,
-                                                                      cv::Vec3d(0, 0, 0), cv::Vec3d(-1, 0, 0));
-        ft::triangulate({a, b}, std::vector<cv::Point2d>{{0.1, 0.0}, {-0.1, 0.0}}, p);
-        return true;
-    } catch (const cv::Exception&) {
-        return false;
-    }
-}
-
-std::vector<std::pair<std::string, int>> parseMethods(const std::string& arg) {
-    std::vector<std::pair<std::string, int>> out;
-    if (arg == "auto" || arg.empty()) {
-        for (const auto& m : kMethods)
-            if (methodAvailable(m.second)) out.push_back(m);
-        return out;
-    }
-    std::stringstream ss(arg);
-    std::string name;
-    while (std::getline(ss, name, ',')) {
-        std::transform(name.begin(), name.end(), name.begin(), ::toupper);
-        bool found = false;
-        for (const auto& m : kMethods)
-            if (m.first == name) {
-                if (!methodAvailable(m.second))
-                    CV_Error(cv::Error::StsBadArg, "method '" + name + "' is not available in this build");
-                out.push_back(m), found = true;
-            }
-        if (!found) CV_Error(cv::Error::StsBadArg, "unknown method '" + name + "'");
-    }
-    return out;
-}
-
-// The seeded uniform generator of src/synthetic.cpp (raw mt19937_64 bits: the same on every platform).
-class Uniform {
-public:
-    Uniform(uint64_t seed, uint64_t index) {
-        std::seed_seq seq{static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32),
-                          static_cast<uint32_t>(index), static_cast<uint32_t>(index >> 32), 0x5eedu};
-        gen_.seed(seq);
-    }
-    double operator()() { return static_cast<double>(gen_() >> 11) * 0x1.0p-53; }
-    double in(double lo, double hi) { return lo + (hi - lo) * (*this)(); }
-    double factor(double percent) { return 1.0 + percent / 100.0 * (2.0 * (*this)() - 1.0); }
-
-private:
-    std::mt19937_64 gen_;
-};
-
+// The rotation nearest to M in the Frobenius norm: the SVD polar factor, with det +1.
 cv::Matx33d nearestRotation(const cv::Matx33d& M) {
-    cv::SVD svd(cv::Mat(M), cv::SVD::FULL_UV);
-    cv::Mat R = svd.u * svd.vt;
-    if (cv::determinant(R) < 0) {
-        cv::Mat D = cv::Mat::eye(3, 3, CV_64F);
-        D.at<double>(2, 2) = -1;
-        R = svd.u * D * svd.vt;
-    }
-    return cv::Matx33d(reinterpret_cast<const double*>(R.data));
-}
-
-// The calibration error of the synthetic protocol (src/synthetic.cpp), applied to one camera.
-ft::Camera corruptCalibration(const ft::Camera& c, double etaCePercent, bool rotationAngles, Uniform& u) {
-    const double e = etaCePercent;
-    cv::Matx33d K = c.K;
-    K(0, 0) *= u.factor(e);
-    K(1, 1) *= u.factor(e);
-    K(0, 2) *= u.factor(e);
-    K(1, 2) *= u.factor(e);
-    K(0, 1) *= u.factor(e);  // "all the entries of K"; the skew is ~0 here anyway
-    const double xi = c.xi * u.factor(e);
-    const cv::Vec3d ctr = c.center();
-    const cv::Vec3d cHat(ctr[0] * u.factor(e), ctr[1] * u.factor(e), ctr[2] * u.factor(e));
-    const cv::Matx33d O = c.R_world_from_cam();  // the papers' O_i (camera -> world)
-    cv::Matx33d OHat;
-    if (!rotationAngles) {
-        for (int k = 0; k < 9; ++k) OHat.val[k] = O.val[k] * u.factor(e);
-        OHat = nearestRotation(OHat);
-    } else {
-        cv::Vec3d r;
-        cv::Rodrigues(O, r);
-        for (int k = 0; k < 3; ++k) r[k] *= u.factor(e);
-        cv::Rodrigues(r, OHat);
-    }
-    const cv::Matx33d R = OHat.t();
-    return ft::Camera(K, c.D, xi, R, -(R * cHat), c.imageSize);
+    cv::Matx33d U, Vt;
+    cv::Matx31d w;
+    cv::SVD::compute(M, w, U, Vt);
+    const double s = cv::determinant(U * Vt) < 0 ? -1.0 : 1.0;
+    return U * cv::Matx33d(1, 0, 0, 0, 1, 0, 0, 0, s) * Vt;
 }
 
 struct View {
@@ -226,7 +134,7 @@ cv::Vec3d dlt(const std::vector<cv::Matx34d>& Ps, const std::vector<cv::Vec2d>& 
 struct Stats {
     double err3d = 0, reproj = 0, reprojTrue = 0;
     int count = 0;
-    std::map<int, int> statuses;
+    fs::StatusCounts<int> statuses;
     std::map<int, std::pair<double, int>> err3dByViews;  // views -> (sum, count)
 };
 
@@ -241,13 +149,13 @@ struct Protocol {
 
 int main(int argc, char** argv) {
     const cv::String keys =
-        "{help h    |        | print this help}"
+        std::string("{help h    |        | print this help}"
         "{data      | " FISHEYETRI_DATA_DIR "/vgg-wadham-college | folder with 00N.P, 00N.corners, nview-corners, p3d}"
         "{protocols | TAC,MVA | TAC (eta_IN = eta_CE = 0.2, rotation entries), MVA (eta = 1, rotation vector), CUSTOM (--eta-in, --eta-ce)}"
         "{eta-in    | 0.2    | CUSTOM protocol: image noise eta_IN (px)}"
         "{eta-ce    | 0.0    | CUSTOM protocol: calibration error eta_CE (percent)}"
-        "{rotation  | entries | CUSTOM protocol: rotation perturbation, entries (TAC) or angles (MVA)}"
-        "{methods   | auto   | comma-separated methods (LOCAL, ALGEBRAIC, SDP); auto = those available}"
+        "{rotation  | entries | CUSTOM protocol: rotation perturbation, entries (TAC) or angles (MVA)}") +
+        fs::methodsKey() +
         "{seed      | 2014   | seed of the corruption (trial t uses stream (seed, t))}"
         "{trials    | 1      | corruption draws; > 1 prints the mean and spread over draws}"
         "{shift     | 0.25   | centre moved along the optical axis by shift * median depth of the view (> 0: toward the scene)}"
@@ -279,13 +187,8 @@ int main(int argc, char** argv) {
                              "0 <= --eta-ce < 100, --rotation=entries|angles\n");
         return 2;
     }
-    std::vector<std::pair<std::string, int>> methods;
-    try {
-        methods = parseMethods(methodsArg);
-    } catch (const cv::Exception& e) {
-        std::fprintf(stderr, "wadham: %s (known: LOCAL, ALGEBRAIC, SDP)\n", e.err.c_str());
-        return 2;
-    }
+    std::vector<fs::NamedMethod> methods;
+    if (!fs::parseMethodsArg("wadham", methodsArg, methods)) return 2;
 
     // ---- 1. the perspective views and the tracks
     const int V = 5;
@@ -450,7 +353,7 @@ int main(int argc, char** argv) {
          etaCe, rotationArg == "angles", kNaN, kNaN, kNaN, kNaN},
     };
     std::printf("methods:");
-    for (const auto& m : methods) std::printf(" %s", m.first.c_str());
+    for (const auto& m : methods) std::printf(" %s", m.name.c_str());
     std::printf("; 'paper this' is Chesi's certified optimum of the same criterion as LOCAL and SDP\n");
     std::printf("seed %llu, %d trial(s); 3-D error in p3d units; reprojection: given (corrupted) cameras vs given (noisy) "
                 "pixels, and 'vs truth': true cameras vs noise-free pixels\n",
@@ -458,11 +361,11 @@ int main(int argc, char** argv) {
 
     std::ostringstream csv;
     csv << "protocol,method,trials,seed,shift,xi,k_scale,mean_3d_error,std_3d_over_trials,mean_reprojection_px,"
-           "mean_reprojection_vs_truth_px,paper_3d,paper_reprojection,points_with_estimate,ok,degenerate,behind_camera,"
-           "outside_valid_region,not_certified,not_converged,err3d_2views,err3d_3views,err3d_4views,err3d_5views\n";
+           "mean_reprojection_vs_truth_px,paper_3d,paper_reprojection,points_with_estimate,"
+        << fs::statusCsvColumns() << ",err3d_2views,err3d_3views,err3d_4views,err3d_5views\n";
     cv::FileStorage json;
-    if (!jsonPath.empty()) {
-        json.open(jsonPath, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
+    fs::openJson(json, jsonPath);
+    if (json.isOpened()) {
         json << "seed" << static_cast<double>(seed) << "trials" << trials << "shift" << shift << "xi" << xi << "k_scale"
              << kScale << "truth" << truthMode << "results" << "[";
     }
@@ -470,16 +373,18 @@ int main(int argc, char** argv) {
         if (protocolsArg.find("," + pr.name + ",") == std::string::npos) continue;
         std::map<std::string, std::vector<Stats>> perTrial;
         for (int t = 0; t < trials; ++t) {
-            Uniform u(seed, static_cast<uint64_t>(t));
+            ft::SyntheticRandom u(seed, static_cast<uint64_t>(t));
+            const int rotation = pr.rotationAngles ? ft::ROTATION_ANGLES : ft::ROTATION_ENTRIES_REORTHONORMALIZED;
             std::vector<ft::Camera> cams;
-            for (const ft::Camera& c : trueCams) cams.push_back(corruptCalibration(c, pr.etaCe, pr.rotationAngles, u));
+            // "All the entries of K": the skew too (it is ~0 here).
+            for (const ft::Camera& c : trueCams) cams.push_back(ft::perturbCalibration(c, pr.etaCe, rotation, u, true));
             cv::Mat px = truePx.clone();
             for (int p = 0; p < P; ++p)
                 for (int k = 0; k < 2 * V; ++k)
-                    if (!std::isnan(px.at<double>(p, k))) px.at<double>(p, k) += u.in(-pr.etaIn, pr.etaIn);
+                    if (!std::isnan(px.at<double>(p, k))) px.at<double>(p, k) += u.uniform(-pr.etaIn, pr.etaIn);
             for (const auto& m : methods) {
                 ft::TriangulationParams params;
-                params.method = m.second;
+                params.method = m.code;
                 const std::vector<ft::TriangulationResult> res = ft::triangulatePoints(cams, px, params);
                 Stats s;
                 for (int p = 0; p < P; ++p) {
@@ -509,16 +414,16 @@ int main(int argc, char** argv) {
                     ++s.count;
                 }
                 if (s.count) s.err3d /= s.count, s.reproj /= s.count, s.reprojTrue /= s.count;
-                perTrial[m.first].push_back(s);
+                perTrial[m.name].push_back(s);
             }
         }
         std::printf("\n%s\n", pr.title.c_str());
         std::printf("  %-10s %10s %10s %8s %10s %10s %10s %8s  %s\n", "method", "3-D err", "paper 3-D", "+-trials", "reproj px",
                     "vs truth", "paper rep", "points", "statuses");
         for (const auto& m : methods) {
-            const std::vector<Stats>& st = perTrial[m.first];
+            const std::vector<Stats>& st = perTrial[m.name];
             double e = 0, e2 = 0, rp = 0, rt = 0;
-            std::map<int, double> statusMean;
+            fs::StatusCounts<double> statusMean;
             std::map<int, std::pair<double, int>> byViews;
             for (const Stats& s : st) {
                 e += s.err3d, e2 += s.err3d * s.err3d, rp += s.reproj, rt += s.reprojTrue;
@@ -529,13 +434,12 @@ int main(int argc, char** argv) {
             const double n = static_cast<double>(st.size());
             e /= n, rp /= n, rt /= n;
             const double sd = st.size() > 1 ? std::sqrt(std::max(0.0, (e2 / n - e * e) * n / (n - 1))) : kNaN;
-            const bool isAlg = m.second == ft::METHOD_ALGEBRAIC;
+            for (auto& kv : statusMean) kv.second /= n;
+            const bool isAlg = m.code == ft::METHOD_ALGEBRAIC;
             const double paper3d = isAlg ? pr.paperAlg3d : pr.paperThis3d;
             const double paperRep = isAlg ? pr.paperAlgReproj : pr.paperThisReproj;
-            std::string statuses;
-            for (const auto& kv : statusMean)
-                statuses += cv::format("%s%s %g", statuses.empty() ? "" : ", ", ft::statusToString(kv.first), kv.second / n);
-            std::printf("  %-10s %10.4f %10.4f %8s %10.4f %10.4f %10s %8d  %s\n", m.first.c_str(), e, paper3d,
+            const std::string statuses = fs::statusText(statusMean);
+            std::printf("  %-10s %10.4f %10.4f %8s %10.4f %10.4f %10s %8d  %s\n", m.name.c_str(), e, paper3d,
                         std::isnan(sd) ? "-" : cv::format("%.4f", sd).c_str(), rp, rt,
                         std::isnan(paperRep) ? "-" : cv::format("%.3f", paperRep).c_str(), st.back().count, statuses.c_str());
             std::string bv;
@@ -545,32 +449,20 @@ int main(int argc, char** argv) {
                 bv += cv::format("  %d views %.4f", kv.first, kv.second.first / kv.second.second);
             }
             std::printf("  %-10s 3-D error by views seen:%s\n", "", bv.c_str());
-            auto sc = [&](int code) { return statusMean.count(code) ? statusMean[code] / n : 0.0; };
-            csv << pr.name << ',' << m.first << ',' << trials << ',' << seed << ',' << shift << ',' << xi << ',' << kScale << ','
-                << e << ',' << sd << ',' << rp << ',' << rt << ',' << paper3d << ',' << paperRep << ',' << st.back().count << ','
-                << sc(ft::STATUS_OK) << ',' << sc(ft::STATUS_DEGENERATE) << ',' << sc(ft::STATUS_BEHIND_CAMERA) << ','
-                << sc(ft::STATUS_OUTSIDE_VALID_REGION) << ',' << sc(ft::STATUS_NOT_CERTIFIED) << ','
-                << sc(ft::STATUS_NOT_CONVERGED) << ',' << bvv[2] << ',' << bvv[3] << ',' << bvv[4] << ',' << bvv[5] << '\n';
+            csv << pr.name << ',' << m.name << ',' << trials << ',' << seed << ',' << shift << ',' << xi << ',' << kScale << ','
+                << e << ',' << sd << ',' << rp << ',' << rt << ',' << paper3d << ',' << paperRep << ',' << st.back().count << ',';
+            fs::writeStatusColumns(csv, statusMean);
+            csv << ',' << bvv[2] << ',' << bvv[3] << ',' << bvv[4] << ',' << bvv[5] << '\n';
             if (json.isOpened()) {
-                json << "{" << "protocol" << pr.name << "method" << m.first << "mean_3d_error" << e << "mean_reprojection_px"
+                json << "{" << "protocol" << pr.name << "method" << m.name << "mean_3d_error" << e << "mean_reprojection_px"
                      << rp << "mean_reprojection_vs_truth_px" << rt << "paper_3d" << paper3d << "points_with_estimate"
-                     << st.back().count << "status_counts" << "{";
-                for (const auto& kv : statusMean) json << ft::statusToString(kv.first) << kv.second / n;
-                json << "}" << "}";
+                     << st.back().count;
+                fs::writeStatusJson(json, statusMean);
+                json << "}";
             }
         }
     }
-    if (json.isOpened()) {
-        json << "]";
-        json.release();
-    }
-    if (!csvPath.empty()) {
-        std::ofstream f(csvPath);
-        if (!f) {
-            std::fprintf(stderr, "wadham: cannot write %s\n", csvPath.c_str());
-            return 1;
-        }
-        f << csv.str();
-    }
+    fs::closeJsonList(json);
+    if (!fs::writeTextFile("wadham", csvPath, csv.str())) return 1;
     return 0;
 }

@@ -243,6 +243,15 @@ def makeSyntheticInstance(
     seed: int = 2014,
     index: int = 0,
 ) -> SyntheticInstance: ...
+def perturbCalibration(
+    cameras: Sequence[Camera],
+    calibrationError: float,
+    *,
+    rotationPerturbation: int = ...,
+    seed: int = 2014,
+    index: int = 0,
+    perturbSkew: bool = False,
+) -> list[Camera]: ...
 
 def setNumThreads(numThreads: int) -> None: ...
 def getNumThreads() -> int: ...

@@ -1,4 +1,4 @@
-// Bindings of synthetic.hpp: SyntheticInstance and makeSyntheticInstance (the papers' protocol).
+// Bindings of synthetic.hpp: SyntheticInstance, makeSyntheticInstance and perturbCalibration (the papers' protocol).
 #include <cstdio>
 #include <cstring>
 
@@ -124,6 +124,37 @@ void bindSynthetic(py::module_& m) {
         "every optical axis. rotationPerturbation: ROTATION_ENTRIES_REORTHONORMALIZED (TAC 2014) or\n"
         "ROTATION_ANGLES (MVA 2013). seed: base seed (0 <= seed < 2**64). index: the instance number.\n\n"
         "Raises fisheyetri.error on bad settings.");
+
+    m.def(
+        "perturbCalibration",
+        [](py::handle cameras, py::handle calibrationError, py::handle rotationPerturbation, py::handle seed,
+           py::handle index, py::handle perturbSkew) {
+            const char* where = "perturbCalibration";
+            const std::vector<ft::Camera> cams = camerasOf(cameras, where, "cameras");
+            const double e = asDouble(calibrationError, where, "calibrationError");
+            const int rot = asInt(rotationPerturbation, where, "rotationPerturbation");
+            const uint64_t s = asUInt64(seed, where, "seed"), k = asUInt64(index, where, "index");
+            const bool skew = asBool(perturbSkew, where, "perturbSkew");
+            std::vector<ft::Camera> out;
+            {
+                py::gil_scoped_release release;
+                out = ft::perturbCalibration(cams, e, rot, s, k, skew);
+            }
+            return out;
+        },
+        py::arg("cameras"), py::arg("calibrationError"), py::kw_only(),
+        py::arg("rotationPerturbation") = static_cast<int>(ft::ROTATION_ENTRIES_REORTHONORMALIZED),
+        py::arg("seed") = d.seed, py::arg("index") = 0, py::arg("perturbSkew") = false,
+        "perturbCalibration(cameras, calibrationError, *, rotationPerturbation=ROTATION_ENTRIES_REORTHONORMALIZED,\n"
+        "                   seed=2014, index=0, perturbSkew=False) -> list[Camera]\n\n"
+        "The synthetic protocol's calibration error applied to a rig (Chesi TAC 2014 Sec. IV-A, MVA 2013\n"
+        "Sec. 3.1), deterministic in (cameras, settings, seed, index) on every platform.\n\n"
+        "cameras: n >= 1 true cameras. calibrationError: eta_CE in percent, in [0, 100): fx, fy, cx, cy (and the\n"
+        "skew K[0, 1] when perturbSkew), xi, each centre entry and the orientation are multiplied by independent\n"
+        "factors uniform in [1 - eta_CE/100, 1 + eta_CE/100]. rotationPerturbation: ROTATION_ENTRIES_REORTHONORMALIZED\n"
+        "(every entry, then the nearest rotation; TAC 2014) or ROTATION_ANGLES (the rotation vector; MVA 2013).\n"
+        "seed, index: the random stream (0 <= both < 2**64). D and imageSize are kept.\n\n"
+        "Returns the n perturbed cameras in order. Raises fisheyetri.error on bad arguments.");
 }
 
 }  // namespace fisheyetri_py
