@@ -41,14 +41,10 @@ int main(int argc, char** argv) {
         "{seed      | 2015  | seed of the random view subsets}"
         "{flags     | 0     | cv::omnidir::calibrate flags}"
         "{save-calibration |  | write the calibration (writeOmnidirCalibration) to this file}"
-        "{csv       |       | write the results as CSV}"
-        "{json      |       | write the results as JSON}";
+        + fs::outputKeys("the results");
     cv::CommandLineParser cli(argc, argv, keys);
     cli.about("Triangulates a real chessboard seen by an omnidirectional camera (opencv_contrib omnidir tutorial data).");
-    if (cli.has("help")) {
-        cli.printMessage();
-        return 0;
-    }
+    if (fs::helpPrinted(cli)) return 0;
     const std::string path = cli.get<std::string>("data"), csvPath = cli.get<std::string>("csv"),
                       jsonPath = cli.get<std::string>("json"), savePath = cli.get<std::string>("save-calibration");
     const int samples = cli.get<int>("samples"), flags = cli.get<int>("flags");

@@ -147,22 +147,18 @@ std::string fmtRow(const char* label, const std::vector<double>& v) {
 
 int main(int argc, char** argv) {
     const cv::String keys =
-        "{help h    |         | print this help}"
+        std::string("{help h    |         | print this help}"
         "{systems   | 500     | vision systems per cell (the papers: 500)}"
         "{seed      | 2014    | base seed of the generator}"
         "{tables    | I,III,V,MVA | which protocols to run (comma-separated: I, III, V, MVA)}"
         "{table1-ce | 1.0     | calibration error eta_CE (percent) present in Tables I, II, V, VI}"
         "{outlier-px | 100    | image noise (px) of the outlier camera in Tables V-VI}"
         "{outlier-per-eta | false | outlier noise = outlier-px * eta_IN instead of outlier-px}"
-        "{sdp       | true    | run METHOD_SDP as 'this' (false: METHOD_LOCAL, much faster)}"
-        "{csv       |         | write every cell as CSV to this file}"
-        "{json      |         | write every cell as JSON to this file}";
+        "{sdp       | true    | run METHOD_SDP as 'this' (false: METHOD_LOCAL, much faster)}") +
+        fs::outputKeys("every cell");
     cv::CommandLineParser cli(argc, argv, keys);
     cli.about("Reproduces the synthetic tables of Chesi 2013/2014 with fisheyetri.");
-    if (cli.has("help")) {
-        cli.printMessage();
-        return 0;
-    }
+    if (fs::helpPrinted(cli)) return 0;
     const int systems = cli.get<int>("systems");
     const uint64_t seed = static_cast<uint64_t>(cli.get<double>("seed"));
     const std::string tables = "," + cli.get<std::string>("tables") + ",";

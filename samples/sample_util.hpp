@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include "opencv2/fisheyetri.hpp"
 
@@ -100,6 +101,19 @@ inline bool parseMethodsArg(const char* program, const std::string& arg, std::ve
 // The help line of --methods, default "all".
 inline std::string methodsKey() {
     return "{methods   | all   | comma-separated methods (" + methodNames() + "); all = every one available}";
+}
+
+// The options every sample ends with: --csv and --json (`what`: "the results", "every cell").
+inline std::string outputKeys(const char* what) {
+    return cv::format("{csv       |       | write %s as CSV to this file}"
+                      "{json      |       | write %s as JSON to this file}", what, what);
+}
+
+// True, once the help is printed, when --help was given.
+inline bool helpPrinted(const cv::CommandLineParser& cli) {
+    if (!cli.has("help")) return false;
+    cli.printMessage();
+    return true;
 }
 
 // ---- summaries

@@ -162,14 +162,10 @@ int main(int argc, char** argv) {
         "{xi        | 0.5    | xi of the generalized cameras}"
         "{k-scale   | 1.0    | generalized cameras' fx, fy = k-scale * the perspective ones (cx, cy kept)}"
         "{truth     | dlt    | true points: dlt (standard perspective DLT), local (METHOD_LOCAL, xi = 0) or p3d (VGG's)}"
-        "{csv       |        | write the results as CSV}"
-        "{json      |        | write the results as JSON}";
+        + fs::outputKeys("the results");
     cv::CommandLineParser cli(argc, argv, keys);
     cli.about("The Wadham College real-data experiment of Chesi (TAC 2014 Sec. IV-B, MVA 2013 Sec. 3.2).");
-    if (cli.has("help")) {
-        cli.printMessage();
-        return 0;
-    }
+    if (fs::helpPrinted(cli)) return 0;
     const std::string dir = cli.get<std::string>("data"), protocolsArg = "," + cli.get<std::string>("protocols") + ",";
     const uint64_t seed = static_cast<uint64_t>(cli.get<double>("seed"));
     const int trials = cli.get<int>("trials");

@@ -49,7 +49,7 @@ def test_sample_method_parser_knows_every_method_and_auto_is_method_auto():
     assert parse_methods("all") == ["SDP", "LOCAL", "ALGEBRAIC", "AUTO"]
     assert parse_methods(" auto,Local ") == ["AUTO", "LOCAL"]
     assert method_code("auto") == ft.METHOD_AUTO and method_code("sdp") == ft.METHOD_SDP
-    with pytest.raises(ValueError, match="unknown method 'nope'"):
+    with pytest.raises(ValueError, match="unknown method 'NOPE'"):
         parse_methods("sdp,nope")
 
 
