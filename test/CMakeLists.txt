@@ -12,6 +12,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_rays.cpp
   test_params.cpp
   test_triangulate_rays.cpp
+  test_synthetic.cpp
 )
 add_executable(fisheyetri_test ${FISHEYETRI_TEST_SOURCES})
 target_link_libraries(fisheyetri_test PRIVATE fisheyetri GTest::gtest)
