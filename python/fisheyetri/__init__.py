@@ -1,8 +1,8 @@
 """fisheyetri: certified triangulation in generalized (unified-model / fisheye) cameras.
 
 Python bindings of the C++ module cv::fisheyetri, with cv2-like conventions: the C++ names
-(``triangulate``, ``triangulatePoints``, ``liftPoints``, ``projectPoints``, ``Camera``,
-``makeSyntheticInstance``), UPPER_CASE constants, numpy arrays in and out, and
+(``triangulate``, ``triangulateRays``, ``triangulatePoints``, ``liftPoints``, ``projectPoints``,
+``Camera``, ``TriangulationParams``, ``makeSyntheticInstance``), UPPER_CASE constants, numpy arrays in and out, and
 ``fisheyetri.error`` (the C++ ``cv::Exception``) on misuse.
 
 >>> import fisheyetri as ft
@@ -34,8 +34,10 @@ from ._core import (
     STATUS_OK,
     STATUS_OUTSIDE_VALID_REGION,
     Camera,
+    SolverInfo,
     SyntheticInstance,
     TriangulationBatch,
+    TriangulationParams,
     TriangulationResult,
     __version__,
     error,
@@ -50,6 +52,7 @@ from ._core import (
     statusToString,
     triangulate,
     triangulatePoints,
+    triangulateRays,
     writeOmnidirCalibration,
 )
 
@@ -75,8 +78,10 @@ __all__ = [
     "STATUS_NOT_CONVERGED",
     "STATUS_OK",
     "STATUS_OUTSIDE_VALID_REGION",
+    "SolverInfo",
     "SyntheticInstance",
     "TriangulationBatch",
+    "TriangulationParams",
     "TriangulationResult",
     "__version__",
     "error",
@@ -91,12 +96,6 @@ __all__ = [
     "statusToString",
     "triangulate",
     "triangulatePoints",
+    "triangulateRays",
     "writeOmnidirCalibration",
 ]
-
-try:  # the SDP solver's report, present when the C++ library provides METHOD_SDP's SolverInfo
-    from ._core import SolverInfo
-except ImportError:  # pragma: no cover - depends on the C++ library's version
-    pass
-else:
-    __all__.append("SolverInfo")

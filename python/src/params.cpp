@@ -1,197 +1,179 @@
-// Keyword arguments -> TriangulationParams, and the optional SolverInfo (see params.hpp).
+// TriangulationParams and SolverInfo from their field tables (see params.hpp).
 #include "params.hpp"
-
-#include <cstdio>
-#include <type_traits>
-#include <utility>
 
 namespace fisheyetri_py {
 
 namespace ft = cv::fisheyetri;
+using ft::SolverInfo;
 using ft::TriangulationParams;
-using ft::TriangulationResult;
 
 namespace {
 
-// METHOD_SDP's settings (TriangulationParams) and report (TriangulationResult::solver).
-template <typename P, typename = void>
-struct HasSdpParams : std::false_type {};
-template <typename P>
-struct HasSdpParams<P, std::void_t<decltype(std::declval<P&>().sdpSparse), decltype(std::declval<P&>().certRelTol),
-                                   decltype(std::declval<P&>().certAbsTol), decltype(std::declval<P&>().sdpMaxIterations)>>
-    : std::true_type {};
+using P = TriangulationParams;
 
-template <typename R, typename = void>
-struct HasSolverInfo : std::false_type {};
-template <typename R>
-struct HasSolverInfo<R, std::void_t<decltype(std::declval<R&>().solver.statusName),
-                                    decltype(std::declval<R&>().solver.primalObjective),
-                                    decltype(std::declval<R&>().solver.dualObjective),
-                                    decltype(std::declval<R&>().solver.primalResidual),
-                                    decltype(std::declval<R&>().solver.dualResidual),
-                                    decltype(std::declval<R&>().solver.gap),
-                                    decltype(std::declval<R&>().solver.solveTime),
-                                    decltype(std::declval<R&>().solver.iterations),
-                                    decltype(std::declval<R&>().solver.status)>> : std::true_type {};
-
-template <typename P>
-struct Field {
-    const char* name;
-    const char* doc;
-    void (*set)(P&, py::handle, const char*);
-    std::string (*show)(const P&);
-};
-
-std::string showDouble(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof(buf), "%g", v);
-    return buf;
+std::string showMethod(int method) {
+    const std::string name = ft::methodToString(method);
+    return name == "UNKNOWN" ? std::to_string(method) : "METHOD_" + name;
 }
 
-template <typename P = TriangulationParams>
-std::vector<Field<P>> fields() {
-    std::vector<Field<P>> f = {
-        {"method", "METHOD_ALGEBRAIC, METHOD_LOCAL or METHOD_SDP",
-         [](P& p, py::handle v, const char* w) { p.method = asInt(v, w, "method"); },
-         [](const P& p) { return std::string(p.method == ft::METHOD_LOCAL ? "METHOD_LOCAL" : p.method == ft::METHOD_SDP ? "METHOD_SDP" : "METHOD_ALGEBRAIC"); }},
-        {"minDistanceRel", "the papers' eps: minimal distance from every centre, relative to the rig's size",
-         [](P& p, py::handle v, const char* w) { p.minDistanceRel = asDouble(v, w, "minDistanceRel"); },
-         [](const P& p) { return showDouble(p.minDistanceRel); }},
-        {"maxDistanceRel", "the papers' rho: maximal distance from the rig, relative to its size",
-         [](P& p, py::handle v, const char* w) { p.maxDistanceRel = asDouble(v, w, "maxDistanceRel"); },
-         [](const P& p) { return showDouble(p.maxDistanceRel); }},
-        {"degenerateTol", "lambda_min / lambda_max of the normal matrix below which the rays count as parallel",
-         [](P& p, py::handle v, const char* w) { p.degenerateTol = asDouble(v, w, "degenerateTol"); },
-         [](const P& p) { return showDouble(p.degenerateTol); }},
-        {"localXtolRel", "relative x tolerance of the local solver",
-         [](P& p, py::handle v, const char* w) { p.localXtolRel = asDouble(v, w, "localXtolRel"); },
-         [](const P& p) { return showDouble(p.localXtolRel); }},
-        {"localMaxIterations", "evaluation cap of the local solver",
-         [](P& p, py::handle v, const char* w) { p.localMaxIterations = asInt(v, w, "localMaxIterations"); },
-         [](const P& p) { return std::to_string(p.localMaxIterations); }},
-    };
-    if constexpr (HasSdpParams<P>::value) {
-        f.push_back({"sdpSparse", "METHOD_SDP: the correlatively sparse relaxation instead of the dense one",
-                     [](P& p, py::handle v, const char* w) { p.sdpSparse = asBool(v, w, "sdpSparse"); },
-                     [](const P& p) { return std::string(p.sdpSparse ? "True" : "False"); }});
-        f.push_back({"certRelTol", "METHOD_SDP: certified when f - f_lower <= max(certRelTol * f, certAbsTol)",
-                     [](P& p, py::handle v, const char* w) { p.certRelTol = asDouble(v, w, "certRelTol"); },
-                     [](const P& p) { return showDouble(p.certRelTol); }});
-        f.push_back({"certAbsTol", "METHOD_SDP: see certRelTol",
-                     [](P& p, py::handle v, const char* w) { p.certAbsTol = asDouble(v, w, "certAbsTol"); },
-                     [](const P& p) { return showDouble(p.certAbsTol); }});
-        f.push_back({"sdpMaxIterations", "METHOD_SDP: interior-point iteration cap",
-                     [](P& p, py::handle v, const char* w) { p.sdpMaxIterations = asInt(v, w, "sdpMaxIterations"); },
-                     [](const P& p) { return std::to_string(p.sdpMaxIterations); }});
-    }
-    return f;
-}
-
-template <typename R>
-void bindSolverInfoImpl(py::module_& m, py::class_<R>& result) {
-    if constexpr (HasSolverInfo<R>::value) {
-        using S = std::decay_t<decltype(std::declval<R&>().solver)>;
-        py::class_<S>(m, "SolverInfo", "What the embedded SDP solver reported (METHOD_SDP); status -1 when it did not run.")
-            .def_readonly("status", &S::status, "status -> int: the solver's status code; -1 = not run.")
-            .def_readonly("statusName", &S::statusName, "statusName -> str: the status by name ('NOT_RUN', ...).")
-            .def_readonly("iterations", &S::iterations, "iterations -> int: interior-point iterations.")
-            .def_readonly("primalObjective", &S::primalObjective, "primalObjective -> float (scaled units).")
-            .def_readonly("dualObjective", &S::dualObjective, "dualObjective -> float (scaled units).")
-            .def_readonly("primalResidual", &S::primalResidual, "primalResidual -> float.")
-            .def_readonly("dualResidual", &S::dualResidual, "dualResidual -> float.")
-            .def_readonly("gap", &S::gap, "gap -> float: the solver's duality gap.")
-            .def_readonly("solveTime", &S::solveTime, "solveTime -> float: seconds.")
-            .def("__repr__", [](const S& s) {
-                return "fisheyetri.SolverInfo(status=" + std::string(s.statusName) + ", iterations=" +
-                       std::to_string(s.iterations) + ", gap=" + showDouble(s.gap) + ")";
-            });
-        result.def_property_readonly("solver", [](const R& r) { return r.solver; },
-                                     "solver -> SolverInfo: the SDP solver's report (METHOD_SDP).");
-    } else {
-        (void)m;
-        (void)result;
-    }
-}
-
-template <typename R>
-py::object solverStateImpl(const R& r) {
-    if constexpr (HasSolverInfo<R>::value) {
-        const auto& s = r.solver;
-        return py::make_tuple(s.status, s.statusName, s.iterations, s.primalObjective, s.dualObjective,
-                              s.primalResidual, s.dualResidual, s.gap, s.solveTime);
-    } else {
-        (void)r;
-        return py::none();
-    }
-}
-
-template <typename R>
-void restoreSolverImpl(R& r, py::handle state) {
-    if constexpr (HasSolverInfo<R>::value) {
-        const char* where = "TriangulationResult.__setstate__";
-        if (state.is_none()) return;
-        py::tuple t = state.cast<py::tuple>();
-        if (t.size() != 9) fail(where, "solver state must be a 9-tuple");
-        auto& s = r.solver;
-        s.status = asInt(t[0], where, "solver.status");
-        s.statusName = py::str(t[1]);
-        s.iterations = asInt(t[2], where, "solver.iterations");
-        s.primalObjective = asDouble(t[3], where, "solver.primalObjective");
-        s.dualObjective = asDouble(t[4], where, "solver.dualObjective");
-        s.primalResidual = asDouble(t[5], where, "solver.primalResidual");
-        s.dualResidual = asDouble(t[6], where, "solver.dualResidual");
-        s.gap = asDouble(t[7], where, "solver.gap");
-        s.solveTime = asDouble(t[8], where, "solver.solveTime");
-    } else {
-        (void)r;
-        (void)state;
-    }
+/** A field's value as Python source: METHOD_* by name, floats as repr() writes them. */
+std::string showField(const P& p, const Field<P>& f) {
+    if (std::string(f.name) == "method") return showMethod(p.method);
+    return py::repr(getField(p, f)).cast<std::string>();
 }
 
 }  // namespace
 
+const std::vector<Field<P>>& paramFields() {
+    static const std::vector<Field<P>> table = {
+        {"method", &P::method,
+         "METHOD_AUTO (certified optimum at close to the algebraic method's speed), METHOD_SDP (the SOS/LMI "
+         "relaxation with its exactness test), METHOD_LOCAL (constrained local solver) or METHOD_ALGEBRAIC "
+         "(linear least squares)"},
+        {"minDistanceRel", &P::minDistanceRel,
+         "the papers' eps: minimal distance from every centre, relative to the rig's size, in [0, 1e-2)"},
+        {"maxDistanceRel", &P::maxDistanceRel,
+         "the papers' rho: maximal distance from the rig, relative to its size, in [10, 1e12]"},
+        {"degenerateTol", &P::degenerateTol,
+         "lambda_min / lambda_max of the normal matrix below which the rays count as parallel, in [0, 1)"},
+        {"localXtolRel", &P::localXtolRel, "relative x tolerance of the local solver, in [1e-16, 1e-2]"},
+        {"localMaxIterations", &P::localMaxIterations, "evaluation cap of the local solver, in [1, 100000]"},
+        {"sdpSparse", &P::sdpSparse, "METHOD_SDP: the correlatively sparse relaxation instead of the dense one"},
+        {"certRelTol", &P::certRelTol,
+         "METHOD_SDP: certified when f - f_lower <= max(certRelTol * f, certAbsTol), in [0, 1]"},
+        {"certAbsTol", &P::certAbsTol, "METHOD_SDP: see certRelTol, in [0, 1]"},
+        {"sdpMaxIterations", &P::sdpMaxIterations, "METHOD_SDP: interior-point iteration cap, in [1, 1000]"},
+        {"sdpTolerance", &P::sdpTolerance,
+         "METHOD_SDP: the solver's relative gap / infeasibility tolerance, in [1e-12, 1e-3]"},
+    };
+    return table;
+}
+
+const std::vector<Field<SolverInfo>>& solverFields() {
+    static const std::vector<Field<SolverInfo>> table = {
+        {"status", &SolverInfo::status, "the solver's status code; -1 = not run"},
+        {"statusName", &SolverInfo::statusName, "the status by name ('NOT_RUN', ...)"},
+        {"iterations", &SolverInfo::iterations, "interior-point iterations"},
+        {"primalObjective", &SolverInfo::primalObjective, "scaled units of the relaxation"},
+        {"dualObjective", &SolverInfo::dualObjective, "scaled units of the relaxation"},
+        {"primalResidual", &SolverInfo::primalResidual, "the solver's primal residual"},
+        {"dualResidual", &SolverInfo::dualResidual, "the solver's dual residual"},
+        {"gap", &SolverInfo::gap, "the solver's duality gap"},
+        {"solveTime", &SolverInfo::solveTime, "seconds"},
+    };
+    return table;
+}
+
 TriangulationParams paramsOf(const py::kwargs& kwargs, const char* where) {
-    static const std::vector<Field<TriangulationParams>> table = fields();
-    TriangulationParams p;
+    P p;
+    if (kwargs.contains("params")) {
+        py::handle given = kwargs["params"];
+        if (!given.is_none()) {
+            if (!py::isinstance<P>(given))
+                fail(where, "params must be a fisheyetri.TriangulationParams or None, got " +
+                                py::str(py::type::of(given).attr("__name__")).cast<std::string>());
+            p = given.cast<P>();
+        }
+    }
     for (const auto& item : kwargs) {
         const std::string key = py::str(item.first);
-        const Field<TriangulationParams>* field = nullptr;
-        for (const auto& f : table)
-            if (key == f.name) field = &f;
-        if (!field) {
-            std::string known;
-            for (const auto& f : table) known += (known.empty() ? "" : ", ") + std::string(f.name);
-            fail(where, "unknown keyword argument '" + key + "' (the settings are: " + known + ")");
-        }
-        field->set(p, item.second, where);
+        if (key == "params") continue;
+        const Field<P>* f = findField(paramFields(), key);
+        if (!f)
+            fail(where, "unknown keyword argument '" + key + "' (the settings are: params, " + fieldNames(paramFields()) + ")");
+        setField(p, *f, item.second, where);
     }
     return p;
 }
 
 std::string paramsSignature() {
-    const TriangulationParams defaults;
-    std::string s;
-    for (const auto& f : fields()) s += (s.empty() ? "" : ", ") + std::string(f.name) + "=" + f.show(defaults);
+    const P defaults;
+    std::string s = "params: TriangulationParams | None = None";
+    for (const auto& f : paramFields()) s += ", " + std::string(f.name) + ": " + typeName(f.member) + " = " + showField(defaults, f);
     return s;
 }
 
 std::string paramsDoc() {
-    const TriangulationParams defaults;
+    const P defaults;
     std::string s;
-    for (const auto& f : fields()) s += std::string(f.name) + ": " + f.doc + " (default " + f.show(defaults) + ").\n";
+    for (const auto& f : paramFields())
+        s += "  " + std::string(f.name) + " (" + typeName(f.member) + ", default " + showField(defaults, f) + "): " + f.doc + ".\n";
     return s;
 }
 
-std::vector<std::string> paramNames() {
-    std::vector<std::string> names;
-    for (const auto& f : fields()) names.emplace_back(f.name);
-    return names;
+void bindParams(py::module_& m) {
+    py::class_<SolverInfo> solver(m, "SolverInfo",
+                                  "What the embedded SDP solver reported (METHOD_SDP); status -1 when it did not run.");
+    for (const auto& f : solverFields())
+        solver.def_property_readonly(
+            f.name, [f](const SolverInfo& s) { return getField(s, f); },
+            (std::string(f.name) + " -> " + typeName(f.member) + ": " + f.doc + ".").c_str());
+    solver.def("__repr__", [](const SolverInfo& s) {
+        return "fisheyetri.SolverInfo(status=" + s.statusName + ", iterations=" + std::to_string(s.iterations) +
+               ", gap=" + py::repr(py::float_(s.gap)).cast<std::string>() + ")";
+    });
+
+    py::class_<P> cls(m, "TriangulationParams",
+                      ("Settings of triangulate(), triangulateRays() and triangulatePoints() (the C++ TriangulationParams).\n\n"
+                       "Every field is a keyword of the constructor and a read-write attribute; a value of the wrong\n"
+                       "type raises fisheyetri.error at once, a value out of range when check() or an entry point\n"
+                       "runs. Instances compare equal field by field, pickle and copy. Fields:\n" +
+                       paramsDoc())
+                          .c_str());
+    cls.def(py::init([](const py::args& args, const py::kwargs& kwargs) {
+                const char* where = "TriangulationParams";
+                if (!args.empty())
+                    fail(where, "takes keyword arguments only (got " + std::to_string(args.size()) + " positional)");
+                P p;
+                for (const auto& item : kwargs) {
+                    const std::string key = py::str(item.first);
+                    const Field<P>* f = findField(paramFields(), key);
+                    if (!f) fail(where, "unknown field '" + key + "' (the fields are: " + fieldNames(paramFields()) + ")");
+                    setField(p, *f, item.second, where);
+                }
+                return p;
+            }),
+            ("TriangulationParams(*, " + paramsSignature().substr(paramsSignature().find(", ") + 2) + ")\n\n" +
+             "Settings from keywords; the fields not given keep the C++ defaults.")
+                .c_str());
+    for (const auto& f : paramFields()) {
+        const std::string doc = std::string(f.name) + " -> " + typeName(f.member) + ": " + f.doc + " (default " +
+                                showField(P(), f) + ").";
+        cls.def_property(
+            f.name, py::cpp_function([f](const P& p) { return getField(p, f); }),
+            py::cpp_function([f](P& p, py::handle v) { setField(p, f, v, "TriangulationParams"); }), doc.c_str());
+    }
+    cls.def(
+           "check", [](const P& p) { p.check("TriangulationParams.check"); },
+           "check(self) -> None\n\n"
+           "Raises fisheyetri.error naming the first field out of its range (as every entry point does).")
+        .def("__repr__",
+             [](const P& p) {
+                 std::string s;
+                 for (const auto& f : paramFields()) s += (s.empty() ? "" : ", ") + std::string(f.name) + "=" + showField(p, f);
+                 return "fisheyetri.TriangulationParams(" + s + ")";
+             })
+        .def(
+            "__eq__",
+            [](const P& a, py::handle b) {
+                if (!py::isinstance<P>(b)) return false;
+                const P& other = b.cast<const P&>();
+                for (const auto& f : paramFields())
+                    if (!getField(a, f).equal(getField(other, f))) return false;
+                return true;
+            },
+            py::is_operator(), "__eq__(self, other: object) -> bool")
+        .def(
+            "__ne__",
+            [](const P& a, py::handle b) { return !py::cast(a).equal(b); }, py::is_operator(),
+            "__ne__(self, other: object) -> bool")
+        .def(py::pickle([](const P& p) { return stateOf(p, paramFields()); },
+                        [](const py::dict& state) {
+                            P p;
+                            restoreFields(p, paramFields(), state, "TriangulationParams.__setstate__");
+                            return p;
+                        }));
+    cls.attr("__hash__") = py::none();
 }
-
-void bindSolverInfo(py::module_& m, py::class_<TriangulationResult>& result) { bindSolverInfoImpl(m, result); }
-
-py::object solverState(const TriangulationResult& r) { return solverStateImpl(r); }
-
-void restoreSolver(TriangulationResult& r, py::handle state) { restoreSolverImpl(r, state); }
 
 }  // namespace fisheyetri_py

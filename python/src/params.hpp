@@ -1,35 +1,31 @@
-// TriangulationParams from keyword arguments, and the SDP solver report of a result, for the
-// C++ API with or without METHOD_SDP's fields (detected at compile time, so these bindings build
-// on both sides of the SDP merge and expose its settings as soon as the library has them).
+// TriangulationParams as a Python class and as keyword arguments, and SolverInfo: both from their
+// field tables (fields.hpp).
 #ifndef FISHEYETRI_PYTHON_PARAMS_HPP
 #define FISHEYETRI_PYTHON_PARAMS_HPP
 
 #include <string>
 #include <vector>
 
-#include "convert.hpp"
+#include "fields.hpp"
 
 namespace fisheyetri_py {
 
-/** Settings from keywords (every TriangulationParams field by its C++ name; the others keep the
- * C++ defaults); an unknown keyword raises fisheyetri.error naming it. */
+/** The rows of TriangulationParams, in the order of the C++ struct. */
+const std::vector<Field<cv::fisheyetri::TriangulationParams>>& paramFields();
+
+/** Settings of an entry point: params= (a TriangulationParams, or None for the defaults), then every
+ * other keyword, a TriangulationParams field by its C++ name, overriding that field. A wrong type
+ * or an unknown keyword raises fisheyetri.error naming it; values are checked by the C++ call. */
 cv::fisheyetri::TriangulationParams paramsOf(const py::kwargs& kwargs, const char* where);
 
-/** "method=1, minDistanceRel=1e-06, ...": the keywords with their C++ defaults. */
+/** "params: TriangulationParams | None = None, method: int = METHOD_AUTO, ...": the typed keywords. */
 std::string paramsSignature();
 
-/** One documentation line per keyword. */
+/** One documentation line per field: name, type, meaning, default. */
 std::string paramsDoc();
 
-/** The keyword names, in order. */
-std::vector<std::string> paramNames();
-
-/** Adds the class SolverInfo and TriangulationResult.solver when the library reports them. */
-void bindSolverInfo(py::module_& m, py::class_<cv::fisheyetri::TriangulationResult>& result);
-
-/** The solver report for pickling (None when the library has none), and its inverse. */
-py::object solverState(const cv::fisheyetri::TriangulationResult& r);
-void restoreSolver(cv::fisheyetri::TriangulationResult& r, py::handle state);
+/** The classes TriangulationParams and SolverInfo. */
+void bindParams(py::module_& m);
 
 }  // namespace fisheyetri_py
 

@@ -1,4 +1,5 @@
-// Bindings of triangulation.hpp: TriangulationResult, triangulate, triangulatePoints.
+// Bindings of triangulation.hpp: TriangulationResult, TriangulationBatch, triangulate, triangulateRays,
+// triangulatePoints; the result's attributes, batch arrays and pickle state come from one field table.
 #include <algorithm>
 #include <climits>
 #include <cmath>
@@ -6,6 +7,8 @@
 #include <cstring>
 #include <iterator>
 #include <limits>
+#include <type_traits>
+#include <utility>
 
 #include "convert.hpp"
 #include "params.hpp"
@@ -40,22 +43,46 @@ std::string resultRepr(const TriangulationResult& r) {
     return s;
 }
 
-py::tuple resultState(const TriangulationResult& r) {
-    return py::make_tuple(py::make_tuple(r.point[0], r.point[1], r.point[2]), r.status, r.method, r.cost, r.residual,
-                          r.bound, r.residualLowerBound, r.gap, r.exact, r.iterations, py::cast(r.angularErrors),
-                          py::cast(r.reprojectionErrors), py::cast(r.viewStatus), solverState(r), r.certifiedBy);
+using R = TriangulationResult;
+
+/** The rows of TriangulationResult: its attributes, the TriangulationBatch arrays and the pickle
+ * state. */
+const std::vector<Field<R>>& resultFields() {
+    static const std::vector<Field<R>> table = {
+        {"point", &R::point, "the world point (NaN when none is known)"},
+        {"status", &R::status, "a STATUS_* code"},
+        {"method", &R::method, "the METHOD_* that produced the point"},
+        {"cost", &R::cost, "g(x) = mean_i cos(theta_i); NaN when no point"},
+        {"residual", &R::residual, "f(x) = 1 - g(x), computed without cancellation"},
+        {"bound", &R::bound, "certified upper bound q* >= g* (METHOD_SDP, METHOD_AUTO); NaN without one"},
+        {"residualLowerBound", &R::residualLowerBound, "certified lower bound 1 - q* on f; NaN without a bound"},
+        {"gap", &R::gap, "residual - residualLowerBound; NaN without a bound"},
+        {"exact", &R::exact, "the point is proven globally optimal"},
+        {"certifiedBy", &R::certifiedBy,
+         "METHOD_AUTO's certifying step: 0 none, 1 Lagrangian certificate, 2 convexity region, 3 SDP"},
+        {"iterations", &R::iterations, "solver iterations (0 for METHOD_ALGEBRAIC)"},
+        {"angularErrors", &R::angularErrors, "angle between each measured ray and the point, radians"},
+        {"reprojectionErrors", &R::reprojectionErrors,
+         "pixels; NaN where the point cannot be imaged (always NaN from triangulateRays)"},
+        {"viewStatus", &R::viewStatus, "the LIFT_* status of each view's pixel (LIFT_OK for rays)"},
+        {"solver", &R::solver, "the SDP solver's report (METHOD_SDP, or METHOD_AUTO's SDP step)"},
+    };
+    return table;
 }
 
-std::vector<double> doublesOf(py::handle seq) {
+py::dict resultState(const R& r) { return stateOf(r, resultFields()); }
+
+std::vector<double> doublesOf(py::handle seq, const char* where) {
     std::vector<double> out;
-    for (py::handle v : seq) out.push_back(asDouble(v, "TriangulationResult.__setstate__", "state"));
+    for (py::handle v : seq) out.push_back(asDouble(v, where, "state"));
     return out;
 }
 
-TriangulationResult resultFromState(const py::tuple& s) {
-    const char* where = "TriangulationResult.__setstate__";
-    if (s.size() < 13 || s.size() > 15) fail(where, "state must be a 13- to 15-tuple");
-    TriangulationResult r;
+// Version 1: the positional tuple (point, status, method, cost, residual, bound, residualLowerBound,
+// gap, exact, iterations, angularErrors, reprojectionErrors, viewStatus[, solver 9-tuple[, certifiedBy]]).
+R resultFromLegacyTuple(const py::tuple& s, const char* where) {
+    if (s.size() < 13 || s.size() > 15) fail(where, "a version-1 state must be a 13- to 15-tuple");
+    R r;
     const std::vector<double> p = vectorOf(s[0], 3, where, "point");
     r.point = cv::Vec3d(p[0], p[1], p[2]);
     r.status = asInt(s[1], where, "status");
@@ -67,28 +94,26 @@ TriangulationResult resultFromState(const py::tuple& s) {
     r.gap = asDouble(s[7], where, "gap");
     r.exact = asBool(s[8], where, "exact");
     r.iterations = asInt(s[9], where, "iterations");
-    r.angularErrors = doublesOf(s[10]);
-    r.reprojectionErrors = doublesOf(s[11]);
+    r.angularErrors = doublesOf(s[10], where);
+    r.reprojectionErrors = doublesOf(s[11], where);
     for (py::handle v : s[12]) r.viewStatus.push_back(asInt(v, where, "viewStatus"));
-    if (s.size() >= 14) restoreSolver(r, s[13]);
+    if (s.size() >= 14 && !s[13].is_none()) {
+        const py::tuple t = s[13].cast<py::tuple>();
+        if (t.size() != solverFields().size()) fail(where, "a version-1 solver state must be a 9-tuple");
+        // Its order (status, statusName, iterations, primalObjective, ..., solveTime) is the table's.
+        for (size_t k = 0; k < t.size(); ++k) setField(r.solver, solverFields()[k], t[k], where);
+    }
     if (s.size() == 15) r.certifiedBy = asInt(s[14], where, "certifiedBy");
     return r;
 }
 
-template <typename F>
-py::array_t<double> perTrack(const TriangulationBatch& b, F field) {
-    std::vector<double> v;
-    v.reserve(b.results.size());
-    for (const auto& r : b.results) v.push_back(field(r));
-    return doubleArray({static_cast<py::ssize_t>(v.size())}, v.data());
-}
-
-template <typename F>
-py::array_t<int32_t> perTrackInt(const TriangulationBatch& b, F field) {
-    std::vector<int> v;
-    v.reserve(b.results.size());
-    for (const auto& r : b.results) v.push_back(field(r));
-    return intArray({static_cast<py::ssize_t>(v.size())}, v.data());
+R resultFromState(py::handle state) {
+    const char* where = "TriangulationResult.__setstate__";
+    if (py::isinstance<py::tuple>(state)) return resultFromLegacyTuple(state.cast<py::tuple>(), where);
+    if (!py::isinstance<py::dict>(state)) fail(where, "state must be a dict");
+    R r;
+    restoreFields(r, resultFields(), py::reinterpret_borrow<py::dict>(state), where);
+    return r;
 }
 
 // (P, V) from a per-view vector of every result (NaN / LIFT_NOT_OBSERVED where a result has none).
@@ -103,145 +128,142 @@ std::vector<T> perView(const TriangulationBatch& b, F field, T missing) {
     return v;
 }
 
+/** The batch array of a result field: (P,) per track, (P, 3) points, (P, V) per view (NaN /
+ * LIFT_NOT_OBSERVED where a view does not see the track); None for fields without one. */
+py::object batchField(const TriangulationBatch& b, const Field<R>& f) {
+    const auto P = static_cast<py::ssize_t>(b.results.size());
+    return std::visit(
+        [&](auto member) -> py::object {
+            using V = std::decay_t<decltype(std::declval<R&>().*member)>;
+            if constexpr (std::is_same_v<V, double>) {
+                std::vector<double> v;
+                for (const auto& r : b.results) v.push_back(r.*member);
+                return doubleArray({P}, v.data());
+            } else if constexpr (std::is_same_v<V, int>) {
+                std::vector<int> v;
+                for (const auto& r : b.results) v.push_back(r.*member);
+                return intArray({P}, v.data());
+            } else if constexpr (std::is_same_v<V, bool>) {
+                py::array_t<bool> a(P);
+                for (py::ssize_t i = 0; i < P; ++i) a.mutable_at(i) = b.results[static_cast<size_t>(i)].*member;
+                return a;
+            } else if constexpr (std::is_same_v<V, cv::Vec3d>) {
+                std::vector<double> v;
+                for (const auto& r : b.results) v.insert(v.end(), (r.*member).val, (r.*member).val + 3);
+                return doubleArray({P, 3}, v.data());
+            } else if constexpr (std::is_same_v<V, std::vector<double>>) {
+                const auto v = perView<double>(b, [&](const R& r) -> const V& { return r.*member; },
+                                               std::numeric_limits<double>::quiet_NaN());
+                return doubleArray({P, b.numViews}, v.data());
+            } else if constexpr (std::is_same_v<V, std::vector<int>>) {
+                const auto v = perView<int>(b, [&](const R& r) -> const V& { return r.*member; },
+                                            static_cast<int>(ft::LIFT_NOT_OBSERVED));
+                return intArray({P, b.numViews}, v.data());
+            } else {
+                return py::none();
+            }
+        },
+        f.member);
+}
+
+/** The batch's type of a result field, for documentation ("" when the batch has none). */
+std::string batchTypeName(const Field<R>& f) {
+    switch (f.member.index()) {
+        case 0: return "ndarray (P,) int32";
+        case 1: return "ndarray (P,) float64";
+        case 2: return "ndarray (P,) bool";
+        case 4: return "ndarray (P, 3) float64";
+        case 5: return "ndarray (P, V) float64";
+        case 6: return "ndarray (P, V) int32";
+        default: return "";
+    }
+}
+
+TriangulationBatch batchFromState(py::handle state) {
+    const char* where = "TriangulationBatch.__setstate__";
+    TriangulationBatch b;
+    py::handle results;
+    if (py::isinstance<py::tuple>(state)) {  // version 1: (numViews, [result states])
+        const py::tuple t = state.cast<py::tuple>();
+        if (t.size() != 2) fail(where, "a version-1 state must be a 2-tuple");
+        b.numViews = asInt(t[0], where, "numViews");
+        results = t[1];
+    } else {
+        if (!py::isinstance<py::dict>(state)) fail(where, "state must be a dict");
+        const py::dict d = py::reinterpret_borrow<py::dict>(state);
+        if (!d.contains("version") || !d.contains("numViews") || !d.contains("results"))
+            fail(where, "state must be a dict with the keys 'version', 'numViews' and 'results'");
+        const int version = asInt(d["version"], where, "version");
+        if (version != kStateVersion)
+            fail(where, "state version " + std::to_string(version) + " is not supported (this fisheyetri reads version " +
+                            std::to_string(kStateVersion) + ")");
+        b.numViews = asInt(d["numViews"], where, "numViews");
+        results = d["results"];
+    }
+    if (b.numViews < 0) fail(where, "numViews must be >= 0");
+    for (py::handle r : results) b.results.push_back(resultFromState(r));
+    return b;
+}
+
+/** Shared tail of the entry points' docstrings. */
+std::string settingsDoc() {
+    return "Settings: params= a TriangulationParams (None: the defaults), and any of its fields as a keyword,\n"
+           "which overrides that field of params:\n" +
+           paramsDoc();
+}
+
 }  // namespace
 
 void bindTriangulation(py::module_& m) {
-    py::class_<TriangulationResult> result(
+    bindParams(m);
+
+    py::class_<R> result(
         m, "TriangulationResult",
         "Everything triangulate() knows about one point (read-only; picklable).\n\n"
         "point (3,), status (STATUS_*), method (METHOD_*), cost g = mean cos(theta_i) (maximized),\n"
         "residual f = 1 - g (computed without cancellation), bound (certified upper bound on g, NaN\n"
-        "without one), residualLowerBound, gap, exact (proven globally optimal), iterations, and the\n"
-        "per-view arrays angularErrors (radians), reprojectionErrors (pixels) and viewStatus (LIFT_*).");
-    result
-        .def_property_readonly("point", [](const TriangulationResult& r) { return vec3Array(r.point); },
-                               "point -> ndarray (3,) float64: the world point (NaN when none is known).")
-        .def_readonly("status", &TriangulationResult::status, "status -> int: a STATUS_* code.")
-        .def_readonly("method", &TriangulationResult::method, "method -> int: the METHOD_* that produced the point.")
-        .def_readonly("cost", &TriangulationResult::cost, "cost -> float: g(x) = mean_i cos(theta_i); NaN when no point.")
-        .def_readonly("residual", &TriangulationResult::residual, "residual -> float: f(x) = 1 - g(x).")
-        .def_readonly("bound", &TriangulationResult::bound,
-                      "bound -> float: certified upper bound q* >= g* (METHOD_SDP); NaN otherwise.")
-        .def_readonly("residualLowerBound", &TriangulationResult::residualLowerBound,
-                      "residualLowerBound -> float: certified lower bound 1 - q* on f; NaN without a bound.")
-        .def_readonly("gap", &TriangulationResult::gap,
-                      "gap -> float: residual - residualLowerBound; NaN without a bound.")
-        .def_readonly("exact", &TriangulationResult::exact, "exact -> bool: the point is proven globally optimal.")
-        .def_readonly("iterations", &TriangulationResult::iterations,
-                      "iterations -> int: solver iterations (0 for METHOD_ALGEBRAIC).")
-        .def_readonly("certifiedBy", &TriangulationResult::certifiedBy,
-                      "certifiedBy -> int: METHOD_AUTO's certifying step: 0 none, 1 Lagrangian certificate, "
-                      "2 convexity region, 3 SDP.")
-        .def_property_readonly(
-            "angularErrors",
-            [](const TriangulationResult& r) {
-                return doubleArray({static_cast<py::ssize_t>(r.angularErrors.size())}, r.angularErrors.data());
-            },
-            "angularErrors -> ndarray (n,) float64: angle between each measured ray and the point, radians.")
-        .def_property_readonly(
-            "reprojectionErrors",
-            [](const TriangulationResult& r) {
-                return doubleArray({static_cast<py::ssize_t>(r.reprojectionErrors.size())}, r.reprojectionErrors.data());
-            },
-            "reprojectionErrors -> ndarray (n,) float64: pixels; NaN where the point cannot be imaged.")
-        .def_property_readonly(
-            "viewStatus",
-            [](const TriangulationResult& r) {
-                return intArray({static_cast<py::ssize_t>(r.viewStatus.size())}, r.viewStatus.data());
-            },
-            "viewStatus -> ndarray (n,) int32: the LIFT_* status of each view's pixel.")
-        .def("__repr__", &resultRepr)
-        .def(py::pickle(&resultState, &resultFromState));
-    bindSolverInfo(m, result);
+        "without one), residualLowerBound, gap, exact (proven globally optimal), certifiedBy, iterations,\n"
+        "the per-view arrays angularErrors (radians), reprojectionErrors (pixels) and viewStatus (LIFT_*),\n"
+        "and solver (the SDP solver's report).");
+    for (const auto& f : resultFields())
+        result.def_property_readonly(
+            f.name, [f](const R& r) { return getField(r, f); },
+            (std::string(f.name) + " -> " + typeName(f.member) + ": " + f.doc + ".").c_str());
+    result.def("__repr__", &resultRepr)
+        .def(py::pickle([](const R& r) -> py::object { return resultState(r); },
+                        [](const py::object& s) { return resultFromState(s); }));
 
     py::class_<TriangulationBatch> batch(
         m, "TriangulationBatch",
         "The results of triangulatePoints() for P tracks over V cameras, as arrays (read-only; picklable).\n\n"
-        "points (P, 3), status, method, iterations (P,) int32, cost, residual, bound, residualLowerBound,\n"
-        "gap (P,) float64, exact (P,) bool; angularErrors, reprojectionErrors (P, V) float64 and\n"
-        "viewStatus (P, V) int32 (NaN / LIFT_NOT_OBSERVED for views that do not see the track).\n"
+        "points (P, 3), status, method, certifiedBy, iterations (P,) int32, cost, residual, bound,\n"
+        "residualLowerBound, gap (P,) float64, exact (P,) bool; angularErrors, reprojectionErrors (P, V)\n"
+        "float64 and viewStatus (P, V) int32 (NaN / LIFT_NOT_OBSERVED for views that do not see the track).\n"
         "len(batch) is P; batch[i] is the TriangulationResult of track i (per-view arrays of length V).");
+    for (const auto& f : resultFields()) {
+        const std::string type = batchTypeName(f);
+        if (type.empty()) continue;
+        const std::string name = std::string(f.name) == "point" ? "points" : f.name;
+        batch.def_property_readonly(
+            name.c_str(), [f](const TriangulationBatch& b) { return batchField(b, f); },
+            (name + " -> " + type + ": per track, " + f.doc + ".").c_str());
+    }
     batch
-        .def_property_readonly(
-            "points",
-            [](const TriangulationBatch& b) {
-                std::vector<double> v;
-                for (const auto& r : b.results) v.insert(v.end(), r.point.val, r.point.val + 3);
-                return doubleArray({static_cast<py::ssize_t>(b.results.size()), 3}, v.data());
-            },
-            "points -> ndarray (P, 3) float64: the world points (NaN rows where none is known).")
-        .def_property_readonly(
-            "status", [](const TriangulationBatch& b) { return perTrackInt(b, [](const TriangulationResult& r) { return r.status; }); },
-            "status -> ndarray (P,) int32: STATUS_* per track.")
-        .def_property_readonly(
-            "method", [](const TriangulationBatch& b) { return perTrackInt(b, [](const TriangulationResult& r) { return r.method; }); },
-            "method -> ndarray (P,) int32: METHOD_* per track.")
-        .def_property_readonly(
-            "iterations",
-            [](const TriangulationBatch& b) { return perTrackInt(b, [](const TriangulationResult& r) { return r.iterations; }); },
-            "iterations -> ndarray (P,) int32.")
-        .def_property_readonly(
-            "cost", [](const TriangulationBatch& b) { return perTrack(b, [](const TriangulationResult& r) { return r.cost; }); },
-            "cost -> ndarray (P,) float64: g per track.")
-        .def_property_readonly(
-            "residual", [](const TriangulationBatch& b) { return perTrack(b, [](const TriangulationResult& r) { return r.residual; }); },
-            "residual -> ndarray (P,) float64: 1 - g per track.")
-        .def_property_readonly(
-            "bound", [](const TriangulationBatch& b) { return perTrack(b, [](const TriangulationResult& r) { return r.bound; }); },
-            "bound -> ndarray (P,) float64: certified upper bounds on g (NaN without one).")
-        .def_property_readonly(
-            "residualLowerBound",
-            [](const TriangulationBatch& b) {
-                return perTrack(b, [](const TriangulationResult& r) { return r.residualLowerBound; });
-            },
-            "residualLowerBound -> ndarray (P,) float64.")
-        .def_property_readonly(
-            "gap", [](const TriangulationBatch& b) { return perTrack(b, [](const TriangulationResult& r) { return r.gap; }); },
-            "gap -> ndarray (P,) float64.")
-        .def_property_readonly(
-            "exact",
-            [](const TriangulationBatch& b) {
-                py::array_t<bool> a(static_cast<py::ssize_t>(b.results.size()));
-                for (size_t i = 0; i < b.results.size(); ++i) a.mutable_at(i) = b.results[i].exact;
-                return a;
-            },
-            "exact -> ndarray (P,) bool.")
-        .def_property_readonly(
-            "angularErrors",
-            [](const TriangulationBatch& b) {
-                const auto v = perView<double>(b, [](const TriangulationResult& r) -> const std::vector<double>& { return r.angularErrors; },
-                                               std::numeric_limits<double>::quiet_NaN());
-                return doubleArray({static_cast<py::ssize_t>(b.results.size()), b.numViews}, v.data());
-            },
-            "angularErrors -> ndarray (P, V) float64, radians.")
-        .def_property_readonly(
-            "reprojectionErrors",
-            [](const TriangulationBatch& b) {
-                const auto v = perView<double>(b, [](const TriangulationResult& r) -> const std::vector<double>& { return r.reprojectionErrors; },
-                                               std::numeric_limits<double>::quiet_NaN());
-                return doubleArray({static_cast<py::ssize_t>(b.results.size()), b.numViews}, v.data());
-            },
-            "reprojectionErrors -> ndarray (P, V) float64, pixels.")
-        .def_property_readonly(
-            "viewStatus",
-            [](const TriangulationBatch& b) {
-                const auto v = perView<int>(b, [](const TriangulationResult& r) -> const std::vector<int>& { return r.viewStatus; },
-                                            static_cast<int>(ft::LIFT_NOT_OBSERVED));
-                return intArray({static_cast<py::ssize_t>(b.results.size()), b.numViews}, v.data());
-            },
-            "viewStatus -> ndarray (P, V) int32: LIFT_* per view.")
         .def_property_readonly("results", [](const TriangulationBatch& b) { return py::cast(b.results); },
                                "results -> list[TriangulationResult]: one per track.")
-        .def("__len__", [](const TriangulationBatch& b) { return b.results.size(); })
-        .def("__iter__", [](const TriangulationBatch& b) { return py::iter(py::cast(b.results)); })
-        .def("__getitem__",
-             [](const TriangulationBatch& b, py::handle index) {
-                 const long long P = static_cast<long long>(b.results.size());
-                 long long i = asInt(index, "TriangulationBatch.__getitem__", "index");
-                 if (i < 0) i += P;
-                 if (i < 0 || i >= P) throw py::index_error("TriangulationBatch index out of range");
-                 return b.results[static_cast<size_t>(i)];
-             })
+        .def("__len__", [](const TriangulationBatch& b) { return b.results.size(); }, "__len__(self) -> int")
+        .def("__iter__", [](const TriangulationBatch& b) { return py::iter(py::cast(b.results)); },
+             "__iter__(self) -> Iterator[TriangulationResult]")
+        .def(
+            "__getitem__",
+            [](const TriangulationBatch& b, py::handle index) {
+                const long long P = static_cast<long long>(b.results.size());
+                long long i = asInt(index, "TriangulationBatch.__getitem__", "index");
+                if (i < 0) i += P;
+                if (i < 0 || i >= P) throw py::index_error("TriangulationBatch index out of range");
+                return b.results[static_cast<size_t>(i)];
+            },
+            "__getitem__(self, index: int) -> TriangulationResult")
         .def("__repr__",
              [](const TriangulationBatch& b) {
                  size_t ok = 0;
@@ -250,19 +272,16 @@ void bindTriangulation(py::module_& m) {
                         ", views=" + std::to_string(b.numViews) + ", ok=" + std::to_string(ok) + ")";
              })
         .def(py::pickle(
-            [](const TriangulationBatch& b) {
+            [](const TriangulationBatch& b) -> py::object {
                 py::list states;
                 for (const auto& r : b.results) states.append(resultState(r));
-                return py::make_tuple(b.numViews, states);
+                py::dict state;
+                state["version"] = kStateVersion;
+                state["numViews"] = b.numViews;
+                state["results"] = states;
+                return std::move(state);
             },
-            [](const py::tuple& s) {
-                if (s.size() != 2) fail("TriangulationBatch.__setstate__", "state must be a 2-tuple");
-                TriangulationBatch b;
-                b.numViews = asInt(s[0], "TriangulationBatch.__setstate__", "numViews");
-                if (b.numViews < 0) fail("TriangulationBatch.__setstate__", "numViews must be >= 0");
-                for (py::handle r : s[1]) b.results.push_back(resultFromState(r.cast<py::tuple>()));
-                return b;
-            }));
+            [](const py::object& s) { return batchFromState(s); }));
 
     const std::string keywords = paramsSignature();
     m.def(
@@ -272,7 +291,7 @@ void bindTriangulation(py::module_& m) {
             const std::vector<ft::Camera> cams = camerasOf(cameras, where, "cameras");
             const cv::Mat uv = pointsMat(imagePoints, 2, where, "imagePoints");
             const TriangulationParams params = paramsOf(kwargs, where);
-            TriangulationResult r;
+            R r;
             {
                 py::gil_scoped_release release;
                 r = ft::triangulate(cams, uv, params);
@@ -280,16 +299,42 @@ void bindTriangulation(py::module_& m) {
             return r;
         },
         py::arg("cameras"), py::arg("imagePoints"),
-        ("triangulate(cameras, imagePoints, *, " + keywords + ") -> TriangulationResult\n\n"
+        ("triangulate(cameras: Sequence[Camera], imagePoints: ArrayLike, *, " + keywords + ") -> TriangulationResult\n\n"
          "Triangulates one scene point from its images in n >= 2 cameras, maximizing the mean cosine\n"
          "between measured and predicted bearings (Chesi 2013, 2014) under cheirality.\n\n"
          "cameras: a sequence of n >= 2 fisheyetri.Camera.\n"
-         "imagePoints: (n, 2) or (n, 1, 2) finite pixels, one per camera, float32 or float64.\n"
-         "Keywords: the fields of the C++ TriangulationParams:\n" +
-         paramsDoc() +
+         "imagePoints: (n, 2) or (n, 1, 2) finite pixels, one per camera, float32 or float64.\n" +
+         settingsDoc() +
          "\nReturns a TriangulationResult; numerical outcomes (degenerate rays, a pixel outside its camera's\n"
          "valid region, ...) are its status. Raises fisheyetri.error on misuse: fewer than two cameras, a\n"
          "count mismatch, wrong shapes, non-finite pixels, bad or unknown settings.")
+            .c_str());
+
+    m.def(
+        "triangulateRays",
+        [](py::handle centers, py::handle bearings, const py::kwargs& kwargs) {
+            const char* where = "triangulateRays";
+            const cv::Mat c = pointsMat(centers, 3, where, "centers");
+            const cv::Mat w = pointsMat(bearings, 3, where, "bearings");
+            const TriangulationParams params = paramsOf(kwargs, where);
+            R r;
+            {
+                py::gil_scoped_release release;
+                r = ft::triangulateRays(c, w, params);
+            }
+            return r;
+        },
+        py::arg("centers"), py::arg("bearings"),
+        ("triangulateRays(centers: ArrayLike, bearings: ArrayLike, *, " + keywords + ") -> TriangulationResult\n\n"
+         "Triangulates one scene point from n >= 2 world-frame rays, for rays lifted with any camera model:\n"
+         "the ray-level core of triangulate(), which is \"lift every pixel, rotate to the world frame\n"
+         "(w = R.T @ b, c = -R.T @ t), then triangulateRays\" and gives the same result bit for bit.\n\n"
+         "centers: (n, 3) or (n, 1, 3) finite ray origins c_i, world frame, float32 or float64.\n"
+         "bearings: (n, 3) or (n, 1, 3) finite, non-zero directions w_i, world frame (normalized here).\n" +
+         settingsDoc() +
+         "\nReturns a TriangulationResult with viewStatus LIFT_OK and reprojectionErrors NaN (no cameras).\n"
+         "Raises fisheyetri.error on misuse: fewer than two rays, a count mismatch, wrong shapes,\n"
+         "non-finite or zero vectors, bad or unknown settings.")
             .c_str());
 
     m.def("setNumThreads", [](int n) { ft::setNumThreads(n); }, py::arg("numThreads"),
@@ -323,7 +368,7 @@ void bindTriangulation(py::module_& m) {
             const int chunk = 4096;  // Ctrl-C is checked between chunks; threads work inside one
             for (int first = 0; first < std::max(P, 1); first += chunk) {
                 const cv::Mat rows = flat.rowRange(first, std::min(first + chunk, std::max(P, 1)));
-                std::vector<TriangulationResult> part;
+                std::vector<R> part;
                 {
                     py::gil_scoped_release release;
                     part = ft::triangulatePoints(cams, rows, params);
@@ -335,12 +380,13 @@ void bindTriangulation(py::module_& m) {
             return b;
         },
         py::arg("cameras"), py::arg("imagePoints"),
-        (std::string("triangulatePoints(cameras, imagePoints, *, ") + keywords + ") -> TriangulationBatch\n\n" +
-                     "Triangulates P tracks seen by V cameras; per track the same as triangulate() on the views\n"
-                     "that see it, and never an exception per track.\n\n"
-                     "cameras: a sequence of V >= 2 fisheyetri.Camera.\n"
-                     "imagePoints: (P, V, 2) pixels, NaN where a camera does not see the track.\n"
-                     "Keywords: the settings of triangulate().\n" +
+        ("triangulatePoints(cameras: Sequence[Camera], imagePoints: ArrayLike, *, " + keywords +
+         ") -> TriangulationBatch\n\n"
+         "Triangulates P tracks seen by V cameras; per track the same as triangulate() on the views\n"
+         "that see it, and never an exception per track.\n\n"
+         "cameras: a sequence of V >= 2 fisheyetri.Camera.\n"
+         "imagePoints: (P, V, 2) pixels, NaN where a camera does not see the track.\n" +
+         settingsDoc() +
          "\nReturns a TriangulationBatch; a track seen in fewer than two views has STATUS_DEGENERATE and a NaN\n"
          "point. Raises fisheyetri.error on misuse (shapes, fewer than two cameras, bad or unknown settings).")
             .c_str());
