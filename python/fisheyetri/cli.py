@@ -110,12 +110,7 @@ def read_cameras(path: str, fmt: str = "auto") -> Tuple[List[ft.Camera], str]:
 
 
 def method_code(name: str) -> Tuple[int, str]:
-    """METHOD_* for a --method name; 'auto' is METHOD_AUTO when the library has it, else METHOD_SDP."""
-    name = name.lower()
-    if name == "auto":
-        if hasattr(ft, "METHOD_AUTO"):
-            return int(getattr(ft, "METHOD_AUTO")), "AUTO"
-        return int(ft.METHOD_SDP), "SDP"
+    """METHOD_* and its name for a --method name (auto, sdp, local, algebraic)."""
     code = int(getattr(ft, "METHOD_" + name.upper()))
     return code, ft.methodToString(code)
 
@@ -345,7 +340,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--csv", metavar="FILE", default=None,
                    help="also write the per-point CSV (status, cost, bound, exact, residual, gap, errors) here")
     t.add_argument("--method", choices=METHODS, default="auto",
-                   help="auto (METHOD_AUTO if the library has it, else sdp), sdp (certified), local, algebraic")
+                   help="auto (certified, at close to algebraic speed), sdp (certified), local, algebraic")
     t.add_argument("--threads", type=int, default=_default_threads(), metavar="N",
                    help="worker threads (default: the available cores)")
     g = t.add_mutually_exclusive_group()

@@ -37,7 +37,7 @@ void bindCalibration(py::module_& m) {
             return ft::readOmnidirCalibration(p);
         },
         py::arg("path"),
-        "readOmnidirCalibration(path) -> list[Camera]\n\n"
+        "readOmnidirCalibration(path: PathLike) -> list[Camera]\n\n"
         "Reads a cv::omnidir calibration written with cv::FileStorage (.xml, .yml/.yaml or .json):\n"
         "camera_matrix, distortion_coefficients (k1, k2, p1, p2) and xi (required), image_width and\n"
         "image_height (optional), and the per-view extrinsics (board/world -> camera), either\n"
@@ -55,7 +55,7 @@ void bindCalibration(py::module_& m) {
             ft::writeOmnidirCalibration(p, cams);
         },
         py::arg("path"), py::arg("cameras"),
-        "writeOmnidirCalibration(path, cameras) -> None\n\n"
+        "writeOmnidirCalibration(path: PathLike, cameras: Sequence[Camera]) -> None\n\n"
         "Writes cameras sharing one set of intrinsics (K, D, xi, image size) in the layout\n"
         "readOmnidirCalibration reads: camera_matrix, distortion_coefficients, xi, image_width and\n"
         "image_height (when known), nFrames and extrinsic_parameters (rvec, tvec of every camera).\n"
@@ -71,7 +71,7 @@ void bindCalibration(py::module_& m) {
             return ft::readKalibrCamchain(p);
         },
         py::arg("path"),
-        "readKalibrCamchain(path) -> list[Camera]\n\n"
+        "readKalibrCamchain(path: PathLike) -> list[Camera]\n\n"
         "Reads a Kalibr camchain YAML (cam0, cam1, ... in order). camera_model 'omni'\n"
         "(intrinsics [xi, fu, fv, pu, pv]) or 'pinhole' ([fu, fv, pu, pv], xi = 0); distortion_model\n"
         "'radtan' ([k1, k2, r1, r2]) or 'none'; optional resolution [width, height]; T_cn_cnm1 for\n"
@@ -88,7 +88,7 @@ void bindCalibration(py::module_& m) {
             return ft::readKalibrCamera(p, k);
         },
         py::arg("path"), py::arg("key"),
-        "readKalibrCamera(path, key) -> Camera\n\n"
+        "readKalibrCamera(path: PathLike, key: str) -> Camera\n\n"
         "Reads the intrinsics of one Kalibr camera entry (any top-level key, e.g. 'cam1') with the\n"
         "identity pose; the same model rules as readKalibrCamchain. Raises fisheyetri.error.");
 
@@ -100,7 +100,7 @@ void bindCalibration(py::module_& m) {
             return ft::readBasaltCalibration(p);
         },
         py::arg("path"),
-        "readBasaltCalibration(path) -> list[Camera]\n\n"
+        "readBasaltCalibration(path: PathLike) -> list[Camera]\n\n"
         "Reads a basalt calibration JSON (value0.intrinsics, value0.T_imu_cam, value0.resolution);\n"
         "the world frame is the IMU. Only models that map exactly to the unified model are accepted:\n"
         "'ucm', 'eucm' with beta = 1, 'ds' with alpha = 0, 'pinhole'.\n\n"

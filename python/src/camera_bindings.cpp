@@ -137,7 +137,8 @@ void bindCamera(py::module_& m) {
                        "They compare equal field by field, pickle and copy.");
     cls.def(py::init(&makeCamera), py::arg("K") = py::none(), py::arg("D") = py::none(), py::arg("xi") = 0.0,
              py::arg("R") = py::none(), py::arg("t") = py::none(), py::arg("imageSize") = py::none(),
-             "Camera(K=None, D=None, xi=0.0, R=None, t=None, imageSize=None)\n\n"
+             "Camera(K: ArrayLike | None = None, D: ArrayLike | None = None, xi: float = 0.0, R: ArrayLike | None = None,\n"
+             "       t: ArrayLike | None = None, imageSize: tuple[int, int] | None = None)\n\n"
              "Builds and validates a camera (argument order K, D, xi as in the C++ API).\n\n"
              "K: 3x3 camera matrix [[fx, s, cx], [0, fy, cy], [0, 0, 1]] with fx, fy > 0; None for identity.\n"
              "D: distortion (k1, k2, p1, p2), 4 numbers; None or empty for none.\n"
@@ -162,9 +163,9 @@ void bindCamera(py::module_& m) {
                                "center -> ndarray (3,) float64: optical centre in world coordinates, -R.T @ t.")
         .def_property_readonly(
             "imageSize", [](const Camera& c) { return py::make_tuple(c.imageSize.width, c.imageSize.height); },
-            "imageSize -> (int, int): (width, height), (0, 0) when unknown.")
+            "imageSize -> tuple[int, int]: (width, height), (0, 0) when unknown.")
         .def("maxRayAngle", &Camera::maxRayAngle,
-             "maxRayAngle() -> float\n\n"
+             "maxRayAngle(self) -> float\n\n"
              "Largest angle (radians) between the optical axis and a ray the model can image:\n"
              "arccos(-xi) for xi <= 1, arccos(-1/xi) for xi > 1.")
         .def("__repr__", &cameraRepr)
@@ -173,12 +174,12 @@ void bindCamera(py::module_& m) {
             [](const Camera& a, py::handle b) {
                 return py::isinstance<Camera>(b) && sameCamera(a, b.cast<const Camera&>());
             },
-            py::is_operator())
+            py::is_operator(), "__eq__(self, other: object) -> bool")
         .def("__ne__",
              [](const Camera& a, py::handle b) {
                  return !(py::isinstance<Camera>(b) && sameCamera(a, b.cast<const Camera&>()));
              },
-             py::is_operator())
+             py::is_operator(), "__ne__(self, other: object) -> bool")
         .def(py::pickle(&cameraState, &cameraFromState));
     cls.attr("__hash__") = py::none();
 
@@ -198,7 +199,9 @@ void bindCamera(py::module_& m) {
             return pointsOut(uv, status, X.rows, 2, wantStatus);
         },
         py::arg("objectPoints"), py::arg("camera"), py::arg("return_status") = false,
-        "projectPoints(objectPoints, camera, return_status=False) -> uv | (uv, status)\n\n"
+        "projectPoints(objectPoints: ArrayLike, camera: Camera, return_status: Literal[False] = False) -> NDArray[float64]\n"
+        "projectPoints(objectPoints: ArrayLike, camera: Camera, return_status: Literal[True]) -> tuple[NDArray[float64], NDArray[int32]]\n"
+        "projectPoints(objectPoints: ArrayLike, camera: Camera, return_status: bool) -> NDArray[float64] | tuple[NDArray[float64], NDArray[int32]]\n\n"
         "Projects world points to pixels; agrees with cv2.omnidir.projectPoints wherever the model can\n"
         "image the point.\n\n"
         "objectPoints: (N, 3) or (N, 1, 3) world points, float32 or float64, any memory order.\n"
@@ -223,7 +226,9 @@ void bindCamera(py::module_& m) {
             return pointsOut(bearings, status, uv.rows, 3, wantStatus);
         },
         py::arg("imagePoints"), py::arg("camera"), py::arg("return_status") = false,
-        "liftPoints(imagePoints, camera, return_status=False) -> bearings | (bearings, status)\n\n"
+        "liftPoints(imagePoints: ArrayLike, camera: Camera, return_status: Literal[False] = False) -> NDArray[float64]\n"
+        "liftPoints(imagePoints: ArrayLike, camera: Camera, return_status: Literal[True]) -> tuple[NDArray[float64], NDArray[int32]]\n"
+        "liftPoints(imagePoints: ArrayLike, camera: Camera, return_status: bool) -> NDArray[float64] | tuple[NDArray[float64], NDArray[int32]]\n\n"
         "Lifts pixels to unit bearings in the camera frame: the exact inverse of projectPoints, including\n"
         "the back hemisphere for xi > 1.\n\n"
         "imagePoints: (N, 2) or (N, 1, 2) pixels, float32 or float64, any memory order.\n"

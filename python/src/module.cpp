@@ -45,6 +45,11 @@ PYBIND11_MODULE(_core, m) {
         PyExc_Exception, nullptr);
     if (!g_error) throw py::error_already_set();
     m.attr("error") = py::reinterpret_borrow<py::object>(g_error);
+    // The instance attributes set by raiseError, as annotations (read by scripts/generate_stubs.py).
+    py::dict errorFields;
+    for (const char* name : {"err", "func", "file", "msg"}) errorFields[name] = "str";
+    for (const char* name : {"code", "line"}) errorFields[name] = "int";
+    m.attr("error").attr("__annotations__") = errorFields;
     py::register_exception_translator([](std::exception_ptr p) {
         try {
             if (p) std::rethrow_exception(p);
@@ -89,7 +94,7 @@ PYBIND11_MODULE(_core, m) {
         [](py::handle method) { return std::string(ft::methodToString(fisheyetri_py::asInt(method, "methodToString", "method"))); },
         py::arg("method"),
         "methodToString(method: int) -> str\n\n"
-        "Name of a METHOD_* code: 'ALGEBRAIC', 'LOCAL', 'SDP'; 'UNKNOWN' for any other integer.");
+        "Name of a METHOD_* code: 'ALGEBRAIC', 'LOCAL', 'SDP', 'AUTO'; 'UNKNOWN' for any other integer.");
 
     fisheyetri_py::bindCamera(m);
     fisheyetri_py::bindTriangulation(m);

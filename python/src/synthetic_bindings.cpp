@@ -110,9 +110,10 @@ void bindSynthetic(py::module_& m) {
         py::arg("outlierNoise") = d.outlierNoise, py::arg("sceneRadius") = d.sceneRadius, py::arg("xi") = d.xi,
         py::arg("K") = py::none(), py::arg("maxRayAngleDeg") = d.maxRayAngleDeg,
         py::arg("rotationPerturbation") = d.rotationPerturbation, py::arg("seed") = d.seed, py::arg("index") = 0,
-        "makeSyntheticInstance(*, numCameras=4, imageNoise=0.0, calibrationError=0.0, outlier=False,\n"
-        "                      outlierNoise=100.0, sceneRadius=100.0, xi=0.5, K=None, maxRayAngleDeg=90.0,\n"
-        "                      rotationPerturbation=ROTATION_ENTRIES_REORTHONORMALIZED, seed=2014, index=0)\n"
+        "makeSyntheticInstance(*, numCameras: int = 4, imageNoise: float = 0.0, calibrationError: float = 0.0,\n"
+        "    outlier: bool = False, outlierNoise: float = 100.0, sceneRadius: float = 100.0, xi: float = 0.5,\n"
+        "    K: ArrayLike | None = None, maxRayAngleDeg: float = 90.0,\n"
+        "    rotationPerturbation: int = ROTATION_ENTRIES_REORTHONORMALIZED, seed: int = 2014, index: int = 0)\n"
         "    -> SyntheticInstance\n\n"
         "Instance number `index` of the synthetic protocol of Chesi (TAC 2014 Sec. IV-A, MVA 2013 Sec. 3.1),\n"
         "deterministic in (settings, index) on every platform.\n\n"

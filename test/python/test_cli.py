@@ -131,7 +131,7 @@ def test_round_trip_ply_and_csv_recover_the_points(rig_files, tmp_path, capsys, 
         assert int(r["views"]) == int(np.sum(np.isfinite(tracks[k, :, 0])))
         assert float(r["mean_reprojection_px"]) < 1e-5
         assert float(r["mean_angular_deg"]) < 1e-6
-    if method in ("sdp",) or (method == "auto" and not hasattr(ft, "METHOD_AUTO")):
+    if method == "sdp":
         assert all(r["method"] == "SDP" for r in rows)
         assert all(math.isfinite(float(r["bound"])) for r in rows)
         assert sum(r["exact"] == "1" for r in rows) >= 0.9 * len(rows)
