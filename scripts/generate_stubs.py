@@ -22,6 +22,7 @@ import difflib
 import importlib
 import re
 import sys
+import types
 from pathlib import Path
 
 STUB = Path(__file__).resolve().parent.parent / "python" / "fisheyetri" / "_core.pyi"
@@ -103,7 +104,7 @@ def stub_def(signature, name, is_method, rename=None):
     if rename:
         fn.name = rename
         fn.returns = fn.returns or ast.Constant(value=None)
-    return ast.unparse(fn)
+    return ast.unparse(fn).split("\n", 1)[0] + " ..."  # `def ...:` and an inline body
 
 
 def callable_stub(obj, name, is_method, rename=None):
@@ -128,6 +129,8 @@ def class_stub(cls):
     if issubclass(cls, BaseException):
         body += [f"{n}: {t}" for n, t in cls.__dict__.get("__annotations__", {}).items()]
     for name, value in vars(cls).items():
+        if isinstance(value, (types.WrapperDescriptorType, types.MethodWrapperType)):
+            continue  # a C slot (pybind11's "no constructor" __init__, ...): nothing of ours
         if isinstance(value, property):
             t = property_type(value, cls.__name__, name)
             body += ["@property", f"def {name}(self) -> {t}: ..."]
@@ -140,8 +143,6 @@ def class_stub(cls):
         elif name in DEFAULT_METHODS:
             body.append(DEFAULT_METHODS[name])
         elif callable(value) and name not in SKIPPED_METHODS and (not name.startswith("_") or name.endswith("__")):
-            if name.startswith("__") and name in ("__doc__", "__module__", "__dict__", "__weakref__"):
-                continue
             body += callable_stub(value, name, True)
     base = "(Exception)" if issubclass(cls, BaseException) else ""
     return [f"class {cls.__name__}{base}:"] + ["    " + line for line in (body or ["..."])]
