@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent.parent
+HERE = Path(__file__).resolve().parent
 SCRIPT = ROOT / "scripts" / "generate_stubs.py"
 
 
@@ -32,3 +33,28 @@ def test_generator_rejects_an_untyped_docstring_signature():
         generate_stubs.stub_def("f(x, y: int) -> int", "f", False)
     with pytest.raises(generate_stubs.StubError, match="not valid Python"):
         generate_stubs.stub_def("f(x: int) -> uv | (uv, status", "f", False)
+
+
+def run_mypy(path):
+    pytest.importorskip("mypy")
+    pytest.importorskip("typing_extensions")
+    import os
+
+    return subprocess.run(
+        [sys.executable, "-m", "mypy", "--strict", "--no-incremental", "--cache-dir", os.devnull,
+         "--python-executable", sys.executable, str(path)],
+        capture_output=True, text=True, timeout=600,
+    )
+
+
+def test_stub_accepts_typed_params_and_rays_usage():
+    out = run_mypy(HERE / "typed_params_usage.py")
+    assert out.returncode == 0, out.stdout + out.stderr
+
+
+def test_stub_rejects_params_misuse():
+    path = HERE / "typed_params_misuse.py"
+    out = run_mypy(path)
+    expected = {i + 1 for i, line in enumerate(path.read_text().splitlines()) if "# E:" in line}
+    flagged = {int(line.split(":")[1]) for line in out.stdout.splitlines() if ": error:" in line}
+    assert out.returncode == 1 and expected <= flagged, out.stdout
