@@ -13,8 +13,7 @@
 namespace fisheyetri_py {
 
 /** Version of every pickle state {"version": kStateVersion, "fields": {name: value}}. Version 1
- * was the positional tuple of fisheyetri <= 0.x; TriangulationResult and TriangulationBatch still
- * load it. */
+ * was a positional tuple (TriangulationResult, TriangulationBatch), which they still load. */
 constexpr int kStateVersion = 2;
 
 /** A member of T, by its C++ type. */
@@ -43,16 +42,19 @@ void restoreFields(T& obj, const std::vector<Field<T>>& table, const py::dict& s
 /** The Python type of a member, as documentation: "int", "float", "ndarray (n,) float64", ... */
 template <typename T>
 std::string typeName(const Member<T>& m) {
-    switch (m.index()) {
-        case 0: return "int";
-        case 1: return "float";
-        case 2: return "bool";
-        case 3: return "str";
-        case 4: return "ndarray (3,) float64";
-        case 5: return "ndarray (n,) float64";
-        case 6: return "ndarray (n,) int32";
-        default: return "SolverInfo";
-    }
+    return std::visit(
+        [](auto member) -> std::string {
+            using V = std::decay_t<decltype(std::declval<T&>().*member)>;
+            if constexpr (std::is_same_v<V, int>) return "int";
+            if constexpr (std::is_same_v<V, double>) return "float";
+            if constexpr (std::is_same_v<V, bool>) return "bool";
+            if constexpr (std::is_same_v<V, std::string>) return "str";
+            if constexpr (std::is_same_v<V, cv::Vec3d>) return "ndarray (3,) float64";
+            if constexpr (std::is_same_v<V, std::vector<double>>) return "ndarray (n,) float64";
+            if constexpr (std::is_same_v<V, std::vector<int>>) return "ndarray (n,) int32";
+            return "SolverInfo";
+        },
+        m);
 }
 
 /** The attribute value: numpy arrays for vectors (fresh copies), Python scalars otherwise. */

@@ -22,6 +22,25 @@ std::string showField(const P& p, const Field<P>& f) {
     return py::repr(getField(p, f)).cast<std::string>();
 }
 
+/** "  " + `text`, broken at spaces into lines of at most 100 characters continued with 4 spaces. */
+std::string wrapped(const std::string& text) {
+    const size_t width = 100;
+    std::string out, line = " ";
+    size_t start = 0;
+    while (start < text.size()) {
+        size_t end = text.find(' ', start);
+        if (end == std::string::npos) end = text.size();
+        const std::string word = text.substr(start, end - start);
+        if (line.size() > 4 && line.size() + 1 + word.size() > width) {
+            out += line + "\n";
+            line = "   ";
+        }
+        line += " " + word;
+        start = end + 1;
+    }
+    return out + line + "\n";
+}
+
 }  // namespace
 
 const std::vector<Field<P>>& paramFields() {
@@ -97,7 +116,8 @@ std::string paramsDoc() {
     const P defaults;
     std::string s;
     for (const auto& f : paramFields())
-        s += "  " + std::string(f.name) + " (" + typeName(f.member) + ", default " + showField(defaults, f) + "): " + f.doc + ".\n";
+        s += wrapped(std::string(f.name) + " (" + typeName(f.member) + ", default " + showField(defaults, f) +
+                     "): " + f.doc + ".");
     return s;
 }
 

@@ -137,10 +137,12 @@ py::object batchField(const TriangulationBatch& b, const Field<R>& f) {
             using V = std::decay_t<decltype(std::declval<R&>().*member)>;
             if constexpr (std::is_same_v<V, double>) {
                 std::vector<double> v;
+                v.reserve(b.results.size());
                 for (const auto& r : b.results) v.push_back(r.*member);
                 return doubleArray({P}, v.data());
             } else if constexpr (std::is_same_v<V, int>) {
                 std::vector<int> v;
+                v.reserve(b.results.size());
                 for (const auto& r : b.results) v.push_back(r.*member);
                 return intArray({P}, v.data());
             } else if constexpr (std::is_same_v<V, bool>) {
@@ -149,6 +151,7 @@ py::object batchField(const TriangulationBatch& b, const Field<R>& f) {
                 return a;
             } else if constexpr (std::is_same_v<V, cv::Vec3d>) {
                 std::vector<double> v;
+                v.reserve(3 * b.results.size());
                 for (const auto& r : b.results) v.insert(v.end(), (r.*member).val, (r.*member).val + 3);
                 return doubleArray({P, 3}, v.data());
             } else if constexpr (std::is_same_v<V, std::vector<double>>) {
@@ -168,15 +171,18 @@ py::object batchField(const TriangulationBatch& b, const Field<R>& f) {
 
 /** The batch's type of a result field, for documentation ("" when the batch has none). */
 std::string batchTypeName(const Field<R>& f) {
-    switch (f.member.index()) {
-        case 0: return "ndarray (P,) int32";
-        case 1: return "ndarray (P,) float64";
-        case 2: return "ndarray (P,) bool";
-        case 4: return "ndarray (P, 3) float64";
-        case 5: return "ndarray (P, V) float64";
-        case 6: return "ndarray (P, V) int32";
-        default: return "";
-    }
+    return std::visit(
+        [](auto member) -> std::string {
+            using V = std::decay_t<decltype(std::declval<R&>().*member)>;
+            if constexpr (std::is_same_v<V, int>) return "ndarray (P,) int32";
+            if constexpr (std::is_same_v<V, double>) return "ndarray (P,) float64";
+            if constexpr (std::is_same_v<V, bool>) return "ndarray (P,) bool";
+            if constexpr (std::is_same_v<V, cv::Vec3d>) return "ndarray (P, 3) float64";
+            if constexpr (std::is_same_v<V, std::vector<double>>) return "ndarray (P, V) float64";
+            if constexpr (std::is_same_v<V, std::vector<int>>) return "ndarray (P, V) int32";
+            return "";
+        },
+        f.member);
 }
 
 TriangulationBatch batchFromState(py::handle state) {
