@@ -12,6 +12,8 @@ set(FISHEYETRI_TEST_SOURCES
   test_rays.cpp
   test_params.cpp
   test_triangulate_rays.cpp
+  test_models.cpp
+  test_camera_models.cpp
 )
 add_executable(fisheyetri_test ${FISHEYETRI_TEST_SOURCES})
 target_link_libraries(fisheyetri_test PRIVATE fisheyetri GTest::gtest)

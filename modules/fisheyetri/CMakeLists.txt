@@ -5,7 +5,15 @@ add_subdirectory(src/sdp)
 set(FISHEYETRI_SOURCES
   src/camera.cpp
   src/input.cpp
-  src/unified_model.cpp
+  src/models/models.cpp
+  src/models/unified.cpp
+  src/models/ucm.cpp
+  src/models/eucm.cpp
+  src/models/double_sphere.cpp
+  src/models/kannala_brandt.cpp
+  src/models/fov.cpp
+  src/models/perspective.cpp
+  src/models/equirectangular.cpp
   src/triangulation.cpp
   src/params.cpp
   src/problem.cpp

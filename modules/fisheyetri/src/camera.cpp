@@ -2,12 +2,14 @@
 #include "opencv2/fisheyetri/camera.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 
 #include <opencv2/calib3d.hpp>
 
 #include "input.hpp"
-#include "unified_model.hpp"
+#include "models/models.hpp"
+#include "models/unified.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -28,11 +30,85 @@ bool allFinite(const double* p, int n) {
     return true;
 }
 
+// R (3x3 or Rodrigues) and t, each optional, into the pose.
+void readPose(InputArray R_, InputArray t_, Matx33d* R_cam_from_world, Vec3d* t_cam_from_world) {
+    if (!R_.empty()) {
+        const size_t count = R_.total() * R_.channels();
+        Mat r = asDoubleMat(R_, "R");
+        if (count == 9) {
+            for (int i = 0; i < 9; ++i) R_cam_from_world->val[i] = r.at<double>(i);
+        } else if (count == 3) {
+            if (!allFinite(r.ptr<double>(), 3)) CV_Error(Error::StsBadArg, "Camera: R has non-finite entries");
+            Mat Rm;
+            Rodrigues(r.reshape(1, 3), Rm);
+            for (int i = 0; i < 9; ++i) R_cam_from_world->val[i] = Rm.at<double>(i);
+        } else {
+            CV_Error(Error::StsBadArg, "Camera: R must be a 3x3 rotation matrix or a 3-element Rodrigues vector");
+        }
+    }
+    if (!t_.empty()) {
+        if (t_.total() * t_.channels() != 3) CV_Error(Error::StsBadArg, "Camera: t must hold 3 elements");
+        Mat t = asDoubleMat(t_, "t");
+        for (int i = 0; i < 3; ++i) (*t_cam_from_world)[i] = t.at<double>(i);
+    }
+}
+
+// The read-only K, D, xi of a non-UNIFIED camera: fx, fy, cx, cy in K (EQUIRECTANGULAR: pixels per
+// radian at the image centre, and the centre), D = 0, xi = 0.
+void summaryOf(CameraModel model, const double* p, Matx33d* K, Vec4d* D, double* xi) {
+    double fx = p[0], fy = p[1], cx = p[2], cy = p[3];
+    if (model == MODEL_SIMPLE_PINHOLE || model == MODEL_SIMPLE_RADIAL || model == MODEL_RADIAL)
+        fx = p[0], fy = p[0], cx = p[1], cy = p[2];
+    if (model == MODEL_EQUIRECTANGULAR)
+        fx = p[0] / (2.0 * CV_PI), fy = p[1] / CV_PI, cx = 0.5 * p[0] - 0.5, cy = 0.5 * p[1] - 0.5;
+    *K = Matx33d(fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0);
+    *D = Vec4d(0, 0, 0, 0);
+    *xi = 0.0;
+}
+
+void checkPose(const Matx33d& R, const Vec3d& t, const char* where) {
+    if (!allFinite(R.val, 9) || !allFinite(t.val, 3))
+        CV_Error(Error::StsBadArg, format("%s: the pose has non-finite entries", where));
+    // max |(R^T R - I)_jk| by hand (cv::norm's generic path costs more than the rest of the checks).
+    double orthoError = 0.0;
+    for (int j = 0; j < 3; ++j)
+        for (int k = j; k < 3; ++k) {
+            const double dot = R(0, j) * R(0, k) + R(1, j) * R(1, k) + R(2, j) * R(2, k);
+            orthoError = std::max(orthoError, std::abs(dot - (j == k ? 1.0 : 0.0)));
+        }
+    const double det = R(0, 0) * (R(1, 1) * R(2, 2) - R(1, 2) * R(2, 1)) -
+                       R(0, 1) * (R(1, 0) * R(2, 2) - R(1, 2) * R(2, 0)) +
+                       R(0, 2) * (R(1, 0) * R(2, 1) - R(1, 1) * R(2, 0));
+    if (!(orthoError <= 1e-6) || det < 0.0)
+        CV_Error(Error::StsBadArg, format("%s: R is not a rotation (R^T R != I or det R < 0)", where));
+}
+
 }  // namespace
+
+String modelToString(CameraModel model) { return detail::modelSpec(model, "modelToString").name; }
+
+CameraModel modelFromString(const String& name) {
+    std::string upper(name);
+    for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    std::string known;
+    for (int i = 0; i <= MODEL_EQUIRECTANGULAR; ++i) {
+        const detail::ModelSpec& spec = detail::modelSpec(static_cast<CameraModel>(i), "modelFromString");
+        if (upper == spec.name) return spec.model;
+        known += (i ? ", " : "") + std::string(spec.name);
+    }
+    CV_Error(Error::StsBadArg, format("modelFromString: unknown camera model '%s'; known models: %s", name.c_str(), known.c_str()));
+}
+
+std::vector<String> modelParamNames(CameraModel model) {
+    const detail::ModelSpec& spec = detail::modelSpec(model, "modelParamNames");
+    std::vector<String> names;
+    for (int i = 0; i < spec.count; ++i) names.emplace_back(spec.params[i].name);
+    return names;
+}
 
 Camera::Camera()
     : K(Matx33d::eye()), D(0, 0, 0, 0), xi(0.0), R_cam_from_world(Matx33d::eye()),
-      t_cam_from_world(0, 0, 0), imageSize() {}
+      t_cam_from_world(0, 0, 0), imageSize(), model_(MODEL_UNIFIED), modelParams_(), modelLimit_(0.0) {}
 
 Camera::Camera(InputArray K_, InputArray D_, double xi_, InputArray R_, InputArray t_, Size imageSize_)
     : Camera() {
@@ -46,25 +122,7 @@ Camera::Camera(InputArray K_, InputArray D_, double xi_, InputArray R_, InputArr
         for (int i = 0; i < 4; ++i) D[i] = d.at<double>(i);
     }
     xi = xi_;
-    if (!R_.empty()) {
-        const size_t count = R_.total() * R_.channels();
-        Mat r = asDoubleMat(R_, "R");
-        if (count == 9) {
-            for (int i = 0; i < 9; ++i) R_cam_from_world.val[i] = r.at<double>(i);
-        } else if (count == 3) {
-            if (!allFinite(r.ptr<double>(), 3)) CV_Error(Error::StsBadArg, "Camera: R has non-finite entries");
-            Mat Rm;
-            Rodrigues(r.reshape(1, 3), Rm);
-            for (int i = 0; i < 9; ++i) R_cam_from_world.val[i] = Rm.at<double>(i);
-        } else {
-            CV_Error(Error::StsBadArg, "Camera: R must be a 3x3 rotation matrix or a 3-element Rodrigues vector");
-        }
-    }
-    if (!t_.empty()) {
-        if (t_.total() * t_.channels() != 3) CV_Error(Error::StsBadArg, "Camera: t must hold 3 elements");
-        Mat t = asDoubleMat(t_, "t");
-        for (int i = 0; i < 3; ++i) t_cam_from_world[i] = t.at<double>(i);
-    }
+    readPose(R_, t_, &R_cam_from_world, &t_cam_from_world);
     imageSize = imageSize_;
     // Clean the round-off a decomposition leaves below the diagonal (validate() still rejects
     // anything larger than 1e-9 relative).
@@ -75,7 +133,55 @@ Camera::Camera(InputArray K_, InputArray D_, double xi_, InputArray R_, InputArr
     validate("Camera");
 }
 
+Camera::Camera(CameraModel model, InputArray params_, InputArray R_, InputArray t_, Size imageSize_) : Camera() {
+    const detail::ModelSpec& spec = detail::modelSpec(model, "Camera");
+    const int count = params_.empty() ? 0 : static_cast<int>(params_.total() * params_.channels());
+    if (count != spec.count) {
+        std::string names;
+        for (int i = 0; i < spec.count; ++i) names += (i ? " " : "") + std::string(spec.params[i].name);
+        CV_Error(Error::StsBadArg,
+                 format("Camera: a %s camera takes %d parameters (%s); got %d", spec.name, spec.count, names.c_str(), count));
+    }
+    Mat p = asDoubleMat(params_, "params");
+    double v[kMaxModelParams] = {};
+    for (int i = 0; i < count; ++i) v[i] = p.at<double>(i);
+    detail::checkModelParams(model, v, "Camera");
+    readPose(R_, t_, &R_cam_from_world, &t_cam_from_world);
+    imageSize = imageSize_;
+    if (model == MODEL_UNIFIED) {
+        K = Matx33d(v[0], 0.0, v[2], 0.0, v[1], v[3], 0.0, 0.0, 1.0);
+        xi = v[4];
+        D = Vec4d(v[5], v[6], v[7], v[8]);
+    } else {
+        model_ = model;
+        for (int i = 0; i < count; ++i) modelParams_[i] = v[i];
+        modelLimit_ = detail::modelLimitOf(model, v);
+        summaryOf(model, v, &K, &D, &xi);
+    }
+    validate("Camera");
+}
+
+std::vector<double> Camera::params() const {
+    if (model_ == MODEL_UNIFIED) return {K(0, 0), K(1, 1), K(0, 2), K(1, 2), xi, D[0], D[1], D[2], D[3]};
+    const int count = detail::modelSpec(model_, "Camera::params").count;
+    return std::vector<double>(modelParams_.val, modelParams_.val + count);
+}
+
 void Camera::validate(const char* where) const {
+    if (model_ != MODEL_UNIFIED) {
+        detail::checkModelParams(model_, modelParams_.val, where);
+        Matx33d K0;
+        Vec4d D0;
+        double xi0;
+        summaryOf(model_, modelParams_.val, &K0, &D0, &xi0);
+        if (K != K0 || D != D0 || xi != xi0)
+            CV_Error(Error::StsBadArg, format("%s: K, D and xi of a %s camera are a read-only summary of its params; build a new "
+                                              "Camera to change them", where, modelToString(model_).c_str()));
+        checkPose(R_cam_from_world, t_cam_from_world, where);
+        if (imageSize.width < 0 || imageSize.height < 0)
+            CV_Error(Error::StsBadArg, format("%s: imageSize must be non-negative", where));
+        return;
+    }
     if (!allFinite(K.val, 9)) CV_Error(Error::StsBadArg, format("%s: K has non-finite entries", where));
     if (!(K(0, 0) > 0.0) || !(K(1, 1) > 0.0))
         CV_Error(Error::StsBadArg, format("%s: K has fx = %g, fy = %g; both must be > 0", where, K(0, 0), K(1, 1)));
@@ -84,21 +190,7 @@ void Camera::validate(const char* where) const {
     if (!allFinite(D.val, 4)) CV_Error(Error::StsBadArg, format("%s: D has non-finite entries", where));
     if (!std::isfinite(xi) || xi < 0.0)
         CV_Error(Error::StsBadArg, format("%s: xi = %g; xi must be finite and >= 0", where, xi));
-    if (!allFinite(R_cam_from_world.val, 9) || !allFinite(t_cam_from_world.val, 3))
-        CV_Error(Error::StsBadArg, format("%s: the pose has non-finite entries", where));
-    // max |(R^T R - I)_jk| by hand (cv::norm's generic path costs more than the rest of the checks).
-    const Matx33d& R = R_cam_from_world;
-    double orthoError = 0.0;
-    for (int j = 0; j < 3; ++j)
-        for (int k = j; k < 3; ++k) {
-            const double dot = R(0, j) * R(0, k) + R(1, j) * R(1, k) + R(2, j) * R(2, k);
-            orthoError = std::max(orthoError, std::abs(dot - (j == k ? 1.0 : 0.0)));
-        }
-    const double det = R(0, 0) * (R(1, 1) * R(2, 2) - R(1, 2) * R(2, 1)) -
-                       R(0, 1) * (R(1, 0) * R(2, 2) - R(1, 2) * R(2, 0)) +
-                       R(0, 2) * (R(1, 0) * R(2, 1) - R(1, 1) * R(2, 0));
-    if (!(orthoError <= 1e-6) || det < 0.0)
-        CV_Error(Error::StsBadArg, format("%s: R is not a rotation (R^T R != I or det R < 0)", where));
+    checkPose(R_cam_from_world, t_cam_from_world, where);
     if (imageSize.width < 0 || imageSize.height < 0)
         CV_Error(Error::StsBadArg, format("%s: imageSize must be non-negative", where));
 }
@@ -113,11 +205,23 @@ Vec3d Camera::rvec() const {
     return r;
 }
 
-double Camera::maxRayAngle() const { return xi <= 1.0 ? std::acos(-xi) : std::acos(-1.0 / xi); }
+double Camera::maxRayAngle() const {
+    if (model_ != MODEL_UNIFIED) return detail::maxRayAngleOfModel(model_, modelParams_.val, modelLimit_);
+    return xi <= 1.0 ? std::acos(-xi) : std::acos(-1.0 / xi);
+}
+
+bool Camera::inValidRegion(const Vec3d& X_cam) const {
+    const Eigen::Vector3d X(X_cam[0], X_cam[1], X_cam[2]);
+    if (model_ != MODEL_UNIFIED) return detail::inValidRegionOfModel(model_, modelParams_.val, modelLimit_, X);
+    const double n = X.norm();
+    return n > 0.0 && std::isfinite(n) && detail::rayImageable(xi, X / n);
+}
 
 int Camera::projectCam(const Vec3d& X_cam, Vec2d& pixel) const {
     Eigen::Vector2d p;
-    const int status = detail::projectCamPoint(detail::intrinsicsOf(*this), Eigen::Vector3d(X_cam[0], X_cam[1], X_cam[2]), &p);
+    const Eigen::Vector3d X(X_cam[0], X_cam[1], X_cam[2]);
+    const int status = model_ == MODEL_UNIFIED ? detail::projectCamPoint(detail::intrinsicsOf(*this), X, &p)
+                                               : detail::projectWithModel(model_, modelParams_.val, modelLimit_, X, &p);
     if (status == LIFT_OK) pixel = Vec2d(p.x(), p.y());
     return status;
 }
@@ -128,7 +232,9 @@ int Camera::liftPixel(const Vec2d& pixel, Vec3d& bearing_cam) const {
         (pixel[0] < -0.5 || pixel[1] < -0.5 || pixel[0] > imageSize.width - 0.5 || pixel[1] > imageSize.height - 0.5))
         return LIFT_OUTSIDE_IMAGE;
     Eigen::Vector3d b;
-    const int status = detail::liftPixel(detail::intrinsicsOf(*this), Eigen::Vector2d(pixel[0], pixel[1]), &b);
+    const Eigen::Vector2d uv(pixel[0], pixel[1]);
+    const int status = model_ == MODEL_UNIFIED ? detail::liftPixel(detail::intrinsicsOf(*this), uv, &b)
+                                               : detail::liftWithModel(model_, modelParams_.val, modelLimit_, uv, &b);
     if (status == LIFT_OK) bearing_cam = Vec3d(b.x(), b.y(), b.z());
     return status;
 }

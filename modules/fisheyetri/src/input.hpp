@@ -8,7 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "opencv2/fisheyetri/camera.hpp"
-#include "unified_model.hpp"
+#include "models/unified.hpp"
 
 namespace cv {
 namespace fisheyetri {

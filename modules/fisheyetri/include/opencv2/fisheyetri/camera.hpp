@@ -2,6 +2,8 @@
 #ifndef OPENCV_FISHEYETRI_CAMERA_HPP
 #define OPENCV_FISHEYETRI_CAMERA_HPP
 
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 namespace cv {
@@ -16,14 +18,61 @@ namespace fisheyetri {
  */
 enum LiftStatus {
     LIFT_OK = 0,               //!< lifted (or projected) exactly
-    LIFT_OUTSIDE_MODEL = 1,    //!< beyond the unified model's image: for xi > 1 a normalized radius > 1/sqrt(xi^2-1)
+    LIFT_OUTSIDE_MODEL = 1,    //!< outside the model's image or valid region (e.g. unified with xi > 1: a normalized radius > 1/sqrt(xi^2-1); a ray beyond maxRayAngle())
     LIFT_NOT_CONVERGED = 2,    //!< iterative undistortion did not converge, or the distortion folds there
     LIFT_OUTSIDE_IMAGE = 3,    //!< outside [-0.5, width - 0.5] x [-0.5, height - 0.5] (pixel centres at integers) when the camera carries an image size
     LIFT_NOT_FINITE = 4,       //!< a non-finite coordinate (NaN or Inf)
     LIFT_NOT_OBSERVED = 5      //!< triangulatePoints: the view does not see the point (NaN pixel)
 };
 
-/** @brief A calibrated generalized camera: the unified (Mei) model of cv::omnidir plus its pose.
+/** @brief The central lens models a Camera can carry. Parameters, in this order (camera frame:
+ * x right, y down, z forward; pixel centres at integers):
+ *
+ * | model | params | reference | largest ray angle |
+ * |---|---|---|---|
+ * | MODEL_UNIFIED | fx fy cx cy xi k1 k2 p1 p2 | cv::omnidir @cite Mei2007 | arccos(-xi), arccos(-1/xi) for xi > 1 |
+ * | MODEL_UCM | fx fy cx cy alpha | Mei without distortion, alpha form (basalt) | arccos(-w(alpha)) |
+ * | MODEL_EUCM | fx fy cx cy alpha beta | Khomutenko et al. 2016 | past 90 degrees for alpha > 0 |
+ * | MODEL_DOUBLE_SPHERE | fx fy cx cy xi alpha | Usenko et al. 2018 | arccos(-w2) |
+ * | MODEL_OPENCV_FISHEYE | fx fy cx cy k1 k2 k3 k4 | Kannala-Brandt, theta = atan2(r, z) | first stationary point of d(theta), up to pi |
+ * | MODEL_FOV | fx fy cx cy omega | Devernay-Faugeras, atan2 form | pi |
+ * | MODEL_PINHOLE | fx fy cx cy | | pi/2 |
+ * | MODEL_SIMPLE_PINHOLE | f cx cy | COLMAP | pi/2 |
+ * | MODEL_SIMPLE_RADIAL | f cx cy k | COLMAP | monotone range of the distortion |
+ * | MODEL_RADIAL | f cx cy k1 k2 | COLMAP | monotone range of the distortion |
+ * | MODEL_OPENCV | fx fy cx cy k1 k2 p1 p2 | cv::projectPoints | monotone range of the distortion |
+ * | MODEL_FULL_OPENCV | fx fy cx cy k1 k2 p1 p2 k3 k4 k5 k6 | cv::projectPoints, rational | monotone range of the distortion |
+ * | MODEL_EQUIRECTANGULAR | w h | COLMAP's, with pixel centres at integers | pi (the whole sphere) |
+ */
+enum CameraModel {
+    MODEL_UNIFIED = 0,
+    MODEL_UCM = 1,
+    MODEL_EUCM = 2,
+    MODEL_DOUBLE_SPHERE = 3,
+    MODEL_OPENCV_FISHEYE = 4,
+    MODEL_FOV = 5,
+    MODEL_PINHOLE = 6,
+    MODEL_SIMPLE_PINHOLE = 7,
+    MODEL_SIMPLE_RADIAL = 8,
+    MODEL_RADIAL = 9,
+    MODEL_OPENCV = 10,
+    MODEL_FULL_OPENCV = 11,
+    MODEL_EQUIRECTANGULAR = 12
+};
+
+//! The largest number of parameters of a model (FULL_OPENCV).
+constexpr int kMaxModelParams = 12;
+
+/** @brief The model's name, as in the table of CameraModel without "MODEL_" ("DOUBLE_SPHERE"). */
+CV_EXPORTS String modelToString(CameraModel model);
+/** @brief The model of a name, case-insensitive ("double_sphere"); throws cv::Exception listing
+ * the known names otherwise. */
+CV_EXPORTS CameraModel modelFromString(const String& name);
+/** @brief The names of the model's parameters, in order (fx, fy, cx, cy, xi, alpha for DOUBLE_SPHERE). */
+CV_EXPORTS std::vector<String> modelParamNames(CameraModel model);
+
+/** @brief A calibrated central camera: a lens model (CameraModel), its parameters, its pose and
+ * optionally its image size. The classic constructor makes the unified (Mei) model of cv::omnidir.
  *
  * Intrinsics follow cv::omnidir exactly @cite Mei2007 @cite Chesi2014 : a world point X is moved to
  * the camera frame, \f$X_c = R X + t\f$, projected to the unit sphere \f$X_s = X_c/\|X_c\|\f$,
@@ -37,6 +86,11 @@ enum LiftStatus {
  *
  * The argument order everywhere is (K, D, xi). The pose is world -> camera (OpenCV's rvec/tvec
  * convention).
+ *
+ * Other models are built from their parameters, Camera(MODEL_DOUBLE_SPHERE, params, R, t). For
+ * them the fields K, D and xi are a read-only summary (K holds fx, fy, cx, cy, for
+ * EQUIRECTANGULAR the pixels per radian and the centre; D = 0, xi = 0); params() defines the
+ * camera, and validate() rejects a camera whose summary fields were changed.
  */
 class CV_EXPORTS Camera {
 public:
@@ -57,12 +111,31 @@ public:
     Camera(InputArray K, InputArray D, double xi, InputArray R = noArray(), InputArray t = noArray(),
            Size imageSize = Size());
 
+    /** @brief Builds and validates a camera of any model.
+     * @param model the lens model.
+     * @param params its parameters in the order of the CameraModel table (CV_64F or CV_32F, any shape
+     * holding exactly that many values).
+     * @param R, t, imageSize as in the constructor above.
+     * Throws cv::Exception (StsBadArg) naming the model and the parameter when a count or value is
+     * invalid (focal lengths > 0; UCM/EUCM alpha in [0, 1]; EUCM beta > 0; DOUBLE_SPHERE xi in
+     * [-1, 1], alpha in [0, 1]; FOV omega in (0, pi); UNIFIED xi >= 0; EQUIRECTANGULAR w, h > 0;
+     * every value finite). A UNIFIED camera built this way has no skew.
+     */
+    Camera(CameraModel model, InputArray params, InputArray R = noArray(), InputArray t = noArray(),
+           Size imageSize = Size());
+
+    /** @brief The lens model. */
+    CameraModel model() const { return model_; }
+    /** @brief The model's parameters in its order (UNIFIED: fx fy cx cy xi k1 k2 p1 p2, read from
+     * K, D and xi; a skew in K is not among them). */
+    std::vector<double> params() const;
+
     /** @brief The same checks as the constructor, on this object's fields; throws cv::Exception. */
     void validate(const char* where = "Camera") const;
 
-    Matx33d K;                  //!< camera matrix (fx, s, cx; 0, fy, cy; 0, 0, 1)
-    Vec4d D;                    //!< distortion (k1, k2, p1, p2)
-    double xi;                  //!< unified-model mirror parameter (>= 0)
+    Matx33d K;                  //!< camera matrix (fx, s, cx; 0, fy, cy; 0, 0, 1); other models: a read-only summary
+    Vec4d D;                    //!< distortion (k1, k2, p1, p2); 0 for other models
+    double xi;                  //!< unified-model mirror parameter (>= 0); 0 for other models
     Matx33d R_cam_from_world;   //!< rotation world -> camera
     Vec3d t_cam_from_world;     //!< translation world -> camera: X_cam = R X_world + t
     Size imageSize;             //!< (0, 0) when unknown
@@ -74,10 +147,15 @@ public:
     /** @brief The pose as a Rodrigues vector (world -> camera). */
     Vec3d rvec() const;
 
-    /** @brief Largest angle (radians) between the optical axis and a ray the model can image:
-     * arccos(-xi) for xi <= 1 (the ray must satisfy cos(angle) + xi > 0), arccos(-1/xi) for
-     * xi > 1 (beyond it the projection folds back onto rays already imaged). */
+    /** @brief Largest angle (radians) between the optical axis and a ray the model can image.
+     * UNIFIED: arccos(-xi) for xi <= 1 (the ray must satisfy cos(angle) + xi > 0), arccos(-1/xi)
+     * for xi > 1 (beyond it the projection folds back onto rays already imaged). Other models:
+     * the CameraModel table (the perspective family: atan(r_max) of the monotone range of the
+     * radial distortion, pi/2 when it is monotone everywhere). */
     double maxRayAngle() const;
+
+    /** @brief True when the model can image the camera-frame point (its valid region). */
+    bool inValidRegion(const Vec3d& X_cam) const;
 
     /** @brief Projects one camera-frame point; returns LIFT_OK or LIFT_OUTSIDE_MODEL.
      * @param X_cam point in the camera frame. @param pixel output pixel (unchanged on failure). */
@@ -86,11 +164,18 @@ public:
     /** @brief Lifts one pixel to a unit bearing in the camera frame; returns a LiftStatus.
      * @param pixel image point (u, v). @param bearing_cam output unit vector (unchanged on failure). */
     int liftPixel(const Vec2d& pixel, Vec3d& bearing_cam) const;
+
+private:
+    CameraModel model_;                         //!< MODEL_UNIFIED: K, D, xi are the parameters
+    Vec<double, kMaxModelParams> modelParams_;  //!< other models: the parameters, in order
+    double modelLimit_;                         //!< derived once: KB theta_max, perspective r_max
 };
 
 /** @brief Projects world points to pixels through a generalized camera.
  *
- * Agrees with cv::omnidir::projectPoints for every point the model can image.
+ * UNIFIED agrees with cv::omnidir::projectPoints, OPENCV_FISHEYE with cv::fisheye::projectPoints
+ * (front hemisphere) and OPENCV / FULL_OPENCV with cv::projectPoints, for every point the model
+ * can image (Camera::inValidRegion).
  * @param objectPoints N world points: (N, 3) or (N, 1, 3) CV_64F/CV_32F, or std::vector<Point3d>.
  * @param imagePoints output (N, 1) CV_64FC2 pixels; NaN where the point cannot be imaged.
  * @param camera the camera.
@@ -101,9 +186,12 @@ CV_EXPORTS void projectPoints(InputArray objectPoints, OutputArray imagePoints, 
 
 /** @brief Lifts pixels to unit bearings on the camera's sphere (camera frame).
  *
- * The exact inverse of projectPoints: iterative (Newton) undistortion with a convergence check,
- * then the unified-model inverse @cite Chesi2014 (eqs. 12-15), including the back hemisphere
- * for xi > 1. Pixels outside the valid region get a status and a NaN bearing, never a wrong ray.
+ * The exact inverse of projectPoints. UNIFIED: iterative (Newton) undistortion with a convergence
+ * check, then the unified-model inverse @cite Chesi2014 (eqs. 12-15), including the back
+ * hemisphere for xi > 1. UCM, EUCM, DOUBLE_SPHERE, FOV, EQUIRECTANGULAR: closed form.
+ * OPENCV_FISHEYE: Newton on theta, bracketed on the monotone range; the perspective family:
+ * Newton on the distortion. Pixels outside the model's image or valid region get a status and a
+ * NaN bearing, never a wrong ray.
  * @param imagePoints N pixels: (N, 2) or (N, 1, 2) CV_64F/CV_32F, or std::vector<Point2d>.
  * @param camera the camera.
  * @param bearings output (N, 1) CV_64FC3 unit vectors in the camera frame (NaN where not lifted).

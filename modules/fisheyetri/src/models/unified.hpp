@@ -1,6 +1,6 @@
 // Unified (Mei) camera model on Eigen fixed-size types: the maths behind Camera.
-#ifndef FISHEYETRI_SRC_UNIFIED_MODEL_HPP
-#define FISHEYETRI_SRC_UNIFIED_MODEL_HPP
+#ifndef FISHEYETRI_SRC_MODELS_UNIFIED_HPP
+#define FISHEYETRI_SRC_MODELS_UNIFIED_HPP
 
 #include <Eigen/Core>
 

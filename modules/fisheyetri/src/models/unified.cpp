@@ -1,5 +1,5 @@
-// Unified (Mei) camera model: distortion, its Newton inverse, projection and lift.
-#include "unified_model.hpp"
+// Unified (Mei) camera model: distortion, its Newton inverse, projection and lift (cv::omnidir numerics).
+#include "unified.hpp"
 
 #include <cmath>
 

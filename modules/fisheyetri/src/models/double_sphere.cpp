@@ -1,0 +1,58 @@
+// Double sphere camera model: see double_sphere.hpp.
+#include "double_sphere.hpp"
+
+#include <cmath>
+
+#include "opencv2/fisheyetri/camera.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+namespace double_sphere {
+
+namespace {
+double w2Of(const Params& p) {
+    const double w1 = alphaWeight(p.alpha);
+    return (w1 + p.xi) / std::sqrt(2.0 * w1 * p.xi + p.xi * p.xi + 1.0);
+}
+}  // namespace
+
+bool inValidRegion(const Params& p, const Eigen::Vector3d& X_cam) {
+    const double d1 = X_cam.norm();
+    return d1 > 0.0 && std::isfinite(d1) && X_cam.z() > -w2Of(p) * d1;
+}
+
+int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel) {
+    if (!inValidRegion(p, X_cam)) return LIFT_OUTSIDE_MODEL;
+    const double x = X_cam.x(), y = X_cam.y();
+    const double zeta = p.xi * X_cam.norm() + X_cam.z();
+    const double d2 = std::sqrt(x * x + y * y + zeta * zeta);
+    const double denom = p.alpha * d2 + (1.0 - p.alpha) * zeta;
+    *pixel = p.f.toPixel(x / denom, y / denom);
+    return LIFT_OK;
+}
+
+// First the point (m, mz) on the second sphere's projection ray (the EUCM-like step with
+// beta = 1), then its intersection with the unit sphere centred xi behind it: the larger root t
+// of |t (m, mz) - (0, 0, xi)| = 1.
+int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {
+    const Eigen::Vector2d m = p.f.toNormalized(pixel);
+    const double r2 = m.squaredNorm();
+    const double disc = 1.0 - (2.0 * p.alpha - 1.0) * r2;
+    if (!(disc >= 0.0)) return LIFT_OUTSIDE_MODEL;
+    const double mz = (1.0 - p.alpha * p.alpha * r2) / (p.alpha * std::sqrt(disc) + 1.0 - p.alpha);
+    const double q = mz * mz + r2;
+    const double t = (mz * p.xi + std::sqrt(mz * mz + (1.0 - p.xi * p.xi) * r2)) / q;
+    const Eigen::Vector3d X(t * m.x(), t * m.y(), t * mz - p.xi);
+    const double n = X.norm();
+    if (!(n > 0.0) || !std::isfinite(n)) return LIFT_OUTSIDE_MODEL;
+    *bearing = X / n;
+    return LIFT_OK;
+}
+
+double maxRayAngle(const Params& p) { return std::acos(-w2Of(p)); }
+
+}  // namespace double_sphere
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv

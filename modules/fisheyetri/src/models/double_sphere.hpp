@@ -1,0 +1,37 @@
+// Double sphere camera model (Usenko, Demmel & Cremers, 3DV 2018, arXiv 1807.08957):
+//   project: d1 = |X|, zeta = xi d1 + z, d2 = |(x, y, zeta)|,
+//            u = f (x, y) / (alpha d2 + (1 - alpha) zeta) + c;
+//   valid:   z > -w2 d1, w2 = (w1 + xi) / sqrt(2 w1 xi + xi^2 + 1), w1 = w(alpha);
+//   lift:    closed form, r^2 = |m|^2 <= 1/(2 alpha - 1) when alpha > 1/2.
+// xi = 0 is UCM(alpha); alpha = 0 is UNIFIED(xi) without distortion.
+#ifndef FISHEYETRI_SRC_MODELS_DOUBLE_SPHERE_HPP
+#define FISHEYETRI_SRC_MODELS_DOUBLE_SPHERE_HPP
+
+#include <Eigen/Core>
+
+#include "pixel.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+namespace double_sphere {
+
+/** Parameters in the order fx fy cx cy xi alpha; xi in [-1, 1], alpha in [0, 1]. */
+struct Params {
+    Focal f;
+    double xi, alpha;
+    static Params from(const double* p) { return Params{{p[0], p[1], p[2], p[3]}, p[4], p[5]}; }
+};
+
+bool inValidRegion(const Params& p, const Eigen::Vector3d& X_cam);
+int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel);
+int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing);
+/** arccos(-w2). */
+double maxRayAngle(const Params& p);
+
+}  // namespace double_sphere
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
+
+#endif

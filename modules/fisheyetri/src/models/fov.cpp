@@ -1,0 +1,54 @@
+// Field-of-view model: see fov.hpp.
+#include "fov.hpp"
+
+#include <cmath>
+
+#include "opencv2/fisheyetri/camera.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+namespace fov {
+
+bool inValidRegion(const Params&, const Eigen::Vector3d& X_cam) {
+    const double ru = std::hypot(X_cam.x(), X_cam.y());
+    if (!std::isfinite(ru) || !std::isfinite(X_cam.z())) return false;
+    return ru > 0.0 || X_cam.z() > 0.0;  // atan2(2 ru tan(omega/2), z) < pi
+}
+
+int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel) {
+    if (!inValidRegion(p, X_cam)) return LIFT_OUTSIDE_MODEL;
+    const double ru = std::hypot(X_cam.x(), X_cam.y());
+    if (ru == 0.0) {
+        *pixel = p.f.toPixel(0.0, 0.0);
+        return LIFT_OK;
+    }
+    const double rd = std::atan2(2.0 * ru * std::tan(0.5 * p.omega), X_cam.z()) / p.omega;
+    const double scale = rd / ru;
+    *pixel = p.f.toPixel(scale * X_cam.x(), scale * X_cam.y());
+    return LIFT_OK;
+}
+
+int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {
+    const Eigen::Vector2d m = p.f.toNormalized(pixel);
+    const double rd = m.norm();
+    if (rd == 0.0) {
+        *bearing = Eigen::Vector3d(0.0, 0.0, 1.0);
+        return LIFT_OK;
+    }
+    const double angle = rd * p.omega;
+    if (!(angle < CV_PI)) return LIFT_OUTSIDE_MODEL;
+    const double s = std::sin(angle) / (2.0 * rd * std::tan(0.5 * p.omega));
+    const Eigen::Vector3d X(s * m.x(), s * m.y(), std::cos(angle));
+    const double n = X.norm();
+    if (!(n > 0.0) || !std::isfinite(n)) return LIFT_OUTSIDE_MODEL;
+    *bearing = X / n;
+    return LIFT_OK;
+}
+
+double maxRayAngle(const Params&) { return CV_PI; }
+
+}  // namespace fov
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv

@@ -1,0 +1,143 @@
+// Lens-model registry and dispatch: see models.hpp.
+#include "models.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "double_sphere.hpp"
+#include "equirectangular.hpp"
+#include "eucm.hpp"
+#include "fov.hpp"
+#include "kannala_brandt.hpp"
+#include "perspective.hpp"
+#include "ucm.hpp"
+#include "unified.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr ParamRange kFocal(const char* name) { return {name, 0.0, kInf, true, true}; }
+constexpr ParamRange kAny(const char* name) { return {name, -kInf, kInf, true, true}; }
+constexpr ParamRange kUnit(const char* name) { return {name, 0.0, 1.0, false, false}; }
+
+// In CameraModel order.
+const ModelSpec kSpecs[] = {
+    {MODEL_UNIFIED, "UNIFIED", 9,
+     {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), {"xi", 0.0, kInf, false, true}, kAny("k1"), kAny("k2"), kAny("p1"),
+      kAny("p2")}},
+    {MODEL_UCM, "UCM", 5, {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), kUnit("alpha")}},
+    {MODEL_EUCM, "EUCM", 6,
+     {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), kUnit("alpha"), {"beta", 0.0, kInf, true, true}}},
+    {MODEL_DOUBLE_SPHERE, "DOUBLE_SPHERE", 6,
+     {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), {"xi", -1.0, 1.0, false, false}, kUnit("alpha")}},
+    {MODEL_OPENCV_FISHEYE, "OPENCV_FISHEYE", 8,
+     {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), kAny("k1"), kAny("k2"), kAny("k3"), kAny("k4")}},
+    {MODEL_FOV, "FOV", 5, {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), {"omega", 0.0, CV_PI, true, true}}},
+    {MODEL_PINHOLE, "PINHOLE", 4, {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy")}},
+    {MODEL_SIMPLE_PINHOLE, "SIMPLE_PINHOLE", 3, {kFocal("f"), kAny("cx"), kAny("cy")}},
+    {MODEL_SIMPLE_RADIAL, "SIMPLE_RADIAL", 4, {kFocal("f"), kAny("cx"), kAny("cy"), kAny("k")}},
+    {MODEL_RADIAL, "RADIAL", 5, {kFocal("f"), kAny("cx"), kAny("cy"), kAny("k1"), kAny("k2")}},
+    {MODEL_OPENCV, "OPENCV", 8,
+     {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), kAny("k1"), kAny("k2"), kAny("p1"), kAny("p2")}},
+    {MODEL_FULL_OPENCV, "FULL_OPENCV", 12,
+     {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), kAny("k1"), kAny("k2"), kAny("p1"), kAny("p2"), kAny("k3"),
+      kAny("k4"), kAny("k5"), kAny("k6")}},
+    {MODEL_EQUIRECTANGULAR, "EQUIRECTANGULAR", 2, {{"w", 0.0, kInf, true, true}, {"h", 0.0, kInf, true, true}}},
+};
+constexpr int kNumModels = static_cast<int>(sizeof(kSpecs) / sizeof(kSpecs[0]));
+
+std::string rangeText(const ParamRange& r) {
+    if (r.lo == -kInf && r.hi == kInf) return "finite";
+    if (r.hi == kInf) return format(r.loOpen ? "> %g" : ">= %g", r.lo);
+    return format("in %c%g, %g%c", r.loOpen ? '(' : '[', r.lo, r.hi, r.hiOpen ? ')' : ']');
+}
+
+bool inRange(const ParamRange& r, double v) {
+    if (!std::isfinite(v)) return false;
+    const bool aboveLo = r.loOpen ? v > r.lo : v >= r.lo;
+    const bool belowHi = r.hiOpen ? v < r.hi : v <= r.hi;
+    return aboveLo && belowHi;
+}
+
+}  // namespace
+
+const ModelSpec& modelSpec(CameraModel model, const char* where) {
+    const int i = static_cast<int>(model);
+    if (i < 0 || i >= kNumModels) CV_Error(Error::StsBadArg, format("%s: unknown camera model %d", where, i));
+    return kSpecs[i];
+}
+
+void checkModelParams(CameraModel model, const double* p, const char* where) {
+    const ModelSpec& spec = modelSpec(model, where);
+    for (int i = 0; i < spec.count; ++i)
+        if (!inRange(spec.params[i], p[i]))
+            CV_Error(Error::StsBadArg, format("%s: %s parameter %s = %g; it must be %s", where, spec.name, spec.params[i].name,
+                                              p[i], rangeText(spec.params[i]).c_str()));
+}
+
+double modelLimitOf(CameraModel model, const double* p) {
+    switch (model) {
+        case MODEL_OPENCV_FISHEYE: return kannala_brandt::thetaMaxOf(p + 4);
+        case MODEL_PINHOLE:
+        case MODEL_SIMPLE_PINHOLE:
+        case MODEL_SIMPLE_RADIAL:
+        case MODEL_RADIAL:
+        case MODEL_OPENCV:
+        case MODEL_FULL_OPENCV: return perspective::rMaxOf(perspective::Params::from(model, p, 0.0));
+        default: return 0.0;
+    }
+}
+
+namespace {
+
+Intrinsics unifiedOf(const double* p) { return Intrinsics{p[0], p[1], 0.0, p[2], p[3], p[5], p[6], p[7], p[8], p[4]}; }
+
+// Calls op(model's namespace Params) through one switch; Op is a generic lambda.
+template <class Op>
+auto withModel(CameraModel model, const double* p, double limit, Op op) -> decltype(op(ucm::Params::from(p))) {
+    switch (model) {
+        case MODEL_UCM: return op(ucm::Params::from(p));
+        case MODEL_EUCM: return op(eucm::Params::from(p));
+        case MODEL_DOUBLE_SPHERE: return op(double_sphere::Params::from(p));
+        case MODEL_OPENCV_FISHEYE: return op(kannala_brandt::Params::from(p, limit));
+        case MODEL_FOV: return op(fov::Params::from(p));
+        case MODEL_EQUIRECTANGULAR: return op(equirectangular::Params::from(p));
+        default: return op(perspective::Params::from(model, p, limit));
+    }
+}
+
+}  // namespace
+
+int projectWithModel(CameraModel model, const double* p, double limit, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel) {
+    if (model == MODEL_UNIFIED) return projectCamPoint(unifiedOf(p), X_cam, pixel);
+    return withModel(model, p, limit, [&](const auto& q) { return project(q, X_cam, pixel); });
+}
+
+int liftWithModel(CameraModel model, const double* p, double limit, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {
+    if (!pixel.allFinite()) return LIFT_NOT_FINITE;
+    if (model == MODEL_UNIFIED) return liftPixel(unifiedOf(p), pixel, bearing);
+    return withModel(model, p, limit, [&](const auto& q) { return lift(q, pixel, bearing); });
+}
+
+bool inValidRegionOfModel(CameraModel model, const double* p, double limit, const Eigen::Vector3d& X_cam) {
+    if (model == MODEL_UNIFIED) {
+        const double n = X_cam.norm();
+        return n > 0.0 && std::isfinite(n) && rayImageable(p[4], X_cam / n);
+    }
+    return withModel(model, p, limit, [&](const auto& q) { return inValidRegion(q, X_cam); });
+}
+
+double maxRayAngleOfModel(CameraModel model, const double* p, double limit) {
+    if (model == MODEL_UNIFIED) return p[4] <= 1.0 ? std::acos(-p[4]) : std::acos(-1.0 / p[4]);
+    return withModel(model, p, limit, [&](const auto& q) { return maxRayAngle(q); });
+}
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv

@@ -1,0 +1,160 @@
+// Perspective family (rational radial-tangential distortion): see perspective.hpp.
+#include "perspective.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/LU>
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+namespace perspective {
+
+namespace {
+
+// R(s) and dR/ds at s = r^2.
+void radial(const Params& p, double s, double* R, double* dR) {
+    const double num = 1.0 + s * (p.k1 + s * (p.k2 + s * p.k3));
+    const double den = 1.0 + s * (p.k4 + s * (p.k5 + s * p.k6));
+    const double dnum = p.k1 + s * (2.0 * p.k2 + s * 3.0 * p.k3);
+    const double dden = p.k4 + s * (2.0 * p.k5 + s * 3.0 * p.k6);
+    *R = num / den;
+    if (dR) *dR = (dnum * den - num * dden) / (den * den);
+}
+
+// r R(r^2) is increasing at r and the denominator is positive.
+bool monotoneAt(const Params& p, double r) {
+    const double s = r * r;
+    const double den = 1.0 + s * (p.k4 + s * (p.k5 + s * p.k6));
+    if (!(den > 0.0)) return false;
+    double R, dR;
+    radial(p, s, &R, &dR);
+    return R + 2.0 * s * dR > 0.0;
+}
+
+}  // namespace
+
+Params Params::from(CameraModel model, const double* p, double rMax) {
+    Params q{{p[0], p[0], p[1], p[2]}, 0, 0, 0, 0, 0, 0, 0, 0, rMax};
+    switch (model) {
+        case MODEL_SIMPLE_PINHOLE: break;
+        case MODEL_SIMPLE_RADIAL: q.k1 = p[3]; break;
+        case MODEL_RADIAL: q.k1 = p[3], q.k2 = p[4]; break;
+        default:  // PINHOLE, OPENCV, FULL_OPENCV: fx fy cx cy first
+            q.f = Focal{p[0], p[1], p[2], p[3]};
+            if (model == MODEL_OPENCV || model == MODEL_FULL_OPENCV) q.k1 = p[4], q.k2 = p[5], q.p1 = p[6], q.p2 = p[7];
+            if (model == MODEL_FULL_OPENCV) q.k3 = p[8], q.k4 = p[9], q.k5 = p[10], q.k6 = p[11];
+            break;
+    }
+    return q;
+}
+
+double rMaxOf(const Params& p) {
+    // Geometric grid from 1e-4 to 1e4 (ratio ~1.0093), then bisection of the first failure.
+    const int steps = 2000;
+    const double r0 = 1e-4, ratio = std::pow(1e8, 1.0 / steps);
+    if (!monotoneAt(p, r0)) return r0;  // not reachable with finite coefficients of sane size
+    double prev = r0;
+    for (int i = 1; i <= steps; ++i) {
+        const double r = r0 * std::pow(ratio, i);
+        if (!monotoneAt(p, r)) {
+            double lo = prev, hi = r;
+            for (int it = 0; it < 200 && hi - lo > 1e-16 * hi; ++it) {
+                const double mid = 0.5 * (lo + hi);
+                (monotoneAt(p, mid) ? lo : hi) = mid;
+            }
+            return lo;
+        }
+        prev = r;
+    }
+    return std::numeric_limits<double>::infinity();
+}
+
+Eigen::Vector2d distort(const Params& p, const Eigen::Vector2d& m, Eigen::Matrix2d* J) {
+    const double x = m.x(), y = m.y();
+    const double s = x * x + y * y;
+    double R, dR;
+    radial(p, s, &R, J ? &dR : nullptr);
+    const Eigen::Vector2d md(x * R + 2.0 * p.p1 * x * y + p.p2 * (s + 2.0 * x * x),
+                             y * R + p.p1 * (s + 2.0 * y * y) + 2.0 * p.p2 * x * y);
+    if (J) {
+        (*J)(0, 0) = R + 2.0 * dR * x * x + 2.0 * p.p1 * y + 6.0 * p.p2 * x;
+        (*J)(0, 1) = 2.0 * dR * x * y + 2.0 * p.p1 * x + 2.0 * p.p2 * y;
+        (*J)(1, 0) = (*J)(0, 1);
+        (*J)(1, 1) = R + 2.0 * dR * y * y + 6.0 * p.p1 * y + 2.0 * p.p2 * x;
+    }
+    return md;
+}
+
+namespace {
+
+bool normalizedValid(const Params& p, const Eigen::Vector2d& m) {
+    if (!(m.squaredNorm() < p.rMax * p.rMax)) return false;
+    if (p.p1 == 0.0 && p.p2 == 0.0) return true;  // radial only: r < r_max is the whole test
+    Eigen::Matrix2d J;
+    distort(p, m, &J);
+    return J.determinant() > 0.0;
+}
+
+}  // namespace
+
+bool inValidRegion(const Params& p, const Eigen::Vector3d& X_cam) {
+    if (!X_cam.allFinite() || !(X_cam.z() > 0.0)) return false;
+    return normalizedValid(p, Eigen::Vector2d(X_cam.x() / X_cam.z(), X_cam.y() / X_cam.z()));
+}
+
+int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel) {
+    if (!inValidRegion(p, X_cam)) return LIFT_OUTSIDE_MODEL;
+    const Eigen::Vector2d md = distort(p, Eigen::Vector2d(X_cam.x() / X_cam.z(), X_cam.y() / X_cam.z()), nullptr);
+    *pixel = p.f.toPixel(md.x(), md.y());
+    return LIFT_OK;
+}
+
+int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {
+    const Eigen::Vector2d md = p.f.toNormalized(pixel);
+    Eigen::Vector2d m = md;
+    const bool distorted = p.k1 != 0.0 || p.k2 != 0.0 || p.p1 != 0.0 || p.p2 != 0.0 || p.k3 != 0.0 || p.k4 != 0.0 ||
+                           p.k5 != 0.0 || p.k6 != 0.0;
+    if (distorted && p.p1 == 0.0 && p.p2 == 0.0 && std::isfinite(p.rMax)) {
+        double R;
+        radial(p, p.rMax * p.rMax, &R, nullptr);
+        if (!(md.norm() < p.rMax * R)) return LIFT_OUTSIDE_MODEL;  // beyond the image of the monotone disc
+    }
+    if (distorted) {
+        const double tol = 1e-13 * (1.0 + md.norm());
+        bool converged = false;
+        Eigen::Matrix2d J;
+        for (int it = 0; it < 60 && !converged; ++it) {
+            const Eigen::Vector2d r = distort(p, m, &J) - md;
+            if (r.norm() <= tol) {
+                converged = true;
+                break;
+            }
+            if (!(J.determinant() > 0.0)) return LIFT_NOT_CONVERGED;  // the distortion folds here
+            Eigen::Vector2d step = J.inverse() * r;
+            // Damp long steps, and never let the iterate leave the monotone disc.
+            const double maxStep = 0.5 * (1.0 + m.norm());
+            if (step.norm() > maxStep) step *= maxStep / step.norm();
+            Eigen::Vector2d next = m - step;
+            while (!(next.squaredNorm() < p.rMax * p.rMax) && step.norm() > 1e-300) {
+                step *= 0.5;
+                next = m - step;
+            }
+            if (!next.allFinite()) return LIFT_NOT_CONVERGED;
+            m = next;
+        }
+        if (!converged) return LIFT_NOT_CONVERGED;
+    }
+    if (!normalizedValid(p, m)) return LIFT_OUTSIDE_MODEL;
+    const Eigen::Vector3d X(m.x(), m.y(), 1.0);
+    *bearing = X / X.norm();
+    return LIFT_OK;
+}
+
+double maxRayAngle(const Params& p) { return std::isfinite(p.rMax) ? std::atan(p.rMax) : 0.5 * CV_PI; }
+
+}  // namespace perspective
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv

@@ -1,0 +1,46 @@
+// Unified camera model, alpha form: see ucm.hpp.
+#include "ucm.hpp"
+
+#include <cmath>
+
+#include "opencv2/fisheyetri/camera.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+namespace ucm {
+
+bool inValidRegion(const Params& p, const Eigen::Vector3d& X_cam) {
+    const double d = X_cam.norm();
+    return d > 0.0 && std::isfinite(d) && X_cam.z() > -alphaWeight(p.alpha) * d;
+}
+
+int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel) {
+    if (!inValidRegion(p, X_cam)) return LIFT_OUTSIDE_MODEL;
+    const double denom = p.alpha * X_cam.norm() + (1.0 - p.alpha) * X_cam.z();
+    *pixel = p.f.toPixel(X_cam.x() / denom, X_cam.y() / denom);
+    return LIFT_OK;
+}
+
+// The ray (m, mz) with alpha |(m, mz)| + (1 - alpha) mz = 1: the root of
+// (2 alpha - 1) mz^2 + 2 (1 - alpha) mz - (1 - alpha^2 r^2) = 0 taken with the + branch, written
+// without cancellation.
+int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {
+    const Eigen::Vector2d m = p.f.toNormalized(pixel);
+    const double r2 = m.squaredNorm();
+    const double disc = 1.0 - (2.0 * p.alpha - 1.0) * r2;
+    if (!(disc >= 0.0)) return LIFT_OUTSIDE_MODEL;
+    const double mz = (1.0 - p.alpha * p.alpha * r2) / (p.alpha * std::sqrt(disc) + 1.0 - p.alpha);
+    const Eigen::Vector3d X(m.x(), m.y(), mz);
+    const double n = X.norm();
+    if (!(n > 0.0) || !std::isfinite(n)) return LIFT_OUTSIDE_MODEL;
+    *bearing = X / n;
+    return LIFT_OK;
+}
+
+double maxRayAngle(const Params& p) { return std::acos(-alphaWeight(p.alpha)); }
+
+}  // namespace ucm
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
