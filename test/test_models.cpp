@@ -60,10 +60,11 @@ std::string nameOf(const ModelCase& c) {
 }
 
 // The largest ray angle a round trip is asked to cover: 98% of the model's (the lift loses
-// conditioning where the projection folds), 80 degrees where a perspective lens has no fold.
+// conditioning where the projection folds); 60 degrees where a perspective lens has no fold
+// (beyond, pixels run to 1e5 and 1e-9 px is below their round-off).
 double testAngle(const ft::Camera& cam) {
     const double limit = cam.maxRayAngle();
-    return limit >= 0.5 * CV_PI - 1e-12 && limit <= 0.5 * CV_PI + 1e-12 ? 80.0 * CV_PI / 180.0 : 0.98 * limit;
+    return std::abs(limit - 0.5 * CV_PI) < 1e-12 ? 60.0 * CV_PI / 180.0 : 0.98 * limit;
 }
 
 }  // namespace
@@ -102,7 +103,7 @@ TEST(Models, OpenCvAndFullOpenCvMatchCvProjectPointsInTheirValidRegion) {
         const cv::Matx33d K(c.params[0], 0, c.params[2], 0, c.params[1], c.params[3], 0, 0, 1);
         const std::vector<double> dist(c.params.begin() + 4, c.params.end());  // k1 k2 p1 p2 [k3 k4 k5 k6]
         std::vector<cv::Vec3d> X;
-        const double theta = 0.95 * cam.maxRayAngle();
+        const double theta = std::min(0.95 * cam.maxRayAngle(), 60.0 * CV_PI / 180.0);  // pixels below ~1e4
         for (int k = 0; k < 300; ++k) {
             const cv::Vec3d Xc = (0.5 + 4.0 * std::abs(U(rng))) * rayAt(theta * std::abs(U(rng)), CV_PI * U(rng));
             X.push_back(cam.R_world_from_cam() * (Xc - cam.t_cam_from_world));
@@ -202,9 +203,12 @@ TEST(Models, LargestRayAnglesMatchThePublishedValues) {
     auto deg = [](const ft::Camera& c) { return c.maxRayAngle() * 180.0 / CV_PI; };
     // UCM alpha = 0.6 is Mei xi = 1.5: arccos(-1/1.5) = 131.81 degrees.
     EXPECT_NEAR(deg(ft::Camera(ft::MODEL_UCM, std::vector<double>{300, 300, 0, 0, 0.6})), 131.81, 0.01);
-    EXPECT_NEAR(deg(ft::Camera(ft::MODEL_EUCM, std::vector<double>{300, 300, 0, 0, 0.6, 1.1})), 133.1, 0.1);
-    EXPECT_NEAR(deg(ft::Camera(ft::MODEL_DOUBLE_SPHERE, std::vector<double>{158.286, 158.2, 254.9, 256.9, -0.17213, 0.59312})), 125.2,
-                0.1);
+    EXPECT_NEAR(deg(ft::Camera(ft::MODEL_EUCM, std::vector<double>{300, 300, 0, 0, 0.6, 1.1})), 133.17, 0.01);
+    // TUM-VI cam0: the exact boundary of the double sphere's image is at 126.12 degrees; the
+    // paper's (conservative) z > -w2 d1 stops at 125.23.
+    EXPECT_NEAR(deg(ft::Camera(ft::MODEL_DOUBLE_SPHERE, std::vector<double>{158.286, 158.2, 254.9, 256.9, -0.17213, 0.59312})),
+                126.12, 0.01);
+    EXPECT_NEAR(deg(ft::Camera(ft::MODEL_DOUBLE_SPHERE, std::vector<double>{300, 300, 0, 0, 1.0, 0.0})), 180.0, 1e-6);
     // d'(theta) = 1 - 0.3 theta^2 vanishes at sqrt(1/0.3).
     EXPECT_NEAR(ft::Camera(ft::MODEL_OPENCV_FISHEYE, std::vector<double>{300, 300, 0, 0, -0.1, 0, 0, 0}).maxRayAngle(),
                 std::sqrt(1.0 / 0.3), 1e-12);
@@ -216,14 +220,52 @@ TEST(Models, LargestRayAnglesMatchThePublishedValues) {
     EXPECT_DOUBLE_EQ(ft::Camera(ft::MODEL_EQUIRECTANGULAR, std::vector<double>{2000, 1000}).maxRayAngle(), CV_PI);
 }
 
+TEST(Models, DoubleSphereValidRegionContainsThePapersRegionForXiAtLeastZero) {
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    for (double xi : {0.0, 0.3, 0.9})
+        for (double alpha : {0.0, 0.3, 0.5, 0.59312, 0.8}) {
+            const ft::Camera cam(ft::MODEL_DOUBLE_SPHERE, std::vector<double>{300, 300, 320, 240, xi, alpha});
+            const double w1 = alpha <= 0.5 ? alpha / (1 - alpha) : (1 - alpha) / alpha;
+            const double w2 = (w1 + xi) / std::sqrt(2 * w1 * xi + xi * xi + 1);
+            EXPECT_GE(cam.maxRayAngle(), std::acos(-w2) - 1e-12) << xi << " " << alpha;
+            for (int k = 0; k < 200; ++k) {
+                const cv::Vec3d ray = rayAt(std::acos(-w2) * U(rng), 2 * CV_PI * U(rng));
+                EXPECT_TRUE(cam.inValidRegion(ray)) << xi << " " << alpha;
+            }
+        }
+}
+
+TEST(Models, DoubleSphereRayInsideThePapersBoundForNegativeXiFoldsAndIsRejected) {
+    // xi = -0.6, alpha = 0: the paper's z > -w2 d1 admits rays up to 59.0 degrees, but the
+    // denominator xi d1 + z changes sign at 53.1 degrees. A ray at 56 degrees "projects" (by the
+    // formula) to a pixel whose lift is another ray.
+    const double xi = -0.6, f = 300, c = 320;
+    const ft::Camera cam(ft::MODEL_DOUBLE_SPHERE, std::vector<double>{f, f, c, c, xi, 0.0});
+    const cv::Vec3d ray = rayAt(56.0 * CV_PI / 180.0, 0.3);
+    const double denom = xi + ray[2];  // alpha = 0: the second projection is a plain perspective one
+    const cv::Vec2d formulaPixel(f * ray[0] / denom + c, f * ray[1] / denom + c);
+    cv::Vec3d lifted;
+    ASSERT_EQ(cam.liftPixel(formulaPixel, lifted), ft::LIFT_OK);
+    EXPECT_GT(angleBetween(lifted, ray), 0.5);
+    cv::Vec2d px;
+    EXPECT_FALSE(cam.inValidRegion(ray));
+    EXPECT_EQ(cam.projectCam(ray, px), ft::LIFT_OUTSIDE_MODEL);
+    EXPECT_NEAR(cam.maxRayAngle(), std::acos(0.6), 1e-12);
+}
+
 TEST(Models, ValidRegionEndsAtTheLargestRayAngle) {
     for (const ModelCase& c : everyModel()) {
         const ft::Camera cam(c.model, c.params);
         const double limit = cam.maxRayAngle();
+        // maxRayAngle of OPENCV / FULL_OPENCV is that of the radial part; near its fold the
+        // tangential terms (1e-4 here) fold the map a little earlier at some azimuths.
+        const bool tangential = c.model == ft::MODEL_OPENCV || c.model == ft::MODEL_FULL_OPENCV;
+        const double inside = tangential ? 1e-2 : 1e-6;
         for (double phi : {0.0, 0.7, 2.0, -2.5}) {
             cv::Vec2d px;
-            EXPECT_TRUE(cam.inValidRegion(rayAt(limit - 1e-6, phi))) << nameOf(c);
-            EXPECT_EQ(cam.projectCam(rayAt(limit - 1e-6, phi), px), ft::LIFT_OK) << nameOf(c);
+            EXPECT_TRUE(cam.inValidRegion(rayAt(limit - inside, phi))) << nameOf(c);
+            EXPECT_EQ(cam.projectCam(rayAt(limit - inside, phi), px), ft::LIFT_OK) << nameOf(c);
             if (limit < CV_PI - 1e-9) {
                 EXPECT_FALSE(cam.inValidRegion(rayAt(limit + 1e-6, phi))) << nameOf(c);
                 EXPECT_EQ(cam.projectCam(rayAt(limit + 1e-6, phi), px), ft::LIFT_OUTSIDE_MODEL) << nameOf(c);

@@ -1,6 +1,7 @@
 // Double sphere camera model: see double_sphere.hpp.
 #include "double_sphere.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "opencv2/fisheyetri/camera.hpp"
@@ -10,16 +11,11 @@ namespace fisheyetri {
 namespace detail {
 namespace double_sphere {
 
-namespace {
-double w2Of(const Params& p) {
-    const double w1 = alphaWeight(p.alpha);
-    return (w1 + p.xi) / std::sqrt(2.0 * w1 * p.xi + p.xi * p.xi + 1.0);
-}
-}  // namespace
-
 bool inValidRegion(const Params& p, const Eigen::Vector3d& X_cam) {
     const double d1 = X_cam.norm();
-    return d1 > 0.0 && std::isfinite(d1) && X_cam.z() > -w2Of(p) * d1;
+    if (!(d1 > 0.0) || !std::isfinite(d1)) return false;
+    const double x = X_cam.x(), y = X_cam.y(), zeta = p.xi * d1 + X_cam.z();
+    return zeta > -alphaWeight(p.alpha) * std::sqrt(x * x + y * y + zeta * zeta);
 }
 
 int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel) {
@@ -50,7 +46,13 @@ int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing
     return LIFT_OK;
 }
 
-double maxRayAngle(const Params& p) { return std::acos(-w2Of(p)); }
+// The root c of (xi + c)^2 = w1^2 (1 + xi^2 + 2 xi c) with xi + c <= 0: the unit ray whose
+// shifted point sits on the second projection's boundary zeta = -w1 d2.
+double maxRayAngle(const Params& p) {
+    const double w1 = alphaWeight(p.alpha), q = 1.0 - w1 * w1;
+    const double c = -p.xi * q - w1 * std::sqrt(std::max(0.0, 1.0 - p.xi * p.xi * q));
+    return std::acos(std::max(-1.0, std::min(1.0, c)));
+}
 
 }  // namespace double_sphere
 }  // namespace detail

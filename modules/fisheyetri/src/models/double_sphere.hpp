@@ -1,7 +1,12 @@
 // Double sphere camera model (Usenko, Demmel & Cremers, 3DV 2018, arXiv 1807.08957):
 //   project: d1 = |X|, zeta = xi d1 + z, d2 = |(x, y, zeta)|,
 //            u = f (x, y) / (alpha d2 + (1 - alpha) zeta) + c;
-//   valid:   z > -w2 d1, w2 = (w1 + xi) / sqrt(2 w1 xi + xi^2 + 1), w1 = w(alpha);
+//   valid:   zeta > -w1 d2 with w1 = w(alpha): the second projection has a positive denominator
+//            and does not fold; on the unit sphere z > c* = -xi (1 - w1^2) - w1 sqrt(1 - xi^2 (1 - w1^2)).
+//            This is the exact image of the lift's domain. The paper's z > -w2 d1,
+//            w2 = (w1 + xi) / sqrt(2 w1 xi + xi^2 + 1), is tight only for w1 = 1 or xi = 0: for
+//            xi > 0 it is smaller (alpha = 0, xi = 1 images up to 180 degrees, it says 135), for
+//            xi < 0 it is larger and admits rays that fold (xi = -0.6, alpha = 0: 59.0 vs 53.1).
 //   lift:    closed form, r^2 = |m|^2 <= 1/(2 alpha - 1) when alpha > 1/2.
 // xi = 0 is UCM(alpha); alpha = 0 is UNIFIED(xi) without distortion.
 #ifndef FISHEYETRI_SRC_MODELS_DOUBLE_SPHERE_HPP
@@ -26,7 +31,7 @@ struct Params {
 bool inValidRegion(const Params& p, const Eigen::Vector3d& X_cam);
 int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel);
 int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing);
-/** arccos(-w2). */
+/** arccos(c*). */
 double maxRayAngle(const Params& p);
 
 }  // namespace double_sphere
