@@ -18,7 +18,7 @@ bool inValidRegion(const Params&, const Eigen::Vector3d& X_cam) {
 int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel) {
     if (!inValidRegion(p, X_cam)) return LIFT_OUTSIDE_MODEL;
     const double lon = std::atan2(X_cam.x(), X_cam.z());
-    const double lat = std::atan2(-X_cam.y(), std::hypot(X_cam.x(), X_cam.z()));
+    const double lat = std::atan2(-X_cam.y(), std::sqrt(X_cam.x() * X_cam.x() + X_cam.z() * X_cam.z()));
     *pixel = Eigen::Vector2d((lon + CV_PI) * p.w / (2.0 * CV_PI) - 0.5, (0.5 * CV_PI - lat) * p.h / CV_PI - 0.5);
     return LIFT_OK;
 }

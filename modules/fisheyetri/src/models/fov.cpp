@@ -11,14 +11,14 @@ namespace detail {
 namespace fov {
 
 bool inValidRegion(const Params&, const Eigen::Vector3d& X_cam) {
-    const double ru = std::hypot(X_cam.x(), X_cam.y());
+    const double ru = std::sqrt(X_cam.x() * X_cam.x() + X_cam.y() * X_cam.y());
     if (!std::isfinite(ru) || !std::isfinite(X_cam.z())) return false;
     return ru > 0.0 || X_cam.z() > 0.0;  // atan2(2 ru tan(omega/2), z) < pi
 }
 
 int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel) {
     if (!inValidRegion(p, X_cam)) return LIFT_OUTSIDE_MODEL;
-    const double ru = std::hypot(X_cam.x(), X_cam.y());
+    const double ru = std::sqrt(X_cam.x() * X_cam.x() + X_cam.y() * X_cam.y());
     if (ru == 0.0) {
         *pixel = p.f.toPixel(0.0, 0.0);
         return LIFT_OK;

@@ -46,14 +46,14 @@ double thetaMaxOf(const double* k) {
 }
 
 bool inValidRegion(const Params& p, const Eigen::Vector3d& X_cam) {
-    const double r = std::hypot(X_cam.x(), X_cam.y());
+    const double r = std::sqrt(X_cam.x() * X_cam.x() + X_cam.y() * X_cam.y());
     if (!std::isfinite(r) || !std::isfinite(X_cam.z()) || (r == 0.0 && !(X_cam.z() > 0.0))) return false;
     return std::atan2(r, X_cam.z()) < p.thetaMax;
 }
 
 int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel) {
     if (!inValidRegion(p, X_cam)) return LIFT_OUTSIDE_MODEL;
-    const double r = std::hypot(X_cam.x(), X_cam.y());
+    const double r = std::sqrt(X_cam.x() * X_cam.x() + X_cam.y() * X_cam.y());
     if (r == 0.0) {
         *pixel = p.f.toPixel(0.0, 0.0);
         return LIFT_OK;
