@@ -25,6 +25,12 @@ sparse = pytest.importorskip("scipy.sparse")
 NUM_PROBLEMS = 200
 SEED = 20261213
 REL_TOL = 1e-7
+# Clarabel's own stopping tolerance: 1e-10, and 1e-9 for the few problems where it ends
+# AlmostSolved at 1e-10 (which ones depends on its version: 0.9-0.10 on one, 0.11 on two of the
+# 200). Either is at least 100 times tighter than REL_TOL, the agreement the tests ask for.
+CLARABEL_TOL = 1e-10
+CLARABEL_RETRY_TOL = 1e-9
+MAX_RETRIES = 5
 
 
 def harness_path():
@@ -120,8 +126,8 @@ def svec_index(n):
     return index
 
 
-def clarabel_solve(problem):
-    """Solve the dual form with Clarabel; returns (status, b^T y, solve time in seconds)."""
+def clarabel_solve(problem, tol=CLARABEL_TOL):
+    """Solve the dual form with Clarabel to `tol`; returns (status, b^T y, solve time in seconds)."""
     sizes, lp, C, clp, A, b = problem
     m = len(b)
     offsets, cones, row = [], [], 0
@@ -161,9 +167,9 @@ def clarabel_solve(problem):
     P = sparse.csc_matrix((m, m))
     settings = clarabel.DefaultSettings()
     settings.verbose = False
-    settings.tol_gap_abs = 1e-10
-    settings.tol_gap_rel = 1e-10
-    settings.tol_feas = 1e-10
+    settings.tol_gap_abs = tol
+    settings.tol_gap_rel = tol
+    settings.tol_feas = tol
     settings.max_iter = 200
     solver = clarabel.DefaultSolver(P, -b, G, h, cones, settings)
     sol = solver.solve()
@@ -188,12 +194,15 @@ def results(tmp_path_factory):
     # Clarabel takes most of the time: use both cores.
     with multiprocessing.Pool(2) as pool:
         theirs = pool.map(clarabel_solve, problems, chunksize=4)
-    return problems, ours, theirs
+    retried = [i for i, r in enumerate(theirs) if r[0] != "Solved"]
+    for i in retried:
+        theirs[i] = clarabel_solve(problems[i], CLARABEL_RETRY_TOL)
+    return problems, ours, theirs, retried
 
 
 @pytest.mark.parametrize("index", range(NUM_PROBLEMS))
 def test_random_feasible_sdp_optimum_matches_clarabel(results, index):
-    problems, ours, theirs = results
+    problems, ours, theirs, _ = results
     mine = ours[index]
     status, value, _ = theirs[index]
     assert status == "Solved", f"Clarabel did not solve problem {index}: {status}"
@@ -205,14 +214,19 @@ def test_random_feasible_sdp_optimum_matches_clarabel(results, index):
     assert abs(mine["dual_objective"] - value) <= REL_TOL * scale, (mine, value)
 
 
+def test_clarabel_needs_its_looser_tolerance_on_few_problems(results):
+    retried = results[3]
+    assert len(retried) <= MAX_RETRIES, f"Clarabel ended AlmostSolved at {CLARABEL_TOL} on problems {retried}"
+
+
 def test_most_random_problems_reach_full_accuracy(results):
-    _, ours, _ = results
+    _, ours, _, _ = results
     solved = sum(1 for r in ours if r["status"] == "SOLVED")
     assert solved >= 0.9 * NUM_PROBLEMS, f"only {solved} of {NUM_PROBLEMS} reached SOLVED"
 
 
 def test_problem_family_covers_the_requested_shapes(results):
-    problems, _, _ = results
+    problems = results[0]
     sizes = [n for p in problems for n in p[0]]
     assert min(sizes) == 6 and max(sizes) == 40
     assert any(p[1] > 0 for p in problems)
