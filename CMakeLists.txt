@@ -24,6 +24,24 @@ if(FISHEYETRI_NATIVE)
   add_compile_options(-march=native)
 endif()
 
+# Sanitizers for every target, in a build directory of their own (scripts/quickstart.sh test
+# builds the GoogleTest suites with "address,undefined"; "thread" for the threaded batch tests).
+# Findings abort the test (-fno-sanitize-recover=all), so they fail CI.
+set(FISHEYETRI_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (e.g. address,undefined or thread); empty = none")
+if(FISHEYETRI_SANITIZE)
+  add_compile_options(-fsanitize=${FISHEYETRI_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${FISHEYETRI_SANITIZE})
+endif()
+# libFuzzer targets (test/fuzz, clang only): the library is built with coverage instrumentation.
+option(FISHEYETRI_FUZZ "Build the libFuzzer targets of test/fuzz (needs clang: CMAKE_CXX_COMPILER=clang++)" OFF)
+if(FISHEYETRI_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FISHEYETRI_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(OpenCV REQUIRED COMPONENTS core calib3d ccalib)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
@@ -33,6 +51,9 @@ add_subdirectory(modules/fisheyetri)
 if(FISHEYETRI_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
+endif()
+if(FISHEYETRI_FUZZ AND NOT FISHEYETRI_BUILD_TESTS)
+  add_subdirectory(test/fuzz)  # else test/CMakeLists.txt adds it
 endif()
 if(FISHEYETRI_BUILD_SAMPLES)
   add_subdirectory(samples)

@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 clone (run as root, or with sudo available):
 #   bash scripts/quickstart.sh main   installs what is missing, builds, runs the main job
-#   bash scripts/quickstart.sh test   installs what is missing, builds, runs every test
+#   bash scripts/quickstart.sh test   installs what is missing, builds, runs every test, then the
+#                                     GoogleTest suites again under ASan+UBSan (build/asan), the
+#                                     threaded batch tests under TSan (build/tsan) and every fuzz
+#                                     target for FISHEYETRI_FUZZ_SECONDS (default 20) each (build/fuzz)
+# FISHEYETRI_SANITIZERS=0 skips the sanitizer builds, FISHEYETRI_FUZZ_SECONDS=0 the fuzz runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode="${1:-main}"
@@ -11,6 +15,8 @@ jobs="${FISHEYETRI_JOBS:-2}"
 apt_packages=(build-essential cmake ninja-build pkg-config
               libopencv-dev libopencv-contrib-dev libeigen3-dev libnlopt-cxx-dev libyaml-cpp-dev nlohmann-json3-dev
               pybind11-dev libgtest-dev python3 python3-venv python3-dev)
+# test: libFuzzer (clang and its runtime) for the fuzz targets.
+[ "$mode" = test ] && apt_packages+=(clang libclang-rt-14-dev)
 
 install_system_packages() {
     local missing=()
@@ -31,6 +37,32 @@ build() {
     cmake --build "$build_dir" -j "$jobs"
 }
 
+# The GoogleTest suites under sanitizers, in a build directory of their own: -O1 with assertions
+# on; every finding aborts its test (-fno-sanitize-recover=all), so ctest fails.
+sanitizer_tests() {
+    local t0=$SECONDS dir="$build_dir/asan"
+    cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g" \
+        -DFISHEYETRI_SANITIZE=address,undefined -DFISHEYETRI_BUILD_SAMPLES=OFF -DFISHEYETRI_BUILD_BENCH=OFF
+    cmake --build "$dir" -j "$jobs"
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+        ctest --test-dir "$dir" --output-on-failure -j "$jobs"
+    echo "quickstart: ASan+UBSan build and tests took $((SECONDS - t0)) s"
+    # ThreadSanitizer on the tests that run triangulatePoints on several threads.
+    t0=$SECONDS dir="$build_dir/tsan"
+    cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g" \
+        -DFISHEYETRI_SANITIZE=thread -DFISHEYETRI_BUILD_SAMPLES=OFF -DFISHEYETRI_BUILD_BENCH=OFF
+    cmake --build "$dir" -j "$jobs" --target fisheyetri_test
+    TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
+        "$dir/test/fisheyetri_test" --gtest_filter='*Thread*'
+    echo "quickstart: TSan build and tests took $((SECONDS - t0)) s"
+}
+
+fuzz_runs() {
+    local t0=$SECONDS
+    bash scripts/fuzz.sh --seconds "$1" --build "$build_dir/fuzz"
+    echo "quickstart: fuzz build and runs took $((SECONDS - t0)) s"
+}
+
 install_system_packages
 build
 case "$mode" in
@@ -46,6 +78,9 @@ case "$mode" in
         CMAKE_BUILD_PARALLEL_LEVEL="$jobs" "$venv/bin/pip" install -q --config-settings=build-dir="$build_dir/python-wheel" '.[test]'
         FISHEYETRI_SDP_HARNESS="$build_dir/test/sdp/fisheyetri_sdp_solve_file" \
             "$venv/bin/python" -m pytest test/python -q
+        [ "${FISHEYETRI_SANITIZERS:-1}" = 0 ] || sanitizer_tests
+        fuzz_seconds="${FISHEYETRI_FUZZ_SECONDS:-20}"
+        [ "$fuzz_seconds" = 0 ] || fuzz_runs "$fuzz_seconds"
         ;;
     *)
         echo "usage: bash scripts/quickstart.sh main|test" >&2

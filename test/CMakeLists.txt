@@ -10,6 +10,8 @@ set(FISHEYETRI_TEST_SOURCES
   test_certificate.cpp
   test_calibration_io.cpp
   test_rays.cpp
+  test_hostile_files.cpp
+  test_properties.cpp
 )
 add_executable(fisheyetri_test ${FISHEYETRI_TEST_SOURCES})
 target_link_libraries(fisheyetri_test PRIVATE fisheyetri GTest::gtest)
@@ -19,3 +21,4 @@ target_compile_definitions(fisheyetri_test PRIVATE FISHEYETRI_TEST_DATA_DIR="${C
 gtest_discover_tests(fisheyetri_test DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(sdp)
+add_subdirectory(fuzz)

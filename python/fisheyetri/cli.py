@@ -14,7 +14,7 @@ a basalt calibration JSON (value0); detected from the extension and the content 
 camera_id is the 0-based index of the camera in the rig.
 
 Exit codes: 0 success, 1 bad input (a one-line message on stderr, no output written), 2 usage
-errors (argparse), 130 interrupted. Outputs are written to temporary files in the target folder
+errors (argparse), 130 interrupted (SIGINT), 143 terminated (SIGTERM). Outputs are written to temporary files in the target folder
 and renamed into place only when all of them are complete.
 """
 
@@ -25,7 +25,9 @@ import json
 import os
 import re
 import shutil
+import signal
 import sys
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
@@ -363,9 +365,20 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread so that the outputs' temporaries are removed (Python's
+    default for SIGTERM ends the process at once, leaving them behind)."""
+
+
+def _raise_terminated(signum: int, frame: Any) -> None:
+    raise Terminated()
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    in_main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _raise_terminated) if in_main_thread else None
     try:
         return int(args.func(args))
     except InputError as e:
@@ -374,9 +387,15 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except OSError as e:  # writing the outputs (disk full, permissions)
         print(f"{PROG}: error: {e.filename or ''}: {e.strerror or e}", file=sys.stderr)
         return 1
+    except Terminated:
+        print(f"{PROG}: terminated", file=sys.stderr)
+        return 143
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted", file=sys.stderr)
         return 130
+    finally:
+        if in_main_thread and previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

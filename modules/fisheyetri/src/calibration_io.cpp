@@ -2,8 +2,12 @@
 #include "opencv2/fisheyetri/calibration_io.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
@@ -19,9 +23,35 @@ namespace {
     CV_Error(code, format("%s: %s: %s", where, path.c_str(), what.c_str()));
 }
 
+// Calibration files are a few KB; anything beyond this is refused before it is parsed (a
+// parser's memory grows with its input, and a wrong path can name a multi-GB log or image).
+constexpr std::uintmax_t kMaxCalibrationFileBytes = 16u << 20;
+
+// A regular, readable file of at most kMaxCalibrationFileBytes; a directory, a FIFO or a device
+// (which could block the reader) is refused with a message saying what the path is.
 void requireReadable(const char* where, const std::string& path) {
+    std::error_code ec;
+    const std::filesystem::file_status st = std::filesystem::status(path, ec);
+    if (ec || !std::filesystem::exists(st)) fail(where, path, "cannot open the file", Error::StsObjectNotFound);
+    if (std::filesystem::is_directory(st)) fail(where, path, "is a directory, not a calibration file", Error::StsBadArg);
+    if (!std::filesystem::is_regular_file(st)) fail(where, path, "is not a regular file", Error::StsBadArg);
+    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+    if (!ec && bytes > kMaxCalibrationFileBytes)
+        fail(where, path, format("is %llu bytes; calibration files are limited to %llu bytes (16 MiB)",
+                                 static_cast<unsigned long long>(bytes),
+                                 static_cast<unsigned long long>(kMaxCalibrationFileBytes)),
+             Error::StsOutOfRange);
     std::ifstream f(path);
     if (!f.good()) fail(where, path, "cannot open the file", Error::StsObjectNotFound);
+}
+
+// A key that occurs twice in one map is ambiguous (parsers keep the first or the last one).
+void requireUniqueKeys(const std::vector<std::string>& keys, const char* where, const std::string& path,
+                       const std::string& inside) {
+    std::set<std::string> seen;
+    for (const std::string& k : keys)
+        if (!seen.insert(k).second)
+            fail(where, path, format("duplicate key '%s'%s", k.c_str(), inside.empty() ? "" : (" in " + inside).c_str()));
 }
 
 // Nearest rotation (SVD polar factor); throws when M is far from a rotation.
@@ -86,6 +116,13 @@ std::vector<Camera> readOmnidirCalibration(const std::string& path) {
         fail(where, path, std::string("not a FileStorage file: ") + e.err);
     }
     if (!fs.isOpened()) fail(where, path, "not a FileStorage file");
+    {
+        std::vector<std::string> keys;
+        const FileNode top = fs.root();
+        if (top.isMap())
+            for (const FileNode& e : top) keys.push_back(e.name());
+        requireUniqueKeys(keys, where, path, "");
+    }
 
     const Mat K = readMatKey(fs, "camera_matrix", path, true);
     if (K.total() != 9) fail(where, path, "key 'camera_matrix' must be 3x3");
@@ -183,6 +220,15 @@ YAML::Node loadYaml(const char* where, const std::string& path) {
     }
 }
 
+// The keys of a map (not recursive: an alias bomb shares nodes, and a walk would expand them).
+void yamlRequireUniqueKeys(const YAML::Node& map, const char* where, const std::string& path, const std::string& inside) {
+    if (!map.IsMap()) return;
+    std::vector<std::string> keys;
+    for (const auto& kv : map)
+        if (kv.first.IsScalar()) keys.push_back(kv.first.Scalar());
+    requireUniqueKeys(keys, where, path, inside);
+}
+
 std::vector<double> yamlNumbers(const YAML::Node& node, const char* where, const std::string& path,
                                 const std::string& key) {
     if (!node.IsSequence()) fail(where, path, key + " must be a list of numbers");
@@ -206,6 +252,7 @@ YAML::Node yamlRequire(const YAML::Node& cam, const char* where, const std::stri
 
 Camera kalibrIntrinsics(const YAML::Node& cam, const char* where, const std::string& path, const std::string& key) {
     if (!cam || !cam.IsMap()) fail(where, path, format("missing key '%s' (or it is not a map)", key.c_str()));
+    yamlRequireUniqueKeys(cam, where, path, key);
     const std::string model = yamlRequire(cam, where, path, key, "camera_model").as<std::string>();
     const std::vector<double> in =
         yamlNumbers(yamlRequire(cam, where, path, key, "intrinsics"), where, path, key + ".intrinsics");
@@ -253,6 +300,7 @@ Camera kalibrIntrinsics(const YAML::Node& cam, const char* where, const std::str
 Camera readKalibrCamera(const std::string& path, const std::string& key) {
     const YAML::Node root = loadYaml("readKalibrCamera", path);
     try {
+        yamlRequireUniqueKeys(root, "readKalibrCamera", path, "");
         return kalibrIntrinsics(root[key], "readKalibrCamera", path, key);
     } catch (const YAML::Exception& e) {  // e.g. a list where a string is expected
         fail("readKalibrCamera", path, std::string("YAML error: ") + e.what());
@@ -276,6 +324,7 @@ std::vector<Camera> readKalibrCamchainImpl(const std::string& path) {
     const char* where = "readKalibrCamchain";
     const YAML::Node root = loadYaml(where, path);
     if (!root.IsMap()) fail(where, path, "not a camchain (the top level is not a map)");
+    yamlRequireUniqueKeys(root, where, path, "");
     if (!root["cam0"]) fail(where, path, "missing key 'cam0' (a camchain starts with cam0)");
     std::vector<Camera> cams;
     Matx33d R = Matx33d::eye();  // camera n-1 from world
@@ -332,7 +381,19 @@ std::vector<Camera> readBasaltCalibration(const std::string& path) {
     nlohmann::json root;
     try {
         std::ifstream f(path);
-        root = nlohmann::json::parse(f);
+        // Duplicate keys: nlohmann keeps the last one silently; track the keys of every open object.
+        std::vector<std::set<std::string>> open;
+        std::string duplicate;
+        const nlohmann::json::parser_callback_t cb = [&](int, nlohmann::json::parse_event_t ev, nlohmann::json& v) {
+            using E = nlohmann::json::parse_event_t;
+            if (ev == E::object_start) open.emplace_back();
+            else if (ev == E::object_end && !open.empty()) open.pop_back();
+            else if (ev == E::key && !open.empty() && !open.back().insert(v.get<std::string>()).second && duplicate.empty())
+                duplicate = v.get<std::string>();
+            return true;
+        };
+        root = nlohmann::json::parse(f, cb);
+        if (!duplicate.empty()) fail(where, path, format("duplicate key '%s'", duplicate.c_str()));
     } catch (const nlohmann::json::exception& e) {
         fail(where, path, std::string("JSON error: ") + e.what());
     }

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Runs the libFuzzer targets of test/fuzz (targets.def) for a bounded time each.
+#   bash scripts/fuzz.sh [--seconds N] [--build DIR] [--jobs J] [TARGET ...]
+# --seconds: time per target (default 60); --build: the clang build directory (default
+# build/fuzz, configured and built when missing); --jobs: parallel libFuzzer jobs per target
+# (default 1); TARGETs: names from test/fuzz/targets.def (default: all of them).
+# New inputs go to DIR/fuzz-work/<target> (the committed seeds in test/fuzz/corpus/<target> are
+# read, never written); crashes to DIR/fuzz-artifacts/. Prints one summary line per target
+# (executions, cov, ft, new corpus files) and exits 1 when any target found something.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=60
+build="build/fuzz"
+jobs=1
+targets=()
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --seconds) seconds="$2"; shift 2 ;;
+        --seconds=*) seconds="${1#*=}"; shift ;;
+        --build) build="$2"; shift 2 ;;
+        --build=*) build="${1#*=}"; shift ;;
+        --jobs) jobs="$2"; shift 2 ;;
+        --jobs=*) jobs="${1#*=}"; shift ;;
+        -h|--help) sed -n 2,9p "$0"; exit 0 ;;
+        -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
+        *) targets+=("$1"); shift ;;
+    esac
+done
+if [ ${#targets[@]} -eq 0 ]; then
+    mapfile -t targets < <(sed -n 's/^FISHEYETRI_FUZZ_TARGET(\([A-Za-z0-9_]*\),.*/\1/p' test/fuzz/targets.def)
+fi
+if [ ! -f "$build/build.ninja" ]; then
+    CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+        -DFISHEYETRI_FUZZ=ON -DFISHEYETRI_BUILD_TESTS=OFF -DFISHEYETRI_BUILD_SAMPLES=OFF -DFISHEYETRI_BUILD_BENCH=OFF
+fi
+cmake --build "$build" -j "${FISHEYETRI_JOBS:-2}" --target $(printf 'fuzz_%s ' "${targets[@]}")
+
+found=0
+mkdir -p "$build/fuzz-artifacts"
+printf '%-16s %10s %8s %8s %10s %s\n' target executions cov ft new_inputs result
+for t in "${targets[@]}"; do
+    work="$build/fuzz-work/$t"
+    log="$build/fuzz-work/$t.log"
+    mkdir -p "$work"
+    before=$(find "$work" -type f | wc -l)
+    rc=0
+    # -timeout: one input taking over 10 s is a finding (a hang); -rss_limit_mb: a memory blow-up.
+    ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}" \
+    "$build/test/fuzz/fuzz_$t" "$work" "test/fuzz/corpus/$t" -max_total_time="$seconds" -timeout=10 \
+        -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/$t-" \
+        -jobs="$jobs" -workers="$jobs" >"$log" 2>&1 || rc=$?
+    [ "$jobs" -gt 1 ] && cat fuzz-*.log >>"$log" 2>/dev/null && rm -f fuzz-*.log
+    execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | awk '{s += $2} END {print s + 0}')
+    last=$(grep -E '^#[0-9]+' "$log" | tail -1)
+    cov=$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")
+    ft=$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")
+    after=$(find "$work" -type f | wc -l)
+    result=ok
+    if [ $rc -ne 0 ]; then
+        result="FOUND (exit $rc): see $log and $build/fuzz-artifacts/$t-*"
+        found=1
+    fi
+    printf '%-16s %10s %8s %8s %10s %s\n' "$t" "${execs:-?}" "${cov:-?}" "${ft:-?}" "$((after - before))" "$result"
+done
+exit $found

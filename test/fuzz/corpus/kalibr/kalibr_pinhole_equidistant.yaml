@@ -1,0 +1,7 @@
+# fisheyetri test fixture: a Kalibr camera whose distortion model does not map to cv::omnidir's.
+cam0:
+  camera_model: pinhole
+  intrinsics: [461.487, 460.629, 356.557, 289.161]
+  distortion_model: equidistant
+  distortion_coeffs: [-0.0117, 0.0212, -0.0221, 0.0088]
+  resolution: [752, 480]

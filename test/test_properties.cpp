@@ -1,0 +1,260 @@
+// Properties on seeded random instances: similarity invariance, view permutation and
+// duplication, certificate soundness against an independent multi-start, concurrent calls.
+// FISHEYETRI_PROPERTY_INSTANCES (environment) scales the instance counts for long runs.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <thread>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
+
+#include "local_refine.hpp"
+#include "observations.hpp"
+#include "opencv2/fisheyetri.hpp"
+#include "rays.hpp"
+
+namespace ft = cv::fisheyetri;
+namespace detail = cv::fisheyetri::detail;
+
+namespace {
+
+int instances(int ciCount) {
+    const char* e = std::getenv("FISHEYETRI_PROPERTY_INSTANCES");
+    return e ? std::max(1, std::atoi(e)) : ciCount;
+}
+
+cv::Matx33d randomRotation(std::mt19937_64& rng) {
+    std::normal_distribution<double> N(0.0, 1.0);
+    const Eigen::Quaterniond q(N(rng), N(rng), N(rng), N(rng));
+    cv::Matx33d R;
+    const Eigen::Matrix3d M = q.normalized().toRotationMatrix();
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) R(i, j) = M(i, j);
+    return R;
+}
+
+/** The soundness distribution (not used by the other suites): wide lenses (xi in [0, 2.5], rays
+ * up to 0.97 of the model's limit), centres in a ball of radius 10^U(-3, 0) about the origin, the
+ * point at distance U(1, 50) (low parallax for small balls), angular noise up to 10^U(-4, -1) rad,
+ * and with probability 1/4 one outlier view whose ray is off by up to 60 degrees. n in [2, 16]. */
+struct Scene {
+    std::vector<ft::Camera> cameras;
+    std::vector<cv::Vec2d> pixels;
+};
+
+Eigen::Vector3d randomUnit(std::mt19937_64& rng) {
+    std::normal_distribution<double> N(0.0, 1.0);
+    for (;;) {
+        const Eigen::Vector3d v(N(rng), N(rng), N(rng));
+        if (v.norm() > 1e-6) return v.normalized();
+    }
+}
+
+Eigen::Vector3d tilt(const Eigen::Vector3d& v, double angle, std::mt19937_64& rng) {
+    const Eigen::Vector3d axis = v.cross(randomUnit(rng)).normalized();
+    return (std::cos(angle) * v + std::sin(angle) * axis.cross(v)).normalized();
+}
+
+bool makeScene(uint64_t seed, Scene* s) {
+    std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + 15);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    const int n = 2 + static_cast<int>(U(rng) * 15);
+    const double xi = 2.5 * U(rng), radius = std::pow(10.0, -3.0 * U(rng));
+    const double noise = std::pow(10.0, -4.0 + 3.0 * U(rng));
+    const int outlier = U(rng) < 0.25 ? static_cast<int>(U(rng) * n) : -1;
+    const Eigen::Vector3d X = randomUnit(rng) * (1.0 + 49.0 * U(rng));
+    const cv::Matx33d K(400, 0, 640, 0, 400, 480, 0, 0, 1);
+    s->cameras.clear();
+    s->pixels.clear();
+    for (int i = 0; i < n; ++i) {
+        Eigen::Vector3d c = randomUnit(rng) * radius * std::cbrt(U(rng));
+        Eigen::Vector3d w = tilt((X - c).normalized(), noise * U(rng), rng);
+        if (i == outlier) w = tilt(w, U(rng) * CV_PI / 3, rng);
+        // The optical axis within 0.95 of the lens' limit of the ray (wide lenses see it far off
+        // axis), a random roll about it; R maps the axis to e3 (world -> camera).
+        const double limit = xi <= 1.0 ? std::acos(-xi) : std::acos(-1.0 / xi);
+        const Eigen::Vector3d axis = tilt(w, 0.95 * limit * U(rng), rng);
+        const Eigen::Vector3d ex = axis.cross(randomUnit(rng)).normalized(), ey = axis.cross(ex);
+        cv::Matx33d R;
+        for (int j = 0; j < 3; ++j) R(0, j) = ex[j], R(1, j) = ey[j], R(2, j) = axis[j];
+        const ft::Camera cam(K, cv::noArray(), xi, R, -(R * cv::Vec3d(c.x(), c.y(), c.z())));
+        const cv::Vec3d wc = R * cv::Vec3d(w.x(), w.y(), w.z());
+        cv::Vec2d px;
+        if (cam.projectCam(wc, px) != ft::LIFT_OK) return false;
+        s->cameras.push_back(cam);
+        s->pixels.push_back(px);
+    }
+    return true;
+}
+
+// The world moved by x' = scale * Q x + shift: cameras see the same pixels.
+std::vector<ft::Camera> moved(const std::vector<ft::Camera>& cams, double scale, const cv::Matx33d& Q,
+                              const cv::Vec3d& shift) {
+    std::vector<ft::Camera> out = cams;
+    for (ft::Camera& c : out) {
+        const cv::Matx33d R = c.R_cam_from_world * Q.t();
+        c.t_cam_from_world = scale * c.t_cam_from_world - R * shift;
+        c.R_cam_from_world = R;
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST(Properties, SimilarityOfTheWorldMovesThePointAndKeepsStatusExactAndCost) {
+    std::mt19937_64 rng(1501);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    const int count = instances(300);
+    int tried = 0, ok = 0;
+    for (int k = 0; k < count; ++k) {
+        ft::SyntheticSettings st;
+        st.numCameras = 2 + k % 7;
+        st.imageNoise = 2.0;
+        st.calibrationError = 1.0;
+        st.outlier = k % 5 == 0;
+        st.seed = 1502;
+        const ft::SyntheticInstance inst = ft::makeSyntheticInstance(st, k);
+        const ft::TriangulationResult a = ft::triangulate(inst.cameras, inst.imagePoints);
+        const double scale = std::pow(10.0, -6.0 + 12.0 * U(rng));
+        const cv::Matx33d Q = randomRotation(rng);
+        const cv::Vec3d shift = scale * 100.0 * cv::Vec3d(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5);
+        const ft::TriangulationResult b = ft::triangulate(moved(inst.cameras, scale, Q, shift), inst.imagePoints);
+        ++tried;
+        ASSERT_EQ(a.status, b.status) << "instance " << k << " scale " << scale;
+        EXPECT_EQ(a.exact, b.exact) << "instance " << k << " scale " << scale;
+        if (a.status != ft::STATUS_OK) continue;
+        ++ok;
+        // The cost is a mean of cosines (in [-1, 1]): 1e-9 absolute, as the issue asks.
+        EXPECT_NEAR(a.cost, b.cost, 1e-9) << "instance " << k << " scale " << scale;
+        // The point to 1e-6 of the scene size (the local solver's x tolerance is 1e-13 of the
+        // rig's size, but depth along nearly parallel rays is far less determined than the cost).
+        const cv::Vec3d expected = scale * (Q * a.point) + shift;
+        EXPECT_LE(cv::norm(b.point - expected), 1e-6 * scale * (100.0 + cv::norm(a.point)))
+            << "instance " << k << " scale " << scale;
+    }
+    std::printf("[ properties ] similarity invariance: %d instances (%d OK)\n", tried, ok);
+    EXPECT_GT(ok, tried / 2);
+}
+
+TEST(Properties, PermutingTheViewsChangesNothingInThePoint) {
+    std::mt19937_64 rng(1503);
+    const int count = instances(300);
+    for (int k = 0; k < count; ++k) {
+        ft::SyntheticSettings st;
+        st.numCameras = 2 + k % 9;
+        st.imageNoise = 3.0;
+        st.calibrationError = 1.0;
+        st.seed = 1504;
+        const ft::SyntheticInstance inst = ft::makeSyntheticInstance(st, k);
+        std::vector<int> order(inst.cameras.size());
+        for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+        std::shuffle(order.begin(), order.end(), rng);
+        std::vector<ft::Camera> cams;
+        std::vector<cv::Vec2d> px;
+        for (int i : order) cams.push_back(inst.cameras[i]), px.push_back(inst.imagePoints[i]);
+        const ft::TriangulationResult a = ft::triangulate(inst.cameras, inst.imagePoints);
+        const ft::TriangulationResult b = ft::triangulate(cams, px);
+        ASSERT_EQ(a.status, b.status) << "instance " << k;
+        EXPECT_EQ(a.exact, b.exact) << "instance " << k;
+        if (a.status != ft::STATUS_OK) continue;
+        EXPECT_NEAR(a.cost, b.cost, 1e-12) << "instance " << k;
+        EXPECT_LE(cv::norm(a.point - b.point), 1e-7 * (1.0 + cv::norm(a.point))) << "instance " << k;
+        for (size_t j = 0; j < order.size(); ++j)
+            EXPECT_NEAR(a.angularErrors[order[j]], b.angularErrors[j], 1e-7) << "instance " << k;
+    }
+    std::printf("[ properties ] view permutation: %d instances\n", count);
+}
+
+TEST(Properties, DuplicatingAViewKeepsTheResultValid) {
+    const int count = instances(200);
+    for (int k = 0; k < count; ++k) {
+        ft::SyntheticSettings st;
+        st.numCameras = 2 + k % 6;
+        st.imageNoise = 2.0;
+        st.seed = 1505;
+        const ft::SyntheticInstance inst = ft::makeSyntheticInstance(st, k);
+        const ft::TriangulationResult a = ft::triangulate(inst.cameras, inst.imagePoints);
+        std::vector<ft::Camera> cams = inst.cameras;
+        std::vector<cv::Vec2d> px = inst.imagePoints;
+        const size_t dup = k % cams.size();
+        cams.push_back(cams[dup]);
+        px.push_back(px[dup]);
+        const ft::TriangulationResult b = ft::triangulate(cams, px);
+        if (a.status != ft::STATUS_OK) continue;
+        // The weights change (view `dup` counts twice), the validity does not: a point in front
+        // of every view, certified or reported as not certified, never an error status.
+        ASSERT_TRUE(b.status == ft::STATUS_OK || b.status == ft::STATUS_NOT_CERTIFIED) << "instance " << k;
+        for (double t : b.angularErrors) EXPECT_LT(t, CV_PI / 2) << "instance " << k;
+        EXPECT_EQ(b.angularErrors[dup], b.angularErrors.back());
+    }
+    std::printf("[ properties ] view duplication: %d instances\n", count);
+}
+
+TEST(Properties, NoCertifiedPointIsBeatenByAnIndependentMultiStart) {
+    const int count = instances(400);
+    int scenes = 0, exact = 0;
+    for (int k = 0; k < count; ++k) {
+        Scene s;
+        if (!makeScene(static_cast<uint64_t>(k), &s)) continue;
+        ++scenes;
+        const ft::TriangulationResult r = ft::triangulate(s.cameras, s.pixels);
+        if (!r.exact) continue;
+        ++exact;
+        detail::Rays rays;
+        ASSERT_TRUE(detail::liftToRays(s.cameras, s.pixels, &rays));
+        const detail::Rays unit = detail::normalized(rays, detail::normalizationOf(rays));
+        const double best = detail::multiStartLocal(unit, 16, static_cast<uint32_t>(k) + 1515, detail::LocalOptions());
+        // Certified means f - f_lower <= max(certRelTol f, certAbsTol), certRelTol = 1e-5: a
+        // feasible point lower by more than that (plus round-off) contradicts the certificate.
+        EXPECT_GE(best, r.residual - (2e-5 * r.residual + 1e-13))
+            << "scene " << k << ": certified f = " << r.residual << " (by " << r.certifiedBy
+            << ") but the multi-start found f = " << best;
+    }
+    std::printf("[ properties ] certificate soundness: %d scenes, %d certified, checked against 16 starts each\n",
+                scenes, exact);
+    EXPECT_GT(exact, scenes / 2);
+}
+
+TEST(Properties, ThreadsCallingTriangulateAndBatchOnSharedCamerasMatchSerialCalls) {
+    ft::SyntheticSettings st;
+    st.numCameras = 4;
+    st.imageNoise = 1.0;
+    const ft::SyntheticInstance rig = ft::makeSyntheticInstance(st, 7);
+    std::vector<std::vector<cv::Vec2d>> points;
+    for (int k = 0; k < 64; ++k) points.push_back(ft::makeSyntheticInstance(st, 7).imagePoints);
+    for (int k = 0; k < 64; ++k)
+        for (auto& p : points[k]) p += cv::Vec2d(0.05 * k, -0.03 * k);
+    cv::Mat tracks(64, 8, CV_64F);
+    for (int k = 0; k < 64; ++k)
+        for (int v = 0; v < 4; ++v) tracks.at<double>(k, 2 * v) = points[k][v][0], tracks.at<double>(k, 2 * v + 1) = points[k][v][1];
+    std::vector<ft::TriangulationResult> serial;
+    for (const auto& p : points) serial.push_back(ft::triangulate(rig.cameras, p));
+    const std::vector<ft::TriangulationResult> serialBatch = ft::triangulatePoints(rig.cameras, tracks);
+    ft::setNumThreads(2);
+    std::vector<std::vector<ft::TriangulationResult>> got(4);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t)
+        threads.emplace_back([&, t] {
+            if (t % 2 == 0) {
+                for (const auto& p : points) got[t].push_back(ft::triangulate(rig.cameras, p));
+            } else {
+                got[t] = ft::triangulatePoints(rig.cameras, tracks);
+            }
+        });
+    for (auto& th : threads) th.join();
+    ft::setNumThreads(1);
+    for (int t = 0; t < 4; ++t) {
+        const auto& ref = t % 2 == 0 ? serial : serialBatch;
+        ASSERT_EQ(ref.size(), got[t].size());
+        for (size_t k = 0; k < ref.size(); ++k) {
+            EXPECT_EQ(ref[k].status, got[t][k].status);
+            EXPECT_EQ(ref[k].point, got[t][k].point) << "thread " << t << " point " << k;
+            EXPECT_EQ(ref[k].exact, got[t][k].exact);
+        }
+    }
+}
