@@ -59,7 +59,7 @@ sanitizer_tests() {
 
 fuzz_runs() {
     local t0=$SECONDS
-    bash scripts/fuzz.sh --seconds "$1" --build "$build_dir/fuzz"
+    bash scripts/fuzz.sh --seconds "$1" --build "$build_dir/fuzz" --python "$build_dir/venv/bin/python"
     echo "quickstart: fuzz build and runs took $((SECONDS - t0)) s"
 }
 
@@ -75,7 +75,7 @@ case "$mode" in
         venv="$build_dir/venv"
         [ -x "$venv/bin/python" ] || /usr/bin/python3 -m venv "$venv"
         "$venv/bin/pip" install -q --upgrade pip
-        CMAKE_BUILD_PARALLEL_LEVEL="$jobs" "$venv/bin/pip" install -q --config-settings=build-dir="$build_dir/python-wheel" '.[test]'
+        CMAKE_BUILD_PARALLEL_LEVEL="$jobs" "$venv/bin/pip" install -q --config-settings=build-dir="$build_dir/python-wheel" '.[test,fuzz]'
         FISHEYETRI_SDP_HARNESS="$build_dir/test/sdp/fisheyetri_sdp_solve_file" \
             "$venv/bin/python" -m pytest test/python -q
         [ "${FISHEYETRI_SANITIZERS:-1}" = 0 ] || sanitizer_tests

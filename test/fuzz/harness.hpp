@@ -36,10 +36,10 @@ public:
     Bytes(const uint8_t* data, size_t size) : p_(data), end_(data + size) {}
     uint8_t byte() { return p_ < end_ ? *p_++ : 0; }
     double real() {
-        uint8_t b[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-        for (uint8_t& x : b) x = byte();
+        uint64_t bits = 0;
+        for (int i = 0; i < 8; ++i) bits |= static_cast<uint64_t>(byte()) << (8 * i);
         double v;
-        std::memcpy(&v, b, sizeof v);
+        std::memcpy(&v, &bits, sizeof v);
         return v;
     }
     size_t left() const { return static_cast<size_t>(end_ - p_); }
@@ -51,9 +51,9 @@ private:
 
 /** Appends v to out in the format Bytes::real() reads (for corpus generators). */
 inline void putReal(std::string* out, double v) {
-    char b[8];
-    std::memcpy(b, &v, sizeof v);
-    out->append(b, 8);
+    uint64_t bits;
+    std::memcpy(&bits, &v, sizeof v);
+    for (int i = 0; i < 8; ++i) out->push_back(static_cast<char>((bits >> (8 * i)) & 0xff));
 }
 
 }  // namespace fisheyetri_fuzz

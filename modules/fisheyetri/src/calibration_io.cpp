@@ -106,7 +106,21 @@ Mat asRows3(Mat m, const char* key, const std::string& path) {
 
 }  // namespace
 
+namespace {
+std::vector<Camera> readOmnidirCalibrationImpl(const std::string& path);
+}
+
 std::vector<Camera> readOmnidirCalibration(const std::string& path) {
+    try {
+        return readOmnidirCalibrationImpl(path);
+    } catch (const cv::Exception& e) {  // an OpenCV check inside FileStorage / FileNode
+        if (e.err.find(path) != std::string::npos) throw;
+        fail("readOmnidirCalibration", path, "malformed file: " + e.err);
+    }
+}
+
+namespace {
+std::vector<Camera> readOmnidirCalibrationImpl(const std::string& path) {
     const char* where = "readOmnidirCalibration";
     requireReadable(where, path);
     FileStorage fs;
@@ -116,11 +130,12 @@ std::vector<Camera> readOmnidirCalibration(const std::string& path) {
         fail(where, path, std::string("not a FileStorage file: ") + e.err);
     }
     if (!fs.isOpened()) fail(where, path, "not a FileStorage file");
+    // A file cut after its header has a root that is not a map: fs[key] would assert isMap().
+    const FileNode top = fs.root();
+    if (!top.isMap()) fail(where, path, "not a calibration (the top level is not a map of keys)");
     {
         std::vector<std::string> keys;
-        const FileNode top = fs.root();
-        if (top.isMap())
-            for (const FileNode& e : top) keys.push_back(e.name());
+        for (const FileNode& e : top) keys.push_back(e.name());
         requireUniqueKeys(keys, where, path, "");
     }
 
@@ -166,6 +181,7 @@ std::vector<Camera> readOmnidirCalibration(const std::string& path) {
     }
     return cams;
 }
+}  // namespace
 
 void writeOmnidirCalibration(const std::string& path, const std::vector<Camera>& cameras) {
     const char* where = "writeOmnidirCalibration";
