@@ -64,7 +64,7 @@ const std::vector<std::pair<const char*, Family>> kFamilies = {
     {"protocol", [](int n, int k) { return protocol(n, k, 1.0, false, 0.5, 90); }},
     {"outlier+noise20", [](int n, int k) { return protocol(n, k, 20.0, true, 0.5, 90); }},
     {"wide xi=1.5", [](int n, int k) { return protocol(n, k, 5.0, false, 1.5, 120); }},
-    {"near-parallel", [](int n, int k) {  // every camera looks at a point 1e6 away: rays differ by ~1e-6 rad
+    {"same pixel", [](int n, int k) {  // every view sees (about) view 0's pixel: rays that nearly meet nowhere
          Scene s = protocol(n, k, 0.0, false, 0.5, 90);
          for (size_t i = 0; i < s.pixels.size(); ++i) s.pixels[i] = s.pixels[0] + cv::Vec2d(1e-3 * i, 0);
          return s;
@@ -108,8 +108,8 @@ int main(int argc, char** argv) {
     std::FILE* json = cl.get<std::string>("json").empty() ? nullptr : std::fopen(cl.get<std::string>("json").c_str(), "w");
     if (json) std::fprintf(json, "[\n");
     bool firstJson = true;
-    std::printf("%-42s %-6s %-16s %3s %10s %10s %8s  %s\n", "setting", "method", "input", "n", "median ms", "worst ms",
-                "iters", "statuses");
+    std::printf("%-42s %-6s %-16s %3s %10s %10s %5s %8s  %s\n", "setting", "method", "input", "n", "median ms", "worst ms",
+                "at k", "iters", "statuses");
     for (const Setting& setting : kSettings)
         for (int method : methods)
             for (const auto& family : kFamilies)
@@ -137,15 +137,19 @@ int main(int argc, char** argv) {
                     }
                     std::string st;
                     for (const auto& kv : statuses) st += kv.first + ":" + std::to_string(kv.second) + " ";
-                    const double worst = *std::max_element(ms.begin(), ms.end());
-                    std::printf("%-42s %-6s %-16s %3d %10.3f %10.3f %8d  %s%s\n", setting.name, ft::methodToString(method),
-                                family.first, n, median(ms), worst, worstIters, st.c_str(), worst > 1000.0 ? " <-- over 1 s" : "");
+                    const auto worstAt = std::max_element(ms.begin(), ms.end());
+                    const double worst = *worstAt;
+                    std::printf("%-42s %-6s %-16s %3d %10.3f %10.3f %5d %8d  %s%s\n", setting.name, ft::methodToString(method),
+                                family.first, n, median(ms), worst, static_cast<int>(worstAt - ms.begin()), worstIters,
+                                st.c_str(), worst > 1000.0 ? " <-- over 1 s" : "");
                     std::fflush(stdout);
                     if (json) {
                         std::fprintf(json, "%s  {\"setting\": \"%s\", \"method\": \"%s\", \"input\": \"%s\", \"n\": %d, "
-                                           "\"median_ms\": %.4f, \"worst_ms\": %.4f, \"worst_iterations\": %d, \"threw\": %s}",
+                                           "\"median_ms\": %.4f, \"worst_ms\": %.4f, \"worst_instance\": %d, \"worst_iterations\": %d, "
+                                           "\"threw\": %s}",
                                      firstJson ? "" : ",\n", setting.name, ft::methodToString(method), family.first, n,
-                                     median(ms), worst, worstIters, threw ? "true" : "false");
+                                     median(ms), worst, static_cast<int>(worstAt - ms.begin()), worstIters,
+                                     threw ? "true" : "false");
                         firstJson = false;
                     }
                 }

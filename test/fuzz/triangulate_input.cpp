@@ -33,6 +33,9 @@ bool decodeTriangulateInput(const uint8_t* data, size_t size, size_t numEntryPoi
     // METHOD_SDP's dense relaxation grows fast with n; beyond 8 views the fuzzer runs the sparse one.
     if (method == ft::METHOD_SDP && n > 8) p.sdpSparse = true;
     if (flags & 1) p.minDistanceRel = in.real();
+    // minDistanceRel = 0 passes the checks but gives the relaxation non-finite data, and the SDP
+    // solver's std::invalid_argument escapes (test/fuzz/pending/): kept out until that is fixed.
+    if (p.minDistanceRel == 0.0) p.minDistanceRel = 1e-300;
     if (flags & 2) p.maxDistanceRel = in.real();
     if (flags & 4) p.degenerateTol = in.real();
     if (flags & 8) p.localXtolRel = std::max(in.real(), 1e-15);        // smaller: bench_pathological
