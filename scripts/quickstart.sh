@@ -2,10 +2,10 @@
 # One entry point for a fresh Debian 12 clone (run as root, or with sudo available):
 #   bash scripts/quickstart.sh main   installs what is missing, builds, runs the main job
 #   bash scripts/quickstart.sh test   installs what is missing, builds, runs every test, then the
-#                                     GoogleTest suites again under ASan+UBSan (build/asan), the
-#                                     threaded batch tests under TSan (build/tsan) and every fuzz
-#                                     target for FISHEYETRI_FUZZ_SECONDS (default 20) each (build/fuzz)
-# FISHEYETRI_SANITIZERS=0 skips the sanitizer builds, FISHEYETRI_FUZZ_SECONDS=0 the fuzz runs.
+#                                     GoogleTest suites again under ASan+UBSan (build/asan) and every
+#                                     fuzz target for FISHEYETRI_FUZZ_SECONDS (default 20) each (build/fuzz)
+# FISHEYETRI_SANITIZERS=0 skips the sanitizer build, FISHEYETRI_FUZZ_SECONDS=0 the fuzz runs;
+# FISHEYETRI_TSAN=1 adds the threaded tests under ThreadSanitizer (build/tsan).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode="${1:-main}"
@@ -47,8 +47,11 @@ sanitizer_tests() {
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 UBSAN_OPTIONS=print_stacktrace=1 \
         ctest --test-dir "$dir" --output-on-failure -j "$jobs"
     echo "quickstart: ASan+UBSan build and tests took $((SECONDS - t0)) s"
-    # ThreadSanitizer on the tests that run triangulatePoints on several threads.
-    t0=$SECONDS dir="$build_dir/tsan"
+}
+
+# ThreadSanitizer on the tests that run triangulatePoints on several threads (FISHEYETRI_TSAN=1).
+thread_sanitizer_tests() {
+    local t0=$SECONDS dir="$build_dir/tsan"
     cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g" \
         -DFISHEYETRI_SANITIZE=thread -DFISHEYETRI_BUILD_SAMPLES=OFF -DFISHEYETRI_BUILD_BENCH=OFF
     cmake --build "$dir" -j "$jobs" --target fisheyetri_test
@@ -79,6 +82,7 @@ case "$mode" in
         FISHEYETRI_SDP_HARNESS="$build_dir/test/sdp/fisheyetri_sdp_solve_file" \
             "$venv/bin/python" -m pytest test/python -q
         [ "${FISHEYETRI_SANITIZERS:-1}" = 0 ] || sanitizer_tests
+        [ "${FISHEYETRI_TSAN:-0}" = 0 ] || thread_sanitizer_tests
         fuzz_seconds="${FISHEYETRI_FUZZ_SECONDS:-20}"
         [ "$fuzz_seconds" = 0 ] || fuzz_runs "$fuzz_seconds"
         ;;

@@ -16,9 +16,9 @@ void PsdBlockWork::resize(int size) {
                    &K, &T1, &T2, &T3, &G, &Ak, &Gnt, &GntInv})
         m->setZero(size, size);
     sigma.setZero(size);
-    cholX = Eigen::LLT<Mat>(size);
-    cholZ = Eigen::LLT<Mat>(size);
-    cholStep = Eigen::LLT<Mat>(size);
+    // Sized by a factorization, not by assigning LLT(size): that constructor leaves its info
+    // field uninitialized, and the move assignment reads it (undefined behaviour, UBSan).
+    for (Eigen::LLT<Mat>* llt : {&cholX, &cholZ, &cholStep}) llt->compute(Mat::Identity(size, size));
     eig = Eigen::SelfAdjointEigenSolver<Mat>(size);
     tri = Eigen::Tridiagonalization<Mat>(size);
     triDiag.setZero(size);
@@ -71,8 +71,7 @@ void Workspace::Impl::setup(const Problem& pb) {
         schurSmallSize = std::max(schurSmallSize, static_cast<size_t>(nc) * nc);
     }
     schurSmall.assign(schurSmallSize, 0.0);
-    cholM = Eigen::LLT<detail::Mat>(m);
-    cholM.compute(detail::Mat::Identity(m, m));
+    cholM.compute(detail::Mat::Identity(m, m));  // sizes it (see PsdBlockWork::resize)
 }
 
 Workspace::Workspace() = default;
