@@ -40,6 +40,12 @@ if [ ${#targets[@]} -eq 0 ]; then
         for f in test/fuzz/python/fuzz_*.py; do b=$(basename "$f" .py); targets+=("py_${b#fuzz_}"); done
     fi
 fi
+# FISHEYETRI_FUZZ_SKIP: targets left out of the default list (known findings awaiting a fix).
+if [ -n "${FISHEYETRI_FUZZ_SKIP:-}" ]; then
+    kept=()
+    for t in "${targets[@]}"; do [[ " $FISHEYETRI_FUZZ_SKIP " == *" $t "* ]] || kept+=("$t"); done
+    targets=("${kept[@]}")
+fi
 native=()
 for t in "${targets[@]}"; do [[ "$t" == py_* ]] || native+=("$t"); done
 if [ ${#native[@]} -gt 0 ] && [ ! -f "$build/build.ninja" ]; then

@@ -28,6 +28,7 @@ struct Reader {
 
 const std::vector<Reader> kReaders = {
     {"omnidir_yaml", ".yml", ft::readOmnidirCalibration, "omnidir_calib_rvecs_tvecs.yml"},
+    {"omnidir_json", ".json", ft::readOmnidirCalibration, "omnidir_calib_rvecs_tvecs.yml"},
     {"kalibr", ".yaml", ft::readKalibrCamchain, "kalibr_chain3.yaml"},
     {"kalibr_camera", ".yaml",
      [](const std::string& p) { return std::vector<ft::Camera>{ft::readKalibrCamera(p, "cam0")}; },

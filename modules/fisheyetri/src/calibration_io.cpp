@@ -1,10 +1,12 @@
 // Calibration file readers: cv::omnidir FileStorage, Kalibr camchain (yaml-cpp), basalt (nlohmann-json).
 #include "opencv2/fisheyetri/calibration_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -83,6 +85,18 @@ Mat readMatKey(const FileStorage& fs, const char* key, const std::string& path, 
         }
         m = Mat(v, true).reshape(1, 1);
     } else {
+        // An opencv-matrix: its header must agree with its data before cv::Mat allocates rows x
+        // cols (a corrupted "rows" would otherwise ask for gigabytes; found by fuzz_omnidir_yaml).
+        if (node.isMap()) {
+            const FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
+            const bool intHeader = rows.isInt() && cols.isInt() && static_cast<int>(rows) >= 0 &&
+                                   static_cast<int>(cols) >= 0;
+            const long long cells = intHeader ? static_cast<long long>(static_cast<int>(rows)) * static_cast<int>(cols) : -1;
+            const std::string dt = node["dt"].isString() ? static_cast<std::string>(node["dt"]) : "";
+            const long long channels = !dt.empty() && dt[0] >= '1' && dt[0] <= '4' ? dt[0] - '0' : 1;
+            if (!intHeader || data.empty() || !data.isSeq() || cells * channels != static_cast<long long>(data.size()))
+                fail("readOmnidirCalibration", path, format("key '%s' is not a matrix (rows x cols does not match its data)", key));
+        }
         try {
             node >> m;
         } catch (const cv::Exception&) {
@@ -123,6 +137,20 @@ namespace {
 std::vector<Camera> readOmnidirCalibrationImpl(const std::string& path) {
     const char* where = "readOmnidirCalibration";
     requireReadable(where, path);
+    // OpenCV 4.6's parsers crash (a null read in FileStorage::open) on NUL bytes, found by
+    // fuzz_omnidir_xml: a text calibration has none, so refuse them first (.gz is compressed).
+    if (path.size() < 3 || path.compare(path.size() - 3, 3, ".gz") != 0) {
+        std::ifstream in(path, std::ios::binary);
+        const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        if (bytes.find('\0') != std::string::npos) fail(where, path, "contains NUL bytes (not a text calibration file)");
+        // Its JSON and YAML parsers recurse per bracket: deep nesting overflows the stack.
+        int depth = 0, deepest = 0;
+        for (char c : bytes) {
+            depth += (c == '[' || c == '{') - (c == ']' || c == '}');
+            deepest = std::max(deepest, depth);
+        }
+        if (deepest > 256) fail(where, path, format("nests brackets %d deep (at most 256)", deepest));
+    }
     FileStorage fs;
     try {
         fs.open(path, FileStorage::READ);
