@@ -32,22 +32,27 @@ std::vector<BadSetting> badSettings() {
         {"minDistanceRel", [](P& p) { p.minDistanceRel = -1e-9; }},
         {"minDistanceRel", [](P& p) { p.minDistanceRel = kNan; }},
         {"minDistanceRel", [](P& p) { p.minDistanceRel = kInf; }},
+        {"minDistanceRel", [](P& p) { p.minDistanceRel = 0.0; }},
+        {"minDistanceRel", [](P& p) { p.minDistanceRel = 0.5; }},
         {"maxDistanceRel", [](P& p) { p.maxDistanceRel = kInf; }},
         {"maxDistanceRel", [](P& p) { p.maxDistanceRel = kNan; }},
-        {"maxDistanceRel", [](P& p) { p.maxDistanceRel = p.minDistanceRel; }},
+        {"maxDistanceRel", [](P& p) { p.maxDistanceRel = 2.0; }},
+        {"maxDistanceRel", [](P& p) { p.maxDistanceRel = 1e300; }},
         {"degenerateTol", [](P& p) { p.degenerateTol = -1.0; }},
         {"degenerateTol", [](P& p) { p.degenerateTol = 1.0; }},
         {"degenerateTol", [](P& p) { p.degenerateTol = kNan; }},
         {"localXtolRel", [](P& p) { p.localXtolRel = 0.0; }},
-        {"localXtolRel", [](P& p) { p.localXtolRel = 1.0; }},
+        {"localXtolRel", [](P& p) { p.localXtolRel = 0.5; }},
         {"localXtolRel", [](P& p) { p.localXtolRel = kNan; }},
         {"localMaxIterations", [](P& p) { p.localMaxIterations = 0; }},
+        {"localMaxIterations", [](P& p) { p.localMaxIterations = 1; }},
         {"certRelTol", [](P& p) { p.certRelTol = -1.0; }},
         {"certRelTol", [](P& p) { p.certRelTol = kNan; }},
         {"certRelTol", [](P& p) { p.certRelTol = kInf; }},
         {"certAbsTol", [](P& p) { p.certAbsTol = -1e-20; }},
         {"certAbsTol", [](P& p) { p.certAbsTol = kInf; }},
         {"sdpMaxIterations", [](P& p) { p.sdpMaxIterations = 0; }},
+        {"sdpMaxIterations", [](P& p) { p.sdpMaxIterations = 1000000; }},
         {"sdpTolerance", [](P& p) { p.sdpTolerance = 0.0; }},
         {"sdpTolerance", [](P& p) { p.sdpTolerance = 1e-13; }},
         {"sdpTolerance", [](P& p) { p.sdpTolerance = 1e-2; }},
@@ -102,7 +107,8 @@ TEST(Params, EveryPublicEntryPointRejectsEveryInvalidSettingNamingIt) {
             ++cases;
         }
     }
-    EXPECT_EQ(3 * 25, cases);
+    EXPECT_EQ(3 * static_cast<int>(badSettings().size()), cases);
+    EXPECT_EQ(30u, badSettings().size());
 }
 
 // Regression: an sdpTolerance above the solver's inaccurate level (1e-6) made METHOD_SDP throw
@@ -180,4 +186,24 @@ TEST(Params, TheCallersLocalSettingsReachEveryLocalSolve) {
         std::string why;
         EXPECT_TRUE(detail::solverOptionsOf(p).sdp.settings.isValid(&why)) << tol << ": " << why;
     }
+}
+
+// Regression: METHOD_SDP with the dense relaxation threw std::invalid_argument beyond 21 views.
+TEST(Params, SdpBeyondTheDenseLimitRunsSparseAndBeyondTheSparseLimitIsNotCertified) {
+    ft::TriangulationParams p;
+    p.method = ft::METHOD_SDP;
+    ft::SyntheticSettings s;
+    s.imageNoise = 1.0;
+    s.numCameras = 22;
+    const ft::SyntheticInstance wide = ft::makeSyntheticInstance(s, 1);
+    ft::TriangulationResult r;
+    ASSERT_NO_THROW(r = ft::triangulate(wide.cameras, wide.imagePoints, p));
+    EXPECT_GE(r.solver.status, 0) << "the (sparse) relaxation did not run";
+    EXPECT_TRUE(r.status == ft::STATUS_OK || r.status == ft::STATUS_NOT_CERTIFIED) << ft::statusToString(r.status);
+    s.numCameras = 65;
+    const ft::SyntheticInstance many = ft::makeSyntheticInstance(s, 1);
+    ASSERT_NO_THROW(r = ft::triangulate(many.cameras, many.imagePoints, p));
+    EXPECT_EQ(-1, r.solver.status);
+    EXPECT_EQ(ft::STATUS_NOT_CERTIFIED, r.status);
+    EXPECT_FALSE(r.exact);
 }

@@ -207,7 +207,8 @@ TEST(Properties, NoCertifiedPointIsBeatenByAnIndependentMultiStart) {
         ++exact;
         detail::Rays rays;
         ASSERT_TRUE(detail::liftToRays(s.cameras, s.pixels, &rays));
-        const detail::Rays unit = detail::normalized(rays, detail::normalizationOf(rays));
+        detail::PointProblem unit;
+        ASSERT_TRUE(detail::makeProblem(rays, 1e-6, 1e6, &unit));
         const double best = detail::multiStartLocal(unit, 16, static_cast<uint32_t>(k) + 1515, detail::LocalOptions());
         // Certified means f - f_lower <= max(certRelTol f, certAbsTol), certRelTol = 1e-5: a
         // feasible point lower by more than that (plus round-off) contradicts the certificate.

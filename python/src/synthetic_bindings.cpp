@@ -146,8 +146,9 @@ void bindSynthetic(py::module_& m) {
         py::arg("cameras"), py::arg("calibrationError"), py::kw_only(),
         py::arg("rotationPerturbation") = static_cast<int>(ft::ROTATION_ENTRIES_REORTHONORMALIZED),
         py::arg("seed") = d.seed, py::arg("index") = 0, py::arg("perturbSkew") = false,
-        "perturbCalibration(cameras, calibrationError, *, rotationPerturbation=ROTATION_ENTRIES_REORTHONORMALIZED,\n"
-        "                   seed=2014, index=0, perturbSkew=False) -> list[Camera]\n\n"
+        "perturbCalibration(cameras: Sequence[Camera], calibrationError: float, *,\n"
+        "    rotationPerturbation: int = ROTATION_ENTRIES_REORTHONORMALIZED, seed: int = 2014, index: int = 0,\n"
+        "    perturbSkew: bool = False) -> list[Camera]\n\n"
         "The synthetic protocol's calibration error applied to a rig (Chesi TAC 2014 Sec. IV-A, MVA 2013\n"
         "Sec. 3.1), deterministic in (cameras, settings, seed, index) on every platform.\n\n"
         "cameras: n >= 1 true cameras. calibrationError: eta_CE in percent, in [0, 100): fx, fy, cx, cy (and the\n"

@@ -1,6 +1,7 @@
 // Bindings of triangulation.hpp: TriangulationResult, TriangulationBatch, triangulate, triangulateRays,
 // triangulatePoints; the result's attributes, batch arrays and pickle state come from one field table.
 #include <algorithm>
+#include <chrono>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,9 @@
 #include <limits>
 #include <type_traits>
 #include <utility>
+
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "convert.hpp"
 #include "params.hpp"
@@ -20,6 +24,35 @@ using ft::TriangulationParams;
 using ft::TriangulationResult;
 
 namespace {
+
+// The memory a process may use: the physical memory, or the address-space limit when lower.
+double memoryBudgetBytes() {
+    double budget = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+    struct rlimit limit;
+    if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
+        budget = std::min(budget, static_cast<double>(limit.rlim_cur));
+    return budget;
+}
+
+// A batch whose copies and results cannot fit is a MemoryError before anything is allocated: two
+// float64 copies of the (P, V, 2) input, and per track a result with three per-view arrays.
+void checkBatchFitsInMemory(py::handle imagePoints, int V, const char* where) {
+    py::array any = py::array::ensure(imagePoints);
+    if (!any || any.ndim() != 3) {
+        PyErr_Clear();
+        return;  // the shape checks that follow give the error
+    }
+    const double P = static_cast<double>(any.shape(0));
+    const double perTrack = 2.0 * (2.0 * V * sizeof(double)) + sizeof(ft::TriangulationResult) + V * (2.0 * sizeof(double) + sizeof(int));
+    const double need = P * perTrack, budget = memoryBudgetBytes();
+    if (need > budget) {
+        const std::string msg = std::string(where) + ": imagePoints has " + std::to_string(any.shape(0)) +
+                                " tracks; their copies and results need about " + std::to_string(need / 1e9) +
+                                " GB, more than the " + std::to_string(budget / 1e9) + " GB this process may use";
+        PyErr_SetString(PyExc_MemoryError, msg.c_str());
+        throw py::error_already_set();
+    }
+}
 
 /** The results of triangulatePoints(), P tracks over V cameras, seen as arrays. */
 struct TriangulationBatch {
@@ -355,6 +388,7 @@ void bindTriangulation(py::module_& m) {
             const std::vector<ft::Camera> cams = camerasOf(cameras, where, "cameras");
             const int V = static_cast<int>(cams.size());
             if (V < 2) fail(where, "need at least two cameras (got " + std::to_string(V) + ")");
+            checkBatchFitsInMemory(imagePoints, V, where);
             DoubleArray tracks = asDoubleArray(imagePoints, where, "imagePoints");
             if (tracks.ndim() != 3 || tracks.shape(2) != 2)
                 fail(where, "imagePoints must have shape (P, V, 2), got shape " + shapeString(tracks));
@@ -371,16 +405,24 @@ void bindTriangulation(py::module_& m) {
             b.results.reserve(static_cast<size_t>(P));
             // Chunks of tracks without the GIL, Ctrl-C checked between them (tracks are independent,
             // so the results are those of one call). P == 0 still runs the C++ checks on one NaN row.
-            const int chunk = 4096;  // Ctrl-C is checked between chunks; threads work inside one
-            for (int first = 0; first < std::max(P, 1); first += chunk) {
-                const cv::Mat rows = flat.rowRange(first, std::min(first + chunk, std::max(P, 1)));
+            // The chunk adapts to ~50 ms of work (16 tracks first, then up to 4096): Ctrl-C then
+            // reaches Python within about 0.05 s plus one track's time, for fast and slow methods alike.
+            int chunk = 16;
+            for (int first = 0; first < std::max(P, 1);) {
+                const int last = std::min(first + chunk, std::max(P, 1));
+                const cv::Mat rows = flat.rowRange(first, last);
                 std::vector<R> part;
+                const auto t0 = std::chrono::steady_clock::now();
                 {
                     py::gil_scoped_release release;
                     part = ft::triangulatePoints(cams, rows, params);
                 }
+                const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                 b.results.insert(b.results.end(), std::make_move_iterator(part.begin()), std::make_move_iterator(part.end()));
                 if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+                first = last;
+                const double scaled = seconds > 0.0 ? chunk * (0.05 / seconds) : 4.0 * chunk;
+                chunk = static_cast<int>(std::max(1.0, std::min(4096.0, std::min(4.0 * chunk, scaled))));
             }
             b.results.resize(static_cast<size_t>(P));
             return b;

@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 
 #include "harness.hpp"
-#include "opencv2/fisheyetri/sdp.hpp"
+#include "sdp/sdp.hpp"
 
 namespace sdp = cv::fisheyetri::sdp;
 

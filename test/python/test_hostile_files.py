@@ -44,7 +44,8 @@ def hostile_calibrations(d: Path):
         "duplicate keys": ("dup.yaml", KALIBR_CAM0 + KALIBR_CAM0, "duplicate key 'cam0'"),
         "duplicate json keys": ("dup.json", (DATA / "basalt_ucm.json").read_text().replace(
             '"value0": {', '"value0": {"T_imu_cam": [], ', 1), "duplicate key 'T_imu_cam'"),
-        "truncated": ("cut.yaml", (DATA / "kalibr_chain3.yaml").read_text()[:400], ""),
+        # cut inside cam0's intrinsics list (a cut after a whole camera is a valid shorter chain)
+        "truncated": ("cut.yaml", (DATA / "kalibr_chain3.yaml").read_text().split("818.25")[0], ""),
         "binary garbage": ("garbage.json", garbage, ""),
     }
     out = {}

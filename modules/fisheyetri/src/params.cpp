@@ -22,20 +22,28 @@ void TriangulationParams::check(const char* where) const {
         CV_Error(Error::StsBadArg,
                  format("%s: method %d is not available (use METHOD_ALGEBRAIC, METHOD_LOCAL, METHOD_SDP or METHOD_AUTO)",
                         where, method));
-    if (!(finite(minDistanceRel) && minDistanceRel >= 0.0))
-        fail(where, "minDistanceRel", minDistanceRel, "finite and >= 0");
-    if (!(finite(maxDistanceRel) && maxDistanceRel > minDistanceRel))
-        fail(where, "maxDistanceRel", maxDistanceRel, "finite and > minDistanceRel");
+    // eps > 0: the relaxation divides by it (eps = 0 gave non-finite SDP data); eps above 1e-2 of
+    // the rig's size makes the SDP stall (seconds per point).
+    if (!(finite(minDistanceRel) && minDistanceRel >= 1e-12 && minDistanceRel <= 1e-2))
+        fail(where, "minDistanceRel", minDistanceRel, "in [1e-12, 1e-2]");
+    // rho stands for infinity: a point within 0.99 rho of it is reported at infinity, so rho must be
+    // far from the rig; above 1e12 the local solve spends its whole budget on the way out.
+    if (!(finite(maxDistanceRel) && maxDistanceRel >= 10.0 && maxDistanceRel <= 1e12))
+        fail(where, "maxDistanceRel", maxDistanceRel, "in [10, 1e12]");
     if (!(finite(degenerateTol) && degenerateTol >= 0.0 && degenerateTol < 1.0))
         fail(where, "degenerateTol", degenerateTol, "in [0, 1)");
-    if (!(finite(localXtolRel) && localXtolRel > 0.0 && localXtolRel < 1.0))
-        fail(where, "localXtolRel", localXtolRel, "in (0, 1)");
-    if (!(localMaxIterations >= 1)) fail(where, "localMaxIterations", localMaxIterations, ">= 1");
+    if (!(finite(localXtolRel) && localXtolRel > 0.0 && localXtolRel <= 1e-2))
+        fail(where, "localXtolRel", localXtolRel, "in (0, 1e-2]");
+    // Below 10 evaluations the local solve cannot converge and every point falls through to the
+    // SDP (16 s for 50 points x 8 views at 1).
+    if (!(localMaxIterations >= 10 && localMaxIterations <= 100000))
+        fail(where, "localMaxIterations", localMaxIterations, "in [10, 100000]");
     if (!(finite(certRelTol) && certRelTol >= 0.0 && certRelTol < 1.0))
         fail(where, "certRelTol", certRelTol, "in [0, 1)");
     if (!(finite(certAbsTol) && certAbsTol >= 0.0 && certAbsTol < 1.0))
         fail(where, "certAbsTol", certAbsTol, "in [0, 1)");
-    if (!(sdpMaxIterations >= 1)) fail(where, "sdpMaxIterations", sdpMaxIterations, ">= 1");
+    if (!(sdpMaxIterations >= 1 && sdpMaxIterations <= 500))
+        fail(where, "sdpMaxIterations", sdpMaxIterations, "in [1, 500]");
     if (!(finite(sdpTolerance) && sdpTolerance >= 1e-12 && sdpTolerance <= 1e-3))
         fail(where, "sdpTolerance", sdpTolerance, "in [1e-12, 1e-3]");
 }

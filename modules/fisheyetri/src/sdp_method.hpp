@@ -50,6 +50,9 @@ struct SdpOptions {
     sdp::Settings settings;
 };
 
+/** The dense relaxation's largest view count (MomentRelaxation refuses more). */
+constexpr int kMaxDenseSdpViews = 21;
+
 /** A candidate point from the relaxation and how good it is. */
 struct Candidate {
     Eigen::Vector3d point = Eigen::Vector3d::Zero();  //!< normalized frame

@@ -62,9 +62,15 @@ Estimate runMethod(const PointProblem& problem, const Eigen::Vector3d& x0, const
     }
     Estimate local = refineLocal(problem, x0, options.local);
     if (params.method != METHOD_SDP || classify(problem, local, x0, false) != STATUS_OK) return local;
+    // Beyond the sparse relaxation's view limit the SDP is not run (seconds per point at 64
+    // views): the point is NOT_CERTIFIED. Beyond the dense relaxation's, the sparse one runs.
+    const int n = problem.size();
+    if (n > options.automatic.maxSparseSdpViews) return local;
+    SdpOptions sdpOptions = options.sdp;
+    sdpOptions.sparse = sdpOptions.sparse || n > kMaxDenseSdpViews;
     // The relaxation, re-centred at the local optimum (TAC 2014 Theorems 1-2).
     SdpStats stats;
-    Estimate e = triangulator.solve(problem, local.point, options.sdp, &stats);
+    Estimate e = triangulator.solve(problem, local.point, sdpOptions, &stats);
     e.iterations += local.iterations;
     describeSolver(stats.info, &r->solver);
     return e;

@@ -56,30 +56,33 @@ struct CV_EXPORTS TriangulationParams {
     int method = METHOD_AUTO;
     /** The papers' eps: the point keeps a distance >= minDistanceRel * scale from every centre,
      * scale being the largest distance of a centre from the centres' mean. METHOD_AUTO reports a
-     * local optimum within 10 * minDistanceRel * scale of a centre as STATUS_DEGENERATE. Default 1e-6. */
+     * local optimum within 10 * minDistanceRel * scale of a centre as STATUS_DEGENERATE.
+     * In [1e-12, 1e-2]. Default 1e-6. */
     double minDistanceRel = 1e-6;
     /** The papers' rho: the point stays within maxDistanceRel * scale of the centres' mean
      * (the papers bound ||x||; we bound the distance from the rig, which is origin-free).
-     * A local optimum on this sphere is reported as STATUS_DEGENERATE. Default 1e6. */
+     * A local optimum on this sphere is reported as STATUS_DEGENERATE. In [10, 1e12]. Default 1e6. */
     double maxDistanceRel = 1e6;
     /** Rays whose normal matrix sum_i (I - w_i w_i^T) has lambda_min / lambda_max below this are
-     * reported as STATUS_DEGENERATE (parallel rays). Default 1e-12. */
+     * reported as STATUS_DEGENERATE (parallel rays). In [0, 1). Default 1e-12. */
     double degenerateTol = 1e-12;
-    /** Local solver: relative tolerance on x (normalized frame). Default 1e-13. */
+    /** Local solver: relative tolerance on x (normalized frame), in (0, 1e-2]. Default 1e-13. */
     double localXtolRel = 1e-13;
-    /** Local solver: iteration (evaluation) cap. Default 500. */
+    /** Local solver: iteration (evaluation) cap, in [10, 100000]. Default 500. */
     int localMaxIterations = 500;
     /** METHOD_SDP: use the correlatively sparse relaxation (cliques {x, y_i}) instead of the
-     * dense one. Default false. */
+     * dense one. The sparse one is used anyway beyond 21 views (the dense relaxation's limit);
+     * beyond 64 views METHOD_SDP does not run the relaxation and reports STATUS_NOT_CERTIFIED.
+     * Default false. */
     bool sdpSparse = false;
     /** METHOD_SDP, Theorem 2 test on the residual f = 1 - g: certified ("exact") when the point
      * is feasible and f - f_lower <= max(certRelTol * f, certAbsTol). Default 1e-5: the
      * relaxation is solved to ~1e-8 of f, and the bound carries a safeguard for the solver's
      * residual (see doc), so 1e-5 leaves a margin above the solver's accuracy. */
     double certRelTol = 1e-5;
-    /** See certRelTol. Default 1e-14. */
+    /** See certRelTol. certRelTol and certAbsTol are in [0, 1). Default 1e-14. */
     double certAbsTol = 1e-14;
-    /** METHOD_SDP: interior-point iteration cap. Default 100. */
+    /** METHOD_SDP: interior-point iteration cap per relaxation, in [1, 500]. Default 100. */
     int sdpMaxIterations = 100;
     /** METHOD_SDP: the solver's relative gap / infeasibility tolerance, in [1e-12, 1e-3]. The
      * relaxation is scaled so that its optimum is ~1 (f / f(x0)), so 1e-8 means f_lower to ~1e-8 f.
