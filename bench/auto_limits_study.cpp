@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Where METHOD_AUTO stops certifying (prints figures; not a test):
 //  1. optima on the cheirality boundary (one ray turned 95..130 degrees away from the point):
 //     how many local optima end there (or on a centre, or at infinity), and how often AUTO's SDP

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // METHOD_AUTO throughput: points/s of ALGEBRAIC, AUTO and SDP through triangulate() and on the core
 // path (detail::Rays, normalized), the AUTO/ALGEBRAIC time ratio in the same run, and which step
 // certified, and the same through the batch call triangulatePoints. Prints a table and a JSON line.

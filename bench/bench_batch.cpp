@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // A large batch end to end (prints figures; not a test): P tracks over an 8-camera rig, each
 // seen by a random 2..8 of the cameras, through triangulatePoints with METHOD_AUTO on 1 and 2
 // threads; tracks/s, certified share, and the peak resident memory.

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Lens models: ns per lifted pixel (Camera::liftPixel) and per projected point for every model,
 // and the METHOD_AUTO time per point at n = 4 views with OPENCV_FISHEYE cameras beside UNIFIED
 // ones (same poses, same points, same pixel noise), in one run. Prints a table and a JSON line.

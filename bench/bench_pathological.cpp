@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Settings and inputs that could make one triangulate() call pathologically slow (issue 15 item 5):
 // the worst and median time per point of each, at n = 4, 8, 16 views, on the synthetic protocol
 // (noisy, with outliers) and on hostile geometries. Prints a table and, with --json=FILE, JSON.

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Study of METHOD_SDP on the papers' protocol (prints figures; not a test):
 // exact rate, how often each extraction certifies by itself (before any polish), dense vs sparse
 // tightness, and the median time per point.

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Triangulation of a real chessboard seen by an omnidirectional (unified-model) camera, against the
 // board's known geometry. Data: opencv_contrib's ccalib tutorial (omni_calib_data.xml, Apache-2.0):
 // 15 views of a 9x6 board (pitch 0.2), 1280x960 images.

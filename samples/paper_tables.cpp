@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Reproduces the synthetic tables of Chesi (IEEE TAC 2014, Tables I-VI; MVA 2013, Table 1):
 // for each cell, our mean 3-D and reprojection errors beside the papers' numbers.
 //

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Helpers the samples share: the method list and --methods, summaries of results, output files.
 #ifndef FISHEYETRI_SAMPLES_SAMPLE_UTIL_HPP
 #define FISHEYETRI_SAMPLES_SAMPLE_UTIL_HPP

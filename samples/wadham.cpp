@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // The papers' real-data experiment (Chesi, IEEE TAC 2014 Sec. IV-B; MVA 2013 Sec. 3.2) on the
 // Oxford VGG "Wadham College" sequence: 5 perspective views, 1331 tracks, 3019 image points.
 //

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 # Runs the libFuzzer targets of test/fuzz (targets.def) for a bounded time each.
 #   bash scripts/fuzz.sh [--seconds N] [--build DIR] [--jobs J] [--python PY] [TARGET ...]
 # --seconds: time per target (default 60); --build: the clang build directory (default

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """Writes python/fisheyetri/_core.pyi from the built extension fisheyetri._core.
 
     python scripts/generate_stubs.py            # (re)write the stub

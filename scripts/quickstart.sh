@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 # One entry point for a fresh Debian 12 clone (run as root, or with sudo available):
 #   bash scripts/quickstart.sh main   installs what is missing, builds, runs the main job
 #   bash scripts/quickstart.sh test   installs what is missing, builds, runs every test, then the

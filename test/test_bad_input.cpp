@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Misuse throws cv::Exception with a message naming the argument; numerical outcomes are statuses.
 #include <cmath>
 #include <string>

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Calibration readers: cv::omnidir FileStorage (round trip), Kalibr camchain, basalt JSON.
 // Fixtures in test/data/ (see test/data/NOTICE.md).
 #include <cmath>

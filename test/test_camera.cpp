@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Camera model: parity with cv::omnidir, lift round trips, valid region.
 #include <cmath>
 #include <random>

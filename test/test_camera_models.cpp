@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Camera with a lens model: names, parameters, validation, and triangulation with a rig that
 // mixes every wide model.
 #include <cmath>

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // METHOD_AUTO: the local solver, certificates 1 (Lagrangian) and 2 (convexity region), the pipeline.
 #include <algorithm>
 #include <chrono>

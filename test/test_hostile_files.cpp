@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Hostile calibration files: each is a cv::Exception naming the file, never a crash, a hang or
 // a memory blow-up. Generic cases run through every reader of kReaders (one line per reader).
 #include <cmath>

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Lens models: parity with OpenCV, the identities between models, round trips up to each
 // model's limit (past 90 degrees and past a 180-degree field of view where the model allows),
 // and pixels or rays outside a model.

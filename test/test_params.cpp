@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // TriangulationParams::check() at every public entry point, and the settings -> solver options map.
 #include <cmath>
 #include <functional>

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Properties on seeded random instances: similarity invariance, view permutation and
 // duplication, certificate soundness against an independent multi-start, concurrent calls.
 // FISHEYETRI_PROPERTY_INSTANCES (environment) scales the instance counts for long runs.

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // METHOD_SDP: exactness (Theorem 2), agreement with a multi-start of LOCAL, no false certificate.
 #include <algorithm>
 #include <cmath>

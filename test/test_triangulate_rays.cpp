@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // triangulateRays: the ray-level entry point, and triangulate() as "lift, then triangulateRays".
 #include <cmath>
 #include <cstring>

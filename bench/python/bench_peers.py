@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """Peer anchors for METHOD_AUTO (prints figures; not a test).
 
 The same tracks go through fisheyetri and through pycolmap's multi-view triangulation:

@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Benchmark of the embedded SDP solver on triangulation-shaped moment relaxations (n = 2, 3, 4
 // cameras), compared with Clarabel's own solve time on the same problems in the same run.
 //

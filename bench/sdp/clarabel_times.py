@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """Solve SDP text files (test/sdp/sdp_text_format.hpp) with Clarabel; print one JSON line each.
 
 Usage: python clarabel_times.py [--repeat N] FILE...

@@ -1,4 +1,5 @@
 #!/bin/sh
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 # Run several builds of fisheyetri_bench_sdp one after the other in one invocation, on the same
 # generated problems (the generator is seeded), so that before/after figures come from one run on
 # the same machine state. Each build times Clarabel itself, so every speedup is measured against

@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Generator of triangulation-shaped moment relaxations (see moment_problem.hpp).
 #include "moment_problem.hpp"
 

@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Random SDPs shaped like the degree-4 moment relaxation of multi-camera triangulation
 // (Chesi, IEEE TAC 2014, eq. 16-22; Lasserre 2001), for benchmarking the embedded solver.
 #ifndef FISHEYETRI_BENCH_SDP_MOMENT_PROBLEM_HPP

@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """fisheyetri: certified triangulation in generalized (unified-model / fisheye) cameras.
 
 Python bindings of the C++ module cv::fisheyetri, with cv2-like conventions: the C++ names

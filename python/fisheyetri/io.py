@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """Readers and writers around triangulatePoints(): observations CSV in, PLY / CSV / COLMAP out.
 
 Everything here is plain Python (numpy and the standard library). The writers never leave a

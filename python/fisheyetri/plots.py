@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """Drawing helpers for generalized cameras (numpy only; the papers' figures are in
 ``samples/python/paper_figures.py``).
 

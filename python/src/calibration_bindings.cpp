@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Bindings of calibration_io.hpp: the cv::omnidir FileStorage reader and writer, the Kalibr
 // camchain readers and the basalt JSON reader. Paths are str or os.PathLike; the C++ readers'
 // cv::Exception (missing file, missing key, a model that does not map exactly) becomes

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Bindings of camera.hpp: Camera, projectPoints, liftPoints.
 #include <cstdio>
 #include <cstdlib>

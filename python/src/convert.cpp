@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Boundary conversions for the bindings (see convert.hpp).
 #include "convert.hpp"
 

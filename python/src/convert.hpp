@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Python <-> C++ conversions at the binding boundary: numpy arrays and scalars in, checked
 // once, with errors raised as cv::Exception (fisheyetri.error) naming the function and argument.
 #ifndef FISHEYETRI_PYTHON_CONVERT_HPP

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Field tables: one row per field of a C++ struct (name, member pointer, documentation), from which
 // the bindings derive attribute access, keyword parsing, documentation and the pickle state.
 #ifndef FISHEYETRI_PYTHON_FIELDS_HPP

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // fisheyetri._core: the module, its exception class (fisheyetri.error) and constants.
 #include "convert.hpp"
 

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // TriangulationParams and SolverInfo from their field tables (see params.hpp).
 #include "params.hpp"
 

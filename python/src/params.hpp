@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // TriangulationParams as a Python class and as keyword arguments, and SolverInfo: both from their
 // field tables (fields.hpp).
 #ifndef FISHEYETRI_PYTHON_PARAMS_HPP

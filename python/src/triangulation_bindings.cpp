@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Bindings of triangulation.hpp: TriangulationResult, TriangulationBatch, triangulate, triangulateRays,
 // triangulatePoints; the result's attributes, batch arrays and pickle state come from one field table.
 #include <algorithm>

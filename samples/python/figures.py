@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """The papers' pictures as PNG (matplotlib, Agg): Chesi, TAC 2014 / MVA 2013.
 
     python samples/python/figures.py [--out-dir build/figures] [--only fig1,fig2,hist]

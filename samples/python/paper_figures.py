@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """Pictures of the papers' experiments (matplotlib, PNG through the Agg canvas; no pyplot state).
 
 - :func:`figure_synthetic_systems` and :func:`figure_image_projections`: Fig. 1 of Chesi (TAC 2014,

@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """What the Python samples share: the method list and the --methods option (as samples/sample_util.hpp)."""
 
 from __future__ import annotations

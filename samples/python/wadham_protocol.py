@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """The Wadham College real-data protocol of ``samples/wadham.cpp`` (Chesi TAC 2014 Sec. IV-B,
 MVA 2013 Sec. 3.2), in numpy, for the figures: decomposed perspective cameras, perspective DLT
 truth, generalized cameras, the protocol's corruption and the triangulation by each method.

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // libFuzzer entry of one target of targets.def (chosen at compile time by FISHEYETRI_FUZZ_NAME).
 #include <cstdio>
 #include <cstdlib>

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Calibration readers on arbitrary bytes: a cv::Exception naming the file, or valid cameras.
 #include <unistd.h>
 

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // The embedded SDP solver on small decoded problems: documented misuse throws
 // std::invalid_argument; anything else ends within the iteration cap with a status that is not
 // NOT_RUN, an Info without NaN, a finite solution, and SOLVED only within the tolerance.

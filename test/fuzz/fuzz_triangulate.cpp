@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // triangulate / triangulatePoints on cameras, pixels and settings decoded from bytes: a
 // cv::Exception (misuse) or a result that keeps its contract (statuses, finite OK points, sizes).
 #include <cmath>

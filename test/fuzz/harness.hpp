@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Fuzz harnesses: each runs one input through an entry point and checks its contract.
 #ifndef FISHEYETRI_TEST_FUZZ_HARNESS_HPP
 #define FISHEYETRI_TEST_FUZZ_HARNESS_HPP

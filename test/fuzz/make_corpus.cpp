@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Writes the generated seed corpora: triangulate (the synthetic protocol through the encoder of
 // triangulate_input.hpp), sdp (small problems), omnidir_xml / omnidir_json / omnidir_yaml (a rig
 // written by writeOmnidirCalibration). Usage: fisheyetri_fuzz_make_corpus test/fuzz/corpus

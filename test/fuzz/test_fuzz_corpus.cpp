@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Replays every file of test/fuzz/corpus/<target>/ through its harness: the seeds and every
 // minimized reproducer of a past finding are regression tests of the ordinary (and sanitizer) build.
 #include <filesystem>

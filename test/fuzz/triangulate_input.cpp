@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Decoder / encoder of the triangulate fuzz target's bytes (layout in triangulate_input.hpp).
 #include "triangulate_input.hpp"
 

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // The byte format of the triangulate fuzz target (decoder and, for corpus seeds, encoder).
 #ifndef FISHEYETRI_TEST_FUZZ_TRIANGULATE_INPUT_HPP
 #define FISHEYETRI_TEST_FUZZ_TRIANGULATE_INPUT_HPP

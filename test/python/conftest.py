@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """Shared fixtures of the Python binding tests, and the end-of-run report of which independent
 references ran.
 

@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """doc/bad_inputs.md cannot drift: every row names a test that exists (and its parameter, if
 any), and every test of the bad-input suites has a row."""
 

@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """Tests of the Python bindings (fisheyetri._core through the package fisheyetri).
 
 Reference values come from independent sources: a numpy re-implementation of the unified model

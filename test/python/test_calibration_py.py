@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """Python calibration readers: cv::omnidir FileStorage (read, write), Kalibr camchain, basalt JSON.
 
 Fixtures: test/data/ (see its NOTICE.md) and data/omnidir-tutorial (calibrated here with

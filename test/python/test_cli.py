@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """The ``fisheyetri`` command line (fisheyetri.cli): round trips on synthetic rigs written in the
 calibration formats, the outputs parsed back independently, and every bad-input path (non-zero
 exit, a one-line message, no output file and no temporary left behind)."""

@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """samples/python/figures.py on a tiny setting: every PNG is written and is a non-trivial PNG; the
 samples' Python modules (samples/python) and the package's drawing helper fisheyetri.plots."""
 

@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """Hostile files and signals through the Python package and the CLI: each is a clear error
 naming the file (exit 1, one line), never a traceback, a hang or a partial output file."""
 

@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """ft.TriangulationParams: fields, types, repr, equality, pickle, check(), and params= in every entry point."""
 
 import copy

@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """fisheyetri.perturbCalibration: the synthetic protocol's calibration error on a rig, seeded."""
 
 import math

@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """Property tests (hypothesis): the observations CSV reader and the CLI's argument handling on
 generated input never fail other than as documented, and concurrent calls from several Python
 threads on shared cameras give the serial results."""

@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """Pickle states of TriangulationResult and TriangulationBatch: named fields with a version number,
 and the positional tuples of version 1 still load."""
 

@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """Cross-check of the embedded SDP solver against Clarabel on random feasible SDPs.
 
 The C++ harness (target ``fisheyetri_sdp_solve_file``) is found through the environment

@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """The committed stub python/fisheyetri/_core.pyi is what scripts/generate_stubs.py makes from the
 module (stubtest, in test_bindings.py, then checks it against the runtime)."""
 

@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """ft.triangulateRays: the ray-level entry point, equal to triangulate on lifted rays, and its misuse."""
 
 import sys

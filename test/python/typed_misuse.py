@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """Wrong uses that the stubs must reject: `mypy` must report an error on each marked line."""
 
 import numpy as np

@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """Typed use of TriangulationParams and triangulateRays: `mypy --strict` must accept it."""
 
 import numpy as np

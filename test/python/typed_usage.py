@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """A small typed use of the package: `mypy --strict` must accept it (see test_bindings.py)."""
 
 from typing import Tuple

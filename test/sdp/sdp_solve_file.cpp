@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Harness: solve SDPs given as text files (sdp_text_format.hpp) and print one JSON object per
 // file on its own line. Usage: fisheyetri_sdp_solve_file [--nt] [--verbose] [--step-fraction F] [--tolerance T] [--regularization R] [--centering E] [--repeat N] FILE...
 // With --repeat N each problem is solved N times through one workspace and "median_time" is the

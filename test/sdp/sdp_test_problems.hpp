@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Generators of SDPs with known optima for the solver tests (seeded, deterministic).
 #ifndef FISHEYETRI_TEST_SDP_TEST_PROBLEMS_HPP
 #define FISHEYETRI_TEST_SDP_TEST_PROBLEMS_HPP

@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Reader and writer of the plain text SDP format (see sdp_text_format.hpp).
 #include "sdp_text_format.hpp"
 

@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // A plain text format for SDPs, shared by the test harness, the pytest and the benchmark.
 //
 //   fisheyetri-sdp 1

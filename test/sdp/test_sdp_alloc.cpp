@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Heap allocations per solve after the workspace is sized must be zero. Eigen allocates with
 // std::malloc and operator new ends in malloc too, so the glibc malloc family is interposed here
 // (forwarding to __libc_*) and counted; hence a test program of its own.

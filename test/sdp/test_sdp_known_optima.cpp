@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Classic SDPs whose optimal values are known in closed form.
 #include "sdp_test_problems.hpp"
 

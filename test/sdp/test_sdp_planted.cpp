@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Problems with a planted optimal primal-dual pair (known optimum by construction).
 #include "sdp_test_problems.hpp"
 

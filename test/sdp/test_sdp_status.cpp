@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Infeasible, unbounded and stalled problems must say so in the status.
 #include "sdp_test_problems.hpp"
 

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // The papers' "algebraic" baseline: linear least squares on world-frame bearings.
 #ifndef FISHEYETRI_SRC_ALGEBRAIC_HPP
 #define FISHEYETRI_SRC_ALGEBRAIC_HPP

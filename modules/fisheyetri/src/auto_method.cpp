@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // METHOD_AUTO: the cheapest step that proves the local optimum global.
 #include "auto_method.hpp"
 

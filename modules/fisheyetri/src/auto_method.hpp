@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // METHOD_AUTO: local solve -> certificate 1 -> certificate 2 -> METHOD_SDP -> not certified.
 #ifndef FISHEYETRI_SRC_AUTO_METHOD_HPP
 #define FISHEYETRI_SRC_AUTO_METHOD_HPP

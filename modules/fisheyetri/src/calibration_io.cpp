@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Calibration file readers: cv::omnidir FileStorage, Kalibr camchain (yaml-cpp), basalt (nlohmann-json).
 #include "opencv2/fisheyetri/calibration_io.hpp"
 

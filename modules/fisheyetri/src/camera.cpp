@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Camera: construction, validation, and the batch project / lift functions.
 #include "opencv2/fisheyetri/camera.hpp"
 

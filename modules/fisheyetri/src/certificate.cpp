@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Certificates 1 (Lagrangian dual) and 2 (convexity region).
 #include "certificate.hpp"
 

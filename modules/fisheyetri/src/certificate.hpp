@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Cheap global-optimality certificates for a local optimum of f (the criterion alone, no SDP).
 #ifndef FISHEYETRI_SRC_CERTIFICATE_HPP
 #define FISHEYETRI_SRC_CERTIFICATE_HPP

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Safeguarded Newton / Gauss-Newton for the residual f (METHOD_AUTO's local step).
 #include "gauss_newton.hpp"
 

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // The fast local solver of METHOD_AUTO: safeguarded Newton / Gauss-Newton on the 3 coordinates.
 #ifndef FISHEYETRI_SRC_GAUSS_NEWTON_HPP
 #define FISHEYETRI_SRC_GAUSS_NEWTON_HPP

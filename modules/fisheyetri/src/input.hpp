@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Boundary checks: InputArray -> plain vectors, with errors that name the argument.
 #ifndef FISHEYETRI_SRC_INPUT_HPP
 #define FISHEYETRI_SRC_INPUT_HPP

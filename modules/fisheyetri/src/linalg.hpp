@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Small dense Cholesky factorizations shared by the local solvers and the certificates.
 #ifndef FISHEYETRI_SRC_LINALG_HPP
 #define FISHEYETRI_SRC_LINALG_HPP

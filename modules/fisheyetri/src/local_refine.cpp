@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // METHOD_LOCAL: NLopt SLSQP on the residual f = 1 - g with the papers' constraints, then Newton.
 #include "local_refine.hpp"
 

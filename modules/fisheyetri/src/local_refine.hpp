@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // METHOD_LOCAL: constrained maximization of the mean cosine with NLopt, plus a Newton polish.
 #ifndef FISHEYETRI_SRC_LOCAL_REFINE_HPP
 #define FISHEYETRI_SRC_LOCAL_REFINE_HPP

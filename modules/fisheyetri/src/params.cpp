@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // TriangulationParams::check() and the mapping of the settings to the solvers' options.
 #include "params.hpp"
 

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // TriangulationParams -> the solvers' options: the one place where the public settings meet them.
 #ifndef FISHEYETRI_SRC_PARAMS_HPP
 #define FISHEYETRI_SRC_PARAMS_HPP

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // The per-point problem every solver takes, the estimate every solver returns, and classify().
 #ifndef FISHEYETRI_SRC_PROBLEM_HPP
 #define FISHEYETRI_SRC_PROBLEM_HPP

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // The criterion of Chesi (MVA 2013 eq. 11, TAC 2014 eq. 9) written as a residual.
 #include "rays.hpp"
 

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // World-frame rays of one scene point, and the criterion of Chesi (2013, 2014) on them.
 #ifndef FISHEYETRI_SRC_RAYS_HPP
 #define FISHEYETRI_SRC_RAYS_HPP

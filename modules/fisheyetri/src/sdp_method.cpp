@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // METHOD_SDP pipeline (Chesi TAC 2014 Theorems 1-2) on the embedded solver.
 #include "sdp_method.hpp"
 

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // METHOD_SDP: relaxation -> embedded SDP solve -> candidate extraction -> Theorem 2 test.
 #ifndef FISHEYETRI_SRC_SDP_METHOD_HPP
 #define FISHEYETRI_SRC_SDP_METHOD_HPP

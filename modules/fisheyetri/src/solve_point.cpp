@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // The method dispatch on one point's rays, shared by triangulate, triangulateRays and
 // triangulatePoints.
 #include "solve_point.hpp"

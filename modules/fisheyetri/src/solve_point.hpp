@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // One point from its world-frame rays: problem, method dispatch, classification, per-view errors.
 #ifndef FISHEYETRI_SRC_SOLVE_POINT_HPP
 #define FISHEYETRI_SRC_SOLVE_POINT_HPP

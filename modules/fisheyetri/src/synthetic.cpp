@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // The synthetic protocol of Chesi (TAC 2014 Sec. IV-A; MVA 2013 Sec. 3.1), seeded and portable.
 #include "opencv2/fisheyetri/synthetic.hpp"
 

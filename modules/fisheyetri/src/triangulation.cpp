@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // The public entry points: boundary checks, lifting, per-view errors, the batch loop.
 #include "opencv2/fisheyetri/triangulation.hpp"
 

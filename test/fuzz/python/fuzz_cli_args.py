@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """atheris target: the CLI's argument handling (fisheyetri.cli.main) on argument lists decoded
 from bytes, over a small rig. The contract: exit 0 or 1 (one stderr line), or argparse's
 SystemExit 0 / 2; no other exception, no temporary left behind.

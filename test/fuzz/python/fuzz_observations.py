@@ -1,3 +1,4 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """atheris target: fisheyetri.io.read_observations on arbitrary bytes. The contract: an
 Observations whose tracks match its counts, or an InputError (one line naming the file).
     python test/fuzz/python/fuzz_observations.py CORPUS_DIR [libFuzzer flags]"""

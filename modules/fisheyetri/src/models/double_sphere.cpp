@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Double sphere camera model: see double_sphere.hpp.
 #include "double_sphere.hpp"
 

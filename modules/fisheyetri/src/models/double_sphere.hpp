@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Double sphere camera model (Usenko, Demmel & Cremers, 3DV 2018, arXiv 1807.08957):
 //   project: d1 = |X|, zeta = xi d1 + z, d2 = |(x, y, zeta)|,
 //            u = f (x, y) / (alpha d2 + (1 - alpha) zeta) + c;

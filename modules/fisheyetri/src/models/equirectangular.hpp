@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Equirectangular (longitude-latitude) panorama, COLMAP's EQUIRECTANGULAR (model 17) in OpenCV's
 // pixel convention (pixel centres at integers; COLMAP's x, y are ours + 0.5):
 //   lon = atan2(x, z), lat = atan2(-y, hypot(x, z)),

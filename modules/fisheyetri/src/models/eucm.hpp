@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Enhanced unified camera model (Khomutenko, Garcia & Martinet, IEEE RA-L 1(1):137-144, 2016):
 //   project: u = f (x, y) / (alpha d + (1 - alpha) z) + c, d = sqrt(beta (x^2 + y^2) + z^2);
 //   valid:   z > -w(alpha) d (the denominator is positive, and for alpha > 1/2 the map does not fold);

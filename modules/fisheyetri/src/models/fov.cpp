@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Field-of-view model: see fov.hpp.
 #include "fov.hpp"
 

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Field-of-view model (Devernay & Faugeras, Machine Vision and Applications 13(1), 2001), in
 // the atan2 form that stays valid behind the camera (as basalt's fov):
 //   project: r_u = hypot(x, y), r_d = atan2(2 r_u tan(omega/2), z) / omega, u = f r_d (x, y) / r_u + c;

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Kannala-Brandt (KB4) model: see kannala_brandt.hpp.
 #include "kannala_brandt.hpp"
 

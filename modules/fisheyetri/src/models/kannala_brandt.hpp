@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Kannala-Brandt equidistant model with four coefficients (Kannala & Brandt, IEEE TPAMI 28(8),
 // 2006), the model of cv::fisheye, COLMAP's OPENCV_FISHEYE, basalt's kb4 and Kalibr's equidistant:
 //   project: theta = atan2(r, z) with r = hypot(x, y) (not atan(r/z): valid behind the camera),

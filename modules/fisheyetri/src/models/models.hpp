@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // The lens models behind Camera: names, parameter lists with their valid ranges, and the
 // dispatch from (model, parameters) to each model's project / lift / valid region / largest ray
 // angle. Parameters are passed in the model's own order (camera.hpp lists them).

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Perspective family (rational radial-tangential distortion): see perspective.hpp.
 #include "perspective.hpp"
 

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Perspective family: PINHOLE, SIMPLE_PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV and FULL_OPENCV, all
 // special cases of OpenCV's rational radial-tangential model (the model of cv::projectPoints with
 // 8 coefficients; COLMAP's FULL_OPENCV):

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Shared pieces of the lens models: the affine pixel map and the validity weight w(alpha).
 #ifndef FISHEYETRI_SRC_MODELS_PIXEL_HPP
 #define FISHEYETRI_SRC_MODELS_PIXEL_HPP

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Unified camera model in its alpha form (Geyer & Daniilidis 2000; Mei & Rives 2007 without
 // distortion; parametrization of Usenko, Demmel & Cremers, 3DV 2018):
 //   project: u = f (x, y) / (alpha d + (1 - alpha) z) + c, d = |X|;

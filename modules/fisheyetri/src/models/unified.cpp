@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Unified (Mei) camera model: distortion, its Newton inverse, projection and lift (cv::omnidir numerics).
 #include "unified.hpp"
 

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Unified (Mei) camera model on Eigen fixed-size types: the maths behind Camera.
 #ifndef FISHEYETRI_SRC_MODELS_UNIFIED_HPP
 #define FISHEYETRI_SRC_MODELS_UNIFIED_HPP

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Building the moment relaxation (TAC 2014 eqs. 16-22) in the solver's (D) form.
 #include "moment_relaxation.hpp"
 

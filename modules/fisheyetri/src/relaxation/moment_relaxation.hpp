@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // The SOS / moment relaxation of Chesi (TAC 2014, eqs. 16-22) for the embedded SDP solver.
 #ifndef FISHEYETRI_SRC_RELAXATION_MOMENT_RELAXATION_HPP
 #define FISHEYETRI_SRC_RELAXATION_MOMENT_RELAXATION_HPP

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Graded monomial basis with additive keys (exponents <= 4, base 5).
 #include "monomials.hpp"
 

@@ -1,3 +1,4 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Monomial bookkeeping for the moment relaxation: a graded basis, keys and products.
 #ifndef FISHEYETRI_SRC_RELAXATION_MONOMIALS_HPP
 #define FISHEYETRI_SRC_RELAXATION_MONOMIALS_HPP

@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // HKM and NT search directions and the Newton system solve through the Schur complement.
 #include "direction.hpp"
 

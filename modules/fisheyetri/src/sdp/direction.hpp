@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Search directions (HKM, NT) of the Mehrotra predictor-corrector method.
 #ifndef FISHEYETRI_SDP_DIRECTION_HPP
 #define FISHEYETRI_SDP_DIRECTION_HPP

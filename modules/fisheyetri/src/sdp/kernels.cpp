@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Linear operators A, A^T, the Schur complement and exact step lengths.
 #include "kernels.hpp"
 

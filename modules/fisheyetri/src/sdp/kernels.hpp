@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Linear operators, Schur complement and step kernels of the interior-point solver.
 #ifndef FISHEYETRI_SDP_KERNELS_HPP
 #define FISHEYETRI_SDP_KERNELS_HPP

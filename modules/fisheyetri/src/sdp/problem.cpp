@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Validation of the problem data and construction of the canonical index maps.
 #include "problem.hpp"
 

@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Canonical sparse structure of an SDP: index maps built once per problem shape.
 #ifndef FISHEYETRI_SDP_PROBLEM_HPP
 #define FISHEYETRI_SDP_PROBLEM_HPP

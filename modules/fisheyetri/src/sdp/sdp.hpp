@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 #ifndef OPENCV_FISHEYETRI_SDP_HPP
 #define OPENCV_FISHEYETRI_SDP_HPP
 

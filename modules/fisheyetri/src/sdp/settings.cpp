@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Settings validation, status names and the one-line report.
 #include "sdp/sdp.hpp"
 

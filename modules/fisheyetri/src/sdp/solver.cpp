@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Infeasible primal-dual interior-point method with Mehrotra predictor-corrector
 // (Mehrotra 1992; Todd-Toh-Tutuncu 1998 for SDP; Helmberg-Rendl-Vanderbei-Wolkowicz 1996).
 #include "direction.hpp"

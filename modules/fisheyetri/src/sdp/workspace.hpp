@@ -1,4 +1,4 @@
-// This file is part of the fisheyetri module.
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Pre-sized memory of the interior-point solver (Workspace::Impl).
 #ifndef FISHEYETRI_SDP_WORKSPACE_HPP
 #define FISHEYETRI_SDP_WORKSPACE_HPP
