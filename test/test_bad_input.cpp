@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include "opencv2/fisheyetri.hpp"
+#include "test_util.hpp"
 
 namespace ft = cv::fisheyetri;
+using fisheyetri_test::expectThrowMentioning;
 
 namespace {
 
@@ -20,16 +22,6 @@ std::vector<ft::Camera> twoCameras() {
 
 const std::vector<cv::Vec2d> kPixels{{610, 400}, {580, 400}};
 
-// Runs f, expects a cv::Exception whose message contains `needle`.
-template <class F>
-void expectThrowMentioning(F f, const std::string& needle) {
-    try {
-        f();
-        ADD_FAILURE() << "no exception; expected one mentioning '" << needle << "'";
-    } catch (const cv::Exception& e) {
-        EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
-}
 
 }  // namespace
 

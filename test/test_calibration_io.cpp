@@ -12,24 +12,15 @@
 #include <opencv2/calib3d.hpp>
 
 #include "opencv2/fisheyetri.hpp"
+#include "test_util.hpp"
 #include "opencv2/fisheyetri/calibration_io.hpp"
 
 namespace ft = cv::fisheyetri;
+using fisheyetri_test::expectThrowMentioningAll;
 
 namespace {
 
 std::string fixture(const std::string& name) { return std::string(FISHEYETRI_TEST_DATA_DIR) + "/" + name; }
-
-// Runs f, expects a cv::Exception whose message contains every needle.
-template <class F>
-void expectThrowMentioning(F f, const std::vector<std::string>& needles) {
-    try {
-        f();
-        ADD_FAILURE() << "no exception; expected one mentioning '" << needles[0] << "'";
-    } catch (const cv::Exception& e) {
-        for (const std::string& n : needles) EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what();
-    }
-}
 
 std::string writeTemp(const std::string& ext, const std::string& text) {
     const std::string path = cv::tempfile(ext.c_str());
@@ -139,19 +130,19 @@ TEST(CalibrationIO, OmnidirWriterRefusesCamerasWithDifferentIntrinsics) {
     const ft::Camera a(cv::Matx33d(400, 0, 320, 0, 400, 240, 0, 0, 1), cv::noArray(), 0.9);
     const ft::Camera b(cv::Matx33d(401, 0, 320, 0, 400, 240, 0, 0, 1), cv::noArray(), 0.9);
     const std::string path = cv::tempfile(".yml");
-    expectThrowMentioning([&] { ft::writeOmnidirCalibration(path, {a, b}); }, {"camera 1", "share"});
-    expectThrowMentioning([&] { ft::writeOmnidirCalibration(path, {}); }, {"no cameras"});
+    expectThrowMentioningAll([&] { ft::writeOmnidirCalibration(path, {a, b}); }, {"camera 1", "share"});
+    expectThrowMentioningAll([&] { ft::writeOmnidirCalibration(path, {}); }, {"no cameras"});
     std::remove(path.c_str());
 }
 
 TEST(CalibrationIO, OmnidirMissingFileAndMissingKeyNameTheFileAndKey) {
-    expectThrowMentioning([] { ft::readOmnidirCalibration("/nonexistent/dir/calib.yml"); },
+    expectThrowMentioningAll([] { ft::readOmnidirCalibration("/nonexistent/dir/calib.yml"); },
                           {"readOmnidirCalibration", "/nonexistent/dir/calib.yml", "cannot open"});
     const std::string path = writeTemp(".yml",
                                        "%YAML:1.0\n---\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
                                        "   data: [ 400., 0., 320., 0., 400., 240., 0., 0., 1. ]\n"
                                        "distortion_coefficients: [ 0., 0., 0., 0. ]\n");
-    expectThrowMentioning([&] { ft::readOmnidirCalibration(path); }, {path, "missing key 'xi'"});
+    expectThrowMentioningAll([&] { ft::readOmnidirCalibration(path); }, {path, "missing key 'xi'"});
     std::remove(path.c_str());
 }
 
@@ -189,26 +180,26 @@ TEST(CalibrationIO, KalibrChainComposesTcnCnm1SoThatCamera0IsTheWorld) {
 }
 
 TEST(CalibrationIO, KalibrOtherModelsRaiseClearErrors) {
-    expectThrowMentioning([] { ft::readKalibrCamchain(fixture("kalibr_pinhole_equidistant.yaml")); },
+    expectThrowMentioningAll([] { ft::readKalibrCamchain(fixture("kalibr_pinhole_equidistant.yaml")); },
                           {"kalibr_pinhole_equidistant.yaml", "cam0", "distortion_model 'equidistant'"});
     const std::string path = writeTemp(".yaml",
                                        "cam0:\n  camera_model: eucm\n  intrinsics: [0.6, 1.1, 460.0, 459.0, 365.0, 249.0]\n"
                                        "  distortion_model: none\n  resolution: [752, 480]\n");
-    expectThrowMentioning([&] { ft::readKalibrCamchain(path); }, {path, "camera_model 'eucm'", "'omni'"});
+    expectThrowMentioningAll([&] { ft::readKalibrCamchain(path); }, {path, "camera_model 'eucm'", "'omni'"});
     std::remove(path.c_str());
 }
 
 TEST(CalibrationIO, KalibrMissingFileAndMissingKeysNameTheFileAndKey) {
-    expectThrowMentioning([] { ft::readKalibrCamchain("/nonexistent/camchain.yaml"); },
+    expectThrowMentioningAll([] { ft::readKalibrCamchain("/nonexistent/camchain.yaml"); },
                           {"readKalibrCamchain", "/nonexistent/camchain.yaml", "cannot open"});
     const std::string noIntr = writeTemp(".yaml", "cam0:\n  camera_model: omni\n  distortion_model: radtan\n");
-    expectThrowMentioning([&] { ft::readKalibrCamchain(noIntr); }, {noIntr, "cam0", "missing key 'intrinsics'"});
+    expectThrowMentioningAll([&] { ft::readKalibrCamchain(noIntr); }, {noIntr, "cam0", "missing key 'intrinsics'"});
     std::remove(noIntr.c_str());
     const std::string noT = writeTemp(".yaml",
                                       "cam0:\n  camera_model: omni\n  intrinsics: [0.8, 800, 800, 376, 240]\n"
                                       "  distortion_model: none\ncam1:\n  camera_model: omni\n"
                                       "  intrinsics: [0.8, 800, 800, 376, 240]\n  distortion_model: none\n");
-    expectThrowMentioning([&] { ft::readKalibrCamchain(noT); }, {noT, "cam1", "missing key 'T_cn_cnm1'"});
+    expectThrowMentioningAll([&] { ft::readKalibrCamchain(noT); }, {noT, "cam1", "missing key 'T_cn_cnm1'"});
     std::remove(noT.c_str());
 }
 
@@ -216,7 +207,7 @@ TEST(CalibrationIO, KalibrShippedWikiExampleParsesItsCameraEntries) {
     // The wiki example has cam1 (with T_cn_cnm1) and a non-standard 'cam0_chain_example', no cam0:
     // not a chain, but each entry's intrinsics parse.
     const std::string path = fixture("kalibr_wiki_example_omni_radtan.yaml");
-    expectThrowMentioning([&] { ft::readKalibrCamchain(path); }, {path, "missing key 'cam0'"});
+    expectThrowMentioningAll([&] { ft::readKalibrCamchain(path); }, {path, "missing key 'cam0'"});
     const ft::Camera c1 = ft::readKalibrCamera(path, "cam1");
     EXPECT_DOUBLE_EQ(c1.xi, 0.80065662);
     EXPECT_DOUBLE_EQ(c1.K(0, 0), 833.006);
@@ -229,7 +220,7 @@ TEST(CalibrationIO, KalibrShippedWikiExampleParsesItsCameraEntries) {
     const ft::Camera c0 = ft::readKalibrCamera(path, "cam0_chain_example");
     EXPECT_DOUBLE_EQ(c0.xi, 0.671111239995445);
     EXPECT_DOUBLE_EQ(c0.K(0, 0), 770.7765589675081);
-    expectThrowMentioning([&] { ft::readKalibrCamera(path, "cam7"); }, {path, "missing key 'cam7'"});
+    expectThrowMentioningAll([&] { ft::readKalibrCamera(path, "cam7"); }, {path, "missing key 'cam7'"});
 }
 
 // ------------------------------------------------------------------ basalt
@@ -256,7 +247,7 @@ TEST(CalibrationIO, BasaltEucmWithBetaOneMapsExactlyToTheUnifiedModel) {
         const cv::Vec2d expected = basaltEucm(460.76, 459.40, 365.89, 249.33, 0.59, 1.0, X);
         EXPECT_LE(cv::norm(projectWith(cams[0], X) - expected), 1e-9) << X;
     }
-    expectThrowMentioning([] { ft::readBasaltCalibration(fixture("basalt_eucm_beta_not1.json")); },
+    expectThrowMentioningAll([] { ft::readBasaltCalibration(fixture("basalt_eucm_beta_not1.json")); },
                           {"basalt_eucm_beta_not1.json", "camera 0 is 'eucm' with beta = 1.127", "only beta = 1"});
 }
 
@@ -287,41 +278,41 @@ TEST(CalibrationIO, BasaltPosesAreTImuCamInvertedToWorldToCamera) {
 }
 
 TEST(CalibrationIO, BasaltShippedEurocDoubleSphereRaisesAClearError) {
-    expectThrowMentioning([] { ft::readBasaltCalibration(fixture("euroc_ds_calib.json")); },
+    expectThrowMentioningAll([] { ft::readBasaltCalibration(fixture("euroc_ds_calib.json")); },
                           {"readBasaltCalibration", "euroc_ds_calib.json", "camera 0 is 'ds' with alpha = 0.566997",
                            "only alpha = 0 maps exactly to the unified model"});
 }
 
 TEST(CalibrationIO, BasaltOtherModelsRaiseClearErrors) {
-    expectThrowMentioning([] { ft::readBasaltCalibration(fixture("basalt_kb4.json")); },
+    expectThrowMentioningAll([] { ft::readBasaltCalibration(fixture("basalt_kb4.json")); },
                           {"basalt_kb4.json", "camera 0 is 'kb4'", "map exactly to the unified model"});
 }
 
 TEST(CalibrationIO, BasaltMissingFileAndMissingKeyNameTheFileAndKey) {
-    expectThrowMentioning([] { ft::readBasaltCalibration("/nonexistent/calib.json"); },
+    expectThrowMentioningAll([] { ft::readBasaltCalibration("/nonexistent/calib.json"); },
                           {"readBasaltCalibration", "/nonexistent/calib.json", "cannot open"});
     const std::string noPoses = writeTemp(
         ".json", R"({"value0": {"intrinsics": [{"camera_type": "ucm", "intrinsics": {"fx": 1, "fy": 1, "cx": 0, "cy": 0, "alpha": 0.5}}]}})");
-    expectThrowMentioning([&] { ft::readBasaltCalibration(noPoses); }, {noPoses, "missing key 'value0.T_imu_cam'"});
+    expectThrowMentioningAll([&] { ft::readBasaltCalibration(noPoses); }, {noPoses, "missing key 'value0.T_imu_cam'"});
     std::remove(noPoses.c_str());
     const std::string noAlpha = writeTemp(
         ".json",
         R"({"value0": {"T_imu_cam": [{"px": 0, "py": 0, "pz": 0, "qx": 0, "qy": 0, "qz": 0, "qw": 1}],)"
         R"( "intrinsics": [{"camera_type": "ucm", "intrinsics": {"fx": 1, "fy": 1, "cx": 0, "cy": 0}}]}})");
-    expectThrowMentioning([&] { ft::readBasaltCalibration(noAlpha); },
+    expectThrowMentioningAll([&] { ft::readBasaltCalibration(noAlpha); },
                           {noAlpha, "value0.intrinsics[0].intrinsics: missing key 'alpha'"});
     std::remove(noAlpha.c_str());
     const std::string notJson = writeTemp(".json", "{ not json");
-    expectThrowMentioning([&] { ft::readBasaltCalibration(notJson); }, {notJson, "JSON error"});
+    expectThrowMentioningAll([&] { ft::readBasaltCalibration(notJson); }, {notJson, "JSON error"});
     std::remove(notJson.c_str());
 }
 
 TEST(CalibrationIO, KalibrMalformedValuesRaiseCvExceptionNamingTheFile) {
     const std::string path = writeTemp(".yaml", "cam0:\n  camera_model: [omni]\n  intrinsics: [0.8, 800, 800, 376, 240]\n");
-    expectThrowMentioning([&] { ft::readKalibrCamchain(path); }, {"readKalibrCamchain", path, "YAML error"});
-    expectThrowMentioning([&] { ft::readKalibrCamera(path, "cam0"); }, {"readKalibrCamera", path, "YAML error"});
+    expectThrowMentioningAll([&] { ft::readKalibrCamchain(path); }, {"readKalibrCamchain", path, "YAML error"});
+    expectThrowMentioningAll([&] { ft::readKalibrCamera(path, "cam0"); }, {"readKalibrCamera", path, "YAML error"});
     const std::string bad = writeTemp(".yaml", "cam0: [unclosed\n");
-    expectThrowMentioning([&] { ft::readKalibrCamchain(bad); }, {bad, "YAML error"});
+    expectThrowMentioningAll([&] { ft::readKalibrCamchain(bad); }, {bad, "YAML error"});
     std::remove(path.c_str());
     std::remove(bad.c_str());
 }

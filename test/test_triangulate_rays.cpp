@@ -9,8 +9,10 @@
 #include <gtest/gtest.h>
 
 #include "opencv2/fisheyetri.hpp"
+#include "test_util.hpp"
 
 namespace ft = cv::fisheyetri;
+using fisheyetri_test::expectThrowMentioning;
 
 namespace {
 
@@ -131,19 +133,6 @@ TEST(TriangulateRays, StatusesOfDegenerateAndDivergingRays) {
     }
 }
 
-namespace {
-
-template <class F>
-void expectThrowMentioning(F f, const std::string& needle) {
-    try {
-        f();
-        ADD_FAILURE() << "no exception; expected one mentioning '" << needle << "'";
-    } catch (const cv::Exception& e) {
-        EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
-}
-
-}  // namespace
 
 TEST(TriangulateRays, MisuseThrowsNamingTheArgument) {
     const std::vector<cv::Vec3d> c{{0, 0, 0}, {1, 0, 0}};
