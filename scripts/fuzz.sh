@@ -71,7 +71,8 @@ for t in "${targets[@]}"; do
     else
         cmd=(env ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}" "$build/test/fuzz/fuzz_$t")
     fi
-    "${cmd[@]}" "$work" "test/fuzz/corpus/$t" -max_total_time="$seconds" -timeout=10 \
+    # A fixed seed (FISHEYETRI_FUZZ_SEED, default 1): a bounded CI run explores the same way each time.
+    "${cmd[@]}" "$work" "test/fuzz/corpus/$t" -max_total_time="$seconds" -timeout=10 -seed="${FISHEYETRI_FUZZ_SEED:-1}" \
         -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/$t-" \
         -jobs="$jobs" -workers="$jobs" >"$log" 2>&1 || rc=$?
     [ "$jobs" -gt 1 ] && cat fuzz-*.log >>"$log" 2>/dev/null && rm -f fuzz-*.log

@@ -222,6 +222,25 @@ TEST(Properties, NoCertifiedPointIsBeatenByAnIndependentMultiStart) {
     EXPECT_GT(exact, scenes / 2);
 }
 
+// Regression: the long soundness run's two false certificates (n = 3, the point ~2.5e4 rig radii
+// away). The SDP ended SOLVED_INACCURATE there and its safeguarded bound lay above the optimum; an
+// inexact stage now gives no bound. Either the point is not certified, or it is the optimum.
+TEST(Properties, FarLowParallaxScenesOfTheLongRunAreNotFalselyCertified) {
+    for (int k : {8352, 11669}) {
+        Scene s;
+        ASSERT_TRUE(makeScene(static_cast<uint64_t>(k), &s));
+        const ft::TriangulationResult r = ft::triangulate(s.cameras, s.pixels);
+        detail::Rays rays;
+        ASSERT_TRUE(detail::liftToRays(s.cameras, s.pixels, &rays));
+        detail::PointProblem unit;
+        ASSERT_TRUE(detail::makeProblem(rays, 1e-6, 1e6, &unit));
+        const double best = detail::multiStartLocal(unit, 16, static_cast<uint32_t>(k) + 1515, detail::LocalOptions());
+        ASSERT_LT(best, r.residual * (1.0 - 2e-5)) << "scene " << k << ": the multi-start no longer beats AUTO's point";
+        EXPECT_FALSE(r.exact) << "scene " << k << ": certified f = " << r.residual << " but the multi-start found f = " << best;
+        if (std::isfinite(r.residualLowerBound)) EXPECT_LE(r.residualLowerBound, best) << "scene " << k;
+    }
+}
+
 TEST(Properties, ThreadsCallingTriangulateAndBatchOnSharedCamerasMatchSerialCalls) {
     ft::SyntheticSettings st;
     st.numCameras = 4;

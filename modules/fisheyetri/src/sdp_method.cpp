@@ -103,9 +103,11 @@ void SdpTriangulator::solveStage(const PointProblem& problem, const RelaxationFr
     out->converged = stats->info.status == sdp::SOLVED || stats->info.status == sdp::SOLVED_INACCURATE;
     if (!out->converged) return;
 
-    // Every stage's bound is valid: keep the largest.
-    out->residualLowerBound =
-        std::max(out->residualLowerBound, lowerBoundFromSolution(frame, constant, shape.problem, shape.solution));
+    // Every SOLVED stage's bound is valid: keep the largest. A SOLVED_INACCURATE stage gives no
+    // bound: on far, low-parallax points its safeguarded bound was measured above the optimum.
+    if (stats->info.status == sdp::SOLVED)
+        out->residualLowerBound =
+            std::max(out->residualLowerBound, lowerBoundFromSolution(frame, constant, shape.problem, shape.solution));
 
     stats->fromMoments = candidateFromMoments(problem, frame, *shape.relaxation, shape.solution);
     stats->fromEigenvector = candidateFromEigenvector(problem, frame, shape.solution);

@@ -98,7 +98,8 @@ bool certifies(double residual, bool feasible, double residualLowerBound, const 
 class SdpTriangulator {
 public:
     /** Runs the pipeline re-centred at the local estimate x0 (feasible). The estimate is the best
-     * feasible point known (x0 or a polished candidate), the largest bound of the stages solved,
+     * feasible point known (x0 or a polished candidate), the largest bound of the stages that ended
+     * SOLVED (a SOLVED_INACCURATE stage gives none),
      * exact when Theorem 2 holds within the stated tolerance; iterations and converged are the
      * last stage's (converged: SOLVED or SOLVED_INACCURATE). Throws std::invalid_argument on
      * invalid solver settings (TriangulationParams::check() keeps them valid). */
