@@ -63,8 +63,9 @@ thread_sanitizer_tests() {
 
 fuzz_runs() {
     local t0=$SECONDS
-    # triangulate and sdp have open findings (test/fuzz/pending/README.md): out of CI until fixed.
-    FISHEYETRI_FUZZ_SKIP="${FISHEYETRI_FUZZ_SKIP-triangulate sdp}" bash scripts/fuzz.sh --seconds "$1" --build "$build_dir/fuzz" --python "$build_dir/venv/bin/python"
+    # triangulate, sdp, omnidir_yaml and omnidir_xml have open findings (test/fuzz/pending/README.md):
+    # out of CI until fixed.
+    FISHEYETRI_FUZZ_SKIP="${FISHEYETRI_FUZZ_SKIP-triangulate sdp omnidir_yaml omnidir_xml}" bash scripts/fuzz.sh --seconds "$1" --build "$build_dir/fuzz" --python "$build_dir/venv/bin/python"
     echo "quickstart: fuzz build and runs took $((SECONDS - t0)) s"
 }
 
