@@ -72,9 +72,13 @@ for t in "${targets[@]}"; do
         cmd=(env ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}" "$build/test/fuzz/fuzz_$t")
     fi
     # A fixed seed (FISHEYETRI_FUZZ_SEED, default 1): a bounded CI run explores the same way each time.
+    # -jobs/-workers only for J > 1: in that mode libFuzzer re-executes argv[0], which for the
+    # atheris targets is a script, not a program.
+    parallel=()
+    [ "$jobs" -gt 1 ] && parallel=(-jobs="$jobs" -workers="$jobs")
     "${cmd[@]}" "$work" "test/fuzz/corpus/$t" -max_total_time="$seconds" -timeout=10 -seed="${FISHEYETRI_FUZZ_SEED:-1}" \
         -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/$t-" \
-        -jobs="$jobs" -workers="$jobs" >"$log" 2>&1 || rc=$?
+        "${parallel[@]}" >"$log" 2>&1 || rc=$?
     [ "$jobs" -gt 1 ] && cat fuzz-*.log >>"$log" 2>/dev/null && rm -f fuzz-*.log
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | awk '{s += $2} END {print s + 0}')
     last=$(grep -E '^#[0-9]+' "$log" | tail -1)

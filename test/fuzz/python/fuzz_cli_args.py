@@ -48,7 +48,8 @@ def test_one_input(data: bytes) -> None:
             rc = None
     if rc is not None and rc not in (0, 1):
         raise AssertionError(f"{argv}: exit {rc}")
-    if rc == 1 and len(err.getvalue().strip().splitlines()) != 1:
+    # One line: one newline (str.splitlines would also split at the \v or \x1c a fuzzed name holds).
+    if rc == 1 and len(err.getvalue().strip("\n").split("\n")) != 1:
         raise AssertionError(f"{argv}: stderr {err.getvalue()!r}")
     if any(n.endswith(".tmp") for n in os.listdir(DIR)):
         raise AssertionError(f"{argv}: a temporary was left behind")
