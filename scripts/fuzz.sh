@@ -76,6 +76,9 @@ for t in "${targets[@]}"; do
     # atheris targets is a script, not a program.
     parallel=()
     [ "$jobs" -gt 1 ] && parallel=(-jobs="$jobs" -workers="$jobs")
+    # FISHEYETRI_FUZZ_RUNS=N: stop after N inputs (with the fixed seed the run is then the same on
+    # every machine; --seconds stays the cap).
+    [ -n "${FISHEYETRI_FUZZ_RUNS:-}" ] && parallel+=(-runs="$FISHEYETRI_FUZZ_RUNS")
     "${cmd[@]}" "$work" "test/fuzz/corpus/$t" -max_total_time="$seconds" -timeout=10 -seed="${FISHEYETRI_FUZZ_SEED:-1}" \
         -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/$t-" \
         "${parallel[@]}" >"$log" 2>&1 || rc=$?

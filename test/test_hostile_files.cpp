@@ -161,6 +161,13 @@ TEST(HostileYaml, OverflowingNumberIsAnError) {
                      "distortion_coefficients: [0, 0, 0, 0]\nxi: 0.5\n", "camera_matrix");
 }
 
+// Found by fuzzing (UBSan): a resolution of 9.7e105 was cast to int.
+TEST(HostileYaml, ResolutionBeyondAnIntIsAnError) {
+    std::string y = kKalibrCam0;
+    y.replace(y.find("752"), 3, "9.7e105");
+    expectBytesError(readerNamed("kalibr"), y, "resolution");
+}
+
 TEST(HostileYaml, NanWrittenAsTextIsAnError) {
     std::string y = kKalibrCam0;
     y.replace(y.find("0.8"), 3, ".nan");

@@ -330,7 +330,9 @@ Camera kalibrIntrinsics(const YAML::Node& cam, const char* where, const std::str
     Size size;
     if (const YAML::Node res = cam["resolution"]) {
         const std::vector<double> r = yamlNumbers(res, where, path, key + ".resolution");
-        if (r.size() != 2 || r[0] < 0 || r[1] < 0) fail(where, path, key + ".resolution must be [width, height]");
+        // Each side in [0, 1e6] pixels: a larger value would not fit an int (found by fuzzing: 9.7e105).
+        if (r.size() != 2 || !(r[0] >= 0 && r[0] <= 1e6) || !(r[1] >= 0 && r[1] <= 1e6))
+            fail(where, path, key + ".resolution must be [width, height], each in [0, 1e6] pixels");
         size = Size(static_cast<int>(r[0]), static_cast<int>(r[1]));
     }
     try {
