@@ -18,6 +18,8 @@
 #include "observations.hpp"
 #include "opencv2/fisheyetri.hpp"
 #include "rays.hpp"
+#include "sdp_method.hpp"
+#include "algebraic.hpp"
 
 namespace ft = cv::fisheyetri;
 namespace detail = cv::fisheyetri::detail;
@@ -238,6 +240,36 @@ TEST(Properties, FarLowParallaxScenesOfTheLongRunAreNotFalselyCertified) {
         ASSERT_LT(best, r.residual * (1.0 - 2e-5)) << "scene " << k << ": the multi-start no longer beats AUTO's point";
         EXPECT_FALSE(r.exact) << "scene " << k << ": certified f = " << r.residual << " but the multi-start found f = " << best;
         if (std::isfinite(r.residualLowerBound)) EXPECT_LE(r.residualLowerBound, best) << "scene " << k;
+    }
+}
+
+// The root cause of those two: the old safeguard took the computed moments y for the minimizer's
+// y*, and an inexact stage's y is not it. The bound is now a proof for any solve (safe_bound.hpp),
+// so every stage, SOLVED_INACCURATE included, gives a finite bound below the optimum, where the old
+// stage-1 "bound" was 1.5489490e-4 > 1.5487971e-4 on scene 8352.
+TEST(Properties, EveryStageOfTheFarScenesGivesABoundBelowTheOptimum) {
+    for (int k : {8352, 11669}) {
+        Scene s;
+        ASSERT_TRUE(makeScene(static_cast<uint64_t>(k), &s));
+        detail::Rays rays;
+        ASSERT_TRUE(detail::liftToRays(s.cameras, s.pixels, &rays));
+        detail::PointProblem unit;
+        ASSERT_TRUE(detail::makeProblem(rays, 1e-6, 1e6, &unit));
+        const double best = detail::multiStartLocal(unit, 16, static_cast<uint32_t>(k) + 1515, detail::LocalOptions());
+        const detail::Estimate local = detail::refineLocal(unit, detail::solveAlgebraic(unit, 1e-12).point, detail::LocalOptions());
+        for (int stages = 1; stages <= 3; ++stages) {
+            detail::SdpOptions options;
+            options.tighten = stages >= 2;
+            options.tightenFurther = stages >= 3;
+            detail::SdpTriangulator sdp;
+            detail::SdpStats stats;
+            const detail::Estimate e = sdp.solve(unit, local.point, options, &stats);
+            EXPECT_EQ(stages, stats.stages) << "scene " << k;
+            EXPECT_TRUE(std::isfinite(e.residualLowerBound)) << "scene " << k << " stages " << stages;
+            EXPECT_LE(e.residualLowerBound, best) << "scene " << k << " stages " << stages << " solver "
+                                                  << cv::fisheyetri::sdp::toString(stats.info.status);
+            EXPECT_FALSE(e.exact && e.residual > best * (1.0 + 2e-5)) << "scene " << k;
+        }
     }
 }
 

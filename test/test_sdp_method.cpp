@@ -147,8 +147,15 @@ TEST(SdpMethod, ProtocolIsExactAndNeverFalselyCertified) {
         cells.push_back({n, 0.0, 0.5, false, 0.995});
         cells.push_back({n, 0.0, 2.0, false, 0.995});
     }
-    cells.push_back({4, 1.0, 1.0, true, 0.995});
-    cells.push_back({4, 2.0, 1.0, true, 0.995});
+    // The outlier cells: 242/250 since the bound became a proof (safe_bound.hpp). The eight misses
+    // are the same in both cells; each has a valid bound below f, too loose to certify, because the
+    // outlier view's distance range (so the a priori moment bounds of the proof) is wide: e.g.
+    // instance 11, f = 3.687e-3, bound -7.2e-3 (stage 2: eigenvalue term 2.95, residual term 1.1e-3
+    // in units of f / tau^2). The earlier safeguard (10 sum |y_k r_k|) certified them, and was
+    // measured above the optimum elsewhere (Properties.FarLowParallax...). Any other miss fails.
+    const std::vector<uint64_t> outlierMisses{11, 66, 107, 134, 167, 188, 210, 217};
+    cells.push_back({4, 1.0, 1.0, true, 0.968, outlierMisses});
+    cells.push_back({4, 2.0, 1.0, true, 0.968, outlierMisses});
     runProtocol(cells, false);
 }
 
@@ -170,9 +177,11 @@ TEST(SdpMethod, SparseProtocolIsNeverFalselyCertified) {
         cells.push_back({n, 0.0, 0.5, false, 0.995});
         cells.push_back({n, 0.0, 2.0, false, 0.995});
     }
-    const std::vector<uint64_t> knownMisses{118, 125, 179, 187, 218};
-    cells.push_back({4, 1.0, 1.0, true, 0.98, knownMisses});
-    cells.push_back({4, 2.0, 1.0, true, 0.98, knownMisses});
+    // With the bound a proof (safe_bound.hpp), the dense outlier cells' eight misses join them:
+    // 237/250 (see ProtocolIsExactAndNeverFalselyCertified).
+    const std::vector<uint64_t> knownMisses{11, 66, 107, 118, 125, 134, 167, 179, 187, 188, 210, 217, 218};
+    cells.push_back({4, 1.0, 1.0, true, 0.948, knownMisses});
+    cells.push_back({4, 2.0, 1.0, true, 0.948, knownMisses});
     runProtocol(cells, true);
 }
 

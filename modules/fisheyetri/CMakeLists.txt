@@ -29,6 +29,7 @@ set(FISHEYETRI_SOURCES
   src/sdp_method.cpp
   src/relaxation/monomials.cpp
   src/relaxation/moment_relaxation.cpp
+  src/relaxation/safe_bound.cpp
   src/calibration_io.cpp
 )
 

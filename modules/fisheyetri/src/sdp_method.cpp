@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 
 #include <Eigen/Cholesky>
@@ -30,32 +31,10 @@ Candidate describe(const PointProblem& problem, const Eigen::Vector3d& point) {
 }  // namespace
 
 double lowerBoundFromSolution(const RelaxationFrame& frame, double objectiveConstant, const sdp::Problem& problem,
-                              const sdp::Solution& solution) {
-    const double minusInf = -std::numeric_limits<double>::infinity();
-    const int B = problem.lpBlock();
-    for (int j = 0; j < B; ++j) {
-        // psd up to round-off: the Gram blocks sit on the boundary of the cone at the optimum.
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(solution.X[j], Eigen::EigenvaluesOnly);
-        if (eig.info() != Eigen::Success) return minusInf;
-        if (eig.eigenvalues()[0] < -1e-9 * std::max(1.0, eig.eigenvalues().maxCoeff())) return minusInf;
-    }
-    if (problem.lpSize > 0 && !(solution.xLp.minCoeff() >= -1e-12)) return minusInf;
-    auto inner = [&](const std::vector<sdp::Entry>& entries) {
-        double sum = 0.0;
-        for (const sdp::Entry& e : entries) {
-            if (e.block == B) sum += e.value * solution.xLp[e.row];
-            else sum += e.value * solution.X[e.block](e.row, e.col) * (e.row == e.col ? 1.0 : 2.0);
-        }
-        return sum;
-    };
-    double safety = 0.0;  // 10 sum_k |y_k r_k|: the moments stand in for y*, with a tenfold margin
-    for (int k = 0; k < problem.numConstraints(); ++k) {
-        const double r = inner(problem.A[k]) - problem.b[k];
-        safety += 10.0 * std::abs(solution.y[k] * r);
-    }
-    const double primal = inner(problem.C);
-    const double bound = frame.tau * frame.tau * (objectiveConstant - std::max(primal, solution.y.dot(problem.b)) - safety);
-    return std::isfinite(bound) ? bound : minusInf;
+                              const sdp::Solution& solution, const Eigen::VectorXd& momentBound, SafeBoundTerms* terms) {
+    const double upper = safeDualUpperBound(problem, solution, momentBound, terms);
+    const double bound = frame.tau * frame.tau * (objectiveConstant - upper);
+    return std::isfinite(bound) ? bound : -std::numeric_limits<double>::infinity();
 }
 
 Candidate candidateFromMoments(const PointProblem& problem, const RelaxationFrame& frame,
@@ -103,11 +82,10 @@ void SdpTriangulator::solveStage(const PointProblem& problem, const RelaxationFr
     out->converged = stats->info.status == sdp::SOLVED || stats->info.status == sdp::SOLVED_INACCURATE;
     if (!out->converged) return;
 
-    // Every SOLVED stage's bound is valid: keep the largest. A SOLVED_INACCURATE stage gives no
-    // bound: on far, low-parallax points its safeguarded bound was measured above the optimum.
-    if (stats->info.status == sdp::SOLVED)
-        out->residualLowerBound =
-            std::max(out->residualLowerBound, lowerBoundFromSolution(frame, constant, shape.problem, shape.solution));
+    // Every stage's bound is valid, however inexact its solve (safe_bound.hpp): keep the largest.
+    out->residualLowerBound = std::max(
+        out->residualLowerBound, lowerBoundFromSolution(frame, constant, shape.problem, shape.solution,
+                                                        shape.relaxation->momentBounds(rays, frame), &stats->bound));
 
     stats->fromMoments = candidateFromMoments(problem, frame, *shape.relaxation, shape.solution);
     stats->fromEigenvector = candidateFromEigenvector(problem, frame, shape.solution);
@@ -139,6 +117,9 @@ Estimate SdpTriangulator::solve(const PointProblem& problem, const Eigen::Vector
     st = SdpStats();
     Estimate out = estimateAt(problem, x0);
     out.converged = false;
+    // f is a mean of 1 - cos >= 0: 0 is a bound before any relaxation (it certifies noise-free
+    // points, f <= certAbsTol, whatever the solver's accuracy).
+    out.residualLowerBound = 0.0;
     // One frame for all stages: the box localizers' bounds hold on the sublevel set of f(x0).
     const RelaxationFrame frame = makeFrame(problem.rays, x0, problem.minDistance, problem.maxDistance);
     if (!(options.sparse && options.sparseTightenedOnly)) solveStage(problem, frame, options.relaxation, options, &out, &st);

@@ -10,6 +10,7 @@
 #include "local_refine.hpp"
 #include "problem.hpp"
 #include "relaxation/moment_relaxation.hpp"
+#include "relaxation/safe_bound.hpp"
 #include "sdp/sdp.hpp"
 
 namespace cv {
@@ -69,18 +70,20 @@ struct SdpStats {
     Candidate fromMoments;        //!< first-order moments, before polish
     Candidate fromEigenvector;    //!< smallest eigenvector of the Gram matrix (the papers' way)
     int momentRank = 0;           //!< numerical rank of the (clique 0) moment matrix
+    SafeBoundTerms bound;         //!< the terms of the last stage's bound
 };
 
-/** f_lower from the SOS (P) side of a solved relaxation, safeguarded against its inexactness.
+/** f_lower from the SOS (P) side of a solved relaxation, valid whatever the solver's accuracy.
  *
- * Weak duality with an inexact X: for X psd and a dual-feasible y*, b^T y* = <C, X> - <Z*, X> -
- * y*^T (A(X) - b) <= <C, X> + sum_k |y*_k r_k|, r = A(X) - b. The relaxation's value is
- * o_0 - b^T y*, so f_lower = tau^2 (o_0 - max(<C, X>, b^T y) - 10 sum_k |y_k r_k|), the computed
- * moments y standing in for y* (with a tenfold margin). -inf when X is not psd to round-off.
- * (An exact repair of X, projecting onto A(X) = b, fails here: at the optimum the Gram matrix
- * has a kernel of dimension ~ 3n, its rows for the products eta_i delta_k vanish.) */
+ * f_lower = tau^2 (o_0 - safeDualUpperBound()): the repaired Gram matrices' <C, X'> plus the
+ * residual and eigenvalue terms weighted by the a priori moment bounds of a box that holds the
+ * global minimizer (MomentRelaxation::momentBounds()); see safe_bound.hpp for the argument.
+ * -inf when no finite bound follows. (The safeguard before, 10 sum_k |y_k r_k| with the computed
+ * moments y in place of the minimizer's, was measured above the optimum on far, low-parallax
+ * points: Properties.FarLowParallaxScenesOfTheLongRunAreNotFalselyCertified.) */
 double lowerBoundFromSolution(const RelaxationFrame& frame, double objectiveConstant, const sdp::Problem& problem,
-                              const sdp::Solution& solution);
+                              const sdp::Solution& solution, const Eigen::VectorXd& momentBound,
+                              SafeBoundTerms* terms = nullptr);
 
 /** Candidate from the first-order moments y_delta: x = x0 + sigma delta. */
 Candidate candidateFromMoments(const PointProblem& problem, const RelaxationFrame& frame,

@@ -14,7 +14,7 @@ namespace fisheyetri {
 namespace detail {
 
 void distanceBounds(const Rays& rays, double f0, double minDistance, double maxDistance, std::vector<double>* dLow,
-                    std::vector<double>* dHigh) {
+                    std::vector<double>* dHigh, double margin) {
     const int n = rays.size();
     const double pi = 3.14159265358979323846;
     dLow->assign(n, minDistance);
@@ -35,11 +35,21 @@ void distanceBounds(const Rays& rays, double f0, double minDistance, double maxD
             const double phi = std::acos(std::max(-1.0, std::min(1.0, rays.bearings[i].dot(rays.bearings[j]))));
             if (phi - 2.0 * thetaPair > 0.0) {
                 const double gamma = std::min(phi - 2.0 * thetaPair, pi / 2);
-                (*dHigh)[i] = std::min((*dHigh)[i], b / std::sin(gamma) * (1.0 + 1e-6));
+                (*dHigh)[i] = std::min((*dHigh)[i], b / std::sin(gamma) * (1.0 + margin));
             }
             const double angleJ = std::acos(std::max(-1.0, std::min(1.0, -base.dot(rays.bearings[j]) / b)));
             const double lo = angleJ - theta, hi = angleJ + theta;
-            if (lo > 0.0 && hi < pi) (*dLow)[i] = std::max((*dLow)[i], b * std::min(std::sin(lo), std::sin(hi)) * (1.0 - 1e-6));
+            // ||x - c_i|| = b sin(beta) / sin(gamma) >= b min sin(beta) / max sin(gamma); the wide
+            // form (margin 1e-6, the box localizers') keeps max sin(gamma) = 1.
+            double sinGammaMax = 1.0;
+            if (margin < 1e-6) {
+                const double glo = std::max(0.0, phi - 2.0 * thetaPair), ghi = std::min(pi, phi + 2.0 * thetaPair);
+                if (ghi < pi / 2) sinGammaMax = std::sin(ghi);
+                else if (glo > pi / 2) sinGammaMax = std::sin(glo);
+                sinGammaMax = std::min(1.0, sinGammaMax * (1.0 + 1e-12) + 1e-300);
+            }
+            if (lo > 0.0 && hi < pi)
+                (*dLow)[i] = std::max((*dLow)[i], b * std::min(std::sin(lo), std::sin(hi)) / sinGammaMax * (1.0 - margin));
         }
 }
 
@@ -56,8 +66,9 @@ RelaxationFrame makeFrame(const Rays& rays, const Eigen::Vector3d& x0, double mi
     // The sublevel-set bounds need a feasible x0 (else that set may be empty and the bound vacuous):
     // otherwise only the bounds every feasible point satisfies (eps, rho).
     const bool feasible = isFeasible(rays, x0, minDistance, maxDistance);
-    distanceBounds(rays, feasible ? f0 : std::numeric_limits<double>::infinity(), minDistance, maxDistance, &frame.dLow,
-                   &frame.dHigh);
+    frame.f0 = feasible ? f0 : std::numeric_limits<double>::infinity();
+    distanceBounds(rays, frame.f0, minDistance, maxDistance, &frame.dLow, &frame.dHigh);
+    distanceBounds(rays, frame.f0, minDistance, maxDistance, &frame.dLowTight, &frame.dHighTight, 1e-10);
     return frame;
 }
 
@@ -84,6 +95,7 @@ int MomentRelaxation::addMoment(const std::vector<std::pair<int, int>>& monomial
     if (it != momentId_.end()) return it->second;
     const int id = numMoments_++;
     momentId_[key] = id;
+    monomialOf_.push_back(monomial);
     return id;
 }
 
@@ -472,6 +484,35 @@ void MomentRelaxation::emit(sdp::Problem* problem, bool record, double tau) {
     }
     touched.clear();
     constant = 0.0;
+}
+
+Eigen::VectorXd MomentRelaxation::momentBounds(const Rays& rays, const RelaxationFrame& frame) const {
+    const double inf = std::numeric_limits<double>::infinity();
+    Eigen::VectorXd zmax(3 + n_);
+    double D = frame.maxDistance + frame.x0.norm();
+    const double cmin = 1.0 - n_ * frame.f0 * (1.0 + 1e-9) - 1e-15;  // -inf for f0 = inf
+    const double theta = cmin > -1.0 ? std::acos(std::min(1.0, cmin)) : 3.14159265358979323846;
+    for (int i = 0; i < n_; ++i) {
+        const Eigen::Vector3d d0 = frame.x0 - rays.centers[i];
+        const double r0 = d0.norm();
+        const double off = std::acos(std::max(-1.0, std::min(1.0, rays.bearings[i].dot(d0) / r0)));
+        const double radial = std::max(frame.dHighTight[i] - r0, r0 - frame.dLowTight[i]);
+        D = std::min(D, radial + r0 * std::min(2.0, (theta + off) * (1.0 + 1e-9)) + 1e-12 * r0);
+    }
+    D = D / frame.sigma * (1.0 + 1e-9);
+    zmax.head<3>().setConstant(D);
+    for (int i = 0; i < n_; ++i) {
+        const double r0 = (frame.x0 - rays.centers[i]).norm();
+        const double lo = (r0 / frame.dHighTight[i] - 1.0) / frame.tau, hi = (r0 / frame.dLowTight[i] - 1.0) / frame.tau;
+        zmax[3 + i] = std::max(std::abs(lo), std::abs(hi)) * (1.0 + 1e-12);
+    }
+    Eigen::VectorXd out(numVariables());
+    for (int k = 0; k < numVariables(); ++k) {
+        double v = 1.0;
+        for (const auto& ve : monomialOf_[varOfMoment_[k]]) v *= std::pow(zmax[ve.first], ve.second);
+        out[k] = std::isfinite(v) ? v : inf;
+    }
+    return out;
 }
 
 Eigen::VectorXd MomentRelaxation::firstMoments(const Eigen::VectorXd& y) const {

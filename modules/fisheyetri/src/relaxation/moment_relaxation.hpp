@@ -3,6 +3,7 @@
 #ifndef FISHEYETRI_SRC_RELAXATION_MOMENT_RELAXATION_HPP
 #define FISHEYETRI_SRC_RELAXATION_MOMENT_RELAXATION_HPP
 
+#include <limits>
 #include <unordered_map>
 #include <vector>
 
@@ -32,6 +33,12 @@ struct RelaxationFrame {
     /** Bounds dLow_i <= ||x - c_i|| <= dHigh_i valid on the sublevel set {f <= f(x0)} of the
      * feasible set (distanceBounds()); used by the box localizers. */
     std::vector<double> dLow, dHigh;
+    /** The same bounds with a round-off margin of 1e-10 instead of 1e-6 and the lower bound divided
+     * by max sin(gamma) (momentBounds() only: the box localizers keep the wider form they were
+     * tuned with). */
+    std::vector<double> dLowTight, dHighTight;
+    /** f(x0) when x0 is feasible (the sublevel set the bounds hold on), else +inf. */
+    double f0 = std::numeric_limits<double>::infinity();
 };
 
 /** Bounds on ||x - c_i|| over the feasible points with f(x) <= f0 (the only ones that matter for
@@ -46,11 +53,11 @@ struct RelaxationFrame {
  * phi > 2 theta2, theta2 = acos(1 - n f0 / 2) >= (a_i + a_j) / 2 for the two views' angular
  * errors (1 - cos a_i + 1 - cos a_j <= n f0, 1 - cos convex on [0, pi/2]), and
  * ||x - c_i|| >= b min(sin(beta_lo), sin(beta_hi)) when that interval lies in (0, pi). Falls
- * back to eps and rho + ||c_i||; a relative margin of 1e-6 covers round-off. A relaxation with
+ * back to eps and rho + ||c_i||; a relative margin (default 1e-6) covers round-off. A relaxation with
  * these bounds bounds min f over the sublevel set, which is min f over the feasible set as long
  * as a feasible point with f = f0 exists. */
 void distanceBounds(const Rays& rays, double f0, double minDistance, double maxDistance, std::vector<double>* dLow,
-                    std::vector<double>* dHigh);
+                    std::vector<double>* dHigh, double margin = 1e-6);  // margin < 1e-6: also b min sin(beta) / max sin(gamma)
 
 /** The frame for rays and a local estimate x0 (tau from f(x0), clamped to [1e-8, 0.3]); the
  * distance bounds from distanceBounds() with f0 = f(x0) if x0 is feasible, else eps and rho's. */
@@ -108,6 +115,17 @@ public:
      * the objective constant o_0 (scaled units: f / tau^2). */
     double build(const Rays& rays, const RelaxationFrame& frame, sdp::Problem* problem);
 
+    /** A priori bounds Ybar_k >= |y_k(z)| for every solver variable k (the moment z^alpha_k) over
+     * a box that holds every feasible point of the sublevel set {f <= f(x0)} (all feasible points
+     * when x0 is not feasible), so the global minimizer:
+     * - eta_i in [(r0_i / dHigh_i - 1) / tau, (r0_i / dLow_i - 1) / tau] (the box localizers' bounds);
+     * - |delta_k| <= ||x - x0|| / sigma, and ||x - x0|| <= rho + ||x0||, and for every view i
+     *   ||x - x0|| <= max(dHigh_i - r0_i, r0_i - dLow_i) + r0_i min(2, theta + angle(w_i, x0 - c_i)):
+     *   x - c_i = d u with d in [dLow_i, dHigh_i] and angle(u, w_i) <= theta = acos(1 - n f0)
+     *   (each of the n terms 1 - cos is at most n f0), and the chord |u - u0| is at most the angle.
+     * Used by safeDualUpperBound(). */
+    Eigen::VectorXd momentBounds(const Rays& rays, const RelaxationFrame& frame) const;
+
     /** Moments of the first-order monomials (delta_0..2, eta_0..n-1) from the solver's y. */
     Eigen::VectorXd firstMoments(const Eigen::VectorXd& y) const;
 
@@ -147,6 +165,7 @@ private:
     std::vector<int> varOfMoment_;                  // solver variable k -> moment id
     std::vector<int> kOfMoment_;                    // moment id -> solver variable (-1: constant or eliminated)
     std::unordered_map<std::string, int> momentId_;
+    std::vector<std::vector<std::pair<int, int>>> monomialOf_;  // moment id -> (global variable, exponent)
 
     // Per-point polynomials (local bases), filled by build().
     std::vector<Polynomial> objective_;             // per clique, f / tau^2

@@ -1,0 +1,248 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+#include "safe_bound.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+namespace {
+
+struct Item {
+    int k, row, col;
+    double value;
+};
+
+// X as one list of blocks: the PSD blocks, then the LP block as a diagonal (kept as a vector).
+struct Primal {
+    std::vector<Eigen::MatrixXd> X;
+    Eigen::VectorXd xLp;
+};
+
+// b - A(X) for every k (off-diagonal pairs count twice), accumulated in long double: its error is
+// then within ~ (terms + 2) 2^-63 of sum |terms| (errorScale gets that sum per k, if given).
+Eigen::VectorXd residualOf(const sdp::Problem& problem, const Primal& p, Eigen::VectorXd* errorScale = nullptr) {
+    const int B = problem.lpBlock(), K = problem.numConstraints();
+    Eigen::VectorXd out(K);
+    if (errorScale) errorScale->setZero(K);
+    for (int k = 0; k < K; ++k) {
+        long double s = problem.b[k], m = std::abs(problem.b[k]);
+        for (const sdp::Entry& e : problem.A[k]) {
+            const long double x = e.block == B ? p.xLp[e.row] : p.X[e.block](e.row, e.col) * (e.row == e.col ? 1.0 : 2.0);
+            const long double v = static_cast<long double>(e.value) * x;
+            s -= v;
+            m += std::abs(v);
+        }
+        out[k] = static_cast<double>(s);
+        if (errorScale) (*errorScale)[k] = static_cast<double>(m) * (problem.A[k].size() + 2.0);
+    }
+    return out;
+}
+
+}  // namespace
+
+double safeDualUpperBound(const sdp::Problem& problem, const sdp::Solution& solution, const Eigen::VectorXd& momentBound,
+                          SafeBoundTerms* terms) {
+    const double inf = std::numeric_limits<double>::infinity();
+    const double eps = std::numeric_limits<double>::epsilon();
+    SafeBoundTerms local;
+    SafeBoundTerms& t = terms ? *terms : local;
+    t = SafeBoundTerms();
+    const int B = problem.lpBlock(), K = problem.numConstraints();
+    if (static_cast<int>(solution.X.size()) != B || solution.xLp.size() != problem.lpSize || momentBound.size() != K) return inf;
+    if (!momentBound.allFinite() || !solution.xLp.allFinite()) return inf;
+    for (const auto& Xj : solution.X)
+        if (!Xj.allFinite()) return inf;
+
+    // Entries of all A_k per block (the LP block is block B).
+    std::vector<std::vector<Item>> byBlock(B + 1);
+    for (int k = 0; k < K; ++k)
+        for (const sdp::Entry& e : problem.A[k]) byBlock[e.block].push_back({k, e.row, e.col, e.value});
+
+    Primal p{solution.X, solution.xLp};
+    for (auto& Xj : p.X) Xj = 0.5 * (Xj + Xj.transpose()).eval();
+    Eigen::VectorXd r = residualOf(problem, p);
+    t.residualBefore = r.lpNorm<Eigen::Infinity>();
+
+    // The X-scaled repair, twice (the second pass mops up the first one's round-off).
+    for (int pass = 0; pass < 4; ++pass) {
+        Eigen::MatrixXd G = Eigen::MatrixXd::Zero(K, K);
+        std::vector<Eigen::MatrixXd> T(B);
+        for (int j = 0; j < B; ++j) T[j].resize(p.X[j].rows(), p.X[j].cols());
+        // G(k, l) = <A_l, X A_k X>, one k at a time: T_j = X_j A_kj X_j.
+        for (int k = 0; k < K; ++k) {
+            std::vector<int> touched;
+            for (const sdp::Entry& e : problem.A[k]) {
+                if (e.block == B) continue;
+                if (std::find(touched.begin(), touched.end(), e.block) == touched.end()) {
+                    touched.push_back(e.block);
+                    T[e.block].setZero();
+                }
+                const Eigen::MatrixXd& X = p.X[e.block];
+                if (e.row == e.col) T[e.block].noalias() += e.value * X.col(e.row) * X.col(e.row).transpose();
+                else {
+                    T[e.block].noalias() += e.value * X.col(e.row) * X.col(e.col).transpose();
+                    T[e.block].noalias() += e.value * X.col(e.col) * X.col(e.row).transpose();
+                }
+            }
+            for (int j : touched)
+                for (const Item& it : byBlock[j]) G(k, it.k) += it.value * T[j](it.row, it.col) * (it.row == it.col ? 1.0 : 2.0);
+        }
+        {
+            // LP block: <A_l, diag(x) A_k diag(x)> = sum_p a_l(p) a_k(p) x_p^2.
+            std::vector<std::vector<std::pair<int, double>>> atRow(problem.lpSize);
+            for (const Item& it : byBlock[B]) atRow[it.row].push_back({it.k, it.value});
+            for (int q = 0; q < problem.lpSize; ++q) {
+                const double x2 = p.xLp[q] * p.xLp[q];
+                for (const auto& a : atRow[q])
+                    for (const auto& b : atRow[q]) G(a.first, b.first) += a.second * b.second * x2;
+            }
+        }
+        G = 0.5 * (G + G.transpose()).eval();
+        // A relative ridge, raised until the factorization succeeds (G is singular when some A_k
+        // lives in the kernel of X).
+        const Eigen::VectorXd diag = G.diagonal();
+        Eigen::LLT<Eigen::MatrixXd> llt;
+        bool factored = false;
+        for (double ridge = 1e-15; ridge <= 1e-6 && !factored; ridge *= 100.0) {
+            for (int k = 0; k < K; ++k) G(k, k) = diag[k] * (1.0 + ridge) + 1e-300;
+            llt.compute(G);
+            factored = llt.info() == Eigen::Success;
+        }
+        if (!factored) break;
+        const Eigen::VectorXd w = llt.solve(r);
+        if (!w.allFinite()) break;
+        // S = sum_k w_k A_k per block; X' = X + X S X; x' = x + x^2 s.
+        std::vector<Eigen::MatrixXd> S(B);
+        for (int j = 0; j < B; ++j) S[j] = Eigen::MatrixXd::Zero(p.X[j].rows(), p.X[j].cols());
+        Eigen::VectorXd sLp = Eigen::VectorXd::Zero(problem.lpSize);
+        for (int k = 0; k < K; ++k)
+            for (const sdp::Entry& e : problem.A[k]) {
+                if (e.block == B) {
+                    sLp[e.row] += w[k] * e.value;
+                } else {
+                    S[e.block](e.row, e.col) += w[k] * e.value;
+                    if (e.row != e.col) S[e.block](e.col, e.row) += w[k] * e.value;
+                }
+            }
+        Primal q = p;
+        for (int j = 0; j < B; ++j) {
+            q.X[j].noalias() += p.X[j] * S[j] * p.X[j];
+            q.X[j] = 0.5 * (q.X[j] + q.X[j].transpose()).eval();
+        }
+        q.xLp.array() += p.xLp.array().square() * sLp.array();
+        const Eigen::VectorXd rq = residualOf(problem, q);
+        if (!rq.allFinite() || !(rq.lpNorm<Eigen::Infinity>() < r.lpNorm<Eigen::Infinity>())) break;
+        const bool stalled = !(rq.lpNorm<Eigen::Infinity>() < 0.1 * r.lpNorm<Eigen::Infinity>());
+        p = std::move(q);
+        r = rq;
+        t.repaired = true;
+        if (stalled) break;
+    }
+    // a priori bound of each diagonal entry of Z* = C - A^T y*: |C_pp| + sum_k |A_k,pp| Ybar_k.
+    std::vector<Eigen::VectorXd> diagBound(B + 1);
+    for (int j = 0; j < B; ++j) diagBound[j] = Eigen::VectorXd::Zero(p.X[j].rows());
+    diagBound[B] = Eigen::VectorXd::Zero(problem.lpSize);
+    for (const sdp::Entry& e : problem.C)
+        if (e.row == e.col) diagBound[e.block][e.row] += std::abs(e.value);
+    for (const Item& itemB : byBlock[B]) diagBound[B][itemB.row] += std::abs(itemB.value) * momentBound[itemB.k];
+    for (int j = 0; j < B; ++j)
+        for (const Item& it : byBlock[j])
+            if (it.row == it.col) diagBound[j][it.row] += std::abs(it.value) * momentBound[it.k];
+
+    // The bound of one primal point; +inf if it cannot be evaluated.
+    auto evaluate = [&](const Primal& x, SafeBoundTerms* out) {
+        out->eigenvalueTerm = 0.0;
+        for (int j = 0; j < B; ++j) {
+            Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(x.X[j], Eigen::EigenvaluesOnly);
+            if (eig.info() != Eigen::Success) return inf;
+            const Eigen::VectorXd& ev = eig.eigenvalues();
+            const double top = std::max(std::abs(ev[0]), std::abs(ev[ev.size() - 1]));
+            // The computed eigenvalues are within ~ size eps ||X|| of the true ones.
+            const double margin = 16.0 * x.X[j].rows() * eps * top;
+            out->eigenvalueTerm += std::max(0.0, margin - ev[0]) * diagBound[j].sum();
+        }
+        for (int q = 0; q < problem.lpSize; ++q) out->eigenvalueTerm += std::max(0.0, -x.xLp[q]) * diagBound[B][q];
+        // r as computed is within errorScale_k 2^-63 of the exact one (long double), plus its
+        // rounding to double.
+        Eigen::VectorXd errorScale;
+        const Eigen::VectorXd rx = residualOf(problem, x, &errorScale);
+        out->residualAfter = rx.lpNorm<Eigen::Infinity>();
+        const double longEps = std::ldexp(1.0, -62);
+        out->residualTerm = 0.0;
+        for (int k = 0; k < K; ++k) out->residualTerm += (std::abs(rx[k]) * (1.0 + eps) + longEps * errorScale[k]) * momentBound[k];
+        double primal = 0.0, magnitude = 0.0;
+        for (const sdp::Entry& e : problem.C) {
+            const double v = e.block == B ? e.value * x.xLp[e.row] : e.value * x.X[e.block](e.row, e.col) * (e.row == e.col ? 1.0 : 2.0);
+            primal += v;
+            magnitude += std::abs(v);
+        }
+        out->primal = primal;
+        out->roundoffTerm = 8.0 * eps * (magnitude + static_cast<double>(problem.C.size()) * std::abs(primal));
+        const double upper = primal + out->residualTerm + out->eigenvalueTerm + out->roundoffTerm;
+        return std::isfinite(upper) ? upper : inf;
+    };
+    double best = evaluate(p, &t);
+
+    // Second candidate: the rest of r projected away in the plain Frobenius metric, X'' = X' +
+    // sum_k w_k A_k with (<A_k, A_l>) w = r'. Its Gram matrix is well conditioned, so r'' is at
+    // round-off, but the correction may leave the cone by ~ |r'|: the eigenvalue term pays for it.
+    // Better when X' is nearly singular where r' lives. The smaller of the two bounds holds.
+    {
+        Eigen::MatrixXd G0 = Eigen::MatrixXd::Zero(K, K);
+        for (int j = 0; j <= B; ++j) {
+            std::vector<Item> items = byBlock[j];
+            for (Item& it : items)
+                if (it.row > it.col) std::swap(it.row, it.col);
+            std::sort(items.begin(), items.end(), [](const Item& x, const Item& y) {
+                return x.row != y.row ? x.row < y.row : x.col < y.col;
+            });
+            for (size_t a = 0; a < items.size();) {
+                size_t b = a;
+                while (b < items.size() && items[b].row == items[a].row && items[b].col == items[a].col) ++b;
+                const double weight = (j < B && items[a].row != items[a].col) ? 2.0 : 1.0;
+                for (size_t u = a; u < b; ++u)
+                    for (size_t v = a; v < b; ++v) G0(items[u].k, items[v].k) += weight * items[u].value * items[v].value;
+                a = b;
+            }
+        }
+        const Eigen::VectorXd diag = G0.diagonal();
+        for (int k = 0; k < K; ++k) G0(k, k) = diag[k] * (1.0 + 1e-13) + 1e-300;
+        Eigen::LLT<Eigen::MatrixXd> llt(G0);
+        if (llt.info() == Eigen::Success) {
+            Primal q = p;
+            for (int pass = 0; pass < 2; ++pass) {
+                const Eigen::VectorXd rq = residualOf(problem, q);
+                const Eigen::VectorXd w = llt.solve(rq);
+                if (!w.allFinite()) break;
+                for (int k = 0; k < K; ++k)
+                    for (const sdp::Entry& e : problem.A[k]) {
+                        if (e.block == B) {
+                            q.xLp[e.row] += w[k] * e.value;
+                        } else {
+                            q.X[e.block](e.row, e.col) += w[k] * e.value;
+                            if (e.row != e.col) q.X[e.block](e.col, e.row) += w[k] * e.value;
+                        }
+                    }
+            }
+            SafeBoundTerms projected = t;
+            const double upper = evaluate(q, &projected);
+            if (upper < best) {
+                best = upper;
+                t = projected;
+            }
+        }
+    }
+    return best;
+}
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
