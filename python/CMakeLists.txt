@@ -20,6 +20,7 @@ pybind11_add_module(_core
   src/camera_bindings.cpp
   src/params.cpp
   src/triangulation_bindings.cpp
+  src/observations_bindings.cpp
   src/synthetic_bindings.cpp
   src/calibration_bindings.cpp
 )
@@ -32,7 +33,7 @@ if(SKBUILD)
 else()
   # A plain CMake build lays out the package in the build tree: PYTHONPATH=<build>/python works.
   set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/fisheyetri")
-  foreach(_file __init__.py _core.pyi py.typed cli.py io.py plots.py)  # configure_file: copied again when edited
+  foreach(_file __init__.py _core.pyi py.typed cli.py io.py plots.py dask.py)  # configure_file: copied again when edited
     configure_file("fisheyetri/${_file}" "${CMAKE_CURRENT_BINARY_DIR}/fisheyetri/${_file}" COPYONLY)
   endforeach()
 endif()

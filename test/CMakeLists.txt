@@ -17,6 +17,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_camera_models.cpp
   test_hostile_files.cpp
   test_properties.cpp
+  test_observations.cpp
 )
 add_executable(fisheyetri_test ${FISHEYETRI_TEST_SOURCES})
 target_link_libraries(fisheyetri_test PRIVATE fisheyetri GTest::gtest)

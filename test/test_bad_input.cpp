@@ -1,6 +1,7 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Misuse throws cv::Exception with a message naming the argument; numerical outcomes are statuses.
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -130,4 +131,37 @@ TEST(BadInput, TrackSeenOnceReportsTheLiftStatusOfItsView) {
     EXPECT_EQ(ft::STATUS_DEGENERATE, results[0].status);
     EXPECT_EQ(ft::LIFT_OUTSIDE_IMAGE, results[0].viewStatus[0]);
     EXPECT_EQ(ft::LIFT_NOT_OBSERVED, results[0].viewStatus[1]);
+}
+
+TEST(BadInput, ObservationIndexOutOfRangeThrowsNamingTheRow) {
+    const std::vector<cv::Vec2d> px{kPixels[0], kPixels[1]};
+    expectThrowMentioning([&] { ft::triangulateObservations(twoCameras(), {0, -3}, {0, 1}, px); }, "row 1 has point index -3");
+    expectThrowMentioning([&] { ft::triangulateObservations(twoCameras(), {0, 0}, {0, 2}, px); }, "row 1 has camera index 2");
+    expectThrowMentioning([&] { ft::triangulateObservations(twoCameras(), {0, 0}, {-1, 1}, px); }, "row 0 has camera index -1");
+}
+
+TEST(BadInput, ObservationDuplicatePointCameraPairThrows) {
+    const std::vector<cv::Vec2d> px{kPixels[0], kPixels[1], kPixels[1]};
+    expectThrowMentioning([&] { ft::triangulateObservations(twoCameras(), {4, 2, 4}, {1, 0, 1}, px); },
+                          "rows 0 and 2 both observe point 4 from camera 1");
+}
+
+TEST(BadInput, ObservationCountOrShapeMismatchThrows) {
+    const std::vector<cv::Vec2d> px{kPixels[0], kPixels[1]};
+    expectThrowMentioning([&] { ft::triangulateObservations(twoCameras(), {0, 0}, {0}, px); }, "camera indices");
+    expectThrowMentioning([&] { ft::triangulateObservations(twoCameras(), {0, 0, 0}, {0, 1, 1}, px); }, "imagePoints has 2 points for 3 rows");
+    cv::Mat wrong(2, 3, CV_64F, cv::Scalar(1.0));
+    expectThrowMentioning([&] { ft::triangulateObservations(twoCameras(), {0, 0}, {0, 1}, wrong); }, "imagePoints");
+}
+
+TEST(BadInput, NonFiniteObservationPixelIsAStatusNotAnError) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const std::vector<cv::Vec2d> px{kPixels[0], {nan, 400}, kPixels[0], kPixels[1]};
+    const ft::ObservationBatch b = ft::triangulateObservations(twoCameras(), {0, 0, 1, 1}, {0, 1, 0, 1}, px);
+    ASSERT_EQ(2u, b.numPoints());
+    EXPECT_EQ(ft::STATUS_OUTSIDE_VALID_REGION, b.status[0]);
+    EXPECT_EQ(ft::LIFT_NOT_FINITE, b.viewStatus[1]);
+    EXPECT_EQ(ft::LIFT_OK, b.viewStatus[0]);
+    EXPECT_TRUE(std::isnan(b.points[0][0]));
+    EXPECT_EQ(ft::STATUS_OK, b.status[1]);
 }

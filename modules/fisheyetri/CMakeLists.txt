@@ -15,6 +15,8 @@ set(FISHEYETRI_SOURCES
   src/models/perspective.cpp
   src/models/equirectangular.cpp
   src/triangulation.cpp
+  src/batch_core.cpp
+  src/observation_batch.cpp
   src/params.cpp
   src/problem.cpp
   src/solve_point.cpp

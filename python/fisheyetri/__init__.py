@@ -2,7 +2,7 @@
 """fisheyetri: certified triangulation in generalized (unified-model / fisheye) cameras.
 
 Python bindings of the C++ module cv::fisheyetri, with cv2-like conventions: the C++ names
-(``triangulate``, ``triangulateRays``, ``triangulatePoints``, ``liftPoints``, ``projectPoints``,
+(``triangulate``, ``triangulateRays``, ``triangulatePoints``, ``triangulateObservations``, ``liftPoints``, ``projectPoints``,
 ``Camera``, ``TriangulationParams``, ``makeSyntheticInstance``), UPPER_CASE constants, numpy arrays in and out, and
 ``fisheyetri.error`` (the C++ ``cv::Exception``) on misuse.
 
@@ -35,6 +35,7 @@ from ._core import (
     STATUS_OK,
     STATUS_OUTSIDE_VALID_REGION,
     Camera,
+    ObservationBatch,
     SolverInfo,
     SyntheticInstance,
     TriangulationBatch,
@@ -53,6 +54,7 @@ from ._core import (
     readOmnidirCalibration,
     statusToString,
     triangulate,
+    triangulateObservations,
     triangulatePoints,
     triangulateRays,
     writeOmnidirCalibration,
@@ -80,6 +82,7 @@ __all__ = [
     "STATUS_NOT_CONVERGED",
     "STATUS_OK",
     "STATUS_OUTSIDE_VALID_REGION",
+    "ObservationBatch",
     "SolverInfo",
     "SyntheticInstance",
     "TriangulationBatch",
@@ -98,6 +101,7 @@ __all__ = [
     "readOmnidirCalibration",
     "statusToString",
     "triangulate",
+    "triangulateObservations",
     "triangulatePoints",
     "triangulateRays",
     "writeOmnidirCalibration",

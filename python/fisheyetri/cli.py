@@ -30,7 +30,6 @@ import signal
 import sys
 import threading
 import time
-from concurrent.futures import ThreadPoolExecutor
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
@@ -44,7 +43,6 @@ PROG = "fisheyetri"
 CAMERA_FORMATS = ("auto", "omnidir", "kalibr", "basalt")
 OUTPUT_FORMATS = ("ply", "csv", "colmap")
 METHODS = ("auto", "sdp", "local", "algebraic")
-CHUNK = 64  # tracks per triangulatePoints() call: the progress granularity and the unit of work per thread
 
 
 # ------------------------------------------------------------------------------------ cameras
@@ -118,22 +116,16 @@ def method_code(name: str) -> Tuple[int, str]:
     return code, ft.methodToString(code)
 
 
-def triangulate_tracks(
+def triangulate_rows(
     cameras: Sequence[ft.Camera],
-    tracks: np.ndarray,
+    obs: ftio.ObservationList,
     method: int,
     threads: int = 1,
     progress: Optional[bool] = None,
-    chunk: int = CHUNK,
 ) -> Any:
-    """triangulatePoints() over chunks of tracks on `threads` threads (the bindings release the
-    GIL), with a tqdm progress bar on stderr. Returns the TriangulationBatch of a single chunk, or
-    a BatchArrays with the same array fields for several (tracks are independent: the values are
-    those of one call)."""
-    P = tracks.shape[0]
-    # Enough chunks to keep every thread busy (and the bar moving) on small inputs too.
-    chunk = max(1, min(chunk, -(-P // (4 * max(1, threads)))))
-    chunks = list(ftio.iter_chunks(P, chunk))
+    """triangulateObservations() on `threads` threads (the C++ threads; the GIL is released), with a
+    tqdm progress bar on stderr fed by its progress callback. Returns the ObservationBatch."""
+    P = len(obs.point_ids)
     bar = None
     if progress is not False and P > 0:
         try:
@@ -154,53 +146,18 @@ def triangulate_tracks(
                 ncols=max(20, shutil.get_terminal_size((80, 24)).columns),
             )
 
-    def run(span: Tuple[int, int]) -> Any:
-        part = ft.triangulatePoints(cameras, tracks[span[0] : span[1]], method=method)
-        return part
+    def report(done: int, total: int) -> None:
+        if bar is not None:
+            bar.update(done - bar.n)
 
-    parts: List[Any] = [None] * len(chunks)
+    previous = ft.getNumThreads()
+    ft.setNumThreads(threads)
     try:
-        if threads <= 1 or len(chunks) <= 1:
-            for k, span in enumerate(chunks):
-                parts[k] = run(span)
-                if bar is not None:
-                    bar.update(span[1] - span[0])
-        else:
-            with ThreadPoolExecutor(max_workers=threads) as pool:
-                futures = [pool.submit(run, span) for span in chunks]
-                try:
-                    for k, fut in enumerate(futures):
-                        parts[k] = fut.result()
-                        if bar is not None:
-                            bar.update(chunks[k][1] - chunks[k][0])
-                except BaseException:
-                    for fut in futures:
-                        fut.cancel()
-                    raise
+        return ft.triangulateObservations(cameras, obs.point_index, obs.camera_index, obs.uv, report, method=method)
     finally:
+        ft.setNumThreads(previous)
         if bar is not None:
             bar.close()
-    if P == 0:
-        return ft.triangulatePoints(cameras, tracks, method=method)
-    if len(parts) == 1:
-        return parts[0]
-    return BatchArrays(parts)
-
-
-class BatchArrays:
-    """The array fields of several TriangulationBatch chunks, concatenated in order (the fields
-    per_point_table reads; per-view arrays stay (P, V))."""
-
-    FIELDS = ("points", "status", "method", "iterations", "cost", "residual", "bound", "residualLowerBound", "gap",
-              "exact", "angularErrors", "reprojectionErrors", "viewStatus")
-
-    def __init__(self, parts: Sequence[Any]) -> None:
-        for name in self.FIELDS:
-            setattr(self, name, np.concatenate([getattr(p, name) for p in parts], axis=0))
-        self._count = sum(len(p) for p in parts)
-
-    def __len__(self) -> int:
-        return self._count
 
 
 # ------------------------------------------------------------------------------------ summary
@@ -270,16 +227,16 @@ def cmd_triangulate(args: argparse.Namespace) -> int:
     cameras, cam_fmt = read_cameras(args.cameras, args.camera_format)
     if len(cameras) < 2:
         raise InputError(f"{args.cameras}: the rig has {len(cameras)} camera; triangulation needs at least two")
-    obs = ftio.read_observations(args.observations, len(cameras))
+    obs = ftio.read_observation_list(args.observations, len(cameras))
     say(
         f"{PROG}: {len(cameras)} cameras ({cam_fmt}, {args.cameras}); {len(obs.point_ids)} points, "
         f"{obs.num_observations} observations ({args.observations}); method {method_name}"
     )
     try:
-        batch = triangulate_tracks(cameras, obs.tracks, method, args.threads, args.progress)
+        batch = triangulate_rows(cameras, obs, method, args.threads, args.progress)
     except ft.error as e:
         raise InputError(f"triangulation failed: {(getattr(e, 'err', '') or str(e)).strip()}") from None
-    table = ftio.per_point_table(batch, obs.tracks)
+    table = ftio.per_point_table_rows(batch, obs)
     elapsed = time.perf_counter() - t0
     comments = [
         f"fisheyetri {ft.__version__} triangulate, method {method_name}",
@@ -293,7 +250,7 @@ def cmd_triangulate(args: argparse.Namespace) -> int:
         elif fmt == "csv":
             written = ftio.write_points_csv(f, obs.point_ids, table)
         else:
-            written = ftio.write_colmap_points3d(f, obs.point_ids, table, obs.point2d_index, obs.tracks)
+            written = ftio.write_colmap_points3d_rows(f, obs.point_ids, table, obs)
         if args.csv:
             ftio.write_points_csv(out.open(args.csv), obs.point_ids, table)
         out.commit()

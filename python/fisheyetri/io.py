@@ -31,11 +31,16 @@ __all__ = [
     "InputError",
     "Observations",
     "read_observations",
+    "ObservationList",
+    "read_observation_list",
     "write_observations",
     "AtomicOutputs",
     "write_ply",
     "write_points_csv",
     "write_colmap_points3d",
+    "write_colmap_points3d_rows",
+    "per_point_table",
+    "per_point_table_rows",
     "read_ply",
     "POINT_CSV_COLUMNS",
 ]
@@ -67,41 +72,176 @@ def _line_error(path: str, line: int, what: str) -> InputError:
     return InputError(f"{path}:{line}: {what}")
 
 
-def read_observations(path: str, num_cameras: int) -> Observations:
-    """Reads an observations CSV (header ``point_id,camera_id,u,v``) for a rig of num_cameras.
+@dataclass
+class ObservationList:
+    """Observations as rows, the long format triangulateObservations() takes.
 
-    Raises InputError (one line naming the file and line) on a missing file, a bad header, a row
-    with missing or non-numeric fields, a camera id outside [0, num_cameras), a non-finite pixel,
-    or the same (point_id, camera_id) twice.
+    point_ids: the P labels in order of first appearance; point_index (M,) int64: each row's index
+    into point_ids; camera_index (M,) int32; uv (M, 2) float64 (finite); point2d_index (M,) int64:
+    the row's index among its camera's rows in file order (COLMAP's POINT2D_IDX); per_camera: the
+    row count of every camera. Rows are in file order.
     """
+
+    point_ids: List[str]
+    point_index: np.ndarray
+    camera_index: np.ndarray
+    uv: np.ndarray
+    point2d_index: np.ndarray
+    per_camera: List[int] = field(default_factory=list)
+
+    @property
+    def num_observations(self) -> int:
+        return int(self.point_index.shape[0])
+
+
+def _check_file(path: str) -> None:
     if not os.path.isfile(path):
         raise InputError(f"{path}: no such file" if not os.path.exists(path) else f"{path}: not a regular file")
+
+
+def _read_header(path: str) -> Tuple[List[str], List[int]]:
+    """The header's fields and the columns of point_id, camera_id, u, v; InputError naming line 1."""
+    try:
+        f = open(path, newline="", encoding="utf-8-sig")
+    except OSError as e:
+        raise InputError(f"{path}: cannot open: {e.strerror}") from None
+    with f:
+        try:
+            header = next(csv.reader(f))
+        except StopIteration:
+            raise InputError(f"{path}: empty file; expected the header {','.join(OBSERVATION_COLUMNS)}") from None
+        except (csv.Error, UnicodeDecodeError) as e:
+            raise InputError(f"{path}:1: not a CSV file ({e})") from None
+    names = [h.strip().lower() for h in header]
+    missing = [c for c in OBSERVATION_COLUMNS if c not in names]
+    if missing:
+        raise InputError(
+            f"{path}:1: bad header {','.join(h.strip() for h in header)!r}: expected columns "
+            f"{','.join(OBSERVATION_COLUMNS)} (missing {', '.join(missing)})"
+        )
+    return header, [names.index(c) for c in OBSERVATION_COLUMNS]
+
+
+def _read_columns_pyarrow(path: str, header: List[str], col: List[int]) -> Tuple[np.ndarray, List[str], np.ndarray, np.ndarray]:
+    """(point_index in first-appearance order, labels, camera ids, uv) by pyarrow's CSV reader;
+    any exception means "not the simple case" (the caller re-scans row by row)."""
+    import pyarrow as pa
+    import pyarrow.compute as pc
+    import pyarrow.csv as pacsv
+
+    names = [f"c{i}" for i in range(len(header))]
+    read = pacsv.ReadOptions(skip_rows=1, column_names=names, block_size=1 << 24)
+    convert = pacsv.ConvertOptions(
+        include_columns=[names[c] for c in col],
+        column_types={names[col[0]]: pa.string(), names[col[1]]: pa.int64(), names[col[2]]: pa.float64(),
+                      names[col[3]]: pa.float64()},
+        null_values=[], strings_can_be_null=False, quoted_strings_can_be_null=False,
+    )
+    table = pacsv.read_csv(path, read_options=read, convert_options=convert)
+    labels = pc.utf8_trim_whitespace(table.column(names[col[0]]))
+    if table.num_rows and pc.min(pc.utf8_length(labels)).as_py() == 0:
+        raise ValueError("empty point_id")
+    unique = pc.unique(labels)  # in order of first appearance
+    index = pc.index_in(labels, value_set=unique).to_numpy().astype(np.int64)
+    cams = table.column(names[col[1]]).to_numpy()
+    uv = np.empty((table.num_rows, 2))
+    uv[:, 0] = table.column(names[col[2]]).to_numpy()
+    uv[:, 1] = table.column(names[col[3]]).to_numpy()
+    return index, unique.to_pylist(), cams, uv
+
+
+def _read_columns_numpy(path: str, header: List[str], col: List[int]) -> Tuple[np.ndarray, List[str], np.ndarray, np.ndarray]:
+    """The same with numpy's text reader (without pyarrow)."""
+    with open(path, newline="", encoding="utf-8-sig") as f:
+        f.readline()
+        data = np.loadtxt(f, delimiter=",", dtype=str, comments=None, ndmin=2, usecols=col)
+    if data.shape[0] == 0:
+        raise ValueError("no rows")
+    labels = np.char.strip(data[:, 0])
+    if np.any(np.char.str_len(labels) == 0):
+        raise ValueError("empty point_id")
+    unique, first, inverse = np.unique(labels, return_index=True, return_inverse=True)
+    rank = np.empty(len(unique), dtype=np.int64)
+    order = np.argsort(first, kind="stable")
+    rank[order] = np.arange(len(unique))
+    cams = data[:, 1].astype(np.int64)
+    uv = data[:, 2:4].astype(np.float64)
+    return rank[inverse.reshape(-1)], [str(x) for x in unique[order]], cams, uv
+
+
+def _point2d_index(cams: np.ndarray, num_cameras: int) -> Tuple[np.ndarray, List[int]]:
+    """Each row's index among its camera's rows in file order, and the rows per camera."""
+    counts = np.bincount(cams, minlength=num_cameras)
+    order = np.argsort(cams, kind="stable")
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    out = np.empty(len(cams), dtype=np.int64)
+    out[order] = np.arange(len(cams)) - np.repeat(starts, counts)
+    return out, [int(c) for c in counts]
+
+
+def read_observation_list(path: str, num_cameras: int, engine: str = "auto") -> ObservationList:
+    """Reads an observations CSV (header ``point_id,camera_id,u,v``) for a rig of num_cameras as rows.
+
+    The columns are read vectorized (pyarrow's CSV reader when installed, else numpy's; engine
+    "pyarrow", "numpy" or "python" forces one) and checked as arrays. A file that fails any check,
+    or that only Python's csv module reads (quoting, padding, short rows), is re-scanned row by row,
+    which raises InputError with one line naming the file and line: a missing file, a bad header, a
+    row with missing or non-numeric fields, an empty point_id, a camera id outside [0, num_cameras),
+    a non-finite pixel, the same (point_id, camera_id) twice, no observations.
+    """
+    _check_file(path)
+    header, col = _read_header(path)
+    columns = None
+    if engine in ("auto", "pyarrow", "numpy"):
+        readers = []
+        if engine in ("auto", "pyarrow"):
+            try:
+                import pyarrow.csv  # noqa: F401
+
+                readers.append(_read_columns_pyarrow)
+            except ImportError:
+                if engine == "pyarrow":
+                    raise
+        if engine == "numpy" or (engine == "auto" and not readers):
+            readers.append(_read_columns_numpy)
+        for reader in readers:
+            try:
+                columns = reader(path, header, col)
+                break
+            except Exception:  # noqa: BLE001 - anything unusual: the row-by-row scan says what
+                columns = None
+    if columns is not None:
+        index, labels, cams, uv = columns
+        V = int(num_cameras)
+        ok = len(index) > 0 and int(cams.min()) >= 0 and int(cams.max()) < V and bool(np.all(np.isfinite(uv)))
+        if ok:
+            key = np.sort(index * V + cams)
+            ok = not bool(np.any(key[1:] == key[:-1]))
+        if ok:
+            cams32 = cams.astype(np.int32)
+            p2d, per_camera = _point2d_index(cams32, V)
+            return ObservationList(labels, index, cams32, np.ascontiguousarray(uv), p2d, per_camera)
+    return _scan_observations(path, num_cameras, header, col)
+
+
+def _scan_observations(path: str, num_cameras: int, header: List[str], col: List[int]) -> ObservationList:
+    """Row by row with Python's csv module: every check, the first failure an InputError naming its line."""
     try:
         f = open(path, newline="", encoding="utf-8-sig")
     except OSError as e:
         raise InputError(f"{path}: cannot open: {e.strerror}") from None
     index_of: Dict[str, int] = {}
     labels: List[str] = []
-    obs: List[Tuple[int, int, float, float]] = []
+    pts: List[int] = []
+    cams: List[int] = []
+    us: List[float] = []
+    vs: List[float] = []
     seen: set[Tuple[int, int]] = set()
+    need = max(col) + 1
     with f:
         reader = csv.reader(f)
         try:
-            header = next(reader)
-        except StopIteration:
-            raise InputError(f"{path}: empty file; expected the header {','.join(OBSERVATION_COLUMNS)}") from None
-        except (csv.Error, UnicodeDecodeError) as e:
-            raise InputError(f"{path}:1: not a CSV file ({e})") from None
-        names = [h.strip().lower() for h in header]
-        missing = [c for c in OBSERVATION_COLUMNS if c not in names]
-        if missing:
-            raise InputError(
-                f"{path}:1: bad header {','.join(h.strip() for h in header)!r}: expected columns "
-                f"{','.join(OBSERVATION_COLUMNS)} (missing {', '.join(missing)})"
-            )
-        col = [names.index(c) for c in OBSERVATION_COLUMNS]
-        need = max(col) + 1
-        try:
+            next(reader)
             for row in reader:
                 line = reader.line_num
                 if not row or all(not x.strip() for x in row):
@@ -134,20 +274,30 @@ def read_observations(path: str, num_cameras: int) -> Observations:
                 if (p, cam) in seen:
                     raise _line_error(path, line, f"point {label!r} observed twice by camera {cam}")
                 seen.add((p, cam))
-                obs.append((p, cam, u, v))
+                pts.append(p)
+                cams.append(cam)
+                us.append(u)
+                vs.append(v)
         except (csv.Error, UnicodeDecodeError) as e:
             raise InputError(f"{path}:{reader.line_num}: not a valid CSV row ({e})") from None
-    if not obs:
+    if not pts:
         raise InputError(f"{path}: no observations after the header")
-    P = len(labels)
+    cams32 = np.asarray(cams, dtype=np.int32)
+    p2d, per_camera = _point2d_index(cams32, num_cameras)
+    return ObservationList(labels, np.asarray(pts, dtype=np.int64), cams32, np.column_stack([us, vs]).astype(np.float64),
+                           p2d, per_camera)
+
+
+def read_observations(path: str, num_cameras: int) -> Observations:
+    """Reads an observations CSV as the dense (P, V, 2) tracks (see read_observation_list for the
+    checks; the same InputError messages). Memory P x V: for large rigs use read_observation_list."""
+    obs = read_observation_list(path, num_cameras)
+    P = len(obs.point_ids)
     tracks = np.full((P, num_cameras, 2), np.nan)
     point2d = np.full((P, num_cameras), -1, dtype=np.int64)
-    per_camera = [0] * num_cameras
-    for p, cam, u, v in obs:
-        tracks[p, cam] = (u, v)
-        point2d[p, cam] = per_camera[cam]
-        per_camera[cam] += 1
-    return Observations(labels, tracks, point2d, len(obs), per_camera)
+    tracks[obs.point_index, obs.camera_index] = obs.uv
+    point2d[obs.point_index, obs.camera_index] = obs.point2d_index
+    return Observations(obs.point_ids, tracks, point2d, obs.num_observations, obs.per_camera)
 
 
 def write_observations(f: TextIO, tracks: np.ndarray, point_ids: Optional[Sequence[Any]] = None) -> int:
@@ -272,6 +422,46 @@ def per_point_table(batch: Any, tracks: np.ndarray) -> Dict[str, np.ndarray]:
     }
 
 
+def _reduce_rows(values: np.ndarray, order: np.ndarray, starts: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """Per point (rows grouped by order, group g from starts[g]) the mean and max over the finite values."""
+    a = np.asarray(values, dtype=float)[order]
+    ok = np.isfinite(a)
+    n = np.add.reduceat(ok.astype(np.int64), starts) if len(a) else np.zeros(0, np.int64)
+    total = np.add.reduceat(np.where(ok, a, 0.0), starts) if len(a) else np.zeros(0)
+    top = np.maximum.reduceat(np.where(ok, a, -np.inf), starts) if len(a) else np.zeros(0)
+    mean = np.full(len(starts), np.nan)
+    np.divide(total, n, out=mean, where=n > 0)
+    return mean, np.where(n > 0, top, np.nan)
+
+
+def per_point_table_rows(batch: Any, obs: ObservationList) -> Dict[str, np.ndarray]:
+    """The per-point arrays the writers use, from an ObservationBatch and its ObservationList (the
+    batch's points are in ascending point_index, which is the order of point_ids)."""
+    P = len(obs.point_ids)
+    order = np.argsort(obs.point_index, kind="stable")
+    views = np.asarray(batch.numObservations, dtype=np.int64)
+    starts = np.concatenate([[0], np.cumsum(views)[:-1]]).astype(np.int64) if P else np.zeros(0, np.int64)
+    mean_rep, max_rep = _reduce_rows(batch.reprojectionErrors, order, starts)
+    mean_ang, max_ang = _reduce_rows(batch.angularErrors, order, starts)
+    return {
+        "points": np.asarray(batch.points, dtype=float),
+        "status": np.asarray(batch.status, dtype=np.int64),
+        "method": np.full(P, int(batch.method), dtype=np.int64),
+        "exact": np.asarray(batch.exact, dtype=bool),
+        "cost": np.asarray(batch.cost, dtype=float),
+        "residual": np.asarray(batch.residual, dtype=float),
+        "bound": np.asarray(batch.bound, dtype=float),
+        "residual_lower_bound": np.asarray(batch.residualLowerBound, dtype=float),
+        "gap": np.asarray(batch.gap, dtype=float),
+        "iterations": np.asarray(batch.iterations, dtype=np.int64),
+        "views": views,
+        "mean_reprojection_px": mean_rep,
+        "max_reprojection_px": max_rep,
+        "mean_angular_deg": np.degrees(mean_ang),
+        "max_angular_deg": np.degrees(max_ang),
+    }
+
+
 POINT_CSV_COLUMNS = (
     "point_id",
     "x",
@@ -346,6 +536,33 @@ PLY_PROPERTIES = (
 )
 
 
+def _write_ply_rows_pyarrow(f: TextIO, table: Dict[str, np.ndarray], keep: np.ndarray, chunk: int = 1 << 18) -> bool:
+    """The PLY vertex rows by pyarrow's CSV writer (space-separated, the shortest round-trip text of
+    every float, as _num); False when pyarrow is not installed (the caller writes them itself)."""
+    try:
+        import io as _io
+
+        import pyarrow as pa
+        import pyarrow.csv as pacsv
+    except ImportError:
+        return False
+    X = table["points"]
+    options = pacsv.WriteOptions(include_header=False, delimiter=" ", quoting_style="none")
+    for start in range(0, len(keep), chunk):
+        k = keep[start : start + chunk]
+        columns = {
+            "x": X[k, 0], "y": X[k, 1], "z": X[k, 2], "point_index": k.astype(np.int64),
+            "status": table["status"][k].astype(np.int64), "exact": table["exact"][k].astype(np.uint8),
+            "cost": table["cost"][k], "bound": table["bound"][k], "gap": table["gap"][k],
+            "views": np.minimum(table["views"][k], 255).astype(np.int64),
+            "mean_reprojection_px": table["mean_reprojection_px"][k], "mean_angular_deg": table["mean_angular_deg"][k],
+        }
+        buf = _io.BytesIO()
+        pacsv.write_csv(pa.table(columns), buf, write_options=options)
+        f.write(buf.getvalue().decode("ascii"))
+    return True
+
+
 def write_ply(f: TextIO, table: Dict[str, np.ndarray], comments: Sequence[str] = ()) -> int:
     """ASCII PLY of the points with finite coordinates: x y z and, per vertex, point_index (the
     row in the CSV / order of first appearance), status (STATUS_*), exact (0/1), cost, bound (nan
@@ -359,6 +576,8 @@ def write_ply(f: TextIO, table: Dict[str, np.ndarray], comments: Sequence[str] =
     for t, name in PLY_PROPERTIES:
         f.write(f"property {t} {name}\n")
     f.write("end_header\n")
+    if _write_ply_rows_pyarrow(f, table, keep):
+        return len(keep)
     for i in keep:
         f.write(
             " ".join(
@@ -439,6 +658,37 @@ def write_colmap_points3d(
         track = []
         for v in np.flatnonzero(seen[i]):
             track += [str(int(v) + 1), str(int(point2d_index[i, v]))]
+        f.write(
+            " ".join([str(pid), _num(X[i, 0]), _num(X[i, 1]), _num(X[i, 2]), "128", "128", "128",
+                      _num(err if np.isfinite(err) else 0.0)] + track)
+            + "\n"
+        )
+    return len(keep)
+
+
+def write_colmap_points3d_rows(f: TextIO, point_ids: Sequence[Any], table: Dict[str, np.ndarray], obs: ObservationList) -> int:
+    """write_colmap_points3d from an ObservationList: the same file (tracks in camera order)."""
+    from . import STATUS_OK
+
+    X = table["points"]
+    P = len(point_ids)
+    numeric = all(str(p).isdigit() and int(str(p)) > 0 for p in point_ids)
+    numeric = numeric and len({int(str(p)) for p in point_ids}) == P
+    keep = np.flatnonzero((table["status"] == STATUS_OK) & np.all(np.isfinite(X), axis=1))
+    counts = np.bincount(obs.point_index, minlength=P)
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
+    order = np.lexsort((obs.camera_index, obs.point_index))
+    mean_track = float(np.mean(counts[keep])) if len(keep) else 0.0
+    f.write("# 3D point list with one line of data per point:\n")
+    f.write("#   POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[] as (IMAGE_ID, POINT2D_IDX)\n")
+    f.write(f"# Number of points: {len(keep)}, mean track length: {mean_track}\n")
+    for i in keep:
+        pid = int(str(point_ids[i])) if numeric else int(i) + 1
+        err = table["mean_reprojection_px"][i]
+        rows = order[starts[i] : starts[i] + counts[i]]
+        track = []
+        for r in rows:
+            track += [str(int(obs.camera_index[r]) + 1), str(int(obs.point2d_index[r]))]
         f.write(
             " ".join([str(pid), _num(X[i, 0]), _num(X[i, 1]), _num(X[i, 2]), "128", "128", "128",
                       _num(err if np.isfinite(err) else 0.0)] + track)

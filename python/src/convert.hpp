@@ -56,6 +56,7 @@ py::array_t<double> matx33Array(const cv::Matx33d& m);
 /** The bindings of each header, called by the module definition. */
 void bindCamera(py::module_& m);
 void bindTriangulation(py::module_& m);
+void bindObservations(py::module_& m);
 void bindSynthetic(py::module_& m);
 void bindCalibration(py::module_& m);
 

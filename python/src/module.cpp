@@ -99,6 +99,7 @@ PYBIND11_MODULE(_core, m) {
 
     fisheyetri_py::bindCamera(m);
     fisheyetri_py::bindTriangulation(m);
+    fisheyetri_py::bindObservations(m);
     fisheyetri_py::bindSynthetic(m);
     fisheyetri_py::bindCalibration(m);
 }

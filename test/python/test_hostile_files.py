@@ -227,3 +227,51 @@ def test_batch_too_large_for_memory_is_a_memory_error_not_a_crash():
     """)], capture_output=True, text=True, timeout=300, preexec_fn=limit_address_space)
     assert huge.shape[0] == 2**31 - 1
     assert r.returncode == 0 and r.stdout.strip() == "MemoryError", (r.returncode, r.stdout, r.stderr[-2000:])
+
+
+def test_observation_list_too_large_for_memory_is_a_memory_error_not_a_crash():
+    r = subprocess.run([sys.executable, "-c", textwrap.dedent("""
+        import numpy as np, fisheyetri as ft
+        inst = ft.makeSyntheticInstance(numCameras=2, seed=1)
+        M = 2**36  # about 11 TB of copies and results
+        pid = np.broadcast_to(np.int64(0), (M,))
+        cid = np.broadcast_to(np.int32(0), (M,))
+        uv = np.broadcast_to(np.asarray(inst.imagePoints)[:1], (M, 2))
+        try:
+            ft.triangulateObservations(inst.cameras, pid, cid, uv)
+            print("ran")
+        except MemoryError as e:
+            print("MemoryError")
+    """)], capture_output=True, text=True, timeout=300, preexec_fn=limit_address_space)
+    assert r.returncode == 0 and r.stdout.strip() == "MemoryError", (r.returncode, r.stdout, r.stderr[-2000:])
+
+
+def test_ctrl_c_during_a_long_observation_batch_returns_quickly():
+    """SIGINT 0.5 s into a triangulateObservations call of many seconds (METHOD_SDP): the
+    KeyboardInterrupt reaches Python within 0.2 s of the signal."""
+    script = textwrap.dedent("""
+        import os, signal, threading, time
+        import numpy as np
+        import fisheyetri as ft
+        inst = ft.makeSyntheticInstance(numCameras=4, seed=3, imageNoise=1.0)
+        P = 20000
+        pid = np.repeat(np.arange(P), 4)
+        cid = np.tile(np.arange(4), P)
+        uv = np.tile(np.asarray(inst.imagePoints), (P, 1))
+        sent = []
+        def interrupt():
+            time.sleep(0.5)
+            sent.append(time.perf_counter())
+            os.kill(os.getpid(), signal.SIGINT)
+        threading.Thread(target=interrupt, daemon=True).start()
+        try:
+            ft.triangulateObservations(inst.cameras, pid, cid, uv, method=ft.METHOD_SDP)
+            print("finished")
+        except KeyboardInterrupt:
+            print(f"interrupted {time.perf_counter() - sent[0]:.4f}")
+    """)
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    word, *rest = r.stdout.split()
+    assert word == "interrupted", r.stdout
+    assert float(rest[0]) <= 0.2, f"KeyboardInterrupt {rest[0]} s after SIGINT"

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 
+#include "batch_core.hpp"
 #include "input.hpp"
 #include "observations.hpp"
 #include "params.hpp"
@@ -83,77 +84,41 @@ void triangulateChecked(const std::vector<Camera>& cameras, const std::vector<Ve
     describeViews(cameras, pixels, out);
 }
 
-void checkCameras(const std::vector<Camera>& cameras, const char* where) {
-    for (size_t i = 0; i < cameras.size(); ++i) {
-        try {
-            cameras[i].validate(where);
-        } catch (const cv::Exception&) {
-            // Only on failure: validate again with the camera's index in the message.
-            cameras[i].validate(format("%s: camera %d", where, static_cast<int>(i)).c_str());
+// triangulatePoints' layout: one TriangulationResult per track, per-view arrays over all V
+// cameras (NaN errors and LIFT_NOT_OBSERVED where a view does not see the track).
+class TrackSink : public detail::GroupSink {
+public:
+    TrackSink(int V, std::vector<TriangulationResult>* results) : V_(V), results_(results) {}
+    void store(int64_t g, const detail::ObservationGroups& groups, const TriangulationResult& seen) override {
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        TriangulationResult& r = (*results_)[static_cast<size_t>(g)];
+        r.point = seen.point;
+        r.status = seen.status;
+        r.method = seen.method;
+        r.cost = seen.cost;
+        r.residual = seen.residual;
+        r.bound = seen.bound;
+        r.residualLowerBound = seen.residualLowerBound;
+        r.gap = seen.gap;
+        r.exact = seen.exact;
+        r.certifiedBy = seen.certifiedBy;
+        r.iterations = seen.iterations;
+        r.solver = seen.solver;
+        r.angularErrors.assign(V_, nan);
+        r.reprojectionErrors.assign(V_, nan);
+        r.viewStatus.assign(V_, LIFT_NOT_OBSERVED);
+        for (int j = 0; j < groups.size(g); ++j) {
+            const int v = groups.cameraIndices[groups.row(g, j)];
+            r.viewStatus[v] = seen.viewStatus[j];
+            r.angularErrors[v] = seen.angularErrors[j];
+            r.reprojectionErrors[v] = seen.reprojectionErrors[j];
         }
     }
-}
 
-// The views of one track that see it (per thread, reused across tracks).
-struct TrackBuffers {
-    std::vector<Camera> cameras;
-    std::vector<Vec2d> pixels;
-    std::vector<int> index;  //!< the camera index of each seen view
-    TriangulationResult seen;  //!< the result over the seen views; its vectors are reused
-    void reserve(int V) { cameras.reserve(V), pixels.reserve(V), index.reserve(V); }
+private:
+    int V_;
+    std::vector<TriangulationResult>* results_;
 };
-
-// One track (row of 2V doubles, NaN where a view does not see it) into *r, with per-view arrays
-// over all V cameras. Independent of every other track, so any thread count gives identical
-// results.
-void triangulateTrack(const std::vector<Camera>& cameras, const double* row, const TriangulationParams& params,
-                      const detail::SolverOptions& options, const char* where, TrackBuffers* b, TriangulationResult* r) {
-    const int V = static_cast<int>(cameras.size());
-    b->cameras.clear(), b->pixels.clear(), b->index.clear();
-    for (int v = 0; v < V; ++v) {
-        if (std::isnan(row[2 * v]) || std::isnan(row[2 * v + 1])) continue;
-        b->cameras.push_back(cameras[v]);
-        b->pixels.emplace_back(row[2 * v], row[2 * v + 1]);
-        b->index.push_back(v);
-    }
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    if (b->cameras.size() < 2) {
-        r->method = params.method;
-        r->status = STATUS_DEGENERATE;
-        r->viewStatus.assign(V, LIFT_NOT_OBSERVED);
-        r->angularErrors.assign(V, nan);
-        r->reprojectionErrors.assign(V, nan);
-        for (size_t k = 0; k < b->index.size(); ++k) {
-            Vec3d bearing;
-            r->viewStatus[b->index[k]] = b->cameras[k].liftPixel(b->pixels[k], bearing);
-        }
-        return;
-    }
-    if (static_cast<int>(b->cameras.size()) == V) {  // every view seen: no re-indexing
-        triangulateChecked(b->cameras, b->pixels, params, options, where, r);
-        return;
-    }
-    TriangulationResult& seen = b->seen;
-    triangulateChecked(b->cameras, b->pixels, params, options, where, &seen);
-    // The per-view arrays are re-laid over all V cameras, NaN where not seen. They are moved out
-    // of `seen` around the copy of its scalar fields, and back after, for reuse.
-    std::vector<double> angular = std::move(seen.angularErrors), reprojection = std::move(seen.reprojectionErrors);
-    std::vector<int> views = std::move(seen.viewStatus);
-    *r = seen;
-    r->angularErrors.assign(V, nan);
-    r->reprojectionErrors.assign(V, nan);
-    r->viewStatus.assign(V, LIFT_NOT_OBSERVED);
-    for (size_t k = 0; k < b->index.size(); ++k) {
-        r->viewStatus[b->index[k]] = views[k];
-        if (!angular.empty()) {
-            r->angularErrors[b->index[k]] = angular[k];
-            r->reprojectionErrors[b->index[k]] = reprojection[k];
-        }
-    }
-    seen.angularErrors = std::move(angular);
-    seen.reprojectionErrors = std::move(reprojection);
-    seen.viewStatus = std::move(views);
-}
 
 }  // namespace
 
@@ -163,7 +128,7 @@ TriangulationResult triangulate(const std::vector<Camera>& cameras, InputArray i
     params.check(where);
     if (cameras.size() < 2)
         CV_Error(Error::StsBadArg, format("%s: need at least two views (got %d cameras)", where, static_cast<int>(cameras.size())));
-    checkCameras(cameras, where);
+    detail::checkCameras(cameras, where);
     thread_local std::vector<double> uv;  // reused: no allocation per call
     thread_local std::vector<Vec2d> pixels;
     detail::readPoints(imagePoints, 2, where, "imagePoints", &uv);
@@ -218,7 +183,7 @@ std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& ca
                                                    const TriangulationParams& params) {
     const char* where = "triangulatePoints";
     params.check(where);
-    checkCameras(cameras, where);
+    detail::checkCameras(cameras, where);
     const int V = static_cast<int>(cameras.size());
     if (V < 2) CV_Error(Error::StsBadArg, format("%s: need at least two cameras (got %d)", where, V));
     Mat m = imagePoints.getMat();
@@ -238,17 +203,30 @@ std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& ca
         m.convertTo(converted, CV_64F);
         flat = converted.reshape(1, P);
     }
+    // The tracks as observation rows (the views that see each, in camera order), then the
+    // observation path: the same per-point results as triangulateObservations().
+    std::vector<int64_t> offsets(static_cast<size_t>(P) + 1, 0);
+    std::vector<int32_t> cameraIndices;
+    std::vector<double> uv;
+    for (int p = 0; p < P; ++p) {
+        const double* row = flat.ptr<double>(p);
+        for (int v = 0; v < V; ++v) {
+            if (std::isnan(row[2 * v]) || std::isnan(row[2 * v + 1])) continue;
+            cameraIndices.push_back(v);
+            uv.push_back(row[2 * v]);
+            uv.push_back(row[2 * v + 1]);
+        }
+        offsets[p + 1] = static_cast<int64_t>(cameraIndices.size());
+    }
+    detail::ObservationGroups groups;
+    groups.cameraIndices = cameraIndices.data();
+    groups.imagePoints = uv.data();
+    groups.offsets = offsets.data();
+    groups.count = P;
     std::vector<TriangulationResult> results(static_cast<size_t>(P));
-    const detail::SolverOptions options = detail::solverOptionsOf(params);
-    auto range = [&](const Range& rg) {
-        TrackBuffers buffers;
-        buffers.reserve(V);
-        for (int p = rg.start; p < rg.end; ++p)
-            triangulateTrack(cameras, flat.ptr<double>(p), params, options, where, &buffers, &results[p]);
-    };
-    const int threads = getNumThreads();
-    if (threads <= 1 || P < 64) range(Range(0, P));
-    else parallel_for_(Range(0, P), range, static_cast<double>(threads) * 4.0);
+    TrackSink sink(V, &results);
+    detail::triangulateGroups(detail::PreparedCameras(cameras), groups, 0, P, params, detail::solverOptionsOf(params),
+                              where, &sink);
     return results;
 }
 

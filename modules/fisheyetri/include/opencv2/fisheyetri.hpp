@@ -11,7 +11,8 @@ predicted bearings @cite Chesi2013; the SOS/LMI relaxation of @cite Chesi2014 bo
 certifies global optimality per point.
 
 Entry points: triangulate() (cameras and pixels), triangulateRays() (world-frame rays, for a
-camera model of the caller's own), triangulatePoints() (many tracks, threaded). Methods
+camera model of the caller's own), triangulatePoints() (many tracks, threaded), triangulateObservations() (observation lists:
+point, camera, pixel rows, the long format of SfM tracks). Methods
 (TriangulationMethod): METHOD_ALGEBRAIC (the papers' linear baseline), METHOD_LOCAL (NLopt on
 the criterion with its constraints), METHOD_SDP (the relaxation and its Theorem 2 certificate)
 and METHOD_AUTO, the default (a local solve, then the cheapest step that proves it optimal:
@@ -20,6 +21,7 @@ a Lagrangian-dual certificate, a convexity region, or METHOD_SDP).
 
 #include "opencv2/fisheyetri/calibration_io.hpp"
 #include "opencv2/fisheyetri/camera.hpp"
+#include "opencv2/fisheyetri/observations_batch.hpp"
 #include "opencv2/fisheyetri/synthetic.hpp"
 #include "opencv2/fisheyetri/triangulation.hpp"
 

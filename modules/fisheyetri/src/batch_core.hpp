@@ -1,0 +1,64 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// The batch loop shared by triangulatePoints and triangulateObservations: groups of observation
+// rows (one group per point), each lifted and triangulated into a per-thread scratch result, then
+// handed to a sink that lays it out (an array of results, or struct-of-arrays).
+#ifndef FISHEYETRI_SRC_BATCH_CORE_HPP
+#define FISHEYETRI_SRC_BATCH_CORE_HPP
+
+#include <cstdint>
+#include <vector>
+
+#include "opencv2/fisheyetri/triangulation.hpp"
+
+#include "params.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+/** Validates every camera; on failure validates again with its index in the message. */
+void checkCameras(const std::vector<Camera>& cameras, const char* where);
+
+/** The cameras of a batch with each one's world rotation R^T and centre -R^T t computed once
+ * (by Camera::R_world_from_cam and Camera::center, so the rays are those of triangulate()). */
+struct PreparedCameras {
+    explicit PreparedCameras(const std::vector<Camera>& cameras);
+    const std::vector<Camera>& cameras;
+    std::vector<Matx33d> R_world_from_cam;
+    std::vector<Vec3d> centers;
+};
+
+/** Observation rows grouped by point: group g holds the rows order[offsets[g]], ...,
+ * order[offsets[g + 1] - 1] (the rows offsets[g] .. offsets[g + 1] - 1 when order is null). */
+struct ObservationGroups {
+    const int32_t* cameraIndices = nullptr;  //!< per row, in [0, V)
+    const double* imagePoints = nullptr;     //!< per row, u v
+    const int64_t* offsets = nullptr;        //!< count + 1 entries
+    const int64_t* order = nullptr;          //!< the rows in group order, or null (identity)
+    int64_t count = 0;                       //!< groups
+    int64_t row(int64_t g, int j) const { return order ? order[offsets[g] + j] : offsets[g] + j; }
+    int size(int64_t g) const { return static_cast<int>(offsets[g + 1] - offsets[g]); }
+};
+
+/** Receives each group's result, from the worker thread that computed it; groups are disjoint,
+ * so a sink writing only group g's slots needs no lock. `seen` holds the point's scalars and
+ * per-row arrays (viewStatus, angularErrors, reprojectionErrors) over the group's rows in group
+ * order. */
+class GroupSink {
+public:
+    virtual ~GroupSink() = default;
+    virtual void store(int64_t g, const ObservationGroups& groups, const TriangulationResult& seen) = 0;
+};
+
+/** Triangulates groups [begin, end) on getNumThreads() threads: per group, triangulate() on its
+ * rows' cameras and pixels (fewer than two rows: STATUS_DEGENERATE with each row's lift status).
+ * Every group is independent, so any thread count gives the same results. */
+void triangulateGroups(const PreparedCameras& cameras, const ObservationGroups& groups, int64_t begin, int64_t end,
+                       const TriangulationParams& params, const SolverOptions& options, const char* where,
+                       GroupSink* sink);
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
+
+#endif

@@ -1,0 +1,282 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// Bindings of observations_batch.hpp: ObservationBatch (numpy views of its arrays, no copies;
+// picklable) and triangulateObservations (GIL released, Ctrl-C between chunks, MemoryError
+// before a batch that cannot fit).
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include "convert.hpp"
+#include "params.hpp"
+
+namespace fisheyetri_py {
+
+namespace ft = cv::fisheyetri;
+using ft::ObservationBatch;
+
+namespace {
+
+static_assert(sizeof(cv::Vec3d) == 3 * sizeof(double), "Vec3d is three packed doubles");
+static_assert(sizeof(bool) == sizeof(uchar), "numpy bool is one byte");
+
+// One array of the batch: its name, what it is, and how to view / restore it.
+struct BatchArray {
+    const char* name;
+    const char* doc;
+    py::dtype (*dtype)();
+    int columns;  // 0: (N,), 3: (N, 3)
+    bool perRow;  // M (per observation) instead of P (per point)
+    void* (*data)(ObservationBatch&);
+    size_t (*size)(const ObservationBatch&);  // elements (rows of the array)
+    void (*resize)(ObservationBatch&, size_t);
+};
+
+template <typename T>
+py::dtype dtypeOf() {
+    return py::dtype::of<T>();
+}
+
+#define FT_ARRAY(field, T, numpyT, cols, perRow, doc)                                                                  \
+    BatchArray {                                                                                                     \
+        #field, doc, &dtypeOf<numpyT>, cols, perRow, [](ObservationBatch& b) -> void* { return b.field.data(); },    \
+            [](const ObservationBatch& b) { return b.field.size(); }, [](ObservationBatch& b, size_t n) { b.field.resize(n); } \
+    }
+
+const std::vector<BatchArray>& batchArrays() {
+    static const std::vector<BatchArray> table = {
+        FT_ARRAY(pointIndices, int64_t, int64_t, 0, false, "the distinct point indices, ascending"),
+        FT_ARRAY(points, cv::Vec3d, double, 3, false, "world points; NaN where none is known"),
+        FT_ARRAY(status, int, int32_t, 0, false, "a STATUS_* code per point"),
+        FT_ARRAY(exact, uchar, bool, 0, false, "the point is proven globally optimal"),
+        FT_ARRAY(cost, double, double, 0, false, "g(x) = mean_i cos(theta_i); NaN without a point"),
+        FT_ARRAY(residual, double, double, 0, false, "f(x) = 1 - g(x), computed without cancellation"),
+        FT_ARRAY(bound, double, double, 0, false, "certified upper bound q* >= g*; NaN without one"),
+        FT_ARRAY(residualLowerBound, double, double, 0, false, "certified lower bound 1 - q* on f; NaN without a bound"),
+        FT_ARRAY(gap, double, double, 0, false, "residual - residualLowerBound; NaN without a bound"),
+        FT_ARRAY(certifiedBy, int, int32_t, 0, false, "METHOD_AUTO's certifying step (0 none, 1, 2, 3)"),
+        FT_ARRAY(iterations, int, int32_t, 0, false, "solver iterations"),
+        FT_ARRAY(numObservations, int, int32_t, 0, false, "the point's observation count"),
+        FT_ARRAY(numInliers, int, int32_t, 0, false, "observations the estimate keeps (all without outlier handling)"),
+        FT_ARRAY(angularErrors, double, double, 0, true, "per observation: angle between its ray and the point, radians"),
+        FT_ARRAY(reprojectionErrors, double, double, 0, true, "per observation: pixels; NaN where the point cannot be imaged"),
+        FT_ARRAY(viewStatus, int, int32_t, 0, true, "per observation: the LIFT_* status of its pixel"),
+        FT_ARRAY(inliers, uchar, bool, 0, true, "per observation: kept by the estimate (all True without outlier handling)"),
+    };
+    return table;
+}
+#undef FT_ARRAY
+
+// A read-only numpy view of one array; `owner` (the Python batch) stays alive as its base.
+py::array viewOf(ObservationBatch& b, const BatchArray& a, py::handle owner) {
+    const py::dtype dt = a.dtype();
+    const py::ssize_t n = static_cast<py::ssize_t>(a.size(b)), item = dt.itemsize();
+    std::vector<py::ssize_t> shape{n}, strides{a.columns ? item * a.columns : item};
+    if (a.columns) shape.push_back(a.columns), strides.push_back(item);
+    static double empty[1];
+    py::array arr(dt, shape, strides, n ? a.data(b) : static_cast<void*>(empty), owner);
+    arr.attr("setflags")(py::arg("write") = false);
+    return arr;
+}
+
+double memoryBudgetBytes() {
+    double budget = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+    struct rlimit limit;
+    if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
+        budget = std::min(budget, static_cast<double>(limit.rlim_cur));
+    return budget;
+}
+
+// Per row: the converted inputs (28 bytes), the per-row results (21), the grouping (up to 24)
+// and, P <= M, the per-point results (85).
+void checkFitsInMemory(size_t M, const char* where) {
+    const double need = static_cast<double>(M) * 160.0, budget = memoryBudgetBytes();
+    if (need > budget) {
+        const std::string msg = std::string(where) + ": " + std::to_string(M) + " observations need about " +
+                                std::to_string(need / 1e9) + " GB, more than the " + std::to_string(budget / 1e9) +
+                                " GB this process may use";
+        PyErr_SetString(PyExc_MemoryError, msg.c_str());
+        throw py::error_already_set();
+    }
+}
+
+// A 1-D integer array (any integer dtype; not bool, float or object).
+py::array integerArray(py::handle obj, const char* where, const char* name) {
+    if (obj.is_none()) fail(where, std::string(name) + " must be an integer array, not None");
+    py::array a = py::array::ensure(obj);
+    if (!a) {
+        PyErr_Clear();
+        fail(where, std::string(name) + " must be an integer array (ragged or non-numeric input)");
+    }
+    const char kind = a.dtype().kind();
+    if (kind != 'i' && kind != 'u')
+        fail(where, std::string(name) + " must have an integer dtype, got dtype " + std::string(py::str(a.dtype())));
+    if (a.ndim() != 1) fail(where, std::string(name) + " must be 1-D (M,), got shape " + shapeString(a));
+    return a;
+}
+
+// The first row whose value lies outside [lo, hi], or -1 (numpy, without a copy when in range).
+long long firstOutside(const py::array& a, long long lo, double hi) {
+    py::module_ np = py::module_::import("numpy");
+    py::object bad = np.attr("flatnonzero")(np.attr("logical_or")(np.attr("less")(a, lo), np.attr("greater")(a, hi)));
+    return py::len(bad) ? bad.attr("__getitem__")(0).cast<long long>() : -1;
+}
+
+py::object batchState(const ObservationBatch& b) {
+    py::dict arrays;
+    ObservationBatch& m = const_cast<ObservationBatch&>(b);
+    for (const BatchArray& a : batchArrays()) arrays[a.name] = viewOf(m, a, py::none()).attr("copy")();
+    py::dict state;
+    state["version"] = 2;
+    state["method"] = b.method;
+    state["arrays"] = arrays;
+    return std::move(state);
+}
+
+ObservationBatch batchFromState(const py::object& s) {
+    const char* where = "ObservationBatch.__setstate__";
+    if (!py::isinstance<py::dict>(s)) fail(where, "state must be a dict");
+    const py::dict d = py::reinterpret_borrow<py::dict>(s);
+    if (!d.contains("version") || !d.contains("method") || !d.contains("arrays"))
+        fail(where, "state must be a dict with the keys 'version', 'method' and 'arrays'");
+    if (asInt(d["version"], where, "version") != 2) fail(where, "state version is not supported (this fisheyetri reads version 2)");
+    ObservationBatch b;
+    b.method = asInt(d["method"], where, "method");
+    const py::dict arrays = d["arrays"].cast<py::dict>();
+    long long P = -1, M = -1;
+    for (const BatchArray& a : batchArrays()) {
+        if (!arrays.contains(a.name)) fail(where, std::string("state has no array '") + a.name + "'");
+        py::array in = py::module_::import("numpy").attr("ascontiguousarray")(arrays[a.name]);
+        if (!in.dtype().equal(a.dtype()) || in.ndim() != (a.columns ? 2 : 1) || (a.columns && in.shape(1) != a.columns))
+            fail(where, std::string("state array '") + a.name + "' has the wrong dtype or shape");
+        long long& count = a.perRow ? M : P;
+        if (count >= 0 && in.shape(0) != count) fail(where, std::string("state array '") + a.name + "' has the wrong length");
+        count = in.shape(0);
+        a.resize(b, static_cast<size_t>(count));
+        if (in.nbytes() > 0) std::memcpy(a.data(b), in.data(), static_cast<size_t>(in.nbytes()));
+    }
+    return b;
+}
+
+}  // namespace
+
+void bindObservations(py::module_& m) {
+    py::class_<ObservationBatch> batch(
+        m, "ObservationBatch",
+        "The results of triangulateObservations() (read-only numpy views, no copies; picklable).\n\n"
+        "Per point, P entries over the distinct point indices in ascending order: pointIndices (P,) int64,\n"
+        "points (P, 3), status, certifiedBy, iterations, numObservations, numInliers (P,) int32, cost,\n"
+        "residual, bound, residualLowerBound, gap (P,) float64, exact (P,) bool. Per observation, M entries\n"
+        "aligned with the input rows: angularErrors, reprojectionErrors (M,) float64, viewStatus (M,) int32,\n"
+        "inliers (M,) bool. len(batch) is P; method is the METHOD_* of every point.");
+    for (const BatchArray& a : batchArrays()) {
+        const std::string type = std::string("ndarray (") + (a.perRow ? "M" : "P") + (a.columns ? ", 3" : ",") + ") " +
+                                 std::string(py::str(a.dtype()));
+        batch.def_property_readonly(
+            a.name, [a](py::object self) { return viewOf(self.cast<ObservationBatch&>(), a, self); },
+            (std::string(a.name) + " -> " + type + ": " + a.doc + ".").c_str());
+    }
+    batch.def_property_readonly("method", [](const ObservationBatch& b) { return b.method; },
+                                "method -> int: the METHOD_* that produced every point.")
+        .def("__len__", [](const ObservationBatch& b) { return b.numPoints(); }, "__len__(self) -> int")
+        .def("__repr__",
+             [](const ObservationBatch& b) {
+                 size_t ok = 0, exact = 0;
+                 for (int s : b.status) ok += s == ft::STATUS_OK;
+                 for (uchar e : b.exact) exact += e;
+                 return "fisheyetri.ObservationBatch(points=" + std::to_string(b.numPoints()) + ", observations=" +
+                        std::to_string(b.numRows()) + ", ok=" + std::to_string(ok) + ", exact=" + std::to_string(exact) + ")";
+             })
+        .def(py::pickle([](const ObservationBatch& b) { return batchState(b); },
+                        [](const py::object& s) { return batchFromState(s); }));
+
+    const std::string keywords = paramsSignature();
+    m.def(
+        "triangulateObservations",
+        [](py::handle cameras, py::handle pointIndices, py::handle cameraIndices, py::handle imagePoints, py::object progress,
+           const py::kwargs& kwargs) {
+            const char* where = "triangulateObservations";
+            const std::vector<ft::Camera> cams = camerasOf(cameras, where, "cameras");
+            const py::array pidIn = integerArray(pointIndices, where, "pointIndices");
+            const py::array cidIn = integerArray(cameraIndices, where, "cameraIndices");
+            const size_t M = static_cast<size_t>(pidIn.shape(0));
+            if (static_cast<size_t>(cidIn.shape(0)) != M)
+                fail(where, std::to_string(M) + " point indices and " + std::to_string(cidIn.shape(0)) +
+                                " camera indices; need one of each per row");
+            checkFitsInMemory(M, where);
+            DoubleArray uv = asDoubleArray(imagePoints, where, "imagePoints");
+            const bool flat = uv.ndim() == 2 && uv.shape(1) == 2, nested = uv.ndim() == 3 && uv.shape(1) == 1 && uv.shape(2) == 2;
+            if (!flat && !nested) fail(where, "imagePoints must have shape (M, 2) or (M, 1, 2), got shape " + shapeString(uv));
+            if (static_cast<size_t>(uv.shape(0)) != M)
+                fail(where, "imagePoints has " + std::to_string(uv.shape(0)) + " points for " + std::to_string(M) +
+                                " rows; need one pixel per row");
+            const ft::TriangulationParams params = paramsOf(kwargs, where);
+            // Values that do not survive the cast to the C++ types are the C++ call's errors, said here.
+            if (pidIn.dtype().kind() == 'u' && M > 0) {
+                const long long r = firstOutside(pidIn, 0, 9.2e18);
+                if (r >= 0) fail(where, "row " + std::to_string(r) + " has a point index beyond int64");
+            }
+            if (M > 0 && !(cidIn.dtype().kind() == 'i' && cidIn.dtype().itemsize() == 4)) {
+                const long long r = firstOutside(cidIn, 0, static_cast<double>(cams.size()) - 1.0);
+                if (r >= 0)
+                    fail(where, "row " + std::to_string(r) + " has camera index " +
+                                    std::string(py::str(cidIn.attr("__getitem__")(r))) + "; camera indices must be in [0, " +
+                                    std::to_string(cams.size()) + ") (" + std::to_string(cams.size()) + " cameras)");
+            }
+            using I64 = py::array_t<int64_t, py::array::c_style | py::array::forcecast>;
+            using I32 = py::array_t<int32_t, py::array::c_style | py::array::forcecast>;
+            const I64 pid = I64::ensure(pidIn);
+            const I32 cid = I32::ensure(cidIn);
+            if (!pid || !cid) throw py::error_already_set();
+            const bool wantsProgress = !progress.is_none();
+            if (wantsProgress && !PyCallable_Check(progress.ptr())) fail(where, "progress must be a callable or None");
+            ObservationBatch out;
+            bool interrupted = false, done = false;
+            // Between chunks (about 50 ms): Ctrl-C, and the caller's progress(done, total).
+            const ft::ObservationProgress check = [&](int64_t d, int64_t total) {
+                py::gil_scoped_acquire acquire;
+                if (PyErr_CheckSignals() != 0) return !(interrupted = true);
+                if (wantsProgress) {
+                    try {
+                        progress(d, total);
+                    } catch (py::error_already_set& e) {
+                        e.restore();
+                        return !(interrupted = true);
+                    }
+                }
+                return true;
+            };
+            {
+                py::gil_scoped_release release;
+                done = ft::triangulateObservations(cams, M, pid.data(), cid.data(), uv.data(), params, &out, check);
+            }
+            if (interrupted || !done) throw py::error_already_set();
+            return out;
+        },
+        py::arg("cameras"), py::arg("pointIndices"), py::arg("cameraIndices"), py::arg("imagePoints"),
+        py::arg("progress") = py::none(),
+        ("triangulateObservations(cameras: Sequence[Camera], pointIndices: ArrayLike, cameraIndices: ArrayLike, "
+         "imagePoints: ArrayLike, progress: Callable[[int, int], object] | None = None, *, " +
+         keywords + ") -> ObservationBatch\n\n"
+         "Triangulates every point of an observation list: row r says camera cameraIndices[r] sees point\n"
+         "pointIndices[r] at pixel imagePoints[r], rows in any order. Per point the same as triangulatePoints()\n"
+         "on the views that see it, bit for bit; memory O(M + P), independent of the number of cameras.\n\n"
+         "cameras: a sequence of V fisheyetri.Camera.\n"
+         "pointIndices: (M,) integers >= 0 (any order, any gaps).\n"
+         "cameraIndices: (M,) integers in [0, V).\n"
+         "imagePoints: (M, 2) or (M, 1, 2) pixels, float32 or float64 (NaN / Inf: that point's status).\n"
+         "progress: called as progress(done, total) points between chunks of about 50 ms; an exception\n"
+         "it raises stops the call and propagates (as does Ctrl-C).\n" +
+         std::string("Settings: params= a TriangulationParams (None: the defaults), and any of its fields as a keyword,\n"
+                     "which overrides that field of params:\n") +
+         paramsDoc() +
+         "\nReturns an ObservationBatch. Raises fisheyetri.error on misuse (lengths, shapes, a negative point\n"
+         "index, a camera index outside [0, V), a (point, camera) pair twice, bad settings), MemoryError when\n"
+         "the batch cannot fit in memory.")
+            .c_str());
+}
+
+}  // namespace fisheyetri_py
