@@ -8,6 +8,7 @@
 //   OBS ALG   triangulateObservations, METHOD_ALGEBRAIC, rows sorted by point
 //   OBS AUTO  triangulateObservations, METHOD_AUTO, rows sorted by point
 //   OBS shuf  the same with the rows shuffled (the grouping sort included)
+//   cam chk   the same call on no rows: the per-call camera checks and rotations (4 cameras per point here)
 // and OBS AUTO / ALGcore, per point and per certified point (time / certified share).
 //
 // Usage: bench_observations [points=2000] [min_seconds=0.5] [n=4] [only_obs]
@@ -120,6 +121,11 @@ int main(int argc, char** argv) {
                    }) / points;
         obsAlg = obs(pa, pid, cid, uv);
     }
+    // The per-call part that scales with the cameras (their checks and world rotations, O(V)):
+    // the same call on no rows. This bench has 4 cameras per point; an SfM batch has far fewer.
+    const double cameraChecks = onlyObs ? 0.0 : perCall(minSeconds, [&] {
+        ft::triangulateObservations(cameras, 0, nullptr, nullptr, nullptr, pu, &out);
+    }) / points;
     const double obsAuto = obs(pu, pid, cid, uv);
     size_t certified = 0;
     for (uchar e : out.exact) certified += e;
@@ -128,15 +134,16 @@ int main(int argc, char** argv) {
     const double us = 1e6;
     std::printf("bench_observations: %d points, n = %d views each (%zu rows over %zu cameras), one thread, CPU us/point\n",
                 points, n, M, cameras.size());
-    std::printf("%9s %9s %9s %9s %9s | %10s %12s %9s\n", "ALGcore", "AUTOcore", "OBS ALG", "OBS AUTO", "OBS shuf",
-                "certified", "OBS/ALGcore", "per cert");
-    std::printf("%9.3f %9.3f %9.3f %9.3f %9.3f | %9.2f%% %12.2f %9.2f\n", algCore * us, autoCore * us, obsAlg * us,
-                obsAuto * us, obsShuffled * us, 100.0 * share, algCore > 0 ? obsAuto / algCore : 0.0,
-                algCore > 0 ? obsAuto / share / algCore : 0.0);
+    std::printf("%9s %9s %9s %9s %9s %9s | %10s %12s %9s %12s\n", "ALGcore", "AUTOcore", "OBS ALG", "OBS AUTO", "OBS shuf",
+                "cam chk", "certified", "OBS/ALGcore", "per cert", "AUTOcore/ALG");
+    std::printf("%9.3f %9.3f %9.3f %9.3f %9.3f %9.3f | %9.2f%% %12.2f %9.2f %12.2f\n", algCore * us, autoCore * us,
+                obsAlg * us, obsAuto * us, obsShuffled * us, cameraChecks * us, 100.0 * share,
+                algCore > 0 ? obsAuto / algCore : 0.0, algCore > 0 ? obsAuto / share / algCore : 0.0,
+                algCore > 0 ? autoCore / algCore : 0.0);
     std::printf("{\"bench\":\"bench_observations\",\"points\":%d,\"n\":%d,\"us_algebraic_core\":%.4f,\"us_auto_core\":%.4f,"
-                "\"us_obs_algebraic\":%.4f,\"us_obs_auto\":%.4f,\"us_obs_auto_shuffled\":%.4f,\"certified_share\":%.5f,"
+                "\"us_camera_checks\":%.4f,\"us_obs_algebraic\":%.4f,\"us_obs_auto\":%.4f,\"us_obs_auto_shuffled\":%.4f,\"certified_share\":%.5f,"
                 "\"ratio_obs_auto_algebraic_core\":%.3f,\"ratio_per_certified_point\":%.3f}\n",
-                points, n, algCore * us, autoCore * us, obsAlg * us, obsAuto * us, obsShuffled * us, share,
+                points, n, algCore * us, autoCore * us, cameraChecks * us, obsAlg * us, obsAuto * us, obsShuffled * us, share,
                 algCore > 0 ? obsAuto / algCore : 0.0, algCore > 0 ? obsAuto / share / algCore : 0.0);
     return sink == 12345.678 ? 1 : 0;
 }
