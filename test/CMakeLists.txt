@@ -16,13 +16,16 @@ set(FISHEYETRI_TEST_SOURCES
   test_models.cpp
   test_camera_models.cpp
   test_hostile_files.cpp
+  test_readers.cpp
   test_properties.cpp
 )
 add_executable(fisheyetri_test ${FISHEYETRI_TEST_SOURCES})
 target_link_libraries(fisheyetri_test PRIVATE fisheyetri GTest::gtest)
 target_include_directories(fisheyetri_test PRIVATE ${PROJECT_SOURCE_DIR}/modules/fisheyetri/src)
 # Fixtures of test_calibration_io.cpp.
-target_compile_definitions(fisheyetri_test PRIVATE FISHEYETRI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(fisheyetri_test PRIVATE FISHEYETRI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  # Real calibrations beside the repository (../shared/data, not shipped); tests skip without them.
+  FISHEYETRI_SHARED_PRESETS_DIR="${PROJECT_SOURCE_DIR}/../shared/data/calibration-presets")
 gtest_discover_tests(fisheyetri_test DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(sdp)

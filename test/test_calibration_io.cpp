@@ -135,6 +135,15 @@ TEST(CalibrationIO, OmnidirWriterRefusesCamerasWithDifferentIntrinsics) {
     std::remove(path.c_str());
 }
 
+TEST(CalibrationIO, OmnidirWriterRefusesANonUnifiedCamera) {
+    const ft::Camera ds(ft::MODEL_DOUBLE_SPHERE, std::vector<double>{158.3, 158.3, 255.0, 256.9, -0.17, 0.59});
+    const std::string path = cv::tempfile(".yml");
+    expectThrowMentioningAll([&] { ft::writeOmnidirCalibration(path, {ds}); },
+                             {"writeOmnidirCalibration", "camera 0 is a DOUBLE_SPHERE camera", "unified model only"});
+    EXPECT_FALSE(std::ifstream(path).good()) << "nothing is written";
+    std::remove(path.c_str());
+}
+
 TEST(CalibrationIO, OmnidirMissingFileAndMissingKeyNameTheFileAndKey) {
     expectThrowMentioningAll([] { ft::readOmnidirCalibration("/nonexistent/dir/calib.yml"); },
                           {"readOmnidirCalibration", "/nonexistent/dir/calib.yml", "cannot open"});
@@ -179,13 +188,14 @@ TEST(CalibrationIO, KalibrChainComposesTcnCnm1SoThatCamera0IsTheWorld) {
     EXPECT_LE(cv::norm(px.at<cv::Vec2d>(0) - expected), 1e-9);
 }
 
-TEST(CalibrationIO, KalibrOtherModelsRaiseClearErrors) {
-    expectThrowMentioningAll([] { ft::readKalibrCamchain(fixture("kalibr_pinhole_equidistant.yaml")); },
-                          {"kalibr_pinhole_equidistant.yaml", "cam0", "distortion_model 'equidistant'"});
+TEST(CalibrationIO, KalibrPinholeEquidistantReadsAsOpencvFisheyeAndUnknownModelsRaiseClearErrors) {
+    const ft::Camera c = ft::readKalibrCamchain(fixture("kalibr_pinhole_equidistant.yaml")).at(0);
+    EXPECT_EQ(c.model(), ft::MODEL_OPENCV_FISHEYE);
+    EXPECT_EQ(c.params(), (std::vector<double>{461.487, 460.629, 356.557, 289.161, -0.0117, 0.0212, -0.0221, 0.0088}));
     const std::string path = writeTemp(".yaml",
-                                       "cam0:\n  camera_model: eucm\n  intrinsics: [0.6, 1.1, 460.0, 459.0, 365.0, 249.0]\n"
+                                       "cam0:\n  camera_model: scaramuzza\n  intrinsics: [0.6, 1.1, 460.0, 459.0, 365.0, 249.0]\n"
                                        "  distortion_model: none\n  resolution: [752, 480]\n");
-    expectThrowMentioningAll([&] { ft::readKalibrCamchain(path); }, {path, "camera_model 'eucm'", "'omni'"});
+    expectThrowMentioningAll([&] { ft::readKalibrCamchain(path); }, {path, "camera_model 'scaramuzza'", "'omni'"});
     std::remove(path.c_str());
 }
 
@@ -225,12 +235,13 @@ TEST(CalibrationIO, KalibrShippedWikiExampleParsesItsCameraEntries) {
 
 // ------------------------------------------------------------------ basalt
 
-TEST(CalibrationIO, BasaltUcmMapsExactlyToTheUnifiedModel) {
+TEST(CalibrationIO, BasaltUcmReadsAsUcmAndProjectsLikeBasalt) {
     const std::vector<ft::Camera> cams = ft::readBasaltCalibration(fixture("basalt_ucm.json"));
     ASSERT_EQ(cams.size(), 2u);
     const double p[2][5] = {{190.978, 190.973, 254.932, 256.897, 0.629}, {300.0, 299.0, 376.0, 240.0, 0.4}};
     for (int k = 0; k < 2; ++k) {
-        EXPECT_NEAR(cams[k].xi, p[k][4] / (1 - p[k][4]), 1e-15);
+        EXPECT_EQ(cams[k].model(), ft::MODEL_UCM);
+        EXPECT_EQ(cams[k].params(), std::vector<double>(p[k], p[k] + 5));
         for (const cv::Vec3d& X : samplePoints()) {
             const cv::Vec2d expected = basaltUcm(p[k][0], p[k][1], p[k][2], p[k][3], p[k][4], X);
             EXPECT_LE(cv::norm(projectWith(cams[k], X) - expected), 1e-9) << "camera " << k << " X " << X;
@@ -240,23 +251,27 @@ TEST(CalibrationIO, BasaltUcmMapsExactlyToTheUnifiedModel) {
     EXPECT_EQ(cams[1].imageSize, cv::Size(752, 480));
 }
 
-TEST(CalibrationIO, BasaltEucmWithBetaOneMapsExactlyToTheUnifiedModel) {
-    const std::vector<ft::Camera> cams = ft::readBasaltCalibration(fixture("basalt_eucm_beta1.json"));
-    ASSERT_EQ(cams.size(), 1u);
-    for (const cv::Vec3d& X : samplePoints()) {
-        const cv::Vec2d expected = basaltEucm(460.76, 459.40, 365.89, 249.33, 0.59, 1.0, X);
-        EXPECT_LE(cv::norm(projectWith(cams[0], X) - expected), 1e-9) << X;
+TEST(CalibrationIO, BasaltEucmReadsAsEucmForAnyBeta) {
+    for (const char* file : {"basalt_eucm_beta1.json", "basalt_eucm_beta_not1.json"}) {
+        const std::vector<ft::Camera> cams = ft::readBasaltCalibration(fixture(file));
+        ASSERT_EQ(cams.size(), 1u);
+        EXPECT_EQ(cams[0].model(), ft::MODEL_EUCM);
+        const double beta = cams[0].params().at(5);
+        EXPECT_EQ(beta, std::string(file) == "basalt_eucm_beta1.json" ? 1.0 : 1.127);
+        for (const cv::Vec3d& X : samplePoints()) {
+            const cv::Vec2d expected = basaltEucm(460.76, 459.40, 365.89, 249.33, 0.59, beta, X);
+            EXPECT_LE(cv::norm(projectWith(cams[0], X) - expected), 1e-9) << file << " " << X;
+        }
     }
-    expectThrowMentioningAll([] { ft::readBasaltCalibration(fixture("basalt_eucm_beta_not1.json")); },
-                          {"basalt_eucm_beta_not1.json", "camera 0 is 'eucm' with beta = 1.127", "only beta = 1"});
 }
 
-TEST(CalibrationIO, BasaltDoubleSphereWithAlphaZeroMapsExactlyToTheUnifiedModel) {
+TEST(CalibrationIO, BasaltDoubleSphereWithAlphaZeroReadsAsDoubleSphere) {
     const std::vector<ft::Camera> cams = ft::readBasaltCalibration(fixture("basalt_ds_alpha0.json"));
     ASSERT_EQ(cams.size(), 2u);
     const double p[2][5] = {{349.75, 348.72, 365.89, 249.33, 0.85}, {360.0, 361.0, 380.0, 256.0, 0.0}};
     for (int k = 0; k < 2; ++k) {
-        EXPECT_DOUBLE_EQ(cams[k].xi, p[k][4]);
+        EXPECT_EQ(cams[k].model(), ft::MODEL_DOUBLE_SPHERE);
+        EXPECT_EQ(cams[k].params().at(4), p[k][4]);
         for (const cv::Vec3d& X : samplePoints()) {
             if (k == 1 && X[2] <= 0.05 * cv::norm(X)) continue;  // xi = 0 is perspective: only the front
             const cv::Vec2d expected = basaltDs(p[k][0], p[k][1], p[k][2], p[k][3], p[k][4], 0.0, X);
@@ -277,15 +292,27 @@ TEST(CalibrationIO, BasaltPosesAreTImuCamInvertedToWorldToCamera) {
     EXPECT_LE(cv::norm(cams[0].R_cam_from_world * Xw + cams[0].t_cam_from_world - Xc), 1e-12);
 }
 
-TEST(CalibrationIO, BasaltShippedEurocDoubleSphereRaisesAClearError) {
-    expectThrowMentioningAll([] { ft::readBasaltCalibration(fixture("euroc_ds_calib.json")); },
-                          {"readBasaltCalibration", "euroc_ds_calib.json", "camera 0 is 'ds' with alpha = 0.566997",
-                           "only alpha = 0 maps exactly to the unified model"});
+TEST(CalibrationIO, BasaltShippedEurocDoubleSphereReadsAndProjectsLikeBasalt) {
+    const std::vector<ft::Camera> cams = ft::readBasaltCalibration(fixture("euroc_ds_calib.json"));
+    ASSERT_EQ(cams.size(), 2u);
+    for (const ft::Camera& c : cams) {
+        ASSERT_EQ(c.model(), ft::MODEL_DOUBLE_SPHERE);
+        const std::vector<double> p = c.params();
+        for (const cv::Vec3d& X : samplePoints()) {
+            if (!c.inValidRegion(X)) continue;
+            const cv::Vec2d expected = basaltDs(p[0], p[1], p[2], p[3], p[4], p[5], X);
+            EXPECT_LE(cv::norm(projectWith(c, X) - expected), 1e-9) << X;
+        }
+    }
+    EXPECT_NEAR(cams[0].params()[5], 0.566997, 1e-6);
 }
 
-TEST(CalibrationIO, BasaltOtherModelsRaiseClearErrors) {
-    expectThrowMentioningAll([] { ft::readBasaltCalibration(fixture("basalt_kb4.json")); },
-                          {"basalt_kb4.json", "camera 0 is 'kb4'", "map exactly to the unified model"});
+TEST(CalibrationIO, BasaltKb4ReadsAsOpencvFisheye) {
+    const std::vector<ft::Camera> cams = ft::readBasaltCalibration(fixture("basalt_kb4.json"));
+    ASSERT_EQ(cams.size(), 1u);
+    EXPECT_EQ(cams[0].model(), ft::MODEL_OPENCV_FISHEYE);
+    EXPECT_EQ(cams[0].params(), (std::vector<double>{286.6, 286.46, 422.28, 395.22, -0.0068, 0.045, -0.0435, 0.0084}));
+    EXPECT_EQ(cams[0].imageSize, cv::Size(848, 800));
 }
 
 TEST(CalibrationIO, BasaltMissingFileAndMissingKeyNameTheFileAndKey) {

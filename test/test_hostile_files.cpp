@@ -35,6 +35,16 @@ const std::vector<Reader> kReaders = {
      [](const std::string& p) { return std::vector<ft::Camera>{ft::readKalibrCamera(p, "cam0")}; },
      "kalibr_wiki_example_omni_radtan.yaml"},
     {"basalt", ".json", ft::readBasaltCalibration, "euroc_ds_calib.json"},
+    {"colmap_cameras", ".txt",
+     [](const std::string& p) {
+         std::vector<ft::Camera> cams;
+         for (const auto& kv : ft::readColmapCameras(p)) cams.push_back(kv.second);
+         return cams;
+     },
+     "colmap_cameras.txt"},
+    {"camodocal", ".yaml", [](const std::string& p) { return std::vector<ft::Camera>{ft::readCamodocalCamera(p)}; },
+     "camodocal_mei.yaml"},
+    {"read_cameras", ".yaml", ft::readCameras, "kalibr_chain3.yaml"},
 };
 
 std::string fixture(const std::string& name) { return std::string(FISHEYETRI_TEST_DATA_DIR) + "/" + name; }
@@ -186,6 +196,23 @@ TEST(HostileYaml, DuplicateKeysAreAnError) {
     expectBytesError(readerNamed("omnidir_yaml"),
                      "%YAML:1.0\n---\ncamera_matrix: [1, 0, 1, 0, 1, 1, 0, 0, 1]\nxi: 0.5\n"
                      "distortion_coefficients: [0, 0, 0, 0]\nxi: 2.0\n", "duplicate key 'xi'");
+}
+
+TEST(HostileYaml, CamodocalDuplicateKeysAreAnError) {
+    std::string y = readAll(fixture("camodocal_mei.yaml"));
+    expectBytesError(readerNamed("camodocal"), y + "model_type: PINHOLE\n", "duplicate key 'model_type'");
+    y.insert(y.find("   k2:"), "   k1: 0.5\n");
+    expectBytesError(readerNamed("camodocal"), y, "duplicate key 'k1' in distortion_parameters");
+}
+
+TEST(HostileText, ColmapHugeNumbersAndNulBytesAreErrors) {
+    const std::string line = "1 PINHOLE 752 480 460 460 376 240\n";
+    expectBytesError(readerNamed("colmap_cameras"), "1 PINHOLE 752 480 1e999 460 376 240\n", "PARAMS[0] '1e999'");
+    expectBytesError(readerNamed("colmap_cameras"), "99999999999999999999 PINHOLE 752 480 460 460 376 240\n", "CAMERA_ID");
+    expectBytesError(readerNamed("colmap_cameras"), "1 PINHOLE 752 9999999999 460 460 376 240\n", "WIDTH and HEIGHT");
+    expectBytesError(readerNamed("colmap_cameras"), line + std::string("2 PINHOLE\0 752", 14), "NUL bytes");
+    // The dispatcher on a COLMAP file with a hostile line reports the COLMAP reader's error.
+    expectBytesError(readerNamed("read_cameras"), line + "2 PINHOLE 752 480 460 460 376 .nan\n", "PARAMS[3]");
 }
 
 TEST(HostileJson, DuplicateKeysAreAnError) {

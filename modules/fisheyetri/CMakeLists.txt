@@ -30,9 +30,16 @@ set(FISHEYETRI_SOURCES
   src/relaxation/monomials.cpp
   src/relaxation/moment_relaxation.cpp
   src/calibration_io.cpp
+  src/io/file_checks.cpp
+  src/io/yaml_util.cpp
+  src/io/kalibr.cpp
+  src/io/basalt.cpp
+  src/io/colmap_cameras.cpp
+  src/io/camodocal.cpp
+  src/io/read_cameras.cpp
 )
 
-# Calibration file readers (src/calibration_io.cpp): Kalibr YAML and basalt JSON.
+# Calibration file readers (src/io/): Kalibr and camodocal YAML (yaml-cpp), basalt JSON (nlohmann-json).
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 

@@ -5,13 +5,15 @@
 
     fisheyetri triangulate --cameras rig.yaml --observations obs.csv --out points.ply
         [--format ply|csv|colmap] [--csv per_point.csv] [--method auto|sdp|local|algebraic]
-        [--threads N] [--camera-format auto|omnidir|kalibr|basalt] [--progress|--no-progress] [--quiet]
+        [--threads N] [--camera-format auto|omnidir|kalibr|basalt|colmap|camodocal] [--progress|--no-progress] [--quiet]
     fisheyetri cameras rig.yaml [--camera-format ...]
 
 ``--cameras``: a cv::omnidir FileStorage calibration (.xml/.yml/.yaml/.json with camera_matrix,
-distortion_coefficients, xi and per-view extrinsics), a Kalibr camchain YAML (cam0, cam1, ...) or
-a basalt calibration JSON (value0); detected from the extension and the content unless
-``--camera-format`` says. ``--observations``: CSV with header ``point_id,camera_id,u,v`` where
+distortion_coefficients, xi and per-view extrinsics), a Kalibr camchain YAML (cam0, cam1, ...), a
+basalt calibration JSON (value0), a COLMAP cameras.txt or a camodocal (VINS) camera YAML, with
+every lens model these formats hold; detected from the content (``detectCalibrationFormat``)
+unless ``--camera-format`` says. ``fisheyetri cameras`` prints each camera's model, parameters and
+largest ray angle. ``--observations``: CSV with header ``point_id,camera_id,u,v`` where
 camera_id is the 0-based index of the camera in the rig.
 
 Exit codes: 0 success, 1 bad input (a one-line message on stderr, no output written), 2 usage
@@ -41,7 +43,7 @@ from . import io as ftio
 from .io import InputError
 
 PROG = "fisheyetri"
-CAMERA_FORMATS = ("auto", "omnidir", "kalibr", "basalt")
+CAMERA_FORMATS = ("auto", "omnidir", "kalibr", "basalt", "colmap", "camodocal")
 OUTPUT_FORMATS = ("ply", "csv", "colmap")
 METHODS = ("auto", "sdp", "local", "algebraic")
 CHUNK = 64  # tracks per triangulatePoints() call: the progress granularity and the unit of work per thread
@@ -51,16 +53,14 @@ CHUNK = 64  # tracks per triangulatePoints() call: the progress granularity and 
 
 
 def detect_camera_format(path: str) -> str:
-    """'omnidir', 'kalibr' or 'basalt' from the extension and the first bytes of the file."""
-    ext = os.path.splitext(path)[1].lower()
+    """The format of a calibration file: a JSON one here (for messages that say what is wrong with
+    it), any other through the C++ dispatcher ``detectCalibrationFormat``."""
     try:
         with open(path, "rb") as f:
             head = f.read(65536).decode("utf-8", errors="replace")
     except OSError as e:
         raise InputError(f"{path}: cannot open: {e.strerror}") from None
-    if ext in (".xml", ".gz") or head.lstrip().startswith("<?xml") or "<opencv_storage>" in head:
-        return "omnidir"
-    if ext == ".json" or head.lstrip().startswith("{"):
+    if head.lstrip().startswith("{"):
         # By key, not by parsing: cv::FileStorage's JSON may carry // comments (not strict JSON).
         if re.search(r'"value0"\s*:', head):
             return "basalt"
@@ -72,13 +72,11 @@ def detect_camera_format(path: str) -> str:
         except ValueError as e:
             raise InputError(f"{path}: not valid JSON ({e})") from None
         raise InputError(f"{path}: JSON without 'value0' (basalt) or 'camera_matrix' (cv::omnidir); use --camera-format")
-    if head.startswith("%YAML") or re.search(r"^camera_matrix\s*:", head, re.M):
-        return "omnidir"
-    if re.search(r"^cam\d+\s*:", head, re.M):
-        return "kalibr"
-    raise InputError(
-        f"{path}: cannot tell the calibration format (no camera_matrix, cam0 or value0); use --camera-format"
-    )
+    try:
+        return str(ft.detectCalibrationFormat(path))
+    except ft.error as e:
+        msg = (getattr(e, "err", "") or str(e)).strip().replace("\n", " ")
+        raise InputError(msg + "; use --camera-format") from None
 
 
 def read_cameras(path: str, fmt: str = "auto") -> Tuple[List[ft.Camera], str]:
@@ -93,6 +91,8 @@ def read_cameras(path: str, fmt: str = "auto") -> Tuple[List[ft.Camera], str]:
         "omnidir": ft.readOmnidirCalibration,
         "kalibr": ft.readKalibrCamchain,
         "basalt": ft.readBasaltCalibration,
+        "colmap": lambda p: list(ft.readColmapCameras(p).values()),
+        "camodocal": lambda p: [ft.readCamodocalCamera(p)],
     }
     try:
         cams = readers[fmt](path)
@@ -303,23 +303,30 @@ def cmd_triangulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def camera_line(c: ft.Camera) -> str:
+    """One camera: model, parameters by name, image size, centre and largest ray angle."""
+    names = ft.modelParamNames(c.model)
+    params = " ".join(f"{n} {v:.6g}" for n, v in zip(names, c.params))
+    skew = f" skew {c.K[0, 1]:.4g}" if c.model == "UNIFIED" and c.K[0, 1] != 0 else ""
+    size = f"{c.imageSize[0]}x{c.imageSize[1]}" if c.imageSize[0] > 0 else "unknown"
+    return (
+        f"{c.model} {params}{skew} size {size} centre [{', '.join(f'{x:.6g}' for x in c.center)}] "
+        f"max ray angle {np.degrees(c.maxRayAngle()):.1f} deg"
+    )
+
+
 def cmd_cameras(args: argparse.Namespace) -> int:
     cameras, fmt = read_cameras(args.path, args.camera_format)
     print(f"{args.path}: {len(cameras)} camera(s), read as {fmt}")
     for i, c in enumerate(cameras):
-        K = c.K
-        print(
-            f"  {i}: fx {K[0, 0]:.6g} fy {K[1, 1]:.6g} skew {K[0, 1]:.4g} cx {K[0, 2]:.6g} cy {K[1, 2]:.6g} "
-            f"xi {c.xi:.6g} D [{', '.join(f'{d:.4g}' for d in c.D)}] size {c.imageSize[0]}x{c.imageSize[1]} "
-            f"centre [{', '.join(f'{x:.6g}' for x in c.center)}] max ray angle {np.degrees(c.maxRayAngle()):.1f} deg"
-        )
+        print(f"  {i}: {camera_line(c)}")
     return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog=PROG,
-        description="Certified triangulation in calibrated unified-model (fisheye, catadioptric) camera rigs.",
+        description="Certified triangulation in calibrated camera rigs of any central lens model (fisheye, catadioptric, ...).",
     )
     p.add_argument("--version", action="version", version=f"{PROG} {ft.__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
@@ -332,9 +339,10 @@ def build_parser() -> argparse.ArgumentParser:
         "of a calibration file, and writes the points (PLY, CSV or COLMAP points3D.txt).",
     )
     t.add_argument("--cameras", required=True, metavar="FILE",
-                   help="calibration: cv::omnidir FileStorage (.xml/.yml/.json), Kalibr camchain (.yaml) or basalt (.json)")
+                   help="calibration: cv::omnidir FileStorage (.xml/.yml/.json), Kalibr camchain (.yaml), basalt (.json), "
+                   "COLMAP cameras.txt or camodocal (.yaml)")
     t.add_argument("--camera-format", choices=CAMERA_FORMATS, default="auto",
-                   help="format of --cameras (default: detected from the extension and content)")
+                   help="format of --cameras (default: detected from the content)")
     t.add_argument("--observations", required=True, metavar="CSV",
                    help="CSV with header point_id,camera_id,u,v (camera_id: 0-based index in the rig)")
     t.add_argument("--out", required=True, metavar="FILE", help="output file")
@@ -354,7 +362,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.set_defaults(func=cmd_triangulate)
 
     c = sub.add_parser("cameras", help="print the cameras of a calibration file",
-                       description="Reads a calibration file as triangulate does and prints its cameras.")
+                       description="Reads a calibration file as triangulate does and prints each camera's model, "
+                       "parameters, image size, centre and largest ray angle.")
     c.add_argument("path", metavar="FILE")
     c.add_argument("--camera-format", choices=CAMERA_FORMATS, default="auto")
     c.set_defaults(func=cmd_cameras)

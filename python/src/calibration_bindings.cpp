@@ -1,8 +1,10 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
-// Bindings of calibration_io.hpp: the cv::omnidir FileStorage reader and writer, the Kalibr
-// camchain readers and the basalt JSON reader. Paths are str or os.PathLike; the C++ readers'
+// Bindings of calibration_io.hpp: the cv::omnidir FileStorage reader and writer, the Kalibr,
+// basalt, COLMAP and camodocal readers, and the dispatcher readCameras. Paths are str or os.PathLike; the C++ readers'
 // cv::Exception (missing file, missing key, a model that does not map exactly) becomes
 // fisheyetri.error with the C++ message unchanged.
+#include <map>
+
 #include "convert.hpp"
 
 #include "opencv2/fisheyetri/calibration_io.hpp"
@@ -73,12 +75,14 @@ void bindCalibration(py::module_& m) {
         },
         py::arg("path"),
         "readKalibrCamchain(path: PathLike) -> list[Camera]\n\n"
-        "Reads a Kalibr camchain YAML (cam0, cam1, ... in order). camera_model 'omni'\n"
-        "(intrinsics [xi, fu, fv, pu, pv]) or 'pinhole' ([fu, fv, pu, pv], xi = 0); distortion_model\n"
-        "'radtan' ([k1, k2, r1, r2]) or 'none'; optional resolution [width, height]; T_cn_cnm1 for\n"
-        "N > 0 (maps points of camera N-1 to camera N). Camera 0 is the world frame.\n\n"
+        "Reads a Kalibr camchain YAML (cam0, cam1, ... in order). Kalibr's models: pinhole-radtan\n"
+        "(MODEL_OPENCV), pinhole-equidistant (MODEL_OPENCV_FISHEYE), pinhole-fov (MODEL_FOV), pinhole-none\n"
+        "(MODEL_PINHOLE), omni-radtan and omni-none (MODEL_UNIFIED), ds-none (MODEL_DOUBLE_SPHERE),\n"
+        "eucm-none (MODEL_EUCM), with Kalibr's intrinsics orders (ds: [xi, alpha, fu, fv, pu, pv], eucm:\n"
+        "[alpha, beta, fu, fv, pu, pv], omni: [xi, fu, fv, pu, pv]); optional resolution [width, height];\n"
+        "T_cn_cnm1 for N > 0 (maps points of camera N-1 to camera N). Camera 0 is the world frame.\n\n"
         "Raises fisheyetri.error naming the file, the camera and the key on a missing file or key, and\n"
-        "on a camera or distortion model that does not map exactly to the unified model.");
+        "on another camera or distortion model.");
 
     m.def(
         "readKalibrCamera",
@@ -103,10 +107,83 @@ void bindCalibration(py::module_& m) {
         py::arg("path"),
         "readBasaltCalibration(path: PathLike) -> list[Camera]\n\n"
         "Reads a basalt calibration JSON (value0.intrinsics, value0.T_imu_cam, value0.resolution);\n"
-        "the world frame is the IMU. Only models that map exactly to the unified model are accepted:\n"
-        "'ucm', 'eucm' with beta = 1, 'ds' with alpha = 0, 'pinhole'.\n\n"
-        "Raises fisheyetri.error naming the camera, the model and the offending parameter otherwise,\n"
-        "and on a missing file or key.");
+        "the world frame is the IMU. camera_type 'pinhole', 'ucm', 'eucm', 'ds', 'kb4' (MODEL_OPENCV_FISHEYE)\n"
+        "and 'fov' read as their models.\n\n"
+        "Raises fisheyetri.error naming the file and the key on another type, a missing file or key, or\n"
+        "an invalid parameter.");
+
+    m.def(
+        "readColmapCameras",
+        [](py::handle path) {
+            const std::string p = pathOf(path, "readColmapCameras", "path");
+            std::map<int64, ft::Camera> cams;
+            {
+                py::gil_scoped_release release;
+                cams = ft::readColmapCameras(p);
+            }
+            py::dict out;
+            for (const auto& kv : cams) out[py::int_(kv.first)] = py::cast(kv.second);
+            return out;
+        },
+        py::arg("path"),
+        "readColmapCameras(path: PathLike) -> dict[int, Camera]\n\n"
+        "Reads COLMAP's cameras.txt (CAMERA_ID MODEL WIDTH HEIGHT PARAMS[] per line): the cameras by\n"
+        "camera_id, in ascending order, with the identity pose. Every COLMAP model with an exact\n"
+        "counterpart (SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV, OPENCV_FISHEYE, FULL_OPENCV,\n"
+        "FOV, SIMPLE_RADIAL_FISHEYE, RADIAL_FISHEYE, SIMPLE_FISHEYE, FISHEYE, EUCM, EQUIRECTANGULAR).\n"
+        "COLMAP's pixel centres sit at half-integers: cx and cy are moved by -0.5, and COLMAP's\n"
+        "observations must move the same way (colmapToOpenCVPixels).\n\n"
+        "Raises fisheyetri.error naming the file, the line and the field.");
+
+    m.def(
+        "colmapToOpenCVPixels",
+        [](py::handle points) {
+            const cv::Mat uv = pointsMat(points, 2, "colmapToOpenCVPixels", "colmapPoints");
+            cv::Mat out;
+            ft::colmapToOpenCVPixels(uv, out);
+            return doubleArray({uv.rows, 2}, uv.rows > 0 ? out.ptr<double>() : nullptr);
+        },
+        py::arg("colmapPoints"),
+        "colmapToOpenCVPixels(colmapPoints: ArrayLike) -> NDArray[float64]\n\n"
+        "COLMAP pixels (centres at half-integers) in fisheyetri's convention (centres at integers):\n"
+        "colmapPoints - 0.5, as an (N, 2) float64 array. colmapPoints: (N, 2) or (N, 1, 2).");
+
+    m.def(
+        "readCamodocalCamera",
+        [](py::handle path) {
+            const std::string p = pathOf(path, "readCamodocalCamera", "path");
+            py::gil_scoped_release release;
+            return ft::readCamodocalCamera(p);
+        },
+        py::arg("path"),
+        "readCamodocalCamera(path: PathLike) -> Camera\n\n"
+        "Reads a camodocal camera YAML (VINS-Mono, VINS-Fusion) with the identity pose: model_type MEI\n"
+        "(MODEL_UNIFIED: gamma1 gamma2 u0 v0, xi, k1 k2 p1 p2), KANNALA_BRANDT (MODEL_OPENCV_FISHEYE: mu mv\n"
+        "u0 v0, k2 k3 k4 k5) or PINHOLE (MODEL_OPENCV). Raises fisheyetri.error naming the file and the key.");
+
+    m.def(
+        "detectCalibrationFormat",
+        [](py::handle path) {
+            const std::string p = pathOf(path, "detectCalibrationFormat", "path");
+            py::gil_scoped_release release;
+            return std::string(ft::detectCalibrationFormat(p));
+        },
+        py::arg("path"),
+        "detectCalibrationFormat(path: PathLike) -> str\n\n"
+        "The format of a calibration file from its content: 'basalt', 'omnidir', 'kalibr', 'camodocal' or\n"
+        "'colmap' (the rule: calibration_io.hpp). Raises fisheyetri.error when no rule applies.");
+
+    m.def(
+        "readCameras",
+        [](py::handle path) {
+            const std::string p = pathOf(path, "readCameras", "path");
+            py::gil_scoped_release release;
+            return ft::readCameras(p);
+        },
+        py::arg("path"),
+        "readCameras(path: PathLike) -> list[Camera]\n\n"
+        "Reads the cameras of any calibration file: detectCalibrationFormat, then that format's reader\n"
+        "(a COLMAP cameras.txt gives its cameras in camera_id order). Raises fisheyetri.error.");
 }
 
 }  // namespace fisheyetri_py

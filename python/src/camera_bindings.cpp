@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "convert.hpp"
+#include "fields.hpp"
 
 namespace fisheyetri_py {
 
@@ -26,8 +27,68 @@ std::string listOf(const double* v) {
     return s + "]";
 }
 
-Camera makeCamera(py::handle K, py::handle D, py::handle xi, py::handle R, py::handle t, py::handle imageSize) {
+// A model given as a name (case-insensitive) or a MODEL_* constant.
+ft::CameraModel modelOf(py::handle model, const char* where) {
+    if (PyUnicode_Check(model.ptr())) return ft::modelFromString(model.cast<std::string>());
+    if (PyBool_Check(model.ptr()) || !PyLong_Check(model.ptr()))
+        fail(where, "model must be a model name (str) or a MODEL_* constant (int), got " +
+                        std::string(py::str(py::type::of(model).attr("__name__"))));
+    const int code = asInt(model, where, "model");
+    if (code < 0 || code > ft::MODEL_EQUIRECTANGULAR)
+        fail(where, "model " + std::to_string(code) + " is not a MODEL_* constant (0.." +
+                        std::to_string(static_cast<int>(ft::MODEL_EQUIRECTANGULAR)) + ")");
+    return static_cast<ft::CameraModel>(code);
+}
+
+cv::Size sizeOf(py::handle imageSize, const char* where) {
+    cv::Size size;
+    if (!imageSize.is_none()) {
+        if (!py::isinstance<py::sequence>(imageSize) || PyUnicode_Check(imageSize.ptr()) || py::len(imageSize) != 2)
+            fail(where, "imageSize must be (width, height)");
+        py::sequence s = py::reinterpret_borrow<py::sequence>(imageSize);
+        size = cv::Size(asInt(s[0], where, "imageSize[0] (width)"), asInt(s[1], where, "imageSize[1] (height)"));
+    }
+    return size;
+}
+
+cv::Mat rotationOf(py::handle R, const char* where) {
+    cv::Mat Rm;
+    if (!R.is_none()) {
+        DoubleArray a = asDoubleArray(R, where, "R");
+        if (a.ndim() == 2 && a.shape(0) == 3 && a.shape(1) == 3) {
+            Rm = cv::Mat(3, 3, CV_64F);
+            std::memcpy(Rm.ptr<double>(), a.data(), 9 * sizeof(double));
+        } else {
+            Rm = cv::Mat(vectorOf(a, 3, where, "R (a 3x3 rotation or a Rodrigues vector)"), true);
+        }
+    }
+    return Rm;
+}
+
+Camera makeModelCamera(py::handle model, py::handle params, py::handle R, py::handle t, py::handle imageSize) {
     const char* where = "Camera";
+    const ft::CameraModel m = modelOf(model, where);
+    if (params.is_none()) fail(where, "params is required with model (the " + std::string(ft::modelToString(m)) + " parameters)");
+    DoubleArray a = asDoubleArray(params, where, "params");
+    int nonUnit = 0;
+    for (py::ssize_t d = 0; d < a.ndim(); ++d) nonUnit += a.shape(d) != 1;
+    if (nonUnit > 1) fail(where, "params must be a vector, got shape " + shapeString(a));
+    const std::vector<double> p(a.data(), a.data() + a.size());
+    cv::Mat tm;
+    if (!t.is_none()) tm = cv::Mat(vectorOf(t, 3, where, "t"), true);
+    return Camera(m, p, rotationOf(R, where), tm, sizeOf(imageSize, where));
+}
+
+Camera makeCamera(py::handle K, py::handle D, py::handle xi, py::handle R, py::handle t, py::handle imageSize,
+                  py::handle model, py::handle params) {
+    const char* where = "Camera";
+    if (!model.is_none()) {
+        const bool xiGiven = !(PyFloat_Check(xi.ptr()) && PyFloat_AsDouble(xi.ptr()) == 0.0);
+        if (!K.is_none() || !D.is_none() || xiGiven)
+            fail(where, "give either K, D, xi (the unified model) or model and params, not both");
+        return makeModelCamera(model, params, R, t, imageSize);
+    }
+    if (!params.is_none()) fail(where, "params needs model (a model name or MODEL_* constant)");
     cv::Mat Km = cv::Mat::eye(3, 3, CV_64F);
     if (!K.is_none()) {
         DoubleArray a = asDoubleArray(K, where, "K");
@@ -44,43 +105,39 @@ Camera makeCamera(py::handle K, py::handle D, py::handle xi, py::handle R, py::h
         }
     }
     const double xiValue = asDouble(xi, where, "xi");
-    cv::Mat Rm;
-    if (!R.is_none()) {
-        DoubleArray a = asDoubleArray(R, where, "R");
-        if (a.ndim() == 2 && a.shape(0) == 3 && a.shape(1) == 3) {
-            Rm = cv::Mat(3, 3, CV_64F);
-            std::memcpy(Rm.ptr<double>(), a.data(), 9 * sizeof(double));
-        } else {
-            Rm = cv::Mat(vectorOf(a, 3, where, "R (a 3x3 rotation or a Rodrigues vector)"), true);
-        }
-    }
     cv::Mat tm;
     if (!t.is_none()) tm = cv::Mat(vectorOf(t, 3, where, "t"), true);
-    cv::Size size;
-    if (!imageSize.is_none()) {
-        if (!py::isinstance<py::sequence>(imageSize) || PyUnicode_Check(imageSize.ptr()) || py::len(imageSize) != 2)
-            fail(where, "imageSize must be (width, height)");
-        py::sequence s = py::reinterpret_borrow<py::sequence>(imageSize);
-        size = cv::Size(asInt(s[0], where, "imageSize[0] (width)"), asInt(s[1], where, "imageSize[1] (height)"));
-    }
-    return Camera(Km, Dm, xiValue, Rm, tm, size);
+    return Camera(Km, Dm, xiValue, rotationOf(R, where), tm, sizeOf(imageSize, where));
 }
 
-py::tuple cameraState(const Camera& c) {
-    return py::make_tuple(py::make_tuple(c.K(0, 0), c.K(0, 1), c.K(0, 2), c.K(1, 0), c.K(1, 1), c.K(1, 2), c.K(2, 0),
-                                         c.K(2, 1), c.K(2, 2)),
-                          py::make_tuple(c.D[0], c.D[1], c.D[2], c.D[3]), c.xi,
-                          py::make_tuple(c.R_cam_from_world(0, 0), c.R_cam_from_world(0, 1), c.R_cam_from_world(0, 2),
-                                         c.R_cam_from_world(1, 0), c.R_cam_from_world(1, 1), c.R_cam_from_world(1, 2),
-                                         c.R_cam_from_world(2, 0), c.R_cam_from_world(2, 1), c.R_cam_from_world(2, 2)),
-                          py::make_tuple(c.t_cam_from_world[0], c.t_cam_from_world[1], c.t_cam_from_world[2]),
-                          py::make_tuple(c.imageSize.width, c.imageSize.height));
+py::list pyList(const double* v, int n) {
+    py::list l;
+    for (int i = 0; i < n; ++i) l.append(v[i]);
+    return l;
 }
 
-// The fields are restored bit for bit (no Rodrigues round trip), then validated.
-Camera cameraFromState(const py::tuple& s) {
+// Version 2 (kStateVersion): {"version": 2, "fields": {model, params, skew, R, t, imageSize}}, every
+// model; skew is K(0, 1) of a UNIFIED camera (0 for the others).
+py::object cameraState(const Camera& c) {
+    py::dict fields;
+    const std::vector<double> p = c.params();
+    fields["model"] = std::string(ft::modelToString(c.model()));
+    fields["params"] = pyList(p.data(), static_cast<int>(p.size()));
+    fields["skew"] = c.model() == ft::MODEL_UNIFIED ? c.K(0, 1) : 0.0;
+    fields["R"] = pyList(c.R_cam_from_world.val, 9);
+    fields["t"] = pyList(c.t_cam_from_world.val, 3);
+    fields["imageSize"] = py::make_tuple(c.imageSize.width, c.imageSize.height);
+    py::dict state;
+    state["version"] = kStateVersion;
+    state["fields"] = fields;
+    return std::move(state);
+}
+
+// Version 1 (fisheyetri <= the lens-models issue): the 6-tuple (K, D, xi, R, t, imageSize) of a
+// unified camera. The fields are restored bit for bit (no Rodrigues round trip), then validated.
+Camera cameraFromTupleState(const py::tuple& s) {
     const char* where = "Camera.__setstate__";
-    if (s.size() != 6) fail(where, "state must be a 6-tuple");
+    if (s.size() != 6) fail(where, "a version-1 state must be a 6-tuple");
     Camera c;
     const std::vector<double> K = vectorOf(s[0], 9, where, "K");
     const std::vector<double> D = vectorOf(s[1], 4, where, "D");
@@ -97,13 +154,57 @@ Camera cameraFromState(const py::tuple& s) {
     return c;
 }
 
+Camera cameraFromState(const py::object& state) {
+    const char* where = "Camera.__setstate__";
+    if (py::isinstance<py::tuple>(state)) return cameraFromTupleState(state.cast<py::tuple>());
+    if (!py::isinstance<py::dict>(state)) fail(where, "state must be a dict (version 2) or a 6-tuple (version 1)");
+    const py::dict d = state.cast<py::dict>();
+    if (!d.contains("version") || !d.contains("fields")) fail(where, "state must have the keys 'version' and 'fields'");
+    const int version = asInt(d["version"], where, "version");
+    if (version != kStateVersion)
+        fail(where, "state version " + std::to_string(version) + " is not supported (this fisheyetri reads versions 1 and " +
+                        std::to_string(kStateVersion) + ")");
+    if (!py::isinstance<py::dict>(d["fields"])) fail(where, "state['fields'] must be a dict");
+    const py::dict f = d["fields"].cast<py::dict>();
+    for (const char* key : {"model", "params", "skew", "R", "t", "imageSize"})
+        if (!f.contains(key)) fail(where, std::string("state['fields'] has no '") + key + "'");
+    const ft::CameraModel model = modelOf(f["model"], where);
+    const std::vector<double> R = vectorOf(f["R"], 9, where, "R");
+    const std::vector<double> t = vectorOf(f["t"], 3, where, "t");
+    const cv::Size size = sizeOf(f["imageSize"], where);
+    Camera c;
+    if (model == ft::MODEL_UNIFIED) {
+        const std::vector<double> p = vectorOf(f["params"], 9, where, "params");
+        c.K = cv::Matx33d(p[0], asDouble(f["skew"], where, "skew"), p[2], 0.0, p[1], p[3], 0.0, 0.0, 1.0);
+        c.xi = p[4];
+        c.D = cv::Vec4d(p[5], p[6], p[7], p[8]);
+        for (int i = 0; i < 9; ++i) c.R_cam_from_world.val[i] = R[i];
+        for (int i = 0; i < 3; ++i) c.t_cam_from_world[i] = t[i];
+        c.imageSize = size;
+        c.validate(where);
+        return c;
+    }
+    const DoubleArray pa = asDoubleArray(f["params"], where, "params");
+    const std::vector<double> p(pa.data(), pa.data() + pa.size());
+    return Camera(model, p, cv::Mat(3, 3, CV_64F, const_cast<double*>(R.data())), cv::Mat(t, true), size);
+}
+
 bool sameCamera(const Camera& a, const Camera& b) {
-    return a.K == b.K && a.D == b.D && a.xi == b.xi && a.R_cam_from_world == b.R_cam_from_world &&
+    return a.model() == b.model() && a.params() == b.params() && a.K == b.K && a.D == b.D && a.xi == b.xi && a.R_cam_from_world == b.R_cam_from_world &&
            a.t_cam_from_world == b.t_cam_from_world && a.imageSize == b.imageSize;
 }
 
 std::string cameraRepr(const Camera& c) {
     const cv::Vec3d center = c.center();
+    if (c.model() != ft::MODEL_UNIFIED) {
+        const std::vector<double> p = c.params();
+        std::string s = "fisheyetri.Camera(model='" + std::string(ft::modelToString(c.model())) + "', params=[";
+        for (size_t i = 0; i < p.size(); ++i) s += (i ? ", " : "") + fmt(p[i]);
+        s += "], rvec=" + listOf<3>(c.rvec().val) + ", t=" + listOf<3>(c.t_cam_from_world.val) + ", center=" + listOf<3>(center.val);
+        if (c.imageSize.area() > 0)
+            s += ", imageSize=(" + std::to_string(c.imageSize.width) + ", " + std::to_string(c.imageSize.height) + ")";
+        return s + ")";
+    }
     std::string s = "fisheyetri.Camera(fx=" + fmt(c.K(0, 0)) + ", fy=" + fmt(c.K(1, 1)) + ", skew=" + fmt(c.K(0, 1)) +
                     ", cx=" + fmt(c.K(0, 2)) + ", cy=" + fmt(c.K(1, 2)) + ", D=" + listOf<4>(c.D.val) +
                     ", xi=" + fmt(c.xi) + ", rvec=" + listOf<3>(c.rvec().val) + ", t=" + listOf<3>(c.t_cam_from_world.val) +
@@ -129,26 +230,35 @@ py::object pointsOut(const cv::Mat& values, const cv::Mat& status, py::ssize_t n
 
 void bindCamera(py::module_& m) {
     py::class_<Camera> cls(m, "Camera",
-                       "A calibrated generalized camera: the unified (Mei) model of cv::omnidir plus its pose.\n\n"
+                       "A calibrated central camera: a lens model (the unified (Mei) model of cv::omnidir by default,\n"
+                       "or any MODEL_*: Camera(model=..., params=...)), its parameters and its pose.\n\n"
                        "A world point X goes to the camera frame, X_cam = R @ X + t, to the unit sphere, to the\n"
                        "normalized plane from a centre shifted by xi along the axis, through radial (k1, k2) and\n"
                        "tangential (p1, p2) distortion, and to pixels by K = [[fx, s, cx], [0, fy, cy], [0, 0, 1]].\n"
-                       "xi = 0 is a perspective camera; xi > 1 sees rays beyond 90 degrees off axis.\n\n"
+                       "xi = 0 is a perspective camera; xi > 1 sees rays beyond 90 degrees off axis. For the other\n"
+                       "models K, D and xi are a read-only summary (fx, fy, cx, cy in K; D = 0; xi = 0); params defines them.\n\n"
                        "Cameras are immutable value objects: the attributes return fresh numpy copies.\n"
                        "They compare equal field by field, pickle and copy.");
     cls.def(py::init(&makeCamera), py::arg("K") = py::none(), py::arg("D") = py::none(), py::arg("xi") = 0.0,
-             py::arg("R") = py::none(), py::arg("t") = py::none(), py::arg("imageSize") = py::none(),
+             py::arg("R") = py::none(), py::arg("t") = py::none(), py::arg("imageSize") = py::none(), py::kw_only(),
+             py::arg("model") = py::none(), py::arg("params") = py::none(),
              "Camera(K: ArrayLike | None = None, D: ArrayLike | None = None, xi: float = 0.0, R: ArrayLike | None = None,\n"
-             "       t: ArrayLike | None = None, imageSize: tuple[int, int] | None = None)\n\n"
-             "Builds and validates a camera (argument order K, D, xi as in the C++ API).\n\n"
+             "       t: ArrayLike | None = None, imageSize: tuple[int, int] | None = None, *, model: str | int | None = None,\n"
+             "       params: ArrayLike | None = None)\n\n"
+             "Builds and validates a camera: the unified model from K, D, xi (argument order as in the C++ API),\n"
+             "or any lens model from model and params, e.g. Camera(model=\"DOUBLE_SPHERE\", params=[fx, fy, cx, cy, xi, alpha]).\n\n"
              "K: 3x3 camera matrix [[fx, s, cx], [0, fy, cy], [0, 0, 1]] with fx, fy > 0; None for identity.\n"
              "D: distortion (k1, k2, p1, p2), 4 numbers; None or empty for none.\n"
              "xi: the unified-model mirror parameter, finite and >= 0 (0: perspective).\n"
              "R: rotation world -> camera, a 3x3 rotation matrix or a Rodrigues vector (3,); None for identity.\n"
              "t: translation world -> camera (3,), X_cam = R @ X + t; None for zero.\n"
-             "imageSize: (width, height); pixels outside it lift to LIFT_OUTSIDE_IMAGE. None: unknown.\n\n"
+             "imageSize: (width, height); pixels outside it lift to LIFT_OUTSIDE_IMAGE. None: unknown.\n"
+             "model: a model name, case-insensitive ('DOUBLE_SPHERE', 'opencv_fisheye', ...), or a MODEL_* constant;\n"
+             "    with model, give params and leave K, D, xi unset.\n"
+             "params: the model's parameters in its order (modelParamNames(model); the README's table).\n\n"
              "Raises fisheyetri.error on wrong shapes, non-finite values, xi < 0, fx or fy <= 0, a bottom\n"
-             "row of K other than (0, 0, 1), or an R that is not a rotation.")
+             "row of K other than (0, 0, 1), an R that is not a rotation, an unknown model, or a parameter\n"
+             "count or value the model refuses (the message names the parameter).")
         .def_property_readonly("K", [](const Camera& c) { return matx33Array(c.K); },
                                "K -> ndarray (3, 3) float64: the camera matrix (a copy).")
         .def_property_readonly("D", [](const Camera& c) { return doubleArray({4}, c.D.val); },
@@ -165,10 +275,21 @@ void bindCamera(py::module_& m) {
         .def_property_readonly(
             "imageSize", [](const Camera& c) { return py::make_tuple(c.imageSize.width, c.imageSize.height); },
             "imageSize -> tuple[int, int]: (width, height), (0, 0) when unknown.")
+        .def_property_readonly(
+            "model", [](const Camera& c) { return std::string(ft::modelToString(c.model())); },
+            "model -> str: the lens model's name ('UNIFIED', 'DOUBLE_SPHERE', ...).")
+        .def_property_readonly(
+            "params",
+            [](const Camera& c) {
+                const std::vector<double> p = c.params();
+                return doubleArray({static_cast<py::ssize_t>(p.size())}, p.data());
+            },
+            "params -> ndarray (n,) float64: the model's parameters in its order (UNIFIED: fx fy cx cy xi\n"
+            "k1 k2 p1 p2; a skew in K is not among them) (a copy).")
         .def("maxRayAngle", &Camera::maxRayAngle,
              "maxRayAngle(self) -> float\n\n"
-             "Largest angle (radians) between the optical axis and a ray the model can image:\n"
-             "arccos(-xi) for xi <= 1, arccos(-1/xi) for xi > 1.")
+             "Largest angle (radians) between the optical axis and a ray the model can image (UNIFIED:\n"
+             "arccos(-xi) for xi <= 1, arccos(-1/xi) for xi > 1; the other models: the README's table).")
         .def("__repr__", &cameraRepr)
         .def(
             "__eq__",
@@ -182,6 +303,37 @@ void bindCamera(py::module_& m) {
              },
              py::is_operator(), "__ne__(self, other: object) -> bool")
         .def(py::pickle(&cameraState, &cameraFromState));
+
+    for (int i = 0; i <= ft::MODEL_EQUIRECTANGULAR; ++i)
+        m.attr(("MODEL_" + std::string(ft::modelToString(static_cast<ft::CameraModel>(i)))).c_str()) = i;
+    m.def(
+        "modelToString",
+        [](py::handle model) { return std::string(ft::modelToString(modelOf(model, "modelToString"))); },
+        py::arg("model"),
+        "modelToString(model: int | str) -> str\n\n"
+        "The name of a MODEL_* constant ('DOUBLE_SPHERE'); a name is returned in its canonical form.\n"
+        "Raises fisheyetri.error for an unknown model.");
+    m.def(
+        "modelFromString",
+        [](py::handle name) {
+            if (!PyUnicode_Check(name.ptr())) fail("modelFromString", "name must be a str");
+            return static_cast<int>(ft::modelFromString(name.cast<std::string>()));
+        },
+        py::arg("name"),
+        "modelFromString(name: str) -> int\n\n"
+        "The MODEL_* constant of a model name, case-insensitive. Raises fisheyetri.error listing the known\n"
+        "names otherwise.");
+    m.def(
+        "modelParamNames",
+        [](py::handle model) {
+            std::vector<std::string> names;
+            for (const cv::String& n : ft::modelParamNames(modelOf(model, "modelParamNames"))) names.emplace_back(n);
+            return names;
+        },
+        py::arg("model"),
+        "modelParamNames(model: int | str) -> list[str]\n\n"
+        "The names of the model's parameters, in order (['fx', 'fy', 'cx', 'cy', 'xi', 'alpha'] for\n"
+        "DOUBLE_SPHERE).");
     cls.attr("__hash__") = py::none();
 
     m.def(

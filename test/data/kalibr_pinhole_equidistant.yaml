@@ -1,4 +1,4 @@
-# fisheyetri test fixture: a Kalibr camera whose distortion model does not map to cv::omnidir's.
+# fisheyetri test fixture: a Kalibr pinhole camera with equidistant distortion (MODEL_OPENCV_FISHEYE).
 cam0:
   camera_model: pinhole
   intrinsics: [461.487, 460.629, 356.557, 289.161]

@@ -68,5 +68,28 @@ void fuzzKalibrCamera(const uint8_t* d, size_t n) {
                  ".yaml", d, n);
 }
 void fuzzBasalt(const uint8_t* d, size_t n) { readerTarget(ft::readBasaltCalibration, ".json", d, n); }
+void fuzzColmapCameras(const uint8_t* d, size_t n) {
+    readerTarget(
+        [](const std::string& p) {
+            std::vector<ft::Camera> cams;
+            for (const auto& kv : ft::readColmapCameras(p)) cams.push_back(kv.second);
+            return cams;
+        },
+        ".txt", d, n);
+}
+void fuzzCamodocal(const uint8_t* d, size_t n) {
+    readerTarget([](const std::string& p) { return std::vector<ft::Camera>{ft::readCamodocalCamera(p)}; }, ".yaml", d, n);
+}
+// The dispatcher picks a reader from the content (the seeds are one file of each format). Inputs it
+// routes to readOmnidirCalibration are left to the omnidir_* targets, whose cv::FileStorage
+// findings are pending (test/fuzz/pending): here they would only find those again.
+void fuzzReadCameras(const uint8_t* d, size_t n) {
+    readerTarget(
+        [](const std::string& p) {
+            if (ft::detectCalibrationFormat(p) == "omnidir") return std::vector<ft::Camera>{};
+            return ft::readCameras(p);
+        },
+        ".cal", d, n);
+}
 
 }  // namespace fisheyetri_fuzz

@@ -3,7 +3,7 @@
 references ran.
 
 The strongest references are optional packages or a built harness (Clarabel and scipy, the cv2
-contrib module, mypy), and a test whose reference is missing skips. So that a plain ``pytest``
+contrib module, mypy, pycolmap), and a test whose reference is missing skips. So that a plain ``pytest``
 run cannot drop them silently, the run ends with one line per reference: how many of its tests
 passed, failed or skipped (with the first skip reason). With FISHEYETRI_REQUIRE_REFERENCES=1 the
 run fails unless every reference's tests ran.
@@ -22,6 +22,7 @@ REFERENCES = (
     ("Clarabel cross-check of the embedded SDP solver", lambda nodeid: "test_sdp_clarabel.py" in nodeid),
     ("cv2.omnidir / cv2.FileStorage parity", lambda nodeid: "cv2" in nodeid),
     ("mypy stubs and stubtest", lambda nodeid: "test_stub" in nodeid),
+    ("pycolmap (COLMAP's cameras.txt and projections)", lambda nodeid: "pycolmap" in nodeid),
 )
 
 _outcomes = {name: Counter() for name, _ in REFERENCES}

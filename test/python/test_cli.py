@@ -343,6 +343,10 @@ def bad_cases(tmp_path, rig, obs):
         "%YAML:1.0\n---\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
         "   data: [ 400., 0., 320., 0., 400., 240., 0., 0., 1. ]\ndistortion_coefficients: [ 0., 0., 0., 0. ]\nxi: 0.9\n")
     (d / "broken.json").write_text("{ not json")
+    (d / "scaramuzza.yaml").write_text("cam0:\n  camera_model: scaramuzza\n  intrinsics: [1, 2, 3, 4]\n"
+                                       "  distortion_model: none\n")
+    (d / "bal.json").write_text((Path(__file__).resolve().parents[2] / "test" / "data" / "basalt_ucm.json")
+                                .read_text().replace('"ucm"', '"bal"'))
     data = Path(__file__).resolve().parents[2] / "test" / "data"
     return {
         "missing cameras": (["--cameras", d / "nope.yml", "--observations", obs], "no such file"),
@@ -356,9 +360,8 @@ def bad_cases(tmp_path, rig, obs):
         "no observations": (["--cameras", rig, "--observations", d / "header_only.csv"], "no observations"),
         "non-finite pixel": (["--cameras", rig, "--observations", d / "inf.csv"], "not finite"),
         "unknown calibration format": (["--cameras", d / "garbage.yaml", "--observations", obs], "cannot tell"),
-        "kalibr model error": (["--cameras", data / "kalibr_pinhole_equidistant.yaml", "--observations", obs],
-                               "equidistant"),
-        "basalt model error": (["--cameras", data / "basalt_eucm_beta_not1.json", "--observations", obs], "beta"),
+        "kalibr model error": (["--cameras", d / "scaramuzza.yaml", "--observations", obs], "camera_model 'scaramuzza'"),
+        "basalt model error": (["--cameras", d / "bal.json", "--observations", obs], "'bal'"),
         "omnidir missing key": (["--cameras", data / "kalibr_chain3.yaml", "--camera-format", "omnidir",
                                  "--observations", obs], "cannot read the omnidir calibration"),
         "broken json": (["--cameras", d / "broken.json", "--observations", obs], "not valid JSON"),

@@ -2,6 +2,7 @@
 #ifndef OPENCV_FISHEYETRI_CALIBRATION_IO_HPP
 #define OPENCV_FISHEYETRI_CALIBRATION_IO_HPP
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -34,21 +35,31 @@ CV_EXPORTS std::vector<Camera> readOmnidirCalibration(const std::string& path);
  * Writes `camera_matrix`, `distortion_coefficients` (1x4), `xi` (real), `image_width` and
  * `image_height` (when the image size is known), `nFrames` and `extrinsic_parameters` (N x 6, rvec
  * then tvec of every camera). The format follows the extension (.xml, .yml/.yaml, .json).
- * Throws cv::Exception when cameras is empty, when the cameras do not share K, D, xi and image
- * size, or when the file cannot be written.
+ * Throws cv::Exception when cameras is empty, when a camera is not MODEL_UNIFIED (the format holds
+ * K, D and xi only), when the cameras do not share K, D, xi and image size, or when the file
+ * cannot be written.
  */
 CV_EXPORTS void writeOmnidirCalibration(const std::string& path, const std::vector<Camera>& cameras);
 
 /** @brief Reads a Kalibr camchain YAML (`cam0`, `cam1`, ... in order) into cameras.
  *
- * Each `camN` needs `camera_model` (`omni`: `intrinsics: [xi, fu, fv, pu, pv]`; `pinhole`:
- * `[fu, fv, pu, pv]`, i.e. xi = 0, which is the same model exactly), `distortion_model`
- * (`radtan`: `distortion_coeffs: [k1, k2, r1, r2]` = cv::omnidir's (k1, k2, p1, p2); or `none`),
- * optional `resolution: [width, height]`, and for N > 0 `T_cn_cnm1` (4x4, maps points of camera
- * N-1 to camera N). The chain is composed so that camera 0 is the world frame:
- * T_cN_world = T_cn_cnm1(N) * T_c(N-1)_world. Other camera or distortion models (e.g. `eucm`,
- * `ds`, `equidistant`, `fov`) raise a cv::Exception saying so; so do a missing file or key.
- * Parsed with yaml-cpp.
+ * Each `camN` needs `camera_model`, `intrinsics`, `distortion_model`, `distortion_coeffs` (unless
+ * the distortion is `none`), optional `resolution: [width, height]`, and for N > 0 `T_cn_cnm1` (4x4,
+ * maps points of camera N-1 to camera N). Kalibr's pairs map exactly to these models (Kalibr's
+ * intrinsics orders differ from ours):
+ * | camera_model, intrinsics | distortion_model, distortion_coeffs | CameraModel |
+ * |---|---|---|
+ * | `pinhole` [fu fv pu pv] | `radtan` [k1 k2 r1 r2] | MODEL_OPENCV |
+ * | `pinhole` | `equidistant` [k1 k2 k3 k4] | MODEL_OPENCV_FISHEYE |
+ * | `pinhole` | `fov` [w] | MODEL_FOV |
+ * | `pinhole` | `none` | MODEL_PINHOLE |
+ * | `omni` [xi fu fv pu pv] | `radtan` or `none` | MODEL_UNIFIED |
+ * | `ds` [xi alpha fu fv pu pv] | `none` | MODEL_DOUBLE_SPHERE |
+ * | `eucm` [alpha beta fu fv pu pv] | `none` | MODEL_EUCM |
+ *
+ * The chain is composed so that camera 0 is the world frame: T_cN_world = T_cn_cnm1(N) * T_c(N-1)_world.
+ * Other models or pairs, a missing file or key, and invalid values raise a cv::Exception naming the
+ * file and the key. Parsed with yaml-cpp.
  */
 CV_EXPORTS std::vector<Camera> readKalibrCamchain(const std::string& path);
 
@@ -58,19 +69,78 @@ CV_EXPORTS Camera readKalibrCamera(const std::string& path, const std::string& k
 
 /** @brief Reads a basalt calibration JSON (`value0`) into cameras; the world frame is the IMU.
  *
- * `value0.intrinsics[k]` has `camera_type` and `intrinsics`; `value0.T_imu_cam[k]` is
- * (px, py, pz, qx, qy, qz, qw), camera -> IMU (inverted to world -> camera here);
- * `value0.resolution[k]` is [width, height] (optional). Only models that map exactly to the unified
- * model are accepted:
- * - `ucm` (fx, fy, cx, cy, alpha), 0 <= alpha < 1: xi = alpha / (1 - alpha), f_unified = f / (1 - alpha);
- * - `eucm` with beta = 1 (the same as ucm);
- * - `ds` with alpha = 0 and xi >= 0: xi = the DS xi, same fx, fy;
- * - `pinhole` (fx, fy, cx, cy): xi = 0.
- * Anything else raises a cv::Exception naming the camera, model and offending parameter (e.g.
- * "camera 0 is 'ds' with alpha = 0.567; only alpha = 0 maps exactly to the unified model").
- * Parsed with nlohmann-json.
+ * `value0.intrinsics[k]` has `camera_type` and `intrinsics` (named parameters); `value0.T_imu_cam[k]`
+ * is (px, py, pz, qx, qy, qz, qw), camera -> IMU (inverted to world -> camera here);
+ * `value0.resolution[k]` is [width, height] (optional). The camera types:
+ * `pinhole` (fx fy cx cy): MODEL_PINHOLE; `ucm` (+ alpha): MODEL_UCM; `eucm` (+ alpha beta): MODEL_EUCM;
+ * `ds` (+ xi alpha): MODEL_DOUBLE_SPHERE; `kb4` (+ k1 k2 k3 k4): MODEL_OPENCV_FISHEYE; `fov` (+ w):
+ * MODEL_FOV. Another type, a missing key or an invalid value raises a cv::Exception naming the file
+ * and the key (e.g. "value0.intrinsics[0].intrinsics: missing key 'alpha'"). Parsed with nlohmann-json.
  */
 CV_EXPORTS std::vector<Camera> readBasaltCalibration(const std::string& path);
+
+/** @brief Reads COLMAP's `cameras.txt`: one camera per line, `CAMERA_ID MODEL WIDTH HEIGHT PARAMS[]`,
+ * `#` comments.
+ *
+ * COLMAP's models map exactly to ours: SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV,
+ * OPENCV_FISHEYE, FULL_OPENCV, FOV (omega = 0, COLMAP's pinhole limit, gives MODEL_PINHOLE), EUCM
+ * (COLMAP id 16: fx fy cx cy alpha beta) and EQUIRECTANGULAR (w h) to the model of the same name;
+ * SIMPLE_RADIAL_FISHEYE (f cx cy k), RADIAL_FISHEYE (f cx cy k1 k2), SIMPLE_FISHEYE (f cx cy) and
+ * FISHEYE (fx fy cx cy) to MODEL_OPENCV_FISHEYE with the missing coefficients zero. THIN_PRISM_FISHEYE,
+ * RAD_TAN_THIN_PRISM_FISHEYE, SIMPLE_DIVISION and DIVISION are refused (cv::Exception, StsNotImplemented).
+ *
+ * **Pixel convention.** COLMAP puts pixel centres at half-integers (the upper-left pixel's centre is
+ * (0.5, 0.5)), fisheyetri and OpenCV at integers. The cameras returned have cx and cy moved by -0.5,
+ * and COLMAP's observations (images.txt, the database's keypoints) must move the same way, by
+ * colmapToOpenCVPixels; then projections agree with COLMAP's own. EQUIRECTANGULAR has the shift in
+ * its formula (its params are unchanged). WIDTH x HEIGHT is the cameras' imageSize. The poses are
+ * the identity (COLMAP keeps them per image, in images.txt).
+ *
+ * @return the cameras by COLMAP camera_id (ascending). Throws cv::Exception naming the file, the
+ * line and the field on a malformed line, an unknown model, a wrong parameter count, a duplicate
+ * CAMERA_ID or an invalid value, and when the file has no camera line.
+ */
+CV_EXPORTS std::map<int64, Camera> readColmapCameras(const std::string& path);
+
+/** @brief COLMAP pixels to fisheyetri's (OpenCV's) convention: subtracts 0.5 from both coordinates.
+ * @param colmapPoints N pixels in COLMAP's convention: (N, 2) CV_32F/CV_64F, or N two-channel points
+ * (e.g. std::vector<Point2d>).
+ * @param imagePoints output, the same shape and type.
+ */
+CV_EXPORTS void colmapToOpenCVPixels(InputArray colmapPoints, OutputArray imagePoints);
+
+/** @brief Reads a camodocal camera YAML (VINS-Mono, VINS-Fusion; written by cv::FileStorage, the
+ * `%YAML:1.0` header is accepted) with the identity pose.
+ *
+ * `model_type` selects the model, `image_width` and `image_height` give the image size:
+ * - `MEI`: `mirror_parameters` {xi}, `distortion_parameters` {k1 k2 p1 p2}, `projection_parameters`
+ *   {gamma1 gamma2 u0 v0}: MODEL_UNIFIED (fx = gamma1, fy = gamma2, cx = u0, cy = v0);
+ * - `KANNALA_BRANDT`: `projection_parameters` {k2 k3 k4 k5 mu mv u0 v0}: MODEL_OPENCV_FISHEYE with
+ *   (fx fy cx cy k1 k2 k3 k4) = (mu mv u0 v0 k2 k3 k4 k5);
+ * - `PINHOLE`: `distortion_parameters` {k1 k2 p1 p2}, `projection_parameters` {fx fy cx cy}: MODEL_OPENCV.
+ * Another model_type (e.g. SCARAMUZZA), a missing file or key or an invalid value raises a
+ * cv::Exception naming the file and the key. Parsed with yaml-cpp.
+ */
+CV_EXPORTS Camera readCamodocalCamera(const std::string& path);
+
+/** @brief The calibration format of a file, from its content: "basalt", "omnidir", "kalibr",
+ * "camodocal" or "colmap". The rule, on the first 64 KiB:
+ * 1. a name ending in `.gz`: "omnidir" (cv::FileStorage reads it);
+ * 2. JSON (the first non-blank character is `{`): "basalt" if it has the key `"value0"`, else "omnidir";
+ * 3. XML (`<?xml` or `<opencv_storage>`): "omnidir";
+ * 4. a top-level key `model_type:` (at the start of a line): "camodocal"; `camera_matrix:`: "omnidir";
+ *    `cam<digits>:`: "kalibr" (a camchain);
+ * 5. the first line that is not blank or a `#` comment starts with an integer and an upper-case
+ *    word (`1 OPENCV_FISHEYE ...`): "colmap" (cameras.txt).
+ * Otherwise a cv::Exception naming the file; the file checks of every reader apply.
+ */
+CV_EXPORTS String detectCalibrationFormat(const std::string& path);
+
+/** @brief Reads the cameras of any calibration file: detectCalibrationFormat, then that format's
+ * reader (readBasaltCalibration, readOmnidirCalibration, readKalibrCamchain, readCamodocalCamera,
+ * or readColmapCameras with the cameras in camera_id order). Errors are those of the reader.
+ */
+CV_EXPORTS std::vector<Camera> readCameras(const std::string& path);
 
 //! @}
 

@@ -1,0 +1,166 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// COLMAP's cameras.txt: one camera per line, "CAMERA_ID MODEL WIDTH HEIGHT PARAMS[]", '#' comments.
+// COLMAP puts pixel centres at half-integers (the upper-left pixel's centre is (0.5, 0.5)); ours
+// sit at integers, so cx and cy move by -0.5 (EQUIRECTANGULAR's formula has the shift built in).
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "file_checks.hpp"
+#include "opencv2/fisheyetri/calibration_io.hpp"
+
+namespace cv {
+namespace fisheyetri {
+
+namespace {
+
+using io::fail;
+constexpr const char* kWhere = "readColmapCameras";
+
+// A COLMAP model: its parameter count, our model, and where its cx sits (cy follows). The
+// fisheye models without four coefficients are OPENCV_FISHEYE with the missing ones zero
+// (COLMAP's SIMPLE_RADIAL_FISHEYE: theta (1 + k theta^2); RADIAL_FISHEYE: + k2 theta^4;
+// SIMPLE_FISHEYE / FISHEYE: theta), and single-focal ones repeat f.
+struct ColmapModel {
+    const char* name;
+    int count;
+    CameraModel model;
+    int cx;  // index of cx in COLMAP's list; -1: no principal point (EQUIRECTANGULAR)
+};
+const ColmapModel kModels[] = {
+    {"SIMPLE_PINHOLE", 3, MODEL_SIMPLE_PINHOLE, 1},
+    {"PINHOLE", 4, MODEL_PINHOLE, 2},
+    {"SIMPLE_RADIAL", 4, MODEL_SIMPLE_RADIAL, 1},
+    {"RADIAL", 5, MODEL_RADIAL, 1},
+    {"OPENCV", 8, MODEL_OPENCV, 2},
+    {"OPENCV_FISHEYE", 8, MODEL_OPENCV_FISHEYE, 2},
+    {"FULL_OPENCV", 12, MODEL_FULL_OPENCV, 2},
+    {"FOV", 5, MODEL_FOV, 2},
+    {"SIMPLE_RADIAL_FISHEYE", 4, MODEL_OPENCV_FISHEYE, 1},
+    {"RADIAL_FISHEYE", 5, MODEL_OPENCV_FISHEYE, 1},
+    {"SIMPLE_FISHEYE", 3, MODEL_OPENCV_FISHEYE, 1},
+    {"FISHEYE", 4, MODEL_OPENCV_FISHEYE, 2},
+    {"EUCM", 6, MODEL_EUCM, 2},
+    {"EQUIRECTANGULAR", 2, MODEL_EQUIRECTANGULAR, -1},
+};
+// COLMAP models that have no exact counterpart here.
+const char* const kUnsupported[] = {"THIN_PRISM_FISHEYE", "RAD_TAN_THIN_PRISM_FISHEYE", "SIMPLE_DIVISION", "DIVISION"};
+
+// Our parameters from COLMAP's (already shifted by -0.5 at cx, cy).
+std::vector<double> ourParams(const ColmapModel& m, const std::vector<double>& c) {
+    if (m.model != MODEL_OPENCV_FISHEYE || m.count == 8) return c;
+    const bool oneFocal = m.cx == 1;
+    std::vector<double> p = oneFocal ? std::vector<double>{c[0], c[0], c[1], c[2]}
+                                     : std::vector<double>{c[0], c[1], c[2], c[3]};
+    for (size_t i = static_cast<size_t>(m.cx) + 2; i < c.size(); ++i) p.push_back(c[i]);
+    p.resize(8, 0.0);
+    return p;
+}
+
+bool parseNumber(const std::string& s, double* v) {
+    const char* b = s.data();
+    const char* e = b + s.size();
+    if (b != e && *b == '+') ++b;
+    const std::from_chars_result r = std::from_chars(b, e, *v);
+    return r.ec == std::errc() && r.ptr == e;
+}
+
+bool parseInteger(const std::string& s, long long* v) {
+    const std::from_chars_result r = std::from_chars(s.data(), s.data() + s.size(), *v);
+    return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+std::vector<std::string> tokens(const std::string& line) {
+    std::vector<std::string> out;
+    size_t i = 0;
+    while (i < line.size()) {
+        while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+        size_t j = i;
+        while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
+        if (j > i) out.push_back(line.substr(i, j - i));
+        i = j;
+    }
+    return out;
+}
+
+}  // namespace
+
+std::map<int64, Camera> readColmapCameras(const std::string& path) {
+    const std::string text = io::readSmallFile(kWhere, path);
+    if (text.find('\0') != std::string::npos) fail(kWhere, path, "contains NUL bytes (not a cameras.txt)");
+    std::map<int64, Camera> cams;
+    size_t start = 0;
+    for (int lineNo = 1; start < text.size(); ++lineNo) {
+        size_t end = text.find('\n', start);
+        if (end == std::string::npos) end = text.size();
+        const std::vector<std::string> tok = tokens(text.substr(start, end - start));
+        start = end + 1;
+        if (tok.empty() || tok[0][0] == '#') continue;
+        const std::string at = format("line %d", lineNo);
+        if (tok.size() < 4)
+            fail(kWhere, path, at + ": expected CAMERA_ID MODEL WIDTH HEIGHT PARAMS[], got " +
+                                   std::to_string(tok.size()) + " fields");
+        long long id = 0, width = 0, height = 0;
+        if (!parseInteger(tok[0], &id) || id < 0 || id > 0xffffffffLL)
+            fail(kWhere, path, at + ": CAMERA_ID '" + tok[0] + "' is not an integer in [0, 2^32)");
+        const std::string cam = format("%s (camera %lld)", at.c_str(), id);
+        const ColmapModel* m = nullptr;
+        for (const ColmapModel& c : kModels)
+            if (tok[1] == c.name) m = &c;
+        if (!m) {
+            for (const char* u : kUnsupported)
+                if (tok[1] == u)
+                    fail(kWhere, path, cam + ": MODEL '" + tok[1] + "' has no exact counterpart among fisheyetri's models",
+                         Error::StsNotImplemented);
+            fail(kWhere, path, cam + ": MODEL '" + tok[1] + "' is not a COLMAP camera model", Error::StsNotImplemented);
+        }
+        if (!parseInteger(tok[2], &width) || !parseInteger(tok[3], &height) || width < 0 || height < 0 ||
+            width > 1000000 || height > 1000000)
+            fail(kWhere, path, cam + ": WIDTH and HEIGHT must be integers in [0, 1e6]");
+        if (static_cast<int>(tok.size()) - 4 != m->count)
+            fail(kWhere, path,
+                 format("%s: PARAMS: a %s camera has %d parameters, got %d", cam.c_str(), m->name, m->count,
+                        static_cast<int>(tok.size()) - 4));
+        std::vector<double> c(m->count);
+        for (int i = 0; i < m->count; ++i)
+            if (!parseNumber(tok[4 + i], &c[i]) || !std::isfinite(c[i]))
+                fail(kWhere, path, format("%s: PARAMS[%d] '%s' is not a finite number", cam.c_str(), i, tok[4 + i].c_str()));
+        if (m->cx >= 0) c[m->cx] -= 0.5, c[m->cx + 1] -= 0.5;
+        CameraModel model = m->model;
+        std::vector<double> p = ourParams(*m, c);
+        if (model == MODEL_FOV && p[4] == 0.0) {  // COLMAP's FOV at omega = 0 is its limit, the pinhole
+            model = MODEL_PINHOLE;
+            p.resize(4);
+        }
+        if (cams.count(id)) fail(kWhere, path, cam + ": CAMERA_ID " + tok[0] + " occurs twice");
+        try {
+            cams.emplace(id, Camera(model, p, noArray(), noArray(), Size(static_cast<int>(width), static_cast<int>(height))));
+        } catch (const cv::Exception& e) {
+            fail(kWhere, path, cam + ": invalid camera: " + e.err, Error::StsBadArg);
+        }
+    }
+    if (cams.empty()) fail(kWhere, path, "has no camera line (CAMERA_ID MODEL WIDTH HEIGHT PARAMS[])");
+    return cams;
+}
+
+void colmapToOpenCVPixels(InputArray colmapPoints, OutputArray imagePoints) {
+    Mat src = colmapPoints.getMat();
+    if (src.empty()) {
+        imagePoints.release();
+        return;
+    }
+    if (src.depth() != CV_32F && src.depth() != CV_64F)
+        CV_Error(Error::StsBadArg, "colmapToOpenCVPixels: colmapPoints must be CV_32F or CV_64F");
+    const bool rows2 = src.channels() == 1 && src.dims == 2 && src.cols == 2;
+    const bool chan2 = src.channels() == 2 && (src.rows == 1 || src.cols == 1);
+    if (!rows2 && !chan2)
+        CV_Error(Error::StsBadArg, "colmapToOpenCVPixels: colmapPoints must be (N, 2) or N two-channel points");
+    Mat dst;
+    src.convertTo(dst, src.depth(), 1.0, -0.5);
+    dst.copyTo(imagePoints);
+}
+
+}  // namespace fisheyetri
+}  // namespace cv

@@ -1,0 +1,100 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// readCameras: the calibration format of a file from its content (the rule is documented in
+// calibration_io.hpp), then that format's reader. Plain scans, no regular expressions (libstdc++'s
+// recurse per character and overflow the stack on long hostile lines).
+#include <cctype>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "file_checks.hpp"
+#include "opencv2/fisheyetri/calibration_io.hpp"
+
+namespace cv {
+namespace fisheyetri {
+
+namespace {
+
+std::vector<std::string> linesOf(const std::string& text) {
+    std::vector<std::string> lines;
+    size_t start = 0;
+    while (start < text.size()) {
+        size_t end = text.find('\n', start);
+        if (end == std::string::npos) end = text.size();
+        lines.push_back(text.substr(start, end - start));
+        start = end + 1;
+    }
+    return lines;
+}
+
+// The line is "<key>" + optional blanks + ':' (at column 0, a top-level YAML key). With
+// digits = true, key is a prefix followed by one or more digits (cam0, cam12).
+bool isTopLevelKey(const std::string& line, const std::string& key, bool digits = false) {
+    if (line.compare(0, key.size(), key) != 0) return false;
+    size_t i = key.size();
+    if (digits) {
+        const size_t d = i;
+        while (i < line.size() && std::isdigit(static_cast<unsigned char>(line[i]))) ++i;
+        if (i == d) return false;
+    }
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    return i < line.size() && line[i] == ':';
+}
+
+// "<integer> <UPPER_CASE_WORD> ..." (a COLMAP cameras.txt line).
+bool isColmapLine(const std::string& line) {
+    size_t i = line.find_first_not_of(" \t");
+    const size_t d = i;
+    while (i < line.size() && std::isdigit(static_cast<unsigned char>(line[i]))) ++i;
+    if (i == d || i >= line.size() || (line[i] != ' ' && line[i] != '\t')) return false;
+    i = line.find_first_not_of(" \t", i);
+    const size_t w = i;
+    while (i < line.size() && (std::isupper(static_cast<unsigned char>(line[i])) || line[i] == '_')) ++i;
+    return i > w && w != std::string::npos && (i == line.size() || line[i] == ' ' || line[i] == '\t' || line[i] == '\r');
+}
+
+}  // namespace
+
+String detectCalibrationFormat(const std::string& path) {
+    const char* where = "readCameras";
+    const std::string text = io::readSmallFile(where, path);
+    if (path.size() >= 3 && path.compare(path.size() - 3, 3, ".gz") == 0) return "omnidir";
+    // Only the head decides: a calibration states its kind in its first keys.
+    const std::string head = text.substr(0, 65536);
+    const size_t first = head.find_first_not_of(" \t\r\n");
+    if (first == std::string::npos) io::fail(where, path, "is empty");
+    if (head[first] == '{') return head.find("\"value0\"") != std::string::npos ? "basalt" : "omnidir";
+    if (head.compare(first, 5, "<?xml") == 0 || head.find("<opencv_storage>") != std::string::npos) return "omnidir";
+    const std::vector<std::string> lines = linesOf(head);
+    for (const char* key : {"model_type", "camera_matrix"})
+        for (const std::string& line : lines)
+            if (isTopLevelKey(line, key)) return key[0] == 'm' ? "camodocal" : "omnidir";
+    for (const std::string& line : lines)
+        if (isTopLevelKey(line, "cam", true)) return "kalibr";
+    for (const std::string& line : lines) {
+        const size_t c = line.find_first_not_of(" \t\r");
+        if (c == std::string::npos || line[c] == '#') continue;
+        if (isColmapLine(line)) return "colmap";
+        break;
+    }
+    io::fail(where, path,
+             "cannot tell the calibration format (no 'value0' for basalt, 'camera_matrix' for cv::omnidir, 'cam0' "
+             "for Kalibr, 'model_type' for camodocal, nor a COLMAP cameras.txt line 'CAMERA_ID MODEL WIDTH HEIGHT "
+             "PARAMS[]')");
+}
+
+std::vector<Camera> readCameras(const std::string& path) {
+    const String format = detectCalibrationFormat(path);
+    if (format == "basalt") return readBasaltCalibration(path);
+    if (format == "kalibr") return readKalibrCamchain(path);
+    if (format == "camodocal") return {readCamodocalCamera(path)};
+    if (format == "colmap") {
+        std::vector<Camera> cams;
+        for (const auto& kv : readColmapCameras(path)) cams.push_back(kv.second);
+        return cams;
+    }
+    return readOmnidirCalibration(path);
+}
+
+}  // namespace fisheyetri
+}  // namespace cv
