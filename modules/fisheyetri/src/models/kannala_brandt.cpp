@@ -53,14 +53,18 @@ bool inValidRegion(const Params& p, const Eigen::Vector3d& X_cam) {
 }
 
 int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel) {
-    if (!inValidRegion(p, X_cam)) return LIFT_OUTSIDE_MODEL;
+    // inValidRegion's test, keeping its theta for the projection: one atan2 per point, not two
+    // (the atan2 is most of a projection's time; METHOD_AUTO projects every view once).
     const double r = std::sqrt(X_cam.x() * X_cam.x() + X_cam.y() * X_cam.y());
+    if (!std::isfinite(r) || !std::isfinite(X_cam.z()) || (r == 0.0 && !(X_cam.z() > 0.0))) return LIFT_OUTSIDE_MODEL;
+    const double theta = std::atan2(r, X_cam.z());
+    if (!(theta < p.thetaMax)) return LIFT_OUTSIDE_MODEL;
     if (r == 0.0) {
         *pixel = p.f.toPixel(0.0, 0.0);
         return LIFT_OK;
     }
     const double k[4] = {p.k1, p.k2, p.k3, p.k4};
-    const double scale = distortedAngle(k, std::atan2(r, X_cam.z())) / r;
+    const double scale = distortedAngle(k, theta) / r;
     *pixel = p.f.toPixel(scale * X_cam.x(), scale * X_cam.y());
     return LIFT_OK;
 }
