@@ -467,3 +467,42 @@ def test_the_installed_console_script_runs(rig_files, tmp_path):
     assert r.returncode == 0 and ft.__version__ in r.stdout
     if script is None:
         pytest.skip("the console script is not installed (package not installed by pip); ran python -m fisheyetri.cli")
+
+
+def test_cameras_command_prints_each_cameras_model_parameters_and_largest_ray_angle(capsys):
+    data = Path(__file__).resolve().parents[2] / "test" / "data"
+    rc, out, err = run(["cameras", data / "kalibr_ds_rig.yaml"], capsys)
+    assert rc == 0, err
+    assert "2 camera(s), read as kalibr" in out
+    assert "0: DOUBLE_SPHERE fx 158.29 fy 158.27 cx 254.96 cy 256.89 xi -0.172 alpha 0.593 size 512x512" in out
+    angle = math.degrees(ft.readKalibrCamchain(data / "kalibr_ds_rig.yaml")[0].maxRayAngle())
+    assert f"max ray angle {angle:.1f} deg" in out
+    for path, fmt, first in [
+        (data / "colmap_cameras.txt", "colmap", "0: OPENCV_FISHEYE fx 286.6 fy 286.46 cx 422.28 cy 395.22 k1 -0.0068"),
+        (data / "camodocal_mei.yaml", "camodocal", "0: UNIFIED fx 820.5 fy 818.25 cx 376 cy 240.5 xi 0.75 k1 -0.3"),
+        (data / "basalt_kb4.json", "basalt", "0: OPENCV_FISHEYE fx 286.6"),
+    ]:
+        for camera_format in ("auto", fmt):
+            rc, out, err = run(["cameras", path, "--camera-format", camera_format], capsys)
+            assert rc == 0, err
+            assert f"read as {fmt}" in out and first in out, out
+
+
+def test_triangulate_reads_a_kalibr_double_sphere_rig(tmp_path, capsys):
+    data = Path(__file__).resolve().parents[2] / "test" / "data"
+    rig = ft.readKalibrCamchain(data / "kalibr_ds_rig.yaml")
+    X = np.array([[0.4, -0.3, 1.2], [-1.06, 1.06, -0.26], [0.1, 0.2, 3.0]])
+    obs = tmp_path / "obs.csv"
+    with open(obs, "w") as f:
+        f.write("point_id,camera_id,u,v\n")
+        for v, cam in enumerate(rig):
+            for p, uv in enumerate(ft.projectPoints(X, cam)):
+                f.write(f"{p},{v},{float(uv[0])!r},{float(uv[1])!r}\n")
+    out = tmp_path / "points.csv"
+    rc, stdout, err = run(["triangulate", "--cameras", data / "kalibr_ds_rig.yaml", "--observations", obs,
+                           "--out", out, "--no-progress"], capsys)
+    assert rc == 0, err
+    assert "exact (certified globally optimal): 3 of 3" in stdout
+    rows = list(csv.DictReader(open(out)))
+    got = np.array([[float(r["x"]), float(r["y"]), float(r["z"])] for r in rows])
+    np.testing.assert_allclose(got, X, atol=1e-6)

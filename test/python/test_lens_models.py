@@ -35,7 +35,7 @@ MODELS = {
 
 
 def model_camera(name, **kw):
-    return ft.Camera(model=name, params=MODELS[name], R=[0.1, -0.2, 0.3], t=[1.0, 2.0, -0.5], **kw)
+    return ft.Camera(model=name, params=MODELS[name.upper()], R=[0.1, -0.2, 0.3], t=[1.0, 2.0, -0.5], **kw)
 
 
 @pytest.mark.parametrize("name", sorted(MODELS))
@@ -70,7 +70,7 @@ def test_classic_unified_constructor_is_unchanged_and_matches_the_model_form():
 
 
 def test_model_camera_misuse_raises_error_naming_the_argument():
-    with pytest.raises(ft.error, match="unknown camera model 'STEREO'.*DOUBLE_SPHERE"):
+    with pytest.raises(ft.error, match="unknown camera model 'stereo'; known models: .*DOUBLE_SPHERE"):
         ft.Camera(model="stereo", params=[1, 2, 3])
     with pytest.raises(ft.error, match="DOUBLE_SPHERE camera takes 6 parameters"):
         ft.Camera(model="DOUBLE_SPHERE", params=[1, 2, 3])
@@ -113,13 +113,14 @@ class _OldPickle:
 def test_version_1_tuple_pickles_still_load_bit_for_bit(fisheye):
     K = tuple(fisheye.K.ravel())
     state = (K, tuple(fisheye.D), fisheye.xi, tuple(fisheye.R.ravel()), tuple(fisheye.t), (1280, 960))
-    back = pickle.loads(pickle.dumps(_OldPickle(state)))
+    # Protocol 1 pickles the reduce call as it is (protocol 2+ would insist on the stand-in's class).
+    back = pickle.loads(pickle.dumps(_OldPickle(state), protocol=1))
     assert isinstance(back, ft.Camera) and back.model == "UNIFIED"
     np.testing.assert_array_equal(back.K, fisheye.K)  # the skew too
     np.testing.assert_array_equal(back.R, fisheye.R)
     assert back.imageSize == (1280, 960) and back.xi == fisheye.xi
     with pytest.raises(ft.error, match="state version 9 is not supported"):
-        pickle.loads(pickle.dumps(_OldPickle({"version": 9, "fields": {}})))
+        pickle.loads(pickle.dumps(_OldPickle({"version": 9, "fields": {}}), protocol=1))
 
 
 # ----------------------------------------------------------------------------- readers
@@ -165,19 +166,19 @@ def test_writer_refuses_a_non_unified_camera(tmp_path):
 # ----------------------------------------------------------------------------- COLMAP itself
 
 COLMAP_MODELS = {  # COLMAP's parameter lists, in COLMAP's convention (centres at half-integers)
-    "SIMPLE_PINHOLE": [460.5, 371.25, 250.75],
-    "PINHOLE": [460.5, 459.25, 371.25, 250.75],
-    "SIMPLE_RADIAL": [460.5, 371.25, 250.75, -0.12],
-    "RADIAL": [460.5, 371.25, 250.75, -0.12, 0.02],
-    "OPENCV": [460.5, 459.25, 371.25, 250.75, -0.28, 0.07, 0.0002, -0.0003],
-    "OPENCV_FISHEYE": [460.5, 459.25, 371.25, 250.75, -0.0117, 0.0212, -0.0221, 0.0088],
-    "FULL_OPENCV": [460.5, 459.25, 371.25, 250.75, -0.28, 0.07, 0.0002, -0.0003, 0.01, 0.05, 0.002, 0.001],
-    "FOV": [460.5, 459.25, 371.25, 250.75, 0.925],
-    "SIMPLE_RADIAL_FISHEYE": [460.5, 371.25, 250.75, -0.02],
-    "RADIAL_FISHEYE": [460.5, 371.25, 250.75, -0.02, 0.003],
-    "SIMPLE_FISHEYE": [460.5, 371.25, 250.75],
-    "FISHEYE": [460.5, 459.25, 371.25, 250.75],
-    "EUCM": [460.5, 459.25, 371.25, 250.75, 0.59, 1.127],
+    "SIMPLE_PINHOLE": [460.5, 1000.25, 1000.75],
+    "PINHOLE": [460.5, 459.25, 1000.25, 1000.75],
+    "SIMPLE_RADIAL": [460.5, 1000.25, 1000.75, -0.12],
+    "RADIAL": [460.5, 1000.25, 1000.75, -0.12, 0.02],
+    "OPENCV": [460.5, 459.25, 1000.25, 1000.75, -0.28, 0.07, 0.0002, -0.0003],
+    "OPENCV_FISHEYE": [460.5, 459.25, 1000.25, 1000.75, -0.0117, 0.0212, -0.0221, 0.0088],
+    "FULL_OPENCV": [460.5, 459.25, 1000.25, 1000.75, -0.28, 0.07, 0.0002, -0.0003, 0.01, 0.05, 0.002, 0.001],
+    "FOV": [460.5, 459.25, 1000.25, 1000.75, 0.925],
+    "SIMPLE_RADIAL_FISHEYE": [460.5, 1000.25, 1000.75, -0.02],
+    "RADIAL_FISHEYE": [460.5, 1000.25, 1000.75, -0.02, 0.003],
+    "SIMPLE_FISHEYE": [460.5, 1000.25, 1000.75],
+    "FISHEYE": [460.5, 459.25, 1000.25, 1000.75],
+    "EUCM": [460.5, 459.25, 1000.25, 1000.75, 0.59, 1.127],
     "EQUIRECTANGULAR": [2048.0, 1024.0],
 }
 
@@ -195,7 +196,7 @@ def test_colmap_cameras_txt_written_by_pycolmap_projects_like_pycolmap_after_the
     pycolmap = pytest.importorskip("pycolmap")
     if not hasattr(pycolmap.CameraModelId, name):
         pytest.skip(f"this pycolmap has no {name}")
-    size = (2048, 1024) if name == "EQUIRECTANGULAR" else (752, 480)
+    size = (2048, 1024) if name == "EQUIRECTANGULAR" else (2000, 2000)  # every sampled ray inside the image
     cam = pycolmap.Camera(model=name, width=size[0], height=size[1], params=COLMAP_MODELS[name], camera_id=3)
     rec = pycolmap.Reconstruction()
     rec.add_camera(cam)
