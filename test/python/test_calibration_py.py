@@ -200,13 +200,14 @@ def test_kalibr_chain_by_hand_from_the_yaml_matrices():
         np.testing.assert_allclose(cam.t, T[:3, 3], atol=1e-12)
 
 
-def test_kalibr_models_that_do_not_map_raise(tmp_path):
-    raises_mentioning(lambda: ft.readKalibrCamchain(fixture("kalibr_pinhole_equidistant.yaml")),
-                      "kalibr_pinhole_equidistant.yaml", "cam0", "distortion_model 'equidistant'")
-    path = tmp_path / "eucm.yaml"
-    path.write_text("cam0:\n  camera_model: eucm\n  intrinsics: [0.6, 1.1, 460.0, 459.0, 365.0, 249.0]\n"
+def test_kalibr_pinhole_equidistant_reads_and_unknown_models_raise(tmp_path):
+    cam = ft.readKalibrCamchain(fixture("kalibr_pinhole_equidistant.yaml"))[0]
+    assert cam.model == "OPENCV_FISHEYE"
+    np.testing.assert_array_equal(cam.params, [461.487, 460.629, 356.557, 289.161, -0.0117, 0.0212, -0.0221, 0.0088])
+    path = tmp_path / "scaramuzza.yaml"
+    path.write_text("cam0:\n  camera_model: scaramuzza\n  intrinsics: [0.6, 1.1, 460.0, 459.0, 365.0, 249.0]\n"
                     "  distortion_model: none\n  resolution: [752, 480]\n")
-    raises_mentioning(lambda: ft.readKalibrCamchain(path), str(path), "camera_model 'eucm'", "'omni'")
+    raises_mentioning(lambda: ft.readKalibrCamchain(path), str(path), "camera_model 'scaramuzza'", "'omni'")
 
 
 def test_kalibr_missing_file_and_keys():
@@ -239,7 +240,8 @@ def test_basalt_ucm_projects_as_basalt():
     params = [(190.978, 190.973, 254.932, 256.897, 0.629), (300.0, 299.0, 376.0, 240.0, 0.4)]
     Xc = sample_points()
     for cam, (fx, fy, cx, cy, alpha) in zip(cams, params):
-        assert cam.xi == pytest.approx(alpha / (1 - alpha), abs=1e-15)
+        assert cam.model == "UCM"
+        np.testing.assert_array_equal(cam.params, [fx, fy, cx, cy, alpha])
         uv = ft.projectPoints(in_camera_frame(cam, Xc), cam)
         np.testing.assert_allclose(uv, basalt_eucm(fx, fy, cx, cy, alpha, 1.0, Xc), atol=1e-8)
     assert cams[0].imageSize == (512, 512)
@@ -256,22 +258,25 @@ def test_basalt_pose_is_T_imu_cam_inverted():
     np.testing.assert_allclose(cams[0].center, p, atol=1e-12)
 
 
-def test_basalt_eucm_beta_one_and_ds_alpha_zero_map_exactly():
-    cam = ft.readBasaltCalibration(fixture("basalt_eucm_beta1.json"))[0]
+def test_basalt_eucm_and_ds_read_as_their_models():
     Xc = sample_points()
-    np.testing.assert_allclose(ft.projectPoints(in_camera_frame(cam, Xc), cam),
-                               basalt_eucm(460.76, 459.40, 365.89, 249.33, 0.59, 1.0, Xc), atol=1e-8)
+    for name, beta in (("basalt_eucm_beta1.json", 1.0), ("basalt_eucm_beta_not1.json", 1.127)):
+        cam = ft.readBasaltCalibration(fixture(name))[0]
+        assert cam.model == "EUCM"
+        np.testing.assert_allclose(ft.projectPoints(in_camera_frame(cam, Xc), cam),
+                                   basalt_eucm(460.76, 459.40, 365.89, 249.33, 0.59, beta, Xc), atol=1e-8)
     ds = ft.readBasaltCalibration(fixture("basalt_ds_alpha0.json"))
-    assert len(ds) == 2 and ds[0].xi == 0.85
+    assert len(ds) == 2 and ds[0].model == "DOUBLE_SPHERE" and ds[0].params[4] == 0.85
     np.testing.assert_allclose(ft.projectPoints(in_camera_frame(ds[0], Xc), ds[0]),
                                basalt_ds(349.75, 348.72, 365.89, 249.33, 0.85, 0.0, Xc), atol=1e-8)
 
 
-def test_basalt_models_that_do_not_map_raise():
-    raises_mentioning(lambda: ft.readBasaltCalibration(fixture("basalt_eucm_beta_not1.json")),
-                      "camera 0 is 'eucm' with beta = 1.127", "only beta = 1")
-    raises_mentioning(lambda: ft.readBasaltCalibration(fixture("euroc_ds_calib.json")), "'ds'", "alpha")
-    raises_mentioning(lambda: ft.readBasaltCalibration(fixture("basalt_kb4.json")), "kb4")
+def test_basalt_ds_and_kb4_read_and_unknown_types_raise(tmp_path):
+    assert [c.model for c in ft.readBasaltCalibration(fixture("euroc_ds_calib.json"))] == ["DOUBLE_SPHERE"] * 2
+    assert ft.readBasaltCalibration(fixture("basalt_kb4.json"))[0].model == "OPENCV_FISHEYE"
+    path = tmp_path / "bal.json"
+    path.write_text(Path(fixture("basalt_ucm.json")).read_text().replace('"ucm"', '"bal"'))
+    raises_mentioning(lambda: ft.readBasaltCalibration(path), "value0.intrinsics[0].camera_type", "'bal'")
     raises_mentioning(lambda: ft.readBasaltCalibration("/nonexistent/calib.json"), "cannot open")
 
 

@@ -12,17 +12,17 @@ ROOT = Path(__file__).resolve().parents[2]
 TUTORIAL = ROOT / "doc" / "tutorial.md"
 
 
-def tested_blocks():
+def _tutorial_blocks():
     text = TUTORIAL.read_text()
     return dict(re.findall(r"<!-- tested: ([\w-]+) -->\n```python\n(.*?)```", text, re.S))
 
 
 def test_tutorial_has_the_kalibr_ds_rig_block():
-    assert "kalibr-ds-rig" in tested_blocks()
+    assert "kalibr-ds-rig" in _tutorial_blocks()
 
 
-@pytest.mark.parametrize("name", sorted(tested_blocks()))
+@pytest.mark.parametrize("name", sorted(_tutorial_blocks()))
 def test_tutorial_block_runs_as_written(name, capsys, monkeypatch):
     monkeypatch.chdir(ROOT)
-    exec(compile(tested_blocks()[name], f"{TUTORIAL}:{name}", "exec"), {"__name__": "tutorial"})
+    exec(compile(_tutorial_blocks()[name], f"{TUTORIAL}:{name}", "exec"), {"__name__": "tutorial"})
     assert capsys.readouterr().out  # it printed its results
