@@ -17,9 +17,10 @@ set(FISHEYETRI_TEST_SOURCES
   test_camera_models.cpp
   test_hostile_files.cpp
   test_properties.cpp
+  test_consensus.cpp
 )
 add_executable(fisheyetri_test ${FISHEYETRI_TEST_SOURCES})
-target_link_libraries(fisheyetri_test PRIVATE fisheyetri GTest::gtest)
+target_link_libraries(fisheyetri_test PRIVATE fisheyetri GTest::gtest NLopt::nlopt)
 target_include_directories(fisheyetri_test PRIVATE ${PROJECT_SOURCE_DIR}/modules/fisheyetri/src)
 # Fixtures of test_calibration_io.cpp.
 target_compile_definitions(fisheyetri_test PRIVATE FISHEYETRI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

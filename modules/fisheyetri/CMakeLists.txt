@@ -27,6 +27,9 @@ set(FISHEYETRI_SOURCES
   src/certificate.cpp
   src/synthetic.cpp
   src/sdp_method.cpp
+  src/consensus/cone_feasibility.cpp
+  src/consensus/consensus.cpp
+  src/consensus/robust_point.cpp
   src/relaxation/monomials.cpp
   src/relaxation/moment_relaxation.cpp
   src/calibration_io.cpp

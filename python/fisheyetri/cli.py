@@ -6,6 +6,7 @@
     fisheyetri triangulate --cameras rig.yaml --observations obs.csv --out points.ply
         [--format ply|csv|colmap] [--csv per_point.csv] [--method auto|sdp|local|algebraic]
         [--threads N] [--camera-format auto|omnidir|kalibr|basalt] [--progress|--no-progress] [--quiet]
+        [--max-angular-error DEG] [--min-triangulation-angle DEG]
     fisheyetri cameras rig.yaml [--camera-format ...]
 
 ``--cameras``: a cv::omnidir FileStorage calibration (.xml/.yml/.yaml/.json with camera_matrix,
@@ -23,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import re
 import shutil
@@ -125,11 +127,13 @@ def triangulate_tracks(
     threads: int = 1,
     progress: Optional[bool] = None,
     chunk: int = CHUNK,
+    settings: Optional[Dict[str, Any]] = None,
 ) -> Any:
     """triangulatePoints() over chunks of tracks on `threads` threads (the bindings release the
     GIL), with a tqdm progress bar on stderr. Returns the TriangulationBatch of a single chunk, or
     a BatchArrays with the same array fields for several (tracks are independent: the values are
-    those of one call)."""
+    those of one call). `settings`: further TriangulationParams keywords (maxAngularError, ...)."""
+    settings = dict(settings or {})
     P = tracks.shape[0]
     # Enough chunks to keep every thread busy (and the bar moving) on small inputs too.
     chunk = max(1, min(chunk, -(-P // (4 * max(1, threads)))))
@@ -155,7 +159,7 @@ def triangulate_tracks(
             )
 
     def run(span: Tuple[int, int]) -> Any:
-        part = ft.triangulatePoints(cameras, tracks[span[0] : span[1]], method=method)
+        part = ft.triangulatePoints(cameras, tracks[span[0] : span[1]], method=method, **settings)
         return part
 
     parts: List[Any] = [None] * len(chunks)
@@ -181,7 +185,7 @@ def triangulate_tracks(
         if bar is not None:
             bar.close()
     if P == 0:
-        return ft.triangulatePoints(cameras, tracks, method=method)
+        return ft.triangulatePoints(cameras, tracks, method=method, **settings)
     if len(parts) == 1:
         return parts[0]
     return BatchArrays(parts)
@@ -267,6 +271,15 @@ def cmd_triangulate(args: argparse.Namespace) -> int:
     method, method_name = method_code(args.method)
     if args.threads < 1:
         raise InputError(f"--threads must be >= 1 (got {args.threads})")
+    settings = {
+        "maxAngularError": math.radians(args.max_angular_error),
+        "minTriangulationAngle": math.radians(args.min_triangulation_angle),
+    }
+    try:
+        ft.TriangulationParams(method=method, **settings).check()
+    except ft.error as e:
+        flag = "--max-angular-error" if "maxAngularError" in str(e) else "--min-triangulation-angle"
+        raise InputError(f"{flag}: {(getattr(e, 'err', '') or str(e)).strip()}") from None
     cameras, cam_fmt = read_cameras(args.cameras, args.camera_format)
     if len(cameras) < 2:
         raise InputError(f"{args.cameras}: the rig has {len(cameras)} camera; triangulation needs at least two")
@@ -276,7 +289,7 @@ def cmd_triangulate(args: argparse.Namespace) -> int:
         f"{obs.num_observations} observations ({args.observations}); method {method_name}"
     )
     try:
-        batch = triangulate_tracks(cameras, obs.tracks, method, args.threads, args.progress)
+        batch = triangulate_tracks(cameras, obs.tracks, method, args.threads, args.progress, settings=settings)
     except ft.error as e:
         raise InputError(f"triangulation failed: {(getattr(e, 'err', '') or str(e)).strip()}") from None
     table = ftio.per_point_table(batch, obs.tracks)
@@ -284,7 +297,8 @@ def cmd_triangulate(args: argparse.Namespace) -> int:
     comments = [
         f"fisheyetri {ft.__version__} triangulate, method {method_name}",
         f"cameras {os.path.basename(args.cameras)}, observations {os.path.basename(args.observations)}",
-        "status: 0 OK 1 DEGENERATE 2 BEHIND_CAMERA 3 OUTSIDE_VALID_REGION 4 NOT_CERTIFIED 5 NOT_CONVERGED",
+        "status: 0 OK 1 DEGENERATE 2 BEHIND_CAMERA 3 OUTSIDE_VALID_REGION 4 NOT_CERTIFIED 5 NOT_CONVERGED "
+        "6 LOW_PARALLAX 7 NO_CONSENSUS",
     ]
     with ftio.AtomicOutputs() as out:
         f = out.open(args.out)
@@ -346,6 +360,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="auto (certified, at close to algebraic speed), sdp (certified), local, algebraic")
     t.add_argument("--threads", type=int, default=_default_threads(), metavar="N",
                    help="worker threads (default: the available cores)")
+    t.add_argument("--max-angular-error", type=float, default=0.0, metavar="DEG",
+                   help="outlier views: keep the largest set of views that a point sees within DEG degrees "
+                        "(maximum consensus); 0 = off (default)")
+    t.add_argument("--min-triangulation-angle", type=float, default=0.0, metavar="DEG",
+                   help="flag points whose inlier rays meet at less than DEG degrees as LOW_PARALLAX (default 0)")
     g = t.add_mutually_exclusive_group()
     g.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="always show the progress bar (default: on a terminal, for runs over a second)")

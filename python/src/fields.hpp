@@ -20,7 +20,8 @@ constexpr int kStateVersion = 2;
 /** A member of T, by its C++ type. */
 template <typename T>
 using Member = std::variant<int T::*, double T::*, bool T::*, std::string T::*, cv::Vec3d T::*,
-                            std::vector<double> T::*, std::vector<int> T::*, cv::fisheyetri::SolverInfo T::*>;
+                            std::vector<double> T::*, std::vector<int> T::*, std::vector<bool> T::*,
+                            cv::fisheyetri::SolverInfo T::*>;
 
 template <typename T>
 struct Field;
@@ -53,6 +54,7 @@ std::string typeName(const Member<T>& m) {
             if constexpr (std::is_same_v<V, cv::Vec3d>) return "ndarray (3,) float64";
             if constexpr (std::is_same_v<V, std::vector<double>>) return "ndarray (n,) float64";
             if constexpr (std::is_same_v<V, std::vector<int>>) return "ndarray (n,) int32";
+            if constexpr (std::is_same_v<V, std::vector<bool>>) return "ndarray (n,) bool";
             return "SolverInfo";
         },
         m);
@@ -71,6 +73,10 @@ py::object getField(const T& obj, const Field<T>& f) {
                 return doubleArray({static_cast<py::ssize_t>(v.size())}, v.data());
             } else if constexpr (std::is_same_v<V, std::vector<int>>) {
                 return intArray({static_cast<py::ssize_t>(v.size())}, v.data());
+            } else if constexpr (std::is_same_v<V, std::vector<bool>>) {
+                py::array_t<bool> a(static_cast<py::ssize_t>(v.size()));
+                for (size_t i = 0; i < v.size(); ++i) a.mutable_at(static_cast<py::ssize_t>(i)) = v[i];
+                return a;
             } else {
                 return py::cast(v);
             }
@@ -121,6 +127,9 @@ void setField(T& obj, const Field<T>& f, py::handle value, const char* where) {
             } else if constexpr (std::is_same_v<V, std::vector<int>>) {
                 v.clear();
                 for (py::handle x : value) v.push_back(asInt(x, where, f.name));
+            } else if constexpr (std::is_same_v<V, std::vector<bool>>) {
+                v.clear();
+                for (py::handle x : value) v.push_back(asBool(x, where, f.name));
             } else {
                 if (!py::isinstance<py::dict>(value)) fail(where, std::string(f.name) + " state must be a dict");
                 restoreFields(v, solverFields(), py::reinterpret_borrow<py::dict>(value), where);

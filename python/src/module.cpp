@@ -79,6 +79,8 @@ PYBIND11_MODULE(_core, m) {
     m.attr("STATUS_OUTSIDE_VALID_REGION") = static_cast<int>(ft::STATUS_OUTSIDE_VALID_REGION);
     m.attr("STATUS_NOT_CERTIFIED") = static_cast<int>(ft::STATUS_NOT_CERTIFIED);
     m.attr("STATUS_NOT_CONVERGED") = static_cast<int>(ft::STATUS_NOT_CONVERGED);
+    m.attr("STATUS_LOW_PARALLAX") = static_cast<int>(ft::STATUS_LOW_PARALLAX);
+    m.attr("STATUS_NO_CONSENSUS") = static_cast<int>(ft::STATUS_NO_CONSENSUS);
 
     m.attr("ROTATION_ENTRIES_REORTHONORMALIZED") = static_cast<int>(ft::ROTATION_ENTRIES_REORTHONORMALIZED);
     m.attr("ROTATION_ANGLES") = static_cast<int>(ft::ROTATION_ANGLES);
@@ -89,7 +91,7 @@ PYBIND11_MODULE(_core, m) {
         py::arg("status"),
         "statusToString(status: int) -> str\n\n"
         "Name of a STATUS_* code: 'OK', 'DEGENERATE', 'BEHIND_CAMERA', 'OUTSIDE_VALID_REGION',\n"
-        "'NOT_CERTIFIED', 'NOT_CONVERGED'; 'UNKNOWN' for any other integer.");
+        "'NOT_CERTIFIED', 'NOT_CONVERGED', 'LOW_PARALLAX', 'NO_CONSENSUS'; 'UNKNOWN' for any other integer.");
     m.def(
         "methodToString",
         [](py::handle method) { return std::string(ft::methodToString(fisheyetri_py::asInt(method, "methodToString", "method"))); },

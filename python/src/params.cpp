@@ -65,6 +65,14 @@ const std::vector<Field<P>>& paramFields() {
         {"sdpMaxIterations", &P::sdpMaxIterations, "METHOD_SDP: interior-point iteration cap, in [1, 1000]"},
         {"sdpTolerance", &P::sdpTolerance,
          "METHOD_SDP: the solver's relative gap / infeasibility tolerance, in [1e-12, 1e-3]"},
+        {"maxAngularError", &P::maxAngularError,
+         "outlier views: the angular threshold (radians) of the maximum-consensus inlier set, in [0, pi/2); "
+         "0 = outlier handling off"},
+        {"minTriangulationAngle", &P::minTriangulationAngle,
+         "an OK point whose largest angle between two inlier rays is below this (radians) is STATUS_LOW_PARALLAX, "
+         "in [0, pi)"},
+        {"consensusMaxProofViews", &P::consensusMaxProofViews,
+         "outlier views: prove the inlier set maximal for tracks of up to this many views, in [0, 64]"},
     };
     return table;
 }

@@ -100,6 +100,10 @@ const std::vector<Field<R>>& resultFields() {
          "pixels; NaN where the point cannot be imaged (always NaN from triangulateRays)"},
         {"viewStatus", &R::viewStatus, "the LIFT_* status of each view's pixel (LIFT_OK for rays)"},
         {"solver", &R::solver, "the SDP solver's report (METHOD_SDP, or METHOD_AUTO's SDP step)"},
+        {"inliers", &R::inliers,
+         "the views the point is estimated from: the maximum consensus with maxAngularError > 0, else every view"},
+        {"consensusProven", &R::consensusProven,
+         "maxAngularError > 0: the inlier set is proven a maximum consensus (every larger set infeasible)"},
     };
     return table;
 }
@@ -196,6 +200,15 @@ py::object batchField(const TriangulationBatch& b, const Field<R>& f) {
                 const auto v = perView<int>(b, [&](const R& r) -> const V& { return r.*member; },
                                             static_cast<int>(ft::LIFT_NOT_OBSERVED));
                 return intArray({P, b.numViews}, v.data());
+            } else if constexpr (std::is_same_v<V, std::vector<bool>>) {
+                py::array_t<bool> a({P, static_cast<py::ssize_t>(b.numViews)});
+                auto acc = a.mutable_unchecked<2>();
+                for (py::ssize_t p = 0; p < P; ++p) {
+                    const V& row = b.results[static_cast<size_t>(p)].*member;
+                    for (py::ssize_t k = 0; k < b.numViews; ++k)
+                        acc(p, k) = static_cast<size_t>(k) < row.size() && row[static_cast<size_t>(k)];
+                }
+                return a;
             } else {
                 return py::none();
             }
@@ -214,6 +227,7 @@ std::string batchTypeName(const Field<R>& f) {
             if constexpr (std::is_same_v<V, cv::Vec3d>) return "ndarray (P, 3) float64";
             if constexpr (std::is_same_v<V, std::vector<double>>) return "ndarray (P, V) float64";
             if constexpr (std::is_same_v<V, std::vector<int>>) return "ndarray (P, V) int32";
+            if constexpr (std::is_same_v<V, std::vector<bool>>) return "ndarray (P, V) bool";
             return "";
         },
         f.member);

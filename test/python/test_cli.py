@@ -364,6 +364,10 @@ def bad_cases(tmp_path, rig, obs):
         "broken json": (["--cameras", d / "broken.json", "--observations", obs], "not valid JSON"),
         "one camera": (["--cameras", d / "one_camera.yml", "--observations", obs], "at least two"),
         "camera file is a directory": (["--cameras", d, "--observations", obs], "not a regular file"),
+        "max angular error 90": (["--cameras", rig, "--observations", obs, "--max-angular-error", "90"],
+                                 "--max-angular-error: TriangulationParams.check: maxAngularError"),
+        "negative min triangulation angle": (["--cameras", rig, "--observations", obs, "--min-triangulation-angle",
+                                              "-1"], "--min-triangulation-angle"),
     }
 
 
@@ -371,7 +375,7 @@ def bad_cases(tmp_path, rig, obs):
     "missing cameras", "missing observations", "bad header", "unknown camera id", "non-numeric pixel", "short row",
     "duplicate observation", "empty file", "no observations", "non-finite pixel", "unknown calibration format",
     "kalibr model error", "basalt model error", "omnidir missing key", "broken json", "one camera",
-    "camera file is a directory",
+    "camera file is a directory", "max angular error 90", "negative min triangulation angle",
 ])
 def test_bad_input_exits_non_zero_with_one_line_and_no_output(rig_files, tmp_path, capsys, case):
     cams, rig, obs, X, tracks = rig_files
@@ -464,3 +468,21 @@ def test_the_installed_console_script_runs(rig_files, tmp_path):
     assert r.returncode == 0 and ft.__version__ in r.stdout
     if script is None:
         pytest.skip("the console script is not installed (package not installed by pip); ran python -m fisheyetri.cli")
+
+
+def test_max_angular_error_flag_drops_an_outlier_view(tmp_path, capsys):
+    cams = ring_rig()
+    rig = tmp_path / "rig.yml"
+    ft.writeOmnidirCalibration(rig, cams)
+    X, tracks = synthetic_tracks(cams, noise=0.5, drop=False)
+    tracks[:, 1] += [60.0, 25.0]  # camera 1 is wrong on every point
+    obs = write_obs(tmp_path / "obs.csv", tracks)
+    errors = {}
+    for flag in ([], ["--max-angular-error", "2", "--min-triangulation-angle", "1"]):
+        out = tmp_path / f"points{len(flag)}.ply"
+        rc, _, err = run(["triangulate", "--cameras", rig, "--observations", obs, "--out", out, "--no-progress",
+                          "--quiet", *flag], capsys)
+        assert rc == 0, err
+        props, v = parse_ply(out)
+        errors[len(flag)] = np.median(np.linalg.norm(np.stack([v["x"], v["y"], v["z"]], axis=1) - X, axis=1))
+    assert errors[4] < 0.2 * errors[0]

@@ -47,6 +47,14 @@ void TriangulationParams::check(const char* where) const {
         fail(where, "sdpMaxIterations", sdpMaxIterations, "in [1, 500]");
     if (!(finite(sdpTolerance) && sdpTolerance >= 1e-12 && sdpTolerance <= 1e-3))
         fail(where, "sdpTolerance", sdpTolerance, "in [1e-12, 1e-3]");
+    // The view cones {x : theta_i(x) <= tau} are convex (second-order cones) only below 90 degrees.
+    if (!(finite(maxAngularError) && maxAngularError >= 0.0 && maxAngularError < M_PI / 2))
+        fail(where, "maxAngularError", maxAngularError, "in [0, pi/2) radians (0 = outlier handling off)");
+    if (!(finite(minTriangulationAngle) && minTriangulationAngle >= 0.0 && minTriangulationAngle < M_PI))
+        fail(where, "minTriangulationAngle", minTriangulationAngle, "in [0, pi) radians");
+    // The proof keeps view sets as 64-bit masks.
+    if (!(consensusMaxProofViews >= 0 && consensusMaxProofViews <= 64))
+        fail(where, "consensusMaxProofViews", consensusMaxProofViews, "in [0, 64]");
 }
 
 namespace detail {

@@ -9,6 +9,7 @@
 
 #include "algebraic.hpp"
 #include "auto_method.hpp"
+#include "consensus/robust_point.hpp"
 #include "local_refine.hpp"
 #include "problem.hpp"
 #include "sdp_method.hpp"
@@ -82,15 +83,27 @@ Estimate runMethod(const PointProblem& problem, const Eigen::Vector3d& x0, const
 void resetResult(TriangulationResult* r) {
     std::vector<double> angular = std::move(r->angularErrors), reprojection = std::move(r->reprojectionErrors);
     std::vector<int> views = std::move(r->viewStatus);
+    std::vector<bool> inliers = std::move(r->inliers);
     *r = TriangulationResult();
-    angular.clear(), reprojection.clear(), views.clear();
+    angular.clear(), reprojection.clear(), views.clear(), inliers.clear();
     r->angularErrors = std::move(angular);
     r->reprojectionErrors = std::move(reprojection);
     r->viewStatus = std::move(views);
+    r->inliers = std::move(inliers);
 }
 
 void solvePoint(const Rays& worldRays, const TriangulationParams& params, const SolverOptions& options,
                 const char* where, TriangulationResult* out) {
+    if (params.maxAngularError > 0.0) solveRobustPoint(worldRays, params, options, where, out);
+    else {
+        solveAllViews(worldRays, params, options, where, out);
+        out->inliers.assign(worldRays.size(), true);
+    }
+    if (params.minTriangulationAngle > 0.0) applyMinTriangulationAngle(worldRays, params.minTriangulationAngle, out);
+}
+
+void solveAllViews(const Rays& worldRays, const TriangulationParams& params, const SolverOptions& options,
+                   const char* where, TriangulationResult* out) {
     thread_local PointProblem problem;  // its ray buffers are reused across points
     out->method = params.method;
     if (!makeProblem(worldRays, params.minDistanceRel, params.maxDistanceRel, &problem)) {

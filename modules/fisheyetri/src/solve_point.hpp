@@ -15,14 +15,20 @@ namespace detail {
 /** Resets every field of *r to its default, keeping the capacity of its per-view vectors. */
 void resetResult(TriangulationResult* r);
 
+/** Triangulates the point of n >= 2 world-frame rays: solveAllViews() when outlier handling is
+ * off (then inliers is all true), solveRobustPoint() when params.maxAngularError > 0; then the
+ * minTriangulationAngle test. The per-point entry of every public function. */
+void solvePoint(const Rays& worldRays, const TriangulationParams& params, const SolverOptions& options,
+                const char* where, TriangulationResult* out);
+
 /** Triangulates the point of n >= 2 world-frame rays (centres, non-zero bearings: they are
- * normalized) with settings already checked, `options` being solverOptionsOf(params). Writes
+ * normalized) from every ray, with settings already checked, `options` being solverOptionsOf(params). Writes
  * every field of *out except viewStatus and reprojectionErrors, which it leaves empty (the
  * callers with cameras fill them). Allocates only when a per-view vector of *out, or the
  * thread's problem buffer, has to grow. Throws cv::Exception (StsInternal) naming `where` if a
  * solver fails on an internal error (never for a numerical outcome). */
-void solvePoint(const Rays& worldRays, const TriangulationParams& params, const SolverOptions& options,
-                const char* where, TriangulationResult* out);
+void solveAllViews(const Rays& worldRays, const TriangulationParams& params, const SolverOptions& options,
+                   const char* where, TriangulationResult* out);
 
 }  // namespace detail
 }  // namespace fisheyetri

@@ -36,6 +36,8 @@ const char* statusToString(int status) {
         case STATUS_OUTSIDE_VALID_REGION: return "OUTSIDE_VALID_REGION";
         case STATUS_NOT_CERTIFIED: return "NOT_CERTIFIED";
         case STATUS_NOT_CONVERGED: return "NOT_CONVERGED";
+        case STATUS_LOW_PARALLAX: return "LOW_PARALLAX";
+        case STATUS_NO_CONSENSUS: return "NO_CONSENSUS";
         default: return "UNKNOWN";
     }
 }
@@ -123,6 +125,7 @@ void triangulateTrack(const std::vector<Camera>& cameras, const double* row, con
         r->viewStatus.assign(V, LIFT_NOT_OBSERVED);
         r->angularErrors.assign(V, nan);
         r->reprojectionErrors.assign(V, nan);
+        r->inliers.assign(V, false);
         for (size_t k = 0; k < b->index.size(); ++k) {
             Vec3d bearing;
             r->viewStatus[b->index[k]] = b->cameras[k].liftPixel(b->pixels[k], bearing);
@@ -139,12 +142,15 @@ void triangulateTrack(const std::vector<Camera>& cameras, const double* row, con
     // of `seen` around the copy of its scalar fields, and back after, for reuse.
     std::vector<double> angular = std::move(seen.angularErrors), reprojection = std::move(seen.reprojectionErrors);
     std::vector<int> views = std::move(seen.viewStatus);
+    std::vector<bool> inliers = std::move(seen.inliers);
     *r = seen;
     r->angularErrors.assign(V, nan);
     r->reprojectionErrors.assign(V, nan);
     r->viewStatus.assign(V, LIFT_NOT_OBSERVED);
+    r->inliers.assign(V, false);
     for (size_t k = 0; k < b->index.size(); ++k) {
         r->viewStatus[b->index[k]] = views[k];
+        if (k < inliers.size()) r->inliers[b->index[k]] = inliers[k];
         if (!angular.empty()) {
             r->angularErrors[b->index[k]] = angular[k];
             r->reprojectionErrors[b->index[k]] = reprojection[k];
@@ -153,6 +159,7 @@ void triangulateTrack(const std::vector<Camera>& cameras, const double* row, con
     seen.angularErrors = std::move(angular);
     seen.reprojectionErrors = std::move(reprojection);
     seen.viewStatus = std::move(views);
+    seen.inliers = std::move(inliers);
 }
 
 }  // namespace

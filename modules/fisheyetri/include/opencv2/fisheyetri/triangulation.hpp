@@ -42,7 +42,13 @@ enum TriangulationStatus {
     STATUS_BEHIND_CAMERA = 2,         //!< no point in front of every camera fits: the rays diverge
     STATUS_OUTSIDE_VALID_REGION = 3,  //!< a pixel lies outside its camera's valid region (see viewStatus)
     STATUS_NOT_CERTIFIED = 4,         //!< a certifying method could not prove global optimality
-    STATUS_NOT_CONVERGED = 5          //!< the local solver failed; the point is the best one known
+    STATUS_NOT_CONVERGED = 5,         //!< the local solver failed; the point is the best one known
+    /** The largest angle between two inlier rays, seen from the point, is below
+     * TriangulationParams::minTriangulationAngle; the point is still returned. */
+    STATUS_LOW_PARALLAX = 6,
+    /** Outlier handling (TriangulationParams::maxAngularError > 0): fewer than two views agree
+     * within the threshold; no point. */
+    STATUS_NO_CONSENSUS = 7
 };
 
 /** @brief Name of a TriangulationStatus ("OK", "DEGENERATE", ...). */
@@ -89,6 +95,21 @@ struct CV_EXPORTS TriangulationParams {
      * A looser tolerance still gives a valid bound (it is safeguarded against the solver's
      * residuals), only a weaker one. Default 1e-8. */
     double sdpTolerance = 1e-8;
+    /** Outlier views: the angular threshold tau (radians). 0 (the default) turns outlier handling
+     * off. When positive, the inlier set S is a maximum consensus, the largest set of views for
+     * which some point has every angular error theta_i <= tau, i in S (ties: the lower residual
+     * among the sets found); the point is the method's optimum of the criterion on S (`exact`,
+     * `cost`, `residual` and the bound refer to S); TriangulationResult::inliers marks S and
+     * consensusProven says whether its maximality is proven. In [0, pi/2). Default 0. */
+    double maxAngularError = 0.0;
+    /** When the largest angle between two inlier rays, seen from the point, is below this
+     * (radians), an otherwise OK point is STATUS_LOW_PARALLAX (COLMAP's min_tri_angle). Applies
+     * with outlier handling on or off (then every view is an inlier). In [0, pi). Default 0. */
+    double minTriangulationAngle = 0.0;
+    /** Outlier handling: the maximality of S is proven (every set of |S| + 1 views certified
+     * infeasible by a second-order-cone feasibility SDP) for tracks of up to this many views;
+     * above, consensusProven is false. In [0, 64]. Default 12. */
+    int consensusMaxProofViews = 12;
 
     /** @brief Checks every field; throws cv::Exception (StsBadArg) naming the first invalid one
      * and its valid range, prefixed by `where` (the calling function's name). Every public entry
@@ -133,6 +154,12 @@ struct CV_EXPORTS TriangulationResult {
     std::vector<double> reprojectionErrors;  //!< (n) pixels; NaN where the point cannot be imaged
     std::vector<int> viewStatus;             //!< (n) LiftStatus of each view's pixel
     SolverInfo solver;                       //!< the SDP solver's report (METHOD_SDP)
+    /** (n) the views the point is estimated from: the consensus set with outlier handling on
+     * (TriangulationParams::maxAngularError > 0), every view otherwise; false for unseen views. */
+    std::vector<bool> inliers;
+    /** Outlier handling: the inlier set is proven a maximum consensus (every larger set of views
+     * is certified to have no point within maxAngularError of all its rays). False otherwise. */
+    bool consensusProven = false;
 };
 
 /** @brief Triangulates one scene point from its images in n >= 2 generalized cameras.

@@ -1,0 +1,69 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// Does some point see a set of rays within an angle tau? An intersection of second-order cones,
+// decided by the embedded SDP solver with a checked certificate either way.
+#ifndef FISHEYETRI_SRC_CONSENSUS_CONE_FEASIBILITY_HPP
+#define FISHEYETRI_SRC_CONSENSUS_CONE_FEASIBILITY_HPP
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "../rays.hpp"
+#include "../sdp/sdp.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+/** The answer of coneFeasibility(). */
+enum ConeVerdict {
+    CONES_FEASIBLE = 0,    //!< a finite witness point was found and checked: every angle <= tau
+    CONES_INFEASIBLE = 1,  //!< a Farkas certificate was checked: no point, finite or at infinity
+    CONES_UNKNOWN = 2      //!< neither could be checked (solver failure, near-tangent cones)
+};
+
+/** What coneFeasibility() found. */
+struct ConeFeasibility {
+    int verdict = CONES_UNKNOWN;
+    Eigen::Vector3d witness = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    /** CONES_INFEASIBLE: views of the set (a bit per index into the rays) whose cones alone are
+     * already certified infeasible (the certificate's support; the whole set when the support
+     * alone does not certify). Every superset of it is infeasible. */
+    uint64_t core = 0;
+    int iterations = 0;  //!< interior-point iterations
+};
+
+/** Per-thread solver memory of coneFeasibility(). */
+struct ConeWorkspace {
+    sdp::Problem problem;
+    sdp::Workspace workspace;
+    sdp::Solution solution;
+    sdp::Settings settings;
+    ConeWorkspace();
+};
+
+/** Decides whether the views `mask` (bits into rays, at most 64 rays, at least 2 set) have a
+ * common point x with angle(w_i, x - c_i) <= tau for every i in the mask, 0 < tau < pi/2.
+ *
+ * Each view's set is the second-order cone cos(tau) ||(I - w w^T) d|| <= sin(tau) w^T d,
+ * d = x - c_i, the 3x3 arrow LMI [[s, 0, u], [0, s, v], [u, v, s]] >= 0 with s = sin(tau) w^T d,
+ * (u, v) = cos(tau) times the coordinates of d orthogonal to w. In homogeneous coordinates
+ * d_i = X - lambda c_i, lambda >= 0 (lambda = 0: a point at infinity), normalized by
+ * sum_i w_i^T d_i = 1, the SDP maximizes the margin gamma with every arrow >= gamma I
+ * (always strictly feasible; its optimal set is bounded). Then:
+ *  - gamma > 0 and lambda > 0: x = X / lambda is checked directly; CONES_FEASIBLE if every
+ *    angle is <= tau;
+ *  - otherwise the primal blocks Y_i >= 0 and the multiplier mu of lambda >= 0 (clipped to the
+ *    PSD cone) define phi(X, lambda) = sum_i <arrow_i(d_i), Y_i> + mu lambda, which is >= 0 on
+ *    every feasible (X, lambda). With h the normalization, phi = nu h + r, and on the normalized
+ *    feasible set ||(X, lambda)|| <= B (every w_i^T d_i <= 1, ||d_i|| <= w_i^T d_i / cos(tau),
+ *    lambda ||c_i - c_j|| = ||d_i - d_j||). nu + ||r|| B < 0 proves the set empty
+ *    (CONES_INFEASIBLE) whatever the solver's accuracy, up to rounding. */
+ConeFeasibility coneFeasibility(const Rays& rays, uint64_t mask, double tau, ConeWorkspace* ws);
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
+
+#endif

@@ -1,0 +1,205 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// Maximum consensus: pair hypotheses, local optimization, maximality proof (see consensus.hpp).
+#include "consensus.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include <Eigen/Geometry>
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+namespace {
+
+// FNV-1a over the rays' bits: the sampling seed depends on the track only (not on its index in a
+// batch, the thread, or a global generator).
+uint64_t seedOf(const Rays& rays) {
+    uint64_t h = 1469598103934665603ull;
+    auto mix = [&h](const Eigen::Vector3d& v) {
+        for (int k = 0; k < 3; ++k) {
+            uint64_t bits;
+            const double d = v(k);
+            std::memcpy(&bits, &d, sizeof bits);
+            for (int byte = 0; byte < 8; ++byte) h = (h ^ ((bits >> (8 * byte)) & 0xffu)) * 1099511628211ull;
+        }
+    };
+    for (int i = 0; i < rays.size(); ++i) mix(rays.centers[i]), mix(rays.bearings[i]);
+    return h;
+}
+
+// Midpoint of the common perpendicular of rays i and j, when both feet lie in front of their
+// centres and the rays are not parallel.
+bool pairPoint(const Rays& rays, int i, int j, Eigen::Vector3d* x) {
+    const Eigen::Vector3d &wi = rays.bearings[i], &wj = rays.bearings[j];
+    const Eigen::Vector3d r = rays.centers[j] - rays.centers[i];
+    const double b = wi.dot(wj), denom = 1.0 - b * b;
+    if (!(denom > 1e-12)) return false;
+    const double si = (r.dot(wi) - b * r.dot(wj)) / denom;
+    const double sj = (b * r.dot(wi) - r.dot(wj)) / denom;
+    if (!(si > 0.0) || !(sj > 0.0)) return false;
+    *x = 0.5 * (rays.centers[i] + si * wi + rays.centers[j] + sj * wj);
+    return x->allFinite();
+}
+
+// The views within tau at x; returns their number.
+int inliersAt(const Rays& rays, const Eigen::Vector3d& x, double tau, std::vector<char>* mask) {
+    int count = 0;
+    mask->resize(rays.size());
+    for (int i = 0; i < rays.size(); ++i) {
+        (*mask)[i] = angularError(rays.centers[i], rays.bearings[i], x) <= tau;
+        count += (*mask)[i];
+    }
+    return count;
+}
+
+uint64_t bitsOf(const std::vector<char>& mask) {
+    uint64_t bits = 0;
+    for (size_t i = 0; i < mask.size() && i < 64; ++i)
+        if (mask[i]) bits |= uint64_t(1) << i;
+    return bits;
+}
+
+// The next larger integer with the same number of set bits (Gosper's hack).
+uint64_t nextCombination(uint64_t v) {
+    const uint64_t t = v | (v - 1);
+    return (t + 1) | (((~t & (t + 1)) - 1) >> (__builtin_ctzll(v) + 1));
+}
+
+struct Search {
+    const PointProblem& problem;
+    const ConsensusOptions& options;
+    PointProblem sub;
+    std::vector<char> mask, next;
+    std::vector<std::vector<char>> refined;  // masks already refined (each once)
+    ConsensusOutcome best;
+    double bestResidual = std::numeric_limits<double>::infinity();
+
+    Search(const PointProblem& p, const ConsensusOptions& o) : problem(p), options(o) {}
+
+    // The local optimization of the inlier set of x (count views): the local optimum on the set,
+    // whose inliers become the set while it grows; then the set against the best one.
+    void refine(Eigen::Vector3d x, int count) {
+        double res = std::numeric_limits<double>::infinity();
+        for (int it = 0; it < 10; ++it) {
+            if (std::find(refined.begin(), refined.end(), mask) != refined.end()) return;
+            refined.push_back(mask);
+            subProblem(problem, mask, &sub);
+            res = std::numeric_limits<double>::infinity();
+            if (count < 2) break;
+            GaussNewtonStats st;
+            const Estimate e = solveGaussNewton(sub, x, options.local, &st);
+            if (!e.point.allFinite()) break;
+            res = e.residual;
+            const int c = inliersAt(problem.rays, e.point, options.tau, &next);
+            if (c <= count) break;
+            mask.swap(next), count = c, x = e.point;
+        }
+        if (count > best.count || (count == best.count && res < bestResidual)) {
+            best.inliers = mask, best.count = count, best.witness = x, bestResidual = res;
+        }
+    }
+
+    void hypothesis(int i, int j) {
+        Eigen::Vector3d x;
+        ++best.hypotheses;
+        if (!pairPoint(problem.rays, i, j, &x)) return;
+        const int count = inliersAt(problem.rays, x, options.tau, &mask);
+        if (count >= best.count && count >= 2) refine(x, count);
+    }
+};
+
+}  // namespace
+
+void subProblem(const PointProblem& problem, const std::vector<char>& mask, PointProblem* sub) {
+    sub->rays.centers.clear(), sub->rays.bearings.clear();
+    for (int i = 0; i < problem.size(); ++i)
+        if (mask[i]) sub->rays.centers.push_back(problem.rays.centers[i]), sub->rays.bearings.push_back(problem.rays.bearings[i]);
+    sub->normalization = problem.normalization;
+    sub->minDistance = problem.minDistance;
+    sub->maxDistance = problem.maxDistance;
+}
+
+ConsensusOutcome findConsensus(const PointProblem& problem, const ConsensusOptions& options, ConeWorkspace* ws) {
+    const int n = problem.size();
+    Search s(problem, options);
+    s.best.inliers.assign(n, 0);
+    if (n > 0) {  // one view always agrees with itself: a point on its ray
+        s.best.inliers[0] = 1, s.best.count = 1;
+        s.best.witness = problem.rays.centers[0] + problem.rays.bearings[0];
+    }
+    if (n <= options.exhaustivePairViews) {
+        for (int i = 0; i < n; ++i)
+            for (int j = i + 1; j < n; ++j) s.hypothesis(i, j);
+    } else {
+        std::mt19937_64 gen(seedOf(problem.rays));
+        const double logFail = std::log(1e-4);
+        for (int trial = 0; trial < options.maxSampledPairs; ++trial) {
+            const int i = static_cast<int>(gen() % static_cast<uint64_t>(n));
+            int j = static_cast<int>(gen() % static_cast<uint64_t>(n - 1));
+            if (j >= i) ++j;
+            s.hypothesis(i, j);
+            const double p = static_cast<double>(s.best.count) / n;
+            const double needed = p >= 1.0 ? 0.0 : logFail / std::log(1.0 - p * p);
+            if (trial >= 50 && trial >= needed) break;
+        }
+    }
+    ConsensusOutcome& best = s.best;
+    if (n > options.maxProofViews || n > 64) return best;
+
+    // The proof: every set of |S| + 1 views infeasible.
+    std::vector<uint64_t> infeasible;
+    const uint64_t all = n == 64 ? ~uint64_t(0) : (uint64_t(1) << n) - 1;
+    for (;;) {
+        const int m = best.count;
+        if (m == n) {
+            best.proven = true;
+            return best;
+        }
+        const uint64_t S = bitsOf(best.inliers);
+        // S plus one view first: their cores are the likeliest to cover the other sets.
+        std::vector<uint64_t> order;
+        for (int j = 0; j < n; ++j)
+            if (!(S >> j & 1u)) order.push_back(S | uint64_t(1) << j);
+        bool grown = false;
+        uint64_t T = (uint64_t(1) << (m + 1)) - 1;
+        size_t seeded = 0;
+        for (;;) {
+            uint64_t candidate;
+            if (seeded < order.size()) candidate = order[seeded++];
+            else if (T <= all && T != 0) candidate = T, T = (m + 1 == 64) ? 0 : nextCombination(T);
+            else break;
+            if (candidate & ~all) break;
+            bool covered = false;
+            for (uint64_t core : infeasible)
+                if ((core & candidate) == core) {
+                    covered = true;
+                    break;
+                }
+            if (covered) continue;
+            const ConeFeasibility f = coneFeasibility(problem.rays, candidate, options.tau, ws);
+            ++best.coneSolves;
+            if (f.verdict == CONES_INFEASIBLE) {
+                infeasible.push_back(f.core);
+            } else if (f.verdict == CONES_FEASIBLE) {
+                best.count = inliersAt(problem.rays, f.witness, options.tau, &best.inliers);
+                best.witness = f.witness;
+                grown = true;
+                break;
+            } else {
+                return best;  // undecided: not proven
+            }
+        }
+        if (!grown) {
+            best.proven = true;
+            return best;
+        }
+    }
+}
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv

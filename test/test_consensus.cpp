@@ -1,0 +1,435 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// Outlier views (maxAngularError > 0): the maximum-consensus inlier set against a brute force
+// that decides every subset's feasibility with NLopt, the cone-feasibility SDP against NLopt,
+// the statuses and settings of outlier handling.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlopt.h>
+#include <Eigen/Geometry>
+
+#include "opencv2/fisheyetri.hpp"
+#include "consensus/cone_feasibility.hpp"
+#include "rays.hpp"
+#include "test_util.hpp"
+
+namespace ft = cv::fisheyetri;
+using fisheyetri_test::expectThrowMentioning;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kTau = 2.0 * kDeg;  // COLMAP's default threshold; inliers (1 px) stay below ~0.6 deg
+
+// One track of the protocol (1 px image noise, no calibration error) with k outlier views: the
+// pixels of k views (the first k of a seeded shuffle) moved by 40-300 px in a random direction,
+// redrawn until they lift. World-frame rays; isOutlier marks the moved views.
+struct Track {
+    cv::Mat centers, bearings;
+    std::vector<bool> isOutlier;
+    cv::Vec3d truth;
+};
+
+bool makeTrack(int n, int k, int index, Track* t) {
+    ft::SyntheticSettings s;
+    s.numCameras = n;
+    s.imageNoise = 1.0;
+    s.seed = 1300 + 97 * n + k;
+    const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, index);
+    ft::SyntheticRandom rng(s.seed + 1, index);
+    std::vector<int> order(n);
+    for (int i = 0; i < n; ++i) order[i] = i;
+    for (int i = n - 1; i > 0; --i) std::swap(order[i], order[static_cast<int>(rng.uniform() * (i + 1))]);
+    t->isOutlier.assign(n, false);
+    for (int j = 0; j < k; ++j) t->isOutlier[order[j]] = true;
+    t->centers = cv::Mat(n, 3, CV_64F);
+    t->bearings = cv::Mat(n, 3, CV_64F);
+    t->truth = inst.point;
+    for (int i = 0; i < n; ++i) {
+        cv::Vec3d b;
+        bool lifted = false;
+        for (int attempt = 0; attempt < 50 && !lifted; ++attempt) {
+            cv::Vec2d uv = inst.imagePoints[i];
+            if (t->isOutlier[i]) {
+                const double r = rng.uniform(40.0, 300.0), a = rng.uniform(0.0, 2.0 * M_PI);
+                uv += cv::Vec2d(r * std::cos(a), r * std::sin(a));
+            }
+            lifted = inst.cameras[i].liftPixel(uv, b) == ft::LIFT_OK;
+        }
+        if (!lifted) return false;
+        const cv::Vec3d w = inst.cameras[i].R_world_from_cam() * b, c = inst.cameras[i].center();
+        for (int q = 0; q < 3; ++q) t->centers.at<double>(i, q) = c[q], t->bearings.at<double>(i, q) = w[q];
+    }
+    return true;
+}
+
+// The rays of a track in a normalized frame (centres' mean at 0, largest distance 1).
+cv::fisheyetri::detail::Rays raysOf(const Track& t) {
+    cv::fisheyetri::detail::Rays r;
+    const int n = t.centers.rows;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i) mean += Eigen::Vector3d(t.centers.ptr<double>(i));
+    mean /= n;
+    double scale = 0.0;
+    for (int i = 0; i < n; ++i) scale = std::max(scale, (Eigen::Vector3d(t.centers.ptr<double>(i)) - mean).norm());
+    for (int i = 0; i < n; ++i) {
+        r.centers.push_back((Eigen::Vector3d(t.centers.ptr<double>(i)) - mean) / scale);
+        r.bearings.push_back(Eigen::Vector3d(t.bearings.ptr<double>(i)).normalized());
+    }
+    return r;
+}
+
+// NLopt's decision, independent of the library's solvers: max over (x, s) of s subject to
+// cos(theta_i(x)) >= s for i in the subset (SLSQP, from the subset's every pair midpoint);
+// feasible when the best s reaches cos(tau).
+struct NloptSubset {
+    const cv::fisheyetri::detail::Rays* rays;
+    std::vector<int> views;
+    int index;
+};
+
+double nloptObjective(unsigned, const double* v, double* grad, void*) {
+    if (grad) grad[0] = grad[1] = grad[2] = 0.0, grad[3] = 1.0;
+    return v[3];
+}
+
+// theta_i(x) - t <= 0, theta_i by atan2 (its gradient -(w - cos(theta) u) / (r sin(theta))).
+double nloptConstraint(unsigned, const double* v, double* grad, void* data) {
+    const NloptSubset* s = static_cast<const NloptSubset*>(data);
+    const Eigen::Vector3d x(v[0], v[1], v[2]);
+    const Eigen::Vector3d& c = s->rays->centers[s->index];
+    const Eigen::Vector3d& w = s->rays->bearings[s->index];
+    const Eigen::Vector3d d = x - c;
+    const double r = std::max(d.norm(), 1e-300);
+    const Eigen::Vector3d u = d / r;
+    const double sinT = u.cross(w).norm(), cosT = u.dot(w);
+    const double theta = std::atan2(sinT, cosT);
+    if (grad) {
+        const Eigen::Vector3d g = sinT > 1e-300 ? Eigen::Vector3d(-(w - cosT * u) / (r * sinT)) : Eigen::Vector3d::Zero();
+        grad[0] = g.x(), grad[1] = g.y(), grad[2] = g.z(), grad[3] = -1.0;
+    }
+    return theta - v[3];
+}
+
+// The smallest max_i theta_i(x) NLopt finds (SLSQP on the epigraph, min t s.t. theta_i(x) <= t),
+// from the midpoints of the subset's first pairs.
+double bestMaxAngle(const cv::fisheyetri::detail::Rays& rays, const std::vector<int>& views) {
+    const int m = static_cast<int>(views.size());
+    std::vector<NloptSubset> data(m);
+    double best = M_PI;
+    int starts = 0;
+    for (int a = 0; a < m && starts < 4; ++a)
+        for (int b = a + 1; b < m && starts < 4; ++b, ++starts) {
+            const Eigen::Vector3d &wa = rays.bearings[views[a]], &wb = rays.bearings[views[b]];
+            const Eigen::Vector3d r = rays.centers[views[b]] - rays.centers[views[a]];
+            const double c = wa.dot(wb), den = std::max(1.0 - c * c, 1e-12);
+            const double sa = std::max((r.dot(wa) - c * r.dot(wb)) / den, 1e-3);
+            const double sb = std::max((c * r.dot(wa) - r.dot(wb)) / den, 1e-3);
+            const Eigen::Vector3d x0 = 0.5 * (rays.centers[views[a]] + sa * wa + rays.centers[views[b]] + sb * wb);
+            double t0 = 0.0;
+            for (int i : views) t0 = std::max(t0, cv::fisheyetri::detail::angularError(rays.centers[i], rays.bearings[i], x0));
+            double v[4] = {x0.x(), x0.y(), x0.z(), t0 + 1e-3};
+            nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, 4);
+            nlopt_set_min_objective(opt, nloptObjective, nullptr);
+            for (int i = 0; i < m; ++i) {
+                data[i] = {&rays, views, views[i]};
+                nlopt_add_inequality_constraint(opt, nloptConstraint, &data[i], 1e-12);
+            }
+            nlopt_set_xtol_rel(opt, 1e-10);
+            nlopt_set_maxeval(opt, 2000);
+            double f = 0.0;
+            nlopt_optimize(opt, v, &f);
+            nlopt_destroy(opt);
+            const Eigen::Vector3d x(v[0], v[1], v[2]);
+            double worst = 0.0;
+            for (int i : views) worst = std::max(worst, cv::fisheyetri::detail::angularError(rays.centers[i], rays.bearings[i], x));
+            if (std::isfinite(worst)) best = std::min(best, worst);
+            if (best <= kTau) return best;  // decided: feasible
+        }
+    return best;
+}
+
+bool nloptFeasible(const cv::fisheyetri::detail::Rays& rays, uint64_t mask) {
+    std::vector<int> views;
+    for (int i = 0; i < rays.size(); ++i)
+        if (mask >> i & 1u) views.push_back(i);
+    if (views.size() < 2) return true;
+    return bestMaxAngle(rays, views) <= kTau;
+}
+
+uint64_t maskOf(const std::vector<bool>& v) {
+    uint64_t m = 0;
+    for (size_t i = 0; i < v.size(); ++i)
+        if (v[i]) m |= uint64_t(1) << i;
+    return m;
+}
+
+int popcount(uint64_t m) { return __builtin_popcountll(m); }
+
+ft::TriangulationParams robust() {
+    ft::TriangulationParams p;
+    p.maxAngularError = kTau;
+    return p;
+}
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b)); }
+
+}  // namespace
+
+// The acceptance test: on the protocol with k outlier views (n = 4..12, k = 1..n-3), the
+// returned S is a maximum consensus by the brute force (S feasible and every set of |S| + 1 views
+// infeasible, each decided by NLopt alone) in >= 99% of the tracks, and every consensusProven
+// set is one.
+TEST(Consensus, InlierSetIsABruteForceMaximumConsensusOnTheOutlierProtocol) {
+    const int perCell = 6;
+    int tracks = 0, exactMax = 0, proven = 0, provenWrong = 0, truthSets = 0;
+    for (int n = 4; n <= 12; ++n)
+        for (int k = 1; k <= n - 3; ++k)
+            for (int index = 0; index < perCell; ++index) {
+                Track t;
+                if (!makeTrack(n, k, index, &t)) continue;
+                const ft::TriangulationResult r = ft::triangulateRays(t.centers, t.bearings, robust());
+                ASSERT_EQ(static_cast<int>(r.inliers.size()), n);
+                const auto rays = raysOf(t);
+                const uint64_t S = maskOf(r.inliers);
+                const int m = popcount(S);
+                bool isMax = m >= 2 && nloptFeasible(rays, S);
+                const uint64_t all = (uint64_t(1) << n) - 1;
+                for (uint64_t T = (uint64_t(1) << (m + 1)) - 1; isMax && m < n && T <= all;) {
+                    if (nloptFeasible(rays, T)) isMax = false;
+                    const uint64_t c = T | (T - 1);
+                    T = (c + 1) | (((~c & (c + 1)) - 1) >> (__builtin_ctzll(T) + 1));
+                }
+                ++tracks;
+                exactMax += isMax;
+                proven += r.consensusProven;
+                if (r.consensusProven && !isMax) {
+                    ++provenWrong;
+                    ADD_FAILURE() << "n = " << n << ", k = " << k << ", index " << index << ": proven but not maximum";
+                }
+                std::vector<bool> truth(n);
+                for (int i = 0; i < n; ++i) truth[i] = !t.isOutlier[i];
+                truthSets += r.inliers == truth;
+            }
+    std::printf("[ consensus ] %d tracks: %d brute-force maximum, %d proven (%d wrongly), %d equal to the true inliers\n",
+                tracks, exactMax, proven, provenWrong, truthSets);
+    ASSERT_GE(tracks, 250);
+    EXPECT_GE(exactMax, static_cast<int>(std::ceil(0.99 * tracks)));
+    EXPECT_EQ(provenWrong, 0);
+    EXPECT_GE(proven, static_cast<int>(std::ceil(0.95 * tracks)));
+}
+
+// The cone-feasibility SDP against NLopt on subsets of outlier tracks: a FEASIBLE witness has
+// every angle within tau (checked by the SDP code; re-checked here), and no INFEASIBLE set is one
+// NLopt finds a point for; few UNKNOWN.
+TEST(Consensus, ConeFeasibilityAgreesWithNlopt) {
+    cv::fisheyetri::detail::ConeWorkspace ws;
+    int decided = 0, unknown = 0, feasible = 0, infeasible = 0;
+    for (int n = 5; n <= 8; ++n)
+        for (int index = 0; index < 8; ++index) {
+            Track t;
+            if (!makeTrack(n, 2, index, &t)) continue;
+            const auto rays = raysOf(t);
+            ft::SyntheticRandom rng(77, 100 * n + index);
+            for (int trial = 0; trial < 12; ++trial) {
+                uint64_t mask = 0;
+                while (popcount(mask) < 2)
+                    mask = static_cast<uint64_t>(rng.uniform() * static_cast<double>(uint64_t(1) << n));
+                const auto f = cv::fisheyetri::detail::coneFeasibility(rays, mask, kTau, &ws);
+                if (f.verdict == cv::fisheyetri::detail::CONES_UNKNOWN) {
+                    ++unknown;
+                    continue;
+                }
+                ++decided;
+                const bool nl = nloptFeasible(rays, mask);
+                if (f.verdict == cv::fisheyetri::detail::CONES_FEASIBLE) {
+                    ++feasible;
+                    for (int i = 0; i < n; ++i)
+                        if (mask >> i & 1u)
+                            EXPECT_LE(cv::fisheyetri::detail::angularError(rays.centers[i], rays.bearings[i], f.witness), kTau);
+                    EXPECT_TRUE(nl) << "n " << n << " index " << index << " mask " << mask << ": SDP witness, NLopt none";
+                } else {
+                    ++infeasible;
+                    EXPECT_FALSE(nl) << "n " << n << " index " << index << " mask " << mask << ": certified infeasible, NLopt feasible";
+                    EXPECT_EQ(f.core & ~mask, 0u);
+                    EXPECT_FALSE(nloptFeasible(rays, f.core)) << "the certificate's core must be infeasible alone";
+                }
+            }
+        }
+    std::printf("[ consensus ] cone SDP: %d decided (%d feasible, %d infeasible), %d unknown\n", decided, feasible,
+                infeasible, unknown);
+    EXPECT_GT(feasible, 20);
+    EXPECT_GT(infeasible, 20);
+    EXPECT_LE(unknown, decided / 50);
+}
+
+// No outliers and a generous threshold: the result is METHOD_AUTO's bit for bit, every view an
+// inlier, and the (trivial) maximality proven.
+TEST(Consensus, NoOutliersGiveTheAutoResultBitForBit) {
+    ft::TriangulationParams robustParams;
+    robustParams.maxAngularError = 10.0 * kDeg;
+    for (int n : {2, 3, 4, 8, 12}) {
+        for (int index = 0; index < 20; ++index) {
+            Track t;
+            if (!makeTrack(n, 0, index, &t)) continue;
+            const ft::TriangulationResult a = ft::triangulateRays(t.centers, t.bearings);
+            const ft::TriangulationResult b = ft::triangulateRays(t.centers, t.bearings, robustParams);
+            const std::string what = "n = " + std::to_string(n) + ", index " + std::to_string(index);
+            EXPECT_EQ(a.status, b.status) << what;
+            EXPECT_EQ(a.exact, b.exact) << what;
+            EXPECT_EQ(a.certifiedBy, b.certifiedBy) << what;
+            EXPECT_EQ(a.iterations, b.iterations) << what;
+            for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(a.point[q], b.point[q])) << what;
+            EXPECT_TRUE(sameBits(a.cost, b.cost)) << what;
+            EXPECT_TRUE(sameBits(a.residual, b.residual)) << what;
+            EXPECT_TRUE(sameBits(a.bound, b.bound)) << what;
+            ASSERT_EQ(a.angularErrors.size(), b.angularErrors.size());
+            for (size_t i = 0; i < a.angularErrors.size(); ++i) EXPECT_TRUE(sameBits(a.angularErrors[i], b.angularErrors[i]));
+            EXPECT_EQ(std::count(b.inliers.begin(), b.inliers.end(), true), n) << what;
+            EXPECT_EQ(std::count(a.inliers.begin(), a.inliers.end(), true), n) << what;
+            EXPECT_TRUE(b.consensusProven) << what;
+            EXPECT_FALSE(a.consensusProven) << what;
+        }
+    }
+}
+
+// Nearly parallel inlier rays (1e-4 rad apart at the point) give LOW_PARALLAX with the point
+// returned, with and without outlier handling; a third, wrong view is left out of the inliers.
+TEST(Consensus, NearlyParallelInlierRaysGiveLowParallax) {
+    const cv::Vec3d X(0.3, -0.2, 100.0);
+    cv::Mat centers = (cv::Mat_<double>(3, 3) << 0, 0, 0, 0.01, 0, 0, 5, 0, 0);
+    cv::Mat bearings(3, 3, CV_64F);
+    for (int i = 0; i < 3; ++i) {
+        cv::Vec3d w = X - cv::Vec3d(centers.ptr<double>(i));
+        if (i == 2) w = cv::Vec3d(-0.5, 0.5, 1.0);  // a wrong view
+        for (int q = 0; q < 3; ++q) bearings.at<double>(i, q) = w[q];
+    }
+    ft::TriangulationParams p = robust();
+    p.minTriangulationAngle = 1.0 * kDeg;
+    const ft::TriangulationResult r = ft::triangulateRays(centers, bearings, p);
+    EXPECT_EQ(r.status, ft::STATUS_LOW_PARALLAX) << ft::statusToString(r.status);
+    EXPECT_EQ(r.inliers, (std::vector<bool>{true, true, false}));
+    EXPECT_TRUE(std::isfinite(r.point[2]));
+    EXPECT_EQ(r.angularErrors.size(), 3u);
+    EXPECT_GT(r.angularErrors[2], 10.0 * kDeg);  // the outlier's error is still reported
+
+    ft::TriangulationParams q;
+    q.minTriangulationAngle = 1.0 * kDeg;
+    const ft::TriangulationResult two = ft::triangulateRays(centers.rowRange(0, 2), bearings.rowRange(0, 2), q);
+    EXPECT_EQ(two.status, ft::STATUS_LOW_PARALLAX) << ft::statusToString(two.status);
+    EXPECT_NEAR(two.point[2], 100.0, 1e-3);
+    q.minTriangulationAngle = 1e-6;  // below the 1e-4 rad of the rays: OK
+    EXPECT_EQ(ft::triangulateRays(centers.rowRange(0, 2), bearings.rowRange(0, 2), q).status, ft::STATUS_OK);
+}
+
+// Two views that disagree (rays 90 degrees apart, no common point within tau): NO_CONSENSUS,
+// no point, no inlier; proven (the only larger set, both views, is certified infeasible).
+TEST(Consensus, TwoDisagreeingViewsGiveNoConsensus) {
+    cv::Mat centers = (cv::Mat_<double>(2, 3) << 0, 0, 0, 1, 0, 0);
+    cv::Mat bearings = (cv::Mat_<double>(2, 3) << -1, 0, 1, 1, 0, 1);
+    const ft::TriangulationResult r = ft::triangulateRays(centers, bearings, robust());
+    EXPECT_EQ(r.status, ft::STATUS_NO_CONSENSUS) << ft::statusToString(r.status);
+    EXPECT_TRUE(std::isnan(r.point[0]));
+    EXPECT_EQ(r.inliers, (std::vector<bool>{false, false}));
+    EXPECT_TRUE(r.consensusProven);
+    EXPECT_STREQ(ft::statusToString(ft::STATUS_NO_CONSENSUS), "NO_CONSENSUS");
+    EXPECT_STREQ(ft::statusToString(ft::STATUS_LOW_PARALLAX), "LOW_PARALLAX");
+}
+
+// The batch: inliers laid over all V cameras (false where unseen); results independent of the
+// thread count and of the order of the tracks.
+TEST(Consensus, BatchResultsIndependentOfThreadsAndTrackOrder) {
+    ft::SyntheticSettings s;
+    s.numCameras = 8;
+    s.imageNoise = 1.0;
+    const ft::SyntheticInstance rig = ft::makeSyntheticInstance(s, 0);
+    const int P = 96, V = 8;
+    cv::Mat uv(P, 2 * V, CV_64F, cv::Scalar(std::numeric_limits<double>::quiet_NaN()));
+    ft::SyntheticRandom rng(5, 0);
+    for (int p = 0; p < P; ++p) {
+        const cv::Vec3d X = rig.point + cv::Vec3d(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-5, 5));
+        for (int v = 0; v < V; ++v) {
+            if (v == p % V) continue;  // one view unseen per track
+            cv::Vec2d px;
+            const ft::Camera& cam = rig.cameras[v];
+            if (cam.projectCam(cam.R_cam_from_world * X + cam.t_cam_from_world, px) != ft::LIFT_OK) continue;
+            px += cv::Vec2d(rng.uniform(-1, 1), rng.uniform(-1, 1));
+            if (v == (p + 3) % V) px += cv::Vec2d(120.0, -80.0);  // one outlier per track
+            uv.at<double>(p, 2 * v) = px[0], uv.at<double>(p, 2 * v + 1) = px[1];
+        }
+    }
+    const ft::TriangulationParams params = robust();
+    ft::setNumThreads(1);
+    const auto one = ft::triangulatePoints(rig.cameras, uv, params);
+    ft::setNumThreads(2);
+    const auto two = ft::triangulatePoints(rig.cameras, uv, params);
+    cv::Mat reversed;
+    cv::flip(uv, reversed, 0);
+    const auto back = ft::triangulatePoints(rig.cameras, reversed, params);
+    ft::setNumThreads(1);
+    int outliersFound = 0;
+    for (int p = 0; p < P; ++p) {
+        const auto& a = one[p];
+        for (const ft::TriangulationResult* b : {&two[p], &back[P - 1 - p]}) {
+            EXPECT_EQ(a.status, b->status);
+            EXPECT_EQ(a.inliers, b->inliers);
+            EXPECT_EQ(a.consensusProven, b->consensusProven);
+            for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(a.point[q], b->point[q])) << p;
+        }
+        ASSERT_EQ(static_cast<int>(a.inliers.size()), V);
+        EXPECT_FALSE(a.inliers[p % V]);  // unseen
+        outliersFound += !a.inliers[(p + 3) % V];
+    }
+    EXPECT_GE(outliersFound, P - 2);
+}
+
+// Every setting of outlier handling out of range is a cv::Exception naming the field.
+TEST(Consensus, BadOutlierSettingsThrow) {
+    cv::Mat centers = (cv::Mat_<double>(2, 3) << 0, 0, 0, 1, 0, 0);
+    cv::Mat bearings = (cv::Mat_<double>(2, 3) << 0, 0, 1, -0.01, 0, 1);
+    for (double bad : {std::numeric_limits<double>::quiet_NaN(), -1e-3, M_PI / 2, 2.0, HUGE_VAL}) {
+        ft::TriangulationParams p;
+        p.maxAngularError = bad;
+        expectThrowMentioning([&] { ft::triangulateRays(centers, bearings, p); }, "maxAngularError");
+    }
+    for (double bad : {std::numeric_limits<double>::quiet_NaN(), -0.1, M_PI, HUGE_VAL}) {
+        ft::TriangulationParams p;
+        p.minTriangulationAngle = bad;
+        expectThrowMentioning([&] { ft::triangulateRays(centers, bearings, p); }, "minTriangulationAngle");
+    }
+    for (int bad : {-1, 65}) {
+        ft::TriangulationParams p;
+        p.consensusMaxProofViews = bad;
+        expectThrowMentioning([&] { p.check(); }, "consensusMaxProofViews");
+    }
+}
+
+// The existing misuse catalogue still errors with outlier handling on.
+TEST(Consensus, MisuseStillThrowsWithOutlierHandlingOn) {
+    const ft::TriangulationParams p = robust();
+    cv::Mat one = (cv::Mat_<double>(1, 3) << 0, 0, 0);
+    expectThrowMentioning([&] { ft::triangulateRays(one, one, p); }, "at least two rays");
+    cv::Mat centers = (cv::Mat_<double>(2, 3) << 0, 0, 0, std::nan(""), 0, 0);
+    cv::Mat bearings = (cv::Mat_<double>(2, 3) << 0, 0, 1, 0, 0, 1);
+    expectThrowMentioning([&] { ft::triangulateRays(centers, bearings, p); }, "centers[1] is not finite");
+    cv::Mat zero = (cv::Mat_<double>(2, 3) << 0, 0, 1, 0, 0, 0);
+    expectThrowMentioning([&] { ft::triangulateRays(centers.rowRange(0, 1), zero, p); }, "bearings 2");
+    cv::Mat c2 = (cv::Mat_<double>(2, 3) << 0, 0, 0, 1, 0, 0);
+    expectThrowMentioning([&] { ft::triangulateRays(c2, zero, p); }, "bearings[1] has no direction");
+    ft::SyntheticSettings s;
+    const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, 0);
+    std::vector<cv::Point2d> three(3, cv::Point2d(600, 400));
+    expectThrowMentioning([&] { ft::triangulate(inst.cameras, three, p); }, "imagePoints has 3 points");
+    std::vector<cv::Point2d> nanPixels(inst.cameras.size(), cv::Point2d(600, 400));
+    nanPixels[1].x = std::nan("");
+    expectThrowMentioning([&] { ft::triangulate(inst.cameras, nanPixels, p); }, "imagePoints[1] is not finite");
+    // Statuses keep their meaning: zero baseline and parallel rays are DEGENERATE.
+    cv::Mat same = (cv::Mat_<double>(2, 3) << 1, 1, 1, 1, 1, 1);
+    EXPECT_EQ(ft::triangulateRays(same, bearings, p).status, ft::STATUS_DEGENERATE);
+}
+
