@@ -85,10 +85,12 @@ bool certifies(const Rays& rays, const std::vector<int>& views, const std::vecto
 
 ConeWorkspace::ConeWorkspace() {
     settings.maxIterations = 60;
-    settings.tolerance = 1e-9;
+    // The verdict rests on the checks of the witness and of the certificate, not on the solver's
+    // tolerance; 1e-7 decides the protocol's sets as 1e-9 does, in fewer iterations.
+    settings.tolerance = 1e-7;
 }
 
-ConeFeasibility coneFeasibility(const Rays& rays, uint64_t mask, double tau, ConeWorkspace* ws) {
+ConeFeasibility coneFeasibility(const Rays& rays, uint64_t mask, double tau, ConeWorkspace* ws, bool smallCore) {
     ConeFeasibility out;
     std::vector<int> views;
     for (int i = 0; i < rays.size() && i < 64; ++i)
@@ -130,7 +132,8 @@ ConeFeasibility coneFeasibility(const Rays& rays, uint64_t mask, double tau, Con
 
     sdp::Info info;
     try {
-        info = sdp::solve(pb, ws->settings, ws->workspace, &ws->solution);
+        if (static_cast<int>(ws->workspaces.size()) <= m) ws->workspaces.resize(m + 1);
+        info = sdp::solve(pb, ws->settings, ws->workspaces[m], &ws->solution);
     } catch (const std::exception&) {
         return out;  // non-finite data: not decided
     }
@@ -178,6 +181,18 @@ ConeFeasibility coneFeasibility(const Rays& rays, uint64_t mask, double tau, Con
             out.core = core;
             break;
         }
+    }
+    if (smallCore && __builtin_popcountll(out.core) > 4) {
+        std::vector<int> order(m);
+        for (int k = 0; k < m; ++k) order[k] = k;
+        std::partial_sort(order.begin(), order.begin() + 4, order.end(),
+                          [&Y](int a, int b) { return Y[a].trace() > Y[b].trace(); });
+        uint64_t four = 0;
+        for (int k = 0; k < 4; ++k) four |= uint64_t(1) << views[order[k]];
+        const int iterations = out.iterations;
+        const ConeFeasibility sub = coneFeasibility(rays, four, tau, ws, false);
+        out.iterations = iterations + sub.iterations;
+        if (sub.verdict == CONES_INFEASIBLE) out.core = sub.core;
     }
     return out;
 }

@@ -37,7 +37,9 @@ struct ConeFeasibility {
 /** Per-thread solver memory of coneFeasibility(). */
 struct ConeWorkspace {
     sdp::Problem problem;
-    sdp::Workspace workspace;
+    /** One solver workspace per number of views (the proof alternates set sizes; a workspace
+     * re-sized on every change of structure would allocate on every solve). */
+    std::vector<sdp::Workspace> workspaces;
     sdp::Solution solution;
     sdp::Settings settings;
     ConeWorkspace();
@@ -59,8 +61,12 @@ struct ConeWorkspace {
  *    every feasible (X, lambda). With h the normalization, phi = nu h + r, and on the normalized
  *    feasible set ||(X, lambda)|| <= B (every w_i^T d_i <= 1, ||d_i|| <= w_i^T d_i / cos(tau),
  *    lambda ||c_i - c_j|| = ||d_i - d_j||). nu + ||r|| B < 0 proves the set empty
- *    (CONES_INFEASIBLE) whatever the solver's accuracy, up to rounding. */
-ConeFeasibility coneFeasibility(const Rays& rays, uint64_t mask, double tau, ConeWorkspace* ws);
+ *    (CONES_INFEASIBLE) whatever the solver's accuracy, up to rounding.
+ * With smallCore, a core of more than 4 views is shrunk: by Helly's theorem (convex sets in R^3)
+ * some 4 of the views are already infeasible; the 4 with the largest multipliers are decided
+ * alone (one more SDP), and their core replaces the larger one when they are infeasible. */
+ConeFeasibility coneFeasibility(const Rays& rays, uint64_t mask, double tau, ConeWorkspace* ws,
+                                bool smallCore = false);
 
 }  // namespace detail
 }  // namespace fisheyetri

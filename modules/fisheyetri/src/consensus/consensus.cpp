@@ -180,7 +180,8 @@ ConsensusOutcome findConsensus(const PointProblem& problem, const ConsensusOptio
                     break;
                 }
             if (covered) continue;
-            const ConeFeasibility f = coneFeasibility(problem.rays, candidate, options.tau, ws);
+            // Small cores pay off only when other sets are left to prune.
+            const ConeFeasibility f = coneFeasibility(problem.rays, candidate, options.tau, ws, n - m >= 2);
             ++best.coneSolves;
             if (f.verdict == CONES_INFEASIBLE) {
                 infeasible.push_back(f.core);
