@@ -3,7 +3,8 @@
 // for each cell, our mean 3-D and reprojection errors beside the papers' numbers.
 //
 //   paper_tables [--systems=500] [--seed=2014] [--tables=I,III,V,MVA] [--table1-ce=1.0]
-//                [--sdp=true] [--csv=out.csv] [--json=out.json]
+//                [--sdp=true] [--max-angular-error=2] [--min-triangulation-angle=1.5]
+//                [--csv=out.csv] [--json=out.json]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -37,6 +38,8 @@ struct Protocol {
 struct Cell {
     double err3d = 0, reproj = 0, reprojTrue = 0, medianUs = 0;
     int count = 0, failures = 0, exact = 0;
+    int lowParallax = 0;     // STATUS_LOW_PARALLAX (not counted in failures: the point is kept)
+    int outlierDropped = 0;  // outlier handling on: camera 0 (the protocol's outlier) left out, every other view kept
 };
 
 std::vector<Protocol> paperProtocols() {
@@ -64,6 +67,8 @@ std::vector<Protocol> paperProtocols() {
 struct Options {
     double table1Ce = 1.0, outlierPx = 100.0;
     bool outlierPerEta = false;
+    double maxAngularError = 0.0;        // radians; Tables V-VI are also run with it when > 0
+    double minTriangulationAngle = 0.0;  // radians; LOW_PARALLAX counts per cell
     uint64_t seed = 2014;
 };
 
@@ -94,17 +99,23 @@ ft::SyntheticSettings settingsFor(const Protocol& p, int n, double level, const 
     return s;
 }
 
-Cell evaluate(const ft::SyntheticSettings& s, int systems, int method) {
+Cell evaluate(const ft::SyntheticSettings& s, int systems, int method, const Options& o, bool outliers = false) {
     Cell cell;
     std::vector<double> times;
     ft::TriangulationParams params;
     params.method = method;
+    params.minTriangulationAngle = o.minTriangulationAngle;
+    if (outliers) params.maxAngularError = o.maxAngularError;
     for (int k = 0; k < systems; ++k) {
         const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, static_cast<uint64_t>(k));
         const auto t0 = std::chrono::steady_clock::now();
         const ft::TriangulationResult r = ft::triangulate(inst.cameras, inst.imagePoints, params);
         times.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
-        if (r.status != ft::STATUS_OK) ++cell.failures;
+        if (r.status == ft::STATUS_LOW_PARALLAX) ++cell.lowParallax;
+        else if (r.status != ft::STATUS_OK) ++cell.failures;
+        if (outliers && !r.inliers.empty() && !r.inliers[0] &&
+            std::count(r.inliers.begin(), r.inliers.end(), true) + 1 == static_cast<long>(r.inliers.size()))
+            ++cell.outlierDropped;
         if (r.exact) ++cell.exact;
         if (!std::isfinite(r.point[0])) continue;
         cell.err3d += cv::norm(r.point - inst.point);
@@ -155,7 +166,9 @@ int main(int argc, char** argv) {
         "{table1-ce | 1.0     | calibration error eta_CE (percent) present in Tables I, II, V, VI}"
         "{outlier-px | 100    | image noise (px) of the outlier camera in Tables V-VI}"
         "{outlier-per-eta | false | outlier noise = outlier-px * eta_IN instead of outlier-px}"
-        "{sdp       | true    | run METHOD_SDP as 'this' (false: METHOD_LOCAL, much faster)}") +
+        "{sdp       | true    | run METHOD_SDP as 'this' (false: METHOD_LOCAL, much faster)}"
+        "{max-angular-error | 2 | degrees: Tables V-VI also with outlier handling (maxAngularError); 0 = not}"
+        "{min-triangulation-angle | 1.5 | degrees: points below it are counted as LOW_PARALLAX per cell}") +
         fs::outputKeys("every cell");
     cv::CommandLineParser cli(argc, argv, keys);
     cli.about("Reproduces the synthetic tables of Chesi 2013/2014 with fisheyetri.");
@@ -169,6 +182,8 @@ int main(int argc, char** argv) {
     opts.seed = seed;
     opts.outlierPx = cli.get<double>("outlier-px");
     opts.outlierPerEta = cli.get<bool>("outlier-per-eta");
+    opts.maxAngularError = cli.get<double>("max-angular-error") * CV_PI / 180.0;
+    opts.minTriangulationAngle = cli.get<double>("min-triangulation-angle") * CV_PI / 180.0;
     const bool useSdp = cli.get<bool>("sdp");
     const std::string csvPath = cli.get<std::string>("csv"), jsonPath = cli.get<std::string>("json");
     if (!cli.check() || systems < 1) {
@@ -182,7 +197,8 @@ int main(int argc, char** argv) {
     const int thisMethod = useSdp ? ft::METHOD_SDP : ft::METHOD_LOCAL;
     std::ostringstream csv;
     csv << "table,n,level,method,mean_3d_error,mean_reprojection_error_px,mean_reprojection_vs_truth_px,paper_3d,"
-           "paper_reprojection,exact_rate,median_time_us,not_ok,systems,calibration_error\n";
+           "paper_reprojection,exact_rate,median_time_us,not_ok,systems,calibration_error,low_parallax,"
+           "max_angular_error_deg,outlier_dropped\n";
     cv::FileStorage json;
     fs::openJson(json, jsonPath);
     if (json.isOpened()) json << "cells" << "[";
@@ -202,12 +218,19 @@ int main(int argc, char** argv) {
             std::map<int, std::vector<Cell>> cells;
             for (const auto& m : methods)
                 for (double level : kLevels)
-                    cells[m.first].push_back(evaluate(settingsFor(p, n, level, opts), systems, m.first));
+                    cells[m.first].push_back(evaluate(settingsFor(p, n, level, opts), systems, m.first, opts));
+            // Tables V-VI with outlier handling on: 'this' and algebraic (keyed by -1 - method).
+            const bool robustToo = p.name == "V" && opts.maxAngularError > 0.0;
+            if (robustToo)
+                for (int method : {thisMethod, static_cast<int>(ft::METHOD_ALGEBRAIC)})
+                    for (double level : kLevels)
+                        cells[-1 - method].push_back(evaluate(settingsFor(p, n, level, opts), systems, method, opts, true));
             auto column = [&](int method, int what) {  // 0: 3-D, 1: reprojection, 2: vs truth, 3: exact %, 4: median ms
                 std::vector<double> v;
                 for (const Cell& c : cells[method])
                     v.push_back(what == 0 ? c.err3d : what == 1 ? c.reproj : what == 2 ? c.reprojTrue
-                                : what == 3 ? 100.0 * c.exact / systems : c.medianUs / 1000.0);
+                                : what == 3 ? 100.0 * c.exact / systems : what == 4 ? c.medianUs / 1000.0
+                                : what == 5 ? c.lowParallax : 100.0 * c.outlierDropped / systems);
                 return v;
             };
             auto print = [&](const char* label, const std::vector<double>& v) { std::printf("%s\n", fmtRow(label, v).c_str()); };
@@ -230,10 +253,27 @@ int main(int argc, char** argv) {
                 print("SDP median ms", column(ft::METHOD_SDP, 4));
             }
             print("LOCAL median ms", column(ft::METHOD_LOCAL, 4));
-            for (const auto& m : methods) {
+            if (robustToo) {
+                std::printf(" with outlier handling (maxAngularError = %g deg)\n", opts.maxAngularError * 180.0 / CV_PI);
+                print("this, 3-D error", column(-1 - thisMethod, 0));
+                print("algebraic, 3-D", column(-1 - ft::METHOD_ALGEBRAIC, 0));
+                print("this, reproj px", column(-1 - thisMethod, 1));
+                print("this exact (%)", column(-1 - thisMethod, 3));
+                print("outlier out (%)", column(-1 - thisMethod, 6));
+                print("this median ms", column(-1 - thisMethod, 4));
+            }
+            if (opts.minTriangulationAngle > 0.0) print("LOW_PARALLAX (pts)", column(thisMethod, 5));
+            std::vector<std::pair<int, std::string>> rows;
+            for (const auto& m : methods) rows.emplace_back(m.first, m.second);
+            if (robustToo)
+                for (const auto& m : methods)
+                    if (m.first == thisMethod || m.first == ft::METHOD_ALGEBRAIC) rows.emplace_back(-1 - m.first, std::string(m.second) + "+CONSENSUS");
+            for (const auto& m : rows) {
                 for (int l = 0; l < 4; ++l) {
                     const Cell& c = cells[m.first][l];
-                    const bool isThis = m.first == thisMethod, isAlg = m.first == ft::METHOD_ALGEBRAIC;
+                    const bool robust = m.first < 0;
+                    const bool isThis = m.first == thisMethod || m.first == -1 - thisMethod;
+                    const bool isAlg = m.first == ft::METHOD_ALGEBRAIC || m.first == -1 - ft::METHOD_ALGEBRAIC;
                     const double nan = std::nan("");
                     const double paper3d = isThis ? p.paper3dThis[vi][l] : isAlg ? p.paper3dAlg[vi][l] : nan;
                     const auto& reprojTable = isThis ? p.paperReprojThis : p.paperReprojAlg;
@@ -242,14 +282,17 @@ int main(int argc, char** argv) {
                     const double etaCe = settingsFor(p, n, kLevels[l], opts).calibrationError;
                     csv << p.name << ',' << n << ',' << kLevels[l] << ',' << m.second << ',' << c.err3d << ','
                         << c.reproj << ',' << c.reprojTrue << ',' << paper3d << ',' << paperReproj << ',' << exactRate << ','
-                        << c.medianUs << ',' << c.failures << ',' << systems << ',' << etaCe << '\n';
+                        << c.medianUs << ',' << c.failures << ',' << systems << ',' << etaCe << ',' << c.lowParallax << ','
+                        << (robust ? opts.maxAngularError * 180.0 / CV_PI : 0.0) << ',' << c.outlierDropped << '\n';
                     if (json.isOpened()) {
                         json << "{" << "table" << p.name << "n" << n << "level" << kLevels[l] << "method" << m.second
                              << "mean_3d_error" << c.err3d << "mean_reprojection_error_px" << c.reproj
                              << "mean_reprojection_vs_truth_px" << c.reprojTrue << "paper_3d" << paper3d
                              << "paper_reprojection" << paperReproj << "exact_rate" << exactRate
                              << "median_time_us" << c.medianUs << "not_ok" << c.failures << "calibration_error"
-                             << etaCe << "}";
+                             << etaCe << "low_parallax" << c.lowParallax << "max_angular_error_deg"
+                             << (robust ? opts.maxAngularError * 180.0 / CV_PI : 0.0) << "outlier_dropped"
+                             << c.outlierDropped << "}";
                     }
                 }
             }

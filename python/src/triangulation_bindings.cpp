@@ -278,7 +278,8 @@ void bindTriangulation(py::module_& m) {
         "residual f = 1 - g (computed without cancellation), bound (certified upper bound on g, NaN\n"
         "without one), residualLowerBound, gap, exact (proven globally optimal), certifiedBy, iterations,\n"
         "the per-view arrays angularErrors (radians), reprojectionErrors (pixels) and viewStatus (LIFT_*),\n"
-        "and solver (the SDP solver's report).");
+        "solver (the SDP solver's report), inliers (n,) bool (the views the point is estimated from) and\n"
+        "consensusProven (maxAngularError > 0: the inlier set is proven a maximum consensus).");
     for (const auto& f : resultFields())
         result.def_property_readonly(
             f.name, [f](const R& r) { return getField(r, f); },
@@ -292,7 +293,8 @@ void bindTriangulation(py::module_& m) {
         "The results of triangulatePoints() for P tracks over V cameras, as arrays (read-only; picklable).\n\n"
         "points (P, 3), status, method, certifiedBy, iterations (P,) int32, cost, residual, bound,\n"
         "residualLowerBound, gap (P,) float64, exact (P,) bool; angularErrors, reprojectionErrors (P, V)\n"
-        "float64 and viewStatus (P, V) int32 (NaN / LIFT_NOT_OBSERVED for views that do not see the track).\n"
+        "float64, viewStatus (P, V) int32 (NaN / LIFT_NOT_OBSERVED for views that do not see the track),\n"
+        "inliers (P, V) bool (False where unseen) and consensusProven (P,) bool.\n"
         "len(batch) is P; batch[i] is the TriangulationResult of track i (per-view arrays of length V).");
     for (const auto& f : resultFields()) {
         const std::string type = batchTypeName(f);
