@@ -243,6 +243,7 @@ TEST(Triangulate, PixelOutsideValidRegionReportsStatus) {
     ASSERT_EQ(2u, r.viewStatus.size());
     EXPECT_EQ(ft::LIFT_OK, r.viewStatus[0]);
     EXPECT_EQ(ft::LIFT_OUTSIDE_MODEL, r.viewStatus[1]);
+    EXPECT_EQ(r.inliers, (std::vector<bool>{false, false}));  // no point is estimated from any view
 }
 
 TEST(Triangulate, ResultCarriesPerViewErrors) {

@@ -22,6 +22,9 @@ DEFAULTS = {
     "certAbsTol": 1e-14,
     "sdpMaxIterations": 100,
     "sdpTolerance": 1e-8,
+    "maxAngularError": 0.0,
+    "minTriangulationAngle": 0.0,
+    "consensusMaxProofViews": 12,
 }
 # A valid value other than the default for every field.
 OTHER = {
@@ -36,6 +39,9 @@ OTHER = {
     "certAbsTol": 1e-12,
     "sdpMaxIterations": 60,
     "sdpTolerance": 1e-6,
+    "maxAngularError": 0.03,
+    "minTriangulationAngle": 0.02,
+    "consensusMaxProofViews": 8,
 }
 # A value of the right type outside the valid range, per field (ranges in TriangulationParams::check).
 OUT_OF_RANGE = {
@@ -49,6 +55,9 @@ OUT_OF_RANGE = {
     "certAbsTol": 2.0,
     "sdpMaxIterations": 0,
     "sdpTolerance": 1e-2,  # was std::invalid_argument from the SDP solver
+    "maxAngularError": 1.6,  # >= pi/2: the view cones are no longer convex
+    "minTriangulationAngle": -0.1,
+    "consensusMaxProofViews": 65,
 }
 WRONG_TYPE = [
     ("method", 1.5),

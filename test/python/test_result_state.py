@@ -10,7 +10,8 @@ import pytest
 import fisheyetri as ft
 
 RESULT_FIELDS = ["point", "status", "method", "cost", "residual", "bound", "residualLowerBound", "gap", "exact",
-                 "certifiedBy", "iterations", "angularErrors", "reprojectionErrors", "viewStatus", "solver"]
+                 "certifiedBy", "iterations", "angularErrors", "reprojectionErrors", "viewStatus", "solver",
+                 "inliers", "consensusProven"]
 SOLVER_FIELDS = ["status", "statusName", "iterations", "primalObjective", "dualObjective", "primalResidual",
                  "dualResidual", "gap", "solveTime"]
 
@@ -23,9 +24,16 @@ def sdp_result():
     return res
 
 
-def assert_same_result(a, b):
-    for name in RESULT_FIELDS[:-1]:
-        assert np.array_equal(np.asarray(getattr(a, name)), np.asarray(getattr(b, name)), equal_nan=True), name
+# The fields a version-1 state carries (inliers and consensusProven came later).
+LEGACY_FIELDS = RESULT_FIELDS[:15]
+
+
+def assert_same_result(a, b, fields=RESULT_FIELDS):
+    for name in fields:
+        if name == "solver":
+            continue
+        x, y = np.asarray(getattr(a, name)), np.asarray(getattr(b, name))
+        assert np.array_equal(x, y, equal_nan=x.dtype.kind == "f"), name
     for name in SOLVER_FIELDS:
         assert getattr(a.solver, name) == getattr(b.solver, name), name
 
@@ -53,7 +61,7 @@ def test_version1_result_tuples_still_load(sdp_result, length):
     back = ft.TriangulationResult.__new__(ft.TriangulationResult)
     back.__setstate__(version1_state(sdp_result)[:length])
     if length == 15:
-        assert_same_result(back, sdp_result)
+        assert_same_result(back, sdp_result, LEGACY_FIELDS)
     else:
         assert back.certifiedBy == 0 and back.cost == sdp_result.cost
         assert (back.solver.iterations > 0) == (length == 14)
@@ -73,7 +81,7 @@ def test_batch_state_is_versioned_and_version1_loads():
     old.__setstate__((3, [version1_state(r) for r in batch]))
     assert len(old) == 3
     for a, b in zip(old, batch):
-        assert_same_result(a, b)
+        assert_same_result(a, b, LEGACY_FIELDS)
 
 
 @pytest.mark.parametrize("state, message", [

@@ -78,6 +78,7 @@ void triangulateChecked(const std::vector<Camera>& cameras, const std::vector<Ve
     out->method = params.method;
     if (!detail::liftToRays(cameras, pixels, &rays, &out->viewStatus)) {
         out->status = STATUS_OUTSIDE_VALID_REGION;
+        out->inliers.assign(cameras.size(), false);  // no point is estimated from any view
         return;
     }
     detail::solvePoint(rays, params, options, where, out);
