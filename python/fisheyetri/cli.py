@@ -6,6 +6,7 @@
     fisheyetri triangulate --cameras rig.yaml --observations obs.csv --out points.ply
         [--format ply|csv|colmap] [--csv per_point.csv] [--method auto|sdp|local|algebraic]
         [--threads N] [--camera-format auto|omnidir|kalibr|basalt|colmap|camodocal] [--progress|--no-progress] [--quiet]
+        [--max-angular-error DEG] [--min-triangulation-angle DEG]
     fisheyetri cameras rig.yaml [--camera-format ...]
 
 ``--cameras``: a cv::omnidir FileStorage calibration (.xml/.yml/.yaml/.json with camera_matrix,
@@ -25,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import re
 import shutil
@@ -122,9 +124,11 @@ def triangulate_rows(
     method: int,
     threads: int = 1,
     progress: Optional[bool] = None,
+    settings: Optional[Dict[str, Any]] = None,
 ) -> Any:
     """triangulateObservations() on `threads` threads (the C++ threads; the GIL is released), with a
-    tqdm progress bar on stderr fed by its progress callback. Returns the ObservationBatch."""
+    tqdm progress bar on stderr fed by its progress callback. Returns the ObservationBatch.
+    `settings`: further TriangulationParams keywords (maxAngularError, ...)."""
     P = len(obs.point_ids)
     bar = None
     if progress is not False and P > 0:
@@ -153,7 +157,9 @@ def triangulate_rows(
     previous = ft.getNumThreads()
     ft.setNumThreads(threads)
     try:
-        return ft.triangulateObservations(cameras, obs.point_index, obs.camera_index, obs.uv, report, method=method)
+        return ft.triangulateObservations(
+            cameras, obs.point_index, obs.camera_index, obs.uv, report, method=method, **dict(settings or {})
+        )
     finally:
         ft.setNumThreads(previous)
         if bar is not None:
@@ -224,6 +230,15 @@ def cmd_triangulate(args: argparse.Namespace) -> int:
     method, method_name = method_code(args.method)
     if args.threads < 1:
         raise InputError(f"--threads must be >= 1 (got {args.threads})")
+    settings = {
+        "maxAngularError": math.radians(args.max_angular_error),
+        "minTriangulationAngle": math.radians(args.min_triangulation_angle),
+    }
+    try:
+        ft.TriangulationParams(method=method, **settings).check()
+    except ft.error as e:
+        flag = "--max-angular-error" if "maxAngularError" in str(e) else "--min-triangulation-angle"
+        raise InputError(f"{flag}: {(getattr(e, 'err', '') or str(e)).strip()}") from None
     cameras, cam_fmt = read_cameras(args.cameras, args.camera_format)
     if len(cameras) < 2:
         raise InputError(f"{args.cameras}: the rig has {len(cameras)} camera; triangulation needs at least two")
@@ -233,7 +248,7 @@ def cmd_triangulate(args: argparse.Namespace) -> int:
         f"{obs.num_observations} observations ({args.observations}); method {method_name}"
     )
     try:
-        batch = triangulate_rows(cameras, obs, method, args.threads, args.progress)
+        batch = triangulate_rows(cameras, obs, method, args.threads, args.progress, settings=settings)
     except ft.error as e:
         raise InputError(f"triangulation failed: {(getattr(e, 'err', '') or str(e)).strip()}") from None
     table = ftio.per_point_table_rows(batch, obs)
@@ -241,7 +256,8 @@ def cmd_triangulate(args: argparse.Namespace) -> int:
     comments = [
         f"fisheyetri {ft.__version__} triangulate, method {method_name}",
         f"cameras {os.path.basename(args.cameras)}, observations {os.path.basename(args.observations)}",
-        "status: 0 OK 1 DEGENERATE 2 BEHIND_CAMERA 3 OUTSIDE_VALID_REGION 4 NOT_CERTIFIED 5 NOT_CONVERGED",
+        "status: 0 OK 1 DEGENERATE 2 BEHIND_CAMERA 3 OUTSIDE_VALID_REGION 4 NOT_CERTIFIED 5 NOT_CONVERGED "
+        "6 LOW_PARALLAX 7 NO_CONSENSUS",
     ]
     with ftio.AtomicOutputs() as out:
         f = out.open(args.out)
@@ -311,6 +327,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="auto (certified, at close to algebraic speed), sdp (certified), local, algebraic")
     t.add_argument("--threads", type=int, default=_default_threads(), metavar="N",
                    help="worker threads (default: the available cores)")
+    t.add_argument("--max-angular-error", type=float, default=0.0, metavar="DEG",
+                   help="outlier views: keep the largest set of views that a point sees within DEG degrees "
+                        "(maximum consensus); 0 = off (default)")
+    t.add_argument("--min-triangulation-angle", type=float, default=0.0, metavar="DEG",
+                   help="flag points whose inlier rays meet at less than DEG degrees as LOW_PARALLAX (default 0)")
     g = t.add_mutually_exclusive_group()
     g.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="always show the progress bar (default: on a terminal, for runs over a second)")

@@ -100,6 +100,10 @@ const std::vector<Field<R>>& resultFields() {
          "pixels; NaN where the point cannot be imaged (always NaN from triangulateRays)"},
         {"viewStatus", &R::viewStatus, "the LIFT_* status of each view's pixel (LIFT_OK for rays)"},
         {"solver", &R::solver, "the SDP solver's report (METHOD_SDP, or METHOD_AUTO's SDP step)"},
+        {"inliers", &R::inliers,
+         "the views the point is estimated from: the maximum consensus with maxAngularError > 0, else every view"},
+        {"consensusProven", &R::consensusProven,
+         "maxAngularError > 0: the inlier set is proven a maximum consensus (every larger set infeasible)"},
     };
     return table;
 }
@@ -196,6 +200,15 @@ py::object batchField(const TriangulationBatch& b, const Field<R>& f) {
                 const auto v = perView<int>(b, [&](const R& r) -> const V& { return r.*member; },
                                             static_cast<int>(ft::LIFT_NOT_OBSERVED));
                 return intArray({P, b.numViews}, v.data());
+            } else if constexpr (std::is_same_v<V, std::vector<bool>>) {
+                py::array_t<bool> a({P, static_cast<py::ssize_t>(b.numViews)});
+                auto acc = a.mutable_unchecked<2>();
+                for (py::ssize_t p = 0; p < P; ++p) {
+                    const V& row = b.results[static_cast<size_t>(p)].*member;
+                    for (py::ssize_t k = 0; k < b.numViews; ++k)
+                        acc(p, k) = static_cast<size_t>(k) < row.size() && row[static_cast<size_t>(k)];
+                }
+                return a;
             } else {
                 return py::none();
             }
@@ -214,6 +227,7 @@ std::string batchTypeName(const Field<R>& f) {
             if constexpr (std::is_same_v<V, cv::Vec3d>) return "ndarray (P, 3) float64";
             if constexpr (std::is_same_v<V, std::vector<double>>) return "ndarray (P, V) float64";
             if constexpr (std::is_same_v<V, std::vector<int>>) return "ndarray (P, V) int32";
+            if constexpr (std::is_same_v<V, std::vector<bool>>) return "ndarray (P, V) bool";
             return "";
         },
         f.member);
@@ -264,7 +278,8 @@ void bindTriangulation(py::module_& m) {
         "residual f = 1 - g (computed without cancellation), bound (certified upper bound on g, NaN\n"
         "without one), residualLowerBound, gap, exact (proven globally optimal), certifiedBy, iterations,\n"
         "the per-view arrays angularErrors (radians), reprojectionErrors (pixels) and viewStatus (LIFT_*),\n"
-        "and solver (the SDP solver's report).");
+        "solver (the SDP solver's report), inliers (n,) bool (the views the point is estimated from) and\n"
+        "consensusProven (maxAngularError > 0: the inlier set is proven a maximum consensus).");
     for (const auto& f : resultFields())
         result.def_property_readonly(
             f.name, [f](const R& r) { return getField(r, f); },
@@ -278,7 +293,8 @@ void bindTriangulation(py::module_& m) {
         "The results of triangulatePoints() for P tracks over V cameras, as arrays (read-only; picklable).\n\n"
         "points (P, 3), status, method, certifiedBy, iterations (P,) int32, cost, residual, bound,\n"
         "residualLowerBound, gap (P,) float64, exact (P,) bool; angularErrors, reprojectionErrors (P, V)\n"
-        "float64 and viewStatus (P, V) int32 (NaN / LIFT_NOT_OBSERVED for views that do not see the track).\n"
+        "float64, viewStatus (P, V) int32 (NaN / LIFT_NOT_OBSERVED for views that do not see the track),\n"
+        "inliers (P, V) bool (False where unseen) and consensusProven (P,) bool.\n"
         "len(batch) is P; batch[i] is the TriangulationResult of track i (per-view arrays of length V).");
     for (const auto& f : resultFields()) {
         const std::string type = batchTypeName(f);

@@ -68,6 +68,7 @@ void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups
     if (k < 2) seen->status = STATUS_DEGENERATE;
     else if (!allLifted) seen->status = STATUS_OUTSIDE_VALID_REGION;
     else solvePoint(*rays, params, options, where, seen);
+    if (seen->inliers.empty()) seen->inliers.assign(k, false);  // no solve: no view is kept
     if (seen->angularErrors.empty()) {  // no point: degenerate, or a pixel that did not lift
         seen->angularErrors.assign(k, nan);
         seen->reprojectionErrors.assign(k, nan);

@@ -116,14 +116,17 @@ public:
         o.certifiedBy[p] = seen.certifiedBy;
         o.iterations[p] = seen.iterations;
         o.numObservations[p] = k;
-        o.numInliers[p] = k;  // no outlier handling yet: every observation is kept
+        int kept = 0;
         for (int j = 0; j < k; ++j) {
             const size_t r = static_cast<size_t>(groups.row(g, j));
             o.angularErrors[r] = seen.angularErrors[j];
             o.reprojectionErrors[r] = seen.reprojectionErrors[j];
             o.viewStatus[r] = seen.viewStatus[j];
-            o.inliers[r] = 1;
+            const bool inlier = j < static_cast<int>(seen.inliers.size()) && seen.inliers[j];
+            o.inliers[r] = inlier ? 1 : 0;
+            kept += inlier ? 1 : 0;
         }
+        o.numInliers[p] = kept;
     }
 
 private:

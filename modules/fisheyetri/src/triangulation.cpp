@@ -37,6 +37,8 @@ const char* statusToString(int status) {
         case STATUS_OUTSIDE_VALID_REGION: return "OUTSIDE_VALID_REGION";
         case STATUS_NOT_CERTIFIED: return "NOT_CERTIFIED";
         case STATUS_NOT_CONVERGED: return "NOT_CONVERGED";
+        case STATUS_LOW_PARALLAX: return "LOW_PARALLAX";
+        case STATUS_NO_CONSENSUS: return "NO_CONSENSUS";
         default: return "UNKNOWN";
     }
 }
@@ -77,6 +79,7 @@ void triangulateChecked(const std::vector<Camera>& cameras, const std::vector<Ve
     out->method = params.method;
     if (!detail::liftToRays(cameras, pixels, &rays, &out->viewStatus)) {
         out->status = STATUS_OUTSIDE_VALID_REGION;
+        out->inliers.assign(cameras.size(), false);  // no point is estimated from any view
         return;
     }
     detail::solvePoint(rays, params, options, where, out);
@@ -104,12 +107,15 @@ public:
         r.certifiedBy = seen.certifiedBy;
         r.iterations = seen.iterations;
         r.solver = seen.solver;
+        r.consensusProven = seen.consensusProven;
+        r.inliers.assign(V_, false);
         r.angularErrors.assign(V_, nan);
         r.reprojectionErrors.assign(V_, nan);
         r.viewStatus.assign(V_, LIFT_NOT_OBSERVED);
         for (int j = 0; j < groups.size(g); ++j) {
             const int v = groups.cameraIndices[groups.row(g, j)];
             r.viewStatus[v] = seen.viewStatus[j];
+            if (j < static_cast<int>(seen.inliers.size())) r.inliers[v] = seen.inliers[j];
             r.angularErrors[v] = seen.angularErrors[j];
             r.reprojectionErrors[v] = seen.reprojectionErrors[j];
         }

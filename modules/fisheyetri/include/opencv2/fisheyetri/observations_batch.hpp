@@ -39,14 +39,16 @@ struct CV_EXPORTS ObservationBatch {
     std::vector<int> certifiedBy;             //!< METHOD_AUTO's certifying step (TriangulationResult::certifiedBy)
     std::vector<int> iterations;              //!< solver iterations
     std::vector<int> numObservations;         //!< the point's observation count (its track length)
-    /** Observations the estimate keeps. Without outlier handling every observation is kept:
-     * numInliers == numObservations. */
+    /** Observations the estimate keeps (TriangulationParams::maxAngularError). Without outlier
+     * handling every observation of a point that gets an estimate is kept (numInliers ==
+     * numObservations); a point without a solve (fewer than two observations, a pixel that does
+     * not lift) keeps none. */
     std::vector<int> numInliers;
     // Per observation (M), in input row order.
     std::vector<double> angularErrors;        //!< radians; NaN where the point has no estimate
     std::vector<double> reprojectionErrors;   //!< pixels; NaN where the point cannot be imaged
     std::vector<int> viewStatus;              //!< LiftStatus of the observation's pixel
-    /** 1 when the observation is kept by the estimate; without outlier handling, all 1. */
+    /** 1 when the observation is kept by the estimate (see numInliers). */
     std::vector<uchar> inliers;
 
     size_t numPoints() const { return pointIndices.size(); }
