@@ -14,7 +14,7 @@ build_dir="${FISHEYETRI_BUILD_DIR:-build}"
 jobs="${FISHEYETRI_JOBS:-2}"
 
 apt_packages=(build-essential cmake ninja-build pkg-config
-              libopencv-dev libopencv-contrib-dev libeigen3-dev libnlopt-cxx-dev libyaml-cpp-dev nlohmann-json3-dev
+              libopencv-dev libopencv-contrib-dev libeigen3-dev libnlopt-cxx-dev libyaml-cpp-dev nlohmann-json3-dev libtinyxml2-dev
               pybind11-dev libgtest-dev python3 python3-venv python3-dev)
 # test: libFuzzer (clang and its runtime) for the fuzz targets.
 [ "$mode" = test ] && apt_packages+=(clang libclang-rt-14-dev)

@@ -103,6 +103,49 @@ TEST(CalibrationIO, OmnidirWriterReaderRoundTripInXmlYamlAndJson) {
     }
 }
 
+// The reader parses FileStorage's formats itself (yaml-cpp, nlohmann-json, tinyxml2). On files that
+// cv::FileStorage writes (trusted bytes), its numbers are exactly those cv::FileStorage reads back:
+// matrices of doubles, floats (rounded as stored), 3-channel rvecs, a 1x1 xi matrix, plain lists.
+TEST(CalibrationIO, OmnidirReaderGivesWhatFileStorageReadsInEveryFormat) {
+    const cv::Matx33d K(408.9, -0.63, 630.3, 0, 410.5, 431.9, 0, 0, 1);
+    const cv::Mat Df = (cv::Mat_<float>(1, 4) << -0.0083f, 0.0118f, 0.0228f, -0.0042f);
+    const cv::Mat xiM = (cv::Mat_<double>(1, 1) << 1.0534);
+    const std::vector<cv::Vec3d> rvecs = {{0.1, -0.2, 0.3}, {0.0, 0.0, 0.0}, {-1.1, 0.4, 2.9}};
+    const cv::Mat tvecs = (cv::Mat_<double>(3, 3) << 0.5, -0.4, 1.5, 0, 0, 2, 1e-17, 3.25e5, -7.0);
+    for (const char* ext : {".xml", ".yml", ".json"}) {
+        const std::string path = cv::tempfile(ext);
+        {
+            cv::FileStorage out(path, cv::FileStorage::WRITE);
+            out << "image_width" << 1280 << "image_height" << 960 << "camera_matrix" << cv::Mat(K)
+                << "distortion_coefficients" << Df << "xi" << xiM << "rvecs" << cv::Mat(rvecs) << "tvecs" << tvecs;
+        }
+        cv::Mat fsK, fsD, fsXi, fsR, fsT;
+        {
+            cv::FileStorage in(path, cv::FileStorage::READ);
+            in["camera_matrix"] >> fsK;
+            in["distortion_coefficients"] >> fsD;
+            in["xi"] >> fsXi;
+            in["rvecs"] >> fsR;
+            in["tvecs"] >> fsT;
+        }
+        const std::vector<ft::Camera> ours = ft::readOmnidirCalibration(path);
+        std::remove(path.c_str());
+        ASSERT_EQ(ours.size(), rvecs.size()) << ext;
+        fsD.convertTo(fsD, CV_64F);
+        fsR = fsR.reshape(1, 3);
+        for (int i = 0; i < 3; ++i) {
+            const ft::Camera theirs(fsK, fsD, fsXi.at<double>(0), fsR.row(i).t(), fsT.row(i).t(), cv::Size(1280, 960));
+            EXPECT_EQ(cv::norm(ours[i].K - theirs.K, cv::NORM_INF), 0.0) << ext;
+            EXPECT_EQ(cv::norm(ours[i].D - theirs.D, cv::NORM_INF), 0.0) << ext;
+            EXPECT_EQ(ours[i].xi, theirs.xi) << ext;
+            EXPECT_EQ(ours[i].imageSize, theirs.imageSize) << ext;
+            EXPECT_EQ(cv::norm(ours[i].R_cam_from_world - theirs.R_cam_from_world, cv::NORM_INF), 0.0) << ext;
+            EXPECT_EQ(cv::norm(ours[i].t_cam_from_world - theirs.t_cam_from_world, cv::NORM_INF), 0.0) << ext;
+        }
+        EXPECT_NE(ours[0].D[0], -0.0083) << ext << ": the float matrix is read as stored (rounded to float)";
+    }
+}
+
 TEST(CalibrationIO, OmnidirReaderAcceptsRvecsTvecsAndXiAsMatrix) {
     const std::vector<ft::Camera> cams = ft::readOmnidirCalibration(fixture("omnidir_calib_rvecs_tvecs.yml"));
     ASSERT_EQ(cams.size(), 2u);

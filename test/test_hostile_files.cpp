@@ -30,6 +30,7 @@ struct Reader {
 const std::vector<Reader> kReaders = {
     {"omnidir_yaml", ".yml", ft::readOmnidirCalibration, "omnidir_calib_rvecs_tvecs.yml"},
     {"omnidir_json", ".json", ft::readOmnidirCalibration, "omnidir_calib_rvecs_tvecs.yml"},
+    {"omnidir_xml", ".xml", ft::readOmnidirCalibration, "omnidir_rig.xml"},
     {"kalibr", ".yaml", ft::readKalibrCamchain, "kalibr_chain3.yaml"},
     {"kalibr_camera", ".yaml",
      [](const std::string& p) { return std::vector<ft::Camera>{ft::readKalibrCamera(p, "cam0")}; },
@@ -206,4 +207,36 @@ TEST(HostileJson, NanAndOverflowingNumbersAreErrors) {
     huge.replace(at, end - at, "\"fx\": 1e999");
     expectBytesError(readerNamed("basalt"), nanText, "JSON error");
     expectBytesError(readerNamed("basalt"), huge);
+}
+
+// Found by fuzzing: OpenCV 4.6's FileStorage parsers crash on these bytes (a SEGV on a mangled XML
+// declaration; a deadly signal on a YAML matrix header with an empty key). The omnidir reader no
+// longer hands untrusted bytes to FileStorage: each is a clear error naming the file.
+TEST(HostileOmnidir, BytesThatCrashedOpenCvsParsersAreErrors) {
+    expectBytesError(readerNamed("omnidir_xml"), "<?xml vesrirxope=", "XML error");
+    std::string y = readAll(fixture("omnidir_calib_rvecs_tvecs.yml"));
+    y.replace(y.find("   dt: d"), 8, "   : ddt  ");
+    expectBytesError(readerNamed("omnidir_yaml"), y);
+}
+
+TEST(HostileOmnidir, MatrixHeaderThatDisagreesWithItsDataIsAnError) {
+    std::string y = readAll(fixture("omnidir_calib_rvecs_tvecs.yml"));
+    y.replace(y.find("rows: 2"), 7, "rows: 2000000000");
+    expectBytesError(readerNamed("omnidir_yaml"), y, "key 'rvecs' is not a matrix");
+    std::string x = readAll(fixture("omnidir_rig.xml"));
+    x.replace(x.find("<dt>d</dt>"), 10, "<dt>q</dt>");
+    expectBytesError(readerNamed("omnidir_xml"), x, "key 'camera_matrix' is not a matrix");
+}
+
+TEST(HostileOmnidir, XmlWithAnotherRootOrMixedContentIsAnError) {
+    expectBytesError(readerNamed("omnidir_xml"), "<?xml version=\"1.0\"?>\n<calibration><xi>0.5</xi></calibration>\n",
+                     "<opencv_storage>");
+    expectBytesError(readerNamed("omnidir_xml"),
+                     "<?xml version=\"1.0\"?>\n<opencv_storage><xi>0.5<_>1</_></xi></opencv_storage>\n", "mixes");
+}
+
+TEST(HostileOmnidir, CompressedFileIsRefusedWithAClearError) {
+    const std::string path = writeTemp(".yml.gz", "\x1f\x8b\x08\x00");
+    expectFileError(readerNamed("omnidir_yaml"), path, "compressed (.gz)");
+    std::remove(path.c_str());
 }

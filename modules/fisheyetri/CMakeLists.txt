@@ -29,12 +29,17 @@ set(FISHEYETRI_SOURCES
   src/sdp_method.cpp
   src/relaxation/monomials.cpp
   src/relaxation/moment_relaxation.cpp
+  src/calibration_files.cpp
   src/calibration_io.cpp
+  src/storage_tree.cpp
+  src/omnidir_io.cpp
 )
 
-# Calibration file readers (src/calibration_io.cpp): Kalibr YAML and basalt JSON.
+# Calibration file readers: Kalibr YAML and basalt JSON (src/calibration_io.cpp), and the
+# cv::FileStorage text formats of cv::omnidir files (src/storage_tree.cpp: YAML, JSON, XML).
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(tinyxml2 REQUIRED)
 
 add_library(fisheyetri ${FISHEYETRI_SOURCES})
 add_library(fisheyetri::fisheyetri ALIAS fisheyetri)
@@ -43,5 +48,5 @@ target_include_directories(fisheyetri
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fisheyetri
   PUBLIC  ${OpenCV_LIBS} Eigen3::Eigen
-  PRIVATE NLopt::nlopt fisheyetri_sdp yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE NLopt::nlopt fisheyetri_sdp yaml-cpp nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
 target_compile_options(fisheyetri PRIVATE -Wall -Wextra)

@@ -23,6 +23,12 @@ namespace fisheyetri {
  *   (N x 6, one row rvec then tvec per view, as OpenCV's calibration sample writes) or `rvecs` and
  *   `tvecs` (N x 3 each, or N x 1 three-channel); `extrinsic_parameters` wins when both exist.
  *
+ * The format is picked from the file's start as cv::FileStorage picks it (`%YAML`, `{`, `<?xml`),
+ * but the bytes are parsed by yaml-cpp, nlohmann-json and tinyxml2, never by cv::FileStorage
+ * (whose OpenCV 4.6 parsers crash on some malformed files). Matrices are `!!opencv-matrix` /
+ * `type_id="opencv-matrix"` maps of `rows`, `cols`, `dt` and `data` (checked against each other).
+ * Compressed (.gz) files are not read. Limits: 16 MiB, 64 levels of nesting, 2^20 values.
+ *
  * @return one Camera per view (sharing K, D, xi), or a single Camera with the identity pose when
  * the file has no extrinsics. Throws cv::Exception naming the file and the key on a missing file,
  * a missing required key, or a malformed value.
