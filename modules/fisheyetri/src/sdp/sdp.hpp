@@ -97,7 +97,7 @@ enum Status {
     PRIMAL_INFEASIBLE,  ///< (P) infeasible: Solution holds a certificate (y, Z) with A^T y + Z ~ 0, Z psd, b^T y = 1
     DUAL_INFEASIBLE,    ///< (D) infeasible: Solution holds a certificate X with A(X) ~ 0, X psd, <C, X> = -1
     MAX_ITERATIONS,     ///< Settings::maxIterations reached without meeting any tolerance; Solution holds the best iterate
-    NUMERICAL_ERROR,    ///< breakdown (stall above inaccurateTolerance, failed factorization, non-finite values); Solution holds the best finite iterate
+    NUMERICAL_ERROR,    ///< breakdown (stall above inaccurateTolerance, failed factorization, non-finite values); Solution holds the best finite iterate (zeros if none is finite)
     NOT_RUN             ///< solve() has not been run
 };
 
@@ -152,6 +152,9 @@ struct Settings {
 };
 
 /** @brief What a solve reports. Objectives, residuals and gap refer to the user's (unscaled) data. */
+/** Never NaN: a figure that cannot be computed (the data overflow doubles even at the initial
+ * point; status NUMERICAL_ERROR) is +infinity (primalObjective, residuals, gap) or -infinity
+ * (dualObjective). */
 struct Info {
     Status status = NOT_RUN;      ///< outcome
     int iterations = 0;           ///< interior-point iterations done

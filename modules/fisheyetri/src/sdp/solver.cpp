@@ -268,6 +268,14 @@ void writeSolution(const Impl& w, Status status, const Measures& ms, Solution* s
     sol->xLp = sx * w.lp.x;
     sol->zLp = sz * w.lp.z;
     sol->y = sz * w.y.cwiseQuotient(w.rowScale);
+    // No finite iterate at all (data near the largest double overflow the unscaling): zeros, as
+    // sdp.hpp documents for NUMERICAL_ERROR, never NaN or infinity.
+    bool finite = sol->xLp.allFinite() && sol->zLp.allFinite() && sol->y.allFinite();
+    for (size_t j = 0; j < nb; ++j) finite = finite && sol->X[j].allFinite() && sol->Z[j].allFinite();
+    if (!finite) {
+        for (size_t j = 0; j < nb; ++j) sol->X[j].setZero(), sol->Z[j].setZero();
+        sol->xLp.setZero(), sol->zLp.setZero(), sol->y.setZero();
+    }
 }
 
 Info runIpm(Impl& w, const Settings& st, Solution* sol) {
@@ -415,11 +423,15 @@ Info runIpm(Impl& w, const Settings& st, Solution* sol) {
     }
     info.status = status;
     info.iterations = iter;
-    info.primalObjective = ms.pobj;
-    info.dualObjective = ms.dobj;
-    info.primalResidual = ms.pres;
-    info.dualResidual = ms.dres;
-    info.gap = ms.gap;
+    // Data near the largest double can overflow even the initial point's figures (fuzz_sdp,
+    // test/fuzz/corpus/sdp/finding_nan_info): Info then carries the sentinels of sdp.hpp, not NaN.
+    const double inf = std::numeric_limits<double>::infinity();
+    const auto orSentinel = [](double v, double sentinel) { return std::isnan(v) ? sentinel : v; };
+    info.primalObjective = orSentinel(ms.pobj, inf);
+    info.dualObjective = orSentinel(ms.dobj, -inf);
+    info.primalResidual = orSentinel(ms.pres, inf);
+    info.dualResidual = orSentinel(ms.dres, inf);
+    info.gap = orSentinel(ms.gap, inf);
     if (sol) writeSolution(w, status, ms, sol);
     return info;
 }
