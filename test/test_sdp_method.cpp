@@ -274,6 +274,49 @@ TEST(SdpMethod, ResultCarriesBoundGapAndSolverInfo) {
     EXPECT_GT(r.solver.iterations, 0);
 }
 
+// Every view sees (about) the same pixel: rays that meet nowhere, whose relaxations stall (each of
+// the three stages ran its 100 iterations: 8-13 s per point at n = 8). A stage that stalls ends
+// the point (NOT_CERTIFIED), and an iteration budget can bound the stages together
+// (bench_pathological measures the time).
+TEST(SdpMethod, AStallingStageEndsThePointAndABudgetBoundsAllStages) {
+    ft::SyntheticSettings s;
+    s.numCameras = 4, s.imageNoise = 0.0, s.calibrationError = 1.0, s.xi = 0.5, s.maxRayAngleDeg = 90, s.seed = 1515;
+    ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, 1);
+    for (size_t i = 0; i < inst.imagePoints.size(); ++i) inst.imagePoints[i] = inst.imagePoints[0] + cv::Vec2d(1e-3 * i, 0);
+    detail::PointProblem problem;
+    ASSERT_TRUE(detail::makeProblem(raysOf(inst), 1e-6, 1e6, &problem));
+    detail::AlgebraicStats alg;
+    const detail::Estimate x0 = detail::solveAlgebraic(problem, 1e-12, &alg);
+    const detail::Estimate local = detail::refineLocal(problem, x0.point, detail::LocalOptions());
+    ASSERT_TRUE(local.feasible);
+    detail::SdpTriangulator sdp;
+    detail::SdpOptions everyStage;
+    everyStage.settings.maxIterations = 40;
+    everyStage.stopAfterStall = false;
+    detail::SdpStats all;
+    ASSERT_FALSE(sdp.solve(problem, local.point, everyStage, &all).exact) << "the scene must not be certified";
+    ASSERT_EQ(all.stages, 3);
+
+    detail::SdpOptions stopping = everyStage;
+    stopping.stopAfterStall = true;
+    detail::SdpStats first;
+    EXPECT_FALSE(sdp.solve(problem, local.point, stopping, &first).exact);
+    ASSERT_TRUE(first.stalled) << "the scene must stall for this test to mean anything";
+    EXPECT_LT(first.stages, 3);
+
+    detail::SdpOptions budgeted = everyStage;
+    budgeted.iterationBudget = 50;
+    detail::SdpStats bounded;
+    EXPECT_FALSE(sdp.solve(problem, local.point, budgeted, &bounded).exact);
+    EXPECT_LE(bounded.totalIterations, 50);
+    EXPECT_GT(all.totalIterations, 50);
+    EXPECT_TRUE(bounded.budgetSpent);
+
+    ft::TriangulationParams p;
+    p.method = ft::METHOD_SDP;
+    EXPECT_EQ(ft::STATUS_NOT_CERTIFIED, ft::triangulate(inst.cameras, inst.imagePoints, p).status);
+}
+
 TEST(SdpMethod, BadSdpParamsThrow) {
     ft::SyntheticSettings s;
     const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, 0);

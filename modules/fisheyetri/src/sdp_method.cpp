@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-
+#include <limits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -141,10 +141,28 @@ Estimate SdpTriangulator::solve(const PointProblem& problem, const Eigen::Vector
     out.converged = false;
     // One frame for all stages: the box localizers' bounds hold on the sublevel set of f(x0).
     const RelaxationFrame frame = makeFrame(problem.rays, x0, problem.minDistance, problem.maxDistance);
-    if (!(options.sparse && options.sparseTightenedOnly)) solveStage(problem, frame, options.relaxation, options, &out, &st);
-    if (!out.exact && (options.tighten || (options.sparse && options.sparseTightenedOnly)))
-        solveStage(problem, frame, options.tightened, options, &out, &st);
-    if (!out.exact && options.tightenFurther) solveStage(problem, frame, options.further, options, &out, &st);
+    // The stages share options.iterationBudget: each gets what is left (at most its own cap).
+    SdpOptions stageOptions = options;
+    int left = options.iterationBudget > 0 ? options.iterationBudget : std::numeric_limits<int>::max();
+    const auto stage = [&](const RelaxationOptions& relaxation) {
+        if (left <= 0) {
+            st.budgetSpent = true;  // the point stays uncertified
+            return;
+        }
+        stageOptions.settings.maxIterations = std::min(options.settings.maxIterations, left);
+        solveStage(problem, frame, relaxation, stageOptions, &out, &st);
+        left -= st.info.iterations;
+        st.totalIterations += st.info.iterations;
+        // A stage that neither converged nor proved infeasibility stalled (MAX_ITERATIONS,
+        // NUMERICAL_ERROR): the tighter stages are larger problems on the same data.
+        if (options.stopAfterStall && (st.info.status == sdp::MAX_ITERATIONS || st.info.status == sdp::NUMERICAL_ERROR)) {
+            st.stalled = true;
+            left = 0;
+        }
+    };
+    if (!(options.sparse && options.sparseTightenedOnly)) stage(options.relaxation);
+    if (!out.exact && (options.tighten || (options.sparse && options.sparseTightenedOnly))) stage(options.tightened);
+    if (!out.exact && options.tightenFurther) stage(options.further);
     return out;
 }
 

@@ -49,6 +49,15 @@ struct SdpOptions {
     bool polish = true;           //!< local polish of the extracted candidate before the test
     LocalOptions polishOptions;   //!< the polish's settings (the caller's local settings)
     sdp::Settings settings;
+    /** Interior-point iterations of all stages of one point together: each stage gets what is
+     * left, at most settings.maxIterations. Bounds the time of a point whose relaxations stall
+     * (every view seeing the same pixel: 13 s at n = 8 with three stages of 100). A point whose
+     * budget is spent stays uncertified (STATUS_NOT_CERTIFIED). 0: only the per-stage cap. */
+    int iterationBudget = 0;
+    /** A stage that ends MAX_ITERATIONS or NUMERICAL_ERROR ends the point (uncertified): the
+     * stages after it are larger relaxations of the same data. Every view seeing the same pixel
+     * took 3 x 100 iterations (8-13 s at n = 8) before; one stage now. Default true. */
+    bool stopAfterStall = true;
 };
 
 /** The dense relaxation's largest view count (MomentRelaxation refuses more). */
@@ -69,6 +78,9 @@ struct SdpStats {
     Candidate fromMoments;        //!< first-order moments, before polish
     Candidate fromEigenvector;    //!< smallest eigenvector of the Gram matrix (the papers' way)
     int momentRank = 0;           //!< numerical rank of the (clique 0) moment matrix
+    int totalIterations = 0;      //!< interior-point iterations of all stages
+    bool budgetSpent = false;     //!< a stage was skipped: SdpOptions::iterationBudget was spent or a stage stalled
+    bool stalled = false;         //!< a stage ended MAX_ITERATIONS or NUMERICAL_ERROR (SdpOptions::stopAfterStall)
 };
 
 /** f_lower from the SOS (P) side of a solved relaxation, safeguarded against its inexactness.
