@@ -31,21 +31,18 @@ bool decodeTriangulateInput(const uint8_t* data, size_t size, size_t numEntryPoi
     const uint8_t flags = in.byte();
     ft::TriangulationParams& p = out->params;
     p.method = method;
-    // METHOD_SDP's dense relaxation grows fast with n; beyond 8 views the fuzzer runs the sparse one.
+    // METHOD_SDP's dense relaxation grows fast with n (seconds per point at 16 views):
+    // beyond 8 views the fuzzer runs the sparse one, as METHOD_AUTO does.
     if (method == ft::METHOD_SDP && n > 8) p.sdpSparse = true;
+    // Raw values: TriangulationParams::check() refuses what is out of range (a cv::Exception).
     if (flags & 1) p.minDistanceRel = in.real();
-    // minDistanceRel = 0 passes the checks but gives the relaxation non-finite data, and the SDP
-    // solver's std::invalid_argument escapes (test/fuzz/pending/): kept out until that is fixed.
-    if (p.minDistanceRel == 0.0) p.minDistanceRel = 1e-300;
     if (flags & 2) p.maxDistanceRel = in.real();
     if (flags & 4) p.degenerateTol = in.real();
-    if (flags & 8) p.localXtolRel = std::max(in.real(), 1e-15);        // smaller: bench_pathological
-    if (flags & 16) p.localMaxIterations = 50 + in.byte();  // 1..49: bench_pathological
+    if (flags & 8) p.localXtolRel = in.real();
+    if (flags & 16) p.localMaxIterations = static_cast<int>(in.byte()) * 4;  // 0..1020: check() refuses < 10
     if (flags & 32) p.certRelTol = in.real();
-    if (flags & 64) p.sdpMaxIterations = 1 + in.byte() % 100;
-    // sdpTolerance outside [1e-12, 1e-6] makes the SDP solver throw std::invalid_argument today
-    // (test/fuzz/pending/): widen this range once TriangulationParams::check() refuses it.
-    if (flags & 128) p.sdpTolerance = std::min(std::max(std::abs(in.real()), 1e-12), 1e-6);
+    if (flags & 64) p.sdpMaxIterations = 1 + in.byte() % 100;  // the SDP's cost; bench_pathological has 500
+    if (flags & 128) p.sdpTolerance = in.real();
     out->cameras.clear();
     for (int i = 0; i < n; ++i) {
         double v[17];
