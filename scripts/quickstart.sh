@@ -63,11 +63,11 @@ thread_sanitizer_tests() {
 
 fuzz_runs() {
     local t0=$SECONDS
-    # triangulate, sdp, omnidir_yaml and omnidir_xml have open findings (test/fuzz/pending/README.md):
-    # out of CI until fixed.
+    # triangulate has an open finding (test/fuzz/pending/README.md: one input over the 10 s
+    # timeout in the instrumented build): out of CI until fixed.
     # A fixed number of inputs per target (and the fixed seed): CI fuzzes the same inputs every time.
     FISHEYETRI_FUZZ_RUNS="${FISHEYETRI_FUZZ_RUNS-20000}" \
-    FISHEYETRI_FUZZ_SKIP="${FISHEYETRI_FUZZ_SKIP-triangulate sdp omnidir_yaml omnidir_xml}" bash scripts/fuzz.sh --seconds "$1" --build "$build_dir/fuzz" --python "$build_dir/venv/bin/python"
+    FISHEYETRI_FUZZ_SKIP="${FISHEYETRI_FUZZ_SKIP-triangulate}" bash scripts/fuzz.sh --seconds "$1" --build "$build_dir/fuzz" --python "$build_dir/venv/bin/python"
     echo "quickstart: fuzz build and runs took $((SECONDS - t0)) s"
 }
 
