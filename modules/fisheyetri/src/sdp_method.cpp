@@ -153,9 +153,11 @@ Estimate SdpTriangulator::solve(const PointProblem& problem, const Eigen::Vector
         solveStage(problem, frame, relaxation, stageOptions, &out, &st);
         left -= st.info.iterations;
         st.totalIterations += st.info.iterations;
-        // A stage that neither converged nor proved infeasibility stalled (MAX_ITERATIONS,
-        // NUMERICAL_ERROR): the tighter stages are larger problems on the same data.
-        if (options.stopAfterStall && (st.info.status == sdp::MAX_ITERATIONS || st.info.status == sdp::NUMERICAL_ERROR)) {
+        // A stage that spent its whole cap without converging stalled: the tighter stages are
+        // larger problems on the same data. (An early NUMERICAL_ERROR is cheap, and a later
+        // stage may still certify the point.)
+        const bool converged = st.info.status == sdp::SOLVED || st.info.status == sdp::SOLVED_INACCURATE;
+        if (options.stopAfterStall && !converged && st.info.iterations >= stageOptions.settings.maxIterations) {
             st.stalled = true;
             left = 0;
         }

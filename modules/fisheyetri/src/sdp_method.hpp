@@ -52,12 +52,15 @@ struct SdpOptions {
     /** Interior-point iterations of all stages of one point together: each stage gets what is
      * left, at most settings.maxIterations. Bounds the time of a point whose relaxations stall
      * (every view seeing the same pixel: 13 s at n = 8 with three stages of 100). A point whose
-     * budget is spent stays uncertified (STATUS_NOT_CERTIFIED). 0: only the per-stage cap. */
+     * budget is spent stays uncertified (STATUS_NOT_CERTIFIED). 0 (default): only the per-stage
+     * cap; a budget of 100 (= sdpMaxIterations) cost the dense protocol the same 3 cells. */
     int iterationBudget = 0;
-    /** A stage that ends MAX_ITERATIONS or NUMERICAL_ERROR ends the point (uncertified): the
-     * stages after it are larger relaxations of the same data. Every view seeing the same pixel
-     * took 3 x 100 iterations (8-13 s at n = 8) before; one stage now. Default true. */
-    bool stopAfterStall = true;
+    /** A stage that spends its whole iteration cap without converging ends the point
+     * (uncertified): the stages after it are larger relaxations of the same data. Default false:
+     * on the papers' protocol a first stage that runs to its cap is often followed by a second
+     * that certifies (with it on, 3 dense cells fell to 241-245/250, below the 99.5% floor); on
+     * every view seeing the same pixel it cuts 8.8 s to 2.3 s per point at n = 8. */
+    bool stopAfterStall = false;
 };
 
 /** The dense relaxation's largest view count (MomentRelaxation refuses more). */
@@ -80,7 +83,7 @@ struct SdpStats {
     int momentRank = 0;           //!< numerical rank of the (clique 0) moment matrix
     int totalIterations = 0;      //!< interior-point iterations of all stages
     bool budgetSpent = false;     //!< a stage was skipped: SdpOptions::iterationBudget was spent or a stage stalled
-    bool stalled = false;         //!< a stage ended MAX_ITERATIONS or NUMERICAL_ERROR (SdpOptions::stopAfterStall)
+    bool stalled = false;         //!< a stage spent its cap without converging (SdpOptions::stopAfterStall)
 };
 
 /** f_lower from the SOS (P) side of a solved relaxation, safeguarded against its inexactness.
