@@ -14,7 +14,7 @@ build_dir="${FISHEYETRI_BUILD_DIR:-build}"
 jobs="${FISHEYETRI_JOBS:-2}"
 
 apt_packages=(build-essential cmake ninja-build pkg-config
-              libopencv-dev libopencv-contrib-dev libeigen3-dev libnlopt-cxx-dev libyaml-cpp-dev nlohmann-json3-dev
+              libopencv-dev libopencv-contrib-dev libeigen3-dev libnlopt-cxx-dev libyaml-cpp-dev nlohmann-json3-dev libtinyxml2-dev
               pybind11-dev libgtest-dev python3 python3-venv python3-dev)
 # test: libFuzzer (clang and its runtime) for the fuzz targets.
 [ "$mode" = test ] && apt_packages+=(clang libclang-rt-14-dev)
@@ -63,11 +63,11 @@ thread_sanitizer_tests() {
 
 fuzz_runs() {
     local t0=$SECONDS
-    # triangulate, sdp, omnidir_yaml and omnidir_xml have open findings (test/fuzz/pending/README.md):
-    # out of CI until fixed.
+    # triangulate has an open finding (test/fuzz/pending/README.md: one input over the 10 s
+    # timeout in the instrumented build): out of CI until fixed.
     # A fixed number of inputs per target (and the fixed seed): CI fuzzes the same inputs every time.
     FISHEYETRI_FUZZ_RUNS="${FISHEYETRI_FUZZ_RUNS-20000}" \
-    FISHEYETRI_FUZZ_SKIP="${FISHEYETRI_FUZZ_SKIP-triangulate sdp omnidir_yaml omnidir_xml}" bash scripts/fuzz.sh --seconds "$1" --build "$build_dir/fuzz" --python "$build_dir/venv/bin/python"
+    FISHEYETRI_FUZZ_SKIP="${FISHEYETRI_FUZZ_SKIP-triangulate}" bash scripts/fuzz.sh --seconds "$1" --build "$build_dir/fuzz" --python "$build_dir/venv/bin/python"
     echo "quickstart: fuzz build and runs took $((SECONDS - t0)) s"
 }
 

@@ -35,7 +35,6 @@ set(FISHEYETRI_SOURCES
   src/relaxation/monomials.cpp
   src/relaxation/moment_relaxation.cpp
   src/relaxation/safe_bound.cpp
-  src/calibration_io.cpp
   src/io/file_checks.cpp
   src/io/yaml_util.cpp
   src/io/kalibr.cpp
@@ -43,11 +42,16 @@ set(FISHEYETRI_SOURCES
   src/io/colmap_cameras.cpp
   src/io/camodocal.cpp
   src/io/read_cameras.cpp
+  src/storage_tree.cpp
+  src/omnidir_io.cpp
 )
 
-# Calibration file readers (src/io/): Kalibr and camodocal YAML (yaml-cpp), basalt JSON (nlohmann-json).
+# Calibration file readers (src/io/): Kalibr and camodocal YAML (yaml-cpp), basalt JSON (nlohmann-json),
+# and the cv::FileStorage text formats of cv::omnidir files (src/storage_tree.cpp: YAML, JSON, XML with
+# tinyxml2; src/omnidir_io.cpp).
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(tinyxml2 REQUIRED)
 
 add_library(fisheyetri ${FISHEYETRI_SOURCES})
 add_library(fisheyetri::fisheyetri ALIAS fisheyetri)
@@ -56,5 +60,5 @@ target_include_directories(fisheyetri
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fisheyetri
   PUBLIC  ${OpenCV_LIBS} Eigen3::Eigen
-  PRIVATE NLopt::nlopt fisheyetri_sdp yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE NLopt::nlopt fisheyetri_sdp yaml-cpp nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
 target_compile_options(fisheyetri PRIVATE -Wall -Wextra)
