@@ -72,13 +72,18 @@ void expectSame(const ft::TriangulationResult& r, const ft::ObservationBatch& b,
     EXPECT_EQ(r.certifiedBy, b.certifiedBy[q]);
     EXPECT_EQ(r.iterations, b.iterations[q]);
     EXPECT_EQ(static_cast<int>(rows.size()), b.numObservations[q]);
-    EXPECT_EQ(static_cast<int>(rows.size()), b.numInliers[q]);
+    int kept = 0;
+    for (size_t row : rows) kept += r.inliers[cameraOfRow[row]] ? 1 : 0;
+    EXPECT_EQ(kept, b.numInliers[q]);
+    // Without outlier handling a point that gets a solve keeps every observation, one without keeps none.
+    const bool solved = r.status != ft::STATUS_DEGENERATE && r.status != ft::STATUS_OUTSIDE_VALID_REGION;
+    EXPECT_EQ(solved ? static_cast<int>(rows.size()) : 0, b.numInliers[q]) << q;
     for (size_t row : rows) {
         const int v = cameraOfRow[row];
         EXPECT_TRUE(sameBits(r.angularErrors[v], b.angularErrors[row])) << q << " view " << v;
         EXPECT_TRUE(sameBits(r.reprojectionErrors[v], b.reprojectionErrors[row])) << q << " view " << v;
         EXPECT_EQ(r.viewStatus[v], b.viewStatus[row]);
-        EXPECT_EQ(1, b.inliers[row]);
+        EXPECT_EQ(r.inliers[v] ? 1 : 0, b.inliers[row]) << q << " view " << v;
     }
 }
 
