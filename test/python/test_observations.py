@@ -47,7 +47,11 @@ def test_shuffled_rows_match_triangulate_points_bit_for_bit():
     for name in ("angularErrors", "reprojectionErrors", "viewStatus"):
         assert same(getattr(b, name), getattr(dense, name)[p, cid]), name
     assert same(b.numObservations, np.isfinite(tracks[..., 0]).sum(axis=1)[seen])
-    assert same(b.numInliers, b.numObservations) and b.inliers.all()
+    # Without outlier handling: the dense path's inliers; a point with a solve keeps every row, one
+    # without (fewer than two views here) keeps none.
+    assert same(b.inliers.astype(bool), dense.inliers[p, cid])
+    solved = (b.status != ft.STATUS_DEGENERATE) & (b.status != ft.STATUS_OUTSIDE_VALID_REGION)
+    assert same(b.numInliers, np.where(solved, b.numObservations, 0))
     assert (b.status == ft.STATUS_OK).sum() > 0.6 * P and (b.status == ft.STATUS_DEGENERATE).any()
 
 
