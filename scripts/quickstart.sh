@@ -45,8 +45,11 @@ sanitizer_tests() {
     cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g" \
         -DFISHEYETRI_SANITIZE=address,undefined -DFISHEYETRI_BUILD_SAMPLES=OFF -DFISHEYETRI_BUILD_BENCH=OFF
     cmake --build "$dir" -j "$jobs"
+    # The three SDP protocol sweeps (250 instances per cell, 270 s + 137 s + 127 s under ASan) run in
+    # the Release ctest; here the smaller SDP tests cover the same code (stages, safe bound, sparse).
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-        ctest --test-dir "$dir" --output-on-failure -j "$jobs"
+        ctest --test-dir "$dir" --output-on-failure -j "$jobs" \
+        -E '^SdpMethod\.(ProtocolIsExactAndNeverFalselyCertified|SparseProtocolIsNeverFalselyCertified|SparseRelaxationBoundIsNeverAboveTheDenseOne)$'
     echo "quickstart: ASan+UBSan build and tests took $((SECONDS - t0)) s"
 }
 
