@@ -357,6 +357,11 @@ def _raise_terminated(signum: int, frame: Any) -> None:
     raise Terminated()
 
 
+def _one_line(message: str) -> str:
+    """An error message on one line: newlines and carriage returns (a file name may hold them) escaped."""
+    return message.replace("\r", "\\r").replace("\n", "\\n")
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -365,10 +370,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         return int(args.func(args))
     except InputError as e:
-        print(f"{PROG}: error: {e}", file=sys.stderr)
+        print(f"{PROG}: error: {_one_line(str(e))}", file=sys.stderr)
         return 1
     except OSError as e:  # writing the outputs (disk full, permissions)
-        print(f"{PROG}: error: {e.filename or ''}: {e.strerror or e}", file=sys.stderr)
+        what = f"{e.filename or ''}: {e.strerror or e}"
+        print(f"{PROG}: error: {_one_line(what)}", file=sys.stderr)
         return 1
     except Terminated:
         print(f"{PROG}: terminated", file=sys.stderr)
