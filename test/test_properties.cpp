@@ -31,6 +31,13 @@ int instances(int ciCount) {
     return e ? std::max(1, std::atoi(e)) : ciCount;
 }
 
+/** FISHEYETRI_PROPERTY_FIRST (environment): the first scene of the soundness run (default 0), so
+ * that a long run can be split into ranges run side by side. */
+int firstScene() {
+    const char* e = std::getenv("FISHEYETRI_PROPERTY_FIRST");
+    return e ? std::max(0, std::atoi(e)) : 0;
+}
+
 cv::Matx33d randomRotation(std::mt19937_64& rng) {
     std::normal_distribution<double> N(0.0, 1.0);
     const Eigen::Quaterniond q(N(rng), N(rng), N(rng), N(rng));
@@ -199,9 +206,9 @@ TEST(Properties, DuplicatingAViewKeepsTheResultValid) {
 }
 
 TEST(Properties, NoCertifiedPointIsBeatenByAnIndependentMultiStart) {
-    const int count = instances(400);
+    const int first = firstScene(), count = instances(400);
     int scenes = 0, exact = 0;
-    for (int k = 0; k < count; ++k) {
+    for (int k = first; k < first + count; ++k) {
         Scene s;
         if (!makeScene(static_cast<uint64_t>(k), &s)) continue;
         ++scenes;
@@ -219,8 +226,8 @@ TEST(Properties, NoCertifiedPointIsBeatenByAnIndependentMultiStart) {
             << "scene " << k << ": certified f = " << r.residual << " (by " << r.certifiedBy
             << ") but the multi-start found f = " << best;
     }
-    std::printf("[ properties ] certificate soundness: %d scenes, %d certified, checked against 16 starts each\n",
-                scenes, exact);
+    std::printf("[ properties ] certificate soundness: scenes %d..%d: %d scenes, %d certified, checked against 16 starts each\n",
+                first, first + count - 1, scenes, exact);
     EXPECT_GT(exact, scenes / 2);
 }
 
