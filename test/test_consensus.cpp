@@ -3,6 +3,7 @@
 // that decides every subset's feasibility with NLopt, the cone-feasibility SDP against NLopt,
 // the statuses and settings of outlier handling.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -14,6 +15,7 @@
 #include <Eigen/Geometry>
 
 #include "opencv2/fisheyetri.hpp"
+#include "consensus/cone_barrier.hpp"
 #include "consensus/cone_feasibility.hpp"
 #include "rays.hpp"
 #include "test_util.hpp"
@@ -266,6 +268,92 @@ TEST(Consensus, ConeFeasibilityAgreesWithNlopt) {
     EXPECT_GT(feasible, 20);
     EXPECT_GT(infeasible, 20);
     EXPECT_LE(unknown, decided / 50);
+}
+
+// The dedicated barrier solver against the SDP path and NLopt, on subsets of outlier tracks
+// (mostly infeasible or comfortably feasible at 2 degrees) and at thresholds next to each set's
+// own minimax angle theta (NLopt's, an upper bound of the true one: near-tangent cones at
+// theta (1 -+ 1e-2, 1e-4, 1e-7)). Zero disagreements among decided cases: a barrier witness is
+// re-checked here, a barrier certificate never meets a point NLopt finds within tau (at any
+// margin), the barrier and the SDP never decide a set differently, and at 2 degrees away from
+// tangency (|theta - tau| > 1e-2 tau) the barrier decides as NLopt does. (Below theta, NLopt's
+// upper bound, a barrier witness is no disagreement: SLSQP stops short on wide sets.)
+TEST(Consensus, ConeBarrierAgreesWithSdpAndNlopt) {
+    namespace d = cv::fisheyetri::detail;
+    d::ConeWorkspace ws;
+    int decided = 0, unknown = 0, feasible = 0, infeasible = 0, againstSdp = 0, sdpDecided = 0, nearTangent = 0;
+    double barrierSeconds = 0.0, sdpSeconds = 0.0;
+    int timed = 0;
+    auto check = [&](const d::Rays& rays, uint64_t mask, double tau, double nloptTheta, bool clearOfTangency,
+                     const std::string& what) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const d::ConeFeasibility f = d::coneFeasibilityBarrier(rays, mask, tau);
+        const auto t1 = std::chrono::steady_clock::now();
+        const d::ConeFeasibility g = d::coneFeasibilitySdp(rays, mask, tau, &ws);
+        const auto t2 = std::chrono::steady_clock::now();
+        if (tau == kTau) {  // the timing: the 2-degree sets only (near-tangent ones are slower)
+            barrierSeconds += std::chrono::duration<double>(t1 - t0).count();
+            sdpSeconds += std::chrono::duration<double>(t2 - t1).count();
+            ++timed;
+        }
+        if (f.verdict == d::CONES_UNKNOWN) {
+            ++unknown;
+            return;
+        }
+        ++decided;
+        if (f.verdict == d::CONES_FEASIBLE) {
+            ++feasible;
+            for (int i = 0; i < rays.size(); ++i)
+                if (mask >> i & 1u) EXPECT_LE(d::angularError(rays.centers[i], rays.bearings[i], f.witness), tau) << what;
+            if (clearOfTangency) EXPECT_LE(nloptTheta, tau) << what << ": barrier witness, NLopt none";
+        } else {
+            ++infeasible;
+            EXPECT_GT(nloptTheta, tau) << what << ": certified infeasible, NLopt has a point within tau";
+            EXPECT_EQ(f.core & ~mask, 0u) << what;
+            EXPECT_GE(popcount(f.core), 2) << what;
+        }
+        if (g.verdict != d::CONES_UNKNOWN) {
+            ++sdpDecided;
+            if (g.verdict != f.verdict) {
+                ++againstSdp;
+                ADD_FAILURE() << what << ": barrier " << f.verdict << ", SDP " << g.verdict;
+            }
+        }
+    };
+    for (int n = 5; n <= 12; n += 1)
+        for (int index = 0; index < 6; ++index) {
+            Track t;
+            if (!makeTrack(n, 1 + index % 3, index, &t)) continue;
+            const auto rays = raysOf(t);
+            ft::SyntheticRandom rng(78, 100 * n + index);
+            for (int trial = 0; trial < 8; ++trial) {
+                uint64_t mask = 0;
+                while (popcount(mask) < 2)
+                    mask = static_cast<uint64_t>(rng.uniform() * static_cast<double>(uint64_t(1) << n));
+                std::vector<int> views;
+                for (int i = 0; i < n; ++i)
+                    if (mask >> i & 1u) views.push_back(i);
+                const double theta = bestMaxAngle(rays, views);
+                const std::string what = "n " + std::to_string(n) + " index " + std::to_string(index) + " mask " +
+                                         std::to_string(mask);
+                check(rays, mask, kTau, theta, std::abs(theta - kTau) > 1e-2 * kTau, what + " at 2 deg");
+                if (!(theta > 1e-6 && theta < 80.0 * kDeg)) continue;
+                for (double delta : {1e-2, 1e-4, 1e-7}) {
+                    check(rays, mask, theta * (1.0 + delta), theta, false, what + " at theta(1+" + std::to_string(delta) + ")");
+                    check(rays, mask, theta * (1.0 - delta), theta, false, what + " at theta(1-" + std::to_string(delta) + ")");
+                    nearTangent += 2;
+                }
+            }
+        }
+    std::printf("[ consensus ] cone barrier: %d decided (%d feasible, %d infeasible), %d unknown (%d near-tangent "
+                "cases); %d of %d SDP-decided disagree; at 2 degrees %.1f us per barrier decision, %.1f us per SDP one\n",
+                decided, feasible, infeasible, unknown, nearTangent, againstSdp, sdpDecided,
+                1e6 * barrierSeconds / timed, 1e6 * sdpSeconds / timed);
+    EXPECT_EQ(againstSdp, 0);
+    EXPECT_GT(feasible, 100);
+    EXPECT_GT(infeasible, 100);
+    // Unknown only next to tangency (theta (1 -+ 1e-4 or 1e-7)): at most those cases.
+    EXPECT_LE(unknown, nearTangent * 2 / 3);
 }
 
 // No outliers and a generous threshold: the result is METHOD_AUTO's bit for bit, every view an

@@ -29,6 +29,7 @@ set(FISHEYETRI_SOURCES
   src/certificate.cpp
   src/synthetic.cpp
   src/sdp_method.cpp
+  src/consensus/cone_barrier.cpp
   src/consensus/cone_feasibility.cpp
   src/consensus/consensus.cpp
   src/consensus/robust_point.cpp

@@ -3,6 +3,8 @@
 // and the checks of its witness and of its Farkas certificate (see cone_feasibility.hpp).
 #include "cone_feasibility.hpp"
 
+#include "cone_barrier.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -90,7 +92,7 @@ ConeWorkspace::ConeWorkspace() {
     settings.tolerance = 1e-7;
 }
 
-ConeFeasibility coneFeasibility(const Rays& rays, uint64_t mask, double tau, ConeWorkspace* ws, bool smallCore) {
+ConeFeasibility coneFeasibilitySdp(const Rays& rays, uint64_t mask, double tau, ConeWorkspace* ws, bool smallCore) {
     ConeFeasibility out;
     std::vector<int> views;
     for (int i = 0; i < rays.size() && i < 64; ++i)
@@ -190,10 +192,19 @@ ConeFeasibility coneFeasibility(const Rays& rays, uint64_t mask, double tau, Con
         uint64_t four = 0;
         for (int k = 0; k < 4; ++k) four |= uint64_t(1) << views[order[k]];
         const int iterations = out.iterations;
-        const ConeFeasibility sub = coneFeasibility(rays, four, tau, ws, false);
+        const ConeFeasibility sub = coneFeasibilitySdp(rays, four, tau, ws, false);
         out.iterations = iterations + sub.iterations;
         if (sub.verdict == CONES_INFEASIBLE) out.core = sub.core;
     }
+    return out;
+}
+
+ConeFeasibility coneFeasibility(const Rays& rays, uint64_t mask, double tau, ConeWorkspace* ws, bool smallCore) {
+    ConeFeasibility out = coneFeasibilityBarrier(rays, mask, tau, smallCore);
+    if (out.verdict != CONES_UNKNOWN) return out;
+    const int iterations = out.iterations;
+    out = coneFeasibilitySdp(rays, mask, tau, ws, smallCore);
+    out.iterations += iterations;
     return out;
 }
 

@@ -68,6 +68,13 @@ struct ConeWorkspace {
 ConeFeasibility coneFeasibility(const Rays& rays, uint64_t mask, double tau, ConeWorkspace* ws,
                                 bool smallCore = false);
 
+/** The SDP path of coneFeasibility() alone (the description above). coneFeasibility() first asks
+ * the dedicated barrier solver of cone_barrier.hpp (the same problem with second-order cones in
+ * place of the arrow LMIs, the same checks, no allocation, tens of microseconds) and falls back to
+ * this path only when that one returns CONES_UNKNOWN. Exposed for the cross-check tests. */
+ConeFeasibility coneFeasibilitySdp(const Rays& rays, uint64_t mask, double tau, ConeWorkspace* ws,
+                                   bool smallCore = false);
+
 }  // namespace detail
 }  // namespace fisheyetri
 }  // namespace cv
