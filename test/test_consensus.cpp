@@ -356,6 +356,54 @@ TEST(Consensus, ConeBarrierAgreesWithSdpAndNlopt) {
     EXPECT_LE(unknown, nearTangent * 2 / 3);
 }
 
+// Above the default proof limit (12 views): at n = 16 and 20 with consensusMaxProofViews raised
+// to n, S is proven and is a maximum consensus by the NLopt brute force over the sets of |S| + 1
+// views; with the default, the same tracks give a feasible S at least as large as the true
+// inlier set and consensusProven false.
+TEST(Consensus, ProofAboveTwelveViewsWhenRaisedAndUnprovenByDefault) {
+    int tracks = 0, provenRaised = 0;
+    for (int n : {16, 20})
+        for (int index = 0; index < 3; ++index) {
+            const int k = 2 + index;
+            Track t;
+            if (!makeTrack(n, k, index, &t)) continue;
+            const auto rays = raysOf(t);
+            std::vector<bool> truthInliers(n);
+            for (int i = 0; i < n; ++i) truthInliers[i] = !t.isOutlier[i];
+            const bool truthFeasible = nloptFeasible(rays, maskOf(truthInliers));
+            const std::string what = "n = " + std::to_string(n) + ", index " + std::to_string(index);
+
+            const ft::TriangulationResult byDefault = ft::triangulateRays(t.centers, t.bearings, robust());
+            ASSERT_EQ(static_cast<int>(byDefault.inliers.size()), n) << what;
+            EXPECT_FALSE(byDefault.consensusProven) << what;
+            EXPECT_EQ(byDefault.status, ft::STATUS_OK) << what;
+            const uint64_t S0 = maskOf(byDefault.inliers);
+            EXPECT_TRUE(nloptFeasible(rays, S0)) << what;
+            if (truthFeasible) EXPECT_GE(popcount(S0), n - k) << what;
+
+            ft::TriangulationParams raised = robust();
+            raised.consensusMaxProofViews = n;
+            const ft::TriangulationResult r = ft::triangulateRays(t.centers, t.bearings, raised);
+            ++tracks;
+            provenRaised += r.consensusProven;
+            EXPECT_TRUE(r.consensusProven) << what;
+            const uint64_t S = maskOf(r.inliers);
+            const int m = popcount(S);
+            ASSERT_GE(m, 2) << what;
+            EXPECT_GE(m, popcount(S0)) << what;
+            EXPECT_TRUE(nloptFeasible(rays, S)) << what;
+            if (!r.consensusProven) continue;
+            const uint64_t all = (uint64_t(1) << n) - 1;
+            for (uint64_t T = (uint64_t(1) << (m + 1)) - 1; m < n && T <= all;) {
+                EXPECT_FALSE(nloptFeasible(rays, T)) << what << ": proven, yet NLopt finds " << T << " feasible";
+                const uint64_t c = T | (T - 1);
+                T = (c + 1) | (((~c & (c + 1)) - 1) >> (__builtin_ctzll(T) + 1));
+            }
+        }
+    EXPECT_EQ(tracks, 6);
+    EXPECT_EQ(provenRaised, tracks);
+}
+
 // No outliers and a generous threshold: the result is METHOD_AUTO's bit for bit, every view an
 // inlier, and the (trivial) maximality proven.
 TEST(Consensus, NoOutliersGiveTheAutoResultBitForBit) {
