@@ -164,6 +164,20 @@ ConsensusOutcome findConsensus(const PointProblem& problem, const ConsensusOptio
         std::vector<uint64_t> order;
         for (int j = 0; j < n; ++j)
             if (!(S >> j & 1u)) order.push_back(S | uint64_t(1) << j);
+        // With two or more views outside S, most sets of |S| + 1 views other than S plus one view hold two of
+        // them, and two outliers' cones rarely meet: the pairs outside S first (two-view solves,
+        // the cheapest), each infeasible one a core of two views that prunes every set holding
+        // both (a feasible pair tells nothing here). Cone solves per track on the protocol
+        // (n = 8, 4 outliers): 25.7 without, 10.7 with.
+        if (n - m >= 2 && m >= 2) {
+            for (size_t a = 0; a < order.size(); ++a)
+                for (size_t b = a + 1; b < order.size(); ++b) {
+                    const uint64_t pair = (order[a] | order[b]) & ~S;
+                    const ConeFeasibility f = coneFeasibility(problem.rays, pair, options.tau, ws, false);
+                    ++best.coneSolves;
+                    if (f.verdict == CONES_INFEASIBLE) infeasible.push_back(f.core);
+                }
+        }
         bool grown = false;
         uint64_t T = (uint64_t(1) << (m + 1)) - 1;
         size_t seeded = 0;

@@ -39,8 +39,10 @@ struct ConsensusOutcome {
  * Search: every view pair (sampled with adaptive stopping above exhaustivePairViews, seeded from
  * the rays' bits, so the result depends only on the track) gives the midpoint of the rays'
  * common perpendicular; its inlier set is refined by the local solve on the set until it stops
- * growing (LO-RANSAC, Chum et al. 2003). Proof (n <= maxProofViews): every set of |S| + 1 views
- * that contains no set already certified infeasible is decided by coneFeasibility(); a feasible
+ * growing (LO-RANSAC, Chum et al. 2003). Proof (n <= maxProofViews): first every pair of views
+ * outside S (when there are two or more), whose infeasible ones are cores of two views; then
+ * every set of |S| + 1 views that contains no set already certified infeasible is decided by
+ * coneFeasibility(); a feasible
  * one replaces S by the inliers of its witness (and the proof restarts one size up), an
  * infeasible one adds its certificate's core to the known infeasible sets (supersets of an
  * infeasible set are infeasible), an undecided one ends the proof unproven. */
