@@ -1,6 +1,7 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Does some point see a set of rays within an angle tau? An intersection of second-order cones,
-// decided by the embedded SDP solver with a checked certificate either way.
+// decided by a dedicated barrier solver (cone_barrier.hpp), else by the embedded SDP solver,
+// with a checked certificate either way.
 #ifndef FISHEYETRI_SRC_CONSENSUS_CONE_FEASIBILITY_HPP
 #define FISHEYETRI_SRC_CONSENSUS_CONE_FEASIBILITY_HPP
 
@@ -47,6 +48,8 @@ struct ConeWorkspace {
 
 /** Decides whether the views `mask` (bits into rays, at most 64 rays, at least 2 set) have a
  * common point x with angle(w_i, x - c_i) <= tau for every i in the mask, 0 < tau < pi/2.
+ * First by coneFeasibilityBarrier() (the same problem and checks with second-order cones, see
+ * cone_barrier.hpp); only when that one is undecided, by the SDP described here.
  *
  * Each view's set is the second-order cone cos(tau) ||(I - w w^T) d|| <= sin(tau) w^T d,
  * d = x - c_i, the 3x3 arrow LMI [[s, 0, u], [0, s, v], [u, v, s]] >= 0 with s = sin(tau) w^T d,
