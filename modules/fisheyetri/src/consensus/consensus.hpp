@@ -27,7 +27,7 @@ struct ConsensusOutcome {
     std::vector<char> inliers;  //!< (n) the consensus set S
     int count = 0;              //!< |S|
     Eigen::Vector3d witness = Eigen::Vector3d::Zero();  //!< a point (normalized frame) with every theta_i <= tau on S
-    bool proven = false;        //!< every set of |S| + 1 views is certified infeasible
+    bool proven = false;        //!< every set of |S| + 1 views is certified infeasible (no larger set; ties not excluded)
     int hypotheses = 0;         //!< pair hypotheses scored
     int coneSolves = 0;         //!< feasibility SDPs solved by the proof
 };
