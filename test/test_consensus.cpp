@@ -356,11 +356,12 @@ TEST(Consensus, ConeBarrierAgreesWithSdpAndNlopt) {
     EXPECT_LE(unknown, nearTangent * 2 / 3);
 }
 
-// Above the default proof limit (12 views): at n = 16 and 20 with consensusMaxProofViews raised
-// to n, S is proven and is a maximum consensus by the NLopt brute force over the sets of |S| + 1
-// views; with the default, the same tracks give a feasible S at least as large as the true
-// inlier set and consensusProven false.
-TEST(Consensus, ProofAboveTwelveViewsWhenRaisedAndUnprovenByDefault) {
+// Above 12 views: at n = 16 and 20 with consensusMaxProofViews raised to n, S is proven and is a
+// maximum consensus by the NLopt brute force over the sets of |S| + 1 views; with the default
+// limit (16), the same tracks give a feasible S at least as large as the true inlier set, proven
+// at n = 16 and unproven at n = 20.
+TEST(Consensus, ProofAboveTwelveViewsWhenRaisedAndUnprovenAboveTheDefaultLimit) {
+    const int defaultLimit = ft::TriangulationParams().consensusMaxProofViews;
     int tracks = 0, provenRaised = 0;
     for (int n : {16, 20})
         for (int index = 0; index < 3; ++index) {
@@ -375,7 +376,7 @@ TEST(Consensus, ProofAboveTwelveViewsWhenRaisedAndUnprovenByDefault) {
 
             const ft::TriangulationResult byDefault = ft::triangulateRays(t.centers, t.bearings, robust());
             ASSERT_EQ(static_cast<int>(byDefault.inliers.size()), n) << what;
-            EXPECT_FALSE(byDefault.consensusProven) << what;
+            EXPECT_EQ(byDefault.consensusProven, n <= defaultLimit) << what;
             EXPECT_EQ(byDefault.status, ft::STATUS_OK) << what;
             const uint64_t S0 = maskOf(byDefault.inliers);
             EXPECT_TRUE(nloptFeasible(rays, S0)) << what;

@@ -72,7 +72,7 @@ const std::vector<Field<P>>& paramFields() {
          "an OK point whose largest angle between two inlier rays is below this (radians) is STATUS_LOW_PARALLAX, "
          "in [0, pi)"},
         {"consensusMaxProofViews", &P::consensusMaxProofViews,
-         "outlier views: prove the inlier set maximal for tracks of up to this many views, in [0, 64]"},
+         "outlier views: prove the inlier set maximal for tracks of up to this many views, in [0, 64] (default 16)"},
     };
     return table;
 }

@@ -29,7 +29,7 @@ def test_params_fields_keywords_and_ranges():
     assert p.maxAngularError == TAU and p.minTriangulationAngle == 0.01 and p.consensusMaxProofViews == 8
     assert pickle.loads(pickle.dumps(p)) == p
     d = ft.TriangulationParams()
-    assert d.maxAngularError == 0.0 and d.minTriangulationAngle == 0.0 and d.consensusMaxProofViews == 12
+    assert d.maxAngularError == 0.0 and d.minTriangulationAngle == 0.0 and d.consensusMaxProofViews == 16
     for bad in (float("nan"), -0.1, math.pi / 2):
         with pytest.raises(ft.error, match="maxAngularError"):
             ft.TriangulationParams(maxAngularError=bad).check()

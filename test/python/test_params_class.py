@@ -24,7 +24,7 @@ DEFAULTS = {
     "sdpTolerance": 1e-8,
     "maxAngularError": 0.0,
     "minTriangulationAngle": 0.0,
-    "consensusMaxProofViews": 12,
+    "consensusMaxProofViews": 16,
 }
 # A valid value other than the default for every field.
 OTHER = {

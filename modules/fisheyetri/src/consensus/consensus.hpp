@@ -17,7 +17,7 @@ namespace detail {
 
 struct ConsensusOptions {
     double tau = 0.0;          //!< the angular threshold, radians, in (0, pi/2)
-    int maxProofViews = 12;    //!< prove maximality up to this many views (at most 64)
+    int maxProofViews = 16;    //!< prove maximality up to this many views (at most 64)
     int exhaustivePairViews = 20;  //!< up to this many views every pair is a hypothesis, above they are sampled
     int maxSampledPairs = 2000;    //!< the sampling's cap (adaptive stopping at confidence 0.9999)
     GaussNewtonOptions local;  //!< the local solve of the local optimization

@@ -107,9 +107,12 @@ struct CV_EXPORTS TriangulationParams {
      * with outlier handling on or off (then every view is an inlier). In [0, pi). Default 0. */
     double minTriangulationAngle = 0.0;
     /** Outlier handling: the maximality of S is proven (every set of |S| + 1 views certified
-     * infeasible by a second-order-cone feasibility SDP) for tracks of up to this many views;
-     * above, consensusProven is false. In [0, 64]. Default 12. */
-    int consensusMaxProofViews = 12;
+     * infeasible by a second-order-cone feasibility problem, solved by a dedicated four-variable
+     * barrier method with the SDP as fallback) for tracks of up to this many views; above,
+     * consensusProven is false. In [0, 64]. Default 16: the proof's mean / worst cost per track is
+     * about 1 / 10 ms at n = 16 with 8-12 outlier views, 3.6 ms mean at n = 20
+     * (bench/bench_consensus_proof). */
+    int consensusMaxProofViews = 16;
 
     /** @brief Checks every field; throws cv::Exception (StsBadArg) naming the first invalid one
      * and its valid range, prefixed by `where` (the calling function's name). Every public entry
