@@ -165,3 +165,43 @@ TEST(BadInput, NonFiniteObservationPixelIsAStatusNotAnError) {
     EXPECT_TRUE(std::isnan(b.points[0][0]));
     EXPECT_EQ(ft::STATUS_OK, b.status[1]);
 }
+
+// Camera::validate() runs every check of a MODEL_UNIFIED camera in one pass first (the batches
+// validate every camera per call): each defect, one at a time on camera 1 of a batch, still
+// throws the first failing check's message with the camera's index, and the rotation test keeps
+// its threshold (R^T R = I to 1e-6: an error of 8e-7 passes, 1.2e-6 does not).
+TEST(BadInput, EachDefectOfAUnifiedCameraInABatchIsNamed) {
+    const std::vector<int64_t> pid{0, 0};
+    const std::vector<int> cid{0, 1};
+    const auto observe = [&](const std::vector<ft::Camera>& cams) {
+        ft::triangulateObservations(cams, pid, cid, kPixels);
+    };
+    ASSERT_NO_THROW(observe(twoCameras()));
+    struct Defect {
+        const char* message;
+        void (*apply)(ft::Camera*);
+    };
+    const Defect defects[] = {
+        {"K has non-finite entries", [](ft::Camera* c) { c->K(0, 2) = std::numeric_limits<double>::quiet_NaN(); }},
+        {"both must be > 0", [](ft::Camera* c) { c->K(1, 1) = 0.0; }},
+        {"upper triangular", [](ft::Camera* c) { c->K(2, 1) = 0.25; }},
+        {"upper triangular", [](ft::Camera* c) { c->K(2, 2) = 2.0; }},
+        {"D has non-finite entries", [](ft::Camera* c) { c->D[3] = std::numeric_limits<double>::infinity(); }},
+        {"xi must be finite and >= 0", [](ft::Camera* c) { c->xi = std::numeric_limits<double>::quiet_NaN(); }},
+        {"xi must be finite and >= 0", [](ft::Camera* c) { c->xi = -0.1; }},
+        {"pose has non-finite entries", [](ft::Camera* c) { c->R_cam_from_world(1, 2) = std::numeric_limits<double>::infinity(); }},
+        {"pose has non-finite entries", [](ft::Camera* c) { c->t_cam_from_world[0] = std::numeric_limits<double>::quiet_NaN(); }},
+        {"R is not a rotation", [](ft::Camera* c) { c->R_cam_from_world = cv::Matx33d::eye() * (1.0 + 6e-7); }},
+        {"R is not a rotation", [](ft::Camera* c) { c->R_cam_from_world = cv::Matx33d(1, 0, 0, 0, 1, 0, 0, 0, -1); }},
+        {"imageSize must be non-negative", [](ft::Camera* c) { c->imageSize = cv::Size(-1, 10); }},
+    };
+    for (const Defect& d : defects) {
+        auto cams = twoCameras();
+        d.apply(&cams[1]);
+        fisheyetri_test::expectThrowMentioningAll([&] { observe(cams); }, {"camera 1", d.message});
+        expectThrowMentioning([&] { cams[1].validate("validate"); }, d.message);
+    }
+    auto nearRotation = twoCameras();
+    nearRotation[1].R_cam_from_world = cv::Matx33d::eye() * (1.0 + 4e-7);  // R^T R - I = 8e-7
+    EXPECT_NO_THROW(observe(nearRotation));
+}

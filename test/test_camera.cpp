@@ -1,11 +1,15 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Camera model: parity with cv::omnidir, lift round trips, valid region.
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
 #include <opencv2/ccalib/omnidir.hpp>
 
+#include "input.hpp"
+#include "models/unified.hpp"
 #include "opencv2/fisheyetri.hpp"
 
 namespace ft = cv::fisheyetri;
@@ -199,4 +203,46 @@ TEST(Camera, RoundOffBelowTheDiagonalOfKIsCleanedButRealEntriesAreRejected) {
     EXPECT_EQ(1.0, cam.K(2, 2));
     K(1, 0) = 0.5;
     EXPECT_THROW(ft::Camera(K, kD, 0.5), cv::Exception);
+}
+
+// The batches lift and project with intrinsics prepared once per camera
+// (detail::liftCameraPixel / projectCameraPoint): the same statuses and the same bits as
+// Camera::liftPixel / projectCam and as the unified model's maths, on pixels inside, on the
+// border of and outside the image and non-finite ones; a camera of another model ignores the
+// prepared intrinsics (here deliberately wrong ones).
+TEST(Lift, PreparedIntrinsicsGiveTheCamerasLiftAndProjectionBitForBit) {
+    namespace detail = cv::fisheyetri::detail;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const ft::Camera unified(kK, kD, 0.8, cv::noArray(), cv::noArray(), cv::Size(1280, 960));
+    const ft::Camera fisheye(ft::MODEL_OPENCV_FISHEYE, std::vector<double>{380, 381, 640, 480, 0.02, -0.003, 0.0005, -0.00003},
+                             cv::noArray(), cv::noArray(), cv::Size(1280, 960));
+    const detail::Intrinsics wrong{1.0, 2.0, 0.0, 3.0, 4.0, 0.1, 0.0, 0.0, 0.0, 5.0};
+    const std::vector<cv::Vec2d> pixels{{640, 480}, {10, 20}, {-0.5, -0.5}, {-0.6, 10}, {1279.5, 959.5},
+                                        {1279.6, 5}, {nan, 3}, {3, std::numeric_limits<double>::infinity()}};
+    int lifted = 0;
+    for (const ft::Camera* cam : {&unified, &fisheye}) {
+        const detail::Intrinsics in = cam->model() == ft::MODEL_UNIFIED ? detail::intrinsicsOf(*cam) : wrong;
+        for (const cv::Vec2d& px : pixels) {
+            cv::Vec3d a(7, 7, 7), b(7, 7, 7);
+            const int sa = cam->liftPixel(px, a), sb = detail::liftCameraPixel(*cam, in, px, &b);
+            ASSERT_EQ(sa, sb) << px;
+            EXPECT_EQ(0, std::memcmp(a.val, b.val, sizeof a.val)) << px;
+            if (sa != ft::LIFT_OK) continue;
+            ++lifted;
+            if (cam->model() == ft::MODEL_UNIFIED) {  // the model's maths, directly
+                Eigen::Vector3d e;
+                ASSERT_EQ(ft::LIFT_OK, detail::liftPixel(in, Eigen::Vector2d(px[0], px[1]), &e));
+                EXPECT_EQ(e.x(), a[0]), EXPECT_EQ(e.y(), a[1]), EXPECT_EQ(e.z(), a[2]);
+            }
+            cv::Vec2d p(7, 7), q(7, 7);
+            const cv::Vec3d X = 2.5 * a;
+            const int pa = cam->projectCam(X, p), pb = detail::projectCameraPoint(*cam, in, X, &q);
+            ASSERT_EQ(pa, pb);
+            EXPECT_EQ(0, std::memcmp(p.val, q.val, sizeof p.val)) << px;
+        }
+        cv::Vec2d p(7, 7), q(7, 7);  // behind the camera: outside the model, pixel untouched
+        EXPECT_EQ(cam->projectCam(cv::Vec3d(0, 0, -1), p), detail::projectCameraPoint(*cam, in, cv::Vec3d(0, 0, -1), &q));
+        EXPECT_EQ(0, std::memcmp(p.val, q.val, sizeof p.val));
+    }
+    EXPECT_EQ(8, lifted);  // 4 pixels inside each image
 }

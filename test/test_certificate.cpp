@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -568,4 +569,36 @@ TEST(MethodAuto, CertificatesAgreeWithTheSdpBound) {
         }
     }
     EXPECT_GE(both, 70);
+}
+
+// METHOD_AUTO takes certificate 1's bound alone (lagrangianBoundAt): the same bound, bit for bit,
+// and the same decision as lagrangianCertificate (exact = certified && feasible), at local optima
+// (certified), at perturbed points (not stationary) and on the stress set's hard cases.
+TEST(Certificate, BoundAloneEqualsTheCertificateBitForBit) {
+    detail::CertificateOptions co;
+    detail::GaussNewtonOptions go;
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> N(0.0, 1.0);
+    int certified = 0, compared = 0;
+    for (int kind = 0; kind < 3; ++kind)
+        for (int n : {2, 3, 4, 7}) {
+            for (uint64_t seed = 0; seed < 25; ++seed) {
+                detail::PointProblem pb;
+                if (!detail::makeProblem(stressRays(kind, n, seed), 1e-6, 1e6, &pb)) continue;
+                const detail::Estimate x0 = detail::solveAlgebraic(pb, 1e-12);
+                const detail::Estimate local = detail::solveGaussNewton(pb, x0.point, go);
+                for (int t = 0; t < 3; ++t) {
+                    const Eigen::Vector3d x = t == 0 ? local.point : t == 1 ? x0.point
+                        : Eigen::Vector3d(local.point + 1e-7 * Eigen::Vector3d(N(rng), N(rng), N(rng)));
+                    const detail::Estimate full = detail::lagrangianCertificate(pb, x, co);
+                    const detail::CertificateBound alone = detail::lagrangianBoundAt(pb.rays, x, co);
+                    ++compared;
+                    EXPECT_EQ(0, std::memcmp(&full.residualLowerBound, &alone.residualLowerBound, sizeof(double)))
+                        << "kind " << kind << " n " << n << " seed " << seed << " t " << t;
+                    EXPECT_EQ(full.exact, alone.certified && pb.isFeasible(x));
+                    certified += full.exact ? 1 : 0;
+                }
+            }
+        }
+    EXPECT_GT(certified, compared / 6);  // the comparison covers certified points, not only failures
 }

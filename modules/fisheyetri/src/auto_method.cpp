@@ -26,9 +26,11 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
     if (st.onBoundary) return out;
 
     if (o.useLagrangian) {
-        const Estimate c1 = lagrangianCertificate(problem, out.point, o.certificate);
+        // out.point is feasible (out.feasible) and off the boundary: lagrangianCertificate's
+        // feasibility test would pass, so its bound alone decides.
+        const CertificateBound c1 = lagrangianBoundAt(problem.rays, out.point, o.certificate);
         out.residualLowerBound = c1.residualLowerBound;
-        if (c1.exact) {
+        if (c1.certified) {
             out.exact = true;
             st.certifiedBy = CERTIFIED_LAGRANGIAN;
             return out;

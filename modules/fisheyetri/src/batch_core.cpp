@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "input.hpp"
 #include "rays.hpp"
 #include "solve_point.hpp"
 
@@ -27,11 +28,13 @@ void checkCameras(const std::vector<Camera>& cameras, const char* where) {
 }
 
 PreparedCameras::PreparedCameras(const std::vector<Camera>& cams) : cameras(cams) {
-    R_world_from_cam.reserve(cams.size());
-    centers.reserve(cams.size());
-    for (const Camera& c : cams) {
-        R_world_from_cam.push_back(c.R_world_from_cam());
-        centers.push_back(c.center());
+    R_world_from_cam.resize(cams.size());
+    centers.resize(cams.size());
+    intrinsics.resize(cams.size());
+    for (size_t i = 0; i < cams.size(); ++i) {
+        R_world_from_cam[i] = cams[i].R_world_from_cam();
+        centers[i] = cams[i].center();
+        intrinsics[i] = intrinsicsOf(cams[i]);
     }
 }
 
@@ -54,7 +57,8 @@ void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups
         const int64_t r = groups.row(g, j);
         const int c = groups.cameraIndices[r];
         Vec3d b;
-        const int status = pc.cameras[c].liftPixel(Vec2d(groups.imagePoints[2 * r], groups.imagePoints[2 * r + 1]), b);
+        const int status = liftCameraPixel(pc.cameras[c], pc.intrinsics[c],
+                                           Vec2d(groups.imagePoints[2 * r], groups.imagePoints[2 * r + 1]), &b);
         seen->viewStatus[j] = status;
         if (status != LIFT_OK) {
             allLifted = false;
@@ -77,10 +81,11 @@ void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups
     seen->reprojectionErrors.resize(k);
     for (int j = 0; j < k; ++j) {
         const int64_t r = groups.row(g, j);
-        const Camera& cam = pc.cameras[groups.cameraIndices[r]];
+        const int c = groups.cameraIndices[r];
+        const Camera& cam = pc.cameras[c];
         Vec2d p;
         seen->reprojectionErrors[j] =
-            cam.projectCam(cam.R_cam_from_world * seen->point + cam.t_cam_from_world, p) == LIFT_OK
+            projectCameraPoint(cam, pc.intrinsics[c], cam.R_cam_from_world * seen->point + cam.t_cam_from_world, &p) == LIFT_OK
                 ? norm(p - Vec2d(groups.imagePoints[2 * r], groups.imagePoints[2 * r + 1]))
                 : nan;
     }

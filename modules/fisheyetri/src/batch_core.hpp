@@ -10,6 +10,7 @@
 
 #include "opencv2/fisheyetri/triangulation.hpp"
 
+#include "models/unified.hpp"
 #include "params.hpp"
 
 namespace cv {
@@ -20,12 +21,14 @@ namespace detail {
 void checkCameras(const std::vector<Camera>& cameras, const char* where);
 
 /** The cameras of a batch with each one's world rotation R^T and centre -R^T t computed once
- * (by Camera::R_world_from_cam and Camera::center, so the rays are those of triangulate()). */
+ * (by Camera::R_world_from_cam and Camera::center, so the rays are those of triangulate()), and
+ * its unified-model intrinsics (intrinsicsOf), so that no lift or projection rebuilds them. */
 struct PreparedCameras {
     explicit PreparedCameras(const std::vector<Camera>& cameras);
     const std::vector<Camera>& cameras;
     std::vector<Matx33d> R_world_from_cam;
     std::vector<Vec3d> centers;
+    std::vector<Intrinsics> intrinsics;
 };
 
 /** Observation rows grouped by point: group g holds the rows order[offsets[g]], ...,

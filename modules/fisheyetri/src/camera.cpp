@@ -67,10 +67,9 @@ void summaryOf(CameraModel model, const double* p, Matx33d* K, Vec4d* D, double*
     *xi = 0.0;
 }
 
-void checkPose(const Matx33d& R, const Vec3d& t, const char* where) {
-    if (!allFinite(R.val, 9) || !allFinite(t.val, 3))
-        CV_Error(Error::StsBadArg, format("%s: the pose has non-finite entries", where));
-    // max |(R^T R - I)_jk| by hand (cv::norm's generic path costs more than the rest of the checks).
+// R^T R = I to 1e-6 (max |(R^T R - I)_jk|, by hand: cv::norm's generic path costs more than the
+// rest of the checks) and det R >= 0. R finite.
+bool isRotation(const Matx33d& R) {
     double orthoError = 0.0;
     for (int j = 0; j < 3; ++j)
         for (int k = j; k < 3; ++k) {
@@ -80,8 +79,32 @@ void checkPose(const Matx33d& R, const Vec3d& t, const char* where) {
     const double det = R(0, 0) * (R(1, 1) * R(2, 2) - R(1, 2) * R(2, 1)) -
                        R(0, 1) * (R(1, 0) * R(2, 2) - R(1, 2) * R(2, 0)) +
                        R(0, 2) * (R(1, 0) * R(2, 1) - R(1, 1) * R(2, 0));
-    if (!(orthoError <= 1e-6) || det < 0.0)
-        CV_Error(Error::StsBadArg, format("%s: R is not a rotation (R^T R != I or det R < 0)", where));
+    return orthoError <= 1e-6 && !(det < 0.0);
+}
+
+void checkPose(const Matx33d& R, const Vec3d& t, const char* where) {
+    if (!allFinite(R.val, 9) || !allFinite(t.val, 3))
+        CV_Error(Error::StsBadArg, format("%s: the pose has non-finite entries", where));
+    if (!isRotation(R)) CV_Error(Error::StsBadArg, format("%s: R is not a rotation (R^T R != I or det R < 0)", where));
+}
+
+// Every check of Camera::validate() on a MODEL_UNIFIED camera in one pass, with one test for the
+// finiteness of all 26 numbers: true exactly when validate() passes (when false, validate() runs
+// its checks one by one and throws the first failure's message). Batches validate every camera
+// per call, so this is on their path.
+bool unifiedCameraValid(const Camera& c) {
+    double z = 0.0;  // stays 0 when every entry is finite: inf * 0 and NaN * 0 are NaN
+    for (double v : c.K.val) z += v * 0.0;
+    for (double v : c.D.val) z += v * 0.0;
+    for (double v : c.R_cam_from_world.val) z += v * 0.0;
+    for (double v : c.t_cam_from_world.val) z += v * 0.0;
+    z += c.xi * 0.0;
+    if (!(z == 0.0)) return false;
+    const Matx33d& K = c.K;
+    if (!(K(0, 0) > 0.0) || !(K(1, 1) > 0.0) || K(1, 0) != 0.0 || K(2, 0) != 0.0 || K(2, 1) != 0.0 || K(2, 2) != 1.0)
+        return false;
+    if (c.xi < 0.0 || c.imageSize.width < 0 || c.imageSize.height < 0) return false;
+    return isRotation(c.R_cam_from_world);
 }
 
 }  // namespace
@@ -183,6 +206,7 @@ void Camera::validate(const char* where) const {
             CV_Error(Error::StsBadArg, format("%s: imageSize must be non-negative", where));
         return;
     }
+    if (unifiedCameraValid(*this)) return;
     if (!allFinite(K.val, 9)) CV_Error(Error::StsBadArg, format("%s: K has non-finite entries", where));
     if (!(K(0, 0) > 0.0) || !(K(1, 1) > 0.0))
         CV_Error(Error::StsBadArg, format("%s: K has fx = %g, fy = %g; both must be > 0", where, K(0, 0), K(1, 1)));
@@ -218,27 +242,63 @@ bool Camera::inValidRegion(const Vec3d& X_cam) const {
     return n > 0.0 && std::isfinite(n) && detail::rayImageable(xi, X / n);
 }
 
-int Camera::projectCam(const Vec3d& X_cam, Vec2d& pixel) const {
-    Eigen::Vector2d p;
-    const Eigen::Vector3d X(X_cam[0], X_cam[1], X_cam[2]);
-    const int status = model_ == MODEL_UNIFIED ? detail::projectCamPoint(detail::intrinsicsOf(*this), X, &p)
-                                               : detail::projectWithModel(model_, modelParams_.val, modelLimit_, X, &p);
-    if (status == LIFT_OK) pixel = Vec2d(p.x(), p.y());
-    return status;
-}
+namespace {
 
-int Camera::liftPixel(const Vec2d& pixel, Vec3d& bearing_cam) const {
+// The checks of Camera::liftPixel before the model: LIFT_OK when the pixel is finite and, for a
+// camera with an image size, inside the image.
+int pixelStatus(const Size& imageSize, const Vec2d& pixel) {
     if (!std::isfinite(pixel[0]) || !std::isfinite(pixel[1])) return LIFT_NOT_FINITE;
     if (imageSize.area() > 0 &&
         (pixel[0] < -0.5 || pixel[1] < -0.5 || pixel[0] > imageSize.width - 0.5 || pixel[1] > imageSize.height - 0.5))
         return LIFT_OUTSIDE_IMAGE;
-    Eigen::Vector3d b;
-    const Eigen::Vector2d uv(pixel[0], pixel[1]);
-    const int status = model_ == MODEL_UNIFIED ? detail::liftPixel(detail::intrinsicsOf(*this), uv, &b)
-                                               : detail::liftWithModel(model_, modelParams_.val, modelLimit_, uv, &b);
-    if (status == LIFT_OK) bearing_cam = Vec3d(b.x(), b.y(), b.z());
+    return LIFT_OK;
+}
+
+int setPixel(int status, const Eigen::Vector2d& p, Vec2d* pixel) {
+    if (status == LIFT_OK) *pixel = Vec2d(p.x(), p.y());
     return status;
 }
+
+int setBearing(int status, const Eigen::Vector3d& b, Vec3d* bearing) {
+    if (status == LIFT_OK) *bearing = Vec3d(b.x(), b.y(), b.z());
+    return status;
+}
+
+}  // namespace
+
+int Camera::projectCam(const Vec3d& X_cam, Vec2d& pixel) const {
+    if (model_ == MODEL_UNIFIED) return detail::projectCameraPoint(*this, detail::intrinsicsOf(*this), X_cam, &pixel);
+    Eigen::Vector2d p;
+    const Eigen::Vector3d X(X_cam[0], X_cam[1], X_cam[2]);
+    return setPixel(detail::projectWithModel(model_, modelParams_.val, modelLimit_, X, &p), p, &pixel);
+}
+
+int Camera::liftPixel(const Vec2d& pixel, Vec3d& bearing_cam) const {
+    if (model_ == MODEL_UNIFIED) return detail::liftCameraPixel(*this, detail::intrinsicsOf(*this), pixel, &bearing_cam);
+    const int pre = pixelStatus(imageSize, pixel);
+    if (pre != LIFT_OK) return pre;
+    Eigen::Vector3d b;
+    const Eigen::Vector2d uv(pixel[0], pixel[1]);
+    return setBearing(detail::liftWithModel(model_, modelParams_.val, modelLimit_, uv, &b), b, &bearing_cam);
+}
+
+namespace detail {
+
+int projectCameraPoint(const Camera& camera, const Intrinsics& intrinsics, const Vec3d& X_cam, Vec2d* pixel) {
+    if (camera.model() != MODEL_UNIFIED) return camera.projectCam(X_cam, *pixel);
+    Eigen::Vector2d p;
+    return setPixel(projectCamPoint(intrinsics, Eigen::Vector3d(X_cam[0], X_cam[1], X_cam[2]), &p), p, pixel);
+}
+
+int liftCameraPixel(const Camera& camera, const Intrinsics& intrinsics, const Vec2d& pixel, Vec3d* bearing) {
+    if (camera.model() != MODEL_UNIFIED) return camera.liftPixel(pixel, *bearing);
+    const int pre = pixelStatus(camera.imageSize, pixel);
+    if (pre != LIFT_OK) return pre;
+    Eigen::Vector3d b;
+    return setBearing(liftPixel(intrinsics, Eigen::Vector2d(pixel[0], pixel[1]), &b), b, bearing);
+}
+
+}  // namespace detail
 
 void projectPoints(InputArray objectPoints, OutputArray imagePoints, const Camera& camera, OutputArray status) {
     camera.validate("projectPoints");

@@ -24,7 +24,7 @@ constexpr double kPi = 3.14159265358979323846;
  * no allocation happens per point. */
 struct Workspace {
     std::vector<Eigen::Vector3d> u, q, v;
-    std::vector<double> r, cosine, l, A;
+    std::vector<double> r, cosine, l, dist, A;
     void reserve(int n) {
         if (static_cast<int>(u.size()) >= n) return;
         u.resize(n);
@@ -33,6 +33,7 @@ struct Workspace {
         r.resize(n);
         cosine.resize(n);
         l.resize(static_cast<size_t>(n) * n);
+        dist.resize(static_cast<size_t>(n) * n);
         A.resize(static_cast<size_t>(9) * n * n);
     }
 };
@@ -172,11 +173,16 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
             if (j == i) continue;
             const Eigen::Vector3d dij = rays.centers[j] - rays.centers[i];
             const double l = lij(i, j);
-            ri -= l * dij.cross(ws.u[j]);
-            const double lr = std::abs(l) * dij.norm();
+            const Eigen::Vector3d du = dij.cross(ws.u[j]);
+            ri -= l * du;
+            // |d_ij| = |d_ji| bit for bit (the components only change sign): once per pair.
+            double& dist = ws.dist[static_cast<size_t>(std::min(i, j)) * n + std::max(i, j)];
+            if (j > i) dist = dij.norm();
+            const double lr = std::abs(l) * dist;
             Ri += lr;
             if (j > i) {
-                e += l * ws.u[i].dot(ws.u[j].cross(dij));
+                // det[u_i, u_j, d_ij] = u_i.(u_j x d_ij) = -u_i.(d_ij x u_j), bit for bit.
+                e += l * -ws.u[i].dot(du);
                 eScale += lr;
             }
         }
@@ -278,6 +284,14 @@ Outcome convexityBound(const Rays& rays, const Eigen::Vector3d& x, const Certifi
 Estimate lagrangianCertificate(const PointProblem& problem, const Eigen::Vector3d& x, const CertificateOptions& options,
                                CertificateStats* stats) {
     return withOutcome(problem, x, lagrangianBound(problem.rays, x, options), stats);
+}
+
+CertificateBound lagrangianBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options) {
+    const Outcome o = lagrangianBound(rays, x, options);
+    CertificateBound b;
+    b.certified = o.certified;
+    b.residualLowerBound = o.residualLowerBound;
+    return b;
 }
 
 Estimate convexityCertificate(const PointProblem& problem, const Eigen::Vector3d& x, const CertificateOptions& options,

@@ -66,6 +66,18 @@ struct CertificateStats {
 Estimate lagrangianCertificate(const PointProblem& problem, const Eigen::Vector3d& x, const CertificateOptions& options,
                                CertificateStats* stats = nullptr);
 
+/** Certificate 1's bound and decision alone. */
+struct CertificateBound {
+    bool certified = false;  //!< the slack is within the tolerance (x's feasibility not tested)
+    double residualLowerBound = -std::numeric_limits<double>::infinity();  //!< valid whenever finite
+};
+
+/** The bound and decision of lagrangianCertificate() (the same computation, the same bits)
+ * without the estimate around them (f and the feasibility test at x): for METHOD_AUTO, whose
+ * local point is known feasible and whose f is known. lagrangianCertificate(...).exact equals
+ * certified && problem.isFeasible(x). */
+CertificateBound lagrangianBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options);
+
 /** Certificate 2: a convexity region (in the spirit of Hartley-Seo's L-infinity bounds).
  *
  * Let f* = f(x*). Every term of f is (1 - cos theta_i)/n >= 0, so a point y with f(y) < f* has

@@ -25,8 +25,9 @@ struct Model {
 };
 
 /** The model at x, or false when x violates a constraint (cheirality w_i.(x - c_i) >= 0,
- * ||x - c_i|| >= eps, ||x|| <= rho): one pass over the rays. */
-bool evaluate(const PointProblem& problem, const Eigen::Vector3d& x, Model* m) {
+ * ||x - c_i|| >= eps, ||x|| <= rho): one pass over the rays. Without `hessian`, H stays zero
+ * (the last iterate, where no further step is taken). */
+bool evaluate(const PointProblem& problem, const Eigen::Vector3d& x, Model* m, bool hessian = true) {
     const Rays& rays = problem.rays;
     if (!(x.squaredNorm() <= problem.maxDistance * problem.maxDistance)) return false;
     const double eps2 = problem.minDistance * problem.minDistance;
@@ -46,6 +47,7 @@ bool evaluate(const PointProblem& problem, const Eigen::Vector3d& x, Model* m) {
         minCos = std::min(minCos, a);
         f += 0.5 * (u - w).squaredNorm();
         g -= v * inv_r;
+        if (!hessian) continue;
         // r^2 H_i = a (I - u u^T) + u v^T + v u^T
         const Eigen::Vector3d p = u * inv_r2, q = v * inv_r2;
         const double ar = a * inv_r2;
@@ -59,7 +61,8 @@ bool evaluate(const PointProblem& problem, const Eigen::Vector3d& x, Model* m) {
     m->f = f;
     m->minCos = minCos;
     m->g = g;
-    m->H << h00, h01, h02, h01, h11, h12, h02, h12, h22;
+    if (hessian) m->H << h00, h01, h02, h01, h11, h12, h02, h12, h22;
+    else m->H.setZero();
     return true;
 }
 
@@ -75,13 +78,15 @@ Eigen::Matrix3d gaussNewtonMatrix(const Rays& rays, const Eigen::Vector3d& x) {
 }
 
 /** Backtracking from *x along s, every trial point strictly feasible, with Armijo descent (or the
- * full step when `local`, the quadratic regime): true and *x, *m updated when a step is taken. */
-bool lineSearch(const PointProblem& problem, const Eigen::Vector3d& s, bool local, Eigen::Vector3d* x, Model* m) {
+ * full step when `local`, the quadratic regime): true and *x, *m updated when a step is taken.
+ * `hessian`: whether the new point's model needs H (not when the step is the last). */
+bool lineSearch(const PointProblem& problem, const Eigen::Vector3d& s, bool local, bool hessian, Eigen::Vector3d* x,
+                Model* m) {
     const double slope = m->g.dot(s);
     Model trial;
     for (double t = 1.0; t >= 1e-12; t *= 0.5) {
         const Eigen::Vector3d xt = *x + t * s;
-        if (!evaluate(problem, xt, &trial)) continue;
+        if (!evaluate(problem, xt, &trial, hessian)) continue;
         if ((local && t == 1.0) || trial.f <= m->f + 1e-4 * t * slope) {
             *x = xt;
             *m = trial;
@@ -150,13 +155,14 @@ Estimate solveGaussNewton(const PointProblem& problem, const Eigen::Vector3d& x0
         }
         // Quadratic regime: f varies below its round-off, trust the Newton step.
         const bool local = newton && sn <= 1e-6 * scale;
-        if (!lineSearch(problem, s, local, &x, &m)) {
+        const bool last = local && sn <= 1e-9 * scale;  // a step taken now ends the loop below
+        if (!lineSearch(problem, s, local, !last, &x, &m)) {
             // No descent possible: round-off at the optimum, or a constraint blocks the step.
             converged = sn <= 1e-8 * scale && newton;
             stalled = !converged;
             break;
         }
-        if (local && sn <= 1e-9 * scale) {
+        if (last) {
             // After a Newton step of 1e-9, the error is ~1e-18: at round-off.
             converged = true;
             ++it;

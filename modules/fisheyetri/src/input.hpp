@@ -25,6 +25,15 @@ void readPoints(InputArray array, int dims, const char* where, const char* name,
 /** The camera's intrinsics as a plain struct. */
 Intrinsics intrinsicsOf(const Camera& camera);
 
+/** Camera::liftPixel(pixel, *bearing) with `intrinsics` = intrinsicsOf(camera) computed once by
+ * the caller (a batch lifting many pixels per camera): the same checks, the same maths, the same
+ * bits. `intrinsics` is used for MODEL_UNIFIED only. Returns a LiftStatus; *bearing is set when
+ * LIFT_OK. */
+int liftCameraPixel(const Camera& camera, const Intrinsics& intrinsics, const Vec2d& pixel, Vec3d* bearing);
+
+/** Camera::projectCam(X_cam, *pixel) likewise, with intrinsics = intrinsicsOf(camera). */
+int projectCameraPoint(const Camera& camera, const Intrinsics& intrinsics, const Vec3d& X_cam, Vec2d* pixel);
+
 }  // namespace detail
 }  // namespace fisheyetri
 }  // namespace cv
