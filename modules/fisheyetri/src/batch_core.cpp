@@ -28,13 +28,13 @@ void checkCameras(const std::vector<Camera>& cameras, const char* where) {
 }
 
 PreparedCameras::PreparedCameras(const std::vector<Camera>& cams) : cameras(cams) {
-    R_world_from_cam.resize(cams.size());
-    centers.resize(cams.size());
-    intrinsics.resize(cams.size());
-    for (size_t i = 0; i < cams.size(); ++i) {
-        R_world_from_cam[i] = cams[i].R_world_from_cam();
-        centers[i] = cams[i].center();
-        intrinsics[i] = intrinsicsOf(cams[i]);
+    R_world_from_cam.reserve(cams.size());
+    centers.reserve(cams.size());
+    intrinsics.reserve(cams.size());
+    for (const Camera& c : cams) {
+        R_world_from_cam.push_back(c.R_world_from_cam());
+        centers.push_back(c.center());
+        intrinsics.push_back(intrinsicsOf(c));
     }
 }
 

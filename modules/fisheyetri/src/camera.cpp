@@ -93,13 +93,12 @@ void checkPose(const Matx33d& R, const Vec3d& t, const char* where) {
 // its checks one by one and throws the first failure's message). Batches validate every camera
 // per call, so this is on their path.
 bool unifiedCameraValid(const Camera& c) {
-    double z = 0.0;  // stays 0 when every entry is finite: inf * 0 and NaN * 0 are NaN
-    for (double v : c.K.val) z += v * 0.0;
-    for (double v : c.D.val) z += v * 0.0;
-    for (double v : c.R_cam_from_world.val) z += v * 0.0;
-    for (double v : c.t_cam_from_world.val) z += v * 0.0;
-    z += c.xi * 0.0;
-    if (!(z == 0.0)) return false;
+    bool finite = std::isfinite(c.xi);  // & without a branch or a chain of dependent additions
+    for (double v : c.K.val) finite &= std::isfinite(v);
+    for (double v : c.D.val) finite &= std::isfinite(v);
+    for (double v : c.R_cam_from_world.val) finite &= std::isfinite(v);
+    for (double v : c.t_cam_from_world.val) finite &= std::isfinite(v);
+    if (!finite) return false;
     const Matx33d& K = c.K;
     if (!(K(0, 0) > 0.0) || !(K(1, 1) > 0.0) || K(1, 0) != 0.0 || K(2, 0) != 0.0 || K(2, 1) != 0.0 || K(2, 2) != 1.0)
         return false;
