@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <functional>
 #include <map>
 #include <string>
@@ -45,7 +46,35 @@ const std::vector<Setting> kSettings = {
     {"sdpSparse", [](ft::TriangulationParams& p) { p.sdpSparse = true; }},
     {"localMaxIterations=1,sdpMaxIterations=1e6",
      [](ft::TriangulationParams& p) { p.localMaxIterations = 1, p.sdpMaxIterations = 1000000; }},
+    // The extremes TriangulationParams::check() accepts (every one must stay within the bound).
+    {"localMaxIterations=1e5", [](ft::TriangulationParams& p) { p.localMaxIterations = 100000; }},
+    {"localMaxIterations=1e5,localXtolRel=1e-300",
+     [](ft::TriangulationParams& p) { p.localMaxIterations = 100000, p.localXtolRel = 1e-300; }},
+    {"sdpMaxIterations=500", [](ft::TriangulationParams& p) { p.sdpMaxIterations = 500; }},
+    {"sdpMaxIterations=500,sdpTolerance=1e-12",
+     [](ft::TriangulationParams& p) { p.sdpMaxIterations = 500, p.sdpTolerance = 1e-12; }},
+    {"sdpTolerance=1e-3", [](ft::TriangulationParams& p) { p.sdpTolerance = 1e-3; }},
+    {"maxDistanceRel=1e12", [](ft::TriangulationParams& p) { p.maxDistanceRel = 1e12; }},
+    {"maxDistanceRel=10", [](ft::TriangulationParams& p) { p.maxDistanceRel = 10; }},
+    {"minDistanceRel=1e-2", [](ft::TriangulationParams& p) { p.minDistanceRel = 1e-2; }},
+    {"minDistanceRel=1e-12", [](ft::TriangulationParams& p) { p.minDistanceRel = 1e-12; }},
+    {"degenerateTol=0.999", [](ft::TriangulationParams& p) { p.degenerateTol = 0.999; }},
+    {"certRelTol=0.999", [](ft::TriangulationParams& p) { p.certRelTol = 0.999; }},
+    {"maxAngularError=0.05", [](ft::TriangulationParams& p) { p.maxAngularError = 0.05; }},
+    {"maxAngularError=1.5,consensusMaxProofViews=64",
+     [](ft::TriangulationParams& p) { p.maxAngularError = 1.5, p.consensusMaxProofViews = 64; }},
+    {"minTriangulationAngle=3", [](ft::TriangulationParams& p) { p.minTriangulationAngle = 3.0; }},
+    {"sdpSparse,sdpMaxIterations=500,sdpTolerance=1e-12",
+     [](ft::TriangulationParams& p) { p.sdpSparse = true, p.sdpMaxIterations = 500, p.sdpTolerance = 1e-12; }},
+    {"all slow: local 10, sdp 500 at 1e-12, rho 1e12, eps 1e-2",
+     [](ft::TriangulationParams& p) {
+         p.localMaxIterations = 10, p.sdpMaxIterations = 500, p.sdpTolerance = 1e-12, p.maxDistanceRel = 1e12,
+         p.minDistanceRel = 1e-2;
+     }},
 };
+
+// The per-point bound of issue 15 item 5: about a second at n <= 16 with any valid settings.
+constexpr double kBoundMs = 1000.0;
 
 struct Scene {
     std::vector<ft::Camera> cameras;
@@ -76,6 +105,15 @@ const std::vector<std::pair<const char*, Family>> kFamilies = {
          return s;
      }},
 };
+
+// CPU time of this thread in ms. The machine this runs on is shared (load 10 on 2 cores is
+// common), so wall time is several times the work; the bound is checked on CPU time, and the
+// worst wall time is printed beside it.
+double cpuMs() {
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return 1e3 * t.tv_sec + 1e-6 * t.tv_nsec;
+}
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -109,51 +147,95 @@ int main(int argc, char** argv) {
     std::FILE* json = cl.get<std::string>("json").empty() ? nullptr : std::fopen(cl.get<std::string>("json").c_str(), "w");
     if (json) std::fprintf(json, "[\n");
     bool firstJson = true;
-    std::printf("%-42s %-6s %-16s %3s %10s %10s %5s %8s  %s\n", "setting", "method", "input", "n", "median ms", "worst ms",
-                "at k", "iters", "statuses");
-    for (const Setting& setting : kSettings)
+    // Per setting: the worst time per point over every method, input and n where the setting is
+    // valid (settings that check() refuses throw before any solve: no time to bound).
+    std::vector<std::pair<double, std::string>> worstOf(kSettings.size(), {0.0, std::string("refused")});
+    // Warm-up: the per-thread relaxation structures of every shape, built once per thread (their
+    // construction is a one-time cost, reported separately).
+    {
+        const double c0 = cpuMs();
+        for (int method : methods)
+            for (int n : views) {
+                const Scene s = kFamilies[3].second(n, 1);  // same pixel (instance 1 is feasible): every stage runs
+                for (bool sparse : {false, true}) {
+                    ft::TriangulationParams p;
+                    p.method = method, p.sdpSparse = sparse;
+                    ft::triangulate(s.cameras, s.pixels, p);
+                }
+            }
+        std::printf("warm-up (relaxation structures of every shape, once per thread): %.1f ms CPU\n", cpuMs() - c0);
+    }
+    std::printf("%-42s %-6s %-16s %3s %10s %10s %10s %5s %8s  %s\n", "setting", "method", "input", "n", "median ms",
+                "worst ms", "wall ms", "at k", "iters", "statuses");
+    std::printf("(median and worst: CPU time per point; wall: the worst instance's wall time)\n");
+    for (size_t si = 0; si < kSettings.size(); ++si)
         for (int method : methods)
             for (const auto& family : kFamilies)
                 for (int n : views) {
-                    if (method == ft::METHOD_SDP && n > 8 && std::string(setting.name) != "sdpSparse") continue;
-                    std::vector<double> ms;
+                    const Setting& setting = kSettings[si];
+                    std::vector<double> ms, wallMs;
                     std::map<std::string, int> statuses;
                     int worstIters = 0;
                     bool threw = false;
+                    std::vector<bool> solved;  // per instance: not refused
                     for (int k = 0; k < instances; ++k) {
                         const Scene s = family.second(n, k);
                         ft::TriangulationParams p;
                         p.method = method;
                         setting.apply(p);
                         const auto t0 = std::chrono::steady_clock::now();
+                        const double c0 = cpuMs();
                         try {
                             const ft::TriangulationResult r = ft::triangulate(s.cameras, s.pixels, p);
                             ++statuses[ft::statusToString(r.status)];
                             worstIters = std::max(worstIters, r.iterations);
+                            solved.push_back(true);
                         } catch (const std::exception& e) {
                             threw = true;
+                            solved.push_back(false);
                             ++statuses[dynamic_cast<const cv::Exception*>(&e) ? "cv::Exception" : "std::exception"];
                         }
-                        ms.push_back(1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+                        ms.push_back(cpuMs() - c0);
+                        wallMs.push_back(1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
                     }
                     std::string st;
                     for (const auto& kv : statuses) st += kv.first + ":" + std::to_string(kv.second) + " ";
                     const auto worstAt = std::max_element(ms.begin(), ms.end());
                     const double worst = *worstAt;
-                    std::printf("%-42s %-6s %-16s %3d %10.3f %10.3f %5d %8d  %s%s\n", setting.name, ft::methodToString(method),
-                                family.first, n, median(ms), worst, static_cast<int>(worstAt - ms.begin()), worstIters,
-                                st.c_str(), worst > 1000.0 ? " <-- over 1 s" : "");
+                    std::printf("%-42s %-6s %-16s %3d %10.3f %10.3f %10.3f %5d %8d  %s%s\n", setting.name,
+                                ft::methodToString(method), family.first, n, median(ms), worst, wallMs[worstAt - ms.begin()],
+                                static_cast<int>(worstAt - ms.begin()), worstIters,
+                                st.c_str(), worst > kBoundMs ? " <-- over 1 s" : "");
+                    for (size_t k = 0; k < ms.size(); ++k)
+                        if (solved[k] && (ms[k] >= worstOf[si].first || worstOf[si].second == "refused")) {
+                            char where[96];
+                            std::snprintf(where, sizeof where, "%s %s n=%d k=%d", ft::methodToString(method),
+                                          family.first, n, static_cast<int>(k));
+                            worstOf[si] = {std::max(ms[k], worstOf[si].first), where};
+                        }
                     std::fflush(stdout);
                     if (json) {
                         std::fprintf(json, "%s  {\"setting\": \"%s\", \"method\": \"%s\", \"input\": \"%s\", \"n\": %d, "
-                                           "\"median_ms\": %.4f, \"worst_ms\": %.4f, \"worst_instance\": %d, \"worst_iterations\": %d, "
-                                           "\"threw\": %s}",
+                                           "\"median_cpu_ms\": %.4f, \"worst_cpu_ms\": %.4f, \"worst_wall_ms\": %.4f, "
+                                           "\"worst_instance\": %d, \"worst_iterations\": %d, \"threw\": %s}",
                                      firstJson ? "" : ",\n", setting.name, ft::methodToString(method), family.first, n,
-                                     median(ms), worst, static_cast<int>(worstAt - ms.begin()), worstIters,
+                                     median(ms), worst, wallMs[worstAt - ms.begin()], static_cast<int>(worstAt - ms.begin()),
+                                     worstIters,
                                      threw ? "true" : "false");
                         firstJson = false;
                     }
                 }
+    std::printf("\nworst CPU time per point of each setting (where check() accepts it; bound %.0f ms):\n", kBoundMs);
+    bool allPass = true;
+    for (size_t si = 0; si < kSettings.size(); ++si) {
+        const bool refused = worstOf[si].second == "refused";
+        const bool pass = refused || worstOf[si].first <= kBoundMs;
+        allPass = allPass && pass;
+        std::printf("%-52s %10.3f ms  %-36s %s\n", kSettings[si].name, worstOf[si].first, worstOf[si].second.c_str(),
+                    refused ? "refused by check()" : pass ? "PASS" : "FAIL");
+    }
+    std::printf("%s: every valid setting within %.0f ms CPU per point at n in {%s}\n", allPass ? "PASS" : "FAIL", kBoundMs,
+                cl.get<std::string>("views").c_str());
     if (json) {
         std::fprintf(json, "\n]\n");
         std::fclose(json);

@@ -66,11 +66,11 @@ thread_sanitizer_tests() {
 
 fuzz_runs() {
     local t0=$SECONDS
-    # triangulate has an open finding (test/fuzz/pending/README.md: one input over the 10 s
-    # timeout in the instrumented build): out of CI until fixed.
+    # FISHEYETRI_FUZZ_SKIP: targets with an open finding (test/fuzz/pending/README.md); none now
+    # (triangulate is back since the SDP's per-point work budget, issue 15 item 5).
     # A fixed number of inputs per target (and the fixed seed): CI fuzzes the same inputs every time.
     FISHEYETRI_FUZZ_RUNS="${FISHEYETRI_FUZZ_RUNS-20000}" \
-    FISHEYETRI_FUZZ_SKIP="${FISHEYETRI_FUZZ_SKIP-triangulate}" bash scripts/fuzz.sh --seconds "$1" --build "$build_dir/fuzz" --python "$build_dir/venv/bin/python"
+    FISHEYETRI_FUZZ_SKIP="${FISHEYETRI_FUZZ_SKIP-}" bash scripts/fuzz.sh --seconds "$1" --build "$build_dir/fuzz" --python "$build_dir/venv/bin/python"
     echo "quickstart: fuzz build and runs took $((SECONDS - t0)) s"
 }
 

@@ -326,6 +326,78 @@ TEST(SdpMethod, AStallingStageEndsThePointAndABudgetBoundsAllStages) {
     EXPECT_EQ(ft::STATUS_NOT_CERTIFIED, ft::triangulate(inst.cameras, inst.imagePoints, p).status);
 }
 
+// The default work budget (SdpOptions::workBudget) on every view seeing the same pixel at n = 8:
+// without it the three dense stages run their 100 iterations each (8.8 s per point); with it the
+// stages stop when the work is spent, the point is NOT_CERTIFIED, and every output is finite. At
+// n = 4 the same scene keeps every stage's full iterations (the budget weighs an iteration by its
+// cost, so small relaxations are never cut).
+TEST(SdpMethod, TheWorkBudgetEndsAStalledPointNotCertifiedWithFiniteOutputs) {
+    const auto samePixel = [](int n) {
+        ft::SyntheticSettings s;
+        s.numCameras = n, s.imageNoise = 0.0, s.calibrationError = 1.0, s.xi = 0.5, s.maxRayAngleDeg = 90, s.seed = 1515;
+        ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, 1);  // instance 1: a feasible local optimum
+        for (size_t i = 0; i < inst.imagePoints.size(); ++i)
+            inst.imagePoints[i] = inst.imagePoints[0] + cv::Vec2d(1e-3 * i, 0);
+        return inst;
+    };
+    const auto localOf = [](const detail::PointProblem& problem) {
+        const detail::Estimate x0 = detail::solveAlgebraic(problem, 1e-12, nullptr);
+        return detail::refineLocal(problem, x0.point, detail::LocalOptions());
+    };
+    detail::SdpTriangulator sdp;
+    {
+        const ft::SyntheticInstance inst = samePixel(8);
+        detail::PointProblem problem;
+        ASSERT_TRUE(detail::makeProblem(raysOf(inst), 1e-6, 1e6, &problem));
+        const detail::Estimate local = localOf(problem);
+        ASSERT_TRUE(local.feasible);
+        detail::SdpOptions unbounded;
+        unbounded.workBudget = 0.0;
+        unbounded.settings.maxIterations = 60;  // enough to show what the budget cuts, in less time
+        detail::SdpStats all;
+        ASSERT_FALSE(sdp.solve(problem, local.point, unbounded, &all).exact);
+        ASSERT_GT(all.work, detail::SdpOptions().workBudget) << "the scene must exceed the budget for this test to mean anything";
+        EXPECT_FALSE(all.budgetSpent);
+
+        const detail::SdpOptions defaults;
+        detail::SdpStats bounded;
+        const detail::Estimate e = sdp.solve(problem, local.point, defaults, &bounded);
+        EXPECT_FALSE(e.exact);
+        EXPECT_TRUE(bounded.budgetSpent);
+        EXPECT_LE(bounded.work, defaults.workBudget);
+        EXPECT_LT(bounded.totalIterations, all.totalIterations);
+        EXPECT_TRUE(e.point.allFinite());
+        EXPECT_TRUE(std::isfinite(e.residual));
+        EXPECT_TRUE(std::isfinite(e.residualLowerBound));  // 0 at least: f >= 0
+        EXPECT_LE(e.residualLowerBound, e.residual);
+
+        for (int method : {ft::METHOD_SDP, ft::METHOD_AUTO}) {
+            ft::TriangulationParams p;
+            p.method = method;
+            const ft::TriangulationResult r = ft::triangulate(inst.cameras, inst.imagePoints, p);
+            EXPECT_EQ(ft::STATUS_NOT_CERTIFIED, r.status) << ft::methodToString(method);
+            EXPECT_FALSE(r.exact);
+            EXPECT_TRUE(std::isfinite(r.point[0]) && std::isfinite(r.point[1]) && std::isfinite(r.point[2]));
+            EXPECT_TRUE(std::isfinite(r.residual) && std::isfinite(r.residualLowerBound) && std::isfinite(r.gap));
+        }
+    }
+    {
+        const ft::SyntheticInstance inst = samePixel(4);
+        detail::PointProblem problem;
+        ASSERT_TRUE(detail::makeProblem(raysOf(inst), 1e-6, 1e6, &problem));
+        const detail::Estimate local = localOf(problem);
+        ASSERT_TRUE(local.feasible);
+        detail::SdpOptions unbounded;
+        unbounded.workBudget = 0.0;
+        detail::SdpStats all, bounded;
+        sdp.solve(problem, local.point, unbounded, &all);
+        sdp.solve(problem, local.point, detail::SdpOptions(), &bounded);
+        EXPECT_EQ(all.stages, bounded.stages);
+        EXPECT_EQ(all.totalIterations, bounded.totalIterations);
+        EXPECT_FALSE(bounded.budgetSpent);
+    }
+}
+
 TEST(SdpMethod, BadSdpParamsThrow) {
     ft::SyntheticSettings s;
     const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, 0);

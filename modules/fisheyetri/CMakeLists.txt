@@ -62,3 +62,9 @@ target_link_libraries(fisheyetri
   PUBLIC  ${OpenCV_LIBS} Eigen3::Eigen
   PRIVATE NLopt::nlopt fisheyetri_sdp yaml-cpp nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
 target_compile_options(fisheyetri PRIVATE -Wall -Wextra)
+# The fuzz build's instrumentation runs ~40x slower than Release and libFuzzer's timeout is 10 s
+# per input (of up to 4 points): its per-point SDP work budget is 1e8, 1/25 of the default (issue 15
+# item 5; about 20 ms of Release CPU, so under a second instrumented).
+if(FISHEYETRI_FUZZ)
+  set_source_files_properties(src/sdp_method.cpp PROPERTIES COMPILE_DEFINITIONS FISHEYETRI_SDP_WORK_BUDGET=1e8)
+endif()

@@ -69,17 +69,82 @@ SdpTriangulator::Shape& SdpTriangulator::shapeFor(int n, bool sparse, const Rela
     return *shape;
 }
 
-void SdpTriangulator::solveStage(const PointProblem& problem, const RelaxationFrame& frame,
-                                 const RelaxationOptions& relaxation, const SdpOptions& options, Estimate* out,
-                                 SdpStats* stats) {
+namespace {
+
+// sdpIterationWork()'s fixed terms (see there).
+constexpr double kIterationOverhead = 2e5;
+constexpr double kBlockOverhead = 1.5e5;
+constexpr double kBlockOverheadPerEntry = 5e3;
+
+}  // namespace
+
+double defaultSdpWorkBudget() {
+    // 2.5e9 units: at most ~0.5 s of CPU on the machine of bench/sdp_work_study (0.06-0.2 ns per
+    // unit across the shapes), so that a whole point, with its local solves and polishes, stays
+    // within about a second (bench/bench_pathological).
+#ifdef FISHEYETRI_SDP_WORK_BUDGET
+    return FISHEYETRI_SDP_WORK_BUDGET;
+#else
+    return 2.5e9;
+#endif
+}
+
+double sdpIterationWork(const sdp::Problem& problem) {
+    const double m = problem.numConstraints();
+    const int blocks = static_cast<int>(problem.psdBlockSizes.size());
+    // Per block (the LP block last): entries, and constraints touching it (lastCon: the last one counted).
+    std::vector<double> nnz(blocks + 1, 0.0), touching(blocks + 1, 0.0);
+    std::vector<int> lastCon(blocks + 1, -1);
+    for (int k = 0; k < problem.numConstraints(); ++k)
+        for (const sdp::Entry& e : problem.A[k]) {
+            const int b = std::min(std::max(e.block, 0), blocks);
+            nnz[b] += 1.0;
+            if (lastCon[b] != k) lastCon[b] = k, touching[b] += 1.0;
+        }
+    // Fixed costs per iteration and per block (the step lengths' eigenvalues, the factorizations and
+    // Eigen's dynamic-size overhead), which dominate the small relaxations: fitted to the CPU time
+    // per iteration of every shape (bench/sdp_work_study).
+    double work = m * m * m / 3.0 + m * m + kIterationOverhead;
+    for (int b = 0; b < blocks; ++b) {
+        const double s = problem.psdBlockSizes[b];
+        work += nnz[b] * (s * s + touching[b]) + 10.0 * s * s * s + kBlockOverhead + kBlockOverheadPerEntry * s * s;
+    }
+    work += nnz[blocks] * (2.0 + touching[blocks]) + 10.0 * problem.lpSize;
+    return work;
+}
+
+bool SdpTriangulator::solveStage(const PointProblem& problem, const RelaxationFrame& frame,
+                                 const RelaxationOptions& relaxation, const SdpOptions& options, double* workLeft,
+                                 Estimate* out, SdpStats* stats) {
     const Rays& rays = problem.rays;
     Shape& shape = shapeFor(rays.size(), options.sparse, relaxation);
+    // The iterations the work left pays for (the structure, so the work of an iteration, is fixed
+    // per shape: known before the build from the second point on).
+    sdp::Settings settings = options.settings;
+    const auto affordable = [&]() {
+        if (!(options.workBudget > 0.0)) return true;
+        const double iterations = std::floor(std::max(*workLeft, 0.0) / shape.iterationWork);
+        if (iterations < std::min(settings.maxIterations, kMinBudgetedIterations)) return false;
+        settings.maxIterations = static_cast<int>(std::min<double>(settings.maxIterations, iterations));
+        return true;
+    };
+    if (shape.iterationWork >= 0.0 && !affordable()) return false;
     const double constant = shape.relaxation->build(rays, frame, &shape.problem);
-    stats->info = sdp::solve(shape.problem, options.settings, shape.workspace, &shape.solution);
+    if (shape.iterationWork < 0.0) {
+        shape.iterationWork = sdpIterationWork(shape.problem);
+        if (!affordable()) return false;
+    }
+    stats->info = sdp::solve(shape.problem, settings, shape.workspace, &shape.solution);
     ++stats->stages;
+    const double work = shape.iterationWork * stats->info.iterations;
+    stats->work += work;
+    *workLeft -= work;
+    if (settings.maxIterations < options.settings.maxIterations && stats->info.iterations >= settings.maxIterations &&
+        stats->info.status == sdp::MAX_ITERATIONS)
+        stats->budgetSpent = true;  // cut by the work budget
     out->iterations = stats->info.iterations;
     out->converged = stats->info.status == sdp::SOLVED || stats->info.status == sdp::SOLVED_INACCURATE;
-    if (!out->converged) return;
+    if (!out->converged) return true;
 
     // Every stage's bound is valid, however inexact its solve (safe_bound.hpp): keep the largest.
     out->residualLowerBound = std::max(
@@ -107,6 +172,7 @@ void SdpTriangulator::solveStage(const PointProblem& problem, const RelaxationFr
     out->residual = best.residual;
     out->feasible = best.feasible;
     out->exact = certifies(best.residual, best.feasible, out->residualLowerBound, options);
+    return true;
 }
 
 Estimate SdpTriangulator::solve(const PointProblem& problem, const Eigen::Vector3d& x0, const SdpOptions& options,
@@ -121,16 +187,39 @@ Estimate SdpTriangulator::solve(const PointProblem& problem, const Eigen::Vector
     out.residualLowerBound = 0.0;
     // One frame for all stages: the box localizers' bounds hold on the sublevel set of f(x0).
     const RelaxationFrame frame = makeFrame(problem.rays, x0, problem.minDistance, problem.maxDistance);
+    // A dense relaxation whose first stage would spend the work budget in fewer than
+    // kTypicalStageIterations iterations (n >= 10 at the default) cannot certify within it: the
+    // sparse one instead, as tight except with outliers (README) and far cheaper.
+    if (!options.sparse && options.workBudget > 0.0) {
+        Shape& dense = shapeFor(problem.size(), false, options.relaxation);
+        if (dense.iterationWork < 0.0) {
+            dense.relaxation->build(problem.rays, frame, &dense.problem);
+            dense.iterationWork = sdpIterationWork(dense.problem);
+        }
+        if (dense.iterationWork * kTypicalStageIterations > options.workBudget) {
+            SdpOptions sparse = options;
+            sparse.sparse = true;
+            const Estimate e = solve(problem, x0, sparse, &st);
+            st.denseOverBudget = true;
+            return e;
+        }
+    }
     // The stages share options.iterationBudget: each gets what is left (at most its own cap).
     SdpOptions stageOptions = options;
     int left = options.iterationBudget > 0 ? options.iterationBudget : std::numeric_limits<int>::max();
+    // And SdpOptions::workBudget (each iteration weighted by its stage's work).
+    double workLeft = options.workBudget;
     const auto stage = [&](const RelaxationOptions& relaxation) {
         if (left <= 0) {
             st.budgetSpent = true;  // the point stays uncertified
             return;
         }
         stageOptions.settings.maxIterations = std::min(options.settings.maxIterations, left);
-        solveStage(problem, frame, relaxation, stageOptions, &out, &st);
+        if (!solveStage(problem, frame, relaxation, stageOptions, &workLeft, &out, &st)) {
+            st.budgetSpent = true;  // the work left does not pay for this stage: uncertified
+            left = 0;
+            return;
+        }
         left -= st.info.iterations;
         st.totalIterations += st.info.iterations;
         // A stage that spent its whole cap without converging stalled: the tighter stages are

@@ -17,6 +17,12 @@ namespace cv {
 namespace fisheyetri {
 namespace detail {
 
+/** The default SdpOptions::workBudget, in sdpIterationWork() units: its value and its calibration
+ * (bench/sdp_work_study, bench/bench_pathological) are in sdp_method.cpp. A build that defines
+ * FISHEYETRI_SDP_WORK_BUDGET uses that value instead (the fuzz build: its instrumentation runs
+ * ~40x slower, and libFuzzer's timeout is 10 s per input). */
+double defaultSdpWorkBudget();
+
 /** How a point is solved: up to three relaxations in the same frame, each only when the previous
  * ones did not certify; every stage's bound is valid, the largest is kept.
  *  1. `relaxation`: the papers' lowest-degree relaxation (skipped for sparse, see below);
@@ -62,7 +68,34 @@ struct SdpOptions {
      * that certifies (with it on, 3 dense cells fell to 241-245/250, below the 99.5% floor); on
      * every view seeing the same pixel it cuts 8.8 s to 2.3 s per point at n = 8. */
     bool stopAfterStall = false;
+    /** Work of all stages of one point together, in the units of sdpIterationWork() (about one
+     * floating-point operation each): every interior-point iteration of a stage costs its shape's
+     * sdpIterationWork(), and a stage may run only as many iterations as the work left pays for
+     * (at most settings.maxIterations). A stage that could not get kMinBudgetedIterations (or its
+     * whole cap, if smaller) is not run, and the point stays uncertified (STATUS_NOT_CERTIFIED;
+     * SdpStats::budgetSpent). Weighting by the cost of an iteration keeps the full iterations of
+     * the small relaxations that certify the papers' protocol (n <= 4: three stages of 100
+     * iterations are below 30% of the default) and cuts only the large stalled ones (every view
+     * seeing the same pixel: 8.8 s per point at n = 8 before). A dense relaxation too large for
+     * the budget is replaced by the sparse one (kTypicalStageIterations). Default
+     * defaultSdpWorkBudget(); <= 0: unbounded. */
+    double workBudget = defaultSdpWorkBudget();
 };
+
+/** A stage that could not run this many iterations within SdpOptions::workBudget is skipped: the
+ * relaxations here need 15-40 to converge, so fewer would spend the work for no bound. */
+constexpr int kMinBudgetedIterations = 10;
+/** A dense relaxation whose first stage would spend SdpOptions::workBudget in fewer iterations than
+ * this is not run: the sparse one is (SdpStats::denseOverBudget). */
+constexpr int kTypicalStageIterations = 40;
+
+/** Work of one interior-point iteration on problems of the structure of `problem`, in about
+ * floating-point operations: the Cholesky factorization of the m x m Schur complement (m^3 / 3)
+ * plus, per PSD block of size s with `nnz` constraint entries touched by `nc` constraints, the
+ * Schur assembly (nnz (s^2 + nc)) and the block factorizations and eigenvalues (~10 s^3), plus the
+ * LP block's entries. A model, calibrated against measured time per iteration by
+ * bench/sdp_work_study (within a factor ~3 across the relaxations' shapes). */
+double sdpIterationWork(const sdp::Problem& problem);
 
 /** The dense relaxation's largest view count (MomentRelaxation refuses more). */
 constexpr int kMaxDenseSdpViews = 21;
@@ -84,7 +117,11 @@ struct SdpStats {
     int momentRank = 0;           //!< numerical rank of the (clique 0) moment matrix
     SafeBoundTerms bound;         //!< the terms of the last stage's bound
     int totalIterations = 0;      //!< interior-point iterations of all stages
-    bool budgetSpent = false;     //!< a stage was skipped: SdpOptions::iterationBudget was spent or a stage stalled
+    bool budgetSpent = false;     //!< a stage was skipped or cut: SdpOptions::iterationBudget or workBudget was spent, or a stage stalled
+    double work = 0.0;            //!< work of all stages (iterations x sdpIterationWork(), SdpOptions::workBudget)
+    /** The dense relaxation's first stage did not fit SdpOptions::workBudget, so the point was
+     * solved with the sparse one (the stats are the sparse run's). */
+    bool denseOverBudget = false;
     bool stalled = false;         //!< a stage spent its cap without converging (SdpOptions::stopAfterStall)
 };
 
@@ -119,7 +156,8 @@ public:
      * feasible point known (x0 or a polished candidate), the largest bound of the stages that ended
      * SOLVED (a SOLVED_INACCURATE stage gives none),
      * exact when Theorem 2 holds within the stated tolerance; iterations and converged are the
-     * last stage's (converged: SOLVED or SOLVED_INACCURATE). Throws std::invalid_argument on
+     * last stage's (converged: SOLVED or SOLVED_INACCURATE). The stages together stay within
+     * SdpOptions::workBudget (a point whose budget runs out is not exact). Throws std::invalid_argument on
      * invalid solver settings (TriangulationParams::check() keeps them valid). */
     Estimate solve(const PointProblem& problem, const Eigen::Vector3d& x0, const SdpOptions& options,
                    SdpStats* stats = nullptr);
@@ -130,11 +168,14 @@ private:
         sdp::Problem problem;
         sdp::Workspace workspace;
         sdp::Solution solution;
+        double iterationWork = -1.0;  //!< sdpIterationWork() of the structure (< 0: not yet known)
     };
     Shape& shapeFor(int n, bool sparse, const RelaxationOptions& relaxation);
-    /** One relaxation: build, solve, bound, candidates; updates `out` (best point, max bound). */
-    void solveStage(const PointProblem& problem, const RelaxationFrame& frame, const RelaxationOptions& relaxation,
-                    const SdpOptions& options, Estimate* out, SdpStats* stats);
+    /** One relaxation: build, solve, bound, candidates; updates `out` (best point, max bound).
+     * At most as many iterations as `*workLeft` pays for (SdpOptions::workBudget; decreased by the
+     * work done); returns false, without solving, when that is below kMinBudgetedIterations. */
+    bool solveStage(const PointProblem& problem, const RelaxationFrame& frame, const RelaxationOptions& relaxation,
+                    const SdpOptions& options, double* workLeft, Estimate* out, SdpStats* stats);
     std::map<std::tuple<int, bool, int, bool, bool>, std::unique_ptr<Shape>> shapes_;
 };
 
