@@ -15,6 +15,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "algebraic.hpp"
+#include "local_refine.hpp"
 #include "observations.hpp"
 #include "opencv2/fisheyetri.hpp"
 #include "problem.hpp"
@@ -96,6 +97,43 @@ int main(int argc, char** argv) {
                             info.iterations, cv::fisheyetri::sdp::toString(info.status));
                 std::fflush(stdout);
             }
+        }
+    // The budget's effect in one run: every view seeing the same pixel (bench_pathological's
+    // instance 1, a feasible local optimum), the SDP pipeline with the budget off and on.
+    std::printf("\nsame pixel, SdpTriangulator::solve (CPU ms per point; budget off = workBudget 0):\n");
+    std::printf("%3s %-6s %12s %8s %12s %8s %8s %6s\n", "n", "relax", "off ms", "off it", "on ms", "on it", "ratio", "exact");
+    for (int n : views)
+        for (bool sparse : {false, true}) {
+            if (!sparse && n > denseMax) continue;
+            ft::SyntheticSettings s;
+            s.numCameras = n, s.imageNoise = 0.0, s.calibrationError = 1.0, s.seed = 1515;
+            ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, 1);
+            for (size_t i = 0; i < inst.imagePoints.size(); ++i)
+                inst.imagePoints[i] = inst.imagePoints[0] + cv::Vec2d(1e-3 * i, 0);
+            detail::Rays rays;
+            detail::liftToRays(inst.cameras, inst.imagePoints, &rays);
+            detail::PointProblem problem;
+            detail::makeProblem(rays, 1e-6, 1e6, &problem);
+            const detail::Estimate x0 = detail::solveAlgebraic(problem, 1e-12, nullptr);
+            const detail::Estimate local = detail::refineLocal(problem, x0.point, detail::LocalOptions());
+            if (!local.feasible) continue;
+            detail::SdpTriangulator sdp;
+            detail::SdpOptions off, on;
+            off.sparse = on.sparse = sparse;
+            off.workBudget = 0.0;
+            detail::SdpStats so, sn;
+            sdp.solve(problem, local.point, off, &so);  // builds the shapes (not timed)
+            sdp.solve(problem, local.point, on, &sn);
+            double t = cpuMs();
+            const bool exactOff = sdp.solve(problem, local.point, off, &so).exact;
+            const double offMs = cpuMs() - t;
+            t = cpuMs();
+            const bool exactOn = sdp.solve(problem, local.point, on, &sn).exact;
+            const double onMs = cpuMs() - t;
+            std::printf("%3d %-6s %12.2f %8d %12.2f %8d %8.1f %3d/%d%s\n", n, sparse ? "sparse" : "dense", offMs,
+                        so.totalIterations, onMs, sn.totalIterations, offMs / onMs, exactOff, exactOn,
+                        sn.denseOverBudget ? " (dense over budget: sparse)" : "");
+            std::fflush(stdout);
         }
     return 0;
 }
