@@ -77,8 +77,10 @@ struct CV_EXPORTS TriangulationParams {
     /** Local solver: iteration (evaluation) cap, in [10, 100000]. Default 500. */
     int localMaxIterations = 500;
     /** METHOD_SDP: use the correlatively sparse relaxation (cliques {x, y_i}) instead of the
-     * dense one. The sparse one is used anyway beyond 21 views (the dense relaxation's limit);
-     * beyond 64 views METHOD_SDP does not run the relaxation and reports STATUS_NOT_CERTIFIED.
+     * dense one. The sparse one is used anyway from 10 views on, where the dense relaxation
+     * would exceed the per-point SDP work budget (about 0.5 s of CPU; a point whose budget runs
+     * out is STATUS_NOT_CERTIFIED); beyond 64 views METHOD_SDP does not run the relaxation and
+     * reports STATUS_NOT_CERTIFIED.
      * Default false. */
     bool sdpSparse = false;
     /** METHOD_SDP, Theorem 2 test on the residual f = 1 - g: certified ("exact") when the point
