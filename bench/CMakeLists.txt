@@ -21,3 +21,6 @@ target_include_directories(bench_observations PRIVATE ${PROJECT_SOURCE_DIR}/modu
 add_executable(bench_consensus_proof bench_consensus_proof.cpp)
 target_link_libraries(bench_consensus_proof PRIVATE fisheyetri)
 target_include_directories(bench_consensus_proof PRIVATE ${PROJECT_SOURCE_DIR}/modules/fisheyetri/src)
+add_executable(sdp_work_study sdp_work_study.cpp)
+target_link_libraries(sdp_work_study PRIVATE fisheyetri)
+target_include_directories(sdp_work_study PRIVATE ${PROJECT_SOURCE_DIR}/modules/fisheyetri/src)
