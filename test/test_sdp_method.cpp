@@ -286,7 +286,8 @@ TEST(SdpMethod, ResultCarriesBoundGapAndSolverInfo) {
 // Every view sees (about) the same pixel: rays that meet nowhere, whose relaxations stall (each of
 // the three stages runs its 100 iterations: 8-13 s per point at n = 8). With stopAfterStall a
 // stage that stalls ends the point, and an iteration budget bounds the stages together; both
-// leave it NOT_CERTIFIED (both are off by default: see SdpOptions).
+// leave it NOT_CERTIFIED (both are off by default; the default bound is SdpOptions::workBudget,
+// tested in TheWorkBudgetEndsAStalledPointNotCertifiedWithFiniteOutputs).
 TEST(SdpMethod, AStallingStageEndsThePointAndABudgetBoundsAllStages) {
     ft::SyntheticSettings s;
     s.numCameras = 4, s.imageNoise = 0.0, s.calibrationError = 1.0, s.xi = 0.5, s.maxRayAngleDeg = 90, s.seed = 1515;

@@ -154,7 +154,7 @@ class SdpTriangulator {
 public:
     /** Runs the pipeline re-centred at the local estimate x0 (feasible). The estimate is the best
      * feasible point known (x0 or a polished candidate), the largest bound of the stages that ended
-     * SOLVED (a SOLVED_INACCURATE stage gives none),
+     * SOLVED or SOLVED_INACCURATE (each a proof whatever the solve's accuracy: safe_bound.hpp),
      * exact when Theorem 2 holds within the stated tolerance; iterations and converged are the
      * last stage's (converged: SOLVED or SOLVED_INACCURATE). The stages together stay within
      * SdpOptions::workBudget (a point whose budget runs out is not exact). Throws std::invalid_argument on
