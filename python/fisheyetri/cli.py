@@ -8,13 +8,17 @@
         [--threads N] [--camera-format auto|omnidir|kalibr|basalt|colmap|camodocal] [--progress|--no-progress] [--quiet]
         [--max-angular-error DEG] [--min-triangulation-angle DEG]
     fisheyetri cameras rig.yaml [--camera-format ...]
+    fisheyetri retriangulate --colmap-model DIR --out DIR2 [--max-angular-error DEG] (default 2)
+        [--min-triangulation-angle DEG] [--method ...] [--threads N] [--progress|--no-progress] [--quiet]
 
 ``--cameras``: a cv::omnidir FileStorage calibration (.xml/.yml/.yaml/.json with camera_matrix,
 distortion_coefficients, xi and per-view extrinsics), a Kalibr camchain YAML (cam0, cam1, ...), a
 basalt calibration JSON (value0), a COLMAP cameras.txt or a camodocal (VINS) camera YAML, with
 every lens model these formats hold; detected from the content (``detectCalibrationFormat``)
 unless ``--camera-format`` says. ``fisheyetri cameras`` prints each camera's model, parameters and
-largest ray angle. ``--observations``: CSV with header ``point_id,camera_id,u,v`` where
+largest ray angle. ``fisheyetri retriangulate`` re-triangulates every track of a COLMAP sparse
+model (text or binary) and writes the model, in the same format, to DIR2 with certificates.csv
+(see :mod:`fisheyetri.retriangulate`). ``--observations``: CSV with header ``point_id,camera_id,u,v`` where
 camera_id is the 0-based index of the camera in the rig.
 
 Exit codes: 0 success, 1 bad input (a one-line message on stderr, no output written), 2 usage
@@ -276,6 +280,114 @@ def cmd_triangulate(args: argparse.Namespace) -> int:
     return 0
 
 
+class AtomicFolder:
+    """An output folder written all-or-nothing: files go to a scratch folder beside the target and
+    move into place only on commit() (a rename of the whole folder when the target does not exist,
+    else one os.replace per file); leaving the ``with`` block otherwise removes the scratch folder."""
+
+    def __init__(self, target: str) -> None:
+        self.target = os.path.abspath(target)
+        parent = os.path.dirname(self.target)
+        if os.path.exists(self.target) and not os.path.isdir(self.target):
+            raise InputError(f"{target}: exists and is not a folder")
+        if not os.path.isdir(parent):
+            raise InputError(f"{target}: parent folder {parent} does not exist")
+        if not os.access(parent, os.W_OK):
+            raise InputError(f"{target}: parent folder {parent} is not writable")
+        self.scratch = ""
+        self._done = False
+
+    def __enter__(self) -> "AtomicFolder":
+        import tempfile
+
+        self.scratch = tempfile.mkdtemp(prefix="." + os.path.basename(self.target) + ".", suffix=".tmp",
+                                        dir=os.path.dirname(self.target))
+        return self
+
+    def path(self, name: str) -> str:
+        return os.path.join(self.scratch, name)
+
+    def commit(self) -> None:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(self.scratch, 0o777 & ~umask)
+        for name in os.listdir(self.scratch):
+            os.chmod(self.path(name), 0o666 & ~umask)
+        if not os.path.exists(self.target):
+            os.rename(self.scratch, self.target)
+        else:
+            for name in sorted(os.listdir(self.scratch)):
+                os.replace(self.path(name), os.path.join(self.target, name))
+            os.rmdir(self.scratch)
+        self._done = True
+
+    def __exit__(self, exc_type: Any, exc: Any, tb: Any) -> None:
+        if not self._done and self.scratch and os.path.isdir(self.scratch):
+            shutil.rmtree(self.scratch, ignore_errors=True)
+
+
+def cmd_retriangulate(args: argparse.Namespace) -> int:
+    from . import colmap_model, retriangulate
+
+    t0 = time.perf_counter()
+
+    def say(*a: Any) -> None:
+        if not args.quiet:
+            print(*a)
+
+    method, method_name = method_code(args.method)
+    if args.threads < 1:
+        raise InputError(f"--threads must be >= 1 (got {args.threads})")
+    settings = {
+        "maxAngularError": math.radians(args.max_angular_error),
+        "minTriangulationAngle": math.radians(args.min_triangulation_angle),
+    }
+    try:
+        ft.TriangulationParams(method=method, **settings).check()
+    except ft.error as e:
+        flag = "--max-angular-error" if "maxAngularError" in str(e) else "--min-triangulation-angle"
+        raise InputError(f"{flag}: {(getattr(e, 'err', '') or str(e)).strip()}") from None
+    src, dst = os.path.abspath(args.colmap_model), os.path.abspath(args.out)
+    if src == dst:
+        raise InputError(f"{args.out}: --out is the input model folder; give another folder")
+    folder = AtomicFolder(args.out)  # checks the target before any work
+    model = colmap_model.read_model(args.colmap_model)
+    say(
+        f"{PROG}: COLMAP {model.format} model {args.colmap_model}: {len(model.camera_ids)} cameras, {model.num_images} "
+        f"images, {model.num_points} points, {len(model.track_image)} observations; method {method_name}, "
+        f"max angular error {args.max_angular_error:g} deg"
+    )
+    bar = None
+    if args.progress is not False and model.num_points > 0:
+        from tqdm import tqdm
+
+        bar = tqdm(total=model.num_points, unit="pt", desc="re-triangulating", file=sys.stderr,
+                   disable=None if args.progress is None else False, delay=0.0 if args.progress else 1.0, leave=False,
+                   ncols=max(20, shutil.get_terminal_size((80, 24)).columns))
+    previous = ft.getNumThreads()
+    ft.setNumThreads(args.threads)
+    try:
+        result = retriangulate.retriangulate_model(
+            model, method, args.max_angular_error, args.min_triangulation_angle,
+            progress=(lambda done, total: bar.update(done - bar.n)) if bar is not None else None,
+        )
+    except ft.error as e:
+        raise InputError(f"triangulation failed: {(getattr(e, 'err', '') or str(e)).strip()}") from None
+    finally:
+        ft.setNumThreads(previous)
+        if bar is not None:
+            bar.close()
+    with folder:
+        colmap_model.write_model(folder.scratch, model, result.keep, result.xyz, result.error, result.linked)
+        with open(folder.path("certificates.csv"), "w", encoding="utf-8", newline="\n") as f:
+            retriangulate.write_certificates(f, model, result)
+        folder.commit()
+    for line in retriangulate.summary_lines(model, result, time.perf_counter() - t0, method_name, args.threads):
+        say(line)
+    say(f"wrote {args.out} ({model.format}: cameras, images, points3D with {len(result.keep)} points; certificates.csv)")
+    return 0
+
+
 def camera_line(c: ft.Camera) -> str:
     """One camera: model, parameters by name, image size, centre and largest ray angle."""
     names = ft.modelParamNames(c.model)
@@ -338,6 +450,32 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--no-progress", dest="progress", action="store_false", help="never show the progress bar")
     t.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     t.set_defaults(func=cmd_triangulate)
+
+    r = sub.add_parser(
+        "retriangulate",
+        help="re-triangulate every track of a COLMAP model (certified, outlier-robust)",
+        description="Reads a COLMAP sparse model (cameras, images, points3D; text or binary), re-triangulates "
+        "every point3D's track with the certified robust path, and writes the model in the same format to "
+        "--out: new XYZ and ERROR, rejected observations unlinked, points without a valid estimate dropped, "
+        "and certificates.csv (point3D_id,status,exact,cost,bound,num_inliers).",
+    )
+    r.add_argument("--colmap-model", required=True, metavar="DIR", help="COLMAP model folder (.txt or .bin files)")
+    r.add_argument("--out", required=True, metavar="DIR2", help="output model folder (created; files replaced)")
+    r.add_argument("--max-angular-error", type=float, default=2.0, metavar="DEG",
+                   help="inlier threshold: keep the largest set of observations within DEG degrees (maximum "
+                        "consensus; default 2, COLMAP's); 0 = keep every observation")
+    r.add_argument("--min-triangulation-angle", type=float, default=0.0, metavar="DEG",
+                   help="drop points whose inlier rays meet at less than DEG degrees (LOW_PARALLAX; default 0)")
+    r.add_argument("--method", choices=METHODS, default="auto",
+                   help="auto (certified, at close to algebraic speed), sdp (certified), local, algebraic")
+    r.add_argument("--threads", type=int, default=_default_threads(), metavar="N",
+                   help="worker threads (default: the available cores)")
+    g = r.add_mutually_exclusive_group()
+    g.add_argument("--progress", dest="progress", action="store_true", default=None,
+                   help="always show the progress bar (default: on a terminal, for runs over a second)")
+    g.add_argument("--no-progress", dest="progress", action="store_false", help="never show the progress bar")
+    r.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    r.set_defaults(func=cmd_retriangulate)
 
     c = sub.add_parser("cameras", help="print the cameras of a calibration file",
                        description="Reads a calibration file as triangulate does and prints each camera's model, "

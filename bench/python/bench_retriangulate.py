@@ -1,0 +1,214 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+"""Benchmark: `fisheyetri retriangulate` on a synthetic COLMAP model against
+pycolmap.estimate_triangulation on the same tracks and cameras.
+
+The scene is test/python/colmap_scene.py's at --points points: OPENCV_FISHEYE cameras (one of
+220 degrees looking sideways, so that many observations lie beyond 90 degrees from its axis), OPENCV
+and SIMPLE_RADIAL, 0.3 px noise, 4 % outlier observations. The model is written as text and turned
+into COLMAP binary files by pycolmap; both tools then see the same binary model.
+
+- fisheyetri: the whole command (read the binary model, re-triangulate with --max-angular-error 2,
+  write the model and certificates.csv), with the time of each phase.
+- pycolmap: estimate_triangulation per track (COLMAP's own lens models, ANGULAR_ERROR residual,
+  max_error 2 degrees, COLMAP's LO-RANSAC), one Python call per track; the model's reading and the
+  Python loop that builds the inputs are timed apart from the calls.
+
+Printed: points recovered (of the points in the model), mean and median 3-D error to the truth,
+the share of outlier observations rejected and of the observations beyond 90 degrees kept, and
+times. ``--json FILE`` writes the figures too.
+
+    nice build/venv/bin/python bench/python/bench_retriangulate.py --points 100000 --threads 2
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "test" / "python"))
+
+import fisheyetri as ft  # noqa: E402
+from fisheyetri import cli  # noqa: E402
+from fisheyetri import colmap_model as cm  # noqa: E402
+from fisheyetri import retriangulate as rt  # noqa: E402
+
+from colmap_scene import make_scene, write_text_model  # noqa: E402
+
+
+def rss_mb() -> float:
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--points", type=int, default=20000)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--seed", type=int, default=7)
+    ap.add_argument("--skip-pycolmap", action="store_true")
+    ap.add_argument("--pycolmap-tracks", type=int, default=0,
+                    help="run pycolmap on the first N tracks only (0: all); its figures are then per that subset")
+    ap.add_argument("--json", default=None)
+    args = ap.parse_args()
+    import pycolmap
+
+    t = time.perf_counter()
+    scene = make_scene(num_points=args.points, seed=args.seed)
+    work = tempfile.mkdtemp(prefix="bench_retri_")
+    txt, binary, out = os.path.join(work, "txt"), os.path.join(work, "bin"), os.path.join(work, "out")
+    book = write_text_model(scene, txt)
+    rec = pycolmap.Reconstruction()
+    rec.read_text(txt)
+    os.makedirs(binary)
+    rec.write_binary(binary)
+    for extra in ("rigs.bin", "frames.bin"):
+        if os.path.exists(os.path.join(binary, extra)):
+            os.unlink(os.path.join(binary, extra))
+    t_gen = time.perf_counter() - t
+    M = len(scene.obs_point)
+    used = np.flatnonzero(book["point_id"] >= 0)
+    print(f"scene: {len(used)} points in the model, {M} observations ({int(scene.obs_outlier.sum())} outliers, "
+          f"{int(scene.obs_beyond90.sum())} beyond 90 degrees), {len(scene.images)} images; made in {t_gen:.1f} s ({work})")
+
+    ids = [im["id"] for im in scene.images]
+    obs_key = (np.array(ids)[scene.obs_image] << 32) | book["p2d_idx"]  # (IMAGE_ID, POINT2D_IDX) as one int
+    row_of_id = {int(book["point_id"][p]): int(p) for p in used}
+
+    # ---- fisheyetri: phases, then the whole command
+    t0 = time.perf_counter()
+    model = cm.read_model(binary)
+    t_read = time.perf_counter() - t0
+    previous = ft.getNumThreads()
+    ft.setNumThreads(args.threads)
+    t0 = time.perf_counter()
+    res = rt.retriangulate_model(model, int(ft.METHOD_AUTO), 2.0)
+    t_tri = time.perf_counter() - t0
+    ft.setNumThreads(previous)
+    os.makedirs(out)
+    t0 = time.perf_counter()
+    cm.write_model(out, model, res.keep, res.xyz, res.error, res.linked)
+    with open(os.path.join(out, "certificates.csv"), "w") as f:
+        rt.write_certificates(f, model, res)
+    t_write = time.perf_counter() - t0
+    out2 = os.path.join(work, "out_cli")
+    t0 = time.perf_counter()
+    code = cli.main(["retriangulate", "--colmap-model", binary, "--out", out2, "--threads", str(args.threads), "-q"])
+    t_cli = time.perf_counter() - t0
+    assert code == 0
+    rows = np.array([row_of_id[int(i)] for i in model.point_ids.tolist()])
+    kept_rows = rows[res.keep]
+    err_ft = np.linalg.norm(res.xyz[res.keep] - scene.points[kept_rows], axis=1)
+    err_stored = np.linalg.norm(scene.stored[rows] - scene.points[rows], axis=1)
+    # observation-level figures: the model's track elements against the scene's truth
+    elem_key = (model.track_image << 32) | model.track_p2d
+    sorter = np.argsort(obs_key)
+    pos = sorter[np.searchsorted(obs_key, elem_key, sorter=sorter)]
+    elem_outlier, elem_beyond = scene.obs_outlier[pos], scene.obs_beyond90[pos] & ~scene.obs_outlier[pos]
+    fig = {
+        "points": int(len(used)), "observations": int(M), "threads": args.threads,
+        "fisheyetri": {
+            "recovered": int(len(res.keep)), "mean_3d_error": float(err_ft.mean()), "median_3d_error": float(np.median(err_ft)),
+            "outliers_rejected": float(np.mean(~res.linked[elem_outlier])),
+            "beyond90_kept": float(np.mean(res.linked[elem_beyond])),
+            "exact_rate": float(np.mean(res.exact[res.keep])),
+            "seconds_read": t_read, "seconds_triangulate": t_tri, "seconds_write": t_write, "seconds_cli": t_cli,
+        },
+        "stored_mean_3d_error": float(err_stored.mean()),
+    }
+
+    # ---- pycolmap.estimate_triangulation per track
+    if not args.skip_pycolmap:
+        t0 = time.perf_counter()
+        rb = pycolmap.Reconstruction()
+        rb.read_binary(binary)
+        cams_from_world = {i: rb.images[i].cam_from_world() for i in rb.images}
+        cams = {i: rb.cameras[rb.images[i].camera_id] for i in rb.images}
+        opts = pycolmap.EstimateTriangulationOptions()
+        opts.ransac.max_error = np.radians(2.0)
+        opts.residual_type = pycolmap.TriangulationResidualType.ANGULAR_ERROR
+        t_read_pc = time.perf_counter() - t0
+        n = model.num_points if args.pycolmap_tracks <= 0 else min(args.pycolmap_tracks, model.num_points)
+        xy_all = model.p2d_xy[model.track_flat]
+        xyz_pc = np.full((n, 3), np.nan)
+        inl_pc = np.zeros(int(model.track_start[n]), bool)
+        t_calls = 0.0
+        t0 = time.perf_counter()
+        img_list = model.track_image.tolist()
+        for p in range(n):
+            a, b = int(model.track_start[p]), int(model.track_start[p + 1])
+            ims = img_list[a:b]
+            pts = xy_all[a:b]
+            cw = [cams_from_world[i] for i in ims]
+            cc = [cams[i] for i in ims]
+            tc = time.perf_counter()
+            r = pycolmap.estimate_triangulation(pts, cw, cc, opts)
+            t_calls += time.perf_counter() - tc
+            if r is not None:
+                xyz_pc[p] = r["xyz"]
+                inl_pc[a:b] = r["inliers"]
+        t_loop = time.perf_counter() - t0
+        ok = np.all(np.isfinite(xyz_pc), axis=1)
+        err_pc = np.linalg.norm(xyz_pc[ok] - scene.points[rows[:n][ok]], axis=1)
+        m_el = int(model.track_start[n])
+        eo, eb = elem_outlier[:m_el], elem_beyond[:m_el]
+        fig["pycolmap"] = {
+            "version": pycolmap.__version__, "tracks": int(n), "recovered": int(ok.sum()),
+            "mean_3d_error": float(err_pc.mean()) if ok.any() else float("nan"),
+            "median_3d_error": float(np.median(err_pc)) if ok.any() else float("nan"),
+            "outliers_rejected": float(np.mean(~inl_pc[eo])) if eo.any() else float("nan"),
+            "beyond90_kept": float(np.mean(inl_pc[eb])) if eb.any() else float("nan"),
+            "seconds_read": t_read_pc, "seconds_calls": t_calls, "seconds_loop": t_loop,
+        }
+        if n < model.num_points:  # fisheyetri on the same subset, for a like-for-like row
+            sub = res.keep[res.keep < n]
+            e = np.linalg.norm(res.xyz[sub] - scene.points[rows[sub]], axis=1)
+            fig["fisheyetri_on_pycolmap_subset"] = {"recovered": int(len(sub)), "mean_3d_error": float(e.mean())}
+    fig["peak_rss_mb"] = rss_mb()
+
+    f = fig["fisheyetri"]
+    print(f"\n{'':<34}{'fisheyetri':>14}{'pycolmap':>14}")
+    pc = fig.get("pycolmap", {})
+
+    def row(label: str, a: object, b: object) -> None:
+        print(f"{label:<34}{a!s:>14}{b!s:>14}")
+
+    row("tracks", len(used), pc.get("tracks", "-"))
+    row("points recovered", f["recovered"], pc.get("recovered", "-"))
+    row("mean 3-D error", f"{f['mean_3d_error']:.3g}", f"{pc['mean_3d_error']:.3g}" if pc else "-")
+    row("median 3-D error", f"{f['median_3d_error']:.3g}", f"{pc['median_3d_error']:.3g}" if pc else "-")
+    row("outlier observations rejected", f"{100 * f['outliers_rejected']:.1f}%",
+        f"{100 * pc['outliers_rejected']:.1f}%" if pc else "-")
+    row("beyond-90-degree obs. kept", f"{100 * f['beyond90_kept']:.1f}%", f"{100 * pc['beyond90_kept']:.1f}%" if pc else "-")
+    row("exact (certified) of recovered", f"{100 * f['exact_rate']:.1f}%", "-")
+    row("time: read model (s)", f"{f['seconds_read']:.2f}", f"{pc['seconds_read']:.2f}" if pc else "-")
+    row("time: triangulate (s)", f"{f['seconds_triangulate']:.2f}", f"{pc['seconds_calls']:.2f}" if pc else "-")
+    row("time: write model (s)", f"{f['seconds_write']:.2f}", "-")
+    row("time: whole CLI / loop (s)", f"{f['seconds_cli']:.2f}", f"{pc['seconds_loop']:.2f}" if pc else "-")
+    if pc:
+        print(f"triangulation time ratio pycolmap calls / fisheyetri ({args.threads} thread(s)): "
+              f"{pc['seconds_calls'] * (len(used) / pc['tracks']) / f['seconds_triangulate']:.2f}"
+              + (" (pycolmap extrapolated from its subset)" if pc["tracks"] < len(used) else ""))
+    if "fisheyetri_on_pycolmap_subset" in fig:
+        s = fig["fisheyetri_on_pycolmap_subset"]
+        print(f"fisheyetri on pycolmap's {pc['tracks']} tracks: {s['recovered']} recovered, mean 3-D error {s['mean_3d_error']:.3g}")
+    print(f"stored model's mean 3-D error {fig['stored_mean_3d_error']:.3g}; peak RSS {fig['peak_rss_mb']:.0f} MB")
+    if args.json:
+        with open(args.json, "w") as fj:
+            json.dump(fig, fj, indent=2)
+    import shutil
+
+    shutil.rmtree(work, ignore_errors=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,190 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+"""Re-triangulation of a COLMAP model's tracks with the certified, outlier-robust observation path.
+
+:func:`retriangulate_model` takes a read :class:`~fisheyetri.colmap_model.ColmapModel`, lifts every
+track element through its image's camera (any COLMAP lens model, rays beyond 90 degrees included),
+runs ``triangulateObservations`` with the consensus settings, and returns what the writer needs:
+which points are kept, their new XYZ and ERROR (mean reprojection error in px over the kept
+observations), which track elements stay linked, and the per-point certificate columns.
+
+A point is kept when its estimate is finite, its status is OK or NOT_CERTIFIED (a valid estimate
+the solver could not prove globally optimal; ``exact`` says which) and at least two observations
+are inliers. Rejected observations leave the track; the observations of dropped points are all
+unlinked. A track that holds the same image twice keeps the first element (the others are unlinked
+and counted).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Any, Callable, Dict, List, Optional, TextIO
+
+import numpy as np
+
+import fisheyetri as ft
+
+from .colmap_model import ColmapModel, cameras_for_images
+
+__all__ = ["RetriangulationResult", "retriangulate_model", "write_certificates", "summary_lines", "CERTIFICATE_COLUMNS"]
+
+CERTIFICATE_COLUMNS = ("point3D_id", "status", "exact", "cost", "bound", "num_inliers")
+KEEP_STATUSES = (int(ft.STATUS_OK), int(ft.STATUS_NOT_CERTIFIED))
+
+
+@dataclass
+class RetriangulationResult:
+    """Per point (P, the model's rows): keep, xyz, error (px, NaN when dropped), status, exact,
+    cost, bound, num_inliers; per track element (M): linked; and the summary figures."""
+
+    keep: np.ndarray
+    xyz: np.ndarray
+    error: np.ndarray
+    status: np.ndarray
+    exact: np.ndarray
+    cost: np.ndarray
+    bound: np.ndarray
+    num_inliers: np.ndarray
+    linked: np.ndarray
+    duplicates: int
+    error_before: float
+    error_before_kept: float
+    error_after: float
+    seconds_triangulate: float
+
+
+def _reprojection_errors(cameras: List[Any], image_index: np.ndarray, xyz: np.ndarray, uv: np.ndarray) -> np.ndarray:
+    """(M,) |project(xyz[m], cameras[image_index[m]]) - uv[m]| in px (NaN where the point does not
+    project), one projectPoints call per image."""
+    out = np.full(len(image_index), np.nan)
+    if not len(image_index):
+        return out
+    order = np.argsort(image_index, kind="stable")
+    bounds = np.flatnonzero(np.diff(image_index[order])) + 1
+    for rows in np.split(order, bounds):
+        uv_hat, st = ft.projectPoints(xyz[rows], cameras[int(image_index[rows[0]])], return_status=True)
+        e = np.linalg.norm(np.asarray(uv_hat).reshape(-1, 2) - uv[rows], axis=1)
+        out[rows] = np.where(np.asarray(st).reshape(-1) == int(ft.LIFT_OK), e, np.nan)
+    return out
+
+
+def _mean(a: np.ndarray) -> float:
+    a = a[np.isfinite(a)]
+    return float(np.mean(a)) if a.size else float("nan")
+
+
+def retriangulate_model(
+    model: ColmapModel,
+    method: int,
+    max_angular_error_deg: float = 2.0,
+    min_triangulation_angle_deg: float = 0.0,
+    progress: Optional[Callable[[int, int], None]] = None,
+) -> RetriangulationResult:
+    """Re-triangulates every track of the model (threads: ft.getNumThreads()); see the module doc."""
+    cameras = cameras_for_images(model)
+    P, M = model.num_points, len(model.track_image)
+    point_of = model.track_point_index()
+    image_of = model.track_image_index
+    uv = model.p2d_xy[model.track_flat] - 0.5  # COLMAP pixel centres at +0.5 -> ours (colmapToOpenCVPixels)
+    # The same image twice in a track: the first element is triangulated, the others unlinked.
+    first = np.ones(M, dtype=bool)
+    if M:
+        key = point_of * max(model.num_images, 1) + image_of
+        order = np.argsort(key, kind="stable")
+        dup = np.zeros(M, bool)
+        dup[order[1:]] = key[order[1:]] == key[order[:-1]]
+        first = ~dup
+    rows = np.flatnonzero(first)
+    t0 = time.perf_counter()
+    batch = ft.triangulateObservations(
+        cameras, point_of[rows], image_of[rows].astype(np.int32), np.ascontiguousarray(uv[rows]), progress,
+        method=method, maxAngularError=math.radians(max_angular_error_deg),
+        minTriangulationAngle=math.radians(min_triangulation_angle_deg),
+    )
+    seconds = time.perf_counter() - t0
+    idx = np.asarray(batch.pointIndices, dtype=np.int64)
+    xyz = np.full((P, 3), np.nan)
+    status = np.full(P, int(ft.STATUS_DEGENERATE), dtype=np.int64)  # an empty track: nothing to triangulate
+    exact = np.zeros(P, dtype=bool)
+    cost = np.full(P, np.nan)
+    bound = np.full(P, np.nan)
+    num_inliers = np.zeros(P, dtype=np.int64)
+    xyz[idx] = batch.points
+    status[idx] = batch.status
+    exact[idx] = batch.exact
+    cost[idx] = batch.cost
+    bound[idx] = batch.bound
+    num_inliers[idx] = batch.numInliers
+    inlier = np.zeros(M, dtype=bool)
+    inlier[rows] = np.asarray(batch.inliers, dtype=bool)
+    rep = np.full(M, np.nan)
+    rep[rows] = batch.reprojectionErrors
+    keep_mask = np.isin(status, KEEP_STATUSES) & np.all(np.isfinite(xyz), axis=1) & (num_inliers >= 2)
+    linked = inlier & keep_mask[point_of] & np.isfinite(rep)
+    # A kept point needs two linked observations with a finite reprojection error.
+    n_linked = np.bincount(point_of[linked], minlength=P) if M else np.zeros(P, np.int64)
+    keep_mask &= n_linked >= 2
+    linked &= keep_mask[point_of]
+    sums = np.bincount(point_of[linked], weights=rep[linked], minlength=P) if M else np.zeros(P)
+    counts = np.bincount(point_of[linked], minlength=P) if M else np.zeros(P)
+    error = np.full(P, np.nan)
+    np.divide(sums, counts, out=error, where=counts > 0)
+    before = _reprojection_errors(cameras, image_of, model.xyz[point_of], uv) if M else np.zeros(0)
+    return RetriangulationResult(
+        keep=np.flatnonzero(keep_mask), xyz=xyz, error=error, status=status, exact=exact, cost=cost, bound=bound,
+        num_inliers=num_inliers, linked=linked, duplicates=int(M - len(rows)), error_before=_mean(before),
+        error_before_kept=_mean(before[linked]), error_after=_mean(rep[linked]), seconds_triangulate=seconds,
+    )
+
+
+def write_certificates(f: TextIO, model: ColmapModel, r: RetriangulationResult) -> int:
+    """certificates.csv: one row per input point (point3D_id, status name, exact 0/1, cost, bound,
+    num_inliers); returns the rows."""
+    names = np.array([ft.statusToString(s) for s in range(8)], dtype=object)
+    cols = [
+        model.point_ids.astype(str), names[np.clip(r.status, 0, 7)].astype(str), r.exact.astype(np.int64).astype(str),
+        r.cost.astype(str), r.bound.astype(str), r.num_inliers.astype(str),
+    ]
+    f.write(",".join(CERTIFICATE_COLUMNS) + "\n")
+    rows = [",".join(t) for t in zip(*(c.tolist() for c in cols))]
+    for start in range(0, len(rows), 65536):
+        f.write("\n".join(rows[start:start + 65536]) + "\n")
+    return len(rows)
+
+
+def summary_lines(model: ColmapModel, r: RetriangulationResult, elapsed: float, method_name: str, threads: int) -> List[str]:
+    """The end-of-run table: points kept / changed / dropped, exact rate, errors before and after, time."""
+    P = model.num_points
+    lengths = model.track_lengths
+    kept = len(r.keep)
+    n_linked = np.bincount(model.track_point_index()[r.linked], minlength=P) if len(r.linked) else np.zeros(P, np.int64)
+    changed = int(np.sum(n_linked[r.keep] < lengths[r.keep]))
+    exact = int(np.sum(r.exact[r.keep]))
+    M = len(r.linked)
+
+    def pct(n: int, d: int) -> str:
+        return f"{100.0 * n / d:.1f}%" if d else "-"
+
+    def px(v: float) -> str:
+        return f"{v:.4g} px" if math.isfinite(v) else "-"
+
+    lines = [
+        f"{'points':<34}{P:>10}",
+        f"{'  kept':<34}{kept:>10}  {pct(kept, P)}",
+        f"{'  changed (observations removed)':<34}{changed:>10}  {pct(changed, P)}",
+        f"{'  dropped':<34}{P - kept:>10}  {pct(P - kept, P)}",
+        f"{'observations':<34}{M:>10}",
+        f"{'  unlinked':<34}{M - int(r.linked.sum()):>10}  {pct(M - int(r.linked.sum()), M)}"
+        + (f" ({r.duplicates} repeated images in a track)" if r.duplicates else ""),
+        f"{'exact (certified) of kept':<34}{exact:>10}  {pct(exact, kept)}",
+    ]
+    codes = sorted(set(int(s) for s in r.status))
+    for c in codes:
+        n = int(np.sum(r.status == c))
+        lines.append(f"{'  status ' + ft.statusToString(c):<34}{n:>10}  {pct(n, P)}")
+    lines.append(f"mean reprojection error before {px(r.error_before)} (all observations; {px(r.error_before_kept)} "
+                 f"on the kept ones), after {px(r.error_after)} (kept observations)")
+    lines.append(f"method {method_name}, {threads} thread(s), triangulation {r.seconds_triangulate:.2f} s, "
+                 f"total {elapsed:.2f} s")
+    return lines

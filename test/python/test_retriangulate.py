@@ -1,0 +1,362 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+"""`fisheyetri retriangulate` on a synthetic COLMAP model (colmap_scene.py): OPENCV_FISHEYE
+cameras, one of 220 degrees looking sideways (observations beyond 90 degrees from its axis),
+OPENCV and SIMPLE_RADIAL, 4 % outlier observations; text and binary; bad models."""
+
+import csv
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import fisheyetri as ft
+from fisheyetri import cli
+from fisheyetri import colmap_model as cm
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from colmap_scene import CAMERAS, make_scene, our_camera, write_text_model  # noqa: E402
+
+pycolmap = pytest.importorskip("pycolmap")
+
+
+def run(argv, capsys):
+    code = cli.main(argv)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return make_scene(num_points=300, seed=3)
+
+
+@pytest.fixture(scope="module")
+def text_model(scene, tmp_path_factory):
+    d = tmp_path_factory.mktemp("model_txt")
+    book = write_text_model(scene, str(d))
+    return d, book
+
+
+@pytest.fixture(scope="module")
+def binary_model(text_model, tmp_path_factory):
+    """The same model as COLMAP's own binary files (pycolmap's writer: an encoder independent of ours)."""
+    d = tmp_path_factory.mktemp("model_bin")
+    r = pycolmap.Reconstruction()
+    r.read_text(str(text_model[0]))
+    r.write_binary(str(d))
+    for extra in ("rigs.bin", "frames.bin"):  # the classic three-file model
+        if (d / extra).exists():
+            (d / extra).unlink()
+    return d, text_model[1]
+
+
+@pytest.fixture(scope="module")
+def text_run(text_model, tmp_path_factory):
+    out = tmp_path_factory.mktemp("out") / "txt"
+    code = cli.main(["retriangulate", "--colmap-model", str(text_model[0]), "--out", str(out), "--threads", "2", "-q"])
+    assert code == 0
+    return out
+
+
+def read_certificates(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_pycolmap_projection_matches_ours_shifted_by_half_a_pixel_for_the_perspective_models():
+    """The pixel convention: COLMAP pixel = fisheyetri pixel + 0.5 (our cameras' cx, cy - 0.5)."""
+    rng = np.random.default_rng(1)
+    Xc = np.column_stack([rng.uniform(-1, 1, 50), rng.uniform(-1, 1, 50), rng.uniform(2, 4, 50)])
+    for cid, model, w, h, params in CAMERAS:
+        cam = pycolmap.Camera(model=model, width=w, height=h, params=params)
+        theirs = np.asarray(cam.img_from_cam(Xc))
+        ours = np.asarray(ft.projectPoints(Xc, our_camera(cid, np.eye(3), np.zeros(3)))).reshape(-1, 2)
+        np.testing.assert_allclose(theirs, ours + 0.5, atol=1e-6, err_msg=model)
+
+
+def test_reader_round_trips_the_text_model_and_agrees_with_pycolmap(text_model):
+    d, book = text_model
+    m = cm.read_model(str(d))
+    r = pycolmap.Reconstruction()
+    r.read_text(str(d))
+    assert m.format == "text" and m.num_points == r.num_points3D() and m.num_images == r.num_images()
+    for k in (0, m.num_points // 2, m.num_points - 1):
+        p = r.points3D[int(m.point_ids[k])]
+        np.testing.assert_array_equal(m.xyz[k], p.xyz)
+        a, b = m.track_start[k], m.track_start[k + 1]
+        assert sorted(zip(m.track_image[a:b].tolist(), m.track_p2d[a:b].tolist())) == sorted(
+            (e.image_id, e.point2D_idx) for e in p.track.elements)
+    for i, img_id in enumerate(m.image_ids.tolist()):
+        img = r.images[img_id]
+        xy = np.array([p.xy for p in img.points2D])
+        np.testing.assert_array_equal(m.p2d_xy[m.p2d_start[i]:m.p2d_start[i + 1]], xy)
+
+
+def test_binary_reader_gives_the_arrays_of_the_text_reader(text_model, binary_model):
+    t = cm.read_model(str(text_model[0]))
+    b = cm.read_model(str(binary_model[0]))
+    assert b.format == "binary"
+    ot, ob = np.argsort(t.point_ids), np.argsort(b.point_ids)
+    np.testing.assert_array_equal(t.point_ids[ot], b.point_ids[ob])
+    np.testing.assert_array_equal(t.xyz[ot], b.xyz[ob])
+    np.testing.assert_array_equal(t.rgb[ot], b.rgb[ob])
+    np.testing.assert_array_equal(np.sort(t.image_ids), np.sort(b.image_ids))
+    np.testing.assert_array_equal(np.sort(t.p2d_xy, axis=0), np.sort(b.p2d_xy, axis=0))
+    ct, cb = cm.cameras_for_images(t), cm.cameras_for_images(b)
+    it, ib = np.argsort(t.image_ids), np.argsort(b.image_ids)
+    for i, j in zip(it, ib):
+        assert ct[i] == cb[j]
+
+
+def test_retriangulated_text_model_reads_back_with_pycolmap_and_moves_points_toward_the_truth(scene, text_model, text_run):
+    d, book = text_model
+    assert sorted(os.listdir(text_run)) == ["cameras.txt", "certificates.csv", "images.txt", "points3D.txt"]
+    r = pycolmap.Reconstruction()
+    r.read_text(str(text_run))
+    used = np.flatnonzero(book["point_id"] >= 0)
+    assert r.num_points3D() >= 0.95 * len(used)
+    row_of = {int(book["point_id"][p]): p for p in used}
+    before, after = [], []
+    for pid, p3 in r.points3D.items():
+        p = row_of[pid]
+        before.append(np.linalg.norm(scene.stored[p] - scene.points[p]))
+        after.append(np.linalg.norm(np.asarray(p3.xyz) - scene.points[p]))
+        assert p3.track.length() >= 2
+        assert 0 <= p3.error < 2.0  # mean reprojection error (px) over the kept observations, noise 0.3 px
+    # The stored points are 0.05 off per axis; the re-triangulated ones several times closer.
+    assert np.median(after) < 0.3 * np.median(before)
+    # ERROR is what pycolmap computes from the written model, for the points that COLMAP can project
+    # (its OPENCV_FISHEYE projection is front-hemisphere only: beyond 90 degrees it gives nonsense).
+    errors = {pid: p3.error for pid, p3 in r.points3D.items()}
+    r.update_point_3d_errors()
+    ours = np.array(list(errors.values()))
+    recomputed = np.array([r.points3D[pid].error for pid in errors])
+    front = recomputed < 100
+    assert front.mean() > 0.5 and (~front).sum() > 10
+    np.testing.assert_allclose(ours[front], recomputed[front], rtol=1e-6, atol=1e-6)
+
+
+def _links(model_dir, fmt):
+    """{(image_id, point2D_idx): point3D_id} of every linked point2D and the tracks' element set."""
+    m = cm.read_model(str(model_dir), fmt)
+    linked = {}
+    for i, img in enumerate(m.image_ids.tolist()):
+        ids = m.p2d_point3d[m.p2d_start[i]:m.p2d_start[i + 1]]
+        for k in np.flatnonzero(ids >= 0).tolist():
+            linked[(img, k)] = int(ids[k])
+    tracks = set(zip(m.track_image.tolist(), m.track_p2d.tolist()))
+    return m, linked, tracks
+
+
+def test_outliers_are_unlinked_and_observations_beyond_90_degrees_kept(scene, text_model, text_run):
+    d, book = text_model
+    _, linked, tracks = _links(text_run, "text")
+    assert set(linked) == tracks  # images and tracks agree
+    ids = [im["id"] for im in scene.images]
+    key = [(ids[int(i)], int(k)) for i, k in zip(scene.obs_image, book["p2d_idx"])]
+    outlier = scene.obs_outlier
+    assert outlier.sum() >= 0.03 * len(outlier)
+    assert all(key[r] not in linked for r in np.flatnonzero(outlier)), "an outlier stayed linked"
+    inl = np.flatnonzero(~outlier)
+    kept = np.array([key[r] in linked for r in inl])
+    assert kept.mean() > 0.97
+    beyond = np.flatnonzero(scene.obs_beyond90 & ~outlier)
+    wide = np.isin(scene.obs_image, [i for i, im in enumerate(scene.images) if im["camera_id"] == 1])
+    assert len(beyond) >= 50 and scene.obs_beyond90[wide].mean() > 0.25, "the wide camera must see many points beyond 90 degrees"
+    kept_beyond = np.array([key[r] in linked for r in beyond])
+    assert kept_beyond.mean() > 0.97
+    # The point2Ds of no point stay unlinked, their pixels unchanged.
+    m_in = cm.read_model(str(d))
+    m_out = cm.read_model(str(text_run))
+    np.testing.assert_array_equal(m_in.p2d_xy, m_out.p2d_xy)
+    assert np.all(m_out.p2d_point3d[m_in.p2d_point3d < 0] == -1)
+
+
+def test_certificates_csv_is_consistent_with_the_written_model(text_model, text_run):
+    rows = read_certificates(text_run / "certificates.csv")
+    m_in = cm.read_model(str(text_model[0]))
+    m_out = cm.read_model(str(text_run))
+    assert list(rows[0].keys()) == ["point3D_id", "status", "exact", "cost", "bound", "num_inliers"]
+    assert [int(r["point3D_id"]) for r in rows] == m_in.point_ids.tolist()
+    by_id = {int(r["point3D_id"]): r for r in rows}
+    kept_len = dict(zip(m_out.point_ids.tolist(), m_out.track_lengths.tolist()))
+    for pid, r in by_id.items():
+        if pid in kept_len:
+            assert r["status"] in ("OK", "NOT_CERTIFIED")
+            assert int(r["num_inliers"]) == kept_len[pid]
+            assert np.isfinite(float(r["cost"]))
+        else:
+            assert r["status"] not in ("OK", "NOT_CERTIFIED") or int(r["num_inliers"]) < 2
+    exact = np.mean([r["exact"] == "1" for pid, r in by_id.items() if pid in kept_len])
+    assert exact > 0.9
+
+
+def test_binary_in_gives_binary_out_with_the_text_run_s_points(binary_model, text_run, tmp_path, capsys):
+    out = tmp_path / "bin_out"
+    code, stdout, err = run(["retriangulate", "--colmap-model", str(binary_model[0]), "--out", str(out), "--threads", "1"], capsys)
+    assert code == 0, err
+    assert sorted(os.listdir(out)) == ["cameras.bin", "certificates.csv", "images.bin", "points3D.bin"]
+    for word in ("kept", "changed", "dropped", "exact", "before", "after"):
+        assert word in stdout
+    r = pycolmap.Reconstruction()
+    r.read_binary(str(out))
+    t = pycolmap.Reconstruction()
+    t.read_text(str(text_run))
+    assert set(r.points3D.keys()) == set(t.points3D.keys())  # independent of the format and thread count
+    for pid in list(t.points3D.keys())[:50]:
+        np.testing.assert_allclose(r.points3D[pid].xyz, t.points3D[pid].xyz, rtol=0, atol=1e-9)
+        assert r.points3D[pid].track.length() == t.points3D[pid].track.length()
+    # Our binary writer's images.bin equals the input except for the unlinked point3D ids.
+    a = cm.read_model(str(binary_model[0]))
+    b = cm.read_model(str(out))
+    np.testing.assert_array_equal(a.p2d_xy, b.p2d_xy)
+    assert np.all((b.p2d_point3d == a.p2d_point3d) | (b.p2d_point3d == -1))
+
+
+def test_rigs_and_frames_files_are_copied(text_model, tmp_path, capsys):
+    src = tmp_path / "with_rigs"
+    src.mkdir()
+    r = pycolmap.Reconstruction()
+    r.read_text(str(text_model[0]))
+    r.write_text(str(src))  # pycolmap 4 writes rigs.txt and frames.txt too
+    out = tmp_path / "out"
+    code, _, err = run(["retriangulate", "--colmap-model", str(src), "--out", str(out), "-q"], capsys)
+    assert code == 0, err
+    assert (src / "rigs.txt").exists() and (src / "frames.txt").exists()
+    for extra in ("rigs.txt", "frames.txt"):
+        assert (out / extra).read_bytes() == (src / extra).read_bytes()
+    back = pycolmap.Reconstruction()
+    back.read_text(str(out))
+    assert back.num_points3D() > 0
+
+
+def test_zero_max_angular_error_keeps_every_observation(text_model, tmp_path, capsys):
+    out = tmp_path / "all"
+    code, _, err = run(["retriangulate", "--colmap-model", str(text_model[0]), "--out", str(out),
+                        "--max-angular-error", "0", "-q"], capsys)
+    assert code == 0, err
+    m_in, m_out = cm.read_model(str(text_model[0])), cm.read_model(str(out))
+    kept = np.isin(m_in.point_ids, m_out.point_ids)
+    assert kept.mean() > 0.95
+    assert np.array_equal(m_out.track_lengths, m_in.track_lengths[kept])
+
+
+def _corrupt(kind, text_dir, bin_dir, d):
+    """A bad model folder of the given kind and the text the one-line error must hold."""
+    import shutil
+
+    if kind.startswith("binary"):
+        shutil.copytree(bin_dir, d)
+    else:
+        shutil.copytree(text_dir, d)
+    if kind == "missing file":
+        os.unlink(d / "points3D.txt")
+        return "points3D.txt: no such file"
+    if kind == "not a folder":
+        return "no such model folder"
+    if kind == "binary truncated points3D":
+        b = (d / "points3D.bin").read_bytes()
+        (d / "points3D.bin").write_bytes(b[: len(b) // 2 + 3])
+        return "points3D.bin: truncated"
+    if kind == "binary truncated images":
+        b = (d / "images.bin").read_bytes()
+        (d / "images.bin").write_bytes(b[: len(b) - 100])
+        return "images.bin: truncated"
+    if kind == "binary huge count":
+        b = bytearray((d / "points3D.bin").read_bytes())
+        b[:8] = (2**62).to_bytes(8, "little")
+        (d / "points3D.bin").write_bytes(bytes(b))
+        return "points3D.bin: truncated or corrupt"
+    if kind == "binary unknown camera model":
+        b = bytearray((d / "cameras.bin").read_bytes())
+        b[12:16] = (99).to_bytes(4, "little")
+        (d / "cameras.bin").write_bytes(bytes(b))
+        return "MODEL_ID 99"
+    lines = (d / "points3D.txt").read_text().splitlines()
+    data = [i for i, s in enumerate(lines) if s and not s.startswith("#")]
+    tok = lines[data[0]].split()
+    if kind == "track names an unknown image":
+        tok[8] = "99999"
+        lines[data[0]] = " ".join(tok)
+        (d / "points3D.txt").write_text("\n".join(lines) + "\n")
+        return "IMAGE_ID 99999"
+    if kind == "track and image disagree":
+        tok[0] = str(10**6)  # the images still name the old id
+        lines[data[0]] = " ".join(tok)
+        (d / "points3D.txt").write_text("\n".join(lines) + "\n")
+        return "has POINT3D_ID"
+    if kind == "duplicate point id":
+        lines.append(lines[data[0]])
+        (d / "points3D.txt").write_text("\n".join(lines) + "\n")
+        return "occurs twice"
+    if kind == "non-numeric field":
+        tok[2] = "abc"
+        lines[data[0]] = " ".join(tok)
+        (d / "points3D.txt").write_text("\n".join(lines) + "\n")
+        return "'abc' is not a number"
+    if kind == "odd track":
+        lines[data[0]] = " ".join(tok[:-1])
+        (d / "points3D.txt").write_text("\n".join(lines) + "\n")
+        return "fields"
+    if kind == "image names an unknown camera":
+        il = (d / "images.txt").read_text().splitlines()
+        k = next(i for i, s in enumerate(il) if s and not s.startswith("#"))
+        t = il[k].split()
+        t[8] = "77"
+        il[k] = " ".join(t)
+        (d / "images.txt").write_text("\n".join(il) + "\n")
+        return "CAMERA_ID 77"
+    raise AssertionError(kind)
+
+
+BAD_MODELS = ["missing file", "not a folder", "binary truncated points3D", "binary truncated images", "binary huge count",
+              "binary unknown camera model", "track names an unknown image", "track and image disagree",
+              "duplicate point id", "non-numeric field", "odd track", "image names an unknown camera"]
+
+
+@pytest.mark.parametrize("kind", BAD_MODELS)
+def test_bad_colmap_model_is_a_one_line_error_and_writes_no_output(kind, text_model, binary_model, tmp_path, capsys):
+    d = tmp_path / "bad"
+    needle = _corrupt(kind, text_model[0], binary_model[0], d)
+    if kind == "not a folder":
+        import shutil
+
+        shutil.rmtree(d)
+    out = tmp_path / "out"
+    code, _, err = run(["retriangulate", "--colmap-model", str(d), "--out", str(out), "-q"], capsys)
+    assert code == 1
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("fisheyetri: error: "), err
+    assert needle in lines[0] and str(d) in lines[0], lines[0]
+    assert not out.exists()
+    assert [p for p in os.listdir(tmp_path) if p.startswith(".out")] == []
+
+
+def test_bad_retriangulate_targets_and_settings_exit_1(text_model, tmp_path, capsys):
+    f = tmp_path / "file"
+    f.write_text("x")
+    cases = [
+        (["--out", str(text_model[0])], "is the input model folder"),
+        (["--out", str(f)], "is not a folder"),
+        (["--out", str(tmp_path / "no" / "such")], "does not exist"),
+        (["--out", str(tmp_path / "o"), "--max-angular-error", "95"], "--max-angular-error"),
+        (["--out", str(tmp_path / "o"), "--threads", "0"], "--threads"),
+    ]
+    for extra, needle in cases:
+        code, _, err = run(["retriangulate", "--colmap-model", str(text_model[0]), *extra, "-q"], capsys)
+        assert code == 1 and needle in err and len(err.strip().splitlines()) == 1, (extra, err)
+    assert not (tmp_path / "o").exists()
+
+
+def test_an_existing_output_folder_gets_its_files_replaced(text_model, tmp_path, capsys):
+    out = tmp_path / "existing"
+    out.mkdir()
+    (out / "points3D.txt").write_text("old")
+    (out / "keep.me").write_text("mine")
+    code, _, err = run(["retriangulate", "--colmap-model", str(text_model[0]), "--out", str(out), "-q"], capsys)
+    assert code == 0, err
+    assert (out / "keep.me").read_text() == "mine"
+    assert (out / "points3D.txt").read_text() != "old"
+    assert [p for p in os.listdir(tmp_path) if p.startswith(".existing")] == []
