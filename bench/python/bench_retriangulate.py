@@ -89,9 +89,9 @@ def main() -> int:
     t_read = time.perf_counter() - t0
     previous = ft.getNumThreads()
     ft.setNumThreads(args.threads)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     res = rt.retriangulate_model(model, int(ft.METHOD_AUTO), 2.0)
-    t_tri = time.perf_counter() - t0
+    t_tri, c_tri = time.perf_counter() - t0, time.process_time() - c0
     ft.setNumThreads(previous)
     os.makedirs(out)
     t0 = time.perf_counter()
@@ -121,6 +121,7 @@ def main() -> int:
             "beyond90_kept": float(np.mean(res.linked[elem_beyond])),
             "exact_rate": float(np.mean(res.exact[res.keep])),
             "seconds_read": t_read, "seconds_triangulate": t_tri, "seconds_write": t_write, "seconds_cli": t_cli,
+            "cpu_seconds_triangulate": c_tri, "cpu_seconds_in_solver": res.seconds_triangulate,
         },
         "stored_mean_3d_error": float(err_stored.mean()),
     }
@@ -140,8 +141,8 @@ def main() -> int:
         xy_all = model.p2d_xy[model.track_flat]
         xyz_pc = np.full((n, 3), np.nan)
         inl_pc = np.zeros(int(model.track_start[n]), bool)
-        t_calls = 0.0
-        t0 = time.perf_counter()
+        t_calls = c_calls = 0.0
+        t0, c0 = time.perf_counter(), time.process_time()
         img_list = model.track_image.tolist()
         for p in range(n):
             a, b = int(model.track_start[p]), int(model.track_start[p + 1])
@@ -149,13 +150,14 @@ def main() -> int:
             pts = xy_all[a:b]
             cw = [cams_from_world[i] for i in ims]
             cc = [cams[i] for i in ims]
-            tc = time.perf_counter()
+            tc, cc0 = time.perf_counter(), time.process_time()
             r = pycolmap.estimate_triangulation(pts, cw, cc, opts)
             t_calls += time.perf_counter() - tc
+            c_calls += time.process_time() - cc0
             if r is not None:
                 xyz_pc[p] = r["xyz"]
                 inl_pc[a:b] = r["inliers"]
-        t_loop = time.perf_counter() - t0
+        t_loop, c_loop = time.perf_counter() - t0, time.process_time() - c0
         ok = np.all(np.isfinite(xyz_pc), axis=1)
         err_pc = np.linalg.norm(xyz_pc[ok] - scene.points[rows[:n][ok]], axis=1)
         m_el = int(model.track_start[n])
@@ -167,6 +169,7 @@ def main() -> int:
             "outliers_rejected": float(np.mean(~inl_pc[eo])) if eo.any() else float("nan"),
             "beyond90_kept": float(np.mean(inl_pc[eb])) if eb.any() else float("nan"),
             "seconds_read": t_read_pc, "seconds_calls": t_calls, "seconds_loop": t_loop,
+            "cpu_seconds_calls": c_calls, "cpu_seconds_loop": c_loop,
         }
         if n < model.num_points:  # fisheyetri on the same subset, for a like-for-like row
             sub = res.keep[res.keep < n]
@@ -193,9 +196,12 @@ def main() -> int:
     row("time: triangulate (s)", f"{f['seconds_triangulate']:.2f}", f"{pc['seconds_calls']:.2f}" if pc else "-")
     row("time: write model (s)", f"{f['seconds_write']:.2f}", "-")
     row("time: whole CLI / loop (s)", f"{f['seconds_cli']:.2f}", f"{pc['seconds_loop']:.2f}" if pc else "-")
+    row("CPU time: triangulate (s)", f"{f['cpu_seconds_triangulate']:.2f}", f"{pc['cpu_seconds_calls']:.2f}" if pc else "-")
     if pc:
-        print(f"triangulation time ratio pycolmap calls / fisheyetri ({args.threads} thread(s)): "
-              f"{pc['seconds_calls'] * (len(used) / pc['tracks']) / f['seconds_triangulate']:.2f}"
+        scale = len(used) / pc["tracks"]
+        print(f"triangulation ratio pycolmap / fisheyetri (retriangulate_model: lifting, solve, bookkeeping; "
+              f"{args.threads} thread(s)): wall {pc['seconds_calls'] * scale / f['seconds_triangulate']:.2f}, "
+              f"CPU {pc['cpu_seconds_calls'] * scale / f['cpu_seconds_triangulate']:.2f}"
               + (" (pycolmap extrapolated from its subset)" if pc["tracks"] < len(used) else ""))
     if "fisheyetri_on_pycolmap_subset" in fig:
         s = fig["fisheyetri_on_pycolmap_subset"]

@@ -33,7 +33,7 @@ import shutil
 import struct
 import tempfile
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -251,7 +251,7 @@ def _points3d_text(path: str) -> Dict[str, np.ndarray]:
     }
 
 
-def _images_text(path: str) -> Dict[str, object]:
+def _images_text(path: str) -> Dict[str, Any]:
     """images.txt: a header line per image, then its POINTS2D line (which may be empty)."""
     text = _ascii(path, _read_bytes(path))
     raw_lines = text.split("\n")
@@ -333,7 +333,7 @@ class _Reader:
         if n < 0 or self.pos + n > len(self.data):
             raise InputError(f"{self.path}: truncated: {what} needs {n} bytes at byte {self.pos}, the file has {len(self.data)}")
 
-    def unpack(self, fmt: str, what: str) -> Tuple:
+    def unpack(self, fmt: str, what: str) -> Tuple[Any, ...]:
         n = struct.calcsize(fmt)
         self.need(n, what)
         out = struct.unpack_from(fmt, self.data, self.pos)
@@ -383,7 +383,7 @@ def _cameras_bin(path: str) -> Tuple[str, np.ndarray]:
     return "\n".join(lines) + "\n", np.array(ids, dtype=np.int64)
 
 
-def _images_bin(path: str) -> Dict[str, object]:
+def _images_bin(path: str) -> Dict[str, Any]:
     data = _read_bytes(path)
     r = _Reader(path, data)
     n = r.count(4 + 56 + 4 + 1 + 8, "images")
@@ -570,7 +570,7 @@ def quaternion_to_rotation(q: np.ndarray) -> np.ndarray:
     return R
 
 
-def cameras_for_images(model: ColmapModel) -> list:
+def cameras_for_images(model: ColmapModel) -> List[Any]:
     """One fisheyetri Camera per image (row order): its camera's lens (readColmapCameras: every
     COLMAP model, cx and cy shifted by -0.5) and the image's pose (R, t of cam_from_world)."""
     import fisheyetri as ft

@@ -141,24 +141,25 @@ def make_scene(num_points: int = 300, seed: int = 0, outlier_rate: float = 0.04,
     # Outliers: only in tracks of >= 4 views, at most one per track, moved 60-150 px inside the image.
     count = np.bincount(obs_point, minlength=P)
     outlier = np.zeros(len(obs_point), bool)
-    candidates = np.flatnonzero(count[obs_point] >= 4)
     n_out = int(round(outlier_rate * len(obs_point)))
-    taken = set()
-    for r in rng.permutation(candidates):
-        if len(taken) >= n_out:
+    # one random row of each track with >= 4 views (vectorized), then n_out of those
+    perm = rng.permutation(np.flatnonzero(count[obs_point] >= 4))
+    _, first = np.unique(obs_point[perm], return_index=True)
+    chosen = rng.permutation(perm[first])
+    size = np.array([[next(c[2] for c in CAMERAS if c[0] == im["camera_id"]),
+                      next(c[3] for c in CAMERAS if c[0] == im["camera_id"])] for im in images], dtype=float)
+    todo = chosen.copy()
+    for _ in range(20):  # moved 60-150 px in a random direction; retried while it leaves the image
+        if len(todo) == 0 or outlier.sum() >= n_out:
             break
-        if int(obs_point[r]) in taken:
-            continue
-        cid = images[int(obs_image[r])]["camera_id"]
-        w, h = next((c[2], c[3]) for c in CAMERAS if c[0] == cid)
-        for _ in range(20):
-            a = rng.uniform(0, 2 * np.pi)
-            new = xy[r] + rng.uniform(60, 150) * np.array([np.cos(a), np.sin(a)])
-            if 5 < new[0] < w - 5 and 5 < new[1] < h - 5:
-                xy[r] = new
-                outlier[r] = True
-                taken.add(int(obs_point[r]))
-                break
+        a = rng.uniform(0, 2 * np.pi, len(todo))
+        new = xy[todo] + rng.uniform(60, 150, len(todo))[:, None] * np.column_stack([np.cos(a), np.sin(a)])
+        wh = size[obs_image[todo]]
+        ok = np.all((new > 5) & (new < wh - 5), axis=1)
+        ok &= np.cumsum(ok) <= n_out - int(outlier.sum())
+        xy[todo[ok]] = new[ok]
+        outlier[todo[ok]] = True
+        todo = todo[~ok]
     extra = []
     for im in images:
         w, h = next((c[2], c[3]) for c in CAMERAS if c[0] == im["camera_id"])
@@ -188,20 +189,22 @@ def write_text_model(scene: Scene, folder: str, point_ids: np.ndarray = None) ->
             q, t = im["q"], im["t"]
             f.write(f"{im['id']} " + " ".join(repr(float(v)) for v in [*q, *t]) + f" {im['camera_id']} {im['name']}\n")
             items = [f"{x!r} {y!r} -1" for x, y in scene.extra_xy[i].tolist()]
-            for k, r in enumerate(rows):
-                p2d_idx[r] = len(scene.extra_xy[i]) + k
-                items.append(f"{float(scene.obs_xy[r, 0])!r} {float(scene.obs_xy[r, 1])!r} {pid[scene.obs_point[r]]}")
+            p2d_idx[rows] = len(scene.extra_xy[i]) + np.arange(len(rows))
+            items += [f"{x!r} {y!r} {k}" for (x, y), k in zip(scene.obs_xy[rows].tolist(), pid[scene.obs_point[rows]].tolist())]
             f.write(" ".join(items) + "\n")
     order = np.argsort(scene.obs_point, kind="stable")
     starts = np.searchsorted(scene.obs_point[order], used)
     ends = np.searchsorted(scene.obs_point[order], used, side="right")
     with open(os.path.join(folder, "points3D.txt"), "w") as f:
         f.write("# 3D point list with one line of data per point:\n")
+        img_ids = np.array([im["id"] for im in scene.images])[scene.obs_image[order]].tolist()
+        elems = [f"{a} {b}" for a, b in zip(img_ids, p2d_idx[order].tolist())]
         lines = []
         for p, a, b in zip(used.tolist(), starts.tolist(), ends.tolist()):
-            rows = order[a:b]
             X = scene.stored[p].tolist()
-            track = " ".join(f"{scene.images[int(scene.obs_image[r])]['id']} {p2d_idx[r]}" for r in rows)
-            lines.append(f"{pid[p]} {X[0]!r} {X[1]!r} {X[2]!r} 200 100 50 1.5 {track}\n")
+            lines.append(f"{pid[p]} {X[0]!r} {X[1]!r} {X[2]!r} 200 100 50 1.5 " + " ".join(elems[a:b]) + "\n")
+            if len(lines) >= 65536:
+                f.write("".join(lines))
+                lines = []
         f.write("".join(lines))
     return {"point_id": pid, "p2d_idx": p2d_idx}

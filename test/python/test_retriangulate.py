@@ -110,6 +110,23 @@ def test_binary_reader_gives_the_arrays_of_the_text_reader(text_model, binary_mo
         assert ct[i] == cb[j]
 
 
+def test_binary_writer_reproduces_colmap_s_files_byte_for_byte_when_nothing_changes(binary_model, tmp_path):
+    m = cm.read_model(str(binary_model[0]))
+    cm.write_model(str(tmp_path), m, np.arange(m.num_points), m.xyz, m.error, np.ones(len(m.track_image), bool))
+    for name in ("cameras.bin", "images.bin", "points3D.bin"):
+        assert (tmp_path / name).read_bytes() == (binary_model[0] / name).read_bytes(), name
+
+
+def test_text_writer_round_trips_through_our_reader_when_nothing_changes(text_model, tmp_path):
+    m = cm.read_model(str(text_model[0]))
+    cm.write_model(str(tmp_path), m, np.arange(m.num_points), m.xyz, m.error, np.ones(len(m.track_image), bool))
+    b = cm.read_model(str(tmp_path))
+    for name in ("image_ids", "qvec", "tvec", "p2d_start", "p2d_xy", "p2d_point3d", "point_ids", "xyz", "rgb", "error",
+                 "track_start", "track_image", "track_p2d"):
+        np.testing.assert_array_equal(getattr(b, name), getattr(m, name), err_msg=name)
+    assert b.names == m.names
+
+
 def test_retriangulated_text_model_reads_back_with_pycolmap_and_moves_points_toward_the_truth(scene, text_model, text_run):
     d, book = text_model
     assert sorted(os.listdir(text_run)) == ["cameras.txt", "certificates.csv", "images.txt", "points3D.txt"]
