@@ -84,9 +84,9 @@ def main() -> int:
     row_of_id = {int(book["point_id"][p]): int(p) for p in used}
 
     # ---- fisheyetri: phases, then the whole command
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     model = cm.read_model(binary)
-    t_read = time.perf_counter() - t0
+    t_read, c_read = time.perf_counter() - t0, time.process_time() - c0
     previous = ft.getNumThreads()
     ft.setNumThreads(args.threads)
     t0, c0 = time.perf_counter(), time.process_time()
@@ -94,11 +94,11 @@ def main() -> int:
     t_tri, c_tri = time.perf_counter() - t0, time.process_time() - c0
     ft.setNumThreads(previous)
     os.makedirs(out)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     cm.write_model(out, model, res.keep, res.xyz, res.error, res.linked)
     with open(os.path.join(out, "certificates.csv"), "w") as f:
         rt.write_certificates(f, model, res)
-    t_write = time.perf_counter() - t0
+    t_write, c_write = time.perf_counter() - t0, time.process_time() - c0
     out2 = os.path.join(work, "out_cli")
     t0 = time.perf_counter()
     code = cli.main(["retriangulate", "--colmap-model", binary, "--out", out2, "--threads", str(args.threads), "-q"])
@@ -121,7 +121,7 @@ def main() -> int:
             "beyond90_kept": float(np.mean(res.linked[elem_beyond])),
             "exact_rate": float(np.mean(res.exact[res.keep])),
             "seconds_read": t_read, "seconds_triangulate": t_tri, "seconds_write": t_write, "seconds_cli": t_cli,
-            "cpu_seconds_triangulate": c_tri, "cpu_seconds_in_solver": res.seconds_triangulate,
+            "cpu_seconds_triangulate": c_tri, "cpu_seconds_read": c_read, "cpu_seconds_write": c_write, "cpu_seconds_in_solver": res.seconds_triangulate,
         },
         "stored_mean_3d_error": float(err_stored.mean()),
     }
@@ -196,6 +196,7 @@ def main() -> int:
     row("time: triangulate (s)", f"{f['seconds_triangulate']:.2f}", f"{pc['seconds_calls']:.2f}" if pc else "-")
     row("time: write model (s)", f"{f['seconds_write']:.2f}", "-")
     row("time: whole CLI / loop (s)", f"{f['seconds_cli']:.2f}", f"{pc['seconds_loop']:.2f}" if pc else "-")
+    row("CPU time: read / write (s)", f"{c_read:.2f} / {c_write:.2f}", "-")
     row("CPU time: triangulate (s)", f"{f['cpu_seconds_triangulate']:.2f}", f"{pc['cpu_seconds_calls']:.2f}" if pc else "-")
     if pc:
         scale = len(used) / pc["tracks"]
