@@ -69,19 +69,26 @@ def small_job(tmp_path_factory):
     uv = np.asarray(inst.imagePoints)
     (d / "obs.csv").write_text("point_id,camera_id,u,v\n" + "".join(f"p,{v},{uv[v, 0]},{uv[v, 1]}\n" for v in range(3)))
     (d / "bad.csv").write_text("point_id,camera_id,u,v\n0,5,1,1\n")
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from colmap_scene import make_scene, write_text_model
+
+    write_text_model(make_scene(num_points=30, seed=2), str(d / "model"))  # for retriangulate
     return d
 
 
 def argv_strategy(d: Path):
     files = st.sampled_from([str(d / "rig.yml"), str(d / "obs.csv"), str(d / "bad.csv"), str(d / "missing"), str(d),
-                             str(d / "out.ply"), str(d / "out.csv"), str(d / "out.txt"), "", "-", "--"])
+                             str(d / "out.ply"), str(d / "out.csv"), str(d / "out.txt"), str(d / "model"), str(d / "out_model"),
+                             "", "-", "--"])
     values = st.one_of(files, st.sampled_from(["auto", "sdp", "local", "algebraic", "ply", "csv", "colmap", "kalibr",
                                                "basalt", "omnidir", "0", "1", "-3", "99999999999999999999", "x"]))
     options = st.sampled_from(["--cameras", "--observations", "--out", "--format", "--csv", "--method", "--threads",
                                "--camera-format", "--progress", "--no-progress", "--quiet", "-q", "--version", "-h",
-                               "--bogus"])
+                               "--colmap-model", "--max-angular-error", "--bogus"])
     token = st.one_of(options, values)
-    command = st.sampled_from(["triangulate", "cameras", "other"])
+    command = st.sampled_from(["triangulate", "cameras", "retriangulate", "other"])
     return st.tuples(command, st.lists(token, max_size=12)).map(lambda t: [t[0], *t[1]])
 
 
