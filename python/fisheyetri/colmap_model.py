@@ -166,7 +166,7 @@ def _data_lines(text: str) -> List[Tuple[int, str]]:
 
 def _check_id(path: str, where: str, what: str, value: float, top: int) -> int:
     if not (np.isfinite(value) and value == int(value) and 0 <= value <= top):
-        raise InputError(f"{path}:{where}: {what} {value!r} is not an integer in [0, {top}]")
+        raise InputError(f"{path}:{where}: {what} {float(value):.17g} is not an integer in [0, {top}]")
     return int(value)
 
 
@@ -202,6 +202,10 @@ def _parse_numbers(path: str, text: str, where: str, n_tokens: Optional[int] = N
 def _points3d_text(path: str) -> Dict[str, np.ndarray]:
     lines = _data_lines(_ascii(path, _read_bytes(path)))
     P = len(lines)
+    if P == 0:
+        z = np.zeros(0, np.int64)
+        return {"point_ids": z, "xyz": np.zeros((0, 3)), "rgb": np.zeros((0, 3), np.uint8), "error": np.zeros(0),
+                "track_start": np.zeros(1, np.int64), "track_image": z, "track_p2d": z.copy()}
     body = "\n".join(s for _, s in lines)
     # Tokens per line, vectorized: a token starts at a non-space byte after a space or a line start.
     raw = np.frombuffer(body.encode("latin-1", errors="replace"), dtype=np.uint8)
@@ -231,7 +235,7 @@ def _points3d_text(path: str) -> Dict[str, np.ndarray]:
         ok = np.isfinite(col) & (col == np.floor(col)) & (col >= 0) & (col <= top)
         if not ok.all():
             i = int(np.flatnonzero(~ok)[0])
-            raise InputError(f"{path}:{lines[int(rows[i])][0]}: {what} {col[i]!r} is not an integer in [0, {int(top)}]")
+            raise InputError(f"{path}:{lines[int(rows[i])][0]}: {what} {float(col[i]):.17g} is not an integer in [0, {int(top)}]")
         return col.astype(np.int64)
 
     rows = np.arange(P)
@@ -357,6 +361,8 @@ def _region_mask(size: int, starts: np.ndarray, lengths: np.ndarray) -> np.ndarr
     made by one np.repeat of alternating gaps and regions (memory: the mask itself)."""
     starts = np.asarray(starts, dtype=np.int64)
     lengths = np.asarray(lengths, dtype=np.int64)
+    if len(starts) == 0:
+        return np.zeros(size, dtype=bool)
     ends = starts + lengths
     gaps = starts - np.concatenate([[0], ends[:-1]]).astype(np.int64)
     runs = np.empty(2 * len(starts) + 1, dtype=np.int64)

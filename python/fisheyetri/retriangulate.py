@@ -97,29 +97,32 @@ def retriangulate_model(
         first = ~dup
     rows = np.flatnonzero(first)
     t0 = time.perf_counter()
-    batch = ft.triangulateObservations(
-        cameras, point_of[rows], image_of[rows].astype(np.int32), np.ascontiguousarray(uv[rows]), progress,
-        method=method, maxAngularError=math.radians(max_angular_error_deg),
-        minTriangulationAngle=math.radians(min_triangulation_angle_deg),
-    )
+    batch = None
+    if len(rows):
+        batch = ft.triangulateObservations(
+            cameras, point_of[rows], image_of[rows].astype(np.int32), np.ascontiguousarray(uv[rows]), progress,
+            method=method, maxAngularError=math.radians(max_angular_error_deg),
+            minTriangulationAngle=math.radians(min_triangulation_angle_deg),
+        )
     seconds = time.perf_counter() - t0
-    idx = np.asarray(batch.pointIndices, dtype=np.int64)
     xyz = np.full((P, 3), np.nan)
     status = np.full(P, int(ft.STATUS_DEGENERATE), dtype=np.int64)  # an empty track: nothing to triangulate
     exact = np.zeros(P, dtype=bool)
     cost = np.full(P, np.nan)
     bound = np.full(P, np.nan)
     num_inliers = np.zeros(P, dtype=np.int64)
-    xyz[idx] = batch.points
-    status[idx] = batch.status
-    exact[idx] = batch.exact
-    cost[idx] = batch.cost
-    bound[idx] = batch.bound
-    num_inliers[idx] = batch.numInliers
     inlier = np.zeros(M, dtype=bool)
-    inlier[rows] = np.asarray(batch.inliers, dtype=bool)
     rep = np.full(M, np.nan)
-    rep[rows] = batch.reprojectionErrors
+    if batch is not None:
+        idx = np.asarray(batch.pointIndices, dtype=np.int64)
+        xyz[idx] = batch.points
+        status[idx] = batch.status
+        exact[idx] = batch.exact
+        cost[idx] = batch.cost
+        bound[idx] = batch.bound
+        num_inliers[idx] = batch.numInliers
+        inlier[rows] = np.asarray(batch.inliers, dtype=bool)
+        rep[rows] = batch.reprojectionErrors
     keep_mask = np.isin(status, KEEP_STATUSES) & np.all(np.isfinite(xyz), axis=1) & (num_inliers >= 2)
     linked = inlier & keep_mask[point_of] & np.isfinite(rep)
     # A kept point needs two linked observations with a finite reprojection error.

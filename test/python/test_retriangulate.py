@@ -260,6 +260,28 @@ def test_zero_max_angular_error_keeps_every_observation(text_model, tmp_path, ca
     assert np.array_equal(m_out.track_lengths, m_in.track_lengths[kept])
 
 
+def test_a_model_without_points_gives_a_model_without_points(text_model, tmp_path, capsys):
+    """Text and binary: every point2D unlinked, points3D empty; the output is still a COLMAP model."""
+    src = tmp_path / "empty_txt"
+    src.mkdir()
+    r = pycolmap.Reconstruction()
+    r.read_text(str(text_model[0]))
+    for pid in list(r.points3D.keys()):
+        r.delete_point3D(pid)
+    r.write_text(str(src))
+    (tmp_path / "empty_bin").mkdir()
+    r.write_binary(str(tmp_path / "empty_bin"))
+    for fmt in ("txt", "bin"):
+        out = tmp_path / f"out_{fmt}"
+        code, stdout, err = run(["retriangulate", "--colmap-model", str(tmp_path / f"empty_{fmt}"), "--out", str(out)], capsys)
+        assert code == 0, err
+        assert "0 points" in stdout
+        back = pycolmap.Reconstruction()
+        back.read(str(out))
+        assert back.num_points3D() == 0 and back.num_images() == r.num_images()
+        assert (out / "certificates.csv").read_text() == "point3D_id,status,exact,cost,bound,num_inliers\n"
+
+
 def _corrupt(kind, text_dir, bin_dir, d):
     """A bad model folder of the given kind and the text the one-line error must hold."""
     import shutil
