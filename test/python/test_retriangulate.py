@@ -260,6 +260,20 @@ def test_zero_max_angular_error_keeps_every_observation(text_model, tmp_path, ca
     assert np.array_equal(m_out.track_lengths, m_in.track_lengths[kept])
 
 
+def test_low_parallax_points_are_dropped_and_their_observations_unlinked(text_model, tmp_path, capsys):
+    out = tmp_path / "parallax"
+    code, _, err = run(["retriangulate", "--colmap-model", str(text_model[0]), "--out", str(out),
+                        "--min-triangulation-angle", "60", "-q"], capsys)
+    assert code == 0, err
+    rows = read_certificates(out / "certificates.csv")
+    low = {int(r["point3D_id"]) for r in rows if r["status"] == "LOW_PARALLAX"}
+    assert len(low) > 0.2 * len(rows)
+    _, linked, tracks = _links(out, "text")
+    assert set(linked) == tracks
+    kept = set(cm.read_model(str(out)).point_ids.tolist())
+    assert kept.isdisjoint(low) and not (set(linked.values()) & low)
+
+
 def test_a_model_without_points_gives_a_model_without_points(text_model, tmp_path, capsys):
     """Text and binary: every point2D unlinked, points3D empty; the output is still a COLMAP model."""
     src = tmp_path / "empty_txt"
