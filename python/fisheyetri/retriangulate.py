@@ -11,7 +11,8 @@ A point is kept when its estimate is finite, its status is OK or NOT_CERTIFIED (
 the solver could not prove globally optimal; ``exact`` says which) and at least two observations
 are inliers. Rejected observations leave the track; the observations of dropped points are all
 unlinked. A track that holds the same image twice keeps the first element (the others are unlinked
-and counted).
+and counted), and an observation whose pixel does not lift to a ray in its camera (outside the lens
+model's valid region) is unlinked before the solve, so that it cannot take its point with it.
 """
 
 from __future__ import annotations
@@ -48,6 +49,7 @@ class RetriangulationResult:
     num_inliers: np.ndarray
     linked: np.ndarray
     duplicates: int
+    outside: int
     error_before: float
     error_before_kept: float
     error_after: float
@@ -67,6 +69,19 @@ def _reprojection_errors(cameras: List[Any], image_index: np.ndarray, xyz: np.nd
         e = np.linalg.norm(np.asarray(uv_hat).reshape(-1, 2) - uv[rows], axis=1)
         out[rows] = np.where(np.asarray(st).reshape(-1) == int(ft.LIFT_OK), e, np.nan)
     return out
+
+
+def _lifts(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray) -> np.ndarray:
+    """(M,) True where the pixel lifts to a ray in its camera (liftPoints status LIFT_OK), one call per image."""
+    ok = np.zeros(len(image_index), dtype=bool)
+    if not len(image_index):
+        return ok
+    order = np.argsort(image_index, kind="stable")
+    bounds = np.flatnonzero(np.diff(image_index[order])) + 1
+    for rows in np.split(order, bounds):
+        _, st = ft.liftPoints(uv[rows], cameras[int(image_index[rows[0]])], return_status=True)
+        ok[rows] = np.asarray(st).reshape(-1) == int(ft.LIFT_OK)
+    return ok
 
 
 def _mean(a: np.ndarray) -> float:
@@ -95,7 +110,10 @@ def retriangulate_model(
         dup = np.zeros(M, bool)
         dup[order[1:]] = key[order[1:]] == key[order[:-1]]
         first = ~dup
-    rows = np.flatnonzero(first)
+    # A pixel outside its camera's valid region (say, a corner beyond the lens model's range) would
+    # make its whole point OUTSIDE_VALID_REGION: such observations are unlinked before the solve.
+    lifts = _lifts(cameras, image_of, uv)
+    rows = np.flatnonzero(first & lifts)
     t0 = time.perf_counter()
     batch = None
     if len(rows):
@@ -136,7 +154,8 @@ def retriangulate_model(
     before = _reprojection_errors(cameras, image_of, model.xyz[point_of], uv) if M else np.zeros(0)
     return RetriangulationResult(
         keep=np.flatnonzero(keep_mask), xyz=xyz, error=error, status=status, exact=exact, cost=cost, bound=bound,
-        num_inliers=num_inliers, linked=linked, duplicates=int(M - len(rows)), error_before=_mean(before),
+        num_inliers=num_inliers, linked=linked, duplicates=int(np.sum(~first)), outside=int(np.sum(first & ~lifts)),
+        error_before=_mean(before),
         error_before_kept=_mean(before[linked]), error_after=_mean(rep[linked]), seconds_triangulate=seconds,
     )
 
@@ -179,6 +198,7 @@ def summary_lines(model: ColmapModel, r: RetriangulationResult, elapsed: float, 
         f"{'  dropped':<34}{P - kept:>10}  {pct(P - kept, P)}",
         f"{'observations':<34}{M:>10}",
         f"{'  unlinked':<34}{M - int(r.linked.sum()):>10}  {pct(M - int(r.linked.sum()), M)}"
+        + (f" (of which {r.outside} outside their camera's valid region)" if r.outside else "")
         + (f" ({r.duplicates} repeated images in a track)" if r.duplicates else ""),
         f"{'exact (certified) of kept':<34}{exact:>10}  {pct(exact, kept)}",
     ]

@@ -260,6 +260,32 @@ def test_zero_max_angular_error_keeps_every_observation(text_model, tmp_path, ca
     assert np.array_equal(m_out.track_lengths, m_in.track_lengths[kept])
 
 
+def test_an_observation_outside_its_lens_model_is_unlinked_without_taking_its_point(text_model, tmp_path, capsys):
+    import shutil
+
+    src = tmp_path / "outside"
+    shutil.copytree(text_model[0], src)
+    m = cm.read_model(str(src))
+    wide = np.flatnonzero(m.image_camera_ids == 1)
+    lengths = m.track_lengths[m.track_point_index()]
+    e = int(np.flatnonzero(np.isin(m.track_image_index, wide) & (lengths >= 4))[0])
+    img, k, pid = int(m.track_image_index[e]), int(m.track_p2d[e]), int(m.point_ids[m.track_point_index()[e]])
+    lines = (src / "images.txt").read_text().splitlines()
+    data = [i for i, s in enumerate(lines) if s and not s.startswith("#")]
+    tok = lines[data[2 * img + 1]].split()
+    tok[3 * k], tok[3 * k + 1] = "-150.0", "-150.0"  # 920 px from the centre: beyond d(180 degrees) of camera 1
+    lines[data[2 * img + 1]] = " ".join(tok)
+    (src / "images.txt").write_text("\n".join(lines) + "\n")
+    out = tmp_path / "out"
+    code, stdout, err = run(["retriangulate", "--colmap-model", str(src), "--out", str(out)], capsys)
+    assert code == 0, err
+    assert "1 outside their camera's valid region" in stdout
+    m_out = cm.read_model(str(out))
+    assert pid in m_out.point_ids.tolist()
+    i = m_out.p2d_start[img] + k
+    assert m_out.p2d_point3d[i] == -1
+
+
 def test_low_parallax_points_are_dropped_and_their_observations_unlinked(text_model, tmp_path, capsys):
     out = tmp_path / "parallax"
     code, _, err = run(["retriangulate", "--colmap-model", str(text_model[0]), "--out", str(out),
