@@ -235,7 +235,9 @@ def _points3d_text(path: str) -> Dict[str, np.ndarray]:
         ok = np.isfinite(col) & (col == np.floor(col)) & (col >= 0) & (col <= top)
         if not ok.all():
             i = int(np.flatnonzero(~ok)[0])
-            raise InputError(f"{path}:{lines[int(rows[i])][0]}: {what} {float(col[i]):.17g} is not an integer in [0, {int(top)}]")
+            row = i // (col.shape[1] if col.ndim == 2 else 1)
+            raise InputError(f"{path}:{lines[int(rows[row])][0]}: {what} {float(col.flat[i]):.17g} is not an integer "
+                             f"in [0, {int(top)}]")
         return col.astype(np.int64)
 
     rows = np.arange(P)

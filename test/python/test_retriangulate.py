@@ -375,6 +375,12 @@ def _corrupt(kind, text_dir, bin_dir, d):
         lines[data[0]] = " ".join(tok)
         (d / "points3D.txt").write_text("\n".join(lines) + "\n")
         return "'abc' is not a number"
+    if kind == "colour out of range":
+        t2 = lines[data[1]].split()
+        t2[6] = "300"  # B of the second point
+        lines[data[1]] = " ".join(t2)
+        (d / "points3D.txt").write_text("\n".join(lines) + "\n")
+        return f"points3D.txt:{data[1] + 1}: R G B 300 is not an integer in [0, 255]"
     if kind == "odd track":
         lines[data[0]] = " ".join(tok[:-1])
         (d / "points3D.txt").write_text("\n".join(lines) + "\n")
@@ -392,7 +398,7 @@ def _corrupt(kind, text_dir, bin_dir, d):
 
 BAD_MODELS = ["missing file", "not a folder", "binary truncated points3D", "binary truncated images", "binary huge count",
               "binary unknown camera model", "track names an unknown image", "track and image disagree",
-              "duplicate point id", "non-numeric field", "odd track", "image names an unknown camera"]
+              "duplicate point id", "non-numeric field", "colour out of range", "odd track", "image names an unknown camera"]
 
 
 @pytest.mark.parametrize("kind", BAD_MODELS)
