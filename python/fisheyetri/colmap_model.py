@@ -133,7 +133,8 @@ def detect_model_format(folder: str) -> str:
         have = [n for n in NAMES if os.path.isfile(_file(folder, n, ext))]
         if have:
             missing = [_file(folder, n, ext) for n in NAMES if n not in have]
-            raise InputError(f"{missing[0]}: no such file (a COLMAP model needs cameras, images and points3D{ext})")
+            what = "not a regular file" if os.path.exists(missing[0]) else "no such file"
+            raise InputError(f"{missing[0]}: {what} (a COLMAP model needs cameras, images and points3D{ext})")
     raise InputError(f"{folder}: no COLMAP model (cameras, images, points3D as .txt or .bin)")
 
 

@@ -335,6 +335,13 @@ def _corrupt(kind, text_dir, bin_dir, d):
         return "points3D.txt: no such file"
     if kind == "not a folder":
         return "no such model folder"
+    if kind == "a folder in place of a file":
+        os.unlink(d / "points3D.txt")
+        (d / "points3D.txt").mkdir()
+        return "points3D.txt: not a regular file"
+    if kind == "garbage bytes in images.txt":
+        (d / "images.txt").write_bytes(bytes((i * 7919 + 13) % 256 for i in range(4096)))
+        return "images.txt: contains NUL bytes"
     if kind == "binary truncated points3D":
         b = (d / "points3D.bin").read_bytes()
         (d / "points3D.bin").write_bytes(b[: len(b) // 2 + 3])
@@ -396,7 +403,7 @@ def _corrupt(kind, text_dir, bin_dir, d):
     raise AssertionError(kind)
 
 
-BAD_MODELS = ["missing file", "not a folder", "binary truncated points3D", "binary truncated images", "binary huge count",
+BAD_MODELS = ["missing file", "not a folder", "a folder in place of a file", "garbage bytes in images.txt", "binary truncated points3D", "binary truncated images", "binary huge count",
               "binary unknown camera model", "track names an unknown image", "track and image disagree",
               "duplicate point id", "non-numeric field", "colour out of range", "odd track", "image names an unknown camera"]
 
