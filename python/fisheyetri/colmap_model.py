@@ -174,11 +174,20 @@ def _check_id(path: str, where: str, what: str, value: float, top: int) -> int:
 # ------------------------------------------------------------------------------------ text
 
 
+def _count_tokens(text: str) -> int:
+    """The whitespace-separated tokens of text, counted on its bytes (no string per token)."""
+    raw = np.frombuffer(text.encode("utf-8"), dtype=np.uint8)
+    if not len(raw):
+        return 0
+    space = (raw == 32) | (raw == 9) | (raw == 13) | (raw == 10) | (raw == 11) | (raw == 12)
+    return int(np.count_nonzero(~space[1:] & space[:-1]) + (0 if space[0] else 1))
+
+
 def _parse_numbers(path: str, text: str, where: str, n_tokens: Optional[int] = None) -> np.ndarray:
     """All whitespace-separated numbers of text (one C parse); InputError when a token is not one.
     n_tokens: the token count when the caller knows it (else counted here)."""
     if n_tokens is None:
-        n_tokens = len(text.split())
+        n_tokens = _count_tokens(text) if len(text) > 4096 else len(text.split())
     import warnings
 
     try:
