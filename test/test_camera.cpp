@@ -232,7 +232,9 @@ TEST(Lift, PreparedIntrinsicsGiveTheCamerasLiftAndProjectionBitForBit) {
             if (cam->model() == ft::MODEL_UNIFIED) {  // the model's maths, directly
                 Eigen::Vector3d e;
                 ASSERT_EQ(ft::LIFT_OK, detail::liftPixel(in, Eigen::Vector2d(px[0], px[1]), &e));
-                EXPECT_EQ(e.x(), a[0]), EXPECT_EQ(e.y(), a[1]), EXPECT_EQ(e.z(), a[2]);
+                EXPECT_EQ(e.x(), a[0]);
+                EXPECT_EQ(e.y(), a[1]);
+                EXPECT_EQ(e.z(), a[2]);
             }
             cv::Vec2d p(7, 7), q(7, 7);
             const cv::Vec3d X = 2.5 * a;

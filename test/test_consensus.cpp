@@ -570,3 +570,62 @@ TEST(Consensus, MisuseStillThrowsWithOutlierHandlingOn) {
     EXPECT_EQ(ft::triangulateRays(same, bearings, p).status, ft::STATUS_DEGENERATE);
 }
 
+
+// Outlier handling with a view whose pixel does not lift (outside the unified model's valid
+// region, xi = 1.5): the view is an outlier and the other views decide, in triangulate(),
+// triangulatePoints() and triangulateObservations() alike, bit for bit the result of the four
+// lifted views alone; with outlier handling off the point stays STATUS_OUTSIDE_VALID_REGION.
+TEST(Consensus, AViewOutsideTheValidRegionIsAnOutlierNotThePointsEnd) {
+    const cv::Matx33d K(300, 0, 600, 0, 300, 400, 0, 0, 1);
+    std::vector<ft::Camera> cameras;
+    for (int i = 0; i < 5; ++i)
+        cameras.emplace_back(K, cv::noArray(), 1.5, cv::Vec3d(0, 0, 0), cv::Vec3d(-i, 0.2 * i, 0));
+    const cv::Vec3d X(2.0, 0.5, 5.0);
+    std::vector<cv::Vec2d> uv(5);
+    for (int i = 0; i < 5; ++i) {
+        ASSERT_EQ(ft::LIFT_OK, cameras[i].projectCam(cameras[i].R_cam_from_world * X + cameras[i].t_cam_from_world, uv[i]));
+        uv[i] += cv::Vec2d(0.3 * (i % 2) - 0.1, 0.2 - 0.1 * i);  // sub-pixel noise
+    }
+    uv[2] = cv::Vec2d(600 + 300 * 2.0, 400);  // normalized radius 2 > 1 / sqrt(xi^2 - 1)
+    const ft::TriangulationParams params = robust();
+
+    const ft::TriangulationResult r = ft::triangulate(cameras, uv, params);
+    EXPECT_EQ(ft::STATUS_OK, r.status) << ft::statusToString(r.status);
+    EXPECT_EQ(r.inliers, (std::vector<bool>{true, true, false, true, true}));
+    ASSERT_EQ(5u, r.viewStatus.size());
+    EXPECT_EQ(ft::LIFT_OUTSIDE_MODEL, r.viewStatus[2]);
+    ASSERT_EQ(5u, r.angularErrors.size());
+    EXPECT_TRUE(std::isnan(r.angularErrors[2]));  // no ray: no angle
+    EXPECT_TRUE(std::isfinite(r.reprojectionErrors[2]));  // the point still projects there
+    EXPECT_LT(cv::norm(r.point - X), 0.05);
+
+    std::vector<ft::Camera> four{cameras[0], cameras[1], cameras[3], cameras[4]};
+    std::vector<cv::Vec2d> fourPixels{uv[0], uv[1], uv[3], uv[4]};
+    const ft::TriangulationResult ref = ft::triangulate(four, fourPixels, params);
+    EXPECT_EQ(ref.status, r.status);
+    EXPECT_EQ(ref.exact, r.exact);
+    EXPECT_EQ(ref.consensusProven, r.consensusProven);
+    for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(ref.point[q], r.point[q]));
+    for (int j = 0, i = 0; i < 5; ++i)
+        if (i != 2) EXPECT_TRUE(sameBits(ref.angularErrors[j++], r.angularErrors[i])) << i;
+
+    cv::Mat dense(1, 10, CV_64F);
+    for (int i = 0; i < 5; ++i) dense.at<double>(0, 2 * i) = uv[i][0], dense.at<double>(0, 2 * i + 1) = uv[i][1];
+    const auto batch = ft::triangulatePoints(cameras, dense, params);
+    ASSERT_EQ(1u, batch.size());
+    EXPECT_EQ(r.status, batch[0].status);
+    EXPECT_EQ(r.inliers, batch[0].inliers);
+    for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(r.point[q], batch[0].point[q]));
+
+    const ft::ObservationBatch obs = ft::triangulateObservations(cameras, {7, 7, 7, 7, 7}, {0, 1, 2, 3, 4}, uv, params);
+    ASSERT_EQ(1u, obs.numPoints());
+    EXPECT_EQ(r.status, obs.status[0]);
+    EXPECT_EQ(4, obs.numInliers[0]);
+    EXPECT_EQ(ft::LIFT_OUTSIDE_MODEL, obs.viewStatus[2]);
+    EXPECT_FALSE(obs.inliers[2]);
+    for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(r.point[q], obs.points[0][q]));
+
+    const ft::TriangulationResult off = ft::triangulate(cameras, uv);  // outlier handling off
+    EXPECT_EQ(ft::STATUS_OUTSIDE_VALID_REGION, off.status);
+    EXPECT_EQ(off.inliers, std::vector<bool>(5, false));
+}

@@ -70,8 +70,12 @@ void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups
         rays->centers.emplace_back(center[0], center[1], center[2]);
     }
     if (k < 2) seen->status = STATUS_DEGENERATE;
-    else if (!allLifted) seen->status = STATUS_OUTSIDE_VALID_REGION;
-    else solvePoint(*rays, params, options, where, seen);
+    else if (allLifted) solvePoint(*rays, params, options, where, seen);
+    else if (params.maxAngularError > 0.0 && rays->size() >= 2) {
+        // Outlier handling: a view that does not lift is an outlier; the others decide.
+        solvePoint(*rays, params, options, where, seen);
+        spreadOverLiftedViews(seen->viewStatus, seen);
+    } else seen->status = STATUS_OUTSIDE_VALID_REGION;
     if (seen->inliers.empty()) seen->inliers.assign(k, false);  // no solve: no view is kept
     if (seen->angularErrors.empty()) {  // no point: degenerate, or a pixel that did not lift
         seen->angularErrors.assign(k, nan);

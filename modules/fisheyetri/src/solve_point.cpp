@@ -102,6 +102,23 @@ void solvePoint(const Rays& worldRays, const TriangulationParams& params, const 
     if (params.minTriangulationAngle > 0.0) applyMinTriangulationAngle(worldRays, params.minTriangulationAngle, out);
 }
 
+void spreadOverLiftedViews(const std::vector<int>& viewStatus, TriangulationResult* out) {
+    const int k = static_cast<int>(viewStatus.size());
+    thread_local std::vector<double> angular;
+    thread_local std::vector<bool> inliers;
+    const bool hasPoint = !out->angularErrors.empty();
+    angular.assign(k, std::numeric_limits<double>::quiet_NaN());
+    inliers.assign(k, false);
+    for (int i = 0, j = 0; i < k; ++i) {
+        if (viewStatus[i] != LIFT_OK) continue;
+        if (j < static_cast<int>(out->angularErrors.size())) angular[i] = out->angularErrors[j];
+        if (j < static_cast<int>(out->inliers.size())) inliers[i] = out->inliers[j];
+        ++j;
+    }
+    out->inliers.swap(inliers);
+    if (hasPoint) out->angularErrors.swap(angular);
+}
+
 void solveAllViews(const Rays& worldRays, const TriangulationParams& params, const SolverOptions& options,
                    const char* where, TriangulationResult* out) {
     thread_local PointProblem problem;  // its ray buffers are reused across points

@@ -21,6 +21,12 @@ void resetResult(TriangulationResult* r);
 void solvePoint(const Rays& worldRays, const TriangulationParams& params, const SolverOptions& options,
                 const char* where, TriangulationResult* out);
 
+/** Outlier handling with views that did not lift: solvePoint() ran on the lifted views' rays
+ * only (in view order); spreads its per-ray inliers and angularErrors over the k = viewStatus.size()
+ * views: a view whose status is not LIFT_OK is an outlier (inliers false) with a NaN angular
+ * error (it has no ray), its status saying why. angularErrors stays empty when it was (no point). */
+void spreadOverLiftedViews(const std::vector<int>& viewStatus, TriangulationResult* out);
+
 /** Triangulates the point of n >= 2 world-frame rays (centres, non-zero bearings: they are
  * normalized) from every ray, with settings already checked, `options` being solverOptionsOf(params). Writes
  * every field of *out except viewStatus and reprojectionErrors, which it leaves empty (the

@@ -77,12 +77,17 @@ void triangulateChecked(const std::vector<Camera>& cameras, const std::vector<Ve
     thread_local detail::Rays rays;
     detail::resetResult(out);
     out->method = params.method;
-    if (!detail::liftToRays(cameras, pixels, &rays, &out->viewStatus)) {
+    if (detail::liftToRays(cameras, pixels, &rays, &out->viewStatus)) {
+        detail::solvePoint(rays, params, options, where, out);
+    } else if (params.maxAngularError > 0.0 && rays.size() >= 2) {
+        // Outlier handling: a view that does not lift is an outlier; the others decide.
+        detail::solvePoint(rays, params, options, where, out);
+        detail::spreadOverLiftedViews(out->viewStatus, out);
+    } else {
         out->status = STATUS_OUTSIDE_VALID_REGION;
         out->inliers.assign(cameras.size(), false);  // no point is estimated from any view
         return;
     }
-    detail::solvePoint(rays, params, options, where, out);
     if (out->angularErrors.empty()) return;  // no point (degenerate)
     describeViews(cameras, pixels, out);
 }

@@ -102,7 +102,10 @@ struct CV_EXPORTS TriangulationParams {
      * which some point has every angular error theta_i <= tau, i in S (ties: the lower residual
      * among the sets found); the point is the method's optimum of the criterion on S (`exact`,
      * `cost`, `residual` and the bound refer to S); TriangulationResult::inliers marks S and
-     * consensusProven says whether its maximality is proven. In [0, pi/2). Default 0. */
+     * consensusProven says whether its maximality is proven. A view whose pixel does not lift
+     * (outside the lens model's valid region or image, NaN) is an outlier: the point comes from
+     * the others (its viewStatus says why, its angular error is NaN); with outlier handling off
+     * such a view makes the point STATUS_OUTSIDE_VALID_REGION. In [0, pi/2). Default 0. */
     double maxAngularError = 0.0;
     /** When the largest angle between two inlier rays, seen from the point, is below this
      * (radians), an otherwise OK point is STATUS_LOW_PARALLAX (COLMAP's min_tri_angle). Applies
