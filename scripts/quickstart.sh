@@ -86,7 +86,7 @@ case "$mode" in
         venv="$build_dir/venv"
         [ -x "$venv/bin/python" ] || /usr/bin/python3 -m venv "$venv"
         "$venv/bin/pip" install -q --upgrade pip
-        CMAKE_BUILD_PARALLEL_LEVEL="$jobs" "$venv/bin/pip" install -q --config-settings=build-dir="$build_dir/python-wheel" '.[test,fuzz]'
+        CMAKE_BUILD_PARALLEL_LEVEL="$jobs" "$venv/bin/pip" install -q --config-settings=build-dir="$build_dir/python-wheel" '.[test,fuzz,dask]'
         FISHEYETRI_SDP_HARNESS="$build_dir/test/sdp/fisheyetri_sdp_solve_file" \
             "$venv/bin/python" -m pytest test/python -q
         [ "${FISHEYETRI_SANITIZERS:-1}" = 0 ] || sanitizer_tests
