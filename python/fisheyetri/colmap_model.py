@@ -293,9 +293,10 @@ def _images_text(path: str) -> Dict[str, Any]:
         nums = _parse_numbers(path, " ".join(tok[:9]), str(no))
         if not np.all(np.isfinite(nums[1:8])):
             raise InputError(f"{path}:{no}: QW QX QY QZ TX TY TZ are not finite")
-        q = nums[1:5]
-        if not 0.5 < float(np.linalg.norm(q)) < 2.0:
-            raise InputError(f"{path}:{no}: quaternion QW QX QY QZ has norm {float(np.linalg.norm(q)):.4g}; expected a unit quaternion")
+        with np.errstate(over="ignore"):  # a norm past 1e308 is inf: refused below, without a warning
+            qnorm = float(np.linalg.norm(nums[1:5]))
+        if not 0.5 < qnorm < 2.0:
+            raise InputError(f"{path}:{no}: quaternion QW QX QY QZ has norm {qnorm:.4g}; expected a unit quaternion")
         ids.append(_check_id(path, str(no), "IMAGE_ID", nums[0], 2**32 - 1))
         cams.append(_check_id(path, str(no), "CAMERA_ID", nums[8], 2**32 - 1))
         poses.append(nums[1:8])
@@ -428,7 +429,8 @@ def _images_bin(path: str) -> Dict[str, Any]:
     if not np.all(np.isfinite(pose)):
         k = int(np.flatnonzero(~np.all(np.isfinite(pose), axis=1))[0])
         raise InputError(f"{path}: image {ids[k]}: QW QX QY QZ TX TY TZ are not finite")
-    qn = np.linalg.norm(pose[:, :4], axis=1)
+    with np.errstate(over="ignore"):  # a norm past 1e308 is inf: refused below, without a warning
+        qn = np.linalg.norm(pose[:, :4], axis=1)
     if np.any(~((qn > 0.5) & (qn < 2.0))):
         k = int(np.flatnonzero(~((qn > 0.5) & (qn < 2.0)))[0])
         raise InputError(f"{path}: image {ids[k]}: quaternion has norm {qn[k]:.4g}; expected a unit quaternion")
