@@ -505,7 +505,10 @@ def _check_consistency(m: ColmapModel, files: Dict[str, str]) -> None:
     cam_sorted = np.sort(m.camera_ids)
     if m.num_images:
         img_cam = np.searchsorted(cam_sorted, m.image_camera_ids)
-        bad = (img_cam >= len(cam_sorted)) | (cam_sorted[np.minimum(img_cam, len(cam_sorted) - 1)] != m.image_camera_ids)
+        if len(cam_sorted):
+            bad = (img_cam >= len(cam_sorted)) | (cam_sorted[np.minimum(img_cam, len(cam_sorted) - 1)] != m.image_camera_ids)
+        else:  # no camera at all: every image names an unknown one
+            bad = np.ones(len(m.image_camera_ids), bool)
         if bad.any():
             k = int(np.flatnonzero(bad)[0])
             raise InputError(f"{files['images']}: image {m.image_ids[k]} names CAMERA_ID {m.image_camera_ids[k]}, "

@@ -400,12 +400,17 @@ def _corrupt(kind, text_dir, bin_dir, d):
         il[k] = " ".join(t)
         (d / "images.txt").write_text("\n".join(il) + "\n")
         return "CAMERA_ID 77"
+    if kind == "images but no camera":  # found by the py_colmap_model fuzz target: an IndexError before
+        cl = (d / "cameras.txt").read_text().splitlines()
+        (d / "cameras.txt").write_text("\n".join(s for s in cl if s.startswith("#")) + "\n")
+        return "which " + str(d / "cameras.txt") + " does not hold"
     raise AssertionError(kind)
 
 
 BAD_MODELS = ["missing file", "not a folder", "a folder in place of a file", "garbage bytes in images.txt", "binary truncated points3D", "binary truncated images", "binary huge count",
               "binary unknown camera model", "track names an unknown image", "track and image disagree",
-              "duplicate point id", "non-numeric field", "colour out of range", "odd track", "image names an unknown camera"]
+              "duplicate point id", "non-numeric field", "colour out of range", "odd track", "image names an unknown camera",
+              "images but no camera"]
 
 
 @pytest.mark.parametrize("kind", BAD_MODELS)
