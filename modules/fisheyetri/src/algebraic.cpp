@@ -22,18 +22,31 @@ Estimate solveAlgebraic(const PointProblem& problem, double degenerateTol, Algeb
         A += P;
         rhs += P * rays.centers[i];
     }
-    // The conditioning from the closed-form 3x3 eigenvalues (a few hundred instructions instead of
-    // the iterative solver's thousands); the point from a Cholesky solve of the normal equations,
-    // which is backward stable for any conditioning that passes the test.
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-    eig.computeDirect(A, Eigen::EigenvaluesOnly);
-    const Eigen::Vector3d lambda = eig.eigenvalues();
+    // The conditioning test, then the point from a Cholesky solve of the normal equations (backward
+    // stable for any conditioning that passes the test). A is a sum of projectors, positive
+    // semidefinite with eigenvalues l0 <= l1 <= l2 and l2 <= tr A, so l0 / l2 >= det A / l2^3 >=
+    // det A / (tr A)^3: when that trig-free lower bound clears max(1e3 tol, 1e-10), the
+    // conditioning passes whatever the closed-form eigenvalues' round-off (~eps l2, far below
+    // the margin), and the eigenvalues are not computed. Otherwise they decide, as before.
     AlgebraicStats s;
-    s.conditioning = lambda(2) > 0.0 ? std::max(lambda(0), 0.0) / lambda(2) : 0.0;
-    s.degenerate = !(s.conditioning > degenerateTol);
+    const double tr = A.trace();
+    const double det = A(0, 0) * (A(1, 1) * A(2, 2) - A(1, 2) * A(2, 1)) -
+                       A(0, 1) * (A(1, 0) * A(2, 2) - A(1, 2) * A(2, 0)) +
+                       A(0, 2) * (A(1, 0) * A(2, 1) - A(1, 1) * A(2, 0));
+    const double cheap = tr > 0.0 ? det / (tr * tr * tr) : 0.0;
+    if (cheap > std::max(1e3 * degenerateTol, 1e-10)) {
+        s.conditioning = cheap;
+        s.degenerate = false;
+    } else {
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+        eig.computeDirect(A, Eigen::EigenvaluesOnly);
+        const Eigen::Vector3d lambda = eig.eigenvalues();
+        s.conditioning = lambda(2) > 0.0 ? std::max(lambda(0), 0.0) / lambda(2) : 0.0;
+        s.degenerate = !(s.conditioning > degenerateTol);
+    }
     Eigen::Vector3d x = Eigen::Vector3d::Zero();
     if (!s.degenerate) {
-        const Eigen::LLT<Eigen::Matrix3d> llt(A);
+        const Eigen::LLT<Eigen::Matrix3d> llt(A);  // bit for bit the start the local solvers had
         if (llt.info() == Eigen::Success) x = llt.solve(rhs);
         else s.degenerate = true;
     }

@@ -10,7 +10,9 @@ namespace fisheyetri {
 namespace detail {
 
 struct AlgebraicStats {
-    double conditioning = 0.0;  //!< lambda_min / lambda_max of the normal matrix
+    /** lambda_min / lambda_max of the normal matrix, or its lower bound det / trace^3 when that
+     * alone clears the tolerance (by 1e3, at least 1e-10; the eigenvalues are then not computed). */
+    double conditioning = 0.0;
     bool degenerate = true;     //!< parallel rays (conditioning not above the tolerance)
 };
 

@@ -23,17 +23,18 @@ constexpr double kPi = 3.14159265358979323846;
 /** Per-thread buffers of certificate 1: they grow to the largest n seen and are then reused, so
  * no allocation happens per point. */
 struct Workspace {
-    std::vector<Eigen::Vector3d> u, q, v;
-    std::vector<double> r, cosine, l, dist, A;
+    std::vector<Eigen::Vector3d> u, q, v, kkt;
+    std::vector<double> r, cosine, radius, l, A;
     void reserve(int n) {
         if (static_cast<int>(u.size()) >= n) return;
         u.resize(n);
         q.resize(n);
         v.resize(n);
+        kkt.resize(n);
         r.resize(n);
         cosine.resize(n);
+        radius.resize(n);
         l.resize(static_cast<size_t>(n) * n);
-        dist.resize(static_cast<size_t>(n) * n);
         A.resize(static_cast<size_t>(9) * n * n);
     }
 };
@@ -125,7 +126,7 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
         ws.u[i] = u;
         ws.r[i] = r;
         ws.cosine[i] = u.dot(w);
-        ws.q[i] = u.cross(w) / r;
+        ws.q[i] = u.cross(w) * (1.0 / r);  // only the multipliers use q: any rounding is sound
         F += 0.5 * (u - w).squaredNorm();
         cmin = std::min(cmin, ws.cosine[i]);
     }
@@ -160,37 +161,39 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
                 ws.l[static_cast<size_t>(i) * n + j] = ws.q[i].dot(v[j]) + v[i].dot(ws.q[j]) - Nv.dot(v[j]);
         }
     }
-    auto lij = [&](int i, int j) { return i < j ? ws.l[static_cast<size_t>(i) * n + j] : ws.l[static_cast<size_t>(j) * n + i]; };
-
     // KKT residual r_i = cos_i u_i - w_i - sum_{j != i} l_ij (d_ij x u_j), its round-off, and the
     // feasibility error e of u* (norms and coplanarity, zero in exact arithmetic).
     // Also the block-Gershgorin radii R_i = sum_{j != i} ||L_ij||_2 = sum_j |l_ij| |d_ij|.
+    // One pass over the pairs i < j: d_ji = -d_ij and d_ji x u_i = -(d_ij x u_i) bit for bit, so
+    // every r_i, R_i, e and eScale sums the same terms in the same order as a loop over j != i.
+    Eigen::Vector3d* kkt = ws.kkt.data();
+    double* radius = ws.radius.data();
+    for (int i = 0; i < n; ++i) {
+        kkt[i] = ws.cosine[i] * ws.u[i] - rays.bearings[i];
+        radius[i] = 0.0;
+    }
     double r2 = 0.0, coupling = 0.0, e = 0.0, eScale = 0.0, gershgorin = std::numeric_limits<double>::infinity();
     for (int i = 0; i < n; ++i) {
-        Eigen::Vector3d ri = ws.cosine[i] * ws.u[i] - rays.bearings[i];
-        double Ri = 0.0;
-        for (int j = 0; j < n; ++j) {
-            if (j == i) continue;
+        for (int j = i + 1; j < n; ++j) {
             const Eigen::Vector3d dij = rays.centers[j] - rays.centers[i];
-            const double l = lij(i, j);
+            const double l = ws.l[static_cast<size_t>(i) * n + j];
             const Eigen::Vector3d du = dij.cross(ws.u[j]);
-            ri -= l * du;
-            // |d_ij| = |d_ji| bit for bit (the components only change sign): once per pair.
-            double& dist = ws.dist[static_cast<size_t>(std::min(i, j)) * n + std::max(i, j)];
-            if (j > i) dist = dij.norm();
-            const double lr = std::abs(l) * dist;
-            Ri += lr;
-            if (j > i) {
-                // det[u_i, u_j, d_ij] = u_i.(u_j x d_ij) = -u_i.(d_ij x u_j), bit for bit.
-                e += l * -ws.u[i].dot(du);
-                eScale += lr;
-            }
+            kkt[i] -= l * du;
+            kkt[j] += l * dij.cross(ws.u[i]);  // - l (d_ji x u_i)
+            const double lr = std::abs(l) * dij.norm();
+            radius[i] += lr;
+            radius[j] += lr;
+            // det[u_i, u_j, d_ij] = u_i.(u_j x d_ij) = -u_i.(d_ij x u_j), bit for bit.
+            e += l * -ws.u[i].dot(du);
+            eScale += lr;
         }
         e += 0.5 * (ws.cosine[i] - 1.0) * (ws.u[i].squaredNorm() - 1.0);
         eScale += std::abs(ws.cosine[i] - 1.0);
-        r2 += ri.squaredNorm();
-        coupling = std::max(coupling, 1.0 + Ri);
-        gershgorin = std::min(gershgorin, ws.cosine[i] - Ri);
+    }
+    for (int i = 0; i < n; ++i) {
+        r2 += kkt[i].squaredNorm();
+        coupling = std::max(coupling, 1.0 + radius[i]);
+        gershgorin = std::min(gershgorin, ws.cosine[i] - radius[i]);
     }
     const double rnorm = std::sqrt(r2) + 16.0 * n * kEps * coupling;  // |r| plus its round-off
     const double eAbs = std::abs(e) + 8.0 * kEps * eScale;  // |e| plus its round-off

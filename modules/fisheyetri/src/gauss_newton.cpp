@@ -48,15 +48,16 @@ bool evaluate(const PointProblem& problem, const Eigen::Vector3d& x, Model* m, b
         f += 0.5 * (u - w).squaredNorm();
         g -= v * inv_r;
         if (!hessian) continue;
-        // r^2 H_i = a (I - u u^T) + u v^T + v u^T
-        const Eigen::Vector3d p = u * inv_r2, q = v * inv_r2;
+        // r^2 H_i = a (I - u u^T) + u v^T + v u^T = a I + u w^T + w u^T - 3 a u u^T, i.e.
+        // H_i = a/r^2 I + p w^T + z p^T with p = u / r^2 and z = w - 3 a u (symmetric).
+        const Eigen::Vector3d p = u * inv_r2, z = w - (3.0 * a) * u;
         const double ar = a * inv_r2;
-        h00 += ar - a * u(0) * p(0) + 2.0 * u(0) * q(0);
-        h11 += ar - a * u(1) * p(1) + 2.0 * u(1) * q(1);
-        h22 += ar - a * u(2) * p(2) + 2.0 * u(2) * q(2);
-        h01 += -a * u(0) * p(1) + u(0) * q(1) + q(0) * u(1);
-        h02 += -a * u(0) * p(2) + u(0) * q(2) + q(0) * u(2);
-        h12 += -a * u(1) * p(2) + u(1) * q(2) + q(1) * u(2);
+        h00 += ar + p(0) * (w(0) + z(0));
+        h11 += ar + p(1) * (w(1) + z(1));
+        h22 += ar + p(2) * (w(2) + z(2));
+        h01 += p(0) * w(1) + z(0) * p(1);
+        h02 += p(0) * w(2) + z(0) * p(2);
+        h12 += p(1) * w(2) + z(1) * p(2);
     }
     m->f = f;
     m->minCos = minCos;

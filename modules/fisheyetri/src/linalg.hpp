@@ -13,29 +13,31 @@ namespace fisheyetri {
 namespace detail {
 
 /** Cholesky factor of a symmetric 3x3 matrix A = R R^T (R lower), unrolled: Eigen's generic LLT
- * path costs several times more for 3x3. ok is false when a pivot is not positive. */
+ * path costs several times more for 3x3. The reciprocals of the pivots are kept, so that a
+ * factorization costs three divisions and a solve none. ok is false when a pivot is not
+ * positive (or its reciprocal not finite). */
 struct Chol3 {
-    double l00 = 0, l10 = 0, l20 = 0, l11 = 0, l21 = 0, l22 = 0;
+    double l10 = 0, l20 = 0, l21 = 0, i00 = 0, i11 = 0, i22 = 0;  //!< below the diagonal; 1 / pivots
     bool ok = false;
     explicit Chol3(const Eigen::Matrix3d& A) {
         const double a00 = A(0, 0);
         if (!(a00 > 0.0)) return;
-        l00 = std::sqrt(a00);
-        l10 = A(1, 0) / l00;
-        l20 = A(2, 0) / l00;
+        i00 = 1.0 / std::sqrt(a00);
+        l10 = A(1, 0) * i00;
+        l20 = A(2, 0) * i00;
         const double d1 = A(1, 1) - l10 * l10;
         if (!(d1 > 0.0)) return;
-        l11 = std::sqrt(d1);
-        l21 = (A(2, 1) - l20 * l10) / l11;
+        i11 = 1.0 / std::sqrt(d1);
+        l21 = (A(2, 1) - l20 * l10) * i11;
         const double d2 = A(2, 2) - l20 * l20 - l21 * l21;
         if (!(d2 > 0.0)) return;
-        l22 = std::sqrt(d2);
-        ok = true;
+        i22 = 1.0 / std::sqrt(d2);
+        ok = std::isfinite(i00) && std::isfinite(i11) && std::isfinite(i22);
     }
     /** A^{-1} b (valid when ok). */
     Eigen::Vector3d solve(const Eigen::Vector3d& b) const {
-        const double y0 = b(0) / l00, y1 = (b(1) - l10 * y0) / l11, y2 = (b(2) - l20 * y0 - l21 * y1) / l22;
-        const double x2 = y2 / l22, x1 = (y1 - l21 * x2) / l11, x0 = (y0 - l10 * x1 - l20 * x2) / l00;
+        const double y0 = b(0) * i00, y1 = (b(1) - l10 * y0) * i11, y2 = (b(2) - l20 * y0 - l21 * y1) * i22;
+        const double x2 = y2 * i22, x1 = (y1 - l21 * x2) * i11, x0 = (y0 - l10 * x1 - l20 * x2) * i00;
         return Eigen::Vector3d(x0, x1, x2);
     }
 };
