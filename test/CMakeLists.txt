@@ -10,6 +10,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_certificate.cpp
   test_calibration_io.cpp
   test_rays.cpp
+  test_algebraic.cpp
   test_params.cpp
   test_triangulate_rays.cpp
   test_synthetic.cpp

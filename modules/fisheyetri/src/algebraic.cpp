@@ -5,8 +5,9 @@
 #include <algorithm>
 #include <limits>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+
+#include "linalg.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -25,9 +26,9 @@ Estimate solveAlgebraic(const PointProblem& problem, double degenerateTol, Algeb
     // The conditioning test, then the point from a Cholesky solve of the normal equations (backward
     // stable for any conditioning that passes the test). A is a sum of projectors, positive
     // semidefinite with eigenvalues l0 <= l1 <= l2 and l2 <= tr A, so l0 / l2 >= det A / l2^3 >=
-    // det A / (tr A)^3: when that trig-free lower bound clears max(1e3 tol, 1e-10), the
-    // conditioning passes whatever the closed-form eigenvalues' round-off (~eps l2, far below
-    // the margin), and the eigenvalues are not computed. Otherwise they decide, as before.
+    // det A / (tr A)^3. When that trig-free lower bound clears max(1e3 tol, 1e-10) (far above
+    // the round-off of det, ~1e-15 (tr A)^3), the exact conditioning is above the tolerance and
+    // the closed-form eigenvalues are not computed; otherwise they decide, as before.
     AlgebraicStats s;
     const double tr = A.trace();
     const double det = A(0, 0) * (A(1, 1) * A(2, 2) - A(1, 2) * A(2, 1)) -
@@ -46,9 +47,11 @@ Estimate solveAlgebraic(const PointProblem& problem, double degenerateTol, Algeb
     }
     Eigen::Vector3d x = Eigen::Vector3d::Zero();
     if (!s.degenerate) {
-        const Eigen::LLT<Eigen::Matrix3d> llt(A);  // bit for bit the start the local solvers had
-        if (llt.info() == Eigen::Success) x = llt.solve(rhs);
-        else s.degenerate = true;
+        // Eigen's LLT solve bit for bit (the start the local solvers always had), unrolled.
+        if (!lltSolve3(A, rhs, &x)) {
+            x.setZero();
+            s.degenerate = true;
+        }
     }
     if (stats) *stats = s;
     Estimate e;

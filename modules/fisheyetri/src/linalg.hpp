@@ -42,6 +42,25 @@ struct Chol3 {
     }
 };
 
+/** A^{-1} b for a symmetric positive definite 3x3 A through its Cholesky factor, in Eigen 3.4's
+ * LLT<Matrix3d> order of operations (bit for bit its solve(), test_algebraic.cpp checks it),
+ * without its L1 norm and generic loops. False when a pivot is not positive. */
+inline bool lltSolve3(const Eigen::Matrix3d& A, const Eigen::Vector3d& b, Eigen::Vector3d* x) {
+    const double a00 = A(0, 0);
+    if (!(a00 > 0.0)) return false;
+    const double l00 = std::sqrt(a00), l10 = A(1, 0) / l00, l20 = A(2, 0) / l00;
+    const double d1 = A(1, 1) - l10 * l10;
+    if (!(d1 > 0.0)) return false;
+    const double l11 = std::sqrt(d1), l21 = (A(2, 1) - l20 * l10) / l11;
+    const double d2 = A(2, 2) - (l20 * l20 + l21 * l21);
+    if (!(d2 > 0.0)) return false;
+    const double l22 = std::sqrt(d2);
+    const double y0 = b(0) / l00, y1 = (b(1) - l10 * y0) / l11, y2 = (b(2) - (l20 * y0 + l21 * y1)) / l22;
+    const double x2 = y2 / l22, x1 = (y1 - l21 * x2) / l11, x0 = (y0 - (l10 * x1 + l20 * x2)) / l00;
+    *x = Eigen::Vector3d(x0, x1, x2);
+    return true;
+}
+
 /** In-place Cholesky A = R R^T of the m x m row-major symmetric matrix (lower triangle used; the
  * factor overwrites it). Returns false when a pivot is not positive, i.e. A is not (numerically)
  * positive definite. */
