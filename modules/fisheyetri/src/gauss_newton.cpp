@@ -67,6 +67,25 @@ bool evaluate(const PointProblem& problem, const Eigen::Vector3d& x, Model* m, b
     return true;
 }
 
+/** The Newton step -H^{-1} g by the adjugate, or false when H is not positive definite by its
+ * leading minors (Sylvester). One division and no square root: the Cholesky factor's chain of
+ * three square roots and divisions dominated an iteration. Its rounding only shapes the step:
+ * a step that is not a descent direction falls back to Gauss-Newton, every iterate passes the
+ * line search, and the certificate is computed at the final point on its own. */
+bool newtonStep(const Eigen::Matrix3d& H, const Eigen::Vector3d& g, Eigen::Vector3d* s) {
+    const double h00 = H(0, 0), h01 = H(0, 1), h02 = H(0, 2), h11 = H(1, 1), h12 = H(1, 2), h22 = H(2, 2);
+    const double c22 = h00 * h11 - h01 * h01;
+    if (!(h00 > 0.0) || !(c22 > 0.0)) return false;
+    const double c00 = h11 * h22 - h12 * h12, c01 = h02 * h12 - h01 * h22, c02 = h01 * h12 - h02 * h11;
+    const double det = h00 * c00 + h01 * c01 + h02 * c02;
+    if (!(det > 0.0)) return false;
+    const double c11 = h00 * h22 - h02 * h02, c12 = h01 * h02 - h00 * h12;
+    const double inv = -1.0 / det;
+    *s = Eigen::Vector3d((c00 * g(0) + c01 * g(1) + c02 * g(2)) * inv, (c01 * g(0) + c11 * g(1) + c12 * g(2)) * inv,
+                         (c02 * g(0) + c12 * g(1) + c22 * g(2)) * inv);
+    return true;
+}
+
 /** The Gauss-Newton matrix n J^T J = sum_i P_i / r_i^2 of the residuals u_i - w_i at x. */
 Eigen::Matrix3d gaussNewtonMatrix(const Rays& rays, const Eigen::Vector3d& x) {
     Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
@@ -132,12 +151,8 @@ Estimate solveGaussNewton(const PointProblem& problem, const Eigen::Vector3d& x0
     for (; it < o.maxIterations; ++it) {
         const double scale = 1.0 + x.norm();
         Eigen::Vector3d s;
-        const Chol3 chol(m.H);
-        bool newton = chol.ok;
-        if (newton) {
-            s = -chol.solve(m.g);
-            newton = s.allFinite() && m.g.dot(s) < 0.0;
-        }
+        bool newton = newtonStep(m.H, m.g, &s);
+        if (newton) newton = s.allFinite() && m.g.dot(s) < 0.0;
         if (!newton) {
             // Gauss-Newton with a Levenberg-Marquardt damping of 1e-10 of the trace.
             Eigen::Matrix3d A = gaussNewtonMatrix(rays, x);
