@@ -48,21 +48,42 @@ bool evaluate(const PointProblem& problem, const Eigen::Vector3d& x, Model* m, b
         f += 0.5 * (u - w).squaredNorm();
         g -= v * inv_r;
         if (!hessian) continue;
-        // r^2 H_i = a (I - u u^T) + u v^T + v u^T
-        const Eigen::Vector3d p = u * inv_r2, q = v * inv_r2;
+        // r^2 H_i = a (I - u u^T) + u v^T + v u^T = a I + u w^T + w u^T - 3 a u u^T, i.e.
+        // H_i = a/r^2 I + p w^T + z p^T with p = u / r^2 and z = w - 3 a u (symmetric).
+        const Eigen::Vector3d p = u * inv_r2, z = w - (3.0 * a) * u;
         const double ar = a * inv_r2;
-        h00 += ar - a * u(0) * p(0) + 2.0 * u(0) * q(0);
-        h11 += ar - a * u(1) * p(1) + 2.0 * u(1) * q(1);
-        h22 += ar - a * u(2) * p(2) + 2.0 * u(2) * q(2);
-        h01 += -a * u(0) * p(1) + u(0) * q(1) + q(0) * u(1);
-        h02 += -a * u(0) * p(2) + u(0) * q(2) + q(0) * u(2);
-        h12 += -a * u(1) * p(2) + u(1) * q(2) + q(1) * u(2);
+        h00 += ar + p(0) * (w(0) + z(0));
+        h11 += ar + p(1) * (w(1) + z(1));
+        h22 += ar + p(2) * (w(2) + z(2));
+        h01 += p(0) * w(1) + z(0) * p(1);
+        h02 += p(0) * w(2) + z(0) * p(2);
+        h12 += p(1) * w(2) + z(1) * p(2);
     }
     m->f = f;
     m->minCos = minCos;
     m->g = g;
     if (hessian) m->H << h00, h01, h02, h01, h11, h12, h02, h12, h22;
     else m->H.setZero();
+    return true;
+}
+
+/** The Newton step -H^{-1} g by the adjugate, or false when H is not positive definite by its
+ * leading minors (Sylvester). One division and no square root: the Cholesky factor's chain of
+ * three square roots and divisions was an iteration's longest dependency chain (about 0.1 us
+ * per point at n = 4 over the usual three steps). Its rounding only shapes the step:
+ * a step that is not a descent direction falls back to Gauss-Newton, every iterate passes the
+ * line search, and the certificate is computed at the final point on its own. */
+bool newtonStep(const Eigen::Matrix3d& H, const Eigen::Vector3d& g, Eigen::Vector3d* s) {
+    const double h00 = H(0, 0), h01 = H(0, 1), h02 = H(0, 2), h11 = H(1, 1), h12 = H(1, 2), h22 = H(2, 2);
+    const double c22 = h00 * h11 - h01 * h01;
+    if (!(h00 > 0.0) || !(c22 > 0.0)) return false;
+    const double c00 = h11 * h22 - h12 * h12, c01 = h02 * h12 - h01 * h22, c02 = h01 * h12 - h02 * h11;
+    const double det = h00 * c00 + h01 * c01 + h02 * c02;
+    if (!(det > 0.0)) return false;
+    const double c11 = h00 * h22 - h02 * h02, c12 = h01 * h02 - h00 * h12;
+    const double inv = -1.0 / det;
+    *s = Eigen::Vector3d((c00 * g(0) + c01 * g(1) + c02 * g(2)) * inv, (c01 * g(0) + c11 * g(1) + c12 * g(2)) * inv,
+                         (c02 * g(0) + c12 * g(1) + c22 * g(2)) * inv);
     return true;
 }
 
@@ -131,12 +152,8 @@ Estimate solveGaussNewton(const PointProblem& problem, const Eigen::Vector3d& x0
     for (; it < o.maxIterations; ++it) {
         const double scale = 1.0 + x.norm();
         Eigen::Vector3d s;
-        const Chol3 chol(m.H);
-        bool newton = chol.ok;
-        if (newton) {
-            s = -chol.solve(m.g);
-            newton = s.allFinite() && m.g.dot(s) < 0.0;
-        }
+        bool newton = newtonStep(m.H, m.g, &s);
+        if (newton) newton = s.allFinite() && m.g.dot(s) < 0.0;
         if (!newton) {
             // Gauss-Newton with a Levenberg-Marquardt damping of 1e-10 of the trace.
             Eigen::Matrix3d A = gaussNewtonMatrix(rays, x);
