@@ -331,9 +331,12 @@ def _cameras_text(path: str) -> Tuple[str, np.ndarray]:
     for no, s in _data_lines(text):
         tok = s.split()
         try:
-            ids.append(int(tok[0]))
+            v = int(tok[0])
         except ValueError:
             raise InputError(f"{path}:{no}: CAMERA_ID {tok[0][:40]!r} is not an integer") from None
+        if not 0 <= v <= 2**32 - 1:  # the fuzzer's 130-digit id overflowed int64 before
+            raise InputError(f"{path}:{no}: CAMERA_ID {tok[0][:40]!r} is not an integer in [0, {2**32 - 1}]")
+        ids.append(v)
     return text, np.array(ids, dtype=np.int64)
 
 

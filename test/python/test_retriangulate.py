@@ -404,13 +404,21 @@ def _corrupt(kind, text_dir, bin_dir, d):
         cl = (d / "cameras.txt").read_text().splitlines()
         (d / "cameras.txt").write_text("\n".join(s for s in cl if s.startswith("#")) + "\n")
         return "which " + str(d / "cameras.txt") + " does not hold"
+    if kind == "camera id past int64":  # found by the py_colmap_model fuzz target: an OverflowError before
+        cl = (d / "cameras.txt").read_text().splitlines()
+        k = next(i for i, s in enumerate(cl) if s and not s.startswith("#"))
+        t = cl[k].split()
+        t[0] = "6" * 130
+        cl[k] = " ".join(t)
+        (d / "cameras.txt").write_text("\n".join(cl) + "\n")
+        return "CAMERA_ID '" + "6" * 40 + "' is not an integer in [0, 4294967295]"
     raise AssertionError(kind)
 
 
 BAD_MODELS = ["missing file", "not a folder", "a folder in place of a file", "garbage bytes in images.txt", "binary truncated points3D", "binary truncated images", "binary huge count",
               "binary unknown camera model", "track names an unknown image", "track and image disagree",
               "duplicate point id", "non-numeric field", "colour out of range", "odd track", "image names an unknown camera",
-              "images but no camera"]
+              "images but no camera", "camera id past int64"]
 
 
 @pytest.mark.parametrize("kind", BAD_MODELS)
