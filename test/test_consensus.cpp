@@ -629,3 +629,252 @@ TEST(Consensus, AViewOutsideTheValidRegionIsAnOutlierNotThePointsEnd) {
     EXPECT_EQ(ft::STATUS_OUTSIDE_VALID_REGION, off.status);
     EXPECT_EQ(off.inliers, std::vector<bool>(5, false));
 }
+
+// ---- The inlier rule INLIERS_AT_POINT (TriangulationParams::inlierRule) ----
+
+namespace {
+
+ft::TriangulationParams atPoint() {
+    ft::TriangulationParams p = robust();
+    p.inlierRule = ft::INLIERS_AT_POINT;
+    return p;
+}
+
+// The rows of m where keep is true.
+cv::Mat rowsWhere(const cv::Mat& m, const std::vector<bool>& keep) {
+    cv::Mat out;
+    for (int i = 0; i < m.rows; ++i)
+        if (keep[i]) out.push_back(m.row(i));
+    return out;
+}
+
+// r's point and figures are, bit for bit, those of the solve without outlier handling on r's
+// inlier rows (the certified solve on the set, every method setting otherwise alike).
+void expectSolveOnInliers(const cv::Mat& centers, const cv::Mat& bearings, const ft::TriangulationResult& r,
+                          const std::string& what) {
+    ft::TriangulationParams off;
+    const ft::TriangulationResult s =
+        ft::triangulateRays(rowsWhere(centers, r.inliers), rowsWhere(bearings, r.inliers), off);
+    EXPECT_EQ(s.status, r.status) << what;
+    EXPECT_EQ(s.exact, r.exact) << what;
+    EXPECT_EQ(s.certifiedBy, r.certifiedBy) << what;
+    EXPECT_EQ(s.iterations, r.iterations) << what;
+    for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(s.point[q], r.point[q])) << what;
+    EXPECT_TRUE(sameBits(s.cost, r.cost)) << what;
+    EXPECT_TRUE(sameBits(s.residual, r.residual)) << what;
+    EXPECT_TRUE(sameBits(s.bound, r.bound)) << what;
+    for (int i = 0, j = 0; i < static_cast<int>(r.inliers.size()); ++i)
+        if (r.inliers[i]) EXPECT_TRUE(sameBits(s.angularErrors[j++], r.angularErrors[i])) << what << ", view " << i;
+}
+
+}  // namespace
+
+// The default rule is the maximum consensus: inlierRule's default is INLIERS_MAX_CONSENSUS, setting
+// it explicitly changes no bit, and the point is, bit for bit, the solve without outlier handling
+// on the consensus rows (what the default computed before the rule existed).
+TEST(Consensus, DefaultInlierRuleIsTheMaximumConsensusBitForBit) {
+    EXPECT_EQ(ft::TriangulationParams().inlierRule, ft::INLIERS_MAX_CONSENSUS);
+    ft::TriangulationParams explicitRule = robust();
+    explicitRule.inlierRule = ft::INLIERS_MAX_CONSENSUS;
+    int tracks = 0;
+    for (int n : {4, 5, 8, 12})
+        for (int k = 1; k <= n - 3 && k <= 4; ++k)
+            for (int index = 0; index < 4; ++index) {
+                Track t;
+                if (!makeTrack(n, k, index, &t)) continue;
+                const std::string what = "n = " + std::to_string(n) + ", k = " + std::to_string(k) + ", index " +
+                                         std::to_string(index);
+                const ft::TriangulationResult a = ft::triangulateRays(t.centers, t.bearings, robust());
+                const ft::TriangulationResult b = ft::triangulateRays(t.centers, t.bearings, explicitRule);
+                EXPECT_EQ(a.inliers, b.inliers) << what;
+                EXPECT_EQ(a.consensusProven, b.consensusProven) << what;
+                for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(a.point[q], b.point[q])) << what;
+                ASSERT_EQ(a.angularErrors.size(), b.angularErrors.size()) << what;
+                for (size_t i = 0; i < a.angularErrors.size(); ++i)
+                    EXPECT_TRUE(sameBits(a.angularErrors[i], b.angularErrors[i])) << what;
+                if (a.status == ft::STATUS_NO_CONSENSUS) continue;
+                expectSolveOnInliers(t.centers, t.bearings, a, what);
+                ++tracks;
+            }
+    EXPECT_GE(tracks, 40);
+}
+
+// INLIERS_AT_POINT on the outlier protocol (n = 4..12, k = 1..n-3): the result is a fixed
+// point, every inlier within tau at the returned point and every other view beyond it; the point
+// is the certified solve on the inliers, bit for bit; consensusProven only with |S| views, S being
+// the maximum consensus of the default rule; it finds the true inlier set at least as often as
+// the maximum consensus does.
+TEST(Consensus, AtPointInliersAreExactlyTheViewsWithinTauAtThePoint) {
+    const int perCell = 4;
+    int tracks = 0, fixedPoints = 0, truthAtPoint = 0, truthMax = 0, dropped = 0;
+    for (int n = 4; n <= 12; ++n)
+        for (int k = 1; k <= n - 3; ++k)
+            for (int index = 0; index < perCell; ++index) {
+                Track t;
+                if (!makeTrack(n, k, index, &t)) continue;
+                const std::string what = "n = " + std::to_string(n) + ", k = " + std::to_string(k) + ", index " +
+                                         std::to_string(index);
+                const ft::TriangulationResult m = ft::triangulateRays(t.centers, t.bearings, robust());
+                const ft::TriangulationResult r = ft::triangulateRays(t.centers, t.bearings, atPoint());
+                ASSERT_EQ(static_cast<int>(r.inliers.size()), n) << what;
+                if (m.status == ft::STATUS_NO_CONSENSUS) {
+                    EXPECT_EQ(r.status, ft::STATUS_NO_CONSENSUS) << what;
+                    continue;
+                }
+                ++tracks;
+                ASSERT_EQ(static_cast<int>(r.angularErrors.size()), n) << what;
+                bool fixed = true;
+                for (int i = 0; i < n; ++i) {
+                    const bool within = r.angularErrors[i] <= kTau;
+                    if (within != r.inliers[i]) {
+                        fixed = false;
+                        ADD_FAILURE() << what << ", view " << i << ": inlier " << r.inliers[i] << ", theta "
+                                      << r.angularErrors[i] / kDeg << " deg";
+                    }
+                }
+                fixedPoints += fixed;
+                expectSolveOnInliers(t.centers, t.bearings, r, what);
+                const int mCount = static_cast<int>(std::count(m.inliers.begin(), m.inliers.end(), true));
+                const int rCount = static_cast<int>(std::count(r.inliers.begin(), r.inliers.end(), true));
+                if (rCount != mCount) EXPECT_FALSE(r.consensusProven) << what;
+                else EXPECT_EQ(r.consensusProven, m.consensusProven) << what;
+                dropped += rCount < mCount;
+                std::vector<bool> truth(n);
+                for (int i = 0; i < n; ++i) truth[i] = !t.isOutlier[i];
+                truthAtPoint += r.inliers == truth;
+                truthMax += m.inliers == truth;
+            }
+    std::printf("[ consensus ] at point: %d tracks, %d fixed points, %d with views of S dropped; true inlier set: "
+                "%d at point, %d maximum consensus\n",
+                tracks, fixedPoints, dropped, truthAtPoint, truthMax);
+    ASSERT_GE(tracks, 150);
+    EXPECT_EQ(fixedPoints, tracks);
+    EXPECT_GE(truthAtPoint, truthMax);
+}
+
+// An outlier whose cone meets the inliers' within tau but that is off by more than tau at the
+// inliers' optimum: four exact rays at X = (0, 0, 10) and a fifth ray aimed 0.5 m beside X
+// (2.7 degrees at X; the point X + (0, 0.3, 0) has all five within 2 degrees). The maximum
+// consensus holds all five views (proven: there is no larger set) and its point is pulled
+// towards the outlier; INLIERS_AT_POINT drops it, returns the four inliers' optimum (X), and its
+// consensusProven is false (the set is smaller than the maximum consensus).
+TEST(Consensus, AtPointDropsAnOutlierWhoseConeMeetsTheInliersButMissesTheirOptimum) {
+    const cv::Vec3d X(0.0, 0.0, 10.0);
+    cv::Mat centers = (cv::Mat_<double>(5, 3) << -2, 0, 0, -1, 0.5, 0, 1, -0.5, 0, 2, 0, 0, 3, 0, 0);
+    cv::Mat bearings(5, 3, CV_64F);
+    for (int i = 0; i < 5; ++i) {
+        const cv::Vec3d aim = i == 4 ? X + cv::Vec3d(0.0, 0.5, 0.0) : X;
+        const cv::Vec3d w = aim - cv::Vec3d(centers.ptr<double>(i));
+        for (int q = 0; q < 3; ++q) bearings.at<double>(i, q) = w[q];
+    }
+    const cv::Vec3d outlierRay = X + cv::Vec3d(0.0, 0.5, 0.0) - cv::Vec3d(3, 0, 0);
+    const cv::Vec3d toX = X - cv::Vec3d(3, 0, 0);
+    ASSERT_GT(std::acos(outlierRay.dot(toX) / cv::norm(outlierRay) / cv::norm(toX)), kTau);
+
+    const ft::TriangulationResult m = ft::triangulateRays(centers, bearings, robust());
+    EXPECT_EQ(m.status, ft::STATUS_OK) << ft::statusToString(m.status);
+    EXPECT_EQ(m.inliers, std::vector<bool>(5, true));
+    EXPECT_TRUE(m.consensusProven);
+    EXPECT_GT(m.angularErrors[4], kTau);  // the outlier is beyond tau at the five views' optimum
+    EXPECT_GT(cv::norm(m.point - X), 0.01);
+
+    const ft::TriangulationResult r = ft::triangulateRays(centers, bearings, atPoint());
+    EXPECT_EQ(r.status, ft::STATUS_OK) << ft::statusToString(r.status);
+    EXPECT_EQ(r.inliers, (std::vector<bool>{true, true, true, true, false}));
+    EXPECT_FALSE(r.consensusProven);
+    EXPECT_TRUE(r.exact);
+    EXPECT_LT(cv::norm(r.point - X), 1e-6);
+    EXPECT_GT(r.angularErrors[4], kTau);
+    for (int i = 0; i < 4; ++i) EXPECT_LE(r.angularErrors[i], 1e-6) << i;
+    expectSolveOnInliers(centers, bearings, r, "constructed track");
+}
+
+// No outliers and a generous threshold: INLIERS_AT_POINT gives METHOD_AUTO's result bit for bit
+// (every view is within tau at the all-view optimum, so the set is stable at once).
+TEST(Consensus, AtPointWithoutOutliersGivesTheAutoResultBitForBit) {
+    ft::TriangulationParams p = atPoint();
+    p.maxAngularError = 10.0 * kDeg;
+    int tracks = 0;
+    for (int n : {2, 3, 4, 8, 12}) {
+        for (int index = 0; index < 20; ++index) {
+            Track t;
+            if (!makeTrack(n, 0, index, &t)) continue;
+            const ft::TriangulationResult a = ft::triangulateRays(t.centers, t.bearings);
+            const ft::TriangulationResult b = ft::triangulateRays(t.centers, t.bearings, p);
+            const std::string what = "n = " + std::to_string(n) + ", index " + std::to_string(index);
+            EXPECT_EQ(a.status, b.status) << what;
+            EXPECT_EQ(a.exact, b.exact) << what;
+            EXPECT_EQ(a.certifiedBy, b.certifiedBy) << what;
+            EXPECT_EQ(a.iterations, b.iterations) << what;
+            for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(a.point[q], b.point[q])) << what;
+            EXPECT_TRUE(sameBits(a.cost, b.cost)) << what;
+            EXPECT_TRUE(sameBits(a.residual, b.residual)) << what;
+            EXPECT_TRUE(sameBits(a.bound, b.bound)) << what;
+            EXPECT_TRUE(sameBits(a.gap, b.gap)) << what;
+            ASSERT_EQ(a.angularErrors.size(), b.angularErrors.size());
+            for (size_t i = 0; i < a.angularErrors.size(); ++i) EXPECT_TRUE(sameBits(a.angularErrors[i], b.angularErrors[i]));
+            EXPECT_EQ(a.inliers, b.inliers) << what;
+            EXPECT_TRUE(b.consensusProven) << what;
+            ++tracks;
+        }
+    }
+    EXPECT_GE(tracks, 90);
+}
+
+// A view whose pixel does not lift stays an outlier under INLIERS_AT_POINT (it has no ray, so no
+// angle to test), and the result is bit for bit that of the lifted views alone; the same through
+// triangulatePoints and triangulateObservations.
+TEST(Consensus, AtPointKeepsAViewOutsideTheValidRegionAnOutlier) {
+    const cv::Matx33d K(300, 0, 600, 0, 300, 400, 0, 0, 1);
+    std::vector<ft::Camera> cameras;
+    for (int i = 0; i < 5; ++i)
+        cameras.emplace_back(K, cv::noArray(), 1.5, cv::Vec3d(0, 0, 0), cv::Vec3d(-i, 0.2 * i, 0));
+    const cv::Vec3d X(2.0, 0.5, 5.0);
+    std::vector<cv::Vec2d> uv(5);
+    for (int i = 0; i < 5; ++i) {
+        ASSERT_EQ(ft::LIFT_OK, cameras[i].projectCam(cameras[i].R_cam_from_world * X + cameras[i].t_cam_from_world, uv[i]));
+        uv[i] += cv::Vec2d(0.3 * (i % 2) - 0.1, 0.2 - 0.1 * i);
+    }
+    uv[2] = cv::Vec2d(600 + 300 * 2.0, 400);  // outside the valid region (xi = 1.5)
+    uv[4] += cv::Vec2d(150.0, 0.0);           // and a plain outlier
+    const ft::TriangulationParams params = atPoint();
+    const ft::TriangulationResult r = ft::triangulate(cameras, uv, params);
+    EXPECT_EQ(ft::STATUS_OK, r.status) << ft::statusToString(r.status);
+    EXPECT_EQ(r.inliers, (std::vector<bool>{true, true, false, true, false}));
+    EXPECT_EQ(ft::LIFT_OUTSIDE_MODEL, r.viewStatus[2]);
+    EXPECT_TRUE(std::isnan(r.angularErrors[2]));
+    EXPECT_GT(r.angularErrors[4], kTau);
+
+    std::vector<ft::Camera> four{cameras[0], cameras[1], cameras[3], cameras[4]};
+    std::vector<cv::Vec2d> fourPixels{uv[0], uv[1], uv[3], uv[4]};
+    const ft::TriangulationResult ref = ft::triangulate(four, fourPixels, params);
+    EXPECT_EQ(ref.inliers, (std::vector<bool>{true, true, true, false}));
+    EXPECT_EQ(ref.consensusProven, r.consensusProven);
+    for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(ref.point[q], r.point[q]));
+
+    cv::Mat dense(1, 10, CV_64F);
+    for (int i = 0; i < 5; ++i) dense.at<double>(0, 2 * i) = uv[i][0], dense.at<double>(0, 2 * i + 1) = uv[i][1];
+    const auto batch = ft::triangulatePoints(cameras, dense, params);
+    EXPECT_EQ(r.inliers, batch[0].inliers);
+    for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(r.point[q], batch[0].point[q]));
+    const ft::ObservationBatch obs = ft::triangulateObservations(cameras, {7, 7, 7, 7, 7}, {0, 1, 2, 3, 4}, uv, params);
+    EXPECT_EQ(3, obs.numInliers[0]);
+    EXPECT_FALSE(obs.inliers[2]);
+    EXPECT_FALSE(obs.inliers[4]);
+    for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(r.point[q], obs.points[0][q]));
+}
+
+// inlierRule outside {INLIERS_MAX_CONSENSUS, INLIERS_AT_POINT} is a cv::Exception naming the
+// field, from check() and from every entry point, also with outlier handling off.
+TEST(Consensus, UnknownInlierRuleThrows) {
+    cv::Mat centers = (cv::Mat_<double>(2, 3) << 0, 0, 0, 1, 0, 0);
+    cv::Mat bearings = (cv::Mat_<double>(2, 3) << 0, 0, 1, -0.01, 0, 1);
+    for (int bad : {-1, 2, 99}) {
+        ft::TriangulationParams p = robust();
+        p.inlierRule = bad;
+        expectThrowMentioning([&] { p.check(); }, "inlierRule " + std::to_string(bad) + " is not available");
+        expectThrowMentioning([&] { ft::triangulateRays(centers, bearings, p); }, "inlierRule");
+        p.maxAngularError = 0.0;
+        expectThrowMentioning([&] { ft::triangulateRays(centers, bearings, p); }, "INLIERS_AT_POINT");
+    }
+}

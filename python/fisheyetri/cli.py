@@ -6,9 +6,10 @@
     fisheyetri triangulate --cameras rig.yaml --observations obs.csv --out points.ply
         [--format ply|csv|colmap] [--csv per_point.csv] [--method auto|sdp|local|algebraic]
         [--threads N] [--camera-format auto|omnidir|kalibr|basalt|colmap|camodocal] [--progress|--no-progress] [--quiet]
-        [--max-angular-error DEG] [--min-triangulation-angle DEG]
+        [--max-angular-error DEG] [--inlier-rule max-consensus|at-point] [--min-triangulation-angle DEG]
     fisheyetri cameras rig.yaml [--camera-format ...]
     fisheyetri retriangulate --colmap-model DIR --out DIR2 [--max-angular-error DEG] (default 2)
+        [--inlier-rule max-consensus|at-point]
         [--min-triangulation-angle DEG] [--method ...] [--threads N] [--progress|--no-progress] [--quiet]
 
 ``--cameras``: a cv::omnidir FileStorage calibration (.xml/.yml/.yaml/.json with camera_matrix,
@@ -51,6 +52,8 @@ PROG = "fisheyetri"
 CAMERA_FORMATS = ("auto", "omnidir", "kalibr", "basalt", "colmap", "camodocal")
 OUTPUT_FORMATS = ("ply", "csv", "colmap")
 METHODS = ("auto", "sdp", "local", "algebraic")
+# --inlier-rule name -> TriangulationParams.inlierRule.
+INLIER_RULES = {"max-consensus": ft.INLIERS_MAX_CONSENSUS, "at-point": ft.INLIERS_AT_POINT}
 
 
 # ------------------------------------------------------------------------------------ cameras
@@ -237,6 +240,7 @@ def cmd_triangulate(args: argparse.Namespace) -> int:
     settings = {
         "maxAngularError": math.radians(args.max_angular_error),
         "minTriangulationAngle": math.radians(args.min_triangulation_angle),
+        "inlierRule": INLIER_RULES[args.inlier_rule],
     }
     try:
         ft.TriangulationParams(method=method, **settings).check()
@@ -341,6 +345,7 @@ def cmd_retriangulate(args: argparse.Namespace) -> int:
     settings = {
         "maxAngularError": math.radians(args.max_angular_error),
         "minTriangulationAngle": math.radians(args.min_triangulation_angle),
+        "inlierRule": INLIER_RULES[args.inlier_rule],
     }
     try:
         ft.TriangulationParams(method=method, **settings).check()
@@ -369,6 +374,7 @@ def cmd_retriangulate(args: argparse.Namespace) -> int:
     try:
         result = retriangulate.retriangulate_model(
             model, method, args.max_angular_error, args.min_triangulation_angle,
+            inlier_rule=INLIER_RULES[args.inlier_rule],
             progress=(lambda done, total: bar.update(done - bar.n)) if bar is not None else None,
         )
     except ft.error as e:
@@ -442,6 +448,9 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--max-angular-error", type=float, default=0.0, metavar="DEG",
                    help="outlier views: keep the largest set of views that a point sees within DEG degrees "
                         "(maximum consensus); 0 = off (default)")
+    t.add_argument("--inlier-rule", choices=list(INLIER_RULES), default="max-consensus",
+                   help="with --max-angular-error: max-consensus (default: the largest set of views a point sees "
+                        "within DEG) or at-point (the views within DEG of the returned point, as COLMAP tests them)")
     t.add_argument("--min-triangulation-angle", type=float, default=0.0, metavar="DEG",
                    help="flag points whose inlier rays meet at less than DEG degrees as LOW_PARALLAX (default 0)")
     g = t.add_mutually_exclusive_group()
@@ -464,6 +473,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--max-angular-error", type=float, default=2.0, metavar="DEG",
                    help="inlier threshold: keep the largest set of observations within DEG degrees (maximum "
                         "consensus; default 2, COLMAP's); 0 = keep every observation")
+    r.add_argument("--inlier-rule", choices=list(INLIER_RULES), default="max-consensus",
+                   help="max-consensus (default: the largest set of observations a point sees within DEG) or "
+                        "at-point (the observations within DEG of the returned point, as COLMAP tests them)")
     r.add_argument("--min-triangulation-angle", type=float, default=0.0, metavar="DEG",
                    help="drop points whose inlier rays meet at less than DEG degrees (LOW_PARALLAX; default 0)")
     r.add_argument("--method", choices=METHODS, default="auto",

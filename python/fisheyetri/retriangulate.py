@@ -95,8 +95,11 @@ def retriangulate_model(
     max_angular_error_deg: float = 2.0,
     min_triangulation_angle_deg: float = 0.0,
     progress: Optional[Callable[[int, int], None]] = None,
+    inlier_rule: int = ft.INLIERS_MAX_CONSENSUS,
 ) -> RetriangulationResult:
-    """Re-triangulates every track of the model (threads: ft.getNumThreads()); see the module doc."""
+    """Re-triangulates every track of the model (threads: ft.getNumThreads()); see the module doc.
+    `inlier_rule`: TriangulationParams.inlierRule (ft.INLIERS_MAX_CONSENSUS, the default, or
+    ft.INLIERS_AT_POINT: the observations within the threshold of the returned point)."""
     cameras = cameras_for_images(model)
     P, M = model.num_points, len(model.track_image)
     point_of = model.track_point_index()
@@ -120,7 +123,7 @@ def retriangulate_model(
         batch = ft.triangulateObservations(
             cameras, point_of[rows], image_of[rows].astype(np.int32), np.ascontiguousarray(uv[rows]), progress,
             method=method, maxAngularError=math.radians(max_angular_error_deg),
-            minTriangulationAngle=math.radians(min_triangulation_angle_deg),
+            minTriangulationAngle=math.radians(min_triangulation_angle_deg), inlierRule=inlier_rule,
         )
     seconds = time.perf_counter() - t0
     xyz = np.full((P, 3), np.nan)

@@ -73,6 +73,9 @@ PYBIND11_MODULE(_core, m) {
     m.attr("METHOD_SDP") = static_cast<int>(ft::METHOD_SDP);
     m.attr("METHOD_AUTO") = static_cast<int>(ft::METHOD_AUTO);
 
+    m.attr("INLIERS_MAX_CONSENSUS") = static_cast<int>(ft::INLIERS_MAX_CONSENSUS);
+    m.attr("INLIERS_AT_POINT") = static_cast<int>(ft::INLIERS_AT_POINT);
+
     m.attr("STATUS_OK") = static_cast<int>(ft::STATUS_OK);
     m.attr("STATUS_DEGENERATE") = static_cast<int>(ft::STATUS_DEGENERATE);
     m.attr("STATUS_BEHIND_CAMERA") = static_cast<int>(ft::STATUS_BEHIND_CAMERA);

@@ -73,6 +73,10 @@ const std::vector<Field<P>>& paramFields() {
          "in [0, pi)"},
         {"consensusMaxProofViews", &P::consensusMaxProofViews,
          "outlier views: prove the inlier set maximal for tracks of up to this many views, in [0, 64] (default 16)"},
+        {"inlierRule", &P::inlierRule,
+         "outlier views: INLIERS_MAX_CONSENSUS (the largest set of views some point sees within maxAngularError) "
+         "or INLIERS_AT_POINT (the views within maxAngularError of the returned point, iterated from the maximum "
+         "consensus; consensusProven only when no view of it was dropped)"},
     };
     return table;
 }

@@ -101,9 +101,11 @@ const std::vector<Field<R>>& resultFields() {
         {"viewStatus", &R::viewStatus, "the LIFT_* status of each view's pixel (LIFT_OK for rays)"},
         {"solver", &R::solver, "the SDP solver's report (METHOD_SDP, or METHOD_AUTO's SDP step)"},
         {"inliers", &R::inliers,
-         "the views the point is estimated from: the maximum consensus with maxAngularError > 0, else every view"},
+         "the views the point is estimated from: with maxAngularError > 0 the maximum consensus (inlierRule "
+         "INLIERS_MAX_CONSENSUS) or the views within maxAngularError at the point (INLIERS_AT_POINT), else every view"},
         {"consensusProven", &R::consensusProven,
-         "maxAngularError > 0: the inlier set is proven a maximum consensus (every larger set infeasible)"},
+         "maxAngularError > 0: the inlier set is proven a maximum consensus (every larger set infeasible; "
+         "INLIERS_AT_POINT: false when the rule dropped a view of the maximum consensus)"},
     };
     return table;
 }

@@ -512,6 +512,32 @@ def test_triangulate_reads_a_kalibr_double_sphere_rig(tmp_path, capsys):
     np.testing.assert_allclose(got, X, atol=1e-6)
 
 
+def test_inlier_rule_flag_reaches_the_solver(tmp_path, capsys):
+    cams = ring_rig()
+    rig = tmp_path / "rig.yml"
+    ft.writeOmnidirCalibration(rig, cams)
+    X, tracks = synthetic_tracks(cams, noise=0.5, drop=False)
+    tracks[:, 1] += [8.0, 3.0]  # camera 1 about 3 degrees off: its cone often still meets the others'
+    obs = write_obs(tmp_path / "obs.csv", tracks)
+    api = {rule: ft.triangulatePoints(cams, tracks, maxAngularError=math.radians(2.0), inlierRule=code)
+           for rule, code in cli.INLIER_RULES.items()}
+    # The premise: the two rules keep different views on some of these points.
+    assert np.any(api["max-consensus"].inliers != api["at-point"].inliers)
+    for rule in ("max-consensus", "at-point"):
+        out = tmp_path / f"{rule}.csv"
+        rc, _, err = run(["triangulate", "--cameras", rig, "--observations", obs, "--out", out, "--no-progress",
+                          "--quiet", "--max-angular-error", "2", "--inlier-rule", rule], capsys)
+        assert rc == 0, err
+        rows = list(csv.DictReader(open(out)))
+        got = np.array([[float(r["x"]), float(r["y"]), float(r["z"])] for r in rows])
+        np.testing.assert_allclose(got, api[rule].points, rtol=0, atol=1e-9)
+    with pytest.raises(SystemExit) as e:
+        cli.main(["triangulate", "--cameras", str(rig), "--observations", str(obs), "--out", str(tmp_path / "x.csv"),
+                  "--inlier-rule", "largest"])
+    assert e.value.code == 2
+    assert "invalid choice: 'largest'" in capsys.readouterr().err
+
+
 def test_max_angular_error_flag_drops_an_outlier_view(tmp_path, capsys):
     cams = ring_rig()
     rig = tmp_path / "rig.yml"

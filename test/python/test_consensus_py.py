@@ -72,3 +72,83 @@ def test_no_consensus_and_low_parallax_statuses():
     centers = np.array([[0.0, 0, 0], [0.01, 0, 0]])
     r = ft.triangulateRays(centers, X - centers, minTriangulationAngle=math.radians(1.0))
     assert r.status == ft.STATUS_LOW_PARALLAX and np.all(np.isfinite(r.point))
+
+
+def test_inlier_rule_field_keyword_constants_and_range():
+    assert (ft.INLIERS_MAX_CONSENSUS, ft.INLIERS_AT_POINT) == (0, 1)
+    assert ft.TriangulationParams().inlierRule == ft.INLIERS_MAX_CONSENSUS
+    p = ft.TriangulationParams(maxAngularError=TAU, inlierRule=ft.INLIERS_AT_POINT)
+    assert p.inlierRule == ft.INLIERS_AT_POINT and "inlierRule=1" in repr(p)
+    assert pickle.loads(pickle.dumps(p)) == p and p != ft.TriangulationParams(maxAngularError=TAU)
+    p.inlierRule = ft.INLIERS_MAX_CONSENSUS
+    assert p == ft.TriangulationParams(maxAngularError=TAU)
+    for bad in (-1, 2):
+        with pytest.raises(ft.error, match=f"inlierRule {bad} is not available"):
+            ft.TriangulationParams(inlierRule=bad).check()
+        with pytest.raises(ft.error, match="inlierRule"):
+            ft.triangulateRays([[0, 0, 0], [1, 0, 0]], [[0, 0, 1], [-0.01, 0, 1]], maxAngularError=TAU, inlierRule=bad)
+
+
+def protocol_tracks(n=8, k=3, P=60, seed=5):
+    """n protocol cameras, P points (1 px noise), k views per track moved by 40-300 px (seeded)."""
+    rig = ft.makeSyntheticInstance(numCameras=n, imageNoise=1.0, seed=seed, index=0)
+    rng = np.random.default_rng(seed)
+    X = rig.point + rng.uniform(-5, 5, size=(P, 3))
+    tracks = np.stack([ft.projectPoints(X, c) for c in rig.cameras], axis=1)
+    tracks = tracks + rng.uniform(-1, 1, size=tracks.shape)
+    bad = np.zeros((P, n), bool)
+    for p in range(P):
+        for v in rng.choice(n, size=k, replace=False):
+            r, a = rng.uniform(40.0, 300.0), rng.uniform(0.0, 2.0 * np.pi)
+            moved = tracks[p, v] + r * np.array([np.cos(a), np.sin(a)])
+            if np.all(np.isfinite(ft.liftPoints(moved.reshape(1, 2), rig.cameras[v]))):
+                tracks[p, v], bad[p, v] = moved, True
+    return rig.cameras, X, tracks, bad
+
+
+def test_at_point_inliers_are_exactly_the_views_within_tau_at_the_point():
+    cams, X, tracks, bad = protocol_tracks()
+    default = ft.triangulatePoints(cams, tracks, maxAngularError=TAU)
+    explicit = ft.triangulatePoints(cams, tracks, maxAngularError=TAU, inlierRule=ft.INLIERS_MAX_CONSENSUS)
+    np.testing.assert_array_equal(default.points, explicit.points)  # the default rule, bit for bit
+    np.testing.assert_array_equal(default.inliers, explicit.inliers)
+    at = ft.triangulatePoints(cams, tracks, maxAngularError=TAU, inlierRule=ft.INLIERS_AT_POINT)
+    has_point = np.all(np.isfinite(at.points), axis=1)
+    assert has_point.mean() > 0.95
+    np.testing.assert_array_equal(at.inliers[has_point], at.angularErrors[has_point] <= TAU)
+    # Never more views than the maximum consensus; proven only when none of it was dropped.
+    n_at, n_max = at.inliers.sum(axis=1), default.inliers.sum(axis=1)
+    assert np.all(n_at[has_point] <= n_max[has_point])
+    assert not np.any(at.consensusProven & (n_at < n_max))
+    truth = ~bad
+    assert np.all(at.inliers == truth, axis=1).sum() >= np.all(default.inliers == truth, axis=1).sum()
+    one = ft.triangulate(cams, tracks[7], maxAngularError=TAU, inlierRule=ft.INLIERS_AT_POINT)
+    np.testing.assert_array_equal(one.inliers, at.inliers[7])
+    np.testing.assert_array_equal(one.point, at.points[7])
+
+
+def test_at_point_drops_an_outlier_whose_cone_meets_the_inliers_but_misses_their_optimum():
+    X = np.array([0.0, 0.0, 10.0])
+    centers = np.array([[-2, 0, 0], [-1, 0.5, 0], [1, -0.5, 0], [2, 0, 0], [3, 0, 0]], float)
+    aims = np.tile(X, (5, 1))
+    aims[4, 1] += 0.5  # 2.7 degrees off at X, yet X + (0, 0.3, 0) has all five within 2 degrees
+    m = ft.triangulateRays(centers, aims - centers, maxAngularError=TAU)
+    assert list(m.inliers) == [True] * 5 and m.consensusProven and m.angularErrors[4] > TAU
+    r = ft.triangulateRays(centers, aims - centers, maxAngularError=TAU, inlierRule=ft.INLIERS_AT_POINT)
+    assert list(r.inliers) == [True, True, True, True, False]
+    assert not r.consensusProven and r.exact
+    assert np.linalg.norm(r.point - X) < 1e-6 < np.linalg.norm(m.point - X)
+
+
+def test_at_point_without_outliers_equals_auto_bit_for_bit():
+    rig = ft.makeSyntheticInstance(numCameras=6, imageNoise=1.0, seed=4, index=0)
+    rng = np.random.default_rng(4)
+    X = rig.point + rng.uniform(-5, 5, size=(30, 3))
+    tracks = np.stack([ft.projectPoints(X, c) for c in rig.cameras], axis=1) + rng.uniform(-1, 1, (30, 6, 2))
+    auto = ft.triangulatePoints(rig.cameras, tracks)
+    at = ft.triangulatePoints(rig.cameras, tracks, maxAngularError=math.radians(10.0), inlierRule=ft.INLIERS_AT_POINT)
+    np.testing.assert_array_equal(auto.points, at.points)
+    np.testing.assert_array_equal(auto.cost, at.cost)
+    np.testing.assert_array_equal(auto.bound, at.bound)
+    np.testing.assert_array_equal(auto.exact, at.exact)
+    assert np.all(at.inliers) and np.all(at.consensusProven)

@@ -25,6 +25,7 @@ DEFAULTS = {
     "maxAngularError": 0.0,
     "minTriangulationAngle": 0.0,
     "consensusMaxProofViews": 16,
+    "inlierRule": ft.INLIERS_MAX_CONSENSUS,
 }
 # A valid value other than the default for every field.
 OTHER = {
@@ -42,6 +43,7 @@ OTHER = {
     "maxAngularError": 0.03,
     "minTriangulationAngle": 0.02,
     "consensusMaxProofViews": 8,
+    "inlierRule": ft.INLIERS_AT_POINT,
 }
 # A value of the right type outside the valid range, per field (ranges in TriangulationParams::check).
 OUT_OF_RANGE = {
@@ -58,6 +60,7 @@ OUT_OF_RANGE = {
     "maxAngularError": 1.6,  # >= pi/2: the view cones are no longer convex
     "minTriangulationAngle": -0.1,
     "consensusMaxProofViews": 65,
+    "inlierRule": 2,
 }
 WRONG_TYPE = [
     ("method", 1.5),

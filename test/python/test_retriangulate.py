@@ -14,6 +14,7 @@ import pytest
 import fisheyetri as ft
 from fisheyetri import cli
 from fisheyetri import colmap_model as cm
+from fisheyetri import retriangulate
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from colmap_scene import CAMERAS, make_scene, our_camera, write_text_model  # noqa: E402
@@ -452,3 +453,31 @@ def test_an_existing_output_folder_gets_its_files_replaced(text_model, tmp_path,
     assert (out / "keep.me").read_text() == "mine"
     assert (out / "points3D.txt").read_text() != "old"
     assert [p for p in os.listdir(tmp_path) if p.startswith(".existing")] == []
+
+
+def test_inlier_rule_flag_reaches_the_solve_and_at_point_never_keeps_more_inliers(text_model, text_run, tmp_path,
+                                                                                   capsys, monkeypatch):
+    seen = []
+    solve = ft.triangulateObservations
+
+    def recording(*args, **kwargs):
+        seen.append(kwargs.get("inlierRule"))
+        return solve(*args, **kwargs)
+
+    monkeypatch.setattr(ft, "triangulateObservations", recording)
+    out = tmp_path / "at"
+    code, _, err = run(["retriangulate", "--colmap-model", str(text_model[0]), "--out", str(out),
+                        "--inlier-rule", "at-point", "--threads", "2", "-q"], capsys)
+    assert code == 0, err
+    assert seen == [ft.INLIERS_AT_POINT]
+    code, _, err = run(["retriangulate", "--colmap-model", str(text_model[0]), "--out", str(tmp_path / "mc"), "-q"],
+                       capsys)
+    assert code == 0, err
+    assert seen == [ft.INLIERS_AT_POINT, ft.INLIERS_MAX_CONSENSUS]
+    monkeypatch.undo()
+    certs_at = read_certificates(out / "certificates.csv")
+    certs_default = read_certificates(text_run / "certificates.csv")
+    n_at = np.array([int(r["num_inliers"]) for r in certs_at])
+    n_default = np.array([int(r["num_inliers"]) for r in certs_default])
+    kept = np.array([r["status"] in ("OK", "NOT_CERTIFIED") for r in certs_at])
+    assert np.all(n_at[kept] <= n_default[kept])

@@ -39,7 +39,7 @@ struct CV_EXPORTS ObservationBatch {
     std::vector<int> certifiedBy;             //!< METHOD_AUTO's certifying step (TriangulationResult::certifiedBy)
     std::vector<int> iterations;              //!< solver iterations
     std::vector<int> numObservations;         //!< the point's observation count (its track length)
-    /** Observations the estimate keeps (TriangulationParams::maxAngularError). Without outlier
+    /** Observations the estimate keeps (TriangulationParams::maxAngularError, inlierRule). Without outlier
      * handling every observation of a point that gets an estimate is kept (numInliers ==
      * numObservations); a point without a solve (fewer than two observations, a pixel that does
      * not lift) keeps none. */

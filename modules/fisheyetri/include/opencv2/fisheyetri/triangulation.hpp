@@ -51,6 +51,27 @@ enum TriangulationStatus {
     STATUS_NO_CONSENSUS = 7
 };
 
+/** @brief Which views count as inliers with outlier handling on
+ * (TriangulationParams::maxAngularError = tau > 0). */
+enum InlierRule {
+    /** The maximum consensus S: the largest set of views for which some point has every angular
+     * error theta_i <= tau (the definition of outlier handling). An outlier whose cone still
+     * meets the inliers' cones within tau belongs to S, and the optimum on S is pulled by it. */
+    INLIERS_MAX_CONSENSUS = 0,
+    /** The views within tau at the returned point, as COLMAP tests them: start from the maximum
+     * consensus S and its certified point x; the set becomes {i : theta_i(x) <= tau} over every
+     * lifted view and the point is re-solved on it (the same method), until the set is stable
+     * (at most 8 solves; on a cycle, the set of the cycle with more views, then the lower
+     * residual, then the one met first; at the cap, the last set). The iteration also stops at
+     * the current set (the first time: S) when the views within tau are fewer than two, or when
+     * the solve on the new set gives no point. A view that does not lift stays an outlier.
+     * When the iteration ends on a stable set, the result is a fixed point: every inlier has
+     * theta_i <= tau at the returned point and every other lifted view theta_i > tau; the set is
+     * then feasible, but it may be smaller than a maximum consensus (consensusProven is false
+     * unless it has |S| views). */
+    INLIERS_AT_POINT = 1
+};
+
 /** @brief Name of a TriangulationStatus ("OK", "DEGENERATE", ...). */
 CV_EXPORTS const char* statusToString(int status);
 /** @brief Name of a TriangulationMethod ("ALGEBRAIC", "LOCAL", "SDP", "AUTO"). */
@@ -118,6 +139,12 @@ struct CV_EXPORTS TriangulationParams {
      * about 1 / 10 ms at n = 16 with 8-12 outlier views, 3.6 ms mean at n = 20
      * (bench/bench_consensus_proof). */
     int consensusMaxProofViews = 16;
+    /** Outlier handling: which views are the inliers, an InlierRule. INLIERS_MAX_CONSENSUS (the
+     * default; the definition above) or INLIERS_AT_POINT (the views within maxAngularError of
+     * the returned point, iterated from the maximum consensus: fewer outliers pulling the point,
+     * at the price of a set that is no longer always a maximum consensus). No effect with
+     * maxAngularError = 0. Default INLIERS_MAX_CONSENSUS. */
+    int inlierRule = INLIERS_MAX_CONSENSUS;
 
     /** @brief Checks every field; throws cv::Exception (StsBadArg) naming the first invalid one
      * and its valid range, prefixed by `where` (the calling function's name). Every public entry
@@ -162,11 +189,16 @@ struct CV_EXPORTS TriangulationResult {
     std::vector<double> reprojectionErrors;  //!< (n) pixels; NaN where the point cannot be imaged
     std::vector<int> viewStatus;             //!< (n) LiftStatus of each view's pixel
     SolverInfo solver;                       //!< the SDP solver's report (METHOD_SDP)
-    /** (n) the views the point is estimated from: the consensus set with outlier handling on
-     * (TriangulationParams::maxAngularError > 0), every view otherwise; false for unseen views. */
+    /** (n) the views the point is estimated from: with outlier handling on
+     * (TriangulationParams::maxAngularError > 0) the consensus set, or with
+     * TriangulationParams::inlierRule = INLIERS_AT_POINT the views within maxAngularError at the
+     * point; every view otherwise; false for unseen views. */
     std::vector<bool> inliers;
     /** Outlier handling: the inlier set is proven a maximum consensus (every larger set of views
-     * is certified to have no point within maxAngularError of all its rays). False otherwise. */
+     * is certified to have no point within maxAngularError of all its rays). False otherwise.
+     * With INLIERS_AT_POINT: true when the proof held for the maximum consensus S and the
+     * returned set is S itself, or has |S| views and is feasible (the returned point has every
+     * one of them within maxAngularError); false when the rule dropped views of S. */
     bool consensusProven = false;
 };
 
