@@ -634,9 +634,9 @@ TEST(Consensus, AViewOutsideTheValidRegionIsAnOutlierNotThePointsEnd) {
 
 namespace {
 
-ft::TriangulationParams atPoint() {
+ft::TriangulationParams atPoint(int rule = ft::INLIERS_AT_POINT) {
     ft::TriangulationParams p = robust();
-    p.inlierRule = ft::INLIERS_AT_POINT;
+    p.inlierRule = rule;
     return p;
 }
 
@@ -699,57 +699,99 @@ TEST(Consensus, DefaultInlierRuleIsTheMaximumConsensusBitForBit) {
     EXPECT_GE(tracks, 40);
 }
 
-// INLIERS_AT_POINT on the outlier protocol (n = 4..12, k = 1..n-3): the result is a fixed
-// point, every inlier within tau at the returned point and every other view beyond it; the point
-// is the certified solve on the inliers, bit for bit; consensusProven only with |S| views, S being
-// the maximum consensus of the default rule; it finds the true inlier set at least as often as
-// the maximum consensus does.
+// INLIERS_AT_POINT and INLIERS_AT_POINT_MSAC on the outlier protocol (n = 4..12,
+// k = 1..n-3): the result is a fixed point, every inlier within tau at the returned point and
+// every other view beyond it; the point is the certified solve on the inliers, bit for bit;
+// consensusProven only with |S| views, S being the maximum consensus of the default rule; at
+// point finds the true inlier set at least as often as the maximum consensus, and the MSAC
+// choice at least as often as at point.
 TEST(Consensus, AtPointInliersAreExactlyTheViewsWithinTauAtThePoint) {
     const int perCell = 4;
-    int tracks = 0, fixedPoints = 0, truthAtPoint = 0, truthMax = 0, dropped = 0;
-    for (int n = 4; n <= 12; ++n)
-        for (int k = 1; k <= n - 3; ++k)
-            for (int index = 0; index < perCell; ++index) {
-                Track t;
-                if (!makeTrack(n, k, index, &t)) continue;
-                const std::string what = "n = " + std::to_string(n) + ", k = " + std::to_string(k) + ", index " +
-                                         std::to_string(index);
-                const ft::TriangulationResult m = ft::triangulateRays(t.centers, t.bearings, robust());
-                const ft::TriangulationResult r = ft::triangulateRays(t.centers, t.bearings, atPoint());
-                ASSERT_EQ(static_cast<int>(r.inliers.size()), n) << what;
-                if (m.status == ft::STATUS_NO_CONSENSUS) {
-                    EXPECT_EQ(r.status, ft::STATUS_NO_CONSENSUS) << what;
-                    continue;
-                }
-                ++tracks;
-                ASSERT_EQ(static_cast<int>(r.angularErrors.size()), n) << what;
-                bool fixed = true;
-                for (int i = 0; i < n; ++i) {
-                    const bool within = r.angularErrors[i] <= kTau;
-                    if (within != r.inliers[i]) {
-                        fixed = false;
-                        ADD_FAILURE() << what << ", view " << i << ": inlier " << r.inliers[i] << ", theta "
-                                      << r.angularErrors[i] / kDeg << " deg";
+    int truthOf[3] = {0, 0, 0};
+    for (int rule : {ft::INLIERS_AT_POINT, ft::INLIERS_AT_POINT_MSAC}) {
+        int tracks = 0, fixedPoints = 0, truthAtPoint = 0, truthMax = 0, dropped = 0;
+        for (int n = 4; n <= 12; ++n)
+            for (int k = 1; k <= n - 3; ++k)
+                for (int index = 0; index < perCell; ++index) {
+                    Track t;
+                    if (!makeTrack(n, k, index, &t)) continue;
+                    const std::string what = "rule " + std::to_string(rule) + ", n = " + std::to_string(n) + ", k = " +
+                                             std::to_string(k) + ", index " + std::to_string(index);
+                    const ft::TriangulationResult m = ft::triangulateRays(t.centers, t.bearings, robust());
+                    const ft::TriangulationResult r = ft::triangulateRays(t.centers, t.bearings, atPoint(rule));
+                    ASSERT_EQ(static_cast<int>(r.inliers.size()), n) << what;
+                    if (m.status == ft::STATUS_NO_CONSENSUS) {
+                        EXPECT_EQ(r.status, ft::STATUS_NO_CONSENSUS) << what;
+                        continue;
                     }
+                    ++tracks;
+                    ASSERT_EQ(static_cast<int>(r.angularErrors.size()), n) << what;
+                    bool fixed = true;
+                    for (int i = 0; i < n; ++i) {
+                        const bool within = r.angularErrors[i] <= kTau;
+                        if (within != r.inliers[i]) {
+                            fixed = false;
+                            ADD_FAILURE() << what << ", view " << i << ": inlier " << r.inliers[i] << ", theta "
+                                          << r.angularErrors[i] / kDeg << " deg";
+                        }
+                    }
+                    fixedPoints += fixed;
+                    expectSolveOnInliers(t.centers, t.bearings, r, what);
+                    const int mCount = static_cast<int>(std::count(m.inliers.begin(), m.inliers.end(), true));
+                    const int rCount = static_cast<int>(std::count(r.inliers.begin(), r.inliers.end(), true));
+                    if (rCount != mCount) EXPECT_FALSE(r.consensusProven) << what;
+                    else EXPECT_EQ(r.consensusProven, m.consensusProven) << what;
+                    dropped += rCount < mCount;
+                    std::vector<bool> truth(n);
+                    for (int i = 0; i < n; ++i) truth[i] = !t.isOutlier[i];
+                    truthAtPoint += r.inliers == truth;
+                    truthMax += m.inliers == truth;
                 }
-                fixedPoints += fixed;
-                expectSolveOnInliers(t.centers, t.bearings, r, what);
-                const int mCount = static_cast<int>(std::count(m.inliers.begin(), m.inliers.end(), true));
-                const int rCount = static_cast<int>(std::count(r.inliers.begin(), r.inliers.end(), true));
-                if (rCount != mCount) EXPECT_FALSE(r.consensusProven) << what;
-                else EXPECT_EQ(r.consensusProven, m.consensusProven) << what;
-                dropped += rCount < mCount;
-                std::vector<bool> truth(n);
-                for (int i = 0; i < n; ++i) truth[i] = !t.isOutlier[i];
-                truthAtPoint += r.inliers == truth;
-                truthMax += m.inliers == truth;
-            }
-    std::printf("[ consensus ] at point: %d tracks, %d fixed points, %d with views of S dropped; true inlier set: "
-                "%d at point, %d maximum consensus\n",
-                tracks, fixedPoints, dropped, truthAtPoint, truthMax);
-    ASSERT_GE(tracks, 150);
-    EXPECT_EQ(fixedPoints, tracks);
-    EXPECT_GE(truthAtPoint, truthMax);
+        std::printf("[ consensus ] inlier rule %d: %d tracks, %d fixed points, %d with views of S dropped; true inlier "
+                    "set: %d by the rule, %d by the maximum consensus\n",
+                    rule, tracks, fixedPoints, dropped, truthAtPoint, truthMax);
+        ASSERT_GE(tracks, 150);
+        EXPECT_EQ(fixedPoints, tracks);
+        EXPECT_GE(truthAtPoint, truthMax);
+        truthOf[0] = truthMax;
+        truthOf[rule] = truthAtPoint;
+    }
+    EXPECT_GE(truthOf[ft::INLIERS_AT_POINT_MSAC], truthOf[ft::INLIERS_AT_POINT]);
+}
+
+// A "wide" fixed point: three exact rays at X = (0, 0, 10) and a fourth aimed 0.46 m beside X
+// (2.6 degrees at X). The four views' optimum pulls the point until the outlier is at 1.94
+// degrees and the inliers at 0.65, so INLIERS_AT_POINT keeps all four (S, proven). The MSAC
+// choice restarts without each view: without the outlier the three inliers' optimum is X, where
+// the outlier is 2.6 degrees off, a fixed point of score 0 + tau^2 below the wide one's
+// (1.94^2 + 3 * 0.65^2 deg^2), so it drops the outlier, returns X and is not proven.
+TEST(Consensus, AtPointMsacLeavesAWideFixedPointForTheInliers) {
+    const cv::Vec3d X(0.0, 0.0, 10.0);
+    cv::Mat centers = (cv::Mat_<double>(4, 3) << -2, 0, 0, 0, 1, 0, 2, 0, 0, 0, -1, 0);
+    cv::Mat bearings(4, 3, CV_64F);
+    for (int i = 0; i < 4; ++i) {
+        const cv::Vec3d w = (i == 3 ? X + cv::Vec3d(0.46, 0.0, 0.0) : X) - cv::Vec3d(centers.ptr<double>(i));
+        for (int q = 0; q < 3; ++q) bearings.at<double>(i, q) = w[q];
+    }
+    const ft::TriangulationResult a = ft::triangulateRays(centers, bearings, atPoint());
+    EXPECT_EQ(a.inliers, std::vector<bool>(4, true));
+    EXPECT_TRUE(a.consensusProven);
+    for (int i = 0; i < 4; ++i) EXPECT_LE(a.angularErrors[i], kTau) << i;
+    EXPECT_GT(a.angularErrors[3], 1.9 * kDeg);
+
+    const ft::TriangulationResult r = ft::triangulateRays(centers, bearings, atPoint(ft::INLIERS_AT_POINT_MSAC));
+    EXPECT_EQ(r.status, ft::STATUS_OK) << ft::statusToString(r.status);
+    EXPECT_EQ(r.inliers, (std::vector<bool>{true, true, true, false}));
+    EXPECT_FALSE(r.consensusProven);
+    EXPECT_TRUE(r.exact);
+    EXPECT_LT(cv::norm(r.point - X), 1e-6);
+    EXPECT_GT(r.angularErrors[3], kTau);
+    double wide = 0.0, chosen = 0.0;
+    for (int i = 0; i < 4; ++i)
+        wide += std::min(a.angularErrors[i] * a.angularErrors[i], kTau * kTau),
+            chosen += std::min(r.angularErrors[i] * r.angularErrors[i], kTau * kTau);
+    EXPECT_LT(chosen, wide);
+    expectSolveOnInliers(centers, bearings, r, "wide fixed point");
 }
 
 // An outlier whose cone meets the inliers' within tau but that is off by more than tau at the
@@ -792,16 +834,18 @@ TEST(Consensus, AtPointDropsAnOutlierWhoseConeMeetsTheInliersButMissesTheirOptim
 // No outliers and a generous threshold: INLIERS_AT_POINT gives METHOD_AUTO's result bit for bit
 // (every view is within tau at the all-view optimum, so the set is stable at once).
 TEST(Consensus, AtPointWithoutOutliersGivesTheAutoResultBitForBit) {
-    ft::TriangulationParams p = atPoint();
-    p.maxAngularError = 10.0 * kDeg;
     int tracks = 0;
+    for (int rule : {ft::INLIERS_AT_POINT, ft::INLIERS_AT_POINT_MSAC})
     for (int n : {2, 3, 4, 8, 12}) {
+        ft::TriangulationParams p = atPoint(rule);
+        p.maxAngularError = 10.0 * kDeg;
         for (int index = 0; index < 20; ++index) {
             Track t;
             if (!makeTrack(n, 0, index, &t)) continue;
             const ft::TriangulationResult a = ft::triangulateRays(t.centers, t.bearings);
             const ft::TriangulationResult b = ft::triangulateRays(t.centers, t.bearings, p);
-            const std::string what = "n = " + std::to_string(n) + ", index " + std::to_string(index);
+            const std::string what = "rule " + std::to_string(rule) + ", n = " + std::to_string(n) + ", index " +
+                                     std::to_string(index);
             EXPECT_EQ(a.status, b.status) << what;
             EXPECT_EQ(a.exact, b.exact) << what;
             EXPECT_EQ(a.certifiedBy, b.certifiedBy) << what;
@@ -818,7 +862,7 @@ TEST(Consensus, AtPointWithoutOutliersGivesTheAutoResultBitForBit) {
             ++tracks;
         }
     }
-    EXPECT_GE(tracks, 90);
+    EXPECT_GE(tracks, 180);
 }
 
 // A view whose pixel does not lift stays an outlier under INLIERS_AT_POINT (it has no ray, so no
@@ -869,12 +913,12 @@ TEST(Consensus, AtPointKeepsAViewOutsideTheValidRegionAnOutlier) {
 TEST(Consensus, UnknownInlierRuleThrows) {
     cv::Mat centers = (cv::Mat_<double>(2, 3) << 0, 0, 0, 1, 0, 0);
     cv::Mat bearings = (cv::Mat_<double>(2, 3) << 0, 0, 1, -0.01, 0, 1);
-    for (int bad : {-1, 2, 99}) {
+    for (int bad : {-1, 3, 99}) {
         ft::TriangulationParams p = robust();
         p.inlierRule = bad;
         expectThrowMentioning([&] { p.check(); }, "inlierRule " + std::to_string(bad) + " is not available");
         expectThrowMentioning([&] { ft::triangulateRays(centers, bearings, p); }, "inlierRule");
         p.maxAngularError = 0.0;
-        expectThrowMentioning([&] { ft::triangulateRays(centers, bearings, p); }, "INLIERS_AT_POINT");
+        expectThrowMentioning([&] { ft::triangulateRays(centers, bearings, p); }, "INLIERS_AT_POINT_MSAC");
     }
 }

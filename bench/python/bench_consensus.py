@@ -11,8 +11,10 @@ angular threshold (``--threshold``, degrees, default 2, COLMAP's default):
 
 * ``fisheyetri.triangulatePoints(..., maxAngularError=tau)``: one C++ call for the whole batch, one
   thread; also ``fisheyetri.triangulate`` called once per point from Python; both with the default
-  inlier rule (the maximum consensus) and with ``inlierRule=INLIERS_AT_POINT`` (the views within
-  tau at the returned point, iterated from the maximum consensus; columns "at");
+  inlier rule (the maximum consensus), with ``inlierRule=INLIERS_AT_POINT`` (the views within
+  tau at the returned point, iterated from the maximum consensus; columns "at") and with
+  ``INLIERS_AT_POINT_MSAC`` (that iteration restarted without each of its views, the fixed point
+  of lowest sum_i min(theta_i^2, tau^2); columns "msac");
 * ``pycolmap.estimate_triangulation`` with ``residual_type = ANGULAR_ERROR`` and
   ``ransac.max_error = tau``, once per point, each observation through a virtual camera whose
   optical axis is its bearing (as in bench_peers.py, so rays beyond the image plane keep their
@@ -133,6 +135,10 @@ def run(n: int, k: int, points: int, tau: float, min_seconds: float, seed: int, 
     t_batch_at = per_track(lambda: ft.triangulatePoints(cams, pixels, params=params_at), P, min_seconds)
     batch_at = ft.triangulatePoints(cams, pixels, params=params_at)
     t_call_at = per_track(lambda: [ft.triangulate(cams, pixels[p], params=params_at) for p in range(P)], P, min_seconds)
+    params_ms = ft.TriangulationParams(maxAngularError=tau, inlierRule=ft.INLIERS_AT_POINT_MSAC, **extra)
+    t_batch_ms = per_track(lambda: ft.triangulatePoints(cams, pixels, params=params_ms), P, min_seconds)
+    batch_ms = ft.triangulatePoints(cams, pixels, params=params_ms)
+    t_call_ms = per_track(lambda: [ft.triangulate(cams, pixels[p], params=params_ms) for p in range(P)], P, min_seconds)
 
     def colmap() -> tuple:
         xs = np.full((P, 3), np.nan)
@@ -172,11 +178,17 @@ def run(n: int, k: int, points: int, tau: float, min_seconds: float, seed: int, 
                            consensus_proven=float(np.mean(batch_at.consensusProven)),
                            exact=float(np.mean(batch_at.exact)),
                            statuses={ft.statusToString(int(s)): int(c) for s, c in zip(*np.unique(batch_at.status, return_counts=True))})
+    ms_returned = np.all(np.isfinite(batch_ms.points), axis=1)
+    m_ms = np.asarray(batch_ms.inliers, bool)
+    out["msac"] = describe(batch_ms.points, m_ms, ms_returned)
+    out["msac"].update(us_batch=1e6 * t_batch_ms, us_per_call=1e6 * t_call_ms,
+                       consensus_proven=float(np.mean(batch_ms.consensusProven)), exact=float(np.mean(batch_ms.exact)))
     out["pycolmap"] = describe(x_colmap, m_colmap, np.all(np.isfinite(x_colmap), axis=1))
     out["pycolmap"]["us_per_call"] = 1e6 * t_colmap
     out["time_ratio_call"] = t_call / t_colmap
     out["time_ratio_batch"] = t_batch / t_colmap
     out["time_ratio_call_at"] = t_call_at / t_colmap
+    out["time_ratio_call_msac"] = t_call_ms / t_colmap
     # How the at-point sets that are not the true one differ from it (supersets hold an outlier,
     # subsets miss an inlier), against pycolmap's.
     def kinds(masks: np.ndarray, returned: np.ndarray) -> dict:
@@ -186,12 +198,15 @@ def run(n: int, k: int, points: int, tau: float, min_seconds: float, seed: int, 
         return {"superset": int(np.sum(wrong & extra_views & ~missing)), "subset": int(np.sum(wrong & missing & ~extra_views)),
                 "other": int(np.sum(wrong & extra_views & missing)), "none": int(np.sum(~returned))}
     out["at_point"]["wrong_sets"] = kinds(m_at, at_returned)
+    out["msac"]["wrong_sets"] = kinds(m_ms, ms_returned)
     out["pycolmap"]["wrong_sets"] = kinds(m_colmap, np.all(np.isfinite(x_colmap), axis=1))
     if losses:
         centers = np.array([np.asarray(cam.center).ravel() for cam in cams])
         world = np.einsum("vji,pvj->pvi", R_all, cam_rays)  # R^T b: world bearings (P, V, 3)
         lost = np.flatnonzero(~np.all(m_at == inliers_true, axis=1) & np.all(m_colmap == inliers_true, axis=1))
-        print(f"n = {n}, k = {k}: {len(lost)} tracks where at-point misses the true set and pycolmap finds it")
+        lost_ms = np.flatnonzero(~np.all(m_ms == inliers_true, axis=1) & np.all(m_colmap == inliers_true, axis=1))
+        print(f"n = {n}, k = {k}: {len(lost)} tracks where at-point misses the true set and pycolmap finds it "
+              f"({len(lost_ms)} for at-point-msac: {lost_ms.tolist()})")
         for p in lost[:losses]:
             fmt = lambda a: " ".join(f"{v:6.2f}" for v in a)  # noqa: E731
             print(f"  track {p}: outliers {np.flatnonzero(outlier[p]).tolist()}, at-point inliers "
@@ -223,23 +238,27 @@ def main() -> None:
             for n in a.views for k in a.outliers if k <= n - 3]
     print(f"pycolmap {pycolmap.__version__}, fisheyetri {ft.__version__}; threshold {a.threshold} deg; one thread; "
           "3-D errors over returned tracks (scene radius 100)")
-    head = (f"{'n':>3} {'k':>2} | {'exact S ft':>10} {'at':>6} {'colmap':>7} | {'mean err ft':>11} {'at':>7} "
-            f"{'colmap':>7} | {'median ft':>9} {'at':>7} {'colmap':>7} | {'ret ft':>6} {'colmap':>6} | "
-            f"{'us ft batch':>11} {'ft call':>8} {'at call':>8} {'colmap':>8} {'call/colmap':>11} {'at/colmap':>9} | "
-            f"{'proven':>6} {'at':>6}")
+    head = (f"{'n':>3} {'k':>2} | {'exact S ft':>10} {'at':>6} {'msac':>6} {'colmap':>7} | {'mean err ft':>11} {'at':>7} "
+            f"{'msac':>7} {'colmap':>7} | {'median ft':>9} {'at':>7} {'msac':>7} {'colmap':>7} | {'ret ft':>6} {'colmap':>6} | "
+            f"{'us ft batch':>11} {'ft call':>8} {'at call':>8} {'msac call':>9} {'colmap':>8} {'call/colmap':>11} "
+            f"{'at/colmap':>9} {'msac/colmap':>11} | {'proven':>6} {'at':>6} {'msac':>6}")
     print(head)
     for r in rows:
-        f, t, c = r["fisheyetri"], r["at_point"], r["pycolmap"]
+        f, t, m, c = r["fisheyetri"], r["at_point"], r["msac"], r["pycolmap"]
         print(f"{r['n']:>3} {r['k']:>2} | {100 * f['exact_inlier_sets']:>9.1f}% {100 * t['exact_inlier_sets']:>5.1f}% "
-              f"{100 * c['exact_inlier_sets']:>6.1f}% | {f['mean_3d_error']:>11.4f} {t['mean_3d_error']:>7.4f} "
-              f"{c['mean_3d_error']:>7.4f} | {f['median_3d_error']:>9.4f} {t['median_3d_error']:>7.4f} "
+              f"{100 * m['exact_inlier_sets']:>5.1f}% {100 * c['exact_inlier_sets']:>6.1f}% | {f['mean_3d_error']:>11.4f} "
+              f"{t['mean_3d_error']:>7.4f} {m['mean_3d_error']:>7.4f} {c['mean_3d_error']:>7.4f} | "
+              f"{f['median_3d_error']:>9.4f} {t['median_3d_error']:>7.4f} {m['median_3d_error']:>7.4f} "
               f"{c['median_3d_error']:>7.4f} | {100 * f['returned']:>5.1f}% {100 * c['returned']:>5.1f}% | "
-              f"{f['us_batch']:>11.1f} {f['us_per_call']:>8.1f} {t['us_per_call']:>8.1f} {c['us_per_call']:>8.1f} "
-              f"{r['time_ratio_call']:>11.2f} {r['time_ratio_call_at']:>9.2f} | "
-              f"{100 * f['consensus_proven']:>5.1f}% {100 * t['consensus_proven']:>5.1f}%  certifiedBy {f['certified_by']}")
+              f"{f['us_batch']:>11.1f} {f['us_per_call']:>8.1f} {t['us_per_call']:>8.1f} {m['us_per_call']:>9.1f} "
+              f"{c['us_per_call']:>8.1f} {r['time_ratio_call']:>11.2f} {r['time_ratio_call_at']:>9.2f} "
+              f"{r['time_ratio_call_msac']:>11.2f} | {100 * f['consensus_proven']:>5.1f}% {100 * t['consensus_proven']:>5.1f}% "
+              f"{100 * m['consensus_proven']:>5.1f}%  certifiedBy {f['certified_by']}")
     print("wrong inlier sets (superset / subset / other / no point): "
           + "; ".join(f"n{r['n']}k{r['k']} at {r['at_point']['wrong_sets']['superset']}/{r['at_point']['wrong_sets']['subset']}/"
-                      f"{r['at_point']['wrong_sets']['other']}/{r['at_point']['wrong_sets']['none']} colmap "
+                      f"{r['at_point']['wrong_sets']['other']}/{r['at_point']['wrong_sets']['none']} msac "
+                      f"{r['msac']['wrong_sets']['superset']}/{r['msac']['wrong_sets']['subset']}/"
+                      f"{r['msac']['wrong_sets']['other']}/{r['msac']['wrong_sets']['none']} colmap "
                       f"{r['pycolmap']['wrong_sets']['superset']}/{r['pycolmap']['wrong_sets']['subset']}/"
                       f"{r['pycolmap']['wrong_sets']['other']}/{r['pycolmap']['wrong_sets']['none']}" for r in rows))
     print(json.dumps({"bench": "bench_consensus", "pycolmap": pycolmap.__version__, "rows": rows}))

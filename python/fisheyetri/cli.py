@@ -6,10 +6,10 @@
     fisheyetri triangulate --cameras rig.yaml --observations obs.csv --out points.ply
         [--format ply|csv|colmap] [--csv per_point.csv] [--method auto|sdp|local|algebraic]
         [--threads N] [--camera-format auto|omnidir|kalibr|basalt|colmap|camodocal] [--progress|--no-progress] [--quiet]
-        [--max-angular-error DEG] [--inlier-rule max-consensus|at-point] [--min-triangulation-angle DEG]
+        [--max-angular-error DEG] [--inlier-rule max-consensus|at-point|at-point-msac] [--min-triangulation-angle DEG]
     fisheyetri cameras rig.yaml [--camera-format ...]
     fisheyetri retriangulate --colmap-model DIR --out DIR2 [--max-angular-error DEG] (default 2)
-        [--inlier-rule max-consensus|at-point]
+        [--inlier-rule max-consensus|at-point|at-point-msac]
         [--min-triangulation-angle DEG] [--method ...] [--threads N] [--progress|--no-progress] [--quiet]
 
 ``--cameras``: a cv::omnidir FileStorage calibration (.xml/.yml/.yaml/.json with camera_matrix,
@@ -53,7 +53,8 @@ CAMERA_FORMATS = ("auto", "omnidir", "kalibr", "basalt", "colmap", "camodocal")
 OUTPUT_FORMATS = ("ply", "csv", "colmap")
 METHODS = ("auto", "sdp", "local", "algebraic")
 # --inlier-rule name -> TriangulationParams.inlierRule.
-INLIER_RULES = {"max-consensus": ft.INLIERS_MAX_CONSENSUS, "at-point": ft.INLIERS_AT_POINT}
+INLIER_RULES = {"max-consensus": ft.INLIERS_MAX_CONSENSUS, "at-point": ft.INLIERS_AT_POINT,
+                "at-point-msac": ft.INLIERS_AT_POINT_MSAC}
 
 
 # ------------------------------------------------------------------------------------ cameras
@@ -450,7 +451,8 @@ def build_parser() -> argparse.ArgumentParser:
                         "(maximum consensus); 0 = off (default)")
     t.add_argument("--inlier-rule", choices=list(INLIER_RULES), default="max-consensus",
                    help="with --max-angular-error: max-consensus (default: the largest set of views a point sees "
-                        "within DEG) or at-point (the views within DEG of the returned point, as COLMAP tests them)")
+                        "within DEG), at-point (the views within DEG of the returned point, as COLMAP tests them) or "
+                        "at-point-msac (at-point restarted without each inlier, the fixed point of lowest MSAC score)")
     t.add_argument("--min-triangulation-angle", type=float, default=0.0, metavar="DEG",
                    help="flag points whose inlier rays meet at less than DEG degrees as LOW_PARALLAX (default 0)")
     g = t.add_mutually_exclusive_group()
@@ -475,7 +477,8 @@ def build_parser() -> argparse.ArgumentParser:
                         "consensus; default 2, COLMAP's); 0 = keep every observation")
     r.add_argument("--inlier-rule", choices=list(INLIER_RULES), default="max-consensus",
                    help="max-consensus (default: the largest set of observations a point sees within DEG) or "
-                        "at-point (the observations within DEG of the returned point, as COLMAP tests them)")
+                        "at-point (the observations within DEG of the returned point, as COLMAP tests them) or at-point-msac "
+                        "(at-point restarted without each inlier, the fixed point of lowest MSAC score)")
     r.add_argument("--min-triangulation-angle", type=float, default=0.0, metavar="DEG",
                    help="drop points whose inlier rays meet at less than DEG degrees (LOW_PARALLAX; default 0)")
     r.add_argument("--method", choices=METHODS, default="auto",

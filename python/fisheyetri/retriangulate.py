@@ -99,7 +99,8 @@ def retriangulate_model(
 ) -> RetriangulationResult:
     """Re-triangulates every track of the model (threads: ft.getNumThreads()); see the module doc.
     `inlier_rule`: TriangulationParams.inlierRule (ft.INLIERS_MAX_CONSENSUS, the default, or
-    ft.INLIERS_AT_POINT: the observations within the threshold of the returned point)."""
+    ft.INLIERS_AT_POINT: the observations within the threshold of the returned point, or
+    ft.INLIERS_AT_POINT_MSAC: that rule's fixed point of lowest MSAC score)."""
     cameras = cameras_for_images(model)
     P, M = model.num_points, len(model.track_image)
     point_of = model.track_point_index()

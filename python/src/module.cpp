@@ -75,6 +75,7 @@ PYBIND11_MODULE(_core, m) {
 
     m.attr("INLIERS_MAX_CONSENSUS") = static_cast<int>(ft::INLIERS_MAX_CONSENSUS);
     m.attr("INLIERS_AT_POINT") = static_cast<int>(ft::INLIERS_AT_POINT);
+    m.attr("INLIERS_AT_POINT_MSAC") = static_cast<int>(ft::INLIERS_AT_POINT_MSAC);
 
     m.attr("STATUS_OK") = static_cast<int>(ft::STATUS_OK);
     m.attr("STATUS_DEGENERATE") = static_cast<int>(ft::STATUS_DEGENERATE);

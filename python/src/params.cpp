@@ -74,9 +74,10 @@ const std::vector<Field<P>>& paramFields() {
         {"consensusMaxProofViews", &P::consensusMaxProofViews,
          "outlier views: prove the inlier set maximal for tracks of up to this many views, in [0, 64] (default 16)"},
         {"inlierRule", &P::inlierRule,
-         "outlier views: INLIERS_MAX_CONSENSUS (the largest set of views some point sees within maxAngularError) "
-         "or INLIERS_AT_POINT (the views within maxAngularError of the returned point, iterated from the maximum "
-         "consensus; consensusProven only when no view of it was dropped)"},
+         "outlier views: INLIERS_MAX_CONSENSUS (the largest set of views some point sees within maxAngularError), "
+         "INLIERS_AT_POINT (the views within maxAngularError of the returned point, iterated from the maximum "
+         "consensus; consensusProven only when no view of it was dropped) or INLIERS_AT_POINT_MSAC (INLIERS_AT_POINT "
+         "restarted without each of its views, the fixed point of lowest sum_i min(theta_i^2, tau^2))"},
     };
     return table;
 }

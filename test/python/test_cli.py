@@ -523,7 +523,7 @@ def test_inlier_rule_flag_reaches_the_solver(tmp_path, capsys):
            for rule, code in cli.INLIER_RULES.items()}
     # The premise: the two rules keep different views on some of these points.
     assert np.any(api["max-consensus"].inliers != api["at-point"].inliers)
-    for rule in ("max-consensus", "at-point"):
+    for rule in ("max-consensus", "at-point", "at-point-msac"):
         out = tmp_path / f"{rule}.csv"
         rc, _, err = run(["triangulate", "--cameras", rig, "--observations", obs, "--out", out, "--no-progress",
                           "--quiet", "--max-angular-error", "2", "--inlier-rule", rule], capsys)

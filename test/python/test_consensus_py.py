@@ -75,14 +75,14 @@ def test_no_consensus_and_low_parallax_statuses():
 
 
 def test_inlier_rule_field_keyword_constants_and_range():
-    assert (ft.INLIERS_MAX_CONSENSUS, ft.INLIERS_AT_POINT) == (0, 1)
+    assert (ft.INLIERS_MAX_CONSENSUS, ft.INLIERS_AT_POINT, ft.INLIERS_AT_POINT_MSAC) == (0, 1, 2)
     assert ft.TriangulationParams().inlierRule == ft.INLIERS_MAX_CONSENSUS
     p = ft.TriangulationParams(maxAngularError=TAU, inlierRule=ft.INLIERS_AT_POINT)
     assert p.inlierRule == ft.INLIERS_AT_POINT and "inlierRule=1" in repr(p)
     assert pickle.loads(pickle.dumps(p)) == p and p != ft.TriangulationParams(maxAngularError=TAU)
     p.inlierRule = ft.INLIERS_MAX_CONSENSUS
     assert p == ft.TriangulationParams(maxAngularError=TAU)
-    for bad in (-1, 2):
+    for bad in (-1, 3):
         with pytest.raises(ft.error, match=f"inlierRule {bad} is not available"):
             ft.TriangulationParams(inlierRule=bad).check()
         with pytest.raises(ft.error, match="inlierRule"):
@@ -125,6 +125,25 @@ def test_at_point_inliers_are_exactly_the_views_within_tau_at_the_point():
     one = ft.triangulate(cams, tracks[7], maxAngularError=TAU, inlierRule=ft.INLIERS_AT_POINT)
     np.testing.assert_array_equal(one.inliers, at.inliers[7])
     np.testing.assert_array_equal(one.point, at.points[7])
+    # The MSAC choice among fixed points: a fixed point too, never a higher truncated quadratic score.
+    ms = ft.triangulatePoints(cams, tracks, maxAngularError=TAU, inlierRule=ft.INLIERS_AT_POINT_MSAC)
+    ok = np.all(np.isfinite(ms.points), axis=1) & has_point
+    np.testing.assert_array_equal(ms.inliers[ok], ms.angularErrors[ok] <= TAU)
+    score = lambda b: np.sum(np.minimum(b.angularErrors ** 2, TAU ** 2), axis=1)  # noqa: E731
+    assert np.all(score(ms)[ok] <= score(at)[ok])
+    assert np.all(ms.inliers == truth, axis=1).sum() >= np.all(at.inliers == truth, axis=1).sum()
+
+
+def test_at_point_msac_leaves_a_wide_fixed_point_for_the_inliers():
+    X = np.array([0.0, 0.0, 10.0])
+    centers = np.array([[-2, 0, 0], [0, 1, 0], [2, 0, 0], [0, -1, 0]], float)
+    aims = np.tile(X, (4, 1))
+    aims[3, 0] += 0.46  # 2.6 degrees off at X; the four views' optimum has it at 1.94 degrees
+    at = ft.triangulateRays(centers, aims - centers, maxAngularError=TAU, inlierRule=ft.INLIERS_AT_POINT)
+    assert list(at.inliers) == [True] * 4 and at.consensusProven
+    ms = ft.triangulateRays(centers, aims - centers, maxAngularError=TAU, inlierRule=ft.INLIERS_AT_POINT_MSAC)
+    assert list(ms.inliers) == [True, True, True, False] and not ms.consensusProven
+    assert np.linalg.norm(ms.point - X) < 1e-6 and ms.angularErrors[3] > TAU
 
 
 def test_at_point_drops_an_outlier_whose_cone_meets_the_inliers_but_misses_their_optimum():

@@ -60,7 +60,7 @@ OUT_OF_RANGE = {
     "maxAngularError": 1.6,  # >= pi/2: the view cones are no longer convex
     "minTriangulationAngle": -0.1,
     "consensusMaxProofViews": 65,
-    "inlierRule": 2,
+    "inlierRule": 3,
 }
 WRONG_TYPE = [
     ("method", 1.5),

@@ -52,10 +52,11 @@ void TriangulationParams::check(const char* where) const {
         fail(where, "maxAngularError", maxAngularError, "in [0, pi/2) radians (0 = outlier handling off)");
     if (!(finite(minTriangulationAngle) && minTriangulationAngle >= 0.0 && minTriangulationAngle < M_PI))
         fail(where, "minTriangulationAngle", minTriangulationAngle, "in [0, pi) radians");
-    if (inlierRule != INLIERS_MAX_CONSENSUS && inlierRule != INLIERS_AT_POINT)
+    if (inlierRule != INLIERS_MAX_CONSENSUS && inlierRule != INLIERS_AT_POINT && inlierRule != INLIERS_AT_POINT_MSAC)
         CV_Error(Error::StsBadArg,
-                 format("%s: inlierRule %d is not available (use INLIERS_MAX_CONSENSUS or INLIERS_AT_POINT)", where,
-                        inlierRule));
+                 format("%s: inlierRule %d is not available (use INLIERS_MAX_CONSENSUS, INLIERS_AT_POINT or "
+                        "INLIERS_AT_POINT_MSAC)",
+                        where, inlierRule));
     // The proof keeps view sets as 64-bit masks.
     if (!(consensusMaxProofViews >= 0 && consensusMaxProofViews <= 64))
         fail(where, "consensusMaxProofViews", consensusMaxProofViews, "in [0, 64]");

@@ -2,7 +2,9 @@
 // The maximum-consensus views, then the per-point solve on them (see robust_point.hpp).
 #include "robust_point.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -77,58 +79,115 @@ void copySolve(const TriangulationResult& from, TriangulationResult* to) {
     to->angularErrors.assign(from.angularErrors.begin(), from.angularErrors.end());
 }
 
-// INLIERS_AT_POINT from the maximum consensus c: the set becomes the views within tau at the
-// point of the solve on the current set, until it is stable (see InlierRule). Writes the chosen
-// set's solve, inliers and consensusProven into *out.
-void iterateAtPoint(const Rays& worldRays, const ConsensusOutcome& c, const TriangulationParams& params,
-                    const SolverOptions& options, const char* where, TriangulationResult* out) {
-    thread_local std::vector<AtPointTrial> trials;  // kept across points: no allocation once warm
+// The INLIERS_AT_POINT iteration from the set `start` (count views): the set becomes the views
+// within tau at the point of the solve on the current set, until it is stable. Returns the index
+// in `trials` of the set it ends on (see InlierRule); *stable is true when that set is a fixed
+// point (it ended because the set did not change).
+int iterateFrom(const Rays& worldRays, const std::vector<char>& start, int startCount, const TriangulationParams& params,
+                const SolverOptions& options, const char* where, std::vector<AtPointTrial>* trials, bool* stable) {
     thread_local std::vector<char> next;
-    const int n = worldRays.size();
     const double tau = params.maxAngularError;
-    if (trials.size() < static_cast<size_t>(kMaxAtPointSolves)) trials.resize(kMaxAtPointSolves);
     auto solveTrial = [&](int t, const std::vector<char>& mask, int count) {
-        AtPointTrial& trial = trials[t];
+        AtPointTrial& trial = (*trials)[t];
         trial.mask.assign(mask.begin(), mask.end());
         trial.count = count;
         resetResult(&trial.result);
         trial.result.method = params.method;
         solveOnViews(worldRays, mask, count, params, options, where, &trial.result);
     };
-    solveTrial(0, c.inliers, c.count);
-    int chosen = 0;
-    for (int cur = 0; !trials[cur].result.angularErrors.empty();) {
-        const int count = viewsWithin(trials[cur].result, tau, &next);
-        if (next == trials[cur].mask || count < 2) {  // stable, or too few views: keep the current set
-            chosen = cur;
-            break;
+    *stable = false;
+    solveTrial(0, start, startCount);
+    for (int cur = 0; !(*trials)[cur].result.angularErrors.empty();) {
+        const int count = viewsWithin((*trials)[cur].result, tau, &next);
+        if (next == (*trials)[cur].mask) {  // stable: a fixed point
+            *stable = true;
+            return cur;
         }
+        if (count < 2) return cur;  // too few views within tau: keep the current set
         int seen = -1;
         for (int t = 0; t < cur && seen < 0; ++t)
-            if (trials[t].mask == next) seen = t;
+            if ((*trials)[t].mask == next) seen = t;
         if (seen >= 0) {  // a cycle trials[seen..cur]: more views, then the lower residual, then the earlier
-            chosen = seen;
+            int chosen = seen;
             for (int t = seen + 1; t <= cur; ++t) {
-                const AtPointTrial &a = trials[t], &b = trials[chosen];
+                const AtPointTrial &a = (*trials)[t], &b = (*trials)[chosen];
                 if (a.count > b.count || (a.count == b.count && a.result.residual < b.result.residual)) chosen = t;
             }
-            break;
+            return chosen;
         }
-        chosen = cur;
-        if (cur + 1 == kMaxAtPointSolves) break;  // the cap: the last set
+        if (cur + 1 == kMaxAtPointSolves) return cur;  // the cap: the last set
         solveTrial(cur + 1, next, count);
-        if (trials[cur + 1].result.angularErrors.empty()) break;  // no point on the new set: keep the current one
+        if ((*trials)[cur + 1].result.angularErrors.empty()) return cur;  // no point on the new set: keep the current one
         ++cur;
-        chosen = cur;
     }
-    const AtPointTrial& best = trials[chosen];
+    return 0;  // no point on `start`
+}
+
+// The truncated quadratic (MSAC) score of a point: sum over the views of min(theta_i^2, tau^2);
+// infinite without a point.
+double truncatedScore(const TriangulationResult& r, double tau) {
+    if (r.angularErrors.empty()) return std::numeric_limits<double>::infinity();
+    double score = 0.0;
+    for (double t : r.angularErrors) score += std::isnan(t) ? tau * tau : std::min(t * t, tau * tau);
+    return score;
+}
+
+// INLIERS_AT_POINT (and, with msac, INLIERS_AT_POINT_MSAC) from the maximum consensus c: the
+// iteration from S to R; with msac, when R's inliers contribute more than tau^2 to its score,
+// also from R minus each of its views in turn (without the SDP step), the fixed point of lowest
+// truncatedScore (strictly lower: ties keep the earlier) being re-solved with the full method and
+// kept when it is still a fixed point scoring below R. Writes the chosen set's solve, inliers and
+// consensusProven into *out.
+void iterateAtPoint(const Rays& worldRays, const ConsensusOutcome& c, const TriangulationParams& params,
+                    const SolverOptions& options, const char* where, bool msac, TriangulationResult* out) {
+    thread_local std::vector<AtPointTrial> trials;  // kept across points: no allocation once warm
+    thread_local AtPointTrial best;
+    thread_local std::vector<char> start;
+    const int n = worldRays.size();
+    const double tau = params.maxAngularError;
+    if (trials.size() < static_cast<size_t>(kMaxAtPointSolves)) trials.resize(kMaxAtPointSolves);
+    bool stable = false;
+    const int first = iterateFrom(worldRays, c.inliers, c.count, params, options, where, &trials, &stable);
+    best = trials[first];
+    // A fixed point F with fewer views than R scores at least (n - |R| + 1) tau^2, R scores
+    // (n - |R|) tau^2 plus its inliers' part: F can win only when that part exceeds tau^2.
+    double inlierPart = 0.0;
+    for (int i = 0; i < n && !best.result.angularErrors.empty(); ++i)
+        if (best.mask[i]) inlierPart += std::min(best.result.angularErrors[i] * best.result.angularErrors[i], tau * tau);
+    const bool restart = msac && best.count > 2 && !best.result.angularErrors.empty() && inlierPart > tau * tau;
+    if (restart) {
+        // The restarts explore without METHOD_AUTO's SDP step (a restart set that neither
+        // certificate proves would cost ~20 ms); the winner is then re-solved, and iterated, with
+        // the full method, and replaces R only as a fixed point that still scores lower.
+        SolverOptions explore = options;
+        explore.automatic.useSdp = false;
+        const double scoreR = truncatedScore(best.result, tau);
+        double bestScore = scoreR;
+        thread_local std::vector<char> winner;
+        int winnerCount = 0;
+        const std::vector<char> from = best.mask;
+        const int fromCount = best.count;
+        for (int j = 0; j < n; ++j) {
+            if (!from[j]) continue;
+            start.assign(from.begin(), from.end());
+            start[j] = 0;
+            const int t = iterateFrom(worldRays, start, fromCount - 1, params, explore, where, &trials, &stable);
+            if (!stable) continue;  // only fixed points compete
+            const double score = truncatedScore(trials[t].result, tau);
+            if (score < bestScore) winner = trials[t].mask, winnerCount = trials[t].count, bestScore = score;
+        }
+        if (winnerCount > 0) {
+            const int t = iterateFrom(worldRays, winner, winnerCount, params, options, where, &trials, &stable);
+            if (stable && truncatedScore(trials[t].result, tau) < scoreR) best = trials[t];
+        }
+    }
     copySolve(best.result, out);
     for (int i = 0; i < n; ++i) out->inliers[i] = best.mask[i] != 0;
     // A proven maximum consensus: S itself, or a set of |S| views that its point shows feasible.
     bool feasible = !best.result.angularErrors.empty();
     for (int i = 0; i < n && feasible; ++i)
         if (best.mask[i] && !(best.result.angularErrors[i] <= tau)) feasible = false;
-    out->consensusProven = c.proven && (chosen == 0 || (best.count == c.count && feasible));
+    out->consensusProven = c.proven && (best.mask == c.inliers || (best.count == c.count && feasible));
 }
 
 }  // namespace
@@ -154,8 +213,8 @@ void solveRobustPoint(const Rays& worldRays, const TriangulationParams& params, 
         out->status = STATUS_NO_CONSENSUS;
         return;
     }
-    if (params.inlierRule == INLIERS_AT_POINT) {
-        iterateAtPoint(worldRays, c, params, options, where, out);
+    if (params.inlierRule == INLIERS_AT_POINT || params.inlierRule == INLIERS_AT_POINT_MSAC) {
+        iterateAtPoint(worldRays, c, params, options, where, params.inlierRule == INLIERS_AT_POINT_MSAC, out);
         return;
     }
     for (int i = 0; i < n; ++i) out->inliers[i] = c.inliers[i] != 0;

@@ -69,7 +69,18 @@ enum InlierRule {
      * theta_i <= tau at the returned point and every other lifted view theta_i > tau; the set is
      * then feasible, but it may be smaller than a maximum consensus (consensusProven is false
      * unless it has |S| views). */
-    INLIERS_AT_POINT = 1
+    INLIERS_AT_POINT = 1,
+    /** INLIERS_AT_POINT, then the same iteration restarted from its result R minus each view of R
+     * in turn (when R has three or more views and its inliers' part of the score below,
+     * sum_{i in R} min(theta_i^2, tau^2), exceeds tau^2: otherwise no fixed point with fewer
+     * views can score lower); the restarts run without METHOD_AUTO's SDP step, and the best of
+     * them is re-solved and iterated with the full method; among R and the restarts that end on a fixed
+     * point, the one with the lowest truncated quadratic (MSAC) score
+     * sum_i min(theta_i^2, tau^2) over every lifted view at its point (ties: the earlier, R
+     * first). It leaves a "wide" fixed point, where an outlier pulls the optimum until every
+     * view is within tau, for the fixed point of the true inliers, whose score is lower. Costs
+     * up to |R| more iterations per point. consensusProven as for INLIERS_AT_POINT. */
+    INLIERS_AT_POINT_MSAC = 2
 };
 
 /** @brief Name of a TriangulationStatus ("OK", "DEGENERATE", ...). */
@@ -140,9 +151,11 @@ struct CV_EXPORTS TriangulationParams {
      * (bench/bench_consensus_proof). */
     int consensusMaxProofViews = 16;
     /** Outlier handling: which views are the inliers, an InlierRule. INLIERS_MAX_CONSENSUS (the
-     * default; the definition above) or INLIERS_AT_POINT (the views within maxAngularError of
+     * default; the definition above), INLIERS_AT_POINT (the views within maxAngularError of
      * the returned point, iterated from the maximum consensus: fewer outliers pulling the point,
-     * at the price of a set that is no longer always a maximum consensus). No effect with
+     * at the price of a set that is no longer always a maximum consensus) or
+     * INLIERS_AT_POINT_MSAC (the fixed point of lowest truncated quadratic score among
+     * INLIERS_AT_POINT's result and the restarts from it minus each view). No effect with
      * maxAngularError = 0. Default INLIERS_MAX_CONSENSUS. */
     int inlierRule = INLIERS_MAX_CONSENSUS;
 
