@@ -159,8 +159,12 @@ void iterateAtPoint(const Rays& worldRays, const ConsensusOutcome& c, const Tria
         // The restarts explore without METHOD_AUTO's SDP step (a restart set that neither
         // certificate proves would cost ~20 ms); the winner is then re-solved, and iterated, with
         // the full method, and replaces R only as a fixed point that still scores lower.
+        // METHOD_SDP explores with METHOD_AUTO's fast path for the same reason: up to |R| restarts
+        // of an SDP each took 0.87 s CPU at n = 16 (bench_pathological, MSAC at 0.05 rad).
         SolverOptions explore = options;
         explore.automatic.useSdp = false;
+        TriangulationParams exploreParams = params;
+        if (exploreParams.method == METHOD_SDP) exploreParams.method = METHOD_AUTO;
         const double scoreR = truncatedScore(best.result, tau);
         double bestScore = scoreR;
         thread_local std::vector<char> winner;
@@ -171,7 +175,7 @@ void iterateAtPoint(const Rays& worldRays, const ConsensusOutcome& c, const Tria
             if (!from[j]) continue;
             start.assign(from.begin(), from.end());
             start[j] = 0;
-            const int t = iterateFrom(worldRays, start, fromCount - 1, params, explore, where, &trials, &stable);
+            const int t = iterateFrom(worldRays, start, fromCount - 1, exploreParams, explore, where, &trials, &stable);
             if (!stable) continue;  // only fixed points compete
             const double score = truncatedScore(trials[t].result, tau);
             if (score < bestScore) winner = trials[t].mask, winnerCount = trials[t].count, bestScore = score;
