@@ -651,8 +651,7 @@ cv::Mat rowsWhere(const cv::Mat& m, const std::vector<bool>& keep) {
 // r's point and figures are, bit for bit, those of the solve without outlier handling on r's
 // inlier rows (the certified solve on the set, every method setting otherwise alike).
 void expectSolveOnInliers(const cv::Mat& centers, const cv::Mat& bearings, const ft::TriangulationResult& r,
-                          const std::string& what) {
-    ft::TriangulationParams off;
+                          const std::string& what, const ft::TriangulationParams& off = ft::TriangulationParams()) {
     const ft::TriangulationResult s =
         ft::triangulateRays(rowsWhere(centers, r.inliers), rowsWhere(bearings, r.inliers), off);
     EXPECT_EQ(s.status, r.status) << what;
@@ -792,6 +791,32 @@ TEST(Consensus, AtPointMsacLeavesAWideFixedPointForTheInliers) {
             chosen += std::min(r.angularErrors[i] * r.angularErrors[i], kTau * kTau);
     EXPECT_LT(chosen, wide);
     expectSolveOnInliers(centers, bearings, r, "wide fixed point");
+}
+
+// The same wide fixed point with METHOD_SDP: the MSAC restarts explore with METHOD_AUTO's fast
+// path (up to |R| SDP restarts per point were the slowest setting of bench_pathological), but the
+// winner is re-solved with METHOD_SDP, so the result is, bit for bit, METHOD_SDP's solve on the
+// returned set, with the SDP's bound.
+TEST(Consensus, AtPointMsacWithTheSdpMethodReturnsTheSdpSolveOnItsSet) {
+    const cv::Vec3d X(0.0, 0.0, 10.0);
+    cv::Mat centers = (cv::Mat_<double>(4, 3) << -2, 0, 0, 0, 1, 0, 2, 0, 0, 0, -1, 0);
+    cv::Mat bearings(4, 3, CV_64F);
+    for (int i = 0; i < 4; ++i) {
+        const cv::Vec3d w = (i == 3 ? X + cv::Vec3d(0.46, 0.0, 0.0) : X) - cv::Vec3d(centers.ptr<double>(i));
+        for (int q = 0; q < 3; ++q) bearings.at<double>(i, q) = w[q];
+    }
+    ft::TriangulationParams p = atPoint(ft::INLIERS_AT_POINT_MSAC);
+    p.method = ft::METHOD_SDP;
+    const ft::TriangulationResult r = ft::triangulateRays(centers, bearings, p);
+    EXPECT_EQ(r.status, ft::STATUS_OK) << ft::statusToString(r.status);
+    EXPECT_EQ(r.inliers, (std::vector<bool>{true, true, true, false}));
+    EXPECT_TRUE(r.exact);
+    EXPECT_EQ(r.certifiedBy, 0);  // METHOD_SDP's own certificate; a METHOD_AUTO solve would name its step
+    EXPECT_TRUE(std::isfinite(r.bound));
+    EXPECT_LT(cv::norm(r.point - X), 1e-5);
+    ft::TriangulationParams sdp;
+    sdp.method = ft::METHOD_SDP;
+    expectSolveOnInliers(centers, bearings, r, "wide fixed point, METHOD_SDP", sdp);
 }
 
 // An outlier whose cone meets the inliers' within tau but that is off by more than tau at the

@@ -10,12 +10,21 @@ run fails unless every reference's tests ran.
 """
 
 import os
+import signal
 from collections import Counter
 
 import numpy as np
 import pytest
 
 import fisheyetri as ft
+
+# A shell without job control starts background commands with SIGINT ignored, and Python then
+# leaves it ignored: Ctrl-C would be a no-op for this process and for the programs it starts
+# (found when `bash .ci/run &` failed the four interrupt tests). The tests of Ctrl-C assume a
+# user's terminal, so the run restores Python's usual handler (children exec'd from here then
+# start with SIGINT at its default again).
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 # (reference, predicate on a test's node id); the node id names the file and the test.
 REFERENCES = (

@@ -656,13 +656,15 @@ def test_long_batch_is_interruptible(rng):
     import _thread
 
     cams, tracks = make_tracks(rng, P=40)
-    tracks = np.concatenate([tracks] * 2500)  # 100000 tracks: seconds of work
+    # 10000 tracks of METHOD_SDP: about 35 s of work. (100000 tracks of METHOD_AUTO, this test's
+    # batch until 2026-12-22, now end in 0.21 s, before the interrupt at 0.2 s.)
+    tracks = np.concatenate([tracks] * 250)
     timer = threading.Timer(0.2, _thread.interrupt_main)
     timer.start()
     start = time.perf_counter()
     try:
         with pytest.raises(KeyboardInterrupt):
-            ft.triangulatePoints(cams, tracks)
+            ft.triangulatePoints(cams, tracks, method=ft.METHOD_SDP)
     finally:
         timer.cancel()
     assert time.perf_counter() - start < 2.0
