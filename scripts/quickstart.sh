@@ -3,10 +3,11 @@
 # One entry point for a fresh Debian 12 clone (run as root, or with sudo available):
 #   bash scripts/quickstart.sh main   installs what is missing, builds, runs the main job
 #   bash scripts/quickstart.sh test   installs what is missing, builds, runs every test, then the
-#                                     GoogleTest suites again under ASan+UBSan (build/asan) and every
-#                                     fuzz target for FISHEYETRI_FUZZ_SECONDS (default 20) each (build/fuzz)
-# FISHEYETRI_SANITIZERS=0 skips the sanitizer build, FISHEYETRI_FUZZ_SECONDS=0 the fuzz runs;
-# FISHEYETRI_TSAN=1 adds the threaded tests under ThreadSanitizer (build/tsan).
+#                                     GoogleTest suites again under ASan+UBSan (build/asan), the threaded
+#                                     tests under ThreadSanitizer (build/tsan) and every fuzz target
+#                                     for FISHEYETRI_FUZZ_SECONDS (default 20) each (build/fuzz)
+# FISHEYETRI_SANITIZERS=0 skips the ASan+UBSan build, FISHEYETRI_TSAN=0 the TSan build,
+# FISHEYETRI_FUZZ_SECONDS=0 the fuzz runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode="${1:-main}"
@@ -53,7 +54,7 @@ sanitizer_tests() {
     echo "quickstart: ASan+UBSan build and tests took $((SECONDS - t0)) s"
 }
 
-# ThreadSanitizer on the tests that run triangulatePoints on several threads (FISHEYETRI_TSAN=1).
+# ThreadSanitizer on the tests that run triangulatePoints on several threads (FISHEYETRI_TSAN=0 skips).
 thread_sanitizer_tests() {
     local t0=$SECONDS dir="$build_dir/tsan"
     cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g" \
@@ -90,7 +91,7 @@ case "$mode" in
         FISHEYETRI_SDP_HARNESS="$build_dir/test/sdp/fisheyetri_sdp_solve_file" \
             "$venv/bin/python" -m pytest test/python -q
         [ "${FISHEYETRI_SANITIZERS:-1}" = 0 ] || sanitizer_tests
-        [ "${FISHEYETRI_TSAN:-0}" = 0 ] || thread_sanitizer_tests
+        [ "${FISHEYETRI_TSAN:-1}" = 0 ] || thread_sanitizer_tests
         fuzz_seconds="${FISHEYETRI_FUZZ_SECONDS:-20}"
         [ "$fuzz_seconds" = 0 ] || fuzz_runs "$fuzz_seconds"
         ;;

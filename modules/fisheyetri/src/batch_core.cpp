@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "input.hpp"
+#include "parallel.hpp"
 #include "rays.hpp"
 #include "solve_point.hpp"
 
@@ -116,7 +117,7 @@ void triangulateGroups(const PreparedCameras& cameras, const ObservationGroups& 
         };
         const int n = static_cast<int>(last - first);
         if (threads <= 1 || n < 64) range(Range(0, n));
-        else parallel_for_(Range(0, n), range, static_cast<double>(threads) * 4.0);
+        else parallelFor(Range(0, n), range, static_cast<double>(threads) * 4.0);
     }
 }
 
