@@ -114,25 +114,54 @@ std::vector<ft::Camera> moved(const std::vector<ft::Camera>& cams, double scale,
     return out;
 }
 
+// The similarity test's instance k and its world motion x' = scale * Q x + shift (drawn in
+// order from one generator: instance k's motion needs the draws of 0..k-1 first).
+struct SimilarityCase {
+    ft::SyntheticInstance inst;
+    double scale = 1.0;
+    cv::Matx33d Q;
+    cv::Vec3d shift;
+};
+
+class SimilarityCases {
+public:
+    SimilarityCases() : rng_(1501) {}
+    // Instance k's motion (k ascending; the instance itself only when `instance` is true).
+    SimilarityCase next(int k, bool instance = true) {
+        SimilarityCase c;
+        if (instance) {
+            ft::SyntheticSettings st;
+            st.numCameras = 2 + k % 7;
+            st.imageNoise = 2.0;
+            st.calibrationError = 1.0;
+            st.outlier = k % 5 == 0;
+            st.seed = 1502;
+            c.inst = ft::makeSyntheticInstance(st, k);
+        }
+        c.scale = std::pow(10.0, -6.0 + 12.0 * U_(rng_));
+        c.Q = randomRotation(rng_);
+        c.shift = c.scale * 100.0 * cv::Vec3d(U_(rng_) - 0.5, U_(rng_) - 0.5, U_(rng_) - 0.5);
+        return c;
+    }
+
+private:
+    std::mt19937_64 rng_;
+    std::uniform_real_distribution<double> U_{0.0, 1.0};
+};
+
 }  // namespace
 
 TEST(Properties, SimilarityOfTheWorldMovesThePointAndKeepsStatusExactAndCost) {
-    std::mt19937_64 rng(1501);
-    std::uniform_real_distribution<double> U(0.0, 1.0);
+    SimilarityCases cases;
     const int count = instances(300);
     int tried = 0, ok = 0;
     for (int k = 0; k < count; ++k) {
-        ft::SyntheticSettings st;
-        st.numCameras = 2 + k % 7;
-        st.imageNoise = 2.0;
-        st.calibrationError = 1.0;
-        st.outlier = k % 5 == 0;
-        st.seed = 1502;
-        const ft::SyntheticInstance inst = ft::makeSyntheticInstance(st, k);
+        const SimilarityCase c = cases.next(k);
+        const ft::SyntheticInstance& inst = c.inst;
+        const double scale = c.scale;
+        const cv::Matx33d& Q = c.Q;
+        const cv::Vec3d& shift = c.shift;
         const ft::TriangulationResult a = ft::triangulate(inst.cameras, inst.imagePoints);
-        const double scale = std::pow(10.0, -6.0 + 12.0 * U(rng));
-        const cv::Matx33d Q = randomRotation(rng);
-        const cv::Vec3d shift = scale * 100.0 * cv::Vec3d(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5);
         const ft::TriangulationResult b = ft::triangulate(moved(inst.cameras, scale, Q, shift), inst.imagePoints);
         ++tried;
         ASSERT_EQ(a.status, b.status) << "instance " << k << " scale " << scale;
@@ -149,6 +178,36 @@ TEST(Properties, SimilarityOfTheWorldMovesThePointAndKeepsStatusExactAndCost) {
     }
     std::printf("[ properties ] similarity invariance: %d instances (%d OK)\n", tried, ok);
     EXPECT_GT(ok, tried / 2);
+}
+
+// Regression from the 10^5-instance run of the test above: two views whose rays diverge (an
+// outlier view), so that the criterion's optimum is its limit at infinity along the mean bearing
+// and f is flat far out. METHOD_AUTO's local solve reached the far bound in one frame
+// (BEHIND_CAMERA) and stopped short of it in the other, at a worse point that nothing proves
+// (NOT_CERTIFIED). Unproven points are now compared with that limit, and both frames give
+// BEHIND_CAMERA at the far bound, the better residual.
+TEST(Properties, SimilarityKeepsTheStatusOfDivergingRaysWhoseOptimumIsAtInfinity) {
+    const std::vector<int> found = {2765, 47705, 80500, 82460};
+    SimilarityCases cases;
+    for (int k = 0, next = 0; next < static_cast<int>(found.size()); ++k) {
+        const bool wanted = k == found[next];
+        const SimilarityCase c = cases.next(k, wanted);
+        if (!wanted) continue;
+        ++next;
+        ASSERT_EQ(c.inst.cameras.size(), 2u) << "instance " << k;
+        const ft::TriangulationResult a = ft::triangulate(c.inst.cameras, c.inst.imagePoints);
+        const ft::TriangulationResult b =
+            ft::triangulate(moved(c.inst.cameras, c.scale, c.Q, c.shift), c.inst.imagePoints);
+        EXPECT_EQ(a.status, ft::STATUS_BEHIND_CAMERA) << "instance " << k << ": " << ft::statusToString(a.status);
+        EXPECT_EQ(b.status, ft::STATUS_BEHIND_CAMERA) << "instance " << k << ": " << ft::statusToString(b.status);
+        EXPECT_FALSE(a.exact || b.exact) << "instance " << k;
+        // Both at the limit along the mean bearing: the same angular errors, each half the angle
+        // between the two bearings, to the far bound's 1/rho.
+        ASSERT_EQ(a.angularErrors.size(), 2u);
+        ASSERT_EQ(b.angularErrors.size(), 2u);
+        for (int i = 0; i < 2; ++i) EXPECT_NEAR(a.angularErrors[i], b.angularErrors[i], 1e-5) << "instance " << k;
+        EXPECT_NEAR(a.residual, b.residual, 1e-8) << "instance " << k;
+    }
 }
 
 TEST(Properties, PermutingTheViewsChangesNothingInThePoint) {

@@ -65,6 +65,19 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
             st.certifiedBy = CERTIFIED_SDP;
         }
     }
+    // Not proven: when the criterion's limit at infinity (along the mean bearing) is feasible and
+    // lower, the optimum is out there and the point is not; the local solve can stop short of it
+    // where f is flat (diverging rays: f - f_inf ~ 1/||x||), at a place that depends on round-off,
+    // so that one similarity of the world gave NOT_CERTIFIED at a worse point and another
+    // BEHIND_CAMERA at the far bound (Properties.Similarity..., 4 of 10^5 instances).
+    if (!out.exact) {
+        const Estimate far = farEstimateAlongTheMeanBearing(problem);
+        if (far.feasible && far.residual < out.residual) {
+            out.point = far.point;
+            out.residual = far.residual;
+            st.movedToInfinity = true;
+        }
+    }
     return out;
 }
 

@@ -42,13 +42,18 @@ struct AutoStats {
      * (PointProblem::onBoundary): no certificate is attempted (classify() then reports
      * BEHIND_CAMERA or DEGENERATE). */
     bool onBoundary = false;
+    /** Not proven, and the criterion's limit at infinity along the mean bearing was feasible and
+     * lower than the best point found: the estimate is that far point (classify() then reports
+     * BEHIND_CAMERA or DEGENERATE, as for a local optimum at rho). */
+    bool movedToInfinity = false;
 };
 
 /** METHOD_AUTO from the algebraic estimate x0: the local solve, then the first step that proves
  * the point optimal: certificate 1 (Lagrangian), certificate 2 (convexity region), METHOD_SDP
  * re-centred at the local point (via `sdp`, may be null to skip; dense up to maxSdpViews,
  * sparse up to maxSparseSdpViews). The estimate is the best feasible point known, with the
- * largest valid bound; iterations count the local solve's and the SDP's. */
+ * largest valid bound (the far point along the mean bearing when that is lower and nothing is
+ * proven); iterations count the local solve's and the SDP's. */
 Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const AutoOptions& options,
                    SdpTriangulator* sdp, AutoStats* stats = nullptr);
 

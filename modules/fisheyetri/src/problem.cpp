@@ -53,6 +53,18 @@ Estimate estimateAt(const PointProblem& problem, const Eigen::Vector3d& x) {
     return e;
 }
 
+Estimate farEstimateAlongTheMeanBearing(const PointProblem& problem) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& w : problem.rays.bearings) mean += w;
+    const double norm = mean.norm();
+    if (!(norm > 1e-12 * problem.size())) {
+        Estimate none;
+        none.converged = true;
+        return none;
+    }
+    return estimateAt(problem, (kFarFraction * problem.maxDistance / norm) * mean);
+}
+
 int classify(const PointProblem& problem, const Estimate& e, const Eigen::Vector3d& x0, bool certifying) {
     if (!e.point.allFinite()) return STATUS_NOT_CONVERGED;
     if (problem.atInfinity(e.point))

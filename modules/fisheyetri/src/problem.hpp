@@ -68,6 +68,13 @@ struct Estimate {
 /** The estimate at x: residual, feasibility; converged true (a closed-form point). */
 Estimate estimateAt(const PointProblem& problem, const Eigen::Vector3d& x);
 
+/** The point at infinity of the criterion: sup over directions d of mean_i w_i.d is |mean_i w_i|,
+ * at d along the mean bearing, so f tends to 1 - |mean_i w_i| there. Returns the estimate at
+ * x = kFarFraction * rho * d (at infinity for classify()), with its feasibility; an infeasible
+ * estimate (residual +inf) when the mean bearing is zero. */
+Estimate farEstimateAlongTheMeanBearing(const PointProblem& problem);
+constexpr double kFarFraction = 0.995;
+
 /** The TriangulationStatus of an estimate, one rule for every method:
  *  - at infinity: BEHIND_CAMERA when the algebraic point x0 is behind a camera (the rays meet
  *    only behind), else DEGENERATE (nearly parallel rays);
