@@ -122,53 +122,6 @@ def _read_header(path: str) -> Tuple[List[str], List[int]]:
     return header, [names.index(c) for c in OBSERVATION_COLUMNS]
 
 
-def _read_columns_pyarrow(path: str, header: List[str], col: List[int]) -> Tuple[np.ndarray, List[str], np.ndarray, np.ndarray]:
-    """(point_index in first-appearance order, labels, camera ids, uv) by pyarrow's CSV reader;
-    any exception means "not the simple case" (the caller re-scans row by row)."""
-    import pyarrow as pa
-    import pyarrow.compute as pc
-    import pyarrow.csv as pacsv
-
-    names = [f"c{i}" for i in range(len(header))]
-    read = pacsv.ReadOptions(skip_rows=1, column_names=names, block_size=1 << 24)
-    convert = pacsv.ConvertOptions(
-        include_columns=[names[c] for c in col],
-        column_types={names[col[0]]: pa.string(), names[col[1]]: pa.int64(), names[col[2]]: pa.float64(),
-                      names[col[3]]: pa.float64()},
-        null_values=[], strings_can_be_null=False, quoted_strings_can_be_null=False,
-    )
-    table = pacsv.read_csv(path, read_options=read, convert_options=convert)
-    labels = pc.utf8_trim_whitespace(table.column(names[col[0]]))
-    if table.num_rows and pc.min(pc.utf8_length(labels)).as_py() == 0:
-        raise ValueError("empty point_id")
-    unique = pc.unique(labels)  # in order of first appearance
-    index = pc.index_in(labels, value_set=unique).to_numpy().astype(np.int64)
-    cams = table.column(names[col[1]]).to_numpy()
-    uv = np.empty((table.num_rows, 2))
-    uv[:, 0] = table.column(names[col[2]]).to_numpy()
-    uv[:, 1] = table.column(names[col[3]]).to_numpy()
-    return index, unique.to_pylist(), cams, uv
-
-
-def _read_columns_numpy(path: str, header: List[str], col: List[int]) -> Tuple[np.ndarray, List[str], np.ndarray, np.ndarray]:
-    """The same with numpy's text reader (without pyarrow)."""
-    with open(path, newline="", encoding="utf-8-sig") as f:
-        f.readline()
-        data = np.loadtxt(f, delimiter=",", dtype=str, comments=None, ndmin=2, usecols=col)
-    if data.shape[0] == 0:
-        raise ValueError("no rows")
-    labels = np.char.strip(data[:, 0])
-    if np.any(np.char.str_len(labels) == 0):
-        raise ValueError("empty point_id")
-    unique, first, inverse = np.unique(labels, return_index=True, return_inverse=True)
-    rank = np.empty(len(unique), dtype=np.int64)
-    order = np.argsort(first, kind="stable")
-    rank[order] = np.arange(len(unique))
-    cams = data[:, 1].astype(np.int64)
-    uv = data[:, 2:4].astype(np.float64)
-    return rank[inverse.reshape(-1)], [str(x) for x in unique[order]], cams, uv
-
-
 def _point2d_index(cams: np.ndarray, num_cameras: int) -> Tuple[np.ndarray, List[int]]:
     """Each row's index among its camera's rows in file order, and the rows per camera."""
     counts = np.bincount(cams, minlength=num_cameras)
@@ -182,46 +135,50 @@ def _point2d_index(cams: np.ndarray, num_cameras: int) -> Tuple[np.ndarray, List
 def read_observation_list(path: str, num_cameras: int, engine: str = "auto") -> ObservationList:
     """Reads an observations CSV (header ``point_id,camera_id,u,v``) for a rig of num_cameras as rows.
 
-    The columns are read vectorized (pyarrow's CSV reader when installed, else numpy's; engine
-    "pyarrow", "numpy" or "python" forces one) and checked as arrays. A file that fails any check,
-    or that only Python's csv module reads (quoting, padding, short rows), is re-scanned row by row,
-    which raises InputError with one line naming the file and line: a missing file, a bad header, a
-    row with missing or non-numeric fields, an empty point_id, a camera id outside [0, num_cameras),
-    a non-finite pixel, the same (point_id, camera_id) twice, no observations.
+    The file is read vectorized in bounded chunks straight into the final arrays (see
+    :mod:`fisheyetri.observation_readers`): by pyarrow's streaming CSV reader when pyarrow is
+    installed, else by numpy.loadtxt; engine "pyarrow", "numpy" or "python" forces one. A file that
+    fails any check, or that only Python's csv module reads (quoting, padding, short rows), is
+    re-read row by row, which raises InputError with one line naming the file and line: a missing
+    file, a bad header, a row with missing or non-numeric fields, an empty point_id, a camera id
+    outside [0, num_cameras), a non-finite pixel, the same (point_id, camera_id) twice, no
+    observations.
     """
+    if engine not in ("auto", "pyarrow", "numpy", "python"):
+        raise ValueError(f"engine must be 'auto', 'pyarrow', 'numpy' or 'python', not {engine!r}")
     _check_file(path)
     header, col = _read_header(path)
-    columns = None
-    if engine in ("auto", "pyarrow", "numpy"):
-        readers = []
-        if engine in ("auto", "pyarrow"):
-            try:
-                import pyarrow.csv  # noqa: F401
+    use = engine
+    if engine == "auto":
+        try:
+            import pyarrow.csv  # noqa: F401
 
-                readers.append(_read_columns_pyarrow)
-            except ImportError:
-                if engine == "pyarrow":
-                    raise
-        if engine == "numpy" or (engine == "auto" and not readers):
-            readers.append(_read_columns_numpy)
-        for reader in readers:
-            try:
-                columns = reader(path, header, col)
-                break
-            except Exception:  # noqa: BLE001 - anything unusual: the row-by-row scan says what
-                columns = None
-    if columns is not None:
-        index, labels, cams, uv = columns
-        V = int(num_cameras)
-        ok = len(index) > 0 and int(cams.min()) >= 0 and int(cams.max()) < V and bool(np.all(np.isfinite(uv)))
-        if ok:
-            key = np.sort(index * V + cams)
-            ok = not bool(np.any(key[1:] == key[:-1]))
-        if ok:
-            cams32 = cams.astype(np.int32)
-            p2d, per_camera = _point2d_index(cams32, V)
-            return ObservationList(labels, index, cams32, np.ascontiguousarray(uv), p2d, per_camera)
+            use = "pyarrow"
+        except ImportError:
+            use = "numpy"
+    if use != "python":
+        obs = _read_vectorized(use, path, header, col, num_cameras)
+        if obs is not None:
+            return obs
     return _scan_observations(path, num_cameras, header, col)
+
+
+def _read_vectorized(use: str, path: str, header: List[str], col: List[int], num_cameras: int) -> Optional[ObservationList]:
+    """The ObservationList by the pyarrow or numpy chunked reader; None when that reader refuses
+    the file (its arrays are gone on return, before the row-by-row scan)."""
+    from . import observation_readers as readers
+
+    try:
+        if use == "pyarrow":
+            sink = readers.read_pyarrow(path, header, col, num_cameras)
+        else:
+            sink = readers.read_numpy(path, col, num_cameras)
+        labels, index, cams, uv, p2d, per_camera = sink.finish()
+    except ImportError:
+        raise
+    except Exception:  # noqa: BLE001 - anything unusual: the row-by-row scan says what
+        return None
+    return ObservationList(labels, index, cams, uv, p2d, per_camera)
 
 
 def _scan_observations(path: str, num_cameras: int, header: List[str], col: List[int]) -> ObservationList:
@@ -422,16 +379,29 @@ def per_point_table(batch: Any, tracks: np.ndarray) -> Dict[str, np.ndarray]:
     }
 
 
-def _reduce_rows(values: np.ndarray, order: np.ndarray, starts: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
-    """Per point (rows grouped by order, group g from starts[g]) the mean and max over the finite values."""
-    a = np.asarray(values, dtype=float)[order]
-    ok = np.isfinite(a)
-    n = np.add.reduceat(ok.astype(np.int64), starts) if len(a) else np.zeros(0, np.int64)
-    total = np.add.reduceat(np.where(ok, a, 0.0), starts) if len(a) else np.zeros(0)
-    top = np.maximum.reduceat(np.where(ok, a, -np.inf), starts) if len(a) else np.zeros(0)
-    mean = np.full(len(starts), np.nan)
-    np.divide(total, n, out=mean, where=n > 0)
-    return mean, np.where(n > 0, top, np.nan)
+def _reduce_rows(values: np.ndarray, order: np.ndarray, starts: np.ndarray, chunk: int = 1 << 20) -> Tuple[np.ndarray, np.ndarray]:
+    """Per point (rows grouped by order, group g from starts[g]) the mean and max over the finite
+    values; a chunk of about `chunk` rows at a time, so that the temporaries stay small."""
+    values = np.asarray(values, dtype=float)
+    G = len(starts)
+    mean = np.full(G, np.nan)
+    top = np.full(G, np.nan)
+    g0 = 0
+    while g0 < G:
+        g1 = int(np.searchsorted(starts, starts[g0] + chunk, side="right"))
+        g1 = min(G, max(g1, g0 + 1))
+        r0 = int(starts[g0])
+        r1 = int(starts[g1]) if g1 < G else len(order)
+        a = values[order[r0:r1]]
+        ok = np.isfinite(a)
+        local = starts[g0:g1] - r0
+        n = np.add.reduceat(ok.astype(np.int64), local)
+        total = np.add.reduceat(np.where(ok, a, 0.0), local)
+        high = np.maximum.reduceat(np.where(ok, a, -np.inf), local)
+        np.divide(total, n, out=mean[g0:g1], where=n > 0)
+        top[g0:g1] = np.where(n > 0, high, np.nan)
+        g0 = g1
+    return mean, top
 
 
 def per_point_table_rows(batch: Any, obs: ObservationList) -> Dict[str, np.ndarray]:
@@ -576,29 +546,25 @@ def write_ply(f: TextIO, table: Dict[str, np.ndarray], comments: Sequence[str] =
     for t, name in PLY_PROPERTIES:
         f.write(f"property {t} {name}\n")
     f.write("end_header\n")
-    if _write_ply_rows_pyarrow(f, table, keep):
-        return len(keep)
-    for i in keep:
-        f.write(
-            " ".join(
-                [
-                    _num(X[i, 0]),
-                    _num(X[i, 1]),
-                    _num(X[i, 2]),
-                    str(int(i)),
-                    str(int(table["status"][i])),
-                    str(int(bool(table["exact"][i]))),
-                    _num(table["cost"][i]),
-                    _num(table["bound"][i]),
-                    _num(table["gap"][i]),
-                    str(min(int(table["views"][i]), 255)),
-                    _num(table["mean_reprojection_px"][i]),
-                    _num(table["mean_angular_deg"][i]),
-                ]
-            )
-            + "\n"
-        )
+    if not _write_ply_rows_pyarrow(f, table, keep):
+        _write_ply_rows_python(f, table, keep)
     return len(keep)
+
+
+def _write_ply_rows_python(f: TextIO, table: Dict[str, np.ndarray], keep: np.ndarray, chunk: int = 1 << 16) -> None:
+    """The PLY vertex rows without pyarrow, a chunk of rows per write: columns as Python lists, every
+    float as repr() (the shortest round-trip text; 'nan', 'inf' as _num writes them)."""
+    X = table["points"]
+    for start in range(0, len(keep), chunk):
+        k = keep[start : start + chunk]
+        columns = (
+            X[k, 0].tolist(), X[k, 1].tolist(), X[k, 2].tolist(), k.tolist(), table["status"][k].tolist(),
+            table["exact"][k].astype(np.int64).tolist(), table["cost"][k].tolist(), table["bound"][k].tolist(),
+            table["gap"][k].tolist(), np.minimum(table["views"][k], 255).tolist(),
+            table["mean_reprojection_px"][k].tolist(), table["mean_angular_deg"][k].tolist(),
+        )
+        f.write("".join(f"{x!r} {y!r} {z!r} {i} {s} {e} {c!r} {b!r} {g!r} {v} {r!r} {a!r}\n"
+                        for x, y, z, i, s, e, c, b, g, v, r, a in zip(*columns)))
 
 
 def read_ply(path: str) -> Dict[str, np.ndarray]:
