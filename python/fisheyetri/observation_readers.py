@@ -316,13 +316,13 @@ def read_numpy(path: str, col: List[int], num_cameras: int) -> ObservationSink:
 
 def read_pyarrow(path: str, header: List[str], col: List[int], num_cameras: int) -> ObservationSink:
     """The observations by pyarrow's CSV reader, one CHUNK_BYTES block of rows at a time (its
-    streaming reader reads far ahead: about 35 bytes per row of a large file held at once)."""
+    streaming reader, open_csv, reads far ahead: about 35 bytes per row of a large file held at once)."""
     import pyarrow as pa
     import pyarrow.compute as pc
     import pyarrow.csv as pacsv
 
     names = [f"c{i}" for i in range(len(header))]
-    read = pacsv.ReadOptions(column_names=names)
+    read = pacsv.ReadOptions(column_names=names, use_threads=False)  # one 4 MiB chunk: threads cost memory, not time
     convert = pacsv.ConvertOptions(
         include_columns=[names[c] for c in col],
         column_types={names[col[0]]: pa.string(), names[col[1]]: pa.int64(), names[col[2]]: pa.float64(),

@@ -170,6 +170,13 @@ def test_what_the_numpy_reader_refuses_gets_the_scans_line_numbered_message(tmp_
     assert str(e.value).startswith(f"{path}:4: ") and needle in str(e.value)
 
 
+def test_an_unknown_reader_engine_is_refused(tmp_path):
+    path = tmp_path / "obs.csv"
+    path.write_text("point_id,camera_id,u,v\n0,0,1,2\n")
+    with pytest.raises(ValueError, match="engine must be 'auto', 'pyarrow', 'numpy' or 'python', not 'pyarow'"):
+        ftio.read_observation_list(str(path), 2, engine="pyarow")
+
+
 def cli_rig(tmp_path):
     inst = ft.makeSyntheticInstance(numCameras=4, seed=11, imageNoise=0.5)
     rig = tmp_path / "rig.yml"
