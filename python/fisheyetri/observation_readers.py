@@ -251,23 +251,28 @@ def _text_chunks(path: str, quotes: bool) -> Iterator[bytes]:
     with quotes=False a double quote, is refused."""
     with open(path, "rb") as f:
         f.readline()
-        tail = b""
+        pending: List[bytes] = []  # the start of a line longer than a block, or the end of the last block
         while True:
             block = f.read(CHUNK_BYTES)
-            if block:
-                data = tail + block if tail else block
-                cut = data.rfind(b"\n") + 1
-                if cut == 0:
-                    tail = data
-                    continue
-                data, tail = data[:cut], data[cut:]
-            else:
-                data, tail = tail, b""
-                if not data:
-                    return
-            if b"\x00" in data or (not quotes and b'"' in data):
-                raise NotTheSimpleCase("a NUL byte or quotes")
-            yield data
+            if not block:
+                data = b"".join(pending)
+                if data:
+                    yield _checked(data, quotes)
+                return
+            cut = block.rfind(b"\n") + 1
+            if cut == 0:
+                pending.append(block)
+                continue
+            pending.append(block[:cut])
+            data = b"".join(pending)
+            pending = [block[cut:]] if cut < len(block) else []
+            yield _checked(data, quotes)
+
+
+def _checked(data: bytes, quotes: bool) -> bytes:
+    if b"\x00" in data or (not quotes and b'"' in data):
+        raise NotTheSimpleCase("a NUL byte or quotes")
+    return data
 
 
 def _split_labels(labels: np.ndarray) -> Tuple[np.ndarray, np.ndarray, Optional[np.ndarray]]:

@@ -4,11 +4,14 @@ install has, gives the arrays of the row-by-row scan and of the pyarrow reader a
 boundaries and label kinds; what it refuses reaches the scan's line-numbered message; the CLI run
 without pyarrow (as after a plain ``pip install .``) reads with it and writes the same points."""
 
+import os
 import subprocess
 import sys
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, event, given, settings
+from hypothesis import strategies as st
 
 import fisheyetri as ft
 from fisheyetri import io as ftio
@@ -175,6 +178,46 @@ def test_an_unknown_reader_engine_is_refused(tmp_path):
     path.write_text("point_id,camera_id,u,v\n0,0,1,2\n")
     with pytest.raises(ValueError, match="engine must be 'auto', 'pyarrow', 'numpy' or 'python', not 'pyarow'"):
         ftio.read_observation_list(str(path), 2, engine="pyarow")
+
+
+# Rows of the cells real files hold, with the hostile ones mixed in.
+CELL = st.one_of(
+    st.integers(-3, 12).map(str),
+    st.sampled_from(["0", "007", "+3", " 4 ", "1.5", "-0.25", "1e3", "nan", "inf", "", " ", '"q"', '"a,b"', "é", "x" * 40,
+                     "1_000", "0x10", "\x00"]),
+    st.floats(allow_nan=False, allow_infinity=False, width=32).map(repr),
+    st.text(alphabet="abz09 .-", max_size=6),
+)
+LABEL = st.one_of(st.integers(0, 30).map(str), st.sampled_from(["007", "+3", " 4 ", "p", "é", "x" * 40, "10" * 9, "9" * 19]))
+GOOD_ROW = st.tuples(LABEL, st.integers(0, 3).map(str), st.floats(-1e4, 1e4).map(repr),
+                     st.floats(-1e4, 1e4).map(lambda x: f"{x:.6f}")).map(",".join)
+# Files of good rows only (read unless a pair repeats), and files with hostile rows among them.
+ROWS = st.one_of(st.lists(GOOD_ROW, max_size=25, unique_by=lambda r: (r.split(",")[0].strip(), r.split(",")[1])),
+                 st.lists(st.one_of(GOOD_ROW, GOOD_ROW, st.lists(CELL, min_size=3, max_size=5).map(",".join)), max_size=25))
+
+
+def outcome(path, cameras, engine):
+    try:
+        return arrays(ftio.read_observation_list(str(path), cameras, engine=engine))
+    except ftio.InputError as e:
+        return str(e)
+
+
+@settings(max_examples=int(os.environ.get("FISHEYETRI_HYPOTHESIS_EXAMPLES", "300")), deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(rows=ROWS, ending=st.sampled_from(["\n", "\r\n"]), cameras=st.sampled_from([1, 4, 4]))
+def test_every_reader_gives_the_scans_arrays_or_its_message_on_generated_files(tmp_path, rows, ending, cameras):
+    path = tmp_path / "obs.csv"
+    path.write_text(ending.join(["point_id,camera_id,u,v", *rows]) + ending, encoding="utf-8")
+    ref = outcome(path, cameras, "python")
+    event("read" if not isinstance(ref, str) else "refused")
+    for engine in ["numpy"] + (["pyarrow"] if have_pyarrow() else []):
+        got = outcome(path, cameras, engine)
+        if isinstance(ref, str):
+            assert got == ref, engine
+        else:
+            assert not isinstance(got, str), (engine, got)
+            assert_same(ref, got, engine)
 
 
 def cli_rig(tmp_path):
