@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import io as _io
 import warnings
-from typing import Iterator, List, Optional, Tuple
+from typing import Dict, Iterator, List, Optional, Tuple
 
 import numpy as np
 
@@ -65,6 +65,8 @@ def canonical_integers(labels: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
         inside = j < length
         digit = code[:, j].astype(np.int64) - 48
         ok &= ~inside | ((digit >= 0) & (digit <= 9))
+        if not ok.any():  # text labels: decided at the first character
+            break
         np.copyto(value, value * 10 + digit, where=inside)
     value[~ok] = 0
     return ok, value
@@ -98,15 +100,15 @@ class _DenseKeys:
 
 
 class _SortedKeys:
-    """Keys of any orderable dtype (int64 or unicode) in a sorted array beside their indices."""
+    """Integer keys in a sorted array beside their indices."""
 
-    def __init__(self, keys: Optional[np.ndarray] = None, index: Optional[np.ndarray] = None) -> None:
+    def __init__(self, keys: np.ndarray, index: np.ndarray) -> None:
         self.keys = keys
-        self.index = index if index is not None else np.zeros(0, dtype=np.int64)
+        self.index = index
 
     def lookup(self, keys: np.ndarray) -> np.ndarray:
         out = np.full(len(keys), -1, dtype=np.int64)
-        if self.keys is None or len(self.keys) == 0 or len(keys) == 0:
+        if len(self.keys) == 0 or len(keys) == 0:
             return out
         pos = np.searchsorted(self.keys, keys)
         inside = pos < len(self.keys)
@@ -118,18 +120,11 @@ class _SortedKeys:
     def insert(self, keys: np.ndarray, index: np.ndarray) -> None:
         order = np.argsort(keys, kind="stable")
         keys, index = keys[order], index[order]
-        if self.keys is None:
-            self.keys, self.index = keys, index
-            return
-        if keys.dtype.itemsize > self.keys.dtype.itemsize:  # np.insert would truncate longer text
-            self.keys = self.keys.astype(keys.dtype)
         pos = np.searchsorted(self.keys, keys)
         self.keys = np.insert(self.keys, pos, keys)
         self.index = np.insert(self.index, pos, index)
 
     def items(self) -> Tuple[np.ndarray, np.ndarray]:
-        if self.keys is None:
-            return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
         return self.keys, self.index
 
 
@@ -138,33 +133,38 @@ class LabelIndex:
 
     ``add(is_int, ints, texts)`` takes a chunk's labels split in two: the rows where ``is_int``
     holds carry the canonical integer ``ints[row]``, the others the text ``texts`` (in row order,
-    one per such row). Returns the chunk's indices (int64)."""
+    one per such row). Returns the chunk's indices (int64). Integer keys live in numpy arrays (a
+    table or a sorted array), text keys in a dict (hashing beats numpy's string comparisons 10x)."""
 
     def __init__(self, dense_limit: int) -> None:
         self.count = 0
         self._ints: "_DenseKeys | _SortedKeys" = _DenseKeys(dense_limit)
-        self._texts = _SortedKeys()
+        self._texts: Dict[str, int] = {}
 
-    def add(self, is_int: np.ndarray, ints: np.ndarray, texts: Optional[np.ndarray]) -> np.ndarray:
+    def add(self, is_int: np.ndarray, ints: np.ndarray, texts: Optional[List[str]]) -> np.ndarray:
         if texts is None or len(texts) == 0:
             int_rows = np.arange(len(is_int))
             text_rows = np.zeros(0, dtype=np.int64)
-            texts = np.zeros(0, dtype="U1")
+            words: List[str] = []
         else:
             int_rows = np.flatnonzero(is_int)
             text_rows = np.flatnonzero(~is_int)
+            words = texts if isinstance(texts, list) else list(texts)
         int_keys = ints[int_rows]
         if isinstance(self._ints, _DenseKeys) and not self._ints.fits(int_keys):
             keys, index = self._ints.items()
             self._ints = _SortedKeys(keys, index)
         found_int = self._ints.lookup(int_keys)
-        found_text = self._texts.lookup(texts)
+        get = self._texts.get
+        found_text = np.array([get(w, -1) for w in words], dtype=np.int64)
         # The distinct new keys of each space, and the chunk row where each first appears.
         miss_i = np.flatnonzero(found_int < 0)
         new_i, first_i = np.unique(int_keys[miss_i], return_index=True)
-        miss_t = np.flatnonzero(found_text < 0)
-        new_t, first_t = np.unique(texts[miss_t], return_index=True)
-        rows = np.concatenate([int_rows[miss_i[first_i]], text_rows[miss_t[first_t]]])
+        first_t: Dict[str, int] = {}
+        miss_t = np.flatnonzero(found_text < 0).tolist()
+        for r in miss_t:
+            first_t.setdefault(words[r], r)
+        rows = np.concatenate([int_rows[miss_i[first_i]], text_rows[np.fromiter(first_t.values(), np.int64, len(first_t))]])
         if len(rows):
             index = np.empty(len(rows), dtype=np.int64)
             index[np.argsort(rows, kind="stable")] = self.count + np.arange(len(rows))
@@ -172,9 +172,10 @@ class LabelIndex:
             if len(new_i):
                 self._ints.insert(new_i, index[: len(new_i)])
                 found_int = self._ints.lookup(int_keys)
-            if len(new_t):
-                self._texts.insert(new_t, index[len(new_i) :])
-                found_text = self._texts.lookup(texts)
+            if first_t:
+                self._texts.update(zip(first_t, index[len(new_i) :].tolist()))
+                texts_index = self._texts
+                found_text[miss_t] = [texts_index[words[r]] for r in miss_t]
         out = np.empty(len(is_int), dtype=np.int64)
         out[int_rows] = found_int
         out[text_rows] = found_text
@@ -185,10 +186,10 @@ class LabelIndex:
         out = np.empty(self.count, dtype=object)
         keys, index = self._ints.items()
         out[index] = [str(k) for k in keys.tolist()]
-        keys, index = self._texts.items()
-        if len(index):
-            out[index] = keys.tolist()
-        return out.tolist()
+        if self._texts:
+            out[np.fromiter(self._texts.values(), np.int64, len(self._texts))] = list(self._texts)
+        result: List[str] = out.tolist()
+        return result
 
 
 class ObservationSink:
@@ -205,7 +206,7 @@ class ObservationSink:
         self.labels = LabelIndex(dense_limit=capacity + 1024)
         self.rows = 0
 
-    def add(self, is_int: np.ndarray, ints: np.ndarray, texts: Optional[np.ndarray], cams: np.ndarray,
+    def add(self, is_int: np.ndarray, ints: np.ndarray, texts: Optional[List[str]], cams: np.ndarray,
             u: np.ndarray, v: np.ndarray) -> None:
         k = len(cams)
         if k == 0:
@@ -275,7 +276,7 @@ def _checked(data: bytes, quotes: bool) -> bytes:
     return data
 
 
-def _split_labels(labels: np.ndarray) -> Tuple[np.ndarray, np.ndarray, Optional[np.ndarray]]:
+def _split_labels(labels: np.ndarray) -> Tuple[np.ndarray, np.ndarray, Optional[List[str]]]:
     """(is_int, ints, texts) of a chunk's raw label column (whitespace around a label is not part
     of it; an empty label is refused)."""
     is_int, ints = canonical_integers(labels)
@@ -291,7 +292,8 @@ def _split_labels(labels: np.ndarray) -> Tuple[np.ndarray, np.ndarray, Optional[
         is_int[rows[more]] = True
         ints[rows[more]] = more_ints[more]
         rest = rest[~more]
-    return is_int, ints, rest
+    texts: List[str] = rest.tolist()
+    return is_int, ints, texts
 
 
 def read_numpy(path: str, col: List[int], num_cameras: int) -> ObservationSink:
@@ -346,9 +348,9 @@ def read_pyarrow(path: str, header: List[str], col: List[int], num_cameras: int)
         mask = pc.match_substring_regex(labels, canonical)
         is_int = mask.to_numpy(zero_copy_only=False)
         ints = pc.cast(pc.if_else(mask, labels, "0"), pa.int64()).to_numpy()
-        texts = None
+        texts: Optional[List[str]] = None
         if not bool(np.all(is_int)):
-            texts = np.asarray(labels.filter(pc.invert(mask)).to_pylist(), dtype=str)
+            texts = labels.filter(pc.invert(mask)).to_pylist()
         sink.add(is_int, ints, texts, table.column(names[col[1]]).to_numpy(),
                  table.column(names[col[2]]).to_numpy(), table.column(names[col[3]]).to_numpy())
         del table, labels, mask
