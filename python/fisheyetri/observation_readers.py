@@ -299,7 +299,7 @@ def _split_labels(labels: np.ndarray) -> Tuple[np.ndarray, np.ndarray, Optional[
 def read_numpy(path: str, col: List[int], num_cameras: int) -> ObservationSink:
     """The observations by numpy.loadtxt, one CHUNK_BYTES block of rows at a time."""
     sink = ObservationSink(count_lines(path), num_cameras)
-    width = 32  # label characters; a chunk with a longer label is read again with room for it
+    width = 8  # label characters; a chunk with a label this long is read again with room for any, and later chunks keep it
     for text in _text_chunks(path, quotes=False):
         while True:
             dtype = [("p", f"U{width}"), ("c", "i8"), ("u", "f8"), ("v", "f8")]
