@@ -13,7 +13,8 @@ once per reader: "pyarrow" (pyarrow installed: its CSV reader and PLY writer) an
 child runs with pyarrow made unimportable, as after a plain ``pip install .``: numpy.loadtxt in
 chunks and the plain-Python PLY writer). Prints the wall and CPU time, the child's peak RSS
 (os.wait4) in MiB and per observation, and the growth per observation between sizes, against the
-goals of issues 14 and 29 (10^7 observations: <= 60 s on 2 threads, <= 2.5 GB peak RSS).
+goals of issues 14 and 29 (10^7 observations: <= 60 s on 2 threads, <= 2.5 GB peak RSS), judged by
+the wall time and by the CPU time (on a shared machine the wall time includes waiting for a core).
 
     python bench/python/bench_cli_scale.py [--observations 100000 1000000 10000000] [--views 10]
         [--cameras 1000] [--threads 2] [--method auto] [--readers pyarrow numpy] [--dir DIR] [--keep]
@@ -152,7 +153,7 @@ def main():
     rig = os.path.join(folder, "rig.yml")
     ft.writeOmnidirCalibration(rig, make_cameras(a.cameras))
     print(f"{'reader':<8} {'observations':>12} {'CSV MB':>7} {'wall s':>7} {'CPU s':>7} {'peak RSS MiB':>12} "
-          f"{'bytes/obs':>9} {'growth B/obs':>12} {'goal':>5}")
+          f"{'bytes/obs':>9} {'growth B/obs':>12} {'goal: wall/CPU':>14}")
     rows = []
     for M in a.observations:
         points = M // a.views
@@ -171,16 +172,20 @@ def main():
             previous = [r for r in rows if r["reader"] == reader]
             growth = ((rss - previous[-1]["peak_rss_bytes"]) / (n - previous[-1]["observations"])
                       if previous and n > previous[-1]["observations"] else float("nan"))
-            goal = "" if n != GOAL_M else ("met" if wall <= GOAL_SECONDS and rss <= GOAL_BYTES else "MISSED")
+            # Wall time on a shared machine includes waiting for a core; the CPU time (user + system,
+            # every thread) is what the run costs, and bounds its wall time on an idle machine.
+            goal = "" if n != GOAL_M else "/".join(
+                "met" if t <= GOAL_SECONDS and rss <= GOAL_BYTES else "MISSED" for t in (wall, cpu))
             print(f"{reader:<8} {n:>12} {os.path.getsize(obs) / 1e6:>7.0f} {wall:>7.1f} {cpu:>7.1f} {rss / 2**20:>12.0f} "
-                  f"{rss / n:>9.0f} {growth:>12.0f} {goal:>5}", flush=True)
+                  f"{rss / n:>9.0f} {growth:>12.0f} {goal:>14}", flush=True)
             rows.append({"bench": "bench_cli_scale", "reader": reader, "observations": n, "points": points,
                          "cameras": a.cameras, "threads": a.threads, "method": a.method, "wall_s": round(wall, 2),
                          "cpu_s": round(cpu, 2), "peak_rss_bytes": rss, "peak_rss_mib": round(rss / 2**20, 1),
                          "bytes_per_observation": round(rss / n, 1)})
             if not a.keep:
                 os.unlink(ply)
-    print(f"goals at {GOAL_M} observations: <= {GOAL_SECONDS:.0f} s wall on {a.threads} threads, <= {GOAL_BYTES / 1e9:.1f} GB peak RSS; "
+    print(f"goals at {GOAL_M} observations: <= {GOAL_SECONDS:.0f} s on {a.threads} threads, <= {GOAL_BYTES / 1e9:.1f} GB peak RSS "
+          f"(judged by the wall time and by the CPU time, which bounds the wall time on an idle machine); "
           f"load average at the end {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
     for r in rows:
         print(json.dumps(r))
