@@ -136,8 +136,8 @@ def read_observation_list(path: str, num_cameras: int, engine: str = "auto") -> 
     """Reads an observations CSV (header ``point_id,camera_id,u,v``) for a rig of num_cameras as rows.
 
     The file is read vectorized in bounded chunks straight into the final arrays (see
-    :mod:`fisheyetri.observation_readers`): by pyarrow's streaming CSV reader when pyarrow is
-    installed, else by numpy.loadtxt; engine "pyarrow", "numpy" or "python" forces one. A file that
+    :mod:`fisheyetri.observation_readers`): by pyarrow's CSV reader when pyarrow is installed,
+    else by numpy.loadtxt; engine "pyarrow", "numpy" or "python" forces one. A file that
     fails any check, or that only Python's csv module reads (quoting, padding, short rows), is
     re-read row by row, which raises InputError with one line naming the file and line: a missing
     file, a bad header, a row with missing or non-numeric fields, an empty point_id, a camera id

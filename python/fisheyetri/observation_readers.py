@@ -2,8 +2,8 @@
 """The vectorized readers of an observations CSV: the file in bounded chunks, straight into the
 final arrays.
 
-Two readers feed one :class:`ObservationSink`: pyarrow's streaming CSV reader (when pyarrow is
-installed) and numpy's ``loadtxt`` on blocks of :data:`CHUNK_BYTES` (always available). Before
+Two readers feed one :class:`ObservationSink`, each on blocks of :data:`CHUNK_BYTES` of rows:
+pyarrow's ``read_csv`` (when pyarrow is installed) and numpy's ``loadtxt`` (always available). Before
 reading, one pass counts the file's lines, which bounds the rows; the sink allocates the arrays
 the triangulation takes at that size (point index int64, camera index int32, pixel 2 x float64,
 POINT2D_IDX int64: 36 bytes per row) and every chunk is converted and written into them, so the
@@ -11,8 +11,9 @@ memory is those arrays plus one chunk's worth (tens of MB, whatever the file's s
 
 Point labels are text. A label that is a canonical non-negative decimal integer ("0", "17"; not
 "007", "+7" or "1e3") is kept as an int64 key (a table indexed by the label while the labels are
-at most about the row count, else a sorted array); any other label as text in a sorted array.
+at most about the row count, else a sorted array); any other label as text.
 The two key spaces share one counter, so indices follow the order of first appearance either way.
+Text keys live in a dict (hashing beats numpy's comparisons of unicode arrays about tenfold).
 
 Anything a reader does not handle (quotes, a NUL byte, a short row, a non-numeric field, a camera
 id outside the rig, a non-finite pixel, an empty label, a repeated (point, camera) pair, no rows)
