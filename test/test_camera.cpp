@@ -154,6 +154,29 @@ TEST(Lift, PixelBeyondModelRadiusIsReportedForXiAboveOne) {
     EXPECT_TRUE(std::isnan(bearings.at<cv::Vec3d>(1)[0]));
 }
 
+TEST(Lift, PixelBeyondModelRadiusWithDistortionIsOutsideModelNotUnconverged) {
+    // xi > 1 with distortion: Newton's undistortion has no solution beyond the image of the model
+    // radius; the status says why (the model), as without distortion.
+    const double xi = 1.5, rMax = 1.0 / std::sqrt(xi * xi - 1.0);
+    // (k1, k2 of opposite signs, no fold before the radius: Newton gave LIFT_NOT_CONVERGED beyond it.)
+    const cv::Vec4d D(0.02, -0.05, 0.002, -0.002);
+    ft::Camera cam(cv::Matx33d(410.0, 0.0, 640.0, 0.0, 395.0, 480.0, 0.0, 0.0, 1.0), D, xi);
+    const double R = rMax * (1.0 + D[0] * rMax * rMax + D[1] * std::pow(rMax, 4));  // the radius's image
+    cv::Vec3d b;
+    for (double phi : {0.0, 0.7, 2.0, 3.5, 5.0})
+        for (double f : {1.05, 1.2, 3.0, 30.0}) {
+            const cv::Vec2d px(640.0 + 410.0 * f * R * std::cos(phi), 480.0 + 395.0 * f * R * std::sin(phi));
+            const int s = cam.liftPixel(px, b);
+            EXPECT_EQ(ft::LIFT_OUTSIDE_MODEL, s) << "phi " << phi << " at " << f << " x the radius: status " << s;
+        }
+    EXPECT_EQ(ft::LIFT_OK, cam.liftPixel(cv::Vec2d(640.0 + 410.0 * 0.97 * R, 480.0), b));
+    // A fold before the model radius stays LIFT_NOT_CONVERGED (the distortion, not the model, is the limit).
+    ft::Camera folding(cv::Matx33d(410.0, 0.0, 640.0, 0.0, 395.0, 480.0, 0.0, 0.0, 1.0), cv::Vec4d(-0.9, 0, 0, 0), xi);
+    const double rPeak = 1.0 / std::sqrt(2.7), mdPeak = rPeak * (1.0 - 0.9 * rPeak * rPeak);
+    ASSERT_LT(rPeak, rMax);
+    EXPECT_EQ(ft::LIFT_NOT_CONVERGED, folding.liftPixel(cv::Vec2d(640.0 + 1.2 * mdPeak * 410.0, 480.0), b));
+}
+
 TEST(Lift, FoldingDistortionIsReportedNotLifted) {
     // k1 < 0 large: r (1 + k1 r^2) peaks at r = 1/sqrt(-3 k1); pixels beyond the peak's image cannot be undistorted.
     ft::Camera cam(kK, cv::Vec4d(-0.3, 0.0, 0.0, 0.0), 0.0);

@@ -32,6 +32,11 @@ const std::vector<Reader> kReaders = {
     {"omnidir_json", ".json", ft::readOmnidirCalibration, "omnidir_calib_rvecs_tvecs.yml"},
     {"omnidir_xml", ".xml", ft::readOmnidirCalibration, "omnidir_rig.xml"},
     {"kalibr", ".yaml", ft::readKalibrCamchain, "kalibr_chain3.yaml"},
+    {"kalibr_imu_frame", ".yaml", [](const std::string& p) { return ft::readKalibrCamchainInFrame(p, "imu"); },
+     "kalibr_chain3.yaml"},
+    {"opencv_xml", ".xml", [](const std::string& p) { return ft::readOpenCVCalibration(p); }, "opencv_calibrate_camera.xml"},
+    {"opencv_fisheye_yaml", ".yml", [](const std::string& p) { return ft::readOpenCVCalibration(p, "fisheye"); },
+     "opencv_fisheye_kd.yml"},
     {"kalibr_camera", ".yaml",
      [](const std::string& p) { return std::vector<ft::Camera>{ft::readKalibrCamera(p, "cam0")}; },
      "kalibr_wiki_example_omni_radtan.yaml"},
@@ -43,8 +48,16 @@ const std::vector<Reader> kReaders = {
          return cams;
      },
      "colmap_cameras.txt"},
+    {"colmap_cameras_bin", ".bin",
+     [](const std::string& p) {
+         std::vector<ft::Camera> cams;
+         for (const auto& kv : ft::readColmapCameras(p)) cams.push_back(kv.second);
+         return cams;
+     },
+     "colmap_cameras.bin"},
     {"camodocal", ".yaml", [](const std::string& p) { return std::vector<ft::Camera>{ft::readCamodocalCamera(p)}; },
      "camodocal_mei.yaml"},
+    {"vins_fusion", ".yaml", ft::readVinsFusionConfig, "vins_fusion_config.yaml"},
     {"read_cameras", ".yaml", ft::readCameras, "kalibr_chain3.yaml"},
 };
 

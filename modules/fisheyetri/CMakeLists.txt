@@ -42,6 +42,7 @@ set(FISHEYETRI_SOURCES
   src/io/basalt.cpp
   src/io/colmap_cameras.cpp
   src/io/camodocal.cpp
+  src/io/vins_fusion.cpp
   src/io/read_cameras.cpp
   src/storage_tree.cpp
   src/omnidir_io.cpp

@@ -5,7 +5,8 @@
 
     fisheyetri triangulate --cameras rig.yaml --observations obs.csv --out points.ply
         [--format ply|csv|colmap] [--csv per_point.csv] [--method auto|sdp|local|algebraic]
-        [--threads N] [--camera-format auto|omnidir|kalibr|basalt|colmap|camodocal] [--progress|--no-progress] [--quiet]
+        [--threads N] [--camera-format auto|omnidir|opencv|opencv-fisheye|kalibr|basalt|colmap|camodocal|vins]
+        [--progress|--no-progress] [--quiet]
         [--max-angular-error DEG] [--inlier-rule max-consensus|at-point|at-point-msac] [--min-triangulation-angle DEG]
     fisheyetri cameras rig.yaml [--camera-format ...]
     fisheyetri retriangulate --colmap-model DIR --out DIR2 [--max-angular-error DEG] (default 2)
@@ -13,11 +14,15 @@
         [--min-triangulation-angle DEG] [--method ...] [--threads N] [--progress|--no-progress] [--quiet]
 
 ``--cameras``: a cv::omnidir FileStorage calibration (.xml/.yml/.yaml/.json with camera_matrix,
-distortion_coefficients, xi and per-view extrinsics), a Kalibr camchain YAML (cam0, cam1, ...), a
-basalt calibration JSON (value0), a COLMAP cameras.txt or a camodocal (VINS) camera YAML, with
+distortion_coefficients, xi and per-view extrinsics), a cv::calibrateCamera / cv::fisheye FileStorage
+calibration (no xi; ``opencv`` reads 4 coefficients as k1 k2 p1 p2, ``opencv-fisheye`` as cv::fisheye's
+k1..k4), a Kalibr or OpenVINS camchain YAML (cam0, cam1, ...; camera 0 is the world frame), a
+basalt calibration JSON (value0), a COLMAP cameras.txt or cameras.bin, a camodocal (VINS) camera YAML or
+a VINS-Fusion config (cam0_calib, body_T_cam0, ...; camera 0 is the world frame), with
 every lens model these formats hold; detected from the content (``detectCalibrationFormat``)
-unless ``--camera-format`` says. ``fisheyetri cameras`` prints each camera's model, parameters and
-largest ray angle. ``fisheyetri retriangulate`` re-triangulates every track of a COLMAP sparse
+unless ``--camera-format`` says. ``fisheyetri cameras`` prints each camera's model, parameters, the
+model's largest ray angle and the image's field of view (from the lifts of its border pixels); COLMAP
+cameras by their CAMERA_ID. ``fisheyetri retriangulate`` re-triangulates every track of a COLMAP sparse
 model (text or binary) and writes the model, in the same format, to DIR2 with certificates.csv
 (see :mod:`fisheyetri.retriangulate`). ``--observations``: CSV with header ``point_id,camera_id,u,v`` where
 camera_id is the 0-based index of the camera in the rig.
@@ -49,7 +54,7 @@ from . import io as ftio
 from .io import InputError
 
 PROG = "fisheyetri"
-CAMERA_FORMATS = ("auto", "omnidir", "kalibr", "basalt", "colmap", "camodocal")
+CAMERA_FORMATS = ("auto", "omnidir", "opencv", "opencv-fisheye", "kalibr", "basalt", "colmap", "camodocal", "vins")
 OUTPUT_FORMATS = ("ply", "csv", "colmap")
 METHODS = ("auto", "sdp", "local", "algebraic")
 # --inlier-rule name -> TriangulationParams.inlierRule.
@@ -72,8 +77,8 @@ def detect_camera_format(path: str) -> str:
         # By key, not by parsing: cv::FileStorage's JSON may carry // comments (not strict JSON).
         if re.search(r'"value0"\s*:', head):
             return "basalt"
-        if re.search(r'"camera_matrix"\s*:', head):
-            return "omnidir"
+        if re.search(r'"(camera_matrix|K)"\s*:', head):
+            return str(ft.detectCalibrationFormat(path))  # "omnidir" (with xi) or "opencv"
         try:
             with open(path, encoding="utf-8") as f:
                 json.load(f)
@@ -93,14 +98,19 @@ def read_cameras(path: str, fmt: str = "auto") -> Tuple[List[ft.Camera], str]:
         raise InputError(f"{path}: no such file")
     if not os.path.isfile(path):
         raise InputError(f"{path}: not a regular file")
-    if fmt == "auto":
+    detected = fmt == "auto"
+    if detected:
         fmt = detect_camera_format(path)
     readers: Dict[str, Callable[[str], List[ft.Camera]]] = {
         "omnidir": ft.readOmnidirCalibration,
+        # Detected: the file's fisheye_model (or its coefficient count) decides; named: the user's lens.
+        "opencv": lambda p: ft.readOpenCVCalibration(p, "auto" if detected else "perspective"),
+        "opencv-fisheye": lambda p: ft.readOpenCVCalibration(p, "fisheye"),
         "kalibr": ft.readKalibrCamchain,
         "basalt": ft.readBasaltCalibration,
         "colmap": lambda p: list(ft.readColmapCameras(p).values()),
         "camodocal": lambda p: [ft.readCamodocalCamera(p)],
+        "vins": ft.readVinsFusionConfig,
     }
     try:
         cams = readers[fmt](path)
@@ -271,7 +281,7 @@ def cmd_triangulate(args: argparse.Namespace) -> int:
     with ftio.AtomicOutputs() as out:
         f = out.open(args.out)
         if fmt == "ply":
-            written = ftio.write_ply(f, table, comments)
+            written = ftio.write_ply(f, table, comments, point_ids=obs.point_ids)
         elif fmt == "csv":
             written = ftio.write_points_csv(f, obs.point_ids, table)
         else:
@@ -395,21 +405,61 @@ def cmd_retriangulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def border_field_of_view(c: ft.Camera, per_side: int = 128) -> str:
+    """The image's field of view from the lifts of its border pixels (centres 0 .. W-1, 0 .. H-1):
+    horizontal and vertical across the middle row and column, diagonal across the corners, each the sum
+    of the two ends' angles off the optical axis (so beyond 180 deg too), and the largest off-axis
+    angle on the border; border pixels that do not lift (beyond the model) are counted."""
+    w, h = int(c.imageSize[0]), int(c.imageSize[1])
+    if w <= 0 or h <= 0:
+        return "image field of view unknown (no image size in the file)"
+    xs, ys = np.linspace(0.0, w - 1.0, per_side), np.linspace(0.0, h - 1.0, per_side)
+    border = np.concatenate([np.c_[xs, np.zeros_like(xs)], np.c_[xs, np.full_like(xs, h - 1.0)],
+                             np.c_[np.zeros_like(ys), ys], np.c_[np.full_like(ys, w - 1.0), ys]])
+    mid = [[0.0, (h - 1) / 2], [w - 1.0, (h - 1) / 2], [(w - 1) / 2, 0.0], [(w - 1) / 2, h - 1.0],
+           [0.0, 0.0], [w - 1.0, h - 1.0], [w - 1.0, 0.0], [0.0, h - 1.0]]
+    pts = np.vstack([border, np.array(mid)])
+    bearings, status = ft.liftPoints(pts, c, return_status=True)
+    ok = status == ft.LIFT_OK
+    off_axis = np.degrees(np.arccos(np.clip(bearings[:, 2] / np.linalg.norm(bearings, axis=1), -1.0, 1.0)))
+    if not ok[: len(border)].any():
+        return "image field of view unknown (no border pixel lifts)"
+    a = np.where(ok, off_axis, np.nan)[len(border):]
+
+    def across(i: int, j: int) -> str:
+        return "n/a" if np.isnan(a[i]) or np.isnan(a[j]) else f"{a[i] + a[j]:.1f}"
+
+    diag = [a[4] + a[5], a[6] + a[7]]
+    diag_s = "n/a" if np.isnan(diag).all() else f"{np.nanmax(diag):.1f}"
+    text = (f"image field of view {across(0, 1)} x {across(2, 3)} deg (diagonal {diag_s} deg, border up to "
+            f"{np.nanmax(np.where(ok[: len(border)], off_axis[: len(border)], np.nan)):.1f} deg off axis)")
+    missed = int((~ok[: len(border)]).sum())
+    if missed:
+        text += f"; {missed} of {len(border)} border pixels beyond the model"
+    return text
+
+
 def camera_line(c: ft.Camera) -> str:
-    """One camera: model, parameters by name, image size, centre and largest ray angle."""
+    """One camera: model, parameters by name, image size, centre, the model's largest ray angle and
+    the image's field of view (from its border)."""
     names = ft.modelParamNames(c.model)
     params = " ".join(f"{n} {v:.6g}" for n, v in zip(names, c.params))
     skew = f" skew {c.K[0, 1]:.4g}" if c.model == "UNIFIED" and c.K[0, 1] != 0 else ""
     size = f"{c.imageSize[0]}x{c.imageSize[1]}" if c.imageSize[0] > 0 else "unknown"
     return (
         f"{c.model} {params}{skew} size {size} centre [{', '.join(f'{x:.6g}' for x in c.center)}] "
-        f"max ray angle {np.degrees(c.maxRayAngle()):.1f} deg"
+        f"max ray angle {np.degrees(c.maxRayAngle()):.1f} deg (the model's limit); {border_field_of_view(c)}"
     )
 
 
 def cmd_cameras(args: argparse.Namespace) -> int:
     cameras, fmt = read_cameras(args.path, args.camera_format)
     print(f"{args.path}: {len(cameras)} camera(s), read as {fmt}")
+    if fmt == "colmap":  # COLMAP's own CAMERA_IDs, with the index --observations' camera_id refers to
+        ids = list(ft.readColmapCameras(args.path).keys())
+        for i, (cid, c) in enumerate(zip(ids, cameras)):
+            print(f"  CAMERA_ID {cid} (index {i}): {camera_line(c)}")
+        return 0
     for i, c in enumerate(cameras):
         print(f"  {i}: {camera_line(c)}")
     return 0

@@ -31,7 +31,6 @@ from __future__ import annotations
 import os
 import shutil
 import struct
-import tempfile
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Tuple
 
@@ -75,7 +74,7 @@ class ColmapModel:
 
     path: str
     format: str  # "text" or "binary"
-    camera_text: str  # cameras as cameras.txt lines (COLMAP convention), for readColmapCameras
+    camera_text: str  # cameras as cameras.txt lines (COLMAP convention)
     camera_ids: np.ndarray
     image_ids: np.ndarray
     image_camera_ids: np.ndarray
@@ -602,19 +601,12 @@ def cameras_for_images(model: ColmapModel) -> List[Any]:
     import fisheyetri as ft
 
     cam_file = _file(model.path, "cameras", ".txt" if model.format == "text" else ".bin")
-    with tempfile.TemporaryDirectory(prefix="fisheyetri-colmap-") as tmp:
-        if model.format == "text":
-            source = cam_file
-        else:  # the binary records as cameras.txt lines: one reader (and one set of checks) for both
-            source = os.path.join(tmp, "cameras.txt")
-            with open(source, "w", encoding="utf-8") as f:
-                f.write(model.camera_text)
-        try:
-            lenses = ft.readColmapCameras(source)
-        except ft.error as e:
-            msg = (getattr(e, "err", "") or str(e)).strip().replace("\n", " ")
-            msg = msg.replace(source, cam_file + (" (its records as cameras.txt lines)" if source != cam_file else ""))
-            raise InputError(msg if cam_file in msg else f"{cam_file}: {msg}") from None
+    # One C++ reader (and one set of checks) for cameras.txt and cameras.bin: it tells them apart by content.
+    try:
+        lenses = ft.readColmapCameras(cam_file)
+    except ft.error as e:
+        msg = (getattr(e, "err", "") or str(e)).strip().replace("\n", " ")
+        raise InputError(msg if cam_file in msg else f"{cam_file}: {msg}") from None
     R = quaternion_to_rotation(model.qvec)
     cams = []
     for i in range(model.num_images):

@@ -536,7 +536,21 @@ PLY_PROPERTIES = (
 )
 
 
-def _write_ply_rows_pyarrow(f: TextIO, table: Dict[str, np.ndarray], keep: np.ndarray, chunk: int = 1 << 18) -> bool:
+def _integer_ids(point_ids: Optional[Sequence[Any]]) -> Optional[np.ndarray]:
+    """The point ids as int64 when every one is a decimal integer that fits a PLY int (32 bits)."""
+    if point_ids is None or len(point_ids) == 0:
+        return None
+    try:
+        ids = np.array([int(str(p)) for p in point_ids], dtype=np.int64)
+    except (ValueError, OverflowError):
+        return None
+    if ids.min() < -(2**31) or ids.max() >= 2**31:
+        return None
+    return ids
+
+
+def _write_ply_rows_pyarrow(f: TextIO, table: Dict[str, np.ndarray], keep: np.ndarray, chunk: int = 1 << 18,
+                            ids: Optional[np.ndarray] = None) -> bool:
     """The PLY vertex rows by pyarrow's CSV writer (space-separated, the shortest round-trip text of
     every float, as _num); False when pyarrow is not installed (the caller writes them itself)."""
     try:
@@ -551,7 +565,8 @@ def _write_ply_rows_pyarrow(f: TextIO, table: Dict[str, np.ndarray], keep: np.nd
     for start in range(0, len(keep), chunk):
         k = keep[start : start + chunk]
         columns = {
-            "x": X[k, 0], "y": X[k, 1], "z": X[k, 2], "point_index": k.astype(np.int64),
+            "x": X[k, 0], "y": X[k, 1], "z": X[k, 2], **({"point_id": ids[k]} if ids is not None else {}),
+            "point_index": k.astype(np.int64),
             "status": table["status"][k].astype(np.int64), "exact": table["exact"][k].astype(np.uint8),
             "cost": table["cost"][k], "bound": table["bound"][k], "gap": table["gap"][k],
             "views": np.minimum(table["views"][k], 255).astype(np.int64),
@@ -563,20 +578,29 @@ def _write_ply_rows_pyarrow(f: TextIO, table: Dict[str, np.ndarray], keep: np.nd
     return True
 
 
-def write_ply(f: TextIO, table: Dict[str, np.ndarray], comments: Sequence[str] = ()) -> int:
-    """ASCII PLY of the points with finite coordinates: x y z and, per vertex, point_index (the
-    row in the CSV / order of first appearance), status (STATUS_*), exact (0/1), cost, bound (nan
-    without one), gap, views, mean reprojection (px) and angular (deg) errors. Returns the vertex count."""
+def write_ply(f: TextIO, table: Dict[str, np.ndarray], comments: Sequence[str] = (),
+              point_ids: Optional[Sequence[Any]] = None) -> int:
+    """ASCII PLY of the points with finite coordinates: x y z, point_id (the user's point id, when
+    point_ids are given and every one is an integer that fits 32 bits; else a comment says so) and,
+    per vertex, point_index (the row in the CSV / order of first appearance), status (STATUS_*), exact
+    (0/1), cost, bound (nan without one), gap, views, mean reprojection (px) and angular (deg) errors.
+    Returns the vertex count."""
     X = table["points"]
     keep = np.flatnonzero(np.all(np.isfinite(X), axis=1))
+    ids = _integer_ids(point_ids)
     f.write("ply\nformat ascii 1.0\n")
     for c in comments:
         f.write(f"comment {c}\n")
+    if point_ids is not None and ids is None and len(point_ids):
+        f.write("comment point ids are not all 32-bit integers: no point_id property; point_index is the row of "
+                "the points CSV\n")
     f.write(f"element vertex {len(keep)}\n")
     for t, name in PLY_PROPERTIES:
+        if name == "point_index" and ids is not None:
+            f.write("property int point_id\n")
         f.write(f"property {t} {name}\n")
     f.write("end_header\n")
-    if _write_ply_rows_pyarrow(f, table, keep):
+    if _write_ply_rows_pyarrow(f, table, keep, ids=ids):
         return len(keep)
     for i in keep:
         f.write(
@@ -585,6 +609,7 @@ def write_ply(f: TextIO, table: Dict[str, np.ndarray], comments: Sequence[str] =
                     _num(X[i, 0]),
                     _num(X[i, 1]),
                     _num(X[i, 2]),
+                    *([str(int(ids[i]))] if ids is not None else []),
                     str(int(i)),
                     str(int(table["status"][i])),
                     str(int(bool(table["exact"][i]))),

@@ -54,6 +54,7 @@ class RetriangulationResult:
     error_before_kept: float
     error_after: float
     seconds_triangulate: float
+    solved: Optional[np.ndarray] = None  # (M,) bool: the element went into the solve (first of its image, lifts)
 
 
 def _reprojection_errors(cameras: List[Any], image_index: np.ndarray, xyz: np.ndarray, uv: np.ndarray) -> np.ndarray:
@@ -161,6 +162,7 @@ def retriangulate_model(
         num_inliers=num_inliers, linked=linked, duplicates=int(np.sum(~first)), outside=int(np.sum(first & ~lifts)),
         error_before=_mean(before),
         error_before_kept=_mean(before[linked]), error_after=_mean(rep[linked]), seconds_triangulate=seconds,
+        solved=first & lifts,
     )
 
 
@@ -179,15 +181,67 @@ def write_certificates(f: TextIO, model: ColmapModel, r: RetriangulationResult) 
     return len(rows)
 
 
+def _camera_centres(model: ColmapModel) -> np.ndarray:
+    """(N, 3) centres of the images (C = -R^T t of cam_from_world)."""
+    from .colmap_model import quaternion_to_rotation
+
+    R = quaternion_to_rotation(model.qvec)
+    return -np.einsum("nji,nj->ni", R, model.tvec)
+
+
+def moved_points(model: ColmapModel, r: RetriangulationResult, threshold: float = 0.01) -> "tuple[int, float]":
+    """Kept points whose new XYZ lies more than `threshold` of their depth (the distance from the old
+    XYZ to the nearest centre of their linked images) from the old one, and the median of their
+    triangulation angles (the largest angle between two of their linked rays at the new point, deg)."""
+    if len(r.keep) == 0 or not len(r.linked):
+        return 0, math.nan
+    point_of = model.track_point_index()
+    centres = _camera_centres(model)
+    el = np.flatnonzero(r.linked)
+    p, c = point_of[el], centres[model.track_image_index[el]]
+    depth = np.full(model.num_points, np.inf)
+    np.minimum.at(depth, p, np.linalg.norm(model.xyz[p] - c, axis=1))
+    shift = np.linalg.norm(r.xyz - model.xyz, axis=1)
+    moved = np.zeros(model.num_points, dtype=bool)
+    moved[r.keep] = shift[r.keep] > threshold * depth[r.keep]
+    moved &= np.isfinite(shift)
+    ids = np.flatnonzero(moved)
+    if len(ids) == 0:
+        return 0, math.nan
+    rays = r.xyz[p] - c
+    rays /= np.linalg.norm(rays, axis=1, keepdims=True)
+    order = np.argsort(p, kind="stable")
+    p_sorted, rays_sorted = p[order], rays[order]
+    starts = np.searchsorted(p_sorted, ids)
+    ends = np.searchsorted(p_sorted, ids, side="right")
+    angles = []
+    for a, b in zip(starts, ends):
+        u = rays_sorted[a:b]
+        angles.append(math.degrees(math.acos(float(np.clip((u @ u.T).min(), -1.0, 1.0)))))
+    return len(ids), float(np.median(angles))
+
+
 def summary_lines(model: ColmapModel, r: RetriangulationResult, elapsed: float, method_name: str, threads: int) -> List[str]:
-    """The end-of-run table: points kept / changed / dropped, exact rate, errors before and after, time."""
+    """The end-of-run table: points kept / changed / moved / dropped, the unlinked observations by
+    cause (they add up), exact rate, errors before and after, time."""
     P = model.num_points
     lengths = model.track_lengths
     kept = len(r.keep)
-    n_linked = np.bincount(model.track_point_index()[r.linked], minlength=P) if len(r.linked) else np.zeros(P, np.int64)
+    point_of = model.track_point_index()
+    n_linked = np.bincount(point_of[r.linked], minlength=P) if len(r.linked) else np.zeros(P, np.int64)
     changed = int(np.sum(n_linked[r.keep] < lengths[r.keep]))
     exact = int(np.sum(r.exact[r.keep]))
     M = len(r.linked)
+    n_moved, parallax = moved_points(model, r)
+    # Unlinked observations by cause: a repeated image, outside the camera's model (neither solved),
+    # of a dropped point, an outlier of a kept point.
+    solved = r.solved if r.solved is not None else np.ones(M, dtype=bool)
+    kept_el = np.zeros(P, dtype=bool)
+    kept_el[r.keep] = True
+    kept_el = kept_el[point_of] if M else np.zeros(0, dtype=bool)
+    of_dropped = int(np.sum(solved & ~kept_el))
+    outliers = int(np.sum(solved & kept_el & ~r.linked))
+    unlinked = M - int(r.linked.sum())
 
     def pct(n: int, d: int) -> str:
         return f"{100.0 * n / d:.1f}%" if d else "-"
@@ -195,15 +249,21 @@ def summary_lines(model: ColmapModel, r: RetriangulationResult, elapsed: float, 
     def px(v: float) -> str:
         return f"{v:.4g} px" if math.isfinite(v) else "-"
 
+    causes = [f"{outliers} outliers of kept points", f"{of_dropped} of dropped points"]
+    if r.outside:
+        causes.append(f"{r.outside} outside their camera's valid region")
+    if r.duplicates:
+        causes.append(f"{r.duplicates} repeated images in a track")
     lines = [
         f"{'points':<34}{P:>10}",
         f"{'  kept':<34}{kept:>10}  {pct(kept, P)}",
         f"{'  changed (observations removed)':<34}{changed:>10}  {pct(changed, P)}",
+        f"{'  moved > 1% of their depth':<34}{n_moved:>10}  {pct(n_moved, P)}"
+        + (f" (median triangulation angle {parallax:.2g} deg; low parallax moves a point along its rays with little "
+           f"change in reprojection error: --min-triangulation-angle drops such points)" if n_moved else ""),
         f"{'  dropped':<34}{P - kept:>10}  {pct(P - kept, P)}",
         f"{'observations':<34}{M:>10}",
-        f"{'  unlinked':<34}{M - int(r.linked.sum()):>10}  {pct(M - int(r.linked.sum()), M)}"
-        + (f" (of which {r.outside} outside their camera's valid region)" if r.outside else "")
-        + (f" ({r.duplicates} repeated images in a track)" if r.duplicates else ""),
+        f"{'  unlinked':<34}{unlinked:>10}  {pct(unlinked, M)}: " + " + ".join(causes),
         f"{'exact (certified) of kept':<34}{exact:>10}  {pct(exact, kept)}",
     ]
     codes = sorted(set(int(s) for s in r.status))

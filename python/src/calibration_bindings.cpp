@@ -50,6 +50,24 @@ void bindCalibration(py::module_& m) {
         "missing required key or a malformed value.");
 
     m.def(
+        "readOpenCVCalibration",
+        [](py::handle path, py::handle lens) {
+            const std::string p = pathOf(path, "readOpenCVCalibration", "path");
+            const std::string l = keyOf(lens, "readOpenCVCalibration");
+            py::gil_scoped_release release;
+            return ft::readOpenCVCalibration(p, l);
+        },
+        py::arg("path"), py::arg("lens") = "auto",
+        "readOpenCVCalibration(path: PathLike, lens: str = 'auto') -> list[Camera]\n\n"
+        "Reads a cv::calibrateCamera or cv::fisheye::calibrate calibration saved with cv::FileStorage\n"
+        "(camera_matrix or K, distortion_coefficients or D, optional fisheye_model, image_width,\n"
+        "image_height, extrinsics). 4 coefficients: MODEL_OPENCV (k1 k2 p1 p2) or, as cv::fisheye's,\n"
+        "MODEL_OPENCV_FISHEYE; 5 or 8: MODEL_FULL_OPENCV; 12 or 14 only with zero thin-prism and tilt\n"
+        "terms. lens: 'auto' (fisheye_model decides; 4 values without it are refused as ambiguous),\n"
+        "'perspective' or 'fisheye'. A file with xi reads as readOmnidirCalibration.\n\n"
+        "Raises fisheyetri.error naming the file, the key and the term at fault.");
+
+    m.def(
         "writeOmnidirCalibration",
         [](py::handle path, py::handle cameras) {
             const std::string p = pathOf(path, "writeOmnidirCalibration", "path");
@@ -68,19 +86,26 @@ void bindCalibration(py::module_& m) {
 
     m.def(
         "readKalibrCamchain",
-        [](py::handle path) {
+        [](py::handle path, py::handle worldFrame) {
             const std::string p = pathOf(path, "readKalibrCamchain", "path");
+            if (!PyUnicode_Check(worldFrame.ptr()))
+                fail("readKalibrCamchain", "worldFrame must be a str ('cam0' or 'imu'), got " +
+                                               std::string(py::str(py::type::of(worldFrame).attr("__name__"))));
+            const std::string w = worldFrame.cast<std::string>();
             py::gil_scoped_release release;
-            return ft::readKalibrCamchain(p);
+            return ft::readKalibrCamchainInFrame(p, w);
         },
-        py::arg("path"),
-        "readKalibrCamchain(path: PathLike) -> list[Camera]\n\n"
+        py::arg("path"), py::arg("worldFrame") = "cam0",
+        "readKalibrCamchain(path: PathLike, worldFrame: str = 'cam0') -> list[Camera]\n\n"
         "Reads a Kalibr camchain YAML (cam0, cam1, ... in order). Kalibr's models: pinhole-radtan\n"
         "(MODEL_OPENCV), pinhole-equidistant (MODEL_OPENCV_FISHEYE), pinhole-fov (MODEL_FOV), pinhole-none\n"
         "(MODEL_PINHOLE), omni-radtan and omni-none (MODEL_UNIFIED), ds-none (MODEL_DOUBLE_SPHERE),\n"
         "eucm-none (MODEL_EUCM), with Kalibr's intrinsics orders (ds: [xi, alpha, fu, fv, pu, pv], eucm:\n"
         "[alpha, beta, fu, fv, pu, pv], omni: [xi, fu, fv, pu, pv]); optional resolution [width, height];\n"
-        "T_cn_cnm1 for N > 0 (maps points of camera N-1 to camera N). Camera 0 is the world frame.\n\n"
+        "for N > 0 T_cn_cnm1 (maps points of camera N-1 to camera N), or T_cam_imu / T_imu_cam on camN\n"
+        "and cam0 (OpenVINS); 4 rows of 4 numbers or 16 numbers row-major; transforms given twice must\n"
+        "agree. worldFrame: 'cam0' (camera 0 is the world frame) or 'imu' (the IMU's frame, T_cN_world =\n"
+        "T_cN_imu; needs cam0's T_cam_imu or T_imu_cam).\n\n"
         "Raises fisheyetri.error naming the file, the camera and the key on a missing file or key, and\n"
         "on another camera or distortion model.");
 
@@ -160,6 +185,19 @@ void bindCalibration(py::module_& m) {
         "Reads a camodocal camera YAML (VINS-Mono, VINS-Fusion) with the identity pose: model_type MEI\n"
         "(MODEL_UNIFIED: gamma1 gamma2 u0 v0, xi, k1 k2 p1 p2), KANNALA_BRANDT (MODEL_OPENCV_FISHEYE: mu mv\n"
         "u0 v0, k2 k3 k4 k5) or PINHOLE (MODEL_OPENCV). Raises fisheyetri.error naming the file and the key.");
+
+    m.def(
+        "readVinsFusionConfig",
+        [](py::handle path) {
+            const std::string p = pathOf(path, "readVinsFusionConfig", "path");
+            py::gil_scoped_release release;
+            return ft::readVinsFusionConfig(p);
+        },
+        py::arg("path"),
+        "readVinsFusionConfig(path: PathLike) -> list[Camera]\n\n"
+        "Reads a VINS-Fusion top-level config: camK_calib names camera K's camodocal file (relative to\n"
+        "the config's folder), body_T_camK its pose (camera -> body). Camera 0 is the world frame.\n"
+        "Raises fisheyetri.error naming the config, the key and the camera file's own error.");
 
     m.def(
         "detectCalibrationFormat",

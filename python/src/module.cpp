@@ -14,11 +14,15 @@ namespace {
 // Owned by the module (as its attribute "error"); also kept here for the translator.
 PyObject* g_error = nullptr;
 
-// cv::Exception -> fisheyetri.error, like cv2.error: str(e) is e.what(); the attributes
-// code, err, func, file, line and msg carry the C++ fields.
+// cv::Exception -> fisheyetri.error: str(e) is the message alone (e.err, without OpenCV's version,
+// the build path and the raising function, which the attributes code, func, file, line and what
+// carry; msg is the full C++ message, as cv2.error's).
 void raiseError(const cv::Exception& e) {
     py::object cls = py::reinterpret_borrow<py::object>(g_error);
-    py::object instance = cls(py::str(e.what()));
+    std::string clean = e.err;
+    while (!clean.empty() && (clean.back() == '\n' || clean.back() == ' ')) clean.pop_back();
+    py::object instance = cls(py::str(clean));
+    instance.attr("what") = py::str(e.what());
     instance.attr("code") = e.code;
     instance.attr("err") = py::str(e.err);
     instance.attr("func") = py::str(e.func);
@@ -41,14 +45,15 @@ PYBIND11_MODULE(_core, m) {
     g_error = PyErr_NewExceptionWithDoc(
         "fisheyetri.error",
         "Raised on misuse of a fisheyetri function (the C++ cv::Exception).\n\n"
-        "str(e) is the full C++ message; e.err is the message alone (it names the function and the\n"
-        "argument at fault), e.code the cv::Error code, e.func, e.file and e.line where it was raised.",
+        "str(e) and e.err are the message alone, one line (it names the function and the argument or\n"
+        "file at fault); e.msg and e.what the full C++ message (OpenCV's version, the source location);\n"
+        "e.code the cv::Error code, e.func, e.file and e.line where it was raised.",
         PyExc_Exception, nullptr);
     if (!g_error) throw py::error_already_set();
     m.attr("error") = py::reinterpret_borrow<py::object>(g_error);
     // The instance attributes set by raiseError, as annotations (read by scripts/generate_stubs.py).
     py::dict errorFields;
-    for (const char* name : {"err", "func", "file", "msg"}) errorFields[name] = "str";
+    for (const char* name : {"err", "func", "file", "msg", "what"}) errorFields[name] = "str";
     for (const char* name : {"code", "line"}) errorFields[name] = "int";
     m.attr("error").attr("__annotations__") = errorFields;
     py::register_exception_translator([](std::exception_ptr p) {

@@ -67,6 +67,16 @@ void fuzzKalibrCamera(const uint8_t* d, size_t n) {
     readerTarget([](const std::string& p) { return std::vector<ft::Camera>{ft::readKalibrCamera(p, "cam0")}; },
                  ".yaml", d, n);
 }
+// OpenVINS-style camchains (T_imu_cam, flat transforms) in the IMU's frame: every transform path.
+void fuzzKalibrImuFrame(const uint8_t* d, size_t n) {
+    readerTarget([](const std::string& p) { return ft::readKalibrCamchainInFrame(p, "imu"); }, ".yaml", d, n);
+}
+// cv::calibrateCamera / cv::fisheye FileStorage outputs; the first byte's parity picks the lens
+// ("auto" or "fisheye") so that both model paths are fuzzed.
+void fuzzOpenCVCalibration(const uint8_t* d, size_t n) {
+    const char* lens = n > 0 && (d[0] & 1) ? "fisheye" : "auto";
+    readerTarget([lens](const std::string& p) { return ft::readOpenCVCalibration(p, lens); }, ".yml", d, n);
+}
 void fuzzBasalt(const uint8_t* d, size_t n) { readerTarget(ft::readBasaltCalibration, ".json", d, n); }
 void fuzzColmapCameras(const uint8_t* d, size_t n) {
     readerTarget(
@@ -77,6 +87,19 @@ void fuzzColmapCameras(const uint8_t* d, size_t n) {
         },
         ".txt", d, n);
 }
+// The same reader on bytes named .bin (cameras.bin's layout path; the seeds are binary models' cameras).
+void fuzzColmapCamerasBin(const uint8_t* d, size_t n) {
+    readerTarget(
+        [](const std::string& p) {
+            std::vector<ft::Camera> cams;
+            for (const auto& kv : ft::readColmapCameras(p)) cams.push_back(kv.second);
+            return cams;
+        },
+        ".bin", d, n);
+}
+// VINS-Fusion configs: the config alone (its camera files do not exist beside the fuzz input, so the
+// parse, the name checks and the pose matrices are what is fuzzed).
+void fuzzVinsFusion(const uint8_t* d, size_t n) { readerTarget(ft::readVinsFusionConfig, ".yaml", d, n); }
 void fuzzCamodocal(const uint8_t* d, size_t n) {
     readerTarget([](const std::string& p) { return std::vector<ft::Camera>{ft::readCamodocalCamera(p)}; }, ".yaml", d, n);
 }

@@ -63,3 +63,106 @@ def test_every_bad_input_test_has_a_row():
             tests = [f"{s}.{n}" for s, n in re.findall(r"^TEST(?:_P|_F)?\(\s*(\w+)\s*,\s*(\w+)\s*\)", text, re.M)]
         missing = [t for t in tests if (path, t) not in named]
         assert missing == [], f"{path}: tests without a row in doc/bad_inputs.md: {missing}"
+
+
+# ------------------------------------------------------------------ message text of the calibration-file rows
+# Each row below is reproduced here and its first message in the catalogue (`<path>` for the file,
+# `...` for an elided part) must match what the reader raises, word for word.
+
+_CAM = ("  camera_model: pinhole\n  intrinsics: [458.654, 457.296, 367.215, 248.375]\n  distortion_model: radtan\n"
+        "  distortion_coeffs: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]\n  resolution: [752, 480]\n")
+_T0 = [[0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975],
+       [0.999557249008, 0.0149672133247, 0.025715529948, -0.064676986768],
+       [-0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949], [0, 0, 0, 1]]
+_T1 = [[0.0125552670891, -0.999755099723, 0.0182237714554, -0.0198435579556],
+       [0.999598781151, 0.0130119051815, 0.0251588363115, 0.0453689425024],
+       [-0.0253898008918, 0.0179005838253, 0.999517347078, 0.00786212447038], [0, 0, 0, 1]]
+
+
+def _rows(key, T):
+    return f"  {key}:\n" + "".join(f"    - [{', '.join(repr(float(v)) for v in r)}]\n" for r in T)
+
+
+def _opencv_yaml(d, extra="", k="657.5, 0., 319.5, 0., 657.5, 239.5, 0., 0., 1."):
+    n = d.count(",") + 1
+    return (f"%YAML:1.0\n---\n{extra}camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ {k} ]\n"
+            f"distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: {n}\n   dt: d\n   data: [ {d} ]\n")
+
+
+def _colmap_bin() -> bytes:
+    """test/data/colmap_cameras.bin's records: COLMAP's documentation cameras and an OPENCV_FISHEYE one."""
+    import struct
+
+    recs = [(1, 2, 3072, 2304, [2559.81, 1536, 1152, -0.0204997]), (2, 1, 3072, 2304, [2560.56, 2560.56, 1536, 1152]),
+            (7, 5, 1280, 800, [285.72, 286.05, 642.81, 399.13, -0.0055, 0.0412, -0.0387, 0.0067])]
+    b = struct.pack("<Q", len(recs))
+    for i, m, w, h, p in recs:
+        b += struct.pack("<IiQQ", i, m, w, h) + struct.pack(f"<{len(p)}d", *p)
+    return b
+
+
+def _message_cases():
+    import numpy as np
+
+    import fisheyetri as ft
+
+    T10 = np.linalg.inv(np.array(_T1)) @ np.array(_T0)
+    return {
+        "RigFiles.KalibrWithoutAnyPoseOfCam1NamesTheKeysThatWouldDo":
+            (".yaml", "cam0:\n" + _CAM + "cam1:\n" + _rows("T_imu_cam", _T1) + _CAM, ft.readKalibrCamchain),
+        "RigFiles.KalibrTCamImuAndTImuCamMustAgree":
+            (".yaml", "cam0:\n" + _rows("T_cam_imu", _T0) + _rows("T_imu_cam", _T0) + _CAM, ft.readKalibrCamchain),
+        "RigFiles.KalibrTCnCnm1AndImuTransformsMustAgree":
+            (".yaml", "cam0:\n" + _rows("T_imu_cam", _T0) + _CAM + "cam1:\n" + _rows("T_cn_cnm1", np.linalg.inv(T10))
+             + _rows("T_imu_cam", _T1) + _CAM, ft.readKalibrCamchain),
+        "RigFiles.KalibrFlatSixteenNumberTransformIsRowMajor":
+            (".yaml", "cam0:\n" + _CAM + "cam1:\n  T_cn_cnm1: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0]\n" + _CAM,
+             ft.readKalibrCamchain),
+        "RigFiles.KalibrImuWorldFrameWithoutAnImuTransformIsRefused":
+            (".yaml", "cam0:\n" + _CAM, lambda p: ft.readKalibrCamchain(p, worldFrame="imu")),
+        "RigFiles.OpencvTutorialFiveCoefficientsReadAsFullOpencvProjectingLikeCvProjectPoints":
+            (".yml", _opencv_yaml("0.1, 0.01, 0, 0, 0.001"), ft.readOmnidirCalibration),
+        "RigFiles.OpencvFourCoefficientsAreAmbiguousUntilTheLensIsNamed":
+            (".yml", _opencv_yaml("0.1, 0.01, 0, 0").replace("distortion_coefficients", "D"), ft.readOpenCVCalibration),
+        "RigFiles.OpencvFisheyeModelKeyDecidesAndContradictingLensIsRefused":
+            (".yml", _opencv_yaml("0.1, 0.01, 0, 0", "fisheye_model: 1\n"),
+             lambda p: ft.readOpenCVCalibration(p, "perspective")),
+        "RigFiles.OpencvThinPrismAndTiltTermsAreReadWhenZeroAndRefusedByNameOtherwise":
+            (".yml", _opencv_yaml("0.1, 0.01, 0, 0, 0.001, 0, 0, 0, 0, 0.002, 0, 0"), ft.readOpenCVCalibration),
+        "RigFiles.OpencvOtherCoefficientCountsAndSkewAreRefused":
+            (".yml", _opencv_yaml("0.1, 0.01, 0, 0, 0.001, 0.2"), ft.readOpenCVCalibration),
+        "RigFiles.ColmapCamerasBinTruncatedOversizedOrUnknownModelIsRefusedSayingWhere":
+            (".bin", _colmap_bin()[:-5], lambda p: ft.readColmapCameras(p)),
+        "RigFiles.XmlThatIsNoCalibrationSaysSoBeforeWhy":
+            (".xml", '<?xml version="1.0"?>\n<opencv_storage>\n<camera><name>left</name></camera>\n'
+                     "<camera><name>right</name></camera>\n</opencv_storage>\n", ft.readOpenCVCalibration),
+    }
+
+
+def _catalogue_message(test_ref: str) -> str:
+    """The first message quoted in the row whose test is test_ref."""
+    for line in CATALOGUE.read_text().splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 3 and f"`{test_ref}`" in cells[2]:
+            return re.findall(r"`([^`]+)`", cells[1])[0]
+    raise AssertionError(f"no catalogue row for {test_ref}")
+
+
+def test_calibration_file_rows_quote_the_readers_messages(tmp_path):
+    import fisheyetri as ft
+
+    for ref, (ext, text, read) in _message_cases().items():
+        path = tmp_path / (ref.split(".")[1] + ext)
+        if isinstance(text, bytes):
+            path.write_bytes(text)
+        else:
+            path.write_text(text)
+        try:
+            read(str(path))
+        except ft.error as e:
+            got = str(e)
+        else:
+            raise AssertionError(f"{ref}: no error")
+        want = _catalogue_message(ref)
+        pattern = ".*".join(re.escape(part).replace(re.escape("<path>"), ".+") for part in want.split("..."))
+        assert re.fullmatch(pattern, got), f"{ref}:\n  catalogue: {want}\n  reader:    {got}"

@@ -647,9 +647,12 @@ def test_error_carries_the_cpp_fields():
     with pytest.raises(ft.error) as info:
         ft.triangulate([C1, C2], np.zeros((3, 2)))
     e = info.value
-    assert str(e).startswith("OpenCV(") and "Bad argument" in str(e)
-    assert e.err in e.msg and e.msg == str(e)
+    # str(e) is the clean message, one line; the full C++ text (version, location) stays in e.what / e.msg.
+    assert str(e) == e.err.strip() and "\n" not in str(e) and not str(e).startswith("OpenCV(")
+    assert "OpenCV(" not in str(e) and "in function" not in str(e) and ".cpp" not in str(e)
+    assert e.what.startswith("OpenCV(") and "Bad argument" in e.what and e.err in e.what and e.msg == e.what
     assert e.func and e.file.endswith(".cpp") and e.line > 0
+    assert isinstance(e, Exception) and type(e).__mro__[1] is Exception  # the base class is unchanged
 
 
 def test_long_batch_is_interruptible(rng):

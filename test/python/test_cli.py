@@ -318,6 +318,27 @@ def test_unseen_and_single_view_points_are_reported_not_fatal(rig_files, tmp_pat
     assert 0 not in v["point_index"] and len(v["x"]) == len(X) - 1
 
 
+def test_ply_point_id_is_the_users_point_id(rig_files, tmp_path, capsys):
+    cams, rig, _, X, tracks = rig_files
+    ids = [str(9000 - 7 * k) for k in range(len(X))]  # not the rows: descending, spaced
+    obs = write_obs(tmp_path / "ids.csv", tracks, ids)
+    out = tmp_path / "ids.ply"
+    rc, _, err = run(["triangulate", "--cameras", rig, "--observations", obs, "--out", out, "-q"], capsys)
+    assert rc == 0, err
+    props, ply = parse_ply(out)
+    assert "point_id" in props and "point_index" in props
+    row_of = {int(i): k for k, i in enumerate(ids)}
+    rows = np.array([row_of[int(i)] for i in ply["point_id"]])
+    np.testing.assert_array_equal(rows, ply["point_index"].astype(int))
+    np.testing.assert_allclose(np.column_stack([ply["x"], ply["y"], ply["z"]]), X[rows], atol=1e-6)
+    # Ids that are not integers: no point_id, a comment says why.
+    named = write_obs(tmp_path / "named.csv", tracks, [f"p{k}" for k in range(len(X))])
+    rc, _, err = run(["triangulate", "--cameras", rig, "--observations", named, "--out", out, "-q"], capsys)
+    assert rc == 0, err
+    props, _ = parse_ply(out)
+    assert "point_id" not in props and "no point_id property" in Path(out).read_text()
+
+
 def test_cameras_command_lists_the_rig(rig_files, capsys):
     cams, rig, *_ = rig_files
     rc, out, err = run(["cameras", rig], capsys)
@@ -482,7 +503,10 @@ def test_cameras_command_prints_each_cameras_model_parameters_and_largest_ray_an
     angle = math.degrees(ft.readKalibrCamchain(data / "kalibr_ds_rig.yaml")[0].maxRayAngle())
     assert f"max ray angle {angle:.1f} deg" in out
     for path, fmt, first in [
-        (data / "colmap_cameras.txt", "colmap", "0: OPENCV_FISHEYE fx 286.6 fy 286.46 cx 422.28 cy 395.22 k1 -0.0068"),
+        (data / "colmap_cameras.txt", "colmap",
+         "CAMERA_ID 1 (index 0): OPENCV_FISHEYE fx 286.6 fy 286.46 cx 422.28 cy 395.22 k1 -0.0068"),
+        (data / "colmap_cameras.bin", "colmap", "CAMERA_ID 7 (index 2): OPENCV_FISHEYE fx 285.72"),
+        (data / "opencv_calibrate_camera.xml", "opencv", "0: FULL_OPENCV fx 657.467 fy 657.467 cx 319.5 cy 239.5"),
         (data / "camodocal_mei.yaml", "camodocal", "0: UNIFIED fx 820.5 fy 818.25 cx 376 cy 240.5 xi 0.75 k1 -0.3"),
         (data / "basalt_kb4.json", "basalt", "0: OPENCV_FISHEYE fx 286.6"),
     ]:
@@ -490,6 +514,28 @@ def test_cameras_command_prints_each_cameras_model_parameters_and_largest_ray_an
             rc, out, err = run(["cameras", path, "--camera-format", camera_format], capsys)
             assert rc == 0, err
             assert f"read as {fmt}" in out and first in out, out
+
+
+def test_cameras_command_prints_the_models_limit_and_the_images_field_of_view(capsys):
+    data = Path(__file__).resolve().parents[2] / "test" / "data"
+    rc, out, err = run(["cameras", data / "kalibr_chain3.yaml"], capsys)
+    assert rc == 0, err
+    # cam2: pinhole fu 458.654 fv 457.296 pu 367.215 pv 248.375, 752x480: the border's angles by hand.
+    h = math.degrees(math.atan(367.215 / 458.654) + math.atan((751 - 367.215) / 458.654))
+    v = math.degrees(math.atan(248.375 / 457.296) + math.atan((479 - 248.375) / 457.296))
+    line = [ln for ln in out.splitlines() if ln.startswith("  2: PINHOLE")][0]
+    assert "max ray angle 90.0 deg (the model's limit)" in line
+    assert f"image field of view {h:.1f} x {v:.1f} deg" in line, line
+
+
+def test_cameras_command_reads_opencv_fisheye_files_when_told_the_lens(capsys):
+    data = Path(__file__).resolve().parents[2] / "test" / "data"
+    rc, out, err = run(["cameras", data / "opencv_fisheye_kd.yml"], capsys)
+    assert rc == 1 and "holds 4 values and the file does not say whose they are" in err and "opencv-fisheye" in err
+    rc, out, err = run(["cameras", data / "opencv_fisheye_kd.yml", "--camera-format", "opencv-fisheye"], capsys)
+    assert rc == 0 and "0: OPENCV_FISHEYE fx 285.72" in out, err
+    rc, out, err = run(["cameras", data / "opencv_fisheye_kd.yml", "--camera-format", "opencv"], capsys)
+    assert rc == 0 and "0: OPENCV fx 285.72" in out, err
 
 
 def test_triangulate_reads_a_kalibr_double_sphere_rig(tmp_path, capsys):

@@ -72,7 +72,7 @@ HOSTILE = ["yaml alias bomb", "deeply nested yaml", "deeply nested json", "numbe
 def test_hostile_calibration_file_is_one_line_error_naming_it(tmp_path, capsys, case):
     path, needle = hostile_calibrations(tmp_path)[case]
     t0 = time.perf_counter()
-    for fmt in ("auto", "kalibr", "basalt", "omnidir"):
+    for fmt in ("auto", "kalibr", "basalt", "omnidir", "opencv", "opencv-fisheye", "colmap", "vins"):
         rc = cli.main(["cameras", str(path), "--camera-format", fmt])
         err = capsys.readouterr().err
         assert rc == 1, (fmt, err)

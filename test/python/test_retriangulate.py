@@ -494,3 +494,30 @@ def test_inlier_rule_flag_reaches_the_solve_and_at_point_never_keeps_more_inlier
     n_default = np.array([int(r["num_inliers"]) for r in certs_default])
     kept = np.array([r["status"] in ("OK", "NOT_CERTIFIED") for r in certs_at])
     assert np.all(n_at[kept] <= n_default[kept])
+
+
+def test_summary_unlinked_causes_add_up_and_moved_points_name_the_parallax_setting(text_model, tmp_path, capsys):
+    out = tmp_path / "summary"
+    code, stdout, err = run(["retriangulate", "--colmap-model", str(text_model[0]), "--out", str(out)], capsys)
+    assert code == 0, err
+    line = [s for s in stdout.splitlines() if s.strip().startswith("unlinked")][0]
+    total = int(line.split()[1])
+    causes = line.split(": ", 1)[1].split(" + ")
+    assert "outliers of kept points" in causes[0] and "of dropped points" in causes[1]
+    assert sum(int(c.split()[0]) for c in causes) == total, line
+    # The unlinked count is what the output model says: input track elements minus linked ones.
+    m_in, m_out = cm.read_model(str(text_model[0])), cm.read_model(str(out))
+    assert total == len(m_in.track_image) - len(m_out.track_image)
+    # Moved points, recomputed from the two models: shift > 1% of the distance to the nearest linked centre.
+    R = cm.quaternion_to_rotation(m_in.qvec)
+    centres = -np.einsum("nji,nj->ni", R, m_in.tvec)
+    old = dict(zip(m_in.point_ids.tolist(), m_in.xyz))
+    moved = 0
+    for k, pid in enumerate(m_out.point_ids.tolist()):
+        imgs = m_out.track_image_index[m_out.track_start[k]:m_out.track_start[k + 1]]
+        depth = np.min(np.linalg.norm(old[pid] - centres[imgs], axis=1))
+        moved += np.linalg.norm(m_out.xyz[k] - old[pid]) > 0.01 * depth
+    mline = [s for s in stdout.splitlines() if s.strip().startswith("moved > 1% of their depth")][0]
+    assert int(mline.split()[6]) == moved, mline
+    if moved:
+        assert "median triangulation angle" in mline and "--min-triangulation-angle" in mline

@@ -27,7 +27,8 @@ TOKENS = ["triangulate", "cameras", "--cameras", "--observations", "--out", "--f
           "--threads", "--camera-format", "--progress", "--no-progress", "--quiet", "--version", "-h",
           os.path.join(DIR, "rig.yml"), os.path.join(DIR, "obs.csv"), os.path.join(DIR, "out.ply"),
           os.path.join(DIR, "out.csv"), os.path.join(DIR, "missing"), DIR, "auto", "sdp", "local", "algebraic",
-          "ply", "csv", "colmap", "kalibr", "basalt", "omnidir", "0", "1", "-1", "x", ""]
+          "ply", "csv", "colmap", "kalibr", "basalt", "omnidir", "0", "1", "-1", "x", "", "opencv", "opencv-fisheye",
+          "vins"]
 
 
 def test_one_input(data: bytes) -> None:

@@ -38,6 +38,11 @@ Camera readCamodocalCameraImpl(const std::string& path) {
     const YAML::Node root = io::parseYaml(text, kWhere, path);
     if (!root.IsMap()) fail(kWhere, path, "not a camodocal camera (the top level is not a map)");
     io::yamlRequireUniqueKeys(root, kWhere, path, "");
+    if (!root["model_type"] && root["cam0_calib"])
+        fail(kWhere, path,
+             "is a VINS-Fusion config (it names its camera files: cam0_calib '" +
+                 io::yamlString(root["cam0_calib"], kWhere, path, "cam0_calib") +
+                 "'), not a camera file: read the rig with readVinsFusionConfig or readCameras, or pass that camera file");
     const std::string type =
         io::yamlString(io::yamlRequire(root, kWhere, path, "the camera", "model_type"), kWhere, path, "model_type");
     Size size;

@@ -1,13 +1,17 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
-// COLMAP's cameras.txt: one camera per line, "CAMERA_ID MODEL WIDTH HEIGHT PARAMS[]", '#' comments.
+// COLMAP's cameras.txt: one camera per line, "CAMERA_ID MODEL WIDTH HEIGHT PARAMS[]", '#' comments;
+// and its binary cameras.bin, recognised by content (one set of model rules and checks for both).
 // COLMAP puts pixel centres at half-integers (the upper-left pixel's centre is (0.5, 0.5)); ours
 // sit at integers, so cx and cy move by -0.5 (EQUIRECTANGULAR's formula has the shift built in).
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "colmap_binary.hpp"
 #include "file_checks.hpp"
 #include "opencv2/fisheyetri/calibration_io.hpp"
 
@@ -25,28 +29,35 @@ constexpr const char* kWhere = "readColmapCameras";
 // SIMPLE_FISHEYE / FISHEYE: theta), and single-focal ones repeat f.
 struct ColmapModel {
     const char* name;
+    int id;  // COLMAP's MODEL_ID (cameras.bin)
     int count;
     CameraModel model;
     int cx;  // index of cx in COLMAP's list; -1: no principal point (EQUIRECTANGULAR)
 };
 const ColmapModel kModels[] = {
-    {"SIMPLE_PINHOLE", 3, MODEL_SIMPLE_PINHOLE, 1},
-    {"PINHOLE", 4, MODEL_PINHOLE, 2},
-    {"SIMPLE_RADIAL", 4, MODEL_SIMPLE_RADIAL, 1},
-    {"RADIAL", 5, MODEL_RADIAL, 1},
-    {"OPENCV", 8, MODEL_OPENCV, 2},
-    {"OPENCV_FISHEYE", 8, MODEL_OPENCV_FISHEYE, 2},
-    {"FULL_OPENCV", 12, MODEL_FULL_OPENCV, 2},
-    {"FOV", 5, MODEL_FOV, 2},
-    {"SIMPLE_RADIAL_FISHEYE", 4, MODEL_OPENCV_FISHEYE, 1},
-    {"RADIAL_FISHEYE", 5, MODEL_OPENCV_FISHEYE, 1},
-    {"SIMPLE_FISHEYE", 3, MODEL_OPENCV_FISHEYE, 1},
-    {"FISHEYE", 4, MODEL_OPENCV_FISHEYE, 2},
-    {"EUCM", 6, MODEL_EUCM, 2},
-    {"EQUIRECTANGULAR", 2, MODEL_EQUIRECTANGULAR, -1},
+    {"SIMPLE_PINHOLE", 0, 3, MODEL_SIMPLE_PINHOLE, 1},
+    {"PINHOLE", 1, 4, MODEL_PINHOLE, 2},
+    {"SIMPLE_RADIAL", 2, 4, MODEL_SIMPLE_RADIAL, 1},
+    {"RADIAL", 3, 5, MODEL_RADIAL, 1},
+    {"OPENCV", 4, 8, MODEL_OPENCV, 2},
+    {"OPENCV_FISHEYE", 5, 8, MODEL_OPENCV_FISHEYE, 2},
+    {"FULL_OPENCV", 6, 12, MODEL_FULL_OPENCV, 2},
+    {"FOV", 7, 5, MODEL_FOV, 2},
+    {"SIMPLE_RADIAL_FISHEYE", 8, 4, MODEL_OPENCV_FISHEYE, 1},
+    {"RADIAL_FISHEYE", 9, 5, MODEL_OPENCV_FISHEYE, 1},
+    {"SIMPLE_FISHEYE", 14, 3, MODEL_OPENCV_FISHEYE, 1},
+    {"FISHEYE", 15, 4, MODEL_OPENCV_FISHEYE, 2},
+    {"EUCM", 16, 6, MODEL_EUCM, 2},
+    {"EQUIRECTANGULAR", 17, 2, MODEL_EQUIRECTANGULAR, -1},
 };
-// COLMAP models that have no exact counterpart here.
-const char* const kUnsupported[] = {"THIN_PRISM_FISHEYE", "RAD_TAN_THIN_PRISM_FISHEYE", "SIMPLE_DIVISION", "DIVISION"};
+// COLMAP models that have no exact counterpart here, with their MODEL_ID and parameter count.
+struct UnsupportedModel {
+    const char* name;
+    int id;
+    int count;
+};
+const UnsupportedModel kUnsupported[] = {
+    {"THIN_PRISM_FISHEYE", 10, 12}, {"RAD_TAN_THIN_PRISM_FISHEYE", 11, 16}, {"SIMPLE_DIVISION", 12, 4}, {"DIVISION", 13, 5}};
 
 // Our parameters from COLMAP's (already shifted by -0.5 at cx, cy).
 std::vector<double> ourParams(const ColmapModel& m, const std::vector<double>& c) {
@@ -85,11 +96,135 @@ std::vector<std::string> tokens(const std::string& line) {
     return out;
 }
 
+// One camera from COLMAP's parameters (in COLMAP's pixel convention); `cam` names it in messages.
+void addCamera(std::map<int64, Camera>* cams, long long id, const ColmapModel& m, int width, int height,
+               std::vector<double> c, const std::string& path, const std::string& cam) {
+    if (m.cx >= 0) c[m.cx] -= 0.5, c[m.cx + 1] -= 0.5;
+    CameraModel model = m.model;
+    std::vector<double> p = ourParams(m, c);
+    if (model == MODEL_FOV && p[4] == 0.0) {  // COLMAP's FOV at omega = 0 is its limit, the pinhole
+        model = MODEL_PINHOLE;
+        p.resize(4);
+    }
+    if (cams->count(id)) fail(kWhere, path, format("%s: CAMERA_ID %lld occurs twice", cam.c_str(), id));
+    try {
+        cams->emplace(id, Camera(model, p, noArray(), noArray(), Size(width, height)));
+    } catch (const cv::Exception& e) {
+        fail(kWhere, path, cam + ": invalid camera: " + e.err, Error::StsBadArg);
+    }
+}
+
+// Little-endian reads within the bytes; an overrun says what needed the bytes.
+struct BinaryReader {
+    const std::string& bytes;
+    const std::string& path;
+    size_t pos = 0;
+    template <class T>
+    T get(const std::string& what) {
+        if (bytes.size() - pos < sizeof(T))
+            fail(kWhere, path,
+                 format("cameras.bin truncated: %s needs %d bytes at byte %llu, the file has %llu; is it a complete "
+                        "COLMAP cameras.bin (or a cameras.txt)?",
+                        what.c_str(), static_cast<int>(sizeof(T)), static_cast<unsigned long long>(pos),
+                        static_cast<unsigned long long>(bytes.size())));
+        T v;
+        std::memcpy(&v, bytes.data() + pos, sizeof(T));  // COLMAP writes little-endian, as every target here is
+        pos += sizeof(T);
+        return v;
+    }
+};
+
+// COLMAP's cameras.bin: u64 count; per camera u32 CAMERA_ID, i32 MODEL_ID, u64 WIDTH, u64 HEIGHT,
+// f64 PARAMS[] (src/colmap/scene/reconstruction_io_binary.cc); nothing after the last record.
+std::map<int64, Camera> readColmapCamerasBin(const std::string& bytes, const std::string& path) {
+    BinaryReader r{bytes, path};
+    const uint64_t n = r.get<uint64_t>("the camera count");
+    if (n == 0) fail(kWhere, path, "cameras.bin has no cameras (its count is 0)");
+    if (n > (bytes.size() - 8) / 24)
+        fail(kWhere, path,
+             format("cameras.bin says %llu cameras, which need at least %llu bytes; the file has %llu: not a COLMAP "
+                    "cameras.bin, or a truncated one",
+                    static_cast<unsigned long long>(n), static_cast<unsigned long long>(8 + 24 * n),
+                    static_cast<unsigned long long>(bytes.size())));
+    std::map<int64, Camera> cams;
+    for (uint64_t k = 0; k < n; ++k) {
+        const std::string rec = format("camera record %llu", static_cast<unsigned long long>(k));
+        const uint32_t id = r.get<uint32_t>(rec);
+        const int32_t modelId = r.get<int32_t>(rec);
+        const uint64_t width = r.get<uint64_t>(rec), height = r.get<uint64_t>(rec);
+        const std::string cam = format("%s (camera %u)", rec.c_str(), id);
+        const ColmapModel* m = nullptr;
+        for (const ColmapModel& c : kModels)
+            if (modelId == c.id) m = &c;
+        if (!m) {
+            for (const UnsupportedModel& u : kUnsupported)
+                if (modelId == u.id)
+                    fail(kWhere, path,
+                         format("%s: MODEL_ID %d (%s) has no exact counterpart among fisheyetri's models", cam.c_str(),
+                                modelId, u.name),
+                         Error::StsNotImplemented);
+            fail(kWhere, path, format("%s: MODEL_ID %d is not a COLMAP camera model", cam.c_str(), modelId),
+                 Error::StsNotImplemented);
+        }
+        if (width > 1000000 || height > 1000000)
+            fail(kWhere, path, cam + ": WIDTH and HEIGHT must be integers in [0, 1e6]");
+        std::vector<double> c(m->count);
+        for (int i = 0; i < m->count; ++i) {
+            c[i] = r.get<double>(format("%s (%s PARAMS)", rec.c_str(), m->name));
+            if (!std::isfinite(c[i])) fail(kWhere, path, format("%s: PARAMS[%d] is not finite", cam.c_str(), i));
+        }
+        addCamera(&cams, id, *m, static_cast<int>(width), static_cast<int>(height), c, path, cam);
+    }
+    if (r.pos != bytes.size())
+        fail(kWhere, path,
+             format("cameras.bin has %llu bytes after its last camera record: not a COLMAP cameras.bin",
+                    static_cast<unsigned long long>(bytes.size() - r.pos)));
+    return cams;
+}
+
+}  // namespace
+
+namespace io {
+
+bool looksLikeColmapCamerasBin(const std::string& bytes) {
+    // The count and the records add up to the file's size exactly, with known MODEL_IDs.
+    if (bytes.size() < 8 + 24) return false;
+    uint64_t n = 0;
+    std::memcpy(&n, bytes.data(), 8);
+    if (n == 0 || n > (bytes.size() - 8) / 24) return false;
+    size_t pos = 8;
+    for (uint64_t k = 0; k < n; ++k) {
+        if (bytes.size() - pos < 24) return false;
+        int32_t modelId = 0;
+        std::memcpy(&modelId, bytes.data() + pos + 4, 4);
+        int count = -1;
+        for (const ColmapModel& c : kModels)
+            if (modelId == c.id) count = c.count;
+        for (const UnsupportedModel& u : kUnsupported)
+            if (modelId == u.id) count = u.count;
+        if (count < 0) return false;
+        pos += 24;
+        if ((bytes.size() - pos) / 8 < static_cast<size_t>(count)) return false;
+        pos += 8 * static_cast<size_t>(count);
+    }
+    return pos == bytes.size();
+}
+
+}  // namespace io
+
+namespace {
 }  // namespace
 
 std::map<int64, Camera> readColmapCameras(const std::string& path) {
     const std::string text = io::readSmallFile(kWhere, path);
-    if (text.find('\0') != std::string::npos) fail(kWhere, path, "contains NUL bytes (not a cameras.txt)");
+    // cameras.txt is text; COLMAP's binary cameras.bin (NUL bytes in its counts) is read by its layout.
+    if (text.find('\0') != std::string::npos) {
+        if (io::looksLikeColmapCamerasBin(text) || (path.size() >= 4 && path.compare(path.size() - 4, 4, ".bin") == 0))
+            return readColmapCamerasBin(text, path);
+        fail(kWhere, path,
+             "contains NUL bytes, and is neither a cameras.txt nor a COLMAP cameras.bin (its size does not fit the "
+             "count and records of one)");
+    }
     std::map<int64, Camera> cams;
     size_t start = 0;
     for (int lineNo = 1; start < text.size(); ++lineNo) {
@@ -110,8 +245,8 @@ std::map<int64, Camera> readColmapCameras(const std::string& path) {
         for (const ColmapModel& c : kModels)
             if (tok[1] == c.name) m = &c;
         if (!m) {
-            for (const char* u : kUnsupported)
-                if (tok[1] == u)
+            for (const UnsupportedModel& u : kUnsupported)
+                if (tok[1] == u.name)
                     fail(kWhere, path, cam + ": MODEL '" + tok[1] + "' has no exact counterpart among fisheyetri's models",
                          Error::StsNotImplemented);
             fail(kWhere, path, cam + ": MODEL '" + tok[1] + "' is not a COLMAP camera model", Error::StsNotImplemented);
@@ -127,19 +262,7 @@ std::map<int64, Camera> readColmapCameras(const std::string& path) {
         for (int i = 0; i < m->count; ++i)
             if (!parseNumber(tok[4 + i], &c[i]) || !std::isfinite(c[i]))
                 fail(kWhere, path, format("%s: PARAMS[%d] '%s' is not a finite number", cam.c_str(), i, tok[4 + i].c_str()));
-        if (m->cx >= 0) c[m->cx] -= 0.5, c[m->cx + 1] -= 0.5;
-        CameraModel model = m->model;
-        std::vector<double> p = ourParams(*m, c);
-        if (model == MODEL_FOV && p[4] == 0.0) {  // COLMAP's FOV at omega = 0 is its limit, the pinhole
-            model = MODEL_PINHOLE;
-            p.resize(4);
-        }
-        if (cams.count(id)) fail(kWhere, path, cam + ": CAMERA_ID " + tok[0] + " occurs twice");
-        try {
-            cams.emplace(id, Camera(model, p, noArray(), noArray(), Size(static_cast<int>(width), static_cast<int>(height))));
-        } catch (const cv::Exception& e) {
-            fail(kWhere, path, cam + ": invalid camera: " + e.err, Error::StsBadArg);
-        }
+        addCamera(&cams, id, *m, static_cast<int>(width), static_cast<int>(height), c, path, cam);
     }
     if (cams.empty()) fail(kWhere, path, "has no camera line (CAMERA_ID MODEL WIDTH HEIGHT PARAMS[])");
     return cams;

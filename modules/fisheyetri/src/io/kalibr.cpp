@@ -1,6 +1,8 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
-// Kalibr camchain YAML (yaml-cpp): camera_model x distortion_model -> CameraModel, and the chain of
-// T_cn_cnm1 composed so that camera 0 is the world frame.
+// Kalibr camchain YAML (yaml-cpp): camera_model x distortion_model -> CameraModel, and the rig from
+// T_cn_cnm1 (Kalibr's chain) or the per-camera IMU transforms T_cam_imu / T_imu_cam (OpenVINS),
+// in camera 0's frame or the IMU's.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -106,40 +108,133 @@ Camera kalibrIntrinsics(const YAML::Node& cam, const char* where, const std::str
     }
 }
 
-std::vector<Camera> readKalibrCamchainImpl(const std::string& path) {
+// A rigid transform (R, t): X_to = R X_from + t.
+struct Rigid {
+    Matx33d R = Matx33d::eye();
+    Vec3d t = Vec3d(0, 0, 0);
+    Rigid operator*(const Rigid& o) const { return {R * o.R, R * o.t + t}; }
+    Rigid inv() const { return {R.t(), -(R.t() * t)}; }
+};
+
+// What a YAML node looks like, for messages ("a list of 3 items", "a string").
+std::string looksLike(const YAML::Node& n) {
+    if (n.IsSequence()) return format("a list of %d items", static_cast<int>(n.size()));
+    if (n.IsMap()) return "a map";
+    if (n.IsScalar()) return "a single value";
+    return "an empty value";
+}
+
+// A 4x4 homogeneous transform: 4 rows of 4 numbers, or 16 numbers in one list (row-major, as
+// hand-written camchains give it and OpenVINS reads it). The last row must be [0, 0, 0, 1].
+Rigid kalibrTransform(const YAML::Node& T, const char* where, const std::string& path, const std::string& key) {
+    const auto shape = [&]() {
+        fail(where, path,
+             key + " must be a 4x4 matrix (4 rows of 4 numbers, or 16 numbers row-major); it is " + looksLike(T));
+    };
+    Matx44d M;
+    if (!T.IsSequence()) shape();
+    if (T.size() == 16 && T[0].IsScalar()) {
+        const std::vector<double> v = io::yamlNumbers(T, where, path, key);
+        for (int i = 0; i < 16; ++i) M(i / 4, i % 4) = v[i];
+    } else {
+        if (T.size() != 4) shape();
+        for (int i = 0; i < 4; ++i) {
+            if (!T[i].IsSequence()) shape();
+            const std::vector<double> row = io::yamlNumbers(T[i], where, path, key);
+            if (row.size() != 4) shape();
+            for (int j = 0; j < 4; ++j) M(i, j) = row[j];
+        }
+    }
+    if (std::abs(M(3, 0)) + std::abs(M(3, 1)) + std::abs(M(3, 2)) + std::abs(M(3, 3) - 1.0) > 1e-9)
+        fail(where, path, key + ": the last row must be [0, 0, 0, 1]");
+    return {io::checkedRotation(M.get_minor<3, 3>(0, 0), where, path, key), Vec3d(M(0, 3), M(1, 3), M(2, 3))};
+}
+
+// Two estimates of one transform agree to 1e-3 rad and 1 mm (+ 0.1% of the translation): files
+// print their numbers to a few digits, a wrong or inverted transform is off by far more.
+void requireAgreement(const Rigid& a, const Rigid& b, const char* where, const std::string& path,
+                      const std::string& what) {
+    const Matx33d dR = a.R * b.R.t();
+    const double angle = std::acos(std::max(-1.0, std::min(1.0, (dR(0, 0) + dR(1, 1) + dR(2, 2) - 1.0) / 2.0)));
+    const double dt = norm(a.t - b.t);
+    if (angle > 1e-3 || dt > 1e-3 + 1e-3 * std::max(norm(a.t), norm(b.t)))
+        fail(where, path,
+             format("%s disagree by %.4g m and %.4g deg; fix or remove one of them (Kalibr writes T_cam_imu, "
+                    "OpenVINS T_imu_cam = its inverse, both maps of the same calibration)",
+                    what.c_str(), dt, angle * 180.0 / CV_PI));
+}
+
+// camN's IMU transform as camera-from-IMU: T_cam_imu, or T_imu_cam inverted; both given must agree.
+bool camFromImu(const YAML::Node& cam, const char* where, const std::string& path, const std::string& key,
+                Rigid* out) {
+    const YAML::Node ci = cam["T_cam_imu"], ic = cam["T_imu_cam"];
+    if (ci) *out = kalibrTransform(ci, where, path, key + ".T_cam_imu");
+    if (ic) {
+        const Rigid fromIc = kalibrTransform(ic, where, path, key + ".T_imu_cam").inv();
+        if (ci) requireAgreement(*out, fromIc, where, path, key + ": T_cam_imu and the inverse of T_imu_cam");
+        *out = fromIc;
+    }
+    return ci || ic;
+}
+
+std::vector<Camera> readKalibrCamchainImpl(const std::string& path, const std::string& worldFrame) {
     const char* where = "readKalibrCamchain";
+    if (worldFrame != "cam0" && worldFrame != "imu")
+        CV_Error(Error::StsBadArg,
+                 format("%s: worldFrame '%s' is not 'cam0' or 'imu'", where, worldFrame.c_str()));
     const YAML::Node root = io::loadYaml(where, path);
     if (!root.IsMap()) fail(where, path, "not a camchain (the top level is not a map)");
     io::yamlRequireUniqueKeys(root, where, path, "");
     if (!root["cam0"]) fail(where, path, "missing key 'cam0' (a camchain starts with cam0)");
     std::vector<Camera> cams;
-    Matx33d R = Matx33d::eye();  // camera n-1 from world
-    Vec3d t(0, 0, 0);
+    // Poses in cam0's frame (cam_from_cam0); cam0's own IMU transform, if the file has one.
+    std::vector<Rigid> pose;
+    Rigid c0FromImu;
+    bool imu0 = false;
     for (int n = 0;; ++n) {
         const std::string key = format("cam%d", n);
         const YAML::Node cam = root[key];
         if (!cam) break;
         Camera c = kalibrIntrinsics(cam, where, path, key);
-        if (n > 0) {
-            const YAML::Node T = io::yamlRequire(cam, where, path, key, "T_cn_cnm1");
-            if (!T.IsSequence() || T.size() != 4) fail(where, path, key + ".T_cn_cnm1 must be a 4x4 matrix");
-            Matx44d M;
-            for (int i = 0; i < 4; ++i) {
-                const std::vector<double> row = io::yamlNumbers(T[i], where, path, key + ".T_cn_cnm1");
-                if (row.size() != 4) fail(where, path, key + ".T_cn_cnm1 must be a 4x4 matrix");
-                for (int j = 0; j < 4; ++j) M(i, j) = row[j];
+        Rigid fromImu;
+        const bool imu = camFromImu(cam, where, path, key, &fromImu);
+        if (n == 0) {
+            imu0 = imu;
+            c0FromImu = fromImu;
+            pose.push_back(Rigid());
+        } else {
+            // T_cn_cnm1 (Kalibr's camera chain) or the IMU transforms of camN and cam0 (OpenVINS);
+            // both given must agree.
+            const YAML::Node chain = cam["T_cn_cnm1"];
+            const bool viaImu = imu && imu0;
+            if (!chain && !viaImu)
+                fail(where, path,
+                     format("%s: missing key 'T_cn_cnm1' (%s's pose relative to cam%d); give T_cn_cnm1, or "
+                            "T_cam_imu or T_imu_cam on both %s and cam0",
+                            key.c_str(), key.c_str(), n - 1, key.c_str()));
+            const Rigid direct = fromImu * c0FromImu.inv();
+            if (chain) {
+                const Rigid p = kalibrTransform(chain, where, path, key + ".T_cn_cnm1") * pose.back();
+                if (viaImu)
+                    requireAgreement(p, direct, where, path,
+                                     key + ": T_cn_cnm1 and the IMU transforms (T_cam_imu / T_imu_cam) of " + key +
+                                         " and cam0");
+                pose.push_back(p);
+            } else {
+                pose.push_back(direct);
             }
-            if (std::abs(M(3, 0)) + std::abs(M(3, 1)) + std::abs(M(3, 2)) + std::abs(M(3, 3) - 1.0) > 1e-9)
-                fail(where, path, key + ".T_cn_cnm1: the last row must be [0, 0, 0, 1]");
-            const Matx33d Rn = io::checkedRotation(M.get_minor<3, 3>(0, 0), where, path, key + ".T_cn_cnm1");
-            const Vec3d tn(M(0, 3), M(1, 3), M(2, 3));
-            // X_cn = Rn X_cnm1 + tn, X_cnm1 = R X_w + t  =>  X_cn = (Rn R) X_w + (Rn t + tn)
-            t = Rn * t + tn;
-            R = Rn * R;
         }
-        c.R_cam_from_world = R;
-        c.t_cam_from_world = t;
         cams.push_back(c);
+    }
+    if (worldFrame == "imu" && !imu0)
+        fail(where, path,
+             "worldFrame 'imu' needs cam0's T_cam_imu or T_imu_cam, and the file has neither; read it with the "
+             "world frame 'cam0'",
+             Error::StsBadArg);
+    for (size_t n = 0; n < cams.size(); ++n) {
+        const Rigid p = worldFrame == "imu" ? pose[n] * c0FromImu : pose[n];
+        cams[n].R_cam_from_world = p.R;
+        cams[n].t_cam_from_world = p.t;
     }
     return cams;
 }
@@ -156,9 +251,11 @@ Camera readKalibrCamera(const std::string& path, const std::string& key) {
     }
 }
 
-std::vector<Camera> readKalibrCamchain(const std::string& path) {
+std::vector<Camera> readKalibrCamchain(const std::string& path) { return readKalibrCamchainInFrame(path, "cam0"); }
+
+std::vector<Camera> readKalibrCamchainInFrame(const std::string& path, const String& worldFrame) {
     try {
-        return readKalibrCamchainImpl(path);
+        return readKalibrCamchainImpl(path, worldFrame);
     } catch (const YAML::Exception& e) {  // e.g. a list where a string is expected
         fail("readKalibrCamchain", path, std::string("YAML error: ") + e.what());
     }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "colmap_binary.hpp"
 #include "file_checks.hpp"
 #include "opencv2/fisheyetri/calibration_io.hpp"
 
@@ -53,22 +54,50 @@ bool isColmapLine(const std::string& line) {
     return i > w && w != std::string::npos && (i == line.size() || line[i] == ' ' || line[i] == '\t' || line[i] == '\r');
 }
 
+// The text has the key in JSON ("key") or XML (<key> or <key attributes>).
+bool hasKey(const std::string& text, bool xml, const char* key) {
+    if (!xml) return text.find(std::string("\"") + key + "\"") != std::string::npos;
+    const std::string open = std::string("<") + key;
+    for (size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
+        const size_t next = at + open.size();
+        if (next < text.size() && (text[next] == '>' || text[next] == ' ' || text[next] == '\t')) return true;
+    }
+    return false;
+}
+
+// An OpenCV calibration's keys: camera_matrix (or K) and distortion_coefficients (or D).
+bool hasOpenCVKeys(const std::string& text, bool xml) {
+    return (hasKey(text, xml, "camera_matrix") || hasKey(text, xml, "K")) &&
+           (hasKey(text, xml, "distortion_coefficients") || hasKey(text, xml, "D"));
+}
+
 }  // namespace
 
 String detectCalibrationFormat(const std::string& path) {
     const char* where = "readCameras";
     const std::string text = io::readSmallFile(where, path);
     if (path.size() >= 3 && path.compare(path.size() - 3, 3, ".gz") == 0) return "omnidir";
+    if (io::looksLikeColmapCamerasBin(text)) return "colmap";  // binary: its count and records fill the file
     // Only the head decides: a calibration states its kind in its first keys.
     const std::string head = text.substr(0, 65536);
     const size_t first = head.find_first_not_of(" \t\r\n");
     if (first == std::string::npos) io::fail(where, path, "is empty");
-    if (head[first] == '{') return head.find("\"value0\"") != std::string::npos ? "basalt" : "omnidir";
-    if (head.compare(first, 5, "<?xml") == 0 || head.find("<opencv_storage>") != std::string::npos) return "omnidir";
+    // cv::omnidir files have xi; cv::calibrateCamera / cv::fisheye files ("opencv") do not.
+    if (head[first] == '{') {
+        if (head.find("\"value0\"") != std::string::npos) return "basalt";
+        return !hasKey(head, false, "xi") && hasOpenCVKeys(head, false) ? "opencv" : "omnidir";
+    }
+    if (head.compare(first, 5, "<?xml") == 0 || head.find("<opencv_storage>") != std::string::npos)
+        return !hasKey(head, true, "xi") && hasOpenCVKeys(head, true) ? "opencv" : "omnidir";
     const std::vector<std::string> lines = linesOf(head);
-    for (const char* key : {"model_type", "camera_matrix"})
+    const auto topLevel = [&](const char* key) {
         for (const std::string& line : lines)
-            if (isTopLevelKey(line, key)) return key[0] == 'm' ? "camodocal" : "omnidir";
+            if (isTopLevelKey(line, key)) return true;
+        return false;
+    };
+    if (topLevel("model_type")) return "camodocal";
+    if (topLevel("cam0_calib")) return "vins";
+    if (topLevel("camera_matrix") || (topLevel("K") && topLevel("D"))) return topLevel("xi") ? "omnidir" : "opencv";
     for (const std::string& line : lines)
         if (isTopLevelKey(line, "cam", true)) return "kalibr";
     for (const std::string& line : lines) {
@@ -88,6 +117,8 @@ std::vector<Camera> readCameras(const std::string& path) {
     if (format == "basalt") return readBasaltCalibration(path);
     if (format == "kalibr") return readKalibrCamchain(path);
     if (format == "camodocal") return {readCamodocalCamera(path)};
+    if (format == "opencv") return readOpenCVCalibration(path, "auto");
+    if (format == "vins") return readVinsFusionConfig(path);
     if (format == "colmap") {
         std::vector<Camera> cams;
         for (const auto& kv : readColmapCameras(path)) cams.push_back(kv.second);

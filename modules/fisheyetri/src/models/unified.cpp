@@ -73,12 +73,35 @@ bool liftNormalized(double xi, const Eigen::Vector2d& m, Eigen::Vector3d* bearin
     return true;
 }
 
+// With xi > 1 the model ends at the normalized radius rMax = 1/sqrt(xi^2 - 1). When the radial
+// distortion r (1 + k1 r^2 + k2 r^4) rises all the way to rMax (no fold before it), the distorted point
+// md is beyond the model exactly when it lies beyond the image of that circle in its own direction
+// (the tangential terms turn directions slightly: the circle's point is found by a few fixed-point
+// steps on its angle). Then the lift fails because of the model, not of Newton.
+bool beyondModelRadius(const Intrinsics& in, const Eigen::Vector2d& md) {
+    if (!(in.xi > 1.0)) return false;
+    const double rMax = 1.0 / std::sqrt(in.xi * in.xi - 1.0);
+    for (int i = 1; i <= 64; ++i) {
+        const double r2 = rMax * rMax * i * i / (64.0 * 64.0);
+        if (!(1.0 + 3.0 * in.k1 * r2 + 5.0 * in.k2 * r2 * r2 > 0.0)) return false;  // folds first
+    }
+    const double target = std::atan2(md.y(), md.x());
+    double phi = target;
+    Eigen::Vector2d edge;
+    for (int it = 0; it < 8; ++it) {
+        edge = distort(in, Eigen::Vector2d(rMax * std::cos(phi), rMax * std::sin(phi)), nullptr);
+        phi += std::remainder(target - std::atan2(edge.y(), edge.x()), 2.0 * CV_PI);
+    }
+    return md.norm() >= edge.norm() * (1.0 - 1e-9);
+}
+
 int liftPixel(const Intrinsics& in, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {
     if (!pixel.allFinite()) return LIFT_NOT_FINITE;
     const double yd = (pixel.y() - in.cy) / in.fy;
     const double xd = (pixel.x() - in.cx - in.skew * yd) / in.fx;
     Eigen::Vector2d m;
-    if (!undistort(in, Eigen::Vector2d(xd, yd), &m)) return LIFT_NOT_CONVERGED;
+    if (!undistort(in, Eigen::Vector2d(xd, yd), &m))
+        return beyondModelRadius(in, Eigen::Vector2d(xd, yd)) ? LIFT_OUTSIDE_MODEL : LIFT_NOT_CONVERGED;
     if (!liftNormalized(in.xi, m, bearing)) return LIFT_OUTSIDE_MODEL;
     return LIFT_OK;
 }

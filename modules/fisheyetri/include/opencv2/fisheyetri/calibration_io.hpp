@@ -36,6 +36,30 @@ namespace fisheyetri {
  */
 CV_EXPORTS std::vector<Camera> readOmnidirCalibration(const std::string& path);
 
+/** @brief Reads the calibration of cv::calibrateCamera or cv::fisheye::calibrate saved with
+ * cv::FileStorage (OpenCV's calibration samples: `camera_matrix`, `distortion_coefficients`, optional
+ * `fisheye_model` 0/1, `image_width`, `image_height`, per-view extrinsics as in
+ * readOmnidirCalibration; `K` and `D` are accepted for camera_matrix and distortion_coefficients).
+ *
+ * The model follows the coefficient count (OpenCV's order k1 k2 p1 p2 [k3 [k4 k5 k6 [s1..s4 [tauX tauY]]]]):
+ * | distortion_coefficients | CameraModel |
+ * |---|---|
+ * | 4 (k1 k2 p1 p2), cv::calibrateCamera | MODEL_OPENCV |
+ * | 5 (+ k3) or 8 (+ k4 k5 k6) | MODEL_FULL_OPENCV (the missing k4..k6 zero) |
+ * | 12 or 14 with the thin-prism (s1..s4) and tilt (tauX, tauY) terms zero | MODEL_FULL_OPENCV |
+ * | 4 (k1 k2 k3 k4), cv::fisheye | MODEL_OPENCV_FISHEYE |
+ * A file with `xi` is a cv::omnidir calibration and reads as readOmnidirCalibration reads it.
+ *
+ * @param path the file (XML, YAML or JSON; parsed as readOmnidirCalibration parses).
+ * @param lens "auto": `fisheye_model` decides when present, else the count (4 values without
+ * fisheye_model are ambiguous and refused, naming both readings); "perspective": cv::calibrateCamera's
+ * model; "fisheye": cv::fisheye's (4 values). A lens that contradicts the file's fisheye_model is refused.
+ * @return one Camera per view, or one with the identity pose. Throws cv::Exception naming the file and
+ * the key: nonzero thin-prism or tilt terms (named, e.g. "the thin-prism term s1 = 0.001"), another
+ * count, a skew in K, a missing key.
+ */
+CV_EXPORTS std::vector<Camera> readOpenCVCalibration(const std::string& path, const String& lens = "auto");
+
 /** @brief Writes cameras sharing one set of intrinsics in the layout readOmnidirCalibration reads.
  *
  * Writes `camera_matrix`, `distortion_coefficients` (1x4), `xi` (real), `image_width` and
@@ -50,8 +74,14 @@ CV_EXPORTS void writeOmnidirCalibration(const std::string& path, const std::vect
 /** @brief Reads a Kalibr camchain YAML (`cam0`, `cam1`, ... in order) into cameras.
  *
  * Each `camN` needs `camera_model`, `intrinsics`, `distortion_model`, `distortion_coeffs` (unless
- * the distortion is `none`), optional `resolution: [width, height]`, and for N > 0 `T_cn_cnm1` (4x4,
- * maps points of camera N-1 to camera N). Kalibr's pairs map exactly to these models (Kalibr's
+ * the distortion is `none`), optional `resolution: [width, height]`, and for N > 0 its pose: `T_cn_cnm1`
+ * (maps points of camera N-1 to camera N; Kalibr's chain), or an IMU transform on both camN and cam0:
+ * `T_cam_imu` (IMU -> camera, Kalibr's camchain-imucam) or `T_imu_cam` (camera -> IMU, OpenVINS's
+ * `kalibr_imucam_chain.yaml`, often without T_cn_cnm1). Every transform is 4x4, given as 4 rows of 4
+ * numbers or as 16 numbers in one list (row-major), with the last row [0, 0, 0, 1]. Transforms given
+ * twice (T_cam_imu and T_imu_cam of one camera; T_cn_cnm1 and the IMU transforms) must agree to
+ * 1e-3 rad and 1 mm + 0.1% of the translation, else a cv::Exception says by how much they differ.
+ * Kalibr's pairs map exactly to these models (Kalibr's
  * intrinsics orders differ from ours):
  * | camera_model, intrinsics | distortion_model, distortion_coeffs | CameraModel |
  * |---|---|---|
@@ -63,11 +93,20 @@ CV_EXPORTS void writeOmnidirCalibration(const std::string& path, const std::vect
  * | `ds` [xi alpha fu fv pu pv] | `none` | MODEL_DOUBLE_SPHERE |
  * | `eucm` [alpha beta fu fv pu pv] | `none` | MODEL_EUCM |
  *
- * The chain is composed so that camera 0 is the world frame: T_cN_world = T_cn_cnm1(N) * T_c(N-1)_world.
- * Other models or pairs, a missing file or key, and invalid values raise a cv::Exception naming the
- * file and the key. Parsed with yaml-cpp.
+ * The chain is composed so that camera 0 is the world frame: T_cN_world = T_cn_cnm1(N) * T_c(N-1)_world,
+ * or T_cN_world = T_cN_imu * T_c0_imu^-1 from the IMU transforms (readKalibrCamchainInFrame gives the
+ * IMU's frame instead). Other models or pairs, a missing file or key, and invalid values raise a
+ * cv::Exception naming the file and the key. Parsed with yaml-cpp.
  */
 CV_EXPORTS std::vector<Camera> readKalibrCamchain(const std::string& path);
+
+/** @brief readKalibrCamchain with a choice of world frame.
+ * @param path the camchain YAML.
+ * @param worldFrame "cam0" (camera 0's frame: what readKalibrCamchain gives) or "imu" (the IMU's
+ * frame, as basalt's and OpenVINS's poses are: T_cN_world = T_cN_imu; needs T_cam_imu or T_imu_cam on
+ * cam0, the other cameras may chain from it by T_cn_cnm1).
+ */
+CV_EXPORTS std::vector<Camera> readKalibrCamchainInFrame(const std::string& path, const String& worldFrame);
 
 /** @brief Reads the intrinsics of one Kalibr camera entry (any top-level key) with the identity
  * pose; the same model rules as readKalibrCamchain. For files that are not a complete chain. */
@@ -85,8 +124,10 @@ CV_EXPORTS Camera readKalibrCamera(const std::string& path, const std::string& k
  */
 CV_EXPORTS std::vector<Camera> readBasaltCalibration(const std::string& path);
 
-/** @brief Reads COLMAP's `cameras.txt`: one camera per line, `CAMERA_ID MODEL WIDTH HEIGHT PARAMS[]`,
- * `#` comments.
+/** @brief Reads COLMAP's `cameras.txt` (one camera per line, `CAMERA_ID MODEL WIDTH HEIGHT PARAMS[]`,
+ * `#` comments) or its binary `cameras.bin` (u64 count; per camera u32 CAMERA_ID, i32 MODEL_ID, u64
+ * WIDTH, u64 HEIGHT, f64 PARAMS[]; little-endian), told apart by content: a file with NUL bytes is
+ * read as cameras.bin when its count and records fill it exactly (or its name ends in `.bin`).
  *
  * COLMAP's models map exactly to ours: SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV,
  * OPENCV_FISHEYE, FULL_OPENCV, FOV (omega = 0, COLMAP's pinhole limit, gives MODEL_PINHOLE), EUCM
@@ -103,7 +144,7 @@ CV_EXPORTS std::vector<Camera> readBasaltCalibration(const std::string& path);
  * the identity (COLMAP keeps them per image, in images.txt).
  *
  * @return the cameras by COLMAP camera_id (ascending). Throws cv::Exception naming the file, the
- * line and the field on a malformed line, an unknown model, a wrong parameter count, a duplicate
+ * line (cameras.bin: the record) and the field on a malformed line, a truncated or oversized binary, an unknown model, a wrong parameter count, a duplicate
  * CAMERA_ID or an invalid value, and when the file has no camera line.
  */
 CV_EXPORTS std::map<int64, Camera> readColmapCameras(const std::string& path);
@@ -129,13 +170,27 @@ CV_EXPORTS void colmapToOpenCVPixels(InputArray colmapPoints, OutputArray imageP
  */
 CV_EXPORTS Camera readCamodocalCamera(const std::string& path);
 
-/** @brief The calibration format of a file, from its content: "basalt", "omnidir", "kalibr",
- * "camodocal" or "colmap". The rule, on the first 64 KiB:
- * 1. a name ending in `.gz`: "omnidir" (cv::FileStorage reads it);
+/** @brief Reads a VINS-Fusion top-level config (e.g. its `euroc_stereo_imu_config.yaml`) into the rig.
+ *
+ * `camK_calib` (K = 0 .. num_of_cam - 1) names camera K's camodocal file (read by readCamodocalCamera),
+ * relative to the config's folder (absolute names and '..' are refused); `body_T_camK` (a 4x4
+ * opencv-matrix, camera K -> body/IMU) its pose, required when there are several cameras. The world
+ * frame is camera 0's: T_cK_world = body_T_camK^-1 * body_T_cam0. `num_of_cam` is optional (else the
+ * camK_calib keys are counted). Errors name the config, the key, and the camera file's own error.
+ */
+CV_EXPORTS std::vector<Camera> readVinsFusionConfig(const std::string& path);
+
+/** @brief The calibration format of a file, from its content: "basalt", "omnidir", "opencv", "kalibr",
+ * "camodocal", "vins" (a VINS-Fusion config) or "colmap". The rule, on the first 64 KiB:
+ * 1. a name ending in `.gz`: "omnidir" (cv::FileStorage reads it); bytes that are a COLMAP
+ *    cameras.bin (a u64 count, then that many records of known MODEL_IDs filling the file): "colmap";
  * 2. JSON (the first non-blank character is `{`): "basalt" if it has the key `"value0"`, else "omnidir";
  * 3. XML (`<?xml` or `<opencv_storage>`): "omnidir";
- * 4. a top-level key `model_type:` (at the start of a line): "camodocal"; `camera_matrix:`: "omnidir";
+ * 4. a top-level key `model_type:` (at the start of a line): "camodocal"; `cam0_calib:`: "vins";
+ *    `camera_matrix:`: "omnidir";
  *    `cam<digits>:`: "kalibr" (a camchain);
+ *    in XML, JSON and YAML, an "omnidir" file without an `xi` key (or a YAML file with top-level `K:`
+ *    and `D:`) is "opencv" (cv::calibrateCamera / cv::fisheye, readOpenCVCalibration);
  * 5. the first line that is not blank or a `#` comment starts with an integer and an upper-case
  *    word (`1 OPENCV_FISHEYE ...`): "colmap" (cameras.txt).
  * Otherwise a cv::Exception naming the file; the file checks of every reader apply.
@@ -143,8 +198,9 @@ CV_EXPORTS Camera readCamodocalCamera(const std::string& path);
 CV_EXPORTS String detectCalibrationFormat(const std::string& path);
 
 /** @brief Reads the cameras of any calibration file: detectCalibrationFormat, then that format's
- * reader (readBasaltCalibration, readOmnidirCalibration, readKalibrCamchain, readCamodocalCamera,
- * or readColmapCameras with the cameras in camera_id order). Errors are those of the reader.
+ * reader (readBasaltCalibration, readOmnidirCalibration, readOpenCVCalibration with lens "auto",
+ * readKalibrCamchain, readCamodocalCamera, readVinsFusionConfig, or readColmapCameras with the
+ * cameras in camera_id order). Errors are those of the reader.
  */
 CV_EXPORTS std::vector<Camera> readCameras(const std::string& path);
 
