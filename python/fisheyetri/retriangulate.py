@@ -221,6 +221,17 @@ def moved_points(model: ColmapModel, r: RetriangulationResult, threshold: float 
     return len(ids), float(np.median(angles))
 
 
+def _moved_note(n_moved: int, parallax: float) -> str:
+    """What the moved points' median triangulation angle says: at low parallax a point slides along its
+    rays with little change in reprojection error, which is no failure of the new estimate."""
+    if not n_moved:
+        return ""
+    if parallax < 5.0:
+        return (f" (median triangulation angle {parallax:.3g} deg: at low parallax a point moves along its rays with "
+                f"little change in reprojection error; --min-triangulation-angle drops such points)")
+    return f" (median triangulation angle {parallax:.3g} deg; --min-triangulation-angle drops low-parallax points)"
+
+
 def summary_lines(model: ColmapModel, r: RetriangulationResult, elapsed: float, method_name: str, threads: int) -> List[str]:
     """The end-of-run table: points kept / changed / moved / dropped, the unlinked observations by
     cause (they add up), exact rate, errors before and after, time."""
@@ -258,9 +269,7 @@ def summary_lines(model: ColmapModel, r: RetriangulationResult, elapsed: float, 
         f"{'points':<34}{P:>10}",
         f"{'  kept':<34}{kept:>10}  {pct(kept, P)}",
         f"{'  changed (observations removed)':<34}{changed:>10}  {pct(changed, P)}",
-        f"{'  moved > 1% of their depth':<34}{n_moved:>10}  {pct(n_moved, P)}"
-        + (f" (median triangulation angle {parallax:.2g} deg; low parallax moves a point along its rays with little "
-           f"change in reprojection error: --min-triangulation-angle drops such points)" if n_moved else ""),
+        f"{'  moved > 1% of their depth':<34}{n_moved:>10}  {pct(n_moved, P)}" + _moved_note(n_moved, parallax),
         f"{'  dropped':<34}{P - kept:>10}  {pct(P - kept, P)}",
         f"{'observations':<34}{M:>10}",
         f"{'  unlinked':<34}{unlinked:>10}  {pct(unlinked, M)}: " + " + ".join(causes),
