@@ -521,3 +521,10 @@ def test_summary_unlinked_causes_add_up_and_moved_points_name_the_parallax_setti
     assert int(mline.split()[6]) == moved, mline
     if moved:
         assert "median triangulation angle" in mline and "--min-triangulation-angle" in mline
+
+
+def test_moved_points_note_explains_low_parallax_only_when_the_median_angle_is_low():
+    low, high = retriangulate._moved_note(12, 0.8), retriangulate._moved_note(12, 40.0)
+    assert "median triangulation angle 0.8 deg: at low parallax a point moves along its rays" in low
+    assert "median triangulation angle 40 deg; --min-triangulation-angle drops low-parallax points" in high
+    assert "--min-triangulation-angle" in low and retriangulate._moved_note(0, float("nan")) == ""
