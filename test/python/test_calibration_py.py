@@ -346,3 +346,38 @@ def test_shipped_chessboard_calibration_written_and_read_back_projects_like_cv2(
         np.testing.assert_allclose(ours, theirs.reshape(-1, 2), atol=1e-6)
         # and the calibration reprojects the detections to about a pixel
         assert np.mean(np.linalg.norm(ours - img[idx[k]].reshape(-1, 2), axis=1)) < 2.0
+
+
+@pytest.mark.parametrize("ext", [".xml", ".yml", ".json"])
+def test_opencv_calibrations_written_by_cv2_filestorage_read_as_their_model(tmp_path, ext):
+    """Files written by OpenCV's own FileStorage, in the layout of its calibration sample: the reader's
+    model and projections are those of cv2.projectPoints / cv2.fisheye.projectPoints."""
+    cv2 = pytest.importorskip("cv2")
+    K = np.array([[657.47, 0.0, 319.5], [0.0, 655.1, 239.5], [0.0, 0.0, 1.0]])
+    rng = np.random.default_rng(3)
+    th, ph = rng.uniform(0, 0.45, 40), rng.uniform(0, 2 * math.pi, 40)
+    X = np.column_stack([np.sin(th) * np.cos(ph), np.sin(th) * np.sin(ph), np.cos(th)]) * 2.0
+    cases = {
+        "5": ([-0.418, 0.507, 0.0012, -0.0009, -0.578], 0, "FULL_OPENCV"),
+        "8": ([0.12, -0.34, 0.0011, -0.0007, 0.09, 0.21, -0.15, 0.3], 0, "FULL_OPENCV"),
+        "14 (zero prism, tilt)": ([0.12, -0.34, 0.0011, -0.0007, 0.09, 0.21, -0.15, 0.3] + [0.0] * 6, 0, "FULL_OPENCV"),
+        "fisheye 4": ([-0.0055, 0.0412, -0.0387, 0.0067], 1, "OPENCV_FISHEYE"),
+    }
+    for name, (d, fisheye, model) in cases.items():
+        path = str(tmp_path / f"calib_{len(d)}_{fisheye}{ext}")
+        fs = cv2.FileStorage(path, cv2.FILE_STORAGE_WRITE)
+        fs.write("image_width", 640)
+        fs.write("image_height", 480)
+        fs.write("fisheye_model", fisheye)
+        fs.write("camera_matrix", K)
+        fs.write("distortion_coefficients", np.array(d).reshape(-1, 1))
+        fs.release()
+        assert ft.detectCalibrationFormat(path) == "opencv", name
+        cam = ft.readCameras(path)[0]
+        assert cam.model == model and tuple(cam.imageSize) == (640, 480), name
+        ours = np.asarray(ft.projectPoints(X, cam)).reshape(-1, 2)
+        if fisheye:
+            theirs = cv2.fisheye.projectPoints(X.reshape(-1, 1, 3), np.zeros(3), np.zeros(3), K, np.array(d))[0]
+        else:
+            theirs = cv2.projectPoints(X, np.zeros(3), np.zeros(3), K, np.array(d))[0]
+        np.testing.assert_allclose(ours, theirs.reshape(-1, 2), atol=1e-9, err_msg=name)
