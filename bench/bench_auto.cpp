@@ -107,8 +107,9 @@ int main(int argc, char** argv) {
             row.sdp = perPoint(few, minSeconds, [&](int i) { sink = sink + ft::triangulate(inst[i].cameras, inst[i].imagePoints, ps).residual; });
         }
         // Batch path: triangulatePoints on one rig (instance 0's cameras), the protocol's points
-        // projected into its true cameras with the same pixel noise, NaN where a view does not
-        // image the point; one thread. Checks happen once per call, not per point.
+        // projected into its true cameras with the protocol's pixel noise (uniform in
+        // [-eta_IN, eta_IN] per coordinate, as makeSyntheticInstance draws it), NaN where a view
+        // does not image the point; one thread. Checks happen once per call, not per point.
         {
             cv::RNG noise(7);
             cv::Mat tracks(points, 2 * n, CV_64F, cv::Scalar(std::nan("")));
@@ -126,7 +127,7 @@ int main(int argc, char** argv) {
                     if (c.projectCam(c.R_cam_from_world * X + c.t_cam_from_world, px) != ft::LIFT_OK) continue;
                     seenBy.push_back(v);
                     cams.push_back(inst[0].cameras[v]);
-                    pixels.push_back(px + cv::Vec2d(noise.gaussian(s.imageNoise), noise.gaussian(s.imageNoise)));
+                    pixels.push_back(px + cv::Vec2d(noise.uniform(-s.imageNoise, s.imageNoise), noise.uniform(-s.imageNoise, s.imageNoise)));
                 }
                 if (seenBy.size() < 2) {
                     ++row.batchSkipped;
@@ -189,7 +190,8 @@ int main(int argc, char** argv) {
     std::printf("bench_auto: %d protocol points per n (eta_IN 1 px, eta_CE 0.5%%), one thread, CPU time in us/point\n"
                 "  ALG, AUTO, SDP, core: the protocol's tracks (a rig per point, n views); ALGbatch, AUTObatch\n"
                 "  (triangulatePoints) and AUTOcall1 (triangulate): the batch tracks (instance 0's rig, the views that\n"
-                "  image the point, mean 'views', >= 2; 'skipped' points seen by fewer); pt/s: certified points per second\n",
+                "  image the point, mean 'views', >= 2; 'skipped' points seen by fewer; the protocol's uniform pixel\n"
+                "  noise); pt/s: certified points per second\n",
                 points);
     std::printf("%4s | %9s %9s %9s %9s | %9s %9s %9s %9s %9s %11s %6s %7s | %9s %9s %9s %9s %9s | %9s %11s | %7s %7s %7s %7s %6s\n", "n", "ALG", "AUTO",
                 "SDP", "AUTO/ALG", "ALGbatch", "AUTObatch", "AUTOcall1", "batch/ALG", "batch/call", "batch pt/s", "views", "skipped", "ALGcore",
