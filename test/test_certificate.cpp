@@ -170,8 +170,23 @@ TEST(GaussNewton, StartBehindACameraFallsBackAndStaysFeasible) {
     const Eigen::Vector3d behind = unit.rays.centers[0] - 2.0 * unit.rays.bearings[0];
     detail::GaussNewtonStats gnStats;
     const detail::Estimate gn = detail::solveGaussNewton(unit, behind, detail::GaussNewtonOptions(), &gnStats);
-    EXPECT_TRUE(gnStats.usedNlopt);
-    EXPECT_TRUE(gn.feasible);
+    EXPECT_TRUE(gnStats.usedNlopt);  // contract check: an infeasible start takes the fallback
+    // Checks that can fail, recomputed from the rays: every cheirality constraint and the
+    // distance bounds hold at the returned point, its residual is f there, and it is the
+    // optimum that refineLocal reaches from the algebraic start.
+    ASSERT_TRUE(gn.point.allFinite());
+    double f = 0.0;
+    for (int i = 0; i < unit.size(); ++i) {
+        const Eigen::Vector3d d = gn.point - unit.rays.centers[i];
+        EXPECT_GT(unit.rays.bearings[i].dot(d), 0.0) << "view " << i;
+        EXPECT_GE(d.norm(), unit.minDistance) << "view " << i;
+        f += 1.0 - unit.rays.bearings[i].dot(d.normalized());
+    }
+    EXPECT_LE(gn.point.norm(), unit.maxDistance);
+    EXPECT_NEAR(gn.residual, f / unit.size(), 1e-15);
+    const detail::Estimate local = detail::refineLocal(unit, x0, detail::LocalOptions());
+    EXPECT_NEAR(gn.residual, local.residual, 1e-9 * local.residual);
+    EXPECT_LE((gn.point - local.point).norm(), 1e-6 * (1.0 + local.point.norm()));
 }
 
 TEST(Certificate, NoiseFreeInstanceIsCertifiedWithZeroGap) {

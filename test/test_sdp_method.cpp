@@ -119,6 +119,9 @@ void runProtocol(const std::vector<ProtocolCell>& cells, bool sparse) {
             const double scale = depthScale(inst);
             EXPECT_LT(cv::norm(r.point - cv::Vec3d(ms.point.x(), ms.point.y(), ms.point.z())), 1e-6 * scale)
                 << "n " << cell.n << " eta " << cell.eta << " ce " << cell.ce << " instance " << k;
+            // Contract check (holds by construction, not a proof of optimality): METHOD_SDP starts
+            // from METHOD_LOCAL's optimum and keeps it unless a polished candidate is lower. The
+            // optimality check is the multi-start comparison above.
             ft::TriangulationParams local;
             local.method = ft::METHOD_LOCAL;
             const ft::TriangulationResult l = ft::triangulate(inst.cameras, inst.imagePoints, local);
@@ -276,9 +279,20 @@ TEST(SdpMethod, ResultCarriesBoundGapAndSolverInfo) {
     const ft::TriangulationResult r = runSdp(inst);
     ASSERT_TRUE(r.exact);
     EXPECT_EQ(ft::METHOD_SDP, r.method);
-    EXPECT_GE(r.bound, r.cost - 1e-15);                // q* >= g(x)
+    // q* >= g(x): the bound is not above the returned point's own f (a bound raised by 0.1%
+    // fails here and below).
+    EXPECT_GE(r.bound, r.cost - 1e-15);
+    // Contract checks (the fields' definitions: gap = residual - residualLowerBound, exact means
+    // the gap within certRelTol); they hold by construction.
     EXPECT_NEAR(r.gap, r.residual - r.residualLowerBound, 1e-18);
     EXPECT_LE(r.gap, 1e-5 * r.residual);
+    // Checks that can fail: the bound lies below, and the certified point is no higher than, the
+    // best of 50 independent local solves (METHOD_LOCAL's solver from random starts).
+    const MultiStart ms = multiStart(inst, 50, 281);
+    ASSERT_TRUE(std::isfinite(ms.residual));
+    EXPECT_LE(r.residualLowerBound, ms.residual * (1.0 + 1e-12) + 1e-15);
+    EXPECT_LE(r.residual, ms.residual * (1.0 + 1e-9) + 1e-15);
+    EXPECT_GT(r.residualLowerBound, 0.0);  // a noisy instance: f* > 0, and the bound says so
     EXPECT_EQ("SOLVED", r.solver.statusName);
     EXPECT_GT(r.solver.iterations, 0);
 }

@@ -254,14 +254,26 @@ TEST(Triangulate, ResultCarriesPerViewErrors) {
     const ft::TriangulationResult r = run(inst, ft::METHOD_LOCAL);
     ASSERT_EQ(3u, r.angularErrors.size());
     ASSERT_EQ(3u, r.reprojectionErrors.size());
+    // Recomputed from the pixels (as the gradient test above does): each view's angle between its
+    // lifted world bearing and the direction from its centre to the point, its reprojection error
+    // (the point projected into the camera against the pixel), and f as their mean 1 - cos.
     double f = 0.0;
     for (int i = 0; i < 3; ++i) {
-        EXPECT_GE(r.angularErrors[i], 0.0);
-        EXPECT_TRUE(std::isfinite(r.reprojectionErrors[i]));
-        f += 1.0 - std::cos(r.angularErrors[i]);
+        const ft::Camera& cam = inst.cameras[i];
+        cv::Vec3d b;
+        ASSERT_EQ(ft::LIFT_OK, cam.liftPixel(inst.imagePoints[i], b));
+        const cv::Vec3d w = cv::normalize(cam.R_world_from_cam() * b);
+        const cv::Vec3d u = cv::normalize(r.point - cam.center());
+        const double angle = std::atan2(cv::norm(u.cross(w)), u.dot(w));
+        EXPECT_NEAR(r.angularErrors[i], angle, 1e-9) << "view " << i;
+        cv::Vec2d px;
+        ASSERT_EQ(ft::LIFT_OK, cam.projectCam(cam.R_cam_from_world * r.point + cam.t_cam_from_world, px));
+        EXPECT_NEAR(r.reprojectionErrors[i], cv::norm(px - inst.imagePoints[i]), 1e-9) << "view " << i;
+        EXPECT_GT(r.reprojectionErrors[i], 0.0) << "view " << i;  // noisy pixels: no view fits exactly
+        f += 1.0 - u.dot(w);
     }
     EXPECT_NEAR(f / 3.0, r.residual, 1e-15);
-    EXPECT_NEAR(1.0 - r.residual, r.cost, 1e-15);
+    EXPECT_NEAR(1.0 - r.residual, r.cost, 1e-15);  // contract check: cost = 1 - residual by definition
 }
 
 TEST(TriangulatePoints, BatchMatchesSinglePointAndKeepsEveryTrack) {

@@ -130,6 +130,8 @@ def test_at_point_inliers_are_exactly_the_views_within_tau_at_the_point():
     ok = np.all(np.isfinite(ms.points), axis=1) & has_point
     np.testing.assert_array_equal(ms.inliers[ok], ms.angularErrors[ok] <= TAU)
     score = lambda b: np.sum(np.minimum(b.angularErrors ** 2, TAU ** 2), axis=1)  # noqa: E731
+    # Contract check: the MSAC rule chooses among fixed points that include the at-point rule's, so
+    # its score is never higher by construction (a check of the hand-over, not of the choice).
     assert np.all(score(ms)[ok] <= score(at)[ok])
     assert np.all(ms.inliers == truth, axis=1).sum() >= np.all(at.inliers == truth, axis=1).sum()
 
