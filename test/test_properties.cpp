@@ -6,16 +6,19 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <random>
 #include <thread>
 #include <vector>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <nlopt.h>
 #include <opencv2/calib3d.hpp>
 
 #include "local_refine.hpp"
 #include "observations.hpp"
+#include "problem.hpp"
 #include "opencv2/fisheyetri.hpp"
 #include "rays.hpp"
 #include "sdp_method.hpp"
@@ -149,6 +152,98 @@ private:
     std::uniform_real_distribution<double> U_{0.0, 1.0};
 };
 
+
+// The world bearing of a pixel (the camera's lift, rotated into the world frame).
+cv::Vec3d worldBearing(const ft::Camera& cam, const cv::Vec2d& pixel) {
+    cv::Vec3d b;
+    if (cam.liftPixel(pixel, b) != ft::LIFT_OK) return cv::Vec3d::all(std::nan(""));
+    return cv::normalize(cam.R_world_from_cam() * b);
+}
+
+// A test-owned solver of the weighted problem min_x sum_i weight_i (1 - w_i.u_i(x)) subject to
+// cheirality w_i.(x - c_i) >= 0: NLopt's SLSQP with the analytic gradient, in the rig's own
+// normalization (centroid, mean distance to it), from each given start; the best feasible end.
+struct WeightedRays {
+    std::vector<Eigen::Vector3d> centers, bearings;  // normalized frame
+    std::vector<double> weights;
+};
+
+double weightedObjective(unsigned, const double* v, double* grad, void* data) {
+    const WeightedRays* p = static_cast<const WeightedRays*>(data);
+    const Eigen::Vector3d x(v[0], v[1], v[2]);
+    double f = 0.0;
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    for (size_t i = 0; i < p->centers.size(); ++i) {
+        const Eigen::Vector3d d = x - p->centers[i];
+        const double r = std::max(d.norm(), 1e-300);
+        const Eigen::Vector3d u = d / r;
+        const double c = p->bearings[i].dot(u);
+        f += p->weights[i] * (1.0 - c);
+        g -= p->weights[i] * (p->bearings[i] - c * u) / r;
+    }
+    if (grad) grad[0] = g.x(), grad[1] = g.y(), grad[2] = g.z();
+    return f;
+}
+
+struct Cheirality {
+    const WeightedRays* rays;
+    size_t index;
+};
+
+double cheiralityConstraint(unsigned, const double* v, double* grad, void* data) {
+    const Cheirality* c = static_cast<const Cheirality*>(data);
+    const Eigen::Vector3d& w = c->rays->bearings[c->index];
+    if (grad) grad[0] = -w.x(), grad[1] = -w.y(), grad[2] = -w.z();
+    return -w.dot(Eigen::Vector3d(v[0], v[1], v[2]) - c->rays->centers[c->index]);  // <= 0
+}
+
+struct WeightedOptimum {
+    cv::Vec3d point = cv::Vec3d::all(std::nan(""));
+    double residual = std::numeric_limits<double>::infinity();
+};
+
+WeightedOptimum solveWeighted(const std::vector<ft::Camera>& cams, const std::vector<cv::Vec2d>& pixels,
+                              const std::vector<double>& weights, const std::vector<cv::Vec3d>& starts) {
+    const size_t n = cams.size();
+    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+    for (const ft::Camera& c : cams) origin += Eigen::Vector3d(c.center()[0], c.center()[1], c.center()[2]) / n;
+    double scale = 0.0;
+    for (const ft::Camera& c : cams) scale += (Eigen::Vector3d(c.center()[0], c.center()[1], c.center()[2]) - origin).norm() / n;
+    WeightedRays rays;
+    for (size_t i = 0; i < n; ++i) {
+        const cv::Vec3d c = cams[i].center(), w = worldBearing(cams[i], pixels[i]);
+        rays.centers.push_back((Eigen::Vector3d(c[0], c[1], c[2]) - origin) / scale);
+        rays.bearings.push_back(Eigen::Vector3d(w[0], w[1], w[2]));
+    }
+    rays.weights = weights;
+    std::vector<Cheirality> constraints(n);
+    WeightedOptimum best;
+    for (const cv::Vec3d& s : starts) {
+        double v[3] = {(s[0] - origin.x()) / scale, (s[1] - origin.y()) / scale, (s[2] - origin.z()) / scale};
+        nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, 3);
+        nlopt_set_min_objective(opt, weightedObjective, &rays);
+        for (size_t i = 0; i < n; ++i) {
+            constraints[i] = {&rays, i};
+            nlopt_add_inequality_constraint(opt, cheiralityConstraint, &constraints[i], 1e-12);
+        }
+        nlopt_set_xtol_rel(opt, 1e-14);
+        nlopt_set_ftol_abs(opt, 1e-18);
+        nlopt_set_maxeval(opt, 5000);
+        double f = 0.0;
+        const nlopt_result status = nlopt_optimize(opt, v, &f);
+        nlopt_destroy(opt);
+        if (status < 0) continue;
+        bool feasible = true;
+        for (size_t i = 0; i < n; ++i) feasible = feasible && cheiralityConstraint(3, v, nullptr, &constraints[i]) <= 0.0;
+        f = weightedObjective(3, v, nullptr, &rays);
+        if (feasible && f < best.residual) {
+            best.residual = f;
+            best.point = cv::Vec3d(origin.x() + scale * v[0], origin.y() + scale * v[1], origin.z() + scale * v[2]);
+        }
+    }
+    return best;
+}
+
 }  // namespace
 
 TEST(Properties, SimilarityOfTheWorldMovesThePointAndKeepsStatusExactAndCost) {
@@ -201,18 +296,33 @@ TEST(Properties, SimilarityKeepsTheStatusOfDivergingRaysWhoseOptimumIsAtInfinity
         EXPECT_EQ(a.status, ft::STATUS_BEHIND_CAMERA) << "instance " << k << ": " << ft::statusToString(a.status);
         EXPECT_EQ(b.status, ft::STATUS_BEHIND_CAMERA) << "instance " << k << ": " << ft::statusToString(b.status);
         EXPECT_FALSE(a.exact || b.exact) << "instance " << k;
-        // Both at the limit along the mean bearing: the same angular errors, each half the angle
-        // between the two bearings, to the far bound's 1/rho.
+        // Both at the known limit along the mean bearing: each angular error is half the angle
+        // between the two bearings (recomputed here from the pixels), and f = 1 - |mean w_i|, to
+        // the far bound's 1/rho (rho = 1e6 rig radii).
+        const cv::Vec3d w0 = worldBearing(c.inst.cameras[0], c.inst.imagePoints[0]);
+        const cv::Vec3d w1 = worldBearing(c.inst.cameras[1], c.inst.imagePoints[1]);
+        const double half = 0.5 * std::atan2(cv::norm(w0.cross(w1)), w0.dot(w1));
+        const double limit = 1.0 - 0.5 * cv::norm(w0 + w1);
+        // The far point is at kFarFraction * rho from the rig's centre, the centres within one rig
+        // radius of it: each ray's angle is within farAngle of the limit's, and f within
+        // sin(half) * farAngle (twice that as the tolerance).
+        const double farAngle = 1.0 / (detail::kFarFraction * ft::TriangulationParams().maxDistanceRel);
         ASSERT_EQ(a.angularErrors.size(), 2u);
         ASSERT_EQ(b.angularErrors.size(), 2u);
-        for (int i = 0; i < 2; ++i) EXPECT_NEAR(a.angularErrors[i], b.angularErrors[i], 1e-5) << "instance " << k;
-        EXPECT_NEAR(a.residual, b.residual, 1e-8) << "instance " << k;
+        for (int i = 0; i < 2; ++i) {
+            EXPECT_NEAR(a.angularErrors[i], half, 2.0 * farAngle) << "instance " << k << " view " << i;
+            EXPECT_NEAR(b.angularErrors[i], half, 2.0 * farAngle) << "instance " << k << " view " << i;
+        }
+        EXPECT_NEAR(a.residual, limit, 2.0 * std::sin(half) * farAngle) << "instance " << k;
+        EXPECT_NEAR(b.residual, limit, 2.0 * std::sin(half) * farAngle) << "instance " << k;
+        EXPECT_GE(std::min(a.residual, b.residual), limit - 1e-15) << "instance " << k;  // the infimum
     }
 }
 
 TEST(Properties, PermutingTheViewsChangesNothingInThePoint) {
     std::mt19937_64 rng(1503);
     const int count = instances(300);
+    int ok = 0, exact = 0;
     for (int k = 0; k < count; ++k) {
         ft::SyntheticSettings st;
         st.numCameras = 2 + k % 9;
@@ -231,16 +341,27 @@ TEST(Properties, PermutingTheViewsChangesNothingInThePoint) {
         ASSERT_EQ(a.status, b.status) << "instance " << k;
         EXPECT_EQ(a.exact, b.exact) << "instance " << k;
         if (a.status != ft::STATUS_OK) continue;
+        ++ok;
+        exact += a.exact;
         EXPECT_NEAR(a.cost, b.cost, 1e-12) << "instance " << k;
         EXPECT_LE(cv::norm(a.point - b.point), 1e-7 * (1.0 + cv::norm(a.point))) << "instance " << k;
         for (size_t j = 0; j < order.size(); ++j)
             EXPECT_NEAR(a.angularErrors[order[j]], b.angularErrors[j], 1e-7) << "instance " << k;
     }
-    std::printf("[ properties ] view permutation: %d instances\n", count);
+    std::printf("[ properties ] view permutation: %d instances, %d OK (%d certified) compared point by point\n", count, ok,
+                exact);
+    // The comparison runs on OK instances only: a floor, so that a change that made them rare
+    // cannot pass by skipping (measured: see the line above; floors well below it).
+    EXPECT_GE(ok, 0.9 * count);
+    EXPECT_GE(exact, 0.9 * count);
 }
 
-TEST(Properties, DuplicatingAViewKeepsTheResultValid) {
+// Duplicating view `dup` is the problem with that view's weight doubled: f_b(x) = 1 - (1/(n+1))
+// (sum_i cos theta_i + cos theta_dup). The result is compared with that reweighted problem solved
+// by the test's own optimizer (NLopt SLSQP, from A's point and from pair midpoints).
+TEST(Properties, DuplicatingAViewSolvesTheReweightedProblem) {
     const int count = instances(200);
+    int compared = 0, exact = 0;
     for (int k = 0; k < count; ++k) {
         ft::SyntheticSettings st;
         st.numCameras = 2 + k % 6;
@@ -250,18 +371,50 @@ TEST(Properties, DuplicatingAViewKeepsTheResultValid) {
         const ft::TriangulationResult a = ft::triangulate(inst.cameras, inst.imagePoints);
         std::vector<ft::Camera> cams = inst.cameras;
         std::vector<cv::Vec2d> px = inst.imagePoints;
-        const size_t dup = k % cams.size();
+        const size_t n = cams.size(), dup = k % n;
         cams.push_back(cams[dup]);
         px.push_back(px[dup]);
         const ft::TriangulationResult b = ft::triangulate(cams, px);
         if (a.status != ft::STATUS_OK) continue;
-        // The weights change (view `dup` counts twice), the validity does not: a point in front
-        // of every view, certified or reported as not certified, never an error status.
+        ++compared;
+        // A point in front of every view, certified or reported as not certified, never an error.
         ASSERT_TRUE(b.status == ft::STATUS_OK || b.status == ft::STATUS_NOT_CERTIFIED) << "instance " << k;
         for (double t : b.angularErrors) EXPECT_LT(t, CV_PI / 2) << "instance " << k;
-        EXPECT_EQ(b.angularErrors[dup], b.angularErrors.back());
+        std::vector<double> weights(n, 1.0 / (n + 1));
+        weights[dup] = 2.0 / (n + 1);
+        std::vector<cv::Vec3d> starts = {a.point};
+        for (size_t i = 0; i + 1 < n && starts.size() < 4; ++i) {
+            // The midpoint of the common perpendicular of rays i and i+1 (when it is in front).
+            const cv::Vec3d c0 = cams[i].center(), c1 = cams[i + 1].center();
+            const cv::Vec3d w0 = worldBearing(cams[i], px[i]), w1 = worldBearing(cams[i + 1], px[i + 1]);
+            const double d = w0.dot(w1), e = w0.dot(c1 - c0), g = w1.dot(c1 - c0), den = 1.0 - d * d;
+            if (!(den > 1e-12)) continue;
+            const double s0 = (e - d * g) / den, s1 = (d * e - g) / den;
+            if (s0 > 0 && s1 > 0) starts.push_back(0.5 * (c0 + s0 * w0 + c1 + s1 * w1));
+        }
+        std::vector<ft::Camera> views(cams.begin(), cams.begin() + n);
+        std::vector<cv::Vec2d> pixels(px.begin(), px.begin() + n);
+        const WeightedOptimum ref = solveWeighted(views, pixels, weights, starts);
+        ASSERT_TRUE(std::isfinite(ref.residual)) << "instance " << k;
+        // The reported residual is the reweighted f at the reported point (recomputed here) ...
+        double f = 0.0;
+        for (size_t i = 0; i < n; ++i) {
+            const cv::Vec3d u = cv::normalize(b.point - views[i].center());
+            f += weights[i] * (1.0 - u.dot(worldBearing(views[i], pixels[i])));
+        }
+        EXPECT_NEAR(b.residual, f, 1e-12 + 1e-9 * f) << "instance " << k;
+        // ... never above the test optimizer's, and, when certified, its optimum.
+        EXPECT_LE(b.residual, ref.residual * (1.0 + 1e-9) + 1e-15) << "instance " << k << " dup " << dup;
+        if (!b.exact) continue;
+        ++exact;
+        EXPECT_GE(ref.residual, b.residual * (1.0 - 2e-5) - 1e-13) << "instance " << k;
+        const double size = cv::norm(b.point - views[0].center());
+        EXPECT_LE(cv::norm(b.point - ref.point), 1e-5 * size) << "instance " << k << " dup " << dup;
     }
-    std::printf("[ properties ] view duplication: %d instances\n", count);
+    std::printf("[ properties ] view duplication: %d instances, %d compared with the reweighted optimum (%d certified)\n",
+                count, compared, exact);
+    EXPECT_GE(compared, 0.9 * count);
+    EXPECT_GE(exact, 0.9 * compared);
 }
 
 TEST(Properties, NoCertifiedPointIsBeatenByAnIndependentMultiStart) {
