@@ -21,6 +21,7 @@ import numpy as np
 import pytest
 
 import fisheyetri as ft
+from gil_probe import spin_during_long_call
 
 HERE = Path(__file__).resolve().parent
 
@@ -199,6 +200,7 @@ def test_camera_pickle_and_copy_round_trip(fisheye):
 # projectPoints / liftPoints
 
 
+@pytest.mark.reference("cv2")
 @pytest.mark.parametrize("xi", [0.0, 0.4, 1.0, 1.3, 2.0])
 def test_project_points_matches_cv2_omnidir(xi, rng):
     cv2 = pytest.importorskip("cv2")
@@ -500,34 +502,36 @@ def test_batch_layouts_pickle_and_empty(rng):
 
 
 def test_gil_is_released_during_computation(rng):
-    cams, tracks = make_tracks(rng, P=40)
-    tracks = np.concatenate([tracks] * 100)  # ~4000 local solves: long enough to observe
-    ticks = [0]
-    done = threading.Event()
+    # triangulatePoints runs chunks of tracks without the GIL: the batch grows until one call lasts
+    # 0.2 s, and a spinning Python thread must keep running during it (while the GIL is held it
+    # cannot, for the whole call).
+    cams, base = make_tracks(rng, P=40)
 
-    def spin():
-        while not done.is_set():
-            ticks[0] += 1
+    def batch(reps):
+        tracks = np.concatenate([base] * reps)
+        return lambda: ft.triangulatePoints(cams, tracks)
 
-    old = sys.getswitchinterval()
-    sys.setswitchinterval(1e-4)
-    worker = threading.Thread(target=spin)
-    worker.start()
-    try:
-        time.sleep(0.01)
-        before = ticks[0]
-        start = time.perf_counter()
-        ft.triangulatePoints(cams, tracks)
-        elapsed = time.perf_counter() - start
-        during = ticks[0] - before
-    finally:
-        done.set()
-        worker.join()
-        sys.setswitchinterval(old)
-    if elapsed < 0.05:
-        pytest.skip("the batch ran too fast to observe")
-    print(f"GIL: the other thread ran {during} times during a {elapsed:.3f} s batch")
-    assert during > 1000, f"the other thread ran {during} times in {elapsed:.3f} s"
+    stall, during, elapsed, reps = spin_during_long_call(batch, 100, 40000)
+    print(f"GIL: the other thread ran {during} times during a {elapsed:.3f} s batch of {40 * reps} tracks, "
+          f"stopped {stall:.3f} s at most")
+    assert stall < 0.5 * elapsed, f"the other thread could not run for {stall:.3f} s of a {elapsed:.3f} s batch"
+
+
+def test_gil_is_released_during_an_observation_batch(rng):
+    # triangulateObservations releases the GIL for the whole list (and takes it back between
+    # chunks only for Ctrl-C and progress): the same probe on the long format of the same tracks.
+    cams, base = make_tracks(rng, P=40)
+
+    def observations(reps):
+        tracks = np.concatenate([base] * reps)
+        p, v = np.nonzero(np.all(np.isfinite(tracks), axis=2))
+        uv = tracks[p, v]
+        return lambda: ft.triangulateObservations(cams, p, v.astype(np.int32), uv)
+
+    stall, during, elapsed, reps = spin_during_long_call(observations, 100, 40000)
+    print(f"GIL: the other thread ran {during} times during a {elapsed:.3f} s observation list of {40 * reps} points, "
+          f"stopped {stall:.3f} s at most")
+    assert stall < 0.5 * elapsed, f"the other thread could not run for {stall:.3f} s of a {elapsed:.3f} s call"
 
 
 # ---------------------------------------------------------------------------------------------
@@ -732,11 +736,13 @@ def run_mypy(path):
     )
 
 
+@pytest.mark.reference("mypy")
 def test_stub_accepts_typed_usage():
     out = run_mypy(HERE / "typed_usage.py")
     assert out.returncode == 0, out.stdout + out.stderr
 
 
+@pytest.mark.reference("mypy")
 def test_stub_rejects_misuse():
     out = run_mypy(HERE / "typed_misuse.py")
     expected = [i + 1 for i, line in enumerate((HERE / "typed_misuse.py").read_text().splitlines()) if "# E:" in line]
@@ -744,6 +750,7 @@ def test_stub_rejects_misuse():
     assert out.returncode == 1 and set(expected) <= flagged, out.stdout
 
 
+@pytest.mark.reference("mypy")
 def test_stubtest_agrees_with_the_runtime():
     pytest.importorskip("mypy")
     env = mypy_env()
@@ -755,6 +762,7 @@ def test_stubtest_agrees_with_the_runtime():
     assert out.returncode == 0, out.stdout + out.stderr
 
 
+@pytest.mark.reference("mypy")
 def test_stub_lists_the_runtime_names():
     stub = (Path(ft.__file__).resolve().parent / "_core.pyi").read_text()
     for name in ft.__all__:

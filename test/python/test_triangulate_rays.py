@@ -1,14 +1,11 @@
 # This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """ft.triangulateRays: the ray-level entry point, equal to triangulate on lifted rays, and its misuse."""
 
-import sys
-import threading
-import time
-
 import numpy as np
 import pytest
 
 import fisheyetri as ft
+from gil_probe import MIN_SECONDS, spin_during
 
 
 def world_rays(cameras, pixels):
@@ -110,31 +107,16 @@ def test_unknown_keyword_and_missing_argument():
 
 
 def test_gil_is_released_during_the_solve():
-    # One dense SDP solve on 8 rays (tens of ms); a spinning Python thread counts how often it ran.
-    inst = ft.makeSyntheticInstance(numCameras=8, imageNoise=1.0, seed=9)
-    centers, bearings = world_rays(inst.cameras, inst.imagePoints)
-    ticks = [0]
-    done = threading.Event()
-
-    def spin():
-        while not done.is_set():
-            ticks[0] += 1
-
-    old = sys.getswitchinterval()
-    sys.setswitchinterval(1e-4)
-    worker = threading.Thread(target=spin)
-    worker.start()
-    try:
-        time.sleep(0.01)
-        before = ticks[0]
-        start = time.perf_counter()
-        ft.triangulateRays(centers, bearings, method=ft.METHOD_SDP)
-        elapsed = time.perf_counter() - start
-        during = ticks[0] - before
-    finally:
-        done.set()
-        worker.join()
-        sys.setswitchinterval(old)
-    if elapsed < 0.02:
-        pytest.skip("the solve ran too fast to observe")
-    assert during > 1000, f"the other thread ran {during} times in {elapsed:.3f} s"
+    # One METHOD_SDP solve on 8 rays that meet nowhere (every view sees about the same pixel, as in
+    # SdpMethod.AStallingStageEndsThePointAndABudgetBoundsAllStages): its relaxations stall until the
+    # per-point work budget ends them, about 0.6 s here, so the solve is always long enough to
+    # observe. A spinning Python thread must keep running meanwhile.
+    n = 8
+    inst = ft.makeSyntheticInstance(numCameras=n, imageNoise=0.0, calibrationError=1.0, xi=0.5, maxRayAngleDeg=90,
+                                    seed=1515, index=1)
+    pixels = np.asarray(inst.imagePoints)[0] + np.outer(1e-3 * np.arange(n), [1.0, 0.0])
+    centers, bearings = world_rays(inst.cameras, pixels)
+    stall, during, elapsed = spin_during(lambda: ft.triangulateRays(centers, bearings, method=ft.METHOD_SDP))
+    print(f"GIL: the other thread ran {during} times during a {elapsed:.3f} s solve, stopped {stall:.3f} s at most")
+    assert elapsed >= MIN_SECONDS, f"the solve took {elapsed:.3f} s: too short to observe"
+    assert stall < 0.5 * elapsed, f"the other thread could not run for {stall:.3f} s of a {elapsed:.3f} s solve"
