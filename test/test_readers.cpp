@@ -422,36 +422,52 @@ TEST(Readers, ColmapToOpenCVPixelsKeepsShapeAndTypeAndRefusesOthers) {
 // ------------------------------------------------------------------ the calibration presets
 
 namespace {
+// basalt's real calibrations are shipped under test/data (BSD-3-Clause, NOTICE.md); the VINS-Fusion
+// MEI files (GPL-3.0) are not, and are read from ../shared/data beside the repository when present.
+std::string shipped(const std::string& name) { return std::string(FISHEYETRI_TEST_DATA_DIR) + "/" + name; }
 std::string preset(const std::string& name) { return std::string(FISHEYETRI_SHARED_PRESETS_DIR) + "/" + name; }
 bool presetsPresent() { return std::ifstream(preset("PROVENANCE.txt")).good(); }
+
+void expectTheImageCentreRoundTrips(const ft::Camera& c, const std::string& file) {
+    const cv::Vec2d centre(0.5 * c.imageSize.width, 0.5 * c.imageSize.height);
+    cv::Vec3d b;
+    ASSERT_EQ(c.liftPixel(centre, b), ft::LIFT_OK) << file;
+    cv::Vec2d back;
+    ASSERT_EQ(c.projectCam(b, back), ft::LIFT_OK) << file;
+    EXPECT_LE(cv::norm(back - centre), 1e-9) << file;
+}
 }  // namespace
 
-TEST(Readers, EveryBasaltAndVinsFusionPresetReadsAsItsModel) {
-    if (!presetsPresent()) GTEST_SKIP() << "no ../shared/data/calibration-presets beside the repository";
+// (Their projections and lifts over the whole image against basalt's formulas:
+// test/python/test_calibration_py.py test_every_real_basalt_preset_projects_and_lifts_by_basalts_formula_over_the_image.)
+TEST(Readers, EveryShippedBasaltPresetReadsAsItsModel) {
     const struct {
         const char* file;
         ft::CameraModel model;
-        size_t cameras;
     } presets[] = {
-        {"euroc_ds_calib.json", ft::MODEL_DOUBLE_SPHERE, 2},   {"tumvi_512_ds_calib.json", ft::MODEL_DOUBLE_SPHERE, 2},
-        {"euroc_eucm_calib.json", ft::MODEL_EUCM, 2},          {"tumvi_512_eucm_calib.json", ft::MODEL_EUCM, 2},
-        {"t265_kb4_calib.json", ft::MODEL_OPENCV_FISHEYE, 2},  {"vins_fusion_euroc_cam0_mei.yaml", ft::MODEL_UNIFIED, 1},
-        {"vins_fusion_euroc_cam1_mei.yaml", ft::MODEL_UNIFIED, 1},
+        {"euroc_ds_calib.json", ft::MODEL_DOUBLE_SPHERE}, {"tumvi_512_ds_calib.json", ft::MODEL_DOUBLE_SPHERE},
+        {"euroc_eucm_calib.json", ft::MODEL_EUCM},        {"tumvi_512_eucm_calib.json", ft::MODEL_EUCM},
+        {"t265_kb4_calib.json", ft::MODEL_OPENCV_FISHEYE},
     };
     for (const auto& p : presets) {
-        const std::vector<ft::Camera> cams = ft::readCameras(preset(p.file));
-        ASSERT_EQ(cams.size(), p.cameras) << p.file;
+        const std::vector<ft::Camera> cams = ft::readCameras(shipped(p.file));
+        ASSERT_EQ(cams.size(), 2u) << p.file;
         for (const ft::Camera& c : cams) {
             EXPECT_EQ(c.model(), p.model) << p.file;
             EXPECT_GT(c.imageSize.area(), 0) << p.file;
-            // The image centre lifts and projects back to itself.
-            const cv::Vec2d centre(0.5 * c.imageSize.width, 0.5 * c.imageSize.height);
-            cv::Vec3d b;
-            ASSERT_EQ(c.liftPixel(centre, b), ft::LIFT_OK) << p.file;
-            cv::Vec2d back;
-            ASSERT_EQ(c.projectCam(b, back), ft::LIFT_OK) << p.file;
-            EXPECT_LE(cv::norm(back - centre), 1e-9) << p.file;
+            expectTheImageCentreRoundTrips(c, p.file);
         }
+    }
+}
+
+TEST(Readers, EveryVinsFusionPresetReadsAsItsModel) {
+    if (!presetsPresent()) GTEST_SKIP() << "no ../shared/data/calibration-presets beside the repository (GPL-3.0 files, not shipped)";
+    for (const char* file : {"vins_fusion_euroc_cam0_mei.yaml", "vins_fusion_euroc_cam1_mei.yaml"}) {
+        const std::vector<ft::Camera> cams = ft::readCameras(preset(file));
+        ASSERT_EQ(cams.size(), 1u) << file;
+        EXPECT_EQ(cams[0].model(), ft::MODEL_UNIFIED) << file;
+        EXPECT_GT(cams[0].imageSize.area(), 0) << file;
+        expectTheImageCentreRoundTrips(cams[0], file);
     }
     // The VINS-Fusion MEI file: gamma1 = fx, ..., as camodocal writes them.
     const ft::Camera mei = ft::readCamodocalCamera(preset("vins_fusion_euroc_cam1_mei.yaml"));
@@ -459,6 +475,4 @@ TEST(Readers, EveryBasaltAndVinsFusionPresetReadsAsItsModel) {
     EXPECT_DOUBLE_EQ(mei.K(0, 0), 8.3406249735437791e+02);
     EXPECT_DOUBLE_EQ(mei.D[3], 7.2311255846767091e-04);
     EXPECT_EQ(mei.imageSize, cv::Size(752, 480));
-    // The Kalibr preset is a fragment of the wiki's example (no cam0): its entries read one by one.
-    EXPECT_EQ(ft::readKalibrCamera(preset("kalibr_wiki_example_omni_radtan.yaml"), "cam1").model(), ft::MODEL_UNIFIED);
 }

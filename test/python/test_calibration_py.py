@@ -6,6 +6,7 @@ cv2.omnidir when opencv-contrib-python is installed). Reference values are indep
 readers: the fixtures' numbers, basalt's projection formulas in numpy, cv2.omnidir.projectPoints.
 """
 
+import json
 import math
 import os
 from pathlib import Path
@@ -280,9 +281,118 @@ def test_basalt_ds_and_kb4_read_and_unknown_types_raise(tmp_path):
     raises_mentioning(lambda: ft.readBasaltCalibration("/nonexistent/calib.json"), "cannot open")
 
 
+# ----------------------------------------------------------------------------- real presets
+
+# Real calibrations shipped under test/data (basalt's data/, BSD-3-Clause: NOTICE.md, LICENSE.basalt).
+BASALT_PRESETS = {"euroc_ds_calib.json": "DOUBLE_SPHERE", "tumvi_512_ds_calib.json": "DOUBLE_SPHERE",
+                  "euroc_eucm_calib.json": "EUCM", "tumvi_512_eucm_calib.json": "EUCM",
+                  "t265_kb4_calib.json": "OPENCV_FISHEYE"}
+
+
+def basalt_kb4(fx, fy, cx, cy, k1, k2, k3, k4, X):
+    """basalt's KannalaBrandtCamera4: d(theta) = theta (1 + k1 theta^2 + ... + k4 theta^8) along the
+    image direction of (x, y)."""
+    r = np.hypot(X[:, 0], X[:, 1])
+    theta = np.arctan2(r, X[:, 2])
+    t2 = theta * theta
+    d = theta * (1 + t2 * (k1 + t2 * (k2 + t2 * (k3 + t2 * k4))))
+    scale = np.where(r > 1e-12, d / np.where(r > 1e-12, r, 1.0), 1.0 / X[:, 2])
+    return np.column_stack([fx * X[:, 0] * scale + cx, fy * X[:, 1] * scale + cy])
+
+
+def basalt_project(kind, p, X):
+    if kind == "ds":
+        return basalt_ds(p["fx"], p["fy"], p["cx"], p["cy"], p["xi"], p["alpha"], X)
+    if kind == "eucm":
+        return basalt_eucm(p["fx"], p["fy"], p["cx"], p["cy"], p["alpha"], p["beta"], X)
+    assert kind == "kb4", kind
+    return basalt_kb4(p["fx"], p["fy"], p["cx"], p["cy"], p["k1"], p["k2"], p["k3"], p["k4"], X)
+
+
+def pixel_grid(size, steps=13):
+    """Pixels over the whole image, corners and edges included (half a pixel inside)."""
+    u = np.linspace(0.5, size[0] - 0.5, steps)
+    v = np.linspace(0.5, size[1] - 0.5, steps)
+    return np.array([[a, b] for a in u for b in v])
+
+
+@pytest.mark.parametrize("name", sorted(BASALT_PRESETS))
+def test_every_real_basalt_preset_projects_and_lifts_by_basalts_formula_over_the_image(name):
+    """Each camera of a real basalt calibration: its parameters as the file has them, its centre the
+    file's T_imu_cam translation, and its projection of points up to 85 degrees off axis, and the
+    lift of pixels over the whole image, as basalt's own model formula (in numpy above) has them."""
+    doc = json.loads(fixture(name).read_text())["value0"]
+    cams = ft.readBasaltCalibration(fixture(name))
+    assert len(cams) == len(doc["intrinsics"]) == 2
+    Xc = sample_points()
+    for k, (cam, entry) in enumerate(zip(cams, doc["intrinsics"])):
+        kind, p = entry["camera_type"], entry["intrinsics"]
+        assert cam.model == BASALT_PRESETS[name], (name, k)
+        assert cam.imageSize == tuple(doc["resolution"][k]), (name, k)
+        names = ft.modelParamNames(cam.model)
+        np.testing.assert_array_equal(cam.params, [p[n] for n in names], err_msg=f"{name} camera {k}")
+        T = doc["T_imu_cam"][k]
+        np.testing.assert_allclose(cam.center, [T["px"], T["py"], T["pz"]], atol=1e-12, err_msg=f"{name} camera {k}")
+        # Forward: every sample point whose pixel (basalt's formula) lies in the image.
+        expected = basalt_project(kind, p, Xc)
+        inside = np.all((expected >= 0) & (expected <= np.array(cam.imageSize)), axis=1)
+        assert inside.sum() >= 40, (name, k, int(inside.sum()))
+        uv, status = ft.projectPoints(in_camera_frame(cam, Xc[inside]), cam, return_status=True)
+        assert np.all(status == ft.LIFT_OK), (name, k)
+        np.testing.assert_allclose(uv, expected[inside], atol=1e-8, err_msg=f"{name} camera {k}")
+        # Inverse: pixels over the whole image lift to rays that basalt's formula images there.
+        grid = pixel_grid(cam.imageSize)
+        rays, status = ft.liftPoints(grid, cam, return_status=True)
+        ok = status == ft.LIFT_OK
+        assert ok.mean() >= 0.75, (name, k, float(ok.mean()))  # the corners of the widest lenses may not lift
+        np.testing.assert_allclose(basalt_project(kind, p, rays[ok]), grid[ok], atol=1e-6, err_msg=f"{name} camera {k}")
+
+
+def kalibr_omni_radtan(xi, fu, fv, pu, pv, k1, k2, r1, r2, X):
+    """Kalibr's 'omni' (Mei) model with 'radtan' distortion: the unit-sphere point projected from
+    (0, 0, -xi), then radial (k1, k2) and tangential (r1, r2) distortion, then fu, fv, pu, pv."""
+    Xs = X / np.linalg.norm(X, axis=1, keepdims=True)
+    mx, my = Xs[:, 0] / (Xs[:, 2] + xi), Xs[:, 1] / (Xs[:, 2] + xi)
+    r2_ = mx * mx + my * my
+    radial = 1 + k1 * r2_ + k2 * r2_ * r2_
+    dx = mx * radial + 2 * r1 * mx * my + r2 * (r2_ + 2 * mx * mx)
+    dy = my * radial + r1 * (r2_ + 2 * my * my) + 2 * r2 * mx * my
+    return np.column_stack([fu * dx + pu, fv * dy + pv])
+
+
+@pytest.mark.parametrize("entry", ["cam1", "cam0_chain_example"])
+def test_the_real_kalibr_omni_radtan_preset_projects_and_lifts_by_kalibrs_formula(entry):
+    """The Kalibr wiki's omni/radtan entries: projection of points up to 85 degrees off axis and the
+    lift of pixels over the whole image, as Kalibr's model formula (in numpy above) has them."""
+    values = {  # the file's intrinsics [xi, fu, fv, pu, pv] and distortion_coeffs [k1, k2, r1, r2]
+        "cam1": ([0.80065662, 833.006, 830.345, 373.850, 253.749], [-0.33518750, 0.13211436, 0.00055967, 0.00057686]),
+        "cam0_chain_example": ([0.671111239995445, 770.7765589675081, 770.5559465743702, 362.1635863019238,
+                                247.88842203540298],
+                               [-0.3524047797899213, 0.16207450943423096, 0.00036919741711283124, 0.000988523976270618]),
+    }
+    (xi, fu, fv, pu, pv), (k1, k2, r1, r2) = values[entry]
+    cam = ft.readKalibrCamera(fixture("kalibr_wiki_example_omni_radtan.yaml"), entry)
+    assert cam.model == "UNIFIED" and cam.imageSize == (752, 480)
+    Xc = sample_points()
+    expected = kalibr_omni_radtan(xi, fu, fv, pu, pv, k1, k2, r1, r2, Xc)
+    # Where the radtan polynomial still grows with the angle (it folds past ~60 degrees here) and
+    # the pixel is in the image.
+    inside = np.all((expected >= 0) & (expected <= np.array(cam.imageSize)), axis=1) & (Xc[:, 2] > 0.6 * np.linalg.norm(Xc, axis=1))
+    assert inside.sum() >= 20, int(inside.sum())
+    uv, status = ft.projectPoints(in_camera_frame(cam, Xc[inside]), cam, return_status=True)
+    assert np.all(status == ft.LIFT_OK)
+    np.testing.assert_allclose(uv, expected[inside], atol=1e-8)
+    grid = pixel_grid(cam.imageSize)
+    rays, status = ft.liftPoints(grid, cam, return_status=True)
+    ok = status == ft.LIFT_OK
+    assert ok.mean() >= 0.75, float(ok.mean())
+    np.testing.assert_allclose(kalibr_omni_radtan(xi, fu, fv, pu, pv, k1, k2, r1, r2, rays[ok]), grid[ok], atol=1e-6)
+
+
 # ----------------------------------------------------------------------------- OpenCV interop
 
 
+@pytest.mark.reference("cv2")
 def test_a_cv2_filestorage_in_opencvs_sample_layout_reads_back(tmp_path):
     cv2 = pytest.importorskip("cv2")
     K = np.array([[408.9, 0.0, 630.3], [0, 410.5, 431.9], [0, 0, 1.0]])
@@ -331,6 +441,7 @@ def omnidir_tutorial_calibration():
     return cams, obj, img, idx, (K, D, xi)
 
 
+@pytest.mark.reference("cv2")
 def test_shipped_chessboard_calibration_written_and_read_back_projects_like_cv2(tmp_path):
     cv2 = pytest.importorskip("cv2")
     cams, obj, img, idx, (K, D, xi) = omnidir_tutorial_calibration()

@@ -144,18 +144,23 @@ def test_camodocal_mei_reads_as_unified():
     assert ft.detectCalibrationFormat(DATA / "camodocal_mei.yaml") == "camodocal"
 
 
-@pytest.mark.skipif(not PRESETS.is_dir(), reason="no ../shared/data/calibration-presets beside the repository")
-def test_every_preset_reads_through_the_dispatcher():
+def test_every_shipped_preset_reads_through_the_dispatcher():
     expected = {
         "euroc_ds_calib.json": "DOUBLE_SPHERE", "tumvi_512_ds_calib.json": "DOUBLE_SPHERE",
-        "euroc_eucm_calib.json": "EUCM", "tumvi_512_eucm_calib.json": "EUCM",
-        "t265_kb4_calib.json": "OPENCV_FISHEYE", "vins_fusion_euroc_cam0_mei.yaml": "UNIFIED",
-        "vins_fusion_euroc_cam1_mei.yaml": "UNIFIED",
+        "euroc_eucm_calib.json": "EUCM", "tumvi_512_eucm_calib.json": "EUCM", "t265_kb4_calib.json": "OPENCV_FISHEYE",
     }
     for name, model in expected.items():
+        cams = ft.readCameras(DATA / name)
+        assert len(cams) == 2 and all(c.model == model for c in cams), name
+    assert ft.readKalibrCamera(DATA / "kalibr_wiki_example_omni_radtan.yaml", "cam1").model == "UNIFIED"
+
+
+# The VINS-Fusion MEI files are GPL-3.0: not shipped, read from ../shared/data when it is there.
+@pytest.mark.skipif(not PRESETS.is_dir(), reason="no ../shared/data/calibration-presets beside the repository")
+def test_vins_fusion_presets_read_through_the_dispatcher():
+    for name in ("vins_fusion_euroc_cam0_mei.yaml", "vins_fusion_euroc_cam1_mei.yaml"):
         cams = ft.readCameras(PRESETS / name)
-        assert cams and all(c.model == model for c in cams), name
-    assert ft.readKalibrCamera(PRESETS / "kalibr_wiki_example_omni_radtan.yaml", "cam1").model == "UNIFIED"
+        assert len(cams) == 1 and cams[0].model == "UNIFIED", name
 
 
 def test_writer_refuses_a_non_unified_camera(tmp_path):
@@ -191,6 +196,7 @@ def _colmap_rays(name):
     return np.array(rays)
 
 
+@pytest.mark.reference("pycolmap")
 @pytest.mark.parametrize("name", sorted(COLMAP_MODELS))
 def test_colmap_cameras_txt_written_by_pycolmap_projects_like_pycolmap_after_the_shift(tmp_path, name):
     pycolmap = pytest.importorskip("pycolmap")
