@@ -88,7 +88,8 @@ case "$mode" in
         [ -x "$venv/bin/python" ] || /usr/bin/python3 -m venv "$venv"
         "$venv/bin/pip" install -q --upgrade pip
         CMAKE_BUILD_PARALLEL_LEVEL="$jobs" "$venv/bin/pip" install -q --config-settings=build-dir="$build_dir/python-wheel" '.[test,fuzz,dask]'
-        FISHEYETRI_SDP_HARNESS="$build_dir/test/sdp/fisheyetri_sdp_solve_file" \
+        # Every independent reference must run (conftest.py's report): a missing one fails the run.
+        FISHEYETRI_REQUIRE_REFERENCES=1 FISHEYETRI_SDP_HARNESS="$build_dir/test/sdp/fisheyetri_sdp_solve_file" \
             "$venv/bin/python" -m pytest test/python -q
         [ "${FISHEYETRI_SANITIZERS:-1}" = 0 ] || sanitizer_tests
         [ "${FISHEYETRI_TSAN:-1}" = 0 ] || thread_sanitizer_tests

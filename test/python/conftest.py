@@ -5,8 +5,11 @@ references ran.
 The strongest references are optional packages or a built harness (Clarabel and scipy, the cv2
 contrib module, mypy, pycolmap), and a test whose reference is missing skips. So that a plain ``pytest``
 run cannot drop them silently, the run ends with one line per reference: how many of its tests
-passed, failed or skipped (with the first skip reason). With FISHEYETRI_REQUIRE_REFERENCES=1 the
-run fails unless every reference's tests ran.
+passed, failed or skipped (with the first skip reason). With FISHEYETRI_REQUIRE_REFERENCES=1 (set by
+``scripts/quickstart.sh test``, so CI) the run fails unless every reference's tests ran.
+
+A test names its reference with ``@pytest.mark.reference("cv2")`` (keys in REFERENCES); a module whose
+every test needs one (and which skips at import without it) is listed there by file name instead.
 """
 
 import os
@@ -26,23 +29,46 @@ import fisheyetri as ft
 if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
     signal.signal(signal.SIGINT, signal.default_int_handler)
 
-# (reference, predicate on a test's node id); the node id names the file and the test.
+# The references: (key, name, modules). A test uses reference `key` when it is marked
+# @pytest.mark.reference("key") or lies in one of `modules` (files whose every test needs it, and
+# which skip at import without it: a module-level skip yields no test to carry a marker, so the
+# module itself is the reference's).
 REFERENCES = (
-    ("Clarabel cross-check of the embedded SDP solver", lambda nodeid: "test_sdp_clarabel.py" in nodeid),
-    ("cv2.omnidir / cv2.FileStorage parity", lambda nodeid: "cv2" in nodeid),
-    ("mypy stubs and stubtest", lambda nodeid: "test_stub" in nodeid),
-    ("pycolmap (COLMAP's cameras.txt and projections)", lambda nodeid: "pycolmap" in nodeid),
+    ("clarabel", "Clarabel cross-check of the embedded SDP solver", ("test_sdp_clarabel.py",)),
+    ("cv2", "cv2.omnidir / cv2.FileStorage parity", ()),
+    ("mypy", "mypy stubs and stubtest", ("test_stubs_generated.py",)),
+    ("pycolmap", "pycolmap (COLMAP's cameras.txt and projections)", ("test_retriangulate.py",)),
+    ("atheris", "atheris's byte decoder (the CLI fuzz target's corpus replayed)", ()),
 )
+_NAMES = {key: name for key, name, _ in REFERENCES}
+_MODULES = {module: name for _, name, modules in REFERENCES for module in modules}
 
-_outcomes = {name: Counter() for name, _ in REFERENCES}
+_outcomes = {name: Counter() for _, name, _ in REFERENCES}
 _skip_reasons = {}
+_marked = {}  # node id -> reference name, for the marked tests of the session
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "reference(key): the test checks against an independent reference "
+                            "(one of " + ", ".join(_NAMES) + "); its outcome goes in the end-of-run report")
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        marker = item.get_closest_marker("reference")
+        if marker is None:
+            continue
+        key = marker.args[0] if marker.args else None
+        if key not in _NAMES:
+            raise pytest.UsageError(f"{item.nodeid}: unknown reference {key!r} (known: {', '.join(_NAMES)})")
+        _marked[item.nodeid] = _NAMES[key]
 
 
 def _reference_of(nodeid):
-    for name, matches in REFERENCES:
-        if matches(nodeid):
-            return name
-    return None
+    if nodeid in _marked:
+        return _marked[nodeid]
+    module = nodeid.split("::", 1)[0].rsplit("/", 1)[-1]
+    return _MODULES.get(module)
 
 
 def _skip_reason(report):
@@ -74,12 +100,12 @@ def pytest_runtest_logreport(report):
 
 
 def _missing():
-    return [name for name, _ in REFERENCES if _outcomes[name]["skipped"] or not _outcomes[name]["passed"]]
+    return [name for _, name, _ in REFERENCES if _outcomes[name]["skipped"] or not _outcomes[name]["passed"]]
 
 
 def pytest_terminal_summary(terminalreporter):
     terminalreporter.section("independent references")
-    for name, _ in REFERENCES:
+    for _, name, _ in REFERENCES:
         c = _outcomes[name]
         if not sum(c.values()):
             line = "NOT RUN (no test selected)"
