@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     // triangulate: perspective-ish and wide lenses, outliers, n = 2..16, every entry point and method.
     struct Cell { int n; double xi, fov, noise, ce; bool outlier; const char* name; };
+    const char* const kEntryNames[] = {"one_", "points_", "rays_", "observations_"};
     const Cell cells[] = {{2, 0.5, 90, 1, 0.5, false, "n2"},        {3, 0.5, 90, 0, 0, false, "n3_exact"},
                           {4, 1.5, 130, 2, 1, false, "n4_wide"},    {5, 0.5, 90, 1, 0.5, true, "n5_outlier"},
                           {8, 0.8, 100, 3, 2, false, "n8_noisy"},   {16, 0.5, 60, 1, 0.5, false, "n16"}};
@@ -46,19 +47,19 @@ int main(int argc, char** argv) {
         s.numCameras = c.n, s.xi = c.xi, s.maxRayAngleDeg = c.fov, s.imageNoise = c.noise;
         s.calibrationError = c.ce, s.outlier = c.outlier, s.seed = 15;
         const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, 0);
-        for (int entry = 0; entry < 2; ++entry)
+        for (int entry = 0; entry < 4; ++entry)  // triangulate, triangulatePoints, triangulateRays, triangulateObservations
             for (int method = 0; method < 4; ++method) {
                 if (method == ft::METHOD_SDP && c.n > 5) continue;
                 std::vector<cv::Vec2d> px = inst.imagePoints;
                 int tracks = 1;
-                if (entry == 1) {  // a second track: the same pixels, the first view unseen
+                if (entry == 1 || entry == 3) {  // a second track: the same pixels, the first view unseen
                     std::vector<cv::Vec2d> second = inst.imagePoints;
                     second[0] = cv::Vec2d(nan, nan);
                     px.insert(px.end(), second.begin(), second.end());
                     tracks = 2;
                 }
                 put(root + "/triangulate",
-                    std::string("seed_") + c.name + "_" + (entry ? "points_" : "one_") + ft::methodToString(method),
+                    std::string("seed_") + c.name + "_" + kEntryNames[entry] + ft::methodToString(method),
                     fisheyetri_fuzz::encodeTriangulateInput(entry, method, inst.cameras, px, tracks));
             }
     }

@@ -11,7 +11,8 @@
 namespace fisheyetri_fuzz {
 
 /**
- * Layout: entry byte, method byte, views byte (n = 2 + b % 15, so n <= 16), tracks byte
+ * Layout: entry byte (entry point: triangulate, triangulatePoints, triangulateRays,
+ * triangulateObservations; fuzz_triangulate.cpp), method byte, views byte (n = 2 + b % 15, so n <= 16), tracks byte
  * (1 + b % 4), params flags byte (bit k set: field k read as a raw double, else its default),
  * then per camera 17 raw doubles (fx, skew, cx, fy, cy, k1, k2, p1, p2, xi, rvec[3], tvec[3]),
  * width and height bytes (x 16; 0 = unknown), then tracks * n * 2 raw doubles (pixels; NaN
