@@ -8,11 +8,15 @@ run cannot drop them silently, the run ends with one line per reference: how man
 passed, failed or skipped (with the first skip reason). With FISHEYETRI_REQUIRE_REFERENCES=1 (set by
 ``scripts/quickstart.sh test``, so CI) the run fails unless every reference's tests ran.
 
-A test names its reference with ``@pytest.mark.reference("cv2")`` (keys in REFERENCES); a module whose
-every test needs one (and which skips at import without it) is listed there by file name instead.
+A test names its reference with ``@pytest.mark.reference("cv2")`` (keys in REFERENCES; a test that calls
+``pytest.importorskip`` on a reference's package itself is counted as that reference's without the
+marker); a module whose every test needs one (and which skips at import without it) is listed there by
+file name instead.
 """
 
+import inspect
 import os
+import re
 import signal
 from collections import Counter
 
@@ -53,10 +57,29 @@ def pytest_configure(config):
                             "(one of " + ", ".join(_NAMES) + "); its outcome goes in the end-of-run report")
 
 
+_IMPORTORSKIP = re.compile(r"importorskip\(\s*[\"'](\w+)")
+
+
+def _imported_reference(item):
+    """The reference whose package the test function itself imports with pytest.importorskip (so
+    that a new test is counted even before it is marked), or None."""
+    try:
+        source = inspect.getsource(item.obj)
+    except (AttributeError, OSError, TypeError):
+        return None
+    for package in _IMPORTORSKIP.findall(source):
+        if package in _NAMES:
+            return _NAMES[package]
+    return None
+
+
 def pytest_collection_modifyitems(config, items):
     for item in items:
         marker = item.get_closest_marker("reference")
         if marker is None:
+            name = _imported_reference(item)
+            if name is not None:
+                _marked[item.nodeid] = name
             continue
         key = marker.args[0] if marker.args else None
         if key not in _NAMES:
