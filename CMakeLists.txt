@@ -42,7 +42,14 @@ if(FISHEYETRI_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(OpenCV REQUIRED COMPONENTS core calib3d ccalib)
+# The library needs OpenCV's core module only. The tests and samples compare with cv::omnidir
+# (ccalib) and cv::calibrateCamera's model (calib3d): references, not dependencies of the library.
+if(FISHEYETRI_BUILD_TESTS OR FISHEYETRI_BUILD_SAMPLES OR FISHEYETRI_BUILD_BENCH)
+  find_package(OpenCV REQUIRED COMPONENTS core calib3d ccalib)
+  set(FISHEYETRI_OPENCV_REFERENCE_LIBS opencv_calib3d opencv_ccalib)
+else()
+  find_package(OpenCV REQUIRED COMPONENTS core)
+endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
 
@@ -63,4 +70,12 @@ if(FISHEYETRI_BUILD_BENCH)
 endif()
 if(FISHEYETRI_BUILD_PYTHON)
   add_subdirectory(python)
+endif()
+
+# cmake --install: the library, its headers, fisheyetriConfig.cmake (find_package(fisheyetri CONFIG)
+# gives fisheyetri::fisheyetri) and fisheyetri.pc. Not in a wheel build (the wheel holds the
+# extension only).
+option(FISHEYETRI_INSTALL "Generate the install rules of the C++ library" ON)
+if(FISHEYETRI_INSTALL AND NOT SKBUILD)
+  include(cmake/install.cmake)
 endif()

@@ -21,9 +21,11 @@ set(FISHEYETRI_TEST_SOURCES
   test_properties.cpp
   test_observations.cpp
   test_consensus.cpp
+  test_rotation.cpp
 )
 add_executable(fisheyetri_test ${FISHEYETRI_TEST_SOURCES})
-target_link_libraries(fisheyetri_test PRIVATE fisheyetri GTest::gtest NLopt::nlopt)
+# The internal headers (src/) need Eigen; cv::omnidir and calib3d are the references the tests compare with.
+target_link_libraries(fisheyetri_test PRIVATE fisheyetri GTest::gtest NLopt::nlopt Eigen3::Eigen ${FISHEYETRI_OPENCV_REFERENCE_LIBS})
 target_include_directories(fisheyetri_test PRIVATE ${PROJECT_SOURCE_DIR}/modules/fisheyetri/src)
 # Fixtures of test_calibration_io.cpp.
 target_compile_definitions(fisheyetri_test PRIVATE FISHEYETRI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

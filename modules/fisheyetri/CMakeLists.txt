@@ -1,3 +1,5 @@
+include(GNUInstallDirs)
+
 # The embedded SDP solver: its own target (Eigen only), see src/sdp/CMakeLists.txt.
 add_subdirectory(src/sdp)
 
@@ -27,6 +29,7 @@ set(FISHEYETRI_SOURCES
   src/local_refine.cpp
   src/gauss_newton.cpp
   src/certificate.cpp
+  src/rotation.cpp
   src/synthetic.cpp
   src/sdp_method.cpp
   src/consensus/cone_barrier.cpp
@@ -57,11 +60,16 @@ find_package(tinyxml2 REQUIRED)
 add_library(fisheyetri ${FISHEYETRI_SOURCES})
 add_library(fisheyetri::fisheyetri ALIAS fisheyetri)
 target_include_directories(fisheyetri
-  PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# Public: OpenCV's core module only (the headers use cv::Mat, cv::Matx, cv::InputArray). Private:
+# the rest; the header-only ones (Eigen, nlohmann-json) are build-time only, so an installed
+# static library asks its users for NLopt, yaml-cpp and tinyxml2 alone (cmake/fisheyetriConfig.cmake.in).
 target_link_libraries(fisheyetri
-  PUBLIC  ${OpenCV_LIBS} Eigen3::Eigen
-  PRIVATE NLopt::nlopt fisheyetri_sdp yaml-cpp nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
+  PUBLIC  opencv_core
+  PRIVATE NLopt::nlopt fisheyetri_sdp yaml-cpp tinyxml2::tinyxml2
+          $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+set_target_properties(fisheyetri PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_compile_options(fisheyetri PRIVATE -Wall -Wextra)
 # The fuzz build's instrumentation runs ~40x slower than Release and libFuzzer's timeout is 10 s
 # per input (of up to 4 points): its per-point SDP work budget is 1e8, 1/25 of the default (issue 15

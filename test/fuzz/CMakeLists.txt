@@ -9,7 +9,7 @@ add_library(fisheyetri_fuzz_harness STATIC
   fuzz_sdp.cpp
 )
 target_include_directories(fisheyetri_fuzz_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fisheyetri_fuzz_harness PUBLIC fisheyetri fisheyetri_sdp)
+target_link_libraries(fisheyetri_fuzz_harness PUBLIC fisheyetri fisheyetri_sdp Eigen3::Eigen)
 target_compile_options(fisheyetri_fuzz_harness PRIVATE -Wall -Wextra)
 
 if(FISHEYETRI_FUZZ)

@@ -6,11 +6,10 @@
 #include <cctype>
 #include <cmath>
 
-#include <opencv2/calib3d.hpp>
-
 #include "input.hpp"
 #include "models/models.hpp"
 #include "models/unified.hpp"
+#include "rotation.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -40,9 +39,7 @@ void readPose(InputArray R_, InputArray t_, Matx33d* R_cam_from_world, Vec3d* t_
             for (int i = 0; i < 9; ++i) R_cam_from_world->val[i] = r.at<double>(i);
         } else if (count == 3) {
             if (!allFinite(r.ptr<double>(), 3)) CV_Error(Error::StsBadArg, "Camera: R has non-finite entries");
-            Mat Rm;
-            Rodrigues(r.reshape(1, 3), Rm);
-            for (int i = 0; i < 9; ++i) R_cam_from_world->val[i] = Rm.at<double>(i);
+            *R_cam_from_world = detail::rotationFromVector(Vec3d(r.ptr<double>()));
         } else {
             CV_Error(Error::StsBadArg, "Camera: R must be a 3x3 rotation matrix or a 3-element Rodrigues vector");
         }
@@ -223,11 +220,7 @@ Vec3d Camera::center() const { return -(R_cam_from_world.t() * t_cam_from_world)
 
 Matx33d Camera::R_world_from_cam() const { return R_cam_from_world.t(); }
 
-Vec3d Camera::rvec() const {
-    Vec3d r;
-    Rodrigues(R_cam_from_world, r);
-    return r;
-}
+Vec3d Camera::rvec() const { return detail::vectorFromRotation(R_cam_from_world); }
 
 double Camera::maxRayAngle() const {
     if (model_ != MODEL_UNIFIED) return detail::maxRayAngleOfModel(model_, modelParams_.val, modelLimit_);

@@ -6,7 +6,7 @@
 #include <random>
 #include <string>
 
-#include <opencv2/calib3d.hpp>
+#include "rotation.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -88,10 +88,9 @@ Camera perturbParts(Matx33d K, const Vec4d& D, double xi, const Matx33d& O_world
         for (int k = 0; k < 9; ++k) OHat.val[k] = O_world_from_cam.val[k] * u.factor(e);
         OHat = nearestRotation(OHat);
     } else {
-        Vec3d r;
-        Rodrigues(O_world_from_cam, r);
+        Vec3d r = detail::vectorFromRotation(O_world_from_cam);
         for (int k = 0; k < 3; ++k) r[k] *= u.factor(e);
-        Rodrigues(r, OHat);
+        OHat = detail::rotationFromVector(r);
     }
     return makeCamera(K, D, xiHat, OHat, cHat, imageSize);
 }
