@@ -2,7 +2,10 @@
 # This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 # One entry point for a fresh Debian 12 clone (run as root, or with sudo available):
 #   bash scripts/quickstart.sh main   installs what is missing, builds, runs the main job
-#   bash scripts/quickstart.sh test   installs what is missing, builds, runs every test, then the
+#   bash scripts/quickstart.sh wheel  installs what is missing, builds the self-contained wheel
+#                                     dist/fisheyetri-VERSION-PY-ABI-manylinux_X_Y_x86_64.whl
+#   bash scripts/quickstart.sh test   installs what is missing, builds, runs every test (the installed
+#                                     C++ package, the wheel in a fresh venv), then the
 #                                     GoogleTest suites again under ASan+UBSan (build/asan), the threaded
 #                                     tests under ThreadSanitizer (build/tsan) and every fuzz target
 #                                     for FISHEYETRI_FUZZ_SECONDS (default 20) each (build/fuzz)
@@ -17,8 +20,8 @@ jobs="${FISHEYETRI_JOBS:-2}"
 apt_packages=(build-essential cmake ninja-build pkg-config
               libopencv-dev libopencv-contrib-dev libeigen3-dev libnlopt-cxx-dev libyaml-cpp-dev nlohmann-json3-dev libtinyxml2-dev
               pybind11-dev libgtest-dev python3 python3-venv python3-dev)
-# test: libFuzzer (clang and its runtime) for the fuzz targets.
-[ "$mode" = test ] && apt_packages+=(clang libclang-rt-14-dev)
+# test: libFuzzer (clang and its runtime) for the fuzz targets; Doxygen (bibtex for its \cite keys).
+[ "$mode" = test ] && apt_packages+=(clang libclang-rt-14-dev doxygen texlive-binaries)
 
 install_system_packages() {
     local missing=()
@@ -37,6 +40,79 @@ install_system_packages() {
 build() {
     cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release
     cmake --build "$build_dir" -j "$jobs"
+}
+
+# The installed library as a user meets it: cmake --install into a prefix, then an outside project
+# (test/install_consumer) found through find_package(fisheyetri CONFIG) and through pkg-config, run.
+install_consumer_test() {
+    local t0=$SECONDS prefix="$build_dir/prefix" consumer="$build_dir/install-consumer"
+    rm -rf "$prefix"
+    cmake --install "$build_dir" --prefix "$prefix" >/dev/null
+    cmake -S test/install_consumer -B "$consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+        -DCMAKE_PREFIX_PATH="$(realpath "$prefix")" >/dev/null
+    cmake --build "$consumer"
+    "$consumer/consumer"
+    # shellcheck disable=SC2046  # the flags are words
+    c++ -std=c++17 -O1 test/install_consumer/consumer.cpp -o "$consumer/consumer_pkgconfig" \
+        $(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs --static fisheyetri)
+    "$consumer/consumer_pkgconfig"
+    echo "quickstart: install + outside project (find_package, pkg-config) took $((SECONDS - t0)) s"
+}
+
+# The venv that builds the Python package, with the build requirements of pyproject.toml installed
+# in it: pip builds without isolation, so the pybind11 headers keep one path and the build
+# directory stays valid between `pip install .` and `pip wheel .` (an isolated build would put
+# them in a new temporary folder each time and recompile the bindings).
+python_build_env() {
+    local venv="$build_dir/venv"
+    [ -x "$venv/bin/python" ] || /usr/bin/python3 -m venv "$venv"
+    "$venv/bin/pip" install -q --upgrade pip 'scikit-build-core>=0.10' 'pybind11>=2.12'
+}
+
+# The self-contained wheel: pip builds it (scikit-build-core, in the pip build directory that
+# quickstart test uses too, so the second build is incremental), auditwheel repair grafts every
+# non-system shared library (OpenCV core, NLopt, yaml-cpp, tinyxml2 and theirs) into
+# fisheyetri.libs/ and retags it manylinux. The tools come from pip (auditwheel, patchelf).
+build_wheel() {
+    local t0=$SECONDS venv="$build_dir/venv" raw="$build_dir/wheelhouse"
+    python_build_env
+    "$venv/bin/pip" install -q 'auditwheel>=6' 'patchelf>=0.17'
+    rm -rf "$raw"
+    CMAKE_BUILD_PARALLEL_LEVEL="$jobs" "$venv/bin/pip" wheel -q --no-deps --no-build-isolation -w "$raw" \
+        --config-settings=build-dir="$build_dir/python-wheel" .
+    mkdir -p dist
+    rm -f dist/fisheyetri-*.whl
+    PATH="$(realpath "$venv")/bin:$PATH" "$venv/bin/auditwheel" repair -w dist "$raw"/fisheyetri-*.whl
+    "$venv/bin/auditwheel" show dist/fisheyetri-*.whl
+    ls -l dist/fisheyetri-*.whl
+    echo "quickstart: wheel build took $((SECONDS - t0)) s"
+}
+
+# The wheel as a user gets it: a fresh venv, nothing of this tree on sys.path (python -I, run
+# from /), then test/wheel/smoke_test.py; ldd of the extension must name no system copy of the
+# grafted libraries.
+wheel_smoke_test() {
+    local t0=$SECONDS venv ext
+    venv="$(realpath -m "$build_dir/wheel-venv")"
+    rm -rf "$venv"
+    /usr/bin/python3 -m venv "$venv"
+    "$venv/bin/pip" install -q dist/fisheyetri-*.whl
+    (cd / && "$venv/bin/python" -I "$OLDPWD/test/wheel/smoke_test.py" "$OLDPWD")
+    ext=$(echo "$venv"/lib/python3*/site-packages/fisheyetri/_core*.so)
+    if ldd "$ext" | grep -E 'libopencv|libnlopt|libyaml-cpp|libtinyxml2' | grep -v 'fisheyetri\.libs/'; then
+        echo "quickstart: the wheel's extension loads system libraries (above)" >&2
+        return 1
+    fi
+    "$venv/bin/fisheyetri" --version
+    echo "quickstart: wheel smoke test in a fresh venv took $((SECONDS - t0)) s"
+}
+
+# The API documentation: any Doxygen warning fails (WARN_AS_ERROR in doc/Doxyfile). Without
+# texlive-base, bibtex searches the working directory only when told (BIBINPUTS, BSTINPUTS).
+doxygen_docs() {
+    local t0=$SECONDS
+    BIBINPUTS=. BSTINPUTS=. doxygen doc/Doxyfile
+    echo "quickstart: doxygen (no warnings) took $((SECONDS - t0)) s"
 }
 
 # The GoogleTest suites under sanitizers, in a build directory of their own: -O1 with assertions
@@ -76,6 +152,10 @@ fuzz_runs() {
 }
 
 install_system_packages
+if [ "$mode" = wheel ]; then
+    build_wheel
+    exit 0
+fi
 build
 case "$mode" in
     main)
@@ -83,20 +163,24 @@ case "$mode" in
         ;;
     test)
         ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
+        install_consumer_test
         # Python: the package built by pip from this tree (scikit-build-core), in a venv.
         venv="$build_dir/venv"
-        [ -x "$venv/bin/python" ] || /usr/bin/python3 -m venv "$venv"
-        "$venv/bin/pip" install -q --upgrade pip
-        CMAKE_BUILD_PARALLEL_LEVEL="$jobs" "$venv/bin/pip" install -q --config-settings=build-dir="$build_dir/python-wheel" '.[test,fuzz,dask]'
+        python_build_env
+        CMAKE_BUILD_PARALLEL_LEVEL="$jobs" "$venv/bin/pip" install -q --no-build-isolation \
+            --config-settings=build-dir="$build_dir/python-wheel" '.[test,fuzz,dask]'
         FISHEYETRI_SDP_HARNESS="$build_dir/test/sdp/fisheyetri_sdp_solve_file" \
             "$venv/bin/python" -m pytest test/python -q
+        build_wheel
+        wheel_smoke_test
+        doxygen_docs
         [ "${FISHEYETRI_SANITIZERS:-1}" = 0 ] || sanitizer_tests
         [ "${FISHEYETRI_TSAN:-1}" = 0 ] || thread_sanitizer_tests
         fuzz_seconds="${FISHEYETRI_FUZZ_SECONDS:-20}"
         [ "$fuzz_seconds" = 0 ] || fuzz_runs "$fuzz_seconds"
         ;;
     *)
-        echo "usage: bash scripts/quickstart.sh main|test" >&2
+        echo "usage: bash scripts/quickstart.sh main|test|wheel" >&2
         exit 2
         ;;
 esac

@@ -89,8 +89,11 @@ CV_EXPORTS ObservationBatch triangulateObservations(const std::vector<Camera>& c
 /** @brief The same on caller-owned arrays (no copy of the input), into *out (its capacity is
  * reused), with an optional progress callback.
  *
+ * @param cameras V valid cameras.
  * @param count M, the number of rows.
  * @param pointIndices, cameraIndices M values each. @param imagePoints 2M doubles, u0 v0 u1 v1 ...
+ * @param params settings.
+ * @param out the results, resized to P points and M rows (the capacity it has is reused).
  * @param progress when set, the points run in chunks of about 50 ms (from one point per thread) and progress is called
  * after each; when it returns false the call returns false at once, *out then holding the
  * results of the points done so far (the rest keep their defaults: NaN, STATUS_NOT_CONVERGED).
