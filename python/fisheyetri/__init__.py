@@ -1,5 +1,12 @@
 # This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
-"""fisheyetri: certified triangulation in generalized (unified-model / fisheye) cameras.
+"""fisheyetri: certified triangulation in calibrated cameras of 13 central lens models.
+
+Perspective, fisheye, catadioptric and 360-degree cameras (the unified model of cv::omnidir, UCM,
+EUCM, double sphere, Kannala-Brandt, FOV, COLMAP's perspective family, equirectangular), read from
+cv::omnidir, Kalibr, basalt, COLMAP and camodocal files. Each point is proven globally optimal for
+the mean-cosine criterion where the certificates or the SOS/LMI relaxation can (``exact``), outlier
+views are left out on request (``maxAngularError``: a maximum consensus), and observation lists,
+COLMAP models and Dask DataFrames carry it to SfM scale.
 
 Python bindings of the C++ module cv::fisheyetri, with cv2-like conventions: the C++ names
 (``triangulate``, ``triangulateRays``, ``triangulatePoints``, ``triangulateObservations``, ``liftPoints``, ``projectPoints``,
