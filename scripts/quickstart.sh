@@ -83,7 +83,9 @@ build_wheel() {
     mkdir -p dist
     rm -f dist/fisheyetri-*.whl
     PATH="$(realpath "$venv")/bin:$PATH" "$venv/bin/auditwheel" repair -w dist "$raw"/fisheyetri-*.whl
-    "$venv/bin/auditwheel" show dist/fisheyetri-*.whl
+    # auditwheel show must call it manylinux (a wheel that still needs a non-policy library would not be).
+    "$venv/bin/auditwheel" show dist/fisheyetri-*.whl | tee "$raw/show.txt"
+    grep -q 'platform tag: "manylinux_' "$raw/show.txt"
     ls -l dist/fisheyetri-*.whl
     echo "quickstart: wheel build took $((SECONDS - t0)) s"
 }
