@@ -13,11 +13,12 @@ namespace ftd = cv::fisheyetri::detail;
 
 namespace {
 
-// Random axes at angles spread over [0, pi], with the ends (1e-12, 1e-7, pi - 1e-9, pi) included.
+// Random axes at angles spread over [0, pi]: the ends (1e-12, 1e-7, pi - 1e-9, pi) and both sides
+// of 90 degrees included.
 std::vector<cv::Vec3d> rotationVectors() {
     std::mt19937_64 gen(7);
     std::normal_distribution<double> normal;
-    const double angles[] = {0.0, 1e-12, 1e-7, 1e-3, 0.3, 1.0, 2.0, 3.0, 3.14, CV_PI - 1e-6, CV_PI - 1e-9, CV_PI};
+    const double angles[] = {0.0, 1e-12, 1e-7, 1e-3, 0.3, 1.0, 2.0, 1.5, 1.6, 3.0, 3.14, CV_PI - 1e-3, CV_PI - 1e-6, CV_PI - 1e-9, CV_PI};
     std::vector<cv::Vec3d> out;
     for (double angle : angles)
         for (int k = 0; k < 50; ++k) {
@@ -38,8 +39,10 @@ TEST(Rotation, MatrixOfAVectorIsCvRodrigues) {
 }
 
 // The vector of a matrix is the vector the matrix was made from (up to the sign at angle pi,
-// where r and -r are the same rotation), to 1e-12. cv::Rodrigues agrees within its own accuracy:
-// about 1e-8 near pi, and it returns 0 for angles below about 1e-5 (ours keeps them).
+// where r and -r are the same rotation), to 1e-12: from the skew part the error is about
+// eps / sin(angle) (1e-13 at 1e-3 from pi), and below sin(angle) = 1e-5 the symmetric part takes
+// over. cv::Rodrigues agrees within its own accuracy: about 1e-8 near pi, and it returns 0 for
+// angles below about 1e-5 (ours keeps them).
 TEST(Rotation, VectorOfAMatrixIsTheVectorItWasMadeFrom) {
     for (const cv::Vec3d& r : rotationVectors()) {
         cv::Matx33d R;
@@ -51,6 +54,6 @@ TEST(Rotation, VectorOfAMatrixIsTheVectorItWasMadeFrom) {
         cv::Vec3d theirs;
         cv::Rodrigues(R, theirs);
         EXPECT_LE(std::min(cv::norm(ours - theirs), cv::norm(ours + theirs)), 2e-7) << r << " cv " << theirs;
-        EXPECT_LE(cv::norm(ftd::rotationFromVector(ours) - R, cv::NORM_INF), 1e-13) << r;
+        EXPECT_LE(cv::norm(ftd::rotationFromVector(ours) - R, cv::NORM_INF), 1e-12) << r;
     }
 }
