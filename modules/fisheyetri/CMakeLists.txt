@@ -1,3 +1,29 @@
+# Inside OpenCV's own build, as an opencv_contrib module (cmake -DOPENCV_EXTRA_MODULES_PATH=<repo>/modules
+# ... <opencv>): ocv_define_module globs include/ and src/ (recursively: the SDP solver too) and links
+# opencv_core; the other dependencies are probed here, and without any of them the module is
+# disabled, as contrib modules do with theirs.
+if(COMMAND ocv_define_module)
+  set(the_description "Certified triangulation in calibrated cameras of 13 central lens models")
+  find_package(Eigen3 3.3 QUIET NO_MODULE)
+  find_package(NLopt QUIET)
+  find_package(yaml-cpp QUIET)
+  find_package(nlohmann_json 3 QUIET)
+  find_package(tinyxml2 QUIET)
+  foreach(_fisheyetri_dep Eigen3 NLopt yaml-cpp nlohmann_json tinyxml2)
+    if(NOT ${_fisheyetri_dep}_FOUND)
+      message(STATUS "fisheyetri: ${_fisheyetri_dep} not found; the module is disabled")
+      ocv_module_disable(fisheyetri)
+    endif()
+  endforeach()
+  ocv_define_module(fisheyetri opencv_core)
+  # C++17 (OpenCV 4 builds its modules as C++11) and the internal headers (src/, e.g. "sdp/sdp.hpp").
+  set_target_properties(${the_module} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+  target_include_directories(${the_module} PRIVATE ${CMAKE_CURRENT_LIST_DIR}/src)
+  ocv_target_link_libraries(${the_module} PRIVATE NLopt::nlopt yaml-cpp tinyxml2::tinyxml2
+                            nlohmann_json::nlohmann_json Eigen3::Eigen)
+  return()
+endif()
+
 include(GNUInstallDirs)
 
 # The embedded SDP solver: its own target (Eigen only), see src/sdp/CMakeLists.txt.
