@@ -173,9 +173,12 @@ uint64_t maskOf(const std::vector<bool>& v) {
 
 int popcount(uint64_t m) { return __builtin_popcountll(m); }
 
+// Outlier handling at tau with the proof-first rule, the maximum consensus (set explicitly: the
+// default rule is INLIERS_AT_POINT_MSAC), which the tests of the search and the proof are about.
 ft::TriangulationParams robust() {
     ft::TriangulationParams p;
     p.maxAngularError = kTau;
+    p.inlierRule = ft::INLIERS_MAX_CONSENSUS;
     return p;
 }
 
@@ -184,9 +187,9 @@ bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 ||
 }  // namespace
 
 // The acceptance test: on the protocol with k outlier views (n = 4..12, k = 1..n-3), the
-// returned S is a maximum consensus by the brute force (S feasible and every set of |S| + 1 views
-// infeasible, each decided by NLopt alone) in >= 99% of the tracks, and every consensusProven
-// set is one.
+// returned S (the maximum-consensus rule) is a maximum consensus by the brute force (S feasible
+// and every set of |S| + 1 views infeasible, each decided by NLopt alone) in every track, and
+// every one is consensusProven: what the documentation claims, asserted exactly (270 of 270).
 TEST(Consensus, InlierSetIsABruteForceMaximumConsensusOnTheOutlierProtocol) {
     const int perCell = 6;
     int tracks = 0, exactMax = 0, proven = 0, provenWrong = 0, truthSets = 0;
@@ -220,10 +223,10 @@ TEST(Consensus, InlierSetIsABruteForceMaximumConsensusOnTheOutlierProtocol) {
             }
     std::printf("[ consensus ] %d tracks: %d brute-force maximum, %d proven (%d wrongly), %d equal to the true inliers\n",
                 tracks, exactMax, proven, provenWrong, truthSets);
-    ASSERT_GE(tracks, 250);
-    EXPECT_GE(exactMax, static_cast<int>(std::ceil(0.99 * tracks)));
+    ASSERT_EQ(tracks, 270);  // every track of the protocol is drawn (a change of the generator shows here)
+    EXPECT_EQ(exactMax, tracks);
     EXPECT_EQ(provenWrong, 0);
-    EXPECT_GE(proven, static_cast<int>(std::ceil(0.95 * tracks)));
+    EXPECT_EQ(proven, tracks);
 }
 
 // The cone-feasibility SDP against NLopt on subsets of outlier tracks: a FEASIBLE witness has
@@ -408,7 +411,7 @@ TEST(Consensus, ProofAboveTwelveViewsWhenRaisedAndUnprovenAboveTheDefaultLimit) 
 // No outliers and a generous threshold: the result is METHOD_AUTO's bit for bit, every view an
 // inlier, and the (trivial) maximality proven.
 TEST(Consensus, NoOutliersGiveTheAutoResultBitForBit) {
-    ft::TriangulationParams robustParams;
+    ft::TriangulationParams robustParams = robust();
     robustParams.maxAngularError = 10.0 * kDeg;
     for (int n : {2, 3, 4, 8, 12}) {
         for (int index = 0; index < 20; ++index) {
@@ -479,7 +482,8 @@ TEST(Consensus, TwoDisagreeingViewsGiveNoConsensus) {
 }
 
 // The batch: inliers laid over all V cameras (false where unseen); results independent of the
-// thread count and of the order of the tracks.
+// thread count and of the order of the tracks, with the maximum consensus and with the default
+// rule (at-point MSAC).
 TEST(Consensus, BatchResultsIndependentOfThreadsAndTrackOrder) {
     ft::SyntheticSettings s;
     s.numCameras = 8;
@@ -500,7 +504,10 @@ TEST(Consensus, BatchResultsIndependentOfThreadsAndTrackOrder) {
             uv.at<double>(p, 2 * v) = px[0], uv.at<double>(p, 2 * v + 1) = px[1];
         }
     }
-    const ft::TriangulationParams params = robust();
+    ft::TriangulationParams byDefault;
+    byDefault.maxAngularError = kTau;
+    for (const ft::TriangulationParams& params : {robust(), byDefault}) {
+    SCOPED_TRACE("inlierRule " + std::to_string(params.inlierRule));
     ft::setNumThreads(1);
     const auto one = ft::triangulatePoints(rig.cameras, uv, params);
     ft::setNumThreads(2);
@@ -523,6 +530,7 @@ TEST(Consensus, BatchResultsIndependentOfThreadsAndTrackOrder) {
         outliersFound += !a.inliers[(p + 3) % V];
     }
     EXPECT_GE(outliersFound, P - 2);
+    }
 }
 
 // Every setting of outlier handling out of range is a cv::Exception naming the field.
@@ -668,13 +676,10 @@ void expectSolveOnInliers(const cv::Mat& centers, const cv::Mat& bearings, const
 
 }  // namespace
 
-// The default rule is the maximum consensus: inlierRule's default is INLIERS_MAX_CONSENSUS, setting
-// it explicitly changes no bit, and the point is, bit for bit, the solve without outlier handling
-// on the consensus rows (what the default computed before the rule existed).
-TEST(Consensus, DefaultInlierRuleIsTheMaximumConsensusBitForBit) {
-    EXPECT_EQ(ft::TriangulationParams().inlierRule, ft::INLIERS_MAX_CONSENSUS);
-    ft::TriangulationParams explicitRule = robust();
-    explicitRule.inlierRule = ft::INLIERS_MAX_CONSENSUS;
+// The proof-first rule INLIERS_MAX_CONSENSUS (set explicitly; it was the default until the
+// at-point MSAC rule replaced it): the point is, bit for bit, the solve without outlier handling
+// on the consensus rows (what the maximum consensus computed before the other rules existed).
+TEST(Consensus, MaxConsensusRuleIsTheSolveOnTheConsensusRowsBitForBit) {
     int tracks = 0;
     for (int n : {4, 5, 8, 12})
         for (int k = 1; k <= n - 3 && k <= 4; ++k)
@@ -684,18 +689,62 @@ TEST(Consensus, DefaultInlierRuleIsTheMaximumConsensusBitForBit) {
                 const std::string what = "n = " + std::to_string(n) + ", k = " + std::to_string(k) + ", index " +
                                          std::to_string(index);
                 const ft::TriangulationResult a = ft::triangulateRays(t.centers, t.bearings, robust());
-                const ft::TriangulationResult b = ft::triangulateRays(t.centers, t.bearings, explicitRule);
-                EXPECT_EQ(a.inliers, b.inliers) << what;
-                EXPECT_EQ(a.consensusProven, b.consensusProven) << what;
-                for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(a.point[q], b.point[q])) << what;
-                ASSERT_EQ(a.angularErrors.size(), b.angularErrors.size()) << what;
-                for (size_t i = 0; i < a.angularErrors.size(); ++i)
-                    EXPECT_TRUE(sameBits(a.angularErrors[i], b.angularErrors[i])) << what;
                 if (a.status == ft::STATUS_NO_CONSENSUS) continue;
                 expectSolveOnInliers(t.centers, t.bearings, a, what);
                 ++tracks;
             }
     EXPECT_GE(tracks, 40);
+}
+
+// The default rule is INLIERS_AT_POINT_MSAC: inlierRule's default is it, and outlier handling
+// switched on alone (maxAngularError > 0, every other field default) gives, bit for bit, the
+// results of the rule set explicitly; on the protocol it differs from the maximum consensus on some tracks (so the default is not the old
+// rule), and on the wide fixed point below it drops the outlier the maximum consensus keeps.
+TEST(Consensus, DefaultInlierRuleIsAtPointMsacBitForBit) {
+    EXPECT_EQ(ft::TriangulationParams().inlierRule, ft::INLIERS_AT_POINT_MSAC);
+    ft::TriangulationParams byDefault;
+    byDefault.maxAngularError = kTau;
+    const ft::TriangulationParams explicitRule = atPoint(ft::INLIERS_AT_POINT_MSAC);
+    int tracks = 0, differFromMax = 0;
+    for (int n = 4; n <= 12; ++n)
+        for (int k = 1; k <= n - 3; ++k)
+            for (int index = 0; index < 4; ++index) {
+                Track t;
+                if (!makeTrack(n, k, index, &t)) continue;
+                const std::string what = "n = " + std::to_string(n) + ", k = " + std::to_string(k) + ", index " +
+                                         std::to_string(index);
+                const ft::TriangulationResult a = ft::triangulateRays(t.centers, t.bearings, byDefault);
+                const ft::TriangulationResult b = ft::triangulateRays(t.centers, t.bearings, explicitRule);
+                EXPECT_EQ(a.status, b.status) << what;
+                EXPECT_EQ(a.inliers, b.inliers) << what;
+                EXPECT_EQ(a.consensusProven, b.consensusProven) << what;
+                EXPECT_EQ(a.exact, b.exact) << what;
+                for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(a.point[q], b.point[q])) << what;
+                ASSERT_EQ(a.angularErrors.size(), b.angularErrors.size()) << what;
+                for (size_t i = 0; i < a.angularErrors.size(); ++i)
+                    EXPECT_TRUE(sameBits(a.angularErrors[i], b.angularErrors[i])) << what;
+                const ft::TriangulationResult m = ft::triangulateRays(t.centers, t.bearings, robust());
+                differFromMax += a.inliers != m.inliers;
+                ++tracks;
+            }
+    std::printf("[ consensus ] default rule: %d tracks, %d with an inlier set other than the maximum consensus\n",
+                tracks, differFromMax);
+    EXPECT_GE(tracks, 150);
+    EXPECT_GE(differFromMax, 1);
+
+    // The wide fixed point of AtPointMsacLeavesAWideFixedPointForTheInliers.
+    const cv::Vec3d X(0.0, 0.0, 10.0);
+    const cv::Mat centers = (cv::Mat_<double>(4, 3) << -2, 0, 0, 0, 1, 0, 2, 0, 0, 0, -1, 0);
+    cv::Mat bearings(4, 3, CV_64F);
+    for (int i = 0; i < 4; ++i) {
+        const cv::Vec3d w = (i == 3 ? X + cv::Vec3d(0.46, 0.0, 0.0) : X) - cv::Vec3d(centers.ptr<double>(i));
+        for (int q = 0; q < 3; ++q) bearings.at<double>(i, q) = w[q];
+    }
+    const ft::TriangulationResult r = ft::triangulateRays(centers, bearings, byDefault);
+    EXPECT_EQ(r.inliers, (std::vector<bool>{true, true, true, false}));
+    EXPECT_FALSE(r.consensusProven);
+    EXPECT_LT(cv::norm(r.point - X), 1e-6);
+    EXPECT_EQ(ft::triangulateRays(centers, bearings, robust()).inliers, std::vector<bool>(4, true));
 }
 
 // INLIERS_AT_POINT and INLIERS_AT_POINT_MSAC on the outlier protocol (n = 4..12,

@@ -6,10 +6,10 @@
     fisheyetri triangulate --cameras rig.yaml --observations obs.csv --out points.ply
         [--format ply|csv|colmap] [--csv per_point.csv] [--method auto|sdp|local|algebraic]
         [--threads N] [--camera-format auto|omnidir|kalibr|basalt|colmap|camodocal] [--progress|--no-progress] [--quiet]
-        [--max-angular-error DEG] [--inlier-rule max-consensus|at-point|at-point-msac] [--min-triangulation-angle DEG]
+        [--max-angular-error DEG] [--inlier-rule at-point-msac|at-point|max-consensus] [--min-triangulation-angle DEG]
     fisheyetri cameras rig.yaml [--camera-format ...]
     fisheyetri retriangulate --colmap-model DIR --out DIR2 [--max-angular-error DEG] (default 2)
-        [--inlier-rule max-consensus|at-point|at-point-msac]
+        [--inlier-rule at-point-msac|at-point|max-consensus]
         [--min-triangulation-angle DEG] [--method ...] [--threads N] [--progress|--no-progress] [--quiet]
 
 ``--cameras``: a cv::omnidir FileStorage calibration (.xml/.yml/.yaml/.json with camera_matrix,
@@ -447,12 +447,13 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--threads", type=int, default=_default_threads(), metavar="N",
                    help="worker threads (default: the available cores)")
     t.add_argument("--max-angular-error", type=float, default=0.0, metavar="DEG",
-                   help="outlier views: keep the largest set of views that a point sees within DEG degrees "
-                        "(maximum consensus); 0 = off (default)")
-    t.add_argument("--inlier-rule", choices=list(INLIER_RULES), default="max-consensus",
-                   help="with --max-angular-error: max-consensus (default: the largest set of views a point sees "
-                        "within DEG), at-point (the views within DEG of the returned point, as COLMAP tests them) or "
-                        "at-point-msac (at-point restarted without each inlier, the fixed point of lowest MSAC score)")
+                   help="outlier views: the inlier threshold in degrees (which views: --inlier-rule); "
+                        "0 = off (default)")
+    t.add_argument("--inlier-rule", choices=list(INLIER_RULES), default="at-point-msac",
+                   help="with --max-angular-error: at-point-msac (default: at-point restarted without each inlier, "
+                        "the fixed point of lowest MSAC score), at-point (the views within DEG of the returned point, "
+                        "as COLMAP tests them) or max-consensus (the proof-first rule: the largest set of views a "
+                        "point sees within DEG, proven maximal)")
     t.add_argument("--min-triangulation-angle", type=float, default=0.0, metavar="DEG",
                    help="flag points whose inlier rays meet at less than DEG degrees as LOW_PARALLAX (default 0)")
     g = t.add_mutually_exclusive_group()
@@ -473,12 +474,13 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--colmap-model", required=True, metavar="DIR", help="COLMAP model folder (.txt or .bin files)")
     r.add_argument("--out", required=True, metavar="DIR2", help="output model folder (created; files replaced)")
     r.add_argument("--max-angular-error", type=float, default=2.0, metavar="DEG",
-                   help="inlier threshold: keep the largest set of observations within DEG degrees (maximum "
-                        "consensus; default 2, COLMAP's); 0 = keep every observation")
-    r.add_argument("--inlier-rule", choices=list(INLIER_RULES), default="max-consensus",
-                   help="max-consensus (default: the largest set of observations a point sees within DEG) or "
-                        "at-point (the observations within DEG of the returned point, as COLMAP tests them) or at-point-msac "
-                        "(at-point restarted without each inlier, the fixed point of lowest MSAC score)")
+                   help="inlier threshold in degrees (which observations: --inlier-rule; default 2, COLMAP's); "
+                        "0 = keep every observation")
+    r.add_argument("--inlier-rule", choices=list(INLIER_RULES), default="at-point-msac",
+                   help="at-point-msac (default: at-point restarted without each inlier, the fixed point of lowest "
+                        "MSAC score), at-point (the observations within DEG of the returned point, as COLMAP tests "
+                        "them) or max-consensus (the proof-first rule: the largest set of observations a point sees "
+                        "within DEG, proven maximal)")
     r.add_argument("--min-triangulation-angle", type=float, default=0.0, metavar="DEG",
                    help="drop points whose inlier rays meet at less than DEG degrees (LOW_PARALLAX; default 0)")
     r.add_argument("--method", choices=METHODS, default="auto",

@@ -95,12 +95,13 @@ def retriangulate_model(
     max_angular_error_deg: float = 2.0,
     min_triangulation_angle_deg: float = 0.0,
     progress: Optional[Callable[[int, int], None]] = None,
-    inlier_rule: int = ft.INLIERS_MAX_CONSENSUS,
+    inlier_rule: int = ft.INLIERS_AT_POINT_MSAC,
 ) -> RetriangulationResult:
     """Re-triangulates every track of the model (threads: ft.getNumThreads()); see the module doc.
-    `inlier_rule`: TriangulationParams.inlierRule (ft.INLIERS_MAX_CONSENSUS, the default, or
-    ft.INLIERS_AT_POINT: the observations within the threshold of the returned point, or
-    ft.INLIERS_AT_POINT_MSAC: that rule's fixed point of lowest MSAC score)."""
+    `inlier_rule`: TriangulationParams.inlierRule (ft.INLIERS_AT_POINT_MSAC, the default: the
+    at-point rule's fixed point of lowest MSAC score; ft.INLIERS_AT_POINT: the observations within
+    the threshold of the returned point; or ft.INLIERS_MAX_CONSENSUS, the proof-first rule: the
+    largest set of observations a point sees within the threshold)."""
     cameras = cameras_for_images(model)
     P, M = model.num_points, len(model.track_image)
     point_of = model.track_point_index()

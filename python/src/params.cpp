@@ -66,7 +66,7 @@ const std::vector<Field<P>>& paramFields() {
         {"sdpTolerance", &P::sdpTolerance,
          "METHOD_SDP: the solver's relative gap / infeasibility tolerance, in [1e-12, 1e-3]"},
         {"maxAngularError", &P::maxAngularError,
-         "outlier views: the angular threshold (radians) of the maximum-consensus inlier set, in [0, pi/2); "
+         "outlier views: the angular threshold (radians) of the inlier set (inlierRule), in [0, pi/2); "
          "0 = outlier handling off"},
         {"minTriangulationAngle", &P::minTriangulationAngle,
          "an OK point whose largest angle between two inlier rays is below this (radians) is STATUS_LOW_PARALLAX, "
@@ -74,10 +74,11 @@ const std::vector<Field<P>>& paramFields() {
         {"consensusMaxProofViews", &P::consensusMaxProofViews,
          "outlier views: prove the inlier set maximal for tracks of up to this many views, in [0, 64] (default 16)"},
         {"inlierRule", &P::inlierRule,
-         "outlier views: INLIERS_MAX_CONSENSUS (the largest set of views some point sees within maxAngularError), "
-         "INLIERS_AT_POINT (the views within maxAngularError of the returned point, iterated from the maximum "
-         "consensus; consensusProven only when no view of it was dropped) or INLIERS_AT_POINT_MSAC (INLIERS_AT_POINT "
-         "restarted without each of its views, the fixed point of lowest sum_i min(theta_i^2, tau^2))"},
+         "outlier views: INLIERS_AT_POINT_MSAC (the default: INLIERS_AT_POINT restarted without each of its views, "
+         "the fixed point of lowest sum_i min(theta_i^2, tau^2)), INLIERS_AT_POINT (the views within "
+         "maxAngularError of the returned point, iterated from the maximum consensus; consensusProven only when no "
+         "view of it was dropped) or INLIERS_MAX_CONSENSUS (the proof-first rule: the largest set of views some "
+         "point sees within maxAngularError, proven maximal)"},
     };
     return table;
 }

@@ -101,11 +101,13 @@ const std::vector<Field<R>>& resultFields() {
         {"viewStatus", &R::viewStatus, "the LIFT_* status of each view's pixel (LIFT_OK for rays)"},
         {"solver", &R::solver, "the SDP solver's report (METHOD_SDP, or METHOD_AUTO's SDP step)"},
         {"inliers", &R::inliers,
-         "the views the point is estimated from: with maxAngularError > 0 the maximum consensus (inlierRule "
-         "INLIERS_MAX_CONSENSUS) or the views within maxAngularError at the point (INLIERS_AT_POINT), else every view"},
+         "the views the point is estimated from: with maxAngularError > 0 the views within maxAngularError at the "
+         "point (inlierRule INLIERS_AT_POINT_MSAC, the default, or INLIERS_AT_POINT) or the maximum consensus "
+         "(INLIERS_MAX_CONSENSUS), else every view"},
         {"consensusProven", &R::consensusProven,
          "maxAngularError > 0: the inlier set is proven a maximum consensus (every larger set infeasible; "
-         "INLIERS_AT_POINT: false when the rule dropped a view of the maximum consensus)"},
+         "INLIERS_AT_POINT_MSAC, the default, and INLIERS_AT_POINT: false when the rule dropped a view of the "
+         "maximum consensus)"},
     };
     return table;
 }

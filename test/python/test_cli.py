@@ -531,6 +531,15 @@ def test_inlier_rule_flag_reaches_the_solver(tmp_path, capsys):
         rows = list(csv.DictReader(open(out)))
         got = np.array([[float(r["x"]), float(r["y"]), float(r["z"])] for r in rows])
         np.testing.assert_allclose(got, api[rule].points, rtol=0, atol=1e-9)
+    # Without --inlier-rule: at-point-msac, the default (which differs from max-consensus here).
+    assert np.any(api["max-consensus"].inliers != api["at-point-msac"].inliers)
+    out = tmp_path / "default.csv"
+    rc, _, err = run(["triangulate", "--cameras", rig, "--observations", obs, "--out", out, "--no-progress",
+                      "--quiet", "--max-angular-error", "2"], capsys)
+    assert rc == 0, err
+    rows = list(csv.DictReader(open(out)))
+    got = np.array([[float(r["x"]), float(r["y"]), float(r["z"])] for r in rows])
+    np.testing.assert_allclose(got, api["at-point-msac"].points, rtol=0, atol=1e-9)
     with pytest.raises(SystemExit) as e:
         cli.main(["triangulate", "--cameras", str(rig), "--observations", str(obs), "--out", str(tmp_path / "x.csv"),
                   "--inlier-rule", "largest"])

@@ -76,12 +76,15 @@ def test_no_consensus_and_low_parallax_statuses():
 
 def test_inlier_rule_field_keyword_constants_and_range():
     assert (ft.INLIERS_MAX_CONSENSUS, ft.INLIERS_AT_POINT, ft.INLIERS_AT_POINT_MSAC) == (0, 1, 2)
-    assert ft.TriangulationParams().inlierRule == ft.INLIERS_MAX_CONSENSUS
+    assert ft.TriangulationParams().inlierRule == ft.INLIERS_AT_POINT_MSAC  # the default
+    assert ft.TriangulationParams(maxAngularError=TAU).inlierRule == ft.INLIERS_AT_POINT_MSAC
     p = ft.TriangulationParams(maxAngularError=TAU, inlierRule=ft.INLIERS_AT_POINT)
     assert p.inlierRule == ft.INLIERS_AT_POINT and "inlierRule=1" in repr(p)
     assert pickle.loads(pickle.dumps(p)) == p and p != ft.TriangulationParams(maxAngularError=TAU)
-    p.inlierRule = ft.INLIERS_MAX_CONSENSUS
+    p.inlierRule = ft.INLIERS_AT_POINT_MSAC
     assert p == ft.TriangulationParams(maxAngularError=TAU)
+    p.inlierRule = ft.INLIERS_MAX_CONSENSUS
+    assert p != ft.TriangulationParams(maxAngularError=TAU) and "inlierRule=0" in repr(p)
     for bad in (-1, 3):
         with pytest.raises(ft.error, match=f"inlierRule {bad} is not available"):
             ft.TriangulationParams(inlierRule=bad).check()
@@ -108,10 +111,7 @@ def protocol_tracks(n=8, k=3, P=60, seed=5):
 
 def test_at_point_inliers_are_exactly_the_views_within_tau_at_the_point():
     cams, X, tracks, bad = protocol_tracks()
-    default = ft.triangulatePoints(cams, tracks, maxAngularError=TAU)
-    explicit = ft.triangulatePoints(cams, tracks, maxAngularError=TAU, inlierRule=ft.INLIERS_MAX_CONSENSUS)
-    np.testing.assert_array_equal(default.points, explicit.points)  # the default rule, bit for bit
-    np.testing.assert_array_equal(default.inliers, explicit.inliers)
+    default = ft.triangulatePoints(cams, tracks, maxAngularError=TAU, inlierRule=ft.INLIERS_MAX_CONSENSUS)
     at = ft.triangulatePoints(cams, tracks, maxAngularError=TAU, inlierRule=ft.INLIERS_AT_POINT)
     has_point = np.all(np.isfinite(at.points), axis=1)
     assert has_point.mean() > 0.95
@@ -134,6 +134,40 @@ def test_at_point_inliers_are_exactly_the_views_within_tau_at_the_point():
     assert np.all(ms.inliers == truth, axis=1).sum() >= np.all(at.inliers == truth, axis=1).sum()
 
 
+def test_default_rule_is_at_point_msac_bit_for_bit_in_every_entry_point():
+    """maxAngularError alone gives, bit for bit, the at-point MSAC rule set explicitly, through
+    triangulatePoints, triangulate, triangulateObservations, a TriangulationParams and
+    fisheyetri.dask alike; and on the protocol tracks it is not the maximum consensus."""
+    cams, X, tracks, bad = protocol_tracks()
+    ms = ft.triangulatePoints(cams, tracks, maxAngularError=TAU, inlierRule=ft.INLIERS_AT_POINT_MSAC)
+    mx = ft.triangulatePoints(cams, tracks, maxAngularError=TAU, inlierRule=ft.INLIERS_MAX_CONSENSUS)
+    for default in (ft.triangulatePoints(cams, tracks, maxAngularError=TAU),
+                    ft.triangulatePoints(cams, tracks, params=ft.TriangulationParams(maxAngularError=TAU))):
+        np.testing.assert_array_equal(default.points, ms.points)
+        np.testing.assert_array_equal(default.inliers, ms.inliers)
+        np.testing.assert_array_equal(default.consensusProven, ms.consensusProven)
+    assert np.any(np.any(ms.inliers != mx.inliers, axis=1))  # the default is not the maximum consensus
+    truth = ~bad
+    assert np.all(ms.inliers == truth, axis=1).sum() >= np.all(mx.inliers == truth, axis=1).sum()
+    p = int(np.flatnonzero(np.any(ms.inliers != mx.inliers, axis=1))[0])
+    one = ft.triangulate(cams, tracks[p], maxAngularError=TAU)
+    np.testing.assert_array_equal(one.inliers, ms.inliers[p])
+    np.testing.assert_array_equal(one.point, ms.points[p])
+    P, n = tracks.shape[:2]
+    obs = ft.triangulateObservations(cams, np.repeat(np.arange(P), n), np.tile(np.arange(n, dtype=np.int32), P),
+                                     tracks.reshape(-1, 2), maxAngularError=TAU)
+    np.testing.assert_array_equal(np.asarray(obs.points), ms.points)
+    np.testing.assert_array_equal(np.asarray(obs.numInliers), ms.inliers.sum(axis=1))
+    ftd = pytest.importorskip("fisheyetri.dask")
+    pd = pytest.importorskip("pandas")
+    frame = pd.DataFrame({"point_id": np.repeat(np.arange(P), n), "camera_id": np.tile(np.arange(n), P),
+                          "u": tracks[..., 0].ravel(), "v": tracks[..., 1].ravel()})
+    out = ftd.triangulate_observations(cams, frame, maxAngularError=TAU).compute(scheduler="synchronous")
+    out = out.sort_values("point_id")
+    np.testing.assert_array_equal(out[["x", "y", "z"]].to_numpy(), ms.points)
+    np.testing.assert_array_equal(out["num_inliers"].to_numpy(), ms.inliers.sum(axis=1))
+
+
 def test_at_point_msac_leaves_a_wide_fixed_point_for_the_inliers():
     X = np.array([0.0, 0.0, 10.0])
     centers = np.array([[-2, 0, 0], [0, 1, 0], [2, 0, 0], [0, -1, 0]], float)
@@ -151,7 +185,7 @@ def test_at_point_drops_an_outlier_whose_cone_meets_the_inliers_but_misses_their
     centers = np.array([[-2, 0, 0], [-1, 0.5, 0], [1, -0.5, 0], [2, 0, 0], [3, 0, 0]], float)
     aims = np.tile(X, (5, 1))
     aims[4, 1] += 0.5  # 2.7 degrees off at X, yet X + (0, 0.3, 0) has all five within 2 degrees
-    m = ft.triangulateRays(centers, aims - centers, maxAngularError=TAU)
+    m = ft.triangulateRays(centers, aims - centers, maxAngularError=TAU, inlierRule=ft.INLIERS_MAX_CONSENSUS)
     assert list(m.inliers) == [True] * 5 and m.consensusProven and m.angularErrors[4] > TAU
     r = ft.triangulateRays(centers, aims - centers, maxAngularError=TAU, inlierRule=ft.INLIERS_AT_POINT)
     assert list(r.inliers) == [True, True, True, True, False]

@@ -25,7 +25,7 @@ DEFAULTS = {
     "maxAngularError": 0.0,
     "minTriangulationAngle": 0.0,
     "consensusMaxProofViews": 16,
-    "inlierRule": ft.INLIERS_MAX_CONSENSUS,
+    "inlierRule": ft.INLIERS_AT_POINT_MSAC,
 }
 # A valid value other than the default for every field.
 OTHER = {

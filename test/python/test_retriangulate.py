@@ -483,14 +483,19 @@ def test_inlier_rule_flag_reaches_the_solve_and_at_point_never_keeps_more_inlier
                         "--inlier-rule", "at-point", "--threads", "2", "-q"], capsys)
     assert code == 0, err
     assert seen == [ft.INLIERS_AT_POINT]
-    code, _, err = run(["retriangulate", "--colmap-model", str(text_model[0]), "--out", str(tmp_path / "mc"), "-q"],
-                       capsys)
+    code, _, err = run(["retriangulate", "--colmap-model", str(text_model[0]), "--out", str(tmp_path / "mc"),
+                        "--inlier-rule", "max-consensus", "-q"], capsys)
     assert code == 0, err
     assert seen == [ft.INLIERS_AT_POINT, ft.INLIERS_MAX_CONSENSUS]
+    code, _, err = run(["retriangulate", "--colmap-model", str(text_model[0]), "--out", str(tmp_path / "df"), "-q"],
+                       capsys)
+    assert code == 0, err
+    assert seen == [ft.INLIERS_AT_POINT, ft.INLIERS_MAX_CONSENSUS, ft.INLIERS_AT_POINT_MSAC]  # the default
     monkeypatch.undo()
+    assert (tmp_path / "df" / "certificates.csv").read_text() == (text_run / "certificates.csv").read_text()
     certs_at = read_certificates(out / "certificates.csv")
-    certs_default = read_certificates(text_run / "certificates.csv")
+    certs_mc = read_certificates(tmp_path / "mc" / "certificates.csv")
     n_at = np.array([int(r["num_inliers"]) for r in certs_at])
-    n_default = np.array([int(r["num_inliers"]) for r in certs_default])
+    n_mc = np.array([int(r["num_inliers"]) for r in certs_mc])
     kept = np.array([r["status"] in ("OK", "NOT_CERTIFIED") for r in certs_at])
-    assert np.all(n_at[kept] <= n_default[kept])
+    assert np.all(n_at[kept] <= n_mc[kept])

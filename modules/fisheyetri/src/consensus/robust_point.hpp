@@ -16,8 +16,8 @@ namespace detail {
  * params.maxAngularError > 0): writes inliers (n) and consensusProven; the point, cost,
  * residual, bound and exactness are those of the inlier views, angularErrors (n) are every
  * view's at the point. STATUS_NO_CONSENSUS (no point) when fewer than two views agree. With
- * params.inlierRule = INLIERS_AT_POINT the set is then iterated to the views within tau at the
- * point (see InlierRule); consensusProven stays true only for S itself or a set of |S| views
+ * params.inlierRule = INLIERS_AT_POINT or INLIERS_AT_POINT_MSAC (the default) the set is then
+ * iterated to the views within tau at the point (see InlierRule); consensusProven stays true only for S itself or a set of |S| views
  * whose point has each of them within tau. Settings already checked; throws like solveAllViews(). */
 void solveRobustPoint(const Rays& worldRays, const TriangulationParams& params, const SolverOptions& options,
                       const char* where, TriangulationResult* out);

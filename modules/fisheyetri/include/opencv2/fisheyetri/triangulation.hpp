@@ -52,11 +52,16 @@ enum TriangulationStatus {
 };
 
 /** @brief Which views count as inliers with outlier handling on
- * (TriangulationParams::maxAngularError = tau > 0). */
+ * (TriangulationParams::maxAngularError = tau > 0). The default is INLIERS_AT_POINT_MSAC (the
+ * better point: fewer outliers pulling it, on held-out tracks also more true inlier sets than
+ * COLMAP's LO-RANSAC); INLIERS_MAX_CONSENSUS is the proof-first rule (the largest feasible set,
+ * proven maximal). doc/inlier_rules.md compares them. */
 enum InlierRule {
-    /** The maximum consensus S: the largest set of views for which some point has every angular
-     * error theta_i <= tau (the definition of outlier handling). An outlier whose cone still
-     * meets the inliers' cones within tau belongs to S, and the optimum on S is pulled by it. */
+    /** The proof-first rule: the maximum consensus S, the largest set of views for which some
+     * point has every angular error theta_i <= tau, with its maximality proven (consensusProven)
+     * up to TriangulationParams::consensusMaxProofViews views. An outlier whose cone still meets
+     * the inliers' cones within tau belongs to S, and the optimum on S is pulled by it. Every
+     * other rule starts from S. */
     INLIERS_MAX_CONSENSUS = 0,
     /** The views within tau at the returned point, as COLMAP tests them: start from the maximum
      * consensus S and its certified point x; the set becomes {i : theta_i(x) <= tau} over every
@@ -80,7 +85,8 @@ enum InlierRule {
      * sum_i min(theta_i^2, tau^2) over every lifted view at its point (ties: the earlier, R
      * first). It leaves a "wide" fixed point, where an outlier pulls the optimum until every
      * view is within tau, for the fixed point of the true inliers, whose score is lower. Costs
-     * up to |R| more iterations per point. consensusProven as for INLIERS_AT_POINT. */
+     * up to |R| more iterations per point. consensusProven as for INLIERS_AT_POINT. The default
+     * of TriangulationParams::inlierRule. */
     INLIERS_AT_POINT_MSAC = 2
 };
 
@@ -131,11 +137,13 @@ struct CV_EXPORTS TriangulationParams {
      * residuals), only a weaker one. Default 1e-8. */
     double sdpTolerance = 1e-8;
     /** Outlier views: the angular threshold tau (radians). 0 (the default) turns outlier handling
-     * off. When positive, the inlier set S is a maximum consensus, the largest set of views for
-     * which some point has every angular error theta_i <= tau, i in S (ties: the lower residual
-     * among the sets found); the point is the method's optimum of the criterion on S (`exact`,
-     * `cost`, `residual` and the bound refer to S); TriangulationResult::inliers marks S and
-     * consensusProven says whether its maximality is proven. A view whose pixel does not lift
+     * off. When positive, the search starts from a maximum consensus S, the largest set of views
+     * for which some point has every angular error theta_i <= tau, i in S (ties: the lower
+     * residual among the sets found), and inlierRule decides the inlier set from it (by default
+     * INLIERS_AT_POINT_MSAC; INLIERS_MAX_CONSENSUS returns S itself); the point is the method's
+     * optimum of the criterion on the inlier set (`exact`, `cost`, `residual` and the bound refer
+     * to it); TriangulationResult::inliers marks the set and consensusProven says whether it is
+     * proven a maximum consensus. A view whose pixel does not lift
      * (outside the lens model's valid region or image, NaN) is an outlier: the point comes from
      * the others (its viewStatus says why, its angular error is NaN); with outlier handling off
      * such a view makes the point STATUS_OUTSIDE_VALID_REGION. In [0, pi/2). Default 0. */
@@ -151,14 +159,16 @@ struct CV_EXPORTS TriangulationParams {
      * about 1 / 10 ms at n = 16 with 8-12 outlier views, 3.6 ms mean at n = 20
      * (bench/bench_consensus_proof). */
     int consensusMaxProofViews = 16;
-    /** Outlier handling: which views are the inliers, an InlierRule. INLIERS_MAX_CONSENSUS (the
-     * default; the definition above), INLIERS_AT_POINT (the views within maxAngularError of
-     * the returned point, iterated from the maximum consensus: fewer outliers pulling the point,
-     * at the price of a set that is no longer always a maximum consensus) or
-     * INLIERS_AT_POINT_MSAC (the fixed point of lowest truncated quadratic score among
-     * INLIERS_AT_POINT's result and the restarts from it minus each view). No effect with
-     * maxAngularError = 0. Default INLIERS_MAX_CONSENSUS. */
-    int inlierRule = INLIERS_MAX_CONSENSUS;
+    /** Outlier handling: which views are the inliers, an InlierRule. INLIERS_AT_POINT_MSAC (the
+     * default: the fixed point of lowest truncated quadratic score among INLIERS_AT_POINT's
+     * result and the restarts from it minus each view), INLIERS_AT_POINT (the views within
+     * maxAngularError of the returned point, iterated from the maximum consensus: fewer outliers
+     * pulling the point, at the price of a set that is no longer always a maximum consensus) or
+     * INLIERS_MAX_CONSENSUS (the proof-first rule: the maximum consensus S itself, proven
+     * maximal; an outlier whose cone meets the inliers' within tau is kept and pulls the point).
+     * No effect with maxAngularError = 0. Default INLIERS_AT_POINT_MSAC (it used to be
+     * INLIERS_MAX_CONSENSUS: set that to keep the former results). */
+    int inlierRule = INLIERS_AT_POINT_MSAC;
 
     /** @brief Checks every field; throws cv::Exception (StsBadArg) naming the first invalid one
      * and its valid range, prefixed by `where` (the calling function's name). Every public entry
@@ -204,15 +214,16 @@ struct CV_EXPORTS TriangulationResult {
     std::vector<int> viewStatus;             //!< (n) LiftStatus of each view's pixel
     SolverInfo solver;                       //!< the SDP solver's report (METHOD_SDP)
     /** (n) the views the point is estimated from: with outlier handling on
-     * (TriangulationParams::maxAngularError > 0) the consensus set, or with
-     * TriangulationParams::inlierRule = INLIERS_AT_POINT the views within maxAngularError at the
-     * point; every view otherwise; false for unseen views. */
+     * (TriangulationParams::maxAngularError > 0) the set TriangulationParams::inlierRule chose
+     * (by default and with INLIERS_AT_POINT the views within maxAngularError at the point, with
+     * INLIERS_MAX_CONSENSUS the maximum consensus); every view otherwise; false for unseen views. */
     std::vector<bool> inliers;
     /** Outlier handling: the inlier set is proven a maximum consensus (every larger set of views
      * is certified to have no point within maxAngularError of all its rays). False otherwise.
-     * With INLIERS_AT_POINT: true when the proof held for the maximum consensus S and the
-     * returned set is S itself, or has |S| views and is feasible (the returned point has every
-     * one of them within maxAngularError); false when the rule dropped views of S. */
+     * With INLIERS_AT_POINT and INLIERS_AT_POINT_MSAC (the default): true when the proof held
+     * for the maximum consensus S and the returned set is S itself, or has |S| views and is
+     * feasible (the returned point has every one of them within maxAngularError); false when the
+     * rule dropped views of S. */
     bool consensusProven = false;
 };
 
