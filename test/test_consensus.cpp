@@ -842,6 +842,66 @@ TEST(Consensus, AtPointMsacLeavesAWideFixedPointForTheInliers) {
     expectSolveOnInliers(centers, bearings, r, "wide fixed point");
 }
 
+// Two tracks of bench_consensus.py (seed 14, n = 5, k = 2 gross outliers, tracks 100 and 391; the
+// world rays as lifted there, to 17 digits). The maximum consensus S has four views (the true three
+// and an outlier); the at-point iteration from S drops an inlier and keeps the outlier (track 100:
+// R = {0, 2, 4}, its inliers' part of the score below tau^2; track 391: R = {1, 4}, two views). The
+// restarts used to be skipped there ("no fixed point with fewer views scores lower"), yet the true
+// set has more views than R and scores lower: the MSAC rule (the default) now restarts whenever
+// the iteration dropped views of S, also from S minus each view, and returns the true set, whose
+// point is within 0.4 of the truth where R's is 7.3-7.8 off (pycolmap: 0.37 and 0.32).
+TEST(Consensus, AtPointMsacRestartsWhenTheIterationDroppedViewsOfTheMaximumConsensus) {
+    const cv::Mat centers = (cv::Mat_<double>(5, 3) << 36.231819644003046, 26.335067451198682, 48.831648589466326,
+                             8.091084330880715, -66.93622476225141, 72.98093821580385,
+                             -83.61839545961917, -20.38926465777059, 7.8993598404737275,
+                             -21.66534098887481, -22.15638251563386, 11.257348351132828,
+                             72.81184108299894, -41.16451504461749, -20.943324563160555);
+    struct Case {
+        cv::Mat bearings;
+        cv::Vec3d truth;
+        std::vector<bool> trueSet, atPointSet;
+    };
+    const Case cases[] = {
+        {(cv::Mat_<double>(5, 3) << -0.6815548052814202, -0.6314212264056628, -0.3698517030407924,
+          -0.686384965765295, -0.023189328830403175, -0.7268685808313429,
+          0.16921129532794216, -0.9458948959700634, -0.27685805625125504,
+          -0.8278414944514622, -0.5219178534260199, -0.20562153179943382,
+          -0.9760049062811567, -0.19653397405990983, 0.0937487064194994),
+         cv::Vec3d(-67.40635196430442, -69.5458472551248, -7.037178559282697),
+         {true, true, false, false, true}, {true, false, true, false, true}},
+        {(cv::Mat_<double>(5, 3) << 0.4738009023419767, -0.2620872844670397, -0.8407276373836071,
+          0.3904390371551407, 0.4635865880571418, -0.7953897369459231,
+          0.9744258817716958, 0.06573974703842575, -0.2148778410929732,
+          0.9058149641616027, 0.12532636182309542, -0.40471292755865995,
+          -0.4200027227924795, 0.8765798347516096, -0.23495852007055312),
+         cv::Vec3d(55.272216841603836, -11.542837882443946, -22.831249628149706),
+         {false, true, true, true, false}, {false, true, false, false, true}},
+    };
+    ft::TriangulationParams byDefault;
+    byDefault.maxAngularError = kTau;
+    for (const Case& k : cases) {
+        const std::string what = "track with true set " + ::testing::PrintToString(k.trueSet);
+        const ft::TriangulationResult m = ft::triangulateRays(centers, k.bearings, robust());
+        EXPECT_EQ(std::count(m.inliers.begin(), m.inliers.end(), true), 4) << what;
+        const ft::TriangulationResult a = ft::triangulateRays(centers, k.bearings, atPoint());
+        EXPECT_EQ(a.inliers, k.atPointSet) << what;
+        EXPECT_GT(cv::norm(a.point - k.truth), 5.0) << what;
+        const ft::TriangulationResult r = ft::triangulateRays(centers, k.bearings, byDefault);
+        EXPECT_EQ(r.status, ft::STATUS_OK) << what;
+        EXPECT_EQ(r.inliers, k.trueSet) << what;
+        EXPECT_TRUE(r.exact) << what;
+        EXPECT_FALSE(r.consensusProven) << what;  // three views, S has four
+        EXPECT_LT(cv::norm(r.point - k.truth), 0.5) << what;
+        for (int i = 0; i < 5; ++i) EXPECT_EQ(r.inliers[i], r.angularErrors[i] <= kTau) << what << ", view " << i;
+        double scoreR = 0.0, score = 0.0;
+        for (int i = 0; i < 5; ++i)
+            scoreR += std::min(a.angularErrors[i] * a.angularErrors[i], kTau * kTau),
+                score += std::min(r.angularErrors[i] * r.angularErrors[i], kTau * kTau);
+        EXPECT_LT(score, scoreR) << what;
+        expectSolveOnInliers(centers, k.bearings, r, what);
+    }
+}
+
 // The same wide fixed point with METHOD_SDP: the MSAC restarts explore with METHOD_AUTO's fast
 // path (up to |R| SDP restarts per point were the slowest setting of bench_pathological), but the
 // winner is re-solved with METHOD_SDP, so the result is, bit for bit, METHOD_SDP's solve on the

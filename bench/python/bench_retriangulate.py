@@ -15,7 +15,10 @@ into COLMAP binary files by pycolmap; both tools then see the same binary model.
 
 Printed: points recovered (of the points in the model), mean and median 3-D error to the truth,
 the share of outlier observations rejected and of the observations beyond 90 degrees kept, and
-times. ``--json FILE`` writes the figures too.
+times. ``--json FILE`` writes the figures too. ``--inlier-rule A [B ...]``: the rule of the run
+(A, default at-point-msac, the library's default); each further rule is re-run on the same model
+(retriangulate_model only) and printed beside it, e.g. ``--inlier-rule at-point-msac max-consensus``
+for the new default against the former one in one run.
 
     nice build/venv/bin/python bench/python/bench_retriangulate.py --points 100000 --threads 2
 """
@@ -58,6 +61,7 @@ def main() -> int:
     ap.add_argument("--pycolmap-tracks", type=int, default=0,
                     help="run pycolmap on the first N tracks only (0: all); its figures are then per that subset")
     ap.add_argument("--json", default=None)
+    ap.add_argument("--inlier-rule", nargs="+", choices=list(cli.INLIER_RULES), default=["at-point-msac"])
     args = ap.parse_args()
     import pycolmap
 
@@ -90,7 +94,7 @@ def main() -> int:
     previous = ft.getNumThreads()
     ft.setNumThreads(args.threads)
     t0, c0 = time.perf_counter(), time.process_time()
-    res = rt.retriangulate_model(model, int(ft.METHOD_AUTO), 2.0)
+    res = rt.retriangulate_model(model, int(ft.METHOD_AUTO), 2.0, inlier_rule=cli.INLIER_RULES[args.inlier_rule[0]])
     t_tri, c_tri = time.perf_counter() - t0, time.process_time() - c0
     ft.setNumThreads(previous)
     os.makedirs(out)
@@ -101,7 +105,8 @@ def main() -> int:
     t_write, c_write = time.perf_counter() - t0, time.process_time() - c0
     out2 = os.path.join(work, "out_cli")
     t0 = time.perf_counter()
-    code = cli.main(["retriangulate", "--colmap-model", binary, "--out", out2, "--threads", str(args.threads), "-q"])
+    code = cli.main(["retriangulate", "--colmap-model", binary, "--out", out2, "--threads", str(args.threads),
+                     "--inlier-rule", args.inlier_rule[0], "-q"])
     t_cli = time.perf_counter() - t0
     assert code == 0
     rows = np.array([row_of_id[int(i)] for i in model.point_ids.tolist()])
@@ -208,6 +213,7 @@ def main() -> int:
         s = fig["fisheyetri_on_pycolmap_subset"]
         print(f"fisheyetri on pycolmap's {pc['tracks']} tracks: {s['recovered']} recovered, mean 3-D error {s['mean_3d_error']:.3g}")
     print(f"stored model's mean 3-D error {fig['stored_mean_3d_error']:.3g}; peak RSS {fig['peak_rss_mb']:.0f} MB")
+    compare_inlier_rules(args, model, scene, rows, elem_outlier, elem_beyond, fig)
     if args.json:
         with open(args.json, "w") as fj:
             json.dump(fig, fj, indent=2)
@@ -215,6 +221,37 @@ def main() -> int:
 
     shutil.rmtree(work, ignore_errors=True)
     return 0
+
+
+def compare_inlier_rules(args, model, scene, rows, elem_outlier, elem_beyond, fig) -> None:
+    """retriangulate_model with each further --inlier-rule on the same model, beside the run's rule."""
+    f = fig["fisheyetri"]
+    fig["inlier_rules"] = {args.inlier_rule[0]: {k: f[k] for k in ("recovered", "mean_3d_error", "median_3d_error",
+                           "outliers_rejected", "beyond90_kept", "exact_rate", "seconds_triangulate",
+                           "cpu_seconds_triangulate")}}
+    previous = ft.getNumThreads()
+    ft.setNumThreads(args.threads)
+    for rule in args.inlier_rule[1:]:
+        t0, c0 = time.perf_counter(), time.process_time()
+        res = rt.retriangulate_model(model, int(ft.METHOD_AUTO), 2.0, inlier_rule=cli.INLIER_RULES[rule])
+        t_tri, c_tri = time.perf_counter() - t0, time.process_time() - c0
+        err = np.linalg.norm(res.xyz[res.keep] - scene.points[rows[res.keep]], axis=1)
+        fig["inlier_rules"][rule] = {
+            "recovered": int(len(res.keep)), "mean_3d_error": float(err.mean()), "median_3d_error": float(np.median(err)),
+            "outliers_rejected": float(np.mean(~res.linked[elem_outlier])),
+            "beyond90_kept": float(np.mean(res.linked[elem_beyond])), "exact_rate": float(np.mean(res.exact[res.keep])),
+            "seconds_triangulate": t_tri, "cpu_seconds_triangulate": c_tri}
+    ft.setNumThreads(previous)
+    if len(args.inlier_rule) < 2:
+        return
+    print(f"\ninlier rules on the same model ({args.threads} thread(s); time of retriangulate_model):")
+    print(f"{'rule':<16}{'recovered':>10}{'mean err':>10}{'median':>9}{'outl. rej.':>11}{'>90 kept':>9}{'exact':>8}"
+          f"{'wall s':>8}{'CPU s':>8}{'CPU / first':>12}")
+    base = fig["inlier_rules"][args.inlier_rule[0]]["cpu_seconds_triangulate"]
+    for rule, g in fig["inlier_rules"].items():
+        print(f"{rule:<16}{g['recovered']:>10}{g['mean_3d_error']:>10.4g}{g['median_3d_error']:>9.4g}"
+              f"{100 * g['outliers_rejected']:>10.2f}%{100 * g['beyond90_kept']:>8.2f}%{100 * g['exact_rate']:>7.2f}%"
+              f"{g['seconds_triangulate']:>8.2f}{g['cpu_seconds_triangulate']:>8.2f}{g['cpu_seconds_triangulate'] / base:>12.2f}")
 
 
 if __name__ == "__main__":
