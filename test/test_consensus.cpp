@@ -848,8 +848,9 @@ TEST(Consensus, AtPointMsacLeavesAWideFixedPointForTheInliers) {
 // R = {0, 2, 4}, its inliers' part of the score below tau^2; track 391: R = {1, 4}, two views). The
 // restarts used to be skipped there ("no fixed point with fewer views scores lower"), yet the true
 // set has more views than R and scores lower: the MSAC rule (the default) now restarts whenever
-// the iteration dropped views of S, also from S minus each view, and returns the true set, whose
-// point is within 0.4 of the truth where R's is 7.3-7.8 off (pycolmap: 0.37 and 0.32).
+// the iteration dropped views of S (from R minus each view; from S minus each view when R has two
+// views, track 391) and returns the true set, whose point is within 0.4 of the truth where R's is
+// 7.3-7.8 off (pycolmap: 0.37 and 0.32).
 TEST(Consensus, AtPointMsacRestartsWhenTheIterationDroppedViewsOfTheMaximumConsensus) {
     const cv::Mat centers = (cv::Mat_<double>(5, 3) << 36.231819644003046, 26.335067451198682, 48.831648589466326,
                              8.091084330880715, -66.93622476225141, 72.98093821580385,

@@ -152,9 +152,10 @@ void iterateAtPoint(const Rays& worldRays, const ConsensusOutcome& c, const Tria
     // A fixed point F with fewer views than R scores at least (n - |R| + 1) tau^2, R scores
     // (n - |R|) tau^2 plus its inliers' part: F can win only when that part exceeds tau^2. A
     // fixed point with more views than R (at most |S|: it is feasible) can score lower whatever
-    // that part: when the iteration dropped views of S, the restarts run too, also from S minus
-    // each of its views (bench_consensus, seed 14, n = 5, k = 2: the iteration from S dropped an
-    // inlier, kept an outlier, and the true set, one view more, was never tried).
+    // that part: when the iteration dropped views of S, the restarts run too, and when R is too
+    // small to restart from (two views), they start from S minus each of its views instead
+    // (bench_consensus, seed 14, n = 5, k = 2: the iteration from S dropped an inlier, kept an
+    // outlier, and the true set, one view more than R, was never tried).
     double inlierPart = 0.0;
     for (int i = 0; i < n && !best.result.angularErrors.empty(); ++i)
         if (best.mask[i]) inlierPart += std::min(best.result.angularErrors[i] * best.result.angularErrors[i], tau * tau);
@@ -175,22 +176,18 @@ void iterateAtPoint(const Rays& worldRays, const ConsensusOutcome& c, const Tria
         double bestScore = scoreR;
         thread_local std::vector<char> winner;
         int winnerCount = 0;
-        // From R minus each view, then (when views of S were dropped) from S minus each view;
-        // a start of fewer than two views has no point and is skipped.
-        const std::vector<char> fromR = best.mask;
-        for (int round = 0; round < (droppedFromS ? 2 : 1); ++round) {
-            const std::vector<char>& from = round == 0 ? fromR : c.inliers;
-            const int fromCount = round == 0 ? best.count : c.count;
-            if (fromCount < 3) continue;
-            for (int j = 0; j < n; ++j) {
-                if (!from[j]) continue;
-                start.assign(from.begin(), from.end());
-                start[j] = 0;
-                const int t = iterateFrom(worldRays, start, fromCount - 1, exploreParams, explore, where, &trials, &stable);
-                if (!stable) continue;  // only fixed points compete
-                const double score = truncatedScore(trials[t].result, tau);
-                if (score < bestScore) winner = trials[t].mask, winnerCount = trials[t].count, bestScore = score;
-            }
+        // From R minus each view or, when R has two views (and S more), from S minus each view.
+        const bool fromS = best.count < 3;
+        const std::vector<char> from = fromS ? c.inliers : best.mask;
+        const int fromCount = fromS ? c.count : best.count;
+        for (int j = 0; j < n; ++j) {
+            if (!from[j]) continue;
+            start.assign(from.begin(), from.end());
+            start[j] = 0;
+            const int t = iterateFrom(worldRays, start, fromCount - 1, exploreParams, explore, where, &trials, &stable);
+            if (!stable) continue;  // only fixed points compete
+            const double score = truncatedScore(trials[t].result, tau);
+            if (score < bestScore) winner = trials[t].mask, winnerCount = trials[t].count, bestScore = score;
         }
         if (winnerCount > 0) {
             const int t = iterateFrom(worldRays, winner, winnerCount, params, options, where, &trials, &stable);

@@ -78,8 +78,8 @@ enum InlierRule {
     /** INLIERS_AT_POINT, then the same iteration restarted from its result R minus each view of R
      * in turn (when R has three or more views and its inliers' part of the score below,
      * sum_{i in R} min(theta_i^2, tau^2), exceeds tau^2: otherwise no fixed point with fewer
-     * views can score lower) and, when R has fewer views than S (a fixed point with more views
-     * than R may score lower), from S minus each view of S too; the restarts run without
+     * views can score lower, but one with more views can: so they also run when R has fewer
+     * views than S, from S minus each view of S when R has only two); the restarts run without
      * METHOD_AUTO's SDP step (METHOD_SDP restarts with METHOD_AUTO's fast path, which bounds the
      * cost per point), and the best of
      * them is re-solved and iterated with the full method; among R and the restarts that end on a fixed
