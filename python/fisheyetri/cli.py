@@ -6,10 +6,10 @@
     fisheyetri triangulate --cameras rig.yaml --observations obs.csv --out points.ply
         [--format ply|csv|colmap] [--csv per_point.csv] [--method auto|sdp|local|algebraic]
         [--threads N] [--camera-format auto|omnidir|kalibr|basalt|colmap|camodocal] [--progress|--no-progress] [--quiet]
-        [--max-angular-error DEG] [--inlier-rule at-point-msac|at-point|max-consensus] [--min-triangulation-angle DEG]
+        [--max-angular-error DEG] [--inlier-rule max-consensus|at-point|at-point-msac] [--min-triangulation-angle DEG]
     fisheyetri cameras rig.yaml [--camera-format ...]
     fisheyetri retriangulate --colmap-model DIR --out DIR2 [--max-angular-error DEG] (default 2)
-        [--inlier-rule at-point-msac|at-point|max-consensus]
+        [--inlier-rule max-consensus|at-point|at-point-msac]
         [--min-triangulation-angle DEG] [--method ...] [--threads N] [--progress|--no-progress] [--quiet]
 
 ``--cameras``: a cv::omnidir FileStorage calibration (.xml/.yml/.yaml/.json with camera_matrix,

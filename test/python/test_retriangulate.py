@@ -494,8 +494,8 @@ def test_inlier_rule_flag_reaches_the_solve_and_at_point_never_keeps_more_inlier
     monkeypatch.undo()
     assert (tmp_path / "df" / "certificates.csv").read_text() == (text_run / "certificates.csv").read_text()
     certs_at = read_certificates(out / "certificates.csv")
-    certs_mc = read_certificates(tmp_path / "mc" / "certificates.csv")
+    certs_default = read_certificates(tmp_path / "mc" / "certificates.csv")  # the former default, max-consensus
     n_at = np.array([int(r["num_inliers"]) for r in certs_at])
-    n_mc = np.array([int(r["num_inliers"]) for r in certs_mc])
+    n_default = np.array([int(r["num_inliers"]) for r in certs_default])
     kept = np.array([r["status"] in ("OK", "NOT_CERTIFIED") for r in certs_at])
-    assert np.all(n_at[kept] <= n_mc[kept])
+    assert np.all(n_at[kept] <= n_default[kept])
