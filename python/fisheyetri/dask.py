@@ -85,7 +85,9 @@ def triangulate_observations(
     observations: a Dask (or pandas) DataFrame with the columns point_id (integers >= 0),
     camera_id (in [0, V)), u, v (pixels); other columns are ignored.
     npartitions: of the shuffle by point_id (default: the input's).
-    params: TriangulationParams fields as keywords (method=ft.METHOD_AUTO, ...), or params=.
+    params: TriangulationParams fields as keywords (method=ft.METHOD_AUTO, ...), or params=; with
+    maxAngularError > 0 the inlier rule is the library's default, ft.INLIERS_AT_POINT_MSAC, unless
+    inlierRule= says (ft.INLIERS_MAX_CONSENSUS: the proof-first rule, doc/inlier_rules.md).
     Returns a lazy Dask DataFrame with the columns of OUTPUT_COLUMNS, one row per point, each
     partition in ascending point_id. Misuse (a camera index outside [0, V), a (point, camera)
     pair twice, ...) raises fisheyetri.error when the result is computed.
