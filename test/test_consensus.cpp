@@ -173,9 +173,12 @@ uint64_t maskOf(const std::vector<bool>& v) {
 
 int popcount(uint64_t m) { return __builtin_popcountll(m); }
 
+// Outlier handling at tau with the proof-first rule, the maximum consensus (set explicitly: the
+// default rule is INLIERS_AT_POINT_MSAC), which the tests of the search and the proof are about.
 ft::TriangulationParams robust() {
     ft::TriangulationParams p;
     p.maxAngularError = kTau;
+    p.inlierRule = ft::INLIERS_MAX_CONSENSUS;
     return p;
 }
 
@@ -184,9 +187,9 @@ bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 ||
 }  // namespace
 
 // The acceptance test: on the protocol with k outlier views (n = 4..12, k = 1..n-3), the
-// returned S is a maximum consensus by the brute force (S feasible and every set of |S| + 1 views
-// infeasible, each decided by NLopt alone) in >= 99% of the tracks, and every consensusProven
-// set is one.
+// returned S (the maximum-consensus rule) is a maximum consensus by the brute force (S feasible
+// and every set of |S| + 1 views infeasible, each decided by NLopt alone) in every track, and
+// every one is consensusProven: what the documentation claims, asserted exactly (270 of 270).
 TEST(Consensus, InlierSetIsABruteForceMaximumConsensusOnTheOutlierProtocol) {
     const int perCell = 6;
     int tracks = 0, exactMax = 0, proven = 0, provenWrong = 0, truthSets = 0;
@@ -220,10 +223,10 @@ TEST(Consensus, InlierSetIsABruteForceMaximumConsensusOnTheOutlierProtocol) {
             }
     std::printf("[ consensus ] %d tracks: %d brute-force maximum, %d proven (%d wrongly), %d equal to the true inliers\n",
                 tracks, exactMax, proven, provenWrong, truthSets);
-    ASSERT_GE(tracks, 250);
-    EXPECT_GE(exactMax, static_cast<int>(std::ceil(0.99 * tracks)));
+    ASSERT_EQ(tracks, 270);  // every track of the protocol is drawn (a change of the generator shows here)
+    EXPECT_EQ(exactMax, tracks);
     EXPECT_EQ(provenWrong, 0);
-    EXPECT_GE(proven, static_cast<int>(std::ceil(0.95 * tracks)));
+    EXPECT_EQ(proven, tracks);
 }
 
 // The cone-feasibility SDP against NLopt on subsets of outlier tracks: a FEASIBLE witness has
@@ -408,7 +411,7 @@ TEST(Consensus, ProofAboveTwelveViewsWhenRaisedAndUnprovenAboveTheDefaultLimit) 
 // No outliers and a generous threshold: the result is METHOD_AUTO's bit for bit, every view an
 // inlier, and the (trivial) maximality proven.
 TEST(Consensus, NoOutliersGiveTheAutoResultBitForBit) {
-    ft::TriangulationParams robustParams;
+    ft::TriangulationParams robustParams = robust();
     robustParams.maxAngularError = 10.0 * kDeg;
     for (int n : {2, 3, 4, 8, 12}) {
         for (int index = 0; index < 20; ++index) {
@@ -479,7 +482,8 @@ TEST(Consensus, TwoDisagreeingViewsGiveNoConsensus) {
 }
 
 // The batch: inliers laid over all V cameras (false where unseen); results independent of the
-// thread count and of the order of the tracks.
+// thread count and of the order of the tracks, with the maximum consensus and with the default
+// rule (at-point MSAC).
 TEST(Consensus, BatchResultsIndependentOfThreadsAndTrackOrder) {
     ft::SyntheticSettings s;
     s.numCameras = 8;
@@ -500,7 +504,10 @@ TEST(Consensus, BatchResultsIndependentOfThreadsAndTrackOrder) {
             uv.at<double>(p, 2 * v) = px[0], uv.at<double>(p, 2 * v + 1) = px[1];
         }
     }
-    const ft::TriangulationParams params = robust();
+    ft::TriangulationParams byDefault;
+    byDefault.maxAngularError = kTau;
+    for (const ft::TriangulationParams& params : {robust(), byDefault}) {
+    SCOPED_TRACE("inlierRule " + std::to_string(params.inlierRule));
     ft::setNumThreads(1);
     const auto one = ft::triangulatePoints(rig.cameras, uv, params);
     ft::setNumThreads(2);
@@ -523,6 +530,7 @@ TEST(Consensus, BatchResultsIndependentOfThreadsAndTrackOrder) {
         outliersFound += !a.inliers[(p + 3) % V];
     }
     EXPECT_GE(outliersFound, P - 2);
+    }
 }
 
 // Every setting of outlier handling out of range is a cv::Exception naming the field.
@@ -668,13 +676,10 @@ void expectSolveOnInliers(const cv::Mat& centers, const cv::Mat& bearings, const
 
 }  // namespace
 
-// The default rule is the maximum consensus: inlierRule's default is INLIERS_MAX_CONSENSUS, setting
-// it explicitly changes no bit, and the point is, bit for bit, the solve without outlier handling
-// on the consensus rows (what the default computed before the rule existed).
-TEST(Consensus, DefaultInlierRuleIsTheMaximumConsensusBitForBit) {
-    EXPECT_EQ(ft::TriangulationParams().inlierRule, ft::INLIERS_MAX_CONSENSUS);
-    ft::TriangulationParams explicitRule = robust();
-    explicitRule.inlierRule = ft::INLIERS_MAX_CONSENSUS;
+// The proof-first rule INLIERS_MAX_CONSENSUS (set explicitly; it was the default until the
+// at-point MSAC rule replaced it): the point is, bit for bit, the solve without outlier handling
+// on the consensus rows (what the maximum consensus computed before the other rules existed).
+TEST(Consensus, MaxConsensusRuleIsTheSolveOnTheConsensusRowsBitForBit) {
     int tracks = 0;
     for (int n : {4, 5, 8, 12})
         for (int k = 1; k <= n - 3 && k <= 4; ++k)
@@ -684,18 +689,62 @@ TEST(Consensus, DefaultInlierRuleIsTheMaximumConsensusBitForBit) {
                 const std::string what = "n = " + std::to_string(n) + ", k = " + std::to_string(k) + ", index " +
                                          std::to_string(index);
                 const ft::TriangulationResult a = ft::triangulateRays(t.centers, t.bearings, robust());
-                const ft::TriangulationResult b = ft::triangulateRays(t.centers, t.bearings, explicitRule);
-                EXPECT_EQ(a.inliers, b.inliers) << what;
-                EXPECT_EQ(a.consensusProven, b.consensusProven) << what;
-                for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(a.point[q], b.point[q])) << what;
-                ASSERT_EQ(a.angularErrors.size(), b.angularErrors.size()) << what;
-                for (size_t i = 0; i < a.angularErrors.size(); ++i)
-                    EXPECT_TRUE(sameBits(a.angularErrors[i], b.angularErrors[i])) << what;
                 if (a.status == ft::STATUS_NO_CONSENSUS) continue;
                 expectSolveOnInliers(t.centers, t.bearings, a, what);
                 ++tracks;
             }
     EXPECT_GE(tracks, 40);
+}
+
+// The default rule is INLIERS_AT_POINT_MSAC: inlierRule's default is it, and outlier handling
+// switched on alone (maxAngularError > 0, every other field default) gives, bit for bit, the
+// results of the rule set explicitly; on the protocol it differs from the maximum consensus on some tracks (so the default is not the old
+// rule), and on the wide fixed point below it drops the outlier the maximum consensus keeps.
+TEST(Consensus, DefaultInlierRuleIsAtPointMsacBitForBit) {
+    EXPECT_EQ(ft::TriangulationParams().inlierRule, ft::INLIERS_AT_POINT_MSAC);
+    ft::TriangulationParams byDefault;
+    byDefault.maxAngularError = kTau;
+    const ft::TriangulationParams explicitRule = atPoint(ft::INLIERS_AT_POINT_MSAC);
+    int tracks = 0, differFromMax = 0;
+    for (int n = 4; n <= 12; ++n)
+        for (int k = 1; k <= n - 3; ++k)
+            for (int index = 0; index < 4; ++index) {
+                Track t;
+                if (!makeTrack(n, k, index, &t)) continue;
+                const std::string what = "n = " + std::to_string(n) + ", k = " + std::to_string(k) + ", index " +
+                                         std::to_string(index);
+                const ft::TriangulationResult a = ft::triangulateRays(t.centers, t.bearings, byDefault);
+                const ft::TriangulationResult b = ft::triangulateRays(t.centers, t.bearings, explicitRule);
+                EXPECT_EQ(a.status, b.status) << what;
+                EXPECT_EQ(a.inliers, b.inliers) << what;
+                EXPECT_EQ(a.consensusProven, b.consensusProven) << what;
+                EXPECT_EQ(a.exact, b.exact) << what;
+                for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(a.point[q], b.point[q])) << what;
+                ASSERT_EQ(a.angularErrors.size(), b.angularErrors.size()) << what;
+                for (size_t i = 0; i < a.angularErrors.size(); ++i)
+                    EXPECT_TRUE(sameBits(a.angularErrors[i], b.angularErrors[i])) << what;
+                const ft::TriangulationResult m = ft::triangulateRays(t.centers, t.bearings, robust());
+                differFromMax += a.inliers != m.inliers;
+                ++tracks;
+            }
+    std::printf("[ consensus ] default rule: %d tracks, %d with an inlier set other than the maximum consensus\n",
+                tracks, differFromMax);
+    EXPECT_GE(tracks, 150);
+    EXPECT_GE(differFromMax, 1);
+
+    // The wide fixed point of AtPointMsacLeavesAWideFixedPointForTheInliers.
+    const cv::Vec3d X(0.0, 0.0, 10.0);
+    const cv::Mat centers = (cv::Mat_<double>(4, 3) << -2, 0, 0, 0, 1, 0, 2, 0, 0, 0, -1, 0);
+    cv::Mat bearings(4, 3, CV_64F);
+    for (int i = 0; i < 4; ++i) {
+        const cv::Vec3d w = (i == 3 ? X + cv::Vec3d(0.46, 0.0, 0.0) : X) - cv::Vec3d(centers.ptr<double>(i));
+        for (int q = 0; q < 3; ++q) bearings.at<double>(i, q) = w[q];
+    }
+    const ft::TriangulationResult r = ft::triangulateRays(centers, bearings, byDefault);
+    EXPECT_EQ(r.inliers, (std::vector<bool>{true, true, true, false}));
+    EXPECT_FALSE(r.consensusProven);
+    EXPECT_LT(cv::norm(r.point - X), 1e-6);
+    EXPECT_EQ(ft::triangulateRays(centers, bearings, robust()).inliers, std::vector<bool>(4, true));
 }
 
 // INLIERS_AT_POINT and INLIERS_AT_POINT_MSAC on the outlier protocol (n = 4..12,
@@ -791,6 +840,67 @@ TEST(Consensus, AtPointMsacLeavesAWideFixedPointForTheInliers) {
             chosen += std::min(r.angularErrors[i] * r.angularErrors[i], kTau * kTau);
     EXPECT_LT(chosen, wide);
     expectSolveOnInliers(centers, bearings, r, "wide fixed point");
+}
+
+// Two tracks of bench_consensus.py (seed 14, n = 5, k = 2 gross outliers, tracks 100 and 391; the
+// world rays as lifted there, to 17 digits). The maximum consensus S has four views (the true three
+// and an outlier); the at-point iteration from S drops an inlier and keeps the outlier (track 100:
+// R = {0, 2, 4}, its inliers' part of the score below tau^2; track 391: R = {1, 4}, two views). The
+// restarts used to be skipped there ("no fixed point with fewer views scores lower"), yet the true
+// set has more views than R and scores lower: the MSAC rule (the default) now restarts whenever
+// the iteration dropped views of S (from R minus each view; from S minus each view when R has two
+// views, track 391) and returns the true set, whose point is within 0.4 of the truth where R's is
+// 7.3-7.8 off (pycolmap: 0.37 and 0.32).
+TEST(Consensus, AtPointMsacRestartsWhenTheIterationDroppedViewsOfTheMaximumConsensus) {
+    const cv::Mat centers = (cv::Mat_<double>(5, 3) << 36.231819644003046, 26.335067451198682, 48.831648589466326,
+                             8.091084330880715, -66.93622476225141, 72.98093821580385,
+                             -83.61839545961917, -20.38926465777059, 7.8993598404737275,
+                             -21.66534098887481, -22.15638251563386, 11.257348351132828,
+                             72.81184108299894, -41.16451504461749, -20.943324563160555);
+    struct Case {
+        cv::Mat bearings;
+        cv::Vec3d truth;
+        std::vector<bool> trueSet, atPointSet;
+    };
+    const Case cases[] = {
+        {(cv::Mat_<double>(5, 3) << -0.6815548052814202, -0.6314212264056628, -0.3698517030407924,
+          -0.686384965765295, -0.023189328830403175, -0.7268685808313429,
+          0.16921129532794216, -0.9458948959700634, -0.27685805625125504,
+          -0.8278414944514622, -0.5219178534260199, -0.20562153179943382,
+          -0.9760049062811567, -0.19653397405990983, 0.0937487064194994),
+         cv::Vec3d(-67.40635196430442, -69.5458472551248, -7.037178559282697),
+         {true, true, false, false, true}, {true, false, true, false, true}},
+        {(cv::Mat_<double>(5, 3) << 0.4738009023419767, -0.2620872844670397, -0.8407276373836071,
+          0.3904390371551407, 0.4635865880571418, -0.7953897369459231,
+          0.9744258817716958, 0.06573974703842575, -0.2148778410929732,
+          0.9058149641616027, 0.12532636182309542, -0.40471292755865995,
+          -0.4200027227924795, 0.8765798347516096, -0.23495852007055312),
+         cv::Vec3d(55.272216841603836, -11.542837882443946, -22.831249628149706),
+         {false, true, true, true, false}, {false, true, false, false, true}},
+    };
+    ft::TriangulationParams byDefault;
+    byDefault.maxAngularError = kTau;
+    for (const Case& k : cases) {
+        const std::string what = "track with true set " + ::testing::PrintToString(k.trueSet);
+        const ft::TriangulationResult m = ft::triangulateRays(centers, k.bearings, robust());
+        EXPECT_EQ(std::count(m.inliers.begin(), m.inliers.end(), true), 4) << what;
+        const ft::TriangulationResult a = ft::triangulateRays(centers, k.bearings, atPoint());
+        EXPECT_EQ(a.inliers, k.atPointSet) << what;
+        EXPECT_GT(cv::norm(a.point - k.truth), 5.0) << what;
+        const ft::TriangulationResult r = ft::triangulateRays(centers, k.bearings, byDefault);
+        EXPECT_EQ(r.status, ft::STATUS_OK) << what;
+        EXPECT_EQ(r.inliers, k.trueSet) << what;
+        EXPECT_TRUE(r.exact) << what;
+        EXPECT_FALSE(r.consensusProven) << what;  // three views, S has four
+        EXPECT_LT(cv::norm(r.point - k.truth), 0.5) << what;
+        for (int i = 0; i < 5; ++i) EXPECT_EQ(r.inliers[i], r.angularErrors[i] <= kTau) << what << ", view " << i;
+        double scoreR = 0.0, score = 0.0;
+        for (int i = 0; i < 5; ++i)
+            scoreR += std::min(a.angularErrors[i] * a.angularErrors[i], kTau * kTau),
+                score += std::min(r.angularErrors[i] * r.angularErrors[i], kTau * kTau);
+        EXPECT_LT(score, scoreR) << what;
+        expectSolveOnInliers(centers, k.bearings, r, what);
+    }
 }
 
 // The same wide fixed point with METHOD_SDP: the MSAC restarts explore with METHOD_AUTO's fast

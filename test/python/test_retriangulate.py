@@ -483,13 +483,18 @@ def test_inlier_rule_flag_reaches_the_solve_and_at_point_never_keeps_more_inlier
                         "--inlier-rule", "at-point", "--threads", "2", "-q"], capsys)
     assert code == 0, err
     assert seen == [ft.INLIERS_AT_POINT]
-    code, _, err = run(["retriangulate", "--colmap-model", str(text_model[0]), "--out", str(tmp_path / "mc"), "-q"],
-                       capsys)
+    code, _, err = run(["retriangulate", "--colmap-model", str(text_model[0]), "--out", str(tmp_path / "mc"),
+                        "--inlier-rule", "max-consensus", "-q"], capsys)
     assert code == 0, err
     assert seen == [ft.INLIERS_AT_POINT, ft.INLIERS_MAX_CONSENSUS]
+    code, _, err = run(["retriangulate", "--colmap-model", str(text_model[0]), "--out", str(tmp_path / "df"), "-q"],
+                       capsys)
+    assert code == 0, err
+    assert seen == [ft.INLIERS_AT_POINT, ft.INLIERS_MAX_CONSENSUS, ft.INLIERS_AT_POINT_MSAC]  # the default
     monkeypatch.undo()
+    assert (tmp_path / "df" / "certificates.csv").read_text() == (text_run / "certificates.csv").read_text()
     certs_at = read_certificates(out / "certificates.csv")
-    certs_default = read_certificates(text_run / "certificates.csv")
+    certs_default = read_certificates(tmp_path / "mc" / "certificates.csv")  # the former default, max-consensus
     n_at = np.array([int(r["num_inliers"]) for r in certs_at])
     n_default = np.array([int(r["num_inliers"]) for r in certs_default])
     kept = np.array([r["status"] in ("OK", "NOT_CERTIFIED") for r in certs_at])

@@ -150,11 +150,18 @@ void iterateAtPoint(const Rays& worldRays, const ConsensusOutcome& c, const Tria
     const int first = iterateFrom(worldRays, c.inliers, c.count, params, options, where, &trials, &stable);
     best = trials[first];
     // A fixed point F with fewer views than R scores at least (n - |R| + 1) tau^2, R scores
-    // (n - |R|) tau^2 plus its inliers' part: F can win only when that part exceeds tau^2.
+    // (n - |R|) tau^2 plus its inliers' part: F can win only when that part exceeds tau^2. A
+    // fixed point with more views than R (at most |S|: it is feasible) can score lower whatever
+    // that part: when the iteration dropped views of S, the restarts run too, and when R is too
+    // small to restart from (two views), they start from S minus each of its views instead
+    // (bench_consensus, seed 14, n = 5, k = 2: the iteration from S dropped an inlier, kept an
+    // outlier, and the true set, one view more than R, was never tried).
     double inlierPart = 0.0;
     for (int i = 0; i < n && !best.result.angularErrors.empty(); ++i)
         if (best.mask[i]) inlierPart += std::min(best.result.angularErrors[i] * best.result.angularErrors[i], tau * tau);
-    const bool restart = msac && best.count > 2 && !best.result.angularErrors.empty() && inlierPart > tau * tau;
+    const bool droppedFromS = best.count < c.count;
+    const bool restart = msac && !best.result.angularErrors.empty() &&
+                         ((best.count > 2 && inlierPart > tau * tau) || droppedFromS);
     if (restart) {
         // The restarts explore without METHOD_AUTO's SDP step (a restart set that neither
         // certificate proves would cost ~20 ms); the winner is then re-solved, and iterated, with
@@ -169,8 +176,10 @@ void iterateAtPoint(const Rays& worldRays, const ConsensusOutcome& c, const Tria
         double bestScore = scoreR;
         thread_local std::vector<char> winner;
         int winnerCount = 0;
-        const std::vector<char> from = best.mask;
-        const int fromCount = best.count;
+        // From R minus each view or, when R has two views (and S more), from S minus each view.
+        const bool fromS = best.count < 3;
+        const std::vector<char> from = fromS ? c.inliers : best.mask;
+        const int fromCount = fromS ? c.count : best.count;
         for (int j = 0; j < n; ++j) {
             if (!from[j]) continue;
             start.assign(from.begin(), from.end());
