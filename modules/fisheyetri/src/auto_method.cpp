@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "certificate_weighted.hpp"
+
 namespace cv {
 namespace fisheyetri {
 namespace detail {
@@ -36,6 +38,18 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
             return out;
         }
     }
+    if (o.useWeightedLagrangian && problem.size() >= 3) {
+        // Certificate 1's inequality with baseline-weighted multipliers (certificate_weighted.hpp):
+        // nearly collinear centres, where the minimum-Frobenius multipliers leave L indefinite.
+        const CertificateBound c1w = weightedLagrangianBoundAt(problem.rays, out.point, o.certificate);
+        out.residualLowerBound = std::max(out.residualLowerBound, c1w.residualLowerBound);
+        if (c1w.certified) {
+            out.exact = true;
+            st.certifiedBy = CERTIFIED_LAGRANGIAN;
+            st.weightedMultipliers = true;
+            return out;
+        }
+    }
     if (o.useConvexity) {
         const Estimate c2 = convexityCertificate(problem, out.point, o.certificate);
         out.residualLowerBound = std::max(out.residualLowerBound, c2.residualLowerBound);
@@ -50,6 +64,7 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
     if (o.useSdp && sdp && (dense || sparse)) {
         SdpOptions so = o.sdp;
         so.sparse = so.sparse || sparse;
+        if (o.sdpWorkBudget > 0.0 && (!(so.workBudget > 0.0) || o.sdpWorkBudget < so.workBudget)) so.workBudget = o.sdpWorkBudget;
         SdpStats sdpStats;
         const Estimate s = sdp->solve(problem, out.point, so, &sdpStats);
         st.sdpRan = true;

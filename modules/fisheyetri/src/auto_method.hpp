@@ -20,6 +20,9 @@ struct AutoOptions {
     CertificateOptions certificate;
     SdpOptions sdp;
     bool useLagrangian = true; //!< run certificate 1 (off only to exercise the later steps)
+    /** When certificate 1 fails, its inequality again with baseline-weighted multipliers
+     * (certificate_weighted.hpp; reported as CERTIFIED_LAGRANGIAN). Default true. */
+    bool useWeightedLagrangian = true;
     bool useConvexity = true;  //!< run certificate 2 when certificate 1 fails
     bool useSdp = true;        //!< run METHOD_SDP when both fail
     /** Up to this many views the fallback is the dense relaxation (~1 ms at n = 2, ~60-70 ms
@@ -30,12 +33,20 @@ struct AutoOptions {
      * neither certificate proves (bench/auto_limits_study). Beyond it the point stays
      * NOT_CERTIFIED. Default 64. */
     int maxSparseSdpViews = 64;
+    /** The SDP fallback's work budget (SdpOptions::workBudget, sdpIterationWork() units), when
+     * below the SDP's own: a point whose relaxation cannot be solved within it is NOT_CERTIFIED
+     * at its local optimum without running it. Default 2.5e7 (about 5 ms of CPU at the SDP work
+     * study's slowest rate, 0.2 ns per unit): the slow SDP solves of the forward-motion tail
+     * (bench/bench_forward: 100-200 ms per point at 10-40 views) are not run; METHOD_SDP keeps
+     * the full budget. <= 0: the SDP's own budget. */
+    double sdpWorkBudget = 2.5e7;
 };
 
 struct AutoStats {
     Estimate local;              //!< the local solve's estimate
     GaussNewtonStats localStats; //!< and its stats
     int certifiedBy = CERTIFIED_NONE;
+    bool weightedMultipliers = false;  //!< certified by certificate 1 with the weighted multipliers
     bool sdpRan = false;
     sdp::Info sdpInfo;           //!< when sdpRan
     /** The local optimum is on the cheirality boundary, at eps from a centre or at rho

@@ -110,7 +110,8 @@ Estimate withOutcome(const PointProblem& problem, const Eigen::Vector3d& x, cons
     return e;
 }
 
-Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options) {
+Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
+                        const double* givenMultipliers = nullptr) {
     Outcome out;
     const int n = rays.size();
     if (n < 2 || !x.allFinite()) return out;
@@ -135,7 +136,16 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
     if (!(cmin > 0.0)) return out;  // a ray at 90 degrees or more: L_ii <= 0
 
     // Coplanarity multipliers l_ij (symmetric, stored in the upper triangle of ws.l).
-    if (n == 2) {
+    if (givenMultipliers) {
+        // lagrangianBoundWithMultipliers(): the bound holds for any multipliers (their KKT
+        // residual r enters the slack), so the caller's choice needs no check.
+        for (int i = 0; i < n; ++i)
+            for (int j = i + 1; j < n; ++j) {
+                const double l = givenMultipliers[static_cast<size_t>(i) * n + j];
+                if (!std::isfinite(l)) return out;
+                ws.l[static_cast<size_t>(i) * n + j] = l;
+            }
+    } else if (n == 2) {
         const Eigen::Vector3d a = ws.u[0].cross(ws.u[1]);
         const double s = a.squaredNorm();
         if (!(s > 1e-300)) return out;
@@ -294,6 +304,19 @@ CertificateBound lagrangianBoundAt(const Rays& rays, const Eigen::Vector3d& x, c
     CertificateBound b;
     b.certified = o.certified;
     b.residualLowerBound = o.residualLowerBound;
+    return b;
+}
+
+CertificateBound lagrangianBoundWithMultipliers(const Rays& rays, const Eigen::Vector3d& x, const double* multipliers,
+                                                const CertificateOptions& options, CertificateStats* stats) {
+    const Outcome o = lagrangianBound(rays, x, options, multipliers);
+    CertificateBound b;
+    b.certified = o.certified;
+    b.residualLowerBound = o.residualLowerBound;
+    if (stats) {
+        stats->lambdaLowerBound = o.lambdaLowerBound;
+        stats->kktResidual = o.kktResidual;
+    }
     return b;
 }
 

@@ -78,6 +78,14 @@ struct CertificateBound {
  * certified && problem.isFeasible(x). */
 CertificateBound lagrangianBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options);
 
+/** Certificate 1's bound and decision with the caller's coplanarity multipliers l_ij (row-major
+ * n x n, the upper triangle i < j read) in place of the minimum-Frobenius ones: the inequality
+ * f(x) >= f* + e/n - ||r||^2 / (2 n tau) above holds for every symmetric l, r = L u* - w being
+ * computed from the given l (with its round-off), so any choice is sound; a non-finite l_ij
+ * gives no bound. For certificate_weighted.hpp. */
+CertificateBound lagrangianBoundWithMultipliers(const Rays& rays, const Eigen::Vector3d& x, const double* multipliers,
+                                                const CertificateOptions& options, CertificateStats* stats = nullptr);
+
 /** Certificate 2: a convexity region (in the spirit of Hartley-Seo's L-infinity bounds).
  *
  * Let f* = f(x*). Every term of f is (1 - cos theta_i)/n >= 0, so a point y with f(y) < f* has

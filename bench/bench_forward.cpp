@@ -1,0 +1,169 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// The hard tail: synthetic forward-motion tracks (bench/forward_tracks.hpp: 10-40 views, 1-6
+// degrees of parallax, 0.5-2 px of noise at f = 161 px, one observation in ten three times
+// noisier; wide-angle and fisheye lenses), triangulated one call per track through
+// triangulateRays with METHOD_AUTO and METHOD_ALGEBRAIC (one thread, thread CPU time per call).
+// Prints per lens and track-length bin: certified share of the solved points, certifiedBy counts,
+// mean and worst CPU per point, the same for ALGEBRAIC, and the done-when bars of issue 28.
+// With --diagnose, one line per point that certificate 1 did not prove: views, parallax, noise,
+// f*, certificate 1's smallest-eigenvalue bound and KKT residual, the smallest eigenvalue of its L
+// (dense eigen-solve), the out-of-plane spread of the centres, and what proved it.
+//
+// Usage: bench_forward [tracks=2000] [seed=1] [--consensus DEG] [--diagnose] [--lens wide|fisheye|both]
+//                      [--jitter J] (lateral wobble of the path in baselines, default 0.02)
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <string>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+#include "algebraic.hpp"
+#include "auto_method.hpp"
+#include "certificate.hpp"
+#include "certificate_weighted.hpp"
+#include "forward_tracks.hpp"
+#include "opencv2/fisheyetri.hpp"
+#include "problem.hpp"
+
+namespace ft = cv::fisheyetri;
+namespace detail = cv::fisheyetri::detail;
+
+namespace {
+
+double cpuSeconds() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+struct Bin {
+    int lo, hi;
+    int tracks = 0, solved = 0, certified = 0, by[4] = {0, 0, 0, 0}, notCertified = 0;
+    double autoSum = 0, autoMax = 0, algSum = 0, algMax = 0;
+};
+
+cv::Mat asMat(const std::vector<Eigen::Vector3d>& v) {
+    cv::Mat m(static_cast<int>(v.size()), 3, CV_64F);
+    for (int i = 0; i < m.rows; ++i)
+        for (int k = 0; k < 3; ++k) m.at<double>(i, k) = v[i](k);
+    return m;
+}
+
+// Largest distance of a centre from the line fitted through the centres (relative to the spread).
+double offLine(const std::vector<Eigen::Vector3d>& c) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& x : c) mean += x;
+    mean /= c.size();
+    Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+    for (const auto& x : c) S += (x - mean) * (x - mean).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> e(S);
+    return std::sqrt(std::max(e.eigenvalues()(1), 0.0) / std::max(e.eigenvalues()(2), 1e-300));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    int tracks = 2000;
+    uint64_t seed = 1;
+    double consensusDeg = 0.0;
+    bool diagnose = false;
+    std::string lensArg = "both";
+    int positional = 0;
+    forward_tracks::Settings settings;
+    for (int a = 1; a < argc; ++a) {
+        if (!std::strcmp(argv[a], "--consensus") && a + 1 < argc) consensusDeg = std::atof(argv[++a]);
+        else if (!std::strcmp(argv[a], "--diagnose")) diagnose = true;
+        else if (!std::strcmp(argv[a], "--lens") && a + 1 < argc) lensArg = argv[++a];
+        else if (!std::strcmp(argv[a], "--jitter") && a + 1 < argc) settings.jitter = std::atof(argv[++a]);
+        else if (positional == 0) tracks = std::atoi(argv[a]), ++positional;
+        else seed = std::strtoull(argv[a], nullptr, 10), ++positional;
+    }
+    ft::TriangulationParams pu, pa;
+    pu.method = ft::METHOD_AUTO;
+    pa.method = ft::METHOD_ALGEBRAIC;
+    pu.maxAngularError = pa.maxAngularError = consensusDeg * M_PI / 180.0;
+    const forward_tracks::Settings& s = settings;
+    std::printf("bench_forward: %d tracks per lens, seed %llu, one call per track (triangulateRays), thread CPU;\n"
+                "  maxAngularError %.2f deg (0: every view); certified = exact of the OK points\n",
+                tracks, static_cast<unsigned long long>(seed), consensusDeg);
+    double totAuto = 0, totAlg = 0, worst = 0;
+    long totSolved = 0, totCert = 0;
+    for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE}) {
+        if (lensArg == "wide" && lens != forward_tracks::WIDE_ANGLE) continue;
+        if (lensArg == "fisheye" && lens != forward_tracks::FISHEYE) continue;
+        std::vector<Bin> bins = {{10, 15}, {16, 25}, {26, 40}};
+        Bin all{10, 40};
+        volatile double sink = 0;
+        for (int k = 0; k < tracks; ++k) {
+            const forward_tracks::Track t = forward_tracks::makeTrack(s, lens, seed, k);
+            const int n = static_cast<int>(t.centers.size());
+            const cv::Mat C = asMat(t.centers), W = asMat(t.bearings);
+            double t0 = cpuSeconds();
+            const ft::TriangulationResult ra = ft::triangulateRays(C, W, pa);
+            const double dAlg = cpuSeconds() - t0;
+            t0 = cpuSeconds();
+            const ft::TriangulationResult ru = ft::triangulateRays(C, W, pu);
+            const double dAuto = cpuSeconds() - t0;
+            sink = sink + ra.residual + ru.residual;
+            for (Bin* b : {&all, &*std::find_if(bins.begin(), bins.end(), [&](const Bin& b) { return n >= b.lo && n <= b.hi; })}) {
+                ++b->tracks;
+                b->algSum += dAlg;
+                b->algMax = std::max(b->algMax, dAlg);
+                b->autoSum += dAuto;
+                b->autoMax = std::max(b->autoMax, dAuto);
+                const bool solved = ru.status == ft::STATUS_OK || ru.status == ft::STATUS_NOT_CERTIFIED;
+                b->solved += solved;
+                b->certified += ru.exact;
+                b->notCertified += ru.status == ft::STATUS_NOT_CERTIFIED;
+                if (ru.exact) ++b->by[ru.certifiedBy];
+            }
+            if (diagnose && ru.certifiedBy != 1) {
+                // Certificate 1 at AUTO's local point, on the inliers' rays, with L's spectrum.
+                detail::Rays rays;
+                for (int i = 0; i < n; ++i)
+                    if (ru.inliers.empty() || ru.inliers[i]) rays.centers.push_back(t.centers[i]), rays.bearings.push_back(t.bearings[i]);
+                detail::PointProblem p;
+                if (!detail::makeProblem(rays, pu.minDistanceRel, pu.maxDistanceRel, &p)) continue;
+                const Eigen::Vector3d x = (Eigen::Vector3d(ru.point[0], ru.point[1], ru.point[2]) - p.normalization.origin) / p.normalization.scale;
+                detail::CertificateStats cs;
+                const detail::Estimate c1 = detail::lagrangianCertificate(p, x, detail::CertificateOptions(), &cs);
+                detail::CertificateStats ws;
+                const detail::CertificateBound cw = detail::weightedLagrangianBoundAt(p.rays, x, detail::CertificateOptions(), &ws);
+                double maxErr = 0;
+                for (double e : ru.angularErrors) maxErr = std::max(maxErr, e);
+                const double far = detail::farEstimateAlongTheMeanBearing(p).residual;
+                std::printf("diag lens=%d n=%d inl=%d parallax=%.2f noise=%.2f depth=%.1f offline=%.4f f=%.3e f_inf-f=%.3e maxerr=%.3f "
+                            "cert1: lambdaLb=%.2e kkt=%.2e bound-f=%.2e weighted: lambdaLb=%.2e kkt=%.2e bound-f=%.2e by=%d status=%d cpu=%.2fms\n",
+                            lens, n, rays.size(), t.parallaxDeg, t.noisePx, t.depth, offLine(t.centers), c1.residual, far - c1.residual,
+                            maxErr * 180 / M_PI, cs.lambdaLowerBound, cs.kktResidual, c1.residualLowerBound - c1.residual,
+                            ws.lambdaLowerBound, ws.kktResidual, cw.residualLowerBound - c1.residual,
+                            ru.certifiedBy, ru.status, dAuto * 1e3);
+            }
+        }
+        std::printf("\nlens %s (f = %.0f px):\n", lens == forward_tracks::WIDE_ANGLE ? "wide-angle (pinhole)" : "fisheye (equidistant)", s.focal);
+        std::printf("%7s %6s %6s %9s %6s %6s %6s %6s | %10s %10s | %10s %10s | %8s\n", "views", "tracks", "solved", "certified", "by1",
+                    "by2", "bySDP", "notC", "AUTO mean", "AUTO worst", "ALG mean", "ALG worst", "AUTO/ALG");
+        bins.push_back(all);
+        for (const Bin& b : bins) {
+            if (!b.tracks) continue;
+            std::printf("%3d-%-3d %6d %6d %8.2f%% %6d %6d %6d %6d | %8.3fms %8.3fms | %8.3fms %8.3fms | %8.2f\n", b.lo, b.hi, b.tracks,
+                        b.solved, 100.0 * b.certified / std::max(b.solved, 1), b.by[1], b.by[2], b.by[3], b.notCertified,
+                        1e3 * b.autoSum / b.tracks, 1e3 * b.autoMax, 1e3 * b.algSum / b.tracks, 1e3 * b.algMax, b.autoSum / b.algSum);
+        }
+        totAuto += all.autoSum;
+        totAlg += all.algSum;
+        worst = std::max(worst, all.autoMax);
+        totSolved += all.solved;
+        totCert += all.certified;
+    }
+    std::printf("\nbars (issue 28): certified %.2f%% of solved points (>= 99.5%%): %s; AUTO/ALGEBRAIC CPU %.2f (<= 3): %s; "
+                "slowest AUTO call %.2f ms (<= 5 ms): %s\n",
+                100.0 * totCert / std::max(totSolved, 1L), 100.0 * totCert >= 99.5 * totSolved ? "met" : "NOT met", totAuto / totAlg,
+                totAuto <= 3 * totAlg ? "met" : "NOT met", worst * 1e3, worst <= 5e-3 ? "met" : "NOT met");
+    return 0;
+}
