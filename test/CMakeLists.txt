@@ -21,10 +21,11 @@ set(FISHEYETRI_TEST_SOURCES
   test_properties.cpp
   test_observations.cpp
   test_consensus.cpp
+  test_certificate_weighted.cpp
 )
 add_executable(fisheyetri_test ${FISHEYETRI_TEST_SOURCES})
 target_link_libraries(fisheyetri_test PRIVATE fisheyetri GTest::gtest NLopt::nlopt)
-target_include_directories(fisheyetri_test PRIVATE ${PROJECT_SOURCE_DIR}/modules/fisheyetri/src)
+target_include_directories(fisheyetri_test PRIVATE ${PROJECT_SOURCE_DIR}/modules/fisheyetri/src ${PROJECT_SOURCE_DIR}/bench)
 # Fixtures of test_calibration_io.cpp.
 target_compile_definitions(fisheyetri_test PRIVATE FISHEYETRI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   # Real calibrations beside the repository (../shared/data, not shipped); tests skip without them.

@@ -1,0 +1,145 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// Certificate 1 with baseline-weighted multipliers (certificate_weighted.hpp) on forward motion:
+// it proves points that the minimum-Frobenius multipliers do not, and none of its certificates or
+// bounds is contradicted by a test-owned multi-start (a depth scan along every ray, then NLopt).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlopt.h>
+
+#include "algebraic.hpp"
+#include "auto_method.hpp"
+#include "certificate.hpp"
+#include "certificate_weighted.hpp"
+#include "forward_tracks.hpp"
+#include "rays.hpp"
+
+namespace detail = cv::fisheyetri::detail;
+
+namespace {
+
+double objective(unsigned, const double* x, double* grad, void* data) {
+    const detail::Rays& rays = *static_cast<const detail::Rays*>(data);
+    Eigen::Vector3d g;
+    const double f = detail::residual(rays, Eigen::Vector3d(x[0], x[1], x[2]), &g);
+    if (grad) grad[0] = g.x(), grad[1] = g.y(), grad[2] = g.z();
+    return std::isfinite(f) ? f : 1e3;
+}
+
+// The lowest f found over R^3 (no cheirality: the certified inequality holds everywhere): f on a
+// depth grid along every ray (0.05 to 5e4 rig radii), then NLopt's L-BFGS from the 12 best grid
+// points and from the far point along the mean bearing. Owned by the test: no library solver.
+double independentMultiStart(const detail::Rays& rays) {
+    std::vector<std::pair<double, Eigen::Vector3d>> grid;
+    for (int i = 0; i < rays.size(); ++i)
+        for (double t = 0.05; t < 5e4; t *= 1.5) {
+            const Eigen::Vector3d x = rays.centers[i] + t * rays.bearings[i];
+            grid.emplace_back(detail::residual(rays, x), x);
+        }
+    std::sort(grid.begin(), grid.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& w : rays.bearings) mean += w;
+    std::vector<Eigen::Vector3d> starts;
+    for (size_t k = 0; k < std::min<size_t>(12, grid.size()); ++k) starts.push_back(grid[k].second);
+    starts.push_back(1e4 * mean.normalized());
+    double best = grid.front().first;
+    for (const Eigen::Vector3d& s : starts) {
+        nlopt_opt opt = nlopt_create(NLOPT_LD_LBFGS, 3);
+        nlopt_set_min_objective(opt, objective, const_cast<detail::Rays*>(&rays));
+        nlopt_set_xtol_rel(opt, 1e-14);
+        nlopt_set_ftol_abs(opt, 1e-22);
+        nlopt_set_maxeval(opt, 3000);
+        double x[3] = {s.x(), s.y(), s.z()}, f = 0;
+        nlopt_optimize(opt, x, &f);
+        nlopt_destroy(opt);
+        best = std::min(best, detail::residual(rays, Eigen::Vector3d(x[0], x[1], x[2])));
+    }
+    return best;
+}
+
+struct Case {
+    detail::PointProblem unit;
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();  // METHOD_AUTO's local optimum
+    bool cert1 = false, weighted = false;
+    double bound = -std::numeric_limits<double>::infinity(), f = 0;
+};
+
+// Forward-motion tracks whose centres stray from a line by 0.2% of the baseline (the regime
+// where the weighted multipliers matter), both lenses.
+std::vector<Case> forwardCases(int count) {
+    forward_tracks::Settings s;
+    s.jitter = 0.002;
+    std::vector<Case> out;
+    for (int k = 0; k < count; ++k) {
+        const forward_tracks::Track t = forward_tracks::makeTrack(s, k % 2, 28, k);
+        detail::Rays rays;
+        rays.centers = t.centers;
+        rays.bearings = t.bearings;
+        Case c;
+        if (!detail::makeProblem(rays, 1e-6, 1e6, &c.unit)) continue;
+        const detail::Estimate x0 = detail::solveAlgebraic(c.unit, 1e-12);
+        detail::AutoOptions o;
+        o.useSdp = false;
+        const detail::Estimate e = detail::solveAuto(c.unit, x0.point, o, nullptr);
+        c.x = e.point;
+        c.f = e.residual;
+        c.cert1 = detail::lagrangianBoundAt(c.unit.rays, c.x, detail::CertificateOptions()).certified;
+        const detail::CertificateBound w = detail::weightedLagrangianBoundAt(c.unit.rays, c.x, detail::CertificateOptions());
+        c.weighted = w.certified;
+        c.bound = w.residualLowerBound;
+        out.push_back(c);
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST(WeightedCertificate, ProvesForwardMotionPointsThatTheMinimumFrobeniusMultipliersDoNot) {
+    const std::vector<Case> cases = forwardCases(120);
+    int failed1 = 0, rescued = 0, lost = 0;
+    for (const Case& c : cases) {
+        failed1 += !c.cert1;
+        rescued += !c.cert1 && c.weighted;
+        lost += c.cert1 && !c.weighted;
+    }
+    std::printf("[ weighted ] %zu forward tracks: certificate 1 fails on %d, the weighted multipliers prove %d of them "
+                "(and miss %d that certificate 1 proves)\n",
+                cases.size(), failed1, rescued, lost);
+    // Measured 2026-12-24: 120 tracks, certificate 1 fails on about half, the weighted multipliers
+    // prove about 90% of those.
+    ASSERT_GE(failed1, 20) << "the regime no longer defeats certificate 1: the test proves nothing";
+    EXPECT_GE(rescued, failed1 * 3 / 4);
+}
+
+TEST(WeightedCertificate, NoCertifiedPointOrBoundIsBeatenByAnIndependentMultiStart) {
+    const std::vector<Case> cases = forwardCases(40);
+    int checked = 0, displaced = 0;
+    for (size_t k = 0; k < cases.size(); ++k) {
+        const Case& c = cases[k];
+        if (!c.weighted || c.cert1) continue;
+        ++checked;
+        const double best = independentMultiStart(c.unit.rays);
+        // Certified: f - f_lower <= 1e-9 f + 1e-15 (CertificateOptions), plus round-off.
+        EXPECT_GE(best, c.f * (1.0 - 2e-9) - 1e-15) << "track " << k << ": certified f = " << c.f << ", multi-start " << best;
+        EXPECT_LE(c.bound, best * (1.0 + 1e-12)) << "track " << k;
+        // The inequality holds whatever point it is evaluated at: moved 1% in depth and sideways
+        // (not stationary, so r != 0), the bound must stay below the optimum.
+        const Eigen::Vector3d side = c.x.cross(Eigen::Vector3d(0.3, 0.5, 0.8)).normalized() * 1e-3 * c.x.norm();
+        for (const Eigen::Vector3d& y : {Eigen::Vector3d(1.01 * c.x), Eigen::Vector3d(c.x + side)}) {
+            const detail::CertificateBound b = detail::weightedLagrangianBoundAt(c.unit.rays, y, detail::CertificateOptions());
+            if (!std::isfinite(b.residualLowerBound)) continue;
+            ++displaced;
+            EXPECT_FALSE(b.certified) << "track " << k << ": a displaced point was certified";
+            EXPECT_LE(b.residualLowerBound, best * (1.0 + 1e-12)) << "track " << k << ": bound at a displaced point above the optimum";
+        }
+    }
+    std::printf("[ weighted ] %d points proven by the weighted multipliers alone checked against the multi-start, "
+                "%d bounds at displaced points\n",
+                checked, displaced);
+    EXPECT_GE(checked, 8);
+    EXPECT_GE(displaced, checked);
+}
