@@ -9,7 +9,15 @@
 // f*, certificate 1's smallest-eigenvalue bound and KKT residual, the smallest eigenvalue of its L
 // (dense eigen-solve), the out-of-plane spread of the centres, and what proved it.
 //
-// Usage: bench_forward [tracks=2000] [seed=1] [--consensus DEG] [--diagnose] [--lens wide|fisheye|both]
+// With --before, also METHOD_AUTO as before issue 28 on the same tracks in the same run (the core
+// path, every view: detail::solveAuto without the weighted multipliers and with the SDP's own
+// work budget), against today's on the same path.
+//
+// With --profile, the CPU time of each step at fixed view counts (local solve, certificate 1, the
+// weighted multipliers) on the forward tracks.
+//
+// Usage: bench_forward [tracks=2000] [seed=1] [--consensus DEG] [--diagnose] [--before] [--profile]
+//                      [--lens wide|fisheye|both]
 //                      [--jitter J] (lateral wobble of the path in baselines, default 0.02)
 #include <algorithm>
 #include <cmath>
@@ -71,13 +79,15 @@ int main(int argc, char** argv) {
     int tracks = 2000;
     uint64_t seed = 1;
     double consensusDeg = 0.0;
-    bool diagnose = false;
+    bool diagnose = false, before = false, profile = false;
     std::string lensArg = "both";
     int positional = 0;
     forward_tracks::Settings settings;
     for (int a = 1; a < argc; ++a) {
         if (!std::strcmp(argv[a], "--consensus") && a + 1 < argc) consensusDeg = std::atof(argv[++a]);
         else if (!std::strcmp(argv[a], "--diagnose")) diagnose = true;
+        else if (!std::strcmp(argv[a], "--before")) before = true;
+        else if (!std::strcmp(argv[a], "--profile")) profile = true;
         else if (!std::strcmp(argv[a], "--lens") && a + 1 < argc) lensArg = argv[++a];
         else if (!std::strcmp(argv[a], "--jitter") && a + 1 < argc) settings.jitter = std::atof(argv[++a]);
         else if (positional == 0) tracks = std::atoi(argv[a]), ++positional;
@@ -88,9 +98,46 @@ int main(int argc, char** argv) {
     pa.method = ft::METHOD_ALGEBRAIC;
     pu.maxAngularError = pa.maxAngularError = consensusDeg * M_PI / 180.0;
     const forward_tracks::Settings& s = settings;
+    if (profile) {
+        forward_tracks::Settings ps = settings;
+        for (int n : {12, 20, 30, 40}) {
+            ps.minViews = ps.maxViews = n;
+            double tLocal = 0, t1 = 0, tw = 0;
+            int c1 = 0, cw = 0, count = 0;
+            for (int k = 0; k < std::min(tracks, 200); ++k) {
+                const forward_tracks::Track t = forward_tracks::makeTrack(ps, k % 2, seed, k);
+                detail::Rays rays;
+                rays.centers = t.centers;
+                rays.bearings = t.bearings;
+                detail::PointProblem p;
+                if (!detail::makeProblem(rays, 1e-6, 1e6, &p)) continue;
+                const detail::Estimate x0 = detail::solveAlgebraic(p, 1e-12);
+                detail::AutoOptions o;
+                o.useSdp = o.useWeightedLagrangian = o.useConvexity = o.useLagrangian = false;
+                double c0 = cpuSeconds();
+                const detail::Estimate e = detail::solveAuto(p, x0.point, o, nullptr);
+                tLocal += cpuSeconds() - c0;
+                const int reps = 10;
+                c0 = cpuSeconds();
+                for (int r = 0; r < reps; ++r) c1 += (r == 0) * detail::lagrangianBoundAt(p.rays, e.point, detail::CertificateOptions()).certified;
+                t1 += (cpuSeconds() - c0) / reps;
+                c0 = cpuSeconds();
+                for (int r = 0; r < reps; ++r) cw += (r == 0) * detail::weightedLagrangianBoundAt(p.rays, e.point, detail::CertificateOptions()).certified;
+                tw += (cpuSeconds() - c0) / reps;
+                ++count;
+            }
+            std::printf("profile n=%d (%d tracks): local solve %.1f us, certificate 1 %.1f us (proves %d), weighted multipliers %.1f us (prove %d)\n",
+                        n, count, 1e6 * tLocal / count, 1e6 * t1 / count, c1, 1e6 * tw / count, cw);
+        }
+        return 0;
+    }
     std::printf("bench_forward: %d tracks per lens, seed %llu, one call per track (triangulateRays), thread CPU;\n"
                 "  maxAngularError %.2f deg (0: every view); certified = exact of the OK points\n",
                 tracks, static_cast<unsigned long long>(seed), consensusDeg);
+    struct CoreTally {
+        int tracks = 0, exact = 0;
+        double sum = 0, worst = 0;
+    } coreNow, coreBefore;
     double totAuto = 0, totAlg = 0, worst = 0;
     long totSolved = 0, totCert = 0;
     for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE}) {
@@ -121,6 +168,29 @@ int main(int argc, char** argv) {
                 b->certified += ru.exact;
                 b->notCertified += ru.status == ft::STATUS_NOT_CERTIFIED;
                 if (ru.exact) ++b->by[ru.certifiedBy];
+            }
+            if (before) {
+                detail::Rays rays;
+                rays.centers = t.centers;
+                rays.bearings = t.bearings;
+                detail::PointProblem p;
+                if (detail::makeProblem(rays, pu.minDistanceRel, pu.maxDistanceRel, &p)) {
+                    thread_local detail::SdpTriangulator sdp;
+                    detail::AutoOptions now, old;
+                    old.useWeightedLagrangian = false;
+                    old.sdpWorkBudget = 0.0;
+                    for (int which = 0; which < 2; ++which) {
+                        const double c0 = cpuSeconds();
+                        const detail::Estimate x0 = detail::solveAlgebraic(p, pu.degenerateTol);
+                        const detail::Estimate e = detail::solveAuto(p, x0.point, which ? old : now, &sdp);
+                        const double dt = cpuSeconds() - c0;
+                        CoreTally& c = which ? coreBefore : coreNow;
+                        ++c.tracks;
+                        c.exact += e.exact;
+                        c.sum += dt;
+                        c.worst = std::max(c.worst, dt);
+                    }
+                }
             }
             if (diagnose && ru.certifiedBy != 1) {
                 // Certificate 1 at AUTO's local point, on the inliers' rays, with L's spectrum.
@@ -161,6 +231,13 @@ int main(int argc, char** argv) {
         totSolved += all.solved;
         totCert += all.certified;
     }
+    if (before)
+        for (int which = 0; which < 2; ++which) {
+            const CoreTally& c = which ? coreBefore : coreNow;
+            std::printf("core path, every view, %s: %d tracks, exact %.2f%%, CPU mean %.3f ms, worst %.2f ms, total %.3f s\n",
+                        which ? "before (no weighted multipliers, SDP's own budget)" : "now", c.tracks, 100.0 * c.exact / std::max(c.tracks, 1),
+                        1e3 * c.sum / std::max(c.tracks, 1), 1e3 * c.worst, c.sum);
+        }
     std::printf("\nbars (issue 28): certified %.2f%% of solved points (>= 99.5%%): %s; AUTO/ALGEBRAIC CPU %.2f (<= 3): %s; "
                 "slowest AUTO call %.2f ms (<= 5 ms): %s\n",
                 100.0 * totCert / std::max(totSolved, 1L), 100.0 * totCert >= 99.5 * totSolved ? "met" : "NOT met", totAuto / totAlg,

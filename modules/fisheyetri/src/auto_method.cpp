@@ -27,29 +27,32 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
                     problem.atCentre(out.point);
     if (st.onBoundary) return out;
 
+    // Forward motion (nearly collinear centres): the weighted multipliers first, as certificate
+    // 1's minimum-Frobenius ones rarely prove those points and cost the full Cholesky to fail.
+    const bool weightedFirst = o.useWeightedLagrangian && nearlyCollinearCentres(problem.rays);
+    const auto weighted = [&]() {
+        const CertificateBound c1w = weightedLagrangianBoundAt(problem.rays, out.point, o.certificate);
+        out.residualLowerBound = std::max(out.residualLowerBound, c1w.residualLowerBound);
+        if (!c1w.certified) return false;
+        out.exact = true;
+        st.certifiedBy = CERTIFIED_LAGRANGIAN;
+        st.weightedMultipliers = true;
+        return true;
+    };
+    if (weightedFirst && weighted()) return out;
     if (o.useLagrangian) {
         // out.point is feasible (out.feasible) and off the boundary: lagrangianCertificate's
         // feasibility test would pass, so its bound alone decides.
         const CertificateBound c1 = lagrangianBoundAt(problem.rays, out.point, o.certificate);
-        out.residualLowerBound = c1.residualLowerBound;
+        out.residualLowerBound = std::max(out.residualLowerBound, c1.residualLowerBound);
         if (c1.certified) {
             out.exact = true;
             st.certifiedBy = CERTIFIED_LAGRANGIAN;
             return out;
         }
     }
-    if (o.useWeightedLagrangian && problem.size() >= 3) {
-        // Certificate 1's inequality with baseline-weighted multipliers (certificate_weighted.hpp):
-        // nearly collinear centres, where the minimum-Frobenius multipliers leave L indefinite.
-        const CertificateBound c1w = weightedLagrangianBoundAt(problem.rays, out.point, o.certificate);
-        out.residualLowerBound = std::max(out.residualLowerBound, c1w.residualLowerBound);
-        if (c1w.certified) {
-            out.exact = true;
-            st.certifiedBy = CERTIFIED_LAGRANGIAN;
-            st.weightedMultipliers = true;
-            return out;
-        }
-    }
+    // Certificate 1's inequality with baseline-weighted multipliers (certificate_weighted.hpp).
+    if (o.useWeightedLagrangian && !weightedFirst && problem.size() >= 3 && weighted()) return out;
     if (o.useConvexity) {
         const Estimate c2 = convexityCertificate(problem, out.point, o.certificate);
         out.residualLowerBound = std::max(out.residualLowerBound, c2.residualLowerBound);

@@ -70,6 +70,34 @@ double fillL(const Rays& rays, const Workspace& ws, int n, double tau, double* A
     return amax;
 }
 
+/** A lower bound on lambda_min(L) from the n x n comparison matrix M (M_ii = cos_i, M_ij =
+ * -||L_ij||_2 = -|l_ij| |d_ij|, rounded up in magnitude): for every v = (v_i), with z_i = |v_i|,
+ * v^T L v >= sum_i cos_i z_i^2 - sum_{i != j} ||L_ij|| z_i z_j >= z^T M z >= lambda_min(M) |v|^2
+ * (larger magnitudes only lower z^T M z for z >= 0). M - tau I positive definite (its Cholesky,
+ * with the backward-error floor of the full test) gives tau - floor; 0 when it does not. It sits
+ * between block Gershgorin (M's row sums) and the Cholesky of the 3n x 3n L, at 1/27 of the
+ * latter's cost. */
+double comparisonMatrixBound(const Rays& rays, Workspace& ws, int n, double cmin, double tauReq) {
+    double* M = ws.A.data();
+    double mmax = 0.0;
+    for (double tau : {0.25 * cmin, std::max(4.0 * tauReq, 1e-9)}) {
+        if (!(tau < cmin)) continue;
+        for (int i = 0; i < n; ++i) {
+            M[static_cast<size_t>(i) * n + i] = ws.cosine[i] - tau;
+            mmax = std::max(mmax, std::abs(ws.cosine[i]));
+            for (int j = 0; j < i; ++j) {
+                const double lr = std::abs(ws.l[static_cast<size_t>(j) * n + i]) * (rays.centers[i] - rays.centers[j]).norm() *
+                                  (1.0 + 16.0 * kEps);
+                M[static_cast<size_t>(i) * n + j] = -lr;
+                mmax = std::max(mmax, lr);
+            }
+        }
+        const double floor = 3.0 * n * n * kEps * std::max(1.0, mmax);
+        if (tau > floor && choleskyInPlace(M, n)) return tau - floor;
+    }
+    return 0.0;
+}
+
 double angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
 
 /** min of sin over [lo, hi]: 0 unless the interval lies inside (0, pi) (sin is concave there). */
@@ -216,6 +244,7 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
     const double budget = options.relTol * F + options.absTol - eAbs / n;
     const double tauReq = budget > 0.0 ? rnorm * rnorm / (2.0 * n * budget) : std::numeric_limits<double>::infinity();
     double tauLb = gershgorin - 8.0 * n * kEps * coupling;
+    if (!(tauLb > std::max(1e-9, tauReq)) && n > 2) tauLb = comparisonMatrixBound(rays, ws, n, cmin, tauReq);
     if (!(tauLb > std::max(1e-9, tauReq))) {
         tauLb = 0.0;
         const int m = 3 * n;

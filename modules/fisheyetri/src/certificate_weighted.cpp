@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 namespace cv {
@@ -31,6 +32,20 @@ struct WeightedWorkspace {
 };
 
 }  // namespace
+
+bool nearlyCollinearCentres(const Rays& rays, double ratio) {
+    const int n = rays.size();
+    if (n < 3) return false;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& c : rays.centers) mean += c;
+    mean /= n;
+    Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+    for (const Eigen::Vector3d& c : rays.centers) S.noalias() += (c - mean) * (c - mean).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(S, Eigen::EigenvaluesOnly);
+    const Eigen::Vector3d e = eig.eigenvalues();  // ascending
+    return e(2) > 0.0 && e(1) < ratio * ratio * e(2);
+}
 
 CertificateBound weightedLagrangianBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
                                            CertificateStats* stats) {

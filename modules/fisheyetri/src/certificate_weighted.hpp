@@ -35,6 +35,11 @@ namespace detail {
  * points whose centres stray from a line by ~0.2% of the baseline or more; on exactly collinear
  * centres the relaxation itself is not tight (pairwise coplanar lines through collinear centres
  * need not meet in one point), and no multipliers can prove them. */
+/** The centres stray from their best-fitting line by less than `ratio` of their spread (the
+ * square root of the ratio of the second to the largest eigenvalue of their scatter matrix):
+ * forward motion, where METHOD_AUTO tries the weighted multipliers before certificate 1's. */
+bool nearlyCollinearCentres(const Rays& rays, double ratio = 0.05);
+
 CertificateBound weightedLagrangianBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
                                            CertificateStats* stats = nullptr);
 
