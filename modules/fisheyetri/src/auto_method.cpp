@@ -63,7 +63,11 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
         }
     }
     const int n = problem.size();
-    const bool dense = n <= o.maxSdpViews, sparse = !dense && n <= o.maxSparseSdpViews;
+    // Under sdpWorkBudget the sparse relaxation is not run: it needs ~20 ms at 8 views and ~90 ms
+    // at 16 (the header), so within ~5 ms it only spends the budget (bench/bench_forward: none of
+    // the forward-motion points at 10-40 views was proven so, at 1.5-3 ms each).
+    const bool capped = o.sdpWorkBudget > 0.0;
+    const bool dense = n <= o.maxSdpViews, sparse = !dense && !capped && n <= o.maxSparseSdpViews;
     if (o.useSdp && sdp && (dense || sparse)) {
         SdpOptions so = o.sdp;
         so.sparse = so.sparse || sparse;

@@ -38,7 +38,9 @@ struct AutoOptions {
      * at its local optimum without running it. Default 2.5e7 (about 5 ms of CPU at the SDP work
      * study's slowest rate, 0.2 ns per unit): the slow SDP solves of the forward-motion tail
      * (bench/bench_forward: 100-200 ms per point at 10-40 views) are not run; METHOD_SDP keeps
-     * the full budget. <= 0: the SDP's own budget. */
+     * the full budget. While this cap is on (> 0), the sparse relaxation (n > maxSdpViews) is not
+     * run at all: it does not fit in it. <= 0: the SDP's own budget, and the sparse relaxation up
+     * to maxSparseSdpViews. */
     double sdpWorkBudget = 2.5e7;
 };
 

@@ -28,9 +28,11 @@ enum TriangulationMethod {
     METHOD_SDP = 2,
     /** Certified optimum at close to the algebraic method's speed: algebraic estimate -> a
      * safeguarded Newton / Gauss-Newton local solve (NLopt as the fallback on the constraint
-     * boundary) -> certificate 1 (Lagrangian dual of the bearing formulation) -> certificate 2
-     * (convexity region) -> METHOD_SDP re-centred at the local point (dense up to 8 views, the
-     * correlatively sparse relaxation up to 64) -> STATUS_NOT_CERTIFIED.
+     * boundary) -> certificate 1 (Lagrangian dual of the bearing formulation; with a second,
+     * baseline-weighted choice of its multipliers for nearly collinear centres, as from a camera
+     * moving forward) -> certificate 2 (convexity region) -> METHOD_SDP re-centred at the local
+     * point, dense up to 8 views and within a work budget of about 5 ms of CPU -> otherwise
+     * STATUS_NOT_CERTIFIED at the local optimum (METHOD_SDP keeps the full relaxations).
      * TriangulationResult::certifiedBy says which step proved the point optimal. */
     METHOD_AUTO = 3
 };
