@@ -131,9 +131,12 @@ ConsensusOutcome findConsensus(const PointProblem& problem, const ConsensusOptio
         s.best.inliers[0] = 1, s.best.count = 1;
         s.best.witness = problem.rays.centers[0] + problem.rays.bearings[0];
     }
+    // Once every view is in the set no hypothesis can change it: a set of n views is the only one
+    // of its size, refine() refines each set once, and a later one ties with it only by being it.
+    // Stopping there gives the same outcome (clean tracks of 10-40 views: the first hypotheses).
     if (n <= options.exhaustivePairViews) {
-        for (int i = 0; i < n; ++i)
-            for (int j = i + 1; j < n; ++j) s.hypothesis(i, j);
+        for (int i = 0; i < n && s.best.count < n; ++i)
+            for (int j = i + 1; j < n && s.best.count < n; ++j) s.hypothesis(i, j);
     } else {
         std::mt19937_64 gen(seedOf(problem.rays));
         const double logFail = std::log(1e-4);
@@ -142,6 +145,7 @@ ConsensusOutcome findConsensus(const PointProblem& problem, const ConsensusOptio
             int j = static_cast<int>(gen() % static_cast<uint64_t>(n - 1));
             if (j >= i) ++j;
             s.hypothesis(i, j);
+            if (s.best.count == n) break;
             const double p = static_cast<double>(s.best.count) / n;
             const double needed = p >= 1.0 ? 0.0 : logFail / std::log(1.0 - p * p);
             if (trial >= 50 && trial >= needed) break;
