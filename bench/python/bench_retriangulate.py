@@ -18,6 +18,13 @@ the share of outlier observations rejected and of the observations beyond 90 deg
 times. ``--json FILE`` writes the figures too.
 
     nice build/venv/bin/python bench/python/bench_retriangulate.py --points 100000 --threads 2
+
+With ``--colmap-model DIR`` it measures a real model instead (model_compare.py): on its tracks, one
+thread, fisheyetri's batch (retriangulate_model) and per-call (ft.triangulate from Python) CPU time
+beside pycolmap's per-call time, per track-length bin, with each tool's per-call overhead on a
+trivial track; every ratio says "batch vs per call" or "per call vs per call". The synthetic
+mode's pycolmap figure is per call (one Python call per track, binding conversions inside the
+timed window) and fisheyetri's is one batch call: its ratio is batch vs per call.
 """
 
 from __future__ import annotations
@@ -58,7 +65,20 @@ def main() -> int:
     ap.add_argument("--pycolmap-tracks", type=int, default=0,
                     help="run pycolmap on the first N tracks only (0: all); its figures are then per that subset")
     ap.add_argument("--json", default=None)
+    ap.add_argument("--colmap-model", default=None, metavar="DIR",
+                    help="a real COLMAP model (binary or text) instead of the synthetic scene: fisheyetri (batch and per "
+                         "call) beside pycolmap per call on its tracks, per track-length bin (model_compare.py), one thread")
     args = ap.parse_args()
+    if args.colmap_model:
+        sys.path.insert(0, str(Path(__file__).resolve().parent))
+        import model_compare
+
+        fig = model_compare.compare(args.colmap_model, skip_pycolmap=args.skip_pycolmap)
+        model_compare.report(fig)
+        if args.json:
+            with open(args.json, "w") as fj:
+                json.dump(fig, fj, indent=2)
+        return 0
     import pycolmap
 
     t = time.perf_counter()
@@ -158,6 +178,23 @@ def main() -> int:
                 xyz_pc[p] = r["xyz"]
                 inl_pc[a:b] = r["inliers"]
         t_loop, c_loop = time.perf_counter() - t0, time.process_time() - c0
+        # pycolmap's per-call overhead: a noise-free two-view track of the first two images, and
+        # fisheyetri's per call (ft.triangulate) on the same track
+        sys.path.insert(0, str(Path(__file__).resolve().parent))
+        import model_compare
+
+        i0 = int(model.track_image_index[0])  # image rows of the first two observations
+        i1 = int(model.track_image_index[1]) if len(img_list) > 1 else i0
+        ids0 = [int(model.image_ids[i0]), int(model.image_ids[i1])]
+        X = np.asarray(rb.images[ids0[0]].projection_center()) + 5.0 * np.asarray(rb.images[ids0[0]].viewing_direction())
+        cw2 = [cams_from_world[i] for i in ids0]
+        cc2 = [cams[i] for i in ids0]
+        pts2 = [np.asarray(c.img_from_cam(w * X), dtype=np.float64) for c, w in zip(cc2, cw2)]
+        pc_overhead = model_compare._overhead(lambda: pycolmap.estimate_triangulation(pts2, cw2, cc2, opts))
+        ft_cams = cm.cameras_for_images(model)
+        px2 = np.array(pts2) - 0.5
+        ft_overhead = model_compare._overhead(lambda: ft.triangulate([ft_cams[i0], ft_cams[i1]], px2, method=int(ft.METHOD_AUTO),
+                                                                     maxAngularError=np.radians(2.0)))
         ok = np.all(np.isfinite(xyz_pc), axis=1)
         err_pc = np.linalg.norm(xyz_pc[ok] - scene.points[rows[:n][ok]], axis=1)
         m_el = int(model.track_start[n])
@@ -170,6 +207,7 @@ def main() -> int:
             "beyond90_kept": float(np.mean(inl_pc[eb])) if eb.any() else float("nan"),
             "seconds_read": t_read_pc, "seconds_calls": t_calls, "seconds_loop": t_loop,
             "cpu_seconds_calls": c_calls, "cpu_seconds_loop": c_loop,
+            "cpu_seconds_per_trivial_call": pc_overhead, "fisheyetri_cpu_seconds_per_trivial_call": ft_overhead,
         }
         if n < model.num_points:  # fisheyetri on the same subset, for a like-for-like row
             sub = res.keep[res.keep < n]
@@ -200,10 +238,14 @@ def main() -> int:
     row("CPU time: triangulate (s)", f"{f['cpu_seconds_triangulate']:.2f}", f"{pc['cpu_seconds_calls']:.2f}" if pc else "-")
     if pc:
         scale = len(used) / pc["tracks"]
-        print(f"triangulation ratio pycolmap / fisheyetri (retriangulate_model: lifting, solve, bookkeeping; "
+        print(f"triangulation ratio pycolmap per call / fisheyetri batch (retriangulate_model: lifting, solve, bookkeeping; "
               f"{args.threads} thread(s)): wall {pc['seconds_calls'] * scale / f['seconds_triangulate']:.2f}, "
               f"CPU {pc['cpu_seconds_calls'] * scale / f['cpu_seconds_triangulate']:.2f}"
               + (" (pycolmap extrapolated from its subset)" if pc["tracks"] < len(used) else ""))
+    if pc:
+        print(f"per-call overhead on a trivial two-view track: pycolmap {1e6 * pc['cpu_seconds_per_trivial_call']:.1f} us, "
+              f"fisheyetri (ft.triangulate) {1e6 * pc['fisheyetri_cpu_seconds_per_trivial_call']:.1f} us; pycolmap's "
+              f"{pc['tracks']} calls hold about {pc['cpu_seconds_per_trivial_call'] * pc['tracks']:.2f} s of such overhead")
     if "fisheyetri_on_pycolmap_subset" in fig:
         s = fig["fisheyetri_on_pycolmap_subset"]
         print(f"fisheyetri on pycolmap's {pc['tracks']} tracks: {s['recovered']} recovered, mean 3-D error {s['mean_3d_error']:.3g}")

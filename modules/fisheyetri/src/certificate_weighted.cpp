@@ -18,14 +18,18 @@ namespace {
 
 /** Per-thread buffers, grown to the largest n seen. */
 struct WeightedWorkspace {
-    std::vector<Eigen::Vector3d> u, a;  // a: the column entries of each pair, two per pair
+    std::vector<Eigen::Vector3d> u, e1, e2;  // u_i and a basis of the plane normal to it
+    std::vector<Eigen::Vector2d> a;          // the column entries of each pair in those bases
     std::vector<double> l;
     Eigen::MatrixXd N;
     Eigen::VectorXd b, y;
+    Eigen::LLT<Eigen::MatrixXd> llt;
     Eigen::LDLT<Eigen::MatrixXd> ldlt;
     void reserve(int n) {
         if (static_cast<int>(u.size()) >= n) return;
         u.resize(n);
+        e1.resize(n);
+        e2.resize(n);
         a.resize(static_cast<size_t>(n) * n);
         l.resize(static_cast<size_t>(n) * n);
     }
@@ -60,9 +64,15 @@ CertificateBound weightedLagrangianBoundAt(const Rays& rays, const Eigen::Vector
         ws.u[i] = d / r;
     }
     // Unknowns m_ij = l_ij |d_ij|. Pair (i, j)'s column: P_i (d^_ij x u_j) in block i and
-    // -P_j (d^_ij x u_i) in block j (d_ji x u_i = -(d_ij x u_i)); right-hand side -P_i w_i.
-    const int m = 3 * n;
-    const auto project = [](const Eigen::Vector3d& u, const Eigen::Vector3d& v) -> Eigen::Vector3d { return v - u * u.dot(v); };
+    // -P_j (d^_ij x u_i) in block j (d_ji x u_i = -(d_ij x u_i)); right-hand side -P_i w_i. Each
+    // block in a basis (e1_i, e2_i) of the plane normal to u_i: 2n equations.
+    const int m = 2 * n;
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d& u = ws.u[i];
+        const Eigen::Vector3d t = std::abs(u.x()) < 0.6 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+        ws.e1[i] = u.cross(t).normalized();
+        ws.e2[i] = u.cross(ws.e1[i]);
+    }
     Eigen::MatrixXd& N = ws.N;
     N.resize(m, m);  // no allocation when the size is unchanged
     N.setZero();
@@ -71,43 +81,45 @@ CertificateBound weightedLagrangianBoundAt(const Rays& rays, const Eigen::Vector
         for (int j = i + 1; j < n; ++j) {
             const Eigen::Vector3d dij = rays.centers[j] - rays.centers[i];
             const double len = dij.norm();
-            if (!(len > 0.0)) {
-                ws.a[static_cast<size_t>(i) * n + j].setZero();
-                ws.a[static_cast<size_t>(j) * n + i].setZero();
-                continue;
+            Eigen::Vector2d ai = Eigen::Vector2d::Zero(), aj = Eigen::Vector2d::Zero();
+            if (len > 0.0) {
+                const Eigen::Vector3d dh = dij / len;
+                const Eigen::Vector3d ci = dh.cross(ws.u[j]), cj = dh.cross(ws.u[i]);
+                ai = Eigen::Vector2d(ws.e1[i].dot(ci), ws.e2[i].dot(ci));
+                aj = -Eigen::Vector2d(ws.e1[j].dot(cj), ws.e2[j].dot(cj));
             }
-            const Eigen::Vector3d dh = dij / len;
-            const Eigen::Vector3d ai = project(ws.u[i], dh.cross(ws.u[j])), aj = -project(ws.u[j], dh.cross(ws.u[i]));
             ws.a[static_cast<size_t>(i) * n + j] = ai;  // entry in block i
             ws.a[static_cast<size_t>(j) * n + i] = aj;  // entry in block j
-            N.block<3, 3>(3 * i, 3 * i).noalias() += ai * ai.transpose();
-            N.block<3, 3>(3 * j, 3 * j).noalias() += aj * aj.transpose();
-            N.block<3, 3>(3 * i, 3 * j).noalias() += ai * aj.transpose();
+            N.block<2, 2>(2 * i, 2 * i).noalias() += ai * ai.transpose();
+            N.block<2, 2>(2 * j, 2 * j).noalias() += aj * aj.transpose();
+            N.block<2, 2>(2 * i, 2 * j).noalias() += ai * aj.transpose();
         }
     }
     double trace = 0.0;
     for (int i = 0; i < n; ++i) {
-        for (int j = i + 1; j < n; ++j) N.block<3, 3>(3 * j, 3 * i) = N.block<3, 3>(3 * i, 3 * j).transpose();
-        const Eigen::Vector3d& u = ws.u[i];
-        // The u_i directions are in the null space of N (every entry of block i is normal to
-        // u_i) and the right-hand side has no component there: u_i u_i^T makes N definite
-        // without changing the solution.
-        N.block<3, 3>(3 * i, 3 * i).noalias() += u * u.transpose();
-        ws.b.segment<3>(3 * i) = -project(u, rays.bearings[i]);
-        trace += N.block<3, 3>(3 * i, 3 * i).trace();
+        for (int j = i + 1; j < n; ++j) N.block<2, 2>(2 * j, 2 * i) = N.block<2, 2>(2 * i, 2 * j).transpose();
+        const Eigen::Vector3d& w = rays.bearings[i];
+        ws.b.segment<2>(2 * i) = -Eigen::Vector2d(ws.e1[i].dot(w), ws.e2[i].dot(w));
+        trace += N.block<2, 2>(2 * i, 2 * i).trace();
     }
-    // The three remaining null directions (rank 2n - 3): a light Tikhonov term.
+    // Rank 2n - 3 at a stationary point: a light Tikhonov term for the three null directions.
     N.diagonal().array() += 1e-12 * trace / m;
-    ws.ldlt.compute(N);
-    if (ws.ldlt.info() != Eigen::Success) return CertificateBound();
-    ws.y = ws.ldlt.solve(ws.b);
+    // Cholesky first (about twice as fast as the pivoted LDLT); LDLT when a pivot is lost.
+    ws.llt.compute(N);
+    if (ws.llt.info() == Eigen::Success) {
+        ws.y = ws.llt.solve(ws.b);
+    } else {
+        ws.ldlt.compute(N);
+        if (ws.ldlt.info() != Eigen::Success) return CertificateBound();
+        ws.y = ws.ldlt.solve(ws.b);
+    }
     if (!ws.y.allFinite()) return CertificateBound();
     for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j) {
             const Eigen::Vector3d dij = rays.centers[j] - rays.centers[i];
             const double len = dij.norm();
-            const double mij = ws.a[static_cast<size_t>(i) * n + j].dot(ws.y.segment<3>(3 * i)) +
-                               ws.a[static_cast<size_t>(j) * n + i].dot(ws.y.segment<3>(3 * j));
+            const double mij = ws.a[static_cast<size_t>(i) * n + j].dot(ws.y.segment<2>(2 * i)) +
+                               ws.a[static_cast<size_t>(j) * n + i].dot(ws.y.segment<2>(2 * j));
             ws.l[static_cast<size_t>(i) * n + j] = len > 0.0 ? mij / len : 0.0;
         }
     return lagrangianBoundWithMultipliers(rays, x, ws.l.data(), options, stats);

@@ -28,8 +28,9 @@ namespace detail {
  * block-Gershgorin radii sum_j |l_ij| |d_ij| exceed cos(theta_i) and L is indefinite. Here the
  * weighted least-norm solution: minimize sum_{i<j} |d_ij|^2 l_ij^2, i.e. the least-norm solution
  * in m_ij = l_ij |d_ij| (the spectral norm of block ij), by the normal equations of the 2n
- * projected equations (a 3n x 3n positive semi-definite system, lightly regularized; any
- * inaccuracy only enlarges r, which the decision accounts for). Cost O(n^3): ~0.1-0.3 ms at n = 40.
+ * equations in a basis of each plane normal to u_i (a 2n x 2n positive semi-definite system,
+ * lightly regularized; any inaccuracy only enlarges r, which the decision accounts for). Cost
+ * O(n^3): ~65 us at n = 40 (bench_forward --profile), the decision included.
  *
  * Measured (bench/bench_forward --diagnose, doc/hard_tail.md): it proves the forward-motion
  * points whose centres stray from a line by ~0.2% of the baseline or more; on exactly collinear
