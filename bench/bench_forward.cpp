@@ -18,7 +18,7 @@
 //
 // Usage: bench_forward [tracks=2000] [seed=1] [--consensus DEG] [--diagnose] [--before] [--profile]
 //                      [--lens wide|fisheye|both]
-//                      [--jitter J] (lateral wobble of the path in baselines, default 0.02)
+//                      [--jitter J] (lateral wobble of the path in baselines, default 0.002)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

@@ -36,7 +36,7 @@ struct Settings {
     double outlierShare = 0.1;   //!< share of observations with three times the noise
     double outlierFactor = 3.0;
     double baseline = 1.0;       //!< path length of the camera
-    double jitter = 0.02;        //!< lateral wobble of the path, in baselines
+    double jitter = 0.002;       //!< lateral wobble of the path, in baselines (0.002: the hard tail; 0.02: certificate 1 proves all)
     double rotationJitterDeg = 2.0;
     double fisheyeMaxDeg = 95.0; //!< the fisheye images up to this angle from its axis
 };
