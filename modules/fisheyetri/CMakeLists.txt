@@ -56,6 +56,7 @@ set(FISHEYETRI_SOURCES
   src/gauss_newton.cpp
   src/certificate.cpp
   src/rotation.cpp
+  src/certificate_weighted.cpp
   src/synthetic.cpp
   src/sdp_method.cpp
   src/consensus/cone_barrier.cpp

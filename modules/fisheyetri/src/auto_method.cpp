@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "certificate_weighted.hpp"
+
 namespace cv {
 namespace fisheyetri {
 namespace detail {
@@ -25,17 +27,32 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
                     problem.atCentre(out.point);
     if (st.onBoundary) return out;
 
+    // Forward motion (nearly collinear centres): the weighted multipliers first, as certificate
+    // 1's minimum-Frobenius ones rarely prove those points and cost the full Cholesky to fail.
+    const bool weightedFirst = o.useWeightedLagrangian && nearlyCollinearCentres(problem.rays);
+    const auto weighted = [&]() {
+        const CertificateBound c1w = weightedLagrangianBoundAt(problem.rays, out.point, o.certificate);
+        out.residualLowerBound = std::max(out.residualLowerBound, c1w.residualLowerBound);
+        if (!c1w.certified) return false;
+        out.exact = true;
+        st.certifiedBy = CERTIFIED_LAGRANGIAN;
+        st.weightedMultipliers = true;
+        return true;
+    };
+    if (weightedFirst && weighted()) return out;
     if (o.useLagrangian) {
         // out.point is feasible (out.feasible) and off the boundary: lagrangianCertificate's
         // feasibility test would pass, so its bound alone decides.
         const CertificateBound c1 = lagrangianBoundAt(problem.rays, out.point, o.certificate);
-        out.residualLowerBound = c1.residualLowerBound;
+        out.residualLowerBound = std::max(out.residualLowerBound, c1.residualLowerBound);
         if (c1.certified) {
             out.exact = true;
             st.certifiedBy = CERTIFIED_LAGRANGIAN;
             return out;
         }
     }
+    // Certificate 1's inequality with baseline-weighted multipliers (certificate_weighted.hpp).
+    if (o.useWeightedLagrangian && !weightedFirst && problem.size() >= 3 && weighted()) return out;
     if (o.useConvexity) {
         const Estimate c2 = convexityCertificate(problem, out.point, o.certificate);
         out.residualLowerBound = std::max(out.residualLowerBound, c2.residualLowerBound);
@@ -46,10 +63,15 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
         }
     }
     const int n = problem.size();
-    const bool dense = n <= o.maxSdpViews, sparse = !dense && n <= o.maxSparseSdpViews;
+    // Under sdpWorkBudget the sparse relaxation is not run: it needs ~20 ms at 8 views and ~90 ms
+    // at 16 (the header), so within ~5 ms it only spends the budget (bench/bench_forward: none of
+    // the forward-motion points at 10-40 views was proven so, at 1.5-3 ms each).
+    const bool capped = o.sdpWorkBudget > 0.0;
+    const bool dense = n <= o.maxSdpViews, sparse = !dense && !capped && n <= o.maxSparseSdpViews;
     if (o.useSdp && sdp && (dense || sparse)) {
         SdpOptions so = o.sdp;
         so.sparse = so.sparse || sparse;
+        if (o.sdpWorkBudget > 0.0 && (!(so.workBudget > 0.0) || o.sdpWorkBudget < so.workBudget)) so.workBudget = o.sdpWorkBudget;
         SdpStats sdpStats;
         const Estimate s = sdp->solve(problem, out.point, so, &sdpStats);
         st.sdpRan = true;

@@ -1,0 +1,130 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// Certificate 1 with baseline-weighted least-norm multipliers.
+#include "certificate_weighted.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+namespace {
+
+/** Per-thread buffers, grown to the largest n seen. */
+struct WeightedWorkspace {
+    std::vector<Eigen::Vector3d> u, e1, e2;  // u_i and a basis of the plane normal to it
+    std::vector<Eigen::Vector2d> a;          // the column entries of each pair in those bases
+    std::vector<double> l;
+    Eigen::MatrixXd N;
+    Eigen::VectorXd b, y;
+    Eigen::LLT<Eigen::MatrixXd> llt;
+    Eigen::LDLT<Eigen::MatrixXd> ldlt;
+    void reserve(int n) {
+        if (static_cast<int>(u.size()) >= n) return;
+        u.resize(n);
+        e1.resize(n);
+        e2.resize(n);
+        a.resize(static_cast<size_t>(n) * n);
+        l.resize(static_cast<size_t>(n) * n);
+    }
+};
+
+}  // namespace
+
+bool nearlyCollinearCentres(const Rays& rays, double ratio) {
+    const int n = rays.size();
+    if (n < 3) return false;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& c : rays.centers) mean += c;
+    mean /= n;
+    Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+    for (const Eigen::Vector3d& c : rays.centers) S.noalias() += (c - mean) * (c - mean).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(S, Eigen::EigenvaluesOnly);
+    const Eigen::Vector3d e = eig.eigenvalues();  // ascending
+    return e(2) > 0.0 && e(1) < ratio * ratio * e(2);
+}
+
+CertificateBound weightedLagrangianBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
+                                           CertificateStats* stats) {
+    const int n = rays.size();
+    if (n < 3 || !x.allFinite()) return CertificateBound();
+    thread_local WeightedWorkspace ws;
+    ws.reserve(n);
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d d = x - rays.centers[i];
+        const double r = d.norm();
+        if (!(r > 0.0)) return CertificateBound();
+        ws.u[i] = d / r;
+    }
+    // Unknowns m_ij = l_ij |d_ij|. Pair (i, j)'s column: P_i (d^_ij x u_j) in block i and
+    // -P_j (d^_ij x u_i) in block j (d_ji x u_i = -(d_ij x u_i)); right-hand side -P_i w_i. Each
+    // block in a basis (e1_i, e2_i) of the plane normal to u_i: 2n equations.
+    const int m = 2 * n;
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d& u = ws.u[i];
+        const Eigen::Vector3d t = std::abs(u.x()) < 0.6 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+        ws.e1[i] = u.cross(t).normalized();
+        ws.e2[i] = u.cross(ws.e1[i]);
+    }
+    Eigen::MatrixXd& N = ws.N;
+    N.resize(m, m);  // no allocation when the size is unchanged
+    N.setZero();
+    ws.b.resize(m);
+    for (int i = 0; i < n; ++i) {
+        for (int j = i + 1; j < n; ++j) {
+            const Eigen::Vector3d dij = rays.centers[j] - rays.centers[i];
+            const double len = dij.norm();
+            Eigen::Vector2d ai = Eigen::Vector2d::Zero(), aj = Eigen::Vector2d::Zero();
+            if (len > 0.0) {
+                const Eigen::Vector3d dh = dij / len;
+                const Eigen::Vector3d ci = dh.cross(ws.u[j]), cj = dh.cross(ws.u[i]);
+                ai = Eigen::Vector2d(ws.e1[i].dot(ci), ws.e2[i].dot(ci));
+                aj = -Eigen::Vector2d(ws.e1[j].dot(cj), ws.e2[j].dot(cj));
+            }
+            ws.a[static_cast<size_t>(i) * n + j] = ai;  // entry in block i
+            ws.a[static_cast<size_t>(j) * n + i] = aj;  // entry in block j
+            N.block<2, 2>(2 * i, 2 * i).noalias() += ai * ai.transpose();
+            N.block<2, 2>(2 * j, 2 * j).noalias() += aj * aj.transpose();
+            N.block<2, 2>(2 * i, 2 * j).noalias() += ai * aj.transpose();
+        }
+    }
+    double trace = 0.0;
+    for (int i = 0; i < n; ++i) {
+        for (int j = i + 1; j < n; ++j) N.block<2, 2>(2 * j, 2 * i) = N.block<2, 2>(2 * i, 2 * j).transpose();
+        const Eigen::Vector3d& w = rays.bearings[i];
+        ws.b.segment<2>(2 * i) = -Eigen::Vector2d(ws.e1[i].dot(w), ws.e2[i].dot(w));
+        trace += N.block<2, 2>(2 * i, 2 * i).trace();
+    }
+    // Rank 2n - 3 at a stationary point: a light Tikhonov term for the three null directions.
+    N.diagonal().array() += 1e-12 * trace / m;
+    // Cholesky first (about twice as fast as the pivoted LDLT); LDLT when a pivot is lost.
+    ws.llt.compute(N);
+    if (ws.llt.info() == Eigen::Success) {
+        ws.y = ws.llt.solve(ws.b);
+    } else {
+        ws.ldlt.compute(N);
+        if (ws.ldlt.info() != Eigen::Success) return CertificateBound();
+        ws.y = ws.ldlt.solve(ws.b);
+    }
+    if (!ws.y.allFinite()) return CertificateBound();
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j) {
+            const Eigen::Vector3d dij = rays.centers[j] - rays.centers[i];
+            const double len = dij.norm();
+            const double mij = ws.a[static_cast<size_t>(i) * n + j].dot(ws.y.segment<2>(2 * i)) +
+                               ws.a[static_cast<size_t>(j) * n + i].dot(ws.y.segment<2>(2 * j));
+            ws.l[static_cast<size_t>(i) * n + j] = len > 0.0 ? mij / len : 0.0;
+        }
+    return lagrangianBoundWithMultipliers(rays, x, ws.l.data(), options, stats);
+}
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
