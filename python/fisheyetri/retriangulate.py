@@ -10,9 +10,27 @@ observations), which track elements stay linked, and the per-point certificate c
 A point is kept when its estimate is finite, its status is OK or NOT_CERTIFIED (a valid estimate
 the solver could not prove globally optimal; ``exact`` says which) and at least two observations
 are inliers. Rejected observations leave the track; the observations of dropped points are all
-unlinked. A track that holds the same image twice keeps the first element (the others are unlinked
-and counted), and an observation whose pixel does not lift to a ray in its camera (outside the lens
-model's valid region) is unlinked before the solve, so that it cannot take its point with it.
+unlinked. An observation whose pixel does not lift to a ray in its camera (outside the lens model's
+valid region) is unlinked before the solve, so that it cannot take its point with it.
+
+A track that holds the same image twice (COLMAP allows it: two point2Ds of one image linked to one
+point) goes into the solve with one observation of that image, the one that agrees better with the
+rest of the track, decided in two cheap steps:
+
+1. the track is solved with the first lifting observation of each image (as before), giving X1;
+2. for each repeated image, its alternative is the later observation of lowest angular error at X1.
+   A point swaps the repeated images whose alternative fits better at X1 than the first; a point
+   where none does swaps the one whose alternative comes closest (X1 was solved with the first and
+   may have been pulled toward it). Each such point is solved once more, giving X2, and X2 (with
+   the swapped observations) replaces X1 only if its score is lower: the MSAC score of the
+   consensus, sum_i min(theta_i^2, tau^2) over the point's solved observations at the returned
+   point (tau = maxAngularError; with tau = 0, no consensus, the plain sum of squares), infinite
+   for a point that is not kept. So every point with a repeated image costs one more solve, and
+   the result never scores worse than keeping the first observation.
+
+The observations of a repeated image that are not chosen stay unlinked and are counted (``duplicates``;
+``repeated_decided`` (point, image) pairs were decided at a finite X1, ``repeated_changed`` of them
+kept a later observation, after ``repeated_resolved`` points were solved again).
 """
 
 from __future__ import annotations
@@ -54,7 +72,10 @@ class RetriangulationResult:
     error_before_kept: float
     error_after: float
     seconds_triangulate: float
-    solved: Optional[np.ndarray] = None  # (M,) bool: the element went into the solve (first of its image, lifts)
+    solved: Optional[np.ndarray] = None  # (M,) bool: the element went into the solve (chosen for its image, lifts)
+    repeated_decided: int = 0  # (point, image) pairs with two or more lifting observations and a finite X1
+    repeated_changed: int = 0  # of those, the pairs that kept a later observation (X2 scored lower)
+    repeated_resolved: int = 0  # points solved a second time (X2)
 
 
 def _reprojection_errors(cameras: List[Any], image_index: np.ndarray, xyz: np.ndarray, uv: np.ndarray) -> np.ndarray:
@@ -85,6 +106,42 @@ def _lifts(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray) -> np.nd
     return ok
 
 
+def _bearings(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray) -> np.ndarray:
+    """(M, 3) unit rays in the camera frame of each pixel (NaN where liftPoints does not give LIFT_OK)."""
+    out = np.full((len(image_index), 3), np.nan)
+    if not len(image_index):
+        return out
+    order = np.argsort(image_index, kind="stable")
+    bounds = np.flatnonzero(np.diff(image_index[order])) + 1
+    for rows in np.split(order, bounds):
+        b, st = ft.liftPoints(uv[rows], cameras[int(image_index[rows[0]])], return_status=True)
+        b = np.asarray(b, dtype=float).reshape(-1, 3)
+        ok = np.asarray(st).reshape(-1) == int(ft.LIFT_OK)
+        out[rows[ok]] = b[ok] / np.linalg.norm(b[ok], axis=1, keepdims=True)
+    return out
+
+
+def _angles_at(R: np.ndarray, t: np.ndarray, bearings: np.ndarray, image_index: np.ndarray, X: np.ndarray) -> np.ndarray:
+    """(K,) angle (rad) between each bearing and the direction to X[k] in its camera (R, t: cam_from_world
+    per image); NaN where X is not finite."""
+    Xc = np.einsum("kij,kj->ki", R[image_index], X) + t[image_index]
+    c = np.linalg.norm(np.cross(bearings, Xc), axis=1)
+    return np.arctan2(c, np.einsum("ki,ki->k", bearings, Xc))
+
+
+def _scores(point_of: np.ndarray, rows: np.ndarray, angles: np.ndarray, tau: float, kept: np.ndarray,
+            P: int) -> np.ndarray:
+    """(P,) MSAC score per point: sum over its rows of min(theta^2, tau^2) (tau = 0: theta^2; a NaN angle
+    counts tau^2, or infinity when tau = 0); infinite where the point is not kept."""
+    a2 = angles ** 2
+    if tau > 0:
+        a2 = np.where(np.isfinite(a2), np.minimum(a2, tau * tau), tau * tau)
+    else:
+        a2 = np.where(np.isfinite(a2), a2, np.inf)
+    s = np.bincount(point_of[rows], weights=a2, minlength=P) if len(rows) else np.zeros(P)
+    return np.where(kept, s, np.inf)
+
+
 def _mean(a: np.ndarray) -> float:
     a = a[np.isfinite(a)]
     return float(np.mean(a)) if a.size else float("nan")
@@ -108,27 +165,37 @@ def retriangulate_model(
     point_of = model.track_point_index()
     image_of = model.track_image_index
     uv = model.p2d_xy[model.track_flat] - 0.5  # COLMAP pixel centres at +0.5 -> ours (colmapToOpenCVPixels)
-    # The same image twice in a track: the first element is triangulated, the others unlinked.
-    first = np.ones(M, dtype=bool)
-    if M:
-        key = point_of * max(model.num_images, 1) + image_of
-        order = np.argsort(key, kind="stable")
-        dup = np.zeros(M, bool)
-        dup[order[1:]] = key[order[1:]] == key[order[:-1]]
-        first = ~dup
     # A pixel outside its camera's valid region (say, a corner beyond the lens model's range) would
     # make its whole point OUTSIDE_VALID_REGION: such observations are unlinked before the solve.
-    lifts = _lifts(cameras, image_of, uv)
-    rows = np.flatnonzero(first & lifts)
-    t0 = time.perf_counter()
-    batch = None
-    if len(rows):
-        batch = ft.triangulateObservations(
-            cameras, point_of[rows], image_of[rows].astype(np.int32), np.ascontiguousarray(uv[rows]), progress,
-            method=method, maxAngularError=math.radians(max_angular_error_deg),
+    bearings = _bearings(cameras, image_of, uv)
+    lifts = np.all(np.isfinite(bearings), axis=1)
+    # The same image twice in a track: groups of lifting elements with one (point, image) key; the
+    # first of each group is solved first (chosen), the choice is then decided at the point (module doc).
+    chosen = lifts.copy()
+    group = np.zeros(0, np.int64)
+    lifting = np.flatnonzero(lifts)
+    if len(lifting):
+        key = point_of[lifting] * max(model.num_images, 1) + image_of[lifting]
+        order = lifting[np.argsort(key, kind="stable")]
+        skey = point_of[order] * max(model.num_images, 1) + image_of[order]
+        new_group = np.ones(len(order), bool)
+        new_group[1:] = skey[1:] != skey[:-1]
+        chosen[order[~new_group]] = False
+        gid = np.cumsum(new_group) - 1
+        size = np.bincount(gid)
+        group = order[size[gid] >= 2]  # elements of repeated images, grouped, in track order within a group
+    tau = math.radians(max_angular_error_deg)
+
+    def solve(rows: np.ndarray, with_progress: bool):
+        if not len(rows):
+            return None
+        return ft.triangulateObservations(
+            cameras, point_of[rows], image_of[rows].astype(np.int32), np.ascontiguousarray(uv[rows]),
+            progress if with_progress else None,
+            method=method, maxAngularError=tau,
             minTriangulationAngle=math.radians(min_triangulation_angle_deg), inlierRule=inlier_rule,
         )
-    seconds = time.perf_counter() - t0
+
     xyz = np.full((P, 3), np.nan)
     status = np.full(P, int(ft.STATUS_DEGENERATE), dtype=np.int64)  # an empty track: nothing to triangulate
     exact = np.zeros(P, dtype=bool)
@@ -137,16 +204,89 @@ def retriangulate_model(
     num_inliers = np.zeros(P, dtype=np.int64)
     inlier = np.zeros(M, dtype=bool)
     rep = np.full(M, np.nan)
-    if batch is not None:
+    ang = np.full(M, np.nan)
+
+    def fill(batch, rows: np.ndarray, points: Optional[np.ndarray] = None) -> None:
+        """Writes the batch's results; `points`: only these point rows (the others are left as they are)."""
         idx = np.asarray(batch.pointIndices, dtype=np.int64)
-        xyz[idx] = batch.points
-        status[idx] = batch.status
-        exact[idx] = batch.exact
-        cost[idx] = batch.cost
-        bound[idx] = batch.bound
-        num_inliers[idx] = batch.numInliers
-        inlier[rows] = np.asarray(batch.inliers, dtype=bool)
-        rep[rows] = batch.reprojectionErrors
+        take = np.ones(len(idx), bool) if points is None else np.isin(idx, points)
+        xyz[idx[take]] = np.asarray(batch.points).reshape(-1, 3)[take]
+        for dst, src in ((status, batch.status), (exact, batch.exact), (cost, batch.cost), (bound, batch.bound),
+                         (num_inliers, batch.numInliers)):
+            dst[idx[take]] = np.asarray(src)[take]
+        el = np.ones(len(rows), bool) if points is None else np.isin(point_of[rows], points)
+        inlier[rows[el]] = np.asarray(batch.inliers, dtype=bool)[el]
+        rep[rows[el]] = np.asarray(batch.reprojectionErrors)[el]
+        ang[rows[el]] = np.asarray(batch.angularErrors)[el]
+
+    def kept_now() -> np.ndarray:
+        return np.isin(status, KEEP_STATUSES) & np.all(np.isfinite(xyz), axis=1) & (num_inliers >= 2)
+
+    t0 = time.perf_counter()
+    rows = np.flatnonzero(chosen)
+    batch = solve(rows, True)
+    if batch is not None:
+        fill(batch, rows)
+    decided = changed_pairs = resolved = 0
+    if len(group):
+        # Step 2 (module doc): the alternatives at X1, a second solve, the lower MSAC score.
+        from .colmap_model import quaternion_to_rotation
+
+        R = quaternion_to_rotation(model.qvec)
+        g_point = point_of[group]
+        finite = np.all(np.isfinite(xyz[g_point]), axis=1)
+        a = np.full(len(group), np.inf)
+        a[finite] = _angles_at(R, model.tvec, bearings[group[finite]], image_of[group[finite]], xyz[g_point[finite]])
+        a = np.where(np.isfinite(a), a, np.inf)
+        gkey = g_point * max(model.num_images, 1) + image_of[group]
+        starts = np.flatnonzero(np.r_[True, gkey[1:] != gkey[:-1]])
+        gid = np.cumsum(np.r_[True, gkey[1:] != gkey[:-1]]) - 1
+        # Per group, the alternative: its lowest-angle element other than the first (the chosen one).
+        # A group swaps when its alternative fits better at X1; a point none of whose groups does so
+        # tries its closest one anyway (the first can fit better at X1 because X1 was pulled toward
+        # it), so that every point with a repeated image is solved once more and the score decides.
+        is_start = np.r_[True, gkey[1:] != gkey[:-1]]
+        a_alt = np.where(is_start, np.inf, a)
+        by = np.lexsort((np.arange(len(group)), a_alt, gid))
+        best = by[np.r_[True, gid[by][1:] != gid[by][:-1]]]  # per group (gid order)
+        ok_group = finite[starts]
+        decided = int(ok_group.sum())
+        margin = np.where(ok_group, a[best] - a[starts], np.inf)
+        swap = ok_group & (margin < 0)
+        gp = g_point[starts]
+        lone = ok_group & ~np.isin(gp, gp[swap])
+        if lone.any():
+            cand = np.flatnonzero(lone)
+            cand = cand[np.lexsort((margin[cand], gp[cand]))]
+            swap[cand[np.r_[True, gp[cand][1:] != gp[cand][:-1]]]] = True
+        if swap.any():
+            chosen2 = chosen.copy()
+            chosen2[group[starts[swap]]] = False
+            chosen2[group[best[swap]]] = True
+            again = np.unique(g_point[starts[swap]])
+            resolved = len(again)
+            rows2 = np.flatnonzero(chosen2 & np.isin(point_of, again))
+            rows1 = np.flatnonzero(chosen & np.isin(point_of, again))
+            score1 = _scores(point_of, rows1, ang[rows1], tau, kept_now(), P)
+            batch2 = solve(rows2, False)
+            idx2 = np.asarray(batch2.pointIndices, dtype=np.int64)
+            st2 = np.full(P, int(ft.STATUS_DEGENERATE), dtype=np.int64)
+            st2[idx2] = batch2.status
+            x2 = np.full((P, 3), np.nan)
+            x2[idx2] = np.asarray(batch2.points).reshape(-1, 3)
+            n2 = np.zeros(P, dtype=np.int64)
+            n2[idx2] = batch2.numInliers
+            kept2 = np.isin(st2, KEEP_STATUSES) & np.all(np.isfinite(x2), axis=1) & (n2 >= 2)
+            score2 = _scores(point_of, rows2, np.asarray(batch2.angularErrors), tau, kept2, P)
+            better = again[score2[again] < score1[again]]
+            if len(better):
+                inlier[rows1[np.isin(point_of[rows1], better)]] = False
+                rep[rows1[np.isin(point_of[rows1], better)]] = np.nan
+                fill(batch2, rows2, better)
+                accept = np.isin(g_point[starts], better) & swap
+                chosen = np.where(np.isin(point_of, better), chosen2, chosen)
+                changed_pairs = int(accept.sum())
+    seconds = time.perf_counter() - t0
     keep_mask = np.isin(status, KEEP_STATUSES) & np.all(np.isfinite(xyz), axis=1) & (num_inliers >= 2)
     linked = inlier & keep_mask[point_of] & np.isfinite(rep)
     # A kept point needs two linked observations with a finite reprojection error.
@@ -160,10 +300,10 @@ def retriangulate_model(
     before = _reprojection_errors(cameras, image_of, model.xyz[point_of], uv) if M else np.zeros(0)
     return RetriangulationResult(
         keep=np.flatnonzero(keep_mask), xyz=xyz, error=error, status=status, exact=exact, cost=cost, bound=bound,
-        num_inliers=num_inliers, linked=linked, duplicates=int(np.sum(~first)), outside=int(np.sum(first & ~lifts)),
+        num_inliers=num_inliers, linked=linked, duplicates=int(np.sum(lifts & ~chosen)), outside=int(np.sum(~lifts)),
         error_before=_mean(before),
         error_before_kept=_mean(before[linked]), error_after=_mean(rep[linked]), seconds_triangulate=seconds,
-        solved=first & lifts,
+        solved=chosen, repeated_decided=decided, repeated_changed=changed_pairs, repeated_resolved=resolved,
     )
 
 
@@ -235,7 +375,9 @@ def _moved_note(n_moved: int, parallax: float) -> str:
 
 def summary_lines(model: ColmapModel, r: RetriangulationResult, elapsed: float, method_name: str, threads: int) -> List[str]:
     """The end-of-run table: points kept / changed / moved / dropped, the unlinked observations by
-    cause (they add up), exact rate, errors before and after, time."""
+    cause (they add up; "repeated images in a track" counts the observations of a repeated image that
+    were not chosen), how many repeated images were decided and changed (module doc), exact rate,
+    errors before and after, time."""
     P = model.num_points
     lengths = model.track_lengths
     kept = len(r.keep)
@@ -245,7 +387,8 @@ def summary_lines(model: ColmapModel, r: RetriangulationResult, elapsed: float, 
     exact = int(np.sum(r.exact[r.keep]))
     M = len(r.linked)
     n_moved, parallax = moved_points(model, r)
-    # Unlinked observations by cause: a repeated image, outside the camera's model (neither solved),
+    # Unlinked observations by cause: a repeated image's observation not chosen, outside the camera's
+    # model (neither solved),
     # of a dropped point, an outlier of a kept point.
     solved = r.solved if r.solved is not None else np.ones(M, dtype=bool)
     kept_el = np.zeros(P, dtype=bool)
@@ -276,6 +419,10 @@ def summary_lines(model: ColmapModel, r: RetriangulationResult, elapsed: float, 
         f"{'  unlinked':<34}{unlinked:>10}  {pct(unlinked, M)}: " + " + ".join(causes),
         f"{'exact (certified) of kept':<34}{exact:>10}  {pct(exact, kept)}",
     ]
+    if r.duplicates or r.repeated_decided:
+        lines.insert(7, f"{'  repeated images decided':<34}{r.repeated_decided:>10}  (point, image) pairs, each decided by the "
+                        f"track's MSAC score with the first or the best-fitting later observation; "
+                        f"{r.repeated_changed} kept a later one ({r.repeated_resolved} points solved twice)")
     codes = sorted(set(int(s) for s in r.status))
     for c in codes:
         n = int(np.sum(r.status == c))

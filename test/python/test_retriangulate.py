@@ -533,3 +533,123 @@ def test_moved_points_note_explains_low_parallax_only_when_the_median_angle_is_l
     assert "median triangulation angle 0.8 deg: at low parallax a point moves along its rays" in low
     assert "median triangulation angle 40 deg; --min-triangulation-angle drops low-parallax points" in high
     assert "--min-triangulation-angle" in low and retriangulate._moved_note(0, float("nan")) == ""
+
+
+def _with_repeated_images(scene, bad_first, seed=11, share=0.3, offset_px=(8.0, 40.0)):
+    """The scene with a second observation of the same image added to `share` of its outlier-free tracks
+    of four or more views: a copy of one observation moved offset_px in a random direction, placed
+    before the good one (bad_first) or after it. Returns the new scene and, per added pair, the rows
+    (good, bad) in it."""
+    from dataclasses import replace
+
+    rng = np.random.default_rng(seed)
+    count = np.bincount(scene.obs_point, minlength=len(scene.points))
+    has_outlier = np.bincount(scene.obs_point[scene.obs_outlier], minlength=len(scene.points)) > 0
+    ok_tracks = np.flatnonzero((count >= 4) & ~has_outlier)
+    tracks = rng.choice(ok_tracks, int(share * len(ok_tracks)), replace=False)
+    rows = np.array([rng.choice(np.flatnonzero(scene.obs_point == p)) for p in tracks])
+    size = {c[0]: (c[2], c[3]) for c in CAMERAS}
+    wh = np.array([size[scene.images[i]["camera_id"]] for i in scene.obs_image[rows]], dtype=float)
+    a = rng.uniform(0, 2 * np.pi, len(rows))
+    bad_xy = scene.obs_xy[rows] + rng.uniform(*offset_px, len(rows))[:, None] * np.column_stack([np.cos(a), np.sin(a)])
+    bad_xy = np.clip(bad_xy, 5, wh - 5)
+    order, is_bad, twin = [], [], []
+    dup_of = dict(zip(rows.tolist(), range(len(rows))))
+    for r in range(len(scene.obs_point)):
+        if r in dup_of and bad_first:
+            order.append(-1 - dup_of[r])
+        order.append(r)
+        if r in dup_of and not bad_first:
+            order.append(-1 - dup_of[r])
+    order = np.array(order)
+    src = np.where(order >= 0, order, rows[np.clip(-1 - order, 0, None)])
+    xy = scene.obs_xy[src].copy()
+    xy[order < 0] = bad_xy[-1 - order[order < 0]]
+    new = replace(scene, obs_point=scene.obs_point[src], obs_image=scene.obs_image[src], obs_xy=xy,
+                  obs_outlier=scene.obs_outlier[src] & (order >= 0), obs_beyond90=scene.obs_beyond90[src])
+    pos = {int(o): k for k, o in enumerate(order)}
+    pairs = np.array([(pos[int(r)], pos[-1 - j]) for j, r in enumerate(rows)])
+    return new, pairs
+
+
+def _linked_rows(scene, book, out_dir):
+    """(M,) True where the scene's observation row is linked in the written model."""
+    m = cm.read_model(str(out_dir))
+    index_of = {int(i): k for k, i in enumerate(m.image_ids)}
+    ids = [im["id"] for im in scene.images]
+    return np.array([m.p2d_point3d[m.p2d_start[index_of[ids[int(i)]]] + int(k)] >= 0
+                     for i, k in zip(scene.obs_image, book["p2d_idx"])])
+
+
+def _point_errors(scene, book, out_dir, rows_of_points):
+    """Distance to the truth of the written points of the given point rows (NaN where dropped)."""
+    m = cm.read_model(str(out_dir))
+    xyz = dict(zip(m.point_ids.tolist(), m.xyz))
+    return np.array([np.linalg.norm(xyz[int(book["point_id"][p])] - scene.points[p])
+                     if int(book["point_id"][p]) in xyz else np.nan for p in rows_of_points])
+
+
+@pytest.mark.parametrize("max_error", ["2", "0"])
+def test_a_repeated_image_keeps_its_observation_that_fits_and_the_point_moves_closer_to_the_truth(
+        scene, tmp_path, capsys, max_error):
+    """The second observation of a repeated image is the good one, the first 8-40 px off (inside and
+    outside the 2-degree threshold; at 0, no consensus, the lower residual decides): the good one is
+    linked, the bad one not, and the points are closer to the truth than when the first is kept (the
+    model holding only the bad observation, which is what keep-first solves)."""
+    dup, pairs = _with_repeated_images(scene, bad_first=True)
+    assert len(pairs) >= 30
+    d = tmp_path / "dup"
+    book = write_text_model(dup, str(d))
+    out = tmp_path / "out"
+    code, stdout, err = run(["retriangulate", "--colmap-model", str(d), "--out", str(out),
+                             "--max-angular-error", max_error, "--threads", "2"], capsys)
+    assert code == 0, err
+    linked = _linked_rows(dup, book, out)
+    good, bad = pairs[:, 0], pairs[:, 1]
+    assert not np.any(linked[good] & linked[bad])  # one observation per image
+    assert linked[good].mean() >= 0.95, linked[good].mean()
+    # keep-first's input: the same model with the good observations removed
+    first_only = np.ones(len(dup.obs_point), bool)
+    first_only[good] = False
+    from dataclasses import replace
+
+    f_scene = replace(dup, obs_point=dup.obs_point[first_only], obs_image=dup.obs_image[first_only],
+                      obs_xy=dup.obs_xy[first_only], obs_outlier=dup.obs_outlier[first_only],
+                      obs_beyond90=dup.obs_beyond90[first_only])
+    fd = tmp_path / "first"
+    f_book = write_text_model(f_scene, str(fd))
+    f_out = tmp_path / "f_out"
+    code, _, err = run(["retriangulate", "--colmap-model", str(fd), "--out", str(f_out),
+                        "--max-angular-error", max_error, "--threads", "2", "-q"], capsys)
+    assert code == 0, err
+    points = dup.obs_point[good]
+    ours = _point_errors(dup, book, out, points)
+    first = _point_errors(f_scene, f_book, f_out, points)
+    both = np.isfinite(ours) & np.isfinite(first)
+    assert both.mean() > 0.9
+    assert np.median(ours[both]) < 0.9 * np.median(first[both]), (np.median(ours[both]), np.median(first[both]))
+    print(f"median distance to the truth: {np.median(ours[both]):.4g} (chosen) vs {np.median(first[both]):.4g} "
+          f"(first kept); mean {np.mean(ours[both]):.4g} vs {np.mean(first[both]):.4g}")
+    assert np.mean(ours[both]) < 0.9 * np.mean(first[both])
+    # The summary: the pairs decided and changed, and the unlinked causes still add up.
+    line = [s for s in stdout.splitlines() if s.strip().startswith("unlinked")][0]
+    causes = line.split(": ", 1)[1].split(" + ")
+    assert sum(int(c.split()[0]) for c in causes) == int(line.split()[1]), line
+    assert f"{len(pairs)} repeated images in a track" in line
+    rline = [s for s in stdout.splitlines() if s.strip().startswith("repeated images decided")][0]
+    assert int(rline.split()[3]) == len(pairs), rline
+    changed = int(rline.split("; ")[1].split()[0])
+    assert changed == int(linked[good].sum()), rline
+
+
+def test_a_repeated_image_whose_first_observation_fits_keeps_the_first(scene, tmp_path, capsys):
+    dup, pairs = _with_repeated_images(scene, bad_first=False)
+    d = tmp_path / "dup"
+    book = write_text_model(dup, str(d))
+    out = tmp_path / "out"
+    code, stdout, err = run(["retriangulate", "--colmap-model", str(d), "--out", str(out)], capsys)
+    assert code == 0, err
+    linked = _linked_rows(dup, book, out)
+    assert linked[pairs[:, 0]].mean() >= 0.95 and not np.any(linked[pairs[:, 1]])
+    rline = [s for s in stdout.splitlines() if s.strip().startswith("repeated images decided")][0]
+    assert int(rline.split("; ")[1].split()[0]) == 0, rline
