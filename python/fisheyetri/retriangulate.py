@@ -76,6 +76,7 @@ class RetriangulationResult:
     repeated_decided: int = 0  # (point, image) pairs with two or more lifting observations and a finite X1
     repeated_changed: int = 0  # of those, the pairs that kept a later observation (X2 scored lower)
     repeated_resolved: int = 0  # points solved a second time (X2)
+    seconds_repeated: float = 0.0  # of seconds_triangulate, the repeated images' step 2
 
 
 def _reprojection_errors(cameras: List[Any], image_index: np.ndarray, xyz: np.ndarray, uv: np.ndarray) -> np.ndarray:
@@ -228,6 +229,7 @@ def retriangulate_model(
     if batch is not None:
         fill(batch, rows)
     decided = changed_pairs = resolved = 0
+    t1 = time.perf_counter()
     if len(group):
         # Step 2 (module doc): the alternatives at X1, a second solve, the lower MSAC score.
         from .colmap_model import quaternion_to_rotation
@@ -286,7 +288,7 @@ def retriangulate_model(
                 accept = np.isin(g_point[starts], better) & swap
                 chosen = np.where(np.isin(point_of, better), chosen2, chosen)
                 changed_pairs = int(accept.sum())
-    seconds = time.perf_counter() - t0
+    seconds, seconds_repeated = time.perf_counter() - t0, time.perf_counter() - t1
     keep_mask = np.isin(status, KEEP_STATUSES) & np.all(np.isfinite(xyz), axis=1) & (num_inliers >= 2)
     linked = inlier & keep_mask[point_of] & np.isfinite(rep)
     # A kept point needs two linked observations with a finite reprojection error.
@@ -304,6 +306,7 @@ def retriangulate_model(
         error_before=_mean(before),
         error_before_kept=_mean(before[linked]), error_after=_mean(rep[linked]), seconds_triangulate=seconds,
         solved=chosen, repeated_decided=decided, repeated_changed=changed_pairs, repeated_resolved=resolved,
+        seconds_repeated=seconds_repeated,
     )
 
 

@@ -16,8 +16,8 @@ point2Ds that belong to no point (POINT3D_ID -1).
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
-from typing import Dict, List
+from dataclasses import dataclass, replace
+from typing import Dict, List, Tuple
 
 import numpy as np
 
@@ -166,6 +166,43 @@ def make_scene(num_points: int = 300, seed: int = 0, outlier_rate: float = 0.04,
         extra.append(np.column_stack([rng.uniform(0, w, 3), rng.uniform(0, h, 3)]))
     stored = X + rng.normal(0, stored_noise, X.shape)
     return Scene(X, stored, images, obs_point, obs_image, xy, outlier, obs_beyond, extra)
+
+
+def with_repeated_images(scene: Scene, bad_first: bool, seed: int = 11, share: float = 0.3,
+                         offset_px: Tuple[float, float] = (8.0, 40.0)) -> Tuple[Scene, np.ndarray]:
+    """The scene with the same image twice in `share` of its outlier-free tracks of four or more views
+    (COLMAP allows two point2Ds of one image in a track): a copy of one observation, moved offset_px in
+    a random direction (kept inside the image), placed just before the good one (bad_first, so that a
+    keep-first rule solves the bad one) or just after it. Returns the new scene and, per added pair,
+    its rows (good, bad)."""
+    rng = np.random.default_rng(seed)
+    P = len(scene.points)
+    count = np.bincount(scene.obs_point, minlength=P)
+    has_outlier = np.bincount(scene.obs_point[scene.obs_outlier], minlength=P) > 0
+    ok_tracks = np.flatnonzero((count >= 4) & ~has_outlier)
+    tracks = rng.choice(ok_tracks, int(share * len(ok_tracks)), replace=False)
+    perm = rng.permutation(np.flatnonzero(np.isin(scene.obs_point, tracks)))
+    _, first = np.unique(scene.obs_point[perm], return_index=True)
+    rows = np.sort(perm[first])  # one random observation of each chosen track
+    size = {c[0]: (c[2], c[3]) for c in CAMERAS}
+    wh = np.array([size[scene.images[i]["camera_id"]] for i in scene.obs_image[rows]], dtype=float).reshape(-1, 2)
+    a = rng.uniform(0, 2 * np.pi, len(rows))
+    bad_xy = scene.obs_xy[rows] + rng.uniform(*offset_px, len(rows))[:, None] * np.column_stack([np.cos(a), np.sin(a)])
+    bad_xy = np.clip(bad_xy, 5, wh - 5)
+    M = len(scene.obs_point)
+    # new row order: every old row, with the copy of rows[j] inserted before (or after) it
+    src = np.concatenate([np.arange(M), rows])
+    slot = np.concatenate([2 * np.arange(M) + 1, 2 * rows + (0 if bad_first else 2)])
+    order = np.argsort(slot, kind="stable")
+    src = src[order]
+    is_bad = order >= M
+    xy = scene.obs_xy[src].copy()
+    xy[is_bad] = bad_xy[order[is_bad] - M]
+    new = replace(scene, obs_point=scene.obs_point[src], obs_image=scene.obs_image[src], obs_xy=xy,
+                  obs_outlier=scene.obs_outlier[src] & ~is_bad, obs_beyond90=scene.obs_beyond90[src])
+    pos = np.empty(M + len(rows), np.int64)
+    pos[order] = np.arange(len(order))
+    return new, np.column_stack([pos[rows], pos[M + np.arange(len(rows))]])
 
 
 def write_text_model(scene: Scene, folder: str, point_ids: np.ndarray = None) -> Dict[str, np.ndarray]:

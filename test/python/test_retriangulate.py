@@ -17,7 +17,7 @@ from fisheyetri import colmap_model as cm
 from fisheyetri import retriangulate
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from colmap_scene import CAMERAS, make_scene, our_camera, write_text_model  # noqa: E402
+from colmap_scene import CAMERAS, make_scene, our_camera, with_repeated_images, write_text_model  # noqa: E402
 
 pycolmap = pytest.importorskip("pycolmap")
 
@@ -535,43 +535,6 @@ def test_moved_points_note_explains_low_parallax_only_when_the_median_angle_is_l
     assert "--min-triangulation-angle" in low and retriangulate._moved_note(0, float("nan")) == ""
 
 
-def _with_repeated_images(scene, bad_first, seed=11, share=0.3, offset_px=(8.0, 40.0)):
-    """The scene with a second observation of the same image added to `share` of its outlier-free tracks
-    of four or more views: a copy of one observation moved offset_px in a random direction, placed
-    before the good one (bad_first) or after it. Returns the new scene and, per added pair, the rows
-    (good, bad) in it."""
-    from dataclasses import replace
-
-    rng = np.random.default_rng(seed)
-    count = np.bincount(scene.obs_point, minlength=len(scene.points))
-    has_outlier = np.bincount(scene.obs_point[scene.obs_outlier], minlength=len(scene.points)) > 0
-    ok_tracks = np.flatnonzero((count >= 4) & ~has_outlier)
-    tracks = rng.choice(ok_tracks, int(share * len(ok_tracks)), replace=False)
-    rows = np.array([rng.choice(np.flatnonzero(scene.obs_point == p)) for p in tracks])
-    size = {c[0]: (c[2], c[3]) for c in CAMERAS}
-    wh = np.array([size[scene.images[i]["camera_id"]] for i in scene.obs_image[rows]], dtype=float)
-    a = rng.uniform(0, 2 * np.pi, len(rows))
-    bad_xy = scene.obs_xy[rows] + rng.uniform(*offset_px, len(rows))[:, None] * np.column_stack([np.cos(a), np.sin(a)])
-    bad_xy = np.clip(bad_xy, 5, wh - 5)
-    order, is_bad, twin = [], [], []
-    dup_of = dict(zip(rows.tolist(), range(len(rows))))
-    for r in range(len(scene.obs_point)):
-        if r in dup_of and bad_first:
-            order.append(-1 - dup_of[r])
-        order.append(r)
-        if r in dup_of and not bad_first:
-            order.append(-1 - dup_of[r])
-    order = np.array(order)
-    src = np.where(order >= 0, order, rows[np.clip(-1 - order, 0, None)])
-    xy = scene.obs_xy[src].copy()
-    xy[order < 0] = bad_xy[-1 - order[order < 0]]
-    new = replace(scene, obs_point=scene.obs_point[src], obs_image=scene.obs_image[src], obs_xy=xy,
-                  obs_outlier=scene.obs_outlier[src] & (order >= 0), obs_beyond90=scene.obs_beyond90[src])
-    pos = {int(o): k for k, o in enumerate(order)}
-    pairs = np.array([(pos[int(r)], pos[-1 - j]) for j, r in enumerate(rows)])
-    return new, pairs
-
-
 def _linked_rows(scene, book, out_dir):
     """(M,) True where the scene's observation row is linked in the written model."""
     m = cm.read_model(str(out_dir))
@@ -596,7 +559,7 @@ def test_a_repeated_image_keeps_its_observation_that_fits_and_the_point_moves_cl
     outside the 2-degree threshold; at 0, no consensus, the lower residual decides): the good one is
     linked, the bad one not, and the points are closer to the truth than when the first is kept (the
     model holding only the bad observation, which is what keep-first solves)."""
-    dup, pairs = _with_repeated_images(scene, bad_first=True)
+    dup, pairs = with_repeated_images(scene, bad_first=True)
     assert len(pairs) >= 30
     d = tmp_path / "dup"
     book = write_text_model(dup, str(d))
@@ -643,7 +606,7 @@ def test_a_repeated_image_keeps_its_observation_that_fits_and_the_point_moves_cl
 
 
 def test_a_repeated_image_whose_first_observation_fits_keeps_the_first(scene, tmp_path, capsys):
-    dup, pairs = _with_repeated_images(scene, bad_first=False)
+    dup, pairs = with_repeated_images(scene, bad_first=False)
     d = tmp_path / "dup"
     book = write_text_model(dup, str(d))
     out = tmp_path / "out"
