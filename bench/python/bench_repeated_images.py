@@ -6,15 +6,16 @@ each image, then tries the later one that fits best and keeps the lower MSAC sco
 python/fisheyetri/retriangulate.py). Synthetic mode: test/python/colmap_scene.py's model at
 --points points, with the same image twice in --share of its outlier-free tracks of 4+ views (a copy
 of one observation moved 8-40 px, placed before the good one with --order bad-first, after it with
-good-first). In the same run, the model holding only the first observation of each pair (what the
-former keep-first rule solved) is re-triangulated too. Printed: pairs, decided, changed, points
+good-first). In the same run, the model is re-triangulated with repeated_images="first" too (the
+former rule, keep-first). Printed: pairs, decided, changed, points
 solved twice, triangulation seconds (of which the repeated images' step), the time ratio against
 keep-first, and the median and mean 3-D error of the points with a pair against the truth, both ways.
 
     nice build/venv/bin/python bench/python/bench_repeated_images.py --points 20000 --order bad-first
 
 --colmap-model DIR [DIR ...]: real models instead: tracks with a repeated image, pairs decided and
-changed, and the step's share of the triangulation time.
+changed, the step's share of the triangulation time, and the time and mean reprojection error of the
+kept observations against repeated_images="first".
 """
 
 from __future__ import annotations
@@ -22,7 +23,6 @@ from __future__ import annotations
 import argparse
 import sys
 import tempfile
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -58,6 +58,20 @@ def _line(name, m, r):
           f"({100 * s / t if t else 0:.1f}%)")
 
 
+def _both(m, method, a):
+    """retriangulate_model with repeated_images best and first, alternated --repeat times; each result
+    carries the least triangulation time of its runs (the machine is shared)."""
+    runs = {"best": [], "first": []}
+    for _ in range(a.repeat):
+        for rule in runs:
+            runs[rule].append(rt.retriangulate_model(m, method, a.max_angular_error, repeated_images=rule))
+    out = []
+    for rule, rs in runs.items():
+        best = min(rs, key=lambda x: x.seconds_triangulate)
+        out.append(best)
+    return out[0], out[1]
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--points", type=int, default=20000)
@@ -66,6 +80,7 @@ def main() -> int:
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--max-angular-error", type=float, default=2.0)
     ap.add_argument("--colmap-model", nargs="+", default=None, metavar="DIR")
+    ap.add_argument("--repeat", type=int, default=3, help="runs of each rule, alternated; the least time is printed")
     a = ap.parse_args()
     ft.setNumThreads(1)
     method = int(ft.METHOD_AUTO)
@@ -76,26 +91,24 @@ def main() -> int:
             except ft.io.InputError as e:
                 print(f"{d}: skipped ({e})")
                 continue
-            _line(d, m, rt.retriangulate_model(m, method, a.max_angular_error))
+            r, fr = _both(m, method, a)
+            _line(d, m, r)
+            print(f"  against first: triangulation {fr.seconds_triangulate:.3f} s (best / first "
+                  f"{r.seconds_triangulate / fr.seconds_triangulate:.2f}); mean reprojection error of the kept "
+                  f"observations {fr.error_after:.4f} px (first) -> {r.error_after:.4f} px (best); linked "
+                  f"{int(fr.linked.sum())} -> {int(r.linked.sum())}; kept points {len(fr.keep)} -> {len(r.keep)}")
         return 0
     scene = make_scene(num_points=a.points, seed=a.seed)
     dup, pairs = with_repeated_images(scene, bad_first=a.order == "bad-first", share=a.share)
-    other = pairs[:, 1] if a.order == "good-first" else pairs[:, 0]
-    keep = np.ones(len(dup.obs_point), bool)
-    keep[other] = False
-    first_only = replace(dup, obs_point=dup.obs_point[keep], obs_image=dup.obs_image[keep], obs_xy=dup.obs_xy[keep],
-                         obs_outlier=dup.obs_outlier[keep], obs_beyond90=dup.obs_beyond90[keep])
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as tmp:  # the cameras are read from the folder
         book = write_text_model(dup, tmp + "/dup")
-        f_book = write_text_model(first_only, tmp + "/first")
-        m, fm = cm.read_model(tmp + "/dup"), cm.read_model(tmp + "/first")
-        r = rt.retriangulate_model(m, method, a.max_angular_error)
-        fr = rt.retriangulate_model(fm, method, a.max_angular_error)
+        m = cm.read_model(tmp + "/dup")
+        r, fr = _both(m, method, a)
     _line(f"synthetic, {a.order}, {len(pairs)} pairs", m, r)
-    print(f"keep-first's model (the first of each pair only): triangulation {fr.seconds_triangulate:.3f} s; "
-          f"ratio decided / keep-first {r.seconds_triangulate / fr.seconds_triangulate:.3f}")
+    print(f"keep-first (repeated_images='first', the same model): triangulation {fr.seconds_triangulate:.3f} s; "
+          f"ratio best / first {r.seconds_triangulate / fr.seconds_triangulate:.3f}")
     pts = dup.obs_point[pairs[:, 0]]
-    e, fe = _errors(dup, book, m, r, pts), _errors(first_only, f_book, fm, fr, pts)
+    e, fe = _errors(dup, book, m, r, pts), _errors(dup, book, m, fr, pts)
     both = np.isfinite(e) & np.isfinite(fe)
     print(f"3-D error of the {int(both.sum())} points with a pair (kept both ways): median {np.median(e[both]):.4g} "
           f"decided vs {np.median(fe[both]):.4g} keep-first; mean {np.mean(e[both]):.4g} vs {np.mean(fe[both]):.4g}; "

@@ -2,8 +2,8 @@
 """fisheyetri against pycolmap.estimate_triangulation on the tracks of one COLMAP model, one thread,
 in one process (bench_forward.py's synthetic video, bench_retriangulate.py --colmap-model DIR).
 
-Timed, all on the same tracks (the retriangulation's: the first observation of an image repeated in
-a track, observations that lift), CPU time (time.process_time):
+Timed, all on the same tracks (the retriangulation's: for an image repeated in a track, the
+observation it chose; observations that lift), CPU time (time.process_time):
 - fisheyetri batch: retriangulate_model() (lifting, triangulateObservations, bookkeeping), with
   METHOD_AUTO and METHOD_ALGEBRAIC, maxAngularError 2 degrees;
 - fisheyetri per call: ft.triangulate() once per track from Python (METHOD_AUTO), the per-point CPU
@@ -77,6 +77,15 @@ def compare(model_dir: str, max_error_deg: float = 2.0, skip_pycolmap: bool = Fa
     fig["ft_auto_kept_certified"] = float(np.mean(res.exact[kept])) if kept.any() else float("nan")
     fig["ft_algebraic_kept"] = int(len(res_alg.keep))
     ft.setNumThreads(previous)
+    # The per-call tools see the observations the retriangulation solved: for a repeated image, the one
+    # it chose (the first or a later one, retriangulate.py's module doc), not always the first.
+    if res.solved is not None:
+        rows = np.flatnonzero(res.solved)
+        starts = np.searchsorted(tr["point_of"][rows], np.arange(P + 1))
+        length = np.diff(starts)
+        fig["observations_used"] = int(len(rows))
+        fig["duplicates_dropped"] = int(len(image_of) - len(rows))
+        fig["repeated_images_changed"] = int(res.repeated_changed)
     # ---- per call, per track
     uv_rows = np.ascontiguousarray(uv[rows])
     img_rows = image_of[rows]

@@ -11,7 +11,8 @@
     fisheyetri cameras rig.yaml [--camera-format ...]
     fisheyetri retriangulate --colmap-model DIR --out DIR2 [--max-angular-error DEG] (default 2)
         [--inlier-rule max-consensus|at-point|at-point-msac]
-        [--min-triangulation-angle DEG] [--method ...] [--threads N] [--progress|--no-progress] [--quiet]
+        [--min-triangulation-angle DEG] [--repeated-images best|first] [--method ...] [--threads N]
+        [--progress|--no-progress] [--quiet]
 
 ``--cameras``: a cv::omnidir FileStorage calibration (.xml/.yml/.yaml/.json with camera_matrix,
 distortion_coefficients, xi and per-view extrinsics), a cv::calibrateCamera / cv::fisheye FileStorage
@@ -385,7 +386,7 @@ def cmd_retriangulate(args: argparse.Namespace) -> int:
     try:
         result = retriangulate.retriangulate_model(
             model, method, args.max_angular_error, args.min_triangulation_angle,
-            inlier_rule=INLIER_RULES[args.inlier_rule],
+            inlier_rule=INLIER_RULES[args.inlier_rule], repeated_images=args.repeated_images,
             progress=(lambda done, total: bar.update(done - bar.n)) if bar is not None else None,
         )
     except ft.error as e:
@@ -533,6 +534,10 @@ def build_parser() -> argparse.ArgumentParser:
                         "within DEG, proven maximal)")
     r.add_argument("--min-triangulation-angle", type=float, default=0.0, metavar="DEG",
                    help="drop points whose inlier rays meet at less than DEG degrees (LOW_PARALLAX; default 0)")
+    r.add_argument("--repeated-images", choices=["best", "first"], default="best",
+                   help="an image twice in a track: best (default: keep the observation of lower MSAC score, the "
+                        "first or the best-fitting later one; one more solve per such point) or first (keep the "
+                        "first, as before)")
     r.add_argument("--method", choices=METHODS, default="auto",
                    help="auto (certified, at close to algebraic speed), sdp (certified), local, algebraic")
     r.add_argument("--threads", type=int, default=_default_threads(), metavar="N",

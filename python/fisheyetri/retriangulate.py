@@ -77,6 +77,7 @@ class RetriangulationResult:
     repeated_changed: int = 0  # of those, the pairs that kept a later observation (X2 scored lower)
     repeated_resolved: int = 0  # points solved a second time (X2)
     seconds_repeated: float = 0.0  # of seconds_triangulate, the repeated images' step 2
+    repeated_rule: str = "best"  # retriangulate_model's repeated_images
 
 
 def _reprojection_errors(cameras: List[Any], image_index: np.ndarray, xyz: np.ndarray, uv: np.ndarray) -> np.ndarray:
@@ -155,12 +156,18 @@ def retriangulate_model(
     min_triangulation_angle_deg: float = 0.0,
     progress: Optional[Callable[[int, int], None]] = None,
     inlier_rule: int = ft.INLIERS_AT_POINT_MSAC,
+    repeated_images: str = "best",
 ) -> RetriangulationResult:
     """Re-triangulates every track of the model (threads: ft.getNumThreads()); see the module doc.
     `inlier_rule`: TriangulationParams.inlierRule (ft.INLIERS_AT_POINT_MSAC, the default: the
     at-point rule's fixed point of lowest MSAC score; ft.INLIERS_AT_POINT: the observations within
     the threshold of the returned point; or ft.INLIERS_MAX_CONSENSUS, the proof-first rule: the
-    largest set of observations a point sees within the threshold)."""
+    largest set of observations a point sees within the threshold).
+    `repeated_images`: "best" (the default: an image repeated in a track keeps the observation of lower
+    MSAC score, the first or the best-fitting later one; module doc) or "first" (the first, one solve,
+    the rule before)."""
+    if repeated_images not in ("best", "first"):
+        raise ValueError(f"repeated_images must be 'best' or 'first', got {repeated_images!r}")
     cameras = cameras_for_images(model)
     P, M = model.num_points, len(model.track_image)
     point_of = model.track_point_index()
@@ -230,7 +237,7 @@ def retriangulate_model(
         fill(batch, rows)
     decided = changed_pairs = resolved = 0
     t1 = time.perf_counter()
-    if len(group):
+    if len(group) and repeated_images == "best":
         # Step 2 (module doc): the alternatives at X1, a second solve, the lower MSAC score.
         from .colmap_model import quaternion_to_rotation
 
@@ -306,7 +313,7 @@ def retriangulate_model(
         error_before=_mean(before),
         error_before_kept=_mean(before[linked]), error_after=_mean(rep[linked]), seconds_triangulate=seconds,
         solved=chosen, repeated_decided=decided, repeated_changed=changed_pairs, repeated_resolved=resolved,
-        seconds_repeated=seconds_repeated,
+        seconds_repeated=seconds_repeated, repeated_rule=repeated_images,
     )
 
 
@@ -422,7 +429,9 @@ def summary_lines(model: ColmapModel, r: RetriangulationResult, elapsed: float, 
         f"{'  unlinked':<34}{unlinked:>10}  {pct(unlinked, M)}: " + " + ".join(causes),
         f"{'exact (certified) of kept':<34}{exact:>10}  {pct(exact, kept)}",
     ]
-    if r.duplicates or r.repeated_decided:
+    if r.duplicates and r.repeated_rule == "first":
+        lines.insert(7, f"{'  repeated images':<34}{'':>10}  the first observation of each image kept (--repeated-images first)")
+    elif r.duplicates or r.repeated_decided:
         lines.insert(7, f"{'  repeated images decided':<34}{r.repeated_decided:>10}  (point, image) pairs, each decided by the "
                         f"track's MSAC score with the first or the best-fitting later observation; "
                         f"{r.repeated_changed} kept a later one ({r.repeated_resolved} points solved twice)")

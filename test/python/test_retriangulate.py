@@ -603,6 +603,15 @@ def test_a_repeated_image_keeps_its_observation_that_fits_and_the_point_moves_cl
     assert int(rline.split()[3]) == len(pairs), rline
     changed = int(rline.split("; ")[1].split()[0])
     assert changed == int(linked[good].sum()), rline
+    # --repeated-images first: the former rule, the same points as the model holding only the first.
+    k_out = tmp_path / "k_out"
+    code, stdout, err = run(["retriangulate", "--colmap-model", str(d), "--out", str(k_out), "--repeated-images", "first",
+                             "--max-angular-error", max_error, "--threads", "2"], capsys)
+    assert code == 0, err
+    assert "the first observation of each image kept (--repeated-images first)" in stdout
+    k_linked = _linked_rows(dup, book, k_out)
+    assert not np.any(k_linked[good])
+    np.testing.assert_allclose(_point_errors(dup, book, k_out, points), first, rtol=1e-9, atol=1e-12)
 
 
 def test_a_repeated_image_whose_first_observation_fits_keeps_the_first(scene, tmp_path, capsys):
@@ -616,3 +625,9 @@ def test_a_repeated_image_whose_first_observation_fits_keeps_the_first(scene, tm
     assert linked[pairs[:, 0]].mean() >= 0.95 and not np.any(linked[pairs[:, 1]])
     rline = [s for s in stdout.splitlines() if s.strip().startswith("repeated images decided")][0]
     assert int(rline.split("; ")[1].split()[0]) == 0, rline
+
+
+def test_an_unknown_repeated_images_rule_is_refused(text_model):
+    m = cm.read_model(str(text_model[0]))
+    with pytest.raises(ValueError, match="repeated_images must be 'best' or 'first', got 'last'"):
+        retriangulate.retriangulate_model(m, int(ft.METHOD_AUTO), repeated_images="last")
