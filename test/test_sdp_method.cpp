@@ -189,8 +189,11 @@ TEST(SdpMethod, SparseProtocolIsNeverFalselyCertified) {
 // constraints: each clique's moment matrix is a principal submatrix of the dense one, so its bound
 // may only be lower. Checked on the pair with box localizers (stage 2 alone, same frame), to 1e-7 f:
 // far inside certRelTol (1e-5 f), so it does not follow from the bounds' validity when both certify.
-// The pair without them (the papers' lowest degree) is compared wherever both bounds are finite,
-// which is nowhere today: the embedded solver stalls on the plain sparse relaxation (n = 3, 4,
+// A pair is compared only when both relaxations SOLVED (a stalled one keeps the starting bound 0,
+// which passes any comparison), and the box-localizer pair must be compared on >= 95% of the
+// instances, so the guard cannot pass by comparing nothing.
+// The pair without them (the papers' lowest degree) is compared wherever both SOLVED, which is
+// nowhere today: the embedded solver stalls on the plain sparse relaxation (n = 3, 4,
 // k < 20: 37 MAX_ITERATIONS, 3 NUMERICAL_ERROR, with NT or other step settings too). Its steps
 // collapse to 0.01-0.1 after ~5 iterations, at relative gap 1e-4..2e-3 and primal residual
 // 1e-6..7e-6 (above inaccurateTolerance), and a stage that is not SOLVED(_INACCURATE) gives no
@@ -213,15 +216,31 @@ TEST(SdpMethod, SparseRelaxationBoundIsNeverAboveTheDenseOne) {
     boxSparse.sparseTightenedOnly = false;
     const double slack = 1e-7;  // relative to f; the solver's tolerance is 1e-9 on f / tau^2 ~ 1
     int sparseExact = 0, denseExact = 0, plainCompared = 0, boxCompared = 0, boxStrictlyLower = 0, instances = 0;
+    int boxNotConverged = 0;
     double worstExcess = -std::numeric_limits<double>::infinity();  // max (sparse - dense) / f
-    const auto compare = [&](const detail::Estimate& dense, const detail::Estimate& sparse, int* counter,
-                             const char* pair, int n, uint64_t k) {
-        if (!std::isfinite(dense.residualLowerBound) || !std::isfinite(sparse.residualLowerBound)) return;
+    // A pair counts only when both relaxations converged (SOLVED): every bound starts at 0 (f >= 0,
+    // SdpTriangulator::solve), so a stalled relaxation keeps its 0 and would pass 0 <= dense.
+    struct Solved {
+        detail::Estimate e;
+        bool converged = false;
+    };
+    const auto solve = [&](const detail::PointProblem& unit, const Eigen::Vector3d& x0, const detail::SdpOptions& o) {
+        detail::SdpStats st;
+        Solved s;
+        s.e = triangulator.solve(unit, x0, o, &st);
+        s.converged = st.stages == 1 && st.info.status == cv::fisheyetri::sdp::SOLVED &&
+                      std::isfinite(s.e.residualLowerBound);
+        return s;
+    };
+    const auto compare = [&](const Solved& dense, const Solved& sparse, int* counter, const char* pair, int n,
+                             uint64_t k) {
+        if (!dense.converged || !sparse.converged) return false;
         ++*counter;
-        const double f = dense.residual;
-        EXPECT_LE(sparse.residualLowerBound, dense.residualLowerBound + slack * f)
-            << pair << " n " << n << " instance " << k << ": sparse " << sparse.residualLowerBound << " dense "
-            << dense.residualLowerBound << " f " << f;
+        const double f = dense.e.residual;
+        EXPECT_LE(sparse.e.residualLowerBound, dense.e.residualLowerBound + slack * f)
+            << pair << " n " << n << " instance " << k << ": sparse " << sparse.e.residualLowerBound << " dense "
+            << dense.e.residualLowerBound << " f " << f;
+        return true;
     };
     for (int n : {3, 4}) {
         for (bool outlier : {false, true}) {
@@ -238,14 +257,16 @@ TEST(SdpMethod, SparseRelaxationBoundIsNeverAboveTheDenseOne) {
                 ASSERT_TRUE(detail::makeProblem(raysOf(inst), 1e-6, 1e6, &unit));
                 const detail::Estimate alg = detail::solveAlgebraic(unit, 1e-12);
                 const detail::Estimate local = detail::refineLocal(unit, alg.point, detail::LocalOptions());
-                compare(triangulator.solve(unit, local.point, plainDense), triangulator.solve(unit, local.point, plainSparse),
-                        &plainCompared, "lowest degree", n, k);
-                const detail::Estimate bd = triangulator.solve(unit, local.point, boxDense);
-                const detail::Estimate bs = triangulator.solve(unit, local.point, boxSparse);
-                compare(bd, bs, &boxCompared, "box localizers", n, k);
-                if (std::isfinite(bd.residualLowerBound) && std::isfinite(bs.residualLowerBound)) {
-                    worstExcess = std::max(worstExcess, (bs.residualLowerBound - bd.residualLowerBound) / bd.residual);
-                    boxStrictlyLower += bs.residualLowerBound < bd.residualLowerBound - slack * bd.residual;
+                compare(solve(unit, local.point, plainDense), solve(unit, local.point, plainSparse), &plainCompared,
+                        "lowest degree", n, k);
+                const Solved bd = solve(unit, local.point, boxDense);
+                const Solved bs = solve(unit, local.point, boxSparse);
+                if (compare(bd, bs, &boxCompared, "box localizers", n, k)) {
+                    const double f = bd.e.residual;
+                    worstExcess = std::max(worstExcess, (bs.e.residualLowerBound - bd.e.residualLowerBound) / f);
+                    boxStrictlyLower += bs.e.residualLowerBound < bd.e.residualLowerBound - slack * f;
+                } else {
+                    ++boxNotConverged;
                 }
                 if (outlier) continue;  // METHOD_SDP's own variants: the cells without an outlier
                 const ft::TriangulationResult d = runSdp(inst, false), sp = runSdp(inst, true);
@@ -260,10 +281,11 @@ TEST(SdpMethod, SparseRelaxationBoundIsNeverAboveTheDenseOne) {
             }
         }
     }
-    std::printf("[sparse vs dense] %d instances: box-localizer pair compared on %d (sparse strictly lower on %d, worst "
-                "(sparse - dense) / f %.2e), lowest-degree pair on %d\n",
-                instances, boxCompared, boxStrictlyLower, worstExcess, plainCompared);
-    EXPECT_GE(boxCompared, 0.95 * instances);  // the check runs: both bounds finite
+    std::printf("[sparse vs dense] %d instances: box-localizer pair compared on %d, both SOLVED (not on %d; sparse "
+                "strictly lower on %d, worst (sparse - dense) / f %.2e), lowest-degree pair on %d\n",
+                instances, boxCompared, boxNotConverged, boxStrictlyLower, worstExcess, plainCompared);
+    // The check runs: both relaxations of the box-localizer pair SOLVED on nearly every instance.
+    EXPECT_GE(boxCompared, 0.95 * instances);
     // Measured: the sparse variant certifies every instance the dense one does here.
     EXPECT_GE(sparseExact, 0.99 * denseExact);
 }
