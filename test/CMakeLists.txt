@@ -19,6 +19,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_hostile_files.cpp
   test_readers.cpp
   test_properties.cpp
+  test_soundness.cpp
   test_observations.cpp
   test_consensus.cpp
 )

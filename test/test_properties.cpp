@@ -1,6 +1,7 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Properties on seeded random instances: similarity invariance, view permutation and
-// duplication, certificate soundness against an independent multi-start, concurrent calls.
+// duplication, certificate soundness against the library's own multi-start (the independent
+// reference is test_soundness.cpp), concurrent calls.
 // FISHEYETRI_PROPERTY_INSTANCES (environment) scales the instance counts for long runs.
 #include <algorithm>
 #include <cmath>
@@ -20,6 +21,7 @@
 #include "rays.hpp"
 #include "sdp_method.hpp"
 #include "algebraic.hpp"
+#include "soundness_scenes.hpp"
 
 namespace ft = cv::fisheyetri;
 namespace detail = cv::fisheyetri::detail;
@@ -48,59 +50,10 @@ cv::Matx33d randomRotation(std::mt19937_64& rng) {
     return R;
 }
 
-/** The soundness distribution (not used by the other suites): wide lenses (xi in [0, 2.5], rays
- * up to 0.97 of the model's limit), centres in a ball of radius 10^U(-3, 0) about the origin, the
- * point at distance U(1, 50) (low parallax for small balls), angular noise up to 10^U(-4, -1) rad,
- * and with probability 1/4 one outlier view whose ray is off by up to 60 degrees. n in [2, 16]. */
-struct Scene {
-    std::vector<ft::Camera> cameras;
-    std::vector<cv::Vec2d> pixels;
-};
+using Scene = fisheyetri_test::SoundnessScene;
 
-Eigen::Vector3d randomUnit(std::mt19937_64& rng) {
-    std::normal_distribution<double> N(0.0, 1.0);
-    for (;;) {
-        const Eigen::Vector3d v(N(rng), N(rng), N(rng));
-        if (v.norm() > 1e-6) return v.normalized();
-    }
-}
-
-Eigen::Vector3d tilt(const Eigen::Vector3d& v, double angle, std::mt19937_64& rng) {
-    const Eigen::Vector3d axis = v.cross(randomUnit(rng)).normalized();
-    return (std::cos(angle) * v + std::sin(angle) * axis.cross(v)).normalized();
-}
-
-bool makeScene(uint64_t seed, Scene* s) {
-    std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + 15);
-    std::uniform_real_distribution<double> U(0.0, 1.0);
-    const int n = 2 + static_cast<int>(U(rng) * 15);
-    const double xi = 2.5 * U(rng), radius = std::pow(10.0, -3.0 * U(rng));
-    const double noise = std::pow(10.0, -4.0 + 3.0 * U(rng));
-    const int outlier = U(rng) < 0.25 ? static_cast<int>(U(rng) * n) : -1;
-    const Eigen::Vector3d X = randomUnit(rng) * (1.0 + 49.0 * U(rng));
-    const cv::Matx33d K(400, 0, 640, 0, 400, 480, 0, 0, 1);
-    s->cameras.clear();
-    s->pixels.clear();
-    for (int i = 0; i < n; ++i) {
-        Eigen::Vector3d c = randomUnit(rng) * radius * std::cbrt(U(rng));
-        Eigen::Vector3d w = tilt((X - c).normalized(), noise * U(rng), rng);
-        if (i == outlier) w = tilt(w, U(rng) * CV_PI / 3, rng);
-        // The optical axis within 0.95 of the lens' limit of the ray (wide lenses see it far off
-        // axis), a random roll about it; R maps the axis to e3 (world -> camera).
-        const double limit = xi <= 1.0 ? std::acos(-xi) : std::acos(-1.0 / xi);
-        const Eigen::Vector3d axis = tilt(w, 0.95 * limit * U(rng), rng);
-        const Eigen::Vector3d ex = axis.cross(randomUnit(rng)).normalized(), ey = axis.cross(ex);
-        cv::Matx33d R;
-        for (int j = 0; j < 3; ++j) R(0, j) = ex[j], R(1, j) = ey[j], R(2, j) = axis[j];
-        const ft::Camera cam(K, cv::noArray(), xi, R, -(R * cv::Vec3d(c.x(), c.y(), c.z())));
-        const cv::Vec3d wc = R * cv::Vec3d(w.x(), w.y(), w.z());
-        cv::Vec2d px;
-        if (cam.projectCam(wc, px) != ft::LIFT_OK) return false;
-        s->cameras.push_back(cam);
-        s->pixels.push_back(px);
-    }
-    return true;
-}
+/** Scene `seed` of the soundness distribution (soundness_scenes.hpp, its base stratum). */
+bool makeScene(uint64_t seed, Scene* s) { return fisheyetri_test::makeSoundnessScene(seed, fisheyetri_test::SceneDistribution(), s); }
 
 // The world moved by x' = scale * Q x + shift: cameras see the same pixels.
 std::vector<ft::Camera> moved(const std::vector<ft::Camera>& cams, double scale, const cv::Matx33d& Q,
@@ -264,7 +217,10 @@ TEST(Properties, DuplicatingAViewKeepsTheResultValid) {
     std::printf("[ properties ] view duplication: %d instances\n", count);
 }
 
-TEST(Properties, NoCertifiedPointIsBeatenByAnIndependentMultiStart) {
+// A multi-start of the library's own local solver (refineLocal, on the library's objective): a
+// cheap cross-check, not independent of the solvers (Soundness.NoCertifiedPointIsBeatenByThe-
+// IndependentReference is).
+TEST(Properties, NoCertifiedPointIsBeatenByALocalMultiStart) {
     const int first = firstScene(), count = instances(400);
     int scenes = 0, exact = 0;
     for (int k = first; k < first + count; ++k) {
