@@ -20,6 +20,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_readers.cpp
   test_properties.cpp
   test_soundness.cpp
+  test_safe_bound.cpp
   test_observations.cpp
   test_consensus.cpp
 )

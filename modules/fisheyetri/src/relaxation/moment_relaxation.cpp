@@ -515,6 +515,17 @@ Eigen::VectorXd MomentRelaxation::momentBounds(const Rays& rays, const Relaxatio
     return out;
 }
 
+Eigen::VectorXd MomentRelaxation::momentsAt(const Eigen::VectorXd& z) const {
+    Eigen::VectorXd out(numVariables());
+    for (int k = 0; k < numVariables(); ++k) {
+        double v = 1.0;
+        for (const auto& ve : monomialOf_[varOfMoment_[k]])
+            for (int e = 0; e < ve.second; ++e) v *= z[ve.first];
+        out[k] = v;
+    }
+    return out;
+}
+
 Eigen::VectorXd MomentRelaxation::firstMoments(const Eigen::VectorXd& y) const {
     auto value = [&](int id) { return id == 0 ? 1.0 : y[kOfMoment_[id]]; };
     Eigen::VectorXd z(3 + n_);

@@ -126,6 +126,10 @@ public:
      * Used by safeDualUpperBound(). */
     Eigen::VectorXd momentBounds(const Rays& rays, const RelaxationFrame& frame) const;
 
+    /** The solver variables at the point z = (delta_0..2, eta_0..n-1): y_k = z^alpha_k, the
+     * moments of the Dirac measure at z (what momentBounds() bounds; for tests). */
+    Eigen::VectorXd momentsAt(const Eigen::VectorXd& z) const;
+
     /** Moments of the first-order monomials (delta_0..2, eta_0..n-1) from the solver's y. */
     Eigen::VectorXd firstMoments(const Eigen::VectorXd& y) const;
 
