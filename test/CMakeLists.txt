@@ -21,6 +21,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_properties.cpp
   test_soundness.cpp
   test_safe_bound.cpp
+  test_rigorous_pd.cpp
   test_observations.cpp
   test_consensus.cpp
 )

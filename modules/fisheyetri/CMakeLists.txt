@@ -27,6 +27,7 @@ set(FISHEYETRI_SOURCES
   src/local_refine.cpp
   src/gauss_newton.cpp
   src/certificate.cpp
+  src/rigorous_pd.cpp
   src/synthetic.cpp
   src/sdp_method.cpp
   src/consensus/cone_barrier.cpp

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "linalg.hpp"
+#include "rigorous_pd.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -110,6 +111,54 @@ Estimate withOutcome(const PointProblem& problem, const Eigen::Vector3d& x, cons
     return e;
 }
 
+/** Upper bounds of certificate 1's exact ||r|| and |e| (header: "Rigorous decision"). */
+struct ErrorBounds {
+    double rnorm = 0.0, eAbs = 0.0;
+};
+
+ErrorBounds rigorousErrors(int n, double r2, double coupling, double e, double eScale) {
+    ErrorBounds b;
+    // ||r||: each of the 3n components of r carries at most n + 6 roundings, relative to
+    // |cos_i u_i| + |w_i| + sum_j |l_ij| |d_ij| |u_j| <= (2 + R_i)(1 + gamma_8) <= (1 + coupling)(1 + gamma_8);
+    // the computed norm sqrt(r2) carries 3n + 2.
+    const double perComponent = inflated(gammaUpper(n + 6.0) * (1.0 + coupling), 10.0);
+    b.rnorm = inflated(inflated(std::sqrt(r2), 3.0 * n + 2.0) + std::sqrt(3.0 * n) * perComponent, 2.0);
+    // |e|: each of the N = n(n+1)/2 terms carries at most 10 roundings relative to its share of
+    // eScale (|l_ij| |d_ij| and |cos_i - 1|), whose own computation carries 8; their long double
+    // sums add gamma^L_N (unit round-off 2^-64 on x86-64, 2^-53 where long double is double).
+    const double N = 0.5 * n * (n + 1.0);
+    const double uL = std::numeric_limits<long double>::epsilon() / 2.0L;
+    const double gammaL = N * uL / (1.0 - N * uL) * (1.0 + 8.0 * kUnitRoundoff);
+    const double scale = inflated(eScale * (1.0 + gammaL), 10.0);  // eScale rounded up
+    b.eAbs = inflated(std::abs(e) + (gammaUpper(10.0) + gammaL) * scale, 3.0);
+    return b;
+}
+
+/** The decision and bound of certificate 1 from its error-bounded terms, with directed rounding
+ * (header: "Rigorous decision"). */
+struct Decision {
+    bool certified = false;
+    double lowerBound = -std::numeric_limits<double>::infinity();
+};
+
+Decision rigorousDecision(int n, double F, double eAbs, double rnorm, double tauLb, const CertificateOptions& options) {
+    Decision d;
+    const double Fup = inflated(F, n + 5.0), Fdown = deflated(F, n + 5.0);
+    const double slack = inflated(eAbs / n + rnorm * rnorm / (2.0 * n * tauLb), 6.0);
+    // f >= F(u*) + e/n - ||r||^2 / (2 n tau) for every x, to the (1 +- gamma_16) of the bearings'
+    // norms: the bound of f, rounded down.
+    double lower = Fdown - slack;
+    lower = lower - gammaUpper(17.0) * std::abs(lower) - 1e-300;
+    d.lowerBound = lower;
+    // f(x*) <= (1 + gamma_16) (F(u*) + gamma_7 sqrt(2 F) + gamma_7^2) (u* = fl((x - c_i) / r_i)).
+    const double g7 = gammaUpper(7.0);
+    const double fAt = inflated(Fup + g7 * std::sqrt(2.0 * Fup) + g7 * g7, 17.0);
+    const double fAtLow = std::max(0.0, deflated(Fdown - inflated(g7 * std::sqrt(2.0 * Fup) + g7 * g7, 3.0), 17.0));
+    const double gap = inflated(fAt - lower, 1.0);
+    d.certified = gap <= deflated(options.relTol * fAtLow, 2.0) + deflated(options.absTol, 0.0);
+    return d;
+}
+
 Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options) {
     Outcome out;
     const int n = rays.size();
@@ -172,7 +221,10 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
         kkt[i] = ws.cosine[i] * ws.u[i] - rays.bearings[i];
         radius[i] = 0.0;
     }
-    double r2 = 0.0, coupling = 0.0, e = 0.0, eScale = 0.0, gershgorin = std::numeric_limits<double>::infinity();
+    // e and its scale accumulate in long double: their summation error is then far below the
+    // terms' own (rigorousSlack()).
+    double r2 = 0.0, coupling = 0.0, gershgorin = std::numeric_limits<double>::infinity();
+    long double e = 0.0L, eScale = 0.0L;
     for (int i = 0; i < n; ++i) {
         for (int j = i + 1; j < n; ++j) {
             const Eigen::Vector3d dij = rays.centers[j] - rays.centers[i];
@@ -190,42 +242,44 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
         e += 0.5 * (ws.cosine[i] - 1.0) * (ws.u[i].squaredNorm() - 1.0);
         eScale += std::abs(ws.cosine[i] - 1.0);
     }
+    // Block Gershgorin with the radii rounded up: R_i exact <= inflated(R_i, n + 4) (rigorousSlack()).
     for (int i = 0; i < n; ++i) {
         r2 += kkt[i].squaredNorm();
         coupling = std::max(coupling, 1.0 + radius[i]);
-        gershgorin = std::min(gershgorin, ws.cosine[i] - radius[i]);
+        gershgorin = std::min(gershgorin, ws.cosine[i] - inflated(radius[i], n + 4.0));
     }
-    const double rnorm = std::sqrt(r2) + 16.0 * n * kEps * coupling;  // |r| plus its round-off
-    const double eAbs = std::abs(e) + 8.0 * kEps * eScale;  // |e| plus its round-off
+    const ErrorBounds eb = rigorousErrors(n, r2, coupling, static_cast<double>(e), static_cast<double>(eScale));
+    const double rnorm = eb.rnorm, eAbs = eb.eAbs;
     out.kktResidual = rnorm;
 
     // lambda_min(L) >= min_i (cos_i - R_i) (block Gershgorin, Feingold-Varga: every eigenvalue
-    // satisfies |cos_i - lambda| <= R_i for some i, the diagonal blocks being cos_i I). When that
-    // is not enough, tau from Cholesky of L - tau I: first a comfortable 1/4 of min cos, then the
-    // smallest tau the slack budget allows.
+    // satisfies |cos_i - lambda| <= R_i for some i, the diagonal blocks being cos_i I), the
+    // difference rounded down. When that is not enough, tau from a Cholesky of L - tau I that
+    // proves lambda_min(L) >= tau - delta (choleskyProvesShiftedPd(): the stored entries carry 2
+    // roundings off the diagonal, d_ij = c_j - c_i and the product by l_ij, and 1 on it): first a
+    // comfortable 1/4 of min cos, then the smallest tau the slack budget allows.
     const double budget = options.relTol * F + options.absTol - eAbs / n;
     const double tauReq = budget > 0.0 ? rnorm * rnorm / (2.0 * n * budget) : std::numeric_limits<double>::infinity();
-    double tauLb = gershgorin - 8.0 * n * kEps * coupling;
+    double tauLb = gershgorin > 0.0 ? deflated(gershgorin, 1.0) : 0.0;
     if (!(tauLb > std::max(1e-9, tauReq))) {
         tauLb = 0.0;
         const int m = 3 * n;
         double* A = ws.A.data();
         for (double tau : {0.25 * cmin, std::max(4.0 * tauReq, 1e-9)}) {
             if (!(tau < cmin)) continue;
-            const double amax = fillL(rays, ws, n, tau, A);
-            // Cholesky's backward error: the factor is exact for L - tau I + E, ||E|| <~ 3 m eps max|L|.
-            const double floor = 3.0 * m * m * kEps * std::max(1.0, amax);
-            if (tau > floor && choleskyInPlace(A, m)) {
-                tauLb = tau - floor;
+            fillL(rays, ws, n, tau, A);
+            const double delta = choleskyProvesShiftedPd(A, m, gammaUpper(2.0), gammaUpper(1.0));
+            if (delta < tau) {
+                tauLb = deflated(tau - delta, 1.0);
                 break;
             }
         }
     }
     if (!(tauLb > 0.0)) return out;
     out.lambdaLowerBound = tauLb;
-    const double slack = eAbs / n + rnorm * rnorm / (2.0 * n * tauLb);
-    out.residualLowerBound = F - slack;
-    out.certified = slack <= options.relTol * F + options.absTol;
+    const Decision d = rigorousDecision(n, F, eAbs, rnorm, tauLb, options);
+    out.residualLowerBound = d.lowerBound;
+    out.certified = d.certified;
     return out;
 }
 
@@ -240,8 +294,8 @@ Outcome convexityBound(const Rays& rays, const Eigen::Vector3d& x, const Certifi
     const double nf = n * f * (1.0 + 4.0 * n * kEps);  // rounded up
     if (!(nf < 0.5)) return out;
     const double cosA = 1.0 - nf, sinA = std::sqrt(nf * (2.0 - nf)), alpha = std::atan2(sinA, cosA);
-    Eigen::Matrix3d Hlb = Eigen::Matrix3d::Zero();
-    double D = std::numeric_limits<double>::infinity();
+    Eigen::Matrix3d Hlb = Eigen::Matrix3d::Zero(), Habs = Eigen::Matrix3d::Zero();
+    double D = std::numeric_limits<double>::infinity(), gScale = 0.0;
     for (int i = 0; i < n; ++i) {
         double rhi = std::numeric_limits<double>::infinity(), rlo = 0.0;
         for (int j = 0; j < n; ++j) {
@@ -264,21 +318,41 @@ Outcome convexityBound(const Rays& rays, const Eigen::Vector3d& x, const Certifi
         const Eigen::Vector3d& w = rays.bearings[i];
         const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
         const Eigen::Matrix3d P = I - w * w.transpose();
-        Hlb += (0.5 * cosA) * (P - sinA * I) / (rhi * rhi) -
-               (2.0 * sinA * sinA / cosA) * (w * w.transpose() + sinA * I) / (rlo * rlo);
+        const Eigen::Matrix3d a = (0.5 * cosA) * (P - sinA * I) / (rhi * rhi);
+        const Eigen::Matrix3d b = (2.0 * sinA * sinA / cosA) * (w * w.transpose() + sinA * I) / (rlo * rlo);
+        Hlb += a - b;
+        Habs += a.cwiseAbs() + b.cwiseAbs();
         D = std::min(D, rhi - rlo + 2.0 * rhi * sinA);
+        gScale += 1.0 / (x - rays.centers[i]).norm();
     }
     Hlb /= n;
+    Habs /= n;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
     eig.computeDirect(Hlb, Eigen::EigenvaluesOnly);
     const double lmin = eig.eigenvalues()(0);
-    // Require a margin above the eigenvalue round-off.
-    if (!(lmin > 1e-12 * Hlb.norm())) return out;
-    out.lambdaLowerBound = lmin;
-    const double slack = g.norm() * D * (1.0 + 1e-12) + 4.0 * n * kEps * f;
+    if (!(lmin > 0.0)) return out;
+    // Rigorous: Hlb as computed is within gamma_{n+12} Habs (entrywise) of the exact sum of its
+    // terms, so lambda_min(exact) >= tau - delta - gamma_{n+12} max_i sum_j Habs_ij, with tau - delta
+    // proved by the Cholesky of Hlb - tau I (choleskyProvesShiftedPd(), tau = lmin / 2).
+    const double tau = 0.5 * lmin;
+    double B[9] = {Hlb(0, 0) - tau, 0.0, 0.0, Hlb(1, 0), Hlb(1, 1) - tau, 0.0, Hlb(2, 0), Hlb(2, 1), Hlb(2, 2) - tau};
+    const double delta = choleskyProvesShiftedPd(B, 3, 0.0, gammaUpper(1.0));
+    const double sumError = inflated(gammaUpper(n + 12.0) * Habs.rowwise().sum().maxCoeff(), 6.0);
+    const double lambdaLb = deflated(tau - delta - sumError, 2.0);
+    if (!(lambdaLb > 0.0)) return out;
+    out.lambdaLowerBound = lambdaLb;
+    // ||grad f|| rounded up: each term (w - (u.w) u) / r carries at most 12 roundings relative to
+    // 2 / r per component (u unit to round-off, |w| = 1), the sum n more.
+    const double gErr = inflated(gammaUpper(n + 12.0) * 2.0 * std::sqrt(3.0) * gScale / n, n + 4.0);
+    const double gNorm = inflated(g.norm(), 4.0) + gErr;
+    // f (as computed) is within gamma_{n+8} f of the exact criterion at x, counted twice (the
+    // bound and the decision's f).
+    const double fErr = 2.0 * gammaUpper(n + 8.0) * f;
+    const double slack = inflated(gNorm * D * (1.0 + 1e-12) + fErr, 4.0);
     out.residualLowerBound = f - slack;
-    out.kktResidual = g.norm();
-    out.certified = slack <= options.relTol * f + options.absTol;
+    out.residualLowerBound -= kUnitRoundoff * std::abs(out.residualLowerBound);
+    out.kktResidual = gNorm;
+    out.certified = slack <= deflated(options.relTol * f, n + 8.0) + deflated(options.absTol, 0.0);
     return out;
 }
 

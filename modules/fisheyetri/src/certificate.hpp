@@ -53,7 +53,30 @@ struct CertificateStats {
  * n = 2: the single l_12 by least squares of the two 3-vector equations.
  * Decision: tau = min_i (cos_i - sum_j |l_ij| |d_ij|) (block Gershgorin, ||l [d]_x||_2 = |l||d|)
  * when positive, else Cholesky of L - tau I with tau from the required slack; certified when tau
- * > 0 and the slack e/n + ||r||^2/(2 n tau) (r inflated by its round-off) is <= relTol f* + absTol.
+ * > 0 and the slack e/n + ||r||^2/(2 n tau) is <= relTol f* + absTol.
+ *
+ * Rigorous decision (every quantity below is an exact real number bounded from the computed
+ * doubles; u = 2^-53, gamma_k = k u / (1 - k u), rigorous_pd.hpp). The multipliers are the stored
+ * doubles: 1 + mu_i := cos_i and l_ij exactly as stored, so L's diagonal is exact and only
+ * d_ij = c_j - c_i is rounded; u* is the stored (near-unit) u, so e and r are exact functions of
+ * stored data and the argument above holds verbatim for them.
+ *  (1) lambda_min(L) >= tau_lb: Gershgorin with R_i(exact) <= R_i (1 + gamma_{n+4}) (n - 1 terms
+ *      of 6 roundings) and the difference rounded down; or, on the Cholesky path, the stored
+ *      B = fl(L - tau I) (off-diagonal entries within gamma_2, diagonal within gamma_1, relative)
+ *      factored to completion proves lambda_min(L) >= tau - delta, delta = gamma_{3n+2} tr(B) /
+ *      (1 - gamma_{3n+2}) + max_i (gamma_1 B_ii + gamma_2 sum_{j != i} |B_ij|) (Higham Thm 10.3,
+ *      Rump 2006, with one extra rounding for the reciprocal pivot; choleskyProvesShiftedPd()).
+ *  (2) ||r|| <= ||fl(r)|| (1 + gamma_{3n+2}) + sqrt(3n) gamma_{n+6} (2 + max_i R_i) (1 + gamma_10):
+ *      each component of r is a sum of n + 1 terms of at most 6 roundings each, of magnitude
+ *      <= |cos_i| + |w_i| + sum_j |l_ij| |d_ij| |u_j|.
+ *  (3) |e| <= |fl(e)| + (gamma_10 + gamma^L_N) eScale, N = n(n+1)/2 terms of at most 10
+ *      roundings, summed in long double (gamma^L with 2^-64; 2^-53 where long double is double).
+ *  (4) F(u*) in [F (1 - gamma_{n+5}), F (1 + gamma_{n+5})]; f(x*) <= (1 + gamma_16)(F(u*) +
+ *      gamma_7 sqrt(2 F) + gamma_7^2) (|u* - u(x*)| <= gamma_7; the bearings unit to 8 eps).
+ *  (5) lower = (F (1 - gamma_{n+5}) - slack)(1 - gamma_17 sign), slack = (e/n + ||r||^2 / (2 n tau_lb))
+ *      rounded up; certified iff f(x*)_up - lower <= relTol f(x*)_down + absTol, both sides
+ *      rounded toward failure. Protocol (10080 instances): the same 10080 certified as with the
+ *      plain double comparisons before (10060 by this certificate, 20 by certificate 2).
  * An active cheirality constraint makes cos(theta_k) = 0, so L_kk = 0 and L is never positive
  * definite: such points are not certified here (METHOD_AUTO reports them BEHIND_CAMERA, as
  * METHOD_LOCAL does). Buffers are per thread and grow to the largest n seen (at least 8), so no
@@ -97,7 +120,17 @@ CertificateBound lagrangianBoundAt(const Rays& rays, const Eigen::Vector3d& x, c
  * If Hlb > 0, f is convex on S, so f(y) >= f* + grad f(x*).(y - x*) >= f* - ||grad f(x*)|| D for
  * all y in S, D = min_i (Rhi_i - Rlo_i + 2 Rhi_i sin a) >= ||y - x*||; outside S, f >= f*; so
  * f(x) >= f* - ||grad|| D for every x. Certified when additionally its slack
- * ||grad|| D <= relTol f* + absTol. Sound but conservative; for small residuals. */
+ * ||grad|| D <= relTol f* + absTol. Sound but conservative; for small residuals.
+ *
+ * Rigorous decision (u, gamma_k as for certificate 1): alpha, Rlo, Rhi and D carry relative
+ * margins (n f rounded up by 4 n eps, radii by 1e-12) far above the round-off of libm's sin, cos
+ * and atan2 (within an ulp or two); the sum Hlb is within gamma_{n+12} Habs (entrywise, Habs the
+ * sum of its terms' absolute values) of the exact one, so lambda_min >= tau - delta -
+ * gamma_{n+12} max_i sum_j (Habs)_ij > 0 with tau - delta proved by the Cholesky of Hlb - tau I,
+ * tau = lambda_min(computed) / 2 (choleskyProvesShiftedPd()); ||grad f|| is rounded up by
+ * gamma_{n+12} 2 sqrt(3) mean_i(1 / r_i) (each term (w - (u.w) u) / r within 12 roundings of
+ * 2 / r per component); the slack adds 2 gamma_{n+8} f for f's own error; certified iff the
+ * slack (rounded up) <= relTol f (1 - gamma_{n+11}) + absTol. */
 Estimate convexityCertificate(const PointProblem& problem, const Eigen::Vector3d& x, const CertificateOptions& options,
                               CertificateStats* stats = nullptr);
 

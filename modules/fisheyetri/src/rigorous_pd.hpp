@@ -1,0 +1,57 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// Floating-point error bounds that turn the certificates' double-precision tests into proofs: a
+// Cholesky factorization that, when it runs to completion, proves a lower bound on the smallest
+// eigenvalue, and the gamma_k constants of a priori rounding-error analysis.
+#ifndef FISHEYETRI_SRC_RIGOROUS_PD_HPP
+#define FISHEYETRI_SRC_RIGOROUS_PD_HPP
+
+#include <limits>
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+/** The unit round-off of double, u = 2^-53 (IEEE 754 binary64, round to nearest). */
+constexpr double kUnitRoundoff = std::numeric_limits<double>::epsilon() / 2.0;
+
+/** An upper bound of gamma_k = k u / (1 - k u) (Higham, Accuracy and Stability of Numerical
+ * Algorithms, 2nd ed., Lemma 3.1: a product of k factors (1 + d_i)^{+-1}, |d_i| <= u, is 1 + t
+ * with |t| <= gamma_k), rounded up: it is meant to multiply nonnegative quantities. +inf when
+ * k u >= 1/2. */
+double gammaUpper(double k);
+
+/** x (>= 0) times (1 + gamma_k), rounded up: an upper bound of an exact nonnegative quantity whose
+ * computed value x carries at most k roundings (relative). */
+double inflated(double x, double k);
+
+/** x (>= 0) times (1 - gamma_k), rounded down: the matching lower bound. */
+double deflated(double x, double k);
+
+/** @brief Proves lambda_min(M) >= -delta for an exact symmetric M from a floating-point Cholesky
+ * factorization of its stored approximation B (Rump, BIT 46 (2006) 433-452; Higham Thm 10.3).
+ *
+ * B is m x m, the lower triangle of a row-major array (the upper one is not read), factored in
+ * place. Its entries relate to the exact matrix by |M_ij - B_ij| <= entryError |B_ij| (off the
+ * diagonal) and |M_ii - B_ii| <= diagonalError |B_ii| (the rounding of forming B from M's data;
+ * 0 when B holds M exactly). If the factorization runs to completion (every pivot positive and
+ * finite), then with t = sum_i B_ii:
+ *  - Higham Thm 10.3 (Demmel): the computed factor is exact for B + dB, |dB| <= gamma_{m+1} |R^T||R|,
+ *    for r_ij computed by one division by r_jj; choleskyInPlace() multiplies by the reciprocal,
+ *    one more rounding per entry, so gamma_{m+2}. With d_i = ||column i of R||,
+ *    (|R^T||R|)_ij <= d_i d_j and sum d_i^2 = tr(B + dB) <= t / (1 - gamma_{m+2}), hence
+ *    ||dB||_2 <= || |dB| ||_2 <= gamma_{m+2} ||d d^T||_2 <= gamma_{m+2} t / (1 - gamma_{m+2});
+ *  - B + dB = R^T R >= 0, so lambda_min(B) >= -||dB||_2;
+ *  - M - B = E, ||E||_2 <= max_i sum_j |E_ij| <= max_i (diagonalError |B_ii| + entryError sum_{j != i} |B_ij|);
+ *  - so lambda_min(M) >= -(||dB||_2 + ||E||_2) =: -delta (Weyl), delta evaluated rounding up
+ *    (the sums of at most m terms by inflated(.., m + 2)); underflow is covered by an absolute
+ *    1e-290 (entries here are O(1); the bound then holds with gradual underflow too).
+ * @return delta (>= 0, finite) on success; +inf when a pivot is not positive or an entry is not
+ *         finite (nothing is proved, and B is left partly factored).
+ */
+double choleskyProvesShiftedPd(double* B, int m, double entryError, double diagonalError);
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
+
+#endif

@@ -1,0 +1,128 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// The rigorous positive-definiteness test (rigorous_pd.hpp): a Cholesky that succeeds proves
+// lambda_min >= -delta, checked against eigenvalues computed in long double, on matrices shifted
+// to the edge of definiteness where a double-precision Cholesky succeeds on indefinite matrices.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include "rigorous_pd.hpp"
+
+namespace detail = cv::fisheyetri::detail;
+
+namespace {
+
+using MatrixL = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+
+long double lambdaMinLong(const std::vector<double>& B, int m) {
+    MatrixL M(m, m);
+    for (int i = 0; i < m; ++i)
+        for (int j = 0; j <= i; ++j) M(i, j) = M(j, i) = B[static_cast<size_t>(i) * m + j];
+    Eigen::SelfAdjointEigenSolver<MatrixL> eig(M, Eigen::EigenvaluesOnly);
+    return eig.eigenvalues()(0);
+}
+
+}  // namespace
+
+TEST(RigorousPd, GammaBoundsAreUpperBounds) {
+    const long double u = std::numeric_limits<double>::epsilon() / 2.0L;
+    for (double k : {1.0, 2.0, 7.0, 48.0, 1000.0, 1e6}) {
+        const long double exact = k * u / (1.0L - k * u);
+        EXPECT_GE(static_cast<long double>(detail::gammaUpper(k)), exact) << k;
+        EXPECT_LE(static_cast<long double>(detail::gammaUpper(k)), exact * (1.0L + 1e-14L)) << k;
+        EXPECT_GE(static_cast<long double>(detail::inflated(1.0, k)), 1.0L + exact) << k;
+        EXPECT_LE(static_cast<long double>(detail::deflated(1.0, k)), 1.0L - exact) << k;
+    }
+    EXPECT_TRUE(std::isinf(detail::gammaUpper(1e17)));
+}
+
+// Random symmetric matrices (sizes 3..60, entries spanning 8 orders of magnitude on the
+// diagonal) shifted by their own double-precision lambda_min plus a tiny offset: many are
+// indefinite by a few ulps and still factor. Whenever the factorization succeeds, the exact
+// lambda_min (long double) must be >= -delta.
+TEST(RigorousPd, ASuccessfulCholeskyProvesTheEigenvalueBound) {
+    std::mt19937_64 rng(2301);
+    std::normal_distribution<double> N(0.0, 1.0);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    int successes = 0, indefiniteButFactored = 0, trials = 0;
+    double worstUse = 0.0;  // max of -lambda_min / delta over the indefinite ones that factored
+    for (int t = 0; t < 600; ++t) {
+        const int m = 3 + static_cast<int>(U(rng) * 58);
+        std::vector<double> B(static_cast<size_t>(m) * m, 0.0);
+        const double spread = std::pow(10.0, 8.0 * U(rng));
+        std::vector<double> s(m);
+        for (int i = 0; i < m; ++i) s[i] = std::pow(spread, U(rng));
+        for (int i = 0; i < m; ++i)
+            for (int j = 0; j <= i; ++j) B[static_cast<size_t>(i) * m + j] = N(rng) * std::sqrt(s[i] * s[j]) / m;
+        for (int i = 0; i < m; ++i) B[static_cast<size_t>(i) * m + i] = std::abs(B[static_cast<size_t>(i) * m + i]) + s[i];
+        const long double lmin = lambdaMinLong(B, m);
+        // Shift to the edge: lambda_min + offset, offset of either sign around the round-off level.
+        const double smax = *std::max_element(s.begin(), s.end());
+        const double offset = (U(rng) - 0.75) * m * 1e-16 * smax * std::pow(10.0, 5.0 * U(rng) - 4.0);
+        const double shift = static_cast<double>(lmin) + offset;
+        for (int i = 0; i < m; ++i) B[static_cast<size_t>(i) * m + i] -= shift;
+        const long double exact = lambdaMinLong(B, m);  // of the shifted B as stored
+        std::vector<double> A = B;
+        const double delta = detail::choleskyProvesShiftedPd(A.data(), m, 0.0, 0.0);
+        ++trials;
+        if (!std::isfinite(delta)) continue;
+        ++successes;
+        EXPECT_GE(exact, -static_cast<long double>(delta)) << "trial " << t << " m " << m;
+        if (exact < 0) {
+            ++indefiniteButFactored;
+            worstUse = std::max(worstUse, static_cast<double>(-exact / delta));
+        }
+    }
+    std::printf("[ rigorous pd ] %d trials, %d factored, %d of them indefinite (delta covered them; worst "
+                "-lambda_min / delta = %.2e)\n", trials, successes, indefiniteButFactored, worstUse);
+    EXPECT_GE(indefiniteButFactored, 3);  // the case the bound exists for does occur (5 of 600 here)
+}
+
+// The entry errors: a stored B within relative error e of the exact M (off the diagonal) proves
+// lambda_min(M) >= -delta for every such M; the worst M moves each entry by e |B_ij| against the
+// smallest eigenvector's signs.
+TEST(RigorousPd, EntryErrorsAreCoveredForTheWorstPerturbation) {
+    std::mt19937_64 rng(2302);
+    std::normal_distribution<double> N(0.0, 1.0);
+    for (int t = 0; t < 100; ++t) {
+        const int m = 6 + t % 40;
+        std::vector<double> B(static_cast<size_t>(m) * m, 0.0);
+        for (int i = 0; i < m; ++i)
+            for (int j = 0; j < i; ++j) B[static_cast<size_t>(i) * m + j] = N(rng);
+        for (int i = 0; i < m; ++i) B[static_cast<size_t>(i) * m + i] = 0.0;
+        const long double lmin = lambdaMinLong(B, m);
+        for (int i = 0; i < m; ++i) B[static_cast<size_t>(i) * m + i] = -static_cast<double>(lmin) + 1e-9;
+        const double e = 1e-10;
+        MatrixL M(m, m);
+        for (int i = 0; i < m; ++i)
+            for (int j = 0; j <= i; ++j) M(i, j) = M(j, i) = B[static_cast<size_t>(i) * m + j];
+        Eigen::SelfAdjointEigenSolver<MatrixL> eig(M);
+        const auto v = eig.eigenvectors().col(0);
+        for (int i = 0; i < m; ++i)
+            for (int j = 0; j < i; ++j) {
+                const long double d = -e * std::abs(M(i, j)) * ((v(i) * v(j) > 0) ? 1 : -1) * ((M(i, j) != 0) ? 1 : 0);
+                M(i, j) += d;
+                M(j, i) += d;
+            }
+        Eigen::SelfAdjointEigenSolver<MatrixL> worst(M, Eigen::EigenvaluesOnly);
+        std::vector<double> A = B;
+        const double delta = detail::choleskyProvesShiftedPd(A.data(), m, e, 0.0);
+        if (!std::isfinite(delta)) continue;
+        EXPECT_GE(worst.eigenvalues()(0), -static_cast<long double>(delta)) << "trial " << t;
+    }
+}
+
+TEST(RigorousPd, ANonPositivePivotOrANonFiniteEntryProvesNothing) {
+    std::vector<double> A = {1.0, 2.0, 1.0};  // [[1, 2], [2, 1]]: indefinite
+    EXPECT_TRUE(std::isinf(detail::choleskyProvesShiftedPd(A.data(), 2, 0.0, 0.0)));
+    A = {1.0, 0.0, std::numeric_limits<double>::quiet_NaN(), 1.0};
+    EXPECT_TRUE(std::isinf(detail::choleskyProvesShiftedPd(A.data(), 2, 0.0, 0.0)));
+    A = {0.0, 0.0, 0.0, 1.0};
+    EXPECT_TRUE(std::isinf(detail::choleskyProvesShiftedPd(A.data(), 2, 0.0, 0.0)));
+}
