@@ -35,7 +35,7 @@ TEST(RigorousPd, GammaBoundsAreUpperBounds) {
     for (double k : {1.0, 2.0, 7.0, 48.0, 1000.0, 1e6}) {
         const long double exact = k * u / (1.0L - k * u);
         EXPECT_GE(static_cast<long double>(detail::gammaUpper(k)), exact) << k;
-        EXPECT_LE(static_cast<long double>(detail::gammaUpper(k)), exact * (1.0L + 1e-14L)) << k;
+        EXPECT_LE(static_cast<long double>(detail::gammaUpper(k)), exact * (1.0L + 2.0L * k * u + 1e-14L)) << k;
         EXPECT_GE(static_cast<long double>(detail::inflated(1.0, k)), 1.0L + exact) << k;
         EXPECT_LE(static_cast<long double>(detail::deflated(1.0, k)), 1.0L - exact) << k;
     }

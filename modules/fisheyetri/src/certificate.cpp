@@ -116,21 +116,18 @@ struct ErrorBounds {
     double rnorm = 0.0, eAbs = 0.0;
 };
 
-ErrorBounds rigorousErrors(int n, double r2, double coupling, double e, double eScale) {
+ErrorBounds rigorousErrors(int n, double r2, double coupling, double e, double eScale, double eTerms) {
     ErrorBounds b;
     // ||r||: each of the 3n components of r carries at most n + 6 roundings, relative to
     // |cos_i u_i| + |w_i| + sum_j |l_ij| |d_ij| |u_j| <= (2 + R_i)(1 + gamma_8) <= (1 + coupling)(1 + gamma_8);
     // the computed norm sqrt(r2) carries 3n + 2.
     const double perComponent = inflated(gammaUpper(n + 6.0) * (1.0 + coupling), 10.0);
     b.rnorm = inflated(inflated(std::sqrt(r2), 3.0 * n + 2.0) + std::sqrt(3.0 * n) * perComponent, 2.0);
-    // |e|: each of the N = n(n+1)/2 terms carries at most 10 roundings relative to its share of
-    // eScale (|l_ij| |d_ij| and |cos_i - 1|), whose own computation carries 8; their long double
-    // sums add gamma^L_N (unit round-off 2^-64 on x86-64, 2^-53 where long double is double).
+    // |e|: each of the N = n(n+1)/2 terms is within gamma_10 of 2 |l_ij| |d_ij| (resp. |cos_i - 1|),
+    // their shares of eScale (itself a sum of N positive terms); the recursive sum adds at most
+    // gamma_N times the computed terms' sum of |.|, eTerms.
     const double N = 0.5 * n * (n + 1.0);
-    const double uL = std::numeric_limits<long double>::epsilon() / 2.0L;
-    const double gammaL = N * uL / (1.0 - N * uL) * (1.0 + 8.0 * kUnitRoundoff);
-    const double scale = inflated(eScale * (1.0 + gammaL), 10.0);  // eScale rounded up
-    b.eAbs = inflated(std::abs(e) + (gammaUpper(10.0) + gammaL) * scale, 3.0);
+    b.eAbs = inflated(std::abs(e) + 2.0 * gammaUpper(10.0) * inflated(eScale, N) + gammaUpper(N) * inflated(eTerms, N), 3.0);
     return b;
 }
 
@@ -221,10 +218,9 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
         kkt[i] = ws.cosine[i] * ws.u[i] - rays.bearings[i];
         radius[i] = 0.0;
     }
-    // e and its scale accumulate in long double: their summation error is then far below the
-    // terms' own (rigorousSlack()).
-    double r2 = 0.0, coupling = 0.0, gershgorin = std::numeric_limits<double>::infinity();
-    long double e = 0.0L, eScale = 0.0L;
+    // eTerms sums the computed terms' |.| of e (each ~ u |l||d|: e vanishes in exact arithmetic),
+    // which bounds e's summation error (rigorousErrors()).
+    double r2 = 0.0, coupling = 0.0, e = 0.0, eScale = 0.0, eTerms = 0.0, gershgorin = std::numeric_limits<double>::infinity();
     for (int i = 0; i < n; ++i) {
         for (int j = i + 1; j < n; ++j) {
             const Eigen::Vector3d dij = rays.centers[j] - rays.centers[i];
@@ -236,19 +232,24 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
             radius[i] += lr;
             radius[j] += lr;
             // det[u_i, u_j, d_ij] = u_i.(u_j x d_ij) = -u_i.(d_ij x u_j), bit for bit.
-            e += l * -ws.u[i].dot(du);
+            const double t = l * -ws.u[i].dot(du);
+            e += t;
+            eTerms += std::abs(t);
             eScale += lr;
         }
-        e += 0.5 * (ws.cosine[i] - 1.0) * (ws.u[i].squaredNorm() - 1.0);
+        const double t = 0.5 * (ws.cosine[i] - 1.0) * (ws.u[i].squaredNorm() - 1.0);
+        e += t;
+        eTerms += std::abs(t);
         eScale += std::abs(ws.cosine[i] - 1.0);
     }
-    // Block Gershgorin with the radii rounded up: R_i exact <= inflated(R_i, n + 4) (rigorousSlack()).
+    // Block Gershgorin with the radii rounded up: R_i exact <= R_i (1 + gamma_{n+4}).
+    const double radiusUp = 1.0 + gammaUpper(n + 7.0);
     for (int i = 0; i < n; ++i) {
         r2 += kkt[i].squaredNorm();
         coupling = std::max(coupling, 1.0 + radius[i]);
-        gershgorin = std::min(gershgorin, ws.cosine[i] - inflated(radius[i], n + 4.0));
+        gershgorin = std::min(gershgorin, ws.cosine[i] - radius[i] * radiusUp);
     }
-    const ErrorBounds eb = rigorousErrors(n, r2, coupling, static_cast<double>(e), static_cast<double>(eScale));
+    const ErrorBounds eb = rigorousErrors(n, r2, coupling, e, eScale, eTerms);
     const double rnorm = eb.rnorm, eAbs = eb.eAbs;
     out.kktResidual = rnorm;
 

@@ -69,8 +69,10 @@ struct CertificateStats {
  *  (2) ||r|| <= ||fl(r)|| (1 + gamma_{3n+2}) + sqrt(3n) gamma_{n+6} (2 + max_i R_i) (1 + gamma_10):
  *      each component of r is a sum of n + 1 terms of at most 6 roundings each, of magnitude
  *      <= |cos_i| + |w_i| + sum_j |l_ij| |d_ij| |u_j|.
- *  (3) |e| <= |fl(e)| + (gamma_10 + gamma^L_N) eScale, N = n(n+1)/2 terms of at most 10
- *      roundings, summed in long double (gamma^L with 2^-64; 2^-53 where long double is double).
+ *  (3) |e| <= |fl(e)| + 2 gamma_10 eScale + gamma_N sum_k |fl(t_k)|: N = n(n+1)/2 terms t_k, each
+ *      within gamma_10 of 2 |l_ij| |d_ij| (or |cos_i - 1|), and the recursive sum's error at most
+ *      gamma_N times the computed terms' magnitudes (each ~ u |l||d|: e vanishes in exact
+ *      arithmetic, so this last term is second order).
  *  (4) F(u*) in [F (1 - gamma_{n+5}), F (1 + gamma_{n+5})]; f(x*) <= (1 + gamma_16)(F(u*) +
  *      gamma_7 sqrt(2 F) + gamma_7^2) (|u* - u(x*)| <= gamma_7; the bearings unit to 8 eps).
  *  (5) lower = (F (1 - gamma_{n+5}) - slack)(1 - gamma_17 sign), slack = (e/n + ||r||^2 / (2 n tau_lb))

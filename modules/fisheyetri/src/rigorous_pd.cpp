@@ -12,21 +12,6 @@ namespace cv {
 namespace fisheyetri {
 namespace detail {
 
-double gammaUpper(double k) {
-    const double ku = k * kUnitRoundoff;  // exact for integer k < 2^53 (u is a power of 2)
-    if (!(ku < 0.5)) return std::numeric_limits<double>::infinity();
-    // 1 - ku and the division each round by at most u (relative); 8u more covers both and the
-    // final product.
-    return ku / (1.0 - ku) * (1.0 + 8.0 * kUnitRoundoff);
-}
-
-double inflated(double x, double k) {
-    // fl(1 + g) and the product lose at most 2u; gamma_{k+3} - gamma_k >= 3u pays for it.
-    return x * (1.0 + gammaUpper(k + 3.0));
-}
-
-double deflated(double x, double k) { return x * (1.0 - gammaUpper(k + 3.0)); }
-
 double choleskyProvesShiftedPd(double* B, int m, double entryError, double diagonalError) {
     const double inf = std::numeric_limits<double>::infinity();
     if (m <= 0) return inf;

@@ -17,15 +17,21 @@ constexpr double kUnitRoundoff = std::numeric_limits<double>::epsilon() / 2.0;
 /** An upper bound of gamma_k = k u / (1 - k u) (Higham, Accuracy and Stability of Numerical
  * Algorithms, 2nd ed., Lemma 3.1: a product of k factors (1 + d_i)^{+-1}, |d_i| <= u, is 1 + t
  * with |t| <= gamma_k), rounded up: it is meant to multiply nonnegative quantities. +inf when
- * k u >= 1/2. */
-double gammaUpper(double k);
+ * k u >= 1/2. Without a division: 1 / (1 - t) <= 1 + 2t for t <= 1/2, and 8u more covers the
+ * three roundings of ku (1 + 2ku + 8u) (ku itself is exact: u is a power of 2). */
+inline double gammaUpper(double k) {
+    const double ku = k * kUnitRoundoff;
+    if (!(ku < 0.5)) return std::numeric_limits<double>::infinity();
+    return ku * (1.0 + 2.0 * ku + 8.0 * kUnitRoundoff);
+}
 
 /** x (>= 0) times (1 + gamma_k), rounded up: an upper bound of an exact nonnegative quantity whose
- * computed value x carries at most k roundings (relative). */
-double inflated(double x, double k);
+ * computed value x carries at most k roundings (relative). (fl(1 + g) and the product lose at
+ * most 2u; gamma_{k+3} - gamma_k >= 3u pays for it.) */
+inline double inflated(double x, double k) { return x * (1.0 + gammaUpper(k + 3.0)); }
 
 /** x (>= 0) times (1 - gamma_k), rounded down: the matching lower bound. */
-double deflated(double x, double k);
+inline double deflated(double x, double k) { return x * (1.0 - gammaUpper(k + 3.0)); }
 
 /** @brief Proves lambda_min(M) >= -delta for an exact symmetric M from a floating-point Cholesky
  * factorization of its stored approximation B (Rump, BIT 46 (2006) 433-452; Higham Thm 10.3).
