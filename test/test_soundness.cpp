@@ -48,8 +48,8 @@ const SceneDistribution& stratumOf(int k, int* index) {
  * evaluations of f) contradicts it. A finite lower bound must not exceed the reference's minimum
  * by more than 1e-9 f plus twice the two objectives' disagreement at the library's point (the
  * lens model's round-off in the bearings the library lifts from the pixels, against the
- * generator's: below 1e-10 f in the CI sample, 3.6e-9 f at scene 41615 of the first 10^5 run,
- * a point with a tiny residual seen near a wide lens' limit). */
+ * generator's: below 1e-10 f in the CI sample, up to 8.1e-9 f (scene 29154) in the first 10^5
+ * run, far points with tiny residuals). */
 struct Verdict {
     bool certified = false, falseCertificate = false, boundAbove = false, referenceAtOptimum = false,
          referenceLower = false;
