@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "local_refine.hpp"
+#include "rigorous_pd.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -32,7 +33,9 @@ Candidate describe(const PointProblem& problem, const Eigen::Vector3d& point) {
 double lowerBoundFromSolution(const RelaxationFrame& frame, double objectiveConstant, const sdp::Problem& problem,
                               const sdp::Solution& solution, const Eigen::VectorXd& momentBound, SafeBoundTerms* terms) {
     const double upper = safeDualUpperBound(problem, solution, momentBound, terms);
-    const double bound = frame.tau * frame.tau * (objectiveConstant - upper);
+    // tau^2 (o_0 - U) carries 3 roundings: rounded down (rigorous_pd.hpp).
+    const double raw = frame.tau * frame.tau * (objectiveConstant - upper);
+    const double bound = raw >= 0.0 ? deflated(raw, 3.0) : inflated(raw, 3.0);
     return std::isfinite(bound) ? bound : -std::numeric_limits<double>::infinity();
 }
 
@@ -56,7 +59,12 @@ Candidate candidateFromEigenvector(const PointProblem& problem, const Relaxation
 
 bool certifies(double residual, bool feasible, double residualLowerBound, const SdpOptions& options) {
     if (!feasible || !std::isfinite(residual) || !std::isfinite(residualLowerBound)) return false;
-    return residual - residualLowerBound <= std::max(options.certRelTol * residual, options.certAbsTol);
+    // Rounded toward failure: the computed f is within gamma_{2n+8} of the exact one (residual():
+    // n terms of at most 8 roundings; gamma_4096 covers n <= 2044 and is 4.5e-13, far below
+    // certRelTol), the difference one more rounding.
+    const double g = gammaUpper(4096.0);
+    const double gap = inflated(residual * (1.0 + g) - residualLowerBound, 1.0);
+    return gap <= std::max(deflated(options.certRelTol * residual * (1.0 - g), 1.0), deflated(options.certAbsTol, 0.0));
 }
 
 SdpTriangulator::Shape& SdpTriangulator::shapeFor(int n, bool sparse, const RelaxationOptions& relaxation) {
