@@ -20,6 +20,9 @@ set(FISHEYETRI_TEST_SOURCES
   test_readers.cpp
   test_rig_files.cpp
   test_properties.cpp
+  test_soundness.cpp
+  test_safe_bound.cpp
+  test_rigorous_pd.cpp
   test_observations.cpp
   test_consensus.cpp
   test_rotation.cpp

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "linalg.hpp"
+#include "rigorous_pd.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -71,29 +72,26 @@ double fillL(const Rays& rays, const Workspace& ws, int n, double tau, double* A
 }
 
 /** A lower bound on lambda_min(L) from the n x n comparison matrix M (M_ii = cos_i, M_ij =
- * -||L_ij||_2 = -|l_ij| |d_ij|, rounded up in magnitude): for every v = (v_i), with z_i = |v_i|,
+ * -m_ij with m_ij >= ||L_ij||_2 = |l_ij| |d_ij|): for every v = (v_i), with z_i = |v_i|,
  * v^T L v >= sum_i cos_i z_i^2 - sum_{i != j} ||L_ij|| z_i z_j >= z^T M z >= lambda_min(M) |v|^2
- * (larger magnitudes only lower z^T M z for z >= 0). M - tau I positive definite (its Cholesky,
- * with the backward-error floor of the full test) gives tau - floor; 0 when it does not. It sits
- * between block Gershgorin (M's row sums) and the Cholesky of the 3n x 3n L, at 1/27 of the
- * latter's cost. */
+ * (larger magnitudes only lower z^T M z for z >= 0). The stored m_ij is the computed
+ * |l_ij| ||fl(c_j - c_i)|| rounded up past its at most 8 roundings (inflated()), so M holds it
+ * exactly off the diagonal (entry error 0); the diagonal cos_i - tau carries one rounding.
+ * choleskyProvesShiftedPd() on M - tau I then proves lambda_min(L) >= lambda_min(M) >= tau -
+ * delta, rounded down; 0 when it proves nothing. It sits between block Gershgorin (M's row sums)
+ * and the Cholesky of the 3n x 3n L, at about 1/27 of the latter's cost. */
 double comparisonMatrixBound(const Rays& rays, Workspace& ws, int n, double cmin, double tauReq) {
     double* M = ws.A.data();
-    double mmax = 0.0;
     for (double tau : {0.25 * cmin, std::max(4.0 * tauReq, 1e-9)}) {
         if (!(tau < cmin)) continue;
         for (int i = 0; i < n; ++i) {
             M[static_cast<size_t>(i) * n + i] = ws.cosine[i] - tau;
-            mmax = std::max(mmax, std::abs(ws.cosine[i]));
-            for (int j = 0; j < i; ++j) {
-                const double lr = std::abs(ws.l[static_cast<size_t>(j) * n + i]) * (rays.centers[i] - rays.centers[j]).norm() *
-                                  (1.0 + 16.0 * kEps);
-                M[static_cast<size_t>(i) * n + j] = -lr;
-                mmax = std::max(mmax, lr);
-            }
+            for (int j = 0; j < i; ++j)
+                M[static_cast<size_t>(i) * n + j] =
+                    -inflated(std::abs(ws.l[static_cast<size_t>(j) * n + i]) * (rays.centers[i] - rays.centers[j]).norm(), 8.0);
         }
-        const double floor = 3.0 * n * n * kEps * std::max(1.0, mmax);
-        if (tau > floor && choleskyInPlace(M, n)) return tau - floor;
+        const double delta = choleskyProvesShiftedPd(M, n, 0.0, gammaUpper(1.0));
+        if (delta < tau) return deflated(tau - delta, 1.0);
     }
     return 0.0;
 }
@@ -136,6 +134,51 @@ Estimate withOutcome(const PointProblem& problem, const Eigen::Vector3d& x, cons
         stats->kktResidual = o.kktResidual;
     }
     return e;
+}
+
+/** Upper bounds of certificate 1's exact ||r|| and |e| (header: "Rigorous decision"). */
+struct ErrorBounds {
+    double rnorm = 0.0, eAbs = 0.0;
+};
+
+ErrorBounds rigorousErrors(int n, double r2, double coupling, double e, double eScale, double eTerms) {
+    ErrorBounds b;
+    // ||r||: each of the 3n components of r carries at most n + 6 roundings, relative to
+    // |cos_i u_i| + |w_i| + sum_j |l_ij| |d_ij| |u_j| <= (2 + R_i)(1 + gamma_8) <= (1 + coupling)(1 + gamma_8);
+    // the computed norm sqrt(r2) carries 3n + 2.
+    const double perComponent = inflated(gammaUpper(n + 6.0) * (1.0 + coupling), 10.0);
+    b.rnorm = inflated(inflated(std::sqrt(r2), 3.0 * n + 2.0) + std::sqrt(3.0 * n) * perComponent, 2.0);
+    // |e|: each of the N = n(n+1)/2 terms is within gamma_10 of 2 |l_ij| |d_ij| (resp. |cos_i - 1|),
+    // their shares of eScale (itself a sum of N positive terms); the recursive sum adds at most
+    // gamma_N times the computed terms' sum of |.|, eTerms.
+    const double N = 0.5 * n * (n + 1.0);
+    b.eAbs = inflated(std::abs(e) + 2.0 * gammaUpper(10.0) * inflated(eScale, N) + gammaUpper(N) * inflated(eTerms, N), 3.0);
+    return b;
+}
+
+/** The decision and bound of certificate 1 from its error-bounded terms, with directed rounding
+ * (header: "Rigorous decision"). */
+struct Decision {
+    bool certified = false;
+    double lowerBound = -std::numeric_limits<double>::infinity();
+};
+
+Decision rigorousDecision(int n, double F, double eAbs, double rnorm, double tauLb, const CertificateOptions& options) {
+    Decision d;
+    const double Fup = inflated(F, n + 5.0), Fdown = deflated(F, n + 5.0);
+    const double slack = inflated(eAbs / n + rnorm * rnorm / (2.0 * n * tauLb), 6.0);
+    // f >= F(u*) + e/n - ||r||^2 / (2 n tau) for every x, to the (1 +- gamma_16) of the bearings'
+    // norms: the bound of f, rounded down.
+    double lower = Fdown - slack;
+    lower = lower - gammaUpper(17.0) * std::abs(lower) - 1e-300;
+    d.lowerBound = lower;
+    // f(x*) <= (1 + gamma_16) (F(u*) + gamma_7 sqrt(2 F) + gamma_7^2) (u* = fl((x - c_i) / r_i)).
+    const double g7 = gammaUpper(7.0);
+    const double fAt = inflated(Fup + g7 * std::sqrt(2.0 * Fup) + g7 * g7, 17.0);
+    const double fAtLow = std::max(0.0, deflated(Fdown - inflated(g7 * std::sqrt(2.0 * Fup) + g7 * g7, 3.0), 17.0));
+    const double gap = inflated(fAt - lower, 1.0);
+    d.certified = gap <= deflated(options.relTol * fAtLow, 2.0) + deflated(options.absTol, 0.0);
+    return d;
 }
 
 Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
@@ -210,7 +253,9 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
         kkt[i] = ws.cosine[i] * ws.u[i] - rays.bearings[i];
         radius[i] = 0.0;
     }
-    double r2 = 0.0, coupling = 0.0, e = 0.0, eScale = 0.0, gershgorin = std::numeric_limits<double>::infinity();
+    // eTerms sums the computed terms' |.| of e (each ~ u |l||d|: e vanishes in exact arithmetic),
+    // which bounds e's summation error (rigorousErrors()).
+    double r2 = 0.0, coupling = 0.0, e = 0.0, eScale = 0.0, eTerms = 0.0, gershgorin = std::numeric_limits<double>::infinity();
     for (int i = 0; i < n; ++i) {
         for (int j = i + 1; j < n; ++j) {
             const Eigen::Vector3d dij = rays.centers[j] - rays.centers[i];
@@ -222,28 +267,36 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
             radius[i] += lr;
             radius[j] += lr;
             // det[u_i, u_j, d_ij] = u_i.(u_j x d_ij) = -u_i.(d_ij x u_j), bit for bit.
-            e += l * -ws.u[i].dot(du);
+            const double t = l * -ws.u[i].dot(du);
+            e += t;
+            eTerms += std::abs(t);
             eScale += lr;
         }
-        e += 0.5 * (ws.cosine[i] - 1.0) * (ws.u[i].squaredNorm() - 1.0);
+        const double t = 0.5 * (ws.cosine[i] - 1.0) * (ws.u[i].squaredNorm() - 1.0);
+        e += t;
+        eTerms += std::abs(t);
         eScale += std::abs(ws.cosine[i] - 1.0);
     }
+    // Block Gershgorin with the radii rounded up: R_i exact <= R_i (1 + gamma_{n+4}).
+    const double radiusUp = 1.0 + gammaUpper(n + 7.0);
     for (int i = 0; i < n; ++i) {
         r2 += kkt[i].squaredNorm();
         coupling = std::max(coupling, 1.0 + radius[i]);
-        gershgorin = std::min(gershgorin, ws.cosine[i] - radius[i]);
+        gershgorin = std::min(gershgorin, ws.cosine[i] - radius[i] * radiusUp);
     }
-    const double rnorm = std::sqrt(r2) + 16.0 * n * kEps * coupling;  // |r| plus its round-off
-    const double eAbs = std::abs(e) + 8.0 * kEps * eScale;  // |e| plus its round-off
+    const ErrorBounds eb = rigorousErrors(n, r2, coupling, e, eScale, eTerms);
+    const double rnorm = eb.rnorm, eAbs = eb.eAbs;
     out.kktResidual = rnorm;
 
     // lambda_min(L) >= min_i (cos_i - R_i) (block Gershgorin, Feingold-Varga: every eigenvalue
-    // satisfies |cos_i - lambda| <= R_i for some i, the diagonal blocks being cos_i I). When that
-    // is not enough, tau from Cholesky of L - tau I: first a comfortable 1/4 of min cos, then the
-    // smallest tau the slack budget allows.
+    // satisfies |cos_i - lambda| <= R_i for some i, the diagonal blocks being cos_i I), the
+    // difference rounded down. When that is not enough, tau from a Cholesky of L - tau I that
+    // proves lambda_min(L) >= tau - delta (choleskyProvesShiftedPd(): the stored entries carry 2
+    // roundings off the diagonal, d_ij = c_j - c_i and the product by l_ij, and 1 on it): first a
+    // comfortable 1/4 of min cos, then the smallest tau the slack budget allows.
     const double budget = options.relTol * F + options.absTol - eAbs / n;
     const double tauReq = budget > 0.0 ? rnorm * rnorm / (2.0 * n * budget) : std::numeric_limits<double>::infinity();
-    double tauLb = gershgorin - 8.0 * n * kEps * coupling;
+    double tauLb = gershgorin > 0.0 ? deflated(gershgorin, 1.0) : 0.0;
     if (!(tauLb > std::max(1e-9, tauReq)) && n > 2) tauLb = comparisonMatrixBound(rays, ws, n, cmin, tauReq);
     if (!(tauLb > std::max(1e-9, tauReq))) {
         tauLb = 0.0;
@@ -251,20 +304,19 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
         double* A = ws.A.data();
         for (double tau : {0.25 * cmin, std::max(4.0 * tauReq, 1e-9)}) {
             if (!(tau < cmin)) continue;
-            const double amax = fillL(rays, ws, n, tau, A);
-            // Cholesky's backward error: the factor is exact for L - tau I + E, ||E|| <~ 3 m eps max|L|.
-            const double floor = 3.0 * m * m * kEps * std::max(1.0, amax);
-            if (tau > floor && choleskyInPlace(A, m)) {
-                tauLb = tau - floor;
+            fillL(rays, ws, n, tau, A);
+            const double delta = choleskyProvesShiftedPd(A, m, gammaUpper(2.0), gammaUpper(1.0));
+            if (delta < tau) {
+                tauLb = deflated(tau - delta, 1.0);
                 break;
             }
         }
     }
     if (!(tauLb > 0.0)) return out;
     out.lambdaLowerBound = tauLb;
-    const double slack = eAbs / n + rnorm * rnorm / (2.0 * n * tauLb);
-    out.residualLowerBound = F - slack;
-    out.certified = slack <= options.relTol * F + options.absTol;
+    const Decision d = rigorousDecision(n, F, eAbs, rnorm, tauLb, options);
+    out.residualLowerBound = d.lowerBound;
+    out.certified = d.certified;
     return out;
 }
 
@@ -279,8 +331,8 @@ Outcome convexityBound(const Rays& rays, const Eigen::Vector3d& x, const Certifi
     const double nf = n * f * (1.0 + 4.0 * n * kEps);  // rounded up
     if (!(nf < 0.5)) return out;
     const double cosA = 1.0 - nf, sinA = std::sqrt(nf * (2.0 - nf)), alpha = std::atan2(sinA, cosA);
-    Eigen::Matrix3d Hlb = Eigen::Matrix3d::Zero();
-    double D = std::numeric_limits<double>::infinity();
+    Eigen::Matrix3d Hlb = Eigen::Matrix3d::Zero(), Habs = Eigen::Matrix3d::Zero();
+    double D = std::numeric_limits<double>::infinity(), gScale = 0.0;
     for (int i = 0; i < n; ++i) {
         double rhi = std::numeric_limits<double>::infinity(), rlo = 0.0;
         for (int j = 0; j < n; ++j) {
@@ -303,21 +355,41 @@ Outcome convexityBound(const Rays& rays, const Eigen::Vector3d& x, const Certifi
         const Eigen::Vector3d& w = rays.bearings[i];
         const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
         const Eigen::Matrix3d P = I - w * w.transpose();
-        Hlb += (0.5 * cosA) * (P - sinA * I) / (rhi * rhi) -
-               (2.0 * sinA * sinA / cosA) * (w * w.transpose() + sinA * I) / (rlo * rlo);
+        const Eigen::Matrix3d a = (0.5 * cosA) * (P - sinA * I) / (rhi * rhi);
+        const Eigen::Matrix3d b = (2.0 * sinA * sinA / cosA) * (w * w.transpose() + sinA * I) / (rlo * rlo);
+        Hlb += a - b;
+        Habs += a.cwiseAbs() + b.cwiseAbs();
         D = std::min(D, rhi - rlo + 2.0 * rhi * sinA);
+        gScale += 1.0 / (x - rays.centers[i]).norm();
     }
     Hlb /= n;
+    Habs /= n;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
     eig.computeDirect(Hlb, Eigen::EigenvaluesOnly);
     const double lmin = eig.eigenvalues()(0);
-    // Require a margin above the eigenvalue round-off.
-    if (!(lmin > 1e-12 * Hlb.norm())) return out;
-    out.lambdaLowerBound = lmin;
-    const double slack = g.norm() * D * (1.0 + 1e-12) + 4.0 * n * kEps * f;
+    if (!(lmin > 0.0)) return out;
+    // Rigorous: Hlb as computed is within gamma_{n+12} Habs (entrywise) of the exact sum of its
+    // terms, so lambda_min(exact) >= tau - delta - gamma_{n+12} max_i sum_j Habs_ij, with tau - delta
+    // proved by the Cholesky of Hlb - tau I (choleskyProvesShiftedPd(), tau = lmin / 2).
+    const double tau = 0.5 * lmin;
+    double B[9] = {Hlb(0, 0) - tau, 0.0, 0.0, Hlb(1, 0), Hlb(1, 1) - tau, 0.0, Hlb(2, 0), Hlb(2, 1), Hlb(2, 2) - tau};
+    const double delta = choleskyProvesShiftedPd(B, 3, 0.0, gammaUpper(1.0));
+    const double sumError = inflated(gammaUpper(n + 12.0) * Habs.rowwise().sum().maxCoeff(), 6.0);
+    const double lambdaLb = deflated(tau - delta - sumError, 2.0);
+    if (!(lambdaLb > 0.0)) return out;
+    out.lambdaLowerBound = lambdaLb;
+    // ||grad f|| rounded up: each term (w - (u.w) u) / r carries at most 12 roundings relative to
+    // 2 / r per component (u unit to round-off, |w| = 1), the sum n more.
+    const double gErr = inflated(gammaUpper(n + 12.0) * 2.0 * std::sqrt(3.0) * gScale / n, n + 4.0);
+    const double gNorm = inflated(g.norm(), 4.0) + gErr;
+    // f (as computed) is within gamma_{n+8} f of the exact criterion at x, counted twice (the
+    // bound and the decision's f).
+    const double fErr = 2.0 * gammaUpper(n + 8.0) * f;
+    const double slack = inflated(gNorm * D * (1.0 + 1e-12) + fErr, 4.0);
     out.residualLowerBound = f - slack;
-    out.kktResidual = g.norm();
-    out.certified = slack <= options.relTol * f + options.absTol;
+    out.residualLowerBound -= kUnitRoundoff * std::abs(out.residualLowerBound);
+    out.kktResidual = gNorm;
+    out.certified = slack <= deflated(options.relTol * f, n + 8.0) + deflated(options.absTol, 0.0);
     return out;
 }
 
