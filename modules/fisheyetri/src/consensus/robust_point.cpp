@@ -83,8 +83,11 @@ void copySolve(const TriangulationResult& from, TriangulationResult* to) {
 // within tau at the point of the solve on the current set, until it is stable. Returns the index
 // in `trials` of the set it ends on (see InlierRule); *stable is true when that set is a fixed
 // point (it ended because the set did not change).
+// With `back` given, the iteration also ends (not stable) as soon as the next set is *back: the
+// MSAC restarts from R minus a view pass R itself, whose fixed point they would only reach again.
 int iterateFrom(const Rays& worldRays, const std::vector<char>& start, int startCount, const TriangulationParams& params,
-                const SolverOptions& options, const char* where, std::vector<AtPointTrial>* trials, bool* stable) {
+                const SolverOptions& options, const char* where, std::vector<AtPointTrial>* trials, bool* stable,
+                const std::vector<char>* back = nullptr) {
     thread_local std::vector<char> next;
     const double tau = params.maxAngularError;
     auto solveTrial = [&](int t, const std::vector<char>& mask, int count) {
@@ -104,6 +107,7 @@ int iterateFrom(const Rays& worldRays, const std::vector<char>& start, int start
             return cur;
         }
         if (count < 2) return cur;  // too few views within tau: keep the current set
+        if (back && next == *back) return cur;  // back to R (not a fixed point of its own)
         int seen = -1;
         for (int t = 0; t < cur && seen < 0; ++t)
             if ((*trials)[t].mask == next) seen = t;
@@ -168,8 +172,16 @@ void iterateAtPoint(const Rays& worldRays, const ConsensusOutcome& c, const Tria
         // the full method, and replaces R only as a fixed point that still scores lower.
         // METHOD_SDP explores with METHOD_AUTO's fast path for the same reason: up to |R| restarts
         // of an SDP each took 0.87 s CPU at n = 16 (bench_pathological, MSAC at 0.05 rad).
+        // They also run without the certificates: only the points and their angular errors steer
+        // the iteration, and METHOD_AUTO's point is the local optimum whether or not a
+        // certificate proves it (up to the far point along the mean bearing, which an unproven
+        // point is compared with: the winner's full solve settles that). At 40 views of forward
+        // motion a certificate costs 8x the local solve (bench/bench_forward).
         SolverOptions explore = options;
         explore.automatic.useSdp = false;
+        explore.automatic.useLagrangian = false;
+        explore.automatic.useWeightedLagrangian = false;
+        explore.automatic.useConvexity = false;
         TriangulationParams exploreParams = params;
         if (exploreParams.method == METHOD_SDP) exploreParams.method = METHOD_AUTO;
         const double scoreR = truncatedScore(best.result, tau);
@@ -184,7 +196,8 @@ void iterateAtPoint(const Rays& worldRays, const ConsensusOutcome& c, const Tria
             if (!from[j]) continue;
             start.assign(from.begin(), from.end());
             start[j] = 0;
-            const int t = iterateFrom(worldRays, start, fromCount - 1, exploreParams, explore, where, &trials, &stable);
+            const int t = iterateFrom(worldRays, start, fromCount - 1, exploreParams, explore, where, &trials, &stable,
+                                      fromS ? nullptr : &best.mask);
             if (!stable) continue;  // only fixed points compete
             const double score = truncatedScore(trials[t].result, tau);
             if (score < bestScore) winner = trials[t].mask, winnerCount = trials[t].count, bestScore = score;
