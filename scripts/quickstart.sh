@@ -113,6 +113,7 @@ wheel_smoke_test() {
 # texlive-base, bibtex searches the working directory only when told (BIBINPUTS, BSTINPUTS).
 doxygen_docs() {
     local t0=$SECONDS
+    mkdir -p build/doc  # doc/Doxyfile's OUTPUT_DIRECTORY: its WARN_LOGFILE is opened before doxygen creates it
     BIBINPUTS=. BSTINPUTS=. doxygen doc/Doxyfile
     echo "quickstart: doxygen (no warnings) took $((SECONDS - t0)) s"
 }
