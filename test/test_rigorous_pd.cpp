@@ -119,7 +119,7 @@ TEST(RigorousPd, EntryErrorsAreCoveredForTheWorstPerturbation) {
 }
 
 TEST(RigorousPd, ANonPositivePivotOrANonFiniteEntryProvesNothing) {
-    std::vector<double> A = {1.0, 2.0, 1.0};  // [[1, 2], [2, 1]]: indefinite
+    std::vector<double> A = {1.0, 2.0, 2.0, 1.0};  // [[1, 2], [2, 1]] row-major: indefinite
     EXPECT_TRUE(std::isinf(detail::choleskyProvesShiftedPd(A.data(), 2, 0.0, 0.0)));
     A = {1.0, 0.0, std::numeric_limits<double>::quiet_NaN(), 1.0};
     EXPECT_TRUE(std::isinf(detail::choleskyProvesShiftedPd(A.data(), 2, 0.0, 0.0)));
