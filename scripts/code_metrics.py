@@ -1,0 +1,177 @@
+#!/usr/bin/env python3
+"""Structure figures of the C++ module, for issue 25's before/after report.
+
+Prints:
+- include edges inside modules/fisheyetri that point *upward* in the layer order below (a file of a
+  lower layer including a header of a higher one), and include cycles between files;
+- functions longer than 80 lines (a brace matcher over the C++ sources: a function is a top-level
+  or namespace-level `{ ... }` block whose opening line looks like a signature);
+- the private headers (src/) each benchmark includes.
+
+Usage: python3 scripts/code_metrics.py [ROOT]   (ROOT defaults to the repository of this script)
+"""
+import pathlib
+import re
+import sys
+
+ROOT = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else pathlib.Path(__file__).resolve().parents[1])
+MOD = ROOT / "modules" / "fisheyetri"
+
+# Layers, lowest first: a file may include headers of its own layer or lower ones. Patterns are
+# matched against the path relative to modules/fisheyetri (without extension) in order.
+LAYERS = [
+    ("vocabulary", [r"include/opencv2/fisheyetri/types$", r"src/linalg$", r"src/rotation$", r"src/rigorous_pd$",
+                    r"src/parallel$", r"src/options$"]),
+    ("sdp", [r"src/sdp/"]),
+    ("models", [r"src/models/"]),
+    ("camera", [r"include/opencv2/fisheyetri/camera$", r"src/camera$", r"src/input$", r"src/observations$",
+                r"src/lift", r"src/rays$", r"src/prepared"]),
+    ("relaxation", [r"src/relaxation/"]),
+    ("point", [r"src/problem$", r"src/algebraic$", r"src/local_refine$", r"src/gauss_newton$", r"src/certificate",
+               r"src/params$", r"src/uncertainty/", r"src/record", r"src/point_core$", r"src/settings"]),
+    ("methods", [r"src/sdp_method$", r"src/auto_method$"]),
+    ("per-point", [r"src/solve_point$"]),
+    ("consensus", [r"src/consensus/"]),
+    ("dispatch", [r"src/dispatch", r"src/solve_dispatch$", r"src/solve_method$"]),
+    ("batch", [r"src/batch_core$"]),
+    ("entry", [r"include/opencv2/fisheyetri/triangulation$", r"include/opencv2/fisheyetri/observations_batch$",
+               r"src/triangulation$", r"src/observation_batch$", r"src/triangulate_observations$",
+               r"include/opencv2/fisheyetri/synthetic$", r"src/synthetic$", r"include/opencv2/fisheyetri/certificate"]),
+    ("io", [r"include/opencv2/fisheyetri/calibration_io$", r"src/io/", r"src/omnidir_io$", r"src/storage_tree$"]),
+    ("umbrella", [r"include/opencv2/fisheyetri$"]),
+]
+
+
+def layer_of(rel):
+    stem = re.sub(r"\.(hpp|cpp|h)$", "", rel)
+    for i, (_, pats) in enumerate(LAYERS):
+        if any(re.search(p, stem) for p in pats):
+            return i
+    return None
+
+
+def resolve(src, inc):
+    cands = [src.parent / inc, MOD / "src" / inc, MOD / "include" / inc]
+    for c in cands:
+        if c.exists():
+            return c.resolve()
+    return None
+
+
+def include_edges():
+    files = sorted(p for p in MOD.rglob("*") if p.suffix in (".hpp", ".cpp", ".h"))
+    edges = []
+    for f in files:
+        for line in f.read_text(errors="replace").splitlines():
+            m = re.match(r'\s*#\s*include\s+"([^"]+)"', line)
+            if not m:
+                continue
+            tgt = resolve(f, m.group(1))
+            if tgt is None or MOD not in tgt.parents:
+                continue
+            edges.append((f.resolve().relative_to(MOD).as_posix(), tgt.relative_to(MOD).as_posix()))
+    return files, edges
+
+
+def upward(edges):
+    out, unknown = [], set()
+    for a, b in edges:
+        la, lb = layer_of(a), layer_of(b)
+        if la is None:
+            unknown.add(a)
+        if lb is None:
+            unknown.add(b)
+        if la is not None and lb is not None and lb > la:
+            out.append((a, LAYERS[la][0], b, LAYERS[lb][0]))
+    return out, sorted(unknown)
+
+
+def file_cycles(edges):
+    # Cycles between compilation units: a.cpp/a.hpp count as one unit "a".
+    unit = lambda p: re.sub(r"\.(hpp|cpp|h)$", "", p)
+    g = {}
+    for a, b in edges:
+        ua, ub = unit(a), unit(b)
+        if ua != ub:
+            g.setdefault(ua, set()).add(ub)
+    cycles = set()
+    for u in g:
+        for v in g[u]:
+            if u in g.get(v, ()):
+                cycles.add(tuple(sorted((u, v))))
+    return sorted(cycles)
+
+
+SIG = re.compile(r"^[A-Za-z_~].*\)\s*(const)?\s*(noexcept)?\s*(override)?\s*(->\s*[\w:<>]+\s*)?\{?\s*$")
+
+
+def long_functions(paths, limit=80):
+    out = []
+    for f in paths:
+        lines = f.read_text(errors="replace").splitlines()
+        depth, start, name, ns_depth = 0, None, None, 0
+        pending = None
+        for i, raw in enumerate(lines):
+            line = re.sub(r"//.*", "", raw)
+            line = re.sub(r'"(\\.|[^"\\])*"', '""', line)
+            stripped = line.strip()
+            if start is None and re.match(r"^(namespace\b.*|extern \"C\".*)\{\s*$", stripped):
+                ns_depth += 1
+                depth += line.count("{") - line.count("}")
+                continue
+            if start is None and depth == ns_depth:
+                if SIG.match(stripped) and not stripped.startswith(("if", "for", "while", "switch", "return")):
+                    pending = (i, stripped)
+                if stripped.startswith("{") and pending is None:
+                    pass
+            opens, closes = line.count("{"), line.count("}")
+            if start is None and depth == ns_depth and opens > closes and pending is not None and pending[0] >= i - 3:
+                start, name = pending[0], pending[1]
+            depth += opens - closes
+            if start is not None and depth == ns_depth:
+                n = i - start + 1
+                if n > limit:
+                    out.append((n, f.relative_to(ROOT).as_posix(), start + 1, name[:70]))
+                start, name, pending = None, None, None
+            if depth < ns_depth:
+                ns_depth = depth
+    return sorted(out, reverse=True)
+
+
+def bench_private_includes():
+    out = {}
+    for f in sorted((ROOT / "bench").glob("*.cpp")):
+        incs = [m.group(1) for m in re.finditer(r'#\s*include\s+"([^"]+)"', f.read_text())]
+        priv = [i for i in incs if not i.startswith("opencv2/") and (MOD / "src" / i).exists()]
+        out[f.name] = priv
+    return out
+
+
+def main():
+    files, edges = include_edges()
+    up, unknown = upward(edges)
+    print(f"files: {len(files)}  include edges inside the module: {len(edges)}")
+    print(f"upward include edges: {len(up)}")
+    for a, la, b, lb in up:
+        print(f"  {a} ({la}) -> {b} ({lb})")
+    if unknown:
+        print(f"files outside the layer table: {len(unknown)}: " + ", ".join(unknown))
+    cyc = file_cycles(edges)
+    print(f"include cycles between units: {len(cyc)}")
+    for a, b in cyc:
+        print(f"  {a} <-> {b}")
+    srcs = [p for p in files if p.suffix == ".cpp"] + sorted((ROOT / "python" / "src").glob("*.cpp"))
+    longf = long_functions(srcs)
+    print(f"functions over 80 lines (module and bindings): {len(longf)}")
+    for n, f, ln, name in longf:
+        print(f"  {n:4d} {f}:{ln} {name}")
+    priv = bench_private_includes()
+    tot = sum(len(v) for v in priv.values())
+    print(f"private headers included by benchmarks: {tot} includes over {sum(1 for v in priv.values() if v)} files")
+    for k, v in priv.items():
+        if v:
+            print(f"  {k}: {', '.join(v)}")
+
+
+if __name__ == "__main__":
+    main()
