@@ -11,6 +11,7 @@ every docstring (the module disables pybind11's own signatures). Conventions of 
 - a function or method: its first lines are `name(arg: type = default, ...) -> type`, one per
   overload (lines indented further continue the previous one); a constructor is `ClassName(...)`;
 - a property: `name -> type: text`, with type a Python type or `ndarray (shape) float64|int32|bool`;
+  the text becomes the stub's docstring of the property;
 - the types may use ArrayLike, NDArray[float64 | int32 | bool] and PathLike (see ALIASES);
 - the exception class lists its instance attributes in `__annotations__`.
 pybind11-stubgen does not fit: it reads pybind11's generated signatures, which name py::handle
@@ -23,6 +24,7 @@ import difflib
 import importlib
 import re
 import sys
+import textwrap
 import types
 from pathlib import Path
 
@@ -126,6 +128,19 @@ def property_type(prop, owner, name):
     return NDARRAY_ALIAS[array.group(1)] if array else text
 
 
+def property_docstring(prop):
+    """The getter's body: the docstring's text after `name -> type: ` (the bindings derive it, for
+    TriangulationParams from the settings table), wrapped at 100 columns; `...` without one."""
+    text = re.sub(r"^\w+ -> .+?: ", "", prop.__doc__ or "", count=1).strip()
+    if not text:
+        return ["    ..."]
+    text = text.replace("\\", "\\\\").replace('"', '\\"')
+    lines = textwrap.wrap(text, width=92, break_long_words=False, break_on_hyphens=False)
+    if len(lines) == 1:
+        return [f'    """{lines[0]}"""']
+    return [f'    """{lines[0]}'] + [f"    {line}" for line in lines[1:]] + ['    """']
+
+
 def class_stub(cls):
     body = []
     if issubclass(cls, BaseException):
@@ -135,7 +150,7 @@ def class_stub(cls):
             continue  # a C slot (pybind11's "no constructor" __init__, ...): nothing of ours
         if isinstance(value, property):
             t = property_type(value, cls.__name__, name)
-            body += ["@property", f"def {name}(self) -> {t}: ..."]
+            body += ["@property", f"def {name}(self) -> {t}:"] + property_docstring(value)
             if value.fset is not None:
                 body += [f"@{name}.setter", f"def {name}(self, value: {t}) -> None: ..."]
         elif name == "__hash__" and value is None:

@@ -208,3 +208,110 @@ TEST(Params, SdpBeyondTheDenseLimitRunsSparseAndBeyondTheSparseLimitIsNotCertifi
     EXPECT_EQ(ft::STATUS_NOT_CERTIFIED, r.status);
     EXPECT_FALSE(r.exact);
 }
+
+// The settings table states the ranges check() enforced before it was a table, word for word (the
+// message's "it must be ..." part), and check() takes and refuses each end as the table says: a
+// closed end is valid and the next value outside it (the next double, or the next int) is not, an
+// open end is not valid; a double field also refuses NaN and infinities.
+TEST(Params, CheckEnforcesEachRangeEndOfTheSettingsTableAndItsMessagesSayIt) {
+    const std::vector<std::pair<std::string, std::string>> stated = {
+        {"method", "METHOD_ALGEBRAIC, METHOD_LOCAL, METHOD_SDP or METHOD_AUTO"},
+        {"minDistanceRel", "in [1e-12, 1e-2]"},
+        {"maxDistanceRel", "in [10, 1e12]"},
+        {"degenerateTol", "in [0, 1)"},
+        {"localXtolRel", "in (0, 1e-2]"},
+        {"localMaxIterations", "in [10, 100000]"},
+        {"sdpSparse", ""},
+        {"certRelTol", "in [0, 1)"},
+        {"certAbsTol", "in [0, 1)"},
+        {"sdpMaxIterations", "in [1, 500]"},
+        {"sdpTolerance", "in [1e-12, 1e-3]"},
+        {"maxAngularError", "in [0, pi/2) radians (0 = outlier handling off)"},
+        {"minTriangulationAngle", "in [0, pi) radians"},
+        {"consensusMaxProofViews", "in [0, 64]"},
+        {"inlierRule", "INLIERS_MAX_CONSENSUS, INLIERS_AT_POINT or INLIERS_AT_POINT_MSAC"},
+    };
+    const auto& table = ft::triangulationParamFields();
+    ASSERT_GE(table.size(), stated.size());
+    for (size_t i = 0; i < stated.size(); ++i) {
+        EXPECT_EQ(stated[i].first, table[i].name);
+        EXPECT_EQ(stated[i].second, table[i].rangeText()) << table[i].name;
+    }
+    using P = ft::TriangulationParams;
+    int probes = 0;
+    for (const ft::ParamField& f : table) {
+        // Sets the field to v and says whether check() takes it (its message names the field and its range).
+        auto takes = [&](double v) {
+            P p;
+            std::visit([&](auto m) { p.*m = static_cast<std::decay_t<decltype(p.*m)>>(v); }, f.member);
+            ++probes;
+            try {
+                p.check("probe");
+                return true;
+            } catch (const cv::Exception& e) {
+                const std::string msg = e.what();
+                EXPECT_NE(msg.find("probe: " + f.name), std::string::npos) << msg;
+                EXPECT_NE(msg.find(f.rangeText()), std::string::npos) << msg;
+                return false;
+            }
+        };
+        EXPECT_NO_THROW(P().check()) << f.name;
+        EXPECT_TRUE(f.accepts(P())) << f.name << ": the default is out of its range";
+        if (f.typeName() == "bool") continue;
+        if (f.isEnum()) {
+            for (const ft::ParamChoice& c : f.choices) EXPECT_TRUE(takes(c.value)) << f.name << " " << c.name;
+            EXPECT_FALSE(takes(-1)) << f.name;
+            EXPECT_FALSE(takes(f.choices.back().value + 1)) << f.name;
+            continue;
+        }
+        const bool isInt = f.typeName() == "int";
+        const double below = isInt ? f.low.value - 1 : std::nextafter(f.low.value, -kInf);
+        const double above = isInt ? f.high.value + 1 : std::nextafter(f.high.value, kInf);
+        EXPECT_EQ(!f.low.open, takes(f.low.value)) << f.name << " at " << f.low.text;
+        EXPECT_FALSE(takes(below)) << f.name << " below " << f.low.text;
+        EXPECT_EQ(!f.high.open, takes(f.high.value)) << f.name << " at " << f.high.text;
+        EXPECT_FALSE(takes(above)) << f.name << " above " << f.high.text;
+        if (!isInt) {
+            EXPECT_FALSE(takes(kNan)) << f.name;
+            EXPECT_FALSE(takes(kInf)) << f.name;
+            EXPECT_FALSE(takes(-kInf)) << f.name;
+        }
+    }
+    EXPECT_GT(probes, 50);
+}
+
+// The former messages keep their words: the value with 17 digits, then the range.
+TEST(Params, CheckMessagesReadAsBeforeTheTable) {
+    ft::TriangulationParams p;
+    p.maxAngularError = kNan;
+    const std::string a = messageOf([&] { p.check("triangulateRays"); });
+    EXPECT_NE(a.find("triangulateRays: maxAngularError = nan is out of range; it must be in [0, pi/2) radians (0 = "
+                     "outlier handling off)"),
+              std::string::npos)
+        << a;
+    p = ft::TriangulationParams();
+    p.method = 42;
+    const std::string m = messageOf([&] { p.check("triangulate"); });
+    EXPECT_NE(m.find("triangulate: method 42 is not available (use METHOD_ALGEBRAIC, METHOD_LOCAL, METHOD_SDP or "
+                     "METHOD_AUTO)"),
+              std::string::npos)
+        << m;
+    p = ft::TriangulationParams();
+    p.localMaxIterations = 1;
+    const std::string l = messageOf([&] { p.check("triangulate"); });
+    EXPECT_NE(l.find("triangulate: localMaxIterations = 1 is out of range; it must be in [10, 100000]"), std::string::npos)
+        << l;
+}
+
+TEST(Params, SettingNumbersAreWrittenAsTheMessagesWriteThem) {
+    EXPECT_EQ("1e-2", ft::formatSettingNumber(1e-2));
+    EXPECT_EQ("1e-12", ft::formatSettingNumber(1e-12));
+    EXPECT_EQ("1e12", ft::formatSettingNumber(1e12));
+    EXPECT_EQ("1e6", ft::formatSettingNumber(1e6));
+    EXPECT_EQ("100000", ft::formatSettingNumber(1e5));
+    EXPECT_EQ("10", ft::formatSettingNumber(10));
+    EXPECT_EQ("0", ft::formatSettingNumber(0));
+    EXPECT_EQ("0.5", ft::formatSettingNumber(0.5));
+    EXPECT_EQ("0.1", ft::formatSettingNumber(0.1));
+    EXPECT_EQ("1.5707963267948966", ft::formatSettingNumber(M_PI / 2));
+}

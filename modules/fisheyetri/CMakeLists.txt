@@ -46,6 +46,7 @@ set(FISHEYETRI_SOURCES
   src/batch_core.cpp
   src/observation_batch.cpp
   src/params.cpp
+  src/params_table.cpp
   src/problem.cpp
   src/solve_point.cpp
   src/auto_method.cpp

@@ -37,7 +37,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import re
 import shutil
@@ -52,15 +51,13 @@ import numpy as np
 import fisheyetri as ft
 
 from . import io as ftio
+from .cli_settings import INLIER_RULES, METHODS, add_settings_options, method_code, settings_of  # noqa: F401
 from .io import InputError
 
 PROG = "fisheyetri"
 CAMERA_FORMATS = ("auto", "omnidir", "opencv", "opencv-fisheye", "kalibr", "basalt", "colmap", "camodocal", "vins")
 OUTPUT_FORMATS = ("ply", "csv", "colmap")
-METHODS = ("auto", "sdp", "local", "algebraic")
-# --inlier-rule name -> TriangulationParams.inlierRule.
-INLIER_RULES = {"max-consensus": ft.INLIERS_MAX_CONSENSUS, "at-point": ft.INLIERS_AT_POINT,
-                "at-point-msac": ft.INLIERS_AT_POINT_MSAC}
+# METHODS, INLIER_RULES: the --method and --inlier-rule names (cli_settings, from the settings table).
 
 
 # ------------------------------------------------------------------------------------ cameras
@@ -129,12 +126,6 @@ def read_cameras(path: str, fmt: str = "auto") -> Tuple[List[ft.Camera], str]:
 
 
 # ------------------------------------------------------------------------------------ methods
-
-
-def method_code(name: str) -> Tuple[int, str]:
-    """METHOD_* and its name for a --method name (auto, sdp, local, algebraic)."""
-    code = int(getattr(ft, "METHOD_" + name.upper()))
-    return code, ft.methodToString(code)
 
 
 def triangulate_rows(
@@ -246,19 +237,9 @@ def cmd_triangulate(args: argparse.Namespace) -> int:
         raise InputError(f"{args.csv}: --csv and --out are the same file")
     for path in outputs:  # before any work: a bad target fails fast
         ftio.AtomicOutputs.check_target(path)
-    method, method_name = method_code(args.method)
+    method, method_name, settings = settings_of(args)
     if args.threads < 1:
         raise InputError(f"--threads must be >= 1 (got {args.threads})")
-    settings = {
-        "maxAngularError": math.radians(args.max_angular_error),
-        "minTriangulationAngle": math.radians(args.min_triangulation_angle),
-        "inlierRule": INLIER_RULES[args.inlier_rule],
-    }
-    try:
-        ft.TriangulationParams(method=method, **settings).check()
-    except ft.error as e:
-        flag = "--max-angular-error" if "maxAngularError" in str(e) else "--min-triangulation-angle"
-        raise InputError(f"{flag}: {(getattr(e, 'err', '') or str(e)).strip()}") from None
     cameras, cam_fmt = read_cameras(args.cameras, args.camera_format)
     if len(cameras) < 2:
         raise InputError(f"{args.cameras}: the rig has {len(cameras)} camera; triangulation needs at least two")
@@ -351,19 +332,9 @@ def cmd_retriangulate(args: argparse.Namespace) -> int:
         if not args.quiet:
             print(*a)
 
-    method, method_name = method_code(args.method)
+    method, method_name, settings = settings_of(args)
     if args.threads < 1:
         raise InputError(f"--threads must be >= 1 (got {args.threads})")
-    settings = {
-        "maxAngularError": math.radians(args.max_angular_error),
-        "minTriangulationAngle": math.radians(args.min_triangulation_angle),
-        "inlierRule": INLIER_RULES[args.inlier_rule],
-    }
-    try:
-        ft.TriangulationParams(method=method, **settings).check()
-    except ft.error as e:
-        flag = "--max-angular-error" if "maxAngularError" in str(e) else "--min-triangulation-angle"
-        raise InputError(f"{flag}: {(getattr(e, 'err', '') or str(e)).strip()}") from None
     src, dst = os.path.abspath(args.colmap_model), os.path.abspath(args.out)
     if src == dst:
         raise InputError(f"{args.out}: --out is the input model folder; give another folder")
@@ -493,20 +464,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="output format (default: from the extension of --out: .csv csv, .txt colmap, else ply)")
     t.add_argument("--csv", metavar="FILE", default=None,
                    help="also write the per-point CSV (status, cost, bound, exact, residual, gap, errors) here")
-    t.add_argument("--method", choices=METHODS, default="auto",
-                   help="auto (certified, at close to algebraic speed), sdp (certified), local, algebraic")
     t.add_argument("--threads", type=int, default=_default_threads(), metavar="N",
                    help="worker threads (default: the available cores)")
-    t.add_argument("--max-angular-error", type=float, default=0.0, metavar="DEG",
-                   help="outlier views: the inlier threshold in degrees (which views: --inlier-rule); "
-                        "0 = off (default)")
-    t.add_argument("--inlier-rule", choices=list(INLIER_RULES), default="at-point-msac",
-                   help="with --max-angular-error: at-point-msac (default: at-point restarted without each inlier, "
-                        "the fixed point of lowest MSAC score), at-point (the views within DEG of the returned point, "
-                        "as COLMAP tests them) or max-consensus (the proof-first rule: the largest set of views a "
-                        "point sees within DEG, proven maximal)")
-    t.add_argument("--min-triangulation-angle", type=float, default=0.0, metavar="DEG",
-                   help="flag points whose inlier rays meet at less than DEG degrees as LOW_PARALLAX (default 0)")
+    add_settings_options(t, max_angular_error=0.0, views="views", meaning={
+        "--max-angular-error": "outlier views: the inlier threshold in degrees",
+        "--min-triangulation-angle": "flag points whose inlier rays meet at less than DEG degrees as LOW_PARALLAX"})
     g = t.add_mutually_exclusive_group()
     g.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="always show the progress bar (default: on a terminal, for runs over a second)")
@@ -524,22 +486,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     r.add_argument("--colmap-model", required=True, metavar="DIR", help="COLMAP model folder (.txt or .bin files)")
     r.add_argument("--out", required=True, metavar="DIR2", help="output model folder (created; files replaced)")
-    r.add_argument("--max-angular-error", type=float, default=2.0, metavar="DEG",
-                   help="inlier threshold in degrees (which observations: --inlier-rule; default 2, COLMAP's); "
-                        "0 = keep every observation")
-    r.add_argument("--inlier-rule", choices=list(INLIER_RULES), default="at-point-msac",
-                   help="at-point-msac (default: at-point restarted without each inlier, the fixed point of lowest "
-                        "MSAC score), at-point (the observations within DEG of the returned point, as COLMAP tests "
-                        "them) or max-consensus (the proof-first rule: the largest set of observations a point sees "
-                        "within DEG, proven maximal)")
-    r.add_argument("--min-triangulation-angle", type=float, default=0.0, metavar="DEG",
-                   help="drop points whose inlier rays meet at less than DEG degrees (LOW_PARALLAX; default 0)")
+    add_settings_options(r, max_angular_error=2.0, views="observations", meaning={
+        "--max-angular-error": "inlier threshold in degrees (COLMAP's default: 2; 0 keeps every observation)",
+        "--min-triangulation-angle": "drop points whose inlier rays meet at less than DEG degrees (LOW_PARALLAX)"})
     r.add_argument("--repeated-images", choices=["best", "first"], default="best",
                    help="an image twice in a track: best (default: keep the observation of lower MSAC score, the "
                         "first or the best-fitting later one; one more solve per such point) or first (keep the "
                         "first, as before)")
-    r.add_argument("--method", choices=METHODS, default="auto",
-                   help="auto (certified, at close to algebraic speed), sdp (certified), local, algebraic")
     r.add_argument("--threads", type=int, default=_default_threads(), metavar="N",
                    help="worker threads (default: the available cores)")
     g = r.add_mutually_exclusive_group()

@@ -44,6 +44,7 @@ import numpy as np
 
 import fisheyetri as ft
 
+from .cli_settings import triangulation_settings
 from .colmap_model import ColmapModel, cameras_for_images
 
 __all__ = ["RetriangulationResult", "retriangulate_model", "write_certificates", "summary_lines", "CERTIFICATE_COLUMNS"]
@@ -192,16 +193,15 @@ def retriangulate_model(
         gid = np.cumsum(new_group) - 1
         size = np.bincount(gid)
         group = order[size[gid] >= 2]  # elements of repeated images, grouped, in track order within a group
-    tau = math.radians(max_angular_error_deg)
+    settings = triangulation_settings(max_angular_error_deg, min_triangulation_angle_deg, inlier_rule)
+    tau = settings["maxAngularError"]
 
     def solve(rows: np.ndarray, with_progress: bool):
         if not len(rows):
             return None
         return ft.triangulateObservations(
             cameras, point_of[rows], image_of[rows].astype(np.int32), np.ascontiguousarray(uv[rows]),
-            progress if with_progress else None,
-            method=method, maxAngularError=tau,
-            minTriangulationAngle=math.radians(min_triangulation_angle_deg), inlierRule=inlier_rule,
+            progress if with_progress else None, method=method, **settings,
         )
 
     xyz = np.full((P, 3), np.nan)

@@ -2,6 +2,8 @@
 // TriangulationParams and SolverInfo from their field tables (see params.hpp).
 #include "params.hpp"
 
+#include "opencv2/fisheyetri/params_table.hpp"
+
 namespace fisheyetri_py {
 
 namespace ft = cv::fisheyetri;
@@ -42,44 +44,71 @@ std::string wrapped(const std::string& text) {
     return out + line + "\n";
 }
 
+/** The settings table's row named `name` (every paramFields() row has one). */
+const ft::ParamField* findRow(const std::string& name) {
+    for (const auto& f : ft::triangulationParamFields())
+        if (f.name == name) return &f;
+    return nullptr;
+}
+
+/** A settings table row as a dict (fisheyetri.triangulationParamFields()). */
+py::dict rowDict(const ft::ParamField& f) {
+    const P defaults;
+    py::dict d;
+    d["name"] = f.name;
+    d["type"] = f.typeName();
+    const bool ranged = !f.isEnum() && f.typeName() != "bool";
+    d["low"] = ranged ? py::object(py::float_(f.low.value)) : py::object(py::none());
+    d["high"] = ranged ? py::object(py::float_(f.high.value)) : py::object(py::none());
+    d["lowText"] = ranged ? f.low.text : std::string();
+    d["highText"] = ranged ? f.high.text : std::string();
+    d["lowOpen"] = ranged && f.low.open;
+    d["highOpen"] = ranged && f.high.open;
+    py::list choices;
+    for (const auto& c : f.choices) choices.append(py::make_tuple(c.name, c.value, c.doc));
+    d["choices"] = choices;
+    d["unit"] = f.unit;
+    d["rangeNote"] = f.rangeNote;
+    d["range"] = f.rangeText();
+    d["default"] = getField(defaults, *findField(paramFields(), f.name));
+    d["defaultText"] = f.valueText(defaults);
+    d["doc"] = f.doc;
+    d["defaultDoc"] = f.defaultDoc;
+    d["rangeDoc"] = f.rangeDoc;
+    return d;
+}
+
 }  // namespace
 
+/** A row's Python documentation: its meaning, then its range (an enum's choices are in its meaning). */
+static std::string pythonDoc(const ft::ParamField& f) {
+    if (f.isEnum()) {
+        std::string s = f.doc + ": ";
+        for (size_t i = 0; i < f.choices.size(); ++i)
+            s += (i == 0 ? "" : i + 1 == f.choices.size() ? " or " : ", ") + f.choices[i].name + " (" +
+                 f.choices[i].doc + ")";
+        return s;
+    }
+    const std::string range = f.rangeText();
+    return f.doc + (range.empty() ? "" : ", " + range);
+}
+
 const std::vector<Field<P>>& paramFields() {
-    static const std::vector<Field<P>> table = {
-        {"method", &P::method,
-         "METHOD_AUTO (certified optimum at close to the algebraic method's speed), METHOD_SDP (the SOS/LMI "
-         "relaxation with its exactness test), METHOD_LOCAL (constrained local solver) or METHOD_ALGEBRAIC "
-         "(linear least squares)"},
-        {"minDistanceRel", &P::minDistanceRel,
-         "the papers' eps: minimal distance from every centre, relative to the rig's size, in [0, 1e-2)"},
-        {"maxDistanceRel", &P::maxDistanceRel,
-         "the papers' rho: maximal distance from the rig, relative to its size, in [10, 1e12]"},
-        {"degenerateTol", &P::degenerateTol,
-         "lambda_min / lambda_max of the normal matrix below which the rays count as parallel, in [0, 1)"},
-        {"localXtolRel", &P::localXtolRel, "relative x tolerance of the local solver, in [1e-16, 1e-2]"},
-        {"localMaxIterations", &P::localMaxIterations, "evaluation cap of the local solver, in [1, 100000]"},
-        {"sdpSparse", &P::sdpSparse, "METHOD_SDP: the correlatively sparse relaxation instead of the dense one"},
-        {"certRelTol", &P::certRelTol,
-         "METHOD_SDP: certified when f - f_lower <= max(certRelTol * f, certAbsTol), in [0, 1]"},
-        {"certAbsTol", &P::certAbsTol, "METHOD_SDP: see certRelTol, in [0, 1]"},
-        {"sdpMaxIterations", &P::sdpMaxIterations, "METHOD_SDP: interior-point iteration cap, in [1, 1000]"},
-        {"sdpTolerance", &P::sdpTolerance,
-         "METHOD_SDP: the solver's relative gap / infeasibility tolerance, in [1e-12, 1e-3]"},
-        {"maxAngularError", &P::maxAngularError,
-         "outlier views: the angular threshold (radians) of the inlier set (inlierRule), in [0, pi/2); "
-         "0 = outlier handling off"},
-        {"minTriangulationAngle", &P::minTriangulationAngle,
-         "an OK point whose largest angle between two inlier rays is below this (radians) is STATUS_LOW_PARALLAX, "
-         "in [0, pi)"},
-        {"consensusMaxProofViews", &P::consensusMaxProofViews,
-         "outlier views: prove the inlier set maximal for tracks of up to this many views, in [0, 64] (default 16)"},
-        {"inlierRule", &P::inlierRule,
-         "outlier views: INLIERS_AT_POINT_MSAC (the default: INLIERS_AT_POINT restarted without each of its views, "
-         "the fixed point of lowest sum_i min(theta_i^2, tau^2)), INLIERS_AT_POINT (the views within "
-         "maxAngularError of the returned point, iterated from the maximum consensus; consensusProven only when no "
-         "view of it was dropped) or INLIERS_MAX_CONSENSUS (the proof-first rule: the largest set of views some "
-         "point sees within maxAngularError, proven maximal)"},
-    };
+    // Derived from the settings table (opencv2/fisheyetri/params_table.hpp): one row there is one
+    // field here, with its docstring.
+    static const std::vector<std::string> docs = [] {
+        std::vector<std::string> d;
+        for (const auto& f : ft::triangulationParamFields()) d.push_back(pythonDoc(f));
+        return d;
+    }();
+    static const std::vector<Field<P>> table = [] {
+        std::vector<Field<P>> t;
+        const auto& rows = ft::triangulationParamFields();
+        for (size_t i = 0; i < rows.size(); ++i)
+            std::visit([&](auto member) { t.push_back({rows[i].name.c_str(), member, docs[i].c_str()}); },
+                       rows[i].member);
+        return t;
+    }();
     return table;
 }
 
@@ -148,6 +177,21 @@ void bindParams(py::module_& m) {
                ", gap=" + py::repr(py::float_(s.gap)).cast<std::string>() + ")";
     });
 
+    m.def(
+        "triangulationParamFields",
+        [] {
+            py::list rows;
+            for (const auto& f : ft::triangulationParamFields()) rows.append(rowDict(f));
+            return rows;
+        },
+        "triangulationParamFields() -> list[dict[str, Any]]\n\n"
+        "The settings table, one dict per TriangulationParams field in the struct's order (the C++\n"
+        "triangulationParamFields()): name, type ('int', 'float', 'bool'), low / high (float, None for an\n"
+        "enum or a bool), lowText / highText, lowOpen / highOpen (an open end is excluded), choices (an\n"
+        "enum's (name, value, doc) triples), unit, rangeNote, range (as check()'s messages write it), default,\n"
+        "defaultText, doc, defaultDoc, rangeDoc. TriangulationParams.check(), the docstrings, the CLI's\n"
+        "options and doc/settings.md all come from it.");
+
     py::class_<P> cls(m, "TriangulationParams",
                       ("Settings of triangulate(), triangulateRays() and triangulatePoints() (the C++ TriangulationParams).\n\n"
                        "Every field is a keyword of the constructor and a read-write attribute; a value of the wrong\n"
@@ -172,8 +216,9 @@ void bindParams(py::module_& m) {
              "Settings from keywords; the fields not given keep the C++ defaults.")
                 .c_str());
     for (const auto& f : paramFields()) {
+        const ft::ParamField& row = *findRow(f.name);
         const std::string doc = std::string(f.name) + " -> " + typeName(f.member) + ": " + f.doc + " (default " +
-                                showField(P(), f) + ").";
+                                (row.isEnum() ? row.valueText(P()) : showField(P(), f)) + (row.defaultDoc.empty() ? "" : ": " + row.defaultDoc) + ").";
         cls.def_property(
             f.name, py::cpp_function([f](const P& p) { return getField(p, f); }),
             py::cpp_function([f](P& p, py::handle v) { setField(p, f, v, "TriangulationParams"); }), doc.c_str());

@@ -166,3 +166,118 @@ def test_calibration_file_rows_quote_the_readers_messages(tmp_path):
         want = _catalogue_message(ref)
         pattern = ".*".join(re.escape(part).replace(re.escape("<path>"), ".+") for part in want.split("..."))
         assert re.fullmatch(pattern, got), f"{ref}:\n  catalogue: {want}\n  reader:    {got}"
+
+
+# ------------------------------------------------------------------ message text of the triangulation rows
+# Each row of "Cameras and triangulation" that quotes a message has its input here: one call per
+# quoted message, in the row's order; each must raise fisheyetri.error with that message (`...`
+# for an elided part; a quote that starts with the function's name is the whole message, one that
+# does not is its end). A row that quotes a message and has no input here fails the test, unless it
+# is in _NOT_REPRODUCED (the indices of the quotes Python cannot reach, with the reason).
+
+_NOT_REPRODUCED = {
+    # The second quote is the message of a camera field set invalid after construction, which
+    # Python cannot do (Camera's K, D and xi are read-only there).
+    "BadInput.NegativeXiThrows": (1,),
+    "BadInput.EachDefectOfAUnifiedCameraInABatchIsNamed": (0,),
+    # The depth message is the C++ one: Python converts integer pixels to float64 (the C++ test
+    # BadInput.WrongShapeThrows checks that message).
+    "BadInput.WrongShapeThrows": (1,),
+    # The C++ message of a D of the wrong size (Python checks the shape first: the next quote).
+    "BadInput.NonRotationThrows": (1,),
+    "BadInput.BatchWithBadShapeThrowsButNanTracksGetStatus": (0,),
+}
+
+
+def _triangulation_cases():
+    import numpy as np
+
+    import fisheyetri as ft
+
+    K = np.array([[300.0, 0, 600], [0, 200, 400], [0, 0, 1]])
+
+    def cams():
+        return [ft.Camera(K, None, 0.5, np.zeros(3), np.zeros(3)), ft.Camera(K, None, 0.5, np.zeros(3), np.array([-1.0, 0, 0]))]
+
+    px = np.array([[610.0, 400], [580, 400]])
+    centers, bearings = np.array([[0.0, 0, 0], [1, 0, 0]]), np.array([[0.1, 0, 1], [-0.1, 0, 1]])
+    k_inf, k_fx0 = K.copy(), K.copy()
+    k_inf[0, 2], k_fx0[0, 0] = np.inf, 0.0
+    obs = ft.triangulateObservations
+    return {
+        "BadInput.FewerThanTwoViewsThrows": [lambda: ft.triangulate(cams()[:1], px[:1])],
+        "BadInput.MismatchedCountsThrow": [lambda: ft.triangulate(cams(), np.vstack([px, px[1:]]))],
+        "BadInput.WrongShapeThrows": [lambda: ft.triangulate(cams(), np.ones((2, 3)))],
+        "BadInput.NanPixelThrows": [lambda: ft.triangulate(cams(), np.array([[610.0, 400], [np.nan, 400]]))],
+        "BadInput.NegativeXiThrows": [lambda: ft.Camera(K, None, -0.2)],
+        "BadInput.NonFiniteXiOrKThrows": [lambda: ft.Camera(k_inf, None, 0.5), lambda: ft.Camera(k_fx0, None, 0.5)],
+        "BadInput.NonRotationThrows": [lambda: ft.Camera(K, None, 0.5, 2.0 * np.eye(3), np.zeros(3)),
+                                       lambda: ft.Camera(K, np.zeros(3), 0.5)],
+        "BadInput.UnknownMethodOrBadParamsThrow": [lambda: ft.triangulate(cams(), px, method=42),
+                                                   lambda: ft.triangulate(cams(), px, maxDistanceRel=-1.0)],
+        "SdpMethod.BadSdpParamsThrow": [lambda: ft.triangulate(cams(), px, method=ft.METHOD_SDP, sdpMaxIterations=0),
+                                        lambda: ft.triangulate(cams(), px, method=ft.METHOD_SDP, certRelTol=-1.0)],
+        "BadInput.BatchWithBadShapeThrowsButNanTracksGetStatus": [lambda: ft.triangulatePoints(cams(), np.zeros((3, 5)))],
+        "BadInput.ObservationIndexOutOfRangeThrowsNamingTheRow": [lambda: obs(cams(), [0, -3], [0, 1], px),
+                                                                  lambda: obs(cams(), [0, 0], [0, 2], px)],
+        "BadInput.ObservationDuplicatePointCameraPairThrows": [
+            lambda: obs(cams(), [4, 2, 4], [1, 0, 1], np.vstack([px, px[1:]]))],
+        "BadInput.ObservationCountOrShapeMismatchThrows": [lambda: obs(cams(), [0, 0], [0], px),
+                                                           lambda: obs(cams(), [0, 0, 0], [0, 1, 1], px)],
+        "Consensus.BadOutlierSettingsThrow": [lambda: ft.triangulateRays(centers, bearings, maxAngularError=np.nan)],
+        "Consensus.UnknownInlierRuleThrows": [lambda: ft.triangulateRays(centers, bearings, inlierRule=3)],
+        "BadInput.BadSyntheticSettingsThrow": [lambda: ft.makeSyntheticInstance(numCameras=1)],
+        "BadInput.SyntheticFieldOfViewBeyondTheModelThrows": [lambda: ft.makeSyntheticInstance(xi=0.0, maxRayAngleDeg=150.0)],
+        "test_model_camera_misuse_raises_error_naming_the_argument": [
+            lambda: ft.modelFromString("STEREO"),
+            lambda: ft.Camera(model="DOUBLE_SPHERE", params=[1.0, 2.0, 3.0]),
+            lambda: ft.Camera(K, None, 0.5, model="UCM", params=[300.0, 300, 600, 400, 0.5])],
+    }
+
+
+def _section_rows(title):
+    """(test ref, quoted spans of the message column) of every row of the section `title`."""
+    text = CATALOGUE.read_text()
+    body = text[text.index(f"## {title}\n"):]
+    body = body[: body.find("\n## ", 4)] if "\n## " in body[4:] else body
+    for line in body.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 3 and cells[0] not in ("bad input", "---"):
+            yield re.findall(r"`([^`]+)`", cells[2])[1], re.findall(r"`([^`]+)`", cells[1])
+
+
+def _is_message(span):
+    """A quoted exception message, not a name (STATUS_DEGENERATE, fisheyetri.error): words."""
+    return " " in span
+
+
+def _matches(want, got):
+    pattern = ".*".join(re.escape(part).replace(re.escape("<path>"), ".+") for part in want.split("..."))
+    if re.match(r"\w+: ", want):
+        return re.fullmatch(pattern, got, re.S) is not None
+    return re.search(pattern + r"\Z", got, re.S) is not None
+
+
+def test_triangulation_rows_quote_the_messages_the_code_prints():
+    import fisheyetri as ft
+
+    cases = _triangulation_cases()
+    checked = 0
+    for ref, spans in _section_rows("Cameras and triangulation (C++ and Python)"):
+        quotes = [s for s in spans if _is_message(s)]
+        if not quotes:
+            continue
+        calls = cases.get(ref, [])
+        skipped = _NOT_REPRODUCED.get(ref, ())
+        expected = len(quotes) - len(skipped)
+        assert len(calls) == expected, f"{ref}: {len(quotes)} quoted messages, {len(calls)} inputs here"
+        for i, want in enumerate(q for j, q in enumerate(quotes) if j not in skipped):
+            try:
+                calls[i]()
+            except ft.error as e:
+                got = str(e)
+            else:
+                raise AssertionError(f"{ref}: no error for {want!r}")
+            assert _matches(want, got), f"{ref}:\n  catalogue: {want}\n  code:      {got}"
+            checked += 1
+    assert checked >= 25

@@ -1,65 +1,18 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
-// TriangulationParams::check() and the mapping of the settings to the solvers' options.
+// TriangulationParams::check() (from the settings table) and the mapping of the settings to the solvers' options.
 #include "params.hpp"
 
 #include <algorithm>
-#include <cmath>
+
+#include "opencv2/fisheyetri/params_table.hpp"
 
 namespace cv {
 namespace fisheyetri {
 
-namespace {
-
-void fail(const char* where, const char* field, double value, const char* range) {
-    CV_Error(Error::StsBadArg, format("%s: %s = %.17g is out of range; it must be %s", where, field, value, range));
-}
-
-bool finite(double v) { return std::isfinite(v); }
-
-}  // namespace
-
 void TriangulationParams::check(const char* where) const {
-    if (method != METHOD_ALGEBRAIC && method != METHOD_LOCAL && method != METHOD_SDP && method != METHOD_AUTO)
-        CV_Error(Error::StsBadArg,
-                 format("%s: method %d is not available (use METHOD_ALGEBRAIC, METHOD_LOCAL, METHOD_SDP or METHOD_AUTO)",
-                        where, method));
-    // eps > 0: the relaxation divides by it (eps = 0 gave non-finite SDP data); eps above 1e-2 of
-    // the rig's size makes the SDP stall (seconds per point).
-    if (!(finite(minDistanceRel) && minDistanceRel >= 1e-12 && minDistanceRel <= 1e-2))
-        fail(where, "minDistanceRel", minDistanceRel, "in [1e-12, 1e-2]");
-    // rho stands for infinity: a point within 0.99 rho of it is reported at infinity, so rho must be
-    // far from the rig; above 1e12 the local solve spends its whole budget on the way out.
-    if (!(finite(maxDistanceRel) && maxDistanceRel >= 10.0 && maxDistanceRel <= 1e12))
-        fail(where, "maxDistanceRel", maxDistanceRel, "in [10, 1e12]");
-    if (!(finite(degenerateTol) && degenerateTol >= 0.0 && degenerateTol < 1.0))
-        fail(where, "degenerateTol", degenerateTol, "in [0, 1)");
-    if (!(finite(localXtolRel) && localXtolRel > 0.0 && localXtolRel <= 1e-2))
-        fail(where, "localXtolRel", localXtolRel, "in (0, 1e-2]");
-    // Below 10 evaluations the local solve cannot converge and every point falls through to the
-    // SDP (16 s for 50 points x 8 views at 1).
-    if (!(localMaxIterations >= 10 && localMaxIterations <= 100000))
-        fail(where, "localMaxIterations", localMaxIterations, "in [10, 100000]");
-    if (!(finite(certRelTol) && certRelTol >= 0.0 && certRelTol < 1.0))
-        fail(where, "certRelTol", certRelTol, "in [0, 1)");
-    if (!(finite(certAbsTol) && certAbsTol >= 0.0 && certAbsTol < 1.0))
-        fail(where, "certAbsTol", certAbsTol, "in [0, 1)");
-    if (!(sdpMaxIterations >= 1 && sdpMaxIterations <= 500))
-        fail(where, "sdpMaxIterations", sdpMaxIterations, "in [1, 500]");
-    if (!(finite(sdpTolerance) && sdpTolerance >= 1e-12 && sdpTolerance <= 1e-3))
-        fail(where, "sdpTolerance", sdpTolerance, "in [1e-12, 1e-3]");
-    // The view cones {x : theta_i(x) <= tau} are convex (second-order cones) only below 90 degrees.
-    if (!(finite(maxAngularError) && maxAngularError >= 0.0 && maxAngularError < M_PI / 2))
-        fail(where, "maxAngularError", maxAngularError, "in [0, pi/2) radians (0 = outlier handling off)");
-    if (!(finite(minTriangulationAngle) && minTriangulationAngle >= 0.0 && minTriangulationAngle < M_PI))
-        fail(where, "minTriangulationAngle", minTriangulationAngle, "in [0, pi) radians");
-    if (inlierRule != INLIERS_MAX_CONSENSUS && inlierRule != INLIERS_AT_POINT && inlierRule != INLIERS_AT_POINT_MSAC)
-        CV_Error(Error::StsBadArg,
-                 format("%s: inlierRule %d is not available (use INLIERS_MAX_CONSENSUS, INLIERS_AT_POINT or "
-                        "INLIERS_AT_POINT_MSAC)",
-                        where, inlierRule));
-    // The proof keeps view sets as 64-bit masks.
-    if (!(consensusMaxProofViews >= 0 && consensusMaxProofViews <= 64))
-        fail(where, "consensusMaxProofViews", consensusMaxProofViews, "in [0, 64]");
+    // The ranges, their reasons and the messages are the rows of the settings table (params_table.cpp).
+    for (const ParamField& f : triangulationParamFields())
+        if (!f.accepts(*this)) CV_Error(Error::StsBadArg, f.refusal(*this, where));
 }
 
 namespace detail {

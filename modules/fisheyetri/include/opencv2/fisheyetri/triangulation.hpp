@@ -99,7 +99,9 @@ CV_EXPORTS const char* statusToString(int status);
 /** @brief Name of a TriangulationMethod ("ALGEBRAIC", "LOCAL", "SDP", "AUTO"). */
 CV_EXPORTS const char* methodToString(int method);
 
-/** @brief Settings of triangulate(). Every field documents its default. */
+/** @brief Settings of triangulate(). Every field documents its range and default; the settings
+ * table (params_table.hpp, triangulationParamFields()) holds them, check() reads it, and a test
+ * checks that these comments state the table's ranges and defaults (doc/settings.md lists them). */
 struct CV_EXPORTS TriangulationParams {
     /** Method, a TriangulationMethod. Default METHOD_AUTO (certified at close to LOCAL's speed). */
     int method = METHOD_AUTO;
@@ -127,11 +129,11 @@ struct CV_EXPORTS TriangulationParams {
      * Default false. */
     bool sdpSparse = false;
     /** METHOD_SDP, Theorem 2 test on the residual f = 1 - g: certified ("exact") when the point
-     * is feasible and f - f_lower <= max(certRelTol * f, certAbsTol). Default 1e-5: the
+     * is feasible and f - f_lower <= max(certRelTol * f, certAbsTol). In [0, 1). Default 1e-5: the
      * relaxation is solved to ~1e-8 of f, and the bound carries a safeguard for the solver's
      * residual (see doc), so 1e-5 leaves a margin above the solver's accuracy. */
     double certRelTol = 1e-5;
-    /** See certRelTol. certRelTol and certAbsTol are in [0, 1). Default 1e-14. */
+    /** See certRelTol. In [0, 1). Default 1e-14. */
     double certAbsTol = 1e-14;
     /** METHOD_SDP: interior-point iteration cap per relaxation, in [1, 500]. Default 100. */
     int sdpMaxIterations = 100;
