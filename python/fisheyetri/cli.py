@@ -487,7 +487,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--colmap-model", required=True, metavar="DIR", help="COLMAP model folder (.txt or .bin files)")
     r.add_argument("--out", required=True, metavar="DIR2", help="output model folder (created; files replaced)")
     add_settings_options(r, max_angular_error=2.0, views="observations", meaning={
-        "--max-angular-error": "inlier threshold in degrees (COLMAP's default: 2; 0 keeps every observation)",
+        "--max-angular-error": "inlier threshold in degrees, COLMAP's default 2",
         "--min-triangulation-angle": "drop points whose inlier rays meet at less than DEG degrees (LOW_PARALLAX)"})
     r.add_argument("--repeated-images", choices=["best", "first"], default="best",
                    help="an image twice in a track: best (default: keep the observation of lower MSAC score, the "
