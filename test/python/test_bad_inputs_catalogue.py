@@ -251,8 +251,19 @@ def _is_message(span):
     return " " in span
 
 
+PLACEHOLDERS = ("<path>", "<dir>", "<reader>", "<line>")
+
+
 def _matches(want, got):
-    pattern = ".*".join(re.escape(part).replace(re.escape("<path>"), ".+") for part in want.split("..."))
+    """Whether `got` is the quoted message `want` (`...` an elided part, <path> / <dir> a file or
+    folder): the whole of it when the quote starts with a name and a colon, else its end."""
+    def part_pattern(part):
+        text = re.escape(part)
+        for p in PLACEHOLDERS:
+            text = text.replace(re.escape(p), ".+")
+        return text
+
+    pattern = ".*".join(part_pattern(part) for part in want.split("..."))
     if re.match(r"\w+: ", want):
         return re.fullmatch(pattern, got, re.S) is not None
     return re.search(pattern + r"\Z", got, re.S) is not None
@@ -281,3 +292,18 @@ def test_triangulation_rows_quote_the_messages_the_code_prints():
             assert _matches(want, got), f"{ref}:\n  catalogue: {want}\n  code:      {got}"
             checked += 1
     assert checked >= 25
+
+
+def assert_row_quotes(test_ref, got):
+    """For a row's own test: `got` (what the code printed) is one of the messages quoted in the row
+    whose test is `test_ref` (its test column's second span)."""
+    for line in CATALOGUE.read_text().splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 3 and cells[0] not in ("bad input", "---"):
+            spans = re.findall(r"`([^`]+)`", cells[2])
+            if len(spans) == 2 and spans[1] == test_ref:
+                quotes = [q for q in re.findall(r"`([^`]+)`", cells[1]) if _is_message(q)]
+                assert quotes, f"{test_ref}: the row quotes no message"
+                assert any(_matches(q, got) for q in quotes), f"{test_ref}:\n  catalogue: {quotes}\n  code:      {got}"
+                return
+    raise AssertionError(f"no catalogue row names {test_ref}")

@@ -436,6 +436,10 @@ def test_bad_colmap_model_is_a_one_line_error_and_writes_no_output(kind, text_mo
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("fisheyetri: error: "), err
     assert needle in lines[0] and str(d) in lines[0], lines[0]
+    # The row of doc/bad_inputs.md quotes this message.
+    from test_bad_inputs_catalogue import assert_row_quotes
+
+    assert_row_quotes(f"test_bad_colmap_model_is_a_one_line_error_and_writes_no_output[{kind}]", lines[0])
     assert not out.exists()
     assert [p for p in os.listdir(tmp_path) if p.startswith(".out")] == []
 
