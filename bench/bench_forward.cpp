@@ -33,6 +33,7 @@
 #include "algebraic.hpp"
 #include "auto_method.hpp"
 #include "certificate.hpp"
+#include "certificate_inverse_depth.hpp"
 #include "certificate_weighted.hpp"
 #include "forward_tracks.hpp"
 #include "opencv2/fisheyetri.hpp"
@@ -102,8 +103,8 @@ int main(int argc, char** argv) {
         forward_tracks::Settings ps = settings;
         for (int n : {12, 20, 30, 40}) {
             ps.minViews = ps.maxViews = n;
-            double tLocal = 0, t1 = 0, tw = 0;
-            int c1 = 0, cw = 0, count = 0;
+            double tLocal = 0, t1 = 0, tw = 0, ti = 0;
+            int c1 = 0, cw = 0, ci = 0, count = 0;
             for (int k = 0; k < std::min(tracks, 200); ++k) {
                 const forward_tracks::Track t = forward_tracks::makeTrack(ps, k % 2, seed, k);
                 detail::Rays rays;
@@ -113,7 +114,7 @@ int main(int argc, char** argv) {
                 if (!detail::makeProblem(rays, 1e-6, 1e6, &p)) continue;
                 const detail::Estimate x0 = detail::solveAlgebraic(p, 1e-12);
                 detail::AutoOptions o;
-                o.useSdp = o.useWeightedLagrangian = o.useConvexity = o.useLagrangian = false;
+                o.useSdp = o.useWeightedLagrangian = o.useConvexity = o.useLagrangian = o.useInverseDepth = false;
                 double c0 = cpuSeconds();
                 const detail::Estimate e = detail::solveAuto(p, x0.point, o, nullptr);
                 tLocal += cpuSeconds() - c0;
@@ -124,10 +125,14 @@ int main(int argc, char** argv) {
                 c0 = cpuSeconds();
                 for (int r = 0; r < reps; ++r) cw += (r == 0) * detail::weightedLagrangianBoundAt(p.rays, e.point, detail::CertificateOptions()).certified;
                 tw += (cpuSeconds() - c0) / reps;
+                c0 = cpuSeconds();
+                for (int r = 0; r < reps; ++r) ci += (r == 0) * detail::inverseDepthBoundAt(p.rays, e.point, detail::CertificateOptions()).certified;
+                ti += (cpuSeconds() - c0) / reps;
                 ++count;
             }
-            std::printf("profile n=%d (%d tracks): local solve %.1f us, certificate 1 %.1f us (proves %d), weighted multipliers %.1f us (prove %d)\n",
-                        n, count, 1e6 * tLocal / count, 1e6 * t1 / count, c1, 1e6 * tw / count, cw);
+            std::printf("profile n=%d (%d tracks): local solve %.1f us, certificate 1 %.1f us (proves %d), weighted multipliers %.1f us (prove %d), "
+                        "inverse depth %.1f us (proves %d)\n",
+                        n, count, 1e6 * tLocal / count, 1e6 * t1 / count, c1, 1e6 * tw / count, cw, 1e6 * ti / count, ci);
         }
         return 0;
     }
@@ -178,6 +183,7 @@ int main(int argc, char** argv) {
                     thread_local detail::SdpTriangulator sdp;
                     detail::AutoOptions now, old;
                     old.useWeightedLagrangian = false;
+                    old.useInverseDepth = false;
                     old.sdpWorkBudget = 0.0;
                     for (int which = 0; which < 2; ++which) {
                         const double c0 = cpuSeconds();
@@ -204,15 +210,21 @@ int main(int argc, char** argv) {
                 const detail::Estimate c1 = detail::lagrangianCertificate(p, x, detail::CertificateOptions(), &cs);
                 detail::CertificateStats ws;
                 const detail::CertificateBound cw = detail::weightedLagrangianBoundAt(p.rays, x, detail::CertificateOptions(), &ws);
+                detail::InverseDepthStats is;
+                const double ci0 = cpuSeconds();
+                const detail::CertificateBound ci = detail::inverseDepthBoundAt(p.rays, x, detail::CertificateOptions(), &is);
+                const double dInv = cpuSeconds() - ci0;
                 double maxErr = 0;
                 for (double e : ru.angularErrors) maxErr = std::max(maxErr, e);
                 const double far = detail::farEstimateAlongTheMeanBearing(p).residual;
                 std::printf("diag lens=%d n=%d inl=%d parallax=%.2f noise=%.2f depth=%.1f offline=%.4f f=%.3e f_inf-f=%.3e maxerr=%.3f "
-                            "cert1: lambdaLb=%.2e kkt=%.2e bound-f=%.2e weighted: lambdaLb=%.2e kkt=%.2e bound-f=%.2e by=%d status=%d cpu=%.2fms\n",
+                            "cert1: lambdaLb=%.2e kkt=%.2e bound-f=%.2e weighted: lambdaLb=%.2e kkt=%.2e bound-f=%.2e "
+                            "inverse-depth: %s steps=%d boxes=%d region=%d convex=%d slack=%.1e bound-f=%.2e %.0fus by=%d status=%d cpu=%.2fms\n",
                             lens, n, rays.size(), t.parallaxDeg, t.noisePx, t.depth, offLine(t.centers), c1.residual, far - c1.residual,
                             maxErr * 180 / M_PI, cs.lambdaLowerBound, cs.kktResidual, c1.residualLowerBound - c1.residual,
                             ws.lambdaLowerBound, ws.kktResidual, cw.residualLowerBound - c1.residual,
-                            ru.certifiedBy, ru.status, dAuto * 1e3);
+                            ci.certified ? "proved" : "failed", is.shrinkSteps, is.boxesTested, is.regionFound, is.convex, is.slack,
+                            ci.residualLowerBound - c1.residual, 1e6 * dInv, ru.certifiedBy, ru.status, dAuto * 1e3);
             }
         }
         std::printf("\nlens %s (f = %.0f px):\n", lens == forward_tracks::WIDE_ANGLE ? "wide-angle (pinhole)" : "fisheye (equidistant)", s.focal);

@@ -543,7 +543,7 @@ TEST(MethodAuto, ManyViewsFallBackToTheSparseSdp) {
         ASSERT_TRUE(prepare(rays, &unit, &x0));
         const detail::AutoOptions full;
         detail::AutoOptions sdpOnly;
-        sdpOnly.useLagrangian = sdpOnly.useWeightedLagrangian = sdpOnly.useConvexity = false;
+        sdpOnly.useLagrangian = sdpOnly.useWeightedLagrangian = sdpOnly.useConvexity = sdpOnly.useInverseDepth = false;
         sdpOnly.sdpWorkBudget = 0.0;  // the SDP's own budget: the sparse relaxation at n = 10 is ~90 ms
         detail::AutoStats as, bs;
         const detail::Estimate a = detail::solveAuto(unit, x0, full, &sdp, &as);

@@ -57,6 +57,7 @@ set(FISHEYETRI_SOURCES
   src/certificate.cpp
   src/rotation.cpp
   src/certificate_weighted.cpp
+  src/certificate_inverse_depth.cpp
   src/rigorous_pd.cpp
   src/synthetic.cpp
   src/sdp_method.cpp

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "certificate_inverse_depth.hpp"
 #include "certificate_weighted.hpp"
 
 namespace cv {
@@ -53,6 +54,18 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
     }
     // Certificate 1's inequality with baseline-weighted multipliers (certificate_weighted.hpp).
     if (o.useWeightedLagrangian && !weightedFirst && problem.size() >= 3 && weighted()) return out;
+    // Many views with little parallax: the sublevel set in inverse-depth coordinates, where f is
+    // convex (certificate_inverse_depth.hpp).
+    if (o.useInverseDepth && problem.size() >= 3) {
+        const CertificateBound c3 = inverseDepthBoundAt(problem.rays, out.point, o.certificate);
+        out.residualLowerBound = std::max(out.residualLowerBound, c3.residualLowerBound);
+        if (c3.certified) {
+            out.exact = true;
+            st.certifiedBy = CERTIFIED_CONVEXITY;
+            st.inverseDepth = true;
+            return out;
+        }
+    }
     if (o.useConvexity) {
         const Estimate c2 = convexityCertificate(problem, out.point, o.certificate);
         out.residualLowerBound = std::max(out.residualLowerBound, c2.residualLowerBound);

@@ -23,6 +23,10 @@ struct AutoOptions {
     /** When certificate 1 fails, its inequality again with baseline-weighted multipliers
      * (certificate_weighted.hpp; reported as CERTIFIED_LAGRANGIAN). Default true. */
     bool useWeightedLagrangian = true;
+    /** When certificate 1 fails (both multipliers), the inverse-depth certificate
+     * (certificate_inverse_depth.hpp; reported as CERTIFIED_CONVEXITY, a convexity region like
+     * certificate 2). Default true. */
+    bool useInverseDepth = true;
     bool useConvexity = true;  //!< run certificate 2 when certificate 1 fails
     bool useSdp = true;        //!< run METHOD_SDP when both fail
     /** Up to this many views the fallback is the dense relaxation (~1 ms at n = 2, ~60-70 ms
@@ -49,6 +53,7 @@ struct AutoStats {
     GaussNewtonStats localStats; //!< and its stats
     int certifiedBy = CERTIFIED_NONE;
     bool weightedMultipliers = false;  //!< certified by certificate 1 with the weighted multipliers
+    bool inverseDepth = false;         //!< certified by the inverse-depth certificate (certifiedBy 2)
     bool sdpRan = false;
     sdp::Info sdpInfo;           //!< when sdpRan
     /** The local optimum is on the cheirality boundary, at eps from a centre or at rho

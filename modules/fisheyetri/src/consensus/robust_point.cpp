@@ -181,6 +181,7 @@ void iterateAtPoint(const Rays& worldRays, const ConsensusOutcome& c, const Tria
         explore.automatic.useSdp = false;
         explore.automatic.useLagrangian = false;
         explore.automatic.useWeightedLagrangian = false;
+        explore.automatic.useInverseDepth = false;
         explore.automatic.useConvexity = false;
         TriangulationParams exploreParams = params;
         if (exploreParams.method == METHOD_SDP) exploreParams.method = METHOD_AUTO;

@@ -1,0 +1,439 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// The inverse-depth certificate (certificate_inverse_depth.hpp): interval arithmetic with
+// outward rounding, an ellipsoid step that shrinks the sublevel set's box, and a Hessian bound.
+#include "certificate_inverse_depth.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include "rigorous_pd.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/** The ellipsoid steps stop when one shrinks no side of the box by more than 1%. */
+constexpr double kShrinkStop = 0.99;
+/** At most this many boxes get a Hessian bound (each O(n): about 5 us at 40 views). */
+constexpr int kMaxBoxes = 200;
+
+/** y widened by |y| 2^-50 + 2^-1000: at least 4 ulps of y (an ulp is <= 2^-52 |y|, or 2^-1074),
+ * so fl(y +- that) lies beyond the exact result of the operation that produced y (within half
+ * an ulp of it). Non-finite values stay non-finite (the callers then give up). */
+inline double up(double y) { return y + (std::abs(y) * 0x1p-50 + 0x1p-1000); }
+inline double dn(double y) { return y - (std::abs(y) * 0x1p-50 + 0x1p-1000); }
+
+/** A closed interval [lo, hi] that contains an exact real number. */
+struct Iv {
+    double lo = 0.0, hi = 0.0;
+    Iv() = default;
+    explicit Iv(double v) : lo(v), hi(v) {}
+    Iv(double l, double h) : lo(l), hi(h) {}
+    double mag() const { return std::max(std::abs(lo), std::abs(hi)); }
+    double mid() const { return 0.5 * lo + 0.5 * hi; }
+};
+
+inline Iv operator+(const Iv& a, const Iv& b) { return Iv(dn(a.lo + b.lo), up(a.hi + b.hi)); }
+inline Iv operator-(const Iv& a, const Iv& b) { return Iv(dn(a.lo - b.hi), up(a.hi - b.lo)); }
+inline Iv operator-(const Iv& a) { return Iv(-a.hi, -a.lo); }
+inline Iv operator*(const Iv& a, double c) {
+    return c >= 0.0 ? Iv(dn(a.lo * c), up(a.hi * c)) : Iv(dn(a.hi * c), up(a.lo * c));
+}
+inline Iv operator*(const Iv& a, const Iv& b) {
+    const double p[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
+    double lo = kInf, hi = -kInf;
+    for (double v : p) {
+        lo = std::min(lo, dn(v));
+        hi = std::max(hi, up(v));
+    }
+    return Iv(lo, hi);
+}
+inline Iv sqr(const Iv& a) {
+    if (a.lo >= 0.0) return Iv(dn(a.lo * a.lo), up(a.hi * a.hi));
+    if (a.hi <= 0.0) return Iv(dn(a.hi * a.hi), up(a.lo * a.lo));
+    return Iv(0.0, up(std::max(a.lo * a.lo, a.hi * a.hi)));
+}
+/** 1 / a for a.lo > 0 (the caller checks). */
+inline Iv reciprocal(const Iv& a) { return Iv(dn(1.0 / a.hi), up(1.0 / a.lo)); }
+inline Iv sqrtIv(const Iv& a) { return Iv(std::max(0.0, dn(std::sqrt(std::max(0.0, a.lo)))), up(std::sqrt(a.hi))); }
+
+using Iv3 = std::array<Iv, 3>;
+
+inline Iv dot(const Iv3& a, const Iv3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline Iv dot(const Iv3& a, const Eigen::Vector3d& b) { return a[0] * b.x() + a[1] * b.y() + a[2] * b.z(); }
+
+/** Upper triangle of a symmetric 3 x 3 interval matrix: (00, 01, 02, 11, 12, 22). */
+using Sym3 = std::array<Iv, 6>;
+constexpr int kSymIndex[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+
+/** A power of two near sqrt(x) (x > 0): scalings by it are exact. */
+double powerOfTwoNearSqrt(double x) {
+    int e = 0;
+    std::frexp(x, &e);
+    return std::ldexp(1.0, e / 2);
+}
+
+/** A lower bound of lambda_min(D^-1 H D^-1) for every exact H in the interval matrix, D =
+ * diag(scale) (powers of two, so the scaling is exact), by a Cholesky of the midpoint minus tau I
+ * (choleskyProvesShiftedPd()) and the row sums of the radii (Weyl); 0 when nothing is proved. */
+double scaledLambdaLowerBound(const Sym3& H, const double scale[3]) {
+    Eigen::Matrix3d mid;
+    double radius[3] = {0.0, 0.0, 0.0};
+    for (int j = 0; j < 3; ++j)
+        for (int l = 0; l < 3; ++l) {
+            const Iv& h = H[kSymIndex[j][l]];
+            if (!std::isfinite(h.lo) || !std::isfinite(h.hi)) return 0.0;
+            const double inv = 1.0 / (scale[j] * scale[l]);  // a power of two: exact
+            const double lo = h.lo * inv, hi = h.hi * inv;
+            const double m = 0.5 * lo + 0.5 * hi;
+            mid(j, l) = m;
+            radius[j] = up(radius[j] + up(std::max(up(m - lo), up(hi - m))));
+        }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(mid, Eigen::EigenvaluesOnly);
+    const double tau = 0.5 * eig.eigenvalues()(0);
+    if (!(tau > 0.0)) return 0.0;
+    double B[9] = {mid(0, 0) - tau, 0.0, 0.0, mid(1, 0), mid(1, 1) - tau, 0.0, mid(2, 0), mid(2, 1), mid(2, 2) - tau};
+    const double delta = choleskyProvesShiftedPd(B, 3, 0.0, gammaUpper(1.0));
+    const double lambda = dn(dn(tau - up(delta)) - std::max({radius[0], radius[1], radius[2]}));
+    return lambda > 0.0 ? lambda : 0.0;
+}
+
+/** Per-thread buffers, grown to the largest n seen. */
+struct Workspace {
+    std::vector<Iv3> d;       // d_i = c_i - c0
+    std::vector<Sym3> G;      // A_i^T A_i (Q's Hessian before the weight 1 / V_i^2)
+    std::vector<Iv3> Gb;      // A_i^T b_i
+    std::vector<Iv> bb;       // |b_i|^2
+    std::vector<Sym3> JJ;     // J_i^T J_i
+    std::vector<Iv> dw;       // d_i . w_i
+    void reserve(int n) {
+        if (static_cast<int>(d.size()) >= n) return;
+        d.resize(n);
+        G.resize(n);
+        Gb.resize(n);
+        bb.resize(n);
+        JJ.resize(n);
+        dw.resize(n);
+    }
+};
+
+struct Box {
+    double lo[3], hi[3];
+};
+
+/** The frame: c0 = centres[k], axis a (z's rho is 1 / (s (x - c0)_a)), b and c the others. */
+struct Frame {
+    int k = 0, a = 2, b = 0, c = 1;
+    double s = 1.0;
+};
+
+/** v_i(z) over a box: slot a is s - rho d_a, slots b and c are p - rho d_{b,c}. */
+inline Iv3 vOver(const Frame& fr, const Iv3& d, const Iv& p0, const Iv& p1, const Iv& rho) {
+    Iv3 v;
+    v[fr.a] = Iv(fr.s) - rho * d[fr.a];
+    v[fr.b] = p0 - rho * d[fr.b];
+    v[fr.c] = p1 - rho * d[fr.c];
+    return v;
+}
+
+/** Step (4): the Hessian of F is positive definite at every point of the box. */
+bool hessianPositiveOn(const Rays& rays, const Frame& fr, const Workspace& ws, const Box& box, const double scale[3]) {
+    const int n = rays.size();
+    const Iv p0(box.lo[0], box.hi[0]), p1(box.lo[1], box.hi[1]), rho(box.lo[2], box.hi[2]);
+    Sym3 H;
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d& w = rays.bearings[i];
+        const Iv3& d = ws.d[i];
+        const Iv3 v = vOver(fr, d, p0, p1, rho);
+        const Iv nv2 = sqr(v[0]) + sqr(v[1]) + sqr(v[2]);
+        if (!(nv2.lo > 0.0)) return false;
+        const Iv inv2 = reciprocal(nv2), invNorm = reciprocal(sqrtIv(nv2));
+        const Iv3 u = {v[0] * invNorm, v[1] * invNorm, v[2] * invNorm};
+        const Iv cw = dot(u, w);
+        // J^T u and J^T w, J = [e_b, e_c, -d].
+        const Iv3 au = {u[fr.b], u[fr.c], -dot(d, u)};
+        const Iv3 bw = {Iv(w(fr.b)), Iv(w(fr.c)), -ws.dw[i]};
+        for (int j = 0; j < 3; ++j)
+            for (int l = j; l < 3; ++l) {
+                const Iv t = (cw * (ws.JJ[i][kSymIndex[j][l]] - au[j] * au[l] * 3.0) + au[j] * bw[l] + bw[j] * au[l]) * inv2;
+                Iv& h = H[kSymIndex[j][l]];
+                h = h + t;
+            }
+    }
+    return scaledLambdaLowerBound(H, scale) > 0.0;
+}
+
+}  // namespace
+
+CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
+                                     InverseDepthStats* stats) {
+    CertificateBound out;
+    InverseDepthStats localStats;
+    InverseDepthStats& st = stats ? *stats : localStats;
+    st = InverseDepthStats();
+    const int n = rays.size();
+    if (n < 3 || !x.allFinite()) return out;
+    thread_local Workspace ws;
+    ws.reserve(n);
+
+    // f(x*) bounded as in certificate 1, item (4).
+    const double F = residual(rays, x);
+    if (!std::isfinite(F)) return out;
+    const double g7 = gammaUpper(7.0), Fup = inflated(F, n + 5.0), Fdown = deflated(F, n + 5.0);
+    const double fUp = inflated(Fup + g7 * std::sqrt(2.0 * Fup) + g7 * g7, 17.0);
+    const double fLo = std::max(0.0, deflated(Fdown - inflated(g7 * std::sqrt(2.0 * Fup) + g7 * g7, 3.0), 17.0));
+
+    // The frame: the centre nearest the centres' mean, the largest axis of its bearing.
+    Frame fr;
+    {
+        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+        for (const Eigen::Vector3d& c : rays.centers) mean += c;
+        mean /= n;
+        double best = kInf;
+        for (int i = 0; i < n; ++i) {
+            const double dist = (rays.centers[i] - mean).squaredNorm();
+            if (dist < best) best = dist, fr.k = i;
+        }
+        const Eigen::Vector3d& wk = rays.bearings[fr.k];
+        wk.cwiseAbs().maxCoeff(&fr.a);
+        fr.b = (fr.a + 1) % 3;
+        fr.c = (fr.a + 2) % 3;
+        fr.s = wk(fr.a) >= 0.0 ? 1.0 : -1.0;
+    }
+    const Eigen::Vector3d c0 = rays.centers[fr.k];
+    const Eigen::Vector3d xd = x - c0;
+    if (!(fr.s * xd(fr.a) > 0.0)) return out;
+    const double zHat[3] = {xd(fr.b) / (fr.s * xd(fr.a)), xd(fr.c) / (fr.s * xd(fr.a)), 1.0 / (fr.s * xd(fr.a))};
+    const Iv zp0(zHat[0]), zp1(zHat[1]), zrho(zHat[2]);
+
+    // Per ray: d_i, Q's fixed coefficients, J_i^T J_i, d_i.w_i; and F(z^) with its gradient.
+    Iv Fz(0.0);
+    Iv3 grad = {Iv(0.0), Iv(0.0), Iv(0.0)};
+    double dmax = 0.0;
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d& w = rays.bearings[i];
+        Iv3& d = ws.d[i];
+        for (int t = 0; t < 3; ++t) {
+            const double v = rays.centers[i](t) - c0(t);
+            d[t] = Iv(dn(v), up(v));
+        }
+        dmax = std::max({dmax, d[0].mag(), d[1].mag(), d[2].mag()});
+        ws.dw[i] = dot(d, w);
+        Sym3& JJ = ws.JJ[i];
+        JJ[kSymIndex[0][0]] = Iv(1.0);
+        JJ[kSymIndex[0][1]] = Iv(0.0);
+        JJ[kSymIndex[0][2]] = -d[fr.b];
+        JJ[kSymIndex[1][1]] = Iv(1.0);
+        JJ[kSymIndex[1][2]] = -d[fr.c];
+        JJ[kSymIndex[2][2]] = dot(d, d);
+        // e_i(z) = w x v_i(z) = b_i + z_0 A0 + z_1 A1 + z_2 A2: A0 = w x e_b, A1 = w x e_c,
+        // b_i = s (w x e_a) (exact: entries +-w_t or 0), A2 = -(w x d_i).
+        const Eigen::Vector3d A0 = w.cross(Eigen::Vector3d::Unit(fr.b)), A1 = w.cross(Eigen::Vector3d::Unit(fr.c));
+        const Eigen::Vector3d bi = fr.s * w.cross(Eigen::Vector3d::Unit(fr.a));
+        const Iv3 A2 = {d[1] * w.z() - d[2] * w.y(), d[2] * w.x() - d[0] * w.z(), d[0] * w.y() - d[1] * w.x()};
+        const Iv3 A0i = {Iv(A0.x()), Iv(A0.y()), Iv(A0.z())}, A1i = {Iv(A1.x()), Iv(A1.y()), Iv(A1.z())};
+        const Iv3 bii = {Iv(bi.x()), Iv(bi.y()), Iv(bi.z())};
+        const Iv3* A[3] = {&A0i, &A1i, &A2};
+        for (int j = 0; j < 3; ++j) {
+            for (int l = j; l < 3; ++l) ws.G[i][kSymIndex[j][l]] = dot(*A[j], *A[l]);
+            ws.Gb[i][j] = dot(*A[j], bii);
+        }
+        ws.bb[i] = dot(bii, bii);
+        // phi_i(v) = ||v/|v| - w||^2 / 2 at v_i(z^), and J_i^T grad phi_i = J_i^T (-(w - (u.w) u) / |v|).
+        const Iv3 v = vOver(fr, d, zp0, zp1, zrho);
+        const Iv nv2 = sqr(v[0]) + sqr(v[1]) + sqr(v[2]);
+        if (!(nv2.lo > 0.0)) return out;
+        const Iv invNorm = reciprocal(sqrtIv(nv2));
+        const Iv3 u = {v[0] * invNorm, v[1] * invNorm, v[2] * invNorm};
+        Fz = Fz + (sqr(u[0] - Iv(w.x())) + sqr(u[1] - Iv(w.y())) + sqr(u[2] - Iv(w.z()))) * 0.5;
+        const Iv cw = dot(u, w);
+        Iv3 gv;
+        for (int t = 0; t < 3; ++t) gv[t] = (cw * u[t] - Iv(w(t))) * invNorm;
+        grad[0] = grad[0] + gv[fr.b];
+        grad[1] = grad[1] + gv[fr.c];
+        grad[2] = grad[2] - dot(d, gv);
+    }
+    Fz = Iv(dn(Fz.lo / n), up(Fz.hi / n));
+    for (Iv& g : grad) g = Iv(dn(g.lo / n), up(g.hi / n));
+    if (!std::isfinite(Fz.lo) || !std::isfinite(Fz.hi)) return out;
+
+    // Step (1): the threshold T >= f(x*) and F(z^); the chord bound; the p-box.
+    const double T = up(std::max(fUp, Fz.hi));
+    const double nT = up(n * T);
+    const double rc = up(std::sqrt(up(2.0 * nT)));
+    if (!(rc < 0.5)) return out;
+    for (int i = 0; i < n; ++i)
+        if (!(dn(rays.bearings[i].squaredNorm()) > 0.81)) return out;  // |w_i| > rc (step 2), with room
+    const Eigen::Vector3d& wk = rays.bearings[fr.k];
+    const Iv den(dn(fr.s * wk(fr.a) - rc), up(fr.s * wk(fr.a) + rc));
+    if (!(den.lo > 0.0)) return out;
+    Box box;
+    {
+        const Iv invDen = reciprocal(den);
+        const int slot[2] = {fr.b, fr.c};
+        for (int t = 0; t < 2; ++t) {
+            const Iv p = Iv(dn(wk(slot[t]) - rc), up(wk(slot[t]) + rc)) * invDen;
+            box.lo[t] = p.lo;
+            box.hi[t] = p.hi;
+        }
+    }
+    // Step (2): rho <= w_i.q(p) / (w_i.d_i) for every i with w_i.d_i > 0.
+    {
+        double rhoHi = kInf;
+        const Iv p0(box.lo[0], box.hi[0]), p1(box.lo[1], box.hi[1]);
+        for (int i = 0; i < n; ++i) {
+            const Iv& wd = ws.dw[i];
+            if (!(wd.lo > 0.0)) continue;
+            const Eigen::Vector3d& w = rays.bearings[i];
+            const Iv num = Iv(fr.s * w(fr.a)) + p0 * w(fr.b) + p1 * w(fr.c);
+            if (!(num.hi > 0.0)) return out;  // no x with f(x) <= T: not the case at x*
+            rhoHi = std::min(rhoHi, up(num.hi / wd.lo));
+        }
+        if (!std::isfinite(rhoHi)) return out;
+        box.lo[2] = 0.0;
+        box.hi[2] = rhoHi;
+    }
+
+    // Step (3): shrink the box by Q's sublevel set.
+    const double zscale[3] = {1.0, 1.0, std::max(dmax, 1e-300)};
+    for (int iter = 0; iter < 40; ++iter) {
+        const Iv p0(box.lo[0], box.hi[0]), p1(box.lo[1], box.hi[1]), rho(box.lo[2], box.hi[2]);
+        Sym3 H;
+        Iv3 h = {Iv(0.0), Iv(0.0), Iv(0.0)};
+        Iv cc(0.0);
+        for (int i = 0; i < n; ++i) {
+            const Iv3 v = vOver(fr, ws.d[i], p0, p1, rho);
+            const double V2 = up(up(up(v[0].mag() * v[0].mag()) + up(v[1].mag() * v[1].mag())) + up(v[2].mag() * v[2].mag()));
+            if (!(V2 > 0.0) || !std::isfinite(V2)) return out;
+            const double omegaLo = dn(1.0 / V2), omegaHi = up(1.0 / V2);
+            const auto weighted = [&](const Iv& g) {
+                // omega in [omegaLo, omegaHi], omega > 0
+                return g * Iv(omegaLo, omegaHi);
+            };
+            for (int e = 0; e < 6; ++e) H[e] = H[e] + weighted(ws.G[i][e]);
+            for (int j = 0; j < 3; ++j) h[j] = h[j] + weighted(ws.Gb[i][j]);
+            cc = cc + weighted(ws.bb[i]);
+        }
+        // Centre: the midpoint system's solution (any point will do).
+        Eigen::Matrix3d Hm;
+        Eigen::Vector3d hm;
+        for (int j = 0; j < 3; ++j) {
+            hm(j) = h[j].mid();
+            for (int l = 0; l < 3; ++l) Hm(j, l) = H[kSymIndex[j][l]].mid();
+        }
+        const Eigen::Vector3d zc = Hm.ldlt().solve(-hm);
+        if (!zc.allFinite()) return out;
+        // Q_sum(zc) = zc^T H zc / 2 + h.zc + cc / 2 (lower end) and grad Q_sum(zc) = H zc + h.
+        Iv Qc = cc * 0.5;
+        Iv3 gc = h;
+        for (int j = 0; j < 3; ++j) {
+            Qc = Qc + h[j] * zc(j);
+            for (int l = 0; l < 3; ++l) {
+                const Iv t = H[kSymIndex[j][l]] * zc(l);
+                gc[j] = gc[j] + t;
+                Qc = Qc + t * (0.5 * zc(j));
+            }
+        }
+        double D[3];
+        for (int j = 0; j < 3; ++j) {
+            const double hjj = H[kSymIndex[j][j]].mid();
+            if (!(hjj > 0.0) || !std::isfinite(hjj)) return out;
+            D[j] = powerOfTwoNearSqrt(hjj);
+        }
+        const double lambda = scaledLambdaLowerBound(H, D);
+        if (!(lambda > 0.0)) return out;
+        double g2 = 0.0;
+        for (int j = 0; j < 3; ++j) {
+            const double gj = gc[j].mag() / D[j];  // exact scaling
+            g2 = up(g2 + up(gj * gj));
+        }
+        const double gn = up(std::sqrt(g2));
+        // Q_sum(z) <= nT with r = |D (z - zc)|: (lambda/2) r^2 - gn r - (nT - Qc) <= 0.
+        const double disc = up(up(gn * gn) + up(2.0 * lambda * up(nT - Qc.lo)));
+        if (!(disc >= 0.0)) return out;
+        const double R = up(up(gn + up(std::sqrt(disc))) / lambda);
+        double shrink = 0.0;
+        for (int j = 0; j < 3; ++j) {
+            const double half = up(R / D[j]);
+            const double lo = std::max(box.lo[j], dn(zc(j) - half)), hi = std::min(box.hi[j], up(zc(j) + half));
+            if (!(lo <= hi)) return out;  // empty: then x* itself would be outside (not the case)
+            const double w0 = box.hi[j] - box.lo[j];
+            shrink = std::max(shrink, w0 > 0.0 ? (hi - lo) / w0 : 0.0);
+            box.lo[j] = lo;
+            box.hi[j] = hi;
+        }
+        ++st.shrinkSteps;
+        if (shrink > kShrinkStop) break;
+    }
+    for (int j = 0; j < 3; ++j)
+        if (!(box.lo[j] <= zHat[j] && zHat[j] <= box.hi[j])) return out;
+    st.regionFound = true;
+
+    // Step (4): convexity on the box, bisecting where the interval Hessian is too wide.
+    {
+        // The scaling: powers of two near the square roots of the Hessian's diagonal at z^
+        // (J^T P J / |v|^2 roughly; any positive powers of two are sound).
+        double diag[3] = {0.0, 0.0, 0.0};
+        for (int i = 0; i < n; ++i) {
+            const Iv3 v = vOver(fr, ws.d[i], Iv(zHat[0]), Iv(zHat[1]), Iv(zHat[2]));
+            const double nv2 = v[0].mid() * v[0].mid() + v[1].mid() * v[1].mid() + v[2].mid() * v[2].mid();
+            const Eigen::Vector3d vm(v[0].mid(), v[1].mid(), v[2].mid()), dm(ws.d[i][0].mid(), ws.d[i][1].mid(), ws.d[i][2].mid());
+            diag[0] += 1.0 / nv2;
+            diag[1] += 1.0 / nv2;
+            diag[2] += vm.cross(dm).squaredNorm() / (nv2 * nv2);
+        }
+        double D[3];
+        for (int j = 0; j < 3; ++j) D[j] = powerOfTwoNearSqrt(std::max(diag[j] / n, 1e-200));
+        std::vector<Box> stack(1, box);
+        stack.reserve(64);
+        while (!stack.empty()) {
+            if (st.boxesTested >= kMaxBoxes) return out;
+            const Box b = stack.back();
+            stack.pop_back();
+            ++st.boxesTested;
+            if (hessianPositiveOn(rays, fr, ws, b, D)) continue;
+            int j = 0;
+            double widest = -1.0;
+            for (int t = 0; t < 3; ++t) {
+                const double wdt = (b.hi[t] - b.lo[t]) * zscale[t];
+                if (wdt > widest) widest = wdt, j = t;
+            }
+            const double m = 0.5 * b.lo[j] + 0.5 * b.hi[j];
+            if (!(m > b.lo[j] && m < b.hi[j])) return out;
+            Box left = b, right = b;
+            left.hi[j] = m;
+            right.lo[j] = m;
+            stack.push_back(left);
+            stack.push_back(right);
+        }
+    }
+    st.convex = true;
+
+    // Step (5): the tangent plane at z^ over the box.
+    double slack = 0.0;
+    for (int j = 0; j < 3; ++j) {
+        const double reach = std::max(up(zHat[j] - box.lo[j]), up(box.hi[j] - zHat[j]));
+        slack = up(slack + up(grad[j].mag() * reach));
+    }
+    st.slack = slack;
+    const double lower = std::min(T, dn(Fz.lo - slack));
+    out.residualLowerBound = lower;
+    const double gap = up(fUp - lower);
+    out.certified = gap <= dn(options.relTol * fLo * (1.0 - 0x1p-50)) + options.absTol * (1.0 - 0x1p-50);
+    return out;
+}
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv

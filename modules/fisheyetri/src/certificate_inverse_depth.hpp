@@ -1,0 +1,87 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// A convexity-region certificate in inverse-depth coordinates: for many views with little
+// parallax (forward motion), where the Lagrangian relaxation of certificate 1 is not tight.
+#ifndef FISHEYETRI_SRC_CERTIFICATE_INVERSE_DEPTH_HPP
+#define FISHEYETRI_SRC_CERTIFICATE_INVERSE_DEPTH_HPP
+
+#include "certificate.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+/** What the inverse-depth certificate computed besides its bound (for benchmarks and tests). */
+struct InverseDepthStats {
+    int shrinkSteps = 0;      //!< ellipsoid steps that shrank the region
+    int boxesTested = 0;      //!< boxes on which the Hessian was bounded
+    bool regionFound = false; //!< the sublevel set was enclosed in a box
+    bool convex = false;      //!< the Hessian was proved positive semi-definite on that box
+    double slack = 0.0;       //!< the tangent-plane slack sum_j |g_j| w_j
+};
+
+/** @brief The inverse-depth certificate: the sublevel set of f enclosed in a small box of
+ * inverse-depth coordinates, on which f is proved convex. A convexity-region certificate like
+ * certificate 2 (convexityCertificate()), in another frame: METHOD_AUTO reports it as
+ * CERTIFIED_CONVEXITY (AutoStats::inverseDepth tells them apart).
+ *
+ * Certified inequality: for every x in R^3 other than a centre (also behind the cameras),
+ *   f(x) >= L := min(T, F(z^) - sum_j |dF/dz_j (z^)| max(z^_j - lo_j, hi_j - z^_j)),
+ * where T >= f(x*), z^ is the computed image of the local point x*, [lo, hi] the final box and F
+ * the criterion in the coordinates below. Certified when f(x*) - L <= relTol f(x*) + absTol.
+ *
+ * Coordinates. Reference centre c0 = c_k (the one nearest the centres' mean), axis a with the
+ * largest |w_k,a|, s = sign(w_k,a), and b, c the two other axes. For s (x - c0)_a > 0,
+ *   rho = 1 / (s (x - c0)_a),  p = (rho (x - c0)_b, rho (x - c0)_c),  z = (p_1, p_2, rho),
+ * a bijection onto {rho > 0} (x is the point seen from c0 in the direction (p, s) at inverse
+ * depth rho; rho = 0 is the plane at infinity). Then rho (x - c_i) = v_i(z) := q(p) - rho d_i,
+ * d_i = c_i - c0, q(p) the vector with s in slot a and p in slots b, c: AFFINE in z. So
+ *   f(x) = F(z) := (1/n) sum_i phi_i(v_i(z)),  phi_i(v) = ||v/|v| - w_i||^2 / 2,
+ * and F is smooth wherever every v_i(z) != 0, also across rho = 0 (F is then the criterion of
+ * the projectively mapped rays, and equals f only for rho > 0). With far points and little
+ * parallax the v_i barely change length over the region that matters, which makes F close to a
+ * linear least-squares problem in z: convex where f is small.
+ *
+ * Steps (each a consequence of the previous; every computed quantity is an interval with outward
+ * rounding, below):
+ *  (1) f(x) <= T implies ||u_i(x) - w_i|| <= rc := sqrt(2 n T) for every i (each term of f is at
+ *      most n T). With s w_k,a > rc, s (x - c0)_a > 0: rho > 0, and p_t = u_k,t / (s u_k,a) lies
+ *      in the quotient of the intervals w_k,t +- rc and s w_k,a +- rc.
+ *  (2) For every i with w_i.d_i > 0: w_i.u_i(x) >= |w_i|^2 - rc |w_i| > 0 gives w_i.v_i >= 0,
+ *      i.e. rho <= w_i.q(p) / (w_i.d_i). The least such bound over the p-box closes the box Z0.
+ *  (3) Shrinking. On a box Z, V_i >= max_Z |v_i(z)|, and for unit u, ||u - w||^2 >=
+ *      dist(w, span u)^2 = |w x u|^2 (any w), so for z in Z
+ *        F(z) >= Q(z) := (1/2n) sum_i |w_i x v_i(z)|^2 / V_i^2,
+ *      a convex quadratic in z. With H its Hessian, z_c any point, D a diagonal of powers of 2 and
+ *      H >= lambda D^2 (a Cholesky, rigorous_pd.hpp), Q(z) >= Q(z_c) - |D^-1 grad Q(z_c)| r +
+ *      (lambda/2) r^2, r = |D (z - z_c)|; so Q(z) <= T gives r <= R and
+ *      |z_j - z_c,j| <= R / D_j: the next box is Z intersected with that. Repeated while it
+ *      shrinks a side of the box by more than 1% (at most 40 times).
+ *  (4) Convexity on the final box Z: the Hessian of phi at v is (1/|v|^2) [(u.w) I + u w^T +
+ *      w u^T - 3 (u.w) u u^T], so that of F is (1/n) sum_i J_i^T (...) J_i, J_i = [e_b, e_c,
+ *      -d_i]. Evaluated in interval arithmetic over Z it gives a matrix interval [M - E, M + E];
+ *      a Cholesky of D^-1 M D^-1 - tau I and the row sums of D^-1 E D^-1 prove it positive
+ *      definite on all of Z (with every |v_i| > 0 on Z). Where that fails, Z is bisected along its
+ *      widest (scaled) side and each part is tested (at most 200 boxes): a Hessian positive
+ *      semi-definite at every point of the convex Z makes F convex on Z.
+ *  (5) z^ in Z (checked), F convex on Z: F(z) >= F(z^) + grad F(z^).(z - z^) for z in Z, which
+ *      is L's second term. An x with f(x) <= T has z(x) in Z (steps 1-3), so f(x) = F(z(x)) >= L;
+ *      the others have f(x) > T >= L.
+ * Rigour: every quantity of steps 1-5 (d_i = c_i - c0, the v_i over boxes, V_i, Q's
+ * coefficients, the Hessian intervals, F(z^) and its gradient) is an interval evaluated with each
+ * IEEE-754 operation's result widened outward by |y| 2^-50 + 2^-1000 (at least two ulps: the
+ * exact result lies inside); the Cholesky steps use choleskyProvesShiftedPd() on the intervals'
+ * midpoints, the radii entering by row sums (Weyl); f(x*) is bounded as in certificate 1, item (4).
+ *
+ * Cost O(n) per shrinking step and per box: about 20-150 us at 10-40 views
+ * (bench/bench_forward --profile). Measured on forward motion (doc/hard_tail.md): it proves the
+ * points that certificate 1's multipliers cannot, also on an exactly straight path.
+ * Returns the bound (valid whenever finite, certified or not) and the decision; x's feasibility
+ * is not tested. */
+CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
+                                     InverseDepthStats* stats = nullptr);
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
+
+#endif
