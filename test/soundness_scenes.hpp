@@ -115,6 +115,50 @@ inline bool makeSoundnessScene(uint64_t seed, const SceneDistribution& d, Soundn
     return true;
 }
 
+/** A forward-motion scene (issue 28's regime, for the inverse-depth certificate): n in [10, 40]
+ * centres along one baseline on the z axis, off that line by 10^U(-4, -2) baselines (exactly on it
+ * in one scene of four), the point at 8 to 60 degrees off the axis with 1 to 6 degrees of parallax,
+ * angular noise 10^U(-3.7, -2) rad (0.04 to 0.6 degrees) and three times that on one view in ten;
+ * the same wide lenses and camera orientations as makeSoundnessScene(). False when a ray falls
+ * outside its lens (the caller skips it). */
+inline bool makeForwardSoundnessScene(uint64_t seed, SoundnessScene* s) {
+    std::mt19937_64 rng(seed * 0xD1B54A32D192ED03ull + 28);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    std::normal_distribution<double> N(0.0, 1.0);
+    const int n = 10 + static_cast<int>(U(rng) * 31);
+    const double xi = 2.5 * U(rng);
+    const double wobble = U(rng) < 0.25 ? 0.0 : std::pow(10.0, -4.0 + 2.0 * U(rng));
+    const double noise = std::pow(10.0, -3.7 + 1.7 * U(rng));
+    const double parallax = (1.0 + 5.0 * U(rng)) * CV_PI / 180.0;
+    const double phi = (8.0 + 52.0 * U(rng)) * CV_PI / 180.0, az = 2.0 * CV_PI * U(rng);
+    const Eigen::Vector3d dir(std::sin(phi) * std::cos(az), std::sin(phi) * std::sin(az), std::cos(phi));
+    const Eigen::Vector3d X = Eigen::Vector3d(0.0, 0.0, 0.5) + dir * (std::sin(phi) / parallax);
+    const cv::Matx33d K(400, 0, 640, 0, 400, 480, 0, 0, 1);
+    s->cameras.clear();
+    s->pixels.clear();
+    s->centers.clear();
+    s->bearings.clear();
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d c(wobble * N(rng), wobble * N(rng), static_cast<double>(i) / (n - 1));
+        const double sigma = noise * (U(rng) < 0.1 ? 3.0 : 1.0);
+        const Eigen::Vector3d w = sceneTilt((X - c).normalized(), sigma * std::abs(N(rng)), rng);
+        const double limit = xi <= 1.0 ? std::acos(-xi) : std::acos(-1.0 / xi);
+        const Eigen::Vector3d axis = sceneTilt(w, 0.95 * limit * U(rng), rng);
+        const Eigen::Vector3d ex = axis.cross(sceneRandomUnit(rng)).normalized(), ey = axis.cross(ex);
+        cv::Matx33d R;
+        for (int j = 0; j < 3; ++j) R(0, j) = ex[j], R(1, j) = ey[j], R(2, j) = axis[j];
+        const cv::fisheyetri::Camera cam(K, cv::noArray(), xi, R, -(R * cv::Vec3d(c.x(), c.y(), c.z())));
+        const cv::Vec3d wc = R * cv::Vec3d(w.x(), w.y(), w.z());
+        cv::Vec2d px;
+        if (cam.projectCam(wc, px) != cv::fisheyetri::LIFT_OK) return false;
+        s->cameras.push_back(cam);
+        s->pixels.push_back(px);
+        s->centers.push_back(c);
+        s->bearings.push_back(w);
+    }
+    return true;
+}
+
 }  // namespace fisheyetri_test
 
 #endif

@@ -144,6 +144,24 @@ TEST(Soundness, NoCertifiedPointIsBeatenByTheIndependentReference) {
     EXPECT_GT(all.certified, all.scenes / 2);
 }
 
+// Forward motion (issue 28): many views along a nearly or exactly straight path, little
+// parallax; the inverse-depth certificate proves most of these. A stratum of its own, so that the
+// stratified sequence above (and its scene numbers) is unchanged.
+TEST(Soundness, ForwardMotionHasNoFalseCertificate) {
+    const int count = std::max(1, envInt("FISHEYETRI_SOUNDNESS_FORWARD_SCENES", 60));
+    Tally tally;
+    for (int k = 0; k < count; ++k) {
+        SoundnessScene s;
+        if (!fisheyetri_test::makeForwardSoundnessScene(static_cast<uint64_t>(k), &s)) continue;
+        const Verdict v = checkScene(k, s, "forward motion");
+        tally.add(v);
+    }
+    tally.print("forward motion");
+    EXPECT_GE(tally.scenes, count / 2);
+    EXPECT_GE(tally.referenceAtOptimum, 0.99 * tally.certified);
+    EXPECT_GT(tally.certified, tally.scenes * 9 / 10);
+}
+
 // The scenes of the long runs that were falsely certified before the safe-bound fix (n = 3, the
 // point ~2.5e4 rig radii away): the independent reference finds a point below the library's there
 // (so it would have caught them), and they are not certified now.
