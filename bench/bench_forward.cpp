@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
             ps.minViews = ps.maxViews = n;
             double tLocal = 0, t1 = 0, tw = 0, ti = 0;
             int c1 = 0, cw = 0, ci = 0, count = 0;
+            long idSteps = 0, idBoxes = 0;
             for (int k = 0; k < std::min(tracks, 200); ++k) {
                 const forward_tracks::Track t = forward_tracks::makeTrack(ps, k % 2, seed, k);
                 detail::Rays rays;
@@ -126,13 +127,17 @@ int main(int argc, char** argv) {
                 for (int r = 0; r < reps; ++r) cw += (r == 0) * detail::weightedLagrangianBoundAt(p.rays, e.point, detail::CertificateOptions()).certified;
                 tw += (cpuSeconds() - c0) / reps;
                 c0 = cpuSeconds();
-                for (int r = 0; r < reps; ++r) ci += (r == 0) * detail::inverseDepthBoundAt(p.rays, e.point, detail::CertificateOptions()).certified;
+                detail::InverseDepthStats is;
+                for (int r = 0; r < reps; ++r) ci += (r == 0) * detail::inverseDepthBoundAt(p.rays, e.point, detail::CertificateOptions(), &is).certified;
+                idSteps += is.shrinkSteps;
+                idBoxes += is.boxesTested;
                 ti += (cpuSeconds() - c0) / reps;
                 ++count;
             }
             std::printf("profile n=%d (%d tracks): local solve %.1f us, certificate 1 %.1f us (proves %d), weighted multipliers %.1f us (prove %d), "
-                        "inverse depth %.1f us (proves %d)\n",
-                        n, count, 1e6 * tLocal / count, 1e6 * t1 / count, c1, 1e6 * tw / count, cw, 1e6 * ti / count, ci);
+                        "inverse depth %.1f us (proves %d; %.1f ellipsoid steps, %.1f boxes)\n",
+                        n, count, 1e6 * tLocal / count, 1e6 * t1 / count, c1, 1e6 * tw / count, cw, 1e6 * ti / count, ci,
+                        static_cast<double>(idSteps) / count, static_cast<double>(idBoxes) / count);
         }
         return 0;
     }

@@ -147,29 +147,72 @@ inline Iv3 vOver(const Frame& fr, const Iv3& d, const Iv& p0, const Iv& p1, cons
     return v;
 }
 
-/** Step (4): the Hessian of F is positive definite at every point of the box. */
+/** The Hessian term J^T N J of ray i, N(v) = M(u) / |v|^2, and (when dH is not null) its
+ * derivatives along z_k, over the intervals v. With a = J^T u, sigma = J^T s (s = w - (u.w) u),
+ * G = J^T J and cw = u.w (certificate_inverse_depth.hpp, step 4):
+ *   J^T M J = cw (G - a a^T) + a sigma^T + sigma a^T,
+ *   d/dz_k (J^T N J) = [sigma_k (G - 3 a a^T) - 2 cw (bt a^T + a bt^T) + bt sigma^T + sigma bt^T
+ *                       - 2 a_k J^T M J] / |v|^3,  bt = G e_k - a_k a
+ * (from du = P dv / |v|, d(u.w) = s.du, dP = -(du u^T + u du^T), ds = -d(u.w) u - (u.w) du,
+ * d|v|^-2 = -2 (u.dv) / |v|^3, dv = J e_k). Adds them to H and dH[k]; false when |v| may be 0. */
+bool addHessianTerm(const Frame& fr, const Iv3& d, const Sym3& G, const Eigen::Vector3d& w, const Iv3& v, Sym3* H, Sym3* dH) {
+    const Iv r2 = sqr(v[0]) + sqr(v[1]) + sqr(v[2]);
+    if (!(r2.lo > 0.0)) return false;
+    const Iv invR = reciprocal(sqrtIv(r2)), invR2 = reciprocal(r2);
+    const Iv3 u = {v[0] * invR, v[1] * invR, v[2] * invR};
+    const Iv cw = dot(u, w);
+    const Iv3 sv = {Iv(w.x()) - cw * u[0], Iv(w.y()) - cw * u[1], Iv(w.z()) - cw * u[2]};
+    // J = [e_b, e_c, -d].
+    const Iv3 a = {u[fr.b], u[fr.c], -dot(d, u)};
+    const Iv3 sg = {sv[fr.b], sv[fr.c], -dot(d, sv)};
+    Sym3 M;
+    for (int l = 0; l < 3; ++l)
+        for (int m = l; m < 3; ++m) {
+            const int e = kSymIndex[l][m];
+            M[e] = cw * (G[e] - a[l] * a[m]) + a[l] * sg[m] + sg[l] * a[m];
+            (*H)[e] = (*H)[e] + M[e] * invR2;
+        }
+    if (!dH) return true;
+    const Iv invR3 = invR2 * invR;
+    for (int k = 0; k < 3; ++k) {
+        Iv3 bt;
+        for (int l = 0; l < 3; ++l) bt[l] = G[kSymIndex[k][l]] - a[k] * a[l];
+        for (int l = 0; l < 3; ++l)
+            for (int m = l; m < 3; ++m) {
+                const int e = kSymIndex[l][m];
+                const Iv t = sg[k] * (G[e] - a[l] * a[m] * 3.0) - cw * (bt[l] * a[m] + a[l] * bt[m]) * 2.0 + bt[l] * sg[m] +
+                             sg[l] * bt[m] - a[k] * M[e] * 2.0;
+                dH[k][e] = dH[k][e] + t * invR3;
+            }
+    }
+    return true;
+}
+
+/** Step (4): the Hessian of F is positive definite at every point of the box, by the mean-value
+ * form H(z) in H(z_m) + sum_k |z_k - z_m,k| [dH_k over the box] (entrywise; H is C^1 on the box
+ * when no v_i vanishes there), z_m the box's midpoint. */
 bool hessianPositiveOn(const Rays& rays, const Frame& fr, const Workspace& ws, const Box& box, const double scale[3]) {
     const int n = rays.size();
     const Iv p0(box.lo[0], box.hi[0]), p1(box.lo[1], box.hi[1]), rho(box.lo[2], box.hi[2]);
-    Sym3 H;
+    double zm[3], half[3];
+    for (int j = 0; j < 3; ++j) {
+        zm[j] = 0.5 * box.lo[j] + 0.5 * box.hi[j];
+        half[j] = std::max(up(zm[j] - box.lo[j]), up(box.hi[j] - zm[j]));
+    }
+    const Iv m0(zm[0]), m1(zm[1]), m2(zm[2]);
+    Sym3 Hc, Hbox, dH[3];
     for (int i = 0; i < n; ++i) {
         const Eigen::Vector3d& w = rays.bearings[i];
-        const Iv3& d = ws.d[i];
-        const Iv3 v = vOver(fr, d, p0, p1, rho);
-        const Iv nv2 = sqr(v[0]) + sqr(v[1]) + sqr(v[2]);
-        if (!(nv2.lo > 0.0)) return false;
-        const Iv inv2 = reciprocal(nv2), invNorm = reciprocal(sqrtIv(nv2));
-        const Iv3 u = {v[0] * invNorm, v[1] * invNorm, v[2] * invNorm};
-        const Iv cw = dot(u, w);
-        // J^T u and J^T w, J = [e_b, e_c, -d].
-        const Iv3 au = {u[fr.b], u[fr.c], -dot(d, u)};
-        const Iv3 bw = {Iv(w(fr.b)), Iv(w(fr.c)), -ws.dw[i]};
-        for (int j = 0; j < 3; ++j)
-            for (int l = j; l < 3; ++l) {
-                const Iv t = (cw * (ws.JJ[i][kSymIndex[j][l]] - au[j] * au[l] * 3.0) + au[j] * bw[l] + bw[j] * au[l]) * inv2;
-                Iv& h = H[kSymIndex[j][l]];
-                h = h + t;
-            }
+        if (!addHessianTerm(fr, ws.d[i], ws.JJ[i], w, vOver(fr, ws.d[i], m0, m1, m2), &Hc, nullptr)) return false;
+        if (!addHessianTerm(fr, ws.d[i], ws.JJ[i], w, vOver(fr, ws.d[i], p0, p1, rho), &Hbox, dH)) return false;
+    }
+    Sym3 H;
+    for (int e = 0; e < 6; ++e) {
+        double reach = 0.0;
+        for (int k = 0; k < 3; ++k) reach = up(reach + up(dH[k][e].mag() * half[k]));
+        // The tighter of the mean-value form and the plain interval evaluation over the box.
+        const Iv centred(dn(Hc[e].lo - reach), up(Hc[e].hi + reach));
+        H[e] = Iv(std::max(centred.lo, Hbox[e].lo), std::min(centred.hi, Hbox[e].hi));
     }
     return scaledLambdaLowerBound(H, scale) > 0.0;
 }
