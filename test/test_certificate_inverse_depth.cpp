@@ -75,9 +75,9 @@ TEST(InverseDepthCertificate, ProvesForwardMotionOnAnExactlyStraightPathWhereNoM
                 "the inverse-depth certificate %d\n",
                 cases.size(), lagrangian, inverseDepth);
     ASSERT_GE(cases.size(), 50u);
-    // Measured 2026-12-24: none by certificate 1, 54 of 60 by this one.
+    // Measured 2026-12-24: none by certificate 1, 59 of 60 by this one.
     EXPECT_LE(lagrangian, static_cast<int>(cases.size()) / 3) << "the regime no longer defeats certificate 1";
-    EXPECT_GE(inverseDepth, static_cast<int>(cases.size()) * 4 / 5);
+    EXPECT_GE(inverseDepth, static_cast<int>(cases.size()) * 9 / 10);
 }
 
 TEST(InverseDepthCertificate, MethodAutoReportsItAsAConvexityRegion) {

@@ -40,7 +40,22 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
         st.weightedMultipliers = true;
         return true;
     };
+    // Many views with little parallax: the sublevel set in inverse-depth coordinates, where f is
+    // convex (certificate_inverse_depth.hpp).
+    const auto inverseDepth = [&]() {
+        const CertificateBound c3 = inverseDepthBoundAt(problem.rays, out.point, o.certificate);
+        out.residualLowerBound = std::max(out.residualLowerBound, c3.residualLowerBound);
+        if (!c3.certified) return false;
+        out.exact = true;
+        st.certifiedBy = CERTIFIED_CONVEXITY;
+        st.inverseDepth = true;
+        return true;
+    };
     if (weightedFirst && weighted()) return out;
+    // Where the weighted multipliers fail on nearly collinear centres, the minimum-Frobenius ones
+    // hardly ever prove the point (doc/hard_tail.md) and cost the 3n x 3n Cholesky to fail: the
+    // inverse-depth certificate goes first.
+    if (weightedFirst && o.useInverseDepth && inverseDepth()) return out;
     if (o.useLagrangian) {
         // out.point is feasible (out.feasible) and off the boundary: lagrangianCertificate's
         // feasibility test would pass, so its bound alone decides.
@@ -54,18 +69,7 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
     }
     // Certificate 1's inequality with baseline-weighted multipliers (certificate_weighted.hpp).
     if (o.useWeightedLagrangian && !weightedFirst && problem.size() >= 3 && weighted()) return out;
-    // Many views with little parallax: the sublevel set in inverse-depth coordinates, where f is
-    // convex (certificate_inverse_depth.hpp).
-    if (o.useInverseDepth && problem.size() >= 3) {
-        const CertificateBound c3 = inverseDepthBoundAt(problem.rays, out.point, o.certificate);
-        out.residualLowerBound = std::max(out.residualLowerBound, c3.residualLowerBound);
-        if (c3.certified) {
-            out.exact = true;
-            st.certifiedBy = CERTIFIED_CONVEXITY;
-            st.inverseDepth = true;
-            return out;
-        }
-    }
+    if (o.useInverseDepth && !weightedFirst && problem.size() >= 3 && inverseDepth()) return out;
     if (o.useConvexity) {
         const Estimate c2 = convexityCertificate(problem, out.point, o.certificate);
         out.residualLowerBound = std::max(out.residualLowerBound, c2.residualLowerBound);

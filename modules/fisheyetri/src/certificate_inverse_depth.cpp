@@ -33,39 +33,66 @@ constexpr int kMaxBoxes = 200;
 inline double up(double y) { return y + (std::abs(y) * 0x1p-50 + 0x1p-1000); }
 inline double dn(double y) { return y - (std::abs(y) * 0x1p-50 + 0x1p-1000); }
 
-/** A closed interval [lo, hi] that contains an exact real number. */
+/** rad(x): an upper bound of the exact value of a radius x computed as a sum of at most 8
+ * nonnegative products (at most 16 roundings, relative error below 16 u = 2^-49): x (1 + 2^-48)
+ * rounded (at least x (1 + 2^-49)), plus 2^-1000 for underflow. */
+inline double rad(double x) { return x * (1.0 + 0x1p-48) + 0x1p-1000; }
+
+/** A closed interval in midpoint-radius form {m +- r} that contains an exact real number (Rump,
+ * BIT 39 (1999) 534-554): each operation's midpoint is the rounded result and its radius bounds
+ * the propagated radii plus the midpoint's own rounding, |m| 2^-52 (twice half an ulp). */
 struct Iv {
-    double lo = 0.0, hi = 0.0;
+    double m = 0.0, r = 0.0;
     Iv() = default;
-    explicit Iv(double v) : lo(v), hi(v) {}
-    Iv(double l, double h) : lo(l), hi(h) {}
-    double mag() const { return std::max(std::abs(lo), std::abs(hi)); }
-    double mid() const { return 0.5 * lo + 0.5 * hi; }
+    explicit Iv(double v) : m(v), r(0.0) {}
+    /** The interval [l, h] (l <= h). */
+    Iv(double l, double h) : m(0.5 * l + 0.5 * h), r(std::max(up(m - l), up(h - m))) {}
+    /** The interval [l, h] (l <= h). */
+    static Iv bounds(double l, double h) {
+        Iv a;
+        a.m = 0.5 * l + 0.5 * h;
+        a.r = std::max(up(a.m - l), up(h - a.m));
+        return a;
+    }
+    double lo() const { return dn(m - r); }
+    double hi() const { return up(m + r); }
+    double mag() const { return up(std::abs(m) + r); }
+    double mid() const { return m; }
 };
 
-inline Iv operator+(const Iv& a, const Iv& b) { return Iv(dn(a.lo + b.lo), up(a.hi + b.hi)); }
-inline Iv operator-(const Iv& a, const Iv& b) { return Iv(dn(a.lo - b.hi), up(a.hi - b.lo)); }
-inline Iv operator-(const Iv& a) { return Iv(-a.hi, -a.lo); }
+inline Iv make(double m, double r) {
+    Iv a;
+    a.m = m;
+    a.r = r;
+    return a;
+}
+inline Iv operator+(const Iv& a, const Iv& b) {
+    const double m = a.m + b.m;
+    return make(m, rad(a.r + b.r + std::abs(m) * 0x1p-52));
+}
+inline Iv operator-(const Iv& a, const Iv& b) {
+    const double m = a.m - b.m;
+    return make(m, rad(a.r + b.r + std::abs(m) * 0x1p-52));
+}
+inline Iv operator-(const Iv& a) { return make(-a.m, a.r); }
 inline Iv operator*(const Iv& a, double c) {
-    return c >= 0.0 ? Iv(dn(a.lo * c), up(a.hi * c)) : Iv(dn(a.hi * c), up(a.lo * c));
+    const double m = a.m * c;
+    return make(m, rad(a.r * std::abs(c) + std::abs(m) * 0x1p-52));
 }
 inline Iv operator*(const Iv& a, const Iv& b) {
-    const double p[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
-    double lo = kInf, hi = -kInf;
-    for (double v : p) {
-        lo = std::min(lo, dn(v));
-        hi = std::max(hi, up(v));
-    }
-    return Iv(lo, hi);
+    const double m = a.m * b.m;
+    return make(m, rad(std::abs(a.m) * b.r + a.r * std::abs(b.m) + a.r * b.r + std::abs(m) * 0x1p-52));
 }
 inline Iv sqr(const Iv& a) {
-    if (a.lo >= 0.0) return Iv(dn(a.lo * a.lo), up(a.hi * a.hi));
-    if (a.hi <= 0.0) return Iv(dn(a.hi * a.hi), up(a.lo * a.lo));
-    return Iv(0.0, up(std::max(a.lo * a.lo, a.hi * a.hi)));
+    const double m = a.m * a.m;
+    const Iv s = make(m, rad(2.0 * std::abs(a.m) * a.r + a.r * a.r + m * 0x1p-52));
+    // x^2 >= 0: clip the lower end at 0.
+    if (s.m - s.r >= 0.0) return s;
+    return Iv::bounds(0.0, s.hi());
 }
-/** 1 / a for a.lo > 0 (the caller checks). */
-inline Iv reciprocal(const Iv& a) { return Iv(dn(1.0 / a.hi), up(1.0 / a.lo)); }
-inline Iv sqrtIv(const Iv& a) { return Iv(std::max(0.0, dn(std::sqrt(std::max(0.0, a.lo)))), up(std::sqrt(a.hi))); }
+/** 1 / a for a.lo() > 0 (the caller checks). */
+inline Iv reciprocal(const Iv& a) { return Iv::bounds(dn(1.0 / a.hi()), up(1.0 / a.lo())); }
+inline Iv sqrtIv(const Iv& a) { return Iv::bounds(std::max(0.0, dn(std::sqrt(std::max(0.0, a.lo())))), up(std::sqrt(a.hi()))); }
 
 using Iv3 = std::array<Iv, 3>;
 
@@ -92,12 +119,10 @@ double scaledLambdaLowerBound(const Sym3& H, const double scale[3]) {
     for (int j = 0; j < 3; ++j)
         for (int l = 0; l < 3; ++l) {
             const Iv& h = H[kSymIndex[j][l]];
-            if (!std::isfinite(h.lo) || !std::isfinite(h.hi)) return 0.0;
+            if (!std::isfinite(h.m) || !std::isfinite(h.r)) return 0.0;
             const double inv = 1.0 / (scale[j] * scale[l]);  // a power of two: exact
-            const double lo = h.lo * inv, hi = h.hi * inv;
-            const double m = 0.5 * lo + 0.5 * hi;
-            mid(j, l) = m;
-            radius[j] = up(radius[j] + up(std::max(up(m - lo), up(hi - m))));
+            mid(j, l) = h.m * inv;
+            radius[j] = up(radius[j] + h.r * inv);
         }
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
     eig.computeDirect(mid, Eigen::EigenvaluesOnly);
@@ -157,7 +182,7 @@ inline Iv3 vOver(const Frame& fr, const Iv3& d, const Iv& p0, const Iv& p1, cons
  * d|v|^-2 = -2 (u.dv) / |v|^3, dv = J e_k). Adds them to H and dH[k]; false when |v| may be 0. */
 bool addHessianTerm(const Frame& fr, const Iv3& d, const Sym3& G, const Eigen::Vector3d& w, const Iv3& v, Sym3* H, Sym3* dH) {
     const Iv r2 = sqr(v[0]) + sqr(v[1]) + sqr(v[2]);
-    if (!(r2.lo > 0.0)) return false;
+    if (!(r2.lo() > 0.0)) return false;
     const Iv invR = reciprocal(sqrtIv(r2)), invR2 = reciprocal(r2);
     const Iv3 u = {v[0] * invR, v[1] * invR, v[2] * invR};
     const Iv cw = dot(u, w);
@@ -211,8 +236,8 @@ bool hessianPositiveOn(const Rays& rays, const Frame& fr, const Workspace& ws, c
         double reach = 0.0;
         for (int k = 0; k < 3; ++k) reach = up(reach + up(dH[k][e].mag() * half[k]));
         // The tighter of the mean-value form and the plain interval evaluation over the box.
-        const Iv centred(dn(Hc[e].lo - reach), up(Hc[e].hi + reach));
-        H[e] = Iv(std::max(centred.lo, Hbox[e].lo), std::min(centred.hi, Hbox[e].hi));
+        const double clo = dn(Hc[e].lo() - reach), chi = up(Hc[e].hi() + reach);
+        H[e] = Iv::bounds(std::max(clo, Hbox[e].lo()), std::min(chi, Hbox[e].hi()));
     }
     return scaledLambdaLowerBound(H, scale) > 0.0;
 }
@@ -269,7 +294,7 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         Iv3& d = ws.d[i];
         for (int t = 0; t < 3; ++t) {
             const double v = rays.centers[i](t) - c0(t);
-            d[t] = Iv(dn(v), up(v));
+            d[t] = Iv::bounds(dn(v), up(v));
         }
         dmax = std::max({dmax, d[0].mag(), d[1].mag(), d[2].mag()});
         ws.dw[i] = dot(d, w);
@@ -296,7 +321,7 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         // phi_i(v) = ||v/|v| - w||^2 / 2 at v_i(z^), and J_i^T grad phi_i = J_i^T (-(w - (u.w) u) / |v|).
         const Iv3 v = vOver(fr, d, zp0, zp1, zrho);
         const Iv nv2 = sqr(v[0]) + sqr(v[1]) + sqr(v[2]);
-        if (!(nv2.lo > 0.0)) return out;
+        if (!(nv2.lo() > 0.0)) return out;
         const Iv invNorm = reciprocal(sqrtIv(nv2));
         const Iv3 u = {v[0] * invNorm, v[1] * invNorm, v[2] * invNorm};
         Fz = Fz + (sqr(u[0] - Iv(w.x())) + sqr(u[1] - Iv(w.y())) + sqr(u[2] - Iv(w.z()))) * 0.5;
@@ -307,12 +332,12 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         grad[1] = grad[1] + gv[fr.c];
         grad[2] = grad[2] - dot(d, gv);
     }
-    Fz = Iv(dn(Fz.lo / n), up(Fz.hi / n));
-    for (Iv& g : grad) g = Iv(dn(g.lo / n), up(g.hi / n));
-    if (!std::isfinite(Fz.lo) || !std::isfinite(Fz.hi)) return out;
+    Fz = Iv::bounds(dn(Fz.lo() / n), up(Fz.hi() / n));
+    for (Iv& g : grad) g = Iv::bounds(dn(g.lo() / n), up(g.hi() / n));
+    if (!std::isfinite(Fz.lo()) || !std::isfinite(Fz.hi())) return out;
 
     // Step (1): the threshold T >= f(x*) and F(z^); the chord bound; the p-box.
-    const double T = up(std::max(fUp, Fz.hi));
+    const double T = up(std::max(fUp, Fz.hi()));
     const double nT = up(n * T);
     const double rc = up(std::sqrt(up(2.0 * nT)));
     if (!(rc < 0.5)) return out;
@@ -320,15 +345,15 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         if (!(dn(rays.bearings[i].squaredNorm()) > 0.81)) return out;  // |w_i| > rc (step 2), with room
     const Eigen::Vector3d& wk = rays.bearings[fr.k];
     const Iv den(dn(fr.s * wk(fr.a) - rc), up(fr.s * wk(fr.a) + rc));
-    if (!(den.lo > 0.0)) return out;
+    if (!(den.lo() > 0.0)) return out;
     Box box;
     {
         const Iv invDen = reciprocal(den);
         const int slot[2] = {fr.b, fr.c};
         for (int t = 0; t < 2; ++t) {
-            const Iv p = Iv(dn(wk(slot[t]) - rc), up(wk(slot[t]) + rc)) * invDen;
-            box.lo[t] = p.lo;
-            box.hi[t] = p.hi;
+            const Iv p = Iv::bounds(dn(wk(slot[t]) - rc), up(wk(slot[t]) + rc)) * invDen;
+            box.lo[t] = p.lo();
+            box.hi[t] = p.hi();
         }
     }
     // Step (2): rho <= w_i.q(p) / (w_i.d_i) for every i with w_i.d_i > 0.
@@ -337,11 +362,11 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         const Iv p0(box.lo[0], box.hi[0]), p1(box.lo[1], box.hi[1]);
         for (int i = 0; i < n; ++i) {
             const Iv& wd = ws.dw[i];
-            if (!(wd.lo > 0.0)) continue;
+            if (!(wd.lo() > 0.0)) continue;
             const Eigen::Vector3d& w = rays.bearings[i];
             const Iv num = Iv(fr.s * w(fr.a)) + p0 * w(fr.b) + p1 * w(fr.c);
-            if (!(num.hi > 0.0)) return out;  // no x with f(x) <= T: not the case at x*
-            rhoHi = std::min(rhoHi, up(num.hi / wd.lo));
+            if (!(num.hi() > 0.0)) return out;  // no x with f(x) <= T: not the case at x*
+            rhoHi = std::min(rhoHi, up(num.hi() / wd.lo()));
         }
         if (!std::isfinite(rhoHi)) return out;
         box.lo[2] = 0.0;
@@ -403,7 +428,7 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         }
         const double gn = up(std::sqrt(g2));
         // Q_sum(z) <= nT with r = |D (z - zc)|: (lambda/2) r^2 - gn r - (nT - Qc) <= 0.
-        const double disc = up(up(gn * gn) + up(2.0 * lambda * up(nT - Qc.lo)));
+        const double disc = up(up(gn * gn) + up(2.0 * lambda * up(nT - Qc.lo())));
         if (!(disc >= 0.0)) return out;
         const double R = up(up(gn + up(std::sqrt(disc))) / lambda);
         double shrink = 0.0;
@@ -470,7 +495,7 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         slack = up(slack + up(grad[j].mag() * reach));
     }
     st.slack = slack;
-    const double lower = std::min(T, dn(Fz.lo - slack));
+    const double lower = std::min(T, dn(Fz.lo() - slack));
     out.residualLowerBound = lower;
     const double gap = up(fUp - lower);
     out.certified = gap <= dn(options.relTol * fLo * (1.0 - 0x1p-50)) + options.absTol * (1.0 - 0x1p-50);
