@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
             double tLocal = 0, t1 = 0, tw = 0, ti = 0;
             int c1 = 0, cw = 0, ci = 0, count = 0;
             long idSteps = 0, idBoxes = 0;
+            int idMaxBoxes = 0;
             for (int k = 0; k < std::min(tracks, 200); ++k) {
                 const forward_tracks::Track t = forward_tracks::makeTrack(ps, k % 2, seed, k);
                 detail::Rays rays;
@@ -128,16 +129,21 @@ int main(int argc, char** argv) {
                 tw += (cpuSeconds() - c0) / reps;
                 c0 = cpuSeconds();
                 detail::InverseDepthStats is;
-                for (int r = 0; r < reps; ++r) ci += (r == 0) * detail::inverseDepthBoundAt(p.rays, e.point, detail::CertificateOptions(), &is).certified;
+                bool proved = false;
+                for (int r = 0; r < reps; ++r) {
+                    const bool c = detail::inverseDepthBoundAt(p.rays, e.point, detail::CertificateOptions(), &is).certified;
+                    if (r == 0) ci += c, proved = c;
+                }
+                if (proved) idMaxBoxes = std::max(idMaxBoxes, is.boxesTested);
                 idSteps += is.shrinkSteps;
                 idBoxes += is.boxesTested;
                 ti += (cpuSeconds() - c0) / reps;
                 ++count;
             }
             std::printf("profile n=%d (%d tracks): local solve %.1f us, certificate 1 %.1f us (proves %d), weighted multipliers %.1f us (prove %d), "
-                        "inverse depth %.1f us (proves %d; %.1f ellipsoid steps, %.1f boxes)\n",
+                        "inverse depth %.1f us (proves %d; %.1f ellipsoid steps, %.1f boxes, at most %d on a proved point)\n",
                         n, count, 1e6 * tLocal / count, 1e6 * t1 / count, c1, 1e6 * tw / count, cw, 1e6 * ti / count, ci,
-                        static_cast<double>(idSteps) / count, static_cast<double>(idBoxes) / count);
+                        static_cast<double>(idSteps) / count, static_cast<double>(idBoxes) / count, idMaxBoxes);
         }
         return 0;
     }
