@@ -24,8 +24,10 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /** The ellipsoid steps stop when one shrinks no side of the box by more than 1%. */
 constexpr double kShrinkStop = 0.99;
-/** At most this many boxes get a Hessian bound (each O(n): about 5 us at 40 views). */
+/** At most this many boxes get a Hessian bound, and at most kMaxBoxWork / n of them (each box
+ * costs O(n), about 25 us at 40 views: a failure then stays near 2.5 ms). */
 constexpr int kMaxBoxes = 200;
+constexpr int kMaxBoxWork = 4000;
 
 /** y widened by |y| 2^-50 + 2^-1000: at least 4 ulps of y (an ulp is <= 2^-52 |y|, or 2^-1074),
  * so fl(y +- that) lies beyond the exact result of the operation that produced y (within half
@@ -463,10 +465,11 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         }
         double D[3];
         for (int j = 0; j < 3; ++j) D[j] = powerOfTwoNearSqrt(std::max(diag[j] / n, 1e-200));
+        const int maxBoxes = std::min(kMaxBoxes, std::max(8, kMaxBoxWork / n));
         std::vector<Box> stack(1, box);
         stack.reserve(64);
         while (!stack.empty()) {
-            if (st.boxesTested >= kMaxBoxes) return out;
+            if (st.boxesTested >= maxBoxes) return out;
             const Box b = stack.back();
             stack.pop_back();
             ++st.boxesTested;

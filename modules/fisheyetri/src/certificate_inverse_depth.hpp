@@ -61,7 +61,7 @@ struct InverseDepthStats {
  *      -d_i]. Evaluated in interval arithmetic over Z it gives a matrix interval [M - E, M + E];
  *      a Cholesky of D^-1 M D^-1 - tau I and the row sums of D^-1 E D^-1 prove it positive
  *      definite on all of Z (with every |v_i| > 0 on Z). Where that fails, Z is bisected along its
- *      widest (scaled) side and each part is tested (at most 200 boxes): a Hessian positive
+ *      widest (scaled) side and each part is tested (at most min(200, 4000 / n) boxes): a Hessian positive
  *      semi-definite at every point of the convex Z makes F convex on Z.
  *  (5) z^ in Z (checked), F convex on Z: F(z) >= F(z^) + grad F(z^).(z - z^) for z in Z, which
  *      is L's second term. An x with f(x) <= T has z(x) in Z (steps 1-3), so f(x) = F(z(x)) >= L;
