@@ -415,27 +415,43 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
                 Qc = Qc + t * (0.5 * zc(j));
             }
         }
-        double D[3];
-        for (int j = 0; j < 3; ++j) {
-            const double hjj = H[kSymIndex[j][j]].mid();
-            if (!(hjj > 0.0) || !std::isfinite(hjj)) return out;
-            D[j] = powerOfTwoNearSqrt(hjj);
-        }
-        const double lambda = scaledLambdaLowerBound(H, D);
+        // Whitening: K = L^-1 for the Cholesky factor L of the midpoint, as computed (lower
+        // triangular with a nonzero diagonal: invertible, which is all the argument needs), and
+        // the change of variables z - zc = K^T y. Then (z - zc)^T H (z - zc) = y^T (K H K^T) y >= lambda |y|^2 with lambda proved on the
+        // interval matrix K H K^T, and grad.(z - zc) = (K grad).y.
+        Eigen::LLT<Eigen::Matrix3d> llt(Hm);
+        if (llt.info() != Eigen::Success) return out;
+        const Eigen::Matrix3d Lm = llt.matrixL();
+        const Eigen::Matrix3d K = Lm.triangularView<Eigen::Lower>().solve(Eigen::Matrix3d::Identity());
+        if (!K.allFinite()) return out;
+        Sym3 S;
+        for (int p = 0; p < 3; ++p)
+            for (int q = p; q < 3; ++q) {
+                Iv acc(0.0);
+                for (int j = 0; j < 3; ++j)
+                    for (int l = 0; l < 3; ++l) acc = acc + H[kSymIndex[j][l]] * (K(p, j) * 1.0) * K(q, l);
+                S[kSymIndex[p][q]] = acc;
+            }
+        const double unit[3] = {1.0, 1.0, 1.0};
+        const double lambda = scaledLambdaLowerBound(S, unit);
         if (!(lambda > 0.0)) return out;
         double g2 = 0.0;
-        for (int j = 0; j < 3; ++j) {
-            const double gj = gc[j].mag() / D[j];  // exact scaling
-            g2 = up(g2 + up(gj * gj));
+        for (int p = 0; p < 3; ++p) {
+            const Iv gp = gc[0] * K(p, 0) + gc[1] * K(p, 1) + gc[2] * K(p, 2);
+            g2 = up(g2 + up(gp.mag() * gp.mag()));
         }
         const double gn = up(std::sqrt(g2));
-        // Q_sum(z) <= nT with r = |D (z - zc)|: (lambda/2) r^2 - gn r - (nT - Qc) <= 0.
+        // Q_sum(z) <= nT with r = |y|: (lambda/2) r^2 - gn r - (nT - Qc) <= 0.
         const double disc = up(up(gn * gn) + up(2.0 * lambda * up(nT - Qc.lo())));
         if (!(disc >= 0.0)) return out;
         const double R = up(up(gn + up(std::sqrt(disc))) / lambda);
+        // |z_j - zc_j| = |(K^T y)_j| <= |column j of K| r.
+        double column[3];
+        for (int j = 0; j < 3; ++j)
+            column[j] = up(std::sqrt(up(up(up(K(0, j) * K(0, j)) + up(K(1, j) * K(1, j))) + up(K(2, j) * K(2, j)))));
         double shrink = 0.0;
         for (int j = 0; j < 3; ++j) {
-            const double half = up(R / D[j]);
+            const double half = up(R * column[j]);
             const double lo = std::max(box.lo[j], dn(zc(j) - half)), hi = std::min(box.hi[j], up(zc(j) + half));
             if (!(lo <= hi)) return out;  // empty: then x* itself would be outside (not the case)
             const double w0 = box.hi[j] - box.lo[j];

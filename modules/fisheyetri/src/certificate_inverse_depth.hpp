@@ -51,10 +51,11 @@ struct InverseDepthStats {
  *  (3) Shrinking. On a box Z, V_i >= max_Z |v_i(z)|, and for unit u, ||u - w||^2 >=
  *      dist(w, span u)^2 = |w x u|^2 (any w), so for z in Z
  *        F(z) >= Q(z) := (1/2n) sum_i |w_i x v_i(z)|^2 / V_i^2,
- *      a convex quadratic in z. With H its Hessian, z_c any point, D a diagonal of powers of 2 and
- *      H >= lambda D^2 (a Cholesky, rigorous_pd.hpp), Q(z) >= Q(z_c) - |D^-1 grad Q(z_c)| r +
- *      (lambda/2) r^2, r = |D (z - z_c)|; so Q(z) <= T gives r <= R and
- *      |z_j - z_c,j| <= R / D_j: the next box is Z intersected with that. Repeated while it
+ *      a convex quadratic in z. With H its Hessian, z_c any point, K any invertible matrix (the
+ *      inverse of the Cholesky factor of H's midpoint), z - z_c = K^T y and K H K^T >= lambda I
+ *      (a Cholesky, rigorous_pd.hpp): Q(z) >= Q(z_c) - |K grad Q(z_c)| r + (lambda/2) r^2,
+ *      r = |y|; so Q(z) <= T gives r <= R and |z_j - z_c,j| <= R |column j of K|: the next box
+ *      is Z intersected with that (the bounding box of the ellipsoid, to lambda ~ 1). Repeated while it
  *      shrinks a side of the box by more than 1% (at most 40 times).
  *  (4) Convexity on the final box Z: the Hessian of phi at v is (1/|v|^2) [(u.w) I + u w^T +
  *      w u^T - 3 (u.w) u u^T], so that of F is (1/n) sum_i J_i^T (...) J_i, J_i = [e_b, e_c,
