@@ -1,0 +1,526 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// The inverse-depth certificate (certificate_inverse_depth.hpp): interval arithmetic with
+// outward rounding, an ellipsoid step that shrinks the sublevel set's box, and a Hessian bound.
+#include "certificate_inverse_depth.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include "rigorous_pd.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/** The ellipsoid steps stop when one shrinks no side of the box by more than 1%. */
+constexpr double kShrinkStop = 0.99;
+/** At most this many boxes get a Hessian bound, and at most kMaxBoxWork / n of them (each box
+ * costs O(n), about 25 us at 40 views: a failure then stays near 2.5 ms). */
+constexpr int kMaxBoxes = 200;
+constexpr int kMaxBoxWork = 4000;
+
+/** y widened by |y| 2^-50 + 2^-1000: at least 4 ulps of y (an ulp is <= 2^-52 |y|, or 2^-1074),
+ * so fl(y +- that) lies beyond the exact result of the operation that produced y (within half
+ * an ulp of it). Non-finite values stay non-finite (the callers then give up). */
+inline double up(double y) { return y + (std::abs(y) * 0x1p-50 + 0x1p-1000); }
+inline double dn(double y) { return y - (std::abs(y) * 0x1p-50 + 0x1p-1000); }
+
+/** rad(x): an upper bound of the exact value of a radius x computed as a sum of at most 8
+ * nonnegative products (at most 16 roundings, relative error below 16 u = 2^-49): x (1 + 2^-48)
+ * rounded (at least x (1 + 2^-49)), plus 2^-1000 for underflow. */
+inline double rad(double x) { return x * (1.0 + 0x1p-48) + 0x1p-1000; }
+
+/** A closed interval in midpoint-radius form {m +- r} that contains an exact real number (Rump,
+ * BIT 39 (1999) 534-554): each operation's midpoint is the rounded result and its radius bounds
+ * the propagated radii plus the midpoint's own rounding, |m| 2^-52 (twice half an ulp). */
+struct Iv {
+    double m = 0.0, r = 0.0;
+    Iv() = default;
+    explicit Iv(double v) : m(v), r(0.0) {}
+    /** The interval [l, h] (l <= h). */
+    Iv(double l, double h) : m(0.5 * l + 0.5 * h), r(std::max(up(m - l), up(h - m))) {}
+    /** The interval [l, h] (l <= h). */
+    static Iv bounds(double l, double h) {
+        Iv a;
+        a.m = 0.5 * l + 0.5 * h;
+        a.r = std::max(up(a.m - l), up(h - a.m));
+        return a;
+    }
+    double lo() const { return dn(m - r); }
+    double hi() const { return up(m + r); }
+    double mag() const { return up(std::abs(m) + r); }
+    double mid() const { return m; }
+};
+
+inline Iv make(double m, double r) {
+    Iv a;
+    a.m = m;
+    a.r = r;
+    return a;
+}
+inline Iv operator+(const Iv& a, const Iv& b) {
+    const double m = a.m + b.m;
+    return make(m, rad(a.r + b.r + std::abs(m) * 0x1p-52));
+}
+inline Iv operator-(const Iv& a, const Iv& b) {
+    const double m = a.m - b.m;
+    return make(m, rad(a.r + b.r + std::abs(m) * 0x1p-52));
+}
+inline Iv operator-(const Iv& a) { return make(-a.m, a.r); }
+inline Iv operator*(const Iv& a, double c) {
+    const double m = a.m * c;
+    return make(m, rad(a.r * std::abs(c) + std::abs(m) * 0x1p-52));
+}
+inline Iv operator*(const Iv& a, const Iv& b) {
+    const double m = a.m * b.m;
+    return make(m, rad(std::abs(a.m) * b.r + a.r * std::abs(b.m) + a.r * b.r + std::abs(m) * 0x1p-52));
+}
+inline Iv sqr(const Iv& a) {
+    const double m = a.m * a.m;
+    const Iv s = make(m, rad(2.0 * std::abs(a.m) * a.r + a.r * a.r + m * 0x1p-52));
+    // x^2 >= 0: clip the lower end at 0.
+    if (s.m - s.r >= 0.0) return s;
+    return Iv::bounds(0.0, s.hi());
+}
+/** 1 / a for a.lo() > 0 (the caller checks). */
+inline Iv reciprocal(const Iv& a) { return Iv::bounds(dn(1.0 / a.hi()), up(1.0 / a.lo())); }
+inline Iv sqrtIv(const Iv& a) { return Iv::bounds(std::max(0.0, dn(std::sqrt(std::max(0.0, a.lo())))), up(std::sqrt(a.hi()))); }
+
+using Iv3 = std::array<Iv, 3>;
+
+inline Iv dot(const Iv3& a, const Iv3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline Iv dot(const Iv3& a, const Eigen::Vector3d& b) { return a[0] * b.x() + a[1] * b.y() + a[2] * b.z(); }
+
+/** Upper triangle of a symmetric 3 x 3 interval matrix: (00, 01, 02, 11, 12, 22). */
+using Sym3 = std::array<Iv, 6>;
+constexpr int kSymIndex[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+
+/** A power of two near sqrt(x) (x > 0): scalings by it are exact. */
+double powerOfTwoNearSqrt(double x) {
+    int e = 0;
+    std::frexp(x, &e);
+    return std::ldexp(1.0, e / 2);
+}
+
+/** A lower bound of lambda_min(D^-1 H D^-1) for every exact H in the interval matrix, D =
+ * diag(scale) (powers of two, so the scaling is exact), by a Cholesky of the midpoint minus tau I
+ * (choleskyProvesShiftedPd()) and the row sums of the radii (Weyl); 0 when nothing is proved. */
+double scaledLambdaLowerBound(const Sym3& H, const double scale[3]) {
+    Eigen::Matrix3d mid;
+    double radius[3] = {0.0, 0.0, 0.0};
+    for (int j = 0; j < 3; ++j)
+        for (int l = 0; l < 3; ++l) {
+            const Iv& h = H[kSymIndex[j][l]];
+            if (!std::isfinite(h.m) || !std::isfinite(h.r)) return 0.0;
+            const double inv = 1.0 / (scale[j] * scale[l]);  // a power of two: exact
+            mid(j, l) = h.m * inv;
+            radius[j] = up(radius[j] + h.r * inv);
+        }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(mid, Eigen::EigenvaluesOnly);
+    const double tau = 0.5 * eig.eigenvalues()(0);
+    if (!(tau > 0.0)) return 0.0;
+    double B[9] = {mid(0, 0) - tau, 0.0, 0.0, mid(1, 0), mid(1, 1) - tau, 0.0, mid(2, 0), mid(2, 1), mid(2, 2) - tau};
+    const double delta = choleskyProvesShiftedPd(B, 3, 0.0, gammaUpper(1.0));
+    const double lambda = dn(dn(tau - up(delta)) - std::max({radius[0], radius[1], radius[2]}));
+    return lambda > 0.0 ? lambda : 0.0;
+}
+
+/** Per-thread buffers, grown to the largest n seen. */
+struct Workspace {
+    std::vector<Iv3> d;       // d_i = c_i - c0
+    std::vector<Sym3> G;      // A_i^T A_i (Q's Hessian before the weight 1 / V_i^2)
+    std::vector<Iv3> Gb;      // A_i^T b_i
+    std::vector<Iv> bb;       // |b_i|^2
+    std::vector<Sym3> JJ;     // J_i^T J_i
+    std::vector<Iv> dw;       // d_i . w_i
+    void reserve(int n) {
+        if (static_cast<int>(d.size()) >= n) return;
+        d.resize(n);
+        G.resize(n);
+        Gb.resize(n);
+        bb.resize(n);
+        JJ.resize(n);
+        dw.resize(n);
+    }
+};
+
+struct Box {
+    double lo[3], hi[3];
+};
+
+/** The frame: c0 = centres[k], axis a (z's rho is 1 / (s (x - c0)_a)), b and c the others. */
+struct Frame {
+    int k = 0, a = 2, b = 0, c = 1;
+    double s = 1.0;
+};
+
+/** v_i(z) over a box: slot a is s - rho d_a, slots b and c are p - rho d_{b,c}. */
+inline Iv3 vOver(const Frame& fr, const Iv3& d, const Iv& p0, const Iv& p1, const Iv& rho) {
+    Iv3 v;
+    v[fr.a] = Iv(fr.s) - rho * d[fr.a];
+    v[fr.b] = p0 - rho * d[fr.b];
+    v[fr.c] = p1 - rho * d[fr.c];
+    return v;
+}
+
+/** The Hessian term J^T N J of ray i, N(v) = M(u) / |v|^2, and (when dH is not null) its
+ * derivatives along z_k, over the intervals v. With a = J^T u, sigma = J^T s (s = w - (u.w) u),
+ * G = J^T J and cw = u.w (certificate_inverse_depth.hpp, step 4):
+ *   J^T M J = cw (G - a a^T) + a sigma^T + sigma a^T,
+ *   d/dz_k (J^T N J) = [sigma_k (G - 3 a a^T) - 2 cw (bt a^T + a bt^T) + bt sigma^T + sigma bt^T
+ *                       - 2 a_k J^T M J] / |v|^3,  bt = G e_k - a_k a
+ * (from du = P dv / |v|, d(u.w) = s.du, dP = -(du u^T + u du^T), ds = -d(u.w) u - (u.w) du,
+ * d|v|^-2 = -2 (u.dv) / |v|^3, dv = J e_k). Adds them to H and dH[k]; false when |v| may be 0. */
+bool addHessianTerm(const Frame& fr, const Iv3& d, const Sym3& G, const Eigen::Vector3d& w, const Iv3& v, Sym3* H, Sym3* dH) {
+    const Iv r2 = sqr(v[0]) + sqr(v[1]) + sqr(v[2]);
+    if (!(r2.lo() > 0.0)) return false;
+    const Iv invR = reciprocal(sqrtIv(r2)), invR2 = reciprocal(r2);
+    const Iv3 u = {v[0] * invR, v[1] * invR, v[2] * invR};
+    const Iv cw = dot(u, w);
+    const Iv3 sv = {Iv(w.x()) - cw * u[0], Iv(w.y()) - cw * u[1], Iv(w.z()) - cw * u[2]};
+    // J = [e_b, e_c, -d].
+    const Iv3 a = {u[fr.b], u[fr.c], -dot(d, u)};
+    const Iv3 sg = {sv[fr.b], sv[fr.c], -dot(d, sv)};
+    Sym3 M;
+    for (int l = 0; l < 3; ++l)
+        for (int m = l; m < 3; ++m) {
+            const int e = kSymIndex[l][m];
+            M[e] = cw * (G[e] - a[l] * a[m]) + a[l] * sg[m] + sg[l] * a[m];
+            (*H)[e] = (*H)[e] + M[e] * invR2;
+        }
+    if (!dH) return true;
+    const Iv invR3 = invR2 * invR;
+    for (int k = 0; k < 3; ++k) {
+        Iv3 bt;
+        for (int l = 0; l < 3; ++l) bt[l] = G[kSymIndex[k][l]] - a[k] * a[l];
+        for (int l = 0; l < 3; ++l)
+            for (int m = l; m < 3; ++m) {
+                const int e = kSymIndex[l][m];
+                const Iv t = sg[k] * (G[e] - a[l] * a[m] * 3.0) - cw * (bt[l] * a[m] + a[l] * bt[m]) * 2.0 + bt[l] * sg[m] +
+                             sg[l] * bt[m] - a[k] * M[e] * 2.0;
+                dH[k][e] = dH[k][e] + t * invR3;
+            }
+    }
+    return true;
+}
+
+/** Step (4): the Hessian of F is positive definite at every point of the box, by the mean-value
+ * form H(z) in H(z_m) + sum_k |z_k - z_m,k| [dH_k over the box] (entrywise; H is C^1 on the box
+ * when no v_i vanishes there), z_m the box's midpoint. */
+bool hessianPositiveOn(const Rays& rays, const Frame& fr, const Workspace& ws, const Box& box, const double scale[3]) {
+    const int n = rays.size();
+    const Iv p0(box.lo[0], box.hi[0]), p1(box.lo[1], box.hi[1]), rho(box.lo[2], box.hi[2]);
+    double zm[3], half[3];
+    for (int j = 0; j < 3; ++j) {
+        zm[j] = 0.5 * box.lo[j] + 0.5 * box.hi[j];
+        half[j] = std::max(up(zm[j] - box.lo[j]), up(box.hi[j] - zm[j]));
+    }
+    const Iv m0(zm[0]), m1(zm[1]), m2(zm[2]);
+    Sym3 Hc, Hbox, dH[3];
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d& w = rays.bearings[i];
+        if (!addHessianTerm(fr, ws.d[i], ws.JJ[i], w, vOver(fr, ws.d[i], m0, m1, m2), &Hc, nullptr)) return false;
+        if (!addHessianTerm(fr, ws.d[i], ws.JJ[i], w, vOver(fr, ws.d[i], p0, p1, rho), &Hbox, dH)) return false;
+    }
+    Sym3 H;
+    for (int e = 0; e < 6; ++e) {
+        double reach = 0.0;
+        for (int k = 0; k < 3; ++k) reach = up(reach + up(dH[k][e].mag() * half[k]));
+        // The tighter of the mean-value form and the plain interval evaluation over the box.
+        const double clo = dn(Hc[e].lo() - reach), chi = up(Hc[e].hi() + reach);
+        H[e] = Iv::bounds(std::max(clo, Hbox[e].lo()), std::min(chi, Hbox[e].hi()));
+    }
+    return scaledLambdaLowerBound(H, scale) > 0.0;
+}
+
+}  // namespace
+
+CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
+                                     InverseDepthStats* stats) {
+    CertificateBound out;
+    InverseDepthStats localStats;
+    InverseDepthStats& st = stats ? *stats : localStats;
+    st = InverseDepthStats();
+    const int n = rays.size();
+    if (n < 3 || !x.allFinite()) return out;
+    thread_local Workspace ws;
+    ws.reserve(n);
+
+    // f(x*) bounded as in certificate 1, item (4).
+    const double F = residual(rays, x);
+    if (!std::isfinite(F)) return out;
+    const double g7 = gammaUpper(7.0), Fup = inflated(F, n + 5.0), Fdown = deflated(F, n + 5.0);
+    const double fUp = inflated(Fup + g7 * std::sqrt(2.0 * Fup) + g7 * g7, 17.0);
+    const double fLo = std::max(0.0, deflated(Fdown - inflated(g7 * std::sqrt(2.0 * Fup) + g7 * g7, 3.0), 17.0));
+
+    // The frame: the centre nearest the centres' mean, the largest axis of its bearing.
+    Frame fr;
+    {
+        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+        for (const Eigen::Vector3d& c : rays.centers) mean += c;
+        mean /= n;
+        double best = kInf;
+        for (int i = 0; i < n; ++i) {
+            const double dist = (rays.centers[i] - mean).squaredNorm();
+            if (dist < best) best = dist, fr.k = i;
+        }
+        const Eigen::Vector3d& wk = rays.bearings[fr.k];
+        wk.cwiseAbs().maxCoeff(&fr.a);
+        fr.b = (fr.a + 1) % 3;
+        fr.c = (fr.a + 2) % 3;
+        fr.s = wk(fr.a) >= 0.0 ? 1.0 : -1.0;
+    }
+    const Eigen::Vector3d c0 = rays.centers[fr.k];
+    const Eigen::Vector3d xd = x - c0;
+    if (!(fr.s * xd(fr.a) > 0.0)) return out;
+    const double zHat[3] = {xd(fr.b) / (fr.s * xd(fr.a)), xd(fr.c) / (fr.s * xd(fr.a)), 1.0 / (fr.s * xd(fr.a))};
+    const Iv zp0(zHat[0]), zp1(zHat[1]), zrho(zHat[2]);
+
+    // Per ray: d_i, Q's fixed coefficients, J_i^T J_i, d_i.w_i; and F(z^) with its gradient.
+    Iv Fz(0.0);
+    Iv3 grad = {Iv(0.0), Iv(0.0), Iv(0.0)};
+    double dmax = 0.0;
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d& w = rays.bearings[i];
+        Iv3& d = ws.d[i];
+        for (int t = 0; t < 3; ++t) {
+            const double v = rays.centers[i](t) - c0(t);
+            d[t] = Iv::bounds(dn(v), up(v));
+        }
+        dmax = std::max({dmax, d[0].mag(), d[1].mag(), d[2].mag()});
+        ws.dw[i] = dot(d, w);
+        Sym3& JJ = ws.JJ[i];
+        JJ[kSymIndex[0][0]] = Iv(1.0);
+        JJ[kSymIndex[0][1]] = Iv(0.0);
+        JJ[kSymIndex[0][2]] = -d[fr.b];
+        JJ[kSymIndex[1][1]] = Iv(1.0);
+        JJ[kSymIndex[1][2]] = -d[fr.c];
+        JJ[kSymIndex[2][2]] = dot(d, d);
+        // e_i(z) = w x v_i(z) = b_i + z_0 A0 + z_1 A1 + z_2 A2: A0 = w x e_b, A1 = w x e_c,
+        // b_i = s (w x e_a) (exact: entries +-w_t or 0), A2 = -(w x d_i).
+        const Eigen::Vector3d A0 = w.cross(Eigen::Vector3d::Unit(fr.b)), A1 = w.cross(Eigen::Vector3d::Unit(fr.c));
+        const Eigen::Vector3d bi = fr.s * w.cross(Eigen::Vector3d::Unit(fr.a));
+        const Iv3 A2 = {d[1] * w.z() - d[2] * w.y(), d[2] * w.x() - d[0] * w.z(), d[0] * w.y() - d[1] * w.x()};
+        const Iv3 A0i = {Iv(A0.x()), Iv(A0.y()), Iv(A0.z())}, A1i = {Iv(A1.x()), Iv(A1.y()), Iv(A1.z())};
+        const Iv3 bii = {Iv(bi.x()), Iv(bi.y()), Iv(bi.z())};
+        const Iv3* A[3] = {&A0i, &A1i, &A2};
+        for (int j = 0; j < 3; ++j) {
+            for (int l = j; l < 3; ++l) ws.G[i][kSymIndex[j][l]] = dot(*A[j], *A[l]);
+            ws.Gb[i][j] = dot(*A[j], bii);
+        }
+        ws.bb[i] = dot(bii, bii);
+        // phi_i(v) = ||v/|v| - w||^2 / 2 at v_i(z^), and J_i^T grad phi_i = J_i^T (-(w - (u.w) u) / |v|).
+        const Iv3 v = vOver(fr, d, zp0, zp1, zrho);
+        const Iv nv2 = sqr(v[0]) + sqr(v[1]) + sqr(v[2]);
+        if (!(nv2.lo() > 0.0)) return out;
+        const Iv invNorm = reciprocal(sqrtIv(nv2));
+        const Iv3 u = {v[0] * invNorm, v[1] * invNorm, v[2] * invNorm};
+        Fz = Fz + (sqr(u[0] - Iv(w.x())) + sqr(u[1] - Iv(w.y())) + sqr(u[2] - Iv(w.z()))) * 0.5;
+        const Iv cw = dot(u, w);
+        Iv3 gv;
+        for (int t = 0; t < 3; ++t) gv[t] = (cw * u[t] - Iv(w(t))) * invNorm;
+        grad[0] = grad[0] + gv[fr.b];
+        grad[1] = grad[1] + gv[fr.c];
+        grad[2] = grad[2] - dot(d, gv);
+    }
+    Fz = Iv::bounds(dn(Fz.lo() / n), up(Fz.hi() / n));
+    for (Iv& g : grad) g = Iv::bounds(dn(g.lo() / n), up(g.hi() / n));
+    if (!std::isfinite(Fz.lo()) || !std::isfinite(Fz.hi())) return out;
+
+    // Step (1): the threshold T >= f(x*) and F(z^); the chord bound; the p-box.
+    const double T = up(std::max(fUp, Fz.hi()));
+    const double nT = up(n * T);
+    const double rc = up(std::sqrt(up(2.0 * nT)));
+    if (!(rc < 0.5)) return out;
+    for (int i = 0; i < n; ++i)
+        if (!(dn(rays.bearings[i].squaredNorm()) > 0.81)) return out;  // |w_i| > rc (step 2), with room
+    const Eigen::Vector3d& wk = rays.bearings[fr.k];
+    const Iv den(dn(fr.s * wk(fr.a) - rc), up(fr.s * wk(fr.a) + rc));
+    if (!(den.lo() > 0.0)) return out;
+    Box box;
+    {
+        const Iv invDen = reciprocal(den);
+        const int slot[2] = {fr.b, fr.c};
+        for (int t = 0; t < 2; ++t) {
+            const Iv p = Iv::bounds(dn(wk(slot[t]) - rc), up(wk(slot[t]) + rc)) * invDen;
+            box.lo[t] = p.lo();
+            box.hi[t] = p.hi();
+        }
+    }
+    // Step (2): rho <= w_i.q(p) / (w_i.d_i) for every i with w_i.d_i > 0.
+    {
+        double rhoHi = kInf;
+        const Iv p0(box.lo[0], box.hi[0]), p1(box.lo[1], box.hi[1]);
+        for (int i = 0; i < n; ++i) {
+            const Iv& wd = ws.dw[i];
+            if (!(wd.lo() > 0.0)) continue;
+            const Eigen::Vector3d& w = rays.bearings[i];
+            const Iv num = Iv(fr.s * w(fr.a)) + p0 * w(fr.b) + p1 * w(fr.c);
+            if (!(num.hi() > 0.0)) return out;  // no x with f(x) <= T: not the case at x*
+            rhoHi = std::min(rhoHi, up(num.hi() / wd.lo()));
+        }
+        if (!std::isfinite(rhoHi)) return out;
+        box.lo[2] = 0.0;
+        box.hi[2] = rhoHi;
+    }
+
+    // Step (3): shrink the box by Q's sublevel set.
+    const double zscale[3] = {1.0, 1.0, std::max(dmax, 1e-300)};
+    for (int iter = 0; iter < 40; ++iter) {
+        const Iv p0(box.lo[0], box.hi[0]), p1(box.lo[1], box.hi[1]), rho(box.lo[2], box.hi[2]);
+        Sym3 H;
+        Iv3 h = {Iv(0.0), Iv(0.0), Iv(0.0)};
+        Iv cc(0.0);
+        for (int i = 0; i < n; ++i) {
+            const Iv3 v = vOver(fr, ws.d[i], p0, p1, rho);
+            const double V2 = up(up(up(v[0].mag() * v[0].mag()) + up(v[1].mag() * v[1].mag())) + up(v[2].mag() * v[2].mag()));
+            if (!(V2 > 0.0) || !std::isfinite(V2)) return out;
+            const double omegaLo = dn(1.0 / V2), omegaHi = up(1.0 / V2);
+            const auto weighted = [&](const Iv& g) {
+                // omega in [omegaLo, omegaHi], omega > 0
+                return g * Iv(omegaLo, omegaHi);
+            };
+            for (int e = 0; e < 6; ++e) H[e] = H[e] + weighted(ws.G[i][e]);
+            for (int j = 0; j < 3; ++j) h[j] = h[j] + weighted(ws.Gb[i][j]);
+            cc = cc + weighted(ws.bb[i]);
+        }
+        // Centre: the midpoint system's solution (any point will do).
+        Eigen::Matrix3d Hm;
+        Eigen::Vector3d hm;
+        for (int j = 0; j < 3; ++j) {
+            hm(j) = h[j].mid();
+            for (int l = 0; l < 3; ++l) Hm(j, l) = H[kSymIndex[j][l]].mid();
+        }
+        const Eigen::Vector3d zc = Hm.ldlt().solve(-hm);
+        if (!zc.allFinite()) return out;
+        // Q_sum(zc) = zc^T H zc / 2 + h.zc + cc / 2 (lower end) and grad Q_sum(zc) = H zc + h.
+        Iv Qc = cc * 0.5;
+        Iv3 gc = h;
+        for (int j = 0; j < 3; ++j) {
+            Qc = Qc + h[j] * zc(j);
+            for (int l = 0; l < 3; ++l) {
+                const Iv t = H[kSymIndex[j][l]] * zc(l);
+                gc[j] = gc[j] + t;
+                Qc = Qc + t * (0.5 * zc(j));
+            }
+        }
+        // Whitening: K = L^-1 for the Cholesky factor L of the midpoint, as computed (lower
+        // triangular with a nonzero diagonal: invertible, which is all the argument needs), and
+        // the change of variables z - zc = K^T y. Then (z - zc)^T H (z - zc) = y^T (K H K^T) y >= lambda |y|^2 with lambda proved on the
+        // interval matrix K H K^T, and grad.(z - zc) = (K grad).y.
+        Eigen::LLT<Eigen::Matrix3d> llt(Hm);
+        if (llt.info() != Eigen::Success) return out;
+        const Eigen::Matrix3d Lm = llt.matrixL();
+        const Eigen::Matrix3d K = Lm.triangularView<Eigen::Lower>().solve(Eigen::Matrix3d::Identity());
+        if (!K.allFinite()) return out;
+        Sym3 S;
+        for (int p = 0; p < 3; ++p)
+            for (int q = p; q < 3; ++q) {
+                Iv acc(0.0);
+                for (int j = 0; j < 3; ++j)
+                    for (int l = 0; l < 3; ++l) acc = acc + H[kSymIndex[j][l]] * (K(p, j) * 1.0) * K(q, l);
+                S[kSymIndex[p][q]] = acc;
+            }
+        const double unit[3] = {1.0, 1.0, 1.0};
+        const double lambda = scaledLambdaLowerBound(S, unit);
+        if (!(lambda > 0.0)) return out;
+        double g2 = 0.0;
+        for (int p = 0; p < 3; ++p) {
+            const Iv gp = gc[0] * K(p, 0) + gc[1] * K(p, 1) + gc[2] * K(p, 2);
+            g2 = up(g2 + up(gp.mag() * gp.mag()));
+        }
+        const double gn = up(std::sqrt(g2));
+        // Q_sum(z) <= nT with r = |y|: (lambda/2) r^2 - gn r - (nT - Qc) <= 0.
+        const double disc = up(up(gn * gn) + up(2.0 * lambda * up(nT - Qc.lo())));
+        if (!(disc >= 0.0)) return out;
+        const double R = up(up(gn + up(std::sqrt(disc))) / lambda);
+        // |z_j - zc_j| = |(K^T y)_j| <= |column j of K| r.
+        double column[3];
+        for (int j = 0; j < 3; ++j)
+            column[j] = up(std::sqrt(up(up(up(K(0, j) * K(0, j)) + up(K(1, j) * K(1, j))) + up(K(2, j) * K(2, j)))));
+        double shrink = 0.0;
+        for (int j = 0; j < 3; ++j) {
+            const double half = up(R * column[j]);
+            const double lo = std::max(box.lo[j], dn(zc(j) - half)), hi = std::min(box.hi[j], up(zc(j) + half));
+            if (!(lo <= hi)) return out;  // empty: then x* itself would be outside (not the case)
+            const double w0 = box.hi[j] - box.lo[j];
+            shrink = std::max(shrink, w0 > 0.0 ? (hi - lo) / w0 : 0.0);
+            box.lo[j] = lo;
+            box.hi[j] = hi;
+        }
+        ++st.shrinkSteps;
+        if (shrink > kShrinkStop) break;
+    }
+    for (int j = 0; j < 3; ++j)
+        if (!(box.lo[j] <= zHat[j] && zHat[j] <= box.hi[j])) return out;
+    st.regionFound = true;
+
+    // Step (4): convexity on the box, bisecting where the interval Hessian is too wide.
+    {
+        // The scaling: powers of two near the square roots of the Hessian's diagonal at z^
+        // (J^T P J / |v|^2 roughly; any positive powers of two are sound).
+        double diag[3] = {0.0, 0.0, 0.0};
+        for (int i = 0; i < n; ++i) {
+            const Iv3 v = vOver(fr, ws.d[i], Iv(zHat[0]), Iv(zHat[1]), Iv(zHat[2]));
+            const double nv2 = v[0].mid() * v[0].mid() + v[1].mid() * v[1].mid() + v[2].mid() * v[2].mid();
+            const Eigen::Vector3d vm(v[0].mid(), v[1].mid(), v[2].mid()), dm(ws.d[i][0].mid(), ws.d[i][1].mid(), ws.d[i][2].mid());
+            diag[0] += 1.0 / nv2;
+            diag[1] += 1.0 / nv2;
+            diag[2] += vm.cross(dm).squaredNorm() / (nv2 * nv2);
+        }
+        double D[3];
+        for (int j = 0; j < 3; ++j) D[j] = powerOfTwoNearSqrt(std::max(diag[j] / n, 1e-200));
+        const int maxBoxes = std::min(kMaxBoxes, std::max(8, kMaxBoxWork / n));
+        std::vector<Box> stack(1, box);
+        stack.reserve(64);
+        while (!stack.empty()) {
+            if (st.boxesTested >= maxBoxes) return out;
+            const Box b = stack.back();
+            stack.pop_back();
+            ++st.boxesTested;
+            if (hessianPositiveOn(rays, fr, ws, b, D)) continue;
+            int j = 0;
+            double widest = -1.0;
+            for (int t = 0; t < 3; ++t) {
+                const double wdt = (b.hi[t] - b.lo[t]) * zscale[t];
+                if (wdt > widest) widest = wdt, j = t;
+            }
+            const double m = 0.5 * b.lo[j] + 0.5 * b.hi[j];
+            if (!(m > b.lo[j] && m < b.hi[j])) return out;
+            Box left = b, right = b;
+            left.hi[j] = m;
+            right.lo[j] = m;
+            stack.push_back(left);
+            stack.push_back(right);
+        }
+    }
+    st.convex = true;
+
+    // Step (5): the tangent plane at z^ over the box.
+    double slack = 0.0;
+    for (int j = 0; j < 3; ++j) {
+        const double reach = std::max(up(zHat[j] - box.lo[j]), up(box.hi[j] - zHat[j]));
+        slack = up(slack + up(grad[j].mag() * reach));
+    }
+    st.slack = slack;
+    const double lower = std::min(T, dn(Fz.lo() - slack));
+    out.residualLowerBound = lower;
+    const double gap = up(fUp - lower);
+    out.certified = gap <= dn(options.relTol * fLo * (1.0 - 0x1p-50)) + options.absTol * (1.0 - 0x1p-50);
+    return out;
+}
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
