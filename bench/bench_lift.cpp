@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
         bool ok = true;
         for (const ft::Camera& c : inst.trueCameras) {
             const ft::Camera f(ft::MODEL_OPENCV_FISHEYE,
-                               std::vector<double>{c.K(0, 0), c.K(1, 1), c.K(0, 2), c.K(1, 2), kb[0], kb[1], kb[2], kb[3]},
+                               std::vector<double>{c.K()(0, 0), c.K()(1, 1), c.K()(0, 2), c.K()(1, 2), kb[0], kb[1], kb[2], kb[3]},
                                c.R_cam_from_world, c.t_cam_from_world);
             const cv::Vec3d Xc = c.R_cam_from_world * inst.point + c.t_cam_from_world;
             cv::Vec2d a, b;

@@ -246,8 +246,8 @@ int main(int argc, char** argv) {
     for (int v = 0; v < V; ++v) {
         const ft::Camera& c = views[v].cam;
         const cv::Vec3d C = c.center();
-        std::printf("  view %d: fx %.2f fy %.2f skew %.3f cx %.2f cy %.2f  centre (%.3f, %.3f, %.3f)\n", v + 1, c.K(0, 0),
-                    c.K(1, 1), c.K(0, 1), c.K(0, 2), c.K(1, 2), C[0], C[1], C[2]);
+        std::printf("  view %d: fx %.2f fy %.2f skew %.3f cx %.2f cy %.2f  centre (%.3f, %.3f, %.3f)\n", v + 1, c.K()(0, 0),
+                    c.K()(1, 1), c.K()(0, 1), c.K()(0, 2), c.K()(1, 2), C[0], C[1], C[2]);
     }
 
     // ---- 2. the true points
@@ -305,7 +305,7 @@ int main(int argc, char** argv) {
         const double s = shift * med;
         const cv::Vec3d axis(c.R_cam_from_world(2, 0), c.R_cam_from_world(2, 1), c.R_cam_from_world(2, 2));  // world
         const cv::Vec3d C = c.center() + s * axis;
-        cv::Matx33d K = c.K;
+        cv::Matx33d K = c.K();
         K(0, 0) *= kScale;
         K(1, 1) *= kScale;
         K(0, 1) *= kScale;

@@ -16,6 +16,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_synthetic.cpp
   test_models.cpp
   test_camera_models.cpp
+  test_lift_domain.cpp
   test_hostile_files.cpp
   test_readers.cpp
   test_rig_files.cpp

@@ -53,7 +53,7 @@ TEST(BadInput, NanPixelThrows) {
 TEST(BadInput, NegativeXiThrows) {
     expectThrowMentioning([] { ft::Camera(kK, cv::noArray(), -0.2); }, "xi = -0.2");
     auto cams = twoCameras();
-    cams[1].xi = -0.2;
+    cams[1].t_cam_from_world[0] = std::nan("");  // the intrinsics are read-only: an invalid pose instead
     expectThrowMentioning([&] { ft::triangulate(cams, kPixels); }, "camera 1");
 }
 
@@ -166,9 +166,8 @@ TEST(BadInput, NonFiniteObservationPixelIsAStatusNotAnError) {
     EXPECT_EQ(ft::STATUS_OK, b.status[1]);
 }
 
-// Camera::validate() runs every check of a MODEL_UNIFIED camera in one pass first (the batches
-// validate every camera per call): each defect, one at a time on camera 1 of a batch, still
-// throws the first failing check's message with the camera's index, and the rotation test keeps
+// The batches validate every camera per call: each defect, one at a time on camera 1 of a batch,
+// throws the failing check's message with the camera's index, and the rotation test keeps
 // its threshold (R^T R = I to 1e-6: an error of 8e-7 passes, 1.2e-6 does not).
 TEST(BadInput, EachDefectOfAUnifiedCameraInABatchIsNamed) {
     const std::vector<int64_t> pid{0, 0};
@@ -181,14 +180,9 @@ TEST(BadInput, EachDefectOfAUnifiedCameraInABatchIsNamed) {
         const char* message;
         void (*apply)(ft::Camera*);
     };
+    // K, D and xi are read-only (checked once, when the camera is built): what a caller can
+    // change after construction is the pose and the image size.
     const Defect defects[] = {
-        {"K has non-finite entries", [](ft::Camera* c) { c->K(0, 2) = std::numeric_limits<double>::quiet_NaN(); }},
-        {"both must be > 0", [](ft::Camera* c) { c->K(1, 1) = 0.0; }},
-        {"upper triangular", [](ft::Camera* c) { c->K(2, 1) = 0.25; }},
-        {"upper triangular", [](ft::Camera* c) { c->K(2, 2) = 2.0; }},
-        {"D has non-finite entries", [](ft::Camera* c) { c->D[3] = std::numeric_limits<double>::infinity(); }},
-        {"xi must be finite and >= 0", [](ft::Camera* c) { c->xi = std::numeric_limits<double>::quiet_NaN(); }},
-        {"xi must be finite and >= 0", [](ft::Camera* c) { c->xi = -0.1; }},
         {"pose has non-finite entries", [](ft::Camera* c) { c->R_cam_from_world(1, 2) = std::numeric_limits<double>::infinity(); }},
         {"pose has non-finite entries", [](ft::Camera* c) { c->t_cam_from_world[0] = std::numeric_limits<double>::quiet_NaN(); }},
         {"R is not a rotation", [](ft::Camera* c) { c->R_cam_from_world = cv::Matx33d::eye() * (1.0 + 6e-7); }},

@@ -93,9 +93,9 @@ TEST(CalibrationIO, OmnidirWriterReaderRoundTripInXmlYamlAndJson) {
         std::remove(path.c_str());
         ASSERT_EQ(back.size(), cams.size()) << ext;
         for (size_t i = 0; i < cams.size(); ++i) {
-            EXPECT_LE(cv::norm(back[i].K - cams[i].K, cv::NORM_INF), 1e-12) << ext;
-            EXPECT_LE(cv::norm(back[i].D - cams[i].D, cv::NORM_INF), 1e-15) << ext;
-            EXPECT_NEAR(back[i].xi, cams[i].xi, 1e-15) << ext;
+            EXPECT_LE(cv::norm(back[i].K() - cams[i].K(), cv::NORM_INF), 1e-12) << ext;
+            EXPECT_LE(cv::norm(back[i].D() - cams[i].D(), cv::NORM_INF), 1e-15) << ext;
+            EXPECT_NEAR(back[i].xi(), cams[i].xi(), 1e-15) << ext;
             EXPECT_EQ(back[i].imageSize, cams[i].imageSize) << ext;
             expectNear(back[i].R_cam_from_world, cams[i].R_cam_from_world, 1e-14);
             EXPECT_LE(cv::norm(back[i].t_cam_from_world - cams[i].t_cam_from_world, cv::NORM_INF), 1e-14) << ext;
@@ -135,22 +135,22 @@ TEST(CalibrationIO, OmnidirReaderGivesWhatFileStorageReadsInEveryFormat) {
         fsR = fsR.reshape(1, 3);
         for (int i = 0; i < 3; ++i) {
             const ft::Camera theirs(fsK, fsD, fsXi.at<double>(0), fsR.row(i).t(), fsT.row(i).t(), cv::Size(1280, 960));
-            EXPECT_EQ(cv::norm(ours[i].K - theirs.K, cv::NORM_INF), 0.0) << ext;
-            EXPECT_EQ(cv::norm(ours[i].D - theirs.D, cv::NORM_INF), 0.0) << ext;
-            EXPECT_EQ(ours[i].xi, theirs.xi) << ext;
+            EXPECT_EQ(cv::norm(ours[i].K() - theirs.K(), cv::NORM_INF), 0.0) << ext;
+            EXPECT_EQ(cv::norm(ours[i].D() - theirs.D(), cv::NORM_INF), 0.0) << ext;
+            EXPECT_EQ(ours[i].xi(), theirs.xi()) << ext;
             EXPECT_EQ(ours[i].imageSize, theirs.imageSize) << ext;
             EXPECT_EQ(cv::norm(ours[i].R_cam_from_world - theirs.R_cam_from_world, cv::NORM_INF), 0.0) << ext;
             EXPECT_EQ(cv::norm(ours[i].t_cam_from_world - theirs.t_cam_from_world, cv::NORM_INF), 0.0) << ext;
         }
-        EXPECT_NE(ours[0].D[0], -0.0083) << ext << ": the float matrix is read as stored (rounded to float)";
+        EXPECT_NE(ours[0].D()[0], -0.0083) << ext << ": the float matrix is read as stored (rounded to float)";
     }
 }
 
 TEST(CalibrationIO, OmnidirReaderAcceptsRvecsTvecsAndXiAsMatrix) {
     const std::vector<ft::Camera> cams = ft::readOmnidirCalibration(fixture("omnidir_calib_rvecs_tvecs.yml"));
     ASSERT_EQ(cams.size(), 2u);
-    EXPECT_DOUBLE_EQ(cams[0].xi, 1.0534);
-    EXPECT_DOUBLE_EQ(cams[0].K(0, 1), -0.63);
+    EXPECT_DOUBLE_EQ(cams[0].xi(), 1.0534);
+    EXPECT_DOUBLE_EQ(cams[0].K()(0, 1), -0.63);
     EXPECT_EQ(cams[0].imageSize, cv::Size(1280, 960));
     EXPECT_LE(cv::norm(cams[0].rvec() - cv::Vec3d(0.1, -0.2, 0.3)), 1e-14);
     EXPECT_LE(cv::norm(cams[1].t_cam_from_world - cv::Vec3d(0, 0, 2)), 0.0);
@@ -165,7 +165,7 @@ TEST(CalibrationIO, OmnidirReaderWithoutExtrinsicsGivesOneIdentityPoseCamera) {
     const std::vector<ft::Camera> cams = ft::readOmnidirCalibration(path);
     std::remove(path.c_str());
     ASSERT_EQ(cams.size(), 1u);
-    EXPECT_DOUBLE_EQ(cams[0].xi, 0.9);
+    EXPECT_DOUBLE_EQ(cams[0].xi(), 0.9);
     expectNear(cams[0].R_cam_from_world, cv::Matx33d::eye(), 0.0);
 }
 
@@ -204,16 +204,16 @@ TEST(CalibrationIO, KalibrChainComposesTcnCnm1SoThatCamera0IsTheWorld) {
     const std::vector<ft::Camera> cams = ft::readKalibrCamchain(fixture("kalibr_chain3.yaml"));
     ASSERT_EQ(cams.size(), 3u);
     // Intrinsics: omni [xi, fu, fv, pu, pv], radtan [k1, k2, r1, r2]; pinhole = xi 0.
-    EXPECT_DOUBLE_EQ(cams[0].xi, 0.8);
-    EXPECT_DOUBLE_EQ(cams[0].K(0, 0), 820.5);
-    EXPECT_DOUBLE_EQ(cams[0].K(1, 1), 818.25);
-    EXPECT_DOUBLE_EQ(cams[0].K(0, 2), 376.0);
-    EXPECT_DOUBLE_EQ(cams[0].K(1, 2), 240.5);
-    EXPECT_DOUBLE_EQ(cams[0].D[3], -0.0004);
+    EXPECT_DOUBLE_EQ(cams[0].xi(), 0.8);
+    EXPECT_DOUBLE_EQ(cams[0].K()(0, 0), 820.5);
+    EXPECT_DOUBLE_EQ(cams[0].K()(1, 1), 818.25);
+    EXPECT_DOUBLE_EQ(cams[0].K()(0, 2), 376.0);
+    EXPECT_DOUBLE_EQ(cams[0].K()(1, 2), 240.5);
+    EXPECT_DOUBLE_EQ(cams[0].D()[3], -0.0004);
     EXPECT_EQ(cams[0].imageSize, cv::Size(752, 480));
-    EXPECT_DOUBLE_EQ(cams[1].xi, 1.1);
-    EXPECT_DOUBLE_EQ(cams[2].xi, 0.0);
-    EXPECT_EQ(cams[2].D, cv::Vec4d(0, 0, 0, 0));
+    EXPECT_DOUBLE_EQ(cams[1].xi(), 1.1);
+    EXPECT_DOUBLE_EQ(cams[2].xi(), 0.0);
+    EXPECT_EQ(cams[2].D(), cv::Vec4d(0, 0, 0, 0));
     expectNear(cams[0].R_cam_from_world, cv::Matx33d::eye(), 0.0);
     // A known point of camera 0's frame, moved by hand through T_c1_c0 and then T_c2_c1 (test/data's
     // generator): the readers' world -> camera poses must give the same coordinates.
@@ -262,17 +262,17 @@ TEST(CalibrationIO, KalibrShippedWikiExampleParsesItsCameraEntries) {
     const std::string path = fixture("kalibr_wiki_example_omni_radtan.yaml");
     expectThrowMentioningAll([&] { ft::readKalibrCamchain(path); }, {path, "missing key 'cam0'"});
     const ft::Camera c1 = ft::readKalibrCamera(path, "cam1");
-    EXPECT_DOUBLE_EQ(c1.xi, 0.80065662);
-    EXPECT_DOUBLE_EQ(c1.K(0, 0), 833.006);
-    EXPECT_DOUBLE_EQ(c1.K(1, 1), 830.345);
-    EXPECT_DOUBLE_EQ(c1.K(0, 2), 373.850);
-    EXPECT_DOUBLE_EQ(c1.K(1, 2), 253.749);
-    EXPECT_DOUBLE_EQ(c1.D[0], -0.33518750);
-    EXPECT_DOUBLE_EQ(c1.D[3], 0.00057686);
+    EXPECT_DOUBLE_EQ(c1.xi(), 0.80065662);
+    EXPECT_DOUBLE_EQ(c1.K()(0, 0), 833.006);
+    EXPECT_DOUBLE_EQ(c1.K()(1, 1), 830.345);
+    EXPECT_DOUBLE_EQ(c1.K()(0, 2), 373.850);
+    EXPECT_DOUBLE_EQ(c1.K()(1, 2), 253.749);
+    EXPECT_DOUBLE_EQ(c1.D()[0], -0.33518750);
+    EXPECT_DOUBLE_EQ(c1.D()[3], 0.00057686);
     EXPECT_EQ(c1.imageSize, cv::Size(752, 480));
     const ft::Camera c0 = ft::readKalibrCamera(path, "cam0_chain_example");
-    EXPECT_DOUBLE_EQ(c0.xi, 0.671111239995445);
-    EXPECT_DOUBLE_EQ(c0.K(0, 0), 770.7765589675081);
+    EXPECT_DOUBLE_EQ(c0.xi(), 0.671111239995445);
+    EXPECT_DOUBLE_EQ(c0.K()(0, 0), 770.7765589675081);
     expectThrowMentioningAll([&] { ft::readKalibrCamera(path, "cam7"); }, {path, "missing key 'cam7'"});
 }
 

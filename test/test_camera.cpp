@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/ccalib/omnidir.hpp>
 
-#include "input.hpp"
+#include "models/models.hpp"
 #include "models/unified.hpp"
 #include "opencv2/fisheyetri.hpp"
 
@@ -170,20 +170,22 @@ TEST(Lift, PixelBeyondModelRadiusWithDistortionIsOutsideModelNotUnconverged) {
             EXPECT_EQ(ft::LIFT_OUTSIDE_MODEL, s) << "phi " << phi << " at " << f << " x the radius: status " << s;
         }
     EXPECT_EQ(ft::LIFT_OK, cam.liftPixel(cv::Vec2d(640.0 + 410.0 * 0.97 * R, 480.0), b));
-    // A fold before the model radius stays LIFT_NOT_CONVERGED (the distortion, not the model, is the limit).
+    // A fold before the model radius ends the model there (the valid region is the lift's domain):
+    // beyond the fold's image, LIFT_OUTSIDE_MODEL too (it was LIFT_NOT_CONVERGED before issue 25).
     ft::Camera folding(cv::Matx33d(410.0, 0.0, 640.0, 0.0, 395.0, 480.0, 0.0, 0.0, 1.0), cv::Vec4d(-0.9, 0, 0, 0), xi);
     const double rPeak = 1.0 / std::sqrt(2.7), mdPeak = rPeak * (1.0 - 0.9 * rPeak * rPeak);
     ASSERT_LT(rPeak, rMax);
-    EXPECT_EQ(ft::LIFT_NOT_CONVERGED, folding.liftPixel(cv::Vec2d(640.0 + 1.2 * mdPeak * 410.0, 480.0), b));
+    EXPECT_EQ(ft::LIFT_OUTSIDE_MODEL, folding.liftPixel(cv::Vec2d(640.0 + 1.2 * mdPeak * 410.0, 480.0), b));
 }
 
 TEST(Lift, FoldingDistortionIsReportedNotLifted) {
-    // k1 < 0 large: r (1 + k1 r^2) peaks at r = 1/sqrt(-3 k1); pixels beyond the peak's image cannot be undistorted.
+    // k1 < 0 large: r (1 + k1 r^2) peaks at r = 1/sqrt(-3 k1); pixels beyond the peak's image cannot be
+    // undistorted: outside the model (its valid region ends at the fold; LIFT_NOT_CONVERGED before issue 25).
     ft::Camera cam(kK, cv::Vec4d(-0.3, 0.0, 0.0, 0.0), 0.0);
     const double rPeak = 1.0 / std::sqrt(0.9), mdPeak = rPeak * (1.0 - 0.3 * rPeak * rPeak);
     cv::Vec3d b;
     EXPECT_EQ(ft::LIFT_OK, cam.liftPixel(cv::Vec2d(640.0 + 0.9 * mdPeak * 410.0, 480.0), b));
-    EXPECT_EQ(ft::LIFT_NOT_CONVERGED, cam.liftPixel(cv::Vec2d(640.0 + 1.2 * mdPeak * 410.0, 480.0), b));
+    EXPECT_EQ(ft::LIFT_OUTSIDE_MODEL, cam.liftPixel(cv::Vec2d(640.0 + 1.2 * mdPeak * 410.0, 480.0), b));
 }
 
 TEST(Lift, PixelOutsideImageSizeIsReported) {
@@ -222,52 +224,57 @@ TEST(Camera, RoundOffBelowTheDiagonalOfKIsCleanedButRealEntriesAreRejected) {
     K(1, 0) = 1e-13;
     K(2, 2) = 1.0 + 1e-14;
     ft::Camera cam(K, kD, 0.5);
-    EXPECT_EQ(0.0, cam.K(1, 0));
-    EXPECT_EQ(1.0, cam.K(2, 2));
+    EXPECT_EQ(0.0, cam.K()(1, 0));
+    EXPECT_EQ(1.0, cam.K()(2, 2));
     K(1, 0) = 0.5;
     EXPECT_THROW(ft::Camera(K, kD, 0.5), cv::Exception);
 }
 
-// The batches lift and project with intrinsics prepared once per camera
-// (detail::liftCameraPixel / projectCameraPoint): the same statuses and the same bits as
-// Camera::liftPixel / projectCam and as the unified model's maths, on pixels inside, on the
-// border of and outside the image and non-finite ones; a camera of another model ignores the
-// prepared intrinsics (here deliberately wrong ones).
-TEST(Lift, PreparedIntrinsicsGiveTheCamerasLiftAndProjectionBitForBit) {
+// A Camera lifts and projects through the model registry on its stored parameters (the
+// prepared form every batch reads): the same statuses and the same bits as the model's maths
+// called directly, on pixels inside, on the border of and outside the image and non-finite ones.
+TEST(Lift, CameraLiftAndProjectionAreTheRegistryModelsBitForBit) {
     namespace detail = cv::fisheyetri::detail;
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const ft::Camera unified(kK, kD, 0.8, cv::noArray(), cv::noArray(), cv::Size(1280, 960));
     const ft::Camera fisheye(ft::MODEL_OPENCV_FISHEYE, std::vector<double>{380, 381, 640, 480, 0.02, -0.003, 0.0005, -0.00003},
                              cv::noArray(), cv::noArray(), cv::Size(1280, 960));
-    const detail::Intrinsics wrong{1.0, 2.0, 0.0, 3.0, 4.0, 0.1, 0.0, 0.0, 0.0, 5.0};
     const std::vector<cv::Vec2d> pixels{{640, 480}, {10, 20}, {-0.5, -0.5}, {-0.6, 10}, {1279.5, 959.5},
                                         {1279.6, 5}, {nan, 3}, {3, std::numeric_limits<double>::infinity()}};
+    const std::vector<int> inside{1, 1, 1, 0, 1, 0, 0, 0};
     int lifted = 0;
     for (const ft::Camera* cam : {&unified, &fisheye}) {
-        const detail::Intrinsics in = cam->model() == ft::MODEL_UNIFIED ? detail::intrinsicsOf(*cam) : wrong;
-        for (const cv::Vec2d& px : pixels) {
-            cv::Vec3d a(7, 7, 7), b(7, 7, 7);
-            const int sa = cam->liftPixel(px, a), sb = detail::liftCameraPixel(*cam, in, px, &b);
-            ASSERT_EQ(sa, sb) << px;
-            EXPECT_EQ(0, std::memcmp(a.val, b.val, sizeof a.val)) << px;
+        double v[ft::kMaxModelParams] = {};
+        const std::vector<double> p = cam->params();
+        std::copy(p.begin(), p.end(), v);
+        if (cam->model() == ft::MODEL_UNIFIED) v[detail::unified::kSkewSlot] = cam->K()(0, 1);
+        const double limit = detail::modelLimitOf(cam->model(), v);
+        for (size_t i = 0; i < pixels.size(); ++i) {
+            const cv::Vec2d& px = pixels[i];
+            cv::Vec3d a(7, 7, 7);
+            Eigen::Vector3d e(7, 7, 7);
+            const int sa = cam->liftPixel(px, a);
+            if (!inside[i]) {
+                EXPECT_NE(sa, ft::LIFT_OK) << px;
+                EXPECT_EQ(a, cv::Vec3d(7, 7, 7)) << px;
+                continue;
+            }
+            ASSERT_EQ(sa, detail::liftWithModel(cam->model(), v, limit, Eigen::Vector2d(px[0], px[1]), &e)) << px;
             if (sa != ft::LIFT_OK) continue;
             ++lifted;
-            if (cam->model() == ft::MODEL_UNIFIED) {  // the model's maths, directly
-                Eigen::Vector3d e;
-                ASSERT_EQ(ft::LIFT_OK, detail::liftPixel(in, Eigen::Vector2d(px[0], px[1]), &e));
-                EXPECT_EQ(e.x(), a[0]);
-                EXPECT_EQ(e.y(), a[1]);
-                EXPECT_EQ(e.z(), a[2]);
-            }
-            cv::Vec2d p(7, 7), q(7, 7);
+            EXPECT_EQ(e.x(), a[0]);
+            EXPECT_EQ(e.y(), a[1]);
+            EXPECT_EQ(e.z(), a[2]);
+            cv::Vec2d q(7, 7);
+            Eigen::Vector2d r;
             const cv::Vec3d X = 2.5 * a;
-            const int pa = cam->projectCam(X, p), pb = detail::projectCameraPoint(*cam, in, X, &q);
-            ASSERT_EQ(pa, pb);
-            EXPECT_EQ(0, std::memcmp(p.val, q.val, sizeof p.val)) << px;
+            ASSERT_EQ(cam->projectCam(X, q), detail::projectWithModel(cam->model(), v, limit, Eigen::Vector3d(X[0], X[1], X[2]), &r));
+            EXPECT_EQ(q[0], r.x()) << px;
+            EXPECT_EQ(q[1], r.y()) << px;
         }
-        cv::Vec2d p(7, 7), q(7, 7);  // behind the camera: outside the model, pixel untouched
-        EXPECT_EQ(cam->projectCam(cv::Vec3d(0, 0, -1), p), detail::projectCameraPoint(*cam, in, cv::Vec3d(0, 0, -1), &q));
-        EXPECT_EQ(0, std::memcmp(p.val, q.val, sizeof p.val));
+        cv::Vec2d q(7, 7);  // behind the camera: outside the model, pixel untouched
+        EXPECT_EQ(cam->projectCam(cv::Vec3d(0, 0, -1), q), ft::LIFT_OUTSIDE_MODEL);
+        EXPECT_EQ(q, cv::Vec2d(7, 7));
     }
     EXPECT_EQ(8, lifted);  // 4 pixels inside each image
 }

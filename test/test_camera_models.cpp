@@ -58,8 +58,8 @@ TEST(CameraModel, ParamsAndModelAreKept) {
     EXPECT_EQ(cam.model(), ft::MODEL_DOUBLE_SPHERE);
     EXPECT_EQ(cam.params(), p);
     EXPECT_EQ(cam.imageSize, cv::Size(640, 480));
-    EXPECT_EQ(cam.K, cv::Matx33d(200, 0, 320, 0, 201, 240, 0, 0, 1));
-    EXPECT_EQ(cam.xi, 0.0);
+    EXPECT_EQ(cam.K(), cv::Matx33d(200, 0, 320, 0, 201, 240, 0, 0, 1));
+    EXPECT_EQ(cam.xi(), 0.0);
     const ft::Camera copy(cam.model(), cam.params(), cam.rvec(), cam.t_cam_from_world, cam.imageSize);
     cv::Vec2d a, b;
     ASSERT_EQ(cam.projectCam(cv::Vec3d(0.3, -0.2, -0.1), a), ft::LIFT_OK);
@@ -75,9 +75,9 @@ TEST(CameraModel, ClassicConstructorIsUnifiedWithSkew) {
     // Without skew the two constructors make the same camera.
     const ft::Camera noSkew(cv::Matx33d(410, 0, 640, 0, 395, 480, 0, 0, 1), cv::Vec4d(-0.04, 0.008, 6e-4, -4e-4), 0.7);
     const ft::Camera fromParams(ft::MODEL_UNIFIED, noSkew.params());
-    EXPECT_EQ(fromParams.K, noSkew.K);
-    EXPECT_EQ(fromParams.D, noSkew.D);
-    EXPECT_EQ(fromParams.xi, noSkew.xi);
+    EXPECT_EQ(fromParams.K(), noSkew.K());
+    EXPECT_EQ(fromParams.D(), noSkew.D());
+    EXPECT_EQ(fromParams.xi(), noSkew.xi());
 }
 
 TEST(CameraModel, WrongParameterCountNamesTheModelAndItsParameters) {
@@ -114,25 +114,27 @@ TEST(CameraModel, ParameterOutsideItsRangeIsRejectedByName) {
     }
 }
 
-TEST(CameraModel, ChangedSummaryFieldsOfAModelCameraAreRejected) {
+// The intrinsics are read-only (K(), D(), xi() return copies); what a caller can change is the
+// pose and the image size, and validate() polices those.
+TEST(CameraModel, ChangedPoseOfAModelCameraIsRejected) {
     ft::Camera cam(ft::MODEL_OPENCV_FISHEYE, std::vector<double>{380, 381, 640, 480, 0.02, -0.003, 0.0005, -0.00003});
     EXPECT_NO_THROW(cam.validate());
-    cam.K(0, 0) = 400;
+    cam.R_cam_from_world(0, 0) = 2.0;
     const std::string msg = errorOf([&] { cam.validate("triangulate: camera 1"); });
-    EXPECT_NE(msg.find("triangulate: camera 1: K, D and xi of a OPENCV_FISHEYE camera are a read-only summary"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("triangulate: camera 1: R is not a rotation"), std::string::npos) << msg;
     cv::Mat uv;
     EXPECT_THROW(ft::projectPoints(std::vector<cv::Point3d>{{0, 0, 1}}, uv, cam), cv::Exception);
 }
 
-TEST(CameraModel, TriangulateNamesTheCameraWithAnInvalidModel) {
+TEST(CameraModel, TriangulateNamesTheCameraWithAnInvalidPose) {
     ft::Camera good(ft::MODEL_PINHOLE, std::vector<double>{500, 500, 320, 240});
     ft::Camera changed = good;
-    changed.D[0] = 0.1;
+    changed.t_cam_from_world[0] = std::numeric_limits<double>::quiet_NaN();
     const std::string msg = errorOf([&] {
         ft::triangulate({good, changed}, std::vector<cv::Point2d>{{320, 240}, {320, 240}});
     });
     EXPECT_NE(msg.find("camera 1"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("PINHOLE"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("pose"), std::string::npos) << msg;
 }
 
 namespace {

@@ -471,8 +471,8 @@ TEST(Readers, EveryVinsFusionPresetReadsAsItsModel) {
     }
     // The VINS-Fusion MEI file: gamma1 = fx, ..., as camodocal writes them.
     const ft::Camera mei = ft::readCamodocalCamera(preset("vins_fusion_euroc_cam1_mei.yaml"));
-    EXPECT_DOUBLE_EQ(mei.xi, 8.1261505894146113e-01);
-    EXPECT_DOUBLE_EQ(mei.K(0, 0), 8.3406249735437791e+02);
-    EXPECT_DOUBLE_EQ(mei.D[3], 7.2311255846767091e-04);
+    EXPECT_DOUBLE_EQ(mei.xi(), 8.1261505894146113e-01);
+    EXPECT_DOUBLE_EQ(mei.K()(0, 0), 8.3406249735437791e+02);
+    EXPECT_DOUBLE_EQ(mei.D()[3], 7.2311255846767091e-04);
     EXPECT_EQ(mei.imageSize, cv::Size(752, 480));
 }

@@ -489,7 +489,7 @@ TEST(RigFiles, VinsFusionConfigFollowsItsCameraFilesAndBuildsTheStereoRig) {
     const std::vector<ft::Camera> cams = ft::readCameras(v.config());
     ASSERT_EQ(cams.size(), 2u);
     EXPECT_EQ(cams[1].model(), ft::MODEL_UNIFIED);
-    EXPECT_DOUBLE_EQ(cams[1].xi, 1.9926618269451453);
+    EXPECT_DOUBLE_EQ(cams[1].xi(), 1.9926618269451453);
     EXPECT_EQ(cams[0].imageSize, cv::Size(752, 480));
     EXPECT_LE(cv::norm(poseOf(cams[0]) - cv::Matx44d::eye(), cv::NORM_INF), 1e-12);
     EXPECT_LE(cv::norm(poseOf(cams[1]).inv() - kOrbSlam3EurocTc1c2, cv::NORM_INF), 1e-6) << poseOf(cams[1]).inv();

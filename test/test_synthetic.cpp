@@ -32,7 +32,7 @@ std::vector<ft::Camera> rig() {
 }
 
 bool sameCamera(const ft::Camera& a, const ft::Camera& b) {
-    return a.K == b.K && a.D == b.D && a.xi == b.xi && a.R_cam_from_world == b.R_cam_from_world &&
+    return a.K() == b.K() && a.D() == b.D() && a.xi() == b.xi() && a.R_cam_from_world == b.R_cam_from_world &&
            a.t_cam_from_world == b.t_cam_from_world && a.imageSize == b.imageSize;
 }
 
@@ -72,12 +72,12 @@ TEST(PerturbCalibration, DrawsTheDocumentedFactorsInOrderForRotationEntries) {
     const double e = 2.0;
     ft::SyntheticRandom rng(11, 5), ref(11, 5);
     const ft::Camera out = ft::perturbCalibration(cam, e, ft::ROTATION_ENTRIES_REORTHONORMALIZED, rng, true);
-    EXPECT_EQ(out.K(0, 0), cam.K(0, 0) * ref.factor(e));
-    EXPECT_EQ(out.K(1, 1), cam.K(1, 1) * ref.factor(e));
-    EXPECT_EQ(out.K(0, 2), cam.K(0, 2) * ref.factor(e));
-    EXPECT_EQ(out.K(1, 2), cam.K(1, 2) * ref.factor(e));
-    EXPECT_EQ(out.K(0, 1), cam.K(0, 1) * ref.factor(e));
-    EXPECT_EQ(out.xi, cam.xi * ref.factor(e));
+    EXPECT_EQ(out.K()(0, 0), cam.K()(0, 0) * ref.factor(e));
+    EXPECT_EQ(out.K()(1, 1), cam.K()(1, 1) * ref.factor(e));
+    EXPECT_EQ(out.K()(0, 2), cam.K()(0, 2) * ref.factor(e));
+    EXPECT_EQ(out.K()(1, 2), cam.K()(1, 2) * ref.factor(e));
+    EXPECT_EQ(out.K()(0, 1), cam.K()(0, 1) * ref.factor(e));
+    EXPECT_EQ(out.xi(), cam.xi() * ref.factor(e));
     const cv::Vec3d c = cam.center(), cHat = out.center();
     for (int k = 2; k >= 0; --k) EXPECT_NEAR(cHat[k], c[k] * ref.factor(e), 1e-12 * cv::norm(c)) << k;
     // The orientation: the nearest rotation to O with every entry scaled.
@@ -90,7 +90,7 @@ TEST(PerturbCalibration, DrawsTheDocumentedFactorsInOrderForRotationEntries) {
     EXPECT_GT(cv::determinant(S), 0.0);
     EXPECT_GT(cv::norm(OHat - O, cv::NORM_INF), 1e-4);  // 2% factors do move it
     // D and the image size are kept, and the stream advanced by exactly 4 + 1 + 1 + 3 + 9 draws.
-    EXPECT_EQ(out.D, cam.D);
+    EXPECT_EQ(out.D(), cam.D());
     EXPECT_EQ(out.imageSize, cam.imageSize);
     EXPECT_EQ(rng.uniform(), ref.uniform());
 }
@@ -101,7 +101,7 @@ TEST(PerturbCalibration, RotationAnglesScaleTheRotationVectorAndKeepTheSkew) {
     ft::SyntheticRandom rng(3, 1), ref(3, 1);
     const ft::Camera out = ft::perturbCalibration(cam, e, ft::ROTATION_ANGLES, rng);
     for (int k = 0; k < 4 + 1 + 3; ++k) ref.uniform();  // fx, fy, cx, cy, xi, centre: no skew draw
-    EXPECT_EQ(out.K(0, 1), cam.K(0, 1));
+    EXPECT_EQ(out.K()(0, 1), cam.K()(0, 1));
     cv::Vec3d r, rHat;
     cv::Rodrigues(cam.R_world_from_cam(), r);
     cv::Rodrigues(out.R_world_from_cam(), rHat);
@@ -114,8 +114,8 @@ TEST(PerturbCalibration, ZeroErrorKeepsTheCamera) {
     for (int rot : {ft::ROTATION_ENTRIES_REORTHONORMALIZED, ft::ROTATION_ANGLES}) {
         ft::SyntheticRandom rng(1, 0);
         const ft::Camera out = ft::perturbCalibration(cam, 0.0, rot, rng, true);
-        EXPECT_EQ(out.K, cam.K);
-        EXPECT_EQ(out.xi, cam.xi);
+        EXPECT_EQ(out.K(), cam.K());
+        EXPECT_EQ(out.xi(), cam.xi());
         // The pose goes through centre and orientation: round-off only.
         EXPECT_LT(cv::norm(out.R_cam_from_world - cam.R_cam_from_world, cv::NORM_INF), 1e-14);
         EXPECT_LT(cv::norm(out.t_cam_from_world - cam.t_cam_from_world, cv::NORM_INF), 1e-12);
@@ -132,7 +132,7 @@ TEST(PerturbCalibration, SeededRigEqualsTheStreamOverloadAndDependsOnTheIndex) {
     for (size_t i = 0; i < cams.size(); ++i) {
         EXPECT_TRUE(sameCamera(a[i], b[i])) << i;
         EXPECT_TRUE(sameCamera(a[i], ft::perturbCalibration(cams[i], 1.0, ft::ROTATION_ANGLES, rng, true))) << i;
-        EXPECT_NE(a[i].K(0, 0), other[i].K(0, 0)) << i;
+        EXPECT_NE(a[i].K()(0, 0), other[i].K()(0, 0)) << i;
     }
 }
 
@@ -143,8 +143,8 @@ TEST(PerturbCalibration, EveryFactorStaysWithinTheCalibrationError) {
         const std::vector<ft::Camera> out = ft::perturbCalibration(cams, e, ft::ROTATION_ENTRIES_REORTHONORMALIZED, 5, index);
         for (size_t i = 0; i < cams.size(); ++i) {
             for (const auto& rc : {std::make_pair(0, 0), std::make_pair(1, 1), std::make_pair(0, 2), std::make_pair(1, 2)})
-                EXPECT_LE(std::abs(out[i].K(rc.first, rc.second) / cams[i].K(rc.first, rc.second) - 1.0), bound);
-            if (cams[i].xi > 0) EXPECT_LE(std::abs(out[i].xi / cams[i].xi - 1.0), bound);
+                EXPECT_LE(std::abs(out[i].K()(rc.first, rc.second) / cams[i].K()(rc.first, rc.second) - 1.0), bound);
+            if (cams[i].xi() > 0) EXPECT_LE(std::abs(out[i].xi() / cams[i].xi() - 1.0), bound);
             for (int k = 0; k < 3; ++k)
                 EXPECT_LE(std::abs(out[i].center()[k] / cams[i].center()[k] - 1.0), bound + 1e-10);
         }
@@ -168,6 +168,6 @@ TEST(PerturbCalibration, BadArgumentsThrowNamingTheArgument) {
     EXPECT_NE(message([&] { ft::perturbCalibration(cam, 1.0, 7, rng); }).find("rotationPerturbation"), std::string::npos);
     EXPECT_NE(message([&] { ft::perturbCalibration(std::vector<ft::Camera>{}, 1.0); }).find("empty"), std::string::npos);
     std::vector<ft::Camera> cams = rig();
-    cams[1].xi = -0.2;  // public field: the camera no longer validates
-    EXPECT_NE(message([&] { ft::perturbCalibration(cams, 1.0); }).find("camera 1: xi"), std::string::npos);
+    cams[1].t_cam_from_world[2] = std::nan("");  // public field: the camera no longer validates
+    EXPECT_NE(message([&] { ft::perturbCalibration(cams, 1.0); }).find("camera 1: the pose"), std::string::npos);
 }

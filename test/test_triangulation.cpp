@@ -325,7 +325,7 @@ TEST(Synthetic, InstancesAreDeterministicAndRespectTheFieldOfView) {
         const cv::Vec3d Xc = cam.R_cam_from_world * a.point + cam.t_cam_from_world;
         EXPECT_GT(Xc[2], 0.0);  // within the 180-degree field of view
         EXPECT_LE(std::abs(a.imagePoints[i][0] - a.trueImagePoints[i][0]), 1.0);
-        EXPECT_NE(a.cameras[i].K(0, 0), cam.K(0, 0));  // calibration error applied
+        EXPECT_NE(a.cameras[i].K()(0, 0), cam.K()(0, 0));  // calibration error applied
     }
 }
 

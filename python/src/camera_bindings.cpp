@@ -116,81 +116,74 @@ py::list pyList(const double* v, int n) {
     return l;
 }
 
-// Version 2 (kStateVersion): {"version": 2, "fields": {model, params, skew, R, t, imageSize}}, every
-// model; skew is K(0, 1) of a UNIFIED camera (0 for the others).
+// Version 3 (kCameraStateVersion): {"version": 3, "fields": {model, params, R, t, imageSize}},
+// every model alike: params is the camera's parameter vector as Camera(model, params) takes it
+// (a UNIFIED camera's skew of K follows its nine parameters).
+constexpr int kCameraStateVersion = 3;
+
 py::object cameraState(const Camera& c) {
     py::dict fields;
-    const std::vector<double> p = c.params();
+    std::vector<double> p = c.params();
+    if (c.K()(0, 1) != 0.0) p.push_back(c.K()(0, 1));  // the skew: only UNIFIED cameras have one
     fields["model"] = std::string(ft::modelToString(c.model()));
     fields["params"] = pyList(p.data(), static_cast<int>(p.size()));
-    fields["skew"] = c.model() == ft::MODEL_UNIFIED ? c.K(0, 1) : 0.0;
     fields["R"] = pyList(c.R_cam_from_world.val, 9);
     fields["t"] = pyList(c.t_cam_from_world.val, 3);
     fields["imageSize"] = py::make_tuple(c.imageSize.width, c.imageSize.height);
     py::dict state;
-    state["version"] = kStateVersion;
+    state["version"] = kCameraStateVersion;
     state["fields"] = fields;
     return std::move(state);
 }
 
+cv::Mat rowMajor3x3(const std::vector<double>& v) { return cv::Mat(3, 3, CV_64F, const_cast<double*>(v.data())).clone(); }
+
 // Version 1 (fisheyetri <= the lens-models issue): the 6-tuple (K, D, xi, R, t, imageSize) of a
-// unified camera. The fields are restored bit for bit (no Rodrigues round trip), then validated.
+// unified camera. Restored bit for bit (R as the stored matrix, no Rodrigues round trip) through
+// the (K, D, xi) constructor, which validates.
 Camera cameraFromTupleState(const py::tuple& s) {
     const char* where = "Camera.__setstate__";
     if (s.size() != 6) fail(where, "a version-1 state must be a 6-tuple");
-    Camera c;
     const std::vector<double> K = vectorOf(s[0], 9, where, "K");
     const std::vector<double> D = vectorOf(s[1], 4, where, "D");
     const std::vector<double> R = vectorOf(s[3], 9, where, "R");
     const std::vector<double> t = vectorOf(s[4], 3, where, "t");
-    for (int i = 0; i < 9; ++i) c.K.val[i] = K[i], c.R_cam_from_world.val[i] = R[i];
-    for (int i = 0; i < 4; ++i) c.D[i] = D[i];
-    for (int i = 0; i < 3; ++i) c.t_cam_from_world[i] = t[i];
-    c.xi = asDouble(s[2], where, "xi");
+    const double xi = asDouble(s[2], where, "xi");
     py::tuple size = s[5].cast<py::tuple>();
     if (size.size() != 2) fail(where, "imageSize must be a pair");
-    c.imageSize = cv::Size(asInt(size[0], where, "imageSize"), asInt(size[1], where, "imageSize"));
-    c.validate(where);
-    return c;
+    const cv::Size imageSize(asInt(size[0], where, "imageSize"), asInt(size[1], where, "imageSize"));
+    return Camera(rowMajor3x3(K), cv::Mat(D, true), xi, rowMajor3x3(R), cv::Mat(t, true), imageSize);
 }
 
 Camera cameraFromState(const py::object& state) {
     const char* where = "Camera.__setstate__";
     if (py::isinstance<py::tuple>(state)) return cameraFromTupleState(state.cast<py::tuple>());
-    if (!py::isinstance<py::dict>(state)) fail(where, "state must be a dict (version 2) or a 6-tuple (version 1)");
+    if (!py::isinstance<py::dict>(state)) fail(where, "state must be a dict (versions 2, 3) or a 6-tuple (version 1)");
     const py::dict d = state.cast<py::dict>();
     if (!d.contains("version") || !d.contains("fields")) fail(where, "state must have the keys 'version' and 'fields'");
     const int version = asInt(d["version"], where, "version");
-    if (version != kStateVersion)
-        fail(where, "state version " + std::to_string(version) + " is not supported (this fisheyetri reads versions 1 and " +
-                        std::to_string(kStateVersion) + ")");
+    if (version != 2 && version != kCameraStateVersion)
+        fail(where, "state version " + std::to_string(version) + " is not supported (this fisheyetri reads versions 1 to " +
+                        std::to_string(kCameraStateVersion) + ")");
     if (!py::isinstance<py::dict>(d["fields"])) fail(where, "state['fields'] must be a dict");
     const py::dict f = d["fields"].cast<py::dict>();
     for (const char* key : {"model", "params", "skew", "R", "t", "imageSize"})
-        if (!f.contains(key)) fail(where, std::string("state['fields'] has no '") + key + "'");
+        if (!f.contains(key) && (version == 2 || std::string(key) != "skew"))
+            fail(where, std::string("state['fields'] has no '") + key + "'");
     const ft::CameraModel model = modelOf(f["model"], where);
     const std::vector<double> R = vectorOf(f["R"], 9, where, "R");
     const std::vector<double> t = vectorOf(f["t"], 3, where, "t");
     const cv::Size size = sizeOf(f["imageSize"], where);
-    Camera c;
-    if (model == ft::MODEL_UNIFIED) {
-        const std::vector<double> p = vectorOf(f["params"], 9, where, "params");
-        c.K = cv::Matx33d(p[0], asDouble(f["skew"], where, "skew"), p[2], 0.0, p[1], p[3], 0.0, 0.0, 1.0);
-        c.xi = p[4];
-        c.D = cv::Vec4d(p[5], p[6], p[7], p[8]);
-        for (int i = 0; i < 9; ++i) c.R_cam_from_world.val[i] = R[i];
-        for (int i = 0; i < 3; ++i) c.t_cam_from_world[i] = t[i];
-        c.imageSize = size;
-        c.validate(where);
-        return c;
-    }
     const DoubleArray pa = asDoubleArray(f["params"], where, "params");
-    const std::vector<double> p(pa.data(), pa.data() + pa.size());
-    return Camera(model, p, cv::Mat(3, 3, CV_64F, const_cast<double*>(R.data())), cv::Mat(t, true), size);
+    std::vector<double> p(pa.data(), pa.data() + pa.size());
+    // Version 2 kept a UNIFIED camera's skew in a field of its own (0 for the other models).
+    const double skew = version == 2 ? asDouble(f["skew"], where, "skew") : 0.0;
+    if (skew != 0.0) p.push_back(skew);
+    return Camera(model, p, rowMajor3x3(R), cv::Mat(t, true), size);
 }
 
 bool sameCamera(const Camera& a, const Camera& b) {
-    return a.model() == b.model() && a.params() == b.params() && a.K == b.K && a.D == b.D && a.xi == b.xi && a.R_cam_from_world == b.R_cam_from_world &&
+    return a.model() == b.model() && a.params() == b.params() && a.K() == b.K() && a.D() == b.D() && a.xi() == b.xi() && a.R_cam_from_world == b.R_cam_from_world &&
            a.t_cam_from_world == b.t_cam_from_world && a.imageSize == b.imageSize;
 }
 
@@ -205,9 +198,10 @@ std::string cameraRepr(const Camera& c) {
             s += ", imageSize=(" + std::to_string(c.imageSize.width) + ", " + std::to_string(c.imageSize.height) + ")";
         return s + ")";
     }
-    std::string s = "fisheyetri.Camera(fx=" + fmt(c.K(0, 0)) + ", fy=" + fmt(c.K(1, 1)) + ", skew=" + fmt(c.K(0, 1)) +
-                    ", cx=" + fmt(c.K(0, 2)) + ", cy=" + fmt(c.K(1, 2)) + ", D=" + listOf<4>(c.D.val) +
-                    ", xi=" + fmt(c.xi) + ", rvec=" + listOf<3>(c.rvec().val) + ", t=" + listOf<3>(c.t_cam_from_world.val) +
+    const cv::Matx33d K = c.K();
+    std::string s = "fisheyetri.Camera(fx=" + fmt(K(0, 0)) + ", fy=" + fmt(K(1, 1)) + ", skew=" + fmt(K(0, 1)) +
+                    ", cx=" + fmt(K(0, 2)) + ", cy=" + fmt(K(1, 2)) + ", D=" + listOf<4>(c.D().val) +
+                    ", xi=" + fmt(c.xi()) + ", rvec=" + listOf<3>(c.rvec().val) + ", t=" + listOf<3>(c.t_cam_from_world.val) +
                     ", center=" + listOf<3>(center.val);
     if (c.imageSize.area() > 0)
         s += ", imageSize=(" + std::to_string(c.imageSize.width) + ", " + std::to_string(c.imageSize.height) + ")";
@@ -259,11 +253,11 @@ void bindCamera(py::module_& m) {
              "Raises fisheyetri.error on wrong shapes, non-finite values, xi < 0, fx or fy <= 0, a bottom\n"
              "row of K other than (0, 0, 1), an R that is not a rotation, an unknown model, or a parameter\n"
              "count or value the model refuses (the message names the parameter).")
-        .def_property_readonly("K", [](const Camera& c) { return matx33Array(c.K); },
+        .def_property_readonly("K", [](const Camera& c) { return matx33Array(c.K()); },
                                "K -> ndarray (3, 3) float64: the camera matrix (a copy).")
-        .def_property_readonly("D", [](const Camera& c) { return doubleArray({4}, c.D.val); },
+        .def_property_readonly("D", [](const Camera& c) { return doubleArray({4}, c.D().val); },
                                "D -> ndarray (4,) float64: distortion (k1, k2, p1, p2) (a copy).")
-        .def_property_readonly("xi", [](const Camera& c) { return c.xi; }, "xi -> float: the mirror parameter.")
+        .def_property_readonly("xi", [](const Camera& c) { return c.xi(); }, "xi -> float: the mirror parameter.")
         .def_property_readonly("R", [](const Camera& c) { return matx33Array(c.R_cam_from_world); },
                                "R -> ndarray (3, 3) float64: rotation world -> camera (a copy).")
         .def_property_readonly("t", [](const Camera& c) { return vec3Array(c.t_cam_from_world); },
@@ -289,7 +283,8 @@ void bindCamera(py::module_& m) {
         .def("maxRayAngle", &Camera::maxRayAngle,
              "maxRayAngle(self) -> float\n\n"
              "Largest angle (radians) between the optical axis and a ray the model can image (UNIFIED:\n"
-             "arccos(-xi) for xi <= 1, arccos(-1/xi) for xi > 1; the other models: the README's table).")
+             "arccos(-xi) for xi <= 1, arccos(-1/xi) for xi > 1, or the ray at the radial distortion's fold\n"
+             "when that comes first; the other models: the README's table).")
         .def("__repr__", &cameraRepr)
         .def(
             "__eq__",

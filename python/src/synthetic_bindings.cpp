@@ -91,9 +91,12 @@ void bindSynthetic(py::module_& m) {
                 if (a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3)
                     fail(where, "K must be a 3x3 matrix, got shape " + shapeString(a));
                 std::memcpy(s.K.val, a.data(), 9 * sizeof(double));
-                ft::Camera withK;  // the same checks as a Camera's K
-                withK.K = s.K;
-                withK.validate(where);
+                try {  // the same checks as a Camera's K
+                    ft::Camera(s.K, cv::noArray(), 0.0);
+                } catch (const cv::Exception& e) {
+                    const std::string err = e.err.rfind("Camera: ", 0) == 0 ? e.err.substr(8) : e.err;
+                    fail(where, err);
+                }
             }
             s.maxRayAngleDeg = asDouble(maxRayAngleDeg, where, "maxRayAngleDeg");
             s.rotationPerturbation = asInt(rotationPerturbation, where, "rotationPerturbation");

@@ -74,7 +74,8 @@ int main(int argc, char** argv) {
     s.numCameras = 3;
     const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, 1);
     std::vector<ft::Camera> rig = inst.cameras;
-    for (auto& cam : rig) cam.K = rig[0].K, cam.xi = rig[0].xi, cam.imageSize = cv::Size(1200, 800);
+    for (auto& cam : rig)
+        cam = ft::Camera(rig[0].K(), rig[0].D(), rig[0].xi(), cam.R_cam_from_world, cam.t_cam_from_world, cv::Size(1200, 800));
     ft::writeOmnidirCalibration(root + "/omnidir_xml/seed_rig.xml", rig);
     ft::writeOmnidirCalibration(root + "/omnidir_json/seed_rig.json", rig);
     ft::writeOmnidirCalibration(root + "/omnidir_yaml/seed_rig.yml", rig);

@@ -75,8 +75,8 @@ std::string encodeTriangulateInput(int entryPoint, int method, const std::vector
     s.push_back(0);  // default params
     for (const ft::Camera& c : cameras) {
         const cv::Vec3d r = c.rvec();
-        const double v[17] = {c.K(0, 0), c.K(0, 1), c.K(0, 2), c.K(1, 1), c.K(1, 2), c.D[0], c.D[1], c.D[2], c.D[3],
-                              c.xi, r[0], r[1], r[2], c.t_cam_from_world[0], c.t_cam_from_world[1],
+        const double v[17] = {c.K()(0, 0), c.K()(0, 1), c.K()(0, 2), c.K()(1, 1), c.K()(1, 2), c.D()[0], c.D()[1], c.D()[2], c.D()[3],
+                              c.xi(), r[0], r[1], r[2], c.t_cam_from_world[0], c.t_cam_from_world[1],
                               c.t_cam_from_world[2], 0.0};
         for (double x : v) putReal(&s, x);
         s.push_back(static_cast<char>(std::min(255, c.imageSize.width / 16)));

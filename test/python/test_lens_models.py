@@ -123,6 +123,23 @@ def test_version_1_tuple_pickles_still_load_bit_for_bit(fisheye):
         pickle.loads(pickle.dumps(_OldPickle({"version": 9, "fields": {}}), protocol=1))
 
 
+def test_version_2_pickles_with_their_skew_field_still_load_bit_for_bit(fisheye):
+    """Version 2 kept a UNIFIED camera's skew in a field of its own; version 3 puts it after the
+    nine parameters, one layout for every model."""
+    assert fisheye.K[0, 1] != 0.0
+    state = {"version": 2, "fields": {"model": "UNIFIED", "params": list(fisheye.params), "skew": float(fisheye.K[0, 1]),
+                                      "R": list(fisheye.R.ravel()), "t": list(fisheye.t), "imageSize": fisheye.imageSize}}
+    back = pickle.loads(pickle.dumps(_OldPickle(state), protocol=1))
+    assert back == fisheye
+    np.testing.assert_array_equal(back.K, fisheye.K)
+    np.testing.assert_array_equal(back.R, fisheye.R)
+    new = fisheye.__getstate__()
+    assert new["version"] == 3 and sorted(new["fields"]) == ["R", "imageSize", "model", "params", "t"]
+    assert new["fields"]["params"] == list(fisheye.params) + [fisheye.K[0, 1]]
+    pinhole = ft.Camera(model="PINHOLE", params=[500, 510, 320, 240])
+    assert pinhole.__getstate__()["fields"]["params"] == [500, 510, 320, 240]
+
+
 # ----------------------------------------------------------------------------- readers
 
 

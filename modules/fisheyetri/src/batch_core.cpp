@@ -31,11 +31,9 @@ void checkCameras(const std::vector<Camera>& cameras, const char* where) {
 PreparedCameras::PreparedCameras(const std::vector<Camera>& cams) : cameras(cams) {
     R_world_from_cam.reserve(cams.size());
     centers.reserve(cams.size());
-    intrinsics.reserve(cams.size());
     for (const Camera& c : cams) {
         R_world_from_cam.push_back(c.R_world_from_cam());
         centers.push_back(c.center());
-        intrinsics.push_back(intrinsicsOf(c));
     }
 }
 
@@ -58,8 +56,7 @@ void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups
         const int64_t r = groups.row(g, j);
         const int c = groups.cameraIndices[r];
         Vec3d b;
-        const int status = liftCameraPixel(pc.cameras[c], pc.intrinsics[c],
-                                           Vec2d(groups.imagePoints[2 * r], groups.imagePoints[2 * r + 1]), &b);
+        const int status = pc.cameras[c].liftPixel(Vec2d(groups.imagePoints[2 * r], groups.imagePoints[2 * r + 1]), b);
         seen->viewStatus[j] = status;
         if (status != LIFT_OK) {
             allLifted = false;
@@ -90,7 +87,7 @@ void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups
         const Camera& cam = pc.cameras[c];
         Vec2d p;
         seen->reprojectionErrors[j] =
-            projectCameraPoint(cam, pc.intrinsics[c], cam.R_cam_from_world * seen->point + cam.t_cam_from_world, &p) == LIFT_OK
+            cam.projectCam(cam.R_cam_from_world * seen->point + cam.t_cam_from_world, p) == LIFT_OK
                 ? norm(p - Vec2d(groups.imagePoints[2 * r], groups.imagePoints[2 * r + 1]))
                 : nan;
     }

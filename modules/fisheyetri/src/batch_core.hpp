@@ -10,7 +10,6 @@
 
 #include "opencv2/fisheyetri/triangulation.hpp"
 
-#include "models/unified.hpp"
 #include "params.hpp"
 
 namespace cv {
@@ -21,14 +20,14 @@ namespace detail {
 void checkCameras(const std::vector<Camera>& cameras, const char* where);
 
 /** The cameras of a batch with each one's world rotation R^T and centre -R^T t computed once
- * (by Camera::R_world_from_cam and Camera::center, so the rays are those of triangulate()), and
- * its unified-model intrinsics (intrinsicsOf), so that no lift or projection rebuilds them. */
+ * (by Camera::R_world_from_cam and Camera::center, so the rays are those of triangulate()). A
+ * Camera already holds its model in prepared form (its parameter array and derived limit, read
+ * as they are by every lift and projection), so nothing else is prepared. */
 struct PreparedCameras {
     explicit PreparedCameras(const std::vector<Camera>& cameras);
     const std::vector<Camera>& cameras;
     std::vector<Matx33d> R_world_from_cam;
     std::vector<Vec3d> centers;
-    std::vector<Intrinsics> intrinsics;
 };
 
 /** Observation rows grouped by point: group g holds the rows order[offsets[g]], ...,

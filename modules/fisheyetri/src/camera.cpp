@@ -8,7 +8,6 @@
 
 #include "input.hpp"
 #include "models/models.hpp"
-#include "models/unified.hpp"
 #include "rotation.hpp"
 
 namespace cv {
@@ -51,19 +50,6 @@ void readPose(InputArray R_, InputArray t_, Matx33d* R_cam_from_world, Vec3d* t_
     }
 }
 
-// The read-only K, D, xi of a non-UNIFIED camera: fx, fy, cx, cy in K (EQUIRECTANGULAR: pixels per
-// radian at the image centre, and the centre), D = 0, xi = 0.
-void summaryOf(CameraModel model, const double* p, Matx33d* K, Vec4d* D, double* xi) {
-    double fx = p[0], fy = p[1], cx = p[2], cy = p[3];
-    if (model == MODEL_SIMPLE_PINHOLE || model == MODEL_SIMPLE_RADIAL || model == MODEL_RADIAL)
-        fx = p[0], fy = p[0], cx = p[1], cy = p[2];
-    if (model == MODEL_EQUIRECTANGULAR)
-        fx = p[0] / (2.0 * CV_PI), fy = p[1] / CV_PI, cx = 0.5 * p[0] - 0.5, cy = 0.5 * p[1] - 0.5;
-    *K = Matx33d(fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0);
-    *D = Vec4d(0, 0, 0, 0);
-    *xi = 0.0;
-}
-
 // R^T R = I to 1e-6 (max |(R^T R - I)_jk|, by hand: cv::norm's generic path costs more than the
 // rest of the checks) and det R >= 0. R finite.
 bool isRotation(const Matx33d& R) {
@@ -85,22 +71,16 @@ void checkPose(const Matx33d& R, const Vec3d& t, const char* where) {
     if (!isRotation(R)) CV_Error(Error::StsBadArg, format("%s: R is not a rotation (R^T R != I or det R < 0)", where));
 }
 
-// Every check of Camera::validate() on a MODEL_UNIFIED camera in one pass, with one test for the
-// finiteness of all 26 numbers: true exactly when validate() passes (when false, validate() runs
-// its checks one by one and throws the first failure's message). Batches validate every camera
-// per call, so this is on their path.
-bool unifiedCameraValid(const Camera& c) {
-    bool finite = std::isfinite(c.xi);  // & without a branch or a chain of dependent additions
-    for (double v : c.K.val) finite &= std::isfinite(v);
-    for (double v : c.D.val) finite &= std::isfinite(v);
-    for (double v : c.R_cam_from_world.val) finite &= std::isfinite(v);
-    for (double v : c.t_cam_from_world.val) finite &= std::isfinite(v);
-    if (!finite) return false;
-    const Matx33d& K = c.K;
-    if (!(K(0, 0) > 0.0) || !(K(1, 1) > 0.0) || K(1, 0) != 0.0 || K(2, 0) != 0.0 || K(2, 1) != 0.0 || K(2, 2) != 1.0)
-        return false;
-    if (c.xi < 0.0 || c.imageSize.width < 0 || c.imageSize.height < 0) return false;
-    return isRotation(c.R_cam_from_world);
+// The checks of the classic constructor on K, D and xi, with their messages.
+void checkClassicIntrinsics(const Matx33d& K, const Vec4d& D, double xi, const char* where) {
+    if (!allFinite(K.val, 9)) CV_Error(Error::StsBadArg, format("%s: K has non-finite entries", where));
+    if (!(K(0, 0) > 0.0) || !(K(1, 1) > 0.0))
+        CV_Error(Error::StsBadArg, format("%s: K has fx = %g, fy = %g; both must be > 0", where, K(0, 0), K(1, 1)));
+    if (K(1, 0) != 0.0 || K(2, 0) != 0.0 || K(2, 1) != 0.0 || K(2, 2) != 1.0)
+        CV_Error(Error::StsBadArg, format("%s: K must be upper triangular with K(2,2) = 1", where));
+    if (!allFinite(D.val, 4)) CV_Error(Error::StsBadArg, format("%s: D has non-finite entries", where));
+    if (!std::isfinite(xi) || xi < 0.0)
+        CV_Error(Error::StsBadArg, format("%s: xi = %g; xi must be finite and >= 0", where, xi));
 }
 
 }  // namespace
@@ -127,90 +107,93 @@ std::vector<String> modelParamNames(CameraModel model) {
 }
 
 Camera::Camera()
-    : K(Matx33d::eye()), D(0, 0, 0, 0), xi(0.0), R_cam_from_world(Matx33d::eye()),
-      t_cam_from_world(0, 0, 0), imageSize(), model_(MODEL_UNIFIED), modelParams_(), modelLimit_(0.0) {}
+    : R_cam_from_world(Matx33d::eye()), t_cam_from_world(0, 0, 0), imageSize(), model_(MODEL_UNIFIED), modelParams_(),
+      modelLimit_(0.0) {
+    modelParams_[0] = modelParams_[1] = 1.0;  // K = I, D = 0, xi = 0
+    modelLimit_ = detail::modelLimitOf(model_, modelParams_.val);
+}
 
 Camera::Camera(InputArray K_, InputArray D_, double xi_, InputArray R_, InputArray t_, Size imageSize_)
     : Camera() {
     if (K_.empty() || K_.total() != 9) CV_Error(Error::StsBadArg, "Camera: K must be a 3x3 matrix");
     Mat k = asDoubleMat(K_, "K");
+    Matx33d K;
     for (int i = 0; i < 9; ++i) K.val[i] = k.at<double>(i);
+    Vec4d D(0, 0, 0, 0);
     if (!D_.empty()) {
         if (D_.total() * D_.channels() != 4)
             CV_Error(Error::StsBadArg, "Camera: D must hold 4 coefficients (k1, k2, p1, p2) or be empty");
         Mat d = asDoubleMat(D_, "D");
         for (int i = 0; i < 4; ++i) D[i] = d.at<double>(i);
     }
-    xi = xi_;
     readPose(R_, t_, &R_cam_from_world, &t_cam_from_world);
     imageSize = imageSize_;
-    // Clean the round-off a decomposition leaves below the diagonal (validate() still rejects
+    // Clean the round-off a decomposition leaves below the diagonal (the check still rejects
     // anything larger than 1e-9 relative).
     const double scale = std::max(std::abs(K(0, 0)), std::abs(K(1, 1)));
     for (int idx : {3, 6, 7})
         if (std::abs(K.val[idx]) <= 1e-9 * scale) K.val[idx] = 0.0;
     if (std::abs(K(2, 2) - 1.0) <= 1e-9) K(2, 2) = 1.0;
+    checkClassicIntrinsics(K, D, xi_, "Camera");
+    const double v[] = {K(0, 0), K(1, 1), K(0, 2), K(1, 2), xi_, D[0], D[1], D[2], D[3], K(0, 1)};
+    for (int i = 0; i < 10; ++i) modelParams_[i] = v[i];
+    modelLimit_ = detail::modelLimitOf(model_, modelParams_.val);
     validate("Camera");
 }
 
 Camera::Camera(CameraModel model, InputArray params_, InputArray R_, InputArray t_, Size imageSize_) : Camera() {
     const detail::ModelSpec& spec = detail::modelSpec(model, "Camera");
     const int count = params_.empty() ? 0 : static_cast<int>(params_.total() * params_.channels());
-    if (count != spec.count) {
-        std::string names;
+    if (count < spec.count || count > spec.count + spec.optional) {
+        std::string names, optional;
         for (int i = 0; i < spec.count; ++i) names += (i ? " " : "") + std::string(spec.params[i].name);
-        CV_Error(Error::StsBadArg,
-                 format("Camera: a %s camera takes %d parameters (%s); got %d", spec.name, spec.count, names.c_str(), count));
+        for (int i = spec.count; i < spec.count + spec.optional; ++i) optional += std::string(" ") + spec.params[i].name;
+        CV_Error(Error::StsBadArg, format("Camera: a %s camera takes %d parameters (%s)%s; got %d", spec.name, spec.count,
+                                          names.c_str(), optional.empty() ? "" : format(", then optionally%s", optional.c_str()).c_str(),
+                                          count));
     }
     Mat p = asDoubleMat(params_, "params");
     double v[kMaxModelParams] = {};
     for (int i = 0; i < count; ++i) v[i] = p.at<double>(i);
-    detail::checkModelParams(model, v, "Camera");
+    detail::checkModelParams(model, v, "Camera", count);
     readPose(R_, t_, &R_cam_from_world, &t_cam_from_world);
     imageSize = imageSize_;
-    if (model == MODEL_UNIFIED) {
-        K = Matx33d(v[0], 0.0, v[2], 0.0, v[1], v[3], 0.0, 0.0, 1.0);
-        xi = v[4];
-        D = Vec4d(v[5], v[6], v[7], v[8]);
-    } else {
-        model_ = model;
-        for (int i = 0; i < count; ++i) modelParams_[i] = v[i];
-        modelLimit_ = detail::modelLimitOf(model, v);
-        summaryOf(model, v, &K, &D, &xi);
-    }
+    model_ = model;
+    for (int i = 0; i < kMaxModelParams; ++i) modelParams_[i] = v[i];
+    modelLimit_ = detail::modelLimitOf(model, v);
     validate("Camera");
 }
 
 std::vector<double> Camera::params() const {
-    if (model_ == MODEL_UNIFIED) return {K(0, 0), K(1, 1), K(0, 2), K(1, 2), xi, D[0], D[1], D[2], D[3]};
     const int count = detail::modelSpec(model_, "Camera::params").count;
     return std::vector<double>(modelParams_.val, modelParams_.val + count);
 }
 
+Matx33d Camera::K() const {
+    Matx33d K;
+    Vec4d D;
+    double xi;
+    detail::summaryOf(model_, modelParams_.val, &K, &D, &xi);
+    return K;
+}
+
+Vec4d Camera::D() const {
+    Matx33d K;
+    Vec4d D;
+    double xi;
+    detail::summaryOf(model_, modelParams_.val, &K, &D, &xi);
+    return D;
+}
+
+double Camera::xi() const {
+    Matx33d K;
+    Vec4d D;
+    double xi;
+    detail::summaryOf(model_, modelParams_.val, &K, &D, &xi);
+    return xi;
+}
+
 void Camera::validate(const char* where) const {
-    if (model_ != MODEL_UNIFIED) {
-        detail::checkModelParams(model_, modelParams_.val, where);
-        Matx33d K0;
-        Vec4d D0;
-        double xi0;
-        summaryOf(model_, modelParams_.val, &K0, &D0, &xi0);
-        if (K != K0 || D != D0 || xi != xi0)
-            CV_Error(Error::StsBadArg, format("%s: K, D and xi of a %s camera are a read-only summary of its params; build a new "
-                                              "Camera to change them", where, modelToString(model_).c_str()));
-        checkPose(R_cam_from_world, t_cam_from_world, where);
-        if (imageSize.width < 0 || imageSize.height < 0)
-            CV_Error(Error::StsBadArg, format("%s: imageSize must be non-negative", where));
-        return;
-    }
-    if (unifiedCameraValid(*this)) return;
-    if (!allFinite(K.val, 9)) CV_Error(Error::StsBadArg, format("%s: K has non-finite entries", where));
-    if (!(K(0, 0) > 0.0) || !(K(1, 1) > 0.0))
-        CV_Error(Error::StsBadArg, format("%s: K has fx = %g, fy = %g; both must be > 0", where, K(0, 0), K(1, 1)));
-    if (K(1, 0) != 0.0 || K(2, 0) != 0.0 || K(2, 1) != 0.0 || K(2, 2) != 1.0)
-        CV_Error(Error::StsBadArg, format("%s: K must be upper triangular with K(2,2) = 1", where));
-    if (!allFinite(D.val, 4)) CV_Error(Error::StsBadArg, format("%s: D has non-finite entries", where));
-    if (!std::isfinite(xi) || xi < 0.0)
-        CV_Error(Error::StsBadArg, format("%s: xi = %g; xi must be finite and >= 0", where, xi));
     checkPose(R_cam_from_world, t_cam_from_world, where);
     if (imageSize.width < 0 || imageSize.height < 0)
         CV_Error(Error::StsBadArg, format("%s: imageSize must be non-negative", where));
@@ -222,16 +205,10 @@ Matx33d Camera::R_world_from_cam() const { return R_cam_from_world.t(); }
 
 Vec3d Camera::rvec() const { return detail::vectorFromRotation(R_cam_from_world); }
 
-double Camera::maxRayAngle() const {
-    if (model_ != MODEL_UNIFIED) return detail::maxRayAngleOfModel(model_, modelParams_.val, modelLimit_);
-    return xi <= 1.0 ? std::acos(-xi) : std::acos(-1.0 / xi);
-}
+double Camera::maxRayAngle() const { return detail::maxRayAngleOfModel(model_, modelParams_.val, modelLimit_); }
 
 bool Camera::inValidRegion(const Vec3d& X_cam) const {
-    const Eigen::Vector3d X(X_cam[0], X_cam[1], X_cam[2]);
-    if (model_ != MODEL_UNIFIED) return detail::inValidRegionOfModel(model_, modelParams_.val, modelLimit_, X);
-    const double n = X.norm();
-    return n > 0.0 && std::isfinite(n) && detail::rayImageable(xi, X / n);
+    return detail::inValidRegionOfModel(model_, modelParams_.val, modelLimit_, Eigen::Vector3d(X_cam[0], X_cam[1], X_cam[2]));
 }
 
 namespace {
@@ -259,38 +236,18 @@ int setBearing(int status, const Eigen::Vector3d& b, Vec3d* bearing) {
 }  // namespace
 
 int Camera::projectCam(const Vec3d& X_cam, Vec2d& pixel) const {
-    if (model_ == MODEL_UNIFIED) return detail::projectCameraPoint(*this, detail::intrinsicsOf(*this), X_cam, &pixel);
     Eigen::Vector2d p;
     const Eigen::Vector3d X(X_cam[0], X_cam[1], X_cam[2]);
     return setPixel(detail::projectWithModel(model_, modelParams_.val, modelLimit_, X, &p), p, &pixel);
 }
 
 int Camera::liftPixel(const Vec2d& pixel, Vec3d& bearing_cam) const {
-    if (model_ == MODEL_UNIFIED) return detail::liftCameraPixel(*this, detail::intrinsicsOf(*this), pixel, &bearing_cam);
     const int pre = pixelStatus(imageSize, pixel);
     if (pre != LIFT_OK) return pre;
     Eigen::Vector3d b;
     const Eigen::Vector2d uv(pixel[0], pixel[1]);
     return setBearing(detail::liftWithModel(model_, modelParams_.val, modelLimit_, uv, &b), b, &bearing_cam);
 }
-
-namespace detail {
-
-int projectCameraPoint(const Camera& camera, const Intrinsics& intrinsics, const Vec3d& X_cam, Vec2d* pixel) {
-    if (camera.model() != MODEL_UNIFIED) return camera.projectCam(X_cam, *pixel);
-    Eigen::Vector2d p;
-    return setPixel(projectCamPoint(intrinsics, Eigen::Vector3d(X_cam[0], X_cam[1], X_cam[2]), &p), p, pixel);
-}
-
-int liftCameraPixel(const Camera& camera, const Intrinsics& intrinsics, const Vec2d& pixel, Vec3d* bearing) {
-    if (camera.model() != MODEL_UNIFIED) return camera.liftPixel(pixel, *bearing);
-    const int pre = pixelStatus(camera.imageSize, pixel);
-    if (pre != LIFT_OK) return pre;
-    Eigen::Vector3d b;
-    return setBearing(liftPixel(intrinsics, Eigen::Vector2d(pixel[0], pixel[1]), &b), b, bearing);
-}
-
-}  // namespace detail
 
 void projectPoints(InputArray objectPoints, OutputArray imagePoints, const Camera& camera, OutputArray status) {
     camera.validate("projectPoints");

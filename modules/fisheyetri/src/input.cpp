@@ -47,12 +47,6 @@ void readPoints(InputArray array, int dims, const char* where, const char* name,
         for (int c = 0; c < dims; ++c) out[static_cast<size_t>(r) * dims + c] = asDouble.at<double>(r, c);
 }
 
-Intrinsics intrinsicsOf(const Camera& camera) {
-    const Matx33d& K = camera.K;
-    return Intrinsics{K(0, 0), K(1, 1), K(0, 1), K(0, 2), K(1, 2),
-                      camera.D[0], camera.D[1], camera.D[2], camera.D[3], camera.xi};
-}
-
 }  // namespace detail
 }  // namespace fisheyetri
 }  // namespace cv

@@ -8,8 +8,6 @@
 
 #include <opencv2/core.hpp>
 
-#include "opencv2/fisheyetri/camera.hpp"
-#include "models/unified.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -21,18 +19,6 @@ std::vector<double> readPoints(InputArray array, int dims, const char* where, co
 
 /** The same into *out (its capacity is reused: no allocation once it is large enough). */
 void readPoints(InputArray array, int dims, const char* where, const char* name, std::vector<double>* out);
-
-/** The camera's intrinsics as a plain struct. */
-Intrinsics intrinsicsOf(const Camera& camera);
-
-/** Camera::liftPixel(pixel, *bearing) with `intrinsics` = intrinsicsOf(camera) computed once by
- * the caller (a batch lifting many pixels per camera): the same checks, the same maths, the same
- * bits. `intrinsics` is used for MODEL_UNIFIED only. Returns a LiftStatus; *bearing is set when
- * LIFT_OK. */
-int liftCameraPixel(const Camera& camera, const Intrinsics& intrinsics, const Vec2d& pixel, Vec3d* bearing);
-
-/** Camera::projectCam(X_cam, *pixel) likewise, with intrinsics = intrinsicsOf(camera). */
-int projectCameraPoint(const Camera& camera, const Intrinsics& intrinsics, const Vec3d& X_cam, Vec2d* pixel);
 
 }  // namespace detail
 }  // namespace fisheyetri

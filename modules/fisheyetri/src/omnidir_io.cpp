@@ -334,7 +334,7 @@ void writeOmnidirCalibration(const std::string& path, const std::vector<Camera>&
             CV_Error(Error::StsBadArg, format("%s: %s: camera %d is a %s camera; an omnidir calibration holds the unified "
                                               "model only (K, D, xi)",
                                               where, path.c_str(), static_cast<int>(i), modelToString(c.model()).c_str()));
-        if (norm(c.K - c0.K, NORM_INF) != 0.0 || norm(c.D - c0.D, NORM_INF) != 0.0 || c.xi != c0.xi ||
+        if (norm(c.K() - c0.K(), NORM_INF) != 0.0 || norm(c.D() - c0.D(), NORM_INF) != 0.0 || c.xi() != c0.xi() ||
             c.imageSize != c0.imageSize)
             CV_Error(Error::StsBadArg, format("%s: %s: camera %d does not share camera 0's K, D, xi and image size "
                                               "(one omnidir calibration holds one set of intrinsics)",
@@ -349,9 +349,9 @@ void writeOmnidirCalibration(const std::string& path, const std::vector<Camera>&
     if (!fs.isOpened()) io::fail(where, path, "cannot write the file", Error::StsError);
     fs << "nFrames" << static_cast<int>(cameras.size());
     if (c0.imageSize.area() > 0) fs << "image_width" << c0.imageSize.width << "image_height" << c0.imageSize.height;
-    fs << "camera_matrix" << Mat(c0.K);
-    fs << "distortion_coefficients" << Mat(c0.D).reshape(1, 1);
-    fs << "xi" << c0.xi;
+    fs << "camera_matrix" << Mat(c0.K());
+    fs << "distortion_coefficients" << Mat(c0.D()).reshape(1, 1);
+    fs << "xi" << c0.xi();
     Mat ext(static_cast<int>(cameras.size()), 6, CV_64F);
     for (size_t i = 0; i < cameras.size(); ++i) {
         const Vec3d r = cameras[i].rvec(), t = cameras[i].t_cam_from_world;

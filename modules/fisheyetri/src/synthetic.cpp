@@ -143,7 +143,7 @@ Camera perturbCalibration(const Camera& camera, double calibrationError, int rot
                           bool perturbSkew) {
     checkPerturbation("perturbCalibration", calibrationError, rotationPerturbation);
     camera.validate("perturbCalibration");
-    return perturbParts(camera.K, camera.D, camera.xi, camera.R_world_from_cam(), camera.center(), camera.imageSize,
+    return perturbParts(camera.K(), camera.D(), camera.xi(), camera.R_world_from_cam(), camera.center(), camera.imageSize,
                         calibrationError, rotationPerturbation, perturbSkew, rng);
 }
 

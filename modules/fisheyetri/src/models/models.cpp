@@ -31,7 +31,8 @@ constexpr ParamRange kUnit(const char* name) { return {name, 0.0, 1.0, false, fa
 const ModelSpec kSpecs[] = {
     {MODEL_UNIFIED, "UNIFIED", 9,
      {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), {"xi", 0.0, kInf, false, true}, kAny("k1"), kAny("k2"), kAny("p1"),
-      kAny("p2")}},
+      kAny("p2"), kAny("s")},
+     1},
     {MODEL_UCM, "UCM", 5, {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), kUnit("alpha")}},
     {MODEL_EUCM, "EUCM", 6,
      {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), kUnit("alpha"), {"beta", 0.0, kInf, true, true}}},
@@ -74,12 +75,31 @@ const ModelSpec& modelSpec(CameraModel model, const char* where) {
     return kSpecs[i];
 }
 
-void checkModelParams(CameraModel model, const double* p, const char* where) {
+void checkModelParams(CameraModel model, const double* p, const char* where, int n) {
     const ModelSpec& spec = modelSpec(model, where);
-    for (int i = 0; i < spec.count; ++i)
+    for (int i = 0; i < (n < 0 ? spec.count : n); ++i)
         if (!inRange(spec.params[i], p[i]))
             CV_Error(Error::StsBadArg, format("%s: %s parameter %s = %g; it must be %s", where, spec.name, spec.params[i].name,
                                               p[i], rangeText(spec.params[i]).c_str()));
+}
+
+void summaryOf(CameraModel model, const double* p, Matx33d* K, Vec4d* D, double* xi) {
+    double fx = p[0], fy = p[1], cx = p[2], cy = p[3], s = 0.0;
+    *D = Vec4d(0, 0, 0, 0);
+    *xi = 0.0;
+    switch (model) {
+        case MODEL_UNIFIED:
+            s = p[unified::kSkewSlot], *xi = p[4], *D = Vec4d(p[5], p[6], p[7], p[8]);
+            break;
+        case MODEL_SIMPLE_PINHOLE:
+        case MODEL_SIMPLE_RADIAL:
+        case MODEL_RADIAL: fx = p[0], fy = p[0], cx = p[1], cy = p[2]; break;
+        case MODEL_EQUIRECTANGULAR:
+            fx = p[0] / (2.0 * CV_PI), fy = p[1] / CV_PI, cx = 0.5 * p[0] - 0.5, cy = 0.5 * p[1] - 0.5;
+            break;
+        default: break;
+    }
+    *K = Matx33d(fx, s, cx, 0.0, fy, cy, 0.0, 0.0, 1.0);
 }
 
 double modelLimitOf(CameraModel model, const double* p) {
@@ -91,18 +111,18 @@ double modelLimitOf(CameraModel model, const double* p) {
         case MODEL_RADIAL:
         case MODEL_OPENCV:
         case MODEL_FULL_OPENCV: return perspective::rMaxOf(perspective::Params::from(model, p, 0.0));
+        case MODEL_UNIFIED: return unified::rFoldOf(p[5], p[6]);
         default: return 0.0;
     }
 }
 
 namespace {
 
-Intrinsics unifiedOf(const double* p) { return Intrinsics{p[0], p[1], 0.0, p[2], p[3], p[5], p[6], p[7], p[8], p[4]}; }
-
 // Calls op(model's namespace Params) through one switch; Op is a generic lambda.
 template <class Op>
 auto withModel(CameraModel model, const double* p, double limit, Op op) -> decltype(op(ucm::Params::from(p))) {
     switch (model) {
+        case MODEL_UNIFIED: return op(unified::Params::from(p, limit));
         case MODEL_UCM: return op(ucm::Params::from(p));
         case MODEL_EUCM: return op(eucm::Params::from(p));
         case MODEL_DOUBLE_SPHERE: return op(double_sphere::Params::from(p));
@@ -116,26 +136,19 @@ auto withModel(CameraModel model, const double* p, double limit, Op op) -> declt
 }  // namespace
 
 int projectWithModel(CameraModel model, const double* p, double limit, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel) {
-    if (model == MODEL_UNIFIED) return projectCamPoint(unifiedOf(p), X_cam, pixel);
     return withModel(model, p, limit, [&](const auto& q) { return project(q, X_cam, pixel); });
 }
 
 int liftWithModel(CameraModel model, const double* p, double limit, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {
     if (!pixel.allFinite()) return LIFT_NOT_FINITE;
-    if (model == MODEL_UNIFIED) return liftPixel(unifiedOf(p), pixel, bearing);
     return withModel(model, p, limit, [&](const auto& q) { return lift(q, pixel, bearing); });
 }
 
 bool inValidRegionOfModel(CameraModel model, const double* p, double limit, const Eigen::Vector3d& X_cam) {
-    if (model == MODEL_UNIFIED) {
-        const double n = X_cam.norm();
-        return n > 0.0 && std::isfinite(n) && rayImageable(p[4], X_cam / n);
-    }
     return withModel(model, p, limit, [&](const auto& q) { return inValidRegion(q, X_cam); });
 }
 
 double maxRayAngleOfModel(CameraModel model, const double* p, double limit) {
-    if (model == MODEL_UNIFIED) return p[4] <= 1.0 ? std::acos(-p[4]) : std::acos(-1.0 / p[4]);
     return withModel(model, p, limit, [&](const auto& q) { return maxRayAngle(q); });
 }
 

@@ -1,7 +1,10 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // The lens models behind Camera: names, parameter lists with their valid ranges, and the
 // dispatch from (model, parameters) to each model's project / lift / valid region / largest ray
-// angle. Parameters are passed in the model's own order (camera.hpp lists them).
+// angle. Parameters are passed in the model's own order (camera.hpp lists them), as the
+// kMaxModelParams-array a Camera keeps (UNIFIED: the skew of K after its nine), with the derived
+// limit of modelLimitOf: that array and that number are the camera's prepared form, read by every
+// project and lift without rebuilding anything.
 #ifndef FISHEYETRI_SRC_MODELS_MODELS_HPP
 #define FISHEYETRI_SRC_MODELS_MODELS_HPP
 
@@ -23,19 +26,25 @@ struct ParamRange {
 struct ModelSpec {
     CameraModel model;
     const char* name;
-    int count;
-    ParamRange params[kMaxModelParams];
+    int count;                           //!< the parameters of the CameraModel table
+    ParamRange params[kMaxModelParams];  //!< their ranges, then those of the optional ones
+    int optional;                        //!< trailing parameters a constructor may add (UNIFIED: the skew), 0 by default
 };
 
 /** The spec of a model; throws StsBadArg naming `where` for a value outside the enum. */
 const ModelSpec& modelSpec(CameraModel model, const char* where);
 
 /** Throws StsBadArg naming `where`, the model and the parameter when a parameter is outside its
- * range. p holds modelSpec(model).count values. */
-void checkModelParams(CameraModel model, const double* p, const char* where);
+ * range. p holds n values (modelSpec(model).count, or up to count + optional). */
+void checkModelParams(CameraModel model, const double* p, const char* where, int n = -1);
+
+/** The K, D, xi a camera of this model reports (Camera::K, D, xi): UNIFIED's own; for the others
+ * fx, fy, cx, cy in K (EQUIRECTANGULAR: pixels per radian at the image centre, and the centre),
+ * D = 0, xi = 0. */
+void summaryOf(CameraModel model, const double* p, Matx33d* K, Vec4d* D, double* xi);
 
 /** The derived quantity a model needs at run time, computed once per camera: theta_max for
- * OPENCV_FISHEYE, r_max for the perspective family, 0 otherwise. */
+ * OPENCV_FISHEYE, r_max for the perspective family, r_fold for UNIFIED, 0 otherwise. */
 double modelLimitOf(CameraModel model, const double* p);
 
 int projectWithModel(CameraModel model, const double* p, double limit, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel);

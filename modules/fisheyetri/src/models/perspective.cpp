@@ -90,6 +90,7 @@ Eigen::Vector2d distort(const Params& p, const Eigen::Vector2d& m, Eigen::Matrix
 
 namespace {
 
+// r < r_max and, with tangential terms, det d(md)/d(m) > 0: locally one to one.
 bool normalizedValid(const Params& p, const Eigen::Vector2d& m) {
     if (!(m.squaredNorm() < p.rMax * p.rMax)) return false;
     if (p.p1 == 0.0 && p.p2 == 0.0) return true;  // radial only: r < r_max is the whole test
@@ -98,11 +99,76 @@ bool normalizedValid(const Params& p, const Eigen::Vector2d& m) {
     return J.determinant() > 0.0;
 }
 
+// Newton on md(m) = md from *m, with damped steps kept inside the monotone disc; false when it
+// does not converge to |md(m) - md| <= 1e-13 (1 + |md|) or meets a fold (det J <= 0).
+bool newton(const Params& p, const Eigen::Vector2d& md, Eigen::Vector2d* m) {
+    const double tol = 1e-13 * (1.0 + md.norm());
+    Eigen::Matrix2d J;
+    for (int it = 0; it < 60; ++it) {
+        const Eigen::Vector2d r = distort(p, *m, &J) - md;
+        if (r.norm() <= tol) return true;
+        if (!(J.determinant() > 0.0)) return false;  // the distortion folds here
+        Eigen::Vector2d step = J.inverse() * r;
+        // Damp long steps, and never let the iterate leave the monotone disc.
+        const double maxStep = 0.5 * (1.0 + m->norm());
+        if (step.norm() > maxStep) step *= maxStep / step.norm();
+        Eigen::Vector2d next = *m - step;
+        while (!(next.squaredNorm() < p.rMax * p.rMax) && step.norm() > 1e-300) {
+            step *= 0.5;
+            next = *m - step;
+        }
+        if (!next.allFinite()) return false;
+        *m = next;
+    }
+    return false;
+}
+
+// Distorted normalized md -> undistorted m; a LiftStatus.
+int undistort(const Params& p, const Eigen::Vector2d& md, Eigen::Vector2d* mOut) {
+    Eigen::Vector2d m = md;
+    const bool distorted = p.k1 != 0.0 || p.k2 != 0.0 || p.p1 != 0.0 || p.p2 != 0.0 || p.k3 != 0.0 || p.k4 != 0.0 ||
+                           p.k5 != 0.0 || p.k6 != 0.0;
+    if (distorted && p.p1 == 0.0 && p.p2 == 0.0 && std::isfinite(p.rMax)) {
+        double R;
+        radial(p, p.rMax * p.rMax, &R, nullptr);
+        if (!(md.norm() < p.rMax * R)) return LIFT_OUTSIDE_MODEL;  // beyond the image of the monotone disc
+    }
+    if (distorted && !newton(p, md, &m)) {
+        // Again from the inverse of the radial part: near 90 degrees md is far from m.
+        const double rho = md.norm();
+        const auto g = [&](double r, double* dg) {
+            double R, dR;
+            radial(p, r * r, &R, &dR);
+            *dg = R + 2.0 * r * r * dR;
+            return r * R;
+        };
+        m = rho > 0.0 ? Eigen::Vector2d(md * (radialInverse(g, rho, p.rMax) / rho)) : md;
+        if (!m.allFinite() || !newton(p, md, &m)) return LIFT_NOT_CONVERGED;
+    }
+    if (!normalizedValid(p, m)) return LIFT_OUTSIDE_MODEL;
+    *mOut = m;
+    return LIFT_OK;
+}
+
+// normalizedValid and, where the tangential terms may rival the radial part (wide angles, where
+// the map can fold globally while det J > 0), the lift itself: m is valid when undistort() of
+// its image returns it.
+bool valid(const Params& p, const Eigen::Vector2d& m) {
+    if (!normalizedValid(p, m)) return false;
+    if (p.p1 == 0.0 && p.p2 == 0.0) return true;
+    double R;
+    const double r = m.norm();
+    radial(p, r * r, &R, nullptr);
+    if (!tangentialSignificant(p.p1, p.p2, r, R)) return true;
+    Eigen::Vector2d back;
+    return undistort(p, distort(p, m, nullptr), &back) == LIFT_OK && (back - m).norm() <= 1e-7 * (1.0 + r);
+}
+
 }  // namespace
 
 bool inValidRegion(const Params& p, const Eigen::Vector3d& X_cam) {
     if (!X_cam.allFinite() || !(X_cam.z() > 0.0)) return false;
-    return normalizedValid(p, Eigen::Vector2d(X_cam.x() / X_cam.z(), X_cam.y() / X_cam.z()));
+    return valid(p, Eigen::Vector2d(X_cam.x() / X_cam.z(), X_cam.y() / X_cam.z()));
 }
 
 int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel) {
@@ -113,41 +179,9 @@ int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixe
 }
 
 int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {
-    const Eigen::Vector2d md = p.f.toNormalized(pixel);
-    Eigen::Vector2d m = md;
-    const bool distorted = p.k1 != 0.0 || p.k2 != 0.0 || p.p1 != 0.0 || p.p2 != 0.0 || p.k3 != 0.0 || p.k4 != 0.0 ||
-                           p.k5 != 0.0 || p.k6 != 0.0;
-    if (distorted && p.p1 == 0.0 && p.p2 == 0.0 && std::isfinite(p.rMax)) {
-        double R;
-        radial(p, p.rMax * p.rMax, &R, nullptr);
-        if (!(md.norm() < p.rMax * R)) return LIFT_OUTSIDE_MODEL;  // beyond the image of the monotone disc
-    }
-    if (distorted) {
-        const double tol = 1e-13 * (1.0 + md.norm());
-        bool converged = false;
-        Eigen::Matrix2d J;
-        for (int it = 0; it < 60 && !converged; ++it) {
-            const Eigen::Vector2d r = distort(p, m, &J) - md;
-            if (r.norm() <= tol) {
-                converged = true;
-                break;
-            }
-            if (!(J.determinant() > 0.0)) return LIFT_NOT_CONVERGED;  // the distortion folds here
-            Eigen::Vector2d step = J.inverse() * r;
-            // Damp long steps, and never let the iterate leave the monotone disc.
-            const double maxStep = 0.5 * (1.0 + m.norm());
-            if (step.norm() > maxStep) step *= maxStep / step.norm();
-            Eigen::Vector2d next = m - step;
-            while (!(next.squaredNorm() < p.rMax * p.rMax) && step.norm() > 1e-300) {
-                step *= 0.5;
-                next = m - step;
-            }
-            if (!next.allFinite()) return LIFT_NOT_CONVERGED;
-            m = next;
-        }
-        if (!converged) return LIFT_NOT_CONVERGED;
-    }
-    if (!normalizedValid(p, m)) return LIFT_OUTSIDE_MODEL;
+    Eigen::Vector2d m;
+    const int status = undistort(p, p.f.toNormalized(pixel), &m);
+    if (status != LIFT_OK) return status;
     const Eigen::Vector3d X(m.x(), m.y(), 1.0);
     *bearing = X / X.norm();
     return LIFT_OK;

@@ -3,6 +3,8 @@
 #ifndef FISHEYETRI_SRC_MODELS_PIXEL_HPP
 #define FISHEYETRI_SRC_MODELS_PIXEL_HPP
 
+#include <cmath>
+
 #include <Eigen/Core>
 
 namespace cv {
@@ -21,6 +23,32 @@ struct Focal {
 /** w(alpha) of the UCM / EUCM / DS valid regions (Usenko et al. 2018): alpha/(1-alpha)
  * for alpha <= 1/2, (1-alpha)/alpha above (where the projection folds). */
 inline double alphaWeight(double alpha) { return alpha <= 0.5 ? alpha / (1.0 - alpha) : (1.0 - alpha) / alpha; }
+
+/** The r in [0, rMax) with g(r) = rho, for g increasing there with g(0) = 0: bracketed Newton.
+ * gOf(r, &dg) returns g(r) and sets dg = g'(r). The radial part of a distortion's inverse, a
+ * start for the 2D Newton where md is far from m (wide angles, strong distortion). */
+template <class G>
+double radialInverse(G gOf, double rho, double rMax) {
+    double lo = 0.0, hi = rho > 1.0 ? rho : 1.0, dg;
+    while (hi < 1e300 && hi < rMax && gOf(hi, &dg) < rho) lo = hi, hi *= 2.0;
+    if (!(hi < rMax)) hi = rMax;
+    double r = 0.5 * (lo + hi);
+    for (int it = 0; it < 200 && hi - lo > 1e-16 * hi; ++it) {
+        const double v = gOf(r, &dg) - rho;
+        if (v == 0.0) break;
+        (v < 0.0 ? lo : hi) = r;
+        const double next = r - v / dg;
+        r = next > lo && next < hi ? next : 0.5 * (lo + hi);
+    }
+    return r;
+}
+
+/** True when the tangential terms (p1, p2) at normalized radius r may rival the radial part r R
+ * (more than 2% of it): there a distortion that is locally one to one (det J > 0) can still fold
+ * globally, and the valid region asks the lift itself. */
+inline bool tangentialSignificant(double p1, double p2, double r, double R) {
+    return 3.0 * (std::abs(p1) + std::abs(p2)) * r > 0.02 * std::abs(R);
+}
 
 }  // namespace detail
 }  // namespace fisheyetri

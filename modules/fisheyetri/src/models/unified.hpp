@@ -1,5 +1,13 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
-// Unified (Mei) camera model on Eigen fixed-size types: the maths behind Camera.
+// Unified (Mei) model of cv::omnidir (Mei & Rives 2007; Chesi 2014 for the inverse):
+//   project: Xs = X/|X|, m = (Xs_x, Xs_y) / (Xs_z + xi),
+//            md = m (1 + k1 r^2 + k2 r^4) + (2 p1 mx my + p2 (r^2 + 2 mx^2), p1 (r^2 + 2 my^2) + 2 p2 mx my),
+//            u = (fx md_x + s md_y + cx, fy md_y + cy);
+//   valid:   Xs_z + xi > 0 and, for xi > 1, 1 + xi Xs_z > 0 (rays up to arccos(-1/xi)), and
+//            |m| < r_fold, the first stationary point of r (1 + k1 r^2 + k2 r^4) (beyond it the
+//            radial distortion folds back: a pixel has two rays), and det d(md)/d(m) > 0;
+//   lift:    Newton on md(m) inside the disc |m| < r_fold (damped steps, a convergence test),
+//            then the valid-region test and the closed-form inverse of Chesi 2014 (eqs. 12-15).
 #ifndef FISHEYETRI_SRC_MODELS_UNIFIED_HPP
 #define FISHEYETRI_SRC_MODELS_UNIFIED_HPP
 
@@ -8,36 +16,40 @@
 namespace cv {
 namespace fisheyetri {
 namespace detail {
+namespace unified {
 
-/** Intrinsics in the order K, D, xi (cv::omnidir's meaning). */
-struct Intrinsics {
+/** Where a UNIFIED camera keeps its skew K(0, 1) in its parameter array, after the nine
+ * parameters of the CameraModel table (the classic constructor takes a K with a skew). */
+constexpr int kSkewSlot = 9;
+
+/** Parameters in the order fx fy cx cy xi k1 k2 p1 p2, the skew (kSkewSlot), and r_fold. */
+struct Params {
     double fx, fy, skew, cx, cy;
-    double k1, k2, p1, p2;
     double xi;
+    double k1, k2, p1, p2;
+    double rFold;
+    static Params from(const double* p, double rFold) {
+        return Params{p[0], p[1], p[kSkewSlot], p[2], p[3], p[4], p[5], p[6], p[7], p[8], rFold};
+    }
 };
 
-/** Radial-tangential distortion of cv::omnidir (Mei 2007 eq. 6): undistorted normalized
- * point m -> distorted md, with its 2x2 Jacobian d(md)/d(m) when J is non-null. */
-Eigen::Vector2d distort(const Intrinsics& in, const Eigen::Vector2d& m, Eigen::Matrix2d* J);
+/** The first r > 0 where d(r (1 + k1 r^2 + k2 r^4))/dr = 1 + 3 k1 r^2 + 5 k2 r^4 vanishes; +inf
+ * when it stays positive. */
+double rFoldOf(double k1, double k2);
 
-/** Inverse of distort() by Newton's method from md; false when it does not converge to
- * |distort(m) - md| <= 1e-13 (1 + |md|) or when the distortion folds there (det J <= 0). */
-bool undistort(const Intrinsics& in, const Eigen::Vector2d& md, Eigen::Vector2d* m);
+/** Radial-tangential distortion (Mei 2007 eq. 6): undistorted normalized point m -> distorted
+ * md, with its 2x2 Jacobian d(md)/d(m) when J is non-null. */
+Eigen::Vector2d distort(const Params& p, const Eigen::Vector2d& m, Eigen::Matrix2d* J);
 
-/** True when the unit ray Xs (camera frame) can be imaged: Xs_z + xi > 0 and, for xi > 1,
- * 1 + xi Xs_z > 0 (rays up to arccos(-1/xi); past it the projection folds). */
-bool rayImageable(double xi, const Eigen::Vector3d& Xs);
-
-/** Unified-model inverse (Chesi 2014 eqs. 12-15): undistorted normalized point m -> unit
- * bearing; false outside the model's image (1 + (1 - xi^2)|m|^2 < 0). */
-bool liftNormalized(double xi, const Eigen::Vector2d& m, Eigen::Vector3d* bearing);
-
+bool inValidRegion(const Params& p, const Eigen::Vector3d& X_cam);
+int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel);
 /** Pixel -> unit bearing (camera frame); returns a LiftStatus (without the image-size test). */
-int liftPixel(const Intrinsics& in, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing);
+int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing);
+/** arccos(-xi) for xi <= 1, arccos(-1/xi) for xi > 1, or the angle of the ray at r_fold when
+ * that is smaller. */
+double maxRayAngle(const Params& p);
 
-/** Camera-frame point -> pixel; returns LIFT_OK or LIFT_OUTSIDE_MODEL. */
-int projectCamPoint(const Intrinsics& in, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel);
-
+}  // namespace unified
 }  // namespace detail
 }  // namespace fisheyetri
 }  // namespace cv

@@ -18,8 +18,8 @@ namespace fisheyetri {
  */
 enum LiftStatus {
     LIFT_OK = 0,               //!< lifted (or projected) exactly
-    LIFT_OUTSIDE_MODEL = 1,    //!< outside the model's image or valid region (e.g. unified with xi > 1: a normalized radius > 1/sqrt(xi^2-1); a ray beyond maxRayAngle())
-    LIFT_NOT_CONVERGED = 2,    //!< iterative undistortion did not converge, or the distortion folds there
+    LIFT_OUTSIDE_MODEL = 1,    //!< outside the model's image or valid region (e.g. unified with xi > 1: a normalized radius > 1/sqrt(xi^2-1); a ray beyond maxRayAngle(); a ray or pixel beyond the distortion's fold)
+    LIFT_NOT_CONVERGED = 2,    //!< iterative undistortion did not converge (e.g. the tangential terms fold the map on the way)
     LIFT_OUTSIDE_IMAGE = 3,    //!< outside [-0.5, width - 0.5] x [-0.5, height - 0.5] (pixel centres at integers) when the camera carries an image size
     LIFT_NOT_FINITE = 4,       //!< a non-finite coordinate (NaN or Inf)
     LIFT_NOT_OBSERVED = 5      //!< triangulatePoints: the view does not see the point (NaN pixel)
@@ -30,7 +30,7 @@ enum LiftStatus {
  *
  * | model | params | reference | largest ray angle |
  * |---|---|---|---|
- * | MODEL_UNIFIED | fx fy cx cy xi k1 k2 p1 p2 | cv::omnidir @cite Mei2007 | arccos(-xi), arccos(-1/xi) for xi > 1 |
+ * | MODEL_UNIFIED | fx fy cx cy xi k1 k2 p1 p2 | cv::omnidir @cite Mei2007 | arccos(-xi), arccos(-1/xi) for xi > 1, or the fold of the radial distortion |
  * | MODEL_UCM | fx fy cx cy alpha | Mei without distortion, alpha form (basalt) | arccos(-w(alpha)) |
  * | MODEL_EUCM | fx fy cx cy alpha beta | Khomutenko et al. 2016 | past 90 degrees for alpha > 0 |
  * | MODEL_DOUBLE_SPHERE | fx fy cx cy xi alpha | Usenko et al. 2018 | arccos(-w2) |
@@ -71,8 +71,8 @@ CV_EXPORTS CameraModel modelFromString(const String& name);
 /** @brief The names of the model's parameters, in order (fx, fy, cx, cy, xi, alpha for DOUBLE_SPHERE). */
 CV_EXPORTS std::vector<String> modelParamNames(CameraModel model);
 
-/** @brief A calibrated central camera: a lens model (CameraModel), its parameters, its pose and
- * optionally its image size. The classic constructor makes the unified (Mei) model of cv::omnidir.
+/** @brief A calibrated central camera: a lens model (CameraModel), its parameter vector, its pose
+ * and optionally its image size. The classic constructor makes the unified (Mei) model of cv::omnidir.
  *
  * Intrinsics follow cv::omnidir exactly @cite Mei2007 @cite Chesi2014 : a world point X is moved to
  * the camera frame, \f$X_c = R X + t\f$, projected to the unit sphere \f$X_s = X_c/\|X_c\|\f$,
@@ -87,10 +87,13 @@ CV_EXPORTS std::vector<String> modelParamNames(CameraModel model);
  * The argument order everywhere is (K, D, xi). The pose is world -> camera (OpenCV's rvec/tvec
  * convention).
  *
- * Other models are built from their parameters, Camera(MODEL_DOUBLE_SPHERE, params, R, t). For
- * them the fields K, D and xi are a read-only summary (K holds fx, fy, cx, cy, for
- * EQUIRECTANGULAR the pixels per radian and the centre; D = 0, xi = 0); params() defines the
- * camera, and validate() rejects a camera whose summary fields were changed.
+ * Other models are built from their parameters, Camera(MODEL_DOUBLE_SPHERE, params, R, t). The
+ * intrinsics are immutable: K(), D() and xi() read them (for the other models a summary: K holds
+ * fx, fy, cx, cy, for EQUIRECTANGULAR the pixels per radian and the centre; D = 0, xi = 0); to
+ * change them, build a new Camera. The pose and the image size are public fields.
+ *
+ * Every model's valid region (inValidRegion, projectCam) is the lift's domain: a ray it projects
+ * lifts back to itself; rays beyond the distortion's fold, where a pixel has two rays, are outside.
  */
 class CV_EXPORTS Camera {
 public:
@@ -114,33 +117,40 @@ public:
     /** @brief Builds and validates a camera of any model.
      * @param model the lens model.
      * @param params its parameters in the order of the CameraModel table (CV_64F or CV_32F, any shape
-     * holding exactly that many values).
+     * holding exactly that many values). UNIFIED also takes a tenth value, the skew s of K
+     * (0 when absent).
      * @param R, t, imageSize as in the constructor above.
      * Throws cv::Exception (StsBadArg) naming the model and the parameter when a count or value is
      * invalid (focal lengths > 0; UCM/EUCM alpha in [0, 1]; EUCM beta > 0; DOUBLE_SPHERE xi in
      * [-1, 1], alpha in [0, 1]; FOV omega in (0, pi); UNIFIED xi >= 0; EQUIRECTANGULAR w, h > 0;
-     * every value finite). A UNIFIED camera built this way has no skew.
+     * every value finite).
      */
     Camera(CameraModel model, InputArray params, InputArray R = noArray(), InputArray t = noArray(),
            Size imageSize = Size());
 
     /** @brief The lens model. */
     CameraModel model() const { return model_; }
-    /** @brief The model's parameters in its order (UNIFIED: fx fy cx cy xi k1 k2 p1 p2, read from
-     * K, D and xi; a skew in K is not among them). */
+    /** @brief The model's parameters in its order (UNIFIED: fx fy cx cy xi k1 k2 p1 p2; a skew in K
+     * is not among them). */
     std::vector<double> params() const;
 
-    /** @brief The same checks as the constructor, on this object's fields; throws cv::Exception. */
+    /** @brief Camera matrix (fx, s, cx; 0, fy, cy; 0, 0, 1); for models other than UNIFIED a summary
+     * (fx, fy, cx, cy; EQUIRECTANGULAR: pixels per radian and the centre), without skew. */
+    Matx33d K() const;
+    /** @brief Distortion (k1, k2, p1, p2) of a UNIFIED camera; 0 for other models. */
+    Vec4d D() const;
+    /** @brief Mirror parameter xi (>= 0) of a UNIFIED camera; 0 for other models. */
+    double xi() const;
+
+    /** @brief Checks the fields a caller can change (the pose and the image size; the intrinsics
+     * were checked when the camera was built); throws cv::Exception naming `where`. */
     void validate(const char* where = "Camera") const;
 
-    Matx33d K;                  //!< camera matrix (fx, s, cx; 0, fy, cy; 0, 0, 1); other models: a read-only summary
-    Vec4d D;                    //!< distortion (k1, k2, p1, p2); 0 for other models
-    double xi;                  //!< unified-model mirror parameter (>= 0); 0 for other models
     Matx33d R_cam_from_world;   //!< rotation world -> camera
     Vec3d t_cam_from_world;     //!< translation world -> camera: X_cam = R X_world + t
     Size imageSize;             //!< (0, 0) when unknown
 
-    /** @brief Optical centre (centre of the unit sphere) in world coordinates: -R^T t. */
+/** @brief Optical centre (centre of the unit sphere) in world coordinates: -R^T t. */
     Vec3d center() const;
     /** @brief Rotation camera -> world, R^T. */
     Matx33d R_world_from_cam() const;
@@ -149,7 +159,9 @@ public:
 
     /** @brief Largest angle (radians) between the optical axis and a ray the model can image.
      * UNIFIED: arccos(-xi) for xi <= 1 (the ray must satisfy cos(angle) + xi > 0), arccos(-1/xi)
-     * for xi > 1 (beyond it the projection folds back onto rays already imaged). Other models:
+     * for xi > 1 (beyond it the projection folds back onto rays already imaged), or the ray angle
+     * of the radial distortion's fold (the first stationary point of r (1 + k1 r^2 + k2 r^4)) when
+     * that comes first. Other models:
      * the CameraModel table (the perspective family: atan(r_max) of the monotone range of the
      * radial distortion, pi/2 when it is monotone everywhere). */
     double maxRayAngle() const;
@@ -166,9 +178,9 @@ public:
     int liftPixel(const Vec2d& pixel, Vec3d& bearing_cam) const;
 
 private:
-    CameraModel model_;                         //!< MODEL_UNIFIED: K, D, xi are the parameters
-    Vec<double, kMaxModelParams> modelParams_;  //!< other models: the parameters, in order
-    double modelLimit_;                         //!< derived once: KB theta_max, perspective r_max
+    CameraModel model_;                         //!< the lens model
+    Vec<double, kMaxModelParams> modelParams_;  //!< its parameters, in order (UNIFIED: then the skew)
+    double modelLimit_;                         //!< derived once: KB theta_max, perspective r_max, UNIFIED r_fold
 };
 
 /** @brief Projects world points to pixels through a generalized camera.

@@ -1,0 +1,103 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// The valid region of every lens model is the lift's domain: on random calibrations of the size
+// calibration tools report, and rays over the whole sphere, a ray that projects (LIFT_OK) lifts
+// back to itself, and a ray the model refuses is refused by projectCam and inValidRegion alike.
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "opencv2/fisheyetri.hpp"
+
+namespace ft = cv::fisheyetri;
+
+namespace {
+
+// Parameters drawn from the ranges people calibrate (fx, fy in [250, 900], the principal point
+// near the centre of a 1280 x 960 image, distortion of the size cv::omnidir, cv::fisheye,
+// COLMAP, Kalibr and basalt report on real lenses, from mild to strong).
+std::vector<double> drawParams(ft::CameraModel model, std::mt19937& rng) {
+    auto U = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    const double fx = U(250, 900), fy = fx * U(0.98, 1.02), cx = U(600, 680), cy = U(440, 520);
+    switch (model) {
+        case ft::MODEL_UNIFIED:
+            return {fx, fy, cx, cy, U(0.0, 2.0), U(-0.45, 0.15), U(-0.1, 0.3), U(-2e-3, 2e-3), U(-2e-3, 2e-3)};
+        case ft::MODEL_UCM: return {fx, fy, cx, cy, U(0.0, 1.0)};
+        case ft::MODEL_EUCM: return {fx, fy, cx, cy, U(0.3, 0.9), U(0.5, 2.0)};
+        case ft::MODEL_DOUBLE_SPHERE: return {fx, fy, cx, cy, U(-0.3, 0.3), U(0.4, 0.75)};
+        case ft::MODEL_OPENCV_FISHEYE:
+            return {fx, fy, cx, cy, U(-0.1, 0.1), U(-0.05, 0.05), U(-0.02, 0.02), U(-0.01, 0.01)};
+        case ft::MODEL_FOV: return {fx, fy, cx, cy, U(0.3, 1.5)};
+        case ft::MODEL_PINHOLE: return {fx, fy, cx, cy};
+        case ft::MODEL_SIMPLE_PINHOLE: return {fx, cx, cy};
+        case ft::MODEL_SIMPLE_RADIAL: return {fx, cx, cy, U(-0.3, 0.3)};
+        case ft::MODEL_RADIAL: return {fx, cx, cy, U(-0.3, 0.3), U(-0.1, 0.1)};
+        case ft::MODEL_OPENCV:
+            return {fx, fy, cx, cy, U(-0.4, 0.2), U(-0.1, 0.2), U(-2e-3, 2e-3), U(-2e-3, 2e-3)};
+        case ft::MODEL_FULL_OPENCV:
+            return {fx, fy, cx, cy, U(-0.4, 0.4), U(-0.2, 0.2), U(-2e-3, 2e-3), U(-2e-3, 2e-3),
+                    U(-0.05, 0.05), U(-0.2, 0.4), U(-0.1, 0.1), U(-0.05, 0.05)};
+        case ft::MODEL_EQUIRECTANGULAR: {
+            const double w = U(1000, 4000);
+            return {w, 0.5 * w};
+        }
+    }
+    return {};
+}
+
+cv::Vec3d uniformRay(std::mt19937& rng) {
+    std::normal_distribution<double> N(0.0, 1.0);
+    for (;;) {
+        const cv::Vec3d v(N(rng), N(rng), N(rng));
+        const double n = cv::norm(v);
+        if (n > 1e-6) return v / n;
+    }
+}
+
+double angleBetween(const cv::Vec3d& a, const cv::Vec3d& b) { return std::atan2(cv::norm(a.cross(b)), a.dot(b)); }
+
+}  // namespace
+
+// For every model: 60 random calibrations x 1000 rays uniform on the sphere. Projection OK
+// implies the lift returns LIFT_OK and the same ray to 1e-8 rad; projectCam and inValidRegion
+// agree on every ray. Prints, per model, how many rays the model refuses.
+TEST(LiftDomain, ProjectionOkImpliesTheLiftReturnsTheRayForEveryModel) {
+    std::mt19937 rng(2505);
+    for (int m = 0; m <= ft::MODEL_EQUIRECTANGULAR; ++m) {
+        const auto model = static_cast<ft::CameraModel>(m);
+        int projected = 0, refused = 0, notBack = 0;
+        double worst = 0.0;
+        for (int cal = 0; cal < 60; ++cal) {
+            const std::vector<double> p = drawParams(model, rng);
+            const ft::Camera cam(model, p);
+            for (int k = 0; k < 1000; ++k) {
+                const cv::Vec3d ray = uniformRay(rng);
+                cv::Vec2d px;
+                const int s = cam.projectCam(ray, px);
+                ASSERT_EQ(s == ft::LIFT_OK, cam.inValidRegion(ray)) << ft::modelToString(model) << " ray " << ray;
+                if (s != ft::LIFT_OK) {
+                    ASSERT_EQ(s, ft::LIFT_OUTSIDE_MODEL);
+                    ++refused;
+                    continue;
+                }
+                ++projected;
+                cv::Vec3d b;
+                const int ls = cam.liftPixel(px, b);
+                const double err = ls == ft::LIFT_OK ? angleBetween(b, ray) : CV_PI;
+                worst = std::max(worst, err);
+                if (err > 1e-8 && ++notBack <= 3) {
+                    ADD_FAILURE() << ft::modelToString(model) << " " << cv::Mat(p).t() << " ray " << ray << " (angle "
+                                  << std::acos(std::max(-1.0, std::min(1.0, ray[2]))) * 180 / CV_PI << " deg): lift status "
+                                  << ls << ", error " << err;
+                }
+            }
+        }
+        std::printf("[ lift domain ] %-16s projected %6d refused %6d not back %d, worst %.2e rad\n",
+                    ft::modelToString(model).c_str(), projected, refused, notBack, worst);
+        EXPECT_EQ(notBack, 0) << ft::modelToString(model);
+        EXPECT_GT(projected, 0) << ft::modelToString(model);
+    }
+}
