@@ -101,3 +101,29 @@ TEST(LiftDomain, ProjectionOkImpliesTheLiftReturnsTheRayForEveryModel) {
         EXPECT_GT(projected, 0) << ft::modelToString(model);
     }
 }
+
+// Strong tangential terms (p ~ 1e-2, decentred lenses) on wide-angle models: near the edge of the
+// field the tangential part rivals the radial one and folds the map while det J > 0; the valid
+// region asks the lift there, so a projected ray still comes back.
+TEST(LiftDomain, StrongTangentialTermsDoNotProjectRaysTheLiftCannotReturn) {
+    const std::vector<std::pair<ft::CameraModel, std::vector<double>>> cameras{
+        {ft::MODEL_UNIFIED, {400, 400, 640, 480, 0.3, 0.0, 0.0, 0.012, -0.008}},
+        {ft::MODEL_UNIFIED, {400, 400, 640, 480, 0.9, -0.05, 0.01, -0.01, 0.01}},
+        {ft::MODEL_OPENCV, {500, 500, 640, 480, 0.0, 0.0, 0.01, 0.01}},
+    };
+    std::mt19937 rng(27);
+    for (const auto& c : cameras) {
+        const ft::Camera cam(c.first, c.second);
+        int projected = 0, notBack = 0;
+        for (int k = 0; k < 20000; ++k) {
+            const cv::Vec3d ray = uniformRay(rng);
+            cv::Vec2d px;
+            if (cam.projectCam(ray, px) != ft::LIFT_OK) continue;
+            ++projected;
+            cv::Vec3d b;
+            if (cam.liftPixel(px, b) != ft::LIFT_OK || angleBetween(b, ray) > 1e-8) ++notBack;
+        }
+        EXPECT_EQ(notBack, 0) << ft::modelToString(c.first) << " " << cv::Mat(c.second).t();
+        EXPECT_GT(projected, 5000) << ft::modelToString(c.first);
+    }
+}

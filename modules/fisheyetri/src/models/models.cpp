@@ -33,24 +33,24 @@ const ModelSpec kSpecs[] = {
      {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), {"xi", 0.0, kInf, false, true}, kAny("k1"), kAny("k2"), kAny("p1"),
       kAny("p2"), kAny("s")},
      1},
-    {MODEL_UCM, "UCM", 5, {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), kUnit("alpha")}},
+    {MODEL_UCM, "UCM", 5, {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), kUnit("alpha")}, 0},
     {MODEL_EUCM, "EUCM", 6,
-     {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), kUnit("alpha"), {"beta", 0.0, kInf, true, true}}},
+     {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), kUnit("alpha"), {"beta", 0.0, kInf, true, true}}, 0},
     {MODEL_DOUBLE_SPHERE, "DOUBLE_SPHERE", 6,
-     {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), {"xi", -1.0, 1.0, false, false}, kUnit("alpha")}},
+     {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), {"xi", -1.0, 1.0, false, false}, kUnit("alpha")}, 0},
     {MODEL_OPENCV_FISHEYE, "OPENCV_FISHEYE", 8,
-     {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), kAny("k1"), kAny("k2"), kAny("k3"), kAny("k4")}},
-    {MODEL_FOV, "FOV", 5, {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), {"omega", 0.0, CV_PI, true, true}}},
-    {MODEL_PINHOLE, "PINHOLE", 4, {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy")}},
-    {MODEL_SIMPLE_PINHOLE, "SIMPLE_PINHOLE", 3, {kFocal("f"), kAny("cx"), kAny("cy")}},
-    {MODEL_SIMPLE_RADIAL, "SIMPLE_RADIAL", 4, {kFocal("f"), kAny("cx"), kAny("cy"), kAny("k")}},
-    {MODEL_RADIAL, "RADIAL", 5, {kFocal("f"), kAny("cx"), kAny("cy"), kAny("k1"), kAny("k2")}},
+     {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), kAny("k1"), kAny("k2"), kAny("k3"), kAny("k4")}, 0},
+    {MODEL_FOV, "FOV", 5, {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), {"omega", 0.0, CV_PI, true, true}}, 0},
+    {MODEL_PINHOLE, "PINHOLE", 4, {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy")}, 0},
+    {MODEL_SIMPLE_PINHOLE, "SIMPLE_PINHOLE", 3, {kFocal("f"), kAny("cx"), kAny("cy")}, 0},
+    {MODEL_SIMPLE_RADIAL, "SIMPLE_RADIAL", 4, {kFocal("f"), kAny("cx"), kAny("cy"), kAny("k")}, 0},
+    {MODEL_RADIAL, "RADIAL", 5, {kFocal("f"), kAny("cx"), kAny("cy"), kAny("k1"), kAny("k2")}, 0},
     {MODEL_OPENCV, "OPENCV", 8,
-     {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), kAny("k1"), kAny("k2"), kAny("p1"), kAny("p2")}},
+     {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), kAny("k1"), kAny("k2"), kAny("p1"), kAny("p2")}, 0},
     {MODEL_FULL_OPENCV, "FULL_OPENCV", 12,
      {kFocal("fx"), kFocal("fy"), kAny("cx"), kAny("cy"), kAny("k1"), kAny("k2"), kAny("p1"), kAny("p2"), kAny("k3"),
-      kAny("k4"), kAny("k5"), kAny("k6")}},
-    {MODEL_EQUIRECTANGULAR, "EQUIRECTANGULAR", 2, {{"w", 0.0, kInf, true, true}, {"h", 0.0, kInf, true, true}}},
+      kAny("k4"), kAny("k5"), kAny("k6")}, 0},
+    {MODEL_EQUIRECTANGULAR, "EQUIRECTANGULAR", 2, {{"w", 0.0, kInf, true, true}, {"h", 0.0, kInf, true, true}}, 0},
 };
 constexpr int kNumModels = static_cast<int>(sizeof(kSpecs) / sizeof(kSpecs[0]));
 
@@ -120,7 +120,7 @@ namespace {
 
 // Calls op(model's namespace Params) through one switch; Op is a generic lambda.
 template <class Op>
-auto withModel(CameraModel model, const double* p, double limit, Op op) -> decltype(op(ucm::Params::from(p))) {
+CV_ALWAYS_INLINE auto withModel(CameraModel model, const double* p, double limit, Op op) -> decltype(op(ucm::Params::from(p))) {
     switch (model) {
         case MODEL_UNIFIED: return op(unified::Params::from(p, limit));
         case MODEL_UCM: return op(ucm::Params::from(p));
