@@ -116,34 +116,6 @@ double modelLimitOf(CameraModel model, const double* p) {
     }
 }
 
-namespace {
-
-// Calls op(model's namespace Params) through one switch; Op is a generic lambda.
-template <class Op>
-CV_ALWAYS_INLINE auto withModel(CameraModel model, const double* p, double limit, Op op) -> decltype(op(ucm::Params::from(p))) {
-    switch (model) {
-        case MODEL_UNIFIED: return op(unified::Params::from(p, limit));
-        case MODEL_UCM: return op(ucm::Params::from(p));
-        case MODEL_EUCM: return op(eucm::Params::from(p));
-        case MODEL_DOUBLE_SPHERE: return op(double_sphere::Params::from(p));
-        case MODEL_OPENCV_FISHEYE: return op(kannala_brandt::Params::from(p, limit));
-        case MODEL_FOV: return op(fov::Params::from(p));
-        case MODEL_EQUIRECTANGULAR: return op(equirectangular::Params::from(p));
-        default: return op(perspective::Params::from(model, p, limit));
-    }
-}
-
-}  // namespace
-
-int projectWithModel(CameraModel model, const double* p, double limit, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel) {
-    return withModel(model, p, limit, [&](const auto& q) { return project(q, X_cam, pixel); });
-}
-
-int liftWithModel(CameraModel model, const double* p, double limit, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {
-    if (!pixel.allFinite()) return LIFT_NOT_FINITE;
-    return withModel(model, p, limit, [&](const auto& q) { return lift(q, pixel, bearing); });
-}
-
 bool inValidRegionOfModel(CameraModel model, const double* p, double limit, const Eigen::Vector3d& X_cam) {
     return withModel(model, p, limit, [&](const auto& q) { return inValidRegion(q, X_cam); });
 }

@@ -11,6 +11,14 @@
 #include <Eigen/Core>
 
 #include "opencv2/fisheyetri/camera.hpp"
+#include "double_sphere.hpp"
+#include "equirectangular.hpp"
+#include "eucm.hpp"
+#include "fov.hpp"
+#include "kannala_brandt.hpp"
+#include "perspective.hpp"
+#include "ucm.hpp"
+#include "unified.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -47,8 +55,34 @@ void summaryOf(CameraModel model, const double* p, Matx33d* K, Vec4d* D, double*
  * OPENCV_FISHEYE, r_max for the perspective family, r_fold for UNIFIED, 0 otherwise. */
 double modelLimitOf(CameraModel model, const double* p);
 
-int projectWithModel(CameraModel model, const double* p, double limit, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel);
-int liftWithModel(CameraModel model, const double* p, double limit, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing);
+/** Calls op(the model's Params) through one switch; Op is a generic lambda. Inline, with
+ * projectWithModel and liftWithModel, so that a Camera's lift or projection is one call into the
+ * model's own file. */
+template <class Op>
+CV_ALWAYS_INLINE auto withModel(CameraModel model, const double* p, double limit, Op op) -> decltype(op(ucm::Params::from(p))) {
+    switch (model) {
+        case MODEL_UNIFIED: return op(unified::Params::from(p, limit));
+        case MODEL_UCM: return op(ucm::Params::from(p));
+        case MODEL_EUCM: return op(eucm::Params::from(p));
+        case MODEL_DOUBLE_SPHERE: return op(double_sphere::Params::from(p));
+        case MODEL_OPENCV_FISHEYE: return op(kannala_brandt::Params::from(p, limit));
+        case MODEL_FOV: return op(fov::Params::from(p));
+        case MODEL_EQUIRECTANGULAR: return op(equirectangular::Params::from(p));
+        default: return op(perspective::Params::from(model, p, limit));
+    }
+}
+
+CV_ALWAYS_INLINE int projectWithModel(CameraModel model, const double* p, double limit, const Eigen::Vector3d& X_cam,
+                                      Eigen::Vector2d* pixel) {
+    return withModel(model, p, limit, [&](const auto& q) { return project(q, X_cam, pixel); });
+}
+
+/** The pixel must be finite (Camera::liftPixel checks it, with the image size, before). */
+CV_ALWAYS_INLINE int liftWithModel(CameraModel model, const double* p, double limit, const Eigen::Vector2d& pixel,
+                         Eigen::Vector3d* bearing) {
+    return withModel(model, p, limit, [&](const auto& q) { return lift(q, pixel, bearing); });
+}
+
 bool inValidRegionOfModel(CameraModel model, const double* p, double limit, const Eigen::Vector3d& X_cam);
 double maxRayAngleOfModel(CameraModel model, const double* p, double limit);
 

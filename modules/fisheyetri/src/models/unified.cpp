@@ -31,30 +31,33 @@ double rFoldOf(double k1, double k2) {
 Eigen::Vector2d distort(const Params& in, const Eigen::Vector2d& m, Eigen::Matrix2d* J) {
     const double x = m.x(), y = m.y();
     const double r2 = x * x + y * y;
-    const double radial = 1.0 + in.k1 * r2 + in.k2 * r2 * r2;
-    Eigen::Vector2d md(x * radial + 2.0 * in.p1 * x * y + in.p2 * (r2 + 2.0 * x * x),
-                       y * radial + in.p1 * (r2 + 2.0 * y * y) + 2.0 * in.p2 * x * y);
+    const double radial = 1.0 + in.k1() * r2 + in.k2() * r2 * r2;
+    Eigen::Vector2d md(x * radial + 2.0 * in.p1() * x * y + in.p2() * (r2 + 2.0 * x * x),
+                       y * radial + in.p1() * (r2 + 2.0 * y * y) + 2.0 * in.p2() * x * y);
     if (J) {
-        const double dradial = 2.0 * in.k1 + 4.0 * in.k2 * r2;  // d(radial)/d(r2) * 2
-        (*J)(0, 0) = radial + dradial * x * x + 2.0 * in.p1 * y + 6.0 * in.p2 * x;
-        (*J)(0, 1) = dradial * x * y + 2.0 * in.p1 * x + 2.0 * in.p2 * y;
+        const double dradial = 2.0 * in.k1() + 4.0 * in.k2() * r2;  // d(radial)/d(r2) * 2
+        (*J)(0, 0) = radial + dradial * x * x + 2.0 * in.p1() * y + 6.0 * in.p2() * x;
+        (*J)(0, 1) = dradial * x * y + 2.0 * in.p1() * x + 2.0 * in.p2() * y;
         (*J)(1, 0) = (*J)(0, 1);
-        (*J)(1, 1) = radial + dradial * y * y + 6.0 * in.p1 * y + 2.0 * in.p2 * x;
+        (*J)(1, 1) = radial + dradial * y * y + 6.0 * in.p1() * y + 2.0 * in.p2() * x;
     }
     return md;
 }
 
 namespace {
 
-bool tangential(const Params& in) { return in.p1 != 0.0 || in.p2 != 0.0; }
+bool tangential(const Params& in) { return in.p1() != 0.0 || in.p2() != 0.0; }
 
-// |m| < r_fold and, with tangential terms, det d(md)/d(m) > 0: where the distortion is one to one.
-bool normalizedValid(const Params& in, const Eigen::Vector2d& m) {
-    if (!(m.squaredNorm() < in.rFold * in.rFold)) return false;
-    if (!tangential(in)) return true;
+bool positiveJacobian(const Params& in, const Eigen::Vector2d& m) {
     Eigen::Matrix2d J;
     distort(in, m, &J);
     return J.determinant() > 0.0;
+}
+
+// |m| < r_fold and, with tangential terms, det d(md)/d(m) > 0: where the distortion is one to one.
+CV_ALWAYS_INLINE bool normalizedValid(const Params& in, const Eigen::Vector2d& m) {
+    if (!(m.squaredNorm() < in.rFold * in.rFold)) return false;
+    return !tangential(in) || positiveJacobian(in, m);
 }
 
 // Newton on distort(m) = md from *x, the iterates kept inside the disc |m| < r_fold; false when
@@ -91,7 +94,7 @@ bool newton(const Params& in, const Eigen::Vector2d& md, Eigen::Vector2d* xio) {
 // Inverse of distort(): Newton from md (from inside the disc when md is beyond it), and when that
 // fails, again from the inverse of the radial part (at wide angles md is far from m).
 bool undistort(const Params& in, const Eigen::Vector2d& md, Eigen::Vector2d* m) {
-    const bool noDistortion = in.k1 == 0.0 && in.k2 == 0.0 && in.p1 == 0.0 && in.p2 == 0.0;
+    const bool noDistortion = in.k1() == 0.0 && in.k2() == 0.0 && in.p1() == 0.0 && in.p2() == 0.0;
     if (noDistortion) {
         *m = md;
         return true;
@@ -106,8 +109,8 @@ bool undistort(const Params& in, const Eigen::Vector2d& md, Eigen::Vector2d* m) 
     if (!(rho > 0.0)) return false;
     const auto g = [&](double r, double* dg) {
         const double s = r * r;
-        *dg = 1.0 + 3.0 * in.k1 * s + 5.0 * in.k2 * s * s;
-        return r * (1.0 + in.k1 * s + in.k2 * s * s);
+        *dg = 1.0 + 3.0 * in.k1() * s + 5.0 * in.k2() * s * s;
+        return r * (1.0 + in.k1() * s + in.k2() * s * s);
     };
     x = md * (radialInverse(g, rho, in.rFold) / rho);
     if (!x.allFinite() || !newton(in, md, &x)) return false;
@@ -115,16 +118,22 @@ bool undistort(const Params& in, const Eigen::Vector2d& md, Eigen::Vector2d* m) 
     return true;
 }
 
-// normalizedValid and, where the tangential terms may rival the radial part (the map can fold
-// globally while det J > 0), the lift itself: m is valid when undistort() of its image returns it.
-bool valid(const Params& in, const Eigen::Vector2d& m) {
-    if (!normalizedValid(in, m)) return false;
-    if (!tangential(in)) return true;
+// The tangential part of valid(): det J > 0 and, where the tangential terms may rival the radial
+// part (the map can fold globally while det J > 0), the lift itself: m is valid when undistort()
+// of its image returns it.
+bool validWithTangentialTerms(const Params& in, const Eigen::Vector2d& m) {
+    if (!positiveJacobian(in, m)) return false;
     const double r2 = m.squaredNorm();
-    if (!tangentialSignificant(in.p1, in.p2, std::sqrt(r2), 1.0 + in.k1 * r2 + in.k2 * r2 * r2)) return true;
+    if (!tangentialSignificant(in.p1(), in.p2(), std::sqrt(r2), 1.0 + in.k1() * r2 + in.k2() * r2 * r2)) return true;
     Eigen::Vector2d back;
     return undistort(in, distort(in, m, nullptr), &back) && normalizedValid(in, back) &&
            (back - m).norm() <= 1e-7 * (1.0 + std::sqrt(r2));
+}
+
+// |m| < r_fold, and validWithTangentialTerms when there are tangential terms.
+CV_ALWAYS_INLINE bool valid(const Params& in, const Eigen::Vector2d& m) {
+    if (!(m.squaredNorm() < in.rFold * in.rFold)) return false;
+    return !tangential(in) || validWithTangentialTerms(in, m);
 }
 
 bool rayImageable(double xi, const Eigen::Vector3d& Xs) {
@@ -154,7 +163,7 @@ bool liftNormalized(double xi, const Eigen::Vector2d& m, Eigen::Vector3d* bearin
 // Then the lift fails because of the model, not of Newton.
 bool beyondModelRadius(const Params& in, const Eigen::Vector2d& md) {
     double rEnd = in.rFold;
-    if (in.xi > 1.0) rEnd = std::min(rEnd, 1.0 / std::sqrt(in.xi * in.xi - 1.0));
+    if (in.xi() > 1.0) rEnd = std::min(rEnd, 1.0 / std::sqrt(in.xi() * in.xi() - 1.0));
     if (!std::isfinite(rEnd)) return false;
     const double target = std::atan2(md.y(), md.x());
     double phi = target;
@@ -172,8 +181,8 @@ bool inValidRegion(const Params& in, const Eigen::Vector3d& X_cam) {
     const double norm = X_cam.norm();
     if (!(norm > 0.0) || !std::isfinite(norm)) return false;
     const Eigen::Vector3d Xs = X_cam / norm;
-    if (!rayImageable(in.xi, Xs)) return false;
-    const double denom = Xs.z() + in.xi;
+    if (!rayImageable(in.xi(), Xs)) return false;
+    const double denom = Xs.z() + in.xi();
     return valid(in, Eigen::Vector2d(Xs.x() / denom, Xs.y() / denom));
 }
 
@@ -181,30 +190,30 @@ int project(const Params& in, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pix
     const double norm = X_cam.norm();
     if (!(norm > 0.0) || !std::isfinite(norm)) return LIFT_OUTSIDE_MODEL;
     const Eigen::Vector3d Xs = X_cam / norm;
-    if (!rayImageable(in.xi, Xs)) return LIFT_OUTSIDE_MODEL;
-    const double denom = Xs.z() + in.xi;
+    if (!rayImageable(in.xi(), Xs)) return LIFT_OUTSIDE_MODEL;
+    const double denom = Xs.z() + in.xi();
     const Eigen::Vector2d m(Xs.x() / denom, Xs.y() / denom);
     if (!valid(in, m)) return LIFT_OUTSIDE_MODEL;
     const Eigen::Vector2d md = distort(in, m, nullptr);
-    *pixel = Eigen::Vector2d(in.fx * md.x() + in.skew * md.y() + in.cx, in.fy * md.y() + in.cy);
+    *pixel = Eigen::Vector2d(in.fx() * md.x() + in.skew() * md.y() + in.cx(), in.fy() * md.y() + in.cy());
     return LIFT_OK;
 }
 
 int lift(const Params& in, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {
-    const double yd = (pixel.y() - in.cy) / in.fy;
-    const double xd = (pixel.x() - in.cx - in.skew * yd) / in.fx;
+    const double yd = (pixel.y() - in.cy()) / in.fy();
+    const double xd = (pixel.x() - in.cx() - in.skew() * yd) / in.fx();
     const Eigen::Vector2d md(xd, yd);
     Eigen::Vector2d m;
     if (!undistort(in, md, &m)) return beyondModelRadius(in, md) ? LIFT_OUTSIDE_MODEL : LIFT_NOT_CONVERGED;
     if (!normalizedValid(in, m)) return LIFT_OUTSIDE_MODEL;
-    if (!liftNormalized(in.xi, m, bearing)) return LIFT_OUTSIDE_MODEL;
+    if (!liftNormalized(in.xi(), m, bearing)) return LIFT_OUTSIDE_MODEL;
     return LIFT_OK;
 }
 
 double maxRayAngle(const Params& in) {
-    const double model = in.xi <= 1.0 ? std::acos(-in.xi) : std::acos(-1.0 / in.xi);
+    const double model = in.xi() <= 1.0 ? std::acos(-in.xi()) : std::acos(-1.0 / in.xi());
     Eigen::Vector3d b;
-    if (std::isfinite(in.rFold) && liftNormalized(in.xi, Eigen::Vector2d(in.rFold, 0.0), &b))
+    if (std::isfinite(in.rFold) && liftNormalized(in.xi(), Eigen::Vector2d(in.rFold, 0.0), &b))
         return std::min(model, std::acos(std::max(-1.0, std::min(1.0, b.z()))));
     return model;
 }

@@ -22,15 +22,22 @@ namespace unified {
  * parameters of the CameraModel table (the classic constructor takes a K with a skew). */
 constexpr int kSkewSlot = 9;
 
-/** Parameters in the order fx fy cx cy xi k1 k2 p1 p2, the skew (kSkewSlot), and r_fold. */
+/** A view of a camera's parameter array (fx fy cx cy xi k1 k2 p1 p2, the skew at kSkewSlot) and
+ * r_fold: the prepared form is the array itself, nothing is copied per lift. */
 struct Params {
-    double fx, fy, skew, cx, cy;
-    double xi;
-    double k1, k2, p1, p2;
+    const double* v;
     double rFold;
-    static Params from(const double* p, double rFold) {
-        return Params{p[0], p[1], p[kSkewSlot], p[2], p[3], p[4], p[5], p[6], p[7], p[8], rFold};
-    }
+    double fx() const { return v[0]; }
+    double fy() const { return v[1]; }
+    double cx() const { return v[2]; }
+    double cy() const { return v[3]; }
+    double xi() const { return v[4]; }
+    double k1() const { return v[5]; }
+    double k2() const { return v[6]; }
+    double p1() const { return v[7]; }
+    double p2() const { return v[8]; }
+    double skew() const { return v[kSkewSlot]; }
+    static Params from(const double* p, double rFold) { return Params{p, rFold}; }
 };
 
 /** The first r > 0 where d(r (1 + k1 r^2 + k2 r^4))/dr = 1 + 3 k1 r^2 + 5 k2 r^4 vanishes; +inf
