@@ -39,10 +39,6 @@ PreparedCameras::PreparedCameras(const std::vector<Camera>& cams) : cameras(cams
     }
 }
 
-namespace {
-
-// One group into *seen, exactly as triangulate() on its rows' cameras and pixels (the same
-// lifted rays, the same core, the same per-view errors), without copying a Camera.
 void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups, int64_t g,
                       const TriangulationParams& params, const SolverOptions& options, const char* where,
                       Rays* rays, TriangulationResult* seen) {
@@ -78,11 +74,7 @@ void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups
         spreadOverLiftedViews(seen->viewStatus, seen);
     } else seen->status = STATUS_OUTSIDE_VALID_REGION;
     if (seen->inliers.empty()) seen->inliers.assign(k, false);  // no solve: no view is kept
-    if (seen->angularErrors.empty()) {  // no point: degenerate, or a pixel that did not lift
-        seen->angularErrors.assign(k, nan);
-        seen->reprojectionErrors.assign(k, nan);
-        return;
-    }
+    if (seen->angularErrors.empty()) return;  // no point: degenerate, or a pixel that did not lift
     seen->reprojectionErrors.resize(k);
     for (int j = 0; j < k; ++j) {
         const int64_t r = groups.row(g, j);
@@ -95,8 +87,6 @@ void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups
                 : nan;
     }
 }
-
-}  // namespace
 
 void triangulateGroups(const PreparedCameras& cameras, const ObservationGroups& groups, int64_t begin, int64_t end,
                        const TriangulationParams& params, const SolverOptions& options, const char* where,

@@ -1,7 +1,8 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
-// The batch loop shared by triangulatePoints and triangulateObservations: groups of observation
-// rows (one group per point), each lifted and triangulated into a per-thread scratch result, then
-// handed to a sink that lays it out (an array of results, or struct-of-arrays).
+// The one group loop behind triangulate, triangulatePoints and triangulateObservations: groups of
+// observation rows (one group per point), each lifted and triangulated (triangulateGroup) into a
+// per-thread scratch result, then handed to a sink that lays it out (an array of results, or
+// struct-of-arrays). triangulate() is one group of n rows on its own result.
 #ifndef FISHEYETRI_SRC_BATCH_CORE_HPP
 #define FISHEYETRI_SRC_BATCH_CORE_HPP
 
@@ -12,6 +13,7 @@
 
 #include "models/unified.hpp"
 #include "params.hpp"
+#include "rays.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -43,18 +45,27 @@ struct ObservationGroups {
     int size(int64_t g) const { return static_cast<int>(offsets[g + 1] - offsets[g]); }
 };
 
+/** Group g (its rows in group order) into *seen: lift each row's pixel with its camera, the
+ * per-point solve (solvePoint) on the rays that lift, and every row's reprojection error. Writes
+ * every field of *seen: viewStatus and inliers over the k rows; angularErrors and
+ * reprojectionErrors over the k rows when there is a point, else empty (fewer than two rows:
+ * STATUS_DEGENERATE; a pixel that does not lift without outlier handling:
+ * STATUS_OUTSIDE_VALID_REGION; degenerate rays). `rays` is the caller's scratch buffer. */
+void triangulateGroup(const PreparedCameras& cameras, const ObservationGroups& groups, int64_t g,
+                      const TriangulationParams& params, const SolverOptions& options, const char* where, Rays* rays,
+                      TriangulationResult* seen);
+
 /** Receives each group's result, from the worker thread that computed it; groups are disjoint,
- * so a sink writing only group g's slots needs no lock. `seen` holds the point's scalars and
- * per-row arrays (viewStatus, angularErrors, reprojectionErrors) over the group's rows in group
- * order. */
+ * so a sink writing only group g's slots needs no lock. `seen` is triangulateGroup's result:
+ * the point's scalars and per-row arrays over the group's rows in group order (angularErrors and
+ * reprojectionErrors empty when there is no point). */
 class GroupSink {
 public:
     virtual ~GroupSink() = default;
     virtual void store(int64_t g, const ObservationGroups& groups, const TriangulationResult& seen) = 0;
 };
 
-/** Triangulates groups [begin, end) on getNumThreads() threads: per group, triangulate() on its
- * rows' cameras and pixels (fewer than two rows: STATUS_DEGENERATE with each row's lift status).
+/** Triangulates groups [begin, end) on getNumThreads() threads: per group, triangulateGroup().
  * Every group is independent, so any thread count gives the same results. */
 void triangulateGroups(const PreparedCameras& cameras, const ObservationGroups& groups, int64_t begin, int64_t end,
                        const TriangulationParams& params, const SolverOptions& options, const char* where,

@@ -97,7 +97,7 @@ void orderByCamera(size_t M, const int32_t* cid, const std::vector<int64_t>& ids
     }
 }
 
-// Struct-of-arrays layout: the point's scalars at its slot, the per-row arrays at the input rows.
+// Struct-of-arrays layout: the point's record at its slot, the per-row arrays at the input rows.
 class ArraySink : public detail::GroupSink {
 public:
     explicit ArraySink(ObservationBatch* out) : out_(out) {}
@@ -105,27 +105,23 @@ public:
         ObservationBatch& o = *out_;
         const size_t p = static_cast<size_t>(g);
         const int k = groups.size(g);
-        o.points[p] = seen.point;
-        o.status[p] = seen.status;
-        o.exact[p] = seen.exact ? 1 : 0;
-        o.cost[p] = seen.cost;
-        o.residual[p] = seen.residual;
-        o.bound[p] = seen.bound;
-        o.residualLowerBound[p] = seen.residualLowerBound;
-        o.gap[p] = seen.gap;
-        o.certifiedBy[p] = seen.certifiedBy;
-        o.iterations[p] = seen.iterations;
-        o.numObservations[p] = k;
+#define FT_STORE(Type, name, batchName, BatchType, init, doc) o.batchName[p] = static_cast<BatchType>(seen.name);
+        CV_FISHEYETRI_POINT_FIELDS(FT_STORE)
+#undef FT_STORE
+#define FT_STORE(Type, name, batchName, BatchType, init, doc) o.batchName[p] = static_cast<BatchType>(seen.solver.name);
+        CV_FISHEYETRI_SOLVER_FIELDS(FT_STORE)
+#undef FT_STORE
         int kept = 0;
         for (int j = 0; j < k; ++j) {
             const size_t r = static_cast<size_t>(groups.row(g, j));
-            o.angularErrors[r] = seen.angularErrors[j];
-            o.reprojectionErrors[r] = seen.reprojectionErrors[j];
-            o.viewStatus[r] = seen.viewStatus[j];
-            const bool inlier = j < static_cast<int>(seen.inliers.size()) && seen.inliers[j];
-            o.inliers[r] = inlier ? 1 : 0;
-            kept += inlier ? 1 : 0;
+            // A point without an estimate has no angular / reprojection errors: its rows keep NaN.
+#define FT_STORE(Type, name, BatchType, missing, doc) \
+    if (static_cast<size_t>(j) < seen.name.size()) o.name[r] = static_cast<BatchType>(seen.name[j]);
+            CV_FISHEYETRI_VIEW_FIELDS(FT_STORE)
+#undef FT_STORE
+            kept += o.inliers[r] ? 1 : 0;
         }
+        o.numObservations[p] = k;
         o.numInliers[p] = kept;
     }
 
@@ -133,25 +129,19 @@ private:
     ObservationBatch* out_;
 };
 
+// Every array at its default: P points, M rows.
 void resetBatch(size_t P, size_t M, int method, ObservationBatch* o) {
-    const double nan = std::numeric_limits<double>::quiet_NaN();
     o->method = method;
-    o->points.assign(P, Vec3d::all(nan));
-    o->status.assign(P, STATUS_NOT_CONVERGED);
-    o->exact.assign(P, 0);
-    o->cost.assign(P, nan);
-    o->residual.assign(P, nan);
-    o->bound.assign(P, nan);
-    o->residualLowerBound.assign(P, nan);
-    o->gap.assign(P, nan);
-    o->certifiedBy.assign(P, 0);
-    o->iterations.assign(P, 0);
-    o->numObservations.assign(P, 0);
-    o->numInliers.assign(P, 0);
-    o->angularErrors.assign(M, nan);
-    o->reprojectionErrors.assign(M, nan);
-    o->viewStatus.assign(M, LIFT_NOT_OBSERVED);
-    o->inliers.assign(M, 0);
+#define FT_RESET(Type, name, batchName, BatchType, init, doc) o->batchName.assign(P, static_cast<BatchType>(init));
+    CV_FISHEYETRI_POINT_FIELDS(FT_RESET)
+    CV_FISHEYETRI_SOLVER_FIELDS(FT_RESET)
+#undef FT_RESET
+#define FT_RESET(name, doc) o->name.assign(P, 0);
+    CV_FISHEYETRI_COUNT_FIELDS(FT_RESET)
+#undef FT_RESET
+#define FT_RESET(Type, name, BatchType, missing, doc) o->name.assign(M, static_cast<BatchType>(missing));
+    CV_FISHEYETRI_VIEW_FIELDS(FT_RESET)
+#undef FT_RESET
 }
 
 }  // namespace

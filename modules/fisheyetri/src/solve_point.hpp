@@ -15,6 +15,16 @@ namespace detail {
 /** Resets every field of *r to its default, keeping the capacity of its per-view vectors. */
 void resetResult(TriangulationResult* r);
 
+/** Copies the record's scalars (method, CV_FISHEYETRI_POINT_FIELDS, the solver's report) from
+ * `from` to *to; the per-view vectors are left as they are. */
+inline void copyPointFields(const TriangulationResult& from, TriangulationResult* to) {
+    to->method = from.method;
+#define FT_COPY(Type, name, batchName, BatchType, init, doc) to->name = from.name;
+    CV_FISHEYETRI_POINT_FIELDS(FT_COPY)
+#undef FT_COPY
+    to->solver = from.solver;
+}
+
 /** Triangulates the point of n >= 2 world-frame rays: solveAllViews() when outlier handling is
  * off (then inliers is all true), solveRobustPoint() when params.maxAngularError > 0; then the
  * minTriangulationAngle test. The per-point entry of every public function. */

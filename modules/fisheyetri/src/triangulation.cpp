@@ -1,5 +1,6 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
-// The public entry points: boundary checks, lifting, per-view errors, the batch loop.
+// The public entry points triangulate, triangulateRays, triangulatePoints: boundary checks, then
+// the batch core (batch_core.hpp; triangulateRays: the per-point solve).
 #include "opencv2/fisheyetri/triangulation.hpp"
 
 #include <opencv2/core/utility.hpp>
@@ -10,7 +11,6 @@
 
 #include "batch_core.hpp"
 #include "input.hpp"
-#include "observations.hpp"
 #include "params.hpp"
 #include "rays.hpp"
 #include "solve_point.hpp"
@@ -55,74 +55,23 @@ const char* methodToString(int method) {
 
 namespace {
 
-// The reprojection error of the result's point in every camera (NaN where it cannot be imaged).
-void describeViews(const std::vector<Camera>& cameras, const std::vector<Vec2d>& pixels, TriangulationResult* r) {
-    const int n = static_cast<int>(cameras.size());
-    r->reprojectionErrors.resize(n);
-    for (int i = 0; i < n; ++i) {
-        Vec2d p;
-        const Camera& cam = cameras[i];
-        r->reprojectionErrors[i] = cam.projectCam(cam.R_cam_from_world * r->point + cam.t_cam_from_world, p) == LIFT_OK
-                                       ? norm(p - pixels[i])
-                                       : std::numeric_limits<double>::quiet_NaN();
-    }
-}
-
-// The triangulation of already-checked input: lift, then the ray-level core. The core shared by
-// triangulate and triangulatePoints. Writes every field of *out; allocates only when a per-view
-// vector of *out (or the thread's ray buffer) has to grow.
-void triangulateChecked(const std::vector<Camera>& cameras, const std::vector<Vec2d>& pixels,
-                        const TriangulationParams& params, const detail::SolverOptions& options, const char* where,
-                        TriangulationResult* out) {
-    thread_local detail::Rays rays;
-    detail::resetResult(out);
-    out->method = params.method;
-    if (detail::liftToRays(cameras, pixels, &rays, &out->viewStatus)) {
-        detail::solvePoint(rays, params, options, where, out);
-    } else if (params.maxAngularError > 0.0 && rays.size() >= 2) {
-        // Outlier handling: a view that does not lift is an outlier; the others decide.
-        detail::solvePoint(rays, params, options, where, out);
-        detail::spreadOverLiftedViews(out->viewStatus, out);
-    } else {
-        out->status = STATUS_OUTSIDE_VALID_REGION;
-        out->inliers.assign(cameras.size(), false);  // no point is estimated from any view
-        return;
-    }
-    if (out->angularErrors.empty()) return;  // no point (degenerate)
-    describeViews(cameras, pixels, out);
-}
-
 // triangulatePoints' layout: one TriangulationResult per track, per-view arrays over all V
 // cameras (NaN errors and LIFT_NOT_OBSERVED where a view does not see the track).
 class TrackSink : public detail::GroupSink {
 public:
     TrackSink(int V, std::vector<TriangulationResult>* results) : V_(V), results_(results) {}
     void store(int64_t g, const detail::ObservationGroups& groups, const TriangulationResult& seen) override {
-        const double nan = std::numeric_limits<double>::quiet_NaN();
         TriangulationResult& r = (*results_)[static_cast<size_t>(g)];
-        r.point = seen.point;
-        r.status = seen.status;
-        r.method = seen.method;
-        r.cost = seen.cost;
-        r.residual = seen.residual;
-        r.bound = seen.bound;
-        r.residualLowerBound = seen.residualLowerBound;
-        r.gap = seen.gap;
-        r.exact = seen.exact;
-        r.certifiedBy = seen.certifiedBy;
-        r.iterations = seen.iterations;
-        r.solver = seen.solver;
-        r.consensusProven = seen.consensusProven;
-        r.inliers.assign(V_, false);
-        r.angularErrors.assign(V_, nan);
-        r.reprojectionErrors.assign(V_, nan);
-        r.viewStatus.assign(V_, LIFT_NOT_OBSERVED);
+        detail::copyPointFields(seen, &r);
+#define FT_MISSING(Type, name, BatchType, missing, doc) r.name.assign(V_, missing);
+        CV_FISHEYETRI_VIEW_FIELDS(FT_MISSING)
+#undef FT_MISSING
         for (int j = 0; j < groups.size(g); ++j) {
             const int v = groups.cameraIndices[groups.row(g, j)];
-            r.viewStatus[v] = seen.viewStatus[j];
-            if (j < static_cast<int>(seen.inliers.size())) r.inliers[v] = seen.inliers[j];
-            r.angularErrors[v] = seen.angularErrors[j];
-            r.reprojectionErrors[v] = seen.reprojectionErrors[j];
+#define FT_SPREAD(Type, name, BatchType, missing, doc) \
+    if (static_cast<size_t>(j) < seen.name.size()) r.name[v] = seen.name[j];
+            CV_FISHEYETRI_VIEW_FIELDS(FT_SPREAD)
+#undef FT_SPREAD
         }
     }
 
@@ -141,19 +90,28 @@ TriangulationResult triangulate(const std::vector<Camera>& cameras, InputArray i
         CV_Error(Error::StsBadArg, format("%s: need at least two views (got %d cameras)", where, static_cast<int>(cameras.size())));
     detail::checkCameras(cameras, where);
     thread_local std::vector<double> uv;  // reused: no allocation per call
-    thread_local std::vector<Vec2d> pixels;
+    thread_local std::vector<int32_t> cameraIndices;
+    thread_local detail::Rays rays;
     detail::readPoints(imagePoints, 2, where, "imagePoints", &uv);
+    const int n = static_cast<int>(cameras.size());
     if (uv.size() != 2 * cameras.size())
         CV_Error(Error::StsBadArg, format("%s: imagePoints has %d points for %d cameras; need one per camera",
-                                          where, static_cast<int>(uv.size() / 2), static_cast<int>(cameras.size())));
-    pixels.resize(cameras.size());
-    for (size_t i = 0; i < cameras.size(); ++i) {
-        pixels[i] = Vec2d(uv[2 * i], uv[2 * i + 1]);
-        if (!std::isfinite(pixels[i][0]) || !std::isfinite(pixels[i][1]))
-            CV_Error(Error::StsBadArg, format("%s: imagePoints[%d] is not finite", where, static_cast<int>(i)));
-    }
+                                          where, static_cast<int>(uv.size() / 2), n));
+    for (int i = 0; i < n; ++i)
+        if (!std::isfinite(uv[2 * i]) || !std::isfinite(uv[2 * i + 1]))
+            CV_Error(Error::StsBadArg, format("%s: imagePoints[%d] is not finite", where, i));
+    // One group of n rows, row i seen by camera i: the batch core's per-group function.
+    cameraIndices.resize(n);
+    for (int i = 0; i < n; ++i) cameraIndices[i] = i;
+    const int64_t offsets[2] = {0, n};
+    detail::ObservationGroups group;
+    group.cameraIndices = cameraIndices.data();
+    group.imagePoints = uv.data();
+    group.offsets = offsets;
+    group.count = 1;
     TriangulationResult result;
-    triangulateChecked(cameras, pixels, params, detail::solverOptionsOf(params), where, &result);
+    detail::triangulateGroup(detail::PreparedCameras(cameras), group, 0, params, detail::solverOptionsOf(params), where,
+                             &rays, &result);
     return result;
 }
 

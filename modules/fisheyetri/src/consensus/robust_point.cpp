@@ -64,18 +64,7 @@ int viewsWithin(const TriangulationResult& r, double tau, std::vector<char>* mas
 
 // Every field solveAllViews() writes, from `from` (per-view vectors copied into *to's capacity).
 void copySolve(const TriangulationResult& from, TriangulationResult* to) {
-    to->point = from.point;
-    to->status = from.status;
-    to->method = from.method;
-    to->cost = from.cost;
-    to->residual = from.residual;
-    to->bound = from.bound;
-    to->residualLowerBound = from.residualLowerBound;
-    to->gap = from.gap;
-    to->exact = from.exact;
-    to->certifiedBy = from.certifiedBy;
-    to->iterations = from.iterations;
-    to->solver = from.solver;
+    copyPointFields(from, to);
     to->angularErrors.assign(from.angularErrors.begin(), from.angularErrors.end());
 }
 

@@ -28,28 +28,24 @@ struct CV_EXPORTS ObservationBatch {
     int method = METHOD_AUTO;                 //!< the TriangulationMethod of every point
     // Per point (P).
     std::vector<int64_t> pointIndices;        //!< the distinct point indices, ascending
-    std::vector<Vec3d> points;                //!< world points; NaN where none is known
-    std::vector<int> status;                  //!< TriangulationStatus
-    std::vector<uchar> exact;                 //!< 1 when proven globally optimal
-    std::vector<double> cost;                 //!< g(x) = mean_i cos(theta_i); NaN without a point
-    std::vector<double> residual;             //!< f = 1 - g, without cancellation
-    std::vector<double> bound;                //!< certified upper bound q* on g; NaN without one
-    std::vector<double> residualLowerBound;   //!< 1 - q*; NaN without a bound
-    std::vector<double> gap;                  //!< residual - residualLowerBound; NaN without a bound
-    std::vector<int> certifiedBy;             //!< METHOD_AUTO's certifying step (TriangulationResult::certifiedBy)
-    std::vector<int> iterations;              //!< solver iterations
-    std::vector<int> numObservations;         //!< the point's observation count (its track length)
-    /** Observations the estimate keeps (TriangulationParams::maxAngularError, inlierRule). Without outlier
-     * handling every observation of a point that gets an estimate is kept (numInliers ==
-     * numObservations); a point without a solve (fewer than two observations, a pixel that does
-     * not lift) keeps none. */
-    std::vector<int> numInliers;
-    // Per observation (M), in input row order.
-    std::vector<double> angularErrors;        //!< radians; NaN where the point has no estimate
-    std::vector<double> reprojectionErrors;   //!< pixels; NaN where the point cannot be imaged
-    std::vector<int> viewStatus;              //!< LiftStatus of the observation's pixel
-    /** 1 when the observation is kept by the estimate (see numInliers). */
-    std::vector<uchar> inliers;
+    /** The point record's arrays (CV_FISHEYETRI_POINT_FIELDS: points, status, cost, residual,
+     * bound, residualLowerBound, gap, exact, certifiedBy, iterations, consensusProven; the fields
+     * of TriangulationResult, with exact and consensusProven as 0 / 1), then the solver's
+     * (CV_FISHEYETRI_SOLVER_FIELDS: solverStatus, solverIterations, solverPrimalObjective, ...,
+     * the fields of SolverInfo), then the counts: numObservations (the point's observation count,
+     * its track length) and numInliers (observations the estimate keeps:
+     * TriangulationParams::maxAngularError, inlierRule; without outlier handling every
+     * observation of a point that gets an estimate is kept, numInliers == numObservations; a
+     * point without a solve, fewer than two observations or a pixel that does not lift, keeps
+     * none). */
+    CV_FISHEYETRI_POINT_FIELDS(CV_FISHEYETRI_DECLARE_ARRAY)
+    CV_FISHEYETRI_SOLVER_FIELDS(CV_FISHEYETRI_DECLARE_ARRAY)
+    CV_FISHEYETRI_COUNT_FIELDS(CV_FISHEYETRI_DECLARE_COUNT)
+    /** Per observation (M), in input row order (CV_FISHEYETRI_VIEW_FIELDS): angularErrors
+     * (radians; NaN where the point has no estimate), reprojectionErrors (pixels; NaN where the
+     * point cannot be imaged), viewStatus (the LiftStatus of the observation's pixel), inliers
+     * (1 when the observation is kept by the estimate, see numInliers). */
+    CV_FISHEYETRI_VIEW_FIELDS(CV_FISHEYETRI_DECLARE_ROWS)
 
     size_t numPoints() const { return pointIndices.size(); }
     size_t numRows() const { return viewStatus.size(); }

@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "opencv2/fisheyetri/camera.hpp"
+#include "opencv2/fisheyetri/point_record.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -180,55 +181,44 @@ struct CV_EXPORTS TriangulationParams {
     void check(const char* where = "TriangulationParams") const;
 };
 
-/** @brief What the embedded SDP solver reported (METHOD_SDP); status -1 when it did not run. */
+/** @brief What the embedded SDP solver reported (METHOD_SDP, METHOD_AUTO's SDP step); status -1
+ * when it did not run. The scalars are the list CV_FISHEYETRI_SOLVER_FIELDS (point_record.hpp):
+ * status (cv::fisheyetri::sdp::Status as int), iterations, primalObjective, dualObjective (scaled
+ * units of the relaxation), primalResidual, dualResidual, gap, solveTime (seconds). */
 struct CV_EXPORTS SolverInfo {
-    int status = -1;               //!< cv::fisheyetri::sdp::Status as int; -1 = not run
-    std::string statusName = "NOT_RUN";
-    int iterations = 0;
-    double primalObjective = 0.0;  //!< scaled units of the relaxation
-    double dualObjective = 0.0;
-    double primalResidual = 0.0;
-    double dualResidual = 0.0;
-    double gap = 0.0;
-    double solveTime = 0.0;        //!< seconds
+    std::string statusName = "NOT_RUN";  //!< the name of status
+    CV_FISHEYETRI_SOLVER_FIELDS(CV_FISHEYETRI_DECLARE_MEMBER)
 };
 
-/** @brief Everything triangulate() knows about one point. */
+/** @brief Everything triangulate() knows about one point: the point record (point_record.hpp).
+ *
+ * method, then the scalar fields of CV_FISHEYETRI_POINT_FIELDS with their defaults:
+ * - point (NaN), status (STATUS_NOT_CONVERGED, a TriangulationStatus);
+ * - cost: the papers' g(x) = mean_i cos(theta_i) (maximized), NaN when no point is known;
+ *   residual: f(x) = 1 - g(x) = mean_i ||u_i(x) - b_i||^2 / 2, computed without cancellation;
+ * - bound: certified upper bound q* >= g* (METHOD_SDP, METHOD_AUTO), residualLowerBound = 1 - q*,
+ *   gap = residual - residualLowerBound (>= 0 up to round-off); NaN when the method gives none;
+ * - exact: proven globally optimal; certifiedBy (METHOD_AUTO): the step that proved it, 0 none,
+ *   1 Lagrangian certificate, 2 convexity region, 3 SDP relaxation; 0 for the other methods;
+ * - iterations: solver iterations (0 for ALGEBRAIC);
+ * - consensusProven: with outlier handling, the inlier set is proven a maximum consensus (every
+ *   larger set of views is certified to have no point within maxAngularError of all its rays).
+ *   False otherwise. With INLIERS_AT_POINT and INLIERS_AT_POINT_MSAC (the default): true when the
+ *   proof held for the maximum consensus S and the returned set is S itself, or has |S| views and
+ *   is feasible (the returned point has every one of them within maxAngularError); false when the
+ *   rule dropped views of S;
+ *
+ * then the per-view arrays of CV_FISHEYETRI_VIEW_FIELDS, each of n entries: angularErrors
+ * (theta_i, radians), reprojectionErrors (pixels; NaN where the point cannot be imaged),
+ * viewStatus (the LiftStatus of each view's pixel), inliers (the views the point is estimated
+ * from: with outlier handling on, TriangulationParams::maxAngularError > 0, the set
+ * TriangulationParams::inlierRule chose; every view otherwise; false for unseen views); and
+ * solver, the SDP solver's report. */
 struct CV_EXPORTS TriangulationResult {
-    Vec3d point = Vec3d::all(std::numeric_limits<double>::quiet_NaN());  //!< world point
-    int status = STATUS_NOT_CONVERGED;  //!< a TriangulationStatus
-    int method = METHOD_AUTO;           //!< the TriangulationMethod that produced the point
-    /** The papers' cost g(x) = mean_i cos(theta_i) (maximized). NaN when no point is known. */
-    double cost = std::numeric_limits<double>::quiet_NaN();
-    /** The residual f(x) = 1 - g(x) = mean_i ||u_i(x) - b_i||^2 / 2, computed without cancellation. */
-    double residual = std::numeric_limits<double>::quiet_NaN();
-    /** Certified upper bound q* >= g* (METHOD_SDP); NaN when the method gives none. */
-    double bound = std::numeric_limits<double>::quiet_NaN();
-    /** Certified lower bound on f, f_lower = 1 - q*; NaN when the method gives none. */
-    double residualLowerBound = std::numeric_limits<double>::quiet_NaN();
-    /** residual - residualLowerBound (>= 0 up to round-off); NaN when no bound. */
-    double gap = std::numeric_limits<double>::quiet_NaN();
-    bool exact = false;                 //!< true when the point is proven globally optimal
-    /** METHOD_AUTO: the step that proved optimality, 0 none, 1 Lagrangian certificate,
-     * 2 convexity region, 3 SDP relaxation; 0 for the other methods. */
-    int certifiedBy = 0;
-    int iterations = 0;                 //!< solver iterations (0 for ALGEBRAIC)
-    std::vector<double> angularErrors;       //!< (n) theta_i in radians
-    std::vector<double> reprojectionErrors;  //!< (n) pixels; NaN where the point cannot be imaged
-    std::vector<int> viewStatus;             //!< (n) LiftStatus of each view's pixel
-    SolverInfo solver;                       //!< the SDP solver's report (METHOD_SDP)
-    /** (n) the views the point is estimated from: with outlier handling on
-     * (TriangulationParams::maxAngularError > 0) the set TriangulationParams::inlierRule chose
-     * (by default and with INLIERS_AT_POINT the views within maxAngularError at the point, with
-     * INLIERS_MAX_CONSENSUS the maximum consensus); every view otherwise; false for unseen views. */
-    std::vector<bool> inliers;
-    /** Outlier handling: the inlier set is proven a maximum consensus (every larger set of views
-     * is certified to have no point within maxAngularError of all its rays). False otherwise.
-     * With INLIERS_AT_POINT and INLIERS_AT_POINT_MSAC (the default): true when the proof held
-     * for the maximum consensus S and the returned set is S itself, or has |S| views and is
-     * feasible (the returned point has every one of them within maxAngularError); false when the
-     * rule dropped views of S. */
-    bool consensusProven = false;
+    int method = METHOD_AUTO;  //!< the TriangulationMethod that produced the point
+    CV_FISHEYETRI_POINT_FIELDS(CV_FISHEYETRI_DECLARE_MEMBER)
+    CV_FISHEYETRI_VIEW_FIELDS(CV_FISHEYETRI_DECLARE_VIEWS)
+    SolverInfo solver;  //!< the SDP solver's report (METHOD_SDP)
 };
 
 /** @brief Triangulates one scene point from its images in n >= 2 generalized cameras.
