@@ -156,12 +156,14 @@ def generate(module_name="fisheyetri._core"):
     for name, value in vars(module).items():
         if name.startswith("_") and name != "__version__":
             continue
-        if isinstance(value, bool) or not isinstance(value, (int, str, type)) and not callable(value):
+        if isinstance(value, bool) or not isinstance(value, (int, str, tuple, type)) and not callable(value):
             raise StubError(f"{name}: no stub rule for a {type(value).__name__}")
         if isinstance(value, type):
             out += [""] + class_stub(value) + [""]
         elif isinstance(value, (int, str)):
             out.append(f"{name}: Final[{type(value).__name__}]")
+        elif isinstance(value, tuple):  # a table, such as RECORD_FIELDS: a tuple of rows
+            out.append(f"{name}: Final[tuple[tuple[Any, ...], ...]]")
         else:
             out += callable_stub(value, name, False)
     text = "\n".join(out)

@@ -26,11 +26,11 @@ import dask
 import dask.dataframe as dd
 
 import fisheyetri as ft
+from fisheyetri import record
 
 __all__ = ["OUTPUT_COLUMNS", "triangulate_observations", "triangulate_frame"]
 
-#: The columns of the result and their dtypes.
-OUTPUT_COLUMNS = {
+_LEGACY_COLUMNS = {
     "point_id": np.int64,
     "x": np.float64,
     "y": np.float64,
@@ -40,6 +40,13 @@ OUTPUT_COLUMNS = {
     "cost": np.float64,
     "bound": np.float64,
     "num_inliers": np.int32,
+}
+
+#: The columns of the result and their dtypes: the historical ones, then every other per-point
+#: column of the point record (fisheyetri.record: residual, ..., consensus_proven, solver_status, ...).
+OUTPUT_COLUMNS = {
+    **_LEGACY_COLUMNS,
+    **{c: record.column_dtypes()[c] for c in record.table_columns(tuple(_LEGACY_COLUMNS)) if c not in _LEGACY_COLUMNS},
 }
 
 INPUT_COLUMNS = ("point_id", "camera_id", "u", "v")
@@ -60,20 +67,9 @@ def triangulate_frame(frame: pd.DataFrame, cameras: Sequence[ft.Camera], params:
     b = ft.triangulateObservations(
         cameras, frame["point_id"].to_numpy(dtype=np.int64), frame["camera_id"].to_numpy(dtype=np.int64), uv, **params
     )
-    X = np.asarray(b.points)
-    return pd.DataFrame(
-        {
-            "point_id": np.asarray(b.pointIndices),
-            "x": X[:, 0].copy(),
-            "y": X[:, 1].copy(),
-            "z": X[:, 2].copy(),
-            "status": np.asarray(b.status),
-            "exact": np.asarray(b.exact),
-            "cost": np.asarray(b.cost),
-            "bound": np.asarray(b.bound),
-            "num_inliers": np.asarray(b.numInliers),
-        }
-    )
+    columns = record.point_columns(b)
+    columns["point_id"] = np.asarray(b.pointIndices)
+    return pd.DataFrame({c: np.array(columns[c], dtype=t) for c, t in OUTPUT_COLUMNS.items()})
 
 
 def triangulate_observations(

@@ -357,13 +357,16 @@ def _max_finite(a: np.ndarray) -> np.ndarray:
     return np.where(ok.any(axis=1), out, np.nan)
 
 
-def per_point_table(batch: Any, tracks: np.ndarray) -> Dict[str, np.ndarray]:
-    """The per-point arrays the writers use, from a TriangulationBatch and its (P, V, 2) input."""
-    seen = np.isfinite(np.asarray(tracks)[..., 0])
-    return {
+def _table(batch: Any, method: np.ndarray, views: np.ndarray, reprojection: Tuple[np.ndarray, np.ndarray],
+           angular: Tuple[np.ndarray, np.ndarray]) -> Dict[str, np.ndarray]:
+    """The writers' per-point table: the legacy keys, then every other per-point column of the
+    record (fisheyetri.record) by its column name."""
+    from . import record
+
+    table = {
         "points": np.asarray(batch.points, dtype=float),
         "status": np.asarray(batch.status, dtype=np.int64),
-        "method": np.asarray(batch.method, dtype=np.int64),
+        "method": method,
         "exact": np.asarray(batch.exact, dtype=bool),
         "cost": np.asarray(batch.cost, dtype=float),
         "residual": np.asarray(batch.residual, dtype=float),
@@ -371,12 +374,25 @@ def per_point_table(batch: Any, tracks: np.ndarray) -> Dict[str, np.ndarray]:
         "residual_lower_bound": np.asarray(batch.residualLowerBound, dtype=float),
         "gap": np.asarray(batch.gap, dtype=float),
         "iterations": np.asarray(batch.iterations, dtype=np.int64),
-        "views": seen.sum(axis=1),
-        "mean_reprojection_px": _mean_finite(batch.reprojectionErrors),
-        "max_reprojection_px": _max_finite(batch.reprojectionErrors),
-        "mean_angular_deg": np.degrees(_mean_finite(batch.angularErrors)),
-        "max_angular_deg": np.degrees(_max_finite(batch.angularErrors)),
+        "views": views,
+        "mean_reprojection_px": reprojection[0],
+        "max_reprojection_px": reprojection[1],
+        "mean_angular_deg": np.degrees(angular[0]),
+        "max_angular_deg": np.degrees(angular[1]),
     }
+    columns = record.point_columns(batch)
+    for c in POINT_CSV_COLUMNS[len(_LEGACY_CSV_COLUMNS):]:
+        table[c] = columns[c]
+    return table
+
+
+def per_point_table(batch: Any, tracks: np.ndarray) -> Dict[str, np.ndarray]:
+    """The per-point arrays the writers use, from a TriangulationBatch and its (P, V, 2) input: the
+    rows one (per_point_table_rows) with the per-view reductions over the (P, V) arrays."""
+    seen = np.isfinite(np.asarray(tracks)[..., 0])
+    rep, ang = batch.reprojectionErrors, batch.angularErrors
+    return _table(batch, np.asarray(batch.method, dtype=np.int64), seen.sum(axis=1),
+                  (_mean_finite(rep), _max_finite(rep)), (_mean_finite(ang), _max_finite(ang)))
 
 
 def _reduce_rows(values: np.ndarray, order: np.ndarray, starts: np.ndarray, chunk: int = 1 << 20) -> Tuple[np.ndarray, np.ndarray]:
@@ -413,26 +429,10 @@ def per_point_table_rows(batch: Any, obs: ObservationList) -> Dict[str, np.ndarr
     starts = np.concatenate([[0], np.cumsum(views)[:-1]]).astype(np.int64) if P else np.zeros(0, np.int64)
     mean_rep, max_rep = _reduce_rows(batch.reprojectionErrors, order, starts)
     mean_ang, max_ang = _reduce_rows(batch.angularErrors, order, starts)
-    return {
-        "points": np.asarray(batch.points, dtype=float),
-        "status": np.asarray(batch.status, dtype=np.int64),
-        "method": np.full(P, int(batch.method), dtype=np.int64),
-        "exact": np.asarray(batch.exact, dtype=bool),
-        "cost": np.asarray(batch.cost, dtype=float),
-        "residual": np.asarray(batch.residual, dtype=float),
-        "bound": np.asarray(batch.bound, dtype=float),
-        "residual_lower_bound": np.asarray(batch.residualLowerBound, dtype=float),
-        "gap": np.asarray(batch.gap, dtype=float),
-        "iterations": np.asarray(batch.iterations, dtype=np.int64),
-        "views": views,
-        "mean_reprojection_px": mean_rep,
-        "max_reprojection_px": max_rep,
-        "mean_angular_deg": np.degrees(mean_ang),
-        "max_angular_deg": np.degrees(max_ang),
-    }
+    return _table(batch, np.full(P, int(batch.method), dtype=np.int64), views, (mean_rep, max_rep), (mean_ang, max_ang))
 
 
-POINT_CSV_COLUMNS = (
+_LEGACY_CSV_COLUMNS = (
     "point_id",
     "x",
     "y",
@@ -455,6 +455,19 @@ POINT_CSV_COLUMNS = (
 )
 
 
+def _record_csv_columns() -> Tuple[str, ...]:
+    from . import record
+
+    # status and views are legacy columns of the record's status and numObservations.
+    taken = _LEGACY_CSV_COLUMNS + ("num_observations",)
+    return _LEGACY_CSV_COLUMNS + tuple(c for c in record.table_columns(taken) if c not in taken)
+
+
+#: The points CSV's columns: the historical ones, then every other per-point column of the record
+#: (fisheyetri.record: certified_by, consensus_proven, solver_status, ..., num_inliers).
+POINT_CSV_COLUMNS = _record_csv_columns()
+
+
 def write_points_csv(f: TextIO, point_ids: Sequence[Any], table: Dict[str, np.ndarray]) -> int:
     """One row per point (every point, NaN coordinates where none is known); returns the rows."""
     from . import methodToString, statusToString
@@ -462,6 +475,10 @@ def write_points_csv(f: TextIO, point_ids: Sequence[Any], table: Dict[str, np.nd
     w = csv.writer(f, lineterminator="\n")
     w.writerow(POINT_CSV_COLUMNS)
     X = table["points"]
+    extra = POINT_CSV_COLUMNS[len(_LEGACY_CSV_COLUMNS):]
+    # The record's further columns, as text: floats as _num, integers and booleans (0 / 1) as int.
+    texts = [[_num(v) for v in table[c].tolist()] if table[c].dtype.kind == "f" else
+             [str(int(v)) for v in table[c].tolist()] for c in extra]
     for i, label in enumerate(point_ids):
         st = int(table["status"][i])
         w.writerow(
@@ -486,6 +503,7 @@ def write_points_csv(f: TextIO, point_ids: Sequence[Any], table: Dict[str, np.nd
                 _num(table["mean_angular_deg"][i]),
                 _num(table["max_angular_deg"][i]),
             ]
+            + [t[i] for t in texts]
         )
     return len(point_ids)
 
@@ -626,37 +644,18 @@ def read_ply(path: str) -> Dict[str, np.ndarray]:
 def write_colmap_points3d(
     f: TextIO, point_ids: Sequence[Any], table: Dict[str, np.ndarray], point2d_index: np.ndarray, tracks: np.ndarray
 ) -> int:
-    """COLMAP ``points3D.txt`` of the points with finite coordinates and status OK.
+    """COLMAP ``points3D.txt`` of the points with finite coordinates and status OK, from the dense
+    (P, V, 2) tracks: write_colmap_points3d_rows on their seen entries as rows (the same file).
 
     POINT3D_ID is the point_id when the labels are distinct positive integers, else the 1-based row;
     IMAGE_ID is camera_id + 1; POINT2D_IDX the observation's index among that camera's
     observations in file order; ERROR the mean reprojection error in pixels; colour grey.
     """
-    from . import STATUS_OK
-
-    X = table["points"]
-    numeric = all(str(p).isdigit() and int(str(p)) > 0 for p in point_ids)
-    numeric = numeric and len({int(str(p)) for p in point_ids}) == len(point_ids)  # "7" and "007" collide
-    keep = [
-        i for i in range(len(point_ids)) if int(table["status"][i]) == STATUS_OK and np.all(np.isfinite(X[i]))
-    ]
-    seen = np.isfinite(np.asarray(tracks)[..., 0])
-    mean_track = float(np.mean([seen[i].sum() for i in keep])) if keep else 0.0
-    f.write("# 3D point list with one line of data per point:\n")
-    f.write("#   POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[] as (IMAGE_ID, POINT2D_IDX)\n")
-    f.write(f"# Number of points: {len(keep)}, mean track length: {mean_track}\n")
-    for i in keep:
-        pid = int(str(point_ids[i])) if numeric else i + 1
-        err = table["mean_reprojection_px"][i]
-        track = []
-        for v in np.flatnonzero(seen[i]):
-            track += [str(int(v) + 1), str(int(point2d_index[i, v]))]
-        f.write(
-            " ".join([str(pid), _num(X[i, 0]), _num(X[i, 1]), _num(X[i, 2]), "128", "128", "128",
-                      _num(err if np.isfinite(err) else 0.0)] + track)
-            + "\n"
-        )
-    return len(keep)
+    tracks = np.asarray(tracks)
+    p, v = np.nonzero(np.isfinite(tracks[..., 0]))
+    rows = ObservationList(list(point_ids), p.astype(np.int64), v.astype(np.int32), tracks[p, v].astype(np.float64),
+                           np.asarray(point2d_index)[p, v].astype(np.int64))
+    return write_colmap_points3d_rows(f, point_ids, table, rows)
 
 
 def write_colmap_points3d_rows(f: TextIO, point_ids: Sequence[Any], table: Dict[str, np.ndarray], obs: ObservationList) -> int:

@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import math
 import time
+import dataclasses
 from dataclasses import dataclass
 from typing import Any, Callable, Dict, List, Optional, TextIO
 
@@ -44,11 +45,15 @@ import numpy as np
 
 import fisheyetri as ft
 
+from . import record
 from .colmap_model import ColmapModel, cameras_for_images
 
 __all__ = ["RetriangulationResult", "retriangulate_model", "write_certificates", "summary_lines", "CERTIFICATE_COLUMNS"]
 
-CERTIFICATE_COLUMNS = ("point3D_id", "status", "exact", "cost", "bound", "num_inliers")
+_LEGACY_CERTIFICATE_COLUMNS = ("point3D_id", "status", "exact", "cost", "bound", "num_inliers")
+#: certificates.csv's columns: the historical ones, then every other per-point column of the point
+#: record (fisheyetri.record: x, y, z, residual, ..., consensus_proven, solver_status, ...).
+CERTIFICATE_COLUMNS = record.table_columns(_LEGACY_CERTIFICATE_COLUMNS)
 KEEP_STATUSES = (int(ft.STATUS_OK), int(ft.STATUS_NOT_CERTIFIED))
 
 
@@ -72,6 +77,7 @@ class RetriangulationResult:
     error_before_kept: float
     error_after: float
     seconds_triangulate: float
+    columns: Dict[str, np.ndarray] = dataclasses.field(default_factory=dict)  # (P,) every record column (record.point_columns)
     solved: Optional[np.ndarray] = None  # (M,) bool: the element went into the solve (chosen for its image, lifts)
     repeated_decided: int = 0  # (point, image) pairs with two or more lifting observations and a finite X1
     repeated_changed: int = 0  # of those, the pairs that kept a later observation (X2 scored lower)
@@ -210,6 +216,7 @@ def retriangulate_model(
     cost = np.full(P, np.nan)
     bound = np.full(P, np.nan)
     num_inliers = np.zeros(P, dtype=np.int64)
+    columns = record.defaults(P)  # every record column; a point not solved keeps the defaults
     inlier = np.zeros(M, dtype=bool)
     rep = np.full(M, np.nan)
     ang = np.full(M, np.nan)
@@ -222,6 +229,8 @@ def retriangulate_model(
         for dst, src in ((status, batch.status), (exact, batch.exact), (cost, batch.cost), (bound, batch.bound),
                          (num_inliers, batch.numInliers)):
             dst[idx[take]] = np.asarray(src)[take]
+        for c, src in record.point_columns(batch).items():
+            columns[c][idx[take]] = src[take]
         el = np.ones(len(rows), bool) if points is None else np.isin(point_of[rows], points)
         inlier[rows[el]] = np.asarray(batch.inliers, dtype=bool)[el]
         rep[rows[el]] = np.asarray(batch.reprojectionErrors)[el]
@@ -309,7 +318,7 @@ def retriangulate_model(
     before = _reprojection_errors(cameras, image_of, model.xyz[point_of], uv) if M else np.zeros(0)
     return RetriangulationResult(
         keep=np.flatnonzero(keep_mask), xyz=xyz, error=error, status=status, exact=exact, cost=cost, bound=bound,
-        num_inliers=num_inliers, linked=linked, duplicates=int(np.sum(lifts & ~chosen)), outside=int(np.sum(~lifts)),
+        num_inliers=num_inliers, columns=columns, linked=linked, duplicates=int(np.sum(lifts & ~chosen)), outside=int(np.sum(~lifts)),
         error_before=_mean(before),
         error_before_kept=_mean(before[linked]), error_after=_mean(rep[linked]), seconds_triangulate=seconds,
         solved=chosen, repeated_decided=decided, repeated_changed=changed_pairs, repeated_resolved=resolved,
@@ -319,12 +328,15 @@ def retriangulate_model(
 
 def write_certificates(f: TextIO, model: ColmapModel, r: RetriangulationResult) -> int:
     """certificates.csv: one row per input point (point3D_id, status name, exact 0/1, cost, bound,
-    num_inliers); returns the rows."""
+    num_inliers, then the point record's other columns: CERTIFICATE_COLUMNS); returns the rows."""
     names = np.array([ft.statusToString(s) for s in range(8)], dtype=object)
     cols = [
         model.point_ids.astype(str), names[np.clip(r.status, 0, 7)].astype(str), r.exact.astype(np.int64).astype(str),
         r.cost.astype(str), r.bound.astype(str), r.num_inliers.astype(str),
     ]
+    for c in CERTIFICATE_COLUMNS[len(_LEGACY_CERTIFICATE_COLUMNS):]:
+        v = r.columns[c] if c in r.columns else record.defaults(len(model.point_ids))[c]
+        cols.append((v.astype(np.int64) if v.dtype == bool else v).astype(str))
     f.write(",".join(CERTIFICATE_COLUMNS) + "\n")
     rows = [",".join(t) for t in zip(*(c.tolist() for c in cols))]
     for start in range(0, len(rows), 65536):

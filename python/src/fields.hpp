@@ -18,8 +18,33 @@ namespace fisheyetri_py {
 constexpr int kStateVersion = 2;
 
 /** A member of T, by its C++ type. */
+/** Fixed-size double vectors and matrices (cv::Vec, cv::Matx): numpy arrays of shape (n,) or (m, n). */
+template <typename V>
+struct MatxShape {
+    static constexpr bool value = false;
+};
+template <int n>
+struct MatxShape<cv::Vec<double, n>> {
+    static constexpr bool value = true;
+    static std::vector<py::ssize_t> shape() { return {n}; }
+    static constexpr int size = n;
+};
+template <int m, int n>
+struct MatxShape<cv::Matx<double, m, n>> {
+    static constexpr bool value = true;
+    static std::vector<py::ssize_t> shape() { return {m, n}; }
+    static constexpr int size = m * n;
+};
+
+/** "(3,)", "(3, 3)": a shape as Python writes it. */
+inline std::string shapeText(const std::vector<py::ssize_t>& shape) {
+    std::string s = "(";
+    for (size_t i = 0; i < shape.size(); ++i) s += (i ? ", " : "") + std::to_string(shape[i]);
+    return s + (shape.size() == 1 ? ",)" : ")");
+}
+
 template <typename T>
-using Member = std::variant<int T::*, double T::*, bool T::*, std::string T::*, cv::Vec3d T::*,
+using Member = std::variant<int T::*, double T::*, bool T::*, std::string T::*, cv::Vec2d T::*, cv::Vec3d T::*, cv::Matx33d T::*,
                             std::vector<double> T::*, std::vector<int> T::*, std::vector<bool> T::*,
                             cv::fisheyetri::SolverInfo T::*>;
 
@@ -51,7 +76,7 @@ std::string typeName(const Member<T>& m) {
             if constexpr (std::is_same_v<V, double>) return "float";
             if constexpr (std::is_same_v<V, bool>) return "bool";
             if constexpr (std::is_same_v<V, std::string>) return "str";
-            if constexpr (std::is_same_v<V, cv::Vec3d>) return "ndarray (3,) float64";
+            if constexpr (MatxShape<V>::value) return "ndarray " + shapeText(MatxShape<V>::shape()) + " float64";
             if constexpr (std::is_same_v<V, std::vector<double>>) return "ndarray (n,) float64";
             if constexpr (std::is_same_v<V, std::vector<int>>) return "ndarray (n,) int32";
             if constexpr (std::is_same_v<V, std::vector<bool>>) return "ndarray (n,) bool";
@@ -67,8 +92,8 @@ py::object getField(const T& obj, const Field<T>& f) {
         [&](auto member) -> py::object {
             const auto& v = obj.*member;
             using V = std::decay_t<decltype(v)>;
-            if constexpr (std::is_same_v<V, cv::Vec3d>) {
-                return vec3Array(v);
+            if constexpr (MatxShape<V>::value) {
+                return doubleArray(MatxShape<V>::shape(), v.val);
             } else if constexpr (std::is_same_v<V, std::vector<double>>) {
                 return doubleArray({static_cast<py::ssize_t>(v.size())}, v.data());
             } else if constexpr (std::is_same_v<V, std::vector<int>>) {
@@ -91,8 +116,11 @@ py::object stateOfField(const T& obj, const Field<T>& f) {
         [&](auto member) -> py::object {
             const auto& v = obj.*member;
             using V = std::decay_t<decltype(v)>;
-            if constexpr (std::is_same_v<V, cv::Vec3d>)
-                return py::make_tuple(v[0], v[1], v[2]);
+            if constexpr (MatxShape<V>::value) {
+                py::tuple t(MatxShape<V>::size);
+                for (int i = 0; i < MatxShape<V>::size; ++i) t[i] = v.val[i];
+                return std::move(t);
+            }
             else if constexpr (std::is_same_v<V, cv::fisheyetri::SolverInfo>)
                 return stateOf(v, solverFields());
             else
@@ -118,9 +146,9 @@ void setField(T& obj, const Field<T>& f, py::handle value, const char* where) {
             } else if constexpr (std::is_same_v<V, std::string>) {
                 if (!py::isinstance<py::str>(value)) fail(where, std::string(f.name) + " must be a str");
                 v = value.cast<std::string>();
-            } else if constexpr (std::is_same_v<V, cv::Vec3d>) {
-                const std::vector<double> p = vectorOf(value, 3, where, f.name);
-                v = cv::Vec3d(p[0], p[1], p[2]);
+            } else if constexpr (MatxShape<V>::value) {
+                const std::vector<double> p = vectorOf(value, MatxShape<V>::size, where, f.name);
+                for (int i = 0; i < MatxShape<V>::size; ++i) v.val[i] = p[i];
             } else if constexpr (std::is_same_v<V, std::vector<double>>) {
                 v.clear();
                 for (py::handle x : value) v.push_back(asDouble(x, where, f.name));

@@ -28,44 +28,61 @@ struct BatchArray {
     const char* name;
     const char* doc;
     py::dtype (*dtype)();
-    int columns;  // 0: (N,), 3: (N, 3)
-    bool perRow;  // M (per observation) instead of P (per point)
+    std::vector<py::ssize_t> inner;  // the shape of one element: () scalars, (3,) points, (3, 3) ...
+    bool perRow;                     // M (per observation) instead of P (per point)
     void* (*data)(ObservationBatch&);
     size_t (*size)(const ObservationBatch&);  // elements (rows of the array)
     void (*resize)(ObservationBatch&, size_t);
+    void (*fill)(ObservationBatch&, size_t);  // n copies of the field's default
+};
+
+// The numpy scalar type and element shape of a batch array's C++ element.
+template <typename T>
+struct ElementOf {
+    using Scalar = std::conditional_t<std::is_same_v<T, uchar>, bool, std::conditional_t<std::is_same_v<T, int>, int32_t, T>>;
+    static std::vector<py::ssize_t> shape() { return {}; }
+};
+template <int n>
+struct ElementOf<cv::Vec<double, n>> {
+    using Scalar = double;
+    static std::vector<py::ssize_t> shape() { return {n}; }
+};
+template <int m, int n>
+struct ElementOf<cv::Matx<double, m, n>> {
+    using Scalar = double;
+    static std::vector<py::ssize_t> shape() { return {m, n}; }
 };
 
 template <typename T>
 py::dtype dtypeOf() {
-    return py::dtype::of<T>();
+    return py::dtype::of<typename ElementOf<T>::Scalar>();
 }
 
-#define FT_ARRAY(field, T, numpyT, cols, perRow, doc)                                                                  \
+#define FT_ARRAY(field, T, init, perRow, doc)                                                                         \
     BatchArray {                                                                                                     \
-        #field, doc, &dtypeOf<numpyT>, cols, perRow, [](ObservationBatch& b) -> void* { return b.field.data(); },    \
-            [](const ObservationBatch& b) { return b.field.size(); }, [](ObservationBatch& b, size_t n) { b.field.resize(n); } \
+        #field, doc, &dtypeOf<T>, ElementOf<T>::shape(), perRow,                                                     \
+            [](ObservationBatch& b) -> void* { return b.field.data(); },                                             \
+            [](const ObservationBatch& b) { return b.field.size(); }, [](ObservationBatch& b, size_t n) { b.field.resize(n); }, \
+            [](ObservationBatch& b, size_t n) { b.field.assign(n, static_cast<T>(init)); }                           \
     }
 
+// The arrays, from the point record's lists (point_record.hpp): pointIndices, the point fields,
+// the solver's scalars, the counts, then the per-observation fields.
 const std::vector<BatchArray>& batchArrays() {
-    static const std::vector<BatchArray> table = {
-        FT_ARRAY(pointIndices, int64_t, int64_t, 0, false, "the distinct point indices, ascending"),
-        FT_ARRAY(points, cv::Vec3d, double, 3, false, "world points; NaN where none is known"),
-        FT_ARRAY(status, int, int32_t, 0, false, "a STATUS_* code per point"),
-        FT_ARRAY(exact, uchar, bool, 0, false, "the point is proven globally optimal"),
-        FT_ARRAY(cost, double, double, 0, false, "g(x) = mean_i cos(theta_i); NaN without a point"),
-        FT_ARRAY(residual, double, double, 0, false, "f(x) = 1 - g(x), computed without cancellation"),
-        FT_ARRAY(bound, double, double, 0, false, "certified upper bound q* >= g*; NaN without one"),
-        FT_ARRAY(residualLowerBound, double, double, 0, false, "certified lower bound 1 - q* on f; NaN without a bound"),
-        FT_ARRAY(gap, double, double, 0, false, "residual - residualLowerBound; NaN without a bound"),
-        FT_ARRAY(certifiedBy, int, int32_t, 0, false, "METHOD_AUTO's certifying step (0 none, 1, 2, 3)"),
-        FT_ARRAY(iterations, int, int32_t, 0, false, "solver iterations"),
-        FT_ARRAY(numObservations, int, int32_t, 0, false, "the point's observation count"),
-        FT_ARRAY(numInliers, int, int32_t, 0, false, "observations the estimate keeps (all without outlier handling)"),
-        FT_ARRAY(angularErrors, double, double, 0, true, "per observation: angle between its ray and the point, radians"),
-        FT_ARRAY(reprojectionErrors, double, double, 0, true, "per observation: pixels; NaN where the point cannot be imaged"),
-        FT_ARRAY(viewStatus, int, int32_t, 0, true, "per observation: the LIFT_* status of its pixel"),
-        FT_ARRAY(inliers, uchar, bool, 0, true, "per observation: kept by the estimate (all True without outlier handling)"),
-    };
+    static const std::vector<BatchArray> table = [] {
+        std::vector<BatchArray> t = {FT_ARRAY(pointIndices, int64_t, 0, false, "the distinct point indices, ascending")};
+#define FT_ROW(Type, name, batchName, BatchType, init, doc) t.push_back(FT_ARRAY(batchName, BatchType, init, false, doc));
+        CV_FISHEYETRI_POINT_FIELDS(FT_ROW)
+        CV_FISHEYETRI_SOLVER_FIELDS(FT_ROW)
+#undef FT_ROW
+#define FT_ROW(name, doc) t.push_back(FT_ARRAY(name, int, 0, false, doc));
+        CV_FISHEYETRI_COUNT_FIELDS(FT_ROW)
+#undef FT_ROW
+#define FT_ROW(Type, name, BatchType, missing, doc) t.push_back(FT_ARRAY(name, BatchType, missing, true, "per observation: " doc));
+        CV_FISHEYETRI_VIEW_FIELDS(FT_ROW)
+#undef FT_ROW
+        return t;
+    }();
     return table;
 }
 #undef FT_ARRAY
@@ -74,9 +91,11 @@ const std::vector<BatchArray>& batchArrays() {
 py::array viewOf(ObservationBatch& b, const BatchArray& a, py::handle owner) {
     const py::dtype dt = a.dtype();
     const py::ssize_t n = static_cast<py::ssize_t>(a.size(b)), item = dt.itemsize();
-    std::vector<py::ssize_t> shape{n}, strides{a.columns ? item * a.columns : item};
-    if (a.columns) shape.push_back(a.columns), strides.push_back(item);
-    static double empty[1];
+    std::vector<py::ssize_t> shape{n}, strides;
+    shape.insert(shape.end(), a.inner.begin(), a.inner.end());
+    strides.assign(shape.size(), item);
+    for (size_t d = shape.size() - 1; d > 0; --d) strides[d - 1] = strides[d] * shape[d];
+    static double empty[9];
     py::array arr(dt, shape, strides, n ? a.data(b) : static_cast<void*>(empty), owner);
     arr.attr("setflags")(py::arg("write") = false);
     return arr;
@@ -91,9 +110,9 @@ double memoryBudgetBytes() {
 }
 
 // Per row: the converted inputs (28 bytes), the per-row results (21), the grouping (up to 24)
-// and, P <= M, the per-point results (85).
+// and, P <= M, the per-point results (86, and 52 for the solver's report).
 void checkFitsInMemory(size_t M, const char* where) {
-    const double need = static_cast<double>(M) * 160.0, budget = memoryBudgetBytes();
+    const double need = static_cast<double>(M) * 212.0, budget = memoryBudgetBytes();
     if (need > budget) {
         const std::string msg = std::string(where) + ": " + std::to_string(M) + " observations need about " +
                                 std::to_string(need / 1e9) + " GB, more than the " + std::to_string(budget / 1e9) +
@@ -148,16 +167,21 @@ ObservationBatch batchFromState(const py::object& s) {
     const py::dict arrays = d["arrays"].cast<py::dict>();
     long long P = -1, M = -1;
     for (const BatchArray& a : batchArrays()) {
-        if (!arrays.contains(a.name)) fail(where, std::string("state has no array '") + a.name + "'");
+        // A state pickled before the array was added to the record: its default for every point.
+        if (!arrays.contains(a.name)) continue;
         py::array in = py::module_::import("numpy").attr("ascontiguousarray")(arrays[a.name]);
-        if (!in.dtype().equal(a.dtype()) || in.ndim() != (a.columns ? 2 : 1) || (a.columns && in.shape(1) != a.columns))
-            fail(where, std::string("state array '") + a.name + "' has the wrong dtype or shape");
+        bool shapeOk = in.dtype().equal(a.dtype()) && in.ndim() == static_cast<py::ssize_t>(1 + a.inner.size());
+        for (size_t d = 0; shapeOk && d < a.inner.size(); ++d) shapeOk = in.shape(1 + d) == a.inner[d];
+        if (!shapeOk) fail(where, std::string("state array '") + a.name + "' has the wrong dtype or shape");
         long long& count = a.perRow ? M : P;
         if (count >= 0 && in.shape(0) != count) fail(where, std::string("state array '") + a.name + "' has the wrong length");
         count = in.shape(0);
         a.resize(b, static_cast<size_t>(count));
         if (in.nbytes() > 0) std::memcpy(a.data(b), in.data(), static_cast<size_t>(in.nbytes()));
     }
+    if (P < 0 || M < 0) fail(where, "state lacks the per-point or the per-observation arrays");
+    for (const BatchArray& a : batchArrays())
+        if (!arrays.contains(a.name)) a.fill(b, static_cast<size_t>(a.perRow ? M : P));
     return b;
 }
 
@@ -173,8 +197,10 @@ void bindObservations(py::module_& m) {
         "aligned with the input rows: angularErrors, reprojectionErrors (M,) float64, viewStatus (M,) int32,\n"
         "inliers (M,) bool. len(batch) is P; method is the METHOD_* of every point.");
     for (const BatchArray& a : batchArrays()) {
-        const std::string type = std::string("ndarray (") + (a.perRow ? "M" : "P") + (a.columns ? ", 3" : ",") + ") " +
-                                 std::string(py::str(a.dtype()));
+        std::string shape = a.perRow ? "(M" : "(P";
+        for (py::ssize_t d : a.inner) shape += ", " + std::to_string(d);
+        shape += a.inner.empty() ? ",)" : ")";
+        const std::string type = "ndarray " + shape + " " + std::string(py::str(a.dtype()));
         batch.def_property_readonly(
             a.name, [a](py::object self) { return viewOf(self.cast<ObservationBatch&>(), a, self); },
             (std::string(a.name) + " -> " + type + ": " + a.doc + ".").c_str());

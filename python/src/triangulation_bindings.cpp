@@ -3,6 +3,7 @@
 // triangulatePoints; the result's attributes, batch arrays and pickle state come from one field table.
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -79,36 +80,31 @@ std::string resultRepr(const TriangulationResult& r) {
 
 using R = TriangulationResult;
 
-/** The rows of TriangulationResult: its attributes, the TriangulationBatch arrays and the pickle
- * state. */
+/** The rows of TriangulationResult (its attributes and pickle state), from the point record's
+ * lists (point_record.hpp): method, the point fields, the per-view fields, the solver's report. */
 const std::vector<Field<R>>& resultFields() {
-    static const std::vector<Field<R>> table = {
-        {"point", &R::point, "the world point (NaN when none is known)"},
-        {"status", &R::status, "a STATUS_* code"},
-        {"method", &R::method, "the METHOD_* that produced the point"},
-        {"cost", &R::cost, "g(x) = mean_i cos(theta_i); NaN when no point"},
-        {"residual", &R::residual, "f(x) = 1 - g(x), computed without cancellation"},
-        {"bound", &R::bound, "certified upper bound q* >= g* (METHOD_SDP, METHOD_AUTO); NaN without one"},
-        {"residualLowerBound", &R::residualLowerBound, "certified lower bound 1 - q* on f; NaN without a bound"},
-        {"gap", &R::gap, "residual - residualLowerBound; NaN without a bound"},
-        {"exact", &R::exact, "the point is proven globally optimal"},
-        {"certifiedBy", &R::certifiedBy,
-         "METHOD_AUTO's certifying step: 0 none, 1 Lagrangian certificate, 2 convexity region, 3 SDP"},
-        {"iterations", &R::iterations, "solver iterations (0 for METHOD_ALGEBRAIC)"},
-        {"angularErrors", &R::angularErrors, "angle between each measured ray and the point, radians"},
-        {"reprojectionErrors", &R::reprojectionErrors,
-         "pixels; NaN where the point cannot be imaged (always NaN from triangulateRays)"},
-        {"viewStatus", &R::viewStatus, "the LIFT_* status of each view's pixel (LIFT_OK for rays)"},
-        {"solver", &R::solver, "the SDP solver's report (METHOD_SDP, or METHOD_AUTO's SDP step)"},
-        {"inliers", &R::inliers,
-         "the views the point is estimated from: with maxAngularError > 0 the views within maxAngularError at the "
-         "point (inlierRule INLIERS_AT_POINT_MSAC, the default, or INLIERS_AT_POINT) or the maximum consensus "
-         "(INLIERS_MAX_CONSENSUS), else every view"},
-        {"consensusProven", &R::consensusProven,
-         "maxAngularError > 0: the inlier set is proven a maximum consensus (every larger set infeasible; "
-         "INLIERS_AT_POINT_MSAC, the default, and INLIERS_AT_POINT: false when the rule dropped a view of the "
-         "maximum consensus)"},
-    };
+    static const std::vector<Field<R>> table = [] {
+        std::vector<Field<R>> t = {{"method", &R::method, "the METHOD_* that produced the point"}};
+#define FT_ROW(Type, name, batchName, BatchType, init, doc) t.push_back({#name, &R::name, doc});
+        CV_FISHEYETRI_POINT_FIELDS(FT_ROW)
+#undef FT_ROW
+#define FT_ROW(Type, name, BatchType, missing, doc) t.push_back({#name, &R::name, doc});
+        CV_FISHEYETRI_VIEW_FIELDS(FT_ROW)
+#undef FT_ROW
+        t.push_back({"solver", &R::solver, "the SDP solver's report (METHOD_SDP, or METHOD_AUTO's SDP step)"});
+        // The pickle state's and the attributes' historical order; fields added since come after.
+        static const char* const legacy[] = {"point", "status", "method", "cost", "residual", "bound",
+                                             "residualLowerBound", "gap", "exact", "certifiedBy", "iterations",
+                                             "angularErrors", "reprojectionErrors", "viewStatus", "solver", "inliers",
+                                             "consensusProven"};
+        auto rank = [](const Field<R>& f) {
+            const auto it = std::find_if(std::begin(legacy), std::end(legacy),
+                                         [&](const char* n) { return std::string(n) == f.name; });
+            return static_cast<int>(it - std::begin(legacy));
+        };
+        std::stable_sort(t.begin(), t.end(), [&](const Field<R>& a, const Field<R>& b) { return rank(a) < rank(b); });
+        return t;
+    }();
     return table;
 }
 
@@ -158,83 +154,115 @@ R resultFromState(py::handle state) {
     return r;
 }
 
-// (P, V) from a per-view vector of every result (NaN / LIFT_NOT_OBSERVED where a result has none).
+// (P, V) from a per-view vector of every result (`missing` where a result has none).
 template <typename T, typename F>
 std::vector<T> perView(const TriangulationBatch& b, F field, T missing) {
     const size_t V = static_cast<size_t>(b.numViews);
     std::vector<T> v(b.results.size() * V, missing);
     for (size_t p = 0; p < b.results.size(); ++p) {
-        const std::vector<T>& row = field(b.results[p]);
-        for (size_t k = 0; k < V && k < row.size(); ++k) v[p * V + k] = row[k];
+        const auto& row = field(b.results[p]);
+        for (size_t k = 0; k < V && k < row.size(); ++k) v[p * V + k] = static_cast<T>(row[k]);
     }
     return v;
 }
 
-/** The batch array of a result field: (P,) per track, (P, 3) points, (P, V) per view (NaN /
- * LIFT_NOT_OBSERVED where a view does not see the track); None for fields without one. */
-py::object batchField(const TriangulationBatch& b, const Field<R>& f) {
-    const auto P = static_cast<py::ssize_t>(b.results.size());
-    return std::visit(
-        [&](auto member) -> py::object {
-            using V = std::decay_t<decltype(std::declval<R&>().*member)>;
-            if constexpr (std::is_same_v<V, double>) {
-                std::vector<double> v;
-                v.reserve(b.results.size());
-                for (const auto& r : b.results) v.push_back(r.*member);
-                return doubleArray({P}, v.data());
-            } else if constexpr (std::is_same_v<V, int>) {
-                std::vector<int> v;
-                v.reserve(b.results.size());
-                for (const auto& r : b.results) v.push_back(r.*member);
-                return intArray({P}, v.data());
-            } else if constexpr (std::is_same_v<V, bool>) {
-                py::array_t<bool> a(P);
-                for (py::ssize_t i = 0; i < P; ++i) a.mutable_at(i) = b.results[static_cast<size_t>(i)].*member;
-                return a;
-            } else if constexpr (std::is_same_v<V, cv::Vec3d>) {
-                std::vector<double> v;
-                v.reserve(3 * b.results.size());
-                for (const auto& r : b.results) v.insert(v.end(), (r.*member).val, (r.*member).val + 3);
-                return doubleArray({P, 3}, v.data());
-            } else if constexpr (std::is_same_v<V, std::vector<double>>) {
-                const auto v = perView<double>(b, [&](const R& r) -> const V& { return r.*member; },
-                                               std::numeric_limits<double>::quiet_NaN());
-                return doubleArray({P, b.numViews}, v.data());
-            } else if constexpr (std::is_same_v<V, std::vector<int>>) {
-                const auto v = perView<int>(b, [&](const R& r) -> const V& { return r.*member; },
-                                            static_cast<int>(ft::LIFT_NOT_OBSERVED));
-                return intArray({P, b.numViews}, v.data());
-            } else if constexpr (std::is_same_v<V, std::vector<bool>>) {
-                py::array_t<bool> a({P, static_cast<py::ssize_t>(b.numViews)});
-                auto acc = a.mutable_unchecked<2>();
-                for (py::ssize_t p = 0; p < P; ++p) {
-                    const V& row = b.results[static_cast<size_t>(p)].*member;
-                    for (py::ssize_t k = 0; k < b.numViews; ++k)
-                        acc(p, k) = static_cast<size_t>(k) < row.size() && row[static_cast<size_t>(k)];
-                }
-                return a;
-            } else {
-                return py::none();
-            }
-        },
-        f.member);
+// A numpy array of the given shape from doubles, ints or 0 / 1 bytes (bool).
+template <typename T>
+py::object typedArray(const std::vector<T>& v, const std::vector<py::ssize_t>& shape) {
+    if constexpr (std::is_same_v<T, double>) return doubleArray(shape, v.data());
+    else if constexpr (std::is_same_v<T, int>) return intArray(shape, v.data());
+    else {
+        py::array_t<bool> a(shape);
+        if (!v.empty()) std::memcpy(a.mutable_data(), v.data(), v.size());
+        return std::move(a);
+    }
 }
 
-/** The batch's type of a result field, for documentation ("" when the batch has none). */
-std::string batchTypeName(const Field<R>& f) {
-    return std::visit(
-        [](auto member) -> std::string {
-            using V = std::decay_t<decltype(std::declval<R&>().*member)>;
-            if constexpr (std::is_same_v<V, int>) return "ndarray (P,) int32";
-            if constexpr (std::is_same_v<V, double>) return "ndarray (P,) float64";
-            if constexpr (std::is_same_v<V, bool>) return "ndarray (P,) bool";
-            if constexpr (std::is_same_v<V, cv::Vec3d>) return "ndarray (P, 3) float64";
-            if constexpr (std::is_same_v<V, std::vector<double>>) return "ndarray (P, V) float64";
-            if constexpr (std::is_same_v<V, std::vector<int>>) return "ndarray (P, V) int32";
-            if constexpr (std::is_same_v<V, std::vector<bool>>) return "ndarray (P, V) bool";
-            return "";
-        },
-        f.member);
+// (P, ...) from one value per result: float64, int32, bool, or (P, shape) float64 for Vec / Matx.
+template <typename V, typename Get>
+py::object perTrack(const TriangulationBatch& b, Get get) {
+    const auto P = static_cast<py::ssize_t>(b.results.size());
+    if constexpr (std::is_same_v<V, bool>) {
+        py::array_t<bool> a(P);
+        for (py::ssize_t i = 0; i < P; ++i) a.mutable_at(i) = get(b.results[static_cast<size_t>(i)]);
+        return std::move(a);
+    } else if constexpr (MatxShape<V>::value) {
+        std::vector<double> v;
+        v.reserve(MatxShape<V>::size * b.results.size());
+        for (const auto& r : b.results) v.insert(v.end(), get(r).val, get(r).val + MatxShape<V>::size);
+        std::vector<py::ssize_t> shape{P};
+        for (py::ssize_t d : MatxShape<V>::shape()) shape.push_back(d);
+        return doubleArray(shape, v.data());
+    } else {
+        std::vector<V> v;
+        v.reserve(b.results.size());
+        for (const auto& r : b.results) v.push_back(get(r));
+        if constexpr (std::is_same_v<V, int>) return intArray({P}, v.data());
+        else return doubleArray({P}, v.data());
+    }
+}
+
+// The numpy type of a batch array of values V, for documentation.
+template <typename V>
+std::string arrayType(bool perView) {
+    std::string shape = perView ? "(P, V" : "(P";
+    if constexpr (MatxShape<V>::value)
+        for (py::ssize_t d : MatxShape<V>::shape()) shape += ", " + std::to_string(d);
+    shape += shape.find(',') == std::string::npos ? ",)" : ")";
+    if constexpr (std::is_same_v<V, bool> || std::is_same_v<V, uchar>) return "ndarray " + shape + " bool";
+    if constexpr (std::is_same_v<V, int>) return "ndarray " + shape + " int32";
+    return "ndarray " + shape + " float64";
+}
+
+/** One array of TriangulationBatch: its name, type, documentation and value. */
+struct BatchColumn {
+    std::string name, type, doc;
+    std::function<py::object(const TriangulationBatch&)> get;
+};
+
+/** The arrays of TriangulationBatch, from the point record's lists: per track (P,) the point
+ * fields (points (P, 3)), method, the solver's scalars (solverStatus, ...), the counts; per view
+ * (P, V) the view fields (NaN / LIFT_NOT_OBSERVED / False where a view does not see the track). */
+const std::vector<BatchColumn>& batchColumns() {
+    static const std::vector<BatchColumn> table = [] {
+        std::vector<BatchColumn> t;
+        t.push_back({"method", arrayType<int>(false), "the METHOD_* that produced the point",
+                     [](const TriangulationBatch& b) { return perTrack<int>(b, [](const R& r) { return r.method; }); }});
+#define FT_COL(Type, name, batchName, BatchType, init, doc)                                                        \
+    t.push_back({#batchName, arrayType<Type>(false), doc, [](const TriangulationBatch& b) {                         \
+                     return perTrack<Type>(b, [](const R& r) -> const Type& { return r.name; });                  \
+                 }});
+        CV_FISHEYETRI_POINT_FIELDS(FT_COL)
+#undef FT_COL
+#define FT_COL(Type, name, batchName, BatchType, init, doc)                                                        \
+    t.push_back({#batchName, arrayType<Type>(false), doc, [](const TriangulationBatch& b) {                         \
+                     return perTrack<Type>(b, [](const R& r) -> const Type& { return r.solver.name; });           \
+                 }});
+        CV_FISHEYETRI_SOLVER_FIELDS(FT_COL)
+#undef FT_COL
+        t.push_back({"numObservations", arrayType<int>(false), "the views that see the track",
+                     [](const TriangulationBatch& b) {
+                         return perTrack<int>(b, [](const R& r) {
+                             return static_cast<int>(std::count_if(r.viewStatus.begin(), r.viewStatus.end(), [](int s) {
+                                 return s != ft::LIFT_NOT_OBSERVED;
+                             }));
+                         });
+                     }});
+        t.push_back({"numInliers", arrayType<int>(false), "the views the estimate keeps", [](const TriangulationBatch& b) {
+                         return perTrack<int>(
+                             b, [](const R& r) { return static_cast<int>(std::count(r.inliers.begin(), r.inliers.end(), true)); });
+                     }});
+#define FT_COL(Type, name, BatchType, missing, doc)                                                                \
+    t.push_back({#name, arrayType<BatchType>(true), doc, [](const TriangulationBatch& b) -> py::object {          \
+                     const auto v = perView<BatchType>(b, [](const R& r) -> const std::vector<Type>& { return r.name; }, \
+                                                       static_cast<BatchType>(missing));                         \
+                     return typedArray(v, {static_cast<py::ssize_t>(b.results.size()), b.numViews});              \
+                 }});
+        CV_FISHEYETRI_VIEW_FIELDS(FT_COL)
+#undef FT_COL
+        return t;
+    }();
+    return table;
 }
 
 TriangulationBatch batchFromState(py::handle state) {
@@ -263,6 +291,59 @@ TriangulationBatch batchFromState(py::handle state) {
     return b;
 }
 
+// numpy's name of the scalar type of a record field's values.
+template <typename T>
+const char* dtypeName() {
+    if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, uchar>) return "bool";
+    else if constexpr (std::is_same_v<T, int>) return "int32";
+    else return "float64";
+}
+
+template <typename T>
+py::tuple elementShape() {
+    if constexpr (MatxShape<T>::value) return py::tuple(py::cast(MatxShape<T>::shape()));
+    else return py::tuple();
+}
+
+// A record field's default as Python writes it (a tuple for Vec / Matx).
+template <typename T>
+py::object defaultOf(const T& v) {
+    if constexpr (MatxShape<T>::value) {
+        py::tuple t(MatxShape<T>::size);
+        for (int i = 0; i < MatxShape<T>::size; ++i) t[i] = v.val[i];
+        return std::move(t);
+    } else {
+        return py::cast(v);
+    }
+}
+
+/** fisheyetri._core.RECORD_FIELDS: the point record in order, one (name, batchName, kind, dtype,
+ * shape, doc, default) per field; kind "point" (a TriangulationResult attribute), "solver" (an attribute
+ * of TriangulationResult.solver), "count" (ObservationBatch only, counted over the rows) or
+ * "view" (per view / observation); batchName is the array of ObservationBatch and
+ * TriangulationBatch; shape is one value's (() for scalars). */
+py::tuple recordFields() {
+    py::list t;
+#define FT_ENTRY(Type, name, batchName, BatchType, init, doc) \
+    t.append(py::make_tuple(#name, #batchName, KIND, dtypeName<Type>(), elementShape<Type>(), doc, \
+                            defaultOf<Type>(init)));
+#define KIND "point"
+    CV_FISHEYETRI_POINT_FIELDS(FT_ENTRY)
+#undef KIND
+#define KIND "solver"
+    CV_FISHEYETRI_SOLVER_FIELDS(FT_ENTRY)
+#undef KIND
+#undef FT_ENTRY
+#define FT_ENTRY(name, doc) t.append(py::make_tuple(#name, #name, "count", "int32", py::tuple(), doc, 0));
+    CV_FISHEYETRI_COUNT_FIELDS(FT_ENTRY)
+#undef FT_ENTRY
+#define FT_ENTRY(Type, name, BatchType, missing, doc) \
+    t.append(py::make_tuple(#name, #name, "view", dtypeName<Type>(), py::tuple(), doc, defaultOf<Type>(missing)));
+    CV_FISHEYETRI_VIEW_FIELDS(FT_ENTRY)
+#undef FT_ENTRY
+    return py::tuple(t);
+}
+
 /** Shared tail of the entry points' docstrings. */
 std::string settingsDoc() {
     return "Settings: params= a TriangulationParams (None: the defaults), and any of its fields as a keyword,\n"
@@ -274,6 +355,7 @@ std::string settingsDoc() {
 
 void bindTriangulation(py::module_& m) {
     bindParams(m);
+    m.attr("RECORD_FIELDS") = recordFields();
 
     py::class_<R> result(
         m, "TriangulationResult",
@@ -300,13 +382,10 @@ void bindTriangulation(py::module_& m) {
         "float64, viewStatus (P, V) int32 (NaN / LIFT_NOT_OBSERVED for views that do not see the track),\n"
         "inliers (P, V) bool (False where unseen) and consensusProven (P,) bool.\n"
         "len(batch) is P; batch[i] is the TriangulationResult of track i (per-view arrays of length V).");
-    for (const auto& f : resultFields()) {
-        const std::string type = batchTypeName(f);
-        if (type.empty()) continue;
-        const std::string name = std::string(f.name) == "point" ? "points" : f.name;
+    for (const BatchColumn& c : batchColumns()) {
         batch.def_property_readonly(
-            name.c_str(), [f](const TriangulationBatch& b) { return batchField(b, f); },
-            (name + " -> " + type + ": per track, " + f.doc + ".").c_str());
+            c.name.c_str(), [get = c.get](const TriangulationBatch& b) { return get(b); },
+            (c.name + " -> " + c.type + ": per track, " + c.doc + ".").c_str());
     }
     batch
         .def_property_readonly("results", [](const TriangulationBatch& b) { return py::cast(b.results); },

@@ -15,6 +15,7 @@ import fisheyetri as ft
 from fisheyetri import cli
 from fisheyetri import colmap_model as cm
 from fisheyetri import retriangulate
+from fisheyetri.retriangulate import CERTIFICATE_COLUMNS
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from colmap_scene import CAMERAS, make_scene, our_camera, with_repeated_images, write_text_model  # noqa: E402
@@ -196,7 +197,9 @@ def test_certificates_csv_is_consistent_with_the_written_model(text_model, text_
     rows = read_certificates(text_run / "certificates.csv")
     m_in = cm.read_model(str(text_model[0]))
     m_out = cm.read_model(str(text_run))
-    assert list(rows[0].keys()) == ["point3D_id", "status", "exact", "cost", "bound", "num_inliers"]
+    # The historical columns first, then the point record's others (fisheyetri.record).
+    assert list(rows[0].keys())[:6] == ["point3D_id", "status", "exact", "cost", "bound", "num_inliers"]
+    assert list(rows[0].keys()) == list(CERTIFICATE_COLUMNS)
     assert [int(r["point3D_id"]) for r in rows] == m_in.point_ids.tolist()
     by_id = {int(r["point3D_id"]): r for r in rows}
     kept_len = dict(zip(m_out.point_ids.tolist(), m_out.track_lengths.tolist()))
@@ -320,7 +323,9 @@ def test_a_model_without_points_gives_a_model_without_points(text_model, tmp_pat
         back = pycolmap.Reconstruction()
         back.read(str(out))
         assert back.num_points3D() == 0 and back.num_images() == r.num_images()
-        assert (out / "certificates.csv").read_text() == "point3D_id,status,exact,cost,bound,num_inliers\n"
+        header = (out / "certificates.csv").read_text()
+        assert header.startswith("point3D_id,status,exact,cost,bound,num_inliers,")
+        assert header == ",".join(CERTIFICATE_COLUMNS) + "\n"
 
 
 def _corrupt(kind, text_dir, bin_dir, d):

@@ -28,6 +28,27 @@ void checkCameras(const std::vector<Camera>& cameras, const char* where) {
     }
 }
 
+PreparedCameras::PreparedCameras(const std::vector<Camera>& cams, PreparedCameras* spare)
+    : cameras(cams), spare_(spare) {
+    swapArrays(spare);
+    R_world_from_cam.clear(), centers.clear(), intrinsics.clear();
+    for (const Camera& c : cams) {
+        R_world_from_cam.push_back(c.R_world_from_cam());
+        centers.push_back(c.center());
+        intrinsics.push_back(intrinsicsOf(c));
+    }
+}
+
+PreparedCameras::~PreparedCameras() {
+    if (spare_) swapArrays(spare_);
+}
+
+void PreparedCameras::swapArrays(PreparedCameras* other) {
+    R_world_from_cam.swap(other->R_world_from_cam);
+    centers.swap(other->centers);
+    intrinsics.swap(other->intrinsics);
+}
+
 PreparedCameras::PreparedCameras(const std::vector<Camera>& cams) : cameras(cams) {
     R_world_from_cam.reserve(cams.size());
     centers.reserve(cams.size());

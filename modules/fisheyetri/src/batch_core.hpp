@@ -27,10 +27,20 @@ void checkCameras(const std::vector<Camera>& cameras, const char* where);
  * its unified-model intrinsics (intrinsicsOf), so that no lift or projection rebuilds them. */
 struct PreparedCameras {
     explicit PreparedCameras(const std::vector<Camera>& cameras);
+    /** The same, in the arrays' capacity of *spare, which gets it back on destruction (a
+     * thread_local spare: triangulate() prepares its cameras without allocating). */
+    PreparedCameras(const std::vector<Camera>& cameras, PreparedCameras* spare);
+    ~PreparedCameras();
+    PreparedCameras(const PreparedCameras&) = delete;
+    PreparedCameras& operator=(const PreparedCameras&) = delete;
     const std::vector<Camera>& cameras;
     std::vector<Matx33d> R_world_from_cam;
     std::vector<Vec3d> centers;
     std::vector<Intrinsics> intrinsics;
+
+private:
+    void swapArrays(PreparedCameras* other);
+    PreparedCameras* spare_ = nullptr;
 };
 
 /** Observation rows grouped by point: group g holds the rows order[offsets[g]], ...,

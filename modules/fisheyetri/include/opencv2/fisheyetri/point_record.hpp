@@ -29,8 +29,8 @@
 
 /** The scalar point fields (one value per point). */
 #define CV_FISHEYETRI_POINT_FIELDS(X)                                                                                 \
-    X(Vec3d, point, points, Vec3d, Vec3d::all(CV_FISHEYETRI_NAN), "the world point; NaN when none is known")          \
-    X(int, status, status, int, STATUS_NOT_CONVERGED, "a STATUS_* code")                                              \
+    X(cv::Vec3d, point, points, cv::Vec3d, cv::Vec3d::all(CV_FISHEYETRI_NAN), "the world point; NaN when none is known")          \
+    X(int, status, status, int, cv::fisheyetri::STATUS_NOT_CONVERGED, "a STATUS_* code")                                              \
     X(double, cost, cost, double, CV_FISHEYETRI_NAN, "g(x) = mean_i cos(theta_i) (maximized); NaN when no point")     \
     X(double, residual, residual, double, CV_FISHEYETRI_NAN, "f(x) = 1 - g(x), computed without cancellation")        \
     X(double, bound, bound, double, CV_FISHEYETRI_NAN,                                                                \
@@ -67,7 +67,7 @@
       "angle between each measured ray and the point, radians; NaN where the point has no estimate")                  \
     X(double, reprojectionErrors, double, CV_FISHEYETRI_NAN,                                                          \
       "pixels; NaN where the point cannot be imaged (always NaN from triangulateRays)")                               \
-    X(int, viewStatus, int, LIFT_NOT_OBSERVED, "the LIFT_* status of each view's pixel (LIFT_OK for rays)")           \
+    X(int, viewStatus, int, cv::fisheyetri::LIFT_NOT_OBSERVED, "the LIFT_* status of each view's pixel (LIFT_OK for rays)")           \
     X(bool, inliers, uchar, false,                                                                                    \
       "the views the point is estimated from: with maxAngularError > 0 the views within maxAngularError at the "      \
       "point (inlierRule INLIERS_AT_POINT_MSAC, the default, or INLIERS_AT_POINT) or the maximum consensus "          \
