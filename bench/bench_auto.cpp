@@ -165,7 +165,7 @@ int main(int argc, char** argv) {
             const std::vector<ft::TriangulationResult> out = ft::triangulatePoints(inst[0].cameras, tracks, pu);
             for (const auto& r : out) row.batchExact += r.exact;
         }
-        // Core path: normalized rays in memory; the same steps as triangulateChecked minus lifting,
+        // Core path: normalized rays in memory; the same steps as detail::triangulateGroup minus lifting,
         // normalization and the per-view errors.
         detail::AutoOptions ao;
         detail::SdpTriangulator sdp;

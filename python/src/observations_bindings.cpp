@@ -185,15 +185,16 @@ ObservationBatch batchFromState(const py::object& s) {
     return b;
 }
 
-}  // namespace
-
-void bindObservations(py::module_& m) {
+// ObservationBatch: read-only numpy views of the record's arrays, len, repr, pickle.
+void bindObservationBatch(py::module_& m) {
     py::class_<ObservationBatch> batch(
         m, "ObservationBatch",
         "The results of triangulateObservations() (read-only numpy views, no copies; picklable).\n\n"
         "Per point, P entries over the distinct point indices in ascending order: pointIndices (P,) int64,\n"
         "points (P, 3), status, certifiedBy, iterations, numObservations, numInliers (P,) int32, cost,\n"
-        "residual, bound, residualLowerBound, gap (P,) float64, exact (P,) bool. Per observation, M entries\n"
+        "residual, bound, residualLowerBound, gap (P,) float64, exact, consensusProven (P,) bool, the SDP\n"
+        "solver's report solverStatus, solverIterations (P,) int32, solverPrimalObjective, ..., solverSolveTime\n"
+        "(P,) float64 (fisheyetri.RECORD_FIELDS lists them all). Per observation, M entries\n"
         "aligned with the input rows: angularErrors, reprojectionErrors (M,) float64, viewStatus (M,) int32,\n"
         "inliers (M,) bool. len(batch) is P; method is the METHOD_* of every point.");
     for (const BatchArray& a : batchArrays()) {
@@ -218,6 +219,13 @@ void bindObservations(py::module_& m) {
              })
         .def(py::pickle([](const ObservationBatch& b) { return batchState(b); },
                         [](const py::object& s) { return batchFromState(s); }));
+
+}
+
+}  // namespace
+
+void bindObservations(py::module_& m) {
+    bindObservationBatch(m);
 
     const std::string keywords = paramsSignature();
     m.def(

@@ -351,12 +351,8 @@ std::string settingsDoc() {
            paramsDoc();
 }
 
-}  // namespace
-
-void bindTriangulation(py::module_& m) {
-    bindParams(m);
-    m.attr("RECORD_FIELDS") = recordFields();
-
+// TriangulationResult and TriangulationBatch: attributes, arrays and pickles from the record.
+void bindResultClasses(py::module_& m) {
     py::class_<R> result(
         m, "TriangulationResult",
         "Everything triangulate() knows about one point (read-only; picklable).\n\n"
@@ -380,7 +376,8 @@ void bindTriangulation(py::module_& m) {
         "points (P, 3), status, method, certifiedBy, iterations (P,) int32, cost, residual, bound,\n"
         "residualLowerBound, gap (P,) float64, exact (P,) bool; angularErrors, reprojectionErrors (P, V)\n"
         "float64, viewStatus (P, V) int32 (NaN / LIFT_NOT_OBSERVED for views that do not see the track),\n"
-        "inliers (P, V) bool (False where unseen) and consensusProven (P,) bool.\n"
+        "inliers (P, V) bool (False where unseen), consensusProven (P,) bool, numObservations, numInliers (P,)\n"
+        "int32 and the SDP solver's report solverStatus, ..., solverSolveTime (P,) (fisheyetri.RECORD_FIELDS).\n"
         "len(batch) is P; batch[i] is the TriangulationResult of track i (per-view arrays of length V).");
     for (const BatchColumn& c : batchColumns()) {
         batch.def_property_readonly(
@@ -421,6 +418,16 @@ void bindTriangulation(py::module_& m) {
                 return std::move(state);
             },
             [](const py::object& s) { return batchFromState(s); }));
+
+}
+
+}  // namespace
+
+void bindTriangulation(py::module_& m) {
+    bindParams(m);
+    m.attr("RECORD_FIELDS") = recordFields();
+
+    bindResultClasses(m);
 
     const std::string keywords = paramsSignature();
     m.def(

@@ -81,15 +81,16 @@ Estimate runMethod(const PointProblem& problem, const Eigen::Vector3d& x0, const
 }  // namespace
 
 void resetResult(TriangulationResult* r) {
-    std::vector<double> angular = std::move(r->angularErrors), reprojection = std::move(r->reprojectionErrors);
-    std::vector<int> views = std::move(r->viewStatus);
-    std::vector<bool> inliers = std::move(r->inliers);
+    // The per-view vectors (CV_FISHEYETRI_VIEW_FIELDS) keep their capacity across the reset.
+#define FT_KEEP(Type, name, BatchType, missing, doc) std::vector<Type> name = std::move(r->name);
+    CV_FISHEYETRI_VIEW_FIELDS(FT_KEEP)
+#undef FT_KEEP
     *r = TriangulationResult();
-    angular.clear(), reprojection.clear(), views.clear(), inliers.clear();
-    r->angularErrors = std::move(angular);
-    r->reprojectionErrors = std::move(reprojection);
-    r->viewStatus = std::move(views);
-    r->inliers = std::move(inliers);
+#define FT_BACK(Type, name, BatchType, missing, doc) \
+    name.clear();                                  \
+    r->name = std::move(name);
+    CV_FISHEYETRI_VIEW_FIELDS(FT_BACK)
+#undef FT_BACK
 }
 
 void solvePoint(const Rays& worldRays, const TriangulationParams& params, const SolverOptions& options,
