@@ -28,6 +28,25 @@ void checkCameras(const std::vector<Camera>& cameras, const char* where) {
     }
 }
 
+PreparedCameras::PreparedCameras(const std::vector<Camera>& cams, PreparedCameras* spare)
+    : cameras(cams), spare_(spare) {
+    swapArrays(spare);
+    R_world_from_cam.clear(), centers.clear();
+    for (const Camera& c : cams) {
+        R_world_from_cam.push_back(c.R_world_from_cam());
+        centers.push_back(c.center());
+    }
+}
+
+PreparedCameras::~PreparedCameras() {
+    if (spare_) swapArrays(spare_);
+}
+
+void PreparedCameras::swapArrays(PreparedCameras* other) {
+    R_world_from_cam.swap(other->R_world_from_cam);
+    centers.swap(other->centers);
+}
+
 PreparedCameras::PreparedCameras(const std::vector<Camera>& cams) : cameras(cams) {
     R_world_from_cam.reserve(cams.size());
     centers.reserve(cams.size());
@@ -37,10 +56,6 @@ PreparedCameras::PreparedCameras(const std::vector<Camera>& cams) : cameras(cams
     }
 }
 
-namespace {
-
-// One group into *seen, exactly as triangulate() on its rows' cameras and pixels (the same
-// lifted rays, the same core, the same per-view errors), without copying a Camera.
 void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups, int64_t g,
                       const TriangulationParams& params, const SolverOptions& options, const char* where,
                       Rays* rays, TriangulationResult* seen) {
@@ -75,11 +90,7 @@ void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups
         spreadOverLiftedViews(seen->viewStatus, seen);
     } else seen->status = STATUS_OUTSIDE_VALID_REGION;
     if (seen->inliers.empty()) seen->inliers.assign(k, false);  // no solve: no view is kept
-    if (seen->angularErrors.empty()) {  // no point: degenerate, or a pixel that did not lift
-        seen->angularErrors.assign(k, nan);
-        seen->reprojectionErrors.assign(k, nan);
-        return;
-    }
+    if (seen->angularErrors.empty()) return;  // no point: degenerate, or a pixel that did not lift
     seen->reprojectionErrors.resize(k);
     for (int j = 0; j < k; ++j) {
         const int64_t r = groups.row(g, j);
@@ -92,8 +103,6 @@ void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups
                 : nan;
     }
 }
-
-}  // namespace
 
 void triangulateGroups(const PreparedCameras& cameras, const ObservationGroups& groups, int64_t begin, int64_t end,
                        const TriangulationParams& params, const SolverOptions& options, const char* where,
