@@ -18,6 +18,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_camera_models.cpp
   test_hostile_files.cpp
   test_readers.cpp
+  test_read_cameras.cpp
   test_rig_files.cpp
   test_properties.cpp
   test_soundness.cpp

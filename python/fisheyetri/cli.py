@@ -36,22 +36,21 @@ and renamed into place only when all of them are complete.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
-import re
 import shutil
 import signal
 import sys
 import threading
 import time
-from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
 import fisheyetri as ft
 
 from . import io as ftio
+from .errors import one_line
 from .io import InputError
 
 PROG = "fisheyetri"
@@ -66,63 +65,29 @@ INLIER_RULES = {"max-consensus": ft.INLIERS_MAX_CONSENSUS, "at-point": ft.INLIER
 # ------------------------------------------------------------------------------------ cameras
 
 
-def detect_camera_format(path: str) -> str:
-    """The format of a calibration file: a JSON one here (for messages that say what is wrong with
-    it), any other through the C++ dispatcher ``detectCalibrationFormat``."""
-    try:
-        with open(path, "rb") as f:
-            head = f.read(65536).decode("utf-8", errors="replace")
-    except OSError as e:
-        raise InputError(f"{path}: cannot open: {e.strerror}") from None
-    if head.lstrip().startswith("{"):
-        # By key, not by parsing: cv::FileStorage's JSON may carry // comments (not strict JSON).
-        if re.search(r'"value0"\s*:', head):
-            return "basalt"
-        if re.search(r'"(camera_matrix|K)"\s*:', head):
-            return str(ft.detectCalibrationFormat(path))  # "omnidir" (with xi) or "opencv"
-        try:
-            with open(path, encoding="utf-8") as f:
-                json.load(f)
-        except ValueError as e:
-            raise InputError(f"{path}: not valid JSON ({e})") from None
-        raise InputError(f"{path}: JSON without 'value0' (basalt) or 'camera_matrix' (cv::omnidir); use --camera-format")
-    try:
-        return str(ft.detectCalibrationFormat(path))
-    except ft.error as e:
-        msg = (getattr(e, "err", "") or str(e)).strip().replace("\n", " ")
-        raise InputError(msg + "; use --camera-format") from None
+# cv::Error::StsParseError: the detection read the file and found no format in it (not: cannot open it).
+_NO_FORMAT_FOUND = -212
 
 
 def read_cameras(path: str, fmt: str = "auto") -> Tuple[List[ft.Camera], str]:
-    """The rig of a calibration file and the format it was read as; InputError on any problem."""
+    """The rig of a calibration file and the format it was read as (``ft.readCameras``: detected from
+    the content unless fmt names the format); InputError on any problem."""
     if not os.path.exists(path):
         raise InputError(f"{path}: no such file")
     if not os.path.isfile(path):
         raise InputError(f"{path}: not a regular file")
-    detected = fmt == "auto"
-    if detected:
-        fmt = detect_camera_format(path)
-    readers: Dict[str, Callable[[str], List[ft.Camera]]] = {
-        "omnidir": ft.readOmnidirCalibration,
-        # Detected: the file's fisheye_model (or its coefficient count) decides; named: the user's lens.
-        "opencv": lambda p: ft.readOpenCVCalibration(p, "auto" if detected else "perspective"),
-        "opencv-fisheye": lambda p: ft.readOpenCVCalibration(p, "fisheye"),
-        "kalibr": ft.readKalibrCamchain,
-        "basalt": ft.readBasaltCalibration,
-        "colmap": lambda p: list(ft.readColmapCameras(p).values()),
-        "camodocal": lambda p: [ft.readCamodocalCamera(p)],
-        "vins": ft.readVinsFusionConfig,
-    }
     try:
-        cams = readers[fmt](path)
+        cams, fmt = ft.readCameras(path, fmt, return_format=True)
     except ft.error as e:
-        msg = (getattr(e, "err", "") or str(e)).strip().replace("\n", " ")
+        msg, read_as = one_line(e), getattr(e, "format", "")
+        if not read_as:  # the detection failed
+            raise InputError(msg + ("; use --camera-format" if e.code == _NO_FORMAT_FOUND else "")) from None
         # The C++ readers name the file themselves ("readX: <path>: what"); keep that, once.
         if path in msg:
-            raise InputError(f"cannot read the {fmt} calibration: {msg}") from None
-        raise InputError(f"{path}: cannot read the {fmt} calibration: {msg}") from None
+            raise InputError(f"cannot read the {read_as} calibration: {msg}") from None
+        raise InputError(f"{path}: cannot read the {read_as} calibration: {msg}") from None
     except (RuntimeError, ValueError) as e:  # e.g. a YAML/JSON parser error that is not a cv::Exception
-        raise InputError(f"{path}: cannot read the {fmt} calibration: {e}") from None
+        raise InputError(f"{path}: cannot read the {fmt} calibration: {one_line(e)}") from None
     if not cams:
         raise InputError(f"{path}: the {fmt} calibration has no cameras")
     return list(cams), fmt
@@ -270,7 +235,7 @@ def cmd_triangulate(args: argparse.Namespace) -> int:
     try:
         batch = triangulate_rows(cameras, obs, method, args.threads, args.progress, settings=settings)
     except ft.error as e:
-        raise InputError(f"triangulation failed: {(getattr(e, 'err', '') or str(e)).strip()}") from None
+        raise InputError(f"triangulation failed: {one_line(e)}") from None
     table = ftio.per_point_table_rows(batch, obs)
     elapsed = time.perf_counter() - t0
     comments = [
@@ -390,7 +355,7 @@ def cmd_retriangulate(args: argparse.Namespace) -> int:
             progress=(lambda done, total: bar.update(done - bar.n)) if bar is not None else None,
         )
     except ft.error as e:
-        raise InputError(f"triangulation failed: {(getattr(e, 'err', '') or str(e)).strip()}") from None
+        raise InputError(f"triangulation failed: {one_line(e)}") from None
     finally:
         ft.setNumThreads(previous)
         if bar is not None:
@@ -567,11 +532,6 @@ def _raise_terminated(signum: int, frame: Any) -> None:
     raise Terminated()
 
 
-def _one_line(message: str) -> str:
-    """An error message on one line: newlines and carriage returns (a file name may hold them) escaped."""
-    return message.replace("\r", "\\r").replace("\n", "\\n")
-
-
 def main(argv: Optional[Sequence[str]] = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -580,11 +540,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         return int(args.func(args))
     except InputError as e:
-        print(f"{PROG}: error: {_one_line(str(e))}", file=sys.stderr)
+        print(f"{PROG}: error: {one_line(e)}", file=sys.stderr)
         return 1
     except OSError as e:  # writing the outputs (disk full, permissions)
         what = f"{e.filename or ''}: {e.strerror or e}"
-        print(f"{PROG}: error: {_one_line(what)}", file=sys.stderr)
+        print(f"{PROG}: error: {one_line(what)}", file=sys.stderr)
         return 1
     except Terminated:
         print(f"{PROG}: terminated", file=sys.stderr)

@@ -11,7 +11,9 @@ element names an existing image and point2D, and that point2D names the track's 
 
 File layouts (COLMAP's ``src/colmap/scene/reconstruction_io*``; little-endian binary):
 
-- cameras.bin: u64 count; per camera u32 CAMERA_ID, i32 MODEL_ID, u64 WIDTH, u64 HEIGHT, f64 PARAMS[].
+- cameras.bin: u64 count; per camera u32 CAMERA_ID, i32 MODEL_ID, u64 WIDTH, u64 HEIGHT, f64 PARAMS[]
+  (read by C++, readColmapCamerasFromBuffer, from the bytes read here: one reader, one model table,
+  no temporary file).
 - images.bin: u64 count; per image u32 IMAGE_ID, f64 QW QX QY QZ TX TY TZ (cam_from_world), u32
   CAMERA_ID, NAME (NUL-terminated), u64 NUM_POINTS2D, then per point2D f64 X, f64 Y, i64 POINT3D_ID
   (-1: none).
@@ -36,18 +38,15 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
+import fisheyetri as ft
+
+from .errors import one_line
 from .io import InputError
 
 __all__ = ["ColmapModel", "read_model", "write_model", "detect_model_format", "cameras_for_images", "MODEL_PARAM_COUNTS"]
 
-# COLMAP camera models: id -> (name, parameter count) (sensor/models.h).
-MODEL_PARAM_COUNTS: Dict[int, Tuple[str, int]] = {
-    0: ("SIMPLE_PINHOLE", 3), 1: ("PINHOLE", 4), 2: ("SIMPLE_RADIAL", 4), 3: ("RADIAL", 5), 4: ("OPENCV", 8),
-    5: ("OPENCV_FISHEYE", 8), 6: ("FULL_OPENCV", 12), 7: ("FOV", 5), 8: ("SIMPLE_RADIAL_FISHEYE", 4),
-    9: ("RADIAL_FISHEYE", 5), 10: ("THIN_PRISM_FISHEYE", 12), 11: ("RAD_TAN_THIN_PRISM_FISHEYE", 16),
-    12: ("SIMPLE_DIVISION", 4), 13: ("DIVISION", 5), 14: ("SIMPLE_FISHEYE", 3), 15: ("FISHEYE", 4), 16: ("EUCM", 6),
-    17: ("EQUIRECTANGULAR", 2),
-}
+# COLMAP camera models: id -> (name, parameter count), from the C++ reader's table (colmapCameraModels).
+MODEL_PARAM_COUNTS: Dict[int, Tuple[str, int]] = {i: (name, n) for i, name, n, _ in ft.colmapCameraModels()}
 NAMES = ("cameras", "images", "points3D")
 # Files of newer COLMAP models that the re-triangulation does not change: copied as they are.
 PASSTHROUGH = ("rigs", "frames")
@@ -60,7 +59,7 @@ assert _POINT_HEAD.itemsize == 51 and _POINT2D.itemsize == 24
 
 @dataclass
 class ColmapModel:
-    """A COLMAP model as arrays (COLMAP's pixel convention).
+    """A COLMAP model as arrays (COLMAP's pixel convention), with its lenses as fisheyetri cameras.
 
     Images (N): ``image_ids`` int64, ``qvec`` (N, 4) QW QX QY QZ and ``tvec`` (N, 3) of
     cam_from_world, ``image_camera_ids`` int64 (their CAMERA_ID), ``names``; their point2Ds flat: image i owns rows
@@ -74,7 +73,7 @@ class ColmapModel:
 
     path: str
     format: str  # "text" or "binary"
-    camera_text: str  # cameras as cameras.txt lines (COLMAP convention)
+    camera_text: str  # cameras.txt as read (text models; "" for binary ones, whose bytes C++ reads)
     camera_ids: np.ndarray
     image_ids: np.ndarray
     image_camera_ids: np.ndarray
@@ -96,6 +95,9 @@ class ColmapModel:
     image_header_lines: List[str] = field(default_factory=list)  # text: each image's first line as read
     images_bytes: Optional[bytes] = None  # binary: the file, for patching point3D ids in place
     images_p2d_mask: Optional[np.ndarray] = None  # binary: the bytes of images.bin that hold point2Ds
+    # The lenses by CAMERA_ID (readColmapCameras' cameras: cx, cy shifted by -0.5, identity poses), read by
+    # read_model from the cameras file's bytes; empty: cameras_for_images reads the file at path.
+    cameras: Dict[int, Any] = field(default_factory=dict)
 
     @property
     def num_images(self) -> int:
@@ -388,22 +390,6 @@ def _region_mask(size: int, starts: np.ndarray, lengths: np.ndarray) -> np.ndarr
     return np.repeat(values, runs)
 
 
-def _cameras_bin(path: str) -> Tuple[str, np.ndarray]:
-    r = _Reader(path, _read_bytes(path))
-    n = r.count(24, "cameras")
-    lines, ids = [], []
-    for k in range(n):
-        cam_id, model_id, w, h = r.unpack("<IiQQ", f"camera record {k}")
-        if model_id not in MODEL_PARAM_COUNTS:
-            raise InputError(f"{path}: camera record {k} (camera {cam_id}): MODEL_ID {model_id} is not a COLMAP camera model")
-        name, count = MODEL_PARAM_COUNTS[model_id]
-        params = r.unpack(f"<{count}d", f"camera record {k} ({name} parameters)")
-        lines.append(f"{cam_id} {name} {w} {h} " + " ".join(repr(float(p)) for p in params))
-        ids.append(cam_id)
-    r.end()
-    return "\n".join(lines) + "\n", np.array(ids, dtype=np.int64)
-
-
 def _images_bin(path: str) -> Dict[str, Any]:
     data = _read_bytes(path)
     r = _Reader(path, data)
@@ -563,7 +549,8 @@ def read_model(folder: str, fmt: str = "auto") -> ColmapModel:
         im = _images_text(files["images"])
         pt = _points3d_text(files["points3D"])
     else:
-        cam_text, cam_ids = _cameras_bin(files["cameras"])
+        cam_text, lenses = "", _lenses(files["cameras"], _read_bytes(files["cameras"]))
+        cam_ids = np.array(list(lenses), dtype=np.int64)
         im = _images_bin(files["images"])
         pt = _points3d_bin(files["points3D"])
     m = ColmapModel(
@@ -575,7 +562,19 @@ def read_model(folder: str, fmt: str = "auto") -> ColmapModel:
         image_header_lines=im["headers"], images_bytes=im.get("_bytes"), images_p2d_mask=im.get("_mask"),
     )
     _check_consistency(m, files)
+    # cameras.txt's lenses after the checks that name its lines (its text was read once, above).
+    m.cameras = lenses if fmt == "binary" else _lenses(files["cameras"], cam_text.encode("utf-8"))
     return m
+
+
+def _lenses(path: str, data: bytes) -> Dict[int, Any]:
+    """The cameras file's lenses by CAMERA_ID, read by C++ (readColmapCamerasFromBuffer: cameras.txt or
+    cameras.bin by content, COLMAP's model table, its checks) from its bytes; InputError naming path."""
+    try:
+        return dict(ft.readColmapCamerasFromBuffer(data, path))
+    except ft.error as e:
+        msg = one_line(e)
+        raise InputError(msg if path in msg else f"{path}: {msg}") from None
 
 
 def quaternion_to_rotation(q: np.ndarray) -> np.ndarray:
@@ -598,15 +597,10 @@ def quaternion_to_rotation(q: np.ndarray) -> np.ndarray:
 def cameras_for_images(model: ColmapModel) -> List[Any]:
     """One fisheyetri Camera per image (row order): its camera's lens (readColmapCameras: every
     COLMAP model, cx and cy shifted by -0.5) and the image's pose (R, t of cam_from_world)."""
-    import fisheyetri as ft
-
-    cam_file = _file(model.path, "cameras", ".txt" if model.format == "text" else ".bin")
-    # One C++ reader (and one set of checks) for cameras.txt and cameras.bin: it tells them apart by content.
-    try:
-        lenses = ft.readColmapCameras(cam_file)
-    except ft.error as e:
-        msg = (getattr(e, "err", "") or str(e)).strip().replace("\n", " ")
-        raise InputError(msg if cam_file in msg else f"{cam_file}: {msg}") from None
+    lenses = model.cameras
+    if not lenses:  # a model not made by read_model: its cameras file, by the same C++ reader
+        cam_file = _file(model.path, "cameras", ".txt" if model.format == "text" else ".bin")
+        lenses = _lenses(cam_file, _read_bytes(cam_file))
     R = quaternion_to_rotation(model.qvec)
     cams = []
     for i in range(model.num_images):
@@ -614,7 +608,7 @@ def cameras_for_images(model: ColmapModel) -> List[Any]:
         try:
             cams.append(ft.Camera(model=lens.model, params=lens.params, R=R[i], t=model.tvec[i], imageSize=lens.imageSize))
         except (ft.error, ValueError) as e:
-            msg = (getattr(e, "err", "") or str(e)).strip().replace("\n", " ")
+            msg = one_line(e)
             raise InputError(f"{_file(model.path, 'images', '.txt' if model.format == 'text' else '.bin')}: "
                              f"image {model.image_ids[i]}: {msg}") from None
     return cams

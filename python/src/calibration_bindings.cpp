@@ -1,6 +1,7 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Bindings of calibration_io.hpp: the cv::omnidir FileStorage reader and writer, the Kalibr,
-// basalt, COLMAP and camodocal readers, and the dispatcher readCameras. Paths are str or os.PathLike; the C++ readers'
+// basalt, COLMAP (from a path or from bytes, and its model table) and camodocal readers, and the
+// dispatcher readCameras (which reports the format it read). Paths are str or os.PathLike; the C++ readers'
 // cv::Exception (missing file, missing key, a model that does not map exactly) becomes
 // fisheyetri.error with the C++ message unchanged.
 #include <map>
@@ -213,15 +214,81 @@ void bindCalibration(py::module_& m) {
 
     m.def(
         "readCameras",
-        [](py::handle path) {
+        [](py::handle path, py::handle format, bool returnFormat) -> py::object {
             const std::string p = pathOf(path, "readCameras", "path");
-            py::gil_scoped_release release;
-            return ft::readCameras(p);
+            if (!PyUnicode_Check(format.ptr()))
+                fail("readCameras", "format must be a str ('auto', 'omnidir', 'opencv', ...), got " +
+                                        std::string(py::str(py::type::of(format).attr("__name__"))));
+            const std::string f = format.cast<std::string>();
+            cv::String read;
+            std::vector<ft::Camera> cams;
+            try {
+                py::gil_scoped_release release;
+                cams = ft::readCamerasWithFormat(p, f, read);
+            } catch (const cv::Exception& e) {
+                raiseError(e);  // fisheyetri.error, plus the format whose reader failed ("" : none detected)
+                py::error_already_set err;
+                err.value().attr("format") = py::str(read);
+                throw err;
+            }
+            if (!returnFormat) return py::cast(cams);
+            return py::make_tuple(cams, py::str(read));
         },
-        py::arg("path"),
-        "readCameras(path: PathLike) -> list[Camera]\n\n"
+        py::arg("path"), py::arg("format") = "auto", py::arg("return_format") = false,
+        "readCameras(path: PathLike, format: str = 'auto', return_format: Literal[False] = False) -> list[Camera]\n"
+        "readCameras(path: PathLike, format: str = 'auto', *, return_format: Literal[True]) -> tuple[list[Camera], str]\n"
+        "readCameras(path: PathLike, format: str, return_format: Literal[True]) -> tuple[list[Camera], str]\n"
+        "readCameras(path: PathLike, format: str = 'auto', return_format: bool = False) -> list[Camera] | "
+        "tuple[list[Camera], str]\n\n"
         "Reads the cameras of any calibration file: detectCalibrationFormat, then that format's reader\n"
-        "(a COLMAP cameras.txt gives its cameras in camera_id order). Raises fisheyetri.error.");
+        "(a COLMAP cameras.txt gives its cameras in camera_id order). format: 'auto' (detected) or the\n"
+        "format to read it as: 'omnidir', 'opencv' (readOpenCVCalibration with lens 'perspective'),\n"
+        "'opencv-fisheye' (lens 'fisheye'), 'kalibr', 'basalt', 'colmap', 'camodocal' or 'vins'; a detected\n"
+        "'opencv' reads with lens 'auto'. return_format=True: returns (cameras, the format read as).\n\n"
+        "Raises fisheyetri.error; its attribute format names the format whose reader failed ('' when no\n"
+        "format was detected).");
+
+    m.def(
+        "readColmapCamerasFromBuffer",
+        [](py::handle buffer, py::handle name) {
+            if (!PyBytes_Check(buffer.ptr()) && !PyByteArray_Check(buffer.ptr()) && !PyMemoryView_Check(buffer.ptr()))
+                fail("readColmapCamerasFromBuffer", "buffer must be bytes, bytearray or memoryview, got " +
+                                                        std::string(py::str(py::type::of(buffer).attr("__name__"))));
+            const std::string n = pathOf(name, "readColmapCamerasFromBuffer", "name");
+            const py::object raw = PyBytes_Check(buffer.ptr()) ? py::reinterpret_borrow<py::object>(buffer)
+                                                                : py::module_::import("builtins").attr("bytes")(buffer);
+            const std::string bytes = raw.cast<std::string>();
+            std::map<int64, ft::Camera> cams;
+            {
+                py::gil_scoped_release release;
+                cams = ft::readColmapCamerasFromBuffer(bytes, n);
+            }
+            py::dict out;
+            for (const auto& kv : cams) out[py::int_(kv.first)] = py::cast(kv.second);
+            return out;
+        },
+        py::arg("buffer"), py::arg("name") = "<buffer>",
+        "readColmapCamerasFromBuffer(buffer: bytes | bytearray | memoryview, name: PathLike = '<buffer>') -> dict[int, Camera]\n\n"
+        "readColmapCameras on the bytes of a cameras.txt or cameras.bin held in memory (no file is read or\n"
+        "written): the same cameras, checks and messages, with name where the path would be (a name\n"
+        "ending in .bin reads bytes with NUL as cameras.bin, as a path does). At most 16 MiB.\n\n"
+        "Raises fisheyetri.error naming name, the line (record) and the field.");
+
+    m.def(
+        "colmapCameraModels",
+        []() {
+            py::list out;
+            for (const ft::ColmapCameraModel& c : ft::colmapCameraModels())
+                out.append(py::make_tuple(c.id, c.name, c.numParams,
+                                          c.model < 0 ? py::object(py::none())
+                                                      : py::object(py::str(ft::modelToString(
+                                                            static_cast<ft::CameraModel>(c.model))))));
+            return out;
+        },
+        "colmapCameraModels() -> list[tuple[int, str, int, str | None]]\n\n"
+        "COLMAP's camera models as readColmapCameras reads them, by MODEL_ID (0 to 17, ascending): tuples\n"
+        "(MODEL_ID, MODEL name, parameter count, the fisheyetri model it reads as, or None for the models\n"
+        "without an exact counterpart, which are refused).");
 }
 
 }  // namespace fisheyetri_py

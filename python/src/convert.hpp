@@ -24,6 +24,10 @@ using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecas
 /** Throws cv::Exception(StsBadArg) with message "<where>: <what>" (the module's only error path). */
 [[noreturn]] void fail(const char* where, const std::string& what);
 
+/** Sets fisheyetri.error from e as the module's exception translator does (the caller then throws
+ * py::error_already_set, e.g. after adding an attribute to the error). */
+void raiseError(const cv::Exception& e);
+
 /** A C-contiguous float64 copy (or view) of a real numeric array-like: float, int or uint dtypes,
  * any order, read-only allowed; anything else (bool, complex, object, ragged lists) fails. */
 DoubleArray asDoubleArray(py::handle obj, const char* where, const char* name);

@@ -14,6 +14,10 @@ namespace {
 // Owned by the module (as its attribute "error"); also kept here for the translator.
 PyObject* g_error = nullptr;
 
+}  // namespace
+
+namespace fisheyetri_py {
+
 // cv::Exception -> fisheyetri.error: str(e) is the message alone (e.err, without OpenCV's version,
 // the build path and the raising function, which the attributes code, func, file, line and what
 // carry; msg is the full C++ message, as cv2.error's).
@@ -21,6 +25,19 @@ void raiseError(const cv::Exception& e) {
     py::object cls = py::reinterpret_borrow<py::object>(g_error);
     std::string clean = e.err;
     while (!clean.empty() && (clean.back() == '\n' || clean.back() == ' ')) clean.pop_back();
+    // OpenCV prefixes every line of a multi-line message with "> " (cv::Exception::formatMessage; a
+    // file name may hold a newline): the message as raised, without them.
+    if (clean.find('\n') != std::string::npos && clean.compare(0, 2, "> ") == 0) {
+        std::string raised;
+        for (size_t at = 0;;) {
+            if (clean.compare(at, 2, "> ") == 0) at += 2;
+            const size_t end = clean.find('\n', at);
+            raised.append(clean, at, end == std::string::npos ? std::string::npos : end + 1 - at);
+            if (end == std::string::npos) break;
+            at = end + 1;
+        }
+        clean = raised;
+    }
     py::object instance = cls(py::str(clean));
     instance.attr("what") = py::str(e.what());
     instance.attr("code") = e.code;
@@ -32,7 +49,7 @@ void raiseError(const cv::Exception& e) {
     PyErr_SetObject(g_error, instance.ptr());
 }
 
-}  // namespace
+}  // namespace fisheyetri_py
 
 PYBIND11_MODULE(_core, m) {
     // Every docstring starts with its own typed signature (as in cv2); see _core.pyi.
@@ -60,7 +77,7 @@ PYBIND11_MODULE(_core, m) {
         try {
             if (p) std::rethrow_exception(p);
         } catch (const cv::Exception& e) {
-            raiseError(e);
+            fisheyetri_py::raiseError(e);
         }
     });
 

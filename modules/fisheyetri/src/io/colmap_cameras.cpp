@@ -23,16 +23,17 @@ namespace {
 using io::fail;
 constexpr const char* kWhere = "readColmapCameras";
 
-// A COLMAP model: its parameter count, our model, and where its cx sits (cy follows). The
-// fisheye models without four coefficients are OPENCV_FISHEYE with the missing ones zero
-// (COLMAP's SIMPLE_RADIAL_FISHEYE: theta (1 + k theta^2); RADIAL_FISHEYE: + k2 theta^4;
-// SIMPLE_FISHEYE / FISHEYE: theta), and single-focal ones repeat f.
+// COLMAP's camera models (src/colmap/sensor/models.h), by MODEL_ID: the parameter count, our model
+// (-1: no exact counterpart, refused) and where its cx sits (cy follows). The fisheye models without
+// four coefficients are OPENCV_FISHEYE with the missing ones zero (COLMAP's SIMPLE_RADIAL_FISHEYE:
+// theta (1 + k theta^2); RADIAL_FISHEYE: + k2 theta^4; SIMPLE_FISHEYE / FISHEYE: theta), and
+// single-focal ones repeat f. The one table of them: colmapCameraModels() hands it to Python.
 struct ColmapModel {
     const char* name;
     int id;  // COLMAP's MODEL_ID (cameras.bin)
     int count;
-    CameraModel model;
-    int cx;  // index of cx in COLMAP's list; -1: no principal point (EQUIRECTANGULAR)
+    int model;  // a CameraModel, or -1
+    int cx;  // index of cx in COLMAP's list; -1: no principal point (EQUIRECTANGULAR) or refused
 };
 const ColmapModel kModels[] = {
     {"SIMPLE_PINHOLE", 0, 3, MODEL_SIMPLE_PINHOLE, 1},
@@ -45,19 +46,27 @@ const ColmapModel kModels[] = {
     {"FOV", 7, 5, MODEL_FOV, 2},
     {"SIMPLE_RADIAL_FISHEYE", 8, 4, MODEL_OPENCV_FISHEYE, 1},
     {"RADIAL_FISHEYE", 9, 5, MODEL_OPENCV_FISHEYE, 1},
+    {"THIN_PRISM_FISHEYE", 10, 12, -1, -1},
+    {"RAD_TAN_THIN_PRISM_FISHEYE", 11, 16, -1, -1},
+    {"SIMPLE_DIVISION", 12, 4, -1, -1},
+    {"DIVISION", 13, 5, -1, -1},
     {"SIMPLE_FISHEYE", 14, 3, MODEL_OPENCV_FISHEYE, 1},
     {"FISHEYE", 15, 4, MODEL_OPENCV_FISHEYE, 2},
     {"EUCM", 16, 6, MODEL_EUCM, 2},
     {"EQUIRECTANGULAR", 17, 2, MODEL_EQUIRECTANGULAR, -1},
 };
-// COLMAP models that have no exact counterpart here, with their MODEL_ID and parameter count.
-struct UnsupportedModel {
-    const char* name;
-    int id;
-    int count;
-};
-const UnsupportedModel kUnsupported[] = {
-    {"THIN_PRISM_FISHEYE", 10, 12}, {"RAD_TAN_THIN_PRISM_FISHEYE", 11, 16}, {"SIMPLE_DIVISION", 12, 4}, {"DIVISION", 13, 5}};
+
+const ColmapModel* modelById(int id) {
+    for (const ColmapModel& c : kModels)
+        if (c.id == id) return &c;
+    return nullptr;
+}
+
+const ColmapModel* modelByName(const std::string& name) {
+    for (const ColmapModel& c : kModels)
+        if (name == c.name) return &c;
+    return nullptr;
+}
 
 // Our parameters from COLMAP's (already shifted by -0.5 at cx, cy).
 std::vector<double> ourParams(const ColmapModel& m, const std::vector<double>& c) {
@@ -100,7 +109,7 @@ std::vector<std::string> tokens(const std::string& line) {
 void addCamera(std::map<int64, Camera>* cams, long long id, const ColmapModel& m, int width, int height,
                std::vector<double> c, const std::string& path, const std::string& cam) {
     if (m.cx >= 0) c[m.cx] -= 0.5, c[m.cx + 1] -= 0.5;
-    CameraModel model = m.model;
+    CameraModel model = static_cast<CameraModel>(m.model);
     std::vector<double> p = ourParams(m, c);
     if (model == MODEL_FOV && p[4] == 0.0) {  // COLMAP's FOV at omega = 0 is its limit, the pinhole
         model = MODEL_PINHOLE;
@@ -153,19 +162,15 @@ std::map<int64, Camera> readColmapCamerasBin(const std::string& bytes, const std
         const int32_t modelId = r.get<int32_t>(rec);
         const uint64_t width = r.get<uint64_t>(rec), height = r.get<uint64_t>(rec);
         const std::string cam = format("%s (camera %u)", rec.c_str(), id);
-        const ColmapModel* m = nullptr;
-        for (const ColmapModel& c : kModels)
-            if (modelId == c.id) m = &c;
-        if (!m) {
-            for (const UnsupportedModel& u : kUnsupported)
-                if (modelId == u.id)
-                    fail(kWhere, path,
-                         format("%s: MODEL_ID %d (%s) has no exact counterpart among fisheyetri's models", cam.c_str(),
-                                modelId, u.name),
-                         Error::StsNotImplemented);
+        const ColmapModel* m = modelById(modelId);
+        if (!m)
             fail(kWhere, path, format("%s: MODEL_ID %d is not a COLMAP camera model", cam.c_str(), modelId),
                  Error::StsNotImplemented);
-        }
+        if (m->model < 0)
+            fail(kWhere, path,
+                 format("%s: MODEL_ID %d (%s) has no exact counterpart among fisheyetri's models", cam.c_str(), modelId,
+                        m->name),
+                 Error::StsNotImplemented);
         if (width > 1000000 || height > 1000000)
             fail(kWhere, path, cam + ": WIDTH and HEIGHT must be integers in [0, 1e6]");
         std::vector<double> c(m->count);
@@ -197,12 +202,9 @@ bool looksLikeColmapCamerasBin(const std::string& bytes) {
         if (bytes.size() - pos < 24) return false;
         int32_t modelId = 0;
         std::memcpy(&modelId, bytes.data() + pos + 4, 4);
-        int count = -1;
-        for (const ColmapModel& c : kModels)
-            if (modelId == c.id) count = c.count;
-        for (const UnsupportedModel& u : kUnsupported)
-            if (modelId == u.id) count = u.count;
-        if (count < 0) return false;
+        const ColmapModel* m = modelById(modelId);
+        if (!m) return false;
+        const int count = m->count;
         pos += 24;
         if ((bytes.size() - pos) / 8 < static_cast<size_t>(count)) return false;
         pos += 8 * static_cast<size_t>(count);
@@ -212,11 +214,23 @@ bool looksLikeColmapCamerasBin(const std::string& bytes) {
 
 }  // namespace io
 
-namespace {
-}  // namespace
+std::vector<ColmapCameraModel> colmapCameraModels() {
+    std::vector<ColmapCameraModel> out;
+    for (const ColmapModel& c : kModels) out.push_back({c.name, c.id, c.count, c.model});
+    return out;
+}
 
 std::map<int64, Camera> readColmapCameras(const std::string& path) {
-    const std::string text = io::readSmallFile(kWhere, path);
+    return readColmapCamerasFromBuffer(io::readSmallFile(kWhere, path), path);
+}
+
+std::map<int64, Camera> readColmapCamerasFromBuffer(const std::string& text, const std::string& path) {
+    if (text.size() > io::kMaxCalibrationFileBytes)
+        fail(kWhere, path,
+             format("is %llu bytes; calibration files are limited to %llu bytes (16 MiB)",
+                    static_cast<unsigned long long>(text.size()),
+                    static_cast<unsigned long long>(io::kMaxCalibrationFileBytes)),
+             Error::StsOutOfRange);
     // cameras.txt is text; COLMAP's binary cameras.bin (NUL bytes in its counts) is read by its layout.
     if (text.find('\0') != std::string::npos) {
         if (io::looksLikeColmapCamerasBin(text) || (path.size() >= 4 && path.compare(path.size() - 4, 4, ".bin") == 0))
@@ -241,16 +255,11 @@ std::map<int64, Camera> readColmapCameras(const std::string& path) {
         if (!parseInteger(tok[0], &id) || id < 0 || id > 0xffffffffLL)
             fail(kWhere, path, at + ": CAMERA_ID '" + tok[0] + "' is not an integer in [0, 2^32)");
         const std::string cam = format("%s (camera %lld)", at.c_str(), id);
-        const ColmapModel* m = nullptr;
-        for (const ColmapModel& c : kModels)
-            if (tok[1] == c.name) m = &c;
-        if (!m) {
-            for (const UnsupportedModel& u : kUnsupported)
-                if (tok[1] == u.name)
-                    fail(kWhere, path, cam + ": MODEL '" + tok[1] + "' has no exact counterpart among fisheyetri's models",
-                         Error::StsNotImplemented);
-            fail(kWhere, path, cam + ": MODEL '" + tok[1] + "' is not a COLMAP camera model", Error::StsNotImplemented);
-        }
+        const ColmapModel* m = modelByName(tok[1]);
+        if (!m) fail(kWhere, path, cam + ": MODEL '" + tok[1] + "' is not a COLMAP camera model", Error::StsNotImplemented);
+        if (m->model < 0)
+            fail(kWhere, path, cam + ": MODEL '" + tok[1] + "' has no exact counterpart among fisheyetri's models",
+                 Error::StsNotImplemented);
         if (!parseInteger(tok[2], &width) || !parseInteger(tok[3], &height) || width < 0 || height < 0 ||
             width > 1000000 || height > 1000000)
             fail(kWhere, path, cam + ": WIDTH and HEIGHT must be integers in [0, 1e6]");

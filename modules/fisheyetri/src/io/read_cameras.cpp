@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "colmap_binary.hpp"
 #include "file_checks.hpp"
 #include "opencv2/fisheyetri/calibration_io.hpp"
@@ -71,6 +73,35 @@ bool hasOpenCVKeys(const std::string& text, bool xml) {
            (hasKey(text, xml, "distortion_coefficients") || hasKey(text, xml, "D"));
 }
 
+// Why the bytes are not JSON: nlohmann's reason, or "" when they parse. SAX, so that nothing is built
+// (and deep nesting costs no recursion); comments are allowed, as cv::FileStorage writes them.
+std::string jsonError(const std::string& text) {
+    struct Checker : nlohmann::json_sax<nlohmann::json> {
+        std::string error;
+        bool null() override { return true; }
+        bool boolean(bool) override { return true; }
+        bool number_integer(number_integer_t) override { return true; }
+        bool number_unsigned(number_unsigned_t) override { return true; }
+        bool number_float(number_float_t, const string_t&) override { return true; }
+        bool string(string_t&) override { return true; }
+        bool binary(binary_t&) override { return true; }
+        bool start_object(std::size_t) override { return true; }
+        bool key(string_t&) override { return true; }
+        bool end_object() override { return true; }
+        bool start_array(std::size_t) override { return true; }
+        bool end_array() override { return true; }
+        bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) override {
+            error = e.what();
+            return false;
+        }
+    } checker;
+    nlohmann::json::sax_parse(text, &checker, nlohmann::json::input_format_t::json, true, true);
+    return checker.error;
+}
+
+// The reader of each format name readCameras takes (named; "auto" detects one of them first).
+const char* const kFormats[] = {"omnidir", "opencv", "opencv-fisheye", "kalibr", "basalt", "colmap", "camodocal", "vins"};
+
 }  // namespace
 
 String detectCalibrationFormat(const std::string& path) {
@@ -85,7 +116,11 @@ String detectCalibrationFormat(const std::string& path) {
     // cv::omnidir files have xi; cv::calibrateCamera / cv::fisheye files ("opencv") do not.
     if (head[first] == '{') {
         if (head.find("\"value0\"") != std::string::npos) return "basalt";
-        return !hasKey(head, false, "xi") && hasOpenCVKeys(head, false) ? "opencv" : "omnidir";
+        if (hasKey(head, false, "camera_matrix") || hasKey(head, false, "K"))
+            return !hasKey(head, false, "xi") && hasOpenCVKeys(head, false) ? "opencv" : "omnidir";
+        const std::string why = jsonError(text);
+        if (!why.empty()) io::fail(where, path, "not valid JSON (" + why + ")");
+        io::fail(where, path, "JSON without 'value0' (basalt) or 'camera_matrix' (cv::omnidir)");
     }
     if (head.compare(first, 5, "<?xml") == 0 || head.find("<opencv_storage>") != std::string::npos)
         return !hasKey(head, true, "xi") && hasOpenCVKeys(head, true) ? "opencv" : "omnidir";
@@ -112,19 +147,36 @@ String detectCalibrationFormat(const std::string& path) {
              "PARAMS[]')");
 }
 
-std::vector<Camera> readCameras(const std::string& path) {
-    const String format = detectCalibrationFormat(path);
-    if (format == "basalt") return readBasaltCalibration(path);
-    if (format == "kalibr") return readKalibrCamchain(path);
-    if (format == "camodocal") return {readCamodocalCamera(path)};
-    if (format == "opencv") return readOpenCVCalibration(path, "auto");
-    if (format == "vins") return readVinsFusionConfig(path);
-    if (format == "colmap") {
+std::vector<Camera> readCamerasWithFormat(const std::string& path, const String& format, String& formatRead) {
+    formatRead.clear();
+    bool known = format == "auto";
+    for (const char* f : kFormats) known = known || format == f;
+    if (!known) {
+        std::string names = "auto";
+        for (const char* f : kFormats) names += std::string(", ") + f;
+        CV_Error(Error::StsBadArg, "readCameras: format '" + format + "' is not one of " + names);
+    }
+    const bool detected = format == "auto";
+    const String fmt = detected ? detectCalibrationFormat(path) : format;
+    formatRead = fmt;  // before the reader: its error is that format's
+    if (fmt == "basalt") return readBasaltCalibration(path);
+    if (fmt == "kalibr") return readKalibrCamchain(path);
+    if (fmt == "camodocal") return {readCamodocalCamera(path)};
+    // Detected: the file's fisheye_model (or its coefficient count) decides; named: the caller's lens.
+    if (fmt == "opencv") return readOpenCVCalibration(path, detected ? "auto" : "perspective");
+    if (fmt == "opencv-fisheye") return readOpenCVCalibration(path, "fisheye");
+    if (fmt == "vins") return readVinsFusionConfig(path);
+    if (fmt == "colmap") {
         std::vector<Camera> cams;
         for (const auto& kv : readColmapCameras(path)) cams.push_back(kv.second);
         return cams;
     }
     return readOmnidirCalibration(path);
+}
+
+std::vector<Camera> readCameras(const std::string& path) {
+    String formatRead;
+    return readCamerasWithFormat(path, "auto", formatRead);
 }
 
 }  // namespace fisheyetri

@@ -149,6 +149,29 @@ CV_EXPORTS std::vector<Camera> readBasaltCalibration(const std::string& path);
  */
 CV_EXPORTS std::map<int64, Camera> readColmapCameras(const std::string& path);
 
+/** @brief readColmapCameras on the bytes of a `cameras.txt` or `cameras.bin` held in memory (no file is
+ * read or written): the same rules, checks and messages, with `name` in the place of the path.
+ * @param buffer the file's bytes (at most 16 MiB, as for a file).
+ * @param name what the messages call the bytes, e.g. the path they were read from ("readColmapCameras:
+ * <name>: line 4 ..."); a name ending in `.bin` reads bytes with NUL as cameras.bin as a path does.
+ * @return the cameras by COLMAP camera_id (ascending), equal to readColmapCameras of a file with these bytes.
+ */
+CV_EXPORTS std::map<int64, Camera> readColmapCamerasFromBuffer(const std::string& buffer, const std::string& name);
+
+/** @brief A COLMAP camera model (COLMAP's `src/colmap/sensor/models.h`) and the model it reads as here. */
+struct CV_EXPORTS ColmapCameraModel {
+    String name;    //!< COLMAP's MODEL name (cameras.txt), e.g. "OPENCV_FISHEYE"
+    int id;         //!< COLMAP's MODEL_ID (cameras.bin)
+    int numParams;  //!< the length of COLMAP's PARAMS[]
+    int model;      //!< the CameraModel readColmapCameras gives it, or -1: no exact counterpart (refused)
+};
+
+/** @brief The table of COLMAP's camera models that readColmapCameras uses (one entry per MODEL_ID, 0 to
+ * 17, ascending): names, ids, parameter counts, and the CameraModel of each (-1 for THIN_PRISM_FISHEYE,
+ * RAD_TAN_THIN_PRISM_FISHEYE, SIMPLE_DIVISION and DIVISION, which are refused).
+ */
+CV_EXPORTS std::vector<ColmapCameraModel> colmapCameraModels();
+
 /** @brief COLMAP pixels to fisheyetri's (OpenCV's) convention: subtracts 0.5 from both coordinates.
  * @param colmapPoints N pixels in COLMAP's convention: (N, 2) CV_32F/CV_64F, or N two-channel points
  * (e.g. std::vector<Point2d>).
@@ -184,7 +207,11 @@ CV_EXPORTS std::vector<Camera> readVinsFusionConfig(const std::string& path);
  * "camodocal", "vins" (a VINS-Fusion config) or "colmap". The rule, on the first 64 KiB:
  * 1. a name ending in `.gz`: "omnidir" (cv::FileStorage reads it); bytes that are a COLMAP
  *    cameras.bin (a u64 count, then that many records of known MODEL_IDs filling the file): "colmap";
- * 2. JSON (the first non-blank character is `{`): "basalt" if it has the key `"value0"`, else "omnidir";
+ * 2. JSON (the first non-blank character is `{`): "basalt" if it has the key `"value0"`, else "omnidir"
+ *    (or "opencv", below) when it has the key `"camera_matrix"` or `"K"`; a JSON file with none of these
+ *    keys is no calibration the readers know: a cv::Exception says "not valid JSON (<the parser's
+ *    reason>)" when it does not parse (comments allowed, as cv::FileStorage writes them), else "JSON
+ *    without 'value0' (basalt) or 'camera_matrix' (cv::omnidir)";
  * 3. XML (`<?xml` or `<opencv_storage>`): "omnidir";
  * 4. a top-level key `model_type:` (at the start of a line): "camodocal"; `cam0_calib:`: "vins";
  *    `camera_matrix:`: "omnidir";
@@ -203,6 +230,20 @@ CV_EXPORTS String detectCalibrationFormat(const std::string& path);
  * cameras in camera_id order). Errors are those of the reader.
  */
 CV_EXPORTS std::vector<Camera> readCameras(const std::string& path);
+
+/** @brief readCameras with the format named or detected, reporting the format the file was read as.
+ * @param path the calibration file.
+ * @param format "auto" (detectCalibrationFormat decides, then readCameras(path)'s reader, so the cameras
+ * are readCameras(path)'s) or the format to read it as: "omnidir", "opencv" (readOpenCVCalibration with
+ * lens "perspective": 4 coefficients are k1 k2 p1 p2), "opencv-fisheye" (lens "fisheye": cv::fisheye's
+ * k1..k4), "kalibr", "basalt", "colmap", "camodocal" or "vins". Detected "opencv" reads with lens "auto".
+ * @param formatRead output: the format read as (the detected one for "auto", else `format`). It is set
+ * before the reader runs: when the reader throws, it names the format whose reader failed; when the
+ * detection throws (no rule applies), it is empty.
+ * @return the cameras (as readCameras). Throws cv::Exception (StsBadArg) naming the format when it is
+ * none of these; otherwise errors are those of detectCalibrationFormat and of the reader.
+ */
+CV_EXPORTS std::vector<Camera> readCamerasWithFormat(const std::string& path, const String& format, CV_OUT String& formatRead);
 
 //! @}
 
