@@ -87,7 +87,7 @@ def read_cameras(path: str, fmt: str = "auto") -> Tuple[List[ft.Camera], str]:
             raise InputError(f"cannot read the {read_as} calibration: {msg}") from None
         raise InputError(f"{path}: cannot read the {read_as} calibration: {msg}") from None
     except (RuntimeError, ValueError) as e:  # e.g. a YAML/JSON parser error that is not a cv::Exception
-        raise InputError(f"{path}: cannot read the {fmt} calibration: {one_line(e)}") from None
+        raise InputError(f"{path}: cannot read the {'' if fmt == 'auto' else fmt + ' '}calibration: {one_line(e)}") from None
     if not cams:
         raise InputError(f"{path}: the {fmt} calibration has no cameras")
     return list(cams), fmt
