@@ -227,11 +227,13 @@ CV_EXPORTS String detectCalibrationFormat(const std::string& path);
 /** @brief Reads the cameras of any calibration file: detectCalibrationFormat, then that format's
  * reader (readBasaltCalibration, readOmnidirCalibration, readOpenCVCalibration with lens "auto",
  * readKalibrCamchain, readCamodocalCamera, readVinsFusionConfig, or readColmapCameras with the
- * cameras in camera_id order). Errors are those of the reader.
+ * cameras in camera_id order). Errors are those of the reader. readCamerasWithFormat(path, "auto", f)
+ * is the same reading and says which format it was.
  */
 CV_EXPORTS std::vector<Camera> readCameras(const std::string& path);
 
-/** @brief readCameras with the format named or detected, reporting the format the file was read as.
+/** @brief readCameras with the format named or detected, reporting the format the file was read as (the
+ * one dispatcher: the Python CLI's --camera-format goes through it).
  * @param path the calibration file.
  * @param format "auto" (detectCalibrationFormat decides, then readCameras(path)'s reader, so the cameras
  * are readCameras(path)'s) or the format to read it as: "omnidir", "opencv" (readOpenCVCalibration with
