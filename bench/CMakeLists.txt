@@ -27,3 +27,6 @@ target_include_directories(sdp_work_study PRIVATE ${PROJECT_SOURCE_DIR}/modules/
 add_executable(bench_forward bench_forward.cpp)
 target_link_libraries(bench_forward PRIVATE fisheyetri Eigen3::Eigen)
 target_include_directories(bench_forward PRIVATE ${PROJECT_SOURCE_DIR}/modules/fisheyetri/src)
+add_executable(bench_uncertainty bench_uncertainty.cpp)
+target_link_libraries(bench_uncertainty PRIVATE fisheyetri Eigen3::Eigen)
+target_include_directories(bench_uncertainty PRIVATE ${PROJECT_SOURCE_DIR}/modules/fisheyetri/src)

@@ -83,13 +83,19 @@ TEST(BadInput, UnknownMethodOrBadParamsThrow) {
 }
 
 TEST(BadInput, PointsBehindCamerasAreAStatusNotAnError) {
-    // Both rays point away from each other: no finite point in front of both cameras fits.
+    // Both rays point away from each other in front of the cameras: no finite point fits, the
+    // best is at infinity in front of both (STATUS_AT_INFINITY since issue 27).
     auto cams = twoCameras();
     std::vector<cv::Vec2d> uv(2);
     cams[0].projectCam(cv::Vec3d(-0.5, 0, 1), uv[0]);
     cams[1].projectCam(cv::Vec3d(0.5, 0, 1), uv[1]);
     const ft::TriangulationResult r = ft::triangulate(cams, uv);
-    EXPECT_EQ(ft::STATUS_BEHIND_CAMERA, r.status);
+    EXPECT_EQ(ft::STATUS_AT_INFINITY, r.status);
+    // Three rays leaving a triangle outwards: they meet only behind every camera and their mean
+    // bearing is zero, so no point in front of every camera fits, also not at infinity.
+    const std::vector<cv::Vec3d> c{{1, 0, 0}, {-0.5, 0.8660254037844386, 0}, {-0.5, -0.8660254037844386, 0}};
+    const ft::TriangulationResult b = ft::triangulateRays(c, c);
+    EXPECT_EQ(ft::STATUS_BEHIND_CAMERA, b.status) << ft::statusToString(b.status);
 }
 
 TEST(BadInput, BatchWithBadShapeThrowsButNanTracksGetStatus) {

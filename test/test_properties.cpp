@@ -233,7 +233,8 @@ TEST(Properties, SimilarityOfTheWorldMovesThePointAndKeepsStatusExactAndCost) {
 // and f is flat far out. METHOD_AUTO's local solve reached the far bound in one frame
 // (BEHIND_CAMERA) and stopped short of it in the other, at a worse point that nothing proves
 // (NOT_CERTIFIED). Unproven points are now compared with that limit, and both frames give
-// BEHIND_CAMERA at the far bound, the better residual.
+// the point at the far bound, the better residual: STATUS_AT_INFINITY (the far point is in front
+// of both views; BEHIND_CAMERA before issue 27).
 TEST(Properties, SimilarityKeepsTheStatusOfDivergingRaysWhoseOptimumIsAtInfinity) {
     const std::vector<int> found = {2765, 47705, 80500, 82460};
     SimilarityCases cases;
@@ -246,8 +247,8 @@ TEST(Properties, SimilarityKeepsTheStatusOfDivergingRaysWhoseOptimumIsAtInfinity
         const ft::TriangulationResult a = ft::triangulate(c.inst.cameras, c.inst.imagePoints);
         const ft::TriangulationResult b =
             ft::triangulate(moved(c.inst.cameras, c.scale, c.Q, c.shift), c.inst.imagePoints);
-        EXPECT_EQ(a.status, ft::STATUS_BEHIND_CAMERA) << "instance " << k << ": " << ft::statusToString(a.status);
-        EXPECT_EQ(b.status, ft::STATUS_BEHIND_CAMERA) << "instance " << k << ": " << ft::statusToString(b.status);
+        EXPECT_EQ(a.status, ft::STATUS_AT_INFINITY) << "instance " << k << ": " << ft::statusToString(a.status);
+        EXPECT_EQ(b.status, ft::STATUS_AT_INFINITY) << "instance " << k << ": " << ft::statusToString(b.status);
         EXPECT_FALSE(a.exact || b.exact) << "instance " << k;
         // Both at the known limit along the mean bearing: each angular error is half the angle
         // between the two bearings (recomputed here from the pixels), and f = 1 - |mean w_i|, to

@@ -119,7 +119,10 @@ TEST(TriangulateRays, AcceptsFloatAndThreeChannelInput) {
 }
 
 TEST(TriangulateRays, StatusesOfDegenerateAndDivergingRays) {
-    // Parallel rays: DEGENERATE. The same centre: DEGENERATE. Rays meeting behind: BEHIND_CAMERA.
+    // Parallel rays: DEGENERATE. The same centre: DEGENERATE. Rays meeting behind but diverging in
+    // front: AT_INFINITY (BEHIND_CAMERA before issue 27), except for ALGEBRAIC, whose point is the lines'
+    // meeting point behind the cameras. Rays leaving a triangle outwards (mean
+    // bearing zero, no point in front of all three even at infinity): BEHIND_CAMERA.
     const std::vector<cv::Vec3d> c{{0, 0, 0}, {1, 0, 0}};
     EXPECT_EQ(ft::STATUS_DEGENERATE, ft::triangulateRays(c, std::vector<cv::Vec3d>{{0, 0, 1}, {0, 0, 1}}).status);
     EXPECT_EQ(ft::STATUS_DEGENERATE,
@@ -128,8 +131,12 @@ TEST(TriangulateRays, StatusesOfDegenerateAndDivergingRays) {
         ft::TriangulationParams p;
         p.method = method;
         const ft::TriangulationResult r = ft::triangulateRays(c, std::vector<cv::Vec3d>{{-0.1, 0, 1}, {0.1, 0, 1}}, p);
-        EXPECT_EQ(ft::STATUS_BEHIND_CAMERA, r.status) << ft::methodToString(method) << " " << ft::statusToString(r.status);
+        // ALGEBRAIC returns the lines' meeting point, behind the cameras.
+        EXPECT_EQ(method == ft::METHOD_ALGEBRAIC ? ft::STATUS_BEHIND_CAMERA : ft::STATUS_AT_INFINITY, r.status) << ft::methodToString(method) << " " << ft::statusToString(r.status);
         EXPECT_FALSE(r.exact);
+        const std::vector<cv::Vec3d> t{{1, 0, 0}, {-0.5, 0.8660254037844386, 0}, {-0.5, -0.8660254037844386, 0}};
+        const ft::TriangulationResult b = ft::triangulateRays(t, t, p);
+        EXPECT_EQ(ft::STATUS_BEHIND_CAMERA, b.status) << ft::methodToString(method) << " " << ft::statusToString(b.status);
     }
 }
 

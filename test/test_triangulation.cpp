@@ -202,7 +202,7 @@ TEST(Triangulate, ZeroBaselineReportsDegenerate) {
     EXPECT_EQ(ft::STATUS_DEGENERATE, ft::triangulate({a, b}, uv).status);
 }
 
-TEST(Triangulate, DivergingRaysReportBehindCamera) {
+TEST(Triangulate, DivergingRaysInFrontReportAtInfinityWithTheirDirection) {
     // Camera b at x = 1 looks along +z; the rays meet only behind a (at z < 0 along a's ray).
     ft::Camera a(kK, cv::noArray(), 0.5, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0));
     ft::Camera b(kK, cv::noArray(), 0.5, cv::Vec3d(0, 0, 0), cv::Vec3d(-1, 0, 0));
@@ -210,12 +210,21 @@ TEST(Triangulate, DivergingRaysReportBehindCamera) {
     std::vector<cv::Vec2d> uv(2);
     a.projectCam(cv::Vec3d(0.2, 0, 1), uv[0]);
     b.projectCam(cv::Vec3d(0.6, 0, 1), uv[1]);
-    for (int method : {ft::METHOD_ALGEBRAIC, ft::METHOD_LOCAL}) {
+    // METHOD_ALGEBRAIC returns the lines' meeting point, which is behind a: BEHIND_CAMERA.
+    ft::TriangulationParams alg;
+    alg.method = ft::METHOD_ALGEBRAIC;
+    EXPECT_EQ(ft::STATUS_BEHIND_CAMERA, ft::triangulate({a, b}, uv, alg).status);
+    for (int method : {ft::METHOD_LOCAL, ft::METHOD_AUTO}) {
         ft::TriangulationParams p;
         p.method = method;
         const ft::TriangulationResult r = ft::triangulate({a, b}, uv, p);
-        EXPECT_EQ(ft::STATUS_BEHIND_CAMERA, r.status) << ft::methodToString(method);
+        // Both views see the far point in front (angular errors below 90 degrees): the point is
+        // known as a direction, not behind a camera (issue 27; it used to be BEHIND_CAMERA).
+        EXPECT_EQ(ft::STATUS_AT_INFINITY, r.status) << ft::methodToString(method);
         EXPECT_TRUE(std::isfinite(r.point[0]));
+        EXPECT_NEAR(cv::norm(r.direction), 1.0, 1e-12) << ft::methodToString(method);
+        EXPECT_GT(r.direction[2], 0.5) << ft::methodToString(method);  // in front of both cameras
+        EXPECT_TRUE(std::isinf(r.distanceInterval[1])) << ft::methodToString(method);
     }
 }
 

@@ -43,6 +43,10 @@ set(FISHEYETRI_SOURCES
   src/models/perspective.cpp
   src/models/equirectangular.cpp
   src/triangulation.cpp
+  src/uncertainty/bearing_noise.cpp
+  src/uncertainty/point_covariance.cpp
+  src/uncertainty/distance_interval.cpp
+  src/uncertainty/describe_uncertainty.cpp
   src/batch_core.cpp
   src/observation_batch.cpp
   src/params.cpp

@@ -60,6 +60,12 @@ void TriangulationParams::check(const char* where) const {
     // The proof keeps view sets as 64-bit masks.
     if (!(consensusMaxProofViews >= 0 && consensusMaxProofViews <= 64))
         fail(where, "consensusMaxProofViews", consensusMaxProofViews, "in [0, 64]");
+    if (!(finite(pixelSigma) && pixelSigma > 0.0 && pixelSigma <= 1e4))
+        fail(where, "pixelSigma", pixelSigma, "in (0, 1e4] pixels");
+    if (!(finite(angularSigma) && angularSigma > 0.0 && angularSigma <= 0.5))
+        fail(where, "angularSigma", angularSigma, "in (0, 0.5] radians");
+    if (!(finite(confidence) && confidence >= 0.5 && confidence <= 0.999999))
+        fail(where, "confidence", confidence, "in [0.5, 0.999999]");
 }
 
 namespace detail {

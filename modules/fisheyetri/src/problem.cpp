@@ -67,8 +67,11 @@ Estimate farEstimateAlongTheMeanBearing(const PointProblem& problem) {
 
 int classify(const PointProblem& problem, const Estimate& e, const Eigen::Vector3d& x0, bool certifying) {
     if (!e.point.allFinite()) return STATUS_NOT_CONVERGED;
-    if (problem.atInfinity(e.point))
-        return minCosine(problem.rays, x0) < 0.0 ? STATUS_BEHIND_CAMERA : STATUS_DEGENERATE;
+    if (problem.atInfinity(e.point)) {
+        if (!(minCosine(problem.rays, x0) < 0.0)) return STATUS_DEGENERATE;  // nearly parallel, meeting beyond rho
+        // The rays meet only behind: at infinity when every view sees the far point in front.
+        return minCosine(problem.rays, e.point) > kCheiralityBoundary ? STATUS_AT_INFINITY : STATUS_BEHIND_CAMERA;
+    }
     if (problem.atCentre(e.point)) return STATUS_DEGENERATE;
     if (!e.feasible && !e.converged) return STATUS_NOT_CONVERGED;
     if (minCosine(problem.rays, e.point) <= kCheiralityBoundary) return STATUS_BEHIND_CAMERA;

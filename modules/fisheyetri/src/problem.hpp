@@ -76,8 +76,10 @@ Estimate farEstimateAlongTheMeanBearing(const PointProblem& problem);
 constexpr double kFarFraction = 0.995;
 
 /** The TriangulationStatus of an estimate, one rule for every method:
- *  - at infinity: BEHIND_CAMERA when the algebraic point x0 is behind a camera (the rays meet
- *    only behind), else DEGENERATE (nearly parallel rays);
+ *  - at infinity (beyond kInfinityFraction * rho): when the algebraic point x0 is behind a camera
+ *    (the rays meet only behind), AT_INFINITY if every view sees the estimate strictly in front
+ *    (minCosine > kCheiralityBoundary: the rays diverge in front), else BEHIND_CAMERA; when x0 is
+ *    in front, DEGENERATE (nearly parallel rays meeting beyond rho);
  *  - within kAtCentreFactor * eps of a centre: DEGENERATE;
  *  - not feasible and not converged: NOT_CONVERGED;
  *  - on the cheirality boundary (or beyond): BEHIND_CAMERA (the rays diverge);

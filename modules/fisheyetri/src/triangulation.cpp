@@ -14,6 +14,7 @@
 #include "params.hpp"
 #include "rays.hpp"
 #include "solve_point.hpp"
+#include "uncertainty/describe_uncertainty.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -39,6 +40,7 @@ const char* statusToString(int status) {
         case STATUS_NOT_CONVERGED: return "NOT_CONVERGED";
         case STATUS_LOW_PARALLAX: return "LOW_PARALLAX";
         case STATUS_NO_CONSENSUS: return "NO_CONSENSUS";
+        case STATUS_AT_INFINITY: return "AT_INFINITY";
         default: return "UNKNOWN";
     }
 }
@@ -88,6 +90,7 @@ void triangulateChecked(const std::vector<Camera>& cameras, const std::vector<Ve
         out->inliers.assign(cameras.size(), false);  // no point is estimated from any view
         return;
     }
+    detail::describeCameraUncertainty(cameras, rays, params, out);
     if (out->angularErrors.empty()) return;  // no point (degenerate)
     describeViews(cameras, pixels, out);
 }
@@ -186,6 +189,7 @@ TriangulationResult triangulateRays(InputArray centers, InputArray bearings, con
     TriangulationResult result;
     result.viewStatus.assign(n, LIFT_OK);
     detail::solvePoint(rays, params, detail::solverOptionsOf(params), where, &result);
+    detail::describeRayUncertainty(rays, params, &result);
     result.reprojectionErrors.assign(n, std::numeric_limits<double>::quiet_NaN());
     return result;
 }

@@ -41,7 +41,10 @@ enum TriangulationMethod {
 enum TriangulationStatus {
     STATUS_OK = 0,                    //!< the point was estimated (and certified where the method certifies)
     STATUS_DEGENERATE = 1,            //!< parallel rays, zero baseline, or (METHOD_AUTO) an optimum on a camera centre: depth not determined
-    STATUS_BEHIND_CAMERA = 2,         //!< no point in front of every camera fits: the rays diverge
+    /** No point in front of every camera fits: the best point is on the cheirality boundary
+     * (some view sees it at 90 degrees or beyond), or the rays meet only behind a camera and
+     * their limit at infinity is behind one too. Points that are only far are STATUS_AT_INFINITY. */
+    STATUS_BEHIND_CAMERA = 2,
     STATUS_OUTSIDE_VALID_REGION = 3,  //!< a pixel lies outside its camera's valid region (see viewStatus)
     STATUS_NOT_CERTIFIED = 4,         //!< a certifying method could not prove global optimality
     STATUS_NOT_CONVERGED = 5,         //!< the local solver failed; the point is the best one known
@@ -50,7 +53,18 @@ enum TriangulationStatus {
     STATUS_LOW_PARALLAX = 6,
     /** Outlier handling (TriangulationParams::maxAngularError > 0): fewer than two views agree
      * within the threshold; no point. */
-    STATUS_NO_CONSENSUS = 7
+    STATUS_NO_CONSENSUS = 7,
+    /** The rays diverge in front of the cameras: the criterion's best value is reached at infinity.
+     * The test (one rule for every method): the solver's best point lies beyond 0.99 of the
+     * finite-distance bound (TriangulationParams::maxDistanceRel), every view sees it strictly in
+     * front (the smallest cosine w_i.u_i(x) is above 1e-9, i.e. every angular error is below 90
+     * degrees), and the rays' algebraic (least-squares)
+     * meeting point is behind a camera (they do not meet in front at any finite distance). The
+     * point is the one at the far bound, as before; TriangulationResult::direction gives the
+     * direction (for METHOD_AUTO the mean bearing of the views, where the criterion's limit
+     * 1 - |mean_i w_i| is reached) and distanceInterval is (lo, inf). Earlier releases reported these points
+     * as STATUS_BEHIND_CAMERA. */
+    STATUS_AT_INFINITY = 8
 };
 
 /** @brief Which views count as inliers with outlier handling on
@@ -173,6 +187,17 @@ struct CV_EXPORTS TriangulationParams {
      * No effect with maxAngularError = 0. Default INLIERS_AT_POINT_MSAC (it used to be
      * INLIERS_MAX_CONSENSUS: set that to keep the former results). */
     int inlierRule = INLIERS_AT_POINT_MSAC;
+    /** Uncertainty (TriangulationResult::covariance, distanceInterval): the standard deviation
+     * of each pixel coordinate (pixels), independent and isotropic, carried through each view's
+     * lift Jacobian. Finite, in (0, 1e4]. Default 1.0. */
+    double pixelSigma = 1.0;
+    /** The same for triangulateRays (no camera): the standard deviation (radians) of each
+     * bearing's angle along each of the two directions of its tangent plane. Finite, in
+     * (0, 0.5]. Default 1e-3. */
+    double angularSigma = 1e-3;
+    /** The level of the confidence region TriangulationResult::distanceInterval bounds, in
+     * [0.5, 0.999999]. Default 0.95. */
+    double confidence = 0.95;
 
     /** @brief Checks every field; throws cv::Exception (StsBadArg) naming the first invalid one
      * and its valid range, prefixed by `where` (the calling function's name). Every public entry
@@ -229,6 +254,26 @@ struct CV_EXPORTS TriangulationResult {
      * feasible (the returned point has every one of them within maxAngularError); false when the
      * rule dropped views of S. */
     bool consensusProven = false;
+    /** First-order covariance of `point` (3 x 3, world frame, units squared): the implicit-function
+     * theorem on the optimality condition grad f = 0 of the mean-cosine criterion on the inlier
+     * views, with each view's bearing noise (TriangulationParams::pixelSigma through the lens
+     * model's lift Jacobian, or angularSigma for triangulateRays):
+     * C = H^-1 (sum_i P_i S_i P_i / r_i^2) H^-1 (doc/uncertainty.md). Finite for STATUS_OK,
+     * STATUS_LOW_PARALLAX and STATUS_NOT_CERTIFIED points (an interior stationary point with a
+     * positive definite Hessian); NaN otherwise (DEGENERATE, BEHIND_CAMERA, AT_INFINITY,
+     * NO_CONSENSUS, OUTSIDE_VALID_REGION, NOT_CONVERGED). */
+    Matx33d covariance = Matx33d::all(std::numeric_limits<double>::quiet_NaN());
+    /** (lo, hi): bounds on the distance from the centroid of the inlier views' centres over the
+     * confidence region {x : S(x) <= min S + chi2_3(confidence)}, S the sum over inlier views of
+     * the squared Mahalanobis (gnomonic, tangent-plane) errors of the bearings at x (the
+     * likelihood-ratio region of the Gaussian bearing-noise model: level `confidence` exactly when
+     * the model is linear in (direction, inverse distance)). hi = +inf when the region reaches
+     * infinity (the data do not exclude a point at infinity). NaN where there is no point
+     * (DEGENERATE, BEHIND_CAMERA, NO_CONSENSUS, OUTSIDE_VALID_REGION). doc/uncertainty.md. */
+    Vec2d distanceInterval = Vec2d::all(std::numeric_limits<double>::quiet_NaN());
+    /** Unit vector (world frame) from the centroid of the inlier views' centres towards the point;
+     * for STATUS_AT_INFINITY the direction in which the point lies at infinity. NaN with no point. */
+    Vec3d direction = Vec3d::all(std::numeric_limits<double>::quiet_NaN());
 };
 
 /** @brief Triangulates one scene point from its images in n >= 2 generalized cameras.

@@ -1,0 +1,331 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// Issue 27's figures (they print, they do not pass or fail).
+//
+//   bench_uncertainty statuses [tracks=2000] [seed=1] [minViews=10 maxViews=40 minParDeg=1 maxParDeg=6]
+//     forward-motion tracks (bench/forward_tracks.hpp, both lenses), METHOD_AUTO through
+//     triangulateRays: the count of each status.
+//   bench_uncertainty consistency [draws=4000] [seed=1]
+//     Monte Carlo cells (two-view perspective, four-view fisheye with rays past 90 degrees, a mixed
+//     DOUBLE_SPHERE / OPENCV_FISHEYE (KB4) / EUCM rig, equirectangular): pixel noise of pixelSigma
+//     added to the exact projections, one triangulate() per draw (METHOD_AUTO); the NEES
+//     e^T C^-1 e with the covariance returned by that noisy call: its mean (3 when C is right) and
+//     the share below chi2_3(0.95) = 7.815 (95%).
+//   bench_uncertainty coverage [draws=4000] [seed=1]
+//     low-parallax cells (0.5 to 5 degrees, two views and ten views along a line): the share of
+//     draws whose distanceInterval holds the true distance (target >= confidence = 0.95) and the
+//     share open-ended (hi = inf), with the NEES figures beside them.
+//   bench_uncertainty cost [tracks=2000] [seed=1]
+//     CPU per point of triangulate() / triangulateRays() (METHOD_AUTO) and of the uncertainty
+//     steps alone on the same points (lift Jacobians, covariance, interval), forward-motion tracks
+//     and the consistency cells.
+#include <chrono>
+#include <iostream>
+#include <cmath>
+#include <ctime>
+#include <random>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "forward_tracks.hpp"
+#include "opencv2/fisheyetri.hpp"
+#include "rays.hpp"
+#include "uncertainty/bearing_noise.hpp"
+#include "uncertainty/distance_interval.hpp"
+#include "uncertainty/point_covariance.hpp"
+
+namespace ft = cv::fisheyetri;
+
+namespace {
+
+cv::Mat asMat(const std::vector<Eigen::Vector3d>& v) {
+    cv::Mat m(static_cast<int>(v.size()), 3, CV_64F);
+    for (int i = 0; i < m.rows; ++i)
+        for (int k = 0; k < 3; ++k) m.at<double>(i, k) = v[i][k];
+    return m;
+}
+
+int statuses(int tracks, uint64_t seed, int argc, char** argv) {
+    forward_tracks::Settings s;
+    if (argc > 4) s.minViews = std::atoi(argv[4]);
+    if (argc > 5) s.maxViews = std::atoi(argv[5]);
+    if (argc > 6) s.minParallaxDeg = std::atof(argv[6]);
+    if (argc > 7) s.maxParallaxDeg = std::atof(argv[7]);
+    std::printf("views %d-%d, parallax %.2g-%.2g deg, noise %.2g-%.2g px at f = %.0f px\n", s.minViews, s.maxViews,
+                s.minParallaxDeg, s.maxParallaxDeg, s.minNoisePx, s.maxNoisePx, s.focal);
+    ft::TriangulationParams params;
+    for (int lens = 0; lens < 2; ++lens) {
+        std::map<int, int> count;
+        for (int k = 0; k < tracks; ++k) {
+            const forward_tracks::Track t = forward_tracks::makeTrack(s, lens, seed, k);
+            const ft::TriangulationResult r = ft::triangulateRays(asMat(t.centers), asMat(t.bearings), params);
+            ++count[r.status];
+        }
+        std::printf("%s, %d tracks:", lens == 0 ? "wide-angle" : "fisheye", tracks);
+        for (const auto& kv : count) std::printf(" %s %d (%.2f%%)", ft::statusToString(kv.first), kv.second, 100.0 * kv.second / tracks);
+        std::printf("\n");
+    }
+    return 0;
+}
+
+double cpuSeconds() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+cv::Matx33d rotationOf(double rx, double ry, double rz) {
+    const Eigen::Vector3d a(rx, ry, rz);
+    const Eigen::Matrix3d E = a.norm() > 0 ? Eigen::AngleAxisd(a.norm(), a.normalized()).toRotationMatrix()
+                                           : Eigen::Matrix3d::Identity();
+    cv::Matx33d R;
+    for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) R(r, k) = E(r, k);
+    return R;
+}
+
+// A camera of `model` at centre c with rotation R (world -> camera).
+ft::Camera cameraAt(ft::CameraModel model, const std::vector<double>& params, const cv::Vec3d& c, const cv::Matx33d& R,
+                    cv::Size size = cv::Size()) {
+    const cv::Vec3d t = -(R * c);
+    return ft::Camera(model, params, cv::Mat(R), cv::Mat(t), size);
+}
+
+struct Cell {
+    std::string name;
+    std::vector<ft::Camera> cameras;
+    cv::Vec3d point;
+    double sigma = 1.0;
+};
+
+double parallaxDeg(const Cell& c) {
+    double best = 0.0;
+    for (size_t i = 0; i < c.cameras.size(); ++i)
+        for (size_t j = i + 1; j < c.cameras.size(); ++j) {
+            const cv::Vec3d a = c.point - c.cameras[i].center(), b = c.point - c.cameras[j].center();
+            best = std::max(best, std::atan2(cv::norm(a.cross(b)), a.dot(b)));
+        }
+    return best * 180.0 / M_PI;
+}
+
+double maxRayAngleDeg(const Cell& c) {
+    double best = 0.0;
+    for (const ft::Camera& cam : c.cameras) {
+        const cv::Vec3d X = cam.R_cam_from_world * c.point + cam.t_cam_from_world;
+        best = std::max(best, std::atan2(std::hypot(X[0], X[1]), X[2]));
+    }
+    return best * 180.0 / M_PI;
+}
+
+std::vector<Cell> consistencyCells() {
+    std::vector<Cell> cells;
+    const std::vector<double> pinhole{500, 500, 320, 240};
+    {
+        Cell c;
+        c.name = "two-view perspective (PINHOLE f=500, b=1, depth 6)";
+        c.cameras = {cameraAt(ft::MODEL_PINHOLE, pinhole, {0, 0, 0}, rotationOf(0, 0, 0), {640, 480}),
+                     cameraAt(ft::MODEL_PINHOLE, pinhole, {1, 0, 0}, rotationOf(0, -0.05, 0), {640, 480})};
+        c.point = {0.4, 0.3, 6.0};
+        cells.push_back(c);
+    }
+    {
+        // Four fisheyes on a square, all looking up (+z); the point below their horizon.
+        Cell c;
+        c.name = "four-view fisheye (OPENCV_FISHEYE f=300, rays past 90 deg)";
+        const std::vector<double> kb{300, 300, 640, 640, 0.02, -0.005, 0.001, 0.0};
+        const double h = 0.5;
+        c.cameras = {cameraAt(ft::MODEL_OPENCV_FISHEYE, kb, {-h, -h, 0}, rotationOf(0.02, 0.01, 0.3), {1280, 1280}),
+                     cameraAt(ft::MODEL_OPENCV_FISHEYE, kb, {h, -h, 0}, rotationOf(-0.01, 0.03, 1.2), {1280, 1280}),
+                     cameraAt(ft::MODEL_OPENCV_FISHEYE, kb, {h, h, 0}, rotationOf(0.03, -0.02, 2.0), {1280, 1280}),
+                     cameraAt(ft::MODEL_OPENCV_FISHEYE, kb, {-h, h, 0}, rotationOf(-0.02, -0.01, -0.7), {1280, 1280})};
+        c.point = {3.0, 0.8, -0.45};
+        cells.push_back(c);
+    }
+    {
+        Cell c;
+        c.name = "mixed rig (DOUBLE_SPHERE, OPENCV_FISHEYE, EUCM)";
+        c.cameras = {cameraAt(ft::MODEL_DOUBLE_SPHERE, {350, 350, 640, 480, -0.2, 0.6}, {0, 0, 0}, rotationOf(0, 0, 0),
+                              {1280, 960}),
+                     cameraAt(ft::MODEL_OPENCV_FISHEYE, {300, 300, 640, 480, 0.02, -0.005, 0.001, 0.0}, {0.8, 0, 0},
+                              rotationOf(0.05, -0.3, 0.1), {1280, 960}),
+                     cameraAt(ft::MODEL_EUCM, {400, 400, 640, 480, 0.6, 1.1}, {0.3, 0.6, 0.1}, rotationOf(-0.2, 0.1, 0),
+                              {1280, 960})};
+        c.point = {1.9, 0.9, 3.0};
+        cells.push_back(c);
+    }
+    {
+        Cell c;
+        c.name = "equirectangular (2000 x 1000, three views)";
+        const std::vector<double> eq{2000, 1000};
+        c.cameras = {cameraAt(ft::MODEL_EQUIRECTANGULAR, eq, {0, 0, 0}, rotationOf(0, 0, 0), {2000, 1000}),
+                     cameraAt(ft::MODEL_EQUIRECTANGULAR, eq, {1, 0, 0.2}, rotationOf(0, 0.4, 0), {2000, 1000}),
+                     cameraAt(ft::MODEL_EQUIRECTANGULAR, eq, {0.2, 0.9, 0}, rotationOf(0.1, 0, 0.2), {2000, 1000})};
+        c.point = {-1.5, 2.5, -3.0};
+        cells.push_back(c);
+    }
+    return cells;
+}
+
+// Two lateral views (baseline 1) or ten along a line (length 1) at the given parallax.
+Cell lowParallaxCell(double parallaxDeg, int views) {
+    Cell c;
+    const std::vector<double> pinhole{500, 500, 320, 240};
+    const double par = parallaxDeg * M_PI / 180.0;
+    if (views == 2) {
+        const double depth = 1.0 / (2.0 * std::tan(0.5 * par));
+        c.cameras = {cameraAt(ft::MODEL_PINHOLE, pinhole, {-0.5, 0, 0}, rotationOf(0, 0, 0), {640, 480}),
+                     cameraAt(ft::MODEL_PINHOLE, pinhole, {0.5, 0, 0}, rotationOf(0, 0, 0), {640, 480})};
+        c.point = {0.2, 0.1, depth};
+    } else {
+        // Forward motion along z, the point 25 degrees off the axis: parallax ~ sin(25 deg) / depth.
+        const double phi = 25.0 * M_PI / 180.0, depth = std::sin(phi) / par;
+        for (int k = 0; k < views; ++k)
+            c.cameras.push_back(cameraAt(ft::MODEL_PINHOLE, pinhole, {0, 0, k / (views - 1.0)}, rotationOf(0, 0, 0), {640, 480}));
+        c.point = cv::Vec3d(std::sin(phi), 0, std::cos(phi)) * depth + cv::Vec3d(0, 0, 0.5);
+    }
+    char name[96];
+    std::snprintf(name, sizeof name, "%s, parallax %.1f deg", views == 2 ? "two views" : "ten views forward", parallaxDeg);
+    c.name = name;
+    return c;
+}
+
+struct Figures {
+    int draws = 0, withCov = 0, inside95 = 0, covered = 0, withInterval = 0, open = 0;
+    double neesSum = 0.0;
+    std::map<int, int> statuses;
+    std::vector<double> nees;
+};
+
+Figures runCell(const Cell& c, int draws, uint64_t seed) {
+    Figures f;
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> G(0.0, 1.0);
+    ft::TriangulationParams params;
+    params.pixelSigma = c.sigma;
+    std::vector<cv::Vec2d> exact(c.cameras.size()), noisy(c.cameras.size());
+    for (size_t i = 0; i < c.cameras.size(); ++i) {
+        const ft::Camera& cam = c.cameras[i];
+        if (cam.projectCam(cam.R_cam_from_world * c.point + cam.t_cam_from_world, exact[i]) != ft::LIFT_OK)
+            std::fprintf(stderr, "%s: view %zu does not image the point\n", c.name.c_str(), i);
+    }
+    cv::Vec3d cbar(0, 0, 0);
+    for (const ft::Camera& cam : c.cameras) cbar += cam.center();
+    cbar *= 1.0 / c.cameras.size();
+    const double trueDistance = cv::norm(c.point - cbar);
+    for (int k = 0; k < draws; ++k) {
+        for (size_t i = 0; i < exact.size(); ++i) noisy[i] = exact[i] + c.sigma * cv::Vec2d(G(rng), G(rng));
+        const ft::TriangulationResult r = ft::triangulate(c.cameras, noisy, params);
+        ++f.draws;
+        ++f.statuses[r.status];
+        if (std::isfinite(r.distanceInterval[0])) {
+            ++f.withInterval;
+            f.covered += r.distanceInterval[0] <= trueDistance && trueDistance <= r.distanceInterval[1];
+            f.open += std::isinf(r.distanceInterval[1]);
+        }
+        if (!std::isfinite(r.covariance(0, 0))) continue;
+        const cv::Vec3d e = r.point - c.point;
+        const cv::Matx33d Ci = r.covariance.inv(cv::DECOMP_CHOLESKY);
+        const double nees = e.dot(Ci * e);
+        if (!std::isfinite(nees)) continue;
+        ++f.withCov;
+        f.neesSum += nees;
+        f.inside95 += nees <= 7.814727903251178;
+        f.nees.push_back(nees);
+    }
+    return f;
+}
+
+void printStatuses(const Figures& f) {
+    std::printf("    statuses:");
+    for (const auto& kv : f.statuses) std::printf(" %s %d", ft::statusToString(kv.first), kv.second);
+    std::printf("\n");
+}
+
+int consistency(int draws, uint64_t seed) {
+    std::printf("Monte Carlo consistency, %d draws per cell, METHOD_AUTO, pixelSigma = noise = 1 px\n", draws);
+    for (const Cell& c : consistencyCells()) {
+        const Figures f = runCell(c, draws, seed);
+        std::printf("%s: parallax %.1f deg, largest ray angle %.1f deg\n", c.name.c_str(), parallaxDeg(c), maxRayAngleDeg(c));
+        std::printf("    NEES mean %.3f (target [2.7, 3.3]), inside the 95%% ellipsoid %.2f%% (target 93-97%%), %d of %d draws with a covariance\n",
+                    f.withCov ? f.neesSum / f.withCov : NAN, f.withCov ? 100.0 * f.inside95 / f.withCov : NAN, f.withCov, f.draws);
+        std::printf("    distance interval: holds the true distance in %.2f%%, open-ended %.2f%%\n",
+                    f.withInterval ? 100.0 * f.covered / f.withInterval : NAN, f.withInterval ? 100.0 * f.open / f.withInterval : NAN);
+        printStatuses(f);
+    }
+    return 0;
+}
+
+int coverage(int draws, uint64_t seed) {
+    std::printf("Monte Carlo coverage, %d draws per cell, METHOD_AUTO, PINHOLE f = 500, 1 px noise, confidence 0.95\n", draws);
+    for (int views : {2, 10})
+        for (double par : {0.5, 1.0, 2.0, 5.0}) {
+            const Cell c = lowParallaxCell(par, views);
+            const Figures f = runCell(c, draws, seed);
+            cv::Vec3d cbar(0, 0, 0);
+            for (const ft::Camera& cam : c.cameras) cbar += cam.center();
+            cbar *= 1.0 / c.cameras.size();
+            std::printf("%s (distance %.1f): interval holds the truth in %.2f%% (target >= 95%%), open-ended %.2f%%, "
+                        "%d draws with an interval; NEES mean %.3f, inside 95%%: %.2f%% (%d with a covariance)\n",
+                        c.name.c_str(), cv::norm(c.point - cbar), f.withInterval ? 100.0 * f.covered / f.withInterval : NAN,
+                        f.withInterval ? 100.0 * f.open / f.withInterval : NAN, f.withInterval,
+                        f.withCov ? f.neesSum / f.withCov : NAN, f.withCov ? 100.0 * f.inside95 / f.withCov : NAN, f.withCov);
+            printStatuses(f);
+        }
+    return 0;
+}
+
+// The covariance against the estimator's numeric Jacobian: each ray's bearing moved by +-h along
+// its tangent basis, the point re-solved, C_num = sum J_i (sigma^2 I) J_i^T.
+int jacobianCheck() {
+    for (const Cell& c : consistencyCells()) {
+        std::vector<Eigen::Vector3d> centers, bearings;
+        for (const ft::Camera& cam : c.cameras) {
+            const cv::Vec3d cc = cam.center(), d = c.point - cc;
+            centers.emplace_back(cc[0], cc[1], cc[2]);
+            bearings.push_back(Eigen::Vector3d(d[0], d[1], d[2]).normalized());
+        }
+        // Perturb the truth a little so that the residual is not zero.
+        std::mt19937_64 rng(3);
+        std::normal_distribution<double> G(0.0, 1e-3);
+        for (auto& b : bearings) b = (b + Eigen::Vector3d(G(rng), G(rng), G(rng))).normalized();
+        ft::TriangulationParams params;
+        params.angularSigma = 1e-3;
+        const ft::TriangulationResult r = ft::triangulateRays(asMat(centers), asMat(bearings), params);
+        Eigen::Matrix3d Cnum = Eigen::Matrix3d::Zero();
+        const double h = 1e-7;
+        for (size_t i = 0; i < bearings.size(); ++i) {
+            const auto T = cv::fisheyetri::detail::tangentBasis(bearings[i]);
+            for (int k = 0; k < 2; ++k) {
+                auto bp = bearings, bm = bearings;
+                bp[i] = (bearings[i] + h * T.col(k)).normalized();
+                bm[i] = (bearings[i] - h * T.col(k)).normalized();
+                const cv::Vec3d xp = ft::triangulateRays(asMat(centers), asMat(bp), params).point;
+                const cv::Vec3d xm = ft::triangulateRays(asMat(centers), asMat(bm), params).point;
+                const Eigen::Vector3d J = Eigen::Vector3d(xp[0] - xm[0], xp[1] - xm[1], xp[2] - xm[2]) / (2 * h);
+                Cnum += 1e-6 * J * J.transpose();
+            }
+        }
+        Eigen::Matrix3d C;
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) C(a, b) = r.covariance(a, b);
+        std::cout << C << "\n--\n" << Cnum << "\n";
+        std::printf("%s: status %s, |C - C_num| / |C_num| = %.2e (trace C %.4g, C_num %.4g)\n", c.name.c_str(),
+                    ft::statusToString(r.status), (C - Cnum).norm() / Cnum.norm(), C.trace(), Cnum.trace());
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const std::string mode = argc > 1 ? argv[1] : "statuses";
+    if (mode == "statuses") return statuses(argc > 2 ? std::atoi(argv[2]) : 2000, argc > 3 ? std::atoll(argv[3]) : 1, argc, argv);
+    if (mode == "jacobian") return jacobianCheck();
+    if (mode == "consistency") return consistency(argc > 2 ? std::atoi(argv[2]) : 4000, argc > 3 ? std::atoll(argv[3]) : 1);
+    if (mode == "coverage") return coverage(argc > 2 ? std::atoi(argv[2]) : 4000, argc > 3 ? std::atoll(argv[3]) : 1);
+    std::fprintf(stderr, "usage: bench_uncertainty statuses|consistency|coverage|cost [count] [seed]\n");
+    return 2;
+}

@@ -1,0 +1,44 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// The noise of one lifted bearing: a covariance on its tangent plane, from the pixel noise through
+// the lens model (issue 27).
+#ifndef FISHEYETRI_SRC_UNCERTAINTY_BEARING_NOISE_HPP
+#define FISHEYETRI_SRC_UNCERTAINTY_BEARING_NOISE_HPP
+
+#include <Eigen/Core>
+
+#include "opencv2/fisheyetri/camera.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+/** The first-order noise of a unit bearing w (world frame): w + T e, e ~ N(0, A) on the tangent
+ * plane, T = [t1 t2] an orthonormal basis of it (3 x 2), A (2 x 2, radians^2). */
+struct BearingNoise {
+    Eigen::Matrix<double, 3, 2> T = Eigen::Matrix<double, 3, 2>::Zero();
+    Eigen::Matrix2d A = Eigen::Matrix2d::Identity();
+    /** The 3 x 3 covariance T A T^T of w (rank 2). */
+    Eigen::Matrix3d covariance() const { return T * A * T.transpose(); }
+};
+
+/** An orthonormal basis of the plane orthogonal to the unit vector w (3 x 2). */
+Eigen::Matrix<double, 3, 2> tangentBasis(const Eigen::Vector3d& w);
+
+/** Isotropic noise of standard deviation sigma (radians) along each tangent direction of the unit
+ * world bearing w (triangulateRays' model). */
+BearingNoise isotropicBearingNoise(const Eigen::Vector3d& w, double sigma);
+
+/** The noise of the bearing `camera` lifts from a pixel with independent isotropic noise of
+ * standard deviation pixelSigma per coordinate. bearingCam is the lifted unit bearing (camera
+ * frame). The lift's Jacobian d bearing / d pixel on the tangent plane is the inverse of the
+ * projection's, J (2 x 2, pixels per radian), taken by central differences of
+ * Camera::projectCam at +-h radians along the two tangent directions (h = 1e-6; one-sided where a
+ * side does not project): A = pixelSigma^2 (J^T J)^-1, rotated to the world frame. Returns false
+ * when J cannot be taken or is singular (the bearing's noise is then unknown). */
+bool liftedBearingNoise(const Camera& camera, const Eigen::Vector3d& bearingCam, double pixelSigma, BearingNoise* noise);
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
+
+#endif

@@ -1,0 +1,104 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// Which statuses get which uncertainty field, and the inlier rays they come from.
+#include "describe_uncertainty.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "distance_interval.hpp"
+#include "point_covariance.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+namespace {
+
+bool hasPoint(int status) {
+    return status == STATUS_OK || status == STATUS_LOW_PARALLAX || status == STATUS_NOT_CERTIFIED ||
+           status == STATUS_AT_INFINITY || status == STATUS_NOT_CONVERGED;
+}
+
+// An interior stationary point: the IFT applies.
+bool hasCovariance(int status) {
+    return status == STATUS_OK || status == STATUS_LOW_PARALLAX || status == STATUS_NOT_CERTIFIED;
+}
+
+}  // namespace
+
+void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& noise, const std::vector<int>& rayOfView,
+                         const TriangulationParams& params, TriangulationResult* out) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    out->covariance = Matx33d::all(nan);
+    out->distanceInterval = Vec2d::all(nan);
+    out->direction = Vec3d::all(nan);
+    const Eigen::Vector3d x(out->point[0], out->point[1], out->point[2]);
+    if (!hasPoint(out->status) || !x.allFinite()) return;
+    thread_local Rays inlier;
+    thread_local std::vector<BearingNoise> inlierNoise;
+    inlier.centers.clear(), inlier.bearings.clear(), inlierNoise.clear();
+    bool noiseKnown = true;
+    for (size_t v = 0; v < rayOfView.size(); ++v) {
+        const int j = rayOfView[v];
+        if (j < 0 || (v < out->inliers.size() && !out->inliers[v])) continue;
+        inlier.centers.push_back(rays.centers[j]);
+        inlier.bearings.push_back(rays.bearings[j].normalized());
+        inlierNoise.push_back(noise[j]);
+        noiseKnown = noiseKnown && noise[j].A.allFinite();
+    }
+    if (inlier.size() < 2) return;
+    Eigen::Vector3d cbar = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& c : inlier.centers) cbar += c;
+    cbar /= inlier.size();
+    const Eigen::Vector3d dir = x - cbar;
+    if (dir.norm() > 0.0) {
+        const Eigen::Vector3d u = dir.normalized();
+        out->direction = Vec3d(u.x(), u.y(), u.z());
+    }
+    if (!noiseKnown) return;
+    Eigen::Matrix3d C;
+    if (hasCovariance(out->status) && pointCovariance(inlier, inlierNoise, x, &C))
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) out->covariance(r, c) = C(r, c);
+    const bool atInfinity = out->status == STATUS_AT_INFINITY;
+    const DistanceInterval di = distanceInterval(inlier, inlierNoise, x, atInfinity, params.confidence);
+    if (di.valid) out->distanceInterval = Vec2d(di.lo, atInfinity ? std::numeric_limits<double>::infinity() : di.hi);
+}
+
+void describeCameraUncertainty(const std::vector<Camera>& cameras, const Rays& rays, const TriangulationParams& params,
+                               TriangulationResult* out) {
+    thread_local std::vector<BearingNoise> noise;
+    thread_local std::vector<int> rayOfView;
+    const int V = static_cast<int>(cameras.size());
+    noise.resize(rays.size());
+    rayOfView.assign(V, -1);
+    for (int v = 0, j = 0; v < V && j < rays.size(); ++v) {
+        if (v < static_cast<int>(out->viewStatus.size()) && out->viewStatus[v] != LIFT_OK) continue;
+        rayOfView[v] = j;
+        const Camera& cam = cameras[v];
+        const Eigen::Vector3d w = rays.bearings[j].normalized();
+        Eigen::Vector3d b;
+        for (int r = 0; r < 3; ++r)
+            b[r] = cam.R_cam_from_world(r, 0) * w.x() + cam.R_cam_from_world(r, 1) * w.y() + cam.R_cam_from_world(r, 2) * w.z();
+        if (!liftedBearingNoise(cam, b, params.pixelSigma, &noise[j]))
+            noise[j].A = Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
+        ++j;
+    }
+    describeUncertainty(rays, noise, rayOfView, params, out);
+}
+
+void describeRayUncertainty(const Rays& rays, const TriangulationParams& params, TriangulationResult* out) {
+    thread_local std::vector<BearingNoise> noise;
+    thread_local std::vector<int> rayOfView;
+    noise.resize(rays.size());
+    rayOfView.resize(rays.size());
+    for (int j = 0; j < rays.size(); ++j) {
+        noise[j] = isotropicBearingNoise(rays.bearings[j].normalized(), params.angularSigma);
+        rayOfView[j] = j;
+    }
+    describeUncertainty(rays, noise, rayOfView, params, out);
+}
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
