@@ -27,6 +27,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_consensus.cpp
   test_rotation.cpp
   test_certificate_weighted.cpp
+  test_uncertainty.cpp
 )
 add_executable(fisheyetri_test ${FISHEYETRI_TEST_SOURCES})
 # The internal headers (src/) need Eigen; cv::omnidir and calib3d are the references the tests compare with.

@@ -1,0 +1,257 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// Issue 27: TriangulationResult::covariance, distanceInterval, direction and STATUS_AT_INFINITY.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "opencv2/fisheyetri.hpp"
+#include "test_util.hpp"
+#include "uncertainty/bearing_noise.hpp"
+#include "uncertainty/distance_interval.hpp"
+
+namespace ft = cv::fisheyetri;
+using fisheyetri_test::expectThrowMentioning;
+
+namespace {
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+cv::Mat rowsOf(const std::vector<cv::Vec3d>& v) {
+    cv::Mat m(static_cast<int>(v.size()), 3, CV_64F);
+    for (int i = 0; i < m.rows; ++i)
+        for (int k = 0; k < 3; ++k) m.at<double>(i, k) = v[i][k];
+    return m;
+}
+
+double relativeDifference(const cv::Matx33d& a, const cv::Matx33d& b) { return cv::norm(a - b) / cv::norm(b); }
+
+bool allNaN(const cv::Matx33d& m) {
+    for (int k = 0; k < 9; ++k)
+        if (!std::isnan(m.val[k])) return false;
+    return true;
+}
+
+// n noisy rays of a point about 8 units in front of a rig of radius ~1.
+void noisyRays(std::mt19937_64& rng, int n, std::vector<cv::Vec3d>* c, std::vector<cv::Vec3d>* w) {
+    std::normal_distribution<double> G(0.0, 1.0);
+    const cv::Vec3d X(G(rng), G(rng), 8.0 + G(rng));
+    c->clear(), w->clear();
+    for (int i = 0; i < n; ++i) {
+        const cv::Vec3d ci(G(rng), G(rng), 0.3 * G(rng));
+        cv::Vec3d d = X - ci;
+        d *= 1.0 / cv::norm(d);
+        d += 2e-3 * cv::Vec3d(G(rng), G(rng), G(rng));
+        c->push_back(ci);
+        w->push_back(d * (1.0 / cv::norm(d)));
+    }
+}
+
+ft::Camera fisheyeAt(const cv::Vec3d& centre, const cv::Vec3d& rvec) {
+    const std::vector<double> kb{300, 300, 640, 640, 0.02, -0.005, 0.001, 0.0};
+    const Eigen::Vector3d a(rvec[0], rvec[1], rvec[2]);
+    const Eigen::Matrix3d E = Eigen::AngleAxisd(a.norm(), a.normalized()).toRotationMatrix();
+    cv::Matx33d R;
+    for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) R(r, k) = E(r, k);
+    const cv::Vec3d t = -(R * centre);
+    return ft::Camera(ft::MODEL_OPENCV_FISHEYE, kb, cv::Mat(R), cv::Mat(t), cv::Size(1280, 1280));
+}
+
+}  // namespace
+
+TEST(Uncertainty, CovarianceMatchesTheEstimatorsJacobianThroughAFisheyeLensPast90Degrees) {
+    // Four fisheyes looking up, the point below their horizon (rays at ~95-100 degrees): the
+    // covariance must equal J (sigma^2 I) J^T, J the numeric Jacobian of the returned point in the
+    // pixels (each pixel moved by +-h, the point re-solved), lens Jacobian included.
+    const std::vector<ft::Camera> cams{fisheyeAt({-0.5, -0.5, 0}, {0.02, 0.01, 0.3}), fisheyeAt({0.5, -0.5, 0}, {-0.01, 0.03, 1.2}),
+                                       fisheyeAt({0.5, 0.5, 0}, {0.03, -0.02, 2.0}), fisheyeAt({-0.5, 0.5, 0}, {-0.02, -0.01, -0.7})};
+    const cv::Vec3d X(3.0, 0.8, -0.45);
+    std::vector<cv::Vec2d> uv(cams.size());
+    const cv::Vec2d jitter[4] = {{0.7, -0.3}, {-0.5, 0.4}, {0.2, 0.9}, {-0.8, -0.6}};
+    for (size_t i = 0; i < cams.size(); ++i) {
+        ASSERT_EQ(ft::LIFT_OK, cams[i].projectCam(cams[i].R_cam_from_world * X + cams[i].t_cam_from_world, uv[i]));
+        uv[i] += jitter[i];
+    }
+    ft::TriangulationParams p;
+    p.pixelSigma = 0.7;
+    const ft::TriangulationResult r = ft::triangulate(cams, uv, p);
+    ASSERT_EQ(ft::STATUS_OK, r.status);
+    cv::Matx33d numeric = cv::Matx33d::zeros();
+    const double h = 1e-4;
+    for (size_t i = 0; i < cams.size(); ++i)
+        for (int k = 0; k < 2; ++k) {
+            std::vector<cv::Vec2d> plus = uv, minus = uv;
+            plus[i][k] += h;
+            minus[i][k] -= h;
+            const cv::Vec3d J = (ft::triangulate(cams, plus, p).point - ft::triangulate(cams, minus, p).point) * (0.5 / h);
+            numeric += p.pixelSigma * p.pixelSigma * (J * J.t());
+        }
+    EXPECT_LT(relativeDifference(r.covariance, numeric), 1e-5);
+    // Symmetric and positive definite.
+    EXPECT_LT(cv::norm(r.covariance - r.covariance.t()), 1e-15 * cv::norm(r.covariance));
+    EXPECT_GT(cv::determinant(r.covariance), 0.0);
+}
+
+TEST(Uncertainty, CovarianceTransformsAsASimilarityOfTheScene) {
+    // x -> s Q x + t: C -> s^2 Q C Q^T (angular noise is invariant under a similarity).
+    std::mt19937_64 rng(27);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    for (int trial = 0; trial < 20; ++trial) {
+        std::vector<cv::Vec3d> c, w;
+        noisyRays(rng, 2 + trial % 5, &c, &w);
+        const ft::TriangulationResult a = ft::triangulateRays(rowsOf(c), rowsOf(w));
+        ASSERT_EQ(ft::STATUS_OK, a.status) << trial;
+        const Eigen::Vector3d axis(U(rng), U(rng), U(rng));
+        const Eigen::Matrix3d E = Eigen::AngleAxisd(3.0 * U(rng), axis.normalized()).toRotationMatrix();
+        cv::Matx33d Q;
+        for (int r = 0; r < 3; ++r)
+            for (int k = 0; k < 3; ++k) Q(r, k) = E(r, k);
+        const double s = std::pow(10.0, 3.0 * U(rng));
+        const cv::Vec3d t(100 * U(rng), 100 * U(rng), 100 * U(rng));
+        std::vector<cv::Vec3d> c2, w2;
+        for (size_t i = 0; i < c.size(); ++i) c2.push_back(s * (Q * c[i]) + t), w2.push_back(Q * w[i]);
+        const ft::TriangulationResult b = ft::triangulateRays(rowsOf(c2), rowsOf(w2));
+        ASSERT_EQ(ft::STATUS_OK, b.status) << trial;
+        const cv::Matx33d expected = s * s * (Q * a.covariance * Q.t());
+        EXPECT_LT(relativeDifference(b.covariance, expected), 1e-6) << trial << " scale " << s;
+        EXPECT_NEAR(b.distanceInterval[0], s * a.distanceInterval[0], 1e-6 * s * a.distanceInterval[0]) << trial;
+        EXPECT_NEAR(b.distanceInterval[1], s * a.distanceInterval[1], 1e-6 * s * a.distanceInterval[1]) << trial;
+        EXPECT_LT(cv::norm(b.direction - Q * a.direction), 1e-8) << trial;
+    }
+}
+
+TEST(Uncertainty, CovarianceAndIntervalDoNotDependOnViewOrder) {
+    std::mt19937_64 rng(2727);
+    for (int trial = 0; trial < 20; ++trial) {
+        std::vector<cv::Vec3d> c, w;
+        noisyRays(rng, 3 + trial % 6, &c, &w);
+        const ft::TriangulationResult a = ft::triangulateRays(rowsOf(c), rowsOf(w));
+        std::vector<int> order(c.size());
+        for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+        std::shuffle(order.begin(), order.end(), rng);
+        std::vector<cv::Vec3d> c2, w2;
+        for (int i : order) c2.push_back(c[i]), w2.push_back(w[i]);
+        const ft::TriangulationResult b = ft::triangulateRays(rowsOf(c2), rowsOf(w2));
+        ASSERT_EQ(a.status, b.status) << trial;
+        EXPECT_LT(relativeDifference(b.covariance, a.covariance), 1e-7) << trial;
+        EXPECT_NEAR(b.distanceInterval[0], a.distanceInterval[0], 1e-6 * a.distanceInterval[0]) << trial;
+        EXPECT_NEAR(b.distanceInterval[1], a.distanceInterval[1], 1e-6 * a.distanceInterval[1]) << trial;
+    }
+}
+
+TEST(Uncertainty, CovarianceScalesWithTheSquareOfTheNoise) {
+    std::mt19937_64 rng(7);
+    std::vector<cv::Vec3d> c, w;
+    noisyRays(rng, 4, &c, &w);
+    ft::TriangulationParams p;
+    const ft::TriangulationResult a = ft::triangulateRays(rowsOf(c), rowsOf(w), p);
+    p.angularSigma = 3e-3;
+    const ft::TriangulationResult b = ft::triangulateRays(rowsOf(c), rowsOf(w), p);
+    EXPECT_LT(relativeDifference(b.covariance, 9.0 * a.covariance), 1e-12);
+    // The interval widens with the noise and holds the estimate's distance.
+    EXPECT_LT(b.distanceInterval[0], a.distanceInterval[0]);
+    EXPECT_GT(b.distanceInterval[1], a.distanceInterval[1]);
+    cv::Vec3d cbar(0, 0, 0);
+    for (const cv::Vec3d& ci : c) cbar += ci * (1.0 / c.size());
+    const double d = cv::norm(a.point - cbar);
+    EXPECT_LT(a.distanceInterval[0], d);
+    EXPECT_GT(a.distanceInterval[1], d);
+}
+
+TEST(Uncertainty, UndefinedStatusesGiveNaNAndPointsAtInfinityADirectionAndAnOpenInterval) {
+    const std::vector<cv::Vec3d> c{{0, 0, 0}, {1, 0, 0}};
+    // Parallel rays: DEGENERATE.
+    const ft::TriangulationResult deg = ft::triangulateRays(c, std::vector<cv::Vec3d>{{0, 0, 1}, {0, 0, 1}});
+    ASSERT_EQ(ft::STATUS_DEGENERATE, deg.status);
+    EXPECT_TRUE(allNaN(deg.covariance));
+    EXPECT_TRUE(std::isnan(deg.distanceInterval[0]) && std::isnan(deg.distanceInterval[1]));
+    // Rays leaving a triangle outwards: BEHIND_CAMERA.
+    const std::vector<cv::Vec3d> t{{1, 0, 0}, {-0.5, 0.8660254037844386, 0}, {-0.5, -0.8660254037844386, 0}};
+    const ft::TriangulationResult behind = ft::triangulateRays(t, t);
+    ASSERT_EQ(ft::STATUS_BEHIND_CAMERA, behind.status);
+    EXPECT_TRUE(allNaN(behind.covariance));
+    EXPECT_TRUE(std::isnan(behind.distanceInterval[0]));
+    // Outlier handling, every pair of rays far apart: NO_CONSENSUS.
+    ft::TriangulationParams robust;
+    robust.maxAngularError = 0.01;
+    const ft::TriangulationResult none = ft::triangulateRays(t, t, robust);
+    ASSERT_EQ(ft::STATUS_NO_CONSENSUS, none.status);
+    EXPECT_TRUE(allNaN(none.covariance));
+    EXPECT_TRUE(std::isnan(none.distanceInterval[0]));
+    // Diverging in front: AT_INFINITY, no covariance, the mean bearing, (lo, inf).
+    const ft::TriangulationResult far = ft::triangulateRays(c, std::vector<cv::Vec3d>{{-0.01, 0, 1}, {0.01, 0, 1}});
+    ASSERT_EQ(ft::STATUS_AT_INFINITY, far.status);
+    EXPECT_TRUE(allNaN(far.covariance));
+    EXPECT_NEAR(far.direction[2], 1.0, 1e-9);
+    EXPECT_TRUE(std::isinf(far.distanceInterval[1]));
+    EXPECT_GT(far.distanceInterval[0], 0.0);
+    EXPECT_TRUE(std::isfinite(far.distanceInterval[0]));
+    EXPECT_STREQ("AT_INFINITY", ft::statusToString(ft::STATUS_AT_INFINITY));
+}
+
+TEST(Uncertainty, LowParallaxPointsKeepAFiniteCovariance) {
+    // 0.5 degrees of parallax, flagged by minTriangulationAngle: the point and its covariance stay.
+    const std::vector<cv::Vec3d> c{{-0.5, 0, 0}, {0.5, 0, 0}};
+    const cv::Vec3d X(0.1, 0, 114.6);
+    std::vector<cv::Vec3d> w{X - c[0], X - c[1]};
+    w[0] += cv::Vec3d(0, 0.02, 0);  // off the plane: a residual
+    ft::TriangulationParams p;
+    p.minTriangulationAngle = 1.0 * M_PI / 180.0;
+    const ft::TriangulationResult r = ft::triangulateRays(c, w, p);
+    ASSERT_EQ(ft::STATUS_LOW_PARALLAX, r.status);
+    for (int k = 0; k < 9; ++k) EXPECT_TRUE(std::isfinite(r.covariance.val[k]));
+    // Depth is the loose direction: sigma_z / sigma_x ~ 1 / tan(parallax / 2) ~ 230.
+    EXPECT_GT(r.covariance(2, 2), 1e4 * r.covariance(0, 0));
+    EXPECT_TRUE(std::isfinite(r.distanceInterval[0]));
+}
+
+TEST(Uncertainty, CovarianceComesFromTheInlierViewsOnly) {
+    std::mt19937_64 rng(99);
+    std::vector<cv::Vec3d> c, w;
+    noisyRays(rng, 5, &c, &w);
+    const ft::TriangulationResult clean = ft::triangulateRays(rowsOf(c), rowsOf(w));
+    c.push_back({0.3, 0.2, 0.1});
+    w.push_back(cv::Vec3d(0.6, 0, 0.8));  // an outlier, 30+ degrees off
+    ft::TriangulationParams p;
+    p.maxAngularError = 0.02;
+    const ft::TriangulationResult r = ft::triangulateRays(rowsOf(c), rowsOf(w), p);
+    ASSERT_EQ(ft::STATUS_OK, r.status);
+    ASSERT_FALSE(r.inliers.back());
+    EXPECT_LT(relativeDifference(r.covariance, clean.covariance), 1e-6);
+}
+
+TEST(Uncertainty, ChiSquareQuantileOfThreeDegreesOfFreedom) {
+    EXPECT_NEAR(ft::detail::chiSquare3Quantile(0.95), 7.814727903251178, 1e-9);
+    EXPECT_NEAR(ft::detail::chiSquare3Quantile(0.5), 2.365973884375338, 1e-9);
+    EXPECT_NEAR(ft::detail::chiSquare3Quantile(0.99), 11.344866730144373, 1e-9);
+}
+
+TEST(Uncertainty, TheLiftJacobianOfAPinholeIsTheInverseFocalLength) {
+    // At the principal point of a pinhole with f = 500, a pixel is 1/500 rad in each direction.
+    const ft::Camera cam(ft::MODEL_PINHOLE, std::vector<double>{500, 400, 320, 240});
+    ft::detail::BearingNoise n;
+    ASSERT_TRUE(ft::detail::liftedBearingNoise(cam, Eigen::Vector3d(0, 0, 1), 2.0, &n));
+    const Eigen::Matrix3d C = n.covariance();
+    EXPECT_NEAR(C(0, 0), 4.0 / (500.0 * 500.0), 1e-12);
+    EXPECT_NEAR(C(1, 1), 4.0 / (400.0 * 400.0), 1e-12);
+    EXPECT_NEAR(C(2, 2), 0.0, 1e-15);
+}
+
+TEST(Uncertainty, SettingsAreChecked) {
+    const std::vector<cv::Vec3d> c{{0, 0, 0}, {1, 0, 0}}, w{{0.1, 0, 1}, {-0.1, 0, 1}};
+    ft::TriangulationParams p;
+    p.pixelSigma = 0.0;
+    expectThrowMentioning([&] { ft::triangulateRays(c, w, p); }, "pixelSigma");
+    p = ft::TriangulationParams();
+    p.angularSigma = kNaN;
+    expectThrowMentioning([&] { ft::triangulateRays(c, w, p); }, "angularSigma");
+    p = ft::TriangulationParams();
+    p.confidence = 1.0;
+    expectThrowMentioning([&] { ft::triangulateRays(c, w, p); }, "confidence");
+}
