@@ -100,6 +100,8 @@ int main(int argc, char** argv) {
         pa.method = ft::METHOD_ALGEBRAIC;
         pu.method = ft::METHOD_AUTO;
         ps.method = ft::METHOD_SDP;
+        // FISHEYETRI_BENCH_UNCERTAINTY=0..3: TriangulationParams::uncertainty (default 3, all).
+        if (const char* u = std::getenv("FISHEYETRI_BENCH_UNCERTAINTY")) pa.uncertainty = pu.uncertainty = ps.uncertainty = std::atoi(u);
         row.alg = perPoint(points, minSeconds, [&](int i) { sink = sink + ft::triangulate(inst[i].cameras, inst[i].imagePoints, pa).residual; });
         row.autoApi = perPoint(points, minSeconds, [&](int i) { sink = sink + ft::triangulate(inst[i].cameras, inst[i].imagePoints, pu).residual; });
         if (n <= 4 && withSdp) {

@@ -34,6 +34,7 @@
 #include "opencv2/fisheyetri.hpp"
 #include "rays.hpp"
 #include "uncertainty/bearing_noise.hpp"
+#include "uncertainty/describe_uncertainty.hpp"
 #include "uncertainty/distance_interval.hpp"
 #include "uncertainty/point_covariance.hpp"
 
@@ -205,6 +206,7 @@ Figures runCell(const Cell& c, int draws, uint64_t seed) {
     std::normal_distribution<double> G(0.0, 1.0);
     ft::TriangulationParams params;
     params.pixelSigma = c.sigma;
+    params.uncertainty = ft::UNCERTAINTY_ALL;
     std::vector<cv::Vec2d> exact(c.cameras.size()), noisy(c.cameras.size());
     for (size_t i = 0; i < c.cameras.size(); ++i) {
         const ft::Camera& cam = c.cameras[i];
@@ -318,12 +320,190 @@ int jacobianCheck() {
     return 0;
 }
 
+namespace detail = cv::fisheyetri::detail;
+
+struct Cost {
+    double total = 0, covariance = 0, interval = 0, worstShare = 0, worstTotal = 0;
+    int points = 0;
+    long profiles = 0, evaluations = 0;
+};
+
+void printCost(const char* what, const Cost& c) {
+    const double base = (c.total - c.covariance - c.interval) / c.points;
+    std::printf("%s: %d points, triangulate %.1f us/point (of which the uncertainty fields %.1f us), covariance %.2f us "
+                "= %.1f%% of the rest, interval %.2f us = %.1f%% of the rest; worst point %.1f us\n",
+                what, c.points, 1e6 * c.total / c.points, 1e6 * (c.covariance + c.interval) / c.points, 1e6 * c.covariance / c.points,
+                100.0 * c.covariance / c.points / base, 1e6 * c.interval / c.points, 100.0 * c.interval / c.points / base,
+                1e6 * c.worstTotal);
+    std::printf("    interval: %.1f profile minimizations, %.1f evaluations of S per point\n", double(c.profiles) / c.points,
+                double(c.evaluations) / c.points);
+}
+
+// The uncertainty's parts on one result, timed: covariance (noise + sandwich) and interval.
+void timeParts(const detail::Rays& rays, const std::vector<ft::Camera>* cameras, const ft::TriangulationParams& params,
+               const ft::TriangulationResult& r, Cost* cost) {
+    std::vector<detail::BearingNoise> noise(rays.size());
+    const Eigen::Vector3d x(r.point[0], r.point[1], r.point[2]);
+    double t0 = cpuSeconds();
+    for (int j = 0; j < rays.size(); ++j) {
+        if (cameras) {
+            const ft::Camera& cam = (*cameras)[j];
+            const Eigen::Vector3d w = rays.bearings[j];
+            Eigen::Vector3d b;
+            for (int k = 0; k < 3; ++k)
+                b[k] = cam.R_cam_from_world(k, 0) * w.x() + cam.R_cam_from_world(k, 1) * w.y() + cam.R_cam_from_world(k, 2) * w.z();
+            detail::liftedBearingNoise(cam, b, nullptr, params.pixelSigma, &noise[j]);
+        } else noise[j] = detail::isotropicBearingNoise(rays.bearings[j], params.angularSigma);
+    }
+    Eigen::Matrix3d C;
+    if (r.status == ft::STATUS_OK || r.status == ft::STATUS_NOT_CERTIFIED || r.status == ft::STATUS_LOW_PARALLAX)
+        detail::pointCovariance(rays, noise, x, &C);
+    double t1 = cpuSeconds();
+    if (x.allFinite())
+    {
+        const detail::DistanceInterval di = detail::distanceInterval(rays, noise, x, r.status == ft::STATUS_AT_INFINITY, params.confidence);
+        cost->profiles += di.profiles;
+        cost->evaluations += di.evaluations;
+    }
+    double t2 = cpuSeconds();
+    cost->covariance += t1 - t0;
+    cost->interval += t2 - t1;
+}
+
+// The same calls with uncertainty NONE / COVARIANCE / ALL, interleaved point by point (the
+// machine's noise hits the three alike): the added share of each over NONE.
+struct Modes {
+    double t[4] = {0, 0, 0, 0};
+    int points = 0;
+};
+
+template <class Call>
+void timeModes(Call call, Modes* m) {
+    const int modes[4] = {ft::UNCERTAINTY_NONE, ft::UNCERTAINTY_COVARIANCE, ft::UNCERTAINTY_ALL,
+                          ft::UNCERTAINTY_COVARIANCE | ft::UNCERTAINTY_FAR_INTERVAL};
+    double t[4];
+    for (int rep = 0; rep < 3; ++rep)
+        for (int k = 0; k < 4; ++k) {
+            ft::TriangulationParams p;
+            p.uncertainty = modes[k];
+            const double t0 = cpuSeconds();
+            call(p);
+            const double dt = cpuSeconds() - t0;
+            t[k] = rep == 0 ? dt : std::min(t[k], dt);  // the best of three: the call, not the machine
+        }
+    for (int k = 0; k < 4; ++k) m->t[k] += t[k];
+    ++m->points;
+}
+
+void printModes(const char* what, const Modes& m) {
+    std::printf("%s: %d points, METHOD_AUTO without uncertainty %.2f us/point; covariance adds %.2f us (%.1f%%), "
+                "covariance + interval add %.2f us (%.1f%%), the default (covariance + far interval) %.2f us (%.1f%%)\n",
+                what, m.points, 1e6 * m.t[0] / m.points, 1e6 * (m.t[1] - m.t[0]) / m.points, 100.0 * (m.t[1] - m.t[0]) / m.t[0],
+                1e6 * (m.t[2] - m.t[0]) / m.points, 100.0 * (m.t[2] - m.t[0]) / m.t[0], 1e6 * (m.t[3] - m.t[0]) / m.points,
+                100.0 * (m.t[3] - m.t[0]) / m.t[0]);
+}
+
+int cost(int tracks, uint64_t seed) {
+    {
+        std::printf("Added cost, best of 3 interleaved calls per point, one thread\n");
+        forward_tracks::Settings s;
+        for (int lens = 0; lens < 2; ++lens) {
+            Modes m;
+            for (int k = 0; k < tracks; ++k) {
+                const forward_tracks::Track t = forward_tracks::makeTrack(s, lens, seed, k);
+                const cv::Mat cm = asMat(t.centers), wm = asMat(t.bearings);
+                timeModes([&](const ft::TriangulationParams& p) { ft::triangulateRays(cm, wm, p); }, &m);
+            }
+            printModes(lens == 0 ? "forward tracks, wide-angle, triangulateRays, 10-40 views" : "forward tracks, fisheye, triangulateRays, 10-40 views", m);
+        }
+        {
+            // bench_auto's protocol (n = 4 UNIFIED views, eta_IN 1 px, eta_CE 0.5%, seed 99).
+            ft::SyntheticSettings ss;
+            ss.numCameras = 4;
+            ss.imageNoise = 1.0;
+            ss.calibrationError = 0.5;
+            ss.seed = 99;
+            Modes m;
+            for (int k = 0; k < tracks; ++k) {
+                const ft::SyntheticInstance inst = ft::makeSyntheticInstance(ss, k);
+                timeModes([&](const ft::TriangulationParams& p) { ft::triangulate(inst.cameras, inst.imagePoints, p); }, &m);
+            }
+            printModes("triangulate, bench_auto's protocol, n = 4 (UNIFIED)", m);
+        }
+        std::mt19937_64 rng(seed);
+        std::normal_distribution<double> G(0.0, 1.0);
+        for (const Cell& cell : consistencyCells()) {
+            Modes m;
+            std::vector<cv::Vec2d> exact(cell.cameras.size()), noisy(cell.cameras.size());
+            for (size_t i = 0; i < cell.cameras.size(); ++i)
+                cell.cameras[i].projectCam(cell.cameras[i].R_cam_from_world * cell.point + cell.cameras[i].t_cam_from_world, exact[i]);
+            for (int k = 0; k < tracks; ++k) {
+                for (size_t i = 0; i < exact.size(); ++i) noisy[i] = exact[i] + cv::Vec2d(G(rng), G(rng));
+                timeModes([&](const ft::TriangulationParams& p) { ft::triangulate(cell.cameras, noisy, p); }, &m);
+            }
+            printModes(("triangulate, " + cell.name).c_str(), m);
+        }
+        std::printf("\\n");
+    }
+    ft::TriangulationParams params, all;
+    all.uncertainty = ft::UNCERTAINTY_ALL;
+    std::printf("CPU per point, one thread, METHOD_AUTO, UNCERTAINTY_ALL (the rest = the call without the uncertainty fields)\n");
+    forward_tracks::Settings s;
+    for (int lens = 0; lens < 2; ++lens) {
+        Cost c;
+        for (int k = 0; k < tracks; ++k) {
+            const forward_tracks::Track t = forward_tracks::makeTrack(s, lens, seed, k);
+            const cv::Mat cm = asMat(t.centers), wm = asMat(t.bearings);
+            const double t0 = cpuSeconds();
+            const ft::TriangulationResult r = ft::triangulateRays(cm, wm, all);
+            const double dt = cpuSeconds() - t0;
+            c.total += dt;
+            c.worstTotal = std::max(c.worstTotal, dt);
+            ++c.points;
+            detail::Rays rays;
+            rays.centers = t.centers;
+            rays.bearings = t.bearings;
+            timeParts(rays, nullptr, params, r, &c);
+        }
+        printCost(lens == 0 ? "forward tracks, wide-angle, triangulateRays (10-40 views)" : "forward tracks, fisheye, triangulateRays (10-40 views)", c);
+    }
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> G(0.0, 1.0);
+    for (const Cell& cell : consistencyCells()) {
+        Cost c;
+        std::vector<cv::Vec2d> exact(cell.cameras.size()), noisy(cell.cameras.size());
+        for (size_t i = 0; i < cell.cameras.size(); ++i)
+            cell.cameras[i].projectCam(cell.cameras[i].R_cam_from_world * cell.point + cell.cameras[i].t_cam_from_world, exact[i]);
+        for (int k = 0; k < tracks; ++k) {
+            for (size_t i = 0; i < exact.size(); ++i) noisy[i] = exact[i] + cv::Vec2d(G(rng), G(rng));
+            const double t0 = cpuSeconds();
+            const ft::TriangulationResult r = ft::triangulate(cell.cameras, noisy, all);
+            const double dt = cpuSeconds() - t0;
+            c.total += dt;
+            c.worstTotal = std::max(c.worstTotal, dt);
+            ++c.points;
+            detail::Rays rays;
+            for (size_t i = 0; i < exact.size(); ++i) {
+                cv::Vec3d b;
+                cell.cameras[i].liftPixel(noisy[i], b);
+                const cv::Vec3d w = cell.cameras[i].R_world_from_cam() * b, cc = cell.cameras[i].center();
+                rays.centers.emplace_back(cc[0], cc[1], cc[2]);
+                rays.bearings.emplace_back(w[0], w[1], w[2]);
+            }
+            timeParts(rays, &cell.cameras, params, r, &c);
+        }
+        printCost(("triangulate, " + cell.name).c_str(), c);
+    }
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     const std::string mode = argc > 1 ? argv[1] : "statuses";
     if (mode == "statuses") return statuses(argc > 2 ? std::atoi(argv[2]) : 2000, argc > 3 ? std::atoll(argv[3]) : 1, argc, argv);
     if (mode == "jacobian") return jacobianCheck();
+    if (mode == "cost") return cost(argc > 2 ? std::atoi(argv[2]) : 2000, argc > 3 ? std::atoll(argv[3]) : 1);
     if (mode == "consistency") return consistency(argc > 2 ? std::atoi(argv[2]) : 4000, argc > 3 ? std::atoll(argv[3]) : 1);
     if (mode == "coverage") return coverage(argc > 2 ? std::atoi(argv[2]) : 4000, argc > 3 ? std::atoll(argv[3]) : 1);
     std::fprintf(stderr, "usage: bench_uncertainty statuses|consistency|coverage|cost [count] [seed]\n");

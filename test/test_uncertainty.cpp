@@ -105,7 +105,9 @@ TEST(Uncertainty, CovarianceTransformsAsASimilarityOfTheScene) {
     for (int trial = 0; trial < 20; ++trial) {
         std::vector<cv::Vec3d> c, w;
         noisyRays(rng, 2 + trial % 5, &c, &w);
-        const ft::TriangulationResult a = ft::triangulateRays(rowsOf(c), rowsOf(w));
+        ft::TriangulationParams p;
+        p.uncertainty = ft::UNCERTAINTY_ALL;
+        const ft::TriangulationResult a = ft::triangulateRays(rowsOf(c), rowsOf(w), p);
         ASSERT_EQ(ft::STATUS_OK, a.status) << trial;
         const Eigen::Vector3d axis(U(rng), U(rng), U(rng));
         const Eigen::Matrix3d E = Eigen::AngleAxisd(3.0 * U(rng), axis.normalized()).toRotationMatrix();
@@ -116,7 +118,7 @@ TEST(Uncertainty, CovarianceTransformsAsASimilarityOfTheScene) {
         const cv::Vec3d t(100 * U(rng), 100 * U(rng), 100 * U(rng));
         std::vector<cv::Vec3d> c2, w2;
         for (size_t i = 0; i < c.size(); ++i) c2.push_back(s * (Q * c[i]) + t), w2.push_back(Q * w[i]);
-        const ft::TriangulationResult b = ft::triangulateRays(rowsOf(c2), rowsOf(w2));
+        const ft::TriangulationResult b = ft::triangulateRays(rowsOf(c2), rowsOf(w2), p);
         ASSERT_EQ(ft::STATUS_OK, b.status) << trial;
         const cv::Matx33d expected = s * s * (Q * a.covariance * Q.t());
         EXPECT_LT(relativeDifference(b.covariance, expected), 1e-6) << trial << " scale " << s;
@@ -131,13 +133,15 @@ TEST(Uncertainty, CovarianceAndIntervalDoNotDependOnViewOrder) {
     for (int trial = 0; trial < 20; ++trial) {
         std::vector<cv::Vec3d> c, w;
         noisyRays(rng, 3 + trial % 6, &c, &w);
-        const ft::TriangulationResult a = ft::triangulateRays(rowsOf(c), rowsOf(w));
+        ft::TriangulationParams p;
+        p.uncertainty = ft::UNCERTAINTY_ALL;
+        const ft::TriangulationResult a = ft::triangulateRays(rowsOf(c), rowsOf(w), p);
         std::vector<int> order(c.size());
         for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
         std::shuffle(order.begin(), order.end(), rng);
         std::vector<cv::Vec3d> c2, w2;
         for (int i : order) c2.push_back(c[i]), w2.push_back(w[i]);
-        const ft::TriangulationResult b = ft::triangulateRays(rowsOf(c2), rowsOf(w2));
+        const ft::TriangulationResult b = ft::triangulateRays(rowsOf(c2), rowsOf(w2), p);
         ASSERT_EQ(a.status, b.status) << trial;
         EXPECT_LT(relativeDifference(b.covariance, a.covariance), 1e-7) << trial;
         EXPECT_NEAR(b.distanceInterval[0], a.distanceInterval[0], 1e-6 * a.distanceInterval[0]) << trial;
@@ -150,6 +154,7 @@ TEST(Uncertainty, CovarianceScalesWithTheSquareOfTheNoise) {
     std::vector<cv::Vec3d> c, w;
     noisyRays(rng, 4, &c, &w);
     ft::TriangulationParams p;
+    p.uncertainty = ft::UNCERTAINTY_ALL;
     const ft::TriangulationResult a = ft::triangulateRays(rowsOf(c), rowsOf(w), p);
     p.angularSigma = 3e-3;
     const ft::TriangulationResult b = ft::triangulateRays(rowsOf(c), rowsOf(w), p);
@@ -236,11 +241,43 @@ TEST(Uncertainty, TheLiftJacobianOfAPinholeIsTheInverseFocalLength) {
     // At the principal point of a pinhole with f = 500, a pixel is 1/500 rad in each direction.
     const ft::Camera cam(ft::MODEL_PINHOLE, std::vector<double>{500, 400, 320, 240});
     ft::detail::BearingNoise n;
-    ASSERT_TRUE(ft::detail::liftedBearingNoise(cam, Eigen::Vector3d(0, 0, 1), 2.0, &n));
+    ASSERT_TRUE(ft::detail::liftedBearingNoise(cam, Eigen::Vector3d(0, 0, 1), nullptr, 2.0, &n));
     const Eigen::Matrix3d C = n.covariance();
     EXPECT_NEAR(C(0, 0), 4.0 / (500.0 * 500.0), 1e-12);
     EXPECT_NEAR(C(1, 1), 4.0 / (400.0 * 400.0), 1e-12);
     EXPECT_NEAR(C(2, 2), 0.0, 1e-15);
+    // The same one-sided from the pixel the bearing lifts from (triangulate()'s form).
+    const cv::Vec2d centre(320, 240);
+    ASSERT_TRUE(ft::detail::liftedBearingNoise(cam, Eigen::Vector3d(0, 0, 1), &centre, 2.0, &n));
+    EXPECT_NEAR(n.covariance()(0, 0), 4.0 / (500.0 * 500.0), 1e-12);
+    EXPECT_NEAR(n.covariance()(1, 1), 4.0 / (400.0 * 400.0), 1e-12);
+}
+
+TEST(Uncertainty, TheDefaultGivesIntervalsForFarPointsOnlyAndAlgebraicNoCovariance) {
+    std::mt19937_64 rng(5);
+    std::vector<cv::Vec3d> c, w;
+    noisyRays(rng, 4, &c, &w);  // 8 units away, 1 mrad noise: well within 5% in distance
+    const ft::TriangulationResult nearPoint = ft::triangulateRays(rowsOf(c), rowsOf(w));
+    ASSERT_EQ(ft::STATUS_OK, nearPoint.status);
+    EXPECT_TRUE(std::isfinite(nearPoint.covariance(0, 0)));
+    EXPECT_TRUE(std::isnan(nearPoint.distanceInterval[0]));
+    // Two views at 0.5 degrees of parallax: about 8% in distance per mrad of noise: far.
+    const std::vector<cv::Vec3d> c2{{-0.5, 0, 0}, {0.5, 0, 0}};
+    const cv::Vec3d X(0.1, 0, 114.6);
+    const std::vector<cv::Vec3d> w2{X - c2[0] + cv::Vec3d(0, 0.02, 0), X - c2[1]};
+    const ft::TriangulationResult farPoint = ft::triangulateRays(c2, w2);
+    ASSERT_EQ(ft::STATUS_OK, farPoint.status);
+    EXPECT_TRUE(std::isfinite(farPoint.distanceInterval[0]));
+    ft::TriangulationParams alg;
+    alg.method = ft::METHOD_ALGEBRAIC;
+    const ft::TriangulationResult a = ft::triangulateRays(rowsOf(c), rowsOf(w), alg);
+    ASSERT_EQ(ft::STATUS_OK, a.status);
+    EXPECT_TRUE(allNaN(a.covariance));
+    ft::TriangulationParams none;
+    none.uncertainty = ft::UNCERTAINTY_NONE;
+    const ft::TriangulationResult n = ft::triangulateRays(rowsOf(c), rowsOf(w), none);
+    EXPECT_TRUE(allNaN(n.covariance));
+    EXPECT_NEAR(cv::norm(n.direction), 1.0, 1e-12);  // the direction is always given
 }
 
 TEST(Uncertainty, SettingsAreChecked) {
@@ -254,4 +291,7 @@ TEST(Uncertainty, SettingsAreChecked) {
     p = ft::TriangulationParams();
     p.confidence = 1.0;
     expectThrowMentioning([&] { ft::triangulateRays(c, w, p); }, "confidence");
+    p = ft::TriangulationParams();
+    p.uncertainty = 8;
+    expectThrowMentioning([&] { ft::triangulateRays(c, w, p); }, "uncertainty");
 }

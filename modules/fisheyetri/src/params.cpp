@@ -66,6 +66,8 @@ void TriangulationParams::check(const char* where) const {
         fail(where, "angularSigma", angularSigma, "in (0, 0.5] radians");
     if (!(finite(confidence) && confidence >= 0.5 && confidence <= 0.999999))
         fail(where, "confidence", confidence, "in [0.5, 0.999999]");
+    if (!(uncertainty >= 0 && uncertainty <= 7))
+        fail(where, "uncertainty", uncertainty, "in [0, 7] (UNCERTAINTY_* bit flags)");
 }
 
 namespace detail {

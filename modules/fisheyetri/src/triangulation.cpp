@@ -90,7 +90,7 @@ void triangulateChecked(const std::vector<Camera>& cameras, const std::vector<Ve
         out->inliers.assign(cameras.size(), false);  // no point is estimated from any view
         return;
     }
-    detail::describeCameraUncertainty(cameras, rays, params, out);
+    detail::describeCameraUncertainty(cameras, pixels, rays, params, out);
     if (out->angularErrors.empty()) return;  // no point (degenerate)
     describeViews(cameras, pixels, out);
 }

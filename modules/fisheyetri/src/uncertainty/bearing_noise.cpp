@@ -32,13 +32,25 @@ BearingNoise isotropicBearingNoise(const Eigen::Vector3d& w, double sigma) {
     return n;
 }
 
-bool liftedBearingNoise(const Camera& camera, const Eigen::Vector3d& b, double pixelSigma, BearingNoise* noise) {
+bool liftedBearingNoise(const Camera& camera, const Eigen::Vector3d& b, const Vec2d* pixel, double pixelSigma,
+                        BearingNoise* noise) {
     const double h = 1e-6;
     const Eigen::Matrix<double, 3, 2> Tc = tangentBasis(b);
     Vec2d p0;
     bool centreKnown = false;
     Eigen::Matrix2d J;
-    for (int k = 0; k < 2; ++k) {
+    for (int k = 0; pixel && k < 2; ++k) {
+        // One-sided from the pixel: + h, else - h.
+        const Eigen::Vector3d plus = b + h * Tc.col(k), minus = b - h * Tc.col(k);
+        Vec2d p;
+        Vec2d d;
+        if (camera.projectCam(Vec3d(plus.x(), plus.y(), plus.z()), p) == LIFT_OK) d = (p - *pixel) * (1.0 / h);
+        else if (camera.projectCam(Vec3d(minus.x(), minus.y(), minus.z()), p) == LIFT_OK) d = (*pixel - p) * (1.0 / h);
+        else return false;
+        J(0, k) = d[0];
+        J(1, k) = d[1];
+    }
+    for (int k = 0; !pixel && k < 2; ++k) {
         const Eigen::Vector3d plus = b + h * Tc.col(k), minus = b - h * Tc.col(k);
         Vec2d pp, pm;
         const bool okPlus = camera.projectCam(Vec3d(plus.x(), plus.y(), plus.z()), pp) == LIFT_OK;

@@ -2,6 +2,7 @@
 // Which statuses get which uncertainty field, and the inlier rays they come from.
 #include "describe_uncertainty.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -13,6 +14,8 @@ namespace fisheyetri {
 namespace detail {
 
 namespace {
+
+constexpr double kFarRelativeError = 0.05;
 
 bool hasPoint(int status) {
     return status == STATUS_OK || status == STATUS_LOW_PARALLAX || status == STATUS_NOT_CERTIFIED ||
@@ -57,16 +60,27 @@ void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& nois
     }
     if (!noiseKnown) return;
     Eigen::Matrix3d C;
-    if (hasCovariance(out->status) && pointCovariance(inlier, inlierNoise, x, &C))
+    // METHOD_ALGEBRAIC's point is not the criterion's optimum: the formula does not apply.
+    const bool covariance = (params.uncertainty & UNCERTAINTY_COVARIANCE) && hasCovariance(out->status) &&
+                            out->method != METHOD_ALGEBRAIC && pointCovariance(inlier, inlierNoise, x, &C);
+    if (covariance)
         for (int r = 0; r < 3; ++r)
             for (int c = 0; c < 3; ++c) out->covariance(r, c) = C(r, c);
     const bool atInfinity = out->status == STATUS_AT_INFINITY;
+    bool interval = (params.uncertainty & UNCERTAINTY_INTERVAL) != 0;
+    if (!interval && (params.uncertainty & UNCERTAINTY_FAR_INTERVAL)) {
+        // Far: at infinity, or a first-order relative distance error above kFarRelativeError.
+        const double dist = dir.norm();
+        const Eigen::Vector3d u = dir / dist;
+        interval = atInfinity || (covariance && std::sqrt(std::max(0.0, u.dot(C * u))) > kFarRelativeError * dist);
+    }
+    if (!interval) return;
     const DistanceInterval di = distanceInterval(inlier, inlierNoise, x, atInfinity, params.confidence);
     if (di.valid) out->distanceInterval = Vec2d(di.lo, atInfinity ? std::numeric_limits<double>::infinity() : di.hi);
 }
 
-void describeCameraUncertainty(const std::vector<Camera>& cameras, const Rays& rays, const TriangulationParams& params,
-                               TriangulationResult* out) {
+void describeCameraUncertainty(const std::vector<Camera>& cameras, const std::vector<Vec2d>& pixels, const Rays& rays,
+                               const TriangulationParams& params, TriangulationResult* out) {
     thread_local std::vector<BearingNoise> noise;
     thread_local std::vector<int> rayOfView;
     const int V = static_cast<int>(cameras.size());
@@ -80,7 +94,8 @@ void describeCameraUncertainty(const std::vector<Camera>& cameras, const Rays& r
         Eigen::Vector3d b;
         for (int r = 0; r < 3; ++r)
             b[r] = cam.R_cam_from_world(r, 0) * w.x() + cam.R_cam_from_world(r, 1) * w.y() + cam.R_cam_from_world(r, 2) * w.z();
-        if (!liftedBearingNoise(cam, b, params.pixelSigma, &noise[j]))
+        // Without uncertainty fields the lift Jacobians are not taken (direction only).
+        if (params.uncertainty == UNCERTAINTY_NONE || !liftedBearingNoise(cam, b, &pixels[v], params.pixelSigma, &noise[j]))
             noise[j].A = Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
         ++j;
     }

@@ -22,9 +22,10 @@ void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& nois
                          const TriangulationParams& params, TriangulationResult* out);
 
 /** triangulate()'s: each view's noise through its camera's lift Jacobian (pixelSigma); `rays`
- * are the lifted views' world rays in view order, viewStatus the result's. */
-void describeCameraUncertainty(const std::vector<Camera>& cameras, const Rays& rays, const TriangulationParams& params,
-                               TriangulationResult* out);
+ * are the lifted views' world rays in view order, pixels every view's pixel, viewStatus the
+ * result's. */
+void describeCameraUncertainty(const std::vector<Camera>& cameras, const std::vector<Vec2d>& pixels, const Rays& rays,
+                               const TriangulationParams& params, TriangulationResult* out);
 
 /** triangulateRays()'s: isotropic angular noise (angularSigma) on every ray. */
 void describeRayUncertainty(const Rays& rays, const TriangulationParams& params, TriangulationResult* out);

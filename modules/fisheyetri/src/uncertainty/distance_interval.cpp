@@ -62,6 +62,7 @@ public:
     double value(const Eigen::Vector3d& d, double lambda, const Eigen::Matrix<double, 3, 2>* E,
                  Eigen::Matrix3d* JtJ, Eigen::Vector3d* Jtz) const {
         double S = 0.0;
+        ++evaluations;
         if (JtJ) JtJ->setZero(), Jtz->setZero();
         for (int i = 0; i < n_; ++i) {
             const Eigen::Vector3d q = d + lambda * a_[i];
@@ -114,13 +115,15 @@ public:
                     S = Sn;
                     mu = std::max(1e-12, mu * 0.1);
                     accepted = true;
-                    if (drop <= 1e-12 * (1.0 + S)) return S;
+                    if (drop <= 1e-10 * (1.0 + S)) return S;
                 } else mu *= 10.0;
             }
             if (!accepted) return S;
         }
         return S;
     }
+
+    mutable int evaluations = 0;  //!< value() calls (the cost)
 
 private:
     int n_;
@@ -165,7 +168,9 @@ DistanceInterval distanceInterval(const Rays& rays, const std::vector<BearingNoi
     };
     // Root in (inside, outside) by the Illinois rule; returns the outside end of the final bracket.
     const auto crossing = [&](double in, double gIn, double outL, double gOut) {
-        for (int k = 0; k < 40 && std::abs(outL - in) > 1e-3 * std::max(std::abs(outL), std::abs(in)); ++k) {
+        // Stops when the outside end is within 0.02 of the level (S units; the level is ~8 above
+        // the minimum) or the bracket within 1e-3: the end kept is outside the region either way.
+        for (int k = 0; k < 40 && gOut > 0.02 && std::abs(outL - in) > 1e-3 * std::max(std::abs(outL), std::abs(in)); ++k) {
             double m = std::isfinite(gOut) ? in - gIn * (outL - in) / (gOut - gIn) : 0.5 * (in + outL);
             if (!(std::abs(m - in) > 1e-3 * std::abs(outL - in) && std::abs(outL - m) > 1e-3 * std::abs(outL - in)))
                 m = 0.5 * (in + outL);
@@ -208,6 +213,7 @@ DistanceInterval distanceInterval(const Rays& rays, const std::vector<BearingNoi
     out.lo = std::isinf(lambdaNear) ? 0.0 : s / lambdaNear;
     out.hi = lambdaFar > 0.0 ? s / lambdaFar : kInf;
     out.minimum = Smin;
+    out.evaluations = profile.evaluations;
     out.valid = true;
     return out;
 }

@@ -23,6 +23,7 @@ struct DistanceInterval {
     double lo = 0.0, hi = 0.0;  //!< bounds on ||x - cbar|| over the region (hi may be +inf)
     double minimum = 0.0;       //!< min S found (the region's centre value)
     int profiles = 0;           //!< profile minimizations run (the cost)
+    int evaluations = 0;        //!< evaluations of S over the n views (the cost)
     bool valid = false;
 };
 

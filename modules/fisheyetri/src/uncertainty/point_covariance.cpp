@@ -15,36 +15,37 @@ bool pointCovariance(const Rays& rays, const std::vector<BearingNoise>& noise, c
                      Eigen::Matrix3d* C) {
     const int n = rays.size();
     if (n < 2 || static_cast<int>(noise.size()) != n || !x.allFinite()) return false;
-    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-    for (const Eigen::Vector3d& c : rays.centers) origin += c;
-    origin /= n;
-    double s = 0.0;
-    for (const Eigen::Vector3d& c : rays.centers) s = std::max(s, (c - origin).norm());
+    // Relative coordinates x - c_i in units of the distance to the first centre (the sandwich is
+    // homogeneous: C scales as the square of the unit).
+    const double s = (x - rays.centers[0]).norm();
     if (!(s > 0.0)) return false;
-    const Eigen::Vector3d y = (x - origin) / s;
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero(), M = Eigen::Matrix3d::Zero();
     for (int i = 0; i < n; ++i) {
-        const Eigen::Vector3d d = y - (rays.centers[i] - origin) / s;
-        const double r = d.norm();
-        if (!(r > 0.0)) return false;
-        const Eigen::Vector3d u = d / r, w = rays.bearings[i].normalized();
-        const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - u * u.transpose();
-        const Eigen::Vector3d v = P * w;
-        const double r2 = r * r;
-        H += (u * v.transpose() + v * u.transpose() + u.dot(w) * P) / r2;
-        M += P * noise[i].covariance() * P / r2;
+        const Eigen::Vector3d d = (x - rays.centers[i]) / s;
+        const double r2 = d.squaredNorm();
+        if (!(r2 > 0.0)) return false;
+        const double r = std::sqrt(r2);
+        const Eigen::Vector3d u = d / r;
+        const Eigen::Vector3d& w = rays.bearings[i];
+        const double uw = u.dot(w);
+        const Eigen::Vector3d v = w - uw * u;  // P w
+        // H_i = (u v^T + v u^T + (u.w) P) / r^2
+        const Eigen::Matrix3d uv = u * v.transpose();
+        H += (uv + uv.transpose() + uw * (Eigen::Matrix3d::Identity() - u * u.transpose())) / r2;
+        // P S_i P / r^2 = (P T) A (P T)^T / r^2
+        const Eigen::Matrix<double, 3, 2> PT = noise[i].T - u * (u.transpose() * noise[i].T);
+        M += PT * noise[i].A * PT.transpose() / r2;
     }
     Eigen::LLT<Eigen::Matrix3d> llt(H);
     if (llt.info() != Eigen::Success) return false;
     // A positive definite H to round-off only is not a minimum anyone can rely on.
-    const Eigen::Vector3d diag = llt.matrixL().toDenseMatrix().diagonal();
+    const Eigen::Vector3d diag = llt.matrixLLT().diagonal();
     if (!(diag.minCoeff() > 1e-7 * diag.maxCoeff())) return false;
     const Eigen::Matrix3d Hinv = llt.solve(Eigen::Matrix3d::Identity());
-    Eigen::Matrix3d c = Hinv * M * Hinv;
-    const Eigen::Matrix3d sym = (0.5 * s * s) * (c + c.transpose()).eval();  // eval: no aliasing with c
-    c = sym;
-    if (!c.allFinite()) return false;
-    *C = c;
+    const Eigen::Matrix3d c = Hinv * M * Hinv;
+    const Eigen::Matrix3d sym = (0.5 * s * s) * (c + c.transpose()).eval();  // eval: no aliasing
+    if (!sym.allFinite()) return false;
+    *C = sym;
     return true;
 }
 

@@ -21,8 +21,8 @@ namespace detail {
  * dx = -H^-1 sum_i (d grad f / d w_i) dw_i with H = d2f/dx2 and d grad f / d w_i = -P_i / (n r_i),
  * P_i = I - u_i u_i^T, r_i = ||x - c_i||, so
  *     C = H^-1 (sum_i P_i S_i P_i / r_i^2) H^-1 / n^2,   S_i = T_i A_i T_i^T,
- * (the n^-2 cancels with H's 1/n: H is used without it). Computed in a frame centred at the
- * centres' mean and scaled by their spread, then scaled back (C -> s^2 C). Returns false (and
+ * (the n^-2 cancels with H's 1/n: H is used without it). Computed on x - c_i in units of
+ * s = ||x - c_0||, then scaled back (C -> s^2 C). The bearings must be unit. Returns false (and
  * leaves *C alone) when x is not finite, a centre coincides with x, or H is not positive definite
  * (not a strict local minimum of f: the first-order covariance is not defined). */
 bool pointCovariance(const Rays& rays, const std::vector<BearingNoise>& noise, const Eigen::Vector3d& x,

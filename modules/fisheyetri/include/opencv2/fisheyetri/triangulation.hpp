@@ -108,6 +108,19 @@ enum InlierRule {
     INLIERS_AT_POINT_MSAC = 2
 };
 
+/** @brief Which uncertainty fields of TriangulationResult a call computes (bit flags). */
+enum UncertaintyOutput {
+    UNCERTAINTY_NONE = 0,        //!< none: covariance, distanceInterval stay NaN (direction is always set)
+    UNCERTAINTY_COVARIANCE = 1,  //!< TriangulationResult::covariance
+    UNCERTAINTY_INTERVAL = 2,    //!< TriangulationResult::distanceInterval for every point
+    UNCERTAINTY_ALL = 3,         //!< both, for every point
+    /** distanceInterval only where the covariance is a poor description: STATUS_AT_INFINITY
+     * points, and points whose first-order relative distance error sqrt(d^T C d) / ||x - cbar||
+     * (d the unit direction, cbar the inlier centres' centroid) exceeds 5% (with
+     * UNCERTAINTY_COVARIANCE; alone: AT_INFINITY points only). */
+    UNCERTAINTY_FAR_INTERVAL = 4
+};
+
 /** @brief Name of a TriangulationStatus ("OK", "DEGENERATE", ...). */
 CV_EXPORTS const char* statusToString(int status);
 /** @brief Name of a TriangulationMethod ("ALGEBRAIC", "LOCAL", "SDP", "AUTO"). */
@@ -198,6 +211,12 @@ struct CV_EXPORTS TriangulationParams {
     /** The level of the confidence region TriangulationResult::distanceInterval bounds, in
      * [0.5, 0.999999]. Default 0.95. */
     double confidence = 0.95;
+    /** Which uncertainty fields to compute, UncertaintyOutput bit flags, in [0, 7]. Default
+     * UNCERTAINTY_COVARIANCE | UNCERTAINTY_FAR_INTERVAL: the covariance costs about 1 us per point
+     * at 4 views, the interval about 5-20 us (bench/bench_uncertainty cost, doc/uncertainty.md),
+     * so by default the interval is computed only for far points, where the first-order
+     * ellipsoid misleads; UNCERTAINTY_ALL gives it for every point. */
+    int uncertainty = UNCERTAINTY_COVARIANCE | UNCERTAINTY_FAR_INTERVAL;
 
     /** @brief Checks every field; throws cv::Exception (StsBadArg) naming the first invalid one
      * and its valid range, prefixed by `where` (the calling function's name). Every public entry
@@ -261,14 +280,17 @@ struct CV_EXPORTS TriangulationResult {
      * C = H^-1 (sum_i P_i S_i P_i / r_i^2) H^-1 (doc/uncertainty.md). Finite for STATUS_OK,
      * STATUS_LOW_PARALLAX and STATUS_NOT_CERTIFIED points (an interior stationary point with a
      * positive definite Hessian); NaN otherwise (DEGENERATE, BEHIND_CAMERA, AT_INFINITY,
-     * NO_CONSENSUS, OUTSIDE_VALID_REGION, NOT_CONVERGED). */
+     * NO_CONSENSUS, OUTSIDE_VALID_REGION, NOT_CONVERGED), for METHOD_ALGEBRAIC (its point is not
+     * the criterion's optimum) and without UNCERTAINTY_COVARIANCE in TriangulationParams::uncertainty. */
     Matx33d covariance = Matx33d::all(std::numeric_limits<double>::quiet_NaN());
     /** (lo, hi): bounds on the distance from the centroid of the inlier views' centres over the
      * confidence region {x : S(x) <= min S + chi2_3(confidence)}, S the sum over inlier views of
      * the squared Mahalanobis (gnomonic, tangent-plane) errors of the bearings at x (the
      * likelihood-ratio region of the Gaussian bearing-noise model: level `confidence` exactly when
      * the model is linear in (direction, inverse distance)). hi = +inf when the region reaches
-     * infinity (the data do not exclude a point at infinity). NaN where there is no point
+     * infinity (the data do not exclude a point at infinity). Computed as
+     * TriangulationParams::uncertainty says (by default for far points only: AT_INFINITY, or a
+     * first-order relative distance error above 5%); NaN otherwise and where there is no point
      * (DEGENERATE, BEHIND_CAMERA, NO_CONSENSUS, OUTSIDE_VALID_REGION). doc/uncertainty.md. */
     Vec2d distanceInterval = Vec2d::all(std::numeric_limits<double>::quiet_NaN());
     /** Unit vector (world frame) from the centroid of the inlier views' centres towards the point;
