@@ -86,6 +86,10 @@ void describeCameraUncertainty(const std::vector<Camera>& cameras, const std::ve
     const int V = static_cast<int>(cameras.size());
     noise.resize(rays.size());
     rayOfView.assign(V, -1);
+    // The lift Jacobians only where a field needs them: a point, and not METHOD_ALGEBRAIC's
+    // (no covariance; its far interval would need one) unless every interval is asked for.
+    const bool needNoise = hasPoint(out->status) && params.uncertainty != UNCERTAINTY_NONE &&
+                           (out->method != METHOD_ALGEBRAIC || (params.uncertainty & UNCERTAINTY_INTERVAL));
     for (int v = 0, j = 0; v < V && j < rays.size(); ++v) {
         if (v < static_cast<int>(out->viewStatus.size()) && out->viewStatus[v] != LIFT_OK) continue;
         rayOfView[v] = j;
@@ -95,7 +99,7 @@ void describeCameraUncertainty(const std::vector<Camera>& cameras, const std::ve
         for (int r = 0; r < 3; ++r)
             b[r] = cam.R_cam_from_world(r, 0) * w.x() + cam.R_cam_from_world(r, 1) * w.y() + cam.R_cam_from_world(r, 2) * w.z();
         // Without uncertainty fields the lift Jacobians are not taken (direction only).
-        if (params.uncertainty == UNCERTAINTY_NONE || !liftedBearingNoise(cam, b, &pixels[v], params.pixelSigma, &noise[j]))
+        if (!needNoise || !liftedBearingNoise(cam, b, &pixels[v], params.pixelSigma, &noise[j]))
             noise[j].A = Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
         ++j;
     }
