@@ -277,7 +277,7 @@ def cmd_triangulate(args: argparse.Namespace) -> int:
         f"fisheyetri {ft.__version__} triangulate, method {method_name}",
         f"cameras {os.path.basename(args.cameras)}, observations {os.path.basename(args.observations)}",
         "status: 0 OK 1 DEGENERATE 2 BEHIND_CAMERA 3 OUTSIDE_VALID_REGION 4 NOT_CERTIFIED 5 NOT_CONVERGED "
-        "6 LOW_PARALLAX 7 NO_CONSENSUS",
+        "6 LOW_PARALLAX 7 NO_CONSENSUS 8 AT_INFINITY",
     ]
     with ftio.AtomicOutputs() as out:
         f = out.open(args.out)

@@ -90,6 +90,13 @@ PYBIND11_MODULE(_core, m) {
     m.attr("STATUS_NOT_CONVERGED") = static_cast<int>(ft::STATUS_NOT_CONVERGED);
     m.attr("STATUS_LOW_PARALLAX") = static_cast<int>(ft::STATUS_LOW_PARALLAX);
     m.attr("STATUS_NO_CONSENSUS") = static_cast<int>(ft::STATUS_NO_CONSENSUS);
+    m.attr("STATUS_AT_INFINITY") = static_cast<int>(ft::STATUS_AT_INFINITY);
+
+    m.attr("UNCERTAINTY_NONE") = static_cast<int>(ft::UNCERTAINTY_NONE);
+    m.attr("UNCERTAINTY_COVARIANCE") = static_cast<int>(ft::UNCERTAINTY_COVARIANCE);
+    m.attr("UNCERTAINTY_INTERVAL") = static_cast<int>(ft::UNCERTAINTY_INTERVAL);
+    m.attr("UNCERTAINTY_ALL") = static_cast<int>(ft::UNCERTAINTY_ALL);
+    m.attr("UNCERTAINTY_FAR_INTERVAL") = static_cast<int>(ft::UNCERTAINTY_FAR_INTERVAL);
 
     m.attr("ROTATION_ENTRIES_REORTHONORMALIZED") = static_cast<int>(ft::ROTATION_ENTRIES_REORTHONORMALIZED);
     m.attr("ROTATION_ANGLES") = static_cast<int>(ft::ROTATION_ANGLES);
@@ -100,7 +107,8 @@ PYBIND11_MODULE(_core, m) {
         py::arg("status"),
         "statusToString(status: int) -> str\n\n"
         "Name of a STATUS_* code: 'OK', 'DEGENERATE', 'BEHIND_CAMERA', 'OUTSIDE_VALID_REGION',\n"
-        "'NOT_CERTIFIED', 'NOT_CONVERGED', 'LOW_PARALLAX', 'NO_CONSENSUS'; 'UNKNOWN' for any other integer.");
+        "'NOT_CERTIFIED', 'NOT_CONVERGED', 'LOW_PARALLAX', 'NO_CONSENSUS', 'AT_INFINITY'; 'UNKNOWN' for any other\n"
+        "integer.");
     m.def(
         "methodToString",
         [](py::handle method) { return std::string(ft::methodToString(fisheyetri_py::asInt(method, "methodToString", "method"))); },

@@ -79,6 +79,16 @@ const std::vector<Field<P>>& paramFields() {
          "maxAngularError of the returned point, iterated from the maximum consensus; consensusProven only when no "
          "view of it was dropped) or INLIERS_MAX_CONSENSUS (the proof-first rule: the largest set of views some "
          "point sees within maxAngularError, proven maximal)"},
+        {"pixelSigma", &P::pixelSigma,
+         "uncertainty: standard deviation of each pixel coordinate (pixels), in (0, 1e4] (default 1.0)"},
+        {"angularSigma", &P::angularSigma,
+         "uncertainty, triangulateRays: standard deviation of each bearing's angle per tangent direction (radians), "
+         "in (0, 0.5] (default 1e-3)"},
+        {"confidence", &P::confidence,
+         "level of the confidence region distanceInterval bounds, in [0.5, 0.999999] (default 0.95)"},
+        {"uncertainty", &P::uncertainty,
+         "which uncertainty fields to compute, UNCERTAINTY_* bit flags in [0, 7] (default UNCERTAINTY_COVARIANCE | "
+         "UNCERTAINTY_FAR_INTERVAL: the interval only for far points)"},
     };
     return table;
 }

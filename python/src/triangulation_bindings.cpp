@@ -288,6 +288,26 @@ void bindTriangulation(py::module_& m) {
         result.def_property_readonly(
             f.name, [f](const R& r) { return getField(r, f); },
             (std::string(f.name) + " -> " + typeName(f.member) + ": " + f.doc + ".").c_str());
+    // Issue 27's uncertainty fields (not in resultFields() yet: the record's field list carries
+    // scalars, vectors and Vec3d; a pickled result comes back with them NaN).
+    result.def_property_readonly(
+        "covariance", [](const R& r) { return matx33Array(r.covariance); },
+        "covariance -> ndarray (3, 3) float64: first-order covariance of point (world frame) for the mean-cosine "
+        "optimum on the inlier views, from pixelSigma (angularSigma for rays); NaN where undefined.");
+    result.def_property_readonly(
+        "distanceInterval",
+        [](const R& r) {
+            py::array_t<double> a(2);
+            a.mutable_at(0) = r.distanceInterval[0];
+            a.mutable_at(1) = r.distanceInterval[1];
+            return a;
+        },
+        "distanceInterval -> ndarray (2,) float64: (lo, hi) bounds on the distance from the inlier centres' "
+        "centroid over the confidence region of level params.confidence; hi = inf when it reaches infinity.");
+    result.def_property_readonly(
+        "direction", [](const R& r) { return vec3Array(r.direction); },
+        "direction -> ndarray (3,) float64: unit vector from the inlier centres' centroid to the point (for "
+        "STATUS_AT_INFINITY, the direction at infinity); NaN without a point.");
     result.def("__repr__", &resultRepr)
         .def(py::pickle([](const R& r) -> py::object { return resultState(r); },
                         [](const py::object& s) { return resultFromState(s); }));

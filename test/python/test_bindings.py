@@ -116,7 +116,9 @@ def test_constants_and_names():
         ft.STATUS_OUTSIDE_VALID_REGION: "OUTSIDE_VALID_REGION",
         ft.STATUS_NOT_CERTIFIED: "NOT_CERTIFIED",
         ft.STATUS_NOT_CONVERGED: "NOT_CONVERGED",
+        ft.STATUS_AT_INFINITY: "AT_INFINITY",
     }
+    assert ft.STATUS_AT_INFINITY == 8
     for code, name in statuses.items():
         assert ft.statusToString(code) == name
     assert ft.statusToString(99) == "UNKNOWN"
