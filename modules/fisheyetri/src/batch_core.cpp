@@ -12,6 +12,7 @@
 #include "parallel.hpp"
 #include "rays.hpp"
 #include "solve_point.hpp"
+#include "uncertainty/describe_uncertainty.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -90,6 +91,13 @@ void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups
         spreadOverLiftedViews(seen->viewStatus, seen);
     } else seen->status = STATUS_OUTSIDE_VALID_REGION;
     if (seen->inliers.empty()) seen->inliers.assign(k, false);  // no solve: no view is kept
+    describeCameraUncertainty(
+        k, [&](int j) -> const Camera& { return pc.cameras[groups.cameraIndices[groups.row(g, j)]]; },
+        [&](int j) {
+            const int64_t r = groups.row(g, j);
+            return Vec2d(groups.imagePoints[2 * r], groups.imagePoints[2 * r + 1]);
+        },
+        *rays, params, seen);
     if (seen->angularErrors.empty()) return;  // no point: degenerate, or a pixel that did not lift
     seen->reprojectionErrors.resize(k);
     for (int j = 0; j < k; ++j) {

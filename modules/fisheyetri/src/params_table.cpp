@@ -140,6 +140,22 @@ const std::vector<ParamField>& triangulationParamFields() {
                "outlier handling: which views are the inliers, an InlierRule (no effect with maxAngularError = 0)",
                "fewer outliers pull the point; it used to be INLIERS_MAX_CONSENSUS, set that to keep the former "
                "results"),
+        numeric("pixelSigma", &P::pixelSigma, openAt(0.0), closedAt(1e4),
+                "uncertainty (TriangulationResult::covariance, distanceInterval): the standard deviation of each pixel "
+                "coordinate, independent and isotropic, carried through each view's lift Jacobian",
+                "a pixel of noise per coordinate", "", "pixels"),
+        numeric("angularSigma", &P::angularSigma, openAt(0.0), closedAt(0.5),
+                "uncertainty, triangulateRays (no camera): the standard deviation of each bearing's angle along each "
+                "of the two directions of its tangent plane",
+                "about a pixel at f = 1000 px", "", "radians"),
+        numeric("confidence", &P::confidence, closedAt(0.5), closedAt(0.999999),
+                "the level of the confidence region TriangulationResult::distanceInterval bounds"),
+        numeric("uncertainty", &P::uncertainty, closedAt(0), closedAt(7),
+                "which uncertainty fields to compute, UncertaintyOutput bit flags (UNCERTAINTY_COVARIANCE 1, "
+                "UNCERTAINTY_INTERVAL 2, UNCERTAINTY_FAR_INTERVAL 4)",
+                "UNCERTAINTY_COVARIANCE | UNCERTAINTY_FAR_INTERVAL: the covariance costs about 1 us per point at 4 "
+                "views, the interval about 5-20 us, so by default the interval is computed only for far points, "
+                "where the first-order ellipsoid misleads", "", "", "UNCERTAINTY_* bit flags"),
     };
     return table;
 }

@@ -45,7 +45,16 @@
     X(bool, consensusProven, consensusProven, uchar, false,                                                           \
       "maxAngularError > 0: the inlier set is proven a maximum consensus (every larger set infeasible; "              \
       "INLIERS_AT_POINT_MSAC, the default, and INLIERS_AT_POINT: false when the rule dropped a view of the "          \
-      "maximum consensus)")
+      "maximum consensus)")                                                                                          \
+    X(cv::Matx33d, covariance, covariances, cv::Matx33d, cv::Matx33d::all(CV_FISHEYETRI_NAN),                        \
+      "first-order covariance of the point (3 x 3, world frame, units squared) for pixelSigma (angularSigma for "     \
+      "rays) through each inlier view's lift Jacobian; NaN where undefined (doc/uncertainty.md)")                     \
+    X(cv::Vec2d, distanceInterval, distanceIntervals, cv::Vec2d, cv::Vec2d::all(CV_FISHEYETRI_NAN),                 \
+      "(lo, hi) bounds on the distance from the inlier centres' centroid over the confidence region; hi = inf when " \
+      "the data allow a point at infinity; NaN where not computed (TriangulationParams::uncertainty)")                \
+    X(cv::Vec3d, direction, directions, cv::Vec3d, cv::Vec3d::all(CV_FISHEYETRI_NAN),                                \
+      "unit vector (world frame) from the inlier centres' centroid towards the point; for STATUS_AT_INFINITY the "   \
+      "direction of the point at infinity; NaN without a point")
 
 /** The scalars of the SDP solver's report (SolverInfo; besides its statusName text). */
 #define CV_FISHEYETRI_SOLVER_FIELDS(X)                                                                                \

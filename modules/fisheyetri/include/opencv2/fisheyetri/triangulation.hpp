@@ -42,7 +42,10 @@ enum TriangulationMethod {
 enum TriangulationStatus {
     STATUS_OK = 0,                    //!< the point was estimated (and certified where the method certifies)
     STATUS_DEGENERATE = 1,            //!< parallel rays, zero baseline, or (METHOD_AUTO) an optimum on a camera centre: depth not determined
-    STATUS_BEHIND_CAMERA = 2,         //!< no point in front of every camera fits: the rays diverge
+    /** No point in front of every camera fits: the best point is on the cheirality boundary
+     * (some view sees it at 90 degrees or beyond), or the rays meet only behind a camera and
+     * their limit at infinity is behind one too. Points that are only far are STATUS_AT_INFINITY. */
+    STATUS_BEHIND_CAMERA = 2,
     STATUS_OUTSIDE_VALID_REGION = 3,  //!< a pixel lies outside its camera's valid region (see viewStatus)
     STATUS_NOT_CERTIFIED = 4,         //!< a certifying method could not prove global optimality
     STATUS_NOT_CONVERGED = 5,         //!< the local solver failed; the point is the best one known
@@ -51,7 +54,18 @@ enum TriangulationStatus {
     STATUS_LOW_PARALLAX = 6,
     /** Outlier handling (TriangulationParams::maxAngularError > 0): fewer than two views agree
      * within the threshold; no point. */
-    STATUS_NO_CONSENSUS = 7
+    STATUS_NO_CONSENSUS = 7,
+    /** The rays diverge in front of the cameras: the criterion's best value is reached at infinity.
+     * The test (one rule for every method): the solver's best point lies beyond 0.99 of the
+     * finite-distance bound (TriangulationParams::maxDistanceRel), every view sees it strictly in
+     * front (the smallest cosine w_i.u_i(x) is above 1e-9, i.e. every angular error is below 90
+     * degrees), and the rays' algebraic (least-squares)
+     * meeting point is behind a camera (they do not meet in front at any finite distance). The
+     * point is the one at the far bound, as before; TriangulationResult::direction gives the
+     * direction (for METHOD_AUTO the mean bearing of the views, where the criterion's limit
+     * 1 - |mean_i w_i| is reached) and distanceInterval is (lo, inf). Earlier releases reported these points
+     * as STATUS_BEHIND_CAMERA. */
+    STATUS_AT_INFINITY = 8
 };
 
 /** @brief Which views count as inliers with outlier handling on
@@ -93,6 +107,19 @@ enum InlierRule {
      * up to |R| more iterations per point. consensusProven as for INLIERS_AT_POINT. The default
      * of TriangulationParams::inlierRule. */
     INLIERS_AT_POINT_MSAC = 2
+};
+
+/** @brief Which uncertainty fields of TriangulationResult a call computes (bit flags). */
+enum UncertaintyOutput {
+    UNCERTAINTY_NONE = 0,        //!< none: covariance, distanceInterval stay NaN (direction is always set)
+    UNCERTAINTY_COVARIANCE = 1,  //!< TriangulationResult::covariance
+    UNCERTAINTY_INTERVAL = 2,    //!< TriangulationResult::distanceInterval for every point
+    UNCERTAINTY_ALL = 3,         //!< both, for every point
+    /** distanceInterval only where the covariance is a poor description: STATUS_AT_INFINITY
+     * points, and points whose first-order relative distance error sqrt(d^T C d) / ||x - cbar||
+     * (d the unit direction, cbar the inlier centres' centroid) exceeds 5% (with
+     * UNCERTAINTY_COVARIANCE; alone: AT_INFINITY points only). */
+    UNCERTAINTY_FAR_INTERVAL = 4
 };
 
 /** @brief Name of a TriangulationStatus ("OK", "DEGENERATE", ...). */
@@ -176,6 +203,23 @@ struct CV_EXPORTS TriangulationParams {
      * No effect with maxAngularError = 0. Default INLIERS_AT_POINT_MSAC (it used to be
      * INLIERS_MAX_CONSENSUS: set that to keep the former results). */
     int inlierRule = INLIERS_AT_POINT_MSAC;
+    /** Uncertainty (TriangulationResult::covariance, distanceInterval): the standard deviation
+     * of each pixel coordinate (pixels), independent and isotropic, carried through each view's
+     * lift Jacobian. Finite, in (0, 1e4]. Default 1.0. */
+    double pixelSigma = 1.0;
+    /** The same for triangulateRays (no camera): the standard deviation (radians) of each
+     * bearing's angle along each of the two directions of its tangent plane. Finite, in
+     * (0, 0.5]. Default 1e-3. */
+    double angularSigma = 1e-3;
+    /** The level of the confidence region TriangulationResult::distanceInterval bounds, in
+     * [0.5, 0.999999]. Default 0.95. */
+    double confidence = 0.95;
+    /** Which uncertainty fields to compute, UncertaintyOutput bit flags, in [0, 7]. Default
+     * UNCERTAINTY_COVARIANCE | UNCERTAINTY_FAR_INTERVAL: the covariance costs about 1 us per point
+     * at 4 views, the interval about 5-20 us (bench/bench_uncertainty cost, doc/uncertainty.md),
+     * so by default the interval is computed only for far points, where the first-order
+     * ellipsoid misleads; UNCERTAINTY_ALL gives it for every point. */
+    int uncertainty = UNCERTAINTY_COVARIANCE | UNCERTAINTY_FAR_INTERVAL;
 
     /** @brief Checks every field; throws cv::Exception (StsBadArg) naming the first invalid one
      * and its valid range, prefixed by `where` (the calling function's name). Every public entry

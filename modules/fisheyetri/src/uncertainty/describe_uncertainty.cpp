@@ -1,0 +1,101 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// Which statuses get which uncertainty field, and the inlier rays they come from.
+#include "describe_uncertainty.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "distance_interval.hpp"
+#include "point_covariance.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+namespace {
+
+constexpr double kFarRelativeError = 0.05;
+
+bool hasPoint(int status) {
+    return status == STATUS_OK || status == STATUS_LOW_PARALLAX || status == STATUS_NOT_CERTIFIED ||
+           status == STATUS_AT_INFINITY || status == STATUS_NOT_CONVERGED;
+}
+
+// An interior stationary point: the IFT applies.
+bool hasCovariance(int status) {
+    return status == STATUS_OK || status == STATUS_LOW_PARALLAX || status == STATUS_NOT_CERTIFIED;
+}
+
+}  // namespace
+
+void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& noise, const std::vector<int>& rayOfView,
+                         const TriangulationParams& params, TriangulationResult* out) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    out->covariance = Matx33d::all(nan);
+    out->distanceInterval = Vec2d::all(nan);
+    out->direction = Vec3d::all(nan);
+    const Eigen::Vector3d x(out->point[0], out->point[1], out->point[2]);
+    if (!hasPoint(out->status) || !x.allFinite()) return;
+    thread_local Rays inlier;
+    thread_local std::vector<BearingNoise> inlierNoise;
+    inlier.centers.clear(), inlier.bearings.clear(), inlierNoise.clear();
+    bool noiseKnown = true;
+    for (size_t v = 0; v < rayOfView.size(); ++v) {
+        const int j = rayOfView[v];
+        if (j < 0 || (v < out->inliers.size() && !out->inliers[v])) continue;
+        inlier.centers.push_back(rays.centers[j]);
+        inlier.bearings.push_back(rays.bearings[j].normalized());
+        inlierNoise.push_back(noise[j]);
+        noiseKnown = noiseKnown && noise[j].A.allFinite();
+    }
+    if (inlier.size() < 2) return;
+    Eigen::Vector3d cbar = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& c : inlier.centers) cbar += c;
+    cbar /= inlier.size();
+    const Eigen::Vector3d dir = x - cbar;
+    if (dir.norm() > 0.0) {
+        const Eigen::Vector3d u = dir.normalized();
+        out->direction = Vec3d(u.x(), u.y(), u.z());
+    }
+    if (!noiseKnown) return;
+    Eigen::Matrix3d C;
+    // METHOD_ALGEBRAIC's point is not the criterion's optimum: the formula does not apply.
+    const bool covariance = (params.uncertainty & UNCERTAINTY_COVARIANCE) && hasCovariance(out->status) &&
+                            out->method != METHOD_ALGEBRAIC && pointCovariance(inlier, inlierNoise, x, &C);
+    if (covariance)
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) out->covariance(r, c) = C(r, c);
+    const bool atInfinity = out->status == STATUS_AT_INFINITY;
+    bool interval = (params.uncertainty & UNCERTAINTY_INTERVAL) != 0;
+    if (!interval && (params.uncertainty & UNCERTAINTY_FAR_INTERVAL)) {
+        // Far: at infinity, or a first-order relative distance error above kFarRelativeError.
+        const double dist = dir.norm();
+        const Eigen::Vector3d u = dir / dist;
+        interval = atInfinity || (covariance && std::sqrt(std::max(0.0, u.dot(C * u))) > kFarRelativeError * dist);
+    }
+    if (!interval) return;
+    const DistanceInterval di = distanceInterval(inlier, inlierNoise, x, atInfinity, params.confidence);
+    if (di.valid) out->distanceInterval = Vec2d(di.lo, atInfinity ? std::numeric_limits<double>::infinity() : di.hi);
+}
+
+bool needsBearingNoise(const TriangulationResult& out, const TriangulationParams& params) {
+    return hasPoint(out.status) && params.uncertainty != UNCERTAINTY_NONE &&
+           (out.method != METHOD_ALGEBRAIC || (params.uncertainty & UNCERTAINTY_INTERVAL));
+}
+
+void describeRayUncertainty(const Rays& rays, const TriangulationParams& params, TriangulationResult* out) {
+    thread_local std::vector<BearingNoise> noise;
+    thread_local std::vector<int> rayOfView;
+    noise.resize(rays.size());
+    rayOfView.resize(rays.size());
+    for (int j = 0; j < rays.size(); ++j) {
+        noise[j] = isotropicBearingNoise(rays.bearings[j].normalized(), params.angularSigma);
+        rayOfView[j] = j;
+    }
+    describeUncertainty(rays, noise, rayOfView, params, out);
+}
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv

@@ -1,0 +1,69 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// The result's uncertainty fields: covariance, distanceInterval, direction (issue 27).
+#ifndef FISHEYETRI_SRC_UNCERTAINTY_DESCRIBE_UNCERTAINTY_HPP
+#define FISHEYETRI_SRC_UNCERTAINTY_DESCRIBE_UNCERTAINTY_HPP
+
+#include <limits>
+#include <vector>
+
+#include "opencv2/fisheyetri/triangulation.hpp"
+
+#include "../rays.hpp"
+#include "bearing_noise.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+/** Fills out->covariance, distanceInterval and direction from the inlier rays of the result
+ * (out->status, point and inliers final). rays and noise are the rays the point was solved from
+ * (the lifted views, in view order); rayOfView maps each of out->inliers' views to its ray (-1:
+ * no ray). Leaves the fields NaN where they are undefined (the header of TriangulationResult). */
+void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& noise, const std::vector<int>& rayOfView,
+                         const TriangulationParams& params, TriangulationResult* out);
+
+/** Whether the lift Jacobians are needed for this result (a point, and not METHOD_ALGEBRAIC's
+ * unless every interval is asked for): without them the lifts' noise is left NaN. */
+bool needsBearingNoise(const TriangulationResult& out, const TriangulationParams& params);
+
+/** The batch loop's (triangulate, triangulatePoints, triangulateObservations: one group of k views):
+ * each view's noise through its camera's lift Jacobian (pixelSigma). cameraOf(v) and pixelOf(v) give
+ * view v's Camera and pixel; `rays` are the lifted views' world rays in view order (the views whose
+ * out->viewStatus is LIFT_OK). */
+template <typename CameraOf, typename PixelOf>
+void describeCameraUncertainty(int k, CameraOf cameraOf, PixelOf pixelOf, const Rays& rays,
+                               const TriangulationParams& params, TriangulationResult* out) {
+    thread_local std::vector<BearingNoise> noise;
+    thread_local std::vector<int> rayOfView;
+    noise.resize(rays.size());
+    rayOfView.assign(k, -1);
+    const bool needNoise = needsBearingNoise(*out, params);
+    for (int v = 0, j = 0; v < k && j < rays.size(); ++v) {
+        if (v < static_cast<int>(out->viewStatus.size()) && out->viewStatus[v] != LIFT_OK) continue;
+        rayOfView[v] = j;
+        bool known = false;
+        if (needNoise) {
+            const Camera& cam = cameraOf(v);
+            const Eigen::Vector3d w = rays.bearings[j].normalized();
+            Eigen::Vector3d b;
+            for (int r = 0; r < 3; ++r)
+                b[r] = cam.R_cam_from_world(r, 0) * w.x() + cam.R_cam_from_world(r, 1) * w.y() +
+                       cam.R_cam_from_world(r, 2) * w.z();
+            const Vec2d pixel = pixelOf(v);
+            known = liftedBearingNoise(cam, b, &pixel, params.pixelSigma, &noise[j]);
+        }
+        if (!known)
+            noise[j].A = Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
+        ++j;
+    }
+    describeUncertainty(rays, noise, rayOfView, params, out);
+}
+
+/** triangulateRays()'s: isotropic angular noise (angularSigma) on every ray. */
+void describeRayUncertainty(const Rays& rays, const TriangulationParams& params, TriangulationResult* out);
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
+
+#endif
