@@ -228,6 +228,56 @@ TEST(Properties, SimilarityOfTheWorldMovesThePointAndKeepsStatusExactAndCost) {
     EXPECT_GT(ok, tried / 2);
 }
 
+// The same similarities with METHOD_SDP (dense, and sparse on every other instance): the SDP step is
+// solved in a canonical frame of the data (sdp_method.hpp, canonicalRotationOf), so that a
+// similarity of the world reaches the interior-point solver as round-off of its data only, and
+// the exact flag and the status stay. (Round-off still moves the path: the same problem rotated
+// by 1e-16 can take 14 or 42 iterations, when the HKM run stalls and the NT fallback runs; the
+// bounds then agree to ~1e-9 f, far inside certRelTol.) FISHEYETRI_PROPERTY_FIRST / _INSTANCES
+// select a range for long runs (doc/soundness_record.md).
+TEST(Properties, SimilarityKeepsTheExactFlagOfTheSdpStep) {
+    SimilarityCases cases;
+    const int first = firstScene(), count = instances(200);
+    // Instance 465 (sparse) changed its flag before the canonical frame (f 1.93199e-3; bound
+    // 1.93189e-3 in one frame, 1.93199e-3 in the other): CI runs it with 0..199.
+    const bool ci = std::getenv("FISHEYETRI_PROPERTY_INSTANCES") == nullptr && first == 0;
+    const int last = ci ? 465 : first + count - 1;
+    int tried = 0, exact = 0, flips = 0;
+    double worstBound = 0.0;  // max |bound_a - bound_b| / f
+    int worstAt = -1, changed = 0;  // changed: instances whose bound changed by more than 1e-7 f
+    for (int k = 0; k <= last; ++k) {
+        const bool wanted = k >= first && (k < first + count || k == last);
+        const SimilarityCase c = cases.next(k, wanted);
+        if (!wanted) continue;
+        ft::TriangulationParams params;
+        params.method = ft::METHOD_SDP;
+        params.sdpSparse = k % 2 == 1;
+        const ft::TriangulationResult a = ft::triangulate(c.inst.cameras, c.inst.imagePoints, params);
+        const ft::TriangulationResult b =
+            ft::triangulate(moved(c.inst.cameras, c.scale, c.Q, c.shift), c.inst.imagePoints, params);
+        ++tried;
+        exact += a.exact;
+        flips += a.exact != b.exact;
+        EXPECT_EQ(a.status, b.status) << "instance " << k << " scale " << c.scale << " sparse " << params.sdpSparse;
+        EXPECT_EQ(a.exact, b.exact) << "instance " << k << " scale " << c.scale << " sparse " << params.sdpSparse
+                                    << ": f " << a.residual << " / " << b.residual << " bound " << a.residualLowerBound
+                                    << " / " << b.residualLowerBound;
+        if (std::isfinite(a.residualLowerBound) && std::isfinite(b.residualLowerBound) && a.residual > 0.0) {
+            changed += std::abs(a.residualLowerBound - b.residualLowerBound) > 1e-7 * a.residual;
+            if (std::abs(a.residualLowerBound - b.residualLowerBound) / a.residual > worstBound) {
+                worstBound = std::abs(a.residualLowerBound - b.residualLowerBound) / a.residual;
+                worstAt = k;
+            }
+        }
+        if (a.status != ft::STATUS_OK || b.status != ft::STATUS_OK) continue;
+        EXPECT_NEAR(a.cost, b.cost, 1e-9) << "instance " << k;
+    }
+    std::printf("[ properties ] SDP similarity invariance: %d instances in %d..%d, %d exact, %d exact flags changed, "
+                "largest bound change %.3g f (instance %d), %d bounds changed by more than 1e-7 f\n", tried, first, last, exact,
+                flips, worstBound, worstAt, changed);
+    EXPECT_GT(exact, tried / 2);
+}
+
 // Regression from the 10^5-instance run of the test above: two views whose rays diverge (an
 // outlier view), so that the criterion's optimum is its limit at infinity along the mean bearing
 // and f is flat far out. METHOD_AUTO's local solve reached the far bound in one frame

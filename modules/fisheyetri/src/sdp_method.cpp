@@ -8,6 +8,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 
 #include "local_refine.hpp"
 #include "rigorous_pd.hpp"
@@ -183,8 +184,84 @@ bool SdpTriangulator::solveStage(const PointProblem& problem, const RelaxationFr
     return true;
 }
 
+Eigen::Matrix3d canonicalRotationOf(const Rays& rays) {
+    const int n = rays.size();
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& w : rays.bearings) m += w;
+    // e1: the mean bearing (the viewing direction), or the first bearing when the bearings cancel.
+    Eigen::Vector3d e1 = m.norm() > 1e-3 * n ? m.normalized() : Eigen::Vector3d(rays.bearings[0].normalized());
+    // e2: the first centre (in view order, which a similarity keeps) whose part across e1 is at
+    // least a quarter of the largest; then the bearings the same way; then any axis across e1.
+    const auto across = [&](const std::vector<Eigen::Vector3d>& v, Eigen::Vector3d* out) {
+        double largest = 0.0;
+        for (const Eigen::Vector3d& a : v) largest = std::max(largest, (a - e1.dot(a) * e1).norm());
+        if (!(largest > 1e-9)) return false;
+        for (const Eigen::Vector3d& a : v) {
+            const Eigen::Vector3d p = a - e1.dot(a) * e1;
+            if (p.norm() >= 0.25 * largest) {
+                *out = p.normalized();
+                return true;
+            }
+        }
+        return false;
+    };
+    Eigen::Vector3d e2;
+    if (!across(rays.centers, &e2) && !across(rays.bearings, &e2)) {
+        int k = 0;
+        e1.cwiseAbs().minCoeff(&k);
+        e2 = e1.cross(Eigen::Vector3d::Unit(k)).normalized();
+    }
+    e2 = (e2 - e1.dot(e2) * e1).normalized();  // one Gram-Schmidt pass more: orthonormal to round-off
+    Eigen::Matrix3d R;
+    R.col(0) = e1;
+    R.col(1) = e2;
+    R.col(2) = e1.cross(e2).normalized();
+    return R;
+}
+
 Estimate SdpTriangulator::solve(const PointProblem& problem, const Eigen::Vector3d& x0, const SdpOptions& options,
                                 SdpStats* stats) {
+    SdpStats localStats;
+    SdpStats& st = stats ? *stats : localStats;
+    if (problem.size() < 1 || !x0.allFinite()) return solveInFrame(problem, x0, options, &st);
+    // The canonical frame: x' = R^T x (the rays are already centred at the centres' mean and
+    // scaled by makeProblem()). The relaxation, its interior-point path and the polish run there,
+    // so that a rotation of the world reaches the solver as round-off only.
+    const Eigen::Matrix3d R = canonicalRotationOf(problem.rays);
+    canonical_.rays.centers.resize(problem.size());
+    canonical_.rays.bearings.resize(problem.size());
+    for (int i = 0; i < problem.size(); ++i) {
+        canonical_.rays.centers[i] = R.transpose() * problem.rays.centers[i];
+        canonical_.rays.bearings[i] = (R.transpose() * problem.rays.bearings[i]).normalized();
+    }
+    canonical_.normalization = problem.normalization;
+    canonical_.minDistance = problem.minDistance;
+    canonical_.maxDistance = problem.maxDistance;
+    const Eigen::Vector3d x0c = R.transpose() * x0;
+    const Estimate e = solveInFrame(canonical_, x0c, options, &st);
+    for (Candidate* c : {&st.fromMoments, &st.fromEigenvector}) {
+        if (!c->valid) continue;
+        c->point = R * c->point;
+        c->residual = residual(problem.rays, c->point);
+        c->feasible = problem.isFeasible(c->point);
+    }
+    // Back in the caller's frame: the point (x0 itself when no candidate beat it), f and the
+    // decision evaluated on the caller's rays; the bound is the canonical relaxation's.
+    Estimate out = e;
+    out.point = e.point == x0c ? x0 : Eigen::Vector3d(R * e.point);
+    out.residual = residual(problem.rays, out.point);
+    out.feasible = problem.isFeasible(out.point);
+    if (!(out.feasible && out.residual <= residual(problem.rays, x0)) && e.point != x0c) {
+        out.point = x0;
+        out.residual = residual(problem.rays, x0);
+        out.feasible = problem.isFeasible(x0);
+    }
+    out.exact = certifies(out.residual, out.feasible, out.residualLowerBound, options);
+    return out;
+}
+
+Estimate SdpTriangulator::solveInFrame(const PointProblem& problem, const Eigen::Vector3d& x0, const SdpOptions& options,
+                                       SdpStats* stats) {
     SdpStats localStats;
     SdpStats& st = stats ? *stats : localStats;
     st = SdpStats();
@@ -207,7 +284,7 @@ Estimate SdpTriangulator::solve(const PointProblem& problem, const Eigen::Vector
         if (dense.iterationWork * kTypicalStageIterations > options.workBudget) {
             SdpOptions sparse = options;
             sparse.sparse = true;
-            const Estimate e = solve(problem, x0, sparse, &st);
+            const Estimate e = solveInFrame(problem, x0, sparse, &st);
             st.denseOverBudget = true;
             return e;
         }

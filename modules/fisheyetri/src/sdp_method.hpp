@@ -149,6 +149,14 @@ Candidate candidateFromEigenvector(const PointProblem& problem, const Relaxation
 /** Theorem 2 test relative to f: candidate feasible and f - f_lower <= max(rel f, abs). */
 bool certifies(double residual, bool feasible, double residualLowerBound, const SdpOptions& options);
 
+/** The canonical rotation of the SDP step: orthonormal columns (e1, e2, e3) in the frame of `rays`
+ * (normalized: centred at the centres' mean, scaled), and the step runs on x' = R^T x. e1 is the
+ * mean bearing (the first bearing when |sum w_i| <= 1e-3 n); e2 the part across e1 of the first
+ * centre, in view order, whose part across e1 is at least a quarter of the largest (else of a
+ * bearing, else an axis); e3 = e1 x e2. Every choice depends on the data and the view order
+ * only, so for the rays of a rotated world it is the rotated R, up to round-off. */
+Eigen::Matrix3d canonicalRotationOf(const Rays& rays);
+
 /** Holds one relaxation structure, solver workspace and solution per (n, sparse): one per thread. */
 class SdpTriangulator {
 public:
@@ -158,11 +166,21 @@ public:
      * exact when Theorem 2 holds within the stated tolerance; iterations and converged are the
      * last stage's (converged: SOLVED or SOLVED_INACCURATE). The stages together stay within
      * SdpOptions::workBudget (a point whose budget runs out is not exact). Throws std::invalid_argument on
-     * invalid solver settings (TriangulationParams::check() keeps them valid). */
+     * invalid solver settings (TriangulationParams::check() keeps them valid).
+     * Solved in the canonical frame of the rays (canonicalRotationOf()); the point, f, feasibility
+     * and the decision are evaluated on the caller's rays. The rotation rounds the data once
+     * more (like makeProblem()'s normalization: a relative ~1e-16 change of the centres and
+     * bearings that the bound does not account for; doc/proofs.md). SdpStats' candidates are in
+     * the caller's frame. */
     Estimate solve(const PointProblem& problem, const Eigen::Vector3d& x0, const SdpOptions& options,
                    SdpStats* stats = nullptr);
 
 private:
+    /** solve() in the frame of `problem` as given; solve() calls it in the canonical frame
+     * (canonicalRotationOf()), so that a similarity of the world does not change its path. */
+    Estimate solveInFrame(const PointProblem& problem, const Eigen::Vector3d& x0, const SdpOptions& options,
+                          SdpStats* stats);
+    PointProblem canonical_;  //!< the rays in the canonical frame (reused: no allocation per point)
     struct Shape {
         std::unique_ptr<MomentRelaxation> relaxation;
         sdp::Problem problem;
