@@ -386,3 +386,72 @@ TEST(SafeBound, TheMomentBoxHoldsTheMinimizersMoments) {
                 checked, worstRatio);
     EXPECT_GT(checked, 40);
 }
+
+// distanceBounds() through the other views' budget (a centre close to the point, inside the other
+// views' cones): on the eight instances of the papers' outlier cells where it decides the
+// certificate, for the levels F = 1.5 f* and 3 f* (the sublevel set of f* itself is the minimizer
+// alone), every feasible point of {f <= F} found by sampling between each centre and the point
+// lies within [dLow_i, dHigh_i] of every centre i, for the wide and the tight forms; and the bound
+// is not vacuous (at F = f*, dLow > 1e-3 for the centre closest to the point).
+TEST(SafeBound, TheDistanceBoundsOfACentreCloseToThePointHoldOnTheSublevelSet) {
+    ft::SyntheticSettings s;
+    s.numCameras = 4;
+    s.imageNoise = 1.0;
+    s.calibrationError = 1.0;
+    s.outlier = true;
+    s.seed = 77;
+    std::mt19937_64 rng(4242);
+    std::normal_distribution<double> N(0.0, 1.0);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    int inSublevel = 0;
+    double closest = std::numeric_limits<double>::infinity();  // min over samples and views of |x - c_i| / dLow_i
+    for (uint64_t k : {11, 66, 107, 134, 167, 188, 210, 217}) {
+        const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+        detail::Rays rays;
+        detail::liftToRays(inst.cameras, inst.imagePoints, &rays);
+        detail::PointProblem unit;
+        ASSERT_TRUE(detail::makeProblem(rays, 1e-6, 1e6, &unit));
+        const int n = unit.size();
+        const Eigen::Vector3d x0 =
+            detail::refineLocal(unit, detail::solveAlgebraic(unit, 1e-12).point, detail::LocalOptions()).point;
+        const double f0 = detail::residual(unit.rays, x0);
+        {
+            std::vector<double> lo, hi;
+            detail::distanceBounds(unit.rays, f0, unit.minDistance, unit.maxDistance, &lo, &hi, 1e-10);
+            int near = 0;
+            for (int i = 1; i < n; ++i)
+                if ((x0 - unit.rays.centers[i]).norm() < (x0 - unit.rays.centers[near]).norm()) near = i;
+            EXPECT_GT(lo[near], 1e-3) << "instance " << k << ": the near centre's bound is vacuous";
+        }
+        for (double level : {1.5, 3.0}) {
+            const double F = level * f0;
+            std::vector<double> lo, hi, loTight, hiTight;
+            detail::distanceBounds(unit.rays, F, unit.minDistance, unit.maxDistance, &lo, &hi);
+            detail::distanceBounds(unit.rays, F, unit.minDistance, unit.maxDistance, &loTight, &hiTight, 1e-10);
+            const double theta = std::acos(std::max(-1.0, 1.0 - n * F));
+            for (int i = 0; i < n; ++i) {
+                // x = c_i + d v, d uniform in [0, 1.2 r0], v within the cone of {f <= F} about the
+                // direction to x0 (half-angle acos(1 - n F)).
+                const double r0 = (x0 - unit.rays.centers[i]).norm();
+                const Eigen::Vector3d u0 = (x0 - unit.rays.centers[i]) / r0;
+                for (int t = 0; t < 20000; ++t) {
+                    const Eigen::Vector3d a = u0.cross(Eigen::Vector3d(N(rng), N(rng), N(rng))).normalized();
+                    const double phi = theta * std::sqrt(U(rng));
+                    const Eigen::Vector3d v = std::cos(phi) * u0 + std::sin(phi) * a;
+                    const Eigen::Vector3d x = unit.rays.centers[i] + 1.2 * r0 * U(rng) * v;
+                    if (!unit.isFeasible(x) || !(detail::residual(unit.rays, x) <= F)) continue;
+                    ++inSublevel;
+                    for (int j = 0; j < n; ++j) {
+                        const double d = (x - unit.rays.centers[j]).norm();
+                        if (j == i) closest = std::min(closest, d / lo[j]);
+                        EXPECT_GE(d, std::max(lo[j], loTight[j])) << "instance " << k << " level " << level << " view " << j;
+                        EXPECT_LE(d, std::min(hi[j], hiTight[j])) << "instance " << k << " level " << level << " view " << j;
+                    }
+                }
+            }
+        }
+    }
+    std::printf("[ safe bound ] near-centre distance bounds: %d sampled points of the sublevel sets, closest at %.3g dLow\n",
+                inSublevel, closest);
+    EXPECT_GT(inSublevel, 1000);
+}

@@ -84,7 +84,11 @@ struct ProtocolCell {
     double eta, ce;
     bool outlier;
     double minExact;
-    std::vector<uint64_t> knownMisses = {};  //!< if not empty: the only instances allowed to miss
+    /** With `listed`: the exact list of the instances that miss (each asserted to miss, at the best
+     * point the multi-start knows, its gap printed; a listed instance that certifies fails, so the
+     * list is kept true; any other miss fails). */
+    std::vector<uint64_t> knownMisses = {};
+    bool listed = false;
 };
 
 void runProtocol(const std::vector<ProtocolCell>& cells, bool sparse) {
@@ -106,11 +110,24 @@ void runProtocol(const std::vector<ProtocolCell>& cells, bool sparse) {
             // Stated tolerance of the bound: it is below every feasible f found.
             if (std::isfinite(r.residualLowerBound) && r.residualLowerBound > ms.residual * (1.0 + 1e-9) + 1e-15)
                 ++boundViolations;
+            const bool listedMiss =
+                cell.listed && std::find(cell.knownMisses.begin(), cell.knownMisses.end(), k) != cell.knownMisses.end();
+            if (listedMiss) {
+                // Kept true: a listed miss that certifies fails (remove it from the list), and each
+                // is a loose bound at the optimum, not a wrong local point.
+                EXPECT_FALSE(r.exact) << "n " << cell.n << " eta " << cell.eta << " instance " << k
+                                      << " is a listed miss and now certifies: remove it from the list";
+                EXPECT_GE(ms.residual, r.residual * (1.0 - 1e-9) - 1e-15)
+                    << "listed miss " << k << " is not at the optimum: f " << r.residual << ", multi-start " << ms.residual;
+                std::printf("[ known miss ] %s n %d eta %g ce %g instance %d: f %.6g, bound %.6g, gap %.3g f (multi-start %.6g)\n",
+                            sparse ? "sparse" : "dense", cell.n, cell.eta, cell.ce, static_cast<int>(k), r.residual,
+                            r.residualLowerBound, (r.residual - r.residualLowerBound) / r.residual, ms.residual);
+            }
             if (!r.exact) {
-                if (!cell.knownMisses.empty())
-                    EXPECT_NE(cell.knownMisses.end(), std::find(cell.knownMisses.begin(), cell.knownMisses.end(), k))
-                        << "n " << cell.n << " eta " << cell.eta << " ce " << cell.ce << " instance " << k
-                        << " is not certified and not a known miss: f " << r.residual << " bound " << r.residualLowerBound;
+                if (cell.listed)
+                    EXPECT_TRUE(listedMiss) << "n " << cell.n << " eta " << cell.eta << " ce " << cell.ce << " instance " << k
+                                            << " is not certified and not a known miss: f " << r.residual << " bound "
+                                            << r.residualLowerBound;
                 continue;
             }
             ++exact;
@@ -150,29 +167,28 @@ TEST(SdpMethod, ProtocolIsExactAndNeverFalselyCertified) {
         cells.push_back({n, 0.0, 0.5, false, 0.995});
         cells.push_back({n, 0.0, 2.0, false, 0.995});
     }
-    // The outlier cells: 242/250 since the bound became a proof (safe_bound.hpp). The eight misses
-    // are the same in both cells; each has a valid bound below f, too loose to certify, because the
-    // outlier view's distance range (so the a priori moment bounds of the proof) is wide: e.g.
-    // instance 11, f = 3.687e-3, bound -7.2e-3 (stage 2: eigenvalue term 2.95, residual term 1.1e-3
-    // in units of f / tau^2). The earlier safeguard (10 sum |y_k r_k|) certified them, and was
-    // measured above the optimum elsewhere (Properties.FarLowParallax...). Any other miss fails.
-    const std::vector<uint64_t> outlierMisses{11, 66, 107, 134, 167, 188, 210, 217};
-    cells.push_back({4, 1.0, 1.0, true, 0.968, outlierMisses});
-    cells.push_back({4, 2.0, 1.0, true, 0.968, outlierMisses});
+    // The outlier cells: 250/250. With the bound a proof (safe_bound.hpp) they had fallen to 242/250:
+    // the eight misses (11, 66, 107, 134, 167, 188, 210, 217) had valid bounds far below f, e.g.
+    // instance 11, f = 3.687e-3, bound 0 (stage 2: eigenvalue term 2.03 in units of f / tau^2),
+    // because one view's centre lies close to the point (r0 = 0.07-0.4 rig radii) inside the other
+    // views' cones, where the pair bounds gave its distance no lower bound (eps): eta_i up to
+    // r0 / (eps tau), moments up to 1e16. distanceBounds() now bounds that distance through the
+    // other views' budget (dLow 0.009-0.11), the moments stay below 2e7, and all eight certify
+    // with gaps of 1e-10 f. The list is exact: any miss fails.
+    cells.push_back({4, 1.0, 1.0, true, 1.0, {}, true});
+    cells.push_back({4, 2.0, 1.0, true, 1.0, {}, true});
     runProtocol(cells, false);
 }
 
 // The same protocol with the sparse variant (box localizers, sdp_method.hpp): no false
 // certificate, valid bounds; measured exact rates 99.6-100% without outliers (n = 2, eta_IN =
 // 0.5 px and eta_CE = 2%: 249/250 each, instance 196); 3488/3500 in all.
-// In the two outlier cells the sparse relaxation's known limit is 98% (245/250), below the 99.5%
-// target: the same five instances miss in both, and each is a loose relaxation, not a wrong local
-// optimum (a 20-start multi-start finds no better point). Measured relaxation gaps (f - f_lower) / f,
-// IN = 1 px | IN = 2 px: k 118 6.5e-4 | 1.1e-3; k 125 0.89 | solver NUMERICAL_ERROR, no bound;
-// k 179 0.156 | 0.153; k 187 0.241 | 0.238; k 218 0.384 | 0.384. Every certified instance of those
-// cells has a gap <= 2.8e-7 f (certRelTol 1e-5), so no certificate sits near the threshold. The
-// floor is that limit (245/250) and any other miss fails. (An earlier floor of 97.6% followed one
-// measurement of 244/250 after a merge; it is not reproduced.)
+// In the two outlier cells the sparse relaxation misses 4 of 250 (246/250), below the 99.5% target:
+// the same four instances in both, each a loose relaxation at the optimum (asserted: a 20-start
+// multi-start finds no better point; the gaps are printed). Gaps (f - f_lower) / f, IN = 1 px |
+// 2 px: k 125 0.785 | 0.800; k 179 0.0325 | 0.0306; k 187 0.0132 | 0.0124; k 218 0.194 | 0.194.
+// Before the distance bounds of a centre close to the point (distanceBounds()) it was 237/250:
+// these four, instance 118 (gap 6.5e-4) and the dense relaxation's eight misses.
 TEST(SdpMethod, SparseProtocolIsNeverFalselyCertified) {
     std::vector<ProtocolCell> cells;
     for (int n : {2, 3, 4}) {
@@ -180,11 +196,9 @@ TEST(SdpMethod, SparseProtocolIsNeverFalselyCertified) {
         cells.push_back({n, 0.0, 0.5, false, 0.995});
         cells.push_back({n, 0.0, 2.0, false, 0.995});
     }
-    // With the bound a proof (safe_bound.hpp), the dense outlier cells' eight misses join them:
-    // 237/250 (see ProtocolIsExactAndNeverFalselyCertified).
-    const std::vector<uint64_t> knownMisses{11, 66, 107, 118, 125, 134, 167, 179, 187, 188, 210, 217, 218};
-    cells.push_back({4, 1.0, 1.0, true, 0.948, knownMisses});
-    cells.push_back({4, 2.0, 1.0, true, 0.948, knownMisses});
+    const std::vector<uint64_t> knownMisses{125, 179, 187, 218};
+    cells.push_back({4, 1.0, 1.0, true, 0.984, knownMisses, true});
+    cells.push_back({4, 2.0, 1.0, true, 0.984, knownMisses, true});
     runProtocol(cells, true);
 }
 

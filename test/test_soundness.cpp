@@ -162,3 +162,34 @@ TEST(Soundness, TheIndependentReferenceBeatsThePointsOnceFalselyCertified) {
         EXPECT_FALSE(r.exact) << "scene " << k;
     }
 }
+
+// A measurement, not a test (run it by name): the certified share of METHOD_AUTO (no consensus:
+// maxAngularError 0, the default) and of METHOD_SDP on scenes with outlier views, per view count:
+// the soundness generator's outlier stratum with n fixed and two outlier draws (so one or two
+// outlier views, off by up to 60 degrees). doc/proofs.md gives the figures before and after the
+// distance bounds of a centre close to the point (moment_relaxation.hpp, distanceBounds()).
+//   build/test/fisheyetri_test --gtest_also_run_disabled_tests --gtest_filter='Soundness.DISABLED_CertifiedShareWithOutlierViews'
+TEST(Soundness, DISABLED_CertifiedShareWithOutlierViews) {
+    const int perCell = 200;
+    for (int n : {3, 4, 5, 6, 8}) {
+        fisheyetri_test::SceneDistribution d = fisheyetri_test::soundnessStrata()[2];
+        d.nLo = d.nHi = n;
+        int scenes = 0, autoCertified = 0, autoBySdp = 0, sdpCertified = 0;
+        for (uint64_t k = 0; scenes < perCell && k < 10u * perCell; ++k) {
+            fisheyetri_test::SoundnessScene s;
+            if (!fisheyetri_test::makeSoundnessScene(k, d, &s)) continue;
+            ++scenes;
+            ft::TriangulationParams automatic, sdpOnly;
+            sdpOnly.method = ft::METHOD_SDP;
+            const ft::TriangulationResult a = ft::triangulate(s.cameras, s.pixels, automatic);
+            const ft::TriangulationResult b = ft::triangulate(s.cameras, s.pixels, sdpOnly);
+            autoCertified += a.exact;
+            autoBySdp += a.exact && a.certifiedBy == 3;
+            sdpCertified += b.exact;
+        }
+        std::printf("[ outlier views ] n %d: %d scenes, METHOD_AUTO certified %d (%.1f%%, %d by the SDP step), "
+                    "METHOD_SDP certified %d (%.1f%%)\n",
+                    n, scenes, autoCertified, 100.0 * autoCertified / scenes, autoBySdp, sdpCertified,
+                    100.0 * sdpCertified / scenes);
+    }
+}

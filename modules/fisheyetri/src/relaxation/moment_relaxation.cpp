@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Geometry>
+
 namespace cv {
 namespace fisheyetri {
 namespace detail {
@@ -51,6 +53,71 @@ void distanceBounds(const Rays& rays, double f0, double minDistance, double maxD
             if (lo > 0.0 && hi < pi)
                 (*dLow)[i] = std::max((*dLow)[i], b * std::min(std::sin(lo), std::sin(hi)) / sinGammaMax * (1.0 - margin));
         }
+    // Through a second view j: x = c_j + d u with d in [dLow_j, dHigh_j] and angle(u, w_j) <= theta,
+    // so the angle psi between u and c_i - c_j is within theta of angleJ, and
+    //   ||x - c_i||^2 = (d - b cos psi)^2 + (b sin psi)^2
+    // is at least its minimum over d in [dLow_j, dHigh_j] at psi = max(0, angleJ - theta) (it
+    // increases with psi for d >= 0) and at most its maximum at psi = min(pi, angleJ + theta), at
+    // an end of the range. This bounds a view whose centre is close to the point (c_i nearly on ray
+    // j, where the sine rule above gives nothing: its dLow was eps, its moments up to 1e16), from
+    // the distance range of a farther view. Two passes (the views' ranges improve each other).
+    for (int pass = 0; pass < 2; ++pass)
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) {
+                if (i == j) continue;
+                const Eigen::Vector3d v = rays.centers[i] - rays.centers[j];
+                const double b = v.norm();
+                if (!(b > 0.0)) continue;
+                const double angleJ = std::acos(std::max(-1.0, std::min(1.0, v.dot(rays.bearings[j]) / b)));
+                const double lo = (*dLow)[j], hi = (*dHigh)[j];
+                const double round = 8.0 * std::numeric_limits<double>::epsilon() * (b + hi);
+                const double psiLo = std::max(0.0, angleJ - theta), psiHi = std::min(pi, angleJ + theta);
+                const auto dist = [&](double d, double psi) {
+                    return std::sqrt((d - b * std::cos(psi)) * (d - b * std::cos(psi)) + b * std::sin(psi) * b * std::sin(psi));
+                };
+                const double nearest = std::min(hi, std::max(lo, b * std::cos(psiLo)));
+                const double low = dist(nearest, psiLo) * (1.0 - margin) - round;
+                if (low > (*dLow)[i]) (*dLow)[i] = low;
+                if (std::isfinite(hi)) {
+                    const double high = std::max(dist(lo, psiHi), dist(hi, psiHi)) * (1.0 + margin) + round;
+                    if (high < (*dHigh)[i]) (*dHigh)[i] = high;
+                }
+            }
+    // Near a centre, through the other views' budget: for ||x - c_i|| <= q < b_ij, the angle at c_j
+    // between x - c_j and c_i - c_j is at most asin(q / b_ij), so view j's error is at least
+    // alpha_j - asin(q / b_ij), alpha_j = angle(c_i - c_j, w_j). When the sum of the other views'
+    // 1 - cos of those lower bounds exceeds n f0, no point of the sublevel set is within q of c_i:
+    // dLow_i >= q, the largest such q by bisection (the sum decreases with q). This is the bound of
+    // a centre close to the point, which the pair bounds above leave at eps when c_i lies inside
+    // the other views' cones.
+    const double budget = n * std::max(f0, 0.0) * (1.0 + 1e-9) + 1e-15;
+    for (int i = 0; i < n; ++i) {
+        double bmin = std::numeric_limits<double>::infinity();
+        for (int j = 0; j < n; ++j)
+            if (j != i) bmin = std::min(bmin, (rays.centers[i] - rays.centers[j]).norm());
+        if (!(bmin > 0.0) || !std::isfinite(bmin)) continue;
+        const auto spent = [&](double q) {  // sum over j != i of the least 1 - cos within q of c_i
+            double sum = 0.0;
+            for (int j = 0; j < n; ++j) {
+                if (j == i) continue;
+                const Eigen::Vector3d v = rays.centers[i] - rays.centers[j];
+                const double b = v.norm();
+                const double alpha = std::atan2(v.cross(rays.bearings[j]).norm(), v.dot(rays.bearings[j]));
+                const double a = std::max(0.0, alpha - std::asin(std::min(1.0, q / b)) * (1.0 + 1e-12) - 1e-15);
+                const double h = std::sin(0.5 * std::min(a, pi));
+                sum += 2.0 * h * h * (1.0 - 1e-12);
+            }
+            return sum;
+        };
+        if (!(spent(0.0) > budget)) continue;
+        double in = 0.0, out = bmin;  // spent(in) > budget >= spent(out) (or out = bmin)
+        for (int it = 0; it < 60; ++it) {
+            const double mid = 0.5 * (in + out);
+            if (spent(mid) > budget) in = mid;
+            else out = mid;
+        }
+        (*dLow)[i] = std::max((*dLow)[i], in * (1.0 - margin));
+    }
 }
 
 RelaxationFrame makeFrame(const Rays& rays, const Eigen::Vector3d& x0, double minDistance, double maxDistance) {

@@ -53,7 +53,16 @@ struct RelaxationFrame {
  * phi > 2 theta2, theta2 = acos(1 - n f0 / 2) >= (a_i + a_j) / 2 for the two views' angular
  * errors (1 - cos a_i + 1 - cos a_j <= n f0, 1 - cos convex on [0, pi/2]), and
  * ||x - c_i|| >= b min(sin(beta_lo), sin(beta_hi)) when that interval lies in (0, pi). Falls
- * back to eps and rho + ||c_i||; a relative margin (default 1e-6) covers round-off. A relaxation with
+ * back to eps and rho + ||c_i||. Then through a second view j, from its range [dLow_j, dHigh_j]
+ * and the angle psi between x - c_j and c_i - c_j (within theta of its value at w_j):
+ * ||x - c_i||^2 = (d - b cos psi)^2 + (b sin psi)^2, minimized and maximized over d and psi (two
+ * passes). Then near a centre, through the other views' budget: within q < b_ij of c_i, view j's
+ * error is at least angle(c_i - c_j, w_j) - asin(q / b_ij), and where the sum of the other views'
+ * 1 - cos of those exceeds n f0 no point of the sublevel set is that close: dLow_i >= q (the largest
+ * such q, by bisection). The last bound is the one of a centre close to the point and inside the
+ * other views' cones, which the pair bounds leave at eps (the papers' outlier cells: moments up to
+ * 1e16 and eight lost certificates before it, test/test_sdp_method.cpp).
+ * A relative margin (default 1e-6) covers round-off. A relaxation with
  * these bounds bounds min f over the sublevel set, which is min f over the feasible set as long
  * as a feasible point with f = f0 exists. */
 void distanceBounds(const Rays& rays, double f0, double minDistance, double maxDistance, std::vector<double>* dLow,
