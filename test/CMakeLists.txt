@@ -27,6 +27,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_consensus.cpp
   test_rotation.cpp
   test_certificate_weighted.cpp
+  test_certificate_export.cpp
 )
 add_executable(fisheyetri_test ${FISHEYETRI_TEST_SOURCES})
 # The internal headers (src/) need Eigen; cv::omnidir and calib3d are the references the tests compare with.
@@ -36,7 +37,9 @@ target_include_directories(fisheyetri_test PRIVATE ${PROJECT_SOURCE_DIR}/modules
 # Fixtures of test_calibration_io.cpp.
 target_compile_definitions(fisheyetri_test PRIVATE FISHEYETRI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   # Real calibrations beside the repository (../shared/data, not shipped); tests skip without them.
-  FISHEYETRI_SHARED_PRESETS_DIR="${PROJECT_SOURCE_DIR}/../shared/data/calibration-presets")
+  FISHEYETRI_SHARED_PRESETS_DIR="${PROJECT_SOURCE_DIR}/../shared/data/calibration-presets"
+  # The independent certificate checker (test_certificate_export.cpp runs it with python3).
+  FISHEYETRI_CERTIFICATE_CHECKER="${CMAKE_CURRENT_SOURCE_DIR}/certificate_checker.py")
 gtest_discover_tests(fisheyetri_test DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(sdp)

@@ -55,6 +55,7 @@ set(FISHEYETRI_SOURCES
   src/local_refine.cpp
   src/gauss_newton.cpp
   src/certificate.cpp
+  src/certificate_export.cpp
   src/rotation.cpp
   src/certificate_weighted.cpp
   src/rigorous_pd.cpp

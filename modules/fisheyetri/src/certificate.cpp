@@ -182,7 +182,8 @@ Decision rigorousDecision(int n, double F, double eAbs, double rnorm, double tau
 }
 
 Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
-                        const double* givenMultipliers = nullptr) {
+                        const double* givenMultipliers = nullptr, std::vector<double>* cosineOut = nullptr,
+                        std::vector<double>* multipliersOut = nullptr) {
     Outcome out;
     const int n = rays.size();
     if (n < 2 || !x.allFinite()) return out;
@@ -317,6 +318,15 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
     const Decision d = rigorousDecision(n, F, eAbs, rnorm, tauLb, options);
     out.residualLowerBound = d.lowerBound;
     out.certified = d.certified;
+    // The multipliers the bound used (lagrangianBoundWithTerms(): the exported certificates).
+    if (cosineOut) cosineOut->assign(ws.cosine.begin(), ws.cosine.begin() + n);
+    if (multipliersOut) {
+        multipliersOut->assign(static_cast<size_t>(n) * n, 0.0);
+        for (int i = 0; i < n; ++i)
+            for (int j = i + 1; j < n; ++j)
+                (*multipliersOut)[static_cast<size_t>(i) * n + j] = (*multipliersOut)[static_cast<size_t>(j) * n + i] =
+                    ws.l[static_cast<size_t>(i) * n + j];
+    }
     return out;
 }
 
@@ -424,6 +434,20 @@ CertificateBound lagrangianBoundWithMultipliers(const Rays& rays, const Eigen::V
 Estimate convexityCertificate(const PointProblem& problem, const Eigen::Vector3d& x, const CertificateOptions& options,
                               CertificateStats* stats) {
     return withOutcome(problem, x, convexityBound(problem.rays, x, options), stats);
+}
+
+CertificateBound lagrangianBoundWithTerms(const Rays& rays, const Eigen::Vector3d& x, const double* multipliers,
+                                          const CertificateOptions& options, CertificateStats* stats,
+                                          std::vector<double>* cosine, std::vector<double>* l) {
+    const Outcome o = lagrangianBound(rays, x, options, multipliers, cosine, l);
+    CertificateBound b;
+    b.certified = o.certified;
+    b.residualLowerBound = o.residualLowerBound;
+    if (stats) {
+        stats->lambdaLowerBound = o.lambdaLowerBound;
+        stats->kktResidual = o.kktResidual;
+    }
+    return b;
 }
 
 }  // namespace detail

@@ -4,6 +4,7 @@
 #define FISHEYETRI_SRC_CERTIFICATE_HPP
 
 #include <limits>
+#include <vector>
 
 #include "problem.hpp"
 
@@ -110,6 +111,14 @@ CertificateBound lagrangianBoundAt(const Rays& rays, const Eigen::Vector3d& x, c
  * gives no bound. For certificate_weighted.hpp. */
 CertificateBound lagrangianBoundWithMultipliers(const Rays& rays, const Eigen::Vector3d& x, const double* multipliers,
                                                 const CertificateOptions& options, CertificateStats* stats = nullptr);
+
+/** lagrangianBoundWithMultipliers() (multipliers null: the minimum-Frobenius ones, as
+ * lagrangianBoundAt()) that also writes the multipliers its bound used, when it found one:
+ * cosine (n) = 1 + mu_i and l (n x n row-major, symmetric, zero diagonal); stats gets tau (the
+ * proven lambda_min bound). For the exported certificates (certificate_export.hpp). */
+CertificateBound lagrangianBoundWithTerms(const Rays& rays, const Eigen::Vector3d& x, const double* multipliers,
+                                          const CertificateOptions& options, CertificateStats* stats,
+                                          std::vector<double>* cosine, std::vector<double>* l);
 
 /** Certificate 2: a convexity region (in the spirit of Hartley-Seo's L-infinity bounds).
  *

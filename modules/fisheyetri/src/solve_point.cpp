@@ -9,6 +9,7 @@
 
 #include "algebraic.hpp"
 #include "auto_method.hpp"
+#include "certificate_export.hpp"
 #include "consensus/robust_point.hpp"
 #include "local_refine.hpp"
 #include "problem.hpp"
@@ -148,6 +149,8 @@ void solveAllViews(const Rays& worldRays, const TriangulationParams& params, con
     if (!out->exact) out->certifiedBy = 0;
     out->iterations = e.iterations;
     describeEstimate(problem, e, out);
+    if (params.exportCertificates && out->exact && out->certifiedBy == 1)
+        exportLagrangianCertificate(problem, worldRays, e.point, &out->certificate);
 }
 
 }  // namespace detail

@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "opencv2/fisheyetri/camera.hpp"
+#include "opencv2/fisheyetri/certificate.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -173,6 +174,10 @@ struct CV_EXPORTS TriangulationParams {
      * No effect with maxAngularError = 0. Default INLIERS_AT_POINT_MSAC (it used to be
      * INLIERS_MAX_CONSENSUS: set that to keep the former results). */
     int inlierRule = INLIERS_AT_POINT_MSAC;
+    /** Fill TriangulationResult::certificate with what a verifier needs to re-check the proof of a
+     * point certified by certificate 1 (certifiedBy 1; n centres, bearings and an n x n multiplier
+     * matrix per point, so off by default; certificate.hpp). Default false. */
+    bool exportCertificates = false;
 
     /** @brief Checks every field; throws cv::Exception (StsBadArg) naming the first invalid one
      * and its valid range, prefixed by `where` (the calling function's name). Every public entry
@@ -229,6 +234,9 @@ struct CV_EXPORTS TriangulationResult {
      * feasible (the returned point has every one of them within maxAngularError); false when the
      * rule dropped views of S. */
     bool consensusProven = false;
+    /** With TriangulationParams::exportCertificates: the proof of a point certified by
+     * certificate 1 (kind 1, world frame; verifyCertificate() re-checks it); kind 0 otherwise. */
+    Certificate certificate;
 };
 
 /** @brief Triangulates one scene point from its images in n >= 2 generalized cameras.

@@ -1,0 +1,26 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// Certificate 1 as an exported Certificate (world frame), for TriangulationParams::exportCertificates.
+#ifndef FISHEYETRI_SRC_CERTIFICATE_EXPORT_HPP
+#define FISHEYETRI_SRC_CERTIFICATE_EXPORT_HPP
+
+#include "opencv2/fisheyetri/certificate.hpp"
+#include "problem.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+/** Certificate 1 at the normalized point x of `problem` as a Certificate in the world frame of
+ * `worldRays` (the rays makeProblem() normalized): the minimum-Frobenius multipliers of the
+ * normalized frame, l scaled by 1 / scale (so that L is the same matrix), and the bound, tau and
+ * mu recomputed in the world frame by the same rigorous computation that verifyCertificate()
+ * repeats (so it accepts what is exported). Returns false, leaving *out untouched, when no finite
+ * bound follows there or some cos theta_i < 1/2 (then mu_i = cos_i - 1 would not be exact). */
+bool exportLagrangianCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
+                                 Certificate* out);
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
+
+#endif

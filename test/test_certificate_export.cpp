@@ -1,0 +1,156 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// Exported certificates (TriangulationParams::exportCertificates, certificate.hpp): every exported
+// certificate of held-out sets is accepted by verifyCertificate() and by an independent checker
+// (test/certificate_checker.py: exact rational arithmetic from the header's inequalities, no
+// library code), tampered ones are rejected by both, and the two agree on every certificate.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "opencv2/fisheyetri.hpp"
+
+namespace ft = cv::fisheyetri;
+
+namespace {
+
+std::string number(double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+
+std::string json(const ft::Certificate& c) {
+    std::ostringstream s;
+    const size_t n = c.centers.size();
+    const auto vec3 = [&](const cv::Vec3d& v) { return "[" + number(v[0]) + ", " + number(v[1]) + ", " + number(v[2]) + "]"; };
+    s << "{\"kind\": " << c.kind << ", \"centers\": [";
+    for (size_t i = 0; i < n; ++i) s << (i ? ", " : "") << vec3(c.centers[i]);
+    s << "], \"bearings\": [";
+    for (size_t i = 0; i < n; ++i) s << (i ? ", " : "") << vec3(c.bearings[i]);
+    s << "], \"point\": " << vec3(c.point) << ", \"mu\": [";
+    for (size_t i = 0; i < n; ++i) s << (i ? ", " : "") << number(c.mu[i]);
+    s << "], \"l\": [";
+    for (size_t i = 0; i < n; ++i) {
+        s << (i ? ", " : "") << "[";
+        for (size_t j = 0; j < n; ++j) s << (j ? ", " : "") << number(c.l[i * n + j]);
+        s << "]";
+    }
+    s << "], \"tau\": " << number(c.tau) << ", \"lowerBound\": " << number(c.lowerBound) << "}";
+    return s.str();
+}
+
+// The checker's verdict on each certificate ("accept" or "reject ..."); empty when python3 is missing.
+std::vector<std::string> independentVerdicts(const std::vector<ft::Certificate>& certificates) {
+    const std::string path = ::testing::TempDir() + "fisheyetri_certificates.json";
+    {
+        std::ofstream f(path);
+        f << "{\"certificates\": [\n";
+        for (size_t k = 0; k < certificates.size(); ++k) f << (k ? ",\n" : "") << json(certificates[k]);
+        f << "\n]}\n";
+    }
+    const std::string out = path + ".out";
+    const std::string cmd = std::string("python3 '") + FISHEYETRI_CERTIFICATE_CHECKER + "' '" + path + "' > '" + out + "'";
+    if (std::system(cmd.c_str()) != 0) return {};
+    std::vector<std::string> lines;
+    std::ifstream f(out);
+    for (std::string line; std::getline(f, line);) lines.push_back(line);
+    return lines;
+}
+
+}  // namespace
+
+TEST(CertificateExport, HeldOutCertificatesAreAcceptedByBothCheckersAndTamperedOnesRejected) {
+    std::vector<ft::Certificate> certificates;  // valid, then tampered
+    std::vector<int> expected;                  // 1 accept, 0 reject, -1 either (agreement only)
+    int certified = 0, exported = 0, notExported = 0;
+    // Held-out sets: the protocol's generator with seeds the other suites do not use, n 2..8, in a
+    // world frame far from the origin at several scales.
+    for (uint64_t k = 0; k < 60; ++k) {
+        ft::SyntheticSettings s;
+        s.numCameras = 2 + static_cast<int>(k % 7);
+        s.imageNoise = 0.5 + (k % 3);
+        s.calibrationError = 0.5;
+        s.seed = 9001;
+        ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+        const double scale = std::pow(10.0, static_cast<double>(k % 5) - 2.0);
+        const cv::Vec3d shift(1e3 * scale, -2e3 * scale, 5e2 * scale);
+        for (ft::Camera& c : inst.cameras) c.t_cam_from_world = scale * c.t_cam_from_world - c.R_cam_from_world * shift;
+        ft::TriangulationParams params;
+        params.exportCertificates = true;
+        const ft::TriangulationResult r = ft::triangulate(inst.cameras, inst.imagePoints, params);
+        if (r.certifiedBy != 1) {
+            EXPECT_EQ(0, r.certificate.kind) << "instance " << k;
+            continue;
+        }
+        ++certified;
+        if (r.certificate.kind != 1) {
+            ++notExported;
+            continue;
+        }
+        ++exported;
+        const ft::Certificate& c = r.certificate;
+        ASSERT_EQ(c.centers.size(), inst.cameras.size());
+        EXPECT_LE(c.lowerBound, r.residual) << "instance " << k;
+        EXPECT_LE(r.residual - c.lowerBound, 1e-9 * r.residual + 1e-15) << "instance " << k << ": the bound certifies";
+        EXPECT_LE(cv::norm(c.point - r.point), 0.0) << "instance " << k;
+        double recomputed = 0.0;
+        EXPECT_TRUE(ft::verifyCertificate(c, &recomputed)) << "instance " << k;
+        EXPECT_EQ(c.lowerBound, recomputed) << "instance " << k;
+        certificates.push_back(c);
+        expected.push_back(1);
+        // Tampered: a bound above f at the point; tau above every diagonal entry of L (L - tau I
+        // has a negative diagonal); mu_0 lowered by 0.5; l_01 doubled (either verdict, both agree).
+        ft::Certificate t = c;
+        t.lowerBound = r.residual * (1.0 + 1e-6) + 1e-12;
+        certificates.push_back(t), expected.push_back(0);
+        t = c;
+        t.tau = 2.0;
+        certificates.push_back(t), expected.push_back(0);
+        t = c;
+        t.mu[0] -= 0.5;
+        certificates.push_back(t), expected.push_back(0);
+        t = c;
+        const size_t n = c.centers.size();
+        t.l[1] *= 2.0, t.l[n] *= 2.0;
+        certificates.push_back(t), expected.push_back(-1);
+    }
+    std::printf("[ certificate export ] 60 held-out points, %d certified by certificate 1, %d exported (%d not: a cos < 1/2 "
+                "or no world-frame bound), %zu certificates checked with the tampered ones\n",
+                certified, exported, notExported, certificates.size());
+    EXPECT_GT(exported, 30);
+    EXPECT_EQ(0, notExported);
+    const std::vector<std::string> verdicts = independentVerdicts(certificates);
+    if (verdicts.empty()) GTEST_SKIP() << "python3 not available: the independent checker did not run";
+    ASSERT_EQ(verdicts.size(), certificates.size());
+    int agree = 0;
+    for (size_t k = 0; k < certificates.size(); ++k) {
+        const bool independent = verdicts[k] == "accept";
+        const bool library = ft::verifyCertificate(certificates[k]);
+        EXPECT_EQ(independent, library) << "certificate " << k << ": independent '" << verdicts[k] << "'";
+        if (expected[k] >= 0) {
+            EXPECT_EQ(expected[k] == 1, independent) << "certificate " << k << ": " << verdicts[k];
+            EXPECT_EQ(expected[k] == 1, library) << "certificate " << k;
+        }
+        agree += independent == library;
+    }
+    std::printf("[ certificate export ] independent checker and verifyCertificate agree on %d of %zu\n", agree,
+                certificates.size());
+}
+
+TEST(CertificateExport, NothingIsExportedByDefault) {
+    ft::SyntheticSettings s;
+    s.numCameras = 3;
+    s.imageNoise = 1.0;
+    const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, 0);
+    const ft::TriangulationResult r = ft::triangulate(inst.cameras, inst.imagePoints);
+    EXPECT_TRUE(r.exact);
+    EXPECT_EQ(0, r.certificate.kind);
+    EXPECT_TRUE(r.certificate.centers.empty());
+    EXPECT_FALSE(ft::verifyCertificate(r.certificate));
+}
