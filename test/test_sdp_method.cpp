@@ -6,6 +6,7 @@
 #include <limits>
 #include <random>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "algebraic.hpp"
@@ -510,4 +511,35 @@ TEST(SdpMethod, DistanceBoundsHoldOnTheSublevelSet) {
     RecordProperty("checked", checked);
     RecordProperty("finiteAtTheOptimum", finite);
     RecordProperty("cases", cases);
+}
+
+// The SDP step's canonical frame (canonicalRotationOf) turns with the world: for rays rotated by Q
+// it is Q times the frame of the rays, to round-off, and it is orthonormal, also where its rules
+// fall back (bearings that cancel, centres on the mean bearing's line, a single direction).
+TEST(SdpMethod, CanonicalFrameTurnsWithTheWorld) {
+    std::mt19937_64 rng(2323);
+    std::normal_distribution<double> N(0.0, 1.0);
+    double worstTurn = 0.0, worstOrtho = 0.0;
+    for (int k = 0; k < 400; ++k) {
+        const int n = 2 + k % 7;
+        detail::Rays rays;
+        for (int i = 0; i < n; ++i) {
+            rays.centers.emplace_back(N(rng), N(rng), N(rng));
+            rays.bearings.push_back(Eigen::Vector3d(N(rng), N(rng), N(rng)).normalized());
+        }
+        if (k % 4 == 1) rays.bearings[1] = -rays.bearings[0];                              // may cancel (n = 2)
+        if (k % 4 == 2) for (auto& c : rays.centers) c = rays.bearings[0] * c.x();          // centres on one line
+        if (k % 4 == 3) for (auto& w : rays.bearings) w = rays.bearings[0];                 // one direction
+        const Eigen::Matrix3d Q = Eigen::Quaterniond(N(rng), N(rng), N(rng), N(rng)).normalized().toRotationMatrix();
+        detail::Rays turned = rays;
+        for (int i = 0; i < n; ++i) turned.centers[i] = Q * rays.centers[i], turned.bearings[i] = Q * rays.bearings[i];
+        const Eigen::Matrix3d R = detail::canonicalRotationOf(rays), Rq = detail::canonicalRotationOf(turned);
+        worstOrtho = std::max(worstOrtho, (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff());
+        EXPECT_NEAR(R.determinant(), 1.0, 1e-12) << "case " << k;
+        const double turn = (Rq - Q * R).cwiseAbs().maxCoeff();
+        worstTurn = std::max(worstTurn, turn);
+        EXPECT_LE(turn, 1e-9) << "case " << k << " n " << n;
+    }
+    std::printf("[ canonical frame ] 400 cases: |R(Q rays) - Q R(rays)| <= %.3g, |R^T R - I| <= %.3g\n", worstTurn, worstOrtho);
+    EXPECT_LE(worstOrtho, 1e-14);
 }
