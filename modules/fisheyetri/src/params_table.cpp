@@ -156,6 +156,11 @@ const std::vector<ParamField>& triangulationParamFields() {
                 "UNCERTAINTY_COVARIANCE | UNCERTAINTY_FAR_INTERVAL: the covariance costs about 1 us per point at 4 "
                 "views, the interval about 5-20 us, so by default the interval is computed only for far points, "
                 "where the first-order ellipsoid misleads", "", "", "UNCERTAINTY_* bit flags"),
+        flag("exportCertificates", &P::exportCertificates,
+             "fill TriangulationResult::certificate with what a verifier needs to re-check the proof of a point "
+             "certified by certificate 1 (n centres, bearings and an n x n multiplier matrix per point; "
+             "certificate.hpp, verifyCertificate)",
+             "certificates are large, so they are exported only on request"),
     };
     return table;
 }

@@ -10,6 +10,7 @@
 
 #include "opencv2/fisheyetri/camera.hpp"
 #include "opencv2/fisheyetri/point_record.hpp"
+#include "opencv2/fisheyetri/certificate.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -220,6 +221,10 @@ struct CV_EXPORTS TriangulationParams {
      * so by default the interval is computed only for far points, where the first-order
      * ellipsoid misleads; UNCERTAINTY_ALL gives it for every point. */
     int uncertainty = UNCERTAINTY_COVARIANCE | UNCERTAINTY_FAR_INTERVAL;
+    /** Fill TriangulationResult::certificate with what a verifier needs to re-check the proof of a
+     * point certified by certificate 1 (certifiedBy 1; n centres, bearings and an n x n multiplier
+     * matrix per point, so off by default; certificate.hpp). Default false. */
+    bool exportCertificates = false;
 
     /** @brief Checks every field; throws cv::Exception (StsBadArg) naming the first invalid one
      * and its valid range, prefixed by `where` (the calling function's name). Every public entry
@@ -253,6 +258,9 @@ struct CV_EXPORTS SolverInfo {
  *   proof held for the maximum consensus S and the returned set is S itself, or has |S| views and
  *   is feasible (the returned point has every one of them within maxAngularError); false when the
  *   rule dropped views of S;
+ * - covariance (3 x 3, world frame), distanceInterval (lo, hi) and direction (unit, world frame):
+ *   how well the point is known (TriangulationParams::pixelSigma, angularSigma, confidence,
+ *   uncertainty; doc/uncertainty.md); NaN where undefined;
  *
  * then the per-view arrays of CV_FISHEYETRI_VIEW_FIELDS, each of n entries: angularErrors
  * (theta_i, radians), reprojectionErrors (pixels; NaN where the point cannot be imaged),
@@ -265,6 +273,9 @@ struct CV_EXPORTS TriangulationResult {
     CV_FISHEYETRI_POINT_FIELDS(CV_FISHEYETRI_DECLARE_MEMBER)
     CV_FISHEYETRI_VIEW_FIELDS(CV_FISHEYETRI_DECLARE_VIEWS)
     SolverInfo solver;  //!< the SDP solver's report (METHOD_SDP)
+    /** With TriangulationParams::exportCertificates: the proof of a point certified by
+     * certificate 1 (kind 1, world frame; verifyCertificate() re-checks it); kind 0 otherwise. */
+    Certificate certificate;
 };
 
 /** @brief Triangulates one scene point from its images in n >= 2 generalized cameras.
