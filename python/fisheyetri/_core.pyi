@@ -58,25 +58,37 @@ def methodToString(method: int) -> str: ...
 class Camera:
     def __init__(self, K: _Array | None=None, D: _Array | None=None, xi: float=0.0, R: _Array | None=None, t: _Array | None=None, imageSize: tuple[int, int] | None=None, *, model: str | int | None=None, params: _Array | None=None) -> None: ...
     @property
-    def K(self) -> _F64: ...
+    def K(self) -> _F64:
+        """the camera matrix (a copy)."""
     @property
-    def D(self) -> _F64: ...
+    def D(self) -> _F64:
+        """distortion (k1, k2, p1, p2) (a copy)."""
     @property
-    def xi(self) -> float: ...
+    def xi(self) -> float:
+        """the mirror parameter."""
     @property
-    def R(self) -> _F64: ...
+    def R(self) -> _F64:
+        """rotation world -> camera (a copy)."""
     @property
-    def t(self) -> _F64: ...
+    def t(self) -> _F64:
+        """translation world -> camera (a copy)."""
     @property
-    def rvec(self) -> _F64: ...
+    def rvec(self) -> _F64:
+        """R as a Rodrigues vector."""
     @property
-    def center(self) -> _F64: ...
+    def center(self) -> _F64:
+        """optical centre in world coordinates, -R.T @ t."""
     @property
-    def imageSize(self) -> tuple[int, int]: ...
+    def imageSize(self) -> tuple[int, int]:
+        """(width, height), (0, 0) when unknown."""
     @property
-    def model(self) -> str: ...
+    def model(self) -> str:
+        """the lens model's name ('UNIFIED', 'DOUBLE_SPHERE', ...)."""
     @property
-    def params(self) -> _F64: ...
+    def params(self) -> _F64:
+        """the model's parameters in its order (UNIFIED: fx fy cx cy xi k1 k2 p1 p2; a skew in K is not
+        among them) (a copy).
+        """
     def maxRayAngle(self) -> float: ...
     def __eq__(self, other: object) -> bool: ...
     __hash__: None  # type: ignore[assignment]
@@ -115,102 +127,202 @@ def liftPoints(imagePoints: _Array, camera: Camera, return_status: bool) -> _F64
 
 class SolverInfo:
     @property
-    def status(self) -> int: ...
+    def status(self) -> int:
+        """the solver's status code; -1 = not run."""
     @property
-    def statusName(self) -> str: ...
+    def statusName(self) -> str:
+        """the status by name ('NOT_RUN', ...)."""
     @property
-    def iterations(self) -> int: ...
+    def iterations(self) -> int:
+        """interior-point iterations."""
     @property
-    def primalObjective(self) -> float: ...
+    def primalObjective(self) -> float:
+        """scaled units of the relaxation."""
     @property
-    def dualObjective(self) -> float: ...
+    def dualObjective(self) -> float:
+        """scaled units of the relaxation."""
     @property
-    def primalResidual(self) -> float: ...
+    def primalResidual(self) -> float:
+        """the solver's primal residual."""
     @property
-    def dualResidual(self) -> float: ...
+    def dualResidual(self) -> float:
+        """the solver's dual residual."""
     @property
-    def gap(self) -> float: ...
+    def gap(self) -> float:
+        """the solver's duality gap."""
     @property
-    def solveTime(self) -> float: ...
+    def solveTime(self) -> float:
+        """seconds."""
+
+def triangulationParamFields() -> list[dict[str, Any]]: ...
 
 class TriangulationParams:
-    def __init__(self, *, method: int=..., minDistanceRel: float=1e-06, maxDistanceRel: float=1000000.0, degenerateTol: float=1e-12, localXtolRel: float=1e-13, localMaxIterations: int=500, sdpSparse: bool=False, certRelTol: float=1e-05, certAbsTol: float=1e-14, sdpMaxIterations: int=100, sdpTolerance: float=1e-08, maxAngularError: float=0.0, minTriangulationAngle: float=0.0, consensusMaxProofViews: int=16, inlierRule: int=2, pixelSigma: float=1.0, angularSigma: float=0.001, confidence: float=0.95, uncertainty: int=5) -> None: ...
+    def __init__(self, *, method: int=..., minDistanceRel: float=1e-06, maxDistanceRel: float=1000000.0, degenerateTol: float=1e-12, localXtolRel: float=1e-13, localMaxIterations: int=500, sdpSparse: bool=False, certRelTol: float=1e-05, certAbsTol: float=1e-14, sdpMaxIterations: int=100, sdpTolerance: float=1e-08, maxAngularError: float=0.0, minTriangulationAngle: float=0.0, consensusMaxProofViews: int=16, inlierRule: int=2, pixelSigma: float=1.0, angularSigma: float=0.001, confidence: float=0.95, uncertainty: int=5, exportCertificates: bool=False) -> None: ...
     @property
-    def method(self) -> int: ...
+    def method(self) -> int:
+        """the method, a TriangulationMethod: METHOD_ALGEBRAIC (linear least squares), METHOD_LOCAL
+        (the constrained local solver), METHOD_SDP (certified: the SOS/LMI relaxation with its
+        exactness test) or METHOD_AUTO (certified optimum at close to the algebraic method's speed)
+        (default METHOD_AUTO: certified at close to METHOD_LOCAL's speed).
+        """
     @method.setter
     def method(self, value: int) -> None: ...
     @property
-    def minDistanceRel(self) -> float: ...
+    def minDistanceRel(self) -> float:
+        """the papers' eps: the point keeps a distance >= minDistanceRel * scale from every centre,
+        scale being the largest distance of a centre from the centres' mean; METHOD_AUTO reports a
+        local optimum within 10 * minDistanceRel * scale of a centre as STATUS_DEGENERATE, in
+        [1e-12, 1e-2] (default 1e-06).
+        """
     @minDistanceRel.setter
     def minDistanceRel(self, value: float) -> None: ...
     @property
-    def maxDistanceRel(self) -> float: ...
+    def maxDistanceRel(self) -> float:
+        """the papers' rho: the point stays within maxDistanceRel * scale of the centres' mean (the
+        papers bound ||x||; this bounds the distance from the rig, which is origin-free); a local
+        optimum on this sphere is reported as STATUS_DEGENERATE, in [10, 1e12] (default 1000000.0).
+        """
     @maxDistanceRel.setter
     def maxDistanceRel(self, value: float) -> None: ...
     @property
-    def degenerateTol(self) -> float: ...
+    def degenerateTol(self) -> float:
+        """rays whose normal matrix sum_i (I - w_i w_i^T) has lambda_min / lambda_max below this are
+        reported as STATUS_DEGENERATE (parallel rays), in [0, 1) (default 1e-12).
+        """
     @degenerateTol.setter
     def degenerateTol(self, value: float) -> None: ...
     @property
-    def localXtolRel(self) -> float: ...
+    def localXtolRel(self) -> float:
+        """local solver: relative tolerance on x (normalized frame), in (0, 1e-2] (default 1e-13)."""
     @localXtolRel.setter
     def localXtolRel(self, value: float) -> None: ...
     @property
-    def localMaxIterations(self) -> int: ...
+    def localMaxIterations(self) -> int:
+        """local solver: iteration (evaluation) cap, in [10, 100000] (default 500)."""
     @localMaxIterations.setter
     def localMaxIterations(self, value: int) -> None: ...
     @property
-    def sdpSparse(self) -> bool: ...
+    def sdpSparse(self) -> bool:
+        """METHOD_SDP: use the correlatively sparse relaxation (cliques {x, y_i}) instead of the dense
+        one; the sparse one is used anyway from 10 views on, where the dense relaxation would exceed
+        the per-point SDP work budget (about 0.5 s of CPU; a point whose budget runs out is
+        STATUS_NOT_CERTIFIED); beyond 64 views METHOD_SDP does not run the relaxation and reports
+        STATUS_NOT_CERTIFIED (default False).
+        """
     @sdpSparse.setter
     def sdpSparse(self, value: bool) -> None: ...
     @property
-    def certRelTol(self) -> float: ...
+    def certRelTol(self) -> float:
+        """METHOD_SDP, Theorem 2 test on the residual f = 1 - g: certified (\"exact\") when the point
+        is feasible and f - f_lower <= max(certRelTol * f, certAbsTol), in [0, 1) (default 1e-05:
+        the relaxation is solved to ~1e-8 of f, and the bound carries a safeguard for the solver's
+        residual, so 1e-5 leaves a margin above the solver's accuracy).
+        """
     @certRelTol.setter
     def certRelTol(self, value: float) -> None: ...
     @property
-    def certAbsTol(self) -> float: ...
+    def certAbsTol(self) -> float:
+        """METHOD_SDP: see certRelTol, in [0, 1) (default 1e-14)."""
     @certAbsTol.setter
     def certAbsTol(self, value: float) -> None: ...
     @property
-    def sdpMaxIterations(self) -> int: ...
+    def sdpMaxIterations(self) -> int:
+        """METHOD_SDP: interior-point iteration cap per relaxation, in [1, 500] (default 100)."""
     @sdpMaxIterations.setter
     def sdpMaxIterations(self, value: int) -> None: ...
     @property
-    def sdpTolerance(self) -> float: ...
+    def sdpTolerance(self) -> float:
+        """METHOD_SDP: the solver's relative gap / infeasibility tolerance; the relaxation is scaled so
+        that its optimum is ~1 (f / f(x0)), so 1e-8 means f_lower to ~1e-8 f; a looser tolerance
+        still gives a valid bound (it is safeguarded against the solver's residuals), only a weaker
+        one, in [1e-12, 1e-3] (default 1e-08).
+        """
     @sdpTolerance.setter
     def sdpTolerance(self, value: float) -> None: ...
     @property
-    def maxAngularError(self) -> float: ...
+    def maxAngularError(self) -> float:
+        """outlier views: the angular threshold tau (radians); when positive, the search starts from a
+        maximum consensus S, the largest set of views for which some point has every angular error
+        theta_i <= tau, and inlierRule decides the inlier set from it; a view whose pixel does not
+        lift is then an outlier (with outlier handling off it makes the point
+        STATUS_OUTSIDE_VALID_REGION), in [0, pi/2) radians (0 = outlier handling off) (default 0.0:
+        outlier handling off).
+        """
     @maxAngularError.setter
     def maxAngularError(self, value: float) -> None: ...
     @property
-    def minTriangulationAngle(self) -> float: ...
+    def minTriangulationAngle(self) -> float:
+        """when the largest angle between two inlier rays, seen from the point, is below this
+        (radians), an otherwise OK point is STATUS_LOW_PARALLAX (COLMAP's min_tri_angle); applies
+        with outlier handling on or off (then every view is an inlier), in [0, pi) radians (default
+        0.0: no point is flagged).
+        """
     @minTriangulationAngle.setter
     def minTriangulationAngle(self, value: float) -> None: ...
     @property
-    def consensusMaxProofViews(self) -> int: ...
+    def consensusMaxProofViews(self) -> int:
+        """outlier handling: the maximality of S is proven (every set of |S| + 1 views certified
+        infeasible) for tracks of up to this many views; above, consensusProven is false, in [0, 64]
+        (default 16: the proof's mean / worst cost per track is about 1 / 10 ms at n = 16 with 8-12
+        outlier views, 3.6 ms mean at n = 20 (bench/bench_consensus_proof)).
+        """
     @consensusMaxProofViews.setter
     def consensusMaxProofViews(self, value: int) -> None: ...
     @property
-    def inlierRule(self) -> int: ...
+    def inlierRule(self) -> int:
+        """outlier handling: which views are the inliers, an InlierRule (no effect with maxAngularError
+        = 0): INLIERS_MAX_CONSENSUS (the proof-first rule: the largest set of views some point sees
+        within the threshold, proven maximal), INLIERS_AT_POINT (the views within the threshold of
+        the returned point, as COLMAP tests them, iterated from the maximum consensus;
+        consensusProven only when no view of it was dropped) or INLIERS_AT_POINT_MSAC
+        (INLIERS_AT_POINT restarted without each of its views: the fixed point of lowest MSAC score
+        sum_i min(theta_i^2, tau^2)) (default INLIERS_AT_POINT_MSAC: fewer outliers pull the point;
+        it used to be INLIERS_MAX_CONSENSUS, set that to keep the former results).
+        """
     @inlierRule.setter
     def inlierRule(self, value: int) -> None: ...
     @property
-    def pixelSigma(self) -> float: ...
+    def pixelSigma(self) -> float:
+        """uncertainty (TriangulationResult::covariance, distanceInterval): the standard deviation of
+        each pixel coordinate, independent and isotropic, carried through each view's lift Jacobian,
+        in (0, 10000] pixels (default 1.0: a pixel of noise per coordinate).
+        """
     @pixelSigma.setter
     def pixelSigma(self, value: float) -> None: ...
     @property
-    def angularSigma(self) -> float: ...
+    def angularSigma(self) -> float:
+        """uncertainty, triangulateRays (no camera): the standard deviation of each bearing's angle
+        along each of the two directions of its tangent plane, in (0, 0.5] radians (default 0.001:
+        about a pixel at f = 1000 px).
+        """
     @angularSigma.setter
     def angularSigma(self, value: float) -> None: ...
     @property
-    def confidence(self) -> float: ...
+    def confidence(self) -> float:
+        """the level of the confidence region TriangulationResult::distanceInterval bounds, in [0.5,
+        0.999999] (default 0.95).
+        """
     @confidence.setter
     def confidence(self, value: float) -> None: ...
     @property
-    def uncertainty(self) -> int: ...
+    def uncertainty(self) -> int:
+        """which uncertainty fields to compute, UncertaintyOutput bit flags (UNCERTAINTY_COVARIANCE 1,
+        UNCERTAINTY_INTERVAL 2, UNCERTAINTY_FAR_INTERVAL 4), in [0, 7] (UNCERTAINTY_* bit flags)
+        (default 5: UNCERTAINTY_COVARIANCE | UNCERTAINTY_FAR_INTERVAL: the covariance costs about 1
+        us per point at 4 views, the interval about 5-20 us, so by default the interval is computed
+        only for far points, where the first-order ellipsoid misleads).
+        """
     @uncertainty.setter
     def uncertainty(self, value: int) -> None: ...
+    @property
+    def exportCertificates(self) -> bool:
+        """fill TriangulationResult::certificate with what a verifier needs to re-check the proof of a
+        point certified by certificate 1 (n centres, bearings and an n x n multiplier matrix per
+        point; certificate.hpp, verifyCertificate) (default False: certificates are large, so they
+        are exported only on request).
+        """
+    @exportCertificates.setter
+    def exportCertificates(self, value: bool) -> None: ...
     def check(self) -> None: ...
     def __eq__(self, other: object) -> bool: ...
     __hash__: None  # type: ignore[assignment]
@@ -222,187 +334,337 @@ RECORD_FIELDS: Final[tuple[tuple[Any, ...], ...]]
 
 class TriangulationResult:
     @property
-    def point(self) -> _F64: ...
+    def point(self) -> _F64:
+        """the world point; NaN when none is known."""
     @property
-    def status(self) -> int: ...
+    def status(self) -> int:
+        """a STATUS_* code."""
     @property
-    def method(self) -> int: ...
+    def method(self) -> int:
+        """the METHOD_* that produced the point."""
     @property
-    def cost(self) -> float: ...
+    def cost(self) -> float:
+        """g(x) = mean_i cos(theta_i) (maximized); NaN when no point."""
     @property
-    def residual(self) -> float: ...
+    def residual(self) -> float:
+        """f(x) = 1 - g(x), computed without cancellation."""
     @property
-    def bound(self) -> float: ...
+    def bound(self) -> float:
+        """certified upper bound q* >= g* (METHOD_SDP, METHOD_AUTO); NaN without one."""
     @property
-    def residualLowerBound(self) -> float: ...
+    def residualLowerBound(self) -> float:
+        """certified lower bound 1 - q* on f; NaN without a bound."""
     @property
-    def gap(self) -> float: ...
+    def gap(self) -> float:
+        """residual - residualLowerBound (>= 0 up to round-off); NaN without a bound."""
     @property
-    def exact(self) -> bool: ...
+    def exact(self) -> bool:
+        """the point is proven globally optimal."""
     @property
-    def certifiedBy(self) -> int: ...
+    def certifiedBy(self) -> int:
+        """METHOD_AUTO's certifying step: 0 none, 1 Lagrangian certificate, 2 convexity region, 3 SDP."""
     @property
-    def iterations(self) -> int: ...
+    def iterations(self) -> int:
+        """solver iterations (0 for METHOD_ALGEBRAIC)."""
     @property
-    def angularErrors(self) -> _F64: ...
+    def angularErrors(self) -> _F64:
+        """angle between each measured ray and the point, radians; NaN where the point has no estimate."""
     @property
-    def reprojectionErrors(self) -> _F64: ...
+    def reprojectionErrors(self) -> _F64:
+        """pixels; NaN where the point cannot be imaged (always NaN from triangulateRays)."""
     @property
-    def viewStatus(self) -> _I32: ...
+    def viewStatus(self) -> _I32:
+        """the LIFT_* status of each view's pixel (LIFT_OK for rays)."""
     @property
-    def solver(self) -> SolverInfo: ...
+    def solver(self) -> SolverInfo:
+        """the SDP solver's report (METHOD_SDP, or METHOD_AUTO's SDP step)."""
     @property
-    def inliers(self) -> _Bool: ...
+    def inliers(self) -> _Bool:
+        """the views the point is estimated from: with maxAngularError > 0 the views within
+        maxAngularError at the point (inlierRule INLIERS_AT_POINT_MSAC, the default, or
+        INLIERS_AT_POINT) or the maximum consensus (INLIERS_MAX_CONSENSUS), else every view; False
+        where unseen.
+        """
     @property
-    def consensusProven(self) -> bool: ...
+    def consensusProven(self) -> bool:
+        """maxAngularError > 0: the inlier set is proven a maximum consensus (every larger set
+        infeasible; INLIERS_AT_POINT_MSAC, the default, and INLIERS_AT_POINT: false when the rule
+        dropped a view of the maximum consensus).
+        """
     @property
-    def covariance(self) -> _F64: ...
+    def covariance(self) -> _F64:
+        """first-order covariance of point (world frame) for the mean-cosine optimum on the inlier
+        views, from pixelSigma (angularSigma for rays); NaN where undefined.
+        """
     @property
-    def distanceInterval(self) -> _F64: ...
+    def distanceInterval(self) -> _F64:
+        """(lo, hi) bounds on the distance from the inlier centres' centroid over the confidence region
+        of level params.confidence; hi = inf when it reaches infinity.
+        """
     @property
-    def direction(self) -> _F64: ...
+    def direction(self) -> _F64:
+        """unit vector from the inlier centres' centroid to the point (for STATUS_AT_INFINITY, the
+        direction at infinity); NaN without a point.
+        """
     def __getstate__(self) -> Any: ...
     def __setstate__(self, state: Any) -> None: ...
 
 class TriangulationBatch:
     @property
-    def method(self) -> _I32: ...
+    def method(self) -> _I32:
+        """per track, the METHOD_* that produced the point."""
     @property
-    def points(self) -> _F64: ...
+    def points(self) -> _F64:
+        """per track, the world point; NaN when none is known."""
     @property
-    def status(self) -> _I32: ...
+    def status(self) -> _I32:
+        """per track, a STATUS_* code."""
     @property
-    def cost(self) -> _F64: ...
+    def cost(self) -> _F64:
+        """per track, g(x) = mean_i cos(theta_i) (maximized); NaN when no point."""
     @property
-    def residual(self) -> _F64: ...
+    def residual(self) -> _F64:
+        """per track, f(x) = 1 - g(x), computed without cancellation."""
     @property
-    def bound(self) -> _F64: ...
+    def bound(self) -> _F64:
+        """per track, certified upper bound q* >= g* (METHOD_SDP, METHOD_AUTO); NaN without one."""
     @property
-    def residualLowerBound(self) -> _F64: ...
+    def residualLowerBound(self) -> _F64:
+        """per track, certified lower bound 1 - q* on f; NaN without a bound."""
     @property
-    def gap(self) -> _F64: ...
+    def gap(self) -> _F64:
+        """per track, residual - residualLowerBound (>= 0 up to round-off); NaN without a bound."""
     @property
-    def exact(self) -> _Bool: ...
+    def exact(self) -> _Bool:
+        """per track, the point is proven globally optimal."""
     @property
-    def certifiedBy(self) -> _I32: ...
+    def certifiedBy(self) -> _I32:
+        """per track, METHOD_AUTO's certifying step: 0 none, 1 Lagrangian certificate, 2 convexity
+        region, 3 SDP.
+        """
     @property
-    def iterations(self) -> _I32: ...
+    def iterations(self) -> _I32:
+        """per track, solver iterations (0 for METHOD_ALGEBRAIC)."""
     @property
-    def consensusProven(self) -> _Bool: ...
+    def consensusProven(self) -> _Bool:
+        """per track, maxAngularError > 0: the inlier set is proven a maximum consensus (every larger
+        set infeasible; INLIERS_AT_POINT_MSAC, the default, and INLIERS_AT_POINT: false when the
+        rule dropped a view of the maximum consensus).
+        """
     @property
-    def solverStatus(self) -> _I32: ...
+    def covariances(self) -> _F64:
+        """per track, first-order covariance of the point (3 x 3, world frame, units squared) for
+        pixelSigma (angularSigma for rays) through each inlier view's lift Jacobian; NaN where
+        undefined (doc/uncertainty.md).
+        """
     @property
-    def solverIterations(self) -> _I32: ...
+    def distanceIntervals(self) -> _F64:
+        """per track, (lo, hi) bounds on the distance from the inlier centres' centroid over the
+        confidence region; hi = inf when the data allow a point at infinity; NaN where not computed
+        (TriangulationParams::uncertainty).
+        """
     @property
-    def solverPrimalObjective(self) -> _F64: ...
+    def directions(self) -> _F64:
+        """per track, unit vector (world frame) from the inlier centres' centroid towards the point;
+        for STATUS_AT_INFINITY the direction of the point at infinity; NaN without a point.
+        """
     @property
-    def solverDualObjective(self) -> _F64: ...
+    def solverStatus(self) -> _I32:
+        """per track, the SDP solver's status (cv::fisheyetri::sdp::Status); -1 = not run."""
     @property
-    def solverPrimalResidual(self) -> _F64: ...
+    def solverIterations(self) -> _I32:
+        """per track, the SDP solver's interior-point iterations."""
     @property
-    def solverDualResidual(self) -> _F64: ...
+    def solverPrimalObjective(self) -> _F64:
+        """per track, the SDP's primal objective (scaled units)."""
     @property
-    def solverGap(self) -> _F64: ...
+    def solverDualObjective(self) -> _F64:
+        """per track, the SDP's dual objective (scaled units)."""
     @property
-    def solverSolveTime(self) -> _F64: ...
+    def solverPrimalResidual(self) -> _F64:
+        """per track, the SDP's primal residual."""
     @property
-    def numObservations(self) -> _I32: ...
+    def solverDualResidual(self) -> _F64:
+        """per track, the SDP's dual residual."""
     @property
-    def numInliers(self) -> _I32: ...
+    def solverGap(self) -> _F64:
+        """per track, the SDP's relative gap."""
     @property
-    def angularErrors(self) -> _F64: ...
+    def solverSolveTime(self) -> _F64:
+        """per track, the SDP's solve time, seconds."""
     @property
-    def reprojectionErrors(self) -> _F64: ...
+    def numObservations(self) -> _I32:
+        """per track, the views that see the track."""
     @property
-    def viewStatus(self) -> _I32: ...
+    def numInliers(self) -> _I32:
+        """per track, the views the estimate keeps."""
     @property
-    def inliers(self) -> _Bool: ...
+    def angularErrors(self) -> _F64:
+        """per track, angle between each measured ray and the point, radians; NaN where the point has
+        no estimate.
+        """
     @property
-    def results(self) -> list[TriangulationResult]: ...
+    def reprojectionErrors(self) -> _F64:
+        """per track, pixels; NaN where the point cannot be imaged (always NaN from triangulateRays)."""
+    @property
+    def viewStatus(self) -> _I32:
+        """per track, the LIFT_* status of each view's pixel (LIFT_OK for rays)."""
+    @property
+    def inliers(self) -> _Bool:
+        """per track, the views the point is estimated from: with maxAngularError > 0 the views within
+        maxAngularError at the point (inlierRule INLIERS_AT_POINT_MSAC, the default, or
+        INLIERS_AT_POINT) or the maximum consensus (INLIERS_MAX_CONSENSUS), else every view; False
+        where unseen.
+        """
+    @property
+    def results(self) -> list[TriangulationResult]:
+        """one per track."""
     def __len__(self) -> int: ...
     def __iter__(self) -> Iterator[TriangulationResult]: ...
     def __getitem__(self, index: int) -> TriangulationResult: ...
     def __getstate__(self) -> Any: ...
     def __setstate__(self, state: Any) -> None: ...
 
-def triangulate(cameras: Sequence[Camera], imagePoints: _Array, *, params: TriangulationParams | None=None, method: int=..., minDistanceRel: float=1e-06, maxDistanceRel: float=1000000.0, degenerateTol: float=1e-12, localXtolRel: float=1e-13, localMaxIterations: int=500, sdpSparse: bool=False, certRelTol: float=1e-05, certAbsTol: float=1e-14, sdpMaxIterations: int=100, sdpTolerance: float=1e-08, maxAngularError: float=0.0, minTriangulationAngle: float=0.0, consensusMaxProofViews: int=16, inlierRule: int=2, pixelSigma: float=1.0, angularSigma: float=0.001, confidence: float=0.95, uncertainty: int=5) -> TriangulationResult: ...
-def triangulateRays(centers: _Array, bearings: _Array, *, params: TriangulationParams | None=None, method: int=..., minDistanceRel: float=1e-06, maxDistanceRel: float=1000000.0, degenerateTol: float=1e-12, localXtolRel: float=1e-13, localMaxIterations: int=500, sdpSparse: bool=False, certRelTol: float=1e-05, certAbsTol: float=1e-14, sdpMaxIterations: int=100, sdpTolerance: float=1e-08, maxAngularError: float=0.0, minTriangulationAngle: float=0.0, consensusMaxProofViews: int=16, inlierRule: int=2, pixelSigma: float=1.0, angularSigma: float=0.001, confidence: float=0.95, uncertainty: int=5) -> TriangulationResult: ...
+def triangulate(cameras: Sequence[Camera], imagePoints: _Array, *, params: TriangulationParams | None=None, method: int=..., minDistanceRel: float=1e-06, maxDistanceRel: float=1000000.0, degenerateTol: float=1e-12, localXtolRel: float=1e-13, localMaxIterations: int=500, sdpSparse: bool=False, certRelTol: float=1e-05, certAbsTol: float=1e-14, sdpMaxIterations: int=100, sdpTolerance: float=1e-08, maxAngularError: float=0.0, minTriangulationAngle: float=0.0, consensusMaxProofViews: int=16, inlierRule: int=2, pixelSigma: float=1.0, angularSigma: float=0.001, confidence: float=0.95, uncertainty: int=5, exportCertificates: bool=False) -> TriangulationResult: ...
+def triangulateRays(centers: _Array, bearings: _Array, *, params: TriangulationParams | None=None, method: int=..., minDistanceRel: float=1e-06, maxDistanceRel: float=1000000.0, degenerateTol: float=1e-12, localXtolRel: float=1e-13, localMaxIterations: int=500, sdpSparse: bool=False, certRelTol: float=1e-05, certAbsTol: float=1e-14, sdpMaxIterations: int=100, sdpTolerance: float=1e-08, maxAngularError: float=0.0, minTriangulationAngle: float=0.0, consensusMaxProofViews: int=16, inlierRule: int=2, pixelSigma: float=1.0, angularSigma: float=0.001, confidence: float=0.95, uncertainty: int=5, exportCertificates: bool=False) -> TriangulationResult: ...
 def setNumThreads(numThreads: int) -> None: ...
 def getNumThreads() -> int: ...
-def triangulatePoints(cameras: Sequence[Camera], imagePoints: _Array, *, params: TriangulationParams | None=None, method: int=..., minDistanceRel: float=1e-06, maxDistanceRel: float=1000000.0, degenerateTol: float=1e-12, localXtolRel: float=1e-13, localMaxIterations: int=500, sdpSparse: bool=False, certRelTol: float=1e-05, certAbsTol: float=1e-14, sdpMaxIterations: int=100, sdpTolerance: float=1e-08, maxAngularError: float=0.0, minTriangulationAngle: float=0.0, consensusMaxProofViews: int=16, inlierRule: int=2, pixelSigma: float=1.0, angularSigma: float=0.001, confidence: float=0.95, uncertainty: int=5) -> TriangulationBatch: ...
+def triangulatePoints(cameras: Sequence[Camera], imagePoints: _Array, *, params: TriangulationParams | None=None, method: int=..., minDistanceRel: float=1e-06, maxDistanceRel: float=1000000.0, degenerateTol: float=1e-12, localXtolRel: float=1e-13, localMaxIterations: int=500, sdpSparse: bool=False, certRelTol: float=1e-05, certAbsTol: float=1e-14, sdpMaxIterations: int=100, sdpTolerance: float=1e-08, maxAngularError: float=0.0, minTriangulationAngle: float=0.0, consensusMaxProofViews: int=16, inlierRule: int=2, pixelSigma: float=1.0, angularSigma: float=0.001, confidence: float=0.95, uncertainty: int=5, exportCertificates: bool=False) -> TriangulationBatch: ...
 
 class ObservationBatch:
     @property
-    def pointIndices(self) -> _I64: ...
+    def pointIndices(self) -> _I64:
+        """the distinct point indices, ascending."""
     @property
-    def points(self) -> _F64: ...
+    def points(self) -> _F64:
+        """the world point; NaN when none is known."""
     @property
-    def status(self) -> _I32: ...
+    def status(self) -> _I32:
+        """a STATUS_* code."""
     @property
-    def cost(self) -> _F64: ...
+    def cost(self) -> _F64:
+        """g(x) = mean_i cos(theta_i) (maximized); NaN when no point."""
     @property
-    def residual(self) -> _F64: ...
+    def residual(self) -> _F64:
+        """f(x) = 1 - g(x), computed without cancellation."""
     @property
-    def bound(self) -> _F64: ...
+    def bound(self) -> _F64:
+        """certified upper bound q* >= g* (METHOD_SDP, METHOD_AUTO); NaN without one."""
     @property
-    def residualLowerBound(self) -> _F64: ...
+    def residualLowerBound(self) -> _F64:
+        """certified lower bound 1 - q* on f; NaN without a bound."""
     @property
-    def gap(self) -> _F64: ...
+    def gap(self) -> _F64:
+        """residual - residualLowerBound (>= 0 up to round-off); NaN without a bound."""
     @property
-    def exact(self) -> _Bool: ...
+    def exact(self) -> _Bool:
+        """the point is proven globally optimal."""
     @property
-    def certifiedBy(self) -> _I32: ...
+    def certifiedBy(self) -> _I32:
+        """METHOD_AUTO's certifying step: 0 none, 1 Lagrangian certificate, 2 convexity region, 3 SDP."""
     @property
-    def iterations(self) -> _I32: ...
+    def iterations(self) -> _I32:
+        """solver iterations (0 for METHOD_ALGEBRAIC)."""
     @property
-    def consensusProven(self) -> _Bool: ...
+    def consensusProven(self) -> _Bool:
+        """maxAngularError > 0: the inlier set is proven a maximum consensus (every larger set
+        infeasible; INLIERS_AT_POINT_MSAC, the default, and INLIERS_AT_POINT: false when the rule
+        dropped a view of the maximum consensus).
+        """
     @property
-    def solverStatus(self) -> _I32: ...
+    def covariances(self) -> _F64:
+        """first-order covariance of the point (3 x 3, world frame, units squared) for pixelSigma
+        (angularSigma for rays) through each inlier view's lift Jacobian; NaN where undefined
+        (doc/uncertainty.md).
+        """
     @property
-    def solverIterations(self) -> _I32: ...
+    def distanceIntervals(self) -> _F64:
+        """(lo, hi) bounds on the distance from the inlier centres' centroid over the confidence
+        region; hi = inf when the data allow a point at infinity; NaN where not computed
+        (TriangulationParams::uncertainty).
+        """
     @property
-    def solverPrimalObjective(self) -> _F64: ...
+    def directions(self) -> _F64:
+        """unit vector (world frame) from the inlier centres' centroid towards the point; for
+        STATUS_AT_INFINITY the direction of the point at infinity; NaN without a point.
+        """
     @property
-    def solverDualObjective(self) -> _F64: ...
+    def solverStatus(self) -> _I32:
+        """the SDP solver's status (cv::fisheyetri::sdp::Status); -1 = not run."""
     @property
-    def solverPrimalResidual(self) -> _F64: ...
+    def solverIterations(self) -> _I32:
+        """the SDP solver's interior-point iterations."""
     @property
-    def solverDualResidual(self) -> _F64: ...
+    def solverPrimalObjective(self) -> _F64:
+        """the SDP's primal objective (scaled units)."""
     @property
-    def solverGap(self) -> _F64: ...
+    def solverDualObjective(self) -> _F64:
+        """the SDP's dual objective (scaled units)."""
     @property
-    def solverSolveTime(self) -> _F64: ...
+    def solverPrimalResidual(self) -> _F64:
+        """the SDP's primal residual."""
     @property
-    def numObservations(self) -> _I32: ...
+    def solverDualResidual(self) -> _F64:
+        """the SDP's dual residual."""
     @property
-    def numInliers(self) -> _I32: ...
+    def solverGap(self) -> _F64:
+        """the SDP's relative gap."""
     @property
-    def angularErrors(self) -> _F64: ...
+    def solverSolveTime(self) -> _F64:
+        """the SDP's solve time, seconds."""
     @property
-    def reprojectionErrors(self) -> _F64: ...
+    def numObservations(self) -> _I32:
+        """the point's observation count (its track length)."""
     @property
-    def viewStatus(self) -> _I32: ...
+    def numInliers(self) -> _I32:
+        """observations the estimate keeps (every observation of a solved point without outlier
+        handling).
+        """
     @property
-    def inliers(self) -> _Bool: ...
+    def angularErrors(self) -> _F64:
+        """per observation: angle between each measured ray and the point, radians; NaN where the point
+        has no estimate.
+        """
     @property
-    def method(self) -> int: ...
+    def reprojectionErrors(self) -> _F64:
+        """per observation: pixels; NaN where the point cannot be imaged (always NaN from
+        triangulateRays).
+        """
+    @property
+    def viewStatus(self) -> _I32:
+        """per observation: the LIFT_* status of each view's pixel (LIFT_OK for rays)."""
+    @property
+    def inliers(self) -> _Bool:
+        """per observation: the views the point is estimated from: with maxAngularError > 0 the views
+        within maxAngularError at the point (inlierRule INLIERS_AT_POINT_MSAC, the default, or
+        INLIERS_AT_POINT) or the maximum consensus (INLIERS_MAX_CONSENSUS), else every view; False
+        where unseen.
+        """
+    @property
+    def method(self) -> int:
+        """the METHOD_* that produced every point."""
     def __len__(self) -> int: ...
     def __getstate__(self) -> Any: ...
     def __setstate__(self, state: Any) -> None: ...
 
-def triangulateObservations(cameras: Sequence[Camera], pointIndices: _Array, cameraIndices: _Array, imagePoints: _Array, progress: Callable[[int, int], object] | None=None, *, params: TriangulationParams | None=None, method: int=..., minDistanceRel: float=1e-06, maxDistanceRel: float=1000000.0, degenerateTol: float=1e-12, localXtolRel: float=1e-13, localMaxIterations: int=500, sdpSparse: bool=False, certRelTol: float=1e-05, certAbsTol: float=1e-14, sdpMaxIterations: int=100, sdpTolerance: float=1e-08, maxAngularError: float=0.0, minTriangulationAngle: float=0.0, consensusMaxProofViews: int=16, inlierRule: int=2, pixelSigma: float=1.0, angularSigma: float=0.001, confidence: float=0.95, uncertainty: int=5) -> ObservationBatch: ...
+def triangulateObservations(cameras: Sequence[Camera], pointIndices: _Array, cameraIndices: _Array, imagePoints: _Array, progress: Callable[[int, int], object] | None=None, *, params: TriangulationParams | None=None, method: int=..., minDistanceRel: float=1e-06, maxDistanceRel: float=1000000.0, degenerateTol: float=1e-12, localXtolRel: float=1e-13, localMaxIterations: int=500, sdpSparse: bool=False, certRelTol: float=1e-05, certAbsTol: float=1e-14, sdpMaxIterations: int=100, sdpTolerance: float=1e-08, maxAngularError: float=0.0, minTriangulationAngle: float=0.0, consensusMaxProofViews: int=16, inlierRule: int=2, pixelSigma: float=1.0, angularSigma: float=0.001, confidence: float=0.95, uncertainty: int=5, exportCertificates: bool=False) -> ObservationBatch: ...
 
 class SyntheticInstance:
     @property
-    def point(self) -> _F64: ...
+    def point(self) -> _F64:
+        """the true scene point (world)."""
     @property
-    def cameras(self) -> list[Camera]: ...
+    def cameras(self) -> list[Camera]:
+        """the estimated (calibration-corrupted) cameras."""
     @property
-    def trueCameras(self) -> list[Camera]: ...
+    def trueCameras(self) -> list[Camera]:
+        """the true cameras."""
     @property
-    def imagePoints(self) -> _F64: ...
+    def imagePoints(self) -> _F64:
+        """the noisy pixels given to the estimator."""
     @property
-    def trueImagePoints(self) -> _F64: ...
+    def trueImagePoints(self) -> _F64:
+        """exact projections through the true cameras."""
     def __getstate__(self) -> Any: ...
     def __setstate__(self, state: Any) -> None: ...
 
