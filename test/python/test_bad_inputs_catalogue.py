@@ -217,6 +217,9 @@ def _triangulation_cases():
                                                    lambda: ft.triangulate(cams(), px, maxDistanceRel=-1.0)],
         "SdpMethod.BadSdpParamsThrow": [lambda: ft.triangulate(cams(), px, method=ft.METHOD_SDP, sdpMaxIterations=0),
                                         lambda: ft.triangulate(cams(), px, method=ft.METHOD_SDP, certRelTol=-1.0)],
+        "Uncertainty.SettingsAreChecked": [
+            lambda: ft.triangulateRays(np.array([[0.0, 0, 0], [1, 0, 0]]), np.array([[0.0, 0, 1], [0, 0, 1]]),
+                                       pixelSigma=0.0)],
         "BadInput.BatchWithBadShapeThrowsButNanTracksGetStatus": [lambda: ft.triangulatePoints(cams(), np.zeros((3, 5)))],
         "BadInput.ObservationIndexOutOfRangeThrowsNamingTheRow": [lambda: obs(cams(), [0, -3], [0, 1], px),
                                                                   lambda: obs(cams(), [0, 0], [0, 2], px)],

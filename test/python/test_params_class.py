@@ -44,6 +44,11 @@ OTHER = {
     "minTriangulationAngle": 0.02,
     "consensusMaxProofViews": 8,
     "inlierRule": ft.INLIERS_AT_POINT,
+    "pixelSigma": 0.5,
+    "angularSigma": 2e-3,
+    "confidence": 0.9,
+    "uncertainty": ft.UNCERTAINTY_ALL,
+    "exportCertificates": True,
 }
 # A value of the right type outside the valid range, per field (ranges in TriangulationParams::check).
 OUT_OF_RANGE = {

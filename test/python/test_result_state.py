@@ -11,7 +11,7 @@ import fisheyetri as ft
 
 RESULT_FIELDS = ["point", "status", "method", "cost", "residual", "bound", "residualLowerBound", "gap", "exact",
                  "certifiedBy", "iterations", "angularErrors", "reprojectionErrors", "viewStatus", "solver",
-                 "inliers", "consensusProven"]
+                 "inliers", "consensusProven", "covariance", "distanceInterval", "direction"]
 SOLVER_FIELDS = ["status", "statusName", "iterations", "primalObjective", "dualObjective", "primalResidual",
                  "dualResidual", "gap", "solveTime"]
 

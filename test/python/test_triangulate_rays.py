@@ -109,14 +109,17 @@ def test_unknown_keyword_and_missing_argument():
 def test_gil_is_released_during_the_solve():
     # One METHOD_SDP solve on 8 rays that meet nowhere (every view sees about the same pixel, as in
     # SdpMethod.AStallingStageEndsThePointAndABudgetBoundsAllStages): its relaxations stall until the
-    # per-point work budget ends them, about 0.6 s here, so the solve is always long enough to
+    # per-point work budget ends them, so the solve is always long enough to
     # observe. A spinning Python thread must keep running meanwhile.
     n = 8
     inst = ft.makeSyntheticInstance(numCameras=n, imageNoise=0.0, calibrationError=1.0, xi=0.5, maxRayAngleDeg=90,
                                     seed=1515, index=1)
     pixels = np.asarray(inst.imagePoints)[0] + np.outer(1e-3 * np.arange(n), [1.0, 0.0])
     centers, bearings = world_rays(inst.cameras, pixels)
-    stall, during, elapsed = spin_during(lambda: ft.triangulateRays(centers, bearings, method=ft.METHOD_SDP))
+    # Three solves in a row (0.17 s each since the SDP step runs in a canonical frame): long enough
+    # to observe, and each releases the GIL.
+    stall, during, elapsed = spin_during(
+        lambda: [ft.triangulateRays(centers, bearings, method=ft.METHOD_SDP) for _ in range(3)])
     print(f"GIL: the other thread ran {during} times during a {elapsed:.3f} s solve, stopped {stall:.3f} s at most")
     assert elapsed >= MIN_SECONDS, f"the solve took {elapsed:.3f} s: too short to observe"
     assert stall < 0.5 * elapsed, f"the other thread could not run for {stall:.3f} s of a {elapsed:.3f} s solve"

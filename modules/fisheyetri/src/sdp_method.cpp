@@ -257,6 +257,24 @@ Estimate SdpTriangulator::solve(const PointProblem& problem, const Eigen::Vector
         out.feasible = problem.isFeasible(x0);
     }
     out.exact = certifies(out.residual, out.feasible, out.residualLowerBound, options);
+    // A solver tolerance looser than the certificate's (sdpTolerance above certRelTol / 10) leaves
+    // a bound whose gap depends on where the interior-point path stops: a point that misses the
+    // test by less than 100 times its threshold is solved once more at certRelTol / 10 (never with
+    // the default settings, whose tolerance is 1e-8 against 1e-6), and the tighter bound is kept.
+    const double threshold = std::max(options.certRelTol * out.residual, options.certAbsTol);
+    const double refined = std::max(1e-12, 0.1 * options.certRelTol);
+    if (!out.exact && out.feasible && std::isfinite(out.residualLowerBound) && options.settings.tolerance > refined &&
+        out.residual - out.residualLowerBound <= 100.0 * threshold) {
+        SdpOptions tight = options;
+        tight.settings.tolerance = refined;
+        SdpStats retry;
+        const Estimate again = solve(problem, x0, tight, &retry);
+        if (again.exact || (std::isfinite(again.residualLowerBound) && again.residualLowerBound > out.residualLowerBound &&
+                            again.residual <= out.residual)) {
+            st = retry;
+            return again;
+        }
+    }
     return out;
 }
 

@@ -206,7 +206,7 @@ struct CV_EXPORTS TriangulationParams {
     int inlierRule = INLIERS_AT_POINT_MSAC;
     /** Uncertainty (TriangulationResult::covariance, distanceInterval): the standard deviation
      * of each pixel coordinate (pixels), independent and isotropic, carried through each view's
-     * lift Jacobian. Finite, in (0, 1e4]. Default 1.0. */
+     * lift Jacobian. Finite, in (0, 10000]. Default 1.0. */
     double pixelSigma = 1.0;
     /** The same for triangulateRays (no camera): the standard deviation (radians) of each
      * bearing's angle along each of the two directions of its tangent plane. Finite, in
@@ -215,8 +215,8 @@ struct CV_EXPORTS TriangulationParams {
     /** The level of the confidence region TriangulationResult::distanceInterval bounds, in
      * [0.5, 0.999999]. Default 0.95. */
     double confidence = 0.95;
-    /** Which uncertainty fields to compute, UncertaintyOutput bit flags, in [0, 7]. Default
-     * UNCERTAINTY_COVARIANCE | UNCERTAINTY_FAR_INTERVAL: the covariance costs about 1 us per point
+    /** Which uncertainty fields to compute, UncertaintyOutput bit flags, in [0, 7]. Default 5
+     * (UNCERTAINTY_COVARIANCE | UNCERTAINTY_FAR_INTERVAL): the covariance costs about 1 us per point
      * at 4 views, the interval about 5-20 us (bench/bench_uncertainty cost, doc/uncertainty.md),
      * so by default the interval is computed only for far points, where the first-order
      * ellipsoid misleads; UNCERTAINTY_ALL gives it for every point. */
