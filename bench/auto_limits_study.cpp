@@ -19,12 +19,8 @@
 #include <Eigen/Geometry>
 #include <opencv2/core/utility.hpp>
 
-#include "algebraic.hpp"
-#include "auto_method.hpp"
-#include "observations.hpp"
+#include "internal.hpp"
 #include "opencv2/fisheyetri.hpp"
-#include "rays.hpp"
-#include "sdp_method.hpp"
 
 namespace ft = cv::fisheyetri;
 namespace detail = cv::fisheyetri::detail;

@@ -20,13 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "algebraic.hpp"
-#include "auto_method.hpp"
-#include "certificate.hpp"
-#include "gauss_newton.hpp"
+#include "internal.hpp"
 #include "opencv2/fisheyetri.hpp"
-#include "observations.hpp"
-#include "rays.hpp"
 
 namespace ft = cv::fisheyetri;
 namespace detail = cv::fisheyetri::detail;

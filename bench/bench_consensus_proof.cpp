@@ -16,8 +16,7 @@
 #include <vector>
 
 #include "opencv2/fisheyetri.hpp"
-#include "consensus/consensus.hpp"
-#include "problem.hpp"
+#include "internal.hpp"
 
 namespace ft = cv::fisheyetri;
 namespace d = cv::fisheyetri::detail;

@@ -30,14 +30,9 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "algebraic.hpp"
-#include "auto_method.hpp"
-#include "certificate.hpp"
-#include "certificate_inverse_depth.hpp"
-#include "certificate_weighted.hpp"
+#include "internal.hpp"
 #include "forward_tracks.hpp"
 #include "opencv2/fisheyetri.hpp"
-#include "problem.hpp"
 
 namespace ft = cv::fisheyetri;
 namespace detail = cv::fisheyetri::detail;

@@ -21,11 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "algebraic.hpp"
-#include "auto_method.hpp"
-#include "observations.hpp"
+#include "internal.hpp"
 #include "opencv2/fisheyetri.hpp"
-#include "rays.hpp"
 
 namespace ft = cv::fisheyetri;
 namespace detail = cv::fisheyetri::detail;

@@ -32,11 +32,7 @@
 
 #include "forward_tracks.hpp"
 #include "opencv2/fisheyetri.hpp"
-#include "rays.hpp"
-#include "uncertainty/bearing_noise.hpp"
-#include "uncertainty/describe_uncertainty.hpp"
-#include "uncertainty/distance_interval.hpp"
-#include "uncertainty/point_covariance.hpp"
+#include "internal.hpp"
 
 namespace ft = cv::fisheyetri;
 

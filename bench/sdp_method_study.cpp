@@ -25,12 +25,8 @@
 
 #include <opencv2/core/utility.hpp>
 
-#include "algebraic.hpp"
-#include "local_refine.hpp"
+#include "internal.hpp"
 #include "opencv2/fisheyetri.hpp"
-#include "observations.hpp"
-#include "rays.hpp"
-#include "sdp_method.hpp"
 
 namespace ft = cv::fisheyetri;
 namespace detail = cv::fisheyetri::detail;

@@ -25,7 +25,7 @@ table (`modules/fisheyetri/src/params_table.cpp`, read through `triangulationPar
 `scripts/generate_settings_doc.py`; `TriangulationParams::check()` and its messages, the Python
 docstrings and stubs, and the command line's options read the same table, and
 `test/python/test_settings_table.py` checks that this page, the docstrings and the comments of
-`triangulation.hpp` say what the table says.
+`result.hpp` say what the table says.
 
 A range `[a, b]` includes both ends, `(a, b]` excludes a, `[a, b)` excludes b; a float must also
 be finite. A value out of range raises `cv::Exception` (`StsBadArg`; Python `fisheyetri.error`) at

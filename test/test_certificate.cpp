@@ -17,7 +17,7 @@
 #include "gauss_newton.hpp"
 #include "local_refine.hpp"
 #include "opencv2/fisheyetri.hpp"
-#include "observations.hpp"
+#include "lift_pixels.hpp"
 #include "rays.hpp"
 
 namespace ft = cv::fisheyetri;

@@ -18,7 +18,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "local_refine.hpp"
-#include "observations.hpp"
+#include "lift_pixels.hpp"
 #include "problem.hpp"
 #include "opencv2/fisheyetri.hpp"
 #include "rays.hpp"

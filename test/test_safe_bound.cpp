@@ -17,7 +17,7 @@
 #include "algebraic.hpp"
 #include "independent_reference.hpp"
 #include "local_refine.hpp"
-#include "observations.hpp"
+#include "lift_pixels.hpp"
 #include "opencv2/fisheyetri.hpp"
 #include "rays.hpp"
 #include "relaxation/moment_relaxation.hpp"

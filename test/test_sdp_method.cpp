@@ -12,7 +12,7 @@
 #include "algebraic.hpp"
 #include "local_refine.hpp"
 #include "opencv2/fisheyetri.hpp"
-#include "observations.hpp"
+#include "lift_pixels.hpp"
 #include "rays.hpp"
 #include "sdp_method.hpp"
 

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "local_refine.hpp"
-#include "observations.hpp"
+#include "lift_pixels.hpp"
 #include "opencv2/fisheyetri.hpp"
 #include "rays.hpp"
 

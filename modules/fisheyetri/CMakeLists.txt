@@ -48,15 +48,16 @@ set(FISHEYETRI_SOURCES
   src/uncertainty/distance_interval.cpp
   src/uncertainty/describe_uncertainty.cpp
   src/batch_core.cpp
-  src/observation_batch.cpp
+  src/observations_batch.cpp
   src/params.cpp
   src/params_table.cpp
   src/problem.cpp
+  src/point_core.cpp
   src/solve_point.cpp
   src/auto_method.cpp
   src/algebraic.cpp
   src/rays.cpp
-  src/observations.cpp
+  src/lift_pixels.cpp
   src/local_refine.cpp
   src/gauss_newton.cpp
   src/certificate.cpp
@@ -82,13 +83,13 @@ set(FISHEYETRI_SOURCES
   src/io/camodocal.cpp
   src/io/vins_fusion.cpp
   src/io/read_cameras.cpp
-  src/storage_tree.cpp
-  src/omnidir_io.cpp
+  src/io/storage_tree.cpp
+  src/io/omnidir_io.cpp
 )
 
 # Calibration file readers (src/io/): Kalibr and camodocal YAML (yaml-cpp), basalt JSON (nlohmann-json),
-# and the cv::FileStorage text formats of cv::omnidir files (src/storage_tree.cpp: YAML, JSON, XML with
-# tinyxml2; src/omnidir_io.cpp).
+# and the cv::FileStorage text formats of cv::omnidir files (src/io/storage_tree.cpp: YAML, JSON, XML with
+# tinyxml2; src/io/omnidir_io.cpp).
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tinyxml2 REQUIRED)

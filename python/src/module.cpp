@@ -21,6 +21,14 @@ namespace fisheyetri_py {
 // cv::Exception -> fisheyetri.error: str(e) is the message alone (e.err, without OpenCV's version,
 // the build path and the raising function, which the attributes code, func, file, line and what
 // carry; msg is the full C++ message, as cv2.error's).
+/** Text of a C++ string as a Python str: UTF-8, with bytes that are not (a file's raw content
+ * quoted in a message) as backslash escapes, so that raising the error never fails itself. */
+py::str text(const std::string& s) {
+    PyObject* o = PyUnicode_DecodeUTF8(s.data(), static_cast<Py_ssize_t>(s.size()), "backslashreplace");
+    if (!o) throw py::error_already_set();
+    return py::reinterpret_steal<py::str>(o);
+}
+
 void raiseError(const cv::Exception& e) {
     py::object cls = py::reinterpret_borrow<py::object>(g_error);
     std::string clean = e.err;
@@ -38,14 +46,14 @@ void raiseError(const cv::Exception& e) {
         }
         clean = raised;
     }
-    py::object instance = cls(py::str(clean));
-    instance.attr("what") = py::str(e.what());
+    py::object instance = cls(text(clean));
+    instance.attr("what") = text(e.what());
     instance.attr("code") = e.code;
-    instance.attr("err") = py::str(e.err);
-    instance.attr("func") = py::str(e.func);
-    instance.attr("file") = py::str(e.file);
+    instance.attr("err") = text(e.err);
+    instance.attr("func") = text(e.func);
+    instance.attr("file") = text(e.file);
     instance.attr("line") = e.line;
-    instance.attr("msg") = py::str(e.msg);
+    instance.attr("msg") = text(e.msg);
     PyErr_SetObject(g_error, instance.ptr());
 }
 

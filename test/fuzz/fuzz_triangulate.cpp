@@ -26,7 +26,7 @@ bool finite(const cv::Vec3d& v) { return std::isfinite(v[0]) && std::isfinite(v[
 
 void checkStatusFields(int status, int method, bool exact, int certifiedBy, const std::string& where) {
     auto fail = [&](const std::string& what) { throw Violation(where + ": " + what); };
-    if (status < ft::STATUS_OK || status > ft::STATUS_NOT_CONVERGED) fail("status out of range");
+    if (status < ft::STATUS_OK || status > ft::STATUS_AT_INFINITY) fail("status out of range");
     if (method < ft::METHOD_ALGEBRAIC || method > ft::METHOD_AUTO) fail("method out of range");
     if (exact && status != ft::STATUS_OK) fail("exact without STATUS_OK");
     if (certifiedBy < 0 || certifiedBy > 3) fail("certifiedBy out of range");

@@ -9,7 +9,7 @@ import pytest
 
 import fisheyetri as ft
 
-# The C++ defaults (triangulation.hpp), restated independently of the bindings.
+# The C++ defaults (result.hpp), restated independently of the bindings.
 DEFAULTS = {
     "method": ft.METHOD_AUTO,
     "minDistanceRel": 1e-6,

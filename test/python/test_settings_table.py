@@ -1,7 +1,7 @@
 # This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """The settings table (fisheyetri.triangulationParamFields()) is the one source of every
 TriangulationParams field's range, default and documentation: the hand-written comments of
-triangulation.hpp state its ranges and defaults, the Python docstrings state the ranges that
+result.hpp state its ranges and defaults, the Python docstrings state the ranges that
 check() enforces (probed at each end), the stubs show the docstrings, doc/settings.md is generated
 from it, and the command line's options take their ranges from it."""
 
@@ -15,7 +15,8 @@ import pytest
 import fisheyetri as ft
 
 ROOT = Path(__file__).resolve().parents[2]
-HEADER = ROOT / "modules" / "fisheyetri" / "include" / "opencv2" / "fisheyetri" / "triangulation.hpp"
+HEADER = ROOT / "modules" / "fisheyetri" / "include" / "opencv2" / "fisheyetri" / "result.hpp"
+TYPES = HEADER.parent / "types.hpp"  # the enums whose names the choices' comments may name
 STUB = ROOT / "python" / "fisheyetri" / "_core.pyi"
 INTERVAL = re.compile(r"\b[Ii]n ([\[(])([^,\s]+), ([^\]\)\s]+)([\])])")
 
@@ -59,7 +60,7 @@ def test_header_comments_state_the_tables_ranges_and_defaults():
         stated = INTERVAL.findall(c)
         if r["choices"]:
             for name, _, _ in r["choices"]:
-                assert name in c or name in HEADER.read_text(), r["name"]
+                assert name in c or name in HEADER.read_text() + TYPES.read_text(), r["name"]
             assert stated == [], r["name"]
         elif r["type"] == "bool":
             assert stated == [], r["name"]

@@ -11,6 +11,7 @@
 #include "input.hpp"
 #include "parallel.hpp"
 #include "rays.hpp"
+#include "point_core.hpp"
 #include "solve_point.hpp"
 #include "uncertainty/describe_uncertainty.hpp"
 

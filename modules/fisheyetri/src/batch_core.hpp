@@ -9,7 +9,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "opencv2/fisheyetri/triangulation.hpp"
+#include "opencv2/fisheyetri/camera.hpp"
+#include "opencv2/fisheyetri/result.hpp"
 
 #include "params.hpp"
 #include "rays.hpp"

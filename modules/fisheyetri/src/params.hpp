@@ -3,7 +3,7 @@
 #ifndef FISHEYETRI_SRC_PARAMS_HPP
 #define FISHEYETRI_SRC_PARAMS_HPP
 
-#include "opencv2/fisheyetri/triangulation.hpp"
+#include "opencv2/fisheyetri/result.hpp"
 
 #include "auto_method.hpp"
 #include "local_refine.hpp"

@@ -1,9 +1,10 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
-// One point from its world-frame rays: problem, method dispatch, classification, per-view errors.
+// The per-point dispatcher above the outlier search: every view (point_core.hpp) or the robust
+// point (consensus/), then the minimum triangulation angle.
 #ifndef FISHEYETRI_SRC_SOLVE_POINT_HPP
 #define FISHEYETRI_SRC_SOLVE_POINT_HPP
 
-#include "opencv2/fisheyetri/triangulation.hpp"
+#include "opencv2/fisheyetri/result.hpp"
 
 #include "params.hpp"
 #include "rays.hpp"
@@ -12,39 +13,11 @@ namespace cv {
 namespace fisheyetri {
 namespace detail {
 
-/** Resets every field of *r to its default, keeping the capacity of its per-view vectors. */
-void resetResult(TriangulationResult* r);
-
-/** Copies the record's scalars (method, CV_FISHEYETRI_POINT_FIELDS, the solver's report) from
- * `from` to *to; the per-view vectors are left as they are. */
-inline void copyPointFields(const TriangulationResult& from, TriangulationResult* to) {
-    to->method = from.method;
-#define FT_COPY(Type, name, batchName, BatchType, init, doc) to->name = from.name;
-    CV_FISHEYETRI_POINT_FIELDS(FT_COPY)
-#undef FT_COPY
-    to->solver = from.solver;
-}
-
 /** Triangulates the point of n >= 2 world-frame rays: solveAllViews() when outlier handling is
  * off (then inliers is all true), solveRobustPoint() when params.maxAngularError > 0; then the
  * minTriangulationAngle test. The per-point entry of every public function. */
 void solvePoint(const Rays& worldRays, const TriangulationParams& params, const SolverOptions& options,
                 const char* where, TriangulationResult* out);
-
-/** Outlier handling with views that did not lift: solvePoint() ran on the lifted views' rays
- * only (in view order); spreads its per-ray inliers and angularErrors over the k = viewStatus.size()
- * views: a view whose status is not LIFT_OK is an outlier (inliers false) with a NaN angular
- * error (it has no ray), its status saying why. angularErrors stays empty when it was (no point). */
-void spreadOverLiftedViews(const std::vector<int>& viewStatus, TriangulationResult* out);
-
-/** Triangulates the point of n >= 2 world-frame rays (centres, non-zero bearings: they are
- * normalized) from every ray, with settings already checked, `options` being solverOptionsOf(params). Writes
- * every field of *out except viewStatus and reprojectionErrors, which it leaves empty (the
- * callers with cameras fill them). Allocates only when a per-view vector of *out, or the
- * thread's problem buffer, has to grow. Throws cv::Exception (StsInternal) naming `where` if a
- * solver fails on an internal error (never for a numerical outcome). */
-void solveAllViews(const Rays& worldRays, const TriangulationParams& params, const SolverOptions& options,
-                   const char* where, TriangulationResult* out);
 
 }  // namespace detail
 }  // namespace fisheyetri

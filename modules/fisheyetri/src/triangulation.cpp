@@ -13,6 +13,7 @@
 #include "input.hpp"
 #include "params.hpp"
 #include "rays.hpp"
+#include "point_core.hpp"
 #include "solve_point.hpp"
 #include "uncertainty/describe_uncertainty.hpp"
 

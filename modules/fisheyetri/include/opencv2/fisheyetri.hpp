@@ -28,6 +28,7 @@ consensus, proven so where the cone-feasibility proof decides (TriangulationResu
 #include "opencv2/fisheyetri/observations_batch.hpp"
 #include "opencv2/fisheyetri/params_table.hpp"
 #include "opencv2/fisheyetri/synthetic.hpp"
+#include "opencv2/fisheyetri/types.hpp"
 #include "opencv2/fisheyetri/triangulation.hpp"
 
 #endif

@@ -10,7 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "../problem.hpp"
-#include "../solve_point.hpp"
+#include "../point_core.hpp"
 #include "consensus.hpp"
 
 namespace cv {

@@ -3,7 +3,7 @@
 #ifndef FISHEYETRI_SRC_CONSENSUS_ROBUST_POINT_HPP
 #define FISHEYETRI_SRC_CONSENSUS_ROBUST_POINT_HPP
 
-#include "opencv2/fisheyetri/triangulation.hpp"
+#include "opencv2/fisheyetri/result.hpp"
 
 #include "../params.hpp"
 #include "../rays.hpp"

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "opencv2/fisheyetri/camera.hpp"
+#include "opencv2/fisheyetri/types.hpp"
 
 namespace cv {
 namespace fisheyetri {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "opencv2/fisheyetri/camera.hpp"
+#include "opencv2/fisheyetri/types.hpp"
 
 namespace cv {
 namespace fisheyetri {

@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "opencv2/fisheyetri/camera.hpp"
+#include "opencv2/fisheyetri/types.hpp"
 #include "double_sphere.hpp"
 #include "equirectangular.hpp"
 #include "eucm.hpp"

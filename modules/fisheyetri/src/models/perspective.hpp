@@ -13,7 +13,7 @@
 
 #include <Eigen/Core>
 
-#include "opencv2/fisheyetri/camera.hpp"
+#include "opencv2/fisheyetri/types.hpp"
 #include "pixel.hpp"
 
 namespace cv {

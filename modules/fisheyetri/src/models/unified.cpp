@@ -7,7 +7,7 @@
 
 #include <Eigen/LU>
 
-#include "opencv2/fisheyetri/camera.hpp"
+#include "opencv2/fisheyetri/types.hpp"
 #include "pixel.hpp"
 
 namespace cv {

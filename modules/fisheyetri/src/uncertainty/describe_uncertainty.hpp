@@ -6,7 +6,8 @@
 #include <limits>
 #include <vector>
 
-#include "opencv2/fisheyetri/triangulation.hpp"
+#include "opencv2/fisheyetri/camera.hpp"
+#include "opencv2/fisheyetri/result.hpp"
 
 #include "../rays.hpp"
 #include "bearing_noise.hpp"

@@ -6,62 +6,13 @@
 
 #include <opencv2/core.hpp>
 
+#include "opencv2/fisheyetri/types.hpp"
+
 namespace cv {
 namespace fisheyetri {
 
 //! @addtogroup fisheyetri
 //! @{
-
-/** @brief Per-point outcome of lifting a pixel to a bearing (or of projecting a point).
- *
- * Numerical outcomes, never exceptions: a batch keeps one entry per input point.
- */
-enum LiftStatus {
-    LIFT_OK = 0,               //!< lifted (or projected) exactly
-    LIFT_OUTSIDE_MODEL = 1,    //!< outside the model's image or valid region (e.g. unified with xi > 1: a normalized radius > 1/sqrt(xi^2-1); a ray beyond maxRayAngle(); a ray or pixel beyond the distortion's fold)
-    LIFT_NOT_CONVERGED = 2,    //!< iterative undistortion did not converge (e.g. the tangential terms fold the map on the way)
-    LIFT_OUTSIDE_IMAGE = 3,    //!< outside [-0.5, width - 0.5] x [-0.5, height - 0.5] (pixel centres at integers) when the camera carries an image size
-    LIFT_NOT_FINITE = 4,       //!< a non-finite coordinate (NaN or Inf)
-    LIFT_NOT_OBSERVED = 5      //!< triangulatePoints: the view does not see the point (NaN pixel)
-};
-
-/** @brief The central lens models a Camera can carry. Parameters, in this order (camera frame:
- * x right, y down, z forward; pixel centres at integers):
- *
- * | model | params | reference | largest ray angle |
- * |---|---|---|---|
- * | MODEL_UNIFIED | fx fy cx cy xi k1 k2 p1 p2 | cv::omnidir @cite Mei2007 | arccos(-xi), arccos(-1/xi) for xi > 1, or the fold of the radial distortion |
- * | MODEL_UCM | fx fy cx cy alpha | Mei without distortion, alpha form (basalt) | arccos(-w(alpha)) |
- * | MODEL_EUCM | fx fy cx cy alpha beta | Khomutenko et al. 2016 | past 90 degrees for alpha > 0 |
- * | MODEL_DOUBLE_SPHERE | fx fy cx cy xi alpha | Usenko et al. 2018 | arccos(-w2) |
- * | MODEL_OPENCV_FISHEYE | fx fy cx cy k1 k2 k3 k4 | Kannala-Brandt, theta = atan2(r, z) | first stationary point of d(theta), up to pi |
- * | MODEL_FOV | fx fy cx cy omega | Devernay-Faugeras, atan2 form | pi |
- * | MODEL_PINHOLE | fx fy cx cy | | pi/2 |
- * | MODEL_SIMPLE_PINHOLE | f cx cy | COLMAP | pi/2 |
- * | MODEL_SIMPLE_RADIAL | f cx cy k | COLMAP | monotone range of the distortion |
- * | MODEL_RADIAL | f cx cy k1 k2 | COLMAP | monotone range of the distortion |
- * | MODEL_OPENCV | fx fy cx cy k1 k2 p1 p2 | cv::projectPoints | monotone range of the distortion |
- * | MODEL_FULL_OPENCV | fx fy cx cy k1 k2 p1 p2 k3 k4 k5 k6 | cv::projectPoints, rational | monotone range of the distortion |
- * | MODEL_EQUIRECTANGULAR | w h | COLMAP's, with pixel centres at integers | pi (the whole sphere) |
- */
-enum CameraModel {
-    MODEL_UNIFIED = 0,
-    MODEL_UCM = 1,
-    MODEL_EUCM = 2,
-    MODEL_DOUBLE_SPHERE = 3,
-    MODEL_OPENCV_FISHEYE = 4,
-    MODEL_FOV = 5,
-    MODEL_PINHOLE = 6,
-    MODEL_SIMPLE_PINHOLE = 7,
-    MODEL_SIMPLE_RADIAL = 8,
-    MODEL_RADIAL = 9,
-    MODEL_OPENCV = 10,
-    MODEL_FULL_OPENCV = 11,
-    MODEL_EQUIRECTANGULAR = 12
-};
-
-//! The largest number of parameters of a model (FULL_OPENCV).
-constexpr int kMaxModelParams = 12;
 
 /** @brief The model's name, as in the table of CameraModel without "MODEL_" ("DOUBLE_SPHERE"). */
 CV_EXPORTS String modelToString(CameraModel model);

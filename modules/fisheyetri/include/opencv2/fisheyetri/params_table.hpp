@@ -9,7 +9,7 @@
 #include <variant>
 #include <vector>
 
-#include "opencv2/fisheyetri/triangulation.hpp"
+#include "opencv2/fisheyetri/result.hpp"
 
 namespace cv {
 namespace fisheyetri {

@@ -2,8 +2,8 @@
 // The text formats cv::FileStorage writes (YAML, JSON, XML), parsed by well-kept parsers
 // (yaml-cpp, nlohmann-json, tinyxml2) into one small tree, so that untrusted bytes never reach
 // OpenCV's own parsers (OpenCV 4.6's crash on some of them; test/fuzz/corpus/omnidir_*).
-#ifndef FISHEYETRI_SRC_STORAGE_TREE_HPP
-#define FISHEYETRI_SRC_STORAGE_TREE_HPP
+#ifndef FISHEYETRI_SRC_IO_STORAGE_TREE_HPP
+#define FISHEYETRI_SRC_IO_STORAGE_TREE_HPP
 
 #include <stdexcept>
 #include <string>

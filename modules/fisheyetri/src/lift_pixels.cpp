@@ -1,6 +1,6 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Pixels -> world-frame rays.
-#include "observations.hpp"
+#include "lift_pixels.hpp"
 
 namespace cv {
 namespace fisheyetri {

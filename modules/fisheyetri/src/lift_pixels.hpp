@@ -1,7 +1,7 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Pixels in calibrated cameras -> world-frame rays (the input of every method).
-#ifndef FISHEYETRI_SRC_OBSERVATIONS_HPP
-#define FISHEYETRI_SRC_OBSERVATIONS_HPP
+#ifndef FISHEYETRI_SRC_LIFT_PIXELS_HPP
+#define FISHEYETRI_SRC_LIFT_PIXELS_HPP
 
 #include <vector>
 

@@ -11,7 +11,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "io/file_checks.hpp"
+#include "file_checks.hpp"
 #include "storage_tree.hpp"
 
 namespace cv {
