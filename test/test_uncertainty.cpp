@@ -79,6 +79,7 @@ TEST(Uncertainty, CovarianceMatchesTheEstimatorsJacobianThroughAFisheyeLensPast9
         uv[i] += jitter[i];
     }
     ft::TriangulationParams p;
+    p.uncertainty = ft::UNCERTAINTY_COVARIANCE | ft::UNCERTAINTY_FAR_INTERVAL;
     p.pixelSigma = 0.7;
     const ft::TriangulationResult r = ft::triangulate(cams, uv, p);
     ASSERT_EQ(ft::STATUS_OK, r.status);
@@ -207,6 +208,7 @@ TEST(Uncertainty, LowParallaxPointsKeepAFiniteCovariance) {
     std::vector<cv::Vec3d> w{X - c[0], X - c[1]};
     w[0] += cv::Vec3d(0, 0.02, 0);  // off the plane: a residual
     ft::TriangulationParams p;
+    p.uncertainty = ft::UNCERTAINTY_COVARIANCE | ft::UNCERTAINTY_FAR_INTERVAL;
     p.minTriangulationAngle = 1.0 * M_PI / 180.0;
     const ft::TriangulationResult r = ft::triangulateRays(c, w, p);
     ASSERT_EQ(ft::STATUS_LOW_PARALLAX, r.status);
@@ -220,10 +222,12 @@ TEST(Uncertainty, CovarianceComesFromTheInlierViewsOnly) {
     std::mt19937_64 rng(99);
     std::vector<cv::Vec3d> c, w;
     noisyRays(rng, 5, &c, &w);
-    const ft::TriangulationResult clean = ft::triangulateRays(rowsOf(c), rowsOf(w));
+    ft::TriangulationParams asked;
+    asked.uncertainty = ft::UNCERTAINTY_COVARIANCE | ft::UNCERTAINTY_FAR_INTERVAL;
+    const ft::TriangulationResult clean = ft::triangulateRays(rowsOf(c), rowsOf(w), asked);
     c.push_back({0.3, 0.2, 0.1});
     w.push_back(cv::Vec3d(0.6, 0, 0.8));  // an outlier, 30+ degrees off
-    ft::TriangulationParams p;
+    ft::TriangulationParams p = asked;
     p.maxAngularError = 0.02;
     const ft::TriangulationResult r = ft::triangulateRays(rowsOf(c), rowsOf(w), p);
     ASSERT_EQ(ft::STATUS_OK, r.status);
@@ -253,11 +257,19 @@ TEST(Uncertainty, TheLiftJacobianOfAPinholeIsTheInverseFocalLength) {
     EXPECT_NEAR(n.covariance()(1, 1), 4.0 / (400.0 * 400.0), 1e-12);
 }
 
-TEST(Uncertainty, TheDefaultGivesIntervalsForFarPointsOnlyAndAlgebraicNoCovariance) {
+TEST(Uncertainty, TheDefaultGivesIntervalsForPointsAtInfinityOnlyAndCovarianceOnRequest) {
     std::mt19937_64 rng(5);
     std::vector<cv::Vec3d> c, w;
     noisyRays(rng, 4, &c, &w);  // 8 units away, 1 mrad noise: well within 5% in distance
-    const ft::TriangulationResult nearPoint = ft::triangulateRays(rowsOf(c), rowsOf(w));
+    // The default (UNCERTAINTY_FAR_INTERVAL): no covariance, no interval for a finite point.
+    const ft::TriangulationResult byDefault = ft::triangulateRays(rowsOf(c), rowsOf(w));
+    ASSERT_EQ(ft::STATUS_OK, byDefault.status);
+    EXPECT_TRUE(allNaN(byDefault.covariance));
+    EXPECT_TRUE(std::isnan(byDefault.distanceInterval[0]));
+    EXPECT_NEAR(cv::norm(byDefault.direction), 1.0, 1e-12);
+    ft::TriangulationParams asked;
+    asked.uncertainty = ft::UNCERTAINTY_COVARIANCE | ft::UNCERTAINTY_FAR_INTERVAL;
+    const ft::TriangulationResult nearPoint = ft::triangulateRays(rowsOf(c), rowsOf(w), asked);
     ASSERT_EQ(ft::STATUS_OK, nearPoint.status);
     EXPECT_TRUE(std::isfinite(nearPoint.covariance(0, 0)));
     EXPECT_TRUE(std::isnan(nearPoint.distanceInterval[0]));
@@ -265,10 +277,11 @@ TEST(Uncertainty, TheDefaultGivesIntervalsForFarPointsOnlyAndAlgebraicNoCovarian
     const std::vector<cv::Vec3d> c2{{-0.5, 0, 0}, {0.5, 0, 0}};
     const cv::Vec3d X(0.1, 0, 114.6);
     const std::vector<cv::Vec3d> w2{X - c2[0] + cv::Vec3d(0, 0.02, 0), X - c2[1]};
-    const ft::TriangulationResult farPoint = ft::triangulateRays(c2, w2);
+    const ft::TriangulationResult farPoint = ft::triangulateRays(c2, w2, asked);
     ASSERT_EQ(ft::STATUS_OK, farPoint.status);
     EXPECT_TRUE(std::isfinite(farPoint.distanceInterval[0]));
-    ft::TriangulationParams alg;
+    EXPECT_TRUE(std::isnan(ft::triangulateRays(c2, w2).distanceInterval[0]));  // by default: not at infinity
+    ft::TriangulationParams alg = asked;
     alg.method = ft::METHOD_ALGEBRAIC;
     const ft::TriangulationResult a = ft::triangulateRays(rowsOf(c), rowsOf(w), alg);
     ASSERT_EQ(ft::STATUS_OK, a.status);

@@ -19,13 +19,15 @@ def _rays(seed=3, n=4):
 
 def test_covariance_is_a_symmetric_positive_definite_3x3_that_scales_with_the_noise():
     c, w = _rays()
-    r = ft.triangulateRays(c, w)
+    assert np.all(np.isnan(ft.triangulateRays(c, w).covariance))  # by default: not computed
+    asked = ft.UNCERTAINTY_COVARIANCE | ft.UNCERTAINTY_FAR_INTERVAL
+    r = ft.triangulateRays(c, w, uncertainty=asked)
     assert r.status == ft.STATUS_OK
     C = r.covariance
     assert C.shape == (3, 3) and C.dtype == np.float64
     np.testing.assert_allclose(C, C.T, rtol=0, atol=1e-15 * np.abs(C).max())
     assert np.all(np.linalg.eigvalsh(C) > 0)
-    r3 = ft.triangulateRays(c, w, angularSigma=3e-3)
+    r3 = ft.triangulateRays(c, w, angularSigma=3e-3, uncertainty=asked)
     np.testing.assert_allclose(r3.covariance, 9 * C, rtol=1e-12)
     assert np.linalg.norm(r.direction) == pytest.approx(1.0)
 

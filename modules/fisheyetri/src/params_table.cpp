@@ -153,9 +153,9 @@ const std::vector<ParamField>& triangulationParamFields() {
         numeric("uncertainty", &P::uncertainty, closedAt(0), closedAt(7),
                 "which uncertainty fields to compute, UncertaintyOutput bit flags (UNCERTAINTY_COVARIANCE 1, "
                 "UNCERTAINTY_INTERVAL 2, UNCERTAINTY_FAR_INTERVAL 4)",
-                "UNCERTAINTY_COVARIANCE | UNCERTAINTY_FAR_INTERVAL: the covariance costs about 1 us per point at 4 "
-                "views, the interval about 5-20 us, so by default the interval is computed only for far points, "
-                "where the first-order ellipsoid misleads", "", "", "UNCERTAINTY_* bit flags"),
+                "UNCERTAINTY_FAR_INTERVAL: only STATUS_AT_INFINITY points pay (their interval); the covariance costs "
+                "about 0.7 us per point at 4 views (+55% on METHOD_AUTO), so it is asked for (UNCERTAINTY_COVARIANCE, "
+                "5 with the far intervals)", "", "", "UNCERTAINTY_* bit flags"),
         flag("exportCertificates", &P::exportCertificates,
              "fill TriangulationResult::certificate with what a verifier needs to re-check the proof of a point "
              "certified by certificate 1 (n centres, bearings and an n x n multiplier matrix per point; "

@@ -80,8 +80,14 @@ void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& nois
 }
 
 bool needsBearingNoise(const TriangulationResult& out, const TriangulationParams& params) {
-    return hasPoint(out.status) && params.uncertainty != UNCERTAINTY_NONE &&
-           (out.method != METHOD_ALGEBRAIC || (params.uncertainty & UNCERTAINTY_INTERVAL));
+    if (!hasPoint(out.status)) return false;
+    // The fields describeUncertainty() will compute: the covariance (not for METHOD_ALGEBRAIC's
+    // point), every interval, or the far points' intervals (only STATUS_AT_INFINITY's without
+    // the covariance, which decides "far" for the others).
+    const bool covariance = (params.uncertainty & UNCERTAINTY_COVARIANCE) && out.method != METHOD_ALGEBRAIC;
+    const bool interval = (params.uncertainty & UNCERTAINTY_INTERVAL) != 0;
+    const bool farOnly = (params.uncertainty & UNCERTAINTY_FAR_INTERVAL) && out.status == STATUS_AT_INFINITY;
+    return covariance || interval || farOnly;
 }
 
 void describeRayUncertainty(const Rays& rays, const TriangulationParams& params, TriangulationResult* out) {

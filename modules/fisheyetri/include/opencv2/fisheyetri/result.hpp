@@ -111,12 +111,14 @@ struct CV_EXPORTS TriangulationParams {
     /** The level of the confidence region TriangulationResult::distanceInterval bounds, in
      * [0.5, 0.999999]. Default 0.95. */
     double confidence = 0.95;
-    /** Which uncertainty fields to compute, UncertaintyOutput bit flags, in [0, 7]. Default 5
-     * (UNCERTAINTY_COVARIANCE | UNCERTAINTY_FAR_INTERVAL): the covariance costs about 1 us per point
-     * at 4 views, the interval about 5-20 us (bench/bench_uncertainty cost, doc/uncertainty.md),
-     * so by default the interval is computed only for far points, where the first-order
-     * ellipsoid misleads; UNCERTAINTY_ALL gives it for every point. */
-    int uncertainty = UNCERTAINTY_COVARIANCE | UNCERTAINTY_FAR_INTERVAL;
+    /** Which uncertainty fields to compute, UncertaintyOutput bit flags, in [0, 7]. Default 4
+     * (UNCERTAINTY_FAR_INTERVAL alone: the distance interval of STATUS_AT_INFINITY points, whose
+     * lift Jacobians are then taken; no other point pays for it). The covariance is asked for
+     * with UNCERTAINTY_COVARIANCE (5 = covariance and the far points' intervals): it costs
+     * about 0.7 us per point at 4 views (+55% on METHOD_AUTO, bench_auto n = 4; 2-4% on 10-40
+     * view tracks), the interval about 5-20 us (bench/bench_uncertainty cost,
+     * doc/uncertainty.md); UNCERTAINTY_ALL gives both for every point. */
+    int uncertainty = UNCERTAINTY_FAR_INTERVAL;
     /** Fill TriangulationResult::certificate with what a verifier needs to re-check the proof of a
      * point certified by certificate 1 (certifiedBy 1; n centres, bearings and an n x n multiplier
      * matrix per point, so off by default; certificate.hpp). Default false. */
