@@ -420,15 +420,7 @@ CertificateBound lagrangianBoundAt(const Rays& rays, const Eigen::Vector3d& x, c
 
 CertificateBound lagrangianBoundWithMultipliers(const Rays& rays, const Eigen::Vector3d& x, const double* multipliers,
                                                 const CertificateOptions& options, CertificateStats* stats) {
-    const Outcome o = lagrangianBound(rays, x, options, multipliers);
-    CertificateBound b;
-    b.certified = o.certified;
-    b.residualLowerBound = o.residualLowerBound;
-    if (stats) {
-        stats->lambdaLowerBound = o.lambdaLowerBound;
-        stats->kktResidual = o.kktResidual;
-    }
-    return b;
+    return lagrangianBoundWithTerms(rays, x, multipliers, options, stats, nullptr, nullptr);
 }
 
 Estimate convexityCertificate(const PointProblem& problem, const Eigen::Vector3d& x, const CertificateOptions& options,
