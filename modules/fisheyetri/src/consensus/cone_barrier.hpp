@@ -8,7 +8,7 @@
 #include <cstdint>
 
 #include "../rays.hpp"
-#include "cone_feasibility.hpp"
+#include "cone_verdict.hpp"
 
 namespace cv {
 namespace fisheyetri {

@@ -12,28 +12,11 @@
 
 #include "../rays.hpp"
 #include "../sdp/sdp.hpp"
+#include "cone_verdict.hpp"
 
 namespace cv {
 namespace fisheyetri {
 namespace detail {
-
-/** The answer of coneFeasibility(). */
-enum ConeVerdict {
-    CONES_FEASIBLE = 0,    //!< a finite witness point was found and checked: every angle <= tau
-    CONES_INFEASIBLE = 1,  //!< a Farkas certificate was checked: no point, finite or at infinity
-    CONES_UNKNOWN = 2      //!< neither could be checked (solver failure, near-tangent cones)
-};
-
-/** What coneFeasibility() found. */
-struct ConeFeasibility {
-    int verdict = CONES_UNKNOWN;
-    Eigen::Vector3d witness = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-    /** CONES_INFEASIBLE: views of the set (a bit per index into the rays) whose cones alone are
-     * already certified infeasible (the certificate's support; the whole set when the support
-     * alone does not certify). Every superset of it is infeasible. */
-    uint64_t core = 0;
-    int iterations = 0;  //!< interior-point iterations
-};
 
 /** Per-thread solver memory of coneFeasibility(). */
 struct ConeWorkspace {

@@ -31,8 +31,8 @@ void applyAT(Impl& w, const Vec& y, BlockMember s, LpMember slp);
 /// the element-wise formulas of Fujisawa-Kojima-Nakata 1997).
 void assembleSchur(Impl& w);
 
-/// Number of constraints whose Schur columns assembleSchur() builds together.
-constexpr int kSchurBatch = 8;
+// kSchurBatch, the number of constraints whose Schur columns assembleSchur() builds together, is
+// declared in workspace.hpp (it sizes the workspace's Schur scratch).
 
 /// min(cap, largest alpha with L L^T + alpha D psd), from the smallest eigenvalue of
 /// S = L^{-1} D L^{-T}: Householder tridiagonalization of S, then Sturm-sequence bisection for

@@ -1,7 +1,6 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 // Sizing of the solver workspace: every buffer a solve touches is allocated here.
 #include "workspace.hpp"
-#include "kernels.hpp"
 
 #include <algorithm>
 

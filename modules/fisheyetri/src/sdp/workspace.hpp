@@ -18,6 +18,10 @@ namespace detail {
 using Mat = Eigen::MatrixXd;
 using Vec = Eigen::VectorXd;
 
+/// Number of constraints whose Schur columns assembleSchur() (kernels.hpp) builds together; the
+/// workspace sizes its Schur scratch (Workspace::Impl::schurH) by it.
+constexpr int kSchurBatch = 8;
+
 /// Dense state and scratch of one PSD block.
 struct PsdBlockWork {
     int n = 0;
