@@ -21,19 +21,13 @@
 #include <vector>
 
 #include "internal.hpp"
+#include "bench_clock.hpp"
 #include "opencv2/fisheyetri.hpp"
 
 namespace ft = cv::fisheyetri;
 namespace detail = cv::fisheyetri::detail;
 
 namespace {
-
-// Thread CPU time: the machine may be shared, and descheduled time is not ours.
-double cpuSeconds() {
-    timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 detail::Rays raysOf(const ft::SyntheticInstance& inst) {
     detail::Rays rays;

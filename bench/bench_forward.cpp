@@ -32,18 +32,13 @@
 
 #include "internal.hpp"
 #include "forward_tracks.hpp"
+#include "bench_clock.hpp"
 #include "opencv2/fisheyetri.hpp"
 
 namespace ft = cv::fisheyetri;
 namespace detail = cv::fisheyetri::detail;
 
 namespace {
-
-double cpuSeconds() {
-    timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 struct Bin {
     int lo, hi;

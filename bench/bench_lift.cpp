@@ -12,31 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "bench_clock.hpp"
 #include "opencv2/fisheyetri.hpp"
 
 namespace ft = cv::fisheyetri;
 
 namespace {
-
-double cpuSeconds() {
-    timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-// Seconds per call of body(i), i = 0..count-1, repeated until minSeconds have passed.
-template <class F>
-double perCall(int count, double minSeconds, F body) {
-    long calls = 0;
-    const double t0 = cpuSeconds();
-    double elapsed = 0.0;
-    do {
-        for (int i = 0; i < count; ++i) body(i);
-        calls += count;
-        elapsed = cpuSeconds() - t0;
-    } while (elapsed < minSeconds);
-    return elapsed / calls;
-}
 
 volatile double sink = 0.0;
 
@@ -100,11 +81,11 @@ int main(int argc, char** argv) {
         const std::vector<cv::Vec2d> px = pixelsFor(cam, pixels);
         std::vector<cv::Vec3d> rays(px.size());
         for (size_t i = 0; i < px.size(); ++i) cam.liftPixel(px[i], rays[i]);
-        const double lift = perCall(pixels, minSeconds, [&](int i) {
+        const double lift = cpuSecondsPerCall(pixels, minSeconds, [&](int i) {
             cv::Vec3d b;
             sink = sink + cam.liftPixel(px[i], b) + b[2];
         });
-        const double project = perCall(pixels, minSeconds, [&](int i) {
+        const double project = cpuSecondsPerCall(pixels, minSeconds, [&](int i) {
             cv::Vec2d p;
             sink = sink + cam.projectCam(rays[i], p) + p[0];
         });
@@ -150,8 +131,8 @@ int main(int argc, char** argv) {
     pa.method = ft::METHOD_AUTO;
     double tu = 1e30, tk = 1e30;
     for (int rep = 0; rep < 3; ++rep) {  // interleaved, best of 3: the machine is shared
-        tu = std::min(tu, perCall(m, minSeconds, [&](int i) { sink = sink + ft::triangulate(unifiedRigs[i], unifiedPx[i], pa).residual; }));
-        tk = std::min(tk, perCall(m, minSeconds, [&](int i) { sink = sink + ft::triangulate(kbRigs[i], kbPx[i], pa).residual; }));
+        tu = std::min(tu, cpuSecondsPerCall(m, minSeconds, [&](int i) { sink = sink + ft::triangulate(unifiedRigs[i], unifiedPx[i], pa).residual; }));
+        tk = std::min(tk, cpuSecondsPerCall(m, minSeconds, [&](int i) { sink = sink + ft::triangulate(kbRigs[i], kbPx[i], pa).residual; }));
     }
     int exactU = 0, exactK = 0;
     for (int i = 0; i < m; ++i) {

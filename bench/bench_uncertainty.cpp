@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "forward_tracks.hpp"
+#include "bench_clock.hpp"
 #include "opencv2/fisheyetri.hpp"
 #include "internal.hpp"
 
@@ -66,12 +67,6 @@ int statuses(int tracks, uint64_t seed, int argc, char** argv) {
         std::printf("\n");
     }
     return 0;
-}
-
-double cpuSeconds() {
-    timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
 cv::Matx33d rotationOf(double rx, double ry, double rz) {

@@ -14,6 +14,7 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "bench_clock.hpp"
 #include "internal.hpp"
 #include "opencv2/fisheyetri.hpp"
 
@@ -24,11 +25,7 @@ namespace {
 
 // CPU time of this thread in ms: on a shared machine (load 10 on 2 cores) wall time is several
 // times the work; CPU time is what the work model predicts.
-double cpuMs() {
-    timespec t;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return 1e3 * t.tv_sec + 1e-6 * t.tv_nsec;
-}
+double cpuMs() { return 1e3 * cpuSeconds(); }
 
 }  // namespace
 

@@ -9,6 +9,7 @@
 // poses it, normalized frame, variables re-centred at a noisy estimate and scaled) and "raw"
 // (the same SDP shape in the paper's raw coordinates, badly conditioned); default both.
 // --python defaults to $FISHEYETRI_SDP_PYTHON, else "python3" (it needs numpy, scipy, clarabel).
+#include "../bench_clock.hpp"
 #include "moment_problem.hpp"
 #include "sdp_text_format.hpp"
 
@@ -28,14 +29,6 @@
 namespace sdp = cv::fisheyetri::sdp;
 
 namespace {
-
-// CPU time of the calling thread: on a shared machine wall time also counts other processes'
-// time slices.
-double threadSeconds() {
-    timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 double median(std::vector<double> v) {
     if (v.empty()) return 0.0;
@@ -171,9 +164,9 @@ int main(int argc, char** argv) {
             std::vector<double> t, tc;
             sdp::Info info;
             for (int r = 0; r < repeats; ++r) {
-                const double c0 = threadSeconds();
+                const double c0 = cpuSeconds();
                 info = sdp::solve(mp.problem, settings, ws, &sol);
-                tc.push_back(threadSeconds() - c0);
+                tc.push_back(cpuSeconds() - c0);
                 t.push_back(info.solveTime);
             }
             times.push_back(median(t));
