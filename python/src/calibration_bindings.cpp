@@ -19,20 +19,25 @@ namespace {
 // str, bytes or os.PathLike -> a file system path (os.fsdecode, the same rule as open()).
 std::string pathOf(py::handle obj, const char* where, const char* name) {
     if (!PyUnicode_Check(obj.ptr()) && !PyBytes_Check(obj.ptr()) && !py::hasattr(obj, "__fspath__"))
-        fail(where, std::string(name) + " must be a str or os.PathLike, got " +
-                        std::string(py::str(py::type::of(obj).attr("__name__"))));
+        fail(where, std::string(name) + " must be a str or os.PathLike, got " + typeName(obj));
     return py::module_::import("os").attr("fsdecode")(obj).cast<std::string>();
 }
 
-std::string keyOf(py::handle obj, const char* where) {
-    if (!PyUnicode_Check(obj.ptr()))
-        fail(where, "key must be a str, got " + std::string(py::str(py::type::of(obj).attr("__name__"))));
+// A str argument; `hint` (e.g. " ('cam0' or 'imu')") follows "must be a str" in the refusal.
+std::string strOf(py::handle obj, const char* where, const char* name, const char* hint = "") {
+    if (!PyUnicode_Check(obj.ptr())) fail(where, std::string(name) + " must be a str" + hint + ", got " + typeName(obj));
     return obj.cast<std::string>();
 }
 
-}  // namespace
+// A COLMAP reader's cameras by CAMERA_ID as a dict (ascending CAMERA_ID, the map's order).
+py::dict camerasById(const std::map<int64, ft::Camera>& cams) {
+    py::dict out;
+    for (const auto& kv : cams) out[py::int_(kv.first)] = py::cast(kv.second);
+    return out;
+}
 
-void bindCalibration(py::module_& m) {
+// cv::FileStorage files: the cv::omnidir reader and writer, the cv::calibrateCamera / cv::fisheye reader.
+void bindFileStorage(py::module_& m) {
     m.def(
         "readOmnidirCalibration",
         [](py::handle path) {
@@ -54,7 +59,7 @@ void bindCalibration(py::module_& m) {
         "readOpenCVCalibration",
         [](py::handle path, py::handle lens) {
             const std::string p = pathOf(path, "readOpenCVCalibration", "path");
-            const std::string l = keyOf(lens, "readOpenCVCalibration");
+            const std::string l = strOf(lens, "readOpenCVCalibration", "key");
             py::gil_scoped_release release;
             return ft::readOpenCVCalibration(p, l);
         },
@@ -84,15 +89,15 @@ void bindCalibration(py::module_& m) {
         "The format follows the extension (.xml, .yml/.yaml, .json).\n\n"
         "Raises fisheyetri.error when cameras is empty, when they do not share their intrinsics, or\n"
         "when the file cannot be written.");
+}
 
+// Kalibr camchains and camera entries, basalt calibration JSON.
+void bindKalibrAndBasalt(py::module_& m) {
     m.def(
         "readKalibrCamchain",
         [](py::handle path, py::handle worldFrame) {
             const std::string p = pathOf(path, "readKalibrCamchain", "path");
-            if (!PyUnicode_Check(worldFrame.ptr()))
-                fail("readKalibrCamchain", "worldFrame must be a str ('cam0' or 'imu'), got " +
-                                               std::string(py::str(py::type::of(worldFrame).attr("__name__"))));
-            const std::string w = worldFrame.cast<std::string>();
+            const std::string w = strOf(worldFrame, "readKalibrCamchain", "worldFrame", " ('cam0' or 'imu')");
             py::gil_scoped_release release;
             return ft::readKalibrCamchainInFrame(p, w);
         },
@@ -114,7 +119,7 @@ void bindCalibration(py::module_& m) {
         "readKalibrCamera",
         [](py::handle path, py::handle key) {
             const std::string p = pathOf(path, "readKalibrCamera", "path");
-            const std::string k = keyOf(key, "readKalibrCamera");
+            const std::string k = strOf(key, "readKalibrCamera", "key");
             py::gil_scoped_release release;
             return ft::readKalibrCamera(p, k);
         },
@@ -137,7 +142,10 @@ void bindCalibration(py::module_& m) {
         "and 'fov' read as their models.\n\n"
         "Raises fisheyetri.error naming the file and the key on another type, a missing file or key, or\n"
         "an invalid parameter.");
+}
 
+// COLMAP's cameras.txt / cameras.bin by path, and its pixel convention.
+void bindColmapFile(py::module_& m) {
     m.def(
         "readColmapCameras",
         [](py::handle path) {
@@ -147,9 +155,7 @@ void bindCalibration(py::module_& m) {
                 py::gil_scoped_release release;
                 cams = ft::readColmapCameras(p);
             }
-            py::dict out;
-            for (const auto& kv : cams) out[py::int_(kv.first)] = py::cast(kv.second);
-            return out;
+            return camerasById(cams);
         },
         py::arg("path"),
         "readColmapCameras(path: PathLike) -> dict[int, Camera]\n\n"
@@ -173,7 +179,10 @@ void bindCalibration(py::module_& m) {
         "colmapToOpenCVPixels(colmapPoints: ArrayLike) -> NDArray[float64]\n\n"
         "COLMAP pixels (centres at half-integers) in fisheyetri's convention (centres at integers):\n"
         "colmapPoints - 0.5, as an (N, 2) float64 array. colmapPoints: (N, 2) or (N, 1, 2).");
+}
 
+// camodocal camera YAML and VINS-Fusion configs.
+void bindCamodocal(py::module_& m) {
     m.def(
         "readCamodocalCamera",
         [](py::handle path) {
@@ -199,7 +208,10 @@ void bindCalibration(py::module_& m) {
         "Reads a VINS-Fusion top-level config: camK_calib names camera K's camodocal file (relative to\n"
         "the config's folder), body_T_camK its pose (camera -> body). Camera 0 is the world frame.\n"
         "Raises fisheyetri.error naming the config, the key and the camera file's own error.");
+}
 
+// The format detection and the one dispatcher readCameras.
+void bindDispatcher(py::module_& m) {
     m.def(
         "detectCalibrationFormat",
         [](py::handle path) {
@@ -216,10 +228,7 @@ void bindCalibration(py::module_& m) {
         "readCameras",
         [](py::handle path, py::handle format, bool returnFormat) -> py::object {
             const std::string p = pathOf(path, "readCameras", "path");
-            if (!PyUnicode_Check(format.ptr()))
-                fail("readCameras", "format must be a str ('auto', 'omnidir', 'opencv', ...), got " +
-                                        std::string(py::str(py::type::of(format).attr("__name__"))));
-            const std::string f = format.cast<std::string>();
+            const std::string f = strOf(format, "readCameras", "format", " ('auto', 'omnidir', 'opencv', ...)");
             cv::String read;
             std::vector<ft::Camera> cams;
             try {
@@ -247,13 +256,15 @@ void bindCalibration(py::module_& m) {
         "'opencv' reads with lens 'auto'. return_format=True: returns (cameras, the format read as).\n\n"
         "Raises fisheyetri.error; its attribute format names the format whose reader failed ('' when no\n"
         "format was detected).");
+}
 
+// COLMAP cameras from bytes in memory, and COLMAP's model table.
+void bindColmapMemory(py::module_& m) {
     m.def(
         "readColmapCamerasFromBuffer",
         [](py::handle buffer, py::handle name) {
             if (!PyBytes_Check(buffer.ptr()) && !PyByteArray_Check(buffer.ptr()) && !PyMemoryView_Check(buffer.ptr()))
-                fail("readColmapCamerasFromBuffer", "buffer must be bytes, bytearray or memoryview, got " +
-                                                        std::string(py::str(py::type::of(buffer).attr("__name__"))));
+                fail("readColmapCamerasFromBuffer", "buffer must be bytes, bytearray or memoryview, got " + typeName(buffer));
             const std::string n = pathOf(name, "readColmapCamerasFromBuffer", "name");
             const py::object raw = PyBytes_Check(buffer.ptr()) ? py::reinterpret_borrow<py::object>(buffer)
                                                                 : py::module_::import("builtins").attr("bytes")(buffer);
@@ -263,9 +274,7 @@ void bindCalibration(py::module_& m) {
                 py::gil_scoped_release release;
                 cams = ft::readColmapCamerasFromBuffer(bytes, n);
             }
-            py::dict out;
-            for (const auto& kv : cams) out[py::int_(kv.first)] = py::cast(kv.second);
-            return out;
+            return camerasById(cams);
         },
         py::arg("buffer"), py::arg("name") = "<buffer>",
         "readColmapCamerasFromBuffer(buffer: bytes | bytearray | memoryview, name: PathLike = '<buffer>') -> dict[int, Camera]\n\n"
@@ -289,6 +298,17 @@ void bindCalibration(py::module_& m) {
         "COLMAP's camera models as readColmapCameras reads them, by MODEL_ID (0 to 17, ascending): tuples\n"
         "(MODEL_ID, MODEL name, parameter count, the fisheyetri model it reads as, or None for the models\n"
         "without an exact counterpart, which are refused).");
+}
+
+}  // namespace
+
+void bindCalibration(py::module_& m) {
+    bindFileStorage(m);
+    bindKalibrAndBasalt(m);
+    bindColmapFile(m);
+    bindCamodocal(m);
+    bindDispatcher(m);
+    bindColmapMemory(m);
 }
 
 }  // namespace fisheyetri_py

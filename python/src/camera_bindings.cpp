@@ -31,8 +31,7 @@ std::string listOf(const double* v) {
 ft::CameraModel modelOf(py::handle model, const char* where) {
     if (PyUnicode_Check(model.ptr())) return ft::modelFromString(model.cast<std::string>());
     if (PyBool_Check(model.ptr()) || !PyLong_Check(model.ptr()))
-        fail(where, "model must be a model name (str) or a MODEL_* constant (int), got " +
-                        std::string(py::str(py::type::of(model).attr("__name__"))));
+        fail(where, "model must be a model name (str) or a MODEL_* constant (int), got " + typeName(model));
     const int code = asInt(model, where, "model");
     if (code < 0 || code > ft::MODEL_EQUIRECTANGULAR)
         fail(where, "model " + std::to_string(code) + " is not a MODEL_* constant (0.." +
@@ -65,6 +64,13 @@ cv::Mat rotationOf(py::handle R, const char* where) {
     return Rm;
 }
 
+// t (3,) or None (zero).
+cv::Mat translationOf(py::handle t, const char* where) {
+    cv::Mat tm;
+    if (!t.is_none()) tm = cv::Mat(vectorOf(t, 3, where, "t"), true);
+    return tm;
+}
+
 Camera makeModelCamera(py::handle model, py::handle params, py::handle R, py::handle t, py::handle imageSize) {
     const char* where = "Camera";
     const ft::CameraModel m = modelOf(model, where);
@@ -74,8 +80,7 @@ Camera makeModelCamera(py::handle model, py::handle params, py::handle R, py::ha
     for (py::ssize_t d = 0; d < a.ndim(); ++d) nonUnit += a.shape(d) != 1;
     if (nonUnit > 1) fail(where, "params must be a vector, got shape " + shapeString(a));
     const std::vector<double> p(a.data(), a.data() + a.size());
-    cv::Mat tm;
-    if (!t.is_none()) tm = cv::Mat(vectorOf(t, 3, where, "t"), true);
+    const cv::Mat tm = translationOf(t, where);
     return Camera(m, p, rotationOf(R, where), tm, sizeOf(imageSize, where));
 }
 
@@ -105,8 +110,7 @@ Camera makeCamera(py::handle K, py::handle D, py::handle xi, py::handle R, py::h
         }
     }
     const double xiValue = asDouble(xi, where, "xi");
-    cv::Mat tm;
-    if (!t.is_none()) tm = cv::Mat(vectorOf(t, 3, where, "t"), true);
+    const cv::Mat tm = translationOf(t, where);
     return Camera(Km, Dm, xiValue, rotationOf(R, where), tm, sizeOf(imageSize, where));
 }
 
@@ -187,6 +191,12 @@ bool sameCamera(const Camera& a, const Camera& b) {
            a.t_cam_from_world == b.t_cam_from_world && a.imageSize == b.imageSize;
 }
 
+// ", imageSize=(w, h)" when the size is known, else "".
+std::string sizeSuffix(const Camera& c) {
+    if (c.imageSize.area() <= 0) return "";
+    return ", imageSize=(" + std::to_string(c.imageSize.width) + ", " + std::to_string(c.imageSize.height) + ")";
+}
+
 std::string cameraRepr(const Camera& c) {
     const cv::Vec3d center = c.center();
     if (c.model() != ft::MODEL_UNIFIED) {
@@ -194,18 +204,14 @@ std::string cameraRepr(const Camera& c) {
         std::string s = "fisheyetri.Camera(model='" + std::string(ft::modelToString(c.model())) + "', params=[";
         for (size_t i = 0; i < p.size(); ++i) s += (i ? ", " : "") + fmt(p[i]);
         s += "], rvec=" + listOf<3>(c.rvec().val) + ", t=" + listOf<3>(c.t_cam_from_world.val) + ", center=" + listOf<3>(center.val);
-        if (c.imageSize.area() > 0)
-            s += ", imageSize=(" + std::to_string(c.imageSize.width) + ", " + std::to_string(c.imageSize.height) + ")";
-        return s + ")";
+        return s + sizeSuffix(c) + ")";
     }
     const cv::Matx33d K = c.K();
     std::string s = "fisheyetri.Camera(fx=" + fmt(K(0, 0)) + ", fy=" + fmt(K(1, 1)) + ", skew=" + fmt(K(0, 1)) +
                     ", cx=" + fmt(K(0, 2)) + ", cy=" + fmt(K(1, 2)) + ", D=" + listOf<4>(c.D().val) +
                     ", xi=" + fmt(c.xi()) + ", rvec=" + listOf<3>(c.rvec().val) + ", t=" + listOf<3>(c.t_cam_from_world.val) +
                     ", center=" + listOf<3>(center.val);
-    if (c.imageSize.area() > 0)
-        s += ", imageSize=(" + std::to_string(c.imageSize.width) + ", " + std::to_string(c.imageSize.height) + ")";
-    return s + ")";
+    return s + sizeSuffix(c) + ")";
 }
 
 // (N, 2) pixels (or (N, 3) bearings) from the (N, 1) 2- or 3-channel Mat the C++ functions return.
@@ -220,9 +226,25 @@ py::object pointsOut(const cv::Mat& values, const cv::Mat& status, py::ssize_t n
     return py::make_tuple(out, intArray({n}, n > 0 ? status.ptr<int>() : nullptr));
 }
 
-}  // namespace
+// projectPoints and liftPoints: the camera and the (N, inDims) points checked, fn(points, camera,
+// out, status) without the GIL, the (N, outDims) result (and the status when asked).
+template <class Fn>
+py::object mapPoints(py::handle points, py::handle camera, py::handle returnStatus, const char* where,
+                     const char* pointsName, int inDims, int outDims, Fn fn) {
+    if (!py::isinstance<Camera>(camera)) fail(where, "camera must be a fisheyetri.Camera");
+    const Camera cam = camera.cast<Camera>();
+    const cv::Mat in = pointsMat(points, inDims, where, pointsName);
+    const bool wantStatus = asBool(returnStatus, where, "return_status");
+    cv::Mat out, status;
+    {
+        py::gil_scoped_release release;
+        fn(in, cam, out, status);
+    }
+    return pointsOut(out, status, in.rows, outDims, wantStatus);
+}
 
-void bindCamera(py::module_& m) {
+// Camera: the class and its constructor (the (K, D, xi) and the (model, params) forms).
+py::class_<Camera> bindCameraClass(py::module_& m) {
     py::class_<Camera> cls(m, "Camera",
                        "A calibrated central camera: a lens model (the unified (Mei) model of cv::omnidir by default,\n"
                        "or any MODEL_*: Camera(model=..., params=...)), its parameters and its pose.\n\n"
@@ -252,7 +274,13 @@ void bindCamera(py::module_& m) {
              "params: the model's parameters in its order (modelParamNames(model); the README's table).\n\n"
              "Raises fisheyetri.error on wrong shapes, non-finite values, xi < 0, fx or fy <= 0, a bottom\n"
              "row of K other than (0, 0, 1), an R that is not a rotation, an unknown model, or a parameter\n"
-             "count or value the model refuses (the message names the parameter).")
+             "count or value the model refuses (the message names the parameter).");
+    return cls;
+}
+
+// Camera's read-only attributes: fresh numpy copies of its fields.
+void bindCameraAttributes(py::class_<Camera>& cls) {
+    cls
         .def_property_readonly("K", [](const Camera& c) { return matx33Array(c.K()); },
                                "K -> ndarray (3, 3) float64: the camera matrix (a copy).")
         .def_property_readonly("D", [](const Camera& c) { return doubleArray({4}, c.D().val); },
@@ -279,7 +307,12 @@ void bindCamera(py::module_& m) {
                 return doubleArray({static_cast<py::ssize_t>(p.size())}, p.data());
             },
             "params -> ndarray (n,) float64: the model's parameters in its order (UNIFIED: fx fy cx cy xi\n"
-            "k1 k2 p1 p2; a skew in K is not among them) (a copy).")
+            "k1 k2 p1 p2; a skew in K is not among them) (a copy).");
+}
+
+// Camera as a value: the model's ray limit, repr, equality field by field, pickling, no hash.
+void bindCameraValue(py::class_<Camera>& cls) {
+    cls
         .def("maxRayAngle", &Camera::maxRayAngle,
              "maxRayAngle(self) -> float\n\n"
              "Largest angle (radians) between the optical axis and a ray the model can image (UNIFIED:\n"
@@ -298,7 +331,11 @@ void bindCamera(py::module_& m) {
              },
              py::is_operator(), "__ne__(self, other: object) -> bool")
         .def(py::pickle(&cameraState, &cameraFromState));
+    cls.attr("__hash__") = py::none();
+}
 
+// The MODEL_* constants and the model-name functions.
+void bindModelNames(py::module_& m) {
     for (int i = 0; i <= ft::MODEL_EQUIRECTANGULAR; ++i)
         m.attr(("MODEL_" + std::string(ft::modelToString(static_cast<ft::CameraModel>(i)))).c_str()) = i;
     m.def(
@@ -329,22 +366,17 @@ void bindCamera(py::module_& m) {
         "modelParamNames(model: int | str) -> list[str]\n\n"
         "The names of the model's parameters, in order (['fx', 'fy', 'cx', 'cy', 'xi', 'alpha'] for\n"
         "DOUBLE_SPHERE).");
-    cls.attr("__hash__") = py::none();
+}
 
+// projectPoints and liftPoints.
+void bindProjection(py::module_& m) {
     m.def(
         "projectPoints",
         [](py::handle objectPoints, py::handle camera, py::handle returnStatus) {
-            const char* where = "projectPoints";
-            if (!py::isinstance<Camera>(camera)) fail(where, "camera must be a fisheyetri.Camera");
-            const Camera cam = camera.cast<Camera>();
-            const cv::Mat X = pointsMat(objectPoints, 3, where, "objectPoints");
-            const bool wantStatus = asBool(returnStatus, where, "return_status");
-            cv::Mat uv, status;
-            {
-                py::gil_scoped_release release;
-                ft::projectPoints(X, uv, cam, status);
-            }
-            return pointsOut(uv, status, X.rows, 2, wantStatus);
+            return mapPoints(objectPoints, camera, returnStatus, "projectPoints", "objectPoints", 3, 2,
+                             [](const cv::Mat& X, const Camera& cam, cv::Mat& uv, cv::Mat& status) {
+                                 ft::projectPoints(X, uv, cam, status);
+                             });
         },
         py::arg("objectPoints"), py::arg("camera"), py::arg("return_status") = false,
         "projectPoints(objectPoints: ArrayLike, camera: Camera, return_status: Literal[False] = False) -> NDArray[float64]\n"
@@ -361,17 +393,10 @@ void bindCamera(py::module_& m) {
     m.def(
         "liftPoints",
         [](py::handle imagePoints, py::handle camera, py::handle returnStatus) {
-            const char* where = "liftPoints";
-            if (!py::isinstance<Camera>(camera)) fail(where, "camera must be a fisheyetri.Camera");
-            const Camera cam = camera.cast<Camera>();
-            const cv::Mat uv = pointsMat(imagePoints, 2, where, "imagePoints");
-            const bool wantStatus = asBool(returnStatus, where, "return_status");
-            cv::Mat bearings, status;
-            {
-                py::gil_scoped_release release;
-                ft::liftPoints(uv, cam, bearings, status);
-            }
-            return pointsOut(bearings, status, uv.rows, 3, wantStatus);
+            return mapPoints(imagePoints, camera, returnStatus, "liftPoints", "imagePoints", 2, 3,
+                             [](const cv::Mat& uv, const Camera& cam, cv::Mat& bearings, cv::Mat& status) {
+                                 ft::liftPoints(uv, cam, bearings, status);
+                             });
         },
         py::arg("imagePoints"), py::arg("camera"), py::arg("return_status") = false,
         "liftPoints(imagePoints: ArrayLike, camera: Camera, return_status: Literal[False] = False) -> NDArray[float64]\n"
@@ -384,6 +409,16 @@ void bindCamera(py::module_& m) {
         "return_status: also return the per-pixel LIFT_* status.\n\n"
         "Returns bearings, an (N, 3) float64 array of unit vectors with NaN rows where a pixel lies outside\n"
         "the valid region (never an exception), and with return_status=True also status, (N,) int32.");
+}
+
+}  // namespace
+
+void bindCamera(py::module_& m) {
+    py::class_<Camera> cls = bindCameraClass(m);
+    bindCameraAttributes(cls);
+    bindCameraValue(cls);
+    bindModelNames(m);
+    bindProjection(m);
 }
 
 }  // namespace fisheyetri_py

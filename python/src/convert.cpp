@@ -2,9 +2,13 @@
 // Boundary conversions for the bindings (see convert.hpp).
 #include "convert.hpp"
 
+#include <algorithm>
 #include <climits>
 #include <cstring>
 #include <sstream>
+
+#include <sys/resource.h>
+#include <unistd.h>
 
 namespace fisheyetri_py {
 
@@ -66,20 +70,30 @@ std::vector<double> vectorOf(py::handle obj, size_t count, const char* where, co
     return std::vector<double>(a.data(), a.data() + count);
 }
 
+double memoryBudgetBytes() {
+    double budget = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+    struct rlimit limit;
+    if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
+        budget = std::min(budget, static_cast<double>(limit.rlim_cur));
+    return budget;
+}
+
+std::string typeName(py::handle obj) { return py::str(py::type::of(obj).attr("__name__")); }
+
 double asDouble(py::handle obj, const char* where, const char* name) {
     if (!obj.is_none() && !PyUnicode_Check(obj.ptr()) && !PyBytes_Check(obj.ptr())) {
         const double v = PyFloat_AsDouble(obj.ptr());
         if (!(v == -1.0 && PyErr_Occurred())) return v;
         PyErr_Clear();
     }
-    fail(where, std::string(name) + " must be a real number, got " + std::string(py::str(py::type::of(obj).attr("__name__"))));
+    fail(where, std::string(name) + " must be a real number, got " + typeName(obj));
 }
 
 static long long asLongLong(py::handle obj, const char* where, const char* name) {
     PyObject* index = obj.is_none() ? nullptr : PyNumber_Index(obj.ptr());
     if (!index) {
         PyErr_Clear();
-        fail(where, std::string(name) + " must be an integer, got " + std::string(py::str(py::type::of(obj).attr("__name__"))));
+        fail(where, std::string(name) + " must be an integer, got " + typeName(obj));
     }
     int overflow = 0;
     const long long v = PyLong_AsLongLongAndOverflow(index, &overflow);
@@ -101,7 +115,7 @@ uint64_t asUInt64(py::handle obj, const char* where, const char* name) {
     PyObject* index = obj.is_none() ? nullptr : PyNumber_Index(obj.ptr());
     if (!index) {
         PyErr_Clear();
-        fail(where, std::string(name) + " must be an integer, got " + std::string(py::str(py::type::of(obj).attr("__name__"))));
+        fail(where, std::string(name) + " must be an integer, got " + typeName(obj));
     }
     const unsigned long long v = PyLong_AsUnsignedLongLong(index);
     Py_DECREF(index);
@@ -115,7 +129,7 @@ uint64_t asUInt64(py::handle obj, const char* where, const char* name) {
 bool asBool(py::handle obj, const char* where, const char* name) {
     // True/False, numpy.bool_, or the integers 0 and 1: a string or an array is a mistake, not a flag.
     if (PyBool_Check(obj.ptr())) return obj.ptr() == Py_True;
-    const std::string type = py::str(py::type::of(obj).attr("__name__"));
+    const std::string type = typeName(obj);
     if (type == "bool_" || type == "bool") {
         const int v = PyObject_IsTrue(obj.ptr());
         if (v >= 0) return v != 0;
@@ -142,7 +156,7 @@ std::vector<cv::fisheyetri::Camera> camerasOf(py::handle obj, const char* where,
     for (py::handle item : obj) {
         if (!py::isinstance<Camera>(item))
             fail(where, std::string(name) + "[" + std::to_string(i) + "] is not a fisheyetri.Camera (got " +
-                            std::string(py::str(py::type::of(item).attr("__name__"))) + ")");
+                            typeName(item) + ")");
         cameras.push_back(item.cast<Camera>());
         ++i;
     }

@@ -32,6 +32,9 @@ void raiseError(const cv::Exception& e);
  * any order, read-only allowed; anything else (bool, complex, object, ragged lists) fails. */
 DoubleArray asDoubleArray(py::handle obj, const char* where, const char* name);
 
+/** The name of obj's type ("str", "NoneType", "ndarray") for error messages. */
+std::string typeName(py::handle obj);
+
 /** "(3, 1, 2)" for error messages. */
 std::string shapeString(const py::array& a);
 
@@ -50,6 +53,10 @@ bool asBool(py::handle obj, const char* where, const char* name);
 
 /** The cameras of a sequence (list, tuple, any iterable) of fisheyetri.Camera, copied. */
 std::vector<cv::fisheyetri::Camera> camerasOf(py::handle obj, const char* where, const char* name);
+
+/** The memory this process may use (bytes): the physical memory, or the address-space limit when
+ * lower (the entry points' MemoryError before a batch that cannot fit). */
+double memoryBudgetBytes();
 
 /** New numpy arrays from C++ data. */
 py::array_t<double> doubleArray(const std::vector<py::ssize_t>& shape, const double* data);

@@ -57,16 +57,11 @@ void raiseError(const cv::Exception& e) {
     PyErr_SetObject(g_error, instance.ptr());
 }
 
-}  // namespace fisheyetri_py
+namespace {
 
-PYBIND11_MODULE(_core, m) {
-    // Every docstring starts with its own typed signature (as in cv2); see _core.pyi.
-    py::options options;
-    options.disable_function_signatures();
-    m.doc() =
-        "fisheyetri._core: certified triangulation in generalized (unified-model) cameras.\n\n"
-        "Use the package `fisheyetri`, which re-exports everything here.";
-
+// fisheyetri.error: the exception class, its instance attributes as annotations, the translator of
+// cv::Exception.
+void bindError(py::module_& m) {
     g_error = PyErr_NewExceptionWithDoc(
         "fisheyetri.error",
         "Raised on misuse of a fisheyetri function (the C++ cv::Exception).\n\n"
@@ -88,47 +83,30 @@ PYBIND11_MODULE(_core, m) {
             fisheyetri_py::raiseError(e);
         }
     });
+}
 
-    m.attr("__version__") = FISHEYETRI_VERSION_STRING;
+// The integer codes of the enums, as module constants.
+void bindConstants(py::module_& m) {
+#define FT_CONSTANT(name) m.attr(#name) = static_cast<int>(ft::name)
+    FT_CONSTANT(LIFT_OK); FT_CONSTANT(LIFT_OUTSIDE_MODEL); FT_CONSTANT(LIFT_NOT_CONVERGED);
+    FT_CONSTANT(LIFT_OUTSIDE_IMAGE); FT_CONSTANT(LIFT_NOT_FINITE); FT_CONSTANT(LIFT_NOT_OBSERVED);
+    FT_CONSTANT(METHOD_ALGEBRAIC); FT_CONSTANT(METHOD_LOCAL); FT_CONSTANT(METHOD_SDP); FT_CONSTANT(METHOD_AUTO);
+    FT_CONSTANT(INLIERS_MAX_CONSENSUS); FT_CONSTANT(INLIERS_AT_POINT); FT_CONSTANT(INLIERS_AT_POINT_MSAC);
+    FT_CONSTANT(STATUS_OK); FT_CONSTANT(STATUS_DEGENERATE); FT_CONSTANT(STATUS_BEHIND_CAMERA);
+    FT_CONSTANT(STATUS_OUTSIDE_VALID_REGION); FT_CONSTANT(STATUS_NOT_CERTIFIED);
+    FT_CONSTANT(STATUS_NOT_CONVERGED); FT_CONSTANT(STATUS_LOW_PARALLAX); FT_CONSTANT(STATUS_NO_CONSENSUS);
+    FT_CONSTANT(STATUS_AT_INFINITY);
+    FT_CONSTANT(UNCERTAINTY_NONE); FT_CONSTANT(UNCERTAINTY_COVARIANCE); FT_CONSTANT(UNCERTAINTY_INTERVAL);
+    FT_CONSTANT(UNCERTAINTY_ALL); FT_CONSTANT(UNCERTAINTY_FAR_INTERVAL);
+    FT_CONSTANT(ROTATION_ENTRIES_REORTHONORMALIZED); FT_CONSTANT(ROTATION_ANGLES);
+#undef FT_CONSTANT
+}
 
-    m.attr("LIFT_OK") = static_cast<int>(ft::LIFT_OK);
-    m.attr("LIFT_OUTSIDE_MODEL") = static_cast<int>(ft::LIFT_OUTSIDE_MODEL);
-    m.attr("LIFT_NOT_CONVERGED") = static_cast<int>(ft::LIFT_NOT_CONVERGED);
-    m.attr("LIFT_OUTSIDE_IMAGE") = static_cast<int>(ft::LIFT_OUTSIDE_IMAGE);
-    m.attr("LIFT_NOT_FINITE") = static_cast<int>(ft::LIFT_NOT_FINITE);
-    m.attr("LIFT_NOT_OBSERVED") = static_cast<int>(ft::LIFT_NOT_OBSERVED);
-
-    m.attr("METHOD_ALGEBRAIC") = static_cast<int>(ft::METHOD_ALGEBRAIC);
-    m.attr("METHOD_LOCAL") = static_cast<int>(ft::METHOD_LOCAL);
-    m.attr("METHOD_SDP") = static_cast<int>(ft::METHOD_SDP);
-    m.attr("METHOD_AUTO") = static_cast<int>(ft::METHOD_AUTO);
-
-    m.attr("INLIERS_MAX_CONSENSUS") = static_cast<int>(ft::INLIERS_MAX_CONSENSUS);
-    m.attr("INLIERS_AT_POINT") = static_cast<int>(ft::INLIERS_AT_POINT);
-    m.attr("INLIERS_AT_POINT_MSAC") = static_cast<int>(ft::INLIERS_AT_POINT_MSAC);
-
-    m.attr("STATUS_OK") = static_cast<int>(ft::STATUS_OK);
-    m.attr("STATUS_DEGENERATE") = static_cast<int>(ft::STATUS_DEGENERATE);
-    m.attr("STATUS_BEHIND_CAMERA") = static_cast<int>(ft::STATUS_BEHIND_CAMERA);
-    m.attr("STATUS_OUTSIDE_VALID_REGION") = static_cast<int>(ft::STATUS_OUTSIDE_VALID_REGION);
-    m.attr("STATUS_NOT_CERTIFIED") = static_cast<int>(ft::STATUS_NOT_CERTIFIED);
-    m.attr("STATUS_NOT_CONVERGED") = static_cast<int>(ft::STATUS_NOT_CONVERGED);
-    m.attr("STATUS_LOW_PARALLAX") = static_cast<int>(ft::STATUS_LOW_PARALLAX);
-    m.attr("STATUS_NO_CONSENSUS") = static_cast<int>(ft::STATUS_NO_CONSENSUS);
-    m.attr("STATUS_AT_INFINITY") = static_cast<int>(ft::STATUS_AT_INFINITY);
-
-    m.attr("UNCERTAINTY_NONE") = static_cast<int>(ft::UNCERTAINTY_NONE);
-    m.attr("UNCERTAINTY_COVARIANCE") = static_cast<int>(ft::UNCERTAINTY_COVARIANCE);
-    m.attr("UNCERTAINTY_INTERVAL") = static_cast<int>(ft::UNCERTAINTY_INTERVAL);
-    m.attr("UNCERTAINTY_ALL") = static_cast<int>(ft::UNCERTAINTY_ALL);
-    m.attr("UNCERTAINTY_FAR_INTERVAL") = static_cast<int>(ft::UNCERTAINTY_FAR_INTERVAL);
-
-    m.attr("ROTATION_ENTRIES_REORTHONORMALIZED") = static_cast<int>(ft::ROTATION_ENTRIES_REORTHONORMALIZED);
-    m.attr("ROTATION_ANGLES") = static_cast<int>(ft::ROTATION_ANGLES);
-
+// statusToString, methodToString.
+void bindCodeNames(py::module_& m) {
     m.def(
         "statusToString",
-        [](py::handle status) { return std::string(ft::statusToString(fisheyetri_py::asInt(status, "statusToString", "status"))); },
+        [](py::handle status) { return std::string(ft::statusToString(asInt(status, "statusToString", "status"))); },
         py::arg("status"),
         "statusToString(status: int) -> str\n\n"
         "Name of a STATUS_* code: 'OK', 'DEGENERATE', 'BEHIND_CAMERA', 'OUTSIDE_VALID_REGION',\n"
@@ -136,11 +114,28 @@ PYBIND11_MODULE(_core, m) {
         "integer.");
     m.def(
         "methodToString",
-        [](py::handle method) { return std::string(ft::methodToString(fisheyetri_py::asInt(method, "methodToString", "method"))); },
+        [](py::handle method) { return std::string(ft::methodToString(asInt(method, "methodToString", "method"))); },
         py::arg("method"),
         "methodToString(method: int) -> str\n\n"
         "Name of a METHOD_* code: 'ALGEBRAIC', 'LOCAL', 'SDP', 'AUTO'; 'UNKNOWN' for any other integer.");
+}
 
+}  // namespace
+
+}  // namespace fisheyetri_py
+
+PYBIND11_MODULE(_core, m) {
+    // Every docstring starts with its own typed signature (as in cv2); see _core.pyi.
+    py::options options;
+    options.disable_function_signatures();
+    m.doc() =
+        "fisheyetri._core: certified triangulation in generalized (unified-model) cameras.\n\n"
+        "Use the package `fisheyetri`, which re-exports everything here.";
+    fisheyetri_py::bindError(m);
+    m.attr("__version__") = FISHEYETRI_VERSION_STRING;
+    fisheyetri_py::bindConstants(m);
+    fisheyetri_py::bindCodeNames(m);
+    // The bindings of each header, one line each.
     fisheyetri_py::bindCamera(m);
     fisheyetri_py::bindTriangulation(m);
     fisheyetri_py::bindObservations(m);

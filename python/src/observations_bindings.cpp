@@ -7,9 +7,6 @@
 #include <limits>
 #include <string>
 
-#include <sys/resource.h>
-#include <unistd.h>
-
 #include "convert.hpp"
 #include "params.hpp"
 
@@ -99,14 +96,6 @@ py::array viewOf(ObservationBatch& b, const BatchArray& a, py::handle owner) {
     py::array arr(dt, shape, strides, n ? a.data(b) : static_cast<void*>(empty), owner);
     arr.attr("setflags")(py::arg("write") = false);
     return arr;
-}
-
-double memoryBudgetBytes() {
-    double budget = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
-    struct rlimit limit;
-    if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
-        budget = std::min(budget, static_cast<double>(limit.rlim_cur));
-    return budget;
 }
 
 // Per row: the converted inputs (28 bytes), the per-row results (21), the grouping (up to 24)
@@ -222,73 +211,101 @@ void bindObservationBatch(py::module_& m) {
 
 }
 
-}  // namespace
+using I64 = py::array_t<int64_t, py::array::c_style | py::array::forcecast>;
+using I32 = py::array_t<int32_t, py::array::c_style | py::array::forcecast>;
 
-void bindObservations(py::module_& m) {
-    bindObservationBatch(m);
+// triangulateObservations' arguments, checked and converted to the C++ types.
+struct ObservationInput {
+    std::vector<ft::Camera> cameras;
+    size_t numRows = 0;
+    I64 pointIndices;
+    I32 cameraIndices;
+    DoubleArray uv;
+    ft::TriangulationParams params;
+};
 
+// The checks of triangulateObservations, in its order: cameras, the index arrays and their lengths,
+// the memory, the pixels, the settings, then the values that would not survive the cast to the C++
+// types (said here rather than by the C++ call).
+ObservationInput observationInputOf(py::handle cameras, py::handle pointIndices, py::handle cameraIndices,
+                                    py::handle imagePoints, const py::kwargs& kwargs) {
+    const char* where = "triangulateObservations";
+    ObservationInput in;
+    in.cameras = camerasOf(cameras, where, "cameras");
+    const std::vector<ft::Camera>& cams = in.cameras;
+    const py::array pidIn = integerArray(pointIndices, where, "pointIndices");
+    const py::array cidIn = integerArray(cameraIndices, where, "cameraIndices");
+    const size_t M = in.numRows = static_cast<size_t>(pidIn.shape(0));
+    if (static_cast<size_t>(cidIn.shape(0)) != M)
+        fail(where, std::to_string(M) + " point indices and " + std::to_string(cidIn.shape(0)) +
+                        " camera indices; need one of each per row");
+    checkFitsInMemory(M, where);
+    in.uv = asDoubleArray(imagePoints, where, "imagePoints");
+    const DoubleArray& uv = in.uv;
+    const bool flat = uv.ndim() == 2 && uv.shape(1) == 2, nested = uv.ndim() == 3 && uv.shape(1) == 1 && uv.shape(2) == 2;
+    if (!flat && !nested) fail(where, "imagePoints must have shape (M, 2) or (M, 1, 2), got shape " + shapeString(uv));
+    if (static_cast<size_t>(uv.shape(0)) != M)
+        fail(where, "imagePoints has " + std::to_string(uv.shape(0)) + " points for " + std::to_string(M) +
+                        " rows; need one pixel per row");
+    in.params = paramsOf(kwargs, where);
+    // Values that do not survive the cast to the C++ types are the C++ call's errors, said here.
+    if (pidIn.dtype().kind() == 'u' && M > 0) {
+        const long long r = firstOutside(pidIn, 0, 9.2e18);
+        if (r >= 0) fail(where, "row " + std::to_string(r) + " has a point index beyond int64");
+    }
+    if (M > 0 && !(cidIn.dtype().kind() == 'i' && cidIn.dtype().itemsize() == 4)) {
+        const long long r = firstOutside(cidIn, 0, static_cast<double>(cams.size()) - 1.0);
+        if (r >= 0)
+            fail(where, "row " + std::to_string(r) + " has camera index " +
+                            std::string(py::str(cidIn.attr("__getitem__")(r))) + "; camera indices must be in [0, " +
+                            std::to_string(cams.size()) + ") (" + std::to_string(cams.size()) + " cameras)");
+    }
+    in.pointIndices = I64::ensure(pidIn);
+    in.cameraIndices = I32::ensure(cidIn);
+    if (!in.pointIndices || !in.cameraIndices) throw py::error_already_set();
+    return in;
+}
+
+// The C++ call without the GIL; between chunks (about 50 ms) Ctrl-C and the caller's
+// progress(done, total), either of which stops it with the Python error.
+ObservationBatch triangulateObservationRows(const ObservationInput& in, py::object progress) {
+    const char* where = "triangulateObservations";
+    const bool wantsProgress = !progress.is_none();
+    if (wantsProgress && !PyCallable_Check(progress.ptr())) fail(where, "progress must be a callable or None");
+    ObservationBatch out;
+    bool interrupted = false, done = false;
+    // Between chunks (about 50 ms): Ctrl-C, and the caller's progress(done, total).
+    const ft::ObservationProgress check = [&](int64_t d, int64_t total) {
+        py::gil_scoped_acquire acquire;
+        if (PyErr_CheckSignals() != 0) return !(interrupted = true);
+        if (wantsProgress) {
+            try {
+                progress(d, total);
+            } catch (py::error_already_set& e) {
+                e.restore();
+                return !(interrupted = true);
+            }
+        }
+        return true;
+    };
+    {
+        py::gil_scoped_release release;
+        done = ft::triangulateObservations(in.cameras, in.numRows, in.pointIndices.data(), in.cameraIndices.data(),
+                                          in.uv.data(), in.params, &out, check);
+    }
+    if (interrupted || !done) throw py::error_already_set();
+    return out;
+}
+
+// triangulateObservations: an observation list's points.
+void bindTriangulateObservations(py::module_& m) {
     const std::string keywords = paramsSignature();
     m.def(
         "triangulateObservations",
         [](py::handle cameras, py::handle pointIndices, py::handle cameraIndices, py::handle imagePoints, py::object progress,
            const py::kwargs& kwargs) {
-            const char* where = "triangulateObservations";
-            const std::vector<ft::Camera> cams = camerasOf(cameras, where, "cameras");
-            const py::array pidIn = integerArray(pointIndices, where, "pointIndices");
-            const py::array cidIn = integerArray(cameraIndices, where, "cameraIndices");
-            const size_t M = static_cast<size_t>(pidIn.shape(0));
-            if (static_cast<size_t>(cidIn.shape(0)) != M)
-                fail(where, std::to_string(M) + " point indices and " + std::to_string(cidIn.shape(0)) +
-                                " camera indices; need one of each per row");
-            checkFitsInMemory(M, where);
-            DoubleArray uv = asDoubleArray(imagePoints, where, "imagePoints");
-            const bool flat = uv.ndim() == 2 && uv.shape(1) == 2, nested = uv.ndim() == 3 && uv.shape(1) == 1 && uv.shape(2) == 2;
-            if (!flat && !nested) fail(where, "imagePoints must have shape (M, 2) or (M, 1, 2), got shape " + shapeString(uv));
-            if (static_cast<size_t>(uv.shape(0)) != M)
-                fail(where, "imagePoints has " + std::to_string(uv.shape(0)) + " points for " + std::to_string(M) +
-                                " rows; need one pixel per row");
-            const ft::TriangulationParams params = paramsOf(kwargs, where);
-            // Values that do not survive the cast to the C++ types are the C++ call's errors, said here.
-            if (pidIn.dtype().kind() == 'u' && M > 0) {
-                const long long r = firstOutside(pidIn, 0, 9.2e18);
-                if (r >= 0) fail(where, "row " + std::to_string(r) + " has a point index beyond int64");
-            }
-            if (M > 0 && !(cidIn.dtype().kind() == 'i' && cidIn.dtype().itemsize() == 4)) {
-                const long long r = firstOutside(cidIn, 0, static_cast<double>(cams.size()) - 1.0);
-                if (r >= 0)
-                    fail(where, "row " + std::to_string(r) + " has camera index " +
-                                    std::string(py::str(cidIn.attr("__getitem__")(r))) + "; camera indices must be in [0, " +
-                                    std::to_string(cams.size()) + ") (" + std::to_string(cams.size()) + " cameras)");
-            }
-            using I64 = py::array_t<int64_t, py::array::c_style | py::array::forcecast>;
-            using I32 = py::array_t<int32_t, py::array::c_style | py::array::forcecast>;
-            const I64 pid = I64::ensure(pidIn);
-            const I32 cid = I32::ensure(cidIn);
-            if (!pid || !cid) throw py::error_already_set();
-            const bool wantsProgress = !progress.is_none();
-            if (wantsProgress && !PyCallable_Check(progress.ptr())) fail(where, "progress must be a callable or None");
-            ObservationBatch out;
-            bool interrupted = false, done = false;
-            // Between chunks (about 50 ms): Ctrl-C, and the caller's progress(done, total).
-            const ft::ObservationProgress check = [&](int64_t d, int64_t total) {
-                py::gil_scoped_acquire acquire;
-                if (PyErr_CheckSignals() != 0) return !(interrupted = true);
-                if (wantsProgress) {
-                    try {
-                        progress(d, total);
-                    } catch (py::error_already_set& e) {
-                        e.restore();
-                        return !(interrupted = true);
-                    }
-                }
-                return true;
-            };
-            {
-                py::gil_scoped_release release;
-                done = ft::triangulateObservations(cams, M, pid.data(), cid.data(), uv.data(), params, &out, check);
-            }
-            if (interrupted || !done) throw py::error_already_set();
-            return out;
+            return triangulateObservationRows(
+                observationInputOf(cameras, pointIndices, cameraIndices, imagePoints, kwargs), progress);
         },
         py::arg("cameras"), py::arg("pointIndices"), py::arg("cameraIndices"), py::arg("imagePoints"),
         py::arg("progress") = py::none(),
@@ -304,13 +321,18 @@ void bindObservations(py::module_& m) {
          "imagePoints: (M, 2) or (M, 1, 2) pixels, float32 or float64 (NaN / Inf: that point's status).\n"
          "progress: called as progress(done, total) points between chunks of about 50 ms; an exception\n"
          "it raises stops the call and propagates (as does Ctrl-C).\n" +
-         std::string("Settings: params= a TriangulationParams (None: the defaults), and any of its fields as a keyword,\n"
-                     "which overrides that field of params:\n") +
-         paramsDoc() +
+         settingsDoc() +
          "\nReturns an ObservationBatch. Raises fisheyetri.error on misuse (lengths, shapes, a negative point\n"
          "index, a camera index outside [0, V), a (point, camera) pair twice, bad settings), MemoryError when\n"
          "the batch cannot fit in memory.")
             .c_str());
+}
+
+}  // namespace
+
+void bindObservations(py::module_& m) {
+    bindObservationBatch(m);
+    bindTriangulateObservations(m);
 }
 
 }  // namespace fisheyetri_py

@@ -133,8 +133,7 @@ TriangulationParams paramsOf(const py::kwargs& kwargs, const char* where) {
         py::handle given = kwargs["params"];
         if (!given.is_none()) {
             if (!py::isinstance<P>(given))
-                fail(where, "params must be a fisheyetri.TriangulationParams or None, got " +
-                                py::str(py::type::of(given).attr("__name__")).cast<std::string>());
+                fail(where, "params must be a fisheyetri.TriangulationParams or None, got " + typeName(given));
             p = given.cast<P>();
         }
     }
@@ -165,7 +164,31 @@ std::string paramsDoc() {
     return s;
 }
 
-void bindParams(py::module_& m) {
+std::string settingsDoc() {
+    return "Settings: params= a TriangulationParams (None: the defaults), and any of its fields as a keyword,\n"
+           "which overrides that field of params:\n" +
+           paramsDoc();
+}
+
+namespace {
+
+// TriangulationParams(**fields): keyword arguments only, each a field, checked for its type.
+P paramsFromKeywords(const py::args& args, const py::kwargs& kwargs) {
+    const char* where = "TriangulationParams";
+    if (!args.empty())
+        fail(where, "takes keyword arguments only (got " + std::to_string(args.size()) + " positional)");
+    P p;
+    for (const auto& item : kwargs) {
+        const std::string key = py::str(item.first);
+        const Field<P>* f = findField(paramFields(), key);
+        if (!f) fail(where, "unknown field '" + key + "' (the fields are: " + fieldNames(paramFields()) + ")");
+        setField(p, *f, item.second, where);
+    }
+    return p;
+}
+
+// SolverInfo: the SDP solver's report, read-only, from its field table.
+void bindSolverInfo(py::module_& m) {
     py::class_<SolverInfo> solver(m, "SolverInfo",
                                   "What the embedded SDP solver reported (METHOD_SDP); status -1 when it did not run.");
     for (const auto& f : solverFields())
@@ -176,7 +199,10 @@ void bindParams(py::module_& m) {
         return "fisheyetri.SolverInfo(status=" + s.statusName + ", iterations=" + std::to_string(s.iterations) +
                ", gap=" + py::repr(py::float_(s.gap)).cast<std::string>() + ")";
     });
+}
 
+// triangulationParamFields(): the settings table as dicts.
+void bindParamTable(py::module_& m) {
     m.def(
         "triangulationParamFields",
         [] {
@@ -191,7 +217,10 @@ void bindParams(py::module_& m) {
         "enum's (name, value, doc) triples), unit, rangeNote, range (as check()'s messages write it), default,\n"
         "defaultText, doc, defaultDoc, rangeDoc. TriangulationParams.check(), the docstrings, the CLI's\n"
         "options and doc/settings.md all come from it.");
+}
 
+// TriangulationParams: the class and its keyword constructor.
+py::class_<P> bindParamsClass(py::module_& m) {
     py::class_<P> cls(m, "TriangulationParams",
                       ("Settings of triangulate(), triangulateRays() and triangulatePoints() (the C++ TriangulationParams).\n\n"
                        "Every field is a keyword of the constructor and a read-write attribute; a value of the wrong\n"
@@ -199,22 +228,15 @@ void bindParams(py::module_& m) {
                        "runs. Instances compare equal field by field, pickle and copy. Fields:\n" +
                        paramsDoc())
                           .c_str());
-    cls.def(py::init([](const py::args& args, const py::kwargs& kwargs) {
-                const char* where = "TriangulationParams";
-                if (!args.empty())
-                    fail(where, "takes keyword arguments only (got " + std::to_string(args.size()) + " positional)");
-                P p;
-                for (const auto& item : kwargs) {
-                    const std::string key = py::str(item.first);
-                    const Field<P>* f = findField(paramFields(), key);
-                    if (!f) fail(where, "unknown field '" + key + "' (the fields are: " + fieldNames(paramFields()) + ")");
-                    setField(p, *f, item.second, where);
-                }
-                return p;
-            }),
+    cls.def(py::init(&paramsFromKeywords),
             ("TriangulationParams(*, " + paramsSignature().substr(paramsSignature().find(", ") + 2) + ")\n\n" +
              "Settings from keywords; the fields not given keep the C++ defaults.")
                 .c_str());
+    return cls;
+}
+
+// TriangulationParams' fields as read-write attributes, each documented with its default.
+void bindParamsAttributes(py::class_<P>& cls) {
     for (const auto& f : paramFields()) {
         const ft::ParamField& row = *findRow(f.name);
         const std::string doc = std::string(f.name) + " -> " + typeName(f.member) + ": " + f.doc + " (default " +
@@ -223,6 +245,10 @@ void bindParams(py::module_& m) {
             f.name, py::cpp_function([f](const P& p) { return getField(p, f); }),
             py::cpp_function([f](P& p, py::handle v) { setField(p, f, v, "TriangulationParams"); }), doc.c_str());
     }
+}
+
+// TriangulationParams as a value: check(), repr, equality field by field, pickling, no hash.
+void bindParamsValue(py::class_<P>& cls) {
     cls.def(
            "check", [](const P& p) { p.check("TriangulationParams.check"); },
            "check(self) -> None\n\n"
@@ -254,6 +280,16 @@ void bindParams(py::module_& m) {
                             return p;
                         }));
     cls.attr("__hash__") = py::none();
+}
+
+}  // namespace
+
+void bindParams(py::module_& m) {
+    bindSolverInfo(m);
+    bindParamTable(m);
+    py::class_<P> cls = bindParamsClass(m);
+    bindParamsAttributes(cls);
+    bindParamsValue(cls);
 }
 
 }  // namespace fisheyetri_py

@@ -25,6 +25,10 @@ std::string paramsSignature();
 /** One documentation line per field: name, type, meaning, default. */
 std::string paramsDoc();
 
+/** The settings paragraph of the entry points' docstrings: params= and the fields as keywords, then
+ * paramsDoc(). */
+std::string settingsDoc();
+
 /** The classes TriangulationParams and SolverInfo. */
 void bindParams(py::module_& m);
 

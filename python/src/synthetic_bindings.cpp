@@ -26,9 +26,45 @@ std::vector<cv::Vec2d> pixelsOf(py::handle obj, const char* where, const char* n
     return out;
 }
 
-}  // namespace
+// makeSyntheticInstance's K: a 3x3 matrix with a Camera's checks (their message without "Camera: ").
+cv::Matx33d sharedKOf(py::handle K, const char* where) {
+    DoubleArray a = asDoubleArray(K, where, "K");
+    if (a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3)
+        fail(where, "K must be a 3x3 matrix, got shape " + shapeString(a));
+    cv::Matx33d Km;
+    std::memcpy(Km.val, a.data(), 9 * sizeof(double));
+    try {  // the same checks as a Camera's K
+        ft::Camera(Km, cv::noArray(), 0.0);
+    } catch (const cv::Exception& e) {
+        const std::string err = e.err.rfind("Camera: ", 0) == 0 ? e.err.substr(8) : e.err;
+        fail(where, err);
+    }
+    return Km;
+}
 
-void bindSynthetic(py::module_& m) {
+// makeSyntheticInstance's settings, each checked (in the order of the signature).
+SyntheticSettings syntheticSettingsOf(py::handle numCameras, py::handle imageNoise, py::handle calibrationError,
+                                      py::handle outlier, py::handle outlierNoise, py::handle sceneRadius, py::handle xi,
+                                      py::handle K, py::handle maxRayAngleDeg, py::handle rotationPerturbation,
+                                      py::handle seed) {
+    const char* where = "makeSyntheticInstance";
+    SyntheticSettings s;
+    s.numCameras = asInt(numCameras, where, "numCameras");
+    s.imageNoise = asDouble(imageNoise, where, "imageNoise");
+    s.calibrationError = asDouble(calibrationError, where, "calibrationError");
+    s.outlier = asBool(outlier, where, "outlier");
+    s.outlierNoise = asDouble(outlierNoise, where, "outlierNoise");
+    s.sceneRadius = asDouble(sceneRadius, where, "sceneRadius");
+    s.xi = asDouble(xi, where, "xi");
+    if (!K.is_none()) s.K = sharedKOf(K, where);
+    s.maxRayAngleDeg = asDouble(maxRayAngleDeg, where, "maxRayAngleDeg");
+    s.rotationPerturbation = asInt(rotationPerturbation, where, "rotationPerturbation");
+    s.seed = asUInt64(seed, where, "seed");
+    return s;
+}
+
+// SyntheticInstance: read-only attributes, repr, pickling.
+void bindSyntheticInstance(py::module_& m) {
     py::class_<SyntheticInstance> cls(
         m, "SyntheticInstance",
         "One vision system of the synthetic protocol (Chesi 2014 Sec. IV-A): the truth and what an\n"
@@ -70,7 +106,10 @@ void bindSynthetic(py::module_& m) {
                 s.imagePoints = pixelsOf(t[4], where, "imagePoints");
                 return s;
             }));
+}
 
+// makeSyntheticInstance: instance `index` of the protocol.
+void bindMakeSyntheticInstance(py::module_& m) {
     const SyntheticSettings d;
     m.def(
         "makeSyntheticInstance",
@@ -78,29 +117,8 @@ void bindSynthetic(py::module_& m) {
            py::handle outlierNoise, py::handle sceneRadius, py::handle xi, py::handle K, py::handle maxRayAngleDeg,
            py::handle rotationPerturbation, py::handle seed, py::handle index) {
             const char* where = "makeSyntheticInstance";
-            SyntheticSettings s;
-            s.numCameras = asInt(numCameras, where, "numCameras");
-            s.imageNoise = asDouble(imageNoise, where, "imageNoise");
-            s.calibrationError = asDouble(calibrationError, where, "calibrationError");
-            s.outlier = asBool(outlier, where, "outlier");
-            s.outlierNoise = asDouble(outlierNoise, where, "outlierNoise");
-            s.sceneRadius = asDouble(sceneRadius, where, "sceneRadius");
-            s.xi = asDouble(xi, where, "xi");
-            if (!K.is_none()) {
-                DoubleArray a = asDoubleArray(K, where, "K");
-                if (a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3)
-                    fail(where, "K must be a 3x3 matrix, got shape " + shapeString(a));
-                std::memcpy(s.K.val, a.data(), 9 * sizeof(double));
-                try {  // the same checks as a Camera's K
-                    ft::Camera(s.K, cv::noArray(), 0.0);
-                } catch (const cv::Exception& e) {
-                    const std::string err = e.err.rfind("Camera: ", 0) == 0 ? e.err.substr(8) : e.err;
-                    fail(where, err);
-                }
-            }
-            s.maxRayAngleDeg = asDouble(maxRayAngleDeg, where, "maxRayAngleDeg");
-            s.rotationPerturbation = asInt(rotationPerturbation, where, "rotationPerturbation");
-            s.seed = asUInt64(seed, where, "seed");
+            const SyntheticSettings s = syntheticSettingsOf(numCameras, imageNoise, calibrationError, outlier, outlierNoise,
+                                                            sceneRadius, xi, K, maxRayAngleDeg, rotationPerturbation, seed);
             const uint64_t k = asUInt64(index, where, "index");
             SyntheticInstance inst;
             {
@@ -129,7 +147,11 @@ void bindSynthetic(py::module_& m) {
         "every optical axis. rotationPerturbation: ROTATION_ENTRIES_REORTHONORMALIZED (TAC 2014) or\n"
         "ROTATION_ANGLES (MVA 2013). seed: base seed (0 <= seed < 2**64). index: the instance number.\n\n"
         "Raises fisheyetri.error on bad settings.");
+}
 
+// perturbCalibration: the protocol's calibration error applied to a given rig.
+void bindPerturbCalibration(py::module_& m) {
+    const SyntheticSettings d;
     m.def(
         "perturbCalibration",
         [](py::handle cameras, py::handle calibrationError, py::handle rotationPerturbation, py::handle seed,
@@ -161,6 +183,14 @@ void bindSynthetic(py::module_& m) {
         "(every entry, then the nearest rotation; TAC 2014) or ROTATION_ANGLES (the rotation vector; MVA 2013).\n"
         "seed, index: the random stream (0 <= both < 2**64). D and imageSize are kept.\n\n"
         "Returns the n perturbed cameras in order. Raises fisheyetri.error on bad arguments.");
+}
+
+}  // namespace
+
+void bindSynthetic(py::module_& m) {
+    bindSyntheticInstance(m);
+    bindMakeSyntheticInstance(m);
+    bindPerturbCalibration(m);
 }
 
 }  // namespace fisheyetri_py

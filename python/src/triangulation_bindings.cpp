@@ -13,9 +13,6 @@
 #include <type_traits>
 #include <utility>
 
-#include <sys/resource.h>
-#include <unistd.h>
-
 #include "convert.hpp"
 #include "params.hpp"
 
@@ -26,15 +23,6 @@ using ft::TriangulationParams;
 using ft::TriangulationResult;
 
 namespace {
-
-// The memory a process may use: the physical memory, or the address-space limit when lower.
-double memoryBudgetBytes() {
-    double budget = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
-    struct rlimit limit;
-    if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
-        budget = std::min(budget, static_cast<double>(limit.rlim_cur));
-    return budget;
-}
 
 // A batch whose copies and results cannot fit is a MemoryError before anything is allocated: two
 // float64 copies of the (P, V, 2) input, and per track a result with three per-view arrays.
@@ -344,28 +332,8 @@ py::tuple recordFields() {
     return py::tuple(t);
 }
 
-/** Shared tail of the entry points' docstrings. */
-std::string settingsDoc() {
-    return "Settings: params= a TriangulationParams (None: the defaults), and any of its fields as a keyword,\n"
-           "which overrides that field of params:\n" +
-           paramsDoc();
-}
-
-// TriangulationResult and TriangulationBatch: attributes, arrays and pickles from the record.
-void bindResultClasses(py::module_& m) {
-    py::class_<R> result(
-        m, "TriangulationResult",
-        "Everything triangulate() knows about one point (read-only; picklable).\n\n"
-        "point (3,), status (STATUS_*), method (METHOD_*), cost g = mean cos(theta_i) (maximized),\n"
-        "residual f = 1 - g (computed without cancellation), bound (certified upper bound on g, NaN\n"
-        "without one), residualLowerBound, gap, exact (proven globally optimal), certifiedBy, iterations,\n"
-        "the per-view arrays angularErrors (radians), reprojectionErrors (pixels) and viewStatus (LIFT_*),\n"
-        "solver (the SDP solver's report), inliers (n,) bool (the views the point is estimated from) and\n"
-        "consensusProven (maxAngularError > 0: the inlier set is proven a maximum consensus).");
-    for (const auto& f : resultFields())
-        result.def_property_readonly(
-            f.name, [f](const R& r) { return getField(r, f); },
-            (std::string(f.name) + " -> " + typeName(f.member) + ": " + f.doc + ".").c_str());
+// The uncertainty attributes of TriangulationResult (issue 27).
+void bindResultUncertainty(py::class_<R>& result) {
     // Issue 27's uncertainty fields (not in resultFields() yet: the record's field list carries
     // scalars, vectors and Vec3d; a pickled result comes back with them NaN).
     result.def_property_readonly(
@@ -386,10 +354,31 @@ void bindResultClasses(py::module_& m) {
         "direction", [](const R& r) { return vec3Array(r.direction); },
         "direction -> ndarray (3,) float64: unit vector from the inlier centres' centroid to the point (for "
         "STATUS_AT_INFINITY, the direction at infinity); NaN without a point.");
+}
+
+// TriangulationResult: its attributes from the record, the uncertainty fields, repr, pickle.
+void bindResultClass(py::module_& m) {
+    py::class_<R> result(
+        m, "TriangulationResult",
+        "Everything triangulate() knows about one point (read-only; picklable).\n\n"
+        "point (3,), status (STATUS_*), method (METHOD_*), cost g = mean cos(theta_i) (maximized),\n"
+        "residual f = 1 - g (computed without cancellation), bound (certified upper bound on g, NaN\n"
+        "without one), residualLowerBound, gap, exact (proven globally optimal), certifiedBy, iterations,\n"
+        "the per-view arrays angularErrors (radians), reprojectionErrors (pixels) and viewStatus (LIFT_*),\n"
+        "solver (the SDP solver's report), inliers (n,) bool (the views the point is estimated from) and\n"
+        "consensusProven (maxAngularError > 0: the inlier set is proven a maximum consensus).");
+    for (const auto& f : resultFields())
+        result.def_property_readonly(
+            f.name, [f](const R& r) { return getField(r, f); },
+            (std::string(f.name) + " -> " + typeName(f.member) + ": " + f.doc + ".").c_str());
+    bindResultUncertainty(result);
     result.def("__repr__", &resultRepr)
         .def(py::pickle([](const R& r) -> py::object { return resultState(r); },
                         [](const py::object& s) { return resultFromState(s); }));
+}
 
+// TriangulationBatch: its arrays from the record, the results as a sequence, repr, pickle.
+void bindBatchClass(py::module_& m) {
     py::class_<TriangulationBatch> batch(
         m, "TriangulationBatch",
         "The results of triangulatePoints() for P tracks over V cameras, as arrays (read-only; picklable).\n\n"
@@ -438,18 +427,81 @@ void bindResultClasses(py::module_& m) {
                 return std::move(state);
             },
             [](const py::object& s) { return batchFromState(s); }));
-
 }
 
-}  // namespace
+// TriangulationResult and TriangulationBatch: attributes, arrays and pickles from the record.
+void bindResultClasses(py::module_& m) {
+    bindResultClass(m);
+    bindBatchClass(m);
+}
 
-void bindTriangulation(py::module_& m) {
-    bindParams(m);
-    m.attr("RECORD_FIELDS") = recordFields();
+// f() with the GIL released (the C++ call of an entry point; f touches no Python object).
+template <class F>
+auto withoutGil(F f) {
+    py::gil_scoped_release release;
+    return f();
+}
 
-    bindResultClasses(m);
+// triangulatePoints' tracks: (P, V, 2) pixels for V cameras, checked, as P rows of 2V (one NaN row
+// when P == 0, so that the C++ checks still run); *numTracks = P.
+cv::Mat trackRows(py::handle imagePoints, int V, const char* where, int* numTracks) {
+    checkBatchFitsInMemory(imagePoints, V, where);
+    DoubleArray tracks = asDoubleArray(imagePoints, where, "imagePoints");
+    if (tracks.ndim() != 3 || tracks.shape(2) != 2)
+        fail(where, "imagePoints must have shape (P, V, 2), got shape " + shapeString(tracks));
+    if (tracks.shape(1) != V)
+        fail(where, "imagePoints has " + std::to_string(tracks.shape(1)) + " views per track for " +
+                        std::to_string(V) + " cameras; need shape (P, " + std::to_string(V) + ", 2)");
+    if (tracks.shape(0) > INT_MAX) fail(where, "imagePoints has too many tracks");
+    const int P = static_cast<int>(tracks.shape(0));
+    cv::Mat flat(std::max(P, 1), 2 * V, CV_64F, cv::Scalar(std::numeric_limits<double>::quiet_NaN()));
+    if (P > 0) std::memcpy(flat.ptr<double>(), tracks.data(), sizeof(double) * static_cast<size_t>(P) * 2 * V);
+    *numTracks = P;
+    return flat;
+}
 
-    const std::string keywords = paramsSignature();
+// The rows triangulated in chunks without the GIL, Ctrl-C checked between them (tracks are
+// independent, so the results are those of one call). The chunk adapts to ~50 ms of work (16 tracks
+// first, then up to 4096): Ctrl-C then reaches Python within about 0.05 s plus one track's time, for
+// fast and slow methods alike.
+std::vector<R> triangulateInChunks(const std::vector<ft::Camera>& cams, const cv::Mat& rows,
+                                   const TriangulationParams& params) {
+    std::vector<R> results;
+    results.reserve(static_cast<size_t>(rows.rows));
+    int chunk = 16;
+    for (int first = 0; first < rows.rows;) {
+        const int last = std::min(first + chunk, rows.rows);
+        const cv::Mat part = rows.rowRange(first, last);
+        const auto t0 = std::chrono::steady_clock::now();
+        std::vector<R> solved = withoutGil([&] { return ft::triangulatePoints(cams, part, params); });
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        results.insert(results.end(), std::make_move_iterator(solved.begin()), std::make_move_iterator(solved.end()));
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        first = last;
+        const double scaled = seconds > 0.0 ? chunk * (0.05 / seconds) : 4.0 * chunk;
+        chunk = static_cast<int>(std::max(1.0, std::min(4096.0, std::min(4.0 * chunk, scaled))));
+    }
+    return results;
+}
+
+// triangulatePoints: the cameras, the tracks and the settings checked, the tracks triangulated.
+TriangulationBatch triangulateTracks(py::handle cameras, py::handle imagePoints, const py::kwargs& kwargs) {
+    const char* where = "triangulatePoints";
+    const std::vector<ft::Camera> cams = camerasOf(cameras, where, "cameras");
+    const int V = static_cast<int>(cams.size());
+    if (V < 2) fail(where, "need at least two cameras (got " + std::to_string(V) + ")");
+    int P = 0;
+    const cv::Mat rows = trackRows(imagePoints, V, where, &P);
+    const TriangulationParams params = paramsOf(kwargs, where);
+    TriangulationBatch b;
+    b.numViews = V;
+    b.results = triangulateInChunks(cams, rows, params);
+    b.results.resize(static_cast<size_t>(P));
+    return b;
+}
+
+// triangulate and triangulateRays: one point from pixels or from rays.
+void bindTriangulate(py::module_& m, const std::string& keywords) {
     m.def(
         "triangulate",
         [](py::handle cameras, py::handle imagePoints, const py::kwargs& kwargs) {
@@ -457,12 +509,7 @@ void bindTriangulation(py::module_& m) {
             const std::vector<ft::Camera> cams = camerasOf(cameras, where, "cameras");
             const cv::Mat uv = pointsMat(imagePoints, 2, where, "imagePoints");
             const TriangulationParams params = paramsOf(kwargs, where);
-            R r;
-            {
-                py::gil_scoped_release release;
-                r = ft::triangulate(cams, uv, params);
-            }
-            return r;
+            return withoutGil([&] { return ft::triangulate(cams, uv, params); });
         },
         py::arg("cameras"), py::arg("imagePoints"),
         ("triangulate(cameras: Sequence[Camera], imagePoints: ArrayLike, *, " + keywords + ") -> TriangulationResult\n\n"
@@ -483,12 +530,7 @@ void bindTriangulation(py::module_& m) {
             const cv::Mat c = pointsMat(centers, 3, where, "centers");
             const cv::Mat w = pointsMat(bearings, 3, where, "bearings");
             const TriangulationParams params = paramsOf(kwargs, where);
-            R r;
-            {
-                py::gil_scoped_release release;
-                r = ft::triangulateRays(c, w, params);
-            }
-            return r;
+            return withoutGil([&] { return ft::triangulateRays(c, w, params); });
         },
         py::arg("centers"), py::arg("bearings"),
         ("triangulateRays(centers: ArrayLike, bearings: ArrayLike, *, " + keywords + ") -> TriangulationResult\n\n"
@@ -502,58 +544,21 @@ void bindTriangulation(py::module_& m) {
          "Raises fisheyetri.error on misuse: fewer than two rays, a count mismatch, wrong shapes,\n"
          "non-finite or zero vectors, bad or unknown settings.")
             .c_str());
+}
 
+// setNumThreads, getNumThreads: the threads of triangulatePoints.
+void bindThreads(py::module_& m) {
     m.def("setNumThreads", [](int n) { ft::setNumThreads(n); }, py::arg("numThreads"),
           "setNumThreads(numThreads: int) -> None\n\nThreads used by triangulatePoints (< 1: one per CPU). "
           "Results do not depend on it.");
     m.def("getNumThreads", []() { return ft::getNumThreads(); }, "getNumThreads() -> int\n\nThe value set by setNumThreads (default 1).");
+}
 
+// triangulatePoints: P tracks over V cameras.
+void bindTriangulatePoints(py::module_& m, const std::string& keywords) {
     m.def(
         "triangulatePoints",
-        [](py::handle cameras, py::handle imagePoints, const py::kwargs& kwargs) {
-            const char* where = "triangulatePoints";
-            const std::vector<ft::Camera> cams = camerasOf(cameras, where, "cameras");
-            const int V = static_cast<int>(cams.size());
-            if (V < 2) fail(where, "need at least two cameras (got " + std::to_string(V) + ")");
-            checkBatchFitsInMemory(imagePoints, V, where);
-            DoubleArray tracks = asDoubleArray(imagePoints, where, "imagePoints");
-            if (tracks.ndim() != 3 || tracks.shape(2) != 2)
-                fail(where, "imagePoints must have shape (P, V, 2), got shape " + shapeString(tracks));
-            if (tracks.shape(1) != V)
-                fail(where, "imagePoints has " + std::to_string(tracks.shape(1)) + " views per track for " +
-                                std::to_string(V) + " cameras; need shape (P, " + std::to_string(V) + ", 2)");
-            if (tracks.shape(0) > INT_MAX) fail(where, "imagePoints has too many tracks");
-            const int P = static_cast<int>(tracks.shape(0));
-            const TriangulationParams params = paramsOf(kwargs, where);
-            cv::Mat flat(std::max(P, 1), 2 * V, CV_64F, cv::Scalar(std::numeric_limits<double>::quiet_NaN()));
-            if (P > 0) std::memcpy(flat.ptr<double>(), tracks.data(), sizeof(double) * static_cast<size_t>(P) * 2 * V);
-            TriangulationBatch b;
-            b.numViews = V;
-            b.results.reserve(static_cast<size_t>(P));
-            // Chunks of tracks without the GIL, Ctrl-C checked between them (tracks are independent,
-            // so the results are those of one call). P == 0 still runs the C++ checks on one NaN row.
-            // The chunk adapts to ~50 ms of work (16 tracks first, then up to 4096): Ctrl-C then
-            // reaches Python within about 0.05 s plus one track's time, for fast and slow methods alike.
-            int chunk = 16;
-            for (int first = 0; first < std::max(P, 1);) {
-                const int last = std::min(first + chunk, std::max(P, 1));
-                const cv::Mat rows = flat.rowRange(first, last);
-                std::vector<R> part;
-                const auto t0 = std::chrono::steady_clock::now();
-                {
-                    py::gil_scoped_release release;
-                    part = ft::triangulatePoints(cams, rows, params);
-                }
-                const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                b.results.insert(b.results.end(), std::make_move_iterator(part.begin()), std::make_move_iterator(part.end()));
-                if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-                first = last;
-                const double scaled = seconds > 0.0 ? chunk * (0.05 / seconds) : 4.0 * chunk;
-                chunk = static_cast<int>(std::max(1.0, std::min(4096.0, std::min(4.0 * chunk, scaled))));
-            }
-            b.results.resize(static_cast<size_t>(P));
-            return b;
-        },
+        &triangulateTracks,
         py::arg("cameras"), py::arg("imagePoints"),
         ("triangulatePoints(cameras: Sequence[Camera], imagePoints: ArrayLike, *, " + keywords +
          ") -> TriangulationBatch\n\n"
@@ -565,6 +570,18 @@ void bindTriangulation(py::module_& m) {
          "\nReturns a TriangulationBatch; a track seen in fewer than two views has STATUS_DEGENERATE and a NaN\n"
          "point. Raises fisheyetri.error on misuse (shapes, fewer than two cameras, bad or unknown settings).")
             .c_str());
+}
+
+}  // namespace
+
+void bindTriangulation(py::module_& m) {
+    bindParams(m);
+    m.attr("RECORD_FIELDS") = recordFields();
+    bindResultClasses(m);
+    const std::string keywords = paramsSignature();
+    bindTriangulate(m, keywords);
+    bindThreads(m);
+    bindTriangulatePoints(m, keywords);
 }
 
 }  // namespace fisheyetri_py
