@@ -18,21 +18,46 @@ namespace {
 
 using io::fail;
 
+// One Kalibr camera entry as written: its key, camera_model, intrinsics, distortion_model and
+// distortion_coeffs (empty for 'none').
+struct KalibrEntry {
+    std::string key, model, dist;
+    std::vector<double> in, d;
+};
+
+// The entry's keys, read and checked in the file's terms (a map without repeated keys, the required
+// keys, a distortion model Kalibr has).
+KalibrEntry readKalibrEntry(const YAML::Node& cam, const char* where, const std::string& path, const std::string& key) {
+    if (!cam || !cam.IsMap()) fail(where, path, format("missing key '%s' (or it is not a map)", key.c_str()));
+    io::yamlRequireUniqueKeys(cam, where, path, key);
+    KalibrEntry e;
+    e.key = key;
+    e.model = io::yamlRequire(cam, where, path, key, "camera_model").as<std::string>();
+    e.in = io::yamlNumbers(io::yamlRequire(cam, where, path, key, "intrinsics"), where, path, key + ".intrinsics");
+    e.dist = io::yamlRequire(cam, where, path, key, "distortion_model").as<std::string>();
+    if (e.dist != "none")
+        e.d = io::yamlNumbers(io::yamlRequire(cam, where, path, key, "distortion_coeffs"), where, path,
+                              key + ".distortion_coeffs");
+    if (e.dist != "none" && e.dist != "radtan" && e.dist != "equidistant" && e.dist != "fov")
+        fail(where, path,
+             format("%s: distortion_model '%s' is not supported; Kalibr's are 'radtan', 'equidistant', 'fov' and 'none'",
+                    key.c_str(), e.dist.c_str()),
+             Error::StsNotImplemented);
+    return e;
+}
+
 // Kalibr's intrinsics orders: pinhole [fu fv pu pv], omni [xi fu fv pu pv], ds [xi alpha fu fv pu pv],
 // eucm [alpha beta fu fv pu pv]; distortion radtan [k1 k2 r1 r2], equidistant [k1 k2 k3 k4], fov [w].
 // The valid pairs are Kalibr's own: pinhole-radtan/-equidistant/-fov/-none, omni-radtan/-none,
-// ds-none, eucm-none.
-Camera kalibrIntrinsics(const YAML::Node& cam, const char* where, const std::string& path, const std::string& key) {
-    if (!cam || !cam.IsMap()) fail(where, path, format("missing key '%s' (or it is not a map)", key.c_str()));
-    io::yamlRequireUniqueKeys(cam, where, path, key);
-    const std::string model = io::yamlRequire(cam, where, path, key, "camera_model").as<std::string>();
-    const std::vector<double> in =
-        io::yamlNumbers(io::yamlRequire(cam, where, path, key, "intrinsics"), where, path, key + ".intrinsics");
-    const std::string dist = io::yamlRequire(cam, where, path, key, "distortion_model").as<std::string>();
-    std::vector<double> d;
-    if (dist != "none")
-        d = io::yamlNumbers(io::yamlRequire(cam, where, path, key, "distortion_coeffs"), where, path,
-                            key + ".distortion_coeffs");
+// ds-none, eucm-none. Sets the model and its parameter vector in our order.
+void kalibrModel(const KalibrEntry& e, const char* where, const std::string& path, CameraModel* cm,
+                 std::vector<double>* params) {
+    const std::string& key = e.key;
+    const std::string& model = e.model;
+    const std::string& dist = e.dist;
+    const std::vector<double>& in = e.in;
+    const std::vector<double>& d = e.d;
+    std::vector<double>& p = *params;
     const auto needIntrinsics = [&](size_t n, const char* layout) {
         if (in.size() != n)
             fail(where, path, format("%s.intrinsics: the '%s' model needs %s", key.c_str(), model.c_str(), layout));
@@ -47,45 +72,38 @@ Camera kalibrIntrinsics(const YAML::Node& cam, const char* where, const std::str
                     key.c_str(), model.c_str(), dist.c_str()),
              Error::StsNotImplemented);
     };
-    if (dist != "none" && dist != "radtan" && dist != "equidistant" && dist != "fov")
-        fail(where, path,
-             format("%s: distortion_model '%s' is not supported; Kalibr's are 'radtan', 'equidistant', 'fov' and 'none'",
-                    key.c_str(), dist.c_str()),
-             Error::StsNotImplemented);
-
-    CameraModel cm = MODEL_PINHOLE;
-    std::vector<double> p;
+    *cm = MODEL_PINHOLE;
     if (model == "pinhole") {
         needIntrinsics(4, "[fu, fv, pu, pv]");
         p.assign(in.begin(), in.end());
         if (dist == "radtan") {
             needCoeffs(4, "[k1, k2, r1, r2]");
-            cm = MODEL_OPENCV;
+            *cm = MODEL_OPENCV;
         } else if (dist == "equidistant") {
             needCoeffs(4, "[k1, k2, k3, k4]");
-            cm = MODEL_OPENCV_FISHEYE;
+            *cm = MODEL_OPENCV_FISHEYE;
         } else if (dist == "fov") {
             needCoeffs(1, "[w]");
-            cm = MODEL_FOV;
+            *cm = MODEL_FOV;
         }
         p.insert(p.end(), d.begin(), d.end());
     } else if (model == "omni") {
         needIntrinsics(5, "[xi, fu, fv, pu, pv]");
         if (dist != "radtan" && dist != "none") unsupportedPair();
         if (dist == "radtan") needCoeffs(4, "[k1, k2, r1, r2]");
-        cm = MODEL_UNIFIED;
+        *cm = MODEL_UNIFIED;
         p = {in[1], in[2], in[3], in[4], in[0]};
         if (dist == "radtan") p.insert(p.end(), d.begin(), d.end());
         else p.insert(p.end(), {0.0, 0.0, 0.0, 0.0});
     } else if (model == "ds") {
         needIntrinsics(6, "[xi, alpha, fu, fv, pu, pv]");
         if (dist != "none") unsupportedPair();
-        cm = MODEL_DOUBLE_SPHERE;
+        *cm = MODEL_DOUBLE_SPHERE;
         p = {in[2], in[3], in[4], in[5], in[0], in[1]};
     } else if (model == "eucm") {
         needIntrinsics(6, "[alpha, beta, fu, fv, pu, pv]");
         if (dist != "none") unsupportedPair();
-        cm = MODEL_EUCM;
+        *cm = MODEL_EUCM;
         p = {in[2], in[3], in[4], in[5], in[0], in[1]};
     } else {
         fail(where, path,
@@ -93,6 +111,10 @@ Camera kalibrIntrinsics(const YAML::Node& cam, const char* where, const std::str
                     model.c_str()),
              Error::StsNotImplemented);
     }
+}
+
+// The entry's optional resolution [width, height] (Size() without one).
+Size kalibrResolution(const YAML::Node& cam, const char* where, const std::string& path, const std::string& key) {
     Size size;
     if (const YAML::Node res = cam["resolution"]) {
         const std::vector<double> r = io::yamlNumbers(res, where, path, key + ".resolution");
@@ -101,6 +123,16 @@ Camera kalibrIntrinsics(const YAML::Node& cam, const char* where, const std::str
             fail(where, path, key + ".resolution must be [width, height], each in [0, 1e6] pixels");
         size = Size(static_cast<int>(r[0]), static_cast<int>(r[1]));
     }
+    return size;
+}
+
+// The camera of one Kalibr entry, with the identity pose.
+Camera kalibrIntrinsics(const YAML::Node& cam, const char* where, const std::string& path, const std::string& key) {
+    const KalibrEntry entry = readKalibrEntry(cam, where, path, key);
+    CameraModel cm = MODEL_PINHOLE;
+    std::vector<double> p;
+    kalibrModel(entry, where, path, &cm, &p);
+    const Size size = kalibrResolution(cam, where, path, key);
     try {
         return Camera(cm, p, noArray(), noArray(), size);
     } catch (const cv::Exception& e) {
