@@ -69,12 +69,43 @@ _NO_FORMAT_FOUND = -212
 def read_cameras(path: str, fmt: str = "auto") -> Tuple[List[ft.Camera], str]:
     """The rig of a calibration file and the format it was read as (``ft.readCameras``: detected from
     the content unless fmt names the format); InputError on any problem."""
+    cams, fmt, _ = read_cameras_and_ids(path, fmt)
+    return cams, fmt
+
+
+def _detected_format(path: str) -> str:
+    """The format ``ft.readCameras`` would detect, or "" when none is (readCameras then says why)."""
+    try:
+        return str(ft.detectCalibrationFormat(path))
+    except ft.error:
+        return ""
+
+
+def _read_rig(path: str, fmt: str, colmap_ids: bool) -> Tuple[List[ft.Camera], str, Optional[List[int]]]:
+    """One parse of the file: (cameras, the format read as, COLMAP's CAMERA_IDs when colmap_ids and
+    the file is a COLMAP cameras file, else None). A reader's ft.error carries the format it read as
+    in its attribute ``format`` ("" when no format was detected), as ft.readCameras sets it."""
+    if colmap_ids and (fmt == "colmap" or (fmt == "auto" and _detected_format(path) == "colmap")):
+        try:  # the cameras by CAMERA_ID: the same cameras, in the same order, as readCameras(path, "colmap")
+            by_id = ft.readColmapCameras(path)
+        except ft.error as e:
+            e.format = "colmap"
+            raise
+        return list(by_id.values()), "colmap", list(by_id.keys())
+    cams, fmt = ft.readCameras(path, fmt, return_format=True)
+    return list(cams), fmt, None
+
+
+def read_cameras_and_ids(path: str, fmt: str = "auto", colmap_ids: bool = False
+                         ) -> Tuple[List[ft.Camera], str, Optional[List[int]]]:
+    """read_cameras, and with colmap_ids the CAMERA_IDs of a COLMAP cameras file from the same read
+    (None for the other formats); InputError on any problem."""
     if not os.path.exists(path):
         raise InputError(f"{path}: no such file")
     if not os.path.isfile(path):
         raise InputError(f"{path}: not a regular file")
     try:
-        cams, fmt = ft.readCameras(path, fmt, return_format=True)
+        cams, fmt, ids = _read_rig(path, fmt, colmap_ids)
     except ft.error as e:
         msg, read_as = one_line(e), getattr(e, "format", "")
         if not read_as:  # the detection failed
@@ -87,7 +118,7 @@ def read_cameras(path: str, fmt: str = "auto") -> Tuple[List[ft.Camera], str]:
         raise InputError(f"{path}: cannot read the {'' if fmt == 'auto' else fmt + ' '}calibration: {one_line(e)}") from None
     if not cams:
         raise InputError(f"{path}: the {fmt} calibration has no cameras")
-    return list(cams), fmt
+    return cams, fmt, ids
 
 
 # ------------------------------------------------------------------------------------ methods
@@ -390,10 +421,9 @@ def camera_line(c: ft.Camera) -> str:
 
 
 def cmd_cameras(args: argparse.Namespace) -> int:
-    cameras, fmt = read_cameras(args.path, args.camera_format)
+    cameras, fmt, ids = read_cameras_and_ids(args.path, args.camera_format, colmap_ids=True)
     print(f"{args.path}: {len(cameras)} camera(s), read as {fmt}")
-    if fmt == "colmap":  # COLMAP's own CAMERA_IDs, with the index --observations' camera_id refers to
-        ids = list(ft.readColmapCameras(args.path).keys())
+    if ids is not None:  # COLMAP's own CAMERA_IDs, with the index --observations' camera_id refers to
         for i, (cid, c) in enumerate(zip(ids, cameras)):
             print(f"  CAMERA_ID {cid} (index {i}): {camera_line(c)}")
         return 0

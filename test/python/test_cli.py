@@ -516,6 +516,23 @@ def test_cameras_command_prints_each_cameras_model_parameters_and_largest_ray_an
             assert f"read as {fmt}" in out and first in out, out
 
 
+def test_cameras_command_parses_a_colmap_cameras_file_once(monkeypatch, capsys):
+    # The CAMERA_IDs come from the same read as the cameras (the file is parsed once, not once for
+    # the cameras and again for their ids); the other formats are read once by readCameras.
+    data = Path(__file__).resolve().parents[2] / "test" / "data"
+    calls = []
+    for name in ("readCameras", "readColmapCameras"):
+        real = getattr(ft, name)
+        monkeypatch.setattr(ft, name, lambda *a, _real=real, _name=name, **k: calls.append(_name) or _real(*a, **k))
+    for path, camera_format in [(data / "colmap_cameras.txt", "auto"), (data / "colmap_cameras.bin", "colmap"),
+                                (data / "kalibr_ds_rig.yaml", "auto")]:
+        calls.clear()
+        rc, out, err = run(["cameras", path, "--camera-format", camera_format], capsys)
+        assert rc == 0, err
+        assert len(calls) == 1, (path, calls)
+    assert "CAMERA_ID 7 (index 2)" in run(["cameras", data / "colmap_cameras.bin"], capsys)[1]
+
+
 def test_cameras_command_prints_the_models_limit_and_the_images_field_of_view(capsys):
     data = Path(__file__).resolve().parents[2] / "test" / "data"
     rc, out, err = run(["cameras", data / "kalibr_chain3.yaml"], capsys)
