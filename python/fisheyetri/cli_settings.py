@@ -16,6 +16,7 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import fisheyetri as ft
 
+from .errors import one_line
 from .io import InputError
 
 # The command line's angle options: flag -> field (degrees on the command line, radians in the field).
@@ -107,7 +108,7 @@ def settings_of(args: argparse.Namespace) -> Tuple[int, str, Dict[str, Any]]:
     try:
         ft.TriangulationParams(method=method, **settings).check()
     except ft.error as e:
-        message = (getattr(e, "err", "") or str(e)).strip()
+        message = one_line(e)
         flag: Optional[str] = next((f for f, name in ANGLE_OPTIONS.items() if name in message), None)
         raise InputError(f"{flag or '--inlier-rule'}: {message}") from None
     return method, method_name, settings
