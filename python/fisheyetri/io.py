@@ -525,11 +525,19 @@ PLY_PROPERTIES = (
 
 
 def _integer_ids(point_ids: Optional[Sequence[Any]]) -> Optional[np.ndarray]:
-    """The point ids as int64 when every one is a decimal integer that fits a PLY int (32 bits)."""
+    """The point ids as int64 when every one is a decimal integer that fits a PLY int (32 bits):
+    int(str(p)) for each id. An integer array is taken as it is (no per-id work); other ids go
+    through int() one at a time, in C (np.fromiter over map, no list in between): for a list of str,
+    the readers' labels, numpy has no faster exact route (its str -> int64 cast calls int() per
+    element, and building the str array alone costs about half of the loop)."""
     if point_ids is None or len(point_ids) == 0:
         return None
+    if isinstance(point_ids, np.ndarray) and point_ids.ndim == 1 and point_ids.dtype.kind in "iu":
+        if point_ids.min() < -(2**31) or point_ids.max() >= 2**31:
+            return None
+        return point_ids.astype(np.int64)
     try:
-        ids = np.array([int(str(p)) for p in point_ids], dtype=np.int64)
+        ids = np.fromiter(map(int, map(str, point_ids)), dtype=np.int64, count=len(point_ids))
     except (ValueError, OverflowError):
         return None
     if ids.min() < -(2**31) or ids.max() >= 2**31:
