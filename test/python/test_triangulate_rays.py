@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import fisheyetri as ft
-from gil_probe import MIN_SECONDS, spin_during
+from gil_probe import MIN_SECONDS, spin_during_long_call
 
 
 def world_rays(cameras, pixels):
@@ -116,10 +116,15 @@ def test_gil_is_released_during_the_solve():
                                     seed=1515, index=1)
     pixels = np.asarray(inst.imagePoints)[0] + np.outer(1e-3 * np.arange(n), [1.0, 0.0])
     centers, bearings = world_rays(inst.cameras, pixels)
-    # Three solves in a row (0.17 s each since the SDP step runs in a canonical frame): long enough
-    # to observe, and each releases the GIL.
-    stall, during, elapsed = spin_during(
-        lambda: [ft.triangulateRays(centers, bearings, method=ft.METHOD_SDP) for _ in range(3)])
-    print(f"GIL: the other thread ran {during} times during a {elapsed:.3f} s solve, stopped {stall:.3f} s at most")
+    # As few solves in a row as last MIN_SECONDS (one solve is about 0.2 s of CPU since the SDP step
+    # runs in a canonical frame, so usually one; spin_during_long_call adds solves, and fails rather
+    # than passes when even 8 are too short to observe). The fewer the solves, the stronger the
+    # check: a solve that held the GIL would stop the other thread for most of the call.
+    def solves(count):
+        return lambda: [ft.triangulateRays(centers, bearings, method=ft.METHOD_SDP) for _ in range(count)]
+
+    stall, during, elapsed, count = spin_during_long_call(solves, 1, 8)
+    print(f"GIL: the other thread ran {during} times during {count} solve(s) of {elapsed:.3f} s, "
+          f"stopped {stall:.3f} s at most")
     assert elapsed >= MIN_SECONDS, f"the solve took {elapsed:.3f} s: too short to observe"
     assert stall < 0.5 * elapsed, f"the other thread could not run for {stall:.3f} s of a {elapsed:.3f} s solve"
