@@ -6,15 +6,20 @@ Prints:
   lower layer including a header of a higher one), and include cycles between files;
 - functions longer than 80 lines (a brace matcher over the C++ sources: a function is a top-level
   or namespace-level `{ ... }` block whose opening line looks like a signature);
+- the record's field copies: the functions (C++) and top-level statements (Python) that name six or
+  more of the point record's fields one by one instead of reading point_record.hpp's lists;
+- with --duplicates, the duplicate-pair counts of the duplicate-lines scan (`duplicates --repo DIR`
+  over modules, python and bench), when the tool is installed;
 - the private headers (src/) each benchmark includes.
 
-Usage: python3 scripts/code_metrics.py [ROOT]   (ROOT defaults to the repository of this script)
+Usage: python3 scripts/code_metrics.py [ROOT] [--duplicates]   (ROOT defaults to the repository of this script)
 """
 import pathlib
 import re
 import sys
 
-ROOT = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else pathlib.Path(__file__).resolve().parents[1])
+_ARGS = [a for a in sys.argv[1:] if not a.startswith("--")]
+ROOT = pathlib.Path(_ARGS[0] if _ARGS else pathlib.Path(__file__).resolve().parents[1])
 MOD = ROOT / "modules" / "fisheyetri"
 
 # Layers, lowest first: a file may include headers of its own layer or lower ones. Patterns are
@@ -107,7 +112,9 @@ def file_cycles(edges):
 SIG = re.compile(r"^[A-Za-z_~].*\)\s*(const)?\s*(noexcept)?\s*(override)?\s*(->\s*[\w:<>]+\s*)?\{?\s*$")
 
 
-def long_functions(paths, limit=80):
+def functions(paths):
+    """Every function of the C++ files: (first line, last line, file, signature line, lines). A function is
+    a top-level or namespace-level `{ ... }` block whose opening line looks like a signature."""
     out = []
     for f in paths:
         lines = f.read_text(errors="replace").splitlines()
@@ -131,13 +138,100 @@ def long_functions(paths, limit=80):
                 start, name = pending[0], pending[1]
             depth += opens - closes
             if start is not None and depth == ns_depth:
-                n = i - start + 1
-                if n > limit:
-                    out.append((n, f.relative_to(ROOT).as_posix(), start + 1, name[:70]))
+                out.append((start + 1, i + 1, f, name, lines[start : i + 1]))
                 start, name, pending = None, None, None
             if depth < ns_depth:
                 ns_depth = depth
+    return out
+
+
+def long_functions(paths, limit=80):
+    out = []
+    for first, last, f, name, _ in functions(paths):
+        n = last - first + 1
+        if n > limit:
+            out.append((n, f.relative_to(ROOT).as_posix(), first, name[:70]))
     return sorted(out, reverse=True)
+
+
+# ------------------------------------------------------------------------------------------ record
+# The point record's field names (point_record.hpp's X-macro lists), for the field-copy count: a place
+# that names many of them one by one copies the record by hand instead of reading the lists. Generic
+# words (point, status, cost, gap, bound, exact, iterations, ...) are left out: they name other things
+# too. Names are compared without case and underscores, so "residual_lower_bound" counts as
+# residualLowerBound.
+RECORD_HEADER = MOD / "include" / "opencv2" / "fisheyetri" / "point_record.hpp"
+GENERIC = {"point", "points", "status", "cost", "gap", "bound", "exact", "iterations", "direction", "directions",
+           "covariance", "inliers", "solvetime"}
+COPY_MIN = 6  # distinct record fields named in one block
+
+
+def record_field_names():
+    """The record's field names from point_record.hpp's lists: name and batchName of the point fields,
+    the batchName (solverStatus, ...) of the solver's (its bare names are the SDP solver's own
+    vocabulary), the names of the view and count fields."""
+    text = RECORD_HEADER.read_text()
+    names = set()
+    for block in re.split(r"^#define ", text, flags=re.M)[1:]:
+        kind = block.split("(", 1)[0]
+        for m in re.finditer(r"^\s*X\(([^\n]*)", block, re.M):
+            args = [a.strip() for a in m.group(1).split(",")]
+            picks = {"CV_FISHEYETRI_POINT_FIELDS": args[1:3], "CV_FISHEYETRI_SOLVER_FIELDS": args[2:3],
+                     "CV_FISHEYETRI_VIEW_FIELDS": args[1:2], "CV_FISHEYETRI_COUNT_FIELDS": args[:1]}.get(kind, [])
+            names.update(a.replace("_", "").lower() for a in picks if re.fullmatch(r"[A-Za-z_]\w*", a))
+    return names - GENERIC
+
+
+def python_blocks(path):
+    """(first line, last line, name, lines) of each top-level statement of a Python file (a def, a class's
+    methods one by one, an assignment)."""
+    import ast
+
+    src = path.read_text(errors="replace")
+    lines = src.splitlines()
+    tree = ast.parse(src)
+    out = []
+    for node in tree.body:
+        parts = node.body if isinstance(node, ast.ClassDef) else [node]
+        for n in parts:
+            name = getattr(n, "name", None) or type(n).__name__
+            out.append((n.lineno, n.end_lineno, name, lines[n.lineno - 1 : n.end_lineno]))
+    return out
+
+
+def field_copies(cpp_paths, py_paths):
+    """Blocks (C++ functions, Python top-level statements) that name at least COPY_MIN of the record's
+    fields one by one: (count, file, line, name)."""
+    fields = record_field_names()
+    blocks = [(f, first, name, body) for first, _, f, name, body in functions(cpp_paths)]
+    blocks += [(f, first, name, body) for f in py_paths for first, _, name, body in python_blocks(f)]
+    out = []
+    for f, first, name, body in blocks:
+        words = {w.replace("_", "").lower() for w in re.findall(r"[A-Za-z_]\w*", "\n".join(body))}
+        hit = words & fields
+        if len(hit) >= COPY_MIN:
+            out.append((len(hit), f.relative_to(ROOT).as_posix(), first, name[:60]))
+    return sorted(out, reverse=True)
+
+
+# ------------------------------------------------------------------------------------------ duplicates
+DUPLICATE_TREES = ["modules", "python", "bench"]
+
+
+def duplicate_pairs():
+    """{tree: the first line of `duplicates --repo tree --seconds 120`} (the duplicate-lines scan of
+    /work/.library/duplicates), or None when the tool is not installed."""
+    import shutil
+    import subprocess
+
+    tool = shutil.which("duplicates")
+    if tool is None:
+        return None
+    out = {}
+    for tree in DUPLICATE_TREES:
+        r = subprocess.run([tool, "--repo", str(ROOT / tree), "--seconds", "120"], capture_output=True, text=True)
+        out[tree] = (r.stdout.splitlines() or ["(no output)"])[0]
+    return out
 
 
 def bench_private_includes():
@@ -167,6 +261,22 @@ def main():
     print(f"functions over 80 lines (module and bindings): {len(longf)}")
     for n, f, ln, name in longf:
         print(f"  {n:4d} {f}:{ln} {name}")
+    pys = sorted(p for p in (ROOT / "python" / "fisheyetri").glob("*.py"))
+    copies = field_copies(srcs + sorted(p for p in files if p.suffix == ".hpp" and p != RECORD_HEADER) +
+                          sorted((ROOT / "python" / "src").glob("*.hpp")), pys)
+    print(f"record field copies (a function or Python statement naming >= {COPY_MIN} of the record's fields "
+          f"one by one; point_record.hpp's lists excepted): {len(copies)}")
+    for n, f, ln, name in copies:
+        print(f"  {n:3d} fields  {f}:{ln} {name}")
+    if "--duplicates" in sys.argv:
+        pairs = duplicate_pairs()
+        if pairs is None:
+            print("duplicate pairs: the `duplicates` tool is not installed (see /work/.library/duplicates)")
+        else:
+            for tree, line in pairs.items():
+                print(f"duplicate pairs (duplicates --repo {tree}): {line}")
+    else:
+        print("duplicate pairs: add --duplicates (runs `duplicates --repo DIR` over " + ", ".join(DUPLICATE_TREES) + ")")
     priv = bench_private_includes()
     tot = sum(len(v) for v in priv.values())
     print(f"private headers included by benchmarks: {tot} includes over {sum(1 for v in priv.values() if v)} files")
