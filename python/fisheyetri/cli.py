@@ -432,6 +432,15 @@ def cmd_cameras(args: argparse.Namespace) -> int:
     return 0
 
 
+def add_progress_options(p: argparse.ArgumentParser) -> None:
+    """--progress / --no-progress and -q, the same on every command that runs a batch."""
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--progress", dest="progress", action="store_true", default=None,
+                   help="always show the progress bar (default: on a terminal, for runs over a second)")
+    g.add_argument("--no-progress", dest="progress", action="store_false", help="never show the progress bar")
+    p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog=PROG,
@@ -464,11 +473,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_settings_options(t, max_angular_error=0.0, views="views", meaning={
         "--max-angular-error": "outlier views: the inlier threshold in degrees",
         "--min-triangulation-angle": "flag points whose inlier rays meet at less than DEG degrees as LOW_PARALLAX"})
-    g = t.add_mutually_exclusive_group()
-    g.add_argument("--progress", dest="progress", action="store_true", default=None,
-                   help="always show the progress bar (default: on a terminal, for runs over a second)")
-    g.add_argument("--no-progress", dest="progress", action="store_false", help="never show the progress bar")
-    t.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    add_progress_options(t)
     t.set_defaults(func=cmd_triangulate)
 
     r = sub.add_parser(
@@ -490,11 +495,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "first, as before)")
     r.add_argument("--threads", type=int, default=_default_threads(), metavar="N",
                    help="worker threads (default: the available cores)")
-    g = r.add_mutually_exclusive_group()
-    g.add_argument("--progress", dest="progress", action="store_true", default=None,
-                   help="always show the progress bar (default: on a terminal, for runs over a second)")
-    g.add_argument("--no-progress", dest="progress", action="store_false", help="never show the progress bar")
-    r.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    add_progress_options(r)
     r.set_defaults(func=cmd_retriangulate)
 
     c = sub.add_parser("cameras", help="print the cameras of a calibration file",

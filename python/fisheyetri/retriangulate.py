@@ -87,15 +87,20 @@ class RetriangulationResult:
     repeated_rule: str = "best"  # retriangulate_model's repeated_images
 
 
+def _rows_by_image(image_index: np.ndarray) -> List[np.ndarray]:
+    """The rows of each image (indices into image_index, each group in row order; none for no rows):
+    one projectPoints / liftPoints call per group."""
+    if not len(image_index):
+        return []
+    order = np.argsort(image_index, kind="stable")
+    return np.split(order, np.flatnonzero(np.diff(image_index[order])) + 1)
+
+
 def _reprojection_errors(cameras: List[Any], image_index: np.ndarray, xyz: np.ndarray, uv: np.ndarray) -> np.ndarray:
     """(M,) |project(xyz[m], cameras[image_index[m]]) - uv[m]| in px (NaN where the point does not
     project), one projectPoints call per image."""
     out = np.full(len(image_index), np.nan)
-    if not len(image_index):
-        return out
-    order = np.argsort(image_index, kind="stable")
-    bounds = np.flatnonzero(np.diff(image_index[order])) + 1
-    for rows in np.split(order, bounds):
+    for rows in _rows_by_image(image_index):
         uv_hat, st = ft.projectPoints(xyz[rows], cameras[int(image_index[rows[0]])], return_status=True)
         e = np.linalg.norm(np.asarray(uv_hat).reshape(-1, 2) - uv[rows], axis=1)
         out[rows] = np.where(np.asarray(st).reshape(-1) == int(ft.LIFT_OK), e, np.nan)
@@ -105,11 +110,7 @@ def _reprojection_errors(cameras: List[Any], image_index: np.ndarray, xyz: np.nd
 def _lifts(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray) -> np.ndarray:
     """(M,) True where the pixel lifts to a ray in its camera (liftPoints status LIFT_OK), one call per image."""
     ok = np.zeros(len(image_index), dtype=bool)
-    if not len(image_index):
-        return ok
-    order = np.argsort(image_index, kind="stable")
-    bounds = np.flatnonzero(np.diff(image_index[order])) + 1
-    for rows in np.split(order, bounds):
+    for rows in _rows_by_image(image_index):
         _, st = ft.liftPoints(uv[rows], cameras[int(image_index[rows[0]])], return_status=True)
         ok[rows] = np.asarray(st).reshape(-1) == int(ft.LIFT_OK)
     return ok
@@ -118,11 +119,7 @@ def _lifts(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray) -> np.nd
 def _bearings(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray) -> np.ndarray:
     """(M, 3) unit rays in the camera frame of each pixel (NaN where liftPoints does not give LIFT_OK)."""
     out = np.full((len(image_index), 3), np.nan)
-    if not len(image_index):
-        return out
-    order = np.argsort(image_index, kind="stable")
-    bounds = np.flatnonzero(np.diff(image_index[order])) + 1
-    for rows in np.split(order, bounds):
+    for rows in _rows_by_image(image_index):
         b, st = ft.liftPoints(uv[rows], cameras[int(image_index[rows[0]])], return_status=True)
         b = np.asarray(b, dtype=float).reshape(-1, 3)
         ok = np.asarray(st).reshape(-1) == int(ft.LIFT_OK)
