@@ -41,38 +41,16 @@ from __future__ import annotations
 
 import argparse
 import json
-import time
-from typing import Callable
 
 import numpy as np
 
 import fisheyetri as ft
+from bench_common import bearing_axis_rotations, cpu_seconds_per_item
 
 try:
     import pycolmap
 except ImportError as exc:  # pragma: no cover - a benchmark, not a test
     raise SystemExit("bench_consensus.py needs pycolmap: pip install pycolmap") from exc
-
-
-def per_track(body: Callable[[], object], count: int, min_seconds: float) -> float:
-    """CPU seconds per track of body() (which handles `count` tracks), repeated for min_seconds."""
-    calls = 0
-    t0 = time.process_time()
-    while True:
-        body()
-        calls += count
-        elapsed = time.process_time() - t0
-        if elapsed >= min_seconds:
-            return elapsed / calls
-
-
-def bearing_axis_rotations(bearings: np.ndarray) -> np.ndarray:
-    """Rotations Q (..., 3, 3) with Q w = e_z for unit bearings w (..., 3)."""
-    helper = np.where(np.abs(bearings[..., :1]) < 0.9, [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
-    a = np.cross(helper, bearings)
-    a /= np.linalg.norm(a, axis=-1, keepdims=True)
-    b = np.cross(bearings, a)
-    return np.stack([a, b, bearings], axis=-2)
 
 
 def make_tracks(n: int, k: int, points: int, seed: int, outlier_px: tuple = (40.0, 300.0)):
@@ -146,7 +124,7 @@ def run(n: int, k: int, points: int, tau: float, min_seconds: float, seed: int, 
                 masks[p] = np.asarray(r["inliers"], bool)
         return xs, masks
 
-    t_colmap = per_track(colmap, P, min_seconds)
+    t_colmap = cpu_seconds_per_item(colmap, P, min_seconds)
     x_colmap, m_colmap = colmap()
     inliers_true = ~outlier
     c_returned = np.all(np.isfinite(x_colmap), axis=1)
@@ -174,9 +152,9 @@ def run(n: int, k: int, points: int, tau: float, min_seconds: float, seed: int, 
         if RULES[rule] is not None:
             kw["inlierRule"] = getattr(ft, RULES[rule])
         params = ft.TriangulationParams(**kw)
-        t_batch = per_track(lambda: ft.triangulatePoints(cams, pixels, params=params), P, min_seconds)
+        t_batch = cpu_seconds_per_item(lambda: ft.triangulatePoints(cams, pixels, params=params), P, min_seconds)
         batch = ft.triangulatePoints(cams, pixels, params=params)
-        t_call = per_track(lambda: [ft.triangulate(cams, pixels[p], params=params) for p in range(P)], P, min_seconds)
+        t_call = cpu_seconds_per_item(lambda: [ft.triangulate(cams, pixels[p], params=params) for p in range(P)], P, min_seconds)
         returned = np.all(np.isfinite(batch.points), axis=1)
         masks = np.asarray(batch.inliers, bool)
         masks_of[rule] = masks

@@ -37,12 +37,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import time
-from typing import Callable
 
 import numpy as np
 
 import fisheyetri as ft
+from bench_common import bearing_axis_rotations, cpu_seconds_per_item
 
 try:
     import pycolmap
@@ -50,33 +49,11 @@ except ImportError as exc:  # pragma: no cover - a benchmark, not a test
     raise SystemExit("bench_peers.py needs pycolmap: pip install pycolmap (or '.[bench]')") from exc
 
 
-def per_point(body: Callable[[], object], count: int, min_seconds: float) -> float:
-    """CPU seconds per point of body() (which handles `count` points), repeated for min_seconds."""
-    calls = 0
-    t0 = time.process_time()
-    while True:
-        body()
-        calls += count
-        elapsed = time.process_time() - t0
-        if elapsed >= min_seconds:
-            return elapsed / calls
-
-
 def residual_f(points: np.ndarray, centers: np.ndarray, bearings: np.ndarray) -> np.ndarray:
     """f(x) = (1/n) sum_i ||u_i(x) - w_i||^2 / 2 per point; points (P,3), bearings (P,n,3) world."""
     d = points[:, None, :] - centers[None, :, :]
     u = d / np.linalg.norm(d, axis=2, keepdims=True)
     return 0.5 * np.mean(np.sum((u - bearings) ** 2, axis=2), axis=1)
-
-
-def bearing_axis_rotations(bearings: np.ndarray) -> np.ndarray:
-    """Rotations Q (..., 3, 3) with Q w = e_z for unit bearings w (..., 3): rows a, b, w with
-    a = normalize(h x w) for a helper axis h not near w, b = w x a (so a x b = w)."""
-    helper = np.where(np.abs(bearings[..., :1]) < 0.9, [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
-    a = np.cross(helper, bearings)
-    a /= np.linalg.norm(a, axis=-1, keepdims=True)
-    b = np.cross(bearings, a)
-    return np.stack([a, b, bearings], axis=-2)
 
 
 def run(n: int, points: int, min_seconds: float, seed: int) -> dict:
@@ -114,12 +91,12 @@ def run(n: int, points: int, min_seconds: float, seed: int) -> dict:
 
     ft.setNumThreads(1)
     out: dict = {"n": n, "points": points}
-    t_alg = per_point(lambda: ft.triangulatePoints(cams, pixels, method=ft.METHOD_ALGEBRAIC), points, min_seconds)
-    t_auto = per_point(lambda: ft.triangulatePoints(cams, pixels, method=ft.METHOD_AUTO), points, min_seconds)
+    t_alg = cpu_seconds_per_item(lambda: ft.triangulatePoints(cams, pixels, method=ft.METHOD_ALGEBRAIC), points, min_seconds)
+    t_auto = cpu_seconds_per_item(lambda: ft.triangulatePoints(cams, pixels, method=ft.METHOD_AUTO), points, min_seconds)
     batch = ft.triangulatePoints(cams, pixels, method=ft.METHOD_AUTO)
 
     few = min(points, 500)
-    t_auto_call = per_point(lambda: [ft.triangulate(cams, pixels[k]) for k in range(few)], few, min_seconds)
+    t_auto_call = cpu_seconds_per_item(lambda: [ft.triangulate(cams, pixels[k]) for k in range(few)], few, min_seconds)
 
     def colmap_dlt() -> np.ndarray:
         res = np.full((points, 3), np.nan)
@@ -137,8 +114,8 @@ def run(n: int, points: int, min_seconds: float, seed: int) -> dict:
                 res[k] = np.asarray(r["xyz"]).ravel()
         return res
 
-    t_dlt = per_point(colmap_dlt, points, min_seconds)
-    t_ransac = per_point(lambda: colmap_ransac(few), few, min_seconds)
+    t_dlt = cpu_seconds_per_item(colmap_dlt, points, min_seconds)
+    t_ransac = cpu_seconds_per_item(lambda: colmap_ransac(few), few, min_seconds)
     x_dlt, x_ransac = colmap_dlt(), colmap_ransac(points)
 
     f_auto = residual_f(batch.points, centers, world_rays)
