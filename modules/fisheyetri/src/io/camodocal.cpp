@@ -90,11 +90,7 @@ Camera readCamodocalCameraImpl(const std::string& path) {
 }  // namespace
 
 Camera readCamodocalCamera(const std::string& path) {
-    try {
-        return readCamodocalCameraImpl(path);
-    } catch (const YAML::Exception& e) {
-        fail(kWhere, path, std::string("YAML error: ") + e.what());
-    }
+    return io::yamlGuarded(kWhere, path, [&] { return readCamodocalCameraImpl(path); });
 }
 
 }  // namespace fisheyetri

@@ -275,22 +275,16 @@ std::vector<Camera> readKalibrCamchainImpl(const std::string& path, const std::s
 
 Camera readKalibrCamera(const std::string& path, const std::string& key) {
     const YAML::Node root = io::loadYaml("readKalibrCamera", path);
-    try {
+    return io::yamlGuarded("readKalibrCamera", path, [&] {
         io::yamlRequireUniqueKeys(root, "readKalibrCamera", path, "");
         return kalibrIntrinsics(root[key], "readKalibrCamera", path, key);
-    } catch (const YAML::Exception& e) {  // e.g. a list where a string is expected
-        fail("readKalibrCamera", path, std::string("YAML error: ") + e.what());
-    }
+    });
 }
 
 std::vector<Camera> readKalibrCamchain(const std::string& path) { return readKalibrCamchainInFrame(path, "cam0"); }
 
 std::vector<Camera> readKalibrCamchainInFrame(const std::string& path, const String& worldFrame) {
-    try {
-        return readKalibrCamchainImpl(path, worldFrame);
-    } catch (const YAML::Exception& e) {  // e.g. a list where a string is expected
-        fail("readKalibrCamchain", path, std::string("YAML error: ") + e.what());
-    }
+    return io::yamlGuarded("readKalibrCamchain", path, [&] { return readKalibrCamchainImpl(path, worldFrame); });
 }
 
 }  // namespace fisheyetri

@@ -97,11 +97,7 @@ std::vector<Camera> readVinsFusionConfigImpl(const std::string& path) {
 }  // namespace
 
 std::vector<Camera> readVinsFusionConfig(const std::string& path) {
-    try {
-        return readVinsFusionConfigImpl(path);
-    } catch (const YAML::Exception& e) {
-        fail(kWhere, path, std::string("YAML error: ") + e.what());
-    }
+    return io::yamlGuarded(kWhere, path, [&] { return readVinsFusionConfigImpl(path); });
 }
 
 }  // namespace fisheyetri

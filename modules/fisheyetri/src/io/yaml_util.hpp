@@ -9,6 +9,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "file_checks.hpp"
+
 namespace cv {
 namespace fisheyetri {
 namespace io {
@@ -31,6 +33,17 @@ double yamlNumber(const YAML::Node& node, const char* where, const std::string& 
 
 /** A scalar string; fails naming `key` otherwise. */
 std::string yamlString(const YAML::Node& node, const char* where, const std::string& path, const std::string& key);
+
+/** f() with yaml-cpp's own exceptions (e.g. a list where a string is expected) as the readers' error
+ * naming the file: "YAML error: <what>". */
+template <class F>
+auto yamlGuarded(const char* where, const std::string& path, F f) -> decltype(f()) {
+    try {
+        return f();
+    } catch (const YAML::Exception& e) {
+        fail(where, path, std::string("YAML error: ") + e.what());
+    }
+}
 
 /** map[key], which must exist: fails with "<inside>: missing key '<key>'". */
 YAML::Node yamlRequire(const YAML::Node& map, const char* where, const std::string& path, const std::string& inside,
