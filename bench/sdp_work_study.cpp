@@ -27,6 +27,21 @@ namespace {
 // times the work; CPU time is what the work model predicts.
 double cpuMs() { return 1e3 * cpuSeconds(); }
 
+// n rays that meet nowhere (every view sees about the same pixel of instance `index` of the
+// protocol): the relaxations stall, the work the study measures.
+detail::PointProblem stallingProblem(int n, double calibrationError, uint64_t index) {
+    ft::SyntheticSettings s;
+    s.numCameras = n, s.imageNoise = 0.0, s.calibrationError = calibrationError, s.seed = 1515;
+    ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, index);
+    for (size_t i = 0; i < inst.imagePoints.size(); ++i)
+        inst.imagePoints[i] = inst.imagePoints[0] + cv::Vec2d(1e-3 * i, 0);
+    detail::Rays rays;
+    detail::liftToRays(inst.cameras, inst.imagePoints, &rays);
+    detail::PointProblem problem;
+    detail::makeProblem(rays, 1e-6, 1e6, &problem);
+    return problem;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -53,15 +68,7 @@ int main(int argc, char** argv) {
     for (int n : views)
         for (bool sparse : {false, true}) {
             if (!sparse && n > denseMax) continue;
-            ft::SyntheticSettings s;
-            s.numCameras = n, s.imageNoise = 0.0, s.seed = 1515;
-            ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, 0);
-            for (size_t i = 0; i < inst.imagePoints.size(); ++i)
-                inst.imagePoints[i] = inst.imagePoints[0] + cv::Vec2d(1e-3 * i, 0);
-            detail::Rays rays;
-            detail::liftToRays(inst.cameras, inst.imagePoints, &rays);
-            detail::PointProblem problem;
-            detail::makeProblem(rays, 1e-6, 1e6, &problem);
+            const detail::PointProblem problem = stallingProblem(n, 0.0, 0);
             const detail::Estimate x0 = detail::solveAlgebraic(problem, 1e-12, nullptr);
             const detail::RelaxationFrame frame =
                 detail::makeFrame(problem.rays, x0.point, problem.minDistance, problem.maxDistance);
@@ -97,15 +104,7 @@ int main(int argc, char** argv) {
     for (int n : views)
         for (bool sparse : {false, true}) {
             if (!sparse && n > denseMax) continue;
-            ft::SyntheticSettings s;
-            s.numCameras = n, s.imageNoise = 0.0, s.calibrationError = 1.0, s.seed = 1515;
-            ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, 1);
-            for (size_t i = 0; i < inst.imagePoints.size(); ++i)
-                inst.imagePoints[i] = inst.imagePoints[0] + cv::Vec2d(1e-3 * i, 0);
-            detail::Rays rays;
-            detail::liftToRays(inst.cameras, inst.imagePoints, &rays);
-            detail::PointProblem problem;
-            detail::makeProblem(rays, 1e-6, 1e6, &problem);
+            const detail::PointProblem problem = stallingProblem(n, 1.0, 1);
             const detail::Estimate x0 = detail::solveAlgebraic(problem, 1e-12, nullptr);
             const detail::Estimate local = detail::refineLocal(problem, x0.point, detail::LocalOptions());
             if (!local.feasible) continue;
