@@ -574,6 +574,8 @@ C1 = ft.Camera(K=K0)
 C2 = ft.Camera(K=K0, t=[-1.0, 0.0, 0.0])
 UV = np.array([[10.0, 0.0], [-20.0, 0.0]])
 
+KALIBR_RIG = str(HERE.parent / "data" / "kalibr_ds_rig.yaml")
+
 BAD_CALLS = {
     "K shape": (lambda: ft.Camera(K=np.eye(2)), "K"),
     "K strings": (lambda: ft.Camera(K=[["a"] * 3] * 3), "K"),
@@ -636,6 +638,11 @@ BAD_CALLS = {
     "synthetic index": (lambda: ft.makeSyntheticInstance(index=2**64), "index"),
     "synthetic angle": (lambda: ft.makeSyntheticInstance(maxRayAngleDeg=200.0), "maxRayAngleDeg"),
     "statusToString": (lambda: ft.statusToString("OK"), "status"),
+    "kalibr worldFrame type": (lambda: ft.readKalibrCamchain(KALIBR_RIG, worldFrame=0), "worldFrame"),
+    "readCameras format type": (lambda: ft.readCameras(KALIBR_RIG, 3), "format"),
+    "observations progress": (lambda: ft.triangulateObservations([C1, C2], [0, 0], [0, 1], UV, progress=1),
+                              "progress"),
+    "observations rows": (lambda: ft.triangulateObservations([C1, C2], [0, 0], [0, 1, 1], UV), "camera indices"),
 }
 
 
