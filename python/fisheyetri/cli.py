@@ -85,7 +85,12 @@ def _read_rig(path: str, fmt: str, colmap_ids: bool) -> Tuple[List[ft.Camera], s
     """One parse of the file: (cameras, the format read as, COLMAP's CAMERA_IDs when colmap_ids and
     the file is a COLMAP cameras file, else None). A reader's ft.error carries the format it read as
     in its attribute ``format`` ("" when no format was detected), as ft.readCameras sets it."""
-    if colmap_ids and (fmt == "colmap" or (fmt == "auto" and _detected_format(path) == "colmap")):
+    if colmap_ids and fmt == "auto":
+        # Detected once here; readCameras then reads it as that format (its own rule, except that a
+        # detected "opencv" reads with lens "auto", which only "auto" asks for).
+        detected = _detected_format(path)
+        fmt = detected if detected and detected != "opencv" else fmt
+    if colmap_ids and fmt == "colmap":
         try:  # the cameras by CAMERA_ID: the same cameras, in the same order, as readCameras(path, "colmap")
             by_id = ft.readColmapCameras(path)
         except ft.error as e:
