@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,9 @@
 #include "opencv2/fisheyetri.hpp"
 #include "consensus/cone_barrier.hpp"
 #include "consensus/cone_feasibility.hpp"
+#include "consensus/robust_point.hpp"
+#include "forward_tracks.hpp"
+#include "params.hpp"
 #include "rays.hpp"
 #include "test_util.hpp"
 
@@ -1056,4 +1060,58 @@ TEST(Consensus, UnknownInlierRuleThrows) {
         p.maxAngularError = 0.0;
         expectThrowMentioning([&] { ft::triangulateRays(centers, bearings, p); }, "INLIERS_AT_POINT_MSAC");
     }
+}
+
+// The screen of METHOD_AUTO's MSAC restarts (AutoOptions::screenRestarts, robust_point.cpp's
+// restartComesBack: a restart from R minus a view whose warm-started local solve comes straight
+// back to R is not run) changes no outcome: on forward-motion tracks (bench/forward_tracks.hpp,
+// both lenses, 10-40 views) at tau = 2, 1 and 0.5 degrees, every third one with a view turned by
+// 1.5 to 4 tau (near-threshold outliers), the record with the screen is the record without it,
+// bit for bit (set, status, point, bound, certificate, proof). The restarts matter on these
+// tracks: on many of them the MSAC set is not the INLIERS_AT_POINT one.
+TEST(Consensus, AtPointMsacRestartScreenChangesNoOutcome) {
+    namespace detail = cv::fisheyetri::detail;
+    forward_tracks::Settings s;
+    int tracks = 0, restartsMattered = 0;
+    for (double tauDeg : {2.0, 1.0, 0.5}) {
+        ft::TriangulationParams p;
+        p.maxAngularError = tauDeg * kDeg;
+        ft::TriangulationParams plain = p;
+        plain.inlierRule = ft::INLIERS_AT_POINT;
+        const detail::SolverOptions screened = detail::solverOptionsOf(p);
+        detail::SolverOptions unscreened = screened;
+        unscreened.automatic.screenRestarts = false;
+        for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE})
+            for (int k = 0; k < 40; ++k) {
+                forward_tracks::Track t = forward_tracks::makeTrack(s, lens, 28, k);
+                const int n = static_cast<int>(t.centers.size());
+                if (k % 3 == 0) {
+                    std::mt19937_64 rng(k);
+                    std::uniform_real_distribution<double> U(0.0, 1.0);
+                    const int j = static_cast<int>(U(rng) * n);
+                    const Eigen::Vector3d axis = t.bearings[j].cross(Eigen::Vector3d(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5)).normalized();
+                    t.bearings[j] = Eigen::AngleAxisd((1.5 + 2.5 * U(rng)) * p.maxAngularError, axis) * t.bearings[j];
+                }
+                detail::Rays rays;
+                rays.centers = t.centers;
+                rays.bearings = t.bearings;
+                ft::TriangulationResult a, b, c;
+                detail::solveRobustPoint(rays, p, screened, "test", &a);
+                detail::solveRobustPoint(rays, p, unscreened, "test", &b);
+                detail::solveRobustPoint(rays, plain, detail::solverOptionsOf(plain), "test", &c);
+                const std::string what = "tau " + std::to_string(tauDeg) + " lens " + std::to_string(lens) + " track " + std::to_string(k);
+                ++tracks;
+                restartsMattered += a.inliers != c.inliers;
+                EXPECT_EQ(a.status, b.status) << what;
+                EXPECT_EQ(a.inliers, b.inliers) << what;
+                EXPECT_EQ(a.exact, b.exact) << what;
+                EXPECT_EQ(a.certifiedBy, b.certifiedBy) << what;
+                EXPECT_EQ(a.consensusProven, b.consensusProven) << what;
+                EXPECT_TRUE(sameBits(a.residualLowerBound, b.residualLowerBound)) << what;
+                for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(a.point[q], b.point[q])) << what;
+            }
+    }
+    EXPECT_EQ(tracks, 240);
+    std::printf("MSAC restart screen: %d tracks, the MSAC set differs from INLIERS_AT_POINT's on %d\n", tracks, restartsMattered);
+    EXPECT_GE(restartsMattered, 10);
 }

@@ -29,6 +29,11 @@ struct AutoOptions {
     bool useInverseDepth = true;
     bool useConvexity = true;  //!< run certificate 2 when certificate 1 fails
     bool useSdp = true;        //!< run METHOD_SDP when both fail
+    /** With the at-point MSAC inlier rule, METHOD_AUTO's (and METHOD_SDP's) restarts from R
+     * minus a view are first screened by a local solve warm-started at R's point
+     * (consensus/robust_point.cpp, restartComesBack): one that comes straight back to R is not
+     * run. Off only to check that the screen changes no outcome. Default true. */
+    bool screenRestarts = true;
     /** Up to this many views the fallback is the dense relaxation (~1 ms at n = 2, ~60-70 ms
      * at n = 8, steeply growing). Default 8. */
     int maxSdpViews = 8;
