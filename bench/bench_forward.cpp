@@ -13,10 +13,15 @@
 // path, every view: detail::solveAuto without the weighted multipliers and with the SDP's own
 // work budget), against today's on the same path.
 //
+// With --unscreened, also the per-point core path (detail::solveRobustPoint, what triangulateRays
+// runs per track) with and without the screen of the MSAC restarts (AutoOptions::screenRestarts,
+// consensus/restart_screen.hpp), in alternated order on the same tracks, and METHOD_ALGEBRAIC on
+// the same path: the "before" of session 10 in the same run.
+//
 // With --profile, the CPU time of each step at fixed view counts (local solve, certificate 1, the
 // weighted multipliers) on the forward tracks.
 //
-// Usage: bench_forward [tracks=2000] [seed=1] [--consensus DEG] [--diagnose] [--before] [--profile]
+// Usage: bench_forward [tracks=2000] [seed=1] [--consensus DEG] [--diagnose] [--before] [--unscreened] [--profile]
 //                      [--lens wide|fisheye|both]
 //                      [--jitter J] (lateral wobble of the path in baselines, default 0.002)
 #include <algorithm>
@@ -75,7 +80,7 @@ int main(int argc, char** argv) {
     int tracks = 2000;
     uint64_t seed = 1;
     double consensusDeg = 0.0;
-    bool diagnose = false, before = false, profile = false;
+    bool diagnose = false, before = false, profile = false, unscreened = false;
     std::string lensArg = "both";
     int positional = 0;
     forward_tracks::Settings settings;
@@ -83,6 +88,7 @@ int main(int argc, char** argv) {
         if (!std::strcmp(argv[a], "--consensus") && a + 1 < argc) consensusDeg = std::atof(argv[++a]);
         else if (!std::strcmp(argv[a], "--diagnose")) diagnose = true;
         else if (!std::strcmp(argv[a], "--before")) before = true;
+        else if (!std::strcmp(argv[a], "--unscreened")) unscreened = true;
         else if (!std::strcmp(argv[a], "--profile")) profile = true;
         else if (!std::strcmp(argv[a], "--lens") && a + 1 < argc) lensArg = argv[++a];
         else if (!std::strcmp(argv[a], "--jitter") && a + 1 < argc) settings.jitter = std::atof(argv[++a]);
@@ -149,6 +155,9 @@ int main(int argc, char** argv) {
         int tracks = 0, exact = 0;
         double sum = 0, worst = 0;
     } coreNow, coreBefore;
+    // --unscreened: the core path, screened / unscreened / ALGEBRAIC, and the tracks whose records differ.
+    double screenSum[3] = {0, 0, 0}, screenWorst[3] = {0, 0, 0};
+    int screenTracks = 0, screenDiffer = 0;
     double totAuto = 0, totAlg = 0, worst = 0;
     long totSolved = 0, totCert = 0;
     for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE}) {
@@ -204,6 +213,26 @@ int main(int argc, char** argv) {
                     }
                 }
             }
+            if (unscreened) {
+                detail::Rays rays;
+                rays.centers = t.centers;
+                rays.bearings = t.bearings;
+                detail::SolverOptions on = detail::solverOptionsOf(pu), off = on;
+                off.automatic.screenRestarts = false;
+                thread_local ft::TriangulationResult rec[3];
+                for (int q = 0; q < 3; ++q) {
+                    const int which = (k % 2 == 0) ? q : (q < 2 ? 1 - q : 2);  // alternate the order of on / off
+                    const double c0 = cpuSeconds();
+                    if (which == 2) detail::solveRobustPoint(rays, pa, detail::solverOptionsOf(pa), "bench", &rec[2]);
+                    else detail::solveRobustPoint(rays, pu, which == 0 ? on : off, "bench", &rec[which]);
+                    const double dt = cpuSeconds() - c0;
+                    screenSum[which] += dt;
+                    screenWorst[which] = std::max(screenWorst[which], dt);
+                }
+                ++screenTracks;
+                screenDiffer += rec[0].inliers != rec[1].inliers || rec[0].status != rec[1].status || rec[0].exact != rec[1].exact ||
+                                rec[0].point != rec[1].point;
+            }
             if (diagnose && ru.certifiedBy != 1) {
                 // Certificate 1 at AUTO's local point, on the inliers' rays, with L's spectrum.
                 detail::Rays rays;
@@ -256,6 +285,11 @@ int main(int argc, char** argv) {
                         which ? "before (no weighted multipliers, SDP's own budget)" : "now", c.tracks, 100.0 * c.exact / std::max(c.tracks, 1),
                         1e3 * c.sum / std::max(c.tracks, 1), 1e3 * c.worst, c.sum);
         }
+    if (unscreened)
+        std::printf("core path (solveRobustPoint), %d tracks: AUTO screened %.3f s (worst %.2f ms), unscreened %.3f s (worst %.2f ms), "
+                    "ALGEBRAIC %.3f s; AUTO/ALG screened %.2f, unscreened %.2f; screened/unscreened %.2f; records that differ: %d\n",
+                    screenTracks, screenSum[0], 1e3 * screenWorst[0], screenSum[1], 1e3 * screenWorst[1], screenSum[2],
+                    screenSum[0] / screenSum[2], screenSum[1] / screenSum[2], screenSum[0] / screenSum[1], screenDiffer);
     std::printf("\nbars (issue 28): certified %.2f%% of solved points (>= 99.5%%): %s; AUTO/ALGEBRAIC CPU %.2f (<= 3): %s; "
                 "slowest AUTO call %.2f ms (<= 5 ms): %s\n",
                 100.0 * totCert / std::max(totSolved, 1L), 100.0 * totCert >= 99.5 * totSolved ? "met" : "NOT met", totAuto / totAlg,

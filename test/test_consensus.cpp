@@ -18,7 +18,9 @@
 #include "opencv2/fisheyetri.hpp"
 #include "consensus/cone_barrier.hpp"
 #include "consensus/cone_feasibility.hpp"
+#include "consensus/restart_screen.hpp"
 #include "consensus/robust_point.hpp"
+#include "point_core.hpp"
 #include "forward_tracks.hpp"
 #include "params.hpp"
 #include "rays.hpp"
@@ -1068,33 +1070,41 @@ TEST(Consensus, UnknownInlierRuleThrows) {
 // both lenses, 10-40 views) at tau = 2, 1 and 0.5 degrees, every third one with a view turned by
 // 1.5 to 4 tau (near-threshold outliers), the record with the screen is the record without it,
 // bit for bit (set, status, point, bound, certificate, proof). The restarts matter on these
-// tracks: on many of them the MSAC set is not the INLIERS_AT_POINT one.
+// tracks: on many of them the MSAC set is not the INLIERS_AT_POINT one. A fourth pass puts tau a
+// hair (1e-7 of it) above the track's largest angle at its every-view point, so that R is every
+// view and dropping one moves views across tau: the screen's margins decide there.
 TEST(Consensus, AtPointMsacRestartScreenChangesNoOutcome) {
     namespace detail = cv::fisheyetri::detail;
     forward_tracks::Settings s;
     int tracks = 0, restartsMattered = 0;
-    for (double tauDeg : {2.0, 1.0, 0.5}) {
-        ft::TriangulationParams p;
-        p.maxAngularError = tauDeg * kDeg;
-        ft::TriangulationParams plain = p;
-        plain.inlierRule = ft::INLIERS_AT_POINT;
-        const detail::SolverOptions screened = detail::solverOptionsOf(p);
-        detail::SolverOptions unscreened = screened;
-        unscreened.automatic.screenRestarts = false;
+    for (double tauDeg : {2.0, 1.0, 0.5, 0.0}) {
         for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE})
             for (int k = 0; k < 40; ++k) {
                 forward_tracks::Track t = forward_tracks::makeTrack(s, lens, 28, k);
                 const int n = static_cast<int>(t.centers.size());
-                if (k % 3 == 0) {
+                detail::Rays rays;
+                rays.centers = t.centers;
+                rays.bearings = t.bearings;
+                ft::TriangulationParams p;
+                if (tauDeg > 0.0) {
+                    p.maxAngularError = tauDeg * kDeg;
+                } else {
+                    ft::TriangulationResult every;
+                    detail::solveAllViews(rays, p, detail::solverOptionsOf(p), "test", &every);
+                    p.maxAngularError = (1.0 + 1e-7) * *std::max_element(every.angularErrors.begin(), every.angularErrors.end());
+                }
+                if (k % 3 == 0 && tauDeg > 0.0) {
                     std::mt19937_64 rng(k);
                     std::uniform_real_distribution<double> U(0.0, 1.0);
                     const int j = static_cast<int>(U(rng) * n);
                     const Eigen::Vector3d axis = t.bearings[j].cross(Eigen::Vector3d(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5)).normalized();
-                    t.bearings[j] = Eigen::AngleAxisd((1.5 + 2.5 * U(rng)) * p.maxAngularError, axis) * t.bearings[j];
+                    rays.bearings[j] = Eigen::AngleAxisd((1.5 + 2.5 * U(rng)) * p.maxAngularError, axis) * t.bearings[j];
                 }
-                detail::Rays rays;
-                rays.centers = t.centers;
-                rays.bearings = t.bearings;
+                ft::TriangulationParams plain = p;
+                plain.inlierRule = ft::INLIERS_AT_POINT;
+                const detail::SolverOptions screened = detail::solverOptionsOf(p);
+                detail::SolverOptions unscreened = screened;
+                unscreened.automatic.screenRestarts = false;
                 ft::TriangulationResult a, b, c;
                 detail::solveRobustPoint(rays, p, screened, "test", &a);
                 detail::solveRobustPoint(rays, p, unscreened, "test", &b);
@@ -1111,7 +1121,64 @@ TEST(Consensus, AtPointMsacRestartScreenChangesNoOutcome) {
                 for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(a.point[q], b.point[q])) << what;
             }
     }
-    EXPECT_EQ(tracks, 240);
+    EXPECT_EQ(tracks, 320);
     std::printf("MSAC restart screen: %d tracks, the MSAC set differs from INLIERS_AT_POINT's on %d\n", tracks, restartsMattered);
     EXPECT_GE(restartsMattered, 10);
+}
+
+// The restart screen itself (consensus/restart_screen.hpp) against the restarts it skips: on
+// forward-motion tracks (both lenses), R every view and xR its METHOD_AUTO point, for every view
+// j the exploration's own solve on R minus j (solveAllViews, METHOD_AUTO without certificates,
+// from R minus j's algebraic estimate) gives the largest angle T_j of R's views at its point.
+// With tau a hair (1e-6 of it) below T_j the restart does not come back (a view is out), and the
+// screen must not say it does; a hair above, it comes back, and the screen must see it on most
+// restarts; at 1.05 T_j the first step (the downdated Newton passes) alone must, on most.
+TEST(Consensus, RestartScreenComesBackOnlyWhereTheRestartComesBack) {
+    namespace detail = cv::fisheyetri::detail;
+    forward_tracks::Settings s;
+    ft::TriangulationParams p;
+    detail::SolverOptions explore = detail::solverOptionsOf(p);
+    explore.automatic.useLagrangian = explore.automatic.useWeightedLagrangian = explore.automatic.useInverseDepth = false;
+    explore.automatic.useConvexity = explore.automatic.useSdp = false;
+    int restarts = 0, wronglyBack = 0, seenBack = 0, byDowndate = 0;
+    detail::RestartScreen screen;
+    for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE})
+        for (int k = 0; k < 30; ++k) {
+            const forward_tracks::Track t = forward_tracks::makeTrack(s, lens, 29, k);
+            const int n = static_cast<int>(t.centers.size());
+            detail::Rays rays;
+            rays.centers = t.centers;
+            rays.bearings = t.bearings;
+            detail::PointProblem all;
+            ASSERT_TRUE(detail::makeProblem(rays, p.minDistanceRel, p.maxDistanceRel, &all));
+            ft::TriangulationResult every;
+            detail::solveAllViews(rays, p, detail::solverOptionsOf(p), "test", &every);
+            const std::vector<char> R(n, 1);
+            for (int j = 0; j < n; ++j) {
+                detail::Rays sub;
+                for (int i = 0; i < n; ++i)
+                    if (i != j) sub.centers.push_back(t.centers[i]), sub.bearings.push_back(t.bearings[i]);
+                ft::TriangulationResult r;
+                detail::solveAllViews(sub, p, explore, "test", &r);
+                ASSERT_EQ(static_cast<int>(r.angularErrors.size()), n - 1);
+                const Eigen::Vector3d x(r.point[0], r.point[1], r.point[2]);
+                double T = detail::angularError(t.centers[j], t.bearings[j].normalized(), x);
+                for (double e : r.angularErrors) T = std::max(T, e);
+                ++restarts;
+                for (double margin : {-1e-6, 1e-6, 0.05}) {
+                    const double tau = T * (1.0 + margin);
+                    if (!screen.prepare(all, R, every.point, tau, explore.automatic.local)) continue;
+                    const bool back = screen.comesBack(j);
+                    if (margin < 0) wronglyBack += back;
+                    else if (margin < 0.01) seenBack += back;
+                    else byDowndate += screen.decidedByDowndate;
+                }
+            }
+        }
+    std::printf("restart screen: %d restarts; a hair above T_j the screen saw %d come back, at 1.05 T_j the downdate "
+                "alone %d; a hair below T_j it wrongly claimed %d\n", restarts, seenBack, byDowndate, wronglyBack);
+    EXPECT_GE(restarts, 1000);
+    EXPECT_EQ(wronglyBack, 0);
+    EXPECT_GE(seenBack, restarts * 8 / 10);
+    EXPECT_GE(byDowndate, restarts * 8 / 10);
 }

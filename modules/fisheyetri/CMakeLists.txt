@@ -71,6 +71,7 @@ set(FISHEYETRI_SOURCES
   src/consensus/cone_barrier.cpp
   src/consensus/cone_feasibility.cpp
   src/consensus/consensus.cpp
+  src/consensus/restart_screen.cpp
   src/consensus/robust_point.cpp
   src/relaxation/monomials.cpp
   src/relaxation/moment_relaxation.cpp

@@ -67,6 +67,8 @@ bool evaluate(const PointProblem& problem, const Eigen::Vector3d& x, Model* m, b
     return true;
 }
 
+}  // namespace
+
 /** The Newton step -H^{-1} g by the adjugate, or false when H is not positive definite by its
  * leading minors (Sylvester). One division and no square root: the Cholesky factor's chain of
  * three square roots and divisions was an iteration's longest dependency chain (about 0.1 us
@@ -86,6 +88,27 @@ bool newtonStep(const Eigen::Matrix3d& H, const Eigen::Vector3d& g, Eigen::Vecto
                          (c02 * g(0) + c12 * g(1) + c22 * g(2)) * inv);
     return true;
 }
+
+ViewModel viewModel(const Eigen::Vector3d& center, const Eigen::Vector3d& w, const Eigen::Vector3d& x) {
+    ViewModel m;
+    const Eigen::Vector3d d = x - center;
+    const double r2 = d.squaredNorm();
+    if (!(r2 > 0.0)) return m;
+    m.r = std::sqrt(r2);
+    const double inv_r = 1.0 / m.r, inv_r2 = inv_r * inv_r;
+    const Eigen::Vector3d u = d * inv_r;
+    const double a = u.dot(w);
+    m.cosine = a;
+    m.f = 0.5 * (u - w).squaredNorm();
+    m.g = -(w - a * u) * inv_r;
+    // As evaluate(): H_i = a/r^2 I + p w^T + z p^T, p = u / r^2, z = w - 3 a u.
+    const Eigen::Vector3d p = u * inv_r2, z = w - (3.0 * a) * u;
+    m.H = p * w.transpose() + z * p.transpose();
+    m.H.diagonal().array() += a * inv_r2;
+    return m;
+}
+
+namespace {
 
 /** The Gauss-Newton matrix n J^T J = sum_i P_i / r_i^2 of the residuals u_i - w_i at x. */
 Eigen::Matrix3d gaussNewtonMatrix(const Rays& rays, const Eigen::Vector3d& x) {

@@ -26,6 +26,20 @@ struct GaussNewtonStats {
     double minCosine = -1.0;     //!< min_i cos(theta_i) at the point (minCosine())
 };
 
+/** One view's term of n f at x in solveGaussNewton's model (the terms its evaluation sums):
+ * f_i = 1 - cos(theta_i), its gradient -P_i w_i / r_i and exact Hessian (below), the cosine
+ * u_i.w_i and r_i = ||x - c_i|| (w unit). r = 0 (and the rest zero) at the centre. */
+struct ViewModel {
+    double f = 0.0, cosine = 1.0, r = 0.0;
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+};
+ViewModel viewModel(const Eigen::Vector3d& center, const Eigen::Vector3d& bearing, const Eigen::Vector3d& x);
+
+/** The Newton step s = -H^{-1} g (by the adjugate), or false when H is not positive definite
+ * by its leading minors. */
+bool newtonStep(const Eigen::Matrix3d& H, const Eigen::Vector3d& g, Eigen::Vector3d* s);
+
 /** Minimizes f(x) = (1/2n) sum_i ||u_i(x) - w_i||^2, u_i = (x - c_i)/||x - c_i||, subject to the
  * cheirality w_i.(x - c_i) >= 0, ||x - c_i|| >= eps and ||x|| <= rho, from x0 (the algebraic
  * estimate).

@@ -11,9 +11,11 @@
 #include "certificate_inverse_depth.hpp" // the inverse-depth certificate (near-straight paths)
 #include "certificate_weighted.hpp"      // certificate 1 with baseline-weighted multipliers
 #include "consensus/consensus.hpp"       // the maximum consensus search and its proof
+#include "consensus/robust_point.hpp"    // one point with outlier views (what triangulateRays runs per track)
 #include "gauss_newton.hpp"              // the safeguarded Newton / Gauss-Newton local solve
 #include "lift_pixels.hpp"               // pixels -> world rays
 #include "local_refine.hpp"              // NLopt's constrained local solve
+#include "params.hpp"                    // solverOptionsOf: the solvers' options of TriangulationParams
 #include "problem.hpp"                   // PointProblem, Estimate, classify
 #include "rays.hpp"                      // the criterion f, its gradient and Hessian
 #include "sdp_method.hpp"                // METHOD_SDP: the moment relaxations on the embedded solver

@@ -12,6 +12,7 @@
 #include "../problem.hpp"
 #include "../point_core.hpp"
 #include "consensus.hpp"
+#include "restart_screen.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -125,36 +126,6 @@ double truncatedScore(const TriangulationResult& r, double tau) {
     return score;
 }
 
-// Whether the MSAC restart from R minus view j (METHOD_AUTO's exploration: the local solve
-// without certificates, the far point along the mean bearing when that is lower) ends at once,
-// back at R: at the point of R minus j every view of R is within tau and no other view is.
-// Decided in `all`'s frame (every view; the criterion and the angles are similarity
-// invariant) by the local solve warm-started at R's point xR, with no NLopt fallback. A clean
-// track (every restart comes back) then costs one short solve per view instead of
-// solveAllViews' full pipeline (normalization, algebraic start, classification, errors) from the
-// algebraic estimate. False, and the restart runs as before, whenever that solve does not
-// converge, ends against a constraint or above the far point, or any view's side of tau
-// differs from R's: the screen only ever skips restarts that would come back to R.
-bool restartComesBack(const PointProblem& all, const std::vector<char>& R, int j, const Eigen::Vector3d& xR, double tau,
-                      const GaussNewtonOptions& local) {
-    thread_local PointProblem sub;
-    thread_local std::vector<char> mask;
-    mask.assign(R.begin(), R.end());
-    mask[j] = 0;
-    subProblem(all, mask, &sub);
-    GaussNewtonOptions o = local;
-    o.fallbackToNlopt = false;
-    GaussNewtonStats st;
-    const Estimate e = solveGaussNewton(sub, xR, o, &st);
-    if (!e.converged || !e.feasible || st.minCosine <= kCheiralityBoundary || sub.atInfinity(e.point) || sub.atCentre(e.point))
-        return false;
-    const Estimate far = farEstimateAlongTheMeanBearing(sub);
-    if (far.feasible && !(far.residual >= e.residual)) return false;
-    for (int i = 0; i < all.size(); ++i)
-        if ((angularError(all.rays.centers[i], all.rays.bearings[i], e.point) <= tau) != (R[i] != 0)) return false;
-    return true;
-}
-
 // INLIERS_AT_POINT (and, with msac, INLIERS_AT_POINT_MSAC) from the maximum consensus c: the
 // iteration from S to R; with msac, when R's inliers contribute more than tau^2 to its score,
 // also from R minus each of its views in turn (without the SDP step), the fixed point of lowest
@@ -212,13 +183,14 @@ void iterateAtPoint(const Rays& worldRays, const PointProblem& all, const Consen
         const bool fromS = best.count < 3;
         const std::vector<char> from = fromS ? c.inliers : best.mask;
         const int fromCount = fromS ? c.count : best.count;
-        // METHOD_AUTO's restarts from R first pass the screen (restartComesBack).
-        const bool screen = !fromS && exploreParams.method == METHOD_AUTO && options.automatic.screenRestarts;
-        const Eigen::Vector3d xR = (Eigen::Vector3d(best.result.point[0], best.result.point[1], best.result.point[2]) -
-                                    all.normalization.origin) / all.normalization.scale;
+        // METHOD_AUTO's restarts from R first pass the screen (restart_screen.hpp): one that would
+        // come straight back to R is not run.
+        thread_local RestartScreen screen;
+        const bool screened = !fromS && exploreParams.method == METHOD_AUTO && options.automatic.screenRestarts &&
+                              screen.prepare(all, best.mask, best.result.point, tau, explore.automatic.local);
         for (int j = 0; j < n; ++j) {
             if (!from[j]) continue;
-            if (screen && restartComesBack(all, best.mask, j, xR, tau, explore.automatic.local)) continue;
+            if (screened && screen.comesBack(j)) continue;
             start.assign(from.begin(), from.end());
             start[j] = 0;
             const int t = iterateFrom(worldRays, start, fromCount - 1, exploreParams, explore, where, &trials, &stable,

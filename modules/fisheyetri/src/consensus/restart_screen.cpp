@@ -1,0 +1,121 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// The screen of the at-point MSAC restarts (see restart_screen.hpp).
+#include "restart_screen.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "consensus.hpp"
+
+namespace cv {
+namespace fisheyetri {
+namespace detail {
+
+namespace {
+
+constexpr int kMaxDowndatePasses = 3;  // Newton steps from xR before step 1 gives up
+
+}  // namespace
+
+bool RestartScreen::prepare(const PointProblem& all, const std::vector<char>& R, const Vec3d& xWorld, double tau,
+                            const GaussNewtonOptions& local) {
+    all_ = &all, R_ = &R, tau_ = tau, local_ = local;
+    local_.fallbackToNlopt = false;
+    decidedByDowndate = decidedBySolve = 0;
+    const int n = all.size();
+    xR_ = (Eigen::Vector3d(xWorld[0], xWorld[1], xWorld[2]) - all.normalization.origin) / all.normalization.scale;
+    terms_.resize(n), theta_.resize(n), dist_.resize(n);
+    G_.setZero(), H_.setZero(), W_.setZero(), C_.setZero();
+    m_ = 0;
+    if (!(tau < 1.5) || !xR_.allFinite()) return false;
+    for (int i = 0; i < n; ++i) {
+        if (!R[i]) continue;
+        terms_[i] = viewModel(all.rays.centers[i], all.rays.bearings[i], xR_);
+        if (!(terms_[i].r > 0.0)) return false;
+        G_ += terms_[i].g, H_ += terms_[i].H, W_ += all.rays.bearings[i], C_ += all.rays.centers[i];
+        ++m_;
+    }
+    return m_ >= 3;
+}
+
+bool RestartScreen::comesBack(int j) {
+    if (downdate(j)) return ++decidedByDowndate, true;
+    if (warmSolve(j)) return ++decidedBySolve, true;
+    return false;
+}
+
+// Every view on R's side of tau at any point within mu of the point where theta_ and dist_ were taken.
+bool RestartScreen::sidesAgree(double mu) const {
+    const PointProblem& all = *all_;
+    const std::vector<char>& R = *R_;
+    for (int i = 0; i < all.size(); ++i) {
+        if (!(dist_[i] > 2.0 * mu)) return false;
+        const double moved = mu > 0.0 ? mu / (dist_[i] - mu) : 0.0;  // the largest change of the angle
+        if (R[i] ? !(theta_[i] + moved <= tau_) : !(theta_[i] - moved > tau_)) return false;
+    }
+    return true;
+}
+
+bool RestartScreen::downdate(int j) {
+    const PointProblem& all = *all_;
+    const std::vector<char>& R = *R_;
+    const int n = all.size(), m1 = m_ - 1;
+    Eigen::Vector3d g = G_ - terms_[j].g, s;
+    Eigen::Matrix3d H = H_ - terms_[j].H;
+    if (!newtonStep(H, g, &s) || !s.allFinite()) return false;
+    // R minus j's normalization (makeProblem's: the centres' mean, their largest distance from it).
+    const Eigen::Vector3d origin = (C_ - all.rays.centers[j]) / m1;
+    double scale = 0.0;
+    for (int i = 0; i < n; ++i)
+        if (R[i] && i != j) scale = std::max(scale, (all.rays.centers[i] - origin).norm());
+    if (!(scale > 0.0)) return false;
+    Eigen::Vector3d x = xR_;
+    for (int pass = 0; pass < kMaxDowndatePasses; ++pass) {
+        const double previous = s.norm();
+        x += s;
+        double f = 0.0;
+        g.setZero(), H.setZero();
+        for (int i = 0; i < n; ++i) {
+            const Eigen::Vector3d& c = all.rays.centers[i];
+            theta_[i] = angularError(c, all.rays.bearings[i], x);
+            dist_[i] = (x - c).norm();
+            if (!R[i] || i == j) continue;
+            const ViewModel v = viewModel(c, all.rays.bearings[i], x);
+            f += v.f, g += v.g, H += v.H;
+        }
+        if (!newtonStep(H, g, &s) || !s.allFinite()) return false;
+        const double step = s.norm();
+        if (!(step <= 0.1 * previous + 1e-12 * (1.0 + x.norm()))) continue;  // not contracting yet
+        const double mu = 2.0 * step;
+        if (!((x - origin).norm() + mu < 0.5 * all.maxDistance * scale)) return false;  // rho of R minus j
+        const double nearCentre = 2.0 * kAtCentreFactor * all.minDistance * scale + mu;
+        for (int i = 0; i < n; ++i)
+            if (R[i] && i != j && !(dist_[i] > nearCentre)) return false;
+        if (!sidesAgree(mu)) return false;
+        const double farLimit = 1.0 - (W_ - all.rays.bearings[j]).norm() / m1;
+        return farLimit - 2.0 / (kFarFraction * all.maxDistance) > f / m1;
+    }
+    return false;
+}
+
+bool RestartScreen::warmSolve(int j) {
+    const PointProblem& all = *all_;
+    mask_.assign(R_->begin(), R_->end());
+    mask_[j] = 0;
+    subProblem(all, mask_, &sub_);
+    GaussNewtonStats st;
+    const Estimate e = solveGaussNewton(sub_, xR_, local_, &st);
+    if (!e.converged || !e.feasible || st.minCosine <= kCheiralityBoundary || sub_.atInfinity(e.point) || sub_.atCentre(e.point))
+        return false;
+    const Estimate far = farEstimateAlongTheMeanBearing(sub_);
+    if (far.feasible && !(far.residual >= e.residual)) return false;
+    for (int i = 0; i < all.size(); ++i) {
+        theta_[i] = angularError(all.rays.centers[i], all.rays.bearings[i], e.point);
+        dist_[i] = (e.point - all.rays.centers[i]).norm();
+    }
+    return sidesAgree(0.0);
+}
+
+}  // namespace detail
+}  // namespace fisheyetri
+}  // namespace cv
