@@ -18,12 +18,16 @@
 // consensus/restart_screen.hpp), in alternated order on the same tracks, and METHOD_ALGEBRAIC on
 // the same path: the "before" of session 10 in the same run.
 //
+// With --rays FILE, the tracks are read from FILE instead (one line per track: n, then n times a
+// world centre and bearing, 6 numbers; e.g. a real COLMAP model's tracks as lifted by
+// fisheyetri), binned by views 2-4, 5-9, 10-15, 16-25, 26-40, 41+.
+//
 // With --profile, the CPU time of each step at fixed view counts (local solve, certificate 1, the
 // weighted multipliers) on the forward tracks.
 //
 // Usage: bench_forward [tracks=2000] [seed=1] [--consensus DEG] [--diagnose] [--before] [--unscreened] [--profile]
 //                      [--lens wide|fisheye|both]
-//                      [--jitter J] (lateral wobble of the path in baselines, default 0.002)
+//                      [--jitter J] (lateral wobble of the path in baselines, default 0.002) [--rays FILE]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -81,7 +85,7 @@ int main(int argc, char** argv) {
     uint64_t seed = 1;
     double consensusDeg = 0.0;
     bool diagnose = false, before = false, profile = false, unscreened = false;
-    std::string lensArg = "both";
+    std::string lensArg = "both", raysFile;
     int positional = 0;
     forward_tracks::Settings settings;
     for (int a = 1; a < argc; ++a) {
@@ -91,6 +95,7 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[a], "--unscreened")) unscreened = true;
         else if (!std::strcmp(argv[a], "--profile")) profile = true;
         else if (!std::strcmp(argv[a], "--lens") && a + 1 < argc) lensArg = argv[++a];
+        else if (!std::strcmp(argv[a], "--rays") && a + 1 < argc) raysFile = argv[++a];
         else if (!std::strcmp(argv[a], "--jitter") && a + 1 < argc) settings.jitter = std::atof(argv[++a]);
         else if (positional == 0) tracks = std::atoi(argv[a]), ++positional;
         else seed = std::strtoull(argv[a], nullptr, 10), ++positional;
@@ -160,14 +165,37 @@ int main(int argc, char** argv) {
     int screenTracks = 0, screenDiffer = 0;
     double totAuto = 0, totAlg = 0, worst = 0;
     long totSolved = 0, totCert = 0;
+    std::vector<forward_tracks::Track> fileTracks;
+    if (!raysFile.empty()) {
+        FILE* f = std::fopen(raysFile.c_str(), "r");
+        if (!f) {
+            std::fprintf(stderr, "bench_forward: cannot read %s\n", raysFile.c_str());
+            return 1;
+        }
+        int n = 0;
+        while (std::fscanf(f, "%d", &n) == 1 && n > 0) {
+            forward_tracks::Track t;
+            for (int i = 0; i < n; ++i) {
+                Eigen::Vector3d c, w;
+                if (std::fscanf(f, "%lf %lf %lf %lf %lf %lf", &c.x(), &c.y(), &c.z(), &w.x(), &w.y(), &w.z()) != 6) break;
+                t.centers.push_back(c), t.bearings.push_back(w);
+            }
+            if (static_cast<int>(t.centers.size()) == n) fileTracks.push_back(t);
+        }
+        std::fclose(f);
+        tracks = static_cast<int>(fileTracks.size());
+        std::printf("tracks from %s: %d\n", raysFile.c_str(), tracks);
+    }
     for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE}) {
         if (lensArg == "wide" && lens != forward_tracks::WIDE_ANGLE) continue;
         if (lensArg == "fisheye" && lens != forward_tracks::FISHEYE) continue;
+        if (!fileTracks.empty() && lens != forward_tracks::WIDE_ANGLE) continue;  // the file's tracks once
         std::vector<Bin> bins = {{10, 15}, {16, 25}, {26, 40}};
         Bin all{10, 40};
+        if (!fileTracks.empty()) bins = {{2, 4}, {5, 9}, {10, 15}, {16, 25}, {26, 40}, {41, 1 << 30}}, all = Bin{2, 1 << 30};
         volatile double sink = 0;
         for (int k = 0; k < tracks; ++k) {
-            const forward_tracks::Track t = forward_tracks::makeTrack(s, lens, seed, k);
+            const forward_tracks::Track t = fileTracks.empty() ? forward_tracks::makeTrack(s, lens, seed, k) : fileTracks[k];
             const int n = static_cast<int>(t.centers.size());
             const cv::Mat C = asMat(t.centers), W = asMat(t.bearings);
             double t0 = cpuSeconds();
@@ -262,13 +290,19 @@ int main(int argc, char** argv) {
                             ci.residualLowerBound - c1.residual, 1e6 * dInv, ru.certifiedBy, ru.status, dAuto * 1e3);
             }
         }
-        std::printf("\nlens %s (f = %.0f px):\n", lens == forward_tracks::WIDE_ANGLE ? "wide-angle (pinhole)" : "fisheye (equidistant)", s.focal);
+        if (fileTracks.empty())
+            std::printf("\nlens %s (f = %.0f px):\n", lens == forward_tracks::WIDE_ANGLE ? "wide-angle (pinhole)" : "fisheye (equidistant)", s.focal);
+        else
+            std::printf("\ntracks of %s:\n", raysFile.c_str());
         std::printf("%7s %6s %6s %9s %6s %6s %6s %6s | %10s %10s | %10s %10s | %8s\n", "views", "tracks", "solved", "certified", "by1",
                     "by2", "bySDP", "notC", "AUTO mean", "AUTO worst", "ALG mean", "ALG worst", "AUTO/ALG");
         bins.push_back(all);
         for (const Bin& b : bins) {
             if (!b.tracks) continue;
-            std::printf("%3d-%-3d %6d %6d %8.2f%% %6d %6d %6d %6d | %8.3fms %8.3fms | %8.3fms %8.3fms | %8.2f\n", b.lo, b.hi, b.tracks,
+            if (b.hi > 1000) std::printf("%3d+    %6d %6d %8.2f%% %6d %6d %6d %6d | %8.3fms %8.3fms | %8.3fms %8.3fms | %8.2f\n", b.lo, b.tracks,
+                        b.solved, 100.0 * b.certified / std::max(b.solved, 1), b.by[1], b.by[2], b.by[3], b.notCertified,
+                        1e3 * b.autoSum / b.tracks, 1e3 * b.autoMax, 1e3 * b.algSum / b.tracks, 1e3 * b.algMax, b.autoSum / b.algSum);
+            else std::printf("%3d-%-3d %6d %6d %8.2f%% %6d %6d %6d %6d | %8.3fms %8.3fms | %8.3fms %8.3fms | %8.2f\n", b.lo, b.hi, b.tracks,
                         b.solved, 100.0 * b.certified / std::max(b.solved, 1), b.by[1], b.by[2], b.by[3], b.notCertified,
                         1e3 * b.autoSum / b.tracks, 1e3 * b.autoMax, 1e3 * b.algSum / b.tracks, 1e3 * b.algMax, b.autoSum / b.algSum);
         }

@@ -18,6 +18,7 @@
 #include "opencv2/fisheyetri.hpp"
 #include "consensus/cone_barrier.hpp"
 #include "consensus/cone_feasibility.hpp"
+#include "consensus/consensus.hpp"
 #include "consensus/restart_screen.hpp"
 #include "consensus/robust_point.hpp"
 #include "point_core.hpp"
@@ -1181,4 +1182,44 @@ TEST(Consensus, RestartScreenComesBackOnlyWhereTheRestartComesBack) {
     EXPECT_EQ(wronglyBack, 0);
     EXPECT_GE(seenBack, restarts * 8 / 10);
     EXPECT_GE(byDowndate, restarts * 8 / 10);
+}
+
+// findConsensus' witness is a point with every view of S within tau, also where the search stops
+// at its first hypothesis (S every view: no local solve on it, the hypothesis' own point is the
+// witness), on the protocol with and without outliers and on forward-motion tracks.
+TEST(Consensus, WitnessHasEveryConsensusViewWithinTau) {
+    namespace detail = cv::fisheyetri::detail;
+    detail::ConeWorkspace ws;
+    int sets = 0, everyView = 0;
+    auto check = [&](const detail::Rays& worldRays, const std::string& what) {
+        detail::PointProblem problem;
+        ASSERT_TRUE(detail::makeProblem(worldRays, 1e-6, 1e6, &problem)) << what;
+        detail::ConsensusOptions co;
+        co.tau = kTau;
+        const detail::ConsensusOutcome c = detail::findConsensus(problem, co, &ws);
+        ++sets;
+        everyView += c.count == problem.size();
+        for (int i = 0; i < problem.size(); ++i)
+            if (c.inliers[i]) EXPECT_LE(detail::angularError(problem.rays.centers[i], problem.rays.bearings[i], c.witness), kTau) << what << ", view " << i;
+    };
+    for (int n : {3, 6, 12, 24})
+        for (int k : {0, 1}) {
+            for (int index = 0; index < 15; ++index) {
+                Track t;
+                if (!makeTrack(n, k, index, &t)) continue;
+                detail::Rays rays;
+                for (int i = 0; i < n; ++i)
+                    rays.centers.push_back(Eigen::Vector3d(t.centers.ptr<double>(i))), rays.bearings.push_back(Eigen::Vector3d(t.bearings.ptr<double>(i)));
+                check(rays, "n " + std::to_string(n) + " k " + std::to_string(k) + " index " + std::to_string(index));
+            }
+        }
+    forward_tracks::Settings s;
+    for (int k = 0; k < 20; ++k) {
+        const forward_tracks::Track t = forward_tracks::makeTrack(s, k % 2, 30, k);
+        detail::Rays rays;
+        rays.centers = t.centers, rays.bearings = t.bearings;
+        check(rays, "forward track " + std::to_string(k));
+    }
+    EXPECT_GE(sets, 100);
+    EXPECT_GE(everyView, 40);
 }

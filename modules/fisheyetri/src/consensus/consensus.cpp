@@ -87,9 +87,13 @@ struct Search {
         for (int it = 0; it < 10; ++it) {
             if (std::find(refined.begin(), refined.end(), mask) != refined.end()) return;
             refined.push_back(mask);
-            subProblem(problem, mask, &sub);
             res = std::numeric_limits<double>::infinity();
             if (count < 2) break;
+            // Every view: the set cannot grow, and no other set has its size (no tie for the
+            // residual to break), so the local solve would change nothing but the witness, which
+            // x already is (every view within tau). A clean track's first hypothesis ends here.
+            if (count == problem.size()) break;
+            subProblem(problem, mask, &sub);
             GaussNewtonStats st;
             const Estimate e = solveGaussNewton(sub, x, options.local, &st);
             if (!e.point.allFinite()) break;
