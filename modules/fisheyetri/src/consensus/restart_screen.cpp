@@ -76,16 +76,17 @@ bool RestartScreen::downdate(int j) {
         double f = 0.0;
         g.setZero(), H.setZero();
         for (int i = 0; i < n; ++i) {
-            const Eigen::Vector3d& c = all.rays.centers[i];
-            theta_[i] = angularError(c, all.rays.bearings[i], x);
-            dist_[i] = (x - c).norm();
             if (!R[i] || i == j) continue;
-            const ViewModel v = viewModel(c, all.rays.bearings[i], x);
+            const ViewModel v = viewModel(all.rays.centers[i], all.rays.bearings[i], x);
             f += v.f, g += v.g, H += v.H;
         }
         if (!newtonStep(H, g, &s) || !s.allFinite()) return false;
         const double step = s.norm();
         if (!(step <= 0.1 * previous + 1e-12 * (1.0 + x.norm()))) continue;  // not contracting yet
+        for (int i = 0; i < n; ++i) {
+            theta_[i] = angularError(all.rays.centers[i], all.rays.bearings[i], x);
+            dist_[i] = (x - all.rays.centers[i]).norm();
+        }
         const double mu = 2.0 * step;
         if (!((x - origin).norm() + mu < 0.5 * all.maxDistance * scale)) return false;  // rho of R minus j
         const double nearCentre = 2.0 * kAtCentreFactor * all.minDistance * scale + mu;
