@@ -22,6 +22,10 @@
 // world centre and bearing, 6 numbers; e.g. a real COLMAP model's tracks as lifted by
 // fisheyetri), binned by views 2-4, 5-9, 10-15, 16-25, 26-40, 41+.
 //
+// With --layers, also the layers of METHOD_AUTO's cost on every track (the consensus search
+// findConsensus; on every view, the algebraic start with the local solve, and certificate 1 at
+// its point), in total and on the tracks of more than 40 views.
+//
 // With --profile, the CPU time of each step at fixed view counts (local solve, certificate 1, the
 // weighted multipliers) on the forward tracks.
 //
@@ -84,7 +88,7 @@ int main(int argc, char** argv) {
     int tracks = 2000;
     uint64_t seed = 1;
     double consensusDeg = 0.0;
-    bool diagnose = false, before = false, profile = false, unscreened = false;
+    bool diagnose = false, before = false, profile = false, unscreened = false, layers = false;
     std::string lensArg = "both", raysFile;
     int positional = 0;
     forward_tracks::Settings settings;
@@ -93,6 +97,7 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[a], "--diagnose")) diagnose = true;
         else if (!std::strcmp(argv[a], "--before")) before = true;
         else if (!std::strcmp(argv[a], "--unscreened")) unscreened = true;
+        else if (!std::strcmp(argv[a], "--layers")) layers = true;
         else if (!std::strcmp(argv[a], "--profile")) profile = true;
         else if (!std::strcmp(argv[a], "--lens") && a + 1 < argc) lensArg = argv[++a];
         else if (!std::strcmp(argv[a], "--rays") && a + 1 < argc) raysFile = argv[++a];
@@ -163,6 +168,9 @@ int main(int argc, char** argv) {
     // --unscreened: the core path, screened / unscreened / ALGEBRAIC, and the tracks whose records differ.
     double screenSum[3] = {0, 0, 0}, screenWorst[3] = {0, 0, 0};
     int screenTracks = 0, screenDiffer = 0;
+    // --layers: findConsensus, algebraic + local solve, certificate 1; [0] every track, [1] more than 40 views.
+    double layerConsensus[2] = {0, 0}, layerLocal[2] = {0, 0}, layerCert1[2] = {0, 0};
+    int layerTracks[2] = {0, 0};
     double totAuto = 0, totAlg = 0, worst = 0;
     long totSolved = 0, totCert = 0;
     std::vector<forward_tracks::Track> fileTracks;
@@ -261,6 +269,33 @@ int main(int argc, char** argv) {
                 screenDiffer += rec[0].inliers != rec[1].inliers || rec[0].status != rec[1].status || rec[0].exact != rec[1].exact ||
                                 rec[0].point != rec[1].point;
             }
+            if (layers) {
+                detail::Rays rays;
+                rays.centers = t.centers;
+                rays.bearings = t.bearings;
+                detail::PointProblem p;
+                if (detail::makeProblem(rays, pu.minDistanceRel, pu.maxDistanceRel, &p)) {
+                    const detail::SolverOptions o = detail::solverOptionsOf(pu);
+                    thread_local detail::ConeWorkspace cones;
+                    detail::ConsensusOptions co;
+                    co.tau = pu.maxAngularError > 0 ? pu.maxAngularError : 2.0 * M_PI / 180.0;
+                    co.maxProofViews = pu.consensusMaxProofViews;
+                    co.local = o.automatic.local;
+                    double c0 = cpuSeconds();
+                    const detail::ConsensusOutcome c = detail::findConsensus(p, co, &cones);
+                    const double dCons = cpuSeconds() - c0;
+                    c0 = cpuSeconds();
+                    const detail::Estimate x0 = detail::solveAlgebraic(p, pu.degenerateTol);
+                    const detail::Estimate e = detail::solveGaussNewton(p, x0.point, o.automatic.local);
+                    const double dLocal = cpuSeconds() - c0;
+                    c0 = cpuSeconds();
+                    const bool proved = detail::lagrangianBoundAt(p.rays, e.point, o.automatic.certificate).certified;
+                    const double dCert = cpuSeconds() - c0;
+                    sink = sink + c.count + proved;
+                    for (int q = 0; q < (n > 40 ? 2 : 1); ++q)
+                        layerConsensus[q] += dCons, layerLocal[q] += dLocal, layerCert1[q] += dCert, ++layerTracks[q];
+                }
+            }
             if (diagnose && ru.certifiedBy != 1) {
                 // Certificate 1 at AUTO's local point, on the inliers' rays, with L's spectrum.
                 detail::Rays rays;
@@ -324,6 +359,11 @@ int main(int argc, char** argv) {
                     "ALGEBRAIC %.3f s; AUTO/ALG screened %.2f, unscreened %.2f; screened/unscreened %.2f; records that differ: %d\n",
                     screenTracks, screenSum[0], 1e3 * screenWorst[0], screenSum[1], 1e3 * screenWorst[1], screenSum[2],
                     screenSum[0] / screenSum[2], screenSum[1] / screenSum[2], screenSum[0] / screenSum[1], screenDiffer);
+    if (layers)
+        for (int q = 0; q < 2; ++q)
+            std::printf("layers, %s (%d tracks): findConsensus %.3f s, algebraic + local solve on every view %.3f s, certificate 1 at "
+                        "its point %.3f s\n", q ? "tracks of more than 40 views" : "every track", layerTracks[q], layerConsensus[q],
+                        layerLocal[q], layerCert1[q]);
     std::printf("\nbars (issue 28): certified %.2f%% of solved points (>= 99.5%%): %s; AUTO/ALGEBRAIC CPU %.2f (<= 3): %s; "
                 "slowest AUTO call %.2f ms (<= 5 ms): %s\n",
                 100.0 * totCert / std::max(totSolved, 1L), 100.0 * totCert >= 99.5 * totSolved ? "met" : "NOT met", totAuto / totAlg,

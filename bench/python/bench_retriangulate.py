@@ -28,6 +28,7 @@ beside pycolmap's per-call time, per track-length bin, with each tool's per-call
 trivial track; every ratio says "batch vs per call" or "per call vs per call". The synthetic
 mode's pycolmap figure is per call (one Python call per track, binding conversions inside the
 timed window) and fisheyetri's is one batch call: its ratio is batch vs per call.
+``--colmap-model DIR --layers 3`` splits the per-call time instead (per_call_layers()).
 """
 
 from __future__ import annotations
@@ -39,6 +40,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any, Dict
 
 import numpy as np
 
@@ -59,6 +61,68 @@ def rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
+def per_call_layers(model_dir: str, rounds: int = 3, max_error_deg: float = 2.0) -> None:
+    """--layers: ft.triangulate per track under settings that peel off its layers (METHOD_AUTO at
+    max_error_deg; METHOD_ALGEBRAIC at it, the consensus search and restarts with the linear solve;
+    METHOD_ALGEBRAIC without outlier handling: lifting, bindings and the linear solve), beside
+    pycolmap.estimate_triangulation, in alternated rounds on the same tracks (model_compare's rows),
+    one thread, CPU time; prints each round, the least of the rounds and each over pycolmap's."""
+    import math
+
+    import pycolmap
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import model_compare
+
+    model = cm.read_model(model_dir)
+    cameras = cm.cameras_for_images(model)
+    tr = model_compare._tracks(model, cameras)
+    rows, starts, uv, image_of = tr["rows"], tr["starts"], tr["uv"], tr["image_of"]
+    previous = ft.getNumThreads()
+    ft.setNumThreads(1)
+
+    def params(method: int, deg: float) -> Any:
+        p = ft.TriangulationParams()
+        p.method = method
+        p.maxAngularError = math.radians(deg)
+        return p
+
+    settings = [("AUTO", params(int(ft.METHOD_AUTO), max_error_deg)), ("ALGEBRAIC", params(int(ft.METHOD_ALGEBRAIC), max_error_deg)),
+                ("ALGEBRAIC without outlier handling", params(int(ft.METHOD_ALGEBRAIC), 0.0))]
+    uv_rows, img_rows = np.ascontiguousarray(uv[rows]), image_of[rows]
+    calls = [(int(starts[p]), int(starts[p + 1])) for p in range(model.num_points) if starts[p + 1] - starts[p] >= 2]
+    ft_calls = [([cameras[i] for i in img_rows[a:b].tolist()], uv_rows[a:b]) for a, b in calls]
+    rb = pycolmap.Reconstruction()
+    rb.read_binary(model_dir) if model.format == "binary" else rb.read_text(model_dir)
+    ids = model.image_ids.tolist()
+    cw = [rb.images[i].cam_from_world() for i in ids]
+    cc = [rb.cameras[rb.images[i].camera_id] for i in ids]
+    opts = pycolmap.EstimateTriangulationOptions()
+    opts.ransac.max_error = math.radians(max_error_deg)
+    opts.residual_type = pycolmap.TriangulationResidualType.ANGULAR_ERROR
+    xy = model.p2d_xy[model.track_flat][rows]
+    pc_calls = [(xy[a:b], [cw[i] for i in img_rows[a:b].tolist()], [cc[i] for i in img_rows[a:b].tolist()]) for a, b in calls]
+    best: Dict[str, float] = {}
+    for r in range(rounds):
+        line = []
+        for name, prm in settings + [("pycolmap", None)]:
+            c0 = time.process_time()
+            if prm is None:
+                for pts, w, c in pc_calls:
+                    pycolmap.estimate_triangulation(pts, w, c, opts)
+            else:
+                for cams, px in ft_calls:
+                    ft.triangulate(cams, px, params=prm)
+            t = time.process_time() - c0
+            best[name] = min(best.get(name, math.inf), t)
+            line.append(f"{name} {t:.3f} s")
+        print(f"round {r + 1}: " + ", ".join(line))
+    ft.setNumThreads(previous)
+    print(f"{model_dir}: {len(calls)} calls per setting, least of {rounds} alternated rounds: "
+          + ", ".join(f"{k} {v:.3f} s" for k, v in best.items()))
+    print("over pycolmap: " + ", ".join(f"{k} {v / best['pycolmap']:.2f}" for k, v in best.items()))
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--points", type=int, default=20000)
@@ -72,7 +136,13 @@ def main() -> int:
     ap.add_argument("--colmap-model", default=None, metavar="DIR",
                     help="a real COLMAP model (binary or text) instead of the synthetic scene: fisheyetri (batch and per "
                          "call) beside pycolmap per call on its tracks, per track-length bin (model_compare.py), one thread")
+    ap.add_argument("--layers", type=int, default=0, metavar="ROUNDS",
+                    help="with --colmap-model: per call, METHOD_AUTO, METHOD_ALGEBRAIC and METHOD_ALGEBRAIC without outlier "
+                         "handling beside pycolmap, in ROUNDS alternated rounds (what each layer of a call costs)")
     args = ap.parse_args()
+    if args.colmap_model and args.layers > 0:
+        per_call_layers(args.colmap_model, args.layers)
+        return 0
     if args.colmap_model:
         sys.path.insert(0, str(Path(__file__).resolve().parent))
         import model_compare
