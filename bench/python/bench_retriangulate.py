@@ -28,7 +28,8 @@ beside pycolmap's per-call time, per track-length bin, with each tool's per-call
 trivial track; every ratio says "batch vs per call" or "per call vs per call". The synthetic
 mode's pycolmap figure is per call (one Python call per track, binding conversions inside the
 timed window) and fisheyetri's is one batch call: its ratio is batch vs per call.
-``--colmap-model DIR --layers 3`` splits the per-call time instead (per_call_layers()).
+``--colmap-model DIR --layers 3`` splits the per-call time instead (per_call_layers());
+``--colmap-model DIR --write-rays FILE`` writes its tracks as world rays for ``bench_forward --rays``.
 """
 
 from __future__ import annotations
@@ -40,7 +41,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
-from typing import Any, Dict
+from typing import Any, Dict, List
 
 import numpy as np
 
@@ -123,6 +124,30 @@ def per_call_layers(model_dir: str, rounds: int = 3, max_error_deg: float = 2.0)
     print("over pycolmap: " + ", ".join(f"{k} {v / best['pycolmap']:.2f}" for k, v in best.items()))
 
 
+def write_rays(model_dir: str, out: str) -> None:
+    """--write-rays FILE: the model's tracks (model_compare's rows: one observation per image, the
+    pixels that lift) as world rays, one line per track of two or more views: n, then n times a
+    centre and a unit bearing (6 numbers), for `bench_forward --rays FILE`."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import model_compare
+
+    model = cm.read_model(model_dir)
+    cameras = cm.cameras_for_images(model)
+    tr = model_compare._tracks(model, cameras)
+    rows, starts, uv, image_of = tr["rows"], tr["starts"], tr["uv"], tr["image_of"]
+    with open(out, "w") as f:
+        for p in range(model.num_points):
+            a, b = int(starts[p]), int(starts[p + 1])
+            if b - a < 2:
+                continue
+            vals: List[float] = []
+            for r in rows[a:b]:
+                cam = cameras[image_of[r]]
+                w = ft.liftPoints(uv[r][None, :], cam)[0]
+                vals += [float(v) for v in np.asarray(cam.center).ravel()] + [float(v) for v in np.asarray(cam.R).T @ w]
+            f.write(f"{b - a} " + " ".join(repr(v) for v in vals) + "\n")
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--points", type=int, default=20000)
@@ -139,7 +164,12 @@ def main() -> int:
     ap.add_argument("--layers", type=int, default=0, metavar="ROUNDS",
                     help="with --colmap-model: per call, METHOD_AUTO, METHOD_ALGEBRAIC and METHOD_ALGEBRAIC without outlier "
                          "handling beside pycolmap, in ROUNDS alternated rounds (what each layer of a call costs)")
+    ap.add_argument("--write-rays", default=None, metavar="FILE",
+                    help="with --colmap-model: write its tracks as world rays for bench_forward --rays FILE, and stop")
     args = ap.parse_args()
+    if args.colmap_model and args.write_rays:
+        write_rays(args.colmap_model, args.write_rays)
+        return 0
     if args.colmap_model and args.layers > 0:
         per_call_layers(args.colmap_model, args.layers)
         return 0
