@@ -13,12 +13,25 @@
 // path, every view: detail::solveAuto without the weighted multipliers and with the SDP's own
 // work budget), against today's on the same path.
 //
+// With --unscreened, also the per-point core path (detail::solveRobustPoint, what triangulateRays
+// runs per track) with and without the screen of the MSAC restarts (AutoOptions::screenRestarts,
+// consensus/restart_screen.hpp), in alternated order on the same tracks, and METHOD_ALGEBRAIC on
+// the same path: the "before" of session 10 in the same run.
+//
+// With --rays FILE, the tracks are read from FILE instead (one line per track: n, then n times a
+// world centre and bearing, 6 numbers; e.g. a real COLMAP model's tracks as lifted by
+// fisheyetri), binned by views 2-4, 5-9, 10-15, 16-25, 26-40, 41+.
+//
+// With --layers, also the layers of METHOD_AUTO's cost on every track (the consensus search
+// findConsensus; on every view, the algebraic start with the local solve, and certificate 1 at
+// its point), in total and on the tracks of more than 40 views.
+//
 // With --profile, the CPU time of each step at fixed view counts (local solve, certificate 1, the
 // weighted multipliers) on the forward tracks.
 //
-// Usage: bench_forward [tracks=2000] [seed=1] [--consensus DEG] [--diagnose] [--before] [--profile]
+// Usage: bench_forward [tracks=2000] [seed=1] [--consensus DEG] [--diagnose] [--before] [--unscreened] [--profile]
 //                      [--lens wide|fisheye|both]
-//                      [--jitter J] (lateral wobble of the path in baselines, default 0.002)
+//                      [--jitter J] (lateral wobble of the path in baselines, default 0.002) [--rays FILE]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -70,16 +83,19 @@ int main(int argc, char** argv) {
     int tracks = 2000;
     uint64_t seed = 1;
     double consensusDeg = 0.0;
-    bool diagnose = false, before = false, profile = false;
-    std::string lensArg = "both";
+    bool diagnose = false, before = false, profile = false, unscreened = false, layers = false;
+    std::string lensArg = "both", raysFile;
     int positional = 0;
     forward_tracks::Settings settings;
     for (int a = 1; a < argc; ++a) {
         if (!std::strcmp(argv[a], "--consensus") && a + 1 < argc) consensusDeg = std::atof(argv[++a]);
         else if (!std::strcmp(argv[a], "--diagnose")) diagnose = true;
         else if (!std::strcmp(argv[a], "--before")) before = true;
+        else if (!std::strcmp(argv[a], "--unscreened")) unscreened = true;
+        else if (!std::strcmp(argv[a], "--layers")) layers = true;
         else if (!std::strcmp(argv[a], "--profile")) profile = true;
         else if (!std::strcmp(argv[a], "--lens") && a + 1 < argc) lensArg = argv[++a];
+        else if (!std::strcmp(argv[a], "--rays") && a + 1 < argc) raysFile = argv[++a];
         else if (!std::strcmp(argv[a], "--jitter") && a + 1 < argc) settings.jitter = std::atof(argv[++a]);
         else if (positional == 0) tracks = std::atoi(argv[a]), ++positional;
         else seed = std::strtoull(argv[a], nullptr, 10), ++positional;
@@ -144,16 +160,45 @@ int main(int argc, char** argv) {
         int tracks = 0, exact = 0;
         double sum = 0, worst = 0;
     } coreNow, coreBefore;
+    // --unscreened: the core path, screened / unscreened / ALGEBRAIC, and the tracks whose records differ.
+    double screenSum[3] = {0, 0, 0}, screenWorst[3] = {0, 0, 0};
+    int screenTracks = 0, screenDiffer = 0;
+    // --layers: findConsensus, algebraic + local solve, certificate 1; [0] every track, [1] more than 40 views.
+    double layerConsensus[2] = {0, 0}, layerLocal[2] = {0, 0}, layerCert1[2] = {0, 0};
+    int layerTracks[2] = {0, 0};
     double totAuto = 0, totAlg = 0, worst = 0;
     long totSolved = 0, totCert = 0;
+    std::vector<forward_tracks::Track> fileTracks;
+    if (!raysFile.empty()) {
+        FILE* f = std::fopen(raysFile.c_str(), "r");
+        if (!f) {
+            std::fprintf(stderr, "bench_forward: cannot read %s\n", raysFile.c_str());
+            return 1;
+        }
+        int n = 0;
+        while (std::fscanf(f, "%d", &n) == 1 && n > 0) {
+            forward_tracks::Track t;
+            for (int i = 0; i < n; ++i) {
+                Eigen::Vector3d c, w;
+                if (std::fscanf(f, "%lf %lf %lf %lf %lf %lf", &c.x(), &c.y(), &c.z(), &w.x(), &w.y(), &w.z()) != 6) break;
+                t.centers.push_back(c), t.bearings.push_back(w);
+            }
+            if (static_cast<int>(t.centers.size()) == n) fileTracks.push_back(t);
+        }
+        std::fclose(f);
+        tracks = static_cast<int>(fileTracks.size());
+        std::printf("tracks from %s: %d\n", raysFile.c_str(), tracks);
+    }
     for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE}) {
         if (lensArg == "wide" && lens != forward_tracks::WIDE_ANGLE) continue;
         if (lensArg == "fisheye" && lens != forward_tracks::FISHEYE) continue;
+        if (!fileTracks.empty() && lens != forward_tracks::WIDE_ANGLE) continue;  // the file's tracks once
         std::vector<Bin> bins = {{10, 15}, {16, 25}, {26, 40}};
         Bin all{10, 40};
+        if (!fileTracks.empty()) bins = {{2, 4}, {5, 9}, {10, 15}, {16, 25}, {26, 40}, {41, 1 << 30}}, all = Bin{2, 1 << 30};
         volatile double sink = 0;
         for (int k = 0; k < tracks; ++k) {
-            const forward_tracks::Track t = forward_tracks::makeTrack(s, lens, seed, k);
+            const forward_tracks::Track t = fileTracks.empty() ? forward_tracks::makeTrack(s, lens, seed, k) : fileTracks[k];
             const int n = static_cast<int>(t.centers.size());
             const cv::Mat C = asMat(t.centers), W = asMat(t.bearings);
             double t0 = cpuSeconds();
@@ -199,6 +244,53 @@ int main(int argc, char** argv) {
                     }
                 }
             }
+            if (unscreened) {
+                detail::Rays rays;
+                rays.centers = t.centers;
+                rays.bearings = t.bearings;
+                detail::SolverOptions on = detail::solverOptionsOf(pu), off = on;
+                off.automatic.screenRestarts = false;
+                thread_local ft::TriangulationResult rec[3];
+                for (int q = 0; q < 3; ++q) {
+                    const int which = (k % 2 == 0) ? q : (q < 2 ? 1 - q : 2);  // alternate the order of on / off
+                    const double c0 = cpuSeconds();
+                    if (which == 2) detail::solveRobustPoint(rays, pa, detail::solverOptionsOf(pa), "bench", &rec[2]);
+                    else detail::solveRobustPoint(rays, pu, which == 0 ? on : off, "bench", &rec[which]);
+                    const double dt = cpuSeconds() - c0;
+                    screenSum[which] += dt;
+                    screenWorst[which] = std::max(screenWorst[which], dt);
+                }
+                ++screenTracks;
+                screenDiffer += rec[0].inliers != rec[1].inliers || rec[0].status != rec[1].status || rec[0].exact != rec[1].exact ||
+                                rec[0].point != rec[1].point;
+            }
+            if (layers) {
+                detail::Rays rays;
+                rays.centers = t.centers;
+                rays.bearings = t.bearings;
+                detail::PointProblem p;
+                if (detail::makeProblem(rays, pu.minDistanceRel, pu.maxDistanceRel, &p)) {
+                    const detail::SolverOptions o = detail::solverOptionsOf(pu);
+                    thread_local detail::ConeWorkspace cones;
+                    detail::ConsensusOptions co;
+                    co.tau = pu.maxAngularError > 0 ? pu.maxAngularError : 2.0 * M_PI / 180.0;
+                    co.maxProofViews = pu.consensusMaxProofViews;
+                    co.local = o.automatic.local;
+                    double c0 = cpuSeconds();
+                    const detail::ConsensusOutcome c = detail::findConsensus(p, co, &cones);
+                    const double dCons = cpuSeconds() - c0;
+                    c0 = cpuSeconds();
+                    const detail::Estimate x0 = detail::solveAlgebraic(p, pu.degenerateTol);
+                    const detail::Estimate e = detail::solveGaussNewton(p, x0.point, o.automatic.local);
+                    const double dLocal = cpuSeconds() - c0;
+                    c0 = cpuSeconds();
+                    const bool proved = detail::lagrangianBoundAt(p.rays, e.point, o.automatic.certificate).certified;
+                    const double dCert = cpuSeconds() - c0;
+                    sink = sink + c.count + proved;
+                    for (int q = 0; q < (n > 40 ? 2 : 1); ++q)
+                        layerConsensus[q] += dCons, layerLocal[q] += dLocal, layerCert1[q] += dCert, ++layerTracks[q];
+                }
+            }
             if (diagnose && ru.certifiedBy != 1) {
                 // Certificate 1 at AUTO's local point, on the inliers' rays, with L's spectrum.
                 detail::Rays rays;
@@ -228,13 +320,19 @@ int main(int argc, char** argv) {
                             ci.residualLowerBound - c1.residual, 1e6 * dInv, ru.certifiedBy, ru.status, dAuto * 1e3);
             }
         }
-        std::printf("\nlens %s (f = %.0f px):\n", lens == forward_tracks::WIDE_ANGLE ? "wide-angle (pinhole)" : "fisheye (equidistant)", s.focal);
+        if (fileTracks.empty())
+            std::printf("\nlens %s (f = %.0f px):\n", lens == forward_tracks::WIDE_ANGLE ? "wide-angle (pinhole)" : "fisheye (equidistant)", s.focal);
+        else
+            std::printf("\ntracks of %s:\n", raysFile.c_str());
         std::printf("%7s %6s %6s %9s %6s %6s %6s %6s | %10s %10s | %10s %10s | %8s\n", "views", "tracks", "solved", "certified", "by1",
                     "by2", "bySDP", "notC", "AUTO mean", "AUTO worst", "ALG mean", "ALG worst", "AUTO/ALG");
         bins.push_back(all);
         for (const Bin& b : bins) {
             if (!b.tracks) continue;
-            std::printf("%3d-%-3d %6d %6d %8.2f%% %6d %6d %6d %6d | %8.3fms %8.3fms | %8.3fms %8.3fms | %8.2f\n", b.lo, b.hi, b.tracks,
+            if (b.hi > 1000) std::printf("%3d+    %6d %6d %8.2f%% %6d %6d %6d %6d | %8.3fms %8.3fms | %8.3fms %8.3fms | %8.2f\n", b.lo, b.tracks,
+                        b.solved, 100.0 * b.certified / std::max(b.solved, 1), b.by[1], b.by[2], b.by[3], b.notCertified,
+                        1e3 * b.autoSum / b.tracks, 1e3 * b.autoMax, 1e3 * b.algSum / b.tracks, 1e3 * b.algMax, b.autoSum / b.algSum);
+            else std::printf("%3d-%-3d %6d %6d %8.2f%% %6d %6d %6d %6d | %8.3fms %8.3fms | %8.3fms %8.3fms | %8.2f\n", b.lo, b.hi, b.tracks,
                         b.solved, 100.0 * b.certified / std::max(b.solved, 1), b.by[1], b.by[2], b.by[3], b.notCertified,
                         1e3 * b.autoSum / b.tracks, 1e3 * b.autoMax, 1e3 * b.algSum / b.tracks, 1e3 * b.algMax, b.autoSum / b.algSum);
         }
@@ -251,6 +349,16 @@ int main(int argc, char** argv) {
                         which ? "before (no weighted multipliers, SDP's own budget)" : "now", c.tracks, 100.0 * c.exact / std::max(c.tracks, 1),
                         1e3 * c.sum / std::max(c.tracks, 1), 1e3 * c.worst, c.sum);
         }
+    if (unscreened)
+        std::printf("core path (solveRobustPoint), %d tracks: AUTO screened %.3f s (worst %.2f ms), unscreened %.3f s (worst %.2f ms), "
+                    "ALGEBRAIC %.3f s; AUTO/ALG screened %.2f, unscreened %.2f; screened/unscreened %.2f; records that differ: %d\n",
+                    screenTracks, screenSum[0], 1e3 * screenWorst[0], screenSum[1], 1e3 * screenWorst[1], screenSum[2],
+                    screenSum[0] / screenSum[2], screenSum[1] / screenSum[2], screenSum[0] / screenSum[1], screenDiffer);
+    if (layers)
+        for (int q = 0; q < 2; ++q)
+            std::printf("layers, %s (%d tracks): findConsensus %.3f s, algebraic + local solve on every view %.3f s, certificate 1 at "
+                        "its point %.3f s\n", q ? "tracks of more than 40 views" : "every track", layerTracks[q], layerConsensus[q],
+                        layerLocal[q], layerCert1[q]);
     std::printf("\nbars (issue 28): certified %.2f%% of solved points (>= 99.5%%): %s; AUTO/ALGEBRAIC CPU %.2f (<= 3): %s; "
                 "slowest AUTO call %.2f ms (<= 5 ms): %s\n",
                 100.0 * totCert / std::max(totSolved, 1L), 100.0 * totCert >= 99.5 * totSolved ? "met" : "NOT met", totAuto / totAlg,

@@ -12,6 +12,7 @@
 #include "../problem.hpp"
 #include "../point_core.hpp"
 #include "consensus.hpp"
+#include "restart_screen.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -131,7 +132,7 @@ double truncatedScore(const TriangulationResult& r, double tau) {
 // truncatedScore (strictly lower: ties keep the earlier) being re-solved with the full method and
 // kept when it is still a fixed point scoring below R. Writes the chosen set's solve, inliers and
 // consensusProven into *out.
-void iterateAtPoint(const Rays& worldRays, const ConsensusOutcome& c, const TriangulationParams& params,
+void iterateAtPoint(const Rays& worldRays, const PointProblem& all, const ConsensusOutcome& c, const TriangulationParams& params,
                     const SolverOptions& options, const char* where, bool msac, TriangulationResult* out) {
     thread_local std::vector<AtPointTrial> trials;  // kept across points: no allocation once warm
     thread_local AtPointTrial best;
@@ -182,8 +183,14 @@ void iterateAtPoint(const Rays& worldRays, const ConsensusOutcome& c, const Tria
         const bool fromS = best.count < 3;
         const std::vector<char> from = fromS ? c.inliers : best.mask;
         const int fromCount = fromS ? c.count : best.count;
+        // METHOD_AUTO's restarts from R first pass the screen (restart_screen.hpp): one that would
+        // come straight back to R is not run.
+        thread_local RestartScreen screen;
+        const bool screened = !fromS && exploreParams.method == METHOD_AUTO && options.automatic.screenRestarts &&
+                              screen.prepare(all, best.mask, best.result.point, tau, explore.automatic.local);
         for (int j = 0; j < n; ++j) {
             if (!from[j]) continue;
+            if (screened && screen.comesBack(j)) continue;
             start.assign(from.begin(), from.end());
             start[j] = 0;
             const int t = iterateFrom(worldRays, start, fromCount - 1, exploreParams, explore, where, &trials, &stable,
@@ -230,7 +237,7 @@ void solveRobustPoint(const Rays& worldRays, const TriangulationParams& params, 
         return;
     }
     if (params.inlierRule == INLIERS_AT_POINT || params.inlierRule == INLIERS_AT_POINT_MSAC) {
-        iterateAtPoint(worldRays, c, params, options, where, params.inlierRule == INLIERS_AT_POINT_MSAC, out);
+        iterateAtPoint(worldRays, problem, c, params, options, where, params.inlierRule == INLIERS_AT_POINT_MSAC, out);
         return;
     }
     for (int i = 0; i < n; ++i) out->inliers[i] = c.inliers[i] != 0;
