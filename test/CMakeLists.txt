@@ -17,6 +17,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_models.cpp
   test_camera_models.cpp
   test_lift_domain.cpp
+  test_projection_jacobian.cpp
   test_hostile_files.cpp
   test_readers.cpp
   test_read_cameras.cpp

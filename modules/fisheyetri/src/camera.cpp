@@ -241,6 +241,17 @@ int Camera::projectCam(const Vec3d& X_cam, Vec2d& pixel) const {
     return setPixel(detail::projectWithModel(model_, modelParams_.val, modelLimit_, X, &p), p, &pixel);
 }
 
+int Camera::projectCamJacobian(const Vec3d& X_cam, Vec2d& pixel, Matx23d& jacobian) const {
+    Eigen::Vector2d p;
+    detail::ProjectionJacobian J;
+    const Eigen::Vector3d X(X_cam[0], X_cam[1], X_cam[2]);
+    const int status = detail::projectJacobianWithModel(model_, modelParams_.val, modelLimit_, X, &p, &J);
+    if (status == LIFT_OK)
+        for (int r = 0; r < 2; ++r)
+            for (int c = 0; c < 3; ++c) jacobian(r, c) = J(r, c);
+    return setPixel(status, p, &pixel);
+}
+
 int Camera::liftPixel(const Vec2d& pixel, Vec3d& bearing_cam) const {
     const int pre = pixelStatus(imageSize, pixel);
     if (pre != LIFT_OK) return pre;

@@ -29,6 +29,23 @@ int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixe
     return LIFT_OK;
 }
 
+int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
+    const int status = project(p, X_cam, pixel);
+    if (status != LIFT_OK) return status;
+    // D = alpha d2 + (1 - alpha) zeta, zeta = xi d1 + z, d2 = |(x, y, zeta)|, d1 = |X|.
+    const double x = X_cam.x(), y = X_cam.y();
+    const double d1 = X_cam.norm();
+    const double zeta = p.xi * d1 + X_cam.z();
+    const double d2 = std::sqrt(x * x + y * y + zeta * zeta);
+    const double D = p.alpha * d2 + (1.0 - p.alpha) * zeta;
+    Eigen::Vector3d gZeta = (p.xi / d1) * X_cam;
+    gZeta.z() += 1.0;
+    const Eigen::Vector3d gD2 = (Eigen::Vector3d(x, y, 0.0) + zeta * gZeta) / d2;
+    const Eigen::Vector3d gD = p.alpha * gD2 + (1.0 - p.alpha) * gZeta;
+    *J = toPixelJacobian(p.f, ratioJacobian(X_cam, D, gD));
+    return LIFT_OK;
+}
+
 // First the point (m, mz) on the second sphere's projection ray (the EUCM-like step with
 // beta = 1), then its intersection with the unit sphere centred xi behind it: the larger root t
 // of |t (m, mz) - (0, 0, xi)| = 1.

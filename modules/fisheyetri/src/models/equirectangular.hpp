@@ -10,6 +10,8 @@
 
 #include <Eigen/Core>
 
+#include "pixel.hpp"
+
 namespace cv {
 namespace fisheyetri {
 namespace detail {
@@ -23,6 +25,9 @@ struct Params {
 
 bool inValidRegion(const Params& p, const Eigen::Vector3d& X_cam);
 int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel);
+/** project() with its Jacobian d pixel / d X_cam at X_cam (2 x 3; set when LIFT_OK): the status and the
+ * pixel are project()'s. */
+int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J);
 int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing);
 /** pi: the whole sphere. */
 double maxRayAngle(const Params& p);

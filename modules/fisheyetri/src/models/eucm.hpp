@@ -25,6 +25,9 @@ struct Params {
 
 bool inValidRegion(const Params& p, const Eigen::Vector3d& X_cam);
 int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel);
+/** project() with its Jacobian d pixel / d X_cam at X_cam (2 x 3; set when LIFT_OK): the status and the
+ * pixel are project()'s. */
+int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J);
 int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing);
 /** The angle where z = -w d on the unit sphere: arccos(-sqrt(w^2 beta / (1 - w^2 + w^2 beta))). */
 double maxRayAngle(const Params& p);

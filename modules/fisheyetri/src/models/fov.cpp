@@ -30,6 +30,28 @@ int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixe
     return LIFT_OK;
 }
 
+int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
+    const int status = project(p, X_cam, pixel);
+    if (status != LIFT_OK) return status;
+    // scale(ru, z) = atan2(a, z) / (omega ru), a = 2 tan(omega / 2) ru.
+    const double t2 = 2.0 * std::tan(0.5 * p.omega), z = X_cam.z();
+    const double ru = std::sqrt(X_cam.x() * X_cam.x() + X_cam.y() * X_cam.y());
+    ProjectionJacobian Jm;
+    if (ru == 0.0) {
+        // On the axis (z > 0): the limit scale = t2 / (omega z), and ds/dz (x, y) = 0.
+        Jm << t2 / (p.omega * z), 0.0, 0.0, 0.0, t2 / (p.omega * z), 0.0;
+    } else {
+        const double a = t2 * ru, q = a * a + z * z;
+        const double angle = std::atan2(a, z);
+        const double scale = angle / (p.omega * ru);
+        const double dsdr = (t2 * z / q * ru - angle) / (p.omega * ru * ru);
+        const double dsdz = -a / q / (p.omega * ru);
+        Jm = radialScaleJacobian(X_cam, ru, scale, dsdr, dsdz);
+    }
+    *J = toPixelJacobian(p.f, Jm);
+    return LIFT_OK;
+}
+
 int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {
     const Eigen::Vector2d m = p.f.toNormalized(pixel);
     const double rd = m.norm();

@@ -69,6 +69,29 @@ int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixe
     return LIFT_OK;
 }
 
+int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
+    const int status = project(p, X_cam, pixel);
+    if (status != LIFT_OK) return status;
+    // scale(r, z) = d(theta) / r, theta = atan2(r, z).
+    const double z = X_cam.z();
+    const double r = std::sqrt(X_cam.x() * X_cam.x() + X_cam.y() * X_cam.y());
+    ProjectionJacobian Jm;
+    if (r == 0.0) {
+        // On the axis (z > 0): d(theta) ~ theta ~ r / z, so scale = 1 / z and ds/dz (x, y) = 0.
+        Jm << 1.0 / z, 0.0, 0.0, 0.0, 1.0 / z, 0.0;
+    } else {
+        const double k[4] = {p.k1, p.k2, p.k3, p.k4};
+        const double theta = std::atan2(r, z), q = r * r + z * z;
+        const double dist = distortedAngle(k, theta), dd = slope(k, theta);
+        const double scale = dist / r;
+        const double dsdr = (dd * z / q * r - dist) / (r * r);
+        const double dsdz = -dd * r / q / r;
+        Jm = radialScaleJacobian(X_cam, r, scale, dsdr, dsdz);
+    }
+    *J = toPixelJacobian(p.f, Jm);
+    return LIFT_OK;
+}
+
 int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {
     const Eigen::Vector2d m = p.f.toNormalized(pixel);
     const double rho = m.norm();

@@ -35,6 +35,9 @@ double thetaMaxOf(const double* k);
 
 bool inValidRegion(const Params& p, const Eigen::Vector3d& X_cam);
 int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel);
+/** project() with its Jacobian d pixel / d X_cam at X_cam (2 x 3; set when LIFT_OK): the status and the
+ * pixel are project()'s. */
+int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J);
 int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing);
 /** theta_max. */
 double maxRayAngle(const Params& p);

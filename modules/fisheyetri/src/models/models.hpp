@@ -77,6 +77,13 @@ CV_ALWAYS_INLINE int projectWithModel(CameraModel model, const double* p, double
     return withModel(model, p, limit, [&](const auto& q) { return project(q, X_cam, pixel); });
 }
 
+/** projectWithModel with the projection's Jacobian d pixel / d X_cam (2 x 3), from the model's own
+ * file (set when LIFT_OK; the status and the pixel are projectWithModel's, bit for bit). */
+CV_ALWAYS_INLINE int projectJacobianWithModel(CameraModel model, const double* p, double limit, const Eigen::Vector3d& X_cam,
+                                              Eigen::Vector2d* pixel, ProjectionJacobian* J) {
+    return withModel(model, p, limit, [&](const auto& q) { return projectJacobian(q, X_cam, pixel, J); });
+}
+
 /** The pixel must be finite (Camera::liftPixel checks it, with the image size, before). */
 CV_ALWAYS_INLINE int liftWithModel(CameraModel model, const double* p, double limit, const Eigen::Vector2d& pixel,
                          Eigen::Vector3d* bearing) {

@@ -20,6 +20,37 @@ struct Focal {
     }
 };
 
+/** d pixel / d X_cam of a model: 2 x 3. */
+using ProjectionJacobian = Eigen::Matrix<double, 2, 3>;
+
+/** d ((x, y) / D) / d X for a denominator D(X) > 0 with gradient gD: (e_x - m_x gD; e_y - m_y gD) / D,
+ * m = (x, y) / D. The UCM / EUCM / DS / UNIFIED / perspective projections are of this form. */
+inline ProjectionJacobian ratioJacobian(const Eigen::Vector3d& X, double D, const Eigen::Vector3d& gD) {
+    const double inv = 1.0 / D, mx = X.x() * inv, my = X.y() * inv;
+    ProjectionJacobian J;
+    J << inv * (1.0 - mx * gD.x()), -inv * mx * gD.y(), -inv * mx * gD.z(),  //
+        -inv * my * gD.x(), inv * (1.0 - my * gD.y()), -inv * my * gD.z();
+    return J;
+}
+
+/** d (scale (x, y)) / d X for scale(r, z), r = |(x, y)| > 0, with partials ds/dr and ds/dz: scale [I 0]
+ * + (x, y)^T (ds/dr (x, y, 0) / r + ds/dz e_z). The OPENCV_FISHEYE and FOV projections are of this form. */
+inline ProjectionJacobian radialScaleJacobian(const Eigen::Vector3d& X, double r, double scale, double dsdr, double dsdz) {
+    const double gx = dsdr * X.x() / r, gy = dsdr * X.y() / r;
+    ProjectionJacobian J;
+    J << scale + X.x() * gx, X.x() * gy, X.x() * dsdz,  //
+        X.y() * gx, scale + X.y() * gy, X.y() * dsdz;
+    return J;
+}
+
+/** Rows times (fx, fy): the normalized Jacobian to pixels (no skew). */
+inline ProjectionJacobian toPixelJacobian(const Focal& f, const ProjectionJacobian& Jm) {
+    ProjectionJacobian J;
+    J.row(0) = f.fx * Jm.row(0);
+    J.row(1) = f.fy * Jm.row(1);
+    return J;
+}
+
 /** w(alpha) of the UCM / EUCM / DS valid regions (Usenko et al. 2018): alpha/(1-alpha)
  * for alpha <= 1/2, (1-alpha)/alpha above (where the projection folds). */
 inline double alphaWeight(double alpha) { return alpha <= 0.5 ? alpha / (1.0 - alpha) : (1.0 - alpha) / alpha; }

@@ -23,6 +23,18 @@ int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixe
     return LIFT_OK;
 }
 
+int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
+    const int status = project(p, X_cam, pixel);
+    if (status != LIFT_OK) return status;
+    // D = alpha d + (1 - alpha) z, d = |X|.
+    const double d = X_cam.norm();
+    const double D = p.alpha * d + (1.0 - p.alpha) * X_cam.z();
+    Eigen::Vector3d gD = (p.alpha / d) * X_cam;
+    gD.z() += 1.0 - p.alpha;
+    *J = toPixelJacobian(p.f, ratioJacobian(X_cam, D, gD));
+    return LIFT_OK;
+}
+
 // The ray (m, mz) with alpha |(m, mz)| + (1 - alpha) mz = 1: the root of
 // (2 alpha - 1) mz^2 + 2 (1 - alpha) mz - (1 - alpha^2 r^2) = 0 taken with the + branch, written
 // without cancellation.

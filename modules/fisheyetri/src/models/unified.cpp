@@ -199,6 +199,22 @@ int project(const Params& in, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pix
     return LIFT_OK;
 }
 
+int projectJacobian(const Params& in, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
+    const int status = project(in, X_cam, pixel);
+    if (status != LIFT_OK) return status;
+    // m = (x, y) / D, D = z + xi |X|; pixel = K2 distort(m) + c, K2 = (fx s; 0 fy).
+    const double norm = X_cam.norm();
+    const double D = X_cam.z() + in.xi() * norm;
+    Eigen::Vector3d gD = (in.xi() / norm) * X_cam;
+    gD.z() += 1.0;
+    Eigen::Matrix2d Jd;
+    distort(in, Eigen::Vector2d(X_cam.x() / D, X_cam.y() / D), &Jd);
+    Eigen::Matrix2d K2;
+    K2 << in.fx(), in.skew(), 0.0, in.fy();
+    *J = (K2 * Jd) * ratioJacobian(X_cam, D, gD);
+    return LIFT_OK;
+}
+
 int lift(const Params& in, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {
     const double yd = (pixel.y() - in.cy()) / in.fy();
     const double xd = (pixel.x() - in.cx() - in.skew() * yd) / in.fx();

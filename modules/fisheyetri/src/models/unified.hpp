@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include "pixel.hpp"
+
 namespace cv {
 namespace fisheyetri {
 namespace detail {
@@ -50,6 +52,9 @@ Eigen::Vector2d distort(const Params& p, const Eigen::Vector2d& m, Eigen::Matrix
 
 bool inValidRegion(const Params& p, const Eigen::Vector3d& X_cam);
 int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel);
+/** project() with its Jacobian d pixel / d X_cam at X_cam (2 x 3; set when LIFT_OK): the status and the
+ * pixel are project()'s. */
+int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J);
 /** Pixel -> unit bearing (camera frame); returns a LiftStatus (without the image-size test). */
 int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing);
 /** arccos(-xi) for xi <= 1, arccos(-1/xi) for xi > 1, or the angle of the ray at r_fold when

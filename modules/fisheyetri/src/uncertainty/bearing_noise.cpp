@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include <Eigen/Geometry>
-#include <Eigen/LU>
 
 namespace cv {
 namespace fisheyetri {
@@ -32,51 +31,30 @@ BearingNoise isotropicBearingNoise(const Eigen::Vector3d& w, double sigma) {
     return n;
 }
 
-bool liftedBearingNoise(const Camera& camera, const Eigen::Vector3d& b, const Vec2d* pixel, double pixelSigma,
+bool liftedBearingNoise(const Camera& camera, const Eigen::Vector3d& b, const Vec2d* /*pixel*/, double pixelSigma,
                         BearingNoise* noise) {
-    const double h = 1e-6;
+    // The projection's Jacobian at the bearing, in closed form from the lens model, restricted
+    // to the tangent plane: J = (d pixel / d X_cam) Tc (2 x 2, pixels per radian).
+    Vec2d p;
+    Matx23d J3;
+    if (camera.projectCamJacobian(Vec3d(b.x(), b.y(), b.z()), p, J3) != LIFT_OK) return false;
     const Eigen::Matrix<double, 3, 2> Tc = tangentBasis(b);
-    Vec2d p0;
-    bool centreKnown = false;
     Eigen::Matrix2d J;
-    for (int k = 0; pixel && k < 2; ++k) {
-        // One-sided from the pixel: + h, else - h.
-        const Eigen::Vector3d plus = b + h * Tc.col(k), minus = b - h * Tc.col(k);
-        Vec2d p;
-        Vec2d d;
-        if (camera.projectCam(Vec3d(plus.x(), plus.y(), plus.z()), p) == LIFT_OK) d = (p - *pixel) * (1.0 / h);
-        else if (camera.projectCam(Vec3d(minus.x(), minus.y(), minus.z()), p) == LIFT_OK) d = (*pixel - p) * (1.0 / h);
-        else return false;
-        J(0, k) = d[0];
-        J(1, k) = d[1];
-    }
-    for (int k = 0; !pixel && k < 2; ++k) {
-        const Eigen::Vector3d plus = b + h * Tc.col(k), minus = b - h * Tc.col(k);
-        Vec2d pp, pm;
-        const bool okPlus = camera.projectCam(Vec3d(plus.x(), plus.y(), plus.z()), pp) == LIFT_OK;
-        const bool okMinus = camera.projectCam(Vec3d(minus.x(), minus.y(), minus.z()), pm) == LIFT_OK;
-        Vec2d d;
-        if (okPlus && okMinus) d = (pp - pm) * (0.5 / h);
-        else {
-            if (!centreKnown) {
-                if (camera.projectCam(Vec3d(b.x(), b.y(), b.z()), p0) != LIFT_OK) return false;
-                centreKnown = true;
-            }
-            if (okPlus) d = (pp - p0) * (1.0 / h);
-            else if (okMinus) d = (p0 - pm) * (1.0 / h);
-            else return false;
-        }
-        J(0, k) = d[0];
-        J(1, k) = d[1];
-    }
-    const Eigen::Matrix2d JtJ = J.transpose() * J;
-    const double det = JtJ.determinant();
-    if (!(det > 0.0) || !std::isfinite(det)) return false;
-    Eigen::Matrix3d Rt;  // camera -> world
+    for (int r = 0; r < 2; ++r)
+        for (int c = 0; c < 2; ++c) J(r, c) = J3(r, 0) * Tc(0, c) + J3(r, 1) * Tc(1, c) + J3(r, 2) * Tc(2, c);
+    // A = sigma^2 (J^T J)^-1 = sigma^2 J^-1 J^-T, in closed form.
+    const double det = J(0, 0) * J(1, 1) - J(0, 1) * J(1, 0);
+    if (!(det != 0.0) || !std::isfinite(det)) return false;
+    const double a = pixelSigma / det;
+    // Ji = J^-1 sigma = a (J11 -J01; -J10 J00); A = Ji Ji^T.
+    const double i00 = a * J(1, 1), i01 = -a * J(0, 1), i10 = -a * J(1, 0), i11 = a * J(0, 0);
+    noise->A(0, 0) = i00 * i00 + i01 * i01;
+    noise->A(0, 1) = noise->A(1, 0) = i00 * i10 + i01 * i11;
+    noise->A(1, 1) = i10 * i10 + i11 * i11;
+    // T = R^T Tc (camera -> world).
+    const Matx33d& R = camera.R_cam_from_world;
     for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) Rt(r, c) = camera.R_cam_from_world(c, r);
-    noise->T = Rt * Tc;
-    noise->A = pixelSigma * pixelSigma * JtJ.inverse();
+        for (int c = 0; c < 2; ++c) noise->T(r, c) = R(0, r) * Tc(0, c) + R(1, r) * Tc(1, c) + R(2, r) * Tc(2, c);
     return noise->A.allFinite();
 }
 

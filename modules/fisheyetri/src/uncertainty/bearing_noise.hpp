@@ -31,12 +31,12 @@ BearingNoise isotropicBearingNoise(const Eigen::Vector3d& w, double sigma);
 /** The noise of the bearing `camera` lifts from a pixel with independent isotropic noise of
  * standard deviation pixelSigma per coordinate. bearingCam is the lifted unit bearing (camera
  * frame). The lift's Jacobian d bearing / d pixel on the tangent plane is the inverse of the
- * projection's, J (2 x 2, pixels per radian), taken by differences of Camera::projectCam at h
- * radians along the two tangent directions (h = 1e-6): one-sided from `pixel` (the pixel
- * bearingCam was lifted from, so that projectCam(bearingCam) = pixel to the lift's accuracy; two
- * projections per view; the other side where one side does not project), or central when pixel
- * is null (four projections). A = pixelSigma^2 (J^T J)^-1, rotated to the world frame. Returns
- * false when J cannot be taken or is singular (the bearing's noise is then unknown). */
+ * projection's there, J = (d pixel / d X_cam) Tc (2 x 2, pixels per radian; Tc = tangentBasis of
+ * bearingCam), with d pixel / d X_cam in closed form from the lens model
+ * (Camera::projectCamJacobian). A = pixelSigma^2 (J^T J)^-1 = pixelSigma^2 J^-1 J^-T, T = R^T Tc
+ * (world frame). `pixel` (the pixel bearingCam was lifted from) is not needed by the closed form
+ * and may be null. Returns false when bearingCam does not project or J is singular (the
+ * bearing's noise is then unknown). */
 bool liftedBearingNoise(const Camera& camera, const Eigen::Vector3d& bearingCam, const Vec2d* pixel, double pixelSigma,
                         BearingNoise* noise);
 

@@ -5,11 +5,18 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Cholesky>
 
 namespace cv {
 namespace fisheyetri {
 namespace detail {
+
+namespace {
+
+// The six unique entries of a symmetric 3 x 3 matrix: 00 01 02 11 12 22.
+using Sym3 = Eigen::Matrix<double, 6, 1>;
+constexpr int kRow[6] = {0, 0, 0, 1, 1, 2}, kCol[6] = {0, 1, 2, 1, 2, 2};
+
+}  // namespace
 
 bool pointCovariance(const Rays& rays, const std::vector<BearingNoise>& noise, const Eigen::Vector3d& x,
                      Eigen::Matrix3d* C) {
@@ -19,31 +26,57 @@ bool pointCovariance(const Rays& rays, const std::vector<BearingNoise>& noise, c
     // homogeneous: C scales as the square of the unit).
     const double s = (x - rays.centers[0]).norm();
     if (!(s > 0.0)) return false;
-    Eigen::Matrix3d H = Eigen::Matrix3d::Zero(), M = Eigen::Matrix3d::Zero();
+    const double invS = 1.0 / s;
+    Sym3 H = Sym3::Zero(), M = Sym3::Zero();
     for (int i = 0; i < n; ++i) {
-        const Eigen::Vector3d d = (x - rays.centers[i]) / s;
+        const Eigen::Vector3d d = (x - rays.centers[i]) * invS;
         const double r2 = d.squaredNorm();
         if (!(r2 > 0.0)) return false;
-        const double r = std::sqrt(r2);
-        const Eigen::Vector3d u = d / r;
+        const double invR2 = 1.0 / r2;
+        const Eigen::Vector3d u = d * (1.0 / std::sqrt(r2));
         const Eigen::Vector3d& w = rays.bearings[i];
         const double uw = u.dot(w);
         const Eigen::Vector3d v = w - uw * u;  // P w
-        // H_i = (u v^T + v u^T + (u.w) P) / r^2
-        const Eigen::Matrix3d uv = u * v.transpose();
-        H += (uv + uv.transpose() + uw * (Eigen::Matrix3d::Identity() - u * u.transpose())) / r2;
-        // P S_i P / r^2 = (P T) A (P T)^T / r^2
-        const Eigen::Matrix<double, 3, 2> PT = noise[i].T - u * (u.transpose() * noise[i].T);
-        M += PT * noise[i].A * PT.transpose() / r2;
+        // H_i = (u v^T + v u^T + (u.w) P) / r^2, P = I - u u^T.
+        // P S_i P / r^2 = (P T) A (P T)^T / r^2.
+        const BearingNoise& e = noise[i];
+        const Eigen::Matrix<double, 3, 2> PT = e.T - u * (u.transpose() * e.T);
+        const Eigen::Matrix<double, 3, 2> PTA = PT * e.A;
+        for (int k = 0; k < 6; ++k) {
+            const int a = kRow[k], b = kCol[k];
+            H[k] += invR2 * (u[a] * v[b] + v[a] * u[b] + uw * ((a == b ? 1.0 : 0.0) - u[a] * u[b]));
+            M[k] += invR2 * (PTA(a, 0) * PT(b, 0) + PTA(a, 1) * PT(b, 1));
+        }
     }
-    Eigen::LLT<Eigen::Matrix3d> llt(H);
-    if (llt.info() != Eigen::Success) return false;
-    // A positive definite H to round-off only is not a minimum anyone can rely on.
-    const Eigen::Vector3d diag = llt.matrixLLT().diagonal();
-    if (!(diag.minCoeff() > 1e-7 * diag.maxCoeff())) return false;
-    const Eigen::Matrix3d Hinv = llt.solve(Eigen::Matrix3d::Identity());
-    const Eigen::Matrix3d c = Hinv * M * Hinv;
-    const Eigen::Matrix3d sym = (0.5 * s * s) * (c + c.transpose()).eval();  // eval: no aliasing
+    // Cholesky of H (3 x 3, by hand): positive definite, and not to round-off only (a minimum
+    // no one can rely on otherwise).
+    const double l00sq = H[0];
+    if (!(l00sq > 0.0)) return false;
+    const double l00 = std::sqrt(l00sq), l10 = H[1] / l00, l20 = H[2] / l00;
+    const double l11sq = H[3] - l10 * l10;
+    if (!(l11sq > 0.0)) return false;
+    const double l11 = std::sqrt(l11sq), l21 = (H[4] - l20 * l10) / l11;
+    const double l22sq = H[5] - l20 * l20 - l21 * l21;
+    if (!(l22sq > 0.0)) return false;
+    const double l22 = std::sqrt(l22sq);
+    const double lmax = std::max(l00, std::max(l11, l22)), lmin = std::min(l00, std::min(l11, l22));
+    if (!(lmin > 1e-7 * lmax)) return false;
+    // H^-1 = L^-T L^-1, L^-1 lower triangular.
+    Eigen::Matrix3d Li = Eigen::Matrix3d::Zero();
+    Li(0, 0) = 1.0 / l00, Li(1, 1) = 1.0 / l11, Li(2, 2) = 1.0 / l22;
+    Li(1, 0) = -l10 * Li(0, 0) * Li(1, 1);
+    Li(2, 1) = -l21 * Li(1, 1) * Li(2, 2);
+    Li(2, 0) = -(l20 * Li(0, 0) + l21 * Li(1, 0)) * Li(2, 2);
+    const Eigen::Matrix3d Hinv = Li.transpose() * Li;
+    Eigen::Matrix3d Mf;
+    for (int k = 0; k < 6; ++k) Mf(kRow[k], kCol[k]) = Mf(kCol[k], kRow[k]) = M[k];
+    const Eigen::Matrix3d HM = Hinv * Mf;
+    Eigen::Matrix3d sym;
+    const double s2 = s * s;
+    for (int k = 0; k < 6; ++k) {
+        const int a = kRow[k], b = kCol[k];
+        sym(a, b) = sym(b, a) = s2 * HM.row(a).dot(Hinv.col(b));
+    }
     if (!sym.allFinite()) return false;
     *C = sym;
     return true;

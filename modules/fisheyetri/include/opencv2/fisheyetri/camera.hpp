@@ -124,6 +124,12 @@ public:
      * @param X_cam point in the camera frame. @param pixel output pixel (unchanged on failure). */
     int projectCam(const Vec3d& X_cam, Vec2d& pixel) const;
 
+    /** @brief projectCam() with the projection's Jacobian d pixel / d X_cam (2 x 3, pixels per unit
+     * of X_cam), in closed form from the lens model; returns projectCam()'s status and pixel.
+     * @param X_cam point in the camera frame. @param pixel output pixel, @param jacobian output
+     * 2x3 Jacobian (both unchanged on failure). */
+    int projectCamJacobian(const Vec3d& X_cam, Vec2d& pixel, Matx23d& jacobian) const;
+
     /** @brief Lifts one pixel to a unit bearing in the camera frame; returns a LiftStatus.
      * @param pixel image point (u, v). @param bearing_cam output unit vector (unchanged on failure). */
     int liftPixel(const Vec2d& pixel, Vec3d& bearing_cam) const;
