@@ -95,6 +95,8 @@ int main(int argc, char** argv) {
     ft::TriangulationParams pa, pu;
     pa.method = ft::METHOD_ALGEBRAIC;
     pu.method = ft::METHOD_AUTO;
+    // FISHEYETRI_BENCH_UNCERTAINTY: TriangulationParams::uncertainty, as in bench_auto.
+    if (const char* u = std::getenv("FISHEYETRI_BENCH_UNCERTAINTY")) pa.uncertainty = pu.uncertainty = std::atoi(u);
     ft::ObservationBatch out;
     const auto obs = [&](const ft::TriangulationParams& p, const std::vector<int64_t>& P_, const std::vector<int32_t>& C_,
                          const std::vector<double>& U_) {

@@ -29,9 +29,7 @@ int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixe
     return LIFT_OK;
 }
 
-int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
-    const int status = project(p, X_cam, pixel);
-    if (status != LIFT_OK) return status;
+ProjectionJacobian projectionJacobian(const Params& p, const Eigen::Vector3d& X_cam) {
     // D = alpha d2 + (1 - alpha) zeta, zeta = xi d1 + z, d2 = |(x, y, zeta)|, d1 = |X|.
     const double x = X_cam.x(), y = X_cam.y();
     const double d1 = X_cam.norm();
@@ -42,8 +40,13 @@ int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector
     gZeta.z() += 1.0;
     const Eigen::Vector3d gD2 = (Eigen::Vector3d(x, y, 0.0) + zeta * gZeta) / d2;
     const Eigen::Vector3d gD = p.alpha * gD2 + (1.0 - p.alpha) * gZeta;
-    *J = toPixelJacobian(p.f, ratioJacobian(X_cam, D, gD));
-    return LIFT_OK;
+    return toPixelJacobian(p.f, ratioJacobian(X_cam, D, gD));
+}
+
+int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
+    const int status = project(p, X_cam, pixel);
+    if (status == LIFT_OK) *J = projectionJacobian(p, X_cam);
+    return status;
 }
 
 // First the point (m, mz) on the second sphere's projection ray (the EUCM-like step with

@@ -24,17 +24,22 @@ int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixe
     return LIFT_OK;
 }
 
-int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
-    const int status = project(p, X_cam, pixel);
-    if (status != LIFT_OK) return status;
+ProjectionJacobian projectionJacobian(const Params& p, const Eigen::Vector3d& X_cam) {
     // lon = atan2(x, z), lat = atan2(-y, q), q = |(x, z)|; u = lon w / (2 pi) + .., v = -lat h / pi + ..
     // (at the poles, q = 0, the longitude is undefined: the Jacobian is not finite there).
     const double x = X_cam.x(), y = X_cam.y(), z = X_cam.z();
     const double q2 = x * x + z * z, q = std::sqrt(q2), n2 = q2 + y * y;
     const double su = p.w / (2.0 * CV_PI), sv = -p.h / CV_PI;
-    *J << su * z / q2, 0.0, -su * x / q2,  //
+    ProjectionJacobian J;
+    J << su * z / q2, 0.0, -su * x / q2,  //
         sv * y * x / (q * n2), -sv * q / n2, sv * y * z / (q * n2);
-    return LIFT_OK;
+    return J;
+}
+
+int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
+    const int status = project(p, X_cam, pixel);
+    if (status == LIFT_OK) *J = projectionJacobian(p, X_cam);
+    return status;
 }
 
 int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {

@@ -25,8 +25,12 @@ struct Params {
 
 bool inValidRegion(const Params& p, const Eigen::Vector3d& X_cam);
 int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel);
-/** project() with its Jacobian d pixel / d X_cam at X_cam (2 x 3; set when LIFT_OK): the status and the
- * pixel are project()'s. */
+/** The Jacobian d pixel / d X_cam of project() at X_cam (2 x 3), closed form. X_cam must be in
+ * the valid region (it is not tested: a bearing the lift returned, say); not finite where the
+ * formula degenerates (EQUIRECTANGULAR's poles). */
+ProjectionJacobian projectionJacobian(const Params& p, const Eigen::Vector3d& X_cam);
+/** project() with projectionJacobian() (set when LIFT_OK): the status and the pixel are
+ * project()'s. */
 int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J);
 int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing);
 /** pi: the whole sphere. */

@@ -29,16 +29,19 @@ int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixe
     return LIFT_OK;
 }
 
-int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
-    const int status = project(p, X_cam, pixel);
-    if (status != LIFT_OK) return status;
+ProjectionJacobian projectionJacobian(const Params& p, const Eigen::Vector3d& X_cam) {
     // D = alpha d + (1 - alpha) z, d = sqrt(beta (x^2 + y^2) + z^2).
     const double d = distanceOf(p, X_cam);
     const double D = p.alpha * d + (1.0 - p.alpha) * X_cam.z();
     const double a = p.alpha / d;
     const Eigen::Vector3d gD(a * p.beta * X_cam.x(), a * p.beta * X_cam.y(), a * X_cam.z() + 1.0 - p.alpha);
-    *J = toPixelJacobian(p.f, ratioJacobian(X_cam, D, gD));
-    return LIFT_OK;
+    return toPixelJacobian(p.f, ratioJacobian(X_cam, D, gD));
+}
+
+int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
+    const int status = project(p, X_cam, pixel);
+    if (status == LIFT_OK) *J = projectionJacobian(p, X_cam);
+    return status;
 }
 
 // The ray (m, mz) with alpha sqrt(beta r^2 + mz^2) + (1 - alpha) mz = 1, i.e. the + root of

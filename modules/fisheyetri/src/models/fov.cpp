@@ -30,9 +30,7 @@ int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixe
     return LIFT_OK;
 }
 
-int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
-    const int status = project(p, X_cam, pixel);
-    if (status != LIFT_OK) return status;
+ProjectionJacobian projectionJacobian(const Params& p, const Eigen::Vector3d& X_cam) {
     // scale(ru, z) = atan2(a, z) / (omega ru), a = 2 tan(omega / 2) ru.
     const double t2 = 2.0 * std::tan(0.5 * p.omega), z = X_cam.z();
     const double ru = std::sqrt(X_cam.x() * X_cam.x() + X_cam.y() * X_cam.y());
@@ -48,8 +46,13 @@ int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector
         const double dsdz = -a / q / (p.omega * ru);
         Jm = radialScaleJacobian(X_cam, ru, scale, dsdr, dsdz);
     }
-    *J = toPixelJacobian(p.f, Jm);
-    return LIFT_OK;
+    return toPixelJacobian(p.f, Jm);
+}
+
+int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
+    const int status = project(p, X_cam, pixel);
+    if (status == LIFT_OK) *J = projectionJacobian(p, X_cam);
+    return status;
 }
 
 int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {

@@ -69,9 +69,7 @@ int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixe
     return LIFT_OK;
 }
 
-int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
-    const int status = project(p, X_cam, pixel);
-    if (status != LIFT_OK) return status;
+ProjectionJacobian projectionJacobian(const Params& p, const Eigen::Vector3d& X_cam) {
     // scale(r, z) = d(theta) / r, theta = atan2(r, z).
     const double z = X_cam.z();
     const double r = std::sqrt(X_cam.x() * X_cam.x() + X_cam.y() * X_cam.y());
@@ -88,8 +86,13 @@ int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector
         const double dsdz = -dd * r / q / r;
         Jm = radialScaleJacobian(X_cam, r, scale, dsdr, dsdz);
     }
-    *J = toPixelJacobian(p.f, Jm);
-    return LIFT_OK;
+    return toPixelJacobian(p.f, Jm);
+}
+
+int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
+    const int status = project(p, X_cam, pixel);
+    if (status == LIFT_OK) *J = projectionJacobian(p, X_cam);
+    return status;
 }
 
 int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {

@@ -84,6 +84,13 @@ CV_ALWAYS_INLINE int projectJacobianWithModel(CameraModel model, const double* p
     return withModel(model, p, limit, [&](const auto& q) { return projectJacobian(q, X_cam, pixel, J); });
 }
 
+/** The model's projectionJacobian (d pixel / d X_cam, 2 x 3) at a point of its valid region, not
+ * tested (a bearing the lift returned): the covariance path's, without a projection. */
+CV_ALWAYS_INLINE ProjectionJacobian projectionJacobianWithModel(CameraModel model, const double* p, double limit,
+                                                                const Eigen::Vector3d& X_cam) {
+    return withModel(model, p, limit, [&](const auto& q) { return projectionJacobian(q, X_cam); });
+}
+
 /** The pixel must be finite (Camera::liftPixel checks it, with the image size, before). */
 CV_ALWAYS_INLINE int liftWithModel(CameraModel model, const double* p, double limit, const Eigen::Vector2d& pixel,
                          Eigen::Vector3d* bearing) {

@@ -178,14 +178,17 @@ int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixe
     return LIFT_OK;
 }
 
-int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
-    const int status = project(p, X_cam, pixel);
-    if (status != LIFT_OK) return status;
+ProjectionJacobian projectionJacobian(const Params& p, const Eigen::Vector3d& X_cam) {
     // pixel = f distort(m) + c, m = (x, y) / z.
     Eigen::Matrix2d Jd;
     distort(p, Eigen::Vector2d(X_cam.x() / X_cam.z(), X_cam.y() / X_cam.z()), &Jd);
-    *J = toPixelJacobian(p.f, Jd * ratioJacobian(X_cam, X_cam.z(), Eigen::Vector3d::UnitZ()));
-    return LIFT_OK;
+    return toPixelJacobian(p.f, Jd * ratioJacobian(X_cam, X_cam.z(), Eigen::Vector3d::UnitZ()));
+}
+
+int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
+    const int status = project(p, X_cam, pixel);
+    if (status == LIFT_OK) *J = projectionJacobian(p, X_cam);
+    return status;
 }
 
 int lift(const Params& p, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {

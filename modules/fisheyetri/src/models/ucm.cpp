@@ -23,16 +23,19 @@ int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixe
     return LIFT_OK;
 }
 
-int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
-    const int status = project(p, X_cam, pixel);
-    if (status != LIFT_OK) return status;
+ProjectionJacobian projectionJacobian(const Params& p, const Eigen::Vector3d& X_cam) {
     // D = alpha d + (1 - alpha) z, d = |X|.
     const double d = X_cam.norm();
     const double D = p.alpha * d + (1.0 - p.alpha) * X_cam.z();
     Eigen::Vector3d gD = (p.alpha / d) * X_cam;
     gD.z() += 1.0 - p.alpha;
-    *J = toPixelJacobian(p.f, ratioJacobian(X_cam, D, gD));
-    return LIFT_OK;
+    return toPixelJacobian(p.f, ratioJacobian(X_cam, D, gD));
+}
+
+int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
+    const int status = project(p, X_cam, pixel);
+    if (status == LIFT_OK) *J = projectionJacobian(p, X_cam);
+    return status;
 }
 
 // The ray (m, mz) with alpha |(m, mz)| + (1 - alpha) mz = 1: the root of

@@ -199,9 +199,7 @@ int project(const Params& in, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pix
     return LIFT_OK;
 }
 
-int projectJacobian(const Params& in, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
-    const int status = project(in, X_cam, pixel);
-    if (status != LIFT_OK) return status;
+ProjectionJacobian projectionJacobian(const Params& in, const Eigen::Vector3d& X_cam) {
     // m = (x, y) / D, D = z + xi |X|; pixel = K2 distort(m) + c, K2 = (fx s; 0 fy).
     const double norm = X_cam.norm();
     const double D = X_cam.z() + in.xi() * norm;
@@ -211,8 +209,13 @@ int projectJacobian(const Params& in, const Eigen::Vector3d& X_cam, Eigen::Vecto
     distort(in, Eigen::Vector2d(X_cam.x() / D, X_cam.y() / D), &Jd);
     Eigen::Matrix2d K2;
     K2 << in.fx(), in.skew(), 0.0, in.fy();
-    *J = (K2 * Jd) * ratioJacobian(X_cam, D, gD);
-    return LIFT_OK;
+    return (K2 * Jd) * ratioJacobian(X_cam, D, gD);
+}
+
+int projectJacobian(const Params& in, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
+    const int status = project(in, X_cam, pixel);
+    if (status == LIFT_OK) *J = projectionJacobian(in, X_cam);
+    return status;
 }
 
 int lift(const Params& in, const Eigen::Vector2d& pixel, Eigen::Vector3d* bearing) {

@@ -2,6 +2,9 @@
 // The noise of one lifted bearing, through the projection's Jacobian on the tangent plane.
 #include "bearing_noise.hpp"
 
+#include "../camera_access.hpp"
+#include "../models/models.hpp"
+
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -9,20 +12,6 @@
 namespace cv {
 namespace fisheyetri {
 namespace detail {
-
-Eigen::Matrix<double, 3, 2> tangentBasis(const Eigen::Vector3d& w) {
-    // The axis least aligned with w, made orthogonal to it.
-    int k = 0;
-    if (std::abs(w.y()) < std::abs(w[k])) k = 1;
-    if (std::abs(w.z()) < std::abs(w[k])) k = 2;
-    Eigen::Vector3d e = Eigen::Vector3d::Zero();
-    e[k] = 1.0;
-    const Eigen::Vector3d t1 = (e - w.dot(e) * w).normalized();
-    Eigen::Matrix<double, 3, 2> T;
-    T.col(0) = t1;
-    T.col(1) = w.cross(t1);
-    return T;
-}
 
 BearingNoise isotropicBearingNoise(const Eigen::Vector3d& w, double sigma) {
     BearingNoise n;
@@ -35,26 +24,27 @@ bool liftedBearingNoise(const Camera& camera, const Eigen::Vector3d& b, const Ve
                         BearingNoise* noise) {
     // The projection's Jacobian at the bearing, in closed form from the lens model, restricted
     // to the tangent plane: J = (d pixel / d X_cam) Tc (2 x 2, pixels per radian).
-    Vec2d p;
-    Matx23d J3;
-    if (camera.projectCamJacobian(Vec3d(b.x(), b.y(), b.z()), p, J3) != LIFT_OK) return false;
+    // b was lifted by this camera: it lies in the model's valid region, where the closed form holds.
+    const ProjectionJacobian J3 = projectionJacobianWithModel(CameraAccess::model(camera), CameraAccess::params(camera),
+                                                              CameraAccess::limit(camera), b);
     const Eigen::Matrix<double, 3, 2> Tc = tangentBasis(b);
-    Eigen::Matrix2d J;
-    for (int r = 0; r < 2; ++r)
-        for (int c = 0; c < 2; ++c) J(r, c) = J3(r, 0) * Tc(0, c) + J3(r, 1) * Tc(1, c) + J3(r, 2) * Tc(2, c);
-    // A = sigma^2 (J^T J)^-1 = sigma^2 J^-1 J^-T, in closed form.
-    const double det = J(0, 0) * J(1, 1) - J(0, 1) * J(1, 0);
+    const Eigen::Vector3d t0 = Tc.col(0), t1 = Tc.col(1);
+    const Eigen::Vector3d j0 = J3.row(0).transpose(), j1 = J3.row(1).transpose();
+    const double J00 = j0.dot(t0), J01 = j0.dot(t1), J10 = j1.dot(t0), J11 = j1.dot(t1);
+    // A = sigma^2 (J^T J)^-1 = (sigma J^-1)(sigma J^-1)^T, J^-1 = (J11 -J01; -J10 J00) / det.
+    const double det = J00 * J11 - J01 * J10;
     if (!(det != 0.0) || !std::isfinite(det)) return false;
     const double a = pixelSigma / det;
-    // Ji = J^-1 sigma = a (J11 -J01; -J10 J00); A = Ji Ji^T.
-    const double i00 = a * J(1, 1), i01 = -a * J(0, 1), i10 = -a * J(1, 0), i11 = a * J(0, 0);
+    const double i00 = a * J11, i01 = -a * J01, i10 = -a * J10, i11 = a * J00;
     noise->A(0, 0) = i00 * i00 + i01 * i01;
     noise->A(0, 1) = noise->A(1, 0) = i00 * i10 + i01 * i11;
     noise->A(1, 1) = i10 * i10 + i11 * i11;
     // T = R^T Tc (camera -> world).
     const Matx33d& R = camera.R_cam_from_world;
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 2; ++c) noise->T(r, c) = R(0, r) * Tc(0, c) + R(1, r) * Tc(1, c) + R(2, r) * Tc(2, c);
+    for (int r = 0; r < 3; ++r) {
+        noise->T(r, 0) = R(0, r) * t0.x() + R(1, r) * t0.y() + R(2, r) * t0.z();
+        noise->T(r, 1) = R(0, r) * t1.x() + R(1, r) * t1.y() + R(2, r) * t1.z();
+    }
     return noise->A.allFinite();
 }
 

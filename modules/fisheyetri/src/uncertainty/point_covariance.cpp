@@ -37,16 +37,26 @@ bool pointCovariance(const Rays& rays, const std::vector<BearingNoise>& noise, c
         const Eigen::Vector3d& w = rays.bearings[i];
         const double uw = u.dot(w);
         const Eigen::Vector3d v = w - uw * u;  // P w
-        // H_i = (u v^T + v u^T + (u.w) P) / r^2, P = I - u u^T.
-        // P S_i P / r^2 = (P T) A (P T)^T / r^2.
+        // H_i = (u v^T + v u^T + (u.w) P) / r^2, P = I - u u^T: uw I + (u v^T + v u^T - uw u u^T).
+        const Eigen::Vector3d q = v - (0.5 * uw) * u;  // u q^T + q u^T = u v^T + v u^T - uw u u^T
+        H[0] += invR2 * (uw + 2.0 * u[0] * q[0]);
+        H[1] += invR2 * (u[0] * q[1] + q[0] * u[1]);
+        H[2] += invR2 * (u[0] * q[2] + q[0] * u[2]);
+        H[3] += invR2 * (uw + 2.0 * u[1] * q[1]);
+        H[4] += invR2 * (u[1] * q[2] + q[1] * u[2]);
+        H[5] += invR2 * (uw + 2.0 * u[2] * q[2]);
+        // P S_i P / r^2 = (P T) A (P T)^T / r^2 = (b0 p0^T + b1 p1^T) / r^2, (b0 b1) = (p0 p1) A.
         const BearingNoise& e = noise[i];
-        const Eigen::Matrix<double, 3, 2> PT = e.T - u * (u.transpose() * e.T);
-        const Eigen::Matrix<double, 3, 2> PTA = PT * e.A;
-        for (int k = 0; k < 6; ++k) {
-            const int a = kRow[k], b = kCol[k];
-            H[k] += invR2 * (u[a] * v[b] + v[a] * u[b] + uw * ((a == b ? 1.0 : 0.0) - u[a] * u[b]));
-            M[k] += invR2 * (PTA(a, 0) * PT(b, 0) + PTA(a, 1) * PT(b, 1));
-        }
+        const Eigen::Vector3d t0 = e.T.col(0), t1 = e.T.col(1);
+        const Eigen::Vector3d p0 = t0 - u.dot(t0) * u, p1 = t1 - u.dot(t1) * u;
+        const Eigen::Vector3d b0 = invR2 * (e.A(0, 0) * p0 + e.A(1, 0) * p1);
+        const Eigen::Vector3d b1 = invR2 * (e.A(0, 1) * p0 + e.A(1, 1) * p1);
+        M[0] += b0[0] * p0[0] + b1[0] * p1[0];
+        M[1] += b0[0] * p0[1] + b1[0] * p1[1];
+        M[2] += b0[0] * p0[2] + b1[0] * p1[2];
+        M[3] += b0[1] * p0[1] + b1[1] * p1[1];
+        M[4] += b0[1] * p0[2] + b1[1] * p1[2];
+        M[5] += b0[2] * p0[2] + b1[2] * p1[2];
     }
     // Cholesky of H (3 x 3, by hand): positive definite, and not to round-off only (a minimum
     // no one can rely on otherwise).

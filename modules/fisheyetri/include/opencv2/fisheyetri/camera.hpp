@@ -22,6 +22,10 @@ CV_EXPORTS CameraModel modelFromString(const String& name);
 /** @brief The names of the model's parameters, in order (fx, fy, cx, cy, xi, alpha for DOUBLE_SPHERE). */
 CV_EXPORTS std::vector<String> modelParamNames(CameraModel model);
 
+namespace detail {
+struct CameraAccess;  // the library's internal read access to a Camera's prepared model (src/)
+}  // namespace detail
+
 /** @brief A calibrated central camera: a lens model (CameraModel), its parameter vector, its pose
  * and optionally its image size. The classic constructor makes the unified (Mei) model of cv::omnidir.
  *
@@ -135,6 +139,7 @@ public:
     int liftPixel(const Vec2d& pixel, Vec3d& bearing_cam) const;
 
 private:
+    friend struct detail::CameraAccess;         //!< the library's read access to the prepared model
     CameraModel model_;                         //!< the lens model
     Vec<double, kMaxModelParams> modelParams_;  //!< its parameters, in order (UNIFIED: then the skew)
     double modelLimit_;                         //!< derived once: KB theta_max, perspective r_max, UNIFIED r_fold
