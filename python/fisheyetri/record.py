@@ -17,7 +17,7 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["RecordField", "FIELDS", "POINT_FIELDS", "columns_of", "table_columns", "point_columns", "column_dtypes", "defaults"]
+__all__ = ["RecordField", "FIELDS", "POINT_FIELDS", "columns_of", "table_columns", "point_columns", "column_dtypes", "defaults", "symmetric_from_columns"]
 
 
 class RecordField(NamedTuple):
@@ -47,11 +47,21 @@ def _snake(name: str) -> str:
     return re.sub(r"(?<!^)(?=[A-Z])", "_", name).lower()
 
 
+def _components(f: RecordField) -> List[Tuple[int, ...]]:
+    """The indices, into one value of the field, of its table columns: every component, except that
+    a square matrix field (the covariance: the record's square matrices are symmetric) gives its
+    upper triangle, row by row (00 01 02 11 12 22), each entry once."""
+    if len(f.shape) == 2 and f.shape[0] == f.shape[1]:
+        return [(i, j) for i in range(f.shape[0]) for j in range(i, f.shape[1])]
+    return list(np.ndindex(*f.shape)) if f.shape else [()]
+
+
 def columns_of(f: RecordField) -> List[str]:
     """The table columns of a per-point field: x, y, z for the point; snake_case of the array name
     for a scalar (residualLowerBound -> residual_lower_bound, solverGap -> solver_gap); one column
-    per component otherwise (name_x, name_y, name_z for 3 values, name_0, name_1 for 2, name_00 ...
-    name_22 for 3 x 3)."""
+    per component otherwise (name_x, name_y, name_z for 3 values, name_0, name_1 for 2), and for a
+    square matrix, symmetric, its upper triangle (covariances_00, _01, _02, _11, _12, _22: six
+    columns for the 3 x 3 covariance; :func:`symmetric_from_columns` rebuilds the matrices)."""
     if f.name == "point":
         return ["x", "y", "z"]
     base = _snake(f.batch_name)
@@ -60,7 +70,20 @@ def columns_of(f: RecordField) -> List[str]:
     if len(f.shape) == 1:
         suffixes = ["x", "y", "z"] if f.shape[0] == 3 else [str(i) for i in range(f.shape[0])]
         return [f"{base}_{s}" for s in suffixes]
-    return [f"{base}_{i}{j}" for i in range(f.shape[0]) for j in range(f.shape[1])]
+    return [f"{base}_" + "".join(str(i) for i in idx) for idx in _components(f)]
+
+
+def symmetric_from_columns(f: RecordField, columns: Mapping[str, Any]) -> np.ndarray:
+    """(P, k, k) matrices of a square matrix field from its upper-triangle table columns (as
+    :func:`columns_of` names them; column name -> (P,) values, e.g. a CSV read back)."""
+    if not (len(f.shape) == 2 and f.shape[0] == f.shape[1]):
+        raise ValueError(f"{f.name} is not a square matrix field")
+    names = columns_of(f)
+    P = len(np.asarray(columns[names[0]]))
+    out = np.empty((P,) + f.shape, dtype=f.dtype)
+    for c, (i, j) in zip(names, _components(f)):
+        out[:, i, j] = out[:, j, i] = np.asarray(columns[c], dtype=f.dtype)
+    return out
 
 
 def table_columns(legacy: Sequence[str]) -> Tuple[str, ...]:
@@ -82,9 +105,8 @@ def point_columns(batch: Any) -> Dict[str, np.ndarray]:
     out: Dict[str, np.ndarray] = {}
     for f in POINT_FIELDS:
         a = np.asarray(getattr(batch, f.batch_name))
-        flat = a.reshape(a.shape[0], -1) if f.shape else a[:, None]
-        for k, c in enumerate(columns_of(f)):
-            out[c] = flat[:, k]
+        for idx, c in zip(_components(f), columns_of(f)):
+            out[c] = a[(slice(None),) + idx]
     return out
 
 
@@ -93,7 +115,8 @@ def defaults(P: int) -> Dict[str, np.ndarray]:
     a result (the C++ defaults: NaN, STATUS_NOT_CONVERGED, 0, False, -1)."""
     out: Dict[str, np.ndarray] = {}
     for f in POINT_FIELDS:
-        value = np.broadcast_to(np.asarray(f.default, dtype=f.dtype).reshape(-1), (len(columns_of(f)),))
-        for k, c in enumerate(columns_of(f)):
-            out[c] = np.full(P, value[k], dtype=f.dtype)
+        flat = np.asarray(f.default, dtype=f.dtype).reshape(-1)
+        value = flat.reshape(f.shape) if flat.size == int(np.prod(f.shape)) else np.broadcast_to(flat[0], f.shape)
+        for idx, c in zip(_components(f), columns_of(f)):
+            out[c] = np.full(P, value[idx], dtype=f.dtype)
     return out

@@ -158,3 +158,34 @@ def test_the_csv_and_the_dask_frame_carry_the_batch_values(scene, tmp_path):
     for c in dask.OUTPUT_COLUMNS:
         if c not in ("point_id", "solver_solve_time"):  # a clock reading differs between the two calls
             np.testing.assert_array_equal(out[c].to_numpy(), columns[c], err_msg=c)
+
+
+def test_the_covariance_is_six_upper_triangle_columns_that_read_back_to_the_matrices(scene, tmp_path):
+    """The tables carry the symmetric covariance once (covariances_00 _01 _02 _11 _12 _22); the
+    points CSV read back rebuilds the batch's (P, 3, 3) matrices bit for bit (repr round trip)."""
+    cams, uv, params, _, _, _ = scene
+    P, V = uv.shape[:2]
+    cov = next(f for f in record.POINT_FIELDS if f.name == "covariance")
+    names = record.columns_of(cov)
+    assert names == ["covariances_00", "covariances_01", "covariances_02", "covariances_11", "covariances_12", "covariances_22"]
+    for table in (ftio.POINT_CSV_COLUMNS, CERTIFICATE_COLUMNS):
+        assert [c for c in table if c.startswith("covariances_")] == names
+    pid = np.repeat(np.arange(P), V).astype(np.int64)
+    cid = np.tile(np.arange(V, dtype=np.int32), P)
+    batch = ft.triangulateObservations(cams, pid, cid, uv.reshape(-1, 2), **dict(params, uncertainty=ft.UNCERTAINTY_ALL))
+    C = np.asarray(batch.covariances)
+    assert C.shape == (P, 3, 3) and np.all(np.isfinite(C))
+    obs = ftio.ObservationList([str(p) for p in range(P)], pid, cid, uv.reshape(-1, 2), pid)
+    path = tmp_path / "points.csv"
+    with open(path, "w", newline="") as f:
+        ftio.write_points_csv(f, obs.point_ids, ftio.per_point_table_rows(batch, obs))
+    import csv
+
+    rows = list(csv.DictReader(open(path)))
+    back = record.symmetric_from_columns(cov, {c: [float(r[c]) for r in rows] for c in names})
+    np.testing.assert_array_equal(back, C)
+    # The defaults of a point without a result: six NaN columns.
+    d = record.defaults(2)
+    assert all(np.all(np.isnan(d[c])) for c in names) and "covariances_10" not in d
+    dask = pytest.importorskip("fisheyetri.dask")
+    assert [c for c in dask.OUTPUT_COLUMNS if c.startswith("covariances_")] == names
