@@ -18,6 +18,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_camera_models.cpp
   test_lift_domain.cpp
   test_projection_jacobian.cpp
+  test_perspective_rmax.cpp
   test_hostile_files.cpp
   test_readers.cpp
   test_read_cameras.cpp

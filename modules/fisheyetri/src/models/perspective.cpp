@@ -2,6 +2,7 @@
 // Perspective family (rational radial-tangential distortion): see perspective.hpp.
 #include "perspective.hpp"
 
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -51,14 +52,37 @@ Params Params::from(CameraModel model, const double* p, double rMax) {
     return q;
 }
 
+namespace {
+
+constexpr int kRGridSteps = 2000;
+
+// The scan's geometric grid r0 ratio^i, i = 0..kRGridSteps, from 1e-4 to 1e4 (ratio ~1.0093):
+// computed once (the same expressions as per call before: rMaxOf's result is unchanged), not
+// 2000 pow() per camera.
+const double* rGrid() {
+    static const std::array<double, kRGridSteps + 1> grid = [] {
+        std::array<double, kRGridSteps + 1> g{};
+        const double r0 = 1e-4, ratio = std::pow(1e8, 1.0 / kRGridSteps);
+        for (int i = 0; i <= kRGridSteps; ++i) g[i] = r0 * std::pow(ratio, i);
+        return g;
+    }();
+    return grid.data();
+}
+
+}  // namespace
+
 double rMaxOf(const Params& p) {
+    // Without distortion R = 1: monotone everywhere (the scan below would find no failure).
+    if (p.k1 == 0.0 && p.k2 == 0.0 && p.p1 == 0.0 && p.p2 == 0.0 && p.k3 == 0.0 && p.k4 == 0.0 && p.k5 == 0.0 &&
+        p.k6 == 0.0)
+        return std::numeric_limits<double>::infinity();
     // Geometric grid from 1e-4 to 1e4 (ratio ~1.0093), then bisection of the first failure.
-    const int steps = 2000;
-    const double r0 = 1e-4, ratio = std::pow(1e8, 1.0 / steps);
+    const double* grid = rGrid();
+    const double r0 = grid[0];
     if (!monotoneAt(p, r0)) return r0;  // not reachable with finite coefficients of sane size
     double prev = r0;
-    for (int i = 1; i <= steps; ++i) {
-        const double r = r0 * std::pow(ratio, i);
+    for (int i = 1; i <= kRGridSteps; ++i) {
+        const double r = grid[i];
         if (!monotoneAt(p, r)) {
             double lo = prev, hi = r;
             for (int it = 0; it < 200 && hi - lo > 1e-16 * hi; ++it) {
