@@ -22,6 +22,10 @@ CV_EXPORTS CameraModel modelFromString(const String& name);
 /** @brief The names of the model's parameters, in order (fx, fy, cx, cy, xi, alpha for DOUBLE_SPHERE). */
 CV_EXPORTS std::vector<String> modelParamNames(CameraModel model);
 
+namespace detail {
+struct CameraAccess;  // the library's internal read access to a Camera's prepared model (src/)
+}  // namespace detail
+
 /** @brief A calibrated central camera: a lens model (CameraModel), its parameter vector, its pose
  * and optionally its image size. The classic constructor makes the unified (Mei) model of cv::omnidir.
  *
@@ -124,11 +128,18 @@ public:
      * @param X_cam point in the camera frame. @param pixel output pixel (unchanged on failure). */
     int projectCam(const Vec3d& X_cam, Vec2d& pixel) const;
 
+    /** @brief projectCam() with the projection's Jacobian d pixel / d X_cam (2 x 3, pixels per unit
+     * of X_cam), in closed form from the lens model; returns projectCam()'s status and pixel.
+     * @param X_cam point in the camera frame. @param pixel output pixel, @param jacobian output
+     * 2x3 Jacobian (both unchanged on failure). */
+    int projectCamJacobian(const Vec3d& X_cam, Vec2d& pixel, Matx23d& jacobian) const;
+
     /** @brief Lifts one pixel to a unit bearing in the camera frame; returns a LiftStatus.
      * @param pixel image point (u, v). @param bearing_cam output unit vector (unchanged on failure). */
     int liftPixel(const Vec2d& pixel, Vec3d& bearing_cam) const;
 
 private:
+    friend struct detail::CameraAccess;         //!< the library's read access to the prepared model
     CameraModel model_;                         //!< the lens model
     Vec<double, kMaxModelParams> modelParams_;  //!< its parameters, in order (UNIFIED: then the skew)
     double modelLimit_;                         //!< derived once: KB theta_max, perspective r_max, UNIFIED r_fold
