@@ -5,9 +5,13 @@
 #include <cstdio>
 #include <cstring>
 #include <numeric>
+#include <set>
+#include <mutex>
+#include <thread>
 
 #include <gtest/gtest.h>
 
+#include "batch_core.hpp"
 #include "local_refine.hpp"
 #include "lift_pixels.hpp"
 #include "opencv2/fisheyetri.hpp"
@@ -336,6 +340,52 @@ TEST(Synthetic, InstancesAreDeterministicAndRespectTheFieldOfView) {
         EXPECT_LE(std::abs(a.imagePoints[i][0] - a.trueImagePoints[i][0]), 1.0);
         EXPECT_NE(a.cameras[i].K()(0, 0), cam.K()(0, 0));  // calibration error applied
     }
+}
+
+// setNumThreads(1) is one thread in the batch loop too, whatever OpenCV's own thread count says
+// (the loop had resolved cv::getNumThreads(), one per CPU, and ran triangulatePoints and
+// triangulateObservations on OpenCV's pool after setNumThreads(1)).
+TEST(TriangulatePoints, OneThreadRunsEveryGroupOnTheCallingThread) {
+    class ThreadSink : public cv::fisheyetri::detail::GroupSink {
+    public:
+        void store(int64_t, const cv::fisheyetri::detail::ObservationGroups&, const ft::TriangulationResult&) override {
+            std::lock_guard<std::mutex> lock(mutex);
+            threads.insert(std::this_thread::get_id());
+        }
+        std::mutex mutex;
+        std::set<std::thread::id> threads;
+    };
+    ft::SyntheticSettings s;
+    s.numCameras = 3;
+    const ft::SyntheticInstance rig = ft::makeSyntheticInstance(s, 0);
+    const int P = 512;
+    std::vector<int32_t> cameraIndices;
+    std::vector<double> uv;
+    std::vector<int64_t> offsets(1, 0);
+    for (int p = 0; p < P; ++p) {
+        for (int v = 0; v < 3; ++v) {
+            cameraIndices.push_back(v);
+            uv.push_back(rig.imagePoints[v][0] + 0.01 * p);
+            uv.push_back(rig.imagePoints[v][1]);
+        }
+        offsets.push_back(static_cast<int64_t>(cameraIndices.size()));
+    }
+    cv::fisheyetri::detail::ObservationGroups groups;
+    groups.cameraIndices = cameraIndices.data();
+    groups.imagePoints = uv.data();
+    groups.offsets = offsets.data();
+    groups.count = P;
+    const int openCvThreads = cv::getNumThreads();
+    cv::setNumThreads(2);  // OpenCV's pool has two threads, on any machine
+    ft::setNumThreads(1);
+    ft::TriangulationParams params;
+    params.method = ft::METHOD_ALGEBRAIC;
+    ThreadSink sink;
+    cv::fisheyetri::detail::triangulateGroups(cv::fisheyetri::detail::PreparedCameras(rig.cameras), groups, 0, P, params,
+                                              cv::fisheyetri::detail::solverOptionsOf(params), "test", &sink);
+    cv::setNumThreads(openCvThreads);
+    ASSERT_EQ(1u, sink.threads.size());
+    EXPECT_EQ(std::this_thread::get_id(), *sink.threads.begin());
 }
 
 TEST(TriangulatePoints, OneAndTwoThreadsGiveIdenticalResults) {

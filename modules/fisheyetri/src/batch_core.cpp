@@ -118,7 +118,7 @@ void triangulateGroups(const PreparedCameras& cameras, const ObservationGroups& 
                        GroupSink* sink) {
     // cv::Range is int: windows of at most 2^30 groups.
     const int64_t window = int64_t(1) << 30;
-    const int threads = getNumThreads();
+    const int threads = fisheyetri::getNumThreads();  // not cv::getNumThreads()
     for (int64_t first = begin; first < end; first += window) {
         const int64_t last = std::min(end, first + window);
         auto range = [&](const Range& rg) {

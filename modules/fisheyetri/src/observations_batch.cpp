@@ -187,7 +187,7 @@ bool triangulateObservations(const std::vector<Camera>& cameras, size_t M, const
     }
     // Chunks of about 50 ms (one point per thread first, growing at most 4x a chunk: a slow
     // method, METHOD_SDP at ms per point, reports within one point's time), progress after each.
-    int64_t chunk = std::max(1, getNumThreads());
+    int64_t chunk = std::max(1, fisheyetri::getNumThreads());
     for (int64_t first = 0; first < P;) {
         const int64_t last = std::min(P, first + chunk);
         const auto t0 = std::chrono::steady_clock::now();

@@ -17,6 +17,12 @@
 
 namespace cv {
 namespace fisheyetri {
+
+/** The thread count of setNumThreads (triangulation.hpp), declared here too so that the batch
+ * loop, which does not include the entry-point header, calls it and not cv::getNumThreads()
+ * (OpenCV's own count: one per CPU, whatever setNumThreads said). */
+CV_EXPORTS int getNumThreads();
+
 namespace detail {
 
 // cv::parallel_for_(range, body, nstripes) for a callable body(const Range&).

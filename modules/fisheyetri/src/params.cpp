@@ -3,6 +3,8 @@
 #include "params.hpp"
 
 #include <algorithm>
+#include <cstring>
+#include <type_traits>
 
 #include "opencv2/fisheyetri/params_table.hpp"
 
@@ -10,9 +12,18 @@ namespace cv {
 namespace fisheyetri {
 
 void TriangulationParams::check(const char* where) const {
+    // The same bytes as the settings this thread accepted last: accepted (a loop of single calls
+    // checks one struct again and again; the table's walk costs ~700 instructions a call, the
+    // comparison ~30). Any difference, padding included, walks the table.
+    static_assert(std::is_trivially_copyable<TriangulationParams>::value, "check() compares the bytes");
+    thread_local bool haveAccepted = false;
+    thread_local unsigned char accepted[sizeof(TriangulationParams)];
+    if (haveAccepted && std::memcmp(accepted, this, sizeof accepted) == 0) return;
     // The ranges, their reasons and the messages are the rows of the settings table (params_table.cpp).
     for (const ParamField& f : triangulationParamFields())
         if (!f.accepts(*this)) CV_Error(Error::StsBadArg, f.refusal(*this, where));
+    std::memcpy(accepted, this, sizeof accepted);
+    haveAccepted = true;
 }
 
 namespace detail {

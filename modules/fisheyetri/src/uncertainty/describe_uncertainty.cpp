@@ -37,6 +37,27 @@ void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& nois
     out->direction = Vec3d::all(nan);
     const Eigen::Vector3d x(out->point[0], out->point[1], out->point[2]);
     if (!hasPoint(out->status) || !x.allFinite()) return;
+    if (!needsBearingNoise(*out, params)) {
+        // Only the direction is asked for (the default outside STATUS_AT_INFINITY): from the
+        // inlier centres where they are, the same sum in the same order as below, nothing copied
+        // and the noise not read.
+        Eigen::Vector3d cbar = Eigen::Vector3d::Zero();
+        int count = 0;
+        for (size_t v = 0; v < rayOfView.size(); ++v) {
+            const int j = rayOfView[v];
+            if (j < 0 || (v < out->inliers.size() && !out->inliers[v])) continue;
+            cbar += rays.centers[j];
+            ++count;
+        }
+        if (count < 2) return;
+        cbar /= count;
+        const Eigen::Vector3d dir = x - cbar;
+        if (dir.norm() > 0.0) {
+            const Eigen::Vector3d u = dir.normalized();
+            out->direction = Vec3d(u.x(), u.y(), u.z());
+        }
+        return;
+    }
     thread_local Rays inlier;
     thread_local std::vector<BearingNoise> inlierNoise;
     inlier.centers.clear(), inlier.bearings.clear(), inlierNoise.clear();
@@ -93,10 +114,11 @@ bool needsBearingNoise(const TriangulationResult& out, const TriangulationParams
 void describeRayUncertainty(const Rays& rays, const TriangulationParams& params, TriangulationResult* out) {
     thread_local std::vector<BearingNoise> noise;
     thread_local std::vector<int> rayOfView;
+    const bool needNoise = needsBearingNoise(*out, params);
     noise.resize(rays.size());
     rayOfView.resize(rays.size());
     for (int j = 0; j < rays.size(); ++j) {
-        noise[j] = isotropicBearingNoise(rays.bearings[j].normalized(), params.angularSigma);
+        if (needNoise) noise[j] = isotropicBearingNoise(rays.bearings[j].normalized(), params.angularSigma);
         rayOfView[j] = j;
     }
     describeUncertainty(rays, noise, rayOfView, params, out);

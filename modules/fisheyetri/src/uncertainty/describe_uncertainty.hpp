@@ -53,7 +53,9 @@ void describeCameraUncertainty(int k, CameraOf cameraOf, PixelOf pixelOf, const 
             const Vec2d pixel = pixelOf(v);
             known = liftedBearingNoise(cam, b, &pixel, params.pixelSigma, &noise[j]);
         }
-        if (!known)
+        // Without the lift Jacobians (the default outside STATUS_AT_INFINITY) describeUncertainty()
+        // does not read the noise: nothing to set.
+        if (!known && needNoise)
             noise[j].A = Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
         ++j;
     }
