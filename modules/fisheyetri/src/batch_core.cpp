@@ -30,31 +30,14 @@ void checkCameras(const std::vector<Camera>& cameras, const char* where) {
     }
 }
 
-PreparedCameras::PreparedCameras(const std::vector<Camera>& cams, PreparedCameras* spare)
-    : cameras(cams), spare_(spare) {
-    swapArrays(spare);
-    R_world_from_cam.clear(), centers.clear();
+PreparedCameras::PreparedCameras(const std::vector<Camera>& cams, bool precompute)
+    : cameras(cams), precomputed_(precompute) {
+    if (!precompute) return;
+    R_world_from_cam_.reserve(cams.size());
+    centers_.reserve(cams.size());
     for (const Camera& c : cams) {
-        R_world_from_cam.push_back(c.R_world_from_cam());
-        centers.push_back(c.center());
-    }
-}
-
-PreparedCameras::~PreparedCameras() {
-    if (spare_) swapArrays(spare_);
-}
-
-void PreparedCameras::swapArrays(PreparedCameras* other) {
-    R_world_from_cam.swap(other->R_world_from_cam);
-    centers.swap(other->centers);
-}
-
-PreparedCameras::PreparedCameras(const std::vector<Camera>& cams) : cameras(cams) {
-    R_world_from_cam.reserve(cams.size());
-    centers.reserve(cams.size());
-    for (const Camera& c : cams) {
-        R_world_from_cam.push_back(c.R_world_from_cam());
-        centers.push_back(c.center());
+        R_world_from_cam_.push_back(c.R_world_from_cam());
+        centers_.push_back(c.center());
     }
 }
 
@@ -79,8 +62,8 @@ void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups
             allLifted = false;
             continue;
         }
-        const Vec3d w = pc.R_world_from_cam[c] * b;
-        const Vec3d& center = pc.centers[c];
+        const Vec3d w = pc.toWorld(c, b);
+        const Vec3d center = pc.center(c);
         rays->bearings.emplace_back(w[0], w[1], w[2]);
         rays->centers.emplace_back(center[0], center[1], center[2]);
     }

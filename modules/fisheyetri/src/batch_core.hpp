@@ -22,25 +22,28 @@ namespace detail {
 /** Validates every camera; on failure validates again with its index in the message. */
 void checkCameras(const std::vector<Camera>& cameras, const char* where);
 
-/** The cameras of a batch with each one's world rotation R^T and centre -R^T t computed once
- * (by Camera::R_world_from_cam and Camera::center, so the rays are those of triangulate()). A
- * Camera already holds its model in prepared form (its parameter array and derived limit, read
- * as they are by every lift and projection), so nothing else is prepared. */
+/** The cameras of a group loop and each one's world rotation R^T and centre -R^T t (by
+ * Camera::R_world_from_cam and Camera::center, so the rays are those of every other entry point).
+ * A batch computes them once per camera (precompute, the default: a camera serves many rows);
+ * triangulate() (one group, each camera serving one row) computes them per row and stores
+ * nothing. A Camera already holds its model in prepared form (its parameter array and derived
+ * limit, read as they are by every lift and projection), so nothing else is prepared. */
 struct PreparedCameras {
-    explicit PreparedCameras(const std::vector<Camera>& cameras);
-    /** The same, in the arrays' capacity of *spare, which gets it back on destruction (a
-     * thread_local spare: triangulate() prepares its cameras without allocating). */
-    PreparedCameras(const std::vector<Camera>& cameras, PreparedCameras* spare);
-    ~PreparedCameras();
+    explicit PreparedCameras(const std::vector<Camera>& cameras, bool precompute = true);
     PreparedCameras(const PreparedCameras&) = delete;
     PreparedCameras& operator=(const PreparedCameras&) = delete;
     const std::vector<Camera>& cameras;
-    std::vector<Matx33d> R_world_from_cam;
-    std::vector<Vec3d> centers;
+    /** R^T b: camera c's bearing b in the world frame. */
+    Vec3d toWorld(int c, const Vec3d& b) const {
+        return precomputed_ ? R_world_from_cam_[c] * b : cameras[c].R_world_from_cam() * b;
+    }
+    /** Camera c's centre in the world frame. */
+    Vec3d center(int c) const { return precomputed_ ? centers_[c] : cameras[c].center(); }
 
 private:
-    void swapArrays(PreparedCameras* other);
-    PreparedCameras* spare_ = nullptr;
+    bool precomputed_;
+    std::vector<Matx33d> R_world_from_cam_;
+    std::vector<Vec3d> centers_;
 };
 
 /** Observation rows grouped by point: group g holds the rows order[offsets[g]], ...,

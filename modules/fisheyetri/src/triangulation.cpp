@@ -112,9 +112,7 @@ TriangulationResult triangulate(const std::vector<Camera>& cameras, InputArray i
     group.imagePoints = uv.data();
     group.offsets = offsets;
     group.count = 1;
-    static const std::vector<Camera> noCameras;
-    thread_local detail::PreparedCameras spare(noCameras);  // its arrays' capacity, reused per call
-    const detail::PreparedCameras prepared(cameras, &spare);
+    const detail::PreparedCameras prepared(cameras, false);  // each camera serves one row: nothing to store
     TriangulationResult result;
     detail::triangulateGroup(prepared, group, 0, params, detail::solverOptionsOf(params), where, &rays, &result);
     return result;

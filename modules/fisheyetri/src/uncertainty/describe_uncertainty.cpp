@@ -27,14 +27,48 @@ bool hasCovariance(int status) {
     return status == STATUS_OK || status == STATUS_LOW_PARALLAX || status == STATUS_NOT_CERTIFIED;
 }
 
-}  // namespace
+// The direction from the point x towards which the inlier centres' centroid (their sum over
+// count >= 2) looks: out->direction is its unit vector (left NaN when x is the centroid).
+// Returns x - centroid. Every path computes it so: one sum in view order, one division.
+Eigen::Vector3d setDirection(const Eigen::Vector3d& x, Eigen::Vector3d cbar, int count, TriangulationResult* out) {
+    cbar /= count;
+    const Eigen::Vector3d dir = x - cbar;
+    if (dir.norm() > 0.0) {
+        const Eigen::Vector3d u = dir.normalized();
+        out->direction = Vec3d(u.x(), u.y(), u.z());
+    }
+    return dir;
+}
 
-void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& noise, const std::vector<int>& rayOfView,
-                         const TriangulationParams& params, TriangulationResult* out) {
+void resetUncertainty(TriangulationResult* out) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     out->covariance = Matx33d::all(nan);
     out->distanceInterval = Vec2d::all(nan);
     out->direction = Vec3d::all(nan);
+}
+
+}  // namespace
+
+void describeDirection(int k, const Rays& rays, TriangulationResult* out) {
+    resetUncertainty(out);
+    const Eigen::Vector3d x(out->point[0], out->point[1], out->point[2]);
+    if (!hasPoint(out->status) || !x.allFinite()) return;
+    Eigen::Vector3d cbar = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (int v = 0, j = 0; v < k && j < rays.size(); ++v) {
+        if (v < static_cast<int>(out->viewStatus.size()) && out->viewStatus[v] != LIFT_OK) continue;  // no ray
+        if (!(static_cast<size_t>(v) < out->inliers.size() && !out->inliers[v])) {
+            cbar += rays.centers[j];
+            ++count;
+        }
+        ++j;
+    }
+    if (count >= 2) setDirection(x, cbar, count, out);
+}
+
+void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& noise, const std::vector<int>& rayOfView,
+                         const TriangulationParams& params, TriangulationResult* out) {
+    resetUncertainty(out);
     const Eigen::Vector3d x(out->point[0], out->point[1], out->point[2]);
     if (!hasPoint(out->status) || !x.allFinite()) return;
     if (!needsBearingNoise(*out, params)) {
@@ -49,13 +83,7 @@ void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& nois
             cbar += rays.centers[j];
             ++count;
         }
-        if (count < 2) return;
-        cbar /= count;
-        const Eigen::Vector3d dir = x - cbar;
-        if (dir.norm() > 0.0) {
-            const Eigen::Vector3d u = dir.normalized();
-            out->direction = Vec3d(u.x(), u.y(), u.z());
-        }
+        if (count >= 2) setDirection(x, cbar, count, out);
         return;
     }
     thread_local Rays inlier;
@@ -73,12 +101,7 @@ void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& nois
     if (inlier.size() < 2) return;
     Eigen::Vector3d cbar = Eigen::Vector3d::Zero();
     for (const Eigen::Vector3d& c : inlier.centers) cbar += c;
-    cbar /= inlier.size();
-    const Eigen::Vector3d dir = x - cbar;
-    if (dir.norm() > 0.0) {
-        const Eigen::Vector3d u = dir.normalized();
-        out->direction = Vec3d(u.x(), u.y(), u.z());
-    }
+    const Eigen::Vector3d dir = setDirection(x, cbar, inlier.size(), out);
     if (!noiseKnown) return;
     Eigen::Matrix3d C;
     // METHOD_ALGEBRAIC's point is not the criterion's optimum: the formula does not apply.
@@ -112,13 +135,13 @@ bool needsBearingNoise(const TriangulationResult& out, const TriangulationParams
 }
 
 void describeRayUncertainty(const Rays& rays, const TriangulationParams& params, TriangulationResult* out) {
+    if (!needsBearingNoise(*out, params)) return describeDirection(rays.size(), rays, out);
     thread_local std::vector<BearingNoise> noise;
     thread_local std::vector<int> rayOfView;
-    const bool needNoise = needsBearingNoise(*out, params);
     noise.resize(rays.size());
     rayOfView.resize(rays.size());
     for (int j = 0; j < rays.size(); ++j) {
-        if (needNoise) noise[j] = isotropicBearingNoise(rays.bearings[j].normalized(), params.angularSigma);
+        noise[j] = isotropicBearingNoise(rays.bearings[j].normalized(), params.angularSigma);
         rayOfView[j] = j;
     }
     describeUncertainty(rays, noise, rayOfView, params, out);

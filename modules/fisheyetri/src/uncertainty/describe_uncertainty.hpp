@@ -23,6 +23,12 @@ namespace detail {
 void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& noise, const std::vector<int>& rayOfView,
                          const TriangulationParams& params, TriangulationResult* out);
 
+/** What describeUncertainty() gives when needsBearingNoise() is false (covariance and
+ * distanceInterval NaN, the direction from the inlier centres), read from the rays where they
+ * are: the k views of out->viewStatus map to the rays in order, those LIFT_OK (every view when
+ * viewStatus is shorter), as describeCameraUncertainty() maps them. */
+void describeDirection(int k, const Rays& rays, TriangulationResult* out);
+
 /** Whether the lift Jacobians are needed for this result (a point, and not METHOD_ALGEBRAIC's
  * unless every interval is asked for): without them the lifts' noise is left NaN. */
 bool needsBearingNoise(const TriangulationResult& out, const TriangulationParams& params);
@@ -34,6 +40,7 @@ bool needsBearingNoise(const TriangulationResult& out, const TriangulationParams
 template <typename CameraOf, typename PixelOf>
 void describeCameraUncertainty(int k, CameraOf cameraOf, PixelOf pixelOf, const Rays& rays,
                                const TriangulationParams& params, TriangulationResult* out) {
+    if (!needsBearingNoise(*out, params)) return describeDirection(k, rays, out);  // no lift Jacobian
     thread_local std::vector<BearingNoise> noise;
     thread_local std::vector<int> rayOfView;
     noise.resize(rays.size());
@@ -53,9 +60,7 @@ void describeCameraUncertainty(int k, CameraOf cameraOf, PixelOf pixelOf, const 
             const Vec2d pixel = pixelOf(v);
             known = liftedBearingNoise(cam, b, &pixel, params.pixelSigma, &noise[j]);
         }
-        // Without the lift Jacobians (the default outside STATUS_AT_INFINITY) describeUncertainty()
-        // does not read the noise: nothing to set.
-        if (!known && needNoise)
+        if (!known)
             noise[j].A = Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
         ++j;
     }
