@@ -13,6 +13,7 @@
 
 #include "batch_core.hpp"
 #include "local_refine.hpp"
+#include "point_core.hpp"
 #include "lift_pixels.hpp"
 #include "opencv2/fisheyetri.hpp"
 #include "rays.hpp"
@@ -340,6 +341,44 @@ TEST(Synthetic, InstancesAreDeterministicAndRespectTheFieldOfView) {
         EXPECT_LE(std::abs(a.imagePoints[i][0] - a.trueImagePoints[i][0]), 1.0);
         EXPECT_NE(a.cameras[i].K()(0, 0), cam.K()(0, 0));  // calibration error applied
     }
+}
+
+// The group loop's scratch result is reset member by member (not by assigning a new one): every
+// member must come back to the default a new TriangulationResult has.
+TEST(ResetResult, EveryMemberBackToItsDefault) {
+    ft::TriangulationResult r;
+    r.method = ft::METHOD_SDP;
+    // Every record scalar set to a non-default value (bytes 0x5a), every view vector filled.
+#define FT_DIRTY(Type, name, batchName, BatchType, init, doc) std::memset(static_cast<void*>(&r.name), 0x5a, sizeof(r.name));
+    CV_FISHEYETRI_POINT_FIELDS(FT_DIRTY)
+#undef FT_DIRTY
+#define FT_DIRTY(Type, name, BatchType, missing, doc) r.name.assign(3, Type());
+    CV_FISHEYETRI_VIEW_FIELDS(FT_DIRTY)
+#undef FT_DIRTY
+    r.solver.statusName = "SOLVED";
+    r.solver.iterations = 12;
+    r.solver.gap = 0.5;
+    r.certificate.kind = 1;
+    r.certificate.centers.assign(2, cv::Vec3d(1, 2, 3));
+    r.certificate.mu.assign(2, 0.25);
+    r.certificate.tau = 2.0;
+    cv::fisheyetri::detail::resetResult(&r);
+    const ft::TriangulationResult d;
+    EXPECT_EQ(d.method, r.method);
+#define FT_SAME(Type, name, batchName, BatchType, init, doc) \
+    EXPECT_EQ(0, std::memcmp(static_cast<const void*>(&d.name), static_cast<const void*>(&r.name), sizeof(d.name))) << #name;
+    CV_FISHEYETRI_POINT_FIELDS(FT_SAME)
+#undef FT_SAME
+#define FT_EMPTY(Type, name, BatchType, missing, doc) EXPECT_TRUE(r.name.empty()) << #name;
+    CV_FISHEYETRI_VIEW_FIELDS(FT_EMPTY)
+#undef FT_EMPTY
+    EXPECT_EQ(d.solver.statusName, r.solver.statusName);
+#define FT_SAME(Type, name, batchName, BatchType, init, doc) EXPECT_EQ(d.solver.name, r.solver.name) << #name;
+    CV_FISHEYETRI_SOLVER_FIELDS(FT_SAME)
+#undef FT_SAME
+    EXPECT_EQ(0, r.certificate.kind);
+    EXPECT_TRUE(r.certificate.centers.empty() && r.certificate.mu.empty());
+    EXPECT_EQ(d.certificate.tau, r.certificate.tau);
 }
 
 // setNumThreads(1) is one thread in the batch loop too, whatever OpenCV's own thread count says

@@ -79,17 +79,29 @@ Estimate runMethod(const PointProblem& problem, const Eigen::Vector3d& x0, const
 
 }  // namespace
 
+// resetResult() resets the members of the record's lists and these three; a member added to
+// TriangulationResult outside them changes its size and stops the build here.
+struct ResultMembers {
+    int method;
+    CV_FISHEYETRI_POINT_FIELDS(CV_FISHEYETRI_DECLARE_MEMBER)
+    CV_FISHEYETRI_VIEW_FIELDS(CV_FISHEYETRI_DECLARE_VIEWS)
+    SolverInfo solver;
+    Certificate certificate;
+};
+static_assert(sizeof(ResultMembers) == sizeof(TriangulationResult), "resetResult() must reset every member");
+
 void resetResult(TriangulationResult* r) {
-    // The per-view vectors (CV_FISHEYETRI_VIEW_FIELDS) keep their capacity across the reset.
-#define FT_KEEP(Type, name, BatchType, missing, doc) std::vector<Type> name = std::move(r->name);
-    CV_FISHEYETRI_VIEW_FIELDS(FT_KEEP)
-#undef FT_KEEP
-    *r = TriangulationResult();
-#define FT_BACK(Type, name, BatchType, missing, doc) \
-    name.clear();                                  \
-    r->name = std::move(name);
-    CV_FISHEYETRI_VIEW_FIELDS(FT_BACK)
-#undef FT_BACK
+    // Member by member (a default result moved in cost ~300 instructions a point: a temporary
+    // with its string and vectors, and their frees); the per-view vectors keep their capacity.
+    r->method = METHOD_AUTO;
+#define FT_INIT(Type, name, batchName, BatchType, init, doc) r->name = init;
+    CV_FISHEYETRI_POINT_FIELDS(FT_INIT)
+#undef FT_INIT
+#define FT_CLEAR(Type, name, BatchType, missing, doc) r->name.clear();
+    CV_FISHEYETRI_VIEW_FIELDS(FT_CLEAR)
+#undef FT_CLEAR
+    r->solver = SolverInfo();
+    r->certificate = Certificate();
 }
 
 void spreadOverLiftedViews(const std::vector<int>& viewStatus, TriangulationResult* out) {
