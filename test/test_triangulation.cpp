@@ -387,7 +387,7 @@ TEST(ResetResult, EveryMemberBackToItsDefault) {
 TEST(TriangulatePoints, OneThreadRunsEveryGroupOnTheCallingThread) {
     class ThreadSink : public cv::fisheyetri::detail::GroupSink {
     public:
-        void store(int64_t, const cv::fisheyetri::detail::ObservationGroups&, const ft::TriangulationResult&) override {
+        void store(int64_t, const cv::fisheyetri::detail::ObservationGroups&, ft::TriangulationResult&) override {
             std::lock_guard<std::mutex> lock(mutex);
             threads.insert(std::this_thread::get_id());
         }

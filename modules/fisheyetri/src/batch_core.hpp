@@ -71,11 +71,12 @@ void triangulateGroup(const PreparedCameras& cameras, const ObservationGroups& g
 /** Receives each group's result, from the worker thread that computed it; groups are disjoint,
  * so a sink writing only group g's slots needs no lock. `seen` is triangulateGroup's result:
  * the point's scalars and per-row arrays over the group's rows in group order (angularErrors and
- * reprojectionErrors empty when there is no point). */
+ * reprojectionErrors empty when there is no point). It is the thread's scratch result, reset by
+ * the next group: the sink may take its vectors (swap) instead of copying them. */
 class GroupSink {
 public:
     virtual ~GroupSink() = default;
-    virtual void store(int64_t g, const ObservationGroups& groups, const TriangulationResult& seen) = 0;
+    virtual void store(int64_t g, const ObservationGroups& groups, TriangulationResult& seen) = 0;
 };
 
 /** Triangulates groups [begin, end) on getNumThreads() threads: per group, triangulateGroup().

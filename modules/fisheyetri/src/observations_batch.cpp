@@ -101,7 +101,7 @@ void orderByCamera(size_t M, const int32_t* cid, const std::vector<int64_t>& ids
 class ArraySink : public detail::GroupSink {
 public:
     explicit ArraySink(ObservationBatch* out) : out_(out) {}
-    void store(int64_t g, const detail::ObservationGroups& groups, const TriangulationResult& seen) override {
+    void store(int64_t g, const detail::ObservationGroups& groups, TriangulationResult& seen) override {
         ObservationBatch& o = *out_;
         const size_t p = static_cast<size_t>(g);
         const int k = groups.size(g);

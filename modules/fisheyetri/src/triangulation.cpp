@@ -63,9 +63,19 @@ namespace {
 class TrackSink : public detail::GroupSink {
 public:
     TrackSink(int V, std::vector<TriangulationResult>* results) : V_(V), results_(results) {}
-    void store(int64_t g, const detail::ObservationGroups& groups, const TriangulationResult& seen) override {
+    void store(int64_t g, const detail::ObservationGroups& groups, TriangulationResult& seen) override {
         TriangulationResult& r = (*results_)[static_cast<size_t>(g)];
         detail::copyPointFields(seen, &r);
+        const int k = groups.size(g);
+        if (k == V_ && seen.angularErrors.size() == static_cast<size_t>(k)) {
+            // Every camera sees the track (its rows are in camera order): the scratch result's
+            // per-view vectors are the track's as they are. They move over (the scratch result
+            // allocates anew for the next group what r would have allocated here).
+#define FT_MOVE(Type, name, BatchType, missing, doc) r.name.swap(seen.name);
+            CV_FISHEYETRI_VIEW_FIELDS(FT_MOVE)
+#undef FT_MOVE
+            return;
+        }
 #define FT_MISSING(Type, name, BatchType, missing, doc) r.name.assign(V_, missing);
         CV_FISHEYETRI_VIEW_FIELDS(FT_MISSING)
 #undef FT_MISSING
@@ -181,6 +191,8 @@ std::vector<TriangulationResult> triangulatePoints(const std::vector<Camera>& ca
     std::vector<int64_t> offsets(static_cast<size_t>(P) + 1, 0);
     std::vector<int32_t> cameraIndices;
     std::vector<double> uv;
+    cameraIndices.reserve(static_cast<size_t>(P) * V);  // at most every entry: no regrowth
+    uv.reserve(static_cast<size_t>(P) * V * 2);
     for (int p = 0; p < P; ++p) {
         const double* row = flat.ptr<double>(p);
         for (int v = 0; v < V; ++v) {
