@@ -30,7 +30,7 @@ LAYERS = [
     ("record", [r"include/opencv2/fisheyetri/point_record$", r"include/opencv2/fisheyetri/params_table$",
                 r"src/params_table$", r"include/opencv2/fisheyetri/certificate$"]),
     ("point", [r"src/problem$", r"src/algebraic$", r"src/local_refine$", r"src/gauss_newton$", r"src/certificate",
-               r"src/params$", r"src/uncertainty/", r"src/record", r"src/settings"]),
+               r"src/params$", r"src/method_options$", r"src/uncertainty/", r"src/record", r"src/settings"]),
     ("methods", [r"src/sdp_method$", r"src/auto_method$"]),
     ("per-point", [r"src/point_core$"]),
     ("consensus", [r"src/consensus/"]),

@@ -5,6 +5,7 @@
 
 #include "certificate.hpp"
 #include "gauss_newton.hpp"
+#include "method_options.hpp"
 #include "problem.hpp"
 #include "sdp_method.hpp"
 
@@ -14,39 +15,6 @@ namespace detail {
 
 /** Which step of METHOD_AUTO proved the point optimal (TriangulationResult::certifiedBy). */
 enum CertifiedBy { CERTIFIED_NONE = 0, CERTIFIED_LAGRANGIAN = 1, CERTIFIED_CONVEXITY = 2, CERTIFIED_SDP = 3 };
-
-struct AutoOptions {
-    GaussNewtonOptions local;
-    CertificateOptions certificate;
-    SdpOptions sdp;
-    bool useLagrangian = true; //!< run certificate 1 (off only to exercise the later steps)
-    /** When certificate 1 fails, its inequality again with baseline-weighted multipliers
-     * (certificate_weighted.hpp; reported as CERTIFIED_LAGRANGIAN). Default true. */
-    bool useWeightedLagrangian = true;
-    /** When certificate 1 fails (both multipliers), the inverse-depth certificate
-     * (certificate_inverse_depth.hpp; reported as CERTIFIED_CONVEXITY, a convexity region like
-     * certificate 2). Default true. */
-    bool useInverseDepth = true;
-    bool useConvexity = true;  //!< run certificate 2 when certificate 1 fails
-    bool useSdp = true;        //!< run METHOD_SDP when both fail
-    /** Up to this many views the fallback is the dense relaxation (~1 ms at n = 2, ~60-70 ms
-     * at n = 8, steeply growing). Default 8. */
-    int maxSdpViews = 8;
-    /** Beyond maxSdpViews and up to this many, the correlatively sparse (staged, box-localized)
-     * relaxation: ~20 ms at n = 8, ~90 ms at 16, ~0.6 s at 32, ~3 s at 64 per point that
-     * neither certificate proves (bench/auto_limits_study). Beyond it the point stays
-     * NOT_CERTIFIED. Default 64. */
-    int maxSparseSdpViews = 64;
-    /** The SDP fallback's work budget (SdpOptions::workBudget, sdpIterationWork() units), when
-     * below the SDP's own: a point whose relaxation cannot be solved within it is NOT_CERTIFIED
-     * at its local optimum without running it. Default 2.5e7 (about 5 ms of CPU at the SDP work
-     * study's slowest rate, 0.2 ns per unit): the slow SDP solves of the forward-motion tail
-     * (bench/bench_forward: 100-200 ms per point at 10-40 views) are not run; METHOD_SDP keeps
-     * the full budget. While this cap is on (> 0), the sparse relaxation (n > maxSdpViews) is not
-     * run at all: it does not fit in it. <= 0: the SDP's own budget, and the sparse relaxation up
-     * to maxSparseSdpViews. */
-    double sdpWorkBudget = 2.5e7;
-};
 
 struct AutoStats {
     Estimate local;              //!< the local solve's estimate

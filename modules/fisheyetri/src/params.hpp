@@ -5,9 +5,8 @@
 
 #include "opencv2/fisheyetri/result.hpp"
 
-#include "auto_method.hpp"
 #include "local_refine.hpp"
-#include "sdp_method.hpp"
+#include "method_options.hpp"
 
 namespace cv {
 namespace fisheyetri {

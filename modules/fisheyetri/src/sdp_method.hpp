@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "local_refine.hpp"
+#include "method_options.hpp"
 #include "problem.hpp"
 #include "relaxation/moment_relaxation.hpp"
 #include "relaxation/safe_bound.hpp"
@@ -16,71 +17,6 @@
 namespace cv {
 namespace fisheyetri {
 namespace detail {
-
-/** The default SdpOptions::workBudget, in sdpIterationWork() units: its value and its calibration
- * (bench/sdp_work_study, bench/bench_pathological) are in sdp_method.cpp. A build that defines
- * FISHEYETRI_SDP_WORK_BUDGET uses that value instead (the fuzz build: its instrumentation runs
- * ~40x slower, and libFuzzer's timeout is 10 s per input). */
-double defaultSdpWorkBudget();
-
-/** How a point is solved: up to three relaxations in the same frame, each only when the previous
- * ones did not certify; every stage's bound is valid, the largest is kept.
- *  1. `relaxation`: the papers' lowest-degree relaxation (skipped for sparse, see below);
- *  2. `tightened` (if `tighten`): + box localizers on the sublevel set {f <= f(x0)};
- *  3. `further` (if `tightenFurther`): + SOS multipliers over (1, eta) for the cheirality
- *     constraints.
- * Stages 2 and 3 use only moments the moment matrix already has. On the papers' protocol
- * (bench/sdp_method_study --cells=test) stage 1 certifies 96-100% per cell, stage 2 is solved for
- * 0-4% of the points and brings every cell to >= 99.2%, stage 3 to >= 99.6%. */
-struct SdpOptions {
-    bool sparse = false;          //!< correlatively sparse relaxation (cliques {x, y_i})
-    RelaxationOptions relaxation;  //!< stage 1 (default: the papers' lowest-degree multipliers)
-    bool tighten = true;           //!< stage 2
-    RelaxationOptions tightened = withBox(CheiralityMultiplier::CONSTANT);
-    bool tightenFurther = true;    //!< stage 3
-    RelaxationOptions further = withBox(CheiralityMultiplier::ETA);
-    /** Sparse: skip stage 1 and start with `tightened`. The sparse lowest-degree relaxation
-     * certifies 0-32% of the papers' protocol (its cliques share only the moments of delta of
-     * degree <= 2); with box localizers it certifies 99.6-100% outside the outlier cells, in less
-     * time than the dense lowest-degree relaxation. */
-    bool sparseTightenedOnly = true;
-    static RelaxationOptions withBox(CheiralityMultiplier cheirality) {
-        RelaxationOptions o;
-        o.boxLocalizers = true;
-        o.cheirality = cheirality;
-        return o;
-    }
-    /** Theorem 2 test: f(x) - f_lower <= max(certRelTol f(x), certAbsTol). */
-    double certRelTol = 1e-5;
-    double certAbsTol = 1e-14;
-    bool polish = true;           //!< local polish of the extracted candidate before the test
-    LocalOptions polishOptions;   //!< the polish's settings (the caller's local settings)
-    sdp::Settings settings;
-    /** Interior-point iterations of all stages of one point together: each stage gets what is
-     * left, at most settings.maxIterations. Bounds the time of a point whose relaxations stall
-     * (every view seeing the same pixel: 13 s at n = 8 with three stages of 100). A point whose
-     * budget is spent stays uncertified (STATUS_NOT_CERTIFIED). 0 (default): only the per-stage
-     * cap; a budget of 100 (= sdpMaxIterations) cost the dense protocol the same 3 cells. */
-    int iterationBudget = 0;
-    /** A stage that spends its whole iteration cap without converging ends the point
-     * (uncertified): the stages after it are larger relaxations of the same data. Default false:
-     * on the papers' protocol a first stage that runs to its cap is often followed by a second
-     * that certifies (with it on, 3 dense cells fell to 241-245/250, below the 99.5% floor); on
-     * every view seeing the same pixel it cuts 8.8 s to 2.3 s per point at n = 8. */
-    bool stopAfterStall = false;
-    /** Work of all stages of one point together, in the units of sdpIterationWork() (about one
-     * floating-point operation each): every interior-point iteration of a stage costs its shape's
-     * sdpIterationWork(), and a stage may run only as many iterations as the work left pays for
-     * (at most settings.maxIterations). A stage that could not get kMinBudgetedIterations (or its
-     * whole cap, if smaller) is not run, and the point stays uncertified (STATUS_NOT_CERTIFIED;
-     * SdpStats::budgetSpent). Weighting by the cost of an iteration keeps the full iterations of
-     * the small relaxations that certify the papers' protocol (n <= 4: three stages of 100
-     * iterations are below 30% of the default) and cuts only the large stalled ones (every view
-     * seeing the same pixel: 8.8 s per point at n = 8 before). A dense relaxation too large for
-     * the budget is replaced by the sparse one (kTypicalStageIterations). Default
-     * defaultSdpWorkBudget(); <= 0: unbounded. */
-    double workBudget = defaultSdpWorkBudget();
-};
 
 /** A stage that could not run this many iterations within SdpOptions::workBudget is skipped: the
  * relaxations here need 15-40 to converge, so fewer would spend the work for no bound. */
