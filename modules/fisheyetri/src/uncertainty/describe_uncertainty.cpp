@@ -55,10 +55,16 @@ void describeDirection(int k, const Rays& rays, TriangulationResult* out) {
     if (!hasPoint(out->status) || !x.allFinite()) return;
     Eigen::Vector3d cbar = Eigen::Vector3d::Zero();
     int count = 0;
-    for (int v = 0, j = 0; v < k && j < rays.size(); ++v) {
-        if (v < static_cast<int>(out->viewStatus.size()) && out->viewStatus[v] != LIFT_OK) continue;  // no ray
-        if (!(static_cast<size_t>(v) < out->inliers.size() && !out->inliers[v])) {
-            cbar += rays.centers[j];
+    const int* status = out->viewStatus.data();  // read once: the loop's stores do not alias them
+    const int numStatus = static_cast<int>(out->viewStatus.size());
+    const std::vector<bool>& inliers = out->inliers;
+    const int numInliers = static_cast<int>(inliers.size());
+    const Eigen::Vector3d* centers = rays.centers.data();
+    const int numRays = rays.size();
+    for (int v = 0, j = 0; v < k && j < numRays; ++v) {
+        if (v < numStatus && status[v] != LIFT_OK) continue;  // no ray
+        if (!(v < numInliers && !inliers[v])) {
+            cbar += centers[j];
             ++count;
         }
         ++j;
