@@ -343,6 +343,46 @@ TEST(Synthetic, InstancesAreDeterministicAndRespectTheFieldOfView) {
     }
 }
 
+// The direction without any lift Jacobian (its own path, describeDirection) is the one computed
+// beside the intervals (from the copied inlier rays): the same inlier centres, the same sums,
+// with views that do not lift and outlier views among them.
+TEST(Uncertainty, DirectionAloneEqualsTheDirectionBesideTheIntervals) {
+    ft::SyntheticSettings s;
+    s.numCameras = 6;
+    s.imageNoise = 1.0;
+    s.outlier = true;  // camera 0: 100 px of noise, an outlier view
+    int compared = 0, withOutlier = 0;
+    for (int k = 0; k < 40; ++k) {
+        const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+        std::vector<cv::Vec2d> px = inst.imagePoints;
+        if (k % 3 == 0) px[5] = cv::Vec2d(1e7, 1e7);  // does not lift
+        ft::TriangulationParams alone, full;
+        alone.maxAngularError = full.maxAngularError = 0.01;
+        alone.uncertainty = 0;
+        full.uncertainty = ft::UNCERTAINTY_INTERVAL;
+        const ft::TriangulationResult a = ft::triangulate(inst.cameras, px, alone);
+        const ft::TriangulationResult b = ft::triangulate(inst.cameras, px, full);
+        ASSERT_EQ(0, std::memcmp(a.point.val, b.point.val, sizeof a.point.val));
+        EXPECT_EQ(0, std::memcmp(a.direction.val, b.direction.val, sizeof a.direction.val)) << k;
+        EXPECT_TRUE(std::isnan(a.distanceInterval[0]));
+        if (std::isfinite(a.direction[0])) ++compared;
+        if (std::count(a.inliers.begin(), a.inliers.end(), false) > 0 && std::isfinite(a.direction[0])) ++withOutlier;
+        // triangulateRays: its lifted rays, every view a ray.
+        std::vector<cv::Vec3d> c, w;
+        for (size_t v = 0; v < inst.cameras.size(); ++v) {
+            cv::Vec3d bearing;
+            if (inst.cameras[v].liftPixel(inst.imagePoints[v], bearing) != ft::LIFT_OK) continue;
+            c.push_back(inst.cameras[v].center());
+            w.push_back(inst.cameras[v].R_world_from_cam() * bearing);
+        }
+        const ft::TriangulationResult ra = ft::triangulateRays(c, w, alone);
+        const ft::TriangulationResult rb = ft::triangulateRays(c, w, full);
+        EXPECT_EQ(0, std::memcmp(ra.direction.val, rb.direction.val, sizeof ra.direction.val)) << k;
+    }
+    EXPECT_GE(compared, 30);
+    EXPECT_GE(withOutlier, 10);  // the inlier test of the direction is exercised
+}
+
 // The group loop's scratch result is reset member by member (not by assigning a new one): every
 // member must come back to the default a new TriangulationResult has.
 TEST(ResetResult, EveryMemberBackToItsDefault) {
