@@ -33,8 +33,10 @@ bool hasCovariance(int status) {
 Eigen::Vector3d setDirection(const Eigen::Vector3d& x, Eigen::Vector3d cbar, int count, TriangulationResult* out) {
     cbar /= count;
     const Eigen::Vector3d dir = x - cbar;
-    if (dir.norm() > 0.0) {
-        const Eigen::Vector3d u = dir.normalized();
+    // dir.norm() > 0 and dir.normalized() (dir / sqrt(|dir|^2)) with one square root.
+    const double norm = std::sqrt(dir.squaredNorm());
+    if (norm > 0.0) {
+        const Eigen::Vector3d u = dir / norm;
         out->direction = Vec3d(u.x(), u.y(), u.z());
     }
     return dir;
