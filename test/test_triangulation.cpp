@@ -383,6 +383,30 @@ TEST(Uncertainty, DirectionAloneEqualsTheDirectionBesideTheIntervals) {
     EXPECT_GE(withOutlier, 10);  // the inlier test of the direction is exercised
 }
 
+// check() remembers the last settings it accepted (a loop of calls checks one struct): any other
+// value, in any field, is checked again, before and after an accepted one.
+TEST(ParamsCheck, AFieldChangedAfterAnAcceptedCheckIsCheckedAgain) {
+    ft::TriangulationParams p;
+    p.check("test");
+    p.check("test");
+    ft::TriangulationParams last = p;
+    last.exportCertificates = true;  // the struct's last field
+    EXPECT_NO_THROW(last.check("test"));
+    last.uncertainty = 8;  // out of [0, 7], next to the last field
+    EXPECT_THROW(last.check("test"), cv::Exception);
+    p.method = 7;
+    EXPECT_THROW(p.check("test"), cv::Exception);
+    p.method = ft::METHOD_AUTO;
+    p.check("test");
+    p.sdpMaxIterations = 501;
+    EXPECT_THROW(p.check("test"), cv::Exception);
+    EXPECT_THROW(p.check("test"), cv::Exception);  // a refused value is never remembered
+    p.sdpMaxIterations = 100;
+    EXPECT_NO_THROW(p.check("test"));
+    p.minDistanceRel = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_THROW(p.check("test"), cv::Exception);
+}
+
 // The group loop's scratch result is reset member by member (not by assigning a new one): every
 // member must come back to the default a new TriangulationResult has.
 TEST(ResetResult, EveryMemberBackToItsDefault) {
