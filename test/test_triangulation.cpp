@@ -5,10 +5,15 @@
 #include <cstdio>
 #include <cstring>
 #include <numeric>
+#include <set>
+#include <mutex>
+#include <thread>
 
 #include <gtest/gtest.h>
 
+#include "batch_core.hpp"
 #include "local_refine.hpp"
+#include "point_core.hpp"
 #include "lift_pixels.hpp"
 #include "opencv2/fisheyetri.hpp"
 #include "rays.hpp"
@@ -336,6 +341,154 @@ TEST(Synthetic, InstancesAreDeterministicAndRespectTheFieldOfView) {
         EXPECT_LE(std::abs(a.imagePoints[i][0] - a.trueImagePoints[i][0]), 1.0);
         EXPECT_NE(a.cameras[i].K()(0, 0), cam.K()(0, 0));  // calibration error applied
     }
+}
+
+// The direction without any lift Jacobian (its own path, describeDirection) is the one computed
+// beside the intervals (from the copied inlier rays): the same inlier centres, the same sums,
+// with views that do not lift and outlier views among them.
+TEST(Uncertainty, DirectionAloneEqualsTheDirectionBesideTheIntervals) {
+    ft::SyntheticSettings s;
+    s.numCameras = 6;
+    s.imageNoise = 1.0;
+    s.outlier = true;  // camera 0: 100 px of noise, an outlier view
+    int compared = 0, withOutlier = 0;
+    for (int k = 0; k < 40; ++k) {
+        const ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+        std::vector<cv::Vec2d> px = inst.imagePoints;
+        if (k % 3 == 0) px[5] = cv::Vec2d(1e7, 1e7);  // does not lift
+        ft::TriangulationParams alone, full;
+        alone.maxAngularError = full.maxAngularError = 0.01;
+        alone.uncertainty = 0;
+        full.uncertainty = ft::UNCERTAINTY_INTERVAL;
+        const ft::TriangulationResult a = ft::triangulate(inst.cameras, px, alone);
+        const ft::TriangulationResult b = ft::triangulate(inst.cameras, px, full);
+        ASSERT_EQ(0, std::memcmp(a.point.val, b.point.val, sizeof a.point.val));
+        EXPECT_EQ(0, std::memcmp(a.direction.val, b.direction.val, sizeof a.direction.val)) << k;
+        EXPECT_TRUE(std::isnan(a.distanceInterval[0]));
+        if (std::isfinite(a.direction[0])) ++compared;
+        if (std::count(a.inliers.begin(), a.inliers.end(), false) > 0 && std::isfinite(a.direction[0])) ++withOutlier;
+        // triangulateRays: its lifted rays, every view a ray.
+        std::vector<cv::Vec3d> c, w;
+        for (size_t v = 0; v < inst.cameras.size(); ++v) {
+            cv::Vec3d bearing;
+            if (inst.cameras[v].liftPixel(inst.imagePoints[v], bearing) != ft::LIFT_OK) continue;
+            c.push_back(inst.cameras[v].center());
+            w.push_back(inst.cameras[v].R_world_from_cam() * bearing);
+        }
+        const ft::TriangulationResult ra = ft::triangulateRays(c, w, alone);
+        const ft::TriangulationResult rb = ft::triangulateRays(c, w, full);
+        EXPECT_EQ(0, std::memcmp(ra.direction.val, rb.direction.val, sizeof ra.direction.val)) << k;
+    }
+    EXPECT_GE(compared, 30);
+    EXPECT_GE(withOutlier, 10);  // the inlier test of the direction is exercised
+}
+
+// check() remembers the last settings it accepted (a loop of calls checks one struct): any other
+// value, in any field, is checked again, before and after an accepted one.
+TEST(ParamsCheck, AFieldChangedAfterAnAcceptedCheckIsCheckedAgain) {
+    ft::TriangulationParams p;
+    p.check("test");
+    p.check("test");
+    ft::TriangulationParams last = p;
+    last.exportCertificates = true;  // the struct's last field
+    EXPECT_NO_THROW(last.check("test"));
+    last.uncertainty = 8;  // out of [0, 7], next to the last field
+    EXPECT_THROW(last.check("test"), cv::Exception);
+    p.method = 7;
+    EXPECT_THROW(p.check("test"), cv::Exception);
+    p.method = ft::METHOD_AUTO;
+    p.check("test");
+    p.sdpMaxIterations = 501;
+    EXPECT_THROW(p.check("test"), cv::Exception);
+    EXPECT_THROW(p.check("test"), cv::Exception);  // a refused value is never remembered
+    p.sdpMaxIterations = 100;
+    EXPECT_NO_THROW(p.check("test"));
+    p.minDistanceRel = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_THROW(p.check("test"), cv::Exception);
+}
+
+// The group loop's scratch result is reset member by member (not by assigning a new one): every
+// member must come back to the default a new TriangulationResult has.
+TEST(ResetResult, EveryMemberBackToItsDefault) {
+    ft::TriangulationResult r;
+    r.method = ft::METHOD_SDP;
+    // Every record scalar set to a non-default value (bytes 0x5a), every view vector filled.
+#define FT_DIRTY(Type, name, batchName, BatchType, init, doc) std::memset(static_cast<void*>(&r.name), 0x5a, sizeof(r.name));
+    CV_FISHEYETRI_POINT_FIELDS(FT_DIRTY)
+#undef FT_DIRTY
+#define FT_DIRTY(Type, name, BatchType, missing, doc) r.name.assign(3, Type());
+    CV_FISHEYETRI_VIEW_FIELDS(FT_DIRTY)
+#undef FT_DIRTY
+    r.solver.statusName = "SOLVED";
+    r.solver.iterations = 12;
+    r.solver.gap = 0.5;
+    r.certificate.kind = 1;
+    r.certificate.centers.assign(2, cv::Vec3d(1, 2, 3));
+    r.certificate.mu.assign(2, 0.25);
+    r.certificate.tau = 2.0;
+    cv::fisheyetri::detail::resetResult(&r);
+    const ft::TriangulationResult d;
+    EXPECT_EQ(d.method, r.method);
+#define FT_SAME(Type, name, batchName, BatchType, init, doc) \
+    EXPECT_EQ(0, std::memcmp(static_cast<const void*>(&d.name), static_cast<const void*>(&r.name), sizeof(d.name))) << #name;
+    CV_FISHEYETRI_POINT_FIELDS(FT_SAME)
+#undef FT_SAME
+#define FT_EMPTY(Type, name, BatchType, missing, doc) EXPECT_TRUE(r.name.empty()) << #name;
+    CV_FISHEYETRI_VIEW_FIELDS(FT_EMPTY)
+#undef FT_EMPTY
+    EXPECT_EQ(d.solver.statusName, r.solver.statusName);
+#define FT_SAME(Type, name, batchName, BatchType, init, doc) EXPECT_EQ(d.solver.name, r.solver.name) << #name;
+    CV_FISHEYETRI_SOLVER_FIELDS(FT_SAME)
+#undef FT_SAME
+    EXPECT_EQ(0, r.certificate.kind);
+    EXPECT_TRUE(r.certificate.centers.empty() && r.certificate.mu.empty());
+    EXPECT_EQ(d.certificate.tau, r.certificate.tau);
+}
+
+// setNumThreads(1) is one thread in the batch loop too, whatever OpenCV's own thread count says
+// (the loop had resolved cv::getNumThreads(), one per CPU, and ran triangulatePoints and
+// triangulateObservations on OpenCV's pool after setNumThreads(1)).
+TEST(TriangulatePoints, OneThreadRunsEveryGroupOnTheCallingThread) {
+    class ThreadSink : public cv::fisheyetri::detail::GroupSink {
+    public:
+        void store(int64_t, const cv::fisheyetri::detail::ObservationGroups&, ft::TriangulationResult&) override {
+            std::lock_guard<std::mutex> lock(mutex);
+            threads.insert(std::this_thread::get_id());
+        }
+        std::mutex mutex;
+        std::set<std::thread::id> threads;
+    };
+    ft::SyntheticSettings s;
+    s.numCameras = 3;
+    const ft::SyntheticInstance rig = ft::makeSyntheticInstance(s, 0);
+    const int P = 512;
+    std::vector<int32_t> cameraIndices;
+    std::vector<double> uv;
+    std::vector<int64_t> offsets(1, 0);
+    for (int p = 0; p < P; ++p) {
+        for (int v = 0; v < 3; ++v) {
+            cameraIndices.push_back(v);
+            uv.push_back(rig.imagePoints[v][0] + 0.01 * p);
+            uv.push_back(rig.imagePoints[v][1]);
+        }
+        offsets.push_back(static_cast<int64_t>(cameraIndices.size()));
+    }
+    cv::fisheyetri::detail::ObservationGroups groups;
+    groups.cameraIndices = cameraIndices.data();
+    groups.imagePoints = uv.data();
+    groups.offsets = offsets.data();
+    groups.count = P;
+    const int openCvThreads = cv::getNumThreads();
+    cv::setNumThreads(2);  // OpenCV's pool has two threads, on any machine
+    ft::setNumThreads(1);
+    ft::TriangulationParams params;
+    params.method = ft::METHOD_ALGEBRAIC;
+    ThreadSink sink;
+    cv::fisheyetri::detail::triangulateGroups(cv::fisheyetri::detail::PreparedCameras(rig.cameras), groups, 0, P, params,
+                                              cv::fisheyetri::detail::solverOptionsOf(params), "test", &sink);
+    cv::setNumThreads(openCvThreads);
+    ASSERT_EQ(1u, sink.threads.size());
+    EXPECT_EQ(std::this_thread::get_id(), *sink.threads.begin());
 }
 
 TEST(TriangulatePoints, OneAndTwoThreadsGiveIdenticalResults) {
