@@ -23,6 +23,7 @@ pybind11_add_module(_core
   src/observations_bindings.cpp
   src/synthetic_bindings.cpp
   src/calibration_bindings.cpp
+  src/certificate_bindings.cpp
 )
 target_link_libraries(_core PRIVATE fisheyetri)
 target_compile_definitions(_core PRIVATE FISHEYETRI_VERSION_STRING="${PROJECT_VERSION}")

@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 # This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
-"""An independent checker of exported certificates (certificate 1), written from the inequalities
+"""An independent checker of exported certificates (kinds 1 and 2), written from the inequalities
 of modules/fisheyetri/include/opencv2/fisheyetri/certificate.hpp alone: no library code, the
 standard library only, exact rational arithmetic (fractions) on the certificate's doubles.
+
+Kind 1:
 
     L_ii = (1 + mu_i) I_3,  L_ij = -l_ij [d_ij]_x,  d_ij = c_j - c_i
     Lag(u) = sum_i ||u_i - w_i||^2 / 2 + sum_i (mu_i / 2)(||u_i||^2 - 1) + sum_{i<j} l_ij det[u_i, u_j, d_ij]
@@ -12,10 +14,20 @@ standard library only, exact rational arithmetic (fractions) on the certificate'
 u*_i is the double nearest (x - c_i) / ||x - c_i|| as computed here (any u* is allowed). (C1) is
 decided by an exact LDL^T: every pivot > 0.
 
-Usage: certificate_checker.py FILE.json, FILE holding {"certificates": [{...}, ...]} with the
-fields kind, centers (n x 3), bearings (n x 3), point (3), mu (n), l (n x n), tau, lowerBound
-(floats as JSON numbers, printed with 17 significant digits). Prints one line per certificate,
-"accept" or "reject <reason>", in order.
+Kind 2 (the convexity region): the bound B2 of (K1)-(K4) in rational interval arithmetic. Every
+square root is enclosed by rationals [lo, hi] with lo^2 <= v <= hi^2 (integer square roots of the
+scaled value, a relative width ~2^-100), every other operation is exact, so each interval holds
+the exact real quantity; the bearings are normalized inside the intervals (w_i / |w_i|). The
+case tests of (K2) are decided only when an interval decides them, otherwise in the safe
+direction (sinMin 0, sinMax 1). (K3) is decided by an exact LDL^T of M - rho I, M the midpoint of
+the Hlb interval matrix and rho the largest row sum of its radii (Weyl). Accepted when Hlb is
+proven positive definite and lowerBound <= the lower end of B2.
+
+Usage: certificate_checker.py FILE, FILE holding {"certificates": [{...}, ...]} or JSON Lines (one
+certificate object per line: the CLI's --certificates-json) with the fields kind, centers (n x 3),
+bearings (n x 3), point (3), mu (n), l (n x n), tau, lowerBound (floats as JSON numbers that read
+back to the exported doubles: 17 significant digits or Python's repr; other keys are ignored).
+Prints one line per certificate, "accept" or "reject <reason>", in order.
 """
 import json
 import math
@@ -50,7 +62,216 @@ def positive_definite(M):
     return True
 
 
+# ---------------------------------------------------------------------------- rational intervals
+
+
+def sqrt_lo_hi(v):
+    """[lo, hi] rationals with lo^2 <= v <= hi^2, v a Fraction >= 0, relative width ~2^-100."""
+    if v <= 0:
+        if v < 0:
+            raise ValueError("square root of a negative number")
+        return Q(0), Q(0)
+    # v = p / q; sqrt(v) = sqrt(p q) / q; scale p q by 4^k for ~100 significant bits.
+    p, q = v.numerator, v.denominator
+    k = max(0, 100 - (p * q).bit_length() // 2)
+    m = p * q << (2 * k)
+    r = math.isqrt(m)  # r^2 <= m < (r + 1)^2
+    return Q(r, q << k), Q(r + 1, q << k)
+
+
+class I:
+    """A closed interval [lo, hi] of rationals holding one exact real number."""
+
+    __slots__ = ("lo", "hi")
+
+    def __init__(self, lo, hi=None):
+        self.lo = Q(lo)
+        self.hi = Q(lo) if hi is None else Q(hi)
+
+    def __add__(self, o):
+        o = o if isinstance(o, I) else I(o)
+        return I(self.lo + o.lo, self.hi + o.hi)
+
+    __radd__ = __add__
+
+    def __neg__(self):
+        return I(-self.hi, -self.lo)
+
+    def __sub__(self, o):
+        return self + (-(o if isinstance(o, I) else I(o)))
+
+    def __rsub__(self, o):
+        return I(o) - self
+
+    def __mul__(self, o):
+        o = o if isinstance(o, I) else I(o)
+        p = (self.lo * o.lo, self.lo * o.hi, self.hi * o.lo, self.hi * o.hi)
+        return I(min(p), max(p))
+
+    __rmul__ = __mul__
+
+    def inverse(self):
+        if self.lo <= 0 <= self.hi:
+            raise ZeroDivisionError("interval division by an interval holding 0")
+        return I(1 / self.hi, 1 / self.lo)
+
+    def __truediv__(self, o):
+        return self * (o if isinstance(o, I) else I(o)).inverse()
+
+    def __rtruediv__(self, o):
+        return I(o) * self.inverse()
+
+    def sq(self):
+        if self.lo >= 0:
+            return I(self.lo * self.lo, self.hi * self.hi)
+        if self.hi <= 0:
+            return I(self.hi * self.hi, self.lo * self.lo)
+        return I(0, max(self.lo * self.lo, self.hi * self.hi))
+
+    def sqrt(self):
+        lo = sqrt_lo_hi(max(self.lo, Q(0)))[0]
+        if self.hi < 0:
+            raise ValueError("square root of a negative interval")
+        return I(lo, sqrt_lo_hi(self.hi)[1])
+
+
+def imax(a, b):
+    return I(max(a.lo, b.lo), max(a.hi, b.hi))
+
+
+def imin(a, b):
+    return I(min(a.lo, b.lo), min(a.hi, b.hi))
+
+
+def vsub(a, b):
+    return [a[k] - b[k] for k in range(3)]
+
+
+def vdot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def vcross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def vnorm(a):
+    return (a[0].sq() + a[1].sq() + a[2].sq()).sqrt()
+
+
+def sin_min(cos_b, sin_b, cos_t, sin_t):
+    """(K2) sinMin over [b - t, b + t] as an interval's lower end (0 unless proven inside (0, pi))."""
+    inside = cos_b.hi < cos_t.lo and cos_b.lo > -cos_t.hi  # b > t and b < pi - t, decided
+    if not inside:
+        return Q(0)
+    lo1 = (sin_b * cos_t - cos_b * sin_t).lo  # sin(b - t)
+    lo2 = (sin_b * cos_t + cos_b * sin_t).lo  # sin(b + t)
+    return max(Q(0), min(lo1, lo2))
+
+
+def sin_max(cos_b, sin_b, cos_t, sin_t):
+    """(K2) sinMax over [b - t, b + t] as an upper end (1 unless pi / 2 is proven outside)."""
+    if not sin_b.hi < cos_t.lo:  # sin b >= cos t not excluded: pi / 2 may be inside
+        return Q(1)
+    hi1 = (sin_b * cos_t - cos_b * sin_t).hi
+    hi2 = (sin_b * cos_t + cos_b * sin_t).hi
+    return min(Q(1), max(Q(0), hi1, hi2))
+
+
+def check_convexity(c):
+    n = len(c["centers"])
+    if n < 2 or len(c["bearings"]) != n:
+        return "reject shape"
+    C = [[I(v) for v in row] for row in c["centers"]]
+    W = []
+    for row in c["bearings"]:
+        w = [I(v) for v in row]
+        norm = vnorm(w)
+        W.append([w[k] / norm for k in range(3)])  # exactly unit inside the intervals
+    x = [I(v) for v in c["point"]]
+    lower = Q(c["lowerBound"])
+    # f(x) and grad f(x).
+    f = I(0)
+    g = [I(0), I(0), I(0)]
+    for i in range(n):
+        d = vsub(x, C[i])
+        r = vnorm(d)
+        if not r.lo > 0:
+            return "reject point on a centre"
+        u = [d[k] / r for k in range(3)]
+        cos_i = vdot(W[i], u)
+        f = f + (1 - cos_i)
+        for k in range(3):
+            g[k] = g[k] - (W[i][k] - cos_i * u[k]) / r
+    f = f / n
+    g = [v / n for v in g]
+    # (K1) T, c = cos(alpha), s = sin(alpha); t2 = 2 alpha: cos t2 = 2 c^2 - 1, sin t2 = 2 s c.
+    T = f.hi
+    cA = 1 - n * T
+    if not cA > 0:
+        return "reject no cone: 1 - n f(x) <= 0"
+    sA = I(1 - cA * cA).sqrt()
+    cos1, sin1 = I(cA), sA
+    cos2, sin2 = I(2 * cA * cA - 1), 2 * sA * cA
+    s_up = sA.hi
+    # (K2) radii.
+    Rlo, Rhi = [], []
+    for i in range(n):
+        rlo, rhi = Q(0), None
+        for j in range(n):
+            if j == i:
+                continue
+            cij = vsub(C[i], C[j])
+            dist = vnorm(cij)
+            if not dist.lo > 0:
+                continue
+            cos_b = vdot(W[i], W[j])
+            sin_b = vnorm(vcross(W[i], W[j]))
+            cos_d = vdot(cij, W[j]) / dist
+            sin_d = vnorm(vcross(cij, W[j])) / dist
+            sy_min = sin_min(cos_b, sin_b, cos2, sin2)
+            sy_max = sin_max(cos_b, sin_b, cos2, sin2)
+            sj_min = sin_min(cos_d, sin_d, cos1, sin1)
+            sj_max = sin_max(cos_d, sin_d, cos1, sin1)
+            if sy_min > 0:
+                h = dist.hi * sj_max / sy_min
+                rhi = h if rhi is None else min(rhi, h)
+            if sy_max > 0:
+                rlo = max(rlo, dist.lo * sj_min / sy_max)
+        if rhi is None or not rlo > 0:
+            return "reject no radius bounds for view %d" % i
+        Rlo.append(rlo)
+        Rhi.append(rhi)
+    # (K3) Hlb as an interval matrix; M - rho I positive definite.
+    H = [[I(0) for _ in range(3)] for _ in range(3)]
+    for i in range(n):
+        w = W[i]
+        for a in range(3):
+            for b in range(3):
+                eye = 1 if a == b else 0
+                P = eye - w[a] * w[b]
+                term = (cA / 2) * (P - s_up * eye) / (Rhi[i] * Rhi[i])
+                term = term - (2 * s_up * s_up / cA) * (w[a] * w[b] + s_up * eye) / (Rlo[i] * Rlo[i])
+                H[a][b] = H[a][b] + term
+    M = [[(H[a][b].lo + H[a][b].hi) / (2 * n) for b in range(3)] for a in range(3)]
+    rho = max(sum((H[a][b].hi - H[a][b].lo) / (2 * n) for b in range(3)) for a in range(3))
+    if not positive_definite([[M[a][b] - (rho if a == b else 0) for b in range(3)] for a in range(3)]):
+        return "reject Hlb not proven positive definite"
+    # (K4) the bound.
+    G = vnorm(g).hi
+    D = min(Rhi[i] - Rlo[i] + 2 * Rhi[i] * s_up for i in range(n))
+    B2 = f.lo - G * D
+    if not lower <= B2:
+        return "reject lowerBound %.17g above the proven %.17g" % (float(lower), float(B2))
+    return "accept"
+
+
+# ------------------------------------------------------------------------------------ kind 1
+
+
 def check(c):
+    if c.get("kind") == 2:
+        return check_convexity(c)
     if c.get("kind") != 1:
         return "reject kind"
     n = len(c["centers"])
@@ -115,10 +336,22 @@ def check(c):
     return "accept"
 
 
+def certificates_of(text):
+    """The certificates of a file: {"certificates": [...]} (one JSON document) or JSON Lines (one
+    object per line, as the CLI's --certificates-json writes; blank lines ignored)."""
+    try:
+        data = json.loads(text)
+    except ValueError:
+        return [json.loads(line) for line in text.splitlines() if line.strip()]
+    if isinstance(data, dict) and "certificates" in data:
+        return data["certificates"]
+    return [data] if isinstance(data, dict) else data
+
+
 def main():
     with open(sys.argv[1]) as f:
-        data = json.load(f)
-    for c in data["certificates"]:
+        text = f.read()
+    for c in certificates_of(text):
         try:
             print(check(c))
         except (KeyError, TypeError, ValueError, ZeroDivisionError) as e:

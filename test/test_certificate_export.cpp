@@ -15,6 +15,9 @@
 
 #include "opencv2/fisheyetri.hpp"
 
+#include "certificate_export.hpp"
+#include "lift_pixels.hpp"
+
 namespace ft = cv::fisheyetri;
 
 namespace {
@@ -34,9 +37,9 @@ std::string json(const ft::Certificate& c) {
     s << "], \"bearings\": [";
     for (size_t i = 0; i < n; ++i) s << (i ? ", " : "") << vec3(c.bearings[i]);
     s << "], \"point\": " << vec3(c.point) << ", \"mu\": [";
-    for (size_t i = 0; i < n; ++i) s << (i ? ", " : "") << number(c.mu[i]);
+    for (size_t i = 0; i < c.mu.size(); ++i) s << (i ? ", " : "") << number(c.mu[i]);
     s << "], \"l\": [";
-    for (size_t i = 0; i < n; ++i) {
+    for (size_t i = 0; i < n && c.l.size() == n * n; ++i) {  // kind 2: mu and l are empty
         s << (i ? ", " : "") << "[";
         for (size_t j = 0; j < n; ++j) s << (j ? ", " : "") << number(c.l[i * n + j]);
         s << "]";
@@ -154,3 +157,4 @@ TEST(CertificateExport, NothingIsExportedByDefault) {
     EXPECT_TRUE(r.certificate.centers.empty());
     EXPECT_FALSE(ft::verifyCertificate(r.certificate));
 }
+

@@ -66,6 +66,8 @@ from ._core import (
     STATUS_OK,
     STATUS_OUTSIDE_VALID_REGION,
     Camera,
+    Certificate,
+    CertificateCheck,
     ObservationBatch,
     SolverInfo,
     SyntheticInstance,
@@ -102,11 +104,14 @@ from ._core import (
     triangulateObservations,
     triangulatePoints,
     triangulateRays,
+    verifyCertificate,
     writeOmnidirCalibration,
 )
 
 __all__ = [
     "Camera",
+    "Certificate",
+    "CertificateCheck",
     "LIFT_NOT_CONVERGED",
     "LIFT_NOT_FINITE",
     "LIFT_NOT_OBSERVED",
@@ -184,6 +189,7 @@ __all__ = [
     "readOpenCVCalibration",
     "statusToString",
     "triangulate",
+    "verifyCertificate",
     "triangulateObservations",
     "triangulatePoints",
     "triangulateRays",

@@ -408,6 +408,12 @@ class TriangulationResult:
         """
     def __getstate__(self) -> Any: ...
     def __setstate__(self, state: Any) -> None: ...
+    @property
+    def certificate(self) -> Certificate | None:
+        """with exportCertificates, the proof of a point certified by certificate 1 (kind 1) or by the
+        convexity region (kind 2), a copy; None otherwise (not certified, the SDP step or the
+        inverse-depth certificate).
+        """
 
 class TriangulationBatch:
     @property
@@ -524,6 +530,11 @@ class TriangulationBatch:
     def __getitem__(self, index: int) -> TriangulationResult: ...
     def __getstate__(self) -> Any: ...
     def __setstate__(self, state: Any) -> None: ...
+    @property
+    def certificates(self) -> list[Certificate | None]:
+        """per track, with exportCertificates, its exported certificate
+        (TriangulationResult.certificate); None where none.
+        """
 
 def triangulate(cameras: Sequence[Camera], imagePoints: _Array, *, params: TriangulationParams | None=None, method: int=..., minDistanceRel: float=1e-06, maxDistanceRel: float=1000000.0, degenerateTol: float=1e-12, localXtolRel: float=1e-13, localMaxIterations: int=500, sdpSparse: bool=False, certRelTol: float=1e-05, certAbsTol: float=1e-14, sdpMaxIterations: int=100, sdpTolerance: float=1e-08, maxAngularError: float=0.0, minTriangulationAngle: float=0.0, consensusMaxProofViews: int=16, inlierRule: int=2, pixelSigma: float=1.0, angularSigma: float=0.001, confidence: float=0.95, uncertainty: int=4, exportCertificates: bool=False) -> TriangulationResult: ...
 def triangulateRays(centers: _Array, bearings: _Array, *, params: TriangulationParams | None=None, method: int=..., minDistanceRel: float=1e-06, maxDistanceRel: float=1000000.0, degenerateTol: float=1e-12, localXtolRel: float=1e-13, localMaxIterations: int=500, sdpSparse: bool=False, certRelTol: float=1e-05, certAbsTol: float=1e-14, sdpMaxIterations: int=100, sdpTolerance: float=1e-08, maxAngularError: float=0.0, minTriangulationAngle: float=0.0, consensusMaxProofViews: int=16, inlierRule: int=2, pixelSigma: float=1.0, angularSigma: float=0.001, confidence: float=0.95, uncertainty: int=4, exportCertificates: bool=False) -> TriangulationResult: ...
@@ -646,6 +657,11 @@ class ObservationBatch:
     def __len__(self) -> int: ...
     def __getstate__(self) -> Any: ...
     def __setstate__(self, state: Any) -> None: ...
+    @property
+    def certificates(self) -> list[Certificate | None]:
+        """per point (aligned with pointIndices), with exportCertificates, its exported certificate;
+        None where none.
+        """
 
 def triangulateObservations(cameras: Sequence[Camera], pointIndices: _Array, cameraIndices: _Array, imagePoints: _Array, progress: Callable[[int, int], object] | None=None, *, params: TriangulationParams | None=None, method: int=..., minDistanceRel: float=1e-06, maxDistanceRel: float=1000000.0, degenerateTol: float=1e-12, localXtolRel: float=1e-13, localMaxIterations: int=500, sdpSparse: bool=False, certRelTol: float=1e-05, certAbsTol: float=1e-14, sdpMaxIterations: int=100, sdpTolerance: float=1e-08, maxAngularError: float=0.0, minTriangulationAngle: float=0.0, consensusMaxProofViews: int=16, inlierRule: int=2, pixelSigma: float=1.0, angularSigma: float=0.001, confidence: float=0.95, uncertainty: int=4, exportCertificates: bool=False) -> ObservationBatch: ...
 
@@ -691,3 +707,70 @@ def readCameras(path: _Path, format: str, return_format: Literal[True]) -> tuple
 def readCameras(path: _Path, format: str='auto', return_format: bool=False) -> list[Camera] | tuple[list[Camera], str]: ...
 def readColmapCamerasFromBuffer(buffer: bytes | bytearray | memoryview, name: _Path='<buffer>') -> dict[int, Camera]: ...
 def colmapCameraModels() -> list[tuple[int, str, int, str | None]]: ...
+
+class Certificate:
+    def __init__(self, **fields: Any) -> None: ...
+    @property
+    def kind(self) -> int:
+        """the TriangulationResult.certifiedBy it proves (1: the Lagrangian certificate, 2: the
+        convexity region); 0 none.
+        """
+    @kind.setter
+    def kind(self, value: int) -> None: ...
+    @property
+    def centers(self) -> _F64:
+        """the ray origins c_i, world frame."""
+    @centers.setter
+    def centers(self, value: _F64) -> None: ...
+    @property
+    def bearings(self) -> _F64:
+        """the unit bearings w_i the solve used, world frame."""
+    @bearings.setter
+    def bearings(self, value: _F64) -> None: ...
+    @property
+    def point(self) -> _F64:
+        """the certified point x, world frame."""
+    @point.setter
+    def point(self, value: _F64) -> None: ...
+    @property
+    def mu(self) -> _F64:
+        """the multipliers mu_i = cos theta_i(x) - 1 (kind 1; kind 2: empty)."""
+    @mu.setter
+    def mu(self, value: _F64) -> None: ...
+    @property
+    def l(self) -> _F64:
+        """the multipliers l_ij of the coplanarity constraints (symmetric, zero diagonal; kind 1; kind
+        2: empty).
+        """
+    @l.setter
+    def l(self, value: _F64) -> None: ...
+    @property
+    def tau(self) -> float:
+        """a proven lower bound of lambda_min(L) (kind 1; kind 2: 0)."""
+    @tau.setter
+    def tau(self, value: float) -> None: ...
+    @property
+    def lowerBound(self) -> float:
+        """the bound on f = mean(1 - cos theta_i) over every point that it proves."""
+    @lowerBound.setter
+    def lowerBound(self, value: float) -> None: ...
+    def __eq__(self, other: object) -> bool: ...
+    __hash__: None  # type: ignore[assignment]
+    def __getstate__(self) -> Any: ...
+    def __setstate__(self, state: Any) -> None: ...
+
+class CertificateCheck:
+    @property
+    def valid(self) -> bool:
+        """the certificate proves its lowerBound."""
+    @property
+    def lowerBound(self) -> float:
+        """the bound recomputed from the certificate's data in the library's rigorous arithmetic (-inf
+        when none follows).
+        """
+    @property
+    def reason(self) -> str:
+        """'' when valid, else the first check that failed."""
+    def __bool__(self) -> bool: ...
+
+def verifyCertificate(certificate: Certificate) -> CertificateCheck: ...

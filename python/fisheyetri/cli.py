@@ -48,6 +48,7 @@ import numpy as np
 
 import fisheyetri as ft
 
+from . import cli_certificates
 from . import io as ftio
 from .cli_settings import INLIER_RULES, METHODS, add_settings_options, method_code, settings_of  # noqa: F401
 from .errors import one_line
@@ -200,9 +201,15 @@ def cmd_triangulate(args: argparse.Namespace) -> int:
     outputs = [args.out] + ([args.csv] if args.csv else [])
     if args.csv and os.path.abspath(args.csv) == os.path.abspath(args.out):
         raise InputError(f"{args.csv}: --csv and --out are the same file")
+    if args.certificates_json:
+        if os.path.abspath(args.certificates_json) in map(os.path.abspath, outputs):
+            raise InputError(f"{args.certificates_json}: --certificates-json is the same file as another output")
+        outputs.append(args.certificates_json)
     for path in outputs:  # before any work: a bad target fails fast
         ftio.AtomicOutputs.check_target(path)
     method, method_name, settings = settings_of(args)
+    if args.certificates_json:
+        settings = dict(settings, exportCertificates=True)
     if args.threads < 1:
         raise InputError(f"--threads must be >= 1 (got {args.threads})")
     cameras, cam_fmt = read_cameras(args.cameras, args.camera_format)
@@ -235,10 +242,14 @@ def cmd_triangulate(args: argparse.Namespace) -> int:
             written = ftio.write_colmap_points3d_rows(f, obs.point_ids, table, obs)
         if args.csv:
             ftio.write_points_csv(out.open(args.csv), obs.point_ids, table)
+        if args.certificates_json:
+            certified = cli_certificates.write_jsonl(out.open(args.certificates_json), obs.point_ids, batch.certificates)
         out.commit()
     for line in summary_lines(table, elapsed, method_name, args.threads):
         say(line)
     say(f"wrote {args.out} ({fmt}, {written} points)" + (f" and {args.csv} (csv, {len(obs.point_ids)} points)" if args.csv else ""))
+    if args.certificates_json:
+        say(f"wrote {args.certificates_json} (JSON Lines, {certified} certificates)")
     return 0
 
 
@@ -429,6 +440,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="output format (default: from the extension of --out: .csv csv, .txt colmap, else ply)")
     t.add_argument("--csv", metavar="FILE", default=None,
                    help="also write the per-point CSV (status, cost, bound, exact, residual, gap, errors) here")
+    cli_certificates.add_option(t)
     t.add_argument("--threads", type=int, default=_default_threads(), metavar="N",
                    help="worker threads (default: the available cores)")
     add_settings_options(t, max_angular_error=0.0, views="views", meaning={

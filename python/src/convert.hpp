@@ -63,6 +63,13 @@ void bindTriangulation(py::module_& m);
 void bindObservations(py::module_& m);
 void bindSynthetic(py::module_& m);
 void bindCalibration(py::module_& m);
+/** After bindTriangulation and bindObservations: Certificate, verifyCertificate and the results' certificates. */
+void bindCertificate(py::module_& m);
+
+/** A certificate's pickle state (plain lists), back, and the attribute value (None for kind 0). */
+py::object certificateState(const cv::fisheyetri::Certificate& c);
+cv::fisheyetri::Certificate certificateFromState(py::handle state, const char* where);
+py::object certificateOrNone(const cv::fisheyetri::Certificate& c);
 
 }  // namespace fisheyetri_py
 

@@ -146,4 +146,5 @@ PYBIND11_MODULE(_core, m) {
     fisheyetri_py::bindObservations(m);
     fisheyetri_py::bindSynthetic(m);
     fisheyetri_py::bindCalibration(m);
+    fisheyetri_py::bindCertificate(m);  // adds to the result classes bound above
 }

@@ -152,6 +152,11 @@ py::object batchState(const ObservationBatch& b) {
     state["version"] = 2;
     state["method"] = b.method;
     state["arrays"] = arrays;
+    if (!b.certificates.empty()) {  // exportCertificates: per point, None where none
+        py::list certificates;
+        for (const ft::Certificate& c : b.certificates) certificates.append(c.kind ? certificateState(c) : py::none());
+        state["certificates"] = certificates;
+    }
     return std::move(state);
 }
 
@@ -182,6 +187,10 @@ ObservationBatch batchFromState(const py::object& s) {
     if (P < 0 || M < 0) fail(where, "state lacks the per-point or the per-observation arrays");
     for (const BatchArray& a : batchArrays())
         if (!arrays.contains(a.name)) a.fill(b, static_cast<size_t>(a.perRow ? M : P));
+    if (d.contains("certificates")) {
+        for (py::handle c : d["certificates"]) b.certificates.push_back(c.is_none() ? ft::Certificate() : certificateFromState(c, where));
+        if (b.certificates.size() != static_cast<size_t>(P)) fail(where, "state 'certificates' has the wrong length");
+    }
     return b;
 }
 

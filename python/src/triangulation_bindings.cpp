@@ -108,7 +108,11 @@ const std::vector<Field<R>>& resultFields() {
     return table;
 }
 
-py::dict resultState(const R& r) { return stateOf(r, resultFields()); }
+py::dict resultState(const R& r) {
+    py::dict s = stateOf(r, resultFields());
+    if (r.certificate.kind != 0) s["certificate"] = certificateState(r.certificate);  // beside the record's fields
+    return s;
+}
 
 std::vector<double> doublesOf(py::handle seq, const char* where) {
     std::vector<double> out;
@@ -151,6 +155,8 @@ R resultFromState(py::handle state) {
     if (!py::isinstance<py::dict>(state)) fail(where, "state must be a dict");
     R r;
     restoreFields(r, resultFields(), py::reinterpret_borrow<py::dict>(state), where);
+    const py::dict d = py::reinterpret_borrow<py::dict>(state);
+    if (d.contains("certificate")) r.certificate = certificateFromState(d["certificate"], where);
     return r;
 }
 

@@ -428,6 +428,19 @@ Estimate convexityCertificate(const PointProblem& problem, const Eigen::Vector3d
     return withOutcome(problem, x, convexityBound(problem.rays, x, options), stats);
 }
 
+CertificateBound convexityBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
+                                  CertificateStats* stats) {
+    const Outcome o = convexityBound(rays, x, options);
+    if (stats) {
+        stats->lambdaLowerBound = o.lambdaLowerBound;
+        stats->kktResidual = o.kktResidual;
+    }
+    CertificateBound b;
+    b.certified = o.certified;
+    b.residualLowerBound = o.residualLowerBound;
+    return b;
+}
+
 CertificateBound lagrangianBoundWithTerms(const Rays& rays, const Eigen::Vector3d& x, const double* multipliers,
                                           const CertificateOptions& options, CertificateStats* stats,
                                           std::vector<double>* cosine, std::vector<double>* l) {

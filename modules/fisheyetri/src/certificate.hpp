@@ -153,6 +153,12 @@ CertificateBound lagrangianBoundWithTerms(const Rays& rays, const Eigen::Vector3
 Estimate convexityCertificate(const PointProblem& problem, const Eigen::Vector3d& x, const CertificateOptions& options,
                               CertificateStats* stats = nullptr);
 
+/** Certificate 2's bound and decision on the caller's rays (convexityCertificate()'s computation
+ * without the estimate around it; stats: lambdaLowerBound of Hlb, kktResidual the bound on
+ * ||grad f||). For the exported certificates (certificate_export.hpp). */
+CertificateBound convexityBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
+                                  CertificateStats* stats = nullptr);
+
 }  // namespace detail
 }  // namespace fisheyetri
 }  // namespace cv

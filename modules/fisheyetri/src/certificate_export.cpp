@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "certificate.hpp"
@@ -56,41 +57,130 @@ bool exportLagrangianCertificate(const PointProblem& problem, const Rays& worldR
     return true;
 }
 
+bool exportConvexityCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
+                                Certificate* out) {
+    const int n = problem.size();
+    if (n < 2 || worldRays.size() != n || !x.allFinite()) return false;
+    Rays world;
+    world.centers = worldRays.centers;
+    world.bearings = problem.rays.bearings;  // the unit bearings the solve used
+    const Eigen::Vector3d xw = problem.toWorld(x);
+    const CertificateBound b = convexityBoundAt(world, xw, exportOptions());
+    if (!b.certified || !std::isfinite(b.residualLowerBound)) return false;
+    Certificate c;
+    c.kind = 2;
+    for (int i = 0; i < n; ++i) {
+        c.centers.emplace_back(world.centers[i].x(), world.centers[i].y(), world.centers[i].z());
+        c.bearings.emplace_back(world.bearings[i].x(), world.bearings[i].y(), world.bearings[i].z());
+    }
+    c.point = Vec3d(xw.x(), xw.y(), xw.z());
+    c.lowerBound = b.residualLowerBound;
+    *out = std::move(c);
+    return true;
+}
+
+bool exportCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x, int certifiedBy,
+                       Certificate* out) {
+    if (certifiedBy == 1) return exportLagrangianCertificate(problem, worldRays, x, out);
+    if (certifiedBy == 2) return exportConvexityCertificate(problem, worldRays, x, out);
+    return false;
+}
+
 }  // namespace detail
 
-bool verifyCertificate(const Certificate& c, double* lowerBound) {
-    if (lowerBound) *lowerBound = -std::numeric_limits<double>::infinity();
-    const int n = static_cast<int>(c.centers.size());
-    if (c.kind != 1 || n < 2 || static_cast<int>(c.bearings.size()) != n || static_cast<int>(c.mu.size()) != n ||
-        c.l.size() != static_cast<size_t>(n) * n)
+bool verifyCertificate(const Certificate& c, double* lowerBound) { return verifyCertificate(c, lowerBound, nullptr); }
+
+namespace {
+
+// Kind 2: the convexity region on the certificate's rays at its point (certificate.hpp).
+bool verifyConvexity(const Certificate& c, double* lowerBound, std::string& why) {
+    const auto reject = [&](std::string text) {
+        why = std::move(text);
         return false;
+    };
+    const int n = static_cast<int>(c.centers.size());
+    if (n < 2) return reject("fewer than two centres");
+    if (static_cast<int>(c.bearings.size()) != n)
+        return reject("sizes: " + std::to_string(n) + " centres, " + std::to_string(c.bearings.size()) + " bearings");
     const double eps = std::numeric_limits<double>::epsilon();
     detail::Rays rays;
     for (int i = 0; i < n; ++i) {
         const Eigen::Vector3d ci(c.centers[i][0], c.centers[i][1], c.centers[i][2]);
         const Eigen::Vector3d wi(c.bearings[i][0], c.bearings[i][1], c.bearings[i][2]);
-        if (!ci.allFinite() || !wi.allFinite() || !std::isfinite(c.mu[i])) return false;
+        if (!ci.allFinite() || !wi.allFinite()) return reject("a non-finite centre or bearing at view " + std::to_string(i));
+        // convexityBound()'s margins take the bearings unit to 8 eps, as certificate 1's.
+        if (!(std::abs(wi.squaredNorm() - 1.0) <= 16.0 * eps)) return reject("bearing " + std::to_string(i) + " is not unit");
+        rays.centers.push_back(ci);
+        rays.bearings.push_back(wi);
+    }
+    const Eigen::Vector3d x(c.point[0], c.point[1], c.point[2]);
+    if (!x.allFinite()) return reject("the point is not finite");
+    if (std::isnan(c.lowerBound)) return reject("lowerBound is NaN");
+    const detail::CertificateBound b = detail::convexityBoundAt(rays, x, detail::exportOptions());
+    if (!std::isfinite(b.residualLowerBound))
+        return reject("no bound follows: no convexity region at this point (cone radii or the Hessian bound)");
+    if (lowerBound) *lowerBound = b.residualLowerBound;
+    if (!(c.lowerBound <= b.residualLowerBound))
+        return reject(format("lowerBound %.17g above the proven %.17g", c.lowerBound, b.residualLowerBound));
+    return true;
+}
+
+}  // namespace
+
+bool verifyCertificate(const Certificate& c, double* lowerBound, std::string* reason) {
+    if (lowerBound) *lowerBound = -std::numeric_limits<double>::infinity();
+    std::string ignored;
+    std::string& why = reason ? *reason : ignored;
+    why.clear();
+    const auto reject = [&](std::string text) {
+        why = std::move(text);
+        return false;
+    };
+    if (c.kind == 2) return verifyConvexity(c, lowerBound, why);
+    const int n = static_cast<int>(c.centers.size());
+    if (c.kind != 1) return reject(c.kind == 0 ? "kind 0: no certificate" : "kind " + std::to_string(c.kind) + " is not a kind this library verifies");
+    if (n < 2) return reject("fewer than two centres");
+    if (static_cast<int>(c.bearings.size()) != n || static_cast<int>(c.mu.size()) != n ||
+        c.l.size() != static_cast<size_t>(n) * n)
+        return reject("sizes: " + std::to_string(n) + " centres, " + std::to_string(c.bearings.size()) + " bearings, " +
+                      std::to_string(c.mu.size()) + " mu, " + std::to_string(c.l.size()) + " l entries (need n, n, n, n * n)");
+    const double eps = std::numeric_limits<double>::epsilon();
+    detail::Rays rays;
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d ci(c.centers[i][0], c.centers[i][1], c.centers[i][2]);
+        const Eigen::Vector3d wi(c.bearings[i][0], c.bearings[i][1], c.bearings[i][2]);
+        if (!ci.allFinite() || !wi.allFinite() || !std::isfinite(c.mu[i]))
+            return reject("a non-finite centre, bearing or mu at view " + std::to_string(i));
         // The rigorous bound takes the bearings unit to 8 eps (certificate.hpp, (4)).
-        if (!(std::abs(wi.squaredNorm() - 1.0) <= 16.0 * eps)) return false;
+        if (!(std::abs(wi.squaredNorm() - 1.0) <= 16.0 * eps)) return reject("bearing " + std::to_string(i) + " is not unit");
         rays.centers.push_back(ci);
         rays.bearings.push_back(wi);
         for (int j = 0; j < n; ++j) {
             const double lij = c.l[static_cast<size_t>(i) * n + j];
-            if (!std::isfinite(lij) || lij != c.l[static_cast<size_t>(j) * n + i] || (i == j && lij != 0.0)) return false;
+            if (!std::isfinite(lij) || lij != c.l[static_cast<size_t>(j) * n + i] || (i == j && lij != 0.0))
+                return reject("l is not finite, symmetric with a zero diagonal");
         }
     }
     const Eigen::Vector3d x(c.point[0], c.point[1], c.point[2]);
-    if (!x.allFinite() || !(c.tau > 0.0) || std::isnan(c.lowerBound)) return false;
+    if (!x.allFinite()) return reject("the point is not finite");
+    if (!(c.tau > 0.0)) return reject("tau <= 0");
+    if (std::isnan(c.lowerBound)) return reject("lowerBound is NaN");
     std::vector<double> cosine;
     detail::CertificateStats stats;
     const detail::CertificateBound b =
         detail::lagrangianBoundWithTerms(rays, x, c.l.data(), detail::exportOptions(), &stats, &cosine, nullptr);
-    if (!std::isfinite(b.residualLowerBound) || static_cast<int>(cosine.size()) != n) return false;
+    if (!std::isfinite(b.residualLowerBound) || static_cast<int>(cosine.size()) != n)
+        return reject("no bound follows: L is not proven positive definite at this point");
     if (lowerBound) *lowerBound = b.residualLowerBound;
     // The certificate's L is the one proven: 1 + mu_i = cos_i as the bound computed them.
     for (int i = 0; i < n; ++i)
-        if (!(cosine[i] >= 0.5) || cosine[i] - 1.0 != c.mu[i]) return false;
-    return c.tau <= stats.lambdaLowerBound && c.lowerBound <= b.residualLowerBound;
+        if (!(cosine[i] >= 0.5) || cosine[i] - 1.0 != c.mu[i])
+            return reject("mu_" + std::to_string(i) + " is not cos theta_" + std::to_string(i) + "(point) - 1 (or that cos < 1/2)");
+    if (!(c.tau <= stats.lambdaLowerBound))
+        return reject(format("tau %.17g above the proven lambda_min bound %.17g", c.tau, stats.lambdaLowerBound));
+    if (!(c.lowerBound <= b.residualLowerBound))
+        return reject(format("lowerBound %.17g above the proven %.17g", c.lowerBound, b.residualLowerBound));
+    return true;
 }
 
 }  // namespace fisheyetri

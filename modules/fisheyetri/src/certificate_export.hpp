@@ -19,6 +19,19 @@ namespace detail {
 bool exportLagrangianCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
                                  Certificate* out);
 
+/** Certificate 2 (the convexity region, convexityCertificate()) at x as a Certificate of kind 2
+ * in the world frame: the centres, the unit bearings the solve used, the point and the bound,
+ * recomputed on the world-frame data by the computation verifyCertificate() repeats. Returns
+ * false, leaving *out untouched, when that computation does not certify x (for example a point
+ * certified by the inverse-depth certificate, which is not exported). */
+bool exportConvexityCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
+                                Certificate* out);
+
+/** The export of TriangulationParams::exportCertificates for a point certified by `certifiedBy`
+ * (1 or 2; nothing for the others): the function above that fits. */
+bool exportCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x, int certifiedBy,
+                       Certificate* out);
+
 }  // namespace detail
 }  // namespace fisheyetri
 }  // namespace cv

@@ -123,6 +123,7 @@ public:
         }
         o.numObservations[p] = k;
         o.numInliers[p] = kept;
+        if (p < o.certificates.size()) o.certificates[p] = seen.certificate;  // exportCertificates
     }
 
 private:
@@ -178,6 +179,7 @@ bool triangulateObservations(const std::vector<Camera>& cameras, size_t M, const
     groups.count = static_cast<int64_t>(out->pointIndices.size());
     const int64_t P = groups.count;
     resetBatch(static_cast<size_t>(P), M, params.method, out);
+    out->certificates.assign(params.exportCertificates ? static_cast<size_t>(P) : 0, Certificate());
     const detail::SolverOptions options = detail::solverOptionsOf(params);
     const detail::PreparedCameras prepared(cameras);
     ArraySink sink(out);

@@ -138,8 +138,7 @@ void solveAllViews(const Rays& worldRays, const TriangulationParams& params, con
     if (!out->exact) out->certifiedBy = 0;
     out->iterations = e.iterations;
     describeEstimate(problem, e, out);
-    if (params.exportCertificates && out->exact && out->certifiedBy == 1)
-        exportLagrangianCertificate(problem, worldRays, e.point, &out->certificate);
+    if (params.exportCertificates && out->exact) exportCertificate(problem, worldRays, e.point, out->certifiedBy, &out->certificate);
 }
 
 }  // namespace detail

@@ -16,14 +16,15 @@ namespace detail {
 /** Resets every field of *r to its default, keeping the capacity of its per-view vectors. */
 void resetResult(TriangulationResult* r);
 
-/** Copies the record's scalars (method, CV_FISHEYETRI_POINT_FIELDS, the solver's report) from
- * `from` to *to; the per-view vectors are left as they are. */
+/** Copies the record's scalars (method, CV_FISHEYETRI_POINT_FIELDS, the solver's report) and the
+ * exported certificate from `from` to *to; the per-view vectors are left as they are. */
 inline void copyPointFields(const TriangulationResult& from, TriangulationResult* to) {
     to->method = from.method;
 #define FT_COPY(Type, name, batchName, BatchType, init, doc) to->name = from.name;
     CV_FISHEYETRI_POINT_FIELDS(FT_COPY)
 #undef FT_COPY
     to->solver = from.solver;
+    if (from.certificate.kind != 0 || to->certificate.kind != 0) to->certificate = from.certificate;  // exportCertificates
 }
 
 /** Outlier handling with views that did not lift: solvePoint() ran on the lifted views' rays

@@ -4,6 +4,7 @@
 #define OPENCV_FISHEYETRI_CERTIFICATE_HPP
 
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -11,10 +12,10 @@
 namespace cv {
 namespace fisheyetri {
 
-/** @brief What a verifier needs to re-check a certified point without the solver (certificate 1,
- * the Lagrangian dual of the bearing formulation, @cite Chesi2014 for the criterion).
+/** @brief What a verifier needs to re-check a certified point without the solver (@cite Chesi2014
+ * for the criterion), by kind.
  *
- * Data (world frame of the call): n centres c_i, n unit bearings w_i (the ones the solve used),
+ * Kind 1, the Lagrangian dual of the bearing formulation (certificate 1, certifiedBy 1). Data (world frame of the call): n centres c_i, n unit bearings w_i (the ones the solve used),
  * the point x, multipliers mu (n) and l (n x n, symmetric, zero diagonal), tau and lowerBound.
  * With d_ij = c_j - c_i and [d]_x the cross-product matrix, let L be the symmetric 3n x 3n matrix
  *   L_ii = (1 + mu_i) I_3,   L_ij = -l_ij [d_ij]_x  (i != j),
@@ -34,29 +35,75 @@ namespace fisheyetri {
  * claim f(point) - lowerBound <= max(relTol f(point), absTol) (the library's certificate 1
  * tolerance: relTol 1e-9, absTol 1e-15).
  *
- * kind = 0: no certificate was exported (the point was not certified by certificate 1, or
- * TriangulationParams::exportCertificates is off; certificates 2 and 3 are not exported yet). */
+ * Kind 2, the convexity region (certificate 2, certifiedBy 2; the inverse-depth certificate,
+ * also reported as certifiedBy 2, is not exported). Data: centers, bearings, point x and
+ * lowerBound; mu and l are empty and tau is 0 (unused). The claim is the same, f(x') >= lowerBound
+ * for every x' != c_i, for the criterion f(x') = mean_i (1 - cos theta_i(x')) with
+ * cos theta_i(x') = w_i.(x' - c_i) / (|w_i| |x' - c_i|) (the exact angle: a verifier may
+ * normalize w_i exactly). A verifier re-derives the bound from the data (every quantity below an
+ * exact real number, bounded by interval arithmetic with outward rounding; test/certificate_checker.py
+ * uses rational intervals):
+ *  (K1) T >= f(x) (an upper bound of f at the point) and c = 1 - n T > 0; s >= sqrt(1 - c^2).
+ *       Let alpha = acos(c): a point y with f(y) < f(x) <= T has theta_i(y) <= alpha for every i
+ *       (each term of f is at most n T), so it lies in S = the intersection of the cones
+ *       {y : theta_i(y) <= alpha}, which contains x and is convex (alpha < pi / 2).
+ *  (K2) Radii on S. With beta_ij = angle(w_i, w_j), delta_ij = angle(c_i - c_j, w_j) and
+ *       t1 = alpha, t2 = 2 alpha, the law of sines in the triangle (c_i, c_j, y) gives
+ *       |y - c_i| = |c_i - c_j| sin(gamma_j) / sin(gamma_y), gamma_y = angle(y - c_i, y - c_j) in
+ *       [beta_ij - t2, beta_ij + t2], gamma_j = angle(c_i - c_j, y - c_j) in [delta_ij - t1,
+ *       delta_ij + t1]. For an interval [b - t, b + t] (b in [0, pi]): sinMin = min(sin(b - t),
+ *       sin(b + t)) when the interval lies inside (0, pi), else 0; sinMax = 1 when it contains
+ *       pi / 2 (sin b >= cos t), else max(0, sin(b - t), sin(b + t)). Then for y in S
+ *         Rlo_i = max_j |c_i - c_j| sinMin(delta, t1) / sinMax(beta, t2) <= |y - c_i|
+ *                 <= Rhi_i = min_{j : sinMin(beta, t2) > 0} |c_i - c_j| sinMax(delta, t1) / sinMin(beta, t2);
+ *       a bound needs Rlo_i > 0 and Rhi_i finite for every i.
+ *  (K3) Convexity on S: with unit w_i, P(w) = I - w w^T,
+ *         Hlb = (1/n) sum_i [ (c/2)(P(w_i) - s I) / Rhi_i^2 - (2 s^2 / c)(w_i w_i^T + s I) / Rlo_i^2 ]
+ *       is below the Hessian of f everywhere on S (certificate 2, src/certificate.hpp); Hlb
+ *       positive definite makes f convex on S.
+ *  (K4) Then for y in S: f(y) >= f(x) + grad f(x).(y - x) >= f(x) - G D, with G >= |grad f(x)|,
+ *       grad f(x) = -(1/n) sum_i (w_i - (u_i.w_i) u_i) / |x - c_i| (u_i the unit vector along
+ *       x - c_i, w_i unit), and D = min_i (Rhi_i - Rlo_i + 2 Rhi_i s) >= |y - x| (both in the
+ *       cone i within the shell [Rlo_i, Rhi_i]); outside S, f(y) >= f(x). So
+ *         B2 = f_lo - G D <= f(y) for every y, f_lo <= f(x),
+ *       and the certificate is valid when (K3) holds and lowerBound <= B2.
+ * Every relaxation of the quantities in the safe direction (T, s, Rhi, G, D larger; c, Rlo, f_lo
+ * smaller) keeps the proof valid, so two verifiers in different arithmetic can both accept.
+ *
+ * kind = 0: no certificate was exported (the point was not certified by certificate 1 or 2, or
+ * TriangulationParams::exportCertificates is off; the inverse-depth certificate and the SDP step
+ * (3) are not exported yet). */
 struct CV_EXPORTS Certificate {
-    int kind = 0;                    //!< the TriangulationResult::certifiedBy it proves (1), 0 none
+    int kind = 0;                    //!< the TriangulationResult::certifiedBy it proves (1 or 2), 0 none
     std::vector<Vec3d> centers;      //!< (n) c_i, world frame
     std::vector<Vec3d> bearings;     //!< (n) unit w_i, world frame
     Vec3d point = Vec3d::all(std::numeric_limits<double>::quiet_NaN());  //!< x, world frame
-    std::vector<double> mu;          //!< (n) mu_i = cos theta_i(x) - 1 (exact: cos >= 1/2, Sterbenz)
-    std::vector<double> l;           //!< (n x n) row-major, symmetric, zero diagonal
-    double tau = 0.0;                //!< a proven lower bound of lambda_min(L)
+    std::vector<double> mu;          //!< (n) mu_i = cos theta_i(x) - 1 (exact: cos >= 1/2, Sterbenz); kind 2: empty
+    std::vector<double> l;           //!< (n x n) row-major, symmetric, zero diagonal; kind 2: empty
+    double tau = 0.0;                //!< a proven lower bound of lambda_min(L); kind 2: 0
     double lowerBound = -std::numeric_limits<double>::infinity();  //!< the bound on f it proves
 };
 
-/** @brief Re-checks a certificate in the library's rigorous arithmetic (certificate 1's
- * error-bounded decision, src/certificate.hpp): the bound of (C2) recomputed from the centres,
- * bearings, point and l (mu_i recomputed as cos theta_i(x) - 1 and compared), with tau proven for
- * L again (Gershgorin or a Cholesky whose backward error is bounded).
- * @param certificate a Certificate of kind 1.
+/** @brief Re-checks a certificate in the library's rigorous arithmetic (the certificates'
+ * error-bounded decisions, src/certificate.hpp). Kind 1: the bound of (C2) recomputed from the
+ * centres, bearings, point and l (mu_i recomputed as cos theta_i(x) - 1 and compared), with tau
+ * proven for L again (Gershgorin or a Cholesky whose backward error is bounded). Kind 2: the bound
+ * B2 of (K1)-(K4) recomputed from the centres, bearings and point (certificate 2's computation,
+ * with its margins for libm's sin, cos and atan2).
+ * @param certificate a Certificate of kind 1 or 2.
  * @param lowerBound if not null, receives the recomputed bound (-inf when none follows).
- * @return true when mu matches, certificate.tau does not exceed the proven lambda_min bound and
- * certificate.lowerBound does not exceed the recomputed bound. False for kind 0 or malformed
- * certificates (wrong sizes, non-finite entries, l not symmetric or with a non-zero diagonal). */
+ * @return true when (kind 1) mu matches, certificate.tau does not exceed the proven lambda_min
+ * bound and certificate.lowerBound does not exceed the recomputed bound, or (kind 2) a bound
+ * follows and certificate.lowerBound does not exceed it. False for kind 0 or other kinds and
+ * malformed certificates (wrong sizes, non-finite entries, bearings not unit to 16 eps, l not
+ * symmetric or with a non-zero diagonal). */
 CV_EXPORTS bool verifyCertificate(const Certificate& certificate, double* lowerBound = nullptr);
+
+/** @brief The same, and why a certificate is rejected.
+ * @param certificate, lowerBound as above.
+ * @param reason if not null, receives "" for a valid certificate, else the first check that failed
+ * (for example "tau <= 0", "mu_0 is not cos theta_0(point) - 1 ...", "lowerBound ... above the proven ..."). */
+CV_EXPORTS bool verifyCertificate(const Certificate& certificate, double* lowerBound, std::string* reason);
 
 }  // namespace fisheyetri
 }  // namespace cv

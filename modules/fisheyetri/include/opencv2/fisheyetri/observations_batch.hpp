@@ -46,6 +46,10 @@ struct CV_EXPORTS ObservationBatch {
      * point cannot be imaged), viewStatus (the LiftStatus of the observation's pixel), inliers
      * (1 when the observation is kept by the estimate, see numInliers). */
     CV_FISHEYETRI_VIEW_FIELDS(CV_FISHEYETRI_DECLARE_ROWS)
+    /** With TriangulationParams::exportCertificates: per point (P) its exported certificate
+     * (TriangulationResult::certificate; kind 0 where none); empty otherwise. Not a record field:
+     * its size varies with the point's views. */
+    std::vector<Certificate> certificates;
 
     size_t numPoints() const { return pointIndices.size(); }
     size_t numRows() const { return viewStatus.size(); }
