@@ -16,8 +16,8 @@ decided by an exact LDL^T: every pivot > 0.
 
 Kind 2 (the convexity region): the bound B2 of (K1)-(K4) in rational interval arithmetic. Every
 square root is enclosed by rationals [lo, hi] with lo^2 <= v <= hi^2 (integer square roots of the
-scaled value, a relative width ~2^-100), every other operation is exact, so each interval holds
-the exact real quantity; the bearings are normalized inside the intervals (w_i / |w_i|). The
+scaled value, a relative width ~2^-100), every other operation is exact and its interval's ends
+are rounded outward to 160 significant bits, so each interval holds the exact real quantity; the bearings are normalized inside the intervals (w_i / |w_i|). The
 case tests of (K2) are decided only when an interval decides them, otherwise in the safe
 direction (sinMin 0, sinMax 1). (K3) is decided by an exact LDL^T of M - rho I, M the midpoint of
 the Hlb interval matrix and rho the largest row sum of its radii (Weyl). Accepted when Hlb is
@@ -79,14 +79,35 @@ def sqrt_lo_hi(v):
     return Q(r, q << k), Q(r + 1, q << k)
 
 
+BITS = 160  # significant bits kept by the outward rounding of interval ends
+
+
+def _round(v, up):
+    """v rounded outward (up or down) to a dyadic rational of BITS significant bits: keeps the
+    ends' sizes bounded (exact Fractions grow without bound) at a relative cost of 2^-BITS."""
+    if v == 0:
+        return v
+    p, q = v.numerator, v.denominator
+    shift = BITS - (abs(p).bit_length() - q.bit_length())  # v * 2^shift has ~BITS bits
+    if shift >= 0:
+        num, den = p << shift, q
+    else:
+        num, den = p, q << -shift
+    m = -((-num) // den) if up else num // den  # ceil or floor
+    return Q(m, 1 << shift) if shift >= 0 else Q(m << -shift)
+
+
 class I:
-    """A closed interval [lo, hi] of rationals holding one exact real number."""
+    """A closed interval [lo, hi] of rationals holding one exact real number (ends rounded
+    outward to BITS significant bits; the input doubles are kept exactly)."""
 
     __slots__ = ("lo", "hi")
 
     def __init__(self, lo, hi=None):
-        self.lo = Q(lo)
-        self.hi = Q(lo) if hi is None else Q(hi)
+        lo = Q(lo)
+        hi = lo if hi is None else Q(hi)
+        self.lo = _round(lo, False)
+        self.hi = _round(hi, True)
 
     def __add__(self, o):
         o = o if isinstance(o, I) else I(o)

@@ -158,3 +158,83 @@ TEST(CertificateExport, NothingIsExportedByDefault) {
     EXPECT_FALSE(ft::verifyCertificate(r.certificate));
 }
 
+// Kind 2 (the convexity region, certificate.hpp (K1)-(K4)): certificate 2 exported at the
+// certified optima of held-out scenes (seed 9002, small noise, where its region exists), in world
+// frames far from the origin; both checkers accept every one and reject the tampered ones.
+TEST(CertificateExport, ConvexityCertificatesAreAcceptedByBothCheckersAndTamperedOnesRejected) {
+    namespace detail = cv::fisheyetri::detail;
+    std::vector<ft::Certificate> certificates;
+    std::vector<int> expected;  // 1 accept, 0 reject, -1 either (agreement only)
+    int tried = 0, exported = 0;
+    for (uint64_t k = 0; k < 80; ++k) {
+        ft::SyntheticSettings s;
+        s.numCameras = 2 + static_cast<int>(k % 5);
+        s.imageNoise = 0.05 * static_cast<double>(1 + k % 4);
+        s.seed = 9002;
+        ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+        const double scale = std::pow(10.0, static_cast<double>(k % 5) - 2.0);
+        const cv::Vec3d shift(-7e2 * scale, 3e3 * scale, 1e3 * scale);
+        for (ft::Camera& c : inst.cameras) c.t_cam_from_world = scale * c.t_cam_from_world - c.R_cam_from_world * shift;
+        const ft::TriangulationResult r = ft::triangulate(inst.cameras, inst.imagePoints);
+        if (!r.exact) continue;
+        detail::Rays world;
+        ASSERT_TRUE(detail::liftToRays(inst.cameras, inst.imagePoints, &world));
+        detail::PointProblem problem;
+        ASSERT_TRUE(detail::makeProblem(world, 1e-6, 1e6, &problem));
+        const Eigen::Vector3d xw(r.point[0], r.point[1], r.point[2]);
+        const Eigen::Vector3d x = (xw - problem.normalization.origin) / problem.normalization.scale;
+        ++tried;
+        ft::Certificate c;
+        if (!detail::exportConvexityCertificate(problem, world, x, &c)) continue;
+        ++exported;
+        ASSERT_EQ(2, c.kind);
+        ASSERT_EQ(c.centers.size(), inst.cameras.size());
+        EXPECT_TRUE(c.mu.empty() && c.l.empty());
+        EXPECT_LE(c.lowerBound, r.residual) << "instance " << k;
+        EXPECT_LE(r.residual - c.lowerBound, 1e-9 * r.residual + 1e-14) << "instance " << k << ": the bound certifies";
+        double recomputed = 0.0;
+        std::string reason;
+        EXPECT_TRUE(ft::verifyCertificate(c, &recomputed, &reason)) << "instance " << k << ": " << reason;
+        EXPECT_EQ(c.lowerBound, recomputed) << "instance " << k;
+        certificates.push_back(c), expected.push_back(1);
+        // Tampered: a bound above f at the point; a bearing turned by 0.1 rad (f at the point
+        // grows past the region: no bound, or a lower one); the point moved by 10% of its distance
+        // from the first centre (either verdict, both agree); kind 1 without its multipliers.
+        ft::Certificate t = c;
+        t.lowerBound = r.residual * (1.0 + 1e-6) + 1e-12;
+        certificates.push_back(t), expected.push_back(0);
+        t = c;
+        const cv::Vec3d w0 = t.bearings[0], side = cv::normalize(w0.cross(cv::Vec3d(0.3, -0.5, 0.8)));
+        t.bearings[0] = cv::normalize(std::cos(0.1) * w0 + std::sin(0.1) * side);
+        certificates.push_back(t), expected.push_back(-1);
+        t = c;
+        t.point = c.point + 0.1 * (c.point - c.centers[0]);
+        certificates.push_back(t), expected.push_back(-1);
+        t = c;
+        t.kind = 1;
+        certificates.push_back(t), expected.push_back(0);
+    }
+    std::printf("[ certificate export ] kind 2: %d certified held-out points, %d with a convexity certificate, %zu "
+                "certificates checked with the tampered ones\n", tried, exported, certificates.size());
+    EXPECT_GE(exported, 15);
+    const std::vector<std::string> verdicts = independentVerdicts(certificates);
+    if (verdicts.empty()) GTEST_SKIP() << "python3 not available: the independent checker did not run";
+    ASSERT_EQ(verdicts.size(), certificates.size());
+    int agree = 0, validAccepted = 0, tamperedRejected = 0, tamperedTotal = 0;
+    for (size_t k = 0; k < certificates.size(); ++k) {
+        const bool independent = verdicts[k] == "accept";
+        std::string reason;
+        const bool library = ft::verifyCertificate(certificates[k], nullptr, &reason);
+        EXPECT_EQ(independent, library) << "certificate " << k << ": independent '" << verdicts[k] << "', library '"
+                                        << reason << "'";
+        if (expected[k] >= 0) {
+            EXPECT_EQ(expected[k] == 1, independent) << "certificate " << k << ": " << verdicts[k];
+            EXPECT_EQ(expected[k] == 1, library) << "certificate " << k << ": " << reason;
+        }
+        if (expected[k] == 1) validAccepted += independent && library;
+        if (expected[k] != 1) ++tamperedTotal, tamperedRejected += !independent && !library;
+        agree += independent == library;
+    }
+    std::printf("[ certificate export ] kind 2: valid accepted by both %d of %d; tampered rejected by both %d of %d; "
+                "agreement %d of %zu\n", validAccepted, exported, tamperedRejected, tamperedTotal, agree, certificates.size());
+}

@@ -169,3 +169,34 @@ def test_triangulate_observations_returns_the_certificates_aligned_with_the_poin
     assert n_cert >= 12
     assert pickle.loads(pickle.dumps(b)).certificates == b.certificates
     assert ft.triangulateObservations(rig.cameras, pid, cid, uv).certificates == [None] * 20
+
+
+def test_a_convexity_certificate_of_the_same_data_verifies_and_the_independent_checker_agrees(certified, tmp_path):
+    """Kind 2 (certificate.hpp (K1)-(K4)) from the data of the certified points: the library's
+    recomputed bound is accepted by it and by test/certificate_checker.py; raised above f, rejected."""
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    records, expected = [], []
+    for _, r in certified[:12]:
+        c = r.certificate
+        k2 = ft.Certificate(kind=2, centers=c.centers, bearings=c.bearings, point=c.point, lowerBound=-1e300)
+        v = ft.verifyCertificate(k2)
+        if not v:  # no convexity region at this point (a larger residual)
+            assert "no bound follows" in v.reason, v.reason
+            continue
+        assert v.lowerBound <= r.residual
+        for lower, ok in ((v.lowerBound, True), (r.residual * (1 + 1e-6) + 1e-12, False)):
+            k2.lowerBound = lower
+            assert bool(ft.verifyCertificate(k2)) == ok
+            records.append({f: (getattr(k2, f).tolist() if f in ("centers", "bearings", "point", "mu", "l") else getattr(k2, f))
+                            for f in ("kind", "centers", "bearings", "point", "mu", "l", "tau", "lowerBound")})
+            expected.append("accept" if ok else "reject")
+    assert len(records) >= 8
+    path = tmp_path / "k2.jsonl"
+    path.write_text("".join(json.dumps(rec) + "\n" for rec in records))
+    checker = Path(__file__).resolve().parent.parent / "certificate_checker.py"
+    out = subprocess.run([sys.executable, str(checker), str(path)], capture_output=True, text=True, check=True)
+    assert [v.split()[0] for v in out.stdout.splitlines()] == expected, out.stdout
