@@ -205,6 +205,8 @@ def _triangulation_cases():
     k_inf[0, 2], k_fx0[0, 0] = np.inf, 0.0
     obs = ft.triangulateObservations
     return {
+        "test_certificate_fields_are_checked_at_the_boundary": [lambda: ft.Certificate(centers=np.zeros((3, 2))),
+                                                                lambda: ft.Certificate(taus=1.0)],
         "BadInput.FewerThanTwoViewsThrows": [lambda: ft.triangulate(cams()[:1], px[:1])],
         "BadInput.MismatchedCountsThrow": [lambda: ft.triangulate(cams(), np.vstack([px, px[1:]]))],
         "BadInput.WrongShapeThrows": [lambda: ft.triangulate(cams(), np.ones((2, 3)))],

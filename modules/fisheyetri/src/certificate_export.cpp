@@ -39,7 +39,10 @@ bool exportLagrangianCertificate(const PointProblem& problem, const Rays& worldR
     const Eigen::Vector3d xw = problem.toWorld(x);
     std::vector<double> cosineWorld, lWorld;
     const CertificateBound b = lagrangianBoundWithTerms(world, xw, l.data(), exportOptions(), &stats, &cosineWorld, &lWorld);
-    if (!std::isfinite(b.residualLowerBound) || !(stats.lambdaLowerBound > 0.0)) return false;
+    // Only a bound that proves x optimal (the certificate 1 decision again, in the world frame):
+    // where the solver used other multipliers (certificate_weighted.hpp) and these do not prove x,
+    // nothing is exported rather than a weaker bound.
+    if (!b.certified || !std::isfinite(b.residualLowerBound) || !(stats.lambdaLowerBound > 0.0)) return false;
     for (double c : cosineWorld)
         if (!(c >= 0.5)) return false;
     Certificate c;

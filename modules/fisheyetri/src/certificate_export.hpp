@@ -14,8 +14,10 @@ namespace detail {
  * `worldRays` (the rays makeProblem() normalized): the minimum-Frobenius multipliers of the
  * normalized frame, l scaled by 1 / scale (so that L is the same matrix), and the bound, tau and
  * mu recomputed in the world frame by the same rigorous computation that verifyCertificate()
- * repeats (so it accepts what is exported). Returns false, leaving *out untouched, when no finite
- * bound follows there or some cos theta_i < 1/2 (then mu_i = cos_i - 1 would not be exact). */
+ * repeats (so it accepts what is exported). Returns false, leaving *out untouched, when that
+ * bound does not prove x optimal (certificate 1's decision; for example a point proven by the
+ * baseline-weighted multipliers only) or some cos theta_i < 1/2 (then mu_i = cos_i - 1 would not
+ * be exact). */
 bool exportLagrangianCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
                                  Certificate* out);
 

@@ -119,9 +119,10 @@ struct CV_EXPORTS TriangulationParams {
      * view tracks), the interval about 5-20 us (bench/bench_uncertainty cost,
      * doc/uncertainty.md); UNCERTAINTY_ALL gives both for every point. */
     int uncertainty = UNCERTAINTY_FAR_INTERVAL;
-    /** Fill TriangulationResult::certificate with what a verifier needs to re-check the proof of a
-     * point certified by certificate 1 (certifiedBy 1; n centres, bearings and an n x n multiplier
-     * matrix per point, so off by default; certificate.hpp). Default false. */
+    /** Fill TriangulationResult::certificate (and ObservationBatch::certificates) with what a
+     * verifier needs to re-check the proof of a point certified by certificate 1 or by the
+     * convexity region (certifiedBy 1 or 2; n centres, bearings and an n x n multiplier matrix
+     * per point, so off by default; certificate.hpp, doc/certificates.md). Default false. */
     bool exportCertificates = false;
 
     /** @brief Checks every field; throws cv::Exception (StsBadArg) naming the first invalid one
@@ -172,7 +173,9 @@ struct CV_EXPORTS TriangulationResult {
     CV_FISHEYETRI_VIEW_FIELDS(CV_FISHEYETRI_DECLARE_VIEWS)
     SolverInfo solver;  //!< the SDP solver's report (METHOD_SDP)
     /** With TriangulationParams::exportCertificates: the proof of a point certified by
-     * certificate 1 (kind 1, world frame; verifyCertificate() re-checks it); kind 0 otherwise. */
+     * certificate 1 (kind 1) or the convexity region (kind 2), world frame (with outlier handling,
+     * of the inlier views); verifyCertificate() re-checks it. Kind 0 otherwise (not certified, the
+     * SDP step, the inverse-depth certificate). */
     Certificate certificate;
 };
 
