@@ -2,7 +2,9 @@
 # This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """The cost of exportCertificates (doc/certificates.md): triangulatePoints on P tracks of one
 4-view rig (seed 9106, 1 px noise), one thread, CPU time with the export off and on, interleaved
-three times (the best of each; the ratio is the figure), then verifyCertificate on every one.
+three times (the best of each; the ratio is the figure), then verifyCertificate on every one;
+then 3000 held-out METHOD_AUTO points (seed 9105, n 3..10, 0.1 / 0.5 / 2 px) counted by
+(certifiedBy, exported kind), every certificate verified.
 
     python bench/python/bench_certificates.py [P]
 """
@@ -36,6 +38,16 @@ def main() -> None:
     valid = sum(bool(ft.verifyCertificate(c)) for c in certificates)
     print(f"verifyCertificate: {valid} of {len(certificates)} valid, {1e6 * (time.process_time() - t) / max(1, len(certificates)):.2f} "
           "us each (Python call included)")
+
+    counts: dict = {}
+    verified = 0
+    for k in range(3000):
+        inst = ft.makeSyntheticInstance(index=k, numCameras=3 + k % 8, imageNoise=[0.1, 0.5, 2.0][k % 3], seed=9105)
+        r = ft.triangulate(inst.cameras, inst.imagePoints, exportCertificates=True)
+        key = (r.certifiedBy, None if r.certificate is None else r.certificate.kind)
+        counts[key] = counts.get(key, 0) + 1
+        verified += r.certificate is not None and bool(ft.verifyCertificate(r.certificate))
+    print(f"3000 held-out AUTO points, (certifiedBy, kind): {dict(sorted(counts.items(), key=str))}; {verified} verified")
 
 
 if __name__ == "__main__":
