@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "opencv2/fisheyetri.hpp"
@@ -50,7 +52,10 @@ std::string json(const ft::Certificate& c) {
 
 // The checker's verdict on each certificate ("accept" or "reject ..."); empty when python3 is missing.
 std::vector<std::string> independentVerdicts(const std::vector<ft::Certificate>& certificates) {
-    const std::string path = ::testing::TempDir() + "fisheyetri_certificates.json";
+    // One file per process and test: ctest runs tests in parallel, and other checkouts share /tmp.
+    const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    const std::string path = ::testing::TempDir() + "fisheyetri_certificates_" + std::to_string(::getpid()) + "_" +
+                             (test ? test->name() : "none") + ".json";
     {
         std::ofstream f(path);
         f << "{\"certificates\": [\n";
@@ -63,6 +68,8 @@ std::vector<std::string> independentVerdicts(const std::vector<ft::Certificate>&
     std::vector<std::string> lines;
     std::ifstream f(out);
     for (std::string line; std::getline(f, line);) lines.push_back(line);
+    std::remove(path.c_str());
+    std::remove(out.c_str());
     return lines;
 }
 
