@@ -257,20 +257,34 @@ Estimate SdpTriangulator::solve(const PointProblem& problem, const Eigen::Vector
         out.feasible = problem.isFeasible(x0);
     }
     out.exact = certifies(out.residual, out.feasible, out.residualLowerBound, options);
-    // A solver tolerance looser than the certificate's (sdpTolerance above certRelTol / 10) leaves
-    // a bound whose gap depends on where the interior-point path stops: a point that misses the
-    // test by less than 100 times its threshold is solved once more at certRelTol / 10 (never with
-    // the default settings, whose tolerance is 1e-8 against 1e-6), and the tighter bound is kept.
+    // A near miss, f - f_lower within kNearMissFactor times the test's threshold, is solved once
+    // more on another interior-point path, and the better bound kept (each bound holds: the
+    // decision is still the safe bound's). Whether a run ends accurate enough to certify depends
+    // on round-off: the same instance in two frames of a similarity changed its exact flag 4 times
+    // in 3 10^4 instances (test_properties.cpp), each a run that ended less accurate in one frame
+    // only. The second run: at tolerance certRelTol / 10 when sdpTolerance is looser than that
+    // (the bound's gap then depends on where the path stops); else with the other search direction
+    // (NT for HKM), whose round-off differs.
     const double threshold = std::max(options.certRelTol * out.residual, options.certAbsTol);
     const double refined = std::max(1e-12, 0.1 * options.certRelTol);
-    if (!out.exact && out.feasible && std::isfinite(out.residualLowerBound) && options.settings.tolerance > refined &&
-        out.residual - out.residualLowerBound <= 100.0 * threshold) {
-        SdpOptions tight = options;
-        tight.settings.tolerance = refined;
+    if (!retried_ && !out.exact && out.feasible && std::isfinite(out.residualLowerBound) &&
+        out.residual - out.residualLowerBound <= kNearMissFactor * threshold) {
+        SdpOptions other = options;
+        if (options.settings.tolerance > refined) {
+            other.settings.tolerance = refined;
+        } else {
+            other.settings.direction =
+                options.settings.direction == sdp::Direction::HKM ? sdp::Direction::NT : sdp::Direction::HKM;
+            other.settings.ntFallback = false;
+        }
         SdpStats retry;
-        const Estimate again = solve(problem, x0, tight, &retry);
+        retried_ = true;
+        const Estimate again = solve(problem, x0, other, &retry);
+        retried_ = false;
+        st.nearMissRetried = true;
         if (again.exact || (std::isfinite(again.residualLowerBound) && again.residualLowerBound > out.residualLowerBound &&
                             again.residual <= out.residual)) {
+            retry.nearMissRetried = true;
             st = retry;
             return again;
         }

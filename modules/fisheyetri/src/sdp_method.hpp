@@ -123,6 +123,7 @@ struct SdpStats {
      * solved with the sparse one (the stats are the sparse run's). */
     bool denseOverBudget = false;
     bool stalled = false;         //!< a stage spent its cap without converging (SdpOptions::stopAfterStall)
+    bool nearMissRetried = false; //!< a near miss was solved once more (SdpTriangulator::solve())
 };
 
 /** f_lower from the SOS (P) side of a solved relaxation, valid whatever the solver's accuracy.
@@ -148,6 +149,10 @@ Candidate candidateFromEigenvector(const PointProblem& problem, const Relaxation
 
 /** Theorem 2 test relative to f: candidate feasible and f - f_lower <= max(rel f, abs). */
 bool certifies(double residual, bool feasible, double residualLowerBound, const SdpOptions& options);
+
+/** A point that misses the Theorem 2 test by at most this factor times its threshold is solved
+ * once more on another interior-point path (SdpTriangulator::solve()). */
+constexpr double kNearMissFactor = 100.0;
 
 /** The canonical rotation of the SDP step: orthonormal columns (e1, e2, e3) in the frame of `rays`
  * (normalized: centred at the centres' mean, scaled), and the step runs on x' = R^T x. e1 is the
@@ -181,6 +186,7 @@ private:
     Estimate solveInFrame(const PointProblem& problem, const Eigen::Vector3d& x0, const SdpOptions& options,
                           SdpStats* stats);
     PointProblem canonical_;  //!< the rays in the canonical frame (reused: no allocation per point)
+    bool retried_ = false;    //!< inside the near-miss re-solve of solve() (at most one)
     struct Shape {
         std::unique_ptr<MomentRelaxation> relaxation;
         sdp::Problem problem;

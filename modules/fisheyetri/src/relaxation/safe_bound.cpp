@@ -46,6 +46,13 @@ Eigen::VectorXd residualOf(const sdp::Problem& problem, const Primal& p, Eigen::
     return out;
 }
 
+// gamma_n = n u / (1 - n u), u = eps / 2 (Higham, Lemma 3.1): a sum of n floating-point products
+// is within gamma_n of the sum of their magnitudes.
+double gammaOf(double n) {
+    const double u = 0.5 * std::numeric_limits<double>::epsilon();
+    return n * u / (1.0 - n * u);
+}
+
 }  // namespace
 
 double safeDualUpperBound(const sdp::Problem& problem, const sdp::Solution& solution, const Eigen::VectorXd& momentBound,
@@ -157,17 +164,62 @@ double safeDualUpperBound(const sdp::Problem& problem, const sdp::Solution& solu
         for (const Item& it : byBlock[j])
             if (it.row == it.col) diagBound[j][it.row] += std::abs(it.value) * momentBound[it.k];
 
+    // An upper bound on v^T Z*_j v = v^T C_j v - sum_k y*_k v^T A_kj v over the box, for any vector
+    // v: |v^T C_j v| + sum_k |v^T A_kj v| Ybar_k, each sum inflated by gamma_(terms) times the sum
+    // of its terms' magnitudes (Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed.,
+    // Sec. 3.1) and the total once more. Below tr Z* |v|^2 where Z*'s large diagonal entries (the
+    // degree-4 moments of a loose box) lie off v: the directions where a projected Gram matrix
+    // leaves the cone are the optimum's kernel, t(z*), mostly of low degree.
+    std::vector<double> coef(K, 0.0), coefScale(K, 0.0);
+    const auto directionBound = [&](int j, const Eigen::VectorXd& v) {
+        std::fill(coef.begin(), coef.end(), 0.0);
+        std::fill(coefScale.begin(), coefScale.end(), 0.0);
+        for (const Item& it : byBlock[j]) {
+            const double term = it.value * v[it.row] * v[it.col] * (it.row == it.col ? 1.0 : 2.0);
+            coef[it.k] += term;
+            coefScale[it.k] += std::abs(term);
+        }
+        double c = 0.0, cScale = 0.0, cTerms = 0.0;
+        for (const sdp::Entry& e : problem.C)
+            if (e.block == j) {
+                const double term = e.value * v[e.row] * v[e.col] * (e.row == e.col ? 1.0 : 2.0);
+                c += term;
+                cScale += std::abs(term);
+                cTerms += 1.0;
+            }
+        double bound = std::abs(c) + gammaOf(cTerms + 4.0) * cScale;
+        for (int k = 0; k < K; ++k) {
+            if (coefScale[k] == 0.0) continue;
+            const double ak = std::abs(coef[k]) + gammaOf(static_cast<double>(problem.A[k].size()) + 4.0) * coefScale[k];
+            bound += ak * momentBound[k];
+        }
+        return bound * (1.0 + gammaOf(K + 8.0));
+    };
+
     // The bound of one primal point; +inf if it cannot be evaluated.
     auto evaluate = [&](const Primal& x, SafeBoundTerms* out) {
         out->eigenvalueTerm = 0.0;
         for (int j = 0; j < B; ++j) {
             Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(x.X[j], Eigen::EigenvaluesOnly);
             if (eig.info() != Eigen::Success) return inf;
-            const Eigen::VectorXd& ev = eig.eigenvalues();
-            const double top = std::max(std::abs(ev[0]), std::abs(ev[ev.size() - 1]));
+            const double top = std::max(std::abs(eig.eigenvalues()[0]), std::abs(eig.eigenvalues()[x.X[j].rows() - 1]));
             // The computed eigenvalues are within ~ size eps ||X|| of the true ones.
-            const double margin = 16.0 * x.X[j].rows() * eps * top;
-            out->eigenvalueTerm += std::max(0.0, margin - ev[0]) * diagBound[j].sum();
+            const double m = 16.0 * x.X[j].rows() * eps * top;
+            if (eig.eigenvalues()[0] >= m) continue;
+            eig.compute(x.X[j]);  // with the eigenvectors
+            if (eig.info() != Eigen::Success) return inf;
+            const Eigen::VectorXd& ev = eig.eigenvalues();
+            // <Z*, X> >= -sum_i (m - lambda_i)^+ v_i^T Z* v_i over the computed eigenpairs (X + sum_i
+            // (m - lambda_i)^+ v_i v_i^T is psd when the pairs are accurate to m), and v^T Z* v is at most
+            // directionBound(v) and at most tr Z* |v|^2 <= Tbar_j |v|^2; or, with lambda_min alone,
+            // <Z*, X> >= -(m - lambda_min)^+ tr Z*. The smaller of the two terms holds.
+            const double whole = std::max(0.0, m - ev[0]) * diagBound[j].sum();
+            double directional = 0.0;
+            for (int i = 0; i < ev.size() && ev[i] < m; ++i) {
+                const Eigen::VectorXd v = eig.eigenvectors().col(i);
+                directional += (m - ev[i]) * std::min(directionBound(j, v), diagBound[j].sum() * v.squaredNorm() * (1.0 + 4.0 * eps));
+            }
+            out->eigenvalueTerm += std::min(whole, directional);
         }
         for (int q = 0; q < problem.lpSize; ++q) out->eigenvalueTerm += std::max(0.0, -x.xLp[q]) * diagBound[B][q];
         // r as computed is within errorScale_k 2^-63 of the exact one (long double), plus its
