@@ -238,16 +238,21 @@ TEST(Properties, SimilarityOfTheWorldMovesThePointAndKeepsStatusExactAndCost) {
 TEST(Properties, SimilarityKeepsTheExactFlagOfTheSdpStep) {
     SimilarityCases cases;
     const int first = firstScene(), count = instances(200);
-    // Instance 465 (sparse) changed its flag before the canonical frame (f 1.93199e-3; bound
-    // 1.93189e-3 in one frame, 1.93199e-3 in the other): CI runs it with 0..199.
+    // Regressions, which CI runs with 0..199: instance 465 (sparse) changed its flag before the
+    // canonical frame (f 1.93199e-3; bound 1.93189e-3 in one frame, 1.93199e-3 in the other); 6480
+    // (dense) and 12761 (sparse) after it, in the 3 10^4-instance run (doc/soundness_record.md): one
+    // frame's bound missed by 1.3e-4 f and 1.0e-3 f, its projected Gram matrix a little outside
+    // the cone in the optimum's kernel, priced at the moment box's trace (the eigenvalue term is
+    // now per eigenvector, and a near miss is solved twice: sdp_method.hpp).
+    const std::vector<int> regressions = {465, 6480, 12761};
     const bool ci = std::getenv("FISHEYETRI_PROPERTY_INSTANCES") == nullptr && first == 0;
-    const int last = ci ? 465 : first + count - 1;
+    const int last = ci ? regressions.back() : first + count - 1;
     int tried = 0, exact = 0, flips = 0;
     double worstBound = 0.0;  // max |bound_a - bound_b| / f
     int farStatus = 0;  // status changes of the local solve at the far bound (above)
     int worstAt = -1, changed = 0;  // changed: instances whose bound changed by more than 1e-7 f
     for (int k = 0; k <= last; ++k) {
-        const bool wanted = k >= first && (k < first + count || k == last);
+        const bool wanted = k >= first && (k < first + count || (ci && std::find(regressions.begin(), regressions.end(), k) != regressions.end()));
         const SimilarityCase c = cases.next(k, wanted);
         if (!wanted) continue;
         ft::TriangulationParams params;

@@ -37,6 +37,13 @@ struct SafeBoundTerms {
  * X' = X + X S X, S = sum_k w_k A_k, (<A_k, X A_l X>)_kl w = r, which keeps X' psd when the
  * correction is small relative to X (the Gram matrix's kernel at the optimum stays a kernel, where
  * an unscaled projection would make it indefinite), and leaves r' at round-off.
+ * The eigenvalue term is also taken per eigenvector, the smaller of the two:
+ *   <Z*, X> >= -sum_{i: lambda_i < m} (m - lambda_i) min(|v_i^T C v_i| + sum_k |v_i^T A_k v_i| Ybar_k, Tbar |v_i|^2)
+ * over the computed eigenpairs (lambda_i, v_i) of each block (m the eigensolver's error margin:
+ * X + sum_i (m - lambda_i) v_i v_i^T is psd), since v^T Z* v = v^T C v - sum_k y*_k v^T A_k v. Where
+ * a projected Gram matrix leaves the cone it does so in the optimum's kernel, the span of t(z*), of
+ * low degree, which the box's degree-4 moments (most of Tbar) barely weigh: 3-500 times smaller than
+ * lambda_min Tbar on the similarity run's misses (sdp_method.hpp).
  *
  * @return the upper bound on (D)'s value at y*, i.e. objectiveConstant minus it is a lower bound
  * of f / tau^2; +inf when no finite bound follows (non-finite data, unbounded box).
