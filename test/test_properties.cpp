@@ -268,7 +268,10 @@ TEST(Properties, SimilarityKeepsTheExactFlagOfTheSdpStep) {
         // (BEHIND_CAMERA, DEGENERATE) and stop short of it in the other (instance 2765, one of the
         // four of METHOD_AUTO's regression below, whose far-point rule METHOD_SDP does not apply):
         // upstream of the SDP step, counted and printed. Every other status must agree.
-        const auto farSide = [](int st) { return st == ft::STATUS_BEHIND_CAMERA || st == ft::STATUS_DEGENERATE; };
+        // (STATUS_AT_INFINITY: the far point since issue 27, BEHIND_CAMERA before; 2765 is AT_INFINITY / NOT_CERTIFIED.)
+        const auto farSide = [](int st) {
+            return st == ft::STATUS_BEHIND_CAMERA || st == ft::STATUS_DEGENERATE || st == ft::STATUS_AT_INFINITY;
+        };
         if (a.status != b.status && (farSide(a.status) || farSide(b.status))) {
             ++farStatus;
             std::printf("[ properties ] instance %d: status %s / %s (the local solve at the far bound)\n", k,

@@ -190,6 +190,12 @@ TEST(SdpMethod, ProtocolIsExactAndNeverFalselyCertified) {
 // 2 px: k 125 0.785 | 0.800; k 179 0.0325 | 0.0306; k 187 0.0132 | 0.0124; k 218 0.194 | 0.194.
 // Before the distance bounds of a centre close to the point (distanceBounds()) it was 237/250:
 // these four, instance 118 (gap 6.5e-4) and the dense relaxation's eight misses.
+// The four are the relaxation's own value, not the proof-grade bound's price: solved to the
+// solver's tolerance (SOLVED or SOLVED_INACCURATE in 18-44 iterations, primal and dual objectives
+// equal to 6 digits), <C, X> is 0.785 | 0.800, 0.0325 | 0.0306, 0.0132 | 0.0124, 0.194 | 0.194 in
+// units of f / tau^2 = 1 (the gap), while the safe bound's residual and eigenvalue terms add
+// 1e-13..1e-11 and 0..1.9e-6 (probe of 2026-12-24, branch invar). No repair of the bound wins
+// them; a tighter relaxation does (the dense one certifies all four).
 TEST(SdpMethod, SparseProtocolIsNeverFalselyCertified) {
     std::vector<ProtocolCell> cells;
     for (int n : {2, 3, 4}) {
