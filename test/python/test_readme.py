@@ -65,7 +65,8 @@ def test_api_page_names_every_public_cpp_function_type_and_enumerator():
     headers = (ROOT / "modules" / "fisheyetri" / "include" / "opencv2" / "fisheyetri").glob("*.hpp")
     text = "\n".join(h.read_text() for h in headers)
     names = set(re.findall(r"CV_EXPORTS\s+(?:[\w:<>, ]+?[\s*&]+)?(\w+)\s*[({]", text))
-    names |= set(re.findall(r"^(?:enum|struct|class)\s+(?:CV_EXPORTS\s+)?(\w+)", text, re.M))
+    # Definitions only: a forward declaration ("struct X;", e.g. detail::CameraAccess) names no public type.
+    names |= set(re.findall(r"^(?:enum|struct|class)\s+(?:CV_EXPORTS\s+)?(\w+)(?!\s*;)\b", text, re.M))
     names |= set(re.findall(r"^typedef .*\b(\w+);\s*$", text, re.M))
     names |= set(re.findall(r"^constexpr \w+ (\w+) =", text, re.M))
     names |= set(re.findall(r"^\s+((?:LIFT|MODEL|METHOD|STATUS|INLIERS|ROTATION)_\w+)\s*=", text, re.M))
