@@ -35,20 +35,6 @@ detail::Rays raysOf(const ft::SyntheticInstance& inst) {
     return rays;
 }
 
-// Seconds per call of body(i) over i = 0..count-1, repeated until minSeconds have passed.
-template <class F>
-double perPoint(int count, double minSeconds, F body) {
-    long calls = 0;
-    const double t0 = cpuSeconds();
-    double elapsed = 0.0;
-    do {
-        for (int i = 0; i < count; ++i) body(i);
-        calls += count;
-        elapsed = cpuSeconds() - t0;
-    } while (elapsed < minSeconds);
-    return elapsed / calls;
-}
-
 volatile double sink = 0.0;
 
 struct Row {
@@ -91,11 +77,11 @@ int main(int argc, char** argv) {
         ps.method = ft::METHOD_SDP;
         // FISHEYETRI_BENCH_UNCERTAINTY=0..3: TriangulationParams::uncertainty (default 3, all).
         if (const char* u = std::getenv("FISHEYETRI_BENCH_UNCERTAINTY")) pa.uncertainty = pu.uncertainty = ps.uncertainty = std::atoi(u);
-        row.alg = perPoint(points, minSeconds, [&](int i) { sink = sink + ft::triangulate(inst[i].cameras, inst[i].imagePoints, pa).residual; });
-        row.autoApi = perPoint(points, minSeconds, [&](int i) { sink = sink + ft::triangulate(inst[i].cameras, inst[i].imagePoints, pu).residual; });
+        row.alg = cpuSecondsPerCall(points, minSeconds, [&](int i) { sink = sink + ft::triangulate(inst[i].cameras, inst[i].imagePoints, pa).residual; });
+        row.autoApi = cpuSecondsPerCall(points, minSeconds, [&](int i) { sink = sink + ft::triangulate(inst[i].cameras, inst[i].imagePoints, pu).residual; });
         if (n <= 4 && withSdp) {
             const int few = std::min(points, 100);
-            row.sdp = perPoint(few, minSeconds, [&](int i) { sink = sink + ft::triangulate(inst[i].cameras, inst[i].imagePoints, ps).residual; });
+            row.sdp = cpuSecondsPerCall(few, minSeconds, [&](int i) { sink = sink + ft::triangulate(inst[i].cameras, inst[i].imagePoints, ps).residual; });
         }
         // Batch path: triangulatePoints on one rig (instance 0's cameras), the protocol's points
         // projected into its true cameras with the protocol's pixel noise (uniform in
@@ -150,7 +136,7 @@ int main(int argc, char** argv) {
             };
             row.algBatch = batch(pa);
             row.autoBatch = batch(pu);
-            row.autoBatchCall = perPoint(points, minSeconds, [&](int i) {
+            row.autoBatchCall = cpuSecondsPerCall(points, minSeconds, [&](int i) {
                 sink = sink + ft::triangulate(trackCameras[i], trackPixels[i], pu).residual;
             });
             const std::vector<ft::TriangulationResult> out = ft::triangulatePoints(inst[0].cameras, tracks, pu);
@@ -160,15 +146,15 @@ int main(int argc, char** argv) {
         // normalization and the per-view errors.
         detail::AutoOptions ao;
         detail::SdpTriangulator sdp;
-        row.algCore = perPoint(points, minSeconds, [&](int i) { sink = sink + detail::solveAlgebraic(unit[i], 1e-12).point.x(); });
-        row.autoCore = perPoint(points, minSeconds, [&](int i) {
+        row.algCore = cpuSecondsPerCall(points, minSeconds, [&](int i) { sink = sink + detail::solveAlgebraic(unit[i], 1e-12).point.x(); });
+        row.autoCore = cpuSecondsPerCall(points, minSeconds, [&](int i) {
             const detail::Estimate a = detail::solveAlgebraic(unit[i], 1e-12);
             sink = sink + detail::solveAuto(unit[i], a.point, ao, &sdp).residual;
         });
-        row.gnCore = perPoint(points, minSeconds, [&](int i) { sink = sink + detail::solveGaussNewton(unit[i], x0[i], ao.local).residual; });
+        row.gnCore = cpuSecondsPerCall(points, minSeconds, [&](int i) { sink = sink + detail::solveGaussNewton(unit[i], x0[i], ao.local).residual; });
         std::vector<Eigen::Vector3d> xs;
         for (int i = 0; i < points; ++i) xs.push_back(detail::solveGaussNewton(unit[i], x0[i], ao.local).point);
-        row.cert1Core = perPoint(points, minSeconds, [&](int i) { sink = sink + detail::lagrangianCertificate(unit[i], xs[i], ao.certificate).residualLowerBound; });
+        row.cert1Core = cpuSecondsPerCall(points, minSeconds, [&](int i) { sink = sink + detail::lagrangianCertificate(unit[i], xs[i], ao.certificate).residualLowerBound; });
         for (int i = 0; i < points; ++i) {
             detail::AutoStats a;
             detail::solveAuto(unit[i], x0[i], ao, &sdp, &a);
