@@ -201,9 +201,10 @@ WeightedOptimum solveWeighted(const std::vector<ft::Camera>& cams, const std::ve
 
 TEST(Properties, SimilarityOfTheWorldMovesThePointAndKeepsStatusExactAndCost) {
     SimilarityCases cases;
-    const int count = instances(300);
-    int tried = 0, ok = 0;
-    for (int k = 0; k < count; ++k) {
+    const int first = firstScene(), count = instances(300);
+    for (int k = 0; k < first; ++k) cases.next(k, false);  // the motions of the instances before
+    int tried = 0, ok = 0, statusChanged = 0;
+    for (int k = first; k < first + count; ++k) {
         const SimilarityCase c = cases.next(k);
         const ft::SyntheticInstance& inst = c.inst;
         const double scale = c.scale;
@@ -212,9 +213,12 @@ TEST(Properties, SimilarityOfTheWorldMovesThePointAndKeepsStatusExactAndCost) {
         const ft::TriangulationResult a = ft::triangulate(inst.cameras, inst.imagePoints);
         const ft::TriangulationResult b = ft::triangulate(moved(inst.cameras, scale, Q, shift), inst.imagePoints);
         ++tried;
-        ASSERT_EQ(a.status, b.status) << "instance " << k << " scale " << scale;
+        // Every instance is checked (a long run reports each one whose status changes).
+        EXPECT_EQ(a.status, b.status) << "instance " << k << " scale " << scale << " certifiedBy " << a.certifiedBy << " / "
+                                      << b.certifiedBy;
         EXPECT_EQ(a.exact, b.exact) << "instance " << k << " scale " << scale;
-        if (a.status != ft::STATUS_OK) continue;
+        if (a.status != b.status) ++statusChanged;
+        if (a.status != ft::STATUS_OK || a.status != b.status) continue;
         ++ok;
         // The cost is a mean of cosines (in [-1, 1]): 1e-9 absolute, as the issue asks.
         EXPECT_NEAR(a.cost, b.cost, 1e-9) << "instance " << k << " scale " << scale;
@@ -224,7 +228,8 @@ TEST(Properties, SimilarityOfTheWorldMovesThePointAndKeepsStatusExactAndCost) {
         EXPECT_LE(cv::norm(b.point - expected), 1e-6 * scale * (100.0 + cv::norm(a.point)))
             << "instance " << k << " scale " << scale;
     }
-    std::printf("[ properties ] similarity invariance: %d instances (%d OK)\n", tried, ok);
+    std::printf("[ properties ] similarity invariance: instances %d..%d (%d OK, %d changed status)\n", first, first + tried - 1, ok,
+                statusChanged);
     EXPECT_GT(ok, tried / 2);
 }
 
