@@ -94,27 +94,28 @@ void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& nois
         if (count >= 2) setDirection(x, cbar, count, out);
         return;
     }
-    thread_local Rays inlier;
-    thread_local std::vector<BearingNoise> inlierNoise;
-    inlier.centers.clear(), inlier.bearings.clear(), inlierNoise.clear();
+    // The inlier rays' indices: the covariance reads them where they are; only the interval
+    // (when asked) gets copies.
+    thread_local std::vector<int> inlierRay;
+    inlierRay.clear();
     bool noiseKnown = true;
+    Eigen::Vector3d cbar = Eigen::Vector3d::Zero();
     for (size_t v = 0; v < rayOfView.size(); ++v) {
         const int j = rayOfView[v];
         if (j < 0 || (v < out->inliers.size() && !out->inliers[v])) continue;
-        inlier.centers.push_back(rays.centers[j]);
-        inlier.bearings.push_back(rays.bearings[j].normalized());
-        inlierNoise.push_back(noise[j]);
+        inlierRay.push_back(j);
+        cbar += rays.centers[j];
         noiseKnown = noiseKnown && noise[j].A.allFinite();
     }
-    if (inlier.size() < 2) return;
-    Eigen::Vector3d cbar = Eigen::Vector3d::Zero();
-    for (const Eigen::Vector3d& c : inlier.centers) cbar += c;
-    const Eigen::Vector3d dir = setDirection(x, cbar, inlier.size(), out);
+    const int count = static_cast<int>(inlierRay.size());
+    if (count < 2) return;
+    const Eigen::Vector3d dir = setDirection(x, cbar, count, out);
     if (!noiseKnown) return;
     Eigen::Matrix3d C;
     // METHOD_ALGEBRAIC's point is not the criterion's optimum: the formula does not apply.
     const bool covariance = (params.uncertainty & UNCERTAINTY_COVARIANCE) && hasCovariance(out->status) &&
-                            out->method != METHOD_ALGEBRAIC && pointCovariance(inlier, inlierNoise, x, &C);
+                            out->method != METHOD_ALGEBRAIC &&
+                            pointCovariance(rays, noise, inlierRay.data(), count, x, &C);
     if (covariance)
         for (int r = 0; r < 3; ++r)
             for (int c = 0; c < 3; ++c) out->covariance(r, c) = C(r, c);
@@ -127,6 +128,14 @@ void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& nois
         interval = atInfinity || (covariance && std::sqrt(std::max(0.0, u.dot(C * u))) > kFarRelativeError * dist);
     }
     if (!interval) return;
+    thread_local Rays inlier;
+    thread_local std::vector<BearingNoise> inlierNoise;
+    inlier.centers.clear(), inlier.bearings.clear(), inlierNoise.clear();
+    for (int j : inlierRay) {
+        inlier.centers.push_back(rays.centers[j]);
+        inlier.bearings.push_back(rays.bearings[j].normalized());
+        inlierNoise.push_back(noise[j]);
+    }
     const DistanceInterval di = distanceInterval(inlier, inlierNoise, x, atInfinity, params.confidence);
     if (di.valid) out->distanceInterval = Vec2d(di.lo, atInfinity ? std::numeric_limits<double>::infinity() : di.hi);
 }

@@ -28,6 +28,12 @@ namespace detail {
 bool pointCovariance(const Rays& rays, const std::vector<BearingNoise>& noise, const Eigen::Vector3d& x,
                      Eigen::Matrix3d* C);
 
+/** The same on the subset index[0..count) of the rays (and of noise, indexed alike), read where
+ * they are (nothing copied); those bearings need not be unit (each is normalized on the way, as
+ * the caller would). pointCovariance(rays, noise, x, C) is this on every ray, unit bearings. */
+bool pointCovariance(const Rays& rays, const std::vector<BearingNoise>& noise, const int* index, int count,
+                     const Eigen::Vector3d& x, Eigen::Matrix3d* C);
+
 }  // namespace detail
 }  // namespace fisheyetri
 }  // namespace cv
