@@ -44,26 +44,27 @@ void describeCameraUncertainty(int k, CameraOf cameraOf, PixelOf pixelOf, const 
     thread_local std::vector<BearingNoise> noise;
     thread_local std::vector<int> rayOfView;
     noise.resize(rays.size());
-    rayOfView.assign(k, -1);
-    const bool needNoise = needsBearingNoise(*out, params);
-    for (int v = 0, j = 0; v < k && j < rays.size(); ++v) {
-        if (v < static_cast<int>(out->viewStatus.size()) && out->viewStatus[v] != LIFT_OK) continue;
-        rayOfView[v] = j;
-        bool known = false;
-        if (needNoise) {
-            const Camera& cam = cameraOf(v);
-            const Eigen::Vector3d w = rays.bearings[j].normalized();
-            Eigen::Vector3d b;
-            for (int r = 0; r < 3; ++r)
-                b[r] = cam.R_cam_from_world(r, 0) * w.x() + cam.R_cam_from_world(r, 1) * w.y() +
-                       cam.R_cam_from_world(r, 2) * w.z();
-            const Vec2d pixel = pixelOf(v);
-            known = liftedBearingNoise(cam, b, &pixel, params.pixelSigma, &noise[j]);
+    rayOfView.resize(k);
+    const int numStatus = static_cast<int>(out->viewStatus.size());
+    int v = 0;
+    for (int j = 0; v < k && j < rays.size(); ++v) {
+        if (v < numStatus && out->viewStatus[v] != LIFT_OK) {
+            rayOfView[v] = -1;
+            continue;
         }
-        if (!known)
+        rayOfView[v] = j;
+        const Camera& cam = cameraOf(v);
+        const Eigen::Vector3d w = rays.bearings[j].normalized();
+        Eigen::Vector3d b;
+        for (int r = 0; r < 3; ++r)
+            b[r] = cam.R_cam_from_world(r, 0) * w.x() + cam.R_cam_from_world(r, 1) * w.y() +
+                   cam.R_cam_from_world(r, 2) * w.z();
+        const Vec2d pixel = pixelOf(v);
+        if (!liftedBearingNoise(cam, b, &pixel, params.pixelSigma, &noise[j]))
             noise[j].A = Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
         ++j;
     }
+    for (; v < k; ++v) rayOfView[v] = -1;  // views past the last ray
     describeUncertainty(rays, noise, rayOfView, params, out);
 }
 

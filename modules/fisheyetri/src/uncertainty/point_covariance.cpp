@@ -41,17 +41,19 @@ bool sandwich(const Rays& rays, const std::vector<BearingNoise>& noise, RayOf ra
         if (!(r2 > 0.0)) return false;
         const double invR2 = 1.0 / r2;
         const Eigen::Vector3d u = d * (1.0 / std::sqrt(r2));
-        const Eigen::Vector3d w = unit ? bearings[i] : bearings[i].normalized();
+        const Eigen::Vector3d& w = bearings[i];
+        // H_i is linear in w: a bearing of length |w| is normalized by scaling its H_i by 1 / |w|.
+        const double hs = unit ? invR2 : invR2 / std::sqrt(w.squaredNorm());
         const double uw = u.dot(w);
         const Eigen::Vector3d v = w - uw * u;  // P w
         // H_i = (u v^T + v u^T + (u.w) P) / r^2, P = I - u u^T: uw I + (u v^T + v u^T - uw u u^T).
         const Eigen::Vector3d q = v - (0.5 * uw) * u;  // u q^T + q u^T = u v^T + v u^T - uw u u^T
-        H[0] += invR2 * (uw + 2.0 * u[0] * q[0]);
-        H[1] += invR2 * (u[0] * q[1] + q[0] * u[1]);
-        H[2] += invR2 * (u[0] * q[2] + q[0] * u[2]);
-        H[3] += invR2 * (uw + 2.0 * u[1] * q[1]);
-        H[4] += invR2 * (u[1] * q[2] + q[1] * u[2]);
-        H[5] += invR2 * (uw + 2.0 * u[2] * q[2]);
+        H[0] += hs * (uw + 2.0 * u[0] * q[0]);
+        H[1] += hs * (u[0] * q[1] + q[0] * u[1]);
+        H[2] += hs * (u[0] * q[2] + q[0] * u[2]);
+        H[3] += hs * (uw + 2.0 * u[1] * q[1]);
+        H[4] += hs * (u[1] * q[2] + q[1] * u[2]);
+        H[5] += hs * (uw + 2.0 * u[2] * q[2]);
         // P S_i P / r^2 = (P T) A (P T)^T / r^2 = (b0 p0^T + b1 p1^T) / r^2, (b0 b1) = (p0 p1) A.
         const BearingNoise& e = noiseOf[i];
         const Eigen::Vector3d t0 = e.T.col(0), t1 = e.T.col(1);
@@ -85,9 +87,9 @@ bool sandwich(const Rays& rays, const std::vector<BearingNoise>& noise, RayOf ra
     const double g00 = 1.0 / l00, g11 = 1.0 / l11, g22 = 1.0 / l22;
     const double g10 = -l10 * g00 * g11, g21 = -l21 * g11 * g22, g20 = -(l20 * g00 + l21 * g10) * g22;
     const double m00 = M[0], m01 = M[1], m02 = M[2], m11 = M[3], m12 = M[4], m22 = M[5];
-    // K = L^-1 M (rows of L^-1 times M's columns).
-    const double k00 = g00 * m00, k01 = g00 * m01, k02 = g00 * m02;
-    const double k10 = g10 * m00 + g11 * m01, k11 = g10 * m01 + g11 * m11, k12 = g10 * m02 + g11 * m12;
+    // K = L^-1 M, its entries K(a, c), c <= a (the only ones N needs).
+    const double k00 = g00 * m00;
+    const double k10 = g10 * m00 + g11 * m01, k11 = g10 * m01 + g11 * m11;
     const double k20 = g20 * m00 + g21 * m01 + g22 * m02, k21 = g20 * m01 + g21 * m11 + g22 * m12,
                  k22 = g20 * m02 + g21 * m12 + g22 * m22;
     // N = K L^-T (symmetric): N(a, b) = sum_{c <= b} K(a, c) g_bc, b <= a.
