@@ -3,6 +3,7 @@
 #ifndef FISHEYETRI_SRC_UNCERTAINTY_DESCRIBE_UNCERTAINTY_HPP
 #define FISHEYETRI_SRC_UNCERTAINTY_DESCRIBE_UNCERTAINTY_HPP
 
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -54,7 +55,7 @@ void describeCameraUncertainty(int k, CameraOf cameraOf, PixelOf pixelOf, const 
         }
         rayOfView[v] = j;
         const Camera& cam = cameraOf(v);
-        const Eigen::Vector3d w = rays.bearings[j].normalized();
+        const Eigen::Vector3d w = rays.bearings[j] * (1.0 / std::sqrt(rays.bearings[j].squaredNorm()));
         Eigen::Vector3d b;
         for (int r = 0; r < 3; ++r)
             b[r] = cam.R_cam_from_world(r, 0) * w.x() + cam.R_cam_from_world(r, 1) * w.y() +

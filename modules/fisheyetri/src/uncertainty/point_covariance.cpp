@@ -39,25 +39,28 @@ bool sandwich(const Rays& rays, const std::vector<BearingNoise>& noise, RayOf ra
         const Eigen::Vector3d d = (x - centers[i]) * invS;
         const double r2 = d.squaredNorm();
         if (!(r2 > 0.0)) return false;
-        const double invR2 = 1.0 / r2;
-        const Eigen::Vector3d u = d * (1.0 / std::sqrt(r2));
+        // One square root and one division per ray: t = 1 / (|d| |w|), 1 / r^2 = t^2 |w|^2. With
+        // u = d / |d|, u.w = (d.w) / |d|, P = I - d d^T / r^2, and H_i (linear in w: a bearing of
+        // length |w| is normalized by the factor 1 / |w|) is
+        // H_i = (1 / (r^2 |d| |w|)) ((d.w) I + d q^T + q d^T), q = w - 1.5 (d.w) d / r^2
+        // (u v^T + v u^T - (u.w) u u^T = (d q^T + q d^T) / |d|, v = P w).
         const Eigen::Vector3d& w = bearings[i];
-        // H_i is linear in w: a bearing of length |w| is normalized by scaling its H_i by 1 / |w|.
-        const double hs = unit ? invR2 : invR2 / std::sqrt(w.squaredNorm());
-        const double uw = u.dot(w);
-        const Eigen::Vector3d v = w - uw * u;  // P w
-        // H_i = (u v^T + v u^T + (u.w) P) / r^2, P = I - u u^T: uw I + (u v^T + v u^T - uw u u^T).
-        const Eigen::Vector3d q = v - (0.5 * uw) * u;  // u q^T + q u^T = u v^T + v u^T - uw u u^T
-        H[0] += hs * (uw + 2.0 * u[0] * q[0]);
-        H[1] += hs * (u[0] * q[1] + q[0] * u[1]);
-        H[2] += hs * (u[0] * q[2] + q[0] * u[2]);
-        H[3] += hs * (uw + 2.0 * u[1] * q[1]);
-        H[4] += hs * (u[1] * q[2] + q[1] * u[2]);
-        H[5] += hs * (uw + 2.0 * u[2] * q[2]);
+        const double ww = unit ? 1.0 : w.squaredNorm();
+        const double t = 1.0 / std::sqrt(r2 * ww);
+        const double invR2 = t * t * ww;
+        const double hs = invR2 * t;
+        const double dw = d.dot(w);
+        const Eigen::Vector3d q = w - (1.5 * dw * invR2) * d;
+        H[0] += hs * (dw + 2.0 * d[0] * q[0]);
+        H[1] += hs * (d[0] * q[1] + q[0] * d[1]);
+        H[2] += hs * (d[0] * q[2] + q[0] * d[2]);
+        H[3] += hs * (dw + 2.0 * d[1] * q[1]);
+        H[4] += hs * (d[1] * q[2] + q[1] * d[2]);
+        H[5] += hs * (dw + 2.0 * d[2] * q[2]);
         // P S_i P / r^2 = (P T) A (P T)^T / r^2 = (b0 p0^T + b1 p1^T) / r^2, (b0 b1) = (p0 p1) A.
         const BearingNoise& e = noiseOf[i];
         const Eigen::Vector3d t0 = e.T.col(0), t1 = e.T.col(1);
-        const Eigen::Vector3d p0 = t0 - u.dot(t0) * u, p1 = t1 - u.dot(t1) * u;
+        const Eigen::Vector3d p0 = t0 - (invR2 * d.dot(t0)) * d, p1 = t1 - (invR2 * d.dot(t1)) * d;
         const double a00 = invR2 * e.A(0, 0), a01 = invR2 * e.A(0, 1), a10 = invR2 * e.A(1, 0), a11 = invR2 * e.A(1, 1);
         const Eigen::Vector3d b0 = a00 * p0 + a10 * p1;
         const Eigen::Vector3d b1 = a01 * p0 + a11 * p1;
@@ -72,19 +75,18 @@ bool sandwich(const Rays& rays, const std::vector<BearingNoise>& noise, RayOf ra
     // no one can rely on otherwise).
     const double l00sq = H[0];
     if (!(l00sq > 0.0)) return false;
-    const double l00 = std::sqrt(l00sq), l10 = H[1] / l00, l20 = H[2] / l00;
+    const double l00 = std::sqrt(l00sq), g00 = 1.0 / l00, l10 = H[1] * g00, l20 = H[2] * g00;
     const double l11sq = H[3] - l10 * l10;
     if (!(l11sq > 0.0)) return false;
-    const double l11 = std::sqrt(l11sq), l21 = (H[4] - l20 * l10) / l11;
+    const double l11 = std::sqrt(l11sq), g11 = 1.0 / l11, l21 = (H[4] - l20 * l10) * g11;
     const double l22sq = H[5] - l20 * l20 - l21 * l21;
     if (!(l22sq > 0.0)) return false;
-    const double l22 = std::sqrt(l22sq);
+    const double l22 = std::sqrt(l22sq), g22 = 1.0 / l22;
     const double lmax = std::max(l00, std::max(l11, l22)), lmin = std::min(l00, std::min(l11, l22));
     if (!(lmin > 1e-7 * lmax)) return false;
     // H^-1 = L^-T L^-1 with L^-1 = (g00 0 0; g10 g11 0; g20 g21 g22), so
     // C = s^2 H^-1 M H^-1 = s^2 L^-T N L^-1, N = L^-1 M L^-T: triangular products on the six
     // unique entries (by hand: the zeros of L^-1 skipped).
-    const double g00 = 1.0 / l00, g11 = 1.0 / l11, g22 = 1.0 / l22;
     const double g10 = -l10 * g00 * g11, g21 = -l21 * g11 * g22, g20 = -(l20 * g00 + l21 * g10) * g22;
     const double m00 = M[0], m01 = M[1], m02 = M[2], m11 = M[3], m12 = M[4], m22 = M[5];
     // K = L^-1 M, its entries K(a, c), c <= a (the only ones N needs).
