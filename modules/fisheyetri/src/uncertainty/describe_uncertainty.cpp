@@ -122,10 +122,11 @@ void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& nois
     const bool atInfinity = out->status == STATUS_AT_INFINITY;
     bool interval = (params.uncertainty & UNCERTAINTY_INTERVAL) != 0;
     if (!interval && (params.uncertainty & UNCERTAINTY_FAR_INTERVAL)) {
-        // Far: at infinity, or a first-order relative distance error above kFarRelativeError.
-        const double dist = dir.norm();
-        const Eigen::Vector3d u = dir / dist;
-        interval = atInfinity || (covariance && std::sqrt(std::max(0.0, u.dot(C * u))) > kFarRelativeError * dist);
+        // Far: at infinity, or a first-order relative distance error above kFarRelativeError:
+        // sqrt(u^T C u) > k |dir| with u = dir / |dir|, squared: dir^T C dir > k^2 |dir|^4 (no
+        // square root, no division).
+        const double dist2 = dir.squaredNorm();
+        interval = atInfinity || (covariance && dir.dot(C * dir) > kFarRelativeError * kFarRelativeError * dist2 * dist2);
     }
     if (!interval) return;
     thread_local Rays inlier;
