@@ -63,14 +63,24 @@ void describeDirection(int k, const Rays& rays, TriangulationResult* out) {
     const int numInliers = static_cast<int>(inliers.size());
     const Eigen::Vector3d* centers = rays.centers.data();
     const int numRays = rays.size();
-    for (int v = 0, j = 0; v < k && j < numRays; ++v) {
-        if (v < numStatus && status[v] != LIFT_OK) continue;  // no ray
-        if (!(v < numInliers && !inliers[v])) {
-            cbar += centers[j];
-            ++count;
+    if (numRays == k && numStatus == k && numInliers == k) {
+        // Every view has its ray (ray j is view j): the same sum in the same order, without the
+        // per-view status and bound tests (the batch loop's common case).
+        auto in = inliers.begin();
+        for (int j = 0; j < k; ++j, ++in)
+            if (*in) {
+                cbar += centers[j];
+                ++count;
+            }
+    } else
+        for (int v = 0, j = 0; v < k && j < numRays; ++v) {
+            if (v < numStatus && status[v] != LIFT_OK) continue;  // no ray
+            if (!(v < numInliers && !inliers[v])) {
+                cbar += centers[j];
+                ++count;
+            }
+            ++j;
         }
-        ++j;
-    }
     if (count >= 2) setDirection(x, cbar, count, out);
 }
 
