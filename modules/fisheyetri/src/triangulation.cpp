@@ -69,9 +69,12 @@ public:
         const int k = groups.size(g);
         if (k == V_ && seen.angularErrors.size() == static_cast<size_t>(k)) {
             // Every camera sees the track (its rows are in camera order): the scratch result's
-            // per-view vectors are the track's as they are. They move over (the scratch result
-            // allocates anew for the next group what r would have allocated here).
-#define FT_MOVE(Type, name, BatchType, missing, doc) r.name.swap(seen.name);
+            // per-view vectors are the track's as they are. They move over, and the scratch result
+            // takes room for V views (what r would have allocated here), so that no later group
+            // grows it again: one allocation per vector and track.
+#define FT_MOVE(Type, name, BatchType, missing, doc) \
+    r.name.swap(seen.name);                          \
+    seen.name.reserve(V_);
             CV_FISHEYETRI_VIEW_FIELDS(FT_MOVE)
 #undef FT_MOVE
             return;
