@@ -48,7 +48,9 @@ void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups
     const int k = groups.size(g);
     resetResult(seen);
     seen->method = params.method;
-    seen->viewStatus.resize(k);
+    // Filled by push_back into room for k (resize() on the reset, empty vectors zero-fills them
+    // out of line first).
+    if (seen->viewStatus.capacity() < static_cast<size_t>(k)) seen->viewStatus.reserve(k);
     rays->centers.clear();
     rays->bearings.clear();
     bool allLifted = true;
@@ -57,7 +59,7 @@ void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups
         const int c = groups.cameraIndices[r];
         Vec3d b;
         const int status = pc.cameras[c].liftPixel(Vec2d(groups.imagePoints[2 * r], groups.imagePoints[2 * r + 1]), b);
-        seen->viewStatus[j] = status;
+        seen->viewStatus.push_back(status);
         if (status != LIFT_OK) {
             allLifted = false;
             continue;
@@ -83,16 +85,16 @@ void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups
         },
         *rays, params, seen);
     if (seen->angularErrors.empty()) return;  // no point: degenerate, or a pixel that did not lift
-    seen->reprojectionErrors.resize(k);
+    if (seen->reprojectionErrors.capacity() < static_cast<size_t>(k)) seen->reprojectionErrors.reserve(k);
     for (int j = 0; j < k; ++j) {
         const int64_t r = groups.row(g, j);
         const int c = groups.cameraIndices[r];
         const Camera& cam = pc.cameras[c];
         Vec2d p;
-        seen->reprojectionErrors[j] =
+        seen->reprojectionErrors.push_back(
             cam.projectCam(cam.R_cam_from_world * seen->point + cam.t_cam_from_world, p) == LIFT_OK
                 ? norm(p - Vec2d(groups.imagePoints[2 * r], groups.imagePoints[2 * r + 1]))
-                : nan;
+                : nan);
     }
 }
 

@@ -40,9 +40,12 @@ void describeEstimate(const PointProblem& problem, const Estimate& e, Triangulat
     r->residual = residual(problem.rays, e.point);
     r->cost = 1.0 - r->residual;
     const int n = problem.size();
-    r->angularErrors.resize(n);
+    // push_back into room for n: resize() on the reset, empty vector zero-fills it out of line first.
+    std::vector<double>& angular = r->angularErrors;
+    angular.clear();
+    if (angular.capacity() < static_cast<size_t>(n)) angular.reserve(n);
     for (int i = 0; i < n; ++i)
-        r->angularErrors[i] = angularError(problem.rays.centers[i], problem.rays.bearings[i], e.point);
+        angular.push_back(angularError(problem.rays.centers[i], problem.rays.bearings[i], e.point));
     if (std::isfinite(e.residualLowerBound)) {
         r->residualLowerBound = e.residualLowerBound;
         r->bound = 1.0 - e.residualLowerBound;
