@@ -29,7 +29,7 @@ LAYERS = [
                     r"src/parallel$", r"src/options$"]),
     ("sdp", [r"src/sdp/"]),
     ("models", [r"src/models/"]),
-    ("camera", [r"include/opencv2/fisheyetri/camera$", r"src/camera$", r"src/input$", r"src/observations$",
+    ("camera", [r"include/opencv2/fisheyetri/camera$", r"src/camera$", r"src/camera_access$", r"src/input$", r"src/observations$",
                 r"src/lift", r"src/rays$", r"src/prepared"]),
     ("relaxation", [r"src/relaxation/"]),
     ("record", [r"include/opencv2/fisheyetri/point_record$", r"include/opencv2/fisheyetri/params_table$",

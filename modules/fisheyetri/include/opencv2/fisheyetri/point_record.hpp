@@ -22,6 +22,11 @@
  * - std::vector<BatchType> batchName: the per-point array of ObservationBatch (and the
  *   TriangulationBatch array in Python), filled with init where a point has no result;
  * - doc: what the field is (the Python docstrings).
+ *
+ * In flat tables (the CLI's CSV, certificates.csv, the Dask frame) a vector field becomes one
+ * column per component (batchName_x, _y, _z; batchName_0, _1) and a square field, which is
+ * symmetric, its upper triangle only: batchName_ij for i <= j (covariances_00, _01, _02, _11,
+ * _12, _22). fisheyetri.record.symmetric_from_columns rebuilds the matrices.
  */
 
 //! NaN, the default of the record's floating-point fields.
