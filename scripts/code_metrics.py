@@ -32,7 +32,7 @@ LAYERS = [
     ("camera", [r"include/opencv2/fisheyetri/camera$", r"src/camera$", r"src/camera_access$", r"src/input$", r"src/observations$",
                 r"src/lift", r"src/rays$", r"src/prepared"]),
     ("relaxation", [r"src/relaxation/"]),
-    ("record", [r"include/opencv2/fisheyetri/point_record$", r"include/opencv2/fisheyetri/params_table$",
+    ("record", [r"include/opencv2/fisheyetri/point_record$", r"include/opencv2/fisheyetri/result$", r"include/opencv2/fisheyetri/params_table$",
                 r"src/params_table$", r"include/opencv2/fisheyetri/certificate$"]),
     ("point", [r"src/problem$", r"src/algebraic$", r"src/local_refine$", r"src/gauss_newton$", r"src/certificate",
                r"src/params$", r"src/method_options$", r"src/uncertainty/", r"src/record", r"src/settings"]),
