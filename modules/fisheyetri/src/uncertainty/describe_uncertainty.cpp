@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "../camera_access.hpp"
+#include "../models/models.hpp"
 #include "distance_interval.hpp"
 #include "point_covariance.hpp"
 
@@ -115,7 +117,7 @@ void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& nois
         if (j < 0 || (v < out->inliers.size() && !out->inliers[v])) continue;
         inlierRay.push_back(j);
         cbar += rays.centers[j];
-        noiseKnown = noiseKnown && noise[j].A.allFinite();
+        noiseKnown = noiseKnown && noise[j].known();
     }
     const int count = static_cast<int>(inlierRay.size());
     if (count < 2) return;
@@ -149,6 +151,53 @@ void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& nois
     }
     const DistanceInterval di = distanceInterval(inlier, inlierNoise, x, atInfinity, params.confidence);
     if (di.valid) out->distanceInterval = Vec2d(di.lo, atInfinity ? std::numeric_limits<double>::infinity() : di.hi);
+}
+
+bool covarianceOnly(const TriangulationResult& out, const TriangulationParams& params) {
+    return (params.uncertainty & UNCERTAINTY_COVARIANCE) && !(params.uncertainty & UNCERTAINTY_INTERVAL) &&
+           hasCovariance(out.status) && out.method != METHOD_ALGEBRAIC && std::isfinite(out.point[0]) &&
+           std::isfinite(out.point[1]) && std::isfinite(out.point[2]);
+}
+
+bool addLiftedRay(const Camera& camera, const Eigen::Vector3d& c, const Eigen::Vector3d& w, CovarianceSum* sum) {
+    // b = R w, of w's length (the lift's bearing to round-off; any length would do: see below).
+    const Matx33d& R = camera.R_cam_from_world;
+    const Eigen::Vector3d b(R(0, 0) * w.x() + R(0, 1) * w.y() + R(0, 2) * w.z(),
+                            R(1, 0) * w.x() + R(1, 1) * w.y() + R(1, 2) * w.z(),
+                            R(2, 0) * w.x() + R(2, 1) * w.y() + R(2, 2) * w.z());
+    return sum->add(c, w, [&](double t, double /*invR2*/, Eigen::Vector3d* g0, Eigen::Vector3d* g1) {
+        // The projection's Jacobian at b is |w|^-1 times that at b / |w|, so liftFactor's columns are
+        // |w| times the unit bearing's G / pixelSigma; the sum wants G / r = (t |w|) G: scale t
+        // (pixelSigma^2 is applied once, by finish()).
+        const ProjectionJacobian Jc = projectionJacobianWithModel(CameraAccess::model(camera), CameraAccess::params(camera),
+                                                                  CameraAccess::limit(camera), b);
+        Eigen::Vector3d h0, h1;
+        if (!liftFactor(Jc, &h0, &h1, t)) return false;
+        // Camera -> world: R^T h.
+        *g0 = Eigen::Vector3d(R(0, 0) * h0.x() + R(1, 0) * h0.y() + R(2, 0) * h0.z(),
+                              R(0, 1) * h0.x() + R(1, 1) * h0.y() + R(2, 1) * h0.z(),
+                              R(0, 2) * h0.x() + R(1, 2) * h0.y() + R(2, 2) * h0.z());
+        *g1 = Eigen::Vector3d(R(0, 0) * h1.x() + R(1, 0) * h1.y() + R(2, 0) * h1.z(),
+                              R(0, 1) * h1.x() + R(1, 1) * h1.y() + R(2, 1) * h1.z(),
+                              R(0, 2) * h1.x() + R(1, 2) * h1.y() + R(2, 2) * h1.z());
+        return true;
+    });
+}
+
+bool finishCovarianceOnly(const CovarianceSum& sum, bool noiseKnown, const Eigen::Vector3d& cbar, int count,
+                          const TriangulationParams& params, TriangulationResult* out) {
+    resetUncertainty(out);
+    if (count < 2) return true;
+    const Eigen::Vector3d x(out->point[0], out->point[1], out->point[2]);
+    const Eigen::Vector3d dir = setDirection(x, cbar, count, out);
+    Eigen::Matrix3d C;
+    if (!noiseKnown || !sum.finish(params.pixelSigma * params.pixelSigma, &C)) return true;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) out->covariance(r, c) = C(r, c);
+    if (!(params.uncertainty & UNCERTAINTY_FAR_INTERVAL)) return true;
+    // Far (describeUncertainty()'s test): the general path computes the interval.
+    const double dist2 = dir.squaredNorm();
+    return !(dir.dot(C * dir) > kFarRelativeError * kFarRelativeError * dist2 * dist2);
 }
 
 bool needsBearingNoise(const TriangulationResult& out, const TriangulationParams& params) {

@@ -12,6 +12,7 @@
 
 #include "../rays.hpp"
 #include "bearing_noise.hpp"
+#include "point_covariance.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -34,6 +35,23 @@ void describeDirection(int k, const Rays& rays, TriangulationResult* out);
  * unless every interval is asked for): without them the lifts' noise is left NaN. */
 bool needsBearingNoise(const TriangulationResult& out, const TriangulationParams& params);
 
+/** Whether the covariance alone is asked of this result and defined (an interior optimum of
+ * METHOD_AUTO's criterion, a finite point), the interval not for every point: the one-pass path of
+ * describeCameraUncertainty(). */
+bool covarianceOnly(const TriangulationResult& out, const TriangulationParams& params);
+
+/** Adds the inlier ray (c, w) lifted by `camera` to the sandwich's sums: its noise through the
+ * pseudo-inverse of the projection's Jacobian at R w (liftedBearingNoise()'s G, not stored). False
+ * when that Jacobian's Gram matrix is singular (the noise unknown). */
+bool addLiftedRay(const Camera& camera, const Eigen::Vector3d& c, const Eigen::Vector3d& w, CovarianceSum* sum);
+
+/** The end of the one-pass path: resets the fields, sets the direction from the inlier centres'
+ * sum cbar (count of them) and, when `noiseKnown`, the covariance from `sum` (pixelSigma^2 times
+ * it). Returns false when this point is far (UNCERTAINTY_FAR_INTERVAL: its relative distance
+ * error above 5%) and needs the interval: the caller then runs the general path. */
+bool finishCovarianceOnly(const CovarianceSum& sum, bool noiseKnown, const Eigen::Vector3d& cbar, int count,
+                          const TriangulationParams& params, TriangulationResult* out);
+
 /** The batch loop's (triangulate, triangulatePoints, triangulateObservations: one group of k views):
  * each view's noise through its camera's lift Jacobian (pixelSigma). cameraOf(v) and pixelOf(v) give
  * view v's Camera and pixel; `rays` are the lifted views' world rays in view order (the views whose
@@ -42,11 +60,31 @@ template <typename CameraOf, typename PixelOf>
 void describeCameraUncertainty(int k, CameraOf cameraOf, PixelOf pixelOf, const Rays& rays,
                                const TriangulationParams& params, TriangulationResult* out) {
     if (!needsBearingNoise(*out, params)) return describeDirection(k, rays, out);  // no lift Jacobian
+    const int numStatus = static_cast<int>(out->viewStatus.size());
+    if (covarianceOnly(*out, params)) {
+        // One pass over the inlier views: each view's noise goes into the sandwich as it is formed
+        // (nothing stored), the centres into their centroid; the same sums in the same order as
+        // describeUncertainty()'s.
+        CovarianceSum sum(Eigen::Vector3d(out->point[0], out->point[1], out->point[2]));
+        Eigen::Vector3d cbar = Eigen::Vector3d::Zero();
+        int count = 0;
+        bool known = true;
+        const int numInliers = static_cast<int>(out->inliers.size());
+        for (int v = 0, j = 0; v < k && j < rays.size(); ++v) {
+            if (v < numStatus && out->viewStatus[v] != LIFT_OK) continue;  // no ray
+            if (!(v < numInliers && !out->inliers[v])) {
+                cbar += rays.centers[j];
+                ++count;
+                known = known && addLiftedRay(cameraOf(v), rays.centers[j], rays.bearings[j], &sum);
+            }
+            ++j;
+        }
+        if (finishCovarianceOnly(sum, known, cbar, count, params, out)) return;
+    }
     thread_local std::vector<BearingNoise> noise;
     thread_local std::vector<int> rayOfView;
     noise.resize(rays.size());
     rayOfView.resize(k);
-    const int numStatus = static_cast<int>(out->viewStatus.size());
     int v = 0;
     for (int j = 0; v < k && j < rays.size(); ++v) {
         if (v < numStatus && out->viewStatus[v] != LIFT_OK) {
@@ -62,7 +100,7 @@ void describeCameraUncertainty(int k, CameraOf cameraOf, PixelOf pixelOf, const 
                    cam.R_cam_from_world(r, 2) * w.z();
         const Vec2d pixel = pixelOf(v);
         if (!liftedBearingNoise(cam, b, &pixel, params.pixelSigma, &noise[j]))
-            noise[j].A = Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
+            noise[j].G.setConstant(std::numeric_limits<double>::quiet_NaN());
         ++j;
     }
     for (; v < k; ++v) rayOfView[v] = -1;  // views past the last ray

@@ -48,11 +48,12 @@ public:
         for (int i = 0; i < n_; ++i) {
             a_[i] = (cbar - rays.centers[i]) / scale_;
             w_[i] = rays.bearings[i].normalized();
-            // Whitening G^T with G G^T = A^-1: the residual G^T e has identity covariance.
-            const Eigen::Matrix2d W = noise[i].A.inverse();
-            const Eigen::LLT<Eigen::Matrix2d> llt(W);
-            const Eigen::Matrix2d Gt = llt.matrixL().transpose();
-            Tt_[i] = Gt * noise[i].T.transpose();  // 2 x 3: G^T T^T
+            // Whitening by the noise factor's pseudo-inverse G^+ = (G^T G)^-1 G^T (2 x 3, its rows
+            // on the tangent plane of w): a tangent displacement G e maps to e, of identity
+            // covariance. (For a lifted bearing G^+ is the projection's Jacobian over pixelSigma.)
+            const Eigen::Matrix<double, 3, 2>& G = noise[i].G;
+            const Eigen::Matrix2d GtG = G.transpose() * G;
+            Tt_[i] = GtG.inverse() * G.transpose();
         }
     }
     double scale() const { return scale_; }

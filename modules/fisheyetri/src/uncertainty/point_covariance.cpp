@@ -10,67 +10,9 @@ namespace cv {
 namespace fisheyetri {
 namespace detail {
 
-namespace {
-
-// The six unique entries of a symmetric 3 x 3 matrix: 00 01 02 11 12 22.
-using Sym3 = Eigen::Matrix<double, 6, 1>;
-
-}  // namespace
-
-namespace {
-
-// The sandwich on the rays ray(0..n) (ray(k) their index in rays and noise); `unit`: the bearings
-// are unit already (else each is normalized here).
-template <typename RayOf>
-bool sandwich(const Rays& rays, const std::vector<BearingNoise>& noise, RayOf ray, int n, bool unit,
-              const Eigen::Vector3d& x, Eigen::Matrix3d* C) {
-    if (n < 2 || !x.allFinite()) return false;
-    // Relative coordinates x - c_i in units of the distance to the first centre (the sandwich is
-    // homogeneous: C scales as the square of the unit).
-    const Eigen::Vector3d* centers = rays.centers.data();
-    const Eigen::Vector3d* bearings = rays.bearings.data();
-    const BearingNoise* noiseOf = noise.data();
-    const double s = (x - centers[ray(0)]).norm();
-    if (!(s > 0.0)) return false;
-    const double invS = 1.0 / s;
-    Sym3 H = Sym3::Zero(), M = Sym3::Zero();
-    for (int k = 0; k < n; ++k) {
-        const int i = ray(k);
-        const Eigen::Vector3d d = (x - centers[i]) * invS;
-        const double r2 = d.squaredNorm();
-        if (!(r2 > 0.0)) return false;
-        // One square root and one division per ray: t = 1 / (|d| |w|), 1 / r^2 = t^2 |w|^2. With
-        // u = d / |d|, u.w = (d.w) / |d|, P = I - d d^T / r^2, and H_i (linear in w: a bearing of
-        // length |w| is normalized by the factor 1 / |w|) is
-        // H_i = (1 / (r^2 |d| |w|)) ((d.w) I + d q^T + q d^T), q = w - 1.5 (d.w) d / r^2
-        // (u v^T + v u^T - (u.w) u u^T = (d q^T + q d^T) / |d|, v = P w).
-        const Eigen::Vector3d& w = bearings[i];
-        const double ww = unit ? 1.0 : w.squaredNorm();
-        const double t = 1.0 / std::sqrt(r2 * ww);
-        const double invR2 = t * t * ww;
-        const double hs = invR2 * t;
-        const double dw = d.dot(w);
-        const Eigen::Vector3d q = w - (1.5 * dw * invR2) * d;
-        H[0] += hs * (dw + 2.0 * d[0] * q[0]);
-        H[1] += hs * (d[0] * q[1] + q[0] * d[1]);
-        H[2] += hs * (d[0] * q[2] + q[0] * d[2]);
-        H[3] += hs * (dw + 2.0 * d[1] * q[1]);
-        H[4] += hs * (d[1] * q[2] + q[1] * d[2]);
-        H[5] += hs * (dw + 2.0 * d[2] * q[2]);
-        // P S_i P / r^2 = (P T) A (P T)^T / r^2 = (b0 p0^T + b1 p1^T) / r^2, (b0 b1) = (p0 p1) A.
-        const BearingNoise& e = noiseOf[i];
-        const Eigen::Vector3d t0 = e.T.col(0), t1 = e.T.col(1);
-        const Eigen::Vector3d p0 = t0 - (invR2 * d.dot(t0)) * d, p1 = t1 - (invR2 * d.dot(t1)) * d;
-        const double a00 = invR2 * e.A(0, 0), a01 = invR2 * e.A(0, 1), a10 = invR2 * e.A(1, 0), a11 = invR2 * e.A(1, 1);
-        const Eigen::Vector3d b0 = a00 * p0 + a10 * p1;
-        const Eigen::Vector3d b1 = a01 * p0 + a11 * p1;
-        M[0] += b0[0] * p0[0] + b1[0] * p1[0];
-        M[1] += b0[0] * p0[1] + b1[0] * p1[1];
-        M[2] += b0[0] * p0[2] + b1[0] * p1[2];
-        M[3] += b0[1] * p0[1] + b1[1] * p1[1];
-        M[4] += b0[1] * p0[2] + b1[1] * p1[2];
-        M[5] += b0[2] * p0[2] + b1[2] * p1[2];
-    }
+bool CovarianceSum::finish(double k, Eigen::Matrix3d* C) const {
+    if (n_ < 2 || !x_.allFinite()) return false;
+    const double* H = H_;
     // Cholesky of H (3 x 3, by hand): positive definite, and not to round-off only (a minimum
     // no one can rely on otherwise).
     const double l00sq = H[0];
@@ -85,10 +27,10 @@ bool sandwich(const Rays& rays, const std::vector<BearingNoise>& noise, RayOf ra
     const double lmax = std::max(l00, std::max(l11, l22)), lmin = std::min(l00, std::min(l11, l22));
     if (!(lmin > 1e-7 * lmax)) return false;
     // H^-1 = L^-T L^-1 with L^-1 = (g00 0 0; g10 g11 0; g20 g21 g22), so
-    // C = s^2 H^-1 M H^-1 = s^2 L^-T N L^-1, N = L^-1 M L^-T: triangular products on the six
+    // C = s^2 k H^-1 M H^-1 = s^2 k L^-T N L^-1, N = L^-1 M L^-T: triangular products on the six
     // unique entries (by hand: the zeros of L^-1 skipped).
     const double g10 = -l10 * g00 * g11, g21 = -l21 * g11 * g22, g20 = -(l20 * g00 + l21 * g10) * g22;
-    const double m00 = M[0], m01 = M[1], m02 = M[2], m11 = M[3], m12 = M[4], m22 = M[5];
+    const double m00 = M_[0], m01 = M_[1], m02 = M_[2], m11 = M_[3], m12 = M_[4], m22 = M_[5];
     // K = L^-1 M, its entries K(a, c), c <= a (the only ones N needs).
     const double k00 = g00 * m00;
     const double k10 = g10 * m00 + g11 * m01, k11 = g10 * m01 + g11 * m11;
@@ -102,8 +44,8 @@ bool sandwich(const Rays& rays, const std::vector<BearingNoise>& noise, RayOf ra
     const double q00 = n00 * g00 + n10 * g10 + n20 * g20, q01 = n10 * g11 + n20 * g21, q02 = n20 * g22;
     const double q10 = n10 * g00 + n11 * g10 + n21 * g20, q11 = n11 * g11 + n21 * g21, q12 = n21 * g22;
     const double q20 = n20 * g00 + n21 * g10 + n22 * g20, q21 = n21 * g11 + n22 * g21, q22 = n22 * g22;
-    // C = s^2 L^-T Q: C(e, c) = s^2 sum_{a >= e} g_ae Q(a, c).
-    const double s2 = s * s;
+    // C = s^2 k L^-T Q: C(e, c) = s^2 k sum_{a >= e} g_ae Q(a, c).
+    const double s2 = s_ * s_ * k;
     Eigen::Matrix3d sym;
     sym(0, 0) = s2 * (g00 * q00 + g10 * q10 + g20 * q20);
     sym(0, 1) = sym(1, 0) = s2 * (g00 * q01 + g10 * q11 + g20 * q21);
@@ -116,18 +58,41 @@ bool sandwich(const Rays& rays, const std::vector<BearingNoise>& noise, RayOf ra
     return true;
 }
 
+namespace {
+
+// The sandwich on the rays ray(0..n) (ray(k) their index in rays and noise).
+template <typename RayOf>
+bool sandwich(const Rays& rays, const std::vector<BearingNoise>& noise, RayOf ray, int n, const Eigen::Vector3d& x,
+              Eigen::Matrix3d* C) {
+    if (n < 2 || !x.allFinite()) return false;
+    CovarianceSum sum(x);
+    for (int k = 0; k < n; ++k) {
+        const int i = ray(k);
+        const Eigen::Matrix<double, 3, 2>& G = noise[i].G;
+        // g = G / r: 1 / r = t |w|.
+        const auto factor = [&](double t, double /*invR2*/, Eigen::Vector3d* g0, Eigen::Vector3d* g1) {
+            const double invR = t * std::sqrt(rays.bearings[i].squaredNorm());
+            *g0 = invR * G.col(0);
+            *g1 = invR * G.col(1);
+            return true;
+        };
+        if (!sum.add(rays.centers[i], rays.bearings[i], factor)) return false;
+    }
+    return sum.finish(1.0, C);
+}
+
 }  // namespace
 
 bool pointCovariance(const Rays& rays, const std::vector<BearingNoise>& noise, const Eigen::Vector3d& x,
                      Eigen::Matrix3d* C) {
     const int n = rays.size();
     if (static_cast<int>(noise.size()) != n) return false;
-    return sandwich(rays, noise, [](int k) { return k; }, n, true, x, C);
+    return sandwich(rays, noise, [](int k) { return k; }, n, x, C);
 }
 
 bool pointCovariance(const Rays& rays, const std::vector<BearingNoise>& noise, const int* index, int count,
                      const Eigen::Vector3d& x, Eigen::Matrix3d* C) {
-    return sandwich(rays, noise, [index](int k) { return index[k]; }, count, false, x, C);
+    return sandwich(rays, noise, [index](int k) { return index[k]; }, count, x, C);
 }
 
 }  // namespace detail

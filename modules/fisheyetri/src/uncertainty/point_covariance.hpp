@@ -3,6 +3,7 @@
 #ifndef FISHEYETRI_SRC_UNCERTAINTY_POINT_COVARIANCE_HPP
 #define FISHEYETRI_SRC_UNCERTAINTY_POINT_COVARIANCE_HPP
 
+#include <cmath>
 #include <vector>
 
 #include <Eigen/Core>
@@ -14,13 +15,79 @@ namespace cv {
 namespace fisheyetri {
 namespace detail {
 
+/** The sandwich's two sums H = sum_i H_i and M = sum_i P_i S_i P_i / r_i^2 (their six unique
+ * entries 00 01 02 11 12 22), accumulated ray by ray in view order, in units of
+ * s = ||x - c_first|| (the sandwich is homogeneous: C scales as the square of the unit), then
+ * C = s^2 k H^-1 M H^-1 by finish() (k a common factor of every S_i, the noise's variance).
+ * add() takes the ray's centre c, its bearing w (any length) and a functor giving the ray's
+ * noise factor (S_i = G_i G_i^T, G_i = (g0 g1) up to the scale add() states). One square root and one division per ray (t = 1 / (|d| |w|)); nothing allocated. */
+class CovarianceSum {
+public:
+    explicit CovarianceSum(const Eigen::Vector3d& x) : x_(x) {}
+
+    /** Adds ray (c, w). factor(t, invR2, &g0, &g1) sets g0, g1 (world frame) with
+     * P S P / r^2 = P (g0 g0^T + g1 g1^T) P, given t = 1 / (r |w|) and invR2 = 1 / r^2 (r in
+     * units of s): for a stored factor G of the unit bearing's noise, g = sqrt(invR2) G (or the
+     * caller's scaling). Returns false (the sum is then invalid) when x is on the centre or
+     * factor() fails. */
+    template <class Factor>
+    bool add(const Eigen::Vector3d& c, const Eigen::Vector3d& w, Factor factor) {
+        if (n_ == 0) {
+            s_ = std::sqrt((x_ - c).squaredNorm());
+            if (!(s_ > 0.0)) return false;
+            invS_ = 1.0 / s_;
+        }
+        ++n_;
+        const Eigen::Vector3d d = (x_ - c) * invS_;
+        const double r2 = d.squaredNorm();
+        if (!(r2 > 0.0)) return false;
+        // t = 1 / (|d| |w|), 1 / r^2 = t^2 |w|^2. With u = d / |d|, u.w = (d.w) / |d|,
+        // P = I - d d^T / r^2, and H_i (linear in w: a bearing of length |w| is normalized by the
+        // factor 1 / |w|) is H_i = (1 / (r^2 |d| |w|)) ((d.w) I + d q^T + q d^T),
+        // q = w - 1.5 (d.w) d / r^2 (u v^T + v u^T - (u.w) u u^T = (d q^T + q d^T) / |d|, v = P w).
+        const double ww = w.squaredNorm();
+        const double t = 1.0 / std::sqrt(r2 * ww);
+        const double invR2 = t * t * ww;
+        const double hs = invR2 * t;
+        const double dw = d.dot(w);
+        const Eigen::Vector3d q = w - (1.5 * dw * invR2) * d;
+        H_[0] += hs * (dw + 2.0 * d[0] * q[0]);
+        H_[1] += hs * (d[0] * q[1] + q[0] * d[1]);
+        H_[2] += hs * (d[0] * q[2] + q[0] * d[2]);
+        H_[3] += hs * (dw + 2.0 * d[1] * q[1]);
+        H_[4] += hs * (d[1] * q[2] + q[1] * d[2]);
+        H_[5] += hs * (dw + 2.0 * d[2] * q[2]);
+        // P S P / r^2 = p0 p0^T + p1 p1^T, p = P g (P g = g - d (d.g) / r^2).
+        Eigen::Vector3d g0, g1;
+        if (!factor(t, invR2, &g0, &g1)) return false;
+        const Eigen::Vector3d p0 = g0 - (invR2 * d.dot(g0)) * d, p1 = g1 - (invR2 * d.dot(g1)) * d;
+        M_[0] += p0[0] * p0[0] + p1[0] * p1[0];
+        M_[1] += p0[0] * p0[1] + p1[0] * p1[1];
+        M_[2] += p0[0] * p0[2] + p1[0] * p1[2];
+        M_[3] += p0[1] * p0[1] + p1[1] * p1[1];
+        M_[4] += p0[1] * p0[2] + p1[1] * p1[2];
+        M_[5] += p0[2] * p0[2] + p1[2] * p1[2];
+        return true;
+    }
+    int count() const { return n_; }
+    /** C = s^2 k H^-1 M H^-1 (false, *C untouched, with fewer than two rays, x not finite, H not
+     * positive definite to 1e-7 of its largest Cholesky pivot, or C not finite). */
+    bool finish(double k, Eigen::Matrix3d* C) const;
+
+private:
+    Eigen::Vector3d x_;
+    double s_ = 0.0, invS_ = 0.0;
+    int n_ = 0;
+    double H_[6] = {0, 0, 0, 0, 0, 0}, M_[6] = {0, 0, 0, 0, 0, 0};
+};
+
 /** The covariance (world frame) of the point x maximizing g(x) = mean_i w_i.u_i(x) over the rays,
  * to first order in the bearings' noise. x is an interior stationary point (no constraint
  * active: cheirality, eps and rho hold strictly there, so their multipliers are zero and the
  * optimality condition is grad f(x; w) = 0). The implicit-function theorem gives
  * dx = -H^-1 sum_i (d grad f / d w_i) dw_i with H = d2f/dx2 and d grad f / d w_i = -P_i / (n r_i),
  * P_i = I - u_i u_i^T, r_i = ||x - c_i||, so
- *     C = H^-1 (sum_i P_i S_i P_i / r_i^2) H^-1 / n^2,   S_i = T_i A_i T_i^T,
+ *     C = H^-1 (sum_i P_i S_i P_i / r_i^2) H^-1 / n^2,   S_i = G_i G_i^T,
  * (the n^-2 cancels with H's 1/n: H is used without it). Computed on x - c_i in units of
  * s = ||x - c_0||, then scaled back (C -> s^2 C). The bearings must be unit. Returns false (and
  * leaves *C alone) when x is not finite, a centre coincides with x, or H is not positive definite
