@@ -12,47 +12,41 @@ namespace detail {
 
 bool CovarianceSum::finish(double k, Eigen::Matrix3d* C) const {
     if (n_ < 2 || !x_.allFinite()) return false;
-    const double* H = H_;
-    // Cholesky of H (3 x 3, by hand): positive definite, and not to round-off only (a minimum
-    // no one can rely on otherwise).
-    const double l00sq = H[0];
-    if (!(l00sq > 0.0)) return false;
-    const double l00 = std::sqrt(l00sq), g00 = 1.0 / l00, l10 = H[1] * g00, l20 = H[2] * g00;
-    const double l11sq = H[3] - l10 * l10;
-    if (!(l11sq > 0.0)) return false;
-    const double l11 = std::sqrt(l11sq), g11 = 1.0 / l11, l21 = (H[4] - l20 * l10) * g11;
-    const double l22sq = H[5] - l20 * l20 - l21 * l21;
-    if (!(l22sq > 0.0)) return false;
-    const double l22 = std::sqrt(l22sq), g22 = 1.0 / l22;
-    const double lmax = std::max(l00, std::max(l11, l22)), lmin = std::min(l00, std::min(l11, l22));
-    if (!(lmin > 1e-7 * lmax)) return false;
-    // H^-1 = L^-T L^-1 with L^-1 = (g00 0 0; g10 g11 0; g20 g21 g22), so
-    // C = s^2 k H^-1 M H^-1 = s^2 k L^-T N L^-1, N = L^-1 M L^-T: triangular products on the six
-    // unique entries (by hand: the zeros of L^-1 skipped).
-    const double g10 = -l10 * g00 * g11, g21 = -l21 * g11 * g22, g20 = -(l20 * g00 + l21 * g10) * g22;
+    const double h00 = H_[0], h01 = H_[1], h02 = H_[2], h11 = H_[3], h12 = H_[4], h22 = H_[5];
+    // H^-1 = adj(H) / det(H), the cofactors in closed form (independent products, one division,
+    // no square root on the critical path).
+    const double c00 = h11 * h22 - h12 * h12, c01 = h02 * h12 - h01 * h22, c02 = h01 * h12 - h02 * h11;
+    const double c11 = h00 * h22 - h02 * h02, c12 = h01 * h02 - h00 * h12, c22 = h00 * h11 - h01 * h01;
+    const double det = h00 * c00 + h01 * c01 + h02 * c02;
+    // Positive definite, and not to round-off only (a minimum no one can rely on otherwise): the
+    // Cholesky pivots d0 = h00, d1 = c22 / h00, d2 = det / c22 (Sylvester: all positive) with the
+    // smallest above 1e-14 of the largest (the factor's diagonal sqrt(d) above 1e-7 of its
+    // largest), each ratio compared cross-multiplied by the positive denominators.
+    if (!(h00 > 0.0) || !(c22 > 0.0) || !(det > 0.0)) return false;
+    constexpr double kRatio = 1e-14;
+    const double h00sq = h00 * h00, c22sq = c22 * c22, dh = det * h00, hc = h00 * c22;
+    if (!(c22 > kRatio * h00sq) || !(h00sq > kRatio * c22) ||  // d1 vs d0
+        !(det > kRatio * hc) || !(hc > kRatio * det) ||        // d2 vs d0
+        !(dh > kRatio * c22sq) || !(c22sq > kRatio * dh))      // d2 vs d1
+        return false;
+    // C = s^2 k H^-1 M H^-1 = (s^2 k / det^2) adj M adj: T = adj M (3 x 3), then the six unique
+    // entries of T adj.
     const double m00 = M_[0], m01 = M_[1], m02 = M_[2], m11 = M_[3], m12 = M_[4], m22 = M_[5];
-    // K = L^-1 M, its entries K(a, c), c <= a (the only ones N needs).
-    const double k00 = g00 * m00;
-    const double k10 = g10 * m00 + g11 * m01, k11 = g10 * m01 + g11 * m11;
-    const double k20 = g20 * m00 + g21 * m01 + g22 * m02, k21 = g20 * m01 + g21 * m11 + g22 * m12,
-                 k22 = g20 * m02 + g21 * m12 + g22 * m22;
-    // N = K L^-T (symmetric): N(a, b) = sum_{c <= b} K(a, c) g_bc, b <= a.
-    const double n00 = k00 * g00;
-    const double n10 = k10 * g00, n11 = k10 * g10 + k11 * g11;
-    const double n20 = k20 * g00, n21 = k20 * g10 + k21 * g11, n22 = k20 * g20 + k21 * g21 + k22 * g22;
-    // Q = N L^-1: Q(a, c) = sum_{b >= c} N(a, b) g_bc.
-    const double q00 = n00 * g00 + n10 * g10 + n20 * g20, q01 = n10 * g11 + n20 * g21, q02 = n20 * g22;
-    const double q10 = n10 * g00 + n11 * g10 + n21 * g20, q11 = n11 * g11 + n21 * g21, q12 = n21 * g22;
-    const double q20 = n20 * g00 + n21 * g10 + n22 * g20, q21 = n21 * g11 + n22 * g21, q22 = n22 * g22;
-    // C = s^2 k L^-T Q: C(e, c) = s^2 k sum_{a >= e} g_ae Q(a, c).
-    const double s2 = s_ * s_ * k;
+    const double t00 = c00 * m00 + c01 * m01 + c02 * m02, t01 = c00 * m01 + c01 * m11 + c02 * m12,
+                 t02 = c00 * m02 + c01 * m12 + c02 * m22;
+    const double t10 = c01 * m00 + c11 * m01 + c12 * m02, t11 = c01 * m01 + c11 * m11 + c12 * m12,
+                 t12 = c01 * m02 + c11 * m12 + c12 * m22;
+    const double t20 = c02 * m00 + c12 * m01 + c22 * m02, t21 = c02 * m01 + c12 * m11 + c22 * m12,
+                 t22 = c02 * m02 + c12 * m12 + c22 * m22;
+    const double invDet = 1.0 / det;
+    const double f = s_ * s_ * k * invDet * invDet;
     Eigen::Matrix3d sym;
-    sym(0, 0) = s2 * (g00 * q00 + g10 * q10 + g20 * q20);
-    sym(0, 1) = sym(1, 0) = s2 * (g00 * q01 + g10 * q11 + g20 * q21);
-    sym(0, 2) = sym(2, 0) = s2 * (g00 * q02 + g10 * q12 + g20 * q22);
-    sym(1, 1) = s2 * (g11 * q11 + g21 * q21);
-    sym(1, 2) = sym(2, 1) = s2 * (g11 * q12 + g21 * q22);
-    sym(2, 2) = s2 * (g22 * q22);
+    sym(0, 0) = f * (t00 * c00 + t01 * c01 + t02 * c02);
+    sym(0, 1) = sym(1, 0) = f * (t00 * c01 + t01 * c11 + t02 * c12);
+    sym(0, 2) = sym(2, 0) = f * (t00 * c02 + t01 * c12 + t02 * c22);
+    sym(1, 1) = f * (t10 * c01 + t11 * c11 + t12 * c12);
+    sym(1, 2) = sym(2, 1) = f * (t10 * c02 + t11 * c12 + t12 * c22);
+    sym(2, 2) = f * (t20 * c02 + t21 * c12 + t22 * c22);
     if (!sym.allFinite()) return false;
     *C = sym;
     return true;
