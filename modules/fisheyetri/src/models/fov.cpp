@@ -44,7 +44,7 @@ ProjectionJacobian projectionJacobian(const Params& p, const Eigen::Vector3d& X_
         const double scale = angle / (p.omega * ru);
         const double dsdr = (t2 * z / q * ru - angle) / (p.omega * ru * ru);
         const double dsdz = -a / q / (p.omega * ru);
-        Jm = radialScaleJacobian(X_cam, ru, scale, dsdr, dsdz);
+        Jm = radialScaleJacobian(X_cam, 1.0 / ru, scale, dsdr, dsdz);
     }
     return toPixelJacobian(p.f, Jm);
 }

@@ -79,12 +79,13 @@ ProjectionJacobian projectionJacobian(const Params& p, const Eigen::Vector3d& X_
         Jm << 1.0 / z, 0.0, 0.0, 0.0, 1.0 / z, 0.0;
     } else {
         const double k[4] = {p.k1, p.k2, p.k3, p.k4};
-        const double theta = std::atan2(r, z), q = r * r + z * z;
+        // Two divisions: 1 / r and 1 / q (d theta / dr = z / q, d theta / dz = -r / q).
+        const double theta = std::atan2(r, z), invQ = 1.0 / (r * r + z * z), invR = 1.0 / r;
         const double dist = distortedAngle(k, theta), dd = slope(k, theta);
-        const double scale = dist / r;
-        const double dsdr = (dd * z / q * r - dist) / (r * r);
-        const double dsdz = -dd * r / q / r;
-        Jm = radialScaleJacobian(X_cam, r, scale, dsdr, dsdz);
+        const double scale = dist * invR;
+        const double dsdr = invR * (dd * z * invQ - scale);  // (d'(theta) z r / q - d(theta)) / r^2
+        const double dsdz = -dd * invQ;
+        Jm = radialScaleJacobian(X_cam, invR, scale, dsdr, dsdz);
     }
     return toPixelJacobian(p.f, Jm);
 }

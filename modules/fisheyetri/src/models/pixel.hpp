@@ -33,10 +33,11 @@ inline ProjectionJacobian ratioJacobian(const Eigen::Vector3d& X, double D, cons
     return J;
 }
 
-/** d (scale (x, y)) / d X for scale(r, z), r = |(x, y)| > 0, with partials ds/dr and ds/dz: scale [I 0]
- * + (x, y)^T (ds/dr (x, y, 0) / r + ds/dz e_z). The OPENCV_FISHEYE and FOV projections are of this form. */
-inline ProjectionJacobian radialScaleJacobian(const Eigen::Vector3d& X, double r, double scale, double dsdr, double dsdz) {
-    const double gx = dsdr * X.x() / r, gy = dsdr * X.y() / r;
+/** d (scale (x, y)) / d X for scale(r, z), r = |(x, y)| > 0 given as invR = 1 / r, with partials ds/dr
+ * and ds/dz: scale [I 0] + (x, y)^T (ds/dr (x, y, 0) / r + ds/dz e_z). The OPENCV_FISHEYE and FOV
+ * projections are of this form. */
+inline ProjectionJacobian radialScaleJacobian(const Eigen::Vector3d& X, double invR, double scale, double dsdr, double dsdz) {
+    const double gr = dsdr * invR, gx = gr * X.x(), gy = gr * X.y();
     ProjectionJacobian J;
     J << scale + X.x() * gx, X.x() * gy, X.x() * dsdz,  //
         X.y() * gx, scale + X.y() * gy, X.y() * dsdz;
