@@ -33,6 +33,18 @@ inline ProjectionJacobian ratioJacobian(const Eigen::Vector3d& X, double D, cons
     return J;
 }
 
+/** A ratioJacobian(X, D, gD) for a 2 x 2 A (the chain rule through a distortion), given
+ * m = (x, y) / D and invD = 1 / D: invD (A [I 0] - (A m) gD^T), without forming ratioJacobian. */
+inline ProjectionJacobian ratioJacobianTimes(const Eigen::Matrix2d& A, double mx, double my, double invD,
+                                             const Eigen::Vector3d& gD) {
+    const double a00 = invD * A(0, 0), a01 = invD * A(0, 1), a10 = invD * A(1, 0), a11 = invD * A(1, 1);
+    const double v0 = a00 * mx + a01 * my, v1 = a10 * mx + a11 * my;
+    ProjectionJacobian J;
+    J << a00 - v0 * gD.x(), a01 - v0 * gD.y(), -v0 * gD.z(),  //
+        a10 - v1 * gD.x(), a11 - v1 * gD.y(), -v1 * gD.z();
+    return J;
+}
+
 /** d (scale (x, y)) / d X for scale(r, z), r = |(x, y)| > 0 given as invR = 1 / r, with partials ds/dr
  * and ds/dz: scale [I 0] + (x, y)^T (ds/dr (x, y, 0) / r + ds/dz e_z). The OPENCV_FISHEYE and FOV
  * projections are of this form. */
