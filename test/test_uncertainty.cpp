@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "opencv2/fisheyetri.hpp"
+#include "model_samples.hpp"
 #include "test_util.hpp"
 #include "uncertainty/bearing_noise.hpp"
 #include "uncertainty/distance_interval.hpp"
@@ -233,6 +234,109 @@ TEST(Uncertainty, CovarianceComesFromTheInlierViewsOnly) {
     ASSERT_EQ(ft::STATUS_OK, r.status);
     ASSERT_FALSE(r.inliers.back());
     EXPECT_LT(relativeDifference(r.covariance, clean.covariance), 1e-6);
+}
+
+namespace {
+
+// The covariance of issue 27 computed the textbook way, as doc/uncertainty.md states it: each
+// view's lifted bearing b (camera frame), an orthonormal tangent basis Tc of it, the projection's
+// Jacobian on the tangent plane J = (d pixel / d X_cam) Tc (2 x 2, Camera::projectCamJacobian),
+// A = sigma^2 (J^T J)^-1, the world covariance S = R^T Tc A Tc^T R of the bearing w = R^T b; then
+// H = sum_i (u v^T + v u^T + (u.w) P) / r^2 and M = sum_i P S P / r^2 at the returned point, and
+// C = H^-1 M H^-1 with Eigen's general inverse. False when a view does not lift.
+bool referenceCovariance(const std::vector<ft::Camera>& cams, const std::vector<cv::Vec2d>& uv, const cv::Vec3d& point,
+                         double sigma, Eigen::Matrix3d* C) {
+    const Eigen::Vector3d x(point[0], point[1], point[2]);
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero(), M = Eigen::Matrix3d::Zero();
+    for (size_t i = 0; i < cams.size(); ++i) {
+        cv::Vec3d bc;
+        if (cams[i].liftPixel(uv[i], bc) != ft::LIFT_OK) return false;
+        const Eigen::Vector3d b = Eigen::Vector3d(bc[0], bc[1], bc[2]).normalized();
+        Eigen::Matrix<double, 3, 2> Tc;
+        Tc.col(0) = b.unitOrthogonal();
+        Tc.col(1) = b.cross(Tc.col(0));
+        cv::Vec2d px;
+        cv::Matx23d Jc;
+        if (cams[i].projectCamJacobian(cv::Vec3d(b.x(), b.y(), b.z()), px, Jc) != ft::LIFT_OK) return false;
+        Eigen::Matrix<double, 2, 3> J3;
+        Eigen::Matrix3d R;
+        for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 3; ++c) R(r, c) = cams[i].R_cam_from_world(r, c);
+            if (r < 2)
+                for (int c = 0; c < 3; ++c) J3(r, c) = Jc(r, c);
+        }
+        const Eigen::Matrix2d J = J3 * Tc;
+        const Eigen::Matrix2d A = sigma * sigma * (J.transpose() * J).inverse();
+        const Eigen::Matrix3d S = R.transpose() * Tc * A * Tc.transpose() * R;
+        const Eigen::Vector3d w = R.transpose() * b;
+        const cv::Vec3d ci = cams[i].center();
+        const Eigen::Vector3d d = x - Eigen::Vector3d(ci[0], ci[1], ci[2]);
+        const double r = d.norm();
+        const Eigen::Vector3d u = d / r;
+        const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - u * u.transpose();
+        const Eigen::Vector3d v = P * w;
+        H += (u * v.transpose() + v * u.transpose() + u.dot(w) * P) / (r * r);
+        M += P * S * P / (r * r);
+    }
+    *C = H.inverse() * M * H.inverse();
+    return true;
+}
+
+ft::Camera posed(ft::CameraModel model, const std::vector<double>& p, const cv::Vec3d& centre, const cv::Vec3d& rvec) {
+    const Eigen::Vector3d a(rvec[0], rvec[1], rvec[2]);
+    const Eigen::Matrix3d E = Eigen::AngleAxisd(a.norm(), a.normalized()).toRotationMatrix();
+    cv::Matx33d R;
+    for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) R(r, k) = E(r, k);
+    const cv::Vec3d t = -(R * centre);
+    return ft::Camera(model, p, cv::Mat(R), cv::Mat(t));
+}
+
+}  // namespace
+
+// The covariance the library returns (the one-pass path, UNCERTAINTY_COVARIANCE, and the general
+// one that stores each view's noise, UNCERTAINTY_ALL) equals the textbook computation above to
+// 1e-9 relative, for every lens model: four posed cameras of a random calibration
+// (model_samples), a point near the axis and one about 35 degrees off it, pixels jittered by up
+// to 0.9 px, pixelSigma 0.8.
+TEST(Uncertainty, CovarianceEqualsTheTextbookSandwichForEveryLensModel) {
+    std::mt19937 rng(2727);
+    const cv::Vec3d centres[4] = {{-0.4, -0.3, 0.0}, {0.4, -0.3, 0.05}, {0.4, 0.3, -0.05}, {-0.4, 0.3, 0.0}};
+    const cv::Vec3d rvecs[4] = {{0.02, -0.01, 0.3}, {-0.03, 0.02, -0.2}, {0.01, 0.03, 1.1}, {-0.02, -0.02, -0.8}};
+    const cv::Vec2d jitter[4] = {{0.7, -0.3}, {-0.5, 0.4}, {0.2, 0.9}, {-0.8, -0.6}};
+    const cv::Vec3d points[2] = {{0.3, -0.2, 5.0}, {2.0, 1.2, 3.5}};
+    for (int m = 0; m <= ft::MODEL_EQUIRECTANGULAR; ++m) {
+        const auto model = static_cast<ft::CameraModel>(m);
+        std::vector<double> p = model_samples::drawParams(model, rng);
+        std::vector<ft::Camera> cams;
+        for (int i = 0; i < 4; ++i) cams.push_back(posed(model, p, centres[i], rvecs[i]));
+        int checked = 0;
+        for (const cv::Vec3d& X : points) {
+            std::vector<cv::Vec2d> uv(cams.size());
+            bool projects = true;
+            for (size_t i = 0; i < cams.size(); ++i) {
+                projects = projects && cams[i].projectCam(cams[i].R_cam_from_world * X + cams[i].t_cam_from_world, uv[i]) == ft::LIFT_OK;
+                uv[i] += jitter[i];
+            }
+            if (!projects) continue;
+            for (int mode : {ft::UNCERTAINTY_COVARIANCE, ft::UNCERTAINTY_ALL}) {
+                ft::TriangulationParams params;
+                params.uncertainty = mode;
+                params.pixelSigma = 0.8;
+                const ft::TriangulationResult r = ft::triangulate(cams, uv, params);
+                ASSERT_EQ(ft::STATUS_OK, r.status) << ft::modelToString(model);
+                Eigen::Matrix3d ref;
+                ASSERT_TRUE(referenceCovariance(cams, uv, r.point, params.pixelSigma, &ref)) << ft::modelToString(model);
+                cv::Matx33d expected;
+                for (int a = 0; a < 3; ++a)
+                    for (int b = 0; b < 3; ++b) expected(a, b) = ref(a, b);
+                EXPECT_LT(relativeDifference(r.covariance, expected), 1e-9)
+                    << ft::modelToString(model) << " point " << X << " uncertainty " << mode;
+            }
+            ++checked;
+        }
+        EXPECT_GE(checked, 1) << ft::modelToString(model);
+    }
 }
 
 TEST(Uncertainty, ChiSquareQuantileOfThreeDegreesOfFreedom) {
