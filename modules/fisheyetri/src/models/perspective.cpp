@@ -203,10 +203,14 @@ int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixe
 }
 
 ProjectionJacobian projectionJacobian(const Params& p, const Eigen::Vector3d& X_cam) {
-    // pixel = f distort(m) + c, m = (x, y) / z.
+    // pixel = f distort(m) + c, m = (x, y) / z: one division (1 / z), the focal lengths folded into
+    // the distortion's Jacobian, the chain through the ratio without forming it.
+    const double invZ = 1.0 / X_cam.z(), mx = X_cam.x() * invZ, my = X_cam.y() * invZ;
     Eigen::Matrix2d Jd;
-    distort(p, Eigen::Vector2d(X_cam.x() / X_cam.z(), X_cam.y() / X_cam.z()), &Jd);
-    return toPixelJacobian(p.f, Jd * ratioJacobian(X_cam, X_cam.z(), Eigen::Vector3d::UnitZ()));
+    distort(p, Eigen::Vector2d(mx, my), &Jd);
+    Eigen::Matrix2d A;
+    A << p.f.fx * Jd(0, 0), p.f.fx * Jd(0, 1), p.f.fy * Jd(1, 0), p.f.fy * Jd(1, 1);
+    return ratioJacobianTimes(A, mx, my, invZ, Eigen::Vector3d::UnitZ());
 }
 
 int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
