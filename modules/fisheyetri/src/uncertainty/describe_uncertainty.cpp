@@ -165,14 +165,19 @@ bool addLiftedRay(const Camera& camera, const Eigen::Vector3d& c, const Eigen::V
     const Eigen::Vector3d b(R(0, 0) * w.x() + R(0, 1) * w.y() + R(0, 2) * w.z(),
                             R(1, 0) * w.x() + R(1, 1) * w.y() + R(1, 2) * w.z(),
                             R(2, 0) * w.x() + R(2, 1) * w.y() + R(2, 2) * w.z());
-    return sum->add(c, w, [&](double t, double /*invR2*/, Eigen::Vector3d* g0, Eigen::Vector3d* g1) {
-        // The projection's Jacobian at b is |w|^-1 times that at b / |w|, so liftFactor's columns are
-        // |w| times the unit bearing's G / pixelSigma; the sum wants G / r = (t |w|) G: scale t
-        // (pixelSigma^2 is applied once, by finish()).
-        const ProjectionJacobian Jc = projectionJacobianWithModel(CameraAccess::model(camera), CameraAccess::params(camera),
-                                                                  CameraAccess::limit(camera), b);
-        Eigen::Vector3d h0, h1;
-        if (!liftFactor(Jc, &h0, &h1, t)) return false;
+    const ProjectionJacobian Jc = projectionJacobianWithModel(CameraAccess::model(camera), CameraAccess::params(camera),
+                                                              CameraAccess::limit(camera), b);
+    // liftFactor's Gram matrix here, so that its determinant shares add()'s division.
+    const Eigen::Vector3d j0 = Jc.row(0).transpose(), j1 = Jc.row(1).transpose();
+    const double ga = j0.dot(j0), gb = j0.dot(j1), gc = j1.dot(j1);
+    const double det = ga * gc - gb * gb;
+    if (!(det != 0.0) || !std::isfinite(det)) return false;
+    return sum->add(c, w, det, [&](double /*t*/, double m, Eigen::Vector3d* g0, Eigen::Vector3d* g1) {
+        // The projection's Jacobian at b is |w|^-1 times that at b / |w|, so the columns of
+        // Jc^T (Jc Jc^T)^-1 are |w| times the unit bearing's G / pixelSigma; the sum wants
+        // G / r = (t |w|) G: scale t, with m = t / det (pixelSigma^2 is applied once, by finish()).
+        const double ma = m * ga, mb = m * gb, mc = m * gc;
+        const Eigen::Vector3d h0 = mc * j0 - mb * j1, h1 = ma * j1 - mb * j0;
         // Camera -> world: R^T h.
         *g0 = Eigen::Vector3d(R(0, 0) * h0.x() + R(1, 0) * h0.y() + R(2, 0) * h0.z(),
                               R(0, 1) * h0.x() + R(1, 1) * h0.y() + R(2, 1) * h0.z(),

@@ -25,13 +25,19 @@ class CovarianceSum {
 public:
     explicit CovarianceSum(const Eigen::Vector3d& x) : x_(x) {}
 
-    /** Adds ray (c, w). factor(t, invR2, &g0, &g1) sets g0, g1 (world frame) with
-     * P S P / r^2 = P (g0 g0^T + g1 g1^T) P, given t = 1 / (r |w|) and invR2 = 1 / r^2 (r in
-     * units of s): for a stored factor G of the unit bearing's noise, g = sqrt(invR2) G (or the
-     * caller's scaling). Returns false (the sum is then invalid) when x is on the centre or
+    /** Adds ray (c, w). factor(t, t, &g0, &g1) sets g0, g1 (world frame) with
+     * P S P / r^2 = P (g0 g0^T + g1 g1^T) P, given t = 1 / (r |w|) (r in units of s): for a
+     * stored factor G of the unit bearing's noise, g = G / r = t |w| G. Returns false (the sum is then invalid) when x is on the centre or
      * factor() fails. */
     template <class Factor>
     bool add(const Eigen::Vector3d& c, const Eigen::Vector3d& w, Factor factor) {
+        return add(c, w, 1.0, factor);
+    }
+
+    /** add() with one division for t and t / den together (den > 0 or < 0, finite): factor is
+     * called as factor(t, t / den, &g0, &g1) (a lifted ray's den is its Gram determinant). */
+    template <class Factor>
+    bool add(const Eigen::Vector3d& c, const Eigen::Vector3d& w, double den, Factor factor) {
         if (n_ == 0) {
             s_ = std::sqrt((x_ - c).squaredNorm());
             if (!(s_ > 0.0)) return false;
@@ -46,7 +52,8 @@ public:
         // factor 1 / |w|) is H_i = (1 / (r^2 |d| |w|)) ((d.w) I + d q^T + q d^T),
         // q = w - 1.5 (d.w) d / r^2 (u v^T + v u^T - (u.w) u u^T = (d q^T + q d^T) / |d|, v = P w).
         const double ww = w.squaredNorm();
-        const double t = 1.0 / std::sqrt(r2 * ww);
+        const double inv = 1.0 / (std::sqrt(r2 * ww) * den);
+        const double t = inv * den;
         const double invR2 = t * t * ww;
         const double hs = invR2 * t;
         const double dw = d.dot(w);
@@ -59,7 +66,7 @@ public:
         H_[5] += hs * (dw + 2.0 * d[2] * q[2]);
         // P S P / r^2 = p0 p0^T + p1 p1^T, p = P g (P g = g - d (d.g) / r^2).
         Eigen::Vector3d g0, g1;
-        if (!factor(t, invR2, &g0, &g1)) return false;
+        if (!factor(t, inv, &g0, &g1)) return false;
         const Eigen::Vector3d p0 = g0 - (invR2 * d.dot(g0)) * d, p1 = g1 - (invR2 * d.dot(g1)) * d;
         M_[0] += p0[0] * p0[0] + p1[0] * p1[0];
         M_[1] += p0[0] * p0[1] + p1[0] * p1[1];
