@@ -34,3 +34,5 @@ target_include_directories(bench_forward PRIVATE ${PROJECT_SOURCE_DIR}/modules/f
 add_executable(bench_uncertainty bench_uncertainty.cpp)
 target_link_libraries(bench_uncertainty PRIVATE fisheyetri Eigen3::Eigen)
 target_include_directories(bench_uncertainty PRIVATE ${PROJECT_SOURCE_DIR}/modules/fisheyetri/src)
+add_executable(bench_lift_models bench_lift_models.cpp)
+target_link_libraries(bench_lift_models PRIVATE fisheyetri)

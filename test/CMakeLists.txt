@@ -19,6 +19,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_lift_domain.cpp
   test_projection_jacobian.cpp
   test_perspective_rmax.cpp
+  test_perspective_lift.cpp
   test_hostile_files.cpp
   test_readers.cpp
   test_read_cameras.cpp

@@ -16,8 +16,16 @@ namespace perspective {
 namespace {
 
 // R(s) and dR/ds at s = r^2.
+// Without the rational part (k4 = k5 = k6 = 0: every model of the family but FULL_OPENCV) the
+// denominator is 1 and the quotients below are exact: R = num, dR = dnum, bit for bit, without the
+// two divisions (the lift's Newton evaluates this at every step).
 void radial(const Params& p, double s, double* R, double* dR) {
     const double num = 1.0 + s * (p.k1 + s * (p.k2 + s * p.k3));
+    if (p.k4 == 0.0 && p.k5 == 0.0 && p.k6 == 0.0) {
+        *R = num;
+        if (dR) *dR = p.k1 + s * (2.0 * p.k2 + s * 3.0 * p.k3);
+        return;
+    }
     const double den = 1.0 + s * (p.k4 + s * (p.k5 + s * p.k6));
     const double dnum = p.k1 + s * (2.0 * p.k2 + s * 3.0 * p.k3);
     const double dden = p.k4 + s * (2.0 * p.k5 + s * 3.0 * p.k6);
@@ -124,20 +132,24 @@ bool normalizedValid(const Params& p, const Eigen::Vector2d& m) {
 }
 
 // Newton on md(m) = md from *m, with damped steps kept inside the monotone disc; false when it
-// does not converge to |md(m) - md| <= 1e-13 (1 + |md|) or meets a fold (det J <= 0).
+// does not converge to |md(m) - md| <= 1e-13 (1 + |md|) or meets a fold (det J <= 0). The 2x2
+// solve is J^-1 r by its adjugate over the determinant the fold test has computed.
 bool newton(const Params& p, const Eigen::Vector2d& md, Eigen::Vector2d* m) {
     const double tol = 1e-13 * (1.0 + md.norm());
+    const double tol2 = tol * tol, rMax2 = p.rMax * p.rMax;
     Eigen::Matrix2d J;
     for (int it = 0; it < 60; ++it) {
         const Eigen::Vector2d r = distort(p, *m, &J) - md;
-        if (r.norm() <= tol) return true;
-        if (!(J.determinant() > 0.0)) return false;  // the distortion folds here
-        Eigen::Vector2d step = J.inverse() * r;
+        if (r.squaredNorm() <= tol2) return true;
+        const double det = J(0, 0) * J(1, 1) - J(0, 1) * J(1, 0);
+        if (!(det > 0.0)) return false;  // the distortion folds here
+        Eigen::Vector2d step((J(1, 1) * r.x() - J(0, 1) * r.y()) / det, (J(0, 0) * r.y() - J(1, 0) * r.x()) / det);
         // Damp long steps, and never let the iterate leave the monotone disc.
         const double maxStep = 0.5 * (1.0 + m->norm());
-        if (step.norm() > maxStep) step *= maxStep / step.norm();
+        const double step2 = step.squaredNorm();
+        if (step2 > maxStep * maxStep) step *= maxStep / std::sqrt(step2);
         Eigen::Vector2d next = *m - step;
-        while (!(next.squaredNorm() < p.rMax * p.rMax) && step.norm() > 1e-300) {
+        while (!(next.squaredNorm() < rMax2) && step.norm() > 1e-300) {
             step *= 0.5;
             next = *m - step;
         }
@@ -147,27 +159,101 @@ bool newton(const Params& p, const Eigen::Vector2d& md, Eigen::Vector2d* m) {
     return false;
 }
 
-// Distorted normalized md -> undistorted m; a LiftStatus.
+// newton() for a radial-only distortion (p1 = p2 = 0), on the line of md: md(m) = m R(|m|^2) maps
+// m = t u (u = md / rho, rho = |md| > 0) to g(t) u with g(t) = t R(t^2), and J u = g'(t) u, so the
+// 2-D iterates from a start on that line stay on it; this is that iteration in the coordinate t:
+// the same residual test |g(t) - rho| <= 1e-13 (1 + rho), the same fold test (det J =
+// R g'(t) <= 0), the same damping and the same halving into the disc |t| < r_max.
+bool newtonRadial(const Params& p, double rho, double* t) {
+    const double tol = 1e-13 * (1.0 + rho), rMax2 = p.rMax * p.rMax;
+    double x = *t;
+    for (int it = 0; it < 60; ++it) {
+        const double s = x * x;
+        double R, dR;
+        radial(p, s, &R, &dR);
+        const double r = x * R - rho;
+        if (std::abs(r) <= tol) {
+            *t = x;
+            return true;
+        }
+        const double dg = R + 2.0 * s * dR;
+        if (!(R * dg > 0.0)) return false;  // the distortion folds here
+        double step = r / dg;
+        const double maxStep = 0.5 * (1.0 + std::abs(x));
+        if (std::abs(step) > maxStep) step = std::copysign(maxStep, step);
+        double next = x - step;
+        while (!(next * next < rMax2) && std::abs(step) > 1e-300) {
+            step *= 0.5;
+            next = x - step;
+        }
+        if (!std::isfinite(next)) return false;
+        x = next;
+    }
+    return false;
+}
+
+// One fixed-point step of m = md / R(|m|^2) from m = md, R0 = R(|md|^2): the start of the Newton
+// iterations (for k1 of either sign an undershoot of the radial inverse, and closer than md); md
+// itself where that step is not a finite point inside the disc.
+Eigen::Vector2d fixedPointStart(const Params& p, const Eigen::Vector2d& md, double R0) {
+    const Eigen::Vector2d m = md / R0;
+    return R0 > 0.0 && m.allFinite() && m.squaredNorm() < p.rMax * p.rMax ? m : md;
+}
+
+// Distorted normalized md -> undistorted m; a LiftStatus. Radial-only distortions iterate in 1-D
+// along md's direction (newtonRadial) from the fixed-point start: there the root in the disc is
+// unique (r R(r^2) increases on [0, r_max)), so any start that converges returns it. With
+// tangential terms the 2-D Newton starts there too, where they are not significant at |md|
+// (elsewhere the map may fold globally and the start picks the root: md, as before). Where that
+// fails, the former iterations run: the 2-D Newton from md, then from the radial inverse. So a
+// pixel the former lift returned is returned (the same root, to the residual test), and none is
+// refused that it lifted.
 int undistort(const Params& p, const Eigen::Vector2d& md, Eigen::Vector2d* mOut) {
-    Eigen::Vector2d m = md;
     const bool distorted = p.k1 != 0.0 || p.k2 != 0.0 || p.p1 != 0.0 || p.p2 != 0.0 || p.k3 != 0.0 || p.k4 != 0.0 ||
                            p.k5 != 0.0 || p.k6 != 0.0;
-    if (distorted && p.p1 == 0.0 && p.p2 == 0.0 && std::isfinite(p.rMax)) {
+    if (!distorted) {  // m = md: the valid-region test of normalizedValid without tangential terms
+        if (!(md.squaredNorm() < p.rMax * p.rMax)) return LIFT_OUTSIDE_MODEL;
+        *mOut = md;
+        return LIFT_OK;
+    }
+    const bool radialOnly = p.p1 == 0.0 && p.p2 == 0.0;
+    const double rho = md.norm();
+    if (radialOnly && std::isfinite(p.rMax)) {
         double R;
         radial(p, p.rMax * p.rMax, &R, nullptr);
-        if (!(md.norm() < p.rMax * R)) return LIFT_OUTSIDE_MODEL;  // beyond the image of the monotone disc
+        if (!(rho < p.rMax * R)) return LIFT_OUTSIDE_MODEL;  // beyond the image of the monotone disc
     }
-    if (distorted && !newton(p, md, &m)) {
-        // Again from the inverse of the radial part: near 90 degrees md is far from m.
-        const double rho = md.norm();
-        const auto g = [&](double r, double* dg) {
-            double R, dR;
-            radial(p, r * r, &R, &dR);
-            *dg = R + 2.0 * r * r * dR;
-            return r * R;
-        };
-        m = rho > 0.0 ? Eigen::Vector2d(md * (radialInverse(g, rho, p.rMax) / rho)) : md;
-        if (!m.allFinite() || !newton(p, md, &m)) return LIFT_NOT_CONVERGED;
+    const auto g = [&](double r, double* dg) {
+        double R, dR;
+        radial(p, r * r, &R, &dR);
+        *dg = R + 2.0 * r * r * dR;
+        return r * R;
+    };
+    Eigen::Vector2d m = md;
+    bool ok = rho == 0.0;  // md = 0: m = 0
+    if (!ok) {
+        double R0;
+        radial(p, rho * rho, &R0, nullptr);
+        if (radialOnly) {
+            double t = rho / R0;
+            if (!(R0 > 0.0 && std::isfinite(t) && t * t < p.rMax * p.rMax)) t = rho;
+            ok = newtonRadial(p, rho, &t);
+            if (ok) m = md * (t / rho);
+        } else if (!tangentialSignificant(p.p1, p.p2, rho, R0)) {
+            m = fixedPointStart(p, md, R0);
+            ok = newton(p, md, &m);
+        }
+    }
+    // The former iterations where that failed (near a pole of the rational R the residual test is
+    // at the edge of the attainable precision, and the start decides): from md, then from the
+    // inverse of the radial part.
+    if (!ok) {
+        ok = newton(p, md, &(m = md));
+        if (!ok) {
+            // Again from the inverse of the radial part: near 90 degrees md is far from m.
+            m = rho > 0.0 ? Eigen::Vector2d(md * (radialInverse(g, rho, p.rMax) / rho)) : md;
+            if (!m.allFinite() || !newton(p, md, &m)) return LIFT_NOT_CONVERGED;
+        }
     }
     if (!normalizedValid(p, m)) return LIFT_OUTSIDE_MODEL;
     *mOut = m;
