@@ -20,6 +20,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_projection_jacobian.cpp
   test_perspective_rmax.cpp
   test_perspective_lift.cpp
+  test_batch_lift.cpp
   test_hostile_files.cpp
   test_readers.cpp
   test_read_cameras.cpp

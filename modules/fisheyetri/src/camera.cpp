@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 
+#include "camera_access.hpp"
 #include "input.hpp"
 #include "models/models.hpp"
 #include "rotation.hpp"
@@ -266,16 +267,22 @@ void projectPoints(InputArray objectPoints, OutputArray imagePoints, const Camer
     const int n = static_cast<int>(X.size() / 3);
     const double nan = std::numeric_limits<double>::quiet_NaN();
     Mat out(n, 1, CV_64FC2), st(n, 1, CV_32S);
-    for (int i = 0; i < n; ++i) {
-        const Vec3d Xw(X[3 * i], X[3 * i + 1], X[3 * i + 2]);
-        Vec2d p(nan, nan);
-        int s = LIFT_NOT_FINITE;
-        if (std::isfinite(Xw[0]) && std::isfinite(Xw[1]) && std::isfinite(Xw[2]))
-            s = camera.projectCam(camera.R_cam_from_world * Xw + camera.t_cam_from_world, p);
-        if (s != LIFT_OK) p = Vec2d(nan, nan);
-        out.at<Vec2d>(i) = p;
-        st.at<int>(i) = s;
-    }
+    // The model resolved once for the batch (Camera::projectCam's calls, without its switch per point).
+    using A = detail::CameraAccess;
+    detail::withModel(A::model(camera), A::params(camera), A::limit(camera), [&](const auto& q) {
+        for (int i = 0; i < n; ++i) {
+            const Vec3d Xw(X[3 * i], X[3 * i + 1], X[3 * i + 2]);
+            Eigen::Vector2d p(nan, nan);
+            int s = LIFT_NOT_FINITE;
+            if (std::isfinite(Xw[0]) && std::isfinite(Xw[1]) && std::isfinite(Xw[2])) {
+                const Vec3d Xc = camera.R_cam_from_world * Xw + camera.t_cam_from_world;
+                s = project(q, Eigen::Vector3d(Xc[0], Xc[1], Xc[2]), &p);
+            }
+            out.at<Vec2d>(i) = s == LIFT_OK ? Vec2d(p.x(), p.y()) : Vec2d(nan, nan);
+            st.at<int>(i) = s;
+        }
+        return 0;
+    });
     out.copyTo(imagePoints);
     if (status.needed()) st.copyTo(status);
 }
@@ -286,13 +293,20 @@ void liftPoints(InputArray imagePoints, const Camera& camera, OutputArray bearin
     const int n = static_cast<int>(uv.size() / 2);
     const double nan = std::numeric_limits<double>::quiet_NaN();
     Mat out(n, 1, CV_64FC3), st(n, 1, CV_32S);
-    for (int i = 0; i < n; ++i) {
-        Vec3d b(nan, nan, nan);
-        const int s = camera.liftPixel(Vec2d(uv[2 * i], uv[2 * i + 1]), b);
-        if (s != LIFT_OK) b = Vec3d(nan, nan, nan);
-        out.at<Vec3d>(i) = b;
-        st.at<int>(i) = s;
-    }
+    // The model resolved once for the batch (Camera::liftPixel's checks and calls, without its
+    // switch per pixel).
+    using A = detail::CameraAccess;
+    detail::withModel(A::model(camera), A::params(camera), A::limit(camera), [&](const auto& q) {
+        for (int i = 0; i < n; ++i) {
+            const Vec2d pixel(uv[2 * i], uv[2 * i + 1]);
+            Eigen::Vector3d b(nan, nan, nan);
+            int s = pixelStatus(camera.imageSize, pixel);
+            if (s == LIFT_OK) s = lift(q, Eigen::Vector2d(pixel[0], pixel[1]), &b);
+            out.at<Vec3d>(i) = s == LIFT_OK ? Vec3d(b.x(), b.y(), b.z()) : Vec3d(nan, nan, nan);
+            st.at<int>(i) = s;
+        }
+        return 0;
+    });
     out.copyTo(bearings);
     if (status.needed()) st.copyTo(status);
 }
