@@ -1,11 +1,13 @@
 # This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 """Helpers shared by the Python benchmarks (run as scripts from this folder: `import bench_common`):
-the CPU-time clock of a repeated body, and the bearing-frame rotations pycolmap's refinement uses."""
+the CPU-time clock of a repeated body, the bearing-frame rotations pycolmap's refinement uses, and
+pycolmap's side of a COLMAP model for estimate_triangulation (model_compare.py, bench_retriangulate.py)."""
 
 from __future__ import annotations
 
+import math
 import time
-from typing import Callable
+from typing import Any, Callable, List, NamedTuple
 
 import numpy as np
 
@@ -31,3 +33,29 @@ def bearing_axis_rotations(bearings: np.ndarray) -> np.ndarray:
     a /= np.linalg.norm(a, axis=-1, keepdims=True)
     b = np.cross(bearings, a)
     return np.stack([a, b, bearings], axis=-2)
+
+
+class PycolmapInputs(NamedTuple):
+    """pycolmap's inputs for estimate_triangulation on a COLMAP model, per image row of the model
+    (fisheyetri.colmap_model's image order: model.image_ids)."""
+
+    reconstruction: Any  # pycolmap.Reconstruction read from the model's folder
+    cams_from_world: List[Any]  # Rigid3d per image row
+    cameras: List[Any]  # pycolmap.Camera per image row
+    options: Any  # EstimateTriangulationOptions: ANGULAR_ERROR residual, ransac.max_error in radians
+
+
+def pycolmap_inputs(model_dir: str, model: Any, max_error_deg: float) -> PycolmapInputs:
+    """The reconstruction in model_dir read by pycolmap (binary or text, as `model` was read), each
+    image row's cam_from_world and camera, and the options of a run at max_error_deg degrees of
+    angular error: what bench_retriangulate.py --colmap-model and model_compare.py hand to
+    pycolmap.estimate_triangulation."""
+    import pycolmap
+
+    rb = pycolmap.Reconstruction()
+    rb.read_binary(model_dir) if model.format == "binary" else rb.read_text(model_dir)
+    ids = model.image_ids.tolist()
+    opts = pycolmap.EstimateTriangulationOptions()
+    opts.ransac.max_error = math.radians(max_error_deg)
+    opts.residual_type = pycolmap.TriangulationResidualType.ANGULAR_ERROR
+    return PycolmapInputs(rb, [rb.images[i].cam_from_world() for i in ids], [rb.cameras[rb.images[i].camera_id] for i in ids], opts)

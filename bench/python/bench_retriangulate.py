@@ -73,6 +73,7 @@ def per_call_layers(model_dir: str, rounds: int = 3, max_error_deg: float = 2.0)
     import pycolmap
 
     sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import bench_common
     import model_compare
 
     model = cm.read_model(model_dir)
@@ -93,14 +94,7 @@ def per_call_layers(model_dir: str, rounds: int = 3, max_error_deg: float = 2.0)
     uv_rows, img_rows = np.ascontiguousarray(uv[rows]), image_of[rows]
     calls = [(int(starts[p]), int(starts[p + 1])) for p in range(model.num_points) if starts[p + 1] - starts[p] >= 2]
     ft_calls = [([cameras[i] for i in img_rows[a:b].tolist()], uv_rows[a:b]) for a, b in calls]
-    rb = pycolmap.Reconstruction()
-    rb.read_binary(model_dir) if model.format == "binary" else rb.read_text(model_dir)
-    ids = model.image_ids.tolist()
-    cw = [rb.images[i].cam_from_world() for i in ids]
-    cc = [rb.cameras[rb.images[i].camera_id] for i in ids]
-    opts = pycolmap.EstimateTriangulationOptions()
-    opts.ransac.max_error = math.radians(max_error_deg)
-    opts.residual_type = pycolmap.TriangulationResidualType.ANGULAR_ERROR
+    _, cw, cc, opts = bench_common.pycolmap_inputs(model_dir, model, max_error_deg)
     xy = model.p2d_xy[model.track_flat][rows]
     pc_calls = [(xy[a:b], [cw[i] for i in img_rows[a:b].tolist()], [cc[i] for i in img_rows[a:b].tolist()]) for a, b in calls]
     best: Dict[str, float] = {}

@@ -21,6 +21,7 @@ from typing import Any, Dict, List
 
 import numpy as np
 
+import bench_common
 import fisheyetri as ft
 from fisheyetri import colmap_model as cm
 from fisheyetri import retriangulate as rt
@@ -109,14 +110,8 @@ def compare(model_dir: str, max_error_deg: float = 2.0, skip_pycolmap: bool = Fa
             ft_by[p], ft_exact[p], ft_status[p] = r.certifiedBy, r.exact, r.status
     pc_cpu = np.full(P, np.nan)
     if not skip_pycolmap:
-        rb = pycolmap.Reconstruction()
-        rb.read_binary(model_dir) if model.format == "binary" else rb.read_text(model_dir)
+        rb, cams_from_world, pc_cams, opts = bench_common.pycolmap_inputs(model_dir, model, max_error_deg)
         ids = model.image_ids.tolist()
-        cams_from_world = [rb.images[i].cam_from_world() for i in ids]
-        pc_cams = [rb.cameras[rb.images[i].camera_id] for i in ids]
-        opts = pycolmap.EstimateTriangulationOptions()
-        opts.ransac.max_error = math.radians(max_error_deg)
-        opts.residual_type = pycolmap.TriangulationResidualType.ANGULAR_ERROR
         xy = model.p2d_xy[model.track_flat][rows]  # COLMAP's own pixel convention
         for p in range(P):
             a, b = int(starts[p]), int(starts[p + 1])

@@ -17,6 +17,9 @@ void fail(const char* where, const std::string& what) {
 }
 
 DoubleArray asDoubleArray(py::handle obj, const char* where, const char* name) {
+    // Already a C-contiguous native float64 ndarray (the usual input): itself, without the two
+    // conversions below (which would return it unchanged).
+    if (DoubleArray::check_(obj)) return py::reinterpret_borrow<DoubleArray>(obj);
     if (obj.is_none()) fail(where, std::string(name) + " must be a numeric array, not None");
     py::array any = py::array::ensure(obj);  // ragged or non-numeric input gives a null handle
     if (!any) fail(where, std::string(name) + " must be a numeric array (ragged or non-numeric input)");
@@ -148,17 +151,28 @@ bool asBool(py::handle obj, const char* where, const char* name) {
 
 std::vector<cv::fisheyetri::Camera> camerasOf(py::handle obj, const char* where, const char* name) {
     using cv::fisheyetri::Camera;
-    if (py::isinstance<Camera>(obj) || PyUnicode_Check(obj.ptr()) || PyBytes_Check(obj.ptr()) || obj.is_none() ||
-        !py::hasattr(obj, "__iter__"))
+    PyObject* o = obj.ptr();
+    const bool listOrTuple = PyList_CheckExact(o) || PyTuple_CheckExact(o);
+    if (!listOrTuple && (py::isinstance<Camera>(obj) || PyUnicode_Check(o) || PyBytes_Check(o) || obj.is_none() ||
+                         !py::hasattr(obj, "__iter__")))
         fail(where, std::string(name) + " must be a sequence of fisheyetri.Camera");
+    // One caster for all items (the type is looked up once, not twice per item).
+    py::detail::make_caster<Camera> caster;
     std::vector<Camera> cameras;
-    size_t i = 0;
-    for (py::handle item : obj) {
-        if (!py::isinstance<Camera>(item))
+    const auto add = [&](py::handle item, size_t i) {
+        if (!caster.load(item, false))
             fail(where, std::string(name) + "[" + std::to_string(i) + "] is not a fisheyetri.Camera (got " +
                             typeName(item) + ")");
-        cameras.push_back(item.cast<Camera>());
-        ++i;
+        cameras.push_back(py::detail::cast_op<const Camera&>(caster));
+    };
+    if (listOrTuple) {  // its items directly, without the iterator protocol
+        const Py_ssize_t n = PySequence_Fast_GET_SIZE(o);
+        cameras.reserve(static_cast<size_t>(n));
+        PyObject** items = PySequence_Fast_ITEMS(o);
+        for (Py_ssize_t i = 0; i < n; ++i) add(items[i], static_cast<size_t>(i));
+    } else {
+        size_t i = 0;
+        for (py::handle item : obj) add(item, i++);
     }
     return cameras;
 }

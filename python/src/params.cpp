@@ -129,17 +129,29 @@ const std::vector<Field<SolverInfo>>& solverFields() {
 
 TriangulationParams paramsOf(const py::kwargs& kwargs, const char* where) {
     P p;
-    if (kwargs.contains("params")) {
-        py::handle given = kwargs["params"];
+    // The keys compared in place (no Python string made or converted for "params", the common
+    // keyword): params= first, then the fields, in the order given, each overriding params'.
+    const auto isParams = [](PyObject* key) { return PyUnicode_Check(key) && PyUnicode_CompareWithASCIIString(key, "params") == 0; };
+    PyObject *key, *value;
+    Py_ssize_t pos = 0;
+    bool others = false;
+    while (PyDict_Next(kwargs.ptr(), &pos, &key, &value)) {
+        if (!isParams(key)) {
+            others = true;
+            continue;
+        }
+        py::handle given(value);
         if (!given.is_none()) {
-            if (!py::isinstance<P>(given))
+            py::detail::make_caster<P> caster;
+            if (!caster.load(given, false))
                 fail(where, "params must be a fisheyetri.TriangulationParams or None, got " + typeName(given));
-            p = given.cast<P>();
+            p = py::detail::cast_op<const P&>(caster);
         }
     }
+    if (!others) return p;
     for (const auto& item : kwargs) {
+        if (isParams(item.first.ptr())) continue;
         const std::string key = py::str(item.first);
-        if (key == "params") continue;
         const Field<P>* f = findField(paramFields(), key);
         if (!f)
             fail(where, "unknown keyword argument '" + key + "' (the settings are: params, " + fieldNames(paramFields()) + ")");
