@@ -1,7 +1,8 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
-// The perspective family's lift (perspective::lift): the 1-D Newton along md's direction for
-// radial-only distortions and the fixed-point start return what the former lift returned (a 2-D
-// Newton from m = md, then from the radial inverse), with the same statuses at the region's edge.
+// The perspective family's lift (perspective::lift): the 1-D Newton along md's direction from a
+// fixed-point start for radial-only distortions, and the 2-D Newton's adjugate solve for
+// tangential ones, return what the former lift returned (a 2-D Newton with J^-1 from m = md, then
+// from the radial inverse), with the same statuses at the region's edge.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -169,9 +170,9 @@ TEST(PerspectiveLift, RadialOnlyOneDimensionalNewtonReturnsTheFormer2DNewtonsBea
     EXPECT_GE(t.refused, 4 * 800);  // the strong half at least: r_max < 3 there
 }
 
-// OPENCV with tangential terms up to 0.06 (the 2-D Newton from the fixed-point start only where
-// they are small, from md elsewhere): the same status and the same bearing as before, every one.
-TEST(PerspectiveLift, TangentialLiftFromTheFixedPointStartReturnsTheFormerBearingAndStatus) {
+// OPENCV with tangential terms up to 0.06 (the 2-D Newton from md, its 2x2 solve by the adjugate):
+// the same status and the same bearing as before, every one.
+TEST(PerspectiveLift, TangentialLiftReturnsTheFormerBearingAndStatus) {
     std::mt19937 rng(2802);
     std::uniform_real_distribution<double> k1s(-0.4, 0.2), small(-0.05, 0.05), tang(-0.06, 0.06);
     Tally t;
@@ -181,7 +182,7 @@ TEST(PerspectiveLift, TangentialLiftFromTheFixedPointStartReturnsTheFormerBearin
         if (HasFatalFailure()) return;
     }
     t.print("tangential");
-    EXPECT_EQ(t.newlyConverged, 0);  // where the start may pick the root, it is md's, as before
+    EXPECT_EQ(t.newlyConverged, 0);  // the start picks the root here: md's, as before
     EXPECT_LE(t.errNew, 1.05 * t.errFormer);
     EXPECT_LE(t.worstNew, 1.05 * t.worstFormer);
     EXPECT_GT(t.compared, 30000);

@@ -133,7 +133,7 @@ bool normalizedValid(const Params& p, const Eigen::Vector2d& m) {
 
 // Newton on md(m) = md from *m, with damped steps kept inside the monotone disc; false when it
 // does not converge to |md(m) - md| <= 1e-13 (1 + |md|) or meets a fold (det J <= 0). The 2x2
-// solve is J^-1 r by its adjugate over the determinant the fold test has computed.
+// solve is J^-1 r by its adjugate times 1 / det J, the determinant the fold test has computed.
 bool newton(const Params& p, const Eigen::Vector2d& md, Eigen::Vector2d* m) {
     const double tol = 1e-13 * (1.0 + md.norm());
     const double tol2 = tol * tol, rMax2 = p.rMax * p.rMax;
@@ -143,7 +143,8 @@ bool newton(const Params& p, const Eigen::Vector2d& md, Eigen::Vector2d* m) {
         if (r.squaredNorm() <= tol2) return true;
         const double det = J(0, 0) * J(1, 1) - J(0, 1) * J(1, 0);
         if (!(det > 0.0)) return false;  // the distortion folds here
-        Eigen::Vector2d step((J(1, 1) * r.x() - J(0, 1) * r.y()) / det, (J(0, 0) * r.y() - J(1, 0) * r.x()) / det);
+        const double inv = 1.0 / det;
+        Eigen::Vector2d step((J(1, 1) * r.x() - J(0, 1) * r.y()) * inv, (J(0, 0) * r.y() - J(1, 0) * r.x()) * inv);
         // Damp long steps, and never let the iterate leave the monotone disc.
         const double maxStep = 0.5 * (1.0 + m->norm());
         const double step2 = step.squaredNorm();
@@ -192,22 +193,13 @@ bool newtonRadial(const Params& p, double rho, double* t) {
     return false;
 }
 
-// One fixed-point step of m = md / R(|m|^2) from m = md, R0 = R(|md|^2): the start of the Newton
-// iterations (for k1 of either sign an undershoot of the radial inverse, and closer than md); md
-// itself where that step is not a finite point inside the disc.
-Eigen::Vector2d fixedPointStart(const Params& p, const Eigen::Vector2d& md, double R0) {
-    const Eigen::Vector2d m = md / R0;
-    return R0 > 0.0 && m.allFinite() && m.squaredNorm() < p.rMax * p.rMax ? m : md;
-}
-
 // Distorted normalized md -> undistorted m; a LiftStatus. Radial-only distortions iterate in 1-D
-// along md's direction (newtonRadial) from the fixed-point start: there the root in the disc is
-// unique (r R(r^2) increases on [0, r_max)), so any start that converges returns it. With
-// tangential terms the 2-D Newton starts there too, where they are not significant at |md|
-// (elsewhere the map may fold globally and the start picks the root: md, as before). Where that
-// fails, the former iterations run: the 2-D Newton from md, then from the radial inverse. So a
-// pixel the former lift returned is returned (the same root, to the residual test), and none is
-// refused that it lifted.
+// along md's direction (newtonRadial) from a fixed-point start: there the root in the disc is
+// unique (r R(r^2) increases on [0, r_max)), so any start that converges returns it. Where that
+// fails, and for tangential terms (where the map may fold globally and the start picks the root),
+// the former iterations run: the 2-D Newton from md, then from the radial inverse. So a pixel the
+// former lift returned is returned (the same root, to the residual test), and none is refused
+// that it lifted.
 int undistort(const Params& p, const Eigen::Vector2d& md, Eigen::Vector2d* mOut) {
     const bool distorted = p.k1 != 0.0 || p.k2 != 0.0 || p.p1 != 0.0 || p.p2 != 0.0 || p.k3 != 0.0 || p.k4 != 0.0 ||
                            p.k5 != 0.0 || p.k6 != 0.0;
@@ -231,22 +223,20 @@ int undistort(const Params& p, const Eigen::Vector2d& md, Eigen::Vector2d* mOut)
     };
     Eigen::Vector2d m = md;
     bool ok = rho == 0.0;  // md = 0: m = 0
-    if (!ok) {
+    if (!ok && radialOnly) {
+        // One fixed-point step of m = md / R(|m|^2) from m = md: the start (for k1 of either sign
+        // an undershoot of the radial inverse, and closer than md); md where it is not a finite
+        // point inside the disc.
         double R0;
         radial(p, rho * rho, &R0, nullptr);
-        if (radialOnly) {
-            double t = rho / R0;
-            if (!(R0 > 0.0 && std::isfinite(t) && t * t < p.rMax * p.rMax)) t = rho;
-            ok = newtonRadial(p, rho, &t);
-            if (ok) m = md * (t / rho);
-        } else if (!tangentialSignificant(p.p1, p.p2, rho, R0)) {
-            m = fixedPointStart(p, md, R0);
-            ok = newton(p, md, &m);
-        }
+        double t = rho / R0;
+        if (!(R0 > 0.0 && std::isfinite(t) && t * t < p.rMax * p.rMax)) t = rho;
+        ok = newtonRadial(p, rho, &t);
+        if (ok) m = md * (t / rho);
     }
-    // The former iterations where that failed (near a pole of the rational R the residual test is
-    // at the edge of the attainable precision, and the start decides): from md, then from the
-    // inverse of the radial part.
+    // The former iterations: with tangential terms, and where the 1-D one failed (near a pole of
+    // the rational R the residual test is at the edge of the attainable precision, and the start
+    // decides): from md, then from the inverse of the radial part.
     if (!ok) {
         ok = newton(p, md, &(m = md));
         if (!ok) {
