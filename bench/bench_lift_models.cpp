@@ -4,11 +4,13 @@
 // calibration each (fisheye lenses from published calibrations; perspective ones with strong
 // barrel distortion, r_max inside or near the image), and, with --colmap-cameras, on every camera of
 // a COLMAP cameras.txt / cameras.bin. Public API only, so the same file builds against an older
-// library for a before / after comparison in one run:
+// library for a before / after comparison in one run (<src>, <build>: the older tree and its build;
+// its headers must be the library's own):
 //
-//   g++ -O3 -DNDEBUG -std=c++17 -I<src>/modules/fisheyetri/include $(pkg-config --cflags opencv4) \
-//       bench/bench_lift_models.cpp <build>/modules/fisheyetri/libfisheyetri.a \
-//       <build>/modules/fisheyetri/src/sdp/libfisheyetri_sdp.a $(pkg-config --libs opencv4) -o bench_lift_models_old
+//   g++ -O3 -DNDEBUG -std=c++17 -I<src>/modules/fisheyetri/include -Ibench -I/usr/include/opencv4 \
+//       -I/usr/include/eigen3 bench/bench_lift_models.cpp -o bench_lift_models_old \
+//       <build>/modules/fisheyetri/libfisheyetri.a -lopencv_core -lnlopt -lm \
+//       <build>/modules/fisheyetri/src/sdp/libfisheyetri_sdp.a -lyaml-cpp -ltinyxml2
 //
 // Usage: bench_lift_models [--pixels N] [--min-seconds S] [--colmap-cameras PATH] [--callgrind MODEL]
 // --callgrind MODEL: lifts the N pixels of that model once between callgrind's collection toggles
