@@ -233,6 +233,36 @@ TEST(Properties, SimilarityOfTheWorldMovesThePointAndKeepsStatusExactAndCost) {
     EXPECT_GT(ok, tried / 2);
 }
 
+// The 19 instances of the 10^6-instance run (doc/soundness_record.md, 7635599) whose status
+// changed under the similarity because the inverse-depth certificate's coordinates followed the
+// world axes: certified (certifiedBy 2) in one frame only, the other's bisection out of boxes
+// (instance 31550: 117 boxes in one frame, 493 in the other). Its frame is the data's now
+// (certificate_inverse_depth.hpp, "Coordinates"): the decision, the status and the certificate
+// are those of the unmoved world.
+TEST(Properties, InverseDepthCertificateDecidesTheSameUnderTheRecordedSimilarities) {
+    const std::vector<int> recorded = {31550,  184780, 188140, 197520, 209170, 225100, 360930, 467195, 469855, 561325,
+                                       606845, 691195, 691945, 791190, 823250, 845720, 880545, 904485, 963425};
+    SimilarityCases cases;
+    int certified = 0;
+    for (int k = 0; k <= recorded.back(); ++k) {
+        const bool wanted = std::find(recorded.begin(), recorded.end(), k) != recorded.end();
+        const SimilarityCase c = cases.next(k, wanted);
+        if (!wanted) continue;
+        const ft::TriangulationResult a = ft::triangulate(c.inst.cameras, c.inst.imagePoints);
+        const ft::TriangulationResult b = ft::triangulate(moved(c.inst.cameras, c.scale, c.Q, c.shift), c.inst.imagePoints);
+        EXPECT_EQ(a.status, b.status) << "instance " << k << " certifiedBy " << a.certifiedBy << " / " << b.certifiedBy;
+        EXPECT_EQ(a.exact, b.exact) << "instance " << k;
+        EXPECT_EQ(a.certifiedBy, b.certifiedBy) << "instance " << k;
+        certified += a.exact && b.exact;
+        if (!a.exact) std::printf("[ properties ] instance %d: %s / %s in both frames (f %.17g)\n", k, ft::statusToString(a.status),
+                                  a.exact ? "exact" : "not certified", a.residual);
+    }
+    std::printf("[ properties ] the %zu recorded inverse-depth instances: %d certified in both frames\n", recorded.size(), certified);
+    // They were certified in one frame; in the data's frame 18 of the 19 are certified in both
+    // (measured), the 19th in neither: most must stay certified.
+    EXPECT_GE(certified, static_cast<int>(recorded.size()) * 3 / 4);
+}
+
 // The same similarities with METHOD_SDP (dense, and sparse on every other instance): the SDP step is
 // solved in a canonical frame of the data (sdp_method.hpp, canonicalRotationOf), so that a
 // similarity of the world reaches the interior-point solver as round-off of its data only, and

@@ -138,7 +138,8 @@ double scaledLambdaLowerBound(const Sym3& H, const double scale[3]) {
 
 /** Per-thread buffers, grown to the largest n seen. */
 struct Workspace {
-    std::vector<Iv3> d;       // d_i = c_i - c0
+    std::vector<Iv3> d;       // d_i = Q^T (c_i - c0), the centres in the frame
+    std::vector<Iv3> w;       // Q^T w_i, the bearings in the frame
     std::vector<Sym3> G;      // A_i^T A_i (Q's Hessian before the weight 1 / V_i^2)
     std::vector<Iv3> Gb;      // A_i^T b_i
     std::vector<Iv> bb;       // |b_i|^2
@@ -147,6 +148,7 @@ struct Workspace {
     void reserve(int n) {
         if (static_cast<int>(d.size()) >= n) return;
         d.resize(n);
+        w.resize(n);
         G.resize(n);
         Gb.resize(n);
         bb.resize(n);
@@ -159,19 +161,94 @@ struct Box {
     double lo[3], hi[3];
 };
 
-/** The frame: c0 = centres[k], axis a (z's rho is 1 / (s (x - c0)_a)), b and c the others. */
+/** The frame of the data (certificate_inverse_depth.hpp, "Coordinates"): c0 = centres[k] and
+ * M = [m0 m1 m2], doubles, m2 = w_k, near an orthogonal matrix Q (its polar factor) with
+ * ||Q - M||_2 <= e. The certificate runs on the data in Q's frame, Q^T (c_i - c0) and Q^T w_i,
+ * enclosed by intervals. */
 struct Frame {
-    int k = 0, a = 2, b = 0, c = 1;
-    double s = 1.0;
+    int k = 0;
+    Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
+    double e = 0.0;  //!< an upper bound of ||M^T M - I||_F, hence of ||Q - M||_2
 };
 
-/** v_i(z) over a box: slot a is s - rho d_a, slots b and c are p - rho d_{b,c}. */
-inline Iv3 vOver(const Frame& fr, const Iv3& d, const Iv& p0, const Iv& p1, const Iv& rho) {
-    Iv3 v;
-    v[fr.a] = Iv(fr.s) - rho * d[fr.a];
-    v[fr.b] = p0 - rho * d[fr.b];
-    v[fr.c] = p1 - rho * d[fr.c];
-    return v;
+/** v_i(z) = (p0, p1, 1) - rho d_i over a box (d_i in the frame). */
+inline Iv3 vOver(const Iv3& d, const Iv& p0, const Iv& p1, const Iv& rho) {
+    return {p0 - rho * d[0], p1 - rho * d[1], Iv(1.0) - rho * d[2]};
+}
+
+inline Iv widened(const Iv& a, double e) { return make(a.m, up(a.r + e)); }
+
+/** The unit vector along t (approximately; any direction is sound). */
+Eigen::Vector3d unitAlong(const Eigen::Vector3d& t) { return t / t.norm(); }
+
+/** The frame of the data: k the centre nearest the centres' mean, m2 = w_k; m0 the direction,
+ * orthogonal to w_k, of the centre c_j - c_k farthest from the line c_k + R w_k (the baseline
+ * that gives the parallax), or where every centre is on that line (to 1e-9 of the spread) of the
+ * bearing w_j farthest from w_k, or where those are parallel too of the world axis least aligned
+ * with w_k; m1 = m2 x m0. Every choice but the last turns with the world (up to round-off and
+ * ties). e bounds ||M^T M - I||_F in interval arithmetic; false when M is not near orthogonal
+ * (e >= 1e-6: not with these columns, unless w_k is far from unit). */
+bool makeFrame(const Rays& rays, Frame* out) {
+    const int n = rays.size();
+    Frame fr;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& c : rays.centers) mean += c;
+    mean /= n;
+    double best = kInf;
+    for (int i = 0; i < n; ++i) {
+        const double dist = (rays.centers[i] - mean).squaredNorm();
+        if (dist < best) best = dist, fr.k = i;
+    }
+    const Eigen::Vector3d& wk = rays.bearings[fr.k];
+    const Eigen::Vector3d e = unitAlong(wk);
+    const auto across = [&](const Eigen::Vector3d& t) -> Eigen::Vector3d { return t - t.dot(e) * e; };
+    Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+    double spread = 0.0, far = 0.0;
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d d = rays.centers[i] - rays.centers[fr.k];
+        spread = std::max(spread, d.norm());
+        const Eigen::Vector3d t = across(d);
+        if (t.squaredNorm() > far) far = t.squaredNorm(), axis = t;
+    }
+    if (!(std::sqrt(far) > 1e-9 * spread)) {
+        far = 0.0;
+        for (int i = 0; i < n; ++i) {
+            const Eigen::Vector3d t = across(rays.bearings[i]);
+            if (t.squaredNorm() > far) far = t.squaredNorm(), axis = t;
+        }
+        if (!(std::sqrt(far) > 1e-9)) {
+            int j = 0;
+            wk.cwiseAbs().minCoeff(&j);
+            axis = across(Eigen::Vector3d::Unit(j));
+        }
+    }
+    const Eigen::Vector3d m0 = unitAlong(across(unitAlong(axis)));
+    fr.M.col(0) = m0;
+    fr.M.col(1) = wk.cross(m0);
+    fr.M.col(2) = wk;
+    if (!fr.M.allFinite()) return false;
+    double e2 = 0.0;
+    for (int j = 0; j < 3; ++j)
+        for (int l = j; l < 3; ++l) {
+            const Iv g = Iv(fr.M(0, j)) * fr.M(0, l) + Iv(fr.M(1, j)) * fr.M(1, l) + Iv(fr.M(2, j)) * fr.M(2, l) -
+                         Iv(j == l ? 1.0 : 0.0);
+            const double m = g.mag();
+            e2 = up(e2 + up(up(m * m) * (j == l ? 1.0 : 2.0)));
+        }
+    fr.e = up(std::sqrt(e2));
+    if (!(fr.e < 1e-6)) return false;
+    *out = fr;
+    return true;
+}
+
+/** Q^T a enclosed: M^T a in interval arithmetic, each entry widened by e |a| (|(Q - M)^T a| <= e |a|). */
+Iv3 toFrame(const Frame& fr, const Iv3& a) {
+    double a2 = 0.0;
+    for (int t = 0; t < 3; ++t) a2 = up(a2 + up(a[t].mag() * a[t].mag()));
+    const double reach = up(fr.e * up(std::sqrt(a2)));
+    Iv3 out;
+    for (int j = 0; j < 3; ++j) out[j] = widened(dot(a, Eigen::Vector3d(fr.M.col(j))), reach);
+    return out;
 }
 
 /** The Hessian term J^T N J of ray i, N(v) = M(u) / |v|^2, and (when dH is not null) its
@@ -182,16 +259,16 @@ inline Iv3 vOver(const Frame& fr, const Iv3& d, const Iv& p0, const Iv& p1, cons
  *                       - 2 a_k J^T M J] / |v|^3,  bt = G e_k - a_k a
  * (from du = P dv / |v|, d(u.w) = s.du, dP = -(du u^T + u du^T), ds = -d(u.w) u - (u.w) du,
  * d|v|^-2 = -2 (u.dv) / |v|^3, dv = J e_k). Adds them to H and dH[k]; false when |v| may be 0. */
-bool addHessianTerm(const Frame& fr, const Iv3& d, const Sym3& G, const Eigen::Vector3d& w, const Iv3& v, Sym3* H, Sym3* dH) {
+bool addHessianTerm(const Iv3& d, const Sym3& G, const Iv3& w, const Iv3& v, Sym3* H, Sym3* dH) {
     const Iv r2 = sqr(v[0]) + sqr(v[1]) + sqr(v[2]);
     if (!(r2.lo() > 0.0)) return false;
     const Iv invR = reciprocal(sqrtIv(r2)), invR2 = reciprocal(r2);
     const Iv3 u = {v[0] * invR, v[1] * invR, v[2] * invR};
     const Iv cw = dot(u, w);
-    const Iv3 sv = {Iv(w.x()) - cw * u[0], Iv(w.y()) - cw * u[1], Iv(w.z()) - cw * u[2]};
-    // J = [e_b, e_c, -d].
-    const Iv3 a = {u[fr.b], u[fr.c], -dot(d, u)};
-    const Iv3 sg = {sv[fr.b], sv[fr.c], -dot(d, sv)};
+    const Iv3 sv = {w[0] - cw * u[0], w[1] - cw * u[1], w[2] - cw * u[2]};
+    // J = [e_0, e_1, -d] (in the frame).
+    const Iv3 a = {u[0], u[1], -dot(d, u)};
+    const Iv3 sg = {sv[0], sv[1], -dot(d, sv)};
     Sym3 M;
     for (int l = 0; l < 3; ++l)
         for (int m = l; m < 3; ++m) {
@@ -218,8 +295,7 @@ bool addHessianTerm(const Frame& fr, const Iv3& d, const Sym3& G, const Eigen::V
 /** Step (4): the Hessian of F is positive definite at every point of the box, by the mean-value
  * form H(z) in H(z_m) + sum_k |z_k - z_m,k| [dH_k over the box] (entrywise; H is C^1 on the box
  * when no v_i vanishes there), z_m the box's midpoint. */
-bool hessianPositiveOn(const Rays& rays, const Frame& fr, const Workspace& ws, const Box& box, const double scale[3]) {
-    const int n = rays.size();
+bool hessianPositiveOn(int n, const Workspace& ws, const Box& box, const double scale[3]) {
     const Iv p0(box.lo[0], box.hi[0]), p1(box.lo[1], box.hi[1]), rho(box.lo[2], box.hi[2]);
     double zm[3], half[3];
     for (int j = 0; j < 3; ++j) {
@@ -229,9 +305,9 @@ bool hessianPositiveOn(const Rays& rays, const Frame& fr, const Workspace& ws, c
     const Iv m0(zm[0]), m1(zm[1]), m2(zm[2]);
     Sym3 Hc, Hbox, dH[3];
     for (int i = 0; i < n; ++i) {
-        const Eigen::Vector3d& w = rays.bearings[i];
-        if (!addHessianTerm(fr, ws.d[i], ws.JJ[i], w, vOver(fr, ws.d[i], m0, m1, m2), &Hc, nullptr)) return false;
-        if (!addHessianTerm(fr, ws.d[i], ws.JJ[i], w, vOver(fr, ws.d[i], p0, p1, rho), &Hbox, dH)) return false;
+        const Iv3& w = ws.w[i];
+        if (!addHessianTerm(ws.d[i], ws.JJ[i], w, vOver(ws.d[i], m0, m1, m2), &Hc, nullptr)) return false;
+        if (!addHessianTerm(ws.d[i], ws.JJ[i], w, vOver(ws.d[i], p0, p1, rho), &Hbox, dH)) return false;
     }
     Sym3 H;
     for (int e = 0; e < 6; ++e) {
@@ -264,27 +340,14 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
     const double fUp = inflated(Fup + g7 * std::sqrt(2.0 * Fup) + g7 * g7, 17.0);
     const double fLo = std::max(0.0, deflated(Fdown - inflated(g7 * std::sqrt(2.0 * Fup) + g7 * g7, 3.0), 17.0));
 
-    // The frame: the centre nearest the centres' mean, the largest axis of its bearing.
+    // The frame of the data (makeFrame()); z^ = the computed image of x in it (any point will do).
     Frame fr;
-    {
-        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-        for (const Eigen::Vector3d& c : rays.centers) mean += c;
-        mean /= n;
-        double best = kInf;
-        for (int i = 0; i < n; ++i) {
-            const double dist = (rays.centers[i] - mean).squaredNorm();
-            if (dist < best) best = dist, fr.k = i;
-        }
-        const Eigen::Vector3d& wk = rays.bearings[fr.k];
-        wk.cwiseAbs().maxCoeff(&fr.a);
-        fr.b = (fr.a + 1) % 3;
-        fr.c = (fr.a + 2) % 3;
-        fr.s = wk(fr.a) >= 0.0 ? 1.0 : -1.0;
-    }
+    if (!makeFrame(rays, &fr)) return out;
     const Eigen::Vector3d c0 = rays.centers[fr.k];
-    const Eigen::Vector3d xd = x - c0;
-    if (!(fr.s * xd(fr.a) > 0.0)) return out;
-    const double zHat[3] = {xd(fr.b) / (fr.s * xd(fr.a)), xd(fr.c) / (fr.s * xd(fr.a)), 1.0 / (fr.s * xd(fr.a))};
+    const Eigen::Vector3d xd = fr.M.transpose() * (x - c0);
+    if (!(xd(2) > 0.0)) return out;
+    const double zHat[3] = {xd(0) / xd(2), xd(1) / xd(2), 1.0 / xd(2)};
+    if (!std::isfinite(zHat[0]) || !std::isfinite(zHat[1]) || !std::isfinite(zHat[2])) return out;
     const Iv zp0(zHat[0]), zp1(zHat[1]), zrho(zHat[2]);
 
     // Per ray: d_i, Q's fixed coefficients, J_i^T J_i, d_i.w_i; and F(z^) with its gradient.
@@ -292,28 +355,30 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
     Iv3 grad = {Iv(0.0), Iv(0.0), Iv(0.0)};
     double dmax = 0.0;
     for (int i = 0; i < n; ++i) {
-        const Eigen::Vector3d& w = rays.bearings[i];
-        Iv3& d = ws.d[i];
+        Iv3 dWorld;
         for (int t = 0; t < 3; ++t) {
             const double v = rays.centers[i](t) - c0(t);
-            d[t] = Iv::bounds(dn(v), up(v));
+            dWorld[t] = Iv::bounds(dn(v), up(v));
         }
+        Iv3& d = ws.d[i];
+        d = toFrame(fr, dWorld);
+        const Eigen::Vector3d& wWorld = rays.bearings[i];
+        Iv3& w = ws.w[i];
+        w = toFrame(fr, Iv3{Iv(wWorld.x()), Iv(wWorld.y()), Iv(wWorld.z())});
         dmax = std::max({dmax, d[0].mag(), d[1].mag(), d[2].mag()});
         ws.dw[i] = dot(d, w);
         Sym3& JJ = ws.JJ[i];
         JJ[kSymIndex[0][0]] = Iv(1.0);
         JJ[kSymIndex[0][1]] = Iv(0.0);
-        JJ[kSymIndex[0][2]] = -d[fr.b];
+        JJ[kSymIndex[0][2]] = -d[0];
         JJ[kSymIndex[1][1]] = Iv(1.0);
-        JJ[kSymIndex[1][2]] = -d[fr.c];
+        JJ[kSymIndex[1][2]] = -d[1];
         JJ[kSymIndex[2][2]] = dot(d, d);
-        // e_i(z) = w x v_i(z) = b_i + z_0 A0 + z_1 A1 + z_2 A2: A0 = w x e_b, A1 = w x e_c,
-        // b_i = s (w x e_a) (exact: entries +-w_t or 0), A2 = -(w x d_i).
-        const Eigen::Vector3d A0 = w.cross(Eigen::Vector3d::Unit(fr.b)), A1 = w.cross(Eigen::Vector3d::Unit(fr.c));
-        const Eigen::Vector3d bi = fr.s * w.cross(Eigen::Vector3d::Unit(fr.a));
-        const Iv3 A2 = {d[1] * w.z() - d[2] * w.y(), d[2] * w.x() - d[0] * w.z(), d[0] * w.y() - d[1] * w.x()};
-        const Iv3 A0i = {Iv(A0.x()), Iv(A0.y()), Iv(A0.z())}, A1i = {Iv(A1.x()), Iv(A1.y()), Iv(A1.z())};
-        const Iv3 bii = {Iv(bi.x()), Iv(bi.y()), Iv(bi.z())};
+        // e_i(z) = w x v_i(z) = b_i + z_0 A0 + z_1 A1 + z_2 A2 (in the frame): A0 = w x e_0,
+        // A1 = w x e_1, b_i = w x e_2 (entries +-w_t or 0), A2 = -(w x d_i).
+        const Iv3 A2 = {d[1] * w[2] - d[2] * w[1], d[2] * w[0] - d[0] * w[2], d[0] * w[1] - d[1] * w[0]};
+        const Iv3 A0i = {Iv(0.0), w[2], -w[1]}, A1i = {-w[2], Iv(0.0), w[0]};
+        const Iv3 bii = {w[1], -w[0], Iv(0.0)};
         const Iv3* A[3] = {&A0i, &A1i, &A2};
         for (int j = 0; j < 3; ++j) {
             for (int l = j; l < 3; ++l) ws.G[i][kSymIndex[j][l]] = dot(*A[j], *A[l]);
@@ -321,17 +386,17 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         }
         ws.bb[i] = dot(bii, bii);
         // phi_i(v) = ||v/|v| - w||^2 / 2 at v_i(z^), and J_i^T grad phi_i = J_i^T (-(w - (u.w) u) / |v|).
-        const Iv3 v = vOver(fr, d, zp0, zp1, zrho);
+        const Iv3 v = vOver(d, zp0, zp1, zrho);
         const Iv nv2 = sqr(v[0]) + sqr(v[1]) + sqr(v[2]);
         if (!(nv2.lo() > 0.0)) return out;
         const Iv invNorm = reciprocal(sqrtIv(nv2));
         const Iv3 u = {v[0] * invNorm, v[1] * invNorm, v[2] * invNorm};
-        Fz = Fz + (sqr(u[0] - Iv(w.x())) + sqr(u[1] - Iv(w.y())) + sqr(u[2] - Iv(w.z()))) * 0.5;
+        Fz = Fz + (sqr(u[0] - w[0]) + sqr(u[1] - w[1]) + sqr(u[2] - w[2])) * 0.5;
         const Iv cw = dot(u, w);
         Iv3 gv;
-        for (int t = 0; t < 3; ++t) gv[t] = (cw * u[t] - Iv(w(t))) * invNorm;
-        grad[0] = grad[0] + gv[fr.b];
-        grad[1] = grad[1] + gv[fr.c];
+        for (int t = 0; t < 3; ++t) gv[t] = (cw * u[t] - w[t]) * invNorm;
+        grad[0] = grad[0] + gv[0];
+        grad[1] = grad[1] + gv[1];
         grad[2] = grad[2] - dot(d, gv);
     }
     Fz = Iv::bounds(dn(Fz.lo() / n), up(Fz.hi() / n));
@@ -345,15 +410,14 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
     if (!(rc < 0.5)) return out;
     for (int i = 0; i < n; ++i)
         if (!(dn(rays.bearings[i].squaredNorm()) > 0.81)) return out;  // |w_i| > rc (step 2), with room
-    const Eigen::Vector3d& wk = rays.bearings[fr.k];
-    const Iv den(dn(fr.s * wk(fr.a) - rc), up(fr.s * wk(fr.a) + rc));
+    const Iv3& wk = ws.w[fr.k];
+    const Iv den = Iv::bounds(dn(wk[2].lo() - rc), up(wk[2].hi() + rc));
     if (!(den.lo() > 0.0)) return out;
     Box box;
     {
         const Iv invDen = reciprocal(den);
-        const int slot[2] = {fr.b, fr.c};
         for (int t = 0; t < 2; ++t) {
-            const Iv p = Iv::bounds(dn(wk(slot[t]) - rc), up(wk(slot[t]) + rc)) * invDen;
+            const Iv p = Iv::bounds(dn(wk[t].lo() - rc), up(wk[t].hi() + rc)) * invDen;
             box.lo[t] = p.lo();
             box.hi[t] = p.hi();
         }
@@ -365,8 +429,8 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         for (int i = 0; i < n; ++i) {
             const Iv& wd = ws.dw[i];
             if (!(wd.lo() > 0.0)) continue;
-            const Eigen::Vector3d& w = rays.bearings[i];
-            const Iv num = Iv(fr.s * w(fr.a)) + p0 * w(fr.b) + p1 * w(fr.c);
+            const Iv3& w = ws.w[i];
+            const Iv num = w[2] + p0 * w[0] + p1 * w[1];
             if (!(num.hi() > 0.0)) return out;  // no x with f(x) <= T: not the case at x*
             rhoHi = std::min(rhoHi, up(num.hi() / wd.lo()));
         }
@@ -383,7 +447,7 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         Iv3 h = {Iv(0.0), Iv(0.0), Iv(0.0)};
         Iv cc(0.0);
         for (int i = 0; i < n; ++i) {
-            const Iv3 v = vOver(fr, ws.d[i], p0, p1, rho);
+            const Iv3 v = vOver(ws.d[i], p0, p1, rho);
             const double V2 = up(up(up(v[0].mag() * v[0].mag()) + up(v[1].mag() * v[1].mag())) + up(v[2].mag() * v[2].mag()));
             if (!(V2 > 0.0) || !std::isfinite(V2)) return out;
             const double omegaLo = dn(1.0 / V2), omegaHi = up(1.0 / V2);
@@ -472,7 +536,7 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         // (J^T P J / |v|^2 roughly; any positive powers of two are sound).
         double diag[3] = {0.0, 0.0, 0.0};
         for (int i = 0; i < n; ++i) {
-            const Iv3 v = vOver(fr, ws.d[i], Iv(zHat[0]), Iv(zHat[1]), Iv(zHat[2]));
+            const Iv3 v = vOver(ws.d[i], Iv(zHat[0]), Iv(zHat[1]), Iv(zHat[2]));
             const double nv2 = v[0].mid() * v[0].mid() + v[1].mid() * v[1].mid() + v[2].mid() * v[2].mid();
             const Eigen::Vector3d vm(v[0].mid(), v[1].mid(), v[2].mid()), dm(ws.d[i][0].mid(), ws.d[i][1].mid(), ws.d[i][2].mid());
             diag[0] += 1.0 / nv2;
@@ -489,7 +553,7 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
             const Box b = stack.back();
             stack.pop_back();
             ++st.boxesTested;
-            if (hessianPositiveOn(rays, fr, ws, b, D)) continue;
+            if (hessianPositiveOn(n, ws, b, D)) continue;
             int j = 0;
             double widest = -1.0;
             for (int t = 0; t < 3; ++t) {

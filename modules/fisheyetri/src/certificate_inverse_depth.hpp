@@ -29,25 +29,43 @@ struct InverseDepthStats {
  * where T >= f(x*), z^ is the computed image of the local point x*, [lo, hi] the final box and F
  * the criterion in the coordinates below. Certified when f(x*) - L <= relTol f(x*) + absTol.
  *
- * Coordinates. Reference centre c0 = c_k (the one nearest the centres' mean), axis a with the
- * largest |w_k,a|, s = sign(w_k,a), and b, c the two other axes. For s (x - c0)_a > 0,
- *   rho = 1 / (s (x - c0)_a),  p = (rho (x - c0)_b, rho (x - c0)_c),  z = (p_1, p_2, rho),
- * a bijection onto {rho > 0} (x is the point seen from c0 in the direction (p, s) at inverse
- * depth rho; rho = 0 is the plane at infinity). Then rho (x - c_i) = v_i(z) := q(p) - rho d_i,
- * d_i = c_i - c0, q(p) the vector with s in slot a and p in slots b, c: AFFINE in z. So
- *   f(x) = F(z) := (1/n) sum_i phi_i(v_i(z)),  phi_i(v) = ||v/|v| - w_i||^2 / 2,
+ * Coordinates: a frame of the data, so that the proof turns with the world. Reference centre
+ * c0 = c_k (the one nearest the centres' mean) and a 3 x 3 matrix of doubles M = [m0 m1 m2] with
+ * m2 = w_k, m0 the part orthogonal to w_k of the baseline c_j - c0 farthest from the line
+ * c0 + R w_k (where every centre is on that line, to 1e-9 of the spread: of the bearing farthest
+ * from w_k; where those are parallel too: of the world axis least aligned with w_k), normalized,
+ * m1 = w_k x m0, all rounded. Q is the orthogonal polar factor of M (M = Q H, H = (M^T M)^(1/2)),
+ * an exact rotation or reflection that is never formed: ||Q - M||_2 = max_j |sigma_j(M) - 1| <=
+ * max_j |sigma_j^2 - 1| <= e, e >= ||M^T M - I||_F evaluated in interval arithmetic (required
+ * e < 1e-6). The certificate runs on the data in Q's frame, enclosed by intervals:
+ *   d_i = Q^T (c_i - c0) in M^T [c_i - c0] +- e |[c_i - c0]|,   w'_i = Q^T w_i in M^T w_i +- e |w_i|
+ * (entrywise; [.] the interval of the rounded difference). Q preserves lengths and angles, so the
+ * criterion of the data in Q's frame at Q^T (x - c0) is f(x). In that frame, for y = Q^T (x - c0),
+ * y_2 > 0:
+ *   rho = 1 / y_2,  p = (y_0, y_1) / y_2,  z = (p_0, p_1, rho),  i.e. x = c0 + Q (p_0, p_1, 1) / rho,
+ * a bijection onto the half-space {y_2 > 0} (x is the point seen from c0 in the direction
+ * Q (p, 1) at inverse depth rho; rho = 0 is the plane at infinity). Then rho Q^T (x - c_i) = v_i(z)
+ * := (p_0, p_1, 1) - rho d_i: AFFINE in z, with Jacobian J_i = [e_0, e_1, -d_i]. So
+ *   f(x) = F(z) := (1/n) sum_i phi_i(v_i(z)),  phi_i(v) = ||v/|v| - w'_i||^2 / 2,
  * and F is smooth wherever every v_i(z) != 0, also across rho = 0 (F is then the criterion of
  * the projectively mapped rays, and equals f only for rho > 0). With far points and little
  * parallax the v_i barely change length over the region that matters, which makes F close to a
  * linear least-squares problem in z: convex where f is small.
+ * Invariance: a similarity of the world (x -> s R x + t) maps M to R M up to round-off, and the
+ * data in the frame (d_i / s, w'_i) are the same up to round-off and the radii e |.| (~1e-16
+ * relative): the boxes below, their bisection and the decision are those of the unmoved world.
+ * (Until session 11 the frame followed the world axes, axis a = the largest |w_k,a|, and the
+ * number of boxes the bisection needed changed with the rotation, up to 2980x.)
  *
  * Steps (each a consequence of the previous; every computed quantity is an interval with outward
- * rounding, below):
+ * rounding, below; w_i stands for w'_i from here on, |w'_i| = |w_i|):
  *  (1) f(x) <= T implies ||u_i(x) - w_i|| <= rc := sqrt(2 n T) for every i (each term of f is at
- *      most n T). With s w_k,a > rc, s (x - c0)_a > 0: rho > 0, and p_t = u_k,t / (s u_k,a) lies
- *      in the quotient of the intervals w_k,t +- rc and s w_k,a +- rc.
+ *      most n T; u_i the unit vector along y - d_i). With w_k,2 - rc > 0 (w_k,2 ~ |w_k|), y_2 > 0:
+ *      rho > 0, and p_t = u_k,t / u_k,2 lies in the quotient of the intervals w_k,t +- rc and
+ *      w_k,2 +- rc (t = 0, 1).
  *  (2) For every i with w_i.d_i > 0: w_i.u_i(x) >= |w_i|^2 - rc |w_i| > 0 gives w_i.v_i >= 0,
- *      i.e. rho <= w_i.q(p) / (w_i.d_i). The least such bound over the p-box closes the box Z0.
+ *      i.e. rho <= w_i.(M (p, 1)) / (w_i.d_i). The least such bound over the p-box (rho >= 0
+ *      below) closes the box Z0.
  *  (3) Shrinking. On a box Z, V_i >= max_Z |v_i(z)|, and for unit u, ||u - w||^2 >=
  *      dist(w, span u)^2 = |w x u|^2 (any w), so for z in Z
  *        F(z) >= Q(z) := (1/2n) sum_i |w_i x v_i(z)|^2 / V_i^2,
@@ -58,7 +76,7 @@ struct InverseDepthStats {
  *      is Z intersected with that (the bounding box of the ellipsoid, to lambda ~ 1). Repeated while it
  *      shrinks a side of the box by more than 1% (at most 40 times).
  *  (4) Convexity on the final box Z: the Hessian of phi at v is (1/|v|^2) [(u.w) I + u w^T +
- *      w u^T - 3 (u.w) u u^T], so that of F is (1/n) sum_i J_i^T (...) J_i, J_i = [e_b, e_c,
+ *      w u^T - 3 (u.w) u u^T], so that of F is (1/n) sum_i J_i^T (...) J_i, J_i = [m0, m1,
  *      -d_i]. Evaluated in interval arithmetic over Z it gives a matrix interval [M - E, M + E];
  *      a Cholesky of D^-1 M D^-1 - tau I and the row sums of D^-1 E D^-1 prove it positive
  *      definite on all of Z (with every |v_i| > 0 on Z). Where that fails, Z is bisected along its
@@ -67,7 +85,8 @@ struct InverseDepthStats {
  *  (5) z^ in Z (checked), F convex on Z: F(z) >= F(z^) + grad F(z^).(z - z^) for z in Z, which
  *      is L's second term. An x with f(x) <= T has z(x) in Z (steps 1-3), so f(x) = F(z(x)) >= L;
  *      the others have f(x) > T >= L.
- * Rigour: every quantity of steps 1-5 (d_i = c_i - c0, the v_i over boxes, V_i, Q's
+ * Rigour: every quantity of steps 1-5 (d_i = c_i - c0, M^T M - I and sigma, the products with
+ * M's entries (exact doubles, used as stored: M's own rounding is not an error of the proof), the v_i over boxes, V_i, Q's
  * coefficients, the Hessian intervals, F(z^) and its gradient) is an interval evaluated with each
  * IEEE-754 operation's result widened outward by |y| 2^-50 + 2^-1000 (at least two ulps: the
  * exact result lies inside); the Cholesky steps use choleskyProvesShiftedPd() on the intervals'
