@@ -23,6 +23,12 @@ direction (sinMin 0, sinMax 1). (K3) is decided by an exact LDL^T of M - rho I, 
 the Hlb interval matrix and rho the largest row sum of its radii (Weyl). Accepted when Hlb is
 proven positive definite and lowerBound <= the lower end of B2.
 
+Kind 5 (the inverse-depth certificate, CERTIFICATE_INVERSE_DEPTH): (I1)-(I6) in interval
+arithmetic on doubles (each result moved one step outward by math.nextafter), the data rotated
+into the proof's frame enclosed as the header says, positive definiteness by an exact LDL^T of
+the intervals' midpoints minus their largest row sum of radii, the boxes' cover by exact volumes
+and pairwise disjoint interiors. It needs the field "proof" (the header's numbers).
+
 Usage: certificate_checker.py FILE, FILE holding {"certificates": [{...}, ...]} or JSON Lines (one
 certificate object per line: the CLI's --certificates-json) with the fields kind, centers (n x 3),
 bearings (n x 3), point (3), mu (n), l (n x n), tau, lowerBound (floats as JSON numbers that read
@@ -293,6 +299,8 @@ def check_convexity(c):
 def check(c):
     if c.get("kind") == 2:
         return check_convexity(c)
+    if c.get("kind") == 5:
+        return check_inverse_depth(c)
     if c.get("kind") != 1:
         return "reject kind"
     n = len(c["centers"])
@@ -354,6 +362,356 @@ def check(c):
     B = (lag - r2 / (2 * tau)) / n
     if not lower <= B:
         return "reject lowerBound %.17g above the proven %.17g" % (float(lower), float(B))
+    return "accept"
+
+
+# ---------------------------------------------------------------- kind 5 (the inverse-depth certificate)
+# certificate.hpp, CERTIFICATE_INVERSE_DEPTH, (I1)-(I6), in interval arithmetic on doubles: each
+# operation's result is rounded to nearest by Python (IEEE 754) and then moved one step outward
+# (math.nextafter), so each interval holds the exact real value; the positive-definiteness tests
+# are exact LDL^T in rationals on the intervals' midpoints minus their largest row sum of radii.
+
+_INF = float("inf")
+
+
+def _dn(x):
+    return math.nextafter(x, -_INF)
+
+
+def _up(x):
+    return math.nextafter(x, _INF)
+
+
+class FI:
+    """A closed interval [lo, hi] of doubles holding one exact real number."""
+
+    __slots__ = ("lo", "hi")
+
+    def __init__(self, lo, hi=None):
+        hi = lo if hi is None else hi
+        if lo != lo or hi != hi or lo > hi:
+            raise ValueError("not an interval")
+        self.lo, self.hi = lo, hi
+
+    def __add__(self, o):
+        o = o if isinstance(o, FI) else FI(o)
+        return FI(_dn(self.lo + o.lo), _up(self.hi + o.hi))
+
+    __radd__ = __add__
+
+    def __neg__(self):
+        return FI(-self.hi, -self.lo)
+
+    def __sub__(self, o):
+        o = o if isinstance(o, FI) else FI(o)
+        return FI(_dn(self.lo - o.hi), _up(self.hi - o.lo))
+
+    def __rsub__(self, o):
+        return FI(o) - self
+
+    def __mul__(self, o):
+        o = o if isinstance(o, FI) else FI(o)
+        p = (self.lo * o.lo, self.lo * o.hi, self.hi * o.lo, self.hi * o.hi)
+        return FI(_dn(min(p)), _up(max(p)))
+
+    __rmul__ = __mul__
+
+    def inv(self):
+        if self.lo <= 0.0 <= self.hi:
+            raise ZeroDivisionError("interval division by an interval holding 0")
+        return FI(_dn(1.0 / self.hi), _up(1.0 / self.lo))
+
+    def sq(self):
+        if self.lo >= 0:
+            return FI(_dn(self.lo * self.lo), _up(self.hi * self.hi))
+        if self.hi <= 0:
+            return FI(_dn(self.hi * self.hi), _up(self.lo * self.lo))
+        return FI(0.0, _up(max(self.lo * self.lo, self.hi * self.hi)))
+
+    def sqrt(self):
+        if self.hi < 0:
+            raise ValueError("square root of a negative interval")
+        return FI(max(0.0, _dn(math.sqrt(max(self.lo, 0.0)))), _up(math.sqrt(self.hi)))
+
+    def mag(self):
+        return max(abs(self.lo), abs(self.hi))
+
+
+def _fdot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _up_sum_sq(values):
+    """An upper bound of sum v^2 for non-negative doubles v."""
+    s = 0.0
+    for v in values:
+        s = _up(s + _up(v * v))
+    return s
+
+
+def _pd_interval(H, scale):
+    """D^-1 H D^-1 positive definite for every matrix in the symmetric interval matrix H (3 x 3),
+    D = diag(scale): its midpoint minus the largest row sum of its radii, by an exact LDL^T."""
+    m = len(H)
+    mid = [[None] * m for _ in range(m)]
+    rows = [Q(0)] * m
+    for j in range(m):
+        for l in range(m):
+            s = Q(scale[j]) * Q(scale[l])
+            lo, hi = Q(H[j][l].lo) / s, Q(H[j][l].hi) / s
+            mid[j][l] = (lo + hi) / 2
+            rows[j] += (hi - lo) / 2
+    r = max(rows)
+    return positive_definite([[mid[j][l] - (r if j == l else 0) for l in range(m)] for j in range(m)])
+
+
+def _hessian_term(d, w, v, H, dH):
+    """Adds ray i's J^T N J over the intervals v to H, and (dH not None) its derivatives along z_t
+    to dH[t] (certificate.hpp, (I5)); False when |v| may be 0."""
+    r2 = v[0].sq() + v[1].sq() + v[2].sq()
+    if not r2.lo > 0:
+        return False
+    inv_r = r2.sqrt().inv()
+    inv_r2 = r2.inv()
+    u = [v[t] * inv_r for t in range(3)]
+    cw = _fdot(u, w)
+    s = [w[t] - cw * u[t] for t in range(3)]
+    a = [u[0], u[1], -_fdot(d, u)]
+    sg = [s[0], s[1], -_fdot(d, s)]
+    G = [[FI(1.0), FI(0.0), -d[0]], [FI(0.0), FI(1.0), -d[1]], [-d[0], -d[1], _fdot(d, d)]]
+    Mt = [[None] * 3 for _ in range(3)]
+    for l in range(3):
+        for m in range(l, 3):
+            Mt[l][m] = cw * (G[l][m] - a[l] * a[m]) + a[l] * sg[m] + sg[l] * a[m]
+            H[l][m] = H[l][m] + Mt[l][m] * inv_r2
+    if dH is None:
+        return True
+    inv_r3 = inv_r2 * inv_r
+    for t in range(3):
+        bt = [G[t][l] - a[t] * a[l] for l in range(3)]
+        for l in range(3):
+            for m in range(l, 3):
+                term = (sg[t] * (G[l][m] - a[l] * a[m] * 3.0) - cw * (bt[l] * a[m] + a[l] * bt[m]) * 2.0 + bt[l] * sg[m]
+                        + sg[l] * bt[m] - a[t] * Mt[l][m] * 2.0)
+                dH[t][l][m] = dH[t][l][m] + term * inv_r3
+    return True
+
+
+def _v_over(d, p0, p1, rho):
+    return [p0 - rho * d[0], p1 - rho * d[1], FI(1.0) - rho * d[2]]
+
+
+def check_inverse_depth(c):
+    n = len(c["centers"])
+    if n < 3 or len(c["bearings"]) != n:
+        return "reject shape"
+    C = [[float(v) for v in row] for row in c["centers"]]
+    W = [[float(v) for v in row] for row in c["bearings"]]
+    lower = float(c["lowerBound"])
+    P = [float(v) for v in c["proof"]]
+    if len(P) < 18:
+        return "reject proof too short"
+    k = P[0]
+    if k != int(k) or not 0 <= k < n:
+        return "reject proof: reference view"
+    k = int(k)
+    M = [P[1:4], P[4:7], P[7:10]]
+    T = P[10]
+    zh = P[11:14]
+    D = P[14:17]
+    m = P[17]
+    if m != int(m) or m < 0 or len(P) < 18 + 19 * int(m) + 7:
+        return "reject proof: steps"
+    m = int(m)
+    steps = []
+    at = 18
+    for _ in range(m):
+        s = P[at:at + 19]
+        steps.append(([s[0], s[2], s[4]], [s[1], s[3], s[5]], s[6:9], [s[9:12], s[12:15], s[15:18]], s[18]))
+        at += 19
+    zlo, zhi = [P[at], P[at + 2], P[at + 4]], [P[at + 1], P[at + 3], P[at + 5]]
+    q = P[at + 6]
+    at += 7
+    if q != int(q) or q < 1 or len(P) != at + 6 * int(q):
+        return "reject proof: boxes"
+    leaves = [([P[b], P[b + 2], P[b + 4]], [P[b + 1], P[b + 3], P[b + 5]]) for b in range(at, len(P), 6)]
+    if not all(math.isfinite(v) for v in P) or not all(v > 0 for v in D) or not T > 0:
+        return "reject proof: non-finite numbers, D or T not positive"
+
+    # (I1) the frame: e >= ||M^T M - I||_F, the data in Q's frame.
+    e2 = Q(0)
+    for j in range(3):
+        for l in range(3):
+            g = sum(Q(M[t][j]) * Q(M[t][l]) for t in range(3)) - (1 if j == l else 0)
+            e2 += g * g
+    e = float(sqrt_lo_hi(e2)[1])
+    e = _up(e)
+    if not e < 1e-6:
+        return "reject (I1): M is not near orthogonal"
+
+    def to_frame(a):
+        reach = _up(e * _up(math.sqrt(_up_sum_sq([t.mag() for t in a]))))
+        out = []
+        for j in range(3):
+            y = a[0] * M[0][j] + a[1] * M[1][j] + a[2] * M[2][j]
+            out.append(FI(_dn(y.lo - reach), _up(y.hi + reach)))
+        return out
+
+    d = [to_frame([FI(C[i][t]) - FI(C[k][t]) for t in range(3)]) for i in range(n)]
+    w = [to_frame([FI(W[i][t]) for t in range(3)]) for i in range(n)]
+
+    # (I2) the first box.
+    nT = FI(float(n)) * FI(T)
+    rc = (nT * 2.0).sqrt().hi
+    for i in range(n):
+        if not (FI(W[i][0]).sq() + FI(W[i][1]).sq() + FI(W[i][2]).sq()).lo > _up(rc * rc):
+            return "reject (I2): |w_%d| <= rc" % i
+    wk = w[k]
+    den = FI(_dn(wk[2].lo - rc), _up(wk[2].hi + rc))
+    if not den.lo > 0:
+        return "reject (I2): w'_k2 - rc <= 0"
+    Pt = [FI(_dn(wk[t].lo - rc), _up(wk[t].hi + rc)) * den.inv() for t in range(2)]
+    rho_max = _INF
+    for i in range(n):
+        dw = _fdot(d[i], w[i])
+        if not dw.lo > 0:
+            continue
+        num = Pt[0] * w[i][0] + Pt[1] * w[i][1] + w[i][2]
+        if not num.hi > 0:
+            return "reject (I2): no point in front of view %d" % i
+        rho_max = min(rho_max, _up(num.hi / dw.lo))
+    if not math.isfinite(rho_max):
+        return "reject (I2): no bound on rho"
+    z0lo, z0hi = [Pt[0].lo, Pt[1].lo, 0.0], [Pt[0].hi, Pt[1].hi, rho_max]
+    first = (steps[0][0], steps[0][1]) if steps else (zlo, zhi)
+    if not all(first[0][t] <= z0lo[t] and z0hi[t] <= first[1][t] for t in range(3)):
+        return "reject (I2): the first box does not contain Z0"
+
+    # (I3) the ellipsoid steps.
+    for j, (blo, bhi, zc, K, lam) in enumerate(steps):
+        nlo, nhi = (steps[j + 1][0], steps[j + 1][1]) if j + 1 < m else (zlo, zhi)
+        if not all(blo[t] <= bhi[t] for t in range(3)) or not lam > 0:
+            return "reject (I3): step %d box or lambda" % j
+        p0, p1, rho = FI(blo[0], bhi[0]), FI(blo[1], bhi[1]), FI(blo[2], bhi[2])
+        H = [[FI(0.0)] * 3 for _ in range(3)]
+        h = [FI(0.0)] * 3
+        cc = FI(0.0)
+        for i in range(n):
+            v = _v_over(d[i], p0, p1, rho)
+            V2 = _up_sum_sq([t.mag() for t in v])
+            if not 0 < V2 < _INF:
+                return "reject (I3): step %d, |v_%d| unbounded or 0" % (j, i)
+            om = FI(_dn(1.0 / V2), _up(1.0 / V2))
+            wi, di = w[i], d[i]
+            A = [[FI(0.0), wi[2], -wi[1]], [-wi[2], FI(0.0), wi[0]],
+                 [di[1] * wi[2] - di[2] * wi[1], di[2] * wi[0] - di[0] * wi[2], di[0] * wi[1] - di[1] * wi[0]]]
+            b = [wi[1], -wi[0], FI(0.0)]
+            for a1 in range(3):
+                for a2 in range(3):
+                    H[a1][a2] = H[a1][a2] + om * _fdot(A[a1], A[a2])
+                h[a1] = h[a1] + om * _fdot(A[a1], b)
+            cc = cc + om * _fdot(b, b)
+        Qc = cc * 0.5
+        gc = list(h)
+        for a1 in range(3):
+            Qc = Qc + h[a1] * zc[a1]
+            for a2 in range(3):
+                t = H[a1][a2] * zc[a2]
+                gc[a1] = gc[a1] + t
+                Qc = Qc + t * (0.5 * zc[a1])
+        S = [[FI(0.0)] * 3 for _ in range(3)]
+        for p in range(3):
+            for r in range(3):
+                acc = FI(0.0)
+                for a1 in range(3):
+                    for a2 in range(3):
+                        acc = acc + H[a1][a2] * K[p][a1] * K[r][a2]
+                S[p][r] = acc
+        S = [[S[p][r] - (lam if p == r else 0.0) for r in range(3)] for p in range(3)]
+        if not _pd_interval(S, [1.0, 1.0, 1.0]):
+            return "reject (I3): step %d, K H K^T - lambda I not proven positive definite" % j
+        G = _up(math.sqrt(_up_sum_sq([(gc[0] * K[p][0] + gc[1] * K[p][1] + gc[2] * K[p][2]).mag() for p in range(3)])))
+        disc = _up(_up(G * G) + _up(2.0 * lam * _up(nT.hi - Qc.lo)))
+        if not disc >= 0:
+            return "reject (I3): step %d, empty ellipsoid" % j
+        R = _up(_up(G + _up(math.sqrt(disc))) / _dn(lam))
+        for t in range(3):
+            col = _up(math.sqrt(_up_sum_sq([abs(K[0][t]), abs(K[1][t]), abs(K[2][t])])))
+            half = _up(R * col)
+            if not (nlo[t] <= max(blo[t], _dn(zc[t] - half)) and min(bhi[t], _up(zc[t] + half)) <= nhi[t]):
+                return "reject (I3): step %d, the next box does not contain the ellipsoid's slab %d" % (j, t)
+
+    # (I4) zh in Z; the boxes cover Z.
+    if not all(zlo[t] < zhi[t] for t in range(3)):
+        return "reject (I4): the final box is flat"
+    if not all(zlo[t] <= zh[t] <= zhi[t] for t in range(3)):
+        return "reject (I4): zh outside the final box"
+    volume = Q(0)
+    for blo, bhi in leaves:
+        if not all(zlo[t] <= blo[t] <= bhi[t] <= zhi[t] for t in range(3)):
+            return "reject (I4): a box outside the final box"
+        volume += (Q(bhi[0]) - Q(blo[0])) * (Q(bhi[1]) - Q(blo[1])) * (Q(bhi[2]) - Q(blo[2]))
+    if volume != (Q(zhi[0]) - Q(zlo[0])) * (Q(zhi[1]) - Q(zlo[1])) * (Q(zhi[2]) - Q(zlo[2])):
+        return "reject (I4): the boxes' volume is not the final box's"
+    for a in range(len(leaves)):
+        for b in range(a + 1, len(leaves)):
+            (alo, ahi), (blo, bhi) = leaves[a], leaves[b]
+            if not any(ahi[t] <= blo[t] or bhi[t] <= alo[t] for t in range(3)):
+                return "reject (I4): boxes %d and %d overlap" % (a, b)
+
+    # (I5) the Hessian on each box.
+    for index, (blo, bhi) in enumerate(leaves):
+        zm = [0.5 * blo[t] + 0.5 * bhi[t] for t in range(3)]
+        if not all(blo[t] <= zm[t] <= bhi[t] for t in range(3)):
+            return "reject (I5): box %d" % index
+        half = [max(_up(zm[t] - blo[t]), _up(bhi[t] - zm[t])) for t in range(3)]
+        Hc = [[FI(0.0)] * 3 for _ in range(3)]
+        Hb = [[FI(0.0)] * 3 for _ in range(3)]
+        dH = [[[FI(0.0)] * 3 for _ in range(3)] for _ in range(3)]
+        pm = (FI(zm[0]), FI(zm[1]), FI(zm[2]))
+        pb = (FI(blo[0], bhi[0]), FI(blo[1], bhi[1]), FI(blo[2], bhi[2]))
+        for i in range(n):
+            if not _hessian_term(d[i], w[i], _v_over(d[i], *pm), Hc, None):
+                return "reject (I5): box %d, |v_%d| may be 0" % (index, i)
+            if not _hessian_term(d[i], w[i], _v_over(d[i], *pb), Hb, dH):
+                return "reject (I5): box %d, |v_%d| may be 0" % (index, i)
+        H = [[None] * 3 for _ in range(3)]
+        for l in range(3):
+            for mm in range(l, 3):
+                reach = 0.0
+                for t in range(3):
+                    reach = _up(reach + _up(dH[t][l][mm].mag() * half[t]))
+                lo = max(_dn(Hc[l][mm].lo - reach), Hb[l][mm].lo)
+                hi = min(_up(Hc[l][mm].hi + reach), Hb[l][mm].hi)
+                if not lo <= hi:
+                    return "reject (I5): box %d, empty Hessian enclosure" % index
+                H[l][mm] = H[mm][l] = FI(lo, hi)
+        if not _pd_interval(H, D):
+            return "reject (I5): box %d, the Hessian is not proven positive definite" % index
+
+    # (I6) the tangent plane at zh.
+    Fz = FI(0.0)
+    grad = [FI(0.0)] * 3
+    pz = (FI(zh[0]), FI(zh[1]), FI(zh[2]))
+    for i in range(n):
+        v = _v_over(d[i], *pz)
+        r2 = v[0].sq() + v[1].sq() + v[2].sq()
+        if not r2.lo > 0:
+            return "reject (I6): zh on a centre's ray"
+        inv = r2.sqrt().inv()
+        u = [v[t] * inv for t in range(3)]
+        Fz = Fz + ((u[0] - w[i][0]).sq() + (u[1] - w[i][1]).sq() + (u[2] - w[i][2]).sq()) * 0.5
+        cw = _fdot(u, w[i])
+        gv = [(cw * u[t] - w[i][t]) * inv for t in range(3)]
+        grad = [grad[0] + gv[0], grad[1] + gv[1], grad[2] - _fdot(d[i], gv)]
+    Fz = FI(_dn(Fz.lo / n), _up(Fz.hi / n))
+    grad = [FI(_dn(g.lo / n), _up(g.hi / n)) for g in grad]
+    slack = 0.0
+    for t in range(3):
+        slack = _up(slack + _up(grad[t].mag() * max(_up(zh[t] - zlo[t]), _up(zhi[t] - zh[t]))))
+    L = min(T, _dn(Fz.lo - slack))
+    if not lower <= L:
+        return "reject lowerBound %.17g above the proven %.17g" % (lower, L)
     return "accept"
 
 

@@ -17,7 +17,10 @@
 
 #include "opencv2/fisheyetri.hpp"
 
+#include "algebraic.hpp"
+#include "auto_method.hpp"
 #include "certificate_export.hpp"
+#include "forward_tracks.hpp"
 #include "lift_pixels.hpp"
 
 namespace ft = cv::fisheyetri;
@@ -46,7 +49,13 @@ std::string json(const ft::Certificate& c) {
         for (size_t j = 0; j < n; ++j) s << (j ? ", " : "") << number(c.l[i * n + j]);
         s << "]";
     }
-    s << "], \"tau\": " << number(c.tau) << ", \"lowerBound\": " << number(c.lowerBound) << "}";
+    s << "], \"tau\": " << number(c.tau) << ", \"lowerBound\": " << number(c.lowerBound);
+    if (!c.proof.empty()) {  // kind CERTIFICATE_INVERSE_DEPTH
+        s << ", \"proof\": [";
+        for (size_t i = 0; i < c.proof.size(); ++i) s << (i ? ", " : "") << number(c.proof[i]);
+        s << "]";
+    }
+    s << "}";
     return s.str();
 }
 
@@ -244,4 +253,100 @@ TEST(CertificateExport, ConvexityCertificatesAreAcceptedByBothCheckersAndTampere
     }
     std::printf("[ certificate export ] kind 2: valid accepted by both %d of %d; tampered rejected by both %d of %d; "
                 "agreement %d of %zu\n", validAccepted, exported, tamperedRejected, tamperedTotal, agree, certificates.size());
+}
+
+// Kind CERTIFICATE_INVERSE_DEPTH (certificate.hpp (I1)-(I6)): the inverse-depth certificate
+// exported at the local optima of held-out forward-motion tracks on an exactly straight path
+// (seed 9011, 3-12 views, both lenses; where the multipliers of certificate 1 cannot prove them),
+// moved into world frames at scales 10^-2..10^2 far from the origin. Both checkers accept every
+// exported one; they reject the tampered ones (a bound above f, a box of the bisection dropped,
+// an ellipsoid step's lambda quadrupled, the first step's box narrowed, a bearing turned).
+TEST(CertificateExport, InverseDepthCertificatesAreAcceptedByBothCheckersAndTamperedOnesRejected) {
+    namespace detail = cv::fisheyetri::detail;
+    forward_tracks::Settings settings;
+    settings.jitter = 0.0;
+    settings.minViews = 3;
+    settings.maxViews = 12;
+    std::vector<ft::Certificate> certificates;
+    std::vector<int> expected;  // 1 accept, 0 reject
+    int tried = 0, exported = 0;
+    for (int k = 0; k < 24; ++k) {
+        const forward_tracks::Track track = forward_tracks::makeTrack(settings, k % 2, 9011, k);
+        const double scale = std::pow(10.0, static_cast<double>(k % 5) - 2.0);
+        const Eigen::Vector3d shift(-7e2 * scale, 3e3 * scale, 1e3 * scale);
+        detail::Rays world;
+        for (size_t i = 0; i < track.centers.size(); ++i) {
+            world.centers.push_back(scale * track.centers[i] + shift);
+            world.bearings.push_back(track.bearings[i]);
+        }
+        detail::PointProblem problem;
+        if (!detail::makeProblem(world, 1e-6, 1e6, &problem)) continue;
+        const detail::Estimate x0 = detail::solveAlgebraic(problem, 1e-12);
+        detail::AutoOptions o;
+        o.useSdp = o.useConvexity = o.useInverseDepth = false;
+        const detail::Estimate e = detail::solveAuto(problem, x0.point, o, nullptr);
+        if (!e.feasible) continue;
+        ++tried;
+        ft::Certificate c;
+        if (!detail::exportInverseDepthCertificate(problem, world, e.point, &c)) continue;
+        ++exported;
+        ASSERT_EQ(ft::CERTIFICATE_INVERSE_DEPTH, c.kind);
+        ASSERT_EQ(c.centers.size(), track.centers.size());
+        const double f = e.residual;
+        EXPECT_LE(c.lowerBound, f * (1.0 + 1e-12)) << "track " << k;
+        EXPECT_LE(f - c.lowerBound, 1e-9 * f + 1e-14) << "track " << k << ": the bound certifies";
+        double recomputed = 0.0;
+        std::string reason;
+        EXPECT_TRUE(ft::verifyCertificate(c, &recomputed, &reason)) << "track " << k << ": " << reason;
+        EXPECT_EQ(c.lowerBound, recomputed) << "track " << k;
+        certificates.push_back(c), expected.push_back(1);
+        // The proof's layout (certificate.hpp): 18 numbers, m steps of 19, the final box, q, q boxes.
+        const int m = static_cast<int>(c.proof[17]);
+        const size_t leavesAt = 18 + 19 * static_cast<size_t>(m) + 7;
+        ASSERT_GE(c.proof.size(), leavesAt + 6);
+        ft::Certificate t = c;
+        t.lowerBound = f * (1.0 + 1e-6) + 1e-12;
+        certificates.push_back(t), expected.push_back(0);
+        t = c;  // a box of the bisection dropped (or, with one box, halved): Z is not covered
+        if (c.proof[leavesAt - 1] > 1.0) {
+            t.proof.resize(t.proof.size() - 6);
+            t.proof[leavesAt - 1] -= 1.0;
+        } else {
+            t.proof[leavesAt + 1] = 0.5 * t.proof[leavesAt] + 0.5 * t.proof[leavesAt + 1];
+        }
+        certificates.push_back(t), expected.push_back(0);
+        if (m > 0) {
+            t = c;  // lambda of the first step quadrupled (it was at most half the proven one)
+            t.proof[18 + 18] *= 4.0;
+            certificates.push_back(t), expected.push_back(0);
+            t = c;  // the first step's box narrowed in rho: it no longer contains Z0
+            t.proof[18 + 5] *= 0.5;
+            certificates.push_back(t), expected.push_back(0);
+        }
+        t = c;  // a bearing turned by 0.1 rad
+        const cv::Vec3d w0 = t.bearings[0], side = cv::normalize(w0.cross(cv::Vec3d(0.3, -0.5, 0.8)));
+        t.bearings[0] = cv::normalize(std::cos(0.1) * w0 + std::sin(0.1) * side);
+        certificates.push_back(t), expected.push_back(0);
+    }
+    std::printf("[ certificate export ] inverse depth: %d held-out local optima, %d exported, %zu certificates checked with the "
+                "tampered ones\n", tried, exported, certificates.size());
+    EXPECT_GE(exported, 12);
+    const std::vector<std::string> verdicts = independentVerdicts(certificates);
+    if (verdicts.empty()) GTEST_SKIP() << "python3 not available: the independent checker did not run";
+    ASSERT_EQ(verdicts.size(), certificates.size());
+    int agree = 0, validAccepted = 0, tamperedRejected = 0, valid = 0;
+    for (size_t k = 0; k < certificates.size(); ++k) {
+        const bool independent = verdicts[k] == "accept";
+        std::string reason;
+        const bool library = ft::verifyCertificate(certificates[k], nullptr, &reason);
+        EXPECT_EQ(independent, library) << "certificate " << k << ": independent '" << verdicts[k] << "', library '" << reason << "'";
+        EXPECT_EQ(expected[k] == 1, independent) << "certificate " << k << ": " << verdicts[k];
+        EXPECT_EQ(expected[k] == 1, library) << "certificate " << k << ": " << reason;
+        agree += independent == library;
+        valid += expected[k] == 1;
+        validAccepted += expected[k] == 1 && independent && library;
+        tamperedRejected += expected[k] == 0 && !independent && !library;
+    }
+    std::printf("[ certificate export ] inverse depth: %d of %d valid accepted by both, %d of %zu tampered rejected by both, "
+                "agreement %d of %zu\n", validAccepted, valid, tamperedRejected, certificates.size() - valid, agree, certificates.size());
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "certificate.hpp"
+#include "certificate_inverse_depth.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -82,10 +83,59 @@ bool exportConvexityCertificate(const PointProblem& problem, const Rays& worldRa
     return true;
 }
 
+// ---------------------------------------------------------------- the inverse-depth certificate
+
+std::vector<double> flattenInverseDepthProof(const InverseDepthProof& p) {
+    std::vector<double> v;
+    v.push_back(p.reference);
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) v.push_back(p.M(r, c));
+    v.push_back(p.threshold);
+    v.insert(v.end(), p.zHat, p.zHat + 3);
+    v.insert(v.end(), p.scale, p.scale + 3);
+    v.push_back(static_cast<double>(p.steps.size()));
+    for (const InverseDepthProof::Step& s : p.steps) {
+        for (int j = 0; j < 3; ++j) v.push_back(s.lo[j]), v.push_back(s.hi[j]);
+        for (int j = 0; j < 3; ++j) v.push_back(s.zc(j));
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) v.push_back(s.K(r, c));
+        v.push_back(s.lambda);
+    }
+    for (int j = 0; j < 3; ++j) v.push_back(p.lo[j]), v.push_back(p.hi[j]);
+    v.push_back(static_cast<double>(p.leaves.size()));
+    for (const std::array<double, 6>& b : p.leaves) v.insert(v.end(), b.begin(), b.end());
+    return v;
+}
+
+bool exportInverseDepthCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
+                                   Certificate* out) {
+    const int n = problem.size();
+    if (n < 3 || worldRays.size() != n || !x.allFinite()) return false;
+    Rays world;
+    world.centers = worldRays.centers;
+    world.bearings = problem.rays.bearings;  // the unit bearings the solve used
+    const Eigen::Vector3d xw = problem.toWorld(x);
+    InverseDepthProof proof;
+    const CertificateBound b = inverseDepthBoundAt(world, xw, exportOptions(), nullptr, &proof);
+    if (!b.certified || !std::isfinite(b.residualLowerBound)) return false;
+    Certificate c;
+    c.kind = CERTIFICATE_INVERSE_DEPTH;
+    for (int i = 0; i < n; ++i) {
+        c.centers.emplace_back(world.centers[i].x(), world.centers[i].y(), world.centers[i].z());
+        c.bearings.emplace_back(world.bearings[i].x(), world.bearings[i].y(), world.bearings[i].z());
+    }
+    c.point = Vec3d(xw.x(), xw.y(), xw.z());
+    c.lowerBound = b.residualLowerBound;
+    c.proof = flattenInverseDepthProof(proof);
+    *out = std::move(c);
+    return true;
+}
+
 bool exportCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x, int certifiedBy,
                        Certificate* out) {
     if (certifiedBy == 1) return exportLagrangianCertificate(problem, worldRays, x, out);
-    if (certifiedBy == 2) return exportConvexityCertificate(problem, worldRays, x, out);
+    if (certifiedBy == 2)
+        return exportConvexityCertificate(problem, worldRays, x, out) || exportInverseDepthCertificate(problem, worldRays, x, out);
     return false;
 }
 
@@ -128,6 +178,44 @@ bool verifyConvexity(const Certificate& c, double* lowerBound, std::string& why)
     return true;
 }
 
+// Kind CERTIFICATE_INVERSE_DEPTH: the certificate recomputed on the certificate's rays at its
+// point; its proof must be the one recomputed (the proof is a function of the data).
+bool verifyInverseDepth(const Certificate& c, double* lowerBound, std::string& why) {
+    const auto reject = [&](std::string text) {
+        why = std::move(text);
+        return false;
+    };
+    const int n = static_cast<int>(c.centers.size());
+    if (n < 3) return reject("fewer than three centres");
+    if (static_cast<int>(c.bearings.size()) != n)
+        return reject("sizes: " + std::to_string(n) + " centres, " + std::to_string(c.bearings.size()) + " bearings");
+    const double eps = std::numeric_limits<double>::epsilon();
+    detail::Rays rays;
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d ci(c.centers[i][0], c.centers[i][1], c.centers[i][2]);
+        const Eigen::Vector3d wi(c.bearings[i][0], c.bearings[i][1], c.bearings[i][2]);
+        if (!ci.allFinite() || !wi.allFinite()) return reject("a non-finite centre or bearing at view " + std::to_string(i));
+        if (!(std::abs(wi.squaredNorm() - 1.0) <= 16.0 * eps)) return reject("bearing " + std::to_string(i) + " is not unit");
+        rays.centers.push_back(ci);
+        rays.bearings.push_back(wi);
+    }
+    const Eigen::Vector3d x(c.point[0], c.point[1], c.point[2]);
+    if (!x.allFinite()) return reject("the point is not finite");
+    if (std::isnan(c.lowerBound)) return reject("lowerBound is NaN");
+    detail::InverseDepthProof proof;
+    const detail::CertificateBound b = detail::inverseDepthBoundAt(rays, x, detail::exportOptions(), nullptr, &proof);
+    if (!std::isfinite(b.residualLowerBound))
+        return reject("no bound follows: no inverse-depth region at this point (its enclosure or the Hessian bound)");
+    if (lowerBound) *lowerBound = b.residualLowerBound;
+    const std::vector<double> expected = detail::flattenInverseDepthProof(proof);
+    if (c.proof.size() != expected.size()) return reject("the proof is not the one recomputed (its length)");
+    for (size_t t = 0; t < expected.size(); ++t)
+        if (!(c.proof[t] == expected[t])) return reject("the proof is not the one recomputed (entry " + std::to_string(t) + ")");
+    if (!(c.lowerBound <= b.residualLowerBound))
+        return reject(format("lowerBound %.17g above the proven %.17g", c.lowerBound, b.residualLowerBound));
+    return true;
+}
+
 }  // namespace
 
 bool verifyCertificate(const Certificate& c, double* lowerBound, std::string* reason) {
@@ -140,6 +228,7 @@ bool verifyCertificate(const Certificate& c, double* lowerBound, std::string* re
         return false;
     };
     if (c.kind == 2) return verifyConvexity(c, lowerBound, why);
+    if (c.kind == CERTIFICATE_INVERSE_DEPTH) return verifyInverseDepth(c, lowerBound, why);
     const int n = static_cast<int>(c.centers.size());
     if (c.kind != 1) return reject(c.kind == 0 ? "kind 0: no certificate" : "kind " + std::to_string(c.kind) + " is not a kind this library verifies");
     if (n < 2) return reject("fewer than two centres");

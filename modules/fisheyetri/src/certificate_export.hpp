@@ -4,6 +4,9 @@
 #define FISHEYETRI_SRC_CERTIFICATE_EXPORT_HPP
 
 #include "opencv2/fisheyetri/certificate.hpp"
+#include <vector>
+
+#include "certificate_inverse_depth.hpp"
 #include "problem.hpp"
 
 namespace cv {
@@ -29,8 +32,20 @@ bool exportLagrangianCertificate(const PointProblem& problem, const Rays& worldR
 bool exportConvexityCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
                                 Certificate* out);
 
+/** The inverse-depth certificate (certificate_inverse_depth.hpp) at x as a Certificate of kind
+ * CERTIFICATE_INVERSE_DEPTH in the world frame: centres, the unit bearings the solve used, the
+ * point, the bound and the flattened proof (certificate.hpp), recomputed on the world-frame data
+ * (its frame is the data's: the decision is the normalized frame's up to round-off). Returns
+ * false, leaving *out untouched, when that computation does not certify x. */
+bool exportInverseDepthCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
+                                   Certificate* out);
+
+/** The proof of an inverse-depth bound in the layout of Certificate::proof (certificate.hpp). */
+std::vector<double> flattenInverseDepthProof(const InverseDepthProof& proof);
+
 /** The export of TriangulationParams::exportCertificates for a point certified by `certifiedBy`
- * (1 or 2; nothing for the others): the function above that fits. */
+ * (1 or 2; nothing for the others): the function above that fits (for 2: the convexity region,
+ * else the inverse-depth certificate). */
 bool exportCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x, int certifiedBy,
                        Certificate* out);
 

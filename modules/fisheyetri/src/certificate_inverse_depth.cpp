@@ -323,12 +323,13 @@ bool hessianPositiveOn(int n, const Workspace& ws, const Box& box, const double 
 }  // namespace
 
 CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
-                                     InverseDepthStats* stats) {
+                                     InverseDepthStats* stats, InverseDepthProof* proof) {
     CertificateBound out;
     InverseDepthStats localStats;
     InverseDepthStats& st = stats ? *stats : localStats;
     st = InverseDepthStats();
     const int n = rays.size();
+    if (proof) *proof = InverseDepthProof();
     if (n < 3 || !x.allFinite()) return out;
     thread_local Workspace ws;
     ws.reserve(n);
@@ -405,6 +406,13 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
 
     // Step (1): the threshold T >= f(x*) and F(z^); the chord bound; the p-box.
     const double T = up(std::max(fUp, Fz.hi()));
+    InverseDepthProof rec;
+    if (proof) {
+        rec.reference = fr.k;
+        rec.M = fr.M;
+        rec.threshold = T;
+        for (int j = 0; j < 3; ++j) rec.zHat[j] = zHat[j];
+    }
     const double nT = up(n * T);
     const double rc = up(std::sqrt(up(2.0 * nT)));
     if (!(rc < 0.5)) return out;
@@ -499,6 +507,14 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         const double unit[3] = {1.0, 1.0, 1.0};
         const double lambda = scaledLambdaLowerBound(S, unit);
         if (!(lambda > 0.0)) return out;
+        if (proof) {
+            InverseDepthProof::Step step;
+            for (int j = 0; j < 3; ++j) step.lo[j] = box.lo[j], step.hi[j] = box.hi[j];
+            step.zc = zc;
+            step.K = K;
+            step.lambda = lambda;
+            rec.steps.push_back(step);
+        }
         double g2 = 0.0;
         for (int p = 0; p < 3; ++p) {
             const Iv gp = gc[0] * K(p, 0) + gc[1] * K(p, 1) + gc[2] * K(p, 2);
@@ -515,7 +531,9 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
             column[j] = up(std::sqrt(up(up(up(K(0, j) * K(0, j)) + up(K(1, j) * K(1, j))) + up(K(2, j) * K(2, j)))));
         double shrink = 0.0;
         for (int j = 0; j < 3; ++j) {
-            const double half = up(R * column[j]);
+            // Widened by 2^-30 of itself (any larger box is sound): room for a verifier whose
+            // arithmetic rounds differently (an exported certificate, certificate.hpp).
+            const double half = up(up(R * column[j]) * (1.0 + 0x1p-30));
             const double lo = std::max(box.lo[j], dn(zc(j) - half)), hi = std::min(box.hi[j], up(zc(j) + half));
             if (!(lo <= hi)) return out;  // empty: then x* itself would be outside (not the case)
             const double w0 = box.hi[j] - box.lo[j];
@@ -545,6 +563,9 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         }
         double D[3];
         for (int j = 0; j < 3; ++j) D[j] = powerOfTwoNearSqrt(std::max(diag[j] / n, 1e-200));
+        if (proof) {
+            for (int j = 0; j < 3; ++j) rec.scale[j] = D[j], rec.lo[j] = box.lo[j], rec.hi[j] = box.hi[j];
+        }
         const int maxBoxes = std::min(kMaxBoxes, std::max(8, kMaxBoxWork / n));
         std::vector<Box> stack(1, box);
         stack.reserve(64);
@@ -553,7 +574,10 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
             const Box b = stack.back();
             stack.pop_back();
             ++st.boxesTested;
-            if (hessianPositiveOn(n, ws, b, D)) continue;
+            if (hessianPositiveOn(n, ws, b, D)) {
+                if (proof) rec.leaves.push_back({b.lo[0], b.hi[0], b.lo[1], b.hi[1], b.lo[2], b.hi[2]});
+                continue;
+            }
             int j = 0;
             double widest = -1.0;
             for (int t = 0; t < 3; ++t) {
@@ -582,6 +606,10 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
     out.residualLowerBound = lower;
     const double gap = up(fUp - lower);
     out.certified = gap <= dn(options.relTol * fLo * (1.0 - 0x1p-50)) + options.absTol * (1.0 - 0x1p-50);
+    if (proof) {
+        rec.lowerBound = lower;
+        *proof = std::move(rec);
+    }
     return out;
 }
 

@@ -4,6 +4,10 @@
 #ifndef FISHEYETRI_SRC_CERTIFICATE_INVERSE_DEPTH_HPP
 #define FISHEYETRI_SRC_CERTIFICATE_INVERSE_DEPTH_HPP
 
+#include <array>
+#include <limits>
+#include <vector>
+
 #include "certificate.hpp"
 
 namespace cv {
@@ -17,6 +21,29 @@ struct InverseDepthStats {
     bool regionFound = false; //!< the sublevel set was enclosed in a box
     bool convex = false;      //!< the Hessian was proved positive semi-definite on that box
     double slack = 0.0;       //!< the tangent-plane slack sum_j |g_j| w_j
+};
+
+/** The proof of a finite inverse-depth bound, as exported (Certificate kind
+ * CERTIFICATE_INVERSE_DEPTH, opencv2/fisheyetri/certificate.hpp): the frame, the threshold, each
+ * ellipsoid step's box, centre, whitening and proven eigenvalue bound, the final box with the
+ * scaling of step (4), and the boxes of the bisection on which the Hessian was proved positive
+ * definite (in the order proved). Filled only when the bound is finite. */
+struct InverseDepthProof {
+    struct Step {
+        double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};  //!< the box Z_j on which Q_j is built
+        Eigen::Vector3d zc = Eigen::Vector3d::Zero();  //!< the centre z_c
+        Eigen::Matrix3d K = Eigen::Matrix3d::Zero();   //!< the whitening (K H K^T >= lambda I)
+        double lambda = 0.0;
+    };
+    int reference = -1;                                   //!< k: c0 = c_k, m2 = w_k
+    Eigen::Matrix3d M = Eigen::Matrix3d::Identity();      //!< the frame's matrix (columns m0, m1, m2)
+    double threshold = 0.0;                               //!< T
+    double zHat[3] = {0, 0, 0};                           //!< z^, the point's image
+    std::vector<Step> steps;                              //!< the ellipsoid steps, in order
+    double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};          //!< the final box Z
+    double scale[3] = {1, 1, 1};                          //!< D of step (4) (powers of two)
+    std::vector<std::array<double, 6>> leaves;            //!< (lo0, hi0, lo1, hi1, lo2, hi2) per box
+    double lowerBound = -std::numeric_limits<double>::infinity();  //!< L
 };
 
 /** @brief The inverse-depth certificate: the sublevel set of f enclosed in a small box of
@@ -98,7 +125,7 @@ struct InverseDepthStats {
  * Returns the bound (valid whenever finite, certified or not) and the decision; x's feasibility
  * is not tested. */
 CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
-                                     InverseDepthStats* stats = nullptr);
+                                     InverseDepthStats* stats = nullptr, InverseDepthProof* proof = nullptr);
 
 }  // namespace detail
 }  // namespace fisheyetri

@@ -36,7 +36,7 @@ namespace fisheyetri {
  * tolerance: relTol 1e-9, absTol 1e-15).
  *
  * Kind 2, the convexity region (certificate 2, certifiedBy 2; the inverse-depth certificate,
- * also reported as certifiedBy 2, is not exported). Data: centers, bearings, point x and
+ * also reported as certifiedBy 2, is kind CERTIFICATE_INVERSE_DEPTH below). Data: centers, bearings, point x and
  * lowerBound; mu and l are empty and tau is 0 (unused). The claim is the same, f(x') >= lowerBound
  * for every x' != c_i, for the criterion f(x') = mean_i (1 - cos theta_i(x')) with
  * cos theta_i(x') = w_i.(x' - c_i) / (|w_i| |x' - c_i|) (the exact angle: a verifier may
@@ -71,8 +71,8 @@ namespace fisheyetri {
  * smaller) keeps the proof valid, so two verifiers in different arithmetic can both accept.
  *
  * kind = 0: no certificate was exported (the point was not certified by certificate 1 or 2, or
- * TriangulationParams::exportCertificates is off; the inverse-depth certificate and the SDP step
- * (3) are not exported yet). */
+ * TriangulationParams::exportCertificates is off; the SDP step (3) is not exported yet). The
+ * inverse-depth certificate is kind CERTIFICATE_INVERSE_DEPTH (5, below). */
 struct CV_EXPORTS Certificate {
     int kind = 0;                    //!< the TriangulationResult::certifiedBy it proves (1 or 2), 0 none
     std::vector<Vec3d> centers;      //!< (n) c_i, world frame
@@ -82,7 +82,56 @@ struct CV_EXPORTS Certificate {
     std::vector<double> l;           //!< (n x n) row-major, symmetric, zero diagonal; kind 2: empty
     double tau = 0.0;                //!< a proven lower bound of lambda_min(L); kind 2: 0
     double lowerBound = -std::numeric_limits<double>::infinity();  //!< the bound on f it proves
+    std::vector<double> proof;       //!< kind CERTIFICATE_INVERSE_DEPTH: the proof's numbers (below); else empty
 };
+
+/** @brief Certificate::kind of the inverse-depth certificate (certifiedBy 2, AutoStats::inverseDepth).
+ *
+ * Data: centers c_i, unit bearings w_i (n >= 3), point, lowerBound, and `proof`, the numbers
+ * (doubles, in this order; counts and the index stored as doubles):
+ *   k (the reference view), M (3 x 3, row-major), T, zh (3), D (3), m, then m steps of 19 numbers
+ *   (box Z_j as lo0, hi0, lo1, hi1, lo2, hi2; zc (3); K (3 x 3, row-major); lambda_j), the final
+ *   box Z (6), q, then q boxes B_l (6 each).
+ * The claim: g(x') = (1/n) sum_i ||u_i(x') - w_i||^2 / 2 >= lowerBound for every x' != c_i, u_i(x')
+ * the unit vector along x' - c_i (g = f = mean(1 - cos theta_i) for unit w_i). A verifier checks,
+ * in any arithmetic that encloses the exact real values (intervals with outward rounding):
+ *  (I1) The frame. e >= ||M^T M - I||_F with e < 1e-6. Q, the orthogonal polar factor of M, has
+ *       ||Q - M||_2 <= e, so the data in Q's frame are enclosed entrywise by
+ *         d_i = Q^T (c_i - c_k) in M^T (c_i - c_k) +- e |c_i - c_k|,   w'_i = Q^T w_i in M^T w_i +- e |w_i|.
+ *       With z = (p0, p1, rho) and x' = c_k + Q (p0, p1, 1) / rho (rho > 0), v_i(z) = (p0, p1, 1) - rho d_i
+ *       = rho Q^T (x' - c_i), and g(x') = F(z) := (1/n) sum_i ||v_i / |v_i| - w'_i||^2 / 2.
+ *  (I2) The first box. rc >= sqrt(2 n T); |w_i| > rc for every i; w'_k2 - rc > 0. Z0 = P0 x P1 x
+ *       [0, rhoMax] with P_t the quotient of the intervals w'_kt +- rc and w'_k2 +- rc (t = 0, 1) and
+ *       rhoMax = min over i with d_i.w'_i > 0 of max over p in P0 x P1 of (p0 w'_i0 + p1 w'_i1 +
+ *       w'_i2) / (d_i.w'_i) (none: no bound). Check Z_0 (the first step's box; the final box when
+ *       m = 0) contains Z0. (g(x') <= T implies |u_i - w_i| <= rc, so x' is in front of c_k along
+ *       w'_k, p in P, and w_i.v_i >= 0 bounds rho.)
+ *  (I3) Each step j (Z_{m} := Z): with V_i >= max over Z_j of |v_i(z)| and omega_i = 1 / V_i^2,
+ *       Q_j(z) = (1/2) sum_i omega_i |w'_i x v_i(z)|^2 = z^T H z / 2 + h.z + c / 2 is below n F on Z_j
+ *       (|u - w|^2 >= |w x u|^2). Check: K H K^T - lambda_j I positive semi-definite (lambda_j > 0);
+ *       then with G >= |K (H zc + h)|, Qc <= Q_j(zc) and R >= (G + sqrt(G^2 + 2 lambda_j (n T - Qc))) / lambda_j,
+ *       every z in Z_j with Q_j(z) <= n T has |z_t - zc_t| <= R |column t of K| (z - zc = K^T y, |y| <= R);
+ *       check Z_{j+1} contains Z_j intersected with those slabs. So every x' with g(x') <= T has z in Z.
+ *  (I4) zh in Z. The boxes B_l lie in Z, have pairwise disjoint interiors and total volume vol(Z),
+ *       so they cover Z.
+ *  (I5) On each B_l the Hessian of F is positive definite (then F is convex on Z): for u = v / |v|
+ *       and w = w'_i, the Hessian of phi(v) = ||v/|v| - w||^2 / 2 is N(v) = [(u.w) I + u w^T + w u^T
+ *       - 3 (u.w) u u^T] / |v|^2; with J = J_i = [e_0, e_1, -d_i], a = J^T u, s = w - (u.w) u,
+ *       sg = J^T s and G_i = J^T J:
+ *         J^T N J = [ (u.w) (G_i - a a^T) + a sg^T + sg a^T ] / |v|^2,
+ *       and its derivative along z_t
+ *         [ sg_t (G_i - 3 a a^T) - 2 (u.w) (bt a^T + a bt^T) + bt sg^T + sg bt^T - 2 a_t J^T N J |v|^2 ] / |v|^3,
+ *         bt = G_i e_t - a_t a.
+ *       H(B) = (1/n) sum_i J^T N J over B must be enclosed by an interval matrix, the tighter of the
+ *       plain evaluation over B and the mean-value form H(zm) + sum_t |B_t - zm_t| dH_t(B) (zm the
+ *       midpoint, every |v_i| > 0 on B); D^-1 H(B) D^-1 (D = diag of the proof's D > 0) proven positive
+ *       definite (e.g. its midpoint minus the largest row sum of its radii, by an exact LDL^T).
+ *  (I6) L = min(T, F(zh) - sum_t |dF/dz_t (zh)| max(zh_t - lo_t, hi_t - zh_t)) over Z, with
+ *       dF/dz = (1/n) sum_i J^T (((u.w) u - w) / |v|) at v = v_i(zh). Valid when lowerBound <= L:
+ *       F convex on Z gives F(z) >= F(zh) + grad F(zh).(z - zh) on Z; an x' outside has g(x') > T.
+ * The library's own boxes are widened by 2^-30 of the steps' half-widths so that a verifier's
+ * different rounding finds them containing. */
+constexpr int CERTIFICATE_INVERSE_DEPTH = 5;
 
 /** @brief Re-checks a certificate in the library's rigorous arithmetic (the certificates'
  * error-bounded decisions, src/certificate.hpp). Kind 1: the bound of (C2) recomputed from the
