@@ -254,7 +254,7 @@ TEST(Properties, InverseDepthCertificateDecidesTheSameUnderTheRecordedSimilariti
         EXPECT_EQ(a.exact, b.exact) << "instance " << k;
         EXPECT_EQ(a.certifiedBy, b.certifiedBy) << "instance " << k;
         certified += a.exact && b.exact;
-        if (!a.exact) std::printf("[ properties ] instance %d: %s / %s in both frames (f %.17g)\n", k, ft::statusToString(a.status),
+        if (!a.exact && !b.exact) std::printf("[ properties ] instance %d: %s / %s in both frames (f %.17g)\n", k, ft::statusToString(a.status),
                                   a.exact ? "exact" : "not certified", a.residual);
     }
     std::printf("[ properties ] the %zu recorded inverse-depth instances: %d certified in both frames\n", recorded.size(), certified);
