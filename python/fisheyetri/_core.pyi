@@ -410,9 +410,9 @@ class TriangulationResult:
     def __setstate__(self, state: Any) -> None: ...
     @property
     def certificate(self) -> Certificate | None:
-        """with exportCertificates, the proof of a point certified by certificate 1 (kind 1) or by the
-        convexity region (kind 2), a copy; None otherwise (not certified, the SDP step or the
-        inverse-depth certificate).
+        """with exportCertificates, the proof of a point certified by certificate 1 (kind 1), by the
+        convexity region (kind 2) or by the inverse-depth certificate (kind 5), a copy; None
+        otherwise (not certified, or the SDP step).
         """
 
 class TriangulationBatch:
@@ -754,6 +754,13 @@ class Certificate:
         """the bound on f = mean(1 - cos theta_i) over every point that it proves."""
     @lowerBound.setter
     def lowerBound(self, value: float) -> None: ...
+    @property
+    def proof(self) -> _F64:
+        """kind 5 (the inverse-depth certificate): the proof's numbers in the layout of
+        certificate.hpp; else empty.
+        """
+    @proof.setter
+    def proof(self, value: _F64) -> None: ...
     def __eq__(self, other: object) -> bool: ...
     __hash__: None  # type: ignore[assignment]
     def __getstate__(self) -> Any: ...

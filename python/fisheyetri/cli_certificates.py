@@ -15,7 +15,7 @@ import argparse
 import json
 from typing import Any, Dict, Optional, Sequence, TextIO
 
-FIELDS = ("kind", "centers", "bearings", "point", "mu", "l", "tau", "lowerBound")
+FIELDS = ("kind", "centers", "bearings", "point", "mu", "l", "tau", "lowerBound", "proof")
 
 
 def add_option(parser: argparse.ArgumentParser) -> None:

@@ -34,6 +34,8 @@ std::vector<cv::Vec3d> rowsOf3(py::handle obj, const char* where, const char* na
 
 std::vector<double> doublesOf(py::handle obj, int ndim, const char* where, const char* name) {
     const DoubleArray a = asDoubleArray(obj, where, name);
+    // Empty in any shape is empty: a pickled (0, 0) array comes back as [] (kinds 2 and 5 have no l).
+    if (a.size() == 0) return {};
     if (a.ndim() != ndim || (ndim == 2 && a.shape(0) != a.shape(1)))
         fail(where, std::string(name) + (ndim == 1 ? " must have shape (n,)" : " must have shape (n, n)") + ", got shape " +
                         shapeString(a));
@@ -66,10 +68,11 @@ void setCertificateField(Certificate& c, const std::string& name, py::handle v, 
     else if (name == "l") c.l = doublesOf(v, 2, where, "l");
     else if (name == "tau") c.tau = asDouble(v, where, "tau");
     else if (name == "lowerBound") c.lowerBound = asDouble(v, where, "lowerBound");
-    else fail(where, "unknown field '" + name + "' (the fields are: kind, centers, bearings, point, mu, l, tau, lowerBound)");
+    else if (name == "proof") c.proof = doublesOf(v, 1, where, "proof");
+    else fail(where, "unknown field '" + name + "' (the fields are: kind, centers, bearings, point, mu, l, tau, lowerBound, proof)");
 }
 
-const char* const kFields[] = {"kind", "centers", "bearings", "point", "mu", "l", "tau", "lowerBound"};
+const char* const kFields[] = {"kind", "centers", "bearings", "point", "mu", "l", "tau", "lowerBound", "proof"};
 
 py::object fieldOf(const Certificate& c, const std::string& name) {
     if (name == "kind") return py::int_(c.kind);
@@ -79,6 +82,7 @@ py::object fieldOf(const Certificate& c, const std::string& name) {
     if (name == "mu") return doubleArray({static_cast<py::ssize_t>(c.mu.size())}, c.mu.data());
     if (name == "l") return lArray(c);
     if (name == "tau") return py::float_(c.tau);
+    if (name == "proof") return doubleArray({static_cast<py::ssize_t>(c.proof.size())}, c.proof.data());
     return py::float_(c.lowerBound);
 }
 
@@ -127,9 +131,9 @@ void bindCertificate(py::module_& m) {
         m, "Certificate",
         "An exported optimality certificate (TriangulationParams.exportCertificates; C++ cv::fisheyetri::Certificate,\n"
         "whose header, opencv2/fisheyetri/certificate.hpp, states the inequalities; doc/certificates.md).\n\n"
-        "kind (the certifiedBy it proves: 1 or 2), centers (n, 3), bearings (n, 3) unit, point (3,), mu (n,),\n"
+        "kind (1 or 2: the certifiedBy it proves; 5: the inverse-depth certificate), centers (n, 3), bearings (n, 3) unit, point (3,), mu (n,),\n"
         "l (n, n) symmetric with a zero diagonal, tau (kind 1 only), lowerBound (the bound on f = mean(1 - cos)\n"
-        "it proves),\n"
+        "it proves), proof (kind 5),\n"
         "all in the world frame of the call. Attributes return copies and may be set (to build or tamper\n"
         "with one); verifyCertificate() re-checks it. Picklable; == compares every field.");
     cls.def(py::init([](const py::kwargs& kwargs) {
@@ -138,7 +142,7 @@ void bindCertificate(py::module_& m) {
                 return c;
             }),
             "Certificate(**fields: Any) -> None\n\n"
-            "A certificate from keyword fields (kind, centers, bearings, point, mu, l, tau, lowerBound); the\n"
+            "A certificate from keyword fields (kind, centers, bearings, point, mu, l, tau, lowerBound, proof); the\n"
             "others keep their defaults (kind 0, empty arrays, point NaN, tau 0, lowerBound -inf).");
     const struct {
         const char* name;
@@ -153,6 +157,7 @@ void bindCertificate(py::module_& m) {
         {"l", "ndarray (n, n) float64", "the multipliers l_ij of the coplanarity constraints (symmetric, zero diagonal; kind 1; kind 2: empty)"},
         {"tau", "float", "a proven lower bound of lambda_min(L) (kind 1; kind 2: 0)"},
         {"lowerBound", "float", "the bound on f = mean(1 - cos theta_i) over every point that it proves"},
+        {"proof", "ndarray (m,) float64", "kind 5 (the inverse-depth certificate): the proof's numbers in the layout of certificate.hpp; else empty"},
     };
     for (const auto& a : attributes) {
         const std::string name = a.name;
@@ -167,7 +172,7 @@ void bindCertificate(py::module_& m) {
                 const Certificate& b = other.cast<const Certificate&>();
                 const auto same = [](double x, double y) { return x == y || (x != x && y != y); };
                 bool eq = a.kind == b.kind && a.centers == b.centers && a.bearings == b.bearings && a.mu == b.mu && a.l == b.l &&
-                          same(a.tau, b.tau) && same(a.lowerBound, b.lowerBound);
+                          same(a.tau, b.tau) && same(a.lowerBound, b.lowerBound) && a.proof == b.proof;
                 for (int k = 0; k < 3; ++k) eq = eq && same(a.point[k], b.point[k]);
                 return eq;
             },
@@ -210,8 +215,8 @@ void bindCertificate(py::module_& m) {
     result.def_property_readonly(
         "certificate", [](const ft::TriangulationResult& r) { return certificateOrNone(r.certificate); },
         "certificate -> Certificate | None: with exportCertificates, the proof of a point certified by certificate 1 "
-        "(kind 1) or by the convexity region (kind 2), a copy; None otherwise (not certified, the SDP step or the "
-        "inverse-depth certificate).");
+        "(kind 1), by the convexity region (kind 2) or by the inverse-depth certificate (kind 5), a copy; None "
+        "otherwise (not certified, or the SDP step).");
 
     // The batches: one entry per point, aligned with points / pointIndices (None where none).
     const py::object property = py::module_::import("builtins").attr("property");
