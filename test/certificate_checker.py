@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
-"""An independent checker of exported certificates (kinds 1 and 2), written from the inequalities
+"""An independent checker of exported certificates (kinds 1, 2 and 4), written from the inequalities
 of modules/fisheyetri/include/opencv2/fisheyetri/certificate.hpp alone: no library code, the
 standard library only, exact rational arithmetic (fractions) on the certificate's doubles.
 
@@ -293,6 +293,8 @@ def check_convexity(c):
 def check(c):
     if c.get("kind") == 2:
         return check_convexity(c)
+    if c.get("kind") == KIND_WEIGHTED:
+        return check_weighted(c)
     if c.get("kind") != 1:
         return "reject kind"
     n = len(c["centers"])
@@ -354,6 +356,140 @@ def check(c):
     B = (lag - r2 / (2 * tau)) / n
     if not lower <= B:
         return "reject lowerBound %.17g above the proven %.17g" % (float(lower), float(B))
+    return "accept"
+
+
+# ----------------------------------------------------------- kind 4 (the weighted multipliers)
+#
+# certificate.hpp, kind CERTIFICATE_WEIGHTED: (W1) tau > 0 and L - tau I positive definite,
+# (W2) lowerBound <= B = (Lag(u*) - ||r||^2 / (2 tau)) / n, with L, Lag and r as for kind 1. Its
+# L is 3n x 3n with n 10..40 (forward tracks), where an exact LDL^T of rationals is slow (their
+# sizes grow with every elimination step); (W1) is decided instead by a floating-point Cholesky
+# whose error is bounded exactly: with R any upper-triangular matrix of dyadic rationals (the
+# float factor of A - s I, A = L - tau I, rounded to multiples of 2^-FIX_BITS), the exact
+# E = A - s I - R^T R gives A = R^T R + s I + E >= (s - max_a sum_b |E_ab|) I (R^T R >= 0,
+# Gershgorin on the symmetric E), so A is positive definite when that row sum is below s. When no
+# such s is found, the exact LDL^T decides.
+
+KIND_WEIGHTED = 4
+FIX_BITS = 64
+
+
+def _float_cholesky(A):
+    """Upper-triangular R (lists of floats) with R^T R ~ A, or None when a pivot is not > 0."""
+    m = len(A)
+    R = [[0.0] * m for _ in range(m)]
+    for k in range(m):
+        Rk = R[k]
+        v = A[k][k] - sum(R[i][k] * R[i][k] for i in range(k))
+        if not v > 0.0:
+            return None
+        Rk[k] = math.sqrt(v)
+        inv = 1.0 / Rk[k]
+        for j in range(k + 1, m):
+            Rk[j] = (A[k][j] - sum(R[i][k] * R[i][j] for i in range(k))) * inv
+    return R
+
+
+def _proven_positive_definite(A):
+    """(W1) for the exact symmetric rational matrix A: the float Cholesky of A - s I with its error
+    bounded exactly (see above), s halved from mean(diag A) until it is proven; else exact LDL^T."""
+    m = len(A)
+    Af = [[float(v) for v in row] for row in A]
+    s = sum(Af[k][k] for k in range(m)) / m
+    scale = 1 << FIX_BITS
+    for _ in range(60):
+        if not s > 0.0:
+            break
+        s /= 2.0
+        R = _float_cholesky([[Af[a][b] - (s if a == b else 0.0) for b in range(m)] for a in range(m)])
+        if R is None:
+            continue
+        # A - s I with one more halving of s (a margin for the exact test), and its factor.
+        s /= 2.0
+        R = _float_cholesky([[Af[a][b] - (s if a == b else 0.0) for b in range(m)] for a in range(m)])
+        if R is None:
+            continue
+        Ri = [[round(v * scale) for v in row] for row in R]  # R as integers times 2^-FIX_BITS
+        cols = [[Ri[k][a] for k in range(m)] for a in range(m)]
+        sq = Q(1, scale * scale)
+        sq_s = Q(s)
+        worst = Q(0)
+        for a in range(m):
+            ca = cols[a]
+            row = Q(0)
+            for b in range(m):
+                cb = cols[b]
+                top = min(a, b) + 1  # R upper triangular: R_ka R_kb = 0 for k > min(a, b)
+                S = sum(ca[k] * cb[k] for k in range(top))
+                e = A[a][b] - (sq_s if a == b else 0) - S * sq
+                row += abs(e)
+            worst = max(worst, row)
+            if worst >= sq_s:
+                break
+        if worst < sq_s:
+            return True
+        break
+    return positive_definite(A)
+
+
+def check_weighted(c):
+    """Kind 4: (W1) and (W2) of certificate.hpp, in exact rational arithmetic on the doubles."""
+    n = len(c["centers"])
+    if n < 2 or len(c["bearings"]) != n or len(c["mu"]) != n or len(c["l"]) != n or any(len(r) != n for r in c["l"]):
+        return "reject shape"
+    C = [[Q(v) for v in row] for row in c["centers"]]
+    W = [[Q(v) for v in row] for row in c["bearings"]]
+    mu = [Q(v) for v in c["mu"]]
+    l = [[Q(v) for v in row] for row in c["l"]]
+    tau, lower = Q(c["tau"]), Q(c["lowerBound"])
+    if any(l[i][i] != 0 or any(l[i][j] != l[j][i] for j in range(n)) for i in range(n)):
+        return "reject l not symmetric with zero diagonal"
+    if not tau > 0:
+        return "reject tau <= 0"
+    # L (3n x 3n): L_ii = (1 + mu_i) I, L_ij = -l_ij [d_ij]_x, d_ij = c_j - c_i.
+    m = 3 * n
+    L = [[Q(0)] * m for _ in range(m)]
+    for i in range(n):
+        for k in range(3):
+            L[3 * i + k][3 * i + k] = 1 + mu[i]
+        for j in range(n):
+            if j == i or l[i][j] == 0:
+                continue
+            d = [C[j][k] - C[i][k] for k in range(3)]
+            X = [[0, -d[2], d[1]], [d[2], 0, -d[0]], [-d[1], d[0], 0]]
+            for a in range(3):
+                for b in range(3):
+                    L[3 * i + a][3 * j + b] = -l[i][j] * X[a][b]
+    # (W2) first (cheap next to (W1)): u*_i the doubles nearest (x - c_i) / |x - c_i|.
+    x = [float(v) for v in c["point"]]
+    U = []
+    for i in range(n):
+        dv = [x[k] - float(c["centers"][i][k]) for k in range(3)]
+        r = math.sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2])
+        if not r > 0:
+            return "reject point on a centre"
+        U.append([Q(dv[k] / r) for k in range(3)])
+    u = [U[i][k] for i in range(n) for k in range(3)]
+    w = [W[i][k] for i in range(n) for k in range(3)]
+    lag = Q(0)
+    for i in range(n):
+        lag += sum((U[i][k] - W[i][k]) ** 2 for k in range(3)) / 2 + mu[i] / 2 * (dot(U[i], U[i]) - 1)
+        for j in range(i + 1, n):
+            if l[i][j] != 0:
+                d = [C[j][k] - C[i][k] for k in range(3)]
+                lag += l[i][j] * dot(U[i], cross(U[j], d))  # det[u_i, u_j, d_ij]
+    r2 = Q(0)
+    for a in range(m):
+        v = sum(L[a][b] * u[b] for b in range(m) if L[a][b] != 0) - w[a]
+        r2 += v * v
+    B = (lag - r2 / (2 * tau)) / n
+    if not lower <= B:
+        return "reject lowerBound %.17g above the proven %.17g" % (float(lower), float(B))
+    # (W1).
+    A = [[L[a][b] - (tau if a == b else 0) for b in range(m)] for a in range(m)]
+    if not _proven_positive_definite(A):
+        return "reject L - tau I not positive definite"
     return "accept"
 
 

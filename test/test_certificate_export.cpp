@@ -18,6 +18,7 @@
 #include "opencv2/fisheyetri.hpp"
 
 #include "certificate_export.hpp"
+#include "forward_tracks.hpp"
 #include "lift_pixels.hpp"
 
 namespace ft = cv::fisheyetri;
@@ -244,4 +245,104 @@ TEST(CertificateExport, ConvexityCertificatesAreAcceptedByBothCheckersAndTampere
     }
     std::printf("[ certificate export ] kind 2: valid accepted by both %d of %d; tampered rejected by both %d of %d; "
                 "agreement %d of %zu\n", validAccepted, exported, tamperedRejected, tamperedTotal, agree, certificates.size());
+}
+
+// ---- Kind CERTIFICATE_WEIGHTED (certificate 1 with the baseline-weighted multipliers,
+// certificate.hpp (W1)-(W2)): held-out forward-motion tracks (bench/forward_tracks.hpp, seed 9401,
+// not used by the other suites; 10-16 views, the 0.2% wobble where the weighted multipliers prove
+// what the minimum-Frobenius ones do not), shifted and scaled world frames; every point METHOD_AUTO
+// certifies with the weighted multipliers is exported as kind 4, both checkers accept each one and
+// reject its tamperings (the bound, the multipliers l and mu, a bearing, the point), and agree.
+namespace {
+
+struct WeightedSet {
+    std::vector<ft::Certificate> certificates;
+    std::vector<int> expected;  // 1 accept, 0 reject
+    int tracks = 0, certified = 0, weighted = 0, kind1 = 0, missed = 0;  // missed: certifiedBy 1, nothing exported
+};
+
+WeightedSet weightedHeldOutSet(int tracks) {
+    WeightedSet set;
+    forward_tracks::Settings s;
+    s.minViews = 10;
+    s.maxViews = 16;
+    for (int k = 0; k < tracks; ++k) {
+        const forward_tracks::Track t = forward_tracks::makeTrack(s, k % 2, 9401, k);
+        const int n = static_cast<int>(t.centers.size());
+        const double scale = std::pow(10.0, static_cast<double>(k % 5) - 2.0);
+        const Eigen::Vector3d shift(3e2, -1e3, 2e2);
+        cv::Mat C(n, 3, CV_64F), W(n, 3, CV_64F);
+        for (int i = 0; i < n; ++i)
+            for (int a = 0; a < 3; ++a) C.at<double>(i, a) = scale * (t.centers[i](a) + shift(a)), W.at<double>(i, a) = t.bearings[i](a);
+        ft::TriangulationParams params;
+        params.exportCertificates = true;
+        const ft::TriangulationResult r = ft::triangulateRays(C, W, params);
+        ++set.tracks;
+        if (!r.exact) continue;
+        ++set.certified;
+        if (r.certificate.kind == 1) ++set.kind1;
+        if (r.certifiedBy == 1 && r.certificate.kind == 0) ++set.missed;  // certifiedBy 2 here: the inverse-depth certificate
+        if (r.certificate.kind != ft::CERTIFICATE_WEIGHTED) continue;
+        ++set.weighted;
+        const ft::Certificate& c = r.certificate;
+        EXPECT_EQ(1, r.certifiedBy) << "track " << k;
+        EXPECT_LE(c.lowerBound, r.residual) << "track " << k;
+        EXPECT_LE(r.residual - c.lowerBound, 1e-9 * r.residual + 1e-15) << "track " << k << ": the bound certifies";
+        double recomputed = 0.0;
+        std::string reason;
+        EXPECT_TRUE(ft::verifyCertificate(c, &recomputed, &reason)) << "track " << k << ": " << reason;
+        EXPECT_EQ(c.lowerBound, recomputed) << "track " << k;
+        set.certificates.push_back(c), set.expected.push_back(1);
+        // Tampered, each decisive: the bound above f at the point; every l_0j (j > 0) scaled by 3;
+        // mu_0 lowered by 0.5; tau = 2 (above every diagonal entry of L); bearing 0 turned by 0.1
+        // rad; the point moved by 10% of its distance from the first centre.
+        ft::Certificate t2 = c;
+        t2.lowerBound = r.residual * (1.0 + 1e-6) + 1e-12;
+        set.certificates.push_back(t2), set.expected.push_back(0);
+        t2 = c;
+        for (int j = 1; j < n; ++j) t2.l[j] *= 3.0, t2.l[static_cast<size_t>(j) * n] *= 3.0;
+        set.certificates.push_back(t2), set.expected.push_back(0);
+        t2 = c;
+        t2.mu[0] -= 0.5;
+        set.certificates.push_back(t2), set.expected.push_back(0);
+        t2 = c;
+        t2.tau = 2.0;
+        set.certificates.push_back(t2), set.expected.push_back(0);
+        t2 = c;
+        const cv::Vec3d w0 = t2.bearings[0], side = cv::normalize(w0.cross(cv::Vec3d(0.3, -0.5, 0.8)));
+        t2.bearings[0] = cv::normalize(std::cos(0.1) * w0 + std::sin(0.1) * side);
+        set.certificates.push_back(t2), set.expected.push_back(0);
+        t2 = c;
+        t2.point = c.point + 0.1 * (c.point - c.centers[0]);
+        set.certificates.push_back(t2), set.expected.push_back(0);
+    }
+    return set;
+}
+
+}  // namespace
+
+TEST(CertificateExport, WeightedCertificatesAreAcceptedByBothCheckersAndTamperedOnesRejected) {
+    const WeightedSet set = weightedHeldOutSet(60);
+    std::printf("[ certificate export ] kind 4: %d held-out forward tracks, %d certified, %d exported as the weighted "
+                "certificate (%d as kind 1, %d certified by 1 without one), %zu certificates checked with the tampered ones\n",
+                set.tracks, set.certified, set.weighted, set.kind1, set.missed, set.certificates.size());
+    ASSERT_GE(set.weighted, 10) << "too few weighted certificates for the held-out set to mean anything";
+    EXPECT_EQ(0, set.missed) << "points certified by certificate 1 without an exported certificate";
+    const std::vector<std::string> verdicts = independentVerdicts(set.certificates);
+    if (verdicts.empty()) GTEST_SKIP() << "python3 not available: the independent checker did not run";
+    ASSERT_EQ(verdicts.size(), set.certificates.size());
+    int agree = 0, validAccepted = 0, tamperedRejected = 0, tamperedTotal = 0;
+    for (size_t k = 0; k < set.certificates.size(); ++k) {
+        const bool independent = verdicts[k] == "accept";
+        std::string reason;
+        const bool library = ft::verifyCertificate(set.certificates[k], nullptr, &reason);
+        EXPECT_EQ(independent, library) << "certificate " << k << ": independent '" << verdicts[k] << "', library '" << reason << "'";
+        EXPECT_EQ(set.expected[k] == 1, independent) << "certificate " << k << ": " << verdicts[k];
+        EXPECT_EQ(set.expected[k] == 1, library) << "certificate " << k << ": " << reason;
+        if (set.expected[k] == 1) validAccepted += independent && library;
+        else ++tamperedTotal, tamperedRejected += !independent && !library;
+        agree += independent == library;
+    }
+    std::printf("[ certificate export ] kind 4: valid accepted by both %d of %d; tampered rejected by both %d of %d; "
+                "agreement %d of %zu\n", validAccepted, set.weighted, tamperedRejected, tamperedTotal, agree, set.certificates.size());
 }

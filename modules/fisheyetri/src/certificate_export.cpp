@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "certificate.hpp"
+#include "certificate_weighted.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -82,11 +83,54 @@ bool exportConvexityCertificate(const PointProblem& problem, const Rays& worldRa
     return true;
 }
 
+// ---- The weighted-multiplier certificate (kind CERTIFICATE_WEIGHTED, certificate.hpp (W1)-(W2)).
+
+bool exportWeightedCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
+                               Certificate* out) {
+    const int n = problem.size();
+    if (n < 3 || worldRays.size() != n || !x.allFinite()) return false;
+    std::vector<double> l;
+    if (!weightedMultipliersAt(problem.rays, x, &l)) return false;
+    // The world frame: d_ij = scale d_ij(normalized), so l / scale keeps L (as for kind 1).
+    Rays world;
+    world.centers = worldRays.centers;
+    world.bearings = problem.rays.bearings;  // the unit bearings the solve used
+    const double scale = problem.normalization.scale;
+    for (double& v : l) v /= scale;
+    const Eigen::Vector3d xw = problem.toWorld(x);
+    std::vector<double> cosineWorld, lWorld;
+    CertificateStats stats;
+    const CertificateBound b = lagrangianBoundWithTerms(world, xw, l.data(), exportOptions(), &stats, &cosineWorld, &lWorld);
+    if (!b.certified || !std::isfinite(b.residualLowerBound) || !(stats.lambdaLowerBound > 0.0)) return false;
+    for (double c : cosineWorld)
+        if (!(c >= 0.5)) return false;
+    Certificate c;
+    c.kind = CERTIFICATE_WEIGHTED;
+    for (int i = 0; i < n; ++i) {
+        c.centers.emplace_back(world.centers[i].x(), world.centers[i].y(), world.centers[i].z());
+        c.bearings.emplace_back(world.bearings[i].x(), world.bearings[i].y(), world.bearings[i].z());
+        c.mu.push_back(cosineWorld[i] - 1.0);  // exact for cos in [1/2, 1] (Sterbenz)
+    }
+    c.point = Vec3d(xw.x(), xw.y(), xw.z());
+    c.l = lWorld;
+    c.tau = stats.lambdaLowerBound;
+    c.lowerBound = b.residualLowerBound;
+    *out = std::move(c);
+    return true;
+}
+
 bool exportCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x, int certifiedBy,
                        Certificate* out) {
     if (certifiedBy == 1) return exportLagrangianCertificate(problem, worldRays, x, out);
     if (certifiedBy == 2) return exportConvexityCertificate(problem, worldRays, x, out);
     return false;
+}
+
+bool exportCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
+                       const AutoStats& stats, Certificate* out) {
+    if (stats.certifiedBy == CERTIFIED_LAGRANGIAN && stats.weightedMultipliers)
+        return exportWeightedCertificate(problem, worldRays, x, out) || exportLagrangianCertificate(problem, worldRays, x, out);
+    return exportCertificate(problem, worldRays, x, stats.certifiedBy, out);
 }
 
 }  // namespace detail
@@ -141,7 +185,8 @@ bool verifyCertificate(const Certificate& c, double* lowerBound, std::string* re
     };
     if (c.kind == 2) return verifyConvexity(c, lowerBound, why);
     const int n = static_cast<int>(c.centers.size());
-    if (c.kind != 1) return reject(c.kind == 0 ? "kind 0: no certificate" : "kind " + std::to_string(c.kind) + " is not a kind this library verifies");
+    // CERTIFICATE_WEIGHTED: kind 1's inequalities (C1)-(C2) verbatim with its multipliers ((W1)-(W2)).
+    if (c.kind != 1 && c.kind != CERTIFICATE_WEIGHTED) return reject(c.kind == 0 ? "kind 0: no certificate" : "kind " + std::to_string(c.kind) + " is not a kind this library verifies");
     if (n < 2) return reject("fewer than two centres");
     if (static_cast<int>(c.bearings.size()) != n || static_cast<int>(c.mu.size()) != n ||
         c.l.size() != static_cast<size_t>(n) * n)

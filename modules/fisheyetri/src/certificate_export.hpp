@@ -3,6 +3,7 @@
 #ifndef FISHEYETRI_SRC_CERTIFICATE_EXPORT_HPP
 #define FISHEYETRI_SRC_CERTIFICATE_EXPORT_HPP
 
+#include "auto_method.hpp"
 #include "opencv2/fisheyetri/certificate.hpp"
 #include "problem.hpp"
 
@@ -29,10 +30,25 @@ bool exportLagrangianCertificate(const PointProblem& problem, const Rays& worldR
 bool exportConvexityCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
                                 Certificate* out);
 
+/** Certificate 1 proven by the baseline-weighted multipliers (certificate_weighted.hpp) at x as
+ * a Certificate of kind CERTIFICATE_WEIGHTED in the world frame: the weighted multipliers of the
+ * normalized frame (weightedMultipliersAt(), the ones the solve's decision used), l scaled by
+ * 1 / scale, and the bound, tau and mu recomputed in the world frame by the computation
+ * verifyCertificate() repeats. Returns false, leaving *out untouched, when that bound does not
+ * prove x optimal, n < 3 or some cos theta_i < 1/2 (as exportLagrangianCertificate()). */
+bool exportWeightedCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
+                               Certificate* out);
+
 /** The export of TriangulationParams::exportCertificates for a point certified by `certifiedBy`
  * (1 or 2; nothing for the others): the function above that fits. */
 bool exportCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x, int certifiedBy,
                        Certificate* out);
+
+/** The same for METHOD_AUTO's report: certifiedBy 1 with stats.weightedMultipliers exports the
+ * weighted certificate (exportWeightedCertificate(); where its world-frame bound does not prove
+ * x, the minimum-Frobenius one when that does), the others as above. */
+bool exportCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
+                       const AutoStats& stats, Certificate* out);
 
 }  // namespace detail
 }  // namespace fisheyetri

@@ -51,16 +51,20 @@ bool nearlyCollinearCentres(const Rays& rays, double ratio) {
     return e(2) > 0.0 && e(1) < ratio * ratio * e(2);
 }
 
-CertificateBound weightedLagrangianBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
-                                           CertificateStats* stats) {
+namespace {
+
+/** The weighted least-norm multipliers at x in the upper triangle (i < j) of the returned
+ * row-major n x n array (per-thread, valid until the next call; the rest is not set), or null
+ * when there are none (n < 3, x on a centre, the normal equations not solved). */
+const double* weightedMultipliers(const Rays& rays, const Eigen::Vector3d& x) {
     const int n = rays.size();
-    if (n < 3 || !x.allFinite()) return CertificateBound();
+    if (n < 3 || !x.allFinite()) return nullptr;
     thread_local WeightedWorkspace ws;
     ws.reserve(n);
     for (int i = 0; i < n; ++i) {
         const Eigen::Vector3d d = x - rays.centers[i];
         const double r = d.norm();
-        if (!(r > 0.0)) return CertificateBound();
+        if (!(r > 0.0)) return nullptr;
         ws.u[i] = d / r;
     }
     // Unknowns m_ij = l_ij |d_ij|. Pair (i, j)'s column: P_i (d^_ij x u_j) in block i and
@@ -110,10 +114,10 @@ CertificateBound weightedLagrangianBoundAt(const Rays& rays, const Eigen::Vector
         ws.y = ws.llt.solve(ws.b);
     } else {
         ws.ldlt.compute(N);
-        if (ws.ldlt.info() != Eigen::Success) return CertificateBound();
+        if (ws.ldlt.info() != Eigen::Success) return nullptr;
         ws.y = ws.ldlt.solve(ws.b);
     }
-    if (!ws.y.allFinite()) return CertificateBound();
+    if (!ws.y.allFinite()) return nullptr;
     for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j) {
             const Eigen::Vector3d dij = rays.centers[j] - rays.centers[i];
@@ -122,7 +126,28 @@ CertificateBound weightedLagrangianBoundAt(const Rays& rays, const Eigen::Vector
                                ws.a[static_cast<size_t>(j) * n + i].dot(ws.y.segment<2>(2 * j));
             ws.l[static_cast<size_t>(i) * n + j] = len > 0.0 ? mij / len : 0.0;
         }
-    return lagrangianBoundWithMultipliers(rays, x, ws.l.data(), options, stats);
+    return ws.l.data();
+}
+
+}  // namespace
+
+CertificateBound weightedLagrangianBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
+                                           CertificateStats* stats) {
+    const double* l = weightedMultipliers(rays, x);
+    if (!l) return CertificateBound();
+    return lagrangianBoundWithMultipliers(rays, x, l, options, stats);
+}
+
+bool weightedMultipliersAt(const Rays& rays, const Eigen::Vector3d& x, std::vector<double>* multipliers) {
+    const double* l = weightedMultipliers(rays, x);
+    if (!l) return false;
+    const int n = rays.size();
+    multipliers->assign(static_cast<size_t>(n) * n, 0.0);
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j)
+            (*multipliers)[static_cast<size_t>(i) * n + j] = (*multipliers)[static_cast<size_t>(j) * n + i] =
+                l[static_cast<size_t>(i) * n + j];
+    return true;
 }
 
 }  // namespace detail

@@ -4,6 +4,8 @@
 #ifndef FISHEYETRI_SRC_CERTIFICATE_WEIGHTED_HPP
 #define FISHEYETRI_SRC_CERTIFICATE_WEIGHTED_HPP
 
+#include <vector>
+
 #include "certificate.hpp"
 
 namespace cv {
@@ -43,6 +45,12 @@ bool nearlyCollinearCentres(const Rays& rays, double ratio = 0.05);
 
 CertificateBound weightedLagrangianBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
                                            CertificateStats* stats = nullptr);
+
+/** The multipliers weightedLagrangianBoundAt() uses at x (the same bits), as a row-major n x n
+ * symmetric matrix with a zero diagonal: the export hook of the weighted certificate
+ * (certificate_export.hpp, Certificate kind CERTIFICATE_WEIGHTED). False, leaving *multipliers
+ * untouched, when weightedLagrangianBoundAt() would find none (n < 3, x on a centre). */
+bool weightedMultipliersAt(const Rays& rays, const Eigen::Vector3d& x, std::vector<double>* multipliers);
 
 }  // namespace detail
 }  // namespace fisheyetri

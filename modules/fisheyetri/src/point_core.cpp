@@ -55,10 +55,10 @@ void describeEstimate(const PointProblem& problem, const Estimate& e, Triangulat
 
 // The method on the problem, from the algebraic estimate x0; the SDP's report in *solver.
 Estimate runMethod(const PointProblem& problem, const Eigen::Vector3d& x0, const TriangulationParams& params,
-                   const SolverOptions& options, TriangulationResult* r) {
+                   const SolverOptions& options, TriangulationResult* r, AutoStats* autoStats) {
     thread_local SdpTriangulator triangulator;  // relaxation structures and workspaces, per thread
     if (params.method == METHOD_AUTO) {
-        AutoStats stats;
+        AutoStats& stats = *autoStats;
         const Estimate e = solveAuto(problem, x0, options.automatic, &triangulator, &stats);
         r->certifiedBy = stats.certifiedBy;
         if (stats.sdpRan) describeSolver(stats.sdpInfo, &r->solver);
@@ -139,9 +139,10 @@ void solveAllViews(const Rays& worldRays, const TriangulationParams& params, con
         return;
     }
     Estimate e;
+    AutoStats autoStats;  // METHOD_AUTO's report: which certificate proved the point (exportCertificates)
     try {
         e = params.method == METHOD_ALGEBRAIC ? estimateAt(problem, x0.point)
-                                              : runMethod(problem, x0.point, params, options, out);
+                                              : runMethod(problem, x0.point, params, options, out, &autoStats);
     } catch (const cv::Exception&) {
         throw;
     } catch (const std::exception& ex) {
@@ -153,7 +154,10 @@ void solveAllViews(const Rays& worldRays, const TriangulationParams& params, con
     if (!out->exact) out->certifiedBy = 0;
     out->iterations = e.iterations;
     describeEstimate(problem, e, out);
-    if (params.exportCertificates && out->exact) exportCertificate(problem, worldRays, e.point, out->certifiedBy, &out->certificate);
+    if (params.exportCertificates && out->exact) {
+        autoStats.certifiedBy = out->certifiedBy;
+        exportCertificate(problem, worldRays, e.point, autoStats, &out->certificate);
+    }
 }
 
 }  // namespace detail

@@ -70,11 +70,30 @@ namespace fisheyetri {
  * Every relaxation of the quantities in the safe direction (T, s, Rhi, G, D larger; c, Rlo, f_lo
  * smaller) keeps the proof valid, so two verifiers in different arithmetic can both accept.
  *
+ * Kind CERTIFICATE_WEIGHTED (4), certificate 1 with the baseline-weighted multipliers
+ * (certifiedBy 1 with forward motion; src/certificate_weighted.hpp). The same relaxation,
+ * Lagrangian and inequality as kind 1, with other coplanarity multipliers: the proof of kind 1
+ * holds for every symmetric l, so a verifier needs exactly kind 1's data (centers, bearings, point,
+ * mu (n), l (n x n), tau, lowerBound) and checks
+ *  (W1) = (C1): tau > 0 and L - tau I is positive definite, L built from mu and l as for kind 1;
+ *  (W2) = (C2): lowerBound <= B = (Lag(u*) - ||r||^2 / (2 tau)) / n at a u* of its choice;
+ * then f(x') = mean_i (1 - cos theta_i(x')) >= lowerBound for every x' != c_i. The kind records
+ * which multipliers they are (a verifier need not re-derive them; any other symmetric l is as
+ * sound): with u_i the unit vector along x - c_i, P_i = I - u_i u_i^T and m_ij = l_ij |d_ij|, the
+ * least-norm solution of the stationarity equations sum_{j != i} l_ij P_i (d_ij x u_j) = -P_i w_i
+ * (i = 1..n, 2n equations in a basis of each plane normal to u_i), i.e. minimizing
+ * sum_{i<j} |d_ij|^2 l_ij^2 instead of kind 1's Frobenius norm (nearly collinear centres leave the
+ * latter's L indefinite). They differ from kind 1's in their values, not in what they prove.
+ * Exported for n >= 3.
+ *
  * kind = 0: no certificate was exported (the point was not certified by certificate 1 or 2, or
  * TriangulationParams::exportCertificates is off; the inverse-depth certificate and the SDP step
  * (3) are not exported yet). */
+//! Certificate::kind of certificate 1 with the baseline-weighted multipliers (certifiedBy 1).
+constexpr int CERTIFICATE_WEIGHTED = 4;
+
 struct CV_EXPORTS Certificate {
-    int kind = 0;                    //!< the TriangulationResult::certifiedBy it proves (1 or 2), 0 none
+    int kind = 0;                    //!< 1, 2: the TriangulationResult::certifiedBy it proves; CERTIFICATE_WEIGHTED (4); 0 none
     std::vector<Vec3d> centers;      //!< (n) c_i, world frame
     std::vector<Vec3d> bearings;     //!< (n) unit w_i, world frame
     Vec3d point = Vec3d::all(std::numeric_limits<double>::quiet_NaN());  //!< x, world frame
@@ -85,14 +104,14 @@ struct CV_EXPORTS Certificate {
 };
 
 /** @brief Re-checks a certificate in the library's rigorous arithmetic (the certificates'
- * error-bounded decisions, src/certificate.hpp). Kind 1: the bound of (C2) recomputed from the
+ * error-bounded decisions, src/certificate.hpp). Kind 1 and CERTIFICATE_WEIGHTED: the bound of (C2) recomputed from the
  * centres, bearings, point and l (mu_i recomputed as cos theta_i(x) - 1 and compared), with tau
  * proven for L again (Gershgorin or a Cholesky whose backward error is bounded). Kind 2: the bound
  * B2 of (K1)-(K4) recomputed from the centres, bearings and point (certificate 2's computation,
  * with its margins for libm's sin, cos and atan2).
- * @param certificate a Certificate of kind 1 or 2.
+ * @param certificate a Certificate of kind 1, 2 or CERTIFICATE_WEIGHTED.
  * @param lowerBound if not null, receives the recomputed bound (-inf when none follows).
- * @return true when (kind 1) mu matches, certificate.tau does not exceed the proven lambda_min
+ * @return true when (kind 1, CERTIFICATE_WEIGHTED) mu matches, certificate.tau does not exceed the proven lambda_min
  * bound and certificate.lowerBound does not exceed the recomputed bound, or (kind 2) a bound
  * follows and certificate.lowerBound does not exceed it. False for kind 0 or other kinds and
  * malformed certificates (wrong sizes, non-finite entries, bearings not unit to 16 eps, l not
