@@ -41,7 +41,7 @@ struct Row {
     int n = 0;
     double alg = 0, autoApi = 0, algBatch = 0, autoBatch = 0, sdp = 0, algCore = 0, autoCore = 0, gnCore = 0, cert1Core = 0;
     double autoBatchCall = 0;  // triangulate() per point on the batch tracks
-    int total = 0, by[4] = {0, 0, 0, 0}, nlopt = 0, batchExact = 0, batchTracks = 0, batchSkipped = 0;
+    int total = 0, by[4] = {0, 0, 0, 0}, weighted = 0, nlopt = 0, batchExact = 0, batchTracks = 0, batchSkipped = 0;
     double batchViews = 0;  // mean views per batch track
 };
 
@@ -160,6 +160,7 @@ int main(int argc, char** argv) {
             detail::solveAuto(unit[i], x0[i], ao, &sdp, &a);
             ++row.total;
             ++row.by[a.certifiedBy];
+            row.weighted += a.certifiedBy == 1 && a.weightedMultipliers;  // exported as kind 4 (certificate.hpp)
             row.nlopt += a.localStats.usedNlopt;
         }
         rows.push_back(row);
@@ -203,6 +204,9 @@ int main(int argc, char** argv) {
         json += buf;
     }
     json += "]}";
+    for (const Row& r : rows)
+        std::printf("n %d: certified by certificate 1 with the weighted multipliers (Certificate kind 4) %d of %d points\n", r.n,
+                    r.weighted, r.total);
     std::printf("%s\n", json.c_str());
     return sink == 12345.678 ? 1 : 0;
 }

@@ -29,7 +29,12 @@
 // With --profile, the CPU time of each step at fixed view counts (local solve, certificate 1, the
 // weighted multipliers) on the forward tracks.
 //
-// Usage: bench_forward [tracks=2000] [seed=1] [--consensus DEG] [--diagnose] [--before] [--unscreened] [--profile]
+// With --kinds, METHOD_AUTO exports its certificates (TriangulationParams::exportCertificates) and
+// the exported kinds are counted (1: certificate 1, 2: the convexity region, 4: the weighted
+// multipliers; certified without one: the inverse-depth certificate or the SDP step), each checked
+// with verifyCertificate; the timings then include the export.
+//
+// Usage: bench_forward [tracks=2000] [seed=1] [--consensus DEG] [--diagnose] [--before] [--unscreened] [--profile] [--kinds]
 //                      [--lens wide|fisheye|both]
 //                      [--jitter J] (lateral wobble of the path in baselines, default 0.002) [--rays FILE]
 #include <algorithm>
@@ -83,7 +88,7 @@ int main(int argc, char** argv) {
     int tracks = 2000;
     uint64_t seed = 1;
     double consensusDeg = 0.0;
-    bool diagnose = false, before = false, profile = false, unscreened = false, layers = false;
+    bool diagnose = false, before = false, profile = false, unscreened = false, layers = false, kinds = false;
     std::string lensArg = "both", raysFile;
     int positional = 0;
     forward_tracks::Settings settings;
@@ -94,6 +99,7 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[a], "--unscreened")) unscreened = true;
         else if (!std::strcmp(argv[a], "--layers")) layers = true;
         else if (!std::strcmp(argv[a], "--profile")) profile = true;
+        else if (!std::strcmp(argv[a], "--kinds")) kinds = true;
         else if (!std::strcmp(argv[a], "--lens") && a + 1 < argc) lensArg = argv[++a];
         else if (!std::strcmp(argv[a], "--rays") && a + 1 < argc) raysFile = argv[++a];
         else if (!std::strcmp(argv[a], "--jitter") && a + 1 < argc) settings.jitter = std::atof(argv[++a]);
@@ -104,6 +110,9 @@ int main(int argc, char** argv) {
     pu.method = ft::METHOD_AUTO;
     pa.method = ft::METHOD_ALGEBRAIC;
     pu.maxAngularError = pa.maxAngularError = consensusDeg * M_PI / 180.0;
+    pu.exportCertificates = kinds;
+    long kindCount[5] = {0, 0, 0, 0, 0}, kindsRejected = 0;  // --kinds: [0] certified without a certificate
+    double exportOn = 0.0, exportOff = 0.0, exportCalls = 0.0;  // --kinds: AUTO's CPU with the export on / off
     const forward_tracks::Settings& s = settings;
     if (profile) {
         forward_tracks::Settings ps = settings;
@@ -208,6 +217,22 @@ int main(int argc, char** argv) {
             const ft::TriangulationResult ru = ft::triangulateRays(C, W, pu);
             const double dAuto = cpuSeconds() - t0;
             sink = sink + ra.residual + ru.residual;
+            if (kinds) {
+                if (ru.exact) {
+                    ++kindCount[std::min(std::max(ru.certificate.kind, 0), 4)];
+                    kindsRejected += ru.certificate.kind != 0 && !ft::verifyCertificate(ru.certificate);
+                }
+                // The export's cost: the same call again with the export on and off, in alternated order.
+                ft::TriangulationParams off = pu;
+                off.exportCertificates = false;
+                for (int q = 0; q < 2; ++q) {
+                    const bool on = (q == 0) == (k % 2 == 0);
+                    const double c0 = cpuSeconds();
+                    sink = sink + ft::triangulateRays(C, W, on ? pu : off).residual;
+                    (on ? exportOn : exportOff) += cpuSeconds() - c0;
+                }
+                exportCalls += 1.0;
+            }
             for (Bin* b : {&all, &*std::find_if(bins.begin(), bins.end(), [&](const Bin& b) { return n >= b.lo && n <= b.hi; })}) {
                 ++b->tracks;
                 b->algSum += dAlg;
@@ -342,6 +367,14 @@ int main(int argc, char** argv) {
         totSolved += all.solved;
         totCert += all.certified;
     }
+    if (kinds)
+        std::printf("exported certificates of the certified points: kind 1 %ld, kind 2 %ld, kind 4 (weighted) %ld, none "
+                    "(inverse depth or SDP) %ld; rejected by verifyCertificate %ld\n",
+                    kindCount[1], kindCount[2], kindCount[4], kindCount[0], kindsRejected);
+    if (kinds)
+        std::printf("export cost (every call again with and without exportCertificates, alternated): on %.3f us/point, off %.3f "
+                    "us/point, ratio %.3f\n", 1e6 * exportOn / std::max(exportCalls, 1.0), 1e6 * exportOff / std::max(exportCalls, 1.0),
+                    exportOn / std::max(exportOff, 1e-300));
     if (before)
         for (int which = 0; which < 2; ++which) {
             const CoreTally& c = which ? coreBefore : coreNow;

@@ -351,6 +351,7 @@ def cmd_retriangulate(args: argparse.Namespace) -> int:
     if src == dst:
         raise InputError(f"{args.out}: --out is the input model folder; give another folder")
     folder = AtomicFolder(args.out)  # checks the target before any work
+    certificates_path = certificates_json_target(args.certificates_json, dst)
     model = colmap_model.read_model(args.colmap_model)
     say(
         f"{PROG}: COLMAP {model.format} model {args.colmap_model}: {len(model.camera_ids)} cameras, {model.num_images} "
@@ -370,6 +371,7 @@ def cmd_retriangulate(args: argparse.Namespace) -> int:
         result = retriangulate.retriangulate_model(
             model, method, args.max_angular_error, args.min_triangulation_angle,
             inlier_rule=INLIER_RULES[args.inlier_rule], repeated_images=args.repeated_images,
+            export_certificates=bool(args.certificates_json),
             progress=(lambda done, total: bar.update(done - bar.n)) if bar is not None else None,
         )
     except ft.error as e:
@@ -378,15 +380,49 @@ def cmd_retriangulate(args: argparse.Namespace) -> int:
         ft.setNumThreads(previous)
         if bar is not None:
             bar.close()
-    with folder:
+    certified = 0
+    with folder, ftio.AtomicOutputs() as out:
         colmap_model.write_model(folder.scratch, model, result.keep, result.xyz, result.error, result.linked)
         with open(folder.path("certificates.csv"), "w", encoding="utf-8", newline="\n") as f:
             retriangulate.write_certificates(f, model, result)
+        if certificates_path is not None:
+            # One line per written point with a certificate, in the order of points3D (result.keep).
+            inside, path = certificates_path
+            ids = model.point_ids[result.keep].tolist()
+            kept = [result.certificates[k] for k in result.keep.tolist()]
+            if inside:
+                with open(folder.path(path), "w", encoding="utf-8", newline="\n") as f:
+                    certified = cli_certificates.write_jsonl(f, ids, kept)
+            else:
+                certified = cli_certificates.write_jsonl(out.open(path), ids, kept)
         folder.commit()
+        out.commit()
     for line in retriangulate.summary_lines(model, result, time.perf_counter() - t0, method_name, args.threads):
         say(line)
     say(f"wrote {args.out} ({model.format}: cameras, images, points3D with {len(result.keep)} points; certificates.csv)")
+    if certificates_path is not None:
+        say(f"wrote {args.certificates_json} (JSON Lines, {certified} certificates)")
     return 0
+
+
+# The files retriangulate writes into its output folder (colmap_model.write_model, certificates.csv).
+MODEL_FILES = {"cameras.txt", "images.txt", "points3D.txt", "cameras.bin", "images.bin", "points3D.bin", "certificates.csv"}
+
+
+def certificates_json_target(path: Optional[str], model_folder: str) -> "Optional[tuple[bool, str]]":
+    """retriangulate's --certificates-json: None without it; (True, name) for a file directly in the
+    output model folder (written with the folder, all or nothing), else (False, path) (checked now)."""
+    if not path:
+        return None
+    full = os.path.abspath(path)
+    if os.path.dirname(full) == model_folder:
+        if os.path.basename(full) in MODEL_FILES:
+            raise InputError(f"{path}: --certificates-json is the same file as another output")
+        return True, os.path.basename(full)
+    if full == model_folder:
+        raise InputError(f"{path}: --certificates-json is the output model folder")
+    ftio.AtomicOutputs.check_target(path)
+    return False, path
 
 
 def border_field_of_view(c: ft.Camera, per_side: int = 128) -> str:
@@ -510,6 +546,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="an image twice in a track: best (default: keep the observation of lower MSAC score, the "
                         "first or the best-fitting later one; one more solve per such point) or first (keep the "
                         "first, as before)")
+    cli_certificates.add_option(r, "; one line per written point (points3D's order) with a certificate, from the "
+                                   "solve that gave its XYZ; a bare file name inside --out goes with the model")
     r.add_argument("--threads", type=int, default=_default_threads(), metavar="N",
                    help="worker threads (default: the available cores)")
     add_progress_options(r)

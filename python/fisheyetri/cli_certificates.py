@@ -18,11 +18,12 @@ from typing import Any, Dict, Optional, Sequence, TextIO
 FIELDS = ("kind", "centers", "bearings", "point", "mu", "l", "tau", "lowerBound")
 
 
-def add_option(parser: argparse.ArgumentParser) -> None:
+def add_option(parser: argparse.ArgumentParser, more: str = "") -> None:
     parser.add_argument(
         "--certificates-json", metavar="PATH", default=None,
         help="also write the certificate of every certified point here, as JSON Lines (one object per point: "
-        "point_id and the fields of fisheyetri.Certificate, exact doubles); turns on exportCertificates")
+        "point_id and the fields of fisheyetri.Certificate, exact doubles; kinds 1, 2 and 4, "
+        "opencv2/fisheyetri/certificate.hpp); turns on exportCertificates" + more)
 
 
 def record(point_id: Any, certificate: Any) -> Dict[str, Any]:

@@ -85,6 +85,9 @@ class RetriangulationResult:
     repeated_resolved: int = 0  # points solved a second time (X2)
     seconds_repeated: float = 0.0  # of seconds_triangulate, the repeated images' step 2
     repeated_rule: str = "best"  # retriangulate_model's repeated_images
+    # (P,) the exported certificate of each point (fisheyetri.Certificate, None where none), from the
+    # solve whose result the point keeps; None unless retriangulate_model(export_certificates=True).
+    certificates: Optional[List[Any]] = None
 
 
 def _rows_by_image(image_index: np.ndarray) -> List[np.ndarray]:
@@ -161,6 +164,7 @@ def retriangulate_model(
     progress: Optional[Callable[[int, int], None]] = None,
     inlier_rule: int = ft.INLIERS_AT_POINT_MSAC,
     repeated_images: str = "best",
+    export_certificates: bool = False,
 ) -> RetriangulationResult:
     """Re-triangulates every track of the model (threads: ft.getNumThreads()); see the module doc.
     `inlier_rule`: TriangulationParams.inlierRule (ft.INLIERS_AT_POINT_MSAC, the default: the
@@ -169,7 +173,9 @@ def retriangulate_model(
     largest set of observations a point sees within the threshold).
     `repeated_images`: "best" (the default: an image repeated in a track keeps the observation of lower
     MSAC score, the first or the best-fitting later one; module doc) or "first" (the first, one solve,
-    the rule before)."""
+    the rule before).
+    `export_certificates`: also keep each point's certificate (TriangulationParams.exportCertificates;
+    RetriangulationResult.certificates), from the same solve as its xyz (doc/certificates.md)."""
     if repeated_images not in ("best", "first"):
         raise ValueError(f"repeated_images must be 'best' or 'first', got {repeated_images!r}")
     cameras = cameras_for_images(model)
@@ -198,6 +204,9 @@ def retriangulate_model(
         group = order[size[gid] >= 2]  # elements of repeated images, grouped, in track order within a group
     settings = triangulation_settings(max_angular_error_deg, min_triangulation_angle_deg, inlier_rule)
     tau = settings["maxAngularError"]
+    if export_certificates:
+        settings = dict(settings, exportCertificates=True)
+    certificates: Optional[List[Any]] = [None] * P if export_certificates else None
 
     def solve(rows: np.ndarray, with_progress: bool):
         if not len(rows):
@@ -228,6 +237,9 @@ def retriangulate_model(
             dst[idx[take]] = np.asarray(src)[take]
         for c, src in record.point_columns(batch).items():
             columns[c][idx[take]] = src[take]
+        if certificates is not None:  # the certificate of the solve the point keeps
+            for p, c in zip(idx[take].tolist(), [c for c, t in zip(batch.certificates, take) if t]):
+                certificates[p] = c
         el = np.ones(len(rows), bool) if points is None else np.isin(point_of[rows], points)
         inlier[rows[el]] = np.asarray(batch.inliers, dtype=bool)[el]
         rep[rows[el]] = np.asarray(batch.reprojectionErrors)[el]
@@ -319,7 +331,7 @@ def retriangulate_model(
         error_before=_mean(before),
         error_before_kept=_mean(before[linked]), error_after=_mean(rep[linked]), seconds_triangulate=seconds,
         solved=chosen, repeated_decided=decided, repeated_changed=changed_pairs, repeated_resolved=resolved,
-        seconds_repeated=seconds_repeated, repeated_rule=repeated_images,
+        seconds_repeated=seconds_repeated, repeated_rule=repeated_images, certificates=certificates,
     )
 
 

@@ -158,8 +158,9 @@ const std::vector<ParamField>& triangulationParamFields() {
                 "5 with the far intervals)", "", "", "UNCERTAINTY_* bit flags"),
         flag("exportCertificates", &P::exportCertificates,
              "fill TriangulationResult::certificate with what a verifier needs to re-check the proof of a point "
-             "certified by certificate 1 (n centres, bearings and an n x n multiplier matrix per point; "
-             "certificate.hpp, verifyCertificate)",
+             "certified by certificate 1 (kind 1, or kind 4 with the baseline-weighted multipliers: n centres, "
+             "bearings and an n x n multiplier matrix per point) or by the convexity region (kind 2: centres, "
+             "bearings, point); certificate.hpp, verifyCertificate",
              "certificates are large, so they are exported only on request"),
     };
     return table;

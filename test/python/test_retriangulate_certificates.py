@@ -1,0 +1,129 @@
+# This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+"""``fisheyetri retriangulate --certificates-json PATH``: the JSON Lines of the written model's
+certified points (doc/certificates.md), one line per written point with a certificate in
+points3D's order, its point the written XYZ bit for bit; every line verifies with
+fisheyetri.verifyCertificate and with the independent checker (test/certificate_checker.py), and
+tampered lines are rejected by both. The model: the retriangulate tests' synthetic COLMAP model
+(colmap_scene.py, 300 points, seed 3)."""
+
+import csv
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import fisheyetri as ft
+from fisheyetri import cli
+from fisheyetri import colmap_model as cm
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from colmap_scene import make_scene, write_text_model  # noqa: E402
+
+CHECKER = Path(__file__).resolve().parent.parent / "certificate_checker.py"
+
+
+def run(argv, capsys):
+    code = cli.main(argv)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def independent_verdicts(path):
+    out = subprocess.run([sys.executable, str(CHECKER), str(path)], capture_output=True, text=True, check=True)
+    return out.stdout.splitlines()
+
+
+@pytest.fixture(scope="module")
+def model_dir(tmp_path_factory):
+    d = tmp_path_factory.mktemp("model_txt")
+    write_text_model(make_scene(num_points=300, seed=3), str(d))
+    return d
+
+
+@pytest.fixture(scope="module")
+def written(model_dir, tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("recert")
+    out, path = tmp / "out", tmp / "certificates.jsonl"
+    code = cli.main(["retriangulate", "--colmap-model", str(model_dir), "--out", str(out), "--certificates-json",
+                     str(path), "--threads", "2", "-q"])
+    assert code == 0
+    return out, path
+
+
+def test_every_written_certified_point_has_one_line_in_points3d_order_with_the_written_xyz(written):
+    out, path = written
+    records = [json.loads(line) for line in path.read_text().splitlines()]
+    model = cm.read_model(str(out))
+    xyz = {int(i): model.xyz[k] for k, i in enumerate(model.point_ids)}
+    with open(out / "certificates.csv", newline="") as f:
+        rows = {int(r["point3D_id"]): r for r in csv.DictReader(f)}
+    ids = [r["point_id"] for r in records]
+    written_order = [int(i) for i in model.point_ids]
+    assert ids == [i for i in written_order if i in set(ids)]  # a subsequence of points3D, in its order
+    # Every written point certified by certificate 1 (either multipliers) or 2 has a line, except
+    # the inverse-depth certificate's points (certifiedBy 2, not exported): kind 2 lines only where
+    # the convexity region proves it. Kinds 1 and 4 cover every certifiedBy 1.
+    by1 = [i for i in written_order if rows[i]["exact"] == "1" and rows[i]["certified_by"] == "1"]
+    kinds = {r["point_id"]: r["kind"] for r in records}
+    assert set(by1) <= set(kinds), sorted(set(by1) - set(kinds))[:5]
+    assert {kinds[i] for i in by1} <= {1, 4}
+    assert all(rows[i]["exact"] == "1" for i in ids)
+    assert len(records) >= 100, len(records)
+    for rec in records:
+        assert rec["point"] == [float(v) for v in xyz[rec["point_id"]]], rec["point_id"]  # the written XYZ
+        c = ft.Certificate(**{k: v for k, v in rec.items() if k != "point_id"})
+        check = ft.verifyCertificate(c)
+        assert check, (rec["point_id"], check.reason)
+    print("retriangulate --certificates-json: %d lines of %d written points, kinds %s"
+          % (len(records), len(written_order), {k: list(kinds.values()).count(k) for k in set(kinds.values())}))
+
+
+def test_both_checkers_accept_every_line_and_reject_tampered_ones(written, tmp_path):
+    _, path = written
+    lines = path.read_text().splitlines()
+    assert independent_verdicts(path) == ["accept"] * len(lines)
+    tampered = []
+    for line in lines[:40]:
+        rec = json.loads(line)
+        t = dict(rec, lowerBound=rec["lowerBound"] * (1 + 1e-6) + 1e-12)  # above f at the point
+        tampered.append(t)
+        p = np.array(rec["point"]) + 0.1 * (np.array(rec["point"]) - np.array(rec["centers"][0]))
+        tampered.append(dict(rec, point=p.tolist()))  # moved by 10% of its distance from the first centre
+    bad = tmp_path / "tampered.jsonl"
+    bad.write_text("".join(json.dumps(t) + "\n" for t in tampered))
+    verdicts = independent_verdicts(bad)
+    assert len(verdicts) == len(tampered)
+    for t, v in zip(tampered, verdicts):
+        library = ft.verifyCertificate(ft.Certificate(**{k: x for k, x in t.items() if k != "point_id"}))
+        assert not library and v != "accept", (t["point_id"], v, library.reason)
+
+
+def test_a_file_inside_the_output_folder_goes_with_the_model_and_a_model_file_name_is_refused(model_dir, tmp_path,
+                                                                                               capsys):
+    out = tmp_path / "out"
+    code, stdout, err = run(["retriangulate", "--colmap-model", str(model_dir), "--out", str(out),
+                             "--certificates-json", str(out / "certificates.jsonl"), "--threads", "2"], capsys)
+    assert code == 0, err
+    assert (out / "certificates.jsonl").exists() and (out / "points3D.txt").exists()
+    assert "JSON Lines" in stdout
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no scratch left
+    out2 = tmp_path / "out2"
+    code, _, err = run(["retriangulate", "--colmap-model", str(model_dir), "--out", str(out2),
+                        "--certificates-json", str(out2 / "points3D.txt")], capsys)
+    assert code == 1
+    assert "--certificates-json is the same file as another output" in err
+    assert not out2.exists()
+
+
+def test_without_the_option_nothing_is_kept(model_dir):
+    from fisheyetri import retriangulate
+
+    m = cm.read_model(str(model_dir))
+    r = retriangulate.retriangulate_model(m, ft.METHOD_AUTO)
+    assert r.certificates is None
+    r = retriangulate.retriangulate_model(m, ft.METHOD_AUTO, export_certificates=True)
+    assert len(r.certificates) == m.num_points
+    assert all(c is None or bool(ft.verifyCertificate(c)) for c in r.certificates)
