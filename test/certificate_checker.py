@@ -297,6 +297,12 @@ def check(c):
         return check_weighted(c)
     if c.get("kind") != 1:
         return "reject kind"
+    return check_lagrangian_scaled(c)
+
+
+def check_lagrangian_exact(c):
+    """Kind 1 by exact rational LDL^T of the 3n x 3n L - tau I (the first checker; slow for n >> 10:
+    check() uses check_lagrangian_scaled(), and the tests compare both on small n)."""
     n = len(c["centers"])
     if n < 2 or len(c["bearings"]) != n or len(c["mu"]) != n or len(c["l"]) != n:
         return "reject shape"
@@ -391,7 +397,7 @@ def _float_cholesky(A):
     return R
 
 
-def _proven_positive_definite(A):
+def _proven_positive_definite(A, exact_fallback=True):
     """(W1) for the exact symmetric rational matrix A: the float Cholesky of A - s I with its error
     bounded exactly (see above), s halved from mean(diag A) until it is proven; else exact LDL^T."""
     m = len(A)
@@ -430,67 +436,129 @@ def _proven_positive_definite(A):
         if worst < sq_s:
             return True
         break
-    return positive_definite(A)
+    return exact_fallback and positive_definite(A)
 
 
-def check_weighted(c):
-    """Kind 4: (W1) and (W2) of certificate.hpp, in exact rational arithmetic on the doubles."""
+def _dyadic(v):
+    """A double as (integer mantissa, exponent): v = m 2^e exactly."""
+    m, e = math.frexp(v)
+    return int(m * (1 << 53)), e - 53
+
+
+def check_lagrangian_scaled(c):
+    """Kinds 1 and 4, (C1)/(W1) and (C2)/(W2), exactly, in integer arithmetic: every input double is
+    an integer times 2^E (E the least exponent among them, so the integers are exact), and the sums
+    and products of the inequalities are integers at scales 2^(kE); only B's last division is a
+    Fraction. (C1) by the cheapest sufficient test, each exact: block Gershgorin with |d_ij| rounded
+    up (L - tau I >= min_i (1 + mu_i - tau - sum_j |l_ij| |d_ij|) I), else the n x n comparison
+    matrix K (K_ii = 1 + mu_i - tau, K_ij = -|l_ij| |d_ij|_up: v^T (L - tau I) v >= z^T K z with
+    z_i = |v_i|, as ||l_ij [d_ij]_x||_2 = |l_ij| |d_ij|) proven positive definite, else L - tau I
+    itself (_proven_positive_definite)."""
     n = len(c["centers"])
     if n < 2 or len(c["bearings"]) != n or len(c["mu"]) != n or len(c["l"]) != n or any(len(r) != n for r in c["l"]):
         return "reject shape"
-    C = [[Q(v) for v in row] for row in c["centers"]]
-    W = [[Q(v) for v in row] for row in c["bearings"]]
-    mu = [Q(v) for v in c["mu"]]
-    l = [[Q(v) for v in row] for row in c["l"]]
-    tau, lower = Q(c["tau"]), Q(c["lowerBound"])
+    fl = lambda v: float(v)  # noqa: E731
+    centers = [[fl(v) for v in row] for row in c["centers"]]
+    bearings = [[fl(v) for v in row] for row in c["bearings"]]
+    mu = [fl(v) for v in c["mu"]]
+    l = [[fl(v) for v in row] for row in c["l"]]
+    tau, lower = fl(c["tau"]), fl(c["lowerBound"])
+    values = [v for row in centers + bearings + l for v in row] + mu + [tau, lower]
+    if not all(math.isfinite(v) for v in values) or not all(math.isfinite(fl(v)) for v in c["point"]):
+        return "reject non-finite entries"
     if any(l[i][i] != 0 or any(l[i][j] != l[j][i] for j in range(n)) for i in range(n)):
         return "reject l not symmetric with zero diagonal"
     if not tau > 0:
         return "reject tau <= 0"
-    # L (3n x 3n): L_ii = (1 + mu_i) I, L_ij = -l_ij [d_ij]_x, d_ij = c_j - c_i.
-    m = 3 * n
-    L = [[Q(0)] * m for _ in range(m)]
+    x = [fl(v) for v in c["point"]]
+    U = []  # u*_i: the doubles nearest (x - c_i) / |x - c_i| as computed here (any u* is allowed)
     for i in range(n):
-        for k in range(3):
-            L[3 * i + k][3 * i + k] = 1 + mu[i]
-        for j in range(n):
-            if j == i or l[i][j] == 0:
-                continue
-            d = [C[j][k] - C[i][k] for k in range(3)]
-            X = [[0, -d[2], d[1]], [d[2], 0, -d[0]], [-d[1], d[0], 0]]
-            for a in range(3):
-                for b in range(3):
-                    L[3 * i + a][3 * j + b] = -l[i][j] * X[a][b]
-    # (W2) first (cheap next to (W1)): u*_i the doubles nearest (x - c_i) / |x - c_i|.
-    x = [float(v) for v in c["point"]]
-    U = []
-    for i in range(n):
-        dv = [x[k] - float(c["centers"][i][k]) for k in range(3)]
+        dv = [x[k] - centers[i][k] for k in range(3)]
         r = math.sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2])
         if not r > 0:
             return "reject point on a centre"
-        U.append([Q(dv[k] / r) for k in range(3)])
-    u = [U[i][k] for i in range(n) for k in range(3)]
-    w = [W[i][k] for i in range(n) for k in range(3)]
-    lag = Q(0)
+        U.append([dv[k] / r for k in range(3)])
+    scaled = [v for row in centers + bearings + l + U for v in row] + mu
+    allv = [v for v in scaled if v != 0] + [1.0]
+    E = min(_dyadic(v)[1] for v in allv)
+
+    def z(v):  # v as an integer at scale 2^E
+        if v == 0:
+            return 0
+        m, e = _dyadic(v)
+        return m << (e - E)
+
+    Ci = [[z(v) for v in row] for row in centers]
+    Wi = [[z(v) for v in row] for row in bearings]
+    Ui = [[z(v) for v in row] for row in U]
+    Mi = [z(v) for v in mu]
+    Li = [[z(v) for v in row] for row in l]
+    one = z(1.0)
+    D = {}  # d_ij = c_j - c_i, scale E
     for i in range(n):
-        lag += sum((U[i][k] - W[i][k]) ** 2 for k in range(3)) / 2 + mu[i] / 2 * (dot(U[i], U[i]) - 1)
+        for j in range(n):
+            if j != i and Li[i][j] != 0:
+                D[i, j] = [Ci[j][k] - Ci[i][k] for k in range(3)]
+    # r = L u* - w at scale 3E: (1 + mu_i) u_i - w_i - sum_j l_ij [d_ij]_x u_j = ... - l_ij (d_ij x u_j).
+    r2 = 0
+    for i in range(n):
+        ri = [((one + Mi[i]) * Ui[i][k]) * one - Wi[i][k] * one * one for k in range(3)]
+        for j in range(n):
+            if (i, j) in D:
+                d, u = D[i, j], Ui[j]
+                cr = [d[1] * u[2] - d[2] * u[1], d[2] * u[0] - d[0] * u[2], d[0] * u[1] - d[1] * u[0]]
+                for k in range(3):
+                    ri[k] -= Li[i][j] * cr[k]
+        r2 += ri[0] * ri[0] + ri[1] * ri[1] + ri[2] * ri[2]  # scale 6E
+    # Lag(u*) at scale 4E.
+    lag = 0
+    for i in range(n):
+        du = [Ui[i][k] - Wi[i][k] for k in range(3)]
+        lag += (du[0] * du[0] + du[1] * du[1] + du[2] * du[2]) * one * one  # /2 below
+        uu = Ui[i][0] * Ui[i][0] + Ui[i][1] * Ui[i][1] + Ui[i][2] * Ui[i][2]
+        lag += Mi[i] * (uu - one * one) * one  # /2 below
         for j in range(i + 1, n):
-            if l[i][j] != 0:
-                d = [C[j][k] - C[i][k] for k in range(3)]
-                lag += l[i][j] * dot(U[i], cross(U[j], d))  # det[u_i, u_j, d_ij]
-    r2 = Q(0)
-    for a in range(m):
-        v = sum(L[a][b] * u[b] for b in range(m) if L[a][b] != 0) - w[a]
-        r2 += v * v
-    B = (lag - r2 / (2 * tau)) / n
-    if not lower <= B:
-        return "reject lowerBound %.17g above the proven %.17g" % (float(lower), float(B))
-    # (W1).
-    A = [[L[a][b] - (tau if a == b else 0) for b in range(m)] for a in range(m)]
+            if (i, j) in D:
+                d, uj = D[i, j], Ui[j]
+                cr = [uj[1] * d[2] - uj[2] * d[1], uj[2] * d[0] - uj[0] * d[2], uj[0] * d[1] - uj[1] * d[0]]
+                lag += 2 * Li[i][j] * (Ui[i][0] * cr[0] + Ui[i][1] * cr[1] + Ui[i][2] * cr[2])  # det[u_i, u_j, d_ij]
+    s = Q(2) ** E
+    B = (Q(lag) * s ** 4 / 2 - Q(r2) * s ** 6 / (2 * Q(tau))) / n
+    if not Q(lower) <= B:
+        return "reject lowerBound %.17g above the proven %.17g" % (lower, float(B))
+    # (C1): |l_ij| |d_ij| rounded up, exactly (scale E for d, so |d| = isqrt(...) + 1 times 2^E).
+    R = [[Q(0)] * n for _ in range(n)]
+    for (i, j), d in D.items():
+        dn = math.isqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) + 1
+        R[i][j] = abs(Q(l[i][j])) * dn * s
+    diag = [1 + Q(mu[i]) - Q(tau) for i in range(n)]
+    if all(diag[i] > sum(R[i]) for i in range(n)):
+        return "accept"
+    K = [[diag[i] if i == j else -R[i][j] for j in range(n)] for i in range(n)]
+    if _proven_positive_definite(K, exact_fallback=False):
+        return "accept"
+    m = 3 * n
+    A = [[Q(0)] * m for _ in range(m)]
+    for i in range(n):
+        for k in range(3):
+            A[3 * i + k][3 * i + k] = diag[i]
+        for j in range(n):
+            if (i, j) in D:
+                d = [Q(v) * s for v in D[i, j]]
+                X = [[0, -d[2], d[1]], [d[2], 0, -d[0]], [-d[1], d[0], 0]]
+                lij = Q(l[i][j])
+                for a in range(3):
+                    for b in range(3):
+                        if X[a][b] != 0:
+                            A[3 * i + a][3 * j + b] = -lij * X[a][b]
     if not _proven_positive_definite(A):
         return "reject L - tau I not positive definite"
     return "accept"
+
+
+def check_weighted(c):
+    """Kind 4: (W1) and (W2) of certificate.hpp, kind 1's (C1) and (C2) verbatim."""
+    return check_lagrangian_scaled(c)
 
 
 def certificates_of(text):

@@ -65,6 +65,7 @@ from ._core import (
     UNCERTAINTY_FAR_INTERVAL,
     STATUS_OK,
     STATUS_OUTSIDE_VALID_REGION,
+    CERTIFICATE_WEIGHTED,
     Camera,
     Certificate,
     CertificateCheck,
@@ -109,6 +110,7 @@ from ._core import (
 )
 
 __all__ = [
+    "CERTIFICATE_WEIGHTED",
     "Camera",
     "Certificate",
     "CertificateCheck",

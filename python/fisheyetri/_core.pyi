@@ -317,9 +317,10 @@ class TriangulationParams:
     @property
     def exportCertificates(self) -> bool:
         """fill TriangulationResult::certificate with what a verifier needs to re-check the proof of a
-        point certified by certificate 1 (n centres, bearings and an n x n multiplier matrix per
-        point; certificate.hpp, verifyCertificate) (default False: certificates are large, so they
-        are exported only on request).
+        point certified by certificate 1 (kind 1, or kind 4 with the baseline-weighted multipliers:
+        n centres, bearings and an n x n multiplier matrix per point) or by the convexity region
+        (kind 2: centres, bearings, point); certificate.hpp, verifyCertificate (default False:
+        certificates are large, so they are exported only on request).
         """
     @exportCertificates.setter
     def exportCertificates(self, value: bool) -> None: ...
@@ -410,9 +411,9 @@ class TriangulationResult:
     def __setstate__(self, state: Any) -> None: ...
     @property
     def certificate(self) -> Certificate | None:
-        """with exportCertificates, the proof of a point certified by certificate 1 (kind 1) or by the
-        convexity region (kind 2), a copy; None otherwise (not certified, the SDP step or the
-        inverse-depth certificate).
+        """with exportCertificates, the proof of a point certified by certificate 1 (kind 1, or 4 with
+        the baseline-weighted multipliers) or by the convexity region (kind 2), a copy; None
+        otherwise (not certified, the SDP step or the inverse-depth certificate).
         """
 
 class TriangulationBatch:
@@ -707,13 +708,15 @@ def readCameras(path: _Path, format: str, return_format: Literal[True]) -> tuple
 def readCameras(path: _Path, format: str='auto', return_format: bool=False) -> list[Camera] | tuple[list[Camera], str]: ...
 def readColmapCamerasFromBuffer(buffer: bytes | bytearray | memoryview, name: _Path='<buffer>') -> dict[int, Camera]: ...
 def colmapCameraModels() -> list[tuple[int, str, int, str | None]]: ...
+CERTIFICATE_WEIGHTED: Final[int]
 
 class Certificate:
     def __init__(self, **fields: Any) -> None: ...
     @property
     def kind(self) -> int:
-        """the TriangulationResult.certifiedBy it proves (1: the Lagrangian certificate, 2: the
-        convexity region); 0 none.
+        """1: the Lagrangian certificate, 2: the convexity region (the TriangulationResult.certifiedBy
+        it proves), 4 (CERTIFICATE_WEIGHTED): the Lagrangian certificate with the baseline-weighted
+        multipliers (certifiedBy 1); 0 none.
         """
     @kind.setter
     def kind(self, value: int) -> None: ...
@@ -734,19 +737,19 @@ class Certificate:
     def point(self, value: _F64) -> None: ...
     @property
     def mu(self) -> _F64:
-        """the multipliers mu_i = cos theta_i(x) - 1 (kind 1; kind 2: empty)."""
+        """the multipliers mu_i = cos theta_i(x) - 1 (kinds 1 and 4; kind 2: empty)."""
     @mu.setter
     def mu(self, value: _F64) -> None: ...
     @property
     def l(self) -> _F64:
-        """the multipliers l_ij of the coplanarity constraints (symmetric, zero diagonal; kind 1; kind
-        2: empty).
+        """the multipliers l_ij of the coplanarity constraints (symmetric, zero diagonal; kinds 1 and
+        4; kind 2: empty).
         """
     @l.setter
     def l(self, value: _F64) -> None: ...
     @property
     def tau(self) -> float:
-        """a proven lower bound of lambda_min(L) (kind 1; kind 2: 0)."""
+        """a proven lower bound of lambda_min(L) (kinds 1 and 4; kind 2: 0)."""
     @tau.setter
     def tau(self, value: float) -> None: ...
     @property

@@ -123,12 +123,14 @@ Certificate certificateFromState(py::handle state, const char* where) {
 py::object certificateOrNone(const Certificate& c) { return c.kind == 0 ? py::none() : py::cast(c); }
 
 void bindCertificate(py::module_& m) {
+    m.attr("CERTIFICATE_WEIGHTED") = ft::CERTIFICATE_WEIGHTED;  // Certificate.kind of the weighted multipliers
     py::class_<Certificate> cls(
         m, "Certificate",
         "An exported optimality certificate (TriangulationParams.exportCertificates; C++ cv::fisheyetri::Certificate,\n"
         "whose header, opencv2/fisheyetri/certificate.hpp, states the inequalities; doc/certificates.md).\n\n"
-        "kind (the certifiedBy it proves: 1 or 2), centers (n, 3), bearings (n, 3) unit, point (3,), mu (n,),\n"
-        "l (n, n) symmetric with a zero diagonal, tau (kind 1 only), lowerBound (the bound on f = mean(1 - cos)\n"
+        "kind (1 or 2: the certifiedBy it proves; 4 = CERTIFICATE_WEIGHTED: certificate 1 with the baseline-weighted\n"
+        "multipliers), centers (n, 3), bearings (n, 3) unit, point (3,), mu (n,), l (n, n) symmetric with a zero\n"
+        "diagonal, tau (kinds 1 and 4), lowerBound (the bound on f = mean(1 - cos)\n"
         "it proves),\n"
         "all in the world frame of the call. Attributes return copies and may be set (to build or tamper\n"
         "with one); verifyCertificate() re-checks it. Picklable; == compares every field.");
@@ -145,13 +147,13 @@ void bindCertificate(py::module_& m) {
         const char* type;
         const char* doc;
     } attributes[] = {
-        {"kind", "int", "the TriangulationResult.certifiedBy it proves (1: the Lagrangian certificate, 2: the convexity region); 0 none"},
+        {"kind", "int", "1: the Lagrangian certificate, 2: the convexity region (the TriangulationResult.certifiedBy it proves), 4 (CERTIFICATE_WEIGHTED): the Lagrangian certificate with the baseline-weighted multipliers (certifiedBy 1); 0 none"},
         {"centers", "ndarray (n, 3) float64", "the ray origins c_i, world frame"},
         {"bearings", "ndarray (n, 3) float64", "the unit bearings w_i the solve used, world frame"},
         {"point", "ndarray (3,) float64", "the certified point x, world frame"},
-        {"mu", "ndarray (n,) float64", "the multipliers mu_i = cos theta_i(x) - 1 (kind 1; kind 2: empty)"},
-        {"l", "ndarray (n, n) float64", "the multipliers l_ij of the coplanarity constraints (symmetric, zero diagonal; kind 1; kind 2: empty)"},
-        {"tau", "float", "a proven lower bound of lambda_min(L) (kind 1; kind 2: 0)"},
+        {"mu", "ndarray (n,) float64", "the multipliers mu_i = cos theta_i(x) - 1 (kinds 1 and 4; kind 2: empty)"},
+        {"l", "ndarray (n, n) float64", "the multipliers l_ij of the coplanarity constraints (symmetric, zero diagonal; kinds 1 and 4; kind 2: empty)"},
+        {"tau", "float", "a proven lower bound of lambda_min(L) (kinds 1 and 4; kind 2: 0)"},
         {"lowerBound", "float", "the bound on f = mean(1 - cos theta_i) over every point that it proves"},
     };
     for (const auto& a : attributes) {
@@ -210,7 +212,7 @@ void bindCertificate(py::module_& m) {
     result.def_property_readonly(
         "certificate", [](const ft::TriangulationResult& r) { return certificateOrNone(r.certificate); },
         "certificate -> Certificate | None: with exportCertificates, the proof of a point certified by certificate 1 "
-        "(kind 1) or by the convexity region (kind 2), a copy; None otherwise (not certified, the SDP step or the "
+        "(kind 1, or 4 with the baseline-weighted multipliers) or by the convexity region (kind 2), a copy; None otherwise (not certified, the SDP step or the "
         "inverse-depth certificate).");
 
     // The batches: one entry per point, aligned with points / pointIndices (None where none).

@@ -127,3 +127,39 @@ def test_without_the_option_nothing_is_kept(model_dir):
     r = retriangulate.retriangulate_model(m, ft.METHOD_AUTO, export_certificates=True)
     assert len(r.certificates) == m.num_points
     assert all(c is None or bool(ft.verifyCertificate(c)) for c in r.certificates)
+
+
+def forward_track(k, n=14):
+    """A camera moving forward (centres on a line, wobbling by 0.2% of the path), the point ahead,
+    bearings with ~1e-3 rad of noise: where certificate 1 is proven by the weighted multipliers."""
+    rng = np.random.default_rng(9402 + k)
+    t = np.linspace(0.0, 1.0, n)
+    centers = np.stack([0.002 * np.sin(7 * t + k), 0.002 * np.cos(5 * t + 2 * k), t], axis=1)
+    X = np.array([rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(4, 10)])
+    w = X - centers + rng.normal(scale=1e-3, size=centers.shape) * np.linalg.norm(X - centers, axis=1)[:, None]
+    return centers, w / np.linalg.norm(w, axis=1)[:, None]
+
+
+def test_forward_motion_points_come_as_the_weighted_kind_and_both_checkers_agree_on_them(tmp_path):
+    certs = []
+    for k in range(30):
+        C, W = forward_track(k)
+        r = ft.triangulateRays(C, W, exportCertificates=True)
+        if r.certificate is not None and r.certificate.kind == ft.CERTIFICATE_WEIGHTED:
+            assert r.certifiedBy == 1
+            certs.append(r.certificate)
+    assert ft.CERTIFICATE_WEIGHTED == 4
+    assert len(certs) >= 10, len(certs)
+    records = []
+    for c in certs:
+        rec = {name: (getattr(c, name).tolist() if hasattr(getattr(c, name), "tolist") else getattr(c, name))
+               for name in ("kind", "centers", "bearings", "point", "mu", "l", "tau", "lowerBound")}
+        records.append((rec, True))
+        records.append((dict(rec, lowerBound=rec["lowerBound"] * (1 + 1e-6) + 1e-12), False))
+        records.append((dict(rec, l=(np.array(rec["l"]) * 3.0).tolist()), False))
+    path = tmp_path / "forward.jsonl"
+    path.write_text("".join(json.dumps(r) + "\n" for r, _ in records))
+    verdicts = independent_verdicts(path)
+    for (rec, valid), v in zip(records, verdicts):
+        library = ft.verifyCertificate(ft.Certificate(**rec))
+        assert bool(library) == valid and (v == "accept") == valid, (v, library.reason)
