@@ -34,6 +34,8 @@ std::vector<cv::Vec3d> rowsOf3(py::handle obj, const char* where, const char* na
 
 std::vector<double> doublesOf(py::handle obj, int ndim, const char* where, const char* name) {
     const DoubleArray a = asDoubleArray(obj, where, name);
+    // Empty (kind 2's mu and l): JSON writes the (0, 0) array as [], which reads back as shape (0,).
+    if (a.size() == 0) return {};
     if (a.ndim() != ndim || (ndim == 2 && a.shape(0) != a.shape(1)))
         fail(where, std::string(name) + (ndim == 1 ? " must have shape (n,)" : " must have shape (n, n)") + ", got shape " +
                         shapeString(a));

@@ -163,3 +163,12 @@ def test_forward_motion_points_come_as_the_weighted_kind_and_both_checkers_agree
     for (rec, valid), v in zip(records, verdicts):
         library = ft.verifyCertificate(ft.Certificate(**rec))
         assert bool(library) == valid and (v == "accept") == valid, (v, library.reason)
+
+
+def test_a_kind_2_line_reads_back_into_a_certificate():
+    """Kind 2's mu and l are empty: the JSON line holds [] for both, which reads back (shape (0,))."""
+    c = ft.Certificate(kind=2, centers=np.eye(3), bearings=np.eye(3), point=[1.0, 2.0, 3.0], lowerBound=0.0)
+    rec = json.loads(json.dumps({"mu": c.mu.tolist(), "l": c.l.tolist()}))
+    assert rec == {"mu": [], "l": []}
+    back = ft.Certificate(kind=2, centers=np.eye(3), bearings=np.eye(3), point=[1.0, 2.0, 3.0], lowerBound=0.0, **rec)
+    assert back == c
