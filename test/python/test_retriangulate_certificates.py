@@ -20,7 +20,7 @@ from fisheyetri import cli
 from fisheyetri import colmap_model as cm
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from colmap_scene import make_scene, write_text_model  # noqa: E402
+from colmap_scene import make_scene, with_repeated_images, write_text_model  # noqa: E402
 
 CHECKER = Path(__file__).resolve().parent.parent / "certificate_checker.py"
 
@@ -172,3 +172,23 @@ def test_a_kind_2_line_reads_back_into_a_certificate():
     assert rec == {"mu": [], "l": []}
     back = ft.Certificate(kind=2, centers=np.eye(3), bearings=np.eye(3), point=[1.0, 2.0, 3.0], lowerBound=0.0, **rec)
     assert back == c
+
+
+def test_points_solved_twice_for_a_repeated_image_carry_the_certificate_of_the_written_solve(tmp_path, capsys):
+    """A repeated image whose second observation fits (colmap_scene.with_repeated_images): the point is
+    solved again and keeps the second solve; its line is that solve's certificate (the written XYZ)."""
+    dup, pairs = with_repeated_images(make_scene(num_points=300, seed=3), bad_first=True)
+    d, out, path = tmp_path / "dup", tmp_path / "out", tmp_path / "c.jsonl"
+    write_text_model(dup, str(d))
+    code, stdout, err = run(["retriangulate", "--colmap-model", str(d), "--out", str(out), "--certificates-json", str(path),
+                             "--threads", "2"], capsys)
+    assert code == 0, err
+    rline = [s for s in stdout.splitlines() if s.strip().startswith("repeated images decided")][0]
+    assert int(rline.split("; ")[1].split()[0]) >= 20, rline  # that many kept the later observation
+    model = cm.read_model(str(out))
+    xyz = {int(i): model.xyz[k] for k, i in enumerate(model.point_ids)}
+    records = [json.loads(line) for line in path.read_text().splitlines()]
+    assert len(records) >= 100
+    for rec in records:
+        assert rec["point"] == [float(v) for v in xyz[rec["point_id"]]], rec["point_id"]
+        assert ft.verifyCertificate(ft.Certificate(**{k: v for k, v in rec.items() if k != "point_id"}))
