@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
     pa.method = ft::METHOD_ALGEBRAIC;
     pu.maxAngularError = pa.maxAngularError = consensusDeg * M_PI / 180.0;
     pu.exportCertificates = kinds;
-    long kindCount[5] = {0, 0, 0, 0, 0}, kindsRejected = 0;  // --kinds: [0] certified without a certificate
+    long kindCount[8] = {0, 0, 0, 0, 0, 0, 0, 0}, kindsRejected = 0;  // --kinds: [0] certified without a certificate
     double exportOn = 0.0, exportOff = 0.0, exportCalls = 0.0;  // --kinds: AUTO's CPU with the export on / off
     const forward_tracks::Settings& s = settings;
     if (profile) {
@@ -219,7 +219,7 @@ int main(int argc, char** argv) {
             sink = sink + ra.residual + ru.residual;
             if (kinds) {
                 if (ru.exact) {
-                    ++kindCount[std::min(std::max(ru.certificate.kind, 0), 4)];
+                    ++kindCount[std::min(std::max(ru.certificate.kind, 0), 7)];
                     kindsRejected += ru.certificate.kind != 0 && !ft::verifyCertificate(ru.certificate);
                 }
                 // The export's cost: the same call again with the export on and off, in alternated order.
@@ -368,9 +368,10 @@ int main(int argc, char** argv) {
         totCert += all.certified;
     }
     if (kinds)
-        std::printf("exported certificates of the certified points: kind 1 %ld, kind 2 %ld, kind 4 (weighted) %ld, none "
-                    "(inverse depth or SDP) %ld; rejected by verifyCertificate %ld\n",
-                    kindCount[1], kindCount[2], kindCount[4], kindCount[0], kindsRejected);
+        std::printf("exported certificates of the certified points: kind 1 %ld, kind 2 %ld, kind 4 (weighted) %ld, other kinds %ld, "
+                    "none (not exported: inverse depth or SDP) %ld; rejected by verifyCertificate %ld\n",
+                    kindCount[1], kindCount[2], kindCount[4], kindCount[3] + kindCount[5] + kindCount[6] + kindCount[7], kindCount[0],
+                    kindsRejected);
     if (kinds)
         std::printf("export cost (every call again with and without exportCertificates, alternated): on %.3f us/point, off %.3f "
                     "us/point, ratio %.3f\n", 1e6 * exportOn / std::max(exportCalls, 1.0), 1e6 * exportOff / std::max(exportCalls, 1.0),
