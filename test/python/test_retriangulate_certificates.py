@@ -192,3 +192,30 @@ def test_points_solved_twice_for_a_repeated_image_carry_the_certificate_of_the_w
     for rec in records:
         assert rec["point"] == [float(v) for v in xyz[rec["point_id"]]], rec["point_id"]
         assert ft.verifyCertificate(ft.Certificate(**{k: v for k, v in rec.items() if k != "point_id"}))
+
+
+def test_the_scaled_kind_1_checker_agrees_with_the_exact_ldlt_one_on_small_tracks(written):
+    """check_lagrangian_scaled (integer arithmetic, cheap exact positive-definiteness tests; what
+    check() runs for kinds 1 and 4) against check_lagrangian_exact (exact rational LDL^T of the
+    3n x 3n matrix) on the lines of up to 6 views, valid and tampered."""
+    sys.path.insert(0, str(CHECKER.parent))
+    import certificate_checker as cc
+
+    _, path = written
+    records = [json.loads(line) for line in path.read_text().splitlines()]
+    small = [r for r in records if len(r["centers"]) <= 6][:40]
+    assert len(small) >= 20
+    cases = c1 = 0
+    for rec in small:
+        # tau between lambda_min(L) and the smallest diagonal entry: (C2) passes (a larger tau only
+        # raises B) and (C1) decides, where the tests of the two checkers differ.
+        dmin = 1 + min(rec["mu"])
+        taus = [dict(rec, tau=dmin * f) for f in (0.5, 0.8, 0.95, 0.999)]
+        for t in [rec, dict(rec, lowerBound=rec["lowerBound"] * (1 + 1e-6) + 1e-12), dict(rec, tau=2.0),
+                  dict(rec, mu=[rec["mu"][0] - 0.5] + rec["mu"][1:])] + taus:
+            a, b = cc.check_lagrangian_scaled(t), cc.check_lagrangian_exact(t)
+            assert (a == "accept") == (b == "accept"), (rec["point_id"], t["tau"], a, b)
+            cases += 1
+            c1 += "not positive definite" in b
+    assert cases == 8 * len(small)
+    assert c1 >= 10, c1  # that many decided by (C1) alone
