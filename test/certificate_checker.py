@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
-"""An independent checker of exported certificates (kinds 1 and 2), written from the inequalities
+"""An independent checker of exported certificates (kinds 1, 2 and 4), written from the inequalities
 of modules/fisheyetri/include/opencv2/fisheyetri/certificate.hpp alone: no library code, the
 standard library only, exact rational arithmetic (fractions) on the certificate's doubles.
 
@@ -301,8 +301,16 @@ def check(c):
         return check_convexity(c)
     if c.get("kind") == 5:
         return check_inverse_depth(c)
+    if c.get("kind") == KIND_WEIGHTED:
+        return check_weighted(c)
     if c.get("kind") != 1:
         return "reject kind"
+    return check_lagrangian_scaled(c)
+
+
+def check_lagrangian_exact(c):
+    """Kind 1 by exact rational LDL^T of the 3n x 3n L - tau I (the first checker; slow for n >> 10:
+    check() uses check_lagrangian_scaled(), and the tests compare both on small n)."""
     n = len(c["centers"])
     if n < 2 or len(c["bearings"]) != n or len(c["mu"]) != n or len(c["l"]) != n:
         return "reject shape"
@@ -713,6 +721,202 @@ def check_inverse_depth(c):
     if not lower <= L:
         return "reject lowerBound %.17g above the proven %.17g" % (lower, L)
     return "accept"
+
+
+# ----------------------------------------------------------- kind 4 (the weighted multipliers)
+#
+# certificate.hpp, kind CERTIFICATE_WEIGHTED: (W1) tau > 0 and L - tau I positive definite,
+# (W2) lowerBound <= B = (Lag(u*) - ||r||^2 / (2 tau)) / n, with L, Lag and r as for kind 1. Its
+# L is 3n x 3n with n 10..40 (forward tracks), where an exact LDL^T of rationals is slow (their
+# sizes grow with every elimination step); (W1) is decided instead by a floating-point Cholesky
+# whose error is bounded exactly: with R any upper-triangular matrix of dyadic rationals (the
+# float factor of A - s I, A = L - tau I, rounded to multiples of 2^-FIX_BITS), the exact
+# E = A - s I - R^T R gives A = R^T R + s I + E >= (s - max_a sum_b |E_ab|) I (R^T R >= 0,
+# Gershgorin on the symmetric E), so A is positive definite when that row sum is below s. When no
+# such s is found, the exact LDL^T decides.
+
+KIND_WEIGHTED = 4
+FIX_BITS = 64
+
+
+def _float_cholesky(A):
+    """Upper-triangular R (lists of floats) with R^T R ~ A, or None when a pivot is not > 0."""
+    m = len(A)
+    R = [[0.0] * m for _ in range(m)]
+    for k in range(m):
+        Rk = R[k]
+        v = A[k][k] - sum(R[i][k] * R[i][k] for i in range(k))
+        if not v > 0.0:
+            return None
+        Rk[k] = math.sqrt(v)
+        inv = 1.0 / Rk[k]
+        for j in range(k + 1, m):
+            Rk[j] = (A[k][j] - sum(R[i][k] * R[i][j] for i in range(k))) * inv
+    return R
+
+
+def _proven_positive_definite(A, exact_fallback=True):
+    """(W1) for the exact symmetric rational matrix A: the float Cholesky of A - s I with its error
+    bounded exactly (see above), s halved from mean(diag A) until it is proven; else exact LDL^T."""
+    m = len(A)
+    Af = [[float(v) for v in row] for row in A]
+    s = sum(Af[k][k] for k in range(m)) / m
+    scale = 1 << FIX_BITS
+    for _ in range(60):
+        if not s > 0.0:
+            break
+        s /= 2.0
+        R = _float_cholesky([[Af[a][b] - (s if a == b else 0.0) for b in range(m)] for a in range(m)])
+        if R is None:
+            continue
+        # A - s I with one more halving of s (a margin for the exact test), and its factor.
+        s /= 2.0
+        R = _float_cholesky([[Af[a][b] - (s if a == b else 0.0) for b in range(m)] for a in range(m)])
+        if R is None:
+            continue
+        Ri = [[round(v * scale) for v in row] for row in R]  # R as integers times 2^-FIX_BITS
+        cols = [[Ri[k][a] for k in range(m)] for a in range(m)]
+        sq = Q(1, scale * scale)
+        sq_s = Q(s)
+        worst = Q(0)
+        for a in range(m):
+            ca = cols[a]
+            row = Q(0)
+            for b in range(m):
+                cb = cols[b]
+                top = min(a, b) + 1  # R upper triangular: R_ka R_kb = 0 for k > min(a, b)
+                S = sum(ca[k] * cb[k] for k in range(top))
+                e = A[a][b] - (sq_s if a == b else 0) - S * sq
+                row += abs(e)
+            worst = max(worst, row)
+            if worst >= sq_s:
+                break
+        if worst < sq_s:
+            return True
+        break
+    return exact_fallback and positive_definite(A)
+
+
+def _dyadic(v):
+    """A double as (integer mantissa, exponent): v = m 2^e exactly."""
+    m, e = math.frexp(v)
+    return int(m * (1 << 53)), e - 53
+
+
+def check_lagrangian_scaled(c):
+    """Kinds 1 and 4, (C1)/(W1) and (C2)/(W2), exactly, in integer arithmetic: every input double is
+    an integer times 2^E (E the least exponent among them, so the integers are exact), and the sums
+    and products of the inequalities are integers at scales 2^(kE); only B's last division is a
+    Fraction. (C1) by the cheapest sufficient test, each exact: block Gershgorin with |d_ij| rounded
+    up (L - tau I >= min_i (1 + mu_i - tau - sum_j |l_ij| |d_ij|) I), else the n x n comparison
+    matrix K (K_ii = 1 + mu_i - tau, K_ij = -|l_ij| |d_ij|_up: v^T (L - tau I) v >= z^T K z with
+    z_i = |v_i|, as ||l_ij [d_ij]_x||_2 = |l_ij| |d_ij|) proven positive definite, else L - tau I
+    itself (_proven_positive_definite)."""
+    n = len(c["centers"])
+    if n < 2 or len(c["bearings"]) != n or len(c["mu"]) != n or len(c["l"]) != n or any(len(r) != n for r in c["l"]):
+        return "reject shape"
+    fl = lambda v: float(v)  # noqa: E731
+    centers = [[fl(v) for v in row] for row in c["centers"]]
+    bearings = [[fl(v) for v in row] for row in c["bearings"]]
+    mu = [fl(v) for v in c["mu"]]
+    l = [[fl(v) for v in row] for row in c["l"]]
+    tau, lower = fl(c["tau"]), fl(c["lowerBound"])
+    values = [v for row in centers + bearings + l for v in row] + mu + [tau, lower]
+    if not all(math.isfinite(v) for v in values) or not all(math.isfinite(fl(v)) for v in c["point"]):
+        return "reject non-finite entries"
+    if any(l[i][i] != 0 or any(l[i][j] != l[j][i] for j in range(n)) for i in range(n)):
+        return "reject l not symmetric with zero diagonal"
+    if not tau > 0:
+        return "reject tau <= 0"
+    x = [fl(v) for v in c["point"]]
+    U = []  # u*_i: the doubles nearest (x - c_i) / |x - c_i| as computed here (any u* is allowed)
+    for i in range(n):
+        dv = [x[k] - centers[i][k] for k in range(3)]
+        r = math.sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2])
+        if not r > 0:
+            return "reject point on a centre"
+        U.append([dv[k] / r for k in range(3)])
+    scaled = [v for row in centers + bearings + l + U for v in row] + mu
+    allv = [v for v in scaled if v != 0] + [1.0]
+    E = min(_dyadic(v)[1] for v in allv)
+
+    def z(v):  # v as an integer at scale 2^E
+        if v == 0:
+            return 0
+        m, e = _dyadic(v)
+        return m << (e - E)
+
+    Ci = [[z(v) for v in row] for row in centers]
+    Wi = [[z(v) for v in row] for row in bearings]
+    Ui = [[z(v) for v in row] for row in U]
+    Mi = [z(v) for v in mu]
+    Li = [[z(v) for v in row] for row in l]
+    one = z(1.0)
+    D = {}  # d_ij = c_j - c_i, scale E
+    for i in range(n):
+        for j in range(n):
+            if j != i and Li[i][j] != 0:
+                D[i, j] = [Ci[j][k] - Ci[i][k] for k in range(3)]
+    # r = L u* - w at scale 3E: (1 + mu_i) u_i - w_i - sum_j l_ij [d_ij]_x u_j = ... - l_ij (d_ij x u_j).
+    r2 = 0
+    for i in range(n):
+        ri = [((one + Mi[i]) * Ui[i][k]) * one - Wi[i][k] * one * one for k in range(3)]
+        for j in range(n):
+            if (i, j) in D:
+                d, u = D[i, j], Ui[j]
+                cr = [d[1] * u[2] - d[2] * u[1], d[2] * u[0] - d[0] * u[2], d[0] * u[1] - d[1] * u[0]]
+                for k in range(3):
+                    ri[k] -= Li[i][j] * cr[k]
+        r2 += ri[0] * ri[0] + ri[1] * ri[1] + ri[2] * ri[2]  # scale 6E
+    # Lag(u*) at scale 4E.
+    lag = 0
+    for i in range(n):
+        du = [Ui[i][k] - Wi[i][k] for k in range(3)]
+        lag += (du[0] * du[0] + du[1] * du[1] + du[2] * du[2]) * one * one  # /2 below
+        uu = Ui[i][0] * Ui[i][0] + Ui[i][1] * Ui[i][1] + Ui[i][2] * Ui[i][2]
+        lag += Mi[i] * (uu - one * one) * one  # /2 below
+        for j in range(i + 1, n):
+            if (i, j) in D:
+                d, uj = D[i, j], Ui[j]
+                cr = [uj[1] * d[2] - uj[2] * d[1], uj[2] * d[0] - uj[0] * d[2], uj[0] * d[1] - uj[1] * d[0]]
+                lag += 2 * Li[i][j] * (Ui[i][0] * cr[0] + Ui[i][1] * cr[1] + Ui[i][2] * cr[2])  # det[u_i, u_j, d_ij]
+    s = Q(2) ** E
+    B = (Q(lag) * s ** 4 / 2 - Q(r2) * s ** 6 / (2 * Q(tau))) / n
+    if not Q(lower) <= B:
+        return "reject lowerBound %.17g above the proven %.17g" % (lower, float(B))
+    # (C1): |l_ij| |d_ij| rounded up, exactly (scale E for d, so |d| = isqrt(...) + 1 times 2^E).
+    R = [[Q(0)] * n for _ in range(n)]
+    for (i, j), d in D.items():
+        dn = math.isqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) + 1
+        R[i][j] = abs(Q(l[i][j])) * dn * s
+    diag = [1 + Q(mu[i]) - Q(tau) for i in range(n)]
+    if all(diag[i] > sum(R[i]) for i in range(n)):
+        return "accept"
+    K = [[diag[i] if i == j else -R[i][j] for j in range(n)] for i in range(n)]
+    if _proven_positive_definite(K, exact_fallback=False):
+        return "accept"
+    m = 3 * n
+    A = [[Q(0)] * m for _ in range(m)]
+    for i in range(n):
+        for k in range(3):
+            A[3 * i + k][3 * i + k] = diag[i]
+        for j in range(n):
+            if (i, j) in D:
+                d = [Q(v) * s for v in D[i, j]]
+                X = [[0, -d[2], d[1]], [d[2], 0, -d[0]], [-d[1], d[0], 0]]
+                lij = Q(l[i][j])
+                for a in range(3):
+                    for b in range(3):
+                        if X[a][b] != 0:
+                            A[3 * i + a][3 * j + b] = -lij * X[a][b]
+    if not _proven_positive_definite(A):
+        return "reject L - tau I not positive definite"
+    return "accept"
+
+
+def check_weighted(c):
+    """Kind 4: (W1) and (W2) of certificate.hpp, kind 1's (C1) and (C2) verbatim."""
+    return check_lagrangian_scaled(c)
 
 
 def certificates_of(text):
