@@ -25,9 +25,12 @@ constexpr double kPi = 3.14159265358979323846;
  * no allocation happens per point. */
 struct Workspace {
     std::vector<Eigen::Vector3d> u, q, v, kkt;
-    std::vector<double> r, cosine, radius, l, A;
+    std::vector<double> r, cosine, radius, l, A, rho, vNorm, qNorm;
     void reserve(int n) {
         if (static_cast<int>(u.size()) >= n) return;
+        rho.resize(n);
+        vNorm.resize(n);
+        qNorm.resize(n);
         u.resize(n);
         q.resize(n);
         v.resize(n);
@@ -181,6 +184,110 @@ Decision rigorousDecision(int n, double F, double eAbs, double rnorm, double tau
     return d;
 }
 
+/** The factored path of certificate 1 takes tracks of at least this many views; below it the
+ * pair loop is as cheap (bench_forward --rays, callgrind). */
+constexpr int kFactoredMinViews = 6;
+
+/** Certificate 1 with the minimum-Frobenius multipliers in factored form, in O(n) (header:
+ * "Factored path"): the multipliers are the exact reals l_ij = q_i.v_j + v_i.q_j - v_i^T Ns v_j of
+ * the stored q_i, v_i and Ns (Ns exactly symmetric), never formed. Writes out and returns true
+ * when it certifies; false when it proves too little (the caller then runs the pair loop, whose
+ * multipliers are the rounded l_ij). */
+bool factoredBound(const Rays& rays, Workspace& ws, int n, const Eigen::Matrix3d& Ns, double F,
+                   const CertificateOptions& options, Outcome* out) {
+    const Eigen::Vector3d* v = ws.v.data();
+    const Eigen::Vector3d* q = ws.q.data();
+    const Eigen::Vector3d* u = ws.u.data();
+    // A^v = sum_j a_j v_j^T and A^q = sum_j a_j q_j^T for a_j = m_j = c_j x u_j (M*) and a_j = u_j
+    // (U*); the magnitudes of their absolute evaluations; the separable radius sums.
+    Eigen::Vector3d cbar = Eigen::Vector3d::Zero();
+    for (int j = 0; j < n; ++j) cbar += rays.centers[j];
+    cbar *= 1.0 / n;  // any point works: |d_ij| <= |c_i - cbar| + |c_j - cbar| for every cbar
+    Eigen::Matrix3d Mv = Eigen::Matrix3d::Zero(), Mq = Eigen::Matrix3d::Zero(), Uv = Eigen::Matrix3d::Zero(),
+                    Uq = Eigen::Matrix3d::Zero();
+    double sMv = 0.0, sMq = 0.0, sUv = 0.0, sUq = 0.0, V0 = 0.0, V1 = 0.0, Q0 = 0.0, Q1 = 0.0;
+    for (int j = 0; j < n; ++j) {
+        const Eigen::Vector3d& c = rays.centers[j];
+        const Eigen::Vector3d m = c.cross(u[j]);
+        Mv.noalias() += m * v[j].transpose();
+        Mq.noalias() += m * q[j].transpose();
+        Uv.noalias() += u[j] * v[j].transpose();
+        Uq.noalias() += u[j] * q[j].transpose();
+        // Norms as upper bounds of the exact ones (a computed norm carries 5 roundings at most).
+        const double nu = inflated(u[j].norm(), 5.0), nv = inflated(v[j].norm(), 5.0), nq = inflated(q[j].norm(), 5.0);
+        const double nc = inflated(c.norm(), 5.0);
+        const double rho = inflated((c - cbar).norm(), 6.0);  // fl(c - cbar): one more rounding
+        ws.vNorm[j] = nv;
+        ws.qNorm[j] = nq;
+        ws.rho[j] = rho;
+        sMv += nc * nu * nv;
+        sMq += nc * nu * nq;
+        sUv += nu * nv;
+        sUq += nu * nq;
+        V0 += nv;
+        V1 += nv * rho;
+        Q0 += nq;
+        Q1 += nq * rho;
+    }
+    // Exact upper bounds of the positive sums (n terms of at most 3 roundings each).
+    sMv = inflated(1.5 * sMv, n + 3.0);  // 1.5 > sqrt(2): |abs(c x u)| <= sqrt(2) |c| |u|
+    sMq = inflated(1.5 * sMq, n + 3.0);
+    sUv = inflated(sUv, n + 3.0);
+    sUq = inflated(sUq, n + 3.0);
+    V0 = inflated(V0, n + 1.0);
+    V1 = inflated(V1, n + 3.0);
+    Q0 = inflated(Q0, n + 1.0);
+    Q1 = inflated(Q1, n + 3.0);
+    const double nsF = inflated(Ns.norm(), 12.0);  // ||Ns||_F: 9 squares, a sqrt
+    const double g4 = gammaUpper(4.0);
+    double r2 = 0.0, E2 = 0.0, radiusSum = 0.0, cosSum = 0.0, gershgorin = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d& c = rays.centers[i];
+        // r_i = cos_i u_i - w_i - sum_j l_ij (d_ij x u_j)
+        //     = cos_i u_i - w_i - (M^v P_i + M^q v_i) + c_i x (U^v P_i + U^q v_i),  P_i = q_i - Ns v_i.
+        const Eigen::Vector3d P = q[i] - Ns * v[i];
+        const Eigen::Vector3d a = Mv * P + Mq * v[i];
+        const Eigen::Vector3d b = Uv * P + Uq * v[i];
+        const Eigen::Vector3d ri = ws.cosine[i] * u[i] - rays.bearings[i] - a + c.cross(b);
+        r2 += ri.squaredNorm();
+        // |abs(P_i)| <= |q_i| + ||Ns||_F |v_i| =: pi; the absolute evaluation of r_i has norm
+        // E_i <= |cos_i||u_i| + |w_i| + sMv pi + sMq |v_i| + sqrt(2) |c_i| (sUv pi + sUq |v_i|).
+        const double nv = ws.vNorm[i];
+        const double pi = ws.qNorm[i] + nsF * nv;
+        const double Ei = std::abs(ws.cosine[i]) * inflated(u[i].norm(), 5.0) + inflated(rays.bearings[i].norm(), 5.0) +
+                          sMv * pi + sMq * nv + 1.5 * inflated(c.norm(), 5.0) * (sUv * pi + sUq * nv);
+        E2 += Ei * Ei;
+        // |l_ij| <= |P_i||v_j| + |v_i||q_j|, |d_ij| <= rho_i + rho_j: the block-Gershgorin radius
+        // R_i = sum_{j != i} |l_ij| |d_ij| <= |P_i| (rho_i V0 + V1) + |v_i| (rho_i Q0 + Q1).
+        const double Pn = inflated(P.norm(), 5.0) + inflated(g4 * pi, 3.0);  // |P_i exact|
+        const double Ri = inflated(Pn * (ws.rho[i] * V0 + V1) + nv * (ws.rho[i] * Q0 + Q1), 6.0);
+        radiusSum += Ri;
+        cosSum += std::abs(ws.cosine[i] - 1.0);
+        gershgorin = std::min(gershgorin, ws.cosine[i] - Ri);
+    }
+    if (!(gershgorin > 0.0) || !std::isfinite(r2) || !std::isfinite(E2)) return false;
+    const double tauLb = deflated(gershgorin, 1.0);
+    // ||r|| <= ||fl(r)|| + gamma_{n+10} sqrt(sum_i E_i^2) (each component of fl(r) within
+    // gamma_{n+10} of its absolute evaluation). E_i is a positive expression of rounded-up bounds
+    // with at most 9 roundings, E_i^2 19, their sum n + 18 (counted n + 20); the sqrt one more.
+    const double Eup = inflated(std::sqrt(inflated(E2, n + 20.0)), 1.0);
+    const double rnorm = inflated(inflated(std::sqrt(r2), 3.0 * n + 2.0) + inflated(gammaUpper(n + 10.0) * Eup, 1.0), 1.0);
+    // |e| <= (2 gamma_7 + gamma_7^2) (sum_{i<j} |l_ij||d_ij| + (1/2) sum_i |cos_i - 1|), and
+    // sum_{i<j} |l_ij||d_ij| = (1/2) sum_i R_i.
+    const double g7 = gammaUpper(7.0);
+    const double eAbs = inflated((2.0 * g7 + g7 * g7) * 0.5 * (inflated(radiusSum, n) + inflated(cosSum, n + 1.0)), 4.0);
+    const double budget = options.relTol * F + options.absTol - eAbs / n;
+    const double tauReq = budget > 0.0 ? rnorm * rnorm / (2.0 * n * budget) : std::numeric_limits<double>::infinity();
+    if (!(tauLb > std::max(1e-9, tauReq))) return false;
+    const Decision d = rigorousDecision(n, F, eAbs, rnorm, tauLb, options);
+    if (!d.certified) return false;
+    out->kktResidual = rnorm;
+    out->lambdaLowerBound = tauLb;
+    out->residualLowerBound = d.lowerBound;
+    out->certified = true;
+    return true;
+}
+
 Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
                         const double* givenMultipliers = nullptr, std::vector<double>* cosineOut = nullptr,
                         std::vector<double>* multipliersOut = nullptr) {
@@ -230,12 +337,18 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
         }
         const Chol3 chol(M);  // G = (U^T U)^{-1} applied through its Cholesky factor
         if (!chol.ok) return out;
+        // Exactly symmetric: fl(a + b) = fl(b + a), and the halving is exact.
         const Eigen::Matrix3d Ns = 0.5 * (N + N.transpose());
         // K0_ij = q_i.v_j + v_i.q_j - v_i^T (U^T Q) v_j, v_i = G u_i (the rows of U G).
         Eigen::Vector3d* v = ws.v.data();
         for (int i = 0; i < n; ++i) {
             v[i] = chol.solve(ws.u[i]);
             if (!v[i].allFinite()) return out;
+        }
+        // Long tracks: the O(n) factored path first; the pair loop below when it proves too little.
+        if (n >= kFactoredMinViews && !multipliersOut && factoredBound(rays, ws, n, Ns, F, options, &out)) {
+            if (cosineOut) cosineOut->assign(ws.cosine.begin(), ws.cosine.begin() + n);
+            return out;
         }
         for (int i = 0; i < n; ++i) {
             const Eigen::Vector3d Nv = Ns * v[i];

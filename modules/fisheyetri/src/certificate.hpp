@@ -80,11 +80,42 @@ struct CertificateStats {
  *      rounded up; certified iff f(x*)_up - lower <= relTol f(x*)_down + absTol, both sides
  *      rounded toward failure. Protocol (10080 instances): the same 10080 certified as with the
  *      plain double comparisons before (10060 by this certificate, 20 by certificate 2).
+ * Factored path (n >= 6, minimum-Frobenius multipliers, no multipliers asked back; O(n)). The
+ * multipliers are the exact reals l_ij = q_i.v_j + v_i.q_j - v_i^T Ns v_j of the stored q_i, v_i
+ * and Ns = fl((N + N^T)/2) (exactly symmetric: fl(a + b) = fl(b + a)), never formed; the pair
+ * loop below uses their roundings fl(l_ij) instead, so the two paths prove the inequality for
+ * multipliers a few ulps apart, each rigorously. With P_i = q_i - Ns v_i, l_ij = v_j.P_i + q_j.v_i,
+ * and d_ii = 0 making the j = i term vanish,
+ *  (F1) r_i = cos_i u_i - w_i - (M^v P_i + M^q v_i) + c_i x (U^v P_i + U^q v_i), M^v = sum_j m_j v_j^T,
+ *       M^q = sum_j m_j q_j^T, m_j = c_j x u_j, U^v = sum_j u_j v_j^T, U^q = sum_j u_j q_j^T (3x3 each).
+ *       fl(r) is a polynomial in stored doubles with at most n + 8 roundings on any path, so each
+ *       component is within gamma_{n+10} of the same expression evaluated on absolute values
+ *       (Higham Lemma 3.1 on each monomial), whose norm is E_i <= |cos_i||u_i| + |w_i| + sMv pi_i
+ *       + sMq |v_i| + sqrt 2 |c_i| (sUv pi_i + sUq |v_i|), pi_i = |q_i| + ||Ns||_F |v_i| >= |abs(P_i)|,
+ *       sMv = sqrt 2 sum_j |c_j||u_j||v_j| (|abs(c x u)| <= sqrt 2 |c||u|), sMq likewise with q_j,
+ *       sUv = sum_j |u_j||v_j|, sUq = sum_j |u_j||q_j|. Hence ||r|| <= ||fl(r)|| + gamma_{n+10}
+ *       sqrt(sum_i E_i^2): relative to the accumulated products' magnitudes, not per pair; r enters
+ *       the slack squared, so this coarser bound costs nothing in practice.
+ *  (F2) the block-Gershgorin radius R_i = sum_{j != i} |l_ij||d_ij| <= |P_i| (rho_i V0 + V1) +
+ *       |v_i| (rho_i Q0 + Q1) (Cauchy-Schwarz on l_ij and |d_ij| <= rho_i + rho_j, rho_i = |c_i -
+ *       cbar| for any point cbar, here the centres' mean; V0 = sum_j |v_j|, V1 = sum_j |v_j| rho_j,
+ *       Q0, Q1 likewise with q_j), |P_i| <= |fl(P_i)| + gamma_4 pi_i; lambda_min(L) >= min_i (cos_i -
+ *       R_i) as above. On the softmurata model every track of 5 views or more passes it (the exact
+ *       radii are 1.5-2.5x smaller; bench_forward --rays).
+ *  (F3) e without computing it: u* = u(x*) + delta_i with |delta_i| <= gamma_7 (as in (4)) and
+ *       det[u_i(x*), u_j(x*), d_ij] = 0 exactly (d_ij = r_i u_i(x*) - r_j u_j(x*)), so by
+ *       multilinearity and Hadamard |det[u_i, u_j, d_ij]| <= (2 gamma_7 + gamma_7^2) |d_ij| and
+ *       | ||u_i||^2 - 1 | <= 2 gamma_7 + gamma_7^2; hence |e| <= (2 gamma_7 + gamma_7^2)
+ *       ((1/2) sum_i R_i + (1/2) sum_i |cos_i - 1|), below the pair loop's bound (3).
+ *  Every norm, sum and product of these bounds is rounded up (inflated(), counting its roundings).
+ *  The decision is (5) with tau_lb from (F2), required > max(1e-9, tau_req) as on the pair path.
+ *  When it does not certify, the pair loop runs (so every point the pair loop certifies is still
+ *  certified).
  * An active cheirality constraint makes cos(theta_k) = 0, so L_kk = 0 and L is never positive
  * definite: such points are not certified here (METHOD_AUTO reports them BEHIND_CAMERA, as
  * METHOD_LOCAL does). Buffers are per thread and grow to the largest n seen (at least 8), so no
- * allocation happens per point. Cost O(n^2) on the Gershgorin path, O(n^3) when the Cholesky of
- * the 3n x 3n L runs.
+ * allocation happens per point. Cost O(n) on the factored path, O(n^2) on the pair loop's
+ * Gershgorin path, O(n^3) when the Cholesky of the 3n x 3n L runs.
  *
  * Both certificates return the estimate at x (estimateAt()) with residualLowerBound set (valid:
  * f(y) >= it for every y, also behind the cameras, whenever finite, certified or not), and exact
