@@ -34,6 +34,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_certificate_inverse_depth.cpp
   test_uncertainty.cpp
   test_certificate_export.cpp
+  test_certificate_factored.cpp
 )
 add_executable(fisheyetri_test ${FISHEYETRI_TEST_SOURCES})
 # The internal headers (src/) need Eigen; cv::omnidir and calib3d are the references the tests compare with.

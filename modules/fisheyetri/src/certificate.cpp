@@ -188,13 +188,13 @@ Decision rigorousDecision(int n, double F, double eAbs, double rnorm, double tau
  * pair loop is as cheap (bench_forward --rays, callgrind). */
 constexpr int kFactoredMinViews = 6;
 
-/** Certificate 1 with the minimum-Frobenius multipliers in factored form, in O(n) (header:
- * "Factored path"): the multipliers are the exact reals l_ij = q_i.v_j + v_i.q_j - v_i^T Ns v_j of
- * the stored q_i, v_i and Ns (Ns exactly symmetric), never formed. Writes out and returns true
- * when it certifies; false when it proves too little (the caller then runs the pair loop, whose
- * multipliers are the rounded l_ij). */
+/** Certificate 1 with multipliers in factored form, in O(n) (header: "Factored path"): the
+ * multipliers are the exact reals l_ij = q_i.v_j + v_i.q_j - v_i^T Ns v_j of ws.q, ws.v and Ns (Ns
+ * exactly symmetric), never formed; ws.u, ws.cosine are those of x. Writes out's bound when it
+ * proves one (tau > 0) and returns whether it certifies; the caller runs the pair loop (whose
+ * multipliers are the rounded l_ij) when it does not. terms: what it computed, for the tests. */
 bool factoredBound(const Rays& rays, Workspace& ws, int n, const Eigen::Matrix3d& Ns, double F,
-                   const CertificateOptions& options, Outcome* out) {
+                   const CertificateOptions& options, Outcome* out, FactoredTerms* terms = nullptr) {
     const Eigen::Vector3d* v = ws.v.data();
     const Eigen::Vector3d* q = ws.q.data();
     const Eigen::Vector3d* u = ws.u.data();
@@ -250,6 +250,7 @@ bool factoredBound(const Rays& rays, Workspace& ws, int n, const Eigen::Matrix3d
         const Eigen::Vector3d b = Uv * P + Uq * v[i];
         const Eigen::Vector3d ri = ws.cosine[i] * u[i] - rays.bearings[i] - a + c.cross(b);
         r2 += ri.squaredNorm();
+        if (terms) terms->kkt[i] = ri;
         // |abs(P_i)| <= |q_i| + ||Ns||_F |v_i| =: pi; the absolute evaluation of r_i has norm
         // E_i <= |cos_i||u_i| + |w_i| + sMv pi + sMq |v_i| + sqrt(2) |c_i| (sUv pi + sUq |v_i|).
         const double nv = ws.vNorm[i];
@@ -262,11 +263,12 @@ bool factoredBound(const Rays& rays, Workspace& ws, int n, const Eigen::Matrix3d
         const double Pn = inflated(P.norm(), 5.0) + inflated(g4 * pi, 3.0);  // |P_i exact|
         const double Ri = inflated(Pn * (ws.rho[i] * V0 + V1) + nv * (ws.rho[i] * Q0 + Q1), 6.0);
         radiusSum += Ri;
+        if (terms) terms->radius[i] = Ri;
         cosSum += std::abs(ws.cosine[i] - 1.0);
         gershgorin = std::min(gershgorin, ws.cosine[i] - Ri);
     }
-    if (!(gershgorin > 0.0) || !std::isfinite(r2) || !std::isfinite(E2)) return false;
-    const double tauLb = deflated(gershgorin, 1.0);
+    if (!std::isfinite(r2) || !std::isfinite(E2)) return false;
+    const double tauLb = gershgorin > 0.0 ? deflated(gershgorin, 1.0) : 0.0;
     // ||r|| <= ||fl(r)|| + gamma_{n+10} sqrt(sum_i E_i^2) (each component of fl(r) within
     // gamma_{n+10} of its absolute evaluation). E_i is a positive expression of rounded-up bounds
     // with at most 9 roundings, E_i^2 19, their sum n + 18 (counted n + 20); the sqrt one more.
@@ -276,15 +278,62 @@ bool factoredBound(const Rays& rays, Workspace& ws, int n, const Eigen::Matrix3d
     // sum_{i<j} |l_ij||d_ij| = (1/2) sum_i R_i.
     const double g7 = gammaUpper(7.0);
     const double eAbs = inflated((2.0 * g7 + g7 * g7) * 0.5 * (inflated(radiusSum, n) + inflated(cosSum, n + 1.0)), 4.0);
+    if (terms) {
+        terms->kktError = inflated(gammaUpper(n + 10.0) * Eup, 1.0);
+        terms->kktNorm = rnorm;
+        terms->feasibilityError = eAbs;
+        terms->tau = tauLb;
+    }
+    if (!(tauLb > 0.0)) return false;
     const double budget = options.relTol * F + options.absTol - eAbs / n;
     const double tauReq = budget > 0.0 ? rnorm * rnorm / (2.0 * n * budget) : std::numeric_limits<double>::infinity();
     if (!(tauLb > std::max(1e-9, tauReq))) return false;
     const Decision d = rigorousDecision(n, F, eAbs, rnorm, tauLb, options);
-    if (!d.certified) return false;
     out->kktResidual = rnorm;
     out->lambdaLowerBound = tauLb;
     out->residualLowerBound = d.lowerBound;
-    out->certified = true;
+    out->certified = d.certified;
+    return d.certified;
+}
+
+/** u_i, r_i, cos(theta_i), q_i = (u_i x w_i) / r_i into ws and F(u*) = (1/2n) sum ||u_i - w_i||^2;
+ * false when x is a centre. cmin: min_i cos_i. */
+bool bearingsAt(const Rays& rays, const Eigen::Vector3d& x, Workspace& ws, double* F, double* cmin) {
+    const int n = rays.size();
+    *F = 0.0;
+    *cmin = 1.0;
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d d = x - rays.centers[i];
+        const double r = d.norm();
+        if (!(r > 0.0)) return false;
+        const Eigen::Vector3d u = d / r;
+        const Eigen::Vector3d& w = rays.bearings[i];
+        ws.u[i] = u;
+        ws.r[i] = r;
+        ws.cosine[i] = u.dot(w);
+        ws.q[i] = u.cross(w) * (1.0 / r);  // only the multipliers use q: any rounding is sound
+        *F += 0.5 * (u - w).squaredNorm();
+        *cmin = std::min(*cmin, ws.cosine[i]);
+    }
+    *F /= n;
+    return true;
+}
+
+/** The minimum-Frobenius multipliers' factors v_i = (U^T U)^{-1} u_i into ws.v and Ns =
+ * fl((U^T Q + Q^T U) / 2), exactly symmetric (fl(a + b) = fl(b + a); the halving is exact). */
+bool minimumFrobeniusFactors(Workspace& ws, int n, Eigen::Matrix3d* Ns) {
+    Eigen::Matrix3d M = Eigen::Matrix3d::Zero(), N = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < n; ++i) {
+        M.noalias() += ws.u[i] * ws.u[i].transpose();  // U^T U
+        N.noalias() += ws.u[i] * ws.q[i].transpose();  // U^T Q
+    }
+    const Chol3 chol(M);  // G = (U^T U)^{-1} applied through its Cholesky factor
+    if (!chol.ok) return false;
+    *Ns = 0.5 * (N + N.transpose());
+    for (int i = 0; i < n; ++i) {
+        ws.v[i] = chol.solve(ws.u[i]);
+        if (!ws.v[i].allFinite()) return false;
+    }
     return true;
 }
 
@@ -295,22 +344,8 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
     const int n = rays.size();
     if (n < 2 || !x.allFinite()) return out;
     Workspace& ws = workspace(n);
-    // u_i, r_i, cos(theta_i), q_i = (u_i x w_i) / r_i and F(u*) = (1/2n) sum ||u_i - w_i||^2.
     double F = 0.0, cmin = 1.0;
-    for (int i = 0; i < n; ++i) {
-        const Eigen::Vector3d d = x - rays.centers[i];
-        const double r = d.norm();
-        if (!(r > 0.0)) return out;
-        const Eigen::Vector3d u = d / r;
-        const Eigen::Vector3d& w = rays.bearings[i];
-        ws.u[i] = u;
-        ws.r[i] = r;
-        ws.cosine[i] = u.dot(w);
-        ws.q[i] = u.cross(w) * (1.0 / r);  // only the multipliers use q: any rounding is sound
-        F += 0.5 * (u - w).squaredNorm();
-        cmin = std::min(cmin, ws.cosine[i]);
-    }
-    F /= n;
+    if (!bearingsAt(rays, x, ws, &F, &cmin)) return out;
     out.residual = F;
     if (!(cmin > 0.0)) return out;  // a ray at 90 degrees or more: L_ii <= 0
 
@@ -330,26 +365,17 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
         if (!(s > 1e-300)) return out;
         ws.l[1] = (a.dot(ws.u[0].cross(ws.q[0])) - a.dot(ws.u[1].cross(ws.q[1]))) / (2.0 * s);
     } else {
-        Eigen::Matrix3d M = Eigen::Matrix3d::Zero(), N = Eigen::Matrix3d::Zero();
-        for (int i = 0; i < n; ++i) {
-            M.noalias() += ws.u[i] * ws.u[i].transpose();  // U^T U
-            N.noalias() += ws.u[i] * ws.q[i].transpose();  // U^T Q
-        }
-        const Chol3 chol(M);  // G = (U^T U)^{-1} applied through its Cholesky factor
-        if (!chol.ok) return out;
-        // Exactly symmetric: fl(a + b) = fl(b + a), and the halving is exact.
-        const Eigen::Matrix3d Ns = 0.5 * (N + N.transpose());
-        // K0_ij = q_i.v_j + v_i.q_j - v_i^T (U^T Q) v_j, v_i = G u_i (the rows of U G).
-        Eigen::Vector3d* v = ws.v.data();
-        for (int i = 0; i < n; ++i) {
-            v[i] = chol.solve(ws.u[i]);
-            if (!v[i].allFinite()) return out;
-        }
+        Eigen::Matrix3d Ns;
+        if (!minimumFrobeniusFactors(ws, n, &Ns)) return out;
+        const Eigen::Vector3d* v = ws.v.data();
         // Long tracks: the O(n) factored path first; the pair loop below when it proves too little.
-        if (n >= kFactoredMinViews && !multipliersOut && factoredBound(rays, ws, n, Ns, F, options, &out)) {
+        if (n >= kFactoredMinViews && options.factored && !multipliersOut && factoredBound(rays, ws, n, Ns, F, options, &out)) {
             if (cosineOut) cosineOut->assign(ws.cosine.begin(), ws.cosine.begin() + n);
             return out;
         }
+        const double F0 = out.residual;
+        out = Outcome();  // the pair loop's outcome alone, as before the factored path
+        out.residual = F0;
         for (int i = 0; i < n; ++i) {
             const Eigen::Vector3d Nv = Ns * v[i];
             for (int j = i + 1; j < n; ++j)
@@ -521,6 +547,45 @@ Outcome convexityBound(const Rays& rays, const Eigen::Vector3d& x, const Certifi
 Estimate lagrangianCertificate(const PointProblem& problem, const Eigen::Vector3d& x, const CertificateOptions& options,
                                CertificateStats* stats) {
     return withOutcome(problem, x, lagrangianBound(problem.rays, x, options), stats);
+}
+
+CertificateBound lagrangianBoundFactored(const Rays& rays, const Eigen::Vector3d& x, const std::vector<Eigen::Vector3d>* q,
+                                         const std::vector<Eigen::Vector3d>* v, const Eigen::Matrix3d* Ns,
+                                         const CertificateOptions& options, CertificateStats* stats, FactoredTerms* terms) {
+    CertificateBound b;
+    const int n = rays.size();
+    if (n < 3 || !x.allFinite()) return b;
+    if ((q && static_cast<int>(q->size()) != n) || (v && static_cast<int>(v->size()) != n)) return b;
+    Workspace& ws = workspace(n);
+    double F = 0.0, cmin = 1.0;
+    if (!bearingsAt(rays, x, ws, &F, &cmin) || !(cmin > 0.0)) return b;
+    Eigen::Matrix3d S;
+    if (!minimumFrobeniusFactors(ws, n, &S)) return b;
+    for (int i = 0; i < n; ++i) {
+        if (q) ws.q[i] = (*q)[i];
+        if (v) ws.v[i] = (*v)[i];
+        if (!ws.q[i].allFinite() || !ws.v[i].allFinite()) return b;
+    }
+    if (Ns) S = 0.5 * (*Ns + Ns->transpose());  // exactly symmetric
+    if (!S.allFinite()) return b;
+    if (terms) {
+        terms->u.assign(ws.u.begin(), ws.u.begin() + n);
+        terms->q.assign(ws.q.begin(), ws.q.begin() + n);
+        terms->v.assign(ws.v.begin(), ws.v.begin() + n);
+        terms->cosine.assign(ws.cosine.begin(), ws.cosine.begin() + n);
+        terms->Ns = S;
+        terms->kkt.assign(n, Eigen::Vector3d::Zero());
+        terms->radius.assign(n, 0.0);
+    }
+    Outcome o;
+    factoredBound(rays, ws, n, S, F, options, &o, terms);
+    b.certified = o.certified;
+    b.residualLowerBound = o.residualLowerBound;
+    if (stats) {
+        stats->lambdaLowerBound = o.lambdaLowerBound;
+        stats->kktResidual = o.kktResidual;
+    }
+    return b;
 }
 
 CertificateBound lagrangianBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options) {

@@ -17,6 +17,9 @@ struct CertificateOptions {
      * residual, round-off and the stationarity error) is negligible. Default 1e-9, 1e-15. */
     double relTol = 1e-9;
     double absTol = 1e-15;
+    /** Certificate 1 tries its O(n) factored path first on tracks of 6 views or more (header of
+     * lagrangianCertificate(): "Factored path"); false: the pair loop alone (for tests). */
+    bool factored = true;
 };
 
 /** What a certificate computed besides its bound. */
@@ -101,7 +104,8 @@ struct CertificateStats {
  *       cbar| for any point cbar, here the centres' mean; V0 = sum_j |v_j|, V1 = sum_j |v_j| rho_j,
  *       Q0, Q1 likewise with q_j), |P_i| <= |fl(P_i)| + gamma_4 pi_i; lambda_min(L) >= min_i (cos_i -
  *       R_i) as above. On the softmurata model every track of 5 views or more passes it (the exact
- *       radii are 1.5-2.5x smaller; bench_forward --rays).
+ *       radii are 1.5-2.5x smaller; bench_forward --rays); on the synthetic forward tracks of
+ *       test_certificate_factored.cpp (larger residual angles) about 40% do, the rest take the pair loop.
  *  (F3) e without computing it: u* = u(x*) + delta_i with |delta_i| <= gamma_7 (as in (4)) and
  *       det[u_i(x*), u_j(x*), d_ij] = 0 exactly (d_ij = r_i u_i(x*) - r_j u_j(x*)), so by
  *       multilinearity and Hadamard |det[u_i, u_j, d_ij]| <= (2 gamma_7 + gamma_7^2) |d_ij| and
@@ -150,6 +154,29 @@ CertificateBound lagrangianBoundWithMultipliers(const Rays& rays, const Eigen::V
 CertificateBound lagrangianBoundWithTerms(const Rays& rays, const Eigen::Vector3d& x, const double* multipliers,
                                           const CertificateOptions& options, CertificateStats* stats,
                                           std::vector<double>* cosine, std::vector<double>* l);
+
+/** What certificate 1's factored path computed (lagrangianBoundFactored(); for tests). */
+struct FactoredTerms {
+    std::vector<Eigen::Vector3d> u, q, v;  //!< the stored u*, and the factors of the multipliers
+    std::vector<double> cosine;            //!< 1 + mu_i
+    Eigen::Matrix3d Ns = Eigen::Matrix3d::Zero();  //!< symmetric: l_ij = q_i.v_j + v_i.q_j - v_i^T Ns v_j
+    std::vector<Eigen::Vector3d> kkt;      //!< fl(r_i) by (F1)
+    double kktError = 0.0;                 //!< (F1): ||fl(r) - r|| <= kktError (r exact)
+    double kktNorm = 0.0;                  //!< the bound on ||r|| the decision uses
+    std::vector<double> radius;            //!< (F2): R_i <= radius[i]
+    double feasibilityError = 0.0;         //!< (F3): |e| <= feasibilityError
+    double tau = 0.0;                      //!< min_i (cos_i - radius[i]) rounded down, 0 if not positive
+};
+
+/** Certificate 1's factored path alone (lagrangianCertificate(): "Factored path"), n >= 3, with
+ * the caller's factors where given (q, v: n vectors each; Ns, symmetrized): l_ij = q_i.v_j +
+ * v_i.q_j - v_i^T Ns v_j is symmetric for every choice, so every choice gives a valid bound (and
+ * a wrong one a large KKT residual); null: the minimum-Frobenius factors q_i = (u_i x w_i) / r_i,
+ * v_i = (U^T U)^{-1} u_i, Ns = sym(U^T Q). No pair-loop fallback. terms: what it computed. */
+CertificateBound lagrangianBoundFactored(const Rays& rays, const Eigen::Vector3d& x, const std::vector<Eigen::Vector3d>* q,
+                                         const std::vector<Eigen::Vector3d>* v, const Eigen::Matrix3d* Ns,
+                                         const CertificateOptions& options, CertificateStats* stats = nullptr,
+                                         FactoredTerms* terms = nullptr);
 
 /** Certificate 2: a convexity region (in the spirit of Hartley-Seo's L-infinity bounds).
  *
