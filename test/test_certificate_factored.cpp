@@ -138,9 +138,20 @@ TEST(FactoredCertificate, GershgorinBoundNeverClaimsATauTheEigenvaluesOfLRefute)
         detail::FactoredTerms t0;
         detail::lagrangianBoundFactored(c.unit.rays, c.x, nullptr, nullptr, nullptr, detail::CertificateOptions(), nullptr, &t0);
         ASSERT_EQ(static_cast<int>(t0.u.size()), n);
-        double cmin = 1.0, rmax = 0.0;
-        for (int i = 0; i < n; ++i) cmin = std::min(cmin, t0.cosine[i]), rmax = std::max(rmax, t0.radius[i]);
-        for (double scale : {1.0, 0.9 * cmin / rmax}) {
+        double cmin = 1.0;
+        for (int i = 0; i < n; ++i) cmin = std::min(cmin, t0.cosine[i]);
+        // The radii are (nearly) linear in the scale of q and Ns: two steps bring the largest to
+        // 0.9 cmin.
+        const auto scaledRmax = [&](double scale) {
+            std::vector<Eigen::Vector3d> q = t0.q;
+            for (Eigen::Vector3d& a : q) a *= scale;
+            const Eigen::Matrix3d Ns = t0.Ns * scale;
+            detail::FactoredTerms t;
+            detail::lagrangianBoundFactored(c.unit.rays, c.x, &q, nullptr, &Ns, detail::CertificateOptions(), nullptr, &t);
+            return *std::max_element(t.radius.begin(), t.radius.end());
+        };
+        const double s1 = 0.9 * cmin / scaledRmax(1.0), s2 = s1 * 0.9 * cmin / scaledRmax(s1);
+        for (double scale : {1.0, s1, s2}) {
             std::vector<Eigen::Vector3d> q = t0.q;
             for (Eigen::Vector3d& a : q) a *= scale;
             const Eigen::Matrix3d Ns = t0.Ns * scale;
@@ -173,7 +184,7 @@ TEST(FactoredCertificate, GershgorinBoundNeverClaimsATauTheEigenvaluesOfLRefute)
         }
     }
     std::printf("[ factored ] %d lambda_min bounds checked against L's eigenvalues, %d of them near the edge\n", tested, edge);
-    EXPECT_GE(tested, 40);
+    EXPECT_GE(tested, 60);
     EXPECT_GE(edge, 15);
 }
 

@@ -194,7 +194,7 @@ constexpr int kFactoredMinViews = 6;
  * proves one (tau > 0) and returns whether it certifies; the caller runs the pair loop (whose
  * multipliers are the rounded l_ij) when it does not. terms: what it computed, for the tests. */
 bool factoredBound(const Rays& rays, Workspace& ws, int n, const Eigen::Matrix3d& Ns, double F,
-                   const CertificateOptions& options, Outcome* out, FactoredTerms* terms = nullptr) {
+                   const CertificateOptions& options, bool overViews, Outcome* out, FactoredTerms* terms = nullptr) {
     const Eigen::Vector3d* v = ws.v.data();
     const Eigen::Vector3d* q = ws.q.data();
     const Eigen::Vector3d* u = ws.u.data();
@@ -206,6 +206,10 @@ bool factoredBound(const Rays& rays, Workspace& ws, int n, const Eigen::Matrix3d
     Eigen::Matrix3d Mv = Eigen::Matrix3d::Zero(), Mq = Eigen::Matrix3d::Zero(), Uv = Eigen::Matrix3d::Zero(),
                     Uq = Eigen::Matrix3d::Zero();
     double sMv = 0.0, sMq = 0.0, sUv = 0.0, sUq = 0.0, V0 = 0.0, V1 = 0.0, Q0 = 0.0, Q1 = 0.0;
+    // (F2'): B = sum_j b_j b_j^T, b_j = (v_j, q_j); T >= tr B; the centred centres' sums.
+    Eigen::Matrix<double, 6, 6> B = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Vector3d Esum = Eigen::Vector3d::Zero();
+    double T = 0.0, S = 0.0, rhoSum = 0.0, rho2Sum = 0.0;
     for (int j = 0; j < n; ++j) {
         const Eigen::Vector3d& c = rays.centers[j];
         const Eigen::Vector3d m = c.cross(u[j]);
@@ -224,6 +228,17 @@ bool factoredBound(const Rays& rays, Workspace& ws, int n, const Eigen::Matrix3d
         sMq += nc * nu * nq;
         sUv += nu * nv;
         sUq += nu * nq;
+        if (overViews) {
+            Eigen::Matrix<double, 6, 1> bj;
+            bj << v[j], q[j];
+            B.noalias() += bj * bj.transpose();
+            const Eigen::Vector3d ej = c - cbar;
+            Esum += ej;
+            S += ej.squaredNorm();
+            T += nv * nv + nq * nq;
+            rhoSum += rho;
+            rho2Sum += rho * rho;
+        }
         V0 += nv;
         V1 += nv * rho;
         Q0 += nq;
@@ -239,6 +254,10 @@ bool factoredBound(const Rays& rays, Workspace& ws, int n, const Eigen::Matrix3d
     Q0 = inflated(Q0, n + 1.0);
     Q1 = inflated(Q1, n + 3.0);
     const double nsF = inflated(Ns.norm(), 12.0);  // ||Ns||_F: 9 squares, a sqrt
+    T = inflated(T, n + 3.0);
+    rhoSum = inflated(rhoSum, n);
+    rho2Sum = inflated(rho2Sum, n + 2.0);
+    const double sqrtT = inflated(std::sqrt(T), 1.0);
     const double g4 = gammaUpper(4.0);
     double r2 = 0.0, E2 = 0.0, radiusSum = 0.0, cosSum = 0.0, gershgorin = std::numeric_limits<double>::infinity();
     for (int i = 0; i < n; ++i) {
@@ -261,7 +280,24 @@ bool factoredBound(const Rays& rays, Workspace& ws, int n, const Eigen::Matrix3d
         // |l_ij| <= |P_i||v_j| + |v_i||q_j|, |d_ij| <= rho_i + rho_j: the block-Gershgorin radius
         // R_i = sum_{j != i} |l_ij| |d_ij| <= |P_i| (rho_i V0 + V1) + |v_i| (rho_i Q0 + Q1).
         const double Pn = inflated(P.norm(), 5.0) + inflated(g4 * pi, 3.0);  // |P_i exact|
-        const double Ri = inflated(Pn * (ws.rho[i] * V0 + V1) + nv * (ws.rho[i] * Q0 + Q1), 6.0);
+        const double rhoi = ws.rho[i];
+        const double Rsep = inflated(Pn * (rhoi * V0 + V1) + nv * (rhoi * Q0 + Q1), 6.0);
+        // (F2'): R_i <= sqrt(sum_j l_ij^2) sqrt(D_i) + gamma_1 Rsep_i, sum_j l_ij^2 = a_i^T B a_i
+        // with a_i = (P_i, v_i), D_i = sum_j |e_j - e_i|^2, e_j = fl(c_j - cbar) (header).
+        double Ri = Rsep;
+        if (overViews) {
+            Eigen::Matrix<double, 6, 1> ai;
+            ai << P, v[i];
+            const double quad = ai.dot(B * ai);
+            const double aNorm2 = inflated(Pn * Pn + nv * nv, 3.0);
+            const double quadUp = std::max(0.0, quad) + inflated(gammaUpper(n + 13.0) * aNorm2 * T, 3.0);
+            const double lNorm = inflated(inflated(std::sqrt(inflated(quadUp, 1.0)), 1.0) + inflated(sqrtT * g4 * pi, 3.0), 1.0);
+            const Eigen::Vector3d ei = c - cbar;
+            const double Di = n * ei.squaredNorm() - 2.0 * ei.dot(Esum) + S;
+            const double DiUp = std::max(0.0, Di) + inflated(gammaUpper(n + 8.0) * (n * rhoi * rhoi + 2.0 * rhoi * rhoSum + rho2Sum), 6.0);
+            const double Rcs = inflated(lNorm * inflated(std::sqrt(inflated(DiUp, 1.0)), 1.0) + gammaUpper(1.0) * Rsep, 3.0);
+            Ri = std::min(Rsep, Rcs);
+        }
         radiusSum += Ri;
         if (terms) terms->radius[i] = Ri;
         cosSum += std::abs(ws.cosine[i] - 1.0);
@@ -369,7 +405,9 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
         if (!minimumFrobeniusFactors(ws, n, &Ns)) return out;
         const Eigen::Vector3d* v = ws.v.data();
         // Long tracks: the O(n) factored path first; the pair loop below when it proves too little.
-        if (n >= kFactoredMinViews && options.factored && !multipliersOut && factoredBound(rays, ws, n, Ns, F, options, &out)) {
+        // (F2) first; (F2') costs a 6x6 accumulation per view and runs only when (F2) is not enough.
+        if (n >= kFactoredMinViews && options.factored && !multipliersOut &&
+            (factoredBound(rays, ws, n, Ns, F, options, false, &out) || factoredBound(rays, ws, n, Ns, F, options, true, &out))) {
             if (cosineOut) cosineOut->assign(ws.cosine.begin(), ws.cosine.begin() + n);
             return out;
         }
@@ -578,7 +616,7 @@ CertificateBound lagrangianBoundFactored(const Rays& rays, const Eigen::Vector3d
         terms->radius.assign(n, 0.0);
     }
     Outcome o;
-    factoredBound(rays, ws, n, S, F, options, &o, terms);
+    if (!factoredBound(rays, ws, n, S, F, options, false, &o, terms)) factoredBound(rays, ws, n, S, F, options, true, &o, terms);
     b.certified = o.certified;
     b.residualLowerBound = o.residualLowerBound;
     if (stats) {

@@ -104,8 +104,16 @@ struct CertificateStats {
  *       cbar| for any point cbar, here the centres' mean; V0 = sum_j |v_j|, V1 = sum_j |v_j| rho_j,
  *       Q0, Q1 likewise with q_j), |P_i| <= |fl(P_i)| + gamma_4 pi_i; lambda_min(L) >= min_i (cos_i -
  *       R_i) as above. On the softmurata model every track of 5 views or more passes it (the exact
- *       radii are 1.5-2.5x smaller; bench_forward --rays); on the synthetic forward tracks of
- *       test_certificate_factored.cpp (larger residual angles) about 40% do, the rest take the pair loop.
+ *       radii are 1.5-2.5x smaller; bench_forward --rays).
+ *  (F2') and, Cauchy-Schwarz over j instead, R_i <= sqrt(sum_j l_ij^2) sqrt(D_i) + gamma_1 Rsep_i
+ *       (Rsep_i the bound of (F2)), D_i = sum_j |e_j - e_i|^2 = n |e_i|^2 - 2 e_i.sum_j e_j +
+ *       sum_j |e_j|^2 with e_j = fl(c_j - cbar) (|d_ij - (e_j - e_i)| <= gamma_1 (rho_i + rho_j)),
+ *       and sum_j l_ij^2 = a_i^T B a_i, a_i = (P_i, v_i), b_j = (v_j, q_j), B = sum_j b_j b_j^T (6x6):
+ *       sqrt(a_i^T B a_i) <= sqrt(fl(a~_i^T B a~_i) + gamma_{n+13} |a~_i|^2 tr B) + sqrt(tr B)
+ *       gamma_4 pi_i (a~_i with fl(P_i)), D_i <= fl(D_i) + gamma_{n+8} (n rho_i^2 + 2 rho_i sum_j
+ *       rho_j + sum_j rho_j^2). R_i is bounded by the smaller of the two. On the synthetic forward
+ *       tracks of test_certificate_factored.cpp (larger residual angles) the factored path then
+ *       certifies 60 of 80 (34 with (F2) alone); the rest take the pair loop.
  *  (F3) e without computing it: u* = u(x*) + delta_i with |delta_i| <= gamma_7 (as in (4)) and
  *       det[u_i(x*), u_j(x*), d_ij] = 0 exactly (d_ij = r_i u_i(x*) - r_j u_j(x*)), so by
  *       multilinearity and Hadamard |det[u_i, u_j, d_ij]| <= (2 gamma_7 + gamma_7^2) |d_ij| and
