@@ -25,9 +25,12 @@ constexpr double kPi = 3.14159265358979323846;
  * no allocation happens per point. */
 struct Workspace {
     std::vector<Eigen::Vector3d> u, q, v, kkt;
-    std::vector<double> r, cosine, radius, l, A;
+    std::vector<double> r, cosine, radius, l, A, rho, vNorm, qNorm;
     void reserve(int n) {
         if (static_cast<int>(u.size()) >= n) return;
+        rho.resize(n);
+        vNorm.resize(n);
+        qNorm.resize(n);
         u.resize(n);
         q.resize(n);
         v.resize(n);
@@ -181,6 +184,195 @@ Decision rigorousDecision(int n, double F, double eAbs, double rnorm, double tau
     return d;
 }
 
+/** The factored path of certificate 1 takes tracks of at least this many views; below it the
+ * pair loop is as cheap (bench_forward --rays, callgrind). */
+constexpr int kFactoredMinViews = 6;
+
+/** Certificate 1 with multipliers in factored form, in O(n) (header: "Factored path"): the
+ * multipliers are the exact reals l_ij = q_i.v_j + v_i.q_j - v_i^T Ns v_j of ws.q, ws.v and Ns (Ns
+ * exactly symmetric), never formed; ws.u, ws.cosine are those of x. Writes out's bound when it
+ * proves one (tau > 0) and returns whether it certifies; the caller runs the pair loop (whose
+ * multipliers are the rounded l_ij) when it does not. terms: what it computed, for the tests. */
+bool factoredBound(const Rays& rays, Workspace& ws, int n, const Eigen::Matrix3d& Ns, double F,
+                   const CertificateOptions& options, bool overViews, Outcome* out, FactoredTerms* terms = nullptr) {
+    const Eigen::Vector3d* v = ws.v.data();
+    const Eigen::Vector3d* q = ws.q.data();
+    const Eigen::Vector3d* u = ws.u.data();
+    // A^v = sum_j a_j v_j^T and A^q = sum_j a_j q_j^T for a_j = m_j = c_j x u_j (M*) and a_j = u_j
+    // (U*); the magnitudes of their absolute evaluations; the separable radius sums.
+    Eigen::Vector3d cbar = Eigen::Vector3d::Zero();
+    for (int j = 0; j < n; ++j) cbar += rays.centers[j];
+    cbar *= 1.0 / n;  // any point works: |d_ij| <= |c_i - cbar| + |c_j - cbar| for every cbar
+    Eigen::Matrix3d Mv = Eigen::Matrix3d::Zero(), Mq = Eigen::Matrix3d::Zero(), Uv = Eigen::Matrix3d::Zero(),
+                    Uq = Eigen::Matrix3d::Zero();
+    double sMv = 0.0, sMq = 0.0, sUv = 0.0, sUq = 0.0, V0 = 0.0, V1 = 0.0, Q0 = 0.0, Q1 = 0.0;
+    // (F2'): B = sum_j b_j b_j^T, b_j = (v_j, q_j); T >= tr B; the centred centres' sums.
+    Eigen::Matrix<double, 6, 6> B = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Vector3d Esum = Eigen::Vector3d::Zero();
+    double T = 0.0, S = 0.0, rhoSum = 0.0, rho2Sum = 0.0;
+    for (int j = 0; j < n; ++j) {
+        const Eigen::Vector3d& c = rays.centers[j];
+        const Eigen::Vector3d m = c.cross(u[j]);
+        Mv.noalias() += m * v[j].transpose();
+        Mq.noalias() += m * q[j].transpose();
+        Uv.noalias() += u[j] * v[j].transpose();
+        Uq.noalias() += u[j] * q[j].transpose();
+        // Norms as upper bounds of the exact ones (a computed norm carries 5 roundings at most).
+        const double nu = inflated(u[j].norm(), 5.0), nv = inflated(v[j].norm(), 5.0), nq = inflated(q[j].norm(), 5.0);
+        const double nc = inflated(c.norm(), 5.0);
+        const double rho = inflated((c - cbar).norm(), 6.0);  // fl(c - cbar): one more rounding
+        ws.vNorm[j] = nv;
+        ws.qNorm[j] = nq;
+        ws.rho[j] = rho;
+        sMv += nc * nu * nv;
+        sMq += nc * nu * nq;
+        sUv += nu * nv;
+        sUq += nu * nq;
+        if (overViews) {
+            Eigen::Matrix<double, 6, 1> bj;
+            bj << v[j], q[j];
+            B.noalias() += bj * bj.transpose();
+            const Eigen::Vector3d ej = c - cbar;
+            Esum += ej;
+            S += ej.squaredNorm();
+            T += nv * nv + nq * nq;
+            rhoSum += rho;
+            rho2Sum += rho * rho;
+        }
+        V0 += nv;
+        V1 += nv * rho;
+        Q0 += nq;
+        Q1 += nq * rho;
+    }
+    // Exact upper bounds of the positive sums (n terms of at most 3 roundings each).
+    sMv = inflated(1.5 * sMv, n + 3.0);  // 1.5 > sqrt(2): |abs(c x u)| <= sqrt(2) |c| |u|
+    sMq = inflated(1.5 * sMq, n + 3.0);
+    sUv = inflated(sUv, n + 3.0);
+    sUq = inflated(sUq, n + 3.0);
+    V0 = inflated(V0, n + 1.0);
+    V1 = inflated(V1, n + 3.0);
+    Q0 = inflated(Q0, n + 1.0);
+    Q1 = inflated(Q1, n + 3.0);
+    const double nsF = inflated(Ns.norm(), 12.0);  // ||Ns||_F: 9 squares, a sqrt
+    T = inflated(T, n + 3.0);
+    rhoSum = inflated(rhoSum, n);
+    rho2Sum = inflated(rho2Sum, n + 2.0);
+    const double sqrtT = inflated(std::sqrt(T), 1.0);
+    const double g4 = gammaUpper(4.0);
+    double r2 = 0.0, E2 = 0.0, radiusSum = 0.0, cosSum = 0.0, gershgorin = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d& c = rays.centers[i];
+        // r_i = cos_i u_i - w_i - sum_j l_ij (d_ij x u_j)
+        //     = cos_i u_i - w_i - (M^v P_i + M^q v_i) + c_i x (U^v P_i + U^q v_i),  P_i = q_i - Ns v_i.
+        const Eigen::Vector3d P = q[i] - Ns * v[i];
+        const Eigen::Vector3d a = Mv * P + Mq * v[i];
+        const Eigen::Vector3d b = Uv * P + Uq * v[i];
+        const Eigen::Vector3d ri = ws.cosine[i] * u[i] - rays.bearings[i] - a + c.cross(b);
+        r2 += ri.squaredNorm();
+        if (terms) terms->kkt[i] = ri;
+        // |abs(P_i)| <= |q_i| + ||Ns||_F |v_i| =: pi; the absolute evaluation of r_i has norm
+        // E_i <= |cos_i||u_i| + |w_i| + sMv pi + sMq |v_i| + sqrt(2) |c_i| (sUv pi + sUq |v_i|).
+        const double nv = ws.vNorm[i];
+        const double pi = ws.qNorm[i] + nsF * nv;
+        const double Ei = std::abs(ws.cosine[i]) * inflated(u[i].norm(), 5.0) + inflated(rays.bearings[i].norm(), 5.0) +
+                          sMv * pi + sMq * nv + 1.5 * inflated(c.norm(), 5.0) * (sUv * pi + sUq * nv);
+        E2 += Ei * Ei;
+        // |l_ij| <= |P_i||v_j| + |v_i||q_j|, |d_ij| <= rho_i + rho_j: the block-Gershgorin radius
+        // R_i = sum_{j != i} |l_ij| |d_ij| <= |P_i| (rho_i V0 + V1) + |v_i| (rho_i Q0 + Q1).
+        const double Pn = inflated(P.norm(), 5.0) + inflated(g4 * pi, 3.0);  // |P_i exact|
+        const double rhoi = ws.rho[i];
+        const double Rsep = inflated(Pn * (rhoi * V0 + V1) + nv * (rhoi * Q0 + Q1), 6.0);
+        // (F2'): R_i <= sqrt(sum_j l_ij^2) sqrt(D_i) + gamma_1 Rsep_i, sum_j l_ij^2 = a_i^T B a_i
+        // with a_i = (P_i, v_i), D_i = sum_j |e_j - e_i|^2, e_j = fl(c_j - cbar) (header).
+        double Ri = Rsep;
+        if (overViews) {
+            Eigen::Matrix<double, 6, 1> ai;
+            ai << P, v[i];
+            const double quad = ai.dot(B * ai);
+            const double aNorm2 = inflated(Pn * Pn + nv * nv, 3.0);
+            const double quadUp = std::max(0.0, quad) + inflated(gammaUpper(n + 13.0) * aNorm2 * T, 3.0);
+            const double lNorm = inflated(inflated(std::sqrt(inflated(quadUp, 1.0)), 1.0) + inflated(sqrtT * g4 * pi, 3.0), 1.0);
+            const Eigen::Vector3d ei = c - cbar;
+            const double Di = n * ei.squaredNorm() - 2.0 * ei.dot(Esum) + S;
+            const double DiUp = std::max(0.0, Di) + inflated(gammaUpper(n + 8.0) * (n * rhoi * rhoi + 2.0 * rhoi * rhoSum + rho2Sum), 6.0);
+            const double Rcs = inflated(lNorm * inflated(std::sqrt(inflated(DiUp, 1.0)), 1.0) + gammaUpper(1.0) * Rsep, 3.0);
+            Ri = std::min(Rsep, Rcs);
+        }
+        radiusSum += Ri;
+        if (terms) terms->radius[i] = Ri;
+        cosSum += std::abs(ws.cosine[i] - 1.0);
+        gershgorin = std::min(gershgorin, ws.cosine[i] - Ri);
+    }
+    if (!std::isfinite(r2) || !std::isfinite(E2)) return false;
+    const double tauLb = gershgorin > 0.0 ? deflated(gershgorin, 1.0) : 0.0;
+    // ||r|| <= ||fl(r)|| + gamma_{n+10} sqrt(sum_i E_i^2) (each component of fl(r) within
+    // gamma_{n+10} of its absolute evaluation). E_i is a positive expression of rounded-up bounds
+    // with at most 9 roundings, E_i^2 19, their sum n + 18 (counted n + 20); the sqrt one more.
+    const double Eup = inflated(std::sqrt(inflated(E2, n + 20.0)), 1.0);
+    const double rnorm = inflated(inflated(std::sqrt(r2), 3.0 * n + 2.0) + inflated(gammaUpper(n + 10.0) * Eup, 1.0), 1.0);
+    // |e| <= (2 gamma_7 + gamma_7^2) (sum_{i<j} |l_ij||d_ij| + (1/2) sum_i |cos_i - 1|), and
+    // sum_{i<j} |l_ij||d_ij| = (1/2) sum_i R_i.
+    const double g7 = gammaUpper(7.0);
+    const double eAbs = inflated((2.0 * g7 + g7 * g7) * 0.5 * (inflated(radiusSum, n) + inflated(cosSum, n + 1.0)), 4.0);
+    if (terms) {
+        terms->kktError = inflated(gammaUpper(n + 10.0) * Eup, 1.0);
+        terms->kktNorm = rnorm;
+        terms->feasibilityError = eAbs;
+        terms->tau = tauLb;
+    }
+    if (!(tauLb > 0.0)) return false;
+    const double budget = options.relTol * F + options.absTol - eAbs / n;
+    const double tauReq = budget > 0.0 ? rnorm * rnorm / (2.0 * n * budget) : std::numeric_limits<double>::infinity();
+    if (!(tauLb > std::max(1e-9, tauReq))) return false;
+    const Decision d = rigorousDecision(n, F, eAbs, rnorm, tauLb, options);
+    out->kktResidual = rnorm;
+    out->lambdaLowerBound = tauLb;
+    out->residualLowerBound = d.lowerBound;
+    out->certified = d.certified;
+    return d.certified;
+}
+
+/** u_i, r_i, cos(theta_i), q_i = (u_i x w_i) / r_i into ws and F(u*) = (1/2n) sum ||u_i - w_i||^2;
+ * false when x is a centre. cmin: min_i cos_i. */
+bool bearingsAt(const Rays& rays, const Eigen::Vector3d& x, Workspace& ws, double* F, double* cmin) {
+    const int n = rays.size();
+    *F = 0.0;
+    *cmin = 1.0;
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d d = x - rays.centers[i];
+        const double r = d.norm();
+        if (!(r > 0.0)) return false;
+        const Eigen::Vector3d u = d / r;
+        const Eigen::Vector3d& w = rays.bearings[i];
+        ws.u[i] = u;
+        ws.r[i] = r;
+        ws.cosine[i] = u.dot(w);
+        ws.q[i] = u.cross(w) * (1.0 / r);  // only the multipliers use q: any rounding is sound
+        *F += 0.5 * (u - w).squaredNorm();
+        *cmin = std::min(*cmin, ws.cosine[i]);
+    }
+    *F /= n;
+    return true;
+}
+
+/** The minimum-Frobenius multipliers' factors v_i = (U^T U)^{-1} u_i into ws.v and Ns =
+ * fl((U^T Q + Q^T U) / 2), exactly symmetric (fl(a + b) = fl(b + a); the halving is exact). */
+bool minimumFrobeniusFactors(Workspace& ws, int n, Eigen::Matrix3d* Ns) {
+    Eigen::Matrix3d M = Eigen::Matrix3d::Zero(), N = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < n; ++i) {
+        M.noalias() += ws.u[i] * ws.u[i].transpose();  // U^T U
+        N.noalias() += ws.u[i] * ws.q[i].transpose();  // U^T Q
+    }
+    const Chol3 chol(M);  // G = (U^T U)^{-1} applied through its Cholesky factor
+    if (!chol.ok) return false;
+    *Ns = 0.5 * (N + N.transpose());
+    for (int i = 0; i < n; ++i) {
+        ws.v[i] = chol.solve(ws.u[i]);
+        if (!ws.v[i].allFinite()) return false;
+    }
+    return true;
+}
+
 Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
                         const double* givenMultipliers = nullptr, std::vector<double>* cosineOut = nullptr,
                         std::vector<double>* multipliersOut = nullptr) {
@@ -188,22 +380,8 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
     const int n = rays.size();
     if (n < 2 || !x.allFinite()) return out;
     Workspace& ws = workspace(n);
-    // u_i, r_i, cos(theta_i), q_i = (u_i x w_i) / r_i and F(u*) = (1/2n) sum ||u_i - w_i||^2.
     double F = 0.0, cmin = 1.0;
-    for (int i = 0; i < n; ++i) {
-        const Eigen::Vector3d d = x - rays.centers[i];
-        const double r = d.norm();
-        if (!(r > 0.0)) return out;
-        const Eigen::Vector3d u = d / r;
-        const Eigen::Vector3d& w = rays.bearings[i];
-        ws.u[i] = u;
-        ws.r[i] = r;
-        ws.cosine[i] = u.dot(w);
-        ws.q[i] = u.cross(w) * (1.0 / r);  // only the multipliers use q: any rounding is sound
-        F += 0.5 * (u - w).squaredNorm();
-        cmin = std::min(cmin, ws.cosine[i]);
-    }
-    F /= n;
+    if (!bearingsAt(rays, x, ws, &F, &cmin)) return out;
     out.residual = F;
     if (!(cmin > 0.0)) return out;  // a ray at 90 degrees or more: L_ii <= 0
 
@@ -223,20 +401,19 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
         if (!(s > 1e-300)) return out;
         ws.l[1] = (a.dot(ws.u[0].cross(ws.q[0])) - a.dot(ws.u[1].cross(ws.q[1]))) / (2.0 * s);
     } else {
-        Eigen::Matrix3d M = Eigen::Matrix3d::Zero(), N = Eigen::Matrix3d::Zero();
-        for (int i = 0; i < n; ++i) {
-            M.noalias() += ws.u[i] * ws.u[i].transpose();  // U^T U
-            N.noalias() += ws.u[i] * ws.q[i].transpose();  // U^T Q
+        Eigen::Matrix3d Ns;
+        if (!minimumFrobeniusFactors(ws, n, &Ns)) return out;
+        const Eigen::Vector3d* v = ws.v.data();
+        // Long tracks: the O(n) factored path first; the pair loop below when it proves too little.
+        // (F2) first; (F2') costs a 6x6 accumulation per view and runs only when (F2) is not enough.
+        if (n >= kFactoredMinViews && options.factored && !multipliersOut &&
+            (factoredBound(rays, ws, n, Ns, F, options, false, &out) || factoredBound(rays, ws, n, Ns, F, options, true, &out))) {
+            if (cosineOut) cosineOut->assign(ws.cosine.begin(), ws.cosine.begin() + n);
+            return out;
         }
-        const Chol3 chol(M);  // G = (U^T U)^{-1} applied through its Cholesky factor
-        if (!chol.ok) return out;
-        const Eigen::Matrix3d Ns = 0.5 * (N + N.transpose());
-        // K0_ij = q_i.v_j + v_i.q_j - v_i^T (U^T Q) v_j, v_i = G u_i (the rows of U G).
-        Eigen::Vector3d* v = ws.v.data();
-        for (int i = 0; i < n; ++i) {
-            v[i] = chol.solve(ws.u[i]);
-            if (!v[i].allFinite()) return out;
-        }
+        const double F0 = out.residual;
+        out = Outcome();  // the pair loop's outcome alone, as before the factored path
+        out.residual = F0;
         for (int i = 0; i < n; ++i) {
             const Eigen::Vector3d Nv = Ns * v[i];
             for (int j = i + 1; j < n; ++j)
@@ -408,6 +585,45 @@ Outcome convexityBound(const Rays& rays, const Eigen::Vector3d& x, const Certifi
 Estimate lagrangianCertificate(const PointProblem& problem, const Eigen::Vector3d& x, const CertificateOptions& options,
                                CertificateStats* stats) {
     return withOutcome(problem, x, lagrangianBound(problem.rays, x, options), stats);
+}
+
+CertificateBound lagrangianBoundFactored(const Rays& rays, const Eigen::Vector3d& x, const std::vector<Eigen::Vector3d>* q,
+                                         const std::vector<Eigen::Vector3d>* v, const Eigen::Matrix3d* Ns,
+                                         const CertificateOptions& options, CertificateStats* stats, FactoredTerms* terms) {
+    CertificateBound b;
+    const int n = rays.size();
+    if (n < 3 || !x.allFinite()) return b;
+    if ((q && static_cast<int>(q->size()) != n) || (v && static_cast<int>(v->size()) != n)) return b;
+    Workspace& ws = workspace(n);
+    double F = 0.0, cmin = 1.0;
+    if (!bearingsAt(rays, x, ws, &F, &cmin) || !(cmin > 0.0)) return b;
+    Eigen::Matrix3d S;
+    if (!minimumFrobeniusFactors(ws, n, &S)) return b;
+    for (int i = 0; i < n; ++i) {
+        if (q) ws.q[i] = (*q)[i];
+        if (v) ws.v[i] = (*v)[i];
+        if (!ws.q[i].allFinite() || !ws.v[i].allFinite()) return b;
+    }
+    if (Ns) S = 0.5 * (*Ns + Ns->transpose());  // exactly symmetric
+    if (!S.allFinite()) return b;
+    if (terms) {
+        terms->u.assign(ws.u.begin(), ws.u.begin() + n);
+        terms->q.assign(ws.q.begin(), ws.q.begin() + n);
+        terms->v.assign(ws.v.begin(), ws.v.begin() + n);
+        terms->cosine.assign(ws.cosine.begin(), ws.cosine.begin() + n);
+        terms->Ns = S;
+        terms->kkt.assign(n, Eigen::Vector3d::Zero());
+        terms->radius.assign(n, 0.0);
+    }
+    Outcome o;
+    if (!factoredBound(rays, ws, n, S, F, options, false, &o, terms)) factoredBound(rays, ws, n, S, F, options, true, &o, terms);
+    b.certified = o.certified;
+    b.residualLowerBound = o.residualLowerBound;
+    if (stats) {
+        stats->lambdaLowerBound = o.lambdaLowerBound;
+        stats->kktResidual = o.kktResidual;
+    }
+    return b;
 }
 
 CertificateBound lagrangianBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options) {
