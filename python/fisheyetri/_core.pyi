@@ -411,9 +411,9 @@ class TriangulationResult:
     def __setstate__(self, state: Any) -> None: ...
     @property
     def certificate(self) -> Certificate | None:
-        """with exportCertificates, the proof of a point certified by certificate 1 (kind 1), by the
-        convexity region (kind 2) or by the inverse-depth certificate (kind 5), a copy; None
-        otherwise (not certified, or the SDP step).
+        """with exportCertificates, the proof of a point certified by certificate 1 (kind 1, or 4 with
+        the baseline-weighted multipliers), by the convexity region (kind 2) or by the inverse-depth
+        certificate (kind 5), a copy; None otherwise (not certified, or the SDP step).
         """
 
 class TriangulationBatch:

@@ -63,13 +63,15 @@ def test_every_written_certified_point_has_one_line_in_points3d_order_with_the_w
     ids = [r["point_id"] for r in records]
     written_order = [int(i) for i in model.point_ids]
     assert ids == [i for i in written_order if i in set(ids)]  # a subsequence of points3D, in its order
-    # Every written point certified by certificate 1 (either multipliers) or 2 has a line, except
-    # the inverse-depth certificate's points (certifiedBy 2, not exported): kind 2 lines only where
-    # the convexity region proves it. Kinds 1 and 4 cover every certifiedBy 1.
+    # Every written point certified by certificate 1 (either multipliers) has a line of kind 1 or 4;
+    # a point certified by certificate 2 carries the convexity region (kind 2) or the inverse-depth
+    # certificate (kind 5).
     by1 = [i for i in written_order if rows[i]["exact"] == "1" and rows[i]["certified_by"] == "1"]
     kinds = {r["point_id"]: r["kind"] for r in records}
     assert set(by1) <= set(kinds), sorted(set(by1) - set(kinds))[:5]
     assert {kinds[i] for i in by1} <= {1, 4}
+    by2 = [i for i in written_order if rows[i]["exact"] == "1" and rows[i]["certified_by"] == "2"]
+    assert {kinds[i] for i in by2 if i in kinds} <= {2, 5}
     assert all(rows[i]["exact"] == "1" for i in ids)
     assert len(records) >= 100, len(records)
     for rec in records:

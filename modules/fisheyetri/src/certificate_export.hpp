@@ -29,7 +29,7 @@ bool exportLagrangianCertificate(const PointProblem& problem, const Rays& worldR
  * in the world frame: the centres, the unit bearings the solve used, the point and the bound,
  * recomputed on the world-frame data by the computation verifyCertificate() repeats. Returns
  * false, leaving *out untouched, when that computation does not certify x (for example a point
- * certified by the inverse-depth certificate, which is not exported). */
+ * certified by the inverse-depth certificate: exportInverseDepthCertificate()). */
 bool exportConvexityCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
                                 Certificate* out);
 

@@ -173,9 +173,10 @@ struct CV_EXPORTS TriangulationResult {
     CV_FISHEYETRI_VIEW_FIELDS(CV_FISHEYETRI_DECLARE_VIEWS)
     SolverInfo solver;  //!< the SDP solver's report (METHOD_SDP)
     /** With TriangulationParams::exportCertificates: the proof of a point certified by
-     * certificate 1 (kind 1) or the convexity region (kind 2), world frame (with outlier handling,
-     * of the inlier views); verifyCertificate() re-checks it. Kind 0 otherwise (not certified, the
-     * SDP step, the inverse-depth certificate). */
+     * certificate 1 (kind 1, or CERTIFICATE_WEIGHTED with the baseline-weighted multipliers), the
+     * convexity region (kind 2) or the inverse-depth certificate (CERTIFICATE_INVERSE_DEPTH), world
+     * frame (with outlier handling, of the inlier views); verifyCertificate() re-checks it. Kind 0
+     * otherwise (not certified, or the SDP step). */
     Certificate certificate;
 };
 
