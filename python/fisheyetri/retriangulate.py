@@ -90,43 +90,57 @@ class RetriangulationResult:
     certificates: Optional[List[Any]] = None
 
 
-def _rows_by_image(image_index: np.ndarray) -> List[np.ndarray]:
-    """The rows of each image (indices into image_index, each group in row order; none for no rows):
-    one projectPoints / liftPoints call per group."""
-    if not len(image_index):
-        return []
-    order = np.argsort(image_index, kind="stable")
-    return np.split(order, np.flatnonzero(np.diff(image_index[order])) + 1)
+class _ImageGroups:
+    """The rows of each image in one sort: `order` (the rows by image, each image's rows in row
+    order) and [start, end) slices of it, one projectPoints / liftPoints call per image on a
+    contiguous slice (no per-image gathers or scatters)."""
+
+    def __init__(self, image_index: np.ndarray):
+        self.order = np.argsort(image_index, kind="stable")
+        cut = np.flatnonzero(np.diff(image_index[self.order])) + 1 if len(image_index) else np.zeros(0, np.int64)
+        self.starts = np.r_[0, cut].astype(np.int64) if len(image_index) else np.zeros(0, np.int64)
+        self.ends = np.r_[cut, len(image_index)].astype(np.int64) if len(image_index) else np.zeros(0, np.int64)
+        self.images = image_index[self.order[self.starts]] if len(image_index) else np.zeros(0, np.int64)
 
 
-def _reprojection_errors(cameras: List[Any], image_index: np.ndarray, xyz: np.ndarray, uv: np.ndarray) -> np.ndarray:
+def _reprojection_errors(cameras: List[Any], image_index: np.ndarray, xyz: np.ndarray, uv: np.ndarray,
+                         groups: Optional[_ImageGroups] = None) -> np.ndarray:
     """(M,) |project(xyz[m], cameras[image_index[m]]) - uv[m]| in px (NaN where the point does not
     project), one projectPoints call per image."""
-    out = np.full(len(image_index), np.nan)
-    for rows in _rows_by_image(image_index):
-        uv_hat, st = ft.projectPoints(xyz[rows], cameras[int(image_index[rows[0]])], return_status=True)
-        e = np.linalg.norm(np.asarray(uv_hat).reshape(-1, 2) - uv[rows], axis=1)
-        out[rows] = np.where(np.asarray(st).reshape(-1) == int(ft.LIFT_OK), e, np.nan)
+    g = groups if groups is not None else _ImageGroups(image_index)
+    xyz_s = np.ascontiguousarray(xyz[g.order])
+    uv_hat = np.empty((len(image_index), 2))
+    ok = np.zeros(len(image_index), dtype=bool)
+    for a, b, im in zip(g.starts.tolist(), g.ends.tolist(), g.images.tolist()):
+        u, st = ft.projectPoints(xyz_s[a:b], cameras[im], return_status=True)
+        uv_hat[a:b] = np.asarray(u).reshape(-1, 2)
+        ok[a:b] = np.asarray(st).reshape(-1) == int(ft.LIFT_OK)
+    e = np.where(ok, np.linalg.norm(uv_hat - uv[g.order], axis=1), np.nan)
+    out = np.empty(len(image_index))
+    out[g.order] = e
     return out
 
 
 def _lifts(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray) -> np.ndarray:
     """(M,) True where the pixel lifts to a ray in its camera (liftPoints status LIFT_OK), one call per image."""
-    ok = np.zeros(len(image_index), dtype=bool)
-    for rows in _rows_by_image(image_index):
-        _, st = ft.liftPoints(uv[rows], cameras[int(image_index[rows[0]])], return_status=True)
-        ok[rows] = np.asarray(st).reshape(-1) == int(ft.LIFT_OK)
-    return ok
+    return np.all(np.isfinite(_bearings(cameras, image_index, uv)), axis=1)
 
 
-def _bearings(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray) -> np.ndarray:
+def _bearings(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray,
+              groups: Optional[_ImageGroups] = None) -> np.ndarray:
     """(M, 3) unit rays in the camera frame of each pixel (NaN where liftPoints does not give LIFT_OK)."""
-    out = np.full((len(image_index), 3), np.nan)
-    for rows in _rows_by_image(image_index):
-        b, st = ft.liftPoints(uv[rows], cameras[int(image_index[rows[0]])], return_status=True)
-        b = np.asarray(b, dtype=float).reshape(-1, 3)
-        ok = np.asarray(st).reshape(-1) == int(ft.LIFT_OK)
-        out[rows[ok]] = b[ok] / np.linalg.norm(b[ok], axis=1, keepdims=True)
+    g = groups if groups is not None else _ImageGroups(image_index)
+    uv_s = np.ascontiguousarray(uv[g.order], dtype=np.float64)
+    b_s = np.empty((len(image_index), 3))
+    ok = np.zeros(len(image_index), dtype=bool)
+    for a, b, im in zip(g.starts.tolist(), g.ends.tolist(), g.images.tolist()):
+        bb, st = ft.liftPoints(uv_s[a:b], cameras[im], return_status=True)
+        b_s[a:b] = np.asarray(bb, dtype=float).reshape(-1, 3)
+        ok[a:b] = np.asarray(st).reshape(-1) == int(ft.LIFT_OK)
+    b_s[~ok] = np.nan
+    b_s[ok] /= np.linalg.norm(b_s[ok], axis=1, keepdims=True)
+    out = np.empty((len(image_index), 3))
+    out[g.order] = b_s
     return out
 
 
@@ -185,7 +199,8 @@ def retriangulate_model(
     uv = model.p2d_xy[model.track_flat] - 0.5  # COLMAP pixel centres at +0.5 -> ours (colmapToOpenCVPixels)
     # A pixel outside its camera's valid region (say, a corner beyond the lens model's range) would
     # make its whole point OUTSIDE_VALID_REGION: such observations are unlinked before the solve.
-    bearings = _bearings(cameras, image_of, uv)
+    groups = _ImageGroups(image_of)
+    bearings = _bearings(cameras, image_of, uv, groups)
     lifts = np.all(np.isfinite(bearings), axis=1)
     # The same image twice in a track: groups of lifting elements with one (point, image) key; the
     # first of each group is solved first (chosen), the choice is then decided at the point (module doc).
@@ -324,7 +339,7 @@ def retriangulate_model(
     counts = np.bincount(point_of[linked], minlength=P) if M else np.zeros(P)
     error = np.full(P, np.nan)
     np.divide(sums, counts, out=error, where=counts > 0)
-    before = _reprojection_errors(cameras, image_of, model.xyz[point_of], uv) if M else np.zeros(0)
+    before = _reprojection_errors(cameras, image_of, model.xyz[point_of], uv, groups) if M else np.zeros(0)
     return RetriangulationResult(
         keep=np.flatnonzero(keep_mask), xyz=xyz, error=error, status=status, exact=exact, cost=cost, bound=bound,
         num_inliers=num_inliers, columns=columns, linked=linked, duplicates=int(np.sum(lifts & ~chosen)), outside=int(np.sum(~lifts)),
