@@ -236,9 +236,10 @@ TEST(Properties, SimilarityOfTheWorldMovesThePointAndKeepsStatusExactAndCost) {
 // The same similarities with METHOD_SDP (dense, and sparse on every other instance): the SDP step is
 // solved in a canonical frame of the data (sdp_method.hpp, canonicalRotationOf), so that a
 // similarity of the world reaches the interior-point solver as round-off of its data only, and
-// the exact flag and the status stay. (Round-off still moves the path: the same problem rotated
-// by 1e-16 can take 14 or 42 iterations, when the HKM run stalls and the NT fallback runs; the
-// bounds then agree to ~1e-9 f, far inside certRelTol.) FISHEYETRI_PROPERTY_FIRST / _INSTANCES
+// the exact flag and the status stay. Round-off alone moved the path (14 or 42 iterations when
+// the HKM run stalls and NT runs; 10 flags in 10^5 on 8644f5d), so the solver now sees the data
+// snapped to a grid (snapToSolverGrid: the same bits in both frames, the same path and bound,
+// carried back to the data as given). FISHEYETRI_PROPERTY_FIRST / _INSTANCES
 // select a range for long runs (doc/soundness_record.md).
 TEST(Properties, SimilarityKeepsTheExactFlagOfTheSdpStep) {
     SimilarityCases cases;
@@ -301,6 +302,32 @@ TEST(Properties, SimilarityKeepsTheExactFlagOfTheSdpStep) {
                 "largest bound change %.3g f (instance %d), %d bounds changed by more than 1e-7 f, %d far-bound status changes\n",
                 tried, first, last, exact, flips, worstBound, worstAt, changed, farStatus);
     EXPECT_GT(exact, tried / 2);
+}
+
+// The ten instances of the 10^5 run on 8644f5d that changed their exact flag under their
+// similarity (doc/soundness_record.md: one frame's bound missed certRelTol by 1.4-570x, its
+// interior-point path a different one): the SDP step now solves snapped data (sdp_method.hpp,
+// snapToSolverGrid), the same bits in both frames, and carries the bound back to the data as given.
+TEST(Properties, TheTenRecordedSdpFlipsKeepTheirExactFlagUnderTheirSimilarity) {
+    const std::vector<int> found = {9185, 11610, 28595, 41805, 59425, 73600, 74635, 77623, 83470, 85253};
+    SimilarityCases cases;
+    for (int k = 0, next = 0; next < static_cast<int>(found.size()); ++k) {
+        const bool wanted = k == found[next];
+        const SimilarityCase c = cases.next(k, wanted);
+        if (!wanted) continue;
+        ++next;
+        ft::TriangulationParams params;
+        params.method = ft::METHOD_SDP;
+        params.sdpSparse = k % 2 == 1;
+        const ft::TriangulationResult a = ft::triangulate(c.inst.cameras, c.inst.imagePoints, params);
+        const ft::TriangulationResult b =
+            ft::triangulate(moved(c.inst.cameras, c.scale, c.Q, c.shift), c.inst.imagePoints, params);
+        EXPECT_EQ(a.status, b.status) << "instance " << k;
+        EXPECT_EQ(a.exact, b.exact) << "instance " << k << ": f " << a.residual << " / " << b.residual << " bound "
+                                    << a.residualLowerBound << " / " << b.residualLowerBound;
+        // The same path: the bounds agree to round-off of the carried-back bound.
+        EXPECT_NEAR(a.residualLowerBound, b.residualLowerBound, 1e-9 * a.residual) << "instance " << k;
+    }
 }
 
 // Regression from the 10^5-instance run of the test above: two views whose rays diverge (an

@@ -549,3 +549,92 @@ TEST(SdpMethod, CanonicalFrameTurnsWithTheWorld) {
     std::printf("[ canonical frame ] 400 cases: |R(Q rays) - Q R(rays)| <= %.3g, |R^T R - I| <= %.3g\n", worstTurn, worstOrtho);
     EXPECT_LE(worstOrtho, 1e-14);
 }
+
+// The solver's grid (sdp_method.hpp, snapToSolverGrid): rounding is exact and deterministic, each
+// centre moves by at most sqrt(3) h / 2 and each bearing by at most sqrt(3) h (+ round-off), h =
+// 2^kSolverGridExponent, which is what SdpTriangulator::Frames::givenBound() charges for; x0 moves by
+// at most sqrt(3)/2 of its grid, 2^(kSolverCentreGridExponent + ilogb(sigma)).
+TEST(SdpMethod, SnappedDataMoveByAtMostTheGridDistanceTheBoundCharges) {
+    std::mt19937_64 rng(2324);
+    std::normal_distribution<double> N(0.0, 1.0);
+    const double h = std::ldexp(1.0, detail::kSolverGridExponent), eps = std::numeric_limits<double>::epsilon();
+    double worstCentre = 0.0, worstBearing = 0.0;
+    for (int k = 0; k < 300; ++k) {
+        const int n = 2 + k % 7;
+        detail::Rays rays;
+        for (int i = 0; i < n; ++i) {
+            rays.centers.push_back(Eigen::Vector3d(N(rng), N(rng), N(rng)) * 0.5);
+            rays.bearings.push_back(Eigen::Vector3d(N(rng), N(rng), N(rng)).normalized());
+        }
+        const Eigen::Vector3d x0(N(rng), N(rng), N(rng));
+        const double sigma = std::exp(N(rng) * 5.0);
+        detail::Rays a, b;
+        Eigen::Vector3d xa, xb;
+        detail::snapToSolverGrid(rays, x0, sigma, &a, &xa);
+        detail::snapToSolverGrid(rays, x0, sigma, &b, &xb);
+        const double xGrid = std::ldexp(1.0, detail::kSolverCentreGridExponent + std::ilogb(sigma));
+        EXPECT_LE((xa - x0).norm(), 0.8660254037844387 * xGrid) << "case " << k;
+        EXPECT_TRUE(xa == xb) << "case " << k;
+        for (int i = 0; i < n; ++i) {
+            EXPECT_TRUE(a.centers[i] == b.centers[i] && a.bearings[i] == b.bearings[i]) << "case " << k;
+            for (int c = 0; c < 3; ++c)  // on the grid, exactly
+                EXPECT_EQ(a.centers[i][c], detail::roundToGrid(a.centers[i][c], detail::kSolverGridExponent));
+            worstCentre = std::max(worstCentre, (a.centers[i] - rays.centers[i]).norm() / h);
+            worstBearing = std::max(worstBearing, (a.bearings[i] - rays.bearings[i]).norm() / h);
+            EXPECT_LE((a.centers[i] - rays.centers[i]).norm(), 0.8660254037844387 * h) << "case " << k;
+            EXPECT_LE((a.bearings[i] - rays.bearings[i]).norm(), 1.7320508075688772 * h + 8.0 * eps) << "case " << k;
+            EXPECT_NEAR(a.bearings[i].norm(), 1.0, 4.0 * eps);
+        }
+    }
+    std::printf("[ solver grid ] 300 cases: centres moved <= %.3g h, bearings <= %.3g h (h = 2^%d)\n", worstCentre,
+                worstBearing, detail::kSolverGridExponent);
+}
+
+// Two frames of a similarity give the interior-point solver the identical problem (the same bits:
+// SdpStats::solverInputHash) and so the identical path, bound and exact flag; and the bound carried
+// back to the data as given stays below f at the certified point. Noisy views of a point, the
+// second world rotated, scaled by 10^3 and shifted.
+TEST(SdpMethod, TwoFramesOfASimilarityGiveTheSolverTheSameBitsAndTheSameFlag) {
+    std::mt19937_64 rng(2325);
+    std::normal_distribution<double> N(0.0, 1.0);
+    detail::SdpTriangulator sdp;
+    int same = 0, snapped = 0, cases = 0, exact = 0;
+    for (int k = 0; k < 40; ++k) {
+        const int n = 2 + k % 4;
+        const Eigen::Vector3d X(N(rng), N(rng), 4.0 + N(rng));
+        detail::Rays rays;
+        for (int i = 0; i < n; ++i) {
+            rays.centers.emplace_back(N(rng), N(rng), N(rng));
+            const Eigen::Vector3d noise(N(rng), N(rng), N(rng));
+            rays.bearings.push_back(((X - rays.centers.back()).normalized() + 2e-3 * noise).normalized());
+        }
+        const Eigen::Matrix3d Q = Eigen::Quaterniond(N(rng), N(rng), N(rng), N(rng)).normalized().toRotationMatrix();
+        const Eigen::Vector3d shift(N(rng), N(rng), N(rng));
+        detail::Rays moved = rays;
+        for (int i = 0; i < n; ++i) moved.centers[i] = 1e3 * (Q * rays.centers[i]) + shift, moved.bearings[i] = Q * rays.bearings[i];
+        detail::PointProblem pa, pb;
+        ASSERT_TRUE(detail::makeProblem(rays, 1e-6, 1e6, &pa));
+        ASSERT_TRUE(detail::makeProblem(moved, 1e-6, 1e6, &pb));
+        const Eigen::Vector3d start = (X - pa.normalization.origin) / pa.normalization.scale;
+        const detail::Estimate la = detail::refineLocal(pa, start, detail::LocalOptions());
+        const detail::Estimate lb = detail::refineLocal(pb, Q * la.point, detail::LocalOptions());
+        if (!la.feasible || !lb.feasible) continue;
+        detail::SdpStats sa, sb;
+        const detail::Estimate a = sdp.solve(pa, la.point, detail::SdpOptions(), &sa);
+        const detail::Estimate b = sdp.solve(pb, lb.point, detail::SdpOptions(), &sb);
+        ++cases;
+        snapped += sa.snapped && sb.snapped;
+        same += sa.solverInputHash == sb.solverInputHash;
+        exact += a.exact;
+        EXPECT_EQ(a.exact, b.exact) << "case " << k;
+        EXPECT_EQ(sa.totalIterations, sb.totalIterations) << "case " << k;
+        EXPECT_NEAR(a.residualLowerBound, b.residualLowerBound, 1e-12 * a.residual + 1e-18) << "case " << k;
+        EXPECT_LE(a.residualLowerBound, a.residual) << "case " << k;
+    }
+    std::printf("[ solver grid ] %d similarity pairs: %d snapped, %d with bit-identical solver input, %d exact\n", cases, snapped,
+                same, exact);
+    EXPECT_GE(cases, 30);
+    EXPECT_EQ(snapped, cases);
+    EXPECT_EQ(same, cases);
+    EXPECT_GT(exact, cases / 2);
+}

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <Eigen/Cholesky>
@@ -122,10 +123,32 @@ double sdpIterationWork(const sdp::Problem& problem) {
     return work;
 }
 
-bool SdpTriangulator::solveStage(const PointProblem& problem, const RelaxationFrame& frame,
-                                 const RelaxationOptions& relaxation, const SdpOptions& options, double* workLeft,
-                                 Estimate* out, SdpStats* stats) {
+namespace {
+
+// FNV-1a over the bits of the solver's input.
+unsigned long long hashOf(const sdp::Problem& problem) {
+    unsigned long long h = 1469598103934665603ull;
+    const auto mix = [&](double v) {
+        unsigned long long bits = 0;
+        std::memcpy(&bits, &v, sizeof bits);
+        for (int i = 0; i < 8; ++i) {
+            h ^= (bits >> (8 * i)) & 0xffull;
+            h *= 1099511628211ull;
+        }
+    };
+    for (const auto& Ak : problem.A)
+        for (const sdp::Entry& e : Ak) mix(e.value);
+    for (int k = 0; k < problem.b.size(); ++k) mix(problem.b[k]);
+    for (const sdp::Entry& e : problem.C) mix(e.value);
+    return h;
+}
+
+}  // namespace
+
+bool SdpTriangulator::solveStage(const PointProblem& problem, const Frames& frames, const RelaxationOptions& relaxation,
+                                 const SdpOptions& options, double* workLeft, Estimate* out, SdpStats* stats) {
     const Rays& rays = problem.rays;
+    const RelaxationFrame& frame = frames.solverFrame;
     Shape& shape = shapeFor(rays.size(), options.sparse, relaxation);
     // The iterations the work left pays for (the structure, so the work of an iteration, is fixed
     // per shape: known before the build from the second point on).
@@ -138,7 +161,10 @@ bool SdpTriangulator::solveStage(const PointProblem& problem, const RelaxationFr
         return true;
     };
     if (shape.iterationWork >= 0.0 && !affordable()) return false;
-    const double constant = shape.relaxation->build(rays, frame, &shape.problem);
+    // The snapped data (identical bits in two frames of a similarity, so the identical
+    // interior-point path and bound; Frames::givenBound() carries the bound to the data as given).
+    const double constant = shape.relaxation->build(*frames.solverRays, frames.solverFrame, &shape.problem);
+    stats->solverInputHash = hashOf(shape.problem);
     if (shape.iterationWork < 0.0) {
         shape.iterationWork = sdpIterationWork(shape.problem);
         if (!affordable()) return false;
@@ -157,8 +183,9 @@ bool SdpTriangulator::solveStage(const PointProblem& problem, const RelaxationFr
 
     // Every stage's bound is valid, however inexact its solve (safe_bound.hpp): keep the largest.
     out->residualLowerBound = std::max(
-        out->residualLowerBound, lowerBoundFromSolution(frame, constant, shape.problem, shape.solution,
-                                                        shape.relaxation->momentBounds(rays, frame), &stats->bound));
+        out->residualLowerBound,
+        frames.givenBound(lowerBoundFromSolution(frame, constant, shape.problem, shape.solution,
+                                                 shape.relaxation->momentBounds(*frames.solverRays, frame), &stats->bound)));
 
     stats->fromMoments = candidateFromMoments(problem, frame, *shape.relaxation, shape.solution);
     stats->fromEigenvector = candidateFromEigenvector(problem, frame, shape.solution);
@@ -219,6 +246,92 @@ Eigen::Matrix3d canonicalRotationOf(const Rays& rays) {
     return R;
 }
 
+double roundToGrid(double v, int e) { return std::ldexp(std::round(std::ldexp(v, -e)), e); }
+
+void snapToSolverGrid(const Rays& rays, const Eigen::Vector3d& x0, double sigma, Rays* snappedRays, Eigen::Vector3d* snappedX0) {
+    const int n = rays.size();
+    snappedRays->centers.resize(n);
+    snappedRays->bearings.resize(n);
+    for (int i = 0; i < n; ++i) {
+        Eigen::Vector3d c, w;
+        for (int k = 0; k < 3; ++k) {
+            c[k] = roundToGrid(rays.centers[i][k], kSolverGridExponent);
+            w[k] = roundToGrid(rays.bearings[i][k], kSolverGridExponent);
+        }
+        snappedRays->centers[i] = c;
+        // A unit bearing has a coordinate >= 1/sqrt(3), far above the grid: w is not 0.
+        snappedRays->bearings[i] = w.normalized();
+    }
+    const int e = kSolverCentreGridExponent + (sigma > 0.0 && std::isfinite(sigma) ? std::ilogb(sigma) : 0);
+    for (int k = 0; k < 3; ++k) (*snappedX0)[k] = roundToGrid(x0[k], e);
+}
+
+SdpTriangulator::Frames SdpTriangulator::framesFor(const PointProblem& problem, const Eigen::Vector3d& x0, bool snap) {
+    Frames f;
+    f.solverRays = &problem.rays;
+    f.solverFrame = makeFrame(problem.rays, x0, problem.minDistance, problem.maxDistance);
+    if (!snap) return f;
+    const int n = problem.size();
+    const double eps = std::numeric_limits<double>::epsilon();
+    Eigen::Vector3d xs;
+    snapToSolverGrid(problem.rays, x0, f.solverFrame.sigma, &snapped_, &xs);
+    // |c'_i - c_i| <= sqrt(3) h / 2 (each coordinate rounded to the nearest multiple of h).
+    const double h = std::ldexp(1.0, kSolverGridExponent), dc = 0.8660254037844387 * h * (1.0 + 1e-12);
+    const double epsSolver = problem.minDistance - dc;
+    if (!xs.allFinite() || !(epsSolver > 0.0) || !isFeasible(problem.rays, xs, problem.minDistance, problem.maxDistance) ||
+        !isFeasible(snapped_, xs, epsSolver, problem.maxDistance))
+        return f;
+    // The data as given at xs: its sublevel set {f <= f(xs)} holds the global minimizer x*, and
+    // its distance bounds hold at x* and at xs (makeFrame()).
+    const RelaxationFrame given = makeFrame(problem.rays, xs, problem.minDistance, problem.maxDistance);
+    if (!std::isfinite(given.f0)) return f;
+    // d_i >= |w_i - w'_i| + |u_i(x) - u'_i(x)| at x* and xs, u = (x - c) / |x - c|, with
+    // |u - u'| <= 2 |c - c'| / |x - c| and |x - c_i| >= l_i (the distance bounds).
+    double sumD2 = 0.0, maxD = 0.0, unitSlack = 0.0;
+    for (int i = 0; i < n; ++i) {
+        const double l = std::max(given.dLow[i], given.dLowTight[i]);
+        const double d = ((snapped_.bearings[i] - problem.rays.bearings[i]).norm() + 8.0 * eps + 2.0 * dc / l) * (1.0 + 1e-12);
+        sumD2 += d * d;
+        maxD = std::max(maxD, d);
+        unitSlack = std::max(unitSlack, std::abs(problem.rays.bearings[i].squaredNorm() - 1.0));
+    }
+    // x* is feasible for the snapped data with eps - dc: |x* - c'| >= |x* - c| - dc, and
+    // w'.u' >= w.u - d_i >= 1 - n f(xs) - d_i > 0 (each term 1 - w.u of f(x*) <= f(xs) is <= n f(xs)).
+    if (!(1.0 - n * given.f0 * (1.0 + 1e-9) - maxD > 0.0) || !std::isfinite(sumD2)) return f;
+    // D = sqrt(mean d_i^2), rounded up to a power of two (equal in two frames unless D sits within
+    // round-off of one). With g(x) = (1/2n) sum |w_i - u_i(x)|^2 (the relaxation's objective) and g'
+    // the snapped data's, the triangle inequality in R^n gives |sqrt(g(x)) - sqrt(g'(x))| <= D / sqrt(2).
+    const double D = std::ldexp(1.0, std::ilogb(std::sqrt(sumD2 / n) * (1.0 + 1e-12)) + 1);
+    // The level of the solver's distance bounds: g'(x*) <= (sqrt(g(x*)) + D/sqrt2)^2, g(x*) <= f(x*) +
+    // slack <= f(xs) + slack <= g(xs) + 2 slack <= (sqrt(g'(xs)) + D/sqrt2)^2 + 2 slack, and f' <= g' + slack'
+    // (slack: the bearings' |1 - |w|^2| / 2, at most a few eps): all on the snapped data, equal in two frames.
+    double gs = 0.0;
+    for (int i = 0; i < n; ++i) gs += (snapped_.bearings[i] - (xs - snapped_.centers[i]).normalized()).squaredNorm();
+    gs = gs / (2.0 * n) * (1.0 + 1e-12);
+    const double tiny = 64.0 * eps;
+    const double level = std::pow(std::sqrt(gs) + 1.4142135623730951 * D + std::sqrt(2.0 * tiny), 2.0) * (1.0 + 1e-12) + tiny;
+    RelaxationFrame solver = makeFrame(snapped_, xs, epsSolver, problem.maxDistance, level);
+    if (!std::isfinite(solver.f0)) return f;
+    f.solverRays = &snapped_;
+    f.solverFrame = solver;
+    f.snapDistance = D;
+    // |1 - |w|^2| / 2 (f = g - that, term by term); the computed |w|^2 is within 3 eps of the true
+    // one, so 8 eps covers every bearing unit to 8 eps (all of makeProblem()'s), the same in every frame.
+    f.unitSlack = unitSlack <= 8.0 * eps ? 8.0 * eps : 0.5 * unitSlack + 4.0 * eps;
+    f.snapped = true;
+    return f;
+}
+
+double SdpTriangulator::Frames::givenBound(double snappedBound) const {
+    if (!snapped) return snappedBound;
+    if (!(snappedBound > 0.0)) return std::min(snappedBound, 0.0);
+    // sqrt(g(x*)) >= sqrt(g'(x*)) - D / sqrt2 >= sqrt(L') - D / sqrt2, and f >= g - slack; each
+    // operation rounded toward the bound (rigorous_pd.hpp).
+    const double root = deflated(deflated(std::sqrt(snappedBound), 1.0) - inflated(0.7071067811865476 * snapDistance, 2.0), 1.0);
+    if (!(root > 0.0)) return -unitSlack;
+    return deflated(deflated(root * root, 1.0) - unitSlack, 1.0);
+}
+
 Estimate SdpTriangulator::solve(const PointProblem& problem, const Eigen::Vector3d& x0, const SdpOptions& options,
                                 SdpStats* stats) {
     SdpStats localStats;
@@ -238,7 +351,9 @@ Estimate SdpTriangulator::solve(const PointProblem& problem, const Eigen::Vector
     canonical_.minDistance = problem.minDistance;
     canonical_.maxDistance = problem.maxDistance;
     const Eigen::Vector3d x0c = R.transpose() * x0;
+    snapping_ = true;
     const Estimate e = solveInFrame(canonical_, x0c, options, &st);
+    snapping_ = false;
     for (Candidate* c : {&st.fromMoments, &st.fromEigenvector}) {
         if (!c->valid) continue;
         c->point = R * c->point;
@@ -303,14 +418,16 @@ Estimate SdpTriangulator::solveInFrame(const PointProblem& problem, const Eigen:
     // points, f <= certAbsTol, whatever the solver's accuracy).
     out.residualLowerBound = 0.0;
     // One frame for all stages: the box localizers' bounds hold on the sublevel set of f(x0).
-    const RelaxationFrame frame = makeFrame(problem.rays, x0, problem.minDistance, problem.maxDistance);
+    const Frames frames = framesFor(problem, x0, snapping_);
+    const RelaxationFrame& frame = frames.solverFrame;
+    st.snapped = frames.snapped;
     // A dense relaxation whose first stage would spend the work budget in fewer than
     // kTypicalStageIterations iterations (n >= 10 at the default) cannot certify within it: the
     // sparse one instead, as tight except with outliers (README) and far cheaper.
     if (!options.sparse && options.workBudget > 0.0) {
         Shape& dense = shapeFor(problem.size(), false, options.relaxation);
         if (dense.iterationWork < 0.0) {
-            dense.relaxation->build(problem.rays, frame, &dense.problem);
+            dense.relaxation->build(*frames.solverRays, frame, &dense.problem);
             dense.iterationWork = sdpIterationWork(dense.problem);
         }
         if (dense.iterationWork * kTypicalStageIterations > options.workBudget) {
@@ -332,7 +449,7 @@ Estimate SdpTriangulator::solveInFrame(const PointProblem& problem, const Eigen:
             return;
         }
         stageOptions.settings.maxIterations = std::min(options.settings.maxIterations, left);
-        if (!solveStage(problem, frame, relaxation, stageOptions, &workLeft, &out, &st)) {
+        if (!solveStage(problem, frames, relaxation, stageOptions, &workLeft, &out, &st)) {
             st.budgetSpent = true;  // the work left does not pay for this stage: uncertified
             left = 0;
             return;

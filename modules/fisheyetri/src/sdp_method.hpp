@@ -60,6 +60,12 @@ struct SdpStats {
     bool denseOverBudget = false;
     bool stalled = false;         //!< a stage spent its cap without converging (SdpOptions::stopAfterStall)
     bool nearMissRetried = false; //!< a near miss was solved once more (SdpTriangulator::solve())
+    /** The interior-point solver ran on the snapped data (snapToSolverGrid()); false when solveInFrame()
+     * ran on the data as given (a caller's frame, or a snapped x0 that is not feasible). */
+    bool snapped = false;
+    /** FNV-1a hash of the bits of the last stage's solver input (A, b, C): equal in two frames of a
+     * similarity when they gave the solver the identical problem (tests, diagnosis). */
+    unsigned long long solverInputHash = 0;
 };
 
 /** f_lower from the SOS (P) side of a solved relaxation, valid whatever the solver's accuracy.
@@ -98,6 +104,26 @@ constexpr double kNearMissFactor = 100.0;
  * only, so for the rays of a rotated world it is the rotated R, up to round-off. */
 Eigen::Matrix3d canonicalRotationOf(const Rays& rays);
 
+/** The solver's grid in the canonical frame: centres and bearings are rounded to multiples of
+ * 2^kSolverGridExponent (the rig lies in a unit ball about the origin), x0 to multiples of
+ * 2^(kSolverCentreGridExponent + ilogb(sigma)), sigma the frame's scale at x0 (makeFrame()). In two
+ * frames of a similarity the canonical rays differ by ~3e-16 and x0 by 1e-9 sigma (median;
+ * 1.2e-6 sigma at most over 2000 instances: the local solve's stopping point), so each
+ * coordinate rounds alike with probability ~1 - 3e-16 / 2^-40 = 1 - 3e-4, resp. 1 - 1e-9 / 2^-12. */
+constexpr int kSolverGridExponent = -40;
+constexpr int kSolverCentreGridExponent = -12;
+
+/** v rounded to the nearest multiple of 2^e (halves away from zero): exact in floating point (a
+ * power-of-two scaling and an integer rounding), so equal inputs give equal bits, and two inputs
+ * within d of each other round alike unless a grid midpoint lies between them (probability
+ * ~ d / 2^e for data that do not sit on the grid). */
+double roundToGrid(double v, int e);
+
+/** The data the interior-point solver sees: `rays` (canonical frame) with every centre and bearing
+ * coordinate on the grid 2^kSolverGridExponent (bearings normalized after rounding), and x0 on the
+ * grid 2^(kSolverCentreGridExponent + ilogb(sigma)). Deterministic: the same inputs give the same bits. */
+void snapToSolverGrid(const Rays& rays, const Eigen::Vector3d& x0, double sigma, Rays* snappedRays, Eigen::Vector3d* snappedX0);
+
 /** Holds one relaxation structure, solver workspace and solution per (n, sparse): one per thread. */
 class SdpTriangulator {
 public:
@@ -111,8 +137,11 @@ public:
      * Solved in the canonical frame of the rays (canonicalRotationOf()); the point, f, feasibility
      * and the decision are evaluated on the caller's rays. The rotation rounds the data once
      * more (like makeProblem()'s normalization: a relative ~1e-16 change of the centres and
-     * bearings that the bound does not account for; doc/proofs.md). SdpStats' candidates are in
-     * the caller's frame. */
+     * bearings that the bound does not account for; doc/proofs.md). In that frame the relaxation
+     * is built, solved and bounded on the data snapped to a grid (snapToSolverGrid(): the same bits
+     * in two frames of a similarity, so the same interior-point path and bound), and the bound is
+     * carried back to the data as given by the snapping's distance (Frames::givenBound(),
+     * doc/proofs.md "Snapped data"). SdpStats' candidates are in the caller's frame. */
     Estimate solve(const PointProblem& problem, const Eigen::Vector3d& x0, const SdpOptions& options,
                    SdpStats* stats = nullptr);
 
@@ -121,7 +150,23 @@ private:
      * (canonicalRotationOf()), so that a similarity of the world does not change its path. */
     Estimate solveInFrame(const PointProblem& problem, const Eigen::Vector3d& x0, const SdpOptions& options,
                           SdpStats* stats);
+    /** The data of one solve: the relaxation is built, solved and bounded on `solverRays` in
+     * `solverFrame` (the snapped data, or the data as given); givenBound() turns its bound into one
+     * for the data as given. */
+    struct Frames {
+        const Rays* solverRays = nullptr;
+        RelaxationFrame solverFrame;
+        bool snapped = false;
+        double snapDistance = 0.0;  //!< D: sqrt(mean_i d_i^2) rounded up to a power of two (framesFor())
+        double unitSlack = 0.0;     //!< max_i |1 - |w_i|^2| / 2 of the data as given, plus round-off
+        /** A lower bound of f over the data as given from one of g' (the snapped data's SOS
+         * objective) over the snapped relaxation's set: (sqrt(L') - D / sqrt 2)^2 - unitSlack. */
+        double givenBound(double snappedBound) const;
+    };
+    Frames framesFor(const PointProblem& problem, const Eigen::Vector3d& x0, bool snap);
     PointProblem canonical_;  //!< the rays in the canonical frame (reused: no allocation per point)
+    Rays snapped_;            //!< canonical_'s rays on the solver's grid (snapToSolverGrid())
+    bool snapping_ = false;   //!< solveInFrame() runs on canonical_, whose solver data are snapped_
     bool retried_ = false;    //!< inside the near-miss re-solve of solve() (at most one)
     struct Shape {
         std::unique_ptr<MomentRelaxation> relaxation;
@@ -134,7 +179,7 @@ private:
     /** One relaxation: build, solve, bound, candidates; updates `out` (best point, max bound).
      * At most as many iterations as `*workLeft` pays for (SdpOptions::workBudget; decreased by the
      * work done); returns false, without solving, when that is below kMinBudgetedIterations. */
-    bool solveStage(const PointProblem& problem, const RelaxationFrame& frame, const RelaxationOptions& relaxation,
+    bool solveStage(const PointProblem& problem, const Frames& frames, const RelaxationOptions& relaxation,
                     const SdpOptions& options, double* workLeft, Estimate* out, SdpStats* stats);
     std::map<std::tuple<int, bool, int, bool, bool>, std::unique_ptr<Shape>> shapes_;
 };

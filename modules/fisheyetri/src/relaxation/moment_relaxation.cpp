@@ -120,7 +120,7 @@ void distanceBounds(const Rays& rays, double f0, double minDistance, double maxD
     }
 }
 
-RelaxationFrame makeFrame(const Rays& rays, const Eigen::Vector3d& x0, double minDistance, double maxDistance) {
+RelaxationFrame makeFrame(const Rays& rays, const Eigen::Vector3d& x0, double minDistance, double maxDistance, double level) {
     RelaxationFrame frame;
     frame.x0 = x0;
     const double f0 = residual(rays, x0);
@@ -133,7 +133,7 @@ RelaxationFrame makeFrame(const Rays& rays, const Eigen::Vector3d& x0, double mi
     // The sublevel-set bounds need a feasible x0 (else that set may be empty and the bound vacuous):
     // otherwise only the bounds every feasible point satisfies (eps, rho).
     const bool feasible = isFeasible(rays, x0, minDistance, maxDistance);
-    frame.f0 = feasible ? f0 : std::numeric_limits<double>::infinity();
+    frame.f0 = feasible ? (level >= f0 ? level : f0) : std::numeric_limits<double>::infinity();
     distanceBounds(rays, frame.f0, minDistance, maxDistance, &frame.dLow, &frame.dHigh);
     distanceBounds(rays, frame.f0, minDistance, maxDistance, &frame.dLowTight, &frame.dHighTight, 1e-10);
     return frame;

@@ -69,8 +69,11 @@ void distanceBounds(const Rays& rays, double f0, double minDistance, double maxD
                     std::vector<double>* dHigh, double margin = 1e-6);  // margin < 1e-6: also b min sin(beta) / max sin(gamma)
 
 /** The frame for rays and a local estimate x0 (tau from f(x0), clamped to [1e-8, 0.3]); the
- * distance bounds from distanceBounds() with f0 = f(x0) if x0 is feasible, else eps and rho's. */
-RelaxationFrame makeFrame(const Rays& rays, const Eigen::Vector3d& x0, double minDistance, double maxDistance);
+ * distance bounds from distanceBounds() with f0 = f(x0) if x0 is feasible, else eps and rho's.
+ * A `level` above f(x0) is used as f0 instead (the bounds then hold on the larger sublevel set
+ * {f <= level}: SdpTriangulator's snapped data, sdp_method.hpp). */
+RelaxationFrame makeFrame(const Rays& rays, const Eigen::Vector3d& x0, double minDistance, double maxDistance,
+                          double level = -1.0);
 
 /** Degree of the SOS multipliers s_j of the cheirality constraints w_i.(x - c_i) >= 0. */
 enum class CheiralityMultiplier {
