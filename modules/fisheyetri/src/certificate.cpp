@@ -124,6 +124,18 @@ struct Outcome {
     double kktResidual = std::numeric_limits<double>::infinity();
 };
 
+/** An Outcome as the CertificateBound the *BoundAt() entry points return, with its stats. */
+CertificateBound boundOf(const Outcome& o, CertificateStats* stats) {
+    CertificateBound b;
+    b.certified = o.certified;
+    b.residualLowerBound = o.residualLowerBound;
+    if (stats) {
+        stats->lambdaLowerBound = o.lambdaLowerBound;
+        stats->kktResidual = o.kktResidual;
+    }
+    return b;
+}
+
 Estimate withOutcome(const PointProblem& problem, const Eigen::Vector3d& x, const Outcome& o, CertificateStats* stats) {
     Estimate e;
     e.point = x;
@@ -617,21 +629,11 @@ CertificateBound lagrangianBoundFactored(const Rays& rays, const Eigen::Vector3d
     }
     Outcome o;
     if (!factoredBound(rays, ws, n, S, F, options, false, &o, terms)) factoredBound(rays, ws, n, S, F, options, true, &o, terms);
-    b.certified = o.certified;
-    b.residualLowerBound = o.residualLowerBound;
-    if (stats) {
-        stats->lambdaLowerBound = o.lambdaLowerBound;
-        stats->kktResidual = o.kktResidual;
-    }
-    return b;
+    return boundOf(o, stats);
 }
 
 CertificateBound lagrangianBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options) {
-    const Outcome o = lagrangianBound(rays, x, options);
-    CertificateBound b;
-    b.certified = o.certified;
-    b.residualLowerBound = o.residualLowerBound;
-    return b;
+    return boundOf(lagrangianBound(rays, x, options), nullptr);
 }
 
 CertificateBound lagrangianBoundWithMultipliers(const Rays& rays, const Eigen::Vector3d& x, const double* multipliers,
@@ -646,29 +648,13 @@ Estimate convexityCertificate(const PointProblem& problem, const Eigen::Vector3d
 
 CertificateBound convexityBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
                                   CertificateStats* stats) {
-    const Outcome o = convexityBound(rays, x, options);
-    if (stats) {
-        stats->lambdaLowerBound = o.lambdaLowerBound;
-        stats->kktResidual = o.kktResidual;
-    }
-    CertificateBound b;
-    b.certified = o.certified;
-    b.residualLowerBound = o.residualLowerBound;
-    return b;
+    return boundOf(convexityBound(rays, x, options), stats);
 }
 
 CertificateBound lagrangianBoundWithTerms(const Rays& rays, const Eigen::Vector3d& x, const double* multipliers,
                                           const CertificateOptions& options, CertificateStats* stats,
                                           std::vector<double>* cosine, std::vector<double>* l) {
-    const Outcome o = lagrangianBound(rays, x, options, multipliers, cosine, l);
-    CertificateBound b;
-    b.certified = o.certified;
-    b.residualLowerBound = o.residualLowerBound;
-    if (stats) {
-        stats->lambdaLowerBound = o.lambdaLowerBound;
-        stats->kktResidual = o.kktResidual;
-    }
-    return b;
+    return boundOf(lagrangianBound(rays, x, options, multipliers, cosine, l), stats);
 }
 
 }  // namespace detail

@@ -189,30 +189,42 @@ bool verifyCertificate(const Certificate& c, double* lowerBound) { return verify
 
 namespace {
 
+// The certificate's rays and point for kinds 2 and 5: at least minViews views, finite, the
+// bearings unit to 16 eps (the bounds' margins take them unit to 8 eps, as certificate 1's), a
+// finite point and a lowerBound that is not NaN; false with the reason otherwise.
+bool certificateRays(const Certificate& c, int minViews, detail::Rays* rays, Eigen::Vector3d* point, std::string& why) {
+    const auto reject = [&](std::string text) {
+        why = std::move(text);
+        return false;
+    };
+    const int n = static_cast<int>(c.centers.size());
+    if (n < minViews) return reject(minViews == 2 ? "fewer than two centres" : "fewer than three centres");
+    if (static_cast<int>(c.bearings.size()) != n)
+        return reject("sizes: " + std::to_string(n) + " centres, " + std::to_string(c.bearings.size()) + " bearings");
+    const double eps = std::numeric_limits<double>::epsilon();
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d ci(c.centers[i][0], c.centers[i][1], c.centers[i][2]);
+        const Eigen::Vector3d wi(c.bearings[i][0], c.bearings[i][1], c.bearings[i][2]);
+        if (!ci.allFinite() || !wi.allFinite()) return reject("a non-finite centre or bearing at view " + std::to_string(i));
+        if (!(std::abs(wi.squaredNorm() - 1.0) <= 16.0 * eps)) return reject("bearing " + std::to_string(i) + " is not unit");
+        rays->centers.push_back(ci);
+        rays->bearings.push_back(wi);
+    }
+    *point = Eigen::Vector3d(c.point[0], c.point[1], c.point[2]);
+    if (!point->allFinite()) return reject("the point is not finite");
+    if (std::isnan(c.lowerBound)) return reject("lowerBound is NaN");
+    return true;
+}
+
 // Kind 2: the convexity region on the certificate's rays at its point (certificate.hpp).
 bool verifyConvexity(const Certificate& c, double* lowerBound, std::string& why) {
     const auto reject = [&](std::string text) {
         why = std::move(text);
         return false;
     };
-    const int n = static_cast<int>(c.centers.size());
-    if (n < 2) return reject("fewer than two centres");
-    if (static_cast<int>(c.bearings.size()) != n)
-        return reject("sizes: " + std::to_string(n) + " centres, " + std::to_string(c.bearings.size()) + " bearings");
-    const double eps = std::numeric_limits<double>::epsilon();
     detail::Rays rays;
-    for (int i = 0; i < n; ++i) {
-        const Eigen::Vector3d ci(c.centers[i][0], c.centers[i][1], c.centers[i][2]);
-        const Eigen::Vector3d wi(c.bearings[i][0], c.bearings[i][1], c.bearings[i][2]);
-        if (!ci.allFinite() || !wi.allFinite()) return reject("a non-finite centre or bearing at view " + std::to_string(i));
-        // convexityBound()'s margins take the bearings unit to 8 eps, as certificate 1's.
-        if (!(std::abs(wi.squaredNorm() - 1.0) <= 16.0 * eps)) return reject("bearing " + std::to_string(i) + " is not unit");
-        rays.centers.push_back(ci);
-        rays.bearings.push_back(wi);
-    }
-    const Eigen::Vector3d x(c.point[0], c.point[1], c.point[2]);
-    if (!x.allFinite()) return reject("the point is not finite");
-    if (std::isnan(c.lowerBound)) return reject("lowerBound is NaN");
+    Eigen::Vector3d x;
+    if (!certificateRays(c, 2, &rays, &x, why)) return false;
     const detail::CertificateBound b = detail::convexityBoundAt(rays, x, detail::exportOptions());
     if (!std::isfinite(b.residualLowerBound))
         return reject("no bound follows: no convexity region at this point (cone radii or the Hessian bound)");
@@ -229,23 +241,9 @@ bool verifyInverseDepth(const Certificate& c, double* lowerBound, std::string& w
         why = std::move(text);
         return false;
     };
-    const int n = static_cast<int>(c.centers.size());
-    if (n < 3) return reject("fewer than three centres");
-    if (static_cast<int>(c.bearings.size()) != n)
-        return reject("sizes: " + std::to_string(n) + " centres, " + std::to_string(c.bearings.size()) + " bearings");
-    const double eps = std::numeric_limits<double>::epsilon();
     detail::Rays rays;
-    for (int i = 0; i < n; ++i) {
-        const Eigen::Vector3d ci(c.centers[i][0], c.centers[i][1], c.centers[i][2]);
-        const Eigen::Vector3d wi(c.bearings[i][0], c.bearings[i][1], c.bearings[i][2]);
-        if (!ci.allFinite() || !wi.allFinite()) return reject("a non-finite centre or bearing at view " + std::to_string(i));
-        if (!(std::abs(wi.squaredNorm() - 1.0) <= 16.0 * eps)) return reject("bearing " + std::to_string(i) + " is not unit");
-        rays.centers.push_back(ci);
-        rays.bearings.push_back(wi);
-    }
-    const Eigen::Vector3d x(c.point[0], c.point[1], c.point[2]);
-    if (!x.allFinite()) return reject("the point is not finite");
-    if (std::isnan(c.lowerBound)) return reject("lowerBound is NaN");
+    Eigen::Vector3d x;
+    if (!certificateRays(c, 3, &rays, &x, why)) return false;
     detail::InverseDepthProof proof;
     const detail::CertificateBound b = detail::inverseDepthBoundAt(rays, x, detail::exportOptions(), nullptr, &proof);
     if (!std::isfinite(b.residualLowerBound))
