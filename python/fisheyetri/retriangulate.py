@@ -11,7 +11,10 @@ A point is kept when its estimate is finite, its status is OK or NOT_CERTIFIED (
 the solver could not prove globally optimal; ``exact`` says which) and at least two observations
 are inliers. Rejected observations leave the track; the observations of dropped points are all
 unlinked. An observation whose pixel does not lift to a ray in its camera (outside the lens model's
-valid region) is unlinked before the solve, so that it cannot take its point with it.
+valid region) is unlinked, so that it cannot take its point with it: the solve lifts every pixel
+once (its viewStatus says which lift) and a point with such an observation is solved again without
+it, so each point's result is the one of a solve on its lifting observations alone. (The progress
+callback counts the points of the first solve, which include those.)
 
 A track that holds the same image twice (COLMAP allows it: two point2Ds of one image linked to one
 point) goes into the solve with one observation of that image, the one that agrees better with the
@@ -90,13 +93,22 @@ class RetriangulationResult:
     certificates: Optional[List[Any]] = None
 
 
+def _stable_argsort_small(a: np.ndarray) -> np.ndarray:
+    """np.argsort(a, kind="stable") of non-negative integers; as uint16 (numpy's radix sort, about ten
+    times faster than its timsort of int64) when they fit. A stable sort's permutation is unique, so
+    the result is the same either way."""
+    if len(a) and a.dtype.kind in "iu" and int(a.min()) >= 0 and int(a.max()) < 65536:
+        return np.argsort(a.astype(np.uint16), kind="stable")
+    return np.argsort(a, kind="stable")
+
+
 class _ImageGroups:
     """The rows of each image in one sort: `order` (the rows by image, each image's rows in row
     order) and [start, end) slices of it, one projectPoints / liftPoints call per image on a
     contiguous slice (no per-image gathers or scatters)."""
 
     def __init__(self, image_index: np.ndarray):
-        self.order = np.argsort(image_index, kind="stable")
+        self.order = _stable_argsort_small(image_index)
         cut = np.flatnonzero(np.diff(image_index[self.order])) + 1 if len(image_index) else np.zeros(0, np.int64)
         self.starts = np.r_[0, cut].astype(np.int64) if len(image_index) else np.zeros(0, np.int64)
         self.ends = np.r_[cut, len(image_index)].astype(np.int64) if len(image_index) else np.zeros(0, np.int64)
@@ -199,18 +211,31 @@ def retriangulate_model(
     uv = model.p2d_xy[model.track_flat] - 0.5  # COLMAP pixel centres at +0.5 -> ours (colmapToOpenCVPixels)
     # A pixel outside its camera's valid region (say, a corner beyond the lens model's range) would
     # make its whole point OUTSIDE_VALID_REGION: such observations are unlinked before the solve.
+    # Only the elements of a (point, image) pair held twice or more are lifted here (their rays are
+    # step 2's); whether the others lift, the first solve says (its viewStatus), below. The rows by
+    # image, each image's in row order, are in (image, point, row) order: such pairs are equal neighbours.
+    n_img = max(model.num_images, 1)
     groups = _ImageGroups(image_of)
-    bearings = _bearings(cameras, image_of, uv, groups)
-    lifts = np.all(np.isfinite(bearings), axis=1)
+    twice = np.zeros(M, dtype=bool)
+    if M > 1:
+        pair = (point_of * n_img + image_of)[groups.order]
+        same = pair[1:] == pair[:-1]
+        twice[groups.order[1:][same]] = True
+        twice[groups.order[:-1][same]] = True
+    repeated = np.flatnonzero(twice)
+    bearings = np.full((M, 3), np.nan)
+    bearings[repeated] = _bearings(cameras, image_of[repeated], uv[repeated])
+    lifts = np.ones(M, dtype=bool)
+    lifts[repeated] = np.all(np.isfinite(bearings[repeated]), axis=1)
     # The same image twice in a track: groups of lifting elements with one (point, image) key; the
     # first of each group is solved first (chosen), the choice is then decided at the point (module doc).
     chosen = lifts.copy()
     group = np.zeros(0, np.int64)
-    lifting = np.flatnonzero(lifts)
+    lifting = repeated[lifts[repeated]]
     if len(lifting):
-        key = point_of[lifting] * max(model.num_images, 1) + image_of[lifting]
+        key = point_of[lifting] * n_img + image_of[lifting]
         order = lifting[np.argsort(key, kind="stable")]
-        skey = point_of[order] * max(model.num_images, 1) + image_of[order]
+        skey = point_of[order] * n_img + image_of[order]
         new_group = np.ones(len(order), bool)
         new_group[1:] = skey[1:] != skey[:-1]
         chosen[order[~new_group]] = False
@@ -243,9 +268,9 @@ def retriangulate_model(
     ang = np.full(M, np.nan)
 
     def fill(batch, rows: np.ndarray, points: Optional[np.ndarray] = None) -> None:
-        """Writes the batch's results; `points`: only these point rows (the others are left as they are)."""
+        """Writes the batch's results; `points`: (P,) bool, only these points (the others are left as they are)."""
         idx = np.asarray(batch.pointIndices, dtype=np.int64)
-        take = np.ones(len(idx), bool) if points is None else np.isin(idx, points)
+        take = np.ones(len(idx), bool) if points is None else points[idx]
         xyz[idx[take]] = np.asarray(batch.points).reshape(-1, 3)[take]
         for dst, src in ((status, batch.status), (exact, batch.exact), (cost, batch.cost), (bound, batch.bound),
                          (num_inliers, batch.numInliers)):
@@ -255,7 +280,7 @@ def retriangulate_model(
         if certificates is not None:  # the certificate of the solve the point keeps
             for p, c in zip(idx[take].tolist(), [c for c, t in zip(batch.certificates, take) if t]):
                 certificates[p] = c
-        el = np.ones(len(rows), bool) if points is None else np.isin(point_of[rows], points)
+        el = np.ones(len(rows), bool) if points is None else points[point_of[rows]]
         inlier[rows[el]] = np.asarray(batch.inliers, dtype=bool)[el]
         rep[rows[el]] = np.asarray(batch.reprojectionErrors)[el]
         ang[rows[el]] = np.asarray(batch.angularErrors)[el]
@@ -267,7 +292,21 @@ def retriangulate_model(
     rows = np.flatnonzero(chosen)
     batch = solve(rows, True)
     if batch is not None:
-        fill(batch, rows)
+        # An element lifted by no one before it (not of a repeated image) that does not lift: unlinked,
+        # and its point solved again without it (the point the solve would have had; module doc).
+        dark = rows[np.asarray(batch.viewStatus) != int(ft.LIFT_OK)]
+        if len(dark):
+            lifts[dark] = False
+            chosen[dark] = False
+            redo = np.zeros(P, dtype=bool)
+            redo[point_of[dark]] = True
+            fill(batch, rows, ~redo)
+            rows = np.flatnonzero(chosen & redo[point_of])
+            batch = solve(rows, False)
+            if batch is not None:
+                fill(batch, rows)
+        else:
+            fill(batch, rows)
     decided = changed_pairs = resolved = 0
     t1 = time.perf_counter()
     if len(group) and repeated_images == "best":
@@ -307,8 +346,11 @@ def retriangulate_model(
             chosen2[group[best[swap]]] = True
             again = np.unique(g_point[starts[swap]])
             resolved = len(again)
-            rows2 = np.flatnonzero(chosen2 & np.isin(point_of, again))
-            rows1 = np.flatnonzero(chosen & np.isin(point_of, again))
+            on = np.zeros(P, dtype=bool)
+            on[again] = True
+            on_el = on[point_of]
+            rows2 = np.flatnonzero(chosen2 & on_el)
+            rows1 = np.flatnonzero(chosen & on_el)
             score1 = _scores(point_of, rows1, ang[rows1], tau, kept_now(), P)
             batch2 = solve(rows2, False)
             idx2 = np.asarray(batch2.pointIndices, dtype=np.int64)
@@ -322,11 +364,13 @@ def retriangulate_model(
             score2 = _scores(point_of, rows2, np.asarray(batch2.angularErrors), tau, kept2, P)
             better = again[score2[again] < score1[again]]
             if len(better):
-                inlier[rows1[np.isin(point_of[rows1], better)]] = False
-                rep[rows1[np.isin(point_of[rows1], better)]] = np.nan
-                fill(batch2, rows2, better)
-                accept = np.isin(g_point[starts], better) & swap
-                chosen = np.where(np.isin(point_of, better), chosen2, chosen)
+                is_better = np.zeros(P, dtype=bool)
+                is_better[better] = True
+                inlier[rows1[is_better[point_of[rows1]]]] = False
+                rep[rows1[is_better[point_of[rows1]]]] = np.nan
+                fill(batch2, rows2, is_better)
+                accept = is_better[g_point[starts]] & swap
+                chosen = np.where(is_better[point_of], chosen2, chosen)
                 changed_pairs = int(accept.sum())
     seconds, seconds_repeated = time.perf_counter() - t0, time.perf_counter() - t1
     keep_mask = np.isin(status, KEEP_STATUSES) & np.all(np.isfinite(xyz), axis=1) & (num_inliers >= 2)
