@@ -7,7 +7,8 @@ Two modes, both exit 1 on any difference:
   settings (repeated_images best / first, the three inlier rules, maxAngularError 2 and 0 degrees,
   a minimum triangulation angle, export_certificates), every field of the result compared
   byte for byte (the arrays' dtype, shape and bytes; the certificates by pickle), except the timings
-  seconds_triangulate and seconds_repeated;
+  seconds_triangulate, seconds_repeated and the record column solver_solve_time (of which only
+  which points have one, > 0, is compared);
 - --tests: the retriangulation tests (test/python/test_retriangulate*.py) run with every
   retriangulate_model call of theirs (the CLI's included) compared with the reference's on the same
   arguments, so that each synthetic model those tests build is checked too.
@@ -36,6 +37,7 @@ from fisheyetri import retriangulate as rt
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 TIMINGS = ("seconds_triangulate", "seconds_repeated")
+TIMED_COLUMNS = ("solver_solve_time",)  # the SDP's solve time (seconds): the clock, not the result
 
 
 def load_reference(rev: str):
@@ -78,7 +80,10 @@ def differences(new: Any, ref: Any) -> List[str]:
             continue
         a, b = getattr(new, f.name), getattr(ref, f.name)
         if f.name == "columns" and isinstance(a, dict) and isinstance(b, dict):
-            out += [f"columns[{c}]" for c in sorted(set(a) | set(b)) if c not in a or c not in b or not _same(a[c], b[c])]
+            out += [f"columns[{c}]" for c in sorted(set(a) | set(b))
+                    if c not in TIMED_COLUMNS and (c not in a or c not in b or not _same(a[c], b[c]))]
+            if any(c in a and c in b and (np.asarray(a[c]) > 0).tolist() != (np.asarray(b[c]) > 0).tolist() for c in TIMED_COLUMNS):
+                out.append("which points have an SDP solve time")
         elif not _same(a, b):
             out.append(f.name)
     return out

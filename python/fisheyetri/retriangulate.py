@@ -93,6 +93,12 @@ class RetriangulationResult:
     certificates: Optional[List[Any]] = None
 
 
+def _rows(a: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """a[index] for a 2-D or 3-D array, as a new C-contiguous array: np.take along axis 0 gives the same
+    values several times faster than fancy indexing of a multi-dimensional array."""
+    return np.take(a, index, axis=0)
+
+
 def _stable_argsort_small(a: np.ndarray) -> np.ndarray:
     """np.argsort(a, kind="stable") of non-negative integers; as uint16 (numpy's radix sort, about ten
     times faster than its timsort of int64) when they fit. A stable sort's permutation is unique, so
@@ -120,14 +126,15 @@ def _reprojection_errors(cameras: List[Any], image_index: np.ndarray, xyz: np.nd
     """(M,) |project(xyz[m], cameras[image_index[m]]) - uv[m]| in px (NaN where the point does not
     project), one projectPoints call per image."""
     g = groups if groups is not None else _ImageGroups(image_index)
-    xyz_s = np.ascontiguousarray(xyz[g.order])
+    xyz_s = _rows(xyz, g.order)
     uv_hat = np.empty((len(image_index), 2))
     ok = np.zeros(len(image_index), dtype=bool)
     for a, b, im in zip(g.starts.tolist(), g.ends.tolist(), g.images.tolist()):
         u, st = ft.projectPoints(xyz_s[a:b], cameras[im], return_status=True)
         uv_hat[a:b] = np.asarray(u).reshape(-1, 2)
         ok[a:b] = np.asarray(st).reshape(-1) == int(ft.LIFT_OK)
-    e = np.where(ok, np.linalg.norm(uv_hat - uv[g.order], axis=1), np.nan)
+    d = uv_hat - _rows(uv, g.order)
+    e = np.where(ok, np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]), np.nan)  # np.linalg.norm(d, axis=1)
     out = np.empty(len(image_index))
     out[g.order] = e
     return out
@@ -142,7 +149,7 @@ def _bearings(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray,
               groups: Optional[_ImageGroups] = None) -> np.ndarray:
     """(M, 3) unit rays in the camera frame of each pixel (NaN where liftPoints does not give LIFT_OK)."""
     g = groups if groups is not None else _ImageGroups(image_index)
-    uv_s = np.ascontiguousarray(uv[g.order], dtype=np.float64)
+    uv_s = _rows(np.asarray(uv, dtype=np.float64), g.order)
     b_s = np.empty((len(image_index), 3))
     ok = np.zeros(len(image_index), dtype=bool)
     for a, b, im in zip(g.starts.tolist(), g.ends.tolist(), g.images.tolist()):
@@ -151,15 +158,15 @@ def _bearings(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray,
         ok[a:b] = np.asarray(st).reshape(-1) == int(ft.LIFT_OK)
     b_s[~ok] = np.nan
     b_s[ok] /= np.linalg.norm(b_s[ok], axis=1, keepdims=True)
-    out = np.empty((len(image_index), 3))
-    out[g.order] = b_s
-    return out
+    inverse = np.empty(len(image_index), dtype=np.int64)
+    inverse[g.order] = np.arange(len(image_index))
+    return _rows(b_s, inverse)  # out[g.order] = b_s
 
 
 def _angles_at(R: np.ndarray, t: np.ndarray, bearings: np.ndarray, image_index: np.ndarray, X: np.ndarray) -> np.ndarray:
     """(K,) angle (rad) between each bearing and the direction to X[k] in its camera (R, t: cam_from_world
     per image); NaN where X is not finite."""
-    Xc = np.einsum("kij,kj->ki", R[image_index], X) + t[image_index]
+    Xc = np.einsum("kij,kj->ki", _rows(R, image_index), X) + _rows(t, image_index)
     c = np.linalg.norm(np.cross(bearings, Xc), axis=1)
     return np.arctan2(c, np.einsum("ki,ki->k", bearings, Xc))
 
@@ -208,9 +215,9 @@ def retriangulate_model(
     P, M = model.num_points, len(model.track_image)
     point_of = model.track_point_index()
     image_of = model.track_image_index
-    uv = model.p2d_xy[model.track_flat] - 0.5  # COLMAP pixel centres at +0.5 -> ours (colmapToOpenCVPixels)
+    uv = _rows(model.p2d_xy, model.track_flat) - 0.5  # COLMAP pixel centres at +0.5 -> ours (colmapToOpenCVPixels)
     # A pixel outside its camera's valid region (say, a corner beyond the lens model's range) would
-    # make its whole point OUTSIDE_VALID_REGION: such observations are unlinked before the solve.
+    # make its whole point OUTSIDE_VALID_REGION: such observations are unlinked (module doc).
     # Only the elements of a (point, image) pair held twice or more are lifted here (their rays are
     # step 2's); whether the others lift, the first solve says (its viewStatus), below. The rows by
     # image, each image's in row order, are in (image, point, row) order: such pairs are equal neighbours.
@@ -223,10 +230,11 @@ def retriangulate_model(
         twice[groups.order[1:][same]] = True
         twice[groups.order[:-1][same]] = True
     repeated = np.flatnonzero(twice)
-    bearings = np.full((M, 3), np.nan)
-    bearings[repeated] = _bearings(cameras, image_of[repeated], uv[repeated])
+    bearings = _bearings(cameras, image_of[repeated], _rows(uv, repeated))  # (len(repeated), 3)
+    at_repeated = np.full(M, -1, dtype=np.int64)  # element -> its row of `bearings`
+    at_repeated[repeated] = np.arange(len(repeated))
     lifts = np.ones(M, dtype=bool)
-    lifts[repeated] = np.all(np.isfinite(bearings[repeated]), axis=1)
+    lifts[repeated] = np.all(np.isfinite(bearings), axis=1)
     # The same image twice in a track: groups of lifting elements with one (point, image) key; the
     # first of each group is solved first (chosen), the choice is then decided at the point (module doc).
     chosen = lifts.copy()
@@ -252,7 +260,7 @@ def retriangulate_model(
         if not len(rows):
             return None
         return ft.triangulateObservations(
-            cameras, point_of[rows], image_of[rows].astype(np.int32), np.ascontiguousarray(uv[rows]),
+            cameras, point_of[rows], image_of[rows].astype(np.int32), _rows(uv, rows),
             progress if with_progress else None, method=method, **settings,
         )
 
@@ -315,9 +323,10 @@ def retriangulate_model(
 
         R = quaternion_to_rotation(model.qvec)
         g_point = point_of[group]
-        finite = np.all(np.isfinite(xyz[g_point]), axis=1)
+        finite = np.all(np.isfinite(_rows(xyz, g_point)), axis=1)
         a = np.full(len(group), np.inf)
-        a[finite] = _angles_at(R, model.tvec, bearings[group[finite]], image_of[group[finite]], xyz[g_point[finite]])
+        a[finite] = _angles_at(R, model.tvec, _rows(bearings, at_repeated[group[finite]]), image_of[group[finite]],
+                                _rows(xyz, g_point[finite]))
         a = np.where(np.isfinite(a), a, np.inf)
         gkey = g_point * max(model.num_images, 1) + image_of[group]
         starts = np.flatnonzero(np.r_[True, gkey[1:] != gkey[:-1]])
@@ -383,7 +392,7 @@ def retriangulate_model(
     counts = np.bincount(point_of[linked], minlength=P) if M else np.zeros(P)
     error = np.full(P, np.nan)
     np.divide(sums, counts, out=error, where=counts > 0)
-    before = _reprojection_errors(cameras, image_of, model.xyz[point_of], uv, groups) if M else np.zeros(0)
+    before = _reprojection_errors(cameras, image_of, _rows(model.xyz, point_of), uv, groups) if M else np.zeros(0)
     return RetriangulationResult(
         keep=np.flatnonzero(keep_mask), xyz=xyz, error=error, status=status, exact=exact, cost=cost, bound=bound,
         num_inliers=num_inliers, columns=columns, linked=linked, duplicates=int(np.sum(lifts & ~chosen)), outside=int(np.sum(~lifts)),
