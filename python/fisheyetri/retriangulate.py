@@ -100,11 +100,17 @@ def _rows(a: np.ndarray, index: np.ndarray) -> np.ndarray:
 
 
 def _stable_argsort_small(a: np.ndarray) -> np.ndarray:
-    """np.argsort(a, kind="stable") of non-negative integers; as uint16 (numpy's radix sort, about ten
-    times faster than its timsort of int64) when they fit. A stable sort's permutation is unique, so
-    the result is the same either way."""
-    if len(a) and a.dtype.kind in "iu" and int(a.min()) >= 0 and int(a.max()) < 65536:
-        return np.argsort(a.astype(np.uint16), kind="stable")
+    """np.argsort(a, kind="stable") of non-negative integers: by numpy's radix sort of uint16 (about ten
+    times faster than its timsort of int64) when they fit, else in two stable passes of 16 bits each
+    (the low digit, then the high one) below 2^32. A stable sort's permutation is unique, so the
+    result is the same either way."""
+    if len(a) and a.dtype.kind in "iu" and int(a.min()) >= 0:
+        top = int(a.max())
+        if top < 65536:
+            return np.argsort(a.astype(np.uint16), kind="stable")
+        if top < 2 ** 32:
+            order = np.argsort((a & 0xFFFF).astype(np.uint16), kind="stable")
+            return order[np.argsort((a[order] >> 16).astype(np.uint16), kind="stable")]
     return np.argsort(a, kind="stable")
 
 
@@ -230,6 +236,9 @@ def retriangulate_model(
         twice[groups.order[1:][same]] = True
         twice[groups.order[:-1][same]] = True
     repeated = np.flatnonzero(twice)
+    # The elements in (point, image, element) order: each solve gets its rows in it, the order
+    # triangulateObservations would sort them into (by point, then camera), so it sorts nothing.
+    by_point = groups.order[_stable_argsort_small(point_of[groups.order])] if M else np.zeros(0, np.int64)
     bearings = _bearings(cameras, image_of[repeated], _rows(uv, repeated))  # (len(repeated), 3)
     at_repeated = np.full(M, -1, dtype=np.int64)  # element -> its row of `bearings`
     at_repeated[repeated] = np.arange(len(repeated))
@@ -297,7 +306,7 @@ def retriangulate_model(
         return np.isin(status, KEEP_STATUSES) & np.all(np.isfinite(xyz), axis=1) & (num_inliers >= 2)
 
     t0 = time.perf_counter()
-    rows = np.flatnonzero(chosen)
+    rows = by_point[chosen[by_point]]
     batch = solve(rows, True)
     if batch is not None:
         # An element lifted by no one before it (not of a repeated image) that does not lift: unlinked,
@@ -309,7 +318,7 @@ def retriangulate_model(
             redo = np.zeros(P, dtype=bool)
             redo[point_of[dark]] = True
             fill(batch, rows, ~redo)
-            rows = np.flatnonzero(chosen & redo[point_of])
+            rows = by_point[(chosen & redo[point_of])[by_point]]
             batch = solve(rows, False)
             if batch is not None:
                 fill(batch, rows)
@@ -358,10 +367,11 @@ def retriangulate_model(
             on = np.zeros(P, dtype=bool)
             on[again] = True
             on_el = on[point_of]
+            solved2 = by_point[(chosen2 & on_el)[by_point]]  # rows2 in the solve's order
             rows2 = np.flatnonzero(chosen2 & on_el)
             rows1 = np.flatnonzero(chosen & on_el)
             score1 = _scores(point_of, rows1, ang[rows1], tau, kept_now(), P)
-            batch2 = solve(rows2, False)
+            batch2 = solve(solved2, False)
             idx2 = np.asarray(batch2.pointIndices, dtype=np.int64)
             st2 = np.full(P, int(ft.STATUS_DEGENERATE), dtype=np.int64)
             st2[idx2] = batch2.status
@@ -370,14 +380,16 @@ def retriangulate_model(
             n2 = np.zeros(P, dtype=np.int64)
             n2[idx2] = batch2.numInliers
             kept2 = np.isin(st2, KEEP_STATUSES) & np.all(np.isfinite(x2), axis=1) & (n2 >= 2)
-            score2 = _scores(point_of, rows2, np.asarray(batch2.angularErrors), tau, kept2, P)
+            ang2 = np.empty(M)
+            ang2[solved2] = batch2.angularErrors
+            score2 = _scores(point_of, rows2, ang2[rows2], tau, kept2, P)  # summed in element order
             better = again[score2[again] < score1[again]]
             if len(better):
                 is_better = np.zeros(P, dtype=bool)
                 is_better[better] = True
                 inlier[rows1[is_better[point_of[rows1]]]] = False
                 rep[rows1[is_better[point_of[rows1]]]] = np.nan
-                fill(batch2, rows2, is_better)
+                fill(batch2, solved2, is_better)
                 accept = is_better[g_point[starts]] & swap
                 chosen = np.where(is_better[point_of], chosen2, chosen)
                 changed_pairs = int(accept.sum())
