@@ -132,18 +132,22 @@ def _reprojection_errors(cameras: List[Any], image_index: np.ndarray, xyz: np.nd
     """(M,) |project(xyz[m], cameras[image_index[m]]) - uv[m]| in px (NaN where the point does not
     project), one projectPoints call per image."""
     g = groups if groups is not None else _ImageGroups(image_index)
-    xyz_s = _rows(xyz, g.order)
-    uv_hat = np.empty((len(image_index), 2))
-    ok = np.zeros(len(image_index), dtype=bool)
+    out = np.empty(len(image_index))
+    out[g.order] = _sorted_reprojection_errors(cameras, g, _rows(xyz, g.order), _rows(uv, g.order))
+    return out
+
+
+def _sorted_reprojection_errors(cameras: List[Any], g: _ImageGroups, xyz_s: np.ndarray, uv_s: np.ndarray) -> np.ndarray:
+    """_reprojection_errors in g's order: xyz_s, uv_s and the result are the rows g.order."""
+    uv_hat = np.empty((len(uv_s), 2))
+    ok = np.zeros(len(uv_s), dtype=bool)
+    lift_ok = int(ft.LIFT_OK)
     for a, b, im in zip(g.starts.tolist(), g.ends.tolist(), g.images.tolist()):
         u, st = ft.projectPoints(xyz_s[a:b], cameras[im], return_status=True)
-        uv_hat[a:b] = np.asarray(u).reshape(-1, 2)
-        ok[a:b] = np.asarray(st).reshape(-1) == int(ft.LIFT_OK)
-    d = uv_hat - _rows(uv, g.order)
-    e = np.where(ok, np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]), np.nan)  # np.linalg.norm(d, axis=1)
-    out = np.empty(len(image_index))
-    out[g.order] = e
-    return out
+        uv_hat[a:b] = u
+        ok[a:b] = st == lift_ok
+    d = uv_hat - uv_s
+    return np.where(ok, np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]), np.nan)  # np.linalg.norm(d, axis=1)
 
 
 def _lifts(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray) -> np.ndarray:
@@ -158,12 +162,16 @@ def _bearings(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray,
     uv_s = _rows(np.asarray(uv, dtype=np.float64), g.order)
     b_s = np.empty((len(image_index), 3))
     ok = np.zeros(len(image_index), dtype=bool)
+    lift_ok = int(ft.LIFT_OK)
     for a, b, im in zip(g.starts.tolist(), g.ends.tolist(), g.images.tolist()):
         bb, st = ft.liftPoints(uv_s[a:b], cameras[im], return_status=True)
-        b_s[a:b] = np.asarray(bb, dtype=float).reshape(-1, 3)
-        ok[a:b] = np.asarray(st).reshape(-1) == int(ft.LIFT_OK)
-    b_s[~ok] = np.nan
-    b_s[ok] /= np.linalg.norm(b_s[ok], axis=1, keepdims=True)
+        b_s[a:b] = bb
+        ok[a:b] = st == lift_ok
+    if ok.all():
+        b_s /= np.linalg.norm(b_s, axis=1, keepdims=True)
+    else:
+        b_s[~ok] = np.nan
+        b_s[ok] /= np.linalg.norm(b_s[ok], axis=1, keepdims=True)
     inverse = np.empty(len(image_index), dtype=np.int64)
     inverse[g.order] = np.arange(len(image_index))
     return _rows(b_s, inverse)  # out[g.order] = b_s
@@ -288,19 +296,25 @@ def retriangulate_model(
         """Writes the batch's results; `points`: (P,) bool, only these points (the others are left as they are)."""
         idx = np.asarray(batch.pointIndices, dtype=np.int64)
         take = np.ones(len(idx), bool) if points is None else points[idx]
-        xyz[idx[take]] = np.asarray(batch.points).reshape(-1, 3)[take]
+        at = idx if points is None else idx[take]
+
+        def part(a: Any) -> np.ndarray:
+            return np.asarray(a) if points is None else np.asarray(a)[take]
+
+        xyz[at] = part(batch.points).reshape(-1, 3)
         for dst, src in ((status, batch.status), (exact, batch.exact), (cost, batch.cost), (bound, batch.bound),
                          (num_inliers, batch.numInliers)):
-            dst[idx[take]] = np.asarray(src)[take]
+            dst[at] = part(src)
         for c, src in record.point_columns(batch).items():
-            columns[c][idx[take]] = src[take]
+            columns[c][at] = part(src)
         if certificates is not None:  # the certificate of the solve the point keeps
-            for p, c in zip(idx[take].tolist(), [c for c, t in zip(batch.certificates, take) if t]):
+            for p, c in zip(at.tolist(), [c for c, t in zip(batch.certificates, take) if t]):
                 certificates[p] = c
-        el = np.ones(len(rows), bool) if points is None else points[point_of[rows]]
-        inlier[rows[el]] = np.asarray(batch.inliers, dtype=bool)[el]
-        rep[rows[el]] = np.asarray(batch.reprojectionErrors)[el]
-        ang[rows[el]] = np.asarray(batch.angularErrors)[el]
+        el = slice(None) if points is None else points[point_of[rows]]
+        at_rows = rows[el]
+        inlier[at_rows] = np.asarray(batch.inliers, dtype=bool)[el]
+        rep[at_rows] = np.asarray(batch.reprojectionErrors)[el]
+        ang[at_rows] = np.asarray(batch.angularErrors)[el]
 
     def kept_now() -> np.ndarray:
         return np.isin(status, KEEP_STATUSES) & np.all(np.isfinite(xyz), axis=1) & (num_inliers >= 2)
@@ -404,7 +418,11 @@ def retriangulate_model(
     counts = np.bincount(point_of[linked], minlength=P) if M else np.zeros(P)
     error = np.full(P, np.nan)
     np.divide(sums, counts, out=error, where=counts > 0)
-    before = _reprojection_errors(cameras, image_of, _rows(model.xyz, point_of), uv, groups) if M else np.zeros(0)
+    before = np.zeros(0)
+    if M:  # _reprojection_errors(cameras, image_of, model.xyz[point_of], uv, groups), with one gather of each
+        before = np.empty(M)
+        before[groups.order] = _sorted_reprojection_errors(cameras, groups, _rows(model.xyz, point_of[groups.order]),
+                                                           _rows(uv, groups.order))
     return RetriangulationResult(
         keep=np.flatnonzero(keep_mask), xyz=xyz, error=error, status=status, exact=exact, cost=cost, bound=bound,
         num_inliers=num_inliers, columns=columns, linked=linked, duplicates=int(np.sum(lifts & ~chosen)), outside=int(np.sum(~lifts)),
