@@ -237,6 +237,13 @@ def retriangulate_model(
     # image, each image's in row order, are in (image, point, row) order: such pairs are equal neighbours.
     n_img = max(model.num_images, 1)
     groups = _ImageGroups(image_of)
+    # The input model's reprojection errors (error_before): _reprojection_errors(cameras, image_of,
+    # model.xyz[point_of], uv, groups) with one gather of each.
+    before = np.zeros(0)
+    if M:
+        before = np.empty(M)
+        before[groups.order] = _sorted_reprojection_errors(cameras, groups, _rows(model.xyz, point_of[groups.order]),
+                                                           _rows(uv, groups.order))
     twice = np.zeros(M, dtype=bool)
     if M > 1:
         pair = (point_of * n_img + image_of)[groups.order]
@@ -351,23 +358,28 @@ def retriangulate_model(
         a[finite] = _angles_at(R, model.tvec, _rows(bearings, at_repeated[group[finite]]), image_of[group[finite]],
                                 _rows(xyz, g_point[finite]))
         a = np.where(np.isfinite(a), a, np.inf)
-        gkey = g_point * max(model.num_images, 1) + image_of[group]
-        starts = np.flatnonzero(np.r_[True, gkey[1:] != gkey[:-1]])
-        gid = np.cumsum(np.r_[True, gkey[1:] != gkey[:-1]]) - 1
+        gkey = g_point * n_img + image_of[group]
+        is_start = np.empty(len(group), dtype=bool)
+        is_start[0] = True
+        is_start[1:] = gkey[1:] != gkey[:-1]
+        starts = np.flatnonzero(is_start)
+        gid = np.cumsum(is_start) - 1
         # Per group, the alternative: its lowest-angle element other than the first (the chosen one).
         # A group swaps when its alternative fits better at X1; a point none of whose groups does so
         # tries its closest one anyway (the first can fit better at X1 because X1 was pulled toward
         # it), so that every point with a repeated image is solved once more and the score decides.
-        is_start = np.r_[True, gkey[1:] != gkey[:-1]]
         a_alt = np.where(is_start, np.inf, a)
-        by = np.lexsort((np.arange(len(group)), a_alt, gid))
-        best = by[np.r_[True, gid[by][1:] != gid[by][:-1]]]  # per group (gid order)
+        # per group (gid order), its first element of lowest a_alt (a group's elements are contiguous)
+        hit = np.flatnonzero(a_alt == np.minimum.reduceat(a_alt, starts)[gid])
+        best = hit[np.r_[True, gid[hit][1:] != gid[hit][:-1]]]
         ok_group = finite[starts]
         decided = int(ok_group.sum())
         margin = np.where(ok_group, a[best] - a[starts], np.inf)
         swap = ok_group & (margin < 0)
         gp = g_point[starts]
-        lone = ok_group & ~np.isin(gp, gp[swap])
+        has_swap = np.zeros(P, dtype=bool)
+        has_swap[gp[swap]] = True
+        lone = ok_group & ~has_swap[gp]
         if lone.any():
             cand = np.flatnonzero(lone)
             cand = cand[np.lexsort((margin[cand], gp[cand]))]
@@ -418,11 +430,6 @@ def retriangulate_model(
     counts = np.bincount(point_of[linked], minlength=P) if M else np.zeros(P)
     error = np.full(P, np.nan)
     np.divide(sums, counts, out=error, where=counts > 0)
-    before = np.zeros(0)
-    if M:  # _reprojection_errors(cameras, image_of, model.xyz[point_of], uv, groups), with one gather of each
-        before = np.empty(M)
-        before[groups.order] = _sorted_reprojection_errors(cameras, groups, _rows(model.xyz, point_of[groups.order]),
-                                                           _rows(uv, groups.order))
     return RetriangulationResult(
         keep=np.flatnonzero(keep_mask), xyz=xyz, error=error, status=status, exact=exact, cost=cost, bound=bound,
         num_inliers=num_inliers, columns=columns, linked=linked, duplicates=int(np.sum(lifts & ~chosen)), outside=int(np.sum(~lifts)),
