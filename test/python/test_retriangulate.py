@@ -640,3 +640,58 @@ def test_an_unknown_repeated_images_rule_is_refused(text_model):
     m = cm.read_model(str(text_model[0]))
     with pytest.raises(ValueError, match="repeated_images must be 'best' or 'first', got 'last'"):
         retriangulate.retriangulate_model(m, int(ft.METHOD_AUTO), repeated_images="last")
+
+
+@pytest.mark.parametrize("outside", [2, "all but one", "all"])
+def test_a_point_with_pixels_outside_its_lens_gets_the_solve_of_its_lifting_observations_alone(text_model, outside):
+    """The retriangulation lifts pixels in its solve (a pixel's status comes back as viewStatus): a point
+    with pixels outside their lens model is solved again without them, and its result, every record
+    column, is the one of a solve on the lifting observations alone (one left: that solve's DEGENERATE;
+    none: the record's defaults, a point that was never solved)."""
+    from dataclasses import replace
+
+    from fisheyetri import record
+    from fisheyetri.cli_settings import triangulation_settings
+
+    m = cm.read_model(str(text_model[0]))
+    point_of, image_of = m.track_point_index(), m.track_image_index
+    wide = np.isin(image_of, np.flatnonzero(m.image_camera_ids == 1))
+    lengths = m.track_lengths[point_of]
+    p = int(point_of[np.flatnonzero(wide & (lengths >= 5))[0]])
+    rows = np.flatnonzero(point_of == p)
+    far = {2: rows[wide[rows]][:2], "all but one": rows[1:], "all": rows}[outside]
+    if outside == 2 and len(far) < 2:
+        far = rows[:2]
+    xy = m.p2d_xy.copy()
+    xy[m.track_flat[far]] = -150.0  # beyond d(180 degrees) of camera 1; off every image of the others
+    m2 = replace(m, p2d_xy=xy)
+    r = retriangulate.retriangulate_model(m2, int(ft.METHOD_AUTO))
+    cams = cm.cameras_for_images(m2)
+    assert r.outside == len(far)
+    assert not r.solved[far].any() and not r.linked[far].any()
+    assert r.solved[np.setdiff1d(rows, far)].all()
+    keep = np.setdiff1d(rows, far)
+    s = triangulation_settings(2.0, 0.0, int(ft.INLIERS_AT_POINT_MSAC))
+    if len(keep):
+        b = ft.triangulateObservations(cams, point_of[keep], image_of[keep].astype(np.int32),
+                                       m2.p2d_xy[m.track_flat[keep]] - 0.5, None, method=int(ft.METHOD_AUTO), **s)
+        want = {c: v[0] for c, v in record.point_columns(b).items()}
+        assert r.xyz[p].tobytes() == np.asarray(b.points)[0].tobytes()
+        assert int(r.num_inliers[p]) == int(b.numInliers[0]) and int(r.status[p]) == int(b.status[0])
+        assert (int(r.status[p]) == int(ft.STATUS_DEGENERATE)) == (len(keep) == 1)
+    else:
+        want = {c: v[0] for c, v in record.defaults(1).items()}
+        assert int(r.status[p]) == int(ft.STATUS_DEGENERATE) and p not in r.keep
+    for c, v in want.items():
+        if c != "solver_solve_time":
+            assert np.asarray(r.columns[c][p]).tobytes() == np.asarray(v, dtype=r.columns[c].dtype).tobytes(), c
+
+
+@pytest.mark.parametrize("top", [5, 65535, 65536, 2 ** 32 - 1, 2 ** 32, 2 ** 40])
+def test_the_stable_sort_of_small_integers_is_numpy_s_stable_argsort(top):
+    rng = np.random.default_rng(top % 1000)
+    for a in (rng.integers(0, top + 1, 5000), np.r_[top, 0, top, 0, 1], rng.integers(0, 3, 1000) * top):
+        a = a.astype(np.int64)
+        assert np.array_equal(retriangulate._stable_argsort_small(a), np.argsort(a, kind="stable"))
+    assert np.array_equal(retriangulate._stable_argsort_small(np.array([3, -1, 3, 2])), [1, 3, 0, 2])
+    assert len(retriangulate._stable_argsort_small(np.zeros(0, np.int64))) == 0
