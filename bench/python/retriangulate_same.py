@@ -24,6 +24,7 @@ import dataclasses
 import importlib.util
 import os
 import pickle
+import shlex
 import subprocess
 import sys
 import tempfile
@@ -156,13 +157,13 @@ def main() -> int:
     ap.add_argument("--method", default="AUTO", help="METHOD_* name (default AUTO)")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--tests", action="store_true", help="also run the retriangulation tests, every call compared")
-    ap.add_argument("pytest_args", nargs=argparse.REMAINDER, help="after --: more pytest arguments (e.g. -k repeated)")
+    ap.add_argument("--pytest-args", default="", help="more pytest arguments, one string (e.g. '-k repeated')")
     a = ap.parse_args()
     ref = load_reference(a.reference)
     ft.setNumThreads(a.threads)
     bad = check_models(ref, a.models, int(getattr(ft, "METHOD_" + a.method.upper())))
     if a.tests:
-        bad += check_tests(ref, [x for x in a.pytest_args if x != "--"])
+        bad += check_tests(ref, shlex.split(a.pytest_args))
     print("all the same" if not bad else f"{bad} difference(s)")
     return 1 if bad else 0
 
