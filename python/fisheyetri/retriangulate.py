@@ -426,8 +426,9 @@ def retriangulate_model(
     n_linked = np.bincount(point_of[linked], minlength=P) if M else np.zeros(P, np.int64)
     keep_mask &= n_linked >= 2
     linked &= keep_mask[point_of]
-    sums = np.bincount(point_of[linked], weights=rep[linked], minlength=P) if M else np.zeros(P)
-    counts = np.bincount(point_of[linked], minlength=P) if M else np.zeros(P)
+    linked_point = point_of[linked]
+    sums = np.bincount(linked_point, weights=rep[linked], minlength=P) if M else np.zeros(P)
+    counts = np.bincount(linked_point, minlength=P) if M else np.zeros(P)
     error = np.full(P, np.nan)
     np.divide(sums, counts, out=error, where=counts > 0)
     return RetriangulationResult(
