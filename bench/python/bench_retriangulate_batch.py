@@ -4,14 +4,16 @@ triangulateObservations solves, the bookkeeping) beside pycolmap's estimate_tria
 per track on the same tracks, one thread, CPU time (time.process_time), in one process.
 
 Per model and per round (--rounds, alternated so that the machine's load falls on every side alike):
-the whole function, its solves alone (its triangulateObservations calls), optionally the function at
+the whole function, its solves alone (its C++ calls: since session 12 the one triangulateTracks call,
+which lifts, picks and solves and computes the input model's reprojection errors; a reference's
+triangulateObservations calls), optionally the function at
 a reference git revision (--reference REV, e.g. main before a change: bench/python/retriangulate_same.py
 loads it), and pycolmap's calls (ANGULAR_ERROR, max_error 2 degrees; the observations the
 retriangulation solved: for an image repeated in a track the one it chose, as model_compare.py).
 Prints each side's median and minimum over the rounds and the ratios of the medians.
 
     build/venv/bin/python bench/python/bench_retriangulate_batch.py /work/models/softmurata+BundleAdjustment \
-        /work/models/upupupupupupupupup+splatam --rounds 7 --reference 80c368c
+        /work/models/upupupupupupupupup+splatam --rounds 7 --reference 5a5263c
 """
 
 from __future__ import annotations
@@ -31,17 +33,24 @@ from fisheyetri import colmap_model as cm
 from fisheyetri import retriangulate as rt
 
 
+SOLVES = ("triangulateObservations", "triangulateTracks")  # the C++ calls: a reference's solves, or today's one call
+
+
 def _timed_solves(log: List[float]):
-    """ft.triangulateObservations wrapped: each call's CPU time goes to `log`."""
-    real = ft.triangulateObservations
+    """ft.triangulateObservations and ft.triangulateTracks wrapped: each call's CPU time goes to `log`.
+    Returns the real functions by name and the wrapped ones."""
+    real = {n: getattr(ft, n) for n in SOLVES if hasattr(ft, n)}
 
-    def solve(*a, **k):
-        c0 = time.process_time()
-        r = real(*a, **k)
-        log.append(time.process_time() - c0)
-        return r
+    def timed(fn):
+        def solve(*a, **k):
+            c0 = time.process_time()
+            r = fn(*a, **k)
+            log.append(time.process_time() - c0)
+            return r
 
-    return real, solve
+        return solve
+
+    return real, {n: timed(f) for n, f in real.items()}
 
 
 def pycolmap_calls(model_dir: str, model, solved: np.ndarray, max_error_deg: float):
@@ -103,13 +112,15 @@ def main() -> int:
                     continue
                 log: List[float] = []
                 real, wrapped = _timed_solves(log)
-                ft.triangulateObservations = wrapped
+                for n, f in wrapped.items():
+                    setattr(ft, n, f)
                 try:
                     c0 = time.process_time()
                     fn(model, method, a.max_angular_error)
                     sides[name + "whole"].append(time.process_time() - c0)
                 finally:
-                    ft.triangulateObservations = real
+                    for n, f in real.items():
+                        setattr(ft, n, f)
                 sides[name + "solves"].append(sum(log))
             sides["pycolmap calls"].append(pc_run())
         med = {k: statistics.median(v) for k, v in sides.items()}

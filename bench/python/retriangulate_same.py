@@ -15,6 +15,10 @@ Two modes, both exit 1 on any difference:
 
     build/venv/bin/python bench/python/retriangulate_same.py /work/models/softmurata+BundleAdjustment \
         /work/models/upupupupupupupupup+splatam --tests
+
+--repeated-images first: every setting with repeated_images="first" (the rule that session 12 kept
+as it was: "best" changed there by design, see doc/hard_tail.md), e.g. against main before it,
+--reference 5a5263c.
 """
 
 from __future__ import annotations
@@ -101,11 +105,13 @@ SETTINGS: List[Dict[str, Any]] = [
 ]
 
 
-def check_models(ref, dirs: List[str], method: int) -> int:
+def check_models(ref, dirs: List[str], method: int, repeated: str = "") -> int:
     bad = 0
     for d in dirs:
         model = cm.read_model(d)
         for s in SETTINGS:
+            if repeated:
+                s = dict(s, repeated_images=repeated)
             diff = differences(rt.retriangulate_model(model, method, **s), ref.retriangulate_model(model, method, **s))
             bad += bool(diff)
             print(f"{os.path.basename(d.rstrip('/'))} {s or 'defaults'}: " + ("same" if not diff else "DIFFERENT: " + ", ".join(diff)))
@@ -157,11 +163,13 @@ def main() -> int:
     ap.add_argument("--method", default="AUTO", help="METHOD_* name (default AUTO)")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--tests", action="store_true", help="also run the retriangulation tests, every call compared")
+    ap.add_argument("--repeated-images", default="", choices=["", "best", "first"],
+                    help="models mode: this repeated_images in every setting")
     ap.add_argument("--pytest-args", default="", help="more pytest arguments, one string (e.g. '-k repeated')")
     a = ap.parse_args()
     ref = load_reference(a.reference)
     ft.setNumThreads(a.threads)
-    bad = check_models(ref, a.models, int(getattr(ft, "METHOD_" + a.method.upper())))
+    bad = check_models(ref, a.models, int(getattr(ft, "METHOD_" + a.method.upper())), a.repeated_images)
     if a.tests:
         bad += check_tests(ref, shlex.split(a.pytest_args))
     print("all the same" if not bad else f"{bad} difference(s)")

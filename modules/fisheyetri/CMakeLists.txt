@@ -49,6 +49,7 @@ set(FISHEYETRI_SOURCES
   src/uncertainty/describe_uncertainty.cpp
   src/batch_core.cpp
   src/observations_batch.cpp
+  src/tracks_batch.cpp
   src/params.cpp
   src/params_table.cpp
   src/problem.cpp

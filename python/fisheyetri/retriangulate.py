@@ -18,22 +18,27 @@ callback counts the points of the first solve, which include those.)
 
 A track that holds the same image twice (COLMAP allows it: two point2Ds of one image linked to one
 point) goes into the solve with one observation of that image, the one that agrees better with the
-rest of the track, decided in two cheap steps:
+rest of the track. The whole of it is one C++ call (``fisheyetri.triangulateTracks``; the rows are
+lifted, chosen and solved there, and the input model's reprojection errors computed on the way):
 
-1. the track is solved with the first lifting observation of each image (as before), giving X1;
-2. for each repeated image, its alternative is the later observation of lowest angular error at X1.
-   A point swaps the repeated images whose alternative fits better at X1 than the first; a point
-   where none does swaps the one whose alternative comes closest (X1 was solved with the first and
-   may have been pulled toward it). Each such point is solved once more, giving X2, and X2 (with
-   the swapped observations) replaces X1 only if its score is lower: the MSAC score of the
-   consensus, sum_i min(theta_i^2, tau^2) over the point's solved observations at the returned
-   point (tau = maxAngularError; with tau = 0, no consensus, the plain sum of squares), infinite
-   for a point that is not kept. So every point with a repeated image costs one more solve, and
-   the result never scores worse than keeping the first observation.
+1. for each repeated image, the observation of lowest angular error at the input model's point (the
+   first lifting one when that point is not finite); the track is solved with it, giving X1;
+2. at X1, each repeated image's best-fitting other observation replaces the chosen one where it fits
+   better there; a point with such a swap is solved once more (X2), and X2 (with the swapped
+   observations) replaces X1 only if its score is lower: the MSAC score of the consensus,
+   sum_i min(theta_i^2, tau^2) over the point's solved observations at the returned point (tau =
+   maxAngularError; with tau = 0, no consensus, the plain sum of squares), infinite for a point that
+   is not kept. A point whose choice already fits best at X1 is solved once.
+
+(Until session 12 the first observation was solved first and every point with a repeated image was
+solved twice; on the two real models of doc/hard_tail.md this rule scores lower in total, with a
+lower mean reprojection error and the same certified share, at about a sixth of the second solves.)
+``repeated_images="first"`` keeps the first lifting observation of each image (one solve).
 
 The observations of a repeated image that are not chosen stay unlinked and are counted (``duplicates``;
-``repeated_decided`` (point, image) pairs were decided at a finite X1, ``repeated_changed`` of them
-kept a later observation, after ``repeated_resolved`` points were solved again).
+``repeated_decided`` (point, image) pairs with two or more lifting observations were checked at a
+finite X1, ``repeated_changed`` of them kept an observation other than the first, after
+``repeated_resolved`` points were solved again).
 """
 
 from __future__ import annotations
@@ -64,7 +69,8 @@ KEEP_STATUSES = (int(ft.STATUS_OK), int(ft.STATUS_NOT_CERTIFIED))
 @dataclass
 class RetriangulationResult:
     """Per point (P, the model's rows): keep, xyz, error (px, NaN when dropped), status, exact,
-    cost, bound, num_inliers; per track element (M): linked; and the summary figures."""
+    cost, bound, num_inliers; per track element (M): linked; and the summary figures (error_before and
+    error_before_kept, the input model's, are properties computed on first access)."""
 
     keep: np.ndarray
     xyz: np.ndarray
@@ -77,8 +83,6 @@ class RetriangulationResult:
     linked: np.ndarray
     duplicates: int
     outside: int
-    error_before: float
-    error_before_kept: float
     error_after: float
     seconds_triangulate: float
     columns: Dict[str, np.ndarray] = dataclasses.field(default_factory=dict)  # (P,) every record column (record.point_columns)
@@ -91,6 +95,32 @@ class RetriangulationResult:
     # (P,) the exported certificate of each point (fisheyetri.Certificate, None where none), from the
     # solve whose result the point keeps; None unless retriangulate_model(export_certificates=True).
     certificates: Optional[List[Any]] = None
+    # The input model's reprojection errors (error_before, error_before_kept): the summary's, computed on
+    # first access from these inputs (cameras, per element its image, the points, per element its point and
+    # pixel), off the solve's time.
+    _before_inputs: Optional[Any] = dataclasses.field(default=None, repr=False, compare=False)
+    _before: Optional["tuple[float, float]"] = dataclasses.field(default=None, repr=False, compare=False)
+
+    def _errors_before(self) -> "tuple[float, float]":
+        if self._before is None:
+            if self._before_inputs is None:
+                self._before = (math.nan, math.nan)
+            else:
+                cameras, image_of, xyz, point_of, uv = self._before_inputs
+                before = _reprojection_errors(cameras, image_of, _rows(xyz, point_of), uv)
+                self._before = (_mean(before), _mean(before[self.linked]) if len(before) else math.nan)
+                self._before_inputs = None
+        return self._before
+
+    @property
+    def error_before(self) -> float:
+        """Mean reprojection error (px) of the input model over all its observations (computed on first access)."""
+        return self._errors_before()[0]
+
+    @property
+    def error_before_kept(self) -> float:
+        """The same over the observations that stay linked (computed on first access)."""
+        return self._errors_before()[1]
 
 
 def _rows(a: np.ndarray, index: np.ndarray) -> np.ndarray:
@@ -177,27 +207,6 @@ def _bearings(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray,
     return _rows(b_s, inverse)  # out[g.order] = b_s
 
 
-def _angles_at(R: np.ndarray, t: np.ndarray, bearings: np.ndarray, image_index: np.ndarray, X: np.ndarray) -> np.ndarray:
-    """(K,) angle (rad) between each bearing and the direction to X[k] in its camera (R, t: cam_from_world
-    per image); NaN where X is not finite."""
-    Xc = np.einsum("kij,kj->ki", _rows(R, image_index), X) + _rows(t, image_index)
-    c = np.linalg.norm(np.cross(bearings, Xc), axis=1)
-    return np.arctan2(c, np.einsum("ki,ki->k", bearings, Xc))
-
-
-def _scores(point_of: np.ndarray, rows: np.ndarray, angles: np.ndarray, tau: float, kept: np.ndarray,
-            P: int) -> np.ndarray:
-    """(P,) MSAC score per point: sum over its rows of min(theta^2, tau^2) (tau = 0: theta^2; a NaN angle
-    counts tau^2, or infinity when tau = 0); infinite where the point is not kept."""
-    a2 = angles ** 2
-    if tau > 0:
-        a2 = np.where(np.isfinite(a2), np.minimum(a2, tau * tau), tau * tau)
-    else:
-        a2 = np.where(np.isfinite(a2), a2, np.inf)
-    s = np.bincount(point_of[rows], weights=a2, minlength=P) if len(rows) else np.zeros(P)
-    return np.where(kept, s, np.inf)
-
-
 def _mean(a: np.ndarray) -> float:
     a = a[np.isfinite(a)]
     return float(np.mean(a)) if a.size else float("nan")
@@ -230,64 +239,10 @@ def retriangulate_model(
     point_of = model.track_point_index()
     image_of = model.track_image_index
     uv = _rows(model.p2d_xy, model.track_flat) - 0.5  # COLMAP pixel centres at +0.5 -> ours (colmapToOpenCVPixels)
-    # A pixel outside its camera's valid region (say, a corner beyond the lens model's range) would
-    # make its whole point OUTSIDE_VALID_REGION: such observations are unlinked (module doc).
-    # Only the elements of a (point, image) pair held twice or more are lifted here (their rays are
-    # step 2's); whether the others lift, the first solve says (its viewStatus), below. The rows by
-    # image, each image's in row order, are in (image, point, row) order: such pairs are equal neighbours.
-    n_img = max(model.num_images, 1)
-    groups = _ImageGroups(image_of)
-    # The input model's reprojection errors (error_before): _reprojection_errors(cameras, image_of,
-    # model.xyz[point_of], uv, groups) with one gather of each.
-    before = np.zeros(0)
-    if M:
-        before = np.empty(M)
-        before[groups.order] = _sorted_reprojection_errors(cameras, groups, _rows(model.xyz, point_of[groups.order]),
-                                                           _rows(uv, groups.order))
-    twice = np.zeros(M, dtype=bool)
-    if M > 1:
-        pair = (point_of * n_img + image_of)[groups.order]
-        same = pair[1:] == pair[:-1]
-        twice[groups.order[1:][same]] = True
-        twice[groups.order[:-1][same]] = True
-    repeated = np.flatnonzero(twice)
-    # The elements in (point, image, element) order: each solve gets its rows in it, the order
-    # triangulateObservations would sort them into (by point, then camera), so it sorts nothing.
-    by_point = groups.order[_stable_argsort_small(point_of[groups.order])] if M else np.zeros(0, np.int64)
-    bearings = _bearings(cameras, image_of[repeated], _rows(uv, repeated))  # (len(repeated), 3)
-    at_repeated = np.full(M, -1, dtype=np.int64)  # element -> its row of `bearings`
-    at_repeated[repeated] = np.arange(len(repeated))
-    lifts = np.ones(M, dtype=bool)
-    lifts[repeated] = np.all(np.isfinite(bearings), axis=1)
-    # The same image twice in a track: groups of lifting elements with one (point, image) key; the
-    # first of each group is solved first (chosen), the choice is then decided at the point (module doc).
-    chosen = lifts.copy()
-    group = np.zeros(0, np.int64)
-    lifting = repeated[lifts[repeated]]
-    if len(lifting):
-        key = point_of[lifting] * n_img + image_of[lifting]
-        order = lifting[np.argsort(key, kind="stable")]
-        skey = point_of[order] * n_img + image_of[order]
-        new_group = np.ones(len(order), bool)
-        new_group[1:] = skey[1:] != skey[:-1]
-        chosen[order[~new_group]] = False
-        gid = np.cumsum(new_group) - 1
-        size = np.bincount(gid)
-        group = order[size[gid] >= 2]  # elements of repeated images, grouped, in track order within a group
     settings = triangulation_settings(max_angular_error_deg, min_triangulation_angle_deg, inlier_rule)
-    tau = settings["maxAngularError"]
     if export_certificates:
         settings = dict(settings, exportCertificates=True)
     certificates: Optional[List[Any]] = [None] * P if export_certificates else None
-
-    def solve(rows: np.ndarray, with_progress: bool):
-        if not len(rows):
-            return None
-        return ft.triangulateObservations(
-            cameras, point_of[rows], image_of[rows].astype(np.int32), _rows(uv, rows),
-            progress if with_progress else None, method=method, **settings,
-        )
-
     xyz = np.full((P, 3), np.nan)
     status = np.full(P, int(ft.STATUS_DEGENERATE), dtype=np.int64)  # an empty track: nothing to triangulate
     exact = np.zeros(P, dtype=bool)
@@ -297,16 +252,27 @@ def retriangulate_model(
     columns = record.defaults(P)  # every record column; a point not solved keeps the defaults
     inlier = np.zeros(M, dtype=bool)
     rep = np.full(M, np.nan)
-    ang = np.full(M, np.nan)
-
-    def fill(batch, rows: np.ndarray, points: Optional[np.ndarray] = None) -> None:
-        """Writes the batch's results; `points`: (P,) bool, only these points (the others are left as they are)."""
+    chosen = np.zeros(M, dtype=bool)
+    lifts = np.ones(M, dtype=bool)
+    decided = changed_pairs = resolved = 0
+    t0 = time.perf_counter()
+    if M:
+        # One C++ call (triangulateTracks): per point one observation per image (the module doc's rule,
+        # the input model's points as the priors) and the solves.
+        batch, chosen, (decided, changed_pairs, resolved) = ft.triangulateTracks(
+            cameras, point_of, image_of.astype(np.int32), uv, model.xyz, repeated_images, progress, method=method,
+            **settings)
+        lifts = np.asarray(batch.viewStatus) == int(ft.LIFT_OK)
+        inlier = np.asarray(batch.inliers, dtype=bool)
+        rep = np.asarray(batch.reprojectionErrors)
+        # The points with a solve (a point none of whose pixels lifts keeps the defaults: never solved).
         idx = np.asarray(batch.pointIndices, dtype=np.int64)
-        take = np.ones(len(idx), bool) if points is None else points[idx]
-        at = idx if points is None else idx[take]
+        take = np.bincount(point_of[chosen], minlength=P)[idx] > 0
+        every = len(idx) == P and bool(take.all())  # every point solved: the batch's points are the model's rows
+        at: Any = slice(None) if every else idx[take]
 
         def part(a: Any) -> np.ndarray:
-            return np.asarray(a) if points is None else np.asarray(a)[take]
+            return np.asarray(a) if every else np.asarray(a)[take]
 
         xyz[at] = part(batch.points).reshape(-1, 3)
         for dst, src in ((status, batch.status), (exact, batch.exact), (cost, batch.cost), (bound, batch.bound),
@@ -315,111 +281,10 @@ def retriangulate_model(
         for c, src in record.point_columns(batch).items():
             columns[c][at] = part(src)
         if certificates is not None:  # the certificate of the solve the point keeps
-            for p, c in zip(at.tolist(), [c for c, t in zip(batch.certificates, take) if t]):
+            points_at = np.arange(P) if every else at
+            for p, c in zip(points_at.tolist(), [c for c, t in zip(batch.certificates, take.tolist()) if t]):
                 certificates[p] = c
-        el = slice(None) if points is None else points[point_of[rows]]
-        at_rows = rows[el]
-        inlier[at_rows] = np.asarray(batch.inliers, dtype=bool)[el]
-        rep[at_rows] = np.asarray(batch.reprojectionErrors)[el]
-        ang[at_rows] = np.asarray(batch.angularErrors)[el]
-
-    def kept_now() -> np.ndarray:
-        return np.isin(status, KEEP_STATUSES) & np.all(np.isfinite(xyz), axis=1) & (num_inliers >= 2)
-
-    t0 = time.perf_counter()
-    rows = by_point[chosen[by_point]]
-    batch = solve(rows, True)
-    if batch is not None:
-        # An element lifted by no one before it (not of a repeated image) that does not lift: unlinked,
-        # and its point solved again without it (the point the solve would have had; module doc).
-        dark = rows[np.asarray(batch.viewStatus) != int(ft.LIFT_OK)]
-        if len(dark):
-            lifts[dark] = False
-            chosen[dark] = False
-            redo = np.zeros(P, dtype=bool)
-            redo[point_of[dark]] = True
-            fill(batch, rows, ~redo)
-            rows = by_point[(chosen & redo[point_of])[by_point]]
-            batch = solve(rows, False)
-            if batch is not None:
-                fill(batch, rows)
-        else:
-            fill(batch, rows)
-    decided = changed_pairs = resolved = 0
-    t1 = time.perf_counter()
-    if len(group) and repeated_images == "best":
-        # Step 2 (module doc): the alternatives at X1, a second solve, the lower MSAC score.
-        from .colmap_model import quaternion_to_rotation
-
-        R = quaternion_to_rotation(model.qvec)
-        g_point = point_of[group]
-        finite = np.all(np.isfinite(_rows(xyz, g_point)), axis=1)
-        a = np.full(len(group), np.inf)
-        a[finite] = _angles_at(R, model.tvec, _rows(bearings, at_repeated[group[finite]]), image_of[group[finite]],
-                                _rows(xyz, g_point[finite]))
-        a = np.where(np.isfinite(a), a, np.inf)
-        gkey = g_point * n_img + image_of[group]
-        is_start = np.empty(len(group), dtype=bool)
-        is_start[0] = True
-        is_start[1:] = gkey[1:] != gkey[:-1]
-        starts = np.flatnonzero(is_start)
-        gid = np.cumsum(is_start) - 1
-        # Per group, the alternative: its lowest-angle element other than the first (the chosen one).
-        # A group swaps when its alternative fits better at X1; a point none of whose groups does so
-        # tries its closest one anyway (the first can fit better at X1 because X1 was pulled toward
-        # it), so that every point with a repeated image is solved once more and the score decides.
-        a_alt = np.where(is_start, np.inf, a)
-        # per group (gid order), its first element of lowest a_alt (a group's elements are contiguous)
-        hit = np.flatnonzero(a_alt == np.minimum.reduceat(a_alt, starts)[gid])
-        best = hit[np.r_[True, gid[hit][1:] != gid[hit][:-1]]]
-        ok_group = finite[starts]
-        decided = int(ok_group.sum())
-        margin = np.where(ok_group, a[best] - a[starts], np.inf)
-        swap = ok_group & (margin < 0)
-        gp = g_point[starts]
-        has_swap = np.zeros(P, dtype=bool)
-        has_swap[gp[swap]] = True
-        lone = ok_group & ~has_swap[gp]
-        if lone.any():
-            cand = np.flatnonzero(lone)
-            cand = cand[np.lexsort((margin[cand], gp[cand]))]
-            swap[cand[np.r_[True, gp[cand][1:] != gp[cand][:-1]]]] = True
-        if swap.any():
-            chosen2 = chosen.copy()
-            chosen2[group[starts[swap]]] = False
-            chosen2[group[best[swap]]] = True
-            again = np.unique(g_point[starts[swap]])
-            resolved = len(again)
-            on = np.zeros(P, dtype=bool)
-            on[again] = True
-            on_el = on[point_of]
-            solved2 = by_point[(chosen2 & on_el)[by_point]]  # rows2 in the solve's order
-            rows2 = np.flatnonzero(chosen2 & on_el)
-            rows1 = np.flatnonzero(chosen & on_el)
-            score1 = _scores(point_of, rows1, ang[rows1], tau, kept_now(), P)
-            batch2 = solve(solved2, False)
-            idx2 = np.asarray(batch2.pointIndices, dtype=np.int64)
-            st2 = np.full(P, int(ft.STATUS_DEGENERATE), dtype=np.int64)
-            st2[idx2] = batch2.status
-            x2 = np.full((P, 3), np.nan)
-            x2[idx2] = np.asarray(batch2.points).reshape(-1, 3)
-            n2 = np.zeros(P, dtype=np.int64)
-            n2[idx2] = batch2.numInliers
-            kept2 = np.isin(st2, KEEP_STATUSES) & np.all(np.isfinite(x2), axis=1) & (n2 >= 2)
-            ang2 = np.empty(M)
-            ang2[solved2] = batch2.angularErrors
-            score2 = _scores(point_of, rows2, ang2[rows2], tau, kept2, P)  # summed in element order
-            better = again[score2[again] < score1[again]]
-            if len(better):
-                is_better = np.zeros(P, dtype=bool)
-                is_better[better] = True
-                inlier[rows1[is_better[point_of[rows1]]]] = False
-                rep[rows1[is_better[point_of[rows1]]]] = np.nan
-                fill(batch2, solved2, is_better)
-                accept = is_better[g_point[starts]] & swap
-                chosen = np.where(is_better[point_of], chosen2, chosen)
-                changed_pairs = int(accept.sum())
-    seconds, seconds_repeated = time.perf_counter() - t0, time.perf_counter() - t1
+    seconds, seconds_repeated = time.perf_counter() - t0, 0.0
     keep_mask = np.isin(status, KEEP_STATUSES) & np.all(np.isfinite(xyz), axis=1) & (num_inliers >= 2)
     linked = inlier & keep_mask[point_of] & np.isfinite(rep)
     # A kept point needs two linked observations with a finite reprojection error.
@@ -434,10 +299,10 @@ def retriangulate_model(
     return RetriangulationResult(
         keep=np.flatnonzero(keep_mask), xyz=xyz, error=error, status=status, exact=exact, cost=cost, bound=bound,
         num_inliers=num_inliers, columns=columns, linked=linked, duplicates=int(np.sum(lifts & ~chosen)), outside=int(np.sum(~lifts)),
-        error_before=_mean(before),
-        error_before_kept=_mean(before[linked]), error_after=_mean(rep[linked]), seconds_triangulate=seconds,
+        error_after=_mean(rep[linked]), seconds_triangulate=seconds,
         solved=chosen, repeated_decided=decided, repeated_changed=changed_pairs, repeated_resolved=resolved,
         seconds_repeated=seconds_repeated, repeated_rule=repeated_images, certificates=certificates,
+        _before_inputs=(cameras, image_of, model.xyz, point_of, uv) if M else None,
     )
 
 

@@ -7,6 +7,8 @@
 #include <limits>
 #include <string>
 
+#include "opencv2/fisheyetri/tracks_batch.hpp"
+
 #include "convert.hpp"
 #include "params.hpp"
 
@@ -237,8 +239,8 @@ struct ObservationInput {
 // the memory, the pixels, the settings, then the values that would not survive the cast to the C++
 // types (said here rather than by the C++ call).
 ObservationInput observationInputOf(py::handle cameras, py::handle pointIndices, py::handle cameraIndices,
-                                    py::handle imagePoints, const py::kwargs& kwargs) {
-    const char* where = "triangulateObservations";
+                                    py::handle imagePoints, const py::kwargs& kwargs,
+                                    const char* where = "triangulateObservations") {
     ObservationInput in;
     in.cameras = camerasOf(cameras, where, "cameras");
     const std::vector<ft::Camera>& cams = in.cameras;
@@ -337,11 +339,85 @@ void bindTriangulateObservations(py::module_& m) {
             .c_str());
 }
 
+// triangulateTracks: the rows of SfM tracks, an image possibly twice in a track; returns the batch, the
+// solved rows and the repeated-image counts.
+py::tuple triangulateTrackRows(py::handle cameras, py::handle pointIndices, py::handle cameraIndices, py::handle imagePoints,
+                               py::handle priorPoints, const std::string& repeatedImages, py::object progress,
+                               const py::kwargs& kwargs) {
+    const char* where = "triangulateTracks";
+    const ObservationInput in = observationInputOf(cameras, pointIndices, cameraIndices, imagePoints, kwargs, where);
+    int rule = ft::REPEATED_BEST;
+    if (repeatedImages == "first") rule = ft::REPEATED_FIRST;
+    else if (repeatedImages != "best") fail(where, "repeatedImages must be 'best' or 'first', got '" + repeatedImages + "'");
+    DoubleArray priors;
+    size_t numPriors = 0;
+    if (!priorPoints.is_none()) {
+        priors = asDoubleArray(priorPoints, where, "priorPoints");
+        if (priors.ndim() != 2 || priors.shape(1) != 3)
+            fail(where, "priorPoints must have shape (Q, 3), got shape " + shapeString(priors));
+        numPriors = static_cast<size_t>(priors.shape(0));
+    }
+    const bool wantsProgress = !progress.is_none();
+    if (wantsProgress && !PyCallable_Check(progress.ptr())) fail(where, "progress must be a callable or None");
+    ft::TrackBatch out;
+    bool interrupted = false, done = false;
+    const ft::ObservationProgress check = [&](int64_t d, int64_t total) {
+        py::gil_scoped_acquire acquire;
+        if (PyErr_CheckSignals() != 0) return !(interrupted = true);
+        if (wantsProgress) {
+            try {
+                progress(d, total);
+            } catch (py::error_already_set& e) {
+                e.restore();
+                return !(interrupted = true);
+            }
+        }
+        return true;
+    };
+    {
+        py::gil_scoped_release release;
+        done = ft::triangulateTracks(in.cameras, in.numRows, in.pointIndices.data(), in.cameraIndices.data(), in.uv.data(),
+                                     numPriors ? priors.data() : nullptr, numPriors, rule, in.params, &out, check);
+    }
+    if (interrupted || !done) throw py::error_already_set();
+    const py::ssize_t M = static_cast<py::ssize_t>(in.numRows);
+    py::array_t<bool> solved(M);
+    if (M) std::memcpy(solved.mutable_data(), out.solved.data(), static_cast<size_t>(M));
+    const py::tuple counts = py::make_tuple(out.repeatedDecided, out.repeatedChanged, out.repeatedResolved);
+    return py::make_tuple(py::cast(std::move(out.batch)), solved, counts);
+}
+
+void bindTriangulateTracks(py::module_& m) {
+    const std::string keywords = paramsSignature();
+    m.def("triangulateTracks", &triangulateTrackRows, py::arg("cameras"), py::arg("pointIndices"), py::arg("cameraIndices"),
+          py::arg("imagePoints"), py::arg("priorPoints") = py::none(), py::arg("repeatedImages") = "best",
+          py::arg("progress") = py::none(),
+          ("triangulateTracks(cameras: Sequence[Camera], pointIndices: ArrayLike, cameraIndices: ArrayLike, "
+           "imagePoints: ArrayLike, priorPoints: ArrayLike | None = None, repeatedImages: str = 'best', "
+           "progress: Callable[[int, int], object] | None = None, *, " +
+           keywords + ") -> tuple[ObservationBatch, ndarray, tuple[int, int, int]]\n\n"
+           "triangulateObservations for SfM tracks in which one image may hold a point twice: per point one row\n"
+           "per camera goes into the solve. repeatedImages 'first': the first row whose pixel lifts; 'best' (the\n"
+           "default): the row of lowest angular error at the point's prior (priorPoints[pointIndex], e.g. the\n"
+           "input model's point; the first lifting row without a finite prior), then checked at the solved point\n"
+           "X1: where another row of a repeated camera fits better there, the point is solved again with those\n"
+           "rows and the new solve is kept when its MSAC score (sum of min(theta^2, tau^2) over its rows) is lower.\n"
+           "A row seen once whose pixel does not lift leaves its point, which is solved without it.\n\n"
+           "priorPoints: None or (Q, 3) float64, row i the prior of point index i (none beyond Q or non-finite).\n"
+           "Returns (batch, solved, (decided, changed, resolved)): batch an ObservationBatch\n"
+           "over every input row (the rows of each point's kept solve carry its errors and inliers, the others the\n"
+           "defaults; viewStatus every row's lift), solved (M,) bool the rows of the kept solves, and the (point,\n"
+           "camera) pairs with two or more lifting rows checked at a finite X1, those whose kept row is not their\n"
+           "first lifting one, and the points solved twice. Settings and errors as triangulateObservations.")
+              .c_str());
+}
+
 }  // namespace
 
 void bindObservations(py::module_& m) {
     bindObservationBatch(m);
     bindTriangulateObservations(m);
+    bindTriangulateTracks(m);
 }
 
 }  // namespace fisheyetri_py

@@ -480,13 +480,13 @@ def test_an_existing_output_folder_gets_its_files_replaced(text_model, tmp_path,
 def test_inlier_rule_flag_reaches_the_solve_and_at_point_never_keeps_more_inliers(text_model, text_run, tmp_path,
                                                                                    capsys, monkeypatch):
     seen = []
-    solve = ft.triangulateObservations
+    solve = ft.triangulateTracks  # the retriangulation's one solve call
 
     def recording(*args, **kwargs):
         seen.append(kwargs.get("inlierRule"))
         return solve(*args, **kwargs)
 
-    monkeypatch.setattr(ft, "triangulateObservations", recording)
+    monkeypatch.setattr(ft, "triangulateTracks", recording)
     out = tmp_path / "at"
     code, _, err = run(["retriangulate", "--colmap-model", str(text_model[0]), "--out", str(out),
                         "--inlier-rule", "at-point", "--threads", "2", "-q"], capsys)
@@ -695,3 +695,73 @@ def test_the_stable_sort_of_small_integers_is_numpy_s_stable_argsort(top):
         assert np.array_equal(retriangulate._stable_argsort_small(a), np.argsort(a, kind="stable"))
     assert np.array_equal(retriangulate._stable_argsort_small(np.array([3, -1, 3, 2])), [1, 3, 0, 2])
     assert len(retriangulate._stable_argsort_small(np.zeros(0, np.int64))) == 0
+
+
+def _planted_tracks(scene, tmp_path, bad_first):
+    """The scene with repeated images planted (with_repeated_images) as triangulateTracks' arguments."""
+    dup, pairs = with_repeated_images(scene, bad_first=bad_first)
+    d = tmp_path / ("bad" if bad_first else "good")
+    write_text_model(dup, str(d))
+    m = cm.read_model(str(d))
+    cams = cm.cameras_for_images(m)
+    return m, cams, m.track_point_index(), m.track_image_index.astype(np.int32), m.p2d_xy[m.track_flat] - 0.5
+
+
+def _msac(cams, m, rows, X, tau):
+    """sum over rows of min(theta^2, tau^2) at X (the rows' bearings at their cameras)."""
+    s = 0.0
+    for r in rows.tolist():
+        b = ft.liftPoints(np.array([m.p2d_xy[m.track_flat[r]] - 0.5]), cams[m.track_image_index[r]])[0]
+        c = cams[m.track_image_index[r]]
+        xc = np.asarray(c.R) @ X + np.asarray(c.t).ravel()
+        t = np.arctan2(np.linalg.norm(np.cross(b, xc)), b @ xc)
+        s += min(t * t, tau * tau)
+    return s
+
+
+@pytest.mark.parametrize("bad_first", [True, False])
+def test_triangulate_tracks_keeps_one_row_per_image_and_each_point_is_the_solve_of_its_rows(scene, tmp_path, bad_first):
+    """triangulateTracks (the retriangulation's one C++ call) on planted repeated images: one solved row
+    per (point, camera); each point's record is triangulateObservations on its solved rows, bit for bit;
+    'first' solves the first row of each camera; 'best' never ends above the solve of its prior picks (the
+    row of lowest angle at the prior, X1) in MSAC score, and strictly below it where it kept other rows."""
+    from fisheyetri.cli_settings import triangulation_settings
+
+    m, cams, pt, im, uv = _planted_tracks(scene, tmp_path, bad_first)
+    s = triangulation_settings(2.0, 0.0, int(ft.INLIERS_AT_POINT_MSAC))
+    tau = s["maxAngularError"]
+    key = pt * m.num_images + im
+    first_rows = np.zeros(len(pt), bool)
+    first_rows[np.unique(key, return_index=True)[1]] = True  # every planted pixel lifts
+    repeated = np.bincount(np.unique(key, return_inverse=True)[1])[np.unique(key, return_inverse=True)[1]] > 1
+    for rule in ("first", "best"):
+        batch, solved, (decided, changed, resolved) = ft.triangulateTracks(cams, pt, im, uv, m.xyz, rule, None,
+                                                                           method=int(ft.METHOD_AUTO), **s)
+        assert len(np.unique(key[solved])) == len(np.unique(key)) == int(solved.sum())  # one row per (point, camera)
+        ref = ft.triangulateObservations(cams, pt[solved], im[solved], uv[solved], None, method=int(ft.METHOD_AUTO), **s)
+        assert np.asarray(batch.points).tobytes() == np.asarray(ref.points).tobytes()
+        assert np.array_equal(batch.status, ref.status) and np.array_equal(batch.numInliers, ref.numInliers)
+        assert np.array_equal(np.asarray(batch.inliers)[solved], np.asarray(ref.inliers))
+        assert not np.asarray(batch.inliers)[~solved].any()
+        if rule == "first":
+            assert np.array_equal(solved, first_rows) and decided == changed == resolved == 0
+            continue
+        assert decided == len(np.unique(key[repeated])) and resolved <= decided
+        # the prior picks: per repeated (point, camera), the row of lowest angle at the model's point
+        picks = first_rows & ~repeated
+        for k in np.unique(key[repeated]).tolist():
+            rows = np.flatnonzero(key == k)
+            a = [_msac(cams, m, np.array([r]), m.xyz[pt[r]], 10.0) for r in rows]  # theta^2 at the prior
+            picks[rows[int(np.argmin(a))]] = True
+        x1 = ft.triangulateObservations(cams, pt[picks], im[picks], uv[picks], None, method=int(ft.METHOD_AUTO), **s)
+        X1 = np.asarray(x1.points)
+        X = np.asarray(batch.points)
+        moved = 0
+        for p in np.unique(pt[repeated]).tolist():
+            s_final = _msac(cams, m, np.flatnonzero(solved & (pt == p)), X[p], tau)
+            s_first = _msac(cams, m, np.flatnonzero(picks & (pt == p)), X1[p], tau)
+            assert s_final <= s_first * (1 + 1e-9) + 1e-15, (p, s_final, s_first)
+            if not np.array_equal(solved[pt == p], picks[pt == p]):
+                moved += 1
+                assert s_final < s_first, (p, s_final, s_first)
+        assert moved <= resolved

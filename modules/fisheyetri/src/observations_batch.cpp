@@ -10,6 +10,7 @@
 
 #include "batch_core.hpp"
 #include "input.hpp"
+#include "observations_store.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -102,36 +103,43 @@ class ArraySink : public detail::GroupSink {
 public:
     explicit ArraySink(ObservationBatch* out) : out_(out) {}
     void store(int64_t g, const detail::ObservationGroups& groups, TriangulationResult& seen) override {
-        ObservationBatch& o = *out_;
-        const size_t p = static_cast<size_t>(g);
-        const int k = groups.size(g);
-#define FT_STORE(Type, name, batchName, BatchType, init, doc) o.batchName[p] = static_cast<BatchType>(seen.name);
-        CV_FISHEYETRI_POINT_FIELDS(FT_STORE)
-#undef FT_STORE
-#define FT_STORE(Type, name, batchName, BatchType, init, doc) o.batchName[p] = static_cast<BatchType>(seen.solver.name);
-        CV_FISHEYETRI_SOLVER_FIELDS(FT_STORE)
-#undef FT_STORE
-        int kept = 0;
-        for (int j = 0; j < k; ++j) {
-            const size_t r = static_cast<size_t>(groups.row(g, j));
-            // A point without an estimate has no angular / reprojection errors: its rows keep NaN.
-#define FT_STORE(Type, name, BatchType, missing, doc) \
-    if (static_cast<size_t>(j) < seen.name.size()) o.name[r] = static_cast<BatchType>(seen.name[j]);
-            CV_FISHEYETRI_VIEW_FIELDS(FT_STORE)
-#undef FT_STORE
-            kept += o.inliers[r] ? 1 : 0;
-        }
-        o.numObservations[p] = k;
-        o.numInliers[p] = kept;
-        if (p < o.certificates.size()) o.certificates[p] = seen.certificate;  // exportCertificates
+        detail::storeGroup(out_, static_cast<size_t>(g), groups, g, seen);
     }
 
 private:
     ObservationBatch* out_;
 };
 
+}  // namespace
+
+namespace detail {
+
+void storeGroup(ObservationBatch* out, size_t p, const ObservationGroups& groups, int64_t g, const TriangulationResult& seen) {
+    ObservationBatch& o = *out;
+    const int k = groups.size(g);
+#define FT_STORE(Type, name, batchName, BatchType, init, doc) o.batchName[p] = static_cast<BatchType>(seen.name);
+    CV_FISHEYETRI_POINT_FIELDS(FT_STORE)
+#undef FT_STORE
+#define FT_STORE(Type, name, batchName, BatchType, init, doc) o.batchName[p] = static_cast<BatchType>(seen.solver.name);
+    CV_FISHEYETRI_SOLVER_FIELDS(FT_STORE)
+#undef FT_STORE
+    int kept = 0;
+    for (int j = 0; j < k; ++j) {
+        const size_t r = static_cast<size_t>(groups.row(g, j));
+        // A point without an estimate has no angular / reprojection errors: its rows keep NaN.
+#define FT_STORE(Type, name, BatchType, missing, doc) \
+    if (static_cast<size_t>(j) < seen.name.size()) o.name[r] = static_cast<BatchType>(seen.name[j]);
+        CV_FISHEYETRI_VIEW_FIELDS(FT_STORE)
+#undef FT_STORE
+        kept += o.inliers[r] ? 1 : 0;
+    }
+    o.numObservations[p] = k;
+    o.numInliers[p] = kept;
+    if (p < o.certificates.size()) o.certificates[p] = seen.certificate;  // exportCertificates
+}
+
 // Every array at its default: P points, M rows.
-void resetBatch(size_t P, size_t M, int method, ObservationBatch* o) {
+void resetObservationBatch(size_t P, size_t M, int method, ObservationBatch* o) {
     o->method = method;
 #define FT_RESET(Type, name, batchName, BatchType, init, doc) o->batchName.assign(P, static_cast<BatchType>(init));
     CV_FISHEYETRI_POINT_FIELDS(FT_RESET)
@@ -145,7 +153,7 @@ void resetBatch(size_t P, size_t M, int method, ObservationBatch* o) {
 #undef FT_RESET
 }
 
-}  // namespace
+}  // namespace detail
 
 bool triangulateObservations(const std::vector<Camera>& cameras, size_t M, const int64_t* pid, const int32_t* cid,
                              const double* uv, const TriangulationParams& params, ObservationBatch* out,
@@ -178,7 +186,7 @@ bool triangulateObservations(const std::vector<Camera>& cameras, size_t M, const
     groups.order = grouping.order.empty() ? nullptr : grouping.order.data();
     groups.count = static_cast<int64_t>(out->pointIndices.size());
     const int64_t P = groups.count;
-    resetBatch(static_cast<size_t>(P), M, params.method, out);
+    detail::resetObservationBatch(static_cast<size_t>(P), M, params.method, out);
     out->certificates.assign(params.exportCertificates ? static_cast<size_t>(P) : 0, Certificate());
     const detail::SolverOptions options = detail::solverOptionsOf(params);
     const detail::PreparedCameras prepared(cameras);

@@ -26,6 +26,7 @@ consensus, proven so where the cone-feasibility proof decides (TriangulationResu
 #include "opencv2/fisheyetri/calibration_io.hpp"
 #include "opencv2/fisheyetri/camera.hpp"
 #include "opencv2/fisheyetri/observations_batch.hpp"
+#include "opencv2/fisheyetri/tracks_batch.hpp"
 #include "opencv2/fisheyetri/params_table.hpp"
 #include "opencv2/fisheyetri/synthetic.hpp"
 #include "opencv2/fisheyetri/types.hpp"
