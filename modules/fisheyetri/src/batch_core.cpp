@@ -44,6 +44,12 @@ PreparedCameras::PreparedCameras(const std::vector<Camera>& cams, bool precomput
 void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups, int64_t g,
                       const TriangulationParams& params, const SolverOptions& options, const char* where,
                       Rays* rays, TriangulationResult* seen) {
+    triangulateGroup(pc, groups, g, params, options, where, rays, seen, nullptr, nullptr);
+}
+
+void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups, int64_t g,
+                      const TriangulationParams& params, const SolverOptions& options, const char* where,
+                      Rays* rays, TriangulationResult* seen, const int* liftStatus, const Vec3d* liftBearings) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const int k = groups.size(g);
     resetResult(seen);
@@ -58,7 +64,9 @@ void triangulateGroup(const PreparedCameras& pc, const ObservationGroups& groups
         const int64_t r = groups.row(g, j);
         const int c = groups.cameraIndices[r];
         Vec3d b;
-        const int status = pc.cameras[c].liftPixel(Vec2d(groups.imagePoints[2 * r], groups.imagePoints[2 * r + 1]), b);
+        const int status = liftStatus ? liftStatus[j]
+                                      : pc.cameras[c].liftPixel(Vec2d(groups.imagePoints[2 * r], groups.imagePoints[2 * r + 1]), b);
+        if (liftStatus && status == LIFT_OK) b = liftBearings[j];
         seen->viewStatus.push_back(status);
         if (status != LIFT_OK) {
             allLifted = false;

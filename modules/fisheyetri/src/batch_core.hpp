@@ -68,6 +68,13 @@ void triangulateGroup(const PreparedCameras& cameras, const ObservationGroups& g
                       const TriangulationParams& params, const SolverOptions& options, const char* where, Rays* rays,
                       TriangulationResult* seen);
 
+/** The same with the rows' lifts given (liftStatus[j], and the camera-frame bearing liftBearings[j]
+ * where it is LIFT_OK, for the group's rows in group order, as Camera::liftPixel gives them): the
+ * same result, without lifting again. */
+void triangulateGroup(const PreparedCameras& cameras, const ObservationGroups& groups, int64_t g,
+                      const TriangulationParams& params, const SolverOptions& options, const char* where, Rays* rays,
+                      TriangulationResult* seen, const int* liftStatus, const Vec3d* liftBearings);
+
 /** Receives each group's result, from the worker thread that computed it; groups are disjoint,
  * so a sink writing only group g's slots needs no lock. `seen` is triangulateGroup's result:
  * the point's scalars and per-row arrays over the group's rows in group order (angularErrors and

@@ -81,43 +81,34 @@ double msacScore(const TriangulationResult& r, double tau) {
     return s;
 }
 
-// The truncated quadratic score of world rays at world point x: sum of min(theta_i^2, tau^2) (tau = 0: theta_i^2).
-double raysScore(const detail::Rays& rays, const Eigen::Vector3d& x, double tau) {
-    double s = 0.0;
-    for (int i = 0; i < rays.size(); ++i) {
-        const Eigen::Vector3d u = x - rays.centers[i];
-        const double t = std::atan2(rays.bearings[i].cross(u).norm(), rays.bearings[i].dot(u));
-        s += tau > 0.0 ? (std::isfinite(t) ? std::min(t * t, tau * tau) : tau * tau) : (std::isfinite(t) ? t * t : std::numeric_limits<double>::infinity());
-    }
-    return s;
-}
-
-// The probe of a swap that fits worse at X1 (see triangulateTracks): from X1, up to three Newton steps on
-// sum_i (1 - cos theta_i) over the rays within tau at the point (all rays when tau = 0), each kept only
-// when it lowers the truncated score; returns the lowest score reached (the score at X1 when no step
-// does). `rays` have unit bearings.
+// The probe of a swap that fits worse at X1 (see triangulateTracks): one Newton step from X1 on
+// sum_i (1 - cos theta_i) over the rays within tau there (all rays when tau = 0), and the truncated
+// score sum_i min(theta_i^2, tau^2) at the point it reaches, with sin^2 theta_i for theta_i^2 (below it
+// by a factor 1 - theta^2 / 3: a probe, not a result; X1's score when the step fails). `rays` have
+// unit bearings.
 double probeScore(const detail::Rays& rays, const Vec3d& x1, double tau) {
-    Eigen::Vector3d x(x1[0], x1[1], x1[2]);
-    double best = raysScore(rays, x, tau);
-    for (int step = 0; step < 3; ++step) {
-        Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-        Eigen::Vector3d g = Eigen::Vector3d::Zero();
-        int count = 0;
-        for (int i = 0; i < rays.size(); ++i) {
-            const Eigen::Vector3d u = x - rays.centers[i];
-            const double t = std::atan2(rays.bearings[i].cross(u).norm(), rays.bearings[i].dot(u));
-            if (tau > 0.0 && !(t <= tau)) continue;
-            const detail::ViewModel m = detail::viewModel(rays.centers[i], rays.bearings[i], x);
-            H += m.H, g += m.g, ++count;
-        }
-        Eigen::Vector3d d;
-        if (count < 2 || !detail::newtonStep(H, g, &d)) break;
-        const Eigen::Vector3d y = x + d;
-        const double score = raysScore(rays, y, tau);
-        if (!(score < best)) break;
-        best = score, x = y;
+    const Eigen::Vector3d x(x1[0], x1[1], x1[2]);
+    const double cosTau = std::cos(tau);
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (int i = 0; i < rays.size(); ++i) {
+        const detail::ViewModel m = detail::viewModel(rays.centers[i], rays.bearings[i], x);
+        if (tau > 0.0 && !(m.cosine >= cosTau)) continue;
+        H += m.H, g += m.g, ++count;
     }
-    return best;
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    if (count < 2 || !detail::newtonStep(H, g, &d) || !d.allFinite()) d.setZero();
+    const Eigen::Vector3d y = x + d;
+    double score = 0.0;
+    for (int i = 0; i < rays.size(); ++i) {
+        const Eigen::Vector3d u = y - rays.centers[i];
+        const double r2 = u.squaredNorm(), c = rays.bearings[i].dot(u);
+        const double sin2 = r2 > 0.0 ? rays.bearings[i].cross(u).squaredNorm() / r2 : 0.0;
+        const double t2 = c > 0.0 ? sin2 : std::numeric_limits<double>::infinity();  // behind: beyond tau
+        score += tau > 0.0 ? std::min(t2, tau * tau) : t2;
+    }
+    return score;
 }
 
 // Per thread: the point's rows, their lifts and picks, the two solves.
@@ -129,6 +120,9 @@ struct Scratch {
     std::vector<int> first;       // per repeated camera: its first lifting row
     std::vector<int64_t> rows1, rows2;
     detail::Rays rays, probeRays;
+    bool lifted = false;                 // every row of the point lifted here (lift, bearing)
+    std::vector<int> solveStatus;
+    std::vector<Vec3d> solveBearings;
     TriangulationResult r1, r2;
 };
 
@@ -142,7 +136,7 @@ public:
           options_(options), order_(order), offsets_(offsets), out_(out) {
         const size_t P = offsets.size() - 1;
         decided_.assign(P, 0), changed_.assign(P, 0), resolved_.assign(P, 0);
-        (void)M;
+        local_.assign(rule == REPEATED_BEST ? M : 0, 0);
     }
 
     void run(int64_t begin, int64_t end) {
@@ -167,11 +161,23 @@ public:
 private:
     Vec2d pixel(int64_t r) const { return Vec2d(uv_[2 * r], uv_[2 * r + 1]); }
 
+    // The solve of `rows` (camera order); with s->lifted, their lifts are the point's (s->lift, s->bearing).
     void solve(const std::vector<int64_t>& rows, Scratch* s, TriangulationResult* r) const {
         const int64_t off[2] = {0, static_cast<int64_t>(rows.size())};
         detail::ObservationGroups one;
         one.cameraIndices = cid_, one.imagePoints = uv_, one.offsets = off, one.order = rows.data(), one.count = 1;
-        detail::triangulateGroup(pc_, one, 0, params_, options_, "triangulateTracks", &s->rays, r);
+        if (!s->lifted) {
+            detail::triangulateGroup(pc_, one, 0, params_, options_, "triangulateTracks", &s->rays, r);
+            return;
+        }
+        s->solveStatus.clear(), s->solveBearings.clear();
+        for (const int64_t row : rows) {
+            const int j = local_[static_cast<size_t>(row)];
+            s->solveStatus.push_back(s->lift[j]);
+            s->solveBearings.push_back(s->bearing[j]);
+        }
+        detail::triangulateGroup(pc_, one, 0, params_, options_, "triangulateTracks", &s->rays, r, s->solveStatus.data(),
+                                 s->solveBearings.data());
     }
 
     void point(int64_t g, Scratch* s) {
@@ -186,6 +192,16 @@ private:
         s->bearing.resize(k);
         s->runStart.clear(), s->pick.clear(), s->first.clear();
         s->rows1.clear();
+        // With REPEATED_BEST, a point with a repeated camera has every row lifted once, here: the prior's
+        // refinement, the picks and the solves use these lifts.
+        s->lifted = false;
+        if (rule_ == REPEATED_BEST)
+            for (int j = 1; j < k && !s->lifted; ++j) s->lifted = cid_[rows[j]] == cid_[rows[j - 1]];
+        if (s->lifted)
+            for (int j = 0; j < k; ++j) {
+                local_[static_cast<size_t>(rows[j])] = j;
+                s->lift[j] = pc_.cameras[cid_[rows[j]]].liftPixel(pixel(rows[j]), s->bearing[j]);
+            }
         // Rows of one camera are neighbours: a run of two or more is a repeated camera.
         for (int j = 0; j < k;) {
             int e = j + 1;
@@ -197,7 +213,7 @@ private:
                 int firstLift = -1, pick = -1;
                 double best = std::numeric_limits<double>::infinity();
                 for (int i = j; i < e; ++i) {
-                    s->lift[i] = cam.liftPixel(pixel(rows[i]), s->bearing[i]);
+                    if (!s->lifted) s->lift[i] = cam.liftPixel(pixel(rows[i]), s->bearing[i]);
                     if (s->lift[i] != LIFT_OK) continue;
                     if (firstLift < 0) firstLift = i;
                     if (rule_ == REPEATED_BEST && hasPrior) {
@@ -341,6 +357,7 @@ private:
     const std::vector<int64_t>& offsets_;
     TrackBatch* out_;
     std::vector<int32_t> decided_, changed_, resolved_;
+    std::vector<int> local_;  // per row, its index among its point's rows (REPEATED_BEST)
 };
 
 }  // namespace
