@@ -28,11 +28,13 @@ lifted, chosen and solved there, and the input model's reprojection errors compu
    observations) replaces X1 only if its score is lower: the MSAC score of the consensus,
    sum_i min(theta_i^2, tau^2) over the point's solved observations at the returned point (tau =
    maxAngularError; with tau = 0, no consensus, the plain sum of squares), infinite for a point that
-   is not kept. A point whose choice already fits best at X1 is solved once.
+   is not kept. A point whose choice already fits best at X1 (X1 may have been pulled toward it)
+   has its closest alternative probed: one Newton step from X1 on the swapped rays within tau; it is
+   solved once more (X2, kept on a lower score as above) only when the probe scores below X1.
 
 (Until session 12 the first observation was solved first and every point with a repeated image was
 solved twice; on the two real models of doc/hard_tail.md this rule scores lower in total, with a
-lower mean reprojection error and the same certified share, at about a sixth of the second solves.)
+lower mean reprojection error and the same certified share, with 4.7 to 20 times fewer second solves.)
 ``repeated_images="first"`` keeps the first lifting observation of each image (one solve).
 
 The observations of a repeated image that are not chosen stay unlinked and are counted (``duplicates``;
@@ -424,8 +426,8 @@ def summary_lines(model: ColmapModel, r: RetriangulationResult, elapsed: float, 
     if r.duplicates and r.repeated_rule == "first":
         lines.insert(7, f"{'  repeated images':<34}{'':>10}  the first observation of each image kept (--repeated-images first)")
     elif r.duplicates or r.repeated_decided:
-        lines.insert(7, f"{'  repeated images decided':<34}{r.repeated_decided:>10}  (point, image) pairs, each decided by the "
-                        f"track's MSAC score with the first or the best-fitting later observation; "
+        lines.insert(7, f"{'  repeated images decided':<34}{r.repeated_decided:>10}  (point, image) pairs, each picked at the input "
+                        f"model's point and checked at the new one by the track's MSAC score; "
                         f"{r.repeated_changed} kept a later one ({r.repeated_resolved} points solved twice)")
     codes = sorted(set(int(s) for s in r.status))
     for c in codes:

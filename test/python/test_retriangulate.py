@@ -704,7 +704,7 @@ def _planted_tracks(scene, tmp_path, bad_first):
     write_text_model(dup, str(d))
     m = cm.read_model(str(d))
     cams = cm.cameras_for_images(m)
-    return m, cams, m.track_point_index(), m.track_image_index.astype(np.int32), m.p2d_xy[m.track_flat] - 0.5
+    return m, cams, m.track_point_index(), m.track_image_index.astype(np.int32), m.p2d_xy[m.track_flat] - 0.5, len(pairs)
 
 
 def _msac(cams, m, rows, X, tau):
@@ -720,14 +720,18 @@ def _msac(cams, m, rows, X, tau):
 
 
 @pytest.mark.parametrize("bad_first", [True, False])
-def test_triangulate_tracks_keeps_one_row_per_image_and_each_point_is_the_solve_of_its_rows(scene, tmp_path, bad_first):
+@pytest.mark.parametrize("with_prior", [True, False])
+def test_triangulate_tracks_keeps_one_row_per_image_and_each_point_is_the_solve_of_its_rows(scene, tmp_path, bad_first,
+                                                                                           with_prior):
     """triangulateTracks (the retriangulation's one C++ call) on planted repeated images: one solved row
     per (point, camera); each point's record is triangulateObservations on its solved rows, bit for bit;
-    'first' solves the first row of each camera; 'best' never ends above the solve of its prior picks (the
-    row of lowest angle at the prior, X1) in MSAC score, and strictly below it where it kept other rows."""
+    'first' solves the first row of each camera; 'best' never ends above the solve of its picks (the row of
+    lowest angle at the prior, or without priors the first, X1) in MSAC score, and strictly below it where
+    it kept other rows; without priors and the bad observation first, it moves off nearly every bad one."""
     from fisheyetri.cli_settings import triangulation_settings
 
-    m, cams, pt, im, uv = _planted_tracks(scene, tmp_path, bad_first)
+    m, cams, pt, im, uv, n_pairs = _planted_tracks(scene, tmp_path, bad_first)
+    priors = m.xyz if with_prior else None
     s = triangulation_settings(2.0, 0.0, int(ft.INLIERS_AT_POINT_MSAC))
     tau = s["maxAngularError"]
     key = pt * m.num_images + im
@@ -735,7 +739,7 @@ def test_triangulate_tracks_keeps_one_row_per_image_and_each_point_is_the_solve_
     first_rows[np.unique(key, return_index=True)[1]] = True  # every planted pixel lifts
     repeated = np.bincount(np.unique(key, return_inverse=True)[1])[np.unique(key, return_inverse=True)[1]] > 1
     for rule in ("first", "best"):
-        batch, solved, (decided, changed, resolved) = ft.triangulateTracks(cams, pt, im, uv, m.xyz, rule, None,
+        batch, solved, (decided, changed, resolved) = ft.triangulateTracks(cams, pt, im, uv, priors, rule, None,
                                                                            method=int(ft.METHOD_AUTO), **s)
         assert len(np.unique(key[solved])) == len(np.unique(key)) == int(solved.sum())  # one row per (point, camera)
         ref = ft.triangulateObservations(cams, pt[solved], im[solved], uv[solved], None, method=int(ft.METHOD_AUTO), **s)
@@ -747,9 +751,9 @@ def test_triangulate_tracks_keeps_one_row_per_image_and_each_point_is_the_solve_
             assert np.array_equal(solved, first_rows) and decided == changed == resolved == 0
             continue
         assert decided == len(np.unique(key[repeated])) and resolved <= decided
-        # the prior picks: per repeated (point, camera), the row of lowest angle at the model's point
-        picks = first_rows & ~repeated
-        for k in np.unique(key[repeated]).tolist():
+        # the picks: per repeated (point, camera), the row of lowest angle at the model's point (or the first)
+        picks = first_rows & ~repeated if with_prior else first_rows.copy()
+        for k in (np.unique(key[repeated]).tolist() if with_prior else []):
             rows = np.flatnonzero(key == k)
             a = [_msac(cams, m, np.array([r]), m.xyz[pt[r]], 10.0) for r in rows]  # theta^2 at the prior
             picks[rows[int(np.argmin(a))]] = True
@@ -765,3 +769,21 @@ def test_triangulate_tracks_keeps_one_row_per_image_and_each_point_is_the_solve_
                 moved += 1
                 assert s_final < s_first, (p, s_final, s_first)
         assert moved <= resolved
+        if bad_first and not with_prior:
+            assert moved >= 0.9 * n_pairs, (moved, n_pairs)
+
+
+def test_triangulate_tracks_refuses_an_unknown_rule_and_priors_of_the_wrong_shape(text_model):
+    m = cm.read_model(str(text_model[0]))
+    cams = cm.cameras_for_images(m)
+    pt, im, uv = m.track_point_index(), m.track_image_index.astype(np.int32), m.p2d_xy[m.track_flat] - 0.5
+    with pytest.raises(ft.error, match="triangulateTracks: repeatedImages must be 'best' or 'first', got 'last'"):
+        ft.triangulateTracks(cams, pt, im, uv, None, "last")
+    with pytest.raises(ft.error, match=r"triangulateTracks: priorPoints must have shape \(Q, 3\), got shape \(4,\)"):
+        ft.triangulateTracks(cams, pt, im, uv, np.zeros(4), "best")
+    with pytest.raises(ft.error, match="triangulateTracks: row 0 has point index -1"):
+        ft.triangulateTracks(cams, np.r_[-1, pt[1:]], im, uv)
+    # a prior beyond the priors given, or not finite, is none: the first lifting row, as without priors
+    a = ft.triangulateTracks(cams, pt, im, uv, None, "best")
+    b = ft.triangulateTracks(cams, pt, im, uv, np.full((2, 3), np.nan), "best")
+    assert np.asarray(a[0].points).tobytes() == np.asarray(b[0].points).tobytes()

@@ -21,8 +21,9 @@ enum RepeatedImageRule {
     /** The observation of lowest angular error at the point's prior (the input model's point; the
      * first that lifts when there is no finite prior), then checked at the solved point X1: where a
      * repeated image's other observation fits better at X1 than the chosen one, the point is solved
-     * again with every such swap (X2), and X2 is kept only when its MSAC score is lower (see
-     * triangulateTracks). */
+     * again with every such swap (X2); where none does, the closest alternative is probed (one
+     * Newton step from X1 on the swapped rays) and solved (X2) only when the probe scores below X1.
+     * X2 is kept only when its MSAC score is lower (see triangulateTracks). */
     REPEATED_BEST = 1,
 };
 
@@ -47,8 +48,10 @@ struct CV_EXPORTS TrackBatch {
  * solve (a pixel that does not lift leaves it: the point is the solve of its lifting rows alone);
  * of a camera seen in several rows, the one `rule` picks (RepeatedImageRule). With REPEATED_BEST,
  * after the solve on the picked rows (X1), each repeated camera's lowest-angle row at X1 other
- * than the picked one replaces it when it fits better there; if any does, the point is solved
- * again (X2) and X2 is kept when its MSAC score sum_i min(theta_i^2, tau^2) over its solved rows
+ * than the picked one replaces it when it fits better there; if none does, the one of least
+ * margin is probed (one Newton step from X1 on sum_i (1 - cos theta_i) over the swapped rays
+ * within tau, then their truncated score with sin^2 for theta^2) and swapped in when the probe
+ * scores below X1; after any swap the point is solved again (X2) and X2 is kept when its MSAC score sum_i min(theta_i^2, tau^2) over its solved rows
  * (tau = maxAngularError; tau = 0: the plain sum of squares; infinite for a point that is not a
  * valid estimate: status OK or NOT_CERTIFIED, finite, two inliers) is strictly lower than X1's.
  * Each kept solve is triangulateObservations() on its rows, bit for bit.
