@@ -92,7 +92,7 @@ class RetriangulationResult:
     repeated_decided: int = 0  # (point, image) pairs with two or more lifting observations and a finite X1
     repeated_changed: int = 0  # of those, the pairs that kept a later observation (X2 scored lower)
     repeated_resolved: int = 0  # points solved a second time (X2)
-    seconds_repeated: float = 0.0  # of seconds_triangulate, the repeated images' step 2
+    seconds_repeated: float = 0.0  # 0.0 since session 12: the repeated images are decided inside the one C++ call (seconds_triangulate)
     repeated_rule: str = "best"  # retriangulate_model's repeated_images
     # (P,) the exported certificate of each point (fisheyetri.Certificate, None where none), from the
     # solve whose result the point keeps; None unless retriangulate_model(export_certificates=True).
