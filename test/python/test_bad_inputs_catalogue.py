@@ -229,6 +229,9 @@ def _triangulation_cases():
             lambda: obs(cams(), [4, 2, 4], [1, 0, 1], np.vstack([px, px[1:]]))],
         "BadInput.ObservationCountOrShapeMismatchThrows": [lambda: obs(cams(), [0, 0], [0], px),
                                                            lambda: obs(cams(), [0, 0, 0], [0, 1, 1], px)],
+        "test_triangulate_tracks_refuses_an_unknown_rule_and_priors_of_the_wrong_shape": [
+            lambda: ft.triangulateTracks(cams(), [0, 0], [0, 1], px, repeatedImages="last"),
+            lambda: ft.triangulateTracks(cams(), [0, 0], [0, 1], px, priorPoints=np.zeros(4))],
         "Consensus.BadOutlierSettingsThrow": [lambda: ft.triangulateRays(centers, bearings, maxAngularError=np.nan)],
         "Consensus.UnknownInlierRuleThrows": [lambda: ft.triangulateRays(centers, bearings, inlierRule=3)],
         "BadInput.BadSyntheticSettingsThrow": [lambda: ft.makeSyntheticInstance(numCameras=1)],
