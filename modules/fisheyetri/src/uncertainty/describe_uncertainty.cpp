@@ -159,50 +159,31 @@ bool covarianceOnly(const TriangulationResult& out, const TriangulationParams& p
            std::isfinite(out.point[1]) && std::isfinite(out.point[2]);
 }
 
-bool addLiftedRay(const Camera& camera, const Eigen::Vector3d& c, const Eigen::Vector3d& w, CovarianceSum* sum) {
-    // b = R w, of w's length (the lift's bearing to round-off; any length would do: see below).
-    const Matx33d& R = camera.R_cam_from_world;
-    const Eigen::Vector3d b(R(0, 0) * w.x() + R(0, 1) * w.y() + R(0, 2) * w.z(),
-                            R(1, 0) * w.x() + R(1, 1) * w.y() + R(1, 2) * w.z(),
-                            R(2, 0) * w.x() + R(2, 1) * w.y() + R(2, 2) * w.z());
-    const ProjectionJacobian Jc = projectionJacobianWithModel(CameraAccess::model(camera), CameraAccess::params(camera),
-                                                              CameraAccess::limit(camera), b);
-    // liftFactor's Gram matrix here, so that its determinant shares add()'s division.
-    const Eigen::Vector3d j0 = Jc.row(0).transpose(), j1 = Jc.row(1).transpose();
-    const double ga = j0.dot(j0), gb = j0.dot(j1), gc = j1.dot(j1);
-    const double det = ga * gc - gb * gb;
-    if (!(det != 0.0) || !std::isfinite(det)) return false;
-    return sum->add(c, w, det, [&](double /*t*/, double m, Eigen::Vector3d* g0, Eigen::Vector3d* g1) {
-        // The projection's Jacobian at b is |w|^-1 times that at b / |w|, so the columns of
-        // Jc^T (Jc Jc^T)^-1 are |w| times the unit bearing's G / pixelSigma; the sum wants
-        // G / r = (t |w|) G: scale t, with m = t / det (pixelSigma^2 is applied once, by finish()).
-        const double ma = m * ga, mb = m * gb, mc = m * gc;
-        const Eigen::Vector3d h0 = mc * j0 - mb * j1, h1 = ma * j1 - mb * j0;
-        // Camera -> world: R^T h.
-        *g0 = Eigen::Vector3d(R(0, 0) * h0.x() + R(1, 0) * h0.y() + R(2, 0) * h0.z(),
-                              R(0, 1) * h0.x() + R(1, 1) * h0.y() + R(2, 1) * h0.z(),
-                              R(0, 2) * h0.x() + R(1, 2) * h0.y() + R(2, 2) * h0.z());
-        *g1 = Eigen::Vector3d(R(0, 0) * h1.x() + R(1, 0) * h1.y() + R(2, 0) * h1.z(),
-                              R(0, 1) * h1.x() + R(1, 1) * h1.y() + R(2, 1) * h1.z(),
-                              R(0, 2) * h1.x() + R(1, 2) * h1.y() + R(2, 2) * h1.z());
-        return true;
-    });
-}
-
 bool finishCovarianceOnly(const CovarianceSum& sum, bool noiseKnown, const Eigen::Vector3d& cbar, int count,
                           const TriangulationParams& params, TriangulationResult* out) {
-    resetUncertainty(out);
-    if (count < 2) return true;
+    // resetUncertainty()'s fields, each written once: the covariance by finish() when it is defined.
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    out->distanceInterval = Vec2d::all(nan);
+    out->direction = Vec3d::all(nan);
+    if (count < 2 || !noiseKnown) {
+        out->covariance = Matx33d::all(nan);
+        if (count >= 2) setDirection(Eigen::Vector3d(out->point[0], out->point[1], out->point[2]), cbar, count, out);
+        return true;
+    }
     const Eigen::Vector3d x(out->point[0], out->point[1], out->point[2]);
     const Eigen::Vector3d dir = setDirection(x, cbar, count, out);
-    Eigen::Matrix3d C;
-    if (!noiseKnown || !sum.finish(params.pixelSigma * params.pixelSigma, &C)) return true;
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) out->covariance(r, c) = C(r, c);
+    double* C = out->covariance.val;  // symmetric: row-major as finish() writes it
+    if (!sum.finish(params.pixelSigma * params.pixelSigma, C)) {
+        out->covariance = Matx33d::all(nan);
+        return true;
+    }
     if (!(params.uncertainty & UNCERTAINTY_FAR_INTERVAL)) return true;
     // Far (describeUncertainty()'s test): the general path computes the interval.
     const double dist2 = dir.squaredNorm();
-    return !(dir.dot(C * dir) > kFarRelativeError * kFarRelativeError * dist2 * dist2);
+    const Eigen::Vector3d Cdir(C[0] * dir.x() + C[1] * dir.y() + C[2] * dir.z(),
+                               C[3] * dir.x() + C[4] * dir.y() + C[5] * dir.z(),
+                               C[6] * dir.x() + C[7] * dir.y() + C[8] * dir.z());
+    return !(dir.dot(Cdir) > kFarRelativeError * kFarRelativeError * dist2 * dist2);
 }
 
 bool needsBearingNoise(const TriangulationResult& out, const TriangulationParams& params) {

@@ -12,6 +12,7 @@
 
 #include "../rays.hpp"
 #include "bearing_noise.hpp"
+#include "lifted_ray.hpp"
 #include "point_covariance.hpp"
 
 namespace cv {
@@ -40,11 +41,6 @@ bool needsBearingNoise(const TriangulationResult& out, const TriangulationParams
  * describeCameraUncertainty(). */
 bool covarianceOnly(const TriangulationResult& out, const TriangulationParams& params);
 
-/** Adds the inlier ray (c, w) lifted by `camera` to the sandwich's sums: its noise through the
- * pseudo-inverse of the projection's Jacobian at R w (liftedBearingNoise()'s G, not stored). False
- * when that Jacobian's Gram matrix is singular (the noise unknown). */
-bool addLiftedRay(const Camera& camera, const Eigen::Vector3d& c, const Eigen::Vector3d& w, CovarianceSum* sum);
-
 /** The end of the one-pass path: resets the fields, sets the direction from the inlier centres'
  * sum cbar (count of them) and, when `noiseKnown`, the covariance from `sum` (pixelSigma^2 times
  * it). Returns false when this point is far (UNCERTAINTY_FAR_INTERVAL: its relative distance
@@ -70,15 +66,27 @@ void describeCameraUncertainty(int k, CameraOf cameraOf, PixelOf pixelOf, const 
         int count = 0;
         bool known = true;
         const int numInliers = static_cast<int>(out->inliers.size());
-        for (int v = 0, j = 0; v < k && j < rays.size(); ++v) {
-            if (v < numStatus && out->viewStatus[v] != LIFT_OK) continue;  // no ray
-            if (!(v < numInliers && !out->inliers[v])) {
-                cbar += rays.centers[j];
-                ++count;
-                known = known && addLiftedRay(cameraOf(v), rays.centers[j], rays.bearings[j], &sum);
+        const int numRays = rays.size();
+        if (numRays == k && numStatus == k && numInliers == k) {
+            // Every view has its ray (ray j is view j): the same sums in the same order, without
+            // the per-view status and bound tests (the batch loop's common case).
+            auto in = out->inliers.begin();
+            for (int j = 0; j < k; ++j, ++in)
+                if (*in) {
+                    cbar += rays.centers[j];
+                    ++count;
+                    known = known && addLiftedRay(cameraOf(j), rays.centers[j], rays.bearings[j], &sum);
+                }
+        } else
+            for (int v = 0, j = 0; v < k && j < numRays; ++v) {
+                if (v < numStatus && out->viewStatus[v] != LIFT_OK) continue;  // no ray
+                if (!(v < numInliers && !out->inliers[v])) {
+                    cbar += rays.centers[j];
+                    ++count;
+                    known = known && addLiftedRay(cameraOf(v), rays.centers[j], rays.bearings[j], &sum);
+                }
+                ++j;
             }
-            ++j;
-        }
         if (finishCovarianceOnly(sum, known, cbar, count, params, out)) return;
     }
     thread_local std::vector<BearingNoise> noise;
@@ -94,10 +102,7 @@ void describeCameraUncertainty(int k, CameraOf cameraOf, PixelOf pixelOf, const 
         rayOfView[v] = j;
         const Camera& cam = cameraOf(v);
         const Eigen::Vector3d w = rays.bearings[j] * (1.0 / std::sqrt(rays.bearings[j].squaredNorm()));
-        Eigen::Vector3d b;
-        for (int r = 0; r < 3; ++r)
-            b[r] = cam.R_cam_from_world(r, 0) * w.x() + cam.R_cam_from_world(r, 1) * w.y() +
-                   cam.R_cam_from_world(r, 2) * w.z();
+        const Eigen::Vector3d b = cameraBearing(cam, w);
         const Vec2d pixel = pixelOf(v);
         if (!liftedBearingNoise(cam, b, &pixel, params.pixelSigma, &noise[j]))
             noise[j].G.setConstant(std::numeric_limits<double>::quiet_NaN());

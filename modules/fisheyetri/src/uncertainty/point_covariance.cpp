@@ -10,7 +10,7 @@ namespace cv {
 namespace fisheyetri {
 namespace detail {
 
-bool CovarianceSum::finish(double k, Eigen::Matrix3d* C) const {
+bool CovarianceSum::finish(double k, double* C) const {
     if (n_ < 2 || !x_.allFinite()) return false;
     const double h00 = H_[0], h01 = H_[1], h02 = H_[2], h11 = H_[3], h12 = H_[4], h22 = H_[5];
     // H^-1 = adj(H) / det(H), the cofactors in closed form (independent products, one division,
@@ -29,7 +29,7 @@ bool CovarianceSum::finish(double k, Eigen::Matrix3d* C) const {
         !(det > kRatio * hc) || !(hc > kRatio * det) ||        // d2 vs d0
         !(dh > kRatio * c22sq) || !(c22sq > kRatio * dh))      // d2 vs d1
         return false;
-    // C = s^2 k H^-1 M H^-1 = (s^2 k / det^2) adj M adj: T = adj M (3 x 3), then the six unique
+    // C = k H^-1 M H^-1 = (k / det^2) adj M adj: T = adj M (3 x 3), then the six unique
     // entries of T adj.
     const double m00 = M_[0], m01 = M_[1], m02 = M_[2], m11 = M_[3], m12 = M_[4], m22 = M_[5];
     const double t00 = c00 * m00 + c01 * m01 + c02 * m02, t01 = c00 * m01 + c01 * m11 + c02 * m12,
@@ -39,16 +39,15 @@ bool CovarianceSum::finish(double k, Eigen::Matrix3d* C) const {
     const double t20 = c02 * m00 + c12 * m01 + c22 * m02, t21 = c02 * m01 + c12 * m11 + c22 * m12,
                  t22 = c02 * m02 + c12 * m12 + c22 * m22;
     const double invDet = 1.0 / det;
-    const double f = s_ * s_ * k * invDet * invDet;
-    Eigen::Matrix3d sym;
-    sym(0, 0) = f * (t00 * c00 + t01 * c01 + t02 * c02);
-    sym(0, 1) = sym(1, 0) = f * (t00 * c01 + t01 * c11 + t02 * c12);
-    sym(0, 2) = sym(2, 0) = f * (t00 * c02 + t01 * c12 + t02 * c22);
-    sym(1, 1) = f * (t10 * c01 + t11 * c11 + t12 * c12);
-    sym(1, 2) = sym(2, 1) = f * (t10 * c02 + t11 * c12 + t12 * c22);
-    sym(2, 2) = f * (t20 * c02 + t21 * c12 + t22 * c22);
-    if (!sym.allFinite()) return false;
-    *C = sym;
+    const double f = k * invDet * invDet;
+    const double s00 = f * (t00 * c00 + t01 * c01 + t02 * c02), s01 = f * (t00 * c01 + t01 * c11 + t02 * c12),
+                 s02 = f * (t00 * c02 + t01 * c12 + t02 * c22), s11 = f * (t10 * c01 + t11 * c11 + t12 * c12),
+                 s12 = f * (t10 * c02 + t11 * c12 + t12 * c22), s22 = f * (t20 * c02 + t21 * c12 + t22 * c22);
+    // Finite: the sum of the six is (a NaN or an infinity propagates; opposite infinities give NaN).
+    if (!std::isfinite(s00 + s01 + s02 + s11 + s12 + s22)) return false;
+    C[0] = s00, C[1] = s01, C[2] = s02;
+    C[3] = s01, C[4] = s11, C[5] = s12;
+    C[6] = s02, C[7] = s12, C[8] = s22;
     return true;
 }
 

@@ -16,11 +16,13 @@ namespace fisheyetri {
 namespace detail {
 
 /** The sandwich's two sums H = sum_i H_i and M = sum_i P_i S_i P_i / r_i^2 (their six unique
- * entries 00 01 02 11 12 22), accumulated ray by ray in view order, in units of
- * s = ||x - c_first|| (the sandwich is homogeneous: C scales as the square of the unit), then
- * C = s^2 k H^-1 M H^-1 by finish() (k a common factor of every S_i, the noise's variance).
+ * entries 00 01 02 11 12 22), accumulated ray by ray in view order on d_i = x - c_i as they are
+ * (no unit of length: every test of finish() is homogeneous in the scale of the scene, so none is
+ * needed, and the first ray's square root and division are not on the sum's dependency chain),
+ * then C = k H^-1 M H^-1 by finish() (k a common factor of every S_i, the noise's variance).
  * add() takes the ray's centre c, its bearing w (any length) and a functor giving the ray's
- * noise factor (S_i = G_i G_i^T, G_i = (g0 g1) up to the scale add() states). One square root and one division per ray (t = 1 / (|d| |w|)); nothing allocated. */
+ * noise factor (S_i = G_i G_i^T, G_i = (g0 g1) up to the scale add() states). One square root and
+ * one division per ray (t = 1 / (|d| |w|)); nothing allocated. */
 class CovarianceSum {
 public:
     explicit CovarianceSum(const Eigen::Vector3d& x) : x_(x) {}
@@ -38,13 +40,8 @@ public:
      * called as factor(t, t / den, &g0, &g1) (a lifted ray's den is its Gram determinant). */
     template <class Factor>
     bool add(const Eigen::Vector3d& c, const Eigen::Vector3d& w, double den, Factor factor) {
-        if (n_ == 0) {
-            s_ = std::sqrt((x_ - c).squaredNorm());
-            if (!(s_ > 0.0)) return false;
-            invS_ = 1.0 / s_;
-        }
         ++n_;
-        const Eigen::Vector3d d = (x_ - c) * invS_;
+        const Eigen::Vector3d d = x_ - c;
         const double r2 = d.squaredNorm();
         if (!(r2 > 0.0)) return false;
         // t = 1 / (|d| |w|), 1 / r^2 = t^2 |w|^2. With u = d / |d|, u.w = (d.w) / |d|,
@@ -77,13 +74,15 @@ public:
         return true;
     }
     int count() const { return n_; }
-    /** C = s^2 k H^-1 M H^-1 (false, *C untouched, with fewer than two rays, x not finite, H not
+    /** C = k H^-1 M H^-1 (false, *C untouched, with fewer than two rays, x not finite, H not
      * positive definite to 1e-7 of its largest Cholesky pivot, or C not finite). */
-    bool finish(double k, Eigen::Matrix3d* C) const;
+    bool finish(double k, Eigen::Matrix3d* C) const { return finish(k, C->data()); }
+    /** The same into the nine entries C[0..9) of a 3 x 3 matrix (symmetric: row- or column-major
+     * alike, e.g. Matx33d::val), written only on success. */
+    bool finish(double k, double* C) const;
 
 private:
     Eigen::Vector3d x_;
-    double s_ = 0.0, invS_ = 0.0;
     int n_ = 0;
     double H_[6] = {0, 0, 0, 0, 0, 0}, M_[6] = {0, 0, 0, 0, 0, 0};
 };
