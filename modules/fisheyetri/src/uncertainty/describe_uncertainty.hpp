@@ -15,6 +15,14 @@
 #include "lifted_ray.hpp"
 #include "point_covariance.hpp"
 
+#if defined(__GNUC__) || defined(__clang__)
+#define FISHEYETRI_NOINLINE __attribute__((noinline))
+#elif defined(_MSC_VER)
+#define FISHEYETRI_NOINLINE __declspec(noinline)
+#else
+#define FISHEYETRI_NOINLINE
+#endif
+
 namespace cv {
 namespace fisheyetri {
 namespace detail {
@@ -48,6 +56,46 @@ bool covarianceOnly(const TriangulationResult& out, const TriangulationParams& p
 bool finishCovarianceOnly(const CovarianceSum& sum, bool noiseKnown, const Eigen::Vector3d& cbar, int count,
                           const TriangulationParams& params, TriangulationResult* out);
 
+/** describeCameraUncertainty()'s one-pass path (covarianceOnly()): the fields set, true, unless
+ * this point is far and needs the interval (false: the general path follows). Out of line (one
+ * call per point; the per-view work inline in it), so that the batch loop's own code is the same
+ * with or without the covariance. */
+template <typename CameraOf>
+FISHEYETRI_NOINLINE bool covarianceOnePass(int k, CameraOf cameraOf, const Rays& rays, const TriangulationParams& params,
+                                   TriangulationResult* out) {
+    const int numStatus = static_cast<int>(out->viewStatus.size());
+    // One pass over the inlier views: each view's noise goes into the sandwich as it is formed
+    // (nothing stored), the centres into their centroid; the same sums in the same order as
+    // describeUncertainty()'s.
+    CovarianceSum sum(Eigen::Vector3d(out->point[0], out->point[1], out->point[2]));
+    Eigen::Vector3d cbar = Eigen::Vector3d::Zero();
+    int count = 0;
+    bool known = true;
+    const int numInliers = static_cast<int>(out->inliers.size());
+    const int numRays = rays.size();
+    if (numRays == k && numStatus == k && numInliers == k) {
+        // Every view has its ray (ray j is view j): the same sums in the same order, without
+        // the per-view status and bound tests (the batch loop's common case).
+        auto in = out->inliers.begin();
+        for (int j = 0; j < k; ++j, ++in)
+            if (*in) {
+                cbar += rays.centers[j];
+                ++count;
+                known = known && addLiftedRay(cameraOf(j), rays.centers[j], rays.bearings[j], &sum);
+            }
+    } else
+        for (int v = 0, j = 0; v < k && j < numRays; ++v) {
+            if (v < numStatus && out->viewStatus[v] != LIFT_OK) continue;  // no ray
+            if (!(v < numInliers && !out->inliers[v])) {
+                cbar += rays.centers[j];
+                ++count;
+                known = known && addLiftedRay(cameraOf(v), rays.centers[j], rays.bearings[j], &sum);
+            }
+            ++j;
+        }
+    return finishCovarianceOnly(sum, known, cbar, count, params, out);
+}
+
 /** The batch loop's (triangulate, triangulatePoints, triangulateObservations: one group of k views):
  * each view's noise through its camera's lift Jacobian (pixelSigma). cameraOf(v) and pixelOf(v) give
  * view v's Camera and pixel; `rays` are the lifted views' world rays in view order (the views whose
@@ -57,38 +105,7 @@ void describeCameraUncertainty(int k, CameraOf cameraOf, PixelOf pixelOf, const 
                                const TriangulationParams& params, TriangulationResult* out) {
     if (!needsBearingNoise(*out, params)) return describeDirection(k, rays, out);  // no lift Jacobian
     const int numStatus = static_cast<int>(out->viewStatus.size());
-    if (covarianceOnly(*out, params)) {
-        // One pass over the inlier views: each view's noise goes into the sandwich as it is formed
-        // (nothing stored), the centres into their centroid; the same sums in the same order as
-        // describeUncertainty()'s.
-        CovarianceSum sum(Eigen::Vector3d(out->point[0], out->point[1], out->point[2]));
-        Eigen::Vector3d cbar = Eigen::Vector3d::Zero();
-        int count = 0;
-        bool known = true;
-        const int numInliers = static_cast<int>(out->inliers.size());
-        const int numRays = rays.size();
-        if (numRays == k && numStatus == k && numInliers == k) {
-            // Every view has its ray (ray j is view j): the same sums in the same order, without
-            // the per-view status and bound tests (the batch loop's common case).
-            auto in = out->inliers.begin();
-            for (int j = 0; j < k; ++j, ++in)
-                if (*in) {
-                    cbar += rays.centers[j];
-                    ++count;
-                    known = known && addLiftedRay(cameraOf(j), rays.centers[j], rays.bearings[j], &sum);
-                }
-        } else
-            for (int v = 0, j = 0; v < k && j < numRays; ++v) {
-                if (v < numStatus && out->viewStatus[v] != LIFT_OK) continue;  // no ray
-                if (!(v < numInliers && !out->inliers[v])) {
-                    cbar += rays.centers[j];
-                    ++count;
-                    known = known && addLiftedRay(cameraOf(v), rays.centers[j], rays.bearings[j], &sum);
-                }
-                ++j;
-            }
-        if (finishCovarianceOnly(sum, known, cbar, count, params, out)) return;
-    }
+    if (covarianceOnly(*out, params) && covarianceOnePass(k, cameraOf, rays, params, out)) return;
     thread_local std::vector<BearingNoise> noise;
     thread_local std::vector<int> rayOfView;
     noise.resize(rays.size());

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <opencv2/core/cvdef.h>
 
 #include "../rays.hpp"
 #include "bearing_noise.hpp"
@@ -39,7 +40,7 @@ public:
     /** add() with one division for t and t / den together (den > 0 or < 0, finite): factor is
      * called as factor(t, t / den, &g0, &g1) (a lifted ray's den is its Gram determinant). */
     template <class Factor>
-    bool add(const Eigen::Vector3d& c, const Eigen::Vector3d& w, double den, Factor factor) {
+    CV_ALWAYS_INLINE bool add(const Eigen::Vector3d& c, const Eigen::Vector3d& w, double den, Factor factor) {
         ++n_;
         const Eigen::Vector3d d = x_ - c;
         const double r2 = d.squaredNorm();
