@@ -339,6 +339,78 @@ TEST(Uncertainty, CovarianceEqualsTheTextbookSandwichForEveryLensModel) {
     }
 }
 
+namespace {
+
+// A four-view UNIFIED rig around the origin, scaled by s (centres s c_i, the poses' rotations
+// kept), and the pixels of the point s X with a fixed jitter: the same pixels at every scale.
+void scaledUnifiedRig(double s, std::vector<ft::Camera>* cams, std::vector<cv::Vec2d>* uv, cv::Vec3d* X) {
+    std::mt19937 rng(2728);
+    const std::vector<double> p = model_samples::drawParams(ft::MODEL_UNIFIED, rng);
+    const cv::Vec3d centres[4] = {{-0.4, -0.3, 0.0}, {0.4, -0.3, 0.05}, {0.4, 0.3, -0.05}, {-0.4, 0.3, 0.0}};
+    const cv::Vec3d rvecs[4] = {{0.02, -0.01, 0.3}, {-0.03, 0.02, -0.2}, {0.01, 0.03, 1.1}, {-0.02, -0.02, -0.8}};
+    const cv::Vec2d jitter[4] = {{0.7, -0.3}, {-0.5, 0.4}, {0.2, 0.9}, {-0.8, -0.6}};
+    *X = s * cv::Vec3d(0.3, -0.2, 5.0);
+    cams->clear(), uv->clear();
+    for (int i = 0; i < 4; ++i) {
+        cams->push_back(posed(ft::MODEL_UNIFIED, p, s * centres[i], rvecs[i]));
+        cv::Vec2d px;
+        cams->back().projectCam(cams->back().R_cam_from_world * *X + cams->back().t_cam_from_world, px);
+        uv->push_back(px + jitter[i]);
+    }
+}
+
+}  // namespace
+
+TEST(Uncertainty, CovarianceOfTheBatchPathIsTheTextbookOneAtSceneScalesFrom1e6To1eMinus6) {
+    // The sums run on x - c_i as they are (no unit of length): the one-pass path (COVARIANCE) and
+    // the general one (ALL) must still give the textbook covariance at any scale of the scene.
+    for (double s : {1e-6, 1e-3, 1.0, 1e3, 1e6}) {
+        std::vector<ft::Camera> cams;
+        std::vector<cv::Vec2d> uv;
+        cv::Vec3d X;
+        scaledUnifiedRig(s, &cams, &uv, &X);
+        for (int mode : {ft::UNCERTAINTY_COVARIANCE, ft::UNCERTAINTY_ALL}) {
+            ft::TriangulationParams params;
+            params.uncertainty = mode;
+            const ft::TriangulationResult r = ft::triangulate(cams, uv, params);
+            ASSERT_EQ(ft::STATUS_OK, r.status) << "scale " << s;
+            Eigen::Matrix3d ref;
+            ASSERT_TRUE(referenceCovariance(cams, uv, r.point, params.pixelSigma, &ref)) << "scale " << s;
+            cv::Matx33d expected;
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b) expected(a, b) = ref(a, b);
+            EXPECT_LT(relativeDifference(r.covariance, expected), 1e-9) << "scale " << s << " uncertainty " << mode;
+        }
+    }
+}
+
+TEST(Uncertainty, CovarianceSkipsAViewWhosePixelDoesNotLift) {
+    // A fifth view whose pixel is outside its image: the one-pass path reads the rays through the
+    // views' statuses (not ray j = view j), and the covariance is the four lifted views' own.
+    std::vector<ft::Camera> cams;
+    std::vector<cv::Vec2d> uv;
+    cv::Vec3d X;
+    scaledUnifiedRig(1.0, &cams, &uv, &X);
+    const std::vector<ft::Camera> lifted = cams;
+    const std::vector<cv::Vec2d> liftedUv = uv;
+    cams.insert(cams.begin() + 1, cams[0]);
+    uv.insert(uv.begin() + 1, cv::Vec2d(-5000.0, -5000.0));
+    for (int mode : {ft::UNCERTAINTY_COVARIANCE, ft::UNCERTAINTY_ALL}) {
+        ft::TriangulationParams params;
+        params.uncertainty = mode;
+        params.maxAngularError = 0.05;  // a view that does not lift is then an outlier
+        const ft::TriangulationResult r = ft::triangulate(cams, uv, params);
+        ASSERT_EQ(ft::STATUS_OK, r.status);
+        ASSERT_NE(ft::LIFT_OK, r.viewStatus[1]);
+        Eigen::Matrix3d ref;
+        ASSERT_TRUE(referenceCovariance(lifted, liftedUv, r.point, params.pixelSigma, &ref));
+        cv::Matx33d expected;
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) expected(a, b) = ref(a, b);
+        EXPECT_LT(relativeDifference(r.covariance, expected), 1e-9) << "uncertainty " << mode;
+    }
+}
+
 TEST(Uncertainty, ChiSquareQuantileOfThreeDegreesOfFreedom) {
     EXPECT_NEAR(ft::detail::chiSquare3Quantile(0.95), 7.814727903251178, 1e-9);
     EXPECT_NEAR(ft::detail::chiSquare3Quantile(0.5), 2.365973884375338, 1e-9);
