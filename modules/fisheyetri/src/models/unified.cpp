@@ -199,6 +199,27 @@ int project(const Params& in, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pix
     return LIFT_OK;
 }
 
+ProjectionJacobian projectionJacobian(const Params& in, const Eigen::Vector3d& X_cam) {
+    // m = (x, y) / D, D = z + xi |X|; pixel = K2 distort(m) + c, K2 = (fx s; 0 fy). Two divisions
+    // (1 / D, xi / |X|), distort()'s Jacobian inline (the distorted point is not needed).
+    const double norm = std::sqrt(X_cam.squaredNorm());
+    const double D = X_cam.z() + in.xi() * norm;
+    const double invD = 1.0 / D;
+    Eigen::Vector3d gD = (in.xi() / norm) * X_cam;
+    gD.z() += 1.0;
+    const double x = X_cam.x() * invD, y = X_cam.y() * invD;
+    // d(md)/d(m), as distort() computes it.
+    const double r2 = x * x + y * y;
+    const double radial = 1.0 + in.k1() * r2 + in.k2() * r2 * r2;
+    const double dradial = 2.0 * in.k1() + 4.0 * in.k2() * r2;
+    const double j00 = radial + dradial * x * x + 2.0 * in.p1() * y + 6.0 * in.p2() * x;
+    const double j01 = dradial * x * y + 2.0 * in.p1() * x + 2.0 * in.p2() * y;
+    const double j11 = radial + dradial * y * y + 6.0 * in.p1() * y + 2.0 * in.p2() * x;
+    Eigen::Matrix2d A;  // K2 Jd
+    A << in.fx() * j00 + in.skew() * j01, in.fx() * j01 + in.skew() * j11, in.fy() * j01, in.fy() * j11;
+    return ratioJacobianTimes(A, x, y, invD, gD);
+}
+
 int projectJacobian(const Params& in, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J) {
     const int status = project(in, X_cam, pixel);
     if (status == LIFT_OK) *J = projectionJacobian(in, X_cam);

@@ -19,6 +19,16 @@ namespace {
 
 constexpr double kFarRelativeError = 0.05;
 
+bool hasPoint(int status) {
+    return status == STATUS_OK || status == STATUS_LOW_PARALLAX || status == STATUS_NOT_CERTIFIED ||
+           status == STATUS_AT_INFINITY || status == STATUS_NOT_CONVERGED;
+}
+
+// An interior stationary point: the IFT applies.
+bool hasCovariance(int status) {
+    return status == STATUS_OK || status == STATUS_LOW_PARALLAX || status == STATUS_NOT_CERTIFIED;
+}
+
 // The direction from the point x towards which the inlier centres' centroid (their sum over
 // count >= 2) looks: out->direction is its unit vector (left NaN when x is the centroid).
 // Returns x - centroid. Every path computes it so: one sum in view order, one division.
@@ -143,6 +153,12 @@ void describeUncertainty(const Rays& rays, const std::vector<BearingNoise>& nois
     if (di.valid) out->distanceInterval = Vec2d(di.lo, atInfinity ? std::numeric_limits<double>::infinity() : di.hi);
 }
 
+bool covarianceOnly(const TriangulationResult& out, const TriangulationParams& params) {
+    return (params.uncertainty & UNCERTAINTY_COVARIANCE) && !(params.uncertainty & UNCERTAINTY_INTERVAL) &&
+           hasCovariance(out.status) && out.method != METHOD_ALGEBRAIC && std::isfinite(out.point[0]) &&
+           std::isfinite(out.point[1]) && std::isfinite(out.point[2]);
+}
+
 bool finishCovarianceOnly(const CovarianceSum& sum, bool noiseKnown, const Eigen::Vector3d& cbar, int count,
                           const TriangulationParams& params, TriangulationResult* out) {
     // resetUncertainty()'s fields, each written once: the covariance by finish() when it is defined.
@@ -168,6 +184,17 @@ bool finishCovarianceOnly(const CovarianceSum& sum, bool noiseKnown, const Eigen
                                C[3] * dir.x() + C[4] * dir.y() + C[5] * dir.z(),
                                C[6] * dir.x() + C[7] * dir.y() + C[8] * dir.z());
     return !(dir.dot(Cdir) > kFarRelativeError * kFarRelativeError * dist2 * dist2);
+}
+
+bool needsBearingNoise(const TriangulationResult& out, const TriangulationParams& params) {
+    if (!hasPoint(out.status)) return false;
+    // The fields describeUncertainty() will compute: the covariance (not for METHOD_ALGEBRAIC's
+    // point), every interval, or the far points' intervals (only STATUS_AT_INFINITY's without
+    // the covariance, which decides "far" for the others).
+    const bool covariance = (params.uncertainty & UNCERTAINTY_COVARIANCE) && out.method != METHOD_ALGEBRAIC;
+    const bool interval = (params.uncertainty & UNCERTAINTY_INTERVAL) != 0;
+    const bool farOnly = (params.uncertainty & UNCERTAINTY_FAR_INTERVAL) && out.status == STATUS_AT_INFINITY;
+    return covariance || interval || farOnly;
 }
 
 void describeRayUncertainty(const Rays& rays, const TriangulationParams& params, TriangulationResult* out) {

@@ -27,17 +27,6 @@ namespace cv {
 namespace fisheyetri {
 namespace detail {
 
-/** Whether a result of this status has a point (the uncertainty fields' precondition). */
-inline bool hasPoint(int status) {
-    return status == STATUS_OK || status == STATUS_LOW_PARALLAX || status == STATUS_NOT_CERTIFIED ||
-           status == STATUS_AT_INFINITY || status == STATUS_NOT_CONVERGED;
-}
-
-/** Whether a result of this status is an interior stationary point (the IFT applies). */
-inline bool hasCovariance(int status) {
-    return status == STATUS_OK || status == STATUS_LOW_PARALLAX || status == STATUS_NOT_CERTIFIED;
-}
-
 /** Fills out->covariance, distanceInterval and direction from the inlier rays of the result
  * (out->status, point and inliers final). rays and noise are the rays the point was solved from
  * (the lifted views, in view order); rayOfView maps each of out->inliers' views to its ray (-1:
@@ -53,25 +42,12 @@ void describeDirection(int k, const Rays& rays, TriangulationResult* out);
 
 /** Whether the lift Jacobians are needed for this result (a point, and not METHOD_ALGEBRAIC's
  * unless every interval is asked for): without them the lifts' noise is left NaN. */
-inline bool needsBearingNoise(const TriangulationResult& out, const TriangulationParams& params) {
-    if (!hasPoint(out.status)) return false;
-    // The fields describeUncertainty() will compute: the covariance (not for METHOD_ALGEBRAIC's
-    // point), every interval, or the far points' intervals (only STATUS_AT_INFINITY's without
-    // the covariance, which decides "far" for the others).
-    const bool covariance = (params.uncertainty & UNCERTAINTY_COVARIANCE) && out.method != METHOD_ALGEBRAIC;
-    const bool interval = (params.uncertainty & UNCERTAINTY_INTERVAL) != 0;
-    const bool farOnly = (params.uncertainty & UNCERTAINTY_FAR_INTERVAL) && out.status == STATUS_AT_INFINITY;
-    return covariance || interval || farOnly;
-}
+bool needsBearingNoise(const TriangulationResult& out, const TriangulationParams& params);
 
 /** Whether the covariance alone is asked of this result and defined (an interior optimum of
  * METHOD_AUTO's criterion, a finite point), the interval not for every point: the one-pass path of
  * describeCameraUncertainty(). */
-inline bool covarianceOnly(const TriangulationResult& out, const TriangulationParams& params) {
-    return (params.uncertainty & UNCERTAINTY_COVARIANCE) && !(params.uncertainty & UNCERTAINTY_INTERVAL) &&
-           hasCovariance(out.status) && out.method != METHOD_ALGEBRAIC && std::isfinite(out.point[0]) &&
-           std::isfinite(out.point[1]) && std::isfinite(out.point[2]);
-}
+bool covarianceOnly(const TriangulationResult& out, const TriangulationParams& params);
 
 /** The end of the one-pass path: resets the fields, sets the direction from the inlier centres'
  * sum cbar (count of them) and, when `noiseKnown`, the covariance from `sum` (pixelSigma^2 times
