@@ -488,6 +488,36 @@ int cost(int tracks, uint64_t seed) {
     return 0;
 }
 
+// bench_auto's AUTO column without its per-process noise: the protocol's points (n = 4 UNIFIED,
+// seed 99), whole sweeps of triangulate() over them (no timer read per call), the sweeps of mode 4
+// (UNCERTAINTY_FAR_INTERVAL, the default) and mode 5 (COVARIANCE | FAR_INTERVAL) alternated in
+// one process, the best sweep of each: the load of a shared machine hits both alike.
+int sweeps(int points, int rounds) {
+    ft::SyntheticSettings ss;
+    ss.numCameras = 4;
+    ss.imageNoise = 1.0;
+    ss.calibrationError = 0.5;
+    ss.seed = 99;
+    std::vector<ft::SyntheticInstance> inst;
+    for (int k = 0; k < points; ++k) inst.push_back(ft::makeSyntheticInstance(ss, k));
+    const int modes[2] = {ft::UNCERTAINTY_FAR_INTERVAL, ft::UNCERTAINTY_COVARIANCE | ft::UNCERTAINTY_FAR_INTERVAL};
+    double best[2] = {1e300, 1e300}, sink = 0.0;
+    for (int r = 0; r < rounds; ++r)
+        for (int m = 0; m < 2; ++m) {
+            ft::TriangulationParams p;
+            p.method = ft::METHOD_AUTO;
+            p.uncertainty = modes[m];
+            const double t0 = cpuSeconds();
+            for (int i = 0; i < points; ++i) sink += ft::triangulate(inst[i].cameras, inst[i].imagePoints, p).residual;
+            best[m] = std::min(best[m], (cpuSeconds() - t0) / points);
+        }
+    std::printf("triangulate, bench_auto's protocol (n = 4 UNIFIED), %d points, best of %d alternated sweeps: "
+                "uncertainty 4 %.3f us/point, 5 %.3f us/point: the covariance adds %.3f us (%.1f%%)%s\n",
+                points, rounds, 1e6 * best[0], 1e6 * best[1], 1e6 * (best[1] - best[0]), 100.0 * (best[1] - best[0]) / best[0],
+                sink == 12345.678 ? " " : "");
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -495,8 +525,9 @@ int main(int argc, char** argv) {
     if (mode == "statuses") return statuses(argc > 2 ? std::atoi(argv[2]) : 2000, argc > 3 ? std::atoll(argv[3]) : 1, argc, argv);
     if (mode == "jacobian") return jacobianCheck();
     if (mode == "cost") return cost(argc > 2 ? std::atoi(argv[2]) : 2000, argc > 3 ? std::atoll(argv[3]) : 1);
+    if (mode == "sweeps") return sweeps(argc > 2 ? std::atoi(argv[2]) : 2000, argc > 3 ? std::atoi(argv[3]) : 20);
     if (mode == "consistency") return consistency(argc > 2 ? std::atoi(argv[2]) : 4000, argc > 3 ? std::atoll(argv[3]) : 1);
     if (mode == "coverage") return coverage(argc > 2 ? std::atoi(argv[2]) : 4000, argc > 3 ? std::atoll(argv[3]) : 1);
-    std::fprintf(stderr, "usage: bench_uncertainty statuses|consistency|coverage|cost [count] [seed]\n");
+    std::fprintf(stderr, "usage: bench_uncertainty statuses|consistency|coverage|cost [count] [seed] | sweeps [points] [rounds]\n");
     return 2;
 }

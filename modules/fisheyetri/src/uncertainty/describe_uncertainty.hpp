@@ -3,6 +3,7 @@
 #ifndef FISHEYETRI_SRC_UNCERTAINTY_DESCRIBE_UNCERTAINTY_HPP
 #define FISHEYETRI_SRC_UNCERTAINTY_DESCRIBE_UNCERTAINTY_HPP
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -76,13 +77,25 @@ FISHEYETRI_NOINLINE bool covarianceOnePass(int k, CameraOf cameraOf, const Rays&
     if (numRays == k && numStatus == k && numInliers == k) {
         // Every view has its ray (ray j is view j): the same sums in the same order, without
         // the per-view status and bound tests (the batch loop's common case).
+        // In chunks: the views' Jacobians first (independent of one another: their dependency
+        // chains, a square root and divisions each, overlap), then their terms of the sums.
+        constexpr int kChunk = 8;
+        LiftedJacobian J[kChunk];
+        int ray[kChunk];
         auto in = out->inliers.begin();
-        for (int j = 0; j < k; ++j, ++in)
-            if (*in) {
-                cbar += rays.centers[j];
-                ++count;
-                known = known && addLiftedRay(cameraOf(j), rays.centers[j], rays.bearings[j], &sum);
-            }
+        for (int first = 0; first < k; first += kChunk) {
+            const int last = std::min(k, first + kChunk);
+            int n = 0;
+            for (int j = first; j < last; ++j, ++in)
+                if (*in) {
+                    cbar += rays.centers[j];
+                    ++count;
+                    liftedJacobian(cameraOf(j), rays.bearings[j], &J[n]);
+                    ray[n++] = j;
+                }
+            for (int i = 0; i < n; ++i)
+                known = known && addLiftedJacobian(J[i], rays.centers[ray[i]], rays.bearings[ray[i]], &sum);
+        }
     } else
         for (int v = 0, j = 0; v < k && j < numRays; ++v) {
             if (v < numStatus && out->viewStatus[v] != LIFT_OK) continue;  // no ray

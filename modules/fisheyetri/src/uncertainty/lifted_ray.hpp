@@ -25,28 +25,39 @@ inline Eigen::Vector3d cameraBearing(const Camera& camera, const Eigen::Vector3d
                            R(2, 0) * w.x() + R(2, 1) * w.y() + R(2, 2) * w.z());
 }
 
-/** Adds the inlier ray (c, w) lifted by `camera` to the sandwich's sums: its noise through the
- * pseudo-inverse of the projection's Jacobian at R w (liftedBearingNoise()'s G, not stored). False when that
- * Jacobian's Gram matrix is singular (the noise unknown). Inline (the per-view call and its
- * arguments' stores cost more than the lens model's dispatch). */
-CV_ALWAYS_INLINE bool addLiftedRay(const Camera& camera, const Eigen::Vector3d& c, const Eigen::Vector3d& w,
-                                   CovarianceSum* sum) {
+/** A lifted ray's projection Jacobian at R w (rows j0, j1) with its Gram entries and determinant:
+ * the first half of addLiftedRay(), independent of the sums (views' halves can overlap). */
+struct LiftedJacobian {
+    Eigen::Vector3d j0, j1;
+    double ga, gb, gc, det;
+    const Matx33d* R;
+};
+
+CV_ALWAYS_INLINE void liftedJacobian(const Camera& camera, const Eigen::Vector3d& w, LiftedJacobian* J) {
     // b = R w, of w's length (the lift's bearing to round-off; any length would do: see below).
-    const Matx33d& R = camera.R_cam_from_world;
     const Eigen::Vector3d b = cameraBearing(camera, w);
     const ProjectionJacobian Jc = projectionJacobianWithModel(CameraAccess::model(camera), CameraAccess::params(camera),
                                                               CameraAccess::limit(camera), b);
     // liftFactor's Gram matrix here, so that its determinant shares add()'s division.
-    const Eigen::Vector3d j0 = Jc.row(0).transpose(), j1 = Jc.row(1).transpose();
-    const double ga = j0.dot(j0), gb = j0.dot(j1), gc = j1.dot(j1);
-    const double det = ga * gc - gb * gb;
+    J->j0 = Jc.row(0).transpose(), J->j1 = Jc.row(1).transpose();
+    J->ga = J->j0.dot(J->j0), J->gb = J->j0.dot(J->j1), J->gc = J->j1.dot(J->j1);
+    J->det = J->ga * J->gc - J->gb * J->gb;
+    J->R = &camera.R_cam_from_world;
+}
+
+/** The second half: adds the ray (c, w) with its Jacobian J to the sums (false when J's Gram
+ * matrix is singular or not finite: the noise unknown). */
+CV_ALWAYS_INLINE bool addLiftedJacobian(const LiftedJacobian& J, const Eigen::Vector3d& c, const Eigen::Vector3d& w,
+                                        CovarianceSum* sum) {
+    const double det = J.det;
     if (!(det != 0.0) || !std::isfinite(det)) return false;
+    const Matx33d& R = *J.R;
     return sum->add(c, w, det, [&](double /*t*/, double m, Eigen::Vector3d* g0, Eigen::Vector3d* g1) {
         // The projection's Jacobian at b is |w|^-1 times that at b / |w|, so the columns of
         // Jc^T (Jc Jc^T)^-1 are |w| times the unit bearing's G / pixelSigma; the sum wants
         // G / r = (t |w|) G: scale t, with m = t / det (pixelSigma^2 is applied once, by finish()).
-        const double ma = m * ga, mb = m * gb, mc = m * gc;
-        const Eigen::Vector3d h0 = mc * j0 - mb * j1, h1 = ma * j1 - mb * j0;
+        const double ma = m * J.ga, mb = m * J.gb, mc = m * J.gc;
+        const Eigen::Vector3d h0 = mc * J.j0 - mb * J.j1, h1 = ma * J.j1 - mb * J.j0;
         // Camera -> world: R^T h.
         *g0 = Eigen::Vector3d(R(0, 0) * h0.x() + R(1, 0) * h0.y() + R(2, 0) * h0.z(),
                               R(0, 1) * h0.x() + R(1, 1) * h0.y() + R(2, 1) * h0.z(),
@@ -56,6 +67,16 @@ CV_ALWAYS_INLINE bool addLiftedRay(const Camera& camera, const Eigen::Vector3d& 
                               R(0, 2) * h1.x() + R(1, 2) * h1.y() + R(2, 2) * h1.z());
         return true;
     });
+}
+
+/** Adds the inlier ray (c, w) lifted by `camera` to the sandwich's sums: its noise through the
+ * pseudo-inverse of the projection's Jacobian at R w (liftedBearingNoise()'s G, not stored). False
+ * when that Jacobian's Gram matrix is singular (the noise unknown). */
+CV_ALWAYS_INLINE bool addLiftedRay(const Camera& camera, const Eigen::Vector3d& c, const Eigen::Vector3d& w,
+                                   CovarianceSum* sum) {
+    LiftedJacobian J;
+    liftedJacobian(camera, w, &J);
+    return addLiftedJacobian(J, c, w, sum);
 }
 
 }  // namespace detail
