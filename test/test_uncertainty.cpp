@@ -339,6 +339,47 @@ TEST(Uncertainty, CovarianceEqualsTheTextbookSandwichForEveryLensModel) {
     }
 }
 
+// The one-pass path takes the views four at a time, side by side (LiftedLanes in
+// src/uncertainty/lifted_ray.hpp): every view count from 2 to 9 (full and partial groups of four,
+// the partial ones padded), all views UNIFIED (their Jacobians formed on the four lanes at once)
+// and with one OPENCV_FISHEYE view at each position (a mixed group: the UNIFIED ones then one by
+// one), against the textbook computation, to 1e-9 relative.
+TEST(Uncertainty, CovarianceOfEveryViewCountAndMixOfLensModelsInGroupsOfFourIsTheTextbookOne) {
+    std::mt19937 rng(2729);
+    const std::vector<double> pu = model_samples::drawParams(ft::MODEL_UNIFIED, rng);
+    const std::vector<double> pk = model_samples::drawParams(ft::MODEL_OPENCV_FISHEYE, rng);
+    const cv::Vec3d X(0.4, -0.3, 5.0);
+    int checked = 0;
+    for (int n = 2; n <= 9; ++n)
+        for (int other = -1; other < n; ++other) {  // -1: every view UNIFIED
+            std::vector<ft::Camera> cams;
+            std::vector<cv::Vec2d> uv;
+            for (int i = 0; i < n; ++i) {
+                const double a = 2.0 * CV_PI * i / n;
+                const cv::Vec3d centre(0.6 * std::cos(a), 0.5 * std::sin(a), 0.1 * std::sin(3.0 * a));
+                const cv::Vec3d rvec(0.03 * std::sin(a), -0.02 * std::cos(a), 0.4 * i - 1.0);
+                cams.push_back(i == other ? posed(ft::MODEL_OPENCV_FISHEYE, pk, centre, rvec)
+                                          : posed(ft::MODEL_UNIFIED, pu, centre, rvec));
+                cv::Vec2d px;
+                ASSERT_EQ(ft::LIFT_OK, cams.back().projectCam(cams.back().R_cam_from_world * X + cams.back().t_cam_from_world, px));
+                uv.push_back(px + cv::Vec2d(0.9 * std::cos(7.0 * a + n), 0.8 * std::sin(5.0 * a - n)));
+            }
+            ft::TriangulationParams params;
+            params.uncertainty = ft::UNCERTAINTY_COVARIANCE;
+            params.pixelSigma = 0.7;
+            const ft::TriangulationResult r = ft::triangulate(cams, uv, params);
+            ASSERT_EQ(ft::STATUS_OK, r.status) << n << " views, other " << other;
+            Eigen::Matrix3d ref;
+            ASSERT_TRUE(referenceCovariance(cams, uv, r.point, params.pixelSigma, &ref));
+            cv::Matx33d expected;
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b) expected(a, b) = ref(a, b);
+            EXPECT_LT(relativeDifference(r.covariance, expected), 1e-9) << n << " views, OPENCV_FISHEYE view " << other;
+            ++checked;
+        }
+    EXPECT_EQ(52, checked);
+}
+
 namespace {
 
 // A four-view UNIFIED rig around the origin, scaled by s (centres s c_i, the poses' rotations

@@ -56,6 +56,33 @@ int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixe
  * the valid region (it is not tested: a bearing the lift returned, say); not finite where the
  * formula degenerates (EQUIRECTANGULAR's poles). */
 ProjectionJacobian projectionJacobian(const Params& p, const Eigen::Vector3d& X_cam);
+/** projectionJacobian() on several points at once, one per lane of an Eigen array type T (the
+ * covariance's LiftedLanes): the same arithmetic in the same order, each lane with its own
+ * parameters (fx fy skew xi k1 k2 p1 p2) and point (X, Y, Z); J[0..6) the rows' entries
+ * j0x j0y j0z j1x j1y j1z. The covariance path's: SIMD packets instead of one view at a time. */
+template <typename T>
+inline void projectionJacobianLanes(const T& fx, const T& fy, const T& skew, const T& xi, const T& k1, const T& k2,
+                                    const T& p1, const T& p2, const T& X, const T& Y, const T& Z, T* J) {
+    const T norm = (X * X + Y * Y + Z * Z).sqrt();
+    const T D = Z + xi * norm;
+    const T invD = D.inverse();
+    const T s = xi / norm;
+    const T gx = s * X, gy = s * Y, gz = s * Z + 1.0;
+    const T x = X * invD, y = Y * invD;
+    const T r2 = x * x + y * y;
+    const T radial = 1.0 + k1 * r2 + k2 * r2 * r2;
+    const T dradial = 2.0 * k1 + 4.0 * k2 * r2;
+    const T j00 = radial + dradial * x * x + 2.0 * p1 * y + 6.0 * p2 * x;
+    const T j01 = dradial * x * y + 2.0 * p1 * x + 2.0 * p2 * y;
+    const T j11 = radial + dradial * y * y + 6.0 * p1 * y + 2.0 * p2 * x;
+    // A = K2 Jd, then ratioJacobianTimes(A, x, y, invD, gD).
+    const T a00 = invD * (fx * j00 + skew * j01), a01 = invD * (fx * j01 + skew * j11), a10 = invD * (fy * j01),
+            a11 = invD * (fy * j11);
+    const T v0 = a00 * x + a01 * y, v1 = a10 * x + a11 * y;
+    J[0] = a00 - v0 * gx, J[1] = a01 - v0 * gy, J[2] = -(v0 * gz);
+    J[3] = a10 - v1 * gx, J[4] = a11 - v1 * gy, J[5] = -(v1 * gz);
+}
+
 /** project() with projectionJacobian() (set when LIFT_OK): the status and the pixel are
  * project()'s. */
 int projectJacobian(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixel, ProjectionJacobian* J);

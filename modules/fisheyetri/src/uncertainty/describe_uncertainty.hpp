@@ -75,27 +75,28 @@ FISHEYETRI_NOINLINE bool covarianceOnePass(int k, CameraOf cameraOf, const Rays&
     const int numInliers = static_cast<int>(out->inliers.size());
     const int numRays = rays.size();
     if (numRays == k && numStatus == k && numInliers == k) {
-        // Every view has its ray (ray j is view j): the same sums in the same order, without
-        // the per-view status and bound tests (the batch loop's common case).
-        // In chunks: the views' Jacobians first (independent of one another: their dependency
-        // chains, a square root and divisions each, overlap), then their terms of the sums.
-        constexpr int kChunk = 8;
-        LiftedJacobian J[kChunk];
-        int ray[kChunk];
+        // Every view has its ray (ray j is view j): without the per-view status and bound tests
+        // (the batch loop's common case). Four views at a time, side by side (LiftedLanes): each
+        // view's Jacobian (scalar, its lens model's), then the four views' terms of the sums in
+        // SIMD packets.
+        LiftedLanes lanes;
+        int lane = 0;
         auto in = out->inliers.begin();
-        for (int first = 0; first < k; first += kChunk) {
-            const int last = std::min(k, first + kChunk);
-            int n = 0;
-            for (int j = first; j < last; ++j, ++in)
-                if (*in) {
-                    cbar += rays.centers[j];
-                    ++count;
-                    liftedJacobian(cameraOf(j), rays.bearings[j], &J[n]);
-                    ray[n++] = j;
+        for (int j = 0; j < k; ++j, ++in)
+            if (*in) {
+                cbar += rays.centers[j];
+                ++count;
+                lanes.set(lane, cameraOf(j), rays.centers[j], rays.bearings[j]);
+                if (++lane == LiftedLanes::kLanes) {
+                    known = lanes.add(lane, sum.point()) && known;
+                    lane = 0;
                 }
-            for (int i = 0; i < n; ++i)
-                known = known && addLiftedJacobian(J[i], rays.centers[ray[i]], rays.bearings[ray[i]], &sum);
+            }
+        if (lane > 0) {
+            lanes.pad(lane);
+            known = lanes.add(lane, sum.point()) && known;
         }
+        if (known) lanes.addTo(&sum, count);
     } else
         for (int v = 0, j = 0; v < k && j < numRays; ++v) {
             if (v < numStatus && out->viewStatus[v] != LIFT_OK) continue;  // no ray

@@ -74,6 +74,13 @@ public:
         M_[5] += p0[2] * p0[2] + p1[2] * p1[2];
         return true;
     }
+    /** Adds the sums of n rays formed elsewhere (the lanes of lifted_ray.hpp's LiftedLanes):
+     * H and M their six unique entries each, as add() accumulates them. */
+    void addTerms(const double* H, const double* M, int n) {
+        for (int e = 0; e < 6; ++e) H_[e] += H[e], M_[e] += M[e];
+        n_ += n;
+    }
+    const Eigen::Vector3d& point() const { return x_; }
     int count() const { return n_; }
     /** C = k H^-1 M H^-1 (false, *C untouched, with fewer than two rays, x not finite, H not
      * positive definite to 1e-7 of its largest Cholesky pivot, or C not finite). */
