@@ -77,7 +77,7 @@ CV_ALWAYS_INLINE bool addLiftedJacobian(const LiftedJacobian& J, const Eigen::Ve
  * SSE2 packet, four per AVX): the same formula as addLiftedJacobian() with CovarianceSum::add(),
  * the per-view work halved or quartered in instructions. */
 struct LiftedLanes {
-    static constexpr int kLanes = 4;
+    static constexpr int kLanes = 2;
     using Lane = Eigen::Array<double, kLanes, 1>;
     Lane j0x, j0y, j0z, j1x, j1y, j1z;
     Lane r00, r01, r02, r10, r11, r12, r20, r21, r22;
@@ -158,40 +158,59 @@ struct LiftedLanes {
         const Lane det = ga * gc - gb * gb;
         const Lane dx = x.x() - cx, dy = x.y() - cy, dz = x.z() - cz;
         const Lane r2 = dx * dx + dy * dy + dz * dz;
+        // The padded lanes (copies of lane 0) pass or fail with it: the tests may read them all.
+        const bool ok = ((det.abs() > 0.0) && (det.abs() < std::numeric_limits<double>::infinity()) && (r2 > 0.0)).all();
         const Lane ww = wx * wx + wy * wy + wz * wz;
         // CovarianceSum::add(): t = 1 / (|d| |w|), 1 / r^2 = t^2 |w|^2, H_i's scale hs = t / r^2,
         // q = w - 1.5 (d.w) d / r^2; one square root and one division per lane (inv = t / det).
-        const Lane inv = ((r2 * ww).sqrt() * det).inverse();
+        // A padded lane's inv is zeroed (its t, hs and factor then are: it adds zeros).
+        Lane inv = ((r2 * ww).sqrt() * det).inverse();
+        if (count < kLanes) inv *= laneMask(count);
         const Lane t = inv * det;
         const Lane invR2 = t * t * ww;
         const Lane hs = invR2 * t;
         const Lane dw = dx * wx + dy * wy + dz * wz;
         const Lane s = 1.5 * dw * invR2;
-        const Lane qx = wx - s * dx, qy = wy - s * dy, qz = wz - s * dz;
-        Lane h[6] = {hs * (dw + 2.0 * dx * qx), hs * (dx * qy + qx * dy), hs * (dx * qz + qx * dz),
-                     hs * (dw + 2.0 * dy * qy), hs * (dy * qz + qy * dz), hs * (dw + 2.0 * dz * qz)};
+        {
+            const Lane qx = wx - s * dx, qy = wy - s * dy, qz = wz - s * dz;
+            H[0] += hs * (dw + 2.0 * dx * qx);
+            H[1] += hs * (dx * qy + qx * dy);
+            H[2] += hs * (dx * qz + qx * dz);
+            H[3] += hs * (dw + 2.0 * dy * qy);
+            H[4] += hs * (dy * qz + qy * dz);
+            H[5] += hs * (dw + 2.0 * dz * qz);
+        }
         // addLiftedJacobian()'s factor: (h0 h1) = Jc^T (Jc Jc^T)^-1 t / det scaled, rotated to
         // the world (R^T h), then p = P g.
         const Lane ma = inv * ga, mb = inv * gb, mc = inv * gc;
-        const Lane h0x = mc * j0x - mb * j1x, h0y = mc * j0y - mb * j1y, h0z = mc * j0z - mb * j1z;
-        const Lane h1x = ma * j1x - mb * j0x, h1y = ma * j1y - mb * j0y, h1z = ma * j1z - mb * j0z;
-        const Lane g0x = r00 * h0x + r10 * h0y + r20 * h0z, g0y = r01 * h0x + r11 * h0y + r21 * h0z,
-                   g0z = r02 * h0x + r12 * h0y + r22 * h0z;
-        const Lane g1x = r00 * h1x + r10 * h1y + r20 * h1z, g1y = r01 * h1x + r11 * h1y + r21 * h1z,
-                   g1z = r02 * h1x + r12 * h1y + r22 * h1z;
-        const Lane e0 = invR2 * (dx * g0x + dy * g0y + dz * g0z), e1 = invR2 * (dx * g1x + dy * g1y + dz * g1z);
-        const Lane p0x = g0x - e0 * dx, p0y = g0y - e0 * dy, p0z = g0z - e0 * dz;
-        const Lane p1x = g1x - e1 * dx, p1y = g1y - e1 * dy, p1z = g1z - e1 * dz;
-        Lane m[6] = {p0x * p0x + p1x * p1x, p0x * p0y + p1x * p1y, p0x * p0z + p1x * p1z,
-                     p0y * p0y + p1y * p1y, p0y * p0z + p1y * p1z, p0z * p0z + p1z * p1z};
-        // The padded lanes (copies of lane 0) pass or fail with it: the tests may read all four.
-        const bool ok = ((det.abs() > 0.0) && (det.abs() < std::numeric_limits<double>::infinity()) && (r2 > 0.0)).all();
-        if (count < kLanes) {
-            for (int e = 0; e < 6; ++e)
-                for (int i = count; i < kLanes; ++i) h[e][i] = 0.0, m[e][i] = 0.0;
+        Lane p0x, p0y, p0z, p1x, p1y, p1z;
+        {
+            const Lane h0x = mc * j0x - mb * j1x, h0y = mc * j0y - mb * j1y, h0z = mc * j0z - mb * j1z;
+            const Lane g0x = r00 * h0x + r10 * h0y + r20 * h0z, g0y = r01 * h0x + r11 * h0y + r21 * h0z,
+                       g0z = r02 * h0x + r12 * h0y + r22 * h0z;
+            const Lane e0 = invR2 * (dx * g0x + dy * g0y + dz * g0z);
+            p0x = g0x - e0 * dx, p0y = g0y - e0 * dy, p0z = g0z - e0 * dz;
         }
-        for (int e = 0; e < 6; ++e) H[e] += h[e], M[e] += m[e];
+        {
+            const Lane h1x = ma * j1x - mb * j0x, h1y = ma * j1y - mb * j0y, h1z = ma * j1z - mb * j0z;
+            const Lane g1x = r00 * h1x + r10 * h1y + r20 * h1z, g1y = r01 * h1x + r11 * h1y + r21 * h1z,
+                       g1z = r02 * h1x + r12 * h1y + r22 * h1z;
+            const Lane e1 = invR2 * (dx * g1x + dy * g1y + dz * g1z);
+            p1x = g1x - e1 * dx, p1y = g1y - e1 * dy, p1z = g1z - e1 * dz;
+        }
+        M[0] += p0x * p0x + p1x * p1x;
+        M[1] += p0x * p0y + p1x * p1y;
+        M[2] += p0x * p0z + p1x * p1z;
+        M[3] += p0y * p0y + p1y * p1y;
+        M[4] += p0y * p0z + p1y * p1z;
+        M[5] += p0z * p0z + p1z * p1z;
         return ok;
+    }
+    /** 1 on lanes 0..count, 0 on the others. */
+    static Lane laneMask(int count) {
+        Lane m;
+        for (int i = 0; i < kLanes; ++i) m[i] = i < count ? 1.0 : 0.0;
+        return m;
     }
     /** The lanes' sums into `sum` (n rays in all). */
     void addTo(CovarianceSum* sum, int n) const {
