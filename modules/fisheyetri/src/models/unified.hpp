@@ -12,6 +12,7 @@
 #define FISHEYETRI_SRC_MODELS_UNIFIED_HPP
 
 #include <Eigen/Core>
+#include <opencv2/core/cvdef.h>
 
 #include "pixel.hpp"
 
@@ -61,7 +62,7 @@ ProjectionJacobian projectionJacobian(const Params& p, const Eigen::Vector3d& X_
  * parameters (fx fy skew xi k1 k2 p1 p2) and point (X, Y, Z); J[0..6) the rows' entries
  * j0x j0y j0z j1x j1y j1z. The covariance path's: SIMD packets instead of one view at a time. */
 template <typename T>
-inline void projectionJacobianLanes(const T& fx, const T& fy, const T& skew, const T& xi, const T& k1, const T& k2,
+CV_ALWAYS_INLINE void projectionJacobianLanes(const T& fx, const T& fy, const T& skew, const T& xi, const T& k1, const T& k2,
                                     const T& p1, const T& p2, const T& X, const T& Y, const T& Z, T* J) {
     const T norm = (X * X + Y * Y + Z * Z).sqrt();
     const T D = Z + xi * norm;
