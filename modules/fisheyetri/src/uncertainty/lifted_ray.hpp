@@ -73,11 +73,11 @@ CV_ALWAYS_INLINE bool addLiftedJacobian(const LiftedJacobian& J, const Eigen::Ve
 
 /** Four lifted rays side by side, one lane each (structure of arrays): their projection
  * Jacobians at R w (camera frame, rows j0 j1), rotations R, bearings w and centres c, so that the
- * sums' arithmetic (addLiftedLanes()) runs on all four at once in SIMD packets (two lanes per
- * SSE2 packet, four per AVX): the same formula as addLiftedJacobian() with CovarianceSum::add(),
- * the per-view work halved or quartered in instructions. */
+ * sums' arithmetic (add()) runs on all four at once in SIMD packets (two lanes per SSE2 packet:
+ * two independent packets per quantity, whose dependency chains overlap; two lanes were fewer
+ * instructions but slower): the same formula as addLiftedJacobian() with CovarianceSum::add(). */
 struct LiftedLanes {
-    static constexpr int kLanes = 2;
+    static constexpr int kLanes = 4;
     using Lane = Eigen::Array<double, kLanes, 1>;
     Lane j0x, j0y, j0z, j1x, j1y, j1z;
     Lane r00, r01, r02, r10, r11, r12, r20, r21, r22;
