@@ -58,16 +58,19 @@ int project(const Params& p, const Eigen::Vector3d& X_cam, Eigen::Vector2d* pixe
  * formula degenerates (EQUIRECTANGULAR's poles). */
 ProjectionJacobian projectionJacobian(const Params& p, const Eigen::Vector3d& X_cam);
 /** projectionJacobian() on several points at once, one per lane of an Eigen array type T (the
- * covariance's LiftedLanes): the same arithmetic in the same order, each lane with its own
- * parameters (fx fy skew xi k1 k2 p1 p2) and point (X, Y, Z); J[0..6) the rows' entries
- * j0x j0y j0z j1x j1y j1z. The covariance path's: SIMD packets instead of one view at a time. */
+ * covariance's LiftedLanes): the same formula, each lane with its own parameters
+ * (fx fy skew xi k1 k2 p1 p2) and point (X, Y, Z) of squared length XX (given: the caller's
+ * X = R w has w's); J[0..6) the rows' entries j0x j0y j0z j1x j1y j1z. The covariance path's:
+ * SIMD packets instead of one view at a time, and one division for 1 / D and xi / |X| (q =
+ * 1 / (D |X|)), the scalar form's two (equal to round-off). */
 template <typename T>
 CV_ALWAYS_INLINE void projectionJacobianLanes(const T& fx, const T& fy, const T& skew, const T& xi, const T& k1, const T& k2,
-                                    const T& p1, const T& p2, const T& X, const T& Y, const T& Z, T* J) {
-    const T norm = (X * X + Y * Y + Z * Z).sqrt();
+                                    const T& p1, const T& p2, const T& X, const T& Y, const T& Z, const T& XX, T* J) {
+    const T norm = XX.sqrt();
     const T D = Z + xi * norm;
-    const T invD = D.inverse();
-    const T s = xi / norm;
+    const T q = (D * norm).inverse();
+    const T invD = q * norm;
+    const T s = xi * (q * D);
     const T gx = s * X, gy = s * Y, gz = s * Z + 1.0;
     const T x = X * invD, y = Y * invD;
     const T r2 = x * x + y * y;

@@ -133,14 +133,15 @@ struct LiftedLanes {
         }
     }
     /** The Jacobians of the UNIFIED lanes: all at once when every lane is, else one by one. */
-    CV_ALWAYS_INLINE void formJacobians() {
+    CV_ALWAYS_INLINE void formJacobians(const Lane& ww) {
         constexpr unsigned all = (1u << kLanes) - 1;
         if (unified == all) {
-            // b = R w (cameraBearing()'s arithmetic), then the Jacobian, on every lane.
+            // b = R w (cameraBearing()'s arithmetic), then the Jacobian, on every lane (|b|^2 = ww:
+            // R is a rotation).
             const Lane bx = r00 * wx + r01 * wy + r02 * wz, by = r10 * wx + r11 * wy + r12 * wz,
                        bz = r20 * wx + r21 * wy + r22 * wz;
             Lane J[6];
-            unified::projectionJacobianLanes(fx, fy, skew, xi, k1, k2, p1, p2, bx, by, bz, J);
+            unified::projectionJacobianLanes(fx, fy, skew, xi, k1, k2, p1, p2, bx, by, bz, ww, J);
             j0x = J[0], j0y = J[1], j0z = J[2], j1x = J[3], j1y = J[4], j1z = J[5];
         } else
             for (int i = 0; i < kLanes; ++i)
@@ -151,7 +152,8 @@ struct LiftedLanes {
      * to the lanes' sums at the point x. False when a lane's Gram determinant is zero or not
      * finite (its noise unknown) or x is on its centre: the sums are then invalid. */
     CV_ALWAYS_INLINE bool add(int count, const Eigen::Vector3d& x) {
-        if (unified) formJacobians();
+        const Lane ww = wx * wx + wy * wy + wz * wz;
+        if (unified) formJacobians(ww);
         // The Gram matrix Jc Jc^T (its determinant is the division's other factor).
         const Lane ga = j0x * j0x + j0y * j0y + j0z * j0z, gb = j0x * j1x + j0y * j1y + j0z * j1z,
                    gc = j1x * j1x + j1y * j1y + j1z * j1z;
@@ -160,7 +162,6 @@ struct LiftedLanes {
         const Lane r2 = dx * dx + dy * dy + dz * dz;
         // The padded lanes (copies of lane 0) pass or fail with it: the tests may read them all.
         const bool ok = ((det.abs() > 0.0) && (det.abs() < std::numeric_limits<double>::infinity()) && (r2 > 0.0)).all();
-        const Lane ww = wx * wx + wy * wy + wz * wz;
         // CovarianceSum::add(): t = 1 / (|d| |w|), 1 / r^2 = t^2 |w|^2, H_i's scale hs = t / r^2,
         // q = w - 1.5 (d.w) d / r^2; one square root and one division per lane (inv = t / det).
         // A padded lane's inv is zeroed (its t, hs and factor then are: it adds zeros).
