@@ -491,7 +491,8 @@ int cost(int tracks, uint64_t seed) {
 // bench_auto's AUTO column without its per-process noise: the protocol's points (n = 4 UNIFIED,
 // seed 99), whole sweeps of triangulate() over them (no timer read per call), the sweeps of mode 4
 // (UNCERTAINTY_FAR_INTERVAL, the default) and mode 5 (COVARIANCE | FAR_INTERVAL) alternated in
-// one process, the best sweep of each: the load of a shared machine hits both alike.
+// one process, the best sweep of each: the load of a shared machine hits both alike. Then the
+// same for bench_observations' OBS AUTO column (one triangulateObservations call per sweep).
 int sweeps(int points, int rounds) {
     ft::SyntheticSettings ss;
     ss.numCameras = 4;
@@ -515,6 +516,37 @@ int sweeps(int points, int rounds) {
                 "uncertainty 4 %.3f us/point, 5 %.3f us/point: the covariance adds %.3f us (%.1f%%)%s\n",
                 points, rounds, 1e6 * best[0], 1e6 * best[1], 1e6 * (best[1] - best[0]), 100.0 * (best[1] - best[0]) / best[0],
                 sink == 12345.678 ? " " : "");
+    // bench_observations' OBS AUTO column: the same protocol's points as one observation table
+    // (n rows per point, a camera per row), one triangulateObservations call per sweep.
+    std::vector<ft::Camera> cameras;
+    std::vector<int64_t> pid;
+    std::vector<int32_t> cid;
+    std::vector<double> uv;
+    for (int k = 0; k < points; ++k)
+        for (int v = 0; v < ss.numCameras; ++v) {
+            pid.push_back(k);
+            cid.push_back(static_cast<int32_t>(cameras.size()));
+            cameras.push_back(inst[k].cameras[v]);
+            uv.push_back(inst[k].imagePoints[v][0]);
+            uv.push_back(inst[k].imagePoints[v][1]);
+        }
+    ft::setNumThreads(1);
+    ft::ObservationBatch batch;
+    double bestObs[2] = {1e300, 1e300};
+    for (int r = 0; r < rounds; ++r)
+        for (int m = 0; m < 2; ++m) {
+            ft::TriangulationParams p;
+            p.method = ft::METHOD_AUTO;
+            p.uncertainty = modes[m];
+            const double t0 = cpuSeconds();
+            ft::triangulateObservations(cameras, pid.size(), pid.data(), cid.data(), uv.data(), p, &batch);
+            bestObs[m] = std::min(bestObs[m], (cpuSeconds() - t0) / points);
+            sink += static_cast<double>(batch.numPoints());
+        }
+    std::printf("triangulateObservations, bench_observations' protocol (n = 4 UNIFIED, one thread), %d points, best of %d "
+                "alternated calls: uncertainty 4 %.3f us/point, 5 %.3f us/point: the covariance adds %.3f us (%.1f%%)%s\n",
+                points, rounds, 1e6 * bestObs[0], 1e6 * bestObs[1], 1e6 * (bestObs[1] - bestObs[0]),
+                100.0 * (bestObs[1] - bestObs[0]) / bestObs[0], sink == 12345.678 ? " " : "");
     return 0;
 }
 
