@@ -66,8 +66,8 @@ FISHEYETRI_NOINLINE bool covarianceOnePass(int k, CameraOf cameraOf, const Rays&
                                    TriangulationResult* out) {
     const int numStatus = static_cast<int>(out->viewStatus.size());
     // One pass over the inlier views: each view's noise goes into the sandwich as it is formed
-    // (nothing stored), the centres into their centroid; the same sums in the same order as
-    // describeUncertainty()'s.
+    // (no noise stored), the centres into their centroid; describeUncertainty()'s sums (on the
+    // lanes below, added up lane by lane: the same to round-off).
     CovarianceSum sum(Eigen::Vector3d(out->point[0], out->point[1], out->point[2]));
     Eigen::Vector3d cbar = Eigen::Vector3d::Zero();
     int count = 0;
