@@ -3,6 +3,7 @@
 #ifndef FISHEYETRI_SRC_UNCERTAINTY_DESCRIBE_UNCERTAINTY_HPP
 #define FISHEYETRI_SRC_UNCERTAINTY_DESCRIBE_UNCERTAINTY_HPP
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -12,7 +13,16 @@
 
 #include "../rays.hpp"
 #include "bearing_noise.hpp"
+#include "lifted_ray.hpp"
 #include "point_covariance.hpp"
+
+#if defined(__GNUC__) || defined(__clang__)
+#define FISHEYETRI_NOINLINE __attribute__((noinline))
+#elif defined(_MSC_VER)
+#define FISHEYETRI_NOINLINE __declspec(noinline)
+#else
+#define FISHEYETRI_NOINLINE
+#endif
 
 namespace cv {
 namespace fisheyetri {
@@ -40,17 +50,65 @@ bool needsBearingNoise(const TriangulationResult& out, const TriangulationParams
  * describeCameraUncertainty(). */
 bool covarianceOnly(const TriangulationResult& out, const TriangulationParams& params);
 
-/** Adds the inlier ray (c, w) lifted by `camera` to the sandwich's sums: its noise through the
- * pseudo-inverse of the projection's Jacobian at R w (liftedBearingNoise()'s G, not stored). False
- * when that Jacobian's Gram matrix is singular (the noise unknown). */
-bool addLiftedRay(const Camera& camera, const Eigen::Vector3d& c, const Eigen::Vector3d& w, CovarianceSum* sum);
-
 /** The end of the one-pass path: resets the fields, sets the direction from the inlier centres'
  * sum cbar (count of them) and, when `noiseKnown`, the covariance from `sum` (pixelSigma^2 times
  * it). Returns false when this point is far (UNCERTAINTY_FAR_INTERVAL: its relative distance
  * error above 5%) and needs the interval: the caller then runs the general path. */
 bool finishCovarianceOnly(const CovarianceSum& sum, bool noiseKnown, const Eigen::Vector3d& cbar, int count,
                           const TriangulationParams& params, TriangulationResult* out);
+
+/** describeCameraUncertainty()'s one-pass path (covarianceOnly()): the fields set, true, unless
+ * this point is far and needs the interval (false: the general path follows). Out of line (one
+ * call per point; the per-view work inline in it), so that the batch loop's own code is the same
+ * with or without the covariance. */
+template <typename CameraOf>
+FISHEYETRI_NOINLINE bool covarianceOnePass(int k, CameraOf cameraOf, const Rays& rays, const TriangulationParams& params,
+                                   TriangulationResult* out) {
+    const int numStatus = static_cast<int>(out->viewStatus.size());
+    // One pass over the inlier views: each view's noise goes into the sandwich as it is formed
+    // (no noise stored), the centres into their centroid; describeUncertainty()'s sums (on the
+    // lanes below, added up lane by lane: the same to round-off).
+    CovarianceSum sum(Eigen::Vector3d(out->point[0], out->point[1], out->point[2]));
+    Eigen::Vector3d cbar = Eigen::Vector3d::Zero();
+    int count = 0;
+    bool known = true;
+    const int numInliers = static_cast<int>(out->inliers.size());
+    const int numRays = rays.size();
+    if (numRays == k && numStatus == k && numInliers == k) {
+        // Every view has its ray (ray j is view j): without the per-view status and bound tests
+        // (the batch loop's common case). Four views at a time, side by side (LiftedLanes): each
+        // view's Jacobian (scalar, its lens model's), then the four views' terms of the sums in
+        // SIMD packets.
+        LiftedLanes lanes;
+        int lane = 0;
+        auto in = out->inliers.begin();
+        for (int j = 0; j < k; ++j, ++in)
+            if (*in) {
+                cbar += rays.centers[j];
+                ++count;
+                lanes.set(lane, cameraOf(j), rays.centers[j], rays.bearings[j]);
+                if (++lane == LiftedLanes::kLanes) {
+                    known = lanes.add(lane, sum.point()) && known;
+                    lane = 0;
+                }
+            }
+        if (lane > 0) {
+            lanes.pad(lane);
+            known = lanes.add(lane, sum.point()) && known;
+        }
+        if (known) lanes.addTo(&sum, count);
+    } else
+        for (int v = 0, j = 0; v < k && j < numRays; ++v) {
+            if (v < numStatus && out->viewStatus[v] != LIFT_OK) continue;  // no ray
+            if (!(v < numInliers && !out->inliers[v])) {
+                cbar += rays.centers[j];
+                ++count;
+                known = known && addLiftedRay(cameraOf(v), rays.centers[j], rays.bearings[j], &sum);
+            }
+            ++j;
+        }
+    return finishCovarianceOnly(sum, known, cbar, count, params, out);
+}
 
 /** The batch loop's (triangulate, triangulatePoints, triangulateObservations: one group of k views):
  * each view's noise through its camera's lift Jacobian (pixelSigma). cameraOf(v) and pixelOf(v) give
@@ -61,26 +119,7 @@ void describeCameraUncertainty(int k, CameraOf cameraOf, PixelOf pixelOf, const 
                                const TriangulationParams& params, TriangulationResult* out) {
     if (!needsBearingNoise(*out, params)) return describeDirection(k, rays, out);  // no lift Jacobian
     const int numStatus = static_cast<int>(out->viewStatus.size());
-    if (covarianceOnly(*out, params)) {
-        // One pass over the inlier views: each view's noise goes into the sandwich as it is formed
-        // (nothing stored), the centres into their centroid; the same sums in the same order as
-        // describeUncertainty()'s.
-        CovarianceSum sum(Eigen::Vector3d(out->point[0], out->point[1], out->point[2]));
-        Eigen::Vector3d cbar = Eigen::Vector3d::Zero();
-        int count = 0;
-        bool known = true;
-        const int numInliers = static_cast<int>(out->inliers.size());
-        for (int v = 0, j = 0; v < k && j < rays.size(); ++v) {
-            if (v < numStatus && out->viewStatus[v] != LIFT_OK) continue;  // no ray
-            if (!(v < numInliers && !out->inliers[v])) {
-                cbar += rays.centers[j];
-                ++count;
-                known = known && addLiftedRay(cameraOf(v), rays.centers[j], rays.bearings[j], &sum);
-            }
-            ++j;
-        }
-        if (finishCovarianceOnly(sum, known, cbar, count, params, out)) return;
-    }
+    if (covarianceOnly(*out, params) && covarianceOnePass(k, cameraOf, rays, params, out)) return;
     thread_local std::vector<BearingNoise> noise;
     thread_local std::vector<int> rayOfView;
     noise.resize(rays.size());
@@ -94,10 +133,7 @@ void describeCameraUncertainty(int k, CameraOf cameraOf, PixelOf pixelOf, const 
         rayOfView[v] = j;
         const Camera& cam = cameraOf(v);
         const Eigen::Vector3d w = rays.bearings[j] * (1.0 / std::sqrt(rays.bearings[j].squaredNorm()));
-        Eigen::Vector3d b;
-        for (int r = 0; r < 3; ++r)
-            b[r] = cam.R_cam_from_world(r, 0) * w.x() + cam.R_cam_from_world(r, 1) * w.y() +
-                   cam.R_cam_from_world(r, 2) * w.z();
+        const Eigen::Vector3d b = cameraBearing(cam, w);
         const Vec2d pixel = pixelOf(v);
         if (!liftedBearingNoise(cam, b, &pixel, params.pixelSigma, &noise[j]))
             noise[j].G.setConstant(std::numeric_limits<double>::quiet_NaN());
