@@ -395,7 +395,7 @@ void bindTriangulateTracks(py::module_& m) {
           ("triangulateTracks(cameras: Sequence[Camera], pointIndices: ArrayLike, cameraIndices: ArrayLike, "
            "imagePoints: ArrayLike, priorPoints: ArrayLike | None = None, repeatedImages: str = 'best', "
            "progress: Callable[[int, int], object] | None = None, *, " +
-           keywords + ") -> tuple[ObservationBatch, ndarray, tuple[int, int, int]]\n\n"
+           keywords + ") -> tuple[ObservationBatch, NDArray[bool], tuple[int, int, int]]\n\n"
            "triangulateObservations for SfM tracks in which one image may hold a point twice: per point one row\n"
            "per camera goes into the solve. repeatedImages 'first': the first row whose pixel lifts; 'best' (the\n"
            "default): the row of lowest angular error at the point's prior (priorPoints[pointIndex], e.g. the\n"
