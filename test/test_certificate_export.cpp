@@ -450,3 +450,109 @@ TEST(CertificateExport, WeightedCertificatesAreAcceptedByBothCheckersAndTampered
     std::printf("[ certificate export ] kind 4: valid accepted by both %d of %d; tampered rejected by both %d of %d; "
                 "agreement %d of %zu\n", validAccepted, set.weighted, tamperedRejected, tamperedTotal, agree, set.certificates.size());
 }
+
+// ---- The SDP step's certificate (kind CERTIFICATE_SDP, certificate.hpp (S1)-(S7)).
+
+namespace {
+
+// Offsets in Certificate::proof of kind CERTIFICATE_SDP (certificate.hpp's layout, snapped data).
+size_t sdpDHighOffset(size_t n) { return 35 + 8 * n; }
+size_t sdpUpperOffset(size_t n) { return 36 + 11 * n; }
+size_t sdpFirstBlockOffset(const ft::Certificate& c) {
+    const size_t n = c.centers.size();
+    const size_t blocks = static_cast<size_t>(c.proof[38 + 11 * n]);
+    return 39 + 11 * n + blocks;
+}
+
+}  // namespace
+
+// METHOD_SDP on held-out points of the papers' protocol cells (sdp_method_study's generator, seed
+// 9301, which no other suite uses; n 2..6, 0.5-2 px, calibration error 0-1 px, every fifth instance
+// with an outlier view), moved into world frames at scales 10^-2..10^2 far from the origin: every
+// certified point with a stage bound exports kind CERTIFICATE_SDP, verifyCertificate() recomputes
+// exactly its bound, and rejects the tampered ones (the bound raised, U lowered, a primal entry
+// perturbed, a bearing turned 0.1 rad, the box shrunk: dHigh_0 x 0.9, the proof truncated).
+TEST(CertificateExport, SdpCertificatesAreVerifiedAndTamperedOnesRejected) {
+    int certified = 0, exported = 0, trivial = 0, tampered = 0, rejected = 0;
+    for (uint64_t k = 0; k < 40; ++k) {
+        ft::SyntheticSettings s;
+        s.numCameras = 2 + static_cast<int>(k % 5);
+        s.imageNoise = k % 2 ? 2.0 : 0.5;
+        s.calibrationError = (k / 2) % 2 ? 1.0 : 0.0;
+        s.outlier = k % 5 == 4;
+        s.seed = 9301;
+        ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+        const double scale = std::pow(10.0, static_cast<double>(k % 5) - 2.0);
+        const cv::Vec3d shift(1e3 * scale, -2e3 * scale, 5e2 * scale);
+        for (ft::Camera& c : inst.cameras) c.t_cam_from_world = scale * c.t_cam_from_world - c.R_cam_from_world * shift;
+        ft::TriangulationParams params;
+        params.method = ft::METHOD_SDP;
+        params.exportCertificates = true;
+        const ft::TriangulationResult r = ft::triangulate(inst.cameras, inst.imagePoints, params);
+        ft::TriangulationParams plain = params;
+        plain.exportCertificates = false;
+        const ft::TriangulationResult r0 = ft::triangulate(inst.cameras, inst.imagePoints, plain);
+        // Read only: the same decision, point and bound with the export off.
+        EXPECT_EQ(r0.exact, r.exact) << "instance " << k;
+        EXPECT_EQ(r0.residualLowerBound, r.residualLowerBound) << "instance " << k;
+        EXPECT_LE(cv::norm(r0.point - r.point), 0.0) << "instance " << k;
+        if (!r.exact) {
+            EXPECT_EQ(0, r.certificate.kind) << "instance " << k;
+            continue;
+        }
+        ++certified;
+        if (r.certificate.kind == 0) {
+            // Certified by the bound 0 (f <= certAbsTol): no stage raised it.
+            EXPECT_LE(r.residualLowerBound, 0.0) << "instance " << k;
+            ++trivial;
+            continue;
+        }
+        ASSERT_EQ(ft::CERTIFICATE_SDP, r.certificate.kind) << "instance " << k;
+        ++exported;
+        const ft::Certificate& c = r.certificate;
+        const size_t n = c.centers.size();
+        EXPECT_EQ(c.lowerBound, r.residualLowerBound) << "instance " << k << ": the bound the decision used";
+        EXPECT_LE(cv::norm(c.point - r.point), 0.0) << "instance " << k;
+        double recomputed = 0.0;
+        std::string why;
+        EXPECT_TRUE(ft::verifyCertificate(c, &recomputed, &why)) << "instance " << k << ": " << why;
+        EXPECT_EQ(c.lowerBound, recomputed) << "instance " << k;
+        std::vector<ft::Certificate> bad;
+        ft::Certificate t = c;
+        t.lowerBound = std::nextafter(c.lowerBound, 1.0);  // the bound raised by one ulp
+        bad.push_back(t);
+        t = c;
+        t.proof[sdpUpperOffset(n)] *= 1.0 - 1e-12;  // U lowered
+        bad.push_back(t);
+        t = c;
+        t.proof[sdpFirstBlockOffset(c)] += 1e-6;  // X'_0(0, 0) perturbed: its residual raises U
+        bad.push_back(t);
+        t = c;
+        const double a = 0.1;  // bearing 0 turned 0.1 rad about the world z axis
+        t.bearings[0] = cv::Vec3d(std::cos(a) * c.bearings[0][0] - std::sin(a) * c.bearings[0][1],
+                                  std::sin(a) * c.bearings[0][0] + std::cos(a) * c.bearings[0][1], c.bearings[0][2]);
+        bad.push_back(t);
+        t = c;
+        t.proof[sdpDHighOffset(n)] *= 0.9;  // the box shrunk: dHigh_0
+        bad.push_back(t);
+        t = c;
+        t.proof.pop_back();  // truncated
+        bad.push_back(t);
+        // The check each tampering must fail (verifyCertificate's reason).
+        const char* const expectedReason[] = {"above the proven", "U is below", "U is below", "no bound follows: R is not",
+                                              "the solver frame", "malformed"};
+        for (size_t b = 0; b < bad.size(); ++b) {
+            ++tampered;
+            std::string reason;
+            const bool accepted = ft::verifyCertificate(bad[b], nullptr, &reason);
+            EXPECT_FALSE(accepted) << "instance " << k << " tampering " << b;
+            EXPECT_NE(std::string::npos, reason.find(expectedReason[b])) << "instance " << k << " tampering " << b << ": " << reason;
+            rejected += !accepted;
+        }
+    }
+    std::printf("[ certificate export ] METHOD_SDP, 40 held-out points: %d certified, %d exported as kind 3 (%d certified by "
+                "the bound 0, none exported), all verified; %d of %d tampered rejected\n",
+                certified, exported, trivial, rejected, tampered);
+    EXPECT_GE(exported, 30);
+    EXPECT_EQ(certified, exported + trivial);
+}

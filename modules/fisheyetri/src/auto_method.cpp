@@ -102,6 +102,7 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
         if (s.exact) {
             out.exact = true;
             st.certifiedBy = CERTIFIED_SDP;
+            if (so.keepCertificate) st.sdpCertificate = std::move(sdpStats.certificate);
         }
     }
     // Not proven: when the criterion's limit at infinity (along the mean bearing) is feasible and

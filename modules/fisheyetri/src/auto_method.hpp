@@ -24,6 +24,9 @@ struct AutoStats {
     bool inverseDepth = false;         //!< certified by the inverse-depth certificate (certifiedBy 2)
     bool sdpRan = false;
     sdp::Info sdpInfo;           //!< when sdpRan
+    /** SdpOptions::keepCertificate: the SDP step's certificate data (certifiedBy 3; also filled
+     * by METHOD_SDP's runMethod()). */
+    SdpCertificateData sdpCertificate;
     /** The local optimum is on the cheirality boundary, at eps from a centre or at rho
      * (PointProblem::onBoundary): no certificate is attempted (classify() then reports
      * BEHIND_CAMERA or DEGENERATE). */

@@ -168,6 +168,148 @@ bool exportWeightedCertificate(const PointProblem& problem, const Rays& worldRay
     return true;
 }
 
+// ---- The SDP step's certificate (kind CERTIFICATE_SDP, certificate.hpp (S1)-(S7)).
+
+std::vector<double> flattenSdpCertificate(const PointProblem& problem, const SdpCertificateData& d) {
+    const int n = problem.size();
+    std::vector<double> v;
+    const auto push3 = [&](const Eigen::Vector3d& a) { v.insert(v.end(), {a[0], a[1], a[2]}); };
+    v.insert(v.end(), {1.0, static_cast<double>(n), d.sparse ? 1.0 : 0.0, static_cast<double>(static_cast<int>(d.relaxation.cheirality)),
+                       d.relaxation.boxLocalizers ? 1.0 : 0.0, d.relaxation.ballRows ? 1.0 : 0.0, problem.minDistance, problem.maxDistance});
+    push3(problem.normalization.origin);
+    v.push_back(problem.normalization.scale);
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) v.push_back(d.R(r, c));
+    push3(d.x0c);
+    v.insert(v.end(), {d.snapped ? 1.0 : 0.0, d.snapDistance, d.unitSlack});
+    if (d.snapped) {
+        for (const Eigen::Vector3d& c : d.snappedRays.centers) push3(c);
+        for (const Eigen::Vector3d& w : d.snappedRays.bearings) push3(w);
+        v.insert(v.end(), d.givenLow.begin(), d.givenLow.end());
+    }
+    const RelaxationFrame& f = d.frame;
+    push3(f.x0);
+    v.insert(v.end(), {f.tau, f.sigma, f.minDistance, f.maxDistance, f.f0});
+    for (const std::vector<double>* b : {&f.dLow, &f.dHigh, &f.dLowTight, &f.dHighTight}) v.insert(v.end(), b->begin(), b->end());
+    v.insert(v.end(), {d.objectiveConstant, d.upper, d.snappedBound});
+    v.push_back(static_cast<double>(d.primal.X.size()));
+    for (const Eigen::MatrixXd& X : d.primal.X) v.push_back(static_cast<double>(X.rows()));
+    for (const Eigen::MatrixXd& X : d.primal.X)
+        for (int r = 0; r < X.rows(); ++r)
+            for (int c = 0; c < X.cols(); ++c) v.push_back(X(r, c));
+    v.push_back(static_cast<double>(d.primal.xLp.size()));
+    for (int q = 0; q < d.primal.xLp.size(); ++q) v.push_back(d.primal.xLp[q]);
+    return v;
+}
+
+bool parseSdpCertificate(const std::vector<double>& p, int n, double* minDistanceRel, double* maxDistanceRel,
+                         Normalization* normalization, SdpCertificateData* d, std::string* why) {
+    size_t at = 0;
+    bool ok = true;
+    const auto next = [&]() {
+        if (at >= p.size()) {
+            ok = false;
+            return 0.0;
+        }
+        return p[at++];
+    };
+    const auto next3 = [&]() {
+        Eigen::Vector3d a;
+        for (int k = 0; k < 3; ++k) a[k] = next();
+        return a;
+    };
+    const auto count = [&](double limit) {
+        const double c = next();
+        if (!(c >= 0.0 && c <= limit && c == std::floor(c))) ok = false;
+        return ok ? static_cast<int>(c) : 0;
+    };
+    const auto fail = [&](const char* text) {
+        if (why) *why = text;
+        return false;
+    };
+    if (!(next() == 1.0)) return fail("the proof is not of layout 1");
+    if (!(next() == n)) return fail("the proof's view count is not the certificate's");
+    const double sparse = next(), cheirality = next(), box = next(), ball = next();
+    if (!((sparse == 0.0 || sparse == 1.0) && (cheirality == 0.0 || cheirality == 1.0 || cheirality == 2.0) &&
+          (box == 0.0 || box == 1.0) && (ball == 0.0 || ball == 1.0)))
+        return fail("the proof's relaxation flags are malformed");
+    d->sparse = sparse == 1.0;
+    d->relaxation.cheirality = static_cast<CheiralityMultiplier>(static_cast<int>(cheirality));
+    d->relaxation.boxLocalizers = box == 1.0;
+    d->relaxation.ballRows = ball == 1.0;
+    *minDistanceRel = next();
+    *maxDistanceRel = next();
+    normalization->origin = next3();
+    normalization->scale = next();
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) d->R(r, c) = next();
+    d->x0c = next3();
+    const double snapped = next();
+    d->snapped = snapped == 1.0;
+    d->snapDistance = next();
+    d->unitSlack = next();
+    if (!ok || !(snapped == 0.0 || snapped == 1.0)) return fail("the proof is truncated or malformed (its frame)");
+    if (d->snapped) {
+        d->snappedRays.centers.resize(n);
+        d->snappedRays.bearings.resize(n);
+        for (int i = 0; i < n; ++i) d->snappedRays.centers[i] = next3();
+        for (int i = 0; i < n; ++i) d->snappedRays.bearings[i] = next3();
+        d->givenLow.resize(n);
+        for (int i = 0; i < n; ++i) d->givenLow[i] = next();
+    }
+    RelaxationFrame& f = d->frame;
+    f.x0 = next3();
+    f.tau = next();
+    f.sigma = next();
+    f.minDistance = next();
+    f.maxDistance = next();
+    f.f0 = next();
+    for (std::vector<double>* b : {&f.dLow, &f.dHigh, &f.dLowTight, &f.dHighTight}) {
+        b->resize(n);
+        for (int i = 0; i < n; ++i) (*b)[i] = next();
+    }
+    d->objectiveConstant = next();
+    d->upper = next();
+    d->snappedBound = next();
+    const int B = count(4096.0);
+    if (!ok) return fail("the proof is truncated or malformed (the solver frame)");
+    std::vector<int> sizes(B);
+    for (int j = 0; j < B; ++j) sizes[j] = count(4096.0);
+    if (!ok) return fail("the proof's block sizes are malformed");
+    d->primal.X.assign(B, Eigen::MatrixXd());
+    for (int j = 0; j < B; ++j) {
+        if (static_cast<double>(sizes[j]) * sizes[j] > static_cast<double>(p.size() - std::min(at, p.size())))
+            return fail("the proof is truncated (the primal)");
+        d->primal.X[j].resize(sizes[j], sizes[j]);
+        for (int r = 0; r < sizes[j]; ++r)
+            for (int c = 0; c < sizes[j]; ++c) d->primal.X[j](r, c) = next();
+    }
+    const int lp = count(1e6);
+    if (!ok || static_cast<size_t>(lp) + at != p.size()) return fail("the proof's LP block is malformed or the proof has trailing numbers");
+    d->primal.xLp.resize(lp);
+    for (int q = 0; q < lp; ++q) d->primal.xLp[q] = next();
+    d->valid = ok;
+    return ok || fail("the proof is truncated");
+}
+
+bool exportSdpCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
+                          const SdpCertificateData& data, Certificate* out) {
+    const int n = problem.size();
+    if (!data.valid || !data.snapped || n < 2 || worldRays.size() != n || !x.allFinite() || !(data.bound > 0.0)) return false;
+    Certificate c;
+    c.kind = CERTIFICATE_SDP;
+    for (int i = 0; i < n; ++i) {
+        c.centers.emplace_back(worldRays.centers[i].x(), worldRays.centers[i].y(), worldRays.centers[i].z());
+        c.bearings.emplace_back(problem.rays.bearings[i].x(), problem.rays.bearings[i].y(), problem.rays.bearings[i].z());
+    }
+    const Eigen::Vector3d xw = problem.toWorld(x);
+    c.point = Vec3d(xw.x(), xw.y(), xw.z());
+    c.lowerBound = data.bound;
+    c.proof = flattenSdpCertificate(problem, data);
+    *out = std::move(c);
+    return true;
+}
+
 bool exportCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x, int certifiedBy,
                        Certificate* out) {
     if (certifiedBy == 1) return exportLagrangianCertificate(problem, worldRays, x, out);
@@ -178,6 +320,7 @@ bool exportCertificate(const PointProblem& problem, const Rays& worldRays, const
 
 bool exportCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
                        const AutoStats& stats, Certificate* out) {
+    if (stats.certifiedBy == CERTIFIED_SDP) return exportSdpCertificate(problem, worldRays, x, stats.sdpCertificate, out);
     if (stats.certifiedBy == CERTIFIED_LAGRANGIAN && stats.weightedMultipliers)
         return exportWeightedCertificate(problem, worldRays, x, out) || exportLagrangianCertificate(problem, worldRays, x, out);
     return exportCertificate(problem, worldRays, x, stats.certifiedBy, out);
@@ -258,6 +401,36 @@ bool verifyInverseDepth(const Certificate& c, double* lowerBound, std::string& w
     return true;
 }
 
+// Kind CERTIFICATE_SDP: the relaxation rebuilt from the certificate's rays (certificate.hpp (S1)-(S7)),
+// the primal's bound evaluated anew and carried back.
+bool verifySdp(const Certificate& c, double* lowerBound, std::string& why) {
+    const auto reject = [&](std::string text) {
+        why = std::move(text);
+        return false;
+    };
+    detail::Rays rays;
+    Eigen::Vector3d x;
+    if (!certificateRays(c, 2, &rays, &x, why)) return false;
+    const int n = rays.size();
+    double minRel = 0.0, maxRel = 0.0;
+    detail::Normalization normalization;
+    detail::SdpCertificateData data;
+    if (!detail::parseSdpCertificate(c.proof, n, &minRel, &maxRel, &normalization, &data, &why)) return false;
+    detail::PointProblem problem;
+    if (!(minRel > 0.0 && maxRel > minRel && std::isfinite(maxRel)) || !detail::makeProblem(rays, minRel, maxRel, &problem))
+        return reject("the distance settings are invalid or the rays are degenerate");
+    if (!(problem.normalization.origin.array() == normalization.origin.array()).all() ||
+        !(problem.normalization.scale == normalization.scale))
+        return reject("the normalization is not the rays'");
+    detail::SdpTriangulator triangulator;
+    std::string because;
+    const double bound = triangulator.recheck(problem, data, &because);
+    if (!std::isfinite(bound)) return reject("no bound follows: " + because);
+    if (lowerBound) *lowerBound = bound;
+    if (!(c.lowerBound <= bound)) return reject(format("lowerBound %.17g above the proven %.17g", c.lowerBound, bound));
+    return true;
+}
+
 }  // namespace
 
 bool verifyCertificate(const Certificate& c, double* lowerBound, std::string* reason) {
@@ -271,6 +444,7 @@ bool verifyCertificate(const Certificate& c, double* lowerBound, std::string* re
     };
     if (c.kind == 2) return verifyConvexity(c, lowerBound, why);
     if (c.kind == CERTIFICATE_INVERSE_DEPTH) return verifyInverseDepth(c, lowerBound, why);
+    if (c.kind == CERTIFICATE_SDP) return verifySdp(c, lowerBound, why);
     const int n = static_cast<int>(c.centers.size());
     // CERTIFICATE_WEIGHTED: kind 1's inequalities (C1)-(C2) verbatim with its multipliers ((W1)-(W2)).
     if (c.kind != 1 && c.kind != CERTIFICATE_WEIGHTED) return reject(c.kind == 0 ? "kind 0: no certificate" : "kind " + std::to_string(c.kind) + " is not a kind this library verifies");

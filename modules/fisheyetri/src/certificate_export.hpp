@@ -5,6 +5,7 @@
 
 #include "auto_method.hpp"
 #include "opencv2/fisheyetri/certificate.hpp"
+#include <string>
 #include <vector>
 
 #include "certificate_inverse_depth.hpp"
@@ -52,6 +53,19 @@ bool exportInverseDepthCertificate(const PointProblem& problem, const Rays& worl
 
 /** The proof of an inverse-depth bound in the layout of Certificate::proof (certificate.hpp). */
 std::vector<double> flattenInverseDepthProof(const InverseDepthProof& proof);
+
+/** The SDP step's certificate (kind CERTIFICATE_SDP, certificate.hpp (S1)-(S7)) from the data of the
+ * stage whose bound the decision used (SdpStats::certificate): the world rays (centres as given,
+ * the unit bearings the solve used), the world point, the bound and `data` flattened. Returns false,
+ * leaving *out untouched, when there are no data (no stage raised the bound above 0) or they are not
+ * on snapped data. */
+bool exportSdpCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
+                          const SdpCertificateData& data, Certificate* out);
+
+/** SdpCertificateData in the layout of Certificate::proof, and back (false when malformed). */
+std::vector<double> flattenSdpCertificate(const PointProblem& problem, const SdpCertificateData& data);
+bool parseSdpCertificate(const std::vector<double>& proof, int n, double* minDistanceRel, double* maxDistanceRel,
+                         Normalization* normalization, SdpCertificateData* data, std::string* why);
 
 /** The export of TriangulationParams::exportCertificates for a point certified by `certifiedBy`
  * (1 or 2; nothing for the others): the function above that fits (for 2: the convexity region,

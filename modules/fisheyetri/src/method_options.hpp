@@ -50,6 +50,9 @@ struct SdpOptions {
     /** Theorem 2 test: f(x) - f_lower <= max(certRelTol f(x), certAbsTol). */
     double certRelTol = 1e-5;
     double certAbsTol = 1e-14;
+    /** Keep the data of the stage whose bound is the point's (SdpStats::certificate), for
+     * TriangulationParams::exportCertificates (kind CERTIFICATE_SDP). Read-only: the solve is the same. */
+    bool keepCertificate = false;
     bool polish = true;           //!< local polish of the extracted candidate before the test
     LocalOptions polishOptions;   //!< the polish's settings (the caller's local settings)
     sdp::Settings settings;

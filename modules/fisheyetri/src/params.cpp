@@ -40,6 +40,7 @@ SolverOptions solverOptionsOf(const TriangulationParams& p) {
     o.sdp.settings.tolerance = p.sdpTolerance;
     // A loose tolerance (above the solver's default inaccurate level) is also the inaccurate one.
     o.sdp.settings.inaccurateTolerance = std::max(o.sdp.settings.inaccurateTolerance, p.sdpTolerance);
+    o.sdp.keepCertificate = p.exportCertificates;  // read only (kind CERTIFICATE_SDP)
     o.automatic.local.nlopt = o.local;
     o.automatic.sdp = o.sdp;
     return o;

@@ -76,6 +76,10 @@ Estimate runMethod(const PointProblem& problem, const Eigen::Vector3d& x0, const
     SdpStats stats;
     Estimate e = triangulator.solve(problem, local.point, sdpOptions, &stats);
     e.iterations += local.iterations;
+    if (e.exact && autoStats) {
+        autoStats->certifiedBy = CERTIFIED_SDP;  // for the export only (METHOD_SDP reports no certifiedBy)
+        autoStats->sdpCertificate = std::move(stats.certificate);
+    }
     describeSolver(stats.info, &r->solver);
     return e;
 }
@@ -155,7 +159,7 @@ void solveAllViews(const Rays& worldRays, const TriangulationParams& params, con
     out->iterations = e.iterations;
     describeEstimate(problem, e, out);
     if (params.exportCertificates && out->exact) {
-        autoStats.certifiedBy = out->certifiedBy;
+        if (params.method != METHOD_SDP) autoStats.certifiedBy = out->certifiedBy;
         exportCertificate(problem, worldRays, e.point, autoStats, &out->certificate);
     }
 }

@@ -33,8 +33,10 @@ Candidate describe(const PointProblem& problem, const Eigen::Vector3d& point) {
 }  // namespace
 
 double lowerBoundFromSolution(const RelaxationFrame& frame, double objectiveConstant, const sdp::Problem& problem,
-                              const sdp::Solution& solution, const Eigen::VectorXd& momentBound, SafeBoundTerms* terms) {
-    const double upper = safeDualUpperBound(problem, solution, momentBound, terms);
+                              const sdp::Solution& solution, const Eigen::VectorXd& momentBound, SafeBoundTerms* terms,
+                              sdp::Solution* evaluated, double* upperOut, bool repair) {
+    const double upper = safeDualUpperBound(problem, solution, momentBound, terms, evaluated, repair);
+    if (upperOut) *upperOut = upper;
     // tau^2 (o_0 - U) carries 3 roundings: rounded down (rigorous_pd.hpp).
     const double raw = frame.tau * frame.tau * (objectiveConstant - upper);
     const double bound = raw >= 0.0 ? deflated(raw, 3.0) : inflated(raw, 3.0);
@@ -182,10 +184,33 @@ bool SdpTriangulator::solveStage(const PointProblem& problem, const Frames& fram
     if (!out->converged) return true;
 
     // Every stage's bound is valid, however inexact its solve (safe_bound.hpp): keep the largest.
-    out->residualLowerBound = std::max(
-        out->residualLowerBound,
-        frames.givenBound(lowerBoundFromSolution(frame, constant, shape.problem, shape.solution,
-                                                 shape.relaxation->momentBounds(*frames.solverRays, frame), &stats->bound)));
+    {
+        sdp::Solution evaluated;
+        double upper = 0.0;
+        const double snappedBound =
+            lowerBoundFromSolution(frame, constant, shape.problem, shape.solution, shape.relaxation->momentBounds(*frames.solverRays, frame),
+                                   &stats->bound, options.keepCertificate ? &evaluated : nullptr, &upper);
+        const double bound = frames.givenBound(snappedBound);
+        if (options.keepCertificate && bound > out->residualLowerBound) {
+            // The stage whose bound becomes the point's (read only: what the decision used).
+            SdpCertificateData& c = stats->certificate;
+            c.valid = true;
+            c.sparse = options.sparse;
+            c.relaxation = relaxation;
+            c.snapped = frames.snapped;
+            c.snapDistance = frames.snapDistance;
+            c.unitSlack = frames.unitSlack;
+            c.snappedRays = frames.snapped ? *frames.solverRays : Rays();
+            c.givenLow = frames.givenLow;
+            c.frame = frame;
+            c.objectiveConstant = constant;
+            c.upper = upper;
+            c.snappedBound = snappedBound;
+            c.bound = bound;
+            c.primal = std::move(evaluated);
+        }
+        out->residualLowerBound = std::max(out->residualLowerBound, bound);
+    }
 
     stats->fromMoments = candidateFromMoments(problem, frame, *shape.relaxation, shape.solution);
     stats->fromEigenvector = candidateFromEigenvector(problem, frame, shape.solution);
@@ -288,8 +313,10 @@ SdpTriangulator::Frames SdpTriangulator::framesFor(const PointProblem& problem, 
     // d_i >= |w_i - w'_i| + |u_i(x) - u'_i(x)| at x* and xs, u = (x - c) / |x - c|, with
     // |u - u'| <= 2 |c - c'| / |x - c| and |x - c_i| >= l_i (the distance bounds).
     double sumD2 = 0.0, maxD = 0.0, unitSlack = 0.0;
+    std::vector<double> givenLow(n);
     for (int i = 0; i < n; ++i) {
         const double l = std::max(given.dLow[i], given.dLowTight[i]);
+        givenLow[i] = l;
         const double d = ((snapped_.bearings[i] - problem.rays.bearings[i]).norm() + 8.0 * eps + 2.0 * dc / l) * (1.0 + 1e-12);
         sumD2 += d * d;
         maxD = std::max(maxD, d);
@@ -315,6 +342,7 @@ SdpTriangulator::Frames SdpTriangulator::framesFor(const PointProblem& problem, 
     f.solverRays = &snapped_;
     f.solverFrame = solver;
     f.snapDistance = D;
+    f.givenLow = std::move(givenLow);
     // |1 - |w|^2| / 2 (f = g - that, term by term); the computed |w|^2 is within 3 eps of the true
     // one, so 8 eps covers every bearing unit to 8 eps (all of makeProblem()'s), the same in every frame.
     f.unitSlack = unitSlack <= 8.0 * eps ? 8.0 * eps : 0.5 * unitSlack + 4.0 * eps;
@@ -332,15 +360,7 @@ double SdpTriangulator::Frames::givenBound(double snappedBound) const {
     return deflated(deflated(root * root, 1.0) - unitSlack, 1.0);
 }
 
-Estimate SdpTriangulator::solve(const PointProblem& problem, const Eigen::Vector3d& x0, const SdpOptions& options,
-                                SdpStats* stats) {
-    SdpStats localStats;
-    SdpStats& st = stats ? *stats : localStats;
-    if (problem.size() < 1 || !x0.allFinite()) return solveInFrame(problem, x0, options, &st);
-    // The canonical frame: x' = R^T x (the rays are already centred at the centres' mean and
-    // scaled by makeProblem()). The relaxation, its interior-point path and the polish run there,
-    // so that a rotation of the world reaches the solver as round-off only.
-    const Eigen::Matrix3d R = canonicalRotationOf(problem.rays);
+void SdpTriangulator::canonicalize(const PointProblem& problem, const Eigen::Matrix3d& R) {
     canonical_.rays.centers.resize(problem.size());
     canonical_.rays.bearings.resize(problem.size());
     for (int i = 0; i < problem.size(); ++i) {
@@ -350,10 +370,85 @@ Estimate SdpTriangulator::solve(const PointProblem& problem, const Eigen::Vector
     canonical_.normalization = problem.normalization;
     canonical_.minDistance = problem.minDistance;
     canonical_.maxDistance = problem.maxDistance;
+}
+
+namespace {
+
+bool sameVectors(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i)
+        if (!(a[i].array() == b[i].array()).all()) return false;
+    return true;
+}
+
+}  // namespace
+
+double SdpTriangulator::recheck(const PointProblem& problem, const SdpCertificateData& data, std::string* why) {
+    const double none = -std::numeric_limits<double>::infinity();
+    const auto reject = [&](const char* text) {
+        if (why) *why = text;
+        return none;
+    };
+    const int n = problem.size();
+    if (n < 2 || !data.x0c.allFinite()) return reject("fewer than two views or a non-finite x0c");
+    if (!data.sparse && n > kMaxDenseSdpViews) return reject("a dense relaxation beyond its view limit");
+    // (S1) the canonical frame, recomputed from the certificate's rays.
+    const Eigen::Matrix3d R = canonicalRotationOf(problem.rays);
+    if (!(R.array() == data.R.array()).all()) return reject("R is not the canonical rotation of the rays");
+    canonicalize(problem, R);
+    // (S2)-(S3) the snapping and the frame, recomputed from x0c.
+    const Frames frames = framesFor(canonical_, data.x0c, true);
+    if (!frames.snapped || !data.snapped) return reject("the data do not snap at x0c (or the certificate is not snapped)");
+    if (!sameVectors(frames.solverRays->centers, data.snappedRays.centers) ||
+        !sameVectors(frames.solverRays->bearings, data.snappedRays.bearings))
+        return reject("the snapped rays are not the rays' snapping");
+    if (!(frames.snapDistance == data.snapDistance) || !(frames.unitSlack == data.unitSlack) || frames.givenLow != data.givenLow)
+        return reject("D, unitSlack or l_i is not the one recomputed");
+    const RelaxationFrame& f = frames.solverFrame;
+    const RelaxationFrame& g = data.frame;
+    if (!(f.x0.array() == g.x0.array()).all() || !(f.tau == g.tau) || !(f.sigma == g.sigma) || !(f.minDistance == g.minDistance) ||
+        !(f.maxDistance == g.maxDistance) || !(f.f0 == g.f0) || f.dLow != g.dLow || f.dHigh != g.dHigh ||
+        f.dLowTight != g.dLowTight || f.dHighTight != g.dHighTight)
+        return reject("the solver frame (x0, tau, sigma, eps, rho, f0 or the distance bounds) is not the one recomputed");
+    // (S4) the relaxation, rebuilt.
+    MomentRelaxation relaxation(n, data.sparse, data.relaxation);
+    sdp::Problem sdpProblem;
+    const double constant = relaxation.build(*frames.solverRays, f, &sdpProblem);
+    if (!(constant == data.objectiveConstant)) return reject("o_0 is not the relaxation's");
+    const int B = sdpProblem.lpBlock();
+    if (static_cast<int>(data.primal.X.size()) != B || data.primal.xLp.size() != sdpProblem.lpSize)
+        return reject("the primal's blocks are not the relaxation's");
+    for (int j = 0; j < B; ++j) {
+        const Eigen::MatrixXd& X = data.primal.X[j];
+        if (X.rows() != sdpProblem.psdBlockSizes[j] || X.cols() != X.rows()) return reject("the primal's blocks are not the relaxation's");
+        if (!X.allFinite() || !(X.array() == X.transpose().array()).all()) return reject("a primal block is not finite and symmetric");
+    }
+    // (S5)-(S6) the primal's bound, evaluated anew (no repair), then (S7).
+    double upper = 0.0;
+    const double snappedBound = lowerBoundFromSolution(f, constant, sdpProblem, data.primal, relaxation.momentBounds(*frames.solverRays, f),
+                                                       nullptr, nullptr, &upper, false);
+    if (!(std::isfinite(upper) && data.upper >= upper)) return reject("U is below the primal's bound");
+    return frames.givenBound(snappedBound);
+}
+
+Estimate SdpTriangulator::solve(const PointProblem& problem, const Eigen::Vector3d& x0, const SdpOptions& options,
+                                SdpStats* stats) {
+    SdpStats localStats;
+    SdpStats& st = stats ? *stats : localStats;
+    if (problem.size() < 1 || !x0.allFinite()) return solveInFrame(problem, x0, options, &st);
+    // The canonical frame: x' = R^T x (the rays are already centred at the centres' mean and
+    // scaled by makeProblem()). The relaxation, its interior-point path and the polish run there,
+    // so that a rotation of the world reaches the solver as round-off only.
+    const Eigen::Matrix3d R = canonicalRotationOf(problem.rays);
+    canonicalize(problem, R);
     const Eigen::Vector3d x0c = R.transpose() * x0;
     snapping_ = true;
     const Estimate e = solveInFrame(canonical_, x0c, options, &st);
     snapping_ = false;
+    if (st.certificate.valid) {
+        st.certificate.R = R;
+        st.certificate.x0c = x0c;
+    }
     for (Candidate* c : {&st.fromMoments, &st.fromEigenvector}) {
         if (!c->valid) continue;
         c->point = R * c->point;

@@ -5,6 +5,7 @@
 
 #include <map>
 #include <memory>
+#include <string>
 #include <tuple>
 
 #include "local_refine.hpp"
@@ -44,6 +45,26 @@ struct Candidate {
     bool valid = false;           //!< extraction produced a finite point
 };
 
+/** What an exported SDP certificate holds (opencv2/fisheyetri/certificate.hpp, CERTIFICATE_SDP):
+ * the stage whose bound is the point's, in the canonical frame of the normalized rays. */
+struct SdpCertificateData {
+    bool valid = false;             //!< a stage raised the bound above 0 (SdpOptions::keepCertificate)
+    bool sparse = false;
+    RelaxationOptions relaxation;   //!< the stage's
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  //!< canonicalRotationOf() of the normalized rays
+    Eigen::Vector3d x0c = Eigen::Vector3d::Zero();    //!< the local estimate in the canonical frame
+    bool snapped = false;
+    double snapDistance = 0.0, unitSlack = 0.0;
+    Rays snappedRays;               //!< when snapped
+    std::vector<double> givenLow;   //!< when snapped: the l_i of Frames::givenBound()'s argument
+    RelaxationFrame frame;          //!< the solver frame
+    double objectiveConstant = 0.0; //!< o_0
+    double upper = 0.0;             //!< U = safeDualUpperBound()
+    double snappedBound = 0.0;      //!< L' = lowerBoundFromSolution()
+    double bound = 0.0;             //!< Frames::givenBound(L')
+    sdp::Solution primal;           //!< X', x'_LP (safeDualUpperBound()'s evaluated)
+};
+
 /** What the SDP method computed besides its estimate. */
 struct SdpStats {
     sdp::Info info;               //!< the last relaxation solved
@@ -66,6 +87,8 @@ struct SdpStats {
     /** FNV-1a hash of the bits of the last stage's solver input (A, b, C): equal in two frames of a
      * similarity when they gave the solver the identical problem (tests, diagnosis). */
     unsigned long long solverInputHash = 0;
+    /** SdpOptions::keepCertificate: the data of the stage whose bound is the estimate's. */
+    SdpCertificateData certificate;
 };
 
 /** f_lower from the SOS (P) side of a solved relaxation, valid whatever the solver's accuracy.
@@ -78,7 +101,8 @@ struct SdpStats {
  * points: Properties.FarLowParallaxScenesOfTheLongRunAreNotFalselyCertified.) */
 double lowerBoundFromSolution(const RelaxationFrame& frame, double objectiveConstant, const sdp::Problem& problem,
                               const sdp::Solution& solution, const Eigen::VectorXd& momentBound,
-                              SafeBoundTerms* terms = nullptr);
+                              SafeBoundTerms* terms = nullptr, sdp::Solution* evaluated = nullptr,
+                              double* upper = nullptr, bool repair = true);
 
 /** Candidate from the first-order moments y_delta: x = x0 + sigma delta. */
 Candidate candidateFromMoments(const PointProblem& problem, const RelaxationFrame& frame,
@@ -145,6 +169,13 @@ public:
     Estimate solve(const PointProblem& problem, const Eigen::Vector3d& x0, const SdpOptions& options,
                    SdpStats* stats = nullptr);
 
+    /** Re-checks an exported SDP certificate's data (certificate.hpp (S1)-(S7)) against `problem`
+     * (makeProblem() of the certificate's rays): the canonical rotation, the snapping, the frame and
+     * the relaxation recomputed and required equal, the bound of the data's primal evaluated anew
+     * (safeDualUpperBound() without repair) and carried back. Returns the bound (-inf and the
+     * reason in *why when a check fails). */
+    double recheck(const PointProblem& problem, const SdpCertificateData& data, std::string* why);
+
 private:
     /** solve() in the frame of `problem` as given; solve() calls it in the canonical frame
      * (canonicalRotationOf()), so that a similarity of the world does not change its path. */
@@ -159,11 +190,14 @@ private:
         bool snapped = false;
         double snapDistance = 0.0;  //!< D: sqrt(mean_i d_i^2) rounded up to a power of two (framesFor())
         double unitSlack = 0.0;     //!< max_i |1 - |w_i|^2| / 2 of the data as given, plus round-off
+        std::vector<double> givenLow;  //!< max(dLow_i, dLowTight_i) of the data as given (the l_i of givenBound())
         /** A lower bound of f over the data as given from one of g' (the snapped data's SOS
          * objective) over the snapped relaxation's set: (sqrt(L') - D / sqrt 2)^2 - unitSlack. */
         double givenBound(double snappedBound) const;
     };
     Frames framesFor(const PointProblem& problem, const Eigen::Vector3d& x0, bool snap);
+    /** canonical_ := problem's rays in the frame x' = R^T x (bearings normalized after the rotation). */
+    void canonicalize(const PointProblem& problem, const Eigen::Matrix3d& R);
     PointProblem canonical_;  //!< the rays in the canonical frame (reused: no allocation per point)
     Rays snapped_;            //!< canonical_'s rays on the solver's grid (snapToSolverGrid())
     bool snapping_ = false;   //!< solveInFrame() runs on canonical_, whose solver data are snapped_

@@ -56,7 +56,7 @@ double gammaOf(double n) {
 }  // namespace
 
 double safeDualUpperBound(const sdp::Problem& problem, const sdp::Solution& solution, const Eigen::VectorXd& momentBound,
-                          SafeBoundTerms* terms) {
+                          SafeBoundTerms* terms, sdp::Solution* evaluated, bool repair) {
     const double inf = std::numeric_limits<double>::infinity();
     const double eps = std::numeric_limits<double>::epsilon();
     SafeBoundTerms local;
@@ -79,7 +79,7 @@ double safeDualUpperBound(const sdp::Problem& problem, const sdp::Solution& solu
     t.residualBefore = r.lpNorm<Eigen::Infinity>();
 
     // The X-scaled repair, twice (the second pass mops up the first one's round-off).
-    for (int pass = 0; pass < 4; ++pass) {
+    for (int pass = 0; pass < 4 && repair; ++pass) {
         Eigen::MatrixXd G = Eigen::MatrixXd::Zero(K, K);
         std::vector<Eigen::MatrixXd> T(B);
         for (int j = 0; j < B; ++j) T[j].resize(p.X[j].rows(), p.X[j].cols());
@@ -242,6 +242,14 @@ double safeDualUpperBound(const sdp::Problem& problem, const sdp::Solution& solu
         return std::isfinite(upper) ? upper : inf;
     };
     double best = evaluate(p, &t);
+    // The primal whose bound is returned (exported certificates, certificate.hpp (S5)).
+    const auto keep = [&](const Primal& x) {
+        if (!evaluated) return;
+        evaluated->X = x.X;
+        evaluated->xLp = x.xLp;
+    };
+    keep(p);
+    if (!repair) return best;
 
     // Second candidate: the rest of r projected away in the plain Frobenius metric, X'' = X' +
     // sum_k w_k A_k with (<A_k, A_l>) w = r'. Its Gram matrix is well conditioned, so r'' is at
@@ -289,6 +297,7 @@ double safeDualUpperBound(const sdp::Problem& problem, const sdp::Solution& solu
             if (upper < best) {
                 best = upper;
                 t = projected;
+                keep(q);
             }
         }
     }

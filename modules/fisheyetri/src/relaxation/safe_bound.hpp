@@ -47,9 +47,13 @@ struct SafeBoundTerms {
  *
  * @return the upper bound on (D)'s value at y*, i.e. objectiveConstant minus it is a lower bound
  * of f / tau^2; +inf when no finite bound follows (non-finite data, unbounded box).
+ * @param evaluated if not null, receives the primal (X', x'_LP) whose bound is returned (an
+ * exported certificate's, opencv2/fisheyetri/certificate.hpp (S5)).
+ * @param repair false: no repair and no projection, the bound of `solution`'s X as given (its
+ * symmetrized blocks); verifyCertificate() re-evaluates an exported X' so.
  */
 double safeDualUpperBound(const sdp::Problem& problem, const sdp::Solution& solution, const Eigen::VectorXd& momentBound,
-                          SafeBoundTerms* terms = nullptr);
+                          SafeBoundTerms* terms = nullptr, sdp::Solution* evaluated = nullptr, bool repair = true);
 
 }  // namespace detail
 }  // namespace fisheyetri

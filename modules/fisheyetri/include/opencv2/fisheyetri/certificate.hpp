@@ -86,14 +86,17 @@ namespace fisheyetri {
  * latter's L indefinite). They differ from kind 1's in their values, not in what they prove.
  * Exported for n >= 3.
  *
- * kind = 0: no certificate was exported (the point was not certified by certificate 1 or 2, or
- * TriangulationParams::exportCertificates is off; the SDP step (3) is not exported yet). The
- * inverse-depth certificate is kind CERTIFICATE_INVERSE_DEPTH (5, below). */
+ * Kind CERTIFICATE_SDP (3), the SDP step (certifiedBy 3): centers, bearings, point, lowerBound and
+ * `proof` (layout and inequalities (S1)-(S7) below CERTIFICATE_SDP).
+ *
+ * kind = 0: no certificate was exported (the point was not certified, or
+ * TriangulationParams::exportCertificates is off). The inverse-depth certificate is kind
+ * CERTIFICATE_INVERSE_DEPTH (5, below). */
 //! Certificate::kind of certificate 1 with the baseline-weighted multipliers (certifiedBy 1).
 constexpr int CERTIFICATE_WEIGHTED = 4;
 
 struct CV_EXPORTS Certificate {
-    int kind = 0;                    //!< 1, 2: the TriangulationResult::certifiedBy it proves; CERTIFICATE_WEIGHTED (4); 0 none
+    int kind = 0;                    //!< 1, 2, 3 (CERTIFICATE_SDP): the TriangulationResult::certifiedBy it proves; CERTIFICATE_WEIGHTED (4); 0 none
     std::vector<Vec3d> centers;      //!< (n) c_i, world frame
     std::vector<Vec3d> bearings;     //!< (n) unit w_i, world frame
     Vec3d point = Vec3d::all(std::numeric_limits<double>::quiet_NaN());  //!< x, world frame
@@ -101,7 +104,7 @@ struct CV_EXPORTS Certificate {
     std::vector<double> l;           //!< (n x n) row-major, symmetric, zero diagonal; kind 2: empty
     double tau = 0.0;                //!< a proven lower bound of lambda_min(L); kind 2: 0
     double lowerBound = -std::numeric_limits<double>::infinity();  //!< the bound on f it proves
-    std::vector<double> proof;       //!< kind CERTIFICATE_INVERSE_DEPTH: the proof's numbers (below); else empty
+    std::vector<double> proof;       //!< kinds CERTIFICATE_INVERSE_DEPTH, CERTIFICATE_SDP: the proof's numbers (below); else empty
 };
 
 /** @brief Certificate::kind of the inverse-depth certificate (certifiedBy 2, AutoStats::inverseDepth).
@@ -152,13 +155,79 @@ struct CV_EXPORTS Certificate {
  * different rounding finds them containing. */
 constexpr int CERTIFICATE_INVERSE_DEPTH = 5;
 
+/** @brief Certificate::kind of the SDP step (certifiedBy 3: METHOD_SDP, or METHOD_AUTO's SDP step).
+ *
+ * The claim: f(x') = mean_i (1 - cos theta_i(x')) >= lowerBound for every x' of the feasible set
+ *   F = { x' : w_i.(x' - c_i) >= 0 and |x' - c_i| >= eps s for every i, |x' - o| <= rho s }
+ * (world frame; o, s, eps, rho below), in which the SDP step solves. Unlike kinds 1, 2, 4 and 5
+ * the claim is over F, not over every x'. Data: centers c_i and bearings w_i (the unit bearings
+ * the solve used), point, lowerBound and `proof`, doubles in this order (counts and flags stored
+ * as doubles; "blocks" row-major):
+ *   [0] 1 (the layout's version); n; sparse (0/1); cheirality (0 constant, 1 eta, 2 full);
+ *       boxLocalizers (0/1); ballRows (0/1); minDistanceRel; maxDistanceRel   (8 numbers)
+ *   the normalization: o (3), s; R (9): the canonical rotation; x0c (3): the local estimate in
+ *       the canonical frame before snapping                                     (16)
+ *   snapped (0/1); D; unitSlack; then, when snapped, c'_i (3n) and w'_i (3n): the snapped rays;
+ *       l_i (n): the lower distances of the data as given                       (3 + 7n or 3)
+ *   the solver frame: x0 (3), tau, sigma, eps', rho, f0 (the level), then dLow, dHigh, dLowTight,
+ *       dHighTight (n each)                                                     (9 + 4n)
+ *   o_0 (the objective constant); U (the upper bound of (S5)); L' (the snapped data's bound)  (3)
+ *   the primal X': the PSD block count B, the B block sizes s_j, each block s_j x s_j in full;
+ *       the LP size p and x_LP (p).
+ * A verifier checks (real numbers; the library in rigorous floating point, the independent
+ * checker exactly):
+ *  (S1) The frame. The normalized data are (c_i - o) / s and w_i; the canonical data
+ *       C_i = Q^T (c_i - o) / s and W_i = Q^T w_i with Q the orthogonal polar factor of R,
+ *       |Q - R|_2 <= e >= ||R^T R - I||_F (e < 1e-6). f and F are invariant under x' -> Q^T (x' - o) / s.
+ *  (S2) The snapping (snapped = 1: exported only for a stage on snapped data). With h = 2^-40:
+ *       |c'_i - C_i| <= dc_i and d_i >= |w'_i - W_i| + 2 dc_i / l_i; D >= sqrt(mean_i d_i^2); the
+ *       relaxation's eps' <= eps - max_i dc_i; x0 is feasible for both data; 1 - n f(x0) - max d_i > 0
+ *       (f of the data as given); f0 >= (sqrt(g'(x0)) + sqrt2 D + sqrt(2 t))^2 + t, t = 64 eps_mach,
+ *       g'(x) = (1/2n) sum_i |w'_i - (x - c'_i)/|x - c'_i||^2. Then the global minimizer x* over F
+ *       (canonical frame) is feasible for the snapped data with eps' and g'(x*) <= f0
+ *       (doc/proofs.md "Snapped data"); l_i must be a valid lower bound of |x - C_i| at x* and x0
+ *       (distanceBounds() of the data as given at level f(x0): (S3)'s rule).
+ *  (S3) The distance bounds: dLow_i <= |x - c'_i| <= dHigh_i (and the Tight pair) for every x
+ *       feasible for the snapped data with f'(x) <= f0, by the rule of distanceBounds()
+ *       (src/relaxation/moment_relaxation.hpp: cones of half-angle acos(1 - n f0), the sine rule
+ *       per pair, a second view, the other views' budget near a centre).
+ *  (S4) The relaxation. A, b, C of the moment relaxation of the snapped data in the frame
+ *       (x0, tau, sigma; src/relaxation/moment_relaxation.hpp, Chesi 2014 eqs. 16-22, with the
+ *       stage's options: the cheirality multipliers, box localizers from dLow/dHigh, ball rows),
+ *       o_0 its objective constant, and the box Ybar_k >= |y*_k| (MomentRelaxation::momentBounds()'s
+ *       rule from dLowTight/dHighTight) over the moments y* of x*. Tbar_j = sum_p (|C_j,pp| + sum_k
+ *       |A_k,j,pp| Ybar_k) >= tr Z*_j, Z* = C - A^T y* (psd: the moment and localizing matrices of x*).
+ *  (S5) The bound of the primal X' (any X'): with r = b - A(X') and delta_j >= 0 such that
+ *       X'_j + delta_j I is positive semi-definite,
+ *         b^T y* = <C, X'> - <Z*, X'> + r^T y* <= U := <C, X'> + sum_k |r_k| Ybar_k
+ *                  + sum_j delta_j Tbar_j + sum_q max(0, -x_LP,q) Tbar_LP,q;
+ *       the library's own U is at most this (it may take, per eigenvector v of X'_j with eigenvalue
+ *       below its margin m, (m - lambda) min(v^T Z* v bound, Tbar_j |v|^2) instead: safe_bound.hpp).
+ *       Check: the certificate's U is at least the verifier's.
+ *  (S6) L' = tau^2 (o_0 - U) <= min f' over the snapped set (f' the snapped data's criterion).
+ *  (S7) The carry-back: L = (sqrt(L') - D / sqrt 2)^2 - unitSlack when sqrt(L') > D / sqrt 2, else
+ *       -unitSlack, is at most f(x*) (sqrt(g) >= sqrt(g') - D / sqrt 2 on the triangle inequality
+ *       in R^n, f >= g - unitSlack). Valid when lowerBound <= L.
+ * Every quantity relaxed in the safe direction keeps the proof. Exported when a relaxation stage on
+ * snapped data raised the bound above 0 (a point certified by the bound 0, f <= absTol, has none).
+ * The library builds A, b, C in floating point and takes that relaxation as exact (a relative ~1e-16
+ * rounding of its coefficients that U does not account for, like the canonical rotation's
+ * rounding of the data, doc/proofs.md); a verifier rebuilding it exactly finds U within a relative
+ * ~1e-12 of the certificate's (the residual term's Ybar magnifies the coefficients' rounding).
+ * verifyCertificate() rebuilds it in the library's floating point, bit for bit, and requires the
+ * rebuilt frame, snapping, rotation and o_0 equal to the certificate's. */
+constexpr int CERTIFICATE_SDP = 3;
+
 /** @brief Re-checks a certificate in the library's rigorous arithmetic (the certificates'
  * error-bounded decisions, src/certificate.hpp). Kind 1 and CERTIFICATE_WEIGHTED: the bound of (C2) recomputed from the
  * centres, bearings, point and l (mu_i recomputed as cos theta_i(x) - 1 and compared), with tau
  * proven for L again (Gershgorin or a Cholesky whose backward error is bounded). Kind 2: the bound
  * B2 of (K1)-(K4) recomputed from the centres, bearings and point (certificate 2's computation,
- * with its margins for libm's sin, cos and atan2).
- * @param certificate a Certificate of kind 1, 2 or CERTIFICATE_WEIGHTED.
+ * with its margins for libm's sin, cos and atan2). CERTIFICATE_INVERSE_DEPTH: the proof recomputed
+ * and required equal. CERTIFICATE_SDP: (S1)-(S7) with the rotation, snapping, frame and relaxation
+ * recomputed from the rays and x0c and required equal to the certificate's, the primal's U evaluated
+ * anew (no repair) and required not above the certificate's U, and L carried back from it.
+ * @param certificate a Certificate of kind 1, 2, CERTIFICATE_SDP, CERTIFICATE_WEIGHTED or CERTIFICATE_INVERSE_DEPTH.
  * @param lowerBound if not null, receives the recomputed bound (-inf when none follows).
  * @return true when (kind 1, CERTIFICATE_WEIGHTED) mu matches, certificate.tau does not exceed the proven lambda_min
  * bound and certificate.lowerBound does not exceed the recomputed bound, or (kind 2) a bound
