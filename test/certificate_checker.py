@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
-"""An independent checker of exported certificates (kinds 1, 2 and 4), written from the inequalities
+"""An independent checker of exported certificates (kinds 1, 2, 3, 4 and 5), written from the inequalities
 of modules/fisheyetri/include/opencv2/fisheyetri/certificate.hpp alone: no library code, the
 standard library only, exact rational arithmetic (fractions) on the certificate's doubles.
 
@@ -29,7 +29,14 @@ into the proof's frame enclosed as the header says, positive definiteness by an 
 the intervals' midpoints minus their largest row sum of radii, the boxes' cover by exact volumes
 and pairwise disjoint interiors. It needs the field "proof" (the header's numbers).
 
-Usage: certificate_checker.py FILE, FILE holding {"certificates": [{...}, ...]} or JSON Lines (one
+Kind 3 (the SDP step, CERTIFICATE_SDP): (S1)-(S2)'s distances and (S4)-(S7) exactly: the moment
+relaxation rebuilt in rationals from the proof's snapped rays and solver frame, U of the proof's
+primal X' computed exactly (its eigenvalue term from computed eigenvectors, the shifted X' proven
+positive definite), the carry-back with outward-rounded square roots (check_sdp; what it does not
+re-derive is listed there). Accepted when lowerBound <= the bound proven here; --bounds prints that
+bound after each verdict (a tab, then the bound).
+
+Usage: certificate_checker.py [--bounds] FILE, FILE holding {"certificates": [{...}, ...]} or JSON Lines (one
 certificate object per line: the CLI's --certificates-json) with the fields kind, centers (n x 3),
 bearings (n x 3), point (3), mu (n), l (n x n), tau, lowerBound (floats as JSON numbers that read
 back to the exported doubles: 17 significant digits or Python's repr; other keys are ignored).
@@ -301,6 +308,8 @@ def check(c):
         return check_convexity(c)
     if c.get("kind") == 5:
         return check_inverse_depth(c)
+    if c.get("kind") == 3:
+        return check_sdp(c)
     if c.get("kind") == KIND_WEIGHTED:
         return check_weighted(c)
     if c.get("kind") != 1:
@@ -919,6 +928,391 @@ def check_weighted(c):
     return check_lagrangian_scaled(c)
 
 
+
+# ---------------------------------------------------------------------------- kind 3 (the SDP step)
+#
+# certificate.hpp, CERTIFICATE_SDP, (S1)-(S7). The relaxation is rebuilt here in exact rationals
+# from the snapped rays and the solver frame of the proof (polynomials as dicts: exponent tuple over
+# (delta_0..2, eta_0..n-1) -> Fraction), the certificate's primal X' is paired with it and its
+# bound U of (S5) is computed exactly: r = the coefficients of Phi - p (Phi = sum of X'-weighted
+# block entries, p the objective), <C, X'> = Phi's constant, delta_j by a proven positive
+# definite X'_j + delta_j I (float Cholesky with its residual bounded exactly). Not re-derived here:
+# the distance bounds (S3) (taken from the proof), the angle terms of the moment box (math.acos with
+# the header rule's relative margin 1e-9) and the level test of (S2).
+
+SDP_LAYOUT = 1
+
+
+def _padd(p, q, f=1):
+    for m, v in q.items():
+        t = p.get(m, 0) + f * v
+        if t == 0:
+            p.pop(m, None)
+        else:
+            p[m] = t
+    return p
+
+
+def _pmul(p, q):
+    out = {}
+    for a, x in p.items():
+        for b, y in q.items():
+            m = tuple(i + j for i, j in zip(a, b))
+            t = out.get(m, 0) + x * y
+            if t == 0:
+                out.pop(m, None)
+            else:
+                out[m] = t
+    return out
+
+
+def _sdp_parse(c):
+    p = [Q(v) for v in c["proof"]]
+    pf = list(c["proof"])
+    at = [0]
+
+    def take(k=1):
+        if at[0] + k > len(p):
+            raise ValueError("the proof is truncated")
+        v = p[at[0]:at[0] + k]
+        at[0] += k
+        return v if k > 1 else v[0]
+
+    d = {}
+    if take() != SDP_LAYOUT:
+        raise ValueError("the proof is not of layout 1")
+    n = int(take())
+    if n != len(c["centers"]):
+        raise ValueError("the proof's view count is not the certificate's")
+    d["n"] = n
+    d["sparse"], d["cheirality"], d["box"], d["ball"] = [int(v) for v in take(4)]
+    d["minRel"], d["maxRel"] = take(2)
+    d["origin"], d["scale"] = take(3), take()
+    d["R"] = take(9)
+    d["x0c"] = take(3)
+    d["snapped"] = int(take())
+    d["D"], d["unitSlack"] = take(2)
+    if d["snapped"] != 1:
+        raise ValueError("not snapped data")
+    d["cs"] = [take(3) for _ in range(n)]
+    d["ws"] = [take(3) for _ in range(n)]
+    d["givenLow"] = [take() for _ in range(n)]
+    d["x0"] = take(3)
+    d["tau"], d["sigma"], d["eps"], d["rho"], d["f0"] = take(5)
+    for name in ("dLow", "dHigh", "dLowT", "dHighT"):
+        d[name] = [take() for _ in range(n)]
+    d["o0"], d["U"], d["Ls"] = take(3)
+    B = int(take())
+    sizes = [int(take()) for _ in range(B)]
+    d["X"] = [[[take() for _ in range(m)] for _ in range(m)] for m in sizes]
+    lp = int(take())
+    d["xLp"] = [take() for _ in range(lp)]
+    if at[0] != len(p):
+        raise ValueError("the proof has trailing numbers")
+    d["float"] = pf
+    return d
+
+
+def _sdp_relaxation(d):
+    """The blocks of (S4) as lists of entries: PSD blocks [(basis size, {(a, b): linear functional})],
+    LP rows [functional], the objective functional; a functional is {monomial: coef} with the
+    eliminated first moments of eta substituted (monomial () the constant)."""
+    n, N = d["n"], 3 + d["n"]
+    tau, sigma = d["tau"], d["sigma"]
+    zero = (0,) * N
+
+    def mono(**e):
+        m = [0] * N
+        for k, v in e.items():
+            m[int(k[1:])] += v
+        return tuple(m)
+
+    def var(k):
+        m = [0] * N
+        m[k] = 1
+        return tuple(m)
+
+    def const(v):
+        return {zero: Q(v)} if v != 0 else {}
+
+    objective, equality, ineq = {}, [], []
+    for i in range(n):
+        d0 = [d["x0"][k] - d["cs"][i][k] for k in range(3)]
+        r0 = Q(math.sqrt(float(d0[0]) ** 2 + float(d0[1]) ** 2 + float(d0[2]) ** 2))  # any r0 > 0 is valid
+        u0 = [v / r0 for v in d0]
+        a = sigma / r0
+        q = [_padd(const(u0[k]), {var(k): a}) for k in range(3)]
+        s_ = _padd(const(1), {var(3 + i): tau})
+        w = d["ws"][i]
+        for k in range(3):
+            e = _padd(const(w[k]), _pmul(s_, q[k]), -1)
+            _padd(objective, _pmul(e, e), Q(1, 2) / (n * tau * tau))
+        qq = {}
+        for k in range(3):
+            _padd(qq, _pmul(q[k], q[k]))
+        l = _padd(_pmul(_pmul(s_, s_), qq), const(-1))
+        equality.append({m: v / tau for m, v in l.items()})
+        wq = {}
+        for k in range(3):
+            _padd(wq, q[k], w[k])
+        away = _padd(dict(qq), const(-(d["eps"] / r0) ** 2))
+        ineq.append(("lp", i, s_))
+        ineq.append(("cheir", i, wq))
+        ineq.append(("lp", i, away))
+        d.setdefault("r0", []).append(r0)
+        d.setdefault("qq", []).append(qq)
+    m = const(1)
+    for k in range(3):
+        xk = _padd(const(d["x0"][k] / d["rho"]), {var(k): sigma / d["rho"]})
+        _padd(m, _pmul(xk, xk), -1)
+    ineq.append(("lp", 0, m))
+    if d["ball"]:
+        for i in range(n):
+            R = max(Q(1), d["dHigh"][i] / d["r0"][i])
+            ineq.append(("lp", i, _padd(const(R * R), d["qq"][i], -1)))
+    if d["box"]:
+        for i in range(n):
+            r0 = d["r0"][i]
+            L = max(Q(0), (1 - r0 / d["dHigh"][i]) / tau)
+            H = max(Q(0), (r0 / d["dLow"][i] - 1) / tau)
+            ineq.append(("box", i, _pmul(_padd(const(L), {var(3 + i): 1}), _padd(const(H), {var(3 + i): -1}))))
+    # normalized by the largest |coefficient| (a positive scaling, as the library's)
+    ineq = [(t, i, {mm: v / max(abs(x) for x in pol.values()) for mm, v in pol.items()}) for t, i, pol in ineq]
+    # elimination of eta_i's first moment: L(l_i) = 0
+    elim = {}
+    for i in range(n):
+        e = var(3 + i)
+        piv = equality[i][e]
+        elim[e] = {mm: -v / piv for mm, v in equality[i].items() if mm != e}
+
+    def L(poly, f=1):
+        out = {}
+        for mm, v in poly.items():
+            if mm in elim:
+                _padd(out, elim[mm], v * f)
+            else:
+                _padd(out, {mm: v * f})
+        return out
+
+    def clique_vars(ci):
+        return list(range(N)) if not d["sparse"] else [0, 1, 2, 3 + ci]
+
+    def gram(ci):
+        vs = clique_vars(ci)
+        basis = [(zero, 1)] + [(var(v), 1) for v in vs]
+        for e in vs:
+            if e >= 3:
+                for k in range(3):
+                    basis.append((tuple(x + y for x, y in zip(var(e), var(k))), tau))
+        return basis
+
+    psd, lp = [], []
+    for ci in range(n if d["sparse"] else 1):
+        basis = gram(ci)
+        entries = {}
+        for a in range(len(basis)):
+            for b in range(a, len(basis)):
+                mm = tuple(x + y for x, y in zip(basis[a][0], basis[b][0]))
+                entries[(a, b)] = L({mm: basis[a][1] * basis[b][1]})
+        psd.append((len(basis), entries))
+    boxes = []
+    for t, i, pol in ineq:
+        ci = i if d["sparse"] else 0
+        if t == "cheir" and d["cheirality"] != 0:
+            vs = clique_vars(ci)
+            basis = [(zero, 1)] + [(var(v), 1) for v in vs if d["cheirality"] == 2 or v >= 3]
+        elif t == "box":
+            basis = [(zero, 1)] + [(var(k), tau) for k in range(3)]
+        else:
+            lp.append(L(pol))
+            continue
+        entries = {}
+        for a in range(len(basis)):
+            for b in range(a, len(basis)):
+                mm = tuple(x + y for x, y in zip(basis[a][0], basis[b][0]))
+                entries[(a, b)] = L(_pmul(pol, {mm: 1}), basis[a][1] * basis[b][1])
+        (boxes if t == "box" else psd).append((len(basis), entries))
+    return psd + boxes, lp, L(objective)
+
+
+def _sdp_moment_box(d):
+    """zmax of (S4) (MomentRelaxation::momentBounds()'s rule): |delta_k| <= D, |eta_i| <= ..."""
+    n = d["n"]
+    f0 = float(d["f0"])
+    cmin = 1.0 - n * f0 * (1.0 + 1e-9) - 1e-15
+    theta = math.acos(min(1.0, cmin)) if cmin > -1.0 else math.pi
+    xf = [float(v) for v in d["x0"]]
+    D = float(d["rho"]) + math.sqrt(sum(v * v for v in xf))
+    for i in range(n):
+        d0 = [xf[k] - float(d["cs"][i][k]) for k in range(3)]
+        r0 = math.sqrt(sum(v * v for v in d0))
+        off = math.acos(max(-1.0, min(1.0, sum(float(d["ws"][i][k]) * d0[k] for k in range(3)) / r0)))
+        radial = max(float(d["dHighT"][i]) - r0, r0 - float(d["dLowT"][i]))
+        D = min(D, radial + r0 * min(2.0, (theta + off) * (1.0 + 1e-9)) + 1e-12 * r0)
+    zmax = [Q(D) / d["sigma"] * Q(1000000001, 1000000000)] * 3
+    for i in range(n):
+        r0 = d["r0"][i]
+        lo = (r0 / d["dHighT"][i] - 1) / d["tau"]
+        hi = (r0 / d["dLowT"][i] - 1) / d["tau"]
+        zmax.append(max(abs(lo), abs(hi)))
+    return zmax
+
+
+def _lambda_shift(X):
+    """The least delta >= 0 found with X + delta I proven positive definite (None when none is)."""
+    m = len(X)
+    top = max(abs(float(X[a][a])) for a in range(m)) or 1.0
+    for k in range(60, 0, -2):
+        delta = Q(top) * Q(1, 1 << k) if k < 60 else Q(0)
+        A = [[X[a][b] + (delta if a == b else 0) for b in range(m)] for a in range(m)]
+        if _proven_positive_definite(A, exact_fallback=False):
+            return delta
+    return None
+
+
+def _jacobi_eigen(A):
+    """Eigenpairs of the symmetric float matrix A by cyclic Jacobi: (values, vectors as columns)."""
+    m = len(A)
+    a = [row[:] for row in A]
+    V = [[1.0 if i == j else 0.0 for j in range(m)] for i in range(m)]
+    for _ in range(100):
+        off = sum(a[i][j] * a[i][j] for i in range(m) for j in range(m) if i != j)
+        if off <= 1e-60 * max(1e-300, sum(a[i][i] * a[i][i] for i in range(m))):
+            break
+        for p_ in range(m - 1):
+            for q in range(p_ + 1, m):
+                if a[p_][q] == 0.0:
+                    continue
+                theta = (a[q][q] - a[p_][p_]) / (2.0 * a[p_][q])
+                t = (1.0 if theta >= 0 else -1.0) / (abs(theta) + math.sqrt(theta * theta + 1.0))
+                cs = 1.0 / math.sqrt(t * t + 1.0)
+                sn = t * cs
+                for k in range(m):
+                    akp, akq = a[k][p_], a[k][q]
+                    a[k][p_], a[k][q] = cs * akp - sn * akq, sn * akp + cs * akq
+                for k in range(m):
+                    apk, aqk = a[p_][k], a[q][k]
+                    a[p_][k], a[q][k] = cs * apk - sn * aqk, sn * apk + cs * aqk
+                for k in range(m):
+                    vkp, vkq = V[k][p_], V[k][q]
+                    V[k][p_], V[k][q] = cs * vkp - sn * vkq, sn * vkp + cs * vkq
+    return [a[i][i] for i in range(m)], V
+
+
+def _eigenvalue_term(X, entries, ybar, zero):
+    """An upper bound of -<Z*, X> for every psd Z* = Z(y*) with |y*_k| <= Ybar_k (S5): X + sum_i s_i
+    v_i v_i^T + g I proven positive definite (v_i the computed eigenvectors of X with eigenvalues
+    below a margin, s_i their shortfall), then -<Z*, X> <= sum_i s_i v_i^T Z* v_i + g tr Z*, with
+    v^T Z* v <= min(|v^T C v| + sum_k |v^T A_k v| Ybar_k, tr Z* |v|^2) and tr Z* <= Tbar."""
+    m = len(X)
+    tr = sum(abs(entries[(a, a)].get(zero, 0)) + sum(abs(v) * ybar(mm) for mm, v in entries[(a, a)].items() if mm != zero)
+             for a in range(m))
+    Xf = [[float(v) for v in row] for row in X]
+    lam, V = _jacobi_eigen(Xf)
+    top = max(abs(v) for v in lam) or 1.0
+    margin = 16.0 * m * 2.220446049250313e-16 * top
+    low = [i for i in range(m) if lam[i] < margin]
+    if not low:
+        if _proven_positive_definite(X, exact_fallback=False):
+            return Q(0)
+    shifts = [(Q(margin - lam[i]), [Q(V[k][i]) for k in range(m)]) for i in low]
+    for g in [Q(0)] + [Q(margin) * Q(4) ** k for k in range(-10, 4, 2)]:
+        A = [[X[a][b] + (g if a == b else 0) + sum(si * v[a] * v[b] for si, v in shifts) for b in range(m)] for a in range(m)]
+        if _proven_positive_definite(A, exact_fallback=False):
+            term = g * tr
+            for si, v in shifts:
+                fn = {}
+                for (a, b), f in entries.items():
+                    w = v[a] * v[b] * (1 if a == b else 2)
+                    if w:
+                        _padd(fn, f, w)
+                bound = abs(fn.get(zero, 0)) + sum(abs(x) * ybar(mm) for mm, x in fn.items() if mm != zero)
+                term += si * min(bound, tr * sum(x * x for x in v))
+            return term
+    delta = _lambda_shift(X)
+    return None if delta is None else delta * tr
+
+
+def check_sdp(c):
+    """Kind 3 (CERTIFICATE_SDP): (S4)-(S7) exactly on the proof's snapped data and frame, with the
+    (S1)-(S2) distances of the snapping. "accept" when lowerBound <= the bound proven here."""
+    d = _sdp_parse(c)
+    n = d["n"]
+    # (S1)-(S2): e >= ||R^T R - I||_F, the world data in the canonical frame by R^T, the snapping's
+    # distances dc_i and d_i, then D^2 >= mean d_i^2 and eps' <= eps - max dc_i.
+    R = [d["R"][0:3], d["R"][3:6], d["R"][6:9]]
+    E2 = sum((sum(R[k][a] * R[k][b] for k in range(3)) - (1 if a == b else 0)) ** 2 for a in range(3) for b in range(3))
+    e = sqrt_lo_hi(E2)[1]
+    if not e < Q(1, 10 ** 6):
+        return "reject R is not a rotation to 1e-6"
+    dsum, dcmax = Q(0), Q(0)
+    for i in range(n):
+        ci = [(Q(c["centers"][i][k]) - d["origin"][k]) / d["scale"] for k in range(3)]
+        wi = [Q(v) for v in c["bearings"][i]]
+        C = [sum(R[k][a] * ci[k] for k in range(3)) for a in range(3)]
+        W = [sum(R[k][a] * wi[k] for k in range(3)) for a in range(3)]
+        dc = sqrt_lo_hi(sum((d["cs"][i][a] - C[a]) ** 2 for a in range(3)))[1] + e * sqrt_lo_hi(dot(ci, ci))[1]
+        dw = sqrt_lo_hi(sum((d["ws"][i][a] - W[a]) ** 2 for a in range(3)))[1] + e * sqrt_lo_hi(dot(wi, wi))[1]
+        if not d["givenLow"][i] > 0:
+            return "reject l_%d <= 0" % i
+        di = dw + 2 * dc / d["givenLow"][i]
+        dsum += di * di
+        dcmax = max(dcmax, dc)
+    if not d["D"] * d["D"] * n >= dsum:
+        return "reject D is below sqrt(mean d_i^2): the snapped data are not the rays' (S2)"
+    if not d["eps"] <= d["minRel"] - dcmax:
+        return "reject eps' above eps - max dc_i (S2)"
+    # (S4)-(S5)
+    psd, lp, objective = _sdp_relaxation(d)
+    if len(psd) != len(d["X"]) or any(m != len(X) for (m, _), X in zip(psd, d["X"])) or len(lp) != len(d["xLp"]):
+        return "reject the primal's blocks are not the relaxation's"
+    zmax = _sdp_moment_box(d)
+
+    def ybar(mm):
+        v = Q(1)
+        for k, ex in enumerate(mm):
+            if ex:
+                v *= zmax[k] ** ex
+        return v
+
+    zero = (0,) * (3 + n)
+    phi = {}
+    tbar = Q(0)
+    for (m, entries), X in zip(psd, d["X"]):
+        for a in range(m):
+            for b in range(m):
+                if X[a][b] != X[b][a]:
+                    return "reject a primal block is not symmetric"
+        for (a, b), fn in entries.items():
+            _padd(phi, fn, X[a][b] * (1 if a == b else 2))
+        term = _eigenvalue_term(X, entries, ybar, zero)
+        if term is None:
+            return "reject a primal block's lambda_min is not bounded"
+        tbar += term
+    for fn, x in zip(lp, d["xLp"]):
+        _padd(phi, fn, x)
+        if x < 0:
+            tbar += -x * (abs(fn.get(zero, 0)) + sum(abs(v) * ybar(mm) for mm, v in fn.items() if mm != zero))
+    residual = dict(phi)
+    _padd(residual, objective, -1)
+    rterm = sum(abs(v) * ybar(mm) for mm, v in residual.items() if mm != zero)
+    U = phi.get(zero, 0) + rterm + tbar
+    o0 = objective.get(zero, 0)
+    Ls = d["tau"] ** 2 * (o0 - U)  # (S6)
+    # (S7): L = (sqrt(L') - D / sqrt 2)^2 - unitSlack, rounded down.
+    if Ls <= 0:
+        L = min(Ls, Q(0))
+    else:
+        root = sqrt_lo_hi(Ls)[0] - sqrt_lo_hi(d["D"] * d["D"] / 2)[1]
+        L = root * root - d["unitSlack"] if root > 0 else -d["unitSlack"]
+    c["_proven"] = float(L)
+    c["_U"] = (float(U), float(d["U"]))
+    if not Q(c["lowerBound"]) <= L:
+        return "reject lowerBound %r above the proven %r (U %r: residual term %r, eigenvalue term %r; the certificate's U %r)" % (
+            c["lowerBound"], float(L), float(U), float(rterm), float(tbar), float(d["U"]))
+    return "accept"
+
+
 def certificates_of(text):
     """The certificates of a file: {"certificates": [...]} (one JSON document) or JSON Lines (one
     object per line, as the CLI's --certificates-json writes; blank lines ignored)."""
@@ -932,13 +1326,17 @@ def certificates_of(text):
 
 
 def main():
-    with open(sys.argv[1]) as f:
+    # --bounds: each line also gets a tab and the bound proven here (kind 3; "nan" when none).
+    bounds = "--bounds" in sys.argv[1:]
+    path = [a for a in sys.argv[1:] if a != "--bounds"][0]
+    with open(path) as f:
         text = f.read()
     for c in certificates_of(text):
         try:
-            print(check(c))
+            verdict = check(c)
         except (KeyError, TypeError, ValueError, ZeroDivisionError) as e:
-            print("reject malformed: %s" % e)
+            verdict = "reject malformed: %s" % e
+        print(verdict + ("\t%r" % c.get("_proven", float("nan")) if bounds else ""))
 
 
 if __name__ == "__main__":

@@ -60,7 +60,7 @@ std::string json(const ft::Certificate& c) {
 }
 
 // The checker's verdict on each certificate ("accept" or "reject ..."); empty when python3 is missing.
-std::vector<std::string> independentVerdicts(const std::vector<ft::Certificate>& certificates) {
+std::vector<std::string> independentVerdicts(const std::vector<ft::Certificate>& certificates, bool bounds = false) {
     // One file per process and test: ctest runs tests in parallel, and other checkouts share /tmp.
     const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
     const std::string path = ::testing::TempDir() + "fisheyetri_certificates_" + std::to_string(::getpid()) + "_" +
@@ -72,7 +72,8 @@ std::vector<std::string> independentVerdicts(const std::vector<ft::Certificate>&
         f << "\n]}\n";
     }
     const std::string out = path + ".out";
-    const std::string cmd = std::string("python3 '") + FISHEYETRI_CERTIFICATE_CHECKER + "' '" + path + "' > '" + out + "'";
+    const std::string cmd = std::string("python3 '") + FISHEYETRI_CERTIFICATE_CHECKER + "' " + (bounds ? "--bounds " : "") + "'" +
+                            path + "' > '" + out + "'";
     if (std::system(cmd.c_str()) != 0) return {};
     std::vector<std::string> lines;
     std::ifstream f(out);
@@ -474,6 +475,8 @@ size_t sdpFirstBlockOffset(const ft::Certificate& c) {
 // perturbed, a bearing turned 0.1 rad, the box shrunk: dHigh_0 x 0.9, the proof truncated).
 TEST(CertificateExport, SdpCertificatesAreVerifiedAndTamperedOnesRejected) {
     int certified = 0, exported = 0, trivial = 0, tampered = 0, rejected = 0;
+    std::vector<ft::Certificate> all;  // valid, then its tampered ones (for the independent checker)
+    std::vector<int> expectedValid;
     for (uint64_t k = 0; k < 40; ++k) {
         ft::SyntheticSettings s;
         s.numCameras = 2 + static_cast<int>(k % 5);
@@ -517,6 +520,7 @@ TEST(CertificateExport, SdpCertificatesAreVerifiedAndTamperedOnesRejected) {
         std::string why;
         EXPECT_TRUE(ft::verifyCertificate(c, &recomputed, &why)) << "instance " << k << ": " << why;
         EXPECT_EQ(c.lowerBound, recomputed) << "instance " << k;
+        all.push_back(c), expectedValid.push_back(1);
         std::vector<ft::Certificate> bad;
         ft::Certificate t = c;
         t.lowerBound = std::nextafter(c.lowerBound, 1.0);  // the bound raised by one ulp
@@ -548,6 +552,7 @@ TEST(CertificateExport, SdpCertificatesAreVerifiedAndTamperedOnesRejected) {
             EXPECT_FALSE(accepted) << "instance " << k << " tampering " << b;
             EXPECT_NE(std::string::npos, reason.find(expectedReason[b])) << "instance " << k << " tampering " << b << ": " << reason;
             rejected += !accepted;
+            all.push_back(bad[b]), expectedValid.push_back(0);
         }
     }
     std::printf("[ certificate export ] METHOD_SDP, 40 held-out points: %d certified, %d exported as kind 3 (%d certified by "
@@ -555,4 +560,56 @@ TEST(CertificateExport, SdpCertificatesAreVerifiedAndTamperedOnesRejected) {
                 certified, exported, trivial, rejected, tampered);
     EXPECT_GE(exported, 30);
     EXPECT_EQ(certified, exported + trivial);
+    // The independent checker (test/certificate_checker.py, check_sdp: the relaxation rebuilt in exact
+    // rationals from the proof's data, U of (S5) computed exactly). Its bound L_v must certify each
+    // valid point at the SDP tolerance and lie within 1e-6 relative of the exported bound; each
+    // certificate with the bound raised by 1e-6 relative, a bearing turned, or X'_0(0, 0) perturbed must
+    // be rejected by it. Its strict verdict (lowerBound <= L_v) is counted against verifyCertificate's.
+    std::vector<ft::Certificate> checked;
+    std::vector<int> role;  // 0 valid, 1 must be rejected by the checker, 2 counted only
+    for (size_t k = 0; k < all.size(); ++k) {
+        checked.push_back(all[k]);
+        role.push_back(expectedValid[k] ? 0 : 2);
+        if (expectedValid[k]) {
+            ft::Certificate t = all[k];
+            t.lowerBound = all[k].lowerBound * (1.0 + 1e-6);
+            checked.push_back(t), role.push_back(1);
+        }
+    }
+    // Roles 1 among the tampered of the library's list: a bearing turned (3), X' perturbed (2).
+    for (size_t k = 0; k < checked.size(); ++k)
+        if (role[k] == 2) {
+            const size_t b = k % 8;  // per instance: valid, raised, then the six tamperings
+            if (b == 2 + 3 || b == 2 + 2) role[k] = 1;
+        }
+    const std::vector<std::string> lines = independentVerdicts(checked, true);
+    if (lines.empty()) GTEST_SKIP() << "python3 not available: the independent checker did not run";
+    ASSERT_EQ(lines.size(), checked.size());
+    int agree = 0, strictValid = 0, certifiedValid = 0, mustReject = 0, rejectedByChecker = 0;
+    double worstGap = 0.0;
+    for (size_t k = 0; k < checked.size(); ++k) {
+        const size_t tab = lines[k].rfind('\t');
+        ASSERT_NE(std::string::npos, tab) << lines[k];
+        const std::string verdict = lines[k].substr(0, tab);
+        const double proven = std::strtod(lines[k].c_str() + tab + 1, nullptr);
+        const bool independent = verdict == "accept";
+        const bool library = ft::verifyCertificate(checked[k]);
+        agree += independent == library;
+        if (role[k] == 0) {
+            strictValid += independent;
+            const double lb = checked[k].lowerBound;
+            ASSERT_TRUE(std::isfinite(proven)) << "certificate " << k << ": " << verdict;
+            worstGap = std::max(worstGap, (lb - proven) / lb);
+            EXPECT_LE(lb - proven, 1e-6 * lb) << "certificate " << k << ": " << verdict;
+            certifiedValid += lb - proven <= 1e-6 * lb;
+        } else if (role[k] == 1) {
+            ++mustReject;
+            EXPECT_FALSE(independent) << "certificate " << k;
+            rejectedByChecker += !independent;
+        }
+    }
+    std::printf("[ certificate export ] kind 3, independent checker: %d of %d valid within 1e-6 of their bound (worst "
+                "relative gap %.3g), %d strictly accepted (lowerBound <= its bound); %d of %d tampered rejected; strict "
+                "verdicts agree with verifyCertificate on %d of %zu\n",
+                certifiedValid, exported, worstGap, strictValid, rejectedByChecker, mustReject, agree, checked.size());
 }
