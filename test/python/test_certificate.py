@@ -53,13 +53,17 @@ def test_a_point_certified_by_certificate_1_carries_a_certificate_that_verifies(
         assert v.lowerBound == c.lowerBound
 
 
-def test_no_certificate_without_the_setting_or_without_certificate_1():
+def test_no_certificate_without_the_setting_and_kind_3_from_the_sdp_step():
     seen_other = 0
     for inst in held_out(40):
         assert ft.triangulate(inst.cameras, inst.imagePoints).certificate is None
         r = ft.triangulate(inst.cameras, inst.imagePoints, exportCertificates=True, method=ft.METHOD_SDP)
-        assert r.certificate is None  # certifiedBy 3: not exported (yet)
-        seen_other += r.exact
+        if not r.exact or r.residualLowerBound <= 0:
+            assert r.certificate is None  # not certified, or by the bound 0 (no stage's data)
+            continue
+        assert r.certificate.kind == 3  # the SDP step's certificate (test_certificate_sdp.py)
+        assert ft.verifyCertificate(r.certificate)
+        seen_other += 1
     assert seen_other > 0
 
 
