@@ -11,7 +11,10 @@ A point is kept when its estimate is finite, its status is OK or NOT_CERTIFIED (
 the solver could not prove globally optimal; ``exact`` says which) and at least two observations
 are inliers. Rejected observations leave the track; the observations of dropped points are all
 unlinked. An observation whose pixel does not lift to a ray in its camera (outside the lens model's
-valid region) is unlinked before the solve, so that it cannot take its point with it.
+valid region) is unlinked, so that it cannot take its point with it: the solve lifts every pixel
+once (its viewStatus says which lift) and a point with such an observation is solved again without
+it, so each point's result is the one of a solve on its lifting observations alone. (The progress
+callback counts the points of the first solve, which include those.)
 
 A track that holds the same image twice (COLMAP allows it: two point2Ds of one image linked to one
 point) goes into the solve with one observation of that image, the one that agrees better with the
@@ -90,13 +93,34 @@ class RetriangulationResult:
     certificates: Optional[List[Any]] = None
 
 
+def _rows(a: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """a[index] for a 2-D or 3-D array, as a new C-contiguous array: np.take along axis 0 gives the same
+    values several times faster than fancy indexing of a multi-dimensional array."""
+    return np.take(a, index, axis=0)
+
+
+def _stable_argsort_small(a: np.ndarray) -> np.ndarray:
+    """np.argsort(a, kind="stable") of non-negative integers: by numpy's radix sort of uint16 (about ten
+    times faster than its timsort of int64) when they fit, else in two stable passes of 16 bits each
+    (the low digit, then the high one) below 2^32. A stable sort's permutation is unique, so the
+    result is the same either way."""
+    if len(a) and a.dtype.kind in "iu" and int(a.min()) >= 0:
+        top = int(a.max())
+        if top < 65536:
+            return np.argsort(a.astype(np.uint16), kind="stable")
+        if top < 2 ** 32:
+            order = np.argsort((a & 0xFFFF).astype(np.uint16), kind="stable")
+            return order[np.argsort((a[order] >> 16).astype(np.uint16), kind="stable")]
+    return np.argsort(a, kind="stable")
+
+
 class _ImageGroups:
     """The rows of each image in one sort: `order` (the rows by image, each image's rows in row
     order) and [start, end) slices of it, one projectPoints / liftPoints call per image on a
     contiguous slice (no per-image gathers or scatters)."""
 
     def __init__(self, image_index: np.ndarray):
-        self.order = np.argsort(image_index, kind="stable")
+        self.order = _stable_argsort_small(image_index)
         cut = np.flatnonzero(np.diff(image_index[self.order])) + 1 if len(image_index) else np.zeros(0, np.int64)
         self.starts = np.r_[0, cut].astype(np.int64) if len(image_index) else np.zeros(0, np.int64)
         self.ends = np.r_[cut, len(image_index)].astype(np.int64) if len(image_index) else np.zeros(0, np.int64)
@@ -108,17 +132,22 @@ def _reprojection_errors(cameras: List[Any], image_index: np.ndarray, xyz: np.nd
     """(M,) |project(xyz[m], cameras[image_index[m]]) - uv[m]| in px (NaN where the point does not
     project), one projectPoints call per image."""
     g = groups if groups is not None else _ImageGroups(image_index)
-    xyz_s = np.ascontiguousarray(xyz[g.order])
-    uv_hat = np.empty((len(image_index), 2))
-    ok = np.zeros(len(image_index), dtype=bool)
+    out = np.empty(len(image_index))
+    out[g.order] = _sorted_reprojection_errors(cameras, g, _rows(xyz, g.order), _rows(uv, g.order))
+    return out
+
+
+def _sorted_reprojection_errors(cameras: List[Any], g: _ImageGroups, xyz_s: np.ndarray, uv_s: np.ndarray) -> np.ndarray:
+    """_reprojection_errors in g's order: xyz_s, uv_s and the result are the rows g.order."""
+    uv_hat = np.empty((len(uv_s), 2))
+    ok = np.zeros(len(uv_s), dtype=bool)
+    lift_ok = int(ft.LIFT_OK)
     for a, b, im in zip(g.starts.tolist(), g.ends.tolist(), g.images.tolist()):
         u, st = ft.projectPoints(xyz_s[a:b], cameras[im], return_status=True)
-        uv_hat[a:b] = np.asarray(u).reshape(-1, 2)
-        ok[a:b] = np.asarray(st).reshape(-1) == int(ft.LIFT_OK)
-    e = np.where(ok, np.linalg.norm(uv_hat - uv[g.order], axis=1), np.nan)
-    out = np.empty(len(image_index))
-    out[g.order] = e
-    return out
+        uv_hat[a:b] = u
+        ok[a:b] = st == lift_ok
+    d = uv_hat - uv_s
+    return np.where(ok, np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]), np.nan)  # np.linalg.norm(d, axis=1)
 
 
 def _lifts(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray) -> np.ndarray:
@@ -130,24 +159,28 @@ def _bearings(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray,
               groups: Optional[_ImageGroups] = None) -> np.ndarray:
     """(M, 3) unit rays in the camera frame of each pixel (NaN where liftPoints does not give LIFT_OK)."""
     g = groups if groups is not None else _ImageGroups(image_index)
-    uv_s = np.ascontiguousarray(uv[g.order], dtype=np.float64)
+    uv_s = _rows(np.asarray(uv, dtype=np.float64), g.order)
     b_s = np.empty((len(image_index), 3))
     ok = np.zeros(len(image_index), dtype=bool)
+    lift_ok = int(ft.LIFT_OK)
     for a, b, im in zip(g.starts.tolist(), g.ends.tolist(), g.images.tolist()):
         bb, st = ft.liftPoints(uv_s[a:b], cameras[im], return_status=True)
-        b_s[a:b] = np.asarray(bb, dtype=float).reshape(-1, 3)
-        ok[a:b] = np.asarray(st).reshape(-1) == int(ft.LIFT_OK)
-    b_s[~ok] = np.nan
-    b_s[ok] /= np.linalg.norm(b_s[ok], axis=1, keepdims=True)
-    out = np.empty((len(image_index), 3))
-    out[g.order] = b_s
-    return out
+        b_s[a:b] = bb
+        ok[a:b] = st == lift_ok
+    if ok.all():
+        b_s /= np.linalg.norm(b_s, axis=1, keepdims=True)
+    else:
+        b_s[~ok] = np.nan
+        b_s[ok] /= np.linalg.norm(b_s[ok], axis=1, keepdims=True)
+    inverse = np.empty(len(image_index), dtype=np.int64)
+    inverse[g.order] = np.arange(len(image_index))
+    return _rows(b_s, inverse)  # out[g.order] = b_s
 
 
 def _angles_at(R: np.ndarray, t: np.ndarray, bearings: np.ndarray, image_index: np.ndarray, X: np.ndarray) -> np.ndarray:
     """(K,) angle (rad) between each bearing and the direction to X[k] in its camera (R, t: cam_from_world
     per image); NaN where X is not finite."""
-    Xc = np.einsum("kij,kj->ki", R[image_index], X) + t[image_index]
+    Xc = np.einsum("kij,kj->ki", _rows(R, image_index), X) + _rows(t, image_index)
     c = np.linalg.norm(np.cross(bearings, Xc), axis=1)
     return np.arctan2(c, np.einsum("ki,ki->k", bearings, Xc))
 
@@ -196,21 +229,45 @@ def retriangulate_model(
     P, M = model.num_points, len(model.track_image)
     point_of = model.track_point_index()
     image_of = model.track_image_index
-    uv = model.p2d_xy[model.track_flat] - 0.5  # COLMAP pixel centres at +0.5 -> ours (colmapToOpenCVPixels)
+    uv = _rows(model.p2d_xy, model.track_flat) - 0.5  # COLMAP pixel centres at +0.5 -> ours (colmapToOpenCVPixels)
     # A pixel outside its camera's valid region (say, a corner beyond the lens model's range) would
-    # make its whole point OUTSIDE_VALID_REGION: such observations are unlinked before the solve.
+    # make its whole point OUTSIDE_VALID_REGION: such observations are unlinked (module doc).
+    # Only the elements of a (point, image) pair held twice or more are lifted here (their rays are
+    # step 2's); whether the others lift, the first solve says (its viewStatus), below. The rows by
+    # image, each image's in row order, are in (image, point, row) order: such pairs are equal neighbours.
+    n_img = max(model.num_images, 1)
     groups = _ImageGroups(image_of)
-    bearings = _bearings(cameras, image_of, uv, groups)
-    lifts = np.all(np.isfinite(bearings), axis=1)
+    # The input model's reprojection errors (error_before): _reprojection_errors(cameras, image_of,
+    # model.xyz[point_of], uv, groups) with one gather of each.
+    before = np.zeros(0)
+    if M:
+        before = np.empty(M)
+        before[groups.order] = _sorted_reprojection_errors(cameras, groups, _rows(model.xyz, point_of[groups.order]),
+                                                           _rows(uv, groups.order))
+    twice = np.zeros(M, dtype=bool)
+    if M > 1:
+        pair = (point_of * n_img + image_of)[groups.order]
+        same = pair[1:] == pair[:-1]
+        twice[groups.order[1:][same]] = True
+        twice[groups.order[:-1][same]] = True
+    repeated = np.flatnonzero(twice)
+    # The elements in (point, image, element) order: each solve gets its rows in it, the order
+    # triangulateObservations would sort them into (by point, then camera), so it sorts nothing.
+    by_point = groups.order[_stable_argsort_small(point_of[groups.order])] if M else np.zeros(0, np.int64)
+    bearings = _bearings(cameras, image_of[repeated], _rows(uv, repeated))  # (len(repeated), 3)
+    at_repeated = np.full(M, -1, dtype=np.int64)  # element -> its row of `bearings`
+    at_repeated[repeated] = np.arange(len(repeated))
+    lifts = np.ones(M, dtype=bool)
+    lifts[repeated] = np.all(np.isfinite(bearings), axis=1)
     # The same image twice in a track: groups of lifting elements with one (point, image) key; the
     # first of each group is solved first (chosen), the choice is then decided at the point (module doc).
     chosen = lifts.copy()
     group = np.zeros(0, np.int64)
-    lifting = np.flatnonzero(lifts)
+    lifting = repeated[lifts[repeated]]
     if len(lifting):
-        key = point_of[lifting] * max(model.num_images, 1) + image_of[lifting]
+        key = point_of[lifting] * n_img + image_of[lifting]
         order = lifting[np.argsort(key, kind="stable")]
-        skey = point_of[order] * max(model.num_images, 1) + image_of[order]
+        skey = point_of[order] * n_img + image_of[order]
         new_group = np.ones(len(order), bool)
         new_group[1:] = skey[1:] != skey[:-1]
         chosen[order[~new_group]] = False
@@ -227,7 +284,7 @@ def retriangulate_model(
         if not len(rows):
             return None
         return ft.triangulateObservations(
-            cameras, point_of[rows], image_of[rows].astype(np.int32), np.ascontiguousarray(uv[rows]),
+            cameras, point_of[rows], image_of[rows].astype(np.int32), _rows(uv, rows),
             progress if with_progress else None, method=method, **settings,
         )
 
@@ -243,31 +300,51 @@ def retriangulate_model(
     ang = np.full(M, np.nan)
 
     def fill(batch, rows: np.ndarray, points: Optional[np.ndarray] = None) -> None:
-        """Writes the batch's results; `points`: only these point rows (the others are left as they are)."""
+        """Writes the batch's results; `points`: (P,) bool, only these points (the others are left as they are)."""
         idx = np.asarray(batch.pointIndices, dtype=np.int64)
-        take = np.ones(len(idx), bool) if points is None else np.isin(idx, points)
-        xyz[idx[take]] = np.asarray(batch.points).reshape(-1, 3)[take]
+        take = np.ones(len(idx), bool) if points is None else points[idx]
+        at = idx if points is None else idx[take]
+
+        def part(a: Any) -> np.ndarray:
+            return np.asarray(a) if points is None else np.asarray(a)[take]
+
+        xyz[at] = part(batch.points).reshape(-1, 3)
         for dst, src in ((status, batch.status), (exact, batch.exact), (cost, batch.cost), (bound, batch.bound),
                          (num_inliers, batch.numInliers)):
-            dst[idx[take]] = np.asarray(src)[take]
+            dst[at] = part(src)
         for c, src in record.point_columns(batch).items():
-            columns[c][idx[take]] = src[take]
+            columns[c][at] = part(src)
         if certificates is not None:  # the certificate of the solve the point keeps
-            for p, c in zip(idx[take].tolist(), [c for c, t in zip(batch.certificates, take) if t]):
+            for p, c in zip(at.tolist(), [c for c, t in zip(batch.certificates, take) if t]):
                 certificates[p] = c
-        el = np.ones(len(rows), bool) if points is None else np.isin(point_of[rows], points)
-        inlier[rows[el]] = np.asarray(batch.inliers, dtype=bool)[el]
-        rep[rows[el]] = np.asarray(batch.reprojectionErrors)[el]
-        ang[rows[el]] = np.asarray(batch.angularErrors)[el]
+        el = slice(None) if points is None else points[point_of[rows]]
+        at_rows = rows[el]
+        inlier[at_rows] = np.asarray(batch.inliers, dtype=bool)[el]
+        rep[at_rows] = np.asarray(batch.reprojectionErrors)[el]
+        ang[at_rows] = np.asarray(batch.angularErrors)[el]
 
     def kept_now() -> np.ndarray:
         return np.isin(status, KEEP_STATUSES) & np.all(np.isfinite(xyz), axis=1) & (num_inliers >= 2)
 
     t0 = time.perf_counter()
-    rows = np.flatnonzero(chosen)
+    rows = by_point[chosen[by_point]]
     batch = solve(rows, True)
     if batch is not None:
-        fill(batch, rows)
+        # An element lifted by no one before it (not of a repeated image) that does not lift: unlinked,
+        # and its point solved again without it (the point the solve would have had; module doc).
+        dark = rows[np.asarray(batch.viewStatus) != int(ft.LIFT_OK)]
+        if len(dark):
+            lifts[dark] = False
+            chosen[dark] = False
+            redo = np.zeros(P, dtype=bool)
+            redo[point_of[dark]] = True
+            fill(batch, rows, ~redo)
+            rows = by_point[(chosen & redo[point_of])[by_point]]
+            batch = solve(rows, False)
+            if batch is not None:
+                fill(batch, rows)
+        else:
+            fill(batch, rows)
     decided = changed_pairs = resolved = 0
     t1 = time.perf_counter()
     if len(group) and repeated_images == "best":
@@ -276,27 +353,33 @@ def retriangulate_model(
 
         R = quaternion_to_rotation(model.qvec)
         g_point = point_of[group]
-        finite = np.all(np.isfinite(xyz[g_point]), axis=1)
+        finite = np.all(np.isfinite(_rows(xyz, g_point)), axis=1)
         a = np.full(len(group), np.inf)
-        a[finite] = _angles_at(R, model.tvec, bearings[group[finite]], image_of[group[finite]], xyz[g_point[finite]])
+        a[finite] = _angles_at(R, model.tvec, _rows(bearings, at_repeated[group[finite]]), image_of[group[finite]],
+                                _rows(xyz, g_point[finite]))
         a = np.where(np.isfinite(a), a, np.inf)
-        gkey = g_point * max(model.num_images, 1) + image_of[group]
-        starts = np.flatnonzero(np.r_[True, gkey[1:] != gkey[:-1]])
-        gid = np.cumsum(np.r_[True, gkey[1:] != gkey[:-1]]) - 1
+        gkey = g_point * n_img + image_of[group]
+        is_start = np.empty(len(group), dtype=bool)
+        is_start[0] = True
+        is_start[1:] = gkey[1:] != gkey[:-1]
+        starts = np.flatnonzero(is_start)
+        gid = np.cumsum(is_start) - 1
         # Per group, the alternative: its lowest-angle element other than the first (the chosen one).
         # A group swaps when its alternative fits better at X1; a point none of whose groups does so
         # tries its closest one anyway (the first can fit better at X1 because X1 was pulled toward
         # it), so that every point with a repeated image is solved once more and the score decides.
-        is_start = np.r_[True, gkey[1:] != gkey[:-1]]
         a_alt = np.where(is_start, np.inf, a)
-        by = np.lexsort((np.arange(len(group)), a_alt, gid))
-        best = by[np.r_[True, gid[by][1:] != gid[by][:-1]]]  # per group (gid order)
+        # per group (gid order), its first element of lowest a_alt (a group's elements are contiguous)
+        hit = np.flatnonzero(a_alt == np.minimum.reduceat(a_alt, starts)[gid])
+        best = hit[np.r_[True, gid[hit][1:] != gid[hit][:-1]]]
         ok_group = finite[starts]
         decided = int(ok_group.sum())
         margin = np.where(ok_group, a[best] - a[starts], np.inf)
         swap = ok_group & (margin < 0)
         gp = g_point[starts]
-        lone = ok_group & ~np.isin(gp, gp[swap])
+        has_swap = np.zeros(P, dtype=bool)
+        has_swap[gp[swap]] = True
+        lone = ok_group & ~has_swap[gp]
         if lone.any():
             cand = np.flatnonzero(lone)
             cand = cand[np.lexsort((margin[cand], gp[cand]))]
@@ -307,10 +390,14 @@ def retriangulate_model(
             chosen2[group[best[swap]]] = True
             again = np.unique(g_point[starts[swap]])
             resolved = len(again)
-            rows2 = np.flatnonzero(chosen2 & np.isin(point_of, again))
-            rows1 = np.flatnonzero(chosen & np.isin(point_of, again))
+            on = np.zeros(P, dtype=bool)
+            on[again] = True
+            on_el = on[point_of]
+            solved2 = by_point[(chosen2 & on_el)[by_point]]  # rows2 in the solve's order
+            rows2 = np.flatnonzero(chosen2 & on_el)
+            rows1 = np.flatnonzero(chosen & on_el)
             score1 = _scores(point_of, rows1, ang[rows1], tau, kept_now(), P)
-            batch2 = solve(rows2, False)
+            batch2 = solve(solved2, False)
             idx2 = np.asarray(batch2.pointIndices, dtype=np.int64)
             st2 = np.full(P, int(ft.STATUS_DEGENERATE), dtype=np.int64)
             st2[idx2] = batch2.status
@@ -319,14 +406,18 @@ def retriangulate_model(
             n2 = np.zeros(P, dtype=np.int64)
             n2[idx2] = batch2.numInliers
             kept2 = np.isin(st2, KEEP_STATUSES) & np.all(np.isfinite(x2), axis=1) & (n2 >= 2)
-            score2 = _scores(point_of, rows2, np.asarray(batch2.angularErrors), tau, kept2, P)
+            ang2 = np.empty(M)
+            ang2[solved2] = batch2.angularErrors
+            score2 = _scores(point_of, rows2, ang2[rows2], tau, kept2, P)  # summed in element order
             better = again[score2[again] < score1[again]]
             if len(better):
-                inlier[rows1[np.isin(point_of[rows1], better)]] = False
-                rep[rows1[np.isin(point_of[rows1], better)]] = np.nan
-                fill(batch2, rows2, better)
-                accept = np.isin(g_point[starts], better) & swap
-                chosen = np.where(np.isin(point_of, better), chosen2, chosen)
+                is_better = np.zeros(P, dtype=bool)
+                is_better[better] = True
+                inlier[rows1[is_better[point_of[rows1]]]] = False
+                rep[rows1[is_better[point_of[rows1]]]] = np.nan
+                fill(batch2, solved2, is_better)
+                accept = is_better[g_point[starts]] & swap
+                chosen = np.where(is_better[point_of], chosen2, chosen)
                 changed_pairs = int(accept.sum())
     seconds, seconds_repeated = time.perf_counter() - t0, time.perf_counter() - t1
     keep_mask = np.isin(status, KEEP_STATUSES) & np.all(np.isfinite(xyz), axis=1) & (num_inliers >= 2)
@@ -335,11 +426,11 @@ def retriangulate_model(
     n_linked = np.bincount(point_of[linked], minlength=P) if M else np.zeros(P, np.int64)
     keep_mask &= n_linked >= 2
     linked &= keep_mask[point_of]
-    sums = np.bincount(point_of[linked], weights=rep[linked], minlength=P) if M else np.zeros(P)
-    counts = np.bincount(point_of[linked], minlength=P) if M else np.zeros(P)
+    linked_point = point_of[linked]
+    sums = np.bincount(linked_point, weights=rep[linked], minlength=P) if M else np.zeros(P)
+    counts = np.bincount(linked_point, minlength=P) if M else np.zeros(P)
     error = np.full(P, np.nan)
     np.divide(sums, counts, out=error, where=counts > 0)
-    before = _reprojection_errors(cameras, image_of, model.xyz[point_of], uv, groups) if M else np.zeros(0)
     return RetriangulationResult(
         keep=np.flatnonzero(keep_mask), xyz=xyz, error=error, status=status, exact=exact, cost=cost, bound=bound,
         num_inliers=num_inliers, columns=columns, linked=linked, duplicates=int(np.sum(lifts & ~chosen)), outside=int(np.sum(~lifts)),
