@@ -78,8 +78,12 @@ std::vector<std::string> independentVerdicts(const std::vector<ft::Certificate>&
     std::vector<std::string> lines;
     std::ifstream f(out);
     for (std::string line; std::getline(f, line);) lines.push_back(line);
-    std::remove(path.c_str());
-    std::remove(out.c_str());
+    if (!std::getenv("FISHEYETRI_KEEP_CERTIFICATES")) {  // set: the files stay for a look with the checker
+        std::remove(path.c_str());
+        std::remove(out.c_str());
+    } else {
+        std::printf("[ certificate export ] kept %s\n", path.c_str());
+    }
     return lines;
 }
 
@@ -597,6 +601,7 @@ TEST(CertificateExport, SdpCertificatesAreVerifiedAndTamperedOnesRejected) {
         agree += independent == library;
         if (role[k] == 0) {
             strictValid += independent;
+            if (!independent) std::printf("[ certificate export ] valid certificate %zu: %s\n", k, verdict.c_str());
             const double lb = checked[k].lowerBound;
             ASSERT_TRUE(std::isfinite(proven)) << "certificate " << k << ": " << verdict;
             worstGap = std::max(worstGap, (lb - proven) / lb);

@@ -34,8 +34,11 @@ Candidate describe(const PointProblem& problem, const Eigen::Vector3d& point) {
 
 double lowerBoundFromSolution(const RelaxationFrame& frame, double objectiveConstant, const sdp::Problem& problem,
                               const sdp::Solution& solution, const Eigen::VectorXd& momentBound, SafeBoundTerms* terms,
-                              sdp::Solution* evaluated, double* upperOut, bool repair) {
-    const double upper = safeDualUpperBound(problem, solution, momentBound, terms, evaluated, repair);
+                              sdp::Solution* evaluated, double* upperOut, bool repair, const ProblemRadius* radius) {
+    // U of the exact relaxation (the data's radii charged) plus the radius of o_0, rounded up: then
+    // tau^2 (o_0 - U) <= tau^2 (o~_0 - U~) for the exact o~_0 and the exact relaxation's U~.
+    double upper = safeDualUpperBound(problem, solution, momentBound, terms, evaluated, repair, radius);
+    if (radius) upper = upper + inflated(radius->objectiveConstant, 1.0) + 4.0 * kUnitRoundoff * std::abs(upper);
     if (upperOut) *upperOut = upper;
     // tau^2 (o_0 - U) carries 3 roundings: rounded down (rigorous_pd.hpp).
     const double raw = frame.tau * frame.tau * (objectiveConstant - upper);
@@ -165,7 +168,7 @@ bool SdpTriangulator::solveStage(const PointProblem& problem, const Frames& fram
     if (shape.iterationWork >= 0.0 && !affordable()) return false;
     // The snapped data (identical bits in two frames of a similarity, so the identical
     // interior-point path and bound; Frames::givenBound() carries the bound to the data as given).
-    const double constant = shape.relaxation->build(*frames.solverRays, frames.solverFrame, &shape.problem);
+    const double constant = shape.relaxation->build(*frames.solverRays, frames.solverFrame, &shape.problem, &shape.radius);
     stats->solverInputHash = hashOf(shape.problem);
     if (shape.iterationWork < 0.0) {
         shape.iterationWork = sdpIterationWork(shape.problem);
@@ -189,7 +192,7 @@ bool SdpTriangulator::solveStage(const PointProblem& problem, const Frames& fram
         double upper = 0.0;
         const double snappedBound =
             lowerBoundFromSolution(frame, constant, shape.problem, shape.solution, shape.relaxation->momentBounds(*frames.solverRays, frame),
-                                   &stats->bound, options.keepCertificate ? &evaluated : nullptr, &upper);
+                                   &stats->bound, options.keepCertificate ? &evaluated : nullptr, &upper, true, &shape.radius);
         const double bound = frames.givenBound(snappedBound);
         if (options.keepCertificate && bound > out->residualLowerBound) {
             // The stage whose bound becomes the point's (read only: what the decision used).
@@ -413,7 +416,8 @@ double SdpTriangulator::recheck(const PointProblem& problem, const SdpCertificat
     // (S4) the relaxation, rebuilt.
     MomentRelaxation relaxation(n, data.sparse, data.relaxation);
     sdp::Problem sdpProblem;
-    const double constant = relaxation.build(*frames.solverRays, f, &sdpProblem);
+    ProblemRadius radius;
+    const double constant = relaxation.build(*frames.solverRays, f, &sdpProblem, &radius);
     if (!(constant == data.objectiveConstant)) return reject("o_0 is not the relaxation's");
     const int B = sdpProblem.lpBlock();
     if (static_cast<int>(data.primal.X.size()) != B || data.primal.xLp.size() != sdpProblem.lpSize)
@@ -426,7 +430,7 @@ double SdpTriangulator::recheck(const PointProblem& problem, const SdpCertificat
     // (S5)-(S6) the primal's bound, evaluated anew (no repair), then (S7).
     double upper = 0.0;
     const double snappedBound = lowerBoundFromSolution(f, constant, sdpProblem, data.primal, relaxation.momentBounds(*frames.solverRays, f),
-                                                       nullptr, nullptr, &upper, false);
+                                                       nullptr, nullptr, &upper, false, &radius);
     if (!(std::isfinite(upper) && data.upper >= upper)) return reject("U is below the primal's bound");
     return frames.givenBound(snappedBound);
 }

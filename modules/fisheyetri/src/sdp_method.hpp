@@ -96,13 +96,15 @@ struct SdpStats {
  * f_lower = tau^2 (o_0 - safeDualUpperBound()): the repaired Gram matrices' <C, X'> plus the
  * residual and eigenvalue terms weighted by the a priori moment bounds of a box that holds the
  * global minimizer (MomentRelaxation::momentBounds()); see safe_bound.hpp for the argument.
+ * With `radius` (MomentRelaxation::build()'s), the bound is that of the exact relaxation: U is
+ * safeDualUpperBound() with the data's radii charged, plus the radius of o_0 (so `upper` receives it).
  * -inf when no finite bound follows. (The safeguard before, 10 sum_k |y_k r_k| with the computed
  * moments y in place of the minimizer's, was measured above the optimum on far, low-parallax
  * points: Properties.FarLowParallaxScenesOfTheLongRunAreNotFalselyCertified.) */
 double lowerBoundFromSolution(const RelaxationFrame& frame, double objectiveConstant, const sdp::Problem& problem,
                               const sdp::Solution& solution, const Eigen::VectorXd& momentBound,
                               SafeBoundTerms* terms = nullptr, sdp::Solution* evaluated = nullptr,
-                              double* upper = nullptr, bool repair = true);
+                              double* upper = nullptr, bool repair = true, const ProblemRadius* radius = nullptr);
 
 /** Candidate from the first-order moments y_delta: x = x0 + sigma delta. */
 Candidate candidateFromMoments(const PointProblem& problem, const RelaxationFrame& frame,
@@ -207,6 +209,7 @@ private:
         sdp::Problem problem;
         sdp::Workspace workspace;
         sdp::Solution solution;
+        ProblemRadius radius;         //!< the data's rounding (MomentRelaxation::build())
         double iterationWork = -1.0;  //!< sdpIterationWork() of the structure (< 0: not yet known)
     };
     Shape& shapeFor(int n, bool sparse, const RelaxationOptions& relaxation);

@@ -147,14 +147,29 @@ std::string keyString(const std::vector<std::pair<int, int>>& monomial) {
     return key;
 }
 
-void normalizeMaxAbs(Polynomial& p) {
-    double m = 0.0;
-    for (double c : p.coef) m = std::max(m, std::abs(c));
-    if (m > 0.0)
-        for (double& c : p.coef) c /= m;
+using EPoly = PolynomialOf<Enclosed>;
+
+// Divided by the largest |coefficient| (a positive scaling): the exact divisor max_g |c~_g| is within
+// max_g r_g of the floating-point one (max is 1-Lipschitz in the sup norm).
+void normalizeMaxAbs(EPoly& p) {
+    double m = 0.0, mr = 0.0;
+    for (const Enclosed& c : p.coef) {
+        m = std::max(m, std::abs(c.v));
+        mr = std::max(mr, c.r);
+    }
+    if (m > 0.0) {
+        const Enclosed divisor(m, mr);
+        for (Enclosed& c : p.coef)
+            if (!c.isZero()) c /= divisor;
+    }
 }
 
 }  // namespace
+
+double frameDistance(const Eigen::Vector3d& x0, const Eigen::Vector3d& c) {
+    const double d0 = x0[0] - c[0], d1 = x0[1] - c[1], d2 = x0[2] - c[2];
+    return std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+}
 
 int MomentRelaxation::addMoment(const std::vector<std::pair<int, int>>& monomial) {
     const std::string key = keyString(monomial);
@@ -317,48 +332,54 @@ void MomentRelaxation::recordStructure() {
     recorded_ = true;
 }
 
-double MomentRelaxation::build(const Rays& rays, const RelaxationFrame& frame, sdp::Problem* problem) {
+double MomentRelaxation::build(const Rays& rays, const RelaxationFrame& frame, sdp::Problem* problem, ProblemRadius* radius) {
     if (rays.size() != n_) throw std::invalid_argument("MomentRelaxation::build: wrong number of views");
     const double tau = frame.tau, sigma = frame.sigma;
-    objective_.assign(cliques_.size(), Polynomial());
-    for (size_t c = 0; c < cliques_.size(); ++c) objective_[c] = Polynomial::constant(cliques_[c].basis, 0.0);
-    equality_.assign(n_, Polynomial());
-    inequality_.assign(localizers_.size(), Polynomial());
+    objective_.assign(cliques_.size(), EPoly());
+    for (size_t c = 0; c < cliques_.size(); ++c) objective_[c] = EPoly::constant(cliques_[c].basis, 0.0);
+    equality_.assign(n_, EPoly());
+    inequality_.assign(localizers_.size(), EPoly());
 
     for (int i = 0; i < n_; ++i) {
         const int c = equalityClique_[i];
         const MonomialBasis& B = cliques_[c].basis;
         const int etaLocal = sparse_ ? 3 : 3 + i;
-        const Eigen::Vector3d d0 = frame.x0 - rays.centers[i];
-        const double r0 = d0.norm();
-        const Eigen::Vector3d u0 = d0 / r0, &w = rays.bearings[i];
-        const double a = sigma / r0;
+        // r0 is a parameter of the frame (any r0 > 0 gives a valid relaxation): the double
+        // frameDistance(); d0 = x0 - c_i and everything after it carry their rounding (Enclosed).
+        const double r0 = frameDistance(frame.x0, rays.centers[i]);
+        Enclosed u0[3];
+        for (int k = 0; k < 3; ++k) u0[k] = (Enclosed(frame.x0[k]) - Enclosed(rays.centers[i][k])) / Enclosed(r0);
+        const Eigen::Vector3d& w = rays.bearings[i];
+        const Enclosed a = Enclosed(sigma) / Enclosed(r0);
         // q(z) = u0 + a delta (3 polynomials), s(z) = 1 + tau eta_i.
-        std::vector<Polynomial> q(3);
+        std::vector<EPoly> q(3);
         for (int k = 0; k < 3; ++k) {
-            q[k] = Polynomial::constant(B, u0[k]);
-            addScaled(q[k], Polynomial::variable(B, k), a);
+            q[k] = EPoly::constant(B, u0[k]);
+            addScaled(q[k], EPoly::variable(B, k), a);
         }
-        Polynomial s = Polynomial::constant(B, 1.0);
-        addScaled(s, Polynomial::variable(B, etaLocal), tau);
+        EPoly s = EPoly::constant(B, 1.0);
+        addScaled(s, EPoly::variable(B, etaLocal), Enclosed(tau));
         // Objective (1/2n) ||w - s q||^2 / tau^2: the papers' criterion as an SOS residual.
+        const Enclosed half = Enclosed(0.5) / (Enclosed(static_cast<double>(n_)) * Enclosed(tau) * Enclosed(tau));
         for (int k = 0; k < 3; ++k) {
-            Polynomial e = Polynomial::constant(B, w[k]);
-            addScaled(e, multiply(B, s, q[k]), -1.0);
-            addScaled(objective_[c], multiply(B, e, e), 0.5 / (n_ * tau * tau));
+            EPoly e = EPoly::constant(B, w[k]);
+            addScaled(e, multiply(B, s, q[k]), Enclosed(-1.0));
+            addScaled(objective_[c], multiply(B, e, e), half);
         }
         // l_i = s^2 ||q||^2 - 1 = 0 (y_i ||x - c_i|| = 1), divided by tau.
-        Polynomial qq = Polynomial::constant(B, 0.0);
-        for (int k = 0; k < 3; ++k) addScaled(qq, multiply(B, q[k], q[k]), 1.0);
-        Polynomial l = multiply(B, multiply(B, s, s), qq);
+        EPoly qq = EPoly::constant(B, 0.0);
+        for (int k = 0; k < 3; ++k) addScaled(qq, multiply(B, q[k], q[k]), Enclosed(1.0));
+        EPoly l = multiply(B, multiply(B, s, s), qq);
         l.coef[0] -= 1.0;
-        for (double& v : l.coef) v /= tau;
+        for (Enclosed& v : l.coef)
+            if (!v.isZero()) v /= Enclosed(tau);
         equality_[i] = l;
         // m: y_i >= 0; cheirality w.(x - c_i) >= 0; ||x - c_i||^2 >= eps^2 (each scaled by r0).
-        Polynomial wq = Polynomial::constant(B, 0.0);
-        for (int k = 0; k < 3; ++k) addScaled(wq, q[k], w[k]);
-        Polynomial away = qq;
-        away.coef[0] -= (frame.minDistance / r0) * (frame.minDistance / r0);
+        EPoly wq = EPoly::constant(B, 0.0);
+        for (int k = 0; k < 3; ++k) addScaled(wq, q[k], Enclosed(w[k]));
+        EPoly away = qq;
+        const Enclosed er = Enclosed(frame.minDistance) / Enclosed(r0);
+        away.coef[0] -= er * er;
         inequality_[3 * i] = s;
         inequality_[3 * i + 1] = wq;
         inequality_[3 * i + 2] = away;
@@ -366,11 +387,11 @@ double MomentRelaxation::build(const Rays& rays, const RelaxationFrame& frame, s
     {
         // rho^2 - ||x||^2 >= 0, divided by rho^2, in clique 0.
         const MonomialBasis& B = cliques_[0].basis;
-        Polynomial m = Polynomial::constant(B, 1.0);
+        EPoly m = EPoly::constant(B, 1.0);
         for (int k = 0; k < 3; ++k) {
-            Polynomial xk = Polynomial::constant(B, frame.x0[k] / frame.maxDistance);
-            addScaled(xk, Polynomial::variable(B, k), sigma / frame.maxDistance);
-            addScaled(m, multiply(B, xk, xk), -1.0);
+            EPoly xk = EPoly::constant(B, Enclosed(frame.x0[k]) / Enclosed(frame.maxDistance));
+            addScaled(xk, EPoly::variable(B, k), Enclosed(sigma) / Enclosed(frame.maxDistance));
+            addScaled(m, multiply(B, xk, xk), Enclosed(-1.0));
         }
         inequality_[3 * n_] = m;
     }
@@ -380,46 +401,48 @@ double MomentRelaxation::build(const Rays& rays, const RelaxationFrame& frame, s
         const int i = localizers_[j].view;
         const MonomialBasis& B = cliques_[localizers_[j].clique].basis;
         const int etaLocal = sparse_ ? 3 : 3 + i;
-        const double r0 = (frame.x0 - rays.centers[i]).norm();
+        const double r0 = frameDistance(frame.x0, rays.centers[i]);
         if (localizers_[j].ball) {
             // (dHigh / r0)^2 - ||q||^2 >= 0, q = u0 + a delta = (x - c_i) / r0; clamped so that x0 stays feasible.
-            const Eigen::Vector3d u0 = (frame.x0 - rays.centers[i]) / r0;
-            const double a = sigma / r0, R = std::max(1.0, frame.dHigh[i] / r0);
-            Polynomial m = Polynomial::constant(B, R * R);
+            Enclosed u0[3];
+            for (int k = 0; k < 3; ++k) u0[k] = (Enclosed(frame.x0[k]) - Enclosed(rays.centers[i][k])) / Enclosed(r0);
+            const Enclosed a = Enclosed(sigma) / Enclosed(r0), R = maxWith(1.0, Enclosed(frame.dHigh[i]) / Enclosed(r0));
+            EPoly m = EPoly::constant(B, R * R);
             for (int k = 0; k < 3; ++k) {
-                Polynomial qk = Polynomial::constant(B, u0[k]);
-                addScaled(qk, Polynomial::variable(B, k), a);
-                addScaled(m, multiply(B, qk, qk), -1.0);
+                EPoly qk = EPoly::constant(B, u0[k]);
+                addScaled(qk, EPoly::variable(B, k), a);
+                addScaled(m, multiply(B, qk, qk), Enclosed(-1.0));
             }
             inequality_[j] = m;
             continue;
         }
         // Clamped at 0: x0 itself (eta = 0) stays feasible whatever the round-off.
-        const double L = std::max(0.0, (1.0 - r0 / frame.dHigh[i]) / tau), H = std::max(0.0, (r0 / frame.dLow[i] - 1.0) / tau);
-        Polynomial lower = Polynomial::constant(B, L), upper = Polynomial::constant(B, H);
-        addScaled(lower, Polynomial::variable(B, etaLocal), 1.0);
-        addScaled(upper, Polynomial::variable(B, etaLocal), -1.0);
+        const Enclosed L = maxWith(0.0, (Enclosed(1.0) - Enclosed(r0) / Enclosed(frame.dHigh[i])) / Enclosed(tau));
+        const Enclosed H = maxWith(0.0, (Enclosed(r0) / Enclosed(frame.dLow[i]) - Enclosed(1.0)) / Enclosed(tau));
+        EPoly lower = EPoly::constant(B, L), upper = EPoly::constant(B, H);
+        addScaled(lower, EPoly::variable(B, etaLocal), Enclosed(1.0));
+        addScaled(upper, EPoly::variable(B, etaLocal), Enclosed(-1.0));
         inequality_[j] = multiply(B, lower, upper);
     }
     for (auto& m : inequality_) normalizeMaxAbs(m);
 
     // Elimination of the moment of eta_i through L(l_i) = 0.
-    elimination_.assign(n_, std::vector<double>());
+    elimination_.assign(n_, std::vector<Enclosed>());
     for (int i = 0; i < n_; ++i) {
         const Clique& cl = cliques_[equalityClique_[i]];
         const int etaLocal = sparse_ ? 3 : 3 + i;
         const int etaIndex = cl.basis.variable(etaLocal);
-        const double pivot = equality_[i].coef[etaIndex];
-        std::vector<double>& E = elimination_[i];
-        E.assign(numMoments_, 0.0);
+        const Enclosed pivot = equality_[i].coef[etaIndex];
+        std::vector<Enclosed>& E = elimination_[i];
+        E.assign(numMoments_, Enclosed(0.0));
         for (int m = 0; m < cl.basis.size(); ++m) {
-            if (m == etaIndex || equality_[i].coef[m] == 0.0) continue;
+            if (m == etaIndex || equality_[i].coef[m].isZero()) continue;
             if (cl.moment[m] < 0) throw std::logic_error("MomentRelaxation: l_i has a monomial outside the moments");
             E[cl.moment[m]] += -equality_[i].coef[m] / pivot;
         }
     }
-    emit(problem, !recorded_, frame.tau);
-    return objectiveConstant_;
+    emit(problem, !recorded_, frame.tau, radius);
+    return objectiveConstant_.v;
 }
 
 int MomentRelaxation::slot(int k, int block, int row, int col) const {
@@ -428,7 +451,7 @@ int MomentRelaxation::slot(int k, int block, int row, int col) const {
     return it == slotOf_.end() ? -1 : it->second;
 }
 
-void MomentRelaxation::emit(sdp::Problem* problem, bool record, double tau) {
+void MomentRelaxation::emit(sdp::Problem* problem, bool record, double tau, ProblemRadius* radius) {
     const int K = numVariables();
     if (record) {
         slotOf_.clear();
@@ -448,48 +471,64 @@ void MomentRelaxation::emit(sdp::Problem* problem, bool record, double tau) {
     }
     problem->C.clear();
     problem->b.setZero(K);
+    ProblemRadius localRadius;
+    ProblemRadius& rad = radius ? *radius : localRadius;
+    rad.C.clear();
+    rad.b.setZero(K);
+    rad.A.resize(K);
+    for (int k = 0; k < K; ++k) rad.A[k].assign(problem->A[k].size(), 0.0);
 
-    // Affine accumulator over the solver variables, with elimination of the eta moments.
-    std::vector<double> acc(K, 0.0);
+    // Affine accumulator over the solver variables, with elimination of the eta moments (a touched
+    // entry stays in the structure whatever cancels: structure must not depend on cancellation).
+    std::vector<Enclosed> acc(K, Enclosed(0.0));
+    std::vector<char> isTouched(K, 0);
     std::vector<int> touched;
-    double constant = 0.0;
+    Enclosed constant(0.0);
     std::vector<int> etaOwner(numMoments_, -1);
     for (int i = 0; i < n_; ++i) etaOwner[etaMoment_[i]] = i;
-    auto addK = [&](int k, double v) {
-        if (acc[k] == 0.0) touched.push_back(k);
+    auto addK = [&](int k, const Enclosed& v) {
+        if (!isTouched[k]) {
+            isTouched[k] = 1;
+            touched.push_back(k);
+        }
         acc[k] += v;
-        if (acc[k] == 0.0) acc[k] = 1e-300;  // keep it in the touched set (structure must not depend on cancellation)
     };
-    auto accumulate = [&](int id, double coef) {
+    auto accumulate = [&](int id, const Enclosed& coef) {
         if (id < 0) throw std::logic_error("MomentRelaxation: a monomial outside the relaxation's moments");
         if (id == 0) {
             constant += coef;
         } else if (etaOwner[id] >= 0) {
-            const std::vector<double>& E = elimination_[etaOwner[id]];
+            const std::vector<Enclosed>& E = elimination_[etaOwner[id]];
             constant += coef * E[0];
             for (int beta = 1; beta < numMoments_; ++beta)
-                if (E[beta] != 0.0) addK(kOfMoment_[beta], coef * E[beta]);
+                if (!E[beta].isZero()) addK(kOfMoment_[beta], coef * E[beta]);
         } else {
             addK(kOfMoment_[id], coef);
         }
     };
     auto flush = [&](int block, int row, int col) {
-        if (constant != 0.0) problem->C.push_back({block, row, col, constant});
+        if (!constant.isZero()) {
+            problem->C.push_back({block, row, col, constant.v});
+            rad.C.push_back(constant.r);
+        }
         for (int k : touched) {
-            const double value = acc[k] == 1e-300 ? 0.0 : acc[k];
+            const Enclosed& value = acc[k];
             if (record) {
                 const unsigned long long key = ((static_cast<unsigned long long>(k) * 4096ull + block) * 4096ull + row) * 4096ull + col;
                 slotOf_[key] = static_cast<int>(problem->A[k].size());
-                problem->A[k].push_back({block, row, col, -value});
+                problem->A[k].push_back({block, row, col, -value.v});
+                rad.A[k].push_back(value.r);
             } else {
                 const int s = slot(k, block, row, col);
                 if (s < 0) throw std::logic_error("MomentRelaxation: entry outside the recorded structure");
-                problem->A[k][s].value = -value;
+                problem->A[k][s].value = -value.v;
+                rad.A[k][s] = value.r;
             }
-            acc[k] = 0.0;
+            acc[k] = Enclosed(0.0);
+            isTouched[k] = 0;
         }
         touched.clear();
-        constant = 0.0;
+        constant = Enclosed(0.0);
     };
 
     // Moment matrices: M[a][b] = v_{a b}.
@@ -499,7 +538,7 @@ void MomentRelaxation::emit(sdp::Problem* problem, bool record, double tau) {
         // Congruence scaling D M D of the moment matrix (the same psd cone): the products
         // eta_i delta_k enter p with O(tau^2) coefficients, so their rows are scaled by tau to
         // keep the Gram and moment matrices balanced.
-        auto scaleOf = [&](int a) { return cl.basis.degree(cl.gram[a]) == 2 ? tau : 1.0; };
+        auto scaleOf = [&](int a) { return Enclosed(cl.basis.degree(cl.gram[a]) == 2 ? tau : 1.0); };
         for (int a = 0; a < size; ++a)
             for (int b = a; b < size; ++b) {
                 accumulate(cl.moment[cl.basis.product(cl.gram[a], cl.gram[b])], scaleOf(a) * scaleOf(b));
@@ -514,43 +553,46 @@ void MomentRelaxation::emit(sdp::Problem* problem, bool record, double tau) {
     for (size_t j = 0; j < localizers_.size(); ++j) {
         const Localizer& loc = localizers_[j];
         const Clique& cl = cliques_[loc.clique];
-        const Polynomial& m = inequality_[j];
+        const EPoly& m = inequality_[j];
         if (loc.block >= 0) {
             const int size = static_cast<int>(loc.basis.size());
             // Box localizers: the delta rows are scaled by tau (a congruence, as for the Gram rows
             // eta_i delta_k): unscaled, the solver's primal residual at the end is ~1e-9 and the
             // bound's safety term reaches 1e-5 relative on some outlier instances.
-            auto rowScale = [&](int a) { return a > 0 && loc.box ? tau : 1.0; };
+            auto rowScale = [&](int a) { return Enclosed(a > 0 && loc.box ? tau : 1.0); };
             for (int a = 0; a < size; ++a)
                 for (int b = a; b < size; ++b) {
                     const int ab = cl.basis.product(loc.basis[a], loc.basis[b]);
-                    const double sab = rowScale(a) * rowScale(b);
+                    const Enclosed sab = rowScale(a) * rowScale(b);
                     for (int g : loc.support)
-                        if (m.coef[g] != 0.0) accumulate(cl.moment[cl.basis.product(g, ab)], m.coef[g] * sab);
+                        if (!m.coef[g].isZero()) accumulate(cl.moment[cl.basis.product(g, ab)], m.coef[g] * sab);
                     for (int g = 0; g < cl.basis.size(); ++g)
-                        if (m.coef[g] != 0.0 && std::find(loc.support.begin(), loc.support.end(), g) == loc.support.end())
+                        if (!m.coef[g].isZero() && std::find(loc.support.begin(), loc.support.end(), g) == loc.support.end())
                             throw std::logic_error("MomentRelaxation: an inequality outside its localizer's support");
                     flush(loc.block, a, b);
                 }
             continue;
         }
         for (int g = 0; g < cl.basis.size(); ++g)
-            if (m.coef[g] != 0.0) accumulate(cl.moment[g], m.coef[g]);
+            if (!m.coef[g].isZero()) accumulate(cl.moment[g], m.coef[g]);
         flush(lpBlock, loc.row, loc.row);
     }
     // Objective: minimize sum_a o_a v_a  <=>  (D) maximize b^T y with b = -o.
     for (size_t c = 0; c < cliques_.size(); ++c) {
         const Clique& cl = cliques_[c];
         for (int m = 0; m < cl.basis.size(); ++m)
-            if (objective_[c].coef[m] != 0.0) accumulate(cl.moment[m], objective_[c].coef[m]);
+            if (!objective_[c].coef[m].isZero()) accumulate(cl.moment[m], objective_[c].coef[m]);
     }
     objectiveConstant_ = constant;
+    rad.objectiveConstant = constant.r;
     for (int k : touched) {
-        problem->b[k] = -(acc[k] == 1e-300 ? 0.0 : acc[k]);
-        acc[k] = 0.0;
+        problem->b[k] = -acc[k].v;
+        rad.b[k] = acc[k].r;
+        acc[k] = Enclosed(0.0);
+        isTouched[k] = 0;
     }
     touched.clear();
-    constant = 0.0;
+    constant = Enclosed(0.0);
 }
 
 Eigen::VectorXd MomentRelaxation::momentBounds(const Rays& rays, const RelaxationFrame& frame) const {
@@ -561,7 +603,7 @@ Eigen::VectorXd MomentRelaxation::momentBounds(const Rays& rays, const Relaxatio
     const double theta = cmin > -1.0 ? std::acos(std::min(1.0, cmin)) : 3.14159265358979323846;
     for (int i = 0; i < n_; ++i) {
         const Eigen::Vector3d d0 = frame.x0 - rays.centers[i];
-        const double r0 = d0.norm();
+        const double r0 = frameDistance(frame.x0, rays.centers[i]);
         const double off = std::acos(std::max(-1.0, std::min(1.0, rays.bearings[i].dot(d0) / r0)));
         const double radial = std::max(frame.dHighTight[i] - r0, r0 - frame.dLowTight[i]);
         D = std::min(D, radial + r0 * std::min(2.0, (theta + off) * (1.0 + 1e-9)) + 1e-12 * r0);
@@ -569,7 +611,7 @@ Eigen::VectorXd MomentRelaxation::momentBounds(const Rays& rays, const Relaxatio
     D = D / frame.sigma * (1.0 + 1e-9);
     zmax.head<3>().setConstant(D);
     for (int i = 0; i < n_; ++i) {
-        const double r0 = (frame.x0 - rays.centers[i]).norm();
+        const double r0 = frameDistance(frame.x0, rays.centers[i]);
         const double lo = (r0 / frame.dHighTight[i] - 1.0) / frame.tau, hi = (r0 / frame.dLowTight[i] - 1.0) / frame.tau;
         zmax[3 + i] = std::max(std::abs(lo), std::abs(hi)) * (1.0 + 1e-12);
     }
@@ -598,10 +640,10 @@ Eigen::VectorXd MomentRelaxation::firstMoments(const Eigen::VectorXd& y) const {
     Eigen::VectorXd z(3 + n_);
     for (int k = 0; k < 3; ++k) z[k] = value(firstMoment_[k]);
     for (int i = 0; i < n_; ++i) {
-        const std::vector<double>& E = elimination_[i];
-        double v = E[0];
+        const std::vector<Enclosed>& E = elimination_[i];
+        double v = E[0].v;
         for (int beta = 1; beta < numMoments_; ++beta)
-            if (E[beta] != 0.0) v += E[beta] * value(beta);
+            if (!E[beta].isZero()) v += E[beta].v * value(beta);
         z[3 + i] = v;
     }
     return z;

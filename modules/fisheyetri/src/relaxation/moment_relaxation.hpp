@@ -75,6 +75,10 @@ void distanceBounds(const Rays& rays, double f0, double minDistance, double maxD
 RelaxationFrame makeFrame(const Rays& rays, const Eigen::Vector3d& x0, double minDistance, double maxDistance,
                           double level = -1.0);
 
+/** r0 = ||x0 - c|| in double as sqrt((d0^2 + d1^2) + d2^2), d = fl(x0 - c) in this order: the
+ * relaxation's r0_i (a parameter of the frame: exported certificates' verifiers recompute it so). */
+double frameDistance(const Eigen::Vector3d& x0, const Eigen::Vector3d& c);
+
 /** Degree of the SOS multipliers s_j of the cheirality constraints w_i.(x - c_i) >= 0. */
 enum class CheiralityMultiplier {
     CONSTANT = 0,  //!< s_j >= 0 a scalar (the papers' lowest degree): one LP entry L(m_j) >= 0
@@ -124,8 +128,13 @@ public:
     int numVariables() const { return static_cast<int>(varOfMoment_.size()); }
 
     /** Fills `problem` for the point (values change, structure is fixed per relaxation); returns
-     * the objective constant o_0 (scaled units: f / tau^2). */
-    double build(const Rays& rays, const RelaxationFrame& frame, sdp::Problem* problem);
+     * the objective constant o_0 (scaled units: f / tau^2). Every coefficient is computed with its
+     * rounding error bounded (Enclosed): `radius`, if not null, receives the bounds, so that
+     * |A_exact - problem->A| <= radius->A entrywise (likewise C, b, o_0), the exact relaxation being
+     * these formulas in real arithmetic on the double inputs (rays, the frame's x0, tau, sigma,
+     * eps, rho, dLow, dHigh, and r0_i = frameDistance(x0, c_i)). The doubles are the plain
+     * floating-point build's. */
+    double build(const Rays& rays, const RelaxationFrame& frame, sdp::Problem* problem, ProblemRadius* radius = nullptr);
 
     /** A priori bounds Ybar_k >= |y_k(z)| for every solver variable k (the moment z^alpha_k) over
      * a box that holds every feasible point of the sublevel set {f <= f(x0)} (all feasible points
@@ -166,7 +175,7 @@ private:
     int addMoment(const std::vector<std::pair<int, int>>& monomial);
     void registerLocalizer(const Localizer& loc);  // adds the moments of its localizing matrix
     void recordStructure();
-    void emit(sdp::Problem* problem, bool record, double tau);
+    void emit(sdp::Problem* problem, bool record, double tau, ProblemRadius* radius);
     int slot(int k, int block, int row, int col) const;
 
     int n_;
@@ -184,11 +193,11 @@ private:
     std::vector<std::vector<std::pair<int, int>>> monomialOf_;  // moment id -> (global variable, exponent)
 
     // Per-point polynomials (local bases), filled by build().
-    std::vector<Polynomial> objective_;             // per clique, f / tau^2
-    std::vector<Polynomial> equality_;              // l_i (in its clique)
-    std::vector<Polynomial> inequality_;            // m_j (in its clique)
-    std::vector<std::vector<double>> elimination_;  // per i: moment id -> coefficient (dense over moments), [0] = constant
-    double objectiveConstant_ = 0.0;
+    std::vector<PolynomialOf<Enclosed>> objective_;   // per clique, f / tau^2
+    std::vector<PolynomialOf<Enclosed>> equality_;    // l_i (in its clique)
+    std::vector<PolynomialOf<Enclosed>> inequality_;  // m_j (in its clique)
+    std::vector<std::vector<Enclosed>> elimination_;  // per i: moment id -> coefficient (dense over moments), [0] = constant
+    Enclosed objectiveConstant_;
 
     // Fixed emission layout: position -> slot in problem->A[k].
     std::unordered_map<unsigned long long, int> slotOf_;

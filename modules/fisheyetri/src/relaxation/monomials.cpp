@@ -61,40 +61,6 @@ int MonomialBasis::exponent(int index, int k) const {
     return static_cast<int>((keys_[index] / power5(k)) % 5);
 }
 
-Polynomial Polynomial::constant(const MonomialBasis& basis, double c) {
-    Polynomial p;
-    p.coef.assign(basis.size(), 0.0);
-    p.coef[0] = c;
-    return p;
-}
-
-Polynomial Polynomial::variable(const MonomialBasis& basis, int k, double scale) {
-    Polynomial p;
-    p.coef.assign(basis.size(), 0.0);
-    p.coef[basis.variable(k)] = scale;
-    return p;
-}
-
-void addScaled(Polynomial& a, const Polynomial& b, double s) {
-    for (size_t i = 0; i < a.coef.size(); ++i) a.coef[i] += s * b.coef[i];
-}
-
-Polynomial multiply(const MonomialBasis& basis, const Polynomial& a, const Polynomial& b) {
-    Polynomial out = Polynomial::constant(basis, 0.0);
-    std::vector<int> nonzeroB;
-    for (int j = 0; j < basis.size(); ++j)
-        if (b.coef[j] != 0.0) nonzeroB.push_back(j);
-    for (int i = 0; i < basis.size(); ++i) {
-        if (a.coef[i] == 0.0) continue;
-        for (int j : nonzeroB) {
-            const int k = basis.product(i, j);
-            if (k < 0) throw std::logic_error("multiply: product degree exceeds the basis");
-            out.coef[k] += a.coef[i] * b.coef[j];
-        }
-    }
-    return out;
-}
-
 int degreeOf(const MonomialBasis& basis, const Polynomial& p) {
     int d = -1;
     for (int i = 0; i < basis.size(); ++i)

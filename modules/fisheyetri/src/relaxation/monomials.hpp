@@ -4,8 +4,11 @@
 #define FISHEYETRI_SRC_RELAXATION_MONOMIALS_HPP
 
 #include <cstdint>
+#include <stdexcept>
 #include <unordered_map>
 #include <vector>
+
+#include "enclosed.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -43,18 +46,54 @@ private:
     std::unordered_map<uint64_t, int> indexOfKey_;
 };
 
-/** A polynomial of degree <= the basis' maxDegree, stored densely over the basis. */
-struct Polynomial {
-    std::vector<double> coef;
+/** Whether a coefficient is exactly zero (a structural zero of the polynomial). */
+inline bool isZeroCoefficient(double c) { return c == 0.0; }
+inline bool isZeroCoefficient(const Enclosed& c) { return c.isZero(); }
 
-    static Polynomial constant(const MonomialBasis& basis, double c);
-    static Polynomial variable(const MonomialBasis& basis, int k, double scale = 1.0);
+/** A polynomial of degree <= the basis' maxDegree, stored densely over the basis; T is double or
+ * Enclosed (the coefficients with their distance to the exact ones, MomentRelaxation::build()). */
+template <class T>
+struct PolynomialOf {
+    std::vector<T> coef;
+
+    static PolynomialOf constant(const MonomialBasis& basis, const T& c) {
+        PolynomialOf p;
+        p.coef.assign(basis.size(), T(0.0));
+        p.coef[0] = c;
+        return p;
+    }
+    static PolynomialOf variable(const MonomialBasis& basis, int k, const T& scale = T(1.0)) {
+        PolynomialOf p;
+        p.coef.assign(basis.size(), T(0.0));
+        p.coef[basis.variable(k)] = scale;
+        return p;
+    }
 };
+using Polynomial = PolynomialOf<double>;
 
-/** a + b, a * s. */
-void addScaled(Polynomial& a, const Polynomial& b, double s);
+/** a + b, a * s (a structural zero of b adds nothing). */
+template <class T>
+void addScaled(PolynomialOf<T>& a, const PolynomialOf<T>& b, const T& s) {
+    for (size_t i = 0; i < a.coef.size(); ++i)
+        if (!isZeroCoefficient(b.coef[i])) a.coef[i] += s * b.coef[i];
+}
 /** a * b; throws if the product's degree exceeds the basis' maxDegree. */
-Polynomial multiply(const MonomialBasis& basis, const Polynomial& a, const Polynomial& b);
+template <class T>
+PolynomialOf<T> multiply(const MonomialBasis& basis, const PolynomialOf<T>& a, const PolynomialOf<T>& b) {
+    PolynomialOf<T> out = PolynomialOf<T>::constant(basis, T(0.0));
+    std::vector<int> nonzeroB;
+    for (int j = 0; j < basis.size(); ++j)
+        if (!isZeroCoefficient(b.coef[j])) nonzeroB.push_back(j);
+    for (int i = 0; i < basis.size(); ++i) {
+        if (isZeroCoefficient(a.coef[i])) continue;
+        for (int j : nonzeroB) {
+            const int k = basis.product(i, j);
+            if (k < 0) throw std::logic_error("multiply: product degree exceeds the basis");
+            out.coef[k] += a.coef[i] * b.coef[j];
+        }
+    }
+    return out;
+}
 /** Highest degree with a coefficient whose magnitude exceeds 0 (-1 for the zero polynomial). */
 int degreeOf(const MonomialBasis& basis, const Polynomial& p);
 /** Value at z (size numVars). */

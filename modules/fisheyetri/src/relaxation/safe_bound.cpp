@@ -1,6 +1,8 @@
 // This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
 #include "safe_bound.hpp"
 
+#include "../rigorous_pd.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -18,6 +20,7 @@ namespace {
 struct Item {
     int k, row, col;
     double value;
+    double radius;  // |exact - value| (ProblemRadius; 0 without one)
 };
 
 // X as one list of blocks: the PSD blocks, then the LP block as a diagonal (kept as a vector).
@@ -46,17 +49,104 @@ Eigen::VectorXd residualOf(const sdp::Problem& problem, const Primal& p, Eigen::
     return out;
 }
 
-// gamma_n = n u / (1 - n u), u = eps / 2 (Higham, Lemma 3.1): a sum of n floating-point products
+// gamma_n = n u / (1 - n u) rounded up (Higham, Lemma 3.1): a sum of n floating-point products
 // is within gamma_n of the sum of their magnitudes.
-double gammaOf(double n) {
-    const double u = 0.5 * std::numeric_limits<double>::epsilon();
-    return n * u / (1.0 - n * u);
+double gammaOf(double n) { return gammaUpper(n); }
+
+// Per block j of X' (exact doubles) and a candidate psd completion, an upper bound on -<Z, X'_j> for
+// every psd Z with tr Z <= tbar and v^T Z v <= directional(v): X'_j + sum_i s_i v_i v_i^T + t I is
+// proven positive semi-definite (choleskyProvesShiftedPd of the stored sum, its rounding bounded),
+// then <Z, X'_j> >= -sum_i s_i v_i^T Z v_i - t tr Z. +inf when no factorization succeeds.
+template <class Directional>
+double provenEigenvalueTerm(const Eigen::MatrixXd& X, double tbar, Directional directional) {
+    const double inf = std::numeric_limits<double>::infinity();
+    const int m = static_cast<int>(X.rows());
+    std::vector<double> B(static_cast<size_t>(m) * m);
+    // Proven shift of X + sum_i s_i v_i v_i^T + g I: the factorization's delta, the rounding of the
+    // stored sum (entries within gamma_(k+4) of |X_ab| + sum_i s_i |v_ia v_ib| + g, row sums by
+    // Gershgorin) and g.
+    const auto shiftOf = [&](const std::vector<double>& s, const Eigen::MatrixXd& V, double g) {
+        const int k = static_cast<int>(s.size());
+        double eRow = 0.0;
+        const double gk = gammaUpper(k + 4.0);
+        for (int a = 0; a < m; ++a) {
+            double row = 0.0;
+            for (int b = 0; b < m; ++b) {
+                double value = X(a, b), magnitude = std::abs(X(a, b));
+                for (int i = 0; i < k; ++i) {
+                    value += s[i] * V(a, i) * V(b, i);
+                    magnitude += s[i] * std::abs(V(a, i) * V(b, i));
+                }
+                if (a == b) {
+                    value += g;
+                    magnitude += g;
+                }
+                if (b <= a) B[static_cast<size_t>(a) * m + b] = value;
+                if (k > 0 || (a == b && g != 0.0)) row += inflated(gk * inflated(magnitude, k * 3.0 + 2.0), 2.0);
+            }
+            eRow = std::max(eRow, inflated(row, m));
+        }
+        const double delta = choleskyProvesShiftedPd(B.data(), m, 0.0, 0.0);
+        if (!std::isfinite(delta)) return inf;
+        return inflated(g + delta + eRow, 3.0);
+    };
+    // The computed eigenvalues are within ~ m eps ||X|| of the true ones: the margin below which an
+    // eigenvector is shifted (a heuristic only: what is used is proven).
+    const std::vector<double> none;
+    const Eigen::MatrixXd empty(m, 0);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(X, Eigen::EigenvaluesOnly);
+    if (eig.info() != Eigen::Success) return inf;
+    double margin = 16.0 * m * std::numeric_limits<double>::epsilon() *
+                    std::max(std::abs(eig.eigenvalues()[0]), std::abs(eig.eigenvalues()[m - 1]));
+    if (eig.eigenvalues()[0] >= margin) {
+        const double shift = shiftOf(none, empty, 0.0);  // X itself
+        if (std::isfinite(shift)) return inflated(shift * tbar, 1.0);
+    }
+    eig.compute(X);
+    if (eig.info() != Eigen::Success) return inf;
+    const Eigen::VectorXd& ev = eig.eigenvalues();
+    margin = 16.0 * m * std::numeric_limits<double>::epsilon() * std::max(std::abs(ev[0]), std::abs(ev[m - 1]));
+    const double step = std::max(margin, 1e-300);
+    double best = inf;
+    // The whole form: X + g I, g from the computed lambda_min's shortfall upwards.
+    {
+        const double g0 = std::max(0.0, margin - ev[0]);
+        for (int t = 0; t < 8 && !std::isfinite(best); ++t) {
+            const double g = t == 0 && ev[0] >= margin ? 0.0 : g0 + step * std::ldexp(1.0, 2 * t);
+            const double shift = shiftOf(none, empty, g);
+            if (std::isfinite(shift)) best = inflated(shift * tbar, 1.0);
+        }
+    }
+    // The directional form: the eigenvectors below the margin, each shifted to the margin.
+    std::vector<double> s;
+    std::vector<int> low;
+    for (int i = 0; i < m && ev[i] < margin; ++i) {
+        s.push_back(margin - ev[i]);
+        low.push_back(i);
+    }
+    if (s.empty()) return best;
+    Eigen::MatrixXd V(m, static_cast<int>(low.size()));
+    for (size_t i = 0; i < low.size(); ++i) V.col(static_cast<int>(i)) = eig.eigenvectors().col(low[i]);
+    for (int t = 0; t < 8; ++t) {
+        const double g = t == 0 ? 0.0 : step * std::ldexp(1.0, 2 * (t - 1));
+        const double shift = shiftOf(s, V, g);
+        if (!std::isfinite(shift)) continue;
+        double term = shift * tbar;
+        for (size_t i = 0; i < s.size(); ++i) {
+            const Eigen::VectorXd v = V.col(static_cast<int>(i));
+            double sq = 0.0;
+            for (int a = 0; a < m; ++a) sq += v[a] * v[a];
+            term += s[i] * std::min(directional(v), inflated(tbar * inflated(sq, m), 1.0));
+        }
+        return std::min(best, inflated(term, 3.0 * s.size() + 3.0));
+    }
+    return best;
 }
 
 }  // namespace
 
 double safeDualUpperBound(const sdp::Problem& problem, const sdp::Solution& solution, const Eigen::VectorXd& momentBound,
-                          SafeBoundTerms* terms, sdp::Solution* evaluated, bool repair) {
+                          SafeBoundTerms* terms, sdp::Solution* evaluated, bool repair, const ProblemRadius* radius) {
     const double inf = std::numeric_limits<double>::infinity();
     const double eps = std::numeric_limits<double>::epsilon();
     SafeBoundTerms local;
@@ -65,13 +155,23 @@ double safeDualUpperBound(const sdp::Problem& problem, const sdp::Solution& solu
     const int B = problem.lpBlock(), K = problem.numConstraints();
     if (static_cast<int>(solution.X.size()) != B || solution.xLp.size() != problem.lpSize || momentBound.size() != K) return inf;
     if (!momentBound.allFinite() || !solution.xLp.allFinite()) return inf;
+    if (radius) {
+        if (static_cast<int>(radius->A.size()) != K || radius->C.size() != problem.C.size() || radius->b.size() != K) return inf;
+        for (int k = 0; k < K; ++k)
+            if (radius->A[k].size() != problem.A[k].size()) return inf;
+    }
+    const auto radiusA = [&](int k, size_t e) { return radius ? radius->A[k][e] : 0.0; };
+    const auto radiusC = [&](size_t e) { return radius ? radius->C[e] : 0.0; };
     for (const auto& Xj : solution.X)
         if (!Xj.allFinite()) return inf;
 
     // Entries of all A_k per block (the LP block is block B).
     std::vector<std::vector<Item>> byBlock(B + 1);
     for (int k = 0; k < K; ++k)
-        for (const sdp::Entry& e : problem.A[k]) byBlock[e.block].push_back({k, e.row, e.col, e.value});
+        for (size_t q = 0; q < problem.A[k].size(); ++q) {
+            const sdp::Entry& e = problem.A[k][q];
+            byBlock[e.block].push_back({k, e.row, e.col, e.value, radiusA(k, q)});
+        }
 
     Primal p{solution.X, solution.xLp};
     for (auto& Xj : p.X) Xj = 0.5 * (Xj + Xj.transpose()).eval();
@@ -157,12 +257,23 @@ double safeDualUpperBound(const sdp::Problem& problem, const sdp::Solution& solu
     std::vector<Eigen::VectorXd> diagBound(B + 1);
     for (int j = 0; j < B; ++j) diagBound[j] = Eigen::VectorXd::Zero(p.X[j].rows());
     diagBound[B] = Eigen::VectorXd::Zero(problem.lpSize);
-    for (const sdp::Entry& e : problem.C)
-        if (e.row == e.col) diagBound[e.block][e.row] += std::abs(e.value);
-    for (const Item& itemB : byBlock[B]) diagBound[B][itemB.row] += std::abs(itemB.value) * momentBound[itemB.k];
+    // With the data's radii: |C~_pp| <= |C_pp| + r, likewise A; each entry a sum of at most K + 2
+    // products and radii, rounded up (inflated), then Tbar_j = sum_p of them, rounded up.
+    for (size_t q = 0; q < problem.C.size(); ++q) {
+        const sdp::Entry& e = problem.C[q];
+        if (e.row == e.col) diagBound[e.block][e.row] += std::abs(e.value) + radiusC(q);
+    }
+    for (const Item& itemB : byBlock[B]) diagBound[B][itemB.row] += (std::abs(itemB.value) + itemB.radius) * momentBound[itemB.k];
     for (int j = 0; j < B; ++j)
         for (const Item& it : byBlock[j])
-            if (it.row == it.col) diagBound[j][it.row] += std::abs(it.value) * momentBound[it.k];
+            if (it.row == it.col) diagBound[j][it.row] += (std::abs(it.value) + it.radius) * momentBound[it.k];
+    std::vector<double> traceBound(B, 0.0);
+    for (int j = 0; j <= B; ++j)
+        for (int p = 0; p < diagBound[j].size(); ++p) {
+            diagBound[j][p] = inflated(diagBound[j][p], 3.0 * K + 6.0);
+            if (j < B) traceBound[j] += diagBound[j][p];
+        }
+    for (int j = 0; j < B; ++j) traceBound[j] = inflated(traceBound[j], diagBound[j].size());
 
     // An upper bound on v^T Z*_j v = v^T C_j v - sum_k y*_k v^T A_kj v over the box, for any vector
     // v: |v^T C_j v| + sum_k |v^T A_kj v| Ybar_k, each sum inflated by gamma_(terms) times the sum
@@ -170,75 +281,92 @@ double safeDualUpperBound(const sdp::Problem& problem, const sdp::Solution& solu
     // Sec. 3.1) and the total once more. Below tr Z* |v|^2 where Z*'s large diagonal entries (the
     // degree-4 moments of a loose box) lie off v: the directions where a projected Gram matrix
     // leaves the cone are the optimum's kernel, t(z*), mostly of low degree.
-    std::vector<double> coef(K, 0.0), coefScale(K, 0.0);
+    // With the data's radii: |v^T A~ v - v^T A v| <= sum_e r_e |v_a v_b| (x2 off the diagonal).
+    std::vector<double> coef(K, 0.0), coefScale(K, 0.0), coefRadius(K, 0.0);
     const auto directionBound = [&](int j, const Eigen::VectorXd& v) {
         std::fill(coef.begin(), coef.end(), 0.0);
         std::fill(coefScale.begin(), coefScale.end(), 0.0);
+        std::fill(coefRadius.begin(), coefRadius.end(), 0.0);
         for (const Item& it : byBlock[j]) {
-            const double term = it.value * v[it.row] * v[it.col] * (it.row == it.col ? 1.0 : 2.0);
+            const double vv = v[it.row] * v[it.col] * (it.row == it.col ? 1.0 : 2.0);
+            const double term = it.value * vv;
             coef[it.k] += term;
             coefScale[it.k] += std::abs(term);
+            coefRadius[it.k] += it.radius * std::abs(vv);
         }
-        double c = 0.0, cScale = 0.0, cTerms = 0.0;
-        for (const sdp::Entry& e : problem.C)
+        double c = 0.0, cScale = 0.0, cRadius = 0.0, cTerms = 0.0;
+        for (size_t q = 0; q < problem.C.size(); ++q) {
+            const sdp::Entry& e = problem.C[q];
             if (e.block == j) {
-                const double term = e.value * v[e.row] * v[e.col] * (e.row == e.col ? 1.0 : 2.0);
+                const double vv = v[e.row] * v[e.col] * (e.row == e.col ? 1.0 : 2.0);
+                const double term = e.value * vv;
                 c += term;
                 cScale += std::abs(term);
+                cRadius += radiusC(q) * std::abs(vv);
                 cTerms += 1.0;
             }
-        double bound = std::abs(c) + gammaOf(cTerms + 4.0) * cScale;
+        }
+        double bound = std::abs(c) + gammaOf(cTerms + 4.0) * (cScale + cRadius) + cRadius;
         for (int k = 0; k < K; ++k) {
-            if (coefScale[k] == 0.0) continue;
-            const double ak = std::abs(coef[k]) + gammaOf(static_cast<double>(problem.A[k].size()) + 4.0) * coefScale[k];
+            if (coefScale[k] == 0.0 && coefRadius[k] == 0.0) continue;
+            const double ak = std::abs(coef[k]) + gammaOf(static_cast<double>(problem.A[k].size()) + 4.0) * (coefScale[k] + coefRadius[k]) +
+                              coefRadius[k];
             bound += ak * momentBound[k];
         }
-        return bound * (1.0 + gammaOf(K + 8.0));
+        return inflated(bound, 2.0 * K + 8.0);
     };
 
     // The bound of one primal point; +inf if it cannot be evaluated.
     auto evaluate = [&](const Primal& x, SafeBoundTerms* out) {
         out->eigenvalueTerm = 0.0;
         for (int j = 0; j < B; ++j) {
-            Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(x.X[j], Eigen::EigenvaluesOnly);
-            if (eig.info() != Eigen::Success) return inf;
-            const double top = std::max(std::abs(eig.eigenvalues()[0]), std::abs(eig.eigenvalues()[x.X[j].rows() - 1]));
-            // The computed eigenvalues are within ~ size eps ||X|| of the true ones.
-            const double m = 16.0 * x.X[j].rows() * eps * top;
-            if (eig.eigenvalues()[0] >= m) continue;
-            eig.compute(x.X[j]);  // with the eigenvectors
-            if (eig.info() != Eigen::Success) return inf;
-            const Eigen::VectorXd& ev = eig.eigenvalues();
-            // <Z*, X> >= -sum_i (m - lambda_i)^+ v_i^T Z* v_i over the computed eigenpairs (X + sum_i
-            // (m - lambda_i)^+ v_i v_i^T is psd when the pairs are accurate to m), and v^T Z* v is at most
-            // directionBound(v) and at most tr Z* |v|^2 <= Tbar_j |v|^2; or, with lambda_min alone,
-            // <Z*, X> >= -(m - lambda_min)^+ tr Z*. The smaller of the two terms holds.
-            const double whole = std::max(0.0, m - ev[0]) * diagBound[j].sum();
-            double directional = 0.0;
-            for (int i = 0; i < ev.size() && ev[i] < m; ++i) {
-                const Eigen::VectorXd v = eig.eigenvectors().col(i);
-                directional += (m - ev[i]) * std::min(directionBound(j, v), diagBound[j].sum() * v.squaredNorm() * (1.0 + 4.0 * eps));
-            }
-            out->eigenvalueTerm += std::min(whole, directional);
+            // <Z*, X> >= -sum_i s_i v_i^T Z* v_i - t tr Z* with X + sum_i s_i v_i v_i^T + t I proven psd
+            // (provenEigenvalueTerm), v^T Z* v at most directionBound(v) and at most Tbar_j |v|^2;
+            // or, with no vector, <Z*, X> >= -t Tbar_j for X + t I proven psd. The smaller holds.
+            const double term = provenEigenvalueTerm(x.X[j], traceBound[j], [&](const Eigen::VectorXd& v) { return directionBound(j, v); });
+            if (!std::isfinite(term)) return inf;
+            out->eigenvalueTerm += term;
         }
         for (int q = 0; q < problem.lpSize; ++q) out->eigenvalueTerm += std::max(0.0, -x.xLp[q]) * diagBound[B][q];
+        out->eigenvalueTerm = inflated(out->eigenvalueTerm, B + problem.lpSize + 2.0);
         // r as computed is within errorScale_k 2^-63 of the exact one (long double), plus its
-        // rounding to double.
+        // rounding to double; the exact data's residual is within rb_k + sum_e rA_e |x_e| of it.
         Eigen::VectorXd errorScale;
         const Eigen::VectorXd rx = residualOf(problem, x, &errorScale);
         out->residualAfter = rx.lpNorm<Eigen::Infinity>();
         const double longEps = std::ldexp(1.0, -62);
         out->residualTerm = 0.0;
-        for (int k = 0; k < K; ++k) out->residualTerm += (std::abs(rx[k]) * (1.0 + eps) + longEps * errorScale[k]) * momentBound[k];
-        double primal = 0.0, magnitude = 0.0;
-        for (const sdp::Entry& e : problem.C) {
-            const double v = e.block == B ? e.value * x.xLp[e.row] : e.value * x.X[e.block](e.row, e.col) * (e.row == e.col ? 1.0 : 2.0);
+        for (int k = 0; k < K; ++k) {
+            double dataTerm = 0.0;
+            if (radius) {
+                dataTerm = radius->b[k];
+                for (size_t q = 0; q < problem.A[k].size(); ++q) {
+                    const sdp::Entry& e = problem.A[k][q];
+                    const double xe = e.block == B ? x.xLp[e.row] : x.X[e.block](e.row, e.col) * (e.row == e.col ? 1.0 : 2.0);
+                    dataTerm += radius->A[k][q] * std::abs(xe);
+                }
+                dataTerm = inflated(dataTerm, 2.0 * problem.A[k].size() + 2.0);
+            }
+            out->residualTerm += (std::abs(rx[k]) * (1.0 + eps) + longEps * errorScale[k] + dataTerm) * momentBound[k];
+        }
+        out->residualTerm = inflated(out->residualTerm, 4.0 + K);
+        double primal = 0.0, magnitude = 0.0, dataTerm = 0.0;
+        for (size_t q = 0; q < problem.C.size(); ++q) {
+            const sdp::Entry& e = problem.C[q];
+            const double xe = e.block == B ? x.xLp[e.row] : x.X[e.block](e.row, e.col) * (e.row == e.col ? 1.0 : 2.0);
+            const double v = e.value * xe;
             primal += v;
             magnitude += std::abs(v);
+            dataTerm += radiusC(q) * std::abs(xe);
         }
         out->primal = primal;
-        out->roundoffTerm = 8.0 * eps * (magnitude + static_cast<double>(problem.C.size()) * std::abs(primal));
-        const double upper = primal + out->residualTerm + out->eigenvalueTerm + out->roundoffTerm;
+        // The sum of |C| products is within gamma_(|C| + 1) of their magnitudes; <C~ - C, X'> within
+        // the radii's sum.
+        out->roundoffTerm = inflated(gammaOf(problem.C.size() + 2.0) * inflated(magnitude, problem.C.size()) +
+                                         inflated(dataTerm, 2.0 * problem.C.size() + 2.0), 2.0);
+        // The last sum's rounding: 8u of the magnitudes covers its 3 roundings and this one.
+        const double sum = primal + out->residualTerm + out->eigenvalueTerm + out->roundoffTerm;
+        const double upper = sum + 8.0 * kUnitRoundoff * (std::abs(primal) + out->residualTerm + out->eigenvalueTerm + out->roundoffTerm);
         return std::isfinite(upper) ? upper : inf;
     };
     double best = evaluate(p, &t);

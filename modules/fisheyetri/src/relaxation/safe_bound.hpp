@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include "enclosed.hpp"
 #include "sdp/sdp.hpp"
 
 namespace cv {
@@ -37,13 +38,28 @@ struct SafeBoundTerms {
  * X' = X + X S X, S = sum_k w_k A_k, (<A_k, X A_l X>)_kl w = r, which keeps X' psd when the
  * correction is small relative to X (the Gram matrix's kernel at the optimum stays a kernel, where
  * an unscaled projection would make it indefinite), and leaves r' at round-off.
- * The eigenvalue term is also taken per eigenvector, the smaller of the two:
- *   <Z*, X> >= -sum_{i: lambda_i < m} (m - lambda_i) min(|v_i^T C v_i| + sum_k |v_i^T A_k v_i| Ybar_k, Tbar |v_i|^2)
- * over the computed eigenpairs (lambda_i, v_i) of each block (m the eigensolver's error margin:
- * X + sum_i (m - lambda_i) v_i v_i^T is psd), since v^T Z* v = v^T C v - sum_k y*_k v^T A_k v. Where
+ * The eigenvalue term is proven, never read off computed eigenpairs: for block j,
+ *   (E1) X_j + t I proven psd (a floating-point Cholesky of the stored X_j + g I that runs to
+ *        completion: lambda_min >= -delta_chol, rigorous_pd.hpp, with g's rounding e_row by
+ *        Gershgorin; t = g + delta_chol + e_row) gives <Z*, X_j> >= -t tr Z* >= -t Tbar_j;
+ *   (E2) X_j + sum_i s_i v_i v_i^T + t I proven psd the same way (v_i the computed eigenvectors with
+ *        eigenvalues below the margin m = 16 size eps ||X_j||, s_i = m - lambda_i, exact as the
+ *        doubles stored; the stored sum's rounding, gamma_(k+4) of |X_ab| + sum_i s_i |v_ia v_ib|,
+ *        in e_row) gives
+ *        <Z*, X_j> >= -sum_i s_i min(|v_i^T C v_i| + sum_k |v_i^T A_k v_i| Ybar_k, Tbar |v_i|^2) - t Tbar_j,
+ *        since v^T Z* v = v^T C v - sum_k y*_k v^T A_k v and v^T Z* v <= tr Z* |v|^2;
+ * the smaller of the two is taken (g from 0 up a ladder of multiples of m until a factorization
+ * succeeds; +inf when none does). Where
  * a projected Gram matrix leaves the cone it does so in the optimum's kernel, the span of t(z*), of
  * low degree, which the box's degree-4 moments (most of Tbar) barely weigh: 3-500 times smaller than
  * lambda_min Tbar on the similarity run's misses (sdp_method.hpp).
+ *
+ * The data: with `radius` (MomentRelaxation::build()'s ProblemRadius), the bound is that of the exact
+ * relaxation A~, b~, C~ within the radii of the stored one: U charges
+ *   <C~, X> <= <C, X> + sum_e rC_e |X_e|,   |r~_k| <= |r_k| + rb_k + sum_e rA_k,e |X_e|,
+ * (off-diagonal entries twice), and Tbar, v^T Z* v with |C| + rC and |A| + rA in place of |C|, |A|.
+ * Without it (planted SDPs) the stored data are the exact ones. Every sum is rounded up (gamma_k,
+ * rigorous_pd.hpp); <C, X> itself within gamma_(|C| + 2) of its magnitudes.
  *
  * @return the upper bound on (D)'s value at y*, i.e. objectiveConstant minus it is a lower bound
  * of f / tau^2; +inf when no finite bound follows (non-finite data, unbounded box).
@@ -53,7 +69,8 @@ struct SafeBoundTerms {
  * symmetrized blocks); verifyCertificate() re-evaluates an exported X' so.
  */
 double safeDualUpperBound(const sdp::Problem& problem, const sdp::Solution& solution, const Eigen::VectorXd& momentBound,
-                          SafeBoundTerms* terms = nullptr, sdp::Solution* evaluated = nullptr, bool repair = true);
+                          SafeBoundTerms* terms = nullptr, sdp::Solution* evaluated = nullptr, bool repair = true,
+                          const ProblemRadius* radius = nullptr);
 
 }  // namespace detail
 }  // namespace fisheyetri

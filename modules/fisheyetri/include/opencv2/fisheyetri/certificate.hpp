@@ -194,26 +194,38 @@ constexpr int CERTIFICATE_INVERSE_DEPTH = 5;
  *  (S4) The relaxation. A, b, C of the moment relaxation of the snapped data in the frame
  *       (x0, tau, sigma; src/relaxation/moment_relaxation.hpp, Chesi 2014 eqs. 16-22, with the
  *       stage's options: the cheirality multipliers, box localizers from dLow/dHigh, ball rows),
- *       o_0 its objective constant, and the box Ybar_k >= |y*_k| (MomentRelaxation::momentBounds()'s
+ *       exactly: its formulas in real arithmetic on the proof's doubles, with r0_i =
+ *       sqrt((d_0^2 + d_1^2) + d_2^2) evaluated in double for d = fl(x0 - c'_i) (a parameter of the
+ *       change of variables: any r0_i > 0 gives a valid relaxation), o_0 its objective constant, and the box Ybar_k >= |y*_k| (MomentRelaxation::momentBounds()'s
  *       rule from dLowTight/dHighTight) over the moments y* of x*. Tbar_j = sum_p (|C_j,pp| + sum_k
  *       |A_k,j,pp| Ybar_k) >= tr Z*_j, Z* = C - A^T y* (psd: the moment and localizing matrices of x*).
  *  (S5) The bound of the primal X' (any X'): with r = b - A(X') and delta_j >= 0 such that
  *       X'_j + delta_j I is positive semi-definite,
  *         b^T y* = <C, X'> - <Z*, X'> + r^T y* <= U := <C, X'> + sum_k |r_k| Ybar_k
  *                  + sum_j delta_j Tbar_j + sum_q max(0, -x_LP,q) Tbar_LP,q;
- *       the library's own U is at most this (it may take, per eigenvector v of X'_j with eigenvalue
- *       below its margin m, (m - lambda) min(v^T Z* v bound, Tbar_j |v|^2) instead: safe_bound.hpp).
+ *       or, per vector, with X'_j + sum_i s_i v_i v_i^T + t_j I positive semi-definite (s_i >= 0),
+ *       sum_j (t_j Tbar_j + sum_i s_i min(v_i^T Z*_j v_i bound, Tbar_j |v_i|^2)) in place of
+ *       sum_j delta_j Tbar_j, where v^T Z*_j v <= |v^T C_j v| + sum_k |v^T A_kj v| Ybar_k.
  *       Check: the certificate's U is at least the verifier's.
+ *       The library's U is such an upper bound of the exact relaxation's (rigorous floating point):
+ *       (a) it builds A, b, C, o_0 in floating point with a proven radius per coefficient
+ *       (src/relaxation/enclosed.hpp: |A~ - A| <= rA, likewise rC, rb, r_o; A~ the exact data) and
+ *       charges them: <C~, X'> <= <C, X'> + sum_e rC_e |X'_e|, |r~_k| <= |r_k| + rb_k +
+ *       sum_e rA_k,e |X'_e| (off-diagonal entries twice), Tbar_j and the v^T Z* v bounds with |C| + rC
+ *       and |A| + rA, and U + r_o in (S6) (o~_0 >= o_0 - r_o); (b) its t_j are proven: the stored
+ *       X'_j + sum_i s_i v_i v_i^T + g I (v_i its computed eigenvectors with eigenvalues below a margin,
+ *       s_i their shortfall, g >= 0) has a floating-point Cholesky that runs to completion, so
+ *       lambda_min >= -(delta_chol + e_row) with delta_chol from the factorization's backward error
+ *       (src/rigorous_pd.hpp: Demmel, Higham Thm 10.3) and e_row the Gershgorin bound of the stored
+ *       sum's rounding, t_j = g + delta_chol + e_row; (c) every sum of the bound is rounded up
+ *       (gamma_k of Higham Lemma 3.1). So L' of (S6) is a bound of the exact relaxation of the
+ *       snapped data.
  *  (S6) L' = tau^2 (o_0 - U) <= min f' over the snapped set (f' the snapped data's criterion).
  *  (S7) The carry-back: L = (sqrt(L') - D / sqrt 2)^2 - unitSlack when sqrt(L') > D / sqrt 2, else
  *       -unitSlack, is at most f(x*) (sqrt(g) >= sqrt(g') - D / sqrt 2 on the triangle inequality
  *       in R^n, f >= g - unitSlack). Valid when lowerBound <= L.
  * Every quantity relaxed in the safe direction keeps the proof. Exported when a relaxation stage on
  * snapped data raised the bound above 0 (a point certified by the bound 0, f <= absTol, has none).
- * The library builds A, b, C in floating point and takes that relaxation as exact (a relative ~1e-16
- * rounding of its coefficients that U does not account for, like the canonical rotation's
- * rounding of the data, doc/proofs.md); a verifier rebuilding it exactly finds U within a relative
- * ~1e-12 of the certificate's (the residual term's Ybar magnifies the coefficients' rounding).
  * verifyCertificate() rebuilds it in the library's floating point, bit for bit, and requires the
  * rebuilt frame, snapping, rotation and o_0 equal to the certificate's. */
 constexpr int CERTIFICATE_SDP = 3;
