@@ -940,7 +940,7 @@ def check_weighted(c):
 # the distance bounds (S3) (taken from the proof), the angle terms of the moment box (math.acos with
 # the header rule's relative margin 1e-9) and the level test of (S2).
 
-SDP_LAYOUT = 1
+SDP_LAYOUT = 2
 
 
 def _padd(p, q, f=1):
@@ -980,7 +980,7 @@ def _sdp_parse(c):
 
     d = {}
     if take() != SDP_LAYOUT:
-        raise ValueError("the proof is not of layout 1")
+        raise ValueError("the proof is not of layout 2")
     n = int(take())
     if n != len(c["centers"]):
         raise ValueError("the proof's view count is not the certificate's")
@@ -1007,6 +1007,18 @@ def _sdp_parse(c):
     d["X"] = [[[take() for _ in range(m)] for _ in range(m)] for m in sizes]
     lp = int(take())
     d["xLp"] = [take() for _ in range(lp)]
+    # (S5) the completions: per PSD block t, k, then k times (s_i, v_i)
+    d["shifts"] = []
+    for m in sizes:
+        t = take()
+        k = int(take())
+        if not 0 <= k <= m:
+            raise ValueError("a completion's vector count is malformed")
+        vs = []
+        for _ in range(k):
+            s = take()
+            vs.append((s, [take() for _ in range(m)]))
+        d["shifts"].append((t, vs))
     if at[0] != len(p):
         raise ValueError("the proof has trailing numbers")
     d["float"] = pf
@@ -1199,6 +1211,35 @@ def _jacobi_eigen(A):
     return [a[i][i] for i in range(m)], V
 
 
+def _direction_bound(entries, v, ybar, zero):
+    """|v^T C v| + sum_k |v^T A_k v| Ybar_k >= v^T Z* v (S5), exactly."""
+    fn = {}
+    for (a, b), f in entries.items():
+        w = v[a] * v[b] * (1 if a == b else 2)
+        if w:
+            _padd(fn, f, w)
+    return abs(fn.get(zero, 0)) + sum(abs(x) * ybar(mm) for mm, x in fn.items() if mm != zero)
+
+
+def _exported_eigenvalue_term(X, entries, ybar, zero, shift):
+    """(S5) with the certificate's completion (t, [(s_i, v_i)]): X + sum_i s_i v_i v_i^T + t I proven
+    positive definite here (exactly), then -<Z*, X> <= t tr Z* + sum_i s_i min(v_i^T Z* v_i bound,
+    tr Z* |v_i|^2). None when it is not proven (or a number is negative)."""
+    t, vs = shift
+    m = len(X)
+    if t < 0 or any(s < 0 for s, _ in vs):
+        return None
+    A = [[X[a][b] + (t if a == b else 0) + sum(s * v[a] * v[b] for s, v in vs) for b in range(m)] for a in range(m)]
+    if not _proven_positive_definite(A, exact_fallback=True):
+        return None
+    tr = sum(abs(entries[(a, a)].get(zero, 0)) + sum(abs(v) * ybar(mm) for mm, v in entries[(a, a)].items() if mm != zero)
+             for a in range(m))
+    term = t * tr
+    for s, v in vs:
+        term += s * min(_direction_bound(entries, v, ybar, zero), tr * sum(x * x for x in v))
+    return term
+
+
 def _eigenvalue_term(X, entries, ybar, zero):
     """An upper bound of -<Z*, X> for every psd Z* = Z(y*) with |y*_k| <= Ybar_k (S5): X + sum_i s_i
     v_i v_i^T + g I proven positive definite (v_i the computed eigenvectors of X with eigenvalues
@@ -1278,14 +1319,17 @@ def check_sdp(c):
     zero = (0,) * (3 + n)
     phi = {}
     tbar = Q(0)
-    for (m, entries), X in zip(psd, d["X"]):
+    for (m, entries), X, shift in zip(psd, d["X"], d["shifts"]):
         for a in range(m):
             for b in range(m):
                 if X[a][b] != X[b][a]:
                     return "reject a primal block is not symmetric"
         for (a, b), fn in entries.items():
             _padd(phi, fn, X[a][b] * (1 if a == b else 2))
-        term = _eigenvalue_term(X, entries, ybar, zero)
+        # the certificate's completion, else one found here (either is proven here)
+        term = _exported_eigenvalue_term(X, entries, ybar, zero, shift)
+        if term is None:
+            term = _eigenvalue_term(X, entries, ybar, zero)
         if term is None:
             return "reject a primal block's lambda_min is not bounded"
         tbar += term

@@ -589,7 +589,7 @@ TEST(CertificateExport, SdpCertificatesAreVerifiedAndTamperedOnesRejected) {
     const std::vector<std::string> lines = independentVerdicts(checked, true);
     if (lines.empty()) GTEST_SKIP() << "python3 not available: the independent checker did not run";
     ASSERT_EQ(lines.size(), checked.size());
-    int agree = 0, strictValid = 0, certifiedValid = 0, mustReject = 0, rejectedByChecker = 0;
+    int agree = 0, agreeDecided = 0, decided = 0, strictValid = 0, certifiedValid = 0, mustReject = 0, rejectedByChecker = 0;
     double worstGap = 0.0;
     for (size_t k = 0; k < checked.size(); ++k) {
         const size_t tab = lines[k].rfind('\t');
@@ -599,6 +599,10 @@ TEST(CertificateExport, SdpCertificatesAreVerifiedAndTamperedOnesRejected) {
         const bool independent = verdict == "accept";
         const bool library = ft::verifyCertificate(checked[k]);
         agree += independent == library;
+        if (role[k] != 2) {
+            ++decided;
+            agreeDecided += independent == library;
+        }
         if (role[k] == 0) {
             strictValid += independent;
             if (!independent) std::printf("[ certificate export ] valid certificate %zu: %s\n", k, verdict.c_str());
@@ -615,6 +619,13 @@ TEST(CertificateExport, SdpCertificatesAreVerifiedAndTamperedOnesRejected) {
     }
     std::printf("[ certificate export ] kind 3, independent checker: %d of %d valid within 1e-6 of their bound (worst "
                 "relative gap %.3g), %d strictly accepted (lowerBound <= its bound); %d of %d tampered rejected; strict "
-                "verdicts agree with verifyCertificate on %d of %zu\n",
-                certifiedValid, exported, worstGap, strictValid, rejectedByChecker, mustReject, agree, checked.size());
+                "verdicts agree with verifyCertificate on %d of the %d valid and must-reject ones (%d of all %zu: the other "
+                "tamperings, a bound one ulp up, U's field lowered, the box shrunk, break the library's bit-equal rebuild, not "
+                "the inequalities the checker proves)\n",
+                certifiedValid, exported, worstGap, strictValid, rejectedByChecker, mustReject, agreeDecided, decided, agree,
+                checked.size());
+    // The library's U is an upper bound of the exact relaxation's (safe_bound.hpp): the checker's exact
+    // U is never above it, so it accepts every valid certificate strictly.
+    EXPECT_EQ(exported, strictValid);
+    EXPECT_EQ(decided, agreeDecided);
 }

@@ -455,3 +455,104 @@ TEST(SafeBound, TheDistanceBoundsOfACentreCloseToThePointHoldOnTheSublevelSet) {
                 inSublevel, closest);
     EXPECT_GT(inSublevel, 1000);
 }
+
+// The relaxation's stored data are rounded (MomentRelaxation::build() in floating point); the bound
+// must hold for the exact data. Planted SDPs (exact integer data, known max (D) = b^T y*) are stored
+// with every C, A and b entry moved by up to 2^-40 of its size, the moves' bounds given as the
+// ProblemRadius: with it the bound of the stored data stays above the exact max (D) at every primal
+// point; without it (the data taken as exact, as before) it falls below on most near-optimal ones,
+// since C moved down under X*'s support lowers <C, X*> by more than the old round-off margins.
+TEST(SafeBound, APlantedRelaxationStoredWithRoundedDataIsBoundedAboveItsExactOptimum) {
+    int cases = 0, oldBelow = 0, near = 0;
+    double worstGap = 0.0;
+    for (uint64_t seed = 0; seed < 100; ++seed) {
+        const Planted p = plant(seed + 7100);
+        std::mt19937_64 rng(seed + 31);
+        std::uniform_real_distribution<double> U(0.0, 1.0);
+        const int m = p.problem.numConstraints(), B = p.problem.lpBlock();
+        sdp::Problem stored = p.problem;
+        detail::ProblemRadius radius;
+        const auto move = [&](double value, double* r) {
+            *r = std::ldexp(std::max(1.0, std::abs(value)), -40);
+            return value + (2.0 * U(rng) - 1.0) * *r;
+        };
+        radius.C.resize(stored.C.size());
+        for (size_t q = 0; q < stored.C.size(); ++q) {
+            sdp::Entry& e = stored.C[q];
+            // Down where X* lives (its diagonal): the worst case for a bound taking C as exact.
+            radius.C[q] = std::ldexp(std::max(1.0, std::abs(e.value)), -40);
+            const bool support = e.row == e.col && (e.block == B ? p.xLp[e.row] > 0.0 : p.X[e.block](e.row, e.row) > 1e-9);
+            e.value = support ? e.value - radius.C[q] : move(e.value, &radius.C[q]);
+        }
+        radius.A.resize(m);
+        radius.b.resize(m);
+        for (int k = 0; k < m; ++k) {
+            radius.A[k].resize(stored.A[k].size());
+            for (size_t q = 0; q < stored.A[k].size(); ++q) stored.A[k][q].value = move(stored.A[k][q].value, &radius.A[k][q]);
+            stored.b[k] = move(stored.b[k], &radius.b[k]);
+        }
+        const Eigen::VectorXd box = p.y.cwiseAbs();
+        for (double eps : {0.0, 1e-12, 1e-6, 1e-2}) {
+            for (int kind = 0; kind < 2; ++kind) {
+                sdp::Solution sol;
+                sol.X = p.X;
+                sol.xLp = p.xLp;
+                for (size_t j = 0; j < sol.X.size(); ++j) {
+                    const int s = static_cast<int>(sol.X[j].rows());
+                    if (kind == 0) sol.X[j] += eps * randomSymmetric(s, rng);
+                    else sol.X[j] -= eps * Eigen::MatrixXd::Identity(s, s);
+                }
+                sol.y = p.y;
+                for (bool repair : {true, false}) {
+                    const double upper = detail::safeDualUpperBound(stored, sol, box, nullptr, nullptr, repair, &radius);
+                    const double old = detail::safeDualUpperBound(stored, sol, box, nullptr, nullptr, repair);
+                    ++cases;
+                    ASSERT_FALSE(std::isnan(upper)) << "seed " << seed;
+                    EXPECT_GE(static_cast<long double>(upper), p.value)
+                        << "seed " << seed << " eps " << eps << " kind " << kind << " repair " << repair << ": the bound " << upper
+                        << " is below the exact max (D) = " << static_cast<double>(p.value);
+                    oldBelow += static_cast<long double>(old) < p.value;
+                    if (eps == 0.0) {
+                        ++near;
+                        worstGap = std::max(worstGap, (upper - static_cast<double>(p.value)) / (1.0 + p.magnitude));
+                    }
+                }
+            }
+        }
+    }
+    std::printf("[ safe bound ] planted SDPs with rounded data: %d primal points, none below the exact max (D) (worst gap at X* "
+                "%.2g relative); the data taken as exact: %d below it\n", cases, worstGap, oldBelow);
+    EXPECT_GT(oldBelow, cases / 10);  // the planted rounding is adversarial: ignoring it fails
+    EXPECT_LE(worstGap, 1e-6);        // and charging it stays tight
+}
+
+// The enclosures of relaxation/enclosed.hpp hold: random chains of +, -, *, / and max on doubles,
+// each result's radius at least its distance to the same chain in long double (64-bit mantissa; its
+// own rounding, ~2^-64 relative per step, is far below the radii, ~2^-53).
+TEST(SafeBound, EnclosedArithmeticBoundsItsDistanceToTheExactValue) {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    std::uniform_int_distribution<int> op(0, 4);
+    int checked = 0;
+    for (int chain = 0; chain < 2000; ++chain) {
+        detail::Enclosed x(U(rng) * 3.0);
+        long double exact = x.v;
+        for (int step = 0; step < 12; ++step) {
+            const double c = U(rng) * std::ldexp(1.0, static_cast<int>(U(rng) * 8.0));
+            switch (op(rng)) {
+                case 0: x = x + detail::Enclosed(c), exact = exact + c; break;
+                case 1: x = x - detail::Enclosed(c), exact = exact - c; break;
+                case 2: x = x * detail::Enclosed(c), exact = exact * c; break;
+                case 3:
+                    if (std::abs(c) > 1e-3) x = x / detail::Enclosed(c), exact = exact / c;
+                    break;
+                default: x = detail::maxWith(0.0, x), exact = std::max<long double>(0.0L, exact); break;
+            }
+            const long double distance = std::abs(exact - static_cast<long double>(x.v));
+            ++checked;
+            ASSERT_GE(static_cast<long double>(x.r), distance * (1.0L - 1e-3L)) << "chain " << chain << " step " << step;
+        }
+    }
+    std::printf("[ safe bound ] enclosed arithmetic: %d results, each within its radius\n", checked);
+    EXPECT_GT(checked, 20000);
+}

@@ -34,7 +34,7 @@ def test_sdp_points_export_kind_3_that_verify_with_their_bound():
     for r, c in pairs:
         assert c is not None and c.kind == KIND_SDP
         assert c.lowerBound == r.residualLowerBound
-        assert c.proof.ndim == 1 and c.proof[0] == 1.0 and c.proof[1] == len(c.centers)
+        assert c.proof.ndim == 1 and c.proof[0] == 2.0 and c.proof[1] == len(c.centers)
         check = ft.verifyCertificate(c)
         assert check, check.reason
         assert check.lowerBound == c.lowerBound

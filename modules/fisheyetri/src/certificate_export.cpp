@@ -174,7 +174,7 @@ std::vector<double> flattenSdpCertificate(const PointProblem& problem, const Sdp
     const int n = problem.size();
     std::vector<double> v;
     const auto push3 = [&](const Eigen::Vector3d& a) { v.insert(v.end(), {a[0], a[1], a[2]}); };
-    v.insert(v.end(), {1.0, static_cast<double>(n), d.sparse ? 1.0 : 0.0, static_cast<double>(static_cast<int>(d.relaxation.cheirality)),
+    v.insert(v.end(), {2.0, static_cast<double>(n), d.sparse ? 1.0 : 0.0, static_cast<double>(static_cast<int>(d.relaxation.cheirality)),
                        d.relaxation.boxLocalizers ? 1.0 : 0.0, d.relaxation.ballRows ? 1.0 : 0.0, problem.minDistance, problem.maxDistance});
     push3(problem.normalization.origin);
     v.push_back(problem.normalization.scale);
@@ -199,6 +199,14 @@ std::vector<double> flattenSdpCertificate(const PointProblem& problem, const Sdp
             for (int c = 0; c < X.cols(); ++c) v.push_back(X(r, c));
     v.push_back(static_cast<double>(d.primal.xLp.size()));
     for (int q = 0; q < d.primal.xLp.size(); ++q) v.push_back(d.primal.xLp[q]);
+    // The completions (S5): per PSD block t, k, then k times (s_i, v_i).
+    for (const EigenvalueShift& e : d.shifts) {
+        v.insert(v.end(), {e.t, static_cast<double>(e.s.size())});
+        for (size_t i = 0; i < e.s.size(); ++i) {
+            v.push_back(e.s[i]);
+            for (int a = 0; a < e.V.rows(); ++a) v.push_back(e.V(a, static_cast<int>(i)));
+        }
+    }
     return v;
 }
 
@@ -227,7 +235,7 @@ bool parseSdpCertificate(const std::vector<double>& p, int n, double* minDistanc
         if (why) *why = text;
         return false;
     };
-    if (!(next() == 1.0)) return fail("the proof is not of layout 1");
+    if (!(next() == 2.0)) return fail("the proof is not of layout 2");
     if (!(next() == n)) return fail("the proof's view count is not the certificate's");
     const double sparse = next(), cheirality = next(), box = next(), ball = next();
     if (!((sparse == 0.0 || sparse == 1.0) && (cheirality == 0.0 || cheirality == 1.0 || cheirality == 2.0) &&
@@ -285,9 +293,24 @@ bool parseSdpCertificate(const std::vector<double>& p, int n, double* minDistanc
             for (int c = 0; c < sizes[j]; ++c) d->primal.X[j](r, c) = next();
     }
     const int lp = count(1e6);
-    if (!ok || static_cast<size_t>(lp) + at != p.size()) return fail("the proof's LP block is malformed or the proof has trailing numbers");
+    if (!ok || static_cast<size_t>(lp) + at > p.size()) return fail("the proof's LP block is malformed or truncated");
     d->primal.xLp.resize(lp);
     for (int q = 0; q < lp; ++q) d->primal.xLp[q] = next();
+    d->shifts.assign(B, EigenvalueShift());
+    for (int j = 0; j < B && ok; ++j) {
+        EigenvalueShift& e = d->shifts[j];
+        e.t = next();
+        const int k = count(sizes[j]);
+        if (!ok || static_cast<double>(k) * (sizes[j] + 1) > static_cast<double>(p.size() - std::min(at, p.size())))
+            return fail("the proof's completions are truncated or malformed");
+        e.s.resize(k);
+        e.V.resize(sizes[j], k);
+        for (int i = 0; i < k; ++i) {
+            e.s[i] = next();
+            for (int a = 0; a < sizes[j]; ++a) e.V(a, i) = next();
+        }
+    }
+    if (!ok || at != p.size()) return fail("the proof is malformed: truncated or with trailing numbers");
     d->valid = ok;
     return ok || fail("the proof is truncated");
 }

@@ -211,6 +211,7 @@ bool SdpTriangulator::solveStage(const PointProblem& problem, const Frames& fram
             c.snappedBound = snappedBound;
             c.bound = bound;
             c.primal = std::move(evaluated);
+            c.shifts = stats->bound.shifts;
         }
         out->residualLowerBound = std::max(out->residualLowerBound, bound);
     }
@@ -429,9 +430,16 @@ double SdpTriangulator::recheck(const PointProblem& problem, const SdpCertificat
     }
     // (S5)-(S6) the primal's bound, evaluated anew (no repair), then (S7).
     double upper = 0.0;
+    SafeBoundTerms terms;
     const double snappedBound = lowerBoundFromSolution(f, constant, sdpProblem, data.primal, relaxation.momentBounds(*frames.solverRays, f),
-                                                       nullptr, nullptr, &upper, false, &radius);
+                                                       &terms, nullptr, &upper, false, &radius);
     if (!(std::isfinite(upper) && data.upper >= upper)) return reject("U is below the primal's bound");
+    if (terms.shifts.size() != data.shifts.size()) return reject("the primal's completions are not the ones recomputed");
+    for (size_t j = 0; j < terms.shifts.size(); ++j) {
+        const EigenvalueShift &a = terms.shifts[j], &b = data.shifts[j];
+        if (!(a.t == b.t) || a.s != b.s || a.V.rows() != b.V.rows() || a.V.cols() != b.V.cols() || !(a.V.array() == b.V.array()).all())
+            return reject("the primal's completions are not the ones recomputed");
+    }
     return frames.givenBound(snappedBound);
 }
 

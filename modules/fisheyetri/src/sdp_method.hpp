@@ -63,6 +63,7 @@ struct SdpCertificateData {
     double snappedBound = 0.0;      //!< L' = lowerBoundFromSolution()
     double bound = 0.0;             //!< Frames::givenBound(L')
     sdp::Solution primal;           //!< X', x'_LP (safeDualUpperBound()'s evaluated)
+    std::vector<EigenvalueShift> shifts;  //!< the proven completions of X' (SafeBoundTerms::shifts)
 };
 
 /** What the SDP method computed besides its estimate. */

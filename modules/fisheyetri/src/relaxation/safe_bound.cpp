@@ -58,7 +58,7 @@ double gammaOf(double n) { return gammaUpper(n); }
 // proven positive semi-definite (choleskyProvesShiftedPd of the stored sum, its rounding bounded),
 // then <Z, X'_j> >= -sum_i s_i v_i^T Z v_i - t tr Z. +inf when no factorization succeeds.
 template <class Directional>
-double provenEigenvalueTerm(const Eigen::MatrixXd& X, double tbar, Directional directional) {
+double provenEigenvalueTerm(const Eigen::MatrixXd& X, double tbar, Directional directional, EigenvalueShift* chosen) {
     const double inf = std::numeric_limits<double>::infinity();
     const int m = static_cast<int>(X.rows());
     std::vector<double> B(static_cast<size_t>(m) * m);
@@ -88,7 +88,9 @@ double provenEigenvalueTerm(const Eigen::MatrixXd& X, double tbar, Directional d
         }
         const double delta = choleskyProvesShiftedPd(B.data(), m, 0.0, 0.0);
         if (!std::isfinite(delta)) return inf;
-        return inflated(g + delta + eRow, 3.0);
+        // Twice the proven shift: X + sum + t I then has lambda_min >= t / 2 > 0, a margin for a
+        // verifier's own (differently rounded) proof of the exported completion.
+        return 2.0 * inflated(g + delta + eRow, 3.0);
     };
     // The computed eigenvalues are within ~ m eps ||X|| of the true ones: the margin below which an
     // eigenvector is shifted (a heuristic only: what is used is proven).
@@ -100,7 +102,10 @@ double provenEigenvalueTerm(const Eigen::MatrixXd& X, double tbar, Directional d
                     std::max(std::abs(eig.eigenvalues()[0]), std::abs(eig.eigenvalues()[m - 1]));
     if (eig.eigenvalues()[0] >= margin) {
         const double shift = shiftOf(none, empty, 0.0);  // X itself
-        if (std::isfinite(shift)) return inflated(shift * tbar, 1.0);
+        if (std::isfinite(shift)) {
+            *chosen = EigenvalueShift{shift, {}, Eigen::MatrixXd(m, 0)};
+            return inflated(shift * tbar, 1.0);
+        }
     }
     eig.compute(X);
     if (eig.info() != Eigen::Success) return inf;
@@ -114,7 +119,10 @@ double provenEigenvalueTerm(const Eigen::MatrixXd& X, double tbar, Directional d
         for (int t = 0; t < 8 && !std::isfinite(best); ++t) {
             const double g = t == 0 && ev[0] >= margin ? 0.0 : g0 + step * std::ldexp(1.0, 2 * t);
             const double shift = shiftOf(none, empty, g);
-            if (std::isfinite(shift)) best = inflated(shift * tbar, 1.0);
+            if (std::isfinite(shift)) {
+                best = inflated(shift * tbar, 1.0);
+                *chosen = EigenvalueShift{shift, {}, Eigen::MatrixXd(m, 0)};
+            }
         }
     }
     // The directional form: the eigenvectors below the margin, each shifted to the margin.
@@ -138,7 +146,12 @@ double provenEigenvalueTerm(const Eigen::MatrixXd& X, double tbar, Directional d
             for (int a = 0; a < m; ++a) sq += v[a] * v[a];
             term += s[i] * std::min(directional(v), inflated(tbar * inflated(sq, m), 1.0));
         }
-        return std::min(best, inflated(term, 3.0 * s.size() + 3.0));
+        term = inflated(term, 3.0 * s.size() + 3.0);
+        if (term < best) {
+            best = term;
+            *chosen = EigenvalueShift{shift, s, V};
+        }
+        return best;
     }
     return best;
 }
@@ -319,11 +332,12 @@ double safeDualUpperBound(const sdp::Problem& problem, const sdp::Solution& solu
     // The bound of one primal point; +inf if it cannot be evaluated.
     auto evaluate = [&](const Primal& x, SafeBoundTerms* out) {
         out->eigenvalueTerm = 0.0;
+        out->shifts.assign(B, EigenvalueShift());
         for (int j = 0; j < B; ++j) {
             // <Z*, X> >= -sum_i s_i v_i^T Z* v_i - t tr Z* with X + sum_i s_i v_i v_i^T + t I proven psd
             // (provenEigenvalueTerm), v^T Z* v at most directionBound(v) and at most Tbar_j |v|^2;
             // or, with no vector, <Z*, X> >= -t Tbar_j for X + t I proven psd. The smaller holds.
-            const double term = provenEigenvalueTerm(x.X[j], traceBound[j], [&](const Eigen::VectorXd& v) { return directionBound(j, v); });
+            const double term = provenEigenvalueTerm(x.X[j], traceBound[j], [&](const Eigen::VectorXd& v) { return directionBound(j, v); }, &out->shifts[j]);
             if (!std::isfinite(term)) return inf;
             out->eigenvalueTerm += term;
         }

@@ -3,6 +3,8 @@
 #ifndef FISHEYETRI_SRC_RELAXATION_SAFE_BOUND_HPP
 #define FISHEYETRI_SRC_RELAXATION_SAFE_BOUND_HPP
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "enclosed.hpp"
@@ -11,6 +13,15 @@
 namespace cv {
 namespace fisheyetri {
 namespace detail {
+
+/** A PSD block's proven completion: X'_j + sum_i s_i v_i v_i^T + t I is positive semi-definite
+ * (proven: safeDualUpperBound()'s (E1)/(E2)); s empty for (E1). Exported with an SDP certificate so
+ * that a verifier can check the same completion (opencv2/fisheyetri/certificate.hpp (S5)). */
+struct EigenvalueShift {
+    double t = 0.0;
+    std::vector<double> s;
+    Eigen::MatrixXd V;  //!< size x s.size(): the v_i
+};
 
 /** What the safe bound is made of (scaled units f / tau^2), for diagnosis and tests. */
 struct SafeBoundTerms {
@@ -21,6 +32,7 @@ struct SafeBoundTerms {
     double residualBefore = 0.0;  //!< max_k |r_k| before the repair
     double residualAfter = 0.0;   //!< max_k |r'_k| after it
     bool repaired = false;        //!< the scaled repair ran (its system could be factorized)
+    std::vector<EigenvalueShift> shifts;  //!< per PSD block, the completion the eigenvalue term used
 };
 
 /**

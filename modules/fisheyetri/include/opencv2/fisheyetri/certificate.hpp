@@ -163,7 +163,7 @@ constexpr int CERTIFICATE_INVERSE_DEPTH = 5;
  * the claim is over F, not over every x'. Data: centers c_i and bearings w_i (the unit bearings
  * the solve used), point, lowerBound and `proof`, doubles in this order (counts and flags stored
  * as doubles; "blocks" row-major):
- *   [0] 1 (the layout's version); n; sparse (0/1); cheirality (0 constant, 1 eta, 2 full);
+ *   [0] 2 (the layout's version); n; sparse (0/1); cheirality (0 constant, 1 eta, 2 full);
  *       boxLocalizers (0/1); ballRows (0/1); minDistanceRel; maxDistanceRel   (8 numbers)
  *   the normalization: o (3), s; R (9): the canonical rotation; x0c (3): the local estimate in
  *       the canonical frame before snapping                                     (16)
@@ -173,7 +173,9 @@ constexpr int CERTIFICATE_INVERSE_DEPTH = 5;
  *       dHighTight (n each)                                                     (9 + 4n)
  *   o_0 (the objective constant); U (the upper bound of (S5)); L' (the snapped data's bound)  (3)
  *   the primal X': the PSD block count B, the B block sizes s_j, each block s_j x s_j in full;
- *       the LP size p and x_LP (p).
+ *       the LP size p and x_LP (p);
+ *   the completions of (S5), per PSD block j: t_j, k_j, then k_j times (s_i, v_i (s_j numbers)):
+ *       X'_j + sum_i s_i v_i v_i^T + t_j I is positive semi-definite (a verifier proves it).
  * A verifier checks (real numbers; the library in rigorous floating point, the independent
  * checker exactly):
  *  (S1) The frame. The normalized data are (c_i - o) / s and w_i; the canonical data
