@@ -1007,10 +1007,10 @@ def _sdp_parse(c):
     d["X"] = [[[take() for _ in range(m)] for _ in range(m)] for m in sizes]
     lp = int(take())
     d["xLp"] = [take() for _ in range(lp)]
-    # (S5) the completions: per PSD block t, k, then k times (s_i, v_i)
+    # (S5) the completions: per PSD block the diagonal t (m), k, then k times (s_i, v_i)
     d["shifts"] = []
     for m in sizes:
-        t = take()
+        t = [take() for _ in range(m)]
         k = int(take())
         if not 0 <= k <= m:
             raise ValueError("a completion's vector count is malformed")
@@ -1222,19 +1222,21 @@ def _direction_bound(entries, v, ybar, zero):
 
 
 def _exported_eigenvalue_term(X, entries, ybar, zero, shift):
-    """(S5) with the certificate's completion (t, [(s_i, v_i)]): X + sum_i s_i v_i v_i^T + t I proven
-    positive definite here (exactly), then -<Z*, X> <= t tr Z* + sum_i s_i min(v_i^T Z* v_i bound,
-    tr Z* |v_i|^2). None when it is not proven (or a number is negative)."""
+    """(S5) with the certificate's completion (t, [(s_i, v_i)]): X + sum_i s_i v_i v_i^T + diag(t)
+    proven positive definite here (exactly), then -<Z*, X> <= sum_a t_a Tbar_a + sum_i s_i
+    min(v_i^T Z* v_i bound, tr Z* |v_i|^2), Tbar_a = |C_aa| + sum_k |A_k,aa| Ybar_k >= Z*_aa. None when
+    it is not proven (or a number is negative)."""
     t, vs = shift
     m = len(X)
-    if t < 0 or any(s < 0 for s, _ in vs):
+    if len(t) != m or any(x < 0 for x in t) or any(s < 0 for s, _ in vs):
         return None
-    A = [[X[a][b] + (t if a == b else 0) + sum(s * v[a] * v[b] for s, v in vs) for b in range(m)] for a in range(m)]
+    A = [[X[a][b] + (t[a] if a == b else 0) + sum(s * v[a] * v[b] for s, v in vs) for b in range(m)] for a in range(m)]
     if not _proven_positive_definite(A, exact_fallback=True):
         return None
-    tr = sum(abs(entries[(a, a)].get(zero, 0)) + sum(abs(v) * ybar(mm) for mm, v in entries[(a, a)].items() if mm != zero)
-             for a in range(m))
-    term = t * tr
+    diag = [abs(entries[(a, a)].get(zero, 0)) + sum(abs(v) * ybar(mm) for mm, v in entries[(a, a)].items() if mm != zero)
+            for a in range(m)]
+    tr = sum(diag)
+    term = sum(x * g for x, g in zip(t, diag))
     for s, v in vs:
         term += s * min(_direction_bound(entries, v, ybar, zero), tr * sum(x * x for x in v))
     return term

@@ -527,8 +527,9 @@ TEST(SafeBound, APlantedRelaxationStoredWithRoundedDataIsBoundedAboveItsExactOpt
 }
 
 // The enclosures of relaxation/enclosed.hpp hold: random chains of +, -, *, / and max on doubles,
-// each result's radius at least its distance to the same chain in long double (64-bit mantissa; its
-// own rounding, ~2^-64 relative per step, is far below the radii, ~2^-53).
+// each result's radius at least its distance to the same chain in __float128 (113-bit mantissa; its
+// own rounding, ~2^-113 relative per step, is far below the radii, which take the double roundings
+// exactly).
 TEST(SafeBound, EnclosedArithmeticBoundsItsDistanceToTheExactValue) {
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<double> U(-1.0, 1.0);
@@ -536,7 +537,7 @@ TEST(SafeBound, EnclosedArithmeticBoundsItsDistanceToTheExactValue) {
     int checked = 0;
     for (int chain = 0; chain < 2000; ++chain) {
         detail::Enclosed x(U(rng) * 3.0);
-        long double exact = x.v;
+        __float128 exact = x.v;
         for (int step = 0; step < 12; ++step) {
             const double c = U(rng) * std::ldexp(1.0, static_cast<int>(U(rng) * 8.0));
             switch (op(rng)) {
@@ -546,11 +547,14 @@ TEST(SafeBound, EnclosedArithmeticBoundsItsDistanceToTheExactValue) {
                 case 3:
                     if (std::abs(c) > 1e-3) x = x / detail::Enclosed(c), exact = exact / c;
                     break;
-                default: x = detail::maxWith(0.0, x), exact = std::max<long double>(0.0L, exact); break;
+                default: x = detail::maxWith(0.0, x), exact = (exact > 0 ? exact : __float128(0)); break;
             }
-            const long double distance = std::abs(exact - static_cast<long double>(x.v));
+            const __float128 diff = exact - static_cast<__float128>(x.v);
+            const __float128 distance = diff < 0 ? -diff : diff, size = exact < 0 ? -exact : exact;
             ++checked;
-            ASSERT_GE(static_cast<long double>(x.r), distance * (1.0L - 1e-3L)) << "chain " << chain << " step " << step;
+            // The reference's own rounding: 2^-113 relative per step.
+            ASSERT_GE(static_cast<__float128>(x.r), distance - 1e-30 * size) << "chain " << chain << " step " << step << ": radius "
+                                                                              << x.r << ", distance " << static_cast<double>(distance);
         }
     }
     std::printf("[ safe bound ] enclosed arithmetic: %d results, each within its radius\n", checked);

@@ -199,9 +199,10 @@ std::vector<double> flattenSdpCertificate(const PointProblem& problem, const Sdp
             for (int c = 0; c < X.cols(); ++c) v.push_back(X(r, c));
     v.push_back(static_cast<double>(d.primal.xLp.size()));
     for (int q = 0; q < d.primal.xLp.size(); ++q) v.push_back(d.primal.xLp[q]);
-    // The completions (S5): per PSD block t, k, then k times (s_i, v_i).
+    // The completions (S5): per PSD block the diagonal t (s_j), k, then k times (s_i, v_i).
     for (const EigenvalueShift& e : d.shifts) {
-        v.insert(v.end(), {e.t, static_cast<double>(e.s.size())});
+        for (int a = 0; a < e.t.size(); ++a) v.push_back(e.t[a]);
+        v.push_back(static_cast<double>(e.s.size()));
         for (size_t i = 0; i < e.s.size(); ++i) {
             v.push_back(e.s[i]);
             for (int a = 0; a < e.V.rows(); ++a) v.push_back(e.V(a, static_cast<int>(i)));
@@ -299,7 +300,10 @@ bool parseSdpCertificate(const std::vector<double>& p, int n, double* minDistanc
     d->shifts.assign(B, EigenvalueShift());
     for (int j = 0; j < B && ok; ++j) {
         EigenvalueShift& e = d->shifts[j];
-        e.t = next();
+        if (static_cast<double>(sizes[j]) + 1.0 > static_cast<double>(p.size() - std::min(at, p.size())))
+            return fail("the proof's completions are truncated or malformed");
+        e.t.resize(sizes[j]);
+        for (int a = 0; a < sizes[j]; ++a) e.t[a] = next();
         const int k = count(sizes[j]);
         if (!ok || static_cast<double>(k) * (sizes[j] + 1) > static_cast<double>(p.size() - std::min(at, p.size())))
             return fail("the proof's completions are truncated or malformed");

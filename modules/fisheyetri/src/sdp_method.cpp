@@ -437,7 +437,7 @@ double SdpTriangulator::recheck(const PointProblem& problem, const SdpCertificat
     if (terms.shifts.size() != data.shifts.size()) return reject("the primal's completions are not the ones recomputed");
     for (size_t j = 0; j < terms.shifts.size(); ++j) {
         const EigenvalueShift &a = terms.shifts[j], &b = data.shifts[j];
-        if (!(a.t == b.t) || a.s != b.s || a.V.rows() != b.V.rows() || a.V.cols() != b.V.cols() || !(a.V.array() == b.V.array()).all())
+        if (a.t.size() != b.t.size() || !(a.t.array() == b.t.array()).all() || a.s != b.s || a.V.rows() != b.V.rows() || a.V.cols() != b.V.cols() || !(a.V.array() == b.V.array()).all())
             return reject("the primal's completions are not the ones recomputed");
     }
     return frames.givenBound(snappedBound);

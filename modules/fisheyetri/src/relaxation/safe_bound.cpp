@@ -53,44 +53,97 @@ Eigen::VectorXd residualOf(const sdp::Problem& problem, const Primal& p, Eigen::
 // is within gamma_n of the sum of their magnitudes.
 double gammaOf(double n) { return gammaUpper(n); }
 
-// Per block j of X' (exact doubles) and a candidate psd completion, an upper bound on -<Z, X'_j> for
-// every psd Z with tr Z <= tbar and v^T Z v <= directional(v): X'_j + sum_i s_i v_i v_i^T + t I is
-// proven positive semi-definite (choleskyProvesShiftedPd of the stored sum, its rounding bounded),
-// then <Z, X'_j> >= -sum_i s_i v_i^T Z v_i - t tr Z. +inf when no factorization succeeds.
+// Per block j of X' (exact doubles), an upper bound on -<Z, X'_j> for every psd Z with Z_aa <= g_a
+// and v^T Z v <= directional(v): X'_j + sum_i s_i v_i v_i^T + diag(t) proven positive semi-definite,
+// then <Z, X'_j> >= -sum_i s_i v_i^T Z v_i - sum_a t_a Z_aa. The diagonal t of a stored sum
+// M = X + sum_i s_i v_i v_i^T + g I whose floating-point Cholesky runs to completion
+// (choleskyProvesShiftedPd, which leaves the factor R^T in place):
+//  - R^T R = M + dM with |dM_ab| <= gamma_(m+2) d_a d_b, d_a = |column a of R| (Demmel; Higham
+//    Thm 10.3, rigorous_pd.hpp), so for any x and weights w_a > 0, by Cauchy-Schwarz,
+//    x^T dM x <= gamma (sum_a d_a |x_a|)^2 <= gamma (sum_a d_a^2 / w_a) (sum_a w_a x_a^2):
+//    dM <= diag(gamma S w), S = sum_a d_a^2 / w_a; with w_a = d_a / sqrt(g_a), sum_a t_a g_a is
+//    gamma (sum_a d_a sqrt(g_a))^2, the least over w (the uniform shift pays gamma tr M sum_a g_a);
+//  - the stored sum's rounding E (|E_ab| <= e_ab = gamma_(k+4) (|X_ab| + sum_i s_i |v_ia v_ib| + g)):
+//    E >= -diag(sum_b e_ab w_b / w_a) (weighted Gershgorin: |x_a x_b| <= (x_a^2 w_b / w_a + x_b^2 w_a / w_b) / 2);
+//  - so X + sum_i s_i v_i v_i^T + diag(g + gamma S w_a + sum_b e_ab w_b / w_a) >= 0, each rounded up,
+//    and doubled (a margin for a verifier's own proof of the exported completion).
+// +inf when no factorization succeeds.
 template <class Directional>
-double provenEigenvalueTerm(const Eigen::MatrixXd& X, double tbar, Directional directional, EigenvalueShift* chosen) {
+double provenEigenvalueTerm(const Eigen::MatrixXd& X, const Eigen::VectorXd& gBound, double tbar, Directional directional,
+                            EigenvalueShift* chosen) {
     const double inf = std::numeric_limits<double>::infinity();
     const int m = static_cast<int>(X.rows());
-    std::vector<double> B(static_cast<size_t>(m) * m);
-    // Proven shift of X + sum_i s_i v_i v_i^T + g I: the factorization's delta, the rounding of the
-    // stored sum (entries within gamma_(k+4) of |X_ab| + sum_i s_i |v_ia v_ib| + g, row sums by
-    // Gershgorin) and g.
-    const auto shiftOf = [&](const std::vector<double>& s, const Eigen::MatrixXd& V, double g) {
+    std::vector<double> B(static_cast<size_t>(m) * m), e(static_cast<size_t>(m) * m);
+    // The charge sum_a t_a g_a of a diagonal t (rounded up).
+    const auto chargeOf = [&](const Eigen::VectorXd& t) {
+        double sum = 0.0;
+        for (int a = 0; a < m; ++a) sum += t[a] * gBound[a];
+        return inflated(sum, m + 1.0);
+    };
+    // The proven error diagonal T of a factorization of M - diag(c), M = X + sum_i s_i v_i v_i^T + g I:
+    // M - diag(c) + diag(T) >= 0 (empty when the factorization fails).
+    const auto errorOf = [&](const std::vector<double>& s, const Eigen::MatrixXd& V, double g, const Eigen::VectorXd& c) {
         const int k = static_cast<int>(s.size());
-        double eRow = 0.0;
-        const double gk = gammaUpper(k + 4.0);
-        for (int a = 0; a < m; ++a) {
-            double row = 0.0;
+        const double gk = gammaUpper(k + 5.0);
+        for (int a = 0; a < m; ++a)
             for (int b = 0; b < m; ++b) {
                 double value = X(a, b), magnitude = std::abs(X(a, b));
                 for (int i = 0; i < k; ++i) {
                     value += s[i] * V(a, i) * V(b, i);
                     magnitude += s[i] * std::abs(V(a, i) * V(b, i));
                 }
+                bool rounded = k > 0;
                 if (a == b) {
                     value += g;
                     magnitude += g;
+                    if (c.size() == m) {
+                        value -= c[a];
+                        magnitude += c[a];
+                    }
+                    rounded = rounded || g != 0.0 || (c.size() == m && c[a] != 0.0);
                 }
-                if (b <= a) B[static_cast<size_t>(a) * m + b] = value;
-                if (k > 0 || (a == b && g != 0.0)) row += inflated(gk * inflated(magnitude, k * 3.0 + 2.0), 2.0);
+                B[static_cast<size_t>(a) * m + b] = value;
+                e[static_cast<size_t>(a) * m + b] = rounded ? inflated(gk * inflated(magnitude, k * 3.0 + 3.0), 2.0) : 0.0;
             }
-            eRow = std::max(eRow, inflated(row, m));
-        }
         const double delta = choleskyProvesShiftedPd(B.data(), m, 0.0, 0.0);
-        if (!std::isfinite(delta)) return inf;
-        // Twice the proven shift: X + sum + t I then has lambda_min >= t / 2 > 0, a margin for a
-        // verifier's own (differently rounded) proof of the exported completion.
-        return 2.0 * inflated(g + delta + eRow, 3.0);
+        if (!std::isfinite(delta)) return Eigen::VectorXd();
+        // d_a = |row a of R^T| (rounded up), w_a = d_a / sqrt(g_a) (any positive weights are valid).
+        Eigen::VectorXd d(m), w(m), T(m);
+        for (int a = 0; a < m; ++a) {
+            double sq = 0.0;
+            for (int b = 0; b <= a; ++b) sq += B[static_cast<size_t>(a) * m + b] * B[static_cast<size_t>(a) * m + b];
+            d[a] = inflated(std::sqrt(inflated(sq, m)), 2.0);
+            w[a] = d[a] / std::sqrt(std::max(gBound[a], 1e-300));
+            if (!(w[a] > 0.0) || !std::isfinite(w[a])) return Eigen::VectorXd();
+        }
+        double S = 0.0;
+        for (int a = 0; a < m; ++a) S += inflated(d[a] * d[a], 1.0) / w[a];
+        S = inflated(S, m + 2.0);
+        const double gamma = gammaUpper(m + 2.0);
+        for (int a = 0; a < m; ++a) {
+            double row = 0.0;
+            for (int b = 0; b < m; ++b) row += e[static_cast<size_t>(a) * m + b] * w[b];
+            T[a] = inflated(inflated(gamma * S * w[a], 3.0) + inflated(inflated(row, m + 1.0) / w[a], 1.0), 2.0);
+            if (!std::isfinite(T[a])) return Eigen::VectorXd();
+        }
+        return T;
+    };
+    // The proven diagonal t of X + sum_i s_i v_i v_i^T + g I + diag(t) >= 0 (empty when the
+    // factorization fails). First M - diag(c) with c = 4 T0 (T0 M's own error diagonal): if its
+    // error T1 <= c, then M >= diag(c - T1) >= 0, so t = g (with a margin c - T1 for a verifier's
+    // proof); else t = 2 (g + T0) (doubled as that margin).
+    const auto shiftOf = [&](const std::vector<double>& s, const Eigen::MatrixXd& V, double g) {
+        const Eigen::VectorXd T0 = errorOf(s, V, g, Eigen::VectorXd());
+        if (T0.size() != m) return Eigen::VectorXd();
+        const Eigen::VectorXd down = 4.0 * T0;
+        const Eigen::VectorXd T1 = errorOf(s, V, g, down);
+        Eigen::VectorXd t(m);
+        if (T1.size() == m && (T1.array() <= down.array()).all()) {
+            t.setConstant(g);  // M = X + sum_i s_i v_i v_i^T + g I itself is proven psd
+            return t;
+        }
+        for (int a = 0; a < m; ++a) t[a] = 2.0 * inflated(g + T0[a], 1.0);
+        return t;
     };
     // The computed eigenvalues are within ~ m eps ||X|| of the true ones: the margin below which an
     // eigenvector is shifted (a heuristic only: what is used is proven).
@@ -101,10 +154,10 @@ double provenEigenvalueTerm(const Eigen::MatrixXd& X, double tbar, Directional d
     double margin = 16.0 * m * std::numeric_limits<double>::epsilon() *
                     std::max(std::abs(eig.eigenvalues()[0]), std::abs(eig.eigenvalues()[m - 1]));
     if (eig.eigenvalues()[0] >= margin) {
-        const double shift = shiftOf(none, empty, 0.0);  // X itself
-        if (std::isfinite(shift)) {
-            *chosen = EigenvalueShift{shift, {}, Eigen::MatrixXd(m, 0)};
-            return inflated(shift * tbar, 1.0);
+        const Eigen::VectorXd t = shiftOf(none, empty, 0.0);  // X itself
+        if (t.size() == m) {
+            *chosen = EigenvalueShift{t, {}, Eigen::MatrixXd(m, 0)};
+            return chargeOf(t);
         }
     }
     eig.compute(X);
@@ -116,12 +169,12 @@ double provenEigenvalueTerm(const Eigen::MatrixXd& X, double tbar, Directional d
     // The whole form: X + g I, g from the computed lambda_min's shortfall upwards.
     {
         const double g0 = std::max(0.0, margin - ev[0]);
-        for (int t = 0; t < 8 && !std::isfinite(best); ++t) {
-            const double g = t == 0 && ev[0] >= margin ? 0.0 : g0 + step * std::ldexp(1.0, 2 * t);
-            const double shift = shiftOf(none, empty, g);
-            if (std::isfinite(shift)) {
-                best = inflated(shift * tbar, 1.0);
-                *chosen = EigenvalueShift{shift, {}, Eigen::MatrixXd(m, 0)};
+        for (int r = 0; r < 8 && !std::isfinite(best); ++r) {
+            const double g = r == 0 && ev[0] >= margin ? 0.0 : g0 + step * std::ldexp(1.0, 2 * r);
+            const Eigen::VectorXd t = shiftOf(none, empty, g);
+            if (t.size() == m) {
+                best = chargeOf(t);
+                *chosen = EigenvalueShift{t, {}, Eigen::MatrixXd(m, 0)};
             }
         }
     }
@@ -135,11 +188,11 @@ double provenEigenvalueTerm(const Eigen::MatrixXd& X, double tbar, Directional d
     if (s.empty()) return best;
     Eigen::MatrixXd V(m, static_cast<int>(low.size()));
     for (size_t i = 0; i < low.size(); ++i) V.col(static_cast<int>(i)) = eig.eigenvectors().col(low[i]);
-    for (int t = 0; t < 8; ++t) {
-        const double g = t == 0 ? 0.0 : step * std::ldexp(1.0, 2 * (t - 1));
-        const double shift = shiftOf(s, V, g);
-        if (!std::isfinite(shift)) continue;
-        double term = shift * tbar;
+    for (int r = 0; r < 8; ++r) {
+        const double g = r == 0 ? 0.0 : step * std::ldexp(1.0, 2 * (r - 1));
+        const Eigen::VectorXd t = shiftOf(s, V, g);
+        if (t.size() != m) continue;
+        double term = chargeOf(t);
         for (size_t i = 0; i < s.size(); ++i) {
             const Eigen::VectorXd v = V.col(static_cast<int>(i));
             double sq = 0.0;
@@ -149,7 +202,7 @@ double provenEigenvalueTerm(const Eigen::MatrixXd& X, double tbar, Directional d
         term = inflated(term, 3.0 * s.size() + 3.0);
         if (term < best) {
             best = term;
-            *chosen = EigenvalueShift{shift, s, V};
+            *chosen = EigenvalueShift{t, s, V};
         }
         return best;
     }
@@ -337,7 +390,7 @@ double safeDualUpperBound(const sdp::Problem& problem, const sdp::Solution& solu
             // <Z*, X> >= -sum_i s_i v_i^T Z* v_i - t tr Z* with X + sum_i s_i v_i v_i^T + t I proven psd
             // (provenEigenvalueTerm), v^T Z* v at most directionBound(v) and at most Tbar_j |v|^2;
             // or, with no vector, <Z*, X> >= -t Tbar_j for X + t I proven psd. The smaller holds.
-            const double term = provenEigenvalueTerm(x.X[j], traceBound[j], [&](const Eigen::VectorXd& v) { return directionBound(j, v); }, &out->shifts[j]);
+            const double term = provenEigenvalueTerm(x.X[j], diagBound[j], traceBound[j], [&](const Eigen::VectorXd& v) { return directionBound(j, v); }, &out->shifts[j]);
             if (!std::isfinite(term)) return inf;
             out->eigenvalueTerm += term;
         }

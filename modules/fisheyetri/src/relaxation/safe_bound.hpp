@@ -14,11 +14,11 @@ namespace cv {
 namespace fisheyetri {
 namespace detail {
 
-/** A PSD block's proven completion: X'_j + sum_i s_i v_i v_i^T + t I is positive semi-definite
+/** A PSD block's proven completion: X'_j + sum_i s_i v_i v_i^T + diag(t) is positive semi-definite
  * (proven: safeDualUpperBound()'s (E1)/(E2)); s empty for (E1). Exported with an SDP certificate so
  * that a verifier can check the same completion (opencv2/fisheyetri/certificate.hpp (S5)). */
 struct EigenvalueShift {
-    double t = 0.0;
+    Eigen::VectorXd t;  //!< the diagonal (size of the block)
     std::vector<double> s;
     Eigen::MatrixXd V;  //!< size x s.size(): the v_i
 };

@@ -174,8 +174,9 @@ constexpr int CERTIFICATE_INVERSE_DEPTH = 5;
  *   o_0 (the objective constant); U (the upper bound of (S5)); L' (the snapped data's bound)  (3)
  *   the primal X': the PSD block count B, the B block sizes s_j, each block s_j x s_j in full;
  *       the LP size p and x_LP (p);
- *   the completions of (S5), per PSD block j: t_j, k_j, then k_j times (s_i, v_i (s_j numbers)):
- *       X'_j + sum_i s_i v_i v_i^T + t_j I is positive semi-definite (a verifier proves it).
+ *   the completions of (S5), per PSD block j: t_j (s_j numbers, a diagonal), k_j, then k_j times
+ *       (s_i, v_i (s_j numbers)): X'_j + sum_i s_i v_i v_i^T + diag(t_j) is positive semi-definite
+ *       (a verifier proves it).
  * A verifier checks (real numbers; the library in rigorous floating point, the independent
  * checker exactly):
  *  (S1) The frame. The normalized data are (c_i - o) / s and w_i; the canonical data
@@ -205,9 +206,10 @@ constexpr int CERTIFICATE_INVERSE_DEPTH = 5;
  *       X'_j + delta_j I is positive semi-definite,
  *         b^T y* = <C, X'> - <Z*, X'> + r^T y* <= U := <C, X'> + sum_k |r_k| Ybar_k
  *                  + sum_j delta_j Tbar_j + sum_q max(0, -x_LP,q) Tbar_LP,q;
- *       or, per vector, with X'_j + sum_i s_i v_i v_i^T + t_j I positive semi-definite (s_i >= 0),
- *       sum_j (t_j Tbar_j + sum_i s_i min(v_i^T Z*_j v_i bound, Tbar_j |v_i|^2)) in place of
- *       sum_j delta_j Tbar_j, where v^T Z*_j v <= |v^T C_j v| + sum_k |v^T A_kj v| Ybar_k.
+ *       or, with X'_j + sum_i s_i v_i v_i^T + diag(t_j) positive semi-definite (s_i, t_ja >= 0),
+ *       sum_j (sum_a t_ja Tbar_ja + sum_i s_i min(v_i^T Z*_j v_i bound, Tbar_j |v_i|^2)) in place of
+ *       sum_j delta_j Tbar_j, where Tbar_ja = |C_j,aa| + sum_k |A_kj,aa| Ybar_k >= Z*_j,aa (so
+ *       Tbar_j = sum_a Tbar_ja) and v^T Z*_j v <= |v^T C_j v| + sum_k |v^T A_kj v| Ybar_k.
  *       Check: the certificate's U is at least the verifier's.
  *       The library's U is such an upper bound of the exact relaxation's (rigorous floating point):
  *       (a) it builds A, b, C, o_0 in floating point with a proven radius per coefficient
@@ -215,12 +217,13 @@ constexpr int CERTIFICATE_INVERSE_DEPTH = 5;
  *       charges them: <C~, X'> <= <C, X'> + sum_e rC_e |X'_e|, |r~_k| <= |r_k| + rb_k +
  *       sum_e rA_k,e |X'_e| (off-diagonal entries twice), Tbar_j and the v^T Z* v bounds with |C| + rC
  *       and |A| + rA, and U + r_o in (S6) (o~_0 >= o_0 - r_o); (b) its t_j are proven: the stored
- *       X'_j + sum_i s_i v_i v_i^T + g I (v_i its computed eigenvectors with eigenvalues below a margin,
- *       s_i their shortfall, g >= 0) has a floating-point Cholesky that runs to completion, so
- *       lambda_min >= -(delta_chol + e_row) with delta_chol from the factorization's backward error
- *       (src/rigorous_pd.hpp: Demmel, Higham Thm 10.3) and e_row the Gershgorin bound of the stored
- *       sum's rounding, t_j = g + delta_chol + e_row; (c) every sum of the bound is rounded up
- *       (gamma_k of Higham Lemma 3.1). So L' of (S6) is a bound of the exact relaxation of the
+ *       M = X'_j + sum_i s_i v_i v_i^T + g I (v_i its computed eigenvectors with eigenvalues below a
+ *       margin, s_i their shortfall, g >= 0) has a floating-point Cholesky R^T R = M + dM that runs
+ *       to completion, |dM_ab| <= gamma_(m+2) d_a d_b (d_a = |column a of R|; src/rigorous_pd.hpp:
+ *       Demmel, Higham Thm 10.3), so dM <= gamma (sum_b d_b^2 / w_b) diag(w) for any w > 0
+ *       (Cauchy-Schwarz; w_a = d_a / sqrt(Tbar_ja), the least charge); M's own rounding E by the
+ *       w-weighted Gershgorin rows; t_ja = 2 (g + that + that), doubled as a margin for a
+ *       verifier's proof; (c) every sum of the bound is rounded up (gamma_k of Higham Lemma 3.1). So L' of (S6) is a bound of the exact relaxation of the
  *       snapped data.
  *  (S6) L' = tau^2 (o_0 - U) <= min f' over the snapped set (f' the snapped data's criterion).
  *  (S7) The carry-back: L = (sqrt(L') - D / sqrt 2)^2 - unitSlack when sqrt(L') > D / sqrt 2, else
