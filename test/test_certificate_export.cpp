@@ -60,7 +60,7 @@ std::string json(const ft::Certificate& c) {
 }
 
 // The checker's verdict on each certificate ("accept" or "reject ..."); empty when python3 is missing.
-std::vector<std::string> independentVerdicts(const std::vector<ft::Certificate>& certificates) {
+std::vector<std::string> independentVerdicts(const std::vector<ft::Certificate>& certificates, bool bounds = false) {
     // One file per process and test: ctest runs tests in parallel, and other checkouts share /tmp.
     const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
     const std::string path = ::testing::TempDir() + "fisheyetri_certificates_" + std::to_string(::getpid()) + "_" +
@@ -72,13 +72,18 @@ std::vector<std::string> independentVerdicts(const std::vector<ft::Certificate>&
         f << "\n]}\n";
     }
     const std::string out = path + ".out";
-    const std::string cmd = std::string("python3 '") + FISHEYETRI_CERTIFICATE_CHECKER + "' '" + path + "' > '" + out + "'";
+    const std::string cmd = std::string("python3 '") + FISHEYETRI_CERTIFICATE_CHECKER + "' " + (bounds ? "--bounds " : "") + "'" +
+                            path + "' > '" + out + "'";
     if (std::system(cmd.c_str()) != 0) return {};
     std::vector<std::string> lines;
     std::ifstream f(out);
     for (std::string line; std::getline(f, line);) lines.push_back(line);
-    std::remove(path.c_str());
-    std::remove(out.c_str());
+    if (!std::getenv("FISHEYETRI_KEEP_CERTIFICATES")) {  // set: the files stay for a look with the checker
+        std::remove(path.c_str());
+        std::remove(out.c_str());
+    } else {
+        std::printf("[ certificate export ] kept %s\n", path.c_str());
+    }
     return lines;
 }
 
@@ -449,4 +454,178 @@ TEST(CertificateExport, WeightedCertificatesAreAcceptedByBothCheckersAndTampered
     }
     std::printf("[ certificate export ] kind 4: valid accepted by both %d of %d; tampered rejected by both %d of %d; "
                 "agreement %d of %zu\n", validAccepted, set.weighted, tamperedRejected, tamperedTotal, agree, set.certificates.size());
+}
+
+// ---- The SDP step's certificate (kind CERTIFICATE_SDP, certificate.hpp (S1)-(S7)).
+
+namespace {
+
+// Offsets in Certificate::proof of kind CERTIFICATE_SDP (certificate.hpp's layout, snapped data).
+size_t sdpDHighOffset(size_t n) { return 35 + 8 * n; }
+size_t sdpUpperOffset(size_t n) { return 36 + 11 * n; }
+size_t sdpFirstBlockOffset(const ft::Certificate& c) {
+    const size_t n = c.centers.size();
+    const size_t blocks = static_cast<size_t>(c.proof[38 + 11 * n]);
+    return 39 + 11 * n + blocks;
+}
+
+}  // namespace
+
+// METHOD_SDP on held-out points of the papers' protocol cells (sdp_method_study's generator, seed
+// 9301, which no other suite uses; n 2..6, 0.5-2 px, calibration error 0-1 px, every fifth instance
+// with an outlier view), moved into world frames at scales 10^-2..10^2 far from the origin: every
+// certified point with a stage bound exports kind CERTIFICATE_SDP, verifyCertificate() recomputes
+// exactly its bound, and rejects the tampered ones (the bound raised, U lowered, a primal entry
+// perturbed, a bearing turned 0.1 rad, the box shrunk: dHigh_0 x 0.9, the proof truncated).
+TEST(CertificateExport, SdpCertificatesAreVerifiedAndTamperedOnesRejected) {
+    int certified = 0, exported = 0, trivial = 0, tampered = 0, rejected = 0;
+    std::vector<ft::Certificate> all;  // valid, then its tampered ones (for the independent checker)
+    std::vector<int> expectedValid;
+    for (uint64_t k = 0; k < 40; ++k) {
+        ft::SyntheticSettings s;
+        s.numCameras = 2 + static_cast<int>(k % 5);
+        s.imageNoise = k % 2 ? 2.0 : 0.5;
+        s.calibrationError = (k / 2) % 2 ? 1.0 : 0.0;
+        s.outlier = k % 5 == 4;
+        s.seed = 9301;
+        ft::SyntheticInstance inst = ft::makeSyntheticInstance(s, k);
+        const double scale = std::pow(10.0, static_cast<double>(k % 5) - 2.0);
+        const cv::Vec3d shift(1e3 * scale, -2e3 * scale, 5e2 * scale);
+        for (ft::Camera& c : inst.cameras) c.t_cam_from_world = scale * c.t_cam_from_world - c.R_cam_from_world * shift;
+        ft::TriangulationParams params;
+        params.method = ft::METHOD_SDP;
+        params.exportCertificates = true;
+        const ft::TriangulationResult r = ft::triangulate(inst.cameras, inst.imagePoints, params);
+        ft::TriangulationParams plain = params;
+        plain.exportCertificates = false;
+        const ft::TriangulationResult r0 = ft::triangulate(inst.cameras, inst.imagePoints, plain);
+        // Read only: the same decision, point and bound with the export off.
+        EXPECT_EQ(r0.exact, r.exact) << "instance " << k;
+        EXPECT_EQ(r0.residualLowerBound, r.residualLowerBound) << "instance " << k;
+        EXPECT_LE(cv::norm(r0.point - r.point), 0.0) << "instance " << k;
+        if (!r.exact) {
+            EXPECT_EQ(0, r.certificate.kind) << "instance " << k;
+            continue;
+        }
+        ++certified;
+        if (r.certificate.kind == 0) {
+            // Certified by the bound 0 (f <= certAbsTol): no stage raised it.
+            EXPECT_LE(r.residualLowerBound, 0.0) << "instance " << k;
+            ++trivial;
+            continue;
+        }
+        ASSERT_EQ(ft::CERTIFICATE_SDP, r.certificate.kind) << "instance " << k;
+        ++exported;
+        const ft::Certificate& c = r.certificate;
+        const size_t n = c.centers.size();
+        EXPECT_EQ(c.lowerBound, r.residualLowerBound) << "instance " << k << ": the bound the decision used";
+        EXPECT_LE(cv::norm(c.point - r.point), 0.0) << "instance " << k;
+        double recomputed = 0.0;
+        std::string why;
+        EXPECT_TRUE(ft::verifyCertificate(c, &recomputed, &why)) << "instance " << k << ": " << why;
+        EXPECT_EQ(c.lowerBound, recomputed) << "instance " << k;
+        all.push_back(c), expectedValid.push_back(1);
+        std::vector<ft::Certificate> bad;
+        ft::Certificate t = c;
+        t.lowerBound = std::nextafter(c.lowerBound, 1.0);  // the bound raised by one ulp
+        bad.push_back(t);
+        t = c;
+        t.proof[sdpUpperOffset(n)] *= 1.0 - 1e-12;  // U lowered
+        bad.push_back(t);
+        t = c;
+        t.proof[sdpFirstBlockOffset(c)] += 1e-6;  // X'_0(0, 0) perturbed: its residual raises U
+        bad.push_back(t);
+        t = c;
+        const double a = 0.1;  // bearing 0 turned 0.1 rad about the world z axis
+        t.bearings[0] = cv::Vec3d(std::cos(a) * c.bearings[0][0] - std::sin(a) * c.bearings[0][1],
+                                  std::sin(a) * c.bearings[0][0] + std::cos(a) * c.bearings[0][1], c.bearings[0][2]);
+        bad.push_back(t);
+        t = c;
+        t.proof[sdpDHighOffset(n)] *= 0.9;  // the box shrunk: dHigh_0
+        bad.push_back(t);
+        t = c;
+        t.proof.pop_back();  // truncated
+        bad.push_back(t);
+        // The check each tampering must fail (verifyCertificate's reason).
+        const char* const expectedReason[] = {"above the proven", "U is below", "U is below", "no bound follows: R is not",
+                                              "the solver frame", "malformed"};
+        for (size_t b = 0; b < bad.size(); ++b) {
+            ++tampered;
+            std::string reason;
+            const bool accepted = ft::verifyCertificate(bad[b], nullptr, &reason);
+            EXPECT_FALSE(accepted) << "instance " << k << " tampering " << b;
+            EXPECT_NE(std::string::npos, reason.find(expectedReason[b])) << "instance " << k << " tampering " << b << ": " << reason;
+            rejected += !accepted;
+            all.push_back(bad[b]), expectedValid.push_back(0);
+        }
+    }
+    std::printf("[ certificate export ] METHOD_SDP, 40 held-out points: %d certified, %d exported as kind 3 (%d certified by "
+                "the bound 0, none exported), all verified; %d of %d tampered rejected\n",
+                certified, exported, trivial, rejected, tampered);
+    EXPECT_GE(exported, 30);
+    EXPECT_EQ(certified, exported + trivial);
+    // The independent checker (test/certificate_checker.py, check_sdp: the relaxation rebuilt in exact
+    // rationals from the proof's data, U of (S5) computed exactly). Its bound L_v must certify each
+    // valid point at the SDP tolerance and lie within 1e-6 relative of the exported bound; each
+    // certificate with the bound raised by 1e-6 relative, a bearing turned, or X'_0(0, 0) perturbed must
+    // be rejected by it. Its strict verdict (lowerBound <= L_v) is counted against verifyCertificate's.
+    std::vector<ft::Certificate> checked;
+    std::vector<int> role;  // 0 valid, 1 must be rejected by the checker, 2 counted only
+    for (size_t k = 0; k < all.size(); ++k) {
+        checked.push_back(all[k]);
+        role.push_back(expectedValid[k] ? 0 : 2);
+        if (expectedValid[k]) {
+            ft::Certificate t = all[k];
+            t.lowerBound = all[k].lowerBound * (1.0 + 1e-6);
+            checked.push_back(t), role.push_back(1);
+        }
+    }
+    // Roles 1 among the tampered of the library's list: a bearing turned (3), X' perturbed (2).
+    for (size_t k = 0; k < checked.size(); ++k)
+        if (role[k] == 2) {
+            const size_t b = k % 8;  // per instance: valid, raised, then the six tamperings
+            if (b == 2 + 3 || b == 2 + 2) role[k] = 1;
+        }
+    const std::vector<std::string> lines = independentVerdicts(checked, true);
+    if (lines.empty()) GTEST_SKIP() << "python3 not available: the independent checker did not run";
+    ASSERT_EQ(lines.size(), checked.size());
+    int agree = 0, agreeDecided = 0, decided = 0, strictValid = 0, certifiedValid = 0, mustReject = 0, rejectedByChecker = 0;
+    double worstGap = 0.0;
+    for (size_t k = 0; k < checked.size(); ++k) {
+        const size_t tab = lines[k].rfind('\t');
+        ASSERT_NE(std::string::npos, tab) << lines[k];
+        const std::string verdict = lines[k].substr(0, tab);
+        const double proven = std::strtod(lines[k].c_str() + tab + 1, nullptr);
+        const bool independent = verdict == "accept";
+        const bool library = ft::verifyCertificate(checked[k]);
+        agree += independent == library;
+        if (role[k] != 2) {
+            ++decided;
+            agreeDecided += independent == library;
+        }
+        if (role[k] == 0) {
+            strictValid += independent;
+            if (!independent) std::printf("[ certificate export ] valid certificate %zu: %s\n", k, verdict.c_str());
+            const double lb = checked[k].lowerBound;
+            ASSERT_TRUE(std::isfinite(proven)) << "certificate " << k << ": " << verdict;
+            worstGap = std::max(worstGap, (lb - proven) / lb);
+            EXPECT_LE(lb - proven, 1e-6 * lb) << "certificate " << k << ": " << verdict;
+            certifiedValid += lb - proven <= 1e-6 * lb;
+        } else if (role[k] == 1) {
+            ++mustReject;
+            EXPECT_FALSE(independent) << "certificate " << k;
+            rejectedByChecker += !independent;
+        }
+    }
+    std::printf("[ certificate export ] kind 3, independent checker: %d of %d valid within 1e-6 of their bound (worst "
+                "relative gap %.3g), %d strictly accepted (lowerBound <= its bound); %d of %d tampered rejected; strict "
+                "verdicts agree with verifyCertificate on %d of the %d valid and must-reject ones (%d of all %zu: the other "
+                "tamperings, a bound one ulp up, U's field lowered, the box shrunk, break the library's bit-equal rebuild, not "
+                "the inequalities the checker proves)\n",
+                certifiedValid, exported, worstGap, strictValid, rejectedByChecker, mustReject, agreeDecided, decided, agree,
+                checked.size());
+    // The library's U is an upper bound of the exact relaxation's (safe_bound.hpp): the checker's exact
+    // U is never above it, so it accepts every valid certificate strictly.
+    EXPECT_EQ(exported, strictValid);
+    EXPECT_EQ(decided, agreeDecided);
 }
