@@ -66,6 +66,8 @@ from ._core import (
     STATUS_OK,
     STATUS_OUTSIDE_VALID_REGION,
     CERTIFICATE_WEIGHTED,
+    CERTIFICATE_SDP,
+    CERTIFICATE_INVERSE_DEPTH,
     Camera,
     Certificate,
     CertificateCheck,
@@ -112,6 +114,8 @@ from ._core import (
 
 __all__ = [
     "CERTIFICATE_WEIGHTED",
+    "CERTIFICATE_SDP",
+    "CERTIFICATE_INVERSE_DEPTH",
     "Camera",
     "Certificate",
     "CertificateCheck",

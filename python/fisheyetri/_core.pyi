@@ -710,14 +710,17 @@ def readCameras(path: _Path, format: str='auto', return_format: bool=False) -> l
 def readColmapCamerasFromBuffer(buffer: bytes | bytearray | memoryview, name: _Path='<buffer>') -> dict[int, Camera]: ...
 def colmapCameraModels() -> list[tuple[int, str, int, str | None]]: ...
 CERTIFICATE_WEIGHTED: Final[int]
+CERTIFICATE_SDP: Final[int]
+CERTIFICATE_INVERSE_DEPTH: Final[int]
 
 class Certificate:
     def __init__(self, **fields: Any) -> None: ...
     @property
     def kind(self) -> int:
         """1: the Lagrangian certificate, 2: the convexity region (the TriangulationResult.certifiedBy
-        it proves), 4 (CERTIFICATE_WEIGHTED): the Lagrangian certificate with the baseline-weighted
-        multipliers (certifiedBy 1); 0 none.
+        it proves), 3 (CERTIFICATE_SDP): the SDP step (certifiedBy 3), 4 (CERTIFICATE_WEIGHTED): the
+        Lagrangian certificate with the baseline-weighted multipliers (certifiedBy 1), 5
+        (CERTIFICATE_INVERSE_DEPTH): the inverse-depth certificate (certifiedBy 2); 0 none.
         """
     @kind.setter
     def kind(self, value: int) -> None: ...

@@ -129,12 +129,14 @@ py::object certificateOrNone(const Certificate& c) { return c.kind == 0 ? py::no
 
 void bindCertificate(py::module_& m) {
     m.attr("CERTIFICATE_WEIGHTED") = ft::CERTIFICATE_WEIGHTED;  // Certificate.kind of the weighted multipliers
+    m.attr("CERTIFICATE_SDP") = ft::CERTIFICATE_SDP;                      // Certificate.kind of the SDP step
+    m.attr("CERTIFICATE_INVERSE_DEPTH") = ft::CERTIFICATE_INVERSE_DEPTH;  // Certificate.kind of the inverse-depth certificate
     py::class_<Certificate> cls(
         m, "Certificate",
         "An exported optimality certificate (TriangulationParams.exportCertificates; C++ cv::fisheyetri::Certificate,\n"
         "whose header, opencv2/fisheyetri/certificate.hpp, states the inequalities; doc/certificates.md).\n\n"
-        "kind (1 or 2: the certifiedBy it proves; 4 = CERTIFICATE_WEIGHTED: certificate 1 with the baseline-weighted\n"
-        "multipliers; 5 = CERTIFICATE_INVERSE_DEPTH: the inverse-depth certificate), centers (n, 3), bearings (n, 3)\n"
+        "kind (1 or 2: the certifiedBy it proves; 3 = CERTIFICATE_SDP: the SDP step; 4 = CERTIFICATE_WEIGHTED:\n"
+        "certificate 1 with the baseline-weighted multipliers; 5 = CERTIFICATE_INVERSE_DEPTH: the inverse-depth certificate), centers (n, 3), bearings (n, 3)\n"
         "unit, point (3,), mu (n,), l (n, n) symmetric with a zero diagonal, tau (kinds 1 and 4), lowerBound (the\n"
         "bound on f = mean(1 - cos) it proves), proof (kind 5),\n"
         "all in the world frame of the call. Attributes return copies and may be set (to build or tamper\n"
@@ -152,7 +154,7 @@ void bindCertificate(py::module_& m) {
         const char* type;
         const char* doc;
     } attributes[] = {
-        {"kind", "int", "1: the Lagrangian certificate, 2: the convexity region (the TriangulationResult.certifiedBy it proves), 4 (CERTIFICATE_WEIGHTED): the Lagrangian certificate with the baseline-weighted multipliers (certifiedBy 1); 0 none"},
+        {"kind", "int", "1: the Lagrangian certificate, 2: the convexity region (the TriangulationResult.certifiedBy it proves), 3 (CERTIFICATE_SDP): the SDP step (certifiedBy 3), 4 (CERTIFICATE_WEIGHTED): the Lagrangian certificate with the baseline-weighted multipliers (certifiedBy 1), 5 (CERTIFICATE_INVERSE_DEPTH): the inverse-depth certificate (certifiedBy 2); 0 none"},
         {"centers", "ndarray (n, 3) float64", "the ray origins c_i, world frame"},
         {"bearings", "ndarray (n, 3) float64", "the unit bearings w_i the solve used, world frame"},
         {"point", "ndarray (3,) float64", "the certified point x, world frame"},

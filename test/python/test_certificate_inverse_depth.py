@@ -34,7 +34,7 @@ def inverse_depth_certificates(count):
     for seed in range(count):
         centers, bearings = straight_track(seed, 4 + seed % 6)
         r = ft.triangulateRays(centers, bearings, exportCertificates=True)
-        if r.exact and r.certificate is not None and r.certificate.kind == 5:
+        if r.exact and r.certificate is not None and r.certificate.kind == ft.CERTIFICATE_INVERSE_DEPTH:
             out.append((r, r.certificate))
     return out
 

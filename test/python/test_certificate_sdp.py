@@ -15,7 +15,7 @@ import fisheyetri as ft
 from fisheyetri import cli_certificates
 
 CHECKER = Path(__file__).resolve().parent.parent / "certificate_checker.py"
-KIND_SDP = 3
+KIND_SDP = 3  # the C++ header's CERTIFICATE_SDP; fisheyetri.CERTIFICATE_SDP must be the same (test below)
 
 
 def _sdp_certificates(count=8):
@@ -72,3 +72,9 @@ def test_json_lines_round_trip_and_the_independent_checker(tmp_path):
         # The exact relaxation's bound sits below the library's floating-point one by its
         # coefficients' rounding (doc/certificates.md): within 1e-6, so it certifies the point too.
         assert c.lowerBound - proven <= 1e-6 * c.lowerBound, row
+
+
+def test_the_kind_constants_are_the_header_s_kinds():
+    """fisheyetri.CERTIFICATE_SDP, CERTIFICATE_WEIGHTED and CERTIFICATE_INVERSE_DEPTH are the
+    Certificate.kind values the exports write (certificate.hpp: 3, 4 and 5)."""
+    assert (ft.CERTIFICATE_SDP, ft.CERTIFICATE_WEIGHTED, ft.CERTIFICATE_INVERSE_DEPTH) == (KIND_SDP, 4, 5)

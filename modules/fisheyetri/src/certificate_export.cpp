@@ -22,6 +22,26 @@ const CertificateOptions& exportOptions() {
     return o;
 }
 
+// The rays a certificate states, in the world frame of the call: the caller's centres and the unit
+// bearings the solve used (a rotation of the world's, exact as the solve saw them).
+Rays certificateWorldRays(const PointProblem& problem, const Rays& worldRays) {
+    Rays world;
+    world.centers = worldRays.centers;
+    world.bearings = problem.rays.bearings;
+    return world;
+}
+
+// Writes the rays into the certificate's centers and bearings (n x 3 each).
+void fillRays(const Rays& world, Certificate* c) {
+    const int n = world.size();
+    c->centers.reserve(n);
+    c->bearings.reserve(n);
+    for (int i = 0; i < n; ++i) {
+        c->centers.emplace_back(world.centers[i].x(), world.centers[i].y(), world.centers[i].z());
+        c->bearings.emplace_back(world.bearings[i].x(), world.bearings[i].y(), world.bearings[i].z());
+    }
+}
+
 }  // namespace
 
 bool exportLagrangianCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
@@ -33,9 +53,7 @@ bool exportLagrangianCertificate(const PointProblem& problem, const Rays& worldR
     const CertificateBound normalized = lagrangianBoundWithTerms(problem.rays, x, nullptr, exportOptions(), &stats, &cosine, &l);
     if (!std::isfinite(normalized.residualLowerBound) || l.size() != static_cast<size_t>(n) * n) return false;
     // The world frame: c = origin + scale c_n, so d_ij = scale d_ij(n) and l / scale keeps L.
-    Rays world;
-    world.centers = worldRays.centers;
-    world.bearings = problem.rays.bearings;  // the unit bearings the solve used
+    const Rays world = certificateWorldRays(problem, worldRays);
     const double scale = problem.normalization.scale;
     for (double& v : l) v /= scale;
     const Eigen::Vector3d xw = problem.toWorld(x);
@@ -49,11 +67,8 @@ bool exportLagrangianCertificate(const PointProblem& problem, const Rays& worldR
         if (!(c >= 0.5)) return false;
     Certificate c;
     c.kind = 1;
-    for (int i = 0; i < n; ++i) {
-        c.centers.emplace_back(world.centers[i].x(), world.centers[i].y(), world.centers[i].z());
-        c.bearings.emplace_back(world.bearings[i].x(), world.bearings[i].y(), world.bearings[i].z());
-        c.mu.push_back(cosineWorld[i] - 1.0);  // exact for cos in [1/2, 1] (Sterbenz)
-    }
+    fillRays(world, &c);
+    for (int i = 0; i < n; ++i) c.mu.push_back(cosineWorld[i] - 1.0);  // exact for cos in [1/2, 1] (Sterbenz)
     c.point = Vec3d(xw.x(), xw.y(), xw.z());
     c.l = lWorld;
     c.tau = stats.lambdaLowerBound;
@@ -66,18 +81,13 @@ bool exportConvexityCertificate(const PointProblem& problem, const Rays& worldRa
                                 Certificate* out) {
     const int n = problem.size();
     if (n < 2 || worldRays.size() != n || !x.allFinite()) return false;
-    Rays world;
-    world.centers = worldRays.centers;
-    world.bearings = problem.rays.bearings;  // the unit bearings the solve used
+    const Rays world = certificateWorldRays(problem, worldRays);
     const Eigen::Vector3d xw = problem.toWorld(x);
     const CertificateBound b = convexityBoundAt(world, xw, exportOptions());
     if (!b.certified || !std::isfinite(b.residualLowerBound)) return false;
     Certificate c;
     c.kind = 2;
-    for (int i = 0; i < n; ++i) {
-        c.centers.emplace_back(world.centers[i].x(), world.centers[i].y(), world.centers[i].z());
-        c.bearings.emplace_back(world.bearings[i].x(), world.bearings[i].y(), world.bearings[i].z());
-    }
+    fillRays(world, &c);
     c.point = Vec3d(xw.x(), xw.y(), xw.z());
     c.lowerBound = b.residualLowerBound;
     *out = std::move(c);
@@ -112,19 +122,14 @@ bool exportInverseDepthCertificate(const PointProblem& problem, const Rays& worl
                                    Certificate* out) {
     const int n = problem.size();
     if (n < 3 || worldRays.size() != n || !x.allFinite()) return false;
-    Rays world;
-    world.centers = worldRays.centers;
-    world.bearings = problem.rays.bearings;  // the unit bearings the solve used
+    const Rays world = certificateWorldRays(problem, worldRays);
     const Eigen::Vector3d xw = problem.toWorld(x);
     InverseDepthProof proof;
     const CertificateBound b = inverseDepthBoundAt(world, xw, exportOptions(), nullptr, &proof);
     if (!b.certified || !std::isfinite(b.residualLowerBound)) return false;
     Certificate c;
     c.kind = CERTIFICATE_INVERSE_DEPTH;
-    for (int i = 0; i < n; ++i) {
-        c.centers.emplace_back(world.centers[i].x(), world.centers[i].y(), world.centers[i].z());
-        c.bearings.emplace_back(world.bearings[i].x(), world.bearings[i].y(), world.bearings[i].z());
-    }
+    fillRays(world, &c);
     c.point = Vec3d(xw.x(), xw.y(), xw.z());
     c.lowerBound = b.residualLowerBound;
     c.proof = flattenInverseDepthProof(proof);
@@ -141,9 +146,7 @@ bool exportWeightedCertificate(const PointProblem& problem, const Rays& worldRay
     std::vector<double> l;
     if (!weightedMultipliersAt(problem.rays, x, &l)) return false;
     // The world frame: d_ij = scale d_ij(normalized), so l / scale keeps L (as for kind 1).
-    Rays world;
-    world.centers = worldRays.centers;
-    world.bearings = problem.rays.bearings;  // the unit bearings the solve used
+    const Rays world = certificateWorldRays(problem, worldRays);
     const double scale = problem.normalization.scale;
     for (double& v : l) v /= scale;
     const Eigen::Vector3d xw = problem.toWorld(x);
@@ -155,11 +158,8 @@ bool exportWeightedCertificate(const PointProblem& problem, const Rays& worldRay
         if (!(c >= 0.5)) return false;
     Certificate c;
     c.kind = CERTIFICATE_WEIGHTED;
-    for (int i = 0; i < n; ++i) {
-        c.centers.emplace_back(world.centers[i].x(), world.centers[i].y(), world.centers[i].z());
-        c.bearings.emplace_back(world.bearings[i].x(), world.bearings[i].y(), world.bearings[i].z());
-        c.mu.push_back(cosineWorld[i] - 1.0);  // exact for cos in [1/2, 1] (Sterbenz)
-    }
+    fillRays(world, &c);
+    for (int i = 0; i < n; ++i) c.mu.push_back(cosineWorld[i] - 1.0);  // exact for cos in [1/2, 1] (Sterbenz)
     c.point = Vec3d(xw.x(), xw.y(), xw.z());
     c.l = lWorld;
     c.tau = stats.lambdaLowerBound;
@@ -325,10 +325,7 @@ bool exportSdpCertificate(const PointProblem& problem, const Rays& worldRays, co
     if (!data.valid || !data.snapped || n < 2 || worldRays.size() != n || !x.allFinite() || !(data.bound > 0.0)) return false;
     Certificate c;
     c.kind = CERTIFICATE_SDP;
-    for (int i = 0; i < n; ++i) {
-        c.centers.emplace_back(worldRays.centers[i].x(), worldRays.centers[i].y(), worldRays.centers[i].z());
-        c.bearings.emplace_back(problem.rays.bearings[i].x(), problem.rays.bearings[i].y(), problem.rays.bearings[i].z());
-    }
+    fillRays(certificateWorldRays(problem, worldRays), &c);
     const Eigen::Vector3d xw = problem.toWorld(x);
     c.point = Vec3d(xw.x(), xw.y(), xw.z());
     c.lowerBound = data.bound;
