@@ -5,17 +5,14 @@ where no Lagrangian multipliers prove the point, gives a kind-5 certificate with
 verifyCertificate accepts it, a tampered proof is rejected, it survives pickling, and the
 independent checker (test/certificate_checker.py) accepts its JSON line."""
 import json
-import os
 import pickle
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 import fisheyetri as ft
+from independent_checker import checker_lines
 
-CHECKER = os.path.join(os.path.dirname(__file__), "..", "certificate_checker.py")
 
 
 def straight_track(seed, n):
@@ -82,7 +79,6 @@ def test_the_independent_checker_accepts_the_exported_json_and_rejects_a_tampere
         lines.append(bad)
     path = tmp_path / "certs.jsonl"
     path.write_text("".join(json.dumps(x) + "\n" for x in lines))
-    out = subprocess.run([sys.executable, CHECKER, str(path)], capture_output=True, text=True, check=True).stdout.split("\n")
-    verdicts = [v for v in out if v]
+    verdicts = [v for v in checker_lines(path) if v]
     assert verdicts[0::2] == ["accept"] * len(certs)
     assert all(v.startswith("reject") for v in verdicts[1::2]), verdicts

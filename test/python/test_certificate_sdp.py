@@ -7,14 +7,12 @@ copies are rejected, and the independent checker's exact bound lies within 1e-6 
 import io
 import json
 import pickle
-import subprocess
-import sys
 from pathlib import Path
 
 import fisheyetri as ft
 from fisheyetri import cli_certificates
+from independent_checker import checker_lines
 
-CHECKER = Path(__file__).resolve().parent.parent / "certificate_checker.py"
 KIND_SDP = 3  # the C++ header's CERTIFICATE_SDP; fisheyetri.CERTIFICATE_SDP must be the same (test below)
 
 
@@ -64,8 +62,7 @@ def test_json_lines_round_trip_and_the_independent_checker(tmp_path):
     assert all(b == c for b, c in zip(back, certs))
     path = tmp_path / "sdp.jsonl"
     path.write_text(buf.getvalue())
-    out = subprocess.run([sys.executable, str(CHECKER), "--bounds", str(path)], capture_output=True, text=True, check=True)
-    rows = out.stdout.splitlines()
+    rows = checker_lines(path, "--bounds")
     assert len(rows) == len(certs)
     for row, c in zip(rows, certs):
         proven = float(row.rsplit("\t", 1)[1])

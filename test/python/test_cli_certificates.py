@@ -8,8 +8,6 @@ Held-out tracks: seed 9103, which no other suite uses."""
 
 import csv
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -18,15 +16,10 @@ import pytest
 import fisheyetri as ft
 from fisheyetri import cli
 from fisheyetri import io as ftio
+from independent_checker import checker_lines
 from test_cli import no_temporaries, ring_rig, run, synthetic_tracks, write_obs
 
-CHECKER = Path(__file__).resolve().parent.parent / "certificate_checker.py"
 SEED = 9103
-
-
-def independent_verdicts(path):
-    out = subprocess.run([sys.executable, str(CHECKER), str(path)], capture_output=True, text=True, check=True)
-    return out.stdout.splitlines()
 
 
 @pytest.fixture(scope="module")
@@ -67,7 +60,7 @@ def test_every_point_certified_by_certificate_1_has_one_line_equal_to_the_api_ce
 
 def test_the_independent_checker_accepts_every_line_and_rejects_tampered_ones(written):
     _, tmp, _, path, _ = written
-    verdicts = independent_verdicts(path)
+    verdicts = checker_lines(path)
     lines = path.read_text().splitlines()
     assert len(verdicts) == len(lines) >= 40
     assert verdicts == ["accept"] * len(lines), [v for v in verdicts if v != "accept"][:3]
@@ -81,7 +74,7 @@ def test_the_independent_checker_accepts_every_line_and_rejects_tampered_ones(wr
             tampered.append(t)
     bad = tmp / "tampered.jsonl"
     bad.write_text("".join(json.dumps(t) + "\n" for t in tampered))
-    verdicts = independent_verdicts(bad)
+    verdicts = checker_lines(bad)
     assert len(verdicts) == len(tampered)
     assert all(v.startswith("reject") for v in verdicts), [v for v in verdicts if not v.startswith("reject")][:3]
     for t in tampered:  # and the library agrees

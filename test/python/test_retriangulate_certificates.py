@@ -8,7 +8,6 @@ tampered lines are rejected by both. The model: the retriangulate tests' synthet
 
 import csv
 import json
-import subprocess
 import sys
 from pathlib import Path
 
@@ -20,20 +19,15 @@ from fisheyetri import cli
 from fisheyetri import colmap_model as cm
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from independent_checker import CHECKER, checker_lines  # noqa: E402
 from colmap_scene import make_scene, with_repeated_images, write_text_model  # noqa: E402
 
-CHECKER = Path(__file__).resolve().parent.parent / "certificate_checker.py"
 
 
 def run(argv, capsys):
     code = cli.main(argv)
     out, err = capsys.readouterr()
     return code, out, err
-
-
-def independent_verdicts(path):
-    out = subprocess.run([sys.executable, str(CHECKER), str(path)], capture_output=True, text=True, check=True)
-    return out.stdout.splitlines()
 
 
 @pytest.fixture(scope="module")
@@ -86,7 +80,7 @@ def test_every_written_certified_point_has_one_line_in_points3d_order_with_the_w
 def test_both_checkers_accept_every_line_and_reject_tampered_ones(written, tmp_path):
     _, path = written
     lines = path.read_text().splitlines()
-    assert independent_verdicts(path) == ["accept"] * len(lines)
+    assert checker_lines(path) == ["accept"] * len(lines)
     tampered = []
     for line in lines[:40]:
         rec = json.loads(line)
@@ -96,7 +90,7 @@ def test_both_checkers_accept_every_line_and_reject_tampered_ones(written, tmp_p
         tampered.append(dict(rec, point=p.tolist()))  # moved by 10% of its distance from the first centre
     bad = tmp_path / "tampered.jsonl"
     bad.write_text("".join(json.dumps(t) + "\n" for t in tampered))
-    verdicts = independent_verdicts(bad)
+    verdicts = checker_lines(bad)
     assert len(verdicts) == len(tampered)
     for t, v in zip(tampered, verdicts):
         library = ft.verifyCertificate(ft.Certificate(**{k: x for k, x in t.items() if k != "point_id"}))
@@ -161,7 +155,7 @@ def test_forward_motion_points_come_as_the_weighted_kind_and_both_checkers_agree
         records.append((dict(rec, l=(np.array(rec["l"]) * 3.0).tolist()), False))
     path = tmp_path / "forward.jsonl"
     path.write_text("".join(json.dumps(r) + "\n" for r, _ in records))
-    verdicts = independent_verdicts(path)
+    verdicts = checker_lines(path)
     for (rec, valid), v in zip(records, verdicts):
         library = ft.verifyCertificate(ft.Certificate(**rec))
         assert bool(library) == valid and (v == "accept") == valid, (v, library.reason)
