@@ -277,28 +277,39 @@ ObservationInput observationInputOf(py::handle cameras, py::handle pointIndices,
     return in;
 }
 
-// The C++ call without the GIL; between chunks (about 50 ms) Ctrl-C and the caller's
-// progress(done, total), either of which stops it with the Python error.
-ObservationBatch triangulateObservationRows(const ObservationInput& in, py::object progress) {
-    const char* where = "triangulateObservations";
-    const bool wantsProgress = !progress.is_none();
-    if (wantsProgress && !PyCallable_Check(progress.ptr())) fail(where, "progress must be a callable or None");
-    ObservationBatch out;
-    bool interrupted = false, done = false;
-    // Between chunks (about 50 ms): Ctrl-C, and the caller's progress(done, total).
-    const ft::ObservationProgress check = [&](int64_t d, int64_t total) {
+// progress must be None or a callable.
+void checkProgress(const char* where, const py::object& progress) {
+    if (!progress.is_none() && !PyCallable_Check(progress.ptr())) fail(where, "progress must be a callable or None");
+}
+
+// The check the C++ call makes between chunks (about 50 ms), without the GIL: Ctrl-C, and the
+// caller's progress(done, total); either stops the call (false) with the Python error pending and
+// *interrupted set. It holds `progress` by reference: it must not outlive it.
+ft::ObservationProgress interruptibleProgress(const py::object& progress, bool* interrupted) {
+    const py::object* callback = progress.is_none() ? nullptr : &progress;
+    return [callback, interrupted](int64_t d, int64_t total) {
         py::gil_scoped_acquire acquire;
-        if (PyErr_CheckSignals() != 0) return !(interrupted = true);
-        if (wantsProgress) {
+        if (PyErr_CheckSignals() != 0) return !(*interrupted = true);
+        if (callback) {
             try {
-                progress(d, total);
+                (*callback)(d, total);
             } catch (py::error_already_set& e) {
                 e.restore();
-                return !(interrupted = true);
+                return !(*interrupted = true);
             }
         }
         return true;
     };
+}
+
+// The C++ call without the GIL; between chunks (about 50 ms) Ctrl-C and the caller's
+// progress(done, total), either of which stops it with the Python error.
+ObservationBatch triangulateObservationRows(const ObservationInput& in, py::object progress) {
+    const char* where = "triangulateObservations";
+    checkProgress(where, progress);
+    ObservationBatch out;
+    bool interrupted = false, done = false;
+    const ft::ObservationProgress check = interruptibleProgress(progress, &interrupted);
     {
         py::gil_scoped_release release;
         done = ft::triangulateObservations(in.cameras, in.numRows, in.pointIndices.data(), in.cameraIndices.data(),
@@ -357,23 +368,10 @@ py::tuple triangulateTrackRows(py::handle cameras, py::handle pointIndices, py::
             fail(where, "priorPoints must have shape (Q, 3), got shape " + shapeString(priors));
         numPriors = static_cast<size_t>(priors.shape(0));
     }
-    const bool wantsProgress = !progress.is_none();
-    if (wantsProgress && !PyCallable_Check(progress.ptr())) fail(where, "progress must be a callable or None");
+    checkProgress(where, progress);
     ft::TrackBatch out;
     bool interrupted = false, done = false;
-    const ft::ObservationProgress check = [&](int64_t d, int64_t total) {
-        py::gil_scoped_acquire acquire;
-        if (PyErr_CheckSignals() != 0) return !(interrupted = true);
-        if (wantsProgress) {
-            try {
-                progress(d, total);
-            } catch (py::error_already_set& e) {
-                e.restore();
-                return !(interrupted = true);
-            }
-        }
-        return true;
-    };
+    const ft::ObservationProgress check = interruptibleProgress(progress, &interrupted);
     {
         py::gil_scoped_release release;
         done = ft::triangulateTracks(in.cameras, in.numRows, in.pointIndices.data(), in.cameraIndices.data(), in.uv.data(),

@@ -139,6 +139,23 @@ void storeGroup(ObservationBatch* out, size_t p, const ObservationGroups& groups
 }
 
 // Every array at its default: P points, M rows.
+int64_t checkObservationRows(const char* where, size_t M, const int64_t* pid, const int32_t* cid, int V, bool* sorted) {
+    int64_t maxId = -1;
+    bool nonDecreasing = true;
+    for (size_t r = 0; r < M; ++r) {
+        if (pid[r] < 0)
+            CV_Error(Error::StsBadArg, format("%s: row %zu has point index %lld; point indices must be >= 0", where, r,
+                                              static_cast<long long>(pid[r])));
+        if (cid[r] < 0 || cid[r] >= V)
+            CV_Error(Error::StsBadArg, format("%s: row %zu has camera index %d; camera indices must be in [0, %d) (%d cameras)",
+                                              where, r, static_cast<int>(cid[r]), V, V));
+        if (r > 0 && pid[r] < pid[r - 1]) nonDecreasing = false;
+        maxId = std::max(maxId, pid[r]);
+    }
+    if (sorted) *sorted = nonDecreasing;
+    return maxId;
+}
+
 void resetObservationBatch(size_t P, size_t M, int method, ObservationBatch* o) {
     o->method = method;
 #define FT_RESET(Type, name, batchName, BatchType, init, doc) o->batchName.assign(P, static_cast<BatchType>(init));
@@ -165,17 +182,7 @@ bool triangulateObservations(const std::vector<Camera>& cameras, size_t M, const
     if (M > 0 && (!pid || !cid || !uv)) CV_Error(Error::StsBadArg, format("%s: null input arrays for %zu rows", where, M));
     const int V = static_cast<int>(cameras.size());
     bool sorted = true;
-    int64_t maxId = -1;
-    for (size_t r = 0; r < M; ++r) {
-        if (pid[r] < 0)
-            CV_Error(Error::StsBadArg, format("%s: row %zu has point index %lld; point indices must be >= 0", where, r,
-                                              static_cast<long long>(pid[r])));
-        if (cid[r] < 0 || cid[r] >= V)
-            CV_Error(Error::StsBadArg, format("%s: row %zu has camera index %d; camera indices must be in [0, %d) (%d cameras)",
-                                              where, r, static_cast<int>(cid[r]), V, V));
-        if (r > 0 && pid[r] < pid[r - 1]) sorted = false;
-        maxId = std::max(maxId, pid[r]);
-    }
+    const int64_t maxId = detail::checkObservationRows(where, M, pid, cid, V, &sorted);
     detail::ObservationGroups groups;
     Grouping grouping;
     groupRows(M, pid, sorted, maxId, &grouping, &out->pointIndices);

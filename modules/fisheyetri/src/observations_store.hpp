@@ -15,6 +15,11 @@ namespace cv {
 namespace fisheyetri {
 namespace detail {
 
+/** Checks the M rows' indices at the boundary (a point index >= 0, a camera index in [0, V)), naming
+ * the first bad row in a cv::Exception from `where`; returns the largest point index (-1 for no
+ * rows) and, in *sorted (may be null), whether the point indices are non-decreasing. */
+int64_t checkObservationRows(const char* where, size_t M, const int64_t* pid, const int32_t* cid, int V, bool* sorted);
+
 /** Every array of *o at its default: P points, M rows. */
 void resetObservationBatch(size_t P, size_t M, int method, ObservationBatch* o);
 

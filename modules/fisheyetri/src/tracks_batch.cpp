@@ -374,16 +374,7 @@ bool triangulateTracks(const std::vector<Camera>& cameras, size_t M, const int64
     if (rule != REPEATED_FIRST && rule != REPEATED_BEST)
         CV_Error(Error::StsBadArg, format("%s: rule %d is not a RepeatedImageRule (0 first, 1 best)", where, rule));
     const int V = static_cast<int>(cameras.size());
-    int64_t maxId = -1;
-    for (size_t r = 0; r < M; ++r) {
-        if (pid[r] < 0)
-            CV_Error(Error::StsBadArg, format("%s: row %zu has point index %lld; point indices must be >= 0", where, r,
-                                              static_cast<long long>(pid[r])));
-        if (cid[r] < 0 || cid[r] >= V)
-            CV_Error(Error::StsBadArg, format("%s: row %zu has camera index %d; camera indices must be in [0, %d) (%d cameras)",
-                                              where, r, static_cast<int>(cid[r]), V, V));
-        maxId = std::max(maxId, pid[r]);
-    }
+    const int64_t maxId = detail::checkObservationRows(where, M, pid, cid, V, nullptr);  // sorted below in any case
     std::vector<int64_t> order, offsets;
     sortRows(M, pid, cid, maxId, V, &order, &offsets, &out->batch.pointIndices);
     const int64_t P = static_cast<int64_t>(out->batch.pointIndices.size());
