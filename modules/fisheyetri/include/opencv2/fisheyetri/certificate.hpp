@@ -219,7 +219,7 @@ constexpr int CERTIFICATE_INVERSE_DEPTH = 5;
  *       and |A| + rA, and U + r_o in (S6) (o~_0 >= o_0 - r_o); (b) its t_j are proven: the stored
  *       M = X'_j + sum_i s_i v_i v_i^T + g I (v_i its computed eigenvectors with eigenvalues below a
  *       margin, s_i their shortfall, g >= 0) has a floating-point Cholesky R^T R = M + dM that runs
- *       to completion, |dM_ab| <= gamma_(m+2) d_a d_b (d_a = |column a of R|; src/rigorous_pd.hpp:
+ *       to completion, |dM_ab| <= gamma[m+2] d_a d_b (d_a = |column a of R|; src/rigorous_pd.hpp:
  *       Demmel, Higham Thm 10.3), so dM <= gamma (sum_b d_b^2 / w_b) diag(w) for any w > 0
  *       (Cauchy-Schwarz; w_a = d_a / sqrt(Tbar_ja), the least charge); M's own rounding E by the
  *       w-weighted Gershgorin rows; t_ja = 2 (g + that + that), doubled as a margin for a
