@@ -8,13 +8,14 @@ python/fisheyetri/retriangulate.py). Synthetic mode: test/python/colmap_scene.py
 of one observation moved 8-40 px, placed before the good one with --order bad-first, after it with
 good-first). In the same run, the model is re-triangulated with repeated_images="first" too (the
 former rule, keep-first). Printed: pairs, decided, changed, points
-solved twice, triangulation seconds (of which the repeated images' step), the time ratio against
+solved twice, triangulation seconds (the repeated images are decided inside the one triangulateTracks
+call since session 12: the step's cost is the time ratio against keep-first), the time ratio against
 keep-first, and the median and mean 3-D error of the points with a pair against the truth, both ways.
 
     nice build/venv/bin/python bench/python/bench_repeated_images.py --points 20000 --order bad-first
 
 --colmap-model DIR [DIR ...]: real models instead: tracks with a repeated image, pairs decided and
-changed, the step's share of the triangulation time, and the time and mean reprojection error of the
+changed, and the time and mean reprojection error of the
 kept observations against repeated_images="first".
 """
 
@@ -51,11 +52,10 @@ def _line(name, m, r):
     key = pt * max(m.num_images, 1) + m.track_image_index
     _, counts = np.unique(key, return_counts=True)
     tracks = len(np.unique(pt[np.isin(key, np.unique(key)[counts > 1])])) if len(key) else 0
-    t, s = r.seconds_triangulate, r.seconds_repeated
+    t = r.seconds_triangulate
     print(f"{name}: {m.num_points} points, {tracks} tracks with a repeated image, {r.duplicates} observations "
           f"unlinked as repeated; pairs decided {r.repeated_decided}, changed {r.repeated_changed}, points solved "
-          f"twice {r.repeated_resolved}; triangulation {t:.3f} s, of which the repeated images' step {s:.3f} s "
-          f"({100 * s / t if t else 0:.1f}%)")
+          f"twice {r.repeated_resolved}; triangulation {t:.3f} s (the repeated images decided inside it)")
 
 
 def _both(m, method, a):
