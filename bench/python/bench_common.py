@@ -59,3 +59,24 @@ def pycolmap_inputs(model_dir: str, model: Any, max_error_deg: float) -> Pycolma
     opts.ransac.max_error = math.radians(max_error_deg)
     opts.residual_type = pycolmap.TriangulationResidualType.ANGULAR_ERROR
     return PycolmapInputs(rb, [rb.images[i].cam_from_world() for i in ids], [rb.cameras[rb.images[i].camera_id] for i in ids], opts)
+
+
+def camera_bearings(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray):
+    """((M, 3) unit rays in the camera frame of each pixel, NaN where liftPoints does not give
+    LIFT_OK; (M,) bool the LIFT_OK rows), one liftPoints call per image (the retriangulation lifts in
+    C++ since session 12; the benches that inspect its choices lift here)."""
+    import fisheyetri as ft
+    from fisheyetri import retriangulate as rt
+
+    g = rt._ImageGroups(np.asarray(image_index))
+    uv_s = np.take(np.asarray(uv, dtype=np.float64), g.order, axis=0)
+    b_s = np.full((len(g.order), 3), np.nan)
+    ok_s = np.zeros(len(g.order), dtype=bool)
+    for a, b, im in zip(g.starts.tolist(), g.ends.tolist(), g.images.tolist()):
+        bb, st = ft.liftPoints(uv_s[a:b], cameras[im], return_status=True)
+        ok_s[a:b] = st == int(ft.LIFT_OK)
+        b_s[a:b] = np.where(ok_s[a:b, None], bb, np.nan)
+    b_s[ok_s] /= np.linalg.norm(b_s[ok_s], axis=1, keepdims=True)
+    bearings, ok = np.empty_like(b_s), np.empty_like(ok_s)
+    bearings[g.order], ok[g.order] = b_s, ok_s
+    return bearings, ok

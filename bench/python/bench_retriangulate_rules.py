@@ -21,6 +21,7 @@ import sys
 
 import numpy as np
 
+import bench_common
 import fisheyetri as ft
 from fisheyetri import colmap_model as cm
 from fisheyetri import retriangulate as rt
@@ -31,7 +32,7 @@ def scores(model, r, tau: float) -> np.ndarray:
     cams = cm.cameras_for_images(model)
     point_of, image_of = model.track_point_index(), model.track_image_index
     el = np.flatnonzero(r.solved)
-    b = rt._bearings(cams, image_of[el], model.p2d_xy[model.track_flat[el]] - 0.5)
+    b, _ = bench_common.camera_bearings(cams, image_of[el], model.p2d_xy[model.track_flat[el]] - 0.5)
     R = cm.quaternion_to_rotation(model.qvec)
     Xc = np.einsum("kij,kj->ki", R[image_of[el]], r.xyz[point_of[el]]) + model.tvec[image_of[el]]
     a = np.arctan2(np.linalg.norm(np.cross(b, Xc), axis=1), np.einsum("ki,ki->k", b, Xc))

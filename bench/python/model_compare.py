@@ -39,7 +39,7 @@ def _tracks(model: Any, cameras: List[Any]) -> Dict[str, Any]:
     order = np.argsort(key, kind="stable")
     dup = np.zeros(M, bool)
     dup[order[1:]] = key[order[1:]] == key[order[:-1]]
-    lifts = rt._lifts(cameras, image_of, uv)
+    _, lifts = bench_common.camera_bearings(cameras, image_of, uv)
     rows = np.flatnonzero(~dup & lifts)
     starts = np.searchsorted(point_of[rows], np.arange(model.num_points + 1))
     return {"rows": rows, "starts": starts, "point_of": point_of, "image_of": image_of, "uv": uv}

@@ -182,33 +182,6 @@ def _sorted_reprojection_errors(cameras: List[Any], g: _ImageGroups, xyz_s: np.n
     return np.where(ok, np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]), np.nan)  # np.linalg.norm(d, axis=1)
 
 
-def _lifts(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray) -> np.ndarray:
-    """(M,) True where the pixel lifts to a ray in its camera (liftPoints status LIFT_OK), one call per image."""
-    return np.all(np.isfinite(_bearings(cameras, image_index, uv)), axis=1)
-
-
-def _bearings(cameras: List[Any], image_index: np.ndarray, uv: np.ndarray,
-              groups: Optional[_ImageGroups] = None) -> np.ndarray:
-    """(M, 3) unit rays in the camera frame of each pixel (NaN where liftPoints does not give LIFT_OK)."""
-    g = groups if groups is not None else _ImageGroups(image_index)
-    uv_s = _rows(np.asarray(uv, dtype=np.float64), g.order)
-    b_s = np.empty((len(image_index), 3))
-    ok = np.zeros(len(image_index), dtype=bool)
-    lift_ok = int(ft.LIFT_OK)
-    for a, b, im in zip(g.starts.tolist(), g.ends.tolist(), g.images.tolist()):
-        bb, st = ft.liftPoints(uv_s[a:b], cameras[im], return_status=True)
-        b_s[a:b] = bb
-        ok[a:b] = st == lift_ok
-    if ok.all():
-        b_s /= np.linalg.norm(b_s, axis=1, keepdims=True)
-    else:
-        b_s[~ok] = np.nan
-        b_s[ok] /= np.linalg.norm(b_s[ok], axis=1, keepdims=True)
-    inverse = np.empty(len(image_index), dtype=np.int64)
-    inverse[g.order] = np.arange(len(image_index))
-    return _rows(b_s, inverse)  # out[g.order] = b_s
-
-
 def _mean(a: np.ndarray) -> float:
     a = a[np.isfinite(a)]
     return float(np.mean(a)) if a.size else float("nan")

@@ -356,82 +356,72 @@ bool verifyCertificate(const Certificate& c, double* lowerBound) { return verify
 
 namespace {
 
+// Sets the reason and returns false: how every check below refuses a certificate.
+bool reject(std::string& why, std::string text) {
+    why = std::move(text);
+    return false;
+}
+
 // The certificate's rays and point for kinds 2 and 5: at least minViews views, finite, the
 // bearings unit to 16 eps (the bounds' margins take them unit to 8 eps, as certificate 1's), a
 // finite point and a lowerBound that is not NaN; false with the reason otherwise.
 bool certificateRays(const Certificate& c, int minViews, detail::Rays* rays, Eigen::Vector3d* point, std::string& why) {
-    const auto reject = [&](std::string text) {
-        why = std::move(text);
-        return false;
-    };
     const int n = static_cast<int>(c.centers.size());
-    if (n < minViews) return reject(minViews == 2 ? "fewer than two centres" : "fewer than three centres");
+    if (n < minViews) return reject(why, minViews == 2 ? "fewer than two centres" : "fewer than three centres");
     if (static_cast<int>(c.bearings.size()) != n)
-        return reject("sizes: " + std::to_string(n) + " centres, " + std::to_string(c.bearings.size()) + " bearings");
+        return reject(why, "sizes: " + std::to_string(n) + " centres, " + std::to_string(c.bearings.size()) + " bearings");
     const double eps = std::numeric_limits<double>::epsilon();
     for (int i = 0; i < n; ++i) {
         const Eigen::Vector3d ci(c.centers[i][0], c.centers[i][1], c.centers[i][2]);
         const Eigen::Vector3d wi(c.bearings[i][0], c.bearings[i][1], c.bearings[i][2]);
-        if (!ci.allFinite() || !wi.allFinite()) return reject("a non-finite centre or bearing at view " + std::to_string(i));
-        if (!(std::abs(wi.squaredNorm() - 1.0) <= 16.0 * eps)) return reject("bearing " + std::to_string(i) + " is not unit");
+        if (!ci.allFinite() || !wi.allFinite()) return reject(why, "a non-finite centre or bearing at view " + std::to_string(i));
+        if (!(std::abs(wi.squaredNorm() - 1.0) <= 16.0 * eps)) return reject(why, "bearing " + std::to_string(i) + " is not unit");
         rays->centers.push_back(ci);
         rays->bearings.push_back(wi);
     }
     *point = Eigen::Vector3d(c.point[0], c.point[1], c.point[2]);
-    if (!point->allFinite()) return reject("the point is not finite");
-    if (std::isnan(c.lowerBound)) return reject("lowerBound is NaN");
+    if (!point->allFinite()) return reject(why, "the point is not finite");
+    if (std::isnan(c.lowerBound)) return reject(why, "lowerBound is NaN");
     return true;
 }
 
 // Kind 2: the convexity region on the certificate's rays at its point (certificate.hpp).
 bool verifyConvexity(const Certificate& c, double* lowerBound, std::string& why) {
-    const auto reject = [&](std::string text) {
-        why = std::move(text);
-        return false;
-    };
     detail::Rays rays;
     Eigen::Vector3d x;
     if (!certificateRays(c, 2, &rays, &x, why)) return false;
     const detail::CertificateBound b = detail::convexityBoundAt(rays, x, detail::exportOptions());
     if (!std::isfinite(b.residualLowerBound))
-        return reject("no bound follows: no convexity region at this point (cone radii or the Hessian bound)");
+        return reject(why, "no bound follows: no convexity region at this point (cone radii or the Hessian bound)");
     if (lowerBound) *lowerBound = b.residualLowerBound;
     if (!(c.lowerBound <= b.residualLowerBound))
-        return reject(format("lowerBound %.17g above the proven %.17g", c.lowerBound, b.residualLowerBound));
+        return reject(why, format("lowerBound %.17g above the proven %.17g", c.lowerBound, b.residualLowerBound));
     return true;
 }
 
 // Kind CERTIFICATE_INVERSE_DEPTH: the certificate recomputed on the certificate's rays at its
 // point; its proof must be the one recomputed (the proof is a function of the data).
 bool verifyInverseDepth(const Certificate& c, double* lowerBound, std::string& why) {
-    const auto reject = [&](std::string text) {
-        why = std::move(text);
-        return false;
-    };
     detail::Rays rays;
     Eigen::Vector3d x;
     if (!certificateRays(c, 3, &rays, &x, why)) return false;
     detail::InverseDepthProof proof;
     const detail::CertificateBound b = detail::inverseDepthBoundAt(rays, x, detail::exportOptions(), nullptr, &proof);
     if (!std::isfinite(b.residualLowerBound))
-        return reject("no bound follows: no inverse-depth region at this point (its enclosure or the Hessian bound)");
+        return reject(why, "no bound follows: no inverse-depth region at this point (its enclosure or the Hessian bound)");
     if (lowerBound) *lowerBound = b.residualLowerBound;
     const std::vector<double> expected = detail::flattenInverseDepthProof(proof);
-    if (c.proof.size() != expected.size()) return reject("the proof is not the one recomputed (its length)");
+    if (c.proof.size() != expected.size()) return reject(why, "the proof is not the one recomputed (its length)");
     for (size_t t = 0; t < expected.size(); ++t)
-        if (!(c.proof[t] == expected[t])) return reject("the proof is not the one recomputed (entry " + std::to_string(t) + ")");
+        if (!(c.proof[t] == expected[t])) return reject(why, "the proof is not the one recomputed (entry " + std::to_string(t) + ")");
     if (!(c.lowerBound <= b.residualLowerBound))
-        return reject(format("lowerBound %.17g above the proven %.17g", c.lowerBound, b.residualLowerBound));
+        return reject(why, format("lowerBound %.17g above the proven %.17g", c.lowerBound, b.residualLowerBound));
     return true;
 }
 
 // Kind CERTIFICATE_SDP: the relaxation rebuilt from the certificate's rays (certificate.hpp (S1)-(S7)),
 // the primal's bound evaluated anew and carried back.
 bool verifySdp(const Certificate& c, double* lowerBound, std::string& why) {
-    const auto reject = [&](std::string text) {
-        why = std::move(text);
-        return false;
-    };
     detail::Rays rays;
     Eigen::Vector3d x;
     if (!certificateRays(c, 2, &rays, &x, why)) return false;
@@ -442,16 +432,16 @@ bool verifySdp(const Certificate& c, double* lowerBound, std::string& why) {
     if (!detail::parseSdpCertificate(c.proof, n, &minRel, &maxRel, &normalization, &data, &why)) return false;
     detail::PointProblem problem;
     if (!(minRel > 0.0 && maxRel > minRel && std::isfinite(maxRel)) || !detail::makeProblem(rays, minRel, maxRel, &problem))
-        return reject("the distance settings are invalid or the rays are degenerate");
+        return reject(why, "the distance settings are invalid or the rays are degenerate");
     if (!(problem.normalization.origin.array() == normalization.origin.array()).all() ||
         !(problem.normalization.scale == normalization.scale))
-        return reject("the normalization is not the rays'");
+        return reject(why, "the normalization is not the rays'");
     detail::SdpTriangulator triangulator;
     std::string because;
     const double bound = triangulator.recheck(problem, data, &because);
-    if (!std::isfinite(bound)) return reject("no bound follows: " + because);
+    if (!std::isfinite(bound)) return reject(why, "no bound follows: " + because);
     if (lowerBound) *lowerBound = bound;
-    if (!(c.lowerBound <= bound)) return reject(format("lowerBound %.17g above the proven %.17g", c.lowerBound, bound));
+    if (!(c.lowerBound <= bound)) return reject(why, format("lowerBound %.17g above the proven %.17g", c.lowerBound, bound));
     return true;
 }
 
@@ -462,20 +452,16 @@ bool verifyCertificate(const Certificate& c, double* lowerBound, std::string* re
     std::string ignored;
     std::string& why = reason ? *reason : ignored;
     why.clear();
-    const auto reject = [&](std::string text) {
-        why = std::move(text);
-        return false;
-    };
     if (c.kind == 2) return verifyConvexity(c, lowerBound, why);
     if (c.kind == CERTIFICATE_INVERSE_DEPTH) return verifyInverseDepth(c, lowerBound, why);
     if (c.kind == CERTIFICATE_SDP) return verifySdp(c, lowerBound, why);
     const int n = static_cast<int>(c.centers.size());
     // CERTIFICATE_WEIGHTED: kind 1's inequalities (C1)-(C2) verbatim with its multipliers ((W1)-(W2)).
-    if (c.kind != 1 && c.kind != CERTIFICATE_WEIGHTED) return reject(c.kind == 0 ? "kind 0: no certificate" : "kind " + std::to_string(c.kind) + " is not a kind this library verifies");
-    if (n < 2) return reject("fewer than two centres");
+    if (c.kind != 1 && c.kind != CERTIFICATE_WEIGHTED) return reject(why, c.kind == 0 ? "kind 0: no certificate" : "kind " + std::to_string(c.kind) + " is not a kind this library verifies");
+    if (n < 2) return reject(why, "fewer than two centres");
     if (static_cast<int>(c.bearings.size()) != n || static_cast<int>(c.mu.size()) != n ||
         c.l.size() != static_cast<size_t>(n) * n)
-        return reject("sizes: " + std::to_string(n) + " centres, " + std::to_string(c.bearings.size()) + " bearings, " +
+        return reject(why, "sizes: " + std::to_string(n) + " centres, " + std::to_string(c.bearings.size()) + " bearings, " +
                       std::to_string(c.mu.size()) + " mu, " + std::to_string(c.l.size()) + " l entries (need n, n, n, n * n)");
     const double eps = std::numeric_limits<double>::epsilon();
     detail::Rays rays;
@@ -483,36 +469,36 @@ bool verifyCertificate(const Certificate& c, double* lowerBound, std::string* re
         const Eigen::Vector3d ci(c.centers[i][0], c.centers[i][1], c.centers[i][2]);
         const Eigen::Vector3d wi(c.bearings[i][0], c.bearings[i][1], c.bearings[i][2]);
         if (!ci.allFinite() || !wi.allFinite() || !std::isfinite(c.mu[i]))
-            return reject("a non-finite centre, bearing or mu at view " + std::to_string(i));
+            return reject(why, "a non-finite centre, bearing or mu at view " + std::to_string(i));
         // The rigorous bound takes the bearings unit to 8 eps (certificate.hpp, (4)).
-        if (!(std::abs(wi.squaredNorm() - 1.0) <= 16.0 * eps)) return reject("bearing " + std::to_string(i) + " is not unit");
+        if (!(std::abs(wi.squaredNorm() - 1.0) <= 16.0 * eps)) return reject(why, "bearing " + std::to_string(i) + " is not unit");
         rays.centers.push_back(ci);
         rays.bearings.push_back(wi);
         for (int j = 0; j < n; ++j) {
             const double lij = c.l[static_cast<size_t>(i) * n + j];
             if (!std::isfinite(lij) || lij != c.l[static_cast<size_t>(j) * n + i] || (i == j && lij != 0.0))
-                return reject("l is not finite, symmetric with a zero diagonal");
+                return reject(why, "l is not finite, symmetric with a zero diagonal");
         }
     }
     const Eigen::Vector3d x(c.point[0], c.point[1], c.point[2]);
-    if (!x.allFinite()) return reject("the point is not finite");
-    if (!(c.tau > 0.0)) return reject("tau <= 0");
-    if (std::isnan(c.lowerBound)) return reject("lowerBound is NaN");
+    if (!x.allFinite()) return reject(why, "the point is not finite");
+    if (!(c.tau > 0.0)) return reject(why, "tau <= 0");
+    if (std::isnan(c.lowerBound)) return reject(why, "lowerBound is NaN");
     std::vector<double> cosine;
     detail::CertificateStats stats;
     const detail::CertificateBound b =
         detail::lagrangianBoundWithTerms(rays, x, c.l.data(), detail::exportOptions(), &stats, &cosine, nullptr);
     if (!std::isfinite(b.residualLowerBound) || static_cast<int>(cosine.size()) != n)
-        return reject("no bound follows: L is not proven positive definite at this point");
+        return reject(why, "no bound follows: L is not proven positive definite at this point");
     if (lowerBound) *lowerBound = b.residualLowerBound;
     // The certificate's L is the one proven: 1 + mu_i = cos_i as the bound computed them.
     for (int i = 0; i < n; ++i)
         if (!(cosine[i] >= 0.5) || cosine[i] - 1.0 != c.mu[i])
-            return reject("mu_" + std::to_string(i) + " is not cos theta_" + std::to_string(i) + "(point) - 1 (or that cos < 1/2)");
+            return reject(why, "mu_" + std::to_string(i) + " is not cos theta_" + std::to_string(i) + "(point) - 1 (or that cos < 1/2)");
     if (!(c.tau <= stats.lambdaLowerBound))
-        return reject(format("tau %.17g above the proven lambda_min bound %.17g", c.tau, stats.lambdaLowerBound));
+        return reject(why, format("tau %.17g above the proven lambda_min bound %.17g", c.tau, stats.lambdaLowerBound));
     if (!(c.lowerBound <= b.residualLowerBound))
-        return reject(format("lowerBound %.17g above the proven %.17g", c.lowerBound, b.residualLowerBound));
+        return reject(why, format("lowerBound %.17g above the proven %.17g", c.lowerBound, b.residualLowerBound));
     return true;
 }
 
