@@ -26,10 +26,13 @@ endif()
 
 # Sanitizers for every target, in a build directory of their own (scripts/quickstart.sh test
 # builds the GoogleTest suites with "address,undefined"; "thread" for the threaded batch tests).
-# Findings abort the test (-fno-sanitize-recover=all), so they fail CI.
+# Findings abort the test (-fno-sanitize-recover=all), so they fail CI. Debug information is line
+# tables only (-g1): the sanitizers' stack traces keep file and line, and the compile of the test
+# suites takes about 30% less than with -g (test_certificate_weighted.cpp under ASan: 12-14 s of
+# CPU against 17-18 s).
 set(FISHEYETRI_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (e.g. address,undefined or thread); empty = none")
 if(FISHEYETRI_SANITIZE)
-  add_compile_options(-fsanitize=${FISHEYETRI_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=${FISHEYETRI_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${FISHEYETRI_SANITIZE})
 endif()
 # libFuzzer targets (test/fuzz, clang only): the library is built with coverage instrumentation.
@@ -38,7 +41,7 @@ if(FISHEYETRI_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "FISHEYETRI_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

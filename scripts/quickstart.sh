@@ -21,7 +21,9 @@ apt_packages=(build-essential cmake ninja-build pkg-config
               libopencv-dev libopencv-contrib-dev libeigen3-dev libnlopt-cxx-dev libyaml-cpp-dev nlohmann-json3-dev libtinyxml2-dev
               pybind11-dev libgtest-dev python3 python3-venv python3-dev)
 # test: libFuzzer (clang and its runtime) for the fuzz targets; Doxygen (bibtex for its \cite keys).
-[ "$mode" = test ] && apt_packages+=(clang libclang-rt-14-dev doxygen texlive-binaries)
+# ccache: the pip build compiles the library with the same commands as the Release build (the
+# same compiler, CXX below), so its objects come from the cache.
+[ "$mode" = test ] && apt_packages+=(clang libclang-rt-14-dev doxygen texlive-binaries ccache)
 
 install_system_packages() {
     local missing=()
@@ -36,6 +38,12 @@ install_system_packages() {
         DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
     fi
 }
+
+# The compiler and, when installed, ccache, for the Release build and the pip builds alike.
+export CXX="${CXX:-c++}"
+if command -v ccache >/dev/null 2>&1; then
+    export CMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-ccache}"
+fi
 
 build() {
     cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release
@@ -122,7 +130,7 @@ doxygen_docs() {
 # on; every finding aborts its test (-fno-sanitize-recover=all), so ctest fails.
 sanitizer_tests() {
     local t0=$SECONDS dir="$build_dir/asan"
-    cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g" \
+    cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1" \
         -DFISHEYETRI_SANITIZE=address,undefined -DFISHEYETRI_BUILD_SAMPLES=OFF -DFISHEYETRI_BUILD_BENCH=OFF
     cmake --build "$dir" -j "$jobs"
     # The three SDP protocol sweeps (250 instances per cell, 270 s + 137 s + 127 s under ASan) run in
@@ -136,11 +144,12 @@ sanitizer_tests() {
 # ThreadSanitizer on the tests that run triangulatePoints on several threads (FISHEYETRI_TSAN=0 skips).
 thread_sanitizer_tests() {
     local t0=$SECONDS dir="$build_dir/tsan"
-    cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g" \
+    cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1" \
         -DFISHEYETRI_SANITIZE=thread -DFISHEYETRI_BUILD_SAMPLES=OFF -DFISHEYETRI_BUILD_BENCH=OFF
-    cmake --build "$dir" -j "$jobs" --target fisheyetri_test
+    # fisheyetri_thread_test: the test files that hold a *Thread* test (test/CMakeLists.txt finds them).
+    cmake --build "$dir" -j "$jobs" --target fisheyetri_thread_test
     TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
-        "$dir/test/fisheyetri_test" --gtest_filter='*Thread*'
+        "$dir/test/fisheyetri_thread_test" --gtest_filter='*Thread*'
     echo "quickstart: TSan build and tests took $((SECONDS - t0)) s"
 }
 
