@@ -39,11 +39,14 @@ install_system_packages() {
     fi
 }
 
-# The compiler and, when installed, ccache, for the Release build and the pip builds alike.
-export CXX="${CXX:-c++}"
-if command -v ccache >/dev/null 2>&1; then
-    export CMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-ccache}"
-fi
+# The compiler and, when installed, ccache, for the Release build and the pip builds alike
+# (called after install_system_packages, which installs ccache for test).
+compiler_setup() {
+    export CXX="${CXX:-c++}"
+    if command -v ccache >/dev/null 2>&1; then
+        export CMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-ccache}"
+    fi
+}
 
 build() {
     cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release
@@ -164,6 +167,7 @@ fuzz_runs() {
 }
 
 install_system_packages
+compiler_setup
 if [ "$mode" = wheel ]; then
     build_wheel
     exit 0
