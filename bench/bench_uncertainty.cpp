@@ -18,6 +18,10 @@
 //     CPU per point of triangulate() / triangulateRays() (METHOD_AUTO) and of the uncertainty
 //     steps alone on the same points (lift Jacobians, covariance, interval), forward-motion tracks
 //     and the consistency cells.
+//   bench_uncertainty sweeps [points=2000] [rounds=20] [sse2]
+//     bench_auto's and bench_observations' AUTO protocols, uncertainty 4 and 5 alternated in one
+//     process: the covariance's added time; "sse2": the lanes' portable kernel instead of the
+//     one chosen at run time (AVX where the CPU has it).
 #include <chrono>
 #include <iostream>
 #include <cmath>
@@ -34,6 +38,7 @@
 #include "bench_clock.hpp"
 #include "opencv2/fisheyetri.hpp"
 #include "internal.hpp"
+#include "uncertainty/lifted_lanes.hpp"
 
 namespace ft = cv::fisheyetri;
 
@@ -493,7 +498,11 @@ int cost(int tracks, uint64_t seed) {
 // (UNCERTAINTY_FAR_INTERVAL, the default) and mode 5 (COVARIANCE | FAR_INTERVAL) alternated in
 // one process, the best sweep of each: the load of a shared machine hits both alike. Then the
 // same for bench_observations' OBS AUTO column (one triangulateObservations call per sweep).
-int sweeps(int points, int rounds) {
+int sweeps(int points, int rounds, const char* kernel) {
+    // The covariance lanes' kernel: the one chosen at run time, or "sse2" (the portable one, as on
+    // a CPU without AVX).
+    if (kernel && std::strcmp(kernel, "sse2") == 0 && !ft::detail::setLanesKernel(ft::detail::kLanesSse2)) return 1;
+    std::printf("lanes kernel: %s\n", ft::detail::lanesKernel() == ft::detail::kLanesAvx ? "AVX" : "SSE2");
     ft::SyntheticSettings ss;
     ss.numCameras = 4;
     ss.imageNoise = 1.0;
@@ -557,9 +566,10 @@ int main(int argc, char** argv) {
     if (mode == "statuses") return statuses(argc > 2 ? std::atoi(argv[2]) : 2000, argc > 3 ? std::atoll(argv[3]) : 1, argc, argv);
     if (mode == "jacobian") return jacobianCheck();
     if (mode == "cost") return cost(argc > 2 ? std::atoi(argv[2]) : 2000, argc > 3 ? std::atoll(argv[3]) : 1);
-    if (mode == "sweeps") return sweeps(argc > 2 ? std::atoi(argv[2]) : 2000, argc > 3 ? std::atoi(argv[3]) : 20);
+    if (mode == "sweeps")
+        return sweeps(argc > 2 ? std::atoi(argv[2]) : 2000, argc > 3 ? std::atoi(argv[3]) : 20, argc > 4 ? argv[4] : nullptr);
     if (mode == "consistency") return consistency(argc > 2 ? std::atoi(argv[2]) : 4000, argc > 3 ? std::atoll(argv[3]) : 1);
     if (mode == "coverage") return coverage(argc > 2 ? std::atoi(argv[2]) : 4000, argc > 3 ? std::atoll(argv[3]) : 1);
-    std::fprintf(stderr, "usage: bench_uncertainty statuses|consistency|coverage|cost [count] [seed] | sweeps [points] [rounds]\n");
+    std::fprintf(stderr, "usage: bench_uncertainty statuses|consistency|coverage|cost [count] [seed] | sweeps [points] [rounds] [sse2]\n");
     return 2;
 }

@@ -2,6 +2,7 @@
 // Issue 27: TriangulationResult::covariance, distanceInterval, direction and STATUS_AT_INFINITY.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "test_util.hpp"
 #include "uncertainty/bearing_noise.hpp"
 #include "uncertainty/distance_interval.hpp"
+#include "uncertainty/lifted_lanes.hpp"
 
 namespace ft = cv::fisheyetri;
 using fisheyetri_test::expectThrowMentioning;
@@ -524,4 +526,90 @@ TEST(Uncertainty, SettingsAreChecked) {
     p = ft::TriangulationParams();
     p.uncertainty = 8;
     expectThrowMentioning([&] { ft::triangulateRays(c, w, p); }, "uncertainty");
+}
+
+namespace {
+
+// Lanes of random views for the lanes' kernel: rotations, unit-ish bearings, centres around the
+// point, Jacobian rows (used when the UNIFIED parameters are not) and UNIFIED parameters.
+ft::detail::LanesData randomLanes(std::mt19937& rng) {
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    ft::detail::LanesData d{};
+    const std::vector<double> p = model_samples::drawParams(ft::MODEL_UNIFIED, rng);
+    for (int i = 0; i < ft::detail::LanesData::kLanes; ++i) {
+        const Eigen::Matrix3d R =
+            Eigen::AngleAxisd(0.3 * u(rng), Eigen::Vector3d(u(rng), u(rng), 1.0).normalized()).toRotationMatrix();
+        double* r[9] = {d.r00, d.r01, d.r02, d.r10, d.r11, d.r12, d.r20, d.r21, d.r22};
+        for (int e = 0; e < 9; ++e) r[e][i] = R(e / 3, e % 3);
+        const Eigen::Vector3d w = (1.0 + 0.1 * u(rng)) * Eigen::Vector3d(0.3 * u(rng), 0.3 * u(rng), 1.0).normalized();
+        d.wx[i] = w.x(), d.wy[i] = w.y(), d.wz[i] = w.z();
+        d.cx[i] = u(rng), d.cy[i] = u(rng), d.cz[i] = 0.2 * u(rng);
+        double* j[6] = {d.j0x, d.j0y, d.j0z, d.j1x, d.j1y, d.j1z};
+        for (int e = 0; e < 6; ++e) j[e][i] = 300.0 * u(rng);
+        d.fx[i] = p[0] * (1.0 + 0.1 * u(rng)), d.fy[i] = p[1], d.xi[i] = p[4], d.k1[i] = p[5], d.k2[i] = p[6];
+        d.p1[i] = p[7], d.p2[i] = p[8], d.skew[i] = 0.01 * u(rng);
+        for (int e = 0; e < 6; ++e) d.H[e][i] = u(rng), d.M[e][i] = u(rng);
+    }
+    return d;
+}
+
+}  // namespace
+
+// The lanes' kernel runs AVX where the CPU has it and SSE2 elsewhere (the CI machine's generic
+// x86-64): both must give the same bytes (each lane the same IEEE operations in the same order),
+// for full and padded groups, Jacobians given or formed from UNIFIED parameters, and the same
+// verdict on a singular lane.
+TEST(Uncertainty, LanesKernelGivesTheSameBytesOnAvxAndSse2) {
+    namespace dt = ft::detail;
+    dt::LanesData probe{};
+    bool probeOk = false;
+    const double origin[3] = {0.0, 0.0, 5.0};
+    if (!dt::addLanesWith(dt::kLanesAvx, &probe, 4, origin, false, &probeOk)) GTEST_SKIP() << "no AVX on this CPU";
+    std::mt19937 rng(2731);
+    int checked = 0, singular = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+        dt::LanesData a = randomLanes(rng);
+        if (trial % 10 == 9) {  // a singular lane: its Jacobian rows parallel
+            a.j1x[1] = 2.0 * a.j0x[1], a.j1y[1] = 2.0 * a.j0y[1], a.j1z[1] = 2.0 * a.j0z[1];
+        }
+        dt::LanesData b = a;
+        const int count = 1 + trial % 4;
+        const bool unified = (trial / 4) % 2 == 1;
+        std::uniform_real_distribution<double> u(-0.5, 0.5);
+        const double x[3] = {u(rng), u(rng), 4.0 + 4.0 * u(rng)};
+        bool okSse2 = false, okAvx = false;
+        ASSERT_TRUE(dt::addLanesWith(dt::kLanesSse2, &a, count, x, unified, &okSse2));
+        ASSERT_TRUE(dt::addLanesWith(dt::kLanesAvx, &b, count, x, unified, &okAvx));
+        EXPECT_EQ(okSse2, okAvx) << "trial " << trial;
+        EXPECT_EQ(0, std::memcmp(a.H, b.H, sizeof a.H)) << "trial " << trial;
+        EXPECT_EQ(0, std::memcmp(a.M, b.M, sizeof a.M)) << "trial " << trial;
+        singular += !okSse2;
+        ++checked;
+    }
+    EXPECT_EQ(200, checked);
+    EXPECT_GE(singular, 1);  // the singular lanes were seen as such (not every trial sums lane 1)
+}
+
+// The kernel chosen at run time can be switched (tests, benchmarks) and the covariance does not
+// depend on which one runs: the same bytes from triangulate() with either.
+TEST(Uncertainty, CovarianceIsTheSameBytesWithEitherLanesKernel) {
+    namespace dt = ft::detail;
+    const dt::LanesKernel before = dt::lanesKernel();
+    if (!dt::setLanesKernel(dt::kLanesAvx)) GTEST_SKIP() << "no AVX on this CPU";
+    std::vector<ft::Camera> cams;
+    std::vector<cv::Vec2d> uv;
+    cv::Vec3d X;
+    scaledUnifiedRig(1.0, &cams, &uv, &X);
+    cams.push_back(cams[0]), cams.push_back(cams[2]);  // six views: a full group and a padded one
+    uv.push_back(uv[0] + cv::Vec2d(0.3, -0.2)), uv.push_back(uv[2] + cv::Vec2d(-0.4, 0.1));
+    ft::TriangulationParams params;
+    params.uncertainty = ft::UNCERTAINTY_COVARIANCE;
+    const ft::TriangulationResult avx = ft::triangulate(cams, uv, params);
+    ASSERT_TRUE(dt::setLanesKernel(dt::kLanesSse2));
+    EXPECT_EQ(dt::kLanesSse2, dt::lanesKernel());
+    const ft::TriangulationResult sse2 = ft::triangulate(cams, uv, params);
+    dt::setLanesKernel(before);
+    ASSERT_EQ(ft::STATUS_OK, avx.status);
+    ASSERT_TRUE(std::isfinite(avx.covariance(0, 0)));
+    EXPECT_EQ(0, std::memcmp(avx.covariance.val, sse2.covariance.val, sizeof avx.covariance.val));
 }

@@ -45,6 +45,7 @@ set(FISHEYETRI_SOURCES
   src/triangulation.cpp
   src/uncertainty/bearing_noise.cpp
   src/uncertainty/point_covariance.cpp
+  src/uncertainty/lifted_lanes.cpp
   src/uncertainty/distance_interval.cpp
   src/uncertainty/describe_uncertainty.cpp
   src/batch_core.cpp

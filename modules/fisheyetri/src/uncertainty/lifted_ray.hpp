@@ -13,6 +13,7 @@
 
 #include "../camera_access.hpp"
 #include "../models/models.hpp"
+#include "lifted_lanes.hpp"
 #include "point_covariance.hpp"
 
 namespace cv {
@@ -71,41 +72,36 @@ CV_ALWAYS_INLINE bool addLiftedJacobian(const LiftedJacobian& J, const Eigen::Ve
     });
 }
 
-/** Four lifted rays side by side, one lane each (structure of arrays): their projection
- * Jacobians at R w (camera frame, rows j0 j1), rotations R, bearings w and centres c, so that the
- * sums' arithmetic (add()) runs on all four at once in SIMD packets (two lanes per SSE2 packet:
- * two independent packets per quantity, whose dependency chains overlap; two lanes were fewer
- * instructions but slower): the same formula as addLiftedJacobian() with CovarianceSum::add(). */
+/** Four lifted rays side by side, one lane each (LanesData: structure of arrays): their
+ * projection Jacobians at R w, rotations R, bearings w and centres c, so that the sums' arithmetic
+ * (add(): lifted_lanes.hpp's kernel, AVX when the CPU has it, else SSE2) runs on all four at once:
+ * the same formula as addLiftedJacobian() with CovarianceSum::add(). */
 struct LiftedLanes {
-    static constexpr int kLanes = 4;
-    using Lane = Eigen::Array<double, kLanes, 1>;
-    Lane j0x, j0y, j0z, j1x, j1y, j1z;
-    Lane r00, r01, r02, r10, r11, r12, r20, r21, r22;
-    Lane wx, wy, wz, cx, cy, cz;
-    /** MODEL_UNIFIED lanes' parameters (their Jacobians are formed in add(), on all lanes at once,
-     * when every lane is UNIFIED: bench_auto's and bench_observations' rigs). */
-    Lane fx, fy, skew, xi, k1, k2, p1, p2;
+    static constexpr int kLanes = LanesData::kLanes;
+    LanesData d;
+    /** MODEL_UNIFIED lanes (their Jacobians are formed by the kernel, on all lanes at once, when
+     * every lane is UNIFIED: bench_auto's and bench_observations' rigs). */
     unsigned unified = 0;  // bit i: lane i is UNIFIED, its Jacobian not formed yet
     const Camera* camera[kLanes] = {};
-    /** The running sums of H's and M's six unique entries, lane by lane. */
-    Lane H[6], M[6];
     LiftedLanes() {
-        for (int e = 0; e < 6; ++e) H[e].setZero(), M[e].setZero();
+        for (int e = 0; e < 6; ++e)
+            for (int i = 0; i < kLanes; ++i) d.H[e][i] = 0.0, d.M[e][i] = 0.0;
     }
     /** Lane i <- the ray (c, w) lifted by `camera`: the first half, its Jacobian at R w (for a
      * UNIFIED camera its parameters, the Jacobian left to add()). */
     CV_ALWAYS_INLINE void set(int i, const Camera& cam, const Eigen::Vector3d& c, const Eigen::Vector3d& w) {
         const Matx33d& R = cam.R_cam_from_world;
-        r00[i] = R(0, 0), r01[i] = R(0, 1), r02[i] = R(0, 2);
-        r10[i] = R(1, 0), r11[i] = R(1, 1), r12[i] = R(1, 2);
-        r20[i] = R(2, 0), r21[i] = R(2, 1), r22[i] = R(2, 2);
-        wx[i] = w.x(), wy[i] = w.y(), wz[i] = w.z();
-        cx[i] = c.x(), cy[i] = c.y(), cz[i] = c.z();
+        d.r00[i] = R(0, 0), d.r01[i] = R(0, 1), d.r02[i] = R(0, 2);
+        d.r10[i] = R(1, 0), d.r11[i] = R(1, 1), d.r12[i] = R(1, 2);
+        d.r20[i] = R(2, 0), d.r21[i] = R(2, 1), d.r22[i] = R(2, 2);
+        d.wx[i] = w.x(), d.wy[i] = w.y(), d.wz[i] = w.z();
+        d.cx[i] = c.x(), d.cy[i] = c.y(), d.cz[i] = c.z();
         camera[i] = &cam;
         if (CameraAccess::model(cam) == MODEL_UNIFIED) {
             const double* p = CameraAccess::params(cam);
-            fx[i] = p[0], fy[i] = p[1], xi[i] = p[4], k1[i] = p[5], k2[i] = p[6], p1[i] = p[7], p2[i] = p[8];
-            skew[i] = p[unified::kSkewSlot];
+            d.fx[i] = p[0], d.fy[i] = p[1], d.xi[i] = p[4], d.k1[i] = p[5], d.k2[i] = p[6], d.p1[i] = p[7],
+            d.p2[i] = p[8];
+            d.skew[i] = p[unified::kSkewSlot];
             unified |= 1u << i;
         } else
             setJacobian(i, cam, w);
@@ -115,108 +111,43 @@ struct LiftedLanes {
         const Eigen::Vector3d b = cameraBearing(cam, w);
         const ProjectionJacobian Jc = projectionJacobianWithModel(CameraAccess::model(cam), CameraAccess::params(cam),
                                                                   CameraAccess::limit(cam), b);
-        j0x[i] = Jc(0, 0), j0y[i] = Jc(0, 1), j0z[i] = Jc(0, 2);
-        j1x[i] = Jc(1, 0), j1y[i] = Jc(1, 1), j1z[i] = Jc(1, 2);
+        d.j0x[i] = Jc(0, 0), d.j0y[i] = Jc(0, 1), d.j0z[i] = Jc(0, 2);
+        d.j1x[i] = Jc(1, 0), d.j1y[i] = Jc(1, 1), d.j1z[i] = Jc(1, 2);
     }
     /** Lanes count..kLanes <- lane 0 (finite values for the lanes that are not summed). */
     void pad(int count) {
-        const auto copy = [count](std::initializer_list<Lane*> lanes) {
-            for (Lane* a : lanes)
-                for (int i = count; i < kLanes; ++i) (*a)[i] = (*a)[0];
+        const auto copy = [count](std::initializer_list<double*> lanes) {
+            for (double* a : lanes)
+                for (int i = count; i < kLanes; ++i) a[i] = a[0];
         };
-        copy({&r00, &r01, &r02, &r10, &r11, &r12, &r20, &r21, &r22, &wx, &wy, &wz, &cx, &cy, &cz});
-        if (unified & 1u) copy({&fx, &fy, &skew, &xi, &k1, &k2, &p1, &p2});  // the Jacobian follows in add()
-        else copy({&j0x, &j0y, &j0z, &j1x, &j1y, &j1z});
+        copy({d.r00, d.r01, d.r02, d.r10, d.r11, d.r12, d.r20, d.r21, d.r22, d.wx, d.wy, d.wz, d.cx, d.cy, d.cz});
+        if (unified & 1u) copy({d.fx, d.fy, d.skew, d.xi, d.k1, d.k2, d.p1, d.p2});  // the Jacobian follows in add()
+        else copy({d.j0x, d.j0y, d.j0z, d.j1x, d.j1y, d.j1z});
         for (int i = count; i < kLanes; ++i) {
             camera[i] = camera[0];
             if (unified & 1u) unified |= 1u << i;
         }
     }
-    /** The Jacobians of the UNIFIED lanes: all at once when every lane is, else one by one. */
-    CV_ALWAYS_INLINE void formJacobians(const Lane& ww) {
-        constexpr unsigned all = (1u << kLanes) - 1;
-        if (unified == all) {
-            // b = R w (cameraBearing()'s arithmetic), then the Jacobian, on every lane (|b|^2 = ww:
-            // R is a rotation).
-            const Lane bx = r00 * wx + r01 * wy + r02 * wz, by = r10 * wx + r11 * wy + r12 * wz,
-                       bz = r20 * wx + r21 * wy + r22 * wz;
-            Lane J[6];
-            unified::projectionJacobianLanes(fx, fy, skew, xi, k1, k2, p1, p2, bx, by, bz, ww, J);
-            j0x = J[0], j0y = J[1], j0z = J[2], j1x = J[3], j1y = J[4], j1z = J[5];
-        } else
-            for (int i = 0; i < kLanes; ++i)
-                if (unified & (1u << i)) setJacobian(i, *camera[i], Eigen::Vector3d(wx[i], wy[i], wz[i]));
-        unified = 0;
-    }
     /** The second half on lanes 0..count (the others padded: pad()): adds their terms of H and M
      * to the lanes' sums at the point x. False when a lane's Gram determinant is zero or not
      * finite (its noise unknown) or x is on its centre: the sums are then invalid. */
     CV_ALWAYS_INLINE bool add(int count, const Eigen::Vector3d& x) {
-        const Lane ww = wx * wx + wy * wy + wz * wz;
-        if (unified) formJacobians(ww);
-        // The Gram matrix Jc Jc^T (its determinant is the division's other factor).
-        const Lane ga = j0x * j0x + j0y * j0y + j0z * j0z, gb = j0x * j1x + j0y * j1y + j0z * j1z,
-                   gc = j1x * j1x + j1y * j1y + j1z * j1z;
-        const Lane det = ga * gc - gb * gb;
-        const Lane dx = x.x() - cx, dy = x.y() - cy, dz = x.z() - cz;
-        const Lane r2 = dx * dx + dy * dy + dz * dz;
-        // The padded lanes (copies of lane 0) pass or fail with it: the tests may read them all.
-        const bool ok = ((det.abs() > 0.0) && (det.abs() < std::numeric_limits<double>::infinity()) && (r2 > 0.0)).all();
-        // CovarianceSum::add(): t = 1 / (|d| |w|), 1 / r^2 = t^2 |w|^2, H_i's scale hs = t / r^2,
-        // q = w - 1.5 (d.w) d / r^2; one square root and one division per lane (inv = t / det).
-        // A padded lane's inv is zeroed (its t, hs and factor then are: it adds zeros).
-        Lane inv = ((r2 * ww).sqrt() * det).inverse();
-        if (count < kLanes) inv *= laneMask(count);
-        const Lane t = inv * det;
-        const Lane invR2 = t * t * ww;
-        const Lane hs = invR2 * t;
-        const Lane dw = dx * wx + dy * wy + dz * wz;
-        const Lane s = 1.5 * dw * invR2;
-        {
-            const Lane qx = wx - s * dx, qy = wy - s * dy, qz = wz - s * dz;
-            H[0] += hs * (dw + 2.0 * dx * qx);
-            H[1] += hs * (dx * qy + qx * dy);
-            H[2] += hs * (dx * qz + qx * dz);
-            H[3] += hs * (dw + 2.0 * dy * qy);
-            H[4] += hs * (dy * qz + qy * dz);
-            H[5] += hs * (dw + 2.0 * dz * qz);
-        }
-        // addLiftedJacobian()'s factor: (h0 h1) = Jc^T (Jc Jc^T)^-1 t / det scaled, rotated to
-        // the world (R^T h), then p = P g.
-        const Lane ma = inv * ga, mb = inv * gb, mc = inv * gc;
-        Lane p0x, p0y, p0z, p1x, p1y, p1z;
-        {
-            const Lane h0x = mc * j0x - mb * j1x, h0y = mc * j0y - mb * j1y, h0z = mc * j0z - mb * j1z;
-            const Lane g0x = r00 * h0x + r10 * h0y + r20 * h0z, g0y = r01 * h0x + r11 * h0y + r21 * h0z,
-                       g0z = r02 * h0x + r12 * h0y + r22 * h0z;
-            const Lane e0 = invR2 * (dx * g0x + dy * g0y + dz * g0z);
-            p0x = g0x - e0 * dx, p0y = g0y - e0 * dy, p0z = g0z - e0 * dz;
-        }
-        {
-            const Lane h1x = ma * j1x - mb * j0x, h1y = ma * j1y - mb * j0y, h1z = ma * j1z - mb * j0z;
-            const Lane g1x = r00 * h1x + r10 * h1y + r20 * h1z, g1y = r01 * h1x + r11 * h1y + r21 * h1z,
-                       g1z = r02 * h1x + r12 * h1y + r22 * h1z;
-            const Lane e1 = invR2 * (dx * g1x + dy * g1y + dz * g1z);
-            p1x = g1x - e1 * dx, p1y = g1y - e1 * dy, p1z = g1z - e1 * dz;
-        }
-        M[0] += p0x * p0x + p1x * p1x;
-        M[1] += p0x * p0y + p1x * p1y;
-        M[2] += p0x * p0z + p1x * p1z;
-        M[3] += p0y * p0y + p1y * p1y;
-        M[4] += p0y * p0z + p1y * p1z;
-        M[5] += p0z * p0z + p1z * p1z;
-        return ok;
+        constexpr unsigned all = (1u << kLanes) - 1;
+        const bool unifiedJacobians = unified == all;
+        if (unified && !unifiedJacobians)  // a mixed group: the UNIFIED lanes' Jacobians one by one
+            for (int i = 0; i < kLanes; ++i)
+                if (unified & (1u << i)) setJacobian(i, *camera[i], Eigen::Vector3d(d.wx[i], d.wy[i], d.wz[i]));
+        unified = 0;
+        return addLanes(&d, count, x.data(), unifiedJacobians);
     }
-    /** 1 on lanes 0..count, 0 on the others. */
-    static Lane laneMask(int count) {
-        Lane m;
-        for (int i = 0; i < kLanes; ++i) m[i] = i < count ? 1.0 : 0.0;
-        return m;
-    }
-    /** The lanes' sums into `sum` (n rays in all). */
+    /** The lanes' sums into `sum` (n rays in all), each added up as Eigen's Array4d::sum() does
+     * on SSE2 ((l0 + l2) + (l1 + l3): the same bytes as before the kernel moved). */
     void addTo(CovarianceSum* sum, int n) const {
         double h[6], m[6];
-        for (int e = 0; e < 6; ++e) h[e] = H[e].sum(), m[e] = M[e].sum();
+        for (int e = 0; e < 6; ++e) {
+            h[e] = (d.H[e][0] + d.H[e][2]) + (d.H[e][1] + d.H[e][3]);
+            m[e] = (d.M[e][0] + d.M[e][2]) + (d.M[e][1] + d.M[e][3]);
+        }
         sum->addTerms(h, m, n);
     }
 };
