@@ -16,6 +16,7 @@
 #include "test_util.hpp"
 #include "uncertainty/bearing_noise.hpp"
 #include "uncertainty/distance_interval.hpp"
+#include "models/perspective.hpp"
 #include "uncertainty/lifted_lanes.hpp"
 
 namespace ft = cv::fisheyetri;
@@ -547,7 +548,7 @@ ft::detail::LanesData randomLanes(std::mt19937& rng) {
         double* j[6] = {d.j0x, d.j0y, d.j0z, d.j1x, d.j1y, d.j1z};
         for (int e = 0; e < 6; ++e) j[e][i] = 300.0 * u(rng);
         d.fx[i] = p[0] * (1.0 + 0.1 * u(rng)), d.fy[i] = p[1], d.xi[i] = p[4], d.k1[i] = p[5], d.k2[i] = p[6];
-        d.p1[i] = p[7], d.p2[i] = p[8], d.skew[i] = 0.01 * u(rng);
+        d.p1[i] = p[7], d.p2[i] = p[8], d.skew[i] = 0.01 * u(rng), d.k3[i] = 0.0;
         for (int e = 0; e < 6; ++e) d.H[e][i] = u(rng), d.M[e][i] = u(rng);
     }
     return d;
@@ -557,14 +558,16 @@ ft::detail::LanesData randomLanes(std::mt19937& rng) {
 
 // The lanes' kernel runs AVX where the CPU has it and SSE2 elsewhere (the CI machine's generic
 // x86-64): both must give the same bytes (each lane the same IEEE operations in the same order),
-// for full and padded groups, Jacobians given or formed from UNIFIED parameters, and the same
+// for full and padded groups, Jacobians given or formed from UNIFIED or perspective parameters
+// (randomLanes()' k1 k2 p1 p2 serve both; k3 = 0), and the same
 // verdict on a singular lane.
 TEST(Uncertainty, LanesKernelGivesTheSameBytesOnAvxAndSse2) {
     namespace dt = ft::detail;
     dt::LanesData probe{};
     bool probeOk = false;
     const double origin[3] = {0.0, 0.0, 5.0};
-    if (!dt::addLanesWith(dt::kLanesAvx, &probe, 4, origin, false, &probeOk)) GTEST_SKIP() << "no AVX on this CPU";
+    if (!dt::addLanesWith(dt::kLanesAvx, &probe, 4, origin, dt::kJacobiansGiven, &probeOk))
+        GTEST_SKIP() << "no AVX on this CPU";
     std::mt19937 rng(2731);
     int checked = 0, singular = 0;
     for (int trial = 0; trial < 200; ++trial) {
@@ -574,12 +577,12 @@ TEST(Uncertainty, LanesKernelGivesTheSameBytesOnAvxAndSse2) {
         }
         dt::LanesData b = a;
         const int count = 1 + trial % 4;
-        const bool unified = (trial / 4) % 2 == 1;
+        const dt::LanesJacobians jacobians = static_cast<dt::LanesJacobians>((trial / 4) % 3);
         std::uniform_real_distribution<double> u(-0.5, 0.5);
         const double x[3] = {u(rng), u(rng), 4.0 + 4.0 * u(rng)};
         bool okSse2 = false, okAvx = false;
-        ASSERT_TRUE(dt::addLanesWith(dt::kLanesSse2, &a, count, x, unified, &okSse2));
-        ASSERT_TRUE(dt::addLanesWith(dt::kLanesAvx, &b, count, x, unified, &okAvx));
+        ASSERT_TRUE(dt::addLanesWith(dt::kLanesSse2, &a, count, x, jacobians, &okSse2));
+        ASSERT_TRUE(dt::addLanesWith(dt::kLanesAvx, &b, count, x, jacobians, &okAvx));
         EXPECT_EQ(okSse2, okAvx) << "trial " << trial;
         EXPECT_EQ(0, std::memcmp(a.H, b.H, sizeof a.H)) << "trial " << trial;
         EXPECT_EQ(0, std::memcmp(a.M, b.M, sizeof a.M)) << "trial " << trial;
@@ -612,4 +615,50 @@ TEST(Uncertainty, CovarianceIsTheSameBytesWithEitherLanesKernel) {
     ASSERT_EQ(ft::STATUS_OK, avx.status);
     ASSERT_TRUE(std::isfinite(avx.covariance(0, 0)));
     EXPECT_EQ(0, std::memcmp(avx.covariance.val, sse2.covariance.val, sizeof avx.covariance.val));
+}
+
+// The perspective family's Jacobians formed on the lanes (perspective::projectionJacobianLanes,
+// polynomial radial term) are bit for bit the scalar projectionJacobian's at R w: the kernel's sums
+// with them equal, byte for byte, those with the scalar Jacobians given, on either kernel, for
+// every model of the family (FULL_OPENCV with k4 = k5 = k6 = 0).
+TEST(Uncertainty, PerspectiveLanesJacobiansAreTheScalarOnesBitForBit) {
+    namespace dt = ft::detail;
+    std::mt19937 rng(2732);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    int checked = 0;
+    for (ft::CameraModel model : {ft::MODEL_PINHOLE, ft::MODEL_SIMPLE_PINHOLE, ft::MODEL_SIMPLE_RADIAL, ft::MODEL_RADIAL,
+                                  ft::MODEL_OPENCV, ft::MODEL_FULL_OPENCV})
+        for (int trial = 0; trial < 20; ++trial) {
+            std::vector<double> p = model_samples::drawParams(model, rng);
+            if (model == ft::MODEL_FULL_OPENCV) p[9] = p[10] = p[11] = 0.0;
+            const dt::perspective::Params q =
+                dt::perspective::Params::from(model, p.data(), std::numeric_limits<double>::infinity());
+            ASSERT_TRUE(dt::perspective::polynomialRadial(q));
+            dt::LanesData given = randomLanes(rng);
+            for (int i = 0; i < dt::LanesData::kLanes; ++i) {
+                given.fx[i] = q.f.fx, given.fy[i] = q.f.fy, given.k1[i] = q.k1, given.k2[i] = q.k2, given.k3[i] = q.k3;
+                given.p1[i] = q.p1, given.p2[i] = q.p2;
+                // b = R w as the kernel forms it, and the scalar Jacobian there.
+                const Eigen::Vector3d b(given.r00[i] * given.wx[i] + given.r01[i] * given.wy[i] + given.r02[i] * given.wz[i],
+                                        given.r10[i] * given.wx[i] + given.r11[i] * given.wy[i] + given.r12[i] * given.wz[i],
+                                        given.r20[i] * given.wx[i] + given.r21[i] * given.wy[i] + given.r22[i] * given.wz[i]);
+                const ft::detail::ProjectionJacobian J = dt::perspective::projectionJacobian(q, b);
+                double* j[6] = {given.j0x, given.j0y, given.j0z, given.j1x, given.j1y, given.j1z};
+                for (int e = 0; e < 6; ++e) j[e][i] = J(e / 3, e % 3);
+            }
+            const double x[3] = {0.3 * u(rng), 0.3 * u(rng), 5.0 + u(rng)};
+            const int count = 1 + trial % 4;
+            for (dt::LanesKernel kernel : {dt::kLanesSse2, dt::kLanesAvx}) {
+                dt::LanesData a = given, b = given;
+                bool okA = false, okB = false;
+                if (!dt::addLanesWith(kernel, &a, count, x, dt::kJacobiansGiven, &okA)) continue;  // no AVX
+                ASSERT_TRUE(dt::addLanesWith(kernel, &b, count, x, dt::kJacobiansPerspective, &okB));
+                EXPECT_TRUE(okA);
+                EXPECT_EQ(okA, okB);
+                EXPECT_EQ(0, std::memcmp(a.H, b.H, sizeof a.H)) << ft::modelToString(model) << " trial " << trial;
+                EXPECT_EQ(0, std::memcmp(a.M, b.M, sizeof a.M)) << ft::modelToString(model) << " trial " << trial;
+                ++checked;
+            }
+        }
+    EXPECT_GE(checked, 120);
 }

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <limits>
 
+#include "../models/perspective.hpp"
 #include "../models/unified.hpp"
 
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__)) && defined(__SSE2__)
@@ -82,6 +83,7 @@ CV_ALWAYS_INLINE Lane4 operator+(const Lane4& a, double s) { return {a.v + s}; }
 CV_ALWAYS_INLINE Lane4 operator+(double s, const Lane4& a) { return {s + a.v}; }
 CV_ALWAYS_INLINE Lane4 operator-(double s, const Lane4& a) { return {s - a.v}; }
 CV_ALWAYS_INLINE Lane4 operator*(double s, const Lane4& a) { return {s * a.v}; }
+CV_ALWAYS_INLINE Lane4 operator*(const Lane4& a, double s) { return {a.v * s}; }
 CV_ALWAYS_INLINE Lane4 operator-(const Lane4& a) { return {-a.v}; }
 
 /** Every lane: det != 0 and finite, r2 > 0 (false on NaN). */
@@ -141,6 +143,7 @@ inline Lane4 operator+(const Lane4& a, double s) { return Lane4::map([&](int i) 
 inline Lane4 operator+(double s, const Lane4& a) { return Lane4::map([&](int i) { return s + a.v[i]; }); }
 inline Lane4 operator-(double s, const Lane4& a) { return Lane4::map([&](int i) { return s - a.v[i]; }); }
 inline Lane4 operator*(double s, const Lane4& a) { return Lane4::map([&](int i) { return s * a.v[i]; }); }
+inline Lane4 operator*(const Lane4& a, double s) { return Lane4::map([&](int i) { return a.v[i] * s; }); }
 inline Lane4 operator-(const Lane4& a) { return Lane4::map([&](int i) { return -a.v[i]; }); }
 inline bool lanesUsable(const Lane4& det, const Lane4& r2) {
     for (int i = 0; i < kLanes; ++i)
@@ -160,26 +163,30 @@ CV_ALWAYS_INLINE Lane4 laneMask(int count) {
 
 /** addLanes()'s formula, for the instruction set of the function it is inlined in. */
 template <typename L>
-CV_ALWAYS_INLINE bool lanesKernel(LanesData* d, int count, const double* x, bool unifiedJacobians) {
+CV_ALWAYS_INLINE bool lanesKernel(LanesData* d, int count, const double* x, LanesJacobians jacobians) {
     const L wx = L::load(d->wx), wy = L::load(d->wy), wz = L::load(d->wz);
     const L r00 = L::load(d->r00), r01 = L::load(d->r01), r02 = L::load(d->r02), r10 = L::load(d->r10),
             r11 = L::load(d->r11), r12 = L::load(d->r12), r20 = L::load(d->r20), r21 = L::load(d->r21),
             r22 = L::load(d->r22);
     const L ww = wx * wx + wy * wy + wz * wz;
     L j0x, j0y, j0z, j1x, j1y, j1z;
-    if (unifiedJacobians) {
-        // b = R w (cameraBearing()'s arithmetic), then the Jacobian, on every lane (|b|^2 = ww: R
-        // is a rotation).
+    if (jacobians == kJacobiansGiven) {
+        j0x = L::load(d->j0x), j0y = L::load(d->j0y), j0z = L::load(d->j0z);
+        j1x = L::load(d->j1x), j1y = L::load(d->j1y), j1z = L::load(d->j1z);
+    } else {
+        // b = R w (cameraBearing()'s arithmetic), then the Jacobian at b, on every lane (|b|^2 =
+        // ww: R is a rotation).
         const L bx = r00 * wx + r01 * wy + r02 * wz, by = r10 * wx + r11 * wy + r12 * wz,
                 bz = r20 * wx + r21 * wy + r22 * wz;
         L J[6];
-        unified::projectionJacobianLanes(L::load(d->fx), L::load(d->fy), L::load(d->skew), L::load(d->xi),
-                                         L::load(d->k1), L::load(d->k2), L::load(d->p1), L::load(d->p2), bx, by, bz,
-                                         ww, J);
+        if (jacobians == kJacobiansUnified)
+            unified::projectionJacobianLanes(L::load(d->fx), L::load(d->fy), L::load(d->skew), L::load(d->xi),
+                                             L::load(d->k1), L::load(d->k2), L::load(d->p1), L::load(d->p2), bx, by,
+                                             bz, ww, J);
+        else
+            perspective::projectionJacobianLanes(L::load(d->fx), L::load(d->fy), L::load(d->k1), L::load(d->k2),
+                                                 L::load(d->k3), L::load(d->p1), L::load(d->p2), bx, by, bz, J);
         j0x = J[0], j0y = J[1], j0z = J[2], j1x = J[3], j1y = J[4], j1z = J[5];
-    } else {
-        j0x = L::load(d->j0x), j0y = L::load(d->j0y), j0z = L::load(d->j0z);
-        j1x = L::load(d->j1x), j1y = L::load(d->j1y), j1z = L::load(d->j1z);
     }
     // The Gram matrix Jc Jc^T (its determinant is the division's other factor).
     const L ga = j0x * j0x + j0y * j0y + j0z * j0z, gb = j0x * j1x + j0y * j1y + j0z * j1z,
@@ -229,15 +236,15 @@ CV_ALWAYS_INLINE bool lanesKernel(LanesData* d, int count, const double* x, bool
     return ok;
 }
 
-using Kernel = bool (*)(LanesData*, int, const double*, bool);
+using Kernel = bool (*)(LanesData*, int, const double*, LanesJacobians);
 
-bool addLanesSse2(LanesData* d, int count, const double* x, bool unifiedJacobians) {
-    return lanesKernel<Lane4>(d, count, x, unifiedJacobians);
+bool addLanesSse2(LanesData* d, int count, const double* x, LanesJacobians jacobians) {
+    return lanesKernel<Lane4>(d, count, x, jacobians);
 }
 
 #if defined(FISHEYETRI_LANES_AVX)
-__attribute__((target("avx"))) bool addLanesAvx(LanesData* d, int count, const double* x, bool unifiedJacobians) {
-    return lanesKernel<Lane4>(d, count, x, unifiedJacobians);
+__attribute__((target("avx"))) bool addLanesAvx(LanesData* d, int count, const double* x, LanesJacobians jacobians) {
+    return lanesKernel<Lane4>(d, count, x, jacobians);
 }
 #endif
 
@@ -266,8 +273,8 @@ std::atomic<Kernel>& activeKernel() {
 
 }  // namespace
 
-bool addLanes(LanesData* d, int count, const double* x, bool unifiedJacobians) {
-    return activeKernel().load(std::memory_order_relaxed)(d, count, x, unifiedJacobians);
+bool addLanes(LanesData* d, int count, const double* x, LanesJacobians jacobians) {
+    return activeKernel().load(std::memory_order_relaxed)(d, count, x, jacobians);
 }
 
 LanesKernel lanesKernel() {
@@ -281,10 +288,10 @@ bool setLanesKernel(LanesKernel kernel) {
     return true;
 }
 
-bool addLanesWith(LanesKernel kernel, LanesData* d, int count, const double* x, bool unifiedJacobians, bool* ok) {
+bool addLanesWith(LanesKernel kernel, LanesData* d, int count, const double* x, LanesJacobians jacobians, bool* ok) {
     const Kernel k = kernelOf(kernel);
     if (!k) return false;
-    *ok = k(d, count, x, unifiedJacobians);
+    *ok = k(d, count, x, jacobians);
     return true;
 }
 

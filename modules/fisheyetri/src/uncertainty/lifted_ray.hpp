@@ -79,16 +79,18 @@ CV_ALWAYS_INLINE bool addLiftedJacobian(const LiftedJacobian& J, const Eigen::Ve
 struct LiftedLanes {
     static constexpr int kLanes = LanesData::kLanes;
     LanesData d;
-    /** MODEL_UNIFIED lanes (their Jacobians are formed by the kernel, on all lanes at once, when
-     * every lane is UNIFIED: bench_auto's and bench_observations' rigs). */
-    unsigned unified = 0;  // bit i: lane i is UNIFIED, its Jacobian not formed yet
+    /** The lanes whose Jacobians the kernel forms from their parameters, on all lanes at once,
+     * when every lane is of one family: MODEL_UNIFIED (bench_auto's and bench_observations' rigs)
+     * or the perspective family with a polynomial radial term (COLMAP's SIMPLE_RADIAL, PINHOLE,
+     * OPENCV...). Bit i: lane i, its Jacobian not formed yet. */
+    unsigned unified = 0, perspective = 0;
     const Camera* camera[kLanes] = {};
     LiftedLanes() {
         for (int e = 0; e < 6; ++e)
             for (int i = 0; i < kLanes; ++i) d.H[e][i] = 0.0, d.M[e][i] = 0.0;
     }
     /** Lane i <- the ray (c, w) lifted by `camera`: the first half, its Jacobian at R w (for a
-     * UNIFIED camera its parameters, the Jacobian left to add()). */
+     * UNIFIED or polynomial perspective camera its parameters, the Jacobian left to add()). */
     CV_ALWAYS_INLINE void set(int i, const Camera& cam, const Eigen::Vector3d& c, const Eigen::Vector3d& w) {
         const Matx33d& R = cam.R_cam_from_world;
         d.r00[i] = R(0, 0), d.r01[i] = R(0, 1), d.r02[i] = R(0, 2);
@@ -97,14 +99,30 @@ struct LiftedLanes {
         d.wx[i] = w.x(), d.wy[i] = w.y(), d.wz[i] = w.z();
         d.cx[i] = c.x(), d.cy[i] = c.y(), d.cz[i] = c.z();
         camera[i] = &cam;
-        if (CameraAccess::model(cam) == MODEL_UNIFIED) {
-            const double* p = CameraAccess::params(cam);
+        const CameraModel model = CameraAccess::model(cam);
+        const double* p = CameraAccess::params(cam);
+        if (model == MODEL_UNIFIED) {
             d.fx[i] = p[0], d.fy[i] = p[1], d.xi[i] = p[4], d.k1[i] = p[5], d.k2[i] = p[6], d.p1[i] = p[7],
             d.p2[i] = p[8];
             d.skew[i] = p[unified::kSkewSlot];
             unified |= 1u << i;
-        } else
-            setJacobian(i, cam, w);
+            return;
+        }
+        if (perspectiveFamily(model)) {
+            const perspective::Params q = perspective::Params::from(model, p, CameraAccess::limit(cam));
+            if (perspective::polynomialRadial(q)) {
+                d.fx[i] = q.f.fx, d.fy[i] = q.f.fy, d.k1[i] = q.k1, d.k2[i] = q.k2, d.k3[i] = q.k3, d.p1[i] = q.p1,
+                d.p2[i] = q.p2;
+                perspective |= 1u << i;
+                return;
+            }
+        }
+        setJacobian(i, cam, w);
+    }
+    /** The models withModel() sends to perspective.cpp. */
+    static bool perspectiveFamily(CameraModel model) {
+        return model == MODEL_PINHOLE || model == MODEL_SIMPLE_PINHOLE || model == MODEL_SIMPLE_RADIAL ||
+               model == MODEL_RADIAL || model == MODEL_OPENCV || model == MODEL_FULL_OPENCV;
     }
     /** Lane i's Jacobian, one view at a time (its lens model's projectionJacobian at R w). */
     void setJacobian(int i, const Camera& cam, const Eigen::Vector3d& w) {
@@ -122,10 +140,12 @@ struct LiftedLanes {
         };
         copy({d.r00, d.r01, d.r02, d.r10, d.r11, d.r12, d.r20, d.r21, d.r22, d.wx, d.wy, d.wz, d.cx, d.cy, d.cz});
         if (unified & 1u) copy({d.fx, d.fy, d.skew, d.xi, d.k1, d.k2, d.p1, d.p2});  // the Jacobian follows in add()
+        else if (perspective & 1u) copy({d.fx, d.fy, d.k1, d.k2, d.k3, d.p1, d.p2});
         else copy({d.j0x, d.j0y, d.j0z, d.j1x, d.j1y, d.j1z});
         for (int i = count; i < kLanes; ++i) {
             camera[i] = camera[0];
             if (unified & 1u) unified |= 1u << i;
+            if (perspective & 1u) perspective |= 1u << i;
         }
     }
     /** The second half on lanes 0..count (the others padded: pad()): adds their terms of H and M
@@ -133,12 +153,14 @@ struct LiftedLanes {
      * finite (its noise unknown) or x is on its centre: the sums are then invalid. */
     CV_ALWAYS_INLINE bool add(int count, const Eigen::Vector3d& x) {
         constexpr unsigned all = (1u << kLanes) - 1;
-        const bool unifiedJacobians = unified == all;
-        if (unified && !unifiedJacobians)  // a mixed group: the UNIFIED lanes' Jacobians one by one
+        const LanesJacobians jacobians =
+            unified == all ? kJacobiansUnified : perspective == all ? kJacobiansPerspective : kJacobiansGiven;
+        const unsigned pending = unified | perspective;
+        if (pending && jacobians == kJacobiansGiven)  // a mixed group: those lanes' Jacobians one by one
             for (int i = 0; i < kLanes; ++i)
-                if (unified & (1u << i)) setJacobian(i, *camera[i], Eigen::Vector3d(d.wx[i], d.wy[i], d.wz[i]));
-        unified = 0;
-        return addLanes(&d, count, x.data(), unifiedJacobians);
+                if (pending & (1u << i)) setJacobian(i, *camera[i], Eigen::Vector3d(d.wx[i], d.wy[i], d.wz[i]));
+        unified = perspective = 0;
+        return addLanes(&d, count, x.data(), jacobians);
     }
     /** The lanes' sums into `sum` (n rays in all), each added up as Eigen's Array4d::sum() does
      * on SSE2 ((l0 + l2) + (l1 + l3): the same bytes as before the kernel moved). */
