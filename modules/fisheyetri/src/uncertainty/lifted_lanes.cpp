@@ -11,6 +11,10 @@
 #include <cstring>
 #include <limits>
 
+// Eigen for the portable kernel only (this file is compiled with the default flags, like every
+// other; the AVX function uses Lane4 alone, so no Eigen code is compiled for AVX).
+#include <Eigen/Core>
+
 #include "../models/perspective.hpp"
 #include "../models/unified.hpp"
 
@@ -154,11 +158,27 @@ inline bool lanesUsable(const Lane4& det, const Lane4& r2) {
 }
 #endif
 
+/** The portable kernel's lanes: Eigen's Array4d (two SSE2 packets per quantity on x86-64; the
+ * lowering of Lane4's 32-byte vectors to SSE2 was slower: bench_uncertainty sweeps 0.25-0.43 us
+ * added against 0.20-0.33 us with Eigen). */
+struct EigenLane : Eigen::Array<double, kLanes, 1> {
+    using Base = Eigen::Array<double, kLanes, 1>;
+    EigenLane() = default;
+    template <typename D>
+    EigenLane(const Eigen::ArrayBase<D>& o) : Base(o) {}  // NOLINT: Eigen expressions convert
+    static EigenLane load(const double* p) { return EigenLane(Eigen::Map<const Base>(p)); }
+    void store(double* p) const { Eigen::Map<Base> out(p); out = *this; }
+};
+inline bool lanesUsable(const EigenLane& det, const EigenLane& r2) {
+    return ((det.abs() > 0.0) && (det.abs() < std::numeric_limits<double>::infinity()) && (r2 > 0.0)).all();
+}
+
 /** 1 on lanes 0..count, 0 on the others. */
-CV_ALWAYS_INLINE Lane4 laneMask(int count) {
+template <typename L>
+CV_ALWAYS_INLINE L laneMask(int count) {
     alignas(32) double m[kLanes];
     for (int i = 0; i < kLanes; ++i) m[i] = i < count ? 1.0 : 0.0;
-    return Lane4::load(m);
+    return L::load(m);
 }
 
 /** addLanes()'s formula, for the instruction set of the function it is inlined in. */
@@ -200,7 +220,7 @@ CV_ALWAYS_INLINE bool lanesKernel(LanesData* d, int count, const double* x, Lane
     // q = w - 1.5 (d.w) d / r^2; one square root and one division per lane (inv = t / det).
     // A padded lane's inv is zeroed (its t, hs and factor then are: it adds zeros).
     L inv = ((r2 * ww).sqrt() * det).inverse();
-    if (count < kLanes) inv *= laneMask(count);
+    if (count < kLanes) inv *= laneMask<L>(count);
     const L t = inv * det;
     const L invR2 = t * t * ww;
     const L hs = invR2 * t;
@@ -210,7 +230,11 @@ CV_ALWAYS_INLINE bool lanesKernel(LanesData* d, int count, const double* x, Lane
         const L qx = wx - s * dx, qy = wy - s * dy, qz = wz - s * dz;
         const L terms[6] = {hs * (dw + 2.0 * dx * qx), hs * (dx * qy + qx * dy), hs * (dx * qz + qx * dz),
                             hs * (dw + 2.0 * dy * qy), hs * (dy * qz + qy * dz), hs * (dw + 2.0 * dz * qz)};
-        for (int e = 0; e < 6; ++e) (L::load(d->H[e]) + terms[e]).store(d->H[e]);
+        for (int e = 0; e < 6; ++e) {
+            L h = L::load(d->H[e]);
+            h += terms[e];
+            h.store(d->H[e]);
+        }
     }
     // addLiftedJacobian()'s factor: (h0 h1) = Jc^T (Jc Jc^T)^-1 t / det scaled, rotated to the
     // world (R^T h), then p = P g.
@@ -232,14 +256,18 @@ CV_ALWAYS_INLINE bool lanesKernel(LanesData* d, int count, const double* x, Lane
     }
     const L terms[6] = {p0x * p0x + p1x * p1x, p0x * p0y + p1x * p1y, p0x * p0z + p1x * p1z,
                         p0y * p0y + p1y * p1y, p0y * p0z + p1y * p1z, p0z * p0z + p1z * p1z};
-    for (int e = 0; e < 6; ++e) (L::load(d->M[e]) + terms[e]).store(d->M[e]);
+    for (int e = 0; e < 6; ++e) {
+        L m = L::load(d->M[e]);
+        m += terms[e];
+        m.store(d->M[e]);
+    }
     return ok;
 }
 
 using Kernel = bool (*)(LanesData*, int, const double*, LanesJacobians);
 
 bool addLanesSse2(LanesData* d, int count, const double* x, LanesJacobians jacobians) {
-    return lanesKernel<Lane4>(d, count, x, jacobians);
+    return lanesKernel<EigenLane>(d, count, x, jacobians);
 }
 
 #if defined(FISHEYETRI_LANES_AVX)
