@@ -28,6 +28,10 @@ target_include_directories(bench_consensus_proof PRIVATE ${PROJECT_SOURCE_DIR}/m
 add_executable(sdp_work_study sdp_work_study.cpp)
 target_link_libraries(sdp_work_study PRIVATE fisheyetri Eigen3::Eigen)
 target_include_directories(sdp_work_study PRIVATE ${PROJECT_SOURCE_DIR}/modules/fisheyetri/src)
+add_executable(bench_consensus_cost bench_consensus_cost.cpp)
+target_link_libraries(bench_consensus_cost PRIVATE fisheyetri Eigen3::Eigen)
+target_include_directories(bench_consensus_cost PRIVATE ${PROJECT_SOURCE_DIR}/modules/fisheyetri/src)
+
 add_executable(bench_forward bench_forward.cpp)
 target_link_libraries(bench_forward PRIVATE fisheyetri Eigen3::Eigen)
 target_include_directories(bench_forward PRIVATE ${PROJECT_SOURCE_DIR}/modules/fisheyetri/src)

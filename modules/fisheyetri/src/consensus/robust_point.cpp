@@ -87,6 +87,9 @@ int iterateFrom(const Rays& worldRays, const std::vector<char>& start, int start
         resetResult(&trial.result);
         trial.result.method = params.method;
         solveOnViews(worldRays, mask, count, params, options, where, &trial.result);
+        RobustPointCounters& counters = robustPointCounters();
+        ++(options.automatic.useLagrangian || options.automatic.useSdp || params.method != METHOD_AUTO ? counters.fullSolves
+                                                                                                        : counters.exploreSolves);
     };
     *stable = false;
     solveTrial(0, start, startCount);
@@ -190,7 +193,11 @@ void iterateAtPoint(const Rays& worldRays, const PointProblem& all, const Consen
                               screen.prepare(all, best.mask, best.result.point, tau, explore.automatic.local);
         for (int j = 0; j < n; ++j) {
             if (!from[j]) continue;
-            if (screened && screen.comesBack(j)) continue;
+            if (screened && screen.comesBack(j)) {
+                ++robustPointCounters().restartsScreened;
+                continue;
+            }
+            ++robustPointCounters().restartsRun;
             start.assign(from.begin(), from.end());
             start[j] = 0;
             const int t = iterateFrom(worldRays, start, fromCount - 1, exploreParams, explore, where, &trials, &stable,
@@ -215,6 +222,11 @@ void iterateAtPoint(const Rays& worldRays, const PointProblem& all, const Consen
 
 }  // namespace
 
+RobustPointCounters& robustPointCounters() {
+    thread_local RobustPointCounters counters;
+    return counters;
+}
+
 void solveRobustPoint(const Rays& worldRays, const TriangulationParams& params, const SolverOptions& options,
                       const char* where, TriangulationResult* out) {
     thread_local PointProblem problem;
@@ -231,6 +243,9 @@ void solveRobustPoint(const Rays& worldRays, const TriangulationParams& params, 
     co.maxProofViews = params.consensusMaxProofViews;
     co.local = options.automatic.local;
     const ConsensusOutcome c = findConsensus(problem, co, &cones);
+    RobustPointCounters& counters = robustPointCounters();
+    ++counters.points;
+    counters.hypotheses += c.hypotheses;
     out->consensusProven = c.proven;
     if (c.count < 2) {  // no two views agree: no inlier, no point
         out->status = STATUS_NO_CONSENSUS;

@@ -22,6 +22,19 @@ namespace detail {
 void solveRobustPoint(const Rays& worldRays, const TriangulationParams& params, const SolverOptions& options,
                       const char* where, TriangulationResult* out);
 
+/** What solveRobustPoint() did on this thread since the last reset (benchmarks only: counts,
+ * no effect on the results). A solve is one solveAllViews() of the at-point iteration: "full"
+ * with the caller's method and options, "explore" with METHOD_AUTO's local solve only. */
+struct RobustPointCounters {
+    long points = 0;         //!< solveRobustPoint() calls that reached the consensus search
+    long hypotheses = 0;     //!< pair hypotheses scored by findConsensus()
+    long fullSolves = 0;     //!< solves with the caller's method (certificates included)
+    long exploreSolves = 0;  //!< solves without certificates or SDP step
+    long restartsRun = 0;    //!< MSAC restarts run (not screened out)
+    long restartsScreened = 0;  //!< MSAC restarts the screen showed to come back
+};
+RobustPointCounters& robustPointCounters();
+
 /** An OK point whose largest angle between two inlier rays u_i = x - c_i, u_j = x - c_j is
  * below minAngle becomes STATUS_LOW_PARALLAX (the point is kept). */
 void applyMinTriangulationAngle(const Rays& worldRays, double minAngle, TriangulationResult* out);

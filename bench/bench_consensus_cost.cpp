@@ -1,0 +1,160 @@
+// This file is part of fisheyetri (Apache-2.0; see LICENSE at the root).
+// The consensus side of METHOD_AUTO's cost on the forward-motion tracks (issue 28): per track
+// the per-point core path (detail::solveRobustPoint, what triangulateRays runs per track) with
+// METHOD_AUTO and with METHOD_ALGEBRAIC. Prints per track-length bin: mean and worst CPU per
+// track of each, the solves per track of the at-point iteration (full: with the certificates;
+// explore: the MSAC restarts' local solve only), the pair hypotheses per track and the MSAC
+// restarts run and screened out (detail::robustPointCounters). With --dump FILE, one line per
+// track and method (status, exact, certifiedBy, point and residual in hex, inliers) to compare
+// two builds' outcomes bit for bit (diff the files).
+//
+// Usage: bench_consensus_cost [tracks=1000] [seed=1] [--consensus DEG=2] [--lens wide|fisheye|both]
+//                             [--jitter J] [--rays FILE] [--dump FILE]
+//   nice build/bench/bench_consensus_cost 1000 1 --consensus 2 --lens wide
+//   nice build/bench/bench_consensus_cost --rays /work/models/softmurata+BundleAdjustment.rays.txt
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "internal.hpp"
+#include "bench_clock.hpp"
+#include "consensus/robust_point.hpp"
+#include "forward_tracks.hpp"
+#include "opencv2/fisheyetri.hpp"
+
+namespace ft = cv::fisheyetri;
+namespace detail = cv::fisheyetri::detail;
+
+namespace {
+
+struct Bin {
+    int lo, hi;
+    int tracks = 0;
+    double sum[2] = {0, 0}, worst[2] = {0, 0};  // AUTO, ALGEBRAIC
+    detail::RobustPointCounters count[2];
+};
+
+void add(detail::RobustPointCounters* to, const detail::RobustPointCounters& c) {
+    to->points += c.points, to->hypotheses += c.hypotheses, to->fullSolves += c.fullSolves;
+    to->exploreSolves += c.exploreSolves, to->restartsRun += c.restartsRun, to->restartsScreened += c.restartsScreened;
+}
+
+void dump(FILE* f, int lens, int k, int method, const ft::TriangulationResult& r) {
+    std::fprintf(f, "%d %d %d status %d exact %d by %d point %a %a %a residual %a inliers ", lens, k, method, r.status,
+                 r.exact ? 1 : 0, r.certifiedBy, r.point[0], r.point[1], r.point[2], r.residual);
+    for (bool b : r.inliers) std::fputc(b ? '1' : '0', f);
+    std::fputc('\n', f);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    int tracks = 1000;
+    uint64_t seed = 1;
+    double consensusDeg = 2.0;
+    std::string lensArg = "both", raysFile, dumpFile;
+    int positional = 0;
+    forward_tracks::Settings settings;
+    for (int a = 1; a < argc; ++a) {
+        if (!std::strcmp(argv[a], "--consensus") && a + 1 < argc) consensusDeg = std::atof(argv[++a]);
+        else if (!std::strcmp(argv[a], "--lens") && a + 1 < argc) lensArg = argv[++a];
+        else if (!std::strcmp(argv[a], "--rays") && a + 1 < argc) raysFile = argv[++a];
+        else if (!std::strcmp(argv[a], "--dump") && a + 1 < argc) dumpFile = argv[++a];
+        else if (!std::strcmp(argv[a], "--jitter") && a + 1 < argc) settings.jitter = std::atof(argv[++a]);
+        else if (positional == 0) tracks = std::atoi(argv[a]), ++positional;
+        else seed = std::strtoull(argv[a], nullptr, 10), ++positional;
+    }
+    if (!(consensusDeg > 0.0)) {
+        std::fprintf(stderr, "bench_consensus_cost: --consensus must be > 0 (the consensus path)\n");
+        return 1;
+    }
+    ft::TriangulationParams params[2];
+    params[0].method = ft::METHOD_AUTO;
+    params[1].method = ft::METHOD_ALGEBRAIC;
+    params[0].maxAngularError = params[1].maxAngularError = consensusDeg * M_PI / 180.0;
+    const detail::SolverOptions options[2] = {detail::solverOptionsOf(params[0]), detail::solverOptionsOf(params[1])};
+    std::vector<forward_tracks::Track> fileTracks;
+    if (!raysFile.empty()) {
+        FILE* f = std::fopen(raysFile.c_str(), "r");
+        if (!f) {
+            std::fprintf(stderr, "bench_consensus_cost: cannot read %s\n", raysFile.c_str());
+            return 1;
+        }
+        int n = 0;
+        while (std::fscanf(f, "%d", &n) == 1 && n > 0) {
+            forward_tracks::Track t;
+            for (int i = 0; i < n; ++i) {
+                Eigen::Vector3d c, w;
+                if (std::fscanf(f, "%lf %lf %lf %lf %lf %lf", &c.x(), &c.y(), &c.z(), &w.x(), &w.y(), &w.z()) != 6) break;
+                t.centers.push_back(c), t.bearings.push_back(w);
+            }
+            if (static_cast<int>(t.centers.size()) == n) fileTracks.push_back(t);
+        }
+        std::fclose(f);
+        tracks = static_cast<int>(fileTracks.size());
+    }
+    FILE* out = dumpFile.empty() ? nullptr : std::fopen(dumpFile.c_str(), "w");
+    if (!dumpFile.empty() && !out) {
+        std::fprintf(stderr, "bench_consensus_cost: cannot write %s\n", dumpFile.c_str());
+        return 1;
+    }
+    std::printf("bench_consensus_cost: %d tracks%s%s, seed %llu, maxAngularError %.2f deg, core path (solveRobustPoint), "
+                "thread CPU per track\n",
+                tracks, raysFile.empty() ? " per lens" : " from ", raysFile.c_str(), static_cast<unsigned long long>(seed),
+                consensusDeg);
+    const char* names[2] = {"AUTO", "ALGEBRAIC"};
+    for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE}) {
+        if (lensArg == "wide" && lens != forward_tracks::WIDE_ANGLE) continue;
+        if (lensArg == "fisheye" && lens != forward_tracks::FISHEYE) continue;
+        if (!fileTracks.empty() && lens != forward_tracks::WIDE_ANGLE) continue;
+        std::vector<Bin> bins = {{10, 15}, {16, 25}, {26, 40}};
+        if (!fileTracks.empty()) bins = {{2, 4}, {5, 9}, {10, 15}, {16, 25}, {26, 40}, {41, 1 << 30}};
+        bins.push_back(Bin{2, 1 << 30});  // every track
+        for (int k = 0; k < tracks; ++k) {
+            const forward_tracks::Track t = fileTracks.empty() ? forward_tracks::makeTrack(settings, lens, seed, k) : fileTracks[k];
+            detail::Rays rays;
+            rays.centers = t.centers;
+            rays.bearings = t.bearings;
+            const int n = rays.size();
+            thread_local ft::TriangulationResult rec[2];
+            double dt[2];
+            detail::RobustPointCounters c[2];
+            for (int q = 0; q < 2; ++q) {
+                const int m = (k % 2 == 0) ? q : 1 - q;  // alternate the order
+                detail::robustPointCounters() = detail::RobustPointCounters();
+                const double c0 = cpuSeconds();
+                detail::solveRobustPoint(rays, params[m], options[m], "bench", &rec[m]);
+                dt[m] = cpuSeconds() - c0;
+                c[m] = detail::robustPointCounters();
+            }
+            if (out) dump(out, lens, k, 0, rec[0]), dump(out, lens, k, 1, rec[1]);
+            for (Bin& b : bins) {
+                if (n < b.lo || n > b.hi) continue;
+                ++b.tracks;
+                for (int m = 0; m < 2; ++m) {
+                    b.sum[m] += dt[m], b.worst[m] = std::max(b.worst[m], dt[m]);
+                    add(&b.count[m], c[m]);
+                }
+            }
+        }
+        std::printf("lens %s\n", fileTracks.empty() ? (lens == forward_tracks::WIDE_ANGLE ? "wide" : "fisheye") : "(file)");
+        for (const Bin& b : bins) {
+            if (b.tracks == 0) continue;
+            const double m = b.tracks;
+            if (b.hi == 1 << 30 && b.lo == 2) std::printf("  all views (%d tracks):\n", b.tracks);
+            else std::printf("  %d-%d views (%d tracks):\n", b.lo, std::min(b.hi, 9999), b.tracks);
+            for (int w = 0; w < 2; ++w)
+                std::printf("    %-9s mean %.4f ms, worst %.3f ms; solves per track %.2f full + %.2f explore; hypotheses %.1f; "
+                            "restarts run %.2f, screened out %.2f\n",
+                            names[w], 1e3 * b.sum[w] / m, 1e3 * b.worst[w], b.count[w].fullSolves / m,
+                            b.count[w].exploreSolves / m, b.count[w].hypotheses / m, b.count[w].restartsRun / m,
+                            b.count[w].restartsScreened / m);
+        }
+    }
+    if (out) std::fclose(out);
+    return 0;
+}
