@@ -9,6 +9,8 @@
 
 #include <Eigen/Geometry>
 
+#include "angle_test.hpp"
+
 namespace cv {
 namespace fisheyetri {
 namespace detail {
@@ -46,11 +48,25 @@ bool pairPoint(const Rays& rays, int i, int j, Eigen::Vector3d* x) {
 }
 
 // The views within tau at x; returns their number.
-int inliersAt(const Rays& rays, const Eigen::Vector3d& x, double tau, std::vector<char>* mask) {
+int inliersAt(const Rays& rays, const Eigen::Vector3d& x, const AngleTest& test, std::vector<char>* mask) {
     int count = 0;
     mask->resize(rays.size());
     for (int i = 0; i < rays.size(); ++i) {
-        (*mask)[i] = angularError(rays.centers[i], rays.bearings[i], x) <= tau;
+        (*mask)[i] = test.within(rays.centers[i], rays.bearings[i], x);
+        count += (*mask)[i];
+    }
+    return count;
+}
+
+// inliersAt() when at least `need` views are within tau at x; else some number below need (the
+// scan stops once the views left cannot make up need; *mask is then incomplete).
+int inliersAtLeast(const Rays& rays, const Eigen::Vector3d& x, const AngleTest& test, int need, std::vector<char>* mask) {
+    const int n = rays.size();
+    int count = 0;
+    mask->resize(n);
+    for (int i = 0; i < n; ++i) {
+        if (count + (n - i) < need) return count;
+        (*mask)[i] = test.within(rays.centers[i], rays.bearings[i], x);
         count += (*mask)[i];
     }
     return count;
@@ -72,13 +88,14 @@ uint64_t nextCombination(uint64_t v) {
 struct Search {
     const PointProblem& problem;
     const ConsensusOptions& options;
+    const AngleTest test;
     PointProblem sub;
     std::vector<char> mask, next;
     std::vector<std::vector<char>> refined;  // masks already refined (each once)
     ConsensusOutcome best;
     double bestResidual = std::numeric_limits<double>::infinity();
 
-    Search(const PointProblem& p, const ConsensusOptions& o) : problem(p), options(o) {}
+    Search(const PointProblem& p, const ConsensusOptions& o) : problem(p), options(o), test(o.tau) {}
 
     // The local optimization of the inlier set of x (count views): the local optimum on the set,
     // whose inliers become the set while it grows; then the set against the best one.
@@ -98,7 +115,7 @@ struct Search {
             const Estimate e = solveGaussNewton(sub, x, options.local, &st);
             if (!e.point.allFinite()) break;
             res = e.residual;
-            const int c = inliersAt(problem.rays, e.point, options.tau, &next);
+            const int c = inliersAt(problem.rays, e.point, test, &next);
             if (c <= count) break;
             mask.swap(next), count = c, x = e.point;
         }
@@ -111,8 +128,9 @@ struct Search {
         Eigen::Vector3d x;
         ++best.hypotheses;
         if (!pairPoint(problem.rays, i, j, &x)) return;
-        const int count = inliersAt(problem.rays, x, options.tau, &mask);
-        if (count >= best.count && count >= 2) refine(x, count);
+        const int need = std::max(best.count, 2);
+        const int count = inliersAtLeast(problem.rays, x, test, need, &mask);
+        if (count >= need) refine(x, count);
     }
 };
 
@@ -208,7 +226,7 @@ ConsensusOutcome findConsensus(const PointProblem& problem, const ConsensusOptio
             if (f.verdict == CONES_INFEASIBLE) {
                 infeasible.push_back(f.core);
             } else if (f.verdict == CONES_FEASIBLE) {
-                best.count = inliersAt(problem.rays, f.witness, options.tau, &best.inliers);
+                best.count = inliersAt(problem.rays, f.witness, s.test, &best.inliers);
                 best.witness = f.witness;
                 grown = true;
                 break;

@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include <Eigen/Geometry>
 
 #include "consensus.hpp"
 
@@ -20,11 +23,12 @@ constexpr int kMaxDowndatePasses = 3;  // Newton steps from xR before step 1 giv
 bool RestartScreen::prepare(const PointProblem& all, const std::vector<char>& R, const Vec3d& xWorld, double tau,
                             const GaussNewtonOptions& local) {
     all_ = &all, R_ = &R, tau_ = tau, local_ = local;
+    test_ = AngleTest(tau);
     local_.fallbackToNlopt = false;
     decidedByDowndate = decidedBySolve = 0;
     const int n = all.size();
     xR_ = (Eigen::Vector3d(xWorld[0], xWorld[1], xWorld[2]) - all.normalization.origin) / all.normalization.scale;
-    terms_.resize(n), theta_.resize(n), dist_.resize(n);
+    terms_.resize(n);
     G_.setZero(), H_.setZero(), W_.setZero(), C_.setZero();
     m_ = 0;
     if (!(tau < 1.5) || !xR_.allFinite()) return false;
@@ -44,14 +48,21 @@ bool RestartScreen::comesBack(int j) {
     return false;
 }
 
-// Every view on R's side of tau at any point within mu of the point where theta_ and dist_ were taken.
-bool RestartScreen::sidesAgree(double mu) const {
+// Every view on R's side of tau at any point within mu of x (its angle moved by mu / (r_i - mu)),
+// and every view of R but `skip` farther than nearCentre from x; the angle tests without an
+// arctangent where a bound decides them (AngleTest::withinBy, beyondBy: the same outcome).
+bool RestartScreen::sidesAgree(const Eigen::Vector3d& x, double mu, int skip, double nearCentre) const {
     const PointProblem& all = *all_;
     const std::vector<char>& R = *R_;
+    const AngleTest& test = test_;
     for (int i = 0; i < all.size(); ++i) {
-        if (!(dist_[i] > 2.0 * mu)) return false;
-        const double moved = mu > 0.0 ? mu / (dist_[i] - mu) : 0.0;  // the largest change of the angle
-        if (R[i] ? !(theta_[i] + moved <= tau_) : !(theta_[i] - moved > tau_)) return false;
+        const Eigen::Vector3d& c = all.rays.centers[i];
+        const Eigen::Vector3d& w = all.rays.bearings[i];
+        const double dist = (x - c).norm();
+        if (R[i] && i != skip && !(dist > nearCentre)) return false;
+        if (!(dist > 2.0 * mu)) return false;
+        const double moved = mu > 0.0 ? mu / (dist - mu) : 0.0;  // the largest change of the angle
+        if (R[i] ? !test.withinBy(c, w, x, moved) : !test.beyondBy(c, w, x, moved, dist)) return false;
     }
     return true;
 }
@@ -83,16 +94,10 @@ bool RestartScreen::downdate(int j) {
         if (!newtonStep(H, g, &s) || !s.allFinite()) return false;
         const double step = s.norm();
         if (!(step <= 0.1 * previous + 1e-12 * (1.0 + x.norm()))) continue;  // not contracting yet
-        for (int i = 0; i < n; ++i) {
-            theta_[i] = angularError(all.rays.centers[i], all.rays.bearings[i], x);
-            dist_[i] = (x - all.rays.centers[i]).norm();
-        }
         const double mu = 2.0 * step;
         if (!((x - origin).norm() + mu < 0.5 * all.maxDistance * scale)) return false;  // rho of R minus j
         const double nearCentre = 2.0 * kAtCentreFactor * all.minDistance * scale + mu;
-        for (int i = 0; i < n; ++i)
-            if (R[i] && i != j && !(dist_[i] > nearCentre)) return false;
-        if (!sidesAgree(mu)) return false;
+        if (!sidesAgree(x, mu, j, nearCentre)) return false;
         const double farLimit = 1.0 - (W_ - all.rays.bearings[j]).norm() / m1;
         return farLimit - 2.0 / (kFarFraction * all.maxDistance) > f / m1;
     }
@@ -110,11 +115,7 @@ bool RestartScreen::warmSolve(int j) {
         return false;
     const Estimate far = farEstimateAlongTheMeanBearing(sub_);
     if (far.feasible && !(far.residual >= e.residual)) return false;
-    for (int i = 0; i < all.size(); ++i) {
-        theta_[i] = angularError(all.rays.centers[i], all.rays.bearings[i], e.point);
-        dist_[i] = (e.point - all.rays.centers[i]).norm();
-    }
-    return sidesAgree(0.0);
+    return sidesAgree(e.point, 0.0, -1, -std::numeric_limits<double>::infinity());
 }
 
 }  // namespace detail

@@ -10,6 +10,7 @@
 
 #include "../gauss_newton.hpp"
 #include "../problem.hpp"
+#include "angle_test.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -54,14 +55,14 @@ public:
 private:
     bool downdate(int j);
     bool warmSolve(int j);
-    bool sidesAgree(double mu) const;
+    bool sidesAgree(const Eigen::Vector3d& x, double mu, int skip, double nearCentre) const;
 
     const PointProblem* all_ = nullptr;
     const std::vector<char>* R_ = nullptr;
     double tau_ = 0.0;
+    AngleTest test_ = AngleTest(0.0);
     GaussNewtonOptions local_;
     std::vector<ViewModel> terms_;
-    std::vector<double> theta_, dist_;
     PointProblem sub_;
     std::vector<char> mask_;
     Eigen::Vector3d xR_, G_, W_, C_;
