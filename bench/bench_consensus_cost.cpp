@@ -9,7 +9,7 @@
 // two builds' outcomes bit for bit (diff the files).
 //
 // Usage: bench_consensus_cost [tracks=1000] [seed=1] [--consensus DEG=2] [--lens wide|fisheye|both]
-//                             [--jitter J] [--rays FILE] [--dump FILE]
+//                             [--jitter J] [--rays FILE] [--dump FILE] [--auto-only] (for a profile)
 //   nice build/bench/bench_consensus_cost 1000 1 --consensus 2 --lens wide
 //   nice build/bench/bench_consensus_cost --rays /work/models/softmurata+BundleAdjustment.rays.txt
 #include <algorithm>
@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
     uint64_t seed = 1;
     double consensusDeg = 2.0;
     std::string lensArg = "both", raysFile, dumpFile;
+    bool autoOnly = false;
     int positional = 0;
     forward_tracks::Settings settings;
     for (int a = 1; a < argc; ++a) {
@@ -64,6 +65,7 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[a], "--lens") && a + 1 < argc) lensArg = argv[++a];
         else if (!std::strcmp(argv[a], "--rays") && a + 1 < argc) raysFile = argv[++a];
         else if (!std::strcmp(argv[a], "--dump") && a + 1 < argc) dumpFile = argv[++a];
+        else if (!std::strcmp(argv[a], "--auto-only")) autoOnly = true;
         else if (!std::strcmp(argv[a], "--jitter") && a + 1 < argc) settings.jitter = std::atof(argv[++a]);
         else if (positional == 0) tracks = std::atoi(argv[a]), ++positional;
         else seed = std::strtoull(argv[a], nullptr, 10), ++positional;
@@ -121,10 +123,11 @@ int main(int argc, char** argv) {
             rays.bearings = t.bearings;
             const int n = rays.size();
             thread_local ft::TriangulationResult rec[2];
-            double dt[2];
+            double dt[2] = {0.0, 0.0};
             detail::RobustPointCounters c[2];
             for (int q = 0; q < 2; ++q) {
                 const int m = (k % 2 == 0) ? q : 1 - q;  // alternate the order
+                if (autoOnly && m == 1) continue;
                 detail::robustPointCounters() = detail::RobustPointCounters();
                 const double c0 = cpuSeconds();
                 detail::solveRobustPoint(rays, params[m], options[m], "bench", &rec[m]);

@@ -89,25 +89,6 @@ bool newtonStep(const Eigen::Matrix3d& H, const Eigen::Vector3d& g, Eigen::Vecto
     return true;
 }
 
-ViewModel viewModel(const Eigen::Vector3d& center, const Eigen::Vector3d& w, const Eigen::Vector3d& x) {
-    ViewModel m;
-    const Eigen::Vector3d d = x - center;
-    const double r2 = d.squaredNorm();
-    if (!(r2 > 0.0)) return m;
-    m.r = std::sqrt(r2);
-    const double inv_r = 1.0 / m.r, inv_r2 = inv_r * inv_r;
-    const Eigen::Vector3d u = d * inv_r;
-    const double a = u.dot(w);
-    m.cosine = a;
-    m.f = 0.5 * (u - w).squaredNorm();
-    m.g = -(w - a * u) * inv_r;
-    // As evaluate(): H_i = a/r^2 I + p w^T + z p^T, p = u / r^2, z = w - 3 a u.
-    const Eigen::Vector3d p = u * inv_r2, z = w - (3.0 * a) * u;
-    m.H = p * w.transpose() + z * p.transpose();
-    m.H.diagonal().array() += a * inv_r2;
-    return m;
-}
-
 namespace {
 
 /** The Gauss-Newton matrix n J^T J = sum_i P_i / r_i^2 of the residuals u_i - w_i at x. */

@@ -3,6 +3,8 @@
 #ifndef FISHEYETRI_SRC_GAUSS_NEWTON_HPP
 #define FISHEYETRI_SRC_GAUSS_NEWTON_HPP
 
+#include <cmath>
+
 #include "local_refine.hpp"
 #include "problem.hpp"
 
@@ -34,10 +36,28 @@ struct ViewModel {
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
 };
-ViewModel viewModel(const Eigen::Vector3d& center, const Eigen::Vector3d& bearing, const Eigen::Vector3d& x);
+// Inline: the restart screen sums it over every view of R for every view it screens.
+inline ViewModel viewModel(const Eigen::Vector3d& center, const Eigen::Vector3d& w, const Eigen::Vector3d& x) {
+    ViewModel m;
+    const Eigen::Vector3d d = x - center;
+    const double r2 = d.squaredNorm();
+    if (!(r2 > 0.0)) return m;
+    m.r = std::sqrt(r2);
+    const double inv_r = 1.0 / m.r, inv_r2 = inv_r * inv_r;
+    const Eigen::Vector3d u = d * inv_r;
+    const double a = u.dot(w);
+    m.cosine = a;
+    m.f = 0.5 * (u - w).squaredNorm();
+    m.g = -(w - a * u) * inv_r;
+    // As evaluate(): H_i = a/r^2 I + p w^T + z p^T, p = u / r^2, z = w - 3 a u.
+    const Eigen::Vector3d p = u * inv_r2, z = w - (3.0 * a) * u;
+    m.H = p * w.transpose() + z * p.transpose();
+    m.H.diagonal().array() += a * inv_r2;
+    return m;
+}
 
 /** The Newton step s = -H^{-1} g (by the adjugate), or false when H is not positive definite
- * by its leading minors. */
+ * by its leading minors. Reads H's upper triangle only (H symmetric). */
 bool newtonStep(const Eigen::Matrix3d& H, const Eigen::Vector3d& g, Eigen::Vector3d* s);
 
 /** Minimizes f(x) = (1/2n) sum_i ||u_i(x) - w_i||^2, u_i = (x - c_i)/||x - c_i||, subject to the

@@ -76,9 +76,10 @@ bool RestartScreen::downdate(int j) {
     if (!newtonStep(H, g, &s) || !s.allFinite()) return false;
     // R minus j's normalization (makeProblem's: the centres' mean, their largest distance from it).
     const Eigen::Vector3d origin = (C_ - all.rays.centers[j]) / m1;
-    double scale = 0.0;
+    double scale2 = 0.0;  // the largest squared distance (its square root is the largest distance, sqrt being monotone)
     for (int i = 0; i < n; ++i)
-        if (R[i] && i != j) scale = std::max(scale, (all.rays.centers[i] - origin).norm());
+        if (R[i] && i != j) scale2 = std::max(scale2, (all.rays.centers[i] - origin).squaredNorm());
+    const double scale = std::sqrt(scale2);
     if (!(scale > 0.0)) return false;
     Eigen::Vector3d x = xR_;
     for (int pass = 0; pass < kMaxDowndatePasses; ++pass) {
@@ -89,7 +90,10 @@ bool RestartScreen::downdate(int j) {
         for (int i = 0; i < n; ++i) {
             if (!R[i] || i == j) continue;
             const ViewModel v = viewModel(all.rays.centers[i], all.rays.bearings[i], x);
-            f += v.f, g += v.g, H += v.H;
+            f += v.f, g += v.g;
+            // The upper triangle only: newtonStep() reads no other entry (the lower stays zero).
+            H(0, 0) += v.H(0, 0), H(0, 1) += v.H(0, 1), H(0, 2) += v.H(0, 2);
+            H(1, 1) += v.H(1, 1), H(1, 2) += v.H(1, 2), H(2, 2) += v.H(2, 2);
         }
         if (!newtonStep(H, g, &s) || !s.allFinite()) return false;
         const double step = s.norm();
