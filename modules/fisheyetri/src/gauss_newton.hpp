@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include <opencv2/core/cvdef.h>  // CV_ALWAYS_INLINE
+
 #include "local_refine.hpp"
 #include "problem.hpp"
 
@@ -36,8 +38,9 @@ struct ViewModel {
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
 };
-// Inline: the restart screen sums it over every view of R for every view it screens.
-inline ViewModel viewModel(const Eigen::Vector3d& center, const Eigen::Vector3d& w, const Eigen::Vector3d& x) {
+// Inline (always): the restart screen sums it over every view of R for every view it screens,
+// and its sums then skip the Hessian entries they do not read.
+CV_ALWAYS_INLINE ViewModel viewModel(const Eigen::Vector3d& center, const Eigen::Vector3d& w, const Eigen::Vector3d& x) {
     ViewModel m;
     const Eigen::Vector3d d = x - center;
     const double r2 = d.squaredNorm();
