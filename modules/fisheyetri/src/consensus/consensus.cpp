@@ -85,25 +85,42 @@ uint64_t nextCombination(uint64_t v) {
     return (t + 1) | (((~t & (t + 1)) - 1) >> (__builtin_ctzll(v) + 1));
 }
 
+// The search's buffers, kept per thread across points (no allocation once warm).
+struct SearchBuffers {
+    PointProblem sub;
+    std::vector<char> mask, next;
+    std::vector<char> refined;  // the masks already refined (each once), n entries each
+};
+
 struct Search {
     const PointProblem& problem;
     const ConsensusOptions& options;
     const AngleTest test;
-    PointProblem sub;
-    std::vector<char> mask, next;
-    std::vector<std::vector<char>> refined;  // masks already refined (each once)
+    PointProblem& sub;
+    std::vector<char>&mask, &next, &refined;
     ConsensusOutcome best;
     double bestResidual = std::numeric_limits<double>::infinity();
 
-    Search(const PointProblem& p, const ConsensusOptions& o) : problem(p), options(o), test(o.tau) {}
+    Search(const PointProblem& p, const ConsensusOptions& o, SearchBuffers* b)
+        : problem(p), options(o), test(o.tau), sub(b->sub), mask(b->mask), next(b->next), refined(b->refined) {
+        refined.clear();
+    }
+
+    // True when `mask` was refined before; else records it.
+    bool seenBefore() {
+        const size_t n = mask.size();
+        for (size_t at = 0; at + n <= refined.size(); at += n)
+            if (std::equal(mask.begin(), mask.end(), refined.begin() + at)) return true;
+        refined.insert(refined.end(), mask.begin(), mask.end());
+        return false;
+    }
 
     // The local optimization of the inlier set of x (count views): the local optimum on the set,
     // whose inliers become the set while it grows; then the set against the best one.
     void refine(Eigen::Vector3d x, int count) {
         double res = std::numeric_limits<double>::infinity();
         for (int it = 0; it < 10; ++it) {
-            if (std::find(refined.begin(), refined.end(), mask) != refined.end()) return;
-            refined.push_back(mask);
+            if (seenBefore()) return;
             res = std::numeric_limits<double>::infinity();
             if (count < 2) break;
             // Every view: the set cannot grow, and no other set has its size (no tie for the
@@ -147,7 +164,8 @@ void subProblem(const PointProblem& problem, const std::vector<char>& mask, Poin
 
 ConsensusOutcome findConsensus(const PointProblem& problem, const ConsensusOptions& options, ConeWorkspace* ws) {
     const int n = problem.size();
-    Search s(problem, options);
+    thread_local SearchBuffers buffers;
+    Search s(problem, options, &buffers);
     s.best.inliers.assign(n, 0);
     if (n > 0) {  // one view always agrees with itself: a point on its ray
         s.best.inliers[0] = 1, s.best.count = 1;
