@@ -9,6 +9,8 @@
 
 #include <Eigen/Geometry>
 
+#include "angle_test.hpp"
+
 namespace cv {
 namespace fisheyetri {
 namespace detail {
@@ -46,11 +48,25 @@ bool pairPoint(const Rays& rays, int i, int j, Eigen::Vector3d* x) {
 }
 
 // The views within tau at x; returns their number.
-int inliersAt(const Rays& rays, const Eigen::Vector3d& x, double tau, std::vector<char>* mask) {
+int inliersAt(const Rays& rays, const Eigen::Vector3d& x, const AngleTest& test, std::vector<char>* mask) {
     int count = 0;
     mask->resize(rays.size());
     for (int i = 0; i < rays.size(); ++i) {
-        (*mask)[i] = angularError(rays.centers[i], rays.bearings[i], x) <= tau;
+        (*mask)[i] = test.within(rays.centers[i], rays.bearings[i], x);
+        count += (*mask)[i];
+    }
+    return count;
+}
+
+// inliersAt() when at least `need` views are within tau at x; else some number below need (the
+// scan stops once the views left cannot make up need; *mask is then incomplete).
+int inliersAtLeast(const Rays& rays, const Eigen::Vector3d& x, const AngleTest& test, int need, std::vector<char>* mask) {
+    const int n = rays.size();
+    int count = 0;
+    mask->resize(n);
+    for (int i = 0; i < n; ++i) {
+        if (count + (n - i) < need) return count;
+        (*mask)[i] = test.within(rays.centers[i], rays.bearings[i], x);
         count += (*mask)[i];
     }
     return count;
@@ -69,24 +85,42 @@ uint64_t nextCombination(uint64_t v) {
     return (t + 1) | (((~t & (t + 1)) - 1) >> (__builtin_ctzll(v) + 1));
 }
 
+// The search's buffers, kept per thread across points (no allocation once warm).
+struct SearchBuffers {
+    PointProblem sub;
+    std::vector<char> mask, next;
+    std::vector<char> refined;  // the masks already refined (each once), n entries each
+};
+
 struct Search {
     const PointProblem& problem;
     const ConsensusOptions& options;
-    PointProblem sub;
-    std::vector<char> mask, next;
-    std::vector<std::vector<char>> refined;  // masks already refined (each once)
+    const AngleTest test;
+    PointProblem& sub;
+    std::vector<char>&mask, &next, &refined;
     ConsensusOutcome best;
     double bestResidual = std::numeric_limits<double>::infinity();
 
-    Search(const PointProblem& p, const ConsensusOptions& o) : problem(p), options(o) {}
+    Search(const PointProblem& p, const ConsensusOptions& o, SearchBuffers* b)
+        : problem(p), options(o), test(o.tau), sub(b->sub), mask(b->mask), next(b->next), refined(b->refined) {
+        refined.clear();
+    }
+
+    // True when `mask` was refined before; else records it.
+    bool seenBefore() {
+        const size_t n = mask.size();
+        for (size_t at = 0; at + n <= refined.size(); at += n)
+            if (std::equal(mask.begin(), mask.end(), refined.begin() + at)) return true;
+        refined.insert(refined.end(), mask.begin(), mask.end());
+        return false;
+    }
 
     // The local optimization of the inlier set of x (count views): the local optimum on the set,
     // whose inliers become the set while it grows; then the set against the best one.
     void refine(Eigen::Vector3d x, int count) {
         double res = std::numeric_limits<double>::infinity();
         for (int it = 0; it < 10; ++it) {
-            if (std::find(refined.begin(), refined.end(), mask) != refined.end()) return;
-            refined.push_back(mask);
+            if (seenBefore()) return;
             res = std::numeric_limits<double>::infinity();
             if (count < 2) break;
             // Every view: the set cannot grow, and no other set has its size (no tie for the
@@ -98,7 +132,7 @@ struct Search {
             const Estimate e = solveGaussNewton(sub, x, options.local, &st);
             if (!e.point.allFinite()) break;
             res = e.residual;
-            const int c = inliersAt(problem.rays, e.point, options.tau, &next);
+            const int c = inliersAt(problem.rays, e.point, test, &next);
             if (c <= count) break;
             mask.swap(next), count = c, x = e.point;
         }
@@ -111,8 +145,9 @@ struct Search {
         Eigen::Vector3d x;
         ++best.hypotheses;
         if (!pairPoint(problem.rays, i, j, &x)) return;
-        const int count = inliersAt(problem.rays, x, options.tau, &mask);
-        if (count >= best.count && count >= 2) refine(x, count);
+        const int need = std::max(best.count, 2);
+        const int count = inliersAtLeast(problem.rays, x, test, need, &mask);
+        if (count >= need) refine(x, count);
     }
 };
 
@@ -129,7 +164,8 @@ void subProblem(const PointProblem& problem, const std::vector<char>& mask, Poin
 
 ConsensusOutcome findConsensus(const PointProblem& problem, const ConsensusOptions& options, ConeWorkspace* ws) {
     const int n = problem.size();
-    Search s(problem, options);
+    thread_local SearchBuffers buffers;
+    Search s(problem, options, &buffers);
     s.best.inliers.assign(n, 0);
     if (n > 0) {  // one view always agrees with itself: a point on its ray
         s.best.inliers[0] = 1, s.best.count = 1;
@@ -208,7 +244,7 @@ ConsensusOutcome findConsensus(const PointProblem& problem, const ConsensusOptio
             if (f.verdict == CONES_INFEASIBLE) {
                 infeasible.push_back(f.core);
             } else if (f.verdict == CONES_FEASIBLE) {
-                best.count = inliersAt(problem.rays, f.witness, options.tau, &best.inliers);
+                best.count = inliersAt(problem.rays, f.witness, s.test, &best.inliers);
                 best.witness = f.witness;
                 grown = true;
                 break;
