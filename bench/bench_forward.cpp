@@ -118,7 +118,9 @@ int main(int argc, char** argv) {
         forward_tracks::Settings ps = settings;
         for (int n : {12, 20, 30, 40}) {
             ps.minViews = ps.maxViews = n;
-            double tLocal = 0, t1 = 0, tw = 0, ti = 0;
+            double tLocal = 0, t1 = 0, tw = 0, ti = 0, twm = 0, tAuto = 0;
+            int autoCertified = 0, collinear = 0, cf = 0;
+            double tf = 0;
             int c1 = 0, cw = 0, ci = 0, count = 0;
             long idSteps = 0, idBoxes = 0;
             int idMaxBoxes = 0;
@@ -150,6 +152,24 @@ int main(int argc, char** argv) {
                     if (r == 0) ci += c, proved = c;
                 }
                 if (proved) idMaxBoxes = std::max(idMaxBoxes, is.boxesTested);
+                // The weighted multipliers alone (their least-norm solve), and the certificate steps of
+                // METHOD_AUTO in its own order (defaults, no SDP) after the local solve.
+                c0 = cpuSeconds();
+                for (int r = 0; r < reps; ++r)
+                    cf += (r == 0) * detail::lagrangianBoundFactored(p.rays, e.point, nullptr, nullptr, nullptr, detail::CertificateOptions()).certified;
+                tf += (cpuSeconds() - c0) / reps;
+                c0 = cpuSeconds();
+                std::vector<double> wl;
+                for (int r = 0; r < reps; ++r) detail::weightedMultipliersAt(p.rays, e.point, &wl);
+                twm += (cpuSeconds() - c0) / reps;
+                detail::AutoOptions od;
+                od.useSdp = false;
+                detail::AutoStats as;
+                c0 = cpuSeconds();
+                for (int r = 0; r < reps; ++r) detail::solveAuto(p, x0.point, od, nullptr, r == 0 ? &as : nullptr);
+                tAuto += (cpuSeconds() - c0) / reps;
+                autoCertified += as.certifiedBy != 0;
+                collinear += detail::nearlyCollinearCentres(p.rays);
                 idSteps += is.shrinkSteps;
                 idBoxes += is.boxesTested;
                 ti += (cpuSeconds() - c0) / reps;
@@ -159,6 +179,9 @@ int main(int argc, char** argv) {
                         "inverse depth %.1f us (proves %d; %.1f ellipsoid steps, %.1f boxes, at most %d on a proved point)\n",
                         n, count, 1e6 * tLocal / count, 1e6 * t1 / count, c1, 1e6 * tw / count, cw, 1e6 * ti / count, ci,
                         static_cast<double>(idSteps) / count, static_cast<double>(idBoxes) / count, idMaxBoxes);
+            std::printf("  n=%d: METHOD_AUTO without the SDP %.1f us (certifies %d; %d tracks nearly collinear, weighted first), "
+                        "of which the weighted multipliers' solve %.1f us; certificate 1's factored path alone %.1f us (proves %d)\n",
+                        n, 1e6 * tAuto / count, autoCertified, collinear, 1e6 * twm / count, 1e6 * tf / count, cf);
         }
         return 0;
     }

@@ -492,8 +492,17 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
         tauLb = 0.0;
         const int m = 3 * n;
         double* A = ws.A.data();
-        for (double tau : {0.25 * cmin, std::max(4.0 * tauReq, 1e-9)}) {
-            if (!(tau < cmin)) continue;
+        // The bound alone (no multipliers asked back: METHOD_AUTO's calls) takes the smallest shift
+        // that certifies first, and when it fails stops: a larger shift cannot succeed where it
+        // failed (lambda_min(L) < tau_2 < tau_1; only round-off in the last bits could differ), so
+        // one 3n x 3n Cholesky instead of two. A certified point's bound is then that of tau_2
+        // (within the tolerance, by construction). The exported certificates keep the comfortable
+        // 1/4 of min cos first (their checkers recompute the slack).
+        const double tauCert = std::max(4.0 * tauReq, 1e-9);
+        const bool smallestFirst = !cosineOut && !multipliersOut && tauCert < 0.25 * cmin;
+        const double taus[2] = {smallestFirst ? tauCert : 0.25 * cmin, smallestFirst ? -1.0 : tauCert};
+        for (double tau : taus) {
+            if (!(tau > 0.0) || !(tau < cmin)) continue;
             fillL(rays, ws, n, tau, A);
             const double delta = choleskyProvesShiftedPd(A, m, gammaUpper(2.0), gammaUpper(1.0));
             if (delta < tau) {

@@ -20,8 +20,8 @@ namespace {
 struct WeightedWorkspace {
     std::vector<Eigen::Vector3d> u, e1, e2;  // u_i and a basis of the plane normal to it
     std::vector<Eigen::Vector2d> a;          // the column entries of each pair in those bases
-    std::vector<double> l;
-    Eigen::MatrixXd N;
+    std::vector<double> l, len;  // the multipliers; |d_ij| (both triangles)
+    Eigen::MatrixXd N, H, Z, raw;
     Eigen::VectorXd b, y;
     Eigen::LLT<Eigen::MatrixXd> llt;
     Eigen::LDLT<Eigen::MatrixXd> ldlt;
@@ -32,6 +32,7 @@ struct WeightedWorkspace {
         e2.resize(n);
         a.resize(static_cast<size_t>(n) * n);
         l.resize(static_cast<size_t>(n) * n);
+        len.resize(static_cast<size_t>(n) * n);
     }
 };
 
@@ -68,40 +69,57 @@ const double* weightedMultipliers(const Rays& rays, const Eigen::Vector3d& x) {
         ws.u[i] = d / r;
     }
     // Unknowns m_ij = l_ij |d_ij|. Pair (i, j)'s column: P_i (d^_ij x u_j) in block i and
-    // -P_j (d^_ij x u_i) in block j (d_ji x u_i = -(d_ij x u_i)); right-hand side -P_i w_i. Each
-    // block in a basis (e1_i, e2_i) of the plane normal to u_i: 2n equations.
+    // -P_j (d^_ij x u_i) = P_j (d^_ji x u_i) in block j; right-hand side -P_i w_i. Each block in a
+    // basis (e1_i, e2_i) of the plane normal to u_i: 2n equations.
+    // The entries E_k^T (d_kl x u_l) (k != l, E_k = [e1_k, e2_k]) of every ordered pair come from one
+    // (2n x 6)(6 x n) product: with centres taken about their mean cbar (c~ = c - cbar, d_kl =
+    // c~_l - c~_k), e.(d_kl x u_l) = e.(c~_l x u_l) + u_l.(c~_k x e), i.e. H_k^T z_l with H_k =
+    // [E_k; c~_k x E_k] (6 x 2) and z_l = (c~_l x u_l, u_l). Any rounding here only moves the
+    // multipliers, whose KKT residual the decision computes from scratch (header).
     const int m = 2 * n;
+    Eigen::Vector3d cbar = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i) cbar += rays.centers[i];
+    cbar /= n;
+    ws.H.resize(m, 6);
+    ws.Z.resize(6, n);
     for (int i = 0; i < n; ++i) {
         const Eigen::Vector3d& u = ws.u[i];
         const Eigen::Vector3d t = std::abs(u.x()) < 0.6 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
         ws.e1[i] = u.cross(t).normalized();
         ws.e2[i] = u.cross(ws.e1[i]);
+        const Eigen::Vector3d c = rays.centers[i] - cbar;
+        ws.H.block<1, 3>(2 * i, 0) = ws.e1[i].transpose();
+        ws.H.block<1, 3>(2 * i + 1, 0) = ws.e2[i].transpose();
+        ws.H.block<1, 3>(2 * i, 3) = c.cross(ws.e1[i]).transpose();
+        ws.H.block<1, 3>(2 * i + 1, 3) = c.cross(ws.e2[i]).transpose();
+        ws.Z.block<3, 1>(0, i) = c.cross(u);
+        ws.Z.block<3, 1>(3, i) = u;
     }
+    ws.raw.resize(m, n);
+    ws.raw.noalias() = ws.H * ws.Z;  // column l, rows 2k, 2k+1: E_k^T (d_kl x u_l)
     Eigen::MatrixXd& N = ws.N;
-    N.resize(m, m);  // no allocation when the size is unchanged
-    N.setZero();
+    N.resize(m, m);  // no allocation when the size is unchanged; the upper triangle is not read
     ws.b.resize(m);
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j)
+            ws.len[static_cast<size_t>(i) * n + j] = ws.len[static_cast<size_t>(j) * n + i] = (rays.centers[j] - rays.centers[i]).norm();
     for (int i = 0; i < n; ++i) {
-        for (int j = i + 1; j < n; ++j) {
-            const Eigen::Vector3d dij = rays.centers[j] - rays.centers[i];
-            const double len = dij.norm();
-            Eigen::Vector2d ai = Eigen::Vector2d::Zero(), aj = Eigen::Vector2d::Zero();
-            if (len > 0.0) {
-                const Eigen::Vector3d dh = dij / len;
-                const Eigen::Vector3d ci = dh.cross(ws.u[j]), cj = dh.cross(ws.u[i]);
-                ai = Eigen::Vector2d(ws.e1[i].dot(ci), ws.e2[i].dot(ci));
-                aj = -Eigen::Vector2d(ws.e1[j].dot(cj), ws.e2[j].dot(cj));
-            }
-            ws.a[static_cast<size_t>(i) * n + j] = ai;  // entry in block i
-            ws.a[static_cast<size_t>(j) * n + i] = aj;  // entry in block j
-            N.block<2, 2>(2 * i, 2 * i).noalias() += ai * ai.transpose();
-            N.block<2, 2>(2 * j, 2 * j).noalias() += aj * aj.transpose();
-            N.block<2, 2>(2 * i, 2 * j).noalias() += ai * aj.transpose();
+        Eigen::Matrix2d Nii = Eigen::Matrix2d::Zero();
+        for (int j = 0; j < n; ++j) {
+            if (j == i) continue;
+            const double len = ws.len[static_cast<size_t>(i) * n + j];
+            const Eigen::Vector2d a = len > 0.0 ? Eigen::Vector2d(ws.raw.block<2, 1>(2 * i, j) / len) : Eigen::Vector2d::Zero();
+            ws.a[static_cast<size_t>(i) * n + j] = a;  // pair (i, j)'s entry in block i
+            Nii.noalias() += a * a.transpose();
         }
+        N.block<2, 2>(2 * i, 2 * i) = Nii;
     }
+    // The lower triangle off the diagonal blocks (LLT and LDLT read the lower triangle only).
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j)
+            N.block<2, 2>(2 * j, 2 * i).noalias() = ws.a[static_cast<size_t>(j) * n + i] * ws.a[static_cast<size_t>(i) * n + j].transpose();
     double trace = 0.0;
     for (int i = 0; i < n; ++i) {
-        for (int j = i + 1; j < n; ++j) N.block<2, 2>(2 * j, 2 * i) = N.block<2, 2>(2 * i, 2 * j).transpose();
         const Eigen::Vector3d& w = rays.bearings[i];
         ws.b.segment<2>(2 * i) = -Eigen::Vector2d(ws.e1[i].dot(w), ws.e2[i].dot(w));
         trace += N.block<2, 2>(2 * i, 2 * i).trace();
@@ -120,8 +138,7 @@ const double* weightedMultipliers(const Rays& rays, const Eigen::Vector3d& x) {
     if (!ws.y.allFinite()) return nullptr;
     for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j) {
-            const Eigen::Vector3d dij = rays.centers[j] - rays.centers[i];
-            const double len = dij.norm();
+            const double len = ws.len[static_cast<size_t>(i) * n + j];
             const double mij = ws.a[static_cast<size_t>(i) * n + j].dot(ws.y.segment<2>(2 * i)) +
                                ws.a[static_cast<size_t>(j) * n + i].dot(ws.y.segment<2>(2 * j));
             ws.l[static_cast<size_t>(i) * n + j] = len > 0.0 ? mij / len : 0.0;
