@@ -143,3 +143,48 @@ TEST(WeightedCertificate, NoCertifiedPointOrBoundIsBeatenByAnIndependentMultiSta
     EXPECT_GE(checked, 8);
     EXPECT_GE(displaced, checked);
 }
+
+// Certificate 1's 3n x 3n Cholesky (when Gershgorin and the comparison matrix prove too little)
+// tries, for METHOD_AUTO's calls (no multipliers asked back), the smallest shift that certifies
+// first and stops when it fails; the exported certificates (multipliers asked back) keep the
+// comfortable 1/4 of min cos first and then that shift. Both orders must certify the same points,
+// with the weighted multipliers and with the minimum-Frobenius ones (the latter's export path skips
+// the factored path, which only adds points: the AUTO order certifies a superset there), and a
+// certified bound stays below f at the certified point.
+TEST(WeightedCertificate, TheCholeskyShiftOrderOfMethodAutoCertifiesTheSamePointsAsTheExportOrder) {
+    const std::vector<Case> cases = forwardCases(120);
+    int weightedSame = 0, weightedCholesky = 0, frobSame = 0, frobCholesky = 0, frobExtra = 0;
+    const detail::CertificateOptions co;
+    for (size_t k = 0; k < cases.size(); ++k) {
+        const Case& c = cases[k];
+        std::vector<double> l, cosine, lOut;
+        ASSERT_TRUE(detail::weightedMultipliersAt(c.unit.rays, c.x, &l));
+        detail::CertificateStats autoStats, exportStats;
+        const detail::CertificateBound a = detail::lagrangianBoundWithMultipliers(c.unit.rays, c.x, l.data(), co, &autoStats);
+        const detail::CertificateBound e =
+            detail::lagrangianBoundWithTerms(c.unit.rays, c.x, l.data(), co, &exportStats, &cosine, &lOut);
+        EXPECT_EQ(a.certified, e.certified) << "track " << k << ": the weighted multipliers, AUTO's shift order vs the export's";
+        weightedSame += a.certified == e.certified;
+        // Different proven lambda_min bounds: the Cholesky ran with the other shift (the Gershgorin
+        // and comparison-matrix bounds do not depend on the order).
+        weightedCholesky += a.certified && autoStats.lambdaLowerBound != exportStats.lambdaLowerBound;
+        if (a.certified) EXPECT_LE(a.residualLowerBound, c.f) << "track " << k;
+        const detail::CertificateBound fa = detail::lagrangianBoundAt(c.unit.rays, c.x, co);
+        detail::CertificateStats fs;
+        const detail::CertificateBound fe = detail::lagrangianBoundWithTerms(c.unit.rays, c.x, nullptr, co, &fs, &cosine, &lOut);
+        EXPECT_TRUE(fa.certified || !fe.certified) << "track " << k << ": the export order certifies a point AUTO's order does not";
+        frobSame += fa.certified == fe.certified;
+        frobExtra += fa.certified && !fe.certified;
+        detail::CertificateOptions pairOnly;
+        pairOnly.factored = false;
+        detail::CertificateStats ps;
+        const detail::CertificateBound pa = detail::lagrangianBoundWithMultipliers(c.unit.rays, c.x, nullptr, pairOnly, &ps);
+        EXPECT_EQ(pa.certified, fe.certified) << "track " << k << ": the pair loop alone, AUTO's order vs the export's";
+        frobCholesky += pa.certified && ps.lambdaLowerBound != fs.lambdaLowerBound;
+    }
+    std::printf("[ weighted ] shift order on %zu forward tracks: weighted multipliers the same decision on %d (%d decided by "
+                "the Cholesky with the certifying shift), minimum-Frobenius %d (%d by that Cholesky; %d more from the factored path)\n",
+                cases.size(), weightedSame, weightedCholesky, frobSame, frobCholesky, frobExtra);
+    // The test means something only if the reordered Cholesky decided some points.
+    EXPECT_GE(weightedCholesky + frobCholesky, 5);
+}

@@ -20,7 +20,7 @@ namespace {
 struct WeightedWorkspace {
     std::vector<Eigen::Vector3d> u, e1, e2;  // u_i and a basis of the plane normal to it
     std::vector<Eigen::Vector2d> a;          // the column entries of each pair in those bases
-    std::vector<double> l, len;  // the multipliers; |d_ij| (both triangles)
+    std::vector<double> l, invLen;  // the multipliers; 1 / |d_ij| (both triangles; 0 for d_ij = 0)
     Eigen::MatrixXd N, H, Z, raw;
     Eigen::VectorXd b, y;
     Eigen::LLT<Eigen::MatrixXd> llt;
@@ -32,7 +32,7 @@ struct WeightedWorkspace {
         e2.resize(n);
         a.resize(static_cast<size_t>(n) * n);
         l.resize(static_cast<size_t>(n) * n);
-        len.resize(static_cast<size_t>(n) * n);
+        invLen.resize(static_cast<size_t>(n) * n);
     }
 };
 
@@ -101,14 +101,16 @@ const double* weightedMultipliers(const Rays& rays, const Eigen::Vector3d& x) {
     N.resize(m, m);  // no allocation when the size is unchanged; the upper triangle is not read
     ws.b.resize(m);
     for (int i = 0; i < n; ++i)
-        for (int j = i + 1; j < n; ++j)
-            ws.len[static_cast<size_t>(i) * n + j] = ws.len[static_cast<size_t>(j) * n + i] = (rays.centers[j] - rays.centers[i]).norm();
+        for (int j = i + 1; j < n; ++j) {
+            const double len = (rays.centers[j] - rays.centers[i]).norm();
+            ws.invLen[static_cast<size_t>(i) * n + j] = ws.invLen[static_cast<size_t>(j) * n + i] = len > 0.0 ? 1.0 / len : 0.0;
+        }
     for (int i = 0; i < n; ++i) {
         Eigen::Matrix2d Nii = Eigen::Matrix2d::Zero();
         for (int j = 0; j < n; ++j) {
             if (j == i) continue;
-            const double len = ws.len[static_cast<size_t>(i) * n + j];
-            const Eigen::Vector2d a = len > 0.0 ? Eigen::Vector2d(ws.raw.block<2, 1>(2 * i, j) / len) : Eigen::Vector2d::Zero();
+            // A zero baseline contributes nothing (1/|d_ij| stored as 0).
+            const Eigen::Vector2d a = ws.raw.block<2, 1>(2 * i, j) * ws.invLen[static_cast<size_t>(i) * n + j];
             ws.a[static_cast<size_t>(i) * n + j] = a;  // pair (i, j)'s entry in block i
             Nii.noalias() += a * a.transpose();
         }
@@ -138,10 +140,9 @@ const double* weightedMultipliers(const Rays& rays, const Eigen::Vector3d& x) {
     if (!ws.y.allFinite()) return nullptr;
     for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j) {
-            const double len = ws.len[static_cast<size_t>(i) * n + j];
             const double mij = ws.a[static_cast<size_t>(i) * n + j].dot(ws.y.segment<2>(2 * i)) +
                                ws.a[static_cast<size_t>(j) * n + i].dot(ws.y.segment<2>(2 * j));
-            ws.l[static_cast<size_t>(i) * n + j] = len > 0.0 ? mij / len : 0.0;
+            ws.l[static_cast<size_t>(i) * n + j] = mij * ws.invLen[static_cast<size_t>(i) * n + j];
         }
     return ws.l.data();
 }
