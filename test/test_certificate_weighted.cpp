@@ -144,9 +144,9 @@ TEST(WeightedCertificate, NoCertifiedPointOrBoundIsBeatenByAnIndependentMultiSta
     EXPECT_GE(displaced, checked);
 }
 
-// Certificate 1's 3n x 3n Cholesky (when Gershgorin and the comparison matrix prove too little)
-// tries, for METHOD_AUTO's calls (no multipliers asked back), the smallest shift that certifies
-// first and stops when it fails; the exported certificates (multipliers asked back) keep the
+// Certificate 1's Choleskys (of the n x n comparison matrix when Gershgorin proves too little, then
+// of the 3n x 3n L) try, for METHOD_AUTO's calls (no multipliers asked back), the smallest shift
+// that certifies first and stop when it fails; the exported certificates (multipliers asked back) keep the
 // comfortable 1/4 of min cos first and then that shift. Both orders must certify the same points,
 // with the weighted multipliers and with the minimum-Frobenius ones (the latter's export path skips
 // the factored path, which only adds points: the AUTO order certifies a superset there), and a

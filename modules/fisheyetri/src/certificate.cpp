@@ -83,10 +83,15 @@ double fillL(const Rays& rays, const Workspace& ws, int n, double tau, double* A
  * choleskyProvesShiftedPd() on M - tau I then proves lambda_min(L) >= lambda_min(M) >= tau -
  * delta, rounded down; 0 when it proves nothing. It sits between block Gershgorin (M's row sums)
  * and the Cholesky of the 3n x 3n L, at about 1/27 of the latter's cost. */
-double comparisonMatrixBound(const Rays& rays, Workspace& ws, int n, double cmin, double tauReq) {
+double comparisonMatrixBound(const Rays& rays, Workspace& ws, int n, double cmin, double tauReq, bool smallestFirst) {
     double* M = ws.A.data();
-    for (double tau : {0.25 * cmin, std::max(4.0 * tauReq, 1e-9)}) {
-        if (!(tau < cmin)) continue;
+    // smallestFirst (the bound alone): the certifying shift only, as for the 3n x 3n Cholesky
+    // (lagrangianBound()); else 1/4 of min cos first.
+    const double tauCert = std::max(4.0 * tauReq, 1e-9);
+    smallestFirst = smallestFirst && tauCert < 0.25 * cmin;
+    const double taus[2] = {smallestFirst ? tauCert : 0.25 * cmin, smallestFirst ? -1.0 : tauCert};
+    for (double tau : taus) {
+        if (!(tau > 0.0) || !(tau < cmin)) continue;
         for (int i = 0; i < n; ++i) {
             M[static_cast<size_t>(i) * n + i] = ws.cosine[i] - tau;
             for (int j = 0; j < i; ++j)
@@ -487,7 +492,10 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
     const double budget = options.relTol * F + options.absTol - eAbs / n;
     const double tauReq = budget > 0.0 ? rnorm * rnorm / (2.0 * n * budget) : std::numeric_limits<double>::infinity();
     double tauLb = gershgorin > 0.0 ? deflated(gershgorin, 1.0) : 0.0;
-    if (!(tauLb > std::max(1e-9, tauReq)) && n > 2) tauLb = comparisonMatrixBound(rays, ws, n, cmin, tauReq);
+    // The bound alone (no multipliers asked back: METHOD_AUTO's calls) tries the shift that
+    // certifies first and stops when it fails (header, (1)).
+    const bool boundAlone = !cosineOut && !multipliersOut;
+    if (!(tauLb > std::max(1e-9, tauReq)) && n > 2) tauLb = comparisonMatrixBound(rays, ws, n, cmin, tauReq, boundAlone);
     if (!(tauLb > std::max(1e-9, tauReq))) {
         tauLb = 0.0;
         const int m = 3 * n;
@@ -499,7 +507,7 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
         // (within the tolerance, by construction). The exported certificates keep the comfortable
         // 1/4 of min cos first (their checkers recompute the slack).
         const double tauCert = std::max(4.0 * tauReq, 1e-9);
-        const bool smallestFirst = !cosineOut && !multipliersOut && tauCert < 0.25 * cmin;
+        const bool smallestFirst = boundAlone && tauCert < 0.25 * cmin;
         const double taus[2] = {smallestFirst ? tauCert : 0.25 * cmin, smallestFirst ? -1.0 : tauCert};
         for (double tau : taus) {
             if (!(tau > 0.0) || !(tau < cmin)) continue;

@@ -70,6 +70,15 @@ struct CertificateStats {
  *      factored to completion proves lambda_min(L) >= tau - delta, delta = gamma_{3n+2} tr(B) /
  *      (1 - gamma_{3n+2}) + max_i (gamma_1 B_ii + gamma_2 sum_{j != i} |B_ij|) (Higham Thm 10.3,
  *      Rump 2006, with one extra rounding for the reciprocal pivot; choleskyProvesShiftedPd()).
+ *      Which tau (for this Cholesky and for the n x n comparison matrix's before it, whose
+ *      off-diagonal -|l_ij||d_ij| rounded up bound L's blocks): for the bound alone (lagrangianBoundAt(), lagrangianBoundWithMultipliers():
+ *      METHOD_AUTO's calls) first the smallest that certifies, tau_c = max(4 tau_req, 1e-9)
+ *      (tau_req = ||r||^2 / (2 n budget), the budget relTol f* + absTol - |e|/n), and nothing
+ *      more when it fails (lambda_min(L) < tau_c then, up to the round-off of the factorization:
+ *      a larger tau cannot succeed); when multipliers are asked back (the exported certificates,
+ *      lagrangianBoundWithTerms()) first 1/4 of min_i cos_i, then tau_c. The certified points
+ *      are the same (WeightedCertificate.TheCholeskyShiftOrder...: 120 of 120 forward tracks);
+ *      a certified point's bound from tau_c sits within the tolerance of f* by construction.
  *  (2) ||r|| <= ||fl(r)|| (1 + gamma_{3n+2}) + sqrt(3n) gamma_{n+6} (2 + max_i R_i) (1 + gamma_10):
  *      each component of r is a sum of n + 1 terms of at most 6 roundings each, of magnitude
  *      <= |cos_i| + |w_i| + sum_j |l_ij| |d_ij| |u_j|.

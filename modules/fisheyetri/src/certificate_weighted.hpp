@@ -31,8 +31,11 @@ namespace detail {
  * weighted least-norm solution: minimize sum_{i<j} |d_ij|^2 l_ij^2, i.e. the least-norm solution
  * in m_ij = l_ij |d_ij| (the spectral norm of block ij), by the normal equations of the 2n
  * equations in a basis of each plane normal to u_i (a 2n x 2n positive semi-definite system,
- * lightly regularized; any inaccuracy only enlarges r, which the decision accounts for). Cost
- * O(n^3): ~65 us at n = 40 (bench_forward --profile), the decision included.
+ * lightly regularized; any inaccuracy only enlarges r, which the decision accounts for). The
+ * equations' entries e.(d_kl x u_l) come from one (2n x 6)(6 x n) product (centres about their
+ * mean), the 2n x 2n system is factored in place by an unblocked Cholesky. Cost O(n^3): at n = 40
+ * about 5x the local solve for the least-norm solve and 2x for the decision (bench_forward
+ * --profile; doc/certificates.md, "Cost on forward motion").
  *
  * Measured (bench/bench_forward --diagnose, doc/hard_tail.md): it proves the forward-motion
  * points whose centres stray from a line by ~0.2% of the baseline or more; on exactly collinear
