@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <gtest/gtest.h>
 
 #include "rigorous_pd.hpp"
@@ -81,7 +82,9 @@ TEST(RigorousPd, ASuccessfulCholeskyProvesTheEigenvalueBound) {
     }
     std::printf("[ rigorous pd ] %d trials, %d factored, %d of them indefinite (delta covered them; worst "
                 "-lambda_min / delta = %.2e)\n", trials, successes, indefiniteButFactored, worstUse);
-    EXPECT_GE(indefiniteButFactored, 3);  // the case the bound exists for does occur (5 of 600 here)
+    // The case the bound exists for does occur: 3 of 600 here with the interleaved sums of
+    // rigorous_pd.cpp, 5 with one running sum (before session 13).
+    EXPECT_GE(indefiniteButFactored, 3);
 }
 
 // The entry errors: a stored B within relative error e of the exact M (off the diagonal) proves
@@ -125,4 +128,60 @@ TEST(RigorousPd, ANonPositivePivotOrANonFiniteEntryProvesNothing) {
     EXPECT_TRUE(std::isinf(detail::choleskyProvesShiftedPd(A.data(), 2, 0.0, 0.0)));
     A = {0.0, 0.0, 0.0, 1.0};
     EXPECT_TRUE(std::isinf(detail::choleskyProvesShiftedPd(A.data(), 2, 0.0, 0.0)));
+}
+
+// The factorization itself (its inner products summed in interleaved partial sums since session
+// 13): strongly coupled matrices Q diag(lambda) Q^T (Q a random rotation, m = 4..120) that are
+// clearly indefinite (lambda_min = -0.02..-0.2, the rest in [0.5, 2]) must never be proven
+// positive semi-definite beyond delta, and clearly definite ones (lambda in [0.05, 2]) must factor
+// with a delta far below their lambda_min. A wrong sum (a partial sum dropped, a term counted
+// twice) fails one side or the other; the near-diagonal matrices above barely notice it.
+TEST(RigorousPd, CoupledMatricesAreFactoredRightIndefiniteOnesAreNeverProven) {
+    std::mt19937_64 rng(1313);
+    std::normal_distribution<double> N(0.0, 1.0);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    int indefinite = 0, definite = 0, provenIndefinite = 0, definiteFactored = 0;
+    for (int t = 0; t < 200; ++t) {
+        const int m = 4 + static_cast<int>(U(rng) * 117);
+        Eigen::MatrixXd X(m, m);
+        for (int i = 0; i < m; ++i)
+            for (int j = 0; j < m; ++j) X(i, j) = N(rng);
+        const Eigen::HouseholderQR<Eigen::MatrixXd> qr(X);
+        const Eigen::MatrixXd Q = qr.householderQ();
+        Eigen::VectorXd lambda(m);
+        const bool makeIndefinite = t % 2 == 0;
+        for (int i = 0; i < m; ++i) lambda(i) = makeIndefinite ? 0.5 + 1.5 * U(rng) : 0.05 + 1.95 * U(rng);
+        if (makeIndefinite) lambda(static_cast<int>(U(rng) * m)) = -(0.02 + 0.18 * U(rng));
+        const Eigen::MatrixXd M = Q * lambda.asDiagonal() * Q.transpose();
+        std::vector<double> B(static_cast<size_t>(m) * m, 0.0);
+        for (int i = 0; i < m; ++i)
+            for (int j = 0; j <= i; ++j) B[static_cast<size_t>(i) * m + j] = M(i, j);
+        const long double exact = lambdaMinLong(B, m);
+        std::vector<double> A = B;
+        const double delta = detail::choleskyProvesShiftedPd(A.data(), m, 0.0, 0.0);
+        if (makeIndefinite) {
+            ++indefinite;
+            ASSERT_LT(exact, -0.01L) << "trial " << t;
+            if (std::isfinite(delta)) {
+                ++provenIndefinite;
+                EXPECT_GE(exact, -static_cast<long double>(delta)) << "trial " << t << " m " << m << ": an indefinite matrix proven";
+            }
+        } else {
+            ++definite;
+            ASSERT_GT(exact, 0.04L) << "trial " << t;
+            EXPECT_TRUE(std::isfinite(delta)) << "trial " << t << " m " << m << ": a definite matrix did not factor";
+            if (std::isfinite(delta)) {
+                ++definiteFactored;
+                EXPECT_LT(delta, 1e-10) << "trial " << t << " m " << m;
+                // The factor is a factor: R R^T reproduces B to round-off.
+                Eigen::MatrixXd R = Eigen::MatrixXd::Zero(m, m);
+                for (int i = 0; i < m; ++i)
+                    for (int j = 0; j <= i; ++j) R(i, j) = A[static_cast<size_t>(i) * m + j];
+                EXPECT_LT((R * R.transpose() - M).cwiseAbs().maxCoeff(), 1e-12 * m) << "trial " << t << " m " << m;
+            }
+        }
+    }
+    std::printf("[ rigorous pd ] coupled: %d indefinite (%d factored, each of which delta must cover), %d definite (%d factored)\n",
+                indefinite, provenIndefinite, definite, definiteFactored);
+    EXPECT_EQ(definiteFactored, definite);
 }

@@ -42,8 +42,10 @@ inline double deflated(double x, double k) { return x * (1.0 - gammaUpper(k + 3.
  * 0 when B holds M exactly). If the factorization runs to completion (every pivot positive and
  * finite), then with t = sum_i B_ii:
  *  - Higham Thm 10.3 (Demmel): the computed factor is exact for B + dB, |dB| <= gamma_{m+1} |R^T||R|,
- *    for r_ij computed by one division by r_jj; choleskyInPlace() multiplies by the reciprocal,
- *    one more rounding per entry, so gamma_{m+2}. With d_i = ||column i of R||,
+ *    for r_ij computed by one division by r_jj, whatever the order in which each inner product
+ *    sum_k r_ik r_jk is evaluated (Lemma 8.4, on which the theorem rests, holds "no matter what
+ *    the order of evaluation"; here four interleaved partial sums); the factorization multiplies
+ *    by the reciprocal, one more rounding per entry, so gamma_{m+2}. With d_i = ||column i of R||,
  *    (|R^T||R|)_ij <= d_i d_j and sum d_i^2 = tr(B + dB) <= t / (1 - gamma_{m+2}), hence
  *    ||dB||_2 <= || |dB| ||_2 <= gamma_{m+2} ||d d^T||_2 <= gamma_{m+2} t / (1 - gamma_{m+2});
  *  - B + dB = R^T R >= 0, so lambda_min(B) >= -||dB||_2;
