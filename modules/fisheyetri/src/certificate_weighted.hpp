@@ -34,7 +34,7 @@ namespace detail {
  * lightly regularized; any inaccuracy only enlarges r, which the decision accounts for). The
  * equations' entries e.(d_kl x u_l) come from one (2n x 6)(6 x n) product (centres about their
  * mean), the 2n x 2n system is factored in place by an unblocked Cholesky. Cost O(n^3): at n = 40
- * about 5x the local solve for the least-norm solve and 2x for the decision (bench_forward
+ * about 4.5x the local solve for the least-norm solve and 3x for the decision (bench_forward
  * --profile; doc/certificates.md, "Cost on forward motion").
  *
  * Measured (bench/bench_forward --diagnose, doc/hard_tail.md): it proves the forward-motion
