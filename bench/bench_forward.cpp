@@ -27,7 +27,9 @@
 // its point), in total and on the tracks of more than 40 views.
 //
 // With --profile, the CPU time of each step at fixed view counts (local solve, certificate 1, the
-// weighted multipliers) on the forward tracks.
+// weighted multipliers, the inverse-depth certificate) on the forward tracks; then METHOD_AUTO
+// without the SDP in its own order, the weighted multipliers' least-norm solve alone and
+// certificate 1's O(n) factored path alone (with what each proves).
 //
 // With --kinds, METHOD_AUTO exports its certificates (TriangulationParams::exportCertificates) and
 // the exported kinds are counted (1: certificate 1, 2: the convexity region, 4: the weighted
