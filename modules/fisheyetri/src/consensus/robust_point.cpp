@@ -176,6 +176,13 @@ void iterateAtPoint(const Rays& worldRays, const PointProblem& all, const Consen
         explore.automatic.useWeightedLagrangian = false;
         explore.automatic.useInverseDepth = false;
         explore.automatic.useConvexity = false;
+        // Nor the local solve's NLopt fallback: on a point at infinity (the rays diverge in front of
+        // the cameras) Gauss-Newton ends at the distance bound and the fallback crawls along the
+        // flat criterion to the same place, ~0.5 ms per restart at n = 21 (bench_forward.py
+        // --lens fisheye: a track of 21 views took 11 ms in its restarts, 0.7 ms without the
+        // consensus). Gauss-Newton's end point steers the iteration as well; the winner's full
+        // solve keeps the fallback.
+        explore.automatic.local.fallbackToNlopt = false;
         TriangulationParams exploreParams = params;
         if (exploreParams.method == METHOD_SDP) exploreParams.method = METHOD_AUTO;
         const double scoreR = truncatedScore(best.result, tau);
