@@ -418,6 +418,10 @@ int main(int argc, char** argv) {
             std::printf("layers, %s (%d tracks): findConsensus %.3f s, algebraic + local solve on every view %.3f s, certificate 1 at "
                         "its point %.3f s\n", q ? "tracks of more than 40 views" : "every track", layerTracks[q], layerConsensus[q],
                         layerLocal[q], layerCert1[q]);
+    if (totSolved == 0 || !(totAlg > 0.0)) {  // no track (or none solved): no figure to hold to a bar
+        std::printf("\nbars (issue 28): no solved track, nothing measured\n");
+        return 0;
+    }
     std::printf("\nbars (issue 28): certified %.2f%% of solved points (>= 99.5%%): %s; AUTO/ALGEBRAIC CPU %.2f (<= 3): %s; "
                 "slowest AUTO call %.2f ms (<= 5 ms): %s\n",
                 100.0 * totCert / std::max(totSolved, 1L), 100.0 * totCert >= 99.5 * totSolved ? "met" : "NOT met", totAuto / totAlg,
