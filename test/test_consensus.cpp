@@ -21,6 +21,8 @@
 #include "consensus/consensus.hpp"
 #include "consensus/restart_screen.hpp"
 #include "consensus/robust_point.hpp"
+#include "algebraic.hpp"
+#include "auto_method.hpp"
 #include "point_core.hpp"
 #include "forward_tracks.hpp"
 #include "params.hpp"
@@ -1222,4 +1224,56 @@ TEST(Consensus, WitnessHasEveryConsensusViewWithinTau) {
     }
     EXPECT_GE(sets, 100);
     EXPECT_GE(everyView, 40);
+}
+
+// AutoOptions::deferExpensive, which the at-point iteration uses on the sets on its way: a solve
+// that is not deferred is the full solve bit for bit (point, residual, bound, certifiedBy), and a
+// deferred one is the full solve's local optimum, not exact, where the full solve needed one of
+// the expensive steps (or proved nothing). Forward tracks of both lenses, many of which the
+// cheap certificates do not prove (a third on an exactly straight path).
+TEST(Consensus, DeferredAutoSolveIsTheFullSolveWhereverItIsNotDeferred) {
+    namespace detail = cv::fisheyetri::detail;
+    forward_tracks::Settings s;
+    s.minViews = 3;
+    s.maxViews = 30;
+    s.jitter = 0.02;
+    detail::SdpTriangulator sdp;
+    int deferred = 0, kept = 0, expensive = 0;
+    for (int k = 0; k < 300; ++k) {
+        s.jitter = k % 3 == 0 ? 0.0 : 0.02;  // an exactly straight path: the cheap certificates rarely prove it
+        const forward_tracks::Track t = forward_tracks::makeTrack(s, k % 2, 9501, k);
+        detail::Rays rays;
+        rays.centers = t.centers;
+        rays.bearings = t.bearings;
+        detail::PointProblem unit;
+        if (!detail::makeProblem(rays, 1e-6, 1e6, &unit)) continue;
+        const detail::Estimate x0 = detail::solveAlgebraic(unit, 1e-12);
+        detail::AutoOptions full, cheap;
+        cheap.deferExpensive = true;
+        detail::AutoStats fs, cs;
+        const detail::Estimate a = detail::solveAuto(unit, x0.point, full, &sdp, &fs);
+        const detail::Estimate b = detail::solveAuto(unit, x0.point, cheap, &sdp, &cs);
+        const bool fullNeededMore = !a.exact || fs.inverseDepth || fs.certifiedBy == detail::CERTIFIED_CONVEXITY ||
+                                    fs.certifiedBy == detail::CERTIFIED_SDP || fs.movedToInfinity;
+        expensive += fullNeededMore;
+        ASSERT_FALSE(fs.deferred);
+        if (cs.deferred) {
+            ++deferred;
+            EXPECT_FALSE(b.exact) << k;
+            EXPECT_TRUE(fullNeededMore) << k;
+            EXPECT_EQ(0, std::memcmp(b.point.data(), fs.local.point.data(), sizeof(double) * 3)) << k;
+            continue;
+        }
+        ++kept;
+        EXPECT_FALSE(fullNeededMore && !fs.onBoundary) << k;
+        EXPECT_EQ(0, std::memcmp(a.point.data(), b.point.data(), sizeof(double) * 3)) << k;
+        EXPECT_EQ(0, std::memcmp(&a.residual, &b.residual, sizeof(double))) << k;
+        EXPECT_EQ(0, std::memcmp(&a.residualLowerBound, &b.residualLowerBound, sizeof(double))) << k;
+        EXPECT_EQ(a.exact, b.exact) << k;
+        EXPECT_EQ(fs.certifiedBy, cs.certifiedBy) << k;
+    }
+    // Both kinds occur, and every track the full solve proved only by an expensive step is deferred.
+    EXPECT_GT(deferred, 10);
+    EXPECT_GT(kept, 100);
+    std::printf("deferred %d, kept %d, full solves that needed an expensive step or proved nothing %d\n", deferred, kept, expensive);
 }

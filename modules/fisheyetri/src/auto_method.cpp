@@ -52,6 +52,11 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
         return true;
     };
     if (weightedFirst && weighted()) return out;
+    // Deferred: the full solve's next step is the inverse-depth certificate here.
+    if (weightedFirst && o.deferExpensive && o.useInverseDepth) {
+        st.deferred = true;
+        return out;
+    }
     // Where the weighted multipliers fail on nearly collinear centres, the minimum-Frobenius ones
     // hardly ever prove the point (doc/hard_tail.md) and cost the 3n x 3n Cholesky to fail: the
     // inverse-depth certificate goes first.
@@ -69,6 +74,10 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
     }
     // Certificate 1's inequality with baseline-weighted multipliers (certificate_weighted.hpp).
     if (o.useWeightedLagrangian && !weightedFirst && problem.size() >= 3 && weighted()) return out;
+    if (o.deferExpensive) {
+        st.deferred = true;
+        return out;
+    }
     if (o.useInverseDepth && !weightedFirst && problem.size() >= 3 && inverseDepth()) return out;
     if (o.useConvexity) {
         const Estimate c2 = convexityCertificate(problem, out.point, o.certificate);

@@ -35,6 +35,9 @@ struct AutoStats {
      * lower than the best point found: the estimate is that far point (classify() then reports
      * BEHIND_CAMERA or DEGENERATE, as for a local optimum at rho). */
     bool movedToInfinity = false;
+    /** AutoOptions::deferExpensive: the cheap certificates did not prove the point and the solve
+     * stopped before the expensive steps (the estimate is the local optimum, not exact). */
+    bool deferred = false;
 };
 
 /** METHOD_AUTO from the algebraic estimate x0: the local solve, then the first step that proves

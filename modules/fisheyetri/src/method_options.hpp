@@ -101,6 +101,12 @@ struct AutoOptions {
      * (consensus/robust_point.cpp, restartComesBack): one that comes straight back to R is not
      * run. Off only to check that the screen changes no outcome. Default true. */
     bool screenRestarts = true;
+    /** Stop before the expensive steps (the inverse-depth certificate, certificate 2, the SDP step
+     * and the move to the far point) when the cheap ones (certificate 1 with either multipliers,
+     * in the order of the full solve) do not prove the point, and say so (AutoStats::deferred):
+     * for the intermediate sets of the at-point inlier iteration, whose solve only steers it.
+     * A result that is not deferred is bit for bit the full solve's. Default false. */
+    bool deferExpensive = false;
     /** Up to this many views the fallback is the dense relaxation (~1 ms at n = 2, ~60-70 ms
      * at n = 8, steeply growing). Default 8. */
     int maxSdpViews = 8;

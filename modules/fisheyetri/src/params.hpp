@@ -17,6 +17,9 @@ struct SolverOptions {
     LocalOptions local;  //!< METHOD_LOCAL, the polish of SDP candidates, METHOD_AUTO's NLopt fallback
     SdpOptions sdp;      //!< METHOD_SDP
     AutoOptions automatic;  //!< METHOD_AUTO (its sdp and local parts as above)
+    /** With automatic.deferExpensive: set by METHOD_AUTO's solve to whether it stopped before its
+     * expensive steps (AutoStats::deferred); null otherwise. */
+    bool* deferred = nullptr;
 };
 
 SolverOptions solverOptionsOf(const TriangulationParams& params);

@@ -62,6 +62,7 @@ Estimate runMethod(const PointProblem& problem, const Eigen::Vector3d& x0, const
         const Estimate e = solveAuto(problem, x0, options.automatic, &triangulator, &stats);
         r->certifiedBy = stats.certifiedBy;
         if (stats.sdpRan) describeSolver(stats.sdpInfo, &r->solver);
+        if (options.deferred) *options.deferred = stats.deferred;
         return e;
     }
     Estimate local = refineLocal(problem, x0, options.local);

@@ -78,44 +78,79 @@ void copySolve(const TriangulationResult& from, TriangulationResult* to) {
 int iterateFrom(const Rays& worldRays, const std::vector<char>& start, int startCount, const TriangulationParams& params,
                 const SolverOptions& options, const char* where, std::vector<AtPointTrial>* trials, bool* stable,
                 const std::vector<char>* back = nullptr) {
-    thread_local std::vector<char> next;
+    thread_local std::vector<char> next, again, deferredTrial;
     const double tau = params.maxAngularError;
+    // The sets on the way are solved by METHOD_AUTO without its expensive steps
+    // (AutoOptions::deferExpensive: the inverse-depth certificate, certificate 2, the SDP step):
+    // their solve only steers the iteration, and a set whose first solve fails every certificate
+    // (an outlier in S) cost up to the inverse-depth certificate's whole box budget, ~4.5 ms at 20
+    // views, before the iteration moved on. A deferred solve of the set the iteration ends on is
+    // redone in full, and the iteration goes on from it with full solves (so a result that is not
+    // deferred is the full solve's, bit for bit).
+    bool deferredFlag = false;
+    SolverOptions cheap = options;
+    cheap.automatic.deferExpensive = true;
+    cheap.deferred = &deferredFlag;
+    bool cheapMode = params.method == METHOD_AUTO &&
+                     (options.automatic.useInverseDepth || options.automatic.useConvexity || options.automatic.useSdp);
+    deferredTrial.assign(trials->size(), 0);
     auto solveTrial = [&](int t, const std::vector<char>& mask, int count) {
         AtPointTrial& trial = (*trials)[t];
         trial.mask.assign(mask.begin(), mask.end());
         trial.count = count;
         resetResult(&trial.result);
         trial.result.method = params.method;
-        solveOnViews(worldRays, mask, count, params, options, where, &trial.result);
+        deferredFlag = false;
+        solveOnViews(worldRays, mask, count, params, cheapMode ? cheap : options, where, &trial.result);
+        deferredTrial[t] = cheapMode && deferredFlag;
         RobustPointCounters& counters = robustPointCounters();
         ++(options.automatic.useLagrangian || options.automatic.useSdp || params.method != METHOD_AUTO ? counters.fullSolves
                                                                                                         : counters.exploreSolves);
     };
     *stable = false;
     solveTrial(0, start, startCount);
-    for (int cur = 0; !(*trials)[cur].result.angularErrors.empty();) {
+    int cur = 0;
+    while (!(*trials)[cur].result.angularErrors.empty()) {
         const int count = viewsWithin((*trials)[cur].result, tau, &next);
+        int end = -1;
+        bool fixed = false;
         if (next == (*trials)[cur].mask) {  // stable: a fixed point
-            *stable = true;
-            return cur;
-        }
-        if (count < 2) return cur;  // too few views within tau: keep the current set
-        if (back && next == *back) return cur;  // back to R (not a fixed point of its own)
-        int seen = -1;
-        for (int t = 0; t < cur && seen < 0; ++t)
-            if ((*trials)[t].mask == next) seen = t;
-        if (seen >= 0) {  // a cycle trials[seen..cur]: more views, then the lower residual, then the earlier
-            int chosen = seen;
-            for (int t = seen + 1; t <= cur; ++t) {
-                const AtPointTrial &a = (*trials)[t], &b = (*trials)[chosen];
-                if (a.count > b.count || (a.count == b.count && a.result.residual < b.result.residual)) chosen = t;
+            end = cur, fixed = true;
+        } else if (count < 2 || (back && next == *back)) {
+            end = cur;  // too few views within tau: keep the current set; or back to R (not a fixed point of its own)
+        } else {
+            int seen = -1;
+            for (int t = 0; t < cur && seen < 0; ++t)
+                if ((*trials)[t].mask == next) seen = t;
+            if (seen >= 0) {  // a cycle trials[seen..cur]: more views, then the lower residual, then the earlier
+                int chosen = seen;
+                for (int t = seen + 1; t <= cur; ++t) {
+                    const AtPointTrial &a = (*trials)[t], &b = (*trials)[chosen];
+                    if (a.count > b.count || (a.count == b.count && a.result.residual < b.result.residual)) chosen = t;
+                }
+                end = chosen;
+            } else if (cur + 1 == kMaxAtPointSolves) {
+                end = cur;  // the cap: the last set
             }
-            return chosen;
         }
-        if (cur + 1 == kMaxAtPointSolves) return cur;  // the cap: the last set
-        solveTrial(cur + 1, next, count);
-        if ((*trials)[cur + 1].result.angularErrors.empty()) return cur;  // no point on the new set: keep the current one
-        ++cur;
+        if (end < 0) {
+            solveTrial(cur + 1, next, count);
+            if (!(*trials)[cur + 1].result.angularErrors.empty()) {
+                ++cur;
+                continue;
+            }
+            end = cur;  // no point on the new set: keep the current one
+        }
+        if (deferredTrial[end]) {  // solved without the expensive steps: in full, and on from there
+            cheapMode = false;
+            again = (*trials)[end].mask;
+            solveTrial(end, again, (*trials)[end].count);
+            if ((*trials)[end].result.angularErrors.empty()) return end;
+            cur = end;
+            continue;
+        }
+        *stable = fixed;
+        return end;
     }
     return 0;  // no point on `start`
 }
