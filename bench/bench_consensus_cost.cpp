@@ -81,22 +81,10 @@ int main(int argc, char** argv) {
     const detail::SolverOptions options[2] = {detail::solverOptionsOf(params[0]), detail::solverOptionsOf(params[1])};
     std::vector<forward_tracks::Track> fileTracks;
     if (!raysFile.empty()) {
-        FILE* f = std::fopen(raysFile.c_str(), "r");
-        if (!f) {
+        if (!forward_tracks::readRaysFile(raysFile, &fileTracks)) {
             std::fprintf(stderr, "bench_consensus_cost: cannot read %s\n", raysFile.c_str());
             return 1;
         }
-        int n = 0;
-        while (std::fscanf(f, "%d", &n) == 1 && n > 0) {
-            forward_tracks::Track t;
-            for (int i = 0; i < n; ++i) {
-                Eigen::Vector3d c, w;
-                if (std::fscanf(f, "%lf %lf %lf %lf %lf %lf", &c.x(), &c.y(), &c.z(), &w.x(), &w.y(), &w.z()) != 6) break;
-                t.centers.push_back(c), t.bearings.push_back(w);
-            }
-            if (static_cast<int>(t.centers.size()) == n) fileTracks.push_back(t);
-        }
-        std::fclose(f);
         tracks = static_cast<int>(fileTracks.size());
     }
     FILE* out = dumpFile.empty() ? nullptr : std::fopen(dumpFile.c_str(), "w");

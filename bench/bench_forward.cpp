@@ -204,22 +204,10 @@ int main(int argc, char** argv) {
     long totSolved = 0, totCert = 0;
     std::vector<forward_tracks::Track> fileTracks;
     if (!raysFile.empty()) {
-        FILE* f = std::fopen(raysFile.c_str(), "r");
-        if (!f) {
+        if (!forward_tracks::readRaysFile(raysFile, &fileTracks)) {
             std::fprintf(stderr, "bench_forward: cannot read %s\n", raysFile.c_str());
             return 1;
         }
-        int n = 0;
-        while (std::fscanf(f, "%d", &n) == 1 && n > 0) {
-            forward_tracks::Track t;
-            for (int i = 0; i < n; ++i) {
-                Eigen::Vector3d c, w;
-                if (std::fscanf(f, "%lf %lf %lf %lf %lf %lf", &c.x(), &c.y(), &c.z(), &w.x(), &w.y(), &w.z()) != 6) break;
-                t.centers.push_back(c), t.bearings.push_back(w);
-            }
-            if (static_cast<int>(t.centers.size()) == n) fileTracks.push_back(t);
-        }
-        std::fclose(f);
         tracks = static_cast<int>(fileTracks.size());
         std::printf("tracks from %s: %d\n", raysFile.c_str(), tracks);
     }

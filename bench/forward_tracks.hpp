@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <string>
 #include <random>
 #include <vector>
 
@@ -117,6 +119,26 @@ inline Track makeTrack(const Settings& s, int lens, uint64_t seed, uint64_t inde
         t.depth = (t.point - t.centers[0]).norm() / s.baseline;
         return t;
     }
+}
+
+/** The tracks of a rays file (one line per track: n, then n times a world centre and bearing, 6
+ * numbers; e.g. a real COLMAP model's tracks as lifted by fisheyetri) appended to *tracks; a
+ * track cut short by the end of the file is left out. False when the file cannot be opened. */
+inline bool readRaysFile(const std::string& path, std::vector<Track>* tracks) {
+    FILE* f = std::fopen(path.c_str(), "r");
+    if (!f) return false;
+    int n = 0;
+    while (std::fscanf(f, "%d", &n) == 1 && n > 0) {
+        Track t;
+        for (int i = 0; i < n; ++i) {
+            Eigen::Vector3d c, w;
+            if (std::fscanf(f, "%lf %lf %lf %lf %lf %lf", &c.x(), &c.y(), &c.z(), &w.x(), &w.y(), &w.z()) != 6) break;
+            t.centers.push_back(c), t.bearings.push_back(w);
+        }
+        if (static_cast<int>(t.centers.size()) == n) tracks->push_back(t);
+    }
+    std::fclose(f);
+    return true;
 }
 
 }  // namespace forward_tracks
