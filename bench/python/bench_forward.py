@@ -13,6 +13,10 @@ in ten three times noisier.
 
     nice build/venv/bin/python bench/python/bench_forward.py --points 3000
     nice build/venv/bin/python bench/python/bench_forward.py --points 3000 --lens fisheye
+    nice build/venv/bin/python bench/python/bench_forward.py --points 3000 --rounds 5
+
+--rounds K times the two batches and pycolmap's calls K times, alternated, and prints each round's
+AUTO batch / pycolmap ratio with their median and worst (the shared machine's noise).
 """
 
 from __future__ import annotations
@@ -133,12 +137,14 @@ def main() -> int:
     ap.add_argument("--wobble", type=float, default=0.05, help="lateral wobble of the path per frame, in steps (std)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--skip-pycolmap", action="store_true")
+    ap.add_argument("--rounds", type=int, default=1,
+                    help="time the two batches and pycolmap's calls in this many alternated rounds (median and worst ratio)")
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     work = tempfile.mkdtemp(prefix="bench_forward_")
     try:
         make_video_model(work, args.points, args.frames, args.lens, args.wobble, args.seed)
-        fig = model_compare.compare(os.path.join(work, "bin"), skip_pycolmap=args.skip_pycolmap)
+        fig = model_compare.compare(os.path.join(work, "bin"), skip_pycolmap=args.skip_pycolmap, rounds=max(1, args.rounds))
         fig["model"] = f"synthetic forward video ({args.lens}, {args.frames} frames, wobble {args.wobble} steps, seed {args.seed})"
         model_compare.report(fig)
         solved = sum(r["solved"] for r in fig["bins"])
@@ -148,6 +154,7 @@ def main() -> int:
               f"AUTO/ALGEBRAIC batch CPU {fig['ft_auto_batch_cpu'] / fig['ft_algebraic_batch_cpu']:.2f} (<= 3); "
               f"AUTO batch / pycolmap {fig['ft_auto_batch_cpu'] / pc if pc else float('nan'):.2f} (<= 1, batch vs per call); "
               f"slowest call {fig['ft_worst_call_ms']:.2f} ms (<= 5 ms)")
+        model_compare.report_rounds(fig)
         if args.json:
             with open(args.json, "w") as f:
                 json.dump(fig, f, indent=2)

@@ -52,7 +52,32 @@ def _overhead(fn, repeats: int = 2000) -> float:
     return (time.process_time() - c0) / repeats
 
 
-def compare(model_dir: str, max_error_deg: float = 2.0, skip_pycolmap: bool = False, per_call: bool = True) -> Dict[str, Any]:
+def _pycolmap_calls(model_dir: str, model: Any, rows: np.ndarray, starts: np.ndarray, img_rows: np.ndarray,
+                    max_error_deg: float) -> np.ndarray:
+    """CPU time of each track's pycolmap.estimate_triangulation call (NaN for a track under two views)."""
+    import pycolmap
+
+    P = model.num_points
+    pc_cpu = np.full(P, np.nan)
+    _, cams_from_world, pc_cams, opts = bench_common.pycolmap_inputs(model_dir, model, max_error_deg)
+    xy = model.p2d_xy[model.track_flat][rows]  # COLMAP's own pixel convention
+    for p in range(P):
+        a, b = int(starts[p]), int(starts[p + 1])
+        if b - a < 2:
+            continue
+        ims = img_rows[a:b].tolist()
+        pts, cw, cc = xy[a:b], [cams_from_world[i] for i in ims], [pc_cams[i] for i in ims]
+        c0 = time.process_time()
+        pycolmap.estimate_triangulation(pts, cw, cc, opts)
+        pc_cpu[p] = time.process_time() - c0
+    return pc_cpu
+
+
+def compare(model_dir: str, max_error_deg: float = 2.0, skip_pycolmap: bool = False, per_call: bool = True,
+            rounds: int = 1) -> Dict[str, Any]:
+    """The figures of the module doc. With rounds > 1, the two batches and pycolmap's calls are timed
+    again in rounds - 1 further alternated rounds (AUTO batch, ALGEBRAIC batch, pycolmap's calls, in
+    that order each round), and fig["rounds"] holds every round's three CPU times."""
     import pycolmap
 
     model = cm.read_model(model_dir)
@@ -112,16 +137,7 @@ def compare(model_dir: str, max_error_deg: float = 2.0, skip_pycolmap: bool = Fa
     if not skip_pycolmap:
         rb, cams_from_world, pc_cams, opts = bench_common.pycolmap_inputs(model_dir, model, max_error_deg)
         ids = model.image_ids.tolist()
-        xy = model.p2d_xy[model.track_flat][rows]  # COLMAP's own pixel convention
-        for p in range(P):
-            a, b = int(starts[p]), int(starts[p + 1])
-            if b - a < 2:
-                continue
-            ims = img_rows[a:b].tolist()
-            pts, cw, cc = xy[a:b], [cams_from_world[i] for i in ims], [pc_cams[i] for i in ims]
-            c0 = time.process_time()
-            pycolmap.estimate_triangulation(pts, cw, cc, opts)
-            pc_cpu[p] = time.process_time() - c0
+        pc_cpu = _pycolmap_calls(model_dir, model, rows, starts, img_rows, max_error_deg)
         # per-call overhead: a noise-free two-view track of the first two images
         i0, i1 = 0, min(1, len(ids) - 1)
         X = np.asarray(rb.images[ids[i0]].projection_center()) + 10.0 * np.asarray(rb.images[ids[i0]].viewing_direction())
@@ -149,7 +165,33 @@ def compare(model_dir: str, max_error_deg: float = 2.0, skip_pycolmap: bool = Fa
     fig["ft_auto_per_call_cpu"] = float(np.nansum(ft_cpu))
     fig["ft_worst_call_ms"] = 1e3 * float(np.nanmax(ft_cpu)) if per_call else float("nan")
     fig["pc_per_call_cpu"] = float(np.nansum(pc_cpu))
+    fig["rounds"] = [{"auto": fig["ft_auto_batch_cpu"], "algebraic": fig["ft_algebraic_batch_cpu"], "pycolmap": fig["pc_per_call_cpu"]}]
+    for _ in range(rounds - 1):
+        ft.setNumThreads(1)
+        c0 = time.process_time()
+        rt.retriangulate_model(model, int(ft.METHOD_AUTO), max_error_deg)
+        auto = time.process_time() - c0
+        c0 = time.process_time()
+        rt.retriangulate_model(model, int(ft.METHOD_ALGEBRAIC), max_error_deg)
+        alg = time.process_time() - c0
+        ft.setNumThreads(previous)
+        pc = float("nan") if skip_pycolmap else float(np.nansum(_pycolmap_calls(model_dir, model, rows, starts, img_rows, max_error_deg)))
+        fig["rounds"].append({"auto": auto, "algebraic": alg, "pycolmap": pc})
     return fig
+
+
+def report_rounds(fig: Dict[str, Any]) -> None:
+    """Each round's AUTO batch / pycolmap and AUTO / ALGEBRAIC ratios, their median and worst."""
+    rs = fig.get("rounds", [])
+    if len(rs) < 2:
+        return
+    vs_pc = [r["auto"] / r["pycolmap"] for r in rs if r["pycolmap"] > 0]
+    vs_alg = [r["auto"] / r["algebraic"] for r in rs]
+    print(f"{len(rs)} alternated rounds (AUTO batch, ALGEBRAIC batch, pycolmap calls): AUTO batch / pycolmap "
+          + " ".join(f"{v:.2f}" for v in vs_pc)
+          + f" (median {float(np.median(vs_pc)):.2f}, worst {max(vs_pc):.2f}); AUTO/ALGEBRAIC median {float(np.median(vs_alg)):.2f}, "
+          f"worst {max(vs_alg):.2f}; CPU medians AUTO {float(np.median([r['auto'] for r in rs])):.3f} s, "
+          f"ALGEBRAIC {float(np.median([r['algebraic'] for r in rs])):.3f} s, pycolmap {float(np.median([r['pycolmap'] for r in rs])):.3f} s")
 
 
 def report(fig: Dict[str, Any]) -> None:
