@@ -121,6 +121,24 @@ bool lineSearch(const PointProblem& problem, const Eigen::Vector3d& s, bool loca
     return false;
 }
 
+/** The Newton step s scaled for a far point, or 0 when the model below does not apply. Along the
+ * distance rho = ||x|| from the cameras' centroid (the normalized frame's origin) f behaves
+ * about a far optimum rho* as A (1/rho - 1/rho*)^2: Newton's method in x moves from rho < rho*
+ * by t rho with t = e / (1 + 2e), e = 1 - rho / rho*, at most rho / 3, a linear convergence of
+ * about 4/3 per step from a start that underestimates the depth (the algebraic estimate of a
+ * far point, a pair point of the consensus: 7.3 and 8.3 steps per solve on the forward-motion
+ * tracks of bench_consensus_cost). Newton's method in q = 1/rho lands on rho* on that model,
+ * i.e. moves by t / (1 - 3t) of rho: k = 1 / (1 - 3t) times the step in x. Applies when x is
+ * beyond twice the cameras' extent (||x|| > 2: the centres are within 1) and s is nearly
+ * radial and outward (t = s.x / ||x||^2 > 0.05, ||s|| <= 1.1 t ||x||); k is capped at 8. */
+double farPointScale(const Eigen::Vector3d& x, const Eigen::Vector3d& s) {
+    const double xx = x.squaredNorm();
+    if (!(xx > 4.0)) return 0.0;
+    const double t = s.dot(x) / xx;
+    if (!(t > 0.05) || !(s.squaredNorm() <= 1.21 * t * t * xx)) return 0.0;
+    return t < 0.2875 ? 1.0 / (1.0 - 3.0 * t) : 8.0;
+}
+
 /** The NLopt fallback from x, after `steps` Newton / Gauss-Newton steps. */
 Estimate nloptFrom(const PointProblem& problem, const Eigen::Vector3d& x, int steps, const GaussNewtonOptions& o,
                    GaussNewtonStats* stats) {
@@ -177,6 +195,16 @@ Estimate solveGaussNewton(const PointProblem& problem, const Eigen::Vector3d& x0
         // Quadratic regime: f varies below its round-off, trust the Newton step.
         const bool local = newton && sn <= 1e-6 * scale;
         const bool last = local && sn <= 1e-9 * scale;  // a step taken now ends the loop below
+        // A far point's scaled step first (farPointScale), taken when feasible with Armijo descent.
+        const double k = newton && !local ? farPointScale(x, s) : 0.0;
+        if (k > 0.0) {
+            Model trial;
+            const Eigen::Vector3d xt = x + k * s;
+            if (evaluate(problem, xt, &trial) && trial.f <= m.f + 1e-4 * k * m.g.dot(s)) {
+                x = xt, m = trial;
+                continue;
+            }
+        }
         if (!lineSearch(problem, s, local, !last, &x, &m)) {
             // No descent possible: round-off at the optimum, or a constraint blocks the step.
             converged = sn <= 1e-8 * scale && newton;

@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 
+#include "../algebraic.hpp"
 #include "angle_test.hpp"
 
 namespace cv {
@@ -16,6 +17,10 @@ namespace fisheyetri {
 namespace detail {
 
 namespace {
+
+// The algebraic estimate's conditioning limit on a refined set (TriangulationParams::degenerateTol's
+// default; below it the refine starts from its pair point).
+constexpr double kSubsetDegenerateTol = 1e-12;
 
 // FNV-1a over the rays' bits: the sampling seed depends on the track only (not on its index in a
 // batch, the thread, or a global generator).
@@ -128,8 +133,16 @@ struct Search {
             // x already is (every view within tau). A clean track's first hypothesis ends here.
             if (count == problem.size()) break;
             subProblem(problem, mask, &sub);
+            // From the set's algebraic estimate when it is feasible, else from x: a pair point is
+            // far from the set's optimum in depth when the two views see the point with little
+            // parallax (Gauss-Newton evaluations per solve on the forward-motion tracks of
+            // bench_consensus_cost: 8.1 from x, 6.6 from the algebraic estimate). x stays the
+            // witness of the set.
+            AlgebraicStats alg;
+            const Estimate a = solveAlgebraic(sub, kSubsetDegenerateTol, &alg);
+            const Eigen::Vector3d& start = !alg.degenerate && sub.isFeasible(a.point) ? a.point : x;
             GaussNewtonStats st;
-            const Estimate e = solveGaussNewton(sub, x, options.local, &st);
+            const Estimate e = solveGaussNewton(sub, start, options.local, &st);
             if (!e.point.allFinite()) break;
             res = e.residual;
             const int c = inliersAt(problem.rays, e.point, test, &next);
