@@ -22,6 +22,7 @@
 
 #include "internal.hpp"
 #include "bench_clock.hpp"
+#include "consensus/restart_screen.hpp"
 #include "consensus/robust_point.hpp"
 #include "forward_tracks.hpp"
 #include "opencv2/fisheyetri.hpp"
@@ -36,6 +37,7 @@ struct Bin {
     int tracks = 0;
     double sum[2] = {0, 0}, worst[2] = {0, 0};  // AUTO, ALGEBRAIC
     detail::RobustPointCounters count[2];
+    detail::RestartScreenCounters screen;  // AUTO's
 };
 
 void add(detail::RobustPointCounters* to, const detail::RobustPointCounters& c) {
@@ -113,14 +115,17 @@ int main(int argc, char** argv) {
             thread_local ft::TriangulationResult rec[2];
             double dt[2] = {0.0, 0.0};
             detail::RobustPointCounters c[2];
+            detail::RestartScreenCounters sc;
             for (int q = 0; q < 2; ++q) {
                 const int m = (k % 2 == 0) ? q : 1 - q;  // alternate the order
                 if (autoOnly && m == 1) continue;
                 detail::robustPointCounters() = detail::RobustPointCounters();
+                detail::restartScreenCounters() = detail::RestartScreenCounters();
                 const double c0 = cpuSeconds();
                 detail::solveRobustPoint(rays, params[m], options[m], "bench", &rec[m]);
                 dt[m] = cpuSeconds() - c0;
                 c[m] = detail::robustPointCounters();
+                if (m == 0) sc = detail::restartScreenCounters();
             }
             if (out) dump(out, lens, k, 0, rec[0]), dump(out, lens, k, 1, rec[1]);
             for (Bin& b : bins) {
@@ -130,6 +135,8 @@ int main(int argc, char** argv) {
                     b.sum[m] += dt[m], b.worst[m] = std::max(b.worst[m], dt[m]);
                     add(&b.count[m], c[m]);
                 }
+                b.screen.byBound += sc.byBound, b.screen.byDowndate += sc.byDowndate;
+                b.screen.bySolve += sc.bySolve, b.screen.notDecided += sc.notDecided;
             }
         }
         std::printf("lens %s\n", fileTracks.empty() ? (lens == forward_tracks::WIDE_ANGLE ? "wide" : "fisheye") : "(file)");
@@ -144,6 +151,12 @@ int main(int argc, char** argv) {
                             names[w], 1e3 * b.sum[w] / m, 1e3 * b.worst[w], b.count[w].fullSolves / m,
                             b.count[w].exploreSolves / m, b.count[w].hypotheses / m, b.count[w].restartsRun / m,
                             b.count[w].restartsScreened / m);
+            const detail::RestartScreenCounters& q = b.screen;
+            const double screened = static_cast<double>(q.byBound + q.byDowndate + q.bySolve + q.notDecided);
+            std::printf("    AUTO's restart screen per track: %.2f by the bound (step 0), %.2f by the downdate, %.2f by the "
+                        "warm solve, %.2f not decided; step 0 decides %.1f%% of the restarts screened\n",
+                        q.byBound / m, q.byDowndate / m, q.bySolve / m, q.notDecided / m,
+                        screened > 0 ? 100.0 * q.byBound / screened : 0.0);
         }
     }
     if (out) std::fclose(out);

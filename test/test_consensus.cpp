@@ -1174,7 +1174,7 @@ TEST(Consensus, RestartScreenComesBackOnlyWhereTheRestartComesBack) {
                     const bool back = screen.comesBack(j);
                     if (margin < 0) wronglyBack += back;
                     else if (margin < 0.01) seenBack += back;
-                    else byDowndate += screen.decidedByDowndate;
+                    else byDowndate += screen.decidedByBound + screen.decidedByDowndate;  // steps 0 and 1: no solve
                 }
             }
         }

@@ -17,35 +17,158 @@ namespace detail {
 namespace {
 
 constexpr int kMaxDowndatePasses = 3;  // Newton steps from xR before step 1 gives up
+constexpr double kUlp = std::numeric_limits<double>::epsilon();
 
 }  // namespace
+
+RestartScreenCounters& restartScreenCounters() {
+    thread_local RestartScreenCounters counters;
+    return counters;
+}
 
 bool RestartScreen::prepare(const PointProblem& all, const std::vector<char>& R, const Vec3d& xWorld, double tau,
                             const GaussNewtonOptions& local) {
     all_ = &all, R_ = &R, tau_ = tau, local_ = local;
     test_ = AngleTest(tau);
     local_.fallbackToNlopt = false;
-    decidedByDowndate = decidedBySolve = 0;
+    decidedByBound = decidedByDowndate = decidedBySolve = 0;
     const int n = all.size();
     xR_ = (Eigen::Vector3d(xWorld[0], xWorld[1], xWorld[2]) - all.normalization.origin) / all.normalization.scale;
     terms_.resize(n);
+    centreDistance_.assign(n, 0.0);
     G_.setZero(), H_.setZero(), W_.setZero(), C_.setZero();
     m_ = 0;
+    kappa_ = 0.0;  // step 0 decides nothing until the setup below completes
     if (!(tau < 1.5) || !xR_.allFinite()) return false;
+    double sumG = 0.0, sumH = 0.0;
+    f_ = invCubes_ = 0.0;
+    rMinR_ = rMinAll_ = std::numeric_limits<double>::infinity();
     for (int i = 0; i < n; ++i) {
         if (!R[i]) continue;
         terms_[i] = viewModel(all.rays.centers[i], all.rays.bearings[i], xR_);
-        if (!(terms_[i].r > 0.0)) return false;
-        G_ += terms_[i].g, H_ += terms_[i].H, W_ += all.rays.bearings[i], C_ += all.rays.centers[i];
+        const ViewModel& t = terms_[i];
+        if (!(t.r > 0.0)) return false;
+        G_ += t.g, H_ += t.H, W_ += all.rays.bearings[i], C_ += all.rays.centers[i];
+        f_ += t.f, sumG += t.g.norm(), sumH += t.H.norm(), invCubes_ += 1.0 / (t.r * t.r * t.r);
+        rMinR_ = std::min(rMinR_, t.r);
         ++m_;
     }
-    return m_ >= 3;
+    if (m_ < 3) return false;
+    // Step 0's setup: the margins of every view at xR, the sums of its bound, the centres'
+    // distances from R's centroid.
+    gSlack_ = 64.0 * (m_ + 2) * kUlp * sumG, hSlack_ = 64.0 * (m_ + 2) * kUlp * sumH;
+    o_ = C_ / m_;
+    d1_ = d2_ = 0.0, d1Index_ = -1;
+    unit_.resize(n), margin_.resize(n), distance_.resize(n), outside_.clear();
+    sumSin2R2_ = sumSin2R4_ = sumR4_ = sumSinR3_ = maxVersine_ = 0.0;
+    minMarginR_ = std::numeric_limits<double>::infinity();
+    const double allowance = 1e-9 * tau;
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d& c = all.rays.centers[i];
+        const double r = R[i] ? terms_[i].r : (xR_ - c).norm();
+        const double theta = angularError(c, all.rays.bearings[i], xR_);
+        const double margin = (R[i] ? tau - theta : theta - tau) - allowance;
+        if (!(margin > 0.0) || !(r > 0.0) || !std::isfinite(r)) return true;  // kappa_ stays 0: steps 1 and 2 only
+        unit_[i] = (xR_ - c) / r, margin_[i] = margin, distance_[i] = r;
+        rMinAll_ = std::min(rMinAll_, r);
+        if (!R[i]) {
+            outside_.push_back(i);
+            continue;
+        }
+        const double sine = std::sin(theta) * (1.0 + 1e-12), r2 = r * r, r4 = r2 * r2;
+        sumSin2R2_ += sine * sine / r2, sumSin2R4_ += sine * sine / r4;
+        sumR4_ += 1.0 / r4, sumSinR3_ += sine / (r2 * r);
+        maxVersine_ = std::max(maxVersine_, terms_[i].f * (1.0 + 1e-12));
+        minMarginR_ = std::min(minMarginR_, margin);
+        const double d = (c - o_).norm();
+        centreDistance_[i] = d;
+        if (d > d1_) d2_ = d1_, d1_ = d, d1Index_ = i;
+        else if (d > d2_) d2_ = d;
+    }
+    kappa_ = minMarginR_;
+    return true;
 }
 
 bool RestartScreen::comesBack(int j) {
-    if (downdate(j)) return ++decidedByDowndate, true;
-    if (warmSolve(j)) return ++decidedBySolve, true;
+    RestartScreenCounters& counters = restartScreenCounters();
+    if (useBound && bound(j)) return ++decidedByBound, ++counters.byBound, true;
+    if (downdate(j)) return ++decidedByDowndate, ++counters.byDowndate, true;
+    if (warmSolve(j)) return ++decidedBySolve, ++counters.bySolve, true;
+    ++counters.notDecided;
     return false;
+}
+
+// Step 0 (restart_screen.hpp): Newton-Kantorovich at xR on R minus j in the metric of A, every
+// quantity from prepare()'s sums, j's own term and the views outside R.
+bool RestartScreen::bound(int j, double* radius) const {
+    if (!(kappa_ > 0.0) || !(*R_)[j] || m_ < 3) return false;
+    const PointProblem& all = *all_;
+    const ViewModel& t = terms_[j];
+    const Eigen::Matrix3d A = H_ - t.H;
+    const Eigen::Vector3d g = G_ - t.g;
+    // A's upper triangle (A symmetric), its cofactors, determinant and leading minors.
+    const double a00 = A(0, 0), a01 = A(0, 1), a02 = A(0, 2), a11 = A(1, 1), a12 = A(1, 2), a22 = A(2, 2);
+    const double c00 = a11 * a22 - a12 * a12, c01 = a02 * a12 - a01 * a22, c02 = a01 * a12 - a02 * a11;
+    const double c11 = a00 * a22 - a02 * a02, c12 = a01 * a02 - a00 * a12, c22 = a00 * a11 - a01 * a01;
+    const double det = a00 * c00 + a01 * c01 + a02 * c02;
+    if (!(a00 > 0.0 && c22 > 0.0 && det > 0.0)) return false;  // not positive definite
+    const double e2 = c00 + c11 + c22, trace = a00 + a11 + a22;
+    const double lambdaLow = det / e2 * (1.0 - 1e-6) - hSlack_;  // <= lambda_min of A and of the exact A
+    if (!(lambdaLow > 1e-7 * trace)) return false;              // condition above 1e7: not here
+    const double beta = 1.0 / lambdaLow, nu = std::sqrt(beta);   // ||v|| <= nu ||v||_A
+    if (!(beta * hSlack_ < 0.5)) return false;
+    const double betaZ = 1.0 / (1.0 - beta * hSlack_);  // ||(exact Hessian at xR)^{-1}|| in A's metric
+    // B = A^{-1} (adjugate / det), s = -B g, alpha >= ||exact Newton step||_A.
+    const double id = 1.0 / det;
+    const double b00 = c00 * id, b01 = c01 * id, b02 = c02 * id, b11 = c11 * id, b12 = c12 * id, b22 = c22 * id;
+    const Eigen::Vector3d s(-(b00 * g[0] + b01 * g[1] + b02 * g[2]), -(b01 * g[0] + b11 * g[1] + b12 * g[2]),
+                            -(b02 * g[0] + b12 * g[1] + b22 * g[2]));
+    const double alpha = betaZ * (std::sqrt(std::max(0.0, -g.dot(s))) * (1.0 + 1e-6) + nu * gSlack_);
+    const double rho = 2.0 * nu * alpha * (1.0 + 1e-9);  // B(xR, rho) holds the z-ball of radius 2 alpha >= t*
+    if (!std::isfinite(rho) || !(rho < 0.5 * rMinR_) || !(maxVersine_ < 0.9)) return false;
+    const double q = 1.0 - rho / rMinR_;
+    // X >= v^T Q v, Q = sum_{i in R - j} P_i / r_i^2 at xR, for ||v||_A <= 1.
+    const double ns = nu * std::sqrt(sumSin2R2_), hold = 1.0 + beta * hSlack_, cv = 1.0 - maxVersine_;
+    const double rootX = (ns + std::sqrt(ns * ns + cv * hold)) / cv, X = rootX * rootX;
+    // On the ball every view of R but j turns by phi <= ||P_i (x - xR)|| / (r_i - rho) <= 2 alpha rootX / q.
+    const double phi = 2.0 * alpha * rootX / q * (1.0 + 1e-9);
+    const double nu2 = nu * nu, nu3 = nu2 * nu;
+    const double omega = kThirdDerivativeSplit * (1.0 + 1e-9) / (q * q * q) *
+                         (nu2 * rootX * std::sqrt(sumSin2R4_) + 3.0 * nu2 * phi * rootX * std::sqrt(sumR4_) +
+                          nu3 * phi * sumSinR3_ + 2.0 * nu3 * phi * phi * invCubes_ + nu * X / rMinR_);
+    const double h = betaZ * omega * alpha;
+    if (!(h < 0.5 * (1.0 - 1e-9))) return false;
+    const double tz = 2.0 * alpha / (1.0 + std::sqrt(1.0 - 2.0 * h)) * (1.0 + 1e-9);  // ||x*_j - xR||_A <= tz
+    const double slack = 1e-9 * (1.0 + xR_.norm());  // the restart's solve: its point within slack of x*_j
+    const double mu = nu * tz * (1.0 + 1e-6) + slack;  // ||x*_j - xR|| (and its solve's point) <= mu
+    if (!(rMinAll_ > 2.0 * mu)) return false;
+    // The views of R but j: angle moved <= (r_i rootX tz + slack) / (r_i - mu).
+    if (!((rootX * tz + slack / rMinR_) / (1.0 - mu / rMinR_) < minMarginR_)) return false;
+    // View j and the views outside R: ||P_i (x - xR)|| <= sqrt(trace(P_i B P_i)) ||x - xR||_A.
+    const double traceB = b00 + b11 + b22;
+    const auto moved = [&](int i) {
+        const Eigen::Vector3d& u = unit_[i];
+        const double uBu = b00 * u[0] * u[0] + b11 * u[1] * u[1] + b22 * u[2] * u[2] +
+                           2.0 * (b01 * u[0] * u[1] + b02 * u[0] * u[2] + b12 * u[1] * u[2]);
+        const double across = std::sqrt(std::max(0.0, traceB - uBu) * (1.0 + 1e-6) + 1e-12 * traceB);
+        return (across * tz + slack) / (distance_[i] - mu);
+    };
+    if (!(moved(j) < margin_[j])) return false;
+    for (int i : outside_)
+        if (!(moved(i) < margin_[i])) return false;
+    const int m1 = m_ - 1;
+    const double dMax = j == d1Index_ ? d2_ : d1_, shift = centreDistance_[j] / m1;
+    const double scaleLow = (dMax - shift) * (1.0 - 1e-9), scaleHigh = (dMax + shift) * (1.0 + 1e-9);
+    if (!(scaleLow > 0.0)) return false;
+    if (!(rMinR_ > 2.0 * kAtCentreFactor * all.minDistance * scaleHigh + 2.0 * mu)) return false;  // off the centres
+    const Eigen::Vector3d origin = o_ + (o_ - all.rays.centers[j]) / m1;
+    if (!((xR_ - origin).norm() + mu < 0.5 * all.maxDistance * scaleLow)) return false;  // inside rho of R minus j
+    // F_j(x*_j) <= F_j(xR) = F(xR) - f_j(xR) (x*_j minimizes F_j, convex on the z-ball).
+    const double fj = (f_ - t.f) * (1.0 + 1e-9) + 64.0 * (m_ + 2) * kUlp * f_;
+    const double farLimit = 1.0 - (W_ - all.rays.bearings[j]).norm() / m1;
+    if (!(farLimit - 2.0 / (kFarFraction * all.maxDistance) > fj / m1)) return false;
+    if (radius) *radius = mu;
+    return true;
 }
 
 // Every view on R's side of tau at any point within mu of x (its angle moved by mu / (r_i - mu)),

@@ -23,7 +23,43 @@ namespace detail {
  * clean track every restart does; the screen says so without solveAllViews' pipeline
  * (normalization, algebraic start, local solve from it, classification, angular errors).
  *
- * comesBack(j) is true only when it shows that outcome, in two steps:
+ * comesBack(j) is true only when it shows that outcome, in three steps:
+ * 0. The bound: O(1) per restart after prepare()'s O(n) pass, plus O(1) per view outside R
+ *    (doc/restart_screen.md derives it). F_j = sum_{i in R, i != j} f_i, f_i = 1 - cos theta_i
+ *    (viewModel's term; its H is the exact Hessian, not a Gauss-Newton model). At xR: A = H - H_j,
+ *    g = G - g_j (R's sums minus j's), B = A^{-1}, s = -B g. Newton-Kantorovich in A's metric
+ *    (z = A^{1/2} (x - xR), so the Hessian at xR is I):
+ *    - beta = 1 / lambda_low >= ||B||, lambda_low = det A / e2(A) (e2 the sum of the 2x2 principal
+ *      minors: lambda_mid lambda_max <= e2), nu = sqrt(beta): ||v|| <= nu ||v||_A;
+ *    - alpha >= ||s||_A = sqrt(-g.s) (the z-step);
+ *    - omega >= sup |D^3 F_j(x)[v,v,v]| over ||v||_A <= 1 and x on the ball ||x - xR||_A <= 2 alpha
+ *      (inside B(xR, rho), rho = 2 nu alpha), from each view's split third-derivative bound
+ *      |D^3 f_i(x)[v,v,v]| <= 6 (||v||^2 ||P_i v|| sin theta_i + ||v|| ||P_i v||^2) / r_i(x)^3
+ *      (kThirdDerivativeSplit; the plain bound is 3 ||v||^3 / r^3, kThirdDerivative; both
+ *      sharp-constant forms are checked against finite differences in test_restart_screen), with
+ *      r_i(x) >= q r_i (q = 1 - rho / r_min), ||P_i(x) v|| <= ||P_i v|| + ||v|| phi and
+ *      sin theta_i(x) <= sin theta_i + phi, phi = 2 alpha rootX / q the largest turn of a view of
+ *      R on the ball, and Cauchy-Schwarz against X >= sum_{i in R - j} ||P_i v||^2 / r_i^2 (from
+ *      v^T A v <= 1 and H_i = P_i / r_i^2 - ((1 - cos theta_i) P_i - u_i b_i^T - b_i u_i^T) / r_i^2,
+ *      b_i = P_i w_i: X (1 - max(1 - cos theta)) - 2 nu S sqrt(X) <= 1, S^2 = sum sin^2 / r^2);
+ *    - h = omega alpha < 1/2: F_j has a unique stationary point x*_j with ||x*_j - xR||_A <= t =
+ *      2 alpha / (1 + sqrt(1 - 2h)), F_j is strictly convex on that ball, so F_j(x*_j) <= F_j(xR)
+ *      = F(xR) - f_j(xR), and ||x*_j - xR|| <= mu = nu t.
+ *    Decided when, with each view's margin at xR computed once (m_i = tau - theta_i for the views
+ *    of R, theta_i - tau for the others, angularError(), less 1e-9 tau):
+ *    - the views of R but j turn by at most (rootX t r_i + e) / (r_i - mu) < min_R m_i, view j and
+ *      every view outside R by at most (sqrt(trace(P_i B P_i)) t + e) / (r_i - mu) < m_i
+ *      (||P_i (x - xR)|| <= ||P_i A^{-1/2}|| ||x - xR||_A; trace(P B P) = trace B - u^T B u);
+ *      e = 1e-9 (1 + ||xR||) covers the restart's own solve (it stops at 1e-13 (1 + ||x||));
+ *    - min_i r_i > 2 mu over every view; min_{i in R} r_i > 2 kAtCentreFactor eps scale_hi + 2 mu;
+ *      ||xR - origin_j|| + mu < rho scale_lo / 2 (step 1's constraint tests): origin_j = R minus
+ *      j's centroid = o + (o - c_j) / (m - 1) (o R's centroid), so its scale is within
+ *      D_j / (m - 1) of the largest D_i = ||c_i - o|| but j's (the first or second largest);
+ *    - the far point along R minus j's mean bearing scores above (F(xR) - f_j(xR)) / (m - 1)
+ *      as in step 1.
+ *    Round-off: the sums G and H carry 64 (m + 2) ulps of sum ||g_i||, sum ||H_i||_F (they widen
+ *    alpha, beta and X); lambda_low keeps 1e-6 of itself (A's condition capped at 1e7); mu and t
+ *    1e-6 of themselves; every other comparison a relative 1e-9.
  * 1. R's local model at its point xR downdated by view j (the sum of R's view terms minus j's,
  *    gauss_newton.hpp's viewModel): Newton steps from xR, one pass over the views each, until a
  *    step contracts (||s_k|| <= 0.1 ||s_{k-1}||, the quadratic regime; at most three passes).
@@ -49,8 +85,15 @@ public:
     /** True only when the restart from R minus view j (a view of R) comes straight back to R. */
     bool comesBack(int j);
 
+    int decidedByBound = 0;     //!< comesBack() true by step 0 since prepare()
     int decidedByDowndate = 0;  //!< comesBack() true by step 1 since prepare()
     int decidedBySolve = 0;     //!< comesBack() true by step 2 since prepare()
+
+    /** Step 0 alone (for the tests): true only when the bound shows the restart comes back; then
+     * *radius (if given) is mu, the bound on ||x*_j - xR|| in `all`'s normalized frame. */
+    bool bound(int j, double* radius = nullptr) const;
+
+    bool useBound = true;  //!< run step 0 (false: steps 1 and 2 only, as at fcf3c0b)
 
 private:
     bool downdate(int j);
@@ -68,7 +111,36 @@ private:
     Eigen::Vector3d xR_, G_, W_, C_;
     Eigen::Matrix3d H_;
     int m_ = 0;
+    // Step 0's O(n) setup (prepare()): D_i = ||c_i - o|| for the views of R (o R's centroid),
+    // the two largest and the first's index; F(xR); sum_{i in R} 1 / r_i^3; min r_i over R and
+    // over every view; kappa; the round-off allowances of the sums G and H.
+    std::vector<double> centreDistance_;
+    double d1_ = 0.0, d2_ = 0.0, f_ = 0.0, invCubes_ = 0.0, rMinR_ = 0.0, rMinAll_ = 0.0, kappa_ = 0.0;
+    double gSlack_ = 0.0, hSlack_ = 0.0;
+    // Per view: the unit direction (xR - c_i) / r_i, the margin m_i and r_i; the views outside R.
+    std::vector<Eigen::Vector3d> unit_;
+    std::vector<double> margin_, distance_;
+    std::vector<int> outside_;
+    // Over R: sums of sin^2 theta / r^2, sin^2 theta / r^4, 1 / r^4, sin theta / r^3 (and invCubes_,
+    // 1 / r^3); the largest 1 - cos theta; the smallest margin.
+    double sumSin2R2_ = 0.0, sumSin2R4_ = 0.0, sumR4_ = 0.0, sumSinR3_ = 0.0, maxVersine_ = 0.0;
+    double minMarginR_ = 0.0;
+    int d1Index_ = -1;
+    Eigen::Vector3d o_;
 };
+
+/** Counts of the screen's decisions on this thread (bench_consensus_cost prints them). */
+struct RestartScreenCounters {
+    long long byBound = 0, byDowndate = 0, bySolve = 0, notDecided = 0;
+};
+RestartScreenCounters& restartScreenCounters();
+
+/** The sharp bound of one view's third derivative (restart_screen.md): for f(x) = 1 - w.(x - c) /
+ * ||x - c|| (||w|| = 1), |D^3 f(x)[h,h,h]| <= kThirdDerivative ||h||^3 / ||x - c||^3. */
+constexpr double kThirdDerivative = 3.0;
+/** The split form step 0 uses: |D^3 f(x)[v,v,v]| <= kThirdDerivativeSplit (||v||^2 ||P v|| sin theta
+ * + ||v|| ||P v||^2) / ||x - c||^3, P = I - u u^T, u = (x - c) / ||x - c||, theta = angle(w, u). */
+constexpr double kThirdDerivativeSplit = 6.0;
 
 }  // namespace detail
 }  // namespace fisheyetri
