@@ -31,6 +31,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_rigorous_pd.cpp
   test_observations.cpp
   test_consensus.cpp
+  test_restart_screen.cpp
   test_angle_test.cpp
   test_rotation.cpp
   test_certificate_weighted.cpp
