@@ -19,6 +19,26 @@ namespace {
 constexpr int kMaxDowndatePasses = 3;  // Newton steps from xR before step 1 gives up
 constexpr double kUlp = std::numeric_limits<double>::epsilon();
 
+// The largest eigenvalue of the symmetric 3x3 matrix M (its upper triangle), by the
+// trigonometric closed form, rounded up by 1e-9 of the spectrum's scale.
+double largestEigenvalue(const Eigen::Matrix3d& M) {
+    const double q = (M(0, 0) + M(1, 1) + M(2, 2)) / 3.0;
+    const double p1 = M(0, 1) * M(0, 1) + M(0, 2) * M(0, 2) + M(1, 2) * M(1, 2);
+    const double d0 = M(0, 0) - q, d1 = M(1, 1) - q, d2 = M(2, 2) - q;
+    const double p = std::sqrt((d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * p1) / 6.0);
+    if (!(p > 0.0)) return q + 1e-9 * std::abs(q);
+    // det((M - q I) / p) / 2 = cos(3 phi)
+    const double b01 = M(0, 1) / p, b02 = M(0, 2) / p, b12 = M(1, 2) / p, e0 = d0 / p, e1 = d1 / p, e2 = d2 / p;
+    const double half = 0.5 * (e0 * (e1 * e2 - b12 * b12) - b01 * (b01 * e2 - b12 * b02) + b02 * (b01 * b12 - e1 * b02));
+    const double phi = std::acos(std::min(1.0, std::max(-1.0, half))) / 3.0;
+    return q + 2.0 * p * std::cos(phi) + 1e-9 * (std::abs(q) + 2.0 * p);
+}
+
+// L^{-1} M L^{-T} for the lower-triangular Li = L^{-1} (M symmetric, full).
+Eigen::Matrix3d congruence(const Eigen::Matrix3d& Li, const Eigen::Matrix3d& M) {
+    return Li * M * Li.transpose();
+}
+
 }  // namespace
 
 RestartScreenCounters& restartScreenCounters() {
@@ -60,7 +80,9 @@ bool RestartScreen::prepare(const PointProblem& all, const std::vector<char>& R,
     o_ = C_ / m_;
     d1_ = d2_ = 0.0, d1Index_ = -1;
     unit_.resize(n), margin_.resize(n), distance_.resize(n), outside_.clear();
-    sumSin2R2_ = sumSin2R4_ = sumR4_ = sumSinR3_ = maxVersine_ = 0.0;
+    sumSin2R4_ = sumR4_ = sumSinR3_ = 0.0;
+    Q2_.setZero(), Q3_.setZero();
+    double sumQ2 = 0.0, sumQ3 = 0.0;
     minMarginR_ = std::numeric_limits<double>::infinity();
     const double allowance = 1e-9 * tau;
     for (int i = 0; i < n; ++i) {
@@ -76,15 +98,16 @@ bool RestartScreen::prepare(const PointProblem& all, const std::vector<char>& R,
             continue;
         }
         const double sine = std::sin(theta) * (1.0 + 1e-12), r2 = r * r, r4 = r2 * r2;
-        sumSin2R2_ += sine * sine / r2, sumSin2R4_ += sine * sine / r4;
-        sumR4_ += 1.0 / r4, sumSinR3_ += sine / (r2 * r);
-        maxVersine_ = std::max(maxVersine_, terms_[i].f * (1.0 + 1e-12));
+        sumSin2R4_ += sine * sine / r4, sumR4_ += 1.0 / r4, sumSinR3_ += sine / (r2 * r);
+        const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - unit_[i] * unit_[i].transpose();
+        Q2_ += P / r2, Q3_ += P / (r2 * r), sumQ2 += 2.0 / r2, sumQ3 += 2.0 / (r2 * r);
         minMarginR_ = std::min(minMarginR_, margin);
         const double d = (c - o_).norm();
         centreDistance_[i] = d;
         if (d > d1_) d2_ = d1_, d1_ = d, d1Index_ = i;
         else if (d > d2_) d2_ = d;
     }
+    qSlack2_ = 64.0 * (m_ + 2) * kUlp * sumQ2, qSlack3_ = 64.0 * (m_ + 2) * kUlp * sumQ3;
     kappa_ = minMarginR_;
     return true;
 }
@@ -125,17 +148,31 @@ bool RestartScreen::bound(int j, double* radius) const {
                             -(b02 * g[0] + b12 * g[1] + b22 * g[2]));
     const double alpha = betaZ * (std::sqrt(std::max(0.0, -g.dot(s))) * (1.0 + 1e-6) + nu * gSlack_);
     const double rho = 2.0 * nu * alpha * (1.0 + 1e-9);  // B(xR, rho) holds the z-ball of radius 2 alpha >= t*
-    if (!std::isfinite(rho) || !(rho < 0.5 * rMinR_) || !(maxVersine_ < 0.9)) return false;
+    if (!std::isfinite(rho) || !(rho < 0.5 * rMinR_)) return false;
     const double q = 1.0 - rho / rMinR_;
-    // X >= v^T Q v, Q = sum_{i in R - j} P_i / r_i^2 at xR, for ||v||_A <= 1.
-    const double ns = nu * std::sqrt(sumSin2R2_), hold = 1.0 + beta * hSlack_, cv = 1.0 - maxVersine_;
-    const double rootX = (ns + std::sqrt(ns * ns + cv * hold)) / cv, X = rootX * rootX;
+    // X = sup v^T Q v and X3 = sup v^T Q3 v over ||v||_A <= 1, Q = sum_{i in R - j} P_i / r_i^2,
+    // Q3 = sum P_i / r_i^3 at xR: the largest eigenvalues of L^{-1} Q L^{-T}, A = L L^T.
+    const double l00 = std::sqrt(a00), l10 = a01 / l00, l20 = a02 / l00;
+    const double l11 = std::sqrt(a11 - l10 * l10), l21 = (a12 - l20 * l10) / l11;
+    const double l22 = std::sqrt(a22 - l20 * l20 - l21 * l21);
+    if (!(l11 > 0.0) || !(l22 > 0.0)) return false;
+    Eigen::Matrix3d Li = Eigen::Matrix3d::Zero();
+    Li(0, 0) = 1.0 / l00, Li(1, 1) = 1.0 / l11, Li(2, 2) = 1.0 / l22;
+    Li(1, 0) = -l10 * Li(0, 0) / l11;
+    Li(2, 1) = -l21 * Li(1, 1) / l22;
+    Li(2, 0) = -(l20 * Li(0, 0) + l21 * Li(1, 0)) / l22;
+    const Eigen::Matrix3d Pj = Eigen::Matrix3d::Identity() - unit_[j] * unit_[j].transpose();
+    const double rj = terms_[j].r;
+    const double X = largestEigenvalue(congruence(Li, Q2_ - Pj / (rj * rj))) * (1.0 + 1e-6) + qSlack2_ * beta;
+    const double X3 = largestEigenvalue(congruence(Li, Q3_ - Pj / (rj * rj * rj))) * (1.0 + 1e-6) + qSlack3_ * beta;
+    if (!(X > 0.0) || !(X3 > 0.0)) return false;
+    const double rootX = std::sqrt(X);
     // On the ball every view of R but j turns by phi <= ||P_i (x - xR)|| / (r_i - rho) <= 2 alpha rootX / q.
     const double phi = 2.0 * alpha * rootX / q * (1.0 + 1e-9);
     const double nu2 = nu * nu, nu3 = nu2 * nu;
     const double omega = kThirdDerivativeSplit * (1.0 + 1e-9) / (q * q * q) *
                          (nu2 * rootX * std::sqrt(sumSin2R4_) + 3.0 * nu2 * phi * rootX * std::sqrt(sumR4_) +
-                          nu3 * phi * sumSinR3_ + 2.0 * nu3 * phi * phi * invCubes_ + nu * X / rMinR_);
+                          nu3 * phi * sumSinR3_ + 2.0 * nu3 * phi * phi * invCubes_ + nu * X3);
     const double h = betaZ * omega * alpha;
     if (!(h < 0.5 * (1.0 - 1e-9))) return false;
     const double tz = 2.0 * alpha / (1.0 + std::sqrt(1.0 - 2.0 * h)) * (1.0 + 1e-9);  // ||x*_j - xR||_A <= tz

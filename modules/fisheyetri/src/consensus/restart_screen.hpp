@@ -39,9 +39,12 @@ namespace detail {
  *      sharp-constant forms are checked against finite differences in test_restart_screen), with
  *      r_i(x) >= q r_i (q = 1 - rho / r_min), ||P_i(x) v|| <= ||P_i v|| + ||v|| phi and
  *      sin theta_i(x) <= sin theta_i + phi, phi = 2 alpha rootX / q the largest turn of a view of
- *      R on the ball, and Cauchy-Schwarz against X >= sum_{i in R - j} ||P_i v||^2 / r_i^2 (from
- *      v^T A v <= 1 and H_i = P_i / r_i^2 - ((1 - cos theta_i) P_i - u_i b_i^T - b_i u_i^T) / r_i^2,
- *      b_i = P_i w_i: X (1 - max(1 - cos theta)) - 2 nu S sqrt(X) <= 1, S^2 = sum sin^2 / r^2);
+ *      R on the ball, and Cauchy-Schwarz against X = sup v^T Q v and X3 = sup v^T Q3 v over
+ *      ||v||_A <= 1, Q = sum_{i in R - j} P_i / r_i^2, Q3 = sum P_i / r_i^3 at xR (prepare() sums
+ *      them over R; j's term is subtracted): the largest eigenvalues of L^{-1} Q L^{-T} and
+ *      L^{-1} Q3 L^{-T}, A = L L^T (3x3 Cholesky, closed-form eigenvalue), giving
+ *      omega = 6 / q^3 (nu^2 sqrt(X) T1 + 3 nu^2 phi sqrt(X) T2 + nu^3 phi T3 + 2 nu^3 phi^2 T4
+ *      + nu X3), T1^2 = sum sin^2 / r^4, T2^2 = sum 1 / r^4, T3 = sum sin / r^3, T4 = sum 1 / r^3;
  *    - h = omega alpha < 1/2: F_j has a unique stationary point x*_j with ||x*_j - xR||_A <= t =
  *      2 alpha / (1 + sqrt(1 - 2h)), F_j is strictly convex on that ball, so F_j(x*_j) <= F_j(xR)
  *      = F(xR) - f_j(xR), and ||x*_j - xR|| <= mu = nu t.
@@ -57,8 +60,8 @@ namespace detail {
  *      D_j / (m - 1) of the largest D_i = ||c_i - o|| but j's (the first or second largest);
  *    - the far point along R minus j's mean bearing scores above (F(xR) - f_j(xR)) / (m - 1)
  *      as in step 1.
- *    Round-off: the sums G and H carry 64 (m + 2) ulps of sum ||g_i||, sum ||H_i||_F (they widen
- *    alpha, beta and X); lambda_low keeps 1e-6 of itself (A's condition capped at 1e7); mu and t
+ *    Round-off: the sums G, H, Q, Q3 carry 64 (m + 2) ulps of the sums of their terms' norms
+ *    (they widen alpha, beta, X and X3); the eigenvalues 1e-6 of themselves; lambda_low keeps 1e-6 of itself (A's condition capped at 1e7); mu and t
  *    1e-6 of themselves; every other comparison a relative 1e-9.
  * 1. R's local model at its point xR downdated by view j (the sum of R's view terms minus j's,
  *    gauss_newton.hpp's viewModel): Newton steps from xR, one pass over the views each, until a
@@ -121,9 +124,11 @@ private:
     std::vector<Eigen::Vector3d> unit_;
     std::vector<double> margin_, distance_;
     std::vector<int> outside_;
-    // Over R: sums of sin^2 theta / r^2, sin^2 theta / r^4, 1 / r^4, sin theta / r^3 (and invCubes_,
-    // 1 / r^3); the largest 1 - cos theta; the smallest margin.
-    double sumSin2R2_ = 0.0, sumSin2R4_ = 0.0, sumR4_ = 0.0, sumSinR3_ = 0.0, maxVersine_ = 0.0;
+    // Over R: sums of sin^2 theta / r^4, 1 / r^4, sin theta / r^3 (and invCubes_, 1 / r^3), of
+    // P_i / r_i^2 and P_i / r_i^3 (P_i = I - u_i u_i^T) with their round-off allowances; the
+    // smallest margin.
+    double sumSin2R4_ = 0.0, sumR4_ = 0.0, sumSinR3_ = 0.0, qSlack2_ = 0.0, qSlack3_ = 0.0;
+    Eigen::Matrix3d Q2_, Q3_;
     double minMarginR_ = 0.0;
     int d1Index_ = -1;
     Eigen::Vector3d o_;
