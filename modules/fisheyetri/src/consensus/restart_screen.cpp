@@ -19,19 +19,15 @@ namespace {
 constexpr int kMaxDowndatePasses = 3;  // Newton steps from xR before step 1 gives up
 constexpr double kUlp = std::numeric_limits<double>::epsilon();
 
-// The largest eigenvalue of the symmetric 3x3 matrix M (its upper triangle), by the
-// trigonometric closed form, rounded up by 1e-9 of the spectrum's scale.
-double largestEigenvalue(const Eigen::Matrix3d& M) {
+// An upper bound of the largest eigenvalue of the symmetric 3x3 matrix M: with q = trace / 3 and
+// p = ||M - q I||_F / sqrt(6), the eigenvalues are q + 2 p cos(phi + 2 pi k / 3), so lambda_max
+// <= q + 2 p (no arccosine), rounded up by 1e-9 of the spectrum's scale.
+double largestEigenvalueBound(const Eigen::Matrix3d& M) {
     const double q = (M(0, 0) + M(1, 1) + M(2, 2)) / 3.0;
     const double p1 = M(0, 1) * M(0, 1) + M(0, 2) * M(0, 2) + M(1, 2) * M(1, 2);
     const double d0 = M(0, 0) - q, d1 = M(1, 1) - q, d2 = M(2, 2) - q;
     const double p = std::sqrt((d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * p1) / 6.0);
-    if (!(p > 0.0)) return q + 1e-9 * std::abs(q);
-    // det((M - q I) / p) / 2 = cos(3 phi)
-    const double b01 = M(0, 1) / p, b02 = M(0, 2) / p, b12 = M(1, 2) / p, e0 = d0 / p, e1 = d1 / p, e2 = d2 / p;
-    const double half = 0.5 * (e0 * (e1 * e2 - b12 * b12) - b01 * (b01 * e2 - b12 * b02) + b02 * (b01 * b12 - e1 * b02));
-    const double phi = std::acos(std::min(1.0, std::max(-1.0, half))) / 3.0;
-    return q + 2.0 * p * std::cos(phi) + 1e-9 * (std::abs(q) + 2.0 * p);
+    return q + 2.0 * p + 1e-9 * (std::abs(q) + 2.0 * p);
 }
 
 // L^{-1} M L^{-T} for the lower-triangular Li = L^{-1} (M symmetric, full).
@@ -97,7 +93,7 @@ bool RestartScreen::prepare(const PointProblem& all, const std::vector<char>& R,
             outside_.push_back(i);
             continue;
         }
-        const double sine = std::sin(theta) * (1.0 + 1e-12), r2 = r * r, r4 = r2 * r2;
+        const double sine = unit_[i].cross(all.rays.bearings[i]).norm() * (1.0 + 1e-12), r2 = r * r, r4 = r2 * r2;
         sumSin2R4_ += sine * sine / r4, sumR4_ += 1.0 / r4, sumSinR3_ += sine / (r2 * r);
         const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - unit_[i] * unit_[i].transpose();
         Q2_ += P / r2, Q3_ += P / (r2 * r), sumQ2 += 2.0 / r2, sumQ3 += 2.0 / (r2 * r);
@@ -163,8 +159,8 @@ bool RestartScreen::bound(int j, double* radius) const {
     Li(2, 0) = -(l20 * Li(0, 0) + l21 * Li(1, 0)) / l22;
     const Eigen::Matrix3d Pj = Eigen::Matrix3d::Identity() - unit_[j] * unit_[j].transpose();
     const double rj = terms_[j].r;
-    const double X = largestEigenvalue(congruence(Li, Q2_ - Pj / (rj * rj))) * (1.0 + 1e-6) + qSlack2_ * beta;
-    const double X3 = largestEigenvalue(congruence(Li, Q3_ - Pj / (rj * rj * rj))) * (1.0 + 1e-6) + qSlack3_ * beta;
+    const double X = largestEigenvalueBound(congruence(Li, Q2_ - Pj / (rj * rj))) * (1.0 + 1e-6) + qSlack2_ * beta;
+    const double X3 = largestEigenvalueBound(congruence(Li, Q3_ - Pj / (rj * rj * rj))) * (1.0 + 1e-6) + qSlack3_ * beta;
     if (!(X > 0.0) || !(X3 > 0.0)) return false;
     const double rootX = std::sqrt(X);
     // On the ball every view of R but j turns by phi <= ||P_i (x - xR)|| / (r_i - rho) <= 2 alpha rootX / q.

@@ -42,7 +42,8 @@ namespace detail {
  *      R on the ball, and Cauchy-Schwarz against X = sup v^T Q v and X3 = sup v^T Q3 v over
  *      ||v||_A <= 1, Q = sum_{i in R - j} P_i / r_i^2, Q3 = sum P_i / r_i^3 at xR (prepare() sums
  *      them over R; j's term is subtracted): the largest eigenvalues of L^{-1} Q L^{-T} and
- *      L^{-1} Q3 L^{-T}, A = L L^T (3x3 Cholesky, closed-form eigenvalue), giving
+ *      L^{-1} Q3 L^{-T}, A = L L^T (3x3 Cholesky), bounded by q + 2p (q = trace / 3,
+ *      p = ||M - q I||_F / sqrt 6: the trigonometric form's cos <= 1, no arccosine), giving
  *      omega = 6 / q^3 (nu^2 sqrt(X) T1 + 3 nu^2 phi sqrt(X) T2 + nu^3 phi T3 + 2 nu^3 phi^2 T4
  *      + nu X3), T1^2 = sum sin^2 / r^4, T2^2 = sum 1 / r^4, T3 = sum sin / r^3, T4 = sum 1 / r^3;
  *    - h = omega alpha < 1/2: F_j has a unique stationary point x*_j with ||x*_j - xR||_A <= t =
