@@ -126,7 +126,7 @@ TEST(RestartScreen, ThirdDerivativeOfAViewIsBoundedByTheSharpConstants) {
 // exploration's own solve on R minus j (solveAllViews, METHOD_AUTO without certificates) ends
 // within mu of xR (normalized frame), below F_j(xR), with every view of R within tau and every
 // other beyond it. With tau a hair (1e-6) below the largest angle of R's views at that point
-// (the restart does not come back), step 0 never says it does. It must decide a fair share of
+// (the restart does not come back) but above their largest angle at xR, step 0 never says it does. It must decide a fair share of
 // the restarts (it is step 0's point).
 TEST(RestartScreen, BoundDecidesOnlyRestartsThatComeBack) {
     forward_tracks::Settings settings;
@@ -163,8 +163,8 @@ TEST(RestartScreen, BoundDecidesOnlyRestartsThatComeBack) {
             int m = 0;
             for (int i = 0; i < n; ++i) m += R[i] = at.inliers[i] ? 1 : 0;
             if (m < 4) continue;
-            const Eigen::Vector3d xR = (Eigen::Vector3d(at.point[0], at.point[1], at.point[2]) - all.normalization.origin) /
-                                       all.normalization.scale;
+            const Eigen::Vector3d xRw(at.point[0], at.point[1], at.point[2]);  // world frame
+            const Eigen::Vector3d xR = (xRw - all.normalization.origin) / all.normalization.scale;
             if (!screen.prepare(all, R, at.point, tau, explore.automatic.local)) continue;
             for (int j = 0; j < n; ++j) {
                 if (!R[j]) continue;
@@ -185,20 +185,23 @@ TEST(RestartScreen, BoundDecidesOnlyRestartsThatComeBack) {
                 const Eigen::Vector3d x = (xw - all.normalization.origin) / all.normalization.scale;
                 EXPECT_LE((x - xR).norm(), mu) << what;
                 worstShare = std::max(worstShare, (x - xR).norm() / mu);
-                double fAt = 0.0, fR = 0.0, T = 0.0;
+                double fAt = 0.0, fR = 0.0, T = 0.0, TR = 0.0;  // R's largest angle at x_j and at xR
                 for (int i = 0; i < n; ++i) {
                     const double e = detail::angularError(rays.centers[i], rays.bearings[i].normalized(), xw);
                     if (R[i]) EXPECT_LE(e, tau) << what << " view " << i;
                     else EXPECT_GT(e, tau) << what << " view " << i;
-                    if (R[i]) T = std::max(T, e);
+                    if (R[i]) T = std::max(T, e), TR = std::max(TR, detail::angularError(rays.centers[i], rays.bearings[i].normalized(), xRw));
                     if (!R[i] || i == j) continue;
                     fAt += detail::viewModel(all.rays.centers[i], all.rays.bearings[i], x).f;
                     fR += detail::viewModel(all.rays.centers[i], all.rays.bearings[i], xR).f;
                 }
                 EXPECT_LE(fAt, fR * (1.0 + 1e-12)) << what;
                 // A hair below T the restart's point has a view of R beyond tau: step 0 must refuse.
+                // Where that tau is still above R's angles at xR (every margin at xR positive), the
+                // refusal rests on the bound, not on prepare().
                 detail::RestartScreen below;
-                if (below.prepare(all, R, at.point, T * (1.0 - 1e-6), explore.automatic.local)) {
+                const double tauBelow = T * (1.0 - 1e-6);
+                if (tauBelow > TR * (1.0 + 1e-6) && below.prepare(all, R, at.point, tauBelow, explore.automatic.local)) {
                     ++tried;
                     wronglyBack += below.bound(j);
                 }
@@ -211,4 +214,5 @@ TEST(RestartScreen, BoundDecidesOnlyRestartsThatComeBack) {
     EXPECT_GE(decided, restarts / 5);
     EXPECT_GE(withOutside, 20);
     EXPECT_EQ(wronglyBack, 0);
+    EXPECT_GE(tried, 200);
 }
