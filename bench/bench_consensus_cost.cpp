@@ -4,7 +4,9 @@
 // METHOD_AUTO and with METHOD_ALGEBRAIC. Prints per track-length bin: mean and worst CPU per
 // track of each, the solves per track of the at-point iteration (full: with the certificates;
 // explore: the MSAC restarts' local solve only), the pair hypotheses per track and the MSAC
-// restarts run and screened out (detail::robustPointCounters). With --dump FILE, one line per
+// restarts run and screened out (detail::robustPointCounters), and per track how AUTO's restart
+// screen decided them (detail::restartScreenCounters: step 0's bound, the downdate, the warm
+// solve, not decided; restart_screen.hpp) with step 0's share. With --dump FILE, one line per
 // track and method (status, exact, certifiedBy, point and residual in hex, inliers) to compare
 // two builds' outcomes bit for bit (diff the files).
 //
