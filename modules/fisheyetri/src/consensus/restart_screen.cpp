@@ -20,8 +20,8 @@ constexpr int kMaxDowndatePasses = 3;  // Newton steps from xR before step 1 giv
 constexpr double kUlp = std::numeric_limits<double>::epsilon();
 
 // An upper bound of the largest eigenvalue of the symmetric 3x3 matrix M: with q = trace / 3 and
-// p = ||M - q I||_F / sqrt(6), the eigenvalues are q + 2 p cos(phi + 2 pi k / 3), so lambda_max
-// <= q + 2 p (no arccosine), rounded up by 1e-9 of the spectrum's scale.
+// p = ||M - q I||_F / sqrt(6), the eigenvalues are q + 2 p cos(phi + 2 pi l / 3), l = 0, 1, 2, so
+// lambda_max <= q + 2 p (no arccosine), rounded up by 1e-9 of the spectrum's scale.
 double largestEigenvalueBound(const Eigen::Matrix3d& M) {
     const double q = (M(0, 0) + M(1, 1) + M(2, 2)) / 3.0;
     const double p1 = M(0, 1) * M(0, 1) + M(0, 2) * M(0, 2) + M(1, 2) * M(1, 2);

@@ -38,12 +38,12 @@ namespace detail {
  *      (kThirdDerivativeSplit; the plain bound is 3 ||v||^3 / r^3, kThirdDerivative; both
  *      sharp-constant forms are checked against finite differences in test_restart_screen), with
  *      r_i(x) >= q r_i (q = 1 - rho / r_min), ||P_i(x) v|| <= ||P_i v|| + ||v|| phi and
- *      sin theta_i(x) <= sin theta_i + phi, phi = 2 alpha rootX / q the largest turn of a view of
+ *      sin theta_i(x) <= sin theta_i + phi, phi = 2 alpha sqrt(X) / q the largest turn of a view of
  *      R on the ball, and Cauchy-Schwarz against X = sup v^T Q v and X3 = sup v^T Q3 v over
  *      ||v||_A <= 1, Q = sum_{i in R - j} P_i / r_i^2, Q3 = sum P_i / r_i^3 at xR (prepare() sums
  *      them over R; j's term is subtracted): the largest eigenvalues of L^{-1} Q L^{-T} and
- *      L^{-1} Q3 L^{-T}, A = L L^T (3x3 Cholesky), bounded by q + 2p (q = trace / 3,
- *      p = ||M - q I||_F / sqrt 6: the trigonometric form's cos <= 1, no arccosine), giving
+ *      L^{-1} Q3 L^{-T}, A = L L^T (3x3 Cholesky), bounded by k + 2p (k = trace / 3,
+ *      p = ||M - k I||_F / sqrt 6: the trigonometric form's cos <= 1, no arccosine), giving
  *      omega = 6 / q^3 (nu^2 sqrt(X) T1 + 3 nu^2 phi sqrt(X) T2 + nu^3 phi T3 + 2 nu^3 phi^2 T4
  *      + nu X3), T1^2 = sum sin^2 / r^4, T2^2 = sum 1 / r^4, T3 = sum sin / r^3, T4 = sum 1 / r^3;
  *    - h = omega alpha < 1/2: F_j has a unique stationary point x*_j with ||x*_j - xR||_A <= t =
@@ -51,7 +51,7 @@ namespace detail {
  *      = F(xR) - f_j(xR), and ||x*_j - xR|| <= mu = nu t.
  *    Decided when, with each view's margin at xR computed once (m_i = tau - theta_i for the views
  *    of R, theta_i - tau for the others, angularError(), less 1e-9 tau):
- *    - the views of R but j turn by at most (rootX t r_i + e) / (r_i - mu) < min_R m_i, view j and
+ *    - the views of R but j turn by at most (sqrt(X) t r_i + e) / (r_i - mu) < min_R m_i, view j and
  *      every view outside R by at most (sqrt(trace(P_i B P_i)) t + e) / (r_i - mu) < m_i
  *      (||P_i (x - xR)|| <= ||P_i A^{-1/2}|| ||x - xR||_A; trace(P B P) = trace B - u^T B u);
  *      e = 1e-9 (1 + ||xR||) covers the restart's own solve (it stops at 1e-13 (1 + ||x||));
@@ -62,8 +62,9 @@ namespace detail {
  *    - the far point along R minus j's mean bearing scores above (F(xR) - f_j(xR)) / (m - 1)
  *      as in step 1.
  *    Round-off: the sums G, H, Q, Q3 carry 64 (m + 2) ulps of the sums of their terms' norms
- *    (they widen alpha, beta, X and X3); the eigenvalues 1e-6 of themselves; lambda_low keeps 1e-6 of itself (A's condition capped at 1e7); mu and t
- *    1e-6 of themselves; every other comparison a relative 1e-9.
+ *    (they widen alpha, beta, X and X3); the eigenvalue bounds 1e-6 of themselves; lambda_low
+ *    keeps 1e-6 of itself (A's condition capped at 1e7); mu and t 1e-6 of themselves; every
+ *    other comparison a relative 1e-9.
  * 1. R's local model at its point xR downdated by view j (the sum of R's view terms minus j's,
  *    gauss_newton.hpp's viewModel): Newton steps from xR, one pass over the views each, until a
  *    step contracts (||s_k|| <= 0.1 ||s_{k-1}||, the quadratic regime; at most three passes).
