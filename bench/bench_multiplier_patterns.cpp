@@ -6,7 +6,8 @@
 // lagrangianBoundWithMultipliers() (sound for every symmetric l: certificate.hpp). Prints, per
 // pattern and track-length bin, the points it certifies against the full pattern, the points it
 // proves that the full one does not, the median proven tau and KKT residual, the median
-// lambda_min(L) of the (uncertified, floating-point) Lagrangian's matrix, the pairs, and the
+// lambda_min(L) of the (uncertified, floating-point) Lagrangian's matrix, the full pattern's
+// median lambda_min(L) at the points a pattern loses (are they marginal?), the pairs, and the
 // flops of a sparse Cholesky of the normal equations in the views' order along the centres'
 // principal direction (structural fill counted from the dense factor; the full pattern's is
 // (2n)^3 / 3). The solve here is dense: it is a study, not the fast path.
@@ -228,6 +229,7 @@ struct Cell {
     int points = 0, certified = 0, both = 0, only = 0, fullOnly = 0;
     double pairs = 0, flops = 0;
     std::vector<double> tau, kkt, lambdaMin;
+    std::vector<double> lostFullLambdaMin;  // the full pattern's lambda_min(L) at the points this one loses
 };
 
 }  // namespace
@@ -305,6 +307,7 @@ int main(int argc, char** argv) {
         const size_t bin = std::find_if(bins.begin(), bins.end(), [&](const std::pair<int, int>& b) { return n >= b.first && n <= b.second; }) - bins.begin();
         std::mt19937_64 rng(seed * 7919 + k);
         bool fullCertified = false;
+        double fullLambdaMin = 0.0;
         for (size_t q = 0; q < pats.size(); ++q) {
             std::vector<char> mask(static_cast<size_t>(n) * n, 0);
             for (int i = 0; i < n; ++i)
@@ -312,6 +315,7 @@ int main(int argc, char** argv) {
             const Outcome o = solvePattern(p.rays, x, mask);
             if (q == 0) {
                 fullCertified = o.certified;
+                fullLambdaMin = o.lambdaMin;
                 const bool reference = detail::weightedLagrangianBoundAt(p.rays, x, detail::CertificateOptions()).certified;
                 (reference == o.certified ? fullAgrees : fullDisagrees)++;
                 std::vector<double> l;
@@ -336,6 +340,7 @@ int main(int argc, char** argv) {
                 c->flops += o.flops;
                 if (o.certified) c->tau.push_back(o.tau), c->kkt.push_back(o.kkt);
                 if (o.valid) c->lambdaMin.push_back(o.lambdaMin);
+                if (!o.certified && fullCertified) c->lostFullLambdaMin.push_back(fullLambdaMin);
             }
         }
     }
@@ -350,14 +355,14 @@ int main(int argc, char** argv) {
                         cells[0][bi].certified);
         else
             std::printf("\nall n: %d points, full pattern certifies %d\n", points, cells[0][bi].certified);
-        std::printf("  %-18s %8s %8s %7s %6s %6s %10s %10s %11s %9s %12s\n", "pattern", "cert", "of-full", "share%", "+only", "-lost",
-                    "med-tau", "med-kkt", "med-lmin(L)", "pairs", "chol-flops");
+        std::printf("  %-18s %8s %8s %7s %6s %6s %10s %10s %11s %9s %12s %13s\n", "pattern", "cert", "of-full", "share%", "+only", "-lost",
+                    "med-tau", "med-kkt", "med-lmin(L)", "pairs", "chol-flops", "lost:full-lmin");
         for (size_t q = 0; q < pats.size(); ++q) {
             const Cell& c = cells[q][bi];
             const double share = cells[0][bi].certified ? 100.0 * c.both / cells[0][bi].certified : std::nan("");
-            std::printf("  %-18s %8d %8d %7.2f %6d %6d %10.2e %10.2e %11.2e %9.1f %12.3g\n", pats[q].name.c_str(), c.certified, c.both,
-                        share, c.only, c.fullOnly, median(c.tau), median(c.kkt), median(c.lambdaMin), c.pairs / double(c.points),
-                        c.flops / c.points);
+            std::printf("  %-18s %8d %8d %7.2f %6d %6d %10.2e %10.2e %11.2e %9.1f %12.3g %13.2e\n", pats[q].name.c_str(), c.certified,
+                        c.both, share, c.only, c.fullOnly, median(c.tau), median(c.kkt), median(c.lambdaMin), c.pairs / double(c.points),
+                        c.flops / c.points, median(c.lostFullLambdaMin));
         }
     }
     return 0;
