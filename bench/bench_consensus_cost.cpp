@@ -6,12 +6,17 @@
 // explore: the MSAC restarts' local solve only), the pair hypotheses per track and the MSAC
 // restarts run and screened out (detail::robustPointCounters), and per track how AUTO's restart
 // screen decided them (detail::restartScreenCounters: step 0's bound, the downdate, the warm
-// solve, not decided; restart_screen.hpp) with step 0's share. With --dump FILE, one line per
+// solve, not decided; restart_screen.hpp) with step 0's share, and step 1's one-pass share and its
+// passes over the views per restart it decides. --one-pass-ab runs AUTO twice per track instead,
+// with step 1's one-pass test (AUTO+1pass) and without it (AUTO-1pass, as at 4cf0698), in
+// alternating order in one process: the ratio of their means is the test's saving, free of the
+// machine's drift between runs. With --dump FILE, one line per
 // track and method (status, exact, certifiedBy, point and residual in hex, inliers) to compare
 // two builds' outcomes bit for bit (diff the files).
 //
 // Usage: bench_consensus_cost [tracks=1000] [seed=1] [--consensus DEG=2] [--lens wide|fisheye|both]
 //                             [--jitter J] [--rays FILE] [--dump FILE] [--auto-only] (for a profile)
+//                             [--one-pass-ab]
 //   nice build/bench/bench_consensus_cost 1000 1 --consensus 2 --lens wide
 //   nice build/bench/bench_consensus_cost --rays /work/models/softmurata+BundleAdjustment.rays.txt
 #include <algorithm>
@@ -61,7 +66,7 @@ int main(int argc, char** argv) {
     uint64_t seed = 1;
     double consensusDeg = 2.0;
     std::string lensArg = "both", raysFile, dumpFile;
-    bool autoOnly = false;
+    bool autoOnly = false, oneAb = false;
     int positional = 0;
     forward_tracks::Settings settings;
     for (int a = 1; a < argc; ++a) {
@@ -70,6 +75,7 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[a], "--rays") && a + 1 < argc) raysFile = argv[++a];
         else if (!std::strcmp(argv[a], "--dump") && a + 1 < argc) dumpFile = argv[++a];
         else if (!std::strcmp(argv[a], "--auto-only")) autoOnly = true;
+        else if (!std::strcmp(argv[a], "--one-pass-ab")) oneAb = true;
         else if (!std::strcmp(argv[a], "--jitter") && a + 1 < argc) settings.jitter = std::atof(argv[++a]);
         else if (positional == 0) tracks = std::atoi(argv[a]), ++positional;
         else seed = std::strtoull(argv[a], nullptr, 10), ++positional;
@@ -101,6 +107,7 @@ int main(int argc, char** argv) {
                 tracks, raysFile.empty() ? " per lens" : " from ", raysFile.c_str(), static_cast<unsigned long long>(seed),
                 consensusDeg);
     const char* names[2] = {"AUTO", "ALGEBRAIC"};
+    if (oneAb) names[0] = "AUTO+1pass", names[1] = "AUTO-1pass";
     for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE}) {
         if (lensArg == "wide" && lens != forward_tracks::WIDE_ANGLE) continue;
         if (lensArg == "fisheye" && lens != forward_tracks::FISHEYE) continue;
@@ -120,6 +127,18 @@ int main(int argc, char** argv) {
             detail::RestartScreenCounters sc;
             for (int q = 0; q < 2; ++q) {
                 const int m = (k % 2 == 0) ? q : 1 - q;  // alternate the order
+                if (oneAb) {  // AUTO with step 1's one-pass test (m = 0) and without it (m = 1)
+                    detail::restartScreenOnePass() = m == 0;
+                    detail::robustPointCounters() = detail::RobustPointCounters();
+                    detail::restartScreenCounters() = detail::RestartScreenCounters();
+                    const double c0 = cpuSeconds();
+                    detail::solveRobustPoint(rays, params[0], options[0], "bench", &rec[m]);
+                    dt[m] = cpuSeconds() - c0;
+                    c[m] = detail::robustPointCounters();
+                    if (m == 0) sc = detail::restartScreenCounters();
+                    detail::restartScreenOnePass() = true;
+                    continue;
+                }
                 if (autoOnly && m == 1) continue;
                 detail::robustPointCounters() = detail::RobustPointCounters();
                 detail::restartScreenCounters() = detail::RestartScreenCounters();
@@ -139,6 +158,7 @@ int main(int argc, char** argv) {
                 }
                 b.screen.byBound += sc.byBound, b.screen.byDowndate += sc.byDowndate;
                 b.screen.bySolve += sc.bySolve, b.screen.notDecided += sc.notDecided;
+                b.screen.byOnePass += sc.byOnePass, b.screen.downdatePasses += sc.downdatePasses;
             }
         }
         std::printf("lens %s\n", fileTracks.empty() ? (lens == forward_tracks::WIDE_ANGLE ? "wide" : "fisheye") : "(file)");
@@ -159,6 +179,10 @@ int main(int argc, char** argv) {
                         "warm solve, %.2f not decided; step 0 decides %.1f%% of the restarts screened\n",
                         q.byBound / m, q.byDowndate / m, q.bySolve / m, q.notDecided / m,
                         screened > 0 ? 100.0 * q.byBound / screened : 0.0);
+            std::printf("    AUTO's downdate (step 1): %.1f%% of its restarts in one pass, %.2f passes over the views per "
+                        "restart it decides\n",
+                        q.byDowndate > 0 ? 100.0 * q.byOnePass / q.byDowndate : 0.0,
+                        q.byDowndate > 0 ? static_cast<double>(q.downdatePasses) / q.byDowndate : 0.0);
         }
     }
     if (out) std::fclose(out);

@@ -138,7 +138,8 @@ TEST(RestartScreen, BoundDecidesOnlyRestartsThatComeBack) {
     explore.automatic.useConvexity = explore.automatic.useSdp = false;
     explore.automatic.local.fallbackToNlopt = false;
     int restarts = 0, decided = 0, withOutside = 0, wronglyBack = 0, tried = 0;
-    double worstShare = 0.0;
+    int onePassDecided = 0, onePassOnly = 0, wronglyBack1 = 0, tried1 = 0;
+    double worstShare = 0.0, worstShare1 = 0.0;
     detail::RestartScreen screen;
     for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE})
         for (int k = 0; k < 40; ++k) {
@@ -169,10 +170,13 @@ TEST(RestartScreen, BoundDecidesOnlyRestartsThatComeBack) {
             for (int j = 0; j < n; ++j) {
                 if (!R[j]) continue;
                 ++restarts;
-                double mu = -1.0;
-                if (!screen.bound(j, &mu)) continue;
-                ++decided;
-                withOutside += m < n;
+                double mu = -1.0, mu1 = -1.0;
+                Eigen::Vector3d x1;
+                const bool byBound = screen.bound(j, &mu), byOnePass = screen.onePass(j, &mu1, &x1);
+                if (!byBound && !byOnePass) continue;
+                decided += byBound;
+                onePassDecided += byOnePass, onePassOnly += byOnePass && !byBound;
+                withOutside += byBound && m < n;
                 const std::string what = "lens " + std::to_string(lens) + " track " + std::to_string(k) + " view " + std::to_string(j);
                 detail::Rays sub;
                 for (int i = 0; i < n; ++i)
@@ -183,8 +187,14 @@ TEST(RestartScreen, BoundDecidesOnlyRestartsThatComeBack) {
                 ASSERT_TRUE(r.status == ft::STATUS_OK || r.status == ft::STATUS_NOT_CERTIFIED) << what << " status " << r.status;
                 const Eigen::Vector3d xw(r.point[0], r.point[1], r.point[2]);
                 const Eigen::Vector3d x = (xw - all.normalization.origin) / all.normalization.scale;
-                EXPECT_LE((x - xR).norm(), mu) << what;
-                worstShare = std::max(worstShare, (x - xR).norm() / mu);
+                if (byBound) {
+                    EXPECT_LE((x - xR).norm(), mu) << what;
+                    worstShare = std::max(worstShare, (x - xR).norm() / mu);
+                }
+                if (byOnePass) {  // step 1's one-pass test: the restart's point within mu1 of x1
+                    EXPECT_LE((x - x1).norm(), mu1) << what;
+                    worstShare1 = std::max(worstShare1, (x - x1).norm() / mu1);
+                }
                 double fAt = 0.0, fR = 0.0, T = 0.0, TR = 0.0;  // R's largest angle at x_j and at xR
                 for (int i = 0; i < n; ++i) {
                     const double e = detail::angularError(rays.centers[i], rays.bearings[i].normalized(), xw);
@@ -196,23 +206,29 @@ TEST(RestartScreen, BoundDecidesOnlyRestartsThatComeBack) {
                     fR += detail::viewModel(all.rays.centers[i], all.rays.bearings[i], xR).f;
                 }
                 EXPECT_LE(fAt, fR * (1.0 + 1e-12)) << what;
-                // A hair below T the restart's point has a view of R beyond tau: step 0 must refuse.
-                // Where that tau is still above R's angles at xR (every margin at xR positive), the
-                // refusal rests on the bound, not on prepare().
+                // A hair below T the restart's point has a view of R beyond tau: steps 0 and 1's
+                // one-pass test must refuse. Where that tau is still above R's angles at xR (every
+                // margin at xR positive), the refusal rests on the bounds, not on prepare().
                 detail::RestartScreen below;
                 const double tauBelow = T * (1.0 - 1e-6);
                 if (tauBelow > TR * (1.0 + 1e-6) && below.prepare(all, R, at.point, tauBelow, explore.automatic.local)) {
-                    ++tried;
-                    wronglyBack += below.bound(j);
+                    if (byBound) ++tried, wronglyBack += below.bound(j);
+                    if (byOnePass) ++tried1, wronglyBack1 += below.onePass(j);
                 }
             }
         }
     std::printf("restart screen step 0: %d restarts, %d decided (%d with views outside R), largest |x_j - xR| / mu %.3f; "
                 "a hair below the restart's angle: %d tried, %d wrongly claimed\n",
                 restarts, decided, withOutside, worstShare, tried, wronglyBack);
+    std::printf("restart screen step 1's one-pass test: %d decided (%d not by step 0), largest |x_j - x1| / mu %.4f; "
+                "a hair below the restart's angle: %d tried, %d wrongly claimed\n",
+                onePassDecided, onePassOnly, worstShare1, tried1, wronglyBack1);
     EXPECT_GE(restarts, 1000);
     EXPECT_GE(decided, restarts / 5);
     EXPECT_GE(withOutside, 20);
     EXPECT_EQ(wronglyBack, 0);
     EXPECT_GE(tried, 200);
+    EXPECT_GE(onePassOnly, restarts / 5);
+    EXPECT_EQ(wronglyBack1, 0);
+    EXPECT_GE(tried1, 200);
 }

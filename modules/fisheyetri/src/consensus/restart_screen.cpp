@@ -37,6 +37,11 @@ Eigen::Matrix3d congruence(const Eigen::Matrix3d& Li, const Eigen::Matrix3d& M) 
 
 }  // namespace
 
+bool& restartScreenOnePass() {
+    thread_local bool on = true;
+    return on;
+}
+
 RestartScreenCounters& restartScreenCounters() {
     thread_local RestartScreenCounters counters;
     return counters;
@@ -47,7 +52,8 @@ bool RestartScreen::prepare(const PointProblem& all, const std::vector<char>& R,
     all_ = &all, R_ = &R, tau_ = tau, local_ = local;
     test_ = AngleTest(tau);
     local_.fallbackToNlopt = false;
-    decidedByBound = decidedByDowndate = decidedBySolve = 0;
+    decidedByBound = decidedByOnePass = decidedByDowndate = decidedBySolve = 0;
+    useOnePass = restartScreenOnePass();
     const int n = all.size();
     xR_ = (Eigen::Vector3d(xWorld[0], xWorld[1], xWorld[2]) - all.normalization.origin) / all.normalization.scale;
     terms_.resize(n);
@@ -117,14 +123,12 @@ bool RestartScreen::comesBack(int j) {
     return false;
 }
 
-// Step 0 (restart_screen.hpp): Newton-Kantorovich at xR on R minus j in the metric of A, every
-// quantity from prepare()'s sums, j's own term and the views outside R.
-bool RestartScreen::bound(int j, double* radius) const {
-    if (!(kappa_ > 0.0) || !(*R_)[j] || m_ < 3) return false;
-    const PointProblem& all = *all_;
-    const ViewModel& t = terms_[j];
-    const Eigen::Matrix3d A = H_ - t.H;
-    const Eigen::Vector3d g = G_ - t.g;
+// Newton-Kantorovich in A's metric at a point x0 (restart_screen.hpp, step 0): A and g the computed
+// Hessian and gradient of F_j at x0 (within hSlack and gSlack of the exact ones), Q2, Q3 and the
+// sums over R minus j at x0 (or above them), rMin <= min r_i(x0) over R minus j. True when
+// h < 1/2; then ||x*_j - x0||_A <= tz, ||v|| <= nu ||v||_A, B = A^{-1} (its upper triangle) and
+// rootX >= sup ||P_i v|| / r_i-weighted over ||v||_A <= 1 (step 0's sqrt(X)).
+bool RestartScreen::Kantorovich::solve() {
     // A's upper triangle (A symmetric), its cofactors, determinant and leading minors.
     const double a00 = A(0, 0), a01 = A(0, 1), a02 = A(0, 2), a11 = A(1, 1), a12 = A(1, 2), a22 = A(2, 2);
     const double c00 = a11 * a22 - a12 * a12, c01 = a02 * a12 - a01 * a22, c02 = a01 * a12 - a02 * a11;
@@ -132,22 +136,23 @@ bool RestartScreen::bound(int j, double* radius) const {
     const double det = a00 * c00 + a01 * c01 + a02 * c02;
     if (!(a00 > 0.0 && c22 > 0.0 && det > 0.0)) return false;  // not positive definite
     const double e2 = c00 + c11 + c22, trace = a00 + a11 + a22;
-    const double lambdaLow = det / e2 * (1.0 - 1e-6) - hSlack_;  // <= lambda_min of A and of the exact A
+    const double lambdaLow = det / e2 * (1.0 - 1e-6) - hSlack;  // <= lambda_min of A and of the exact A
     if (!(lambdaLow > 1e-7 * trace)) return false;              // condition above 1e7: not here
-    const double beta = 1.0 / lambdaLow, nu = std::sqrt(beta);   // ||v|| <= nu ||v||_A
-    if (!(beta * hSlack_ < 0.5)) return false;
-    const double betaZ = 1.0 / (1.0 - beta * hSlack_);  // ||(exact Hessian at xR)^{-1}|| in A's metric
+    const double beta = 1.0 / lambdaLow;
+    nu = std::sqrt(beta);   // ||v|| <= nu ||v||_A
+    if (!(beta * hSlack < 0.5)) return false;
+    const double betaZ = 1.0 / (1.0 - beta * hSlack);  // ||(exact Hessian at x0)^{-1}|| in A's metric
     // B = A^{-1} (adjugate / det), s = -B g, alpha >= ||exact Newton step||_A.
     const double id = 1.0 / det;
-    const double b00 = c00 * id, b01 = c01 * id, b02 = c02 * id, b11 = c11 * id, b12 = c12 * id, b22 = c22 * id;
+    b00 = c00 * id, b01 = c01 * id, b02 = c02 * id, b11 = c11 * id, b12 = c12 * id, b22 = c22 * id;
     const Eigen::Vector3d s(-(b00 * g[0] + b01 * g[1] + b02 * g[2]), -(b01 * g[0] + b11 * g[1] + b12 * g[2]),
                             -(b02 * g[0] + b12 * g[1] + b22 * g[2]));
-    const double alpha = betaZ * (std::sqrt(std::max(0.0, -g.dot(s))) * (1.0 + 1e-6) + nu * gSlack_);
-    const double rho = 2.0 * nu * alpha * (1.0 + 1e-9);  // B(xR, rho) holds the z-ball of radius 2 alpha >= t*
-    if (!std::isfinite(rho) || !(rho < 0.5 * rMinR_)) return false;
-    const double q = 1.0 - rho / rMinR_;
+    const double alpha = betaZ * (std::sqrt(std::max(0.0, -g.dot(s))) * (1.0 + 1e-6) + nu * gSlack);
+    const double rho = 2.0 * nu * alpha * (1.0 + 1e-9);  // B(x0, rho) holds the z-ball of radius 2 alpha >= t*
+    if (!std::isfinite(rho) || !(rho < 0.5 * rMin)) return false;
+    const double q = 1.0 - rho / rMin;
     // X = sup v^T Q v and X3 = sup v^T Q3 v over ||v||_A <= 1, Q = sum_{i in R - j} P_i / r_i^2,
-    // Q3 = sum P_i / r_i^3 at xR: the largest eigenvalues of L^{-1} Q L^{-T}, A = L L^T.
+    // Q3 = sum P_i / r_i^3 at x0: the largest eigenvalues of L^{-1} Q L^{-T}, A = L L^T.
     const double l00 = std::sqrt(a00), l10 = a01 / l00, l20 = a02 / l00;
     const double l11 = std::sqrt(a11 - l10 * l10), l21 = (a12 - l20 * l10) / l11;
     const double l22 = std::sqrt(a22 - l20 * l20 - l21 * l21);
@@ -157,23 +162,40 @@ bool RestartScreen::bound(int j, double* radius) const {
     Li(1, 0) = -l10 * Li(0, 0) / l11;
     Li(2, 1) = -l21 * Li(1, 1) / l22;
     Li(2, 0) = -(l20 * Li(0, 0) + l21 * Li(1, 0)) / l22;
-    const Eigen::Matrix3d Pj = Eigen::Matrix3d::Identity() - unit_[j] * unit_[j].transpose();
-    const double rj = terms_[j].r;
-    const double X = largestEigenvalueBound(congruence(Li, Q2_ - Pj / (rj * rj))) * (1.0 + 1e-6) + qSlack2_ * beta;
-    const double X3 = largestEigenvalueBound(congruence(Li, Q3_ - Pj / (rj * rj * rj))) * (1.0 + 1e-6) + qSlack3_ * beta;
+    const double X = largestEigenvalueBound(congruence(Li, Q2)) * (1.0 + 1e-6) + qSlack2 * beta;
+    const double X3 = largestEigenvalueBound(congruence(Li, Q3)) * (1.0 + 1e-6) + qSlack3 * beta;
     if (!(X > 0.0) || !(X3 > 0.0)) return false;
-    const double rootX = std::sqrt(X);
+    rootX = std::sqrt(X);
     // On the ball every view of R but j turns by phi <= ||P_i (x - xR)|| / (r_i - rho) <= 2 alpha rootX / q.
     const double phi = 2.0 * alpha * rootX / q * (1.0 + 1e-9);
     const double nu2 = nu * nu, nu3 = nu2 * nu;
     const double omega = kThirdDerivativeSplit * (1.0 + 1e-9) / (q * q * q) *
-                         (nu2 * rootX * std::sqrt(sumSin2R4_) + 3.0 * nu2 * phi * rootX * std::sqrt(sumR4_) +
-                          nu3 * phi * sumSinR3_ + 2.0 * nu3 * phi * phi * invCubes_ + nu * X3);
+                         (nu2 * rootX * std::sqrt(sumSin2R4) + 3.0 * nu2 * phi * rootX * std::sqrt(sumR4) +
+                          nu3 * phi * sumSinR3 + 2.0 * nu3 * phi * phi * invCubes + nu * X3);
     const double h = betaZ * omega * alpha;
     if (!(h < 0.5 * (1.0 - 1e-9))) return false;
-    const double tz = 2.0 * alpha / (1.0 + std::sqrt(1.0 - 2.0 * h)) * (1.0 + 1e-9);  // ||x*_j - xR||_A <= tz
+    tz = 2.0 * alpha / (1.0 + std::sqrt(1.0 - 2.0 * h)) * (1.0 + 1e-9);  // ||x*_j - x0||_A <= tz
+    return true;
+}
+
+// Step 0 (restart_screen.hpp): Newton-Kantorovich at xR on R minus j in the metric of A, every
+// quantity from prepare()'s sums, j's own term and the views outside R.
+bool RestartScreen::bound(int j, double* radius) const {
+    if (!(kappa_ > 0.0) || !(*R_)[j] || m_ < 3) return false;
+    const PointProblem& all = *all_;
+    const ViewModel& t = terms_[j];
+    Kantorovich k;
+    k.A = H_ - t.H, k.g = G_ - t.g;
+    const Eigen::Matrix3d Pj = Eigen::Matrix3d::Identity() - unit_[j] * unit_[j].transpose();
+    const double rj = terms_[j].r;
+    k.Q2 = Q2_ - Pj / (rj * rj), k.Q3 = Q3_ - Pj / (rj * rj * rj);
+    k.gSlack = gSlack_, k.hSlack = hSlack_, k.qSlack2 = qSlack2_, k.qSlack3 = qSlack3_;
+    k.sumSin2R4 = sumSin2R4_, k.sumR4 = sumR4_, k.sumSinR3 = sumSinR3_, k.invCubes = invCubes_, k.rMin = rMinR_;
+    if (!k.solve()) return false;
+    const double tz = k.tz, rootX = k.rootX;
+    const double b00 = k.b00, b01 = k.b01, b02 = k.b02, b11 = k.b11, b12 = k.b12, b22 = k.b22;
     const double slack = 1e-9 * (1.0 + xR_.norm());  // the restart's solve: its point within slack of x*_j
-    const double mu = nu * tz * (1.0 + 1e-6) + slack;  // ||x*_j - xR|| (and its solve's point) <= mu
+    const double mu = k.nu * tz * (1.0 + 1e-6) + slack;  // ||x*_j - xR|| (and its solve's point) <= mu
     if (!(rMinAll_ > 2.0 * mu)) return false;
     // The views of R but j: angle moved <= (r_i rootX tz + slack) / (r_i - mu).
     if (!((rootX * tz + slack / rMinR_) / (1.0 - mu / rMinR_) < minMarginR_)) return false;
@@ -223,33 +245,159 @@ bool RestartScreen::sidesAgree(const Eigen::Vector3d& x, double mu, int skip, do
     return true;
 }
 
+// Step 1's first pass at x1 = xR + s_j: R minus j's f, gradient and Hessian (upper triangle)
+// summed as today's passes sum them, R minus j's scale, and, fused into the same pass, step 0's
+// sums at x1 and the largest f_i (each view of R's side of tau). True when Newton-Kantorovich in
+// the metric of the Hessian at x1 and the angle tests at x1 show the restart comes back.
+bool RestartScreen::onePassAt(int j, const Eigen::Vector3d& x1, const Eigen::Vector3d& origin, double* fOut,
+                              Eigen::Vector3d* gOut, Eigen::Matrix3d* hOut, double* scaleOut, double* radius) {
+    const PointProblem& all = *all_;
+    const std::vector<char>& R = *R_;
+    const int n = all.size(), m1 = m_ - 1;
+    double f = 0.0, scale2 = 0.0, fMaxSeen = 0.0;
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero(), Q2 = Eigen::Matrix3d::Zero();
+    double sumFR4 = 0.0, sumR4 = 0.0, invCubes = 0.0, sumInvR = 0.0, sumInvR2 = 0.0;
+    double rMin = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+        if (!R[i] || i == j) continue;
+        const Eigen::Vector3d& c = all.rays.centers[i];
+        scale2 = std::max(scale2, (c - origin).squaredNorm());
+        const ViewModel v = viewModel(c, all.rays.bearings[i], x1);
+        f += v.f, g += v.g;
+        // The upper triangle only: newtonStep() reads no other entry (the lower stays zero).
+        H(0, 0) += v.H(0, 0), H(0, 1) += v.H(0, 1), H(0, 2) += v.H(0, 2);
+        H(1, 1) += v.H(1, 1), H(1, 2) += v.H(1, 2), H(2, 2) += v.H(2, 2);
+        // Step 0's sums at x1, from viewModel's 1 / r (the compiler shares it and u): no other
+        // division or root per view. P = I - u u^T, upper triangle of P / r^2.
+        const double ir = 1.0 / v.r, ir2 = ir * ir, ir4 = ir2 * ir2;
+        const Eigen::Vector3d u = (x1 - c) * ir;
+        sumFR4 += v.f * ir4, sumR4 += ir4, invCubes += ir2 * ir, sumInvR += ir, sumInvR2 += ir2;
+        rMin = std::min(rMin, v.r), fMaxSeen = std::max(fMaxSeen, v.f);
+        Q2(0, 0) += (1.0 - u[0] * u[0]) * ir2, Q2(0, 1) -= u[0] * u[1] * ir2, Q2(0, 2) -= u[0] * u[2] * ir2;
+        Q2(1, 1) += (1.0 - u[1] * u[1]) * ir2, Q2(1, 2) -= u[1] * u[2] * ir2, Q2(2, 2) += (1.0 - u[2] * u[2]) * ir2;
+    }
+    *fOut = f, *gOut = g, *hOut = H, *scaleOut = std::sqrt(scale2);
+    const double scale = *scaleOut;
+    if (!(scale > 0.0) || !(rMin > 0.0) || !(rMin < std::numeric_limits<double>::infinity()) || !std::isfinite(f))
+        return false;
+    Q2(1, 0) = Q2(0, 1), Q2(2, 0) = Q2(0, 2), Q2(2, 1) = Q2(1, 2);
+    // Round-off of the sums (restart_screen.hpp): ||g_i|| = sin theta_i / r_i <= 1 / r_i,
+    // ||H_i||_F <= (sqrt 3 + 5) / r_i^2 <= 8 / r_i^2, ||P_i||_F = sqrt 2 <= 2.
+    const double ulps = 64.0 * (m_ + 2) * kUlp;
+    Kantorovich k;
+    k.A = H, k.g = g, k.Q2 = Q2;
+    // Q3 = sum P_i / r_i^3 <= Q2 / rMin (Loewner order), so X3 <= X / rMin.
+    k.Q3 = Q2 / rMin * (1.0 + 1e-12);
+    k.gSlack = ulps * sumInvR, k.hSlack = ulps * 8.0 * sumInvR2, k.qSlack2 = ulps * 2.0 * sumInvR2;
+    k.qSlack3 = k.qSlack2 / rMin * (1.0 + 1e-12);
+    // f_i = ||u_i - w_i||^2 / 2: the chord ||u_i - w_i|| = 2 sin(theta_i / 2) to 1e-14 (u_i and w_i
+    // unit to a few ulps), so sin^2 theta_i <= 4 sin^2(theta_i / 2) <= 2 f_i (1 + 1e-6) + 2e-22;
+    // sum sin / r^3 <= sqrt(sum sin^2 / r^4 sum 1 / r^2) (Cauchy-Schwarz).
+    k.sumSin2R4 = (2.0 * sumFR4 * (1.0 + 1e-6) + 2e-22 * sumR4) * (1.0 + ulps);
+    k.sumR4 = sumR4 * (1.0 + ulps), k.invCubes = invCubes * (1.0 + ulps), k.rMin = rMin * (1.0 - 1e-12);
+    k.sumSinR3 = std::sqrt(k.sumSin2R4 * sumInvR2 * (1.0 + ulps)) * (1.0 + 1e-9);
+    if (!k.solve()) return false;
+    const double slack = 1e-9 * (1.0 + x1.norm());   // the restart's solve: its point within slack of x*_j
+    const double mu = k.nu * k.tz * (1.0 + 1e-6) + slack;  // ||x*_j - x1|| (and its solve's point) <= mu
+    if (!(k.rMin > 2.0 * mu)) return false;
+    if (!((x1 - origin).norm() + mu < 0.5 * all.maxDistance * scale)) return false;  // rho of R minus j
+    if (!(k.rMin > 2.0 * kAtCentreFactor * all.minDistance * scale + mu)) return false;  // off R minus j's centres
+    // Every view on R's side of tau at the restart's point x^ (||x^ - x1|| <= mu): its angle moves
+    // by at most ||P_i (x^ - x1)|| / (r_i - mu), as in step 0 about x1 in A1's metric: by
+    // (r_i sqrt(X) tz + slack) / (r_i - mu) for the views of R but j, by (sqrt(trace(P_i B P_i)) tz
+    // + slack) / (r_i - mu) for view j and the views outside R.
+    const double movedR = (k.rootX * k.tz + slack / k.rMin) / (1.0 - mu / k.rMin) * (1.0 + 1e-9);
+    const double limitR = tau_ * (1.0 - 1e-9) - movedR;
+    if (!(limitR > 0.0)) return false;
+    // The views of R but j at once: theta_i <= limitR when 2 sin(theta_i / 2) <= sqrt(2 f_i) + 1e-14
+    // <= 2 sin(limitR / 2); else each by AngleTest::withinBy.
+    const double chord = 2.0 * std::sin(0.5 * limitR) * (1.0 - 1e-12) - 1e-14;
+    if (!(chord > 0.0 && fMaxSeen <= 0.5 * chord * chord * (1.0 - 1e-12)))
+        for (int i = 0; i < n; ++i)
+            if (R[i] && i != j && !test_.withinBy(all.rays.centers[i], all.rays.bearings[i], x1, movedR)) return false;
+    const double traceB = k.b00 + k.b11 + k.b22;
+    const auto movedAcross = [&](int i, double dist) {  // view j and the views outside R
+        const Eigen::Vector3d u = (x1 - all.rays.centers[i]) / dist;
+        const double uBu = k.b00 * u[0] * u[0] + k.b11 * u[1] * u[1] + k.b22 * u[2] * u[2] +
+                           2.0 * (k.b01 * u[0] * u[1] + k.b02 * u[0] * u[2] + k.b12 * u[1] * u[2]);
+        const double across = std::sqrt(std::max(0.0, traceB - uBu) * (1.0 + 1e-6) + 1e-12 * traceB);
+        return (across * k.tz + slack) / (dist * (1.0 - 1e-12) - mu) * (1.0 + 1e-9);
+    };
+    const auto sideKept = [&](int i) {
+        const double dist = (x1 - all.rays.centers[i]).norm();
+        if (!(dist * (1.0 - 1e-12) > 2.0 * mu)) return false;
+        const double moved = movedAcross(i, dist);
+        return R[i] ? test_.withinBy(all.rays.centers[i], all.rays.bearings[i], x1, moved)
+                    : test_.beyondBy(all.rays.centers[i], all.rays.bearings[i], x1, moved, dist);
+    };
+    if (!sideKept(j)) return false;
+    if (kappa_ > 0.0) {  // prepare() listed every view outside R
+        for (int i : outside_)
+            if (!sideKept(i)) return false;
+    } else {
+        for (int i = 0; i < n; ++i)
+            if (!R[i] && !sideKept(i)) return false;
+    }
+    // F_j(x*_j) <= F_j(x1) (x*_j minimizes F_j, convex on the ball about x1).
+    const double fj = f * (1.0 + 1e-9) + ulps * f;
+    const double farLimit = 1.0 - (W_ - all.rays.bearings[j]).norm() / m1;
+    if (!(farLimit - 2.0 / (kFarFraction * all.maxDistance) > fj / m1)) return false;
+    if (radius) *radius = mu;
+    return true;
+}
+
+bool RestartScreen::onePass(int j, double* radius, Eigen::Vector3d* centre) {
+    if (!(*R_)[j] || m_ < 3) return false;
+    Eigen::Vector3d g = G_ - terms_[j].g, s;
+    Eigen::Matrix3d H = H_ - terms_[j].H;
+    if (!newtonStep(H, g, &s) || !s.allFinite()) return false;
+    const Eigen::Vector3d origin = (C_ - all_->rays.centers[j]) / (m_ - 1);
+    const Eigen::Vector3d x1 = xR_ + s;
+    double f = 0.0, scale = 0.0;
+    if (!onePassAt(j, x1, origin, &f, &g, &H, &scale, radius)) return false;
+    if (centre) *centre = x1;
+    return true;
+}
+
 bool RestartScreen::downdate(int j) {
     const PointProblem& all = *all_;
     const std::vector<char>& R = *R_;
     const int n = all.size(), m1 = m_ - 1;
+    RestartScreenCounters& counters = restartScreenCounters();
     Eigen::Vector3d g = G_ - terms_[j].g, s;
     Eigen::Matrix3d H = H_ - terms_[j].H;
     if (!newtonStep(H, g, &s) || !s.allFinite()) return false;
     // R minus j's normalization (makeProblem's: the centres' mean, their largest distance from it).
     const Eigen::Vector3d origin = (C_ - all.rays.centers[j]) / m1;
-    double scale2 = 0.0;  // the largest squared distance (its square root is the largest distance, sqrt being monotone)
-    for (int i = 0; i < n; ++i)
-        if (R[i] && i != j) scale2 = std::max(scale2, (all.rays.centers[i] - origin).squaredNorm());
-    const double scale = std::sqrt(scale2);
-    if (!(scale > 0.0)) return false;
+    double scale = 0.0;
+    if (!useOnePass) {
+        double scale2 = 0.0;  // the largest squared distance (its square root is the largest distance, sqrt being monotone)
+        for (int i = 0; i < n; ++i)
+            if (R[i] && i != j) scale2 = std::max(scale2, (all.rays.centers[i] - origin).squaredNorm());
+        scale = std::sqrt(scale2);
+        if (!(scale > 0.0)) return false;
+    }
     Eigen::Vector3d x = xR_;
     for (int pass = 0; pass < kMaxDowndatePasses; ++pass) {
         const double previous = s.norm();
         x += s;
         double f = 0.0;
-        g.setZero(), H.setZero();
-        for (int i = 0; i < n; ++i) {
-            if (!R[i] || i == j) continue;
-            const ViewModel v = viewModel(all.rays.centers[i], all.rays.bearings[i], x);
-            f += v.f, g += v.g;
-            // The upper triangle only: newtonStep() reads no other entry (the lower stays zero).
-            H(0, 0) += v.H(0, 0), H(0, 1) += v.H(0, 1), H(0, 2) += v.H(0, 2);
-            H(1, 1) += v.H(1, 1), H(1, 2) += v.H(1, 2), H(2, 2) += v.H(2, 2);
+        if (pass == 0 && useOnePass) {
+            // The first pass with step 0's test at x1 fused in; else its sums go on as today's.
+            if (onePassAt(j, x, origin, &f, &g, &H, &scale, nullptr))
+                return ++decidedByOnePass, ++counters.byOnePass, ++counters.downdatePasses, true;
+            if (!(scale > 0.0)) return false;
+        } else {
+            g.setZero(), H.setZero();
+            for (int i = 0; i < n; ++i) {
+                if (!R[i] || i == j) continue;
+                const ViewModel v = viewModel(all.rays.centers[i], all.rays.bearings[i], x);
+                f += v.f, g += v.g;
+                // The upper triangle only: newtonStep() reads no other entry (the lower stays zero).
+                H(0, 0) += v.H(0, 0), H(0, 1) += v.H(0, 1), H(0, 2) += v.H(0, 2);
+                H(1, 1) += v.H(1, 1), H(1, 2) += v.H(1, 2), H(2, 2) += v.H(2, 2);
+            }
         }
         if (!newtonStep(H, g, &s) || !s.allFinite()) return false;
         const double step = s.norm();
@@ -259,7 +407,9 @@ bool RestartScreen::downdate(int j) {
         const double nearCentre = 2.0 * kAtCentreFactor * all.minDistance * scale + mu;
         if (!sidesAgree(x, mu, j, nearCentre)) return false;
         const double farLimit = 1.0 - (W_ - all.rays.bearings[j]).norm() / m1;
-        return farLimit - 2.0 / (kFarFraction * all.maxDistance) > f / m1;
+        if (!(farLimit - 2.0 / (kFarFraction * all.maxDistance) > f / m1)) return false;
+        counters.downdatePasses += pass + 2;  // the Newton passes and sidesAgree's
+        return true;
     }
     return false;
 }

@@ -91,7 +91,8 @@ public:
     bool comesBack(int j);
 
     int decidedByBound = 0;     //!< comesBack() true by step 0 since prepare()
-    int decidedByDowndate = 0;  //!< comesBack() true by step 1 since prepare()
+    int decidedByOnePass = 0;   //!< comesBack() true by step 1's one-pass test since prepare()
+    int decidedByDowndate = 0;  //!< comesBack() true by step 1 since prepare() (the one-pass test included)
     int decidedBySolve = 0;     //!< comesBack() true by step 2 since prepare()
 
     /** Step 0 alone (for the tests): true only when the bound shows the restart comes back; then
@@ -100,7 +101,29 @@ public:
 
     bool useBound = true;  //!< run step 0 (false: steps 1 and 2 only, as at fcf3c0b)
 
+    /** Step 1's one-pass test alone (for the tests): true only when Newton-Kantorovich at x1 = xR +
+     * s_j (the first Newton step of R minus j) and the angle tests at x1 show the restart comes
+     * back; then *radius (if given) is mu, the bound on ||x*_j - x1||, and *centre (if given) x1,
+     * both in `all`'s normalized frame. */
+    bool onePass(int j, double* radius = nullptr, Eigen::Vector3d* centre = nullptr);
+
+    bool useOnePass = true;  //!< try step 1's one-pass test first (false: step 1 as at 4cf0698); prepare() sets it from restartScreenOnePass()
+
 private:
+    // Newton-Kantorovich at a point x0 in the metric of A (step 0's derivation, about x0).
+    struct Kantorovich {
+        Eigen::Matrix3d A, Q2, Q3;  // A: the upper triangle is read
+        Eigen::Vector3d g;
+        double gSlack = 0.0, hSlack = 0.0, qSlack2 = 0.0, qSlack3 = 0.0;
+        double sumSin2R4 = 0.0, sumR4 = 0.0, sumSinR3 = 0.0, invCubes = 0.0, rMin = 0.0;
+        // Outputs of solve(): ||x*_j - x0||_A <= tz, ||v|| <= nu ||v||_A, sqrt(X), B = A^{-1}.
+        double tz = 0.0, nu = 0.0, rootX = 0.0, b00 = 0.0, b01 = 0.0, b02 = 0.0, b11 = 0.0, b12 = 0.0, b22 = 0.0;
+        bool solve();
+    };
+    // The pass at x1 (onePass) computes the first Newton pass's sums and keeps these for the
+    // fallback.
+    bool onePassAt(int j, const Eigen::Vector3d& x1, const Eigen::Vector3d& origin, double* f, Eigen::Vector3d* g,
+                   Eigen::Matrix3d* H, double* scale, double* radius);
     bool downdate(int j);
     bool warmSolve(int j);
     bool sidesAgree(const Eigen::Vector3d& x, double mu, int skip, double nearCentre) const;
@@ -139,8 +162,13 @@ private:
 /** Counts of the screen's decisions on this thread (bench_consensus_cost prints them). */
 struct RestartScreenCounters {
     long long byBound = 0, byDowndate = 0, bySolve = 0, notDecided = 0;
+    long long byOnePass = 0;       //!< of byDowndate: by step 1's one-pass test
+    long long downdatePasses = 0;  //!< O(n) passes over the views of the restarts step 1 decided
 };
 RestartScreenCounters& restartScreenCounters();
+/** Whether prepare() turns step 1's one-pass test on (RestartScreen::useOnePass) on this thread:
+ * true unless a benchmark sets it (bench_consensus_cost --one-pass-ab). */
+bool& restartScreenOnePass();
 
 /** The sharp bound of one view's third derivative (restart_screen.md): for f(x) = 1 - w.(x - c) /
  * ||x - c|| (||w|| = 1), |D^3 f(x)[h,h,h]| <= kThirdDerivative ||h||^3 / ||x - c||^3. */
