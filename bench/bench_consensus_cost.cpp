@@ -45,6 +45,7 @@ struct Bin {
     double sum[2] = {0, 0}, worst[2] = {0, 0};  // AUTO, ALGEBRAIC
     detail::RobustPointCounters count[2];
     detail::RestartScreenCounters screen;  // AUTO's
+    detail::RestartScreenCounters screenOff;  // --one-pass-ab: AUTO-1pass's
 };
 
 void add(detail::RobustPointCounters* to, const detail::RobustPointCounters& c) {
@@ -124,7 +125,7 @@ int main(int argc, char** argv) {
             thread_local ft::TriangulationResult rec[2];
             double dt[2] = {0.0, 0.0};
             detail::RobustPointCounters c[2];
-            detail::RestartScreenCounters sc;
+            detail::RestartScreenCounters sc, scOff;
             for (int q = 0; q < 2; ++q) {
                 const int m = (k % 2 == 0) ? q : 1 - q;  // alternate the order
                 if (oneAb) {  // AUTO with step 1's one-pass test (m = 0) and without it (m = 1)
@@ -135,7 +136,7 @@ int main(int argc, char** argv) {
                     detail::solveRobustPoint(rays, params[0], options[0], "bench", &rec[m]);
                     dt[m] = cpuSeconds() - c0;
                     c[m] = detail::robustPointCounters();
-                    if (m == 0) sc = detail::restartScreenCounters();
+                    (m == 0 ? sc : scOff) = detail::restartScreenCounters();
                     detail::restartScreenOnePass() = true;
                     continue;
                 }
@@ -159,6 +160,7 @@ int main(int argc, char** argv) {
                 b.screen.byBound += sc.byBound, b.screen.byDowndate += sc.byDowndate;
                 b.screen.bySolve += sc.bySolve, b.screen.notDecided += sc.notDecided;
                 b.screen.byOnePass += sc.byOnePass, b.screen.downdatePasses += sc.downdatePasses;
+                b.screenOff.byDowndate += scOff.byDowndate, b.screenOff.downdatePasses += scOff.downdatePasses;
             }
         }
         std::printf("lens %s\n", fileTracks.empty() ? (lens == forward_tracks::WIDE_ANGLE ? "wide" : "fisheye") : "(file)");
@@ -183,6 +185,9 @@ int main(int argc, char** argv) {
                         "restart it decides\n",
                         q.byDowndate > 0 ? 100.0 * q.byOnePass / q.byDowndate : 0.0,
                         q.byDowndate > 0 ? static_cast<double>(q.downdatePasses) / q.byDowndate : 0.0);
+            if (oneAb && b.screenOff.byDowndate > 0)
+                std::printf("    AUTO-1pass's downdate: %.2f passes over the views per restart it decides\n",
+                            static_cast<double>(b.screenOff.downdatePasses) / b.screenOff.byDowndate);
         }
     }
     if (out) std::fclose(out);
