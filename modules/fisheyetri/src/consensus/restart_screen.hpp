@@ -66,8 +66,14 @@ namespace detail {
  *    keeps 1e-6 of itself (A's condition capped at 1e7); mu and t 1e-6 of themselves; every
  *    other comparison a relative 1e-9.
  * 1. R's local model at its point xR downdated by view j (the sum of R's view terms minus j's,
- *    gauss_newton.hpp's viewModel): Newton steps from xR, one pass over the views each, until a
- *    step contracts (||s_k|| <= 0.1 ||s_{k-1}||, the quadratic regime; at most three passes).
+ *    gauss_newton.hpp's viewModel): the Newton step s_j from xR, then at x1 = xR + s_j one pass
+ *    over the views (onePassAt) that also takes step 0's sums at x1 and runs step 0's
+ *    Newton-Kantorovich about x1 in the metric of the exact Hessian there (alpha is then the
+ *    second Newton step): decided as step 0, with mu bounding ||x*_j - x1||, the views of R but j
+ *    at once from their largest f_i, view j and the views outside R in O(1) each
+ *    (doc/restart_screen.md, "Step 1 in one pass"). Else, from that pass's sums, Newton steps, one
+ *    pass over the views each, until a step contracts (||s_k|| <= 0.1 ||s_{k-1}||, the quadratic
+ *    regime; at most three passes).
  *    Then x* is within mu = 2 ||s_k|| of the current x and each angle within mu / (r_i - mu) of
  *    its value there: decided when every view of R is within tau and every other one beyond it
  *    by more than that margin, x* is farther than mu from R minus j's constraints (rho and the
