@@ -257,7 +257,7 @@ bool RestartScreen::onePassAt(int j, const Eigen::Vector3d& x1, const Eigen::Vec
     double f = 0.0, scale2 = 0.0, fMaxSeen = 0.0;
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero(), Q2 = Eigen::Matrix3d::Zero();
-    double sumFR4 = 0.0, sumR4 = 0.0, invCubes = 0.0, sumInvR = 0.0, sumInvR2 = 0.0;
+    double sumFR4 = 0.0, sumInvR2 = 0.0;
     double rMin = std::numeric_limits<double>::infinity();
     for (int i = 0; i < n; ++i) {
         if (!R[i] || i == j) continue;
@@ -272,7 +272,7 @@ bool RestartScreen::onePassAt(int j, const Eigen::Vector3d& x1, const Eigen::Vec
         // division or root per view. P = I - u u^T, upper triangle of P / r^2.
         const double ir = 1.0 / v.r, ir2 = ir * ir, ir4 = ir2 * ir2;
         const Eigen::Vector3d u = (x1 - c) * ir;
-        sumFR4 += v.f * ir4, sumR4 += ir4, invCubes += ir2 * ir, sumInvR += ir, sumInvR2 += ir2;
+        sumFR4 += v.f * ir4, sumInvR2 += ir2;
         rMin = std::min(rMin, v.r), fMaxSeen = std::max(fMaxSeen, v.f);
         Q2(0, 0) += (1.0 - u[0] * u[0]) * ir2, Q2(0, 1) -= u[0] * u[1] * ir2, Q2(0, 2) -= u[0] * u[2] * ir2;
         Q2(1, 1) += (1.0 - u[1] * u[1]) * ir2, Q2(1, 2) -= u[1] * u[2] * ir2, Q2(2, 2) += (1.0 - u[2] * u[2]) * ir2;
@@ -289,6 +289,10 @@ bool RestartScreen::onePassAt(int j, const Eigen::Vector3d& x1, const Eigen::Vec
     k.A = H, k.g = g, k.Q2 = Q2;
     // Q3 = sum P_i / r_i^3 <= Q2 / rMin (Loewner order), so X3 <= X / rMin.
     k.Q3 = Q2 / rMin * (1.0 + 1e-12);
+    // The other sums from sum 1 / r^2 and rMin (fewer accumulators in the pass): sum 1 / r <=
+    // sqrt((m - 1) sum 1 / r^2), sum 1 / r^3 <= sum 1 / r^2 / rMin, sum 1 / r^4 <= sum 1 / r^2 / rMin^2.
+    const double sumInvR = std::sqrt(m1 * sumInvR2) * (1.0 + 1e-9), invCubes = sumInvR2 / rMin * (1.0 + 1e-9);
+    const double sumR4 = invCubes / rMin * (1.0 + 1e-9);
     k.gSlack = ulps * sumInvR, k.hSlack = ulps * 8.0 * sumInvR2, k.qSlack2 = ulps * 2.0 * sumInvR2;
     k.qSlack3 = k.qSlack2 / rMin * (1.0 + 1e-12);
     // f_i = ||u_i - w_i||^2 / 2: the chord ||u_i - w_i|| = 2 sin(theta_i / 2) to 1e-14 (u_i and w_i
