@@ -127,7 +127,9 @@ TEST(RestartScreen, ThirdDerivativeOfAViewIsBoundedByTheSharpConstants) {
 // within mu of xR (normalized frame), below F_j(xR), with every view of R within tau and every
 // other beyond it. With tau a hair (1e-6) below the largest angle of R's views at that point
 // (the restart does not come back) but above their largest angle at xR, step 0 never says it does. It must decide a fair share of
-// the restarts (it is step 0's point).
+// the restarts (it is step 0's point). The same for step 1's one-pass test (RestartScreen::onePass):
+// where it decides, the restart ends within its mu of x1 = xR + s_j, and a hair below it never
+// claims the restart; it must decide a fair share of the restarts step 0 leaves.
 TEST(RestartScreen, BoundDecidesOnlyRestartsThatComeBack) {
     forward_tracks::Settings settings;
     ft::TriangulationParams p;
