@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 #include <nlopt.h>
 
@@ -17,6 +18,7 @@
 #include "certificate_weighted.hpp"
 #include "forward_tracks.hpp"
 #include "rays.hpp"
+#include "rigorous_pd.hpp"
 
 namespace detail = cv::fisheyetri::detail;
 
@@ -187,4 +189,94 @@ TEST(WeightedCertificate, TheCholeskyShiftOrderOfMethodAutoCertifiesTheSamePoint
                 cases.size(), weightedSame, weightedCholesky, frobSame, frobCholesky, frobExtra);
     // The test means something only if the reordered Cholesky decided some points.
     EXPECT_GE(weightedCholesky + frobCholesky, 5);
+}
+
+// The Collatz-Wielandt bound (rigorous_pd.hpp, zMatrixLowerBound()) on the real comparison
+// matrices of certificate 1 (M_ii = cos_i, M_ij = -|l_ij| |d_ij|, the weighted multipliers at
+// METHOD_AUTO's point) of 160 forward tracks: never above lambda_min(M) (long double) nor above
+// lambda_min(L) (the 3n x 3n Lagrangian Hessian, Eigen's eigensolver), and positive where M is
+// comfortably definite, so that it does prove shifts.
+TEST(WeightedCertificate, TheCollatzWielandtBoundStaysBelowLambdaMinOfTheComparisonMatrixAndOfL) {
+    using MatrixL = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+    const std::vector<Case> cases = forwardCases(160);
+    int checked = 0, positive = 0, definite = 0;
+    for (size_t k = 0; k < cases.size(); ++k) {
+        const Case& c = cases[k];
+        const detail::Rays& rays = c.unit.rays;
+        const int n = rays.size();
+        std::vector<double> l;
+        if (!detail::weightedMultipliersAt(rays, c.x, &l)) continue;
+        std::vector<double> B(static_cast<size_t>(n) * n, 0.0), d(n), work(3 * n);
+        MatrixL M = MatrixL::Zero(n, n);
+        Eigen::MatrixXd L = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+        for (int i = 0; i < n; ++i) {
+            d[i] = (c.x - rays.centers[i]).normalized().dot(rays.bearings[i]);
+            M(i, i) = d[i];
+            L.block<3, 3>(3 * i, 3 * i) = d[i] * Eigen::Matrix3d::Identity();
+            for (int j = 0; j < i; ++j) {
+                const Eigen::Vector3d dij = rays.centers[i] - rays.centers[j];
+                const double lij = l[static_cast<size_t>(i) * n + j];
+                B[static_cast<size_t>(i) * n + j] = -std::abs(lij) * dij.norm();
+                M(i, j) = M(j, i) = B[static_cast<size_t>(i) * n + j];
+                // L_ij = -l_ij [d_ij]_x, d_ij = c_j - c_i (certificate.hpp).
+                Eigen::Matrix3d X;
+                X << 0, -dij.z(), dij.y(), dij.z(), 0, -dij.x(), -dij.y(), dij.x(), 0;
+                L.block<3, 3>(3 * i, 3 * j) = lij * X;  // -l_ij [c_j - c_i]_x = l_ij [c_i - c_j]_x
+                L.block<3, 3>(3 * j, 3 * i) = (lij * X).transpose();
+            }
+        }
+        const long double lminM = Eigen::SelfAdjointEigenSolver<MatrixL>(M, Eigen::EigenvaluesOnly).eigenvalues()(0);
+        const double lminL = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(L, Eigen::EigenvaluesOnly).eigenvalues()(0);
+        for (int steps : {0, 2, 8, 100}) {
+            const double mu = detail::zMatrixLowerBound(B.data(), d.data(), n, std::numeric_limits<double>::infinity(), steps, work.data());
+            EXPECT_LE(static_cast<long double>(mu), lminM) << "track " << k << " steps " << steps;
+            EXPECT_LE(mu, lminL + 1e-12) << "track " << k << " steps " << steps;
+            if (steps == 100) positive += mu > 0.0;
+        }
+        definite += lminM > 1e-3L;
+        ++checked;
+    }
+    std::printf("[ weighted ] Collatz-Wielandt on %d real comparison matrices: %d with lambda_min(M) > 1e-3, %d proven > 0\n",
+                checked, definite, positive);
+    EXPECT_GE(checked, 150);
+    EXPECT_GE(positive, definite * 9 / 10);
+    EXPECT_GE(definite, 20);
+}
+
+// The cheap shift proofs of certificate 1 (CertificateOptions::cheapShiftProofs: the
+// Collatz-Wielandt bound before the comparison matrix's Cholesky, and that matrix's proof at the
+// floor shift taken) certify every point the Choleskys alone certified, with the weighted and
+// with the minimum-Frobenius multipliers, on 160 forward tracks; where both certify, the bound is
+// not lower (the comparison matrix's tau - delta_n is above the 3n x 3n Cholesky's tau - delta_3n).
+TEST(WeightedCertificate, TheCheapShiftProofsCertifyEveryPointTheCholeskysAloneDid) {
+    const std::vector<Case> cases = forwardCases(160);
+    detail::CertificateOptions cheap, before;
+    before.cheapShiftProofs = false;
+    int certifiedNow = 0, certifiedBefore = 0, higherLambda = 0, calls = 0;
+    for (size_t k = 0; k < cases.size(); ++k) {
+        const Case& c = cases[k];
+        std::vector<double> l;
+        ASSERT_TRUE(detail::weightedMultipliersAt(c.unit.rays, c.x, &l));
+        for (const double* multipliers : {static_cast<const double*>(l.data()), static_cast<const double*>(nullptr)}) {
+            detail::CertificateStats sNow, sBefore;
+            const detail::CertificateBound now = detail::lagrangianBoundWithMultipliers(c.unit.rays, c.x, multipliers, cheap, &sNow);
+            const detail::CertificateBound old = detail::lagrangianBoundWithMultipliers(c.unit.rays, c.x, multipliers, before, &sBefore);
+            ++calls;
+            certifiedNow += now.certified;
+            certifiedBefore += old.certified;
+            EXPECT_TRUE(now.certified || !old.certified) << "track " << k << (multipliers ? " (weighted)" : " (minimum Frobenius)");
+            if (now.certified && old.certified) {
+                EXPECT_GE(now.residualLowerBound, old.residualLowerBound) << "track " << k;
+                EXPECT_GE(sNow.lambdaLowerBound, sBefore.lambdaLowerBound) << "track " << k;
+                higherLambda += sNow.lambdaLowerBound > sBefore.lambdaLowerBound;
+            }
+            if (now.certified) EXPECT_LE(now.residualLowerBound, c.f) << "track " << k;
+        }
+    }
+    std::printf("[ weighted ] cheap shift proofs on %d calls: %d certified (the Choleskys alone: %d), %d with the comparison "
+                "matrix's proof at the floor shift taken\n",
+                calls, certifiedNow, certifiedBefore, higherLambda);
+    EXPECT_GE(certifiedBefore, 150);
+    // The floor-shift case occurs on these tracks (it is what saves the 3n x 3n Cholesky).
+    EXPECT_GE(higherLambda, 10);
 }

@@ -185,3 +185,87 @@ TEST(RigorousPd, CoupledMatricesAreFactoredRightIndefiniteOnesAreNeverProven) {
                 indefinite, provenIndefinite, definite, definiteFactored);
     EXPECT_EQ(definiteFactored, definite);
 }
+
+namespace {
+
+// A symmetric Z-matrix with diagonal d and off-diagonal -o (o >= 0) as zMatrixLowerBound() reads
+// it (the lower triangle of B) and its smallest eigenvalue in long double.
+struct ZMatrix {
+    int m = 0;
+    std::vector<double> B, d;
+};
+
+long double zLambdaMin(const ZMatrix& z) {
+    MatrixL M(z.m, z.m);
+    for (int i = 0; i < z.m; ++i) {
+        M(i, i) = z.d[i];
+        for (int j = 0; j < i; ++j) M(i, j) = M(j, i) = z.B[static_cast<size_t>(i) * z.m + j];
+    }
+    Eigen::SelfAdjointEigenSolver<MatrixL> eig(M, Eigen::EigenvaluesOnly);
+    return eig.eigenvalues()(0);
+}
+
+}  // namespace
+
+// The Collatz-Wielandt bound (zMatrixLowerBound()) never claims more than lambda_min: random
+// Z-matrices (m = 3..60, sparse or dense couplings spanning 6 orders of magnitude, diagonals in
+// [0.5, 1.5]), half of them shifted to lambda_min within a few ulps of 0 (where the rounding
+// terms decide), every step count from 0 (Gershgorin's row sums) to 500. Also, the bound is not
+// vacuous: with 500 steps it comes within 1e-6 of lambda_min on most of them.
+TEST(RigorousPd, TheCollatzWielandtBoundNeverClaimsMoreThanTheSmallestEigenvalue) {
+    std::mt19937_64 rng(1401);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    int trials = 0, tight = 0, edge = 0, edgeTight = 0;
+    std::vector<double> work;
+    for (int t = 0; t < 400; ++t) {
+        ZMatrix z;
+        z.m = 3 + static_cast<int>(U(rng) * 58);
+        const int m = z.m;
+        z.B.assign(static_cast<size_t>(m) * m, 0.0);
+        z.d.resize(m);
+        const double density = U(rng) < 0.5 ? 1.0 : 0.2;
+        const double scale = 2.0 / m * std::pow(10.0, 3.0 * U(rng) - 2.0);
+        for (int i = 0; i < m; ++i) {
+            z.d[i] = 0.5 + U(rng);
+            for (int j = 0; j < i; ++j)
+                if (U(rng) < density) z.B[static_cast<size_t>(i) * m + j] = -scale * std::pow(10.0, -3.0 * U(rng));
+        }
+        const bool atEdge = t % 2 == 1;
+        if (atEdge) {  // d - lambda_min (+ a few ulps either way): lambda_min of the stored matrix near 0
+            const double lmin = static_cast<double>(zLambdaMin(z));
+            const double offset = (U(rng) - 0.5) * 8.0 * std::numeric_limits<double>::epsilon();
+            for (int i = 0; i < m; ++i) z.d[i] -= lmin + offset;
+        }
+        const long double exact = zLambdaMin(z);
+        work.assign(static_cast<size_t>(3) * m, 0.0);
+        for (int steps : {0, 1, 2, 8, 40, 500}) {
+            const double mu = detail::zMatrixLowerBound(z.B.data(), z.d.data(), m, std::numeric_limits<double>::infinity(), steps,
+                                                        work.data());
+            ++trials;
+            EXPECT_LE(static_cast<long double>(mu), exact) << "trial " << t << " m " << m << " steps " << steps;
+            if (steps == 500) {
+                tight += mu > exact - 1e-6L;
+                edge += atEdge;
+                edgeTight += atEdge && mu > exact - 1e-12L;
+            }
+        }
+    }
+    std::printf("[ rigorous pd ] Collatz-Wielandt: %d bounds, %d of 400 within 1e-6 of lambda_min after 500 steps, "
+                "%d of the %d edge matrices within 1e-12\n", trials, tight, edgeTight, edge);
+    EXPECT_GE(tight, 300);
+    EXPECT_GE(edgeTight, 20);
+}
+
+// It reads only a Z-matrix: a positive off-diagonal entry or a NaN proves nothing; and the
+// power steps stop at the target.
+TEST(RigorousPd, TheCollatzWielandtBoundRefusesANonZMatrix) {
+    std::vector<double> work(9);
+    std::vector<double> B = {0.0, 0.0, 0.0, 0.1, 0.0, 0.0, -0.2, -0.3, 0.0}, d = {1.0, 1.0, 1.0};
+    EXPECT_TRUE(std::isinf(detail::zMatrixLowerBound(B.data(), d.data(), 3, 1.0, 8, work.data())));
+    B[3] = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_TRUE(std::isinf(detail::zMatrixLowerBound(B.data(), d.data(), 3, 1.0, 8, work.data())));
+    B[3] = -0.1;
+    const double mu = detail::zMatrixLowerBound(B.data(), d.data(), 3, 1.0, 8, work.data());
+    EXPECT_GT(mu, 0.4);  // lambda_min of [[1, -.1, -.2], [-.1, 1, -.3], [-.2, -.3, 1]] is about 0.57
+    EXPECT_LT(mu, 0.58);
+}

@@ -25,7 +25,7 @@ constexpr double kPi = 3.14159265358979323846;
  * no allocation happens per point. */
 struct Workspace {
     std::vector<Eigen::Vector3d> u, q, v, kkt;
-    std::vector<double> r, cosine, radius, l, A, rho, vNorm, qNorm;
+    std::vector<double> r, cosine, radius, l, lr, A, rho, vNorm, qNorm, zWork;
     void reserve(int n) {
         if (static_cast<int>(u.size()) >= n) return;
         rho.resize(n);
@@ -39,6 +39,8 @@ struct Workspace {
         cosine.resize(n);
         radius.resize(n);
         l.resize(static_cast<size_t>(n) * n);
+        lr.resize(static_cast<size_t>(n) * n);
+        zWork.resize(static_cast<size_t>(3) * n);
         A.resize(static_cast<size_t>(9) * n * n);
     }
 };
@@ -83,22 +85,38 @@ double fillL(const Rays& rays, const Workspace& ws, int n, double tau, double* A
  * choleskyProvesShiftedPd() on M - tau I then proves lambda_min(L) >= lambda_min(M) >= tau -
  * delta, rounded down; 0 when it proves nothing. It sits between block Gershgorin (M's row sums)
  * and the Cholesky of the 3n x 3n L, at about 1/27 of the latter's cost. */
-double comparisonMatrixBound(const Rays& rays, Workspace& ws, int n, double cmin, double tauReq, bool smallestFirst) {
+/** Power steps of the Collatz-Wielandt bound before the comparison matrix's Cholesky: on the forward
+ * tracks of bench_forward it proves 119 of the 119 shifts that the Cholesky proves with 8 (118
+ * with 4, 111 with 2); it leaves the loop as soon as the shift is reached. */
+constexpr int kCollatzWielandtSteps = 8;
+
+double comparisonMatrixBound(Workspace& ws, int n, double cmin, double tauReq, bool smallestFirst, bool collatzWielandt) {
     double* M = ws.A.data();
     // smallestFirst (the bound alone): the certifying shift only, as for the 3n x 3n Cholesky
     // (lagrangianBound()); else 1/4 of min cos first.
     const double tauCert = std::max(4.0 * tauReq, 1e-9);
     smallestFirst = smallestFirst && tauCert < 0.25 * cmin;
     const double taus[2] = {smallestFirst ? tauCert : 0.25 * cmin, smallestFirst ? -1.0 : tauCert};
+    bool filled = false;  // M's off-diagonal holds -m_ij (the Cholesky overwrites it)
     for (double tau : taus) {
         if (!(tau > 0.0) || !(tau < cmin)) continue;
         for (int i = 0; i < n; ++i) {
             M[static_cast<size_t>(i) * n + i] = ws.cosine[i] - tau;
-            for (int j = 0; j < i; ++j)
-                M[static_cast<size_t>(i) * n + j] =
-                    -inflated(std::abs(ws.l[static_cast<size_t>(j) * n + i]) * (rays.centers[i] - rays.centers[j]).norm(), 8.0);
+            if (filled) continue;
+            // m_ij = |l_ij| ||fl(d_ij)|| as the pair loop computed it (ws.lr, the same bits), rounded up.
+            for (int j = 0; j < i; ++j) M[static_cast<size_t>(i) * n + j] = -inflated(ws.lr[static_cast<size_t>(j) * n + i], 8.0);
+        }
+        filled = true;
+        // First the Collatz-Wielandt bound of the Z-matrix M (zMatrixLowerBound(), O(n^2) per power
+        // step): when it proves lambda_min(M) >= tau, the bound is the one the Cholesky below would
+        // prove on success, tau - delta (choleskyShiftedPdDelta(): the same bits), which is below
+        // tau, so it holds; else the Cholesky as before.
+        if (collatzWielandt && zMatrixLowerBound(M, ws.cosine.data(), n, tau, kCollatzWielandtSteps, ws.zWork.data()) >= tau) {
+            const double delta = choleskyShiftedPdDelta(M, n, 0.0, gammaUpper(1.0));
+            if (delta < tau) return deflated(tau - delta, 1.0);
         }
         const double delta = choleskyProvesShiftedPd(M, n, 0.0, gammaUpper(1.0));
+        filled = false;
         if (delta < tau) return deflated(tau - delta, 1.0);
     }
     return 0.0;
@@ -459,6 +477,7 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
             kkt[i] -= l * du;
             kkt[j] += l * dij.cross(ws.u[i]);  // - l (d_ji x u_i)
             const double lr = std::abs(l) * dij.norm();
+            ws.lr[static_cast<size_t>(i) * n + j] = lr;  // the comparison matrix's |l_ij| |d_ij|, the same bits
             radius[i] += lr;
             radius[j] += lr;
             // det[u_i, u_j, d_ij] = u_i.(u_j x d_ij) = -u_i.(d_ij x u_j), bit for bit.
@@ -495,8 +514,17 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
     // The bound alone (no multipliers asked back: METHOD_AUTO's calls) tries the shift that
     // certifies first and stops when it fails (header, (1)).
     const bool boundAlone = !cosineOut && !multipliersOut;
-    if (!(tauLb > std::max(1e-9, tauReq)) && n > 2) tauLb = comparisonMatrixBound(rays, ws, n, cmin, tauReq, boundAlone);
-    if (!(tauLb > std::max(1e-9, tauReq))) {
+    bool proved = tauLb > std::max(1e-9, tauReq);
+    if (!proved && n > 2) {
+        tauLb = comparisonMatrixBound(ws, n, cmin, tauReq, boundAlone, options.cheapShiftProofs);
+        // The bound alone: the comparison matrix's proof at the certifying shift tau_c is taken on
+        // the terms of the 3n x 3n Cholesky's below (any tau_c - delta > 0 goes to the decision),
+        // which at the same shift proves at most tau_c - delta_3n < tau_c - delta_n: at the floor
+        // tau_c = 1e-9 (tau_req <= 2.5e-10) the bound 1e-9 - delta_n fell below the 1e-9 the
+        // Gershgorin test asks for, and the 3n x 3n Cholesky ran for a smaller bound.
+        proved = tauLb > std::max(1e-9, tauReq) || (options.cheapShiftProofs && boundAlone && tauLb > tauReq && tauLb > 0.0);
+    }
+    if (!proved) {
         tauLb = 0.0;
         const int m = 3 * n;
         double* A = ws.A.data();

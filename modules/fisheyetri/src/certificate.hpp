@@ -20,6 +20,11 @@ struct CertificateOptions {
     /** Certificate 1 tries its O(n) factored path first on tracks of 6 views or more (header of
      * lagrangianCertificate(): "Factored path"); false: the pair loop alone (for tests). */
     bool factored = true;
+    /** Certificate 1's cheap shift proofs (header, "Rigorous decision" (1a), (1b)): the
+     * Collatz-Wielandt bound of the comparison matrix before its Cholesky, and that matrix's proof
+     * at the certifying shift taken as the 3n x 3n Cholesky's is; false: as before session 14
+     * (the comparison matrix by its Cholesky alone, its proof at the floor shift not taken; tests). */
+    bool cheapShiftProofs = true;
 };
 
 /** What a certificate computed besides its bound. */
@@ -79,6 +84,24 @@ struct CertificateStats {
  *      lagrangianBoundWithTerms()) first 1/4 of min_i cos_i, then tau_c. The certified points
  *      are the same (WeightedCertificate.TheCholeskyShiftOrder...: 120 of 120 forward tracks);
  *      a certified point's bound from tau_c sits within the tolerance of f* by construction.
+ *  (1a) Before the comparison matrix's Cholesky (CertificateOptions::cheapShiftProofs): M is a
+ *      symmetric Z-matrix held exactly by the stored doubles (diagonal cos_i, off-diagonal
+ *      -m_ij, m_ij the rounded-up |l_ij| ||fl(d_ij)||), so for every z > 0, lambda_min(M) >= min_i
+ *      (cos_i - (O z)_i / z_i), O = (m_ij) (Collatz-Wielandt on the nonnegative s I - M,
+ *      Perron-Frobenius); computed with (O z)_i rounded up by gamma_{n+3} (n - 1 nonnegative
+ *      products), the quotient and the difference rounded toward a smaller bound
+ *      (zMatrixLowerBound(), rigorous_pd.hpp), z from up to 8 power steps of s I - M from z = 1,
+ *      O(n^2) each. When that proves lambda_min(M) >= tau, the bound taken is tau - delta, delta
+ *      being what the Cholesky of M - tau I would prove on success (choleskyShiftedPdDelta(), from
+ *      the trace and row sums alone: the same bits), which is below tau and so holds. On the
+ *      forward tracks it proves every shift the Cholesky proves (119 of 119, bench_forward).
+ *  (1b) For the bound alone, a proof from the comparison matrix at the certifying shift tau_c is
+ *      accepted on the 3n x 3n Cholesky's terms (tau_c - delta > tau_req, to the decision (5)):
+ *      at the same shift that Cholesky proves at most tau_c - delta_3n < tau_c - delta_n, so it
+ *      has nothing more to give. (Before session 14 the comparison matrix's bound had to exceed
+ *      max(1e-9, tau_req) like Gershgorin's, so at the floor shift tau_c = 1e-9 its 1e-9 - delta_n
+ *      never did, and the 3n x 3n Cholesky ran for a smaller bound: on bench_forward's wide tracks
+ *      50 of its 91 runs.)
  *  (2) ||r|| <= ||fl(r)|| (1 + gamma_{3n+2}) + sqrt(3n) gamma_{n+6} (2 + max_i R_i) (1 + gamma_10):
  *      each component of r is a sum of n + 1 terms of at most 6 roundings each, of magnitude
  *      <= |cos_i| + |w_i| + sum_j |l_ij| |d_ij| |u_j|.

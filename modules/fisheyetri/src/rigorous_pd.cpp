@@ -49,6 +49,15 @@ bool choleskyInPlaceInterleaved(double* A, int m) {
 }  // namespace
 
 double choleskyProvesShiftedPd(double* B, int m, double entryError, double diagonalError) {
+    const double delta = choleskyShiftedPdDelta(B, m, entryError, diagonalError);
+    if (!std::isfinite(delta)) return delta;
+    if (!choleskyInPlaceInterleaved(B, m)) return std::numeric_limits<double>::infinity();
+    for (int i = 0; i < m; ++i)
+        if (!std::isfinite(B[static_cast<std::size_t>(i) * m + i])) return std::numeric_limits<double>::infinity();
+    return delta;
+}
+
+double choleskyShiftedPdDelta(const double* B, int m, double entryError, double diagonalError) {
     const double inf = std::numeric_limits<double>::infinity();
     if (m <= 0) return inf;
     thread_local std::vector<double> rowSum;
@@ -73,14 +82,64 @@ double choleskyProvesShiftedPd(double* B, int m, double entryError, double diago
         eMax = std::max(eMax, diagonalError * B[static_cast<std::size_t>(i) * m + i] + entryError * rowSum[i]);
     }
     if (!std::isfinite(trace) || !std::isfinite(eMax)) return inf;
-    if (!choleskyInPlaceInterleaved(B, m)) return inf;
-    for (int i = 0; i < m; ++i)
-        if (!std::isfinite(B[static_cast<std::size_t>(i) * m + i])) return inf;
     const double g = gammaUpper(m + 2.0);
     const double traceUp = inflated(trace, m);                        // a sum of m positive terms
     const double dB = inflated(g * (1.0 + 2.0 * g) * traceUp, 3.0);   // 1 / (1 - g) <= 1 + 2g
     const double e = inflated(eMax, m + 3.0);                         // each row sum: <= m terms, two products
     return inflated(dB + e, 1.0) + 1e-290;
+}
+
+double zMatrixLowerBound(const double* B, const double* d, int m, double target, int steps, double* work) {
+    const double ninf = -std::numeric_limits<double>::infinity();
+    if (m <= 0) return ninf;
+    double* z = work;
+    double* y = work + m;
+    double s = ninf;
+    for (int i = 0; i < m; ++i) {
+        z[i] = 1.0;
+        s = std::max(s, d[i]);
+    }
+    if (!std::isfinite(s)) return ninf;
+    double best = ninf;
+    for (int step = 0; step <= steps; ++step) {
+        // y = O z over the lower triangle (o_ij = -B_ij >= 0).
+        std::fill(y, y + m, 0.0);
+        for (int i = 1; i < m; ++i) {
+            const double* bi = B + static_cast<std::size_t>(i) * m;
+            const double zi = z[i];
+            double yi = 0.0;
+            for (int j = 0; j < i; ++j) {
+                const double o = -bi[j];
+                if (!(o >= 0.0)) return ninf;  // not a Z-matrix (or NaN)
+                yi += o * z[j];
+                y[j] += o * zi;
+            }
+            y[i] += yi;
+        }
+        // mu = min_i (d_i - (O z)_i / z_i), every step rounded toward a smaller mu.
+        double mu = std::numeric_limits<double>::infinity(), zmax = 0.0;
+        for (int i = 0; i < m; ++i) {
+            // 1e-290 covers the underflow of the products (entries here are O(1), z_i >= 1e-150).
+            const double q = inflated((inflated(y[i], m) + 1e-290) / z[i], 1.0);
+            const double t = d[i] - q;
+            mu = std::min(mu, t - gammaUpper(1.0) * std::abs(t));
+        }
+        if (!std::isfinite(mu)) return best;
+        best = std::max(best, mu);
+        if (best >= target || step == steps) break;
+        // z <- C z = (s - d_i) z_i + (O z)_i, scaled to max 1 (a positive scaling changes no ratio).
+        for (int i = 0; i < m; ++i) {
+            z[i] = (s - d[i]) * z[i] + y[i];
+            zmax = std::max(zmax, z[i]);
+        }
+        if (!(zmax > 0.0) || !std::isfinite(zmax)) break;
+        const double scale = 1.0 / zmax;
+        for (int i = 0; i < m; ++i) {
+            z[i] *= scale;
+            if (!(z[i] > 1e-150)) return best;  // z must stay positive (and its quotients finite)
+        }
+    }
+    return best;
 }
 
 }  // namespace detail

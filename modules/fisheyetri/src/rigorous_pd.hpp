@@ -58,6 +58,31 @@ inline double deflated(double x, double k) { return x * (1.0 - gammaUpper(k + 3.
  */
 double choleskyProvesShiftedPd(double* B, int m, double entryError, double diagonalError);
 
+/** @brief The delta that choleskyProvesShiftedPd() returns on success (the same bits), without
+ * factoring: from the trace and the off-diagonal absolute row sums of B alone. +inf when a
+ * diagonal entry of B is not positive or an entry is not finite. B is not modified. */
+double choleskyShiftedPdDelta(const double* B, int m, double entryError, double diagonalError);
+
+/** @brief Proves lambda_min(M) >= mu for a symmetric Z-matrix from one positive vector
+ * (Collatz-Wielandt), in O(m^2).
+ *
+ * M is m x m with diagonal d_i and off-diagonal entries -o_ij <= 0, o_ij = -B_ij read from the
+ * lower triangle of the row-major array B (j < i; the diagonal and the upper triangle of B are not
+ * read), d and o held exactly by the stored doubles. For every z > 0, with s = max_i d_i, the
+ * nonnegative C = s I - M has rho(C) <= max_i (C z)_i / z_i (Collatz-Wielandt), rho(C) =
+ * lambda_max(C) (C symmetric and nonnegative: Perron-Frobenius), so
+ *   lambda_min(M) = s - lambda_max(C) >= min_i (M z)_i / z_i = min_i (d_i - (O z)_i / z_i).
+ * Rounding (u = 2^-53): (O z)_i is a sum of at most m - 1 nonnegative products, so its exact value
+ * is at most fl((O z)_i) (1 + gamma_{m+3}) (inflated(., m)); the quotient by z_i one more rounding
+ * up; d_i - q_i one rounding, taken down. Hence mu = min_i deflated-down(d_i - q_i^up) is a lower
+ * bound of the exact lambda_min(M).
+ *
+ * z: a few power steps z <- C z from z = 1 (C's Perron vector is M's lowest eigenvector), each
+ * step one product O z, the bound evaluated at every step and the loop left as soon as it reaches
+ * `target` (or after `steps` steps). Returns the best mu seen (-inf when nothing is finite or an
+ * o_ij is negative). work: 3m doubles of scratch. */
+double zMatrixLowerBound(const double* B, const double* d, int m, double target, int steps, double* work);
+
 }  // namespace detail
 }  // namespace fisheyetri
 }  // namespace cv
