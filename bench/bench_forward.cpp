@@ -29,7 +29,8 @@
 // With --profile, the CPU time of each step at fixed view counts (local solve, certificate 1, the
 // weighted multipliers, the inverse-depth certificate) on the forward tracks; then METHOD_AUTO
 // without the SDP in its own order, the weighted multipliers' least-norm solve alone and
-// certificate 1's O(n) factored path alone (with what each proves).
+// certificate 1's O(n) factored path alone (with what each proves), and which step proved the
+// weighted decision's lambda_min bound (CertificateStats::shiftProof).
 //
 // With --kinds, METHOD_AUTO exports its certificates (TriangulationParams::exportCertificates) and
 // the exported kinds are counted (1: certificate 1, 2: the convexity region, 4: the weighted
@@ -125,6 +126,7 @@ int main(int argc, char** argv) {
             double tf = 0;
             int c1 = 0, cw = 0, ci = 0, count = 0;
             long idSteps = 0, idBoxes = 0;
+            int shiftProofs[6] = {0, 0, 0, 0, 0, 0};  // CertificateStats::ShiftProof of the weighted decision
             int idMaxBoxes = 0;
             for (int k = 0; k < std::min(tracks, 200); ++k) {
                 const forward_tracks::Track t = forward_tracks::makeTrack(ps, k % 2, seed, k);
@@ -146,6 +148,11 @@ int main(int argc, char** argv) {
                 c0 = cpuSeconds();
                 for (int r = 0; r < reps; ++r) cw += (r == 0) * detail::weightedLagrangianBoundAt(p.rays, e.point, detail::CertificateOptions()).certified;
                 tw += (cpuSeconds() - c0) / reps;
+                {
+                    detail::CertificateStats ws;
+                    detail::weightedLagrangianBoundAt(p.rays, e.point, detail::CertificateOptions(), &ws);
+                    ++shiftProofs[std::min(std::max(ws.shiftProof, 0), 5)];
+                }
                 c0 = cpuSeconds();
                 detail::InverseDepthStats is;
                 bool proved = false;
@@ -184,6 +191,11 @@ int main(int argc, char** argv) {
             std::printf("  n=%d: METHOD_AUTO without the SDP %.1f us (certifies %d; %d tracks nearly collinear, weighted first), "
                         "of which the weighted multipliers' solve %.1f us; certificate 1's factored path alone %.1f us (proves %d)\n",
                         n, 1e6 * tAuto / count, autoCertified, collinear, 1e6 * twm / count, 1e6 * tf / count, cf);
+            std::printf("  n=%d: the weighted decision's lambda_min(L) bound proved by Gershgorin %d, Collatz-Wielandt %d, the n x n "
+                        "comparison Cholesky %d, the 3n x 3n Cholesky %d, none %d\n",
+                        n, shiftProofs[detail::CertificateStats::GERSHGORIN] + shiftProofs[detail::CertificateStats::FACTORED_GERSHGORIN],
+                        shiftProofs[detail::CertificateStats::COLLATZ_WIELANDT], shiftProofs[detail::CertificateStats::COMPARISON_CHOLESKY],
+                        shiftProofs[detail::CertificateStats::FULL_CHOLESKY], shiftProofs[detail::CertificateStats::NONE]);
         }
         return 0;
     }

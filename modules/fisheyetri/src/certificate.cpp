@@ -90,7 +90,8 @@ double fillL(const Rays& rays, const Workspace& ws, int n, double tau, double* A
  * with 4, 111 with 2); it leaves the loop as soon as the shift is reached. */
 constexpr int kCollatzWielandtSteps = 8;
 
-double comparisonMatrixBound(Workspace& ws, int n, double cmin, double tauReq, bool smallestFirst, bool collatzWielandt) {
+double comparisonMatrixBound(Workspace& ws, int n, double cmin, double tauReq, bool smallestFirst, bool collatzWielandt,
+                             int* proof) {
     double* M = ws.A.data();
     // smallestFirst (the bound alone): the certifying shift only, as for the 3n x 3n Cholesky
     // (lagrangianBound()); else 1/4 of min cos first.
@@ -113,10 +114,12 @@ double comparisonMatrixBound(Workspace& ws, int n, double cmin, double tauReq, b
         // tau, so it holds; else the Cholesky as before.
         if (collatzWielandt && zMatrixLowerBound(M, ws.cosine.data(), n, tau, kCollatzWielandtSteps, ws.zWork.data()) >= tau) {
             const double delta = choleskyShiftedPdDelta(M, n, 0.0, gammaUpper(1.0));
+            *proof = CertificateStats::COLLATZ_WIELANDT;
             if (delta < tau) return deflated(tau - delta, 1.0);
         }
         const double delta = choleskyProvesShiftedPd(M, n, 0.0, gammaUpper(1.0));
         filled = false;
+        *proof = CertificateStats::COMPARISON_CHOLESKY;
         if (delta < tau) return deflated(tau - delta, 1.0);
     }
     return 0.0;
@@ -145,6 +148,7 @@ struct Outcome {
     double residualLowerBound = -std::numeric_limits<double>::infinity();
     double lambdaLowerBound = 0.0;
     double kktResidual = std::numeric_limits<double>::infinity();
+    int shiftProof = CertificateStats::NONE;
 };
 
 /** An Outcome as the CertificateBound the *BoundAt() entry points return, with its stats. */
@@ -155,6 +159,7 @@ CertificateBound boundOf(const Outcome& o, CertificateStats* stats) {
     if (stats) {
         stats->lambdaLowerBound = o.lambdaLowerBound;
         stats->kktResidual = o.kktResidual;
+        stats->shiftProof = o.shiftProof;
     }
     return b;
 }
@@ -170,6 +175,7 @@ Estimate withOutcome(const PointProblem& problem, const Eigen::Vector3d& x, cons
     if (stats) {
         stats->lambdaLowerBound = o.lambdaLowerBound;
         stats->kktResidual = o.kktResidual;
+        stats->shiftProof = o.shiftProof;
     }
     return e;
 }
@@ -362,6 +368,7 @@ bool factoredBound(const Rays& rays, Workspace& ws, int n, const Eigen::Matrix3d
     const Decision d = rigorousDecision(n, F, eAbs, rnorm, tauLb, options);
     out->kktResidual = rnorm;
     out->lambdaLowerBound = tauLb;
+    out->shiftProof = CertificateStats::FACTORED_GERSHGORIN;
     out->residualLowerBound = d.lowerBound;
     out->certified = d.certified;
     return d.certified;
@@ -515,8 +522,9 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
     // certifies first and stops when it fails (header, (1)).
     const bool boundAlone = !cosineOut && !multipliersOut;
     bool proved = tauLb > std::max(1e-9, tauReq);
+    int proof = CertificateStats::GERSHGORIN;
     if (!proved && n > 2) {
-        tauLb = comparisonMatrixBound(ws, n, cmin, tauReq, boundAlone, options.cheapShiftProofs);
+        tauLb = comparisonMatrixBound(ws, n, cmin, tauReq, boundAlone, options.cheapShiftProofs, &proof);
         // The bound alone: the comparison matrix's proof at the certifying shift tau_c is taken on
         // the terms of the 3n x 3n Cholesky's below (any tau_c - delta > 0 goes to the decision),
         // which at the same shift proves at most tau_c - delta_3n < tau_c - delta_n: at the floor
@@ -543,12 +551,14 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
             const double delta = choleskyProvesShiftedPd(A, m, gammaUpper(2.0), gammaUpper(1.0));
             if (delta < tau) {
                 tauLb = deflated(tau - delta, 1.0);
+                proof = CertificateStats::FULL_CHOLESKY;
                 break;
             }
         }
     }
     if (!(tauLb > 0.0)) return out;
     out.lambdaLowerBound = tauLb;
+    out.shiftProof = proof;
     const Decision d = rigorousDecision(n, F, eAbs, rnorm, tauLb, options);
     out.residualLowerBound = d.lowerBound;
     out.certified = d.certified;

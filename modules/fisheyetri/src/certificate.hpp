@@ -31,6 +31,9 @@ struct CertificateOptions {
 struct CertificateStats {
     double lambdaLowerBound = 0.0;  //!< 1: tau with L - tau I > 0; 2: lambda_min of the Hessian bound
     double kktResidual = std::numeric_limits<double>::infinity();  //!< 1: ||L u* - w|| (+ round-off); 2: ||grad f||
+    /** Certificate 1: which step proved lambdaLowerBound (bench_forward --profile). */
+    enum ShiftProof { NONE = 0, FACTORED_GERSHGORIN, GERSHGORIN, COLLATZ_WIELANDT, COMPARISON_CHOLESKY, FULL_CHOLESKY };
+    int shiftProof = NONE;
 };
 
 /** Certificate 1: the Lagrangian dual of the bearing formulation.
