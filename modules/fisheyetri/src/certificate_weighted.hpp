@@ -34,8 +34,9 @@ namespace detail {
  * lightly regularized; any inaccuracy only enlarges r, which the decision accounts for). The
  * equations' entries e.(d_kl x u_l) come from one (2n x 6)(6 x n) product (centres about their
  * mean), the 2n x 2n system is factored in place by an unblocked Cholesky. Cost O(n^3): at n = 40
- * about 4.5x the local solve for the least-norm solve and 3x for the decision (bench_forward
- * --profile; doc/certificates.md, "Cost on forward motion").
+ * about 4x the local solve for the least-norm solve and 1.5x for the decision since session 14
+ * (its shift proofs: certificate.hpp (1a), (1b); bench_forward --profile; doc/certificates.md,
+ * "Cost on forward motion").
  *
  * Measured (bench/bench_forward --diagnose, doc/hard_tail.md): it proves the forward-motion
  * points whose centres stray from a line by ~0.2% of the baseline or more; on exactly collinear
