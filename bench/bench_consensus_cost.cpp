@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
     uint64_t seed = 1;
     double consensusDeg = 2.0;
     std::string lensArg = "both", raysFile, dumpFile;
-    bool autoOnly = false, oneAb = false;
+    bool autoOnly = false, oneAb = false, invAb = false;
     int positional = 0;
     forward_tracks::Settings settings;
     for (int a = 1; a < argc; ++a) {
@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[a], "--dump") && a + 1 < argc) dumpFile = argv[++a];
         else if (!std::strcmp(argv[a], "--auto-only")) autoOnly = true;
         else if (!std::strcmp(argv[a], "--one-pass-ab")) oneAb = true;
+        else if (!std::strcmp(argv[a], "--inverse-depth-ab")) invAb = true, oneAb = false;
         else if (!std::strcmp(argv[a], "--jitter") && a + 1 < argc) settings.jitter = std::atof(argv[++a]);
         else if (positional == 0) tracks = std::atoi(argv[a]), ++positional;
         else seed = std::strtoull(argv[a], nullptr, 10), ++positional;
@@ -109,6 +110,7 @@ int main(int argc, char** argv) {
                 consensusDeg);
     const char* names[2] = {"AUTO", "ALGEBRAIC"};
     if (oneAb) names[0] = "AUTO+1pass", names[1] = "AUTO-1pass";
+    if (invAb) names[0] = "AUTO+0b", names[1] = "AUTO-0b";
     for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE}) {
         if (lensArg == "wide" && lens != forward_tracks::WIDE_ANGLE) continue;
         if (lensArg == "fisheye" && lens != forward_tracks::FISHEYE) continue;
@@ -128,8 +130,8 @@ int main(int argc, char** argv) {
             detail::RestartScreenCounters sc, scOff;
             for (int q = 0; q < 2; ++q) {
                 const int m = (k % 2 == 0) ? q : 1 - q;  // alternate the order
-                if (oneAb) {  // AUTO with step 1's one-pass test (m = 0) and without it (m = 1)
-                    detail::restartScreenOnePass() = m == 0;
+                if (oneAb || invAb) {  // AUTO with step 1's one-pass test or step 0b (m = 0) and without it (m = 1)
+                    (oneAb ? detail::restartScreenOnePass() : detail::restartScreenInverseDepth()) = m == 0;
                     detail::robustPointCounters() = detail::RobustPointCounters();
                     detail::restartScreenCounters() = detail::RestartScreenCounters();
                     const double c0 = cpuSeconds();
@@ -137,7 +139,7 @@ int main(int argc, char** argv) {
                     dt[m] = cpuSeconds() - c0;
                     c[m] = detail::robustPointCounters();
                     (m == 0 ? sc : scOff) = detail::restartScreenCounters();
-                    detail::restartScreenOnePass() = true;
+                    detail::restartScreenOnePass() = detail::restartScreenInverseDepth() = true;
                     continue;
                 }
                 if (autoOnly && m == 1) continue;
@@ -160,6 +162,8 @@ int main(int argc, char** argv) {
                 b.screen.byBound += sc.byBound, b.screen.byDowndate += sc.byDowndate;
                 b.screen.bySolve += sc.bySolve, b.screen.notDecided += sc.notDecided;
                 b.screen.byOnePass += sc.byOnePass, b.screen.downdatePasses += sc.downdatePasses;
+                b.screen.byInverseDepth += sc.byInverseDepth;
+                b.screenOff.byBound += scOff.byBound, b.screenOff.bySolve += scOff.bySolve;
                 b.screenOff.byDowndate += scOff.byDowndate, b.screenOff.downdatePasses += scOff.downdatePasses;
             }
         }
@@ -185,6 +189,13 @@ int main(int argc, char** argv) {
                         "restart it decides\n",
                         q.byDowndate > 0 ? 100.0 * q.byOnePass / q.byDowndate : 0.0,
                         q.byDowndate > 0 ? static_cast<double>(q.downdatePasses) / q.byDowndate : 0.0);
+            std::printf("    AUTO's step 0b (inverse depth): %.2f per track, %.1f%% of the restarts screened; steps 0 and 0b "
+                        "decide %.1f%% in O(1)\n",
+                        q.byInverseDepth / m, screened > 0 ? 100.0 * q.byInverseDepth / screened : 0.0,
+                        screened > 0 ? 100.0 * q.byBound / screened : 0.0);
+            if (invAb)
+                std::printf("    AUTO-0b's restart screen per track: %.2f by step 0, %.2f by the downdate, %.2f by the warm solve\n",
+                            b.screenOff.byBound / m, b.screenOff.byDowndate / m, b.screenOff.bySolve / m);
             if (oneAb && b.screenOff.byDowndate > 0)
                 std::printf("    AUTO-1pass's downdate: %.2f passes over the views per restart it decides\n",
                             static_cast<double>(b.screenOff.downdatePasses) / b.screenOff.byDowndate);

@@ -119,6 +119,54 @@ TEST(RestartScreen, ThirdDerivativeOfAViewIsBoundedByTheSharpConstants) {
     EXPECT_GE(worstSplit, 0.99);
 }
 
+// Step 0b's coordinates (restart_screen.cpp, boundInverseDepth): x(z) = o + D (n + a t1 + b t2) / k.
+// There f(z) = 1 - w . y / ||y||, y = n + a t1 + b t2 - (k / D) e (e = c - o), and its third derivative
+// along v is bounded by the split form with v -> M v (M = [t1, t2, -e / D]) and r -> ||y||:
+// |D^3 f(z)[v,v,v]| <= 6 (||M v||^2 ||P M v|| sin theta + ||M v|| ||P M v||^2) / ||y||^3. Checked against
+// the five-point derivative of t -> d^2/dt^2 f(x(z + t v)) (the chain rule's exact second derivative
+// from viewModel's g and H), on far points with little parallax and on random configurations.
+TEST(RestartScreen, ThirdDerivativeInInverseDepthIsBoundedByTheSplitForm) {
+    std::mt19937_64 rng(2815);
+    std::uniform_real_distribution<double> U(-1.0, 1.0), P(0.0, 1.0);
+    double worst = 0.0;
+    int checked = 0;
+    for (int k = 0; k < 3000; ++k) {
+        const Eigen::Vector3d o = Eigen::Vector3d(U(rng), U(rng), U(rng));
+        const Eigen::Vector3d n = Eigen::Vector3d(U(rng), U(rng), U(rng)).normalized();
+        const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+        const double D = 0.2 + P(rng), depth = (k % 2 ? 2.0 + 40.0 * P(rng) : 0.5 + 3.0 * P(rng)) * D;
+        const Eigen::Vector3d e = Eigen::Vector3d(U(rng), U(rng), U(rng)).normalized() * D * P(rng);
+        const Eigen::Vector3d c = o + e;
+        const Eigen::Vector3d z(0.3 * U(rng), 0.3 * U(rng), D / depth * (0.8 + 0.4 * P(rng)));
+        const auto xOf = [&](const Eigen::Vector3d& q) { return Eigen::Vector3d(o + D * (n + q[0] * t1 + q[1] * t2) / q[2]); };
+        const Eigen::Vector3d x = xOf(z), u = (x - c).normalized();
+        const Eigen::Vector3d w = Eigen::AngleAxisd((k % 3 ? 0.05 : 2.0) * P(rng), u.unitOrthogonal()) * u;
+        const Eigen::Vector3d v = Eigen::Vector3d(U(rng), U(rng), U(rng)).normalized() * (0.5 + P(rng)) * z[2];
+        // d^2/dt^2 f(x(z + t v)) = dx^T H dx + g . d2x, dx = J v, d2x = the second derivative of x along v.
+        const auto second = [&](double t) {
+            const Eigen::Vector3d q = z + t * v;
+            const Eigen::Vector3d d = n + q[0] * t1 + q[1] * t2, dd = v[0] * t1 + v[1] * t2;
+            const Eigen::Vector3d dx = D * (dd / q[2] - d * v[2] / (q[2] * q[2]));
+            const Eigen::Vector3d d2x = D * (-2.0 * dd * v[2] / (q[2] * q[2]) + 2.0 * d * v[2] * v[2] / (q[2] * q[2] * q[2]));
+            const detail::ViewModel m = detail::viewModel(c, w, xOf(q));
+            return dx.dot(m.H * dx) + m.g.dot(d2x);
+        };
+        const double step = 1e-3;
+        const double fd = (second(-2 * step) - 8 * second(-step) + 8 * second(step) - second(2 * step)) / (12 * step);
+        const Eigen::Vector3d y = n + z[0] * t1 + z[1] * t2 - z[2] / D * e;
+        const Eigen::Vector3d Mv = v[0] * t1 + v[1] * t2 - v[2] / D * e, uy = y.normalized();
+        const double yn = y.norm(), mv = Mv.norm(), pmv = (Mv - uy * uy.dot(Mv)).norm(), sine = uy.cross(w).norm();
+        ASSERT_LT((uy - u).norm(), 1e-9);  // y is along x - c
+        const double bound = detail::kThirdDerivativeSplit * (mv * mv * pmv * sine + mv * pmv * pmv) / (yn * yn * yn);
+        const double err = 1e-6 * mv * mv * mv / (yn * yn * yn);
+        EXPECT_LE(std::abs(fd), bound + err) << "sample " << k;
+        if (bound > 1e3 * err) worst = std::max(worst, std::abs(fd) / bound);
+        ++checked;
+    }
+    std::printf("third derivative in inverse depth: %d samples, largest |D^3 f| / split bound %.4f\n", checked, worst);
+    EXPECT_GE(worst, 0.5);
+}
+
 // Step 0 alone (RestartScreen::bound) against the restarts it would skip, on forward-motion
 // tracks (both lenses, 10-40 views): R every view, or, on every third track, the MSAC set of a
 // track with one view turned by 1.5 to 4 tau (so that views outside R enter its test), xR R's
@@ -141,7 +189,8 @@ TEST(RestartScreen, BoundDecidesOnlyRestartsThatComeBack) {
     explore.automatic.local.fallbackToNlopt = false;
     int restarts = 0, decided = 0, withOutside = 0, wronglyBack = 0, tried = 0;
     int onePassDecided = 0, onePassOnly = 0, wronglyBack1 = 0, tried1 = 0;
-    double worstShare = 0.0, worstShare1 = 0.0;
+    int decided0b = 0, only0b = 0, wronglyBack0b = 0, tried0b = 0;
+    double worstShare = 0.0, worstShare1 = 0.0, worstShare0b = 0.0;
     detail::RestartScreen screen;
     for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE})
         for (int k = 0; k < 40; ++k) {
@@ -172,11 +221,13 @@ TEST(RestartScreen, BoundDecidesOnlyRestartsThatComeBack) {
             for (int j = 0; j < n; ++j) {
                 if (!R[j]) continue;
                 ++restarts;
-                double mu = -1.0, mu1 = -1.0;
+                double mu = -1.0, mu1 = -1.0, mu0b = -1.0;
                 Eigen::Vector3d x1;
                 const bool byBound = screen.bound(j, &mu), byOnePass = screen.onePass(j, &mu1, &x1);
-                if (!byBound && !byOnePass) continue;
+                const bool by0b = screen.boundInverseDepth(j, &mu0b);
+                if (!byBound && !byOnePass && !by0b) continue;
                 decided += byBound;
+                decided0b += by0b, only0b += by0b && !byBound;
                 onePassDecided += byOnePass, onePassOnly += byOnePass && !byBound;
                 withOutside += byBound && m < n;
                 const std::string what = "lens " + std::to_string(lens) + " track " + std::to_string(k) + " view " + std::to_string(j);
@@ -192,6 +243,10 @@ TEST(RestartScreen, BoundDecidesOnlyRestartsThatComeBack) {
                 if (byBound) {
                     EXPECT_LE((x - xR).norm(), mu) << what;
                     worstShare = std::max(worstShare, (x - xR).norm() / mu);
+                }
+                if (by0b) {  // step 0b: the restart's point within mu0b of xR
+                    EXPECT_LE((x - xR).norm(), mu0b) << what << " (step 0b)";
+                    worstShare0b = std::max(worstShare0b, (x - xR).norm() / mu0b);
                 }
                 if (byOnePass) {  // step 1's one-pass test: the restart's point within mu1 of x1
                     EXPECT_LE((x - x1).norm(), mu1) << what;
@@ -216,6 +271,7 @@ TEST(RestartScreen, BoundDecidesOnlyRestartsThatComeBack) {
                 if (tauBelow > TR * (1.0 + 1e-6) && below.prepare(all, R, at.point, tauBelow, explore.automatic.local)) {
                     if (byBound) ++tried, wronglyBack += below.bound(j);
                     if (byOnePass) ++tried1, wronglyBack1 += below.onePass(j);
+                    if (by0b) ++tried0b, wronglyBack0b += below.boundInverseDepth(j);
                 }
             }
         }
@@ -225,7 +281,13 @@ TEST(RestartScreen, BoundDecidesOnlyRestartsThatComeBack) {
     std::printf("restart screen step 1's one-pass test: %d decided (%d not by step 0), largest |x_j - x1| / mu %.4f; "
                 "a hair below the restart's angle: %d tried, %d wrongly claimed\n",
                 onePassDecided, onePassOnly, worstShare1, tried1, wronglyBack1);
+    std::printf("restart screen step 0b (inverse depth): %d decided (%d not by step 0), largest |x_j - xR| / mu %.4f; "
+                "a hair below the restart's angle: %d tried, %d wrongly claimed\n",
+                decided0b, only0b, worstShare0b, tried0b, wronglyBack0b);
     EXPECT_GE(restarts, 1000);
+    EXPECT_GE(only0b, restarts / 20);
+    EXPECT_EQ(wronglyBack0b, 0);
+    EXPECT_GE(tried0b, 200);
     EXPECT_GE(decided, restarts / 5);
     EXPECT_GE(withOutside, 20);
     EXPECT_EQ(wronglyBack, 0);

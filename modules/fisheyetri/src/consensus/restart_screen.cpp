@@ -42,6 +42,11 @@ bool& restartScreenOnePass() {
     return on;
 }
 
+bool& restartScreenInverseDepth() {
+    thread_local bool on = true;
+    return on;
+}
+
 RestartScreenCounters& restartScreenCounters() {
     thread_local RestartScreenCounters counters;
     return counters;
@@ -52,8 +57,10 @@ bool RestartScreen::prepare(const PointProblem& all, const std::vector<char>& R,
     all_ = &all, R_ = &R, tau_ = tau, local_ = local;
     test_ = AngleTest(tau);
     local_.fallbackToNlopt = false;
-    decidedByBound = decidedByOnePass = decidedByDowndate = decidedBySolve = 0;
+    decidedByBound = decidedByOnePass = decidedByDowndate = decidedBySolve = decidedByInverseDepth = 0;
     useOnePass = restartScreenOnePass();
+    useInverseDepth = restartScreenInverseDepth();
+    zq0_ = 0.0;
     const int n = all.size();
     xR_ = (Eigen::Vector3d(xWorld[0], xWorld[1], xWorld[2]) - all.normalization.origin) / all.normalization.scale;
     terms_.resize(n);
@@ -110,6 +117,12 @@ bool RestartScreen::prepare(const PointProblem& all, const std::vector<char>& R,
         else if (d > d2_) d2_ = d;
     }
     qSlack2_ = 64.0 * (m_ + 2) * kUlp * sumQ2, qSlack3_ = 64.0 * (m_ + 2) * kUlp * sumQ3;
+    // Step 0b's frame: the direction of xR from R's centroid and two unit vectors across it.
+    const double toPoint = (xR_ - o_).norm();
+    if (toPoint > 0.0 && std::isfinite(toPoint)) {
+        zn_ = (xR_ - o_) / toPoint, zq0_ = 1.0 / toPoint;
+        zt1_ = zn_.unitOrthogonal(), zt2_ = zn_.cross(zt1_);
+    }
     kappa_ = minMarginR_;
     return true;
 }
@@ -117,6 +130,8 @@ bool RestartScreen::prepare(const PointProblem& all, const std::vector<char>& R,
 bool RestartScreen::comesBack(int j) {
     RestartScreenCounters& counters = restartScreenCounters();
     if (useBound && bound(j)) return ++decidedByBound, ++counters.byBound, true;
+    if (useBound && useInverseDepth && boundInverseDepth(j))
+        return ++decidedByBound, ++decidedByInverseDepth, ++counters.byBound, ++counters.byInverseDepth, true;
     if (downdate(j)) return ++decidedByDowndate, ++counters.byDowndate, true;
     if (warmSolve(j)) return ++decidedBySolve, ++counters.bySolve, true;
     ++counters.notDecided;
@@ -140,6 +155,7 @@ bool RestartScreen::Kantorovich::solve() {
     if (!(lambdaLow > 1e-7 * trace)) return false;              // condition above 1e7: not here
     const double beta = 1.0 / lambdaLow;
     nu = std::sqrt(beta);   // ||v|| <= nu ||v||_A
+    const double nuS = stretch * nu;  // ||M_i v|| <= nuS ||v||_A (nu in the Cartesian frame)
     if (!(beta * hSlack < 0.5)) return false;
     const double betaZ = 1.0 / (1.0 - beta * hSlack);  // ||(exact Hessian at x0)^{-1}|| in A's metric
     // B = A^{-1} (adjugate / det), s = -B g, alpha >= ||exact Newton step||_A.
@@ -148,7 +164,7 @@ bool RestartScreen::Kantorovich::solve() {
     const Eigen::Vector3d s(-(b00 * g[0] + b01 * g[1] + b02 * g[2]), -(b01 * g[0] + b11 * g[1] + b12 * g[2]),
                             -(b02 * g[0] + b12 * g[1] + b22 * g[2]));
     const double alpha = betaZ * (std::sqrt(std::max(0.0, -g.dot(s))) * (1.0 + 1e-6) + nu * gSlack);
-    const double rho = 2.0 * nu * alpha * (1.0 + 1e-9);  // B(x0, rho) holds the z-ball of radius 2 alpha >= t*
+    const double rho = 2.0 * nuS * alpha * (1.0 + 1e-9);  // B(x0, rho) holds the z-ball of radius 2 alpha >= t*
     if (!std::isfinite(rho) || !(rho < 0.5 * rMin)) return false;
     const double q = 1.0 - rho / rMin;
     // X = sup v^T Q v and X3 = sup v^T Q3 v over ||v||_A <= 1, Q = sum_{i in R - j} P_i / r_i^2,
@@ -168,10 +184,10 @@ bool RestartScreen::Kantorovich::solve() {
     rootX = std::sqrt(X);
     // On the ball every view of R but j turns by phi <= ||P_i (x - xR)|| / (r_i - rho) <= 2 alpha rootX / q.
     const double phi = 2.0 * alpha * rootX / q * (1.0 + 1e-9);
-    const double nu2 = nu * nu, nu3 = nu2 * nu;
+    const double nu2 = nuS * nuS, nu3 = nu2 * nuS;
     const double omega = kThirdDerivativeSplit * (1.0 + 1e-9) / (q * q * q) *
                          (nu2 * rootX * std::sqrt(sumSin2R4) + 3.0 * nu2 * phi * rootX * std::sqrt(sumR4) +
-                          nu3 * phi * sumSinR3 + 2.0 * nu3 * phi * phi * invCubes + nu * X3);
+                          nu3 * phi * sumSinR3 + 2.0 * nu3 * phi * phi * invCubes + nuS * X3);
     const double h = betaZ * omega * alpha;
     if (!(h < 0.5 * (1.0 - 1e-9))) return false;
     tz = 2.0 * alpha / (1.0 + std::sqrt(1.0 - 2.0 * h)) * (1.0 + 1e-9);  // ||x*_j - x0||_A <= tz
@@ -219,6 +235,90 @@ bool RestartScreen::bound(int j, double* radius) const {
     const Eigen::Vector3d origin = o_ + (o_ - all.rays.centers[j]) / m1;
     if (!((xR_ - origin).norm() + mu < 0.5 * all.maxDistance * scaleLow)) return false;  // inside rho of R minus j
     // F_j(x*_j) <= F_j(xR) = F(xR) - f_j(xR) (x*_j minimizes F_j, convex on the z-ball).
+    const double fj = (f_ - t.f) * (1.0 + 1e-9) + 64.0 * (m_ + 2) * kUlp * f_;
+    const double farLimit = 1.0 - (W_ - all.rays.bearings[j]).norm() / m1;
+    if (!(farLimit - 2.0 / (kFarFraction * all.maxDistance) > fj / m1)) return false;
+    if (radius) *radius = mu;
+    return true;
+}
+
+// Step 0b (doc/restart_screen.md, "Step 0b"): step 0's Newton-Kantorovich in the inverse-depth
+// coordinates z = (a, b, k), x(z) = o + D (n + a t1 + b t2) / k, about z0 = (0, 0, q0 D) (= xR).
+// There x - c_i = (D / k) y_i with y_i(z) = n + a t1 + b t2 - (k / D) e_i, e_i = c_i - o, affine in
+// z with the linear part M_i = [t1, t2, -e_i / D], and f_i depends on y_i's direction only: f_i(z)
+// = 1 - w_i . y_i / ||y_i||, the Cartesian term of a view at the origin composed with an affine
+// map, so its third derivative is bounded by the split form with v -> M_i v, r_i -> ||y_i||
+// (||y_i(z0)|| = q0 r_i), ||M_i v|| <= sqrt(1 + ||e_i||^2 / D^2) ||v|| <= sqrt 2 ||v|| over R.
+// P_i e_i = P_i (xR - o) = P_i n / q0, so P_i M_i = P_i N, N = [t1, t2, -n / (q0 D)], for every view:
+// step 0's sums Q2, Q3 carry over by congruence with N. g and A at z0 from the Cartesian g, H by
+// the chain rule with J = dx/dz = N / q0 and the second derivatives of x(z).
+bool RestartScreen::boundInverseDepth(int j, double* radius) const {
+    if (!(kappa_ > 0.0) || !(*R_)[j] || m_ < 3 || !(zq0_ > 0.0) || !(d1_ > 0.0)) return false;
+    const PointProblem& all = *all_;
+    const ViewModel& t = terms_[j];
+    const double q0 = zq0_, D = d1_, k0 = q0 * D;
+    const Eigen::Vector3d gx = G_ - t.g;
+    const Eigen::Matrix3d Hx = H_ - t.H;
+    Eigen::Matrix3d J, N;
+    N.col(0) = zt1_, N.col(1) = zt2_, N.col(2) = -zn_ / k0;
+    J = N / q0;
+    // A = J^T H J + sum_k g_k d^2 x_k / dz^2: d^2x / da dk = -t1 / (q0^2 D), d^2x / db dk = -t2 / (q0^2 D),
+    // d^2x / dk^2 = 2 n / (q0^3 D^2), the others 0.
+    const double mixed = 1.0 / (q0 * q0 * D), curl = 2.0 / (q0 * q0 * q0 * D * D);
+    Eigen::Matrix3d Az = J.transpose() * Hx * J;
+    Az(0, 2) -= mixed * gx.dot(zt1_), Az(1, 2) -= mixed * gx.dot(zt2_), Az(2, 2) += curl * gx.dot(zn_);
+    Az(2, 0) = Az(0, 2), Az(2, 1) = Az(1, 2);
+    Kantorovich k;
+    k.A = Az, k.g = J.transpose() * gx;
+    // Round-off: ||J||_2 <= ||J||_F; the second derivatives' Frobenius norm; the products' own round-off.
+    const double JF = std::sqrt(J.squaredNorm()), GF = std::sqrt(4.0 * mixed * mixed + curl * curl);
+    k.gSlack = JF * gSlack_ * (1.0 + 1e-9) + 1e-12 * JF * gx.norm();
+    k.hSlack = (JF * JF * hSlack_ + GF * gSlack_) * (1.0 + 1e-9) + 1e-12 * (JF * JF * Hx.norm() + GF * gx.norm());
+    const Eigen::Matrix3d Pj = Eigen::Matrix3d::Identity() - unit_[j] * unit_[j].transpose();
+    const double rj = t.r, NF2 = N.squaredNorm();
+    const Eigen::Matrix3d Q2x = Q2_ - Pj / (rj * rj), Q3x = Q3_ - Pj / (rj * rj * rj);
+    const double q02 = q0 * q0, q03 = q02 * q0, q04 = q02 * q02;
+    k.Q2 = N.transpose() * Q2x * N / q02, k.Q3 = N.transpose() * Q3x * N / q03;
+    k.qSlack2 = NF2 * (qSlack2_ + 1e-12 * Q2x.norm()) / q02 * (1.0 + 1e-9);
+    k.qSlack3 = NF2 * (qSlack3_ + 1e-12 * Q3x.norm()) / q03 * (1.0 + 1e-9);
+    k.sumSin2R4 = sumSin2R4_ / q04 * (1.0 + 1e-9), k.sumR4 = sumR4_ / q04 * (1.0 + 1e-9);
+    k.sumSinR3 = sumSinR3_ / q03 * (1.0 + 1e-9), k.invCubes = invCubes_ / q03 * (1.0 + 1e-9);
+    k.rMin = q0 * rMinR_ * (1.0 - 1e-9);
+    k.stretch = std::sqrt(2.0) * (1.0 + 1e-9);
+    if (!k.solve()) return false;
+    const double tz = k.tz, rootX = k.rootX;
+    const double dz = k.nu * tz * (1.0 + 1e-6);  // ||z*_j - z0|| <= dz
+    if (!(dz < 0.5 * k0)) return false;
+    // ||x*_j - xR|| = D ||n (1 / k - 1 / k0) + (a t1 + b t2) / k|| <= D dz (1 / k0 + 1) / (k0 - dz).
+    const double slack = 1e-9 * (1.0 + xR_.norm());  // the restart's solve: its point within slack of x*_j
+    const double mu = D * dz * (1.0 / k0 + 1.0) / (k0 - dz) * (1.0 + 1e-6) + slack;
+    if (!(rMinAll_ > 2.0 * mu)) return false;
+    const double extra = slack / (rMinAll_ - mu);  // the turn from x*_j to the restart's point
+    // The views of R but j: ||P_i M_i dz|| <= ||y_i|| rootX tz, ||y_i(z)|| >= q0 r_i - sqrt 2 dz.
+    const double yMinR = q0 * rMinR_ * (1.0 - 1e-9);
+    if (!(yMinR > 2.0 * k.stretch * dz)) return false;
+    if (!(rootX * tz / (1.0 - k.stretch * dz / yMinR) * (1.0 + 1e-9) + extra < minMarginR_)) return false;
+    // View j and the views outside R: ||P_i N dz|| <= sqrt(trace(P_i N B N^T P_i)) tz.
+    Eigen::Matrix3d B;
+    B << k.b00, k.b01, k.b02, k.b01, k.b11, k.b12, k.b02, k.b12, k.b22;
+    const Eigen::Matrix3d NB = N * B * N.transpose();
+    const double traceNB = NB.trace();
+    const auto moved = [&](int i, double e) {
+        const Eigen::Vector3d& u = unit_[i];
+        const double across = std::sqrt(std::max(0.0, traceNB - u.dot(NB * u)) * (1.0 + 1e-6) + 1e-12 * traceNB);
+        const double y = q0 * distance_[i] * (1.0 - 1e-9) - std::sqrt(1.0 + e * e / (D * D)) * dz * (1.0 + 1e-9);
+        return y > 0.0 ? across * tz / y * (1.0 + 1e-9) + extra : std::numeric_limits<double>::infinity();
+    };
+    if (!(moved(j, centreDistance_[j]) < margin_[j])) return false;
+    for (int i : outside_)
+        if (!(moved(i, (all.rays.centers[i] - o_).norm()) < margin_[i])) return false;
+    const int m1 = m_ - 1;
+    const double dMax = j == d1Index_ ? d2_ : d1_, shift = centreDistance_[j] / m1;
+    const double scaleLow = (dMax - shift) * (1.0 - 1e-9), scaleHigh = (dMax + shift) * (1.0 + 1e-9);
+    if (!(scaleLow > 0.0)) return false;
+    if (!(rMinR_ > 2.0 * kAtCentreFactor * all.minDistance * scaleHigh + 2.0 * mu)) return false;  // off the centres
+    const Eigen::Vector3d origin = o_ + (o_ - all.rays.centers[j]) / m1;
+    if (!((xR_ - origin).norm() + mu < 0.5 * all.maxDistance * scaleLow)) return false;  // inside rho of R minus j
     const double fj = (f_ - t.f) * (1.0 + 1e-9) + 64.0 * (m_ + 2) * kUlp * f_;
     const double farLimit = 1.0 - (W_ - all.rays.bearings[j]).norm() / m1;
     if (!(farLimit - 2.0 / (kFarFraction * all.maxDistance) > fj / m1)) return false;

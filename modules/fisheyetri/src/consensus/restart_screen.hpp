@@ -107,6 +107,16 @@ public:
 
     bool useBound = true;  //!< run step 0 (false: steps 1 and 2 only, as at fcf3c0b)
 
+    /** Step 0b alone (for the tests): step 0's Newton-Kantorovich in inverse-depth coordinates
+     * z = (a, b, k) about xR, x(z) = o + D (n + a t1 + b t2) / k (o R's centroid, n the unit
+     * direction of xR - o, t1, t2 across it, D the largest ||c_i - o|| over R; doc/restart_screen.md,
+     * "Step 0b"), O(1) per restart from step 0's sums. True only when it shows the restart comes
+     * back; then *radius (if given) bounds ||x*_j - xR|| in `all`'s normalized frame. */
+    bool boundInverseDepth(int j, double* radius = nullptr) const;
+
+    int decidedByInverseDepth = 0;  //!< comesBack() true by step 0b since prepare() (counted in decidedByBound too)
+    bool useInverseDepth = true;    //!< try step 0b where step 0 fails; prepare() sets it from restartScreenInverseDepth()
+
     /** Step 1's one-pass test alone (for the tests): true only when Newton-Kantorovich at x1 = xR +
      * s_j (the first Newton step of R minus j) and the angle tests at x1 show the restart comes
      * back; then *radius (if given) is mu, the bound on ||x*_j - x1||, and *centre (if given) x1,
@@ -122,6 +132,9 @@ private:
         Eigen::Vector3d g;
         double gSlack = 0.0, hSlack = 0.0, qSlack2 = 0.0, qSlack3 = 0.0;
         double sumSin2R4 = 0.0, sumR4 = 0.0, sumSinR3 = 0.0, invCubes = 0.0, rMin = 0.0;
+        // ||M_i v|| <= stretch ||v|| for the map M_i from the coordinates to view i's ray vector
+        // (1 in the Cartesian frame; step 0b's inverse-depth coordinates: sqrt 2).
+        double stretch = 1.0;
         // Outputs of solve(): ||x*_j - x0||_A <= tz, ||v|| <= nu ||v||_A, sqrt(X), B = A^{-1}.
         double tz = 0.0, nu = 0.0, rootX = 0.0, b00 = 0.0, b01 = 0.0, b02 = 0.0, b11 = 0.0, b12 = 0.0, b22 = 0.0;
         bool solve();
@@ -163,18 +176,25 @@ private:
     double minMarginR_ = 0.0;
     int d1Index_ = -1;
     Eigen::Vector3d o_;
+    // Step 0b's frame (prepare()): n = (xR - o) / ||xR - o||, t1, t2 across it, q0 = 1 / ||xR - o||.
+    Eigen::Vector3d zn_, zt1_, zt2_;
+    double zq0_ = 0.0;
 };
 
 /** Counts of the screen's decisions on this thread (bench_consensus_cost prints them). */
 struct RestartScreenCounters {
     long long byBound = 0, byDowndate = 0, bySolve = 0, notDecided = 0;
     long long byOnePass = 0;       //!< of byDowndate: by step 1's one-pass test
+    long long byInverseDepth = 0;  //!< of byBound: by step 0b (inverse-depth coordinates)
     long long downdatePasses = 0;  //!< O(n) passes over the views of the restarts step 1 decided
 };
 RestartScreenCounters& restartScreenCounters();
 /** Whether prepare() turns step 1's one-pass test on (RestartScreen::useOnePass) on this thread:
  * true unless a benchmark sets it (bench_consensus_cost --one-pass-ab). */
 bool& restartScreenOnePass();
+/** Whether prepare() turns step 0b on (RestartScreen::useInverseDepth) on this thread: true unless a
+ * benchmark sets it (bench_consensus_cost --inverse-depth-ab). */
+bool& restartScreenInverseDepth();
 
 /** The sharp bound of one view's third derivative (restart_screen.md): for f(x) = 1 - w.(x - c) /
  * ||x - c|| (||w|| = 1), |D^3 f(x)[h,h,h]| <= kThirdDerivative ||h||^3 / ||x - c||^3. */
