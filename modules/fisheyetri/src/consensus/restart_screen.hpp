@@ -65,6 +65,11 @@ namespace detail {
  *    (they widen alpha, beta, X and X3); the eigenvalue bounds 1e-6 of themselves; lambda_low
  *    keeps 1e-6 of itself (A's condition capped at 1e7); mu and t 1e-6 of themselves; every
  *    other comparison a relative 1e-9.
+ * 0b. Where step 0 refuses: the same Newton-Kantorovich in inverse-depth coordinates z = (a, b, k),
+ *    x(z) = o + D (n + a t1 + b t2) / k (boundInverseDepth; doc/restart_screen.md, "Step 0b"), where
+ *    a far point's criterion is nearly quadratic along the depth direction; O(1) per restart from
+ *    step 0's sums (g and A by the chain rule, Q and Q3 by congruence), decided by step 0's tests
+ *    with mu the bound on ||x*_j - xR|| it gives.
  * 1. R's local model at its point xR downdated by view j (the sum of R's view terms minus j's,
  *    gauss_newton.hpp's viewModel): the Newton step s_j from xR, then at x1 = xR + s_j one pass
  *    over the views (onePassAt) that also takes step 0's sums at x1 and runs step 0's
