@@ -122,6 +122,13 @@ bool RestartScreen::prepare(const PointProblem& all, const std::vector<char>& R,
     if (toPoint > 0.0 && std::isfinite(toPoint)) {
         zn_ = (xR_ - o_) / toPoint, zq0_ = 1.0 / toPoint;
         zt1_ = zn_.unitOrthogonal(), zt2_ = zn_.cross(zt1_);
+        double sin2 = 0.0;  // 1 - cos^2, to round-off (1e-15 covers it)
+        for (int i = 0; i < n; ++i)
+            if (R[i]) {
+                const double c = unit_[i].dot(zn_);
+                sin2 = std::max(sin2, 1.0 - c * c);
+            }
+        zSinR_ = std::sqrt(std::min(1.0, sin2 + 1e-15));
     }
     kappa_ = minMarginR_;
     return true;
@@ -294,10 +301,15 @@ bool RestartScreen::boundInverseDepth(int j, double* radius) const {
     const double mu = D * dz * (1.0 / k0 + 1.0) / (k0 - dz) * (1.0 + 1e-6) + slack;
     if (!(rMinAll_ > 2.0 * mu)) return false;
     const double extra = slack / (rMinAll_ - mu);  // the turn from x*_j to the restart's point
-    // The views of R but j: ||P_i M_i dz|| <= ||y_i|| rootX tz, ||y_i(z)|| >= q0 r_i - sqrt 2 dz.
+    // The views of R but j: ||P_i M_i dz|| <= ||y_i|| rootX tz (all of R's at once), or, per view,
+    // P_i M_i v = P_i (a t1 + b t2) - P_i n v_k / k0 with ||P_i n|| <= sin gamma (gamma the largest
+    // angle between n and a view of R at xR): ||P_i M_i v|| <= (sqrt(B_aa + B_bb) + sin gamma
+    // sqrt(B_kk) / k0) ||v||_A; and ||y_i(z)|| >= q0 r_i - sqrt 2 dz.
     const double yMinR = q0 * rMinR_ * (1.0 - 1e-9);
     if (!(yMinR > 2.0 * k.stretch * dz)) return false;
-    if (!(rootX * tz / (1.0 - k.stretch * dz / yMinR) * (1.0 + 1e-9) + extra < minMarginR_)) return false;
+    const double perView = (std::sqrt(k.b00 + k.b11) + zSinR_ * std::sqrt(k.b22) / k0) * (1.0 + 1e-6) / yMinR;
+    if (!(std::min(rootX, perView) * tz / (1.0 - k.stretch * dz / yMinR) * (1.0 + 1e-9) + extra < minMarginR_))
+        return false;
     // View j and the views outside R: ||P_i N dz|| <= sqrt(trace(P_i N B N^T P_i)) tz.
     Eigen::Matrix3d B;
     B << k.b00, k.b01, k.b02, k.b01, k.b11, k.b12, k.b02, k.b12, k.b22;

@@ -184,6 +184,8 @@ private:
     // Step 0b's frame (prepare()): n = (xR - o) / ||xR - o||, t1, t2 across it, q0 = 1 / ||xR - o||.
     Eigen::Vector3d zn_, zt1_, zt2_;
     double zq0_ = 0.0;
+    // sin of the largest angle between n and (xR - c_i) / r_i over R (step 0b's per-view turn bound).
+    double zSinR_ = 0.0;
 };
 
 /** Counts of the screen's decisions on this thread (bench_consensus_cost prints them). */
