@@ -92,7 +92,8 @@ bool RestartScreen::prepare(const PointProblem& all, const std::vector<char>& R,
     sumSin2R4_ = sumR4_ = sumSinR3_ = 0.0;
     Q2_.setZero(), Q3_.setZero();
     double sumQ2 = 0.0, sumQ3 = 0.0;
-    minMarginR_ = std::numeric_limits<double>::infinity();
+    minMarginR_ = minMargin2R_ = std::numeric_limits<double>::infinity();
+    minMarginIndex_ = -1;
     const double allowance = 1e-9 * tau;
     for (int i = 0; i < n; ++i) {
         const Eigen::Vector3d& c = all.rays.centers[i];
@@ -110,7 +111,8 @@ bool RestartScreen::prepare(const PointProblem& all, const std::vector<char>& R,
         sumSin2R4_ += sine * sine / r4, sumR4_ += 1.0 / r4, sumSinR3_ += sine / (r2 * r);
         const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - unit_[i] * unit_[i].transpose();
         Q2_ += P / r2, Q3_ += P / (r2 * r), sumQ2 += 2.0 / r2, sumQ3 += 2.0 / (r2 * r);
-        minMarginR_ = std::min(minMarginR_, margin);
+        if (margin < minMarginR_) minMargin2R_ = minMarginR_, minMarginR_ = margin, minMarginIndex_ = i;
+        else if (margin < minMargin2R_) minMargin2R_ = margin;
         const double d = (c - o_).norm();
         centreDistance_[i] = d;
         if (d > d1_) d2_ = d1_, d1_ = d, d1Index_ = i;
@@ -308,8 +310,7 @@ bool RestartScreen::boundInverseDepth(int j, double* radius) const {
     const double yMinR = q0 * rMinR_ * (1.0 - 1e-9);
     if (!(yMinR > 2.0 * k.stretch * dz)) return false;
     const double perView = (std::sqrt(k.b00 + k.b11) + zSinR_ * std::sqrt(k.b22) / k0) * (1.0 + 1e-6) / yMinR;
-    if (!(std::min(rootX, perView) * tz / (1.0 - k.stretch * dz / yMinR) * (1.0 + 1e-9) + extra < minMarginR_))
-        return false;
+    const double turnR = std::min(rootX, perView) * tz / (1.0 - k.stretch * dz / yMinR) * (1.0 + 1e-9) + extra;
     // View j and the views outside R: ||P_i N dz|| <= sqrt(trace(P_i N B N^T P_i)) tz.
     Eigen::Matrix3d B;
     B << k.b00, k.b01, k.b02, k.b01, k.b11, k.b12, k.b02, k.b12, k.b22;
@@ -321,6 +322,12 @@ bool RestartScreen::boundInverseDepth(int j, double* radius) const {
         const double y = q0 * distance_[i] * (1.0 - 1e-9) - std::sqrt(1.0 + e * e / (D * D)) * dz * (1.0 + 1e-9);
         return y > 0.0 ? across * tz / y * (1.0 + 1e-9) + extra : std::numeric_limits<double>::infinity();
     };
+    // R's view with the smallest margin (if not j) by its own bound, the others against the second
+    // smallest margin.
+    const int i0 = minMarginIndex_;
+    if (i0 < 0) return false;
+    if (i0 != j && !(moved(i0, centreDistance_[i0]) < minMarginR_)) return false;
+    if (!(turnR < minMargin2R_)) return false;
     if (!(moved(j, centreDistance_[j]) < margin_[j])) return false;
     for (int i : outside_)
         if (!(moved(i, (all.rays.centers[i] - o_).norm()) < margin_[i])) return false;

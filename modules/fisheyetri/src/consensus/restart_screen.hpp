@@ -186,6 +186,10 @@ private:
     double zq0_ = 0.0;
     // sin of the largest angle between n and (xR - c_i) / r_i over R (step 0b's per-view turn bound).
     double zSinR_ = 0.0;
+    // The view of R with the smallest margin at xR and the second smallest margin (step 0b tests
+    // that view on its own, the others against the second).
+    int minMarginIndex_ = -1;
+    double minMargin2R_ = 0.0;
 };
 
 /** Counts of the screen's decisions on this thread (bench_consensus_cost prints them). */
