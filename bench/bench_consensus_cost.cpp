@@ -181,8 +181,8 @@ int main(int argc, char** argv) {
                             b.count[w].restartsScreened / m);
             const detail::RestartScreenCounters& q = b.screen;
             const double screened = static_cast<double>(q.byBound + q.byDowndate + q.bySolve + q.notDecided);
-            std::printf("    AUTO's restart screen per track: %.2f by the bound (step 0), %.2f by the downdate, %.2f by the "
-                        "warm solve, %.2f not decided; step 0 decides %.1f%% of the restarts screened\n",
+            std::printf("    AUTO's restart screen per track: %.2f by the bounds (steps 0 and 0b), %.2f by the downdate, %.2f by the "
+                        "warm solve, %.2f not decided; steps 0 and 0b decide %.1f%% of the restarts screened\n",
                         q.byBound / m, q.byDowndate / m, q.bySolve / m, q.notDecided / m,
                         screened > 0 ? 100.0 * q.byBound / screened : 0.0);
             std::printf("    AUTO's downdate (step 1): %.1f%% of its restarts in one pass, %.2f passes over the views per "

@@ -124,13 +124,13 @@ bool RestartScreen::prepare(const PointProblem& all, const std::vector<char>& R,
     if (toPoint > 0.0 && std::isfinite(toPoint)) {
         zn_ = (xR_ - o_) / toPoint, zq0_ = 1.0 / toPoint;
         zt1_ = zn_.unitOrthogonal(), zt2_ = zn_.cross(zt1_);
-        double sin2 = 0.0;  // 1 - cos^2, to round-off (1e-15 covers it)
+        double sin2 = 0.0;  // 1 - cos^2, to round-off (1e-14 covers it: u_i, n unit to a few ulps)
         for (int i = 0; i < n; ++i)
             if (R[i]) {
                 const double c = unit_[i].dot(zn_);
                 sin2 = std::max(sin2, 1.0 - c * c);
             }
-        zSinR_ = std::sqrt(std::min(1.0, sin2 + 1e-15));
+        zSinR_ = std::sqrt(std::min(1.0, sin2 + 1e-14));
     }
     kappa_ = minMarginR_;
     return true;

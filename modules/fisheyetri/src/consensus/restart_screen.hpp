@@ -69,7 +69,9 @@ namespace detail {
  *    x(z) = o + D (n + a t1 + b t2) / k (boundInverseDepth; doc/restart_screen.md, "Step 0b"), where
  *    a far point's criterion is nearly quadratic along the depth direction; O(1) per restart from
  *    step 0's sums (g and A by the chain rule, Q and Q3 by congruence), decided by step 0's tests
- *    with mu the bound on ||x*_j - xR|| it gives.
+ *    with mu the bound on ||x*_j - xR|| it gives; R's views turn by the smaller of step 0's bound
+ *    and a per-view one (the tangent part and sin gamma times the depth part), R's view with the
+ *    smallest margin by its own bound.
  * 1. R's local model at its point xR downdated by view j (the sum of R's view terms minus j's,
  *    gauss_newton.hpp's viewModel): the Newton step s_j from xR, then at x1 = xR + s_j one pass
  *    over the views (onePassAt) that also takes step 0's sums at x1 and runs step 0's
