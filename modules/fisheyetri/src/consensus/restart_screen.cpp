@@ -205,9 +205,27 @@ bool RestartScreen::Kantorovich::solve() {
 
 // Step 0 (restart_screen.hpp): Newton-Kantorovich at xR on R minus j in the metric of A, every
 // quantity from prepare()'s sums, j's own term and the views outside R.
+// Steps 0 and 0b, once x*_j is known within mu of xR: x*_j off R minus j's constraints (the
+// centres, and inside rho in R minus j's own normalization, whose scale is bounded from the two
+// largest centre distances about R's centroid), and the far point along R minus j's mean bearing
+// scoring above F_j(x*_j) <= F_j(xR) = F(xR) - f_j(xR) (x*_j minimizes F_j, convex on the ball).
+bool RestartScreen::offConstraintsAndBelowTheFarPoint(int j, double mu) const {
+    const PointProblem& all = *all_;
+    const ViewModel& t = terms_[j];
+    const int m1 = m_ - 1;
+    const double dMax = j == d1Index_ ? d2_ : d1_, shift = centreDistance_[j] / m1;
+    const double scaleLow = (dMax - shift) * (1.0 - 1e-9), scaleHigh = (dMax + shift) * (1.0 + 1e-9);
+    if (!(scaleLow > 0.0)) return false;
+    if (!(rMinR_ > 2.0 * kAtCentreFactor * all.minDistance * scaleHigh + 2.0 * mu)) return false;  // off the centres
+    const Eigen::Vector3d origin = o_ + (o_ - all.rays.centers[j]) / m1;
+    if (!((xR_ - origin).norm() + mu < 0.5 * all.maxDistance * scaleLow)) return false;  // inside rho of R minus j
+    const double fj = (f_ - t.f) * (1.0 + 1e-9) + 64.0 * (m_ + 2) * kUlp * f_;
+    const double farLimit = 1.0 - (W_ - all.rays.bearings[j]).norm() / m1;
+    return farLimit - 2.0 / (kFarFraction * all.maxDistance) > fj / m1;
+}
+
 bool RestartScreen::bound(int j, double* radius) const {
     if (!(kappa_ > 0.0) || !(*R_)[j] || m_ < 3) return false;
-    const PointProblem& all = *all_;
     const ViewModel& t = terms_[j];
     Kantorovich k;
     k.A = H_ - t.H, k.g = G_ - t.g;
@@ -236,17 +254,7 @@ bool RestartScreen::bound(int j, double* radius) const {
     if (!(moved(j) < margin_[j])) return false;
     for (int i : outside_)
         if (!(moved(i) < margin_[i])) return false;
-    const int m1 = m_ - 1;
-    const double dMax = j == d1Index_ ? d2_ : d1_, shift = centreDistance_[j] / m1;
-    const double scaleLow = (dMax - shift) * (1.0 - 1e-9), scaleHigh = (dMax + shift) * (1.0 + 1e-9);
-    if (!(scaleLow > 0.0)) return false;
-    if (!(rMinR_ > 2.0 * kAtCentreFactor * all.minDistance * scaleHigh + 2.0 * mu)) return false;  // off the centres
-    const Eigen::Vector3d origin = o_ + (o_ - all.rays.centers[j]) / m1;
-    if (!((xR_ - origin).norm() + mu < 0.5 * all.maxDistance * scaleLow)) return false;  // inside rho of R minus j
-    // F_j(x*_j) <= F_j(xR) = F(xR) - f_j(xR) (x*_j minimizes F_j, convex on the z-ball).
-    const double fj = (f_ - t.f) * (1.0 + 1e-9) + 64.0 * (m_ + 2) * kUlp * f_;
-    const double farLimit = 1.0 - (W_ - all.rays.bearings[j]).norm() / m1;
-    if (!(farLimit - 2.0 / (kFarFraction * all.maxDistance) > fj / m1)) return false;
+    if (!offConstraintsAndBelowTheFarPoint(j, mu)) return false;
     if (radius) *radius = mu;
     return true;
 }
@@ -331,16 +339,7 @@ bool RestartScreen::boundInverseDepth(int j, double* radius) const {
     if (!(moved(j, centreDistance_[j]) < margin_[j])) return false;
     for (int i : outside_)
         if (!(moved(i, (all.rays.centers[i] - o_).norm()) < margin_[i])) return false;
-    const int m1 = m_ - 1;
-    const double dMax = j == d1Index_ ? d2_ : d1_, shift = centreDistance_[j] / m1;
-    const double scaleLow = (dMax - shift) * (1.0 - 1e-9), scaleHigh = (dMax + shift) * (1.0 + 1e-9);
-    if (!(scaleLow > 0.0)) return false;
-    if (!(rMinR_ > 2.0 * kAtCentreFactor * all.minDistance * scaleHigh + 2.0 * mu)) return false;  // off the centres
-    const Eigen::Vector3d origin = o_ + (o_ - all.rays.centers[j]) / m1;
-    if (!((xR_ - origin).norm() + mu < 0.5 * all.maxDistance * scaleLow)) return false;  // inside rho of R minus j
-    const double fj = (f_ - t.f) * (1.0 + 1e-9) + 64.0 * (m_ + 2) * kUlp * f_;
-    const double farLimit = 1.0 - (W_ - all.rays.bearings[j]).norm() / m1;
-    if (!(farLimit - 2.0 / (kFarFraction * all.maxDistance) > fj / m1)) return false;
+    if (!offConstraintsAndBelowTheFarPoint(j, mu)) return false;
     if (radius) *radius = mu;
     return true;
 }

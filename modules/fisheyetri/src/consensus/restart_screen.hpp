@@ -133,6 +133,7 @@ public:
     bool useOnePass = true;  //!< try step 1's one-pass test first (false: step 1 as at 4cf0698); prepare() sets it from restartScreenOnePass()
 
 private:
+    bool offConstraintsAndBelowTheFarPoint(int j, double mu) const;
     // Newton-Kantorovich at a point x0 in the metric of A (step 0's derivation, about x0).
     struct Kantorovich {
         Eigen::Matrix3d A, Q2, Q3;  // A: the upper triangle is read
