@@ -120,9 +120,7 @@ int main(int argc, char** argv) {
         bins.push_back(Bin{2, 1 << 30});  // every track
         for (int k = 0; k < tracks; ++k) {
             const forward_tracks::Track t = fileTracks.empty() ? forward_tracks::makeTrack(settings, lens, seed, k) : fileTracks[k];
-            detail::Rays rays;
-            rays.centers = t.centers;
-            rays.bearings = t.bearings;
+            detail::Rays rays = forward_tracks::raysOf(t);
             const int n = rays.size();
             thread_local ft::TriangulationResult rec[2];
             double dt[2] = {0.0, 0.0};

@@ -130,9 +130,7 @@ int main(int argc, char** argv) {
             int idMaxBoxes = 0;
             for (int k = 0; k < std::min(tracks, 200); ++k) {
                 const forward_tracks::Track t = forward_tracks::makeTrack(ps, k % 2, seed, k);
-                detail::Rays rays;
-                rays.centers = t.centers;
-                rays.bearings = t.bearings;
+                detail::Rays rays = forward_tracks::raysOf(t);
                 detail::PointProblem p;
                 if (!detail::makeProblem(rays, 1e-6, 1e6, &p)) continue;
                 const detail::Estimate x0 = detail::solveAlgebraic(p, 1e-12);
@@ -271,9 +269,7 @@ int main(int argc, char** argv) {
                 if (ru.exact) ++b->by[ru.certifiedBy];
             }
             if (before) {
-                detail::Rays rays;
-                rays.centers = t.centers;
-                rays.bearings = t.bearings;
+                detail::Rays rays = forward_tracks::raysOf(t);
                 detail::PointProblem p;
                 if (detail::makeProblem(rays, pu.minDistanceRel, pu.maxDistanceRel, &p)) {
                     thread_local detail::SdpTriangulator sdp;
@@ -295,9 +291,7 @@ int main(int argc, char** argv) {
                 }
             }
             if (unscreened) {
-                detail::Rays rays;
-                rays.centers = t.centers;
-                rays.bearings = t.bearings;
+                detail::Rays rays = forward_tracks::raysOf(t);
                 detail::SolverOptions on = detail::solverOptionsOf(pu), off = on;
                 off.automatic.screenRestarts = false;
                 thread_local ft::TriangulationResult rec[3];
@@ -315,9 +309,7 @@ int main(int argc, char** argv) {
                                 rec[0].point != rec[1].point;
             }
             if (layers) {
-                detail::Rays rays;
-                rays.centers = t.centers;
-                rays.bearings = t.bearings;
+                detail::Rays rays = forward_tracks::raysOf(t);
                 detail::PointProblem p;
                 if (detail::makeProblem(rays, pu.minDistanceRel, pu.maxDistanceRel, &p)) {
                     const detail::SolverOptions o = detail::solverOptionsOf(pu);

@@ -456,9 +456,7 @@ int cost(int tracks, uint64_t seed) {
             c.total += dt;
             c.worstTotal = std::max(c.worstTotal, dt);
             ++c.points;
-            detail::Rays rays;
-            rays.centers = t.centers;
-            rays.bearings = t.bearings;
+            detail::Rays rays = forward_tracks::raysOf(t);
             timeParts(rays, nullptr, params, r, &c);
         }
         printCost(lens == 0 ? "forward tracks, wide-angle, triangulateRays (10-40 views)" : "forward tracks, fisheye, triangulateRays (10-40 views)", c);

@@ -15,6 +15,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "rays.hpp"
+
 namespace forward_tracks {
 
 enum Lens { WIDE_ANGLE = 0, FISHEYE = 1 };
@@ -28,6 +30,14 @@ struct Track {
     double noisePx = 0.0;      //!< the track's pixel noise (one observation in ten has three times it)
     double depth = 0.0;        //!< distance of the point from the first centre, in baselines
 };
+
+/** The track's centres and bearings as the per-point core's rays. */
+inline cv::fisheyetri::detail::Rays raysOf(const Track& t) {
+    cv::fisheyetri::detail::Rays rays;
+    rays.centers = t.centers;
+    rays.bearings = t.bearings;
+    return rays;
+}
 
 struct Settings {
     int minViews = 10, maxViews = 40;

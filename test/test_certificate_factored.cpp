@@ -42,9 +42,7 @@ std::vector<Case> forwardCases(int count, int minViews, int maxViews, uint64_t s
     std::vector<Case> out;
     for (int k = 0; k < count; ++k) {
         const forward_tracks::Track t = forward_tracks::makeTrack(s, k % 2, seed, k);
-        detail::Rays rays;
-        rays.centers = t.centers;
-        rays.bearings = t.bearings;
+        detail::Rays rays = forward_tracks::raysOf(t);
         Case c;
         if (!detail::makeProblem(rays, 1e-6, 1e6, &c.unit)) continue;
         const detail::Estimate x0 = detail::solveAlgebraic(c.unit, 1e-12);

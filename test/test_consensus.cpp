@@ -1085,9 +1085,7 @@ TEST(Consensus, AtPointMsacRestartScreenChangesNoOutcome) {
             for (int k = 0; k < 40; ++k) {
                 forward_tracks::Track t = forward_tracks::makeTrack(s, lens, 28, k);
                 const int n = static_cast<int>(t.centers.size());
-                detail::Rays rays;
-                rays.centers = t.centers;
-                rays.bearings = t.bearings;
+                detail::Rays rays = forward_tracks::raysOf(t);
                 ft::TriangulationParams p;
                 if (tauDeg > 0.0) {
                     p.maxAngularError = tauDeg * kDeg;
@@ -1149,9 +1147,7 @@ TEST(Consensus, RestartScreenComesBackOnlyWhereTheRestartComesBack) {
         for (int k = 0; k < 30; ++k) {
             const forward_tracks::Track t = forward_tracks::makeTrack(s, lens, 29, k);
             const int n = static_cast<int>(t.centers.size());
-            detail::Rays rays;
-            rays.centers = t.centers;
-            rays.bearings = t.bearings;
+            detail::Rays rays = forward_tracks::raysOf(t);
             detail::PointProblem all;
             ASSERT_TRUE(detail::makeProblem(rays, p.minDistanceRel, p.maxDistanceRel, &all));
             ft::TriangulationResult every;
@@ -1218,8 +1214,7 @@ TEST(Consensus, WitnessHasEveryConsensusViewWithinTau) {
     forward_tracks::Settings s;
     for (int k = 0; k < 20; ++k) {
         const forward_tracks::Track t = forward_tracks::makeTrack(s, k % 2, 30, k);
-        detail::Rays rays;
-        rays.centers = t.centers, rays.bearings = t.bearings;
+        detail::Rays rays = forward_tracks::raysOf(t);
         check(rays, "forward track " + std::to_string(k));
     }
     EXPECT_GE(sets, 100);
@@ -1242,9 +1237,7 @@ TEST(Consensus, DeferredAutoSolveIsTheFullSolveWhereverItIsNotDeferred) {
     for (int k = 0; k < 300; ++k) {
         s.jitter = k % 3 == 0 ? 0.0 : 0.02;  // an exactly straight path: the cheap certificates rarely prove it
         const forward_tracks::Track t = forward_tracks::makeTrack(s, k % 2, 9501, k);
-        detail::Rays rays;
-        rays.centers = t.centers;
-        rays.bearings = t.bearings;
+        detail::Rays rays = forward_tracks::raysOf(t);
         detail::PointProblem unit;
         if (!detail::makeProblem(rays, 1e-6, 1e6, &unit)) continue;
         const detail::Estimate x0 = detail::solveAlgebraic(unit, 1e-12);

@@ -19,9 +19,7 @@ namespace {
 
 // The track as the per-point core sees it: normalized, with the algebraic start.
 bool prepare(const forward_tracks::Track& t, detail::PointProblem* problem, Eigen::Vector3d* x0) {
-    detail::Rays rays;
-    rays.centers = t.centers;
-    rays.bearings = t.bearings;
+    detail::Rays rays = forward_tracks::raysOf(t);
     if (!detail::makeProblem(rays, 1e-6, 1e6, problem)) return false;
     detail::AlgebraicStats alg;
     *x0 = detail::solveAlgebraic(*problem, 1e-12, &alg).point;

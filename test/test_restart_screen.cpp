@@ -196,9 +196,7 @@ TEST(RestartScreen, BoundDecidesOnlyRestartsThatComeBack) {
         for (int k = 0; k < 40; ++k) {
             const forward_tracks::Track t = forward_tracks::makeTrack(settings, lens, 31, k);
             const int n = static_cast<int>(t.centers.size());
-            detail::Rays rays;
-            rays.centers = t.centers;
-            rays.bearings = t.bearings;
+            detail::Rays rays = forward_tracks::raysOf(t);
             if (k % 3 == 0) {
                 std::mt19937_64 rng(k);
                 std::uniform_real_distribution<double> U(0.0, 1.0);

@@ -30,6 +30,13 @@ double largestEigenvalueBound(const Eigen::Matrix3d& M) {
     return q + 2.0 * p + 1e-9 * (std::abs(q) + 2.0 * p);
 }
 
+// H += Hv on the upper triangle only: newtonStep() reads no other entry (the lower stays zero).
+void addUpperTriangle(const Eigen::Matrix3d& Hv, Eigen::Matrix3d* H) {
+    Eigen::Matrix3d& h = *H;
+    h(0, 0) += Hv(0, 0), h(0, 1) += Hv(0, 1), h(0, 2) += Hv(0, 2);
+    h(1, 1) += Hv(1, 1), h(1, 2) += Hv(1, 2), h(2, 2) += Hv(2, 2);
+}
+
 // L^{-1} M L^{-T} for the lower-triangular Li = L^{-1} (M symmetric, full).
 Eigen::Matrix3d congruence(const Eigen::Matrix3d& Li, const Eigen::Matrix3d& M) {
     return Li * M * Li.transpose();
@@ -203,8 +210,6 @@ bool RestartScreen::Kantorovich::solve() {
     return true;
 }
 
-// Step 0 (restart_screen.hpp): Newton-Kantorovich at xR on R minus j in the metric of A, every
-// quantity from prepare()'s sums, j's own term and the views outside R.
 // Steps 0 and 0b, once x*_j is known within mu of xR: x*_j off R minus j's constraints (the
 // centres, and inside rho in R minus j's own normalization, whose scale is bounded from the two
 // largest centre distances about R's centroid), and the far point along R minus j's mean bearing
@@ -219,11 +224,40 @@ bool RestartScreen::offConstraintsAndBelowTheFarPoint(int j, double mu) const {
     if (!(rMinR_ > 2.0 * kAtCentreFactor * all.minDistance * scaleHigh + 2.0 * mu)) return false;  // off the centres
     const Eigen::Vector3d origin = o_ + (o_ - all.rays.centers[j]) / m1;
     if (!((xR_ - origin).norm() + mu < 0.5 * all.maxDistance * scaleLow)) return false;  // inside rho of R minus j
-    const double fj = (f_ - t.f) * (1.0 + 1e-9) + 64.0 * (m_ + 2) * kUlp * f_;
-    const double farLimit = 1.0 - (W_ - all.rays.bearings[j]).norm() / m1;
-    return farLimit - 2.0 / (kFarFraction * all.maxDistance) > fj / m1;
+    return farPointScoresAbove(j, (f_ - t.f) * (1.0 + 1e-9) + 64.0 * (m_ + 2) * kUlp * f_);
 }
 
+// The far point along R minus j's mean bearing scores above fUpper >= F_j at the restart's
+// point, so that the exploration does not move to it (f there is within 2 / (kFarFraction rho) of
+// its limit 1 - |mean w|).
+bool RestartScreen::farPointScoresAbove(int j, double fUpper) const {
+    const int m1 = m_ - 1;
+    const double farLimit = 1.0 - (W_ - all_->rays.bearings[j]).norm() / m1;
+    return farLimit - 2.0 / (kFarFraction * all_->maxDistance) > fUpper / m1;
+}
+
+// sqrt(trace(P B P)) for P = I - u u^T and B = A^{-1} (k.b's upper triangle), rounded up: the
+// bound of ||P (x - x0)|| / ||x - x0||_A for view j and the views outside R.
+double RestartScreen::Kantorovich::across(const Eigen::Vector3d& u) const {
+    const double traceB = b00 + b11 + b22;
+    const double uBu = b00 * u[0] * u[0] + b11 * u[1] * u[1] + b22 * u[2] * u[2] +
+                       2.0 * (b01 * u[0] * u[1] + b02 * u[0] * u[2] + b12 * u[1] * u[2]);
+    return std::sqrt(std::max(0.0, traceB - uBu) * (1.0 + 1e-6) + 1e-12 * traceB);
+}
+
+// The first Newton step of R minus j from xR on R's downdated model (steps 1's start): the
+// gradient and Hessian at xR, the step, and R minus j's centroid (makeProblem's origin).
+bool RestartScreen::firstStep(int j, Eigen::Vector3d* g, Eigen::Matrix3d* H, Eigen::Vector3d* s,
+                              Eigen::Vector3d* origin) const {
+    *g = G_ - terms_[j].g;
+    *H = H_ - terms_[j].H;
+    if (!newtonStep(*H, *g, s) || !s->allFinite()) return false;
+    *origin = (C_ - all_->rays.centers[j]) / (m_ - 1);
+    return true;
+}
+
+// Step 0 (restart_screen.hpp): Newton-Kantorovich at xR on R minus j in the metric of A, every
+// quantity from prepare()'s sums, j's own term and the views outside R.
 bool RestartScreen::bound(int j, double* radius) const {
     if (!(kappa_ > 0.0) || !(*R_)[j] || m_ < 3) return false;
     const ViewModel& t = terms_[j];
@@ -236,21 +270,13 @@ bool RestartScreen::bound(int j, double* radius) const {
     k.sumSin2R4 = sumSin2R4_, k.sumR4 = sumR4_, k.sumSinR3 = sumSinR3_, k.invCubes = invCubes_, k.rMin = rMinR_;
     if (!k.solve()) return false;
     const double tz = k.tz, rootX = k.rootX;
-    const double b00 = k.b00, b01 = k.b01, b02 = k.b02, b11 = k.b11, b12 = k.b12, b22 = k.b22;
     const double slack = 1e-9 * (1.0 + xR_.norm());  // the restart's solve: its point within slack of x*_j
     const double mu = k.nu * tz * (1.0 + 1e-6) + slack;  // ||x*_j - xR|| (and its solve's point) <= mu
     if (!(rMinAll_ > 2.0 * mu)) return false;
     // The views of R but j: angle moved <= (r_i rootX tz + slack) / (r_i - mu).
     if (!((rootX * tz + slack / rMinR_) / (1.0 - mu / rMinR_) < minMarginR_)) return false;
     // View j and the views outside R: ||P_i (x - xR)|| <= sqrt(trace(P_i B P_i)) ||x - xR||_A.
-    const double traceB = b00 + b11 + b22;
-    const auto moved = [&](int i) {
-        const Eigen::Vector3d& u = unit_[i];
-        const double uBu = b00 * u[0] * u[0] + b11 * u[1] * u[1] + b22 * u[2] * u[2] +
-                           2.0 * (b01 * u[0] * u[1] + b02 * u[0] * u[2] + b12 * u[1] * u[2]);
-        const double across = std::sqrt(std::max(0.0, traceB - uBu) * (1.0 + 1e-6) + 1e-12 * traceB);
-        return (across * tz + slack) / (distance_[i] - mu);
-    };
+    const auto moved = [&](int i) { return (k.across(unit_[i]) * tz + slack) / (distance_[i] - mu); };
     if (!(moved(j) < margin_[j])) return false;
     for (int i : outside_)
         if (!(moved(i) < margin_[i])) return false;
@@ -383,9 +409,7 @@ bool RestartScreen::onePassAt(int j, const Eigen::Vector3d& x1, const Eigen::Vec
         scale2 = std::max(scale2, (c - origin).squaredNorm());
         const ViewModel v = viewModel(c, all.rays.bearings[i], x1);
         f += v.f, g += v.g;
-        // The upper triangle only: newtonStep() reads no other entry (the lower stays zero).
-        H(0, 0) += v.H(0, 0), H(0, 1) += v.H(0, 1), H(0, 2) += v.H(0, 2);
-        H(1, 1) += v.H(1, 1), H(1, 2) += v.H(1, 2), H(2, 2) += v.H(2, 2);
+        addUpperTriangle(v.H, &H);
         // Step 0's sums at x1, from viewModel's 1 / r (the compiler shares it and u): no other
         // division or root per view. P = I - u u^T, upper triangle of P / r^2.
         const double ir = 1.0 / v.r, ir2 = ir * ir, ir4 = ir2 * ir2;
@@ -438,13 +462,9 @@ bool RestartScreen::onePassAt(int j, const Eigen::Vector3d& x1, const Eigen::Vec
     if (!(chord > 0.0 && fMaxSeen <= 0.5 * chord * chord * (1.0 - 1e-12)))
         for (int i = 0; i < n; ++i)
             if (R[i] && i != j && !test_.withinBy(all.rays.centers[i], all.rays.bearings[i], x1, movedR)) return false;
-    const double traceB = k.b00 + k.b11 + k.b22;
     const auto movedAcross = [&](int i, double dist) {  // view j and the views outside R
         const Eigen::Vector3d u = (x1 - all.rays.centers[i]) / dist;
-        const double uBu = k.b00 * u[0] * u[0] + k.b11 * u[1] * u[1] + k.b22 * u[2] * u[2] +
-                           2.0 * (k.b01 * u[0] * u[1] + k.b02 * u[0] * u[2] + k.b12 * u[1] * u[2]);
-        const double across = std::sqrt(std::max(0.0, traceB - uBu) * (1.0 + 1e-6) + 1e-12 * traceB);
-        return (across * k.tz + slack) / (dist * (1.0 - 1e-12) - mu) * (1.0 + 1e-9);
+        return (k.across(u) * k.tz + slack) / (dist * (1.0 - 1e-12) - mu) * (1.0 + 1e-9);
     };
     const auto sideKept = [&](int i) {
         const double dist = (x1 - all.rays.centers[i]).norm();
@@ -462,19 +482,16 @@ bool RestartScreen::onePassAt(int j, const Eigen::Vector3d& x1, const Eigen::Vec
             if (!R[i] && !sideKept(i)) return false;
     }
     // F_j(x*_j) <= F_j(x1) (x*_j minimizes F_j, convex on the ball about x1).
-    const double fj = f * (1.0 + 1e-9) + ulps * f;
-    const double farLimit = 1.0 - (W_ - all.rays.bearings[j]).norm() / m1;
-    if (!(farLimit - 2.0 / (kFarFraction * all.maxDistance) > fj / m1)) return false;
+    if (!farPointScoresAbove(j, f * (1.0 + 1e-9) + ulps * f)) return false;
     if (radius) *radius = mu;
     return true;
 }
 
 bool RestartScreen::onePass(int j, double* radius, Eigen::Vector3d* centre) {
     if (!(*R_)[j] || m_ < 3) return false;
-    Eigen::Vector3d g = G_ - terms_[j].g, s;
-    Eigen::Matrix3d H = H_ - terms_[j].H;
-    if (!newtonStep(H, g, &s) || !s.allFinite()) return false;
-    const Eigen::Vector3d origin = (C_ - all_->rays.centers[j]) / (m_ - 1);
+    Eigen::Vector3d g, s, origin;
+    Eigen::Matrix3d H;
+    if (!firstStep(j, &g, &H, &s, &origin)) return false;
     const Eigen::Vector3d x1 = xR_ + s;
     double f = 0.0, scale = 0.0;
     if (!onePassAt(j, x1, origin, &f, &g, &H, &scale, radius)) return false;
@@ -485,13 +502,12 @@ bool RestartScreen::onePass(int j, double* radius, Eigen::Vector3d* centre) {
 bool RestartScreen::downdate(int j) {
     const PointProblem& all = *all_;
     const std::vector<char>& R = *R_;
-    const int n = all.size(), m1 = m_ - 1;
+    const int n = all.size();
     RestartScreenCounters& counters = restartScreenCounters();
-    Eigen::Vector3d g = G_ - terms_[j].g, s;
-    Eigen::Matrix3d H = H_ - terms_[j].H;
-    if (!newtonStep(H, g, &s) || !s.allFinite()) return false;
     // R minus j's normalization (makeProblem's: the centres' mean, their largest distance from it).
-    const Eigen::Vector3d origin = (C_ - all.rays.centers[j]) / m1;
+    Eigen::Vector3d g, s, origin;
+    Eigen::Matrix3d H;
+    if (!firstStep(j, &g, &H, &s, &origin)) return false;
     double scale = 0.0;
     if (!useOnePass) {
         double scale2 = 0.0;  // the largest squared distance (its square root is the largest distance, sqrt being monotone)
@@ -516,9 +532,7 @@ bool RestartScreen::downdate(int j) {
                 if (!R[i] || i == j) continue;
                 const ViewModel v = viewModel(all.rays.centers[i], all.rays.bearings[i], x);
                 f += v.f, g += v.g;
-                // The upper triangle only: newtonStep() reads no other entry (the lower stays zero).
-                H(0, 0) += v.H(0, 0), H(0, 1) += v.H(0, 1), H(0, 2) += v.H(0, 2);
-                H(1, 1) += v.H(1, 1), H(1, 2) += v.H(1, 2), H(2, 2) += v.H(2, 2);
+                addUpperTriangle(v.H, &H);
             }
         }
         if (!newtonStep(H, g, &s) || !s.allFinite()) return false;
@@ -528,8 +542,7 @@ bool RestartScreen::downdate(int j) {
         if (!((x - origin).norm() + mu < 0.5 * all.maxDistance * scale)) return false;  // rho of R minus j
         const double nearCentre = 2.0 * kAtCentreFactor * all.minDistance * scale + mu;
         if (!sidesAgree(x, mu, j, nearCentre)) return false;
-        const double farLimit = 1.0 - (W_ - all.rays.bearings[j]).norm() / m1;
-        if (!(farLimit - 2.0 / (kFarFraction * all.maxDistance) > f / m1)) return false;
+        if (!farPointScoresAbove(j, f)) return false;
         counters.downdatePasses += pass + 2;  // the Newton passes and sidesAgree's
         return true;
     }

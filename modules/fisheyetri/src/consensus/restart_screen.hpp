@@ -134,6 +134,8 @@ public:
 
 private:
     bool offConstraintsAndBelowTheFarPoint(int j, double mu) const;
+    bool farPointScoresAbove(int j, double fUpper) const;
+    bool firstStep(int j, Eigen::Vector3d* g, Eigen::Matrix3d* H, Eigen::Vector3d* s, Eigen::Vector3d* origin) const;
     // Newton-Kantorovich at a point x0 in the metric of A (step 0's derivation, about x0).
     struct Kantorovich {
         Eigen::Matrix3d A, Q2, Q3;  // A: the upper triangle is read
@@ -146,6 +148,7 @@ private:
         // Outputs of solve(): ||x*_j - x0||_A <= tz, ||v|| <= nu ||v||_A, sqrt(X), B = A^{-1}.
         double tz = 0.0, nu = 0.0, rootX = 0.0, b00 = 0.0, b01 = 0.0, b02 = 0.0, b11 = 0.0, b12 = 0.0, b22 = 0.0;
         bool solve();
+        double across(const Eigen::Vector3d& u) const;  //!< sqrt(trace(P B P)), P = I - u u^T, rounded up
     };
     // The pass at x1 (onePass) computes the first Newton pass's sums and keeps these for the
     // fallback.
