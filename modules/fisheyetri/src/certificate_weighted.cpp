@@ -19,9 +19,9 @@ namespace {
 /** Per-thread buffers, grown to the largest n seen. */
 struct WeightedWorkspace {
     std::vector<Eigen::Vector3d> u, e1, e2;  // u_i and a basis of the plane normal to it
-    std::vector<Eigen::Vector2d> a;          // the column entries of each pair in those bases
-    std::vector<double> l, invLen;  // the multipliers; 1 / |d_ij| (both triangles; 0 for d_ij = 0)
-    Eigen::MatrixXd N, H, Z, raw;
+    std::vector<double> l;                   // the multipliers (upper triangle, row-major n x n)
+    std::vector<double> s0, s1;              // per column: the pair entries over |d_ij|^2 (n each)
+    Eigen::MatrixXd N, H, Z, raw, rawT, invLen2;  // invLen2: 1 / |d_ij|^2 (0 on the diagonal and for d_ij = 0)
     Eigen::VectorXd b, y;
     Eigen::LDLT<Eigen::MatrixXd> ldlt;
     void reserve(int n) {
@@ -29,9 +29,9 @@ struct WeightedWorkspace {
         u.resize(n);
         e1.resize(n);
         e2.resize(n);
-        a.resize(static_cast<size_t>(n) * n);
         l.resize(static_cast<size_t>(n) * n);
-        invLen.resize(static_cast<size_t>(n) * n);
+        s0.resize(n);
+        s1.resize(n);
     }
 };
 
@@ -116,35 +116,57 @@ const double* weightedMultipliers(const Rays& rays, const Eigen::Vector3d& x) {
     }
     ws.raw.resize(m, n);
     ws.raw.noalias() = ws.H * ws.Z;  // column l, rows 2k, 2k+1: E_k^T (d_kl x u_l)
+    ws.rawT = ws.raw.transpose();    // row l, columns 2k, 2k+1: the same entries, a block's pairs contiguous
+    // Pair (i, j)'s entry in block i is a_ij = raw(2i.., j) / |d_ij|, so the normal equations'
+    // entries are raw products over |d_ij|^2: no square root, and each loop below runs over
+    // contiguous columns. N(2i+a, 2i+b) = sum_j rawT(j, 2i+a) rawT(j, 2i+b) / |d_ij|^2 and, for
+    // j > i, N(2j+a, 2i+b) = a_ji[a] a_ij[b] = raw(2j+a, i) rawT(j, 2i+b) / |d_ij|^2.
+    ws.invLen2.resize(n, n);
+    for (int i = 0; i < n; ++i) {
+        double* col = ws.invLen2.col(i).data();
+        const Eigen::Vector3d& ci = rays.centers[i];
+        col[i] = 0.0;
+        for (int j = i + 1; j < n; ++j) {
+            const double q = (rays.centers[j] - ci).squaredNorm();
+            col[j] = q > 0.0 ? 1.0 / q : 0.0;  // a zero baseline contributes nothing
+        }
+        for (int j = 0; j < i; ++j) col[j] = ws.invLen2(i, j);
+    }
     Eigen::MatrixXd& N = ws.N;
     const auto assemble = [&]() {
         N.resize(m, m);  // no allocation when the size is unchanged; the upper triangle is not read
         ws.b.resize(m);
-        for (int i = 0; i < n; ++i)
-            for (int j = i + 1; j < n; ++j) {
-                const double len = (rays.centers[j] - rays.centers[i]).norm();
-                ws.invLen[static_cast<size_t>(i) * n + j] = ws.invLen[static_cast<size_t>(j) * n + i] = len > 0.0 ? 1.0 / len : 0.0;
-            }
-        for (int i = 0; i < n; ++i) {
-            Eigen::Matrix2d Nii = Eigen::Matrix2d::Zero();
-            for (int j = 0; j < n; ++j) {
-                if (j == i) continue;
-                // A zero baseline contributes nothing (1/|d_ij| stored as 0).
-                const Eigen::Vector2d a = ws.raw.block<2, 1>(2 * i, j) * ws.invLen[static_cast<size_t>(i) * n + j];
-                ws.a[static_cast<size_t>(i) * n + j] = a;  // pair (i, j)'s entry in block i
-                Nii.noalias() += a * a.transpose();
-            }
-            N.block<2, 2>(2 * i, 2 * i) = Nii;
-        }
-        // The lower triangle off the diagonal blocks (LLT and LDLT read the lower triangle only).
-        for (int i = 0; i < n; ++i)
-            for (int j = i + 1; j < n; ++j)
-                N.block<2, 2>(2 * j, 2 * i).noalias() = ws.a[static_cast<size_t>(j) * n + i] * ws.a[static_cast<size_t>(i) * n + j].transpose();
         double trace = 0.0;
+        double* s0 = ws.s0.data();
+        double* s1 = ws.s1.data();
         for (int i = 0; i < n; ++i) {
+            const double* k = ws.invLen2.col(i).data();
+            const double* t0 = ws.rawT.col(2 * i).data();
+            const double* t1 = ws.rawT.col(2 * i + 1).data();
+            double d00 = 0.0, d10 = 0.0, d11 = 0.0;
+            for (int j = 0; j < n; ++j) {
+                s0[j] = t0[j] * k[j];
+                s1[j] = t1[j] * k[j];
+                d00 += t0[j] * s0[j];
+                d10 += t1[j] * s0[j];
+                d11 += t1[j] * s1[j];
+            }
+            N(2 * i, 2 * i) = d00;
+            N(2 * i + 1, 2 * i) = d10;
+            N(2 * i + 1, 2 * i + 1) = d11;
+            trace += d00 + d11;
+            // The lower triangle below the diagonal block (LLT and LDLT read the lower triangle only).
+            const double* r = ws.raw.col(i).data();
+            double* c0 = N.col(2 * i).data();
+            double* c1 = N.col(2 * i + 1).data();
+            for (int j = i + 1; j < n; ++j) {
+                c0[2 * j] = r[2 * j] * s0[j];
+                c0[2 * j + 1] = r[2 * j + 1] * s0[j];
+                c1[2 * j] = r[2 * j] * s1[j];
+                c1[2 * j + 1] = r[2 * j + 1] * s1[j];
+            }
             const Eigen::Vector3d& w = rays.bearings[i];
             ws.b.segment<2>(2 * i) = -Eigen::Vector2d(ws.e1[i].dot(w), ws.e2[i].dot(w));
-            trace += N.block<2, 2>(2 * i, 2 * i).trace();
         }
         // Rank 2n - 3 at a stationary point: a light Tikhonov term for the three null directions.
         N.diagonal().array() += 1e-12 * trace / m;
@@ -163,12 +185,17 @@ const double* weightedMultipliers(const Rays& rays, const Eigen::Vector3d& x) {
         ws.y = ws.ldlt.solve(ws.b);
     }
     if (!ws.y.allFinite()) return nullptr;
-    for (int i = 0; i < n; ++i)
-        for (int j = i + 1; j < n; ++j) {
-            const double mij = ws.a[static_cast<size_t>(i) * n + j].dot(ws.y.segment<2>(2 * i)) +
-                               ws.a[static_cast<size_t>(j) * n + i].dot(ws.y.segment<2>(2 * j));
-            ws.l[static_cast<size_t>(i) * n + j] = mij * ws.invLen[static_cast<size_t>(i) * n + j];
-        }
+    // l_ij = m_ij / |d_ij| = (a_ij.y_i + a_ji.y_j) / |d_ij| = (raw(2i.., j).y_i + raw(2j.., i).y_j) / |d_ij|^2.
+    const double* y = ws.y.data();
+    for (int i = 0; i < n; ++i) {
+        const double* r = ws.raw.col(i).data();
+        const double* t0 = ws.rawT.col(2 * i).data();
+        const double* t1 = ws.rawT.col(2 * i + 1).data();
+        const double* k = ws.invLen2.col(i).data();
+        double* li = ws.l.data() + static_cast<size_t>(i) * n;
+        for (int j = i + 1; j < n; ++j)
+            li[j] = (t0[j] * y[2 * i] + t1[j] * y[2 * i + 1] + r[2 * j] * y[2 * j] + r[2 * j + 1] * y[2 * j + 1]) * k[j];
+    }
     return ws.l.data();
 }
 
