@@ -51,6 +51,7 @@ struct Bin {
 void add(detail::RobustPointCounters* to, const detail::RobustPointCounters& c) {
     to->points += c.points, to->hypotheses += c.hypotheses, to->fullSolves += c.fullSolves;
     to->exploreSolves += c.exploreSolves, to->restartsRun += c.restartsRun, to->restartsScreened += c.restartsScreened;
+    to->movedOnUncertified += c.movedOnUncertified, to->deferredRedone += c.deferredRedone;
 }
 
 void dump(FILE* f, int lens, int k, int method, const ft::TriangulationResult& r) {
@@ -67,7 +68,7 @@ int main(int argc, char** argv) {
     uint64_t seed = 1;
     double consensusDeg = 2.0;
     std::string lensArg = "both", raysFile, dumpFile;
-    bool autoOnly = false, oneAb = false, invAb = false;
+    bool autoOnly = false, oneAb = false, invAb = false, moveAb = false;
     int positional = 0;
     forward_tracks::Settings settings;
     for (int a = 1; a < argc; ++a) {
@@ -78,6 +79,7 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[a], "--auto-only")) autoOnly = true;
         else if (!std::strcmp(argv[a], "--one-pass-ab")) oneAb = true;
         else if (!std::strcmp(argv[a], "--inverse-depth-ab")) invAb = true, oneAb = false;
+        else if (!std::strcmp(argv[a], "--move-on-ab")) moveAb = true, oneAb = invAb = false;
         else if (!std::strcmp(argv[a], "--jitter") && a + 1 < argc) settings.jitter = std::atof(argv[++a]);
         else if (positional == 0) tracks = std::atoi(argv[a]), ++positional;
         else seed = std::strtoull(argv[a], nullptr, 10), ++positional;
@@ -111,6 +113,7 @@ int main(int argc, char** argv) {
     const char* names[2] = {"AUTO", "ALGEBRAIC"};
     if (oneAb) names[0] = "AUTO+1pass", names[1] = "AUTO-1pass";
     if (invAb) names[0] = "AUTO+0b", names[1] = "AUTO-0b";
+    if (moveAb) names[0] = "AUTO+guess", names[1] = "AUTO-guess";
     for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE}) {
         if (lensArg == "wide" && lens != forward_tracks::WIDE_ANGLE) continue;
         if (lensArg == "fisheye" && lens != forward_tracks::FISHEYE) continue;
@@ -128,8 +131,9 @@ int main(int argc, char** argv) {
             detail::RestartScreenCounters sc, scOff;
             for (int q = 0; q < 2; ++q) {
                 const int m = (k % 2 == 0) ? q : 1 - q;  // alternate the order
-                if (oneAb || invAb) {  // AUTO with step 1's one-pass test or step 0b (m = 0) and without it (m = 1)
-                    (oneAb ? detail::restartScreenOnePass() : detail::restartScreenInverseDepth()) = m == 0;
+                if (oneAb || invAb || moveAb) {  // AUTO with step 1's one-pass test, step 0b or the move-on guess (m = 0) and without it (m = 1)
+                    if (moveAb) detail::atPointMoveOnGuess() = m == 0 ? 1 : 0;
+                    else (oneAb ? detail::restartScreenOnePass() : detail::restartScreenInverseDepth()) = m == 0;
                     detail::robustPointCounters() = detail::RobustPointCounters();
                     detail::restartScreenCounters() = detail::RestartScreenCounters();
                     const double c0 = cpuSeconds();
@@ -138,6 +142,7 @@ int main(int argc, char** argv) {
                     c[m] = detail::robustPointCounters();
                     (m == 0 ? sc : scOff) = detail::restartScreenCounters();
                     detail::restartScreenOnePass() = detail::restartScreenInverseDepth() = true;
+                    detail::atPointMoveOnGuess() = 1;
                     continue;
                 }
                 if (autoOnly && m == 1) continue;
@@ -177,6 +182,10 @@ int main(int argc, char** argv) {
                             names[w], 1e3 * b.sum[w] / m, 1e3 * b.worst[w], b.count[w].fullSolves / m,
                             b.count[w].exploreSolves / m, b.count[w].hypotheses / m, b.count[w].restartsRun / m,
                             b.count[w].restartsScreened / m);
+            std::printf("    %-9s at-point solves without certificates (moving on) %.3f per track, deferred sets solved again %.3f\n",
+                        names[0], b.count[0].movedOnUncertified / m, b.count[0].deferredRedone / m);
+            if (moveAb)
+                std::printf("    %-9s deferred sets solved again %.3f per track\n", names[1], b.count[1].deferredRedone / m);
             const detail::RestartScreenCounters& q = b.screen;
             const double screened = static_cast<double>(q.byBound + q.byDowndate + q.bySolve + q.notDecided);
             std::printf("    AUTO's restart screen per track: %.2f by the bounds (steps 0 and 0b), %.2f by the downdate, %.2f by the "

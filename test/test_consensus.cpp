@@ -1127,6 +1127,62 @@ TEST(Consensus, AtPointMsacRestartScreenChangesNoOutcome) {
     EXPECT_GE(restartsMattered, 10);
 }
 
+// The at-point iteration's move-on guess (AutoOptions::movesOn): a set whose local point does not
+// keep it skips its certificates, and a deferred set the iteration ends on is solved again in full.
+// On forward tracks (both lenses, every third with a view turned out by 1.5-4 tau, so that the
+// consensus set S and the end set R differ), the record with the guess is the record without it,
+// bit for bit, also when every set is guessed to move on (the worst case of a wrong guess), and the
+// guess did skip certificates. Broken on purpose: without the full re-solve of a deferred end set
+// (robust_point.cpp, deferredTrial[end]) the always-guessing records differ.
+TEST(Consensus, MoveOnGuessSkipsCertificatesAndChangesNoOutcome) {
+    namespace detail = cv::fisheyetri::detail;
+    forward_tracks::Settings s;
+    int tracks = 0;
+    long skipped = 0;
+    for (double tauDeg : {2.0, 1.0}) {
+        for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE})
+            for (int k = 0; k < 60; ++k) {
+                forward_tracks::Track t = forward_tracks::makeTrack(s, lens, 31, k);
+                const int n = static_cast<int>(t.centers.size());
+                detail::Rays rays = forward_tracks::raysOf(t);
+                ft::TriangulationParams p;
+                p.maxAngularError = tauDeg * kDeg;
+                if (k % 3 == 0) {
+                    std::mt19937_64 rng(k);
+                    std::uniform_real_distribution<double> U(0.0, 1.0);
+                    const int j = static_cast<int>(U(rng) * n);
+                    const Eigen::Vector3d axis = t.bearings[j].cross(Eigen::Vector3d(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5)).normalized();
+                    rays.bearings[j] = Eigen::AngleAxisd((1.5 + 2.5 * U(rng)) * p.maxAngularError, axis) * t.bearings[j];
+                }
+                const detail::SolverOptions o = detail::solverOptionsOf(p);
+                ft::TriangulationResult r[3];  // the guess off, on, and always "moves on"
+                for (int mode : {0, 1, 2}) {
+                    detail::atPointMoveOnGuess() = mode;
+                    detail::robustPointCounters() = detail::RobustPointCounters();
+                    detail::solveRobustPoint(rays, p, o, "test", &r[mode]);
+                    if (mode == 1) skipped += detail::robustPointCounters().movedOnUncertified;
+                }
+                detail::atPointMoveOnGuess() = 1;
+                const std::string what = "tau " + std::to_string(tauDeg) + " lens " + std::to_string(lens) + " track " + std::to_string(k);
+                ++tracks;
+                const ft::TriangulationResult& b = r[0];
+                for (int mode : {1, 2}) {
+                    const ft::TriangulationResult& a = r[mode];
+                    EXPECT_EQ(a.status, b.status) << what << " mode " << mode;
+                    EXPECT_EQ(a.inliers, b.inliers) << what << " mode " << mode;
+                    EXPECT_EQ(a.exact, b.exact) << what << " mode " << mode;
+                    EXPECT_EQ(a.certifiedBy, b.certifiedBy) << what << " mode " << mode;
+                    EXPECT_TRUE(sameBits(a.residualLowerBound, b.residualLowerBound)) << what << " mode " << mode;
+                    EXPECT_TRUE(sameBits(a.bound, b.bound)) << what << " mode " << mode;
+                    for (int q = 0; q < 3; ++q) EXPECT_TRUE(sameBits(a.point[q], b.point[q])) << what << " mode " << mode;
+                }
+            }
+    }
+    EXPECT_EQ(tracks, 240);
+    std::printf("move-on guess: %d tracks, %ld at-point solves skipped their certificates\n", tracks, skipped);
+    EXPECT_GE(skipped, 20);
+}
+
 // The restart screen itself (consensus/restart_screen.hpp) against the restarts it skips: on
 // forward-motion tracks (both lenses), R every view and xR its METHOD_AUTO point, for every view
 // j the exploration's own solve on R minus j (solveAllViews, METHOD_AUTO without certificates,

@@ -27,6 +27,11 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
     st.onBoundary = st.localStats.minCosine <= kCheiralityBoundary || problem.atInfinity(out.point) ||
                     problem.atCentre(out.point);
     if (st.onBoundary) return out;
+    // On the iteration's way, a set that moves on from this point needs no certificate.
+    if (o.deferExpensive && o.movesOn && o.movesOn(o.movesOnContext, problem.toWorld(out.point))) {
+        st.deferred = true;
+        return out;
+    }
 
     // Forward motion (nearly collinear centres): the weighted multipliers first, as certificate
     // 1's minimum-Frobenius ones rarely prove those points and cost the full Cholesky to fail.
@@ -42,8 +47,10 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
     };
     // Many views with little parallax: the sublevel set in inverse-depth coordinates, where f is
     // convex (certificate_inverse_depth.hpp).
-    const auto inverseDepth = [&]() {
-        const CertificateBound c3 = inverseDepthBoundAt(problem.rays, out.point, o.certificate);
+    const auto inverseDepth = [&](int maxBoxes) {
+        CertificateOptions co = o.certificate;
+        if (maxBoxes > 0) co.inverseDepthMaxBoxes = maxBoxes;
+        const CertificateBound c3 = inverseDepthBoundAt(problem.rays, out.point, co);
         out.residualLowerBound = std::max(out.residualLowerBound, c3.residualLowerBound);
         if (!c3.certified) return false;
         out.exact = true;
@@ -51,6 +58,11 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
         st.inverseDepth = true;
         return true;
     };
+    // Many views on a nearly straight path: the inverse-depth certificate first, on a small box
+    // budget (AutoOptions::inverseDepthFirstViews).
+    const bool inverseDepthFirst = weightedFirst && o.useInverseDepth && o.inverseDepthFirstViews > 0 &&
+                                   problem.size() >= o.inverseDepthFirstViews;
+    if (inverseDepthFirst && inverseDepth(std::max(1, o.inverseDepthFirstBoxes))) return out;
     if (weightedFirst && weighted()) return out;
     // Deferred: the full solve's next step is the inverse-depth certificate here.
     if (weightedFirst && o.deferExpensive && o.useInverseDepth) {
@@ -60,7 +72,7 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
     // Where the weighted multipliers fail on nearly collinear centres, the minimum-Frobenius ones
     // hardly ever prove the point (doc/hard_tail.md) and cost the 3n x 3n Cholesky to fail: the
     // inverse-depth certificate goes first.
-    if (weightedFirst && o.useInverseDepth && inverseDepth()) return out;
+    if (weightedFirst && o.useInverseDepth && inverseDepth(0)) return out;
     if (o.useLagrangian) {
         // out.point is feasible (out.feasible) and off the boundary: lagrangianCertificate's
         // feasibility test would pass, so its bound alone decides.
@@ -78,7 +90,7 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
         st.deferred = true;
         return out;
     }
-    if (o.useInverseDepth && !weightedFirst && problem.size() >= 3 && inverseDepth()) return out;
+    if (o.useInverseDepth && !weightedFirst && problem.size() >= 3 && inverseDepth(0)) return out;
     if (o.useConvexity) {
         const Estimate c2 = convexityCertificate(problem, out.point, o.certificate);
         out.residualLowerBound = std::max(out.residualLowerBound, c2.residualLowerBound);

@@ -94,6 +94,15 @@ struct AutoOptions {
      * (certificate_inverse_depth.hpp; reported as CERTIFIED_CONVEXITY, a convexity region like
      * certificate 2). Default true. */
     bool useInverseDepth = true;
+    /** On nearly collinear centres (nearlyCollinearCentres()) with at least this many views, the
+     * inverse-depth certificate goes first, its bisection capped at inverseDepthFirstBoxes boxes
+     * (CertificateOptions::inverseDepthMaxBoxes); where it does not prove the point, the weighted
+     * multipliers follow, then the inverse-depth certificate with its whole budget. Both
+     * certificates prove the same inequality f(x) >= lower for every x, so only certifiedBy (2
+     * instead of 1) and the bound's last digits change; the point is the local solve's either way.
+     * 0: never (the weighted multipliers first). */
+    int inverseDepthFirstViews = 0;
+    int inverseDepthFirstBoxes = 2;
     bool useConvexity = true;  //!< run certificate 2 when certificate 1 fails
     bool useSdp = true;        //!< run METHOD_SDP when both fail
     /** With the at-point MSAC inlier rule, METHOD_AUTO's (and METHOD_SDP's) restarts from R
@@ -107,6 +116,14 @@ struct AutoOptions {
      * for the intermediate sets of the at-point inlier iteration, whose solve only steers it.
      * A result that is not deferred is bit for bit the full solve's. Default false. */
     bool deferExpensive = false;
+    /** With deferExpensive: the at-point iteration's guess, at the local optimum (world frame),
+     * that the views within the threshold there are not the set being solved, so that the
+     * iteration moves on and this solve's certificates would only be thrown away. When it says so,
+     * the solve stops before every certificate and says it is deferred; a deferred set the
+     * iteration ends on is solved again in full (consensus/robust_point.cpp), so a wrong guess
+     * costs time, never an outcome. Null: no guess. */
+    bool (*movesOn)(const void* context, const Eigen::Vector3d& xWorld) = nullptr;
+    const void* movesOnContext = nullptr;
     /** Up to this many views the fallback is the dense relaxation (~1 ms at n = 2, ~60-70 ms
      * at n = 8, steeply growing). Default 8. */
     int maxSdpViews = 8;

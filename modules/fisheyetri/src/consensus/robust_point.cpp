@@ -11,6 +11,7 @@
 
 #include "../problem.hpp"
 #include "../point_core.hpp"
+#include "angle_test.hpp"
 #include "consensus.hpp"
 #include "restart_screen.hpp"
 
@@ -50,6 +51,30 @@ struct AtPointTrial {
     int count = 0;
     TriangulationResult result;
 };
+
+// AutoOptions::movesOn for the iteration's solves: the views within tau at the point (the angle
+// test of the consensus search) are not the set being solved.
+struct MoveOnGuess {
+    const Rays* worldRays = nullptr;
+    const std::vector<char>* mask = nullptr;
+    AngleTest test{0.0};
+    bool always = false;  // atPointMoveOnGuess() == 2
+};
+
+bool movesOnAt(const void* context, const Eigen::Vector3d& x) {
+    const MoveOnGuess& g = *static_cast<const MoveOnGuess*>(context);
+    const Rays& rays = *g.worldRays;
+    if (g.always) {
+        ++robustPointCounters().movedOnUncertified;
+        return true;
+    }
+    for (int i = 0; i < rays.size(); ++i)
+        if (g.test.within(rays.centers[i], rays.bearings[i], x) != ((*g.mask)[i] != 0)) {
+            ++robustPointCounters().movedOnUncertified;
+            return true;
+        }
+    return false;
+}
 
 // Caps the INLIERS_AT_POINT iteration: solves per point, the first (on S) included.
 constexpr int kMaxAtPointSolves = 8;
@@ -91,6 +116,15 @@ int iterateFrom(const Rays& worldRays, const std::vector<char>& start, int start
     SolverOptions cheap = options;
     cheap.automatic.deferExpensive = true;
     cheap.deferred = &deferredFlag;
+    // A set whose point does not keep it (the iteration moves on) skips its certificates too.
+    MoveOnGuess guess;
+    guess.worldRays = &worldRays;
+    guess.test = AngleTest(tau);
+    guess.always = atPointMoveOnGuess() == 2;
+    if (atPointMoveOnGuess() != 0) {
+        cheap.automatic.movesOn = &movesOnAt;
+        cheap.automatic.movesOnContext = &guess;
+    }
     bool cheapMode = params.method == METHOD_AUTO &&
                      (options.automatic.useInverseDepth || options.automatic.useConvexity || options.automatic.useSdp);
     deferredTrial.assign(trials->size(), 0);
@@ -101,6 +135,7 @@ int iterateFrom(const Rays& worldRays, const std::vector<char>& start, int start
         resetResult(&trial.result);
         trial.result.method = params.method;
         deferredFlag = false;
+        guess.mask = &trial.mask;
         solveOnViews(worldRays, mask, count, params, cheapMode ? cheap : options, where, &trial.result);
         deferredTrial[t] = cheapMode && deferredFlag;
         RobustPointCounters& counters = robustPointCounters();
@@ -142,6 +177,7 @@ int iterateFrom(const Rays& worldRays, const std::vector<char>& start, int start
             end = cur;  // no point on the new set: keep the current one
         }
         if (deferredTrial[end]) {  // solved without the expensive steps: in full, and on from there
+            ++robustPointCounters().deferredRedone;
             cheapMode = false;
             again = (*trials)[end].mask;
             solveTrial(end, again, (*trials)[end].count);
@@ -267,6 +303,11 @@ void iterateAtPoint(const Rays& worldRays, const PointProblem& all, const Consen
 RobustPointCounters& robustPointCounters() {
     thread_local RobustPointCounters counters;
     return counters;
+}
+
+int& atPointMoveOnGuess() {
+    thread_local int mode = 1;
+    return mode;
 }
 
 void solveRobustPoint(const Rays& worldRays, const TriangulationParams& params, const SolverOptions& options,

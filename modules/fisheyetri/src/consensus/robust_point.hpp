@@ -32,8 +32,15 @@ struct RobustPointCounters {
     long exploreSolves = 0;  //!< solves without certificates or SDP step
     long restartsRun = 0;    //!< MSAC restarts run (not screened out)
     long restartsScreened = 0;  //!< MSAC restarts the screen showed to come back
+    long movedOnUncertified = 0;  //!< at-point solves that skipped their certificates (AutoOptions::movesOn)
+    long deferredRedone = 0;      //!< deferred sets the iteration ended on, solved again in full
 };
 RobustPointCounters& robustPointCounters();
+/** On this thread, whether the at-point iteration's solves skip their certificates where their
+ * point does not keep the set (AutoOptions::movesOn): 1 (the default) yes, 0 no (bench_consensus_cost
+ * --move-on-ab), 2 every set is guessed to move on (tests: the worst case of a wrong guess). The
+ * outputs are the same in all three. */
+int& atPointMoveOnGuess();
 
 /** An OK point whose largest angle between two inlier rays u_i = x - c_i, u_j = x - c_j is
  * below minAngle becomes STATUS_LOW_PARALLAX (the point is kept). */
