@@ -125,7 +125,7 @@ int main(int argc, char** argv) {
             int autoCertified = 0, collinear = 0, cf = 0;
             double tf = 0;
             int c1 = 0, cw = 0, ci = 0, count = 0;
-            long idSteps = 0, idBoxes = 0;
+            long idSteps = 0, idBoxes = 0, idCheap = 0;
             int shiftProofs[6] = {0, 0, 0, 0, 0, 0};  // CertificateStats::ShiftProof of the weighted decision
             int idMaxBoxes = 0;
             for (int k = 0; k < std::min(tracks, 200); ++k) {
@@ -180,12 +180,14 @@ int main(int argc, char** argv) {
                 collinear += detail::nearlyCollinearCentres(p.rays);
                 idSteps += is.shrinkSteps;
                 idBoxes += is.boxesTested;
+                idCheap += is.boxesLipschitz;
                 ++count;
             }
             std::printf("profile n=%d (%d tracks): local solve %.1f us, certificate 1 %.1f us (proves %d), weighted multipliers %.1f us (prove %d), "
-                        "inverse depth %.1f us (proves %d; %.1f ellipsoid steps, %.1f boxes, at most %d on a proved point)\n",
+                        "inverse depth %.1f us (proves %d; %.1f ellipsoid steps, %.1f boxes, at most %d on a proved point; %.1f boxes by the Lipschitz test)\n",
                         n, count, 1e6 * tLocal / count, 1e6 * t1 / count, c1, 1e6 * tw / count, cw, 1e6 * ti / count, ci,
-                        static_cast<double>(idSteps) / count, static_cast<double>(idBoxes) / count, idMaxBoxes);
+                        static_cast<double>(idSteps) / count, static_cast<double>(idBoxes) / count, idMaxBoxes,
+                        static_cast<double>(idCheap) / count);
             std::printf("  n=%d: METHOD_AUTO without the SDP %.1f us (certifies %d; %d tracks nearly collinear, weighted first), "
                         "of which the weighted multipliers' solve %.1f us; certificate 1's factored path alone %.1f us (proves %d)\n",
                         n, 1e6 * tAuto / count, autoCertified, collinear, 1e6 * twm / count, 1e6 * tf / count, cf);

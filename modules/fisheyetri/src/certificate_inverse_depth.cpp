@@ -258,11 +258,14 @@ Iv3 toFrame(const Frame& fr, const Iv3& a) {
  *   d/dz_k (J^T N J) = [sigma_k (G - 3 a a^T) - 2 cw (bt a^T + a bt^T) + bt sigma^T + sigma bt^T
  *                       - 2 a_k J^T M J] / |v|^3,  bt = G e_k - a_k a
  * (from du = P dv / |v|, d(u.w) = s.du, dP = -(du u^T + u du^T), ds = -d(u.w) u - (u.w) du,
- * d|v|^-2 = -2 (u.dv) / |v|^3, dv = J e_k). Adds them to H and dH[k]; false when |v| may be 0. */
-bool addHessianTerm(const Iv3& d, const Sym3& G, const Iv3& w, const Iv3& v, Sym3* H, Sym3* dH) {
+ * d|v|^-2 = -2 (u.dv) / |v|^3, dv = J e_k). Adds them to H and dH[k]; false when |v| may be 0.
+ * normLo (when not null) receives a lower bound of |v| (of every v in the intervals). */
+bool addHessianTerm(const Iv3& d, const Sym3& G, const Iv3& w, const Iv3& v, Sym3* H, Sym3* dH, double* normLo = nullptr) {
     const Iv r2 = sqr(v[0]) + sqr(v[1]) + sqr(v[2]);
     if (!(r2.lo() > 0.0)) return false;
-    const Iv invR = reciprocal(sqrtIv(r2)), invR2 = reciprocal(r2);
+    const Iv norm = sqrtIv(r2);
+    if (normLo) *normLo = norm.lo();
+    const Iv invR = reciprocal(norm), invR2 = reciprocal(r2);
     const Iv3 u = {v[0] * invR, v[1] * invR, v[2] * invR};
     const Iv cw = dot(u, w);
     const Iv3 sv = {w[0] - cw * u[0], w[1] - cw * u[1], w[2] - cw * u[2]};
@@ -292,10 +295,76 @@ bool addHessianTerm(const Iv3& d, const Sym3& G, const Iv3& w, const Iv3& v, Sym
     return true;
 }
 
+/** The sharp constant of one view's third derivative (doc/restart_screen.md, "One view's third
+ * derivative"; restart_screen.hpp, kThirdDerivative): |D^3 (w.u)(v)[h,h,h]| <= 3 |w| |h|^3 / |v|^3
+ * for u = v / |v|, any w. Repeated here, not included: the screen's header is another module's. */
+constexpr double kViewThirdDerivative = 3.0;
+
+/** Step (4), the cheap sufficient test (certificate_inverse_depth.hpp, step 4 (a)): the Hessian
+ * at the box's midpoint z_m in point intervals, lambda >= its scaled lambda_min proven by
+ * scaledLambdaLowerBound(), and the Lipschitz bound E >= lambda_max(sum_i c_i D^-1 G_i D^-1),
+ * c_i = 3 |w_i| delta_i / (|v_i(z_m)| - delta_i)^3, delta_i >= max over the box of |v_i(z) -
+ * v_i(z_m)|. lambda > E proves the Hessian positive definite on the whole box; false says nothing
+ * (the caller then runs the interval test hessianPositiveOn()). thirdDerivative is the constant
+ * (kViewThirdDerivative; tests pass a smaller one to see the bound fail). */
+bool hessianPositiveByLipschitz(int n, const Workspace& ws, const Box& box, const double scale[3], Sym3* midpoint,
+                                bool* midpointDone, double thirdDerivative = kViewThirdDerivative) {
+    *midpointDone = false;
+    double zm[3], half[3];
+    for (int j = 0; j < 3; ++j) {
+        zm[j] = 0.5 * box.lo[j] + 0.5 * box.hi[j];
+        half[j] = std::max(up(zm[j] - box.lo[j]), up(box.hi[j] - zm[j]));
+    }
+    const Iv m0(zm[0]), m1(zm[1]), m2(zm[2]);
+    // D^-2 entries (powers of two: exact).
+    const double s00 = 1.0 / (scale[0] * scale[0]), s11 = 1.0 / (scale[1] * scale[1]), s22 = 1.0 / (scale[2] * scale[2]);
+    const double s02 = 1.0 / (scale[0] * scale[2]), s12 = 1.0 / (scale[1] * scale[2]);
+    Sym3& Hc = *midpoint;
+    Hc = Sym3();
+    bool lipschitz = true;  // false once some view's bound is not finite (Hc is still completed)
+    // S = sum_i c_i G_i (unscaled), upper bounds of its entries' magnitudes: c = sum c_i, S02 and
+    // S12 of sum c_i |d_i,t|, S22 of sum c_i |d_i|^2 (G_i = [[1, 0, -d0], [0, 1, -d1], [-d0, -d1, |d|^2]]).
+    double c = 0.0, a02 = 0.0, a12 = 0.0, a22 = 0.0;
+    for (int i = 0; i < n; ++i) {
+        const Iv3& d = ws.d[i];
+        const Iv3& w = ws.w[i];
+        double vlo = 0.0;
+        if (!addHessianTerm(d, ws.JJ[i], w, vOver(d, m0, m1, m2), &Hc, nullptr, &vlo)) return false;
+        const double d0 = d[0].mag(), d1 = d[1].mag(), d2 = d[2].mag();
+        // v_i(z) - v_i(z_m) = (dz0 - drho d0, dz1 - drho d1, -drho d2), |dz_j| <= half_j.
+        const double e0 = up(half[0] + up(half[2] * d0)), e1 = up(half[1] + up(half[2] * d1)), e2 = up(half[2] * d2);
+        const double delta = up(std::sqrt(up(up(up(e0 * e0) + up(e1 * e1)) + up(e2 * e2))));
+        const double rmin = dn(vlo - delta);
+        if (!lipschitz || !(rmin > 0.0)) {
+            lipschitz = false;
+            continue;
+        }
+        const double wn = up(std::sqrt(up(up(up(w[0].mag() * w[0].mag()) + up(w[1].mag() * w[1].mag())) + up(w[2].mag() * w[2].mag()))));
+        const double ci = up(up(up(thirdDerivative * wn) * delta) / dn(dn(rmin * rmin) * rmin));
+        if (!std::isfinite(ci)) {
+            lipschitz = false;
+            continue;
+        }
+        c = up(c + ci);
+        a02 = up(a02 + up(ci * d0));
+        a12 = up(a12 + up(ci * d1));
+        a22 = up(a22 + up(ci * up(up(up(d0 * d0) + up(d1 * d1)) + up(d2 * d2))));
+    }
+    *midpointDone = true;
+    if (!lipschitz) return false;
+    // lambda_max(D^-1 S D^-1) <= its largest absolute row sum (Gershgorin; S symmetric).
+    const double r0 = up(up(c * s00) + up(a02 * s02)), r1 = up(up(c * s11) + up(a12 * s12));
+    const double r2 = up(up(up(a02 * s02) + up(a12 * s12)) + up(a22 * s22));
+    const double E = std::max({r0, r1, r2});
+    const double lambda = scaledLambdaLowerBound(Hc, scale);
+    return lambda > E;
+}
+
 /** Step (4): the Hessian of F is positive definite at every point of the box, by the mean-value
  * form H(z) in H(z_m) + sum_k |z_k - z_m,k| [dH_k over the box] (entrywise; H is C^1 on the box
- * when no v_i vanishes there), z_m the box's midpoint. */
-bool hessianPositiveOn(int n, const Workspace& ws, const Box& box, const double scale[3]) {
+ * when no v_i vanishes there), z_m the box's midpoint. midpoint (when not null): H(z_m) as
+ * hessianPositiveByLipschitz() computed it (the same intervals this function would compute). */
+bool hessianPositiveOn(int n, const Workspace& ws, const Box& box, const double scale[3], const Sym3* midpoint = nullptr) {
     const Iv p0(box.lo[0], box.hi[0]), p1(box.lo[1], box.hi[1]), rho(box.lo[2], box.hi[2]);
     double zm[3], half[3];
     for (int j = 0; j < 3; ++j) {
@@ -304,9 +373,10 @@ bool hessianPositiveOn(int n, const Workspace& ws, const Box& box, const double 
     }
     const Iv m0(zm[0]), m1(zm[1]), m2(zm[2]);
     Sym3 Hc, Hbox, dH[3];
+    if (midpoint) Hc = *midpoint;
     for (int i = 0; i < n; ++i) {
         const Iv3& w = ws.w[i];
-        if (!addHessianTerm(ws.d[i], ws.JJ[i], w, vOver(ws.d[i], m0, m1, m2), &Hc, nullptr)) return false;
+        if (!midpoint && !addHessianTerm(ws.d[i], ws.JJ[i], w, vOver(ws.d[i], m0, m1, m2), &Hc, nullptr)) return false;
         if (!addHessianTerm(ws.d[i], ws.JJ[i], w, vOver(ws.d[i], p0, p1, rho), &Hbox, dH)) return false;
     }
     Sym3 H;
@@ -574,7 +644,11 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
             const Box b = stack.back();
             stack.pop_back();
             ++st.boxesTested;
-            if (hessianPositiveOn(n, ws, b, D)) {
+            Sym3 Hm;
+            bool HmDone = false;
+            const bool cheap = hessianPositiveByLipschitz(n, ws, b, D, &Hm, &HmDone);
+            st.boxesLipschitz += cheap;
+            if (cheap || hessianPositiveOn(n, ws, b, D, HmDone ? &Hm : nullptr)) {
                 if (proof) rec.leaves.push_back({b.lo[0], b.hi[0], b.lo[1], b.hi[1], b.lo[2], b.hi[2]});
                 continue;
             }

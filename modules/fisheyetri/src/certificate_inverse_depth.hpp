@@ -18,6 +18,7 @@ namespace detail {
 struct InverseDepthStats {
     int shrinkSteps = 0;      //!< ellipsoid steps that shrank the region
     int boxesTested = 0;      //!< boxes on which the Hessian was bounded
+    int boxesLipschitz = 0;   //!< of those, proved by step (4)'s cheap test (a) (the others: by (b) or split)
     bool regionFound = false; //!< the sublevel set was enclosed in a box
     bool convex = false;      //!< the Hessian was proved positive semi-definite on that box
     double slack = 0.0;       //!< the tangent-plane slack sum_j |g_j| w_j
