@@ -514,6 +514,71 @@ def _hessian_term(d, w, v, H, dH):
     return True
 
 
+def _lipschitz_pd(d, w, zm, half, Hc, D):
+    """(I5)'s first alternative: H(z) >= H(zm) - B on the box for either positive semi-definite B of
+    certificate.hpp, and D^-1 (H(zm) - B) D^-1 proven positive definite. Hc: H(zm) enclosed."""
+    n = len(d)
+    pm = (FI(zm[0]), FI(zm[1]), FI(zm[2]))
+    Bp = [[FI(0.0)] * 3 for _ in range(3)]
+    S = [[FI(0.0)] * 3 for _ in range(3)]
+    for i in range(n):
+        di, wi = d[i], w[i]
+        v = _v_over(di, *pm)
+        r2 = v[0].sq() + v[1].sq() + v[2].sq()
+        if not r2.lo > 0:
+            return False
+        norm = r2.sqrt()
+        vlo = norm.lo
+        u = [v[t] * norm.inv() for t in range(3)]
+        dm = [di[t].mag() for t in range(3)]
+        e = [_up(half[0] + _up(half[2] * dm[0])), _up(half[1] + _up(half[2] * dm[1])), _up(half[2] * dm[2])]
+        delta = _up(math.sqrt(_up_sum_sq(e)))
+        rmin = _dn(vlo - delta)
+        if not rmin > 0:
+            return False
+        wn = _up(math.sqrt(_up_sum_sq([wi[t].mag() for t in range(3)])))
+        k = _up(delta / _dn(_dn(rmin * rmin) * rmin))
+        G = [[FI(1.0), FI(0.0), -di[0]], [FI(0.0), FI(1.0), -di[1]], [-di[0], -di[1], _fdot(di, di)]]
+        ci = _up(_up(3.0 * wn) * k)
+        ut = [0.5 * u[t].lo + 0.5 * u[t].hi for t in range(3)]
+        ur = 0.0
+        for t in range(3):
+            ur = _up(ur + max(_up(ut[t] - u[t].lo), _up(u[t].hi - ut[t])))
+        eps = _up(_up(_up(2.0 * delta) / vlo) + _up(2.0 * ur))
+        nu2 = FI(ut[0]).sq() + FI(ut[1]).sq() + FI(ut[2]).sq()
+        if not nu2.lo > 0:
+            return False
+        inv_u = nu2.sqrt().inv()
+        x = [wi[2] * ut[1] - wi[1] * ut[2], wi[0] * ut[2] - wi[2] * ut[0], wi[1] * ut[0] - wi[0] * ut[1]]
+        sigma = _up(_up(_up(math.sqrt(_up_sum_sq([x[t].mag() for t in range(3)]))) * inv_u.hi) + _up(eps * wn))
+        A = _up(_up(3.0 * sigma) + _up(2.0 * wn))
+        B = _up(2.0 * sigma)
+        C = _up(_up(4.0 * wn) + _up(4.0 * sigma))
+        e1 = _up(1.0 + eps)
+        e12, ee, ep = _up(e1 * e1), _up(eps * eps), _up(eps * e1)
+        Paa = _up(_up(_up(B * e12) + _up(A * ee)) + _up(C * ep))
+        Pbb = _up(_up(_up(A * e12) + _up(B * ee)) + _up(C * ep))
+        Pab = _up(_up(2.0 * _up(ep * _up(A + B))) + _up(C * _up(e12 + ee)))
+        tv = [FI(ut[0]) * inv_u, FI(ut[1]) * inv_u, -(_fdot(di, [FI(ut[0]), FI(ut[1]), FI(ut[2])])) * inv_u]
+        # any kap > 0 is sound; certificate.hpp names max(1, |D^-1 J^T u^|) (midpoints)
+        ts = [0.5 * tv[t].lo / D[t] + 0.5 * tv[t].hi / D[t] for t in range(3)]
+        kap = max(1.0, math.sqrt(ts[0] * ts[0] + ts[1] * ts[1] + ts[2] * ts[2]))
+        ka = _up(k * _up(Paa + _up(Pab / (2.0 * kap))))
+        kb = _up(k * _up(Pbb + _up(Pab * kap * 0.5)))
+        for l in range(3):
+            for m in range(l, 3):
+                Bp[l][m] = Bp[l][m] + G[l][m] * ci
+                S[l][m] = S[l][m] + G[l][m] * kb + tv[l] * tv[m] * (FI(ka) - FI(kb))
+    for Bm in (S, Bp):
+        H = [[None] * 3 for _ in range(3)]
+        for l in range(3):
+            for m in range(l, 3):
+                H[l][m] = H[m][l] = Hc[l][m] - Bm[l][m]
+        if _pd_interval(H, D):
+            return True
+    return False
+
+
 def _v_over(d, p0, p1, rho):
     return [p0 - rho * d[0], p1 - rho * d[1], FI(1.0) - rho * d[2]]
 
@@ -690,6 +755,11 @@ def check_inverse_depth(c):
         for i in range(n):
             if not _hessian_term(d[i], w[i], _v_over(d[i], *pm), Hc, None):
                 return "reject (I5): box %d, |v_%d| may be 0" % (index, i)
+        # (I5) (a): the midpoint Hessian minus a bound of its variation.
+        if _lipschitz_pd(d, w, zm, half, Hc, D):
+            continue
+        # (I5) (b): the interval Hessian over the box.
+        for i in range(n):
             if not _hessian_term(d[i], w[i], _v_over(d[i], *pb), Hb, dH):
                 return "reject (I5): box %d, |v_%d| may be 0" % (index, i)
         H = [[None] * 3 for _ in range(3)]

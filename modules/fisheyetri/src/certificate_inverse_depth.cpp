@@ -259,14 +259,16 @@ Iv3 toFrame(const Frame& fr, const Iv3& a) {
  *                       - 2 a_k J^T M J] / |v|^3,  bt = G e_k - a_k a
  * (from du = P dv / |v|, d(u.w) = s.du, dP = -(du u^T + u du^T), ds = -d(u.w) u - (u.w) du,
  * d|v|^-2 = -2 (u.dv) / |v|^3, dv = J e_k). Adds them to H and dH[k]; false when |v| may be 0.
- * normLo (when not null) receives a lower bound of |v| (of every v in the intervals). */
-bool addHessianTerm(const Iv3& d, const Sym3& G, const Iv3& w, const Iv3& v, Sym3* H, Sym3* dH, double* normLo = nullptr) {
+ * normLo and unit (when not null) receive a lower bound of |v| and the intervals of u = v / |v|. */
+bool addHessianTerm(const Iv3& d, const Sym3& G, const Iv3& w, const Iv3& v, Sym3* H, Sym3* dH, double* normLo = nullptr,
+                    Iv3* unit = nullptr) {
     const Iv r2 = sqr(v[0]) + sqr(v[1]) + sqr(v[2]);
     if (!(r2.lo() > 0.0)) return false;
     const Iv norm = sqrtIv(r2);
     if (normLo) *normLo = norm.lo();
     const Iv invR = reciprocal(norm), invR2 = reciprocal(r2);
     const Iv3 u = {v[0] * invR, v[1] * invR, v[2] * invR};
+    if (unit) *unit = u;
     const Iv cw = dot(u, w);
     const Iv3 sv = {w[0] - cw * u[0], w[1] - cw * u[1], w[2] - cw * u[2]};
     // J = [e_0, e_1, -d] (in the frame).
@@ -295,20 +297,15 @@ bool addHessianTerm(const Iv3& d, const Sym3& G, const Iv3& w, const Iv3& v, Sym
     return true;
 }
 
-/** The sharp constant of one view's third derivative (doc/restart_screen.md, "One view's third
- * derivative"; restart_screen.hpp, kThirdDerivative): |D^3 (w.u)(v)[h,h,h]| <= 3 |w| |h|^3 / |v|^3
- * for u = v / |v|, any w. Repeated here, not included: the screen's header is another module's. */
-constexpr double kViewThirdDerivative = 3.0;
-
-/** Step (4), the cheap sufficient test (certificate_inverse_depth.hpp, step 4 (a)): the Hessian
- * at the box's midpoint z_m in point intervals, lambda >= its scaled lambda_min proven by
- * scaledLambdaLowerBound(), and the Lipschitz bound E >= lambda_max(sum_i c_i D^-1 G_i D^-1),
- * c_i = 3 |w_i| delta_i / (|v_i(z_m)| - delta_i)^3, delta_i >= max over the box of |v_i(z) -
- * v_i(z_m)|. lambda > E proves the Hessian positive definite on the whole box; false says nothing
- * (the caller then runs the interval test hessianPositiveOn()). thirdDerivative is the constant
- * (kViewThirdDerivative; tests pass a smaller one to see the bound fail). */
+/** Step (4) (a), the cheap sufficient test (certificate_inverse_depth.hpp, step 4 (a)): the
+ * Hessian H(z_m) at the box's midpoint in point intervals and two positive semi-definite bounds
+ * B of its variation over the box, H(z) >= H(z_m) - B (the plain and the split form of the
+ * header); a Cholesky of D^-1 (H(z_m) - B) D^-1 proves the Hessian positive definite on the whole
+ * box. false proves nothing (the caller then runs the interval test (b), hessianPositiveOn(),
+ * with the same midpoint Hessian when midpointDone). boundFactor multiplies both bounds (1; tests
+ * pass 1/2 to see them fail). */
 bool hessianPositiveByLipschitz(int n, const Workspace& ws, const Box& box, const double scale[3], Sym3* midpoint,
-                                bool* midpointDone, double thirdDerivative = kViewThirdDerivative) {
+                                bool* midpointDone, double boundFactor = 1.0) {
     *midpointDone = false;
     double zm[3], half[3];
     for (int j = 0; j < 3; ++j) {
@@ -316,48 +313,82 @@ bool hessianPositiveByLipschitz(int n, const Workspace& ws, const Box& box, cons
         half[j] = std::max(up(zm[j] - box.lo[j]), up(box.hi[j] - zm[j]));
     }
     const Iv m0(zm[0]), m1(zm[1]), m2(zm[2]);
-    // D^-2 entries (powers of two: exact).
-    const double s00 = 1.0 / (scale[0] * scale[0]), s11 = 1.0 / (scale[1] * scale[1]), s22 = 1.0 / (scale[2] * scale[2]);
-    const double s02 = 1.0 / (scale[0] * scale[2]), s12 = 1.0 / (scale[1] * scale[2]);
+    const double inv[3] = {1.0 / scale[0], 1.0 / scale[1], 1.0 / scale[2]};  // powers of two: exact
     Sym3& Hc = *midpoint;
     Hc = Sym3();
-    bool lipschitz = true;  // false once some view's bound is not finite (Hc is still completed)
-    // S = sum_i c_i G_i (unscaled), upper bounds of its entries' magnitudes: c = sum c_i, S02 and
-    // S12 of sum c_i |d_i,t|, S22 of sum c_i |d_i|^2 (G_i = [[1, 0, -d0], [0, 1, -d1], [-d0, -d1, |d|^2]]).
-    double c = 0.0, a02 = 0.0, a12 = 0.0, a22 = 0.0;
+    bool bounded = true;  // false once some view's bound is not finite (Hc is still completed)
+    // The plain bound: sum_i c_i D^-1 G_i D^-1 with c_i = 3 |w| delta_i / r_i^3, G_i = J_i^T J_i =
+    // [[1, 0, -d0], [0, 1, -d1], [-d0, -d1, |d|^2]]; upper bounds of its entries' magnitudes
+    // (unscaled): c = sum c_i, a02, a12 of sum c_i |d_i,t|, a22 of sum c_i |d_i|^2.
+    Sym3 Bp;
+    // The split bound: sum_i [kb_i D^-1 G_i D^-1 + (ka_i - kb_i) t_i t_i^T], t_i = D^-1 J_i^T u^_i.
+    Sym3 S;
     for (int i = 0; i < n; ++i) {
         const Iv3& d = ws.d[i];
         const Iv3& w = ws.w[i];
+        const Sym3& G = ws.JJ[i];
         double vlo = 0.0;
-        if (!addHessianTerm(d, ws.JJ[i], w, vOver(d, m0, m1, m2), &Hc, nullptr, &vlo)) return false;
+        Iv3 u;
+        if (!addHessianTerm(d, G, w, vOver(d, m0, m1, m2), &Hc, nullptr, &vlo, &u)) return false;
+        if (!bounded) continue;
         const double d0 = d[0].mag(), d1 = d[1].mag(), d2 = d[2].mag();
         // v_i(z) - v_i(z_m) = (dz0 - drho d0, dz1 - drho d1, -drho d2), |dz_j| <= half_j.
         const double e0 = up(half[0] + up(half[2] * d0)), e1 = up(half[1] + up(half[2] * d1)), e2 = up(half[2] * d2);
         const double delta = up(std::sqrt(up(up(up(e0 * e0) + up(e1 * e1)) + up(e2 * e2))));
         const double rmin = dn(vlo - delta);
-        if (!lipschitz || !(rmin > 0.0)) {
-            lipschitz = false;
-            continue;
-        }
         const double wn = up(std::sqrt(up(up(up(w[0].mag() * w[0].mag()) + up(w[1].mag() * w[1].mag())) + up(w[2].mag() * w[2].mag()))));
-        const double ci = up(up(up(thirdDerivative * wn) * delta) / dn(dn(rmin * rmin) * rmin));
-        if (!std::isfinite(ci)) {
-            lipschitz = false;
+        const double k = up(up(delta * boundFactor) / dn(dn(rmin * rmin) * rmin));  // delta / r^3 (times the factor)
+        if (!(rmin > 0.0) || !std::isfinite(k)) {
+            bounded = false;
             continue;
         }
-        c = up(c + ci);
-        a02 = up(a02 + up(ci * d0));
-        a12 = up(a12 + up(ci * d1));
-        a22 = up(a22 + up(ci * up(up(up(d0 * d0) + up(d1 * d1)) + up(d2 * d2))));
+        const double ci = up(up(3.0 * wn) * k);
+        for (int e = 0; e < 6; ++e) Bp[e] = Bp[e] + G[e] * ci;
+        // u^ = ut / |ut|, ut = the midpoints of u's intervals; eps >= |u(v) - u^| on the box:
+        // |u(v) - u(v_m)| <= 2 delta / |v_m|, |u(v_m) - u^| <= 2 |u(v_m) - ut| <= 2 sum of u's radii.
+        const double ut[3] = {u[0].m, u[1].m, u[2].m};
+        const double eps = up(up(up(2.0 * delta) / vlo) + up(2.0 * up(up(u[0].r + u[1].r) + u[2].r)));
+        const Iv nu2 = Iv(ut[0]) * ut[0] + Iv(ut[1]) * ut[1] + Iv(ut[2]) * ut[2];
+        if (!(nu2.lo() > 0.0)) {
+            bounded = false;
+            continue;
+        }
+        const Iv invU = reciprocal(sqrtIv(nu2));
+        // sigma >= |P_u w| on the box: |ut x w| / |ut| + eps |w|.
+        const Iv x0 = w[2] * ut[1] - w[1] * ut[2], x1 = w[0] * ut[2] - w[2] * ut[0], x2 = w[1] * ut[0] - w[0] * ut[1];
+        const double cross = up(std::sqrt(up(up(up(x0.mag() * x0.mag()) + up(x1.mag() * x1.mag())) + up(x2.mag() * x2.mag()))));
+        const double sigma = up(up(cross * invU.hi()) + up(eps * wn));
+        // |g^T (N(v) - N(v_m)) g| <= (delta / r^3) (A gt^2 + B gr^2 + C gr gt) along the segment,
+        // gr, gt the radial and transverse parts of g at v; at u^ (a, b) with gr <= (1 + eps) a +
+        // eps b, gt <= (1 + eps) b + eps a: Paa a^2 + Pbb b^2 + Pab a b; a b <= (a^2 / kap + kap b^2) / 2.
+        const double A = up(up(3.0 * sigma) + up(2.0 * wn)), B = up(2.0 * sigma), C = up(up(4.0 * wn) + up(4.0 * sigma));
+        const double e1p = up(1.0 + eps), e1p2 = up(e1p * e1p), ee = up(eps * eps), ep = up(eps * e1p);
+        const double Paa = up(up(up(B * e1p2) + up(A * ee)) + up(C * ep));
+        const double Pbb = up(up(up(A * e1p2) + up(B * ee)) + up(C * ep));
+        const double Pab = up(up(2.0 * up(ep * up(A + B))) + up(C * up(e1p2 + ee)));
+        const Iv t0 = Iv(ut[0] * inv[0]) * invU, t1 = Iv(ut[1] * inv[1]) * invU;
+        const Iv t2 = -(dot(d, Eigen::Vector3d(ut[0], ut[1], ut[2])) * inv[2]) * invU;
+        // Any kap > 0 is sound; this one (certificate.hpp, (I5)) is max(1, |D^-1 J^T u^|).
+        const double kap = std::max(1.0, std::sqrt(t0.m * t0.m + t1.m * t1.m + t2.m * t2.m));
+        const double ka = up(k * up(Paa + up(Pab / (2.0 * kap)))), kb = up(k * up(Pbb + up(Pab * kap * 0.5)));
+        const Iv dk = Iv(ka) - Iv(kb);
+        const Iv t[3] = {t0, t1, t2};
+        for (int j = 0; j < 3; ++j)
+            for (int l = j; l < 3; ++l) {
+                const int e = kSymIndex[j][l];
+                S[e] = S[e] + G[e] * kb + t[j] * t[l] * (dk * (scale[j] * scale[l]));
+            }
     }
     *midpointDone = true;
-    if (!lipschitz) return false;
-    // lambda_max(D^-1 S D^-1) <= its largest absolute row sum (Gershgorin; S symmetric).
-    const double r0 = up(up(c * s00) + up(a02 * s02)), r1 = up(up(c * s11) + up(a12 * s12));
-    const double r2 = up(up(up(a02 * s02) + up(a12 * s12)) + up(a22 * s22));
-    const double E = std::max({r0, r1, r2});
-    const double lambda = scaledLambdaLowerBound(Hc, scale);
-    return lambda > E;
+    if (!bounded) return false;
+    // H(z) >= H(z_m) - B on the box (B either bound, both positive semi-definite): a Cholesky of
+    // D^-1 (H(z_m) - B) D^-1 minus tau I, the radii by row sums (scaledLambdaLowerBound()).
+    const auto provesWith = [&](const Sym3& B) {
+        Sym3 diff;
+        for (int e = 0; e < 6; ++e) diff[e] = Hc[e] - B[e];
+        return scaledLambdaLowerBound(diff, scale) > 0.0;
+    };
+    return provesWith(S) || provesWith(Bp);
 }
 
 /** Step (4): the Hessian of F is positive definite at every point of the box, by the mean-value
