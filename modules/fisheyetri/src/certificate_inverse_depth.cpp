@@ -303,9 +303,10 @@ bool addHessianTerm(const Iv3& d, const Sym3& G, const Iv3& w, const Iv3& v, Sym
  * header); a Cholesky of D^-1 (H(z_m) - B) D^-1 proves the Hessian positive definite on the whole
  * box. false proves nothing (the caller then runs the interval test (b), hessianPositiveOn(),
  * with the same midpoint Hessian when midpointDone). boundFactor multiplies both bounds (1; tests
- * pass 1/2 to see them fail). */
+ * pass 1/2 to see them fail); plainOut and splitOut (when not null) receive the two B. */
 bool hessianPositiveByLipschitz(int n, const Workspace& ws, const Box& box, const double scale[3], Sym3* midpoint,
-                                bool* midpointDone, double boundFactor = 1.0) {
+                                bool* midpointDone, double boundFactor = 1.0, Sym3* plainOut = nullptr,
+                                Sym3* splitOut = nullptr) {
     *midpointDone = false;
     double zm[3], half[3];
     for (int j = 0; j < 3; ++j) {
@@ -380,7 +381,12 @@ bool hessianPositiveByLipschitz(int n, const Workspace& ws, const Box& box, cons
             }
     }
     *midpointDone = true;
-    if (!bounded) return false;
+    if (!bounded) {
+        const Iv nan(std::numeric_limits<double>::quiet_NaN());
+        if (plainOut) plainOut->fill(nan);
+        if (splitOut) splitOut->fill(nan);
+        return false;
+    }
     // H(z) >= H(z_m) - B on the box (B either bound, both positive semi-definite): a Cholesky of
     // D^-1 (H(z_m) - B) D^-1 minus tau I, the radii by row sums (scaledLambdaLowerBound()).
     const auto provesWith = [&](const Sym3& B) {
@@ -388,6 +394,8 @@ bool hessianPositiveByLipschitz(int n, const Workspace& ws, const Box& box, cons
         for (int e = 0; e < 6; ++e) diff[e] = Hc[e] - B[e];
         return scaledLambdaLowerBound(diff, scale) > 0.0;
     };
+    if (plainOut) *plainOut = Bp;
+    if (splitOut) *splitOut = S;
     return provesWith(S) || provesWith(Bp);
 }
 
@@ -716,6 +724,38 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         *proof = std::move(rec);
     }
     return out;
+}
+
+bool inverseDepthLipschitzTest(const std::vector<Eigen::Vector3d>& d, const std::vector<Eigen::Vector3d>& w, const double lo[3],
+                               const double hi[3], const double scale[3], double boundFactor, Eigen::Matrix3d* Bplain,
+                               Eigen::Matrix3d* Bsplit) {
+    const int n = static_cast<int>(d.size());
+    if (n < 1 || static_cast<int>(w.size()) != n) return false;
+    Workspace ws;
+    ws.reserve(n);
+    for (int i = 0; i < n; ++i) {
+        ws.d[i] = Iv3{Iv(d[i].x()), Iv(d[i].y()), Iv(d[i].z())};
+        ws.w[i] = Iv3{Iv(w[i].x()), Iv(w[i].y()), Iv(w[i].z())};
+        Sym3& JJ = ws.JJ[i];
+        const Iv3& di = ws.d[i];
+        JJ[kSymIndex[0][0]] = Iv(1.0);
+        JJ[kSymIndex[0][1]] = Iv(0.0);
+        JJ[kSymIndex[0][2]] = -di[0];
+        JJ[kSymIndex[1][1]] = Iv(1.0);
+        JJ[kSymIndex[1][2]] = -di[1];
+        JJ[kSymIndex[2][2]] = dot(di, di);
+    }
+    Box box;
+    for (int j = 0; j < 3; ++j) box.lo[j] = lo[j], box.hi[j] = hi[j];
+    Sym3 Hm, Bp, S;
+    bool done = false;
+    const bool proved = hessianPositiveByLipschitz(n, ws, box, scale, &Hm, &done, boundFactor, &Bp, &S);
+    for (int j = 0; j < 3; ++j)
+        for (int l = 0; l < 3; ++l) {
+            if (Bplain) (*Bplain)(j, l) = done ? Bp[kSymIndex[j][l]].mid() : std::numeric_limits<double>::quiet_NaN();
+            if (Bsplit) (*Bsplit)(j, l) = done ? S[kSymIndex[j][l]].mid() : std::numeric_limits<double>::quiet_NaN();
+        }
+    return proved;
 }
 
 }  // namespace detail

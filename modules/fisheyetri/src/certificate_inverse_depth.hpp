@@ -128,6 +128,15 @@ struct InverseDepthProof {
 CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
                                      InverseDepthStats* stats = nullptr, InverseDepthProof* proof = nullptr);
 
+/** Test hook of step (4) (a): the data in the frame d_i, w_i (n x 3 each, taken as exact), the
+ * box [lo, hi] and the scaling D (powers of two). True when (a) proves the Hessian positive
+ * definite on the box. Bplain and Bsplit (when not null) receive the midpoints of the two bounds
+ * B (unscaled and without the 1/n: sum_i J_i^T N_i(v_i(z)) J_i >= the same at z_m minus B on the
+ * box; NaN when (a) stopped early). boundFactor multiplies both (1 in the certificate). */
+bool inverseDepthLipschitzTest(const std::vector<Eigen::Vector3d>& d, const std::vector<Eigen::Vector3d>& w, const double lo[3],
+                               const double hi[3], const double scale[3], double boundFactor, Eigen::Matrix3d* Bplain,
+                               Eigen::Matrix3d* Bsplit);
+
 }  // namespace detail
 }  // namespace fisheyetri
 }  // namespace cv
