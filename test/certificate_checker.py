@@ -27,7 +27,8 @@ Kind 5 (the inverse-depth certificate, CERTIFICATE_INVERSE_DEPTH): (I1)-(I6) in 
 arithmetic on doubles (each result moved one step outward by math.nextafter), the data rotated
 into the proof's frame enclosed as the header says, positive definiteness by an exact LDL^T of
 the intervals' midpoints minus their largest row sum of radii, the boxes' cover by exact volumes
-and pairwise disjoint interiors. It needs the field "proof" (the header's numbers).
+and pairwise disjoint interiors; (I5) by its (a) (the midpoint Hessian minus a bound of its variation) or
+else (b) (the interval Hessian). It needs the field "proof" (the header's numbers).
 
 Kind 3 (the SDP step, CERTIFICATE_SDP): (S1)-(S2)'s distances and (S4)-(S7) exactly: the moment
 relaxation rebuilt in rationals from the proof's snapped rays and solver frame, U of the proof's

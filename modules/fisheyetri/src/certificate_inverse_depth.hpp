@@ -103,13 +103,45 @@ struct InverseDepthProof {
  *      r = |y|; so Q(z) <= T gives r <= R and |z_j - z_c,j| <= R |column j of K|: the next box
  *      is Z intersected with that (the bounding box of the ellipsoid, to lambda ~ 1). Repeated while it
  *      shrinks a side of the box by more than 1% (at most 40 times).
- *  (4) Convexity on the final box Z: the Hessian of phi at v is (1/|v|^2) [(u.w) I + u w^T +
- *      w u^T - 3 (u.w) u u^T], so that of F is (1/n) sum_i J_i^T (...) J_i, J_i = [m0, m1,
- *      -d_i]. Evaluated in interval arithmetic over Z it gives a matrix interval [M - E, M + E];
- *      a Cholesky of D^-1 M D^-1 - tau I and the row sums of D^-1 E D^-1 prove it positive
- *      definite on all of Z (with every |v_i| > 0 on Z). Where that fails, Z is bisected along its
- *      widest (scaled) side and each part is tested (at most min(200, 4000 / n) boxes): a Hessian positive
- *      semi-definite at every point of the convex Z makes F convex on Z.
+ *  (4) Convexity on the final box Z: the Hessian of phi at v is N(v) = (1/|v|^2) [(u.w) I + u w^T +
+ *      w u^T - 3 (u.w) u u^T], so that of F is H(z) / n, H(z) := sum_i J_i^T N_i(v_i(z)) J_i,
+ *      J_i = [e_0, e_1, -d_i] (in the frame). Each box Y (first Z, then the bisection's) is tested
+ *      by (a), and by (b) where (a) fails; a box neither proves is bisected along its widest
+ *      (scaled) side and each part is tested (at most min(200, 4000 / n) boxes in all). A Hessian
+ *      positive semi-definite at every point of the convex Z makes F convex on Z.
+ *   (a) The midpoint minus the variation. z_m = Y's midpoint, h_j >= |z_j - z_m,j| on Y, and per
+ *      view delta_i >= |(h_0 + h_2 |d_i0|, h_1 + h_2 |d_i1|, h_2 |d_i2|)| >= |v_i(z) - v_i(z_m)|,
+ *      r_i := |v_i(z_m)| - delta_i > 0 (<= |v| on every segment [v_i(z_m), v_i(z)]). For g in R^3
+ *      and v on the segment, Dv = v_i(z) - v_i(z_m), P = I - u u^T, s = P w, eta = P Dv / |v|:
+ *        d/dt g^T N(v + t Dv) g = {(eta.s) (|P g|^2 - 2 (u.g)^2) - 4 (u.w)(u.g)(eta.g) + 2 (eta.g)(s.g)} / |v|^2
+ *                                 - 2 (u.Dv) [(u.w) |P g|^2 + 2 (u.g)(s.g)] / |v|^3
+ *      (from du = eta, d(u.w) = eta.s, ds = -(eta.s) u - (u.w) eta, d|v|^-2 = -2 (u.Dv) / |v|^3).
+ *      With gr = |u.g|, gt = |P g|, |eta.g| <= |Dv| gt / |v|, |s.g| <= sigma gt, sigma = |P w|:
+ *        plain: |g^T (N(v) - N(v_m)) g| <= 3 |w| delta |g|^2 / r^3 (the sharp constant of
+ *               doc/restart_screen.md, |D^3 (w.u)[h,h,h]| <= 3 |w| |h|^3 / |v|^3, and the norm of a
+ *               symmetric trilinear form is its sup on the diagonal);
+ *        split: |...| <= (delta / r^3) (alpha gt^2 + beta gr^2 + gamma gr gt), alpha = 3 sigma + 2 |w|,
+ *               beta = 2 sigma, gamma = 4 |w| + 4 sigma, with sigma <= sigma^ + eps |w| on the segment.
+ *      Here u^ is a unit vector (the midpoints of u_i(z_m)'s interval, normalized), eps_i >=
+ *      2 delta_i / |v_i(z_m)| + 2 (sum of u_i(z_m)'s radii) >= |u(v) - u^| on the segment, sigma^ =
+ *      |u^ x w|; with a = |u^.g|, b = |P_u^ g|: gr <= (1 + eps) a + eps b, gt <= (1 + eps) b + eps a,
+ *      and a b <= (a^2 / kap + kap b^2) / 2 (kap_i = max(1, |D^-1 J_i^T u^_i|); any kap > 0 is
+ *      sound), which gives ka a^2 + kb b^2. For g = J_i y: a^2 = y^T t t^T y (t_i = J_i^T u^_i) and
+ *      b^2 = y^T (G_i - t t^T) y, G_i = J_i^T J_i. Hence H(z) >= H(z_m) - B on Y (Loewner order),
+ *      for either positive semi-definite
+ *        B_plain = sum_i (3 |w_i| delta_i / r_i^3) G_i,   B_split = sum_i (delta_i / r_i^3) [kb_i G_i + (ka_i - kb_i) t_i t_i^T],
+ *      and (a) proves Y convex when D^-1 (H(z_m) - B) D^-1 is proven positive definite for B_split or
+ *      B_plain (a Cholesky of its midpoint minus tau I and the row sums of its radii, as in (b)).
+ *      Rounding: H(z_m) is (b)'s evaluation on the point z_m (intervals); delta, |v_i(z_m)|'s lower
+ *      end, r (rounded down), |w|, sigma^, eps, alpha, beta, gamma, ka, kb and kap's products are rounded outward
+ *      one operation at a time (|y| 2^-50 + 2^-1000, below); B's entries are intervals. It costs one
+ *      point evaluation and O(1) per view, against (b)'s two evaluations with the three dH_k. Checked
+ *      in test/test_inverse_depth_lipschitz.cpp (long double at sampled points; the plain constant
+ *      cannot be halved).
+ *   (b) The interval Hessian. Evaluated in interval arithmetic over Y, the tighter of the plain
+ *      evaluation and the mean-value form H(z_m) + sum_k |z_k - z_m,k| [dH_k over Y] gives a
+ *      matrix interval [M - E, M + E]; a Cholesky of D^-1 M D^-1 - tau I and the row sums of
+ *      D^-1 E D^-1 prove it positive definite on all of Y (with every |v_i| > 0 on Y).
  *  (5) z^ in Z (checked), F convex on Z: F(z) >= F(z^) + grad F(z^).(z - z^) for z in Z, which
  *      is L's second term. An x with f(x) <= T has z(x) in Z (steps 1-3), so f(x) = F(z(x)) >= L;
  *      the others have f(x) > T >= L.

@@ -144,7 +144,17 @@ struct CV_EXPORTS Certificate {
  *       and its derivative along z_t
  *         [ sg_t (G_i - 3 a a^T) - 2 (u.w) (bt a^T + a bt^T) + bt sg^T + sg bt^T - 2 a_t J^T N J |v|^2 ] / |v|^3,
  *         bt = G_i e_t - a_t a.
- *       H(B) = (1/n) sum_i J^T N J over B must be enclosed by an interval matrix, the tighter of the
+ *       Either (a) or (b) must hold on each B_l (zm its midpoint, h_t >= |z_t - zm_t| on it):
+ *       (a) With H(zm) = sum_i J^T N J at zm enclosed (no 1/n), D^-1 (H(zm) - B) D^-1 proven positive
+ *       definite for B = B_plain or B_split of src/certificate_inverse_depth.hpp, step (4) (a): per view
+ *       delta >= |(h_0 + h_2 |d_0|, h_1 + h_2 |d_1|, h_2 |d_2|)|, r = |v(zm)| - delta > 0, k = delta / r^3,
+ *       B_plain = sum_i 3 |w| k G_i; u^ = the normalized midpoints of u(zm)'s enclosure, eps = 2 delta /
+ *       |v(zm)| + 2 (sum of its radii), sigma = |u^ x w| + eps |w|, alpha = 3 sigma + 2 |w|, beta =
+ *       2 sigma, gamma = 4 |w| + 4 sigma, Paa = beta (1+eps)^2 + alpha eps^2 + gamma eps (1+eps),
+ *       Pbb = alpha (1+eps)^2 + beta eps^2 + gamma eps (1+eps), Pab = 2 eps (1+eps)(alpha + beta) +
+ *       gamma ((1+eps)^2 + eps^2), t = J^T u^, kap = max(1, |D^-1 t|), ka = k (Paa + Pab / (2 kap)),
+ *       kb = k (Pbb + kap Pab / 2), B_split = sum_i [kb G_i + (ka - kb) t t^T]. (H(z) >= H(zm) - B on B_l.)
+ *       (b) H(B) = (1/n) sum_i J^T N J over B must be enclosed by an interval matrix, the tighter of the
  *       plain evaluation over B and the mean-value form H(zm) + sum_t |B_t - zm_t| dH_t(B) (zm the
  *       midpoint, every |v_i| > 0 on B); D^-1 H(B) D^-1 (D = diag of the proof's D > 0) proven positive
  *       definite (e.g. its midpoint minus the largest row sum of its radii, by an exact LDL^T).
