@@ -28,6 +28,9 @@ constexpr double kShrinkStop = 0.99;
  * costs O(n), about 25 us at 40 views: a failure then stays near 2.5 ms). */
 constexpr int kMaxBoxes = 200;
 constexpr int kMaxBoxWork = 4000;
+/** Step (4)'s interval test (b) runs on at most this many boxes per point, those where (a) fails
+ * first (b costs ~5 of a's; on 9,808 forward and real tracks it never proved a box a had failed). */
+constexpr int kMaxIntervalBoxes = 4;
 
 /** y widened by |y| 2^-50 + 2^-1000: at least 4 ulps of y (an ulp is <= 2^-52 |y|, or 2^-1074),
  * so fl(y +- that) lies beyond the exact result of the operation that produced y (within half
@@ -676,6 +679,7 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
             for (int j = 0; j < 3; ++j) rec.scale[j] = D[j], rec.lo[j] = box.lo[j], rec.hi[j] = box.hi[j];
         }
         const int maxBoxes = std::min(kMaxBoxes, std::max(8, kMaxBoxWork / n));
+        int intervalTests = 0;
         std::vector<Box> stack(1, box);
         stack.reserve(64);
         while (!stack.empty()) {
@@ -687,7 +691,7 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
             bool HmDone = false;
             const bool cheap = hessianPositiveByLipschitz(n, ws, b, D, &Hm, &HmDone);
             st.boxesLipschitz += cheap;
-            if (cheap || hessianPositiveOn(n, ws, b, D, HmDone ? &Hm : nullptr)) {
+            if (cheap || (intervalTests++ < kMaxIntervalBoxes && hessianPositiveOn(n, ws, b, D, HmDone ? &Hm : nullptr))) {
                 if (proof) rec.leaves.push_back({b.lo[0], b.hi[0], b.lo[1], b.hi[1], b.lo[2], b.hi[2]});
                 continue;
             }
