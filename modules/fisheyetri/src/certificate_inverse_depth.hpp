@@ -106,8 +106,9 @@ struct InverseDepthProof {
  *  (4) Convexity on the final box Z: the Hessian of phi at v is N(v) = (1/|v|^2) [(u.w) I + u w^T +
  *      w u^T - 3 (u.w) u u^T], so that of F is H(z) / n, H(z) := sum_i J_i^T N_i(v_i(z)) J_i,
  *      J_i = [e_0, e_1, -d_i] (in the frame). Each box Y (first Z, then the bisection's) is tested
- *      by (a), and by (b) where (a) fails; a box neither proves is bisected along its widest
- *      (scaled) side and each part is tested (at most min(200, 4000 / n) boxes in all). A Hessian
+ *      by (a), and by (b) where (a) fails (on at most 4 boxes per point: (b) costs ~5 of (a)'s);
+ *      a box neither proves is bisected along its widest (scaled) side and each part is tested
+ *      (at most min(200, 4000 / n) boxes in all). Any box either proves is convex. A Hessian
  *      positive semi-definite at every point of the convex Z makes F convex on Z.
  *   (a) The midpoint minus the variation. z_m = Y's midpoint, h_j >= |z_j - z_m,j| on Y, and per
  *      view delta_i >= |(h_0 + h_2 |d_i0|, h_1 + h_2 |d_i1|, h_2 |d_i2|)| >= |v_i(z) - v_i(z_m)|,
