@@ -321,11 +321,10 @@ bool hessianPositiveByLipschitz(int n, const Workspace& ws, const Box& box, cons
     Sym3& Hc = *midpoint;
     Hc = Sym3();
     bool bounded = true;  // false once some view's bound is not finite (Hc is still completed)
-    // The plain bound: sum_i c_i D^-1 G_i D^-1 with c_i = 3 |w| delta_i / r_i^3, G_i = J_i^T J_i =
-    // [[1, 0, -d0], [0, 1, -d1], [-d0, -d1, |d|^2]]; upper bounds of its entries' magnitudes
-    // (unscaled): c = sum c_i, a02, a12 of sum c_i |d_i,t|, a22 of sum c_i |d_i|^2.
+    // The plain bound B_plain = sum_i c_i G_i, c_i = 3 |w| delta_i / r_i^3, G_i = J_i^T J_i (ws.JJ),
+    // and the split bound B_split = sum_i [kb_i G_i + (ka_i - kb_i) t_i t_i^T], t_i = J_i^T u^_i
+    // (both unscaled, without the 1/n, as Hc; intervals).
     Sym3 Bp;
-    // The split bound: sum_i [kb_i D^-1 G_i D^-1 + (ka_i - kb_i) t_i t_i^T], t_i = D^-1 J_i^T u^_i.
     Sym3 S;
     for (int i = 0; i < n; ++i) {
         const Iv3& d = ws.d[i];
@@ -346,6 +345,8 @@ bool hessianPositiveByLipschitz(int n, const Workspace& ws, const Box& box, cons
             bounded = false;
             continue;
         }
+        // 3: the sharp constant of one view's third derivative, |D^3 (w.u)[h,h,h]| <= 3 |w| |h|^3 / |v|^3
+        // (doc/restart_screen.md; restart_screen.hpp's kThirdDerivative, not included: another module).
         const double ci = up(up(3.0 * wn) * k);
         for (int e = 0; e < 6; ++e) Bp[e] = Bp[e] + G[e] * ci;
         // u^ = ut / |ut|, ut = the midpoints of u's intervals; eps >= |u(v) - u^| on the box:
@@ -370,6 +371,7 @@ bool hessianPositiveByLipschitz(int n, const Workspace& ws, const Box& box, cons
         const double Paa = up(up(up(B * e1p2) + up(A * ee)) + up(C * ep));
         const double Pbb = up(up(up(A * e1p2) + up(B * ee)) + up(C * ep));
         const double Pab = up(up(2.0 * up(ep * up(A + B))) + up(C * up(e1p2 + ee)));
+        // t_i / |ut| scaled by D^-1 (exact: powers of two), for kap; unscaled again in S below.
         const Iv t0 = Iv(ut[0] * inv[0]) * invU, t1 = Iv(ut[1] * inv[1]) * invU;
         const Iv t2 = -(dot(d, Eigen::Vector3d(ut[0], ut[1], ut[2])) * inv[2]) * invU;
         // Any kap > 0 is sound; this one (certificate.hpp, (I5)) is max(1, |D^-1 J^T u^|).
