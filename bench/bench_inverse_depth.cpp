@@ -3,7 +3,8 @@
 // on the forward-motion tracks of bench_forward (both lenses) or on the tracks of a rays file
 // (--rays FILE, bench/forward_tracks.hpp's format), each at METHOD_AUTO's local optimum on all
 // its views (no consensus, no other certificate). Prints per bin: tracks, proved, mean and worst
-// CPU per call, and the mean number of boxes of step (4). Built against an older library it
+// CPU per call, the mean number of boxes of step (4), the most boxes a proved point needed and the
+// mean CPU of the calls that prove nothing. Built against an older library it
 // measures the same calls (only the public detail API is used), so two builds can be compared.
 //
 // Usage: bench_inverse_depth [tracks=1000] [seed=1] [--rays FILE] [--reps R (default 5)]
@@ -34,8 +35,9 @@ double cpuSeconds() {
 struct Bin {
     int lo, hi;
     int tracks = 0, proved = 0;
-    double total = 0.0, worst = 0.0;
+    double total = 0.0, worst = 0.0, failedTotal = 0.0;
     long boxes = 0;
+    int mostBoxesProved = 0;
 };
 
 }  // namespace
@@ -88,19 +90,22 @@ int main(int argc, char** argv) {
             b->total += us;
             b->worst = std::max(b->worst, us);
             b->boxes += st.boxesTested;
+            if (proved) b->mostBoxesProved = std::max(b->mostBoxesProved, st.boxesTested);
+            else b->failedTotal += us;
         }
     }
     std::printf("bench_inverse_depth: %s, %d calls per track, thread CPU\n",
                 raysFile.empty() ? "forward-motion tracks (both lenses)" : raysFile.c_str(), reps);
-    std::printf("  views  tracks  proved   mean us  worst us  boxes\n");
+    std::printf("  views  tracks  proved   mean us  worst us  boxes  most boxes (proved)  unproved: mean us\n");
     bins.push_back(sum);
     for (const Bin& b : bins) {
         if (!b.tracks) continue;
         char range[32];
         if (b.hi >= (1 << 30)) std::snprintf(range, sizeof range, "%d+", b.lo);
         else std::snprintf(range, sizeof range, "%d-%d", b.lo, b.hi);
-        std::printf("  %6s %7d %7d %9.1f %9.1f %6.2f\n", range, b.tracks, b.proved, b.total / b.tracks, b.worst,
-                    static_cast<double>(b.boxes) / b.tracks);
+        std::printf("  %6s %7d %7d %9.1f %9.1f %6.2f %20d %18.1f\n", range, b.tracks, b.proved, b.total / b.tracks, b.worst,
+                    static_cast<double>(b.boxes) / b.tracks, b.mostBoxesProved,
+                    b.tracks > b.proved ? b.failedTotal / (b.tracks - b.proved) : 0.0);
     }
     return 0;
 }
