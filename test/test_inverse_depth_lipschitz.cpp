@@ -121,7 +121,8 @@ TEST(InverseDepthLipschitz, TheLongDoubleHessianMatchesDifferencesOfTheGradient)
 // midpoint minus B (every eigenvalue of D^-1 (H(z) - H(z_m) + B) D^-1 >= 0), on random data and
 // boxes (1, 3 or 10 views, flat and full boxes, bearings near and far from the rays) and on the
 // configuration where the plain constant 3 is reached (u = e2, w = e0, a box along p0). Half of
-// the plain B fails there: the constant cannot be halved.
+// the plain B fails there: the constant cannot be halved. Near the split bound's edge (w = u, a
+// box along rho only, d = -e2) the drop reaches ~0.5 of it, the factor its AM-GM step gives away.
 TEST(InverseDepthLipschitz, VariationBoundsHoldAtSampledPointsAndThePlainOneCannotBeHalved) {
     std::mt19937_64 rng(2026);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -129,7 +130,8 @@ TEST(InverseDepthLipschitz, VariationBoundsHoldAtSampledPointsAndThePlainOneCann
     double worstPlain = 0.0, worstSplit = 0.0;  // max over samples of -lambda_min(D^-1 dH D^-1) / lambda_max(D^-1 B D^-1)
     for (int trial = 0; trial < 600; ++trial) {
         const bool sharp = trial % 4 == 0;
-        const int n = sharp ? 1 : (trial % 3 == 0 ? 1 : trial % 3 == 1 ? 3 : 10);
+        const bool radial = trial % 4 == 1;  // near the split bound's own edge: Dv along u, g across, w = u
+        const int n = (sharp || radial) ? 1 : (trial % 3 == 0 ? 1 : trial % 3 == 1 ? 3 : 10);
         std::vector<Eigen::Vector3d> d(n), w(n);
         double zm[3], half[3], scale[3] = {1.0, 1.0, 1.0};
         if (sharp) {
@@ -138,6 +140,12 @@ TEST(InverseDepthLipschitz, VariationBoundsHoldAtSampledPointsAndThePlainOneCann
             zm[0] = zm[1] = zm[2] = 0.0;
             half[0] = std::ldexp(1.0, -6 - trial % 10);
             half[1] = half[2] = 0.0;
+        } else if (radial) {
+            d[0] = Eigen::Vector3d(0, 0, -1);
+            w[0] = Eigen::Vector3d(0, 0, 1);
+            zm[0] = zm[1] = zm[2] = 0.0;
+            half[0] = half[1] = 0.0;
+            half[2] = std::ldexp(1.0, -6 - trial % 10);
         } else {
             zm[0] = 0.6 * unit(rng) - 0.3;
             zm[1] = 0.6 * unit(rng) - 0.3;
@@ -190,6 +198,7 @@ TEST(InverseDepthLipschitz, VariationBoundsHoldAtSampledPointsAndThePlainOneCann
     EXPECT_EQ(violations, 0);
     EXPECT_GT(halvedFailures, 0);
     EXPECT_GT(worstPlain, 0.5);
+    EXPECT_GT(worstSplit, 0.45);  // the split bound's AM-GM step costs it a factor up to 2 at its edge
 }
 
 // On forward tracks of both lenses (bench/forward_tracks.hpp), every box of the bisection and
