@@ -28,6 +28,9 @@ constexpr double kShrinkStop = 0.99;
  * costs O(n), about 25 us at 40 views: a failure then stays near 2.5 ms). */
 constexpr int kMaxBoxes = 200;
 constexpr int kMaxBoxWork = 4000;
+/** Step (4)'s interval test (b) runs on at most this many boxes per point, those where (a) fails
+ * first (b costs ~5 of a's; on 9,808 forward and real tracks it never proved a box a had failed). */
+constexpr int kMaxIntervalBoxes = 4;
 
 /** y widened by |y| 2^-50 + 2^-1000: at least 4 ulps of y (an ulp is <= 2^-52 |y|, or 2^-1074),
  * so fl(y +- that) lies beyond the exact result of the operation that produced y (within half
@@ -258,12 +261,17 @@ Iv3 toFrame(const Frame& fr, const Iv3& a) {
  *   d/dz_k (J^T N J) = [sigma_k (G - 3 a a^T) - 2 cw (bt a^T + a bt^T) + bt sigma^T + sigma bt^T
  *                       - 2 a_k J^T M J] / |v|^3,  bt = G e_k - a_k a
  * (from du = P dv / |v|, d(u.w) = s.du, dP = -(du u^T + u du^T), ds = -d(u.w) u - (u.w) du,
- * d|v|^-2 = -2 (u.dv) / |v|^3, dv = J e_k). Adds them to H and dH[k]; false when |v| may be 0. */
-bool addHessianTerm(const Iv3& d, const Sym3& G, const Iv3& w, const Iv3& v, Sym3* H, Sym3* dH) {
+ * d|v|^-2 = -2 (u.dv) / |v|^3, dv = J e_k). Adds them to H and dH[k]; false when |v| may be 0.
+ * normLo and unit (when not null) receive a lower bound of |v| and the intervals of u = v / |v|. */
+bool addHessianTerm(const Iv3& d, const Sym3& G, const Iv3& w, const Iv3& v, Sym3* H, Sym3* dH, double* normLo = nullptr,
+                    Iv3* unit = nullptr) {
     const Iv r2 = sqr(v[0]) + sqr(v[1]) + sqr(v[2]);
     if (!(r2.lo() > 0.0)) return false;
-    const Iv invR = reciprocal(sqrtIv(r2)), invR2 = reciprocal(r2);
+    const Iv norm = sqrtIv(r2);
+    if (normLo) *normLo = norm.lo();
+    const Iv invR = reciprocal(norm), invR2 = reciprocal(r2);
     const Iv3 u = {v[0] * invR, v[1] * invR, v[2] * invR};
+    if (unit) *unit = u;
     const Iv cw = dot(u, w);
     const Iv3 sv = {w[0] - cw * u[0], w[1] - cw * u[1], w[2] - cw * u[2]};
     // J = [e_0, e_1, -d] (in the frame).
@@ -292,10 +300,115 @@ bool addHessianTerm(const Iv3& d, const Sym3& G, const Iv3& w, const Iv3& v, Sym
     return true;
 }
 
+/** Step (4) (a), the cheap sufficient test (certificate_inverse_depth.hpp, step 4 (a)): the
+ * Hessian H(z_m) at the box's midpoint in point intervals and two positive semi-definite bounds
+ * B of its variation over the box, H(z) >= H(z_m) - B (the plain and the split form of the
+ * header); a Cholesky of D^-1 (H(z_m) - B) D^-1 proves the Hessian positive definite on the whole
+ * box. false proves nothing (the caller then runs the interval test (b), hessianPositiveOn(),
+ * with the same midpoint Hessian when midpointDone). boundFactor multiplies both bounds (1; tests
+ * pass 1/2 to see them fail); plainOut and splitOut (when not null) receive the two B. */
+bool hessianPositiveByLipschitz(int n, const Workspace& ws, const Box& box, const double scale[3], Sym3* midpoint,
+                                bool* midpointDone, double boundFactor = 1.0, Sym3* plainOut = nullptr,
+                                Sym3* splitOut = nullptr) {
+    *midpointDone = false;
+    double zm[3], half[3];
+    for (int j = 0; j < 3; ++j) {
+        zm[j] = 0.5 * box.lo[j] + 0.5 * box.hi[j];
+        half[j] = std::max(up(zm[j] - box.lo[j]), up(box.hi[j] - zm[j]));
+    }
+    const Iv m0(zm[0]), m1(zm[1]), m2(zm[2]);
+    const double inv[3] = {1.0 / scale[0], 1.0 / scale[1], 1.0 / scale[2]};  // powers of two: exact
+    Sym3& Hc = *midpoint;
+    Hc = Sym3();
+    bool bounded = true;  // false once some view's bound is not finite (Hc is still completed)
+    // The plain bound B_plain = sum_i c_i G_i, c_i = 3 |w| delta_i / r_i^3, G_i = J_i^T J_i (ws.JJ),
+    // and the split bound B_split = sum_i [kb_i G_i + (ka_i - kb_i) t_i t_i^T], t_i = J_i^T u^_i
+    // (both unscaled, without the 1/n, as Hc; intervals).
+    Sym3 Bp;
+    Sym3 S;
+    for (int i = 0; i < n; ++i) {
+        const Iv3& d = ws.d[i];
+        const Iv3& w = ws.w[i];
+        const Sym3& G = ws.JJ[i];
+        double vlo = 0.0;
+        Iv3 u;
+        if (!addHessianTerm(d, G, w, vOver(d, m0, m1, m2), &Hc, nullptr, &vlo, &u)) return false;
+        if (!bounded) continue;
+        const double d0 = d[0].mag(), d1 = d[1].mag(), d2 = d[2].mag();
+        // v_i(z) - v_i(z_m) = (dz0 - drho d0, dz1 - drho d1, -drho d2), |dz_j| <= half_j.
+        const double e0 = up(half[0] + up(half[2] * d0)), e1 = up(half[1] + up(half[2] * d1)), e2 = up(half[2] * d2);
+        const double delta = up(std::sqrt(up(up(up(e0 * e0) + up(e1 * e1)) + up(e2 * e2))));
+        const double rmin = dn(vlo - delta);
+        const double wn = up(std::sqrt(up(up(up(w[0].mag() * w[0].mag()) + up(w[1].mag() * w[1].mag())) + up(w[2].mag() * w[2].mag()))));
+        const double k = up(up(delta * boundFactor) / dn(dn(rmin * rmin) * rmin));  // delta / r^3 (times the factor)
+        if (!(rmin > 0.0) || !std::isfinite(k)) {
+            bounded = false;
+            continue;
+        }
+        // 3: the sharp constant of one view's third derivative, |D^3 (w.u)[h,h,h]| <= 3 |w| |h|^3 / |v|^3
+        // (doc/restart_screen.md; restart_screen.hpp's kThirdDerivative, not included: another module).
+        const double ci = up(up(3.0 * wn) * k);
+        for (int e = 0; e < 6; ++e) Bp[e] = Bp[e] + G[e] * ci;
+        // u^ = ut / |ut|, ut = the midpoints of u's intervals; eps >= |u(v) - u^| on the box:
+        // |u(v) - u(v_m)| <= 2 delta / |v_m|, |u(v_m) - u^| <= 2 |u(v_m) - ut| <= 2 sum of u's radii.
+        const double ut[3] = {u[0].m, u[1].m, u[2].m};
+        const double eps = up(up(up(2.0 * delta) / vlo) + up(2.0 * up(up(u[0].r + u[1].r) + u[2].r)));
+        const Iv nu2 = Iv(ut[0]) * ut[0] + Iv(ut[1]) * ut[1] + Iv(ut[2]) * ut[2];
+        if (!(nu2.lo() > 0.0)) {
+            bounded = false;
+            continue;
+        }
+        const Iv invU = reciprocal(sqrtIv(nu2));
+        // sigma >= |P_u w| on the box: |ut x w| / |ut| + eps |w|.
+        const Iv x0 = w[2] * ut[1] - w[1] * ut[2], x1 = w[0] * ut[2] - w[2] * ut[0], x2 = w[1] * ut[0] - w[0] * ut[1];
+        const double cross = up(std::sqrt(up(up(up(x0.mag() * x0.mag()) + up(x1.mag() * x1.mag())) + up(x2.mag() * x2.mag()))));
+        const double sigma = up(up(cross * invU.hi()) + up(eps * wn));
+        // |g^T (N(v) - N(v_m)) g| <= (delta / r^3) (A gt^2 + B gr^2 + C gr gt) along the segment,
+        // gr, gt the radial and transverse parts of g at v; at u^ (a, b) with gr <= (1 + eps) a +
+        // eps b, gt <= (1 + eps) b + eps a: Paa a^2 + Pbb b^2 + Pab a b; a b <= (a^2 / kap + kap b^2) / 2.
+        const double A = up(up(3.0 * sigma) + up(2.0 * wn)), B = up(2.0 * sigma), C = up(up(4.0 * wn) + up(4.0 * sigma));
+        const double e1p = up(1.0 + eps), e1p2 = up(e1p * e1p), ee = up(eps * eps), ep = up(eps * e1p);
+        const double Paa = up(up(up(B * e1p2) + up(A * ee)) + up(C * ep));
+        const double Pbb = up(up(up(A * e1p2) + up(B * ee)) + up(C * ep));
+        const double Pab = up(up(2.0 * up(ep * up(A + B))) + up(C * up(e1p2 + ee)));
+        // t_i / |ut| scaled by D^-1 (exact: powers of two), for kap; unscaled again in S below.
+        const Iv t0 = Iv(ut[0] * inv[0]) * invU, t1 = Iv(ut[1] * inv[1]) * invU;
+        const Iv t2 = -(dot(d, Eigen::Vector3d(ut[0], ut[1], ut[2])) * inv[2]) * invU;
+        // Any kap > 0 is sound; this one (certificate.hpp, (I5)) is max(1, |D^-1 J^T u^|).
+        const double kap = std::max(1.0, std::sqrt(t0.m * t0.m + t1.m * t1.m + t2.m * t2.m));
+        const double ka = up(k * up(Paa + up(Pab / (2.0 * kap)))), kb = up(k * up(Pbb + up(Pab * kap * 0.5)));
+        const Iv dk = Iv(ka) - Iv(kb);
+        const Iv t[3] = {t0, t1, t2};
+        for (int j = 0; j < 3; ++j)
+            for (int l = j; l < 3; ++l) {
+                const int e = kSymIndex[j][l];
+                S[e] = S[e] + G[e] * kb + t[j] * t[l] * (dk * (scale[j] * scale[l]));
+            }
+    }
+    *midpointDone = true;
+    if (!bounded) {
+        const Iv nan(std::numeric_limits<double>::quiet_NaN());
+        if (plainOut) plainOut->fill(nan);
+        if (splitOut) splitOut->fill(nan);
+        return false;
+    }
+    // H(z) >= H(z_m) - B on the box (B either bound, both positive semi-definite): a Cholesky of
+    // D^-1 (H(z_m) - B) D^-1 minus tau I, the radii by row sums (scaledLambdaLowerBound()).
+    const auto provesWith = [&](const Sym3& B) {
+        Sym3 diff;
+        for (int e = 0; e < 6; ++e) diff[e] = Hc[e] - B[e];
+        return scaledLambdaLowerBound(diff, scale) > 0.0;
+    };
+    if (plainOut) *plainOut = Bp;
+    if (splitOut) *splitOut = S;
+    return provesWith(S) || provesWith(Bp);
+}
+
 /** Step (4): the Hessian of F is positive definite at every point of the box, by the mean-value
  * form H(z) in H(z_m) + sum_k |z_k - z_m,k| [dH_k over the box] (entrywise; H is C^1 on the box
- * when no v_i vanishes there), z_m the box's midpoint. */
-bool hessianPositiveOn(int n, const Workspace& ws, const Box& box, const double scale[3]) {
+ * when no v_i vanishes there), z_m the box's midpoint. midpoint (when not null): H(z_m) as
+ * hessianPositiveByLipschitz() computed it (the same intervals this function would compute). */
+bool hessianPositiveOn(int n, const Workspace& ws, const Box& box, const double scale[3], const Sym3* midpoint = nullptr) {
     const Iv p0(box.lo[0], box.hi[0]), p1(box.lo[1], box.hi[1]), rho(box.lo[2], box.hi[2]);
     double zm[3], half[3];
     for (int j = 0; j < 3; ++j) {
@@ -304,9 +417,10 @@ bool hessianPositiveOn(int n, const Workspace& ws, const Box& box, const double 
     }
     const Iv m0(zm[0]), m1(zm[1]), m2(zm[2]);
     Sym3 Hc, Hbox, dH[3];
+    if (midpoint) Hc = *midpoint;
     for (int i = 0; i < n; ++i) {
         const Iv3& w = ws.w[i];
-        if (!addHessianTerm(ws.d[i], ws.JJ[i], w, vOver(ws.d[i], m0, m1, m2), &Hc, nullptr)) return false;
+        if (!midpoint && !addHessianTerm(ws.d[i], ws.JJ[i], w, vOver(ws.d[i], m0, m1, m2), &Hc, nullptr)) return false;
         if (!addHessianTerm(ws.d[i], ws.JJ[i], w, vOver(ws.d[i], p0, p1, rho), &Hbox, dH)) return false;
     }
     Sym3 H;
@@ -567,6 +681,7 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
             for (int j = 0; j < 3; ++j) rec.scale[j] = D[j], rec.lo[j] = box.lo[j], rec.hi[j] = box.hi[j];
         }
         const int maxBoxes = options.inverseDepthMaxBoxes > 0 ? options.inverseDepthMaxBoxes : std::min(kMaxBoxes, std::max(8, kMaxBoxWork / n));
+        int intervalTests = 0;
         std::vector<Box> stack(1, box);
         stack.reserve(64);
         while (!stack.empty()) {
@@ -574,7 +689,11 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
             const Box b = stack.back();
             stack.pop_back();
             ++st.boxesTested;
-            if (hessianPositiveOn(n, ws, b, D)) {
+            Sym3 Hm;
+            bool HmDone = false;
+            const bool cheap = hessianPositiveByLipschitz(n, ws, b, D, &Hm, &HmDone);
+            st.boxesLipschitz += cheap;
+            if (cheap || (intervalTests++ < kMaxIntervalBoxes && hessianPositiveOn(n, ws, b, D, HmDone ? &Hm : nullptr))) {
                 if (proof) rec.leaves.push_back({b.lo[0], b.hi[0], b.lo[1], b.hi[1], b.lo[2], b.hi[2]});
                 continue;
             }
@@ -611,6 +730,38 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         *proof = std::move(rec);
     }
     return out;
+}
+
+bool inverseDepthLipschitzTest(const std::vector<Eigen::Vector3d>& d, const std::vector<Eigen::Vector3d>& w, const double lo[3],
+                               const double hi[3], const double scale[3], double boundFactor, Eigen::Matrix3d* Bplain,
+                               Eigen::Matrix3d* Bsplit) {
+    const int n = static_cast<int>(d.size());
+    if (n < 1 || static_cast<int>(w.size()) != n) return false;
+    Workspace ws;
+    ws.reserve(n);
+    for (int i = 0; i < n; ++i) {
+        ws.d[i] = Iv3{Iv(d[i].x()), Iv(d[i].y()), Iv(d[i].z())};
+        ws.w[i] = Iv3{Iv(w[i].x()), Iv(w[i].y()), Iv(w[i].z())};
+        Sym3& JJ = ws.JJ[i];
+        const Iv3& di = ws.d[i];
+        JJ[kSymIndex[0][0]] = Iv(1.0);
+        JJ[kSymIndex[0][1]] = Iv(0.0);
+        JJ[kSymIndex[0][2]] = -di[0];
+        JJ[kSymIndex[1][1]] = Iv(1.0);
+        JJ[kSymIndex[1][2]] = -di[1];
+        JJ[kSymIndex[2][2]] = dot(di, di);
+    }
+    Box box;
+    for (int j = 0; j < 3; ++j) box.lo[j] = lo[j], box.hi[j] = hi[j];
+    Sym3 Hm, Bp, S;
+    bool done = false;
+    const bool proved = hessianPositiveByLipschitz(n, ws, box, scale, &Hm, &done, boundFactor, &Bp, &S);
+    for (int j = 0; j < 3; ++j)
+        for (int l = 0; l < 3; ++l) {
+            if (Bplain) (*Bplain)(j, l) = done ? Bp[kSymIndex[j][l]].mid() : std::numeric_limits<double>::quiet_NaN();
+            if (Bsplit) (*Bsplit)(j, l) = done ? S[kSymIndex[j][l]].mid() : std::numeric_limits<double>::quiet_NaN();
+        }
+    return proved;
 }
 
 }  // namespace detail
