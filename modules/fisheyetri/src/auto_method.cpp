@@ -47,10 +47,8 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
     };
     // Many views with little parallax: the sublevel set in inverse-depth coordinates, where f is
     // convex (certificate_inverse_depth.hpp).
-    const auto inverseDepth = [&](int maxBoxes) {
-        CertificateOptions co = o.certificate;
-        if (maxBoxes > 0) co.inverseDepthMaxBoxes = maxBoxes;
-        const CertificateBound c3 = inverseDepthBoundAt(problem.rays, out.point, co);
+    const auto inverseDepth = [&]() {
+        const CertificateBound c3 = inverseDepthBoundAt(problem.rays, out.point, o.certificate);
         out.residualLowerBound = std::max(out.residualLowerBound, c3.residualLowerBound);
         if (!c3.certified) return false;
         out.exact = true;
@@ -58,11 +56,6 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
         st.inverseDepth = true;
         return true;
     };
-    // Many views on a nearly straight path: the inverse-depth certificate first, on a small box
-    // budget (AutoOptions::inverseDepthFirstViews).
-    const bool inverseDepthFirst = weightedFirst && o.useInverseDepth && o.inverseDepthFirstViews > 0 &&
-                                   problem.size() >= o.inverseDepthFirstViews;
-    if (inverseDepthFirst && inverseDepth(std::max(1, o.inverseDepthFirstBoxes))) return out;
     if (weightedFirst && weighted()) return out;
     // Deferred: the full solve's next step is the inverse-depth certificate here.
     if (weightedFirst && o.deferExpensive && o.useInverseDepth) {
@@ -72,7 +65,7 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
     // Where the weighted multipliers fail on nearly collinear centres, the minimum-Frobenius ones
     // hardly ever prove the point (doc/hard_tail.md) and cost the 3n x 3n Cholesky to fail: the
     // inverse-depth certificate goes first.
-    if (weightedFirst && o.useInverseDepth && inverseDepth(0)) return out;
+    if (weightedFirst && o.useInverseDepth && inverseDepth()) return out;
     if (o.useLagrangian) {
         // out.point is feasible (out.feasible) and off the boundary: lagrangianCertificate's
         // feasibility test would pass, so its bound alone decides.
@@ -90,7 +83,7 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
         st.deferred = true;
         return out;
     }
-    if (o.useInverseDepth && !weightedFirst && problem.size() >= 3 && inverseDepth(0)) return out;
+    if (o.useInverseDepth && !weightedFirst && problem.size() >= 3 && inverseDepth()) return out;
     if (o.useConvexity) {
         const Estimate c2 = convexityCertificate(problem, out.point, o.certificate);
         out.residualLowerBound = std::max(out.residualLowerBound, c2.residualLowerBound);

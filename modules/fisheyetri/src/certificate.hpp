@@ -25,9 +25,6 @@ struct CertificateOptions {
      * at the certifying shift taken as the 3n x 3n Cholesky's is; false: as before session 14
      * (the comparison matrix by its Cholesky alone, its proof at the floor shift not taken; tests). */
     bool cheapShiftProofs = true;
-    /** The inverse-depth certificate's bisection (certificate_inverse_depth.hpp, step (4)) tests at
-     * most this many boxes; 0: its own budget, min(200, max(8, 4000 / n)). */
-    int inverseDepthMaxBoxes = 0;
 };
 
 /** What a certificate computed besides its bound. */

@@ -680,7 +680,7 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         if (proof) {
             for (int j = 0; j < 3; ++j) rec.scale[j] = D[j], rec.lo[j] = box.lo[j], rec.hi[j] = box.hi[j];
         }
-        const int maxBoxes = options.inverseDepthMaxBoxes > 0 ? options.inverseDepthMaxBoxes : std::min(kMaxBoxes, std::max(8, kMaxBoxWork / n));
+        const int maxBoxes = std::min(kMaxBoxes, std::max(8, kMaxBoxWork / n));
         int intervalTests = 0;
         std::vector<Box> stack(1, box);
         stack.reserve(64);

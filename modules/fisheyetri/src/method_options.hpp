@@ -94,15 +94,6 @@ struct AutoOptions {
      * (certificate_inverse_depth.hpp; reported as CERTIFIED_CONVEXITY, a convexity region like
      * certificate 2). Default true. */
     bool useInverseDepth = true;
-    /** On nearly collinear centres (nearlyCollinearCentres()) with at least this many views, the
-     * inverse-depth certificate goes first, its bisection capped at inverseDepthFirstBoxes boxes
-     * (CertificateOptions::inverseDepthMaxBoxes); where it does not prove the point, the weighted
-     * multipliers follow, then the inverse-depth certificate with its whole budget. Both
-     * certificates prove the same inequality f(x) >= lower for every x, so only certifiedBy (2
-     * instead of 1) and the bound's last digits change; the point is the local solve's either way.
-     * 0: never (the weighted multipliers first). */
-    int inverseDepthFirstViews = 0;
-    int inverseDepthFirstBoxes = 2;
     bool useConvexity = true;  //!< run certificate 2 when certificate 1 fails
     bool useSdp = true;        //!< run METHOD_SDP when both fail
     /** With the at-point MSAC inlier rule, METHOD_AUTO's (and METHOD_SDP's) restarts from R
