@@ -158,6 +158,7 @@ int main(int argc, char** argv) {
                     const bool c = detail::inverseDepthBoundAt(p.rays, e.point, detail::CertificateOptions(), &is).certified;
                     if (r == 0) ci += c, proved = c;
                 }
+                ti += (cpuSeconds() - c0) / reps;
                 if (proved) idMaxBoxes = std::max(idMaxBoxes, is.boxesTested);
                 // The weighted multipliers alone (their least-norm solve), and the certificate steps of
                 // METHOD_AUTO in its own order (defaults, no SDP) after the local solve.
@@ -179,7 +180,6 @@ int main(int argc, char** argv) {
                 collinear += detail::nearlyCollinearCentres(p.rays);
                 idSteps += is.shrinkSteps;
                 idBoxes += is.boxesTested;
-                ti += (cpuSeconds() - c0) / reps;
                 ++count;
             }
             std::printf("profile n=%d (%d tracks): local solve %.1f us, certificate 1 %.1f us (proves %d), weighted multipliers %.1f us (prove %d), "

@@ -140,20 +140,24 @@ double scaledLambdaLowerBound(const Sym3& H, const double scale[3]) {
 struct Workspace {
     std::vector<Iv3> d;       // d_i = Q^T (c_i - c0), the centres in the frame
     std::vector<Iv3> w;       // Q^T w_i, the bearings in the frame
-    std::vector<Sym3> G;      // A_i^T A_i (Q's Hessian before the weight 1 / V_i^2)
-    std::vector<Iv3> Gb;      // A_i^T b_i
-    std::vector<Iv> bb;       // |b_i|^2
     std::vector<Sym3> JJ;     // J_i^T J_i
     std::vector<Iv> dw;       // d_i . w_i
+    // Step (3) in plain doubles, one array per channel (certificate_inverse_depth.hpp, step 3):
+    // the ends of d_i's entries, the midpoints of Q's fixed coefficients (G_i: 6, Gb_i: 3, bb_i: 1,
+    // channels 0-5 G_i's upper triangle in Sym3 order, 6-8 Gb_i, 9 bb_i) and the weights omega_i
+    // of the current box.
+    Eigen::ArrayXd dlo[3], dhi[3];
+    Eigen::ArrayXd g[10];
+    Eigen::ArrayXd omega;
     void reserve(int n) {
         if (static_cast<int>(d.size()) >= n) return;
         d.resize(n);
         w.resize(n);
-        G.resize(n);
-        Gb.resize(n);
-        bb.resize(n);
         JJ.resize(n);
         dw.resize(n);
+        for (int t = 0; t < 3; ++t) dlo[t].resize(n), dhi[t].resize(n);
+        for (Eigen::ArrayXd& a : g) a.resize(n);
+        omega.resize(n);
     }
 };
 
@@ -320,6 +324,54 @@ bool hessianPositiveOn(int n, const Workspace& ws, const Box& box, const double 
     return scaledLambdaLowerBound(H, scale) > 0.0;
 }
 
+/** Step (3)'s fixed data: per channel c (Workspace::g), sumAbs[c] >= sum_i |g_c,i| and sumRad[c]
+ * >= sum_i (the radius of the interval whose midpoint g_c,i is); dmag[t] >= max_i |d_i,t| (every
+ * exact value in the intervals). */
+struct QuadraticData {
+    double sumAbs[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    double sumRad[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    double dmag[3] = {0, 0, 0};
+};
+
+/** Step (3) on a box Z (certificate_inverse_depth.hpp, "3a"-"3c"): the weights omega_i (doubles,
+ * 0 < omega_i <= 1 / max_Z |v_i|^2, into ws.omega) and the coefficients of Q = sum_i omega_i
+ * |w_i x v_i|^2 / 2 = z^T H z / 2 + h.z + cc / 2 enclosed in midpoint-radius form, in plain doubles
+ * with a priori rounding bounds. False when some V_i^2 is not finite or below 1e-200. */
+bool quadraticOnBox(int n, Workspace& ws, const QuadraticData& q, const Box& box, Sym3* H, Iv3* h, Iv* cc) {
+    const double r0 = box.lo[2], r1 = box.hi[2];
+    if (!(r0 >= 0.0 && r1 >= r0 && std::isfinite(r1))) return false;
+    // (3a) max_Z |p_t - rho d_t| <= max(b_t - rho dlo_t, rho dhi_t - a_t) over rho in {r0, r1}
+    // (rho >= 0; p_t in [a_t, b_t], (a_2, b_2) = (1, 1)); each candidate is computed with two
+    // roundings, within 2^-51 (|p|max + r1 |d_t|max) of its exact value.
+    const double a[3] = {box.lo[0], box.lo[1], 1.0}, b[3] = {box.hi[0], box.hi[1], 1.0};
+    Eigen::ArrayXd& om = ws.omega;
+    auto S = om.head(n);
+    for (int t = 0; t < 3; ++t) {
+        const double margin = up(up(std::max(std::abs(a[t]), std::abs(b[t])) + up(r1 * q.dmag[t])) * 0x1p-51);
+        const auto dl = ws.dlo[t].head(n), dh = ws.dhi[t].head(n);
+        const auto m = ((b[t] - r0 * dl).max(b[t] - r1 * dl)).max((r0 * dh - a[t]).max(r1 * dh - a[t])) + margin;
+        if (t == 0) S = m.max(0.0).square();
+        else S += m.max(0.0).square();
+    }
+    // (3b) V_i^2 = S_i (1 + 2^-48) >= sum_t (max_Z |v_i,t|)^2, omega_i = fl(1 / V_i^2) (1 - 2^-50) <= 1 / V_i^2.
+    if (!(S.minCoeff() >= 1e-200) || !(S.maxCoeff() <= 1e300)) return false;
+    S = (1.0 - 0x1p-50) / (S * (1.0 + 0x1p-48));
+    const double omegaMax = S.maxCoeff();
+    // (3c) Each coefficient: the exact sum_i omega_i G_i,c is within gamma_n sum_i omega_i |g_c,i| +
+    // sum_i omega_i rad_c,i + n 2^-1000 of the computed sum (any order of summation).
+    const double gn = gammaUpper(n);
+    Iv coef[10];
+    for (int c = 0; c < 10; ++c) {
+        const double mid = (S * ws.g[c].head(n)).sum();
+        const double radius = up(inflated(omegaMax * (gn * q.sumAbs[c] + q.sumRad[c]), 3.0) + n * 0x1p-1000);
+        coef[c] = make(mid, radius);
+    }
+    for (int e = 0; e < 6; ++e) (*H)[e] = coef[e];
+    for (int j = 0; j < 3; ++j) (*h)[j] = coef[6 + j];
+    *cc = coef[9];
+    return std::isfinite(omegaMax);
+}
+
 }  // namespace
 
 CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
@@ -355,6 +407,7 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
     Iv Fz(0.0);
     Iv3 grad = {Iv(0.0), Iv(0.0), Iv(0.0)};
     double dmax = 0.0;
+    QuadraticData quad;
     for (int i = 0; i < n; ++i) {
         Iv3 dWorld;
         for (int t = 0; t < 3; ++t) {
@@ -381,11 +434,22 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         const Iv3 A0i = {Iv(0.0), w[2], -w[1]}, A1i = {-w[2], Iv(0.0), w[0]};
         const Iv3 bii = {w[1], -w[0], Iv(0.0)};
         const Iv3* A[3] = {&A0i, &A1i, &A2};
+        Iv coef[10];
         for (int j = 0; j < 3; ++j) {
-            for (int l = j; l < 3; ++l) ws.G[i][kSymIndex[j][l]] = dot(*A[j], *A[l]);
-            ws.Gb[i][j] = dot(*A[j], bii);
+            for (int l = j; l < 3; ++l) coef[kSymIndex[j][l]] = dot(*A[j], *A[l]);
+            coef[6 + j] = dot(*A[j], bii);
         }
-        ws.bb[i] = dot(bii, bii);
+        coef[9] = dot(bii, bii);
+        for (int c = 0; c < 10; ++c) {
+            ws.g[c](i) = coef[c].m;
+            quad.sumAbs[c] = up(quad.sumAbs[c] + std::abs(coef[c].m));
+            quad.sumRad[c] = up(quad.sumRad[c] + coef[c].r);
+        }
+        for (int t = 0; t < 3; ++t) {
+            ws.dlo[t](i) = d[t].lo();
+            ws.dhi[t](i) = d[t].hi();
+            quad.dmag[t] = std::max(quad.dmag[t], d[t].mag());
+        }
         // phi_i(v) = ||v/|v| - w||^2 / 2 at v_i(z^), and J_i^T grad phi_i = J_i^T (-(w - (u.w) u) / |v|).
         const Iv3 v = vOver(d, zp0, zp1, zrho);
         const Iv nv2 = sqr(v[0]) + sqr(v[1]) + sqr(v[2]);
@@ -450,23 +514,10 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
     // Step (3): shrink the box by Q's sublevel set.
     const double zscale[3] = {1.0, 1.0, std::max(dmax, 1e-300)};
     for (int iter = 0; iter < 40; ++iter) {
-        const Iv p0(box.lo[0], box.hi[0]), p1(box.lo[1], box.hi[1]), rho(box.lo[2], box.hi[2]);
         Sym3 H;
-        Iv3 h = {Iv(0.0), Iv(0.0), Iv(0.0)};
-        Iv cc(0.0);
-        for (int i = 0; i < n; ++i) {
-            const Iv3 v = vOver(ws.d[i], p0, p1, rho);
-            const double V2 = up(up(up(v[0].mag() * v[0].mag()) + up(v[1].mag() * v[1].mag())) + up(v[2].mag() * v[2].mag()));
-            if (!(V2 > 0.0) || !std::isfinite(V2)) return out;
-            const double omegaLo = dn(1.0 / V2), omegaHi = up(1.0 / V2);
-            const auto weighted = [&](const Iv& g) {
-                // omega in [omegaLo, omegaHi], omega > 0
-                return g * Iv(omegaLo, omegaHi);
-            };
-            for (int e = 0; e < 6; ++e) H[e] = H[e] + weighted(ws.G[i][e]);
-            for (int j = 0; j < 3; ++j) h[j] = h[j] + weighted(ws.Gb[i][j]);
-            cc = cc + weighted(ws.bb[i]);
-        }
+        Iv3 h;
+        Iv cc;
+        if (!quadraticOnBox(n, ws, quad, box, &H, &h, &cc)) return out;
         // Centre: the midpoint system's solution (any point will do).
         Eigen::Matrix3d Hm;
         Eigen::Vector3d hm;
