@@ -337,7 +337,7 @@ struct QuadraticData {
  * 0 < omega_i <= 1 / max_Z |v_i|^2, into ws.omega) and the coefficients of Q = sum_i omega_i
  * |w_i x v_i|^2 / 2 = z^T H z / 2 + h.z + cc / 2 enclosed in midpoint-radius form, in plain doubles
  * with a priori rounding bounds. False when some V_i^2 is not finite or below 1e-200. */
-bool quadraticOnBox(int n, Workspace& ws, const QuadraticData& q, const Box& box, Sym3* H, Iv3* h, Iv* cc) {
+bool quadraticOnBox(int n, Workspace& ws, const QuadraticData& q, const Box& box, double mid[10], double radius[10]) {
     const double r0 = box.lo[2], r1 = box.hi[2];
     if (!(r0 >= 0.0 && r1 >= r0 && std::isfinite(r1))) return false;
     // (3a) max_Z |p_t - rho d_t| <= max(b_t - rho dlo_t, rho dhi_t - a_t) over rho in {r0, r1}
@@ -360,16 +360,91 @@ bool quadraticOnBox(int n, Workspace& ws, const QuadraticData& q, const Box& box
     // (3c) Each coefficient: the exact sum_i omega_i G_i,c is within gamma_n sum_i omega_i |g_c,i| +
     // sum_i omega_i rad_c,i + n 2^-1000 of the computed sum (any order of summation).
     const double gn = gammaUpper(n);
-    Iv coef[10];
     for (int c = 0; c < 10; ++c) {
-        const double mid = (S * ws.g[c].head(n)).sum();
-        const double radius = up(inflated(omegaMax * (gn * q.sumAbs[c] + q.sumRad[c]), 3.0) + n * 0x1p-1000);
-        coef[c] = make(mid, radius);
+        mid[c] = (S * ws.g[c].head(n)).sum();
+        radius[c] = up(inflated(omegaMax * (gn * q.sumAbs[c] + q.sumRad[c]), 3.0) + n * 0x1p-1000);
+        if (!std::isfinite(mid[c]) || !std::isfinite(radius[c])) return false;
     }
-    for (int e = 0; e < 6; ++e) (*H)[e] = coef[e];
-    for (int j = 0; j < 3; ++j) (*h)[j] = coef[6 + j];
-    *cc = coef[9];
-    return std::isfinite(omegaMax);
+    return true;
+}
+
+/** One ellipsoid step on Q = z^T H z / 2 + h.z + cc / 2, its coefficients within `radius` of `mid`
+ * (quadraticOnBox(); certificate_inverse_depth.hpp, "3d"-"3f"), in plain doubles with a priori
+ * rounding bounds: zc (the midpoint system's solution), K = L^-1 for the Cholesky factor L of
+ * H's midpoint, lambda <= lambda_min(K H K^T) proved, and then every z with Q(z) <= nT has
+ * |z_j - zc_j| <= R |column j of K|: R returned. False when nothing is proved. */
+bool ellipsoidStep(const double mid[10], const double radius[10], double nT, Eigen::Vector3d* zcOut, Eigen::Matrix3d* KOut,
+                   double* lambdaOut, double* ROut) {
+    Eigen::Matrix3d Hm, Hr;
+    Eigen::Vector3d hm, hr;
+    for (int j = 0; j < 3; ++j) {
+        hm(j) = mid[6 + j];
+        hr(j) = radius[6 + j];
+        for (int l = 0; l < 3; ++l) Hm(j, l) = mid[kSymIndex[j][l]], Hr(j, l) = radius[kSymIndex[j][l]];
+    }
+    Eigen::LLT<Eigen::Matrix3d> llt(Hm);
+    if (llt.info() != Eigen::Success) return false;
+    // Centre: the midpoint system's solution (any point will do).
+    const Eigen::Vector3d zc = llt.solve(-hm);
+    // Whitening: K = L^-1, as computed (lower triangular with a nonzero diagonal: invertible,
+    // which is all the argument needs); z - zc = K^T y.
+    const Eigen::Matrix3d K = llt.matrixL().solve(Eigen::Matrix3d::Identity());
+    if (!zc.allFinite() || !K.allFinite()) return false;
+    const Eigen::Matrix3d Ka = K.cwiseAbs();
+    // (3d) S = K H K^T: |S - fl(fl(K Hm) K^T)| <= |K| (Hr + gamma_6 |Hm|) |K|^T entrywise.
+    const double g6 = gammaUpper(6.0);
+    Eigen::Matrix3d A;
+    for (int j = 0; j < 3; ++j)
+        for (int l = 0; l < 3; ++l) A(j, l) = inflated(Hr(j, l) + g6 * std::abs(Hm(j, l)), 2.0);
+    const Eigen::Matrix3d KH = K * Hm;
+    const Eigen::Matrix3d Smid = KH * K.transpose();
+    const Eigen::Matrix3d KA = Ka * A;
+    const Eigen::Matrix3d Srad = KA * Ka.transpose();
+    double rowSum = 0.0;
+    for (int p = 0; p < 3; ++p) {
+        double r = 0.0;
+        for (int q = 0; q < 3; ++q) r = up(r + up(inflated(Srad(std::max(p, q), std::min(p, q)), 6.0) + 0x1p-1000));
+        rowSum = std::max(rowSum, r);
+    }
+    if (!Smid.allFinite() || !std::isfinite(rowSum)) return false;
+    // lambda: a Cholesky of Smid - tau I (tau = half its least eigenvalue, about 1/2) proves
+    // lambda_min(Smid) >= tau - delta; Weyl takes the radii off.
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(Smid, Eigen::EigenvaluesOnly);
+    const double tau = 0.5 * eig.eigenvalues()(0);
+    if (!(tau > 0.0)) return false;
+    double B[9] = {Smid(0, 0) - tau, 0.0, 0.0, Smid(1, 0), Smid(1, 1) - tau, 0.0, Smid(2, 0), Smid(2, 1), Smid(2, 2) - tau};
+    const double delta = choleskyProvesShiftedPd(B, 3, 0.0, gammaUpper(1.0));
+    const double lambda = dn(dn(tau - up(delta)) - rowSum);
+    if (!(lambda > 0.0)) return false;
+    // (3e) grad Q(zc) = H zc + h: fl(Hm zc + hm) within eg = gamma_4 (|Hm||zc| + |hm|) + Hr |zc| + hr;
+    // G >= |K grad Q(zc)| from |fl(K g)| + gamma_3 |K||g| + |K| eg.
+    const Eigen::Vector3d za = zc.cwiseAbs();
+    const Eigen::Vector3d gcm = Hm * zc + hm;
+    const double g4 = gammaUpper(4.0), g3 = gammaUpper(3.0);
+    const Eigen::Vector3d eg = g4 * (Hm.cwiseAbs() * za + hm.cwiseAbs()) + Hr * za + hr;
+    const Eigen::Vector3d y = K * gcm, ey = g3 * (Ka * gcm.cwiseAbs()) + Ka * eg;
+    double g2 = 0.0;
+    for (int p = 0; p < 3; ++p) {
+        const double yp = inflated(std::abs(y(p)) + inflated(ey(p), 6.0), 1.0);
+        g2 = up(g2 + up(yp * yp));
+    }
+    const double G = up(std::sqrt(g2));
+    // (3f) Q(zc) = cc / 2 + h.zc + zc^T H zc / 2: the computed value within gamma_16 of the sum of
+    // the terms' magnitudes, and the radii cr / 2 + hr.|zc| + |zc|^T Hr |zc| / 2.
+    const double Qm = 0.5 * mid[9] + hm.dot(zc) + 0.5 * zc.dot(Hm * zc);
+    const double Qabs = 0.5 * std::abs(mid[9]) + hm.cwiseAbs().dot(za) + 0.5 * za.dot(Hm.cwiseAbs() * za);
+    const double Qrad = 0.5 * radius[9] + hr.dot(za) + 0.5 * za.dot(Hr * za);
+    const double Qlo = dn(Qm - inflated(gammaUpper(16.0) * Qabs + Qrad, 20.0));
+    if (!std::isfinite(G) || !std::isfinite(Qlo)) return false;
+    // Q(z) <= nT with r = |y|: (lambda/2) r^2 - G r - (nT - Qc) <= 0.
+    const double disc = up(up(G * G) + up(2.0 * lambda * up(nT - Qlo)));
+    if (!(disc >= 0.0)) return false;
+    *ROut = up(up(G + up(std::sqrt(disc))) / lambda);
+    *zcOut = zc;
+    *KOut = K;
+    *lambdaOut = lambda;
+    return std::isfinite(*ROut);
 }
 
 }  // namespace
@@ -514,50 +589,12 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
     // Step (3): shrink the box by Q's sublevel set.
     const double zscale[3] = {1.0, 1.0, std::max(dmax, 1e-300)};
     for (int iter = 0; iter < 40; ++iter) {
-        Sym3 H;
-        Iv3 h;
-        Iv cc;
-        if (!quadraticOnBox(n, ws, quad, box, &H, &h, &cc)) return out;
-        // Centre: the midpoint system's solution (any point will do).
-        Eigen::Matrix3d Hm;
-        Eigen::Vector3d hm;
-        for (int j = 0; j < 3; ++j) {
-            hm(j) = h[j].mid();
-            for (int l = 0; l < 3; ++l) Hm(j, l) = H[kSymIndex[j][l]].mid();
-        }
-        const Eigen::Vector3d zc = Hm.ldlt().solve(-hm);
-        if (!zc.allFinite()) return out;
-        // Q_sum(zc) = zc^T H zc / 2 + h.zc + cc / 2 (lower end) and grad Q_sum(zc) = H zc + h.
-        Iv Qc = cc * 0.5;
-        Iv3 gc = h;
-        for (int j = 0; j < 3; ++j) {
-            Qc = Qc + h[j] * zc(j);
-            for (int l = 0; l < 3; ++l) {
-                const Iv t = H[kSymIndex[j][l]] * zc(l);
-                gc[j] = gc[j] + t;
-                Qc = Qc + t * (0.5 * zc(j));
-            }
-        }
-        // Whitening: K = L^-1 for the Cholesky factor L of the midpoint, as computed (lower
-        // triangular with a nonzero diagonal: invertible, which is all the argument needs), and
-        // the change of variables z - zc = K^T y. Then (z - zc)^T H (z - zc) = y^T (K H K^T) y >= lambda |y|^2 with lambda proved on the
-        // interval matrix K H K^T, and grad.(z - zc) = (K grad).y.
-        Eigen::LLT<Eigen::Matrix3d> llt(Hm);
-        if (llt.info() != Eigen::Success) return out;
-        const Eigen::Matrix3d Lm = llt.matrixL();
-        const Eigen::Matrix3d K = Lm.triangularView<Eigen::Lower>().solve(Eigen::Matrix3d::Identity());
-        if (!K.allFinite()) return out;
-        Sym3 S;
-        for (int p = 0; p < 3; ++p)
-            for (int q = p; q < 3; ++q) {
-                Iv acc(0.0);
-                for (int j = 0; j < 3; ++j)
-                    for (int l = 0; l < 3; ++l) acc = acc + H[kSymIndex[j][l]] * (K(p, j) * 1.0) * K(q, l);
-                S[kSymIndex[p][q]] = acc;
-            }
-        const double unit[3] = {1.0, 1.0, 1.0};
-        const double lambda = scaledLambdaLowerBound(S, unit);
-        if (!(lambda > 0.0)) return out;
+        double coefMid[10], coefRadius[10];
+        if (!quadraticOnBox(n, ws, quad, box, coefMid, coefRadius)) return out;
+        Eigen::Vector3d zc;
+        Eigen::Matrix3d K;
+        double lambda = 0.0, R = 0.0;
+        if (!ellipsoidStep(coefMid, coefRadius, nT, &zc, &K, &lambda, &R)) return out;
         if (proof) {
             InverseDepthProof::Step step;
             for (int j = 0; j < 3; ++j) step.lo[j] = box.lo[j], step.hi[j] = box.hi[j];
@@ -566,16 +603,6 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
             step.lambda = lambda;
             rec.steps.push_back(step);
         }
-        double g2 = 0.0;
-        for (int p = 0; p < 3; ++p) {
-            const Iv gp = gc[0] * K(p, 0) + gc[1] * K(p, 1) + gc[2] * K(p, 2);
-            g2 = up(g2 + up(gp.mag() * gp.mag()));
-        }
-        const double gn = up(std::sqrt(g2));
-        // Q_sum(z) <= nT with r = |y|: (lambda/2) r^2 - gn r - (nT - Qc) <= 0.
-        const double disc = up(up(gn * gn) + up(2.0 * lambda * up(nT - Qc.lo())));
-        if (!(disc >= 0.0)) return out;
-        const double R = up(up(gn + up(std::sqrt(disc))) / lambda);
         // |z_j - zc_j| = |(K^T y)_j| <= |column j of K| r.
         double column[3];
         for (int j = 0; j < 3; ++j)
