@@ -407,15 +407,22 @@ bool ellipsoidStep(const double mid[10], const double radius[10], double nT, Eig
         rowSum = std::max(rowSum, r);
     }
     if (!Smid.allFinite() || !std::isfinite(rowSum)) return false;
-    // lambda: a Cholesky of Smid - tau I (tau = half its least eigenvalue, about 1/2) proves
-    // lambda_min(Smid) >= tau - delta; Weyl takes the radii off.
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-    eig.computeDirect(Smid, Eigen::EigenvaluesOnly);
-    const double tau = 0.5 * eig.eigenvalues()(0);
-    if (!(tau > 0.0)) return false;
-    double B[9] = {Smid(0, 0) - tau, 0.0, 0.0, Smid(1, 0), Smid(1, 1) - tau, 0.0, Smid(2, 0), Smid(2, 1), Smid(2, 2) - tau};
-    const double delta = choleskyProvesShiftedPd(B, 3, 0.0, gammaUpper(1.0));
-    const double lambda = dn(dn(tau - up(delta)) - rowSum);
+    // lambda: a Cholesky of Smid - tau I proves lambda_min(Smid) >= tau - delta; Weyl takes the
+    // radii off. Smid is about I (K whitens H's midpoint): tau = 1/2, or where that Cholesky
+    // fails, half Smid's computed least eigenvalue (any tau is sound).
+    const auto proveShift = [&](double tau) {
+        double B[9] = {Smid(0, 0) - tau, 0.0, 0.0, Smid(1, 0), Smid(1, 1) - tau, 0.0, Smid(2, 0), Smid(2, 1), Smid(2, 2) - tau};
+        const double delta = choleskyProvesShiftedPd(B, 3, 0.0, gammaUpper(1.0));
+        return std::isfinite(delta) ? dn(dn(tau - up(delta)) - rowSum) : 0.0;
+    };
+    double lambda = proveShift(0.5);
+    if (!(lambda > 0.0)) {
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+        eig.computeDirect(Smid, Eigen::EigenvaluesOnly);
+        const double tau = 0.5 * eig.eigenvalues()(0);
+        if (!(tau > 0.0)) return false;
+        lambda = proveShift(tau);
+    }
     if (!(lambda > 0.0)) return false;
     // (3e) grad Q(zc) = H zc + h: fl(Hm zc + hm) within eg = gamma_4 (|Hm||zc| + |hm|) + Hr |zc| + hr;
     // G >= |K grad Q(zc)| from |fl(K g)| + gamma_3 |K||g| + |K| eg.
@@ -503,18 +510,22 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         JJ[kSymIndex[1][1]] = Iv(1.0);
         JJ[kSymIndex[1][2]] = -d[1];
         JJ[kSymIndex[2][2]] = dot(d, d);
-        // e_i(z) = w x v_i(z) = b_i + z_0 A0 + z_1 A1 + z_2 A2 (in the frame): A0 = w x e_0,
-        // A1 = w x e_1, b_i = w x e_2 (entries +-w_t or 0), A2 = -(w x d_i).
+        // e_i(z) = w x v_i(z) = b_i + z_0 A0 + z_1 A1 + z_2 A2 (in the frame): A0 = w x e_0 =
+        // (0, w2, -w1), A1 = w x e_1 = (-w2, 0, w0), b_i = w x e_2 = (w1, -w0, 0), A2 = -(w x d_i);
+        // the coefficients A_j.A_l, A_j.b_i and |b_i|^2 written out (the zero entries skipped).
         const Iv3 A2 = {d[1] * w[2] - d[2] * w[1], d[2] * w[0] - d[0] * w[2], d[0] * w[1] - d[1] * w[0]};
-        const Iv3 A0i = {Iv(0.0), w[2], -w[1]}, A1i = {-w[2], Iv(0.0), w[0]};
-        const Iv3 bii = {w[1], -w[0], Iv(0.0)};
-        const Iv3* A[3] = {&A0i, &A1i, &A2};
+        const Iv w00 = sqr(w[0]), w11 = sqr(w[1]), w22 = sqr(w[2]);
         Iv coef[10];
-        for (int j = 0; j < 3; ++j) {
-            for (int l = j; l < 3; ++l) coef[kSymIndex[j][l]] = dot(*A[j], *A[l]);
-            coef[6 + j] = dot(*A[j], bii);
-        }
-        coef[9] = dot(bii, bii);
+        coef[kSymIndex[0][0]] = w22 + w11;
+        coef[kSymIndex[0][1]] = -(w[0] * w[1]);
+        coef[kSymIndex[0][2]] = w[2] * A2[1] - w[1] * A2[2];
+        coef[kSymIndex[1][1]] = w22 + w00;
+        coef[kSymIndex[1][2]] = w[0] * A2[2] - w[2] * A2[0];
+        coef[kSymIndex[2][2]] = sqr(A2[0]) + sqr(A2[1]) + sqr(A2[2]);
+        coef[6] = -(w[0] * w[2]);
+        coef[7] = -(w[1] * w[2]);
+        coef[8] = A2[0] * w[1] - A2[1] * w[0];
+        coef[9] = w11 + w00;
         for (int c = 0; c < 10; ++c) {
             ws.g[c](i) = coef[c].m;
             quad.sumAbs[c] = up(quad.sumAbs[c] + std::abs(coef[c].m));
