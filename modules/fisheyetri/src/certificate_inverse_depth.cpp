@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -433,7 +434,7 @@ bool ellipsoidStep(const double mid[10], const double radius[10], double nT, Eig
     const Eigen::Vector3d y = K * gcm, ey = g3 * (Ka * gcm.cwiseAbs()) + Ka * eg;
     double g2 = 0.0;
     for (int p = 0; p < 3; ++p) {
-        const double yp = inflated(std::abs(y(p)) + inflated(ey(p), 6.0), 1.0);
+        const double yp = inflated(std::abs(y(p)) + inflated(ey(p), 20.0), 1.0);  // ey: at most 11 roundings
         g2 = up(g2 + up(yp * yp));
     }
     const double G = up(std::sqrt(g2));
@@ -534,7 +535,7 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         for (int t = 0; t < 3; ++t) {
             ws.dlo[t](i) = d[t].lo();
             ws.dhi[t](i) = d[t].hi();
-            quad.dmag[t] = std::max(quad.dmag[t], d[t].mag());
+            quad.dmag[t] = std::max({quad.dmag[t], std::abs(ws.dlo[t](i)), std::abs(ws.dhi[t](i))});
         }
         // phi_i(v) = ||v/|v| - w||^2 / 2 at v_i(z^), and J_i^T grad phi_i = J_i^T (-(w - (u.w) u) / |v|).
         const Iv3 v = vOver(d, zp0, zp1, zrho);
@@ -612,7 +613,9 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
             step.zc = zc;
             step.K = K;
             step.lambda = lambda;
-            rec.steps.push_back(step);
+            step.omega.assign(ws.omega.data(), ws.omega.data() + n);
+            for (int c = 0; c < 10; ++c) step.coefMid[c] = coefMid[c], step.coefRadius[c] = coefRadius[c];
+            rec.steps.push_back(std::move(step));
         }
         // |z_j - zc_j| = |(K^T y)_j| <= |column j of K| r.
         double column[3];

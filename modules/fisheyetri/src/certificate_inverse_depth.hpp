@@ -34,6 +34,11 @@ struct InverseDepthProof {
         Eigen::Vector3d zc = Eigen::Vector3d::Zero();  //!< the centre z_c
         Eigen::Matrix3d K = Eigen::Matrix3d::Zero();   //!< the whitening (K H K^T >= lambda I)
         double lambda = 0.0;
+        // Not exported (for tests): the weights omega_i of step (3b), and Q's coefficients (3c)
+        // in midpoint-radius form: H's upper triangle (00, 01, 02, 11, 12, 22), h, cc.
+        std::vector<double> omega;
+        double coefMid[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+        double coefRadius[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
     };
     int reference = -1;                                   //!< k: c0 = c_k, m2 = w_k
     Eigen::Matrix3d M = Eigen::Matrix3d::Identity();      //!< the frame's matrix (columns m0, m1, m2)
@@ -93,15 +98,50 @@ struct InverseDepthProof {
  *  (2) For every i with w_i.d_i > 0: w_i.u_i(x) >= |w_i|^2 - rc |w_i| > 0 gives w_i.v_i >= 0,
  *      i.e. rho <= w_i.(M (p, 1)) / (w_i.d_i). The least such bound over the p-box (rho >= 0
  *      below) closes the box Z0.
- *  (3) Shrinking. On a box Z, V_i >= max_Z |v_i(z)|, and for unit u, ||u - w||^2 >=
- *      dist(w, span u)^2 = |w x u|^2 (any w), so for z in Z
- *        F(z) >= Q(z) := (1/2n) sum_i |w_i x v_i(z)|^2 / V_i^2,
- *      a convex quadratic in z. With H its Hessian, z_c any point, K any invertible matrix (the
- *      inverse of the Cholesky factor of H's midpoint), z - z_c = K^T y and K H K^T >= lambda I
- *      (a Cholesky, rigorous_pd.hpp): Q(z) >= Q(z_c) - |K grad Q(z_c)| r + (lambda/2) r^2,
- *      r = |y|; so Q(z) <= T gives r <= R and |z_j - z_c,j| <= R |column j of K|: the next box
- *      is Z intersected with that (the bounding box of the ellipsoid, to lambda ~ 1). Repeated while it
- *      shrinks a side of the box by more than 1% (at most 40 times).
+ *  (3) Shrinking. For unit u, ||u - w||^2 >= dist(w, span u)^2 = |w x u|^2 (any w), so on a box
+ *      Z = [a, b] (a_2 >= 0), with any weights 0 < omega_i <= 1 / max_Z |v_i(z)|^2, for z in Z
+ *        n F(z) >= Q(z) := (1/2) sum_i omega_i |w_i x v_i(z)|^2 = z^T H z / 2 + h.z + cc / 2,
+ *      a convex quadratic: w_i x v_i(z) = b_i + z_0 A0 + z_1 A1 + z_2 A2 with A0 = w_i x e_0,
+ *      A1 = w_i x e_1, b_i = w_i x e_2, A2 = -(w_i x d_i), so H = sum_i omega_i [A_j.A_l],
+ *      h = sum_i omega_i [A_j.b_i], cc = sum_i omega_i |b_i|^2; the ten coefficients per ray are
+ *      intervals (mid_c,i +- rad_c,i) formed once. Each step, in plain doubles (round to nearest,
+ *      u = 2^-53, gamma_k = k u / (1 - k u) as in rigorous_pd.hpp, Higham (3.5): a computed sum of
+ *      n products is within gamma_n of the sum of their magnitudes, in any order of summation):
+ *   (3a) |v_i,t(z)| = |p_t - rho d_i,t| (p_2 := 1, so a_2 = b_2 = 1 there; rho in [a_2, b_2]):
+ *        for rho >= 0 and d in [dlo, dhi] (the ends of d_i,t's interval), max_Z |v_i,t| <=
+ *        max(b_t - rho dlo, rho dhi - a_t) over rho in {a_2, b_2} (linear in rho). Each candidate
+ *        fl(b - fl(rho dlo)) is within 3u (|b| + |rho dlo|) < 2^-51 (max(|a_t|, |b_t|) + b_2 max_i
+ *        max(|dlo|, |dhi|)) of its exact value: m_i,t = that maximum plus that margin.
+ *   (3b) V_i^2 := fl(sum_t max(m_i,t, 0)^2) (1 + 2^-48), rounded: at most 5 roundings on each
+ *        term (margin, square, two sums; 5u / (1 - 5u) < 2^-48 - u), so V_i^2 >= max_Z |v_i|^2;
+ *        omega_i := fl((1 - 2^-50) / V_i^2) <= (1 - 2^-50)(1 + u) / V_i^2 < 1 / V_i^2. Required:
+ *        1e-200 <= fl(sum_t m_i,t^2) <= 1e300 (no underflow in these relative bounds).
+ *   (3c) Each coefficient C = sum_i omega_i c_i (c_i exact in mid_c,i +- rad_c,i; omega_i doubles):
+ *        |C - fl(sum_i omega_i mid_c,i)| <= gamma_n sum_i omega_i |mid_c,i| + sum_i omega_i rad_c,i
+ *        + n 2^-1000 (underflow) <= omega_max (gamma_n A_c + R_c) + n 2^-1000, with A_c >= sum_i
+ *        |mid_c,i| and R_c >= sum_i rad_c,i summed once rounding up; the product rounded up by
+ *        (1 + gamma_6). So H in Hm +- Hr, h in hm +- hr, cc in cm +- cr entrywise.
+ *   (3d) zc solves Hm zc = -hm by Hm's Cholesky factor L (any point will do); K = L^-1 as computed
+ *        (lower triangular, nonzero diagonal: invertible). For z - zc = K^T y, Q(z) = Q(zc) +
+ *        (K grad Q(zc)).y + y^T S y / 2, S = K H K^T, and |S - fl(fl(K Hm) K^T)| <= |K| (Hr +
+ *        gamma_6 |Hm|) |K|^T entrywise (Higham (3.5) twice: (1 + gamma_3)^2 <= 1 + gamma_6), the
+ *        bracket rounded up by (1 + gamma_5), the triple product by (1 + gamma_9). Then lambda = tau
+ *        - delta - (largest row sum of those radii), delta from choleskyProvesShiftedPd() on
+ *        fl(S) - tau I, proves S >= lambda I (Weyl); tau = 1/2 (S is about I), or where that
+ *        Cholesky fails, half the computed least eigenvalue of fl(S) (any tau is sound).
+ *   (3e) grad Q(zc) = H zc + h is within eg = gamma_4 (|Hm| |zc| + |hm|) + Hr |zc| + hr of g =
+ *        fl(Hm zc + hm), so |K grad Q(zc)| <= Gc := || |fl(K g)| + gamma_3 |K| |g| + |K| eg ||, each
+ *        bound computed in at most 11 roundings and rounded up by (1 + gamma_23).
+ *   (3f) Q(zc) >= Qc := fl(cm/2 + hm.zc + zc^T Hm zc / 2) - gamma_16 (cm/2 + |hm|.|zc| + |zc|^T
+ *        |Hm| |zc| / 2) - (cr/2 + hr.|zc| + |zc|^T Hr |zc| / 2) (8 roundings in the value, at most 10
+ *        in the bounds, rounded up by (1 + gamma_23); the difference rounded down).
+ *      Then Q(z) >= Qc - Gc r + (lambda/2) r^2 with r = |y|, so Q(z) <= n T gives r <= R :=
+ *      (Gc + sqrt(Gc^2 + 2 lambda (n T - Qc))) / lambda and |z_j - zc_j| <= R |column j of K|: the
+ *      next box is Z intersected with that (the bounding box of the ellipsoid), each side widened
+ *      by 2^-30. Repeated while it shrinks a side of the box by more than 1% (at most 40 times).
+ *      On the profile tracks the steps' ratio of convergence is about 1/2 (about 9 steps); stopping
+ *      at 5% instead of 1% saves two of them but leaves a larger box for step (4)
+ *      (doc/inverse_depth_shrink.md).
  *  (4) Convexity on the final box Z: the Hessian of phi at v is (1/|v|^2) [(u.w) I + u w^T +
  *      w u^T - 3 (u.w) u u^T], so that of F is (1/n) sum_i J_i^T (...) J_i, J_i = [m0, m1,
  *      -d_i]. Evaluated in interval arithmetic over Z it gives a matrix interval [M - E, M + E];
@@ -113,11 +153,14 @@ struct InverseDepthProof {
  *      is L's second term. An x with f(x) <= T has z(x) in Z (steps 1-3), so f(x) = F(z(x)) >= L;
  *      the others have f(x) > T >= L.
  * Rigour: every quantity of steps 1-5 (d_i = c_i - c0, M^T M - I and sigma, the products with
- * M's entries (exact doubles, used as stored: M's own rounding is not an error of the proof), the v_i over boxes, V_i, Q's
- * coefficients, the Hessian intervals, F(z^) and its gradient) is an interval evaluated with each
+ * M's entries (exact doubles, used as stored: M's own rounding is not an error of the proof), the v_i over boxes, Q's
+ * coefficients per ray, the Hessian intervals, F(z^) and its gradient) is an interval evaluated with each
  * IEEE-754 operation's result widened outward by |y| 2^-50 + 2^-1000 (at least two ulps: the
  * exact result lies inside); the Cholesky steps use choleskyProvesShiftedPd() on the intervals'
  * midpoints, the radii entering by row sums (Weyl); f(x*) is bounded as in certificate 1, item (4).
+ * Step (3)'s per-step quantities (V_i, omega_i, H, h, cc, S, grad Q(zc), Q(zc)) are plain doubles
+ * with the a priori bounds of (3a)-(3f) instead (until session 15 they were intervals too: about
+ * 8x the time of the loop).
  *
  * Cost O(n) per shrinking step and per box: about 20-150 us at 10-40 views
  * (bench/bench_forward --profile). Measured on forward motion (doc/hard_tail.md): it proves the
