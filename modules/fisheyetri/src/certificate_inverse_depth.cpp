@@ -529,8 +529,8 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         coef[9] = w11 + w00;
         for (int c = 0; c < 10; ++c) {
             ws.g[c](i) = coef[c].m;
-            quad.sumAbs[c] = up(quad.sumAbs[c] + std::abs(coef[c].m));
-            quad.sumRad[c] = up(quad.sumRad[c] + coef[c].r);
+            quad.sumAbs[c] += std::abs(coef[c].m);  // plain sums of nonnegative terms, inflated below
+            quad.sumRad[c] += coef[c].r;
         }
         for (int t = 0; t < 3; ++t) {
             ws.dlo[t](i) = d[t].lo();
@@ -550,6 +550,11 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         grad[0] = grad[0] + gv[0];
         grad[1] = grad[1] + gv[1];
         grad[2] = grad[2] - dot(d, gv);
+    }
+    for (int c = 0; c < 10; ++c) {
+        // Sums of n nonnegative terms: within gamma_(n-1) of the exact sums.
+        quad.sumAbs[c] = inflated(quad.sumAbs[c], n);
+        quad.sumRad[c] = inflated(quad.sumRad[c], n);
     }
     Fz = Iv::bounds(dn(Fz.lo() / n), up(Fz.hi() / n));
     for (Iv& g : grad) g = Iv::bounds(dn(g.lo() / n), up(g.hi() / n));
