@@ -326,8 +326,8 @@ bool hessianPositiveOn(int n, const Workspace& ws, const Box& box, const double 
 }
 
 /** Step (3)'s fixed data: per channel c (Workspace::g), sumAbs[c] >= sum_i |g_c,i| and sumRad[c]
- * >= sum_i (the radius of the interval whose midpoint g_c,i is); dmag[t] >= max_i |d_i,t| (every
- * exact value in the intervals). */
+ * >= sum_i (the radius of the interval whose midpoint g_c,i is), once the set-up has inflated the
+ * plain sums; dmag[t] >= max_i |d_i,t| (every exact value in the intervals). */
 struct QuadraticData {
     double sumAbs[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
     double sumRad[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};

@@ -119,8 +119,9 @@ struct InverseDepthProof {
  *   (3c) Each coefficient C = sum_i omega_i c_i (c_i exact in mid_c,i +- rad_c,i; omega_i doubles):
  *        |C - fl(sum_i omega_i mid_c,i)| <= gamma_n sum_i omega_i |mid_c,i| + sum_i omega_i rad_c,i
  *        + n 2^-1000 (underflow) <= omega_max (gamma_n A_c + R_c) + n 2^-1000, with A_c >= sum_i
- *        |mid_c,i| and R_c >= sum_i rad_c,i summed once rounding up; the product rounded up by
- *        (1 + gamma_6). So H in Hm +- Hr, h in hm +- hr, cc in cm +- cr entrywise.
+ *        |mid_c,i| and R_c >= sum_i rad_c,i summed once per call (sums of n nonnegative terms,
+ *        inflated by (1 + gamma_(n+3))); the product rounded up by (1 + gamma_6). So H in Hm +- Hr,
+ *        h in hm +- hr, cc in cm +- cr entrywise.
  *   (3d) zc solves Hm zc = -hm by Hm's Cholesky factor L (any point will do); K = L^-1 as computed
  *        (lower triangular, nonzero diagonal: invertible). For z - zc = K^T y, Q(z) = Q(zc) +
  *        (K grad Q(zc)).y + y^T S y / 2, S = K H K^T, and |S - fl(fl(K Hm) K^T)| <= |K| (Hr +
