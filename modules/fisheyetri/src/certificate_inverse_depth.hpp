@@ -107,11 +107,13 @@ struct InverseDepthProof {
  *      intervals (mid_c,i +- rad_c,i) formed once. Each step, in plain doubles (round to nearest,
  *      u = 2^-53, gamma_k = k u / (1 - k u) as in rigorous_pd.hpp, Higham (3.5): a computed sum of
  *      n products is within gamma_n of the sum of their magnitudes, in any order of summation):
- *   (3a) |v_i,t(z)| = |p_t - rho d_i,t| (p_2 := 1, so a_2 = b_2 = 1 there; rho in [a_2, b_2]):
- *        for rho >= 0 and d in [dlo, dhi] (the ends of d_i,t's interval), max_Z |v_i,t| <=
- *        max(b_t - rho dlo, rho dhi - a_t) over rho in {a_2, b_2} (linear in rho). Each candidate
- *        fl(b - fl(rho dlo)) is within 3u (|b| + |rho dlo|) < 2^-51 (max(|a_t|, |b_t|) + b_2 max_i
- *        max(|dlo|, |dhi|)) of its exact value: m_i,t = that maximum plus that margin.
+ *   (3a) Z = [a_0, b_0] x [a_1, b_1] x [r0, r1] (0 <= r0 <= r1); |v_i,t(z)| = |p_t - rho d_i,t|
+ *        with p_t in [a_t, b_t] (t = 0, 1) and p_2 := 1 (a_2 = b_2 := 1 in this item). For rho >= 0
+ *        and d in [dlo, dhi] (the ends of d_i,t's interval), p_t - rho d lies in [a_t - rho dhi,
+ *        b_t - rho dlo], linear in rho, so max_Z |v_i,t| <= max(b_t - rho dlo, rho dhi - a_t) over
+ *        rho in {r0, r1}. Each candidate fl(b - fl(rho dlo)) is within 3u (|b| + |rho dlo|) <
+ *        2^-51 (max(|a_t|, |b_t|) + r1 max_i max(|dlo|, |dhi|)) of its exact value (with or without
+ *        a fused multiply-add): m_i,t = the computed maximum plus that margin.
  *   (3b) V_i^2 := fl(sum_t max(m_i,t, 0)^2) (1 + 2^-48), rounded: at most 5 roundings on each
  *        term (margin, square, two sums; 5u / (1 - 5u) < 2^-48 - u), so V_i^2 >= max_Z |v_i|^2;
  *        omega_i := fl((1 - 2^-50) / V_i^2) <= (1 - 2^-50)(1 + u) / V_i^2 < 1 / V_i^2. Required:
