@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 
 #include <gtest/gtest.h>
 
@@ -239,4 +240,46 @@ TEST(InverseDepthCertificate, ShrinkingStepsHoldAgainstALongDoubleEvaluation) {
     std::printf("[ inverse depth ] step (3) in long double: %d ellipsoid steps, %d weight checks (largest omega |v|^2 = "
                 "1 - %.3g), coefficients within %.3g of their radii\n", steps, points, 1.0 - worstWeight, worstCoef);
     EXPECT_GE(steps, 150);
+}
+
+// Step (1)'s data in the frame against an independent evaluation in long double
+// (certificate_inverse_depth.hpp, "Coordinates"): Q, the orthogonal polar factor of the proof's M,
+// from a long-double SVD (Q = U V^T), and Q^T (c_i - c0), Q^T w_i from the rays as given must lie
+// in the recorded midpoint +- radius, entry by entry, on forward tracks and on the same tracks
+// moved far from the origin (large |c_i|, so that the rounded differences c_i - c0 matter).
+TEST(InverseDepthCertificate, FrameDataEnclosuresHoldAgainstALongDoublePolarFactor) {
+    using L = long double;
+    using V3 = Eigen::Matrix<L, 3, 1>;
+    using M3 = Eigen::Matrix<L, 3, 3>;
+    const std::vector<Case> cases = forwardCases(12, 0.002, 23);
+    int checked = 0;
+    double worst = 0.0;  // max |Q^T x - mid| / radius
+    for (size_t k = 0; k < cases.size(); ++k) {
+        for (const double shift : {0.0, 1e4}) {
+            detail::Rays rays = cases[k].unit.rays;
+            for (Eigen::Vector3d& c : rays.centers) c += Eigen::Vector3d(shift, -0.7 * shift, 0.3 * shift);
+            const Eigen::Vector3d x = cases[k].x + Eigen::Vector3d(shift, -0.7 * shift, 0.3 * shift);
+            detail::InverseDepthProof proof;
+            detail::inverseDepthBoundAt(rays, x, detail::CertificateOptions(), nullptr, &proof);
+            if (proof.dMid.empty()) continue;
+            const int n = rays.size();
+            ASSERT_EQ(proof.dMid.size(), static_cast<size_t>(n));
+            Eigen::JacobiSVD<M3> svd(proof.M.cast<L>(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+            const M3 Q = svd.matrixU() * svd.matrixV().transpose();
+            const V3 c0 = rays.centers[proof.reference].cast<L>();
+            for (int i = 0; i < n; ++i) {
+                const V3 d = Q.transpose() * (rays.centers[i].cast<L>() - c0), w = Q.transpose() * rays.bearings[i].cast<L>();
+                for (int t = 0; t < 3; ++t) {
+                    const L gd = std::abs(d(t) - static_cast<L>(proof.dMid[i](t))), gw = std::abs(w(t) - static_cast<L>(proof.wMid[i](t)));
+                    EXPECT_LE(gd, static_cast<L>(proof.dRad[i](t))) << "track " << k << ", shift " << shift << ", d_" << i << "," << t;
+                    EXPECT_LE(gw, static_cast<L>(proof.wRad[i](t))) << "track " << k << ", shift " << shift << ", w_" << i << "," << t;
+                    worst = std::max({worst, static_cast<double>(gd / static_cast<L>(proof.dRad[i](t))),
+                                      static_cast<double>(gw / static_cast<L>(proof.wRad[i](t)))});
+                }
+            }
+            ++checked;
+        }
+    }
+    std::printf("[ inverse depth ] frame data of %d proofs in long double: within %.3g of their radii\n", checked, worst);
+    EXPECT_GE(checked, 16);
 }

@@ -316,10 +316,13 @@ bool hessianPositiveOn(int n, const Workspace& ws, const Box& box, const double 
 /** Q^T x enclosed (step (1), the data in the frame) for an exact x within r_t of the double a_t
  * (r = 0: the data as stored), in plain doubles: fl(sum_t M_tj a_t) is within gamma_3 sum_t |M_tj|
  * |a_t| of (M^T a)_j (Higham (3.5)), |M^T (x - a)|_j <= sum_t |M_tj| r_t, and |((Q - M)^T x)_j| <=
- * e |x| <= e (|a| + sum_t r_t); the bounds in at most 5 roundings, inflated by (1 + gamma_8). */
+ * e |x| <= e (|a| + sum_t r_t); the bounds in at most 5 roundings, inflated by (1 + gamma_8).
+ * 2^-50 (8u) is used for gamma_3 (3u): so the radii are at least those of an interval evaluation
+ * rounding each of the five operations outward by an ulp (test/certificate_checker.py), whose
+ * first box (certificate.hpp, (I2)) must lie inside this one's with no room to spare. */
 Iv3 toFrame(const Frame& fr, const Eigen::Vector3d& a, const Eigen::Vector3d& r) {
     const double norm = up(inflated(std::sqrt(a.squaredNorm()), 3.0) + inflated(r.sum(), 2.0));
-    const double reach = up(fr.e * norm), g3 = gammaUpper(3.0);
+    const double reach = up(fr.e * norm), g3 = 0x1p-50;  // >= gamma_3
     Iv3 out;
     for (int j = 0; j < 3; ++j) {
         const Eigen::Vector3d m = fr.M.col(j), ma = m.cwiseAbs();
@@ -564,6 +567,12 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
     const double T = up(std::max(fUp, Fz.hi()));
     InverseDepthProof rec;
     if (proof) {
+        for (int i = 0; i < n; ++i) {
+            rec.dMid.emplace_back(ws.d[i][0].m, ws.d[i][1].m, ws.d[i][2].m);
+            rec.dRad.emplace_back(ws.d[i][0].r, ws.d[i][1].r, ws.d[i][2].r);
+            rec.wMid.emplace_back(ws.w[i][0].m, ws.w[i][1].m, ws.w[i][2].m);
+            rec.wRad.emplace_back(ws.w[i][0].r, ws.w[i][1].r, ws.w[i][2].r);
+        }
         rec.reference = fr.k;
         rec.M = fr.M;
         rec.threshold = T;

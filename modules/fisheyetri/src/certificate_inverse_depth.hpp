@@ -45,6 +45,9 @@ struct InverseDepthProof {
     double threshold = 0.0;                               //!< T
     double zHat[3] = {0, 0, 0};                           //!< z^, the point's image
     std::vector<Step> steps;                              //!< the ellipsoid steps, in order
+    /** Not exported (for tests): the data in Q's frame as enclosed (step (1)), midpoints and radii
+     * of d_i = Q^T (c_i - c0) and w'_i = Q^T w_i. */
+    std::vector<Eigen::Vector3d> dMid, dRad, wMid, wRad;
     double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};          //!< the final box Z
     double scale[3] = {1, 1, 1};                          //!< D of step (4) (powers of two)
     std::vector<std::array<double, 6>> leaves;            //!< (lo0, hi0, lo1, hi1, lo2, hi2) per box
@@ -72,8 +75,8 @@ struct InverseDepthProof {
  * e < 1e-6). The certificate runs on the data in Q's frame, enclosed by intervals:
  *   d_i = Q^T (c_i - c0) in M^T [c_i - c0] +- e |[c_i - c0]|,   w'_i = Q^T w_i in M^T w_i +- e |w_i|
  * (entrywise; [.] the interval of the rounded difference: fl(c_i - c0) +- 2^-52 |fl(c_i - c0)|;
- * each entry's midpoint fl(M^T a) and radius gamma_3 |M|^T |a| + |M|^T rad + e (|a| + sum rad),
- * rounded up, in plain doubles). Q preserves lengths and angles, so the
+ * each entry's midpoint fl(M^T a) and radius 2^-50 |M|^T |a| + |M|^T rad + e (|a| + sum rad),
+ * rounded up, in plain doubles; 2^-50 >= gamma_3 bounds the dot product's rounding). Q preserves lengths and angles, so the
  * criterion of the data in Q's frame at Q^T (x - c0) is f(x). In that frame, for y = Q^T (x - c0),
  * y_2 > 0:
  *   rho = 1 / y_2,  p = (y_0, y_1) / y_2,  z = (p_0, p_1, rho),  i.e. x = c0 + Q (p_0, p_1, 1) / rho,
