@@ -181,6 +181,8 @@ inline Iv3 vOver(const Iv3& d, const Iv& p0, const Iv& p1, const Iv& rho) {
     return {p0 - rho * d[0], p1 - rho * d[1], Iv(1.0) - rho * d[2]};
 }
 
+inline Iv widened(const Iv& a, double e) { return make(a.m, up(a.r + e)); }
+
 /** The unit vector along t (approximately; any direction is sound). */
 Eigen::Vector3d unitAlong(const Eigen::Vector3d& t) { return t / t.norm(); }
 
@@ -242,6 +244,16 @@ bool makeFrame(const Rays& rays, Frame* out) {
     if (!(fr.e < 1e-6)) return false;
     *out = fr;
     return true;
+}
+
+/** Q^T a enclosed: M^T a in interval arithmetic, each entry widened by e |a| (|(Q - M)^T a| <= e |a|). */
+Iv3 toFrame(const Frame& fr, const Iv3& a) {
+    double a2 = 0.0;
+    for (int t = 0; t < 3; ++t) a2 = up(a2 + up(a[t].mag() * a[t].mag()));
+    const double reach = up(fr.e * up(std::sqrt(a2)));
+    Iv3 out;
+    for (int j = 0; j < 3; ++j) out[j] = widened(dot(a, Eigen::Vector3d(fr.M.col(j))), reach);
+    return out;
 }
 
 /** The Hessian term J^T N J of ray i, N(v) = M(u) / |v|^2, and (when dH is not null) its
@@ -311,25 +323,6 @@ bool hessianPositiveOn(int n, const Workspace& ws, const Box& box, const double 
         H[e] = Iv::bounds(std::max(clo, Hbox[e].lo()), std::min(chi, Hbox[e].hi()));
     }
     return scaledLambdaLowerBound(H, scale) > 0.0;
-}
-
-/** Q^T x enclosed (step (1), the data in the frame) for an exact x within r_t of the double a_t
- * (r = 0: the data as stored), in plain doubles: fl(sum_t M_tj a_t) is within gamma_3 sum_t |M_tj|
- * |a_t| of (M^T a)_j (Higham (3.5)), |M^T (x - a)|_j <= sum_t |M_tj| r_t, and |((Q - M)^T x)_j| <=
- * e |x| <= e (|a| + sum_t r_t); the bounds in at most 5 roundings, inflated by (1 + gamma_8).
- * 2^-50 (8u) is used for gamma_3 (3u): so the radii are at least those of an interval evaluation
- * rounding each of the five operations outward by an ulp (test/certificate_checker.py), whose
- * first box (certificate.hpp, (I2)) must lie inside this one's with no room to spare. */
-Iv3 toFrame(const Frame& fr, const Eigen::Vector3d& a, const Eigen::Vector3d& r) {
-    const double norm = up(inflated(std::sqrt(a.squaredNorm()), 3.0) + inflated(r.sum(), 2.0));
-    const double reach = up(fr.e * norm), g3 = 0x1p-50;  // >= gamma_3
-    Iv3 out;
-    for (int j = 0; j < 3; ++j) {
-        const Eigen::Vector3d m = fr.M.col(j), ma = m.cwiseAbs();
-        const double rounding = g3 * ma.dot(a.cwiseAbs()) + ma.dot(r);
-        out[j] = make(m.dot(a), up(up(inflated(rounding, 5.0) + reach) + 0x1p-1000));
-    }
-    return out;
 }
 
 /** Step (3)'s fixed data: per channel c (Workspace::g), sumAbs[c] >= sum_i |g_c,i| and sumRad[c]
@@ -499,12 +492,16 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
     double dmax = 0.0;
     QuadraticData quad;
     for (int i = 0; i < n; ++i) {
-        // c_i - c0 rounded: the exact difference is within 2^-52 of it, relatively (exact when subnormal).
-        const Eigen::Vector3d dWorld = rays.centers[i] - c0;
+        Iv3 dWorld;
+        for (int t = 0; t < 3; ++t) {
+            const double v = rays.centers[i](t) - c0(t);
+            dWorld[t] = Iv::bounds(dn(v), up(v));
+        }
         Iv3& d = ws.d[i];
-        d = toFrame(fr, dWorld, dWorld.cwiseAbs() * 0x1p-52);
+        d = toFrame(fr, dWorld);
+        const Eigen::Vector3d& wWorld = rays.bearings[i];
         Iv3& w = ws.w[i];
-        w = toFrame(fr, rays.bearings[i], Eigen::Vector3d::Zero());
+        w = toFrame(fr, Iv3{Iv(wWorld.x()), Iv(wWorld.y()), Iv(wWorld.z())});
         dmax = std::max({dmax, d[0].mag(), d[1].mag(), d[2].mag()});
         ws.dw[i] = dot(d, w);
         Sym3& JJ = ws.JJ[i];

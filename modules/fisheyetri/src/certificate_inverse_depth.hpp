@@ -74,9 +74,7 @@ struct InverseDepthProof {
  * max_j |sigma_j^2 - 1| <= e, e >= ||M^T M - I||_F evaluated in interval arithmetic (required
  * e < 1e-6). The certificate runs on the data in Q's frame, enclosed by intervals:
  *   d_i = Q^T (c_i - c0) in M^T [c_i - c0] +- e |[c_i - c0]|,   w'_i = Q^T w_i in M^T w_i +- e |w_i|
- * (entrywise; [.] the interval of the rounded difference: fl(c_i - c0) +- 2^-52 |fl(c_i - c0)|;
- * each entry's midpoint fl(M^T a) and radius 2^-50 |M|^T |a| + |M|^T rad + e (|a| + sum rad),
- * rounded up, in plain doubles; 2^-50 >= gamma_3 bounds the dot product's rounding). Q preserves lengths and angles, so the
+ * (entrywise; [.] the interval of the rounded difference). Q preserves lengths and angles, so the
  * criterion of the data in Q's frame at Q^T (x - c0) is f(x). In that frame, for y = Q^T (x - c0),
  * y_2 > 0:
  *   rho = 1 / y_2,  p = (y_0, y_1) / y_2,  z = (p_0, p_1, rho),  i.e. x = c0 + Q (p_0, p_1, 1) / rho,
