@@ -165,8 +165,8 @@ struct InverseDepthProof {
  * exact result lies inside); the Cholesky steps use choleskyProvesShiftedPd() on the intervals'
  * midpoints, the radii entering by row sums (Weyl); f(x*) is bounded as in certificate 1, item (4).
  * Step (3)'s per-step quantities (V_i, omega_i, H, h, cc, S, grad Q(zc), Q(zc)) are plain doubles
- * with the a priori bounds of (3a)-(3f) instead (until session 15 they were intervals too: about
- * 8x the time of the loop).
+ * with the a priori bounds of (3a)-(3f) instead (until session 15 they were intervals too: 4-7x
+ * the time of the loop, doc/inverse_depth_shrink.md).
  *
  * Cost O(n) per shrinking step and per box: about 20-150 us at 10-40 views
  * (bench/bench_forward --profile). Measured on forward motion (doc/hard_tail.md): it proves the
