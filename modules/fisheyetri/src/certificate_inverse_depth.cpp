@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -143,20 +144,24 @@ double scaledLambdaLowerBound(const Sym3& H, const double scale[3]) {
 struct Workspace {
     std::vector<Iv3> d;       // d_i = Q^T (c_i - c0), the centres in the frame
     std::vector<Iv3> w;       // Q^T w_i, the bearings in the frame
-    std::vector<Sym3> G;      // A_i^T A_i (Q's Hessian before the weight 1 / V_i^2)
-    std::vector<Iv3> Gb;      // A_i^T b_i
-    std::vector<Iv> bb;       // |b_i|^2
     std::vector<Sym3> JJ;     // J_i^T J_i
     std::vector<Iv> dw;       // d_i . w_i
+    // Step (3) in plain doubles, one array per channel (certificate_inverse_depth.hpp, step 3):
+    // the ends of d_i's entries, the midpoints of Q's fixed coefficients (G_i: 6, Gb_i: 3, bb_i: 1,
+    // channels 0-5 G_i's upper triangle in Sym3 order, 6-8 Gb_i, 9 bb_i) and the weights omega_i
+    // of the current box.
+    Eigen::ArrayXd dlo[3], dhi[3];
+    Eigen::ArrayXd g[10];
+    Eigen::ArrayXd omega;
     void reserve(int n) {
         if (static_cast<int>(d.size()) >= n) return;
         d.resize(n);
         w.resize(n);
-        G.resize(n);
-        Gb.resize(n);
-        bb.resize(n);
         JJ.resize(n);
         dw.resize(n);
+        for (int t = 0; t < 3; ++t) dlo[t].resize(n), dhi[t].resize(n);
+        for (Eigen::ArrayXd& a : g) a.resize(n);
+        omega.resize(n);
     }
 };
 
@@ -434,6 +439,136 @@ bool hessianPositiveOn(int n, const Workspace& ws, const Box& box, const double 
     return scaledLambdaLowerBound(H, scale) > 0.0;
 }
 
+/** Step (3)'s fixed data: per channel c (Workspace::g), sumAbs[c] >= sum_i |g_c,i| and sumRad[c]
+ * >= sum_i (the radius of the interval whose midpoint g_c,i is), once the set-up has inflated the
+ * plain sums; dmag[t] >= max_i |d_i,t| (every exact value in the intervals). */
+struct QuadraticData {
+    double sumAbs[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    double sumRad[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    double dmag[3] = {0, 0, 0};
+};
+
+/** Step (3) on a box Z (certificate_inverse_depth.hpp, "3a"-"3c"): the weights omega_i (doubles,
+ * 0 < omega_i <= 1 / max_Z |v_i|^2, into ws.omega) and the coefficients of Q = sum_i omega_i
+ * |w_i x v_i|^2 / 2 = z^T H z / 2 + h.z + cc / 2 enclosed in midpoint-radius form, in plain doubles
+ * with a priori rounding bounds. False when some V_i^2 is not finite or below 1e-200. */
+bool quadraticOnBox(int n, Workspace& ws, const QuadraticData& q, const Box& box, double mid[10], double radius[10]) {
+    const double r0 = box.lo[2], r1 = box.hi[2];
+    if (!(r0 >= 0.0 && r1 >= r0 && std::isfinite(r1))) return false;
+    // (3a) max_Z |p_t - rho d_t| <= max(b_t - rho dlo_t, rho dhi_t - a_t) over rho in {r0, r1}
+    // (rho >= 0; p_t in [a_t, b_t], (a_2, b_2) = (1, 1)); each candidate is computed with two
+    // roundings, within 2^-51 (|p|max + r1 |d_t|max) of its exact value.
+    const double a[3] = {box.lo[0], box.lo[1], 1.0}, b[3] = {box.hi[0], box.hi[1], 1.0};
+    Eigen::ArrayXd& om = ws.omega;
+    auto S = om.head(n);
+    for (int t = 0; t < 3; ++t) {
+        const double margin = up(up(std::max(std::abs(a[t]), std::abs(b[t])) + up(r1 * q.dmag[t])) * 0x1p-51);
+        const auto dl = ws.dlo[t].head(n), dh = ws.dhi[t].head(n);
+        const auto m = ((b[t] - r0 * dl).max(b[t] - r1 * dl)).max((r0 * dh - a[t]).max(r1 * dh - a[t])) + margin;
+        if (t == 0) S = m.max(0.0).square();
+        else S += m.max(0.0).square();
+    }
+    // (3b) V_i^2 = S_i (1 + 2^-48) >= sum_t (max_Z |v_i,t|)^2, omega_i = fl(1 / V_i^2) (1 - 2^-50) <= 1 / V_i^2.
+    if (!(S.minCoeff() >= 1e-200) || !(S.maxCoeff() <= 1e300)) return false;
+    S = (1.0 - 0x1p-50) / (S * (1.0 + 0x1p-48));
+    const double omegaMax = S.maxCoeff();
+    // (3c) Each coefficient: the exact sum_i omega_i G_i,c is within gamma_n sum_i omega_i |g_c,i| +
+    // sum_i omega_i rad_c,i + n 2^-1000 of the computed sum (any order of summation).
+    const double gn = gammaUpper(n);
+    for (int c = 0; c < 10; ++c) {
+        mid[c] = (S * ws.g[c].head(n)).sum();
+        radius[c] = up(inflated(omegaMax * (gn * q.sumAbs[c] + q.sumRad[c]), 3.0) + n * 0x1p-1000);
+        if (!std::isfinite(mid[c]) || !std::isfinite(radius[c])) return false;
+    }
+    return true;
+}
+
+/** One ellipsoid step on Q = z^T H z / 2 + h.z + cc / 2, its coefficients within `radius` of `mid`
+ * (quadraticOnBox(); certificate_inverse_depth.hpp, "3d"-"3f"), in plain doubles with a priori
+ * rounding bounds: zc (the midpoint system's solution), K = L^-1 for the Cholesky factor L of
+ * H's midpoint, lambda <= lambda_min(K H K^T) proved, and then every z with Q(z) <= nT has
+ * |z_j - zc_j| <= R |column j of K|: R returned. False when nothing is proved. */
+bool ellipsoidStep(const double mid[10], const double radius[10], double nT, Eigen::Vector3d* zcOut, Eigen::Matrix3d* KOut,
+                   double* lambdaOut, double* ROut) {
+    Eigen::Matrix3d Hm, Hr;
+    Eigen::Vector3d hm, hr;
+    for (int j = 0; j < 3; ++j) {
+        hm(j) = mid[6 + j];
+        hr(j) = radius[6 + j];
+        for (int l = 0; l < 3; ++l) Hm(j, l) = mid[kSymIndex[j][l]], Hr(j, l) = radius[kSymIndex[j][l]];
+    }
+    Eigen::LLT<Eigen::Matrix3d> llt(Hm);
+    if (llt.info() != Eigen::Success) return false;
+    // Centre: the midpoint system's solution (any point will do).
+    const Eigen::Vector3d zc = llt.solve(-hm);
+    // Whitening: K = L^-1, as computed (lower triangular with a nonzero diagonal: invertible,
+    // which is all the argument needs); z - zc = K^T y.
+    const Eigen::Matrix3d K = llt.matrixL().solve(Eigen::Matrix3d::Identity());
+    if (!zc.allFinite() || !K.allFinite()) return false;
+    const Eigen::Matrix3d Ka = K.cwiseAbs();
+    // (3d) S = K H K^T: |S - fl(fl(K Hm) K^T)| <= |K| (Hr + gamma_6 |Hm|) |K|^T entrywise.
+    const double g6 = gammaUpper(6.0);
+    Eigen::Matrix3d A;
+    for (int j = 0; j < 3; ++j)
+        for (int l = 0; l < 3; ++l) A(j, l) = inflated(Hr(j, l) + g6 * std::abs(Hm(j, l)), 2.0);
+    const Eigen::Matrix3d KH = K * Hm;
+    const Eigen::Matrix3d Smid = KH * K.transpose();
+    const Eigen::Matrix3d KA = Ka * A;
+    const Eigen::Matrix3d Srad = KA * Ka.transpose();
+    double rowSum = 0.0;
+    for (int p = 0; p < 3; ++p) {
+        double r = 0.0;
+        for (int q = 0; q < 3; ++q) r = up(r + up(inflated(Srad(std::max(p, q), std::min(p, q)), 6.0) + 0x1p-1000));
+        rowSum = std::max(rowSum, r);
+    }
+    if (!Smid.allFinite() || !std::isfinite(rowSum)) return false;
+    // lambda: a Cholesky of Smid - tau I proves lambda_min(Smid) >= tau - delta; Weyl takes the
+    // radii off. Smid is about I (K whitens H's midpoint): tau = 1/2, or where that Cholesky
+    // fails, half Smid's computed least eigenvalue (any tau is sound).
+    const auto proveShift = [&](double tau) {
+        double B[9] = {Smid(0, 0) - tau, 0.0, 0.0, Smid(1, 0), Smid(1, 1) - tau, 0.0, Smid(2, 0), Smid(2, 1), Smid(2, 2) - tau};
+        const double delta = choleskyProvesShiftedPd(B, 3, 0.0, gammaUpper(1.0));
+        return std::isfinite(delta) ? dn(dn(tau - up(delta)) - rowSum) : 0.0;
+    };
+    double lambda = proveShift(0.5);
+    if (!(lambda > 0.0)) {
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+        eig.computeDirect(Smid, Eigen::EigenvaluesOnly);
+        const double tau = 0.5 * eig.eigenvalues()(0);
+        if (!(tau > 0.0)) return false;
+        lambda = proveShift(tau);
+    }
+    if (!(lambda > 0.0)) return false;
+    // (3e) grad Q(zc) = H zc + h: fl(Hm zc + hm) within eg = gamma_4 (|Hm||zc| + |hm|) + Hr |zc| + hr;
+    // G >= |K grad Q(zc)| from |fl(K g)| + gamma_3 |K||g| + |K| eg.
+    const Eigen::Vector3d za = zc.cwiseAbs();
+    const Eigen::Vector3d gcm = Hm * zc + hm;
+    const double g4 = gammaUpper(4.0), g3 = gammaUpper(3.0);
+    const Eigen::Vector3d eg = g4 * (Hm.cwiseAbs() * za + hm.cwiseAbs()) + Hr * za + hr;
+    const Eigen::Vector3d y = K * gcm, ey = g3 * (Ka * gcm.cwiseAbs()) + Ka * eg;
+    double g2 = 0.0;
+    for (int p = 0; p < 3; ++p) {
+        const double yp = inflated(std::abs(y(p)) + inflated(ey(p), 20.0), 1.0);  // ey: at most 11 roundings
+        g2 = up(g2 + up(yp * yp));
+    }
+    const double G = up(std::sqrt(g2));
+    // (3f) Q(zc) = cc / 2 + h.zc + zc^T H zc / 2: the computed value within gamma_16 of the sum of
+    // the terms' magnitudes, and the radii cr / 2 + hr.|zc| + |zc|^T Hr |zc| / 2.
+    const double Qm = 0.5 * mid[9] + hm.dot(zc) + 0.5 * zc.dot(Hm * zc);
+    const double Qabs = 0.5 * std::abs(mid[9]) + hm.cwiseAbs().dot(za) + 0.5 * za.dot(Hm.cwiseAbs() * za);
+    const double Qrad = 0.5 * radius[9] + hr.dot(za) + 0.5 * za.dot(Hr * za);
+    const double Qlo = dn(Qm - inflated(gammaUpper(16.0) * Qabs + Qrad, 20.0));
+    if (!std::isfinite(G) || !std::isfinite(Qlo)) return false;
+    // Q(z) <= nT with r = |y|: (lambda/2) r^2 - G r - (nT - Qc) <= 0.
+    const double disc = up(up(G * G) + up(2.0 * lambda * up(nT - Qlo)));
+    if (!(disc >= 0.0)) return false;
+    *ROut = up(up(G + up(std::sqrt(disc))) / lambda);
+    *zcOut = zc;
+    *KOut = K;
+    *lambdaOut = lambda;
+    return std::isfinite(*ROut);
+}
+
 }  // namespace
 
 CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x, const CertificateOptions& options,
@@ -469,6 +604,7 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
     Iv Fz(0.0);
     Iv3 grad = {Iv(0.0), Iv(0.0), Iv(0.0)};
     double dmax = 0.0;
+    QuadraticData quad;
     for (int i = 0; i < n; ++i) {
         Iv3 dWorld;
         for (int t = 0; t < 3; ++t) {
@@ -489,17 +625,32 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         JJ[kSymIndex[1][1]] = Iv(1.0);
         JJ[kSymIndex[1][2]] = -d[1];
         JJ[kSymIndex[2][2]] = dot(d, d);
-        // e_i(z) = w x v_i(z) = b_i + z_0 A0 + z_1 A1 + z_2 A2 (in the frame): A0 = w x e_0,
-        // A1 = w x e_1, b_i = w x e_2 (entries +-w_t or 0), A2 = -(w x d_i).
+        // e_i(z) = w x v_i(z) = b_i + z_0 A0 + z_1 A1 + z_2 A2 (in the frame): A0 = w x e_0 =
+        // (0, w2, -w1), A1 = w x e_1 = (-w2, 0, w0), b_i = w x e_2 = (w1, -w0, 0), A2 = -(w x d_i);
+        // the coefficients A_j.A_l, A_j.b_i and |b_i|^2 written out (the zero entries skipped).
         const Iv3 A2 = {d[1] * w[2] - d[2] * w[1], d[2] * w[0] - d[0] * w[2], d[0] * w[1] - d[1] * w[0]};
-        const Iv3 A0i = {Iv(0.0), w[2], -w[1]}, A1i = {-w[2], Iv(0.0), w[0]};
-        const Iv3 bii = {w[1], -w[0], Iv(0.0)};
-        const Iv3* A[3] = {&A0i, &A1i, &A2};
-        for (int j = 0; j < 3; ++j) {
-            for (int l = j; l < 3; ++l) ws.G[i][kSymIndex[j][l]] = dot(*A[j], *A[l]);
-            ws.Gb[i][j] = dot(*A[j], bii);
+        const Iv w00 = sqr(w[0]), w11 = sqr(w[1]), w22 = sqr(w[2]);
+        Iv coef[10];
+        coef[kSymIndex[0][0]] = w22 + w11;
+        coef[kSymIndex[0][1]] = -(w[0] * w[1]);
+        coef[kSymIndex[0][2]] = w[2] * A2[1] - w[1] * A2[2];
+        coef[kSymIndex[1][1]] = w22 + w00;
+        coef[kSymIndex[1][2]] = w[0] * A2[2] - w[2] * A2[0];
+        coef[kSymIndex[2][2]] = sqr(A2[0]) + sqr(A2[1]) + sqr(A2[2]);
+        coef[6] = -(w[0] * w[2]);
+        coef[7] = -(w[1] * w[2]);
+        coef[8] = A2[0] * w[1] - A2[1] * w[0];
+        coef[9] = w11 + w00;
+        for (int c = 0; c < 10; ++c) {
+            ws.g[c](i) = coef[c].m;
+            quad.sumAbs[c] += std::abs(coef[c].m);  // plain sums of nonnegative terms, inflated below
+            quad.sumRad[c] += coef[c].r;
         }
-        ws.bb[i] = dot(bii, bii);
+        for (int t = 0; t < 3; ++t) {
+            ws.dlo[t](i) = d[t].lo();
+            ws.dhi[t](i) = d[t].hi();
+            quad.dmag[t] = std::max({quad.dmag[t], std::abs(ws.dlo[t](i)), std::abs(ws.dhi[t](i))});
+        }
         // phi_i(v) = ||v/|v| - w||^2 / 2 at v_i(z^), and J_i^T grad phi_i = J_i^T (-(w - (u.w) u) / |v|).
         const Iv3 v = vOver(d, zp0, zp1, zrho);
         const Iv nv2 = sqr(v[0]) + sqr(v[1]) + sqr(v[2]);
@@ -514,6 +665,11 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         grad[1] = grad[1] + gv[1];
         grad[2] = grad[2] - dot(d, gv);
     }
+    for (int c = 0; c < 10; ++c) {
+        // Sums of n nonnegative terms: within gamma_(n-1) of the exact sums.
+        quad.sumAbs[c] = inflated(quad.sumAbs[c], n);
+        quad.sumRad[c] = inflated(quad.sumRad[c], n);
+    }
     Fz = Iv::bounds(dn(Fz.lo() / n), up(Fz.hi() / n));
     for (Iv& g : grad) g = Iv::bounds(dn(g.lo() / n), up(g.hi() / n));
     if (!std::isfinite(Fz.lo()) || !std::isfinite(Fz.hi())) return out;
@@ -522,6 +678,12 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
     const double T = up(std::max(fUp, Fz.hi()));
     InverseDepthProof rec;
     if (proof) {
+        for (int i = 0; i < n; ++i) {
+            rec.dMid.emplace_back(ws.d[i][0].m, ws.d[i][1].m, ws.d[i][2].m);
+            rec.dRad.emplace_back(ws.d[i][0].r, ws.d[i][1].r, ws.d[i][2].r);
+            rec.wMid.emplace_back(ws.w[i][0].m, ws.w[i][1].m, ws.w[i][2].m);
+            rec.wRad.emplace_back(ws.w[i][0].r, ws.w[i][1].r, ws.w[i][2].r);
+        }
         rec.reference = fr.k;
         rec.M = fr.M;
         rec.threshold = T;
@@ -564,81 +726,22 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
     // Step (3): shrink the box by Q's sublevel set.
     const double zscale[3] = {1.0, 1.0, std::max(dmax, 1e-300)};
     for (int iter = 0; iter < 40; ++iter) {
-        const Iv p0(box.lo[0], box.hi[0]), p1(box.lo[1], box.hi[1]), rho(box.lo[2], box.hi[2]);
-        Sym3 H;
-        Iv3 h = {Iv(0.0), Iv(0.0), Iv(0.0)};
-        Iv cc(0.0);
-        for (int i = 0; i < n; ++i) {
-            const Iv3 v = vOver(ws.d[i], p0, p1, rho);
-            const double V2 = up(up(up(v[0].mag() * v[0].mag()) + up(v[1].mag() * v[1].mag())) + up(v[2].mag() * v[2].mag()));
-            if (!(V2 > 0.0) || !std::isfinite(V2)) return out;
-            const double omegaLo = dn(1.0 / V2), omegaHi = up(1.0 / V2);
-            const auto weighted = [&](const Iv& g) {
-                // omega in [omegaLo, omegaHi], omega > 0
-                return g * Iv(omegaLo, omegaHi);
-            };
-            for (int e = 0; e < 6; ++e) H[e] = H[e] + weighted(ws.G[i][e]);
-            for (int j = 0; j < 3; ++j) h[j] = h[j] + weighted(ws.Gb[i][j]);
-            cc = cc + weighted(ws.bb[i]);
-        }
-        // Centre: the midpoint system's solution (any point will do).
-        Eigen::Matrix3d Hm;
-        Eigen::Vector3d hm;
-        for (int j = 0; j < 3; ++j) {
-            hm(j) = h[j].mid();
-            for (int l = 0; l < 3; ++l) Hm(j, l) = H[kSymIndex[j][l]].mid();
-        }
-        const Eigen::Vector3d zc = Hm.ldlt().solve(-hm);
-        if (!zc.allFinite()) return out;
-        // Q_sum(zc) = zc^T H zc / 2 + h.zc + cc / 2 (lower end) and grad Q_sum(zc) = H zc + h.
-        Iv Qc = cc * 0.5;
-        Iv3 gc = h;
-        for (int j = 0; j < 3; ++j) {
-            Qc = Qc + h[j] * zc(j);
-            for (int l = 0; l < 3; ++l) {
-                const Iv t = H[kSymIndex[j][l]] * zc(l);
-                gc[j] = gc[j] + t;
-                Qc = Qc + t * (0.5 * zc(j));
-            }
-        }
-        // Whitening: K = L^-1 for the Cholesky factor L of the midpoint, as computed (lower
-        // triangular with a nonzero diagonal: invertible, which is all the argument needs), and
-        // the change of variables z - zc = K^T y. Then (z - zc)^T H (z - zc) = y^T (K H K^T) y >= lambda |y|^2 with lambda proved on the
-        // interval matrix K H K^T, and grad.(z - zc) = (K grad).y.
-        Eigen::LLT<Eigen::Matrix3d> llt(Hm);
-        if (llt.info() != Eigen::Success) return out;
-        const Eigen::Matrix3d Lm = llt.matrixL();
-        const Eigen::Matrix3d K = Lm.triangularView<Eigen::Lower>().solve(Eigen::Matrix3d::Identity());
-        if (!K.allFinite()) return out;
-        Sym3 S;
-        for (int p = 0; p < 3; ++p)
-            for (int q = p; q < 3; ++q) {
-                Iv acc(0.0);
-                for (int j = 0; j < 3; ++j)
-                    for (int l = 0; l < 3; ++l) acc = acc + H[kSymIndex[j][l]] * (K(p, j) * 1.0) * K(q, l);
-                S[kSymIndex[p][q]] = acc;
-            }
-        const double unit[3] = {1.0, 1.0, 1.0};
-        const double lambda = scaledLambdaLowerBound(S, unit);
-        if (!(lambda > 0.0)) return out;
+        double coefMid[10], coefRadius[10];
+        if (!quadraticOnBox(n, ws, quad, box, coefMid, coefRadius)) return out;
+        Eigen::Vector3d zc;
+        Eigen::Matrix3d K;
+        double lambda = 0.0, R = 0.0;
+        if (!ellipsoidStep(coefMid, coefRadius, nT, &zc, &K, &lambda, &R)) return out;
         if (proof) {
             InverseDepthProof::Step step;
             for (int j = 0; j < 3; ++j) step.lo[j] = box.lo[j], step.hi[j] = box.hi[j];
             step.zc = zc;
             step.K = K;
             step.lambda = lambda;
-            rec.steps.push_back(step);
+            step.omega.assign(ws.omega.data(), ws.omega.data() + n);
+            for (int c = 0; c < 10; ++c) step.coefMid[c] = coefMid[c], step.coefRadius[c] = coefRadius[c];
+            rec.steps.push_back(std::move(step));
         }
-        double g2 = 0.0;
-        for (int p = 0; p < 3; ++p) {
-            const Iv gp = gc[0] * K(p, 0) + gc[1] * K(p, 1) + gc[2] * K(p, 2);
-            g2 = up(g2 + up(gp.mag() * gp.mag()));
-        }
-        const double gn = up(std::sqrt(g2));
-        // Q_sum(z) <= nT with r = |y|: (lambda/2) r^2 - gn r - (nT - Qc) <= 0.
-        const double disc = up(up(gn * gn) + up(2.0 * lambda * up(nT - Qc.lo())));
-        if (!(disc >= 0.0)) return out;
-        const double R = up(up(gn + up(std::sqrt(disc))) / lambda);
         // |z_j - zc_j| = |(K^T y)_j| <= |column j of K| r.
         double column[3];
         for (int j = 0; j < 3; ++j)
