@@ -1067,6 +1067,18 @@ TEST(Consensus, UnknownInlierRuleThrows) {
     }
 }
 
+// One view of track t (chosen from k) turned by 1.5-4 tau about a random axis normal to its
+// bearing: an outlier the at-point iteration and the MSAC restarts must handle.
+namespace {
+void turnOneViewOut(const forward_tracks::Track& t, int k, double tau, cv::fisheyetri::detail::Rays* rays) {
+    std::mt19937_64 rng(k);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    const int j = static_cast<int>(U(rng) * static_cast<int>(t.centers.size()));
+    const Eigen::Vector3d axis = t.bearings[j].cross(Eigen::Vector3d(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5)).normalized();
+    rays->bearings[j] = Eigen::AngleAxisd((1.5 + 2.5 * U(rng)) * tau, axis) * t.bearings[j];
+}
+}  // namespace
+
 // The screen of METHOD_AUTO's MSAC restarts (AutoOptions::screenRestarts, robust_point.cpp's
 // restartComesBack: a restart from R minus a view whose warm-started local solve comes straight
 // back to R is not run) changes no outcome: on forward-motion tracks (bench/forward_tracks.hpp,
@@ -1083,8 +1095,7 @@ TEST(Consensus, AtPointMsacRestartScreenChangesNoOutcome) {
     for (double tauDeg : {2.0, 1.0, 0.5, 0.0}) {
         for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE})
             for (int k = 0; k < 40; ++k) {
-                forward_tracks::Track t = forward_tracks::makeTrack(s, lens, 28, k);
-                const int n = static_cast<int>(t.centers.size());
+                const forward_tracks::Track t = forward_tracks::makeTrack(s, lens, 28, k);
                 detail::Rays rays = forward_tracks::raysOf(t);
                 ft::TriangulationParams p;
                 if (tauDeg > 0.0) {
@@ -1094,13 +1105,7 @@ TEST(Consensus, AtPointMsacRestartScreenChangesNoOutcome) {
                     detail::solveAllViews(rays, p, detail::solverOptionsOf(p), "test", &every);
                     p.maxAngularError = (1.0 + 1e-7) * *std::max_element(every.angularErrors.begin(), every.angularErrors.end());
                 }
-                if (k % 3 == 0 && tauDeg > 0.0) {
-                    std::mt19937_64 rng(k);
-                    std::uniform_real_distribution<double> U(0.0, 1.0);
-                    const int j = static_cast<int>(U(rng) * n);
-                    const Eigen::Vector3d axis = t.bearings[j].cross(Eigen::Vector3d(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5)).normalized();
-                    rays.bearings[j] = Eigen::AngleAxisd((1.5 + 2.5 * U(rng)) * p.maxAngularError, axis) * t.bearings[j];
-                }
+                if (k % 3 == 0 && tauDeg > 0.0) turnOneViewOut(t, k, p.maxAngularError, &rays);
                 ft::TriangulationParams plain = p;
                 plain.inlierRule = ft::INLIERS_AT_POINT;
                 const detail::SolverOptions screened = detail::solverOptionsOf(p);
@@ -1142,18 +1147,11 @@ TEST(Consensus, MoveOnGuessSkipsCertificatesAndChangesNoOutcome) {
     for (double tauDeg : {2.0, 1.0}) {
         for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE})
             for (int k = 0; k < 60; ++k) {
-                forward_tracks::Track t = forward_tracks::makeTrack(s, lens, 31, k);
-                const int n = static_cast<int>(t.centers.size());
+                const forward_tracks::Track t = forward_tracks::makeTrack(s, lens, 31, k);
                 detail::Rays rays = forward_tracks::raysOf(t);
                 ft::TriangulationParams p;
                 p.maxAngularError = tauDeg * kDeg;
-                if (k % 3 == 0) {
-                    std::mt19937_64 rng(k);
-                    std::uniform_real_distribution<double> U(0.0, 1.0);
-                    const int j = static_cast<int>(U(rng) * n);
-                    const Eigen::Vector3d axis = t.bearings[j].cross(Eigen::Vector3d(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5)).normalized();
-                    rays.bearings[j] = Eigen::AngleAxisd((1.5 + 2.5 * U(rng)) * p.maxAngularError, axis) * t.bearings[j];
-                }
+                if (k % 3 == 0) turnOneViewOut(t, k, p.maxAngularError, &rays);
                 const detail::SolverOptions o = detail::solverOptionsOf(p);
                 ft::TriangulationResult r[3];  // the guess off, on, and always "moves on"
                 for (int mode : {0, 1, 2}) {

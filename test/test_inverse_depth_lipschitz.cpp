@@ -210,11 +210,8 @@ TEST(InverseDepthLipschitz, EveryBoxItProvesOnForwardTracksIsConvexAtSampledPoin
     int tracks = 0, proved = 0, notConvex = 0, lens[2] = {0, 0};
     for (int k = 0; k < 80; ++k) {
         const forward_tracks::Track track = forward_tracks::makeTrack(s, k % 2, 5, k);
-        detail::Rays rays;
-        rays.centers = track.centers;
-        rays.bearings = track.bearings;
         detail::PointProblem unit;
-        if (!detail::makeProblem(rays, 1e-6, 1e6, &unit)) continue;
+        if (!detail::makeProblem(forward_tracks::raysOf(track), 1e-6, 1e6, &unit)) continue;
         const detail::Estimate x0 = detail::solveAlgebraic(unit, 1e-12);
         detail::AutoOptions o;
         o.useSdp = o.useConvexity = o.useInverseDepth = false;
