@@ -180,6 +180,18 @@ struct Frame {
 };
 
 /** v_i(z) = (p0, p1, 1) - rho d_i over a box (d_i in the frame). */
+// G_i = J_i^T J_i for J_i = [e_0, e_1, -d_i] (in the frame).
+Sym3 jacobianGram(const Iv3& d) {
+    Sym3 G;
+    G[kSymIndex[0][0]] = Iv(1.0);
+    G[kSymIndex[0][1]] = Iv(0.0);
+    G[kSymIndex[0][2]] = -d[0];
+    G[kSymIndex[1][1]] = Iv(1.0);
+    G[kSymIndex[1][2]] = -d[1];
+    G[kSymIndex[2][2]] = dot(d, d);
+    return G;
+}
+
 inline Iv3 vOver(const Iv3& d, const Iv& p0, const Iv& p1, const Iv& rho) {
     return {p0 - rho * d[0], p1 - rho * d[1], Iv(1.0) - rho * d[2]};
 }
@@ -618,13 +630,7 @@ CertificateBound inverseDepthBoundAt(const Rays& rays, const Eigen::Vector3d& x,
         w = toFrame(fr, Iv3{Iv(wWorld.x()), Iv(wWorld.y()), Iv(wWorld.z())});
         dmax = std::max({dmax, d[0].mag(), d[1].mag(), d[2].mag()});
         ws.dw[i] = dot(d, w);
-        Sym3& JJ = ws.JJ[i];
-        JJ[kSymIndex[0][0]] = Iv(1.0);
-        JJ[kSymIndex[0][1]] = Iv(0.0);
-        JJ[kSymIndex[0][2]] = -d[0];
-        JJ[kSymIndex[1][1]] = Iv(1.0);
-        JJ[kSymIndex[1][2]] = -d[1];
-        JJ[kSymIndex[2][2]] = dot(d, d);
+        ws.JJ[i] = jacobianGram(d);
         // e_i(z) = w x v_i(z) = b_i + z_0 A0 + z_1 A1 + z_2 A2 (in the frame): A0 = w x e_0 =
         // (0, w2, -w1), A1 = w x e_1 = (-w2, 0, w0), b_i = w x e_2 = (w1, -w0, 0), A2 = -(w x d_i);
         // the coefficients A_j.A_l, A_j.b_i and |b_i|^2 written out (the zero entries skipped).
@@ -845,14 +851,7 @@ bool inverseDepthLipschitzTest(const std::vector<Eigen::Vector3d>& d, const std:
     for (int i = 0; i < n; ++i) {
         ws.d[i] = Iv3{Iv(d[i].x()), Iv(d[i].y()), Iv(d[i].z())};
         ws.w[i] = Iv3{Iv(w[i].x()), Iv(w[i].y()), Iv(w[i].z())};
-        Sym3& JJ = ws.JJ[i];
-        const Iv3& di = ws.d[i];
-        JJ[kSymIndex[0][0]] = Iv(1.0);
-        JJ[kSymIndex[0][1]] = Iv(0.0);
-        JJ[kSymIndex[0][2]] = -di[0];
-        JJ[kSymIndex[1][1]] = Iv(1.0);
-        JJ[kSymIndex[1][2]] = -di[1];
-        JJ[kSymIndex[2][2]] = dot(di, di);
+        ws.JJ[i] = jacobianGram(ws.d[i]);
     }
     Box box;
     for (int j = 0; j < 3; ++j) box.lo[j] = lo[j], box.hi[j] = hi[j];

@@ -116,17 +116,17 @@ int iterateFrom(const Rays& worldRays, const std::vector<char>& start, int start
     SolverOptions cheap = options;
     cheap.automatic.deferExpensive = true;
     cheap.deferred = &deferredFlag;
+    bool cheapMode = params.method == METHOD_AUTO &&
+                     (options.automatic.useInverseDepth || options.automatic.useConvexity || options.automatic.useSdp);
     // A set whose point does not keep it (the iteration moves on) skips its certificates too.
     MoveOnGuess guess;
-    guess.worldRays = &worldRays;
-    guess.test = AngleTest(tau);
-    guess.always = atPointMoveOnGuess() == 2;
-    if (atPointMoveOnGuess() != 0) {
+    if (cheapMode && atPointMoveOnGuess() != 0) {
+        guess.worldRays = &worldRays;
+        guess.test = AngleTest(tau);
+        guess.always = atPointMoveOnGuess() == 2;
         cheap.automatic.movesOn = &movesOnAt;
         cheap.automatic.movesOnContext = &guess;
     }
-    bool cheapMode = params.method == METHOD_AUTO &&
-                     (options.automatic.useInverseDepth || options.automatic.useConvexity || options.automatic.useSdp);
     deferredTrial.assign(trials->size(), 0);
     auto solveTrial = [&](int t, const std::vector<char>& mask, int count) {
         AtPointTrial& trial = (*trials)[t];
