@@ -10,7 +10,9 @@
 #                                     tests under ThreadSanitizer (build/tsan) and every fuzz target
 #                                     for FISHEYETRI_FUZZ_SECONDS (default 20) each (build/fuzz)
 # FISHEYETRI_SANITIZERS=0 skips the ASan+UBSan build, FISHEYETRI_TSAN=0 the TSan build,
-# FISHEYETRI_FUZZ_SECONDS=0 the fuzz runs.
+# FISHEYETRI_FUZZ_SECONDS=0 the fuzz runs. Disk: test prints the free space after each stage, keeps
+# pip's temporary files and cache under the build tree (not /tmp, which may be a small tmpfs), and
+# removes a sanitizer build once its tests passed (FISHEYETRI_KEEP_BUILDS=1 keeps them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode="${1:-main}"
@@ -24,6 +26,20 @@ apt_packages=(build-essential cmake ninja-build pkg-config
 # ccache: the pip build compiles the library with the same commands as the Release build (the
 # same compiler, CXX below), so its objects come from the cache.
 [ "$mode" = test ] && apt_packages+=(clang libclang-rt-14-dev doxygen texlive-binaries ccache)
+
+# The free space where the build tree lives, and the tree's size, after a stage: a CI machine's
+# free disk varies (one run ran out of space in the pip step), and this says where it went.
+disk_report() {
+    local free used
+    free=$(df -Ph "$build_dir" 2>/dev/null | awk 'NR == 2 {print $4}')
+    used=$(du -sh "$build_dir" 2>/dev/null | cut -f1)
+    echo "quickstart: disk after $1: ${free:-?} free, $build_dir holds ${used:-?}"
+}
+
+# A finished stage's build tree, once its tests passed (FISHEYETRI_KEEP_BUILDS=1 keeps it).
+drop_build() {
+    [ "${FISHEYETRI_KEEP_BUILDS:-0}" = 1 ] || rm -rf "$1"
+}
 
 install_system_packages() {
     local missing=()
@@ -178,8 +194,18 @@ case "$mode" in
         "$build_dir/samples/paper_tables" --csv="$build_dir/paper_tables.csv" --json="$build_dir/paper_tables.json"
         ;;
     test)
+        disk_report "the Release build"
         ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
         install_consumer_test
+        # pip unpacks and builds in TMPDIR: under the build tree, on the same disk as the rest.
+        mkdir -p "$build_dir/tmp"
+        TMPDIR="$(realpath "$build_dir/tmp")"
+        export TMPDIR
+        own_pip_cache=""
+        if [ -z "${PIP_CACHE_DIR:-}" ]; then
+            own_pip_cache="$TMPDIR/pip-cache"
+            export PIP_CACHE_DIR="$own_pip_cache"
+        fi
         # Python: the package built by pip from this tree (scikit-build-core), in a venv.
         venv="$build_dir/venv"
         python_build_env
@@ -188,11 +214,22 @@ case "$mode" in
         # Every independent reference must run (conftest.py's report): a missing one fails the run.
         FISHEYETRI_REQUIRE_REFERENCES=1 FISHEYETRI_SDP_HARNESS="$build_dir/test/sdp/fisheyetri_sdp_solve_file" \
             "$venv/bin/python" -m pytest test/python -q
+        disk_report "the Python package and its tests"
         build_wheel
         wheel_smoke_test
+        drop_build "$build_dir/wheel-venv"
+        [ -z "$own_pip_cache" ] || rm -rf "$own_pip_cache"  # ours only: a cache the caller set is kept
         doxygen_docs
-        [ "${FISHEYETRI_SANITIZERS:-1}" = 0 ] || sanitizer_tests
-        [ "${FISHEYETRI_TSAN:-1}" = 0 ] || thread_sanitizer_tests
+        disk_report "the wheel and the documentation"
+        if [ "${FISHEYETRI_SANITIZERS:-1}" != 0 ]; then
+            sanitizer_tests
+            disk_report "the ASan+UBSan tests"
+            drop_build "$build_dir/asan"
+        fi
+        if [ "${FISHEYETRI_TSAN:-1}" != 0 ]; then
+            thread_sanitizer_tests
+            drop_build "$build_dir/tsan"
+        fi
         fuzz_seconds="${FISHEYETRI_FUZZ_SECONDS:-20}"
         [ "$fuzz_seconds" = 0 ] || fuzz_runs "$fuzz_seconds"
         ;;
