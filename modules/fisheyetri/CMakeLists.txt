@@ -63,6 +63,8 @@ set(FISHEYETRI_SOURCES
   src/local_refine.cpp
   src/gauss_newton.cpp
   src/certificate.cpp
+  src/certificate_pattern.cpp
+  src/skyline_cholesky.cpp
   src/certificate_export.cpp
   src/rotation.cpp
   src/certificate_weighted.cpp

@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
+#include "certificate_internal.hpp"
 #include "linalg.hpp"
 #include "rigorous_pd.hpp"
 
@@ -21,35 +22,10 @@ namespace {
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kPi = 3.14159265358979323846;
 
-/** Per-thread buffers of certificate 1: they grow to the largest n seen and are then reused, so
- * no allocation happens per point. */
-struct Workspace {
-    std::vector<Eigen::Vector3d> u, q, v, kkt;
-    std::vector<double> r, cosine, radius, l, lr, A, rho, vNorm, qNorm, zWork;
-    void reserve(int n) {
-        if (static_cast<int>(u.size()) >= n) return;
-        rho.resize(n);
-        vNorm.resize(n);
-        qNorm.resize(n);
-        u.resize(n);
-        q.resize(n);
-        v.resize(n);
-        kkt.resize(n);
-        r.resize(n);
-        cosine.resize(n);
-        radius.resize(n);
-        l.resize(static_cast<size_t>(n) * n);
-        lr.resize(static_cast<size_t>(n) * n);
-        zWork.resize(static_cast<size_t>(3) * n);
-        A.resize(static_cast<size_t>(9) * n * n);
-    }
-};
-
-Workspace& workspace(int n) {
-    thread_local Workspace ws;
-    ws.reserve(std::max(n, 8));
-    return ws;
-}
+using cert1::Outcome;
+using cert1::Workspace;
+using cert1::boundOf;
+using cert1::workspace;
 
 /** Lower triangle of L - tau I (row-major, m = 3n): diagonal blocks cos_i I, block (j, i) for
  * j > i equal to L_ij^T = l_ij [d_ij]_x, d_ij = c_j - c_i. Returns max |entry|. */
@@ -84,46 +60,70 @@ double fillL(const Rays& rays, const Workspace& ws, int n, double tau, double* A
  * exactly off the diagonal (entry error 0); the diagonal cos_i - tau carries one rounding.
  * choleskyProvesShiftedPd() on M - tau I then proves lambda_min(L) >= lambda_min(M) >= tau -
  * delta, rounded down; 0 when it proves nothing. It sits between block Gershgorin (M's row sums)
- * and the Cholesky of the 3n x 3n L, at about 1/27 of the latter's cost. */
-/** Power steps of the Collatz-Wielandt bound before the comparison matrix's Cholesky: on the forward
- * tracks of bench_forward it proves 119 of the 119 shifts that the Cholesky proves with 8 (118
- * with 4, 111 with 2); it leaves the loop as soon as the shift is reached. */
-constexpr int kCollatzWielandtSteps = 8;
-
-double comparisonMatrixBound(Workspace& ws, int n, double cmin, double tauReq, bool smallestFirst, bool collatzWielandt,
-                             int* proof) {
-    double* M = ws.A.data();
+ * and the Cholesky of the 3n x 3n L, at about 1/27 of the latter's cost. The matrices are the
+ * dense pair loop's or a pattern's (cert1::ShiftMatrices). */
+double comparisonMatrixBound(cert1::ShiftMatrices& matrices, double cmin, double tauReq, bool smallestFirst,
+                             bool collatzWielandt, int* proof) {
     // smallestFirst (the bound alone): the certifying shift only, as for the 3n x 3n Cholesky
     // (lagrangianBound()); else 1/4 of min cos first.
     const double tauCert = std::max(4.0 * tauReq, 1e-9);
     smallestFirst = smallestFirst && tauCert < 0.25 * cmin;
     const double taus[2] = {smallestFirst ? tauCert : 0.25 * cmin, smallestFirst ? -1.0 : tauCert};
-    bool filled = false;  // M's off-diagonal holds -m_ij (the Cholesky overwrites it)
     for (double tau : taus) {
         if (!(tau > 0.0) || !(tau < cmin)) continue;
-        for (int i = 0; i < n; ++i) {
-            M[static_cast<size_t>(i) * n + i] = ws.cosine[i] - tau;
-            if (filled) continue;
-            // m_ij = |l_ij| ||fl(d_ij)|| as the pair loop computed it (ws.lr, the same bits), rounded up.
-            for (int j = 0; j < i; ++j) M[static_cast<size_t>(i) * n + j] = -inflated(ws.lr[static_cast<size_t>(j) * n + i], 8.0);
-        }
-        filled = true;
+        matrices.comparisonAt(tau);
         // First the Collatz-Wielandt bound of the Z-matrix M (zMatrixLowerBound(), O(n^2) per power
         // step): when it proves lambda_min(M) >= tau, the bound is the one the Cholesky below would
         // prove on success, tau - delta (choleskyShiftedPdDelta(): the same bits), which is below
         // tau, so it holds; else the Cholesky as before.
-        if (collatzWielandt && zMatrixLowerBound(M, ws.cosine.data(), n, tau, kCollatzWielandtSteps, ws.zWork.data()) >= tau) {
-            const double delta = choleskyShiftedPdDelta(M, n, 0.0, gammaUpper(1.0));
+        if (collatzWielandt && matrices.collatzWielandt(tau) >= tau) {
+            const double delta = matrices.comparisonDelta();
             *proof = CertificateStats::COLLATZ_WIELANDT;
             if (delta < tau) return deflated(tau - delta, 1.0);
         }
-        const double delta = choleskyProvesShiftedPd(M, n, 0.0, gammaUpper(1.0));
-        filled = false;
+        const double delta = matrices.comparisonCholesky();
         *proof = CertificateStats::COMPARISON_CHOLESKY;
         if (delta < tau) return deflated(tau - delta, 1.0);
     }
     return 0.0;
 }
+
+/** The shift proofs' matrices of the dense pair loop: the n x n comparison matrix and the 3n x 3n
+ * L - tau I in ws.A (row-major, lower triangle), the views in their own order. */
+class DenseShiftMatrices : public cert1::ShiftMatrices {
+public:
+    DenseShiftMatrices(const Rays& rays, Workspace& ws, int n) : rays_(rays), ws_(ws), n_(n) {}
+    void comparisonAt(double tau) override {
+        const int n = n_;
+        double* M = ws_.A.data();
+        for (int i = 0; i < n; ++i) {
+            M[static_cast<size_t>(i) * n + i] = ws_.cosine[i] - tau;
+            if (filled_) continue;
+            // m_ij = |l_ij| ||fl(d_ij)|| as the pair loop computed it (ws.lr, the same bits), rounded up.
+            for (int j = 0; j < i; ++j) M[static_cast<size_t>(i) * n + j] = -inflated(ws_.lr[static_cast<size_t>(j) * n + i], 8.0);
+        }
+        filled_ = true;  // M's off-diagonal holds -m_ij (the Cholesky overwrites it)
+    }
+    double collatzWielandt(double target) override {
+        return zMatrixLowerBound(ws_.A.data(), ws_.cosine.data(), n_, target, cert1::kCollatzWielandtSteps, ws_.zWork.data());
+    }
+    double comparisonDelta() override { return choleskyShiftedPdDelta(ws_.A.data(), n_, 0.0, gammaUpper(1.0)); }
+    double comparisonCholesky() override {
+        filled_ = false;
+        return choleskyProvesShiftedPd(ws_.A.data(), n_, 0.0, gammaUpper(1.0));
+    }
+    double lagrangianCholesky(double tau) override {
+        filled_ = false;
+        fillL(rays_, ws_, n_, tau, ws_.A.data());
+        return choleskyProvesShiftedPd(ws_.A.data(), 3 * n_, gammaUpper(2.0), gammaUpper(1.0));
+    }
+
+private:
+    const Rays& rays_;
+    Workspace& ws_;
+    int n_;
+    bool filled_ = false;
+};
 
 double angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
 
@@ -139,29 +139,6 @@ double sinMax(double lo, double hi) {
     hi = std::min(hi, kPi);
     if (lo <= 0.5 * kPi && hi >= 0.5 * kPi) return 1.0;
     return std::max(std::sin(lo), std::sin(hi));
-}
-
-/** What a certificate proved: its bound and its decision, with its stats. */
-struct Outcome {
-    bool certified = false;
-    double residual = std::numeric_limits<double>::quiet_NaN();  //!< f at x, when computed
-    double residualLowerBound = -std::numeric_limits<double>::infinity();
-    double lambdaLowerBound = 0.0;
-    double kktResidual = std::numeric_limits<double>::infinity();
-    int shiftProof = CertificateStats::NONE;
-};
-
-/** An Outcome as the CertificateBound the *BoundAt() entry points return, with its stats. */
-CertificateBound boundOf(const Outcome& o, CertificateStats* stats) {
-    CertificateBound b;
-    b.certified = o.certified;
-    b.residualLowerBound = o.residualLowerBound;
-    if (stats) {
-        stats->lambdaLowerBound = o.lambdaLowerBound;
-        stats->kktResidual = o.kktResidual;
-        stats->shiftProof = o.shiftProof;
-    }
-    return b;
 }
 
 Estimate withOutcome(const PointProblem& problem, const Eigen::Vector3d& x, const Outcome& o, CertificateStats* stats) {
@@ -374,28 +351,7 @@ bool factoredBound(const Rays& rays, Workspace& ws, int n, const Eigen::Matrix3d
     return d.certified;
 }
 
-/** u_i, r_i, cos(theta_i), q_i = (u_i x w_i) / r_i into ws and F(u*) = (1/2n) sum ||u_i - w_i||^2;
- * false when x is a centre. cmin: min_i cos_i. */
-bool bearingsAt(const Rays& rays, const Eigen::Vector3d& x, Workspace& ws, double* F, double* cmin) {
-    const int n = rays.size();
-    *F = 0.0;
-    *cmin = 1.0;
-    for (int i = 0; i < n; ++i) {
-        const Eigen::Vector3d d = x - rays.centers[i];
-        const double r = d.norm();
-        if (!(r > 0.0)) return false;
-        const Eigen::Vector3d u = d / r;
-        const Eigen::Vector3d& w = rays.bearings[i];
-        ws.u[i] = u;
-        ws.r[i] = r;
-        ws.cosine[i] = u.dot(w);
-        ws.q[i] = u.cross(w) * (1.0 / r);  // only the multipliers use q: any rounding is sound
-        *F += 0.5 * (u - w).squaredNorm();
-        *cmin = std::min(*cmin, ws.cosine[i]);
-    }
-    *F /= n;
-    return true;
-}
+using cert1::bearingsAt;
 
 /** The minimum-Frobenius multipliers' factors v_i = (U^T U)^{-1} u_i into ws.v and Ns =
  * fl((U^T Q + Q^T U) / 2), exactly symmetric (fl(a + b) = fl(b + a); the halving is exact). */
@@ -462,106 +418,20 @@ Outcome lagrangianBound(const Rays& rays, const Eigen::Vector3d& x, const Certif
                 ws.l[static_cast<size_t>(i) * n + j] = ws.q[i].dot(v[j]) + v[i].dot(ws.q[j]) - Nv.dot(v[j]);
         }
     }
-    // KKT residual r_i = cos_i u_i - w_i - sum_{j != i} l_ij (d_ij x u_j), its round-off, and the
-    // feasibility error e of u* (norms and coplanarity, zero in exact arithmetic).
-    // Also the block-Gershgorin radii R_i = sum_{j != i} ||L_ij||_2 = sum_j |l_ij| |d_ij|.
-    // One pass over the pairs i < j: d_ji = -d_ij and d_ji x u_i = -(d_ij x u_i) bit for bit, so
-    // every r_i, R_i, e and eScale sums the same terms in the same order as a loop over j != i.
-    Eigen::Vector3d* kkt = ws.kkt.data();
-    double* radius = ws.radius.data();
-    for (int i = 0; i < n; ++i) {
-        kkt[i] = ws.cosine[i] * ws.u[i] - rays.bearings[i];
-        radius[i] = 0.0;
-    }
-    // eTerms sums the computed terms' |.| of e (each ~ u |l||d|: e vanishes in exact arithmetic),
-    // which bounds e's summation error (rigorousErrors()).
-    double r2 = 0.0, coupling = 0.0, e = 0.0, eScale = 0.0, eTerms = 0.0, gershgorin = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < n; ++i) {
-        for (int j = i + 1; j < n; ++j) {
-            const Eigen::Vector3d dij = rays.centers[j] - rays.centers[i];
-            const double l = ws.l[static_cast<size_t>(i) * n + j];
-            const Eigen::Vector3d du = dij.cross(ws.u[j]);
-            kkt[i] -= l * du;
-            kkt[j] += l * dij.cross(ws.u[i]);  // - l (d_ji x u_i)
-            const double lr = std::abs(l) * dij.norm();
-            ws.lr[static_cast<size_t>(i) * n + j] = lr;  // the comparison matrix's |l_ij| |d_ij|, the same bits
-            radius[i] += lr;
-            radius[j] += lr;
-            // det[u_i, u_j, d_ij] = u_i.(u_j x d_ij) = -u_i.(d_ij x u_j), bit for bit.
-            const double t = l * -ws.u[i].dot(du);
-            e += t;
-            eTerms += std::abs(t);
-            eScale += lr;
-        }
-        const double t = 0.5 * (ws.cosine[i] - 1.0) * (ws.u[i].squaredNorm() - 1.0);
-        e += t;
-        eTerms += std::abs(t);
-        eScale += std::abs(ws.cosine[i] - 1.0);
-    }
-    // Block Gershgorin with the radii rounded up: R_i exact <= R_i (1 + gamma_{n+4}).
-    const double radiusUp = 1.0 + gammaUpper(n + 7.0);
-    for (int i = 0; i < n; ++i) {
-        r2 += kkt[i].squaredNorm();
-        coupling = std::max(coupling, 1.0 + radius[i]);
-        gershgorin = std::min(gershgorin, ws.cosine[i] - radius[i] * radiusUp);
-    }
-    const ErrorBounds eb = rigorousErrors(n, r2, coupling, e, eScale, eTerms);
-    const double rnorm = eb.rnorm, eAbs = eb.eAbs;
-    out.kktResidual = rnorm;
-
-    // lambda_min(L) >= min_i (cos_i - R_i) (block Gershgorin, Feingold-Varga: every eigenvalue
-    // satisfies |cos_i - lambda| <= R_i for some i, the diagonal blocks being cos_i I), the
-    // difference rounded down. When that is not enough, tau from a Cholesky of L - tau I that
-    // proves lambda_min(L) >= tau - delta (choleskyProvesShiftedPd(): the stored entries carry 2
-    // roundings off the diagonal, d_ij = c_j - c_i and the product by l_ij, and 1 on it): first a
-    // comfortable 1/4 of min cos, then the smallest tau the slack budget allows.
-    const double budget = options.relTol * F + options.absTol - eAbs / n;
-    const double tauReq = budget > 0.0 ? rnorm * rnorm / (2.0 * n * budget) : std::numeric_limits<double>::infinity();
-    double tauLb = gershgorin > 0.0 ? deflated(gershgorin, 1.0) : 0.0;
+    // The pair loop (cert1::pairTerms()) over every pair i < j; ws.lr keeps |l_ij| |d_ij| for the
+    // comparison matrix.
+    const cert1::PairSums sums = cert1::pairTerms(
+        rays, ws, n,
+        [&ws, n](int i, auto&& pair) {
+            for (int j = i + 1; j < n; ++j)
+                ws.lr[static_cast<size_t>(i) * n + j] = pair(j, ws.l[static_cast<size_t>(i) * n + j]);
+        },
+        ws.kkt.data(), ws.radius.data());
     // The bound alone (no multipliers asked back: METHOD_AUTO's calls) tries the shift that
     // certifies first and stops when it fails (header, (1)).
     const bool boundAlone = !cosineOut && !multipliersOut;
-    bool proved = tauLb > std::max(1e-9, tauReq);
-    int proof = CertificateStats::GERSHGORIN;
-    if (!proved && n > 2) {
-        tauLb = comparisonMatrixBound(ws, n, cmin, tauReq, boundAlone, options.cheapShiftProofs, &proof);
-        // The bound alone: the comparison matrix's proof at the certifying shift tau_c is taken on
-        // the terms of the 3n x 3n Cholesky's below (any tau_c - delta > 0 goes to the decision),
-        // which at the same shift proves at most tau_c - delta_3n < tau_c - delta_n: at the floor
-        // tau_c = 1e-9 (tau_req <= 2.5e-10) the bound 1e-9 - delta_n fell below the 1e-9 the
-        // Gershgorin test asks for, and the 3n x 3n Cholesky ran for a smaller bound.
-        proved = tauLb > std::max(1e-9, tauReq) || (options.cheapShiftProofs && boundAlone && tauLb > tauReq && tauLb > 0.0);
-    }
-    if (!proved) {
-        tauLb = 0.0;
-        const int m = 3 * n;
-        double* A = ws.A.data();
-        // The bound alone (no multipliers asked back: METHOD_AUTO's calls) takes the smallest shift
-        // that certifies first, and when it fails stops: a larger shift cannot succeed where it
-        // failed (lambda_min(L) < tau_2 < tau_1; only round-off in the last bits could differ), so
-        // one 3n x 3n Cholesky instead of two. A certified point's bound is then that of tau_2
-        // (within the tolerance, by construction). The exported certificates keep the comfortable
-        // 1/4 of min cos first (their checkers recompute the slack).
-        const double tauCert = std::max(4.0 * tauReq, 1e-9);
-        const bool smallestFirst = boundAlone && tauCert < 0.25 * cmin;
-        const double taus[2] = {smallestFirst ? tauCert : 0.25 * cmin, smallestFirst ? -1.0 : tauCert};
-        for (double tau : taus) {
-            if (!(tau > 0.0) || !(tau < cmin)) continue;
-            fillL(rays, ws, n, tau, A);
-            const double delta = choleskyProvesShiftedPd(A, m, gammaUpper(2.0), gammaUpper(1.0));
-            if (delta < tau) {
-                tauLb = deflated(tau - delta, 1.0);
-                proof = CertificateStats::FULL_CHOLESKY;
-                break;
-            }
-        }
-    }
-    if (!(tauLb > 0.0)) return out;
-    out.lambdaLowerBound = tauLb;
-    out.shiftProof = proof;
-    const Decision d = rigorousDecision(n, F, eAbs, rnorm, tauLb, options);
-    out.residualLowerBound = d.lowerBound;
-    out.certified = d.certified;
+    DenseShiftMatrices matrices(rays, ws, n);
+    if (!cert1::shiftDecision(n, F, cmin, sums, options, boundAlone, matrices, &out)) return out;
     // The multipliers the bound used (lagrangianBoundWithTerms(): the exported certificates).
     if (cosineOut) cosineOut->assign(ws.cosine.begin(), ws.cosine.begin() + n);
     if (multipliersOut) {
@@ -648,6 +518,123 @@ Outcome convexityBound(const Rays& rays, const Eigen::Vector3d& x, const Certifi
 }
 
 }  // namespace
+
+namespace cert1 {
+
+void Workspace::reserve(int n) {
+    if (static_cast<int>(u.size()) >= n) return;
+    rho.resize(n);
+    vNorm.resize(n);
+    qNorm.resize(n);
+    u.resize(n);
+    q.resize(n);
+    v.resize(n);
+    kkt.resize(n);
+    r.resize(n);
+    cosine.resize(n);
+    radius.resize(n);
+    l.resize(static_cast<size_t>(n) * n);
+    lr.resize(static_cast<size_t>(n) * n);
+    zWork.resize(static_cast<size_t>(3) * n);
+    A.resize(static_cast<size_t>(9) * n * n);
+}
+
+Workspace& workspace(int n) {
+    thread_local Workspace ws;
+    ws.reserve(std::max(n, 8));
+    return ws;
+}
+
+bool bearingsAt(const Rays& rays, const Eigen::Vector3d& x, Workspace& ws, double* F, double* cmin) {
+    const int n = rays.size();
+    *F = 0.0;
+    *cmin = 1.0;
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d d = x - rays.centers[i];
+        const double r = d.norm();
+        if (!(r > 0.0)) return false;
+        const Eigen::Vector3d u = d / r;
+        const Eigen::Vector3d& w = rays.bearings[i];
+        ws.u[i] = u;
+        ws.r[i] = r;
+        ws.cosine[i] = u.dot(w);
+        ws.q[i] = u.cross(w) * (1.0 / r);  // only the multipliers use q: any rounding is sound
+        *F += 0.5 * (u - w).squaredNorm();
+        *cmin = std::min(*cmin, ws.cosine[i]);
+    }
+    *F /= n;
+    return true;
+}
+
+CertificateBound boundOf(const Outcome& o, CertificateStats* stats) {
+    CertificateBound b;
+    b.certified = o.certified;
+    b.residualLowerBound = o.residualLowerBound;
+    if (stats) {
+        stats->lambdaLowerBound = o.lambdaLowerBound;
+        stats->kktResidual = o.kktResidual;
+        stats->shiftProof = o.shiftProof;
+    }
+    return b;
+}
+
+bool shiftDecision(int n, double F, double cmin, const PairSums& sums, const CertificateOptions& options, bool boundAlone,
+                   ShiftMatrices& matrices, Outcome* out) {
+    const ErrorBounds eb = rigorousErrors(n, sums.r2, sums.coupling, sums.e, sums.eScale, sums.eTerms);
+    const double rnorm = eb.rnorm, eAbs = eb.eAbs;
+    out->kktResidual = rnorm;
+
+    // lambda_min(L) >= min_i (cos_i - R_i) (block Gershgorin, Feingold-Varga: every eigenvalue
+    // satisfies |cos_i - lambda| <= R_i for some i, the diagonal blocks being cos_i I), the
+    // difference rounded down. When that is not enough, tau from a Cholesky of L - tau I that
+    // proves lambda_min(L) >= tau - delta (choleskyProvesShiftedPd(): the stored entries carry 2
+    // roundings off the diagonal, d_ij = c_j - c_i and the product by l_ij, and 1 on it): first a
+    // comfortable 1/4 of min cos, then the smallest tau the slack budget allows.
+    const double budget = options.relTol * F + options.absTol - eAbs / n;
+    const double tauReq = budget > 0.0 ? rnorm * rnorm / (2.0 * n * budget) : std::numeric_limits<double>::infinity();
+    double tauLb = sums.gershgorin > 0.0 ? deflated(sums.gershgorin, 1.0) : 0.0;
+    bool proved = tauLb > std::max(1e-9, tauReq);
+    int proof = CertificateStats::GERSHGORIN;
+    if (!proved && n > 2) {
+        tauLb = comparisonMatrixBound(matrices, cmin, tauReq, boundAlone, options.cheapShiftProofs, &proof);
+        // The bound alone: the comparison matrix's proof at the certifying shift tau_c is taken on
+        // the terms of the 3n x 3n Cholesky's below (any tau_c - delta > 0 goes to the decision),
+        // which at the same shift proves at most tau_c - delta_3n < tau_c - delta_n: at the floor
+        // tau_c = 1e-9 (tau_req <= 2.5e-10) the bound 1e-9 - delta_n fell below the 1e-9 the
+        // Gershgorin test asks for, and the 3n x 3n Cholesky ran for a smaller bound.
+        proved = tauLb > std::max(1e-9, tauReq) || (options.cheapShiftProofs && boundAlone && tauLb > tauReq && tauLb > 0.0);
+    }
+    if (!proved) {
+        tauLb = 0.0;
+        // The bound alone (no multipliers asked back: METHOD_AUTO's calls) takes the smallest shift
+        // that certifies first, and when it fails stops: a larger shift cannot succeed where it
+        // failed (lambda_min(L) < tau_2 < tau_1; only round-off in the last bits could differ), so
+        // one 3n x 3n Cholesky instead of two. A certified point's bound is then that of tau_2
+        // (within the tolerance, by construction). The exported certificates keep the comfortable
+        // 1/4 of min cos first (their checkers recompute the slack).
+        const double tauCert = std::max(4.0 * tauReq, 1e-9);
+        const bool smallestFirst = boundAlone && tauCert < 0.25 * cmin;
+        const double taus[2] = {smallestFirst ? tauCert : 0.25 * cmin, smallestFirst ? -1.0 : tauCert};
+        for (double tau : taus) {
+            if (!(tau > 0.0) || !(tau < cmin)) continue;
+            const double delta = matrices.lagrangianCholesky(tau);
+            if (delta < tau) {
+                tauLb = deflated(tau - delta, 1.0);
+                proof = CertificateStats::FULL_CHOLESKY;
+                break;
+            }
+        }
+    }
+    if (!(tauLb > 0.0)) return false;
+    out->lambdaLowerBound = tauLb;
+    out->shiftProof = proof;
+    const Decision d = rigorousDecision(n, F, eAbs, rnorm, tauLb, options);
+    out->residualLowerBound = d.lowerBound;
+    out->certified = d.certified;
+    return true;
+}
+
+}  // namespace cert1
 
 Estimate lagrangianCertificate(const PointProblem& problem, const Eigen::Vector3d& x, const CertificateOptions& options,
                                CertificateStats* stats) {

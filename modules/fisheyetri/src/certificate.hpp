@@ -6,6 +6,7 @@
 #include <limits>
 #include <vector>
 
+#include "multiplier_pattern.hpp"
 #include "problem.hpp"
 
 namespace cv {
@@ -189,6 +190,42 @@ CertificateBound lagrangianBoundAt(const Rays& rays, const Eigen::Vector3d& x, c
  * gives no bound. For certificate_weighted.hpp. */
 CertificateBound lagrangianBoundWithMultipliers(const Rays& rays, const Eigen::Vector3d& x, const double* multipliers,
                                                 const CertificateOptions& options, CertificateStats* stats = nullptr);
+
+/** lagrangianBoundWithMultipliers() for multipliers that vanish outside a pattern P of view
+ * pairs (multiplier_pattern.hpp), in O(|P|) per pass instead of O(n^2): multipliers is row-major
+ * n x n as there, but only P's entries (i < j) are read, the others taken as zero. Returns the
+ * same bound, decision and stats, bit for bit, as lagrangianBoundWithMultipliers() on the same
+ * entries with zeros outside P, whenever the two Cholesky factorizations it may run succeed or
+ * fail together (below; they did on every test case). No bound when the pattern is not one of
+ * n views (MultiplierPattern's invariants). For the sparse-first weighted certificate (issue 28).
+ *
+ * Why the bits are the same (certificate_pattern.cpp, certificate_internal.hpp):
+ *  - the pair loop (r, R_i, e and their sums; (1)-(3)) visits P's pairs in the dense loop's
+ *    order (i ascending, then j): a pair with l_ij = 0 contributes signed zeros, and x + (+-0) = x
+ *    up to the sign of a zero x, which r (through r_i^2) and e (through |e|) never see;
+ *  - the Collatz-Wielandt products (1a) y = O z run over P with every component's terms in the
+ *    dense product's order (zMatrixLowerBoundOf(), the same steps and roundings);
+ *  - each delta of choleskyProvesShiftedPd() (trace and off-diagonal row sums) is summed in the
+ *    views' own order over the entries that may be nonzero (shiftedPdDeltaFromSums(): the same
+ *    final steps), so it has the dense delta's bits.
+ * The factorizations (the comparison matrix's and the 3n x 3n L - tau I's) run on the
+ * symmetrically permuted matrix Pi^T B Pi, Pi the pattern's elimination order (views; L's rows by
+ * blocks of 3), stored by its envelope, which has no fill outside the band and the border
+ * (SkylineMatrix: the dense factorization's bits for Pi^T B Pi). Why that proves the same thing:
+ * choleskyProvesShiftedPd()'s argument (Higham Thm 10.3, Rump 2006) applies to Pi^T B Pi, whose
+ * entries are B's (exactly: a permutation moves doubles, and the transposed blocks are B's upper
+ * triangle, l_ij [d_ij]_x^T, held exactly), so M - B = E gives Pi^T M Pi - Pi^T B Pi = Pi^T E Pi
+ * with the same entrywise bounds; its delta is a function of the entries' multiset (the trace and
+ * the set of row sums are permutation invariant; its sums are inflated for any order of
+ * summation, so the dense order's delta bounds it); and lambda_min(Pi^T M Pi) = lambda_min(M)
+ * (an orthogonal similarity). Hence a factorization that runs to completion proves
+ * lambda_min(M) >= tau - delta exactly as the dense one does. What may differ: the rounding of
+ * the factor itself, so when a pivot is within round-off of zero one order can succeed where
+ * the other fails (a different, equally rigorous outcome: a proved tau or none); whenever both
+ * succeed or both fail every output bit is the same. */
+CertificateBound lagrangianBoundWithPattern(const Rays& rays, const Eigen::Vector3d& x, const double* multipliers,
+                                            const MultiplierPattern& pattern, const CertificateOptions& options,
+                                            CertificateStats* stats = nullptr);
 
 /** lagrangianBoundWithMultipliers() (multipliers null: the minimum-Frobenius ones, as
  * lagrangianBoundAt()) that also writes the multipliers its bound used, when it found one:

@@ -5,6 +5,8 @@
 #ifndef FISHEYETRI_SRC_RIGOROUS_PD_HPP
 #define FISHEYETRI_SRC_RIGOROUS_PD_HPP
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace cv {
@@ -82,6 +84,92 @@ double choleskyShiftedPdDelta(const double* B, int m, double entryError, double 
  * `target` (or after `steps` steps). Returns the best mu seen (-inf when nothing is finite or an
  * o_ij is negative). work: 3m doubles of scratch. */
 double zMatrixLowerBound(const double* B, const double* d, int m, double target, int steps, double* work);
+
+/** zMatrixLowerBound() with the product y = O z given by the caller (the same bound, the same
+ * steps, the same roundings): product(z, y) writes y_i = (O z)_i for the m x m nonnegative O and
+ * returns false when an o_ij is negative or NaN (not a Z-matrix: -inf). zMatrixLowerBound() is
+ * this with the product over the lower triangle of B; a sparse M passes its pairs'
+ * (certificate_pattern.cpp). The rounding argument above needs only that each fl((O z)_i) is a
+ * recursive sum of at most m - 1 nonnegative products o_ij z_j, in any order. */
+template <class Product>
+double zMatrixLowerBoundOf(const double* d, int m, double target, int steps, double* work, Product&& product);
+
+/** The delta of choleskyProvesShiftedPd() from its two sums: trace = the computed sum of B's m
+ * diagonal entries (all positive), eMax = max_i of the computed diagonalError B_ii + entryError
+ * (sum_{j != i} |B_ij|). Both sums are inflated for any order of summation (a recursive sum of m
+ * positive terms in any order is within gamma_{m-1} of the exact one), so the bound holds
+ * whatever order the caller summed in; choleskyShiftedPdDelta() sums B's lower triangle row by
+ * row. +inf when a sum is not finite. */
+double shiftedPdDeltaFromSums(double trace, double eMax, int m);
+
+/** sum_{k0 <= k < n} a_k b_k, rounded exactly as the Cholesky of choleskyProvesShiftedPd() rounds
+ * its inner products sum_{k < n} a_k b_k when a_k b_k = 0 for k < k0: four interleaved partial
+ * sums s_(k mod 4) over the k below the largest multiple of 4 <= n, the remaining k in s_0, then
+ * (s_0 + s_1) + (s_2 + s_3) (a term that is an exact zero leaves a partial sum's bits as they are:
+ * x + (+-0) = x for x != -0, and no partial sum is -0). For the envelope Cholesky
+ * (skyline_cholesky.hpp), which skips the zeros. */
+inline double interleavedDot(const double* a, const double* b, int k0, int n) {
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    const int blocked = n - n % 4;
+    int k = k0;
+    if (k < blocked) {
+        for (; k % 4 != 0; ++k) {  // up to the next multiple of 4 (never past blocked)
+            const double t = a[k] * b[k];
+            if (k % 4 == 1) s1 += t;
+            else if (k % 4 == 2) s2 += t;
+            else s3 += t;
+        }
+        for (; k + 4 <= blocked; k += 4) {
+            s0 += a[k] * b[k];
+            s1 += a[k + 1] * b[k + 1];
+            s2 += a[k + 2] * b[k + 2];
+            s3 += a[k + 3] * b[k + 3];
+        }
+    }
+    for (; k < n; ++k) s0 += a[k] * b[k];
+    return (s0 + s1) + (s2 + s3);
+}
+
+template <class Product>
+double zMatrixLowerBoundOf(const double* d, int m, double target, int steps, double* work, Product&& product) {
+    const double ninf = -std::numeric_limits<double>::infinity();
+    if (m <= 0) return ninf;
+    double* z = work;
+    double* y = work + m;
+    double s = ninf;
+    for (int i = 0; i < m; ++i) {
+        z[i] = 1.0;
+        s = std::max(s, d[i]);
+    }
+    if (!std::isfinite(s)) return ninf;
+    double best = ninf;
+    for (int step = 0; step <= steps; ++step) {
+        if (!product(static_cast<const double*>(z), y)) return ninf;  // not a Z-matrix (or NaN)
+        // mu = min_i (d_i - (O z)_i / z_i), every step rounded toward a smaller mu.
+        double mu = std::numeric_limits<double>::infinity(), zmax = 0.0;
+        for (int i = 0; i < m; ++i) {
+            // 1e-290 covers the underflow of the products (entries here are O(1), z_i >= 1e-150).
+            const double q = inflated((inflated(y[i], m) + 1e-290) / z[i], 1.0);
+            const double t = d[i] - q;
+            mu = std::min(mu, t - gammaUpper(1.0) * std::abs(t));
+        }
+        if (!std::isfinite(mu)) return best;
+        best = std::max(best, mu);
+        if (best >= target || step == steps) break;
+        // z <- C z = (s - d_i) z_i + (O z)_i, scaled to max 1 (a positive scaling changes no ratio).
+        for (int i = 0; i < m; ++i) {
+            z[i] = (s - d[i]) * z[i] + y[i];
+            zmax = std::max(zmax, z[i]);
+        }
+        if (!(zmax > 0.0) || !std::isfinite(zmax)) break;
+        const double scale = 1.0 / zmax;
+        for (int i = 0; i < m; ++i) {
+            z[i] *= scale;
+            if (!(z[i] > 1e-150)) return best;  // z must stay positive (and its quotients finite)
+        }
+    }
+    return best;
+}
 
 }  // namespace detail
 }  // namespace fisheyetri
