@@ -41,6 +41,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_uncertainty.cpp
   test_certificate_export.cpp
   test_certificate_factored.cpp
+  test_certificate_pattern.cpp
   test_per_track_cost.cpp
 )
 # The files that hold a test with "Thread" in its suite or test name (GoogleTest's filter *Thread*),
