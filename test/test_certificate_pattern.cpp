@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "algebraic.hpp"
@@ -147,4 +148,67 @@ TEST(CertificatePattern, DecidesAsTheDensePairLoopBitForBitOnEveryBranch) {
         EXPECT_GT(reached[s][0] + reached[s][1], 0) << kProofName[s] << " never reached";
         EXPECT_GT(reached[s][1], 0) << kProofName[s] << " never certified";
     }
+}
+
+// The envelope Cholesky computes every entry of the dense factorization of choleskyProvesShiftedPd()
+// on the same matrix (band b plus a dense border of h rows: the pattern's arrowhead), bit for bit,
+// and zeros elsewhere; on matrices shifted to within a few ulps of singular, or past it, the two
+// succeed or fail together.
+TEST(SkylineCholesky, FactorsAnArrowheadWithTheDenseFactorizationsBits) {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    int compared = 0, failedTogether = 0, succeeded = 0;
+    for (int trial = 0; trial < 60; ++trial) {
+        const int m = 6 + trial % 37, band = 1 + trial % 5, border = trial % 4;
+        std::vector<int> first(m);
+        for (int i = 0; i < m; ++i) first[i] = i >= m - border ? 0 : std::max(0, i - band);
+        std::vector<double> dense(static_cast<size_t>(m) * m, 0.0);
+        for (int i = 0; i < m; ++i)
+            for (int j = first[i]; j < i; ++j) dense[static_cast<size_t>(i) * m + j] = unit(rng);
+        // The diagonal: 1 plus the off-diagonal row sums (positive definite); one trial in three
+        // 0.2 plus 0.3 of them (mostly indefinite), one in three shifted down to lambda_min within
+        // 1e-13 lambda_min of 0, either side (the edge, where the rounding decides).
+        std::vector<double> rowSum(m, 0.0);
+        for (int i = 0; i < m; ++i)
+            for (int j = 0; j < i; ++j) {
+                rowSum[i] += std::abs(dense[static_cast<size_t>(i) * m + j]);
+                rowSum[j] += std::abs(dense[static_cast<size_t>(i) * m + j]);
+            }
+        for (int i = 0; i < m; ++i) dense[static_cast<size_t>(i) * m + i] = (trial % 3 == 0 ? 0.2 : 1.0) + rowSum[i] * (trial % 3 == 0 ? 0.3 : 1.0);
+        if (trial % 3 == 1) {
+            Eigen::MatrixXd full(m, m);
+            for (int i = 0; i < m; ++i)
+                for (int j = 0; j <= i; ++j) full(i, j) = full(j, i) = dense[static_cast<size_t>(i) * m + j];
+            const double lambdaMin = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(full, Eigen::EigenvaluesOnly).eigenvalues()(0);
+            const double shift = lambdaMin * (1.0 + (trial % 2 ? 1e-13 : -1e-13));
+            for (int i = 0; i < m; ++i) dense[static_cast<size_t>(i) * m + i] -= shift;
+        }
+        detail::SkylineMatrix sky;
+        sky.shape(first.data(), m);
+        for (int i = 0; i < m; ++i)
+            for (int j = first[i]; j <= i; ++j) sky.at(i, j) = dense[static_cast<size_t>(i) * m + j];
+        std::vector<double> factor = dense;
+        const bool denseOk = std::isfinite(detail::choleskyProvesShiftedPd(factor.data(), m, 0.0, 0.0));
+        const bool skyOk = sky.factor();
+        EXPECT_EQ(denseOk, skyOk) << "trial " << trial;
+        if (!denseOk) {
+            failedTogether += !skyOk;
+            continue;
+        }
+        ++succeeded;
+        for (int i = 0; i < m; ++i)
+            for (int j = 0; j <= i; ++j) {
+                const double f = factor[static_cast<size_t>(i) * m + j];
+                if (j < first[i]) {
+                    EXPECT_EQ(f, 0.0) << "fill outside the envelope at " << i << "," << j;
+                } else {
+                    EXPECT_EQ(bitsOf(sky.at(i, j)), bitsOf(f)) << "trial " << trial << " entry " << i << "," << j;
+                    ++compared;
+                }
+            }
+    }
+    std::printf("[ skyline ] %d factors compared entry by entry (%d entries), %d failed in both\n", succeeded, compared,
+                failedTogether);
+    EXPECT_GT(succeeded, 20);
+    EXPECT_GT(failedTogether, 3);
 }
