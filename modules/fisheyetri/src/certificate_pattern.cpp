@@ -70,12 +70,11 @@ double deltaInIndexOrder(int m, Diagonal&& diagonal, LowerRow&& lowerRow, double
 }
 
 /** Row k of L's block at (row view b, column view a), a < b, in the dense layout (fillL():
- * l_ab [d_ab]_x with d = fl(fl(c_b - c_a) l_ab) = [[0, -d3, d2], [d3, 0, -d1], [-d2, d1, 0]]),
- * column c. */
-inline double blockEntry(const Eigen::Vector3d& d, int k, int c) {
-    static constexpr int kSign[3][3] = {{0, -1, 1}, {1, 0, -1}, {-1, 1, 0}};
-    static constexpr int kAxis[3][3] = {{0, 2, 1}, {2, 0, 0}, {1, 0, 0}};
-    return kSign[k][c] == 0 ? 0.0 : (kSign[k][c] > 0 ? d(kAxis[k][c]) : -d(kAxis[k][c]));
+ * l_ab [d_ab]_x with d = fl(fl(c_b - c_a) l_ab) = [[0, -d3, d2], [d3, 0, -d1], [-d2, d1, 0]]). */
+inline void blockRow(const Eigen::Vector3d& d, int k, double row[3]) {
+    if (k == 0) row[0] = 0.0, row[1] = -d.z(), row[2] = d.y();
+    else if (k == 1) row[0] = d.z(), row[1] = 0.0, row[2] = -d.x();
+    else row[0] = -d.y(), row[1] = d.x(), row[2] = 0.0;
 }
 
 /** The shift proofs' matrices on a pattern: the comparison matrix and L - tau I by their pairs,
@@ -164,8 +163,9 @@ public:
                 const int b = r / 3, k = r % 3;
                 for (int s = pw.lowerStart[b]; s < pw.lowerStart[b + 1]; ++s) {
                     const int a = pw.lowerPartner[s];
-                    const Eigen::Vector3d& d = pw.d[pw.lowerPair[s]];
-                    for (int c = 0; c < 3; ++c) add(3 * a + c, blockEntry(d, k, c));
+                    double row[3];
+                    blockRow(pw.d[pw.lowerPair[s]], k, row);
+                    for (int c = 0; c < 3; ++c) add(3 * a + c, row[c]);
                 }
             },
             gammaUpper(2.0), gammaUpper(1.0), pw_.rowSum.data());
@@ -179,12 +179,14 @@ public:
         // after b the lower triangle holds X^T there (entry (k, c) of X^T is X's (c, k)).
         forPairs([&](int a, int b, int t) {
             const int ra = p_.rank[a], rb = p_.rank[b];
-            const Eigen::Vector3d& d = pw_.d[t];
-            for (int k = 0; k < 3; ++k)
+            for (int k = 0; k < 3; ++k) {
+                double row[3];
+                blockRow(pw_.d[t], k, row);
                 for (int c = 0; c < 3; ++c) {
-                    if (rb > ra) A.at(3 * rb + k, 3 * ra + c) = blockEntry(d, k, c);
-                    else A.at(3 * ra + k, 3 * rb + c) = blockEntry(d, c, k);
+                    if (rb > ra) A.at(3 * rb + k, 3 * ra + c) = row[c];
+                    else A.at(3 * ra + c, 3 * rb + k) = row[c];
                 }
+            }
         });
         return A.factor() ? delta : std::numeric_limits<double>::infinity();
     }

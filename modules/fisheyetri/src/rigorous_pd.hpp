@@ -113,11 +113,11 @@ inline double interleavedDot(const double* a, const double* b, int k0, int n) {
     const int blocked = n - n % 4;
     int k = k0;
     if (k < blocked) {
-        for (; k % 4 != 0; ++k) {  // up to the next multiple of 4 (never past blocked)
-            const double t = a[k] * b[k];
-            if (k % 4 == 1) s1 += t;
-            else if (k % 4 == 2) s2 += t;
-            else s3 += t;
+        switch (k & 3) {  // up to the next multiple of 4 (never past blocked); k >= 0
+            case 1: s1 += a[k] * b[k]; ++k; [[fallthrough]];
+            case 2: s2 += a[k] * b[k]; ++k; [[fallthrough]];
+            case 3: s3 += a[k] * b[k]; ++k; break;
+            default: break;
         }
         for (; k + 4 <= blocked; k += 4) {
             s0 += a[k] * b[k];

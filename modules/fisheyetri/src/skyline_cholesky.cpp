@@ -22,28 +22,37 @@ void SkylineMatrix::shape(const int* first, int m) {
         offset_[i + 1] = offset_[i] + static_cast<std::size_t>(i - first_[i] + 1);
     }
     data_.resize(offset_[m]);
-    inverse_.resize(m);
-    setZero();
+    // Column j's rows below the diagonal: the i > j with first[i] <= j, ascending (a counting
+    // sort of the envelope by column).
+    columnStart_.assign(static_cast<std::size_t>(m) + 1, 0);
+    for (int i = 0; i < m; ++i)
+        for (int j = first_[i]; j < i; ++j) ++columnStart_[j + 1];
+    for (int j = 0; j < m; ++j) columnStart_[j + 1] += columnStart_[j];
+    columnRows_.resize(columnStart_[m]);
+    fill_.assign(columnStart_.begin(), columnStart_.end() - 1);
+    for (int i = 0; i < m; ++i)
+        for (int j = first_[i]; j < i; ++j) columnRows_[fill_[j]++] = i;
 }
 
 void SkylineMatrix::setZero() { std::fill(data_.begin(), data_.begin() + static_cast<std::ptrdiff_t>(offset_[m_]), 0.0); }
 
 bool SkylineMatrix::factor() {
-    for (int i = 0; i < m_; ++i) {
-        const int fi = first_[i];
-        // Row i indexed by its absolute column k: ri[k], fi <= k <= i (ri stays inside data_:
-        // offset_[i] >= i >= fi, every earlier row holding at least one entry).
-        double* ri = data_.data() + offset_[i] - fi;
-        for (int j = fi; j < i; ++j) {
-            const int fj = first_[j];
-            const double* rj = data_.data() + offset_[j] - fj;
-            ri[j] = (ri[j] - interleavedDot(ri, rj, std::max(fi, fj), j)) * inverse_[j];
-        }
-        const double s = ri[i] - interleavedDot(ri, ri, fi, i);
+    // Column by column as the dense factorization (its entries of a column are independent, which
+    // keeps the pipeline full; row by row each entry waited for its left neighbour).
+    for (int j = 0; j < m_; ++j) {
+        const int fj = first_[j];
+        // Row j indexed by its absolute column k: rj[k], fj <= k <= j (rj stays inside data_:
+        // offset_[j] >= j >= fj, every earlier row holding at least one entry).
+        double* rj = data_.data() + offset_[j] - fj;
+        const double s = rj[j] - interleavedDot(rj, rj, fj, j);
         if (!(s > 0.0)) return false;
-        const double d = std::sqrt(s);
-        inverse_[i] = 1.0 / d;
-        ri[i] = d;
+        const double d = std::sqrt(s), inv = 1.0 / d;
+        rj[j] = d;
+        for (int c = columnStart_[j]; c < columnStart_[j + 1]; ++c) {
+            const int i = columnRows_[c], fi = first_[i];
+            double* ri = data_.data() + offset_[i] - fi;
+            ri[j] = (ri[j] - interleavedDot(ri, rj, std::max(fi, fj), j)) * inv;
+        }
     }
     for (int i = 0; i < m_; ++i)
         if (!std::isfinite(at(i, i))) return false;

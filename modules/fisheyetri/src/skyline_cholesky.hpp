@@ -24,15 +24,17 @@ namespace detail {
  * the inner product of r_ij the products with k < max(first[i], first[j]) are then exact zeros,
  * and interleavedDot(., ., k0, n) started at k0 = max(first[i], first[j]) assigns every other k
  * to the same partial sum as the dense one does, so it returns the same bits (a zero term leaves
- * a partial sum's bits unchanged). factor() computes the entries row by row instead of column by
- * column, each from the same operands by the same operations, so every stored entry of the
+ * a partial sum's bits unchanged). factor() visits the columns in the same order, and in column
+ * j only the rows whose envelope holds j, each entry from the same operands by the same
+ * operations, so every stored entry of the
  * factor, and the first pivot that is not positive (if any), are the dense factorization's of the
- * same matrix (test_skyline_cholesky: bit for bit). Cost: sum over the envelope's entries (i, j)
+ * same matrix (test_certificate_pattern, SkylineCholesky.*: bit for bit). Cost: sum over the envelope's entries (i, j)
  * of j - max(first[i], first[j]), O(m w^2) for an envelope of width w; storage sum_i (i - first[i]
  * + 1). */
 class SkylineMatrix {
 public:
-    /** Shape from first[0 .. m) (first[i] <= i; first[i] < 0 is taken as 0); every entry zero. */
+    /** Shape from first[0 .. m) (first[i] <= i; first[i] < 0 is taken as 0); the entries are
+     * unspecified until setZero(). */
     void shape(const int* first, int m);
     int size() const { return m_; }
     int first(int i) const { return first_[i]; }
@@ -51,7 +53,8 @@ private:
     int m_ = 0;
     std::vector<int> first_;
     std::vector<std::size_t> offset_;  //!< row i at data_[offset_[i]], m + 1 entries
-    std::vector<double> data_, inverse_;
+    std::vector<int> columnStart_, columnRows_, fill_;  //!< column j's rows i > j in the envelope
+    std::vector<double> data_;
 };
 
 }  // namespace detail
