@@ -107,18 +107,22 @@ double shiftedPdDeltaFromSums(double trace, double eMax, int m);
  * sums s_(k mod 4) over the k below the largest multiple of 4 <= n, the remaining k in s_0, then
  * (s_0 + s_1) + (s_2 + s_3) (a term that is an exact zero leaves a partial sum's bits as they are:
  * x + (+-0) = x for x != -0, and no partial sum is -0). For the envelope Cholesky
- * (skyline_cholesky.hpp), which skips the zeros. */
+ * (skyline_cholesky.hpp), which skips the zeros. a[k] and b[k] must be readable for k from k0
+ * rounded down to a multiple of 4 (when k0 is below the largest multiple of 4 <= n). */
 inline double interleavedDot(const double* a, const double* b, int k0, int n) {
     double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
     const int blocked = n - n % 4;
     int k = k0;
     if (k < blocked) {
-        switch (k & 3) {  // up to the next multiple of 4 (never past blocked); k >= 0
-            case 1: s1 += a[k] * b[k]; ++k; [[fallthrough]];
-            case 2: s2 += a[k] * b[k]; ++k; [[fallthrough]];
-            case 3: s3 += a[k] * b[k]; ++k; break;
-            default: break;
-        }
+        // The block of 4 holding k0, its terms below k0 replaced by +0 (selected, not multiplied:
+        // a[k], b[k] below k0 may be any double; they are read, in bounds of the caller's arrays
+        // by the contract below, but not used), without a branch on k0's alignment.
+        const int kb = k0 - (k0 & 3);
+        s0 += kb >= k0 ? a[kb] * b[kb] : 0.0;
+        s1 += kb + 1 >= k0 ? a[kb + 1] * b[kb + 1] : 0.0;
+        s2 += kb + 2 >= k0 ? a[kb + 2] * b[kb + 2] : 0.0;
+        s3 += a[kb + 3] * b[kb + 3];
+        k = kb + 4;
         for (; k + 4 <= blocked; k += 4) {
             s0 += a[k] * b[k];
             s1 += a[k + 1] * b[k + 1];
