@@ -212,3 +212,42 @@ TEST(SkylineCholesky, FactorsAnArrowheadWithTheDenseFactorizationsBits) {
     EXPECT_GT(succeeded, 20);
     EXPECT_GT(failedTogether, 3);
 }
+
+// A pattern of another track, one whose pairs are out of order, or a non-finite multiplier in P
+// gives no bound (a non-finite one outside P is not read).
+TEST(CertificatePattern, AForeignOrMalformedPatternOrANonFiniteMultiplierGivesNoBound) {
+    const std::vector<Case> cases = forwardCases(2, 0.02, 29);
+    ASSERT_EQ(cases.size(), 2u);
+    const Case& c = cases[0];
+    const int n = c.rays.size();
+    const detail::MultiplierPattern p = detail::bandPlusHubsPattern(c.rays, 2, 1);
+    std::vector<double> frobenius, cosine;
+    detail::CertificateStats st;
+    detail::lagrangianBoundWithTerms(c.rays, c.x, nullptr, detail::CertificateOptions(), &st, &cosine, &frobenius);
+    ASSERT_FALSE(frobenius.empty());
+    const std::vector<double> l = masked(frobenius, p);
+    const detail::CertificateOptions o;
+    ASSERT_TRUE(std::isfinite(detail::lagrangianBoundWithPattern(c.rays, c.x, l.data(), p, o).residualLowerBound));
+    // Another track's pattern (another n), and the pairs of one row swapped.
+    detail::MultiplierPattern other = detail::bandPlusHubsPattern(cases[1].rays, 2, 1);
+    other.n = cases[1].rays.size();
+    if (other.n != n) EXPECT_FALSE(std::isfinite(detail::lagrangianBoundWithPattern(c.rays, c.x, l.data(), other, o).residualLowerBound));
+    detail::MultiplierPattern swapped = p;
+    ASSERT_GE(swapped.rowStart[1] - swapped.rowStart[0], 2);
+    std::swap(swapped.cols[0], swapped.cols[1]);
+    EXPECT_FALSE(std::isfinite(detail::lagrangianBoundWithPattern(c.rays, c.x, l.data(), swapped, o).residualLowerBound));
+    // NaN in P: no bound; NaN outside P: not read.
+    std::vector<double> bad = l;
+    bad[static_cast<size_t>(0) * n + p.cols[0]] = std::nan("");
+    EXPECT_FALSE(std::isfinite(detail::lagrangianBoundWithPattern(c.rays, c.x, bad.data(), p, o).residualLowerBound));
+    bad = l;
+    int outside = -1;
+    for (int i = 0; i < n && outside < 0; ++i)
+        for (int j = i + 1; j < n && outside < 0; ++j)
+            if (!p.has(i, j)) outside = i * n + j;
+    ASSERT_GE(outside, 0);
+    bad[outside] = std::nan("");
+    const detail::CertificateBound a = detail::lagrangianBoundWithPattern(c.rays, c.x, bad.data(), p, o);
+    const detail::CertificateBound b = detail::lagrangianBoundWithPattern(c.rays, c.x, l.data(), p, o);
+    EXPECT_EQ(bitsOf(a.residualLowerBound), bitsOf(b.residualLowerBound));
+}
