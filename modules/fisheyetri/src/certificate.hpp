@@ -119,6 +119,10 @@ struct CertificateStats {
  *      rounded up; certified iff f(x*)_up - lower <= relTol f(x*)_down + absTol, both sides
  *      rounded toward failure. Protocol (10080 instances): the same 10080 certified as with the
  *      plain double comparisons before (10060 by this certificate, 20 by certificate 2).
+ *  On a sparse pattern (lagrangianBoundWithPattern()) (1)-(5) are computed from the same terms in
+ *  the same order (the omitted pairs' terms are signed zeros), so every bound above holds as
+ *  written (its counts n, N = n(n+1)/2 still bound the terms summed); the Cholesky factorizations
+ *  of (1) run on a symmetric permutation of the same stored matrix (header there).
  * Factored path (n >= 6, minimum-Frobenius multipliers, no multipliers asked back; O(n)). The
  * multipliers are the exact reals l_ij = q_i.v_j + v_i.q_j - v_i^T Ns v_j of the stored q_i, v_i
  * and Ns = fl((N + N^T)/2) (exactly symmetric: fl(a + b) = fl(b + a)), never formed; the pair
