@@ -12,11 +12,15 @@
 // alternating order in one process: the ratio of their means is the test's saving, free of the
 // machine's drift between runs. With --dump FILE, one line per
 // track and method (status, exact, certifiedBy, point and residual in hex, inliers) to compare
-// two builds' outcomes bit for bit (diff the files).
+// two builds' outcomes bit for bit (diff the files). --sparse-ab runs AUTO with the sparse-first
+// weighted multipliers (AutoOptions::sparseWeightedFirst, AUTO+sp) and without them (AUTO-sp), in
+// alternating order, and prints per bin the weighted attempts per track (sparse tried / certified,
+// full tried / certified; auto_method.hpp WeightedCascadeCounters); --sparse-pattern B K sets the
+// pattern (band B + K hubs at each end), --no-sparse turns the sparse attempt off.
 //
 // Usage: bench_consensus_cost [tracks=1000] [seed=1] [--consensus DEG=2] [--lens wide|fisheye|both]
 //                             [--jitter J] [--rays FILE] [--dump FILE] [--auto-only] (for a profile)
-//                             [--one-pass-ab]
+//                             [--one-pass-ab] [--sparse-ab] [--sparse-pattern B K] [--no-sparse]
 //   nice build/bench/bench_consensus_cost 1000 1 --consensus 2 --lens wide
 //   nice build/bench/bench_consensus_cost --rays /work/models/softmurata+BundleAdjustment.rays.txt
 #include <algorithm>
@@ -31,6 +35,7 @@
 #include "bench_clock.hpp"
 #include "consensus/restart_screen.hpp"
 #include "consensus/robust_point.hpp"
+#include "auto_method.hpp"
 #include "forward_tracks.hpp"
 #include "opencv2/fisheyetri.hpp"
 
@@ -46,6 +51,7 @@ struct Bin {
     detail::RobustPointCounters count[2];
     detail::RestartScreenCounters screen;  // AUTO's
     detail::RestartScreenCounters screenOff;  // --one-pass-ab: AUTO-1pass's
+    detail::WeightedCascadeCounters cascade[2];  // per method (AUTO+sp, AUTO-sp with --sparse-ab)
 };
 
 void add(detail::RobustPointCounters* to, const detail::RobustPointCounters& c) {
@@ -68,7 +74,8 @@ int main(int argc, char** argv) {
     uint64_t seed = 1;
     double consensusDeg = 2.0;
     std::string lensArg = "both", raysFile, dumpFile;
-    bool autoOnly = false, oneAb = false, invAb = false, moveAb = false;
+    bool autoOnly = false, oneAb = false, invAb = false, moveAb = false, sparseAb = false, noSparse = false;
+    int sparseBand = -1, sparseHubs = -1;
     int positional = 0;
     forward_tracks::Settings settings;
     for (int a = 1; a < argc; ++a) {
@@ -81,6 +88,10 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[a], "--inverse-depth-ab")) invAb = true, oneAb = false;
         else if (!std::strcmp(argv[a], "--move-on-ab")) moveAb = true, oneAb = invAb = false;
         else if (!std::strcmp(argv[a], "--jitter") && a + 1 < argc) settings.jitter = std::atof(argv[++a]);
+        else if (!std::strcmp(argv[a], "--sparse-ab")) sparseAb = true, oneAb = invAb = moveAb = false;
+        else if (!std::strcmp(argv[a], "--no-sparse")) noSparse = true;
+        else if (!std::strcmp(argv[a], "--sparse-pattern") && a + 2 < argc)
+            sparseBand = std::atoi(argv[a + 1]), sparseHubs = std::atoi(argv[a + 2]), a += 2;
         else if (positional == 0) tracks = std::atoi(argv[a]), ++positional;
         else seed = std::strtoull(argv[a], nullptr, 10), ++positional;
     }
@@ -92,7 +103,11 @@ int main(int argc, char** argv) {
     params[0].method = ft::METHOD_AUTO;
     params[1].method = ft::METHOD_ALGEBRAIC;
     params[0].maxAngularError = params[1].maxAngularError = consensusDeg * M_PI / 180.0;
-    const detail::SolverOptions options[2] = {detail::solverOptionsOf(params[0]), detail::solverOptionsOf(params[1])};
+    detail::SolverOptions options[2] = {detail::solverOptionsOf(params[0]), detail::solverOptionsOf(params[1])};
+    if (sparseBand >= 0) options[0].automatic.sparseBand = sparseBand, options[0].automatic.sparseHubs = sparseHubs;
+    if (noSparse) options[0].automatic.sparseWeightedFirst = false;
+    detail::SolverOptions withoutSparse = options[0];
+    withoutSparse.automatic.sparseWeightedFirst = false;
     std::vector<forward_tracks::Track> fileTracks;
     if (!raysFile.empty()) {
         if (!forward_tracks::readRaysFile(raysFile, &fileTracks)) {
@@ -114,6 +129,10 @@ int main(int argc, char** argv) {
     if (oneAb) names[0] = "AUTO+1pass", names[1] = "AUTO-1pass";
     if (invAb) names[0] = "AUTO+0b", names[1] = "AUTO-0b";
     if (moveAb) names[0] = "AUTO+guess", names[1] = "AUTO-guess";
+    if (sparseAb) names[0] = "AUTO+sp", names[1] = "AUTO-sp";
+    if (sparseAb || sparseBand >= 0)
+        std::printf("sparse-first pattern: band %d + %d hubs at each end%s\n", options[0].automatic.sparseBand,
+                    options[0].automatic.sparseHubs, options[0].automatic.sparseWeightedFirst ? "" : " (off)");
     for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE}) {
         if (lensArg == "wide" && lens != forward_tracks::WIDE_ANGLE) continue;
         if (lensArg == "fisheye" && lens != forward_tracks::FISHEYE) continue;
@@ -129,6 +148,7 @@ int main(int argc, char** argv) {
             double dt[2] = {0.0, 0.0};
             detail::RobustPointCounters c[2];
             detail::RestartScreenCounters sc, scOff;
+            detail::WeightedCascadeCounters wc[2];
             for (int q = 0; q < 2; ++q) {
                 const int m = (k % 2 == 0) ? q : 1 - q;  // alternate the order
                 if (oneAb || invAb || moveAb) {  // AUTO with step 1's one-pass test, step 0b or the move-on guess (m = 0) and without it (m = 1)
@@ -148,10 +168,13 @@ int main(int argc, char** argv) {
                 if (autoOnly && m == 1) continue;
                 detail::robustPointCounters() = detail::RobustPointCounters();
                 detail::restartScreenCounters() = detail::RestartScreenCounters();
+                detail::weightedCascadeCounters() = detail::WeightedCascadeCounters();
                 const double c0 = cpuSeconds();
-                detail::solveRobustPoint(rays, params[m], options[m], "bench", &rec[m]);
+                if (sparseAb) detail::solveRobustPoint(rays, params[0], m == 0 ? options[0] : withoutSparse, "bench", &rec[m]);
+                else detail::solveRobustPoint(rays, params[m], options[m], "bench", &rec[m]);
                 dt[m] = cpuSeconds() - c0;
                 c[m] = detail::robustPointCounters();
+                wc[m] = detail::weightedCascadeCounters();
                 if (m == 0) sc = detail::restartScreenCounters();
             }
             if (out) dump(out, lens, k, 0, rec[0]), dump(out, lens, k, 1, rec[1]);
@@ -161,6 +184,8 @@ int main(int argc, char** argv) {
                 for (int m = 0; m < 2; ++m) {
                     b.sum[m] += dt[m], b.worst[m] = std::max(b.worst[m], dt[m]);
                     add(&b.count[m], c[m]);
+                    b.cascade[m].sparseTried += wc[m].sparseTried, b.cascade[m].sparseCertified += wc[m].sparseCertified;
+                    b.cascade[m].fullTried += wc[m].fullTried, b.cascade[m].fullCertified += wc[m].fullCertified;
                 }
                 b.screen.byBound += sc.byBound, b.screen.byDowndate += sc.byDowndate;
                 b.screen.bySolve += sc.bySolve, b.screen.notDecided += sc.notDecided;
@@ -182,6 +207,12 @@ int main(int argc, char** argv) {
                             names[w], 1e3 * b.sum[w] / m, 1e3 * b.worst[w], b.count[w].fullSolves / m,
                             b.count[w].exploreSolves / m, b.count[w].hypotheses / m, b.count[w].restartsRun / m,
                             b.count[w].restartsScreened / m);
+            for (int w = 0; w < (sparseAb ? 2 : 1); ++w)
+                std::printf("    %-9s weighted attempts per track: sparse %.3f tried, %.3f certified; full %.3f tried, %.3f certified\n",
+                            names[w], b.cascade[w].sparseTried / m, b.cascade[w].sparseCertified / m, b.cascade[w].fullTried / m,
+                            b.cascade[w].fullCertified / m);
+            if (sparseAb && b.sum[1] > 0)
+                std::printf("    AUTO+sp / AUTO-sp mean CPU per track: %.4f\n", b.sum[0] / b.sum[1]);
             std::printf("    %-9s at-point solves without certificates (moving on) %.3f per track, deferred sets solved again %.3f\n",
                         names[0], b.count[0].movedOnUncertified / m, b.count[0].deferredRedone / m);
             if (moveAb)

@@ -92,6 +92,7 @@ int main(int argc, char** argv) {
     uint64_t seed = 1;
     double consensusDeg = 0.0;
     bool diagnose = false, before = false, profile = false, unscreened = false, layers = false, kinds = false;
+    int sparseBand = detail::AutoOptions().sparseBand, sparseHubs = detail::AutoOptions().sparseHubs;  // --profile
     std::string lensArg = "both", raysFile;
     int positional = 0;
     forward_tracks::Settings settings;
@@ -103,6 +104,8 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[a], "--layers")) layers = true;
         else if (!std::strcmp(argv[a], "--profile")) profile = true;
         else if (!std::strcmp(argv[a], "--kinds")) kinds = true;
+        else if (!std::strcmp(argv[a], "--sparse-pattern") && a + 2 < argc)
+            sparseBand = std::atoi(argv[a + 1]), sparseHubs = std::atoi(argv[a + 2]), a += 2;
         else if (!std::strcmp(argv[a], "--lens") && a + 1 < argc) lensArg = argv[++a];
         else if (!std::strcmp(argv[a], "--rays") && a + 1 < argc) raysFile = argv[++a];
         else if (!std::strcmp(argv[a], "--jitter") && a + 1 < argc) settings.jitter = std::atof(argv[++a]);
@@ -121,7 +124,8 @@ int main(int argc, char** argv) {
         forward_tracks::Settings ps = settings;
         for (int n : {12, 20, 30, 40}) {
             ps.minViews = ps.maxViews = n;
-            double tLocal = 0, t1 = 0, tw = 0, ti = 0, twm = 0, tAuto = 0;
+            double tLocal = 0, t1 = 0, tw = 0, ti = 0, twm = 0, tAuto = 0, tsp = 0, tcas = 0;
+            int csp = 0, ccas = 0, sparseTracks = 0;
             int autoCertified = 0, collinear = 0, cf = 0;
             double tf = 0;
             int c1 = 0, cw = 0, ci = 0, count = 0;
@@ -146,6 +150,28 @@ int main(int argc, char** argv) {
                 c0 = cpuSeconds();
                 for (int r = 0; r < reps; ++r) cw += (r == 0) * detail::weightedLagrangianBoundAt(p.rays, e.point, detail::CertificateOptions()).certified;
                 tw += (cpuSeconds() - c0) / reps;
+                {
+                    // The sparse-first attempt (pattern built inside the timing, as METHOD_AUTO does),
+                    // and the cascade: sparse, then the full weighted multipliers when it fails.
+                    const int nv = p.size();
+                    detail::MultiplierPattern pat;
+                    c0 = cpuSeconds();
+                    for (int r = 0; r < reps; ++r) {
+                        detail::assignBandPlusHubsPattern(p.rays, sparseBand, sparseHubs, &pat);
+                        csp += (r == 0) * detail::sparseWeightedLagrangianBoundAt(p.rays, e.point, pat, detail::CertificateOptions()).certified;
+                    }
+                    tsp += (cpuSeconds() - c0) / reps;
+                    sparseTracks += pat.pairCount() < nv * (nv - 1) / 2;
+                    c0 = cpuSeconds();
+                    for (int r = 0; r < reps; ++r) {
+                        detail::assignBandPlusHubsPattern(p.rays, sparseBand, sparseHubs, &pat);
+                        bool ok = pat.pairCount() < nv * (nv - 1) / 2 &&
+                                  detail::sparseWeightedLagrangianBoundAt(p.rays, e.point, pat, detail::CertificateOptions()).certified;
+                        if (!ok) ok = detail::weightedLagrangianBoundAt(p.rays, e.point, detail::CertificateOptions()).certified;
+                        ccas += (r == 0) * ok;
+                    }
+                    tcas += (cpuSeconds() - c0) / reps;
+                }
                 {
                     detail::CertificateStats ws;
                     detail::weightedLagrangianBoundAt(p.rays, e.point, detail::CertificateOptions(), &ws);
@@ -191,6 +217,11 @@ int main(int argc, char** argv) {
             std::printf("  n=%d: METHOD_AUTO without the SDP %.1f us (certifies %d; %d tracks nearly collinear, weighted first), "
                         "of which the weighted multipliers' solve %.1f us; certificate 1's factored path alone %.1f us (proves %d)\n",
                         n, 1e6 * tAuto / count, autoCertified, collinear, 1e6 * twm / count, 1e6 * tf / count, cf);
+            std::printf("  n=%d: sparse-first (band %d + %d hubs, %d tracks sparse): the sparse attempt %.1f us (proves %d), "
+                        "sparse then full on failure %.1f us (proves %d), against the full weighted multipliers %.1f us (prove %d): "
+                        "ratio %.3f\n",
+                        n, sparseBand, sparseHubs, sparseTracks, 1e6 * tsp / count, csp, 1e6 * tcas / count, ccas, 1e6 * tw / count, cw,
+                        tcas / tw);
             std::printf("  n=%d: the weighted decision's lambda_min(L) bound proved by Gershgorin %d, Collatz-Wielandt %d, the n x n "
                         "comparison Cholesky %d, the 3n x 3n Cholesky %d, none %d\n",
                         n, shiftProofs[detail::CertificateStats::GERSHGORIN] + shiftProofs[detail::CertificateStats::FACTORED_GERSHGORIN],

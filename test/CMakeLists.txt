@@ -36,6 +36,7 @@ set(FISHEYETRI_TEST_SOURCES
   test_rotation.cpp
   test_certificate_weighted.cpp
   test_multiplier_pattern.cpp
+  test_certificate_sparse.cpp
   test_certificate_inverse_depth.cpp
   test_inverse_depth_lipschitz.cpp
   test_uncertainty.cpp

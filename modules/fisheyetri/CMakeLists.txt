@@ -67,6 +67,7 @@ set(FISHEYETRI_SOURCES
   src/rotation.cpp
   src/certificate_weighted.cpp
   src/multiplier_pattern.cpp
+  src/certificate_sparse.cpp
   src/certificate_inverse_depth.cpp
   src/rigorous_pd.cpp
   src/synthetic.cpp

@@ -6,11 +6,18 @@
 #include <cmath>
 
 #include "certificate_inverse_depth.hpp"
+#include "certificate_sparse.hpp"
 #include "certificate_weighted.hpp"
+#include "multiplier_pattern.hpp"
 
 namespace cv {
 namespace fisheyetri {
 namespace detail {
+
+WeightedCascadeCounters& weightedCascadeCounters() {
+    thread_local WeightedCascadeCounters counters;
+    return counters;
+}
 
 Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const AutoOptions& o, SdpTriangulator* sdp,
                    AutoStats* stats) {
@@ -36,10 +43,35 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
     // Forward motion (nearly collinear centres): the weighted multipliers first, as certificate
     // 1's minimum-Frobenius ones rarely prove those points and cost the full Cholesky to fail.
     const bool weightedFirst = o.useWeightedLagrangian && nearlyCollinearCentres(problem.rays);
+    // The sparse pattern's multipliers first (certificate_sparse.hpp), the full ones when they do
+    // not certify: each attempt is decided on its own (either l is a valid choice of multipliers),
+    // so the cascade certifies every point the full ones alone certify, and its bound is the larger.
     const auto weighted = [&]() {
+        WeightedCascadeCounters& counters = weightedCascadeCounters();
+        const int n = problem.size();
+        if (o.sparseWeightedFirst && n >= 3) {
+            thread_local MultiplierPattern pattern;
+            assignBandPlusHubsPattern(problem.rays, o.sparseBand, o.sparseHubs, &pattern);
+            if (pattern.pairCount() < n * (n - 1) / 2) {
+                ++counters.sparseTried;
+                const CertificateBound c1s = sparseWeightedLagrangianBoundAt(problem.rays, out.point, pattern, o.certificate);
+                out.residualLowerBound = std::max(out.residualLowerBound, c1s.residualLowerBound);
+                if (c1s.certified) {
+                    ++counters.sparseCertified;
+                    out.exact = true;
+                    st.certifiedBy = CERTIFIED_LAGRANGIAN;
+                    st.weightedMultipliers = st.sparseMultipliers = true;
+                    st.sparseBand = o.sparseBand;
+                    st.sparseHubs = o.sparseHubs;
+                    return true;
+                }
+            }
+        }
+        ++counters.fullTried;
         const CertificateBound c1w = weightedLagrangianBoundAt(problem.rays, out.point, o.certificate);
         out.residualLowerBound = std::max(out.residualLowerBound, c1w.residualLowerBound);
         if (!c1w.certified) return false;
+        ++counters.fullCertified;
         out.exact = true;
         st.certifiedBy = CERTIFIED_LAGRANGIAN;
         st.weightedMultipliers = true;

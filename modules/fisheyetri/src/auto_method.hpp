@@ -21,6 +21,10 @@ struct AutoStats {
     GaussNewtonStats localStats; //!< and its stats
     int certifiedBy = CERTIFIED_NONE;
     bool weightedMultipliers = false;  //!< certified by certificate 1 with the weighted multipliers
+    /** Of those, by the sparse-first attempt (AutoOptions::sparseWeightedFirst; the pattern's
+     * multipliers); false: by the full weighted multipliers (or not by the weighted ones). */
+    bool sparseMultipliers = false;
+    int sparseBand = 0, sparseHubs = 0;  //!< with sparseMultipliers: the pattern (AutoOptions::sparseBand, sparseHubs)
     bool inverseDepth = false;         //!< certified by the inverse-depth certificate (certifiedBy 2)
     bool sdpRan = false;
     sdp::Info sdpInfo;           //!< when sdpRan
@@ -39,6 +43,13 @@ struct AutoStats {
      * stopped before the expensive steps (the estimate is the local optimum, not exact). */
     bool deferred = false;
 };
+
+/** Per-thread counts of METHOD_AUTO's weighted-multiplier attempts (for the benches): the
+ * sparse-first pattern's tried and certified, the full weighted multipliers' tried and certified. */
+struct WeightedCascadeCounters {
+    long sparseTried = 0, sparseCertified = 0, fullTried = 0, fullCertified = 0;
+};
+WeightedCascadeCounters& weightedCascadeCounters();
 
 /** METHOD_AUTO from the algebraic estimate x0: the local solve, then the first step that proves
  * the point optimal: certificate 1 (Lagrangian), certificate 2 (convexity region), METHOD_SDP

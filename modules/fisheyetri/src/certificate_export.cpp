@@ -8,7 +8,9 @@
 
 #include "certificate.hpp"
 #include "certificate_inverse_depth.hpp"
+#include "certificate_sparse.hpp"
 #include "certificate_weighted.hpp"
+#include "multiplier_pattern.hpp"
 
 namespace cv {
 namespace fisheyetri {
@@ -139,12 +141,12 @@ bool exportInverseDepthCertificate(const PointProblem& problem, const Rays& worl
 
 // ---- The weighted-multiplier certificate (kind CERTIFICATE_WEIGHTED, certificate.hpp (W1)-(W2)).
 
-bool exportWeightedCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
-                               Certificate* out) {
+namespace {
+
+/** exportWeightedCertificate() with the normalized frame's multipliers l (n x n, symmetric). */
+bool exportWeightedCertificateWith(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
+                                   std::vector<double> l, Certificate* out) {
     const int n = problem.size();
-    if (n < 3 || worldRays.size() != n || !x.allFinite()) return false;
-    std::vector<double> l;
-    if (!weightedMultipliersAt(problem.rays, x, &l)) return false;
     // The world frame: d_ij = scale d_ij(normalized), so l / scale keeps L (as for kind 1).
     const Rays world = certificateWorldRays(problem, worldRays);
     const double scale = problem.normalization.scale;
@@ -166,6 +168,26 @@ bool exportWeightedCertificate(const PointProblem& problem, const Rays& worldRay
     c.lowerBound = b.residualLowerBound;
     *out = std::move(c);
     return true;
+}
+
+}  // namespace
+
+bool exportWeightedCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
+                               Certificate* out) {
+    const int n = problem.size();
+    if (n < 3 || worldRays.size() != n || !x.allFinite()) return false;
+    std::vector<double> l;
+    if (!weightedMultipliersAt(problem.rays, x, &l)) return false;
+    return exportWeightedCertificateWith(problem, worldRays, x, std::move(l), out);
+}
+
+bool exportSparseWeightedCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x, int band,
+                                     int hubs, Certificate* out) {
+    const int n = problem.size();
+    if (n < 3 || worldRays.size() != n || !x.allFinite()) return false;
+    std::vector<double> l;
+    if (!sparseWeightedMultipliersAt(problem.rays, x, bandPlusHubsPattern(problem.rays, band, hubs), &l)) return false;
+    return exportWeightedCertificateWith(problem, worldRays, x, std::move(l), out);
 }
 
 // ---- The SDP step's certificate (kind CERTIFICATE_SDP, certificate.hpp (S1)-(S7)).
@@ -346,7 +368,9 @@ bool exportCertificate(const PointProblem& problem, const Rays& worldRays, const
                        const AutoStats& stats, Certificate* out) {
     if (stats.certifiedBy == CERTIFIED_SDP) return exportSdpCertificate(problem, worldRays, x, stats.sdpCertificate, out);
     if (stats.certifiedBy == CERTIFIED_LAGRANGIAN && stats.weightedMultipliers)
-        return exportWeightedCertificate(problem, worldRays, x, out) || exportLagrangianCertificate(problem, worldRays, x, out);
+        return (stats.sparseMultipliers &&
+                exportSparseWeightedCertificate(problem, worldRays, x, stats.sparseBand, stats.sparseHubs, out)) ||
+               exportWeightedCertificate(problem, worldRays, x, out) || exportLagrangianCertificate(problem, worldRays, x, out);
     return exportCertificate(problem, worldRays, x, stats.certifiedBy, out);
 }
 

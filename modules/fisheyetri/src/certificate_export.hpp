@@ -43,6 +43,13 @@ bool exportConvexityCertificate(const PointProblem& problem, const Rays& worldRa
 bool exportWeightedCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
                                Certificate* out);
 
+/** The same with the weighted multipliers restricted to band `band` + `hubs` hubs
+ * (sparseWeightedMultipliersAt(), certificate_sparse.hpp: the ones METHOD_AUTO's sparse-first
+ * attempt decided, AutoStats::sparseMultipliers), zero outside the pattern; kind
+ * CERTIFICATE_WEIGHTED (any symmetric l is a valid one). */
+bool exportSparseWeightedCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x, int band,
+                                     int hubs, Certificate* out);
+
 /** The inverse-depth certificate (certificate_inverse_depth.hpp) at x as a Certificate of kind
  * CERTIFICATE_INVERSE_DEPTH in the world frame: centres, the unit bearings the solve used, the
  * point, the bound and the flattened proof (certificate.hpp), recomputed on the world-frame data
@@ -74,8 +81,9 @@ bool exportCertificate(const PointProblem& problem, const Rays& worldRays, const
                        Certificate* out);
 
 /** The same for METHOD_AUTO's report: certifiedBy 1 with stats.weightedMultipliers exports the
- * weighted certificate (exportWeightedCertificate(); where its world-frame bound does not prove
- * x, the minimum-Frobenius one when that does), the others as above. */
+ * weighted certificate (with stats.sparseMultipliers the sparse pattern's multipliers first,
+ * exportSparseWeightedCertificate(), then exportWeightedCertificate(); where the world-frame bound
+ * does not prove x, the minimum-Frobenius one when that does), the others as above. */
 bool exportCertificate(const PointProblem& problem, const Rays& worldRays, const Eigen::Vector3d& x,
                        const AutoStats& stats, Certificate* out);
 

@@ -9,12 +9,14 @@
 #include "auto_method.hpp"               // METHOD_AUTO's steps and AutoStats
 #include "certificate.hpp"               // certificate 1 (Lagrangian) and 2 (convexity region)
 #include "certificate_inverse_depth.hpp" // the inverse-depth certificate (near-straight paths)
+#include "certificate_sparse.hpp"        // the same restricted to a sparse pattern of view pairs
 #include "certificate_weighted.hpp"      // certificate 1 with baseline-weighted multipliers
 #include "consensus/consensus.hpp"       // the maximum consensus search and its proof
 #include "consensus/robust_point.hpp"    // one point with outlier views (what triangulateRays runs per track)
 #include "gauss_newton.hpp"              // the safeguarded Newton / Gauss-Newton local solve
 #include "lift_pixels.hpp"               // pixels -> world rays
 #include "local_refine.hpp"              // NLopt's constrained local solve
+#include "multiplier_pattern.hpp"        // band b + k hubs patterns of view pairs
 #include "params.hpp"                    // solverOptionsOf: the solvers' options of TriangulationParams
 #include "problem.hpp"                   // PointProblem, Estimate, classify
 #include "rays.hpp"                      // the criterion f, its gradient and Hessian

@@ -90,6 +90,15 @@ struct AutoOptions {
     /** When certificate 1 fails, its inequality again with baseline-weighted multipliers
      * (certificate_weighted.hpp; reported as CERTIFIED_LAGRANGIAN). Default true. */
     bool useWeightedLagrangian = true;
+    /** With useWeightedLagrangian: the weighted multipliers restricted to band sparseBand +
+     * sparseHubs hubs at each end of the track first (certificate_sparse.hpp; O(n b^2) in place of
+     * O(n^3)), and the full weighted multipliers only when that attempt does not certify. Each
+     * attempt is decided on its own, so this only adds certified points; off to A/B it (benches).
+     * Tracks whose pattern holds every pair (2 sparseHubs + sparseBand + 1 >= n) go straight to
+     * the full ones. Default true. */
+    bool sparseWeightedFirst = true;
+    int sparseBand = 4;  //!< b of the sparse-first pattern (multiplier_pattern.hpp)
+    int sparseHubs = 2;  //!< k of the sparse-first pattern: hub views at each end
     /** When certificate 1 fails (both multipliers), the inverse-depth certificate
      * (certificate_inverse_depth.hpp; reported as CERTIFIED_CONVEXITY, a convexity region like
      * certificate 2). Default true. */

@@ -21,12 +21,20 @@ bool MultiplierPattern::has(int i, int j) const {
 
 MultiplierPattern bandPlusHubsPattern(const Rays& rays, int band, int hubsPerEnd) {
     MultiplierPattern p;
+    assignBandPlusHubsPattern(rays, band, hubsPerEnd, &p);
+    return p;
+}
+
+void assignBandPlusHubsPattern(const Rays& rays, int band, int hubsPerEnd, MultiplierPattern* out) {
+    MultiplierPattern& p = *out;
     const int n = rays.size();
     p.n = n;
     band = std::max(band, 0);
     hubsPerEnd = std::max(hubsPerEnd, 0);
     // The track order: projections on the centres' principal direction.
-    std::vector<int> track(n);
+    thread_local std::vector<int> track, trackPos;
+    thread_local std::vector<double> s;
+    track.resize(n);
     std::iota(track.begin(), track.end(), 0);
     if (n >= 2) {
         Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -37,17 +45,23 @@ MultiplierPattern bandPlusHubsPattern(const Rays& rays, int band, int hubsPerEnd
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
         eig.computeDirect(S);
         const Eigen::Vector3d axis = eig.eigenvectors().col(2);
-        std::vector<double> s(n);
+        s.resize(n);
         for (int i = 0; i < n; ++i) s[i] = axis.dot(rays.centers[i] - mean);
-        std::stable_sort(track.begin(), track.end(), [&](int a, int b) { return s[a] < s[b]; });
+        // A stable insertion sort (n <= a few tens; std::stable_sort may allocate its buffer).
+        for (int t = 1; t < n; ++t) {
+            const int v = track[t];
+            int q = t;
+            for (; q > 0 && s[v] < s[track[q - 1]]; --q) track[q] = track[q - 1];
+            track[q] = v;
+        }
     }
     // Positions in the track order: hubs are the first and last k.
     const int k = std::min(hubsPerEnd, n / 2);
-    std::vector<int> trackPos(n);
+    trackPos.resize(n);
     for (int t = 0; t < n; ++t) trackPos[track[t]] = t;
     const auto isHub = [&](int view) { return trackPos[view] < k || trackPos[view] >= n - k; };
     // Elimination order: the non-hubs in track order, then the hubs (first end, then last end).
-    p.order.reserve(n);
+    p.order.clear();
     for (int t = k; t < n - k; ++t) p.order.push_back(track[t]);
     for (int t = 0; t < k; ++t) p.order.push_back(track[t]);
     for (int t = n - k; t < n; ++t) p.order.push_back(track[t]);
@@ -58,12 +72,12 @@ MultiplierPattern bandPlusHubsPattern(const Rays& rays, int band, int hubsPerEnd
     // Pairs: a hub with everyone; two non-hubs when their track positions differ by <= b (the
     // non-hubs' ranks differ by the same amount, as they keep the track order).
     p.rowStart.assign(n + 1, 0);
+    p.cols.clear();
     for (int i = 0; i < n; ++i) {
         for (int j = i + 1; j < n; ++j)
             if (isHub(i) || isHub(j) || std::abs(trackPos[i] - trackPos[j]) <= band) p.cols.push_back(j);
         p.rowStart[i + 1] = static_cast<int>(p.cols.size());
     }
-    return p;
 }
 
 }  // namespace detail

@@ -42,6 +42,11 @@ struct MultiplierPattern {
  * top eigenvector (the centres about their mean); ties in the projection keep index order. */
 MultiplierPattern bandPlusHubsPattern(const Rays& rays, int band, int hubsPerEnd);
 
+/** bandPlusHubsPattern() into *pattern (the same fields, the same values), reusing its vectors'
+ * capacity and per-thread scratch: no allocation once warm (METHOD_AUTO's sparse-first weighted
+ * certificate, certificate_sparse.hpp). */
+void assignBandPlusHubsPattern(const Rays& rays, int band, int hubsPerEnd, MultiplierPattern* pattern);
+
 }  // namespace detail
 }  // namespace fisheyetri
 }  // namespace cv
