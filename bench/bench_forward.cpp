@@ -126,6 +126,8 @@ int main(int argc, char** argv) {
             ps.minViews = ps.maxViews = n;
             double tLocal = 0, t1 = 0, tw = 0, ti = 0, twm = 0, tAuto = 0, tsp = 0, tcas = 0;
             int csp = 0, ccas = 0, sparseTracks = 0;
+            double tpat = 0, tspm = 0;
+            int sparseShift[6] = {0, 0, 0, 0, 0, 0};  // CertificateStats::ShiftProof of the sparse decision
             int autoCertified = 0, collinear = 0, cf = 0;
             double tf = 0;
             int c1 = 0, cw = 0, ci = 0, count = 0;
@@ -162,6 +164,16 @@ int main(int argc, char** argv) {
                     }
                     tsp += (cpuSeconds() - c0) / reps;
                     sparseTracks += pat.pairCount() < nv * (nv - 1) / 2;
+                    c0 = cpuSeconds();
+                    for (int r = 0; r < reps; ++r) detail::assignBandPlusHubsPattern(p.rays, sparseBand, sparseHubs, &pat);
+                    tpat += (cpuSeconds() - c0) / reps;
+                    std::vector<double> sl;
+                    c0 = cpuSeconds();
+                    for (int r = 0; r < reps; ++r) detail::sparseWeightedMultipliersAt(p.rays, e.point, pat, &sl);
+                    tspm += (cpuSeconds() - c0) / reps;
+                    detail::CertificateStats ss;
+                    detail::sparseWeightedLagrangianBoundAt(p.rays, e.point, pat, detail::CertificateOptions(), &ss);
+                    ++sparseShift[std::min(std::max(ss.shiftProof, 0), 5)];
                     c0 = cpuSeconds();
                     for (int r = 0; r < reps; ++r) {
                         detail::assignBandPlusHubsPattern(p.rays, sparseBand, sparseHubs, &pat);
@@ -222,6 +234,13 @@ int main(int argc, char** argv) {
                         "ratio %.3f\n",
                         n, sparseBand, sparseHubs, sparseTracks, 1e6 * tsp / count, csp, 1e6 * tcas / count, ccas, 1e6 * tw / count, cw,
                         tcas / tw);
+            std::printf("  n=%d: the sparse attempt's pattern %.1f us, multipliers %.1f us (with the symmetric copy); its decision's "
+                        "lambda_min(L) bound by Gershgorin %d, Collatz-Wielandt %d, the n x n comparison Cholesky %d, the 3n x 3n "
+                        "Cholesky %d, none %d\n",
+                        n, 1e6 * tpat / count, 1e6 * tspm / count,
+                        sparseShift[detail::CertificateStats::GERSHGORIN] + sparseShift[detail::CertificateStats::FACTORED_GERSHGORIN],
+                        sparseShift[detail::CertificateStats::COLLATZ_WIELANDT], sparseShift[detail::CertificateStats::COMPARISON_CHOLESKY],
+                        sparseShift[detail::CertificateStats::FULL_CHOLESKY], sparseShift[detail::CertificateStats::NONE]);
             std::printf("  n=%d: the weighted decision's lambda_min(L) bound proved by Gershgorin %d, Collatz-Wielandt %d, the n x n "
                         "comparison Cholesky %d, the 3n x 3n Cholesky %d, none %d\n",
                         n, shiftProofs[detail::CertificateStats::GERSHGORIN] + shiftProofs[detail::CertificateStats::FACTORED_GERSHGORIN],

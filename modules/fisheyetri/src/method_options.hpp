@@ -97,7 +97,7 @@ struct AutoOptions {
      * Tracks whose pattern holds every pair (2 sparseHubs + sparseBand + 1 >= n) go straight to
      * the full ones. Default true. */
     bool sparseWeightedFirst = true;
-    int sparseBand = 4;  //!< b of the sparse-first pattern (multiplier_pattern.hpp)
+    int sparseBand = 6;  //!< b of the sparse-first pattern (multiplier_pattern.hpp; chosen by bench_consensus_cost --sparse-ab)
     int sparseHubs = 2;  //!< k of the sparse-first pattern: hub views at each end
     /** When certificate 1 fails (both multipliers), the inverse-depth certificate
      * (certificate_inverse_depth.hpp; reported as CERTIFIED_CONVEXITY, a convexity region like
