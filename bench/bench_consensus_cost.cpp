@@ -16,11 +16,12 @@
 // weighted multipliers (AutoOptions::sparseWeightedFirst, AUTO+sp) and without them (AUTO-sp), in
 // alternating order, and prints per bin the weighted attempts per track (sparse tried / certified,
 // full tried / certified; auto_method.hpp WeightedCascadeCounters); --sparse-pattern B K sets the
-// pattern (band B + K hubs at each end), --no-sparse turns the sparse attempt off.
+// pattern (band B + K hubs at each end), --sparse-min-views N the least views it is tried on,
+// --no-sparse turns the sparse attempt off.
 //
 // Usage: bench_consensus_cost [tracks=1000] [seed=1] [--consensus DEG=2] [--lens wide|fisheye|both]
 //                             [--jitter J] [--rays FILE] [--dump FILE] [--auto-only] (for a profile)
-//                             [--one-pass-ab] [--sparse-ab] [--sparse-pattern B K] [--no-sparse]
+//                             [--one-pass-ab] [--sparse-ab] [--sparse-pattern B K] [--sparse-min-views N] [--no-sparse]
 //   nice build/bench/bench_consensus_cost 1000 1 --consensus 2 --lens wide
 //   nice build/bench/bench_consensus_cost --rays /work/models/softmurata+BundleAdjustment.rays.txt
 #include <algorithm>
@@ -75,7 +76,7 @@ int main(int argc, char** argv) {
     double consensusDeg = 2.0;
     std::string lensArg = "both", raysFile, dumpFile;
     bool autoOnly = false, oneAb = false, invAb = false, moveAb = false, sparseAb = false, noSparse = false;
-    int sparseBand = -1, sparseHubs = -1;
+    int sparseBand = -1, sparseHubs = -1, sparseMinViews = -1;
     int positional = 0;
     forward_tracks::Settings settings;
     for (int a = 1; a < argc; ++a) {
@@ -90,6 +91,7 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[a], "--jitter") && a + 1 < argc) settings.jitter = std::atof(argv[++a]);
         else if (!std::strcmp(argv[a], "--sparse-ab")) sparseAb = true, oneAb = invAb = moveAb = false;
         else if (!std::strcmp(argv[a], "--no-sparse")) noSparse = true;
+        else if (!std::strcmp(argv[a], "--sparse-min-views") && a + 1 < argc) sparseMinViews = std::atoi(argv[++a]);
         else if (!std::strcmp(argv[a], "--sparse-pattern") && a + 2 < argc)
             sparseBand = std::atoi(argv[a + 1]), sparseHubs = std::atoi(argv[a + 2]), a += 2;
         else if (positional == 0) tracks = std::atoi(argv[a]), ++positional;
@@ -106,6 +108,7 @@ int main(int argc, char** argv) {
     detail::SolverOptions options[2] = {detail::solverOptionsOf(params[0]), detail::solverOptionsOf(params[1])};
     if (sparseBand >= 0) options[0].automatic.sparseBand = sparseBand, options[0].automatic.sparseHubs = sparseHubs;
     if (noSparse) options[0].automatic.sparseWeightedFirst = false;
+    if (sparseMinViews >= 0) options[0].automatic.sparseMinViews = sparseMinViews;
     detail::SolverOptions withoutSparse = options[0];
     withoutSparse.automatic.sparseWeightedFirst = false;
     std::vector<forward_tracks::Track> fileTracks;
@@ -130,9 +133,10 @@ int main(int argc, char** argv) {
     if (invAb) names[0] = "AUTO+0b", names[1] = "AUTO-0b";
     if (moveAb) names[0] = "AUTO+guess", names[1] = "AUTO-guess";
     if (sparseAb) names[0] = "AUTO+sp", names[1] = "AUTO-sp";
-    if (sparseAb || sparseBand >= 0)
-        std::printf("sparse-first pattern: band %d + %d hubs at each end%s\n", options[0].automatic.sparseBand,
-                    options[0].automatic.sparseHubs, options[0].automatic.sparseWeightedFirst ? "" : " (off)");
+    if (sparseAb || sparseBand >= 0 || sparseMinViews >= 0)
+        std::printf("sparse-first pattern: band %d + %d hubs at each end, from %d views%s\n", options[0].automatic.sparseBand,
+                    options[0].automatic.sparseHubs, options[0].automatic.sparseMinViews,
+                    options[0].automatic.sparseWeightedFirst ? "" : " (off)");
     for (int lens : {forward_tracks::WIDE_ANGLE, forward_tracks::FISHEYE}) {
         if (lensArg == "wide" && lens != forward_tracks::WIDE_ANGLE) continue;
         if (lensArg == "fisheye" && lens != forward_tracks::FISHEYE) continue;

@@ -49,7 +49,7 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
     const auto weighted = [&]() {
         WeightedCascadeCounters& counters = weightedCascadeCounters();
         const int n = problem.size();
-        if (o.sparseWeightedFirst && n >= 3) {
+        if (o.sparseWeightedFirst && n >= 3 && n >= o.sparseMinViews) {
             thread_local MultiplierPattern pattern;
             assignBandPlusHubsPattern(problem.rays, o.sparseBand, o.sparseHubs, &pattern);
             if (pattern.pairCount() < n * (n - 1) / 2) {

@@ -99,6 +99,9 @@ struct AutoOptions {
     bool sparseWeightedFirst = true;
     int sparseBand = 6;  //!< b of the sparse-first pattern (multiplier_pattern.hpp; chosen by bench_consensus_cost --sparse-ab)
     int sparseHubs = 2;  //!< k of the sparse-first pattern: hub views at each end
+    /** The sparse-first attempt only on sets of at least this many views. Default 0: thresholds of
+     * 14, 18 and 22 views changed bench_consensus_cost --sparse-ab by less than its noise (~1%). */
+    int sparseMinViews = 0;
     /** When certificate 1 fails (both multipliers), the inverse-depth certificate
      * (certificate_inverse_depth.hpp; reported as CERTIFIED_CONVEXITY, a convexity region like
      * certificate 2). Default true. */
