@@ -230,9 +230,10 @@ TEST(SparseWeightedCertificate, TheCascadeCertifiesEveryPointTheFullWeightedMult
         EXPECT_FALSE(soff.sparseMultipliers);
         if (soff.weightedMultipliers) {
             ++weightedOff;
-            lost += !eon.exact;
+            // Proven, and by the weighted multipliers (not by a later certificate in their place).
+            lost += !eon.exact || !son.weightedMultipliers;
             EXPECT_TRUE(eon.exact) << "track " << k << ": the full weighted multipliers prove it, the cascade does not";
-            EXPECT_TRUE(son.weightedMultipliers) << "track " << k;
+            EXPECT_TRUE(son.weightedMultipliers) << "track " << k << ": the cascade's weighted multipliers do not prove it";
             EXPECT_EQ(eon.point, eoff.point) << "track " << k;
         }
         sparseProved += son.sparseMultipliers;
@@ -242,8 +243,8 @@ TEST(SparseWeightedCertificate, TheCascadeCertifiesEveryPointTheFullWeightedMult
             EXPECT_EQ(son.certifiedBy, detail::CERTIFIED_LAGRANGIAN);
         }
     }
-    std::printf("[ sparse ] %d forward tracks (%d wide, %d fisheye): the full weighted multipliers prove %d, the cascade loses %d "
-                "and adds %d; the sparse attempt proves %d\n",
+    std::printf("[ sparse ] %d forward tracks (%d wide, %d fisheye): the full weighted multipliers prove %d, the cascade's weighted multipliers lose %d "
+                "and add %d; the sparse attempt proves %d\n",
                 tracks, lens[0], lens[1], weightedOff, lost, added, sparseProved);
     ASSERT_GE(tracks, 200);
     ASSERT_GE(weightedOff, 50) << "too few weighted points: the test proves nothing";
