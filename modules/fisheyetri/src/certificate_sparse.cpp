@@ -170,7 +170,11 @@ CertificateBound sparseWeightedLagrangianBoundAt(const Rays& rays, const Eigen::
                                                  const CertificateOptions& options, CertificateStats* stats) {
     const double* l = sparseWeightedMultipliers(rays, x, pattern);
     if (!l) return CertificateBound();
-    return lagrangianBoundWithMultipliers(rays, x, l, options, stats);
+    // The two decisions give the same bits (certificate.hpp); the dense one is faster on a nearly
+    // full pattern (header).
+    const long n = rays.size(), all = n * (n - 1) / 2;
+    if (3L * pattern.pairCount() > 2L * all) return lagrangianBoundWithMultipliers(rays, x, l, options, stats);
+    return lagrangianBoundWithPattern(rays, x, l, pattern, options, stats);
 }
 
 bool sparseWeightedMultipliersAt(const Rays& rays, const Eigen::Vector3d& x, const MultiplierPattern& pattern,

@@ -22,10 +22,14 @@ namespace detail {
  *   f(x) >= f* + e/n - ||r||^2 / (2 n tau),   tau <= lambda_min(L(l)), r = L(l) u* - w,
  * which holds for every symmetric choice of l; certified when tau > 0 and the slack is <=
  * options.relTol f* + options.absTol, every term inflated by its round-off as in certificate 1.
- * The decision is lagrangianBoundWithMultipliers() on the dense row-major n x n upper triangle
- * (zeros outside P): nothing proven here rests on the solve below, whose rounding (or outright
- * error) only enlarges r, which the decision computes from l from scratch. A zero l_ij is an
- * ordinary choice of multiplier, so the pattern changes what can be proven, never soundness.
+ * The decision is certificate 1's on the dense row-major n x n upper triangle (zeros outside P):
+ * lagrangianBoundWithPattern() (O(|P|), the same bits as lagrangianBoundWithMultipliers() on the
+ * same entries: certificate.hpp), or lagrangianBoundWithMultipliers() itself when P holds more
+ * than two thirds of the pairs, where the pattern's bookkeeping costs more than the pairs it skips
+ * (bench_certificate_pattern: 0.74x at 10-15 views with 4 hubs, 91% of the pairs). Nothing proven
+ * here rests on the solve below, whose rounding (or outright error) only enlarges r, which the
+ * decision computes from l from scratch. A zero l_ij is an ordinary choice of multiplier, so the
+ * pattern changes what can be proven, never soundness.
  *
  * The choice. As in certificate_weighted.hpp, with unknowns m_ij = l_ij |d_ij| for (i, j) in P
  * only: minimize sum_{ij in P} m_ij^2 subject to the 2n stationarity equations A m = b, written in
