@@ -17,6 +17,7 @@
 #include "certificate.hpp"
 #include "certificate_weighted.hpp"
 #include "forward_tracks.hpp"
+#include "independent_multistart.hpp"
 #include "rays.hpp"
 #include "rigorous_pd.hpp"
 
@@ -24,44 +25,7 @@ namespace detail = cv::fisheyetri::detail;
 
 namespace {
 
-double objective(unsigned, const double* x, double* grad, void* data) {
-    const detail::Rays& rays = *static_cast<const detail::Rays*>(data);
-    Eigen::Vector3d g;
-    const double f = detail::residual(rays, Eigen::Vector3d(x[0], x[1], x[2]), &g);
-    if (grad) grad[0] = g.x(), grad[1] = g.y(), grad[2] = g.z();
-    return std::isfinite(f) ? f : 1e3;
-}
-
-// The lowest f found over R^3 (no cheirality: the certified inequality holds everywhere): f on a
-// depth grid along every ray (0.05 to 5e4 rig radii), then NLopt's L-BFGS from the 12 best grid
-// points and from the far point along the mean bearing. Owned by the test: no library solver.
-double independentMultiStart(const detail::Rays& rays) {
-    std::vector<std::pair<double, Eigen::Vector3d>> grid;
-    for (int i = 0; i < rays.size(); ++i)
-        for (double t = 0.05; t < 5e4; t *= 1.5) {
-            const Eigen::Vector3d x = rays.centers[i] + t * rays.bearings[i];
-            grid.emplace_back(detail::residual(rays, x), x);
-        }
-    std::sort(grid.begin(), grid.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& w : rays.bearings) mean += w;
-    std::vector<Eigen::Vector3d> starts;
-    for (size_t k = 0; k < std::min<size_t>(12, grid.size()); ++k) starts.push_back(grid[k].second);
-    starts.push_back(1e4 * mean.normalized());
-    double best = grid.front().first;
-    for (const Eigen::Vector3d& s : starts) {
-        nlopt_opt opt = nlopt_create(NLOPT_LD_LBFGS, 3);
-        nlopt_set_min_objective(opt, objective, const_cast<detail::Rays*>(&rays));
-        nlopt_set_xtol_rel(opt, 1e-14);
-        nlopt_set_ftol_abs(opt, 1e-22);
-        nlopt_set_maxeval(opt, 3000);
-        double x[3] = {s.x(), s.y(), s.z()}, f = 0;
-        nlopt_optimize(opt, x, &f);
-        nlopt_destroy(opt);
-        best = std::min(best, detail::residual(rays, Eigen::Vector3d(x[0], x[1], x[2])));
-    }
-    return best;
-}
+using fisheyetri_test::independentMultiStart;
 
 struct Case {
     detail::PointProblem unit;

@@ -2,6 +2,8 @@
 // Certificate 1 with weighted least-norm multipliers restricted to a pattern (certificate_sparse.hpp).
 #include "certificate_sparse.hpp"
 
+#include "certificate_weighted.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -181,12 +183,7 @@ bool sparseWeightedMultipliersAt(const Rays& rays, const Eigen::Vector3d& x, con
                                  std::vector<double>* multipliers) {
     const double* l = sparseWeightedMultipliers(rays, x, pattern);
     if (!l) return false;
-    const int n = rays.size();
-    multipliers->assign(static_cast<size_t>(n) * n, 0.0);
-    for (int i = 0; i < n; ++i)
-        for (int j = i + 1; j < n; ++j)
-            (*multipliers)[static_cast<size_t>(i) * n + j] = (*multipliers)[static_cast<size_t>(j) * n + i] =
-                l[static_cast<size_t>(i) * n + j];
+    symmetricFromUpper(l, rays.size(), multipliers);
     return true;
 }
 

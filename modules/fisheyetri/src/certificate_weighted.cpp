@@ -208,15 +208,17 @@ CertificateBound weightedLagrangianBoundAt(const Rays& rays, const Eigen::Vector
     return lagrangianBoundWithMultipliers(rays, x, l, options, stats);
 }
 
+void symmetricFromUpper(const double* upper, int n, std::vector<double>* full) {
+    full->assign(static_cast<size_t>(n) * n, 0.0);
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j)
+            (*full)[static_cast<size_t>(i) * n + j] = (*full)[static_cast<size_t>(j) * n + i] = upper[static_cast<size_t>(i) * n + j];
+}
+
 bool weightedMultipliersAt(const Rays& rays, const Eigen::Vector3d& x, std::vector<double>* multipliers) {
     const double* l = weightedMultipliers(rays, x);
     if (!l) return false;
-    const int n = rays.size();
-    multipliers->assign(static_cast<size_t>(n) * n, 0.0);
-    for (int i = 0; i < n; ++i)
-        for (int j = i + 1; j < n; ++j)
-            (*multipliers)[static_cast<size_t>(i) * n + j] = (*multipliers)[static_cast<size_t>(j) * n + i] =
-                l[static_cast<size_t>(i) * n + j];
+    symmetricFromUpper(l, rays.size(), multipliers);
     return true;
 }
 

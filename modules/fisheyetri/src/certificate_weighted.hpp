@@ -56,6 +56,11 @@ CertificateBound weightedLagrangianBoundAt(const Rays& rays, const Eigen::Vector
  * untouched, when weightedLagrangianBoundAt() would find none (n < 3, x on a centre). */
 bool weightedMultipliersAt(const Rays& rays, const Eigen::Vector3d& x, std::vector<double>* multipliers);
 
+/** *full = the symmetric row-major n x n matrix with a zero diagonal whose upper triangle (i < j)
+ * is that of the row-major n x n array `upper` (its other entries are not read): the multipliers
+ * as weightedMultipliersAt() and sparseWeightedMultipliersAt() return them. */
+void symmetricFromUpper(const double* upper, int n, std::vector<double>* full);
+
 }  // namespace detail
 }  // namespace fisheyetri
 }  // namespace cv
