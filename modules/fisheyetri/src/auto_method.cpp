@@ -49,7 +49,9 @@ Estimate solveAuto(const PointProblem& problem, const Eigen::Vector3d& x0, const
     const auto weighted = [&]() {
         WeightedCascadeCounters& counters = weightedCascadeCounters();
         const int n = problem.size();
-        if (o.sparseWeightedFirst && n >= 3 && n >= o.sparseMinViews) {
+        // Band b + k hubs holds every pair when n <= 2k + b + 1 (the n - 2k non-hubs lie within b
+        // places of each other): then the full multipliers alone, without building the pattern.
+        if (o.sparseWeightedFirst && n >= 3 && n >= o.sparseMinViews && n > 2 * o.sparseHubs + o.sparseBand + 1) {
             thread_local MultiplierPattern pattern;
             assignBandPlusHubsPattern(problem.rays, o.sparseBand, o.sparseHubs, &pattern);
             if (pattern.pairCount() < n * (n - 1) / 2) {
