@@ -66,9 +66,7 @@ const double* sparseWeightedMultipliers(const Rays& rays, const Eigen::Vector3d&
         if (!(r > 0.0)) return nullptr;
         const Eigen::Vector3d u = d / r;
         ws.u[i] = u;
-        const Eigen::Vector3d t = std::abs(u.x()) < 0.6 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-        ws.e1[i] = u.cross(t).normalized();
-        ws.e2[i] = u.cross(ws.e1[i]);
+        orthonormalPair(u, &ws.e1[i], &ws.e2[i]);
     }
     // The envelope by rank: non-hubs (ranks < n - hubs) from p - band, hubs from 0.
     const int nonHubs = n - std::max(0, std::min(P.hubs, n));

@@ -60,13 +60,8 @@ bool choleskyInPlaceUnblocked(Eigen::MatrixXd& N) {
 bool nearlyCollinearCentres(const Rays& rays, double ratio) {
     const int n = rays.size();
     if (n < 3) return false;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const Eigen::Vector3d& c : rays.centers) mean += c;
-    mean /= n;
-    Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-    for (const Eigen::Vector3d& c : rays.centers) S.noalias() += (c - mean) * (c - mean).transpose();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-    eig.computeDirect(S, Eigen::EigenvaluesOnly);
+    eig.computeDirect(centreScatter(rays), Eigen::EigenvaluesOnly);
     const Eigen::Vector3d e = eig.eigenvalues();  // ascending
     return e(2) > 0.0 && e(1) < ratio * ratio * e(2);
 }
@@ -103,9 +98,7 @@ const double* weightedMultipliers(const Rays& rays, const Eigen::Vector3d& x) {
     ws.Z.resize(6, n);
     for (int i = 0; i < n; ++i) {
         const Eigen::Vector3d& u = ws.u[i];
-        const Eigen::Vector3d t = std::abs(u.x()) < 0.6 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-        ws.e1[i] = u.cross(t).normalized();
-        ws.e2[i] = u.cross(ws.e1[i]);
+        orthonormalPair(u, &ws.e1[i], &ws.e2[i]);
         const Eigen::Vector3d c = rays.centers[i] - cbar;
         ws.H.block<1, 3>(2 * i, 0) = ws.e1[i].transpose();
         ws.H.block<1, 3>(2 * i + 1, 0) = ws.e2[i].transpose();

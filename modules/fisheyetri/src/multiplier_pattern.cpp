@@ -37,13 +37,9 @@ void assignBandPlusHubsPattern(const Rays& rays, int band, int hubsPerEnd, Multi
     track.resize(n);
     std::iota(track.begin(), track.end(), 0);
     if (n >= 2) {
-        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-        for (const Eigen::Vector3d& c : rays.centers) mean += c;
-        mean /= n;
-        Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-        for (const Eigen::Vector3d& c : rays.centers) S.noalias() += (c - mean) * (c - mean).transpose();
+        Eigen::Vector3d mean;
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-        eig.computeDirect(S);
+        eig.computeDirect(centreScatter(rays, &mean));
         const Eigen::Vector3d axis = eig.eigenvectors().col(2);
         s.resize(n);
         for (int i = 0; i < n; ++i) s[i] = axis.dot(rays.centers[i] - mean);

@@ -100,6 +100,17 @@ double angularError(const Eigen::Vector3d& center, const Eigen::Vector3d& bearin
     return std::atan2(s, c);
 }
 
+Eigen::Matrix3d centreScatter(const Rays& rays, Eigen::Vector3d* mean) {
+    const int n = rays.size();
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& c : rays.centers) m += c;
+    m /= n;
+    Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+    for (const Eigen::Vector3d& c : rays.centers) S.noalias() += (c - m) * (c - m).transpose();
+    if (mean) *mean = m;
+    return S;
+}
+
 }  // namespace detail
 }  // namespace fisheyetri
 }  // namespace cv

@@ -3,9 +3,11 @@
 #ifndef FISHEYETRI_SRC_RAYS_HPP
 #define FISHEYETRI_SRC_RAYS_HPP
 
+#include <cmath>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace cv {
 namespace fisheyetri {
@@ -48,6 +50,18 @@ double minCosine(const Rays& rays, const Eigen::Vector3d& x);
 /** The constraints of the criterion: cheirality w_i.(x - c_i) >= 0, ||x - c_i|| >= minDistance
  * and ||x|| <= maxDistance (normalized frame, origin at the centres' mean). */
 bool isFeasible(const Rays& rays, const Eigen::Vector3d& x, double minDistance, double maxDistance);
+
+/** Orthonormal a, b with (w, a, b) a right-handed frame, w unit: a basis of the plane normal to
+ * w (the cone tests' frames, the weighted multipliers' equations). */
+inline void orthonormalPair(const Eigen::Vector3d& w, Eigen::Vector3d* a, Eigen::Vector3d* b) {
+    const Eigen::Vector3d helper = std::abs(w.x()) < 0.6 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    *a = w.cross(helper).normalized();
+    *b = w.cross(*a);
+}
+
+/** The centres' scatter matrix about their mean, sum_i (c_i - mean)(c_i - mean)^T, and the mean
+ * in *mean when given (n >= 1). */
+Eigen::Matrix3d centreScatter(const Rays& rays, Eigen::Vector3d* mean = nullptr);
 
 /** Angle theta_i (radians) between u_i(x) and w_i, by atan2 (accurate near 0). */
 double angularError(const Eigen::Vector3d& center, const Eigen::Vector3d& bearing, const Eigen::Vector3d& x);

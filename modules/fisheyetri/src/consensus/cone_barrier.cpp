@@ -18,13 +18,6 @@ namespace {
 
 constexpr int kMaxViews = 64;
 
-// Orthonormal a, b with (w, a, b) a right-handed frame, w unit.
-void frameOf(const Eigen::Vector3d& w, Eigen::Vector3d* a, Eigen::Vector3d* b) {
-    const Eigen::Vector3d helper = std::abs(w.x()) < 0.6 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-    *a = w.cross(helper).normalized();
-    *b = w.cross(*a);
-}
-
 // The set's data: s_i(p, gamma) = G_i p + s0_i - gamma e_0, p = (z1, z2, lambda).
 struct Cones {
     int m = 0;
@@ -111,12 +104,12 @@ ConeFeasibility coneFeasibilityBarrier(const Rays& rays, uint64_t mask, double t
     }
     c.W2 = c.W.squaredNorm();
     if (!(c.W2 > 1e-6 * m * m)) return out;  // bearings that nearly cancel: not decided here
-    frameOf(c.W / std::sqrt(c.W2), &c.n1, &c.n2);
+    orthonormalPair(c.W / std::sqrt(c.W2), &c.n1, &c.n2);
     c.e = c.W / c.W2;
     for (int k = 0; k < m; ++k) {
         const int i = c.views[k];
         const Eigen::Vector3d& w = rays.bearings[i];
-        frameOf(w, &c.a[k], &c.b[k]);
+        orthonormalPair(w, &c.a[k], &c.b[k]);
         Eigen::Matrix3d M;
         M.row(0) = c.sinTau * w.transpose();
         M.row(1) = c.cosTau * c.a[k].transpose();

@@ -18,13 +18,6 @@ namespace detail {
 
 namespace {
 
-// Orthonormal a, b with (w, a, b) a right-handed frame, w unit.
-void orthonormalPair(const Eigen::Vector3d& w, Eigen::Vector3d* a, Eigen::Vector3d* b) {
-    const Eigen::Vector3d helper = std::abs(w.x()) < 0.6 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-    *a = w.cross(helper).normalized();
-    *b = w.cross(*a);
-}
-
 // One view's arrow map L(d) = [[s, 0, u], [0, s, v], [u, v, s]], s = sin(tau) w.d,
 // u = cos(tau) a.d, v = cos(tau) b.d, as sparse entries of block `block` scaled by `sign`.
 void arrowEntries(int block, const Eigen::Vector3d& w, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
